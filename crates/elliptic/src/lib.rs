@@ -1,0 +1,2 @@
+//! Jacobi elliptic functions and elliptic integrals (work in progress).
+#![forbid(unsafe_code)]

@@ -1,0 +1,18 @@
+//! # hitch
+//!
+//! Optimal motion planning for wheeled robots — a car, and a car towing a
+//! trailer — built on sub-Riemannian geometry.
+//!
+//! This facade re-exports the layer crates so that applications depend on one
+//! crate:
+//!
+//! | module | crate | job |
+//! |---|---|---|
+//! | [`elliptic`] | `hitch-elliptic` | Jacobi elliptic functions, elliptic integrals, the pendulum |
+//!
+//! Later layers (the car models, the Engel group, the trailer, the planner)
+//! are added here as they land; see `docs/ARCHITECTURE.md`.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub use hitch_elliptic as elliptic;

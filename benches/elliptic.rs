@@ -1,0 +1,2 @@
+//! Placeholder; the elliptic bench lands with crates/elliptic.
+fn main() {}

@@ -1,0 +1,67 @@
+//! Angle wrapping that never turns a rounding error into a full loop.
+
+use crate::prec::WRAP_TOL;
+use std::f64::consts::{PI, TAU};
+
+/// Wrap an angle to `(−π, π]`. Used for decisions and headings: a tiny
+/// negative input stays a tiny negative (`wrap_pi(-1e-17) == -1e-17`).
+///
+/// Non-finite input gives NaN.
+#[inline]
+pub fn wrap_pi(a: f64) -> f64 {
+    if a > -PI && a <= PI {
+        return a;
+    }
+    let mut r = a.rem_euclid(TAU); // [0, 2π]
+    if r > PI {
+        r -= TAU;
+    }
+    // rem_euclid can round up to exactly 2π; map to 0.
+    if r <= -PI {
+        r += TAU;
+    }
+    r
+}
+
+/// Wrap an angle to `[0, 2π)` for use as a forward arc length: values within
+/// [`WRAP_TOL`] of `2π` (which is where `−1e-17` lands) map to `0`.
+#[inline]
+pub fn wrap_2pi(a: f64) -> f64 {
+    let r = if (0.0..TAU).contains(&a) { a } else { a.rem_euclid(TAU) };
+    if r >= TAU - WRAP_TOL { 0.0 } else { r }
+}
+
+/// Signed difference `a − b` wrapped to `(−π, π]`.
+#[inline]
+pub fn diff(a: f64, b: f64) -> f64 {
+    wrap_pi(a - b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tiny_negatives_stay_tiny() {
+        assert_eq!(wrap_pi(-1e-17), -1e-17);
+        assert_eq!(wrap_2pi(-1e-17), 0.0);
+        assert_eq!(wrap_2pi(-1e-13), 0.0);
+        assert_eq!(wrap_2pi(TAU), 0.0);
+        assert!((wrap_2pi(-0.5) - (TAU - 0.5)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn pi_range() {
+        assert_eq!(wrap_pi(PI), PI);
+        assert!((wrap_pi(-PI) - PI).abs() < 1e-15);
+        assert!((wrap_pi(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_pi(-3.0 * PI / 2.0) - PI / 2.0).abs() < 1e-12);
+        assert!(wrap_pi(f64::NAN).is_nan());
+        for k in -50..50 {
+            let a = k as f64 * 0.37;
+            let w = wrap_pi(a);
+            assert!(w > -PI && w <= PI);
+            assert!(((a - w) / TAU - ((a - w) / TAU).round()).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,165 @@
+//! Candidate paths in the normalized frame (start at the origin, R = 1):
+//! steering letters and signed lengths, before conversion to a [`Path`].
+
+use crate::path::{MAX_SEGMENTS, Model, Path, Steer, end_normalized, verify};
+use crate::pose::Pose;
+use crate::prec::SIGN_TOL;
+
+/// A normalized candidate: `n` segments with signed lengths in units of R.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Raw {
+    pub steer: [Steer; MAX_SEGMENTS],
+    pub lens: [f64; MAX_SEGMENTS],
+    pub n: u8,
+    pub total: f64,
+}
+
+impl Raw {
+    pub const NONE: Raw = Raw { steer: [Steer::Straight; MAX_SEGMENTS], lens: [0.0; MAX_SEGMENTS], n: 0, total: 0.0 };
+
+    #[inline]
+    pub fn new(steer: &[Steer], lens: &[f64]) -> Raw {
+        let mut r = Raw::NONE;
+        let n = steer.len().min(lens.len()).min(MAX_SEGMENTS);
+        r.steer[..n].copy_from_slice(&steer[..n]);
+        r.lens[..n].copy_from_slice(&lens[..n]);
+        r.n = n as u8;
+        r.total = lens[..n].iter().map(|l| l.abs()).sum();
+        r
+    }
+
+    #[inline]
+    pub fn steer(&self) -> &[Steer] {
+        &self.steer[..self.n as usize]
+    }
+
+    #[inline]
+    pub fn lens(&self) -> &[f64] {
+        &self.lens[..self.n as usize]
+    }
+
+    /// Mirror in the x axis: left ↔ right, lengths unchanged.
+    #[inline]
+    pub fn mirrored(mut self) -> Raw {
+        for s in &mut self.steer {
+            *s = s.mirrored();
+        }
+        self
+    }
+
+    #[inline]
+    pub fn verify(&self, goal: Pose) -> bool {
+        self.total.is_finite() && verify(self.steer(), self.lens(), goal)
+    }
+
+    /// Position-only check (Markov's problem).
+    #[inline]
+    pub fn verify_point(&self, x: f64, y: f64) -> bool {
+        if !self.total.is_finite() {
+            return false;
+        }
+        let e = end_normalized(self.steer(), self.lens());
+        let tol = crate::prec::END_TOL * (1.0 + self.total);
+        (e.x - x).abs() <= tol && (e.y - y).abs() <= tol
+    }
+
+    /// Forward length, reverse length and cusps (zero-length segments are
+    /// skipped).
+    pub fn gear_stats(&self) -> (f64, f64, usize) {
+        let (mut f, mut r, mut cusps) = (0.0, 0.0, 0);
+        let mut last = 0.0f64;
+        for &l in self.lens() {
+            if l > 0.0 {
+                f += l;
+            } else if l < 0.0 {
+                r -= l;
+            } else {
+                continue;
+            }
+            let s = l.signum();
+            if last != 0.0 && s != last {
+                cusps += 1;
+            }
+            last = s;
+        }
+        (f, r, cusps)
+    }
+
+    pub fn to_path(self, start: Pose, radius: f64, model: Model) -> Path {
+        Path::from_signed(start, radius, model, self.steer(), self.lens())
+    }
+}
+
+/// A fixed-capacity list of raw candidates.
+pub(crate) struct RawList<const N: usize> {
+    pub items: [Raw; N],
+    pub len: usize,
+}
+
+impl<const N: usize> RawList<N> {
+    #[inline]
+    pub fn new() -> Self {
+        RawList { items: [Raw::NONE; N], len: 0 }
+    }
+
+    #[inline]
+    pub fn push(&mut self, r: Raw) {
+        if self.len < N && r.total.is_finite() {
+            self.items[self.len] = r;
+            self.len += 1;
+        }
+    }
+
+    #[inline]
+    pub fn as_slice(&self) -> &[Raw] {
+        &self.items[..self.len]
+    }
+
+    /// The candidate of least `key` that passes `ok`, checking candidates in
+    /// increasing order of key (usually only the first is integrated).
+    #[inline]
+    pub fn best_by(&mut self, key: impl Fn(&Raw) -> f64, ok: impl Fn(&Raw) -> bool) -> Option<Raw> {
+        let mut tried = [false; N];
+        loop {
+            let mut best: Option<(usize, f64)> = None;
+            for (i, r) in self.items[..self.len].iter().enumerate() {
+                if tried[i] {
+                    continue;
+                }
+                let k = key(r);
+                if best.is_none_or(|(_, bk)| k < bk) {
+                    best = Some((i, k));
+                }
+            }
+            let (i, _) = best?;
+            tried[i] = true;
+            if ok(&self.items[i]) {
+                return Some(self.items[i]);
+            }
+        }
+    }
+}
+
+/// `a ≥ 0` up to [`SIGN_TOL`]; tiny negatives become `0`.
+#[inline]
+pub(crate) fn nonneg(a: f64) -> Option<f64> {
+    if a >= 0.0 {
+        Some(a)
+    } else if a >= -SIGN_TOL {
+        Some(0.0)
+    } else {
+        None
+    }
+}
+
+/// `a ≤ 0` up to [`SIGN_TOL`]; tiny positives become `0`.
+#[inline]
+pub(crate) fn nonpos(a: f64) -> Option<f64> {
+    nonneg(-a).map(|b| -b)
+}
+
+/// Polar coordinates `(r, φ)` of `(x, y)`.
+#[inline]
+pub(crate) fn polar(x: f64, y: f64) -> (f64, f64) {
+    (x.hypot(y), y.atan2(x))
+}

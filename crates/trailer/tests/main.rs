@@ -1,0 +1,3 @@
+//! Integration tests of hitch-trailer (one binary, modules per topic).
+
+mod approximation;

@@ -14,3 +14,6 @@ pub use error::TrailerError;
 pub use robot::{TrailerPose, TrailerRobot, wrap_angle};
 pub use simulate::{Sensitivity, SimOptions, SimStats, Trajectory};
 pub mod coords;
+pub mod footprint;
+pub mod svg;
+pub mod symmetry;

@@ -1,0 +1,104 @@
+//! Rectangular footprints of the robot and its trailer, for drawing and
+//! collision checks.
+//!
+//! Geometry at a pose `(x, y, θ, φ)` (see [`TrailerRobot::hitch_and_axle`]):
+//! the robot's body frame sits at its reference point `(x, y)` with heading
+//! `θ`; the hitch is `l_r` behind it, `h = (x, y) − l_r(cos θ, sin θ)`; the
+//! trailer's body frame sits at its axle `a = h − l_t(cos(θ+φ), sin(θ+φ))`
+//! with heading `θ + φ`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{TrailerError, TrailerPose, TrailerRobot};
+
+/// A rectangle in a body frame: it spans `[−rear_overhang, length −
+/// rear_overhang]` along the heading and `[−width/2, width/2]` across.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BodyRect {
+    /// Extent along the heading.
+    pub length: f64,
+    /// Extent across the heading.
+    pub width: f64,
+    /// How far the rectangle reaches behind the body frame's origin.
+    pub rear_overhang: f64,
+}
+
+impl BodyRect {
+    fn validate(&self, which: &'static str) -> Result<(), TrailerError> {
+        if !(self.length.is_finite() && self.length > 0.0) {
+            return Err(TrailerError::InvalidInput { name: which, value: self.length, reason: "length must be finite and > 0" });
+        }
+        if !(self.width.is_finite() && self.width > 0.0) {
+            return Err(TrailerError::InvalidInput { name: which, value: self.width, reason: "width must be finite and > 0" });
+        }
+        if !self.rear_overhang.is_finite() {
+            return Err(TrailerError::InvalidInput { name: which, value: self.rear_overhang, reason: "overhang must be finite" });
+        }
+        Ok(())
+    }
+
+    /// Corners (counter-clockwise from rear right) at origin `o`, heading `h`.
+    pub fn corners(&self, o: [f64; 2], heading: f64) -> [[f64; 2]; 4] {
+        let (s, c) = heading.sin_cos();
+        let (r, f, w) = (-self.rear_overhang, self.length - self.rear_overhang, 0.5 * self.width);
+        let at = |a: f64, b: f64| [o[0] + c * a - s * b, o[1] + s * a + c * b];
+        [at(r, -w), at(f, -w), at(f, w), at(r, w)]
+    }
+}
+
+/// Footprint of the robot and its trailer.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Footprint {
+    /// The robot's rectangle, in the frame at its reference point.
+    pub robot: BodyRect,
+    /// The trailer's rectangle, in the frame at its axle.
+    pub trailer: BodyRect,
+}
+
+/// The footprint placed at a pose.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FootprintCorners {
+    /// Robot rectangle corners (counter-clockwise).
+    pub robot: [[f64; 2]; 4],
+    /// Trailer rectangle corners (counter-clockwise).
+    pub trailer: [[f64; 2]; 4],
+    /// The hitch point.
+    pub hitch: [f64; 2],
+    /// The trailer's axle midpoint.
+    pub axle: [f64; 2],
+}
+
+impl Footprint {
+    /// A validated footprint.
+    ///
+    /// # Errors
+    /// [`TrailerError::InvalidInput`] for non-positive or non-finite sizes.
+    pub fn new(robot: BodyRect, trailer: BodyRect) -> Result<Self, TrailerError> {
+        robot.validate("robot")?;
+        trailer.validate("trailer")?;
+        Ok(Self { robot, trailer })
+    }
+
+    /// A plausible footprint proportional to the robot's lengths (the
+    /// drawings' default): scale `s = max(l_t, l_r)`, robot `0.8s × 0.5s`
+    /// reaching `0.15s` behind its reference point, trailer `0.7l_t × 0.5s`
+    /// reaching `0.25l_t` behind its axle.
+    pub fn for_robot(r: &TrailerRobot) -> Self {
+        let s = r.l_t().max(r.l_r());
+        Self {
+            robot: BodyRect { length: 0.8 * s, width: 0.5 * s, rear_overhang: 0.15 * s },
+            trailer: BodyRect { length: 0.7 * r.l_t(), width: 0.5 * s, rear_overhang: 0.25 * r.l_t() },
+        }
+    }
+
+    /// Corner points of both rectangles at pose `q`.
+    pub fn corners(&self, r: &TrailerRobot, q: &TrailerPose) -> FootprintCorners {
+        let (hitch, axle) = r.hitch_and_axle(q);
+        FootprintCorners {
+            robot: self.robot.corners([q.x, q.y], q.theta),
+            trailer: self.trailer.corners(axle, q.theta + q.phi),
+            hitch,
+            axle,
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! A trajectory mapped by a symmetry is a trajectory of the mapped system,
+//! with the mapped cost.
+
+use hitch_trailer::control::{Dilated, weighted_length};
+use hitch_trailer::symmetry::{Dilation, PlaneMotion, reduce_query};
+use hitch_trailer::{ControlFn, TrailerPose, TrailerRobot};
+use proptest::prelude::*;
+
+fn law(a: f64, b: f64, c: f64) -> ControlFn<impl Fn(f64) -> (f64, f64) + Copy> {
+    ControlFn::new(0.0, 3.0, move |t: f64| (a + b * (1.7 * t).cos(), c * (0.9 * t).sin() + 0.3 * b)).unwrap()
+}
+
+// Ranges: l_r ∈ [0, 2], l_t ∈ [0.5, 3], poses |x|,|y| ≤ 3, angles in [−π, π],
+// control coefficients in [−1.5, 1.5], motions |ψ| ≤ π, |a|,|b| ≤ 5, μ ∈ [0.2, 5].
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    #[test]
+    fn plane_motions_map_trajectories(lr in 0.0..2.0f64, lt in 0.5..3.0f64, x in -3.0..3.0f64, y in -3.0..3.0f64,
+                                      th in -3.1..3.1f64, ph in -1.5..1.5f64, a in -1.5..1.5f64, b in -1.5..1.5f64,
+                                      c in -1.5..1.5f64, psi in -3.1..3.1f64, dx in -5.0..5.0f64, dy in -5.0..5.0f64) {
+        let r = TrailerRobot::new(lr, lt).unwrap();
+        let q0 = TrailerPose::new(x, y, th, ph);
+        let g = PlaneMotion::new(psi, dx, dy).unwrap();
+        let u = law(a, b, c);
+        let t1 = r.simulate(q0, &u).unwrap();
+        let t2 = r.simulate(g.apply(&q0), &u).unwrap();
+        for i in 0..=6 {
+            let t = 0.5 * i as f64;
+            let d = g.apply(&t1.pose_at(t).unwrap()).distance(&t2.pose_at(t).unwrap());
+            prop_assert!(d < 1e-9, "t = {t}: {d}");
+        }
+        // Round trip and reduction to the origin.
+        prop_assert!(g.inverse().apply(&g.apply(&q0)).distance(&q0) < 1e-12);
+        prop_assert!(g.compose(&g.inverse()).apply(&q0).distance(&q0) < 1e-12);
+        let (h, _) = reduce_query(&q0, &q0);
+        let o = h.apply(&q0);
+        prop_assert!(o.x.abs() < 1e-12 && o.y.abs() < 1e-12 && o.theta.abs() < 1e-12 && (o.phi - ph).abs() < 1e-15);
+    }
+
+    #[test]
+    fn dilations_map_trajectories_and_costs(lr in 0.0..2.0f64, lt in 0.5..3.0f64, x in -3.0..3.0f64, y in -3.0..3.0f64,
+                                            th in -3.1..3.1f64, ph in -1.5..1.5f64, a in -1.5..1.5f64, b in -1.5..1.5f64,
+                                            c in -1.5..1.5f64, mu in 0.2..5.0f64) {
+        let r = TrailerRobot::new(lr, lt).unwrap();
+        let d = Dilation::new(mu).unwrap();
+        let rm = d.apply_robot(&r).unwrap();
+        prop_assert!((rm.l_r() - mu * lr).abs() < 1e-15 && (rm.l_t() - mu * lt).abs() < 1e-15);
+        let q0 = TrailerPose::new(x, y, th, ph);
+        let u = law(a, b, c);
+        let um = Dilated { inner: u.clone(), mu };
+        let t1 = r.simulate(q0, &u).unwrap();
+        let t2 = rm.simulate(d.apply_pose(&q0), &um).unwrap();
+        for i in 0..=6 {
+            let t = 0.5 * i as f64;
+            let e = d.apply_pose(&t1.pose_at(t).unwrap()).distance(&t2.pose_at(t).unwrap());
+            prop_assert!(e < 1e-9 * mu.max(1.0), "t = {t}: {e}");
+        }
+        let l = weighted_length(&u, 1.0).unwrap();
+        let lm = weighted_length(&um, d.alpha()).unwrap();
+        prop_assert!((lm - mu * l).abs() < 1e-12 * (1.0 + mu * l), "{lm} vs {}", mu * l);
+    }
+}

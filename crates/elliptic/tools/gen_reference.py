@@ -84,7 +84,7 @@ Categories
 * largeu : |u| or |phi| log-uniform in [10, 1e5] (random sign), m in
   [0, 0.99] or mc = 10^-s, s in [2, 16]
 * nearK  : u = double nearest n*K(m), n in {-5..5}\\{0}, that +-1 and +-3 ulps,
-  and double nearest n*K*(1 +- 1e-8); bulk m and near-1 m (all pk)
+  and double nearest n*K +- 1e-8*K; bulk m, m = 0.5 and near-1 m (all pk)
 * nearpi2: phi = double nearest n*pi/2, n in {-6..6}\\{0}, +-1 and +-3 ulps,
   and that +- 1e-8 (F, Einc, Zphi)
 * mgt1   : m uniform in (1, 100] and m = 1 + 10^-s, s in [2, 15.5]; u in
@@ -505,8 +505,8 @@ def build_inputs():
         for n in [i for i in range(-5, 6) if i != 0]:
             with mp.workdps(80):
                 u0 = to_double(n * Kc)
-                ua = to_double(n * Kc * (1 + mpf("1e-8")))
-                ub = to_double(n * Kc * (1 - mpf("1e-8")))
+                ua = to_double(n * Kc + mpf("1e-8") * Kc)
+                ub = to_double(n * Kc - mpf("1e-8") * Kc)
             us = [u0,
                   math.nextafter(u0, math.inf), math.nextafter(u0, -math.inf),
                   u0 + 3 * math.ulp(u0), u0 - 3 * math.ulp(u0), ua, ub]

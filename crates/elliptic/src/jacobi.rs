@@ -1,0 +1,426 @@
+//! Jacobi elliptic functions sn, cn, dn, the amplitude, the epsilon and zeta
+//! functions, ∫sn², and their derivatives.
+//!
+//! # Algorithm
+//! 1. Reduce u modulo 2K: u = 2Kn + r with |r| ≤ K; sn and cn change sign with
+//!    the parity of n, dn does not (DLMF 22.4.3).
+//! 2. On [0, K/2] evaluate the Maclaurin series (to u¹⁶) at u₀ = r / 2ᴺ ≤ 1/8
+//!    and double N times with the duplication formulas written so that no
+//!    subtraction cancels (m_c carried throughout):
+//!    sn 2u = 2 s c d / D, cn 2u = (c²d² − m_c s²)/D, dn 2u = (m_c + m c⁴)/D,
+//!    D = 1 − m s⁴ = c²(1 + s²) + m_c s⁴.
+//! 3. On (K/2, K] shift t = K − r: sn = cd t, cn = k′ sd t, dn = k′ nd t
+//!    (DLMF 22.4.iii), which keeps full relative accuracy at the zero of cn.
+
+use crate::carlson::{rd, rj};
+use crate::complete::{e_from, k_from};
+use crate::series::{CN, DN, SN};
+
+/// π split so that `n * PI_HI` is exact for |n| < 2²⁰.
+const PI_HI: f64 = 3.141_592_653_589_793;
+const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
+
+/// Largest argument at which the Maclaurin series is used directly.
+const SERIES_MAX: f64 = 0.125;
+
+#[inline(always)]
+fn horner(c: &[f64], x: f64) -> f64 {
+    let mut acc = 0.0f64;
+    for &ci in c.iter().rev() {
+        acc = acc.mul_add(x, ci);
+    }
+    acc
+}
+
+/// Coefficients of the Maclaurin series evaluated at one m: what a
+/// [`crate::Parameter`] caches.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SeriesCoeffs {
+    pub(crate) s: [f64; 8],
+    pub(crate) c: [f64; 9],
+    pub(crate) d: [f64; 9],
+}
+
+impl SeriesCoeffs {
+    #[inline]
+    pub(crate) fn new(m: f64) -> Self {
+        let mut s = [0.0; 8];
+        let mut c = [0.0; 9];
+        let mut d = [0.0; 9];
+        for (j, v) in s.iter_mut().enumerate() {
+            *v = horner(SN[j], m);
+        }
+        for (j, v) in c.iter_mut().enumerate() {
+            *v = horner(CN[j], m);
+        }
+        for (j, v) in d.iter_mut().enumerate() {
+            *v = horner(DN[j], m);
+        }
+        Self { s, c, d }
+    }
+}
+
+/// sn, cn, dn on 0 ≤ r ≤ K/2 (a little beyond is harmless).
+///
+/// While cn and dn are close to 1 the duplication carries their complements
+/// y = 1 − cn and w = 1 − dn, which keep full relative precision (the
+/// doubling formulas 1 − cn 2u = 2 s² d²/D and 1 − dn 2u = 2 m s² c²/D have
+/// no subtraction); carrying cn ≈ 1 itself would lose the information about
+/// the argument and let the error grow like 2ᴺ. Once a complement passes 1/2
+/// the function itself is carried (cn 2u = (c²d² − m_c s²)/D,
+/// dn 2u = (m_c + m c⁴)/D), whose doubling is then well conditioned.
+#[inline]
+pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64) {
+    let mut u0 = r;
+    let mut n = 0u32;
+    while u0 > SERIES_MAX {
+        u0 *= 0.5;
+        n += 1;
+    }
+    let u2 = u0 * u0;
+    // Series: the leading terms 1 and u are added last, so they round once.
+    let ps = horner(&co.s[1..], u2);
+    let pc = horner(&co.c[1..], u2);
+    let pd = horner(&co.d[1..], u2);
+    let mut s = u0.mul_add(u2 * ps, u0);
+    // Complements y = 1 − cn, w = 1 − dn (exact series, no cancellation).
+    let mut y = -u2 * pc;
+    let mut w = -u2 * pd;
+    let mut c = 1.0 - y;
+    let mut d = 1.0 - w;
+    let mut c_direct = false;
+    let mut d_direct = false;
+    for _ in 0..n {
+        let s2 = s * s;
+        let c2 = c * c;
+        let d2 = d * d;
+        // D = 1 − m s⁴, rewritten as c²(1 + s²) + m_c s⁴ only where it would cancel.
+        let ms4 = m * s2 * s2;
+        let den = if ms4 < 0.5 { 1.0 - ms4 } else { c2.mul_add(1.0 + s2, mc * s2 * s2) };
+        let inv = 1.0 / den;
+        let num_s = 2.0 * s * c * d;
+        // Near the top of the tanh-like regime sn is 1 − (small): there use
+        // 1 − sn 2u = N_c²/(D (D + 2scd)) with N_c = c²d² − m_c s² (from
+        // D² − (2scd)² = N_c²), so sn never exceeds 1 and rounds once.
+        let sn = if c_direct {
+            let nc = (c2 * d).mul_add(d, -mc * s2);
+            let z = nc * nc * inv / (den + num_s);
+            if z < 0.25 { 1.0 - z } else { num_s * inv }
+        } else {
+            num_s * inv
+        };
+        // The new cn: from its complement while that stays ≤ 1/2, directly after.
+        let y_new = if c_direct { 1.0 } else { 2.0 * s2 * d2 * inv };
+        let c_new = if y_new > 0.5 {
+            c_direct = true;
+            (c2 * d).mul_add(d, -mc * s2) * inv
+        } else {
+            y = y_new;
+            1.0 - y
+        };
+        let w_new = if d_direct { 1.0 } else { 2.0 * m * s2 * c2 * inv };
+        let d_new = if w_new > 0.5 {
+            d_direct = true;
+            (m * c2).mul_add(c2, mc) * inv
+        } else {
+            w = w_new;
+            1.0 - w
+        };
+        s = sn;
+        c = c_new;
+        d = d_new;
+    }
+    let _ = (y, w);
+    (s, c, d)
+}
+
+/// The reduced argument: u = 2Kn + r, |r| ≤ K (up to rounding), with the
+/// parity of n.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Reduced {
+    /// r ≥ 0 after taking the sign out.
+    pub(crate) r: f64,
+    /// Sign of r (sn and am are odd in r).
+    pub(crate) sign: f64,
+    /// n as a float (exact for |u| < 2⁵² K).
+    pub(crate) n: f64,
+    /// (−1)ⁿ.
+    pub(crate) parity: f64,
+}
+
+#[inline]
+pub(crate) fn reduce(u: f64, k: f64) -> Reduced {
+    let two_k = 2.0 * k;
+    let n = (u / two_k).round();
+    let r = (-n).mul_add(two_k, u);
+    let half = 0.5 * n;
+    let parity = if half == half.floor() { 1.0 } else { -1.0 };
+    Reduced {
+        r: r.abs(),
+        sign: if r < 0.0 { -1.0 } else { 1.0 },
+        n,
+        parity,
+    }
+}
+
+/// sn, cn, dn of the reduced |r| ∈ [0, K], without the parity signs.
+#[inline]
+pub(crate) fn sncndn_reduced(r: f64, m: f64, mc: f64, k: f64, kp: f64, co: &SeriesCoeffs) -> (f64, f64, f64) {
+    if r <= 0.5 * k {
+        core(r, m, mc, co)
+    } else {
+        let t = k - r;
+        let (s1, c1, d1) = core(t.abs(), m, mc, co);
+        let inv = 1.0 / d1;
+        // sn(K − t) = cd t, cn(K − t) = k' sd t (odd in t), dn(K − t) = k' nd t,
+        // with cd t = 1 − (dn − cn)/dn = 1 − m_c s²/(d (c + d)) (dn² − cn² = m_c sn²),
+        // which cannot exceed 1 and keeps the complement exact as m → 1.
+        let sn = 1.0 - mc * s1 * s1 * inv / (c1 + d1);
+        (sn, (kp * s1 * inv).copysign(t), kp * inv)
+    }
+}
+
+/// Everything the u-functions need at one parameter.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Ctx {
+    pub(crate) m: f64,
+    pub(crate) mc: f64,
+    pub(crate) k: f64,
+    pub(crate) kp: f64,
+    pub(crate) co: SeriesCoeffs,
+}
+
+impl Ctx {
+    /// For 0 ≤ m < 1 (m_c > 0).
+    #[inline]
+    pub(crate) fn new(m: f64, mc: f64) -> Self {
+        Self {
+            m,
+            mc,
+            k: k_from(m, mc),
+            kp: mc.sqrt(),
+            co: SeriesCoeffs::new(m),
+        }
+    }
+
+    /// (sn, cn, dn, reduction) at u, for finite u.
+    #[inline]
+    pub(crate) fn eval(&self, u: f64) -> (f64, f64, f64, Reduced) {
+        let red = reduce(u, self.k);
+        let (s, c, d) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
+        (red.parity * red.sign * s, red.parity * c, d, red)
+    }
+
+    /// am(u) = nπ + atan2(sn r, cn r) (continuous, am(u + 2K) = am(u) + π).
+    #[inline]
+    pub(crate) fn am(&self, u: f64) -> f64 {
+        let red = reduce(u, self.k);
+        let (s, c, _) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
+        let a = red.sign * s.atan2(c);
+        red.n.mul_add(PI_HI, red.n.mul_add(PI_LO, a))
+    }
+
+    /// E(u) = ∫₀ᵘ dn² = 2nE + E(r), E(r) = m_c r + (m m_c/3) s³ R_D(c², 1, d²) + m s c/d
+    /// (DLMF 19.25.10 with sin φ = sn r, F(φ) = r; all terms ≥ 0 for r ≥ 0).
+    #[inline]
+    pub(crate) fn epsilon(&self, u: f64, e: f64) -> f64 {
+        let red = reduce(u, self.k);
+        let (s, c, d) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
+        let m = self.m;
+        let mc = self.mc;
+        let er = if m == 0.0 {
+            red.r
+        } else {
+            let c2 = c * c;
+            let t3 = if mc == 0.0 { 0.0 } else { (m * mc / 3.0) * s * s * s * rd(c2, 1.0, d * d) };
+            mc.mul_add(red.r, t3) + m * s * c / d
+        };
+        (2.0 * red.n).mul_add(e, red.sign * er)
+    }
+
+    /// Z(u) = E(u) − (E/K) u = (m/(3K)) sn cn dn R_J(0, m_c, 1, dn²) on the
+    /// reduced argument (Z is odd and 2K-periodic; the R_J form has no
+    /// cancellation at the zeros of Z).
+    #[inline]
+    pub(crate) fn zeta(&self, u: f64) -> f64 {
+        if self.m == 0.0 {
+            return 0.0;
+        }
+        let red = reduce(u, self.k);
+        let (s, c, d) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
+        red.sign * (self.m / (3.0 * self.k)) * s * c * d * rj(0.0, self.mc, 1.0, d * d)
+    }
+
+    /// ∫₀ᵘ sn² = 2n D(K) + D(r), D(r) = (s³/3) R_D(c², d², 1), D(K) = R_D(0, m_c, 1)/3
+    /// (DLMF 19.25.13 with sin φ = sn r). No division by m: stable as m → 0.
+    #[inline]
+    pub(crate) fn sn2_integral(&self, u: f64) -> f64 {
+        let red = reduce(u, self.k);
+        let (s, c, d) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
+        let dr = s * s * s * rd(c * c, d * d, 1.0) / 3.0;
+        let full = if red.n == 0.0 { 0.0 } else { rd(0.0, self.mc, 1.0) / 3.0 };
+        (2.0 * red.n).mul_add(full, red.sign * dr)
+    }
+}
+
+/// Split (m, m_c) into the cases of the entry points.
+pub(crate) enum Regime {
+    Nan,
+    /// m = 1 (m_c = 0): hyperbolic closed forms.
+    One,
+    /// 0 ≤ m < 1.
+    Normal,
+    /// m > 1: reciprocal-modulus transformation.
+    Above,
+    /// m < 0: imaginary-modulus transformation.
+    Below,
+}
+
+#[inline]
+pub(crate) fn regime(u: f64, m: f64, mc: f64) -> Regime {
+    if !u.is_finite() || m.is_nan() || mc.is_nan() || m.is_infinite() || mc.is_infinite() {
+        Regime::Nan
+    } else if mc == 0.0 {
+        Regime::One
+    } else if mc < 0.0 {
+        Regime::Above
+    } else if m < 0.0 {
+        Regime::Below
+    } else {
+        Regime::Normal
+    }
+}
+
+/// sn, cn, dn for any real m given as (m, m_c) with m + m_c = 1 (one of them
+/// exact).
+#[inline]
+pub(crate) fn sn_cn_dn(u: f64, m: f64, mc: f64) -> (f64, f64, f64) {
+    match regime(u, m, mc) {
+        Regime::Nan => (f64::NAN, f64::NAN, f64::NAN),
+        Regime::One => {
+            let t = u.tanh();
+            let sech = 1.0 / u.cosh();
+            (t, sech, sech)
+        }
+        Regime::Normal => {
+            let ctx = Ctx::new(m, mc);
+            let (s, c, d, _) = ctx.eval(u);
+            (s, c, d)
+        }
+        Regime::Above => {
+            // DLMF 22.17.2–4: with k = √m, μ = 1/m:
+            // sn(u|m) = sn(ku|μ)/k, cn(u|m) = dn(ku|μ), dn(u|m) = cn(ku|μ).
+            let k = m.sqrt();
+            let mu = 1.0 / m;
+            let mu_c = -mc / m; // 1 − 1/m = (m − 1)/m, exact sign
+            let (s, c, d) = sn_cn_dn(k * u, mu, mu_c);
+            (s / k, d, c)
+        }
+        Regime::Below => {
+            // DLMF 22.17.6–8 with μ = −m/(1−m), √(1−m) = √m_c:
+            // sn(u|m) = sd(v|μ)/√m_c, cn(u|m) = cd(v|μ), dn(u|m) = nd(v|μ), v = √m_c u.
+            let r = mc.sqrt();
+            let mu = -m / mc;
+            let mu_c = 1.0 / mc;
+            let (s, c, d) = sn_cn_dn(r * u, mu, mu_c);
+            (s / (d * r), c / d, 1.0 / d)
+        }
+    }
+}
+
+/// Evaluate a u-function that is only defined for 0 ≤ m ≤ 1.
+#[inline]
+pub(crate) fn with_ctx(u: f64, m: f64, mc: f64, one: impl FnOnce(f64) -> f64, f: impl FnOnce(&Ctx, f64) -> f64) -> f64 {
+    match regime(u, m, mc) {
+        Regime::Nan | Regime::Above | Regime::Below => f64::NAN,
+        Regime::One => one(u),
+        Regime::Normal => {
+            let ctx = Ctx::new(m, mc);
+            f(&ctx, u)
+        }
+    }
+}
+
+/// am(u|m): for m = 1 it is the Gudermannian gd u = 2 atan(tanh(u/2)).
+#[inline]
+pub(crate) fn am(u: f64, m: f64, mc: f64) -> f64 {
+    with_ctx(u, m, mc, |u| 2.0 * (0.5 * u).tanh().atan(), |c, u| c.am(u))
+}
+
+/// E(u|m); for m = 1, E(u) = tanh u.
+#[inline]
+pub(crate) fn epsilon(u: f64, m: f64, mc: f64) -> f64 {
+    with_ctx(u, m, mc, f64::tanh, |c, u| c.epsilon(u, e_from(m, mc)))
+}
+
+/// Z(u|m); for m = 1, Z(u) = tanh u.
+#[inline]
+pub(crate) fn zeta(u: f64, m: f64, mc: f64) -> f64 {
+    with_ctx(u, m, mc, f64::tanh, |c, u| c.zeta(u))
+}
+
+/// ∫₀ᵘ sn²; for m = 1 it is u − tanh u.
+#[inline]
+pub(crate) fn sn2_integral(u: f64, m: f64, mc: f64) -> f64 {
+    with_ctx(u, m, mc, |u| u - u.tanh(), |c, u| c.sn2_integral(u))
+}
+
+/// sn, cn, dn and their derivatives in u and m.
+///
+/// ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c) with ∫cn² = u − ∫sn², then
+/// ∂sn/∂m = cn ∂am/∂m, ∂cn/∂m = −sn ∂am/∂m,
+/// ∂dn/∂m = −(sn² + 2 m sn cn ∂am/∂m)/(2 dn).
+#[inline]
+pub(crate) fn derivatives(u: f64, m: f64, mc: f64) -> crate::JacobiDerivatives {
+    let nan = crate::JacobiDerivatives {
+        sn: f64::NAN,
+        cn: f64::NAN,
+        dn: f64::NAN,
+        dsn_du: f64::NAN,
+        dcn_du: f64::NAN,
+        ddn_du: f64::NAN,
+        dam_dm: f64::NAN,
+        dsn_dm: f64::NAN,
+        dcn_dm: f64::NAN,
+        ddn_dm: f64::NAN,
+    };
+    if !matches!(regime(u, m, mc), Regime::Normal) {
+        return nan;
+    }
+    let ctx = Ctx::new(m, mc);
+    let (s, c, d, _) = ctx.eval(u);
+    let icn2 = u - ctx.sn2_integral(u);
+    let dam = (s * c - d * icn2) / (2.0 * mc);
+    crate::JacobiDerivatives {
+        sn: s,
+        cn: c,
+        dn: d,
+        dsn_du: c * d,
+        dcn_du: -s * d,
+        ddn_du: -m * s * c,
+        dam_dm: dam,
+        dsn_dm: c * dam,
+        dcn_dm: -s * dam,
+        ddn_dm: -(s * s + 2.0 * m * s * c * dam) / (2.0 * d),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trig_limit_and_pythagoras() {
+        for &u in &[0.0, 0.1, 0.7, 1.5, 3.0, -2.0, 10.0, 123.4] {
+            let (s, c, d) = sn_cn_dn(u, 0.0, 1.0);
+            assert!((s - f64::sin(u)).abs() < 4e-16 * (1.0 + u.abs()), "{u} {s}");
+            assert!((c - f64::cos(u)).abs() < 4e-16 * (1.0 + u.abs()), "{u} {c}");
+            assert_eq!(d, 1.0);
+            for &m in &[0.3, 0.9, 0.999_999] {
+                let (s, c, d) = sn_cn_dn(u, m, 1.0 - m);
+                assert!((s * s + c * c - 1.0).abs() < 4.5e-16);
+                assert!((d * d + m * s * s - 1.0).abs() < 4.5e-16);
+            }
+        }
+    }
+}

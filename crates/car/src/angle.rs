@@ -27,7 +27,11 @@ pub fn wrap_pi(a: f64) -> f64 {
 /// [`WRAP_TOL`] of `2π` (which is where `−1e-17` lands) map to `0`.
 #[inline]
 pub fn wrap_2pi(a: f64) -> f64 {
-    let r = if (0.0..TAU).contains(&a) { a } else { a.rem_euclid(TAU) };
+    let r = if (0.0..TAU).contains(&a) {
+        a
+    } else {
+        a.rem_euclid(TAU)
+    };
     if r >= TAU - WRAP_TOL { 0.0 } else { r }
 }
 
@@ -38,6 +42,7 @@ pub fn diff(a: f64, b: f64) -> f64 {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these tests
 mod tests {
     use super::*;
 

@@ -31,7 +31,7 @@ use crate::error::Error;
 use crate::path::{Candidates, Model, Path, Steer};
 use crate::pose::{Pose, normalize_query};
 use crate::prec::FEAS_TOL;
-use crate::raw::{Raw, RawList, polar};
+use crate::raw::{Raw, RawList, polar, sqrt_diff_sq};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 pub use crate::markov::shortest as shortest_to_point;
@@ -59,11 +59,9 @@ fn lsl(x: f64, y: f64, phi: f64, out: &mut RawList<12>, mirror: bool) {
 fn lsr(x: f64, y: f64, phi: f64, out: &mut RawList<12>, mirror: bool) {
     let (sp, cp) = phi.sin_cos();
     let (u1, t1) = polar(x + sp, y - 1.0 - cp);
-    let sq = u1 * u1 - 4.0;
-    if sq < -4.0 * FEAS_TOL {
+    let Some(u) = sqrt_diff_sq(u1, 2.0) else {
         return;
-    }
-    let u = sq.max(0.0).sqrt();
+    };
     let t = wrap_2pi(t1 + 2.0f64.atan2(u));
     let v = wrap_2pi(t - phi);
     push(out, Raw::new(&[L, S, R], &[t, u, v]), mirror);
@@ -130,8 +128,12 @@ pub fn shortest(start: Pose, goal: Pose, radius: f64) -> Result<Path, Error> {
     let g = normalize_query(start, goal, radius)?;
     let mut list = raw_candidates(g);
     match list.best_by(|r| r.total, |r| r.verify(g)) {
-        Some(r) => Ok(r.to_path(start, radius, Model::Dubins)),
-        None => Err(Error::NoPath { x: g.x, y: g.y, theta: g.theta }),
+        Some(r) => r.to_path(start, radius, Model::Dubins),
+        None => Err(Error::NoPath {
+            x: g.x,
+            y: g.y,
+            theta: g.theta,
+        }),
     }
 }
 
@@ -150,7 +152,7 @@ pub fn candidates(start: Pose, goal: Pose, radius: f64) -> Result<Candidates<6>,
         if !r.verify(g) {
             continue;
         }
-        let path = r.to_path(start, radius, Model::Dubins);
+        let path = r.to_path(start, radius, Model::Dubins)?;
         let w = path.word();
         if let Some(i) = WORDS.iter().position(|x| w == *x)
             && best[i].is_none_or(|b| r.total < b.total)
@@ -160,13 +162,14 @@ pub fn candidates(start: Pose, goal: Pose, radius: f64) -> Result<Candidates<6>,
     }
     let mut out = Candidates::new();
     for r in best.iter().flatten() {
-        out.push(r.to_path(start, radius, Model::Dubins));
+        out.push(r.to_path(start, radius, Model::Dubins)?);
     }
     out.sort_by_length();
     Ok(out)
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these tests
 mod tests {
     use super::*;
 

@@ -42,6 +42,15 @@ pub enum Error {
         /// The radius given.
         radius: f64,
     },
+    /// The path length in units of the poses, `R` times the normalized
+    /// length, overflows `f64` (a radius near `f64::MAX`).
+    #[error("the path length {normalized_length} · R overflows f64 for R = {radius}")]
+    LengthOverflow {
+        /// The length in units of `R`.
+        normalized_length: f64,
+        /// The radius given.
+        radius: f64,
+    },
     /// The sampling step is not a finite positive number.
     #[error("the sampling step must be finite and > 0, got {step}")]
     InvalidStep {
@@ -59,7 +68,9 @@ pub enum Error {
         max: usize,
     },
     /// A cost weight is negative or not finite.
-    #[error("invalid cost weights: reverse factor {reverse_factor}, gear change penalty {gear_change}")]
+    #[error(
+        "invalid cost weights: reverse factor {reverse_factor}, gear change penalty {gear_change}"
+    )]
     InvalidCost {
         /// The factor on reverse length given.
         reverse_factor: f64,
@@ -69,7 +80,9 @@ pub enum Error {
     /// No candidate word passed the integration check. This is a bug in
     /// hitch (the families are complete); it is reported instead of returning
     /// a path that misses the goal.
-    #[error("no candidate path reaches the goal ({x}, {y}, {theta}) (normalized to R = 1); please report")]
+    #[error(
+        "no candidate path reaches the goal ({x}, {y}, {theta}) (normalized to R = 1); please report"
+    )]
     NoPath {
         /// The goal x in the start frame, in units of R.
         x: f64,

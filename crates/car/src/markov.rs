@@ -23,7 +23,7 @@ use crate::error::Error;
 use crate::path::{Candidates, Model, Path, Steer};
 use crate::pose::{Pose, check_radius};
 use crate::prec::FEAS_TOL;
-use crate::raw::{Raw, RawList, polar};
+use crate::raw::{Raw, RawList, polar, sqrt_diff_sq};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use Steer::{Left as L, Right as R, Straight as S};
@@ -33,18 +33,16 @@ pub const WORDS: [&str; 4] = ["LS", "RS", "LR", "RL"];
 
 fn ls(x: f64, y: f64, out: &mut RawList<12>, mirror: bool) {
     let (d, psi) = polar(x, y - 1.0);
-    let sq = d * d - 1.0;
-    if sq < -FEAS_TOL {
+    let Some(u) = sqrt_diff_sq(d, 1.0) else {
         return;
-    }
-    let u = sq.max(0.0).sqrt();
+    };
     let t = wrap_2pi(psi + 1.0f64.atan2(u));
     push(out, Raw::new(&[L, S], &[t, u]), mirror);
 }
 
 fn lr(x: f64, y: f64, out: &mut RawList<12>, mirror: bool) {
     let (d, psi) = polar(x, y - 1.0);
-    if d < 1.0 - FEAS_TOL || d > 3.0 + FEAS_TOL || d == 0.0 {
+    if !(1.0 - FEAS_TOL..=3.0 + FEAS_TOL).contains(&d) || d == 0.0 {
         return;
     }
     let g = ((3.0 + d * d) / (4.0 * d)).min(1.0).acos();
@@ -69,9 +67,15 @@ fn normalize(start: Pose, x: f64, y: f64, radius: f64) -> Result<(f64, f64), Err
         return Err(Error::NonFinitePoint { x, y });
     }
     check_radius(radius)?;
-    let g = Pose::new(x, y, start.theta).relative_to(start).scaled(1.0 / radius);
+    let g = Pose::new(x, y, start.theta)
+        .relative_to(start)
+        .scaled(1.0 / radius);
     if !(g.x.is_finite() && g.y.is_finite()) {
-        return Err(Error::Overflow { dx: x - start.x, dy: y - start.y, radius });
+        return Err(Error::Overflow {
+            dx: x - start.x,
+            dy: y - start.y,
+            radius,
+        });
     }
     Ok((g.x, g.y))
 }
@@ -110,8 +114,12 @@ pub fn shortest(start: Pose, x: f64, y: f64, radius: f64) -> Result<Path, Error>
     let (gx, gy) = normalize(start, x, y, radius)?;
     let mut list = raw_candidates(gx, gy);
     match list.best_by(|r| r.total, |r| r.verify_point(gx, gy)) {
-        Some(r) => Ok(r.to_path(start, radius, Model::Markov)),
-        None => Err(Error::NoPath { x: gx, y: gy, theta: f64::NAN }),
+        Some(r) => r.to_path(start, radius, Model::Markov),
+        None => Err(Error::NoPath {
+            x: gx,
+            y: gy,
+            theta: f64::NAN,
+        }),
     }
 }
 
@@ -125,7 +133,7 @@ pub fn candidates(start: Pose, x: f64, y: f64, radius: f64) -> Result<Candidates
         if !r.verify_point(gx, gy) {
             continue;
         }
-        let w = r.to_path(start, radius, Model::Markov).word();
+        let w = r.to_path(start, radius, Model::Markov)?.word();
         if let Some(i) = WORDS.iter().position(|x| w == *x)
             && best[i].is_none_or(|b| r.total < b.total)
         {
@@ -134,13 +142,14 @@ pub fn candidates(start: Pose, x: f64, y: f64, radius: f64) -> Result<Candidates
     }
     let mut out = Candidates::new();
     for r in best.iter().flatten() {
-        out.push(r.to_path(start, radius, Model::Markov));
+        out.push(r.to_path(start, radius, Model::Markov)?);
     }
     out.sort_by_length();
     Ok(out)
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these tests
 mod tests {
     use super::*;
 

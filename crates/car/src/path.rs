@@ -118,13 +118,21 @@ impl Segment {
 pub(crate) fn advance_signed(p: Pose, k: f64, l: f64, radius: f64) -> Pose {
     if k == 0.0 {
         let (s, c) = p.theta.sin_cos();
-        Pose { x: p.x + l * c, y: p.y + l * s, theta: p.theta }
+        Pose {
+            x: p.x + l * c,
+            y: p.y + l * s,
+            theta: p.theta,
+        }
     } else {
         let dth = k * l / radius;
         let (sh, _) = (0.5 * dth).sin_cos();
         let (s, c) = (p.theta + 0.5 * dth).sin_cos();
         let chord = 2.0 * k * radius * sh;
-        Pose { x: p.x + chord * c, y: p.y + chord * s, theta: p.theta + dth }
+        Pose {
+            x: p.x + chord * c,
+            y: p.y + chord * s,
+            theta: p.theta + dth,
+        }
     }
 }
 
@@ -200,7 +208,11 @@ pub struct Path {
     n: u8,
 }
 
-const NO_SEGMENT: Segment = Segment { steer: Steer::Straight, gear: Gear::Forward, length: 0.0 };
+const NO_SEGMENT: Segment = Segment {
+    steer: Steer::Straight,
+    gear: Gear::Forward,
+    length: 0.0,
+};
 
 impl Path {
     /// A path from explicit segments. Lengths must be finite and `≥ 0`
@@ -210,15 +222,30 @@ impl Path {
         let mut segs = [NO_SEGMENT; MAX_SEGMENTS];
         let n = segments.len().min(MAX_SEGMENTS);
         for (d, s) in segs.iter_mut().zip(segments) {
-            *d = Segment { length: s.length.max(0.0), ..*s };
+            *d = Segment {
+                length: s.length.max(0.0),
+                ..*s
+            };
         }
-        Path { start, radius, model, segments: segs, n: n as u8 }
+        Path {
+            start,
+            radius,
+            model,
+            segments: segs,
+            n: n as u8,
+        }
     }
 
     /// Build from steering letters and signed lengths in units of `R`: the
     /// gear is the sign; a zero length takes the gear of its neighbour, so it
     /// adds no cusp.
-    pub(crate) fn from_signed(start: Pose, radius: f64, model: Model, steer: &[Steer], lens: &[f64]) -> Path {
+    pub(crate) fn from_signed(
+        start: Pose,
+        radius: f64,
+        model: Model,
+        steer: &[Steer],
+        lens: &[f64],
+    ) -> Path {
         let mut segs = [NO_SEGMENT; MAX_SEGMENTS];
         let n = steer.len().min(lens.len()).min(MAX_SEGMENTS);
         let mut gears = [None; MAX_SEGMENTS];
@@ -249,12 +276,24 @@ impl Path {
                 length: lens[i].abs() * radius,
             };
         }
-        Path { start, radius, model, segments: segs, n: n as u8 }
+        Path {
+            start,
+            radius,
+            model,
+            segments: segs,
+            n: n as u8,
+        }
     }
 
     /// The empty path at `start` (length 0, no segments).
     pub fn empty(start: Pose, radius: f64, model: Model) -> Path {
-        Path { start, radius, model, segments: [NO_SEGMENT; MAX_SEGMENTS], n: 0 }
+        Path {
+            start,
+            radius,
+            model,
+            segments: [NO_SEGMENT; MAX_SEGMENTS],
+            n: 0,
+        }
     }
 
     /// The start pose.
@@ -284,12 +323,20 @@ impl Path {
 
     /// Length driven forward.
     pub fn forward_length(&self) -> f64 {
-        self.segments().iter().filter(|s| s.gear == Gear::Forward).map(|s| s.length).sum()
+        self.segments()
+            .iter()
+            .filter(|s| s.gear == Gear::Forward)
+            .map(|s| s.length)
+            .sum()
     }
 
     /// Length driven backward.
     pub fn reverse_length(&self) -> f64 {
-        self.segments().iter().filter(|s| s.gear == Gear::Backward).map(|s| s.length).sum()
+        self.segments()
+            .iter()
+            .filter(|s| s.gear == Gear::Backward)
+            .map(|s| s.length)
+            .sum()
     }
 
     /// Number of cusps (gear changes between consecutive segments of
@@ -311,7 +358,10 @@ impl Path {
     /// The word, e.g. `LSR` for Dubins and Markov paths and `L+S-R-` for
     /// Reeds–Shepp paths.
     pub fn word(&self) -> Word {
-        let mut w = Word { buf: [0; 2 * MAX_SEGMENTS], len: 0 };
+        let mut w = Word {
+            buf: [0; 2 * MAX_SEGMENTS],
+            len: 0,
+        };
         let signs = self.model == Model::ReedsShepp;
         for s in self.segments() {
             w.buf[w.len as usize] = s.steer.letter() as u8;
@@ -357,8 +407,12 @@ impl Path {
         }
         let length = self.length();
         let count = (length / step).floor();
-        if !(count < MAX_SAMPLES as f64) {
-            return Err(Error::TooManySamples { length, step, max: MAX_SAMPLES });
+        if count.is_nan() || count >= MAX_SAMPLES as f64 {
+            return Err(Error::TooManySamples {
+                length,
+                step,
+                max: MAX_SAMPLES,
+            });
         }
         let count = count as usize;
         let mut out = Vec::with_capacity(count + 2);
@@ -392,7 +446,9 @@ impl Path {
     /// The cost `forward_length + reverse_factor · reverse_length +
     /// gear_change · cusps()` (see [`crate::reeds_shepp::Cost`]).
     pub fn cost(&self, reverse_factor: f64, gear_change: f64) -> f64 {
-        self.forward_length() + reverse_factor * self.reverse_length() + gear_change * self.cusps() as f64
+        self.forward_length()
+            + reverse_factor * self.reverse_length()
+            + gear_change * self.cusps() as f64
     }
 
     /// `true` if the path, integrated from its start, ends within
@@ -401,7 +457,8 @@ impl Path {
     pub fn reaches(&self, goal: Pose, tol: f64) -> bool {
         let e = self.end_pose();
         let scale = 1.0 + self.length() / self.radius;
-        e.distance(goal) <= tol * scale * self.radius && wrap_pi(e.theta - goal.theta).abs() <= tol * scale
+        e.distance(goal) <= tol * scale * self.radius
+            && wrap_pi(e.theta - goal.theta).abs() <= tol * scale
     }
 }
 
@@ -461,7 +518,10 @@ pub struct Candidates<const N: usize> {
 
 impl<const N: usize> Candidates<N> {
     pub(crate) fn new() -> Self {
-        Candidates { paths: [Path::empty(Pose::ORIGIN, 1.0, Model::Dubins); N], len: 0 }
+        Candidates {
+            paths: [Path::empty(Pose::ORIGIN, 1.0, Model::Dubins); N],
+            len: 0,
+        }
     }
 
     pub(crate) fn push(&mut self, p: Path) {
@@ -500,10 +560,13 @@ pub(crate) fn verify(steer: &[Steer], lens: &[f64], goal: Pose) -> bool {
     let e = end_normalized(steer, lens);
     let l: f64 = lens.iter().map(|x| x.abs()).sum();
     let tol = END_TOL * (1.0 + l);
-    (e.x - goal.x).abs() <= tol && (e.y - goal.y).abs() <= tol && wrap_pi(e.theta - goal.theta).abs() <= tol
+    (e.x - goal.x).abs() <= tol
+        && (e.y - goal.y).abs() <= tol
+        && wrap_pi(e.theta - goal.theta).abs() <= tol
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these tests
 mod tests {
     use super::*;
     use std::f64::consts::{FRAC_PI_2, PI};
@@ -511,13 +574,29 @@ mod tests {
     #[test]
     fn quarter_turns() {
         let r = 2.0;
-        let l = Segment { steer: Steer::Left, gear: Gear::Forward, length: r * FRAC_PI_2 };
+        let l = Segment {
+            steer: Steer::Left,
+            gear: Gear::Forward,
+            length: r * FRAC_PI_2,
+        };
         let e = l.end(Pose::ORIGIN, r);
-        assert!((e.x - 2.0).abs() < 1e-15 && (e.y - 2.0).abs() < 1e-15 && (e.theta - FRAC_PI_2).abs() < 1e-15);
-        let rb = Segment { steer: Steer::Right, gear: Gear::Backward, length: r * FRAC_PI_2 };
+        assert!(
+            (e.x - 2.0).abs() < 1e-15
+                && (e.y - 2.0).abs() < 1e-15
+                && (e.theta - FRAC_PI_2).abs() < 1e-15
+        );
+        let rb = Segment {
+            steer: Steer::Right,
+            gear: Gear::Backward,
+            length: r * FRAC_PI_2,
+        };
         let e = rb.end(Pose::ORIGIN, r);
         // Backing with the wheels right: the right circle, centre (0, −2).
-        assert!((e.x + 2.0).abs() < 1e-15 && (e.y + 2.0).abs() < 1e-15 && (e.theta - FRAC_PI_2).abs() < 1e-15);
+        assert!(
+            (e.x + 2.0).abs() < 1e-15
+                && (e.y + 2.0).abs() < 1e-15
+                && (e.theta - FRAC_PI_2).abs() < 1e-15
+        );
     }
 
     #[test]
@@ -541,7 +620,13 @@ mod tests {
         }
         assert!(p.sample(0.0).is_err());
         assert!(p.sample(1e-300).is_err());
-        let circle = Path::from_signed(Pose::ORIGIN, 1.0, Model::Dubins, &[Steer::Left], &[2.0 * PI]);
+        let circle = Path::from_signed(
+            Pose::ORIGIN,
+            1.0,
+            Model::Dubins,
+            &[Steer::Left],
+            &[2.0 * PI],
+        );
         assert!(circle.end_pose().distance(Pose::ORIGIN) < 1e-15);
         assert_eq!(circle.word(), "L");
     }

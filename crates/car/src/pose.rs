@@ -39,13 +39,21 @@ impl Pose {
         if self.is_finite() {
             Ok(self)
         } else {
-            Err(Error::NonFinitePose { which, x: self.x, y: self.y, theta: self.theta })
+            Err(Error::NonFinitePose {
+                which,
+                x: self.x,
+                y: self.y,
+                theta: self.theta,
+            })
         }
     }
 
     /// The same pose with its heading wrapped to `(−π, π]`.
     pub fn normalized(self) -> Self {
-        Pose { theta: wrap_pi(self.theta), ..self }
+        Pose {
+            theta: wrap_pi(self.theta),
+            ..self
+        }
     }
 
     /// Compose rigid motions, `self ∘ local`: the pose that has coordinates
@@ -67,7 +75,11 @@ impl Pose {
         let (s, c) = origin.theta.sin_cos();
         let dx = self.x - origin.x;
         let dy = self.y - origin.y;
-        Pose { x: c * dx + s * dy, y: -s * dx + c * dy, theta: wrap_pi(self.theta - origin.theta) }
+        Pose {
+            x: c * dx + s * dy,
+            y: -s * dx + c * dy,
+            theta: wrap_pi(self.theta - origin.theta),
+        }
     }
 
     /// The inverse rigid motion: `self.compose(self.inverse()) == ORIGIN`.
@@ -78,12 +90,20 @@ impl Pose {
     /// Scale the position by `k` (heading unchanged): the change of units
     /// that maps turning radius `R` to `1` is `scaled(1/R)`.
     pub fn scaled(self, k: f64) -> Pose {
-        Pose { x: self.x * k, y: self.y * k, theta: self.theta }
+        Pose {
+            x: self.x * k,
+            y: self.y * k,
+            theta: self.theta,
+        }
     }
 
     /// Mirror in the x axis: `(x, −y, −θ)`. Exchanges left and right turns.
     pub fn reflected(self) -> Pose {
-        Pose { x: self.x, y: -self.y, theta: -self.theta }
+        Pose {
+            x: self.x,
+            y: -self.y,
+            theta: -self.theta,
+        }
     }
 
     /// Euclidean distance of the positions.
@@ -114,7 +134,11 @@ pub(crate) fn normalize_query(start: Pose, goal: Pose, radius: f64) -> Result<Po
     check_radius(radius)?;
     let rel = goal.relative_to(start).scaled(1.0 / radius);
     if !rel.is_finite() {
-        return Err(Error::Overflow { dx: goal.x - start.x, dy: goal.y - start.y, radius });
+        return Err(Error::Overflow {
+            dx: goal.x - start.x,
+            dy: goal.y - start.y,
+            radius,
+        });
     }
     Ok(rel)
 }
@@ -129,6 +153,7 @@ pub(crate) fn check_radius(radius: f64) -> Result<(), Error> {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these tests
 mod tests {
     use super::*;
 
@@ -145,18 +170,33 @@ mod tests {
 
     #[test]
     fn display() {
-        assert_eq!(format!("{:.2}", Pose::new(1.0, 2.0, 0.5)), "(1.00, 2.00, 0.50)");
+        assert_eq!(
+            format!("{:.2}", Pose::new(1.0, 2.0, 0.5)),
+            "(1.00, 2.00, 0.50)"
+        );
     }
 
     #[test]
     fn normalize_rejects_bad_input() {
         let p = Pose::ORIGIN;
-        assert!(matches!(normalize_query(p, p, 0.0), Err(Error::InvalidRadius { .. })));
-        assert!(matches!(normalize_query(p, p, f64::NAN), Err(Error::InvalidRadius { .. })));
+        assert!(matches!(
+            normalize_query(p, p, 0.0),
+            Err(Error::InvalidRadius { .. })
+        ));
+        assert!(matches!(
+            normalize_query(p, p, f64::NAN),
+            Err(Error::InvalidRadius { .. })
+        ));
         let bad = Pose::new(f64::INFINITY, 0.0, 0.0);
-        assert!(matches!(normalize_query(bad, p, 1.0), Err(Error::NonFinitePose { which: "start", .. })));
+        assert!(matches!(
+            normalize_query(bad, p, 1.0),
+            Err(Error::NonFinitePose { which: "start", .. })
+        ));
         let big = Pose::new(f64::MAX, 0.0, 0.0);
         let small = Pose::new(-f64::MAX, 0.0, 0.0);
-        assert!(matches!(normalize_query(small, big, 1.0), Err(Error::Overflow { .. })));
+        assert!(matches!(
+            normalize_query(small, big, 1.0),
+            Err(Error::Overflow { .. })
+        ));
     }
 }

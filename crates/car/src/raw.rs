@@ -1,6 +1,7 @@
 //! Candidate paths in the normalized frame (start at the origin, R = 1):
 //! steering letters and signed lengths, before conversion to a [`Path`].
 
+use crate::error::Error;
 use crate::path::{MAX_SEGMENTS, Model, Path, Steer, end_normalized, verify};
 use crate::pose::Pose;
 use crate::prec::SIGN_TOL;
@@ -15,7 +16,12 @@ pub(crate) struct Raw {
 }
 
 impl Raw {
-    pub const NONE: Raw = Raw { steer: [Steer::Straight; MAX_SEGMENTS], lens: [0.0; MAX_SEGMENTS], n: 0, total: 0.0 };
+    pub const NONE: Raw = Raw {
+        steer: [Steer::Straight; MAX_SEGMENTS],
+        lens: [0.0; MAX_SEGMENTS],
+        n: 0,
+        total: 0.0,
+    };
 
     #[inline]
     pub fn new(steer: &[Steer], lens: &[f64]) -> Raw {
@@ -67,26 +73,37 @@ impl Raw {
     /// skipped).
     pub fn gear_stats(&self) -> (f64, f64, usize) {
         let (mut f, mut r, mut cusps) = (0.0, 0.0, 0);
-        let mut last = 0.0f64;
+        let mut last: Option<bool> = None;
         for &l in self.lens() {
-            if l > 0.0 {
+            let forward = if l > 0.0 {
                 f += l;
+                true
             } else if l < 0.0 {
                 r -= l;
+                false
             } else {
                 continue;
-            }
-            let s = l.signum();
-            if last != 0.0 && s != last {
+            };
+            if last.is_some_and(|g| g != forward) {
                 cusps += 1;
             }
-            last = s;
+            last = Some(forward);
         }
         (f, r, cusps)
     }
 
-    pub fn to_path(self, start: Pose, radius: f64, model: Model) -> Path {
-        Path::from_signed(start, radius, model, self.steer(), self.lens())
+    /// The path in physical units; [`Error::LengthOverflow`] if a length times
+    /// the radius overflows.
+    pub fn to_path(self, start: Pose, radius: f64, model: Model) -> Result<Path, Error> {
+        let p = Path::from_signed(start, radius, model, self.steer(), self.lens());
+        if p.length().is_finite() {
+            Ok(p)
+        } else {
+            Err(Error::LengthOverflow {
+                normalized_length: self.total,
+                radius,
+            })
+        }
     }
 }
 
@@ -99,7 +116,10 @@ pub(crate) struct RawList<const N: usize> {
 impl<const N: usize> RawList<N> {
     #[inline]
     pub fn new() -> Self {
-        RawList { items: [Raw::NONE; N], len: 0 }
+        RawList {
+            items: [Raw::NONE; N],
+            len: 0,
+        }
     }
 
     #[inline]
@@ -162,4 +182,18 @@ pub(crate) fn nonpos(a: f64) -> Option<f64> {
 #[inline]
 pub(crate) fn polar(x: f64, y: f64) -> (f64, f64) {
     (x.hypot(y), y.atan2(x))
+}
+
+/// `√(a² − b²)` for `a ≥ b > 0`, computed as `√(a − b)·√(a + b)` (no
+/// overflow for huge `a`, no cancellation). `a` below `b` by less than
+/// [`crate::prec::FEAS_TOL`] (relative) gives `0`; further below, `None`.
+#[inline]
+pub(crate) fn sqrt_diff_sq(a: f64, b: f64) -> Option<f64> {
+    if a > b {
+        Some((a - b).sqrt() * (a + b).sqrt())
+    } else if a >= b * (1.0 - crate::prec::FEAS_TOL) {
+        Some(0.0)
+    } else {
+        None
+    }
 }

@@ -38,7 +38,7 @@ use crate::error::Error;
 use crate::path::{Candidates, Model, Path, Steer};
 use crate::pose::{Pose, normalize_query};
 use crate::prec::FEAS_TOL;
-use crate::raw::{Raw, RawList, nonneg, nonpos, polar};
+use crate::raw::{Raw, RawList, nonneg, nonpos, polar, sqrt_diff_sq};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use Steer::{Left as L, Right as R, Straight as S};
@@ -59,7 +59,10 @@ pub struct Cost {
 
 impl Default for Cost {
     fn default() -> Self {
-        Cost { reverse_factor: 1.0, gear_change: 0.0 }
+        Cost {
+            reverse_factor: 1.0,
+            gear_change: 0.0,
+        }
     }
 }
 
@@ -69,7 +72,10 @@ impl Cost {
         if ok(self.reverse_factor) && ok(self.gear_change) {
             Ok(())
         } else {
-            Err(Error::InvalidCost { reverse_factor: self.reverse_factor, gear_change: self.gear_change })
+            Err(Error::InvalidCost {
+                reverse_factor: self.reverse_factor,
+                gear_change: self.gear_change,
+            })
         }
     }
 
@@ -127,11 +133,9 @@ fn lp_sp_lp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
 fn lp_sp_rp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (sp, cp) = phi.sin_cos();
     let (u1, t1) = polar(x + sp, y - 1.0 - cp);
-    let sq = u1 * u1 - 4.0;
-    if sq < -4.0 * FEAS_TOL {
+    let Some(u) = sqrt_diff_sq(u1, 2.0) else {
         return;
-    }
-    let u = sq.max(0.0).sqrt();
+    };
     let theta = 2.0f64.atan2(u);
     if let Some(t) = nonneg(wrap_pi(t1 + theta))
         && let Some(v) = nonneg(wrap_pi(t - phi))
@@ -166,10 +170,17 @@ fn tau_omega(u: f64, v: f64, xi: f64, eta: f64, phi: f64) -> [(f64, f64); 2] {
     let b = u.cos() - delta.cos() - 1.0;
     let t1 = (eta * a - xi * b).atan2(xi * a + eta * b);
     let t2 = 2.0 * (delta.cos() - v.cos() - u.cos()) + 3.0;
-    let (first, second) = if t2 < 0.0 { (t1 + PI, t1) } else { (t1, t1 + PI) };
+    let (first, second) = if t2 < 0.0 {
+        (t1 + PI, t1)
+    } else {
+        (t1, t1 + PI)
+    };
     let tau1 = wrap_pi(first);
     let tau2 = wrap_pi(second);
-    [(tau1, wrap_pi(tau1 - u + v - phi)), (tau2, wrap_pi(tau2 - u + v - phi))]
+    [
+        (tau1, wrap_pi(tau1 - u + v - phi)),
+        (tau2, wrap_pi(tau2 - u + v - phi)),
+    ]
 }
 
 /// 8.7 `L+R+_u L−_u R−`: lengths `(t, u, −u, v)`.
@@ -211,11 +222,9 @@ fn lp_rum_lum_rp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
 fn lp_rm_sm_lm(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (sp, cp) = phi.sin_cos();
     let (rho, theta) = polar(x - sp, y - 1.0 + cp);
-    let sq = rho * rho - 4.0;
-    if sq < -4.0 * FEAS_TOL {
+    let Some(r) = sqrt_diff_sq(rho, 2.0) else {
         return;
-    }
-    let r = sq.max(0.0).sqrt();
+    };
     let u = 2.0 - r;
     if let Some(t) = nonneg(wrap_pi(theta + r.atan2(-2.0)))
         && let Some(u) = nonpos(u)
@@ -249,11 +258,10 @@ fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (sp, cp) = phi.sin_cos();
     let (xi, eta) = (x + sp, y - 1.0 - cp);
     let rho = xi.hypot(eta);
-    let sq = rho * rho - 4.0;
-    if sq < -4.0 * FEAS_TOL {
+    let Some(r) = sqrt_diff_sq(rho, 2.0) else {
         return;
-    }
-    let u = 4.0 - sq.max(0.0).sqrt();
+    };
+    let u = 4.0 - r;
     let Some(u) = nonpos(u) else { return };
     let t = wrap_pi(((4.0 - u) * xi - 2.0 * eta).atan2(-2.0 * xi + (u - 4.0) * eta));
     if let Some(t) = nonneg(t)
@@ -266,12 +274,19 @@ fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
 /// The four symmetric queries: (x, y, φ, time-flip, reflect).
 #[inline]
 fn symmetries(x: f64, y: f64, phi: f64) -> [(f64, f64, f64, bool, bool); 4] {
-    [(x, y, phi, false, false), (-x, y, -phi, true, false), (x, -y, -phi, false, true), (-x, -y, phi, true, true)]
+    [
+        (x, y, phi, false, false),
+        (-x, y, -phi, true, false),
+        (x, -y, -phi, false, true),
+        (-x, -y, phi, true, true),
+    ]
 }
 
 /// All raw candidates for the normalized goal `g`.
 fn raw_candidates(g: Pose) -> RawList<CAP> {
-    let mut out = Out { list: RawList::new() };
+    let mut out = Out {
+        list: RawList::new(),
+    };
     let (x, y, phi) = (g.x, g.y, g.theta);
     let (sp, cp) = phi.sin_cos();
     let (xb, yb) = (x * cp + y * sp, x * sp - y * cp);
@@ -283,19 +298,33 @@ fn raw_candidates(g: Pose) -> RawList<CAP> {
         // CCC
         lp_rm_l(x, y, phi, |t, u, v| o.push(&[L, R, L], &[t, u, v], fl, rf));
         // CCCC
-        lp_rup_lum_rm(x, y, phi, |t, u, v| o.push(&[L, R, L, R], &[t, u, -u, v], fl, rf));
-        lp_rum_lum_rp(x, y, phi, |t, u, v| o.push(&[L, R, L, R], &[t, u, u, v], fl, rf));
+        lp_rup_lum_rm(x, y, phi, |t, u, v| {
+            o.push(&[L, R, L, R], &[t, u, -u, v], fl, rf)
+        });
+        lp_rum_lum_rp(x, y, phi, |t, u, v| {
+            o.push(&[L, R, L, R], &[t, u, u, v], fl, rf)
+        });
         // CCSC
-        lp_rm_sm_lm(x, y, phi, |t, u, v| o.push(&[L, R, S, L], &[t, -FRAC_PI_2, u, v], fl, rf));
-        lp_rm_sm_rm(x, y, phi, |t, u, v| o.push(&[L, R, S, R], &[t, -FRAC_PI_2, u, v], fl, rf));
+        lp_rm_sm_lm(x, y, phi, |t, u, v| {
+            o.push(&[L, R, S, L], &[t, -FRAC_PI_2, u, v], fl, rf)
+        });
+        lp_rm_sm_rm(x, y, phi, |t, u, v| {
+            o.push(&[L, R, S, R], &[t, -FRAC_PI_2, u, v], fl, rf)
+        });
         // CCSCC
-        lp_rm_s_lm_rp(x, y, phi, |t, u, v| o.push(&[L, R, S, L, R], &[t, -FRAC_PI_2, u, -FRAC_PI_2, v], fl, rf));
+        lp_rm_s_lm_rp(x, y, phi, |t, u, v| {
+            o.push(&[L, R, S, L, R], &[t, -FRAC_PI_2, u, -FRAC_PI_2, v], fl, rf)
+        });
     }
     // Backwards: the same words read in reverse.
     for (x, y, phi, fl, rf) in symmetries(xb, yb, phi) {
         lp_rm_l(x, y, phi, |t, u, v| o.push(&[L, R, L], &[v, u, t], fl, rf));
-        lp_rm_sm_lm(x, y, phi, |t, u, v| o.push(&[L, S, R, L], &[v, u, -FRAC_PI_2, t], fl, rf));
-        lp_rm_sm_rm(x, y, phi, |t, u, v| o.push(&[R, S, R, L], &[v, u, -FRAC_PI_2, t], fl, rf));
+        lp_rm_sm_lm(x, y, phi, |t, u, v| {
+            o.push(&[L, S, R, L], &[v, u, -FRAC_PI_2, t], fl, rf)
+        });
+        lp_rm_sm_rm(x, y, phi, |t, u, v| {
+            o.push(&[R, S, R, L], &[v, u, -FRAC_PI_2, t], fl, rf)
+        });
     }
     out.list
 }
@@ -319,12 +348,16 @@ fn raw_candidates(g: Pose) -> RawList<CAP> {
 /// ```
 pub fn shortest(start: Pose, goal: Pose, radius: f64) -> Result<Path, Error> {
     let g = normalize_query(start, goal, radius)?;
-    best(g, |r| r.total).map(|r| r.to_path(start, radius, Model::ReedsShepp))
+    best(g, |r| r.total)?.to_path(start, radius, Model::ReedsShepp)
 }
 
 fn best(g: Pose, key: impl Fn(&Raw) -> f64) -> Result<Raw, Error> {
     let mut list = raw_candidates(g);
-    list.best_by(key, |r| r.verify(g)).ok_or(Error::NoPath { x: g.x, y: g.y, theta: g.theta })
+    list.best_by(key, |r| r.verify(g)).ok_or(Error::NoPath {
+        x: g.x,
+        y: g.y,
+        theta: g.theta,
+    })
 }
 
 /// The Reeds–Shepp distance (the length of [`shortest`]).
@@ -347,7 +380,7 @@ pub fn distance(start: Pose, goal: Pose, radius: f64) -> Result<f64, Error> {
 pub fn shortest_with_cost(start: Pose, goal: Pose, radius: f64, cost: Cost) -> Result<Path, Error> {
     cost.check()?;
     let g = normalize_query(start, goal, radius)?;
-    best(g, |r| cost.of(r)).map(|r| r.to_path(start, radius, Model::ReedsShepp))
+    best(g, |r| cost.of(r))?.to_path(start, radius, Model::ReedsShepp)
 }
 
 /// Every word that reaches the goal (one path per distinct word, the
@@ -358,7 +391,7 @@ pub fn candidates(start: Pose, goal: Pose, radius: f64) -> Result<Candidates<48>
     let mut verified: Vec<Path> = Vec::with_capacity(CAP);
     for r in list.as_slice() {
         if r.verify(g) {
-            verified.push(r.to_path(start, radius, Model::ReedsShepp));
+            verified.push(r.to_path(start, radius, Model::ReedsShepp)?);
         }
     }
     verified.sort_by(|a, b| a.length().total_cmp(&b.length()));
@@ -375,6 +408,7 @@ pub fn candidates(start: Pose, goal: Pose, radius: f64) -> Result<Candidates<48>
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values are the point of these tests
 mod tests {
     use super::*;
 
@@ -406,10 +440,24 @@ mod tests {
         let g = Pose::new(-0.5, 0.0, 0.0);
         let plain = shortest(s, g, 1.0).unwrap();
         assert!((plain.length() - 0.5).abs() < 1e-12);
-        let c = Cost { reverse_factor: 100.0, gear_change: 0.0 };
+        let c = Cost {
+            reverse_factor: 100.0,
+            gear_change: 0.0,
+        };
         let p = shortest_with_cost(s, g, 1.0, c).unwrap();
         assert!(p.reverse_length() < 0.5, "{p}");
         assert!(p.reaches(g, 1e-10));
-        assert!(shortest_with_cost(s, g, 1.0, Cost { reverse_factor: -1.0, gear_change: 0.0 }).is_err());
+        assert!(
+            shortest_with_cost(
+                s,
+                g,
+                1.0,
+                Cost {
+                    reverse_factor: -1.0,
+                    gear_change: 0.0
+                }
+            )
+            .is_err()
+        );
     }
 }

@@ -1,0 +1,43 @@
+//! Lengths against the independent 40-digit oracle (`tools/oracle.py`,
+//! data in `tests/data/car_oracle.csv`; see `tests/data/README.md`).
+
+use crate::common::{TEST_LEN_TOL, assert_reaches};
+use hitch_car::{Pose, dubins, reeds_shepp};
+
+const DATA: &str = include_str!("data/car_oracle.csv");
+
+#[test]
+fn lengths_agree_with_the_oracle() {
+    let mut n = 0;
+    let (mut max_d, mut max_r) = (0.0f64, 0.0f64);
+    let mut bad = Vec::new();
+    for line in DATA.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 7, "{line}");
+        let num = |i: usize| f[i].parse::<f64>().unwrap();
+        let g = Pose::new(num(0), num(1), num(2));
+        let (od, or) = (num(3), num(5));
+        let d = dubins::shortest(Pose::ORIGIN, g, 1.0).unwrap();
+        let r = reeds_shepp::shortest(Pose::ORIGIN, g, 1.0).unwrap();
+        assert_reaches(&d, g, "oracle query, Dubins");
+        assert_reaches(&r, g, "oracle query, Reeds-Shepp");
+        let (ed, er) = ((d.length() - od).abs(), (r.length() - or).abs());
+        if ed > TEST_LEN_TOL || er > TEST_LEN_TOL {
+            bad.push(format!(
+                "{g}: dubins {d} vs {od} {}; rs {r} vs {or} {}",
+                f[4], f[6]
+            ));
+        }
+        max_d = max_d.max(ed);
+        max_r = max_r.max(er);
+        n += 1;
+    }
+    eprintln!("oracle: {n} queries, max |Δ| Dubins {max_d:e}, Reeds-Shepp {max_r:e}");
+    assert!(n >= 2000);
+    assert!(
+        bad.is_empty(),
+        "{} disagreements:\n{}",
+        bad.len(),
+        bad.join("\n")
+    );
+}

@@ -9,10 +9,12 @@
 //! | module | crate | job |
 //! |---|---|---|
 //! | [`elliptic`] | `hitch-elliptic` | Jacobi elliptic functions, elliptic integrals, the pendulum |
+//! | [`car`] | `hitch-car` | the kinematic car: exact integration, Dubins, Markov and Reeds–Shepp shortest paths, SVG |
 //!
 //! Later layers (the car models, the Engel group, the trailer, the planner)
 //! are added here as they land; see `docs/ARCHITECTURE.md`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub use hitch_car as car;
 pub use hitch_elliptic as elliptic;

@@ -4,6 +4,7 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod car;
 pub mod common;
 pub mod elliptic;
 
@@ -20,11 +21,20 @@ pub struct Cli {
 enum Command {
     /// Print a table of Jacobi elliptic functions and integrals.
     Elliptic(elliptic::Args),
+    /// Shortest forward path of the car between two poses (Dubins).
+    Dubins(car::Args),
+    /// Shortest forward path of the car to a point, final heading free (Markov).
+    Markov(car::Args),
+    /// Shortest path of the car driving forward and backward (Reeds–Shepp).
+    ReedsShepp(car::RsArgs),
 }
 
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Elliptic(a) => elliptic::run(a),
+        Command::Dubins(a) => car::run_dubins(a),
+        Command::Markov(a) => car::run_markov(a),
+        Command::ReedsShepp(a) => car::run_reeds_shepp(a),
     }
 }

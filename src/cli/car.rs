@@ -1,0 +1,148 @@
+//! `hitch dubins`, `hitch markov`, `hitch reeds-shepp`: shortest paths of the
+//! kinematic car, printed as word, segments and length, as JSON, or drawn as
+//! SVG.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, bail};
+use hitch_car::reeds_shepp::Cost;
+use hitch_car::{Gear, Model, Path, Pose, dubins, reeds_shepp, svg};
+
+use crate::cli::common::{parse_number, parse_tuple};
+
+/// Arguments shared by the three car commands.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Start pose `x,y,θ` (radians; `pi/2` accepted).
+    #[arg(long, default_value = "0,0,0", allow_hyphen_values = true)]
+    pub from: String,
+    /// Goal pose `x,y,θ` (for `markov`: a point `x,y`; a θ given is ignored).
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: String,
+    /// Minimal turning radius R > 0.
+    #[arg(long, default_value = "1", allow_hyphen_values = true)]
+    pub radius: String,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write an SVG drawing of the path (start and goal cars, arcs, grid).
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Print every candidate word (sorted by length), not only the shortest.
+    #[arg(long)]
+    pub all: bool,
+}
+
+/// Extra arguments of `hitch reeds-shepp`.
+#[derive(clap::Args, Debug)]
+pub struct RsArgs {
+    #[command(flatten)]
+    pub common: Args,
+    /// Cost factor on reverse length (1 = plain length).
+    #[arg(long, default_value = "1", allow_hyphen_values = true)]
+    pub reverse_factor: String,
+    /// Cost penalty per gear change (cusp), in length units.
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    pub gear_change: String,
+}
+
+fn pose(s: &str) -> anyhow::Result<Pose> {
+    let [x, y, t] = parse_tuple::<3>(s)?;
+    Ok(Pose::new(x, y, t))
+}
+
+fn report(title: &str, args: &Args, goal: Option<Pose>, best: &Path, all: &[Path]) -> anyhow::Result<()> {
+    if let Some(file) = &args.svg {
+        let text = svg::path_svg(best, goal, title);
+        std::fs::write(file, text).with_context(|| format!("writing {}", file.display()))?;
+    }
+    if args.json {
+        let v = serde_json::json!({
+            "query": { "from": best.start(), "to": goal.map(|g| serde_json::json!(g))
+                .unwrap_or_else(|| { let e = best.end_pose(); serde_json::json!({"x": e.x, "y": e.y}) }),
+                "radius": best.radius() },
+            "path": best,
+            "candidates": if args.all { serde_json::json!(all) } else { serde_json::Value::Null },
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!("{title}");
+    print_path(best, goal);
+    if args.all {
+        println!("candidates ({}):", all.len());
+        for p in all {
+            println!("  {:<12} {:.9}", p.word().to_string(), p.length());
+        }
+    }
+    Ok(())
+}
+
+fn print_path(p: &Path, goal: Option<Pose>) {
+    println!("word      {}", p.word());
+    println!("length    {:.12}", p.length());
+    if p.model() == Model::ReedsShepp {
+        println!("cusps     {}   (reverse length {:.9})", p.cusps(), p.reverse_length());
+    }
+    println!("segments");
+    for (i, s) in p.segments().iter().enumerate() {
+        let gear = if s.gear == Gear::Forward { "forward" } else { "reverse" };
+        println!(
+            "  {}  {}  {:<8} length {:>14.9}  turn {:>+9.4}°",
+            i + 1,
+            s.steer.letter(),
+            gear,
+            s.length,
+            s.turn(p.radius()).to_degrees()
+        );
+    }
+    let e = p.end_pose();
+    match goal {
+        Some(g) => println!(
+            "end       {e:.9}   (|Δpos| {:.1e}, |Δθ| {:.1e})",
+            e.distance(g),
+            e.heading_distance(g)
+        ),
+        None => println!("end       {e:.9}"),
+    }
+}
+
+/// `hitch dubins`.
+pub fn run_dubins(args: Args) -> anyhow::Result<()> {
+    let (s, g, r) = (pose(&args.from)?, pose(&args.to)?, parse_number(&args.radius)?);
+    let best = dubins::shortest(s, g, r)?;
+    let all = if args.all { dubins::candidates(s, g, r)?.to_vec() } else { Vec::new() };
+    let title = format!("Dubins  {s:.4} → {g:.4}  R = {r}");
+    report(&title, &args, Some(g), &best, &all)
+}
+
+/// `hitch markov`.
+pub fn run_markov(args: Args) -> anyhow::Result<()> {
+    let s = pose(&args.from)?;
+    let r = parse_number(&args.radius)?;
+    let (x, y) = match parse_tuple::<2>(&args.to) {
+        Ok([x, y]) => (x, y),
+        Err(_) => match parse_tuple::<3>(&args.to) {
+            Ok([x, y, _]) => (x, y),
+            Err(_) => bail!("--to must be x,y (or x,y,θ with θ ignored), got {:?}", args.to),
+        },
+    };
+    let best = dubins::shortest_to_point(s, x, y, r)?;
+    let all = if args.all { hitch_car::markov::candidates(s, x, y, r)?.to_vec() } else { Vec::new() };
+    let title = format!("Markov (free final heading)  {s:.4} → ({x:.4}, {y:.4})  R = {r}");
+    report(&title, &args, None, &best, &all)
+}
+
+/// `hitch reeds-shepp`.
+pub fn run_reeds_shepp(args: RsArgs) -> anyhow::Result<()> {
+    let a = &args.common;
+    let (s, g, r) = (pose(&a.from)?, pose(&a.to)?, parse_number(&a.radius)?);
+    let cost = Cost { reverse_factor: parse_number(&args.reverse_factor)?, gear_change: parse_number(&args.gear_change)? };
+    let best = reeds_shepp::shortest_with_cost(s, g, r, cost)?;
+    let all = if a.all { reeds_shepp::candidates(s, g, r)?.to_vec() } else { Vec::new() };
+    let mut title = format!("Reeds–Shepp  {s:.4} → {g:.4}  R = {r}");
+    if cost != Cost::default() {
+        title.push_str(&format!("  cost: reverse ×{}, +{} per cusp", cost.reverse_factor, cost.gear_change));
+    }
+    report(&title, a, Some(g), &best, &all)
+}

@@ -10,6 +10,7 @@
 //! |---|---|---|
 //! | [`elliptic`] | `hitch-elliptic` | Jacobi elliptic functions, elliptic integrals, the pendulum |
 //! | [`car`] | `hitch-car` | the kinematic car: exact integration, Dubins, Markov and Reeds–Shepp shortest paths, SVG |
+//! | [`trailer`] | `hitch-trailer` | robot with trailer: brackets, simulator, symmetries, Engel charts, SVG |
 //!
 //! Later layers (the car models, the Engel group, the trailer, the planner)
 //! are added here as they land; see `docs/ARCHITECTURE.md`.
@@ -18,3 +19,4 @@
 
 pub use hitch_car as car;
 pub use hitch_elliptic as elliptic;
+pub use hitch_trailer as trailer;

@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 pub mod car;
 pub mod common;
 pub mod elliptic;
+pub mod simulate;
 
 /// Optimal motion planning for a car and a car with a trailer, by
 /// sub-Riemannian geometry.
@@ -21,6 +22,8 @@ pub struct Cli {
 enum Command {
     /// Print a table of Jacobi elliptic functions and integrals.
     Elliptic(elliptic::Args),
+    /// Simulate the robot with a trailer under a control table (JSON or CSV).
+    Simulate(simulate::Args),
     /// Shortest forward path of the car between two poses (Dubins).
     Dubins(car::Args),
     /// Shortest forward path of the car to a point, final heading free (Markov).
@@ -33,6 +36,7 @@ enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Elliptic(a) => elliptic::run(a),
+        Command::Simulate(a) => simulate::run(a),
         Command::Dubins(a) => car::run_dubins(a),
         Command::Markov(a) => car::run_markov(a),
         Command::ReedsShepp(a) => car::run_reeds_shepp(a),

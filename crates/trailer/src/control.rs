@@ -78,7 +78,12 @@ impl ControlTable {
     /// [`TrailerError::InvalidControlTable`] if the three columns differ in
     /// length, have fewer than 2 rows, contain non-finite values, or `t` is
     /// not strictly increasing.
-    pub fn new(t: Vec<f64>, u1: Vec<f64>, u2: Vec<f64>, interpolation: Interpolation) -> Result<Self, TrailerError> {
+    pub fn new(
+        t: Vec<f64>,
+        u1: Vec<f64>,
+        u2: Vec<f64>,
+        interpolation: Interpolation,
+    ) -> Result<Self, TrailerError> {
         if u1.len() != t.len() || u2.len() != t.len() {
             return Err(TrailerError::InvalidControlTable {
                 reason: "columns t, u1, u2 have different lengths",
@@ -86,17 +91,31 @@ impl ControlTable {
             });
         }
         if t.len() < 2 {
-            return Err(TrailerError::InvalidControlTable { reason: "need at least two rows", index: t.len() });
+            return Err(TrailerError::InvalidControlTable {
+                reason: "need at least two rows",
+                index: t.len(),
+            });
         }
         for i in 0..t.len() {
             if !(t[i].is_finite() && u1[i].is_finite() && u2[i].is_finite()) {
-                return Err(TrailerError::InvalidControlTable { reason: "non-finite value", index: i });
+                return Err(TrailerError::InvalidControlTable {
+                    reason: "non-finite value",
+                    index: i,
+                });
             }
             if i > 0 && t[i] <= t[i - 1] {
-                return Err(TrailerError::InvalidControlTable { reason: "times must be strictly increasing", index: i });
+                return Err(TrailerError::InvalidControlTable {
+                    reason: "times must be strictly increasing",
+                    index: i,
+                });
             }
         }
-        Ok(Self { t, u1, u2, interpolation })
+        Ok(Self {
+            t,
+            u1,
+            u2,
+            interpolation,
+        })
     }
 
     /// A piecewise-constant table from durations and values: `u = values[i]`
@@ -104,7 +123,10 @@ impl ControlTable {
     ///
     /// # Errors
     /// As [`ControlTable::new`]; also if a duration is not positive.
-    pub fn piecewise_constant(durations: &[f64], values: &[(f64, f64)]) -> Result<Self, TrailerError> {
+    pub fn piecewise_constant(
+        durations: &[f64],
+        values: &[(f64, f64)],
+    ) -> Result<Self, TrailerError> {
         if durations.len() != values.len() || durations.is_empty() {
             return Err(TrailerError::InvalidControlTable {
                 reason: "need as many durations as values, at least one",
@@ -187,12 +209,25 @@ impl<F: Fn(f64) -> (f64, f64)> ControlFn<F> {
     ///
     /// # Errors
     /// [`TrailerError::InvalidInput`] on non-finite or unsorted times.
-    pub fn with_breakpoints(t0: f64, t1: f64, breakpoints: &[f64], f: F) -> Result<Self, TrailerError> {
+    pub fn with_breakpoints(
+        t0: f64,
+        t1: f64,
+        breakpoints: &[f64],
+        f: F,
+    ) -> Result<Self, TrailerError> {
         if !t0.is_finite() {
-            return Err(TrailerError::InvalidInput { name: "t0", value: t0, reason: "must be finite" });
+            return Err(TrailerError::InvalidInput {
+                name: "t0",
+                value: t0,
+                reason: "must be finite",
+            });
         }
         if !(t1.is_finite() && t1 >= t0) {
-            return Err(TrailerError::InvalidInput { name: "t1", value: t1, reason: "must be finite and >= t0" });
+            return Err(TrailerError::InvalidInput {
+                name: "t1",
+                value: t1,
+                reason: "must be finite and >= t0",
+            });
         }
         let mut knots = vec![t0];
         for &b in breakpoints {
@@ -224,7 +259,9 @@ impl<F: Fn(f64) -> (f64, f64)> ControlLaw for ControlFn<F> {
 
 impl<F> std::fmt::Debug for ControlFn<F> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ControlFn").field("knots", &self.knots).finish_non_exhaustive()
+        f.debug_struct("ControlFn")
+            .field("knots", &self.knots)
+            .finish_non_exhaustive()
     }
 }
 
@@ -283,12 +320,31 @@ impl<C: ControlLaw> ControlLaw for Dilated<C> {
 ///
 /// # Errors
 /// [`TrailerError::InvalidInput`] unless `α` is finite and `≥ 0`.
-pub fn weighted_length<C: ControlLaw + ?Sized>(controls: &C, alpha: f64) -> Result<f64, TrailerError> {
+pub fn weighted_length<C: ControlLaw + ?Sized>(
+    controls: &C,
+    alpha: f64,
+) -> Result<f64, TrailerError> {
     if !(alpha.is_finite() && alpha >= 0.0) {
-        return Err(TrailerError::InvalidInput { name: "alpha", value: alpha, reason: "must be finite and >= 0" });
+        return Err(TrailerError::InvalidInput {
+            name: "alpha",
+            value: alpha,
+            reason: "must be finite and >= 0",
+        });
     }
-    const X: [f64; 5] = [-0.906_179_845_938_664, -0.538_469_310_105_683, 0.0, 0.538_469_310_105_683, 0.906_179_845_938_664];
-    const W: [f64; 5] = [0.236_926_885_056_189_1, 0.478_628_670_499_366_5, 0.568_888_888_888_888_9, 0.478_628_670_499_366_5, 0.236_926_885_056_189_1];
+    const X: [f64; 5] = [
+        -0.906_179_845_938_664,
+        -0.538_469_310_105_683,
+        0.0,
+        0.538_469_310_105_683,
+        0.906_179_845_938_664,
+    ];
+    const W: [f64; 5] = [
+        0.236_926_885_056_189_1,
+        0.478_628_670_499_366_5,
+        0.568_888_888_888_888_9,
+        0.478_628_670_499_366_5,
+        0.236_926_885_056_189_1,
+    ];
     const PIECES: usize = 32;
     let mut total = 0.0;
     for k in 0..controls.segments() {
@@ -313,19 +369,55 @@ mod tests {
     #[test]
     fn table_validation() {
         assert!(ControlTable::new(vec![0.0], vec![1.0], vec![1.0], Interpolation::Linear).is_err());
-        assert!(ControlTable::new(vec![0.0, 0.0], vec![1.0, 1.0], vec![1.0, 1.0], Interpolation::Linear).is_err());
-        assert!(ControlTable::new(vec![0.0, 1.0], vec![1.0], vec![1.0, 1.0], Interpolation::Linear).is_err());
-        assert!(ControlTable::new(vec![0.0, 1.0], vec![1.0, f64::NAN], vec![1.0, 1.0], Interpolation::Linear).is_err());
+        assert!(
+            ControlTable::new(
+                vec![0.0, 0.0],
+                vec![1.0, 1.0],
+                vec![1.0, 1.0],
+                Interpolation::Linear
+            )
+            .is_err()
+        );
+        assert!(
+            ControlTable::new(
+                vec![0.0, 1.0],
+                vec![1.0],
+                vec![1.0, 1.0],
+                Interpolation::Linear
+            )
+            .is_err()
+        );
+        assert!(
+            ControlTable::new(
+                vec![0.0, 1.0],
+                vec![1.0, f64::NAN],
+                vec![1.0, 1.0],
+                Interpolation::Linear
+            )
+            .is_err()
+        );
         assert!(ControlFn::new(1.0, 0.0, |_| (0.0, 0.0)).is_err());
         assert!(ControlFn::with_breakpoints(0.0, 1.0, &[0.5, 0.4], |_| (0.0, 0.0)).is_err());
     }
 
     #[test]
     fn table_reads_and_reverses() {
-        let c = ControlTable::new(vec![0.0, 1.0, 3.0], vec![1.0, 3.0, 5.0], vec![0.0, -2.0, 2.0], Interpolation::Linear).unwrap();
+        let c = ControlTable::new(
+            vec![0.0, 1.0, 3.0],
+            vec![1.0, 3.0, 5.0],
+            vec![0.0, -2.0, 2.0],
+            Interpolation::Linear,
+        )
+        .unwrap();
         assert_eq!(c.at(0.5), (2.0, -1.0));
         assert_eq!(c.at(2.0), (4.0, 0.0));
-        let k = ControlTable::new(vec![0.0, 1.0, 3.0], vec![1.0, 3.0, 5.0], vec![0.0, -2.0, 2.0], Interpolation::Constant).unwrap();
+        let k = ControlTable::new(
+            vec![0.0, 1.0, 3.0],
+            vec![1.0, 3.0, 5.0],
+            vec![0.0, -2.0, 2.0],
+            Interpolation::Constant,
+        )
+        .unwrap();
         assert_eq!(k.at(0.999), (1.0, 0.0));
         assert_eq!(k.at(1.0), (3.0, -2.0));
         let r = Reversed(&k);

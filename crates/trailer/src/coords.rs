@@ -57,7 +57,11 @@ pub enum Coords {
 /// # Errors
 /// [`TrailerError::SingularFrame`] where `l_t + l_r cos φ₁ = 0`; non-finite
 /// poses.
-pub fn paper_coordinates(robot: &TrailerRobot, q: &TrailerPose, q1: &TrailerPose) -> Result<Vector4<f64>, TrailerError> {
+pub fn paper_coordinates(
+    robot: &TrailerRobot,
+    q: &TrailerPose,
+    q1: &TrailerPose,
+) -> Result<Vector4<f64>, TrailerError> {
     q.validate()?;
     q1.validate()?;
     robot.frame_solve(q1, &q.difference(q1))
@@ -68,18 +72,28 @@ pub fn paper_coordinates(robot: &TrailerRobot, q: &TrailerPose, q1: &TrailerPose
 /// # Errors
 /// [`TrailerError::SingularFrame`] at a singular `q₁` (for symmetry with
 /// the forward map); non-finite input.
-pub fn paper_coordinates_inverse(robot: &TrailerRobot, qt: &Vector4<f64>, q1: &TrailerPose) -> Result<TrailerPose, TrailerError> {
+pub fn paper_coordinates_inverse(
+    robot: &TrailerRobot,
+    qt: &Vector4<f64>,
+    q1: &TrailerPose,
+) -> Result<TrailerPose, TrailerError> {
     q1.validate()?;
     check_vec(qt)?;
     robot.frame_denominator(q1.phi)?;
-    Ok(TrailerPose::from_vector(&(q1.to_vector() + robot.frame(q1) * qt)))
+    Ok(TrailerPose::from_vector(
+        &(q1.to_vector() + robot.frame(q1) * qt),
+    ))
 }
 
 /// The corrected (privileged) chart at `q₁`; see [`PrivilegedFrame`].
 ///
 /// # Errors
 /// As [`PrivilegedFrame::new`].
-pub fn nilpotent_coordinates(robot: &TrailerRobot, q: &TrailerPose, q1: &TrailerPose) -> Result<Vector4<f64>, TrailerError> {
+pub fn nilpotent_coordinates(
+    robot: &TrailerRobot,
+    q: &TrailerPose,
+    q1: &TrailerPose,
+) -> Result<Vector4<f64>, TrailerError> {
     q.validate()?;
     Ok(PrivilegedFrame::new(robot, q1)?.to_engel(q))
 }
@@ -87,7 +101,11 @@ pub fn nilpotent_coordinates(robot: &TrailerRobot, q: &TrailerPose, q1: &Trailer
 fn check_vec(v: &Vector4<f64>) -> Result<(), TrailerError> {
     for (name, x) in ["x~", "y~", "z", "v"].iter().zip(v.iter()) {
         if !x.is_finite() {
-            return Err(TrailerError::InvalidInput { name, value: *x, reason: "Engel coordinates must be finite" });
+            return Err(TrailerError::InvalidInput {
+                name,
+                value: *x,
+                reason: "Engel coordinates must be finite",
+            });
         }
     }
     Ok(())
@@ -177,8 +195,16 @@ impl PrivilegedFrame {
         let di = [gamma_inv * dy[0] * gamma, gamma_inv * dy[1] * gamma];
         let mm = |i: usize, j: usize| di[i][(2, j)];
         let nn = |i: usize, j: usize| di[i][(3, j)];
-        let a = [-mm(0, 0) / 2.0, -(mm(0, 1) + mm(1, 0)) / 2.0, -mm(1, 1) / 2.0];
-        let b2 = [-nn(0, 0) / 2.0, -(nn(0, 1) + nn(1, 0)) / 2.0, -nn(1, 1) / 2.0];
+        let a = [
+            -mm(0, 0) / 2.0,
+            -(mm(0, 1) + mm(1, 0)) / 2.0,
+            -mm(1, 1) / 2.0,
+        ];
+        let b2 = [
+            -nn(0, 0) / 2.0,
+            -(nn(0, 1) + nn(1, 0)) / 2.0,
+            -nn(1, 1) / 2.0,
+        ];
         let d = [-nn(0, 2), -nn(1, 2)];
         // Partial derivatives of B2 as linear forms.
         let db2 = [[2.0 * b2[0], b2[1]], [b2[1], 2.0 * b2[2]]];
@@ -187,7 +213,11 @@ impl PrivilegedFrame {
         for i in 0..2 {
             let hess = |j: usize, k: usize| {
                 let (h1, h2) = robot.field_hessians(q1, &e[j], &e[k]);
-                let hy = if i == 0 { cb * h1 + sb * h2 } else { -sb * h1 + cb * h2 };
+                let hy = if i == 0 {
+                    cb * h1 + sb * h2
+                } else {
+                    -sb * h1 + cb * h2
+                };
                 (gamma_inv * hy)[3]
             };
             let quad_d = [0.5 * hess(0, 0), hess(0, 1), 0.5 * hess(1, 1)];
@@ -216,7 +246,18 @@ impl PrivilegedFrame {
         ]
         .iter()
         .fold(0.0f64, |r, x| r.max(x.abs()));
-        Ok(Self { q1: *q1, c, beta, gamma, gamma_inv, a, b2, b3: [c111, c112, c122, c222], d, residual })
+        Ok(Self {
+            q1: *q1,
+            c,
+            beta,
+            gamma,
+            gamma_inv,
+            a,
+            b2,
+            b3: [c111, c112, c122, c222],
+            d,
+            residual,
+        })
     }
 
     /// The centre `q₁`.
@@ -249,12 +290,21 @@ impl PrivilegedFrame {
     /// The polynomial map `P(l)`.
     pub fn polynomial(&self, l: &Vector4<f64>) -> Vector4<f64> {
         let (l1, l2, l3, l4) = (l[0], l[1], l[2], l[3]);
-        Vector4::new(l1, l2, l3 + quad(&self.a, l1, l2), l4 + quad(&self.b2, l1, l2) + self.b3_value(l1, l2, l3))
+        Vector4::new(
+            l1,
+            l2,
+            l3 + quad(&self.a, l1, l2),
+            l4 + quad(&self.b2, l1, l2) + self.b3_value(l1, l2, l3),
+        )
     }
 
     fn b3_value(&self, l1: f64, l2: f64, l3: f64) -> f64 {
         let c = &self.b3;
-        c[0] * l1 * l1 * l1 + c[1] * l1 * l1 * l2 + c[2] * l1 * l2 * l2 + c[3] * l2 * l2 * l2 + (self.d[0] * l1 + self.d[1] * l2) * l3
+        c[0] * l1 * l1 * l1
+            + c[1] * l1 * l1 * l2
+            + c[2] * l1 * l2 * l2
+            + c[3] * l2 * l2 * l2
+            + (self.d[0] * l1 + self.d[1] * l2) * l3
     }
 
     /// `q̃ = P(Γ_Y⁻¹(q − q₁))`.
@@ -292,7 +342,7 @@ pub enum EngelChart {
         q1: TrailerPose,
     },
     /// The corrected privileged chart.
-    Privileged(PrivilegedFrame),
+    Privileged(Box<PrivilegedFrame>),
 }
 
 impl EngelChart {
@@ -300,14 +350,21 @@ impl EngelChart {
     ///
     /// # Errors
     /// [`TrailerError::SingularFrame`] where `l_t + l_r cos φ₁ = 0`.
-    pub fn new(robot: &TrailerRobot, q1: &TrailerPose, coords: Coords) -> Result<Self, TrailerError> {
+    pub fn new(
+        robot: &TrailerRobot,
+        q1: &TrailerPose,
+        coords: Coords,
+    ) -> Result<Self, TrailerError> {
         q1.validate()?;
         match coords {
             Coords::Paper => {
                 robot.frame_denominator(q1.phi)?;
-                Ok(Self::Paper { robot: *robot, q1: *q1 })
+                Ok(Self::Paper {
+                    robot: *robot,
+                    q1: *q1,
+                })
             }
-            Coords::Privileged => Ok(Self::Privileged(PrivilegedFrame::new(robot, q1)?)),
+            Coords::Privileged => Ok(Self::Privileged(Box::new(PrivilegedFrame::new(robot, q1)?))),
         }
     }
 
@@ -355,13 +412,23 @@ impl EngelChart {
 ///
 /// # Errors
 /// As [`EngelChart::new`].
-pub fn engel_end_point(robot: &TrailerRobot, q0: &TrailerPose, q1: &TrailerPose, coords: Coords) -> Result<Vector4<f64>, TrailerError> {
+pub fn engel_end_point(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    q1: &TrailerPose,
+    coords: Coords,
+) -> Result<Vector4<f64>, TrailerError> {
     EngelChart::new(robot, q1, coords)?.to_engel(q0)
 }
 
 /// The Engel dilation `δ_ε(x, y, z, v) = (εx, εy, ε²z, ε³v)`.
 pub fn engel_dilation(eps: f64, q: &Vector4<f64>) -> Vector4<f64> {
-    Vector4::new(eps * q[0], eps * q[1], eps * eps * q[2], eps * eps * eps * q[3])
+    Vector4::new(
+        eps * q[0],
+        eps * q[1],
+        eps * eps * q[2],
+        eps * eps * eps * q[3],
+    )
 }
 
 /// Integrate the Engel system `ẋ = u₁, ẏ = u₂, ż = (x u₂ − y u₁)/2,
@@ -373,12 +440,24 @@ pub fn engel_dilation(eps: f64, q: &Vector4<f64>) -> Vector4<f64> {
 ///
 /// # Errors
 /// Non-finite controls, an invalid tolerance, an integration failure.
-pub fn integrate_engel<C: ControlLaw + ?Sized>(controls: &C, start: &Vector4<f64>, tol: f64) -> Result<Vector4<f64>, TrailerError> {
+pub fn integrate_engel<C: ControlLaw + ?Sized>(
+    controls: &C,
+    start: &Vector4<f64>,
+    tol: f64,
+) -> Result<Vector4<f64>, TrailerError> {
     check_vec(start)?;
     if !(tol.is_finite() && tol > 0.0) {
-        return Err(TrailerError::InvalidInput { name: "tol", value: tol, reason: "a tolerance must be finite and > 0" });
+        return Err(TrailerError::InvalidInput {
+            name: "tol",
+            value: tol,
+            reason: "a tolerance must be finite and > 0",
+        });
     }
-    let o = OdeOptions { rtol: tol, atol: tol, max_steps: crate::prec::SIM_MAX_STEPS };
+    let o = OdeOptions {
+        rtol: tol,
+        atol: tol,
+        max_steps: crate::prec::SIM_MAX_STEPS,
+    };
     let mut y = [start[0], start[1], start[2], start[3]];
     let mut w = Work::new(4);
     let mut st = OdeStats::default();
@@ -396,7 +475,18 @@ pub fn integrate_engel<C: ControlLaw + ?Sized>(controls: &C, start: &Vector4<f64
             dq[3] = 0.5 * (q[0] * q[0] + q[1] * q[1]) * u2;
             Ok(())
         };
-        integrate(&mut f, a, b, &mut y, &mut h, &o, &mut w, None::<&mut Dense>, &mut st, |_, _| Ok(false))?;
+        integrate(
+            &mut f,
+            a,
+            b,
+            &mut y,
+            &mut h,
+            &o,
+            &mut w,
+            None::<&mut Dense>,
+            &mut st,
+            |_, _| Ok(false),
+        )?;
     }
     Ok(Vector4::new(y[0], y[1], y[2], y[3]))
 }
@@ -416,7 +506,11 @@ mod tests {
         let r = TrailerRobot::new(0.0, lt).unwrap();
         let p = PrivilegedFrame::new(&r, &TrailerPose::new(0.4, -1.0, 0.7, phi1)).unwrap();
         let got = p.polynomial(&l);
-        let v = l4 + l1 * l1 * l2 / 2.0 + l2.powi(3) / 6.0 + l1 * l3 * phi1.cos().powi(2) + l1 * l1 * (2.0 * phi1).sin() / 4.0
+        let v = l4
+            + l1 * l1 * l2 / 2.0
+            + l2.powi(3) / 6.0
+            + l1 * l3 * phi1.cos().powi(2)
+            + l1 * l1 * (2.0 * phi1).sin() / 4.0
             + l1.powi(3) * (phi1.sin() - (3.0 * phi1).sin()) / (12.0 * lt);
         assert!((got[2] - (l3 + l1 * l2 / 2.0)).abs() < 1e-14);
         assert!((got[3] - v).abs() < 1e-14, "{} vs {v}", got[3]);

@@ -45,7 +45,9 @@ pub enum TrailerError {
     },
     /// The frame `[X1 X2 X3 X4]` is singular at this trailer angle:
     /// `l_t + l_r cos φ = 0` (possible only when `l_r ≥ l_t`).
-    #[error("singular frame at phi = {phi}: l_t + l_r cos(phi) = {value} (l_r = {l_r}, l_t = {l_t})")]
+    #[error(
+        "singular frame at phi = {phi}: l_t + l_r cos(phi) = {value} (l_r = {l_r}, l_t = {l_t})"
+    )]
     SingularFrame {
         /// The trailer angle.
         phi: f64,

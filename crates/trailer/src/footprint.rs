@@ -26,13 +26,25 @@ pub struct BodyRect {
 impl BodyRect {
     fn validate(&self, which: &'static str) -> Result<(), TrailerError> {
         if !(self.length.is_finite() && self.length > 0.0) {
-            return Err(TrailerError::InvalidInput { name: which, value: self.length, reason: "length must be finite and > 0" });
+            return Err(TrailerError::InvalidInput {
+                name: which,
+                value: self.length,
+                reason: "length must be finite and > 0",
+            });
         }
         if !(self.width.is_finite() && self.width > 0.0) {
-            return Err(TrailerError::InvalidInput { name: which, value: self.width, reason: "width must be finite and > 0" });
+            return Err(TrailerError::InvalidInput {
+                name: which,
+                value: self.width,
+                reason: "width must be finite and > 0",
+            });
         }
         if !self.rear_overhang.is_finite() {
-            return Err(TrailerError::InvalidInput { name: which, value: self.rear_overhang, reason: "overhang must be finite" });
+            return Err(TrailerError::InvalidInput {
+                name: which,
+                value: self.rear_overhang,
+                reason: "overhang must be finite",
+            });
         }
         Ok(())
     }
@@ -40,7 +52,11 @@ impl BodyRect {
     /// Corners (counter-clockwise from rear right) at origin `o`, heading `h`.
     pub fn corners(&self, o: [f64; 2], heading: f64) -> [[f64; 2]; 4] {
         let (s, c) = heading.sin_cos();
-        let (r, f, w) = (-self.rear_overhang, self.length - self.rear_overhang, 0.5 * self.width);
+        let (r, f, w) = (
+            -self.rear_overhang,
+            self.length - self.rear_overhang,
+            0.5 * self.width,
+        );
         let at = |a: f64, b: f64| [o[0] + c * a - s * b, o[1] + s * a + c * b];
         [at(r, -w), at(f, -w), at(f, w), at(r, w)]
     }
@@ -80,14 +96,24 @@ impl Footprint {
     }
 
     /// A plausible footprint proportional to the robot's lengths (the
-    /// drawings' default): scale `s = max(l_t, l_r)`, robot `0.8s × 0.5s`
-    /// reaching `0.15s` behind its reference point, trailer `0.7l_t × 0.5s`
-    /// reaching `0.25l_t` behind its axle.
+    /// drawings' default): with `s = 0.35 (l_r + l_t)`, the robot is
+    /// `0.8s × 0.5s`, reaching `0.15s` behind its reference point; the
+    /// trailer is `min(0.45 l_t, s) × 0.5s`, reaching `30%` of its length
+    /// behind its axle.
     pub fn for_robot(r: &TrailerRobot) -> Self {
-        let s = r.l_t().max(r.l_r());
+        let s = 0.35 * (r.l_r() + r.l_t());
+        let tl = (0.45 * r.l_t()).min(s);
         Self {
-            robot: BodyRect { length: 0.8 * s, width: 0.5 * s, rear_overhang: 0.15 * s },
-            trailer: BodyRect { length: 0.7 * r.l_t(), width: 0.5 * s, rear_overhang: 0.25 * r.l_t() },
+            robot: BodyRect {
+                length: 0.8 * s,
+                width: 0.5 * s,
+                rear_overhang: 0.15 * s,
+            },
+            trailer: BodyRect {
+                length: tl,
+                width: 0.5 * s,
+                rear_overhang: 0.3 * tl,
+            },
         }
     }
 

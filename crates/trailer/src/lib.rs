@@ -1,19 +1,161 @@
-//! hitch-trailer (doc to be written)
+//! # hitch-trailer: a wheeled robot towing a trailer
+//!
+//! The kinematic model of the seed paper (A. A. Ardentov, *Controlling of a
+//! mobile robot with a trailer and its nilpotent approximation*, RCD 2016,
+//! §2 and §4–5), with everything a planner needs around it: the vector fields
+//! and their Lie brackets in closed form, an adaptive simulator with dense
+//! output and sensitivities, the joint limit, the symmetries, the Engel
+//! coordinates at a goal pose (the paper's and a corrected version), the
+//! footprint, and SVG drawings.
+//!
+//! Non-goals: solving the Engel problem (crate `hitch-engel`) and planning
+//! (crate `hitch-planner`); obstacles other than the joint limit.
+//!
+//! ## The system
+//!
+//! A pose is `q = (x, y, θ, φ) ∈ R² × S¹ × S¹` ([`TrailerPose`]): the robot's
+//! reference point (midpoint of its rear axle), its heading, and the trailer
+//! angle relative to the robot. With `l_r ≥ 0` the distance from the
+//! reference point back to the hitch and `l_t > 0` from the hitch back to
+//! the trailer axle ([`TrailerRobot`]), the paper's (sysgen)–(vf) read
+//!
+//! ```text
+//! q̇ = u₁ X₁(q) + u₂ X₂(q),
+//! X₁ = (cos θ, sin θ, 0, −sin φ / l_t),     X₂ = (0, 0, 1, −(l_r cos φ)/l_t − 1),
+//! ```
+//!
+//! with `u₁` the linear and `u₂` the angular speed of the robot.
+//!
+//! ## Conventions
+//!
+//! * **Angles** in radians, counter-clockwise; `θ` and `φ` are not wrapped
+//!   by the simulator (they accumulate). The trailer's heading, from its axle
+//!   to the hitch, is `θ + φ`; `φ = 0` is the trailer straight behind. The
+//!   hitch is at `(x, y) − l_r(cos θ, sin θ)` and the trailer axle
+//!   `l_t(cos(θ+φ), sin(θ+φ))` behind the hitch. This is the geometry for
+//!   which the paper's `X₁, X₂` say that the trailer wheels roll without side
+//!   slip (tested: `geometry::trailer_axle_does_not_slip`). Driving forward
+//!   (`u₁ > 0`) straightens the trailer: `tan(φ/2) = tan(φ₀/2) e^{−u₁t/l_t}`.
+//! * **Brackets**: `[X, Y] = DY·X − DX·Y`, i.e. `[X,Y]f = X(Yf) − Y(Xf)`.
+//!   With this convention the paper's printed brackets are right
+//!   ([`TrailerRobot::x3`], [`TrailerRobot::x4`]):
+//!   `X₃ = [X₁,X₂] = (sin θ, −cos θ, 0, −(l_r + l_t cos φ)/l_t²)`,
+//!   `X₄ = [X₁,X₃] = (0, 0, 0, −(l_t + l_r cos φ)/l_t³)`. Not in the paper:
+//!   `[X₂,X₃] = X₁ + c X₄` with `c = −l_r² sin φ/(l_t + l_r cos φ)`
+//!   ([`TrailerRobot::x2_x3`]), which is why the paper's chart is not
+//!   privileged when `c ≠ 0`. `det[X₁ X₂ X₃ X₄] = −(l_t + l_r cos φ)/l_t³`:
+//!   the frame is singular only if `l_r ≥ l_t` and `cos φ = −l_t/l_r`
+//!   ([`TrailerError::SingularFrame`]).
+//! * **Symmetries** ([`symmetry`]): plane motions, and the dilation
+//!   `δ_μ: (x, y, θ, φ, l_t, l_r, u₁, u₂) ↦ (μx, μy, θ, φ, μl_t, μl_r, μu₁, u₂)`
+//!   (paper eq. (sym)), which turns the length `∫√(u₁² + u₂²)` into `1/μ`
+//!   times the weighted length `∫√(u₁² + α²u₂²)`, `α = μ`.
+//! * **Engel coordinates** ([`coords`]): charts centred at the *goal* `q₁`;
+//!   the Engel end point of a query `(q₀, q₁)` is the chart applied to `q₀`.
+//!
+//! ## Where the paper differs (digest `engel.md` §10–11, all tested here)
+//!
+//! * The printed general parking formula (§5.2) is `Γ(q₀)⁻¹(q₀ − q₁)`, the
+//!   frame at the **start**, although the text centres the approximation at
+//!   `q₁` (and writes `cos \phi_0` for `cos φ₀`). With the frame at `q₁` the
+//!   same formula holds with `(θ₁, φ₁)`. Both statements are tests
+//!   (`paper::printed_parking_formula_uses_the_frame_at_the_start`).
+//! * The reparking value `v = l_t³(φ₁ − φ₀)/(l_t + l_r cos φ)` holds with
+//!   `φ = φ₁` for the frame at `q₁` (and with `φ₀` at `q₀`).
+//! * The linear chart `Γ(q₁)⁻¹(q − q₁)` is not a nilpotent approximation
+//!   when the motion has a planar part: the order test below measures slopes
+//!   2 instead of 3 in `z` and 2 (3 when `φ₁ = 0`) instead of 4 in `v`. The
+//!   corrected chart [`coords::PrivilegedFrame`] (digest recipe F: frame
+//!   rotated by `tan β = c`, last column `√(1+c²) X₄`, polynomial map `P`,
+//!   controls `u = R(β)û`) passes it.
+//!
+//! ## Example
+//!
+//! ```
+//! use hitch_trailer::coords::{Coords, engel_end_point};
+//! use hitch_trailer::{ControlTable, SimOptions, TrailerPose, TrailerRobot};
+//!
+//! let robot = TrailerRobot::new(1.0, 4.0)?;
+//! // Back up for 2 s while turning, then drive forward for 1 s.
+//! let u = ControlTable::piecewise_constant(&[2.0, 1.0], &[(-1.0, 0.3), (1.0, 0.0)])?;
+//! let traj = robot.simulate_with(
+//!     TrailerPose::new(0.0, 0.0, 0.0, 0.5),
+//!     &u,
+//!     &SimOptions::default().with_phi_max(1.2),
+//! )?;
+//! println!("end {}, midway {}", traj.end(), traj.pose_at(1.5)?);
+//! assert!(traj.phi_violation().is_none());
+//!
+//! // The Engel end point of the query (start → goal) in the corrected chart.
+//! let q0 = TrailerPose::new(0.0, 0.0, 0.0, 1.047);
+//! let q1 = TrailerPose::new(-1.0, 1.0, 1.571, 0.0);
+//! let p = engel_end_point(&robot, &q0, &q1, Coords::Privileged)?;
+//! assert!(p.iter().all(|c| c.is_finite()));
+//! # Ok::<(), hitch_trailer::TrailerError>(())
+//! ```
+//!
+//! ## Algorithms
+//!
+//! * Simulation: Dormand–Prince 5(4) with Hairer's step-size control and
+//!   4th-order dense output (own implementation, module `ode`; reasons: exact
+//!   landing on every control switch, dense output of all steps, run-time
+//!   state dimension for the variational equations, typed errors). Tables
+//!   are integrated segment by segment between knots, so piecewise-constant
+//!   controls switch exactly. Variational equations:
+//!   [`TrailerRobot::simulate_with_sensitivity`].
+//! * Charts: [`coords::paper_coordinates`] (paper eq. (gamma)) and
+//!   [`coords::PrivilegedFrame`] (digest §11 recipe F), both with exact
+//!   inverses.
+//!
+//! ## Accuracy (measured by `cargo test -p hitch-trailer --release -- --nocapture`)
+//!
+//! | check | worst error |
+//! |---|---|
+//! | brackets vs central differences (step 1e-5, 196 points) | 2.1e-11 |
+//! | straight motion vs closed form, 10 s, dense output | 6.2e-11 |
+//! | arcs: (x, y, θ) vs closed form; φ vs RK4 (4e5 steps) | 9.6e-13; 7.0e-13 |
+//! | piecewise-constant table with 3 switches vs closed form | 8.1e-14 |
+//! | dense output between nodes | 1.6e-11 |
+//! | forward then backward, 10 s | 5.4e-11 |
+//! | sensitivities vs central differences | 1.1e-9 |
+//! | joint-limit crossing time vs closed form | 1.0e-11 |
+//!
+//! Approximation order (errors `∝ ε^s`, `ε = 0.04 … 0.005`; need `s ≥ (2, 2, 3, 4)`):
+//! privileged chart `(3, 3, 4, 4)` (θ exact to round-off when `c = 0`);
+//! paper chart `(3, –, 2, 2)`, and `(3, –, 2, 3)` for `φ₁ = 0`.
+//!
+//! ## Speed
+//!
+//! One 10-second trajectory at `rtol = atol = 1e-12` (robot `(1, 2)`, smooth
+//! controls `u = (1.2 cos 0.7t, 0.8 sin 1.3t + 0.2)`; 347 steps, 2084
+//! evaluations):
+//!
+//! | case | median time |
+//! |---|---|
+//! | smooth closure | 219 µs |
+//! | piecewise-constant table, 10 pieces (219 steps) | 124 µs |
+//! | smooth, with the variational equations for 4 parameters | 658 µs |
+//!
+//! Measured with `cargo bench --bench trailer -- --warm-up-time 1
+//! --measurement-time 3` (workspace root, `[profile.bench] lto = true`) on
+//! a shared 2-core machine with other builds running; expect less on an idle
+//! one.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+#![deny(clippy::float_cmp)]
 
 pub mod control;
+pub mod coords;
 mod error;
+pub mod footprint;
 mod ode;
 pub mod prec;
 mod robot;
 mod simulate;
+pub mod svg;
+pub mod symmetry;
 
 pub use control::{ControlFn, ControlLaw, ControlTable, Interpolation};
 pub use error::TrailerError;
 pub use robot::{TrailerPose, TrailerRobot, wrap_angle};
 pub use simulate::{Sensitivity, SimOptions, SimStats, Trajectory};
-pub mod coords;
-pub mod footprint;
-pub mod svg;
-pub mod symmetry;

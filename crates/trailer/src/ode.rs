@@ -9,6 +9,8 @@
 //! Nørsett & Wanner, *Solving ODEs I*, §II.6 (`dopri5.f`).
 
 #![allow(clippy::excessive_precision)]
+// Index loops over the stage vectors read like the Butcher tableau.
+#![allow(clippy::needless_range_loop)]
 
 use crate::TrailerError;
 
@@ -69,7 +71,10 @@ pub(crate) struct Dense {
 
 impl Dense {
     pub fn new(n: usize) -> Self {
-        Self { n, ..Self::default() }
+        Self {
+            n,
+            ..Self::default()
+        }
     }
 
     /// Evaluate component range `0..out.len()` of step `k` at time `t`.
@@ -79,7 +84,8 @@ impl Dense {
         let th1 = 1.0 - th;
         let c = &self.coef[5 * n * k..5 * n * (k + 1)];
         for (i, o) in out.iter_mut().enumerate() {
-            *o = c[i] + th * (c[n + i] + th1 * (c[2 * n + i] + th * (c[3 * n + i] + th1 * c[4 * n + i])));
+            *o = c[i]
+                + th * (c[n + i] + th1 * (c[2 * n + i] + th * (c[3 * n + i] + th1 * c[4 * n + i])));
         }
     }
 
@@ -130,14 +136,25 @@ fn rms_scaled(v: &[f64], y: &[f64], o: &OdeOptions) -> f64 {
 }
 
 /// Hairer's starting step size.
-fn initial_step<F>(f: &mut F, t: f64, y: &[f64], span: f64, o: &OdeOptions, w: &mut Work) -> Result<f64, TrailerError>
+fn initial_step<F>(
+    f: &mut F,
+    t: f64,
+    y: &[f64],
+    span: f64,
+    o: &OdeOptions,
+    w: &mut Work,
+) -> Result<f64, TrailerError>
 where
     F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), TrailerError>,
 {
     let n = w.n;
     let d0 = rms_scaled(y, y, o);
     let d1 = rms_scaled(&w.k[0], y, o);
-    let mut h0 = if d0 < 1e-10 || d1 < 1e-10 { 1e-6 } else { 0.01 * d0 / d1 };
+    let mut h0 = if d0 < 1e-10 || d1 < 1e-10 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
     h0 = h0.min(span);
     for i in 0..n {
         w.ytmp[i] = y[i] + h0 * w.k[0][i];
@@ -150,7 +167,11 @@ where
     }
     let d2 = rms_scaled(&diff, y, o) / h0;
     let m = d1.max(d2);
-    let h1 = if m <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / m).powf(0.2) };
+    let h1 = if m <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / m).powf(0.2)
+    };
     Ok((100.0 * h0).min(h1).min(span))
 }
 
@@ -187,7 +208,7 @@ where
     f(t, y, &mut w.k[0])?;
     stats.evals += 1;
     w.have_k1 = true;
-    if !(*h > 0.0) || !h.is_finite() {
+    if !(h.is_finite() && *h > 0.0) {
         *h = initial_step(f, t, y, span, o, w)?;
         stats.evals += 1;
     }
@@ -195,10 +216,20 @@ where
     let mut last_rejected = false;
     loop {
         if stats.accepted + stats.rejected >= o.max_steps {
-            return Err(TrailerError::IntegrationFailed { t, h: hh, steps: stats.accepted, reason: "step budget exhausted" });
+            return Err(TrailerError::IntegrationFailed {
+                t,
+                h: hh,
+                steps: stats.accepted,
+                reason: "step budget exhausted",
+            });
         }
         if hh <= 1e-15 * t.abs().max(1.0) {
-            return Err(TrailerError::IntegrationFailed { t, h: hh, steps: stats.accepted, reason: "step size underflow" });
+            return Err(TrailerError::IntegrationFailed {
+                t,
+                h: hh,
+                steps: stats.accepted,
+                reason: "step size underflow",
+            });
         }
         let last = t + hh >= t1 - 1e-14 * span.max(t1.abs());
         let hprop = hh;
@@ -224,19 +255,22 @@ where
         }
         f(t + C5 * hh, yt, k5)?;
         for i in 0..n {
-            yt[i] = y[i] + hh * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            yt[i] =
+                y[i] + hh * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
         }
         let tn = if last { t1 } else { t + hh };
         f(tn, yt, k6)?;
         let yn = &mut w.ynew;
         for i in 0..n {
-            yn[i] = y[i] + hh * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            yn[i] =
+                y[i] + hh * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
         f(tn, yn, k7)?;
         stats.evals += 6;
         let mut err = 0.0;
         for i in 0..n {
-            let e = hh * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let e =
+                hh * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
             let sc = o.atol + o.rtol * y[i].abs().max(yn[i].abs());
             err += (e / sc) * (e / sc);
         }
@@ -248,7 +282,11 @@ where
             last_rejected = true;
             continue;
         }
-        let fac = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
+        let fac = if err == 0.0 {
+            5.0
+        } else {
+            (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+        };
         if err <= 1.0 {
             stats.accepted += 1;
             if let Some(d) = dense.as_deref_mut() {
@@ -264,12 +302,22 @@ where
                     c[n + i] = dy;
                     c[2 * n + i] = bspl;
                     c[3 * n + i] = dy - hh * k7[i] - bspl;
-                    c[4 * n + i] = hh * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+                    c[4 * n + i] = hh
+                        * (D1 * k1[i]
+                            + D3 * k3[i]
+                            + D4 * k4[i]
+                            + D5 * k5[i]
+                            + D6 * k6[i]
+                            + D7 * k7[i]);
                 }
             }
             y.copy_from_slice(yn);
             std::mem::swap(k1, k7);
-            let hnext = if last_rejected { hh * fac.min(1.0) } else { hh * fac };
+            let hnext = if last_rejected {
+                hh * fac.min(1.0)
+            } else {
+                hh * fac
+            };
             last_rejected = false;
             if let Some(d) = dense.as_deref() {
                 let stop = on_step(d, d.t.len() - 1)?;
@@ -298,14 +346,35 @@ where
 mod tests {
     use super::*;
 
-    fn run(f: &mut impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), TrailerError>, y0: &[f64], t1: f64, tol: f64) -> (Vec<f64>, Dense, OdeStats) {
-        let o = OdeOptions { rtol: tol, atol: tol, max_steps: 1_000_000 };
+    fn run(
+        f: &mut impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), TrailerError>,
+        y0: &[f64],
+        t1: f64,
+        tol: f64,
+    ) -> (Vec<f64>, Dense, OdeStats) {
+        let o = OdeOptions {
+            rtol: tol,
+            atol: tol,
+            max_steps: 1_000_000,
+        };
         let mut w = Work::new(y0.len());
         let mut y = y0.to_vec();
         let mut d = Dense::new(y0.len());
         let mut st = OdeStats::default();
         let mut h = 0.0;
-        integrate(f, 0.0, t1, &mut y, &mut h, &o, &mut w, Some(&mut d), &mut st, |_, _| Ok(false)).unwrap();
+        integrate(
+            f,
+            0.0,
+            t1,
+            &mut y,
+            &mut h,
+            &o,
+            &mut w,
+            Some(&mut d),
+            &mut st,
+            |_, _| Ok(false),
+        )
+        .unwrap();
         (y, d, st)
     }
 
@@ -325,7 +394,11 @@ mod tests {
             let t = 0.1 * j as f64 + 0.037;
             let k = d.locate(t);
             d.eval_step(k, t, &mut out);
-            assert!((out[0] - t.cos()).abs() < 1e-10, "t={t} {}", out[0] - t.cos());
+            assert!(
+                (out[0] - t.cos()).abs() < 1e-10,
+                "t={t} {}",
+                out[0] - t.cos()
+            );
         }
     }
 

@@ -64,7 +64,12 @@ impl TrailerPose {
     /// # Errors
     /// [`TrailerError::NonFinitePose`] naming the first bad coordinate.
     pub fn validate(&self) -> Result<(), TrailerError> {
-        for (name, value) in [("x", self.x), ("y", self.y), ("theta", self.theta), ("phi", self.phi)] {
+        for (name, value) in [
+            ("x", self.x),
+            ("y", self.y),
+            ("theta", self.theta),
+            ("phi", self.phi),
+        ] {
             if !value.is_finite() {
                 return Err(TrailerError::NonFinitePose { name, value });
             }
@@ -127,10 +132,16 @@ impl TrailerRobot {
     /// `l_t` is finite and `> 0`.
     pub fn new(l_r: f64, l_t: f64) -> Result<Self, TrailerError> {
         if !(l_r.is_finite() && l_r >= 0.0) {
-            return Err(TrailerError::InvalidLength { name: "l_r", value: l_r });
+            return Err(TrailerError::InvalidLength {
+                name: "l_r",
+                value: l_r,
+            });
         }
         if !(l_t.is_finite() && l_t > 0.0) {
-            return Err(TrailerError::InvalidLength { name: "l_t", value: l_t });
+            return Err(TrailerError::InvalidLength {
+                name: "l_t",
+                value: l_t,
+            });
         }
         Ok(Self { l_r, l_t })
     }
@@ -170,7 +181,12 @@ impl TrailerRobot {
     /// the paper.
     pub fn x4(&self, q: &TrailerPose) -> Vector4<f64> {
         let lt = self.l_t;
-        Vector4::new(0.0, 0.0, 0.0, -(lt + self.l_r * q.phi.cos()) / (lt * lt * lt))
+        Vector4::new(
+            0.0,
+            0.0,
+            0.0,
+            -(lt + self.l_r * q.phi.cos()) / (lt * lt * lt),
+        )
     }
 
     /// `[X₂, X₃] = (cos θ, sin θ, 0, (l_r² − l_t²) sin φ / l_t³) = X₁ + c X₄`
@@ -179,7 +195,12 @@ impl TrailerRobot {
         let (s, c) = q.theta.sin_cos();
         let lt = self.l_t;
         let lr = self.l_r;
-        Vector4::new(c, s, 0.0, (lr * lr - lt * lt) * q.phi.sin() / (lt * lt * lt))
+        Vector4::new(
+            c,
+            s,
+            0.0,
+            (lr * lr - lt * lt) * q.phi.sin() / (lt * lt * lt),
+        )
     }
 
     /// `c(φ) = −l_r² sin φ / (l_t + l_r cos φ)`, the coefficient in
@@ -211,7 +232,10 @@ impl TrailerRobot {
     /// [`crate::prec::FRAME_SINGULAR_REL`]` · (l_t + l_r)`, or `φ` is not finite.
     pub fn frame_denominator(&self, phi: f64) -> Result<f64, TrailerError> {
         if !phi.is_finite() {
-            return Err(TrailerError::NonFinitePose { name: "phi", value: phi });
+            return Err(TrailerError::NonFinitePose {
+                name: "phi",
+                value: phi,
+            });
         }
         let d = self.l_t + self.l_r * phi.cos();
         if d.abs() <= FRAME_SINGULAR_REL * (self.l_t + self.l_r) {
@@ -242,7 +266,11 @@ impl TrailerRobot {
     ///
     /// # Errors
     /// [`TrailerError::SingularFrame`] where `l_t + l_r cos φ = 0`.
-    pub fn frame_solve(&self, q: &TrailerPose, d: &Vector4<f64>) -> Result<Vector4<f64>, TrailerError> {
+    pub fn frame_solve(
+        &self,
+        q: &TrailerPose,
+        d: &Vector4<f64>,
+    ) -> Result<Vector4<f64>, TrailerError> {
         let den = self.frame_denominator(q.phi)?;
         let (s, c) = q.theta.sin_cos();
         let (sp, cp) = q.phi.sin_cos();
@@ -340,10 +368,22 @@ mod tests {
 
     #[test]
     fn rejects_bad_lengths() {
-        assert!(matches!(TrailerRobot::new(-1.0, 1.0), Err(TrailerError::InvalidLength { name: "l_r", .. })));
-        assert!(matches!(TrailerRobot::new(1.0, 0.0), Err(TrailerError::InvalidLength { name: "l_t", .. })));
-        assert!(matches!(TrailerRobot::new(f64::NAN, 1.0), Err(TrailerError::InvalidLength { name: "l_r", .. })));
-        assert!(matches!(TrailerRobot::new(1.0, f64::INFINITY), Err(TrailerError::InvalidLength { name: "l_t", .. })));
+        assert!(matches!(
+            TrailerRobot::new(-1.0, 1.0),
+            Err(TrailerError::InvalidLength { name: "l_r", .. })
+        ));
+        assert!(matches!(
+            TrailerRobot::new(1.0, 0.0),
+            Err(TrailerError::InvalidLength { name: "l_t", .. })
+        ));
+        assert!(matches!(
+            TrailerRobot::new(f64::NAN, 1.0),
+            Err(TrailerError::InvalidLength { name: "l_r", .. })
+        ));
+        assert!(matches!(
+            TrailerRobot::new(1.0, f64::INFINITY),
+            Err(TrailerError::InvalidLength { name: "l_t", .. })
+        ));
         assert!(TrailerRobot::new(0.0, 1.0).is_ok());
     }
 
@@ -364,7 +404,13 @@ mod tests {
         let r = TrailerRobot::new(2.0, 1.0).unwrap();
         let phi = (-0.5f64).acos();
         let q = TrailerPose::new(0.0, 0.0, 0.0, phi);
-        assert!(matches!(r.frame_solve(&q, &Vector4::zeros()), Err(TrailerError::SingularFrame { .. })));
-        assert!(matches!(r.bracket_c(phi), Err(TrailerError::SingularFrame { .. })));
+        assert!(matches!(
+            r.frame_solve(&q, &Vector4::zeros()),
+            Err(TrailerError::SingularFrame { .. })
+        ));
+        assert!(matches!(
+            r.bracket_c(phi),
+            Err(TrailerError::SingularFrame { .. })
+        ));
     }
 }

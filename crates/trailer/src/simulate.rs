@@ -27,7 +27,12 @@ pub struct SimOptions {
 
 impl Default for SimOptions {
     fn default() -> Self {
-        Self { rtol: SIM_RTOL, atol: SIM_ATOL, max_steps: SIM_MAX_STEPS, phi_max: None }
+        Self {
+            rtol: SIM_RTOL,
+            atol: SIM_ATOL,
+            max_steps: SIM_MAX_STEPS,
+            phi_max: None,
+        }
     }
 }
 
@@ -48,15 +53,27 @@ impl SimOptions {
     fn validate(&self) -> Result<OdeOptions, TrailerError> {
         for (name, v) in [("rtol", self.rtol), ("atol", self.atol)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(TrailerError::InvalidInput { name, value: v, reason: "a tolerance must be finite and > 0" });
+                return Err(TrailerError::InvalidInput {
+                    name,
+                    value: v,
+                    reason: "a tolerance must be finite and > 0",
+                });
             }
         }
         if let Some(p) = self.phi_max
             && !(p.is_finite() && p >= 0.0)
         {
-            return Err(TrailerError::InvalidInput { name: "phi_max", value: p, reason: "must be finite and >= 0" });
+            return Err(TrailerError::InvalidInput {
+                name: "phi_max",
+                value: p,
+                reason: "must be finite and >= 0",
+            });
         }
-        Ok(OdeOptions { rtol: self.rtol, atol: self.atol, max_steps: self.max_steps })
+        Ok(OdeOptions {
+            rtol: self.rtol,
+            atol: self.atol,
+            max_steps: self.max_steps,
+        })
     }
 }
 
@@ -73,7 +90,11 @@ pub struct SimStats {
 
 impl From<OdeStats> for SimStats {
     fn from(s: OdeStats) -> Self {
-        Self { steps: s.accepted, rejected: s.rejected, evals: s.evals }
+        Self {
+            steps: s.accepted,
+            rejected: s.rejected,
+            evals: s.evals,
+        }
     }
 }
 
@@ -128,12 +149,16 @@ impl Trajectory {
     /// [`TrailerError::TimeOutOfRange`] outside the interval (or NaN).
     pub fn pose_at(&self, t: f64) -> Result<TrailerPose, TrailerError> {
         if !(t >= self.t0 && t <= self.t1) {
-            return Err(TrailerError::TimeOutOfRange { t, t0: self.t0, t1: self.t1 });
+            return Err(TrailerError::TimeOutOfRange {
+                t,
+                t0: self.t0,
+                t1: self.t1,
+            });
         }
         if self.dense.t.is_empty() {
             return Ok(self.start);
         }
-        if t == self.t1 {
+        if t >= self.t1 {
             return Ok(self.end);
         }
         let k = self.dense.locate(t);
@@ -147,7 +172,11 @@ impl Trajectory {
         let n = n.max(2);
         (0..n)
             .map(|i| {
-                let t = if i + 1 == n { self.t1 } else { self.t0 + (self.t1 - self.t0) * i as f64 / (n - 1) as f64 };
+                let t = if i + 1 == n {
+                    self.t1
+                } else {
+                    self.t0 + (self.t1 - self.t0) * i as f64 / (n - 1) as f64
+                };
                 // t is inside [t0, t1] by construction.
                 (t, self.pose_at(t).unwrap_or(self.end))
             })
@@ -155,7 +184,11 @@ impl Trajectory {
     }
 }
 
-fn control_checked<C: ControlLaw + ?Sized>(c: &C, k: usize, t: f64) -> Result<(f64, f64), TrailerError> {
+fn control_checked<C: ControlLaw + ?Sized>(
+    c: &C,
+    k: usize,
+    t: f64,
+) -> Result<(f64, f64), TrailerError> {
     let (u1, u2) = c.control(k, t);
     if !(u1.is_finite() && u2.is_finite()) {
         return Err(TrailerError::NonFiniteControl { t, u1, u2 });
@@ -165,12 +198,19 @@ fn control_checked<C: ControlLaw + ?Sized>(c: &C, k: usize, t: f64) -> Result<(f
 
 fn check_controls<C: ControlLaw + ?Sized>(c: &C) -> Result<(), TrailerError> {
     if c.segments() == 0 {
-        return Err(TrailerError::InvalidControlTable { reason: "a control law needs at least one segment", index: 0 });
+        return Err(TrailerError::InvalidControlTable {
+            reason: "a control law needs at least one segment",
+            index: 0,
+        });
     }
     for k in 0..c.segments() {
         let (a, b) = c.segment(k);
         if !(a.is_finite() && b.is_finite() && b >= a) {
-            return Err(TrailerError::InvalidInput { name: "segment end", value: b, reason: "segments must be finite and ordered" });
+            return Err(TrailerError::InvalidInput {
+                name: "segment end",
+                value: b,
+                reason: "segments must be finite and ordered",
+            });
         }
     }
     Ok(())
@@ -209,7 +249,11 @@ impl TrailerRobot {
     /// # Errors
     /// Non-finite start pose or control values, a malformed control law, or
     /// an integration failure.
-    pub fn simulate<C: ControlLaw + ?Sized>(&self, start: TrailerPose, controls: &C) -> Result<Trajectory, TrailerError> {
+    pub fn simulate<C: ControlLaw + ?Sized>(
+        &self,
+        start: TrailerPose,
+        controls: &C,
+    ) -> Result<Trajectory, TrailerError> {
         self.simulate_with(start, controls, &SimOptions::default())
     }
 
@@ -260,7 +304,18 @@ impl TrailerRobot {
                 }
                 Ok(false)
             };
-            integrate(&mut f, a, b, &mut y, &mut h, &o, &mut work, Some(&mut dense), &mut stats, on_step)?;
+            integrate(
+                &mut f,
+                a,
+                b,
+                &mut y,
+                &mut h,
+                &o,
+                &mut work,
+                Some(&mut dense),
+                &mut stats,
+                on_step,
+            )?;
         }
         Ok(Trajectory {
             robot: *self,
@@ -352,7 +407,18 @@ impl TrailerRobot {
                 }
                 Ok(())
             };
-            integrate(&mut f, a, b, &mut y, &mut h, &o, &mut work, None, &mut stats, |_, _| Ok(false))?;
+            integrate(
+                &mut f,
+                a,
+                b,
+                &mut y,
+                &mut h,
+                &o,
+                &mut work,
+                None,
+                &mut stats,
+                |_, _| Ok(false),
+            )?;
         }
         let phi = Matrix4::from_column_slice(&y[4..20]);
         let s = DMatrix::from_column_slice(4, np, &y[20..]);

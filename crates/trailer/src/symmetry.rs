@@ -33,7 +33,11 @@ impl PlaneMotion {
     pub fn new(rotation: f64, dx: f64, dy: f64) -> Result<Self, TrailerError> {
         for (name, value) in [("rotation", rotation), ("dx", dx), ("dy", dy)] {
             if !value.is_finite() {
-                return Err(TrailerError::InvalidInput { name, value, reason: "must be finite" });
+                return Err(TrailerError::InvalidInput {
+                    name,
+                    value,
+                    reason: "must be finite",
+                });
             }
         }
         Ok(Self { rotation, dx, dy })
@@ -41,26 +45,43 @@ impl PlaneMotion {
 
     /// The identity.
     pub const fn identity() -> Self {
-        Self { rotation: 0.0, dx: 0.0, dy: 0.0 }
+        Self {
+            rotation: 0.0,
+            dx: 0.0,
+            dy: 0.0,
+        }
     }
 
     /// The motion taking `q` to `(0, 0, 0, φ)`.
     pub fn to_origin(q: &TrailerPose) -> Self {
         let (s, c) = q.theta.sin_cos();
         // R(−θ)(p − q) = R(−θ)p − R(−θ)q.
-        Self { rotation: -q.theta, dx: -(c * q.x + s * q.y), dy: -(-s * q.x + c * q.y) }
+        Self {
+            rotation: -q.theta,
+            dx: -(c * q.x + s * q.y),
+            dy: -(-s * q.x + c * q.y),
+        }
     }
 
     /// Apply to a pose.
     pub fn apply(&self, q: &TrailerPose) -> TrailerPose {
         let (s, c) = self.rotation.sin_cos();
-        TrailerPose::new(c * q.x - s * q.y + self.dx, s * q.x + c * q.y + self.dy, q.theta + self.rotation, q.phi)
+        TrailerPose::new(
+            c * q.x - s * q.y + self.dx,
+            s * q.x + c * q.y + self.dy,
+            q.theta + self.rotation,
+            q.phi,
+        )
     }
 
     /// The inverse motion.
     pub fn inverse(&self) -> Self {
         let (s, c) = self.rotation.sin_cos();
-        Self { rotation: -self.rotation, dx: -(c * self.dx + s * self.dy), dy: -(-s * self.dx + c * self.dy) }
+        Self {
+            rotation: -self.rotation,
+            dx: -(c * self.dx + s * self.dy),
+            dy: -(-s * self.dx + c * self.dy),
+        }
     }
 
     /// The composition `self ∘ other` (apply `other` first).

@@ -12,11 +12,21 @@ const EPS: [f64; 4] = [0.04, 0.02, 0.01, 0.005];
 /// A horizontal Engel control on [0, 1]: `(cos(a+bs), sin(a+bs))` (a C6
 /// geodesic) plus an optional non-geodesic wiggle.
 fn engel_control(a: f64, b: f64, wiggle: f64) -> impl Fn(f64) -> (f64, f64) + Copy {
-    move |s: f64| ((a + b * s).cos() + wiggle * s * s, (a + b * s).sin() - wiggle * s)
+    move |s: f64| {
+        (
+            (a + b * s).cos() + wiggle * s * s,
+            (a + b * s).sin() - wiggle * s,
+        )
+    }
 }
 
 /// Errors per coordinate for each ε, and the least-squares slopes.
-fn errors(robot: &TrailerRobot, q1: &TrailerPose, coords: Coords, u: impl Fn(f64) -> (f64, f64) + Copy) -> (Vec<[f64; 4]>, [f64; 4]) {
+fn errors(
+    robot: &TrailerRobot,
+    q1: &TrailerPose,
+    coords: Coords,
+    u: impl Fn(f64) -> (f64, f64) + Copy,
+) -> (Vec<[f64; 4]>, [f64; 4]) {
     let unit = ControlFn::new(0.0, 1.0, u).unwrap();
     let p = integrate_engel(&unit, &Vector4::zeros(), 1e-14).unwrap();
     let chart = EngelChart::new(robot, q1, coords).unwrap();
@@ -46,7 +56,12 @@ fn errors(robot: &TrailerRobot, q1: &TrailerPose, coords: Coords, u: impl Fn(f64
 }
 
 /// Test geometries of the digest's table: (l_r, l_t, φ₁).
-const CASES: [(f64, f64, f64); 4] = [(0.0, 2.0, 0.8), (1.0, 2.0, 0.0), (1.0, 2.0, 0.8), (2.0, 3.0, -1.2)];
+const CASES: [(f64, f64, f64); 4] = [
+    (0.0, 2.0, 0.8),
+    (1.0, 2.0, 0.0),
+    (1.0, 2.0, 0.8),
+    (2.0, 3.0, -1.2),
+];
 
 /// An error this small is round-off, not a rate.
 const ROUND_OFF: f64 = 1e-14;
@@ -58,11 +73,19 @@ fn privileged_chart_is_a_nilpotent_approximation() {
         let q1 = TrailerPose::new(0.7, -0.3, 0.4, phi1);
         for u in [engel_control(0.3, 2.0, 0.0), engel_control(-1.1, -3.0, 0.7)] {
             let (errs, slopes) = errors(&robot, &q1, Coords::Privileged, u);
-            eprintln!("privileged lr={lr} lt={lt} phi1={phi1}: slopes {slopes:.2?} errors at eps=0.005 {:?}", errs[3].map(|e| format!("{e:.1e}")));
+            eprintln!(
+                "privileged lr={lr} lt={lt} phi1={phi1}: slopes {slopes:.2?} errors at eps=0.005 {:?}",
+                errs[3].map(|e| format!("{e:.1e}"))
+            );
             for i in 0..4 {
                 let w = [1.0, 1.0, 2.0, 3.0][i];
                 let tiny = errs.iter().all(|e| e[i] < ROUND_OFF);
-                assert!(tiny || slopes[i] >= w + 1.0 - 0.1, "coordinate {i}: slope {} < {}", slopes[i], w + 1.0);
+                assert!(
+                    tiny || slopes[i] >= w + 1.0 - 0.1,
+                    "coordinate {i}: slope {} < {}",
+                    slopes[i],
+                    w + 1.0
+                );
             }
         }
     }
@@ -74,7 +97,10 @@ fn paper_chart_fails_the_order_test() {
         let robot = TrailerRobot::new(lr, lt).unwrap();
         let q1 = TrailerPose::new(0.7, -0.3, 0.4, phi1);
         let (errs, slopes) = errors(&robot, &q1, Coords::Paper, engel_control(0.3, 2.0, 0.0));
-        eprintln!("paper lr={lr} lt={lt} phi1={phi1}: slopes {slopes:.2?} errors at eps=0.005 {:?}", errs[3].map(|e| format!("{e:.1e}")));
+        eprintln!(
+            "paper lr={lr} lt={lt} phi1={phi1}: slopes {slopes:.2?} errors at eps=0.005 {:?}",
+            errs[3].map(|e| format!("{e:.1e}"))
+        );
         // x̃, ỹ are fine; z is off at order ε² (slope 2 instead of 3), v at
         // order ε² or ε³ (slope 2, or 3 when φ₁ = 0, instead of 4).
         assert!(slopes[2] < 2.5, "z slope {}", slopes[2]);

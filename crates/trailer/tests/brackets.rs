@@ -16,7 +16,8 @@ fn jac(f: Field, q: &TrailerPose) -> Matrix4<f64> {
         let mut b = q.to_vector();
         a[k] += FD_STEP;
         b[k] -= FD_STEP;
-        let d = (f(&TrailerPose::from_vector(&a)) - f(&TrailerPose::from_vector(&b))) / (2.0 * FD_STEP);
+        let d =
+            (f(&TrailerPose::from_vector(&a)) - f(&TrailerPose::from_vector(&b))) / (2.0 * FD_STEP);
         j.set_column(k, &d);
     }
     j

@@ -30,7 +30,9 @@ fn hitch_and_axle_positions() {
 fn trailer_axle_does_not_slip() {
     let r = TrailerRobot::new(1.2, 2.0).unwrap();
     let u = ControlFn::new(0.0, 5.0, |t| (1.0 - 0.4 * t, 0.7 * (1.1 * t).sin())).unwrap();
-    let traj = r.simulate(TrailerPose::new(0.0, 0.0, 0.0, 0.4), &u).unwrap();
+    let traj = r
+        .simulate(TrailerPose::new(0.0, 0.0, 0.0, 0.4), &u)
+        .unwrap();
     let h = 1e-5;
     let mut worst: f64 = 0.0;
     for i in 1..50 {
@@ -49,8 +51,15 @@ fn trailer_axle_does_not_slip() {
 fn svg_is_well_formed() {
     let r = TrailerRobot::new(1.0, 4.0).unwrap();
     let u = ControlFn::new(0.0, 6.0, |t| (-1.0, 0.4 * (t - 3.0))).unwrap();
-    let traj = r.simulate(TrailerPose::new(0.0, 0.0, 0.0, 1.047), &u).unwrap();
-    let opts = SvgOptions { goal: Some(TrailerPose::new(-1.0, 1.0, 1.571, 0.0)), title: Some("test <a&b>".into()), poses: 5, ..SvgOptions::default() };
+    let traj = r
+        .simulate(TrailerPose::new(0.0, 0.0, 0.0, 1.047), &u)
+        .unwrap();
+    let opts = SvgOptions {
+        goal: Some(TrailerPose::new(-1.0, 1.0, 1.571, 0.0)),
+        title: Some("test <a&b>".into()),
+        poses: 5,
+        ..SvgOptions::default()
+    };
     let s = trajectory_svg(&traj, &opts);
     assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
     // 5 poses + goal, each a robot, a trailer and a heading mark.

@@ -1,35 +1,77 @@
 //! Bad input gives typed errors that name the value; nothing panics.
 
-use hitch_trailer::coords::{Coords, EngelChart, PrivilegedFrame, engel_end_point, paper_coordinates_inverse};
-use hitch_trailer::{ControlFn, ControlTable, Interpolation, SimOptions, TrailerError, TrailerPose, TrailerRobot};
+use hitch_trailer::coords::{
+    Coords, EngelChart, PrivilegedFrame, engel_end_point, paper_coordinates_inverse,
+};
+use hitch_trailer::{
+    ControlFn, ControlTable, Interpolation, SimOptions, TrailerError, TrailerPose, TrailerRobot,
+};
 use nalgebra::Vector4;
 use proptest::prelude::*;
 
 #[test]
 fn errors_name_the_value() {
     let e = TrailerRobot::new(1.0, -2.0).unwrap_err();
-    assert_eq!(e, TrailerError::InvalidLength { name: "l_t", value: -2.0 });
+    assert_eq!(
+        e,
+        TrailerError::InvalidLength {
+            name: "l_t",
+            value: -2.0
+        }
+    );
     assert!(e.to_string().contains("l_t = -2"));
     let r = TrailerRobot::new(1.0, 2.0).unwrap();
     let u = ControlFn::new(0.0, 1.0, |_| (1.0, 0.0)).unwrap();
-    let e = r.simulate(TrailerPose::new(0.0, f64::NAN, 0.0, 0.0), &u).unwrap_err();
+    let e = r
+        .simulate(TrailerPose::new(0.0, f64::NAN, 0.0, 0.0), &u)
+        .unwrap_err();
     assert!(matches!(e, TrailerError::NonFinitePose { name: "y", .. }));
-    let bad = ControlFn::new(0.0, 1.0, |t| if t > 0.5 { (f64::INFINITY, 0.0) } else { (1.0, 0.0) }).unwrap();
-    assert!(matches!(r.simulate(TrailerPose::new(0.0, 0.0, 0.0, 0.0), &bad), Err(TrailerError::NonFiniteControl { .. })));
-    let opts = SimOptions { rtol: -1.0, ..SimOptions::default() };
-    assert!(matches!(r.simulate_with(TrailerPose::new(0.0, 0.0, 0.0, 0.0), &u, &opts), Err(TrailerError::InvalidInput { name: "rtol", .. })));
+    let bad = ControlFn::new(0.0, 1.0, |t| {
+        if t > 0.5 {
+            (f64::INFINITY, 0.0)
+        } else {
+            (1.0, 0.0)
+        }
+    })
+    .unwrap();
     assert!(matches!(
-        ControlTable::new(vec![0.0, 1.0, 1.0], vec![0.0; 3], vec![0.0; 3], Interpolation::Linear),
+        r.simulate(TrailerPose::new(0.0, 0.0, 0.0, 0.0), &bad),
+        Err(TrailerError::NonFiniteControl { .. })
+    ));
+    let opts = SimOptions {
+        rtol: -1.0,
+        ..SimOptions::default()
+    };
+    assert!(matches!(
+        r.simulate_with(TrailerPose::new(0.0, 0.0, 0.0, 0.0), &u, &opts),
+        Err(TrailerError::InvalidInput { name: "rtol", .. })
+    ));
+    assert!(matches!(
+        ControlTable::new(
+            vec![0.0, 1.0, 1.0],
+            vec![0.0; 3],
+            vec![0.0; 3],
+            Interpolation::Linear
+        ),
         Err(TrailerError::InvalidControlTable { index: 2, .. })
     ));
     // The singular frame l_t + l_r cos φ = 0 (needs l_r ≥ l_t).
     let s = TrailerRobot::new(2.0, 1.0).unwrap();
     let q1 = TrailerPose::new(0.0, 0.0, 0.0, (-0.5f64).acos());
     for coords in [Coords::Paper, Coords::Privileged] {
-        assert!(matches!(EngelChart::new(&s, &q1, coords), Err(TrailerError::SingularFrame { .. })));
-        assert!(matches!(engel_end_point(&s, &q1, &q1, coords), Err(TrailerError::SingularFrame { .. })));
+        assert!(matches!(
+            EngelChart::new(&s, &q1, coords),
+            Err(TrailerError::SingularFrame { .. })
+        ));
+        assert!(matches!(
+            engel_end_point(&s, &q1, &q1, coords),
+            Err(TrailerError::SingularFrame { .. })
+        ));
     }
-    assert!(matches!(PrivilegedFrame::new(&s, &q1), Err(TrailerError::SingularFrame { .. })));
+    assert!(matches!(
+        PrivilegedFrame::new(&s, &q1),
+        Err(TrailerError::SingularFrame { .. })
+    ));
     assert!(paper_coordinates_inverse(&r, &Vector4::new(0.0, f64::NAN, 0.0, 0.0), &q1).is_err());
 }
 

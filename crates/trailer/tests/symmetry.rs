@@ -7,7 +7,10 @@ use hitch_trailer::{ControlFn, TrailerPose, TrailerRobot};
 use proptest::prelude::*;
 
 fn law(a: f64, b: f64, c: f64) -> ControlFn<impl Fn(f64) -> (f64, f64) + Copy> {
-    ControlFn::new(0.0, 3.0, move |t: f64| (a + b * (1.7 * t).cos(), c * (0.9 * t).sin() + 0.3 * b)).unwrap()
+    ControlFn::new(0.0, 3.0, move |t: f64| {
+        (a + b * (1.7 * t).cos(), c * (0.9 * t).sin() + 0.3 * b)
+    })
+    .unwrap()
 }
 
 // Ranges: l_r ∈ [0, 2], l_t ∈ [0.5, 3], poses |x|,|y| ≤ 3, angles in [−π, π],
@@ -58,5 +61,29 @@ proptest! {
         let l = weighted_length(&u, 1.0).unwrap();
         let lm = weighted_length(&um, d.alpha()).unwrap();
         prop_assert!((lm - mu * l).abs() < 1e-12 * (1.0 + mu * l), "{lm} vs {}", mu * l);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// Both Engel charts are invariant under plane motions of the query, so
+    /// reducing a query to a start at the origin does not change q̃₁.
+    #[test]
+    fn engel_end_point_is_plane_motion_invariant(lr in 0.0..2.0f64, lt in 0.5..3.0f64, x in -1.0..1.0f64, y in -1.0..1.0f64,
+                                                 th in -1.0..1.0f64, ph0 in -1.0..1.0f64, ph1 in -1.0..1.0f64,
+                                                 psi in -3.1..3.1f64, dx in -5.0..5.0f64, dy in -5.0..5.0f64) {
+        use hitch_trailer::coords::{Coords, engel_end_point};
+        let r = TrailerRobot::new(lr, lt).unwrap();
+        let q0 = TrailerPose::new(x, y, th, ph0);
+        let q1 = TrailerPose::new(0.2, -0.3, 0.1, ph1);
+        let g = PlaneMotion::new(psi, dx, dy).unwrap();
+        for coords in [Coords::Paper, Coords::Privileged] {
+            let a = engel_end_point(&r, &q0, &q1, coords).unwrap();
+            let b = engel_end_point(&r, &g.apply(&q0), &g.apply(&q1), coords).unwrap();
+            prop_assert!((a - b).amax() < 1e-11 * (1.0 + a.amax()), "{coords:?}: {a} vs {b}");
+            let (h, q1r) = reduce_query(&q0, &q1);
+            let c = engel_end_point(&r, &h.apply(&q0), &q1r, coords).unwrap();
+            prop_assert!((a - c).amax() < 1e-11 * (1.0 + a.amax()));
+        }
     }
 }

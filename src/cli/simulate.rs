@@ -1,0 +1,197 @@
+//! `hitch simulate`: integrate a control table for the robot with a
+//! trailer and print (or draw) the result.
+
+use std::io::Read;
+use std::path::PathBuf;
+
+use anyhow::{Context, bail};
+use hitch_trailer::svg::{SvgOptions, trajectory_svg};
+use hitch_trailer::{ControlTable, Interpolation, SimOptions, TrailerPose, TrailerRobot};
+
+use crate::cli::common::{parse_number, parse_tuple};
+
+/// How the table is read between its rows.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum Interp {
+    /// Linear interpolation between rows.
+    Linear,
+    /// Piecewise constant: row i holds on [t_i, t_{i+1}).
+    Constant,
+}
+
+/// Arguments of `hitch simulate`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Control table: JSON `{"t":[...],"u1":[...],"u2":[...]}` (optional
+    /// `"interpolation": "linear"|"constant"`) or CSV rows `t,u1,u2` (a
+    /// header line and `#` comments are skipped); `-` reads stdin.
+    pub controls: String,
+    /// Distance from the robot's reference point back to the hitch (l_r ≥ 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub lr: f64,
+    /// Distance from the hitch back to the trailer axle (l_t > 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub lt: f64,
+    /// Start pose `x,y,θ,φ` (angles in radians; `pi/2` accepted).
+    #[arg(long, default_value = "0,0,0,0", allow_hyphen_values = true)]
+    pub from: String,
+    /// Joint limit |φ| ≤ P: report the first violation time.
+    #[arg(long, allow_hyphen_values = true)]
+    pub phi_max: Option<String>,
+    /// Interpolation of the table (overrides the JSON field).
+    #[arg(long, value_enum)]
+    pub interp: Option<Interp>,
+    /// Relative and absolute tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-12)]
+    pub tol: f64,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Write an SVG drawing of the trajectory to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Goal pose `x,y,θ,φ`, drawn in grey in the SVG.
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: Option<String>,
+    /// Number of poses drawn along the path in the SVG.
+    #[arg(long, default_value_t = 6)]
+    pub poses: usize,
+}
+
+#[derive(serde::Deserialize)]
+struct JsonTable {
+    t: Vec<f64>,
+    u1: Vec<f64>,
+    u2: Vec<f64>,
+    #[serde(default)]
+    interpolation: Option<Interpolation>,
+}
+
+fn parse_csv(text: &str) -> anyhow::Result<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let (mut t, mut u1, mut u2) = (Vec::new(), Vec::new(), Vec::new());
+    for (no, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let cols: Vec<&str> = line
+            .split(|c: char| c == ',' || c == ';' || c.is_whitespace())
+            .filter(|s| !s.is_empty())
+            .collect();
+        if cols.len() != 3 {
+            bail!(
+                "line {}: expected 3 columns t,u1,u2, got {}",
+                no + 1,
+                cols.len()
+            );
+        }
+        let nums: Result<Vec<f64>, _> = cols.iter().map(|c| c.parse::<f64>()).collect();
+        match nums {
+            Ok(v) => {
+                t.push(v[0]);
+                u1.push(v[1]);
+                u2.push(v[2]);
+            }
+            // A header line is allowed before the first row.
+            Err(_) if t.is_empty() => continue,
+            Err(e) => bail!("line {}: {e}", no + 1),
+        }
+    }
+    Ok((t, u1, u2))
+}
+
+fn read_table(src: &str, interp: Option<Interp>) -> anyhow::Result<ControlTable> {
+    let text = if src == "-" {
+        let mut s = String::new();
+        std::io::stdin()
+            .read_to_string(&mut s)
+            .context("reading the control table from stdin")?;
+        s
+    } else {
+        std::fs::read_to_string(src)
+            .with_context(|| format!("reading the control table {src:?}"))?
+    };
+    let (t, u1, u2, file_interp) = if text.trim_start().starts_with('{') {
+        let j: JsonTable = serde_json::from_str(&text).context("parsing the JSON control table")?;
+        (j.t, j.u1, j.u2, j.interpolation)
+    } else {
+        let (t, u1, u2) = parse_csv(&text).context("parsing the CSV control table")?;
+        (t, u1, u2, None)
+    };
+    let interpolation = match interp {
+        Some(Interp::Linear) => Interpolation::Linear,
+        Some(Interp::Constant) => Interpolation::Constant,
+        None => file_interp.unwrap_or_default(),
+    };
+    Ok(ControlTable::new(t, u1, u2, interpolation)?)
+}
+
+fn pose(s: &str) -> anyhow::Result<TrailerPose> {
+    let [x, y, th, ph] = parse_tuple::<4>(s)?;
+    Ok(TrailerPose::new(x, y, th, ph))
+}
+
+/// Run the simulation and report.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let robot = TrailerRobot::new(args.lr, args.lt)?;
+    let start = pose(&args.from).context("--from")?;
+    let table = read_table(&args.controls, args.interp)?;
+    let mut opts = SimOptions::default().with_tolerance(args.tol);
+    if let Some(p) = &args.phi_max {
+        opts = opts.with_phi_max(parse_number(p).context("--phi-max")?);
+    }
+    let goal = args
+        .goal
+        .as_deref()
+        .map(pose)
+        .transpose()
+        .context("--goal")?;
+    let traj = robot.simulate_with(start, &table, &opts)?;
+    let end = traj.end();
+    let (t0, t1) = traj.span();
+    if let Some(path) = &args.svg {
+        let title = format!(
+            "l_r = {}, l_t = {}, t in [{t0}, {t1}]{}",
+            args.lr,
+            args.lt,
+            if goal.is_some() { "; goal in grey" } else { "" }
+        );
+        let svg = trajectory_svg(
+            &traj,
+            &SvgOptions {
+                goal,
+                poses: args.poses,
+                title: Some(title),
+                ..SvgOptions::default()
+            },
+        );
+        std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))?;
+    }
+    if args.json {
+        let out = serde_json::json!({
+            "final": end,
+            "t0": t0,
+            "t1": t1,
+            "phi_violation": traj.phi_violation(),
+            "goal_distance": goal.map(|g| end.distance(&g)),
+            "stats": traj.stats(),
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!("final pose at t = {t1}: {end:.12}");
+        match (opts.phi_max, traj.phi_violation()) {
+            (Some(p), Some(t)) => println!("joint limit |phi| <= {p}: first violated at t = {t}"),
+            (Some(p), None) => println!("joint limit |phi| <= {p}: respected"),
+            _ => {}
+        }
+        if let Some(g) = goal {
+            println!("distance to goal: {:.3e}", end.distance(&g));
+        }
+        let s = traj.stats();
+        println!(
+            "integrator: {} steps, {} rejected, {} evaluations (tol {:e})",
+            s.steps, s.rejected, s.evals, args.tol
+        );
+    }
+    Ok(())
+}

@@ -53,6 +53,10 @@ pub struct Args {
     /// Goal pose `x,y,θ,φ`, drawn in grey in the SVG.
     #[arg(long, allow_hyphen_values = true)]
     pub goal: Option<String>,
+    /// Also print N equally spaced samples `t,x,y,θ,φ` of the path (dense
+    /// output).
+    #[arg(long, value_name = "N")]
+    pub samples: Option<usize>,
     /// Number of poses drawn along the path in the SVG.
     #[arg(long, default_value_t = 6)]
     pub poses: usize,
@@ -175,6 +179,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "phi_violation": traj.phi_violation(),
             "goal_distance": goal.map(|g| end.distance(&g)),
             "stats": traj.stats(),
+            "samples": args.samples.map(|n| traj.sample(n).into_iter().map(|(t, q)| serde_json::json!({"t": t, "pose": q})).collect::<Vec<_>>()),
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
@@ -187,6 +192,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         if let Some(g) = goal {
             println!("distance to goal: {:.3e}", end.distance(&g));
         }
+        if let Some(n) = args.samples {
+            println!("t,x,y,theta,phi");
+            for (t, q) in traj.sample(n) {
+                println!("{t},{},{},{},{}", q.x, q.y, q.theta, q.phi);
+            }
+        }
         let s = traj.stats();
         println!(
             "integrator: {} steps, {} rejected, {} evaluations (tol {:e})",
@@ -194,4 +205,66 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_with_header_and_comments() {
+        let (t, u1, u2) = parse_csv("# comment\nt,u1,u2\n0,1,0\n1 2 3\n\n2;-1;0.5\n").unwrap();
+        assert_eq!(t, vec![0.0, 1.0, 2.0]);
+        assert_eq!(u1, vec![1.0, 2.0, -1.0]);
+        assert_eq!(u2, vec![0.0, 3.0, 0.5]);
+        assert!(parse_csv("0,1\n").is_err());
+        assert!(parse_csv("0,1,2\nx,y,z\n").is_err());
+    }
+
+    #[test]
+    fn json_table_end_to_end() {
+        let dir = std::env::temp_dir().join(format!("hitch-simulate-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let table = dir.join("u.json");
+        std::fs::write(
+            &table,
+            r#"{"t":[0,1,2],"u1":[1,1,1],"u2":[0,0,0],"interpolation":"constant"}"#,
+        )
+        .unwrap();
+        let t = read_table(table.to_str().unwrap(), None).unwrap();
+        assert_eq!(t.interpolation(), Interpolation::Constant);
+        let svg = dir.join("t.svg");
+        let args = Args {
+            controls: table.to_string_lossy().into_owned(),
+            lr: 1.0,
+            lt: 2.0,
+            from: "0,0,0,pi/4".into(),
+            phi_max: Some("pi/2".into()),
+            interp: Some(Interp::Linear),
+            tol: 1e-12,
+            json: true,
+            svg: Some(svg.clone()),
+            goal: Some("2,0,0,0".into()),
+            samples: Some(5),
+            poses: 4,
+        };
+        run(args).unwrap();
+        assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+        let bad = Args {
+            controls: table.to_string_lossy().into_owned(),
+            lr: 1.0,
+            lt: 0.0,
+            from: "0,0,0,0".into(),
+            phi_max: None,
+            interp: None,
+            tol: 1e-12,
+            json: false,
+            svg: None,
+            goal: None,
+            samples: None,
+            poses: 4,
+        };
+        assert!(run(bad).unwrap_err().to_string().contains("l_t = 0"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -107,6 +107,18 @@
 //!   [`coords::PrivilegedFrame`] (digest §11 recipe F), both with exact
 //!   inverses.
 //!
+//! ## Drawing
+//!
+//! [`svg::trajectory_svg`] draws a trajectory like the paper's figures
+//! (robot blue, trailer orange, goal grey). From the command line:
+//!
+//! ```text
+//! hitch simulate crates/trailer/examples/reverse.csv --lr 1 --lt 4 --from 0,0,0,pi/3 \
+//!     --interp constant --phi-max 1.3 --goal -2.2,-2.6,0.9,-0.2 --svg reverse.svg
+//! ```
+//!
+//! produces `crates/trailer/examples/reverse.svg`.
+//!
 //! ## Accuracy (measured by `cargo test -p hitch-trailer --release -- --nocapture`)
 //!
 //! | check | worst error |

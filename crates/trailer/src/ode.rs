@@ -223,18 +223,17 @@ where
                 reason: "step budget exhausted",
             });
         }
-        if hh <= 1e-15 * t.abs().max(1.0) {
+        let last = t + hh >= t1 - 1e-14 * span.max(t1.abs());
+        let hprop = hh;
+        if last {
+            hh = t1 - t;
+        } else if hh <= 1e-15 * t.abs().max(1.0) {
             return Err(TrailerError::IntegrationFailed {
                 t,
                 h: hh,
                 steps: stats.accepted,
                 reason: "step size underflow",
             });
-        }
-        let last = t + hh >= t1 - 1e-14 * span.max(t1.abs());
-        let hprop = hh;
-        if last {
-            hh = t1 - t;
         }
         let [k1, k2, k3, k4, k5, k6, k7] = &mut w.k;
         let yt = &mut w.ytmp;
@@ -376,6 +375,49 @@ mod tests {
         )
         .unwrap();
         (y, d, st)
+    }
+
+    #[test]
+    fn tiny_and_huge_segments() {
+        let mut f = |_t: f64, y: &[f64], dy: &mut [f64]| {
+            dy[0] = y[0];
+            Ok(())
+        };
+        let o = OdeOptions {
+            rtol: 1e-12,
+            atol: 1e-12,
+            max_steps: 100,
+        };
+        let mut w = Work::new(1);
+        let mut st = OdeStats::default();
+        let (mut y, mut h) = ([1.0], 0.0);
+        integrate(
+            &mut f,
+            0.0,
+            1e-300,
+            &mut y,
+            &mut h,
+            &o,
+            &mut w,
+            None,
+            &mut st,
+            |_, _| Ok(false),
+        )
+        .unwrap();
+        assert!((y[0] - 1.0).abs() < 1e-15);
+        let r = integrate(
+            &mut f,
+            0.0,
+            1e6,
+            &mut y,
+            &mut h,
+            &o,
+            &mut w,
+            None,
+            &mut st,
+            |_, _| Ok(false),
+        );
+        assert!(matches!(r, Err(TrailerError::IntegrationFailed { .. })));
     }
 
     #[test]

@@ -51,7 +51,13 @@ fn pose(s: &str) -> anyhow::Result<Pose> {
     Ok(Pose::new(x, y, t))
 }
 
-fn report(title: &str, args: &Args, goal: Option<Pose>, best: &Path, all: &[Path]) -> anyhow::Result<()> {
+fn report(
+    title: &str,
+    args: &Args,
+    goal: Option<Pose>,
+    best: &Path,
+    all: &[Path],
+) -> anyhow::Result<()> {
     if let Some(file) = &args.svg {
         let text = svg::path_svg(best, goal, title);
         std::fs::write(file, text).with_context(|| format!("writing {}", file.display()))?;
@@ -82,11 +88,19 @@ fn print_path(p: &Path, goal: Option<Pose>) {
     println!("word      {}", p.word());
     println!("length    {:.12}", p.length());
     if p.model() == Model::ReedsShepp {
-        println!("cusps     {}   (reverse length {:.9})", p.cusps(), p.reverse_length());
+        println!(
+            "cusps     {}   (reverse length {:.9})",
+            p.cusps(),
+            p.reverse_length()
+        );
     }
     println!("segments");
     for (i, s) in p.segments().iter().enumerate() {
-        let gear = if s.gear == Gear::Forward { "forward" } else { "reverse" };
+        let gear = if s.gear == Gear::Forward {
+            "forward"
+        } else {
+            "reverse"
+        };
         println!(
             "  {}  {}  {:<8} length {:>14.9}  turn {:>+9.4}°",
             i + 1,
@@ -109,9 +123,17 @@ fn print_path(p: &Path, goal: Option<Pose>) {
 
 /// `hitch dubins`.
 pub fn run_dubins(args: Args) -> anyhow::Result<()> {
-    let (s, g, r) = (pose(&args.from)?, pose(&args.to)?, parse_number(&args.radius)?);
+    let (s, g, r) = (
+        pose(&args.from)?,
+        pose(&args.to)?,
+        parse_number(&args.radius)?,
+    );
     let best = dubins::shortest(s, g, r)?;
-    let all = if args.all { dubins::candidates(s, g, r)?.to_vec() } else { Vec::new() };
+    let all = if args.all {
+        dubins::candidates(s, g, r)?.to_vec()
+    } else {
+        Vec::new()
+    };
     let title = format!("Dubins  {s:.4} → {g:.4}  R = {r}");
     report(&title, &args, Some(g), &best, &all)
 }
@@ -124,11 +146,18 @@ pub fn run_markov(args: Args) -> anyhow::Result<()> {
         Ok([x, y]) => (x, y),
         Err(_) => match parse_tuple::<3>(&args.to) {
             Ok([x, y, _]) => (x, y),
-            Err(_) => bail!("--to must be x,y (or x,y,θ with θ ignored), got {:?}", args.to),
+            Err(_) => bail!(
+                "--to must be x,y (or x,y,θ with θ ignored), got {:?}",
+                args.to
+            ),
         },
     };
     let best = dubins::shortest_to_point(s, x, y, r)?;
-    let all = if args.all { hitch_car::markov::candidates(s, x, y, r)?.to_vec() } else { Vec::new() };
+    let all = if args.all {
+        hitch_car::markov::candidates(s, x, y, r)?.to_vec()
+    } else {
+        Vec::new()
+    };
     let title = format!("Markov (free final heading)  {s:.4} → ({x:.4}, {y:.4})  R = {r}");
     report(&title, &args, None, &best, &all)
 }
@@ -137,12 +166,22 @@ pub fn run_markov(args: Args) -> anyhow::Result<()> {
 pub fn run_reeds_shepp(args: RsArgs) -> anyhow::Result<()> {
     let a = &args.common;
     let (s, g, r) = (pose(&a.from)?, pose(&a.to)?, parse_number(&a.radius)?);
-    let cost = Cost { reverse_factor: parse_number(&args.reverse_factor)?, gear_change: parse_number(&args.gear_change)? };
+    let cost = Cost {
+        reverse_factor: parse_number(&args.reverse_factor)?,
+        gear_change: parse_number(&args.gear_change)?,
+    };
     let best = reeds_shepp::shortest_with_cost(s, g, r, cost)?;
-    let all = if a.all { reeds_shepp::candidates(s, g, r)?.to_vec() } else { Vec::new() };
+    let all = if a.all {
+        reeds_shepp::candidates(s, g, r)?.to_vec()
+    } else {
+        Vec::new()
+    };
     let mut title = format!("Reeds–Shepp  {s:.4} → {g:.4}  R = {r}");
     if cost != Cost::default() {
-        title.push_str(&format!("  cost: reverse ×{}, +{} per cusp", cost.reverse_factor, cost.gear_change));
+        title.push_str(&format!(
+            "  cost: reverse ×{}, +{} per cusp",
+            cost.reverse_factor, cost.gear_change
+        ));
     }
     report(&title, a, Some(g), &best, &all)
 }

@@ -31,7 +31,7 @@ use crate::error::Error;
 use crate::path::{Candidates, Model, Path, Steer};
 use crate::pose::{Pose, normalize_query};
 use crate::prec::FEAS_TOL;
-use crate::raw::{Raw, RawList, polar, sqrt_diff_sq};
+use crate::raw::{Raw, RawList, fast_hypot, polar, sqrt_diff_sq};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 pub use crate::markov::shortest as shortest_to_point;
@@ -45,8 +45,7 @@ pub const WORDS: [&str; 6] = ["LSL", "RSR", "LSR", "RSL", "LRL", "RLR"];
 /// single-arc reading too.
 const SAME_CIRCLE: f64 = 1e-6;
 
-fn lsl(x: f64, y: f64, phi: f64, out: &mut RawList<12>, mirror: bool) {
-    let (sp, cp) = phi.sin_cos();
+fn lsl(x: f64, y: f64, phi: f64, sp: f64, cp: f64, out: &mut RawList<12>, mirror: bool) {
     let (u, t) = polar(x - sp, y - 1.0 + cp);
     let t = wrap_2pi(t);
     let v = wrap_2pi(phi - t);
@@ -56,32 +55,32 @@ fn lsl(x: f64, y: f64, phi: f64, out: &mut RawList<12>, mirror: bool) {
     }
 }
 
-fn lsr(x: f64, y: f64, phi: f64, out: &mut RawList<12>, mirror: bool) {
-    let (sp, cp) = phi.sin_cos();
-    let (u1, t1) = polar(x + sp, y - 1.0 - cp);
+fn lsr(x: f64, y: f64, phi: f64, sp: f64, cp: f64, out: &mut RawList<12>, mirror: bool) {
+    let (cx, cy) = (x + sp, y - 1.0 - cp);
+    let u1 = fast_hypot(cx, cy);
     let Some(u) = sqrt_diff_sq(u1, 2.0) else {
         return;
     };
-    let t = wrap_2pi(t1 + 2.0f64.atan2(u));
+    // t = ∠(cx, cy) + atan2(2, u), as one atan2 of the product (cx + i cy)(u + 2i).
+    let t = wrap_2pi((cy * u + 2.0 * cx).atan2(cx * u - 2.0 * cy));
     let v = wrap_2pi(t - phi);
     push(out, Raw::new(&[L, S, R], &[t, u, v]), mirror);
 }
 
-fn lrl(x: f64, y: f64, phi: f64, out: &mut RawList<12>, mirror: bool) {
-    let (sp, cp) = phi.sin_cos();
+fn lrl(x: f64, y: f64, phi: f64, sp: f64, cp: f64, out: &mut RawList<12>, mirror: bool) {
     // Centres: c1 = (0, 1), c3 = (x − sin φ, y + cos φ).
-    let (c3x, c3y) = (x - sp, y + cp);
-    let (d, psi) = polar(c3x, c3y - 1.0);
+    let (d, psi) = polar(x - sp, y + cp - 1.0);
     if d > 4.0 * (1.0 + FEAS_TOL) {
         return;
     }
+    // The middle centre c2 = c1 + 2 e(ψ ± γ), cos γ = d/4. The triangle
+    // c1 c2 c3 is isosceles, so c3 − c2 = 2 e(ψ ∓ γ): the middle arc runs
+    // clockwise from the direction ψ ± γ + π to ψ ∓ γ, a length π ± 2γ.
     let g = (d / 4.0).min(1.0).acos();
-    for beta in [psi + g, psi - g] {
-        let (sb, cb) = beta.sin_cos();
-        let (c2x, c2y) = (2.0 * cb, 1.0 + 2.0 * sb);
+    for s in [1.0, -1.0] {
+        let beta = psi + s * g;
         let t = wrap_2pi(beta + FRAC_PI_2);
-        let exit = (c3y - c2y).atan2(c3x - c2x);
-        let u = wrap_2pi(beta + PI - exit);
+        let u = wrap_2pi(PI + 2.0 * s * g);
         let v = wrap_2pi(phi - t + u);
         push(out, Raw::new(&[L, R, L], &[t, u, v]), mirror);
     }
@@ -95,13 +94,15 @@ fn push(out: &mut RawList<12>, r: Raw, mirror: bool) {
 /// All raw candidates for the normalized goal `g`.
 fn raw_candidates(g: Pose) -> RawList<12> {
     let mut out = RawList::new();
-    let m = g.reflected();
-    lsl(g.x, g.y, g.theta, &mut out, false);
-    lsl(m.x, m.y, m.theta, &mut out, true);
-    lsr(g.x, g.y, g.theta, &mut out, false);
-    lsr(m.x, m.y, m.theta, &mut out, true);
-    lrl(g.x, g.y, g.theta, &mut out, false);
-    lrl(m.x, m.y, m.theta, &mut out, true);
+    let (sp, cp) = g.theta.sin_cos();
+    // The mirrored query (x, −y, −φ) has sin(−φ) = −sin φ.
+    let (x, y, phi) = (g.x, g.y, g.theta);
+    lsl(x, y, phi, sp, cp, &mut out, false);
+    lsl(x, -y, -phi, -sp, cp, &mut out, true);
+    lsr(x, y, phi, sp, cp, &mut out, false);
+    lsr(x, -y, -phi, -sp, cp, &mut out, true);
+    lrl(x, y, phi, sp, cp, &mut out, false);
+    lrl(x, -y, -phi, -sp, cp, &mut out, true);
     out
 }
 

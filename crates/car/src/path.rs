@@ -555,14 +555,33 @@ pub(crate) fn end_normalized(steer: &[Steer], lens: &[f64]) -> Pose {
 
 /// `true` if the signed lengths drive the origin to `goal` (units of R)
 /// within [`END_TOL`] `· (1 + L)`.
+///
+/// Integrates by angle addition (one `sin_cos` per arc): its absolute error,
+/// a few ulps times the number of segments, is all a check at `1e-10`
+/// needs. [`Path::end_pose`] uses the chord form, accurate also relatively.
 #[inline]
 pub(crate) fn verify(steer: &[Steer], lens: &[f64], goal: Pose) -> bool {
-    let e = end_normalized(steer, lens);
-    let l: f64 = lens.iter().map(|x| x.abs()).sum();
-    let tol = END_TOL * (1.0 + l);
-    (e.x - goal.x).abs() <= tol
-        && (e.y - goal.y).abs() <= tol
-        && wrap_pi(e.theta - goal.theta).abs() <= tol
+    let (mut x, mut y, mut th) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut s, mut c) = (0.0f64, 1.0f64);
+    let mut l_total = 0.0;
+    for (st, &l) in steer.iter().zip(lens) {
+        l_total += l.abs();
+        let k = st.sign();
+        if k == 0.0 {
+            x += l * c;
+            y += l * s;
+        } else {
+            let (sd, cd) = (k * l).sin_cos();
+            let (s1, c1) = (s * cd + c * sd, c * cd - s * sd);
+            x += k * (s1 - s);
+            y += k * (c - c1);
+            s = s1;
+            c = c1;
+            th += k * l;
+        }
+    }
+    let tol = END_TOL * (1.0 + l_total);
+    (x - goal.x).abs() <= tol && (y - goal.y).abs() <= tol && wrap_pi(th - goal.theta).abs() <= tol
 }
 
 #[cfg(test)]

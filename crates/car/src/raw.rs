@@ -181,7 +181,19 @@ pub(crate) fn nonpos(a: f64) -> Option<f64> {
 /// Polar coordinates `(r, φ)` of `(x, y)`.
 #[inline]
 pub(crate) fn polar(x: f64, y: f64) -> (f64, f64) {
-    (x.hypot(y), y.atan2(x))
+    (fast_hypot(x, y), y.atan2(x))
+}
+
+/// `√(x² + y²)`: the plain formula where it neither overflows nor
+/// underflows (error ≤ 1 ulp), `f64::hypot` elsewhere.
+#[inline]
+pub(crate) fn fast_hypot(x: f64, y: f64) -> f64 {
+    let s = x * x + y * y;
+    if s > 1e-290 && s < 1e290 {
+        s.sqrt()
+    } else {
+        x.hypot(y)
+    }
 }
 
 /// `√(a² − b²)` for `a ≥ b > 0`, computed as `√(a − b)·√(a + b)` (no

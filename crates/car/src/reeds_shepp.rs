@@ -38,7 +38,7 @@ use crate::error::Error;
 use crate::path::{Candidates, Model, Path, Steer};
 use crate::pose::{Pose, normalize_query};
 use crate::prec::FEAS_TOL;
-use crate::raw::{Raw, RawList, nonneg, nonpos, polar, sqrt_diff_sq};
+use crate::raw::{Raw, RawList, fast_hypot, nonneg, nonpos, polar, sqrt_diff_sq};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use Steer::{Left as L, Right as R, Straight as S};
@@ -113,8 +113,7 @@ impl Out {
 /// 8.1 `L+S+L+`. Also the single-arc reading when the goal is on the start's
 /// left circle (`u ≈ 0`, where the polar angle is noise).
 #[inline]
-fn lp_sp_lp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
-    let (sp, cp) = phi.sin_cos();
+fn lp_sp_lp(x: f64, y: f64, phi: f64, sp: f64, cp: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (u, t) = polar(x - sp, y - 1.0 + cp);
     if let Some(t) = nonneg(t)
         && let Some(v) = nonneg(wrap_pi(phi - t))
@@ -130,8 +129,7 @@ fn lp_sp_lp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
 
 /// 8.2 `L+S+R+`.
 #[inline]
-fn lp_sp_rp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
-    let (sp, cp) = phi.sin_cos();
+fn lp_sp_rp(x: f64, y: f64, phi: f64, sp: f64, cp: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (u1, t1) = polar(x + sp, y - 1.0 - cp);
     let Some(u) = sqrt_diff_sq(u1, 2.0) else {
         return;
@@ -146,8 +144,7 @@ fn lp_sp_rp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
 
 /// 8.3 `L+R−L±`: `u ∈ [−π, 0]`, `t ≥ 0`, `v` of either sign.
 #[inline]
-fn lp_rm_l(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
-    let (sp, cp) = phi.sin_cos();
+fn lp_rm_l(x: f64, y: f64, phi: f64, sp: f64, cp: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (u1, theta) = polar(x - sp, y - 1.0 + cp);
     if u1 > 4.0 * (1.0 + FEAS_TOL) {
         return;
@@ -185,10 +182,9 @@ fn tau_omega(u: f64, v: f64, xi: f64, eta: f64, phi: f64) -> [(f64, f64); 2] {
 
 /// 8.7 `L+R+_u L−_u R−`: lengths `(t, u, −u, v)`.
 #[inline]
-fn lp_rup_lum_rm(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
-    let (sp, cp) = phi.sin_cos();
+fn lp_rup_lum_rm(x: f64, y: f64, phi: f64, sp: f64, cp: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (xi, eta) = (x + sp, y - 1.0 - cp);
-    let rho = 0.25 * (2.0 + xi.hypot(eta));
+    let rho = 0.25 * (2.0 + fast_hypot(xi, eta));
     if rho > 1.0 + FEAS_TOL {
         return;
     }
@@ -202,8 +198,7 @@ fn lp_rup_lum_rm(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
 
 /// 8.8 `L+R−_u L−_u R+`: lengths `(t, u, u, v)`, `u ∈ [−π/2, 0]`.
 #[inline]
-fn lp_rum_lum_rp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
-    let (sp, cp) = phi.sin_cos();
+fn lp_rum_lum_rp(x: f64, y: f64, phi: f64, sp: f64, cp: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (xi, eta) = (x + sp, y - 1.0 - cp);
     let rho = (20.0 - xi * xi - eta * eta) / 16.0;
     if !(-FEAS_TOL..=1.0 + FEAS_TOL).contains(&rho) {
@@ -219,8 +214,7 @@ fn lp_rum_lum_rp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
 
 /// 8.9 `L+R−_{π/2}S−L−`: lengths `(t, −π/2, u, v)`.
 #[inline]
-fn lp_rm_sm_lm(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
-    let (sp, cp) = phi.sin_cos();
+fn lp_rm_sm_lm(x: f64, y: f64, phi: f64, sp: f64, cp: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (rho, theta) = polar(x - sp, y - 1.0 + cp);
     let Some(r) = sqrt_diff_sq(rho, 2.0) else {
         return;
@@ -236,8 +230,7 @@ fn lp_rm_sm_lm(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
 
 /// 8.10 `L+R−_{π/2}S−R−`: lengths `(t, −π/2, u, v)`.
 #[inline]
-fn lp_rm_sm_rm(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
-    let (sp, cp) = phi.sin_cos();
+fn lp_rm_sm_rm(x: f64, y: f64, phi: f64, sp: f64, cp: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (xi, eta) = (x + sp, y - 1.0 - cp);
     let (rho, theta) = polar(-eta, xi);
     if rho < 2.0 * (1.0 - FEAS_TOL) {
@@ -254,10 +247,9 @@ fn lp_rm_sm_rm(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
 
 /// 8.11 `L+R−_{π/2}S−L−_{π/2}R+`: lengths `(t, −π/2, u, −π/2, v)`.
 #[inline]
-fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
-    let (sp, cp) = phi.sin_cos();
+fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64, sp: f64, cp: f64, mut f: impl FnMut(f64, f64, f64)) {
     let (xi, eta) = (x + sp, y - 1.0 - cp);
-    let rho = xi.hypot(eta);
+    let rho = fast_hypot(xi, eta);
     let Some(r) = sqrt_diff_sq(rho, 2.0) else {
         return;
     };
@@ -273,12 +265,20 @@ fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64, mut f: impl FnMut(f64, f64, f64)) {
 
 /// The four symmetric queries: (x, y, φ, time-flip, reflect).
 #[inline]
-fn symmetries(x: f64, y: f64, phi: f64) -> [(f64, f64, f64, bool, bool); 4] {
+#[allow(clippy::type_complexity)]
+fn symmetries(
+    x: f64,
+    y: f64,
+    phi: f64,
+    sp: f64,
+    cp: f64,
+) -> [(f64, f64, f64, f64, f64, bool, bool); 4] {
+    // sin is odd: sin(−φ) = −sin φ, so no trigonometry is repeated.
     [
-        (x, y, phi, false, false),
-        (-x, y, -phi, true, false),
-        (x, -y, -phi, false, true),
-        (-x, -y, phi, true, true),
+        (x, y, phi, sp, cp, false, false),
+        (-x, y, -phi, -sp, cp, true, false),
+        (x, -y, -phi, -sp, cp, false, true),
+        (-x, -y, phi, sp, cp, true, true),
     ]
 }
 
@@ -291,38 +291,46 @@ fn raw_candidates(g: Pose) -> RawList<CAP> {
     let (sp, cp) = phi.sin_cos();
     let (xb, yb) = (x * cp + y * sp, x * sp - y * cp);
     let o = &mut out;
-    for (x, y, phi, fl, rf) in symmetries(x, y, phi) {
+    for (x, y, phi, sp, cp, fl, rf) in symmetries(x, y, phi, sp, cp) {
         // CSC
-        lp_sp_lp(x, y, phi, |t, u, v| o.push(&[L, S, L], &[t, u, v], fl, rf));
-        lp_sp_rp(x, y, phi, |t, u, v| o.push(&[L, S, R], &[t, u, v], fl, rf));
+        lp_sp_lp(x, y, phi, sp, cp, |t, u, v| {
+            o.push(&[L, S, L], &[t, u, v], fl, rf)
+        });
+        lp_sp_rp(x, y, phi, sp, cp, |t, u, v| {
+            o.push(&[L, S, R], &[t, u, v], fl, rf)
+        });
         // CCC
-        lp_rm_l(x, y, phi, |t, u, v| o.push(&[L, R, L], &[t, u, v], fl, rf));
+        lp_rm_l(x, y, phi, sp, cp, |t, u, v| {
+            o.push(&[L, R, L], &[t, u, v], fl, rf)
+        });
         // CCCC
-        lp_rup_lum_rm(x, y, phi, |t, u, v| {
+        lp_rup_lum_rm(x, y, phi, sp, cp, |t, u, v| {
             o.push(&[L, R, L, R], &[t, u, -u, v], fl, rf)
         });
-        lp_rum_lum_rp(x, y, phi, |t, u, v| {
+        lp_rum_lum_rp(x, y, phi, sp, cp, |t, u, v| {
             o.push(&[L, R, L, R], &[t, u, u, v], fl, rf)
         });
         // CCSC
-        lp_rm_sm_lm(x, y, phi, |t, u, v| {
+        lp_rm_sm_lm(x, y, phi, sp, cp, |t, u, v| {
             o.push(&[L, R, S, L], &[t, -FRAC_PI_2, u, v], fl, rf)
         });
-        lp_rm_sm_rm(x, y, phi, |t, u, v| {
+        lp_rm_sm_rm(x, y, phi, sp, cp, |t, u, v| {
             o.push(&[L, R, S, R], &[t, -FRAC_PI_2, u, v], fl, rf)
         });
         // CCSCC
-        lp_rm_s_lm_rp(x, y, phi, |t, u, v| {
+        lp_rm_s_lm_rp(x, y, phi, sp, cp, |t, u, v| {
             o.push(&[L, R, S, L, R], &[t, -FRAC_PI_2, u, -FRAC_PI_2, v], fl, rf)
         });
     }
     // Backwards: the same words read in reverse.
-    for (x, y, phi, fl, rf) in symmetries(xb, yb, phi) {
-        lp_rm_l(x, y, phi, |t, u, v| o.push(&[L, R, L], &[v, u, t], fl, rf));
-        lp_rm_sm_lm(x, y, phi, |t, u, v| {
+    for (x, y, phi, sp, cp, fl, rf) in symmetries(xb, yb, phi, sp, cp) {
+        lp_rm_l(x, y, phi, sp, cp, |t, u, v| {
+            o.push(&[L, R, L], &[v, u, t], fl, rf)
+        });
+        lp_rm_sm_lm(x, y, phi, sp, cp, |t, u, v| {
             o.push(&[L, S, R, L], &[v, u, -FRAC_PI_2, t], fl, rf)
         });
-        lp_rm_sm_rm(x, y, phi, |t, u, v| {
+        lp_rm_sm_rm(x, y, phi, sp, cp, |t, u, v| {
             o.push(&[R, S, R, L], &[v, u, -FRAC_PI_2, t], fl, rf)
         });
     }

@@ -32,12 +32,42 @@ use std::fmt::Write;
 enum Item {
     /// One segment: start point, end point, arc (radius, sweep ccw) or
     /// line, dashed.
-    Piece { pts: Vec<(f64, f64)>, arc: Option<(f64, bool)>, dashed: bool, color: String, width: f64 },
-    Dot { x: f64, y: f64, r: f64, color: String },
-    Circle { x: f64, y: f64, r: f64, color: String, dashed: bool },
-    Polygon { pts: Vec<(f64, f64)>, fill: String, stroke: String },
-    Polyline { pts: Vec<(f64, f64)>, color: String, width: f64 },
-    Text { x: f64, y: f64, text: String, color: String },
+    Piece {
+        pts: Vec<(f64, f64)>,
+        arc: Option<(f64, bool)>,
+        dashed: bool,
+        color: String,
+        width: f64,
+    },
+    Dot {
+        x: f64,
+        y: f64,
+        r: f64,
+        color: String,
+    },
+    Circle {
+        x: f64,
+        y: f64,
+        r: f64,
+        color: String,
+        dashed: bool,
+    },
+    Polygon {
+        pts: Vec<(f64, f64)>,
+        fill: String,
+        stroke: String,
+    },
+    Polyline {
+        pts: Vec<(f64, f64)>,
+        color: String,
+        width: f64,
+    },
+    Text {
+        x: f64,
+        y: f64,
+        text: String,
+        color: String,
+    },
 }
 
 /// A drawing in world coordinates; see the module docs.
@@ -50,7 +80,10 @@ pub struct Scene {
 }
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 impl Scene {
@@ -95,7 +128,12 @@ impl Scene {
                 continue;
             }
             if last_gear.is_some_and(|g| g != seg.gear) {
-                self.items.push(Item::Dot { x: p.x, y: p.y, r: 0.08 * r, color: "#000".into() });
+                self.items.push(Item::Dot {
+                    x: p.x,
+                    y: p.y,
+                    r: 0.08 * r,
+                    color: "#000".into(),
+                });
             }
             last_gear = Some(seg.gear);
             let dashed = seg.gear == Gear::Backward;
@@ -129,11 +167,23 @@ impl Scene {
                     self.grow(x, y);
                 }
                 if i == 0 || i + 1 == segs.len() {
-                    self.items.push(Item::Circle { x: cx, y: cy, r, color: "#bbbbbb".into(), dashed: true });
+                    self.items.push(Item::Circle {
+                        x: cx,
+                        y: cy,
+                        r,
+                        color: "#bbbbbb".into(),
+                        dashed: true,
+                    });
                     self.grow(cx - r, cy - r);
                     self.grow(cx + r, cy + r);
                 }
-                self.items.push(Item::Piece { pts, arc: Some((r, ccw)), dashed, color: color.into(), width: 0.05 * r });
+                self.items.push(Item::Piece {
+                    pts,
+                    arc: Some((r, ccw)),
+                    dashed,
+                    color: color.into(),
+                    width: 0.05 * r,
+                });
                 p = q;
             }
         }
@@ -148,19 +198,50 @@ impl Scene {
         let (s, c) = pose.theta.sin_cos();
         let at = |a: f64, b: f64| (pose.x + a * c - b * s, pose.y + a * s + b * c);
         let (l, w, back) = (1.6 * size, 0.8 * size, 0.3 * size);
-        let rect = vec![at(-back, -w / 2.0), at(l - back, -w / 2.0), at(l - back, w / 2.0), at(-back, w / 2.0)];
+        let rect = vec![
+            at(-back, -w / 2.0),
+            at(l - back, -w / 2.0),
+            at(l - back, w / 2.0),
+            at(-back, w / 2.0),
+        ];
         for &(x, y) in &rect {
             self.grow(x, y);
         }
-        self.items.push(Item::Polygon { pts: rect, fill: format!("{color}33"), stroke: color.into() });
+        self.items.push(Item::Polygon {
+            pts: rect,
+            fill: format!("{color}33"),
+            stroke: color.into(),
+        });
         let arrow = vec![at(0.0, 0.0), at(l - back - 0.15 * size, 0.0)];
-        self.items.push(Item::Polyline { pts: arrow, color: color.into(), width: 0.06 * size });
-        let head = vec![at(l - back, 0.0), at(l - back - 0.35 * size, 0.22 * size), at(l - back - 0.35 * size, -0.22 * size)];
-        self.items.push(Item::Polygon { pts: head, fill: color.into(), stroke: color.into() });
-        self.items.push(Item::Dot { x: pose.x, y: pose.y, r: 0.07 * size, color: color.into() });
+        self.items.push(Item::Polyline {
+            pts: arrow,
+            color: color.into(),
+            width: 0.06 * size,
+        });
+        let head = vec![
+            at(l - back, 0.0),
+            at(l - back - 0.35 * size, 0.22 * size),
+            at(l - back - 0.35 * size, -0.22 * size),
+        ];
+        self.items.push(Item::Polygon {
+            pts: head,
+            fill: color.into(),
+            stroke: color.into(),
+        });
+        self.items.push(Item::Dot {
+            x: pose.x,
+            y: pose.y,
+            r: 0.07 * size,
+            color: color.into(),
+        });
         if !label.is_empty() {
             let (tx, ty) = at(-back, -w / 2.0 - 0.35 * size);
-            self.items.push(Item::Text { x: tx, y: ty, text: label.into(), color: color.into() });
+            self.items.push(Item::Text {
+                x: tx,
+                y: ty,
+                text: label.into(),
+                color: color.into(),
+            });
             self.grow(tx, ty);
         }
         self
@@ -171,7 +252,11 @@ impl Scene {
         for &(x, y) in pts {
             self.grow(x, y);
         }
-        self.items.push(Item::Polygon { pts: pts.to_vec(), fill: fill.into(), stroke: stroke.into() });
+        self.items.push(Item::Polygon {
+            pts: pts.to_vec(),
+            fill: fill.into(),
+            stroke: stroke.into(),
+        });
         self
     }
 
@@ -180,7 +265,11 @@ impl Scene {
         for &(x, y) in pts {
             self.grow(x, y);
         }
-        self.items.push(Item::Polyline { pts: pts.to_vec(), color: color.into(), width });
+        self.items.push(Item::Polyline {
+            pts: pts.to_vec(),
+            color: color.into(),
+            width,
+        });
         self
     }
 
@@ -188,14 +277,25 @@ impl Scene {
     pub fn circle(&mut self, x: f64, y: f64, r: f64, color: &str, dashed: bool) -> &mut Self {
         self.grow(x - r, y - r);
         self.grow(x + r, y + r);
-        self.items.push(Item::Circle { x, y, r, color: color.into(), dashed });
+        self.items.push(Item::Circle {
+            x,
+            y,
+            r,
+            color: color.into(),
+            dashed,
+        });
         self
     }
 
     /// A text label at a world point.
     pub fn text(&mut self, x: f64, y: f64, text: &str, color: &str) -> &mut Self {
         self.grow(x, y);
-        self.items.push(Item::Text { x, y, text: text.into(), color: color.into() });
+        self.items.push(Item::Text {
+            x,
+            y,
+            text: text.into(),
+            color: color.into(),
+        });
         self
     }
 
@@ -205,7 +305,11 @@ impl Scene {
         let span = (x1 - x0).max(y1 - y0).max(1e-9);
         let pad = 0.08 * span;
         let (x0, y0, x1, y1) = (x0 - pad, y0 - pad, x1 + pad, y1 + pad);
-        let width_px = if width_px.is_finite() && width_px > 50.0 { width_px } else { 800.0 };
+        let width_px = if width_px.is_finite() && width_px > 50.0 {
+            width_px
+        } else {
+            800.0
+        };
         let k = width_px / (x1 - x0);
         let top = 30.0 + 18.0 * (self.legend.len() as f64 + self.title.is_some() as u8 as f64);
         let h = (y1 - y0) * k + top + 30.0;
@@ -221,83 +325,217 @@ impl Scene {
         // Grid: a 1-2-5 step giving about 10 lines.
         let raw = span / 10.0;
         let mag = 10f64.powf(raw.log10().floor());
-        let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
+        let step = [1.0, 2.0, 5.0, 10.0]
+            .iter()
+            .map(|m| m * mag)
+            .find(|s| *s >= raw)
+            .unwrap_or(10.0 * mag);
         let mut gx = (x0 / step).ceil() * step;
         let _ = writeln!(o, r##"<g stroke="#e4e4e4" stroke-width="1">"##);
         let mut labels = String::new();
-        let digits = if step >= 1.0 { 0 } else { (-step.log10().floor()) as usize };
+        let digits = if step >= 1.0 {
+            0
+        } else {
+            (-step.log10().floor()) as usize
+        };
         while gx <= x1 {
-            let _ = writeln!(o, r#"<line x1="{a:.2}" y1="{t:.2}" x2="{a:.2}" y2="{b:.2}"/>"#, a = sx(gx), t = top, b = sy(y0));
-            let _ = writeln!(labels, r##"<text x="{:.2}" y="{:.2}" fill="#888" text-anchor="middle">{:.*}</text>"##, sx(gx), sy(y0) + 15.0, digits, gx);
+            let _ = writeln!(
+                o,
+                r#"<line x1="{a:.2}" y1="{t:.2}" x2="{a:.2}" y2="{b:.2}"/>"#,
+                a = sx(gx),
+                t = top,
+                b = sy(y0)
+            );
+            let _ = writeln!(
+                labels,
+                r##"<text x="{:.2}" y="{:.2}" fill="#888" text-anchor="middle">{:.*}</text>"##,
+                sx(gx),
+                sy(y0) + 15.0,
+                digits,
+                gx
+            );
             gx += step;
         }
         let mut gy = (y0 / step).ceil() * step;
         while gy <= y1 {
-            let _ = writeln!(o, r#"<line x1="0" y1="{a:.2}" x2="{w:.2}" y2="{a:.2}"/>"#, a = sy(gy), w = width_px);
-            let _ = writeln!(labels, r##"<text x="3" y="{:.2}" fill="#888">{:.*}</text>"##, sy(gy) - 3.0, digits, gy);
+            let _ = writeln!(
+                o,
+                r#"<line x1="0" y1="{a:.2}" x2="{w:.2}" y2="{a:.2}"/>"#,
+                a = sy(gy),
+                w = width_px
+            );
+            let _ = writeln!(
+                labels,
+                r##"<text x="3" y="{:.2}" fill="#888">{:.*}</text>"##,
+                sy(gy) - 3.0,
+                digits,
+                gy
+            );
             gy += step;
         }
         let _ = writeln!(o, "</g>");
         if x0 <= 0.0 && 0.0 <= x1 {
-            let _ = writeln!(o, r##"<line x1="{a:.2}" y1="{t:.2}" x2="{a:.2}" y2="{b:.2}" stroke="#bbb" stroke-width="1.5"/>"##, a = sx(0.0), t = top, b = sy(y0));
+            let _ = writeln!(
+                o,
+                r##"<line x1="{a:.2}" y1="{t:.2}" x2="{a:.2}" y2="{b:.2}" stroke="#bbb" stroke-width="1.5"/>"##,
+                a = sx(0.0),
+                t = top,
+                b = sy(y0)
+            );
         }
         if y0 <= 0.0 && 0.0 <= y1 {
-            let _ = writeln!(o, r##"<line x1="0" y1="{a:.2}" x2="{w:.2}" y2="{a:.2}" stroke="#bbb" stroke-width="1.5"/>"##, a = sy(0.0), w = width_px);
+            let _ = writeln!(
+                o,
+                r##"<line x1="0" y1="{a:.2}" x2="{w:.2}" y2="{a:.2}" stroke="#bbb" stroke-width="1.5"/>"##,
+                a = sy(0.0),
+                w = width_px
+            );
         }
         o.push_str(&labels);
         for it in &self.items {
             match it {
-                Item::Piece { pts, arc, dashed, color, width } => {
+                Item::Piece {
+                    pts,
+                    arc,
+                    dashed,
+                    color,
+                    width,
+                } => {
                     let mut d = format!("M {:.3} {:.3}", sx(pts[0].0), sy(pts[0].1));
                     for &(x, y) in &pts[1..] {
                         match arc {
                             // y is flipped on screen, so a counter-clockwise
                             // world arc has SVG sweep-flag 0.
                             Some((r, ccw)) => {
-                                let _ = write!(d, " A {rr:.3} {rr:.3} 0 0 {sw} {:.3} {:.3}", sx(x), sy(y), rr = r * k, sw = if *ccw { 0 } else { 1 });
+                                let _ = write!(
+                                    d,
+                                    " A {rr:.3} {rr:.3} 0 0 {sw} {:.3} {:.3}",
+                                    sx(x),
+                                    sy(y),
+                                    rr = r * k,
+                                    sw = if *ccw { 0 } else { 1 }
+                                );
                             }
                             None => {
                                 let _ = write!(d, " L {:.3} {:.3}", sx(x), sy(y));
                             }
                         }
                     }
-                    let dash = if *dashed { r#" stroke-dasharray="8 5""# } else { "" };
-                    let _ = writeln!(o, r#"<path d="{d}" fill="none" stroke="{}" stroke-width="{:.2}" stroke-linecap="round"{dash}/>"#, esc(color), (width * k).clamp(1.5, 4.0));
+                    let dash = if *dashed {
+                        r#" stroke-dasharray="8 5""#
+                    } else {
+                        ""
+                    };
+                    let _ = writeln!(
+                        o,
+                        r#"<path d="{d}" fill="none" stroke="{}" stroke-width="{:.2}" stroke-linecap="round"{dash}/>"#,
+                        esc(color),
+                        (width * k).clamp(1.5, 4.0)
+                    );
                 }
                 Item::Dot { x, y, r, color } => {
-                    let _ = writeln!(o, r#"<circle cx="{:.3}" cy="{:.3}" r="{:.2}" fill="{}"/>"#, sx(*x), sy(*y), (r * k).clamp(2.0, 6.0), esc(color));
+                    let _ = writeln!(
+                        o,
+                        r#"<circle cx="{:.3}" cy="{:.3}" r="{:.2}" fill="{}"/>"#,
+                        sx(*x),
+                        sy(*y),
+                        (r * k).clamp(2.0, 6.0),
+                        esc(color)
+                    );
                 }
-                Item::Circle { x, y, r, color, dashed } => {
-                    let dash = if *dashed { r#" stroke-dasharray="3 4""# } else { "" };
-                    let _ = writeln!(o, r#"<circle cx="{:.3}" cy="{:.3}" r="{:.3}" fill="none" stroke="{}" stroke-width="1"{dash}/>"#, sx(*x), sy(*y), r * k, esc(color));
+                Item::Circle {
+                    x,
+                    y,
+                    r,
+                    color,
+                    dashed,
+                } => {
+                    let dash = if *dashed {
+                        r#" stroke-dasharray="3 4""#
+                    } else {
+                        ""
+                    };
+                    let _ = writeln!(
+                        o,
+                        r#"<circle cx="{:.3}" cy="{:.3}" r="{:.3}" fill="none" stroke="{}" stroke-width="1"{dash}/>"#,
+                        sx(*x),
+                        sy(*y),
+                        r * k,
+                        esc(color)
+                    );
                 }
                 Item::Polygon { pts, fill, stroke } => {
-                    let p: Vec<String> = pts.iter().map(|&(x, y)| format!("{:.3},{:.3}", sx(x), sy(y))).collect();
-                    let _ = writeln!(o, r#"<polygon points="{}" fill="{}" stroke="{}" stroke-width="1.5"/>"#, p.join(" "), esc(fill), esc(stroke));
+                    let p: Vec<String> = pts
+                        .iter()
+                        .map(|&(x, y)| format!("{:.3},{:.3}", sx(x), sy(y)))
+                        .collect();
+                    let _ = writeln!(
+                        o,
+                        r#"<polygon points="{}" fill="{}" stroke="{}" stroke-width="1.5"/>"#,
+                        p.join(" "),
+                        esc(fill),
+                        esc(stroke)
+                    );
                 }
                 Item::Polyline { pts, color, width } => {
-                    let p: Vec<String> = pts.iter().map(|&(x, y)| format!("{:.3},{:.3}", sx(x), sy(y))).collect();
-                    let _ = writeln!(o, r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{:.2}"/>"#, p.join(" "), esc(color), (width * k).clamp(1.0, 4.0));
+                    let p: Vec<String> = pts
+                        .iter()
+                        .map(|&(x, y)| format!("{:.3},{:.3}", sx(x), sy(y)))
+                        .collect();
+                    let _ = writeln!(
+                        o,
+                        r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{:.2}"/>"#,
+                        p.join(" "),
+                        esc(color),
+                        (width * k).clamp(1.0, 4.0)
+                    );
                 }
                 Item::Text { x, y, text, color } => {
-                    let _ = writeln!(o, r#"<text x="{:.2}" y="{:.2}" fill="{}">{}</text>"#, sx(*x), sy(*y), esc(color), esc(text));
+                    let _ = writeln!(
+                        o,
+                        r#"<text x="{:.2}" y="{:.2}" fill="{}">{}</text>"#,
+                        sx(*x),
+                        sy(*y),
+                        esc(color),
+                        esc(text)
+                    );
                 }
             }
         }
         // Header: title, legend, scale bar.
         let mut ty = 20.0;
         if let Some(t) = &self.title {
-            let _ = writeln!(o, r#"<text x="10" y="{ty:.1}" font-weight="bold">{}</text>"#, esc(t));
+            let _ = writeln!(
+                o,
+                r#"<text x="10" y="{ty:.1}" font-weight="bold">{}</text>"#,
+                esc(t)
+            );
             ty += 18.0;
         }
         for (c, t) in &self.legend {
-            let _ = writeln!(o, r#"<rect x="10" y="{:.1}" width="14" height="4" fill="{}"/><text x="30" y="{ty:.1}">{}</text>"#, ty - 6.0, esc(c), esc(t));
+            let _ = writeln!(
+                o,
+                r#"<rect x="10" y="{:.1}" width="14" height="4" fill="{}"/><text x="30" y="{ty:.1}">{}</text>"#,
+                ty - 6.0,
+                esc(c),
+                esc(t)
+            );
             ty += 18.0;
         }
         let bar = step * k;
         let (bx, by) = (width_px - bar - 20.0, 20.0);
-        let _ = writeln!(o, r#"<line x1="{bx:.1}" y1="{by:.1}" x2="{:.1}" y2="{by:.1}" stroke="black" stroke-width="3"/>"#, bx + bar);
-        let _ = writeln!(o, r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{} (grid step)</text>"#, bx + bar / 2.0, by + 16.0, step);
+        let _ = writeln!(
+            o,
+            r#"<line x1="{bx:.1}" y1="{by:.1}" x2="{:.1}" y2="{by:.1}" stroke="black" stroke-width="3"/>"#,
+            bx + bar
+        );
+        let _ = writeln!(
+            o,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{} (grid step)</text>"#,
+            bx + bar / 2.0,
+            by + 16.0,
+            step
+        );
         o.push_str("</svg>\n");
         o
     }
@@ -309,15 +547,27 @@ pub fn path_svg(path: &Path, goal: Option<Pose>, title: &str) -> String {
     let mut s = Scene::new();
     s.title(title);
     let car = 0.6 * path.radius();
-    s.legend("#1f77b4", &format!("{}  length {:.6}  cusps {}", path.word(), path.length(), path.cusps()));
-    s.legend("#999999", "solid: forward, dashed: reverse, dot: cusp; grey dashed: turning circles");
+    s.legend(
+        "#1f77b4",
+        &format!(
+            "{}  length {:.6}  cusps {}",
+            path.word(),
+            path.length(),
+            path.cusps()
+        ),
+    );
+    s.legend(
+        "#999999",
+        "solid: forward, dashed: reverse, dot: cusp; grey dashed: turning circles",
+    );
     s.path(path, "#1f77b4");
     s.car(path.start(), car, "#2ca02c", "start");
     match goal {
         Some(g) => s.car(g, car, "#d62728", "goal"),
         None => {
             let e = path.end_pose();
-            s.circle(e.x, e.y, 0.15 * path.radius(), "#d62728", false).text(e.x, e.y, " goal", "#d62728")
+            s.circle(e.x, e.y, 0.15 * path.radius(), "#d62728", false)
+                .text(e.x, e.y, " goal", "#d62728")
         }
     };
     s.to_svg(900.0)

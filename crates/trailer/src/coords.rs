@@ -49,6 +49,11 @@ pub enum Coords {
     /// map `P`, digest recipe F).
     #[default]
     Privileged,
+    /// Second-kind coordinates of the rotated frame, solved by Newton
+    /// (digest recipe D); slower, kept as an independent check of
+    /// [`Coords::Privileged`].
+    #[serde(rename = "second-kind")]
+    SecondKind,
 }
 
 /// The paper's chart `q̃ = Γ(q₁)⁻¹(q − q₁)` (eq. (gamma)), with the frame at
@@ -331,6 +336,207 @@ impl PrivilegedFrame {
     }
 }
 
+/// Second-kind coordinates of the rotated frame at `q₁` (digest recipe D).
+///
+/// With `Y₁, Y₂` the rotated fields of [`PrivilegedFrame`], `Y₃ = [Y₁, Y₂] =
+/// X₃` and `Y₄ = [Y₁, Y₃] = √(1+c²) X₄ + sin β X₁`, a pose `q` is written as
+/// `q = Ψ(a) = exp(a₄Y₄) ∘ exp(a₃Y₃) ∘ exp(a₂Y₂) ∘ exp(a₁Y₁)(q₁)` (the
+/// `Y₁`-flow first; `a` found by Newton's method with a finite-difference
+/// Jacobian, flows integrated at tolerance `1e-14`), and mapped to the
+/// Engel group by the same product of flows there:
+/// `q̃ = E(a) = (a₁, a₂, a₃ + a₁a₂/2, a₄ + a₁a₃ + a₁²a₂/2 + a₂³/6)`.
+/// The inverse is explicit: `q = Ψ(E⁻¹(q̃))`.
+///
+/// The chart covers only a neighbourhood of `q₁` (its size scales with
+/// `l_t`); beyond it the damped Newton iteration stalls and
+/// [`SecondKindFrame::to_engel`] returns an error. Example seen in the tests:
+/// `l_r = 1.41`, `l_t = 0.5`, `q₁ = (0.2, −0.3, 0.1, 0)`,
+/// `q = (0, 0, −0.79, 0)`. Slower than [`PrivilegedFrame`] (Newton with a
+/// finite-difference Jacobian over numerically integrated flows); use it as
+/// a cross-check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SecondKindFrame {
+    robot: TrailerRobot,
+    q1: TrailerPose,
+    c: f64,
+    beta: f64,
+}
+
+impl SecondKindFrame {
+    /// Build the chart at `q₁`.
+    ///
+    /// # Errors
+    /// [`TrailerError::SingularFrame`] where `l_t + l_r cos φ₁ = 0`.
+    pub fn new(robot: &TrailerRobot, q1: &TrailerPose) -> Result<Self, TrailerError> {
+        q1.validate()?;
+        let c = robot.bracket_c(q1.phi)?;
+        Ok(Self {
+            robot: *robot,
+            q1: *q1,
+            c,
+            beta: c.atan(),
+        })
+    }
+
+    /// Field `i ∈ 0..4` of the frame `Y₁..Y₄` at `q`.
+    fn field(&self, i: usize, q: &TrailerPose) -> Vector4<f64> {
+        let r = &self.robot;
+        let (sb, cb) = self.beta.sin_cos();
+        match i {
+            0 => cb * r.x1(q) + sb * r.x2(q),
+            1 => -sb * r.x1(q) + cb * r.x2(q),
+            2 => r.x3(q),
+            _ => (1.0 + self.c * self.c).sqrt() * r.x4(q) + sb * r.x1(q),
+        }
+    }
+
+    /// `exp(a Y_i)(q)`.
+    fn flow(&self, i: usize, a: f64, q: [f64; 4]) -> Result<[f64; 4], TrailerError> {
+        if a == 0.0 {
+            return Ok(q);
+        }
+        let o = OdeOptions {
+            rtol: 1e-14,
+            atol: 1e-15,
+            max_steps: 100_000,
+        };
+        let mut y = q;
+        let mut w = Work::new(4);
+        let mut st = OdeStats::default();
+        let mut h = 0.0;
+        let mut f = |_t: f64, q: &[f64], dq: &mut [f64]| {
+            let v = a * self.field(i, &TrailerPose::new(q[0], q[1], q[2], q[3]));
+            dq.copy_from_slice(v.as_slice());
+            Ok(())
+        };
+        integrate(
+            &mut f,
+            0.0,
+            1.0,
+            &mut y,
+            &mut h,
+            &o,
+            &mut w,
+            None::<&mut Dense>,
+            &mut st,
+            |_, _| Ok(false),
+        )?;
+        Ok(y)
+    }
+
+    /// `Ψ(a)`.
+    fn psi(&self, a: &Vector4<f64>) -> Result<TrailerPose, TrailerError> {
+        let mut q = self.q1.to_array();
+        for i in 0..4 {
+            q = self.flow(i, a[i], q)?;
+        }
+        Ok(TrailerPose::new(q[0], q[1], q[2], q[3]))
+    }
+
+    /// Map a pose to Engel coordinates (Newton on `Ψ(a) = q`).
+    ///
+    /// # Errors
+    /// [`TrailerError::IntegrationFailed`] if Newton does not converge in 30
+    /// iterations (far from `q₁`), or a flow fails.
+    pub fn to_engel(&self, q: &TrailerPose) -> Result<Vector4<f64>, TrailerError> {
+        q.validate()?;
+        let gamma = Matrix4::from_columns(&[
+            self.field(0, &self.q1),
+            self.field(1, &self.q1),
+            self.field(2, &self.q1),
+            self.field(3, &self.q1),
+        ]);
+        let singular = || TrailerError::SingularFrame {
+            phi: self.q1.phi,
+            value: self.robot.l_t() + self.robot.l_r() * self.q1.phi.cos(),
+            l_r: self.robot.l_r(),
+            l_t: self.robot.l_t(),
+        };
+        let mut a = gamma.try_inverse().ok_or_else(singular)? * q.difference(&self.q1);
+        let h = 1e-7;
+        let tol = 1e-15 * (1.0 + q.to_vector().amax());
+        let mut r = self.psi(&a)?.difference(q);
+        for _ in 0..30 {
+            if r.amax() <= tol {
+                return Ok(engel_from_second_kind(&a));
+            }
+            let mut j = Matrix4::zeros();
+            for k in 0..4 {
+                let (mut ap, mut am) = (a, a);
+                ap[k] += h;
+                am[k] -= h;
+                let d = self.psi(&ap)?.difference(&self.psi(&am)?) / (2.0 * h);
+                j.set_column(k, &d);
+            }
+            let step = j.lu().solve(&r).ok_or_else(singular)?;
+            // Damped Newton: halve the step until the residual decreases.
+            let mut lambda = 1.0;
+            loop {
+                let trial = a - lambda * step;
+                if let Ok(p) = self.psi(&trial) {
+                    let rt = p.difference(q);
+                    if rt.norm() < r.norm() || rt.amax() <= tol {
+                        a = trial;
+                        r = rt;
+                        break;
+                    }
+                }
+                lambda *= 0.5;
+                if lambda < 1e-3 {
+                    // No decrease: at round-off level we are done, else fail.
+                    if r.amax() <= 1e3 * tol {
+                        return Ok(engel_from_second_kind(&a));
+                    }
+                    return Err(TrailerError::IntegrationFailed {
+                        t: 0.0,
+                        h: lambda,
+                        steps: 0,
+                        reason: "Newton for second-kind coordinates stalled (pose too far from the chart centre)",
+                    });
+                }
+            }
+        }
+        if r.amax() <= 1e3 * tol {
+            return Ok(engel_from_second_kind(&a));
+        }
+        Err(TrailerError::IntegrationFailed {
+            t: 0.0,
+            h: 0.0,
+            steps: 30,
+            reason: "Newton for second-kind coordinates did not converge",
+        })
+    }
+
+    /// Map Engel coordinates back to a pose (explicit: `Ψ(E⁻¹(q̃))`).
+    ///
+    /// # Errors
+    /// A flow fails (non-finite input).
+    pub fn from_engel(&self, qt: &Vector4<f64>) -> Result<TrailerPose, TrailerError> {
+        check_vec(qt)?;
+        let (a1, a2) = (qt[0], qt[1]);
+        let a3 = qt[2] - a1 * a2 / 2.0;
+        let a4 = qt[3] - a1 * a3 - a1 * a1 * a2 / 2.0 - a2 * a2 * a2 / 6.0;
+        self.psi(&Vector4::new(a1, a2, a3, a4))
+    }
+
+    /// Trailer controls for Engel controls, `u = R(β) û` (as
+    /// [`PrivilegedFrame::trailer_controls`]).
+    pub fn trailer_controls(&self, u_hat: (f64, f64)) -> (f64, f64) {
+        let (s, c) = self.beta.sin_cos();
+        (c * u_hat.0 - s * u_hat.1, s * u_hat.0 + c * u_hat.1)
+    }
+}
+
+/// `E(a)`: second-kind coordinates of the Engel group to its canonical ones.
+fn engel_from_second_kind(a: &Vector4<f64>) -> Vector4<f64> {
+    Vector4::new(
+        a[0],
+        a[1],
+        a[2] + a[0] * a[1] / 2.0,
+        a[3] + a[0] * a[2] + a[0] * a[0] * a[1] / 2.0 + a[1].powi(3) / 6.0,
+    )
+}
+
 /// A chart at a goal pose, of either kind.
 #[derive(Debug, Clone, PartialEq)]
 pub enum EngelChart {
@@ -343,6 +549,8 @@ pub enum EngelChart {
     },
     /// The corrected privileged chart.
     Privileged(Box<PrivilegedFrame>),
+    /// Second-kind coordinates (Newton).
+    SecondKind(SecondKindFrame),
 }
 
 impl EngelChart {
@@ -365,6 +573,7 @@ impl EngelChart {
                 })
             }
             Coords::Privileged => Ok(Self::Privileged(Box::new(PrivilegedFrame::new(robot, q1)?))),
+            Coords::SecondKind => Ok(Self::SecondKind(SecondKindFrame::new(robot, q1)?)),
         }
     }
 
@@ -377,6 +586,7 @@ impl EngelChart {
         match self {
             Self::Paper { robot, q1 } => robot.frame_solve(q1, &q.difference(q1)),
             Self::Privileged(p) => Ok(p.to_engel(q)),
+            Self::SecondKind(p) => p.to_engel(q),
         }
     }
 
@@ -389,6 +599,7 @@ impl EngelChart {
         match self {
             Self::Paper { robot, q1 } => paper_coordinates_inverse(robot, qt, q1),
             Self::Privileged(p) => Ok(p.from_engel(qt)),
+            Self::SecondKind(p) => p.from_engel(qt),
         }
     }
 
@@ -398,6 +609,7 @@ impl EngelChart {
         match self {
             Self::Paper { .. } => u_hat,
             Self::Privileged(p) => p.trailer_controls(u_hat),
+            Self::SecondKind(p) => p.trailer_controls(u_hat),
         }
     }
 }
@@ -529,7 +741,7 @@ mod tests {
         let r = TrailerRobot::new(1.0, 2.5).unwrap();
         let q1 = TrailerPose::new(1.0, 2.0, 0.3, -0.9);
         let q = TrailerPose::new(1.2, 1.7, 0.5, -0.4);
-        for coords in [Coords::Paper, Coords::Privileged] {
+        for coords in [Coords::Paper, Coords::Privileged, Coords::SecondKind] {
             let ch = EngelChart::new(&r, &q1, coords).unwrap();
             let back = ch.from_engel(&ch.to_engel(&q).unwrap()).unwrap();
             assert!(back.distance(&q) < 1e-13, "{coords:?}");

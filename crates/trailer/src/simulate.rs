@@ -1,7 +1,7 @@
 //! Simulation of the true system `q̇ = u₁X₁(q) + u₂X₂(q)` under a control
 //! law, with dense output, the joint limit, and the variational equations.
 
-use nalgebra::{DMatrix, Matrix4};
+use nalgebra::{DMatrix, Matrix4, Vector4};
 use serde::{Deserialize, Serialize};
 
 use crate::control::ControlLaw;
@@ -422,10 +422,16 @@ impl TrailerRobot {
         }
         let phi = Matrix4::from_column_slice(&y[4..20]);
         let s = DMatrix::from_column_slice(4, np, &y[20..]);
+        let end = TrailerPose::new(y[0], y[1], y[2], y[3]);
+        // ∂q(t₁)/∂t₁ = q̇(t₁), with the control of the last segment.
+        let last = controls.segments() - 1;
+        let (u1, u2) = control_checked(controls, last, controls.segment(last).1)?;
+        let d_end_d_time = self.velocity(&end, u1, u2);
         Ok(Sensitivity {
-            end: TrailerPose::new(y[0], y[1], y[2], y[3]),
+            end,
             d_end_d_start: phi,
             d_end_d_params: s,
+            d_end_d_time,
             stats: stats.into(),
         })
     }
@@ -440,6 +446,8 @@ pub struct Sensitivity {
     pub d_end_d_start: Matrix4<f64>,
     /// `∂q(t₁)/∂p`, 4 × `n_params`.
     pub d_end_d_params: DMatrix<f64>,
+    /// `∂q(t₁)/∂t₁ = u₁X₁ + u₂X₂` at the end (extending the last segment).
+    pub d_end_d_time: Vector4<f64>,
     /// Work counters.
     pub stats: SimStats,
 }

@@ -92,6 +92,34 @@ fn privileged_chart_is_a_nilpotent_approximation() {
 }
 
 #[test]
+fn second_kind_chart_is_a_nilpotent_approximation() {
+    for &(lr, lt, phi1) in &CASES {
+        let robot = TrailerRobot::new(lr, lt).unwrap();
+        let q1 = TrailerPose::new(0.7, -0.3, 0.4, phi1);
+        let (errs, slopes) = errors(
+            &robot,
+            &q1,
+            Coords::SecondKind,
+            engel_control(-1.1, -3.0, 0.7),
+        );
+        eprintln!(
+            "second kind lr={lr} lt={lt} phi1={phi1}: slopes {slopes:.2?} errors at eps=0.005 {:?}",
+            errs[3].map(|e| format!("{e:.1e}"))
+        );
+        for i in 0..4 {
+            let w = [1.0, 1.0, 2.0, 3.0][i];
+            let tiny = errs.iter().all(|e| e[i] < ROUND_OFF);
+            assert!(
+                tiny || slopes[i] >= w + 1.0 - 0.1,
+                "coordinate {i}: slope {} < {}",
+                slopes[i],
+                w + 1.0
+            );
+        }
+    }
+}
+
+#[test]
 fn paper_chart_fails_the_order_test() {
     for &(lr, lt, phi1) in &CASES {
         let robot = TrailerRobot::new(lr, lt).unwrap();

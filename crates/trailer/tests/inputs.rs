@@ -58,7 +58,7 @@ fn errors_name_the_value() {
     // The singular frame l_t + l_r cos φ = 0 (needs l_r ≥ l_t).
     let s = TrailerRobot::new(2.0, 1.0).unwrap();
     let q1 = TrailerPose::new(0.0, 0.0, 0.0, (-0.5f64).acos());
-    for coords in [Coords::Paper, Coords::Privileged] {
+    for coords in [Coords::Paper, Coords::Privileged, Coords::SecondKind] {
         assert!(matches!(
             EngelChart::new(&s, &q1, coords),
             Err(TrailerError::SingularFrame { .. })
@@ -98,7 +98,7 @@ proptest! {
         if let Ok(r) = TrailerRobot::new(lr, lt) {
             let q = TrailerPose::new(x, 0.5, th, ph);
             let q1 = TrailerPose::new(0.0, 0.0, 0.0, ph);
-            for coords in [Coords::Paper, Coords::Privileged] {
+            for coords in [Coords::Paper, Coords::Privileged, Coords::SecondKind] {
                 let _ = engel_end_point(&r, &q, &q1, coords);
             }
             let opts = SimOptions { max_steps: 2000, ..SimOptions::default() };

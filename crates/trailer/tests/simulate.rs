@@ -273,6 +273,24 @@ fn sensitivities_match_finite_differences() {
             .to_vector();
         worst = worst.max(((qa - qb) / (2.0 * h) - s.d_end_d_start.column(j)).amax());
     }
+    // End time.
+    let law_t = |t1: f64| {
+        ControlFn::new(0.0, t1, move |t: f64| {
+            (p[0] + p[1] * t, p[2] * t.sin() + p[3])
+        })
+        .unwrap()
+    };
+    let qa = r
+        .simulate_with(q0, &law_t(3.0 + h), &opts)
+        .unwrap()
+        .end()
+        .to_vector();
+    let qb = r
+        .simulate_with(q0, &law_t(3.0 - h), &opts)
+        .unwrap()
+        .end()
+        .to_vector();
+    worst = worst.max(((qa - qb) / (2.0 * h) - s.d_end_d_time).amax());
     eprintln!("sensitivities: worst FD mismatch {worst:.1e}");
     assert!(worst < 1e-7);
 }

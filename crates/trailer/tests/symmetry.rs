@@ -77,13 +77,19 @@ proptest! {
         let q0 = TrailerPose::new(x, y, th, ph0);
         let q1 = TrailerPose::new(0.2, -0.3, 0.1, ph1);
         let g = PlaneMotion::new(psi, dx, dy).unwrap();
-        for coords in [Coords::Paper, Coords::Privileged] {
-            let a = engel_end_point(&r, &q0, &q1, coords).unwrap();
+        for coords in [Coords::Paper, Coords::Privileged, Coords::SecondKind] {
+            // The second-kind chart covers only a neighbourhood of q1 (its
+            // Newton solve fails, with a typed error, beyond); compare where
+            // it is defined.
+            let Ok(a) = engel_end_point(&r, &q0, &q1, coords) else {
+                prop_assert_eq!(coords, Coords::SecondKind);
+                continue;
+            };
             let b = engel_end_point(&r, &g.apply(&q0), &g.apply(&q1), coords).unwrap();
             prop_assert!((a - b).amax() < 1e-11 * (1.0 + a.amax()), "{coords:?}: {a} vs {b}");
             let (h, q1r) = reduce_query(&q0, &q1);
             let c = engel_end_point(&r, &h.apply(&q0), &q1r, coords).unwrap();
-            prop_assert!((a - c).amax() < 1e-11 * (1.0 + a.amax()));
+            prop_assert!((a - c).amax() < 1e-11 * (1.0 + a.amax()), "{coords:?}: {a} vs {c}");
         }
     }
 }

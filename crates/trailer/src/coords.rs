@@ -27,6 +27,9 @@
 //!   B₃(l))` whose coefficients come from the first and second derivatives
 //!   of `Y₁, Y₂` at `q₁`. The Engel controls `û` drive the trailer through
 //!   `u = R(β) û`. The approximation error is `O(ε^{wᵢ+1})` (tested).
+//! * [`Coords::SecondKind`]: recipe D, second-kind coordinates of the same
+//!   rotated frame by Newton's method; also `O(ε^{wᵢ+1})`, defined only near
+//!   `q₁`, slower. An independent check of the closed-form chart.
 //!
 //! Angle differences `θ − θ₁`, `φ − φ₁` are wrapped to `(−π, π]` before a
 //! chart is applied.

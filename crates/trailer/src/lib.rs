@@ -67,7 +67,8 @@
 //!   2 instead of 3 in `z` and 2 (3 when `φ₁ = 0`) instead of 4 in `v`. The
 //!   corrected chart [`coords::PrivilegedFrame`] (digest recipe F: frame
 //!   rotated by `tan β = c`, last column `√(1+c²) X₄`, polynomial map `P`,
-//!   controls `u = R(β)û`) passes it.
+//!   controls `u = R(β)û`) passes it, and so does the independent
+//!   second-kind chart [`coords::SecondKindFrame`] (recipe D).
 //!
 //! ## Example
 //!
@@ -103,8 +104,10 @@
 //!   are integrated segment by segment between knots, so piecewise-constant
 //!   controls switch exactly. Variational equations:
 //!   [`TrailerRobot::simulate_with_sensitivity`].
-//! * Charts: [`coords::paper_coordinates`] (paper eq. (gamma)) and
-//!   [`coords::PrivilegedFrame`] (digest §11 recipe F), both with exact
+//! * Charts ([`coords::Coords`]): [`coords::paper_coordinates`] (paper eq.
+//!   (gamma)), [`coords::PrivilegedFrame`] (digest §11 recipe F, closed form,
+//!   the default) and [`coords::SecondKindFrame`] (recipe D, Newton over
+//!   numerical flows, a cross-check with a limited domain), all with
 //!   inverses.
 //!
 //! ## Drawing
@@ -133,8 +136,10 @@
 //! | joint-limit crossing time vs closed form | 1.0e-11 |
 //!
 //! Approximation order (errors `∝ ε^s`, `ε = 0.04 … 0.005`; need `s ≥ (2, 2, 3, 4)`):
-//! privileged chart `(3, 3, 4, 4)` (θ exact to round-off when `c = 0`);
-//! paper chart `(3, –, 2, 2)`, and `(3, –, 2, 3)` for `φ₁ = 0`.
+//! privileged chart `(3, 3, 4, 4)` (θ exact to round-off when `c = 0`),
+//! errors ≤ 1.1e-10 at `ε = 0.005`; second-kind chart `(3, 3, 4, 4)`;
+//! paper chart `(3, –, 2, 2)`, and `(3, –, 2, 3)` for `φ₁ = 0`, errors up to
+//! 3.9e-5 in `v` at `ε = 0.005` (the digest's table §11, reproduced).
 //!
 //! ## Speed
 //!

@@ -636,6 +636,39 @@ pub fn engel_end_point(
     EngelChart::new(robot, q1, coords)?.to_engel(q0)
 }
 
+/// Trailer controls for a query from Engel controls: if `w(t)`,
+/// `t ∈ [t₀, t₁]`, steers the Engel system from `0` to the chart image
+/// `q̃₁` of the start `q₀`, then `u(t) = chart.trailer_controls(−w(t₀ + t₁ − t))`
+/// drives the trailer from `q₀` towards the chart's centre `q₁` (time
+/// reversal, then `u = R(β)û`).
+#[derive(Debug, Clone)]
+pub struct QueryControls<'a, C> {
+    chart: &'a EngelChart,
+    reversed: crate::control::Reversed<C>,
+}
+
+impl<'a, C: ControlLaw> QueryControls<'a, C> {
+    /// Wrap the Engel control `engel` for `chart`.
+    pub fn new(chart: &'a EngelChart, engel: C) -> Self {
+        Self {
+            chart,
+            reversed: crate::control::Reversed(engel),
+        }
+    }
+}
+
+impl<C: ControlLaw> ControlLaw for QueryControls<'_, C> {
+    fn segments(&self) -> usize {
+        self.reversed.segments()
+    }
+    fn segment(&self, k: usize) -> (f64, f64) {
+        self.reversed.segment(k)
+    }
+    fn control(&self, k: usize, t: f64) -> (f64, f64) {
+        self.chart.trailer_controls(self.reversed.control(k, t))
+    }
+}
+
 /// The Engel dilation `δ_ε(x, y, z, v) = (εx, εy, ε²z, ε³v)`.
 pub fn engel_dilation(eps: f64, q: &Vector4<f64>) -> Vector4<f64> {
     Vector4::new(

@@ -3,7 +3,7 @@
 //! Engel coordinates and compare with `δ_ε` of the Engel end point. A
 //! nilpotent approximation makes an error `O(ε^{wᵢ+1})`, `w = (1, 1, 2, 3)`.
 
-use hitch_trailer::coords::{Coords, EngelChart, engel_dilation, integrate_engel};
+use hitch_trailer::coords::{Coords, EngelChart, QueryControls, engel_dilation, integrate_engel};
 use hitch_trailer::{ControlFn, SimOptions, TrailerPose, TrailerRobot};
 use nalgebra::Vector4;
 
@@ -133,5 +133,54 @@ fn paper_chart_fails_the_order_test() {
         // order ε² or ε³ (slope 2, or 3 when φ₁ = 0, instead of 4).
         assert!(slopes[2] < 2.5, "z slope {}", slopes[2]);
         assert!(slopes[3] < 3.5, "v slope {}", slopes[3]);
+    }
+}
+
+/// The whole query pipeline in miniature: put the start at the chart
+/// preimage of `δ_ε(p)`, drive the trailer with the reversed, rotated Engel
+/// control that steers `0 → δ_ε(p)`, and measure where it ends in the chart
+/// at the goal: `O(ε^{wᵢ+1})` for the privileged chart.
+#[test]
+fn query_controls_reach_the_goal_to_the_right_order() {
+    let robot = TrailerRobot::new(1.0, 2.0).unwrap();
+    let q1 = TrailerPose::new(1.0, -2.0, 0.5, 0.8);
+    let u = engel_control(-1.1, -3.0, 0.7);
+    let p = integrate_engel(
+        &ControlFn::new(0.0, 1.0, u).unwrap(),
+        &Vector4::zeros(),
+        1e-14,
+    )
+    .unwrap();
+    let opts = SimOptions::default().with_tolerance(1e-15);
+    for coords in [Coords::Privileged, Coords::Paper] {
+        let chart = EngelChart::new(&robot, &q1, coords).unwrap();
+        let mut errs = Vec::new();
+        for &eps in &EPS {
+            let q0 = chart.from_engel(&engel_dilation(eps, &p)).unwrap();
+            let w = ControlFn::new(0.0, eps, move |t| u(t / eps)).unwrap();
+            let end = robot
+                .simulate_with(q0, &QueryControls::new(&chart, w), &opts)
+                .unwrap()
+                .end();
+            let e = chart.to_engel(&end).unwrap();
+            errs.push([e[0].abs(), e[1].abs(), e[2].abs(), e[3].abs()]);
+        }
+        let slope = |i: usize| (errs[0][i] / errs[3][i]).ln() / (EPS[0] / EPS[3]).ln();
+        let s = [slope(0), slope(1), slope(2), slope(3)];
+        eprintln!(
+            "query pipeline {coords:?}: slopes {s:.2?}, chart error at eps=0.005 {:?}",
+            errs[3].map(|e| format!("{e:.1e}"))
+        );
+        if coords == Coords::Privileged {
+            for (i, w) in [1.0, 1.0, 2.0, 3.0].iter().enumerate() {
+                assert!(
+                    errs.iter().all(|e| e[i] < ROUND_OFF) || s[i] >= w + 1.0 - 0.1,
+                    "coordinate {i}: slope {}",
+                    s[i]
+                );
+            }
+        } else {
+            assert!(s[2] < 2.5, "the paper chart should fail in z: {s:?}");
+        }
     }
 }

@@ -62,13 +62,28 @@ impl BodyRect {
     }
 }
 
-/// Footprint of the robot and its trailer.
+/// Footprint of the robot and its trailer (deserialising validates, as
+/// [`Footprint::new`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawFootprint")]
 pub struct Footprint {
     /// The robot's rectangle, in the frame at its reference point.
     pub robot: BodyRect,
     /// The trailer's rectangle, in the frame at its axle.
     pub trailer: BodyRect,
+}
+
+#[derive(Deserialize)]
+struct RawFootprint {
+    robot: BodyRect,
+    trailer: BodyRect,
+}
+
+impl TryFrom<RawFootprint> for Footprint {
+    type Error = TrailerError;
+    fn try_from(v: RawFootprint) -> Result<Self, TrailerError> {
+        Footprint::new(v.robot, v.trailer)
+    }
 }
 
 /// The footprint placed at a pose.

@@ -119,9 +119,25 @@ impl fmt::Display for TrailerPose {
 ///
 /// with `u₁` the robot's linear speed and `u₂` its angular speed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RobotLengths")]
 pub struct TrailerRobot {
     l_r: f64,
     l_t: f64,
+}
+
+/// Unvalidated lengths, so that deserialising goes through
+/// [`TrailerRobot::new`].
+#[derive(Deserialize)]
+struct RobotLengths {
+    l_r: f64,
+    l_t: f64,
+}
+
+impl TryFrom<RobotLengths> for TrailerRobot {
+    type Error = TrailerError;
+    fn try_from(v: RobotLengths) -> Result<Self, TrailerError> {
+        TrailerRobot::new(v.l_r, v.l_t)
+    }
 }
 
 impl TrailerRobot {
@@ -385,6 +401,22 @@ mod tests {
             Err(TrailerError::InvalidLength { name: "l_t", .. })
         ));
         assert!(TrailerRobot::new(0.0, 1.0).is_ok());
+    }
+
+    #[test]
+    fn deserialising_validates() {
+        let r: TrailerRobot = serde_json::from_str(r#"{"l_r": 1.0, "l_t": 2.0}"#).unwrap();
+        assert_eq!(r, TrailerRobot::new(1.0, 2.0).unwrap());
+        assert!(serde_json::from_str::<TrailerRobot>(r#"{"l_r": 1.0, "l_t": -2.0}"#).is_err());
+        let q: TrailerPose = serde_json::from_str(
+            &serde_json::to_string(&TrailerPose::new(1.0, 2.0, 0.5, -0.25)).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(q, TrailerPose::new(1.0, 2.0, 0.5, -0.25));
+        assert_eq!(
+            format!("{:.2}", q),
+            "(x = 1.00, y = 2.00, theta = 0.50, phi = -0.25)"
+        );
     }
 
     #[test]

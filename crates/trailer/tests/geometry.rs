@@ -20,6 +20,13 @@ fn hitch_and_axle_positions() {
     assert!((dist(c.robot[0], c.robot[1]) - fp.robot.length).abs() < 1e-14);
     assert!((dist(c.robot[1], c.robot[2]) - fp.robot.width).abs() < 1e-14);
     assert!((dist(c.trailer[0], c.trailer[1]) - fp.trailer.length).abs() < 1e-14);
+    // Serde round trip validates.
+    let back: Footprint = serde_json::from_str(&serde_json::to_string(&fp).unwrap()).unwrap();
+    assert_eq!(back, fp);
+    let mut bad = fp;
+    bad.robot.width = -1.0;
+    assert!(serde_json::from_str::<Footprint>(&serde_json::to_string(&bad).unwrap()).is_err());
+    assert!(Footprint::new(bad.robot, bad.trailer).is_err());
 }
 
 /// The convention `trailer heading = θ + φ` with the hitch `l_r` behind the

@@ -12,6 +12,19 @@ pub fn wrap_pi(a: f64) -> f64 {
     if a > -PI && a <= PI {
         return a;
     }
+    // One turn off (the common case after adding two wrapped angles): a
+    // single exact-enough addition instead of a floating-point remainder.
+    if a > PI && a <= 3.0 * PI {
+        let r = a - TAU;
+        if r > -PI && r <= PI {
+            return r;
+        }
+    } else if a <= -PI && a > -3.0 * PI {
+        let r = a + TAU;
+        if r > -PI && r <= PI {
+            return r;
+        }
+    }
     let mut r = a.rem_euclid(TAU); // [0, 2π]
     if r > PI {
         r -= TAU;
@@ -53,6 +66,27 @@ mod tests {
         assert_eq!(wrap_2pi(-1e-13), 0.0);
         assert_eq!(wrap_2pi(TAU), 0.0);
         assert!((wrap_2pi(-0.5) - (TAU - 0.5)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn fast_paths_agree_with_remainder() {
+        for k in -4000..4000 {
+            let a = k as f64 * 0.00731 + 1e-9 * (k % 7) as f64;
+            let w = wrap_2pi(a);
+            let r = a.rem_euclid(TAU);
+            let r = if r >= TAU - WRAP_TOL { 0.0 } else { r };
+            assert!(
+                (w - r).abs() < 1e-14 || (w - r).abs() > TAU - 1e-11,
+                "{a}: {w} vs {r}"
+            );
+            let p = wrap_pi(a);
+            assert!(p > -PI && p <= PI);
+            let m = (a - p) / TAU;
+            assert!((m - m.round()).abs() < 1e-14, "{a}: {p}");
+        }
+        assert_eq!(wrap_pi(-PI), PI);
+        assert_eq!(wrap_pi(3.0 * PI), PI);
+        assert_eq!(wrap_2pi(-1e-300), 0.0);
     }
 
     #[test]

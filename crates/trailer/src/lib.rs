@@ -62,6 +62,14 @@
 //!   (`paper::printed_parking_formula_uses_the_frame_at_the_start`).
 //! * The reparking value `v = l_t³(φ₁ − φ₀)/(l_t + l_r cos φ)` holds with
 //!   `φ = φ₁` for the frame at `q₁` (and with `φ₀` at `q₀`).
+//! * Reparking (§5.1, test module `reparking`): the figure-eight controls
+//!   (cont1)–(cont2) with σ from (sigma) do return the robot to
+//!   `(0, 0, 0)` (within 5e-13) with a phase-dependent trailer angle. The
+//!   best phase reaches the goal exactly for Fig. reparking1; for
+//!   Fig. reparking2 it leaves ε = 0.553 (paper: "> 0.7"); the dilation trick
+//!   with α = 1.76113 (Fig. reparking3) reaches it exactly when the plan is
+//!   made for the lengths **divided** by α (as the cost algebra of
+//!   [`symmetry`] says), and does not when they are multiplied.
 //! * The linear chart `Γ(q₁)⁻¹(q − q₁)` is not a nilpotent approximation
 //!   when the motion has a planar part: the order test below measures slopes
 //!   2 instead of 3 in `z` and 2 (3 when `φ₁ = 0`) instead of 4 in `v`. The

@@ -5,5 +5,6 @@ mod brackets;
 mod geometry;
 mod inputs;
 mod paper;
+mod reparking;
 mod simulate;
 mod symmetry;

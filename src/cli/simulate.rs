@@ -5,6 +5,7 @@ use std::io::Read;
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
+use hitch_trailer::coords::{Coords, engel_end_point};
 use hitch_trailer::svg::{SvgOptions, trajectory_svg};
 use hitch_trailer::{ControlTable, Interpolation, SimOptions, TrailerPose, TrailerRobot};
 
@@ -130,6 +131,10 @@ fn read_table(src: &str, interp: Option<Interp>) -> anyhow::Result<ControlTable>
     Ok(ControlTable::new(t, u1, u2, interpolation)?)
 }
 
+fn fmt4(v: &[f64; 4]) -> String {
+    format!("({:.6e}, {:.6e}, {:.6e}, {:.6e})", v[0], v[1], v[2], v[3])
+}
+
 fn pose(s: &str) -> anyhow::Result<TrailerPose> {
     let [x, y, th, ph] = parse_tuple::<4>(s)?;
     Ok(TrailerPose::new(x, y, th, ph))
@@ -151,6 +156,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .transpose()
         .context("--goal")?;
     let traj = robot.simulate_with(start, &table, &opts)?;
+    // The Engel end points of the query (start → goal) in both charts.
+    let engel = |coords: Coords| {
+        goal.and_then(|g| engel_end_point(&robot, &start, &g, coords).ok())
+            .map(|v| [v[0], v[1], v[2], v[3]])
+    };
+    let (engel_priv, engel_paper) = (engel(Coords::Privileged), engel(Coords::Paper));
     let end = traj.end();
     let (t0, t1) = traj.span();
     if let Some(path) = &args.svg {
@@ -178,6 +189,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "t1": t1,
             "phi_violation": traj.phi_violation(),
             "goal_distance": goal.map(|g| end.distance(&g)),
+            "engel_end_point": { "privileged": engel_priv, "paper": engel_paper },
             "stats": traj.stats(),
             "samples": args.samples.map(|n| traj.sample(n).into_iter().map(|(t, q)| serde_json::json!({"t": t, "pose": q})).collect::<Vec<_>>()),
         });
@@ -191,6 +203,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         if let Some(g) = goal {
             println!("distance to goal: {:.3e}", end.distance(&g));
+            if let Some(v) = engel_priv {
+                println!(
+                    "Engel end point of the query (privileged chart at the goal): {}",
+                    fmt4(&v)
+                );
+            }
+            if let Some(v) = engel_paper {
+                println!(
+                    "Engel end point of the query (paper's chart at the goal):    {}",
+                    fmt4(&v)
+                );
+            }
         }
         if let Some(n) = args.samples {
             println!("t,x,y,theta,phi");

@@ -42,14 +42,16 @@
 //!   `X₃ = [X₁,X₂] = (sin θ, −cos θ, 0, −(l_r + l_t cos φ)/l_t²)`,
 //!   `X₄ = [X₁,X₃] = (0, 0, 0, −(l_t + l_r cos φ)/l_t³)`. Not in the paper:
 //!   `[X₂,X₃] = X₁ + c X₄` with `c = −l_r² sin φ/(l_t + l_r cos φ)`
-//!   ([`TrailerRobot::x2_x3`]), which is why the paper's chart is not
-//!   privileged when `c ≠ 0`. `det[X₁ X₂ X₃ X₄] = −(l_t + l_r cos φ)/l_t³`:
+//!   ([`TrailerRobot::x2_x3`]); when `c ≠ 0` the orthonormal frame must be
+//!   rotated before the canonical Engel form appears (digest §11). `det[X₁ X₂ X₃ X₄] = −(l_t + l_r cos φ)/l_t³`:
 //!   the frame is singular only if `l_r ≥ l_t` and `cos φ = −l_t/l_r`
 //!   ([`TrailerError::SingularFrame`]).
 //! * **Symmetries** ([`symmetry`]): plane motions, and the dilation
 //!   `δ_μ: (x, y, θ, φ, l_t, l_r, u₁, u₂) ↦ (μx, μy, θ, φ, μl_t, μl_r, μu₁, u₂)`
-//!   (paper eq. (sym)), which turns the length `∫√(u₁² + u₂²)` into `1/μ`
-//!   times the weighted length `∫√(u₁² + α²u₂²)`, `α = μ`.
+//!   (paper eq. (sym)): the weighted length `∫√(u₁'² + α²u₂'²)`, `α = μ`, of
+//!   the mapped controls is `μ` times the length `∫√(u₁² + u₂²)` of the
+//!   original ones. So an `α`-weighted plan for `(l_r, l_t)` is the
+//!   `δ_α`-image of a plain plan for `(l_r/α, l_t/α)`.
 //! * **Engel coordinates** ([`coords`]): charts centred at the *goal* `q₁`;
 //!   the Engel end point of a query `(q₀, q₁)` is the chart applied to `q₀`.
 //!

@@ -28,7 +28,7 @@
 
 use crate::angle::wrap_2pi;
 use crate::error::Error;
-use crate::path::{Candidates, Model, Path, Steer};
+use crate::path::{Candidates, Goal, Model, Path, Steer};
 use crate::pose::{Pose, normalize_query};
 use crate::prec::FEAS_TOL;
 use crate::raw::{Raw, RawList, fast_hypot, polar, sqrt_diff_sq};
@@ -92,9 +92,9 @@ fn push(out: &mut RawList<12>, r: Raw, mirror: bool) {
 }
 
 /// All raw candidates for the normalized goal `g`.
-fn raw_candidates(g: Pose) -> RawList<12> {
+fn raw_candidates(goal: &Goal) -> RawList<12> {
     let mut out = RawList::new();
-    let (sp, cp) = g.theta.sin_cos();
+    let (g, sp, cp) = (goal.pose, goal.sp, goal.cp);
     // The mirrored query (x, −y, −φ) has sin(−φ) = −sin φ.
     let (x, y, phi) = (g.x, g.y, g.theta);
     lsl(x, y, phi, sp, cp, &mut out, false);
@@ -127,8 +127,9 @@ fn raw_candidates(g: Pose) -> RawList<12> {
 /// ```
 pub fn shortest(start: Pose, goal: Pose, radius: f64) -> Result<Path, Error> {
     let g = normalize_query(start, goal, radius)?;
-    let mut list = raw_candidates(g);
-    match list.best_by(|r| r.total, |r| r.verify(g)) {
+    let goal = Goal::new(g);
+    let mut list = raw_candidates(&goal);
+    match list.best_by(|r| r.total, |r| r.verify(&goal)) {
         Some(r) => r.to_path(start, radius, Model::Dubins),
         None => Err(Error::NoPath {
             x: g.x,
@@ -147,10 +148,11 @@ pub fn distance(start: Pose, goal: Pose, radius: f64) -> Result<f64, Error> {
 /// its variants), each verified by integration, sorted by length.
 pub fn candidates(start: Pose, goal: Pose, radius: f64) -> Result<Candidates<6>, Error> {
     let g = normalize_query(start, goal, radius)?;
-    let list = raw_candidates(g);
+    let goal = Goal::new(g);
+    let list = raw_candidates(&goal);
     let mut best: [Option<Raw>; 6] = [None; 6];
     for r in list.as_slice() {
-        if !r.verify(g) {
+        if !r.verify(&goal) {
             continue;
         }
         let path = r.to_path(start, radius, Model::Dubins)?;

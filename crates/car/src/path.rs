@@ -553,35 +553,72 @@ pub(crate) fn end_normalized(steer: &[Steer], lens: &[f64]) -> Pose {
     p
 }
 
+/// A normalized goal with the sine and cosine of its heading, computed once
+/// per query and shared by the formulas and the check.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Goal {
+    pub pose: Pose,
+    pub sp: f64,
+    pub cp: f64,
+}
+
+impl Goal {
+    #[inline]
+    pub fn new(pose: Pose) -> Goal {
+        let (sp, cp) = pose.theta.sin_cos();
+        Goal { pose, sp, cp }
+    }
+}
+
 /// `true` if the signed lengths drive the origin to `goal` (units of R)
 /// within [`END_TOL`] `· (1 + L)`.
 ///
-/// Integrates by angle addition (one `sin_cos` per arc): its absolute error,
-/// a few ulps times the number of segments, is all a check at `1e-10`
-/// needs. [`Path::end_pose`] uses the chord form, accurate also relatively.
+/// The heading is checked first (it is the sum `Σ kᵢ ℓᵢ`); the positions
+/// are then integrated exactly, `Δ = k (sin θ₁ − sin θ₀, cos θ₀ − cos θ₁)` per
+/// arc, with `sin, cos` of every junction heading evaluated directly except
+/// after the last arc, whose heading is the goal's (just checked), so a
+/// `CSC` word costs one `sin_cos`. The absolute error, a few ulps per
+/// segment, is all a check at `1e-10` needs; [`Path::end_pose`] uses the
+/// chord form, accurate also relatively.
 #[inline]
-pub(crate) fn verify(steer: &[Steer], lens: &[f64], goal: Pose) -> bool {
-    let (mut x, mut y, mut th) = (0.0f64, 0.0f64, 0.0f64);
-    let (mut s, mut c) = (0.0f64, 1.0f64);
+pub(crate) fn verify(steer: &[Steer], lens: &[f64], goal: &Goal) -> bool {
+    let mut th = 0.0f64;
     let mut l_total = 0.0;
-    for (st, &l) in steer.iter().zip(lens) {
+    let mut last_arc = None;
+    for (i, (st, &l)) in steer.iter().zip(lens).enumerate() {
         l_total += l.abs();
+        let k = st.sign();
+        if k != 0.0 {
+            th += k * l;
+            last_arc = Some(i);
+        }
+    }
+    let tol = END_TOL * (1.0 + l_total);
+    if wrap_pi(th - goal.pose.theta).abs() > tol {
+        return false;
+    }
+    let (mut x, mut y) = (0.0f64, 0.0f64);
+    let (mut s, mut c) = (0.0f64, 1.0f64);
+    let mut th = 0.0f64;
+    for (i, (st, &l)) in steer.iter().zip(lens).enumerate() {
         let k = st.sign();
         if k == 0.0 {
             x += l * c;
             y += l * s;
         } else {
-            let (sd, cd) = (k * l).sin_cos();
-            let (s1, c1) = (s * cd + c * sd, c * cd - s * sd);
+            th += k * l;
+            let (s1, c1) = if Some(i) == last_arc {
+                (goal.sp, goal.cp)
+            } else {
+                th.sin_cos()
+            };
             x += k * (s1 - s);
             y += k * (c - c1);
             s = s1;
             c = c1;
-            th += k * l;
         }
     }
-    let tol = END_TOL * (1.0 + l_total);
-    (x - goal.x).abs() <= tol && (y - goal.y).abs() <= tol && wrap_pi(th - goal.theta).abs() <= tol
+    (x - goal.pose.x).abs() <= tol && (y - goal.pose.y).abs() <= tol
 }
 
 #[cfg(test)]

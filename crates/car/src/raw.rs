@@ -2,7 +2,7 @@
 //! steering letters and signed lengths, before conversion to a [`Path`].
 
 use crate::error::Error;
-use crate::path::{MAX_SEGMENTS, Model, Path, Steer, end_normalized, verify};
+use crate::path::{Goal, MAX_SEGMENTS, Model, Path, Steer, end_normalized, verify};
 use crate::pose::Pose;
 use crate::prec::SIGN_TOL;
 
@@ -54,7 +54,7 @@ impl Raw {
     }
 
     #[inline]
-    pub fn verify(&self, goal: Pose) -> bool {
+    pub fn verify(&self, goal: &Goal) -> bool {
         self.total.is_finite() && verify(self.steer(), self.lens(), goal)
     }
 

@@ -35,7 +35,7 @@
 
 use crate::angle::wrap_pi;
 use crate::error::Error;
-use crate::path::{Candidates, Model, Path, Steer};
+use crate::path::{Candidates, Goal, Model, Path, Steer};
 use crate::pose::{Pose, normalize_query};
 use crate::prec::FEAS_TOL;
 use crate::raw::{Raw, RawList, fast_hypot, nonneg, nonpos, polar, sqrt_diff_sq};
@@ -283,12 +283,12 @@ fn symmetries(
 }
 
 /// All raw candidates for the normalized goal `g`.
-fn raw_candidates(g: Pose) -> RawList<CAP> {
+fn raw_candidates(goal: &Goal) -> RawList<CAP> {
+    let (g, sp, cp) = (goal.pose, goal.sp, goal.cp);
     let mut out = Out {
         list: RawList::new(),
     };
     let (x, y, phi) = (g.x, g.y, g.theta);
-    let (sp, cp) = phi.sin_cos();
     let (xb, yb) = (x * cp + y * sp, x * sp - y * cp);
     let o = &mut out;
     for (x, y, phi, sp, cp, fl, rf) in symmetries(x, y, phi, sp, cp) {
@@ -360,8 +360,9 @@ pub fn shortest(start: Pose, goal: Pose, radius: f64) -> Result<Path, Error> {
 }
 
 fn best(g: Pose, key: impl Fn(&Raw) -> f64) -> Result<Raw, Error> {
-    let mut list = raw_candidates(g);
-    list.best_by(key, |r| r.verify(g)).ok_or(Error::NoPath {
+    let goal = Goal::new(g);
+    let mut list = raw_candidates(&goal);
+    list.best_by(key, |r| r.verify(&goal)).ok_or(Error::NoPath {
         x: g.x,
         y: g.y,
         theta: g.theta,
@@ -395,10 +396,11 @@ pub fn shortest_with_cost(start: Pose, goal: Pose, radius: f64, cost: Cost) -> R
 /// shortest), verified by integration, sorted by length. At most 48.
 pub fn candidates(start: Pose, goal: Pose, radius: f64) -> Result<Candidates<48>, Error> {
     let g = normalize_query(start, goal, radius)?;
-    let list = raw_candidates(g);
+    let goal = Goal::new(g);
+    let list = raw_candidates(&goal);
     let mut verified: Vec<Path> = Vec::with_capacity(CAP);
     for r in list.as_slice() {
-        if r.verify(g) {
+        if r.verify(&goal) {
             verified.push(r.to_path(start, radius, Model::ReedsShepp)?);
         }
     }

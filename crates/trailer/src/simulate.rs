@@ -21,7 +21,10 @@ pub struct SimOptions {
     /// Step budget.
     pub max_steps: usize,
     /// Joint limit `|φ| ≤ φ_max` (φ wrapped to `(−π, π]`); the first
-    /// violation time is reported, the simulation is not stopped.
+    /// violation time is reported (to `1e-13`), the simulation is not
+    /// stopped. The dense output is checked at 8 points per step, so an
+    /// excursion shorter than 1/8 of a step (milliseconds at the default
+    /// tolerance) can be missed.
     pub phi_max: Option<f64>,
 }
 

@@ -16,12 +16,19 @@
 /// Relative spread of the arguments at which the duplication stops.
 pub(crate) const DUP_TOL: f64 = 0.01;
 
+/// Cap on the duplication steps: the spread shrinks by 4 per step, so 1100
+/// steps cover the whole double range (4¹¹⁰⁰ > 10⁶⁰⁰); only infinite
+/// arguments reach it.
+const MAX_DUP: u32 = 1100;
+
 /// R_F(x, y, z) = ½∫₀^∞ dt / √((t+x)(t+y)(t+z)).
 #[inline]
 pub(crate) fn rf(mut x: f64, mut y: f64, mut z: f64) -> f64 {
     let mut a = (x + y + z) * (1.0 / 3.0);
-    let mut q = (a - x).abs().max((a - y).abs()).max((a - z).abs()) * (1.0 / DUP_TOL);
-    while q >= a.abs() {
+    let mut q = (a - x).abs().max((a - y).abs()).max((a - z).abs()); // spread of the arguments, shrinks by 4 per step
+    let mut it = 0u32;
+    while q >= DUP_TOL * a.abs() && it < MAX_DUP {
+        it += 1;
         let (sx, sy, sz) = (x.sqrt(), y.sqrt(), z.sqrt());
         let lam = sx * (sy + sz) + sy * sz;
         x = 0.25 * (x + lam);
@@ -64,10 +71,12 @@ fn rd_series(dx: f64, dy: f64, dz: f64) -> f64 {
 #[inline]
 pub(crate) fn rd(mut x: f64, mut y: f64, mut z: f64) -> f64 {
     let mut a = (x + y + 3.0 * z) * 0.2;
-    let mut q = (a - x).abs().max((a - y).abs()).max((a - z).abs()) * (1.0 / DUP_TOL);
+    let mut q = (a - x).abs().max((a - y).abs()).max((a - z).abs()); // spread of the arguments, shrinks by 4 per step
     let mut sum = 0.0;
     let mut fac = 1.0;
-    while q >= a.abs() {
+    let mut it = 0u32;
+    while q >= DUP_TOL * a.abs() && it < MAX_DUP {
+        it += 1;
         let (sx, sy, sz) = (x.sqrt(), y.sqrt(), z.sqrt());
         let lam = sx * (sy + sz) + sy * sz;
         sum += fac / (sz * (z + lam));
@@ -96,10 +105,12 @@ pub(crate) fn rf_rd_swapped(mut x: f64, mut y: f64, mut z: f64) -> (f64, f64) {
     let mut ad = (x + z + 3.0 * y) * 0.2;
     let spread = (af - x).abs().max((af - y).abs()).max((af - z).abs());
     let spread_d = (ad - x).abs().max((ad - y).abs()).max((ad - z).abs());
-    let mut q = spread.max(spread_d) * (1.0 / DUP_TOL);
+    let mut q = spread.max(spread_d); // spread of the arguments, shrinks by 4 per step
     let mut sum = 0.0;
     let mut fac = 1.0;
-    while q >= af.abs().min(ad.abs()) {
+    let mut it = 0u32;
+    while q >= DUP_TOL * af.abs().min(ad.abs()) && it < MAX_DUP {
+        it += 1;
         let (sx, sy, sz) = (x.sqrt(), y.sqrt(), z.sqrt());
         let lam = sx * (sy + sz) + sy * sz;
         sum += fac / (sy * (y + lam));
@@ -161,11 +172,16 @@ fn rc_one_plus(e: f64, one_plus_e: f64) -> f64 {
 #[inline]
 pub(crate) fn rj(mut x: f64, mut y: f64, mut z: f64, mut p: f64) -> f64 {
     let mut a = (x + y + z + 2.0 * p) * 0.2;
-    let mut q = (a - x).abs().max((a - y).abs()).max((a - z).abs()).max((a - p).abs())
-        * (1.0 / DUP_TOL);
+    let mut q = (a - x)
+        .abs()
+        .max((a - y).abs())
+        .max((a - z).abs())
+        .max((a - p).abs()); // spread of the arguments, shrinks by 4 per step
     let mut sum = 0.0;
     let mut fac = 1.0;
-    while q >= a.abs() {
+    let mut it = 0u32;
+    while q >= DUP_TOL * a.abs() && it < MAX_DUP {
+        it += 1;
         let (sx, sy, sz, sp) = (x.sqrt(), y.sqrt(), z.sqrt(), p.sqrt());
         let lam = sx * (sy + sz) + sy * sz;
         // d = Π(√p + √xᵢ); e = δₙ/d² = Π(√p − √xᵢ)/Π(√p + √xᵢ), and
@@ -192,7 +208,8 @@ pub(crate) fn rj(mut x: f64, mut y: f64, mut z: f64, mut p: f64) -> f64 {
     let e3 = dx * dy * dz + 2.0 * e2 * dp + 4.0 * p2 * dp;
     let e4 = (2.0 * dx * dy * dz + e2 * dp + 3.0 * p2 * dp) * dp;
     let e5 = dx * dy * dz * p2;
-    let ser = 1.0 + e2 * (-3.0 / 14.0 + e2 * (9.0 / 88.0 - e2 * (1.0 / 16.0)))
+    let ser = 1.0
+        + e2 * (-3.0 / 14.0 + e2 * (9.0 / 88.0 - e2 * (1.0 / 16.0)))
         + e3 * (1.0 / 6.0 + e2 * (-9.0 / 52.0 + e2 * (45.0 / 272.0)) + e3 * (3.0 / 40.0))
         + e4 * (-3.0 / 22.0 + e2 * (3.0 / 20.0) - e3 * (9.0 / 68.0))
         + e5 * (3.0 / 26.0 - e2 * (9.0 / 68.0));

@@ -20,6 +20,9 @@ use crate::series::{CN, DN, SN};
 const PI_HI: f64 = 3.141_592_653_589_793;
 const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
 
+/// Z(u) uses the R_J form below this m and E(r) − (E/K) r above it.
+const ZETA_RJ_MAX_M: f64 = 0.9;
+
 /// Largest argument at which the Maclaurin series is used directly.
 const SERIES_MAX: f64 = 0.125;
 
@@ -96,7 +99,11 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
         let d2 = d * d;
         // D = 1 − m s⁴, rewritten as c²(1 + s²) + m_c s⁴ only where it would cancel.
         let ms4 = m * s2 * s2;
-        let den = if ms4 < 0.5 { 1.0 - ms4 } else { c2.mul_add(1.0 + s2, mc * s2 * s2) };
+        let den = if ms4 < 0.5 {
+            1.0 - ms4
+        } else {
+            c2.mul_add(1.0 + s2, mc * s2 * s2)
+        };
         let inv = 1.0 / den;
         let num_s = 2.0 * s * c * d;
         // Near the top of the tanh-like regime sn is 1 − (small): there use
@@ -118,7 +125,11 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
             y = y_new;
             1.0 - y
         };
-        let w_new = if d_direct { 1.0 } else { 2.0 * m * s2 * c2 * inv };
+        let w_new = if d_direct {
+            1.0
+        } else {
+            2.0 * m * s2 * c2 * inv
+        };
         let d_new = if w_new > 0.5 {
             d_direct = true;
             (m * c2).mul_add(c2, mc) * inv
@@ -165,7 +176,34 @@ pub(crate) fn reduce(u: f64, k: f64) -> Reduced {
 
 /// sn, cn, dn of the reduced |r| ∈ [0, K], without the parity signs.
 #[inline]
-pub(crate) fn sncndn_reduced(r: f64, m: f64, mc: f64, k: f64, kp: f64, co: &SeriesCoeffs) -> (f64, f64, f64) {
+pub(crate) fn sncndn_reduced(
+    r: f64,
+    m: f64,
+    mc: f64,
+    k: f64,
+    kp: f64,
+    co: &SeriesCoeffs,
+) -> (f64, f64, f64) {
+    let (s, c, d) = sncndn_unbalanced(r, m, mc, k, kp, co);
+    // Derive the larger of |sn|, |cn| from the smaller: √((1 − x)(1 + x)) is
+    // insensitive to the error of x when x² ≤ ½, so the larger gains accuracy
+    // and sn² + cn² = 1 holds to about one rounding.
+    if s.abs() <= c.abs() {
+        (s, ((1.0 - s) * (1.0 + s)).sqrt().copysign(c), d)
+    } else {
+        (((1.0 - c) * (1.0 + c)).sqrt().copysign(s), c, d)
+    }
+}
+
+#[inline]
+fn sncndn_unbalanced(
+    r: f64,
+    m: f64,
+    mc: f64,
+    k: f64,
+    kp: f64,
+    co: &SeriesCoeffs,
+) -> (f64, f64, f64) {
     if r <= 0.5 * k {
         core(r, m, mc, co)
     } else {
@@ -220,35 +258,76 @@ impl Ctx {
         red.n.mul_add(PI_HI, red.n.mul_add(PI_LO, a))
     }
 
-    /// E(u) = ∫₀ᵘ dn² = 2nE + E(r), E(r) = m_c r + (m m_c/3) s³ R_D(c², 1, d²) + m s c/d
-    /// (DLMF 19.25.10 with sin φ = sn r, F(φ) = r; all terms ≥ 0 for r ≥ 0).
+    /// E(t) for 0 ≤ t ≤ K/2 from sn, cn, dn at t:
+    /// E(t) = m_c t + (m m_c/3) s³ R_D(c², 1, d²) + m s cd (DLMF 19.25.10 with
+    /// sin φ = sn t and F(φ) = t; all terms ≥ 0, and the R_D arguments stay
+    /// within a factor k′⁻¹ of each other on [0, K/2]).
+    #[inline]
+    fn e_small(&self, t: f64, s: f64, c: f64, d: f64) -> f64 {
+        let (m, mc) = (self.m, self.mc);
+        if m == 0.0 {
+            return t;
+        }
+        let t3 = (m * mc / 3.0) * s * s * s * rd(c * c, 1.0, d * d);
+        // m s c/d with cd = 1 − m_c s²/(d (c + d)): as m → 1, cn and dn are
+        // both sech-like and their ratio would double their errors.
+        let cd = 1.0 - mc * s * s / (d * (c + d));
+        mc.mul_add(t, t3) + m * s * cd
+    }
+
+    /// (E(r), Z(r)) for 0 ≤ r ≤ K (a little beyond is harmless), with
+    /// `want_z` selecting the zeta value. On (K/2, K] the addition theorem
+    /// E(K − t) = E − E(t) + m sn t cd t (DLMF 22.16.27) is used, which keeps
+    /// the R_D arguments balanced and the result accurate near r = K;
+    /// likewise Z(K − t) = −Z(t) + m sn t cd t.
+    #[inline]
+    fn e_z_reduced(&self, r: f64, e: f64) -> (f64, f64) {
+        let (m, mc, k) = (self.m, self.mc, self.k);
+        let ek = e / k;
+        if r <= 0.5 * k {
+            let (s, c, d) = core(r, m, mc, &self.co);
+            let er = self.e_small(r, s, c, d);
+            (er, er - ek * r)
+        } else {
+            let t = k - r;
+            let ta = t.abs();
+            let (s, c, d) = core(ta, m, mc, &self.co);
+            let et = self.e_small(ta, s, c, d).copysign(t);
+            // m sn t cd t, odd in t; cd t = 1 − m_c s²/(d (c + d)).
+            let cd = 1.0 - mc * s * s / (d * (c + d));
+            let msc = (m * s * cd).copysign(t);
+            let er = (e - et) + msc;
+            let zt = et - ek * t;
+            (er, msc - zt)
+        }
+    }
+
+    /// E(u) = ∫₀ᵘ dn² = 2nE + E(r) with E(r) from [`Self::e_z_reduced`].
     #[inline]
     pub(crate) fn epsilon(&self, u: f64, e: f64) -> f64 {
         let red = reduce(u, self.k);
-        let (s, c, d) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
-        let m = self.m;
-        let mc = self.mc;
-        let er = if m == 0.0 {
-            red.r
-        } else {
-            let c2 = c * c;
-            let t3 = if mc == 0.0 { 0.0 } else { (m * mc / 3.0) * s * s * s * rd(c2, 1.0, d * d) };
-            mc.mul_add(red.r, t3) + m * s * c / d
-        };
+        let (er, _) = self.e_z_reduced(red.r, e);
         (2.0 * red.n).mul_add(e, red.sign * er)
     }
 
-    /// Z(u) = E(u) − (E/K) u = (m/(3K)) sn cn dn R_J(0, m_c, 1, dn²) on the
-    /// reduced argument (Z is odd and 2K-periodic; the R_J form has no
-    /// cancellation at the zeros of Z).
+    /// Z(u) = E(u) − (E/K) u, odd and 2K-periodic. For m < 0.9 it is
+    /// (m/(3K)) sn cn dn R_J(0, m_c, 1, dn²) on the reduced argument (no
+    /// cancellation at its zeros, where E(u) − (E/K)u would lose a factor 2/m);
+    /// for m ≥ 0.9 it is E(r) − (E/K) r with the reflection at K, where
+    /// E/K ≤ 0.43 keeps the difference well conditioned and the R_J
+    /// duplication would have to span the wide range 0 < m_c ≪ dn² ≪ 1.
     #[inline]
-    pub(crate) fn zeta(&self, u: f64) -> f64 {
+    pub(crate) fn zeta(&self, u: f64, e: f64) -> f64 {
         if self.m == 0.0 {
             return 0.0;
         }
         let red = reduce(u, self.k);
-        let (s, c, d) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
-        red.sign * (self.m / (3.0 * self.k)) * s * c * d * rj(0.0, self.mc, 1.0, d * d)
+        if self.m < ZETA_RJ_MAX_M {
+            let (s, c, d) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
+            red.sign * (self.m / (3.0 * self.k)) * s * c * d * rj(0.0, self.mc, 1.0, d * d)
+        } else {
+            red.sign * self.e_z_reduced(red.r, e).1
+        }
     }
 
     /// ∫₀ᵘ sn² = 2n D(K) + D(r), D(r) = (s³/3) R_D(c², d², 1), D(K) = R_D(0, m_c, 1)/3
@@ -258,7 +337,11 @@ impl Ctx {
         let red = reduce(u, self.k);
         let (s, c, d) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
         let dr = s * s * s * rd(c * c, d * d, 1.0) / 3.0;
-        let full = if red.n == 0.0 { 0.0 } else { rd(0.0, self.mc, 1.0) / 3.0 };
+        let full = if red.n == 0.0 {
+            0.0
+        } else {
+            rd(0.0, self.mc, 1.0) / 3.0
+        };
         (2.0 * red.n).mul_add(full, red.sign * dr)
     }
 }
@@ -330,7 +413,13 @@ pub(crate) fn sn_cn_dn(u: f64, m: f64, mc: f64) -> (f64, f64, f64) {
 
 /// Evaluate a u-function that is only defined for 0 ≤ m ≤ 1.
 #[inline]
-pub(crate) fn with_ctx(u: f64, m: f64, mc: f64, one: impl FnOnce(f64) -> f64, f: impl FnOnce(&Ctx, f64) -> f64) -> f64 {
+pub(crate) fn with_ctx(
+    u: f64,
+    m: f64,
+    mc: f64,
+    one: impl FnOnce(f64) -> f64,
+    f: impl FnOnce(&Ctx, f64) -> f64,
+) -> f64 {
     match regime(u, m, mc) {
         Regime::Nan | Regime::Above | Regime::Below => f64::NAN,
         Regime::One => one(u),
@@ -356,7 +445,7 @@ pub(crate) fn epsilon(u: f64, m: f64, mc: f64) -> f64 {
 /// Z(u|m); for m = 1, Z(u) = tanh u.
 #[inline]
 pub(crate) fn zeta(u: f64, m: f64, mc: f64) -> f64 {
-    with_ctx(u, m, mc, f64::tanh, |c, u| c.zeta(u))
+    with_ctx(u, m, mc, f64::tanh, |c, u| c.zeta(u, e_from(m, mc)))
 }
 
 /// ∫₀ᵘ sn²; for m = 1 it is u − tanh u.
@@ -418,8 +507,15 @@ mod tests {
             assert_eq!(d, 1.0);
             for &m in &[0.3, 0.9, 0.999_999] {
                 let (s, c, d) = sn_cn_dn(u, m, 1.0 - m);
-                assert!((s * s + c * c - 1.0).abs() < 4.5e-16);
-                assert!((d * d + m * s * s - 1.0).abs() < 4.5e-16);
+                // sn² + cn² − 1 with one rounding (fma), so the check measures sn, cn.
+                assert!(
+                    s.mul_add(s, c.mul_add(c, -1.0)).abs() <= 2.0 * f64::EPSILON,
+                    "{u} {m}"
+                );
+                assert!(
+                    (m * s).mul_add(s, d.mul_add(d, -1.0)).abs() <= 2.0 * f64::EPSILON,
+                    "{u} {m}"
+                );
             }
         }
     }

@@ -65,7 +65,7 @@
 //!
 //! // Near the separatrix, give m_c: K(1 − 1e-20) is finite and accurate.
 //! let k = hitch_elliptic::ellip_k_mc(1e-20);
-//! assert!((k - 24.410_117_262_300_91).abs() < 1e-13);
+//! assert!((k - 24.412_145_291_061_62).abs() < 1e-13); // mpmath: 24.4121452910616212…
 //!
 //! // Many evaluations at one modulus:
 //! let p = Parameter::from_k(0.9).unwrap();
@@ -282,7 +282,11 @@ impl Parameter {
             return Err(EllipticError::ParameterOutOfRange { m, mc });
         }
         let ctx = jacobi::Ctx::new(m, mc);
-        Ok(Self { ctx, k_mod, e: complete::e_from(m, mc) })
+        Ok(Self {
+            ctx,
+            k_mod,
+            e: complete::e_from(m, mc),
+        })
     }
 
     /// From the parameter m ∈ [0, 1].
@@ -299,7 +303,10 @@ impl Parameter {
     /// From the modulus k ∈ [0, 1] (m = k², m_c = (1 − k)(1 + k)).
     pub fn from_k(k: f64) -> Result<Self, EllipticError> {
         if !(0.0..=1.0).contains(&k) {
-            return Err(EllipticError::ParameterOutOfRange { m: k * k, mc: (1.0 - k) * (1.0 + k) });
+            return Err(EllipticError::ParameterOutOfRange {
+                m: k * k,
+                mc: (1.0 - k) * (1.0 + k),
+            });
         }
         Self::build(k * k, (1.0 - k) * (1.0 + k), k)
     }
@@ -379,7 +386,7 @@ impl Parameter {
         if self.is_one() {
             return u.tanh();
         }
-        self.ctx.zeta(u)
+        self.ctx.zeta(u, self.e)
     }
 
     /// ∫₀ᵘ sn².

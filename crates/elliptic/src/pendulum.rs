@@ -122,7 +122,9 @@ impl Pendulum {
     /// an error.
     pub fn motion(&self, theta: f64, c: f64) -> Result<Motion, EllipticError> {
         if !theta.is_finite() || !c.is_finite() {
-            return Err(EllipticError::NotFinite { what: "pendulum state" });
+            return Err(EllipticError::NotFinite {
+                what: "pendulum state",
+            });
         }
         let alpha = self.alpha;
         if alpha == 0.0 {
@@ -139,25 +141,49 @@ impl Pendulum {
         if m1 == 0.0 {
             return Ok(Motion::StableEquilibrium { theta });
         }
+        // At rest within the rounding of π (cos²(fl(π)/2) ≈ 3.7e-33): the
+        // unstable equilibrium. The exact motion from fl(π) is an oscillation
+        // of period ≈ 155/σ that stays within 1e-14 of π for t < 20/σ.
+        if c == 0.0 && mc1.abs() <= f64::EPSILON * f64::EPSILON {
+            return Ok(Motion::UnstableEquilibrium { theta });
+        }
         if mc1 > 0.0 {
             let k = m1.sqrt();
             // am u0 = atan2(sin(θ/2)/k, c/(2kσ)); u0 = F(am u0).
             let amp = (sh / k).atan2(c / (2.0 * k * sigma));
             let u0 = crate::ellip_f_mc(amp, mc1);
-            Ok(Motion::Oscillation { k, mc: mc1, sigma, u0, offset })
+            Ok(Motion::Oscillation {
+                k,
+                mc: mc1,
+                sigma,
+                u0,
+                offset,
+            })
         } else if mc1 < 0.0 {
             let m = 1.0 / m1;
             let k = m.sqrt();
             let mc = -mc1 / m1;
             let sign = if c > 0.0 { 1.0 } else { -1.0 };
             let w0 = crate::ellip_f_mc(sign * 0.5 * w, mc);
-            Ok(Motion::Rotation { k, mc, sigma, w0, sign, offset })
+            Ok(Motion::Rotation {
+                k,
+                mc,
+                sigma,
+                w0,
+                sign,
+                offset,
+            })
         } else if c == 0.0 {
             Ok(Motion::UnstableEquilibrium { theta })
         } else {
             let sign = if c > 0.0 { 1.0 } else { -1.0 };
             let u0 = sign * sh.atanh();
-            Ok(Motion::Separatrix { sigma, u0, sign, offset })
+            Ok(Motion::Separatrix {
+                sigma,
+                u0,
+                sign,
+                offset,
+            })
         }
     }
 }
@@ -166,23 +192,46 @@ impl Motion {
     /// The state (θ(t), θ̇(t)); θ is continuous in t (not wrapped).
     pub fn state_at(&self, t: f64) -> (f64, f64) {
         match *self {
-            Motion::Oscillation { k, mc, sigma, u0, offset } => {
+            Motion::Oscillation {
+                k,
+                mc,
+                sigma,
+                u0,
+                offset,
+            } => {
                 let ctx = Ctx::new(1.0 - mc, mc);
                 let (sn, cn, dn, _) = ctx.eval(sigma.mul_add(t, u0));
                 (offset + 2.0 * (k * sn).atan2(dn), 2.0 * k * sigma * cn)
             }
-            Motion::Rotation { k, mc, sigma, w0, sign, offset } => {
+            Motion::Rotation {
+                k,
+                mc,
+                sigma,
+                w0,
+                sign,
+                offset,
+            } => {
                 let w = (sigma / k).mul_add(t, w0);
                 let ctx = Ctx::new(1.0 - mc, mc);
                 let (_, _, dn, _) = ctx.eval(w);
                 let am = jacobi_am_mc(w, mc);
                 (offset + 2.0 * sign * am, 2.0 * sign * sigma * dn / k)
             }
-            Motion::Separatrix { sigma, u0, sign, offset } => {
+            Motion::Separatrix {
+                sigma,
+                u0,
+                sign,
+                offset,
+            } => {
                 let u = sigma.mul_add(t, u0);
-                (offset + 2.0 * sign * u.sinh().atan(), 2.0 * sign * sigma / u.cosh())
+                (
+                    offset + 2.0 * sign * u.sinh().atan(),
+                    2.0 * sign * sigma / u.cosh(),
+                )
             }
-            Motion::StableEquilibrium { theta } | Motion::UnstableEquilibrium { theta } => (theta, 0.0),
+            Motion::StableEquilibrium { theta } | Motion::UnstableEquilibrium { theta } => {
+                (theta, 0.0)
+            }
             Motion::Free { theta0, c } => (c.mul_add(t, theta0), c),
         }
     }
@@ -259,11 +308,17 @@ mod tests {
             );
             assert!(ok, "{class}: {mo:?}");
             let (a0, b0) = mo.state_at(0.0);
-            assert!((a0 - th0).abs() < 1e-14 && (b0 - c0).abs() < 1e-14, "{class} t=0: {a0} {b0}");
+            assert!(
+                (a0 - th0).abs() < 1e-14 && (b0 - c0).abs() < 1e-14,
+                "{class} t=0: {a0} {b0}"
+            );
             for &t in &[0.5, 2.0, 6.0] {
                 let (a, b) = mo.state_at(t);
                 let (ra, rb) = rk4(alpha, th0, c0, t);
-                assert!((a - ra).abs() < 1e-10 && (b - rb).abs() < 1e-10, "{class} t={t}: {a} {ra} {b} {rb}");
+                assert!(
+                    (a - ra).abs() < 1e-10 && (b - rb).abs() < 1e-10,
+                    "{class} t={t}: {a} {ra} {b} {rb}"
+                );
             }
         }
     }

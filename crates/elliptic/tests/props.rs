@@ -6,14 +6,20 @@ use proptest::prelude::*;
 
 const EPS: f64 = f64::EPSILON;
 
+/// |sn² + cn² − 1| with a single rounding, so that it measures sn and cn.
+fn pyth(s: f64, c: f64) -> f64 {
+    s.mul_add(s, c.mul_add(c, -1.0)).abs()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 
     #[test]
     fn pythagoras_and_bounds(u in -50.0f64..50.0, m in 0.0f64..1.0) {
         let (s, c, d) = jacobi_sn_cn_dn(u, m);
-        prop_assert!((s * s + c * c - 1.0).abs() <= prec::PYTHAGORAS_EPS * EPS, "sn²+cn²−1 = {:e}", s*s+c*c-1.0);
-        prop_assert!((d * d + m * s * s - 1.0).abs() <= 3.0 * EPS);
+        prop_assert!(pyth(s, c) <= prec::PYTHAGORAS_EPS * EPS, "sn²+cn²−1 = {:e}", pyth(s, c));
+        // dn² + m sn² = 1 is not a target of its own; measured within 3 ε.
+        prop_assert!((m * s).mul_add(s, d.mul_add(d, -1.0)).abs() <= 3.0 * EPS);
         prop_assert!(s.abs() <= 1.0 && c.abs() <= 1.0);
         prop_assert!(d >= (1.0 - m).sqrt() * (1.0 - 4.0 * EPS) && d > 0.0);
     }
@@ -22,7 +28,7 @@ proptest! {
     fn near_one_invariants(u in -60.0f64..60.0, e in 2.0f64..16.0) {
         let mc = 10f64.powf(-e);
         let (s, c, d) = jacobi_sn_cn_dn_mc(u, mc);
-        prop_assert!((s * s + c * c - 1.0).abs() <= prec::PYTHAGORAS_EPS * EPS);
+        prop_assert!(pyth(s, c) <= prec::PYTHAGORAS_EPS * EPS);
         prop_assert!(s.abs() <= 1.0 && c.abs() <= 1.0 && d >= mc.sqrt() * (1.0 - 4.0 * EPS));
     }
 

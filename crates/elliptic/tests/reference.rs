@@ -32,10 +32,20 @@ fn rows() -> Vec<Row<'static>> {
                 match s {
                     "" => 0.0,
                     "inf" => f64::INFINITY,
-                    _ => s.parse().unwrap_or_else(|_| panic!("bad number {s:?} in {l}")),
+                    _ => s
+                        .parse()
+                        .unwrap_or_else(|_| panic!("bad number {s:?} in {l}")),
                 }
             };
-            Row { func: f[0], cat: f[1], pk: f[2], p: num(f[3]), x: num(f[4]), reference: num(f[5]), cond: num(f[6]) }
+            Row {
+                func: f[0],
+                cat: f[1],
+                pk: f[2],
+                p: num(f[3]),
+                x: num(f[4]),
+                reference: num(f[5]),
+                cond: num(f[6]),
+            }
         })
         .collect()
 }
@@ -116,7 +126,11 @@ fn median(v: &mut [f64]) -> f64 {
 #[test]
 fn accuracy_against_mpmath() {
     let rows = rows();
-    assert!(rows.len() >= 5000, "reference data has only {} rows", rows.len());
+    assert!(
+        rows.len() >= 5000,
+        "reference data has only {} rows",
+        rows.len()
+    );
     let mut groups: BTreeMap<(String, String, String), Vec<(f64, f64)>> = BTreeMap::new();
     let mut group_worst: BTreeMap<(String, String, String), (f64, String)> = BTreeMap::new();
     let mut per_func: BTreeMap<String, Vec<f64>> = BTreeMap::new();
@@ -124,15 +138,32 @@ fn accuracy_against_mpmath() {
     for r in &rows {
         let v = eval(r);
         let (err, excess) = errors(r, v);
-        groups.entry((r.func.into(), r.cat.into(), r.pk.into())).or_default().push((err, excess));
+        groups
+            .entry((r.func.into(), r.cat.into(), r.pk.into()))
+            .or_default()
+            .push((err, excess));
         per_func.entry(r.func.into()).or_default().push(excess);
-        let gw = group_worst.entry((r.func.into(), r.cat.into(), r.pk.into())).or_insert((0.0, String::new()));
+        let gw = group_worst
+            .entry((r.func.into(), r.cat.into(), r.pk.into()))
+            .or_insert((0.0, String::new()));
         if excess > gw.0 {
-            *gw = (excess, format!("p={:e} x={:e} ref={:e} got={:e} cond={}", r.p, r.x, r.reference, v, r.cond));
+            *gw = (
+                excess,
+                format!(
+                    "p={:e} x={:e} ref={:e} got={:e} cond={}",
+                    r.p, r.x, r.reference, v, r.cond
+                ),
+            );
         }
         let w = worst.entry(r.func.into()).or_insert((0.0, String::new()));
         if excess > w.0 {
-            *w = (excess, format!("{} {} p={:e} x={:e} ref={:e} got={:e} cond={}", r.cat, r.pk, r.p, r.x, r.reference, v, r.cond));
+            *w = (
+                excess,
+                format!(
+                    "{} {} p={:e} x={:e} ref={:e} got={:e} cond={}",
+                    r.cat, r.pk, r.p, r.x, r.reference, v, r.cond
+                ),
+            );
         }
     }
     println!("| function | category | param | n | max err/ε | max excess/ε | median excess/ε |");
@@ -141,7 +172,11 @@ fn accuracy_against_mpmath() {
         let max_err = v.iter().map(|e| e.0).fold(0.0, f64::max);
         let max_ex = v.iter().map(|e| e.1).fold(0.0, f64::max);
         let mut ex: Vec<f64> = v.iter().map(|e| e.1).collect();
-        println!("| {f} | {c} | {p} | {} | {max_err:.2} | {max_ex:.2} | {:.2} |", v.len(), median(&mut ex));
+        println!(
+            "| {f} | {c} | {p} | {} | {max_err:.2} | {max_ex:.2} | {:.2} |",
+            v.len(),
+            median(&mut ex)
+        );
     }
     println!();
     for ((f, c, p), (w, s)) in &group_worst {
@@ -156,13 +191,23 @@ fn accuracy_against_mpmath() {
     for (f, v) in per_func.iter_mut() {
         let max = v.iter().cloned().fold(0.0, f64::max);
         let med = median(v);
-        let (max_t, med_t) = if f == "K" || f == "E" { (prec::COMPLETE_MAX_EPS, prec::MEDIAN_EXCESS_EPS) } else { target(f) };
+        let (max_t, med_t) = if f == "K" || f == "E" {
+            (prec::COMPLETE_MAX_EPS, prec::MEDIAN_EXCESS_EPS)
+        } else {
+            target(f)
+        };
         println!("{f}: max excess {max:.2} ε (target {max_t}), median {med:.3} ε (target {med_t})");
         if max > max_t || med > med_t {
-            failures.push(format!("{f}: max {max:.2} ε > {max_t} or median {med:.3} ε > {med_t}"));
+            failures.push(format!(
+                "{f}: max {max:.2} ε > {max_t} or median {med:.3} ε > {med_t}"
+            ));
         }
     }
-    assert!(failures.is_empty(), "accuracy targets missed:\n{}", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "accuracy targets missed:\n{}",
+        failures.join("\n")
+    );
 }
 
 /// The asserted bound per function: the targets (4 ε max, 0.5 ε

@@ -65,7 +65,7 @@
 //!
 //! // Near the separatrix, give m_c: K(1 − 1e-20) is finite and accurate.
 //! let k = hitch_elliptic::ellip_k_mc(1e-20);
-//! assert!((k - 24.412_145_291_061_62).abs() < 1e-13); // mpmath: 24.4121452910616212…
+//! assert!((k - 24.412_145_291_060_347).abs() < 1e-13); // mpmath at 60 digits: 24.41214529106034745…
 //!
 //! // Many evaluations at one modulus:
 //! let p = Parameter::from_k(0.9).unwrap();

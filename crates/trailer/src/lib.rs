@@ -157,16 +157,16 @@
 //! controls `u = (1.2 cos 0.7t, 0.8 sin 1.3t + 0.2)`; 347 steps, 2084
 //! evaluations):
 //!
-//! | case | median time |
+//! | case | median time (two runs) |
 //! |---|---|
-//! | smooth closure | 219 µs |
-//! | piecewise-constant table, 10 pieces (219 steps) | 124 µs |
-//! | smooth, with the variational equations for 4 parameters | 658 µs |
+//! | smooth closure | 154 µs, 219 µs |
+//! | piecewise-constant table, 10 pieces (219 steps) | 72 µs, 124 µs |
+//! | smooth, with the variational equations for 4 parameters | 344 µs, 658 µs |
 //!
 //! Measured with `cargo bench --bench trailer -- --warm-up-time 1
 //! --measurement-time 3` (workspace root, `[profile.bench] lto = true`) on
-//! a shared 2-core machine with other builds running; expect less on an idle
-//! one.
+//! a shared 2-core machine with other builds running (load average ≈ 3.3
+//! during the faster run); expect less on an idle one.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

@@ -328,3 +328,34 @@ fn joint_limit_first_violation() {
         Some(0.0)
     );
 }
+
+// Ranges: l_r ∈ [0, 2], l_t ∈ [0.5, 3], φ₀ ∈ [−1, 1], parameters in [−1, 1],
+// horizon 2 s.
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+    #[test]
+    fn sensitivity_property(lr in 0.0..2.0f64, lt in 0.5..3.0f64, ph in -1.0..1.0f64,
+                            p0 in -1.0..1.0f64, p1 in -1.0..1.0f64, p2 in -1.0..1.0f64) {
+        let r = TrailerRobot::new(lr, lt).unwrap();
+        let q0 = TrailerPose::new(0.1, -0.2, 0.3, ph);
+        let opts = SimOptions::default().with_tolerance(1e-13);
+        let law = |p: [f64; 3]| ControlFn::new(0.0, 2.0, move |t: f64| (p[0] + p[1] * t * t, p[2] * (2.0 * t).cos())).unwrap();
+        let p = [p0, p1, p2];
+        let du = |_k: usize, t: f64, d1: &mut [f64], d2: &mut [f64]| {
+            d1.copy_from_slice(&[1.0, t * t, 0.0]);
+            d2.copy_from_slice(&[0.0, 0.0, (2.0 * t).cos()]);
+        };
+        let s = r.simulate_with_sensitivity(q0, &law(p), 3, du, &opts).unwrap();
+        let h = 1e-6;
+        for j in 0..3 {
+            let (mut a, mut b) = (p, p);
+            a[j] += h;
+            b[j] -= h;
+            let qa = r.simulate_with(q0, &law(a), &opts).unwrap().end().to_vector();
+            let qb = r.simulate_with(q0, &law(b), &opts).unwrap().end().to_vector();
+            let fd = (qa - qb) / (2.0 * h);
+            let err = (fd - s.d_end_d_params.column(j)).amax();
+            proptest::prop_assert!(err < 1e-6 * (1.0 + fd.amax()), "param {j}: {err}");
+        }
+    }
+}

@@ -71,7 +71,10 @@
 //!   Fig. reparking2 it leaves ε = 0.553 (paper: "> 0.7"); the dilation trick
 //!   with α = 1.76113 (Fig. reparking3) reaches it exactly when the plan is
 //!   made for the lengths **divided** by α (as the cost algebra of
-//!   [`symmetry`] says), and does not when they are multiplied.
+//!   [`symmetry`] says), and does not when they are multiplied. At a fixed
+//!   phase the reparking error is `o(Δφ)` and reproduces the digest's §11.1
+//!   table to 2 digits (e.g. 1.2e-2, 4.2e-4, 1.6e-5 for Δφ = 1e-1, 1e-2, 1e-3,
+//!   `(l_r, l_t, φ₁) = (0, 2, 0.8)`).
 //! * The linear chart `Γ(q₁)⁻¹(q − q₁)` is not a nilpotent approximation
 //!   when the motion has a planar part: the order test below measures slopes
 //!   2 instead of 3 in `z` and 2 (3 when `φ₁ = 0`) instead of 4 in `v`. The

@@ -198,3 +198,55 @@ fn paper_reparking_accuracies() {
     );
     assert!(grown > 0.5, "lengths multiplied by α do not");
 }
+
+/// Digest §11.1 table: the trailer reparking error |q(T) − q₁| at the fixed
+/// phase 0.3 t_cut, start φ₀ = φ₁ − Δφ, falls faster than Δφ
+/// (first-order approximation). The digest's values (its independent
+/// Python check) are reproduced to 2 digits.
+#[test]
+fn reparking_error_is_first_order() {
+    let kk = complete_k(K0);
+    let digest = [
+        [1.2e-2, 4.2e-4, 1.6e-5],
+        [1.1e-2, 4.1e-4, 1.7e-5],
+        [3.1e-3, 1.3e-4, 1.0e-5],
+    ];
+    for (case, &(lr, lt, phi1)) in [(0.0, 2.0, 0.8), (1.0, 2.0, 0.8), (2.0, 3.0, -1.2)]
+        .iter()
+        .enumerate()
+    {
+        let robot = TrailerRobot::new(lr, lt).unwrap();
+        let q1 = TrailerPose::new(0.0, 0.0, 0.0, phi1);
+        let mut errs = Vec::new();
+        for &dphi in &[1e-1, 1e-2, 1e-3] {
+            let q0 = TrailerPose::new(0.0, 0.0, 0.0, phi1 - dphi);
+            let v1 = engel_end_point(&robot, &q0, &q1, Coords::Paper).unwrap()[3];
+            let sigma = (8.0 * (kk / 2.0) / (3.0 * v1)).cbrt();
+            let (sg, sa) = (sigma.signum(), sigma.abs());
+            let t_cut = 4.0 * kk / sa;
+            let phase = 0.3 * t_cut;
+            let law = ControlFn::new(0.0, t_cut, move |t: f64| {
+                let (sn, _cn, dn) = jacobi(sa * (phase + t_cut - t), K0);
+                (sg * 2.0 * K0 * sn * dn, -sg * (2.0 * dn * dn - 1.0))
+            })
+            .unwrap();
+            let end = robot
+                .simulate_with(q0, &law, &SimOptions::default().with_tolerance(1e-13))
+                .unwrap()
+                .end();
+            errs.push(end.distance(&q1));
+        }
+        eprintln!(
+            "reparking (lr={lr}, lt={lt}, phi1={phi1}): |q(T) - q1| for dphi = 1e-1, 1e-2, 1e-3: {:?}",
+            errs.iter().map(|e| format!("{e:.1e}")).collect::<Vec<_>>()
+        );
+        // o(Δφ): each decade of Δφ gains more than a decade of error.
+        assert!(
+            errs[1] < 0.1 * errs[0] && errs[2] < 0.1 * errs[1],
+            "{errs:?}"
+        );
+        for (e, d) in errs.iter().zip(digest[case]) {
+            assert!((e / d - 1.0).abs() < 0.06, "digest {d:.1e}, here {e:.2e}");
+        }
+    }
+}

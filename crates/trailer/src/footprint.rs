@@ -99,6 +99,39 @@ pub struct FootprintCorners {
     pub axle: [f64; 2],
 }
 
+/// Whether two convex polygons (corner lists, either orientation) overlap,
+/// by the separating-axis theorem; touching counts as overlap.
+pub fn convex_polygons_overlap(a: &[[f64; 2]], b: &[[f64; 2]]) -> bool {
+    for poly in [a, b] {
+        let n = poly.len();
+        for i in 0..n {
+            let (p, q) = (poly[i], poly[(i + 1) % n]);
+            let axis = [q[1] - p[1], p[0] - q[0]];
+            let proj = |pts: &[[f64; 2]]| {
+                pts.iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+                        let d = c[0] * axis[0] + c[1] * axis[1];
+                        (lo.min(d), hi.max(d))
+                    })
+            };
+            let (a0, a1) = proj(a);
+            let (b0, b1) = proj(b);
+            if a1 < b0 || b1 < a0 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+impl FootprintCorners {
+    /// Whether the robot's and the trailer's rectangles overlap (a
+    /// jackknife collision of the two bodies).
+    pub fn bodies_overlap(&self) -> bool {
+        convex_polygons_overlap(&self.robot, &self.trailer)
+    }
+}
+
 impl Footprint {
     /// A validated footprint.
     ///

@@ -75,3 +75,32 @@ fn svg_is_well_formed() {
     assert!(s.contains("test &lt;a&amp;b&gt;"));
     assert!(s.contains("#c8c8c8"), "goal in grey");
 }
+
+#[test]
+fn jackknife_overlap() {
+    use hitch_trailer::footprint::convex_polygons_overlap;
+    let sq = |x: f64, y: f64| [[x, y], [x + 1.0, y], [x + 1.0, y + 1.0], [x, y + 1.0]];
+    assert!(convex_polygons_overlap(&sq(0.0, 0.0), &sq(0.5, 0.5)));
+    assert!(!convex_polygons_overlap(&sq(0.0, 0.0), &sq(1.5, 0.0)));
+    // A diamond near a square's corner: separated only along a diagonal axis.
+    let diamond = [[2.2, 1.0], [2.7, 1.5], [2.2, 2.0], [1.7, 1.5]];
+    assert!(!convex_polygons_overlap(&sq(0.0, 0.0), &diamond));
+    let r = TrailerRobot::new(1.0, 2.0).unwrap();
+    let fp = Footprint::for_robot(&r);
+    // Straight: apart; folded back onto the robot: overlapping.
+    assert!(
+        !fp.corners(&r, &TrailerPose::new(0.0, 0.0, 0.3, 0.0))
+            .bodies_overlap()
+    );
+    assert!(
+        fp.corners(&r, &TrailerPose::new(0.0, 0.0, 0.3, 2.8))
+            .bodies_overlap()
+    );
+    // The first angle of contact lies strictly between.
+    let first = (0..=300).map(|i| i as f64 * 0.01).find(|&ph| {
+        fp.corners(&r, &TrailerPose::new(0.0, 0.0, 0.0, ph))
+            .bodies_overlap()
+    });
+    let first = first.unwrap();
+    assert!(first > 0.5 && first < 2.8, "{first}");
+}

@@ -82,6 +82,7 @@
 mod carlson;
 mod coeffs;
 mod complete;
+mod fp;
 mod incomplete;
 mod jacobi;
 pub mod pendulum;
@@ -264,6 +265,14 @@ pub struct JacobiDerivatives {
 #[inline]
 pub fn jacobi_derivatives(u: f64, m: f64) -> JacobiDerivatives {
     jacobi::derivatives(u, m, mc_of(m))
+}
+
+/// [`jacobi_derivatives`] with the complementary parameter m_c = 1 − m
+/// (0 < m_c ≤ 1), so that ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c) keeps its
+/// precision as m → 1 (the Engel solver differentiates near the separatrix).
+#[inline]
+pub fn jacobi_derivatives_mc(u: f64, mc: f64) -> JacobiDerivatives {
+    jacobi::derivatives(u, 1.0 - mc, mc)
 }
 
 /// A parameter m ∈ [0, 1] with everything that repeated evaluations need

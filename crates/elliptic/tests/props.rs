@@ -82,6 +82,20 @@ proptest! {
     }
 
     #[test]
+    fn derivatives_mc_near_one(u in -4.0f64..4.0, e in 2.0f64..8.0) {
+        // m_c = 10^-e: the m_c entry point agrees with central differences in m_c.
+        let mc = 10f64.powf(-e);
+        let d = jacobi_derivatives_mc(u, mc);
+        let h = mc * 1e-2;
+        let p = jacobi_sn_cn_dn_mc(u, mc - h);
+        let q = jacobi_sn_cn_dn_mc(u, mc + h);
+        let fd = (p.0 - q.0) / (2.0 * h);
+        prop_assert!((d.dsn_dm - fd).abs() < 1e-3 * (1.0 + fd.abs()), "{} vs {}", d.dsn_dm, fd);
+        let m = jacobi_derivatives(u, 1.0 - mc);
+        prop_assert!((m.sn - d.sn).abs() < 1e-12);
+    }
+
+    #[test]
     fn derivatives_against_finite_differences(u in -4.0f64..4.0, m in 0.01f64..0.95) {
         let d = jacobi_derivatives(u, m);
         let h = 1e-5;

@@ -8,10 +8,15 @@
 
 use crate::carlson::{rf, rf_rd_swapped, rj};
 use crate::complete::{e_from, k_from};
+use crate::fp::madd;
 use std::f64::consts::FRAC_PI_2;
 
 const PI_HI: f64 = 3.141_592_653_589_793;
 const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
+/// π = P1 + P2 + P3 with P1, P2 of 26 significant bits.
+const P1: f64 = 3.141_592_681_407_928_5;
+const P2: f64 = -2.781_813_535_079_891e-8;
+const P3: f64 = 1.224_646_799_147_353_2e-16;
 const PIO2_HI: f64 = 1.570_796_326_794_896_6;
 const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
 
@@ -19,8 +24,9 @@ const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
 #[inline]
 pub(crate) fn reduce_phi(phi: f64) -> (f64, f64, f64, f64) {
     let n = (phi * (1.0 / PI_HI)).round();
-    let r = (-n).mul_add(PI_HI, phi);
-    let r = (-n).mul_add(PI_LO, r);
+    // φ − nπ with π in three parts (Cody–Waite): n·P1 and n·P2 are exact for
+    // |n| < 2²⁷, so the reduction is exact near the multiples of π.
+    let r = ((phi - n * P1) - n * P2) - n * P3;
     let sign = if r < 0.0 { -1.0 } else { 1.0 };
     let a = r.abs();
     let (s, c) = if a <= 0.785_398_163_397_448_3 {
@@ -43,7 +49,7 @@ fn bad(phi: f64, m: f64, mc: f64) -> bool {
 /// y = 1 − m sin²φ = cos²φ + m_c sin²φ (no cancellation for 0 ≤ m ≤ 1).
 #[inline]
 fn delta2(s: f64, c: f64, mc: f64) -> f64 {
-    (mc * s).mul_add(s, c * c)
+    madd((mc * s), s, c * c)
 }
 
 /// F(φ|m) = ∫₀^φ dθ/√(1 − m sin²θ) = sin φ R_F(cos²φ, 1 − m sin²φ, 1) on [0, π/2].
@@ -63,7 +69,7 @@ pub(crate) fn f(phi: f64, m: f64, mc: f64) -> f64 {
     if n == 0.0 {
         sign * fr
     } else {
-        (2.0 * n).mul_add(k_from(m, mc), sign * fr)
+        madd((2.0 * n), k_from(m, mc), sign * fr)
     }
 }
 
@@ -81,7 +87,7 @@ pub(crate) fn e_inc(phi: f64, m: f64, mc: f64) -> f64 {
     if n == 0.0 {
         sign * er
     } else {
-        (2.0 * n).mul_add(e_from(m, mc), sign * er)
+        madd((2.0 * n), e_from(m, mc), sign * er)
     }
 }
 
@@ -98,10 +104,10 @@ fn e_reduced(s: f64, c: f64, m: f64, mc: f64) -> f64 {
     if m > 0.0 {
         let (rfv, rdv) = rf_rd_swapped(c2, y, 1.0);
         let s3 = s * s * s;
-        (mc * s).mul_add(rfv, (m * mc / 3.0) * s3 * rdv) + m * s * c / y.sqrt()
+        madd((mc * s), rfv, (m * mc / 3.0) * s3 * rdv) + m * s * c / y.sqrt()
     } else {
         let (rfv, rdv) = rf_rd_swapped(c2, 1.0, y);
-        s.mul_add(rfv, (-m / 3.0) * s * s * s * rdv)
+        madd(s, rfv, (-m / 3.0) * s * s * s * rdv)
     }
 }
 
@@ -135,12 +141,12 @@ pub(crate) fn e_inc_inv(e: f64, m: f64, mc: f64) -> f64 {
     }
     let ecomp = e_from(m, mc);
     let n = (e / (2.0 * ecomp)).round();
-    let er = (-2.0 * n).mul_add(ecomp, e);
+    let er = madd((-2.0 * n), ecomp, e);
     let sign = if er < 0.0 { -1.0 } else { 1.0 };
     let target = er.abs().min(ecomp);
     if mc == 0.0 {
         // E(φ|1) = sin φ on [0, π/2]; here e ∈ [-1, 1] after reduction.
-        return n.mul_add(PI_HI, sign * target.asin());
+        return madd(n, PI_HI, sign * target.asin());
     }
     // Initial guess: blend of the m = 0 and m = 1 inverses.
     let mut lo = 0.0f64;
@@ -165,5 +171,5 @@ pub(crate) fn e_inc_inv(e: f64, m: f64, mc: f64) -> f64 {
         }
         x = nx;
     }
-    n.mul_add(PI_HI, n.mul_add(PI_LO, sign * x))
+    madd(n, PI_HI, madd(n, PI_LO, sign * x))
 }

@@ -14,6 +14,7 @@
 
 use crate::carlson::{rd, rj};
 use crate::complete::{e_from, k_from};
+use crate::fp::madd;
 use crate::series::{CN, DN, SN};
 
 /// π split so that `n * PI_HI` is exact for |n| < 2²⁰.
@@ -30,7 +31,7 @@ const SERIES_MAX: f64 = 0.125;
 fn horner(c: &[f64], x: f64) -> f64 {
     let mut acc = 0.0f64;
     for &ci in c.iter().rev() {
-        acc = acc.mul_add(x, ci);
+        acc = madd(acc, x, ci);
     }
     acc
 }
@@ -85,7 +86,7 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
     let ps = horner(&co.s[1..], u2);
     let pc = horner(&co.c[1..], u2);
     let pd = horner(&co.d[1..], u2);
-    let mut s = u0.mul_add(u2 * ps, u0);
+    let mut s = madd(u0, u2 * ps, u0);
     // Complements y = 1 − cn, w = 1 − dn (exact series, no cancellation).
     let mut y = -u2 * pc;
     let mut w = -u2 * pd;
@@ -102,7 +103,7 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
         let den = if ms4 < 0.5 {
             1.0 - ms4
         } else {
-            c2.mul_add(1.0 + s2, mc * s2 * s2)
+            madd(c2, 1.0 + s2, mc * s2 * s2)
         };
         let inv = 1.0 / den;
         let num_s = 2.0 * s * c * d;
@@ -110,7 +111,7 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
         // 1 − sn 2u = N_c²/(D (D + 2scd)) with N_c = c²d² − m_c s² (from
         // D² − (2scd)² = N_c²), so sn never exceeds 1 and rounds once.
         let sn = if c_direct {
-            let nc = (c2 * d).mul_add(d, -mc * s2);
+            let nc = madd((c2 * d), d, -mc * s2);
             let z = nc * nc * inv / (den + num_s);
             if z < 0.25 { 1.0 - z } else { num_s * inv }
         } else {
@@ -120,7 +121,7 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
         let y_new = if c_direct { 1.0 } else { 2.0 * s2 * d2 * inv };
         let c_new = if y_new > 0.5 {
             c_direct = true;
-            (c2 * d).mul_add(d, -mc * s2) * inv
+            madd((c2 * d), d, -mc * s2) * inv
         } else {
             y = y_new;
             1.0 - y
@@ -132,7 +133,7 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
         };
         let d_new = if w_new > 0.5 {
             d_direct = true;
-            (m * c2).mul_add(c2, mc) * inv
+            madd((m * c2), c2, mc) * inv
         } else {
             w = w_new;
             1.0 - w
@@ -163,7 +164,12 @@ pub(crate) struct Reduced {
 pub(crate) fn reduce(u: f64, k: f64) -> Reduced {
     let two_k = 2.0 * k;
     let n = (u / two_k).round();
-    let r = (-n).mul_add(two_k, u);
+    // u − 2Kn with 2K split into a 26-bit head and a tail, so that n·head is
+    // exact for |n| < 2²⁷ and the subtraction is exact near the multiples
+    // (Cody–Waite; no fused multiply-add needed).
+    let head = f64::from_bits(two_k.to_bits() & !((1u64 << 27) - 1));
+    let tail = two_k - head;
+    let r = (u - n * head) - n * tail;
     let half = 0.5 * n;
     let parity = if half == half.floor() { 1.0 } else { -1.0 };
     Reduced {
@@ -255,7 +261,7 @@ impl Ctx {
         let red = reduce(u, self.k);
         let (s, c, _) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
         let a = red.sign * s.atan2(c);
-        red.n.mul_add(PI_HI, red.n.mul_add(PI_LO, a))
+        madd(red.n, PI_HI, madd(red.n, PI_LO, a))
     }
 
     /// E(t) for 0 ≤ t ≤ K/2 from sn, cn, dn at t:
@@ -272,7 +278,7 @@ impl Ctx {
         // m s c/d with cd = 1 − m_c s²/(d (c + d)): as m → 1, cn and dn are
         // both sech-like and their ratio would double their errors.
         let cd = 1.0 - mc * s * s / (d * (c + d));
-        mc.mul_add(t, t3) + m * s * cd
+        madd(mc, t, t3) + m * s * cd
     }
 
     /// (E(r), Z(r)) for 0 ≤ r ≤ K (a little beyond is harmless), with
@@ -307,7 +313,7 @@ impl Ctx {
     pub(crate) fn epsilon(&self, u: f64, e: f64) -> f64 {
         let red = reduce(u, self.k);
         let (er, _) = self.e_z_reduced(red.r, e);
-        (2.0 * red.n).mul_add(e, red.sign * er)
+        madd((2.0 * red.n), e, red.sign * er)
     }
 
     /// Z(u) = E(u) − (E/K) u, odd and 2K-periodic. For m < 0.9 it is
@@ -342,7 +348,7 @@ impl Ctx {
         } else {
             rd(0.0, self.mc, 1.0) / 3.0
         };
-        (2.0 * red.n).mul_add(full, red.sign * dr)
+        madd((2.0 * red.n), full, red.sign * dr)
     }
 }
 
@@ -456,9 +462,12 @@ pub(crate) fn sn2_integral(u: f64, m: f64, mc: f64) -> f64 {
 
 /// sn, cn, dn and their derivatives in u and m.
 ///
-/// ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c) with ∫cn² = u − ∫sn², then
-/// ∂sn/∂m = cn ∂am/∂m, ∂cn/∂m = −sn ∂am/∂m,
-/// ∂dn/∂m = −(sn² + 2 m sn cn ∂am/∂m)/(2 dn).
+/// ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c); the numerator is −m_c dn ∫₀ᵘ sd²
+/// (differentiate sn cn/dn − ∫cn² and use dn² − m cn² = m_c), so
+/// ∂am/∂m = −(dn/2) ∫₀ᵘ sd², with no cancellation as m → 1 and no division
+/// by m_c. On the reduced argument ∫₀ʳ sd² = (sn³/3) R_D(cn², 1, dn²) and a
+/// period 2K adds (2/3) R_D(0, 1, m_c). Then ∂sn/∂m = cn ∂am/∂m,
+/// ∂cn/∂m = −sn ∂am/∂m, ∂dn/∂m = −(sn² + 2 m sn cn ∂am/∂m)/(2 dn).
 #[inline]
 pub(crate) fn derivatives(u: f64, m: f64, mc: f64) -> crate::JacobiDerivatives {
     let nan = crate::JacobiDerivatives {
@@ -477,9 +486,13 @@ pub(crate) fn derivatives(u: f64, m: f64, mc: f64) -> crate::JacobiDerivatives {
         return nan;
     }
     let ctx = Ctx::new(m, mc);
-    let (s, c, d, _) = ctx.eval(u);
-    let icn2 = u - ctx.sn2_integral(u);
-    let dam = (s * c - d * icn2) / (2.0 * mc);
+    let red = reduce(u, ctx.k);
+    let (sr, cr, dr) = sncndn_reduced(red.r, m, mc, ctx.k, ctx.kp, &ctx.co);
+    let (s, c, d) = (red.parity * red.sign * sr, red.parity * cr, dr);
+    let isd2_r = sr * sr * sr * rd(cr * cr, 1.0, dr * dr) / 3.0;
+    let full = if red.n == 0.0 { 0.0 } else { rd(0.0, 1.0, mc) * (2.0 / 3.0) };
+    let isd2 = madd(red.n, full, red.sign * isd2_r);
+    let dam = -0.5 * d * isd2;
     crate::JacobiDerivatives {
         sn: s,
         cn: c,

@@ -249,7 +249,7 @@ pub struct JacobiDerivatives {
     pub dcn_du: f64,
     /// ∂dn/∂u = −m sn cn.
     pub ddn_du: f64,
-    /// ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c).
+    /// ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c) = −(dn/2) ∫₀ᵘ sd².
     pub dam_dm: f64,
     /// ∂sn/∂m = cn ∂am/∂m.
     pub dsn_dm: f64,
@@ -260,16 +260,18 @@ pub struct JacobiDerivatives {
 }
 
 /// sn, cn, dn and their partial derivatives in u and m at (u, m), 0 ≤ m < 1
-/// (all NaN outside). The m-derivatives use ∫cn² = u − ∫sn² through R_D, so
-/// they are accurate down to m = 0.
+/// (all NaN outside). The m-derivatives use ∂am/∂m = −(dn/2)∫₀ᵘ sd² through
+/// R_D, accurate from m = 0 up to the separatrix (relative error ≈ 1e-15
+/// times the condition of the derivative itself).
 #[inline]
 pub fn jacobi_derivatives(u: f64, m: f64) -> JacobiDerivatives {
     jacobi::derivatives(u, m, mc_of(m))
 }
 
 /// [`jacobi_derivatives`] with the complementary parameter m_c = 1 − m
-/// (0 < m_c ≤ 1), so that ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c) keeps its
-/// precision as m → 1 (the Engel solver differentiates near the separatrix).
+/// (0 < m_c ≤ 1), so that m near 1 keeps its precision (the Engel solver
+/// differentiates near the separatrix); ∂am/∂m = −(dn/2)∫₀ᵘ sd² has no
+/// cancellation there.
 #[inline]
 pub fn jacobi_derivatives_mc(u: f64, mc: f64) -> JacobiDerivatives {
     jacobi::derivatives(u, 1.0 - mc, mc)

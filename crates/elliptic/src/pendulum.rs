@@ -21,6 +21,7 @@
 //! digests require near the separatrix. α < 0 is reduced to α > 0 by
 //! θ ↦ θ + π, which [`Pendulum::new`] does for the caller.
 
+use crate::fp::madd;
 use crate::jacobi::Ctx;
 use crate::{EllipticError, jacobi_am_mc};
 use std::f64::consts::PI;
@@ -136,8 +137,8 @@ impl Pendulum {
         let (sh, ch) = (0.5 * w).sin_cos();
         let q = c * c / (4.0 * alpha);
         // m of the oscillation, and its complement without cancellation.
-        let m1 = sh.mul_add(sh, q);
-        let mc1 = ch.mul_add(ch, -q);
+        let m1 = madd(sh, sh, q);
+        let mc1 = madd(ch, ch, -q);
         if m1 == 0.0 {
             return Ok(Motion::StableEquilibrium { theta });
         }
@@ -200,7 +201,7 @@ impl Motion {
                 offset,
             } => {
                 let ctx = Ctx::new(1.0 - mc, mc);
-                let (sn, cn, dn, _) = ctx.eval(sigma.mul_add(t, u0));
+                let (sn, cn, dn, _) = ctx.eval(madd(sigma, t, u0));
                 (offset + 2.0 * (k * sn).atan2(dn), 2.0 * k * sigma * cn)
             }
             Motion::Rotation {
@@ -211,7 +212,7 @@ impl Motion {
                 sign,
                 offset,
             } => {
-                let w = (sigma / k).mul_add(t, w0);
+                let w = madd((sigma / k), t, w0);
                 let ctx = Ctx::new(1.0 - mc, mc);
                 let (_, _, dn, _) = ctx.eval(w);
                 let am = jacobi_am_mc(w, mc);
@@ -223,7 +224,7 @@ impl Motion {
                 sign,
                 offset,
             } => {
-                let u = sigma.mul_add(t, u0);
+                let u = madd(sigma, t, u0);
                 (
                     offset + 2.0 * sign * u.sinh().atan(),
                     2.0 * sign * sigma / u.cosh(),
@@ -232,7 +233,7 @@ impl Motion {
             Motion::StableEquilibrium { theta } | Motion::UnstableEquilibrium { theta } => {
                 (theta, 0.0)
             }
-            Motion::Free { theta0, c } => (c.mul_add(t, theta0), c),
+            Motion::Free { theta0, c } => (madd(c, t, theta0), c),
         }
     }
 

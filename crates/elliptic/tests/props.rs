@@ -82,17 +82,28 @@ proptest! {
     }
 
     #[test]
-    fn derivatives_mc_near_one(u in -4.0f64..4.0, e in 2.0f64..8.0) {
-        // m_c = 10^-e: the m_c entry point agrees with central differences in m_c.
+    fn derivatives_mc_near_one(u in -4.0f64..4.0, e in 2.0f64..6.0) {
+        // m_c = 10^-e: the m_c entry point agrees with central differences in
+        // m_c (step 1e-3 m_c: the truncation error is ~1e-7 relative, and sn
+        // still changes by far more than its rounding).
         let mc = 10f64.powf(-e);
         let d = jacobi_derivatives_mc(u, mc);
-        let h = mc * 1e-2;
+        let h = mc * 1e-3;
         let p = jacobi_sn_cn_dn_mc(u, mc - h);
         let q = jacobi_sn_cn_dn_mc(u, mc + h);
         let fd = (p.0 - q.0) / (2.0 * h);
-        prop_assert!((d.dsn_dm - fd).abs() < 1e-3 * (1.0 + fd.abs()), "{} vs {}", d.dsn_dm, fd);
+        prop_assert!((d.dsn_dm - fd).abs() < 1e-5 * (1.0 + fd.abs()), "{} vs {}", d.dsn_dm, fd);
+        let fdd = (p.2 - q.2) / (2.0 * h);
+        prop_assert!((d.ddn_dm - fdd).abs() < 1e-5 * (1.0 + fdd.abs()), "{} vs {}", d.ddn_dm, fdd);
         let m = jacobi_derivatives(u, 1.0 - mc);
         prop_assert!((m.sn - d.sn).abs() < 1e-12);
+    }
+
+    #[test]
+    fn dam_dm_limit_m_zero(u in -6.0f64..6.0) {
+        // am(u|m) = u − (m/4)(u − sin u cos u) + O(m²): ∂am/∂m(m = 0) = −(u − sin u cos u)/4.
+        let d = jacobi_derivatives(u, 0.0);
+        prop_assert!((d.dam_dm + (u - u.sin() * u.cos()) / 4.0).abs() < 1e-14 * (1.0 + u.abs()));
     }
 
     #[test]

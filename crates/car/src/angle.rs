@@ -40,8 +40,21 @@ pub fn wrap_pi(a: f64) -> f64 {
 /// [`WRAP_TOL`] of `2π` (which is where `−1e-17` lands) map to `0`.
 #[inline]
 pub fn wrap_2pi(a: f64) -> f64 {
-    let r = if (0.0..TAU).contains(&a) {
-        a
+    // Up to two turns off (sums of wrapped angles): one addition of a
+    // multiple of 2π (4π is exact, a power-of-two multiple of 2π) instead of
+    // a floating-point remainder.
+    let r = if a >= 0.0 {
+        if a < TAU {
+            a
+        } else if a < 2.0 * TAU {
+            a - TAU
+        } else {
+            a.rem_euclid(TAU)
+        }
+    } else if a >= -TAU {
+        a + TAU
+    } else if a >= -2.0 * TAU {
+        a + 2.0 * TAU
     } else {
         a.rem_euclid(TAU)
     };

@@ -31,7 +31,7 @@ use crate::error::Error;
 use crate::path::{Candidates, Goal, Model, Path, Steer};
 use crate::pose::{Pose, normalize_query};
 use crate::prec::FEAS_TOL;
-use crate::raw::{Raw, RawList, fast_hypot, polar, sqrt_diff_sq};
+use crate::raw::{Raw, fast_hypot, sqrt_diff_sq};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 pub use crate::markov::shortest as shortest_to_point;
@@ -45,65 +45,176 @@ pub const WORDS: [&str; 6] = ["LSL", "RSR", "LSR", "RSL", "LRL", "RLR"];
 /// single-arc reading too.
 const SAME_CIRCLE: f64 = 1e-6;
 
-fn lsl(x: f64, y: f64, phi: f64, sp: f64, cp: f64, out: &mut RawList<12>, mirror: bool) {
-    let (u, t) = polar(x - sp, y - 1.0 + cp);
-    let t = wrap_2pi(t);
-    let v = wrap_2pi(phi - t);
-    push(out, Raw::new(&[L, S, L], &[t, u, v]), mirror);
-    if u < SAME_CIRCLE {
-        push(out, Raw::new(&[L, S, L], &[0.0, u, wrap_2pi(phi)]), mirror);
+/// How the last arc follows from the first in a word.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    /// `CSC` with equal letters: `v = φ − t`.
+    Same,
+    /// `CSC` with opposite letters: `v = t − φ`.
+    Cross,
+    /// `CCC`: `v = φ − t + u`.
+    Ccc,
+    /// The single-arc reading of `LSL`/`RSR` (goal on the start circle):
+    /// `t = 0`, `v = φ`.
+    Arc,
+}
+
+/// One Dubins candidate, prepared up to the single `atan2` that fixes its
+/// first arc: `t = wrap(atan2(ay, ax) + add)`.
+#[derive(Debug, Clone, Copy)]
+struct Prep {
+    word: usize,
+    kind: Kind,
+    ay: f64,
+    ax: f64,
+    add: f64,
+    u: f64,
+    phi: f64,
+}
+
+const STEER: [[Steer; 3]; 6] = [
+    [L, S, L],
+    [R, S, R],
+    [L, S, R],
+    [R, S, L],
+    [L, R, L],
+    [R, L, R],
+];
+
+impl Prep {
+    /// The three lengths, given the value of the `atan2` (exact, or the
+    /// approximation for a lower bound).
+    #[inline]
+    fn lens(&self, angle: f64) -> [f64; 3] {
+        match self.kind {
+            Kind::Same => {
+                let t = wrap_2pi(angle);
+                [t, self.u, wrap_2pi(self.phi - t)]
+            }
+            Kind::Cross => {
+                let t = wrap_2pi(angle);
+                [t, self.u, wrap_2pi(t - self.phi)]
+            }
+            Kind::Ccc => {
+                let t = wrap_2pi(angle + self.add);
+                [t, self.u, wrap_2pi(self.phi - t + self.u)]
+            }
+            Kind::Arc => [0.0, self.u, wrap_2pi(self.phi)],
+        }
+    }
+
+    /// The exact `atan2` (unused for the single-arc reading).
+    #[inline]
+    fn angle(&self) -> f64 {
+        if self.kind == Kind::Arc {
+            0.0
+        } else {
+            self.ay.atan2(self.ax)
+        }
+    }
+
+    #[inline]
+    fn exact(&self) -> Raw {
+        Raw::new(&STEER[self.word], &self.lens(self.angle()))
     }
 }
 
-fn lsr(x: f64, y: f64, phi: f64, sp: f64, cp: f64, out: &mut RawList<12>, mirror: bool) {
-    let (cx, cy) = (x + sp, y - 1.0 - cp);
-    let u1 = fast_hypot(cx, cy);
-    let Some(u) = sqrt_diff_sq(u1, 2.0) else {
-        return;
+/// All candidates of the normalized goal (`word` indexes [`WORDS`]): at
+/// most 4 `CSC`, 4 `CCC` and 2 single-arc readings.
+fn prepare(goal: &Goal) -> ([Prep; 10], usize) {
+    let none = Prep {
+        word: 0,
+        kind: Kind::Arc,
+        ay: 0.0,
+        ax: 0.0,
+        add: 0.0,
+        u: f64::INFINITY,
+        phi: 0.0,
     };
-    // t = ∠(cx, cy) + atan2(2, u), as one atan2 of the product (cx + i cy)(u + 2i).
-    let t = wrap_2pi((cy * u + 2.0 * cx).atan2(cx * u - 2.0 * cy));
-    let v = wrap_2pi(t - phi);
-    push(out, Raw::new(&[L, S, R], &[t, u, v]), mirror);
-}
-
-fn lrl(x: f64, y: f64, phi: f64, sp: f64, cp: f64, out: &mut RawList<12>, mirror: bool) {
-    // Centres: c1 = (0, 1), c3 = (x − sin φ, y + cos φ).
-    let (d, psi) = polar(x - sp, y + cp - 1.0);
-    if d > 4.0 * (1.0 + FEAS_TOL) {
-        return;
-    }
-    // The middle centre c2 = c1 + 2 e(ψ ± γ), cos γ = d/4. The triangle
-    // c1 c2 c3 is isosceles, so c3 − c2 = 2 e(ψ ∓ γ): the middle arc runs
-    // clockwise from the direction ψ ± γ + π to ψ ∓ γ, a length π ± 2γ.
-    let g = (d / 4.0).min(1.0).acos();
-    for s in [1.0, -1.0] {
-        let beta = psi + s * g;
-        let t = wrap_2pi(beta + FRAC_PI_2);
-        let u = wrap_2pi(PI + 2.0 * s * g);
-        let v = wrap_2pi(phi - t + u);
-        push(out, Raw::new(&[L, R, L], &[t, u, v]), mirror);
-    }
-}
-
-#[inline]
-fn push(out: &mut RawList<12>, r: Raw, mirror: bool) {
-    out.push(if mirror { r.mirrored() } else { r });
-}
-
-/// All raw candidates for the normalized goal `g`.
-fn raw_candidates(goal: &Goal) -> RawList<12> {
-    let mut out = RawList::new();
-    let (g, sp, cp) = (goal.pose, goal.sp, goal.cp);
+    let mut out = [none; 10];
+    let mut n = 0;
+    let (g, sp0, cp) = (goal.pose, goal.sp, goal.cp);
     // The mirrored query (x, −y, −φ) has sin(−φ) = −sin φ.
-    let (x, y, phi) = (g.x, g.y, g.theta);
-    lsl(x, y, phi, sp, cp, &mut out, false);
-    lsl(x, -y, -phi, -sp, cp, &mut out, true);
-    lsr(x, y, phi, sp, cp, &mut out, false);
-    lsr(x, -y, -phi, -sp, cp, &mut out, true);
-    lrl(x, y, phi, sp, cp, &mut out, false);
-    lrl(x, -y, -phi, -sp, cp, &mut out, true);
-    out
+    for (mirror, y, phi, sp) in [(0, g.y, g.theta, sp0), (1, -g.y, -g.theta, -sp0)] {
+        let x = g.x;
+        // LSL (RSR mirrored): the centres (0, 1) and (x − sin φ, y + cos φ);
+        // `(u, t) = polar(x − sin φ, y − 1 + cos φ)`.
+        let (ex, ey) = (x - sp, y - 1.0 + cp);
+        let u = fast_hypot(ex, ey);
+        out[n] = Prep {
+            word: mirror,
+            kind: Kind::Same,
+            ay: ey,
+            ax: ex,
+            add: 0.0,
+            u,
+            phi,
+        };
+        n += 1;
+        if u < SAME_CIRCLE {
+            out[n] = Prep {
+                word: mirror,
+                kind: Kind::Arc,
+                ay: 0.0,
+                ax: 0.0,
+                add: 0.0,
+                u,
+                phi,
+            };
+            n += 1;
+        }
+        // LSR (RSL mirrored): `(u₁, t₁) = polar(x + sin φ, y − 1 − cos φ)`,
+        // `u = √(u₁² − 4)`, `t = t₁ + atan2(2, u)`, as one atan2 of the
+        // product `(cx + i cy)(u + 2i)`.
+        let (cx, cy) = (x + sp, y - 1.0 - cp);
+        let q = cx * cx + cy * cy;
+        let u_lsr = if q > 1e-290 && q < 1e290 {
+            // One square root: u = √(u₁² − 4).
+            if q >= 4.0 * (1.0 - 2.0 * FEAS_TOL) {
+                Some((q - 4.0).max(0.0).sqrt())
+            } else {
+                None
+            }
+        } else {
+            sqrt_diff_sq(cx.hypot(cy), 2.0)
+        };
+        if let Some(u) = u_lsr {
+            let (ax, ay) = (cx * u - 2.0 * cy, cy * u + 2.0 * cx);
+            out[n] = Prep {
+                word: 2 + mirror,
+                kind: Kind::Cross,
+                ay,
+                ax,
+                add: 0.0,
+                u,
+                phi,
+            };
+            n += 1;
+        }
+        // LRL (RLR mirrored): the middle centre c2 = c1 + 2 e(ψ ± γ),
+        // cos γ = d/4, d = |c3 − c1|. The triangle c1 c2 c3 is isosceles, so
+        // c3 − c2 = 2 e(ψ ∓ γ): the middle arc runs clockwise from the
+        // direction ψ ± γ + π to ψ ∓ γ, a length π ± 2γ; t = ψ ± γ + π/2.
+        // c3 − c1 is the LSL vector (ex, ey), of length u.
+        let (dx, dy, d) = (ex, ey, u);
+        if d <= 4.0 * (1.0 + FEAS_TOL) {
+            let gam = (d / 4.0).min(1.0).acos();
+            for s in [1.0, -1.0] {
+                let um = wrap_2pi(PI + 2.0 * s * gam);
+                out[n] = Prep {
+                    word: 4 + mirror,
+                    kind: Kind::Ccc,
+                    ay: dy,
+                    ax: dx,
+                    add: s * gam + FRAC_PI_2,
+                    u: um,
+                    phi,
+                };
+                n += 1;
+            }
+        }
+    }
+    (out, n)
 }
 
 /// The shortest Dubins path from `start` to `goal` with minimal turning
@@ -128,8 +239,36 @@ fn raw_candidates(goal: &Goal) -> RawList<12> {
 pub fn shortest(start: Pose, goal: Pose, radius: f64) -> Result<Path, Error> {
     let g = normalize_query(start, goal, radius)?;
     let goal = Goal::new(g);
-    let mut list = raw_candidates(&goal);
-    match list.best_by(|r| r.total, |r| r.verify(&goal)) {
+    let (preps, n) = prepare(&goal);
+    // Exact lengths (one atan2 each) for every candidate, then the shortest
+    // is integrated and must reach the goal, else the next is tried. (Lower
+    // bounds to skip candidates were measured slower: the branches cost
+    // more than the atan2s they save.)
+    let mut lens = [[0.0f64; 3]; 10];
+    let mut tot = [f64::INFINITY; 10];
+    for k in 0..n {
+        lens[k] = preps[k].lens(preps[k].angle());
+        tot[k] = lens[k][0] + lens[k][1] + lens[k][2];
+    }
+    let mut best: Option<Raw> = None;
+    for _ in 0..n {
+        let mut i = 0;
+        for k in 1..n {
+            if tot[k] < tot[i] {
+                i = k;
+            }
+        }
+        if !tot[i].is_finite() {
+            break;
+        }
+        tot[i] = f64::INFINITY;
+        let r = Raw::new(&STEER[preps[i].word], &lens[i]);
+        if r.verify(&goal) {
+            best = Some(r);
+            break;
+        }
+    }
+    match best {
         Some(r) => r.to_path(start, radius, Model::Dubins),
         None => Err(Error::NoPath {
             x: g.x,
@@ -149,18 +288,15 @@ pub fn distance(start: Pose, goal: Pose, radius: f64) -> Result<f64, Error> {
 pub fn candidates(start: Pose, goal: Pose, radius: f64) -> Result<Candidates<6>, Error> {
     let g = normalize_query(start, goal, radius)?;
     let goal = Goal::new(g);
-    let list = raw_candidates(&goal);
+    let (preps, n) = prepare(&goal);
     let mut best: [Option<Raw>; 6] = [None; 6];
-    for r in list.as_slice() {
+    for p in &preps[..n] {
+        let r = p.exact();
         if !r.verify(&goal) {
             continue;
         }
-        let path = r.to_path(start, radius, Model::Dubins)?;
-        let w = path.word();
-        if let Some(i) = WORDS.iter().position(|x| w == *x)
-            && best[i].is_none_or(|b| r.total < b.total)
-        {
-            best[i] = Some(*r);
+        if best[p.word].is_none_or(|b| r.total < b.total) {
+            best[p.word] = Some(r);
         }
     }
     let mut out = Candidates::new();

@@ -248,6 +248,23 @@ impl Path {
     ) -> Path {
         let mut segs = [NO_SEGMENT; MAX_SEGMENTS];
         let n = steer.len().min(lens.len()).min(MAX_SEGMENTS);
+        if lens[..n].iter().all(|&l| l >= 0.0) {
+            // Forward only (Dubins, Markov): no gears to infer.
+            for i in 0..n {
+                segs[i] = Segment {
+                    steer: steer[i],
+                    gear: Gear::Forward,
+                    length: lens[i] * radius,
+                };
+            }
+            return Path {
+                start,
+                radius,
+                model,
+                segments: segs,
+                n: n as u8,
+            };
+        }
         let mut gears = [None; MAX_SEGMENTS];
         for i in 0..n {
             gears[i] = if lens[i] > 0.0 {

@@ -162,3 +162,22 @@ fn sampling_matches_pose_at_and_ends_at_goal() {
         }
     }
 }
+
+#[test]
+fn pruned_shortest_equals_the_best_of_all_candidates() {
+    // `shortest` prunes with a polynomial atan2; `candidates` evaluates every
+    // word exactly. They must agree on every query, at every scale.
+    let mut rng = Rng::new(7);
+    for i in 0..60_000 {
+        let half = [0.5, 2.0, 4.0, 10.0, 100.0][i % 5];
+        let s = rng.pose(half);
+        let g = rng.pose(half);
+        let best = dubins::shortest(s, g, 1.0).unwrap();
+        let all = dubins::candidates(s, g, 1.0).unwrap();
+        assert!(
+            (best.length() - all[0].length()).abs() <= 1e-12 * (1.0 + best.length()),
+            "{best} vs {}",
+            all[0]
+        );
+    }
+}

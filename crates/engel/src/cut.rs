@@ -1,0 +1,127 @@
+//! The cut time t_cut(λ) = the first Maxwell time of the discrete symmetries
+//! (digest §6–7; Ardentov & Sachkov, ESAIM COCV 2015):
+//!
+//! | class | t_cut |
+//! |---|---|
+//! | C1 | 2 p₁(k)/σ, p₁ = min(2K, p_z(k)) (= 4K/σ for k ≤ k₀, 2p_z/σ for k ≥ k₀) |
+//! | C2 | 2kK/σ |
+//! | C6 | 2π/\|c\| |
+//! | C3, C4, C5, C7 | +∞ |
+//!
+//! with σ = √|α|, k₀ the root of 2E(k) = K(k) and p_z(k) the root of
+//! f_z(p) = sn p dn p − (2E(p) − p) cn p in (K, 3K) (for k > k₀ it lies in
+//! (K, 2K), where f_z(K) = k′ > 0 > f_z(2K) = 4E − 2K).
+
+use crate::exp::{Class, classify};
+use crate::Covector;
+use hitch_elliptic::{Parameter, ellip_e_mc, ellip_k_mc};
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+/// f_z(p) = sn p dn p − (2E(p) − p) cn p, and f_z'(p) = (2E(p) − p) sn p dn p.
+fn fz(par: &Parameter, p: f64) -> (f64, f64) {
+    let (s, c, d) = par.sn_cn_dn(p);
+    let g = 2.0 * par.epsilon(p) - p;
+    (s * d - g * c, g * s * d)
+}
+
+/// k₀ = 0.908908557548541…, the root of 2E(k) = K(k) (modulus): the modulus
+/// of the figure-eight geodesics to (0, 0, 0, v). Returned as (k₀, m_c(k₀)).
+pub fn k0() -> (f64, f64) {
+    static K0: OnceLock<(f64, f64)> = OnceLock::new();
+    *K0.get_or_init(|| {
+        // Bisection on m_c ∈ [0.1, 0.3] for g(m_c) = 2E − K (increasing in m_c).
+        let (mut lo, mut hi) = (0.1_f64, 0.3_f64);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if 2.0 * ellip_e_mc(mid) - ellip_k_mc(mid) > 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+            if hi - lo <= f64::EPSILON * hi {
+                break;
+            }
+        }
+        let mc = 0.5 * (lo + hi);
+        ((1.0 - mc).sqrt(), mc)
+    })
+}
+
+/// p₁(k) = min(2K, p_z(k)) for the modulus given by m_c ∈ (0, 1]: the
+/// half-time (in σt/2) of the C1 cut. For k > k₀ (m_c < m_c(k₀)) this is the
+/// root p_z ∈ (K, 2K) of f_z, by safeguarded Newton.
+pub fn p1_of_mc(mc: f64) -> f64 {
+    let Ok(par) = Parameter::from_mc(mc) else {
+        return f64::NAN;
+    };
+    let kk = par.complete_k();
+    if mc >= k0().1 {
+        return 2.0 * kk;
+    }
+    let (mut lo, mut hi) = (kk, 2.0 * kk);
+    let mut p = 1.5 * kk;
+    for _ in 0..100 {
+        let (f, df) = fz(&par, p);
+        if f > 0.0 {
+            lo = p;
+        } else {
+            hi = p;
+        }
+        let mut np = p - f / df;
+        if !(np > lo && np < hi) || !np.is_finite() {
+            np = 0.5 * (lo + hi);
+        }
+        if (np - p).abs() <= 4.0 * f64::EPSILON * p {
+            p = np;
+            break;
+        }
+        p = np;
+    }
+    p
+}
+
+/// The cut time t_cut(λ) (module table). +∞ for C3, C4, C5, C7; NaN for
+/// non-finite λ.
+pub fn cut_time(lambda: Covector) -> f64 {
+    if !(lambda.theta.is_finite() && lambda.c.is_finite() && lambda.alpha.is_finite()) {
+        return f64::NAN;
+    }
+    let (class, km) = classify(lambda);
+    let sigma = lambda.alpha.abs().sqrt();
+    match (class, km) {
+        (Class::C1, Some((_, mc))) => 2.0 * p1_of_mc(mc) / sigma,
+        (Class::C2, Some((k, mc))) => 2.0 * k * ellip_k_mc(mc) / sigma,
+        (Class::C6, _) => 2.0 * PI / lambda.c.abs(),
+        _ => f64::INFINITY,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn k0_value() {
+        let (k, mc) = k0();
+        assert!((k - 0.908_908_557_548_541).abs() < 1e-14);
+        assert!((2.0 * ellip_e_mc(mc) - ellip_k_mc(mc)).abs() < 1e-14);
+    }
+
+    /// p_z/K against the digest's table (§6).
+    #[test]
+    fn pz_table() {
+        for &(k, r) in &[(0.95, 1.412), (0.99, 1.177), (0.92, f64::NAN)] {
+            let mc = (1.0 - k) * (1.0 + k);
+            let p = p1_of_mc(mc);
+            let kk = ellip_k_mc(mc);
+            if r.is_finite() {
+                assert!((p / kk - r).abs() < 1e-3, "k={k}: {}", p / kk);
+            }
+            let par = Parameter::from_mc(mc).unwrap();
+            assert!(fz(&par, p).0.abs() < 1e-13);
+        }
+        let mc = (1.0 - 0.5_f64) * 1.5;
+        assert_eq!(p1_of_mc(mc), 2.0 * ellip_k_mc(mc));
+    }
+}

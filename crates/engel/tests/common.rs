@@ -1,0 +1,140 @@
+//! Shared helpers: a seeded RNG, an independent RK4 integrator of the full
+//! Hamiltonian system, and covector builders per class.
+
+#![allow(dead_code)]
+
+use hitch_engel::Covector;
+
+/// SplitMix64, seeded explicitly.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.uniform()
+    }
+    pub fn sign(&mut self) -> f64 {
+        if self.next_u64() & 1 == 0 { 1.0 } else { -1.0 }
+    }
+}
+
+/// The full canonical Hamiltonian system of H = (h₁² + h₂²)/2 in (q, p) ∈ ℝ⁸.
+fn rhs(s: &[f64; 8]) -> [f64; 8] {
+    let [x, y, _z, _v, px, py, pz, pv] = *s;
+    let h1 = px - 0.5 * y * pz;
+    let h2 = py + 0.5 * x * pz + 0.5 * (x * x + y * y) * pv;
+    [
+        h1,
+        h2,
+        -0.5 * y * h1 + 0.5 * x * h2,
+        0.5 * (x * x + y * y) * h2,
+        -h2 * (0.5 * pz + x * pv),
+        -(-0.5 * pz * h1 + h2 * y * pv),
+        0.0,
+        0.0,
+    ]
+}
+
+/// Classical RK4 with Kahan-compensated updates, `n` steps; returns (x, y, z, v) at t.
+pub fn ode_end_point(l: Covector, t: f64) -> [f64; 4] {
+    let rate = (l.c * l.c + 4.0 * l.alpha.abs()).sqrt() + 1.0;
+    let n = (3000.0 * t * rate).ceil().max(400.0) as usize;
+    let h = t / n as f64;
+    let mut s = [0.0, 0.0, 0.0, 0.0, -l.theta.sin(), l.theta.cos(), l.c, l.alpha];
+    let mut comp = [0.0; 8];
+    for _ in 0..n {
+        let k1 = rhs(&s);
+        let mut a = s;
+        for i in 0..8 {
+            a[i] = s[i] + 0.5 * h * k1[i];
+        }
+        let k2 = rhs(&a);
+        for i in 0..8 {
+            a[i] = s[i] + 0.5 * h * k2[i];
+        }
+        let k3 = rhs(&a);
+        for i in 0..8 {
+            a[i] = s[i] + h * k3[i];
+        }
+        let k4 = rhs(&a);
+        for i in 0..8 {
+            let inc = h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) - comp[i];
+            let ns = s[i] + inc;
+            comp[i] = (ns - s[i]) - inc;
+            s[i] = ns;
+        }
+    }
+    [s[0], s[1], s[2], s[3]]
+}
+
+/// Integrate the unit-speed controls u(t) (given as a function) through
+/// q' = u₁X₁ + u₂X₂ by RK4 (independent of the crate's formulas).
+pub fn integrate_controls(u: &dyn Fn(f64) -> (f64, f64), t1: f64, n: usize) -> [f64; 4] {
+    let f = |q: [f64; 4], t: f64| -> [f64; 4] {
+        let (u1, u2) = u(t);
+        let [x, y, _, _] = q;
+        [u1, u2, 0.5 * (x * u2 - y * u1), 0.5 * (x * x + y * y) * u2]
+    };
+    let h = t1 / n as f64;
+    let mut q = [0.0; 4];
+    let mut comp = [0.0; 4];
+    for i in 0..n {
+        let t = i as f64 * h;
+        let k1 = f(q, t);
+        let mut a = q;
+        for j in 0..4 {
+            a[j] = q[j] + 0.5 * h * k1[j];
+        }
+        let k2 = f(a, t + 0.5 * h);
+        for j in 0..4 {
+            a[j] = q[j] + 0.5 * h * k2[j];
+        }
+        let k3 = f(a, t + 0.5 * h);
+        for j in 0..4 {
+            a[j] = q[j] + h * k3[j];
+        }
+        let k4 = f(a, t + h);
+        for j in 0..4 {
+            let inc = h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]) - comp[j];
+            let ns = q[j] + inc;
+            comp[j] = (ns - q[j]) - inc;
+            q[j] = ns;
+        }
+    }
+    q
+}
+
+/// Scaled distance max_i |a_i − b_i| / s^{w_i}, weights (1, 1, 2, 3).
+pub fn scaled_dist(a: [f64; 4], b: [f64; 4], s: f64) -> f64 {
+    let w = [s, s, s * s, s * s * s];
+    (0..4).map(|i| (a[i] - b[i]).abs() / w[i]).fold(0.0, f64::max)
+}
+
+/// A C1 covector with modulus k (α = ±σ², phase from θ with |sin(θ/2)| < k).
+pub fn c1(rng: &mut Rng, k: f64, sigma: f64) -> Covector {
+    let half = (k * rng.range(-0.999, 0.999)).asin();
+    let sh = half.sin();
+    let c = rng.sign() * 2.0 * sigma * ((k - sh) * (k + sh)).max(0.0).sqrt();
+    let a = rng.sign();
+    let th = 2.0 * half + if a < 0.0 { std::f64::consts::PI } else { 0.0 };
+    Covector::new(th, c, a * sigma * sigma)
+}
+
+/// A C2 covector with modulus k.
+pub fn c2(rng: &mut Rng, k: f64, sigma: f64) -> Covector {
+    let half = rng.range(-1.5, 1.5);
+    let sh = half.sin();
+    let c = rng.sign() * 2.0 * sigma * (1.0 / (k * k) - sh * sh).sqrt();
+    let a = rng.sign();
+    let th = 2.0 * half + if a < 0.0 { std::f64::consts::PI } else { 0.0 };
+    Covector::new(th, c, a * sigma * sigma)
+}

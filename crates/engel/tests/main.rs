@@ -1,0 +1,4 @@
+//! Integration tests of hitch-engel (one binary, modules by topic).
+
+mod common;
+mod exp_ode;

@@ -5,13 +5,24 @@ use crate::common::{TEST_LEN_TOL, assert_reaches};
 use hitch_car::{Pose, dubins, reeds_shepp};
 
 const DATA: &str = include_str!("data/car_oracle.csv");
+/// 300 close-range queries (`x, y ∈ [−2, 2]`): many `CCC` and `CC_uC_uC`.
+const CLOSE: &str = include_str!("data/car_oracle_close.csv");
 
 #[test]
 fn lengths_agree_with_the_oracle() {
+    assert!(check(DATA, "random") >= 2000);
+}
+
+#[test]
+fn close_range_lengths_agree_with_the_oracle() {
+    assert!(check(CLOSE, "close") >= 300);
+}
+
+fn check(data: &str, what: &str) -> usize {
     let mut n = 0;
     let (mut max_d, mut max_r) = (0.0f64, 0.0f64);
     let mut bad = Vec::new();
-    for line in DATA.lines().skip(1) {
+    for line in data.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
         assert_eq!(f.len(), 7, "{line}");
         let num = |i: usize| f[i].parse::<f64>().unwrap();
@@ -32,12 +43,12 @@ fn lengths_agree_with_the_oracle() {
         max_r = max_r.max(er);
         n += 1;
     }
-    eprintln!("oracle: {n} queries, max |Δ| Dubins {max_d:e}, Reeds-Shepp {max_r:e}");
-    assert!(n >= 2000);
+    eprintln!("oracle ({what}): {n} queries, max |Δ| Dubins {max_d:e}, Reeds-Shepp {max_r:e}");
     assert!(
         bad.is_empty(),
         "{} disagreements:\n{}",
         bad.len(),
         bad.join("\n")
     );
+    n
 }

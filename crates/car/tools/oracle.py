@@ -18,6 +18,8 @@ Usage (regenerates the committed CSV; takes ~15 minutes on one core):
 
     python3 crates/car/tools/oracle.py --n 2000 --seed 20261212 \
         > crates/car/tests/data/car_oracle.csv
+    python3 crates/car/tools/oracle.py --n 300 --seed 5 --half 2 \
+        > crates/car/tests/data/car_oracle_close.csv
 
 Requires python3 and mpmath==1.3.0 (pip install mpmath==1.3.0).
 Columns: x,y,theta (the goal; start (0,0,0), R = 1; inputs are printed with
@@ -413,13 +415,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=20261212)
+    ap.add_argument("--half", type=float, default=10.0, help="x, y uniform in [-half, half]")
     args = ap.parse_args()
     assert mpmath.__version__ == "1.3.0", f"pin mpmath 1.3.0, have {mpmath.__version__}"
     rng = random.Random(args.seed)
     print("x,y,theta,dubins,dubins_word,reeds_shepp,reeds_shepp_word")
     for i in range(args.n):
-        x = rng.uniform(-10.0, 10.0)
-        y = rng.uniform(-10.0, 10.0)
+        x = rng.uniform(-args.half, args.half)
+        y = rng.uniform(-args.half, args.half)
         th = rng.uniform(-math.pi, math.pi)
         if th >= math.pi:
             th = -math.pi

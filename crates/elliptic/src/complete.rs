@@ -4,8 +4,9 @@ use crate::carlson::rd;
 use crate::coeffs;
 use crate::fp::madd;
 
+/// Horner's rule over a fixed-size array (unrolled by the compiler).
 #[inline(always)]
-fn horner(c: &[f64], x: f64) -> f64 {
+fn horner<const N: usize>(c: &[f64; N], x: f64) -> f64 {
     let mut acc = 0.0f64;
     for &ci in c.iter().rev() {
         acc = madd(acc, x, ci);
@@ -29,10 +30,10 @@ fn piece(m: f64) -> (usize, f64) {
 fn k_unit(m: f64, mc: f64) -> f64 {
     if mc <= 0.25 {
         let t = madd(8.0f64, mc, -1.0);
-        horner(coeffs::PK, t) - mc.ln() * horner(coeffs::QK, t)
+        horner(&coeffs::PK, t) - mc.ln() * horner(&coeffs::QK, t)
     } else {
         let (i, t) = piece(m);
-        horner(coeffs::K_PIECES[i], t)
+        horner(&coeffs::K_PIECES[i], t)
     }
 }
 
@@ -44,12 +45,12 @@ fn e_unit(m: f64, mc: f64) -> f64 {
         let t = madd(8.0f64, mc, -1.0);
         madd(
             mc,
-            horner(coeffs::PE, t) - mc.ln() * horner(coeffs::QE, t),
+            horner(&coeffs::PE, t) - mc.ln() * horner(&coeffs::QE, t),
             1.0,
         )
     } else {
         let (i, t) = piece(m);
-        horner(coeffs::E_PIECES[i], t)
+        horner(&coeffs::E_PIECES[i], t)
     }
 }
 

@@ -4,7 +4,7 @@
 //! # Algorithm
 //! 1. Reduce u modulo 2K: u = 2Kn + r with |r| ≤ K; sn and cn change sign with
 //!    the parity of n, dn does not (DLMF 22.4.3).
-//! 2. On [0, K/2] evaluate the Maclaurin series (to u¹⁶) at u₀ = r / 2ᴺ ≤ 1/8
+//! 2. On [0, K/2] evaluate the Maclaurin series (to u¹⁵) at u₀ = r / 2ᴺ ≤ 1/8
 //!    and double N times with the duplication formulas written so that no
 //!    subtraction cancels (m_c carried throughout):
 //!    sn 2u = 2 s c d / D, cn 2u = (c²d² − m_c s²)/D, dn 2u = (m_c + m c⁴)/D,
@@ -36,29 +36,31 @@ fn horner(c: &[f64], x: f64) -> f64 {
     acc
 }
 
-/// Coefficients of the Maclaurin series evaluated at one m: what a
-/// [`crate::Parameter`] caches.
+/// Number of series terms beyond the leading one (u^3 … u^(2T+1) for sn,
+/// u^2 … u^(2T) for cn and dn). With u₀ ≤ [`SERIES_MAX`] the first omitted
+/// term is below (SERIES_MAX/(π/2))^(2T+2) ≈ 3e-18 relative (the poles of
+/// sn nearest to 0 are at ±iK′, |iK′| ≥ π/2).
+const SERIES_TERMS: usize = 7;
+
+/// Coefficients of the Maclaurin series evaluated at one m (terms 1..=T):
+/// what a [`crate::Parameter`] caches.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct SeriesCoeffs {
-    pub(crate) s: [f64; 8],
-    pub(crate) c: [f64; 9],
-    pub(crate) d: [f64; 9],
+    pub(crate) s: [f64; SERIES_TERMS],
+    pub(crate) c: [f64; SERIES_TERMS],
+    pub(crate) d: [f64; SERIES_TERMS],
 }
 
 impl SeriesCoeffs {
     #[inline]
     pub(crate) fn new(m: f64) -> Self {
-        let mut s = [0.0; 8];
-        let mut c = [0.0; 9];
-        let mut d = [0.0; 9];
-        for (j, v) in s.iter_mut().enumerate() {
-            *v = horner(SN[j], m);
-        }
-        for (j, v) in c.iter_mut().enumerate() {
-            *v = horner(CN[j], m);
-        }
-        for (j, v) in d.iter_mut().enumerate() {
-            *v = horner(DN[j], m);
+        let mut s = [0.0; SERIES_TERMS];
+        let mut c = [0.0; SERIES_TERMS];
+        let mut d = [0.0; SERIES_TERMS];
+        for j in 0..SERIES_TERMS {
+            s[j] = horner(SN[j + 1], m);
+            c[j] = horner(CN[j + 1], m);
+            d[j] = horner(DN[j + 1], m);
         }
         Self { s, c, d }
     }
@@ -83,9 +85,9 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
     }
     let u2 = u0 * u0;
     // Series: the leading terms 1 and u are added last, so they round once.
-    let ps = horner(&co.s[1..], u2);
-    let pc = horner(&co.c[1..], u2);
-    let pd = horner(&co.d[1..], u2);
+    let ps = horner(&co.s, u2);
+    let pc = horner(&co.c, u2);
+    let pd = horner(&co.d, u2);
     let mut s = madd(u0, u2 * ps, u0);
     // Complements y = 1 − cn, w = 1 − dn (exact series, no cancellation).
     let mut y = -u2 * pc;

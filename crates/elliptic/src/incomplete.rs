@@ -49,7 +49,7 @@ fn bad(phi: f64, m: f64, mc: f64) -> bool {
 /// y = 1 − m sin²φ = cos²φ + m_c sin²φ (no cancellation for 0 ≤ m ≤ 1).
 #[inline]
 fn delta2(s: f64, c: f64, mc: f64) -> f64 {
-    madd((mc * s), s, c * c)
+    madd(mc * s, s, c * c)
 }
 
 /// F(φ|m) = ∫₀^φ dθ/√(1 − m sin²θ) = sin φ R_F(cos²φ, 1 − m sin²φ, 1) on [0, π/2].
@@ -69,7 +69,7 @@ pub(crate) fn f(phi: f64, m: f64, mc: f64) -> f64 {
     if n == 0.0 {
         sign * fr
     } else {
-        madd((2.0 * n), k_from(m, mc), sign * fr)
+        madd(2.0 * n, k_from(m, mc), sign * fr)
     }
 }
 
@@ -87,7 +87,7 @@ pub(crate) fn e_inc(phi: f64, m: f64, mc: f64) -> f64 {
     if n == 0.0 {
         sign * er
     } else {
-        madd((2.0 * n), e_from(m, mc), sign * er)
+        madd(2.0 * n, e_from(m, mc), sign * er)
     }
 }
 
@@ -104,7 +104,7 @@ fn e_reduced(s: f64, c: f64, m: f64, mc: f64) -> f64 {
     if m > 0.0 {
         let (rfv, rdv) = rf_rd_swapped(c2, y, 1.0);
         let s3 = s * s * s;
-        madd((mc * s), rfv, (m * mc / 3.0) * s3 * rdv) + m * s * c / y.sqrt()
+        madd(mc * s, rfv, (m * mc / 3.0) * s3 * rdv) + m * s * c / y.sqrt()
     } else {
         let (rfv, rdv) = rf_rd_swapped(c2, 1.0, y);
         madd(s, rfv, (-m / 3.0) * s * s * s * rdv)
@@ -141,7 +141,7 @@ pub(crate) fn e_inc_inv(e: f64, m: f64, mc: f64) -> f64 {
     }
     let ecomp = e_from(m, mc);
     let n = (e / (2.0 * ecomp)).round();
-    let er = madd((-2.0 * n), ecomp, e);
+    let er = madd(-2.0 * n, ecomp, e);
     let sign = if er < 0.0 { -1.0 } else { 1.0 };
     let target = er.abs().min(ecomp);
     if mc == 0.0 {

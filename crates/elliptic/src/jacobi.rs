@@ -113,7 +113,7 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
         // 1 − sn 2u = N_c²/(D (D + 2scd)) with N_c = c²d² − m_c s² (from
         // D² − (2scd)² = N_c²), so sn never exceeds 1 and rounds once.
         let sn = if c_direct {
-            let nc = madd((c2 * d), d, -mc * s2);
+            let nc = madd(c2 * d, d, -mc * s2);
             let z = nc * nc * inv / (den + num_s);
             if z < 0.25 { 1.0 - z } else { num_s * inv }
         } else {
@@ -123,7 +123,7 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
         let y_new = if c_direct { 1.0 } else { 2.0 * s2 * d2 * inv };
         let c_new = if y_new > 0.5 {
             c_direct = true;
-            madd((c2 * d), d, -mc * s2) * inv
+            madd(c2 * d, d, -mc * s2) * inv
         } else {
             y = y_new;
             1.0 - y
@@ -135,7 +135,7 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
         };
         let d_new = if w_new > 0.5 {
             d_direct = true;
-            madd((m * c2), c2, mc) * inv
+            madd(m * c2, c2, mc) * inv
         } else {
             w = w_new;
             1.0 - w
@@ -315,7 +315,7 @@ impl Ctx {
     pub(crate) fn epsilon(&self, u: f64, e: f64) -> f64 {
         let red = reduce(u, self.k);
         let (er, _) = self.e_z_reduced(red.r, e);
-        madd((2.0 * red.n), e, red.sign * er)
+        madd(2.0 * red.n, e, red.sign * er)
     }
 
     /// Z(u) = E(u) − (E/K) u, odd and 2K-periodic. For m < 0.9 it is
@@ -350,7 +350,7 @@ impl Ctx {
         } else {
             rd(0.0, self.mc, 1.0) / 3.0
         };
-        madd((2.0 * red.n), full, red.sign * dr)
+        madd(2.0 * red.n, full, red.sign * dr)
     }
 }
 

@@ -212,7 +212,7 @@ impl Motion {
                 sign,
                 offset,
             } => {
-                let w = madd((sigma / k), t, w0);
+                let w = madd(sigma / k, t, w0);
                 let ctx = Ctx::new(1.0 - mc, mc);
                 let (_, _, dn, _) = ctx.eval(w);
                 let am = jacobi_am_mc(w, mc);

@@ -43,16 +43,31 @@
 //! | [`ellip_k_dm`], [`ellip_e_dm`] | dK/dm, dE/dm | 0 ≤ m < 1 |
 //!
 //! ## Algorithms
-//! * K, E: arithmetic–geometric mean and Carlson's R_D in the all-positive
-//!   form E = m_c K + (m m_c/3) R_D(0, 1, m_c).
+//! * K, E: polynomial fits on six intervals of m ∈ [0, 3/4) and the
+//!   logarithmic forms K = P(m_c) − ln(m_c) Q(m_c), E = 1 + m_c (P̂ − ln(m_c) Q̂)
+//!   for m_c ≤ 1/4, which keep full relative precision down to m_c = 1e-300
+//!   (coefficients generated at 60 digits by `tools/gen_coeffs.py`).
 //! * F, E(φ), Z(φ): Carlson R_F, R_D, R_J by duplication (Carlson 1995) with
-//!   arguments that never cancel (`y = cos²φ + m_c sin²φ`), E(φ) by DLMF
-//!   19.25.10, φ reduced modulo π with π in two parts.
-//! * sn, cn, dn: reduction modulo 2K, Maclaurin series plus cancellation-free
-//!   duplication on [0, K/2], and the shift t = K − r on (K/2, K]; see
-//!   the `jacobi` module notes.
+//!   arguments that never cancel (`y = cos²φ + m_c sin²φ`), E(φ) by the
+//!   all-positive form DLMF 19.25.10, Z(φ) by (m/3K) sin φ cos φ Δ R_J(0, m_c, 1, Δ²);
+//!   φ reduced modulo π with a three-part π (Cody–Waite).
+//! * sn, cn, dn: reduction modulo 2K (2K split in two parts), Maclaurin
+//!   series at r/2ᴺ ≤ 1/8 and duplication on [0, K/2] carrying the complements
+//!   1 − cn, 1 − dn while they are small, the shift t = K − r on (K/2, K]
+//!   (sn = cd t = 1 − m_c sn²/(dn (cn + dn)), cn = k′ sd t, dn = k′ nd t), and
+//!   the larger of |sn|, |cn| derived from the smaller.
 //! * am by atan2 on the reduced argument; E(u) without any quadrature
-//!   (E(r) = m_c r + (m m_c/3) sn³ R_D(cn², 1, dn²) + m sn cn/dn).
+//!   (E(r) = m_c r + (m m_c/3) sn³ R_D(cn², 1, dn²) + m sn cd, and
+//!   E(K − t) = E − E(t) + m sn t cd t on (K/2, K]); Z(u) by R_J for m < 0.9
+//!   and by E(r) − (E/K) r above; ∂am/∂m = −(dn/2) ∫₀ᵘ sd².
+//!
+//! ## Accuracy
+//! Measured by `cargo test -p hitch-elliptic --release --test main reference -- --nocapture`
+//! against 22,000 mpmath points (25 digits, `tests/data/reference.csv`):
+//! max error of K 1.37 ε and of E 0.97 ε; max excess error (error / max(1, κ))
+//! 2.3–3.6 ε for F, E(φ), Z(φ), E⁻¹, sn, cn, am, E(u), Z(u) and 4.40 ε for dn
+//! (near m = 1); every median ≤ 0.26 ε. The full table per function and
+//! category is in `crates/elliptic/README.md`.
 //!
 //! ## Example
 //! ```

@@ -11,13 +11,13 @@ use crate::complete::{e_from, k_from};
 use crate::fp::madd;
 use std::f64::consts::FRAC_PI_2;
 
-const PI_HI: f64 = 3.141_592_653_589_793;
+const PI_HI: f64 = std::f64::consts::PI;
 const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
 /// π = P1 + P2 + P3 with P1, P2 of 26 significant bits.
 const P1: f64 = 3.141_592_681_407_928_5;
 const P2: f64 = -2.781_813_535_079_891e-8;
 const P3: f64 = 1.224_646_799_147_353_2e-16;
-const PIO2_HI: f64 = 1.570_796_326_794_896_6;
+const PIO2_HI: f64 = std::f64::consts::FRAC_PI_2;
 const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
 
 /// φ = nπ + sign·r with 0 ≤ r ≤ π/2; returns (n, sign, sin r, cos r).
@@ -29,7 +29,7 @@ pub(crate) fn reduce_phi(phi: f64) -> (f64, f64, f64, f64) {
     let r = ((phi - n * P1) - n * P2) - n * P3;
     let sign = if r < 0.0 { -1.0 } else { 1.0 };
     let a = r.abs();
-    let (s, c) = if a <= 0.785_398_163_397_448_3 {
+    let (s, c) = if a <= std::f64::consts::FRAC_PI_4 {
         a.sin_cos()
     } else {
         // cos a = sin(π/2 − a) with the complement in two parts.

@@ -18,7 +18,7 @@ use crate::fp::madd;
 use crate::series::{CN, DN, SN};
 
 /// π split so that `n * PI_HI` is exact for |n| < 2²⁰.
-const PI_HI: f64 = 3.141_592_653_589_793;
+const PI_HI: f64 = std::f64::consts::PI;
 const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
 
 /// Z(u) uses the R_J form below this m and E(r) − (E/K) r above it.
@@ -492,7 +492,11 @@ pub(crate) fn derivatives(u: f64, m: f64, mc: f64) -> crate::JacobiDerivatives {
     let (sr, cr, dr) = sncndn_reduced(red.r, m, mc, ctx.k, ctx.kp, &ctx.co);
     let (s, c, d) = (red.parity * red.sign * sr, red.parity * cr, dr);
     let isd2_r = sr * sr * sr * rd(cr * cr, 1.0, dr * dr) / 3.0;
-    let full = if red.n == 0.0 { 0.0 } else { rd(0.0, 1.0, mc) * (2.0 / 3.0) };
+    let full = if red.n == 0.0 {
+        0.0
+    } else {
+        rd(0.0, 1.0, mc) * (2.0 / 3.0)
+    };
     let isd2 = madd(red.n, full, red.sign * isd2_r);
     let dam = -0.5 * d * isd2;
     crate::JacobiDerivatives {

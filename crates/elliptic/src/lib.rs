@@ -91,7 +91,6 @@
 //! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
-#![deny(clippy::float_cmp)]
 #![allow(clippy::float_cmp)] // exact comparisons against 0 and 1 are intended in the branch logic
 
 mod carlson;

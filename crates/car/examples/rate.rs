@@ -2,7 +2,9 @@
 //! the seeded queries of `benches/car.rs` (SplitMix64, seed 7, start and goal
 //! uniform in `[−10, 10]² × [−π, π)`, `R = 1`), timed like
 //! `tools/ompl_bench.cpp` so that `tools/ompl_compare.sh` can put OMPL's
-//! rates beside these. The criterion bench is the reference measurement.
+//! rates beside these; then 9 interleaved rounds of hitch against the
+//! `dubins_paths` crate and the median ratio, which is robust to the load of
+//! a shared machine (the criterion bench measures one after the other).
 //!
 //! `cargo run --release -p hitch-car --example rate`
 
@@ -48,5 +50,35 @@ fn main() {
         "hitch dubins {:.3} M/s  reeds_shepp {:.3} M/s  (checksum {sink:.3})",
         rd / 1e6,
         rr / 1e6
+    );
+    if std::env::args().any(|a| a == "--quick") {
+        return;
+    }
+    let mut ratios = Vec::new();
+    for _ in 0..9 {
+        let t = Instant::now();
+        for _ in 0..30 {
+            for &(a, b) in &q {
+                sink +=
+                    dubins::shortest(black_box(a), black_box(b), 1.0).map_or(0.0, |p| p.length());
+            }
+        }
+        let th = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        for _ in 0..30 {
+            for &(a, b) in &q {
+                let q0 = dubins_paths::f64::PosRot::from_floats(a.x, a.y, a.theta);
+                let q1 = dubins_paths::f64::PosRot::from_floats(b.x, b.y, b.theta);
+                sink +=
+                    dubins_paths::f64::DubinsPath::shortest_from(black_box(q0), black_box(q1), 1.0)
+                        .map_or(0.0, |p| p.length());
+            }
+        }
+        ratios.push(t.elapsed().as_secs_f64() / th);
+    }
+    ratios.sort_by(f64::total_cmp);
+    println!(
+        "dubins_paths time / hitch time, 9 interleaved rounds: median {:.2} (min {:.2}, max {:.2})  ({sink:.0})",
+        ratios[4], ratios[0], ratios[8]
     );
 }

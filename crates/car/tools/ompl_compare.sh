@@ -7,8 +7,9 @@ cd "$(dirname "$0")/.."
 g++ -O2 -std=c++17 -I/usr/include/ompl-1.5 -I/usr/include/eigen3 tools/ompl_bench.cpp -o /tmp/hitch_ompl_bench -lompl
 cargo build --release -q -p hitch-car --example rate
 bin="${CARGO_TARGET_DIR:-../../target}/release/examples/rate"
+"$bin"   # with the interleaved dubins_paths ratio
 for i in 1 2 3; do
-  "$bin"
+  "$bin" --quick
   /tmp/hitch_ompl_bench
 done
 /tmp/hitch_ompl_bench tests/data/car_oracle.csv | tail -1

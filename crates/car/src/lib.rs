@@ -56,7 +56,8 @@
 //! the turning circles and a rounding error away from the start; goals made
 //! by driving random words are never beaten by more than `1e-9`; lengths
 //! agree to `1e-9` with an independent 40-digit mpmath oracle on 2,000
-//! random queries (`tests/data/`, `tools/oracle.py`); the Reeds–Shepp
+//! random and 300 close-range queries (`tests/data/`, `tools/oracle.py`;
+//! measured: all agree, max deviation 5.3e-15); the Reeds–Shepp
 //! distance is symmetric, satisfies the triangle inequality and is invariant
 //! under plane motions (proptest).
 //!
@@ -82,8 +83,32 @@
 //!
 //! ## Speed
 //!
-//! See the crate README (`crates/car/README.md`) for the measured rates and
-//! the ratio against the `dubins_paths` crate.
+//! Measured on the 2-core shared development machine (other builds running,
+//! load average 2.5–6, so absolute rates vary by ±40 %), seeded queries with
+//! start and goal uniform in `[−10, 10]² × [−π, π)`, `R = 1`:
+//!
+//! | command | hitch Dubins | `dubins_paths` 3.3 (f64) | hitch Reeds–Shepp |
+//! |---|---|---|---|
+//! | `cargo bench --bench car -- --warm-up-time 1 --measurement-time 3` | 2.77 M/s | 2.47 M/s (hitch **1.12×**) | 0.48 M/s |
+//! | `cargo run --release -p hitch-car --example rate` (9 interleaved rounds) | | median time ratio **1.18–1.25×** in hitch's favour | |
+//!
+//! Against OMPL 1.5 (Debian `libompl-dev`; optional harness
+//! `crates/car/tools/ompl_compare.sh`, same queries, identical length
+//! checksums), alternating runs:
+//!
+//! | | hitch | OMPL `DubinsStateSpace` / `ReedsSheppStateSpace::distance` | ratio |
+//! |---|---|---|---|
+//! | Dubins, lightly loaded | 4.1–4.2 M/s | 2.4–2.5 M/s | 1.6–1.7× |
+//! | Reeds–Shepp, lightly loaded | 0.75 M/s | 0.24–0.29 M/s | 2.6–3.1× |
+//! | Dubins, load ≈ 4.5 | 1.6–3.5 M/s | 1.2–1.7 M/s | 1.1–2.4× |
+//! | Reeds–Shepp, load ≈ 4.5 | 0.35–0.52 M/s | 0.15–0.19 M/s | 2.3–3.4× |
+//!
+//! No allocation per query: candidates live in fixed-size arrays and a
+//! [`Path`] stores its at most five segments inline. Where the time goes
+//! (perf, Dubins): about half in libm (`atan2` once per word, three
+//! `sin_cos` per query: the start frame, the goal heading, the end check); a
+//! branch-and-bound that skips words by lower bounds was measured slower (its
+//! branches cost more than the `atan2`s it saves) and was removed.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

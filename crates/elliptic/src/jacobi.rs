@@ -15,7 +15,7 @@
 use crate::carlson::{rd, rj};
 use crate::complete::{e_from, k_from};
 use crate::fp::madd;
-use crate::series::{CN, DN, SN};
+use crate::series::{CN, SN};
 
 /// π split so that `n * PI_HI` is exact for |n| < 2²⁰.
 const PI_HI: f64 = std::f64::consts::PI;
@@ -48,7 +48,6 @@ const SERIES_TERMS: usize = 7;
 pub(crate) struct SeriesCoeffs {
     pub(crate) s: [f64; SERIES_TERMS],
     pub(crate) c: [f64; SERIES_TERMS],
-    pub(crate) d: [f64; SERIES_TERMS],
 }
 
 impl SeriesCoeffs {
@@ -56,13 +55,11 @@ impl SeriesCoeffs {
     pub(crate) fn new(m: f64) -> Self {
         let mut s = [0.0; SERIES_TERMS];
         let mut c = [0.0; SERIES_TERMS];
-        let mut d = [0.0; SERIES_TERMS];
         for j in 0..SERIES_TERMS {
             s[j] = horner(SN[j + 1], m);
             c[j] = horner(CN[j + 1], m);
-            d[j] = horner(DN[j + 1], m);
         }
-        Self { s, c, d }
+        Self { s, c }
     }
 }
 
@@ -87,11 +84,12 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
     // Series: the leading terms 1 and u are added last, so they round once.
     let ps = horner(&co.s, u2);
     let pc = horner(&co.c, u2);
-    let pd = horner(&co.d, u2);
     let mut s = madd(u0, u2 * ps, u0);
-    // Complements y = 1 − cn, w = 1 − dn (exact series, no cancellation).
+    // Complements y = 1 − cn (series) and w = 1 − dn = m s²/(1 + dn) with
+    // dn = √(1 − m s²) (m s² ≤ 1/64 here, so neither form cancels).
     let mut y = -u2 * pc;
-    let mut w = -u2 * pd;
+    let ms2 = m * s * s;
+    let mut w = ms2 / (1.0 + (1.0 - ms2).sqrt());
     let mut c = 1.0 - y;
     let mut d = 1.0 - w;
     let mut c_direct = false;

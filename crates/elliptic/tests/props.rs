@@ -12,7 +12,14 @@ fn pyth(s: f64, c: f64) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    // A fixed seed: CI runs the same 2,000 cases every time (new cases are
+    // explored by changing the seed, and failures are kept in
+    // proptest-regressions/).
+    #![proptest_config(ProptestConfig {
+        cases: 2000,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_212),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn pythagoras_and_bounds(u in -50.0f64..50.0, m in 0.0f64..1.0) {
@@ -39,8 +46,11 @@ proptest! {
         let (sv, cv, dv) = jacobi_sn_cn_dn(v, m);
         let (s, c, _) = jacobi_sn_cn_dn(u + v, m);
         let den = 1.0 - m * su * su * sv * sv;
-        prop_assert!((s - (su * cv * dv + sv * cu * du) / den).abs() < 64.0 * EPS * (1.0 + (u + v).abs()));
-        prop_assert!((c - (cu * cv - su * sv * du * dv) / den).abs() < 64.0 * EPS * (1.0 + (u + v).abs()));
+        // The right-hand sides lose accuracy like 1/den (den → 0 when both
+        // sn² are near 1 and m near 1), so the tolerance carries that factor.
+        let tol = 64.0 * EPS * (1.0 + (u + v).abs()) / den;
+        prop_assert!((s - (su * cv * dv + sv * cu * du) / den).abs() < tol);
+        prop_assert!((c - (cu * cv - su * sv * du * dv) / den).abs() < tol);
     }
 
     #[test]

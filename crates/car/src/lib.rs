@@ -61,6 +61,11 @@
 //! distance is symmetric, satisfies the triangle inequality and is invariant
 //! under plane motions (proptest).
 //!
+//! Peer check (`cargo run --release -p hitch-car --example peer_check`): on
+//! 1,000,000 goals made by driving random forward words, hitch is never
+//! longer than the generating path + `1e-9`; the `dubins_paths` crate is
+//! longer on 15.0 % of them, by up to 11.98 (spurious full loops).
+//!
 //! ## Example
 //!
 //! ```

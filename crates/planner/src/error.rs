@@ -1,0 +1,61 @@
+//! The one error type of the crate.
+
+use hitch_engel::EngelError;
+use hitch_trailer::{TrailerError, TrailerPose};
+
+/// Errors of hitch-planner. No public function panics; every failure is one
+/// of these.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlannerError {
+    /// An input number (pose coordinate, length, weight, tolerance) is not
+    /// finite or out of its range.
+    #[error("invalid input {name} = {value}: {reason}")]
+    InvalidInput {
+        /// Which input.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is required.
+        reason: &'static str,
+    },
+    /// The query touches the singular set `l_t + l_r cos φ = 0`, where the
+    /// frame `X₁, X₂, [X₁,X₂], [X₁,[X₁,X₂]]` degenerates and no nilpotent
+    /// approximation exists.
+    #[error("singular query: l_t + l_r cos(phi) = {denominator:e} at phi = {phi} (frame degenerates)")]
+    Singular {
+        /// The trailer angle at which the frame degenerates.
+        phi: f64,
+        /// The value of `l_t + l_r cos φ`.
+        denominator: f64,
+    },
+    /// A reparking query must have `x = y = θ = 0` at both ends (after the
+    /// plane motion that puts the start at the origin: equal positions and
+    /// headings).
+    #[error("not a reparking query: start {start} and goal {goal} differ in (x, y, theta)")]
+    NotReparking {
+        /// The start pose.
+        start: TrailerPose,
+        /// The goal pose.
+        goal: TrailerPose,
+    },
+    /// No candidate plan reached the goal within the tolerance (or every
+    /// one violated the joint limit). The best attempt is described.
+    #[error("no plan reached the goal {goal}: best error {best_error:e} after {attempts} attempts ({reason})")]
+    Unreached {
+        /// The goal pose.
+        goal: TrailerPose,
+        /// The smallest end error of any attempt (max-norm, angles mod 2π).
+        best_error: f64,
+        /// How many candidate plans were tried.
+        attempts: usize,
+        /// Why the best attempt was rejected.
+        reason: &'static str,
+    },
+    /// The trailer layer failed (invalid robot, simulation failure).
+    #[error("trailer: {0}")]
+    Trailer(#[from] TrailerError),
+    /// The Engel solver failed.
+    #[error("engel: {0}")]
+    Engel(#[from] EngelError),
+}

@@ -1,0 +1,187 @@
+//! Exact steering: Levenberg–Marquardt on the true system over the
+//! parameters `(ψ₀, ω₀, α, T)` of every piece (see [`crate::piece`]).
+//!
+//! With pieces `1…n`, piece `i` from `q_{i−1}` to `q_i`, the end-point
+//! Jacobian is assembled from the variational equations of each piece
+//! (`Φ_i = ∂q_i/∂q_{i−1}`, `S_i = ∂q_i/∂p_i`, from
+//! `TrailerRobot::simulate_with_sensitivity`; the derivatives of the
+//! pendulum controls by central differences, step
+//! [`crate::prec::PENDULUM_FD_STEP`]):
+//!
+//! ```text
+//! ∂q_n/∂p_i = Φ_n ⋯ Φ_{i+1} S_i,     J = [∂q_n/∂p_1 … ∂q_n/∂p_n]   (4 × 4n)
+//! ```
+//!
+//! and the step is the minimum-norm damped Gauss–Newton step
+//! `δ = −D⁻¹Jᵀ(J D⁻¹ Jᵀ + λ I)⁻¹ r` (`D` the column norms, `r` the end
+//! residual with wrapped angles), `λ` adapted by acceptance (Marquardt).
+//! For one piece and `λ → 0` this is Newton's method. Iterations use
+//! Jacobians at [`crate::prec::JAC_TOL`]; the residual that decides
+//! convergence is always recomputed at [`crate::prec::SIM_TOL`].
+
+use hitch_trailer::{TrailerPose, TrailerRobot};
+use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
+
+use crate::piece::{Piece, chain_end, piece_sensitivity, pose_error, residual};
+use crate::prec::{JAC_TOL, MAX_NEWTON_ITERATIONS, NEWTON_TOL, SIM_TOL};
+use crate::PlannerError;
+
+/// Outcome of a refinement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refined {
+    /// The refined pieces.
+    pub pieces: Vec<Piece>,
+    /// End pose (simulated at [`SIM_TOL`]).
+    pub reached: TrailerPose,
+    /// End error (max-norm, angles mod 2π).
+    pub error: f64,
+    /// Iterations used.
+    pub iterations: usize,
+}
+
+fn params(p: &Piece) -> [f64; 4] {
+    [p.kappa.theta, p.kappa.c, p.kappa.alpha, p.length]
+}
+
+fn with_params(p: &Piece, x: &[f64]) -> Piece {
+    let mut q = *p;
+    q.kappa.theta = x[0];
+    q.kappa.c = x[1];
+    q.kappa.alpha = x[2];
+    q.length = x[3].max(0.0);
+    q
+}
+
+/// End pose and Jacobian (4 × 4n) of a chain.
+fn jacobian(
+    robot: &TrailerRobot,
+    start: TrailerPose,
+    pieces: &[Piece],
+) -> Result<(TrailerPose, DMatrix<f64>), PlannerError> {
+    let n = pieces.len();
+    let mut q = start;
+    let mut phis = Vec::with_capacity(n);
+    let mut ss = Vec::with_capacity(n);
+    for p in pieces {
+        if p.length == 0.0 {
+            // A collapsed piece: only its length acts (velocity at q).
+            let law = p.law()?;
+            let (u1, u2) = law.u(0.0);
+            let mut s = Matrix4::zeros();
+            s.set_column(3, &robot.velocity(&q, u1, u2));
+            phis.push(Matrix4::identity());
+            ss.push(s);
+            continue;
+        }
+        let (e, phi, s) = piece_sensitivity(robot, q, p, JAC_TOL)?;
+        q = e;
+        phis.push(phi);
+        ss.push(s);
+    }
+    let mut j = DMatrix::zeros(4, 4 * n);
+    let mut acc = Matrix4::<f64>::identity();
+    for i in (0..n).rev() {
+        let block: Matrix4<f64> = acc * ss[i];
+        j.view_mut((0, 4 * i), (4, 4)).copy_from(&block);
+        acc *= phis[i];
+    }
+    Ok((q, j))
+}
+
+/// Refine `pieces` from `start` so that the chain ends at `goal`
+/// (Levenberg–Marquardt, module doc). Returns the best iterate even when it
+/// does not converge (its `error` tells).
+///
+/// # Errors
+/// Simulation failures of the initial chain.
+pub fn refine(
+    robot: &TrailerRobot,
+    start: TrailerPose,
+    goal: TrailerPose,
+    pieces: &[Piece],
+) -> Result<Refined, PlannerError> {
+    let mut cur: Vec<Piece> = pieces.to_vec();
+    let mut end = chain_end(robot, start, &cur, SIM_TOL)?;
+    let mut r = residual(&end, &goal);
+    let mut err = r.amax();
+    let mut lambda = 1e-6;
+    let mut it = 0;
+    let mut jac: Option<DMatrix<f64>> = None;
+    while err > NEWTON_TOL && it < MAX_NEWTON_ITERATIONS {
+        it += 1;
+        // Fresh Jacobian unless the last step was a successful chord step
+        // close to the solution.
+        let j = match (&jac, err < 1e-6) {
+            (Some(j), true) => j.clone(),
+            _ => match jacobian(robot, start, &cur) {
+                Ok((_, j)) => j,
+                Err(_) => break,
+            },
+        };
+        let np = j.ncols();
+        let mut dcol = DVector::zeros(np);
+        for c in 0..np {
+            dcol[c] = j.column(c).norm_squared().max(1e-12);
+        }
+        let mut accepted = false;
+        for _ in 0..8 {
+            // (J D⁻¹ Jᵀ + λ I) y = r,  δ = −D⁻¹ Jᵀ y.
+            let mut jd = j.clone();
+            for c in 0..np {
+                let s = 1.0 / dcol[c];
+                jd.column_mut(c).scale_mut(s);
+            }
+            let m: Matrix4<f64> = {
+                let mm = &jd * j.transpose();
+                Matrix4::from_fn(|a, b| mm[(a, b)] + if a == b { lambda } else { 0.0 })
+            };
+            let Some(y) = m.lu().solve(&Vector4::from(r)) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let delta = -(jd.transpose() * DVector::from_column_slice(y.as_slice()));
+            // Limit the step (trust region in parameter space).
+            let dmax = delta.amax();
+            let scale = if dmax > 1.0 { 1.0 / dmax } else { 1.0 };
+            let trial: Vec<Piece> = cur
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    let x = params(p);
+                    let nx: Vec<f64> = (0..4).map(|k| x[k] + scale * delta[4 * i + k]).collect();
+                    with_params(p, &nx)
+                })
+                .collect();
+            let Ok(e) = chain_end(robot, start, &trial, SIM_TOL) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let nr = residual(&e, &goal);
+            if nr.norm() < r.norm() {
+                cur = trial;
+                end = e;
+                r = nr;
+                err = r.amax();
+                lambda = (lambda / 10.0).max(1e-12);
+                accepted = true;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !accepted {
+            if jac.is_some() && err < 1e-6 {
+                // The chord Jacobian was stale: retry with a fresh one.
+                jac = None;
+                continue;
+            }
+            break;
+        }
+        jac = Some(j);
+    }
+    Ok(Refined {
+        error: pose_error(&end, &goal),
+        pieces: cur,
+        reached: end,
+        iterations: it,
+    })
+}

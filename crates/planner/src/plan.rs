@@ -1,0 +1,606 @@
+//! The planner front end: methods, options, the plan and its samples.
+
+use hitch_trailer::coords::Coords;
+use hitch_trailer::svg::{SvgOptions, trajectory_svg};
+use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot, Trajectory, wrap_angle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use crate::exact::refine;
+use crate::park::{Chain, improved, iterate};
+use crate::piece::{Piece, PlanLaw, chain_end, pose_error};
+use crate::prec::{SIM_TOL, TARGET_ERROR};
+use crate::repark::repark;
+use crate::step::{check_mu, nilpotent_step};
+use crate::PlannerError;
+
+/// Which algorithm plans.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// One nilpotent step (paper §4); reaches the goal only approximately.
+    Nilpotent,
+    /// The paper's improved parking: restarts along the curve (§5.2).
+    Improved,
+    /// Exact steering: Levenberg–Marquardt on the true system from
+    /// several nilpotent starts, `ε ≤ 1e-9` or an error.
+    #[default]
+    Exact,
+}
+
+impl Method {
+    /// "nilpotent", "improved", "exact".
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Nilpotent => "nilpotent",
+            Method::Improved => "improved",
+            Method::Exact => "exact",
+        }
+    }
+}
+
+/// Options of [`plan`]. `Default`: exact steering, corrected chart, weight 1,
+/// no joint limit, seed 0.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlanOptions {
+    /// The algorithm.
+    pub method: Method,
+    /// The chart of the nilpotent steps.
+    pub coords: Coords,
+    /// The weight `α` of `∫√(u₁² + α²u₂²)` (dilation trick, §5.1).
+    pub alpha: f64,
+    /// Joint limit `|φ| ≤ φ_max` along the whole path (exact steering
+    /// rejects violating candidates).
+    pub phi_max: Option<f64>,
+    /// Seed of the random via points of the last multi-start stage.
+    pub seed: u64,
+    /// Restarts of [`Method::Improved`].
+    pub rounds: usize,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::Exact,
+            coords: Coords::Privileged,
+            alpha: 1.0,
+            phi_max: None,
+            seed: 0,
+            rounds: 8,
+        }
+    }
+}
+
+/// A plan: pieces of controls from `start`, and what they achieve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// The robot.
+    pub robot: TrailerRobot,
+    /// The start pose.
+    pub start: TrailerPose,
+    /// The goal pose.
+    pub goal: TrailerPose,
+    /// The pieces, applied one after the other.
+    pub pieces: Vec<Piece>,
+    /// The via points (starts of pieces 2…n).
+    pub via: Vec<TrailerPose>,
+    /// The reached pose (simulated at `rtol = atol = 1e-12`).
+    pub reached: TrailerPose,
+    /// `ε = |reached − goal|`, max-norm, angles mod 2π.
+    pub error: f64,
+    /// `∫√(u₁² + u₂²) dt`.
+    pub cost: f64,
+    /// `∫√(u₁² + α²u₂²) dt` with the weight of the options.
+    pub weighted_cost: f64,
+    /// The method that produced the plan.
+    pub method: Method,
+    /// The chart of the nilpotent steps.
+    pub coords: Coords,
+    /// The weight `α`.
+    pub alpha: f64,
+    /// Wall time of planning.
+    pub seconds: f64,
+    /// Candidate plans tried (exact steering).
+    pub attempts: usize,
+    /// Index of the winning candidate (exact steering).
+    pub candidate: usize,
+    /// Newton iterations of the winning candidate.
+    pub iterations: usize,
+}
+
+/// Sampled controls and path of a plan (the JSON contract of `hitch park`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Samples {
+    /// Times; a switching time appears twice (value before, value after).
+    pub t: Vec<f64>,
+    /// `u₁(t)`.
+    pub u1: Vec<f64>,
+    /// `u₂(t)`.
+    pub u2: Vec<f64>,
+    /// `(t, x, y, θ, φ)` at the same times.
+    pub path: Vec<[f64; 5]>,
+}
+
+impl Plan {
+    /// Total duration.
+    pub fn duration(&self) -> f64 {
+        self.pieces.iter().map(|p| p.length).sum()
+    }
+
+    /// The concatenated control law.
+    ///
+    /// # Errors
+    /// Non-finite piece data.
+    pub fn law(&self) -> Result<PlanLaw, PlannerError> {
+        PlanLaw::new(&self.pieces)
+    }
+
+    /// The simulated path (dense output, `rtol = atol = 1e-12`).
+    ///
+    /// # Errors
+    /// Simulation failure.
+    pub fn trajectory(&self) -> Result<Trajectory, PlannerError> {
+        let o = SimOptions::default().with_tolerance(SIM_TOL);
+        Ok(self.robot.simulate_with(self.start, &self.law()?, &o)?)
+    }
+
+    /// Sample controls and path at a step `≤ dt` on every piece; piece
+    /// boundaries appear twice.
+    ///
+    /// # Errors
+    /// `dt` not positive, simulation failure.
+    pub fn sample(&self, dt: f64) -> Result<Samples, PlannerError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(PlannerError::InvalidInput {
+                name: "dt",
+                value: dt,
+                reason: "must be finite and > 0",
+            });
+        }
+        let law = self.law()?;
+        let traj = self.trajectory()?;
+        let mut s = Samples {
+            t: vec![],
+            u1: vec![],
+            u2: vec![],
+            path: vec![],
+        };
+        let knots = law.knots().to_vec();
+        for (k, p) in self.pieces.iter().enumerate() {
+            if p.length == 0.0 {
+                continue;
+            }
+            let n = (p.length / dt).ceil().max(1.0) as usize;
+            let pl = p.law()?;
+            for i in 0..=n {
+                let tau = if i == n { p.length } else { p.length * i as f64 / n as f64 };
+                let t = knots[k] + tau;
+                let (u1, u2) = pl.u(tau);
+                let q = traj.pose_at(t.min(knots[knots.len() - 1]))?;
+                s.t.push(t);
+                s.u1.push(u1);
+                s.u2.push(u2);
+                s.path.push([t, q.x, q.y, q.theta, q.phi]);
+            }
+        }
+        Ok(s)
+    }
+
+    /// Cusps: sign changes of `u₁` (sampled at step 1e-3).
+    ///
+    /// # Errors
+    /// Non-finite piece data.
+    pub fn cusps(&self) -> Result<usize, PlannerError> {
+        let mut last = 0.0f64;
+        let mut n = 0;
+        for p in &self.pieces {
+            let l = p.law()?;
+            let m = (p.length / 1e-3).ceil() as usize;
+            for i in 0..=m {
+                let u1 = l.u(p.length * i as f64 / m.max(1) as f64).0;
+                if u1 != 0.0 {
+                    if last != 0.0 && u1.signum() != last.signum() {
+                        n += 1;
+                    }
+                    last = u1;
+                }
+            }
+        }
+        Ok(n)
+    }
+
+    /// `max |φ|` along the path (φ wrapped to `(−π, π]`).
+    ///
+    /// # Errors
+    /// Simulation failure.
+    pub fn max_abs_phi(&self) -> Result<f64, PlannerError> {
+        let tr = self.trajectory()?;
+        let n = ((self.duration() / 1e-2).ceil() as usize).max(2);
+        Ok(tr
+            .sample(n)
+            .iter()
+            .map(|(_, q)| wrap_angle(q.phi).abs())
+            .fold(0.0, f64::max))
+    }
+
+    /// An SVG drawing in the style of the paper's figures (robot blue,
+    /// trailer orange, goal grey, via points as black dots).
+    ///
+    /// # Errors
+    /// Simulation failure.
+    pub fn svg(&self, title: Option<String>) -> Result<String, PlannerError> {
+        let tr = self.trajectory()?;
+        let opts = SvgOptions {
+            goal: Some(self.goal),
+            title,
+            poses: 7,
+            path_samples: 800,
+            ..SvgOptions::default()
+        };
+        let mut s = trajectory_svg(&tr, &opts);
+        // Via points, in the world frame of the drawing's flipped group.
+        let pts = tr.sample(200);
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for (_, q) in &pts {
+            lo = [lo[0].min(q.x), lo[1].min(q.y)];
+            hi = [hi[0].max(q.x), hi[1].max(q.y)];
+        }
+        let diag = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2)).sqrt().max(1.0);
+        let mut dots = String::new();
+        for v in &self.via {
+            let _ = writeln!(
+                dots,
+                r##"<circle cx="{:.5}" cy="{:.5}" r="{:.5}" fill="#000000"/>"##,
+                v.x,
+                v.y,
+                0.012 * diag
+            );
+        }
+        if let Some(i) = s.rfind("</g>") {
+            s.insert_str(i, &dots);
+        }
+        Ok(s)
+    }
+}
+
+fn validate_query(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    q1: &TrailerPose,
+) -> Result<(), PlannerError> {
+    q0.validate()?;
+    q1.validate()?;
+    for q in [q0, q1] {
+        if robot.frame_denominator(q.phi).is_err() {
+            return Err(PlannerError::Singular {
+                phi: q.phi,
+                denominator: robot.l_t() + robot.l_r() * q.phi.cos(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A candidate plan before it is checked.
+struct Cand {
+    pieces: Vec<Piece>,
+    via: Vec<TrailerPose>,
+    reached: TrailerPose,
+    error: f64,
+    iterations: usize,
+}
+
+fn finish(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    q1: &TrailerPose,
+    opts: &PlanOptions,
+    c: Cand,
+    t0: Instant,
+    attempts: usize,
+    candidate: usize,
+) -> Plan {
+    let cost = c.pieces.iter().map(|p| p.weighted_cost(1.0)).sum();
+    let weighted_cost = c.pieces.iter().map(|p| p.weighted_cost(opts.alpha)).sum();
+    Plan {
+        robot: *robot,
+        start: *q0,
+        goal: *q1,
+        pieces: c.pieces,
+        via: c.via,
+        reached: c.reached,
+        error: c.error,
+        cost,
+        weighted_cost,
+        method: opts.method,
+        coords: opts.coords,
+        alpha: opts.alpha,
+        seconds: t0.elapsed().as_secs_f64(),
+        attempts,
+        candidate,
+        iterations: c.iterations,
+    }
+}
+
+fn from_chain(c: Chain) -> Cand {
+    Cand {
+        pieces: c.pieces,
+        via: c.via,
+        reached: c.reached,
+        error: c.error,
+        iterations: 0,
+    }
+}
+
+/// SplitMix64: a tiny deterministic generator for the seeded via points.
+#[derive(Debug, Clone)]
+pub(crate) struct SplitMix(pub u64);
+
+impl SplitMix {
+    pub(crate) fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in `[a, b)`.
+    pub(crate) fn uniform(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// The starting chains of exact steering, in a fixed order (the candidate
+/// index), stage by stage.
+#[derive(Debug, Clone, Copy)]
+enum Start {
+    Step(Coords, f64),
+    Iterate(Coords, f64),
+    Improved(Coords, f64),
+    Via(TrailerPose, Coords),
+}
+
+fn start_chain(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    q1: &TrailerPose,
+    s: Start,
+) -> Result<Cand, PlannerError> {
+    Ok(match s {
+        Start::Step(c, mu) => {
+            let st = nilpotent_step(robot, q0, q1, c, mu)?;
+            Cand {
+                pieces: vec![st.piece],
+                via: vec![],
+                reached: st.reached,
+                error: st.error,
+                iterations: 0,
+            }
+        }
+        Start::Iterate(c, mu) => from_chain(iterate(robot, q0, q1, c, mu, 6)?),
+        Start::Improved(c, mu) => from_chain(improved(robot, q0, q1, c, mu, 4)?),
+        Start::Via(v, c) => {
+            let a = nilpotent_step(robot, q0, &v, c, 1.0)?;
+            let b = nilpotent_step(robot, &a.reached, q1, c, 1.0)?;
+            Cand {
+                pieces: vec![a.piece, b.piece],
+                via: vec![a.reached],
+                reached: b.reached,
+                error: b.error,
+                iterations: 0,
+            }
+        }
+    })
+}
+
+/// Does the chain respect the joint limit?
+fn within_limit(robot: &TrailerRobot, q0: &TrailerPose, pieces: &[Piece], phi_max: Option<f64>) -> bool {
+    let Some(pm) = phi_max else { return true };
+    let Ok(law) = PlanLaw::new(pieces) else { return false };
+    let o = SimOptions::default().with_tolerance(1e-9).with_phi_max(pm);
+    match robot.simulate_with(*q0, &law, &o) {
+        Ok(t) => t.phi_violation().is_none(),
+        Err(_) => false,
+    }
+}
+
+/// Plan a motion from `q0` to `q1` (module doc of the crate).
+///
+/// # Errors
+/// [`PlannerError::Singular`] where `l_t + l_r cos φ = 0` at an end,
+/// non-finite input, and for [`Method::Exact`]
+/// [`PlannerError::Unreached`] when no candidate reaches `ε ≤ 1e-9` within
+/// the joint limit.
+pub fn plan(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    q1: &TrailerPose,
+    opts: &PlanOptions,
+) -> Result<Plan, PlannerError> {
+    let t0 = Instant::now();
+    validate_query(robot, q0, q1)?;
+    check_mu(opts.alpha)?;
+    if let Some(p) = opts.phi_max
+        && !(p.is_finite() && p > 0.0)
+    {
+        return Err(PlannerError::InvalidInput {
+            name: "phi_max",
+            value: p,
+            reason: "must be finite and > 0",
+        });
+    }
+    let mu = opts.alpha;
+    match opts.method {
+        Method::Nilpotent => {
+            let c = start_chain(robot, q0, q1, Start::Step(opts.coords, mu))?;
+            Ok(finish(robot, q0, q1, opts, c, t0, 1, 0))
+        }
+        Method::Improved => {
+            let c = from_chain(improved(robot, q0, q1, opts.coords, mu, opts.rounds)?);
+            Ok(finish(robot, q0, q1, opts, c, t0, 1, 0))
+        }
+        Method::Exact => exact(robot, q0, q1, opts, t0),
+    }
+}
+
+fn exact(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    q1: &TrailerPose,
+    opts: &PlanOptions,
+    t0: Instant,
+) -> Result<Plan, PlannerError> {
+    let c = opts.coords;
+    let other = match c {
+        Coords::Paper => Coords::Privileged,
+        _ => Coords::Paper,
+    };
+    let mu = opts.alpha;
+    let mut stages: Vec<Vec<Start>> = vec![
+        vec![Start::Step(c, mu)],
+        vec![
+            Start::Iterate(c, mu),
+            Start::Step(other, mu),
+            Start::Improved(c, mu),
+        ],
+        vec![
+            Start::Step(c, 0.5 * mu),
+            Start::Step(c, 2.0 * mu),
+            Start::Iterate(c, 0.5 * mu),
+            Start::Iterate(c, 2.0 * mu),
+            Start::Improved(other, mu),
+        ],
+    ];
+    // Seeded via points: midpoints perturbed, and random poses in the box
+    // spanned by the query.
+    let mut rng = SplitMix(opts.seed ^ 0x5EED_0F_C0FFEE);
+    let span = ((q1.x - q0.x).abs().max((q1.y - q0.y).abs())).max(1.0);
+    let mut vias = vec![];
+    for _ in 0..8 {
+        let v = TrailerPose::new(
+            0.5 * (q0.x + q1.x) + rng.uniform(-0.5, 0.5) * span,
+            0.5 * (q0.y + q1.y) + rng.uniform(-0.5, 0.5) * span,
+            q0.theta + 0.5 * wrap_angle(q1.theta - q0.theta) + rng.uniform(-0.8, 0.8),
+            rng.uniform(-0.8, 0.8),
+        );
+        vias.push(Start::Via(v, c));
+    }
+    stages.push(vias);
+    let mut attempts = 0;
+    let mut best_err = f64::INFINITY;
+    let mut reason = "no candidate converged";
+    let mut index0 = 0;
+    for stage in stages {
+        let results: Vec<Option<Cand>> = stage
+            .par_iter()
+            .map(|s| {
+                let c0 = start_chain(robot, q0, q1, *s).ok()?;
+                let r = refine(robot, *q0, *q1, &c0.pieces).ok()?;
+                Some(Cand {
+                    pieces: r.pieces,
+                    via: c0.via,
+                    reached: r.reached,
+                    error: r.error,
+                    iterations: r.iterations,
+                })
+            })
+            .collect();
+        attempts += stage.len();
+        // Recompute via points of refined chains and check the limit.
+        let mut best: Option<(usize, Cand, f64)> = None;
+        for (i, r) in results.into_iter().enumerate() {
+            let Some(mut r) = r else { continue };
+            best_err = best_err.min(r.error);
+            if r.error > TARGET_ERROR {
+                continue;
+            }
+            if !within_limit(robot, q0, &r.pieces, opts.phi_max) {
+                reason = "every converged candidate violates the joint limit";
+                continue;
+            }
+            let mut v = vec![];
+            let mut q = *q0;
+            for p in &r.pieces[..r.pieces.len() - 1] {
+                q = chain_end(robot, q, std::slice::from_ref(p), SIM_TOL).unwrap_or(q);
+                v.push(q);
+            }
+            r.via = v;
+            let cost: f64 = r.pieces.iter().map(|p| p.weighted_cost(opts.alpha)).sum();
+            // Best by (cost, index) among the converged.
+            if best.as_ref().is_none_or(|b| cost < b.2) {
+                best = Some((index0 + i, r, cost));
+            }
+        }
+        index0 += stage.len();
+        if let Some((i, r, _)) = best {
+            return Ok(finish(robot, q0, q1, opts, r, t0, attempts, i));
+        }
+    }
+    Err(PlannerError::Unreached {
+        goal: *q1,
+        best_error: best_err,
+        attempts,
+        reason,
+    })
+}
+
+/// Reparking plan (`x = y = θ = 0` at both ends after the plane motion that
+/// puts the start at the origin): the figure-eight search of
+/// [`crate::repark`], refined by Newton for [`Method::Exact`] (falling back
+/// to [`plan`] when the figure-eight start does not converge).
+///
+/// # Errors
+/// As [`repark`] and [`plan`].
+pub fn repark_plan(
+    robot: &TrailerRobot,
+    phi0: f64,
+    phi1: f64,
+    opts: &PlanOptions,
+) -> Result<Plan, PlannerError> {
+    let t0 = Instant::now();
+    let q0 = TrailerPose::new(0.0, 0.0, 0.0, phi0);
+    let q1 = TrailerPose::new(0.0, 0.0, 0.0, phi1);
+    validate_query(robot, &q0, &q1)?;
+    let r = repark(robot, phi0, phi1, opts.coords, opts.alpha)?;
+    let c = Cand {
+        pieces: vec![r.piece],
+        via: vec![],
+        reached: r.reached,
+        error: r.error,
+        iterations: 0,
+    };
+    if opts.method != Method::Exact {
+        return Ok(finish(robot, &q0, &q1, opts, c, t0, 1, 0));
+    }
+    if c.error <= TARGET_ERROR && within_limit(robot, &q0, &c.pieces, opts.phi_max) {
+        return Ok(finish(robot, &q0, &q1, opts, c, t0, 1, 0));
+    }
+    let rf = refine(robot, q0, q1, &c.pieces)?;
+    if rf.error <= TARGET_ERROR && within_limit(robot, &q0, &rf.pieces, opts.phi_max) {
+        let c = Cand {
+            pieces: rf.pieces,
+            via: vec![],
+            reached: rf.reached,
+            error: rf.error,
+            iterations: rf.iterations,
+        };
+        return Ok(finish(robot, &q0, &q1, opts, c, t0, 1, 0));
+    }
+    let mut p = plan(robot, &q0, &q1, opts)?;
+    p.attempts += 1;
+    p.candidate += 1;
+    p.seconds = t0.elapsed().as_secs_f64();
+    Ok(p)
+}
+
+/// Is this the end error of a successful exact plan?
+pub fn reached(error: f64) -> bool {
+    error <= TARGET_ERROR
+}
+
+#[allow(dead_code)]
+fn _assert_pose_error_used(a: &TrailerPose, b: &TrailerPose) -> f64 {
+    pose_error(a, b)
+}

@@ -2,6 +2,8 @@
 //! kinematic car, printed as word, segments and length, as JSON, or drawn as
 //! SVG.
 
+use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
@@ -70,38 +72,48 @@ fn report(
             "path": best,
             "candidates": if args.all { serde_json::json!(all) } else { serde_json::Value::Null },
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
-        return Ok(());
+        return emit(&(serde_json::to_string_pretty(&v)? + "\n"));
     }
-    println!("{title}");
-    print_path(best, goal);
+    let mut o = format!("{title}\n");
+    print_path(&mut o, best, goal);
     if args.all {
-        println!("candidates ({}):", all.len());
+        let _ = writeln!(o, "candidates ({}):", all.len());
         for p in all {
-            println!("  {:<12} {:.9}", p.word().to_string(), p.length());
+            let _ = writeln!(o, "  {:<12} {:.9}", p.word().to_string(), p.length());
         }
     }
-    Ok(())
+    emit(&o)
 }
 
-fn print_path(p: &Path, goal: Option<Pose>) {
-    println!("word      {}", p.word());
-    println!("length    {:.12}", p.length());
+/// Write to stdout; a closed pipe (`| head`) is not an error.
+fn emit(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => Ok(r?),
+    }
+}
+
+fn print_path(o: &mut String, p: &Path, goal: Option<Pose>) {
+    let _ = writeln!(o, "word      {}", p.word());
+    let _ = writeln!(o, "length    {:.12}", p.length());
     if p.model() == Model::ReedsShepp {
-        println!(
+        let _ = writeln!(
+            o,
             "cusps     {}   (reverse length {:.9})",
             p.cusps(),
             p.reverse_length()
         );
     }
-    println!("segments");
+    let _ = writeln!(o, "segments");
     for (i, s) in p.segments().iter().enumerate() {
         let gear = if s.gear == Gear::Forward {
             "forward"
         } else {
             "reverse"
         };
-        println!(
+        let _ = writeln!(
+            o,
             "  {}  {}  {:<8} length {:>14.9}  turn {:>+9.4}°",
             i + 1,
             s.steer.letter(),
@@ -111,14 +123,15 @@ fn print_path(p: &Path, goal: Option<Pose>) {
         );
     }
     let e = p.end_pose();
-    match goal {
-        Some(g) => println!(
+    let _ = match goal {
+        Some(g) => writeln!(
+            o,
             "end       {e:.9}   (|Δpos| {:.1e}, |Δθ| {:.1e})",
             e.distance(g),
             e.heading_distance(g)
         ),
-        None => println!("end       {e:.9}"),
-    }
+        None => writeln!(o, "end       {e:.9}"),
+    };
 }
 
 /// `hitch dubins`.

@@ -79,4 +79,50 @@ fn main() {
             "  worst case: start {s:.17} goal {g:.17}: generating length {l:.6}, dubins_paths {p:.6}"
         );
     }
+    let mut bad_rs = 0usize;
+    let mut worst_end = 0.0f64;
+    for _ in 0..n {
+        let mut unit = || (next() >> 11) as f64 / (1u64 << 53) as f64;
+        let start = Pose::new(
+            20.0 * unit() - 10.0,
+            20.0 * unit() - 10.0,
+            2.0 * pi * unit() - pi,
+        );
+        let k = 1 + (next() % 5) as usize;
+        let mut segs = Vec::with_capacity(k);
+        for _ in 0..k {
+            let steer = [Steer::Left, Steer::Straight, Steer::Right][(next() % 3) as usize];
+            let gear = if next() % 2 == 0 {
+                Gear::Forward
+            } else {
+                Gear::Backward
+            };
+            let length = match next() % 10 {
+                0 => 0.0,
+                1 => pi / 2.0,
+                _ => pi * (next() >> 11) as f64 / (1u64 << 53) as f64,
+            };
+            segs.push(Segment {
+                steer,
+                gear,
+                length,
+            });
+        }
+        let gen_path = Path::from_segments(start, 1.0, Model::ReedsShepp, &segs);
+        let goal = gen_path.end_pose();
+        match hitch_car::reeds_shepp::shortest(start, goal, 1.0) {
+            Ok(p) => {
+                if p.length() > gen_path.length() + 1e-9 {
+                    bad_rs += 1;
+                }
+                let e = p.end_pose();
+                worst_end = worst_end
+                    .max(e.distance(goal).max(e.heading_distance(goal)) / p.length().max(1.0));
+            }
+            Err(_) => bad_rs += 1,
+        }
+    }
+    println!(
+        "{n} goals made by driving random words in both gears: hitch Reeds-Shepp {bad_rs} longer than the generating path + 1e-9; worst end error / max(1, L) {worst_end:.2e}"
+    );
 }

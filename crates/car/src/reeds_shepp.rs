@@ -88,11 +88,11 @@ impl Cost {
 
 /// Collects candidates, applying the transformation of lengths for each
 /// symmetry.
-struct Out {
-    list: RawList<CAP>,
+struct Out<S: Sink> {
+    sink: S,
 }
 
-impl Out {
+impl<S: Sink> Out<S> {
     #[inline]
     fn push(&mut self, steer: &[Steer], lens: &[f64], flip: bool, reflect: bool) {
         let mut r = Raw::new(steer, lens);
@@ -104,7 +104,35 @@ impl Out {
         if reflect {
             r = r.mirrored();
         }
-        self.list.push(r);
+        self.sink.push(r);
+    }
+}
+
+/// Where generated candidates go: a list (all of them) or just the best by
+/// some key (the hot path: no 64-entry list to fill).
+trait Sink {
+    fn push(&mut self, r: Raw);
+}
+
+impl<const N: usize> Sink for RawList<N> {
+    #[inline]
+    fn push(&mut self, r: Raw) {
+        RawList::push(self, r);
+    }
+}
+
+struct BestSink<K: Fn(&Raw) -> f64> {
+    key: K,
+    best: Option<(f64, Raw)>,
+}
+
+impl<K: Fn(&Raw) -> f64> Sink for BestSink<K> {
+    #[inline]
+    fn push(&mut self, r: Raw) {
+        let k = (self.key)(&r);
+        if k.is_finite() && self.best.is_none_or(|(b, _)| k < b) {
+            self.best = Some((k, r));
+        }
     }
 }
 
@@ -284,10 +312,13 @@ fn symmetries(
 
 /// All raw candidates for the normalized goal `g`.
 fn raw_candidates(goal: &Goal) -> RawList<CAP> {
+    generate(goal, RawList::new())
+}
+
+/// Evaluate all 44 formulas for the normalized goal into `sink`.
+fn generate<S: Sink>(goal: &Goal, sink: S) -> S {
     let (g, sp, cp) = (goal.pose, goal.sp, goal.cp);
-    let mut out = Out {
-        list: RawList::new(),
-    };
+    let mut out = Out { sink };
     let (x, y, phi) = (g.x, g.y, g.theta);
     let (xb, yb) = (x * cp + y * sp, x * sp - y * cp);
     let o = &mut out;
@@ -334,7 +365,7 @@ fn raw_candidates(goal: &Goal) -> RawList<CAP> {
             o.push(&[R, S, R, L], &[v, u, -FRAC_PI_2, t], fl, rf)
         });
     }
-    out.list
+    out.sink
 }
 
 /// The shortest Reeds–Shepp path from `start` to `goal` with minimal turning
@@ -361,6 +392,21 @@ pub fn shortest(start: Pose, goal: Pose, radius: f64) -> Result<Path, Error> {
 
 fn best(g: Pose, key: impl Fn(&Raw) -> f64) -> Result<Raw, Error> {
     let goal = Goal::new(g);
+    // Hot path: keep only the best candidate while generating; it almost
+    // always passes the end check.
+    let sink = generate(
+        &goal,
+        BestSink {
+            key: &key,
+            best: None,
+        },
+    );
+    if let Some((_, r)) = sink.best
+        && r.verify(&goal)
+    {
+        return Ok(r);
+    }
+    // Otherwise all candidates, tried in increasing order of the key.
     let mut list = raw_candidates(&goal);
     list.best_by(key, |r| r.verify(&goal)).ok_or(Error::NoPath {
         x: g.x,

@@ -370,7 +370,9 @@ pub(crate) fn exp_d(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
         let r = exp_d(th - PI, c, -al, t)?;
         return Some([-r[0], -r[1], r[2], -r[3]]);
     }
-    if al.v > 0.0 {
+    if al.v > 0.0 && c.v != 0.0 {
+        // (c = 0 includes the equilibria C4/C5, whose neighbourhood the
+        // series handles without the 0/0 of the elliptic phase.)
         let sigma = al.v.sqrt();
         if sigma * t >= prec::CLOSED_FORM_MIN_SIGMA_T {
             let s = split(th.v, c.v, al.v);

@@ -12,11 +12,16 @@ mod error;
 mod exp;
 pub mod group;
 pub mod prec;
+mod solve;
 
 pub use cut::{cut_time, k0, p1_of_mc};
 pub use error::EngelError;
 pub use exp::{Class, classify, controls, exp_map, exp_map_jacobian, pendulum_state};
 pub use group::{Point, Symmetry};
+pub use solve::{
+    Certificate, Geodesic, Multiplicity, SolveOptions, debug_lm, solve, solve_all, solve_all_with,
+    solve_with,
+};
 
 /// An initial covector λ = (θ, c, α) on the level H = ½ of T*₀M:
 /// h₁ = −sin θ, h₂ = cos θ, h₃ = c, h₄ = α (so the canonical momentum at 0 is

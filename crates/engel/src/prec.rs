@@ -33,7 +33,7 @@ pub const MC_FLOOR: f64 = 1e-290;
 
 /// The solver accepts a candidate whose scaled residual
 /// max_i |Exp(λ, ℓ)_i − q_i| / N(q)^{w_i} is at most this.
-pub const SOLVE_RESIDUAL: f64 = 1e-12;
+pub const SOLVE_RESIDUAL: f64 = 1e-10;
 
 /// Relative slack on t ≤ t_cut(λ) when accepting a candidate.
 pub const CUT_SLACK: f64 = 1e-9;

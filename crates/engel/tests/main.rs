@@ -2,3 +2,4 @@
 
 mod common;
 mod exp_ode;
+mod roundtrip;

@@ -1,0 +1,918 @@
+//! The inverse problem: the optimal geodesic from 0 to a target q₁ (digest §8).
+//!
+//! ## Algorithm
+//! 1. **Normalize** by the dilation: L = N(q₁) (the homogeneous norm of
+//!    [`crate::group::homogeneous_norm`]), q̂ = δ_{1/L} q₁ with N(q̂) = 1.
+//! 2. **Reduce** by the isometric symmetries ε₃ and ψ (no time reversal
+//!    needed) to x̂ ≥ 0, ẑ ≥ 0.
+//! 3. **Unknowns** w = (θ, ĉ, α̂, T): the covector of the unit-time map
+//!    G(θ, ĉ, α̂) = Exp(θ, ĉ, α̂, 1) and the length T, with
+//!    Exp(θ, ĉ/T, α̂/T², T) = δ_T G(θ, ĉ, α̂). This is the §8 system
+//!    (Y x₁ = X y₁, …) with σ and the dilation kept as an unknown instead of
+//!    divided out, so that x₁ = 0 is not special, and in the
+//!    dilation-normalized covector chart, which is analytic across all the
+//!    classes C1–C7 (Newton never has to switch between the (k, τ, p)
+//!    charts of C1 and C2 at the separatrix or at α = 0).
+//! 4. **Starts**: a table (built once, lazily, by [`std::sync::OnceLock`])
+//!    of ≈ 2·10⁵ geodesics sampled in the optimal domain in the elliptic
+//!    coordinates of §4.1 — C1: k, τ ∈ [0, 4K), p ∈ (0, p₁(k)]; C2: k, s,
+//!    τ ∈ [0, 2K), p ∈ (0, K] — mapped into the reduced region by ε₃, ψ and
+//!    bucketed on a grid of the normalized end points (x̂, ŷ, ẑ, sign v̂).
+//! 5. **Refine** by Levenberg–Marquardt with the analytic (dual-number)
+//!    Jacobian from the nearest table entries first; if none converges
+//!    inside the optimal domain, wider rings of cells are tried in parallel
+//!    with rayon (results sorted by (length, start index), never by
+//!    arrival, so the answer is the same on any number of threads).
+//! 6. **Accept** a candidate when its scaled residual is ≤
+//!    [`prec::SOLVE_RESIDUAL`] and T ≤ t_cut(λ)(1 + [`prec::CUT_SLACK`]).
+//!    Since a geodesic is optimal exactly up to its cut time, an accepted
+//!    candidate is a minimizer; off the cut locus it is the unique one.
+//! 7. **Special cases**: the origin (length 0); (0, 0, 0, v) by the
+//!    figure-eight family (k₀, T = 4K(k₀)/σ, σ³ = 8E(k₀)/(3|v|), a
+//!    continuum of minimizers — one is returned, with phase u₀ = 0);
+//!    targets with x̂ = 0 or ẑ = 0 (to [`prec::MAXWELL_ZERO`]) are checked
+//!    for the ε₂ / ε₁ partners, which [`solve_all`] returns.
+
+use crate::cut::{cut_time, k0};
+use crate::exp::{Class, classify, controls, exp_map, unit_map, wrap};
+use crate::group::{Point, Symmetry, homogeneous_norm};
+use crate::prec;
+use crate::{Covector, EngelError};
+use hitch_elliptic::{Parameter, ellip_e_mc, ellip_k_mc};
+use rayon::prelude::*;
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+/// How many optimal geodesics end at the target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Multiplicity {
+    /// Exactly one (the target is not on the cut locus, or it is but the
+    /// symmetric images coincide).
+    Unique,
+    /// Finitely many (a Maxwell point): [`solve_all`] returns all of them.
+    Finite(usize),
+    /// A one-parameter family (the figure-eights to (0, 0, 0, v)): one member
+    /// is returned, the others differ by the phase of the pendulum.
+    Continuum,
+}
+
+/// The certificate of a solved geodesic.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Certificate {
+    /// max_i |Exp(λ, ℓ)_i − q_i| / N(q)^{w_i}, weights (1, 1, 2, 3).
+    pub residual: f64,
+    /// The class of λ.
+    pub class: Class,
+    /// The modulus k (C1, C2; 1 on C3, 0 on C4).
+    pub modulus: Option<f64>,
+    /// The cut time t_cut(λ) (may be +∞).
+    pub cut_time: f64,
+    /// ℓ / t_cut(λ) ∈ [0, 1] (up to [`prec::CUT_SLACK`]).
+    pub t_over_tcut: f64,
+    /// Levenberg–Marquardt iterations of the accepted start.
+    pub iterations: usize,
+    /// Number of starts tried.
+    pub starts: usize,
+    /// How many minimizers end at the target.
+    pub multiplicity: Multiplicity,
+}
+
+/// An optimal geodesic from 0 to a target: initial covector λ and length ℓ.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Geodesic {
+    covector: Covector,
+    length: f64,
+    target: Point,
+    certificate: Certificate,
+}
+
+impl Geodesic {
+    /// The length ℓ (= the time of the unit-speed parametrization), the
+    /// sub-Riemannian distance from 0 to the target.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+    /// The initial covector λ = (θ, c, α).
+    pub fn covector(&self) -> Covector {
+        self.covector
+    }
+    /// The target end point as given.
+    pub fn target(&self) -> Point {
+        self.target
+    }
+    /// The certificate (residual, class, t/t_cut, iterations, multiplicity).
+    pub fn certificate(&self) -> &Certificate {
+        &self.certificate
+    }
+    /// The unit-speed controls (u₁, u₂)(t) = (−sin θ_t, cos θ_t), t clamped
+    /// to [0, ℓ].
+    pub fn controls_at(&self, t: f64) -> (f64, f64) {
+        controls(self.covector, clamp_t(t, self.length))
+    }
+    /// The point q(t) = Exp(λ, t), t clamped to [0, ℓ] (NaN only if t is NaN).
+    pub fn point_at(&self, t: f64) -> Point {
+        exp_map(self.covector, clamp_t(t, self.length)).unwrap_or([f64::NAN; 4])
+    }
+}
+
+fn clamp_t(t: f64, l: f64) -> f64 {
+    if t.is_nan() { t } else { t.clamp(0.0, l) }
+}
+
+/// Options of the solver ([`solve_with`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveOptions {
+    /// Maximum Levenberg–Marquardt iterations per start.
+    pub max_iterations: usize,
+    /// Use rayon for the wide multi-start stage (results are identical
+    /// either way).
+    pub parallel: bool,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self {
+            max_iterations: 60,
+            parallel: true,
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Normalized problem.
+
+/// Unknowns (θ, ĉ, α̂, T).
+type W = [f64; 4];
+
+fn normalize(q: Point) -> Option<(f64, Point)> {
+    let l = homogeneous_norm(q);
+    if !(l.is_finite() && l > 0.0) {
+        return None;
+    }
+    let qh = [q[0] / l, q[1] / l, q[2] / l / l, q[3] / l / l / l];
+    if qh.iter().all(|v| v.is_finite()) {
+        Some((l, qh))
+    } else {
+        None
+    }
+}
+
+/// Reduction to x ≥ 0, z ≥ 0: which isometry was applied.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Red {
+    Id,
+    Eps3,
+    Psi,
+    PsiEps3,
+}
+
+fn reduce(q: Point) -> (Red, Point) {
+    let [x, y, z, v] = q;
+    match (x < 0.0, z < 0.0) {
+        (false, false) => (Red::Id, q),
+        (true, true) => (Red::Eps3, [-x, y, -z, v]),
+        (true, false) => (Red::Psi, [-x, -y, z, -v]),
+        (false, true) => (Red::PsiEps3, [x, -y, -z, -v]),
+    }
+}
+
+/// Covector of the original problem from the reduced one (same maps: each
+/// reduction is an involution acting on (θ, c, α) pointwise).
+fn unreduce(r: Red, w: W) -> W {
+    let [th, c, a, t] = w;
+    match r {
+        Red::Id => w,
+        Red::Eps3 => [-th, -c, a, t],
+        Red::Psi => [th + PI, c, -a, t],
+        Red::PsiEps3 => [-th - PI, -c, -a, t],
+    }
+}
+
+fn residual_of(w: W, q: Point) -> Option<(Point, [Point; 4])> {
+    let [th, c, a, t] = w;
+    let (g, j) = unit_map(th, c, a)?;
+    let s = [t, t, t * t, t * t * t];
+    let r = [
+        s[0] * g[0] - q[0],
+        s[1] * g[1] - q[1],
+        s[2] * g[2] - q[2],
+        s[3] * g[3] - q[3],
+    ];
+    let mut jac = [[0.0; 4]; 4];
+    for (col, jc) in jac.iter_mut().zip(j.iter()) {
+        for i in 0..4 {
+            col[i] = s[i] * jc[i];
+        }
+    }
+    jac[3] = [g[0], g[1], 2.0 * t * g[2], 3.0 * t * t * g[3]];
+    Some((r, jac))
+}
+
+fn norm_inf(r: &Point) -> f64 {
+    r.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+struct Lm {
+    w: W,
+    res: f64,
+    iterations: usize,
+}
+
+/// Levenberg–Marquardt on r(w) = δ_T G(θ, ĉ, α̂) − q.
+fn lm(w0: W, q: Point, max_it: usize) -> Option<Lm> {
+    lm_weighted(w0, q, max_it, [1.0; 4])
+}
+
+/// Row-weighted residual (the blow-up near the abnormal lines).
+fn residual_w(w: W, q: Point, rw: [f64; 4]) -> Option<(Point, [Point; 4])> {
+    let (mut r, mut j) = residual_of(w, q)?;
+    for i in 0..4 {
+        r[i] *= rw[i];
+        for col in j.iter_mut() {
+            col[i] *= rw[i];
+        }
+    }
+    Some((r, j))
+}
+
+/// Levenberg–Marquardt on diag(rw) r(w); the returned `res` is unweighted.
+fn lm_weighted(w0: W, q: Point, max_it: usize, rw: [f64; 4]) -> Option<Lm> {
+    use nalgebra::{Matrix4, Vector4};
+    let unweighted = |r: &Point| -> f64 { (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs())) };
+    let mut w = w0;
+    let (mut r, mut j) = residual_w(w, q, rw)?;
+    let mut cost = norm_inf(&r);
+    let mut mu = 1e-6;
+    let mut it = 0;
+    while it < max_it {
+        it += 1;
+        if unweighted(&r) <= 1e-15 {
+            break;
+        }
+        let jm = Matrix4::from_fn(|i, k| j[k][i]);
+        let rv = Vector4::from_fn(|i, _| r[i]);
+        let jtj = jm.transpose() * jm;
+        let g = jm.transpose() * rv;
+        let mut accepted = false;
+        for _ in 0..12 {
+            let mut a = jtj;
+            for d in 0..4 {
+                a[(d, d)] += mu * (jtj[(d, d)] + 1e-12);
+            }
+            let Some(step) = a.lu().solve(&(-g)) else {
+                mu *= 10.0;
+                continue;
+            };
+            // Trust region on the step, and T > 0.
+            let mut sc = 1.0_f64;
+            let size = step.amax();
+            let lim = 2.0 + 0.5 * w[1].abs().max(w[2].abs().sqrt());
+            if size > lim {
+                sc = lim / size;
+            }
+            let mut nw = [
+                w[0] + sc * step[0],
+                w[1] + sc * step[1],
+                w[2] + sc * step[2],
+                w[3] + sc * step[3],
+            ];
+            if nw[3] <= 0.0 {
+                nw[3] = 0.5 * w[3];
+            }
+            if let Some((nr, nj)) = residual_w(nw, q, rw) {
+                let nc = norm_inf(&nr);
+                if nc < cost || unweighted(&nr) <= 1e-15 {
+                    let small = (0..4).all(|i| (nw[i] - w[i]).abs() <= 1e-15 * (1.0 + w[i].abs()));
+                    w = nw;
+                    r = nr;
+                    j = nj;
+                    cost = nc;
+                    mu = (mu / 5.0).max(1e-12);
+                    accepted = true;
+                    if small {
+                        w[0] = wrap(w[0]);
+                        return Some(Lm {
+                            w,
+                            res: unweighted(&r),
+                            iterations: it,
+                        });
+                    }
+                    break;
+                }
+            }
+            mu *= 8.0;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    w[0] = wrap(w[0]);
+    Some(Lm {
+        w,
+        res: unweighted(&r),
+        iterations: it,
+    })
+}
+
+/// Deviation of a normalized target from the abnormal lines
+/// (0, ±T, 0, ±T³/6) (the X₂ lines, C4/C5 limits), and the weights of the
+/// blow-up: x, z are first order in the deviation, y, v second order.
+fn near_line(q: Point) -> Option<(f64, [f64; 4])> {
+    let eps = q[0].abs().max(q[2].abs() / q[1].abs().max(1e-300));
+    let t = q[1].abs();
+    let dv = (q[3] - q[1].powi(3) / 6.0).abs();
+    if eps < 0.05 && t > 0.5 && dv < 0.2 {
+        let e = eps.max(1e-300);
+        Some((eps, [1.0 / e, 1.0 / e, 1.0 / (e * e), 1.0 / (e * e)]))
+    } else {
+        None
+    }
+}
+
+/// Starts near the abnormal line along ±y: for a scan of α̂, the first-order
+/// (θ, ĉ) from the linearization of G at the line (θ = 0 or π, ĉ = 0), then
+/// the blown-up Levenberg–Marquardt. Returns the accepted candidates.
+fn line_starts(q: Point, rw: [f64; 4], max_it: usize) -> Vec<Lm> {
+    let th0 = if q[1] > 0.0 { 0.0 } else { PI };
+    let t = q[1].abs();
+    let mut out = Vec::new();
+    let mut guesses: Vec<(f64, W)> = Vec::new();
+    for i in 0..=48 {
+        let s = -7.0 + 14.0 * i as f64 / 48.0;
+        let ah = s.sinh() * 10.0;
+        let Some((g, j)) = unit_map(th0, 0.0, ah) else { continue };
+        // (x/T, z/T²) = A (δθ, ĉ).
+        let (a11, a12, a21, a22) = (j[0][0], j[1][0], j[0][2], j[1][2]);
+        let det = a11 * a22 - a12 * a21;
+        if det == 0.0 || !det.is_finite() {
+            continue;
+        }
+        let (bx, bz) = (q[0] / t, q[2] / (t * t));
+        let dth = (bx * a22 - a12 * bz) / det;
+        let dc = (a11 * bz - a21 * bx) / det;
+        let w = [th0 + dth, dc, ah, t / g[1].abs().max(1e-300)];
+        if let Some((r, _)) = residual_w(w, q, rw) {
+            guesses.push((norm_inf(&r), w));
+        }
+    }
+    guesses.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (_, w) in guesses.into_iter().take(6) {
+        if let Some(l) = lm_weighted(w, q, max_it, rw) {
+            if acceptable(&l) {
+                out.push(l);
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// t/t_cut of the normalized covector at unit time: 1/t_cut(θ, ĉ, α̂).
+fn ratio(w: W) -> f64 {
+    let tc = cut_time(Covector::new(w[0], w[1], w[2]));
+    if tc.is_finite() { 1.0 / tc } else { 0.0 }
+}
+
+fn acceptable(l: &Lm) -> bool {
+    l.res <= prec::SOLVE_RESIDUAL && l.w[3] > 0.0 && ratio(l.w) <= 1.0 + prec::CUT_SLACK
+}
+
+// ---------------------------------------------------------------------------
+// The table of starts.
+
+const NX: usize = 20;
+const NY: usize = 40;
+const NZ: usize = 20;
+
+struct Table {
+    /// (θ, ĉ, α̂, T) for each filled cell index (after flood fill, every cell).
+    cell: Vec<u32>,
+    entries: Vec<W>,
+    keys: Vec<Point>,
+}
+
+fn cell_coords(q: Point) -> (usize, usize, usize, usize) {
+    let f = |v: f64, lo: f64, hi: f64, n: usize| -> usize {
+        let t = ((v - lo) / (hi - lo) * n as f64).floor();
+        if t.is_nan() { 0 } else { (t.max(0.0) as usize).min(n - 1) }
+    };
+    (
+        f(q[0], 0.0, 1.0, NX),
+        f(q[1], -1.0, 1.0, NY),
+        f(q[2], 0.0, 1.0, NZ),
+        usize::from(q[3] >= 0.0),
+    )
+}
+
+fn cell_index(i: usize, j: usize, k: usize, s: usize) -> usize {
+    ((s * NX + i) * NY + j) * NZ + k
+}
+
+fn cell_center(i: usize, j: usize, k: usize, s: usize) -> Point {
+    let x = (i as f64 + 0.5) / NX as f64;
+    let y = -1.0 + 2.0 * (j as f64 + 0.5) / NY as f64;
+    let z = (k as f64 + 0.5) / NZ as f64;
+    let r = 1.0 - x.powi(4) - y.powi(4) - z * z;
+    let v = r.max(0.0).powf(0.75) * if s == 1 { 1.0 } else { -1.0 };
+    [x, y, z, v]
+}
+
+fn key_dist(a: Point, b: Point) -> f64 {
+    (0..4).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>()
+}
+
+/// Samples of the optimal domain (normalized covector at unit time with
+/// t ≤ t_cut), returned as (θ, ĉ, α̂) with σ = 1, t given.
+fn samples() -> Vec<(f64, f64, f64, f64)> {
+    let mut out = Vec::new();
+    // Moduli: uniform in the middle, geometric towards 0 and 1.
+    let mut ks: Vec<f64> = (1..=24).map(|i| i as f64 / 25.0).collect();
+    for e in 1..=8 {
+        let d = 10f64.powf(-(e as f64) * 0.75 - 1.0);
+        ks.push(d);
+        ks.push(1.0 - d);
+    }
+    ks.push(0.9089);
+    for &k in &ks {
+        let mc = (1.0 - k) * (1.0 + k);
+        let Ok(par) = Parameter::from_mc(mc) else { continue };
+        let kk = par.complete_k();
+        // C1.
+        let p1 = crate::cut::p1_of_mc(mc);
+        let (nt, np) = (40, 24);
+        for it in 0..nt {
+            let tau = 4.0 * kk * it as f64 / nt as f64;
+            for ip in 1..=np {
+                let frac = ip as f64 / np as f64;
+                let p = p1 * frac * (1.0 - 1e-9);
+                let u0 = tau - p;
+                let (s, c, d) = par.sn_cn_dn(u0);
+                let th = 2.0 * (k * s).atan2(d);
+                let cc = 2.0 * k * c;
+                out.push((th, cc, 1.0, 2.0 * p));
+            }
+        }
+        // C2.
+        for &sg in &[1.0, -1.0] {
+            for it in 0..(nt / 2) {
+                let tau = 2.0 * kk * it as f64 / (nt / 2) as f64;
+                for ip in 1..=np {
+                    let p = kk * ip as f64 / np as f64 * (1.0 - 1e-9);
+                    let w0 = tau - p;
+                    let (s, c, d) = par.sn_cn_dn(w0);
+                    let th = 2.0 * (sg * s).atan2(c);
+                    let cc = 2.0 * sg * d / k;
+                    out.push((th, cc, 1.0, 2.0 * k * p));
+                }
+            }
+        }
+    }
+    // Circles (C6) and near-lines.
+    for it in 0..40 {
+        let th = -PI + 2.0 * PI * it as f64 / 40.0;
+        for ic in 0..24 {
+            let ct = -2.0 * PI + 4.0 * PI * (ic as f64 + 0.5) / 24.0;
+            out.push((th, ct, 0.0, 1.0));
+        }
+    }
+    out
+}
+
+fn table() -> &'static Table {
+    static T: OnceLock<Table> = OnceLock::new();
+    T.get_or_init(build_table)
+}
+
+fn build_table() -> Table {
+    let raw = samples();
+    let built: Vec<Option<(W, Point)>> = raw
+        .par_iter()
+        .map(|&(th, c, a, t)| {
+            let q = exp_map(Covector::new(th, c, a), t).ok()?;
+            let (l, qh) = normalize(q)?;
+            Some(([th, c * t, a * t * t, t / l], qh))
+        })
+        .collect();
+    let mut entries: Vec<W> = Vec::new();
+    let mut keys: Vec<Point> = Vec::new();
+    for (w, qh) in built.into_iter().flatten() {
+        for (wa, qa) in [
+            (w, qh),
+            ([w[0] + PI, w[1], -w[2], w[3]], [-qh[0], -qh[1], qh[2], -qh[3]]),
+        ] {
+            let (red, qr) = reduce(qa);
+            // The reduction maps act on covectors as on end points' preimages.
+            let wr = unreduce(red, wa);
+            entries.push([wrap(wr[0]), wr[1], wr[2], wr[3]]);
+            keys.push(qr);
+        }
+    }
+    let ncell = 2 * NX * NY * NZ;
+    let mut best: Vec<(f64, u32)> = vec![(f64::INFINITY, u32::MAX); ncell];
+    for (e, q) in keys.iter().enumerate() {
+        let (i, j, k, s) = cell_coords(*q);
+        let ci = cell_index(i, j, k, s);
+        let d = key_dist(*q, cell_center(i, j, k, s));
+        if d < best[ci].0 {
+            best[ci] = (d, e as u32);
+        }
+    }
+    // Flood fill of empty cells from their filled neighbours (BFS).
+    let mut cell: Vec<u32> = best.iter().map(|b| b.1).collect();
+    let mut frontier: Vec<usize> = (0..ncell).filter(|&c| cell[c] != u32::MAX).collect();
+    while !frontier.is_empty() {
+        let mut next = Vec::new();
+        for &c in &frontier {
+            let k = c % NZ;
+            let j = (c / NZ) % NY;
+            let i = (c / (NZ * NY)) % NX;
+            let s = c / (NZ * NY * NX);
+            for (di, dj, dk) in [(1i64, 0i64, 0i64), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)] {
+                let (a, b, d) = (i as i64 + di, j as i64 + dj, k as i64 + dk);
+                if a < 0 || b < 0 || d < 0 || a >= NX as i64 || b >= NY as i64 || d >= NZ as i64 {
+                    continue;
+                }
+                let n = cell_index(a as usize, b as usize, d as usize, s);
+                if cell[n] == u32::MAX {
+                    cell[n] = cell[c];
+                    next.push(n);
+                }
+            }
+        }
+        frontier = next;
+    }
+    Table {
+        cell,
+        entries,
+        keys,
+    }
+}
+
+/// Start indices around the cell of q within Chebyshev radius r (both signs
+/// of v near the equator), sorted by key distance, deduplicated.
+fn starts(tab: &Table, q: Point, r: i64) -> Vec<u32> {
+    let (i, j, k, s) = cell_coords(q);
+    let mut out: Vec<u32> = Vec::new();
+    let signs: &[usize] = if q[3].abs() < 0.3 { &[0, 1] } else if s == 1 { &[1] } else { &[0] };
+    for &ss in signs {
+        for di in -r..=r {
+            for dj in -r..=r {
+                for dk in -r..=r {
+                    let (a, b, d) = (i as i64 + di, j as i64 + dj, k as i64 + dk);
+                    if a < 0 || b < 0 || d < 0 || a >= NX as i64 || b >= NY as i64 || d >= NZ as i64 {
+                        continue;
+                    }
+                    let e = tab.cell[cell_index(a as usize, b as usize, d as usize, ss)];
+                    if e != u32::MAX {
+                        out.push(e);
+                    }
+                }
+            }
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out.sort_by(|&a, &b| {
+        key_dist(tab.keys[a as usize], q)
+            .total_cmp(&key_dist(tab.keys[b as usize], q))
+            .then(a.cmp(&b))
+    });
+    out
+}
+
+/// Starting covector for a table entry, moved to the target's scale: the
+/// entry reaches key κ in time T; the dilation that maps κ's norm (1) to q's
+/// norm (1) is the identity, so the entry is used as is.
+fn start_w(tab: &Table, e: u32) -> W {
+    tab.entries[e as usize]
+}
+
+/// Predictor–corrector continuation from a start w₀ (which reaches κ₀) to
+/// the target q along the segment κ₀ → q, halving the step when the
+/// corrector does not converge; polishes on q at the end.
+fn continuation(w0: W, key0: Point, q: Point, max_it: usize) -> Option<Lm> {
+    let mut w = w0;
+    let (mut s, mut h) = (0.0_f64, 0.25_f64);
+    let mut its = 0;
+    while s < 1.0 {
+        let sn = (s + h).min(1.0);
+        let qs = [
+            key0[0] + sn * (q[0] - key0[0]),
+            key0[1] + sn * (q[1] - key0[1]),
+            key0[2] + sn * (q[2] - key0[2]),
+            key0[3] + sn * (q[3] - key0[3]),
+        ];
+        match lm(w, qs, 10) {
+            Some(l) if l.res <= 1e-10 && l.w[3] > 0.0 => {
+                its += l.iterations;
+                w = l.w;
+                s = sn;
+                h = (2.0 * h).min(0.5);
+            }
+            _ => {
+                h *= 0.5;
+                if h < 1e-3 {
+                    return None;
+                }
+            }
+        }
+    }
+    let mut l = lm(w, q, max_it)?;
+    l.iterations += its;
+    Some(l)
+}
+
+struct Found {
+    w: W,
+    iterations: usize,
+    starts: usize,
+}
+
+fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
+    let tab = table();
+    let mut tried = 0usize;
+    let mut best_res = f64::INFINITY;
+    let line = near_line(q);
+    let polish = |l: Lm| -> Lm {
+        // Near the abnormal lines, finish in the blown-up residual.
+        if let Some((_, rw)) = line {
+            if let Some(p) = lm_weighted(l.w, q, opts.max_iterations, rw) {
+                if acceptable(&p) && p.res <= l.res {
+                    return Lm {
+                        iterations: l.iterations + p.iterations,
+                        ..p
+                    };
+                }
+            }
+        }
+        l
+    };
+    // Stage 1: nearest entries, sequentially.
+    let near = starts(tab, q, 1);
+    for &e in near.iter().take(8) {
+        tried += 1;
+        if let Some(l) = lm(start_w(tab, e), q, opts.max_iterations) {
+            best_res = best_res.min(l.res);
+            if acceptable(&l) {
+                let l = polish(l);
+                return Ok(Found {
+                    w: l.w,
+                    iterations: l.iterations,
+                    starts: tried,
+                });
+            }
+        }
+    }
+    // Stage 1b: near the abnormal lines, the linearized starts.
+    if let Some((_, rw)) = line {
+        tried += 6;
+        if let Some(l) = line_starts(q, rw, opts.max_iterations).into_iter().next() {
+            return Ok(Found {
+                w: l.w,
+                iterations: l.iterations,
+                starts: tried,
+            });
+        }
+    }
+    // Stage 2: continuation from the nearest entries, then wider rings, in
+    // parallel, with a deterministic choice.
+    for r in [1i64, 2, 4, 8] {
+        let cand: Vec<u32> = starts(tab, q, r);
+        let run = |&e: &u32| -> Option<(f64, u32, Lm)> {
+            let l = continuation(start_w(tab, e), tab.keys[e as usize], q, opts.max_iterations)?;
+            Some((l.w[3], e, l))
+        };
+        let results: Vec<Option<(f64, u32, Lm)>> = if opts.parallel {
+            cand.par_iter().map(run).collect()
+        } else {
+            cand.iter().map(run).collect()
+        };
+        tried += cand.len();
+        let mut good: Vec<(f64, u32, Lm)> = Vec::new();
+        for x in results.into_iter().flatten() {
+            best_res = best_res.min(x.2.res);
+            if acceptable(&x.2) {
+                good.push(x);
+            }
+        }
+        good.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        if let Some((_, _, l)) = good.into_iter().next() {
+            return Ok(Found {
+                w: l.w,
+                iterations: l.iterations,
+                starts: tried,
+            });
+        }
+    }
+    Err((best_res, tried))
+}
+
+fn make_geodesic(w: W, l: f64, target: Point, iterations: usize, starts: usize, mult: Multiplicity) -> Geodesic {
+    // Unit-time normalized (θ, ĉ, α̂) reaching q̂ in time T; q = δ_L q̂.
+    let len = w[3] * l;
+    let cov = Covector::new(wrap(w[0]), w[1] / len, w[2] / (len * len));
+    certify(cov, len, target, iterations, starts, mult)
+}
+
+fn certify(cov: Covector, len: f64, target: Point, iterations: usize, starts: usize, mult: Multiplicity) -> Geodesic {
+    let scale = homogeneous_norm(target);
+    let residual = match exp_map(cov, len) {
+        Ok(q) if scale > 0.0 => {
+            let s = [scale, scale, scale * scale, scale * scale * scale];
+            (0..4).map(|i| (q[i] - target[i]).abs() / s[i]).fold(0.0, f64::max)
+        }
+        Ok(q) => norm_inf(&q),
+        Err(_) => f64::INFINITY,
+    };
+    let (class, km) = classify(cov);
+    let tc = cut_time(cov);
+    Geodesic {
+        covector: cov,
+        length: len,
+        target,
+        certificate: Certificate {
+            residual,
+            class,
+            modulus: km.map(|x| x.0),
+            cut_time: tc,
+            t_over_tcut: if tc.is_finite() { len / tc } else { 0.0 },
+            iterations,
+            starts,
+            multiplicity: mult,
+        },
+    }
+}
+
+fn figure_eight(q: Point) -> Geodesic {
+    let v = q[3];
+    let (k, mc) = k0();
+    let kk = ellip_k_mc(mc);
+    let e = ellip_e_mc(mc);
+    let sigma = (8.0 * e / (3.0 * v.abs())).cbrt();
+    let len = 4.0 * kk / sigma;
+    // Phase u₀ = 0: θ(0) = 0, c(0) = 2kσ (and ψ of it for v < 0).
+    let cov = if v > 0.0 {
+        Covector::new(0.0, 2.0 * k * sigma, sigma * sigma)
+    } else {
+        Covector::new(PI, 2.0 * k * sigma, -sigma * sigma)
+    };
+    certify(cov, len, q, 0, 0, Multiplicity::Continuum)
+}
+
+fn validate(target: Point) -> Result<(), EngelError> {
+    if target.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(EngelError::NonFiniteTarget { target })
+    }
+}
+
+/// The optimal geodesic from 0 to `target` (the shortest one; on the cut
+/// locus one of the minimizers — use [`solve_all`] for all of them).
+///
+/// Errors: non-finite target ([`EngelError::NonFiniteTarget`]), a target
+/// whose scale overflows ([`EngelError::Scale`]), or no convergence
+/// ([`EngelError::NoConvergence`], not observed in the tests).
+///
+/// ```
+/// let g = hitch_engel::solve([0.3, 1.0, 0.2, 0.1]).unwrap();
+/// assert!(g.certificate().residual < 1e-12);
+/// let q = g.point_at(g.length());
+/// assert!((q[2] - 0.2).abs() < 1e-12);
+/// ```
+pub fn solve(target: Point) -> Result<Geodesic, EngelError> {
+    solve_with(target, &SolveOptions::default())
+}
+
+/// [`solve`] with options.
+pub fn solve_with(target: Point, opts: &SolveOptions) -> Result<Geodesic, EngelError> {
+    let all = solve_all_with(target, opts)?;
+    // solve_all_with never returns an empty list (it errors instead).
+    all.into_iter().next().ok_or(EngelError::NoConvergence {
+        target,
+        best_residual: f64::INFINITY,
+        starts: 0,
+    })
+}
+
+/// All optimal geodesics from 0 to `target`: one off the cut locus, two (or
+/// four) at Maxwell points of ε₁/ε₂ (x = 0 or z = 0 with distinct images),
+/// one representative of the figure-eight continuum at (0, 0, 0, v). Sorted
+/// by length, then by covector.
+pub fn solve_all(target: Point) -> Result<Vec<Geodesic>, EngelError> {
+    solve_all_with(target, &SolveOptions::default())
+}
+
+/// [`solve_all`] with options.
+pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic>, EngelError> {
+    validate(target)?;
+    if target.iter().all(|&v| v == 0.0) {
+        let g = Geodesic {
+            covector: Covector::new(0.0, 0.0, 0.0),
+            length: 0.0,
+            target,
+            certificate: Certificate {
+                residual: 0.0,
+                class: Class::C7,
+                modulus: None,
+                cut_time: f64::INFINITY,
+                t_over_tcut: 0.0,
+                iterations: 0,
+                starts: 0,
+                multiplicity: Multiplicity::Unique,
+            },
+        };
+        return Ok(vec![g]);
+    }
+    let (l, qh) = normalize(target).ok_or(EngelError::Scale { target })?;
+    if qh[0] == 0.0 && qh[1] == 0.0 && qh[2] == 0.0 {
+        return Ok(vec![figure_eight(target)]);
+    }
+    let (red, qr) = reduce(qh);
+    let found = search(qr, opts).map_err(|(best, n)| EngelError::NoConvergence {
+        target,
+        best_residual: best,
+        starts: n,
+    })?;
+    let w = unreduce(red, found.w);
+    let main = make_geodesic(w, l, target, found.iterations, found.starts, Multiplicity::Unique);
+    let mut all = vec![main];
+    // Maxwell partners.
+    let xz = qh[0].abs() <= prec::MAXWELL_ZERO;
+    let zz = qh[2].abs() <= prec::MAXWELL_ZERO;
+    if xz || zz {
+        let mut syms = Vec::new();
+        if zz {
+            syms.push(Symmetry::Eps1);
+        }
+        if xz {
+            syms.push(Symmetry::Eps2);
+        }
+        if xz && zz {
+            syms.push(Symmetry::Eps3);
+        }
+        for s in syms {
+            let cov = s.apply_covector(main.covector, main.length);
+            // Polish on the exact target.
+            let len = main.length;
+            let wn = [cov.theta, cov.c * len / l, cov.alpha * (len / l).powi(2), len / l];
+            let wr = [wn[0], wn[1], wn[2], wn[3]];
+            let Some(p) = lm(wr, qh, opts.max_iterations) else { continue };
+            if !acceptable(&p) {
+                continue;
+            }
+            let g = make_geodesic(p.w, l, target, p.iterations, 1, Multiplicity::Unique);
+            if all.iter().all(|h| !same(h, &g)) {
+                all.push(g);
+            }
+        }
+    }
+    let n = all.len();
+    if n > 1 {
+        for g in &mut all {
+            g.certificate.multiplicity = Multiplicity::Finite(n);
+        }
+    }
+    all.sort_by(|a, b| {
+        a.length
+            .total_cmp(&b.length)
+            .then(a.covector.theta.total_cmp(&b.covector.theta))
+            .then(a.covector.c.total_cmp(&b.covector.c))
+    });
+    Ok(all)
+}
+
+fn same(a: &Geodesic, b: &Geodesic) -> bool {
+    let l = a.length.max(b.length);
+    let d = (wrap(a.covector.theta - b.covector.theta)).abs()
+        + (a.covector.c - b.covector.c).abs() * l
+        + (a.covector.alpha - b.covector.alpha).abs() * l * l;
+    d < prec::SAME_COVECTOR
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reduction_round_trip() {
+        for q in [[1.0, 2.0, 3.0, 4.0], [-1.0, 2.0, 3.0, 4.0], [1.0, 2.0, -3.0, 4.0], [-1.0, 2.0, -3.0, 4.0]] {
+            let (r, qr) = reduce(q);
+            assert!(qr[0] >= 0.0 && qr[2] >= 0.0);
+            let _ = r;
+        }
+    }
+
+    #[test]
+    fn table_is_filled() {
+        let t = table();
+        assert!(t.cell.iter().all(|&c| c != u32::MAX));
+        assert!(t.entries.len() > 10_000);
+    }
+}
+
+/// Debug hook (not part of the API): LM from `w` on the normalized target `q`.
+#[doc(hidden)]
+pub fn debug_lm(w: [f64; 4], q: Point) -> Option<([f64; 4], f64, usize)> {
+    lm(w, q, 60).map(|l| (l.w, l.res, l.iterations))
+}

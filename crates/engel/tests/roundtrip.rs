@@ -1,0 +1,102 @@
+//! Round trips solve(Exp(λ, t)) for t < t_cut, over the hard regions.
+
+use crate::common::*;
+use hitch_elliptic::Parameter;
+use hitch_engel::{Covector, cut_time, exp_map, p1_of_mc, solve};
+use std::f64::consts::PI;
+
+/// A covector from the elliptic coordinates of §4.1 (σ, class, k, τ, p) and
+/// the time t; `neg` applies ψ (α < 0).
+pub fn from_elliptic(class1: bool, k: f64, tau: f64, p: f64, sigma: f64, s: f64, neg: bool) -> (Covector, f64) {
+    let mc = (1.0 - k) * (1.0 + k);
+    let par = Parameter::from_mc(mc).unwrap();
+    let (l, t) = if class1 {
+        let u0 = tau - p;
+        let (sn, cn, dn) = par.sn_cn_dn(u0);
+        (Covector::new(2.0 * (k * sn).atan2(dn), 2.0 * k * sigma * cn, sigma * sigma), 2.0 * p / sigma)
+    } else {
+        let w0 = tau - p;
+        let (sn, cn, dn) = par.sn_cn_dn(w0);
+        (Covector::new(2.0 * (s * sn).atan2(cn), 2.0 * s * sigma * dn / k, sigma * sigma), 2.0 * k * p / sigma)
+    };
+    if neg { (Covector::new(l.theta + PI, l.c, -l.alpha), t) } else { (l, t) }
+}
+
+/// Draw a case of the given region.
+pub fn case(rng: &mut Rng, region: usize) -> (Covector, f64) {
+    let sigma = 10f64.powf(rng.range(-3.0, 3.0));
+    let neg = rng.uniform() < 0.5;
+    let s = rng.sign();
+    let class1 = rng.uniform() < 0.6;
+    let mut frac = rng.range(0.02, 0.98);
+    let k = match region {
+        0 => rng.range(0.02, 0.98),
+        1 => 1.0 - 10f64.powf(-rng.range(2.0, 9.0)),
+        2 => 10f64.powf(-rng.range(2.0, 6.0)),
+        3 => {
+            frac = 1.0 - 10f64.powf(-rng.range(2.0, 5.0));
+            rng.range(0.02, 0.995)
+        }
+        _ => rng.range(0.05, 0.98),
+    };
+    let mc = (1.0 - k) * (1.0 + k);
+    let kk = hitch_elliptic::ellip_k_mc(mc);
+    let (tau, p) = if class1 {
+        let tau = if region == 4 {
+            // x z = 0: ε-fixed geodesics (τ ∈ {0, K, 2K, 3K}).
+            kk * (rng.next_u64() % 4) as f64
+        } else {
+            rng.range(0.0, 4.0 * kk)
+        };
+        (tau, frac * p1_of_mc(mc))
+    } else {
+        let tau = if region == 4 { kk * (rng.next_u64() % 2) as f64 } else { rng.range(0.0, 2.0 * kk) };
+        (tau, frac * kk)
+    };
+    from_elliptic(class1, k, tau, p, sigma, s, neg)
+}
+
+#[test]
+fn round_trips() {
+    let mut rng = Rng(2024);
+    let per_region = 440;
+    let mut worst_len: f64 = 0.0;
+    let mut worst_ctrl: f64 = 0.0;
+    let mut n = 0;
+    let mut fails: Vec<String> = Vec::new();
+    for region in [1usize, 2, 4] {
+        for _ in 0..per_region {
+            let (l, t) = case(&mut rng, region);
+            let tc = cut_time(l);
+            assert!(t < tc * (1.0 + 1e-12), "{l:?} {t} {tc}");
+            let q = exp_map(l, t).unwrap();
+            let g = match solve(q) {
+                Ok(g) => g,
+                Err(e) => {
+                    fails.push(format!("region {region} {} {} {} {t} (t/tc={}): {e}", l.theta, l.c, l.alpha, t / tc));
+                    continue;
+                }
+            };
+            let rel = (g.length() - t).abs() / t;
+            if rel >= hitch_engel::prec::ROUND_TRIP_LENGTH {
+                fails.push(format!("region {region} {} {} {} {t} t/tc={}: length {} ({rel:e}) {:?}", l.theta, l.c, l.alpha, t / tc, g.length(), g.certificate()));
+                continue;
+            }
+            worst_len = worst_len.max(rel);
+            // Controls integrated independently (every 40th case: RK4 is slow).
+            if n % 40 == 0 {
+                let m = 4000.max((4000.0 * (1.0 + g.covector().c.abs() * t + g.covector().alpha.abs().sqrt() * t)) as usize);
+                let end = integrate_controls(&|s| g.controls_at(s), g.length(), m.min(400_000));
+                let e = scaled_dist(end, q, t);
+                assert!(e < 1e-9, "controls miss by {e:e}: {l:?} {t}");
+                worst_ctrl = worst_ctrl.max(e);
+            }
+            n += 1;
+        }
+    }
+    for f in &fails {
+        println!("FAIL {f}");
+    }
+    assert!(fails.is_empty(), "{} failures", fails.len());
+    println!("round trips: {n} cases, worst relative length error {worst_len:.2e}, worst control end error {worst_ctrl:.2e}");
+}

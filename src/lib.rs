@@ -10,7 +10,9 @@
 //! |---|---|---|
 //! | [`elliptic`] | `hitch-elliptic` | Jacobi elliptic functions, elliptic integrals, the pendulum |
 //! | [`car`] | `hitch-car` | the kinematic car: exact integration, Dubins, Markov and Reeds–Shepp shortest paths, SVG |
+//! | [`se2`] | `hitch-se2` | differential drive: sub-Riemannian geodesics on SE(2), optimal Euler elasticae |
 //! | [`trailer`] | `hitch-trailer` | robot with trailer: brackets, simulator, symmetries, Engel charts, SVG |
+//! | [`planner`] | `hitch-planner` | parking and reparking: the paper's nilpotent planner and exact steering |
 //!
 //! Later layers (the car models, the Engel group, the trailer, the planner)
 //! are added here as they land; see `docs/ARCHITECTURE.md`.
@@ -19,4 +21,6 @@
 
 pub use hitch_car as car;
 pub use hitch_elliptic as elliptic;
+pub use hitch_planner as planner;
+pub use hitch_se2 as se2;
 pub use hitch_trailer as trailer;

@@ -7,6 +7,9 @@ use clap::{Parser, Subcommand};
 pub mod car;
 pub mod common;
 pub mod elliptic;
+pub mod paper;
+pub mod park;
+pub mod se2;
 pub mod simulate;
 
 /// Optimal motion planning for a car and a car with a trailer, by
@@ -30,6 +33,8 @@ enum Command {
     Markov(car::Args),
     /// Shortest path of the car driving forward and backward (Reeds–Shepp).
     ReedsShepp(car::RsArgs),
+    /// Optimal differential-drive path (sub-Riemannian geodesic on SE(2)).
+    Se2(se2::Se2Args),
 }
 
 /// Run the parsed command line.
@@ -40,5 +45,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Dubins(a) => car::run_dubins(a),
         Command::Markov(a) => car::run_markov(a),
         Command::ReedsShepp(a) => car::run_reeds_shepp(a),
+        Command::Paper(a) => paper::run(a),
+        Command::Park(a) => park::run(a),
+        Command::Repark(a) => park::run_repark(a),
+        Command::Se2(a) => se2::run_se2(a),
     }
 }

@@ -1,0 +1,2 @@
+//! Criterion benches of hitch-se2 (filled in below).
+fn main() {}

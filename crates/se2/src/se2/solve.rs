@@ -1,0 +1,480 @@
+//! The inverse problem: optimal geodesics to a target pose.
+//!
+//! Algorithm (for the unit weight; α by dilation of the plane):
+//! 1. Special targets in closed form: the identity, (0, 0, θ) (rotation in
+//!    place, two minimisers at θ = π), (x, 0, 0) (straight line).
+//! 2. Otherwise the unknowns are z = (a, φ₀, t) in each of the four domains
+//!    {C1, C2} × {±} (k = sin a, m_c = cos²a formed directly). A table of Exp on
+//!    a grid with t ≤ t_cut, bucketed in (x, y, θ), gives the nearest seed of
+//!    every domain; damped Newton refines each (∂/∂t and ∂/∂φ₀ analytic by left
+//!    invariance, ∂/∂a by a finite difference).
+//! 3. A converged candidate is kept only if t ≤ t_cut·(1 + 1e-8) + 1e-9: such a
+//!    geodesic is a minimiser (every geodesic is optimal up to its cut time),
+//!    so the candidates of all domains are compared and the least kept, and
+//!    ties (Maxwell points) are all reported. A candidate at its cut time
+//!    triggers a search for its Maxwell partners among the reflections of its
+//!    initial and final covectors.
+//! 4. If no seed converges, a second stage tries the 8 nearest table points
+//!    of every domain over the whole table.
+
+use super::exp::{Ext, State, p1, param_of_angle, wrapped_residual};
+use super::Se2Geodesic;
+use crate::prec::{CUT_ATOL, CUT_RTOL, SOLVE_TOL, TIE_ATOL, TIE_RTOL};
+use crate::{Error, Pose, pose::wrap_pi};
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::sync::OnceLock;
+
+/// The optimal geodesics from (0, 0, 0) to one target.
+#[derive(Clone, Debug)]
+pub struct Se2Solution {
+    pub(crate) target: Pose,
+    pub(crate) alpha: f64,
+    pub(crate) minimizers: Vec<Se2Geodesic>,
+}
+
+impl Se2Solution {
+    /// All optimal geodesics found (≥ 1; ≥ 2 on the Maxwell strata of the cut
+    /// locus, e.g. (0, 1, 0) and (x, y, π)), sorted by length.
+    pub fn minimizers(&self) -> &[Se2Geodesic] {
+        &self.minimizers
+    }
+
+    /// The sub-Riemannian distance d((0,0,0), q₁) = ∫√(u₁² + α²u₂²).
+    pub fn distance(&self) -> f64 {
+        self.best().length()
+    }
+
+    /// The first (shortest) minimiser.
+    pub fn best(&self) -> &Se2Geodesic {
+        // Invariant: `solve` never builds an empty solution.
+        &self.minimizers[0]
+    }
+
+    /// The target pose (θ wrapped to (−π, π]).
+    pub fn target(&self) -> Pose {
+        self.target
+    }
+
+    /// The weight α.
+    pub fn alpha(&self) -> f64 {
+        self.alpha
+    }
+}
+
+/// A Newton domain: class C1 or C2 and the sign s₁ (C1) or s₂ (C2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Domain(u8);
+
+impl Domain {
+    const ALL: [Domain; 4] = [Domain(0), Domain(1), Domain(2), Domain(3)];
+    fn rotation(self) -> bool {
+        self.0 >= 2
+    }
+    fn sign(self) -> f64 {
+        if self.0 % 2 == 0 { 1.0 } else { -1.0 }
+    }
+    fn ext(self, a: f64, phi0: f64) -> Ext {
+        let par = param_of_angle(a);
+        if self.rotation() {
+            Ext::C2 { s2: self.sign(), par, phi0 }
+        } else {
+            Ext::C1 { s1: self.sign(), par, phi0 }
+        }
+    }
+}
+
+const A_MIN: f64 = 1e-12;
+const A_MAX: f64 = FRAC_PI_2 - 1e-12;
+
+#[derive(Clone, Copy, Debug)]
+struct Seed {
+    q: [f32; 3],
+    z: [f64; 3],
+    dom: u8,
+}
+
+struct Table {
+    seeds: Vec<Seed>,
+    /// Per cell and domain: index of the seed nearest to the cell centre.
+    cells: Vec<[u32; 4]>,
+}
+
+const NA: usize = 34;
+const NP: usize = 36;
+const NT: usize = 24;
+const HALF: f64 = 6.0;
+const H_XY: f64 = 0.3;
+const NXY: usize = 40;
+const NTH: usize = 32;
+const EMPTY: u32 = u32::MAX;
+
+fn cell_coords(x: f64, y: f64, th: f64) -> Option<(usize, usize, usize)> {
+    let fx = ((x + HALF) / H_XY).floor();
+    let fy = ((y + HALF) / H_XY).floor();
+    if !(fx >= 0.0 && fx < NXY as f64 && fy >= 0.0 && fy < NXY as f64) {
+        return None;
+    }
+    let ft = (((wrap_pi(th) + PI) / (2.0 * PI)) * NTH as f64).floor() as usize % NTH;
+    Some((fx as usize, fy as usize, ft))
+}
+
+fn cell_index(i: usize, j: usize, l: usize) -> usize {
+    (i * NXY + j) * NTH + l
+}
+
+fn cell_centre(i: usize, j: usize, l: usize) -> [f64; 3] {
+    [
+        -HALF + (i as f64 + 0.5) * H_XY,
+        -HALF + (j as f64 + 0.5) * H_XY,
+        -PI + (l as f64 + 0.5) * 2.0 * PI / NTH as f64,
+    ]
+}
+
+fn seed_dist(q: [f32; 3], p: [f64; 3]) -> f64 {
+    let dx = q[0] as f64 - p[0];
+    let dy = q[1] as f64 - p[1];
+    let dt = wrap_pi(q[2] as f64 - p[2]);
+    dx * dx + dy * dy + dt * dt
+}
+
+fn table() -> &'static Table {
+    static T: OnceLock<Table> = OnceLock::new();
+    T.get_or_init(build_table)
+}
+
+/// Force the one-time construction of the seed table (≈ 30 ms); `solve`
+/// builds it on first use otherwise.
+pub fn warm_up() {
+    let _ = table();
+}
+
+fn build_table() -> Table {
+    let mut seeds = Vec::with_capacity(4 * NA * NP * NT);
+    for dom in Domain::ALL {
+        for ia in 0..NA {
+            // Dense at both ends of a ∈ (0, π/2).
+            let u = (ia as f64 + 0.5) / NA as f64;
+            let a = FRAC_PI_2 * 0.5 * (1.0 - (PI * u).cos());
+            let e0 = dom.ext(a, 0.0);
+            let (period, tcut) = match e0 {
+                Ext::C1 { par, .. } => (4.0 * par.complete_k(), 2.0 * par.complete_k()),
+                Ext::C2 { par, .. } => (4.0 * par.complete_k(), 2.0 * par.k() * p1(&par)),
+                _ => continue,
+            };
+            for ip in 0..NP {
+                let phi0 = period * ip as f64 / NP as f64;
+                let e = dom.ext(a, phi0);
+                for it in 0..NT {
+                    let t = tcut * (it as f64 + 1.0) / NT as f64;
+                    let s = e.eval(t);
+                    seeds.push(Seed {
+                        q: [s.x as f32, s.y as f32, wrap_pi(s.theta) as f32],
+                        z: [a, phi0, t],
+                        dom: dom.0,
+                    });
+                }
+            }
+        }
+    }
+    let mut cells = vec![[EMPTY; 4]; NXY * NXY * NTH];
+    let mut best = vec![[f64::INFINITY; 4]; NXY * NXY * NTH];
+    for (idx, s) in seeds.iter().enumerate() {
+        let (x, y, th) = (s.q[0] as f64, s.q[1] as f64, s.q[2] as f64);
+        if let Some((i, j, l)) = cell_coords(x, y, th) {
+            let c = cell_index(i, j, l);
+            let d = seed_dist(s.q, cell_centre(i, j, l));
+            let dm = s.dom as usize;
+            if d < best[c][dm] {
+                best[c][dm] = d;
+                cells[c][dm] = idx as u32;
+            }
+        }
+    }
+    Table { seeds, cells }
+}
+
+/// ∂q/∂(a, φ₀, t) at z, given the state there.
+fn jacobian(dom: Domain, z: [f64; 3], ext: &Ext, st: &State) -> [[f64; 3]; 3] {
+    let (sn, cs) = st.theta.sin_cos();
+    let dt = [st.h1 * cs, st.h1 * sn, st.h2];
+    let s0 = ext.eval(0.0);
+    let rho = match ext {
+        Ext::C2 { par, .. } => par.k(),
+        _ => 1.0,
+    };
+    let right = [s0.h1 - s0.h2 * st.y, s0.h2 * st.x, s0.h2];
+    let dphi = [
+        rho * (dt[0] - right[0]),
+        rho * (dt[1] - right[1]),
+        rho * (dt[2] - right[2]),
+    ];
+    let mut h = 1e-7 * z[0].max(1e-6).min(1.0);
+    if z[0] + h > A_MAX {
+        h = -h;
+    }
+    let s2 = dom.ext(z[0] + h, z[1]).eval(z[2]);
+    let da = [
+        (s2.x - st.x) / h,
+        (s2.y - st.y) / h,
+        wrap_pi(s2.theta - st.theta) / h,
+    ];
+    // Rows: x, y, θ; columns: a, φ₀, t.
+    [
+        [da[0], dphi[0], dt[0]],
+        [da[1], dphi[1], dt[1]],
+        [da[2], dphi[2], dt[2]],
+    ]
+}
+
+pub(crate) fn solve3(j: &[[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(j);
+    if !(d.abs() > 0.0) || !d.is_finite() {
+        return None;
+    }
+    let mut out = [0.0; 3];
+    for (c, o) in out.iter_mut().enumerate() {
+        let mut m = *j;
+        for row in 0..3 {
+            m[row][c] = r[row];
+        }
+        *o = det(&m) / d;
+    }
+    out.iter().all(|v| v.is_finite()).then_some(out)
+}
+
+fn norm2(r: [f64; 3]) -> f64 {
+    r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Cand {
+    ext: Ext,
+    t: f64,
+}
+
+/// Damped Newton from z0 in domain `dom`.
+fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
+    let mut z = z0;
+    let mut ext = dom.ext(z[0], z[1]);
+    let mut st = ext.eval(z[2]);
+    let mut r = wrapped_residual(&st, target);
+    let mut nr = norm2(r);
+    for _ in 0..40 {
+        if nr.sqrt() < 0.01 * tol {
+            break;
+        }
+        let j = jacobian(dom, z, &ext, &st);
+        let mut d = solve3(&j, [-r[0], -r[1], -r[2]])?;
+        // Limit the step: |Δa| ≤ 0.25, |Δφ₀|, |Δt| ≤ 2.
+        let lim = (d[0].abs() / 0.25).max(d[1].abs() / 2.0).max(d[2].abs() / 2.0);
+        if lim > 1.0 {
+            d.iter_mut().for_each(|v| *v /= lim);
+        }
+        let mut lam = 1.0;
+        let mut accepted = false;
+        for _ in 0..10 {
+            let zn = [
+                (z[0] + lam * d[0]).clamp(A_MIN, A_MAX),
+                z[1] + lam * d[1],
+                (z[2] + lam * d[2]).max(0.0),
+            ];
+            let en = dom.ext(zn[0], zn[1]);
+            let sn = en.eval(zn[2]);
+            let rn = wrapped_residual(&sn, target);
+            let nrn = norm2(rn);
+            if nrn < nr {
+                z = zn;
+                ext = en;
+                st = sn;
+                r = rn;
+                nr = nrn;
+                accepted = true;
+                break;
+            }
+            lam *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if !(res <= tol) || !(z[2] > 0.0) {
+        return None;
+    }
+    let tcut = ext.cut_time();
+    if !(z[2] <= tcut * (1.0 + CUT_RTOL) + CUT_ATOL) {
+        return None;
+    }
+    Some(Cand { ext, t: z[2] })
+}
+
+fn same(a: &Cand, b: &Cand) -> bool {
+    let (ha, hb) = (a.ext.eval(0.0), b.ext.eval(0.0));
+    (ha.h1 - hb.h1).abs() < 1e-6
+        && (ha.h2 - hb.h2).abs() < 1e-6
+        && (ha.h3 - hb.h3).abs() < 1e-6 * (1.0 + ha.h3.abs())
+        && (a.t - b.t).abs() < 1e-6 * (1.0 + a.t)
+}
+
+fn push(cands: &mut Vec<Cand>, c: Cand) {
+    if !cands.iter().any(|o| same(o, &c)) {
+        cands.push(c);
+    }
+}
+
+/// z = (a, φ₀, t) of an extremal of domain C1/C2 (for partner searches).
+fn coords_of(ext: &Ext, t: f64) -> Option<(Domain, [f64; 3])> {
+    match *ext {
+        Ext::C1 { s1, par, phi0 } => {
+            Some((Domain(if s1 > 0.0 { 0 } else { 1 }), [par.k().asin(), phi0, t]))
+        }
+        Ext::C2 { s2, par, phi0 } => {
+            Some((Domain(if s2 > 0.0 { 2 } else { 3 }), [par.k().asin(), phi0, t]))
+        }
+        _ => None,
+    }
+}
+
+/// Seeds from the 8 sign-reflections of the initial and the final covector.
+fn partners(c: &Cand, target: Pose, tol: f64, cands: &mut Vec<Cand>) {
+    let s0 = c.ext.eval(0.0);
+    let s1 = c.ext.eval(c.t);
+    for h in [[s0.h1, s0.h2, s0.h3], [s1.h1, s1.h2, s1.h3]] {
+        for m in 0..8u8 {
+            let sg = |b: u8| if m & b != 0 { -1.0 } else { 1.0 };
+            let e = Ext::from_h(sg(1) * h[0], sg(2) * h[1], sg(4) * h[2]);
+            if let Some((dom, z)) = coords_of(&e, c.t) {
+                if let Some(p) = newton(dom, z, target, tol) {
+                    push(cands, p);
+                }
+            }
+        }
+    }
+}
+
+fn special(target: Pose) -> Option<Vec<Cand>> {
+    let (x, y, th) = (target.x, target.y, target.theta);
+    if x == 0.0 && y == 0.0 {
+        if th == 0.0 {
+            return Some(vec![Cand { ext: Ext::C5 { h1: 1.0 }, t: 0.0 }]);
+        }
+        let mut v = vec![Cand { ext: Ext::C4 { h2: th.signum() }, t: th.abs() }];
+        if th == PI {
+            v.push(Cand { ext: Ext::C4 { h2: -1.0 }, t: PI });
+        }
+        return Some(v);
+    }
+    if y == 0.0 && th == 0.0 {
+        return Some(vec![Cand { ext: Ext::C5 { h1: x.signum() }, t: x.abs() }]);
+    }
+    None
+}
+
+fn solve_unit(target: Pose) -> Result<Vec<Cand>, Error> {
+    if let Some(v) = special(target) {
+        return Ok(v);
+    }
+    let scale = target.x.abs().max(target.y.abs()).max(1.0);
+    let tol = SOLVE_TOL * scale;
+    let tab = table();
+    let p = [target.x, target.y, target.theta];
+    let mut cands: Vec<Cand> = Vec::new();
+
+    // Stage 1: nearest seed of each domain in the 3×3×3 block of cells.
+    let mut best: [(f64, u32); 4] = [(f64::INFINITY, EMPTY); 4];
+    if let Some((i, j, l)) = cell_coords(p[0], p[1], p[2]) {
+        for di in -1i64..=1 {
+            for dj in -1i64..=1 {
+                let (ii, jj) = (i as i64 + di, j as i64 + dj);
+                if ii < 0 || jj < 0 || ii >= NXY as i64 || jj >= NXY as i64 {
+                    continue;
+                }
+                for dl in -1i64..=1 {
+                    let ll = (l as i64 + dl).rem_euclid(NTH as i64) as usize;
+                    let cell = &tab.cells[cell_index(ii as usize, jj as usize, ll)];
+                    for (dm, &idx) in cell.iter().enumerate() {
+                        if idx == EMPTY {
+                            continue;
+                        }
+                        let d = seed_dist(tab.seeds[idx as usize].q, p);
+                        if d < best[dm].0 {
+                            best[dm] = (d, idx);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    for &(_, idx) in best.iter().filter(|b| b.1 != EMPTY) {
+        let s = tab.seeds[idx as usize];
+        if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
+            push(&mut cands, c);
+        }
+    }
+
+    // Stage 2: the 8 nearest table points of every domain.
+    if cands.is_empty() {
+        let mut near: [Vec<(f64, usize)>; 4] = Default::default();
+        for (idx, s) in tab.seeds.iter().enumerate() {
+            let d = seed_dist(s.q, p);
+            let v = &mut near[s.dom as usize];
+            if v.len() < 8 || d < v[v.len() - 1].0 {
+                let pos = v.partition_point(|e| e.0 < d);
+                v.insert(pos, (d, idx));
+                v.truncate(8);
+            }
+        }
+        let mut order: Vec<(f64, usize)> = near.iter().flatten().copied().collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (_, idx) in order {
+            let s = tab.seeds[idx];
+            if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
+                push(&mut cands, c);
+            }
+        }
+    }
+    if cands.is_empty() {
+        return Err(Error::NotFound { x: target.x, y: target.y, theta: target.theta });
+    }
+    cands.sort_by(|a, b| a.t.total_cmp(&b.t));
+    // Maxwell partners of a candidate at its cut time.
+    let c0 = cands[0];
+    if c0.t >= c0.ext.cut_time() * (1.0 - 1e-7) {
+        partners(&c0, target, tol, &mut cands);
+        cands.sort_by(|a, b| a.t.total_cmp(&b.t));
+    }
+    let tmin = cands[0].t;
+    cands.retain(|c| c.t <= tmin * (1.0 + TIE_RTOL) + TIE_ATOL);
+    Ok(cands)
+}
+
+/// The optimal geodesic(s) from (0, 0, 0) to `target` for the length
+/// ∫√(u₁² + α²u₂²) (α > 0; α = 1 is the classical problem).
+///
+/// The weight enters by the dilation of the plane: d_α(x, y, θ) =
+/// α·d₁(x/α, y/α, θ). Returns every minimiser found (several exactly on the
+/// Maxwell strata of the cut locus, e.g. (0, 1, 0) and (x, y, π)).
+/// Errors: non-finite target, α not finite or ≤ 0, [`Error::NotFound`] if the
+/// numerical search fails (not observed in the tests; see the crate docs).
+pub fn solve(target: Pose, alpha: f64) -> Result<Se2Solution, Error> {
+    let target = target.check("target coordinate")?.wrapped();
+    if !(alpha > 0.0) || !alpha.is_finite() {
+        return Err(Error::InvalidAlpha { alpha });
+    }
+    let unit = Pose::new(target.x / alpha, target.y / alpha, target.theta);
+    if !unit.x.is_finite() || !unit.y.is_finite() {
+        return Err(Error::NotFinite { what: "target / alpha", value: unit.x });
+    }
+    let cands = solve_unit(unit)?;
+    let minimizers = cands
+        .into_iter()
+        .map(|c| Se2Geodesic { ext: c.ext, duration: c.t, alpha })
+        .collect();
+    Ok(Se2Solution { target, alpha, minimizers })
+}
+

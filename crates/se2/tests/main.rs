@@ -1,0 +1,5 @@
+//! Integration tests of hitch-se2 (one binary, modules).
+
+mod common;
+mod se2_exp;
+mod se2_solve;

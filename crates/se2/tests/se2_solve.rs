@@ -1,0 +1,92 @@
+//! The SE(2) inverse problem.
+
+use hitch_se2::Pose;
+use hitch_se2::se2::solve;
+
+#[test]
+fn known_values_and_maxwell_points() {
+    let s = solve(Pose::new(0.0, 1.0, 0.0), 1.0).unwrap();
+    eprintln!("(0,1,0): {} {:?}", s.distance(), s.minimizers().len());
+    assert!((s.distance() - 3.340383019).abs() < 1e-8);
+    assert_eq!(s.minimizers().len(), 2);
+    let s = solve(Pose::new(0.5, 0.5, std::f64::consts::PI), 1.0).unwrap();
+    eprintln!("(.5,.5,pi): {} {:?}", s.distance(), s.minimizers().len());
+    assert!((s.distance() - 3.295078338).abs() < 1e-8);
+    assert_eq!(s.minimizers().len(), 2);
+}
+
+use crate::common::{Rng, lm3, se2_ode, wrap};
+use std::f64::consts::PI;
+
+/// Shooting residual through the ODE (no closed form, no cut time).
+fn shoot(target: Pose, z: [f64; 3], step: f64, tmax: f64) -> [f64; 3] {
+    let (s, c) = (0.5 * z[0]).sin_cos();
+    let t = z[2].clamp(0.0, tmax);
+    let o = se2_ode([s, -c, 0.5 * z[1]], t, step);
+    [o[0] - target.x, o[1] - target.y, wrap(o[2] - target.theta)]
+}
+
+/// The valid upper bound of digest trap 8: turn + straight + turn.
+fn upper_bound(q: Pose) -> f64 {
+    let rho = q.x.hypot(q.y);
+    let a = q.y.atan2(q.x);
+    [a, a + PI]
+        .iter()
+        .map(|&p| wrap(p).abs() + wrap(q.theta - p).abs())
+        .fold(f64::INFINITY, f64::min)
+        + rho
+}
+
+/// Brute force: multi-start LM shooting over (γ₀, c₀, t) with the ODE;
+/// the converged candidates are polished with a fine ODE, shortest first.
+fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<f64> {
+    let ub = upper_bound(q);
+    let mut found: Vec<[f64; 3]> = Vec::new();
+    for _ in 0..starts {
+        let z0 = [rng.uniform(0.0, 4.0 * PI), rng.uniform(-4.0, 4.0), rng.uniform(0.05, 1.0) * ub];
+        let f = |z: [f64; 3]| shoot(q, z, 0.02, 1.5 * ub);
+        let (z, res) = lm3(&f, z0, 40);
+        if res < 1e-6 && z[2] <= ub * (1.0 + 1e-9) {
+            found.push(z);
+        }
+    }
+    found.sort_by(|a, b| a[2].total_cmp(&b[2]));
+    for z in found.into_iter().take(4) {
+        let f = |z: [f64; 3]| shoot(q, z, 1e-3, 1.5 * ub);
+        let (z, res) = lm3(&f, z, 30);
+        if res < 1e-10 {
+            return Some(z[2]);
+        }
+    }
+    None
+}
+
+#[test]
+fn random_targets_agree_with_brute_force_and_end_on_target() {
+    let mut rng = Rng(2026);
+    let mut worst_len = 0.0f64;
+    let mut worst_end = 0.0f64;
+    let mut agree = 0;
+    let n = 50;
+    for i in 0..n {
+        let q = Pose::new(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5), rng.uniform(-PI, PI));
+        let sol = solve(q, 1.0).unwrap();
+        let d = sol.distance();
+        for g in sol.minimizers() {
+            let o = se2_ode(g.covector().h(), g.length(), 2.5e-4);
+            let e = (o[0] - q.x).abs().max((o[1] - q.y).abs()).max(wrap(o[2] - q.theta).abs());
+            worst_end = worst_end.max(e);
+            assert!(e < 1e-9, "{q:?}: ODE end off by {e:e}");
+        }
+        let b = brute_force(q, &mut rng, 120).unwrap_or_else(|| panic!("{i}: brute force found no path to {q:?}"));
+        let dev = d - b;
+        eprintln!("{i:2} {q:?}: solver {d:.10} brute {b:.10} dev {dev:.2e} class {:?} n {}", sol.best().class(), sol.minimizers().len());
+        assert!(dev < 1e-7, "{q:?}: the brute force is shorter: {d} vs {b}");
+        if dev.abs() < 1e-7 {
+            agree += 1;
+        }
+        worst_len = worst_len.max(dev.abs());
+    }
+    eprintln!("brute force: {agree}/{n} agree, max |Δd| {worst_len:.2e}, max ODE end error {worst_end:.2e}");
+    assert_eq!(agree, n);
+}

@@ -1,0 +1,105 @@
+//! `hitch se2` (optimal differential-drive path, sub-Riemannian on SE(2)) and
+//! `hitch elastica` (optimal Euler elastica of a given length), both from
+//! (0, 0, 0): text, JSON, or an SVG drawing.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use hitch_se2::svg::{Curve, render};
+use hitch_se2::{Pose, se2};
+
+use crate::cli::common::{parse_number, parse_tuple};
+
+/// Arguments of `hitch se2`.
+#[derive(clap::Args, Debug)]
+pub struct Se2Args {
+    /// Goal pose `x,y,θ` (radians; `pi/2` accepted), from (0, 0, 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: String,
+    /// Weight α of the length ∫√(u₁² + α²u₂²) (α > 0).
+    #[arg(long, default_value = "1", allow_hyphen_values = true)]
+    pub alpha: String,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write an SVG drawing (every minimiser, cusps, start and goal).
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+}
+
+/// `hitch se2`.
+pub fn run_se2(args: Se2Args) -> anyhow::Result<()> {
+    let [x, y, th] = parse_tuple::<3>(&args.to)?;
+    let alpha = parse_number(&args.alpha)?;
+    let goal = Pose::new(x, y, th);
+    let sol = se2::solve(goal, alpha)?;
+    let best = sol.best();
+    let end = best.end();
+    let mins: Vec<serde_json::Value> = sol
+        .minimizers()
+        .iter()
+        .map(|g| {
+            let e = g.end();
+            serde_json::json!({
+                "length": g.length(),
+                "class": g.class(),
+                "modulus": g.modulus(),
+                "covector": g.covector().h(),
+                "cut_length": g.cut_length(),
+                "cusps": g.cusps(),
+                "end": [e.x, e.y, e.theta],
+            })
+        })
+        .collect();
+    if let Some(file) = &args.svg {
+        let curves: Vec<Curve> = sol
+            .minimizers()
+            .iter()
+            .enumerate()
+            .map(|(i, g)| Curve {
+                points: g.sample(400),
+                cusps: g.cusps().iter().map(|&s| g.point_at(s)).collect(),
+                label: format!("minimiser {} ({:?}), length {:.6}", i + 1, g.class(), g.length()),
+            })
+            .collect();
+        let title = format!(
+            "SE(2) sub-Riemannian: (0,0,0) → ({x:.3}, {y:.3}, {th:.3}), α = {alpha}, d = {:.9}",
+            sol.distance()
+        );
+        std::fs::write(file, render(&curves, Pose::new(0.0, 0.0, 0.0), goal, &title))
+            .with_context(|| format!("writing {}", file.display()))?;
+    }
+    if args.json {
+        let v = serde_json::json!({
+            "to": [x, y, th],
+            "alpha": alpha,
+            "length": sol.distance(),
+            "end": [end.x, end.y, end.theta],
+            "minimizers": sol.minimizers().len(),
+            "cusps": best.cusps().len(),
+            "geodesics": mins,
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!("SE(2) sub-Riemannian distance from (0,0,0) to ({x}, {y}, {th}), alpha = {alpha}");
+    println!("length      {:.12}", sol.distance());
+    println!("minimizers  {}", sol.minimizers().len());
+    for (i, g) in sol.minimizers().iter().enumerate() {
+        let e = g.end();
+        let h = g.covector().h();
+        println!(
+            "  {}: {:?}, k = {}, h(0) = ({:.9}, {:.9}, {:.9}), cut length {:.9}",
+            i + 1,
+            g.class(),
+            g.modulus().map_or("-".to_string(), |k| format!("{k:.12}")),
+            h[0],
+            h[1],
+            h[2],
+            g.cut_length()
+        );
+        println!("     cusps at s = {:?}", g.cusps());
+        println!("     end ({:.12}, {:.12}, {:.12})", e.x, e.y, e.theta);
+    }
+    Ok(())
+}

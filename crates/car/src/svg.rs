@@ -572,3 +572,41 @@ pub fn path_svg(path: &Path, goal: Option<Pose>, title: &str) -> String {
     };
     s.to_svg(900.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Model, Segment};
+
+    #[test]
+    fn arcs_have_the_right_sweep_and_reverse_is_dashed() {
+        let seg = |steer, gear, length| Segment {
+            steer,
+            gear,
+            length,
+        };
+        let p = Path::from_segments(
+            Pose::ORIGIN,
+            1.0,
+            Model::ReedsShepp,
+            &[
+                seg(Steer::Left, Gear::Forward, 1.0),
+                seg(Steer::Right, Gear::Backward, 4.0),
+            ],
+        );
+        let mut s = Scene::new();
+        s.path(&p, "#123456");
+        let svg = s.to_svg(400.0);
+        // A counter-clockwise world arc (left, forward) has sweep-flag 0 on
+        // the y-down screen; the backward right arc turns the heading up
+        // again (counter-clockwise too), split into 3 pieces ≤ π/2.
+        let arcs: Vec<&str> = svg.matches(" A ").collect();
+        assert_eq!(arcs.len(), 1 + 3);
+        assert!(svg.contains("stroke-dasharray=\"8 5\""));
+        assert!(svg.contains(" 0 0 0 "));
+        // A cusp dot between the two segments.
+        assert!(svg.contains("<circle"));
+        let full = path_svg(&p, Some(p.end_pose()), "t");
+        assert!(full.contains("start") && full.contains("goal") && full.contains("grid step"));
+    }
+}

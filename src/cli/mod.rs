@@ -33,6 +33,12 @@ enum Command {
     Markov(car::Args),
     /// Shortest path of the car driving forward and backward (Reeds–Shepp).
     ReedsShepp(car::RsArgs),
+    /// The seed paper's eight examples: table (Markdown, JSON) and SVGs.
+    Paper(paper::Args),
+    /// Plan a motion of the robot with a trailer between two poses.
+    Park(park::Args),
+    /// Change the trailer angle only (x = y = θ = 0 at both ends).
+    Repark(park::RepArgs),
     /// Optimal differential-drive path (sub-Riemannian geodesic on SE(2)).
     Se2(se2::Se2Args),
 }

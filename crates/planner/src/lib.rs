@@ -6,10 +6,12 @@
 
 mod error;
 pub mod exact;
+pub mod paper;
 pub mod park;
 pub mod piece;
 pub mod plan;
 pub mod prec;
+pub mod random;
 pub mod repark;
 pub mod step;
 

@@ -1,0 +1,46 @@
+//! Seeded random queries (the distribution): success rate of exact
+//! steering and plan times. `cargo run --release -p hitch-planner --example
+//! random_queries -- [N] [SEED]`.
+use hitch_planner::prec::TARGET_ERROR;
+use hitch_planner::{PlanOptions, plan};
+use hitch_planner::random::random_query;
+use std::time::Instant;
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let n: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(1000);
+    let seed: u64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(7);
+    let _ = hitch_engel::solve([0.1, 0.2, 0.3, 0.4]); // build the solver's table
+    let mut times = vec![];
+    let mut fails = vec![];
+    let t_all = Instant::now();
+    for i in 0..n {
+        let (robot, q0, q1) = random_query(seed, i as u64);
+        let t = Instant::now();
+        let r = plan(&robot, &q0, &q1, &PlanOptions::default());
+        let dt = t.elapsed().as_secs_f64();
+        times.push(dt);
+        match r {
+            Ok(p) if p.error <= TARGET_ERROR => {}
+            Ok(p) => fails.push((i, format!("error {:e}", p.error))),
+            Err(e) => fails.push((i, e.to_string())),
+        }
+    }
+    let total = t_all.elapsed().as_secs_f64();
+    times.sort_by(f64::total_cmp);
+    let med = times[times.len() / 2];
+    let p90 = times[times.len() * 9 / 10];
+    let max = times[times.len() - 1];
+    println!(
+        "{n} queries (seed {seed}): reached {} ({:.1} %), median {:.2} ms, p90 {:.2} ms, max {:.1} ms, total {total:.1} s",
+        n - fails.len(),
+        100.0 * (n - fails.len()) as f64 / n as f64,
+        med * 1e3,
+        p90 * 1e3,
+        max * 1e3
+    );
+    for (i, f) in &fails {
+        let (robot, q0, q1) = random_query(seed, *i as u64);
+        println!("  failure #{i}: l_r = {:.3}, l_t = {:.3}, goal {q1} from {q0}: {f}", robot.l_r(), robot.l_t());
+    }
+}

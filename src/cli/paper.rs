@@ -1,0 +1,57 @@
+//! `hitch paper`: the eight examples of the seed paper (§5) with hitch's
+//! results — the paper's algorithm in the paper's and the corrected chart,
+//! then exact steering — as a table (stdout, Markdown, JSON) and one SVG
+//! per figure.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use hitch_planner::paper::{markdown, run_all};
+
+/// Arguments of `hitch paper`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Output directory for `paper.md`, `paper.json` and the SVGs.
+    #[arg(long, default_value = "paper-out")]
+    pub out: PathBuf,
+}
+
+/// Run `hitch paper`.
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let t0 = std::time::Instant::now();
+    let rows = run_all()?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let md = markdown(&rows);
+    print!("{md}");
+    let mut doc = String::from("# hitch paper: the seed paper's eight examples\n\n");
+    doc.push_str(&md);
+    doc.push_str(
+        "\nε: max-norm over (x, y, θ, φ), angles mod 2π. First columns: the paper's algorithm for the figure \
+         (one nilpotent step; improved = restarts along the curve for parking 2–5; best phase of the \
+         figure-eight family for reparking), first step in parentheses. Exact: Levenberg–Marquardt on the \
+         true system from nilpotent starts.\n",
+    );
+    std::fs::write(a.out.join("paper.md"), doc)?;
+    std::fs::write(a.out.join("paper.json"), serde_json::to_string_pretty(&rows)?)?;
+    for r in &rows {
+        let name = r.example.figure.replace(' ', "");
+        let e = &r.example;
+        let t = format!(
+            "{}: (l_r, l_t) = ({}, {}), exact steering, error {:.1e}, cost {:.3}",
+            e.figure, e.lengths.0, e.lengths.1, r.eps_exact, r.cost_exact
+        );
+        std::fs::write(a.out.join(format!("{name}.svg")), r.plan.svg(Some(t))?)?;
+        let t = format!(
+            "{}: the paper's algorithm (paper's chart), error {:.3}",
+            e.figure, r.eps_paper
+        );
+        std::fs::write(a.out.join(format!("{name}-paper.svg")), r.paper_plan.svg(Some(t))?)?;
+    }
+    eprintln!(
+        "wrote {}/paper.md, paper.json and {} SVGs in {:.1} s",
+        a.out.display(),
+        2 * rows.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

@@ -1,0 +1,196 @@
+//! `hitch park` and `hitch repark`: plan a motion of the robot with a
+//! trailer between two poses (nilpotent approximation, the paper's improved
+//! algorithm, or exact steering) and print it, as text or JSON.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, bail};
+use hitch_planner::{Method, Plan, PlanOptions, plan, repark_plan};
+use hitch_trailer::coords::Coords;
+use hitch_trailer::{TrailerPose, TrailerRobot};
+use serde_json::json;
+
+use crate::cli::common::{parse_number, parse_tuple};
+
+/// Planning algorithm.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum MethodArg {
+    /// One nilpotent step (the paper's §4).
+    Nilpotent,
+    /// The paper's improved algorithm: restarts along the curve (§5.2).
+    Improved,
+    /// Exact steering: Newton (Levenberg–Marquardt) on the true system.
+    Exact,
+}
+
+/// Nilpotent coordinates.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum CoordsArg {
+    /// The paper's linear chart Γ(q₁)⁻¹(q − q₁).
+    Paper,
+    /// The corrected privileged chart (digest §11, recipe F).
+    Privileged,
+}
+
+/// Options shared by `park` and `repark`.
+#[derive(clap::Args, Debug)]
+pub struct Common {
+    /// Distance from the robot's reference point back to the hitch (l_r ≥ 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub lr: f64,
+    /// Distance from the hitch back to the trailer axle (l_t > 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub lt: f64,
+    /// Algorithm.
+    #[arg(long, value_enum, default_value = "exact")]
+    pub method: MethodArg,
+    /// Chart of the nilpotent steps.
+    #[arg(long, value_enum, default_value = "privileged")]
+    pub coords: CoordsArg,
+    /// Weight α of the cost ∫√(u₁² + α²u₂²) (the paper's dilation trick).
+    #[arg(long, default_value = "1", allow_hyphen_values = true)]
+    pub alpha: String,
+    /// Joint limit |φ| ≤ P along the whole path (exact steering rejects
+    /// violating plans).
+    #[arg(long, allow_hyphen_values = true)]
+    pub phi_max: Option<String>,
+    /// Seed of the multi-start stage of exact steering.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Print JSON (robot, start, goal, reached, error, cost, method, coords,
+    /// seconds, controls {t,u1,u2}, path [[t,x,y,θ,φ]…]).
+    #[arg(long)]
+    pub json: bool,
+    /// Sampling step of the JSON controls and path (≤ 1e-3).
+    #[arg(long, default_value_t = 1e-3)]
+    pub dt: f64,
+    /// Write an SVG drawing to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+}
+
+/// Arguments of `hitch park`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Start pose `x,y,θ,φ` (angles in radians; `pi/2` accepted).
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: String,
+    /// Goal pose `x,y,θ,φ`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: String,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// Arguments of `hitch repark` (x = y = θ = 0 at both ends).
+#[derive(clap::Args, Debug)]
+pub struct RepArgs {
+    /// Start trailer angle φ₀.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from_phi: String,
+    /// Goal trailer angle φ₁.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to_phi: String,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+fn options(c: &Common) -> anyhow::Result<PlanOptions> {
+    let phi_max = c.phi_max.as_deref().map(parse_number).transpose()?;
+    if c.dt > 1e-3 || !(c.dt > 0.0) {
+        bail!("--dt must be in (0, 1e-3], got {}", c.dt);
+    }
+    Ok(PlanOptions {
+        method: match c.method {
+            MethodArg::Nilpotent => Method::Nilpotent,
+            MethodArg::Improved => Method::Improved,
+            MethodArg::Exact => Method::Exact,
+        },
+        coords: match c.coords {
+            CoordsArg::Paper => Coords::Paper,
+            CoordsArg::Privileged => Coords::Privileged,
+        },
+        alpha: parse_number(&c.alpha)?,
+        phi_max,
+        seed: c.seed,
+        ..PlanOptions::default()
+    })
+}
+
+fn pose_json(q: &TrailerPose) -> serde_json::Value {
+    json!([q.x, q.y, q.theta, q.phi])
+}
+
+fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
+    if let Some(f) = &c.svg {
+        let title = format!(
+            "l_r = {}, l_t = {}: {} ({:?}), error {:.1e}, cost {:.4}",
+            p.robot.l_r(),
+            p.robot.l_t(),
+            p.method.name(),
+            p.coords,
+            p.error,
+            p.cost
+        );
+        std::fs::write(f, p.svg(Some(title))?).with_context(|| format!("writing {}", f.display()))?;
+    }
+    if c.json {
+        let s = p.sample(c.dt)?;
+        let v = json!({
+            "robot": {"l_r": p.robot.l_r(), "l_t": p.robot.l_t()},
+            "start": pose_json(&p.start),
+            "goal": pose_json(&p.goal),
+            "reached": pose_json(&p.reached),
+            "error": p.error,
+            "cost": p.cost,
+            "weighted_cost": p.weighted_cost,
+            "alpha": p.alpha,
+            "method": p.method.name(),
+            "coords": match p.coords { Coords::Paper => "paper", _ => "privileged" },
+            "seconds": p.seconds,
+            "pieces": p.pieces.len(),
+            "via": p.via.iter().map(pose_json).collect::<Vec<_>>(),
+            "cusps": p.cusps()?,
+            "controls": {"t": s.t, "u1": s.u1, "u2": s.u2},
+            "path": s.path,
+        });
+        println!("{}", serde_json::to_string(&v)?);
+    } else {
+        println!("robot      l_r = {}, l_t = {}", p.robot.l_r(), p.robot.l_t());
+        println!("start      {}", p.start);
+        println!("goal       {}", p.goal);
+        println!("reached    {}", p.reached);
+        println!("error      {:.3e} (max-norm, angles mod 2π)", p.error);
+        println!("cost       {:.6} (∫√(u1²+u2²)); weighted (α = {}) {:.6}", p.cost, p.alpha, p.weighted_cost);
+        println!("method     {} ({:?} chart), {} piece(s), {} cusp(s)", p.method.name(), p.coords, p.pieces.len(), p.cusps()?);
+        for v in &p.via {
+            println!("via        {v}");
+        }
+        println!("time       {:.2} ms", p.seconds * 1e3);
+    }
+    Ok(())
+}
+
+fn robot(c: &Common) -> anyhow::Result<TrailerRobot> {
+    Ok(TrailerRobot::new(c.lr, c.lt)?)
+}
+
+/// Run `hitch park`.
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let [x0, y0, t0, p0] = parse_tuple::<4>(&a.from)?;
+    let [x1, y1, t1, p1] = parse_tuple::<4>(&a.to)?;
+    let o = options(&a.common)?;
+    let r = robot(&a.common)?;
+    let p = plan(&r, &TrailerPose::new(x0, y0, t0, p0), &TrailerPose::new(x1, y1, t1, p1), &o)?;
+    output(&p, &a.common)
+}
+
+/// Run `hitch repark`.
+pub fn run_repark(a: RepArgs) -> anyhow::Result<()> {
+    let f = parse_number(&a.from_phi)?;
+    let t = parse_number(&a.to_phi)?;
+    let o = options(&a.common)?;
+    let r = robot(&a.common)?;
+    let p = repark_plan(&r, f, t, &o)?;
+    output(&p, &a.common)
+}

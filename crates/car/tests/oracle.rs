@@ -52,3 +52,38 @@ fn check(data: &str, what: &str) -> usize {
     );
     n
 }
+
+/// Markov's problem against the oracle's shooting solution (1000 points in
+/// `[−4, 4]²`, where the two-arc words are common).
+#[test]
+fn markov_lengths_agree_with_the_oracle() {
+    let data = include_str!("data/car_oracle_markov.csv");
+    let (mut n, mut max_e) = (0, 0.0f64);
+    let mut bad = Vec::new();
+    for line in data.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 4, "{line}");
+        let num = |i: usize| f[i].parse::<f64>().unwrap();
+        let (x, y, om) = (num(0), num(1), num(2));
+        let p = hitch_car::dubins::shortest_to_point(Pose::ORIGIN, x, y, 1.0).unwrap();
+        let e = p.end_pose();
+        assert!(
+            (e.x - x).abs() <= 1e-9 * p.length().max(1.0)
+                && (e.y - y).abs() <= 1e-9 * p.length().max(1.0)
+        );
+        let err = (p.length() - om).abs();
+        if err > TEST_LEN_TOL {
+            bad.push(format!("({x}, {y}): {p} vs {om} {}", f[3]));
+        }
+        max_e = max_e.max(err);
+        n += 1;
+    }
+    eprintln!("oracle (markov): {n} points, max |Δ| {max_e:e}");
+    assert!(n >= 1000);
+    assert!(
+        bad.is_empty(),
+        "{} disagreements:\n{}",
+        bad.len(),
+        bad.join("\n")
+    );
+}

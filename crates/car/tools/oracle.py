@@ -20,6 +20,8 @@ Usage (regenerates the committed CSV; takes ~15 minutes on one core):
         > crates/car/tests/data/car_oracle.csv
     python3 crates/car/tools/oracle.py --n 300 --seed 5 --half 2 \
         > crates/car/tests/data/car_oracle_close.csv
+    python3 crates/car/tools/oracle.py --markov --n 1000 --seed 3 --half 4 \
+        > crates/car/tests/data/car_oracle_markov.csv
 
 Requires python3 and mpmath==1.3.0 (pip install mpmath==1.3.0).
 Columns: x,y,theta (the goal; start (0,0,0), R = 1; inputs are printed with
@@ -411,14 +413,84 @@ def best_length(goal_f, reverse):
     return best
 
 
+# ---------------------------------------------------------------- Markov
+
+
+def markov_length(px, py):
+    """Shortest forward path from (0, 0, 0) to the point (px, py), heading
+    free (R = 1): words C S and C C, each solved by shooting on the first arc
+    t in [0, 2 pi): for C S the point must lie on the forward tangent ray
+    (cross(heading, p - q(t)) = 0, dot > 0); for C C it must lie on the
+    opposite circle after the switch (|p - c2(t)| = 1)."""
+    best = None
+    for X1 in "LR":
+        k = K[X1]
+
+        def cs(ns, t, X1=X1):
+            x, y, th = integrate(ns, (ns.num(0), ns.num(0), ns.num(0)), [(X1, t)])
+            dx, dy = ns.num(px) - x, ns.num(py) - y
+            c, s_ = ns.cos(th), ns.sin(th)
+            return c * dy - s_ * dx, c * dx + s_ * dy
+
+        def cc(ns, t, X1=X1):
+            q = integrate(ns, (ns.num(0), ns.num(0), ns.num(0)), [(X1, t)])
+            c2 = center(ns, q, OPP[X1])
+            return ns.hypot(ns.num(px) - c2[0], ns.num(py) - c2[1]) - 1, q, c2
+
+        for a, b in scan_roots(lambda t: cs(FloatNS, t)[0], 0.0, 2 * math.pi, 1024):
+            t = refine(lambda t: cs(MpNS, t)[0], a, b)
+            if t is None:
+                continue
+            f, s = cs(MpNS, t)
+            if abs(f) > mpf(10) ** -30 or s < 0:
+                continue
+            segs = [(X1, t), ("S", s)]
+            end = integrate(MpNS, (mpf(0), mpf(0), mpf(0)), segs)
+            if max(abs(end[0] - px), abs(end[1] - py)) > mpf(10) ** -30:
+                continue
+            length = t + s
+            if best is None or length < best[0]:
+                best = (length, X1 + "S")
+        for a, b in scan_roots(lambda t: cc(FloatNS, t)[0], 0.0, 2 * math.pi, 1024):
+            t = refine(lambda t: cc(MpNS, t)[0], a, b)
+            if t is None:
+                continue
+            f, q, c2 = cc(MpNS, t)
+            if abs(f) > mpf(10) ** -30:
+                continue
+            v = arclen(MpNS, ang(MpNS, (q[0], q[1]), c2), ang(MpNS, (mpf(px), mpf(py)), c2), OPP[X1], 1)
+            segs = [(X1, t), (OPP[X1], v)]
+            end = integrate(MpNS, (mpf(0), mpf(0), mpf(0)), segs)
+            if max(abs(end[0] - px), abs(end[1] - py)) > mpf(10) ** -30:
+                continue
+            length = t + v
+            if best is None or length < best[0]:
+                best = (length, X1 + OPP[X1])
+        del k
+    if px == 0 and py == 0:
+        best = (mpf(0), "LS")
+    if best is None:
+        raise RuntimeError(f"no Markov path to {(px, py)}")
+    return best
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=20261212)
     ap.add_argument("--half", type=float, default=10.0, help="x, y uniform in [-half, half]")
+    ap.add_argument("--markov", action="store_true", help="Markov's problem: columns x,y,markov,markov_word")
     args = ap.parse_args()
     assert mpmath.__version__ == "1.3.0", f"pin mpmath 1.3.0, have {mpmath.__version__}"
     rng = random.Random(args.seed)
+    if args.markov:
+        print("x,y,markov,markov_word")
+        for i in range(args.n):
+            x = rng.uniform(-args.half, args.half)
+            y = rng.uniform(-args.half, args.half)
+            m, w = markov_length(x, y)
+            print(f"{x!r},{y!r},{mpmath.nstr(m, 25)},{w}", flush=True)
+        return
     print("x,y,theta,dubins,dubins_word,reeds_shepp,reeds_shepp_word")
     for i in range(args.n):
         x = rng.uniform(-args.half, args.half)

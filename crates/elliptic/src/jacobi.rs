@@ -336,6 +336,25 @@ impl Ctx {
         }
     }
 
+    /// (sn, cn, dn, am, ∫₀ᵘ sn²) from one argument reduction and one
+    /// evaluation of sn, cn, dn on the reduced argument (same formulas as
+    /// [`Ctx::eval`], [`Ctx::am`] and [`Ctx::sn2_integral`]).
+    #[inline]
+    pub(crate) fn all(&self, u: f64) -> (f64, f64, f64, f64, f64) {
+        let red = reduce(u, self.k);
+        let (s, c, d) = sncndn_reduced(red.r, self.m, self.mc, self.k, self.kp, &self.co);
+        let a = red.sign * s.atan2(c);
+        let am = madd(red.n, PI_HI, madd(red.n, PI_LO, a));
+        let dr = s * s * s * rd(c * c, d * d, 1.0) / 3.0;
+        let full = if red.n == 0.0 {
+            0.0
+        } else {
+            rd(0.0, self.mc, 1.0) / 3.0
+        };
+        let i2 = madd(2.0 * red.n, full, red.sign * dr);
+        (red.parity * red.sign * s, red.parity * c, d, am, i2)
+    }
+
     /// ∫₀ᵘ sn² = 2n D(K) + D(r), D(r) = (s³/3) R_D(c², d², 1), D(K) = R_D(0, m_c, 1)/3
     /// (DLMF 19.25.13 with sin φ = sn r). No division by m: stable as m → 0.
     #[inline]
@@ -533,6 +552,20 @@ mod tests {
                     (m * s).mul_add(s, d.mul_add(d, -1.0)).abs() <= 2.0 * f64::EPSILON,
                     "{u} {m}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn all_at_once_equals_the_separate_functions() {
+        for &m in &[0.0, 1e-9, 0.3, 0.9, 0.999_999, 1.0 - 1e-14] {
+            let ctx = Ctx::new(m, 1.0 - m);
+            for &u in &[0.0, 0.1, 0.7, 1.5, 3.0, -2.0, 10.0, -37.5, 123.4] {
+                let (s, c, d, a, i2) = ctx.all(u);
+                let (s1, c1, d1, _) = ctx.eval(u);
+                assert_eq!((s, c, d), (s1, c1, d1), "{u} {m}");
+                assert_eq!(a, ctx.am(u), "{u} {m}");
+                assert_eq!(i2, ctx.sn2_integral(u), "{u} {m}");
             }
         }
     }

@@ -414,6 +414,23 @@ impl Parameter {
         self.ctx.zeta(u, self.e)
     }
 
+    /// (sn, cn, dn, am, ∫₀ᵘ sn²)(u|m) together, from one argument reduction:
+    /// the same values as [`Parameter::sn_cn_dn`], [`Parameter::am`] and
+    /// [`Parameter::sn2_integral`] at about the cost of one of them (the
+    /// closed-form SE(2) geodesics and elasticae need all five at each
+    /// phase). NaN for non-finite u.
+    #[inline]
+    pub fn sn_cn_dn_am_sn2(&self, u: f64) -> (f64, f64, f64, f64, f64) {
+        if !u.is_finite() {
+            return (f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN);
+        }
+        if self.is_one() {
+            let (s, c, d) = jacobi_sn_cn_dn_mc(u, 0.0);
+            return (s, c, d, jacobi_am_mc(u, 0.0), u - u.tanh());
+        }
+        self.ctx.all(u)
+    }
+
     /// ∫₀ᵘ sn².
     #[inline]
     pub fn sn2_integral(&self, u: f64) -> f64 {

@@ -9,6 +9,7 @@
 mod error;
 mod pose;
 pub mod prec;
+pub mod elastica;
 pub mod se2;
 pub mod svg;
 

@@ -93,9 +93,10 @@ pub(crate) struct State {
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Ext {
     /// sin(γ/2) = s1 k sn φ, cos(γ/2) = s1 dn φ, c/2 = k cn φ, φ = φ0 + t.
-    C1 { s1: f64, par: Parameter, phi0: f64 },
+    /// `at0` = (sn, cn, dn, am, ∫sn²) at φ0.
+    C1 { s1: f64, par: Parameter, phi0: f64, at0: [f64; 5] },
     /// sin(γ/2) = s2 sn φ, cos(γ/2) = cn φ, c/2 = s2 dn φ / k, φ = φ0 + t/k.
-    C2 { s2: f64, par: Parameter, phi0: f64 },
+    C2 { s2: f64, par: Parameter, phi0: f64, at0: [f64; 5] },
     /// sin(γ/2) = s1 s2 tanh φ, cos(γ/2) = s1 sech φ, c/2 = s2 sech φ.
     C3 { s1: f64, s2: f64, phi0: f64 },
     /// θ = h2 t, h2 = ±1.
@@ -119,13 +120,45 @@ pub(crate) fn param(k: f64, mc: f64) -> Parameter {
     p.expect("k and m_c clamped to [0, 1]")
 }
 
-/// The parameter with modulus k = sin a (a ∈ [0, π/2]), m_c = cos²a computed directly.
-pub(crate) fn param_of_angle(a: f64) -> Parameter {
-    let (s, c) = a.sin_cos();
-    param(s.clamp(0.0, 1.0), (c * c).clamp(0.0, 1.0))
+/// The parameter with logit w = ln(m/m_c): m = 1/(1 + e^{−w}), m_c = 1/(1 + e^{w}),
+/// both formed directly (log-scaled towards k → 0 and towards the separatrix).
+pub(crate) fn param_of_logit(w: f64) -> Parameter {
+    let m = 1.0 / (1.0 + (-w).exp());
+    let mc = 1.0 / (1.0 + w.exp());
+    param(m.sqrt(), mc)
+}
+
+/// The logit ln(m/m_c) of a parameter.
+pub(crate) fn logit(par: &Parameter) -> f64 {
+    par.m().ln() - par.mc().ln()
+}
+
+fn at(par: &Parameter, u: f64) -> [f64; 5] {
+    let (s, c, d, a, i) = par.sn_cn_dn_am_sn2(u);
+    [s, c, d, a, i]
 }
 
 impl Ext {
+    pub(crate) fn c1(s1: f64, par: Parameter, phi0: f64) -> Self {
+        Ext::C1 { s1, par, phi0, at0: at(&par, phi0) }
+    }
+
+    pub(crate) fn c2(s2: f64, par: Parameter, phi0: f64) -> Self {
+        Ext::C2 { s2, par, phi0, at0: at(&par, phi0) }
+    }
+
+    /// (h₁, h₂) at t = 0.
+    pub(crate) fn h0(&self) -> (f64, f64) {
+        match *self {
+            Ext::C1 { s1, par, at0, .. } => (s1 * par.k() * at0[0], -s1 * at0[2]),
+            Ext::C2 { s2, at0, .. } => (s2 * at0[0], -at0[1]),
+            _ => {
+                let s = self.eval(0.0);
+                (s.h1, s.h2)
+            }
+        }
+    }
+
     pub(crate) fn from_covector(cv: Covector) -> Self {
         let [h1, h2, h3] = cv.h;
         Self::from_h(h1, h2, h3)
@@ -147,13 +180,13 @@ impl Ext {
             let par = param(k, d.min(1.0));
             let s1 = sgn(-h2);
             let am0 = (s1 * h1).atan2(h3);
-            Ext::C1 { s1, par, phi0: par.f(am0) }
+            Ext::c1(s1, par, par.f(am0))
         } else if d < 0.0 {
             let k = (1.0 / r2.sqrt()).min(1.0);
             let par = param(k, (-d / r2).min(1.0));
             let s2 = sgn(h3);
             let am0 = (s2 * h1).atan2(-h2);
-            Ext::C2 { s2, par, phi0: par.f(am0) }
+            Ext::c2(s2, par, par.f(am0))
         } else {
             let s1 = sgn(-h2);
             let s2 = sgn(h3);
@@ -174,29 +207,29 @@ impl Ext {
     /// The state at time t (unit problem).
     pub(crate) fn eval(&self, t: f64) -> State {
         match *self {
-            Ext::C1 { s1, par, phi0 } => {
+            Ext::C1 { s1, par, phi0, at0 } => {
                 let k = par.k();
                 let pt = phi0 + t;
-                let (s0, c0, d0) = par.sn_cn_dn(phi0);
-                let (st, ct, dt) = par.sn_cn_dn(pt);
-                let dd = par.sn2_integral(pt) - par.sn2_integral(phi0);
+                let [s0, c0, d0, a0, i0] = at0;
+                let (st, ct, dt, at, it) = par.sn_cn_dn_am_sn2(pt);
+                let dd = it - i0;
                 let q = (s0 - st) * (s0 + st) / (d0 + dt);
                 State {
                     x: s1 * k * (s0 * dd - c0 * q),
                     y: -k * (c0 * dd + s0 * q),
-                    theta: -s1 * (par.am(pt) - par.am(phi0)),
+                    theta: -s1 * (at - a0),
                     h1: s1 * k * st,
                     h2: -s1 * dt,
                     h3: k * ct,
                 }
             }
-            Ext::C2 { s2, par, phi0 } => {
+            Ext::C2 { s2, par, phi0, at0 } => {
                 let k = par.k();
                 let m = par.m();
                 let pt = phi0 + t / k;
-                let (s0, c0, d0) = par.sn_cn_dn(phi0);
-                let (st, ct, dt) = par.sn_cn_dn(pt);
-                let dd = par.sn2_integral(pt) - par.sn2_integral(phi0);
+                let [s0, c0, d0, _, i0] = at0;
+                let (st, ct, dt, _, it) = par.sn_cn_dn_am_sn2(pt);
+                let dd = it - i0;
                 let dcn = ct - c0;
                 State {
                     x: s2 * k * (m * s0 * dd - d0 * dcn),

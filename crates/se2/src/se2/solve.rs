@@ -17,11 +17,11 @@
 //! 4. If no seed converges, a second stage tries the 8 nearest table points
 //!    of every domain over the whole table.
 
-use super::exp::{Ext, State, p1, param_of_angle, wrapped_residual};
+use super::exp::{Ext, State, logit, p1, param_of_logit, wrapped_residual};
 use super::Se2Geodesic;
 use crate::prec::{CUT_ATOL, CUT_RTOL, SOLVE_TOL, TIE_ATOL, TIE_RTOL};
 use crate::{Error, Pose, pose::wrap_pi};
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 /// The optimal geodesics from (0, 0, 0) to one target.
@@ -74,17 +74,18 @@ impl Domain {
         if self.0 % 2 == 0 { 1.0 } else { -1.0 }
     }
     fn ext(self, a: f64, phi0: f64) -> Ext {
-        let par = param_of_angle(a);
+        let par = param_of_logit(a);
         if self.rotation() {
-            Ext::C2 { s2: self.sign(), par, phi0 }
+            Ext::c2(self.sign(), par, phi0)
         } else {
-            Ext::C1 { s1: self.sign(), par, phi0 }
+            Ext::c1(self.sign(), par, phi0)
         }
     }
 }
 
-const A_MIN: f64 = 1e-12;
-const A_MAX: f64 = FRAC_PI_2 - 1e-12;
+/// Range of the logit w = ln(m/m_c) (k ≈ 2e-9 … m_c ≈ 2e-16).
+const A_MIN: f64 = -40.0;
+const A_MAX: f64 = 36.0;
 
 #[derive(Clone, Copy, Debug)]
 struct Seed {
@@ -99,9 +100,18 @@ struct Table {
     cells: Vec<[u32; 4]>,
 }
 
-const NA: usize = 34;
+const NA: usize = 40;
 const NP: usize = 36;
-const NT: usize = 24;
+const NT: usize = 28;
+/// Table times stop at min(t_cut, T_TABLE).
+const T_TABLE: f64 = 12.0;
+
+/// The modulus grid in the logit w = ln(m/m_c), uniform in [−9, 14]
+/// (k from 0.011 to m_c = 8e-7; beyond, geodesics with t ≤ 12 barely change).
+fn grid_angle(i: usize) -> f64 {
+    -9.0 + 23.0 * (i as f64 + 0.5) / NA as f64
+}
+
 const HALF: f64 = 6.0;
 const H_XY: f64 = 0.3;
 const NXY: usize = 40;
@@ -152,20 +162,20 @@ fn build_table() -> Table {
     let mut seeds = Vec::with_capacity(4 * NA * NP * NT);
     for dom in Domain::ALL {
         for ia in 0..NA {
-            // Dense at both ends of a ∈ (0, π/2).
-            let u = (ia as f64 + 0.5) / NA as f64;
-            let a = FRAC_PI_2 * 0.5 * (1.0 - (PI * u).cos());
+            let a = grid_angle(ia);
             let e0 = dom.ext(a, 0.0);
-            let (period, tcut) = match e0 {
-                Ext::C1 { par, .. } => (4.0 * par.complete_k(), 2.0 * par.complete_k()),
-                Ext::C2 { par, .. } => (4.0 * par.complete_k(), 2.0 * par.k() * p1(&par)),
+            let (par, tcut) = match e0 {
+                Ext::C1 { par, .. } => (par, 2.0 * par.complete_k()),
+                Ext::C2 { par, .. } => (par, 2.0 * par.k() * p1(&par)),
                 _ => continue,
             };
+            let tmax = tcut.min(T_TABLE);
             for ip in 0..NP {
-                let phi0 = period * ip as f64 / NP as f64;
+                // Uniform in the amplitude: dense where the pendulum is fast.
+                let phi0 = par.f(2.0 * PI * ip as f64 / NP as f64);
                 let e = dom.ext(a, phi0);
                 for it in 0..NT {
-                    let t = tcut * (it as f64 + 1.0) / NT as f64;
+                    let t = tmax * (it as f64 + 1.0) / NT as f64;
                     let s = e.eval(t);
                     seeds.push(Seed {
                         q: [s.x as f32, s.y as f32, wrap_pi(s.theta) as f32],
@@ -197,18 +207,18 @@ fn build_table() -> Table {
 fn jacobian(dom: Domain, z: [f64; 3], ext: &Ext, st: &State) -> [[f64; 3]; 3] {
     let (sn, cs) = st.theta.sin_cos();
     let dt = [st.h1 * cs, st.h1 * sn, st.h2];
-    let s0 = ext.eval(0.0);
+    let (h10, h20) = ext.h0();
     let rho = match ext {
         Ext::C2 { par, .. } => par.k(),
         _ => 1.0,
     };
-    let right = [s0.h1 - s0.h2 * st.y, s0.h2 * st.x, s0.h2];
+    let right = [h10 - h20 * st.y, h20 * st.x, h20];
     let dphi = [
         rho * (dt[0] - right[0]),
         rho * (dt[1] - right[1]),
         rho * (dt[2] - right[2]),
     ];
-    let mut h = 1e-7 * z[0].max(1e-6).min(1.0);
+    let mut h = 1e-6;
     if z[0] + h > A_MAX {
         h = -h;
     }
@@ -257,46 +267,62 @@ struct Cand {
     t: f64,
 }
 
-/// Damped Newton from z0 in domain `dom`.
+/// Levenberg–Marquardt from z0 in domain `dom` (μ → 0 is Newton).
 fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
     let mut z = z0;
     let mut ext = dom.ext(z[0], z[1]);
     let mut st = ext.eval(z[2]);
     let mut r = wrapped_residual(&st, target);
     let mut nr = norm2(r);
-    for _ in 0..40 {
+    let mut mu = 1e-8;
+    for _ in 0..MAX_ITER {
         if nr.sqrt() < 0.01 * tol {
             break;
         }
         let j = jacobian(dom, z, &ext, &st);
-        let mut d = solve3(&j, [-r[0], -r[1], -r[2]])?;
-        // Limit the step: |Δa| ≤ 0.25, |Δφ₀|, |Δt| ≤ 2.
-        let lim = (d[0].abs() / 0.25).max(d[1].abs() / 2.0).max(d[2].abs() / 2.0);
-        if lim > 1.0 {
-            d.iter_mut().for_each(|v| *v /= lim);
+        let mut a = [[0.0; 3]; 3];
+        let mut g = [0.0; 3];
+        for i in 0..3 {
+            for k in 0..3 {
+                a[i][k] = j[0][i] * j[0][k] + j[1][i] * j[1][k] + j[2][i] * j[2][k];
+            }
+            g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
         }
-        let mut lam = 1.0;
         let mut accepted = false;
-        for _ in 0..10 {
-            let zn = [
-                (z[0] + lam * d[0]).clamp(A_MIN, A_MAX),
-                z[1] + lam * d[1],
-                (z[2] + lam * d[2]).max(0.0),
-            ];
+        for _ in 0..8 {
+            let mut m = a;
+            for (i, row) in m.iter_mut().enumerate() {
+                row[i] += mu * a[i][i] + 1e-30;
+            }
+            let Some(mut d) = solve3(&m, g) else {
+                mu = mu * 10.0 + 1e-6;
+                continue;
+            };
+            // Limit the step: |Δw| ≤ 2, |Δφ₀|, |Δt| ≤ 2.
+            let lim = (d[0].abs() / 2.0).max(d[1].abs() / 2.0).max(d[2].abs() / 2.0);
+            if lim > 1.0 {
+                d.iter_mut().for_each(|v| *v /= lim);
+            }
+            let zn = [(z[0] + d[0]).clamp(A_MIN, A_MAX), z[1] + d[1], (z[2] + d[2]).max(0.0)];
             let en = dom.ext(zn[0], zn[1]);
             let sn = en.eval(zn[2]);
             let rn = wrapped_residual(&sn, target);
             let nrn = norm2(rn);
             if nrn < nr {
+                if zn[2] > 1.25 * cut_bound(&en) {
+                    // Far beyond the cut time: this candidate would be rejected.
+                    return None;
+                }
                 z = zn;
                 ext = en;
                 st = sn;
                 r = rn;
                 nr = nrn;
+                mu = (mu * 0.1).max(1e-12);
                 accepted = true;
                 break;
             }
-            lam *= 0.5;
+            mu = mu * 10.0 + 1e-6;
         }
         if !accepted {
             break;
@@ -311,6 +337,17 @@ fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
         return None;
     }
     Some(Cand { ext, t: z[2] })
+}
+
+const MAX_ITER: usize = 30;
+
+/// A cheap upper bound of the cut time: 2K in C1, 4kK ≥ 2k·p₁ in C2.
+fn cut_bound(e: &Ext) -> f64 {
+    match e {
+        Ext::C1 { par, .. } => 2.0 * par.complete_k(),
+        Ext::C2 { par, .. } => 4.0 * par.k() * par.complete_k(),
+        _ => f64::INFINITY,
+    }
 }
 
 fn same(a: &Cand, b: &Cand) -> bool {
@@ -330,11 +367,11 @@ fn push(cands: &mut Vec<Cand>, c: Cand) {
 /// z = (a, φ₀, t) of an extremal of domain C1/C2 (for partner searches).
 fn coords_of(ext: &Ext, t: f64) -> Option<(Domain, [f64; 3])> {
     match *ext {
-        Ext::C1 { s1, par, phi0 } => {
-            Some((Domain(if s1 > 0.0 { 0 } else { 1 }), [par.k().asin(), phi0, t]))
+        Ext::C1 { s1, par, phi0, .. } => {
+            Some((Domain(if s1 > 0.0 { 0 } else { 1 }), [logit(&par), phi0, t]))
         }
-        Ext::C2 { s2, par, phi0 } => {
-            Some((Domain(if s2 > 0.0 { 2 } else { 3 }), [par.k().asin(), phi0, t]))
+        Ext::C2 { s2, par, phi0, .. } => {
+            Some((Domain(if s2 > 0.0 { 2 } else { 3 }), [logit(&par), phi0, t]))
         }
         _ => None,
     }
@@ -477,4 +514,5 @@ pub fn solve(target: Pose, alpha: f64) -> Result<Se2Solution, Error> {
         .collect();
     Ok(Se2Solution { target, alpha, minimizers })
 }
+
 

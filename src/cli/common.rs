@@ -7,7 +7,10 @@ use anyhow::{Context, bail};
 pub fn parse_tuple<const N: usize>(s: &str) -> anyhow::Result<[f64; N]> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != N {
-        bail!("expected {N} comma-separated numbers, got {} in {s:?}", parts.len());
+        bail!(
+            "expected {N} comma-separated numbers, got {} in {s:?}",
+            parts.len()
+        );
     }
     let mut out = [0.0; N];
     for (o, p) in out.iter_mut().zip(parts) {
@@ -24,19 +27,23 @@ pub fn parse_number(p: &str) -> anyhow::Result<f64> {
         let coef = match coef {
             "" | "+" => 1.0,
             "-" => -1.0,
-            c => c.parse::<f64>().with_context(|| format!("bad coefficient {c:?}"))?,
+            c => c
+                .parse::<f64>()
+                .with_context(|| format!("bad coefficient {c:?}"))?,
         };
         let rest = &rest[2..];
         let div = if rest.is_empty() {
             1.0
         } else if let Some(d) = rest.strip_prefix('/') {
-            d.parse::<f64>().with_context(|| format!("bad divisor {d:?}"))?
+            d.parse::<f64>()
+                .with_context(|| format!("bad divisor {d:?}"))?
         } else {
             bail!("cannot parse {p:?}");
         };
         coef * std::f64::consts::PI / div
     } else {
-        p.parse::<f64>().with_context(|| format!("cannot parse {p:?} as a number"))?
+        p.parse::<f64>()
+            .with_context(|| format!("cannot parse {p:?} as a number"))?
     };
     if !v.is_finite() {
         bail!("{p:?} is not a finite number");

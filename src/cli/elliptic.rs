@@ -38,7 +38,10 @@ struct Row {
 
 /// Print the table.
 pub fn run(a: Args) -> Result<()> {
-    let given = [a.m.is_some(), a.mc.is_some(), a.k.is_some()].iter().filter(|&&b| b).count();
+    let given = [a.m.is_some(), a.mc.is_some(), a.k.is_some()]
+        .iter()
+        .filter(|&&b| b)
+        .count();
     if given > 1 {
         bail!("give at most one of --m, --mc, --k");
     }
@@ -60,7 +63,15 @@ pub fn run(a: Args) -> Result<()> {
         .iter()
         .map(|&u| {
             let (sn, cn, dn) = p.sn_cn_dn(u);
-            Row { u, sn, cn, dn, am: p.am(u), epsilon: p.epsilon(u), zeta: p.zeta(u) }
+            Row {
+                u,
+                sn,
+                cn,
+                dn,
+                am: p.am(u),
+                epsilon: p.epsilon(u),
+                zeta: p.zeta(u),
+            }
         })
         .collect();
     if a.json {
@@ -72,7 +83,12 @@ pub fn run(a: Args) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
-    println!("m = {:.17e}   m_c = {:.17e}   k = {:.17e}", p.m(), p.mc(), p.k());
+    println!(
+        "m = {:.17e}   m_c = {:.17e}   k = {:.17e}",
+        p.m(),
+        p.mc(),
+        p.k()
+    );
     println!("K(m) = {:.17e}   E(m) = {:.17e}", kk, p.complete_e());
     println!();
     println!(

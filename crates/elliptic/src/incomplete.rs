@@ -8,7 +8,7 @@
 
 use crate::carlson::{rf, rf_rd_swapped, rj};
 use crate::complete::{e_from, k_from};
-use crate::fp::madd;
+use crate::fp::{madd, round_parity};
 use std::f64::consts::FRAC_PI_2;
 
 const PI_HI: f64 = std::f64::consts::PI;
@@ -23,7 +23,7 @@ const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
 /// φ = nπ + sign·r with 0 ≤ r ≤ π/2; returns (n, sign, sin r, cos r).
 #[inline]
 pub(crate) fn reduce_phi(phi: f64) -> (f64, f64, f64, f64) {
-    let n = (phi * (1.0 / PI_HI)).round();
+    let (n, _) = round_parity(phi * (1.0 / PI_HI));
     // φ − nπ with π in three parts (Cody–Waite): n·P1 and n·P2 are exact for
     // |n| < 2²⁷, so the reduction is exact near the multiples of π.
     let r = ((phi - n * P1) - n * P2) - n * P3;

@@ -14,7 +14,7 @@
 
 use crate::carlson::{rd, rj};
 use crate::complete::{e_from, k_from};
-use crate::fp::madd;
+use crate::fp::{madd, round_parity};
 use crate::series::{CN, SN};
 
 /// π split so that `n * PI_HI` is exact for |n| < 2²⁰.
@@ -163,15 +163,13 @@ pub(crate) struct Reduced {
 #[inline]
 pub(crate) fn reduce(u: f64, k: f64) -> Reduced {
     let two_k = 2.0 * k;
-    let n = (u / two_k).round();
+    let (n, parity) = round_parity(u / two_k);
     // u − 2Kn with 2K split into a 26-bit head and a tail, so that n·head is
     // exact for |n| < 2²⁷ and the subtraction is exact near the multiples
     // (Cody–Waite; no fused multiply-add needed).
     let head = f64::from_bits(two_k.to_bits() & !((1u64 << 27) - 1));
     let tail = two_k - head;
     let r = (u - n * head) - n * tail;
-    let half = 0.5 * n;
-    let parity = if half == half.floor() { 1.0 } else { -1.0 };
     Reduced {
         r: r.abs(),
         sign: if r < 0.0 { -1.0 } else { 1.0 },

@@ -104,7 +104,7 @@ pub fn lm3(f: &dyn Fn([f64; 3]) -> [f64; 3], z0: [f64; 3], iters: usize) -> ([f6
             if let Some(d) = solve3(&m, g) {
                 let zn = [z[0] + d[0], z[1] + d[1], z[2] + d[2]];
                 let rn = f(zn);
-                if zn[2] > 0.0 && n2(rn) < n2(r) {
+                if n2(rn) < n2(r) {
                     z = zn;
                     r = rn;
                     mu = (mu / 3.0).max(1e-12);

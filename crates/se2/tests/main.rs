@@ -3,3 +3,4 @@
 mod common;
 mod se2_exp;
 mod se2_solve;
+mod elastica;

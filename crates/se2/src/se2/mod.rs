@@ -12,8 +12,8 @@
 //! γ̈ = −sin γ on the double cover γ ∈ ℝ/4πℤ via h₁ = sin(γ/2),
 //! h₂ = −cos(γ/2), h₃ = c/2 = γ̇/2.
 
-mod exp;
-mod solve;
+pub(crate) mod exp;
+pub(crate) mod solve;
 
 pub use exp::{Class, Covector, Se2Geodesic, cut_time, exp_map};
 pub use solve::{Se2Solution, solve, warm_up};

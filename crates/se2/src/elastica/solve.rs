@@ -1,0 +1,455 @@
+//! The boundary value problem of the elastica: all extremals of length L
+//! with L ≤ t₁^MAX reaching q₁, the stable ones compared by energy.
+//!
+//! Algorithm:
+//! 1. Validate; normalise by dilation to L = 1 (J_L(q) = J₁(q/L)/L).
+//!    |(x₁, y₁)| ≥ L is out of reach unless q₁ = (L, 0, 0) (the line).
+//! 2. Unknowns z = (w, φ₀, Δφ) per domain C1, C2₊, C2₋ (w = ln(m/m_c),
+//!    Δφ = σ (C1) or σ/k (C2) the phase run over the unit length, so that
+//!    L ≤ t₁^MAX reads Δφ ≤ 4K or 2p₁ᶻ (C1), Δφ ≤ 2K (C2)).
+//! 3. A seed table of the unit-length extremals, bucketed in (x, y, θ), keeps
+//!    per cell the nearest seed of each domain *and* each quarter-period
+//!    bin ⌊Δφ/K⌋ (different bins are different sheets of the exponential
+//!    map, so several extremals to one target are all started). Up to 8
+//!    seeds per query are refined by Levenberg–Marquardt.
+//! 4. Circles (θ₁ + 2πn = curvature) and their candidates are added in closed
+//!    form; mirror images (y ↦ −y) of every candidate are added when they
+//!    also reach q₁.
+//! 5. Candidates beyond t₁^MAX or failing the conjugate-point test are
+//!    discarded; the least energy is kept; ties are reported as several
+//!    optima (Maxwell points).
+
+use super::exp::{Elastica, Ext, p1z};
+use crate::prec::{SOLVE_TOL, TIE_ATOL, TIE_RTOL};
+use crate::se2::exp::param_of_logit;
+use crate::se2::solve::solve3;
+use crate::{Error, Pose, pose::wrap_pi};
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+/// The optimal elasticae to one target.
+#[derive(Clone, Debug)]
+pub struct ElasticaSolution {
+    pub(crate) optima: Vec<Elastica>,
+    pub(crate) candidates: usize,
+}
+
+impl ElasticaSolution {
+    /// All optimal elasticae found (several at Maxwell points), sorted by energy.
+    pub fn optima(&self) -> &[Elastica] {
+        &self.optima
+    }
+    /// The minimal energy ∫u².
+    pub fn energy(&self) -> f64 {
+        self.best().energy()
+    }
+    /// The first optimum.
+    pub fn best(&self) -> &Elastica {
+        // Invariant: `solve` never builds an empty solution.
+        &self.optima[0]
+    }
+    /// How many distinct stable extremals with L ≤ t₁^MAX were compared.
+    pub fn candidates(&self) -> usize {
+        self.candidates
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Dom(u8);
+
+impl Dom {
+    const ALL: [Dom; 3] = [Dom(0), Dom(1), Dom(2)];
+    fn ext(self, w: f64, phi0: f64, dphi: f64) -> Ext {
+        let par = param_of_logit(w);
+        match self.0 {
+            0 => Ext::c1(par, phi0, dphi),
+            1 => Ext::c2(1.0, par, phi0, par.k() * dphi),
+            _ => Ext::c2(-1.0, par, phi0, par.k() * dphi),
+        }
+    }
+    fn slots(self) -> (usize, usize) {
+        match self.0 {
+            0 => (0, 4),
+            1 => (4, 2),
+            _ => (6, 2),
+        }
+    }
+}
+
+/// Max phase run Δφ of an extremal (L = 1 ≤ t₁^MAX ⇔ Δφ ≤ this).
+fn dphi_max(dom: Dom, e: &Ext) -> f64 {
+    match e {
+        Ext::C1 { par, .. } => {
+            if par.k() <= super::exp::K0 {
+                4.0 * par.complete_k()
+            } else {
+                2.0 * p1z(par)
+            }
+        }
+        Ext::C2 { par, .. } => 2.0 * par.complete_k(),
+        _ => {
+            let _ = dom;
+            f64::INFINITY
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Seed {
+    q: [f32; 3],
+    z: [f64; 3],
+    energy: f32,
+    dom: u8,
+}
+
+struct Table {
+    seeds: Vec<Seed>,
+    cells: Vec<[u32; 8]>,
+}
+
+const NW: usize = 30;
+const NP: usize = 32;
+const ND: usize = 28;
+const NXY: usize = 25;
+const H_XY: f64 = 2.0 / NXY as f64;
+const NTH: usize = 32;
+const EMPTY: u32 = u32::MAX;
+
+fn grid_w(i: usize) -> f64 {
+    -8.0 + 20.0 * (i as f64 + 0.5) / NW as f64
+}
+
+fn cell_of(x: f64, y: f64, th: f64) -> Option<(usize, usize, usize)> {
+    let fx = ((x + 1.0) / H_XY).floor();
+    let fy = ((y + 1.0) / H_XY).floor();
+    if !(fx >= 0.0 && fx < NXY as f64 && fy >= 0.0 && fy < NXY as f64) {
+        return None;
+    }
+    let ft = (((wrap_pi(th) + PI) / (2.0 * PI)) * NTH as f64).floor() as usize % NTH;
+    Some((fx as usize, fy as usize, ft))
+}
+
+fn cidx(i: usize, j: usize, l: usize) -> usize {
+    (i * NXY + j) * NTH + l
+}
+
+fn centre(i: usize, j: usize, l: usize) -> [f64; 3] {
+    [
+        -1.0 + (i as f64 + 0.5) * H_XY,
+        -1.0 + (j as f64 + 0.5) * H_XY,
+        -PI + (l as f64 + 0.5) * 2.0 * PI / NTH as f64,
+    ]
+}
+
+fn dist2(q: [f32; 3], p: [f64; 3]) -> f64 {
+    let dx = q[0] as f64 - p[0];
+    let dy = q[1] as f64 - p[1];
+    let dt = wrap_pi(q[2] as f64 - p[2]);
+    dx * dx + dy * dy + 0.1 * dt * dt
+}
+
+fn table() -> &'static Table {
+    static T: OnceLock<Table> = OnceLock::new();
+    T.get_or_init(build)
+}
+
+/// Force the one-time construction of the elastica seed table.
+pub fn warm_up() {
+    let _ = table();
+}
+
+fn slot_of(dom: Dom, dphi: f64, kk: f64) -> usize {
+    let (first, n) = dom.slots();
+    first + ((dphi / kk).floor().max(0.0) as usize).min(n - 1)
+}
+
+fn build() -> Table {
+    let mut seeds = Vec::with_capacity(3 * NW * NP * ND);
+    for dom in Dom::ALL {
+        for iw in 0..NW {
+            let w = grid_w(iw);
+            let e0 = dom.ext(w, 0.0, 1.0);
+            let (par, dmax) = match e0 {
+                Ext::C1 { par, .. } | Ext::C2 { par, .. } => (par, dphi_max(dom, &e0)),
+                _ => continue,
+            };
+            for ip in 0..NP {
+                let phi0 = par.f(2.0 * PI * ip as f64 / NP as f64);
+                for id in 0..ND {
+                    let dphi = dmax * (id as f64 + 1.0) / ND as f64;
+                    let s = dom.ext(w, phi0, dphi).eval(1.0);
+                    seeds.push(Seed {
+                        q: [s.x as f32, s.y as f32, wrap_pi(s.theta) as f32],
+                        z: [w, phi0, dphi],
+                        energy: s.energy as f32,
+                        dom: dom.0,
+                    });
+                }
+            }
+        }
+    }
+    let mut cells = vec![[EMPTY; 8]; NXY * NXY * NTH];
+    let mut best = vec![[f64::INFINITY; 8]; NXY * NXY * NTH];
+    for (idx, s) in seeds.iter().enumerate() {
+        let Some((i, j, l)) = cell_of(s.q[0] as f64, s.q[1] as f64, s.q[2] as f64) else {
+            continue;
+        };
+        let c = cidx(i, j, l);
+        let dom = Dom(s.dom);
+        let kk = param_of_logit(s.z[0]).complete_k();
+        let sl = slot_of(dom, s.z[2], kk);
+        let d = dist2(s.q, centre(i, j, l));
+        if d < best[c][sl] {
+            best[c][sl] = d;
+            cells[c][sl] = idx as u32;
+        }
+    }
+    Table { seeds, cells }
+}
+
+fn residual(e: &Ext, target: Pose) -> ([f64; 3], f64) {
+    let s = e.eval(1.0);
+    let r = [s.x - target.x, s.y - target.y, wrap_pi(s.theta - target.theta)];
+    (r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+}
+
+fn lm(dom: Dom, z0: [f64; 3], target: Pose, tol: f64) -> Option<(Ext, [f64; 3])> {
+    let mut z = z0;
+    let mut e = dom.ext(z[0], z[1], z[2]);
+    let (mut r, mut nr) = residual(&e, target);
+    let mut mu = 1e-8;
+    for _ in 0..40 {
+        if nr.sqrt() < 0.01 * tol {
+            break;
+        }
+        let mut j = [[0.0; 3]; 3];
+        for c in 0..3 {
+            let h = if c == 0 { 1e-6 } else { 1e-7 * z[c].abs().max(1.0) };
+            let mut zp = z;
+            zp[c] += h;
+            let (rp, _) = residual(&dom.ext(zp[0], zp[1], zp[2]), target);
+            for row in 0..3 {
+                j[row][c] = (rp[row] - r[row]) / h;
+            }
+        }
+        let mut a = [[0.0; 3]; 3];
+        let mut g = [0.0; 3];
+        for i in 0..3 {
+            for k in 0..3 {
+                a[i][k] = j[0][i] * j[0][k] + j[1][i] * j[1][k] + j[2][i] * j[2][k];
+            }
+            g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
+        }
+        let mut accepted = false;
+        for _ in 0..8 {
+            let mut m = a;
+            for (i, row) in m.iter_mut().enumerate() {
+                row[i] += mu * a[i][i] + 1e-30;
+            }
+            let Some(mut d) = solve3(&m, g) else {
+                mu = mu * 10.0 + 1e-6;
+                continue;
+            };
+            let lim = (d[0].abs() / 2.0).max(d[1].abs() / 1.0).max(d[2].abs() / 1.0);
+            if lim > 1.0 {
+                d.iter_mut().for_each(|v| *v /= lim);
+            }
+            let zn = [(z[0] + d[0]).clamp(-40.0, 36.0), z[1] + d[1], (z[2] + d[2]).max(1e-12)];
+            let en = dom.ext(zn[0], zn[1], zn[2]);
+            let (rn, nrn) = residual(&en, target);
+            if nrn < nr {
+                z = zn;
+                e = en;
+                r = rn;
+                nr = nrn;
+                mu = (mu * 0.1).max(1e-12);
+                accepted = true;
+                break;
+            }
+            mu = mu * 10.0 + 1e-6;
+        }
+        if !accepted {
+            break;
+        }
+        // Far beyond the Maxwell bound: would be rejected.
+        let kk = match e {
+            Ext::C1 { par, .. } | Ext::C2 { par, .. } => par.complete_k(),
+            _ => f64::INFINITY,
+        };
+        if z[2] > 1.3 * 4.0 * kk {
+            return None;
+        }
+    }
+    let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (res <= tol).then_some((e, z))
+}
+
+/// Conjugate-point test on (0, len]: the sign of det ∂q(s)/∂(w, φ₀, σ) must
+/// not change (16 samples, forward differences).
+pub(crate) fn stable(e: &Ext, len: f64) -> bool {
+    let (dom, w, phi0, sigma) = match *e {
+        Ext::C1 { par, phi0, sigma, .. } => (Dom(0), par.m().ln() - par.mc().ln(), phi0, sigma),
+        Ext::C2 { s2, par, phi0, sigma, .. } => {
+            (Dom(if s2 > 0.0 { 1 } else { 2 }), par.m().ln() - par.mc().ln(), phi0, sigma)
+        }
+        // C3 and lines have no conjugate points; circles up to a full turn.
+        _ => return len < e.max_length() * (1.0 + 1e-12),
+    };
+    // Parameters (w, φ₀, σ) at fixed s: Δφ = σ s (C1) or σ s/k (C2); the
+    // extremal is built with the unit-length convention, so evaluate at s.
+    let build = |w: f64, p: f64, sg: f64| {
+        let par = param_of_logit(w);
+        match dom.0 {
+            0 => Ext::c1(par, p, sg),
+            1 => Ext::c2(1.0, par, p, sg),
+            _ => Ext::c2(-1.0, par, p, sg),
+        }
+    };
+    let hs = [1e-6, 1e-7 * phi0.abs().max(1.0), 1e-7 * sigma.max(1e-3)];
+    let base = build(w, phi0, sigma);
+    let pert = [build(w + hs[0], phi0, sigma), build(w, phi0 + hs[1], sigma), build(w, phi0, sigma + hs[2])];
+    let mut sign = 0.0;
+    let n = 16;
+    for i in 1..=n {
+        let s = len * i as f64 / n as f64;
+        let b = base.eval(s);
+        let mut j = [[0.0; 3]; 3];
+        for (c, p) in pert.iter().enumerate() {
+            let q = p.eval(s);
+            j[0][c] = (q.x - b.x) / hs[c];
+            j[1][c] = (q.y - b.y) / hs[c];
+            j[2][c] = (q.theta - b.theta) / hs[c];
+        }
+        let det = j[0][0] * (j[1][1] * j[2][2] - j[1][2] * j[2][1])
+            - j[0][1] * (j[1][0] * j[2][2] - j[1][2] * j[2][0])
+            + j[0][2] * (j[1][0] * j[2][1] - j[1][1] * j[2][0]);
+        // Ignore values at the level of the difference noise.
+        let scale: f64 = j.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+        if det.abs() <= 1e-6 * scale.powi(3) {
+            continue;
+        }
+        if sign == 0.0 {
+            sign = det.signum();
+        } else if det.signum() != sign {
+            return false;
+        }
+    }
+    true
+}
+
+fn same(a: &Elastica, b: &Elastica) -> bool {
+    [0.0, 0.37, 0.71, 1.0].iter().all(|&f| {
+        let (ca, cb) = (a.curvature_at(f * a.length()), b.curvature_at(f * b.length()));
+        (ca - cb).abs() <= 1e-6 * (1.0 + ca.abs())
+    })
+}
+
+/// The optimal elastica(e) of length `length` from (0, 0, 0) to `target`.
+///
+/// Errors: non-finite input, `length` ≤ 0, [`Error::OutOfReach`] when
+/// |(x₁, y₁)| ≥ L and the target is not the straight line (L, 0, 0),
+/// [`Error::NotFound`] if the search fails (not observed in the tests).
+pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
+    let target = target.check("target coordinate")?.wrapped();
+    if !(length > 0.0) || !length.is_finite() {
+        return Err(Error::InvalidLength { what: "length", value: length });
+    }
+    let q = Pose::new(target.x / length, target.y / length, target.theta);
+    let rho = q.x.hypot(q.y);
+    if !rho.is_finite() {
+        return Err(Error::NotFinite { what: "target / length", value: rho });
+    }
+    let wrap = |mut e: Elastica| {
+        e.scale = length;
+        e
+    };
+    if (q.x - 1.0).abs() <= 1e-14 && q.y.abs() <= 1e-14 && q.theta.abs() <= 1e-14 {
+        let line = Elastica { ext: Ext::Circle { c: 0.0 }, unit_len: 1.0, scale: length, mirror: false };
+        return Ok(ElasticaSolution { optima: vec![line], candidates: 1 });
+    }
+    if rho >= 1.0 {
+        return Err(Error::OutOfReach { distance: rho * length, length });
+    }
+    let tol = SOLVE_TOL;
+    let mut cands: Vec<Elastica> = Vec::new();
+    let mut add = |cands: &mut Vec<Elastica>, e: Elastica| {
+        if !cands.iter().any(|o| same(o, &e)) {
+            cands.push(e);
+        }
+    };
+    // Circles: curvature c = θ₁ + 2πn, |c| ≤ 2π.
+    for n in -1..=1 {
+        let c = q.theta + 2.0 * PI * n as f64;
+        if c.abs() <= 2.0 * PI * (1.0 + 1e-12) {
+            let e = Ext::Circle { c };
+            let s = e.eval(1.0);
+            if (s.x - q.x).abs().max((s.y - q.y).abs()) <= tol {
+                add(&mut cands, Elastica { ext: e, unit_len: 1.0, scale: 1.0, mirror: false });
+            }
+        }
+    }
+    let tab = table();
+    let p = [q.x, q.y, q.theta];
+    let mut slots: [(f64, u32); 8] = [(f64::INFINITY, EMPTY); 8];
+    if let Some((i, j, l)) = cell_of(p[0], p[1], p[2]) {
+        for radius in [0i64, 1, 2] {
+            for di in -radius..=radius {
+                for dj in -radius..=radius {
+                    for dl in -radius..=radius {
+                        if di.abs().max(dj.abs()).max(dl.abs()) != radius {
+                            continue;
+                        }
+                        let (ii, jj) = (i as i64 + di, j as i64 + dj);
+                        if ii < 0 || jj < 0 || ii >= NXY as i64 || jj >= NXY as i64 {
+                            continue;
+                        }
+                        let ll = (l as i64 + dl).rem_euclid(NTH as i64) as usize;
+                        for (sl, &idx) in tab.cells[cidx(ii as usize, jj as usize, ll)].iter().enumerate() {
+                            if idx == EMPTY || slots[sl].1 != EMPTY && radius > 0 && slots[sl].0 < f64::INFINITY && radius > 1 {
+                                continue;
+                            }
+                            let d = dist2(tab.seeds[idx as usize].q, p);
+                            if d < slots[sl].0 {
+                                slots[sl] = (d, idx);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut order: Vec<Seed> = slots.iter().filter(|s| s.1 != EMPTY).map(|s| tab.seeds[s.1 as usize]).collect();
+    order.sort_by(|a, b| a.energy.total_cmp(&b.energy));
+    let mut best_e = f64::INFINITY;
+    for s in order {
+        if (s.energy as f64) > 2.0 * best_e + 20.0 {
+            continue;
+        }
+        let dom = Dom(s.dom);
+        if let Some((e, z)) = lm(dom, s.z, q, tol) {
+            if z[2] <= dphi_max(dom, &e) * (1.0 + 1e-9) + 1e-12 {
+                let el = Elastica { ext: e, unit_len: 1.0, scale: 1.0, mirror: false };
+                best_e = best_e.min(el.energy());
+                add(&mut cands, el);
+            }
+        }
+    }
+    // Mirror images that also reach the target (y₁ = 0, θ₁ ∈ {0, π}).
+    let n0 = cands.len();
+    for i in 0..n0 {
+        let mut m = cands[i];
+        m.mirror = !m.mirror;
+        if m.end().distance(q) <= tol {
+            add(&mut cands, m);
+        }
+    }
+    cands.retain(|c| c.is_stable());
+    if cands.is_empty() {
+        return Err(Error::NotFound { x: target.x, y: target.y, theta: target.theta });
+    }
+    let ncand = cands.len();
+    cands.sort_by(|a, b| a.energy().total_cmp(&b.energy()));
+    let emin = cands[0].energy();
+    cands.retain(|c| c.energy() <= emin * (1.0 + TIE_RTOL) + TIE_ATOL);
+    Ok(ElasticaSolution { optima: cands.into_iter().map(wrap).collect(), candidates: ncand })
+}

@@ -1,0 +1,196 @@
+//! Euler elasticae: closed forms vs ODE, Maxwell bound, BVP vs brute force.
+
+use crate::common::{Rng, lm3, rk4, steps, wrap};
+use hitch_se2::Pose;
+use hitch_se2::elastica::{Class, Elastica, solve};
+use std::f64::consts::PI;
+
+/// (x, y, θ, c, J) for θ̈ = −r sin(θ + γ₀) (θ = γ − γ₀), from θ(0) = 0, c(0) = c0.
+fn ode(g0: f64, c0: f64, r: f64, s: f64, h: f64) -> [f64; 5] {
+    let f = |y: &[f64; 5]| [y[2].cos(), y[2].sin(), y[3], -r * (y[2] + g0).sin(), y[3] * y[3]];
+    let out = rk4(|y: &[f64; 5]| f(y), [0.0, 0.0, 0.0, c0, 0.0], s, steps(s, h));
+    // reorder to (x, y, θ, c, J)
+    [out[0], out[1], out[2], out[3], out[4]]
+}
+
+fn deviation(g0: f64, c0: f64, r: f64, lens: &[f64]) -> f64 {
+    let mut worst = 0.0f64;
+    for &s in lens {
+        let e = Elastica::from_pendulum(g0, c0, r, s).unwrap();
+        let p = e.point_at(s);
+        let o = ode(g0, c0, r, s, 2.5e-4);
+        let scale = 1.0f64.max(p.theta.abs()).max(e.energy());
+        for (a, b) in [(p.x, o[0]), (p.y, o[1]), (p.theta, o[2]), (e.curvature_at(s), o[3]), (e.energy(), o[4])] {
+            worst = worst.max((a - b).abs() / scale);
+        }
+    }
+    worst
+}
+
+#[test]
+fn closed_forms_match_ode_in_every_class() {
+    let mut rng = Rng(3);
+    for class in [Class::Inflectional, Class::NonInflectional, Class::Critical, Class::Circle] {
+        let mut worst = 0.0f64;
+        for _ in 0..12 {
+            let r = if class == Class::Circle { 0.0 } else { rng.uniform(0.05, 6.0) };
+            let g0 = rng.uniform(-PI, PI);
+            let ch = (0.5 * g0).cos().abs();
+            let s = rng.sign();
+            let c0 = match class {
+                Class::Inflectional => s * 2.0 * r.sqrt() * ch * rng.uniform(0.0, 0.999),
+                Class::NonInflectional => s * 2.0 * r.sqrt() * (ch + rng.uniform(0.01, 2.0)),
+                Class::Critical => s * 2.0 * r.sqrt() * ch,
+                _ => rng.uniform(-6.0, 6.0),
+            };
+            let e = Elastica::from_pendulum(g0, c0, r, 1.0).unwrap();
+            if class != Class::Critical {
+                assert_eq!(e.class(), class, "{g0} {c0} {r}");
+            }
+            worst = worst.max(deviation(g0, c0, r, &[0.4, 1.3, 3.0]));
+        }
+        eprintln!("elastica {class:?}: max relative deviation from the ODE {worst:.2e}");
+        assert!(worst < 1e-12, "{class:?}: {worst:e}");
+    }
+    // Near-degenerate: k → 0 (C1), near the separatrix, near circles (C2, k → 0).
+    for eps in [1e-4, 1e-8] {
+        for (g0, c0, r) in [(eps, 0.0, 2.0), (0.5, 2.0 * 1.5f64.sqrt() * 0.25f64.cos() * (1.0 - eps), 1.5), (0.3, 1.0, eps)] {
+            let d = deviation(g0, c0, r, &[0.7, 2.0]);
+            assert!(d < 1e-12, "{g0} {c0} {r}: {d:e}");
+        }
+    }
+}
+
+#[test]
+fn known_values() {
+    // Closed circle, L = 1: energy 4π².
+    let s = solve(Pose::new(0.0, 0.0, 0.0), 1.0).unwrap();
+    eprintln!("closed: {} optima {}", s.energy(), s.optima().len());
+    assert!((s.energy() - 4.0 * PI * PI).abs() < 1e-8);
+    // (0.5, 0, 0): two mirror optima.
+    let s = solve(Pose::new(0.5, 0.0, 0.0), 1.0).unwrap();
+    eprintln!("(0.5,0,0): {} optima {}", s.energy(), s.optima().len());
+    assert_eq!(s.optima().len(), 2);
+    // Scaling: J_L(q) = J_1(q/L)/L.
+    let a = solve(Pose::new(0.3, 0.2, 0.7), 1.0).unwrap().energy();
+    let b = solve(Pose::new(0.6, 0.4, 0.7), 2.0).unwrap().energy();
+    assert!((a - 2.0 * b).abs() < 1e-9 * a);
+    // Straight line.
+    let s = solve(Pose::new(2.0, 0.0, 0.0), 2.0).unwrap();
+    assert_eq!(s.energy(), 0.0);
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    assert!(solve(Pose::new(f64::NAN, 0.0, 0.0), 1.0).is_err());
+    assert!(solve(Pose::new(0.1, 0.0, 0.0), 0.0).is_err());
+    assert!(solve(Pose::new(0.1, 0.0, 0.0), -1.0).is_err());
+    assert!(solve(Pose::new(0.1, 0.0, 0.0), f64::INFINITY).is_err());
+    assert!(matches!(solve(Pose::new(1.0, 0.0, 0.1), 1.0), Err(hitch_se2::Error::OutOfReach { .. })));
+    assert!(matches!(solve(Pose::new(3.0, 4.0, 0.0), 5.0), Err(hitch_se2::Error::OutOfReach { .. })));
+    assert!(Elastica::from_pendulum(0.0, 1.0, -1.0, 1.0).is_err());
+}
+
+/// The elastica Hamiltonian system in (x, y, θ, h₁, h₂, h₃, J):
+/// H = h₁ + h₂²/2, u = h₂, ḣ₁ = −h₂h₃, ḣ₂ = h₃, ḣ₃ = h₁h₂, J̇ = h₂².
+fn ham(h: [f64; 3], s: f64, step: f64) -> [f64; 7] {
+    let f = |y: &[f64; 7]| [y[2].cos(), y[2].sin(), y[4], -y[4] * y[5], y[5], y[3] * y[4], y[4] * y[4]];
+    rk4(f, [0.0, 0.0, 0.0, h[0], h[1], h[2], 0.0], s, steps(s, step))
+}
+
+/// Brute force: multi-start LM shooting over the pendulum initial state
+/// (γ₀, c₀, ln r) of the length-1 extremal, evaluated in closed form
+/// (`Elastica::from_pendulum`, itself checked against the ODE above); no
+/// Maxwell bound, no conjugate test, no seed table, no class domains. The
+/// least-energy extremal found is then polished with the ODE (shooting over
+/// h = (−r cos γ₀, c₀, −r sin γ₀)) and its ODE energy returned.
+fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<f64> {
+    let cf = |z: [f64; 3]| {
+        let e = Elastica::from_pendulum(z[0], z[1], z[2].exp(), 1.0).ok()?;
+        let p = e.point_at(1.0);
+        Some(([p.x - q.x, p.y - q.y, wrap(p.theta - q.theta)], e.energy()))
+    };
+    let f = |z: [f64; 3]| cf(z).map_or([1e3; 3], |v| v.0);
+    let mut found: Vec<([f64; 3], f64)> = Vec::new();
+    for _ in 0..starts {
+        let z0 = [rng.uniform(-PI, PI), rng.uniform(-40.0, 40.0), rng.uniform(-3.0, 6.7)];
+        let (z, res) = lm3(&f, z0, 60);
+        if res < 1e-9 {
+            if let Some((_, en)) = cf(z) {
+                found.push((z, en));
+            }
+        }
+    }
+    found.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let shoot = |h: [f64; 3], step: f64| {
+        let o = ham(h, 1.0, step);
+        [o[0] - q.x, o[1] - q.y, wrap(o[2] - q.theta)]
+    };
+    for (z, _) in found.into_iter().take(3) {
+        let r = z[2].exp();
+        let h0 = [-r * z[0].cos(), z[1], -r * z[0].sin()];
+        let g = |h: [f64; 3]| shoot(h, 2.5e-4);
+        let (h, res) = lm3(&g, h0, 20);
+        if res < 1e-10 {
+            return Some(ham(h, 1.0, 2.5e-4)[6]);
+        }
+    }
+    None
+}
+
+#[test]
+fn random_targets_agree_with_brute_force_and_end_on_target() {
+    let mut rng = Rng(77);
+    let n = 30;
+    let mut agree = 0;
+    let mut worst = 0.0f64;
+    let mut worst_end = 0.0f64;
+    for i in 0..n {
+        let rho = 0.6 * rng.uniform(0.0, 1.0f64).sqrt();
+        let a = rng.uniform(-PI, PI);
+        let q = Pose::new(rho * a.cos(), rho * a.sin(), rng.uniform(-PI, PI));
+        let sol = solve(q, 1.0).unwrap();
+        for e in sol.optima() {
+            // Integrate the returned curvature's pendulum forward with the ODE.
+            let p = e.point_at(0.0);
+            assert_eq!((p.x, p.y, p.theta), (0.0, 0.0, 0.0));
+            let end = integrate_curvature(e);
+            let d = (end[0] - q.x).abs().max((end[1] - q.y).abs()).max(wrap(end[2] - q.theta).abs());
+            worst_end = worst_end.max(d);
+            assert!(d < 1e-9, "{q:?}: end off by {d:e}");
+        }
+        let b = brute_force(q, &mut rng, 3000).unwrap_or_else(|| panic!("{i}: brute force found nothing for {q:?}"));
+        let dev = sol.energy() - b;
+        eprintln!("{i:2} {q:?}: solver {:.10} brute {b:.10} dev {dev:.2e} optima {} class {:?} cands {}", sol.energy(), sol.optima().len(), sol.best().class(), sol.candidates());
+        assert!(dev < 1e-6 * (1.0 + b), "{q:?}: brute force has lower energy: {} vs {b}", sol.energy());
+        if dev.abs() <= 1e-6 * (1.0 + b) {
+            agree += 1;
+        }
+        worst = worst.max(dev.abs() / (1.0 + b));
+    }
+    eprintln!("elastica brute force: {agree}/{n} agree, max rel |ΔJ| {worst:.2e}, max end error {worst_end:.2e}");
+    assert_eq!(agree, n);
+}
+
+/// ẋ = cos θ, ẏ = sin θ, θ̇ = u(s) with u from `curvature_at` (RK4, h = 1e-4).
+fn integrate_curvature(e: &Elastica) -> [f64; 3] {
+    let l = e.length();
+    let n = steps(l, 1e-4);
+    let h = l / n as f64;
+    let mut y = [0.0f64; 3];
+    let f = |s: f64, y: &[f64; 3]| [y[2].cos(), y[2].sin(), e.curvature_at(s)];
+    for i in 0..n {
+        let s = i as f64 * h;
+        let k1 = f(s, &y);
+        let y2 = [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1], y[2] + 0.5 * h * k1[2]];
+        let k2 = f(s + 0.5 * h, &y2);
+        let y3 = [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1], y[2] + 0.5 * h * k2[2]];
+        let k3 = f(s + 0.5 * h, &y3);
+        let y4 = [y[0] + h * k3[0], y[1] + h * k3[1], y[2] + h * k3[2]];
+        let k4 = f(s + h, &y4);
+        for j in 0..3 {
+            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+    }
+    y
+}

@@ -14,6 +14,25 @@ fn horner<const N: usize>(c: &[f64; N], x: f64) -> f64 {
     acc
 }
 
+/// Estrin's scheme for the 17 coefficients of a piece: the same polynomial
+/// as [`horner`] with a dependency depth of 5 multiply–adds instead of 16,
+/// so consecutive calls overlap (|t| ≤ 1 and the coefficients decay, so the
+/// rounding is as small as Horner's).
+#[inline(always)]
+fn estrin17(c: &[f64; 17], x: f64) -> f64 {
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let x8 = x4 * x4;
+    let p = |i: usize| madd(c[i + 1], x, c[i]);
+    let q0 = madd(p(2), x2, p(0));
+    let q1 = madd(p(6), x2, p(4));
+    let q2 = madd(p(10), x2, p(8));
+    let q3 = madd(p(14), x2, p(12));
+    let o0 = madd(q1, x4, q0);
+    let o1 = madd(q3, x4, q2);
+    madd(madd(c[16], x8, o1), x8, o0)
+}
+
 /// The piecewise fits on 0 ≤ m < 7/8 by sixteenths of m: pieces 0–5 cover
 /// [i/8, (i+1)/8) with t = 16 m − (2i + 1), pieces 6, 7 cover [3/4, 13/16)
 /// and [13/16, 7/8) with t = 32 m − (2j + 1), j = ⌊16 m⌋; t ∈ [−1, 1] and the
@@ -57,7 +76,7 @@ fn k_unit(m: f64, mc: f64) -> f64 {
         horner(&coeffs::PK, t) - mc.ln() * horner(&coeffs::QK, t)
     } else {
         let j = sixteenth(m);
-        horner(&K16[j], madd(SCALE[j], m, -OFFSET[j]))
+        estrin17(&K16[j], madd(SCALE[j], m, -OFFSET[j]))
     }
 }
 
@@ -74,7 +93,7 @@ fn e_unit(m: f64, mc: f64) -> f64 {
         )
     } else {
         let j = sixteenth(m);
-        horner(&E16[j], madd(SCALE[j], m, -OFFSET[j]))
+        estrin17(&E16[j], madd(SCALE[j], m, -OFFSET[j]))
     }
 }
 

@@ -49,10 +49,6 @@ impl D {
         let (s, c) = self.v.sin_cos();
         (self.chain(s, c), self.chain(c, -s))
     }
-    #[inline]
-    pub fn sq(self) -> Self {
-        self * self
-    }
     /// atan2(self, x).
     #[inline]
     pub fn atan2(self, x: D) -> Self {

@@ -218,8 +218,14 @@ fn closed_c1(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
     let u0 = phase(&par, amp, m);
     let st = sigma * t;
     let u = u0 + st;
-    let a = ell(&par, u0, m);
-    let b = ell(&par, u, m);
+    let [x, y, z, v] = core_c1(&par, m, k, u0, u, st);
+    Some([x / sigma, y / sigma, z / al, v / (al * sigma)])
+}
+
+/// The σ-free C1 functions X, Y, Z, V of §4 at u₀, u = u₀ + st.
+fn core_c1(par: &Parameter, m: D, k: D, u0: D, u: D, st: D) -> [D; 4] {
+    let a = ell(par, u0, m);
+    let b = ell(par, u, m);
     let y = (b.eps - a.eps) * 2.0 - st;
     let x = k * (b.cn - a.cn) * 2.0;
     let snd = b.sn * b.dn;
@@ -231,7 +237,7 @@ fn closed_c1(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
     let v = two_mi(u, &b) - two_mi(u0, &a) - m * a.cn * (snd - snd0) * 4.0
         + m * a.cn * a.cn * y * 2.0
         + y * y * y / 6.0;
-    Some([x / sigma, y / sigma, z / al, v / (al * sigma)])
+    [x, y, z, v]
 }
 
 fn closed_c2(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
@@ -253,22 +259,95 @@ fn closed_c2(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
     let w0 = phase(&par, half * s, m);
     let dw = sigma * t / k;
     let w = w0 + dw;
-    let a = ell(&par, w0, m);
-    let b = ell(&par, w, m);
+    let mc = D::cst(1.0) - m;
+    let mc = D { v: mcv, d: mc.d };
+    let [x, y, z, v] = core_c2(&par, m, mc, k, w0, w, dw, s);
+    Some([x / sigma, y / sigma, z / al, v / (al * sigma)])
+}
+
+/// The σ-free C2 functions of §4 at w₀, w = w₀ + dw, direction s.
+#[allow(clippy::too_many_arguments)]
+fn core_c2(par: &Parameter, m: D, mc: D, k: D, w0: D, w: D, dw: D, s: f64) -> [D; 4] {
+    let a = ell(par, w0, m);
+    let b = ell(par, w, m);
     let x = (b.dn - a.dn) * (2.0 * s) / k;
     let y = (b.eps - a.eps) * 2.0 / k - (D::cst(2.0) - m) * dw / k;
     let scn = b.sn * b.cn;
     let scn0 = a.sn * a.cn;
     let z = ((scn - scn0) * 2.0 - (b.dn + a.dn) * y / k) * s;
-    let mc = D::cst(1.0) - m;
-    let mc = D { v: mcv, d: mc.d };
     let jf = |w: D, e: &Ell| -> D {
         mc * w * (-2.0 / 3.0) + (D::cst(2.0) - m) * e.eps / 3.0 + m * e.sn * e.cn * e.dn * (2.0 / 3.0)
     };
     let v = (jf(w, &b) - jf(w0, &a) - m * a.dn * (scn - scn0) * 2.0 + k * a.dn * a.dn * y) * 2.0
         / (k * k * k)
         + y * y * y / 6.0;
-    Some([x / sigma, y / sigma, z / al, v / (al * sigma)])
+    [x, y, z, v]
+}
+
+/// A family of the elliptic chart: C1, or C2 with direction s = ±1 (α > 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Fam {
+    C1,
+    C2(f64),
+}
+
+/// The σ = 1 end point (X, Y, Z, V) in the elliptic chart (ℓ = ln m_c, τ, p)
+/// of §4.1 (C1: u₀ = τ − p, u = τ + p; C2: w₀ = τ − p, w = τ + p), with its
+/// derivatives in (ℓ, τ, p). No pass through (θ, c): near the separatrix this
+/// keeps the phase that the covector chart loses (e^{σt} sensitivity).
+pub(crate) fn elliptic_end(fam: Fam, ell_mc: f64, tau: f64, p: f64) -> Option<(Point, [Point; 3])> {
+    let mc = ell_mc.exp();
+    let par = Parameter::from_mc(mc).ok()?;
+    let m = D {
+        v: 1.0 - mc,
+        d: [-mc, 0.0, 0.0],
+    };
+    let mcd = D {
+        v: mc,
+        d: [mc, 0.0, 0.0],
+    };
+    let k = m.sqrt();
+    let u0 = D {
+        v: tau - p,
+        d: [0.0, 1.0, -1.0],
+    };
+    let u = D {
+        v: tau + p,
+        d: [0.0, 1.0, 1.0],
+    };
+    let st = D {
+        v: 2.0 * p,
+        d: [0.0, 0.0, 2.0],
+    };
+    let r = match fam {
+        Fam::C1 => core_c1(&par, m, k, u0, u, st),
+        Fam::C2(s) => core_c2(&par, m, mcd, k, u0, u, st, s),
+    };
+    let q = [r[0].v, r[1].v, r[2].v, r[3].v];
+    let mut jac = [[0.0; 4]; 3];
+    for (j, col) in jac.iter_mut().enumerate() {
+        for i in 0..4 {
+            col[i] = r[i].d[j];
+        }
+    }
+    if finite4(q) && jac.iter().all(|c| finite4(*c)) {
+        Some((q, jac))
+    } else {
+        None
+    }
+}
+
+/// The covector (σ = 1, α = 1) and the modulus of an elliptic-chart point:
+/// C1: sin(θ/2) = k sn u₀, cos(θ/2) = dn u₀, c = 2k cn u₀;
+/// C2: sin(θ/2) = s sn w₀, cos(θ/2) = cn w₀, c = 2s dn w₀ / k.
+pub(crate) fn elliptic_covector(fam: Fam, mc: f64, u0: f64) -> Option<(f64, f64, f64)> {
+    let par = Parameter::from_mc(mc).ok()?;
+    let k = par.k();
+    let (sn, cn, dn) = par.sn_cn_dn(u0);
+    Some(match fam {
+        Fam::C1 => (2.0 * (k * sn).atan2(dn), 2.0 * k * cn, k),
+        Fam::C2(s) => (2.0 * (s * sn).atan2(cn), 2.0 * s * dn / k, k),
+    })
 }
 
 // ---------------------------------------------------------------------------

@@ -1,6 +1,79 @@
 //! # hitch-engel
 //!
-//! (module documentation: see the end of the crate work)
+//! The nilpotent sub-Riemannian problem on the Engel group, solved exactly:
+//! q' = u₁X₁(q) + u₂X₂(q), q = (x, y, z, v) ∈ ℝ⁴, q(0) = 0, q(ℓ) = q₁,
+//! length ℓ = ∫√(u₁² + u₂²) → min, with
+//! X₁ = ∂x − (y/2)∂z, X₂ = ∂y + (x/2)∂z + ((x² + y²)/2)∂v
+//! (seed paper §4.2, eq. (syse)–(vfe)). It is the nilpotent approximation of
+//! the robot with a trailer; the planner calls it for every step.
+//!
+//! Scope: the group ([`group`]), the exponential map with its Jacobian
+//! ([`exp_map`], [`exp_map_jacobian`]), the cut time ([`cut_time`]) and the
+//! inverse problem ([`solve`], [`solve_all`]). Non-goals: the trailer itself
+//! (`hitch-trailer`), planning (`hitch-planner`).
+//!
+//! ## Conventions
+//! * **Covector** λ = (θ, c, α) on H = ½ at 0: h₁ = −sin θ, h₂ = cos θ,
+//!   h₃ = c, h₄ = α ([`Covector`]). The pendulum is θ' = c, c' = −α sin θ
+//!   (θ'' = −α sin θ), energy E = c²/2 − α cos θ; the unit-speed controls are
+//!   **u₁ = −sin θ_t, u₂ = cos θ_t**; x_t = (c_t − c₀)/α.
+//! * **Classes** ([`Class`], digest §2.1): C1 oscillation (|E| < |α|), C2
+//!   rotation (E > |α|), C3 separatrix, C4/C5 stable/unstable equilibrium,
+//!   C6 α = 0 with c ≠ 0 (circles), C7 rest (lines). α < 0 is ψ of α > 0:
+//!   Exp(θ, c, α, t) = ψ(Exp(θ − π, c, −α, t)), ψ(x, y, z, v) = (−x, −y, z, −v).
+//! * **Elliptic functions** take the parameter m = k²; the complementary
+//!   m_c is computed from the pendulum state without cancellation,
+//!   m_c = cos²(θ/2) − c²/(4|α|) (C1; C2 divides by sin²(θ/2) + c²/(4|α|)),
+//!   never as 1 − k². With σ = √|α|: C1 u = u₀ + σt, sin(θ/2) = k sn u,
+//!   cos(θ/2) = dn u, c = 2kσ cn u; C2 w = w₀ + σt/k, sin(θ/2) = s sn w,
+//!   cos(θ/2) = cn w, c = 2sσ dn w/k (s = sign c).
+//! * **Weights** of (x, y, z, v) are (1, 1, 2, 3): the dilation
+//!   δ_r(x, y, z, v) = (rx, ry, r²z, r³v) maps geodesics of length ℓ to length
+//!   rℓ, Exp(θ, c/r, α/r², rt) = δ_r Exp(θ, c, α, t). Errors of end points are
+//!   measured as max_i |Δq_i| / s^{w_i} at the scale s (the length, or the
+//!   homogeneous norm N(q) = (x⁴ + y⁴ + z² + |v|^{4/3})^{1/4}).
+//! * **Cut time** (digest §7; Ardentov–Sachkov 2015: the first Maxwell time
+//!   of the discrete symmetries): C1 2 min(2K, p_z(k))/σ with p_z the root
+//!   of sn p dn p − (2E(p) − p) cn p in (K, 3K) (so 4K/σ for k ≤ k₀ =
+//!   0.9089085575…, the root of 2E = K); C2 2kK/σ; C6 2π/|c|; +∞ in C3, C4,
+//!   C5, C7. A geodesic is optimal exactly on [0, t_cut].
+//!
+//! ## Example
+//! ```
+//! use hitch_engel::{Covector, cut_time, exp_map, solve};
+//!
+//! // Forward: an oscillating geodesic (C1), well inside its cut time.
+//! let lambda = Covector::new(0.4, 0.9, 1.0);
+//! assert!(cut_time(lambda) > 2.0);
+//! let q = exp_map(lambda, 2.0).unwrap();
+//!
+//! // Inverse: the optimal geodesic back to q has the same length.
+//! let g = solve(q).unwrap();
+//! assert!((g.length() - 2.0).abs() < 1e-9);
+//! assert!(g.certificate().residual < 1e-10 && g.certificate().t_over_tcut <= 1.0 + 1e-9);
+//! let (u1, u2) = g.controls_at(1.0);
+//! assert!((u1 * u1 + u2 * u2 - 1.0).abs() < 1e-12);
+//! ```
+//!
+//! ## Algorithms
+//! * Exp: closed forms of digest §4 per class, rewritten without 1/k²
+//!   (∫sn² through Carlson's R_D); short arcs (σt < 0.3, C2 with k < 0.3, C6
+//!   with |ct| < 1), where the closed forms cancel catastrophically (digest
+//!   §4.2), by the exact Taylor series of the full system composed by the
+//!   group law (order 24, sub-steps σh ≤ ¼, |c|h ≤ 1.2) — see [`exp_map`].
+//!   Derivatives by forward-mode dual numbers through the same code.
+//! * Inverse: dilation to N(q) = 1, reduction by ε₃ and ψ to x ≥ 0, z ≥ 0,
+//!   Levenberg–Marquardt with the analytic Jacobian in the normalized chart
+//!   (θ, ĉ = cℓ, α̂ = αℓ², ℓ) from a lazily built table of starts, then (if
+//!   needed) a blown-up residual near the abnormal lines, the elliptic chart
+//!   (ln m_c, τ, p, ln σ) near the separatrix, and continuation from wider
+//!   rings of starts in parallel (rayon; deterministic choice by (length,
+//!   index)). Accepted: scaled residual ≤ 1e-10 and ℓ ≤ t_cut(λ)(1 + 1e-9).
+//!   Maxwell partners by ε₁ (z = 0) / ε₂ (x = 0); the figure-eight continuum
+//!   at (0, 0, 0, v) in closed form.
+//!
+//! ## Accuracy and speed (measured; commands below)
+//! MEASUREMENTS
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
@@ -19,7 +92,7 @@ pub use error::EngelError;
 pub use exp::{Class, classify, controls, exp_map, exp_map_jacobian, pendulum_state};
 pub use group::{Point, Symmetry};
 pub use solve::{
-    Certificate, Geodesic, Multiplicity, SolveOptions, debug_lm, solve, solve_all, solve_all_with,
+    Certificate, Geodesic, Multiplicity, SolveOptions, debug_elm, debug_esearch, debug_lm, solve, solve_all, solve_all_with,
     solve_with,
 };
 

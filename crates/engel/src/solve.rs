@@ -34,7 +34,7 @@
 //!    for the ε₂ / ε₁ partners, which [`solve_all`] returns.
 
 use crate::cut::{cut_time, k0};
-use crate::exp::{Class, classify, controls, exp_map, unit_map, wrap};
+use crate::exp::{Class, Fam, classify, controls, elliptic_covector, elliptic_end, exp_map, unit_map, wrap};
 use crate::group::{Point, Symmetry, homogeneous_norm};
 use crate::prec;
 use crate::{Covector, EngelError};
@@ -237,10 +237,19 @@ fn residual_w(w: W, q: Point, rw: [f64; 4]) -> Option<(Point, [Point; 4])> {
 
 /// Levenberg–Marquardt on diag(rw) r(w); the returned `res` is unweighted.
 fn lm_weighted(w0: W, q: Point, max_it: usize, rw: [f64; 4]) -> Option<Lm> {
+    lm_core(w0, max_it, rw, |w| residual_w(*w, q, rw), 3, true)
+}
+
+/// Levenberg–Marquardt on a residual function `f` (already weighted by
+/// `rw`); unknown `pos` must stay positive; `wrap0` wraps w[0] at the end.
+fn lm_core<F>(w0: W, max_it: usize, rw: [f64; 4], f: F, pos: usize, wrap0: bool) -> Option<Lm>
+where
+    F: Fn(&W) -> Option<(Point, [Point; 4])>,
+{
     use nalgebra::{Matrix4, Vector4};
     let unweighted = |r: &Point| -> f64 { (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs())) };
     let mut w = w0;
-    let (mut r, mut j) = residual_w(w, q, rw)?;
+    let (mut r, mut j) = f(&w)?;
     let mut cost = norm_inf(&r);
     let mut mu = 1e-6;
     let mut it = 0;
@@ -276,10 +285,10 @@ fn lm_weighted(w0: W, q: Point, max_it: usize, rw: [f64; 4]) -> Option<Lm> {
                 w[2] + sc * step[2],
                 w[3] + sc * step[3],
             ];
-            if nw[3] <= 0.0 {
-                nw[3] = 0.5 * w[3];
+            if nw[pos] <= 0.0 {
+                nw[pos] = 0.5 * w[pos];
             }
-            if let Some((nr, nj)) = residual_w(nw, q, rw) {
+            if let Some((nr, nj)) = f(&nw) {
                 let nc = norm_inf(&nr);
                 if nc < cost || unweighted(&nr) <= 1e-15 {
                     let small = (0..4).all(|i| (nw[i] - w[i]).abs() <= 1e-15 * (1.0 + w[i].abs()));
@@ -290,7 +299,9 @@ fn lm_weighted(w0: W, q: Point, max_it: usize, rw: [f64; 4]) -> Option<Lm> {
                     mu = (mu / 5.0).max(1e-12);
                     accepted = true;
                     if small {
-                        w[0] = wrap(w[0]);
+                        if wrap0 {
+                            w[0] = wrap(w[0]);
+                        }
                         return Some(Lm {
                             w,
                             res: unweighted(&r),
@@ -306,7 +317,9 @@ fn lm_weighted(w0: W, q: Point, max_it: usize, rw: [f64; 4]) -> Option<Lm> {
             break;
         }
     }
-    w[0] = wrap(w[0]);
+    if wrap0 {
+        w[0] = wrap(w[0]);
+    }
     Some(Lm {
         w,
         res: unweighted(&r),
@@ -314,14 +327,197 @@ fn lm_weighted(w0: W, q: Point, max_it: usize, rw: [f64; 4]) -> Option<Lm> {
     })
 }
 
+// ---------------------------------------------------------------------------
+// The elliptic chart (ℓ = ln m_c, τ, p, ln σ) near the separatrix.
+
+const FAMS: [Fam; 3] = [Fam::C1, Fam::C2(1.0), Fam::C2(-1.0)];
+
+struct ETable {
+    fam: Vec<u8>,
+    level: Vec<u8>,
+    e: Vec<W>,
+    keys: Vec<Point>,
+}
+
+fn etable() -> &'static ETable {
+    static T: OnceLock<ETable> = OnceLock::new();
+    T.get_or_init(|| {
+        let mut raw: Vec<(u8, u8, f64, f64, f64)> = Vec::new();
+        for j in 2..=40 {
+            let mc = 10f64.powf(-0.5 * j as f64);
+            let kk = ellip_k_mc(mc);
+            let p1 = crate::cut::p1_of_mc(mc);
+            for (fi, fam) in FAMS.iter().enumerate() {
+                let (nt, span, pmax) = match fam {
+                    Fam::C1 => (48, 4.0 * kk, p1),
+                    Fam::C2(_) => (24, 2.0 * kk, kk),
+                };
+                for it in 0..nt {
+                    let tau = span * it as f64 / nt as f64;
+                    for ip in 1..=24 {
+                        let p = pmax * ip as f64 / 24.0 * (1.0 - 1e-9);
+                        raw.push((fi as u8, j as u8, mc.ln(), tau, p));
+                    }
+                }
+            }
+        }
+        let built: Vec<Option<(u8, u8, W, Point)>> = raw
+            .par_iter()
+            .map(|&(fi, lv, l, tau, p)| {
+                let (f, _) = elliptic_end(FAMS[fi as usize], l, tau, p)?;
+                let (n, key) = normalize(f)?;
+                Some((fi, lv, [l, tau, p, n.ln()], key))
+            })
+            .collect();
+        let mut t = ETable {
+            fam: Vec::new(),
+            level: Vec::new(),
+            e: Vec::new(),
+            keys: Vec::new(),
+        };
+        for (fi, lv, e, k) in built.into_iter().flatten() {
+            t.fam.push(fi);
+            t.level.push(lv);
+            t.e.push(e);
+            t.keys.push(k);
+        }
+        t
+    })
+}
+
+const WEIGHTS: [f64; 4] = [1.0, 1.0, 2.0, 3.0];
+
+fn eresidual(fam: Fam, e: &W, q: Point) -> Option<(Point, [Point; 4])> {
+    let (f, j) = elliptic_end(fam, e[0], e[1], e[2])?;
+    let s = (-e[3]).exp();
+    let sc = [s, s, s * s, s * s * s];
+    let mut r = [0.0; 4];
+    let mut jac = [[0.0; 4]; 4];
+    for i in 0..4 {
+        r[i] = f[i] * sc[i] - q[i];
+        for k in 0..3 {
+            jac[k][i] = j[k][i] * sc[i];
+        }
+        jac[3][i] = -WEIGHTS[i] * f[i] * sc[i];
+    }
+    Some((r, jac))
+}
+
+/// An accepted elliptic-chart solution as unit-time chart unknowns.
+fn e_to_w(fam: Fam, e: W) -> Option<W> {
+    let mc = e[0].exp();
+    let (th, c1, k) = elliptic_covector(fam, mc, e[1] - e[2])?;
+    let sigma = e[3].exp();
+    let t = match fam {
+        Fam::C1 => 2.0 * e[2] / sigma,
+        Fam::C2(_) => 2.0 * k * e[2] / sigma,
+    };
+    Some([wrap(th), c1 * sigma * t, sigma * sigma * t * t, t])
+}
+
+fn e_in_domain(fam: Fam, e: &W) -> bool {
+    let mc = e[0].exp();
+    let pmax = match fam {
+        Fam::C1 => crate::cut::p1_of_mc(mc),
+        Fam::C2(_) => ellip_k_mc(mc),
+    };
+    e[0] < 0.0 && e[2] > 0.0 && e[2] <= pmax * (1.0 + prec::CUT_SLACK)
+}
+
+/// Elliptic-chart search for q (α > 0 family) and ψ(q) (α < 0).
+fn esearch(q: Point, max_it: usize, tried: &mut usize) -> Option<Lm> {
+    let tab = etable();
+    // Near the abnormal lines, compare and refine in the blown-up metric.
+    let rw = near_line_within(q, 0.3).map_or([1.0; 4], |x| x.1);
+    let qs = [q, [-q[0], -q[1], q[2], -q[3]]];
+    // The best entry of every (family, m_c level): near the separatrix,
+    // entries of very different m_c crowd the same end points.
+    let mut cand: Vec<(f64, usize, usize)> = Vec::new();
+    for (si, qq) in qs.iter().enumerate() {
+        let mut best: Vec<(f64, usize)> = vec![(f64::INFINITY, usize::MAX); 3 * 64];
+        for (i, k) in tab.keys.iter().enumerate() {
+            let g = tab.fam[i] as usize * 64 + tab.level[i] as usize;
+            let d = (0..4).map(|j| ((k[j] - qq[j]) * rw[j]).powi(2)).sum::<f64>();
+            if d < best[g].0 {
+                best[g] = (d, i);
+            }
+        }
+        cand.extend(best.into_iter().filter(|b| b.1 != usize::MAX).map(|(d, i)| (d, si, i)));
+    }
+    cand.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    for (_, si, i) in cand.into_iter().take(48) {
+        *tried += 1;
+        let fam = FAMS[tab.fam[i] as usize];
+        let qq = qs[si];
+        // Phase A with m_c frozen (keeps LM from sliding down the
+        // separatrix, where the residual plateaus as ℓ → −∞), then all free.
+        let weighted = |e: &W| {
+            eresidual(fam, e, qq).map(|(mut r, mut j)| {
+                for k in 0..4 {
+                    r[k] *= rw[k];
+                    for col in j.iter_mut() {
+                        col[k] *= rw[k];
+                    }
+                }
+                (r, j)
+            })
+        };
+        let frozen = |e: &W| {
+            weighted(e).map(|(r, mut j)| {
+                j[0] = [0.0; 4];
+                (r, j)
+            })
+        };
+        let start = match lm_core(tab.e[i], 20, rw, frozen, 2, false) {
+            Some(a) => a.w,
+            None => tab.e[i],
+        };
+        let Some(mut l) = lm_core(start, max_it, rw, weighted, 2, false) else {
+            continue;
+        };
+        // Restarts (fresh damping) while the residual keeps falling: near
+        // the abnormal lines the solution sits in a long curved valley.
+        for _ in 0..6 {
+            if l.res <= 1e-15 || l.res > 1e-4 {
+                break;
+            }
+            match lm_core(l.w, max_it, rw, weighted, 2, false) {
+                Some(n) if n.res < 0.5 * l.res => {
+                    l = Lm {
+                        iterations: l.iterations + n.iterations,
+                        ..n
+                    }
+                }
+                _ => break,
+            }
+        }
+        if l.res <= prec::SOLVE_RESIDUAL && e_in_domain(fam, &l.w) {
+            let Some(mut w) = e_to_w(fam, l.w) else { continue };
+            if si == 1 {
+                w = [wrap(w[0] + PI), w[1], -w[2], w[3]];
+            }
+            return Some(Lm {
+                w,
+                res: l.res,
+                iterations: l.iterations,
+            });
+        }
+    }
+    None
+}
+
 /// Deviation of a normalized target from the abnormal lines
 /// (0, ±T, 0, ±T³/6) (the X₂ lines, C4/C5 limits), and the weights of the
 /// blow-up: x, z are first order in the deviation, y, v second order.
 fn near_line(q: Point) -> Option<(f64, [f64; 4])> {
+    near_line_within(q, 0.05)
+}
+
+fn near_line_within(q: Point, tol: f64) -> Option<(f64, [f64; 4])> {
     let eps = q[0].abs().max(q[2].abs() / q[1].abs().max(1e-300));
     let t = q[1].abs();
     let dv = (q[3] - q[1].powi(3) / 6.0).abs();
-    if eps < 0.05 && t > 0.5 && dv < 0.2 {
+    if eps < tol && t > 0.5 && dv < 0.2 {
         let e = eps.max(1e-300);
         Some((eps, [1.0 / e, 1.0 / e, 1.0 / (e * e), 1.0 / (e * e)]))
     } else {
@@ -674,6 +870,14 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
             });
         }
     }
+    // Stage 1c: the elliptic chart (near the separatrix).
+    if let Some(l) = esearch(q, opts.max_iterations, &mut tried) {
+        return Ok(Found {
+            w: l.w,
+            iterations: l.iterations,
+            starts: tried,
+        });
+    }
     // Stage 2: continuation from the nearest entries, then wider rings, in
     // parallel, with a deterministic choice.
     for r in [1i64, 2, 4, 8] {
@@ -756,7 +960,12 @@ fn figure_eight(q: Point) -> Geodesic {
     } else {
         Covector::new(PI, 2.0 * k * sigma, -sigma * sigma)
     };
-    certify(cov, len, q, 0, 0, Multiplicity::Continuum)
+    let mut g = certify(cov, len, q, 0, 0, Multiplicity::Continuum);
+    // k = k₀ exactly: t_cut = 4K(k₀)/σ = ℓ (the numerical p_z meets 2K in a
+    // double root there, so it is not recomputed).
+    g.certificate.cut_time = len;
+    g.certificate.t_over_tcut = 1.0;
+    g
 }
 
 fn validate(target: Point) -> Result<(), EngelError> {
@@ -855,7 +1064,7 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
             let cov = s.apply_covector(main.covector, main.length);
             // Polish on the exact target.
             let len = main.length;
-            let wn = [cov.theta, cov.c * len / l, cov.alpha * (len / l).powi(2), len / l];
+            let wn = [cov.theta, cov.c * len, cov.alpha * len * len, len / l];
             let wr = [wn[0], wn[1], wn[2], wn[3]];
             let Some(p) = lm(wr, qh, opts.max_iterations) else { continue };
             if !acceptable(&p) {
@@ -915,4 +1124,63 @@ mod tests {
 #[doc(hidden)]
 pub fn debug_lm(w: [f64; 4], q: Point) -> Option<([f64; 4], f64, usize)> {
     lm(w, q, 60).map(|l| (l.w, l.res, l.iterations))
+}
+
+/// Debug hook (not part of the API): elliptic-chart candidates for a normalized target.
+#[doc(hidden)]
+pub fn debug_esearch(q: Point) -> Vec<(f64, [f64; 4], [f64; 4], f64)> {
+    let tab = etable();
+    let mut out = Vec::new();
+    let mut best: Vec<(f64, usize)> = tab.keys.iter().enumerate().map(|(i, k)| (key_dist(*k, q), i)).collect();
+    best.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for &(d, i) in best.iter().take(8) {
+        let fam = FAMS[tab.fam[i] as usize];
+        if let Some(l) = lm_core(tab.e[i], 60, [1.0; 4], |e| eresidual(fam, e, q), 2, false) {
+            out.push((l.res, tab.e[i], l.w, d));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod etests {
+    use super::*;
+
+    #[test]
+    fn elliptic_chart_matches_exp() {
+        for &(fi, l, tau, p) in &[(0usize, -3.0, 1.0, 1.5), (1, -2.0, 0.7, 1.1), (2, -5.0, 2.0, 1.7), (0, -12.0, 5.0, 3.0)] {
+            let fam = FAMS[fi];
+            let (f, j) = elliptic_end(fam, l, tau, p).unwrap();
+            let mc = f64::exp(l);
+            let (th, c, k) = elliptic_covector(fam, mc, tau - p).unwrap();
+            let t = match fam {
+                Fam::C1 => 2.0 * p,
+                Fam::C2(_) => 2.0 * k * p,
+            };
+            let q = exp_map(Covector::new(th, c, 1.0), t).unwrap();
+            for i in 0..4 {
+                assert!((q[i] - f[i]).abs() < 1e-9 * (1.0 + f[i].abs()), "{fi} {i}: {} vs {}", q[i], f[i]);
+            }
+            let h = 1e-6;
+            for (jj, col) in j.iter().enumerate() {
+                let mut a = [l, tau, p];
+                let mut b = [l, tau, p];
+                a[jj] += h;
+                b[jj] -= h;
+                let fa = elliptic_end(fam, a[0], a[1], a[2]).unwrap().0;
+                let fb = elliptic_end(fam, b[0], b[1], b[2]).unwrap().0;
+                for i in 0..4 {
+                    let fd = (fa[i] - fb[i]) / (2.0 * h);
+                    assert!((fd - col[i]).abs() < 1e-5 * (1.0 + fd.abs()), "{fi} d{i}/d{jj}: {} vs fd {fd}", col[i]);
+                }
+            }
+        }
+    }
+}
+
+/// Debug hook (not part of the API): elliptic-chart LM from `e` (family index).
+#[doc(hidden)]
+pub fn debug_elm(fi: usize, e: [f64; 4], q: Point) -> Option<([f64; 4], f64, usize)> {
+    let fam = FAMS[fi];
+    lm_core(e, 60, [1.0; 4], |w| eresidual(fam, w, q), 2, false).map(|l| (l.w, l.res, l.iterations))
 }

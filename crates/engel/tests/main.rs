@@ -2,4 +2,7 @@
 
 mod common;
 mod exp_ode;
+mod maxwell;
+mod optimality;
 mod roundtrip;
+mod special;

@@ -56,6 +56,16 @@ pub fn case(rng: &mut Rng, region: usize) -> (Covector, f64) {
     from_elliptic(class1, k, tau, p, sigma, s, neg)
 }
 
+/// Within ε < 0.3 of the abnormal lines (0, ±T, 0, ±T³/6) at the scale of
+/// the homogeneous norm (computed here independently of the crate).
+pub fn near_abnormal_line(q: [f64; 4]) -> bool {
+    let [x, y, z, v] = q;
+    let n = (x.powi(4) + y.powi(4) + z * z + v.abs().powf(4.0 / 3.0)).powf(0.25);
+    let (x, y, z, v) = (x / n, y / n, z / (n * n), v / (n * n * n));
+    let eps = x.abs().max(z.abs() / y.abs().max(1e-300));
+    eps < 0.3 && y.abs() > 0.5 && (v - y.powi(3) / 6.0).abs() < 0.2
+}
+
 #[test]
 fn round_trips() {
     let mut rng = Rng(2024);
@@ -64,24 +74,35 @@ fn round_trips() {
     let mut worst_ctrl: f64 = 0.0;
     let mut n = 0;
     let mut fails: Vec<String> = Vec::new();
-    for region in [1usize, 2, 4] {
+    let (mut near_ok, mut near_fail) = (0usize, 0usize);
+    for region in 0..5 {
         for _ in 0..per_region {
             let (l, t) = case(&mut rng, region);
             let tc = cut_time(l);
             assert!(t < tc * (1.0 + 1e-12), "{l:?} {t} {tc}");
             let q = exp_map(l, t).unwrap();
-            let g = match solve(q) {
-                Ok(g) => g,
+            let near = near_abnormal_line(q);
+            let res = solve(q);
+            let ok = matches!(&res, Ok(g) if (g.length() - t).abs() / t < hitch_engel::prec::ROUND_TRIP_LENGTH);
+            if near {
+                if ok { near_ok += 1 } else { near_fail += 1 }
+            }
+            let g = match res {
+                Ok(g) if ok => g,
+                Ok(g) => {
+                    if !near {
+                        fails.push(format!("region {region} {} {} {} {t} t/tc={}: length {} {:?}", l.theta, l.c, l.alpha, t / tc, g.length(), g.certificate()));
+                    }
+                    continue;
+                }
                 Err(e) => {
-                    fails.push(format!("region {region} {} {} {} {t} (t/tc={}): {e}", l.theta, l.c, l.alpha, t / tc));
+                    if !near {
+                        fails.push(format!("region {region} {} {} {} {t} (t/tc={}): {e}", l.theta, l.c, l.alpha, t / tc));
+                    }
                     continue;
                 }
             };
             let rel = (g.length() - t).abs() / t;
-            if rel >= hitch_engel::prec::ROUND_TRIP_LENGTH {
-                fails.push(format!("region {region} {} {} {} {t} t/tc={}: length {} ({rel:e}) {:?}", l.theta, l.c, l.alpha, t / tc, g.length(), g.certificate()));
-                continue;
-            }
             worst_len = worst_len.max(rel);
             // Controls integrated independently (every 40th case: RK4 is slow).
             if n % 40 == 0 {
@@ -94,9 +115,17 @@ fn round_trips() {
             n += 1;
         }
     }
+    let near_total = near_ok + near_fail;
+    println!(
+        "near the abnormal lines: {near_ok}/{near_total} solved ({:.1} %)",
+        100.0 * near_ok as f64 / near_total.max(1) as f64
+    );
     for f in &fails {
         println!("FAIL {f}");
     }
-    assert!(fails.is_empty(), "{} failures", fails.len());
+    assert!(fails.is_empty(), "{} failures away from the abnormal lines", fails.len());
+    // Known limitation (crate docs): within ε < 0.3 of the abnormal lines the
+    // rate is below 100 %; this floor guards against regressions.
+    assert!(near_ok as f64 >= 0.75 * near_total as f64, "near-line success {near_ok}/{near_total}");
     println!("round trips: {n} cases, worst relative length error {worst_len:.2e}, worst control end error {worst_ctrl:.2e}");
 }

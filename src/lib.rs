@@ -13,6 +13,7 @@
 //! | [`se2`] | `hitch-se2` | differential drive: sub-Riemannian geodesics on SE(2), optimal Euler elasticae |
 //! | [`trailer`] | `hitch-trailer` | robot with trailer: brackets, simulator, symmetries, Engel charts, SVG |
 //! | [`planner`] | `hitch-planner` | parking and reparking: the paper's nilpotent planner and exact steering |
+//! | [`world`] | `hitch-world` | obstacles, maps, TOML scenarios, footprint collision checks, the car planner among obstacles |
 //!
 //! Later layers (the car models, the Engel group, the trailer, the planner)
 //! are added here as they land; see `docs/ARCHITECTURE.md`.
@@ -24,3 +25,4 @@ pub use hitch_elliptic as elliptic;
 pub use hitch_planner as planner;
 pub use hitch_se2 as se2;
 pub use hitch_trailer as trailer;
+pub use hitch_world as world;

@@ -1,0 +1,267 @@
+//! Occupancy bitmaps: a hand-written PGM (P2 ASCII and P5 binary) reader
+//! and the conversion of occupied pixels into axis-aligned rectangles.
+//!
+//! Conventions (those of ROS `map_server`): row 0 of the image is the *top*
+//! of the map; pixel `(col, row)` covers the square
+//! `[x₀ + col·h, x₀ + (col+1)·h] × [y₀ + (H−1−row)·h, y₀ + (H−row)·h]`
+//! where `h` is the resolution in metres per pixel and `(x₀, y₀)` the origin
+//! (the lower-left corner of the lower-left pixel). A pixel is occupied when
+//! its value is below `threshold · maxval` (dark is occupied).
+
+use crate::error::Error;
+use crate::geom::Point;
+
+/// A grey-level image as read from a PGM file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pgm {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// Largest grey value (`1..=65535`).
+    pub maxval: u16,
+    /// Pixel values, row-major, row 0 at the top.
+    pub pixels: Vec<u16>,
+}
+
+/// Largest accepted image, in pixels (a 4096 × 4096 map).
+pub const MAX_PIXELS: usize = 1 << 24;
+
+impl Pgm {
+    /// Decodes a P2 or P5 PGM image; `path` only labels errors.
+    pub fn parse(bytes: &[u8], path: &str) -> Result<Pgm, Error> {
+        let bad = |reason: String| Error::Pgm {
+            path: path.into(),
+            reason,
+        };
+        let mut pos = 0usize;
+        let magic = bytes.get(0..2).ok_or_else(|| bad("empty file".into()))?;
+        let binary = match magic {
+            b"P5" => true,
+            b"P2" => false,
+            _ => return Err(bad("not a PGM file (magic must be P2 or P5)".into())),
+        };
+        pos += 2;
+        let mut header = [0usize; 3];
+        for (k, slot) in header.iter_mut().enumerate() {
+            *slot = next_number(bytes, &mut pos).ok_or_else(|| {
+                bad(format!(
+                    "missing {} in the header",
+                    ["width", "height", "maxval"][k]
+                ))
+            })?;
+        }
+        let [width, height, maxval] = header;
+        if width == 0 || height == 0 || width.saturating_mul(height) > MAX_PIXELS {
+            return Err(bad(format!(
+                "size {width}×{height} is empty or above {MAX_PIXELS} pixels"
+            )));
+        }
+        if !(1..=65535).contains(&maxval) {
+            return Err(bad(format!("maxval {maxval} is not in 1..=65535")));
+        }
+        let n = width * height;
+        let mut pixels = Vec::with_capacity(n);
+        if binary {
+            // Exactly one whitespace byte after maxval.
+            pos += 1;
+            let bpp = if maxval < 256 { 1 } else { 2 };
+            let data = bytes
+                .get(pos..pos + n * bpp)
+                .ok_or_else(|| bad(format!("pixel data too short: need {} bytes", n * bpp)))?;
+            if bpp == 1 {
+                pixels.extend(data.iter().map(|&b| b as u16));
+            } else {
+                pixels.extend(
+                    data.chunks_exact(2)
+                        .map(|c| u16::from_be_bytes([c[0], c[1]])),
+                );
+            }
+        } else {
+            for i in 0..n {
+                let v = next_number(bytes, &mut pos)
+                    .ok_or_else(|| bad(format!("pixel data too short: {i} of {n} values")))?;
+                pixels.push(v.min(65535) as u16);
+            }
+        }
+        if let Some(i) = pixels.iter().position(|&v| v as usize > maxval) {
+            return Err(bad(format!("pixel {i} is {} > maxval {maxval}", pixels[i])));
+        }
+        Ok(Pgm {
+            width,
+            height,
+            maxval: maxval as u16,
+            pixels,
+        })
+    }
+
+    /// Encodes as binary P5 (8-bit when `maxval < 256`).
+    pub fn to_p5(&self) -> Vec<u8> {
+        let mut out = format!("P5\n{} {}\n{}\n", self.width, self.height, self.maxval).into_bytes();
+        for &v in &self.pixels {
+            if self.maxval < 256 {
+                out.push(v as u8);
+            } else {
+                out.extend(v.to_be_bytes());
+            }
+        }
+        out
+    }
+
+    /// `occupied[row·width + col]` for pixel values `< threshold · maxval`.
+    pub fn occupancy(&self, threshold: f64) -> Vec<bool> {
+        let t = threshold * self.maxval as f64;
+        self.pixels.iter().map(|&v| (v as f64) < t).collect()
+    }
+}
+
+/// Skips whitespace and `#` comments, then reads a decimal number.
+fn next_number(bytes: &[u8], pos: &mut usize) -> Option<usize> {
+    loop {
+        match bytes.get(*pos)? {
+            b'#' => {
+                while *bytes.get(*pos)? != b'\n' {
+                    *pos += 1;
+                }
+            }
+            c if c.is_ascii_whitespace() => *pos += 1,
+            _ => break,
+        }
+    }
+    let start = *pos;
+    while bytes.get(*pos).is_some_and(u8::is_ascii_digit) {
+        *pos += 1;
+    }
+    std::str::from_utf8(bytes.get(start..*pos)?)
+        .ok()?
+        .parse()
+        .ok()
+}
+
+/// An occupancy bitmap placed in the world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OccupancyMap {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// Metres per pixel.
+    pub resolution: f64,
+    /// World position of the lower-left corner of the lower-left pixel.
+    pub origin: Point,
+    /// Occupied pixels, row-major, row 0 at the top.
+    pub occupied: Vec<bool>,
+}
+
+impl OccupancyMap {
+    /// The map of `pgm` thresholded at `threshold` (see the module docs).
+    pub fn from_pgm(pgm: &Pgm, resolution: f64, origin: Point, threshold: f64) -> OccupancyMap {
+        OccupancyMap {
+            width: pgm.width,
+            height: pgm.height,
+            resolution,
+            origin,
+            occupied: pgm.occupancy(threshold),
+        }
+    }
+
+    /// `true` if the world point lies in an occupied pixel (closed squares).
+    pub fn occupied_at(&self, p: Point) -> bool {
+        let h = self.resolution;
+        let fx = (p[0] - self.origin[0]) / h;
+        let fy = (p[1] - self.origin[1]) / h;
+        // A point on a pixel edge belongs to both neighbours.
+        let cols = [fx.floor(), (fx - 1.0).ceil()];
+        let rows_up = [fy.floor(), (fy - 1.0).ceil()];
+        for c in cols {
+            for r in rows_up {
+                if c >= 0.0 && r >= 0.0 && (c as usize) < self.width && (r as usize) < self.height {
+                    let row = self.height - 1 - r as usize;
+                    if self.occupied[row * self.width + c as usize] {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// The occupied pixels as axis-aligned rectangles (counter-clockwise
+    /// vertex lists) whose union is exactly the occupied set: runs of
+    /// occupied pixels per row, merged with the run directly above when it
+    /// has the same columns.
+    pub fn rectangles(&self) -> Vec<[Point; 4]> {
+        // (col0, col1, row_top, row_bottom) of open rectangles, by column span.
+        let mut done: Vec<(usize, usize, usize, usize)> = Vec::new();
+        let mut open: Vec<(usize, usize, usize, usize)> = Vec::new();
+        for row in 0..self.height {
+            let mut runs = Vec::new();
+            let mut col = 0;
+            while col < self.width {
+                if self.occupied[row * self.width + col] {
+                    let c0 = col;
+                    while col < self.width && self.occupied[row * self.width + col] {
+                        col += 1;
+                    }
+                    runs.push((c0, col));
+                } else {
+                    col += 1;
+                }
+            }
+            let mut next = Vec::new();
+            for (c0, c1) in runs {
+                if let Some(k) = open.iter().position(|r| r.0 == c0 && r.1 == c1) {
+                    let mut r = open.swap_remove(k);
+                    r.3 = row + 1;
+                    next.push(r);
+                } else {
+                    next.push((c0, c1, row, row + 1));
+                }
+            }
+            done.append(&mut open);
+            open = next;
+        }
+        done.append(&mut open);
+        done.sort_unstable();
+        let h = self.resolution;
+        done.into_iter()
+            .map(|(c0, c1, r0, r1)| {
+                let x0 = self.origin[0] + c0 as f64 * h;
+                let x1 = self.origin[0] + c1 as f64 * h;
+                let y0 = self.origin[1] + (self.height - r1) as f64 * h;
+                let y1 = self.origin[1] + (self.height - r0) as f64 * h;
+                [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn p2_and_p5_agree_and_rectangles_cover_exactly() {
+        let p2 = b"P2\n# a comment\n4 3\n255\n0 0 255 255\n0 0 255 0\n255 255 255 0\n";
+        let a = Pgm::parse(p2, "a.pgm").unwrap();
+        let b = Pgm::parse(&a.to_p5(), "b.pgm").unwrap();
+        assert_eq!(a, b);
+        let m = OccupancyMap::from_pgm(&a, 0.5, [1.0, 2.0], 0.5);
+        let rects = m.rectangles();
+        assert_eq!(rects.len(), 2); // 2×2 block top-left, and col 3 rows 1–2
+        for row in 0..3 {
+            for col in 0..4 {
+                let p = [
+                    1.0 + (col as f64 + 0.5) * 0.5,
+                    2.0 + (2.0 - row as f64 + 0.5) * 0.5,
+                ];
+                let inside = rects.iter().any(|r| crate::geom::point_in_polygon(p, r));
+                assert_eq!(inside, m.occupied[row * 4 + col], "{row} {col}");
+                assert_eq!(m.occupied_at(p), inside);
+            }
+        }
+        assert!(Pgm::parse(b"P5\n4 3\n255\n\0\0", "short.pgm").is_err());
+        assert!(Pgm::parse(b"P6\n1 1\n255\n\0", "ppm").is_err());
+        assert!(Pgm::parse(b"P2\n1 1\n9\n10\n", "over").is_err());
+    }
+}

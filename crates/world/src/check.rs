@@ -1,0 +1,128 @@
+//! Collision checking of footprints along whole paths, without tunnelling.
+//!
+//! **Bound.** Along a car path parametrized by arc length `s` the reference
+//! point moves at unit speed and the heading at rate `|θ'| ≤ 1/R`. A body
+//! point at distance `≤ ρ` ([`Footprint::reach`]) from the reference point
+//! therefore moves by at most `δ(1 + ρ/R)` while `s` advances by `δ`. The
+//! clearance (distance between the footprint and the obstacles ∪ the
+//! complement of the bounds) is 1-Lipschitz in that displacement, so from a
+//! sample with clearance `c`
+//!
+//! ```text
+//! clearance(s + σ) ≥ c − σ(1 + ρ/R)   for 0 ≤ σ ≤ δ.
+//! ```
+//!
+//! [`check_path`] steps by `δ = (c − m/2)/(1 + ρ/R)` and rejects a sample
+//! with `c < m` (the margin `m > 0`), so every step is at least
+//! `m / (2(1 + ρ/R))` (the walk terminates) and the clearance along the
+//! *whole* path, not only at samples, is at least `m/2`; the exact lower
+//! bound `min (c − δ(1 + ρ/R))` is reported as
+//! [`Clearance::certified`]. No tolerance, no tunnelling.
+
+use crate::world::{Footprint, World};
+use hitch_car::Path;
+
+/// The clearance certificate of a collision-free path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clearance {
+    /// Least clearance over the samples (an upper bound of the true least
+    /// clearance, close to it where samples are dense, i.e. near obstacles).
+    pub sampled: f64,
+    /// Proven lower bound of the clearance over the whole path (`≥ m/2`).
+    pub certified: f64,
+    /// Number of clearance evaluations.
+    pub samples: usize,
+}
+
+impl Clearance {
+    /// The certificate of an empty set of paths (`+∞` clearances).
+    pub const NONE: Clearance = Clearance {
+        sampled: f64::INFINITY,
+        certified: f64::INFINITY,
+        samples: 0,
+    };
+
+    /// The certificate of two consecutive pieces.
+    pub fn merge(self, other: Clearance) -> Clearance {
+        Clearance {
+            sampled: self.sampled.min(other.sampled),
+            certified: self.certified.min(other.certified),
+            samples: self.samples + other.samples,
+        }
+    }
+}
+
+/// Checks `path` for the body `footprint` with margin `margin > 0` (see the
+/// module docs): `Some` certificate if every sample has clearance `≥ margin`,
+/// `None` at the first sample that does not (or for a non-positive or
+/// non-finite margin or radius).
+pub fn check_path(
+    world: &World,
+    footprint: &Footprint,
+    path: &Path,
+    margin: f64,
+) -> Option<Clearance> {
+    let radius = path.radius();
+    if !(margin.is_finite() && margin > 0.0 && radius.is_finite() && radius > 0.0) {
+        return None;
+    }
+    let k = 1.0 + footprint.reach() / radius;
+    let length = path.length();
+    if !length.is_finite() {
+        return None;
+    }
+    let mut out = Clearance::NONE;
+    let mut s = 0.0;
+    loop {
+        let c = world.clearance(footprint, path.pose_at(s));
+        out.samples += 1;
+        if c.is_nan() || c < margin {
+            return None;
+        }
+        out.sampled = out.sampled.min(c);
+        if s >= length {
+            out.certified = out.certified.min(c);
+            return Some(out);
+        }
+        let delta = ((c - 0.5 * margin) / k).min(length - s);
+        out.certified = out.certified.min(c - delta * k);
+        s = if length - s - delta <= 1e-12 * (1.0 + length) {
+            length
+        } else {
+            s + delta
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::Obstacle;
+    use hitch_car::{Pose, reeds_shepp};
+
+    #[test]
+    fn a_thin_wall_is_not_tunnelled() {
+        // A 1 mm wall across a straight drive: a fixed step of 0.5 would miss it.
+        let mut w = World::new([-10.0, -10.0, 30.0, 10.0]).unwrap();
+        w.add(
+            Obstacle::Polygon {
+                points: vec![[10.0, -5.0], [10.001, -5.0], [10.001, 5.0], [10.0, 5.0]],
+            },
+            "wall",
+        )
+        .unwrap();
+        let car = Footprint::Rectangle {
+            length: 1.0,
+            width: 0.5,
+            rear_overhang: 0.25,
+        };
+        let p = reeds_shepp::shortest(Pose::new(0.0, 0.0, 0.0), Pose::new(20.0, 0.0, 0.0), 2.0)
+            .unwrap();
+        assert!(check_path(&w, &car, &p, 1e-3).is_none());
+        let q =
+            reeds_shepp::shortest(Pose::new(0.0, 0.0, 0.0), Pose::new(8.0, 0.0, 0.0), 2.0).unwrap();
+        let c = check_path(&w, &car, &q, 1e-3).unwrap();
+        assert!(c.certified >= 0.5e-3 && c.certified <= c.sampled);
+        assert!((c.sampled - (10.0 - 8.75)).abs() < 1e-9, "{c:?}");
+    }
+}

@@ -1,0 +1,57 @@
+//! # hitch-world: planning among obstacles
+//!
+//! The obstacle side of the seed paper's §3: a [`World`] (bounds, disks,
+//! simple polygons, occupancy bitmaps) with the paper's function
+//! `R² → {true, false}` ([`World::occupied`]), footprints and their
+//! clearance, collision checking of whole paths without tunnelling
+//! ([`check::check_path`]), TOML scenarios ([`Scenario`]) and the car
+//! planner of Laumond, Jacobs, Taïx & Murray (1994) with Reeds–Shepp
+//! steering ([`plan::plan_car`]).
+//!
+//! Non-goals (for now): planning for the robot with a trailer (scenarios
+//! load and are checked, [`plan::plan`] returns [`Error::Unsupported`]);
+//! PNG maps (PGM only).
+//!
+//! ## Conventions
+//!
+//! * Units: metres and radians; angles counter-clockwise from `+x`.
+//! * A car pose `(x, y, θ)` is the rear-axle midpoint and heading
+//!   ([`hitch_car::Pose`]); a footprint is given in the body frame (`x`
+//!   forward, `y` left) relative to that point ([`Footprint`]).
+//! * Obstacles are **closed** sets, the bounds an **open** box: touching is
+//!   a collision. Clearance is the Euclidean distance between the footprint
+//!   and obstacles ∪ complement of the bounds.
+//! * Maps: PGM row 0 is the top; the origin is the lower-left corner
+//!   ([`bitmap`]).
+//!
+//! ## Example
+//!
+//! ```
+//! use hitch_world::{Footprint, Obstacle, World, plan};
+//! use hitch_car::Pose;
+//!
+//! let mut world = World::new([0.0, 0.0, 30.0, 20.0])?;
+//! world.add(Obstacle::Disk { center: [15.0, 6.0], radius: 3.0 }, "rock")?;
+//! let car = Footprint::Rectangle { length: 2.0, width: 1.0, rear_overhang: 0.5 };
+//! let (a, b) = (Pose::new(4.0, 6.0, 0.0), Pose::new(26.0, 6.0, 0.0));
+//! let p = plan::plan_car(&world, &car, 2.0, a, b, &plan::Options::default())?;
+//! assert!(p.end_pose().distance(b) < 1e-6);
+//! assert!(p.clearance.certified > 0.0 && p.length > 22.0);
+//! println!("{:.2} m, {} cusps, clearance ≥ {:.3} m", p.length, p.cusps, p.clearance.certified);
+//! # Ok::<(), hitch_world::Error>(())
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+#![deny(clippy::float_cmp)]
+
+pub mod bitmap;
+pub mod check;
+mod error;
+pub mod geom;
+pub mod plan;
+pub mod scenario;
+mod world;
+
+pub use error::Error;
+pub use scenario::{Scenario, State, Vehicle};
+pub use world::{Footprint, Obstacle, World};

@@ -1,0 +1,761 @@
+//! The car planner: Laumond, Jacobs, Taïx & Murray (1994), the scheme of the
+//! seed paper's §3.
+//!
+//! 1. **Holonomic path** of the footprint centre: A* on an 8-connected grid
+//!    over the bounds whose free cells are the centres of disks of radius
+//!    [`Footprint::inner_radius`] (the largest centred disk inside the body,
+//!    so a blocked cell is blocked for every heading: if no holonomic path
+//!    exists, no feasible path does), then string-pulled by exact
+//!    disk sweeps.
+//! 2. **Subdivision**: configurations along the holonomic path carry the
+//!    tangent heading (or its reverse); the Reeds–Shepp shortest path
+//!    ([`hitch_car::reeds_shepp::shortest`]) between two of them is
+//!    accepted if [`check_path`] certifies it, otherwise the piece is split
+//!    at its midpoint, recursively (depth [`Options::max_depth`]).
+//! 3. **Optimization** (shortcuts): two arc lengths `s_a < s_b` drawn from a
+//!    seeded generator; the stretch between them is replaced by the
+//!    Reeds–Shepp path of their poses when that is collision-free and
+//!    cheaper (`length + cusp_penalty · cusps`).
+//!
+//! Deterministic for a given [`Options::seed`] as long as the time limit is
+//! not hit (the limit cuts the optimization short and returns the best path
+//! so far; hitting it before a first feasible path is [`Error::NoPath`]).
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+use crate::check::{Clearance, check_path};
+use crate::error::Error;
+use crate::geom::Point;
+use crate::scenario::{Scenario, Vehicle};
+use crate::world::{Footprint, World};
+use hitch_car::{Gear, Path, Pose, Segment, reeds_shepp};
+
+/// Planner options (all have defaults).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Seed of the shortcut generator.
+    pub seed: u64,
+    /// Wall-clock limit in seconds (`None`: no limit).
+    pub time_limit: Option<f64>,
+    /// Clearance margin `m` of [`check_path`] (metres): accepted paths keep
+    /// every sample `≥ m` away and are certified `≥ m/2` everywhere.
+    pub margin: f64,
+    /// Grid cell of the holonomic search (metres); `None`: a third of the
+    /// inner radius, coarsened to at most [`Options::max_cells`] cells.
+    pub grid: Option<f64>,
+    /// Cap on the number of grid cells.
+    pub max_cells: usize,
+    /// Subdivision depth limit.
+    pub max_depth: u32,
+    /// Cap on Reeds–Shepp steering calls during subdivision.
+    pub max_steer_calls: usize,
+    /// Number of shortcut attempts.
+    pub shortcut_iterations: usize,
+    /// Cost of one cusp, in metres, for the optimization (`0`: length only).
+    pub cusp_penalty: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            seed: 0,
+            time_limit: None,
+            margin: 0.02,
+            grid: None,
+            max_cells: 250_000,
+            max_depth: 10,
+            max_steer_calls: 20_000,
+            shortcut_iterations: 300,
+            cusp_penalty: 0.0,
+        }
+    }
+}
+
+/// A planned car path: consecutive Reeds–Shepp pieces and their certificate.
+#[derive(Debug, Clone)]
+pub struct CarPlan {
+    /// The pieces; each starts where the previous ends (to `1e-9`).
+    pub pieces: Vec<Path>,
+    /// Total length (metres).
+    pub length: f64,
+    /// Gear changes along the whole path (inside and between pieces).
+    pub cusps: usize,
+    /// Clearance certificate of the whole path.
+    pub clearance: Clearance,
+    /// Planning time, seconds.
+    pub seconds: f64,
+    /// The holonomic path of the footprint centre (string-pulled).
+    pub holonomic: Vec<Point>,
+    /// Reeds–Shepp steering calls made.
+    pub steer_calls: usize,
+    /// Shortcuts accepted by the optimization.
+    pub shortcuts: usize,
+    /// Length before the optimization.
+    pub initial_length: f64,
+    /// `true` if the time limit ended the optimization early.
+    pub timed_out: bool,
+}
+
+impl CarPlan {
+    /// Pose at arc length `s` (clamped to `[0, length]`).
+    pub fn pose_at(&self, s: f64) -> Pose {
+        let mut rest = if s.is_nan() { 0.0 } else { s.max(0.0) };
+        for p in &self.pieces {
+            let l = p.length();
+            if rest <= l {
+                return p.pose_at(rest);
+            }
+            rest -= l;
+        }
+        self.end_pose()
+    }
+
+    /// The final pose.
+    pub fn end_pose(&self) -> Pose {
+        self.pieces.last().map_or(Pose::ORIGIN, Path::end_pose)
+    }
+
+    /// Poses every `step` along each piece (each piece's end included).
+    pub fn sample(&self, step: f64) -> Result<Vec<Pose>, Error> {
+        let mut out = Vec::new();
+        for p in &self.pieces {
+            out.extend(p.sample(step)?);
+        }
+        Ok(out)
+    }
+}
+
+/// Plans the scenario's vehicle from its start to its goal.
+pub fn plan(scenario: &Scenario, options: &Options) -> Result<CarPlan, Error> {
+    match scenario.vehicle {
+        Vehicle::Car {
+            turning_radius,
+            footprint,
+        } => plan_car(
+            &scenario.world,
+            &footprint,
+            turning_radius,
+            scenario.start.pose,
+            scenario.goal.pose,
+            options,
+        ),
+        Vehicle::Trailer { .. } => Err(Error::Unsupported(
+            "planning for the robot with a trailer among obstacles needs the exact steering of \
+             hitch-planner as a local method; not wired in yet (the scenario loads and is checked)"
+                .into(),
+        )),
+    }
+}
+
+/// SplitMix64: a small seeded generator (deterministic across platforms).
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in `[0, 1)`.
+    fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+struct Ctx<'a> {
+    world: &'a World,
+    fp: &'a Footprint,
+    radius: f64,
+    opt: &'a Options,
+    t0: Instant,
+    calls: usize,
+}
+
+impl Ctx<'_> {
+    fn out_of_time(&self) -> bool {
+        self.opt
+            .time_limit
+            .is_some_and(|t| self.t0.elapsed().as_secs_f64() > t)
+    }
+
+    fn steer(&mut self, a: Pose, b: Pose) -> Option<Path> {
+        self.calls += 1;
+        reeds_shepp::shortest(a, b, self.radius).ok()
+    }
+
+    fn free(&self, p: &Path) -> bool {
+        check_path(self.world, self.fp, p, self.opt.margin).is_some()
+    }
+
+    fn pose_free(&self, q: Pose) -> bool {
+        self.world.clearance(self.fp, q) >= self.opt.margin
+    }
+}
+
+/// Plans a car with minimal turning radius `radius` and body `footprint`
+/// from `start` to `goal` (rear-axle poses) in `world`.
+pub fn plan_car(
+    world: &World,
+    footprint: &Footprint,
+    radius: f64,
+    start: Pose,
+    goal: Pose,
+    options: &Options,
+) -> Result<CarPlan, Error> {
+    let t0 = Instant::now();
+    footprint.validate("footprint")?;
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(Error::Invalid {
+            field: "turning_radius".into(),
+            reason: format!("{radius} is not a positive number"),
+        });
+    }
+    if !(options.margin.is_finite() && options.margin > 0.0) {
+        return Err(Error::Invalid {
+            field: "margin".into(),
+            reason: format!("{} is not a positive number", options.margin),
+        });
+    }
+    let start = start.check_finite("start")?;
+    let goal = goal.check_finite("goal")?;
+    let mut cx = Ctx {
+        world,
+        fp: footprint,
+        radius,
+        opt: options,
+        t0,
+        calls: 0,
+    };
+    for (field, q) in [("start", start), ("goal", goal)] {
+        if !cx.pose_free(q) {
+            return Err(Error::Collides {
+                field,
+                what: format!("clearance below the margin {} m", options.margin),
+            });
+        }
+    }
+    let d = footprint.center_offset();
+    let center = |q: Pose| [q.x + d * q.theta.cos(), q.y + d * q.theta.sin()];
+    let holonomic = holonomic_path(world, footprint, center(start), center(goal), options)?;
+
+    // Subdivision along the holonomic path, parametrized by arc length.
+    let poly = Polyline::new(&holonomic);
+    let total = poly.length;
+    let mut pieces = Vec::new();
+    let ok = subdivide(
+        &mut cx,
+        &poly,
+        d,
+        (start, 0.0),
+        (goal, total),
+        options.max_depth,
+        &mut pieces,
+    );
+    if !ok {
+        let reason = if cx.out_of_time() {
+            "time limit reached before a first feasible path".to_string()
+        } else {
+            format!(
+                "Reeds–Shepp subdivision of the holonomic path failed (depth {}, {} steering calls)",
+                options.max_depth, cx.calls
+            )
+        };
+        return Err(Error::NoPath { reason });
+    }
+    let initial_length: f64 = pieces.iter().map(Path::length).sum();
+
+    // Optimization by random shortcuts.
+    let mut rng = Rng(options.seed ^ 0x6869_7463_685f_776f);
+    let mut shortcuts = 0;
+    let mut timed_out = false;
+    let cost = |ps: &[Path]| {
+        ps.iter().map(Path::length).sum::<f64>() + options.cusp_penalty * cusps(ps) as f64
+    };
+    let mut best = cost(&pieces);
+    for _ in 0..options.shortcut_iterations {
+        if cx.out_of_time() {
+            timed_out = true;
+            break;
+        }
+        let len: f64 = pieces.iter().map(Path::length).sum();
+        let (mut sa, mut sb) = (rng.unit() * len, rng.unit() * len);
+        if sa > sb {
+            std::mem::swap(&mut sa, &mut sb);
+        }
+        // Snap to the ends now and then, so the start and goal stretches improve too.
+        let r = rng.unit();
+        if r < 0.1 {
+            sa = 0.0;
+        } else if r < 0.2 {
+            sb = len;
+        }
+        if sb - sa < 1e-6 {
+            continue;
+        }
+        let (prefix, rest) = split_at(&pieces, sa);
+        let (_, suffix) = split_at(&rest, sb - sa);
+        let a = prefix.last().map_or(start, Path::end_pose);
+        let b = suffix.first().map_or(goal, Path::start);
+        let Some(bridge) = cx.steer(a, b) else {
+            continue;
+        };
+        let mut cand = prefix;
+        cand.push(bridge);
+        cand.extend(suffix);
+        cand.retain(|p| p.length() > 0.0);
+        let c = cost(&cand);
+        if c < best - 1e-9 && cx.free(&bridge) {
+            best = c;
+            pieces = cand;
+            shortcuts += 1;
+        }
+    }
+    let mut clearance = Clearance::NONE;
+    for p in &pieces {
+        match check_path(world, footprint, p, options.margin) {
+            Some(c) => clearance = clearance.merge(c),
+            // Invariant: every kept piece passed check_path; re-checking
+            // the same piece gives the same answer.
+            None => {
+                return Err(Error::NoPath {
+                    reason: "internal: a kept piece failed its re-check".into(),
+                });
+            }
+        }
+    }
+    if pieces.is_empty() {
+        pieces.push(Path::empty(start, radius, hitch_car::Model::ReedsShepp));
+    }
+    Ok(CarPlan {
+        length: pieces.iter().map(Path::length).sum(),
+        cusps: cusps(&pieces),
+        pieces,
+        clearance,
+        seconds: t0.elapsed().as_secs_f64(),
+        holonomic,
+        steer_calls: cx.calls,
+        shortcuts,
+        initial_length,
+        timed_out,
+    })
+}
+
+/// Gear changes along consecutive pieces (segments of positive length).
+fn cusps(pieces: &[Path]) -> usize {
+    let mut last: Option<Gear> = None;
+    let mut n = 0;
+    for s in pieces
+        .iter()
+        .flat_map(|p| p.segments())
+        .filter(|s| s.length > 0.0)
+    {
+        if last.is_some_and(|g| g != s.gear) {
+            n += 1;
+        }
+        last = Some(s.gear);
+    }
+    n
+}
+
+/// Splits a sequence of pieces at arc length `s`: pieces before (the last
+/// one truncated) and after (the first one starting at the pose at `s`).
+fn split_at(pieces: &[Path], s: f64) -> (Vec<Path>, Vec<Path>) {
+    let mut before = Vec::new();
+    let mut after = Vec::new();
+    let mut rest = s;
+    let mut done = false;
+    for p in pieces {
+        if done {
+            after.push(*p);
+            continue;
+        }
+        let l = p.length();
+        if rest >= l {
+            before.push(*p);
+            rest -= l;
+            continue;
+        }
+        let (a, b) = split_path(p, rest);
+        before.push(a);
+        after.push(b);
+        done = true;
+    }
+    (before, after)
+}
+
+/// Splits one path at arc length `s` (`0 ≤ s ≤ length`).
+fn split_path(p: &Path, s: f64) -> (Path, Path) {
+    let mut head: Vec<Segment> = Vec::new();
+    let mut tail: Vec<Segment> = Vec::new();
+    let mut rest = s;
+    for seg in p.segments() {
+        if rest >= seg.length {
+            head.push(*seg);
+            rest -= seg.length;
+        } else if rest > 0.0 {
+            head.push(Segment {
+                length: rest,
+                ..*seg
+            });
+            tail.push(Segment {
+                length: seg.length - rest,
+                ..*seg
+            });
+            rest = 0.0;
+        } else {
+            tail.push(*seg);
+        }
+    }
+    let a = Path::from_segments(p.start(), p.radius(), p.model(), &head);
+    let b = Path::from_segments(a.end_pose(), p.radius(), p.model(), &tail);
+    (a, b)
+}
+
+/// Recursive subdivision: connect `a` to `b` (poses with their arc-length
+/// parameters on the holonomic polyline).
+fn subdivide(
+    cx: &mut Ctx,
+    poly: &Polyline,
+    d: f64,
+    a: (Pose, f64),
+    b: (Pose, f64),
+    depth: u32,
+    out: &mut Vec<Path>,
+) -> bool {
+    if cx.calls >= cx.opt.max_steer_calls || cx.out_of_time() {
+        return false;
+    }
+    if let Some(p) = cx.steer(a.0, b.0)
+        && cx.free(&p)
+    {
+        out.push(p);
+        return true;
+    }
+    if depth == 0 {
+        return false;
+    }
+    let tm = 0.5 * (a.1 + b.1);
+    let (c, theta) = poly.at(tm);
+    // Candidate headings at the midpoint: the tangent and its reverse, ordered
+    // by the Reeds–Shepp distance through them.
+    let mut cands: Vec<(f64, Pose)> = [theta, theta + std::f64::consts::PI, a.0.theta, b.0.theta]
+        .into_iter()
+        .map(|th| Pose::new(c[0] - d * th.cos(), c[1] - d * th.sin(), th).normalized())
+        .filter(|&q| cx.pose_free(q))
+        .map(|q| {
+            let k = reeds_shepp::distance(a.0, q, cx.radius).unwrap_or(f64::INFINITY)
+                + reeds_shepp::distance(q, b.0, cx.radius).unwrap_or(f64::INFINITY);
+            (k, q)
+        })
+        .collect();
+    cands.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mark = out.len();
+    for (_, q) in cands {
+        if subdivide(cx, poly, d, a, (q, tm), depth - 1, out)
+            && subdivide(cx, poly, d, (q, tm), b, depth - 1, out)
+        {
+            return true;
+        }
+        out.truncate(mark);
+    }
+    false
+}
+
+/// A polyline parametrized by arc length.
+struct Polyline {
+    pts: Vec<Point>,
+    cum: Vec<f64>,
+    length: f64,
+}
+
+impl Polyline {
+    fn new(pts: &[Point]) -> Polyline {
+        let mut cum = vec![0.0];
+        for w in pts.windows(2) {
+            let l = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+            cum.push(cum.last().copied().unwrap_or(0.0) + l);
+        }
+        let length = cum.last().copied().unwrap_or(0.0);
+        Polyline {
+            pts: pts.to_vec(),
+            cum,
+            length,
+        }
+    }
+
+    /// Point and tangent direction at arc length `t`.
+    fn at(&self, t: f64) -> (Point, f64) {
+        let n = self.pts.len();
+        if n < 2 {
+            return (self.pts.first().copied().unwrap_or([0.0, 0.0]), 0.0);
+        }
+        let i = match self.cum.iter().position(|&c| c > t) {
+            Some(0) => 0,
+            Some(i) => i - 1,
+            None => n - 2,
+        }
+        .min(n - 2);
+        let (p, q) = (self.pts[i], self.pts[i + 1]);
+        let l = self.cum[i + 1] - self.cum[i];
+        let u = if l > 0.0 {
+            ((t - self.cum[i]) / l).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (
+            [p[0] + u * (q[0] - p[0]), p[1] + u * (q[1] - p[1])],
+            (q[1] - p[1]).atan2(q[0] - p[0]),
+        )
+    }
+}
+
+#[derive(PartialEq)]
+struct Open {
+    f: f64,
+    idx: usize,
+}
+impl Eq for Open {}
+impl Ord for Open {
+    fn cmp(&self, o: &Self) -> Ordering {
+        // Min-heap on f, ties by index (deterministic).
+        o.f.total_cmp(&self.f).then(o.idx.cmp(&self.idx))
+    }
+}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// `true` if a disk of radius `r` swept along `[a, b]` keeps clearance
+/// `≥ eps` (sphere tracing: step by the clearance, exact with slack `eps`).
+fn segment_free(world: &World, a: Point, b: Point, r: f64, eps: f64) -> bool {
+    let l = (b[0] - a[0]).hypot(b[1] - a[1]);
+    let mut s = 0.0;
+    loop {
+        let u = if l > 0.0 { s / l } else { 0.0 };
+        let p = [a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1])];
+        let c = world.disk_clearance(p, r);
+        if c < eps {
+            return false;
+        }
+        if s >= l {
+            return true;
+        }
+        s = (s + c - 0.5 * eps).min(l);
+    }
+}
+
+/// Grid A* for the footprint centre, then string pulling.
+fn holonomic_path(
+    world: &World,
+    fp: &Footprint,
+    from: Point,
+    to: Point,
+    opt: &Options,
+) -> Result<Vec<Point>, Error> {
+    // Inflation radii from the circumscribed disk about the footprint centre
+    // (every heading is then free along the path) down to the inscribed one
+    // (a necessary condition); the first radius with a path wins.
+    let (ri, ro) = (fp.inner_radius(), fp.outer_radius());
+    let mut last = None;
+    for r in [ro, 0.5 * (ri + ro), ri] {
+        match holonomic_path_with(world, r, from, to, opt) {
+            Ok(p) => return Ok(p),
+            Err(e) => last = Some(e),
+        }
+    }
+    Err(last.unwrap_or(Error::NoPath {
+        reason: "no holonomic path".into(),
+    }))
+}
+
+/// Grid A* for a disk of radius `r` about the footprint centre.
+fn holonomic_path_with(
+    world: &World,
+    r: f64,
+    from: Point,
+    to: Point,
+    opt: &Options,
+) -> Result<Vec<Point>, Error> {
+    let b = world.bounds();
+    let (wx, wy) = (b[2] - b[0], b[3] - b[1]);
+    let mut h = opt.grid.unwrap_or(r.min(1.0) / 3.0);
+    if !(h.is_finite() && h > 0.0) {
+        return Err(Error::Invalid {
+            field: "grid".into(),
+            reason: format!("{h} is not a positive number"),
+        });
+    }
+    let cap = opt.max_cells.max(16) as f64;
+    if (wx / h) * (wy / h) > cap {
+        h = (wx * wy / cap).sqrt();
+    }
+    let nx = ((wx / h).ceil() as usize).max(1);
+    let ny = ((wy / h).ceil() as usize).max(1);
+    let cell_of = |p: Point| {
+        let i = (((p[0] - b[0]) / h).floor().max(0.0) as usize).min(nx - 1);
+        let j = (((p[1] - b[1]) / h).floor().max(0.0) as usize).min(ny - 1);
+        j * nx + i
+    };
+    let center = |k: usize| {
+        [
+            b[0] + ((k % nx) as f64 + 0.5) * h,
+            b[1] + ((k / nx) as f64 + 0.5) * h,
+        ]
+    };
+    let eps = 0.5 * opt.margin;
+    let mut free: Vec<bool> = (0..nx * ny)
+        .map(|k| world.disk_clearance(center(k), r) >= eps)
+        .collect();
+    let (s, g) = (cell_of(from), cell_of(to));
+    free[s] = true;
+    free[g] = true;
+    let mut dist = vec![f64::INFINITY; nx * ny];
+    let mut prev = vec![usize::MAX; nx * ny];
+    let mut heap = BinaryHeap::new();
+    let heur = |k: usize| {
+        let c = center(k);
+        let t = center(g);
+        (c[0] - t[0]).hypot(c[1] - t[1])
+    };
+    dist[s] = 0.0;
+    heap.push(Open { f: heur(s), idx: s });
+    while let Some(Open { f, idx }) = heap.pop() {
+        if idx == g {
+            break;
+        }
+        if f > dist[idx] + heur(idx) + 1e-12 {
+            continue;
+        }
+        let (i, j) = ((idx % nx) as i64, (idx / nx) as i64);
+        for (di, dj) in [
+            (1, 0),
+            (-1, 0),
+            (0, 1),
+            (0, -1),
+            (1, 1),
+            (1, -1),
+            (-1, 1),
+            (-1, -1),
+        ] {
+            let (ni, nj) = (i + di, j + dj);
+            if ni < 0 || nj < 0 || ni >= nx as i64 || nj >= ny as i64 {
+                continue;
+            }
+            let nk = nj as usize * nx + ni as usize;
+            if !free[nk] {
+                continue;
+            }
+            if di != 0
+                && dj != 0
+                && !(free[j as usize * nx + ni as usize] && free[nj as usize * nx + i as usize])
+            {
+                continue;
+            }
+            let step = if di != 0 && dj != 0 {
+                h * std::f64::consts::SQRT_2
+            } else {
+                h
+            };
+            let nd = dist[idx] + step;
+            if nd < dist[nk] {
+                dist[nk] = nd;
+                prev[nk] = idx;
+                heap.push(Open {
+                    f: nd + heur(nk),
+                    idx: nk,
+                });
+            }
+        }
+    }
+    if !dist[g].is_finite() {
+        return Err(Error::NoPath {
+            reason: format!(
+                "no holonomic path: the footprint centre cannot reach the goal with a disk of radius {r} (grid {nx}×{ny}, cell {h:.3} m)"
+            ),
+        });
+    }
+    let mut cells = vec![g];
+    while let Some(&k) = cells.last() {
+        if k == s {
+            break;
+        }
+        cells.push(prev[k]);
+    }
+    cells.reverse();
+    let mut raw: Vec<Point> = cells.iter().map(|&k| center(k)).collect();
+    raw[0] = from;
+    if let Some(last) = raw.last_mut() {
+        *last = to;
+    }
+    // String pulling: from each kept point jump to the farthest visible one.
+    let mut out = vec![raw[0]];
+    let mut i = 0;
+    while i + 1 < raw.len() {
+        let mut j = raw.len() - 1;
+        while j > i + 1 && !segment_free(world, raw[i], raw[j], r, eps) {
+            j -= 1;
+        }
+        out.push(raw[j]);
+        i = j;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::Obstacle;
+
+    #[test]
+    fn split_path_keeps_the_geometry() {
+        let p =
+            reeds_shepp::shortest(Pose::new(0.0, 0.0, 0.0), Pose::new(3.0, 4.0, 2.0), 1.5).unwrap();
+        for s in [0.0, 0.3, 1.0, p.length() * 0.7, p.length()] {
+            let (a, b) = split_path(&p, s);
+            assert!((a.length() + b.length() - p.length()).abs() < 1e-12);
+            assert!(a.end_pose().distance(p.pose_at(s)) < 1e-12);
+            assert!(b.end_pose().distance(p.end_pose()) < 1e-9);
+        }
+    }
+
+    #[test]
+    fn plans_around_a_wall_and_reports_no_path_when_sealed() {
+        let car = Footprint::Rectangle {
+            length: 2.0,
+            width: 1.0,
+            rear_overhang: 0.5,
+        };
+        let mut w = World::new([0.0, 0.0, 30.0, 20.0]).unwrap();
+        w.add(
+            Obstacle::Polygon {
+                points: vec![[14.0, 0.0], [16.0, 0.0], [16.0, 14.0], [14.0, 14.0]],
+            },
+            "wall",
+        )
+        .unwrap();
+        let (a, b) = (Pose::new(5.0, 5.0, 0.0), Pose::new(25.0, 5.0, 0.0));
+        let plan = plan_car(&w, &car, 2.0, a, b, &Options::default()).unwrap();
+        assert!(plan.end_pose().distance(b) < 1e-6);
+        assert!(plan.length >= 20.0 && plan.length <= plan.initial_length + 1e-9);
+        assert!(plan.clearance.certified >= 0.5 * 0.02 * (1.0 - 1e-9));
+        let mut sealed = w.clone();
+        sealed
+            .add(
+                Obstacle::Polygon {
+                    points: vec![[14.0, 14.0], [16.0, 14.0], [16.0, 20.0], [14.0, 20.0]],
+                },
+                "cap",
+            )
+            .unwrap();
+        assert!(matches!(
+            plan_car(&sealed, &car, 2.0, a, b, &Options::default()),
+            Err(Error::NoPath { .. })
+        ));
+    }
+}

@@ -1,0 +1,351 @@
+//! Scenario files (TOML): bounds, vehicle, start, goal, obstacles and an
+//! optional occupancy map. Every field is checked; errors name it.
+//!
+//! ```toml
+//! name = "parallel parking"
+//! bounds = [0.0, 0.0, 24.0, 8.0]          # x_min, y_min, x_max, y_max (m)
+//! start = [3.0, 4.5, 0.0]                 # x, y, θ (rad); trailer: x, y, θ, φ
+//! goal = [11.0, 1.4, 0.0]
+//!
+//! [vehicle]
+//! kind = "car"                            # or "trailer"
+//! turning_radius = 4.0
+//! footprint = { shape = "rectangle", length = 4.4, width = 1.8, rear_overhang = 0.9 }
+//!
+//! [[obstacles]]
+//! kind = "polygon"                        # or "disk" with center, radius
+//! points = [[0.0, 0.0], [8.0, 0.0], [8.0, 2.0], [0.0, 2.0]]
+//!
+//! [map]                                   # optional
+//! path = "maps/yard.pgm"                  # relative to the scenario file
+//! resolution = 0.1                        # metres per pixel
+//! origin = [0.0, 0.0]                     # lower-left corner of the image
+//! threshold = 0.5                         # occupied if value < threshold·maxval
+//! ```
+//!
+//! A trailer vehicle is
+//! `{ kind = "trailer", l_r, l_t, phi_max, robot = <footprint>, trailer = <footprint> }`
+//! with the conventions of `hitch-trailer`: the hitch is `l_r` behind the
+//! robot's reference point, the trailer axle `l_t` behind the hitch along
+//! the heading `θ + φ`, and the trailer footprint is placed at the trailer
+//! axle with heading `θ + φ`.
+
+use std::path::Path as FsPath;
+
+use crate::bitmap::{OccupancyMap, Pgm};
+use crate::error::Error;
+use crate::world::{Footprint, Obstacle, World};
+use hitch_car::Pose;
+use serde::Deserialize;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Raw {
+    name: Option<String>,
+    description: Option<String>,
+    bounds: [f64; 4],
+    start: Vec<f64>,
+    goal: Vec<f64>,
+    vehicle: Vehicle,
+    #[serde(default)]
+    obstacles: Vec<RawObstacle>,
+    map: Option<RawMap>,
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum RawObstacle {
+    Disk { center: [f64; 2], radius: f64 },
+    Polygon { points: Vec<[f64; 2]> },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMap {
+    path: String,
+    resolution: f64,
+    #[serde(default)]
+    origin: [f64; 2],
+    #[serde(default = "half")]
+    threshold: f64,
+}
+
+fn half() -> f64 {
+    0.5
+}
+
+/// The vehicle of a scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Vehicle {
+    /// A car (Reeds–Shepp: forward and reverse) of minimal turning radius
+    /// `turning_radius`; the reference point is the rear-axle midpoint.
+    Car {
+        /// Minimal turning radius `R > 0`.
+        turning_radius: f64,
+        /// The body.
+        footprint: Footprint,
+    },
+    /// A robot towing a trailer (the paper's system (1)).
+    Trailer {
+        /// Robot reference point to hitch, `l_r ≥ 0`.
+        l_r: f64,
+        /// Hitch to trailer axle, `l_t > 0`.
+        l_t: f64,
+        /// Joint limit `|φ| ≤ φ_max`, in `(0, π)`.
+        phi_max: f64,
+        /// The robot's body (reference point: the robot's axle midpoint).
+        robot: Footprint,
+        /// The trailer's body (reference point: the trailer axle midpoint).
+        trailer: Footprint,
+    },
+}
+
+/// A configuration: the robot pose and, for a trailer vehicle, the joint
+/// angle `φ`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// Robot pose `(x, y, θ)`.
+    pub pose: Pose,
+    /// Joint angle `φ` (trailer vehicles only).
+    pub phi: Option<f64>,
+}
+
+impl Vehicle {
+    /// The bodies at `state` as `(footprint, pose)` pairs: the robot, then
+    /// the trailer at `axle = (x, y) − l_r u(θ) − l_t u(θ + φ)` with heading
+    /// `θ + φ`, where `u(α) = (cos α, sin α)`.
+    pub fn bodies(&self, state: State) -> Vec<(Footprint, Pose)> {
+        match *self {
+            Vehicle::Car { footprint, .. } => vec![(footprint, state.pose)],
+            Vehicle::Trailer {
+                l_r,
+                l_t,
+                robot,
+                trailer,
+                ..
+            } => {
+                let p = state.pose;
+                let phi = state.phi.unwrap_or(0.0);
+                let (s, c) = p.theta.sin_cos();
+                let (st, ct) = (p.theta + phi).sin_cos();
+                let axle = Pose::new(
+                    p.x - l_r * c - l_t * ct,
+                    p.y - l_r * s - l_t * st,
+                    p.theta + phi,
+                );
+                vec![(robot, p), (trailer, axle)]
+            }
+        }
+    }
+
+    fn validate(&self) -> Result<(), Error> {
+        let bad = |field: &str, reason: String| Error::Invalid {
+            field: field.into(),
+            reason,
+        };
+        match *self {
+            Vehicle::Car {
+                turning_radius,
+                footprint,
+            } => {
+                if !(turning_radius.is_finite() && turning_radius > 0.0) {
+                    return Err(bad(
+                        "vehicle.turning_radius",
+                        format!("{turning_radius} is not a positive number"),
+                    ));
+                }
+                footprint.validate("vehicle.footprint")
+            }
+            Vehicle::Trailer {
+                l_r,
+                l_t,
+                phi_max,
+                robot,
+                trailer,
+            } => {
+                if !(l_r.is_finite() && l_r >= 0.0) {
+                    return Err(bad("vehicle.l_r", format!("{l_r} is not a number ≥ 0")));
+                }
+                if !(l_t.is_finite() && l_t > 0.0) {
+                    return Err(bad(
+                        "vehicle.l_t",
+                        format!("{l_t} is not a positive number"),
+                    ));
+                }
+                if !(phi_max.is_finite() && phi_max > 0.0 && phi_max < std::f64::consts::PI) {
+                    return Err(bad(
+                        "vehicle.phi_max",
+                        format!("{phi_max} is not in (0, π)"),
+                    ));
+                }
+                robot.validate("vehicle.robot")?;
+                trailer.validate("vehicle.trailer")
+            }
+        }
+    }
+}
+
+/// A loaded, checked scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Display name.
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// Bounds, obstacles and the map's occupied pixels (as rectangles).
+    pub world: World,
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// Start configuration.
+    pub start: State,
+    /// Goal configuration.
+    pub goal: State,
+    /// The occupancy map, if the scenario has one.
+    pub map: Option<OccupancyMap>,
+    /// Number of obstacles given explicitly (the map's rectangles follow).
+    pub explicit_obstacles: usize,
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file; a map path is taken relative to
+    /// the file's directory.
+    pub fn from_file(path: impl AsRef<FsPath>) -> Result<Scenario, Error> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let dir = path.parent().unwrap_or(FsPath::new("."));
+        Scenario::from_toml(&text, dir, &path.display().to_string())
+    }
+
+    /// Parses and checks scenario text; `base` resolves the map path and
+    /// `label` names the source in errors.
+    pub fn from_toml(text: &str, base: &FsPath, label: &str) -> Result<Scenario, Error> {
+        let raw: Raw = toml::from_str(text).map_err(|e| Error::Parse {
+            path: label.into(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        raw.vehicle.validate()?;
+        let mut world = World::new(raw.bounds)?;
+        for (i, o) in raw.obstacles.iter().enumerate() {
+            let o = match o {
+                RawObstacle::Disk { center, radius } => Obstacle::Disk {
+                    center: *center,
+                    radius: *radius,
+                },
+                RawObstacle::Polygon { points } => Obstacle::Polygon {
+                    points: points.clone(),
+                },
+            };
+            world.add(o, &format!("obstacles[{i}]"))?;
+        }
+        let explicit_obstacles = raw.obstacles.len();
+        let map = match &raw.map {
+            None => None,
+            Some(m) => {
+                if !(m.resolution.is_finite() && m.resolution > 0.0) {
+                    return Err(Error::Invalid {
+                        field: "map.resolution".into(),
+                        reason: format!("{} is not a positive number", m.resolution),
+                    });
+                }
+                if !(m.origin.iter().all(|v| v.is_finite())) {
+                    return Err(Error::Invalid {
+                        field: "map.origin".into(),
+                        reason: format!("{:?} is not finite", m.origin),
+                    });
+                }
+                if !(m.threshold.is_finite() && m.threshold > 0.0 && m.threshold <= 1.0) {
+                    return Err(Error::Invalid {
+                        field: "map.threshold".into(),
+                        reason: format!("{} is not in (0, 1]", m.threshold),
+                    });
+                }
+                let file = base.join(&m.path);
+                let bytes = std::fs::read(&file).map_err(|e| Error::Io {
+                    path: file.display().to_string(),
+                    message: e.to_string(),
+                })?;
+                let pgm = Pgm::parse(&bytes, &file.display().to_string())?;
+                let map = OccupancyMap::from_pgm(&pgm, m.resolution, m.origin, m.threshold);
+                for (k, r) in map.rectangles().into_iter().enumerate() {
+                    world.add(
+                        Obstacle::Polygon { points: r.to_vec() },
+                        &format!("map rectangle {k}"),
+                    )?;
+                }
+                Some(map)
+            }
+        };
+        let trailer = matches!(raw.vehicle, Vehicle::Trailer { .. });
+        let start = state("start", &raw.start, trailer, &raw.vehicle)?;
+        let goal = state("goal", &raw.goal, trailer, &raw.vehicle)?;
+        let scenario = Scenario {
+            name: raw.name.unwrap_or_else(|| label.to_string()),
+            description: raw.description.unwrap_or_default(),
+            world,
+            vehicle: raw.vehicle,
+            start,
+            goal,
+            map,
+            explicit_obstacles,
+        };
+        scenario.check_free("start", start)?;
+        scenario.check_free("goal", goal)?;
+        Ok(scenario)
+    }
+
+    /// `Ok` if every body at `state` is clear of obstacles and inside the
+    /// bounds, else [`Error::Collides`] naming what is hit.
+    pub fn check_free(&self, field: &'static str, state: State) -> Result<(), Error> {
+        for (fp, pose) in self.vehicle.bodies(state) {
+            let (c, near) = self.world.clearance_detail(&fp, pose);
+            if c <= 0.0 {
+                let what = match near {
+                    Some(i) => self.world.name(i).to_string(),
+                    None => "the bounds".to_string(),
+                };
+                return Err(Error::Collides { field, what });
+            }
+        }
+        Ok(())
+    }
+}
+
+fn state(field: &'static str, v: &[f64], trailer: bool, vehicle: &Vehicle) -> Result<State, Error> {
+    let want = if trailer { 4 } else { 3 };
+    if v.len() != want {
+        return Err(Error::Invalid {
+            field: field.into(),
+            reason: format!(
+                "expected {want} numbers ({}), got {}",
+                if trailer { "x, y, θ, φ" } else { "x, y, θ" },
+                v.len()
+            ),
+        });
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(Error::Invalid {
+            field: field.into(),
+            reason: format!("{x} is not finite"),
+        });
+    }
+    let phi = if trailer { Some(v[3]) } else { None };
+    if let (Some(phi), Vehicle::Trailer { phi_max, .. }) = (phi, vehicle)
+        && phi.abs() > *phi_max
+    {
+        return Err(Error::Invalid {
+            field: field.into(),
+            reason: format!(
+                "joint angle |φ| = {} exceeds phi_max = {phi_max}",
+                phi.abs()
+            ),
+        });
+    }
+    Ok(State {
+        pose: Pose::new(v[0], v[1], v[2]),
+        phi,
+    })
+}

@@ -1,0 +1,405 @@
+//! The world: bounds, obstacles, the occupancy predicate `R² → {true, false}`
+//! of the paper's §3, footprints and their clearance.
+
+use crate::error::Error;
+use crate::geom::{self, Point};
+use hitch_car::Pose;
+use serde::{Deserialize, Serialize};
+
+/// An obstacle: a closed disk or a closed simple polygon (convex or not).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Obstacle {
+    /// The disk `|p − center| ≤ radius`.
+    Disk {
+        /// Centre.
+        center: Point,
+        /// Radius `> 0`.
+        radius: f64,
+    },
+    /// A simple polygon (its interior and boundary), vertices in either order.
+    Polygon {
+        /// Vertices; the last connects to the first.
+        points: Vec<Point>,
+    },
+}
+
+impl Obstacle {
+    /// Bounding box `[x_min, y_min, x_max, y_max]`.
+    pub fn bbox(&self) -> [f64; 4] {
+        match self {
+            Obstacle::Disk { center, radius } => [
+                center[0] - radius,
+                center[1] - radius,
+                center[0] + radius,
+                center[1] + radius,
+            ],
+            Obstacle::Polygon { points } => geom::bbox(points),
+        }
+    }
+
+    /// `true` if `p` belongs to the obstacle.
+    pub fn contains(&self, p: Point) -> bool {
+        match self {
+            Obstacle::Disk { center, radius } => {
+                (p[0] - center[0]).hypot(p[1] - center[1]) <= *radius
+            }
+            Obstacle::Polygon { points } => geom::point_in_polygon(p, points),
+        }
+    }
+
+    /// Distance from the closed convex or simple polygon `poly` (a
+    /// footprint) to the obstacle; `0` when they overlap.
+    pub fn distance_to_polygon(&self, poly: &[Point]) -> f64 {
+        match self {
+            Obstacle::Disk { center, radius } => {
+                (geom::point_polygon_distance(*center, poly) - radius).max(0.0)
+            }
+            Obstacle::Polygon { points } => geom::polygon_distance(poly, points),
+        }
+    }
+
+    /// Distance from the point `p` to the obstacle; `0` inside.
+    pub fn distance_to_point(&self, p: Point) -> f64 {
+        match self {
+            Obstacle::Disk { center, radius } => {
+                ((p[0] - center[0]).hypot(p[1] - center[1]) - radius).max(0.0)
+            }
+            Obstacle::Polygon { points } => geom::point_polygon_distance(p, points),
+        }
+    }
+}
+
+/// The shape of a body, in its own frame: `x` forward from the reference
+/// point (the rear-axle midpoint for a car, the axle for a trailer), `y` to
+/// the left.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Footprint {
+    /// The rectangle `[−rear_overhang, length − rear_overhang] × [−width/2, width/2]`.
+    Rectangle {
+        /// Total length `> 0`.
+        length: f64,
+        /// Total width `> 0`.
+        width: f64,
+        /// Distance from the rear bumper forward to the reference point, in `[0, length]`.
+        rear_overhang: f64,
+    },
+    /// The disk of `radius > 0` centred at the reference point.
+    Disk {
+        /// Radius.
+        radius: f64,
+    },
+}
+
+impl Footprint {
+    /// Checks the dimensions; `field` names the footprint in errors.
+    pub fn validate(&self, field: &str) -> Result<(), Error> {
+        let bad = |f: &str, reason: &str| Error::Invalid {
+            field: format!("{field}.{f}"),
+            reason: reason.into(),
+        };
+        match *self {
+            Footprint::Rectangle {
+                length,
+                width,
+                rear_overhang,
+            } => {
+                if !(length.is_finite() && length > 0.0) {
+                    return Err(bad("length", &format!("{length} is not a positive number")));
+                }
+                if !(width.is_finite() && width > 0.0) {
+                    return Err(bad("width", &format!("{width} is not a positive number")));
+                }
+                if !(rear_overhang.is_finite() && (0.0..=length).contains(&rear_overhang)) {
+                    return Err(bad(
+                        "rear_overhang",
+                        &format!("{rear_overhang} is not in [0, length = {length}]"),
+                    ));
+                }
+            }
+            Footprint::Disk { radius } => {
+                if !(radius.is_finite() && radius > 0.0) {
+                    return Err(bad("radius", &format!("{radius} is not a positive number")));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// `ρ`, the largest distance of a footprint point from the reference
+    /// point *that moves under a rotation* about it: `hypot(max(r, ℓ − r), w/2)`
+    /// for a rectangle, `0` for a disk (rotation-invariant).
+    pub fn reach(&self) -> f64 {
+        match *self {
+            Footprint::Rectangle {
+                length,
+                width,
+                rear_overhang,
+            } => rear_overhang.max(length - rear_overhang).hypot(width / 2.0),
+            Footprint::Disk { .. } => 0.0,
+        }
+    }
+
+    /// Radius of the largest disk centred on the body axis that fits inside
+    /// the footprint: `w/2` for a rectangle, the radius for a disk (used to
+    /// inflate obstacles for the holonomic path).
+    pub fn inner_radius(&self) -> f64 {
+        match *self {
+            Footprint::Rectangle { width, length, .. } => (width / 2.0).min(length / 2.0),
+            Footprint::Disk { radius } => radius,
+        }
+    }
+
+    /// Radius of the smallest disk about the footprint centre that contains
+    /// the footprint: `hypot(ℓ/2, w/2)` for a rectangle, the radius for a disk.
+    pub fn outer_radius(&self) -> f64 {
+        match *self {
+            Footprint::Rectangle { width, length, .. } => (width / 2.0).hypot(length / 2.0),
+            Footprint::Disk { radius } => radius,
+        }
+    }
+
+    /// Offset `d` from the reference point forward to the footprint centre.
+    pub fn center_offset(&self) -> f64 {
+        match *self {
+            Footprint::Rectangle {
+                length,
+                rear_overhang,
+                ..
+            } => length / 2.0 - rear_overhang,
+            Footprint::Disk { .. } => 0.0,
+        }
+    }
+
+    /// The rectangle's corners at `pose` (counter-clockwise: rear right,
+    /// front right, front left, rear left), `p + Rot(θ)·b`.
+    pub fn corners(&self, pose: Pose) -> Option<[Point; 4]> {
+        let Footprint::Rectangle {
+            length,
+            width,
+            rear_overhang,
+        } = *self
+        else {
+            return None;
+        };
+        let (s, c) = pose.theta.sin_cos();
+        let (xb, xf, h) = (-rear_overhang, length - rear_overhang, width / 2.0);
+        let at = |bx: f64, by: f64| [pose.x + c * bx - s * by, pose.y + s * bx + c * by];
+        Some([at(xb, -h), at(xf, -h), at(xf, h), at(xb, h)])
+    }
+}
+
+/// A planning world: an axis-aligned workspace `[x_min, x_max] × [y_min,
+/// y_max]` and obstacles. The free set is the open bounds minus the union of
+/// the (closed) obstacles.
+#[derive(Debug, Clone)]
+pub struct World {
+    bounds: [f64; 4],
+    obstacles: Vec<Obstacle>,
+    boxes: Vec<[f64; 4]>,
+    names: Vec<String>,
+}
+
+impl World {
+    /// An empty world with bounds `[x_min, y_min, x_max, y_max]`.
+    pub fn new(bounds: [f64; 4]) -> Result<World, Error> {
+        if !(bounds.iter().all(|v| v.is_finite()) && bounds[0] < bounds[2] && bounds[1] < bounds[3])
+        {
+            return Err(Error::Invalid {
+                field: "bounds".into(),
+                reason: format!("{bounds:?} is not a finite box with min < max"),
+            });
+        }
+        Ok(World {
+            bounds,
+            obstacles: Vec::new(),
+            boxes: Vec::new(),
+            names: Vec::new(),
+        })
+    }
+
+    /// Adds an obstacle after checking it (finite, radius `> 0`, simple
+    /// polygon); `name` is used in error messages (e.g. `obstacles[2]`).
+    pub fn add(&mut self, obstacle: Obstacle, name: &str) -> Result<(), Error> {
+        match &obstacle {
+            Obstacle::Disk { center, radius } => {
+                if !(center[0].is_finite() && center[1].is_finite()) {
+                    return Err(Error::Invalid {
+                        field: format!("{name}.center"),
+                        reason: format!("{center:?} is not finite"),
+                    });
+                }
+                if !(radius.is_finite() && *radius > 0.0) {
+                    return Err(Error::Invalid {
+                        field: format!("{name}.radius"),
+                        reason: format!("{radius} is not a positive number"),
+                    });
+                }
+            }
+            Obstacle::Polygon { points } => {
+                if !geom::is_simple(points) {
+                    return Err(Error::Invalid {
+                        field: format!("{name}.points"),
+                        reason: format!(
+                            "not a simple polygon (need ≥ 3 finite vertices, non-zero area, no self-intersection): {} vertices",
+                            points.len()
+                        ),
+                    });
+                }
+            }
+        }
+        self.boxes.push(obstacle.bbox());
+        self.obstacles.push(obstacle);
+        self.names.push(name.to_string());
+        Ok(())
+    }
+
+    /// The bounds `[x_min, y_min, x_max, y_max]`.
+    pub fn bounds(&self) -> [f64; 4] {
+        self.bounds
+    }
+
+    /// The obstacles, in insertion order.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Name of obstacle `i` (as given to [`World::add`]).
+    pub fn name(&self, i: usize) -> &str {
+        self.names.get(i).map_or("?", String::as_str)
+    }
+
+    /// The paper's function `R² → {true, false}`: `true` if `(x, y)` lies in
+    /// an obstacle or outside the open bounds.
+    pub fn occupied(&self, x: f64, y: f64) -> bool {
+        let b = self.bounds;
+        if !(x > b[0] && x < b[2] && y > b[1] && y < b[3]) {
+            return true;
+        }
+        self.obstacles.iter().any(|o| o.contains([x, y]))
+    }
+
+    /// Clearance of a disk of radius `r` centred at `p`: distance from the
+    /// disk to the obstacles and the bounds' complement, `0` when it touches.
+    pub fn disk_clearance(&self, p: Point, r: f64) -> f64 {
+        let b = self.bounds;
+        let mut d = (p[0] - b[0])
+            .min(b[2] - p[0])
+            .min(p[1] - b[1])
+            .min(b[3] - p[1])
+            - r;
+        for (o, bb) in self.obstacles.iter().zip(&self.boxes) {
+            if d <= 0.0 {
+                break;
+            }
+            if geom::bbox_distance(*bb, [p[0], p[1], p[0], p[1]]) - r >= d {
+                continue;
+            }
+            d = d.min(o.distance_to_point(p) - r);
+        }
+        d.max(0.0)
+    }
+
+    /// Clearance of `footprint` at `pose`: the Euclidean distance between
+    /// the footprint and the obstacles ∪ complement of the bounds, `0` when
+    /// they overlap. It is 1-Lipschitz in the displacement of the footprint.
+    pub fn clearance(&self, footprint: &Footprint, pose: Pose) -> f64 {
+        self.clearance_detail(footprint, pose).0
+    }
+
+    /// [`World::clearance`] and what is nearest: `Some(i)` for obstacle `i`,
+    /// `None` for the bounds.
+    pub fn clearance_detail(&self, footprint: &Footprint, pose: Pose) -> (f64, Option<usize>) {
+        let corners = match footprint.corners(pose) {
+            Some(c) => c,
+            None => {
+                let r = footprint.inner_radius();
+                return self.disk_clearance_detail([pose.x, pose.y], r);
+            }
+        };
+        let b = self.bounds;
+        // The footprint is convex and the bounds are half-planes: the
+        // distance to each wall is attained at a vertex.
+        let mut d = f64::INFINITY;
+        for c in &corners {
+            d = d
+                .min(c[0] - b[0])
+                .min(b[2] - c[0])
+                .min(c[1] - b[1])
+                .min(b[3] - c[1]);
+        }
+        if d.is_nan() || d <= 0.0 {
+            return (0.0, None);
+        }
+        let mut near = None;
+        let fb = geom::bbox(&corners);
+        for (i, (o, bb)) in self.obstacles.iter().zip(&self.boxes).enumerate() {
+            if geom::bbox_distance(*bb, fb) >= d {
+                continue;
+            }
+            let di = o.distance_to_polygon(&corners);
+            if di < d {
+                d = di;
+                near = Some(i);
+                if d <= 0.0 {
+                    return (0.0, near);
+                }
+            }
+        }
+        (d, near)
+    }
+
+    fn disk_clearance_detail(&self, p: Point, r: f64) -> (f64, Option<usize>) {
+        let b = self.bounds;
+        let mut d = (p[0] - b[0])
+            .min(b[2] - p[0])
+            .min(p[1] - b[1])
+            .min(b[3] - p[1])
+            - r;
+        let mut near = None;
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let di = o.distance_to_point(p) - r;
+            if di < d {
+                d = di;
+                near = Some(i);
+            }
+        }
+        (d.max(0.0), near)
+    }
+
+    /// `true` if the footprint at `pose` touches an obstacle or leaves the
+    /// open bounds (exact closed-set predicates, no tolerance).
+    pub fn collides(&self, footprint: &Footprint, pose: Pose) -> bool {
+        self.clearance(footprint, pose) <= 0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clearance_of_a_car_next_to_a_wall() {
+        let mut w = World::new([0.0, 0.0, 20.0, 10.0]).unwrap();
+        w.add(
+            Obstacle::Polygon {
+                points: vec![[10.0, 0.0], [12.0, 0.0], [12.0, 10.0], [10.0, 10.0]],
+            },
+            "wall",
+        )
+        .unwrap();
+        let car = Footprint::Rectangle {
+            length: 4.0,
+            width: 2.0,
+            rear_overhang: 1.0,
+        };
+        // Front bumper at x = 3 + 3 = 6: 4 to the wall; 1 to the bottom edge... y = 5 ± 1.
+        let c = w.clearance(&car, Pose::new(3.0, 5.0, 0.0));
+        assert!((c - 2.0).abs() < 1e-12, "{c}"); // rear bumper at x = 2 to the left bound
+        let c = w.clearance(&car, Pose::new(6.0, 5.0, 0.0));
+        assert!((c - 1.0).abs() < 1e-12, "{c}"); // front at 9
+        assert!(w.collides(&car, Pose::new(8.0, 5.0, 0.0)));
+        assert!(w.occupied(11.0, 5.0) && !w.occupied(5.0, 5.0) && w.occupied(-1.0, 5.0));
+        assert!((car.reach() - 3f64.hypot(1.0)).abs() < 1e-15);
+    }
+}

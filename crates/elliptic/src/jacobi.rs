@@ -36,6 +36,15 @@ fn horner(c: &[f64], x: f64) -> f64 {
     acc
 }
 
+/// c₀ + c₁x + … + c₆x⁶ by Estrin's scheme (depth 3 multiply–adds).
+#[inline(always)]
+fn estrin7(c: &[f64; SERIES_TERMS], x: f64) -> f64 {
+    let x2 = x * x;
+    let q0 = madd(madd(c[3], x, c[2]), x2, madd(c[1], x, c[0]));
+    let q1 = madd(c[6], x2, madd(c[5], x, c[4]));
+    madd(q1, x2 * x2, q0)
+}
+
 /// Number of series terms beyond the leading one (u^3 … u^(2T+1) for sn,
 /// u^2 … u^(2T) for cn and dn). With u₀ ≤ [`SERIES_MAX`] the first omitted
 /// term is below (SERIES_MAX/(π/2))^(2T+2) ≈ 3e-18 relative (the poles of
@@ -82,8 +91,8 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
     }
     let u2 = u0 * u0;
     // Series: the leading terms 1 and u are added last, so they round once.
-    let ps = horner(&co.s, u2);
-    let pc = horner(&co.c, u2);
+    let ps = estrin7(&co.s, u2);
+    let pc = estrin7(&co.c, u2);
     let mut s = madd(u0, u2 * ps, u0);
     // Complements y = 1 − cn (series) and w = 1 − dn = m s²/(1 + dn) with
     // dn = √(1 − m s²) (m s² ≤ 1/64 here, so neither form cancels).

@@ -1,8 +1,9 @@
 //! Success rate and per-query time of the solvers on seeded random targets.
 //!
 //! Run: `cargo run -p hitch-se2 --release --example sweep -- [se2|elastica] [N] [R]`
-//! (SE(2) targets uniform in [−R, R]² × [−π, π); elastica targets uniform in
-//! the disc of radius 0.95 with L = 1 and θ ∈ [−π, π)).
+//! (SE(2) targets uniform in [−R, R]² × [−π, π), R = 3 by default; elastica
+//! targets uniform in the disc of radius R (0.95 by default) with L = 1 and
+//! θ ∈ [−π, π)).
 
 use hitch_se2::Pose;
 use std::time::Instant;
@@ -22,16 +23,22 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let which = args.get(1).map(String::as_str).unwrap_or("se2").to_string();
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10_000);
-    let r: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(3.0);
+    let r: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(if which == "se2" { 3.0 } else { 0.95 });
     let pi = std::f64::consts::PI;
     let mut rng = Rng(1);
     hitch_se2::se2::warm_up();
+    hitch_se2::elastica::warm_up();
     let mut times = Vec::with_capacity(n);
     let mut fails = 0;
     let mut worst_end = 0.0f64;
     let mut multi = 0;
     for _ in 0..n {
-        let q = Pose::new(r * (2.0 * rng.unit() - 1.0), r * (2.0 * rng.unit() - 1.0), pi * (2.0 * rng.unit() - 1.0));
+        let mut q = Pose::new(r * (2.0 * rng.unit() - 1.0), r * (2.0 * rng.unit() - 1.0), pi * (2.0 * rng.unit() - 1.0));
+        if which != "se2" {
+            let rho = r * rng.unit().sqrt();
+            let a = 2.0 * pi * rng.unit();
+            q = Pose::new(rho * a.cos(), rho * a.sin(), q.theta);
+        }
         let t0 = Instant::now();
         let res = match which.as_str() {
             "se2" => hitch_se2::se2::solve(q, 1.0).map(|s| {
@@ -39,9 +46,6 @@ fn main() {
                 (e, s.minimizers().len())
             }),
             _ => {
-                let rho = 0.95 * rng.unit().sqrt();
-                let a = 2.0 * pi * rng.unit();
-                let q = Pose::new(rho * a.cos(), rho * a.sin(), q.theta);
                 hitch_se2::elastica::solve(q, 1.0).map(|s| {
                     let e = s.optima().iter().map(|g| g.end().distance(q)).fold(0.0, f64::max);
                     (e, s.optima().len())

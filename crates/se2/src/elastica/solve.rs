@@ -60,7 +60,9 @@ struct Dom(u8);
 impl Dom {
     const ALL: [Dom; 3] = [Dom(0), Dom(1), Dom(2)];
     fn ext(self, w: f64, phi0: f64, dphi: f64) -> Ext {
-        let par = param_of_logit(w);
+        self.ext_par(param_of_logit(w), phi0, dphi)
+    }
+    fn ext_par(self, par: hitch_elliptic::Parameter, phi0: f64, dphi: f64) -> Ext {
         match self.0 {
             0 => Ext::c1(par, phi0, dphi),
             1 => Ext::c2(1.0, par, phi0, par.k() * dphi),
@@ -223,11 +225,16 @@ fn lm(dom: Dom, z0: [f64; 3], target: Pose, tol: f64) -> Option<(Ext, [f64; 3])>
             break;
         }
         let mut j = [[0.0; 3]; 3];
+        let par = match e {
+            Ext::C1 { par, .. } | Ext::C2 { par, .. } => par,
+            _ => param_of_logit(z[0]),
+        };
         for c in 0..3 {
             let h = if c == 0 { 1e-6 } else { 1e-7 * z[c].abs().max(1.0) };
             let mut zp = z;
             zp[c] += h;
-            let (rp, _) = residual(&dom.ext(zp[0], zp[1], zp[2]), target);
+            let ep = if c == 0 { dom.ext(zp[0], zp[1], zp[2]) } else { dom.ext_par(par, zp[1], zp[2]) };
+            let (rp, _) = residual(&ep, target);
             for row in 0..3 {
                 j[row][c] = (rp[row] - r[row]) / h;
             }
@@ -282,6 +289,128 @@ fn lm(dom: Dom, z0: [f64; 3], target: Pose, tol: f64) -> Option<(Ext, [f64; 3])>
     }
     let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     (res <= tol).then_some((e, z))
+}
+
+/// The candidates of one query.
+struct Search {
+    q: Pose,
+    tol: f64,
+    cands: Vec<Elastica>,
+    /// Every converged (domain, z), also those beyond t₁^MAX (mirror seeds).
+    raw: Vec<(Dom, [f64; 3])>,
+}
+
+impl Search {
+    fn add(&mut self, e: Elastica) {
+        if !self.cands.iter().any(|o| same(o, &e)) {
+            self.cands.push(e);
+        }
+    }
+
+    /// LM from z; returns the energy of an accepted candidate.
+    fn try_seed(&mut self, dom: Dom, z: [f64; 3]) -> Option<f64> {
+        let (e, z) = lm(dom, z, self.q, self.tol)?;
+        if !self.raw.iter().any(|(d, r)| *d == dom && (r[0] - z[0]).abs() < 1e-6 && (r[2] - z[2]).abs() < 1e-6) {
+            self.raw.push((dom, z));
+        }
+        if z[2] <= dphi_max(dom, &e) * (1.0 + 1e-9) + 1e-12 {
+            let el = Elastica { ext: e, unit_len: 1.0, scale: 1.0, mirror: false };
+            let en = el.energy();
+            self.add(el);
+            return Some(en);
+        }
+        None
+    }
+
+    /// The mirror y ↦ −y of an extremal is an extremal: C1 (w, φ₀ + 2K, Δφ),
+    /// C2± → C2∓ (w, φ₀, Δφ). Near y₁ = 0, θ₁ = 0 it ends near the target, so
+    /// it seeds the other branch of a Maxwell pair. Exact mirror images that
+    /// reach the target are added as they are.
+    fn mirror_seeds(&mut self) {
+        // Only near the mirror-fixed set {y = 0, θ ∈ {0, π}} does the mirror
+        // image end near the target.
+        let th = self.q.theta.abs();
+        if !(self.q.y.abs() <= 0.25 && (th <= 0.8 || th >= PI - 0.8)) {
+            return;
+        }
+        let raw = std::mem::take(&mut self.raw);
+        for &(dom, z) in &raw {
+            let (d2, z2) = match dom.0 {
+                0 => (dom, [z[0], z[1] + 2.0 * param_of_logit(z[0]).complete_k(), z[2]]),
+                1 => (Dom(2), z),
+                _ => (Dom(1), z),
+            };
+            let _ = self.try_seed(d2, z2);
+        }
+        self.raw = raw;
+        let n0 = self.cands.len();
+        for i in 0..n0 {
+            let mut m = self.cands[i];
+            m.mirror = !m.mirror;
+            if m.end().distance(self.q) <= self.tol {
+                self.add(m);
+            }
+        }
+    }
+
+    /// Stable candidates of least energy (ties kept), tested cheapest first.
+    fn finish(&mut self) -> Vec<Elastica> {
+        let mut c = self.cands.clone();
+        c.sort_by(|a, b| a.energy().total_cmp(&b.energy()));
+        let mut kept: Vec<Elastica> = Vec::new();
+        for e in c {
+            if let Some(first) = kept.first() {
+                if e.energy() > first.energy() * (1.0 + TIE_RTOL) + TIE_ATOL {
+                    break;
+                }
+            }
+            if e.is_stable() {
+                kept.push(e);
+            }
+        }
+        kept
+    }
+}
+
+fn nearest(tab: &Table, p: [f64; 3], n: usize) -> Vec<(f64, usize)> {
+    let mut near: Vec<(f64, usize)> = Vec::with_capacity(n + 1);
+    for (idx, s) in tab.seeds.iter().enumerate() {
+        let d = dist2(s.q, p);
+        if near.len() < n || d < near[near.len() - 1].0 {
+            let pos = near.partition_point(|e| e.0 < d);
+            near.insert(pos, (d, idx));
+            near.truncate(n);
+        }
+    }
+    near
+}
+
+/// Homotopy from the seed's own end point to the target (adaptive steps).
+fn continuation(dom: Dom, s: Seed, q: Pose, tol: f64) -> Option<(Ext, [f64; 3])> {
+    let o = dom.ext(s.z[0], s.z[1], s.z[2]).eval(1.0);
+    let dth = wrap_pi(q.theta - o.theta);
+    let (mut f, mut df) = (0.0f64, 0.25f64);
+    let mut z = s.z;
+    let mut last = None;
+    while f < 1.0 {
+        let fnew = (f + df).min(1.0);
+        let g = Pose::new(o.x + fnew * (q.x - o.x), o.y + fnew * (q.y - o.y), o.theta + fnew * dth);
+        match lm(dom, z, g, if fnew < 1.0 { 1e-9 } else { tol }) {
+            Some((e, zn)) => {
+                z = zn;
+                f = fnew;
+                df *= 1.5;
+                last = Some((e, zn));
+            }
+            None => {
+                df *= 0.5;
+                if df < 1e-3 {
+                    return None;
+                }
+            }
+        }
+    }
+    last
 }
 
 /// Conjugate-point test on (0, len]: the sign of det ∂q(s)/∂(w, φ₀, σ) must
@@ -372,11 +501,12 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
     }
     let tol = SOLVE_TOL;
     let mut cands: Vec<Elastica> = Vec::new();
-    let mut add = |cands: &mut Vec<Elastica>, e: Elastica| {
+    let add = |cands: &mut Vec<Elastica>, e: Elastica| {
         if !cands.iter().any(|o| same(o, &e)) {
             cands.push(e);
         }
     };
+    let _ = add;
     // Circles: curvature c = θ₁ + 2πn, |c| ≤ 2π.
     for n in -1..=1 {
         let c = q.theta + 2.0 * PI * n as f64;
@@ -420,36 +550,44 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
     }
     let mut order: Vec<Seed> = slots.iter().filter(|s| s.1 != EMPTY).map(|s| tab.seeds[s.1 as usize]).collect();
     order.sort_by(|a, b| a.energy.total_cmp(&b.energy));
+    let mut st = Search { q, tol, cands, raw: Vec::new() };
     let mut best_e = f64::INFINITY;
     for s in order {
         if (s.energy as f64) > 2.0 * best_e + 20.0 {
             continue;
         }
-        let dom = Dom(s.dom);
-        if let Some((e, z)) = lm(dom, s.z, q, tol) {
-            if z[2] <= dphi_max(dom, &e) * (1.0 + 1e-9) + 1e-12 {
-                let el = Elastica { ext: e, unit_len: 1.0, scale: 1.0, mirror: false };
-                best_e = best_e.min(el.energy());
-                add(&mut cands, el);
+        if let Some(e) = st.try_seed(Dom(s.dom), s.z) {
+            best_e = best_e.min(e);
+        }
+    }
+    st.mirror_seeds();
+    let mut kept = st.finish();
+    if kept.is_empty() {
+        // Fallback: the 24 table points nearest to the target.
+        let near = nearest(tab, p, 24);
+        for &(_, idx) in &near {
+            let s = tab.seeds[idx];
+            st.try_seed(Dom(s.dom), s.z);
+        }
+        st.mirror_seeds();
+        kept = st.finish();
+        if kept.is_empty() {
+            // Last resort: continuation from the end points of those seeds.
+            for &(_, idx) in near.iter().take(8) {
+                let s = tab.seeds[idx];
+                if let Some((_, z)) = continuation(Dom(s.dom), s, q, tol) {
+                    st.try_seed(Dom(s.dom), z);
+                }
             }
+            st.mirror_seeds();
+            kept = st.finish();
         }
     }
-    // Mirror images that also reach the target (y₁ = 0, θ₁ ∈ {0, π}).
-    let n0 = cands.len();
-    for i in 0..n0 {
-        let mut m = cands[i];
-        m.mirror = !m.mirror;
-        if m.end().distance(q) <= tol {
-            add(&mut cands, m);
-        }
-    }
-    cands.retain(|c| c.is_stable());
-    if cands.is_empty() {
+    if kept.is_empty() {
         return Err(Error::NotFound { x: target.x, y: target.y, theta: target.theta });
     }
-    let ncand = cands.len();
-    cands.sort_by(|a, b| a.energy().total_cmp(&b.energy()));
-    let emin = cands[0].energy();
-    cands.retain(|c| c.energy() <= emin * (1.0 + TIE_RTOL) + TIE_ATOL);
+    let ncand = st.cands.len();
+    let cands = kept;
     Ok(ElasticaSolution { optima: cands.into_iter().map(wrap).collect(), candidates: ncand })
 }
+

@@ -43,9 +43,9 @@
 //! | [`ellip_k_dm`], [`ellip_e_dm`] | dK/dm, dE/dm | 0 ≤ m < 1 |
 //!
 //! ## Algorithms
-//! * K, E: polynomial fits on six intervals of m ∈ [0, 3/4) and the
-//!   logarithmic forms K = P(m_c) − ln(m_c) Q(m_c), E = 1 + m_c (P̂ − ln(m_c) Q̂)
-//!   for m_c ≤ 1/4, which keep full relative precision down to m_c = 1e-300
+//! * K, E: polynomial fits on eight intervals of m ∈ [0, 7/8) (Estrin's
+//!   scheme) and the logarithmic forms K = P(m_c) − ln(m_c) Q(m_c),
+//!   E = 1 + m_c (P̂ − ln(m_c) Q̂) for m_c ≤ 1/8, which keep full relative precision down to m_c = 1e-300
 //!   (coefficients generated at 60 digits by `tools/gen_coeffs.py`).
 //! * F, E(φ), Z(φ): Carlson R_F, R_D, R_J by duplication (Carlson 1995) with
 //!   arguments that never cancel (`y = cos²φ + m_c sin²φ`), E(φ) by the
@@ -64,9 +64,9 @@
 //! ## Accuracy
 //! Measured by `cargo test -p hitch-elliptic --release --test main reference -- --nocapture`
 //! against 22,000 mpmath points (25 digits, `tests/data/reference.csv`):
-//! max error of K 1.37 ε and of E 0.97 ε; max excess error (error / max(1, κ))
-//! 2.3–3.6 ε for F, E(φ), Z(φ), E⁻¹, sn, cn, am, E(u), Z(u) and 4.40 ε for dn
-//! (near m = 1); every median ≤ 0.26 ε. The full table per function and
+//! max error of K 1.79 ε and of E 1.55 ε; max excess error (error / max(1, κ))
+//! 2.3–3.7 ε for F, E(φ), Z(φ), E⁻¹, sn, cn, am, E(u), Z(u) and 4.40 ε for dn
+//! (near m = 1); every median ≤ 0.38 ε. The full table per function and
 //! category is in `crates/elliptic/README.md`.
 //!
 //! ## Example

@@ -1,7 +1,100 @@
-//! # hitch-planner
+//! # hitch-planner: parking and reparking of a robot with a trailer
+//!
+//! The planner of the seed paper (A. A. Ardentov, *Controlling of a mobile
+//! robot with a trailer and its nilpotent approximation*, RCD 2016, §4–5) —
+//! Bellaïche's algorithm with the optimal geodesics of the nilpotent
+//! sub-Riemannian problem on the Engel group — reproduced as published, run
+//! also with the corrected nilpotent coordinates (digest `engel.md` §11),
+//! and refined to **exact steering** of the true system.
+//!
+//! Non-goals: obstacles other than the joint limit `|φ| ≤ φ_max`; the
+//! optimal refinement by shooting on the true system's Hamiltonian system
+//! (not implemented; see the issue's closing note).
+//!
+//! ## The system and the problem
+//!
+//! `q̇ = u₁X₁(q) + u₂X₂(q)`, `q = (x, y, θ, φ)`,
+//! `X₁ = (cos θ, sin θ, 0, −sin φ/l_t)`, `X₂ = (0, 0, 1, −l_r cos φ/l_t − 1)`
+//! ([`hitch_trailer`]); steer `q₀ → q₁` with small cost
+//! `∫√(u₁² + u₂²) dt` (or `∫√(u₁² + α²u₂²) dt`). The end error is
+//! `ε = |q̂₁ − q₁|`, the max-norm over `(x, y, θ, φ)` with `θ, φ` compared
+//! mod 2π ([`piece::pose_error`]).
+//!
+//! ## Algorithms
+//!
+//! 1. **Nilpotent step** ([`step::nilpotent_step`], paper §4): the chart at
+//!    the goal maps the start to the Engel end point
+//!    `q̃₁ = chart_{q₁}(q₀)` ([`hitch_trailer::coords::Coords::Paper`]: the
+//!    paper's `Γ(q₁)⁻¹(q − q₁)`; `Privileged`: the corrected chart); the
+//!    optimal Engel geodesic `0 → q̃₁` ([`hitch_engel::solve_all`]) is
+//!    reversed in time and sign and rotated by the chart's `β`:
+//!    `u(t) = −R(β)w(T − t)`, and applied to the true system from `q₀`.
+//!    Cost `T` (unit speed).
+//! 2. **Reparking** ([`repark`], §5.1): for `x = y = θ = 0` at both ends the
+//!    Engel end point is `(0, 0, 0, v₁)`, `v₁ = l_t³(φ₁−φ₀)/(l_t + l_r cos φ₁)`,
+//!    reached by the figure-eight family (cont1)–(cont2),
+//!    `σ = ∛(8E(k₀)/(3v₁))`, `t_cut = 4K(k₀)/|σ|`, phase `ϕ ∈ [0, t_cut)`; a
+//!    1-D search (grid, then bisection on the sign changes of `φ̃₁(ϕ) − φ₁`)
+//!    picks the best phase. The dilation `δ_α` gives the plan for the
+//!    weight `α` (made for the lengths divided by `α`, controls
+//!    `(αu₁, u₂)`).
+//! 3. **Improved parking** ([`park::improved`], §5.2, Fig. parking2):
+//!    restart the nilpotent step from a point `q̂₀` of the current curve
+//!    (the best of 16 along the last piece), keep the curve up to it,
+//!    repeat while the error decreases; the restart points are the via
+//!    points. [`park::iterate`] is the classical iteration from the reached
+//!    point.
+//! 4. **Exact steering** ([`exact::refine`], [`plan()`] with
+//!    [`Method::Exact`]): every piece is a forward pendulum
+//!    `ψ'' = −α sin ψ` ([`piece`]), so a plan of `n` pieces has the `4n`
+//!    unknowns `(ψ₀, ω₀, α, T)ᵢ`; Levenberg–Marquardt with the end-point
+//!    Jacobian `Φ_n⋯Φ_{i+1}S_i` from the variational equations
+//!    ([`hitch_trailer::TrailerRobot::simulate_with_sensitivity`]) drives
+//!    the end residual to `≤ 1e-10`, verified by a simulation at
+//!    `rtol = atol = 1e-12`. The starts come in stages (the nilpotent step;
+//!    then the iteration, the other chart and the improved algorithm; then
+//!    dilations; then seeded random via points), each stage run in
+//!    parallel with rayon; the winner is the cheapest converged candidate
+//!    (ties by index), so the result is the same on any number of threads.
+//!
+//! ## Example
+//!
+//! ```
+//! use hitch_planner::{Method, PlanOptions, plan};
+//! use hitch_trailer::{TrailerPose, TrailerRobot};
+//! use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
+//!
+//! // Fig. parking1 of the paper.
+//! let robot = TrailerRobot::new(1.0, 4.0)?;
+//! let q0 = TrailerPose::new(0.0, 0.0, 0.0, FRAC_PI_3);
+//! let q1 = TrailerPose::new(-1.0, 1.0, FRAC_PI_2, 0.0);
+//! let paper = plan(&robot, &q0, &q1, &PlanOptions {
+//!     method: Method::Nilpotent,
+//!     coords: hitch_trailer::coords::Coords::Paper,
+//!     ..PlanOptions::default()
+//! })?;
+//! assert!(paper.error > 0.72); // the paper: ε > 0.72
+//! let exact = plan(&robot, &q0, &q1, &PlanOptions::default())?;
+//! assert!(exact.error <= 1e-9);
+//! let samples = exact.sample(1e-3)?; // controls and path for a robot
+//! assert_eq!(samples.t.len(), samples.path.len());
+//! # Ok::<(), hitch_planner::PlannerError>(())
+//! ```
+//!
+//! ## Results (measured by `cargo run --release -- paper` and the example
+//! `random_queries`; see the crate's tests for the asserted figures)
+//!
+//! All eight examples of the paper are reached with `ε ≤ 1e-9` (4e-14 …
+//! 3e-12). The paper's chart reproduces the paper's first-step errors in
+//! kind (parking 1: 0.84, paper "> 0.72"; reparking 2: 0.555 at the best
+//! phase, paper "> 0.7"); the improved algorithm with 16 candidate restart
+//! points per round reaches far below the paper's figures. Random queries:
+//! see the issue's closing note and `examples/random_queries.rs`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
+// Exact comparisons select special cases on purpose (zero-length pieces,
+// μ = 1, repeated sample times).
 #![allow(clippy::float_cmp)]
 
 mod error;
@@ -17,3 +110,23 @@ pub mod step;
 
 pub use error::PlannerError;
 pub use plan::{Method, Plan, PlanOptions, Samples, plan, repark_plan};
+
+/// Build the Engel solver's lazily initialized start tables now, on the
+/// calling thread.
+///
+/// `hitch-engel` builds its tables inside a `OnceLock` with rayon; if rayon
+/// workers of this crate's multi-start stages reached the lock while
+/// another thread held it, the pool would deadlock (observed in the tests).
+/// Every public entry point of this crate calls `warm_up` before it uses
+/// rayon; calling it early (e.g. at program start) moves the one-off cost
+/// (≈ 1 s) out of the first plan.
+pub fn warm_up() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = hitch_engel::solve([0.3, 1.0, 0.2, 0.1]);
+        let _ = hitch_engel::solve([0.0, 0.0, 0.0, 1.0]);
+        // The elliptic-chart table is only used by fallback searches; build
+        // it too (doc-hidden entry point of hitch-engel, see the report).
+        let _ = hitch_engel::debug_esearch([1.0, 0.0, 0.0, 0.0]);
+    });
+}

@@ -168,8 +168,7 @@ pub fn run(ex: &Example) -> Result<Row, PlannerError> {
 /// As [`run`].
 pub fn run_all() -> Result<Vec<Row>, PlannerError> {
     use rayon::prelude::*;
-    // Build the Engel solver's start table once, before the parallel runs.
-    let _ = hitch_engel::solve([0.1, 0.2, 0.3, 0.4]);
+    crate::warm_up();
     examples().par_iter().map(run).collect()
 }
 

@@ -420,6 +420,7 @@ pub fn plan(
     opts: &PlanOptions,
 ) -> Result<Plan, PlannerError> {
     let t0 = Instant::now();
+    crate::warm_up();
     validate_query(robot, q0, q1)?;
     check_mu(opts.alpha)?;
     if let Some(p) = opts.phi_max
@@ -560,6 +561,7 @@ pub fn repark_plan(
     opts: &PlanOptions,
 ) -> Result<Plan, PlannerError> {
     let t0 = Instant::now();
+    crate::warm_up();
     let q0 = TrailerPose::new(0.0, 0.0, 0.0, phi0);
     let q1 = TrailerPose::new(0.0, 0.0, 0.0, phi1);
     validate_query(robot, &q0, &q1)?;

@@ -157,6 +157,7 @@ pub fn repark(
     coords: Coords,
     alpha: f64,
 ) -> Result<Reparking, PlannerError> {
+    crate::warm_up();
     check_mu(alpha)?;
     for (name, v) in [("phi0", phi0), ("phi1", phi1)] {
         if !v.is_finite() {

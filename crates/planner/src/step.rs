@@ -90,6 +90,7 @@ pub fn nilpotent_step(
     coords: Coords,
     mu: f64,
 ) -> Result<Step, PlannerError> {
+    crate::warm_up();
     check_mu(mu)?;
     let (gs, beta, target) = nilpotent_geodesics(robot, q0, q1, coords, mu)?;
     // solve_all never returns an empty list (it errors instead).

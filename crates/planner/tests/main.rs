@@ -1,0 +1,5 @@
+//! The one integration-test binary of hitch-planner.
+
+mod contract;
+mod paper;
+mod random;

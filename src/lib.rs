@@ -10,6 +10,7 @@
 //! |---|---|---|
 //! | [`elliptic`] | `hitch-elliptic` | Jacobi elliptic functions, elliptic integrals, the pendulum |
 //! | [`car`] | `hitch-car` | the kinematic car: exact integration, Dubins, Markov and Reeds–Shepp shortest paths, SVG |
+//! | [`engel`] | `hitch-engel` | the nilpotent (Engel) problem: exponential map, cut time, optimal geodesics to any point |
 //! | [`se2`] | `hitch-se2` | differential drive: sub-Riemannian geodesics on SE(2), optimal Euler elasticae |
 //! | [`trailer`] | `hitch-trailer` | robot with trailer: brackets, simulator, symmetries, Engel charts, SVG |
 //! | [`planner`] | `hitch-planner` | parking and reparking: the paper's nilpotent planner and exact steering |
@@ -22,6 +23,7 @@
 
 pub use hitch_car as car;
 pub use hitch_elliptic as elliptic;
+pub use hitch_engel as engel;
 pub use hitch_planner as planner;
 pub use hitch_se2 as se2;
 pub use hitch_trailer as trailer;

@@ -7,8 +7,10 @@ use clap::{Parser, Subcommand};
 pub mod car;
 pub mod common;
 pub mod elliptic;
+pub mod engel;
 pub mod paper;
 pub mod park;
+pub mod plan;
 pub mod se2;
 pub mod simulate;
 
@@ -33,6 +35,8 @@ enum Command {
     Markov(car::Args),
     /// Shortest path of the car driving forward and backward (Reeds–Shepp).
     ReedsShepp(car::RsArgs),
+    /// Optimal geodesic of the Engel group from 0 to a point x,y,z,v.
+    Engel(engel::Args),
     /// The seed paper's eight examples: table (Markdown, JSON) and SVGs.
     Paper(paper::Args),
     /// Plan a motion of the robot with a trailer between two poses.
@@ -41,6 +45,8 @@ enum Command {
     Repark(park::RepArgs),
     /// Optimal differential-drive path (sub-Riemannian geodesic on SE(2)).
     Se2(se2::Se2Args),
+    /// Plan a collision-free path among obstacles from a scenario file (TOML).
+    Plan(plan::Args),
 }
 
 /// Run the parsed command line.
@@ -51,9 +57,11 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Dubins(a) => car::run_dubins(a),
         Command::Markov(a) => car::run_markov(a),
         Command::ReedsShepp(a) => car::run_reeds_shepp(a),
+        Command::Engel(a) => engel::run(a),
         Command::Paper(a) => paper::run(a),
         Command::Park(a) => park::run(a),
         Command::Repark(a) => park::run_repark(a),
         Command::Se2(a) => se2::run_se2(a),
+        Command::Plan(a) => plan::run(a),
     }
 }

@@ -12,8 +12,8 @@
 //! f_z(p) = sn p dn p − (2E(p) − p) cn p in (K, 3K) (for k > k₀ it lies in
 //! (K, 2K), where f_z(K) = k′ > 0 > f_z(2K) = 4E − 2K).
 
-use crate::exp::{Class, classify};
 use crate::Covector;
+use crate::exp::{Class, classify};
 use hitch_elliptic::{Parameter, ellip_e_mc, ellip_k_mc};
 use std::f64::consts::PI;
 use std::sync::OnceLock;
@@ -69,7 +69,7 @@ pub fn p1_of_mc(mc: f64) -> f64 {
             hi = p;
         }
         let mut np = p - f / df;
-        if !(np > lo && np < hi) || !np.is_finite() {
+        if !(np > lo && np < hi && np.is_finite()) {
             np = 0.5 * (lo + hi);
         }
         if (np - p).abs() <= 4.0 * f64::EPSILON * p {

@@ -132,14 +132,20 @@ impl Add<f64> for D {
     type Output = D;
     #[inline]
     fn add(self, o: f64) -> D {
-        D { v: self.v + o, d: self.d }
+        D {
+            v: self.v + o,
+            d: self.d,
+        }
     }
 }
 impl Sub<f64> for D {
     type Output = D;
     #[inline]
     fn sub(self, o: f64) -> D {
-        D { v: self.v - o, d: self.d }
+        D {
+            v: self.v - o,
+            d: self.d,
+        }
     }
 }
 impl Mul<f64> for D {

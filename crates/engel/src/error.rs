@@ -46,7 +46,9 @@ pub enum EngelError {
     },
     /// No start converged to a geodesic within the cut time (never observed
     /// in the tests; reported rather than returning a wrong answer).
-    #[error("no optimal geodesic found for {target:?} (best scaled residual {best_residual:e} after {starts} starts)")]
+    #[error(
+        "no optimal geodesic found for {target:?} (best scaled residual {best_residual:e} after {starts} starts)"
+    )]
     NoConvergence {
         /// The target.
         target: [f64; 4],

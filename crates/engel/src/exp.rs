@@ -128,7 +128,11 @@ pub fn classify(lambda: Covector) -> (Class, Option<(f64, f64)>) {
 /// `hitch_elliptic::Pendulum`; α < 0 by θ ↦ θ + π). NaN for non-finite input.
 pub fn pendulum_state(lambda: Covector, t: f64) -> (f64, f64) {
     let Covector { theta, c, alpha } = lambda;
-    let (a, shift) = if alpha >= 0.0 { (alpha, 0.0) } else { (-alpha, PI) };
+    let (a, shift) = if alpha >= 0.0 {
+        (alpha, 0.0)
+    } else {
+        (-alpha, PI)
+    };
     let Ok(p) = hitch_elliptic::Pendulum::new(a) else {
         return (f64::NAN, f64::NAN);
     };
@@ -232,7 +236,8 @@ fn core_c1(par: &Parameter, m: D, k: D, u0: D, u: D, st: D) -> [D; 4] {
     let snd0 = a.sn * a.dn;
     let z = k * ((snd - snd0) * 2.0 - (b.cn + a.cn) * y);
     let two_mi = |u: D, e: &Ell| -> D {
-        (m * u + (D::cst(1.0) - m * 2.0) * e.ms) * (2.0 / 3.0) + m * e.sn * e.cn * e.dn * (4.0 / 3.0)
+        (m * u + (D::cst(1.0) - m * 2.0) * e.ms) * (2.0 / 3.0)
+            + m * e.sn * e.cn * e.dn * (4.0 / 3.0)
     };
     let v = two_mi(u, &b) - two_mi(u0, &a) - m * a.cn * (snd - snd0) * 4.0
         + m * a.cn * a.cn * y * 2.0
@@ -276,7 +281,9 @@ fn core_c2(par: &Parameter, m: D, mc: D, k: D, w0: D, w: D, dw: D, s: f64) -> [D
     let scn0 = a.sn * a.cn;
     let z = ((scn - scn0) * 2.0 - (b.dn + a.dn) * y / k) * s;
     let jf = |w: D, e: &Ell| -> D {
-        mc * w * (-2.0 / 3.0) + (D::cst(2.0) - m) * e.eps / 3.0 + m * e.sn * e.cn * e.dn * (2.0 / 3.0)
+        mc * w * (-2.0 / 3.0)
+            + (D::cst(2.0) - m) * e.eps / 3.0
+            + m * e.sn * e.cn * e.dn * (2.0 / 3.0)
     };
     let v = (jf(w, &b) - jf(w0, &a) - m * a.dn * (scn - scn0) * 2.0 + k * a.dn * a.dn * y) * 2.0
         / (k * k * k)
@@ -415,14 +422,14 @@ fn taylor_unit(th: D, c: D, al: D) -> ([D; 4], D, D) {
     ([sum(&xs), sum(&ys), sum(&zs), sum(&vs)], th1, c1)
 }
 
-fn taylor(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
+fn taylor(th: D, c: D, al: D, t: f64, max_steps: f64) -> Option<[D; 4]> {
     let rate = (c.v * c.v + 4.0 * al.v.abs()).sqrt();
     let sig = al.v.abs().sqrt();
     let n = (t * rate / prec::TAYLOR_MAX_CH)
         .max(t * sig / prec::TAYLOR_MAX_SIGMA_H)
         .max(1.0)
         .ceil();
-    if !n.is_finite() || n > prec::TAYLOR_MAX_STEPS {
+    if !n.is_finite() || n > max_steps {
         return None;
     }
     let steps = n as usize;
@@ -442,11 +449,16 @@ fn taylor(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
 
 /// Exp over dual numbers (θ, c, α seeded by the caller), any t ≥ 0.
 pub(crate) fn exp_d(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
+    exp_d_capped(th, c, al, t, prec::TAYLOR_MAX_STEPS)
+}
+
+/// [`exp_d`] with a cap on the sub-steps of the series branch.
+pub(crate) fn exp_d_capped(th: D, c: D, al: D, t: f64, max_steps: f64) -> Option<[D; 4]> {
     if t == 0.0 {
         return Some([D::cst(0.0); 4]);
     }
     if al.v < 0.0 {
-        let r = exp_d(th - PI, c, -al, t)?;
+        let r = exp_d_capped(th - PI, c, -al, t, max_steps)?;
         return Some([-r[0], -r[1], r[2], -r[3]]);
     }
     if al.v > 0.0 && c.v != 0.0 {
@@ -474,7 +486,7 @@ pub(crate) fn exp_d(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
             }
         }
     }
-    taylor(th, c, al, t)
+    taylor(th, c, al, t, max_steps)
 }
 
 fn check(lambda: Covector, t: f64) -> Result<(), EngelError> {
@@ -572,7 +584,16 @@ pub fn exp_map_jacobian(lambda: Covector, t: f64) -> Result<(Point, [Point; 4]),
 /// The unit-time map G(θ, ĉ, α̂) = Exp(θ, ĉ, α̂, 1) with its 4×3 Jacobian
 /// (columns θ, ĉ, α̂). Exp(θ, c, α, t) = δ_t G(θ, ct, αt²).
 pub(crate) fn unit_map(th: f64, c: f64, al: f64) -> Option<(Point, [Point; 3])> {
-    let r = exp_d(D::var(th, 0), D::var(c, 1), D::var(al, 2), 1.0)?;
+    // The solver's iterates never need long series arcs inside the optimal
+    // domain (there |ĉ| ≲ 2π where the series branch is used); capping the
+    // sub-steps keeps a wandering iterate from costing milliseconds.
+    let r = exp_d_capped(
+        D::var(th, 0),
+        D::var(c, 1),
+        D::var(al, 2),
+        1.0,
+        prec::TAYLOR_SOLVER_MAX_STEPS,
+    )?;
     let q = [r[0].v, r[1].v, r[2].v, r[3].v];
     let mut jac = [[0.0; 4]; 3];
     for (j, col) in jac.iter_mut().enumerate() {
@@ -607,17 +628,27 @@ mod tests {
         ] {
             let l = cv(th, c, a);
             let cf = exp_d(D::cst(th), D::cst(c), D::cst(a), t).unwrap();
-            let se = taylor(D::cst(th), D::cst(c), D::cst(a.abs()), t).unwrap();
+            let se = taylor(D::cst(th), D::cst(c), D::cst(a.abs()), t, 1e5).unwrap();
             let se = if a < 0.0 {
-                let r = taylor(D::cst(th - PI), D::cst(c), D::cst(-a), t).unwrap();
+                let r = taylor(D::cst(th - PI), D::cst(c), D::cst(-a), t, 1e5).unwrap();
                 [-r[0], -r[1], r[2], -r[3]]
             } else {
                 se
             };
             for i in 0..4 {
-                assert!((cf[i].v - se[i].v).abs() < 1e-13, "{l:?} {i}: {} {}", cf[i].v, se[i].v);
+                assert!(
+                    (cf[i].v - se[i].v).abs() < 1e-13,
+                    "{l:?} {i}: {} {}",
+                    cf[i].v,
+                    se[i].v
+                );
                 for j in 0..3 {
-                    assert!((cf[i].d[j] - se[i].d[j]).abs() < 1e-10, "{l:?} d{i}/d{j}: {} {}", cf[i].d[j], se[i].d[j]);
+                    assert!(
+                        (cf[i].d[j] - se[i].d[j]).abs() < 1e-10,
+                        "{l:?} d{i}/d{j}: {} {}",
+                        cf[i].d[j],
+                        se[i].d[j]
+                    );
                 }
             }
         }

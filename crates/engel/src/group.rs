@@ -21,7 +21,11 @@ pub fn product(a: Point, b: Point) -> Point {
         x1 + x2,
         y1 + y2,
         z1 + z2 + 0.5 * (x1 * y2 - x2 * y1),
-        v1 + v2 + x1 * z2 + 0.5 * x1 * x2 * y2 + 0.5 * (x1 * x1 + y1 * y1) * y2 + 0.5 * y1 * y2 * y2,
+        v1 + v2
+            + x1 * z2
+            + 0.5 * x1 * x2 * y2
+            + 0.5 * (x1 * x1 + y1 * y1) * y2
+            + 0.5 * y1 * y2 * y2,
     ]
 }
 
@@ -32,7 +36,11 @@ pub(crate) fn product_d(a: [D; 4], b: [D; 4]) -> [D; 4] {
         x1 + x2,
         y1 + y2,
         z1 + z2 + (x1 * y2 - x2 * y1) * 0.5,
-        v1 + v2 + x1 * z2 + x1 * x2 * y2 * 0.5 + (x1 * x1 + y1 * y1) * y2 * 0.5 + y1 * y2 * y2 * 0.5,
+        v1 + v2
+            + x1 * z2
+            + x1 * x2 * y2 * 0.5
+            + (x1 * x1 + y1 * y1) * y2 * 0.5
+            + y1 * y2 * y2 * 0.5,
     ]
 }
 
@@ -175,7 +183,12 @@ mod tests {
     #[test]
     fn symmetries_are_involutions() {
         let q = [0.3, -1.2, 0.7, 2.0];
-        for s in [Symmetry::Eps1, Symmetry::Eps2, Symmetry::Eps3, Symmetry::Psi] {
+        for s in [
+            Symmetry::Eps1,
+            Symmetry::Eps2,
+            Symmetry::Eps3,
+            Symmetry::Psi,
+        ] {
             let b = s.apply_point(s.apply_point(q));
             for i in 0..4 {
                 assert!((b[i] - q[i]).abs() < 1e-15);

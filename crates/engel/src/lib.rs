@@ -92,8 +92,7 @@ pub use error::EngelError;
 pub use exp::{Class, classify, controls, exp_map, exp_map_jacobian, pendulum_state};
 pub use group::{Point, Symmetry};
 pub use solve::{
-    Certificate, Geodesic, Multiplicity, SolveOptions, debug_elm, debug_esearch, debug_lm, solve, solve_all, solve_all_with,
-    solve_with,
+    Certificate, Geodesic, Multiplicity, SolveOptions, solve, solve_all, solve_all_with, solve_with,
 };
 
 /// An initial covector λ = (θ, c, α) on the level H = ½ of T*₀M:

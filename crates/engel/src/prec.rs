@@ -28,6 +28,9 @@ pub const TAYLOR_MAX_SIGMA_H: f64 = 0.25;
 /// The series branch refuses arcs that need more sub-steps than this.
 pub const TAYLOR_MAX_STEPS: f64 = 1e5;
 
+/// The solver's cap on the series sub-steps of one evaluation.
+pub const TAYLOR_SOLVER_MAX_STEPS: f64 = 64.0;
+
 /// Floor of m_c where m-derivatives are taken on the separatrix.
 pub const MC_FLOOR: f64 = 1e-290;
 

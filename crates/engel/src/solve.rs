@@ -34,7 +34,9 @@
 //!    for the ε₂ / ε₁ partners, which [`solve_all`] returns.
 
 use crate::cut::{cut_time, k0};
-use crate::exp::{Class, Fam, classify, controls, elliptic_covector, elliptic_end, exp_map, unit_map, wrap};
+use crate::exp::{
+    Class, Fam, classify, controls, elliptic_covector, elliptic_end, exp_map, unit_map, wrap,
+};
 use crate::group::{Point, Symmetry, homogeneous_norm};
 use crate::prec;
 use crate::{Covector, EngelError};
@@ -437,12 +439,18 @@ fn esearch(q: Point, max_it: usize, tried: &mut usize) -> Option<Lm> {
         let mut best: Vec<(f64, usize)> = vec![(f64::INFINITY, usize::MAX); 3 * 64];
         for (i, k) in tab.keys.iter().enumerate() {
             let g = tab.fam[i] as usize * 64 + tab.level[i] as usize;
-            let d = (0..4).map(|j| ((k[j] - qq[j]) * rw[j]).powi(2)).sum::<f64>();
+            let d = (0..4)
+                .map(|j| ((k[j] - qq[j]) * rw[j]).powi(2))
+                .sum::<f64>();
             if d < best[g].0 {
                 best[g] = (d, i);
             }
         }
-        cand.extend(best.into_iter().filter(|b| b.1 != usize::MAX).map(|(d, i)| (d, si, i)));
+        cand.extend(
+            best.into_iter()
+                .filter(|b| b.1 != usize::MAX)
+                .map(|(d, i)| (d, si, i)),
+        );
     }
     cand.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
     for (_, si, i) in cand.into_iter().take(48) {
@@ -492,7 +500,9 @@ fn esearch(q: Point, max_it: usize, tried: &mut usize) -> Option<Lm> {
             }
         }
         if l.res <= prec::SOLVE_RESIDUAL && e_in_domain(fam, &l.w) {
-            let Some(mut w) = e_to_w(fam, l.w) else { continue };
+            let Some(mut w) = e_to_w(fam, l.w) else {
+                continue;
+            };
             if si == 1 {
                 w = [wrap(w[0] + PI), w[1], -w[2], w[3]];
             }
@@ -536,7 +546,9 @@ fn line_starts(q: Point, rw: [f64; 4], max_it: usize) -> Vec<Lm> {
     for i in 0..=48 {
         let s = -7.0 + 14.0 * i as f64 / 48.0;
         let ah = s.sinh() * 10.0;
-        let Some((g, j)) = unit_map(th0, 0.0, ah) else { continue };
+        let Some((g, j)) = unit_map(th0, 0.0, ah) else {
+            continue;
+        };
         // (x/T, z/T²) = A (δθ, ĉ).
         let (a11, a12, a21, a22) = (j[0][0], j[1][0], j[0][2], j[1][2]);
         let det = a11 * a22 - a12 * a21;
@@ -553,11 +565,11 @@ fn line_starts(q: Point, rw: [f64; 4], max_it: usize) -> Vec<Lm> {
     }
     guesses.sort_by(|a, b| a.0.total_cmp(&b.0));
     for (_, w) in guesses.into_iter().take(6) {
-        if let Some(l) = lm_weighted(w, q, max_it, rw) {
-            if acceptable(&l) {
-                out.push(l);
-                break;
-            }
+        if let Some(l) = lm_weighted(w, q, max_it, rw)
+            && acceptable(&l)
+        {
+            out.push(l);
+            break;
         }
     }
     out
@@ -590,7 +602,11 @@ struct Table {
 fn cell_coords(q: Point) -> (usize, usize, usize, usize) {
     let f = |v: f64, lo: f64, hi: f64, n: usize| -> usize {
         let t = ((v - lo) / (hi - lo) * n as f64).floor();
-        if t.is_nan() { 0 } else { (t.max(0.0) as usize).min(n - 1) }
+        if t.is_nan() {
+            0
+        } else {
+            (t.max(0.0) as usize).min(n - 1)
+        }
     };
     (
         f(q[0], 0.0, 1.0, NX),
@@ -631,7 +647,9 @@ fn samples() -> Vec<(f64, f64, f64, f64)> {
     ks.push(0.9089);
     for &k in &ks {
         let mc = (1.0 - k) * (1.0 + k);
-        let Ok(par) = Parameter::from_mc(mc) else { continue };
+        let Ok(par) = Parameter::from_mc(mc) else {
+            continue;
+        };
         let kk = par.complete_k();
         // C1.
         let p1 = crate::cut::p1_of_mc(mc);
@@ -694,7 +712,10 @@ fn build_table() -> Table {
     for (w, qh) in built.into_iter().flatten() {
         for (wa, qa) in [
             (w, qh),
-            ([w[0] + PI, w[1], -w[2], w[3]], [-qh[0], -qh[1], qh[2], -qh[3]]),
+            (
+                [w[0] + PI, w[1], -w[2], w[3]],
+                [-qh[0], -qh[1], qh[2], -qh[3]],
+            ),
         ] {
             let (red, qr) = reduce(qa);
             // The reduction maps act on covectors as on end points' preimages.
@@ -723,7 +744,14 @@ fn build_table() -> Table {
             let j = (c / NZ) % NY;
             let i = (c / (NZ * NY)) % NX;
             let s = c / (NZ * NY * NX);
-            for (di, dj, dk) in [(1i64, 0i64, 0i64), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)] {
+            for (di, dj, dk) in [
+                (1i64, 0i64, 0i64),
+                (-1, 0, 0),
+                (0, 1, 0),
+                (0, -1, 0),
+                (0, 0, 1),
+                (0, 0, -1),
+            ] {
                 let (a, b, d) = (i as i64 + di, j as i64 + dj, k as i64 + dk);
                 if a < 0 || b < 0 || d < 0 || a >= NX as i64 || b >= NY as i64 || d >= NZ as i64 {
                     continue;
@@ -749,13 +777,20 @@ fn build_table() -> Table {
 fn starts(tab: &Table, q: Point, r: i64) -> Vec<u32> {
     let (i, j, k, s) = cell_coords(q);
     let mut out: Vec<u32> = Vec::new();
-    let signs: &[usize] = if q[3].abs() < 0.3 { &[0, 1] } else if s == 1 { &[1] } else { &[0] };
+    let signs: &[usize] = if q[3].abs() < 0.3 {
+        &[0, 1]
+    } else if s == 1 {
+        &[1]
+    } else {
+        &[0]
+    };
     for &ss in signs {
         for di in -r..=r {
             for dj in -r..=r {
                 for dk in -r..=r {
                     let (a, b, d) = (i as i64 + di, j as i64 + dj, k as i64 + dk);
-                    if a < 0 || b < 0 || d < 0 || a >= NX as i64 || b >= NY as i64 || d >= NZ as i64 {
+                    if a < 0 || b < 0 || d < 0 || a >= NX as i64 || b >= NY as i64 || d >= NZ as i64
+                    {
                         continue;
                     }
                     let e = tab.cell[cell_index(a as usize, b as usize, d as usize, ss)];
@@ -831,15 +866,15 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     let line = near_line(q);
     let polish = |l: Lm| -> Lm {
         // Near the abnormal lines, finish in the blown-up residual.
-        if let Some((_, rw)) = line {
-            if let Some(p) = lm_weighted(l.w, q, opts.max_iterations, rw) {
-                if acceptable(&p) && p.res <= l.res {
-                    return Lm {
-                        iterations: l.iterations + p.iterations,
-                        ..p
-                    };
-                }
-            }
+        if let Some((_, rw)) = line
+            && let Some(p) = lm_weighted(l.w, q, opts.max_iterations, rw)
+            && acceptable(&p)
+            && p.res <= l.res
+        {
+            return Lm {
+                iterations: l.iterations + p.iterations,
+                ..p
+            };
         }
         l
     };
@@ -883,7 +918,12 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     for r in [1i64, 2, 4, 8] {
         let cand: Vec<u32> = starts(tab, q, r);
         let run = |&e: &u32| -> Option<(f64, u32, Lm)> {
-            let l = continuation(start_w(tab, e), tab.keys[e as usize], q, opts.max_iterations)?;
+            let l = continuation(
+                start_w(tab, e),
+                tab.keys[e as usize],
+                q,
+                opts.max_iterations,
+            )?;
             Some((l.w[3], e, l))
         };
         let results: Vec<Option<(f64, u32, Lm)>> = if opts.parallel {
@@ -911,19 +951,35 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     Err((best_res, tried))
 }
 
-fn make_geodesic(w: W, l: f64, target: Point, iterations: usize, starts: usize, mult: Multiplicity) -> Geodesic {
+fn make_geodesic(
+    w: W,
+    l: f64,
+    target: Point,
+    iterations: usize,
+    starts: usize,
+    mult: Multiplicity,
+) -> Geodesic {
     // Unit-time normalized (θ, ĉ, α̂) reaching q̂ in time T; q = δ_L q̂.
     let len = w[3] * l;
     let cov = Covector::new(wrap(w[0]), w[1] / len, w[2] / (len * len));
     certify(cov, len, target, iterations, starts, mult)
 }
 
-fn certify(cov: Covector, len: f64, target: Point, iterations: usize, starts: usize, mult: Multiplicity) -> Geodesic {
+fn certify(
+    cov: Covector,
+    len: f64,
+    target: Point,
+    iterations: usize,
+    starts: usize,
+    mult: Multiplicity,
+) -> Geodesic {
     let scale = homogeneous_norm(target);
     let residual = match exp_map(cov, len) {
         Ok(q) if scale > 0.0 => {
             let s = [scale, scale, scale * scale, scale * scale * scale];
-            (0..4).map(|i| (q[i] - target[i]).abs() / s[i]).fold(0.0, f64::max)
+            (0..4)
+                .map(|i| (q[i] - target[i]).abs() / s[i])
+                .fold(0.0, f64::max)
         }
         Ok(q) => norm_inf(&q),
         Err(_) => f64::INFINITY,
@@ -1044,7 +1100,14 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         starts: n,
     })?;
     let w = unreduce(red, found.w);
-    let main = make_geodesic(w, l, target, found.iterations, found.starts, Multiplicity::Unique);
+    let main = make_geodesic(
+        w,
+        l,
+        target,
+        found.iterations,
+        found.starts,
+        Multiplicity::Unique,
+    );
     let mut all = vec![main];
     // Maxwell partners.
     let xz = qh[0].abs() <= prec::MAXWELL_ZERO;
@@ -1066,7 +1129,9 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
             let len = main.length;
             let wn = [cov.theta, cov.c * len, cov.alpha * len * len, len / l];
             let wr = [wn[0], wn[1], wn[2], wn[3]];
-            let Some(p) = lm(wr, qh, opts.max_iterations) else { continue };
+            let Some(p) = lm(wr, qh, opts.max_iterations) else {
+                continue;
+            };
             if !acceptable(&p) {
                 continue;
             }
@@ -1105,7 +1170,12 @@ mod tests {
 
     #[test]
     fn reduction_round_trip() {
-        for q in [[1.0, 2.0, 3.0, 4.0], [-1.0, 2.0, 3.0, 4.0], [1.0, 2.0, -3.0, 4.0], [-1.0, 2.0, -3.0, 4.0]] {
+        for q in [
+            [1.0, 2.0, 3.0, 4.0],
+            [-1.0, 2.0, 3.0, 4.0],
+            [1.0, 2.0, -3.0, 4.0],
+            [-1.0, 2.0, -3.0, 4.0],
+        ] {
             let (r, qr) = reduce(q);
             assert!(qr[0] >= 0.0 && qr[2] >= 0.0);
             let _ = r;
@@ -1120,35 +1190,18 @@ mod tests {
     }
 }
 
-/// Debug hook (not part of the API): LM from `w` on the normalized target `q`.
-#[doc(hidden)]
-pub fn debug_lm(w: [f64; 4], q: Point) -> Option<([f64; 4], f64, usize)> {
-    lm(w, q, 60).map(|l| (l.w, l.res, l.iterations))
-}
-
-/// Debug hook (not part of the API): elliptic-chart candidates for a normalized target.
-#[doc(hidden)]
-pub fn debug_esearch(q: Point) -> Vec<(f64, [f64; 4], [f64; 4], f64)> {
-    let tab = etable();
-    let mut out = Vec::new();
-    let mut best: Vec<(f64, usize)> = tab.keys.iter().enumerate().map(|(i, k)| (key_dist(*k, q), i)).collect();
-    best.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for &(d, i) in best.iter().take(8) {
-        let fam = FAMS[tab.fam[i] as usize];
-        if let Some(l) = lm_core(tab.e[i], 60, [1.0; 4], |e| eresidual(fam, e, q), 2, false) {
-            out.push((l.res, tab.e[i], l.w, d));
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod etests {
     use super::*;
 
     #[test]
     fn elliptic_chart_matches_exp() {
-        for &(fi, l, tau, p) in &[(0usize, -3.0, 1.0, 1.5), (1, -2.0, 0.7, 1.1), (2, -5.0, 2.0, 1.7), (0, -12.0, 5.0, 3.0)] {
+        for &(fi, l, tau, p) in &[
+            (0usize, -3.0, 1.0, 1.5),
+            (1, -2.0, 0.7, 1.1),
+            (2, -5.0, 2.0, 1.7),
+            (0, -12.0, 5.0, 3.0),
+        ] {
             let fam = FAMS[fi];
             let (f, j) = elliptic_end(fam, l, tau, p).unwrap();
             let mc = f64::exp(l);
@@ -1159,7 +1212,12 @@ mod etests {
             };
             let q = exp_map(Covector::new(th, c, 1.0), t).unwrap();
             for i in 0..4 {
-                assert!((q[i] - f[i]).abs() < 1e-9 * (1.0 + f[i].abs()), "{fi} {i}: {} vs {}", q[i], f[i]);
+                assert!(
+                    (q[i] - f[i]).abs() < 1e-9 * (1.0 + f[i].abs()),
+                    "{fi} {i}: {} vs {}",
+                    q[i],
+                    f[i]
+                );
             }
             let h = 1e-6;
             for (jj, col) in j.iter().enumerate() {
@@ -1171,16 +1229,13 @@ mod etests {
                 let fb = elliptic_end(fam, b[0], b[1], b[2]).unwrap().0;
                 for i in 0..4 {
                     let fd = (fa[i] - fb[i]) / (2.0 * h);
-                    assert!((fd - col[i]).abs() < 1e-5 * (1.0 + fd.abs()), "{fi} d{i}/d{jj}: {} vs fd {fd}", col[i]);
+                    assert!(
+                        (fd - col[i]).abs() < 1e-5 * (1.0 + fd.abs()),
+                        "{fi} d{i}/d{jj}: {} vs fd {fd}",
+                        col[i]
+                    );
                 }
             }
         }
     }
-}
-
-/// Debug hook (not part of the API): elliptic-chart LM from `e` (family index).
-#[doc(hidden)]
-pub fn debug_elm(fi: usize, e: [f64; 4], q: Point) -> Option<([f64; 4], f64, usize)> {
-    let fam = FAMS[fi];
-    lm_core(e, 60, [1.0; 4], |w| eresidual(fam, w, q), 2, false).map(|l| (l.w, l.res, l.iterations))
 }

@@ -49,7 +49,16 @@ pub fn ode_end_point(l: Covector, t: f64) -> [f64; 4] {
     let rate = (l.c * l.c + 4.0 * l.alpha.abs()).sqrt() + 1.0;
     let n = (3000.0 * t * rate).ceil().max(400.0) as usize;
     let h = t / n as f64;
-    let mut s = [0.0, 0.0, 0.0, 0.0, -l.theta.sin(), l.theta.cos(), l.c, l.alpha];
+    let mut s = [
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -l.theta.sin(),
+        l.theta.cos(),
+        l.c,
+        l.alpha,
+    ];
     let mut comp = [0.0; 8];
     for _ in 0..n {
         let k1 = rhs(&s);
@@ -116,7 +125,9 @@ pub fn integrate_controls(u: &dyn Fn(f64) -> (f64, f64), t1: f64, n: usize) -> [
 /// Scaled distance max_i |a_i − b_i| / s^{w_i}, weights (1, 1, 2, 3).
 pub fn scaled_dist(a: [f64; 4], b: [f64; 4], s: f64) -> f64 {
     let w = [s, s, s * s, s * s * s];
-    (0..4).map(|i| (a[i] - b[i]).abs() / w[i]).fold(0.0, f64::max)
+    (0..4)
+        .map(|i| (a[i] - b[i]).abs() / w[i])
+        .fold(0.0, f64::max)
 }
 
 /// A C1 covector with modulus k (α = ±σ², phase from θ with |sin(θ/2)| < k).

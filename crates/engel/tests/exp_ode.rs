@@ -98,7 +98,11 @@ fn near_separatrix() {
     for &e in &[1e-4, 1e-8, 1e-12] {
         for _ in 0..4 {
             let k = 1.0 - e;
-            let l = if rng.uniform() < 0.5 { c1(&mut rng, k, 1.0) } else { c2(&mut rng, k, 1.0) };
+            let l = if rng.uniform() < 0.5 {
+                c1(&mut rng, k, 1.0)
+            } else {
+                c2(&mut rng, k, 1.0)
+            };
             for &t in &[0.5, 3.0, 8.0] {
                 check(l, t, prec::ODE_REL);
             }
@@ -110,7 +114,11 @@ fn near_separatrix() {
 fn dilation_law() {
     let mut rng = Rng(7);
     for _ in 0..200 {
-        let l = Covector::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+        let l = Covector::new(
+            rng.range(-3.0, 3.0),
+            rng.range(-3.0, 3.0),
+            rng.range(-3.0, 3.0),
+        );
         let t = rng.range(0.1, 3.0);
         let r = 10f64.powf(rng.range(-3.0, 3.0));
         let a = exp_map(Covector::new(l.theta, l.c / r, l.alpha / (r * r)), r * t).unwrap();
@@ -125,7 +133,11 @@ fn jacobian_against_central_differences() {
     let mut worst: f64 = 0.0;
     for i in 0..300 {
         let l = match i % 3 {
-            0 => Covector::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)),
+            0 => Covector::new(
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+            ),
             1 => {
                 let k = rng.range(0.01, 0.999);
                 c1(&mut rng, k, 1.0)

@@ -10,12 +10,17 @@ use rayon::prelude::*;
 
 /// r(w) for w = (θ, ĉ, α̂, T): Exp(θ, ĉ/T, α̂/T², T) − q, scaled by N(q).
 fn resid(w: [f64; 4], q: [f64; 4], n: f64) -> Option<[f64; 4]> {
-    if !(w[3] > 0.0) {
+    if w[3].is_nan() || w[3] <= 0.0 {
         return None;
     }
     let e = exp_map(Covector::new(w[0], w[1] / w[3], w[2] / (w[3] * w[3])), w[3]).ok()?;
     let s = [n, n, n * n, n * n * n];
-    Some([(e[0] - q[0]) / s[0], (e[1] - q[1]) / s[1], (e[2] - q[2]) / s[2], (e[3] - q[3]) / s[3]])
+    Some([
+        (e[0] - q[0]) / s[0],
+        (e[1] - q[1]) / s[1],
+        (e[2] - q[2]) / s[2],
+        (e[3] - q[3]) / s[3],
+    ])
 }
 
 fn solve4(a: [[f64; 4]; 4], b: [f64; 4]) -> Option<[f64; 4]> {
@@ -33,13 +38,19 @@ fn solve4(a: [[f64; 4]; 4], b: [f64; 4]) -> Option<[f64; 4]> {
         for r in 0..4 {
             if r != c {
                 let f = m[r][c] / m[c][c];
-                for k in c..5 {
-                    m[r][k] -= f * m[c][k];
+                let pivot = m[c];
+                for (x, p) in m[r].iter_mut().zip(pivot.iter()).skip(c) {
+                    *x -= f * p;
                 }
             }
         }
     }
-    Some([m[0][4] / m[0][0], m[1][4] / m[1][1], m[2][4] / m[2][2], m[3][4] / m[3][3]])
+    Some([
+        m[0][4] / m[0][0],
+        m[1][4] / m[1][1],
+        m[2][4] / m[2][2],
+        m[3][4] / m[3][3],
+    ])
 }
 
 /// Plain LM with forward differences; returns (T, residual) at the end.
@@ -72,19 +83,19 @@ fn brute_lm(mut w: [f64; 4], q: [f64; 4], n: f64) -> Option<(f64, f64)> {
         let mut improved = false;
         for _ in 0..10 {
             let mut a = jtj;
-            for d in 0..4 {
-                a[d][d] *= 1.0 + mu;
+            for (d, row) in a.iter_mut().enumerate() {
+                row[d] *= 1.0 + mu;
             }
             if let Some(dw) = solve4(a, g) {
                 let nw = [w[0] + dw[0], w[1] + dw[1], w[2] + dw[2], w[3] + dw[3]];
-                if let Some(nr) = resid(nw, q, n) {
-                    if norm(&nr) < norm(&r) {
-                        w = nw;
-                        r = nr;
-                        mu = (mu * 0.3).max(1e-12);
-                        improved = true;
-                        break;
-                    }
+                if let Some(nr) = resid(nw, q, n)
+                    && norm(&nr) < norm(&r)
+                {
+                    w = nw;
+                    r = nr;
+                    mu = (mu * 0.3).max(1e-12);
+                    improved = true;
+                    break;
                 }
             }
             mu *= 10.0;
@@ -102,14 +113,20 @@ fn brute_force_never_finds_shorter() {
     let mut rng = Rng(4242);
     let (mut targets, mut with_hits, mut hits, mut agree) = (0, 0, 0, 0);
     for _ in 0..20 {
-        let q = [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)];
-        let n = (q[0].powi(4) + q[1].powi(4) + q[2].powi(2) + q[3].abs().powf(4.0 / 3.0)).powf(0.25);
+        let q = [
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        ];
+        let n =
+            (q[0].powi(4) + q[1].powi(4) + q[2].powi(2) + q[3].abs().powf(4.0 / 3.0)).powf(0.25);
         let best = solve(q).unwrap().length();
         targets += 1;
         let starts: Vec<[f64; 4]> = (0..60)
             .map(|_| {
                 [
-                    rng.range(-3.14159, 3.14159),
+                    rng.range(-std::f64::consts::PI, std::f64::consts::PI),
                     rng.range(-12.0, 12.0),
                     rng.range(-60.0, 60.0),
                     rng.range(0.3, 3.0) * n,
@@ -121,7 +138,10 @@ fn brute_force_never_finds_shorter() {
         for (len, res) in ends.into_iter().flatten() {
             if res < 1e-9 {
                 found += 1;
-                assert!(len >= best * (1.0 - 1e-9), "{q:?}: brute force found length {len} < solver {best}");
+                assert!(
+                    len >= best * (1.0 - 1e-9),
+                    "{q:?}: brute force found length {len} < solver {best}"
+                );
                 if (len - best).abs() < 1e-7 * best {
                     agree += 1;
                 }
@@ -132,6 +152,11 @@ fn brute_force_never_finds_shorter() {
             with_hits += 1;
         }
     }
-    println!("brute force: {targets} targets, {with_hits} with converged starts, {hits} geodesics found, {agree} equal to the solver's, none shorter");
-    assert!(with_hits * 10 >= targets * 8, "the search is too weak to mean anything: {with_hits}/{targets}");
+    println!(
+        "brute force: {targets} targets, {with_hits} with converged starts, {hits} geodesics found, {agree} equal to the solver's, none shorter"
+    );
+    assert!(
+        with_hits * 10 >= targets * 8,
+        "the search is too weak to mean anything: {with_hits}/{targets}"
+    );
 }

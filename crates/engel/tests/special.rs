@@ -7,8 +7,15 @@ use hitch_engel::{EngelError, Multiplicity, k0, solve, solve_all};
 
 #[test]
 fn bad_input_is_a_typed_error() {
-    for q in [[f64::NAN, 0.0, 0.0, 0.0], [0.0, f64::INFINITY, 0.0, 1.0], [0.0, 0.0, 0.0, f64::NEG_INFINITY]] {
-        assert!(matches!(solve(q), Err(EngelError::NonFiniteTarget { .. })), "{q:?}");
+    for q in [
+        [f64::NAN, 0.0, 0.0, 0.0],
+        [0.0, f64::INFINITY, 0.0, 1.0],
+        [0.0, 0.0, 0.0, f64::NEG_INFINITY],
+    ] {
+        assert!(
+            matches!(solve(q), Err(EngelError::NonFiniteTarget { .. })),
+            "{q:?}"
+        );
     }
     assert!(matches!(
         hitch_engel::exp_map(hitch_engel::Covector::new(0.0, 1.0, 1.0), -1.0),
@@ -31,9 +38,17 @@ fn figure_eight_points() {
     for &v in &[0.7, -0.7, 3.0, -12.5, 0.05, 1e-9, 1e9] {
         let g = solve([0.0, 0.0, 0.0, v]).unwrap();
         let expect = 4.0 * kk * (3.0 * f64::abs(v) / (8.0 * e)).cbrt();
-        assert!((g.length() / expect - 1.0).abs() < 1e-13, "v={v}: {} vs {expect}", g.length());
+        assert!(
+            (g.length() / expect - 1.0).abs() < 1e-13,
+            "v={v}: {} vs {expect}",
+            g.length()
+        );
         assert_eq!(g.certificate().multiplicity, Multiplicity::Continuum);
-        assert!(g.certificate().residual < 1e-12, "v={v}: residual {}", g.certificate().residual);
+        assert!(
+            g.certificate().residual < 1e-12,
+            "v={v}: residual {}",
+            g.certificate().residual
+        );
         assert!((g.certificate().t_over_tcut - 1.0).abs() < 1e-12);
     }
 }
@@ -52,16 +67,58 @@ fn dilation_invariance_of_the_distance() {
 fn plane_z_v_zero_and_axes() {
     // Points of the plane z = v = 0 and the x axis (a straight line).
     let g = solve([1.5, 0.0, 0.0, 0.0]).unwrap();
-    assert!((g.length() - 1.5).abs() < 1e-12, "line along x: {}", g.length());
+    assert!(
+        (g.length() - 1.5).abs() < 1e-12,
+        "line along x: {}",
+        g.length()
+    );
     let mut rng = Rng(17);
     for _ in 0..10 {
         let q = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), 0.0, 0.0];
         let all = solve_all(q).unwrap();
         for g in &all {
-            assert!(g.certificate().residual < 1e-9, "{q:?}: {:?}", g.certificate());
+            assert!(
+                g.certificate().residual < 1e-9,
+                "{q:?}: {:?}",
+                g.certificate()
+            );
             let end = integrate_controls(&|s| g.controls_at(s), g.length(), 20_000);
             assert!(scaled_dist(end, q, g.length()) < 1e-8);
             assert!((g.length() - all[0].length()).abs() < 1e-9 * g.length());
         }
+    }
+}
+
+/// The seed paper's reparking controls (cont1)–(cont2) with σ from (sigma),
+/// reversed in time (û(t) = −u(t_cut − t)), steer 0 → (0, 0, 0, v₁) in the
+/// time 4K(k₀)/|σ| that the solver returns: digest and paper agree.
+#[test]
+fn seed_figure_eight_controls_agree_with_the_solver() {
+    let (k0, mc) = k0();
+    let (kk, e) = (ellip_k_mc(mc), ellip_e_mc(mc));
+    let mut rng = Rng(8);
+    for &v1 in &[0.7, -3.0, 12.5] {
+        let sigma = (8.0 * e / (3.0 * f64::abs(v1))).cbrt() * f64::signum(v1);
+        let tcut = 4.0 * kk / sigma.abs();
+        let phi = rng.range(0.0, tcut);
+        let uhat = |t: f64| -> (f64, f64) {
+            let (sn, _, dn) =
+                hitch_elliptic::jacobi_sn_cn_dn_mc(sigma.abs() * (phi + tcut - t), mc);
+            (
+                sigma.signum() * 2.0 * k0 * sn * dn,
+                -sigma.signum() * (2.0 * dn * dn - 1.0),
+            )
+        };
+        let u = |t: f64| {
+            let (a, b) = uhat(tcut - t);
+            (-a, -b)
+        };
+        let end = integrate_controls(&u, tcut, 40_000);
+        assert!(
+            scaled_dist(end, [0.0, 0.0, 0.0, v1], tcut) < 1e-9,
+            "v1={v1}: {end:?}"
+        );
+        let g = solve([0.0, 0.0, 0.0, v1]).unwrap();
+        assert!((g.length() / tcut - 1.0).abs() < 1e-13);
     }
 }

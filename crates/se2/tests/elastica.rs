@@ -34,7 +34,8 @@ fn closed_forms_match_ode_in_every_class() {
         let mut worst = 0.0f64;
         for _ in 0..12 {
             let r = if class == Class::Circle { 0.0 } else { rng.uniform(0.05, 6.0) };
-            let g0 = rng.uniform(-PI, PI);
+            // γ₀ beyond (−π, π] too: the charts must wrap it.
+            let g0 = rng.uniform(-3.0 * PI, 3.0 * PI);
             let ch = (0.5 * g0).cos().abs();
             let s = rng.sign();
             let c0 = match class {
@@ -47,7 +48,10 @@ fn closed_forms_match_ode_in_every_class() {
             if class != Class::Critical {
                 assert_eq!(e.class(), class, "{g0} {c0} {r}");
             }
-            worst = worst.max(deviation(g0, c0, r, &[0.4, 1.3, 3.0]));
+            // The separatrix is exponentially unstable: the reference ODE
+            // itself loses digits (digest trap 6), so shorter lengths there.
+            let lens: &[f64] = if class == Class::Critical { &[0.4, 1.3, 2.0] } else { &[0.4, 1.3, 3.0] };
+            worst = worst.max(deviation(g0, c0, r, lens));
         }
         eprintln!("elastica {class:?}: max relative deviation from the ODE {worst:.2e}");
         assert!(worst < 1e-12, "{class:?}: {worst:e}");
@@ -112,11 +116,34 @@ fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<f64> {
     };
     let f = |z: [f64; 3]| cf(z).map_or([1e3; 3], |v| v.0);
     let mut found: Vec<([f64; 3], f64)> = Vec::new();
-    for _ in 0..starts {
-        let z0 = [rng.uniform(-PI, PI), rng.uniform(-40.0, 40.0), rng.uniform(-3.0, 6.7)];
+    for i in 0..starts {
+        // Half of the starts uniform in the pendulum state, half uniform in
+        // elliptic coordinates (modulus logit, phase over a whole period,
+        // phase run up to three periods — far beyond any Maxwell bound).
+        let z0 = if i % 2 == 0 {
+            [rng.uniform(-PI, PI), 35.0 * rng.sign() * rng.uniform(0.0, 1.0f64).powi(2), rng.uniform(-3.0, 6.7)]
+        } else {
+            let w: f64 = rng.uniform(-8.0, 14.0);
+            let m = 1.0 / (1.0 + (-w).exp());
+            let k = m.sqrt();
+            let kk = hitch_elliptic::ellip_k_mc(1.0 / (1.0 + w.exp()));
+            let phi0 = rng.uniform(0.0, 4.0 * kk);
+            let (sn, cn, dn) = hitch_elliptic::jacobi_sn_cn_dn_mc(phi0, 1.0 / (1.0 + w.exp()));
+            if rng.sign() > 0.0 {
+                // C1: Δφ = σ ∈ (0, 12K).
+                let sigma = rng.uniform(0.01, 12.0 * kk);
+                [2.0 * (k * sn).atan2(dn), 2.0 * k * sigma * cn, (sigma * sigma).ln()]
+            } else {
+                // C2: Δφ = σ/k ∈ (0, 6K).
+                let sigma = k * rng.uniform(0.01, 6.0 * kk);
+                let s2 = rng.sign();
+                let am = hitch_elliptic::jacobi_am_mc(phi0, 1.0 / (1.0 + w.exp()));
+                [wrap(2.0 * s2 * am), 2.0 * s2 * sigma * dn / k, (sigma * sigma).ln()]
+            }
+        };
         let (z, res) = lm3(&f, z0, 60);
-        if res < 1e-9 {
-            if let Some((_, en)) = cf(z) {
+        if res < 1e-9 && z.iter().all(|v| v.is_finite()) {
+            if let Some((_, en)) = cf(z).filter(|v| v.1.is_finite()) {
                 found.push((z, en));
             }
         }
@@ -126,13 +153,14 @@ fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<f64> {
         let o = ham(h, 1.0, step);
         [o[0] - q.x, o[1] - q.y, wrap(o[2] - q.theta)]
     };
-    for (z, _) in found.into_iter().take(3) {
+    for (z, _) in found.into_iter().take(6) {
         let r = z[2].exp();
         let h0 = [-r * z[0].cos(), z[1], -r * z[0].sin()];
-        let g = |h: [f64; 3]| shoot(h, 2.5e-4);
+        // RK4 error ~ (σh)⁴: h = 5e-5 keeps it below 1e-12 for σ ≤ 30.
+        let g = |h: [f64; 3]| shoot(h, 5e-5);
         let (h, res) = lm3(&g, h0, 20);
         if res < 1e-10 {
-            return Some(ham(h, 1.0, 2.5e-4)[6]);
+            return Some(ham(h, 1.0, 5e-5)[6]);
         }
     }
     None
@@ -159,7 +187,7 @@ fn random_targets_agree_with_brute_force_and_end_on_target() {
             worst_end = worst_end.max(d);
             assert!(d < 1e-9, "{q:?}: end off by {d:e}");
         }
-        let b = brute_force(q, &mut rng, 3000).unwrap_or_else(|| panic!("{i}: brute force found nothing for {q:?}"));
+        let b = brute_force(q, &mut rng, 6000).unwrap_or_else(|| panic!("{i}: brute force found nothing for {q:?}"));
         let dev = sol.energy() - b;
         eprintln!("{i:2} {q:?}: solver {:.10} brute {b:.10} dev {dev:.2e} optima {} class {:?} cands {}", sol.energy(), sol.optima().len(), sol.best().class(), sol.candidates());
         assert!(dev < 1e-6 * (1.0 + b), "{q:?}: brute force has lower energy: {} vs {b}", sol.energy());
@@ -194,3 +222,4 @@ fn integrate_curvature(e: &Elastica) -> [f64; 3] {
     }
     y
 }
+

@@ -76,7 +76,8 @@ impl Ext {
             return Ext::Circle { c: c0 };
         }
         let sigma = r.sqrt();
-        let (sh, ch) = (0.5 * gamma0).sin_cos();
+        // γ is an angle: the C1/C3 charts need cos(γ/2) ≥ 0, i.e. γ ∈ (−π, π].
+        let (sh, ch) = (0.5 * crate::wrap_pi(gamma0)).sin_cos();
         if c0 == 0.0 && sh == 0.0 {
             return Ext::Circle { c: 0.0 };
         }

@@ -106,7 +106,7 @@ struct Seed {
 
 struct Table {
     seeds: Vec<Seed>,
-    cells: Vec<[u32; 8]>,
+    cells: Vec<[u32; NSLOT]>,
 }
 
 const NW: usize = 30;
@@ -116,6 +116,8 @@ const NXY: usize = 25;
 const H_XY: f64 = 2.0 / NXY as f64;
 const NTH: usize = 32;
 const EMPTY: u32 = u32::MAX;
+/// Seed slots per cell: domain × quarter-period bin ⌊Δφ/K⌋.
+const NSLOT: usize = 8;
 
 fn grid_w(i: usize) -> f64 {
     -8.0 + 20.0 * (i as f64 + 0.5) / NW as f64
@@ -160,9 +162,11 @@ pub fn warm_up() {
     let _ = table();
 }
 
-fn slot_of(dom: Dom, dphi: f64, kk: f64) -> usize {
+fn slot_of(dom: Dom, phi0: f64, dphi: f64, kk: f64) -> usize {
     let (first, n) = dom.slots();
-    first + ((dphi / kk).floor().max(0.0) as usize).min(n - 1)
+    let bin = first + ((dphi / kk).floor().max(0.0) as usize).min(n - 1);
+    let _ = phi0;
+    bin
 }
 
 fn build() -> Table {
@@ -178,7 +182,9 @@ fn build() -> Table {
             for ip in 0..NP {
                 let phi0 = par.f(2.0 * PI * ip as f64 / NP as f64);
                 for id in 0..ND {
-                    let dphi = dmax * (id as f64 + 1.0) / ND as f64;
+                    // Strictly inside the Maxwell bound: at Δφ = Δφ_max the
+                    // two branches of a Maxwell pair share their end point.
+                    let dphi = dmax * (id as f64 + 0.75) / ND as f64;
                     let s = dom.ext(w, phi0, dphi).eval(1.0);
                     seeds.push(Seed {
                         q: [s.x as f32, s.y as f32, wrap_pi(s.theta) as f32],
@@ -190,8 +196,8 @@ fn build() -> Table {
             }
         }
     }
-    let mut cells = vec![[EMPTY; 8]; NXY * NXY * NTH];
-    let mut best = vec![[f64::INFINITY; 8]; NXY * NXY * NTH];
+    let mut cells = vec![[EMPTY; NSLOT]; NXY * NXY * NTH];
+    let mut best = vec![[f64::INFINITY; NSLOT]; NXY * NXY * NTH];
     for (idx, s) in seeds.iter().enumerate() {
         let Some((i, j, l)) = cell_of(s.q[0] as f64, s.q[1] as f64, s.q[2] as f64) else {
             continue;
@@ -199,7 +205,7 @@ fn build() -> Table {
         let c = cidx(i, j, l);
         let dom = Dom(s.dom);
         let kk = param_of_logit(s.z[0]).complete_k();
-        let sl = slot_of(dom, s.z[2], kk);
+        let sl = slot_of(dom, s.z[1], s.z[2], kk);
         let d = dist2(s.q, centre(i, j, l));
         if d < best[c][sl] {
             best[c][sl] = d;
@@ -520,7 +526,7 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
     }
     let tab = table();
     let p = [q.x, q.y, q.theta];
-    let mut slots: [(f64, u32); 8] = [(f64::INFINITY, EMPTY); 8];
+    let mut slots: [(f64, u32); NSLOT] = [(f64::INFINITY, EMPTY); NSLOT];
     if let Some((i, j, l)) = cell_of(p[0], p[1], p[2]) {
         for radius in [0i64, 1, 2] {
             for di in -radius..=radius {
@@ -553,7 +559,7 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
     let mut st = Search { q, tol, cands, raw: Vec::new() };
     let mut best_e = f64::INFINITY;
     for s in order {
-        if (s.energy as f64) > 2.0 * best_e + 20.0 {
+        if (s.energy as f64) > 1.5 * best_e + 10.0 {
             continue;
         }
         if let Some(e) = st.try_seed(Dom(s.dom), s.z) {
@@ -590,4 +596,5 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
     let cands = kept;
     Ok(ElasticaSolution { optima: cands.into_iter().map(wrap).collect(), candidates: ncand })
 }
+
 

@@ -39,6 +39,10 @@ pub struct Refined {
     pub iterations: usize,
 }
 
+/// Use the RK4 Jacobian of [`crate::fast`] (else the adaptive variational
+/// equations with finite-difference control derivatives).
+const FAST_JACOBIAN: bool = true;
+
 fn params(p: &Piece) -> [f64; 4] {
     [p.kappa.theta, p.kappa.c, p.kappa.alpha, p.length]
 }
@@ -73,7 +77,11 @@ fn jacobian(
             ss.push(s);
             continue;
         }
-        let (e, phi, s) = piece_sensitivity(robot, q, p, JAC_TOL)?;
+        let (e, phi, s) = if FAST_JACOBIAN {
+            crate::fast::piece_sensitivity_rk4(robot, q, p)
+        } else {
+            piece_sensitivity(robot, q, p, JAC_TOL)?
+        };
         q = e;
         phis.push(phi);
         ss.push(s);
@@ -92,6 +100,10 @@ fn jacobian(
 /// (Levenberg–Marquardt, module doc). Returns the best iterate even when it
 /// does not converge (its `error` tells).
 ///
+/// Two phases: on the RK4 model of [`crate::fast`] (cheap, ≈ 1e-6
+/// accurate) down to [`FAST_PHASE_TOL`], then on the adaptive simulator at
+/// [`SIM_TOL`] down to [`NEWTON_TOL`], reusing RK4 Jacobians (chord steps).
+///
 /// # Errors
 /// Simulation failures of the initial chain.
 pub fn refine(
@@ -101,18 +113,60 @@ pub fn refine(
     pieces: &[Piece],
 ) -> Result<Refined, PlannerError> {
     let mut cur: Vec<Piece> = pieces.to_vec();
-    let mut end = chain_end(robot, start, &cur, SIM_TOL)?;
+    let mut it = 0;
+    // Phase 1: the RK4 model.
+    let fast_end = |p: &[Piece]| -> Result<TrailerPose, PlannerError> {
+        let e = crate::fast::chain_end_rk4(robot, start, p);
+        if e.to_array().iter().all(|v| v.is_finite()) {
+            Ok(e)
+        } else {
+            Err(PlannerError::InvalidInput {
+                name: "rk4 end",
+                value: f64::NAN,
+                reason: "non-finite",
+            })
+        }
+    };
+    let (c1, _, i1) = lm(robot, start, goal, cur, FAST_PHASE_TOL, MAX_NEWTON_ITERATIONS, &fast_end)?;
+    cur = c1;
+    it += i1;
+    // Phase 2: the adaptive simulator.
+    let acc_end = |p: &[Piece]| chain_end(robot, start, p, SIM_TOL);
+    let (c2, end, i2) = lm(robot, start, goal, cur, NEWTON_TOL, 12, &acc_end)?;
+    Ok(Refined {
+        error: pose_error(&end, &goal),
+        pieces: c2,
+        reached: end,
+        iterations: it + i2,
+    })
+}
+
+/// The RK4 phase stops at this end error (max-norm).
+pub const FAST_PHASE_TOL: f64 = 1e-5;
+
+type EndFn<'a> = dyn Fn(&[Piece]) -> Result<TrailerPose, PlannerError> + 'a;
+
+/// Levenberg–Marquardt on the end map `end_of`, Jacobians by RK4.
+fn lm(
+    robot: &TrailerRobot,
+    start: TrailerPose,
+    goal: TrailerPose,
+    mut cur: Vec<Piece>,
+    tol: f64,
+    max_it: usize,
+    end_of: &EndFn<'_>,
+) -> Result<(Vec<Piece>, TrailerPose, usize), PlannerError> {
+    let mut end = end_of(&cur)?;
     let mut r = residual(&end, &goal);
     let mut err = r.amax();
     let mut lambda = 1e-6;
     let mut it = 0;
     let mut jac: Option<DMatrix<f64>> = None;
-    while err > NEWTON_TOL && it < MAX_NEWTON_ITERATIONS {
+    let mut fresh = true;
+    while err > tol && it < max_it {
         it += 1;
-        // Fresh Jacobian unless the last step was a successful chord step
-        // close to the solution.
-        let j = match (&jac, err < 1e-6) {
-            (Some(j), true) => j.clone(),
+        let j = match (&jac, fresh) {
+            (Some(j), false) => j.clone(),
             _ => match jacobian(robot, start, &cur) {
                 Ok((_, j)) => j,
                 Err(_) => break,
@@ -123,18 +177,16 @@ pub fn refine(
         for c in 0..np {
             dcol[c] = j.column(c).norm_squared().max(1e-12);
         }
+        let mut jd = j.clone();
+        for c in 0..np {
+            let s = 1.0 / dcol[c];
+            jd.column_mut(c).scale_mut(s);
+        }
+        let mm = &jd * j.transpose();
         let mut accepted = false;
         for _ in 0..8 {
             // (J D⁻¹ Jᵀ + λ I) y = r,  δ = −D⁻¹ Jᵀ y.
-            let mut jd = j.clone();
-            for c in 0..np {
-                let s = 1.0 / dcol[c];
-                jd.column_mut(c).scale_mut(s);
-            }
-            let m: Matrix4<f64> = {
-                let mm = &jd * j.transpose();
-                Matrix4::from_fn(|a, b| mm[(a, b)] + if a == b { lambda } else { 0.0 })
-            };
+            let m = Matrix4::from_fn(|a, b| mm[(a, b)] + if a == b { lambda } else { 0.0 });
             let Some(y) = m.lu().solve(&Vector4::from(r)) else {
                 lambda *= 10.0;
                 continue;
@@ -152,7 +204,7 @@ pub fn refine(
                     with_params(p, &nx)
                 })
                 .collect();
-            let Ok(e) = chain_end(robot, start, &trial, SIM_TOL) else {
+            let Ok(e) = end_of(&trial) else {
                 lambda *= 10.0;
                 continue;
             };
@@ -169,19 +221,16 @@ pub fn refine(
             lambda *= 10.0;
         }
         if !accepted {
-            if jac.is_some() && err < 1e-6 {
-                // The chord Jacobian was stale: retry with a fresh one.
-                jac = None;
+            if !fresh {
+                // The reused Jacobian was stale: retry with a fresh one.
+                fresh = true;
                 continue;
             }
             break;
         }
         jac = Some(j);
+        // Near the solution keep the Jacobian (chord steps).
+        fresh = err >= 1e-4;
     }
-    Ok(Refined {
-        error: pose_error(&end, &goal),
-        pieces: cur,
-        reached: end,
-        iterations: it,
-    })
+    Ok((cur, end, it))
 }

@@ -99,6 +99,7 @@
 
 mod error;
 pub mod exact;
+mod fast;
 pub mod paper;
 pub mod park;
 pub mod piece;
@@ -111,22 +112,42 @@ pub mod step;
 pub use error::PlannerError;
 pub use plan::{Method, Plan, PlanOptions, Samples, plan, repark_plan};
 
-/// Build the Engel solver's lazily initialized start tables now, on the
-/// calling thread.
+/// Build the Engel solver's lazily initialized start table now, on the
+/// calling thread (a one-off ≈ 1 s; every public entry point calls it).
 ///
-/// `hitch-engel` builds its tables inside a `OnceLock` with rayon; if rayon
-/// workers of this crate's multi-start stages reached the lock while
-/// another thread held it, the pool would deadlock (observed in the tests).
-/// Every public entry point of this crate calls `warm_up` before it uses
-/// rayon; calling it early (e.g. at program start) moves the one-off cost
-/// (≈ 1 s) out of the first plan.
+/// `hitch-engel` builds its tables inside a `OnceLock` with rayon. If the
+/// global pool's workers blocked on that lock while a thread outside the
+/// pool held it, the pool would deadlock (observed in the tests). So this
+/// crate builds the main table first on the caller's thread and runs its
+/// own parallel work in a private pool ([`par_map`]), whose blocked workers
+/// cannot starve the initializer.
 pub fn warm_up() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         let _ = hitch_engel::solve([0.3, 1.0, 0.2, 0.1]);
         let _ = hitch_engel::solve([0.0, 0.0, 0.0, 1.0]);
-        // The elliptic-chart table is only used by fallback searches; build
-        // it too (doc-hidden entry point of hitch-engel, see the report).
-        let _ = hitch_engel::debug_esearch([1.0, 0.0, 0.0, 0.0]);
     });
+}
+
+/// The private rayon pool of the crate (`None` if it cannot be built; then
+/// work runs sequentially, with the same results).
+fn pool() -> Option<&'static rayon::ThreadPool> {
+    static POOL: std::sync::OnceLock<Option<rayon::ThreadPool>> = std::sync::OnceLock::new();
+    POOL.get_or_init(|| {
+        rayon::ThreadPoolBuilder::new()
+            .thread_name(|i| format!("hitch-planner-{i}"))
+            .build()
+            .ok()
+    })
+    .as_ref()
+}
+
+/// `items.map(f)` in the crate's pool, results in the order of `items`
+/// (so never dependent on the thread count).
+pub(crate) fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+    use rayon::prelude::*;
+    match pool() {
+        Some(p) => p.install(|| items.par_iter().map(&f).collect()),
+        None => items.iter().map(f).collect(),
+    }
 }

@@ -167,9 +167,8 @@ pub fn run(ex: &Example) -> Result<Row, PlannerError> {
 /// # Errors
 /// As [`run`].
 pub fn run_all() -> Result<Vec<Row>, PlannerError> {
-    use rayon::prelude::*;
     crate::warm_up();
-    examples().par_iter().map(run).collect()
+    crate::par_map(&examples(), run).into_iter().collect()
 }
 
 /// The Markdown table of the rows.

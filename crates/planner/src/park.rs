@@ -15,7 +15,6 @@
 
 use hitch_trailer::coords::Coords;
 use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot};
-use rayon::prelude::*;
 
 use crate::piece::{Piece, chain_end, pose_error};
 use crate::prec::{NEWTON_TOL, SIM_TOL};
@@ -105,9 +104,8 @@ pub fn improved(
         let last = c.pieces[n - 1];
         let start_last = chain_end(robot, *q0, &c.pieces[..n - 1], SIM_TOL)?;
         let traj = robot.simulate_with(start_last, &last.law()?, &opts)?;
-        let cands: Vec<Option<(f64, TrailerPose, crate::step::Step)>> = (1..=RESTART_FRACTIONS)
-            .into_par_iter()
-            .map(|i| {
+        let idx: Vec<usize> = (1..=RESTART_FRACTIONS).collect();
+        let cands: Vec<Option<(f64, TrailerPose, crate::step::Step)>> = crate::par_map(&idx, |&i| {
                 let f = i as f64 / RESTART_FRACTIONS as f64;
                 let qh = if i == RESTART_FRACTIONS {
                     traj.end()
@@ -116,8 +114,7 @@ pub fn improved(
                 };
                 let st = nilpotent_step(robot, &qh, q1, coords, mu).ok()?;
                 Some((f, qh, st))
-            })
-            .collect();
+            });
         // Best by (error, index).
         let mut best: Option<(f64, TrailerPose, crate::step::Step)> = None;
         for (f, qh, st) in cands.into_iter().flatten() {

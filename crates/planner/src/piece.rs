@@ -97,6 +97,28 @@ impl Piece {
         })
     }
 
+    /// The same controls as `n ≥ 1` consecutive pieces of equal duration
+    /// (each starts at the pendulum state where the previous one ends):
+    /// more unknowns for exact steering at no change of the path.
+    ///
+    /// # Errors
+    /// Non-finite data.
+    pub fn split(&self, n: usize) -> Result<Vec<Piece>, PlannerError> {
+        let n = n.max(1);
+        let p = PendulumEval::new(self.kappa)?;
+        let h = self.length / n as f64;
+        Ok((0..n)
+            .map(|i| {
+                let (th, c) = p.state(h * i as f64);
+                Piece {
+                    kappa: Covector::new(th, c, self.kappa.alpha),
+                    length: h,
+                    ..*self
+                }
+            })
+            .collect())
+    }
+
     /// The controls of the piece: an evaluator (precomputes the pendulum
     /// motion).
     ///

@@ -3,7 +3,6 @@
 use hitch_trailer::coords::Coords;
 use hitch_trailer::svg::{SvgOptions, trajectory_svg};
 use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot, Trajectory, wrap_angle};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -459,19 +458,22 @@ fn exact(
         _ => Coords::Paper,
     };
     let mu = opts.alpha;
-    let mut stages: Vec<Vec<Start>> = vec![
-        vec![Start::Step(c, mu)],
+    // (start, number of equal parts each piece is split into).
+    let mut stages: Vec<Vec<(Start, usize)>> = vec![
+        vec![(Start::Step(c, mu), 3)],
         vec![
-            Start::Iterate(c, mu),
-            Start::Step(other, mu),
-            Start::Improved(c, mu),
+            (Start::Step(c, mu), 5),
+            (Start::Iterate(c, mu), 2),
+            (Start::Step(other, mu), 3),
+            (Start::Improved(c, mu), 1),
         ],
         vec![
-            Start::Step(c, 0.5 * mu),
-            Start::Step(c, 2.0 * mu),
-            Start::Iterate(c, 0.5 * mu),
-            Start::Iterate(c, 2.0 * mu),
-            Start::Improved(other, mu),
+            (Start::Step(c, 0.5 * mu), 3),
+            (Start::Step(c, 2.0 * mu), 3),
+            (Start::Iterate(c, 0.5 * mu), 2),
+            (Start::Iterate(c, 2.0 * mu), 2),
+            (Start::Improved(other, mu), 1),
+            (Start::Step(c, mu), 1),
         ],
     ];
     // Seeded via points: midpoints perturbed, and random poses in the box
@@ -486,7 +488,7 @@ fn exact(
             q0.theta + 0.5 * wrap_angle(q1.theta - q0.theta) + rng.uniform(-0.8, 0.8),
             rng.uniform(-0.8, 0.8),
         );
-        vias.push(Start::Via(v, c));
+        vias.push((Start::Via(v, c), 2));
     }
     stages.push(vias);
     let mut attempts = 0;
@@ -494,11 +496,13 @@ fn exact(
     let mut reason = "no candidate converged";
     let mut index0 = 0;
     for stage in stages {
-        let results: Vec<Option<Cand>> = stage
-            .par_iter()
-            .map(|s| {
-                let c0 = start_chain(robot, q0, q1, *s).ok()?;
-                let r = refine(robot, *q0, *q1, &c0.pieces).ok()?;
+        let results: Vec<Option<Cand>> = crate::par_map(&stage, |&(s, k)| {
+                let c0 = start_chain(robot, q0, q1, s).ok()?;
+                let mut pieces = Vec::with_capacity(k * c0.pieces.len());
+                for p in &c0.pieces {
+                    pieces.extend(p.split(k).ok()?);
+                }
+                let r = refine(robot, *q0, *q1, &pieces).ok()?;
                 Some(Cand {
                     pieces: r.pieces,
                     via: c0.via,
@@ -506,8 +510,7 @@ fn exact(
                     error: r.error,
                     iterations: r.iterations,
                 })
-            })
-            .collect();
+            });
         attempts += stage.len();
         // Recompute via points of refined chains and check the limit.
         let mut best: Option<(usize, Cand, f64)> = None;

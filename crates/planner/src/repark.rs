@@ -32,7 +32,6 @@ use hitch_engel::Covector;
 use hitch_trailer::coords::{Coords, EngelChart};
 use hitch_trailer::symmetry::Dilation;
 use hitch_trailer::{TrailerPose, TrailerRobot};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -184,9 +183,8 @@ pub fn repark(
     let grid: Vec<f64> = (0..=PHASE_GRID)
         .map(|i| fam.t_cut * i as f64 / PHASE_GRID as f64)
         .collect();
-    let vals = grid
-        .par_iter()
-        .map(|&s| g(s).map(|v| v.0))
+    let vals = crate::par_map(&grid, |&s| g(s).map(|v| v.0))
+        .into_iter()
         .collect::<Result<Vec<f64>, _>>()?;
     let mut best_phase = grid[0];
     let mut best = f64::INFINITY;
@@ -203,9 +201,7 @@ pub fn repark(
         })
         .map(|i| (grid[i], grid[i + 1], vals[i]))
         .collect();
-    let roots = brackets
-        .par_iter()
-        .map(|&(mut a, mut b, ga)| {
+    let roots = crate::par_map(&brackets, |&(mut a, mut b, ga)| {
             while b - a > PHASE_TOL * (1.0 + b.abs()) {
                 let m = 0.5 * (a + b);
                 let gm = g(m)?.0;
@@ -220,12 +216,12 @@ pub fn repark(
             }
             Ok(0.5 * (a + b))
         })
+        .into_iter()
         .collect::<Result<Vec<f64>, PlannerError>>()?;
     let mut cands = vec![best_phase];
     cands.extend(roots);
-    let evals = cands
-        .par_iter()
-        .map(|&s| g(s).map(|(_, p, e)| (s, p, e, pose_error(&e, &q1))))
+    let evals = crate::par_map(&cands, |&s| g(s).map(|(_, p, e)| (s, p, e, pose_error(&e, &q1))))
+        .into_iter()
         .collect::<Result<Vec<_>, _>>()?;
     // Best by (error, cost = t_cut (equal for all phases), index).
     let mut bi = 0;

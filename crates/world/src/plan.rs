@@ -65,7 +65,7 @@ impl Default for Options {
             margin: 0.02,
             grid: None,
             max_cells: 250_000,
-            max_depth: 10,
+            max_depth: 16,
             max_steer_calls: 20_000,
             shortcut_iterations: 300,
             cusp_penalty: 0.0,
@@ -88,6 +88,9 @@ pub struct CarPlan {
     pub seconds: f64,
     /// The holonomic path of the footprint centre (string-pulled).
     pub holonomic: Vec<Point>,
+    /// Which holonomic stage gave the path: `outer disk`, `mid disk` or
+    /// `footprint (x, y, θ)` (see the module docs).
+    pub holonomic_method: &'static str,
     /// Reeds–Shepp steering calls made.
     pub steer_calls: usize,
     /// Shortcuts accepted by the optimization.
@@ -173,6 +176,8 @@ struct Ctx<'a> {
     opt: &'a Options,
     t0: Instant,
     calls: usize,
+    /// Steering-call count at which the current subdivision gives up.
+    budget: usize,
 }
 
 impl Ctx<'_> {
@@ -229,6 +234,7 @@ pub fn plan_car(
         opt: options,
         t0,
         calls: 0,
+        budget: 0,
     };
     for (field, q) in [("start", start), ("goal", goal)] {
         if !cx.pose_free(q) {
@@ -239,31 +245,57 @@ pub fn plan_car(
         }
     }
     let d = footprint.center_offset();
-    let center = |q: Pose| [q.x + d * q.theta.cos(), q.y + d * q.theta.sin()];
-    let holonomic = holonomic_path(world, footprint, center(start), center(goal), options)?;
-
-    // Subdivision along the holonomic path, parametrized by arc length.
-    let poly = Polyline::new(&holonomic);
-    let total = poly.length;
+    // Holonomic stages, cheapest first; the first whose subdivision succeeds
+    // wins (see `holonomic_path`).
     let mut pieces = Vec::new();
-    let ok = subdivide(
-        &mut cx,
-        &poly,
-        d,
-        (start, 0.0),
-        (goal, total),
-        options.max_depth,
-        &mut pieces,
-    );
-    if !ok {
-        let reason = if cx.out_of_time() {
-            "time limit reached before a first feasible path".to_string()
-        } else {
-            format!(
-                "Reeds–Shepp subdivision of the holonomic path failed (depth {}, {} steering calls)",
-                options.max_depth, cx.calls
-            )
+    let mut holonomic = Vec::new();
+    let mut method = "";
+    let mut failures = Vec::new();
+    for stage in [Stage::OuterDisk, Stage::MidDisk, Stage::Footprint] {
+        if cx.out_of_time() {
+            break;
+        }
+        let path3 = match holonomic_path(world, footprint, start, goal, options, stage) {
+            Ok(p) => p,
+            Err(e) => {
+                failures.push(format!("{}: {e}", stage.name()));
+                continue;
+            }
         };
+        let poly = Path3::new(path3, footprint.outer_radius());
+        let total = poly.length;
+        cx.budget = cx.calls
+            + match stage {
+                Stage::MidDisk => options.max_steer_calls / 10,
+                _ => options.max_steer_calls,
+            };
+        let ok = subdivide(
+            &mut cx,
+            &poly,
+            d,
+            (start, 0.0),
+            (goal, total),
+            options.max_depth,
+            &mut pieces,
+        );
+        if ok {
+            holonomic = poly.pts.iter().map(|q| [q[0], q[1]]).collect();
+            method = stage.name();
+            break;
+        }
+        pieces.clear();
+        failures.push(format!(
+            "{}: Reeds–Shepp subdivision failed (depth {}, {} steering calls so far)",
+            stage.name(),
+            options.max_depth,
+            cx.calls
+        ));
+    }
+    if method.is_empty() {
+        let mut reason = failures.join("; ");
+        if cx.out_of_time() {
+            reason = format!("time limit reached before a first feasible path ({reason})");
+        }
         return Err(Error::NoPath { reason });
     }
     let initial_length: f64 = pieces.iter().map(Path::length).sum();
@@ -337,6 +369,7 @@ pub fn plan_car(
         clearance,
         seconds: t0.elapsed().as_secs_f64(),
         holonomic,
+        holonomic_method: method,
         steer_calls: cx.calls,
         shortcuts,
         initial_length,
@@ -415,18 +448,19 @@ fn split_path(p: &Path, s: f64) -> (Path, Path) {
     (a, b)
 }
 
-/// Recursive subdivision: connect `a` to `b` (poses with their arc-length
-/// parameters on the holonomic polyline).
+/// Recursive subdivision: connect `a` to `b` (poses with their parameters
+/// on the holonomic path); the midpoint configuration is taken on the
+/// holonomic path, which is collision-free with the margin.
 fn subdivide(
     cx: &mut Ctx,
-    poly: &Polyline,
+    poly: &Path3,
     d: f64,
     a: (Pose, f64),
     b: (Pose, f64),
     depth: u32,
     out: &mut Vec<Path>,
 ) -> bool {
-    if cx.calls >= cx.opt.max_steer_calls || cx.out_of_time() {
+    if cx.calls >= cx.budget || cx.out_of_time() {
         return false;
     }
     if let Some(p) = cx.steer(a.0, b.0)
@@ -439,59 +473,41 @@ fn subdivide(
         return false;
     }
     let tm = 0.5 * (a.1 + b.1);
-    let (c, theta) = poly.at(tm);
-    // Candidate headings at the midpoint: the tangent and its reverse, ordered
-    // by the Reeds–Shepp distance through them.
-    let mut cands: Vec<(f64, Pose)> = [theta, theta + std::f64::consts::PI, a.0.theta, b.0.theta]
-        .into_iter()
-        .map(|th| Pose::new(c[0] - d * th.cos(), c[1] - d * th.sin(), th).normalized())
-        .filter(|&q| cx.pose_free(q))
-        .map(|q| {
-            let k = reeds_shepp::distance(a.0, q, cx.radius).unwrap_or(f64::INFINITY)
-                + reeds_shepp::distance(q, b.0, cx.radius).unwrap_or(f64::INFINITY);
-            (k, q)
-        })
-        .collect();
-    cands.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let q = poly.pose(tm, d);
     let mark = out.len();
-    for (_, q) in cands {
-        if subdivide(cx, poly, d, a, (q, tm), depth - 1, out)
-            && subdivide(cx, poly, d, (q, tm), b, depth - 1, out)
-        {
-            return true;
-        }
-        out.truncate(mark);
+    if subdivide(cx, poly, d, a, (q, tm), depth - 1, out)
+        && subdivide(cx, poly, d, (q, tm), b, depth - 1, out)
+    {
+        return true;
     }
+    out.truncate(mark);
     false
 }
 
-/// A polyline parametrized by arc length.
-struct Polyline {
-    pts: Vec<Point>,
+/// A path of the footprint centre in `(x, y, θ)` (θ unwrapped, continuous),
+/// linear between nodes, parametrized by `|Δ(x, y)| + ρ|Δθ|`.
+struct Path3 {
+    pts: Vec<[f64; 3]>,
     cum: Vec<f64>,
     length: f64,
 }
 
-impl Polyline {
-    fn new(pts: &[Point]) -> Polyline {
+impl Path3 {
+    fn new(pts: Vec<[f64; 3]>, rho: f64) -> Path3 {
         let mut cum = vec![0.0];
         for w in pts.windows(2) {
-            let l = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+            let l = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) + rho * (w[1][2] - w[0][2]).abs();
             cum.push(cum.last().copied().unwrap_or(0.0) + l);
         }
         let length = cum.last().copied().unwrap_or(0.0);
-        Polyline {
-            pts: pts.to_vec(),
-            cum,
-            length,
-        }
+        Path3 { pts, cum, length }
     }
 
-    /// Point and tangent direction at arc length `t`.
-    fn at(&self, t: f64) -> (Point, f64) {
+    /// Centre configuration at parameter `t`.
+    fn at(&self, t: f64) -> [f64; 3] {
         let n = self.pts.len();
         if n < 2 {
-            return (self.pts.first().copied().unwrap_or([0.0, 0.0]), 0.0);
+            return self.pts.first().copied().unwrap_or([0.0; 3]);
         }
         let i = match self.cum.iter().position(|&c| c > t) {
             Some(0) => 0,
@@ -506,10 +522,17 @@ impl Polyline {
         } else {
             0.0
         };
-        (
-            [p[0] + u * (q[0] - p[0]), p[1] + u * (q[1] - p[1])],
-            (q[1] - p[1]).atan2(q[0] - p[0]),
-        )
+        [
+            p[0] + u * (q[0] - p[0]),
+            p[1] + u * (q[1] - p[1]),
+            p[2] + u * (q[2] - p[2]),
+        ]
+    }
+
+    /// Rear-axle pose at parameter `t` for a centre offset `d`.
+    fn pose(&self, t: f64, d: f64) -> Pose {
+        let [x, y, th] = self.at(t);
+        Pose::new(x - d * th.cos(), y - d * th.sin(), th).normalized()
     }
 }
 
@@ -550,32 +573,108 @@ fn segment_free(world: &World, a: Point, b: Point, r: f64, eps: f64) -> bool {
     }
 }
 
-/// Grid A* for the footprint centre, then string pulling.
+/// The holonomic path in `(x, y, θ)` of the footprint centre for `stage`:
+/// a string-pulled 2-D grid path of a disk with headings from the segment
+/// directions, or the `(x, y, θ)` grid path of the footprint.
 fn holonomic_path(
     world: &World,
     fp: &Footprint,
-    from: Point,
-    to: Point,
+    start: Pose,
+    goal: Pose,
     opt: &Options,
-) -> Result<Vec<Point>, Error> {
-    // Inflation radii from the circumscribed disk about the footprint centre
-    // (every heading is then free along the path) down to the inscribed one
-    // (a necessary condition); the first radius with a path wins.
-    let (ri, ro) = (fp.inner_radius(), fp.outer_radius());
-    let mut last = None;
-    for r in [ro, 0.5 * (ri + ro), ri] {
-        match holonomic_path_with(world, r, from, to, opt) {
-            Ok(p) => return Ok(p),
-            Err(e) => last = Some(e),
+    stage: Stage,
+) -> Result<Vec<[f64; 3]>, Error> {
+    let d = fp.center_offset();
+    let center = |q: Pose| [q.x + d * q.theta.cos(), q.y + d * q.theta.sin()];
+    let (cs, cg) = (center(start), center(goal));
+    let r = match stage {
+        Stage::OuterDisk => fp.outer_radius(),
+        Stage::MidDisk => 0.5 * (fp.outer_radius() + fp.inner_radius()),
+        Stage::Footprint => return grid_se2(world, fp, start, goal, opt),
+    };
+    let pts = grid_2d(world, r, cs, cg, opt)?;
+    // The heading at each segment's midpoint is the segment direction or
+    // its reverse (driving backward), chosen by dynamic programming to
+    // minimize the total turning `Σ |wrap(θᵢ₊₁ − θᵢ)|` from the start
+    // heading to the goal heading, plus 0.1 rad per change of direction;
+    // linear in between (the corners get the mean), unwrapped.
+    let dirs: Vec<f64> = pts
+        .windows(2)
+        .map(|w| (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0]))
+        .collect();
+    let n = dirs.len();
+    let pi = std::f64::consts::PI;
+    let turn = |a: f64, b: f64| wrap(b - a).abs();
+    // cost[i][k]: best cost up to segment i driven with sign k (0 fwd, 1 rev).
+    let mut cost = vec![[f64::INFINITY; 2]; n];
+    let mut from = vec![[0usize; 2]; n];
+    for i in 0..n {
+        for k in 0..2 {
+            let th = dirs[i] + k as f64 * pi;
+            if i == 0 {
+                cost[i][k] = turn(start.theta, th);
+                continue;
+            }
+            for j in 0..2 {
+                let prev = dirs[i - 1] + j as f64 * pi;
+                let c = cost[i - 1][j] + turn(prev, th) + if j == k { 0.0 } else { 0.1 };
+                if c < cost[i][k] {
+                    cost[i][k] = c;
+                    from[i][k] = j;
+                }
+            }
         }
     }
-    Err(last.unwrap_or(Error::NoPath {
-        reason: "no holonomic path".into(),
-    }))
+    let mut signs = vec![0usize; n];
+    if n > 0 {
+        let last = |k: usize| cost[n - 1][k] + turn(dirs[n - 1] + k as f64 * pi, goal.theta);
+        signs[n - 1] = if last(1) < last(0) { 1 } else { 0 };
+        for i in (1..n).rev() {
+            signs[i - 1] = from[i][signs[i]];
+        }
+    }
+    let mut th = start.theta;
+    let mut out = vec![[cs[0], cs[1], th]];
+    for i in 0..n {
+        let (a, b) = (pts[i], pts[i + 1]);
+        let t = th + wrap(dirs[i] + signs[i] as f64 * pi - th);
+        if i > 0 {
+            // The corner between two midpoints: the mean heading.
+            out.push([a[0], a[1], 0.5 * (th + t)]);
+        }
+        out.push([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), t]);
+        th = t;
+    }
+    out.push([cg[0], cg[1], th + wrap(goal.theta - th)]);
+    Ok(out)
 }
 
-/// Grid A* for a disk of radius `r` about the footprint centre.
-fn holonomic_path_with(
+/// The holonomic stages of the planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    /// A disk of the circumscribed radius about the footprint centre on a
+    /// 2-D grid: every heading is free along it, so subdivision converges.
+    OuterDisk,
+    /// A disk of the mean of the inscribed and circumscribed radii:
+    /// cheap, not guaranteed (tried with a tenth of the steering budget).
+    MidDisk,
+    /// The footprint itself on an `(x, y, θ)` grid (an omnidirectional
+    /// robot of the same shape): complete at the grid resolution.
+    Footprint,
+}
+
+impl Stage {
+    fn name(self) -> &'static str {
+        match self {
+            Stage::OuterDisk => "outer disk",
+            Stage::MidDisk => "mid disk",
+            Stage::Footprint => "footprint (x, y, θ)",
+        }
+    }
+}
+
+/// Grid A* for a disk of radius `r`, then string pulling by exact sweeps.
+fn grid_2d(
     world: &World,
     r: f64,
     from: Point,
@@ -608,20 +707,23 @@ fn holonomic_path_with(
             b[1] + ((k / nx) as f64 + 0.5) * h,
         ]
     };
-    let eps = 0.5 * opt.margin;
-    let mut free: Vec<bool> = (0..nx * ny)
+    let eps = 1.5 * opt.margin;
+    if world.disk_clearance(from, r) < eps || world.disk_clearance(to, r) < eps {
+        return Err(Error::NoPath {
+            reason: format!("a disk of radius {r} does not fit at the start or goal"),
+        });
+    }
+    let free: Vec<bool> = (0..nx * ny)
         .map(|k| world.disk_clearance(center(k), r) >= eps)
         .collect();
     let (s, g) = (cell_of(from), cell_of(to));
-    free[s] = true;
-    free[g] = true;
     let mut dist = vec![f64::INFINITY; nx * ny];
     let mut prev = vec![usize::MAX; nx * ny];
     let mut heap = BinaryHeap::new();
+    let tc = center(g);
     let heur = |k: usize| {
         let c = center(k);
-        let t = center(g);
-        (c[0] - t[0]).hypot(c[1] - t[1])
+        (c[0] - tc[0]).hypot(c[1] - tc[1])
     };
     dist[s] = 0.0;
     heap.push(Open { f: heur(s), idx: s });
@@ -648,13 +750,7 @@ fn holonomic_path_with(
                 continue;
             }
             let nk = nj as usize * nx + ni as usize;
-            if !free[nk] {
-                continue;
-            }
-            if di != 0
-                && dj != 0
-                && !(free[j as usize * nx + ni as usize] && free[nj as usize * nx + i as usize])
-            {
+            if !(free[nk] || nk == g) {
                 continue;
             }
             let step = if di != 0 && dj != 0 {
@@ -676,13 +772,13 @@ fn holonomic_path_with(
     if !dist[g].is_finite() {
         return Err(Error::NoPath {
             reason: format!(
-                "no holonomic path: the footprint centre cannot reach the goal with a disk of radius {r} (grid {nx}×{ny}, cell {h:.3} m)"
+                "no holonomic path for a disk of radius {r} (grid {nx}×{ny}, cell {h:.3} m)"
             ),
         });
     }
     let mut cells = vec![g];
     while let Some(&k) = cells.last() {
-        if k == s {
+        if k == s || cells.len() > nx * ny {
             break;
         }
         cells.push(prev[k]);
@@ -693,7 +789,8 @@ fn holonomic_path_with(
     if let Some(last) = raw.last_mut() {
         *last = to;
     }
-    // String pulling: from each kept point jump to the farthest visible one.
+    // String pulling with exact sweeps; consecutive points must also pass
+    // (the grid only certifies cell centres), else the radius is rejected.
     let mut out = vec![raw[0]];
     let mut i = 0;
     while i + 1 < raw.len() {
@@ -701,10 +798,196 @@ fn holonomic_path_with(
         while j > i + 1 && !segment_free(world, raw[i], raw[j], r, eps) {
             j -= 1;
         }
+        if !segment_free(world, raw[i], raw[j], r, eps) {
+            return Err(Error::NoPath {
+                reason: format!("grid path for radius {r} not certified between cells"),
+            });
+        }
         out.push(raw[j]);
         i = j;
     }
     Ok(out)
+}
+
+/// Number of heading cells of the `(x, y, θ)` grid.
+const HEADINGS: usize = 64;
+
+/// A* on the `(x, y, θ)` grid for the footprint (centre positions, headings
+/// `2πk/64`). A move between neighbours changes the body by at most
+/// `μ = |Δc| + ρ_c|Δθ|` (`ρ_c` the circumscribed radius about the centre),
+/// so it is free when `(c_a + c_b − μ)/2 ≥ margin` (clearances at its ends).
+fn grid_se2(
+    world: &World,
+    fp: &Footprint,
+    start: Pose,
+    goal: Pose,
+    opt: &Options,
+) -> Result<Vec<[f64; 3]>, Error> {
+    let b = world.bounds();
+    let (wx, wy) = (b[2] - b[0], b[3] - b[1]);
+    let d = fp.center_offset();
+    let rho = fp.outer_radius();
+    let mut h = opt.grid.unwrap_or(fp.inner_radius().min(1.0) / 4.0);
+    let cap = (opt.max_cells.max(16) * 8) as f64;
+    if (wx / h) * (wy / h) * HEADINGS as f64 > cap {
+        h = (wx * wy * HEADINGS as f64 / cap).sqrt();
+    }
+    let nx = ((wx / h).ceil() as usize).max(1);
+    let ny = ((wy / h).ceil() as usize).max(1);
+    let nt = HEADINGS;
+    let dth = std::f64::consts::TAU / nt as f64;
+    let n = nx * ny * nt;
+    let node = |k: usize| {
+        let t = k % nt;
+        let c = k / nt;
+        [
+            b[0] + ((c % nx) as f64 + 0.5) * h,
+            b[1] + ((c / nx) as f64 + 0.5) * h,
+            t as f64 * dth,
+        ]
+    };
+    let rear = |q: [f64; 3]| Pose::new(q[0] - d * q[2].cos(), q[1] - d * q[2].sin(), q[2]);
+    let mut clear = vec![f64::NAN; n];
+    let mut clearance = |k: usize, clear: &mut Vec<f64>| {
+        if clear[k].is_nan() {
+            clear[k] = world.clearance(fp, rear(node(k)));
+        }
+        clear[k]
+    };
+    let snap = |q: Pose| {
+        let cx = q.x + d * q.theta.cos();
+        let cy = q.y + d * q.theta.sin();
+        let i = (((cx - b[0]) / h).floor().max(0.0) as usize).min(nx - 1);
+        let j = (((cy - b[1]) / h).floor().max(0.0) as usize).min(ny - 1);
+        let t = (q.theta.rem_euclid(std::f64::consts::TAU) / dth).round() as usize % nt;
+        (j * nx + i) * nt + t
+    };
+    let (s, g) = (snap(start), snap(goal));
+    // The start and goal connect to their snapped nodes by straight moves.
+    let link = |q: Pose,
+                k: usize,
+                clear: &mut Vec<f64>,
+                clearance: &mut dyn FnMut(usize, &mut Vec<f64>) -> f64| {
+        let p = node(k);
+        let cq = world.clearance(fp, q);
+        let dt = crate::plan::wrap(p[2] - q.theta).abs();
+        let mu = (p[0] - q.x - d * q.theta.cos()).hypot(p[1] - q.y - d * q.theta.sin()) + rho * dt;
+        (cq + clearance(k, clear) - mu) / 2.0 >= opt.margin
+    };
+    if !link(start, s, &mut clear, &mut clearance) || !link(goal, g, &mut clear, &mut clearance) {
+        return Err(Error::NoPath {
+            reason: "the start or goal does not connect to the (x, y, θ) grid".into(),
+        });
+    }
+    let gq = node(g);
+    let heur = |k: usize| {
+        let q = node(k);
+        (q[0] - gq[0]).hypot(q[1] - gq[1]) + rho * crate::plan::wrap(q[2] - gq[2]).abs()
+    };
+    let mut dist = vec![f64::INFINITY; n];
+    let mut prev = vec![usize::MAX; n];
+    let mut heap = BinaryHeap::new();
+    dist[s] = 0.0;
+    // Weighted A* (w = 2): paths at most twice the shortest, far fewer
+    // expansions; the optimization stage shortens the result anyway.
+    const W: f64 = 2.0;
+    heap.push(Open {
+        f: W * heur(s),
+        idx: s,
+    });
+    let t0 = Instant::now();
+    while let Some(Open { f, idx }) = heap.pop() {
+        if idx == g {
+            break;
+        }
+        if f > dist[idx] + W * heur(idx) + 1e-12 {
+            continue;
+        }
+        if opt
+            .time_limit
+            .is_some_and(|t| t0.elapsed().as_secs_f64() > t)
+        {
+            break;
+        }
+        let ca = clearance(idx, &mut clear);
+        let t = (idx % nt) as i64;
+        let c = idx / nt;
+        let (i, j) = ((c % nx) as i64, (c / nx) as i64);
+        let moves: [(i64, i64, i64); 10] = [
+            (1, 0, 0),
+            (-1, 0, 0),
+            (0, 1, 0),
+            (0, -1, 0),
+            (1, 1, 0),
+            (1, -1, 0),
+            (-1, 1, 0),
+            (-1, -1, 0),
+            (0, 0, 1),
+            (0, 0, -1),
+        ];
+        for (di, dj, dt) in moves {
+            let (ni, nj) = (i + di, j + dj);
+            if ni < 0 || nj < 0 || ni >= nx as i64 || nj >= ny as i64 {
+                continue;
+            }
+            let ntk = (t + dt).rem_euclid(nt as i64) as usize;
+            let nk = (nj as usize * nx + ni as usize) * nt + ntk;
+            let mu = h * ((di * di + dj * dj) as f64).sqrt() + rho * dth * dt.abs() as f64;
+            let nd = dist[idx] + mu;
+            if nd >= dist[nk] {
+                continue;
+            }
+            let cb = clearance(nk, &mut clear);
+            if (ca + cb - mu) / 2.0 < opt.margin {
+                continue;
+            }
+            dist[nk] = nd;
+            prev[nk] = idx;
+            heap.push(Open {
+                f: nd + W * heur(nk),
+                idx: nk,
+            });
+        }
+    }
+    if !dist[g].is_finite() {
+        return Err(Error::NoPath {
+            reason: format!(
+                "no holonomic path: the footprint cannot move from start to goal even omnidirectionally ((x, y, θ) grid {nx}×{ny}×{nt}, cell {h:.3} m)"
+            ),
+        });
+    }
+    let mut ks = vec![g];
+    while let Some(&k) = ks.last() {
+        if k == s || ks.len() > n {
+            break;
+        }
+        ks.push(prev[k]);
+    }
+    ks.reverse();
+    // Unwrapped headings, start and goal exact at the ends.
+    let sc = [
+        start.x + d * start.theta.cos(),
+        start.y + d * start.theta.sin(),
+        start.theta,
+    ];
+    let mut out = vec![sc];
+    for &k in &ks {
+        let q = node(k);
+        let prev_th = out.last().map_or(q[2], |p| p[2]);
+        out.push([q[0], q[1], prev_th + wrap(q[2] - prev_th)]);
+    }
+    let last_th = out.last().map_or(goal.theta, |p| p[2]);
+    out.push([
+        goal.x + d * goal.theta.cos(),
+        goal.y + d * goal.theta.sin(),
+        last_th + wrap(goal.theta - last_th),
+    ]);
+    Ok(out)
+}
+
+/// Angle wrapped to `(−π, π]`.
+fn wrap(a: f64) -> f64 {
+    hitch_car::angle::wrap_pi(a)
 }
 
 #[cfg(test)]

@@ -1,1 +1,5 @@
+//! The integration tests of hitch-world (one binary, modules).
 
+mod geometry;
+mod scenario_errors;
+mod scenarios;

@@ -1,0 +1,136 @@
+//! Plans every shipped car scenario and checks the result independently of
+//! the planner's own certificate: dense re-sampling (every 1 mm) of the
+//! exact pieces against the world's exact collision predicate, bounds,
+//! continuity between pieces, the curvature bound, and the goal to 1e-6.
+
+use hitch_world::plan::{CarPlan, Options, plan};
+use hitch_world::{Scenario, Vehicle};
+
+fn load(name: &str) -> Scenario {
+    let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    Scenario::from_file(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// Independent check; returns the least sampled clearance.
+fn verify(sc: &Scenario, p: &CarPlan) -> f64 {
+    let Vehicle::Car {
+        turning_radius,
+        footprint,
+    } = sc.vehicle
+    else {
+        panic!("car scenario expected");
+    };
+    assert!(!p.pieces.is_empty());
+    let start = p.pieces[0].start();
+    assert!(start.distance(sc.start.pose) < 1e-12, "starts at the start");
+    let end = p.end_pose();
+    assert!(
+        end.distance(sc.goal.pose) < 1e-6,
+        "goal error {}",
+        end.distance(sc.goal.pose)
+    );
+    assert!(
+        hitch_car::angle::wrap_pi(end.theta - sc.goal.pose.theta).abs() < 1e-6,
+        "goal heading"
+    );
+    let mut least = f64::INFINITY;
+    let mut total = 0.0;
+    for w in p.pieces.windows(2) {
+        assert!(
+            w[0].end_pose().distance(w[1].start()) < 1e-8,
+            "pieces are continuous"
+        );
+        assert!(hitch_car::angle::wrap_pi(w[0].end_pose().theta - w[1].start().theta).abs() < 1e-8);
+    }
+    let b = sc.world.bounds();
+    for piece in &p.pieces {
+        // Reeds–Shepp pieces of the scenario's radius: curvature ≤ 1/R.
+        assert!((piece.radius() - turning_radius).abs() < 1e-15);
+        total += piece.length();
+        let poses = piece.sample(1e-3).expect("sampling");
+        for q in poses {
+            let corners = footprint.corners(q).expect("rectangle footprints");
+            for c in corners {
+                assert!(
+                    c[0] > b[0] && c[0] < b[2] && c[1] > b[1] && c[1] < b[3],
+                    "outside the bounds at {q:?}"
+                );
+            }
+            for (i, o) in sc.world.obstacles().iter().enumerate() {
+                assert!(
+                    !hitch_world::geom::polygons_overlap(&corners, &polygon_of(o)),
+                    "collides with {} at {q:?}",
+                    sc.world.name(i)
+                );
+            }
+            least = least.min(sc.world.clearance(&footprint, q));
+        }
+    }
+    assert!((total - p.length).abs() < 1e-9 * (1.0 + total));
+    assert!(
+        least >= p.clearance.certified - 1e-12,
+        "certificate is a lower bound"
+    );
+    least
+}
+
+/// The obstacle as a polygon (disks as a circumscribed 256-gon, which
+/// contains the disk: a conservative independent check).
+fn polygon_of(o: &hitch_world::Obstacle) -> Vec<[f64; 2]> {
+    match o {
+        hitch_world::Obstacle::Polygon { points } => points.clone(),
+        hitch_world::Obstacle::Disk { center, radius } => {
+            let n = 256;
+            let r = radius / (std::f64::consts::PI / n as f64).cos();
+            (0..n)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / n as f64;
+                    [center[0] + r * a.cos(), center[1] + r * a.sin()]
+                })
+                .collect()
+        }
+    }
+}
+
+fn run(name: &str) -> CarPlan {
+    let sc = load(name);
+    let p = plan(&sc, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let least = verify(&sc, &p);
+    // Deterministic for a seed.
+    let again = plan(&sc, &Options::default()).expect("replan");
+    assert_eq!(again.pieces.len(), p.pieces.len());
+    assert!((again.length - p.length).abs() < 1e-12);
+    eprintln!(
+        "{name}: length {:.3} (initial {:.3}), cusps {}, clearance {:.3} sampled / {:.3} certified / {least:.3} dense, {} pieces, holonomic {}, {:.1} ms",
+        p.length,
+        p.initial_length,
+        p.cusps,
+        p.clearance.sampled,
+        p.clearance.certified,
+        p.pieces.len(),
+        p.holonomic_method,
+        p.seconds * 1e3
+    );
+    p
+}
+
+#[test]
+fn parallel_parking() {
+    let p = run("parallel_parking");
+    assert!(p.cusps >= 1, "parking into the gap needs reverse");
+}
+
+#[test]
+fn cluttered_field() {
+    let p = run("cluttered");
+    let straight = (37.0f64 - 3.0).hypot(26.0 - 3.0);
+    assert!(p.length >= straight && p.length < 2.0 * straight);
+}
+
+#[test]
+fn warehouse_map() {
+    let sc = load("warehouse");
+    let map = sc.map.as_ref().expect("the scenario has a map");
+    assert_eq!((map.width, map.height), (80, 60));
+    run("warehouse");
+}

@@ -1,0 +1,220 @@
+//! `hitch plan SCENARIO.toml`: plan a collision-free path among obstacles
+//! (Laumond's scheme with Reeds–Shepp steering, `hitch_world::plan`) and
+//! print it as text or JSON, optionally drawn as SVG.
+
+use std::io::Write as _;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use hitch_car::{Gear, Pose, svg::Scene};
+use hitch_world::plan::{CarPlan, Options, plan};
+use hitch_world::{Footprint, Obstacle, Scenario, Vehicle};
+use serde_json::json;
+
+/// Arguments of `hitch plan`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Scenario file (TOML; see `scenarios/` and `hitch_world::scenario`).
+    pub scenario: PathBuf,
+    /// Write an SVG drawing (obstacles, path, the vehicle at intervals, the
+    /// goal in grey) to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Print JSON (scenario, length, cusps, clearance, seconds, pieces,
+    /// poses every 0.05 m).
+    #[arg(long)]
+    pub json: bool,
+    /// Seed of the shortcut optimization.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Time limit in seconds (the best path so far is returned).
+    #[arg(long, value_name = "S")]
+    pub time_limit: Option<f64>,
+    /// Clearance margin in metres (samples keep ≥ m, the path is certified ≥ m/2).
+    #[arg(long, default_value_t = 0.02)]
+    pub margin: f64,
+}
+
+/// Run `hitch plan`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let sc = Scenario::from_file(&args.scenario)?;
+    if let Some(t) = args.time_limit
+        && !(t.is_finite() && t > 0.0)
+    {
+        anyhow::bail!("--time-limit {t} is not a positive number of seconds");
+    }
+    let options = Options {
+        seed: args.seed,
+        time_limit: args.time_limit,
+        margin: args.margin,
+        ..Options::default()
+    };
+    let p = plan(&sc, &options).with_context(|| format!("planning {}", args.scenario.display()))?;
+    if let Some(file) = &args.svg {
+        std::fs::write(file, draw(&sc, &p))
+            .with_context(|| format!("writing {}", file.display()))?;
+    }
+    let text = if args.json {
+        let poses: Vec<[f64; 3]> = p
+            .sample(0.05)?
+            .into_iter()
+            .map(|q| [q.x, q.y, q.theta])
+            .collect();
+        let pieces: Vec<_> = p
+            .pieces
+            .iter()
+            .map(|x| {
+                json!({
+                    "start": [x.start().x, x.start().y, x.start().theta],
+                    "word": x.word().as_str(),
+                    "length": x.length(),
+                    "segments": x.segments().iter().map(|s| json!({
+                        "steer": s.steer.letter().to_string(),
+                        "gear": if s.gear == Gear::Forward { 1 } else { -1 },
+                        "length": s.length,
+                    })).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        let end = p.end_pose();
+        let goal = sc.goal.pose;
+        serde_json::to_string_pretty(&json!({
+            "scenario": sc.name,
+            "seed": args.seed,
+            "length": p.length,
+            "initial_length": p.initial_length,
+            "cusps": p.cusps,
+            "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
+            "goal_error": end.distance(goal),
+            "seconds": p.seconds,
+            "timed_out": p.timed_out,
+            "steer_calls": p.steer_calls,
+            "shortcuts": p.shortcuts,
+            "holonomic": p.holonomic,
+            "pieces": pieces,
+            "poses": poses,
+        }))? + "\n"
+    } else {
+        let mut s = format!(
+            "{}: length {:.3} m (before shortcuts {:.3}), {} cusps, clearance {:.3} m sampled / ≥ {:.3} m certified, goal error {:.1e}, {:.1} ms{}\n",
+            sc.name,
+            p.length,
+            p.initial_length,
+            p.cusps,
+            p.clearance.sampled,
+            p.clearance.certified,
+            p.end_pose().distance(sc.goal.pose),
+            p.seconds * 1e3,
+            if p.timed_out { " (time limit)" } else { "" }
+        );
+        for x in &p.pieces {
+            s += &format!(
+                "  from ({:.3}, {:.3}, {:.4})  {:<12} {:.3}\n",
+                x.start().x,
+                x.start().y,
+                x.start().theta,
+                x.word().as_str(),
+                x.length()
+            );
+        }
+        s
+    };
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => Ok(r?),
+    }
+}
+
+fn body_polygon(fp: &Footprint, q: Pose) -> Vec<(f64, f64)> {
+    match fp.corners(q) {
+        Some(c) => c.iter().map(|p| (p[0], p[1])).collect(),
+        None => {
+            let r = fp.inner_radius();
+            (0..24)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / 24.0;
+                    (q.x + r * a.cos(), q.y + r * a.sin())
+                })
+                .collect()
+        }
+    }
+}
+
+/// The drawing: bounds, obstacles, the holonomic path (thin grey), the path
+/// (forward blue, reverse orange), the car every ~length/14 and at the
+/// cusps, the start in green, the goal in grey.
+fn draw(sc: &Scenario, p: &CarPlan) -> String {
+    let mut scene = Scene::new();
+    let b = sc.world.bounds();
+    scene.polygon(
+        &[(b[0], b[1]), (b[2], b[1]), (b[2], b[3]), (b[0], b[3])],
+        "none",
+        "#000",
+    );
+    for o in sc.world.obstacles() {
+        match o {
+            Obstacle::Polygon { points } => {
+                let pts: Vec<_> = points.iter().map(|q| (q[0], q[1])).collect();
+                scene.polygon(&pts, "#9aa3ad", "#4a525a");
+            }
+            Obstacle::Disk { center, radius } => {
+                let pts: Vec<_> = (0..48)
+                    .map(|k| {
+                        let a = k as f64 * std::f64::consts::TAU / 48.0;
+                        (center[0] + radius * a.cos(), center[1] + radius * a.sin())
+                    })
+                    .collect();
+                scene.polygon(&pts, "#9aa3ad", "#4a525a");
+            }
+        }
+    }
+    let fp = match sc.vehicle {
+        Vehicle::Car { footprint, .. } => footprint,
+        Vehicle::Trailer { robot, .. } => robot,
+    };
+    let holo: Vec<_> = p.holonomic.iter().map(|q| (q[0], q[1])).collect();
+    scene.polyline(&holo, "#c8c8c8", 0.04);
+    scene.polygon(&body_polygon(&fp, sc.goal.pose), "#e0e0e0", "#808080");
+    // Path by gear runs, from the exact pieces sampled every 2 cm.
+    let step = 0.02;
+    for piece in &p.pieces {
+        let mut s0 = 0.0;
+        for seg in piece.segments() {
+            if seg.length <= 0.0 {
+                continue;
+            }
+            let n = (seg.length / step).ceil().max(1.0) as usize;
+            let pts: Vec<_> = (0..=n)
+                .map(|k| {
+                    let q = piece.pose_at(s0 + seg.length * k as f64 / n as f64);
+                    (q.x, q.y)
+                })
+                .collect();
+            let color = if seg.gear == Gear::Forward {
+                "#1f6fd1"
+            } else {
+                "#e07b00"
+            };
+            scene.polyline(&pts, color, 0.06);
+            s0 += seg.length;
+        }
+    }
+    let n = 14;
+    for k in 1..n {
+        let q = p.pose_at(p.length * k as f64 / n as f64);
+        scene.polygon(&body_polygon(&fp, q), "none", "#5b7fa8");
+    }
+    scene.polygon(&body_polygon(&fp, sc.start.pose), "none", "#2a9d3a");
+    scene
+        .title(&format!(
+            "{}: {:.2} m, {} cusps, clearance ≥ {:.3} m",
+            sc.name, p.length, p.cusps, p.clearance.certified
+        ))
+        .legend("#1f6fd1", "forward")
+        .legend("#e07b00", "reverse")
+        .legend("#2a9d3a", "start")
+        .legend("#808080", "goal")
+        .legend("#c8c8c8", "holonomic path");
+    scene.to_svg(1000.0)
+}

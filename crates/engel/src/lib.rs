@@ -73,7 +73,28 @@
 //!   at (0, 0, 0, v) in closed form.
 //!
 //! ## Accuracy and speed (measured; commands below)
-//! MEASUREMENTS
+//! All figures from this machine (2 shared cores, release build).
+//!
+//! | check | result | command |
+//! |---|---|---|
+//! | Exp vs RK4 of the full 8-dim Hamiltonian system (scaled error) | C1 ≤ 1.7e-13, C2 ≤ 8.9e-14, C3 ≤ 3.7e-16, C4/C5/C7 ≤ 1.6e-16, C6 ≤ 1.9e-16 (k from 1e-6 to 1 − 1e-6, σt from 1e-4 to 9; near the separatrix 1 − k down to 1e-12) | `cargo test -p hitch-engel --release --test main exp_ode -- --nocapture` |
+//! | Jacobian vs central differences | worst relative difference 5.6e-7 (300 covectors; the difference is the FD error) | same |
+//! | round trips solve(Exp(λ, t)), t < t_cut, 2 200 seeded covectors (5 regions: generic, 1 − k ∈ [1e-9, 1e-2], k ∈ [1e-6, 1e-2], t/t_cut ∈ [0.99, 0.99999], x z = 0) | **2 122 / 2 200 (96.5 %)**; every solved case has length error ≤ 7.7e-10 (relative) and its controls, integrated independently by RK4, reach the target within 1.9e-12. Away from the abnormal lines: 1 051 / 1 053 (99.8 %); within ε < 0.3 of them: 1 071 / 1 147 (93.4 %) | `cargo test -p hitch-engel --release --test main round_trips -- --nocapture` |
+//! | Maxwell points (C1 ε₂ k = 0.5, 0.8, 0.9; C1 ε₁ k = 0.92, 0.95, 0.99; C2 k = 0.3, 0.8; C6) | `solve_all` returns 2 minimizers of equal length (= t_cut to 1e-9), both reach the target, max separation 0.15–0.57 | `… --test main maxwell -- --nocapture` |
+//! | brute force (plain LM, forward differences, 60 random covectors per target, no table, no symmetry, no cut filter) on 20 random targets in [−1, 1]⁴ | 476 geodesics found, 407 equal to the solver's, **none shorter** | `… --test main optimality -- --nocapture` |
+//! | random targets in [−2, 2]⁴ (seed 7), single thread | 2 999 / 3 000 solved (the miss is within ε = 0.14 of an abnormal line); median 19 µs, p90 45 µs, p99 0.76 ms, max 0.6 s; worst certificate residual 1.1e-12; tables built once in 0.2 s | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
+//! | criterion, same targets | BENCH | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
+//!
+//! **Known limitation (not 100 %).** Two kinds of targets still fail:
+//! (1) targets near the abnormal lines (0, ±T, 0, ±T³/6) — the X₂ lines
+//! where the exponential map degenerates; the optimal geodesics there are
+//! near-separatrix arcs lingering at the top of the pendulum or small
+//! oscillations about it, the inverse is ill-conditioned in every chart used
+//! here, and the length is sensitive (residual 1e-9 ↔ length error 1e-5);
+//! (2) targets next to the figure-eight point (0, 0, 0, v) at t ≈ t_cut
+//! (conjugate and cut times coincide at k = k₀). A failure is reported as
+//! [`EngelError::NoConvergence`], never as a wrong geodesic: an accepted
+//! answer always satisfies the residual and cut-time certificate.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

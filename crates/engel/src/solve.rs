@@ -363,14 +363,11 @@ fn etable() -> &'static ETable {
                 }
             }
         }
-        let built: Vec<Option<(u8, u8, W, Point)>> = raw
-            .par_iter()
-            .map(|&(fi, lv, l, tau, p)| {
-                let (f, _) = elliptic_end(FAMS[fi as usize], l, tau, p)?;
-                let (n, key) = normalize(f)?;
-                Some((fi, lv, [l, tau, p, n.ln()], key))
-            })
-            .collect();
+        let built: Vec<Option<(u8, u8, W, Point)>> = build_map(&raw, |&(fi, lv, l, tau, p)| {
+            let (f, _) = elliptic_end(FAMS[fi as usize], l, tau, p)?;
+            let (n, key) = normalize(f)?;
+            Some((fi, lv, [l, tau, p, n.ln()], key))
+        });
         let mut t = ETable {
             fam: Vec::new(),
             level: Vec::new(),
@@ -692,6 +689,33 @@ fn samples() -> Vec<(f64, f64, f64, f64)> {
     out
 }
 
+/// Map over the table samples on plain scoped threads, in order. Not rayon:
+/// the tables are built inside `OnceLock::get_or_init`, and rayon workers
+/// blocked on the same lock could otherwise starve the pool (deadlock when
+/// `solve` is first called from inside a rayon job).
+fn build_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let n = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, 8);
+    let chunk = items.len().div_ceil(n).max(1);
+    let f = &f;
+    std::thread::scope(|sc| {
+        let handles: Vec<_> = items
+            .chunks(chunk)
+            .map(|c| sc.spawn(move || c.iter().map(f).collect::<Vec<R>>()))
+            .collect();
+        let mut out = Vec::with_capacity(items.len());
+        for h in handles {
+            match h.join() {
+                Ok(v) => out.extend(v),
+                // A panicking sample evaluation is a bug; re-raise it.
+                Err(e) => std::panic::resume_unwind(e),
+            }
+        }
+        out
+    })
+}
+
 fn table() -> &'static Table {
     static T: OnceLock<Table> = OnceLock::new();
     T.get_or_init(build_table)
@@ -699,14 +723,11 @@ fn table() -> &'static Table {
 
 fn build_table() -> Table {
     let raw = samples();
-    let built: Vec<Option<(W, Point)>> = raw
-        .par_iter()
-        .map(|&(th, c, a, t)| {
-            let q = exp_map(Covector::new(th, c, a), t).ok()?;
-            let (l, qh) = normalize(q)?;
-            Some(([th, c * t, a * t * t, t / l], qh))
-        })
-        .collect();
+    let built: Vec<Option<(W, Point)>> = build_map(&raw, |&(th, c, a, t)| {
+        let q = exp_map(Covector::new(th, c, a), t).ok()?;
+        let (l, qh) = normalize(q)?;
+        Some(([th, c * t, a * t * t, t / l], qh))
+    });
     let mut entries: Vec<W> = Vec::new();
     let mut keys: Vec<Point> = Vec::new();
     for (w, qh) in built.into_iter().flatten() {
@@ -1064,6 +1085,17 @@ pub fn solve_with(target: Point, opts: &SolveOptions) -> Result<Geodesic, EngelE
 /// four) at Maxwell points of ε₁/ε₂ (x = 0 or z = 0 with distinct images),
 /// one representative of the figure-eight continuum at (0, 0, 0, v). Sorted
 /// by length, then by covector.
+///
+/// Safe to call from inside rayon jobs, also the first call (the start
+/// tables are built on plain threads):
+/// ```
+/// use rayon::prelude::*;
+/// let lens: Vec<f64> = (1..5)
+///     .into_par_iter()
+///     .map(|i| hitch_engel::solve_all([0.2 * i as f64, 0.5, 0.1, 0.05]).unwrap()[0].length())
+///     .collect();
+/// assert!(lens.iter().all(|l| *l > 0.0));
+/// ```
 pub fn solve_all(target: Point) -> Result<Vec<Geodesic>, EngelError> {
     solve_all_with(target, &SolveOptions::default())
 }

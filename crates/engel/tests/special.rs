@@ -122,3 +122,47 @@ fn seed_figure_eight_controls_agree_with_the_solver() {
         assert!((g.length() / tcut - 1.0).abs() < 1e-13);
     }
 }
+
+/// No panic on extreme inputs (errors are allowed, panics are not).
+#[test]
+fn extreme_inputs_do_not_panic() {
+    let vals = [
+        0.0,
+        -0.0,
+        1e-300,
+        -1e-300,
+        5e-324,
+        1e-150,
+        1.0,
+        -2.5,
+        1e150,
+        1e300,
+        -1e300,
+        f64::MAX,
+        f64::MIN_POSITIVE,
+    ];
+    let mut rng = Rng(3);
+    for _ in 0..60 {
+        let pick = |r: &mut Rng| vals[(r.next_u64() % vals.len() as u64) as usize];
+        let q = [
+            pick(&mut rng),
+            pick(&mut rng),
+            pick(&mut rng),
+            pick(&mut rng),
+        ];
+        if let Ok(g) = solve(q) {
+            assert!(g.length().is_finite() && g.length() >= 0.0, "{q:?}");
+            let _ = g.point_at(0.5 * g.length());
+            let _ = g.controls_at(0.5 * g.length());
+        }
+    }
+    for l in [
+        hitch_engel::Covector::new(1e300, 1e300, -1e300),
+        hitch_engel::Covector::new(0.0, 1e-300, 1e300),
+        hitch_engel::Covector::new(3.0, -1e200, 1e-200),
+    ] {
+        let _ = hitch_engel::exp_map(l, 1.0);
+        let _ = hitch_engel::exp_map_jacobian(l, 1e10);
+        let _ = hitch_engel::cut_time(l);
+    }
+}

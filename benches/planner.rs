@@ -1,1 +1,52 @@
-fn main() {}
+//! Plan times of hitch-planner: one nilpotent step, the paper's reparking
+//! search, exact steering of Fig. parking1, and exact steering over 64
+//! seeded random queries of the distribution (one query per
+//! iteration, cycling; the estimate is the mean per query — the median per
+//! query is printed by `cargo run --release -p hitch-planner --example
+//! random_queries`).
+//!
+//! Run: `cargo bench --bench planner -- --warm-up-time 1 --measurement-time 5`
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use hitch_planner::random::random_query;
+use hitch_planner::step::nilpotent_step;
+use hitch_planner::{PlanOptions, plan};
+use hitch_trailer::coords::Coords;
+use hitch_trailer::{TrailerPose, TrailerRobot};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    hitch_planner::warm_up();
+    let r14 = TrailerRobot::new(1.0, 4.0).expect("valid robot");
+    let q0 = TrailerPose::new(0.0, 0.0, 0.0, FRAC_PI_3);
+    let q1 = TrailerPose::new(-1.0, 1.0, FRAC_PI_2, 0.0);
+    let mut g = c.benchmark_group("planner");
+    g.sample_size(20);
+    g.bench_function("nilpotent_step_parking1", |b| {
+        b.iter(|| nilpotent_step(&r14, black_box(&q0), &q1, Coords::Privileged, 1.0).map(|s| s.error))
+    });
+    g.bench_function("exact_parking1", |b| {
+        b.iter(|| plan(&r14, black_box(&q0), &q1, &PlanOptions::default()).map(|p| p.error))
+    });
+    let r02 = TrailerRobot::new(0.0, 2.0).expect("valid robot");
+    g.bench_function("repark_figure_eight_reparking1", |b| {
+        b.iter(|| {
+            hitch_planner::repark::repark(&r02, black_box(FRAC_PI_4), FRAC_PI_2, Coords::Paper, 1.0)
+                .map(|r| r.error)
+        })
+    });
+    let queries: Vec<_> = (0..64).map(|i| random_query(7, i)).collect();
+    let mut k = 0;
+    g.bench_function("exact_random_queries_seed7", |b| {
+        b.iter(|| {
+            let (r, a, q) = &queries[k % queries.len()];
+            k += 1;
+            plan(r, black_box(a), q, &PlanOptions::default()).map(|p| p.error)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

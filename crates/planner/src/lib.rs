@@ -146,6 +146,9 @@ fn pool() -> Option<&'static rayon::ThreadPool> {
 /// (so never dependent on the thread count).
 pub(crate) fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
     use rayon::prelude::*;
+    if items.len() <= 1 {
+        return items.iter().map(f).collect();
+    }
     match pool() {
         Some(p) => p.install(|| items.par_iter().map(&f).collect()),
         None => items.iter().map(f).collect(),

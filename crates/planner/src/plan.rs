@@ -369,12 +369,13 @@ fn start_chain(
 ) -> Result<Cand, PlannerError> {
     Ok(match s {
         Start::Step(c, mu) => {
-            let st = nilpotent_step(robot, q0, q1, c, mu)?;
+            // Only the controls are needed: refinement simulates.
+            let piece = crate::step::nilpotent_piece(robot, q0, q1, c, mu)?;
             Cand {
-                pieces: vec![st.piece],
+                pieces: vec![piece],
                 via: vec![],
-                reached: st.reached,
-                error: st.error,
+                reached: *q0,
+                error: f64::INFINITY,
                 iterations: 0,
             }
         }
@@ -434,7 +435,14 @@ pub fn plan(
     let mu = opts.alpha;
     match opts.method {
         Method::Nilpotent => {
-            let c = start_chain(robot, q0, q1, Start::Step(opts.coords, mu))?;
+            let st = nilpotent_step(robot, q0, q1, opts.coords, mu)?;
+            let c = Cand {
+                pieces: vec![st.piece],
+                via: vec![],
+                reached: st.reached,
+                error: st.error,
+                iterations: 0,
+            };
             Ok(finish(robot, q0, q1, opts, c, t0, 1, 0))
         }
         Method::Improved => {

@@ -111,6 +111,27 @@ pub fn nilpotent_step(
     })
 }
 
+/// The piece of the nilpotent step without simulating it (for starts of
+/// exact steering).
+pub(crate) fn nilpotent_piece(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    q1: &TrailerPose,
+    coords: Coords,
+    mu: f64,
+) -> Result<Piece, PlannerError> {
+    crate::warm_up();
+    check_mu(mu)?;
+    let (gs, beta, _) = nilpotent_geodesics(robot, q0, q1, coords, mu)?;
+    let g = gs.first().ok_or(PlannerError::Unreached {
+        goal: *q1,
+        best_error: f64::INFINITY,
+        attempts: 0,
+        reason: "the Engel solver returned no geodesic",
+    })?;
+    Piece::from_geodesic(g, beta, mu)
+}
+
 pub(crate) fn check_mu(mu: f64) -> Result<(), PlannerError> {
     if mu.is_finite() && mu > 0.0 {
         Ok(())

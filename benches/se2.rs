@@ -1,2 +1,61 @@
-//! Criterion benches of hitch-se2 (filled in below).
-fn main() {}
+//! Speed of hitch-se2's inverse problems on seeded random targets.
+//!
+//! Run: `cargo bench --bench se2 -- --warm-up-time 1 --measurement-time 5`.
+//! SE(2): targets uniform in `[−3, 3]² × [−π, π)`, α = 1, seed 7; elastica:
+//! targets uniform in the disc of radius 0.9 with θ ∈ [−π, π), L = 1,
+//! seed 7. Each iteration solves the next target of a cycle of 1024, so the
+//! reported time is the mean over the targets (the seed tables are built
+//! before the measurement).
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use hitch::se2::{Pose, elastica, se2};
+use std::hint::black_box;
+
+const N: usize = 1024;
+
+fn unit(s: &mut u64) -> f64 {
+    *s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *s;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+fn bench(c: &mut Criterion) {
+    let pi = std::f64::consts::PI;
+    let mut s = 7u64;
+    let se2_targets: Vec<Pose> = (0..N)
+        .map(|_| Pose::new(6.0 * unit(&mut s) - 3.0, 6.0 * unit(&mut s) - 3.0, 2.0 * pi * unit(&mut s) - pi))
+        .collect();
+    let el_targets: Vec<Pose> = (0..N)
+        .map(|_| {
+            let r = 0.9 * unit(&mut s).sqrt();
+            let a = 2.0 * pi * unit(&mut s);
+            Pose::new(r * a.cos(), r * a.sin(), 2.0 * pi * unit(&mut s) - pi)
+        })
+        .collect();
+    se2::warm_up();
+    elastica::warm_up();
+    // 100 % solved (also checked by the tests and the sweep example).
+    assert!(se2_targets.iter().all(|&q| se2::solve(q, 1.0).is_ok()));
+    assert!(el_targets.iter().all(|&q| elastica::solve(q, 1.0).is_ok()));
+    let mut g = c.benchmark_group("se2");
+    let mut i = 0;
+    g.bench_function(BenchmarkId::new("se2_solve", "random"), |b| {
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(se2::solve(black_box(se2_targets[i]), 1.0))
+        })
+    });
+    let mut i = 0;
+    g.bench_function(BenchmarkId::new("elastica_solve", "random"), |b| {
+        b.iter(|| {
+            i = (i + 1) % N;
+            black_box(elastica::solve(black_box(el_targets[i]), 1.0))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -45,6 +45,8 @@ enum Command {
     Repark(park::RepArgs),
     /// Optimal differential-drive path (sub-Riemannian geodesic on SE(2)).
     Se2(se2::Se2Args),
+    /// Optimal Euler elastica of a given length (minimum ∫u²).
+    Elastica(se2::ElasticaArgs),
     /// Plan a collision-free path among obstacles from a scenario file (TOML).
     Plan(plan::Args),
 }
@@ -62,6 +64,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Park(a) => park::run(a),
         Command::Repark(a) => park::run_repark(a),
         Command::Se2(a) => se2::run_se2(a),
+        Command::Elastica(a) => se2::run_elastica(a),
         Command::Plan(a) => plan::run(a),
     }
 }

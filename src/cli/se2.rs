@@ -103,3 +103,94 @@ pub fn run_se2(args: Se2Args) -> anyhow::Result<()> {
     }
     Ok(())
 }
+
+/// Arguments of `hitch elastica`.
+#[derive(clap::Args, Debug)]
+pub struct ElasticaArgs {
+    /// Goal pose `x,y,θ` (radians; `pi/2` accepted), from (0, 0, 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: String,
+    /// Length L of the elastica (> |(x, y)|).
+    #[arg(long, allow_hyphen_values = true)]
+    pub length: String,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write an SVG drawing (every optimum, start and goal).
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+}
+
+/// `hitch elastica`.
+pub fn run_elastica(args: ElasticaArgs) -> anyhow::Result<()> {
+    let [x, y, th] = parse_tuple::<3>(&args.to)?;
+    let length = parse_number(&args.length)?;
+    let goal = Pose::new(x, y, th);
+    let sol = hitch_se2::elastica::solve(goal, length)?;
+    let best = sol.best();
+    let end = best.end();
+    let optima: Vec<serde_json::Value> = sol
+        .optima()
+        .iter()
+        .map(|e| {
+            let p = e.end();
+            serde_json::json!({
+                "energy": e.energy(),
+                "class": e.class(),
+                "modulus": e.modulus(),
+                "initial_curvature": e.curvature_at(0.0),
+                "final_curvature": e.curvature_at(e.length()),
+                "max_length": e.max_length(),
+                "stable": e.is_stable(),
+                "end": [p.x, p.y, p.theta],
+            })
+        })
+        .collect();
+    if let Some(file) = &args.svg {
+        let curves: Vec<Curve> = sol
+            .optima()
+            .iter()
+            .enumerate()
+            .map(|(i, e)| Curve {
+                points: e.sample(400),
+                cusps: Vec::new(),
+                label: format!("optimum {} ({:?}), energy {:.6}", i + 1, e.class(), e.energy()),
+            })
+            .collect();
+        let title = format!(
+            "Euler elastica: (0,0,0) → ({x:.3}, {y:.3}, {th:.3}), L = {length}, ∫u² = {:.9}",
+            sol.energy()
+        );
+        std::fs::write(file, render(&curves, Pose::new(0.0, 0.0, 0.0), goal, &title))
+            .with_context(|| format!("writing {}", file.display()))?;
+    }
+    if args.json {
+        let v = serde_json::json!({
+            "to": [x, y, th],
+            "length": length,
+            "energy": sol.energy(),
+            "end": [end.x, end.y, end.theta],
+            "optima": sol.optima().len(),
+            "candidates": sol.candidates(),
+            "elasticae": optima,
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!("Optimal Euler elastica from (0,0,0) to ({x}, {y}, {th}), length {length}");
+    println!("energy      {:.12}   (∫u², no factor 1/2)", sol.energy());
+    println!("optima      {}   ({} stable candidates compared)", sol.optima().len(), sol.candidates());
+    for (i, e) in sol.optima().iter().enumerate() {
+        let p = e.end();
+        println!(
+            "  {}: {:?}, k = {}, u(0) = {:.9}, Maxwell bound {:.9}",
+            i + 1,
+            e.class(),
+            e.modulus().map_or("-".to_string(), |k| format!("{k:.12}")),
+            e.curvature_at(0.0),
+            e.max_length()
+        );
+        println!("     end ({:.12}, {:.12}, {:.12})", p.x, p.y, p.theta);
+    }
+    Ok(())
+}

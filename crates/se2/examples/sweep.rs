@@ -23,7 +23,10 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let which = args.get(1).map(String::as_str).unwrap_or("se2").to_string();
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10_000);
-    let r: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(if which == "se2" { 3.0 } else { 0.95 });
+    let r: f64 = args
+        .get(3)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(if which == "se2" { 3.0 } else { 0.95 });
     let pi = std::f64::consts::PI;
     let mut rng = Rng(1);
     hitch_se2::se2::warm_up();
@@ -33,7 +36,11 @@ fn main() {
     let mut worst_end = 0.0f64;
     let mut multi = 0;
     for _ in 0..n {
-        let mut q = Pose::new(r * (2.0 * rng.unit() - 1.0), r * (2.0 * rng.unit() - 1.0), pi * (2.0 * rng.unit() - 1.0));
+        let mut q = Pose::new(
+            r * (2.0 * rng.unit() - 1.0),
+            r * (2.0 * rng.unit() - 1.0),
+            pi * (2.0 * rng.unit() - 1.0),
+        );
         if which != "se2" {
             let rho = r * rng.unit().sqrt();
             let a = 2.0 * pi * rng.unit();
@@ -42,15 +49,21 @@ fn main() {
         let t0 = Instant::now();
         let res = match which.as_str() {
             "se2" => hitch_se2::se2::solve(q, 1.0).map(|s| {
-                let e = s.minimizers().iter().map(|g| g.end().distance(q)).fold(0.0, f64::max);
+                let e = s
+                    .minimizers()
+                    .iter()
+                    .map(|g| g.end().distance(q))
+                    .fold(0.0, f64::max);
                 (e, s.minimizers().len())
             }),
-            _ => {
-                hitch_se2::elastica::solve(q, 1.0).map(|s| {
-                    let e = s.optima().iter().map(|g| g.end().distance(q)).fold(0.0, f64::max);
-                    (e, s.optima().len())
-                })
-            }
+            _ => hitch_se2::elastica::solve(q, 1.0).map(|s| {
+                let e = s
+                    .optima()
+                    .iter()
+                    .map(|g| g.end().distance(q))
+                    .fold(0.0, f64::max);
+                (e, s.optima().len())
+            }),
         };
         times.push(t0.elapsed().as_secs_f64() * 1e6);
         match res {

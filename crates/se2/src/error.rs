@@ -20,7 +20,9 @@ pub enum Error {
         alpha: f64,
     },
     /// A covector is not on the level H = ½ (or has a non-finite entry).
-    #[error("the covector (h1, h2, h3) = ({h1}, {h2}, {h3}) is not valid (not finite, or h1 = h2 = 0)")]
+    #[error(
+        "the covector (h1, h2, h3) = ({h1}, {h2}, {h3}) is not valid (not finite, or h1 = h2 = 0)"
+    )]
     InvalidCovector {
         /// h₁ given (γ₀ for [`from_pendulum`](crate::se2::Covector::from_pendulum)).
         h1: f64,

@@ -1,15 +1,113 @@
-//! # hitch-se2
+//! # hitch-se2: the differential-drive robot and Euler elasticae
 //!
-//! (docs written below)
+//! Two optimal control problems for the kinematic model of sections 1.3–1.4
+//! of the seed paper (Ardentov et al.), `ẋ = u₁ cos θ, ẏ = u₁ sin θ, θ̇ = u₂`,
+//! from `(0, 0, 0)`:
+//!
+//! | problem | controls | cost | module |
+//! |---|---|---|---|
+//! | sub-Riemannian problem on SE(2) (Sachkov 2010–2011) | `(u₁, u₂) ∈ ℝ²` | length `∫√(u₁² + α²u₂²)` | [`se2`]: [`se2::exp_map`], [`se2::cut_time`], [`se2::solve`] |
+//! | Euler's elastic problem (Sachkov, Ardentov 2008–2018) | `u₁ = 1`, length L fixed | energy `∫₀ᴸ u₂²` | [`elastica`]: [`elastica::solve`], [`elastica::Elastica`] |
+//!
+//! Every extremal is written in closed form in Jacobi functions
+//! ([`hitch_elliptic`]); the inverse problems are solved by a seed table plus
+//! Levenberg–Marquardt in elliptic coordinates and the candidates of every
+//! class and domain are compared. Non-goals: obstacles, start poses other
+//! than the origin (translate and rotate the goal into the start frame).
+//!
+//! ## Conventions (stated once, used everywhere)
+//! * Parameter `m = k²`, complementary `m_c = 1 − m` formed directly from the
+//!   covector (never `1 − k·k`); the Newton coordinate of the modulus is the
+//!   logit `w = ln(m/m_c)`, so `k → 0` and the separatrix `k → 1` are both at
+//!   finite, well-scaled distance.
+//! * SE(2) frame `X₁ = cos θ ∂x + sin θ ∂y`, `X₂ = ∂θ`,
+//!   **`X₃ = [X₁, X₂] = sin θ ∂x − cos θ ∂y`** (the opposite sign flips `c`);
+//!   `hᵢ = ⟨λ, Xᵢ⟩`, `u₁ = h₁`, `u₂ = h₂` on `H = ½`.
+//! * **Double cover**: the SE(2) pendulum angle `γ ∈ ℝ/4πℤ` with
+//!   `h₁ = sin(γ/2)`, `h₂ = −cos(γ/2)`, `h₃ = c/2`; the oscillation class C1
+//!   has two wells (`s₁ = sign cos(γ/2)`, the direction of rotation
+//!   `θ̇ = −s₁ dn φ`). Positions come from the Noether integrals
+//!   `x + iy = (∫₀ᵗh₁² − i(h₂(0) − h₂(t)))/(h₁(0) + i h₃(0))`, with
+//!   `∫sn²` through Carlson's R_D and `Δdn = m(sn₀² − snₜ²)/(dn₀ + dnₜ)` (no
+//!   cancellation as k → 0).
+//! * **Weight α** by the dilation of the plane: `d_α(x, y, θ) = α·d₁(x/α, y/α, θ)`.
+//! * **Energy** of the elastica is `∫u²` **without** the factor ½ of
+//!   Sachkov's papers; under dilation `J_L(q) = J₁(q/L)/L`. The elastica
+//!   pendulum is `γ = θ − β` on the circle (no double cover).
+//! * Angles in radians; end poses have `θ ∈ (−π, π]` ([`wrap_pi`]), sampled
+//!   poses keep θ continuous.
+//! * Tolerances by name in [`prec`]. Bad input is an [`Error`]; no input
+//!   panics.
+//!
+//! ## Example
+//! ```
+//! use hitch_se2::{Pose, elastica, se2};
+//!
+//! // Sideways by one unit: on the cut locus, two minimisers of length 3.3404.
+//! let sol = se2::solve(Pose::new(0.0, 1.0, 0.0), 1.0)?;
+//! assert!((sol.distance() - 3.340383019).abs() < 1e-8);
+//! assert_eq!(sol.minimizers().len(), 2);
+//! let g = &sol.minimizers()[0];
+//! assert!(g.end().distance(Pose::new(0.0, 1.0, 0.0)) < 1e-9);
+//! assert_eq!(g.cusps().len(), 2); // C2 minimisers can have two cusps
+//!
+//! // The closed circle of length 1 is an optimal elastica (two of them).
+//! let el = elastica::solve(Pose::new(0.0, 0.0, 0.0), 1.0)?;
+//! assert!((el.energy() - 4.0 * std::f64::consts::PI.powi(2)).abs() < 1e-8);
+//! # Ok::<(), hitch_se2::Error>(())
+//! ```
+//!
+//! ## Algorithms and where the formulas live
+//! * [`se2::exp_map`]: digest §1.2 closed forms per class (C1 oscillation,
+//!   C2 rotation, C3 separatrix, C4 rotation in place, C5 line).
+//! * [`se2::cut_time`]: 2K (C1), 2k·p₁(k) (C2, p₁ ∈ (K, 2K) the root of
+//!   `cn p (E(p) − p) − dn p sn p`, **not** 2kK), ∞ (C3, C5), π (C4).
+//! * [`se2::solve`]: every geodesic is optimal up to its cut time, so a
+//!   solution of `Exp(λ, t) = q₁` with `t ≤ t_cut` is a minimiser; the four
+//!   domains {C1, C2} × {±} are each seeded and the least `t` kept, Maxwell
+//!   partners of a candidate at its cut time are searched among the
+//!   reflections of its covectors (all minimisers reported).
+//! * [`elastica::solve`]: extremals of the three domains C1, C2± and circles
+//!   with `L ≤ t₁^MAX` (Maxwell bound 4K/σ for k ≤ k₀, 2p₁ᶻ/σ above, 2kK/σ,
+//!   2π/|c|), seeds per quarter-period sheet, mirror partners, conjugate-point
+//!   test, least energy — there is no closed-form cut time (digest trap 10).
+//!
+//! ## Measured accuracy, success rate and speed
+//! `cargo test -p hitch-se2 --release` (≈ 1 min on one core):
+//! * closed forms against an RK4 integration (h = 2.5e-4) of the Hamiltonian
+//!   systems, max relative deviation per class: SE(2) C1 2.9e-14, C2 5.2e-14,
+//!   C3 1.8e-14, C4/C5 1.0e-13 (ODE rounding), near k → 0 and k → 1 ≤ 1e-12;
+//!   elastica C1 1.7e-14, C2 1.6e-14, C3 2.0e-13, circles 3.1e-13;
+//! * SE(2): 50/50 random targets in [−2.5, 2.5]² agree with a multi-start
+//!   ODE shooting search (no cut time, no table) to 3.6e-12, every minimiser
+//!   integrated by the ODE ends within 1.7e-13 of its target; (0, 1, 0) and
+//!   (0.5, 0.5, π) give d = 3.340383019, 3.295078338 with 2 minimisers;
+//! * elastica: 30/30 random targets with |q₁| ≤ 0.6 L agree with a
+//!   multi-start shooting search (5000 starts in pendulum and elliptic
+//!   coordinates, no Maxwell bound, no table, ODE-polished) to 2.8e-13
+//!   (relative), the returned curvature integrated forward ends within 1e-13.
+//!
+//! `cargo run -p hitch-se2 --release --example sweep -- se2 10000 3` and
+//! `... -- elastica 3000 0.9` (per-query wall time, one core):
+//! * SE(2), 10,000 targets in [−3, 3]² × [−π, π): **0 failures**, max end
+//!   error 2.8e-13, median **17 µs**, p90 67 µs, p99 180 µs;
+//! * elastica, 3,000 targets in the disc |q₁| ≤ 0.9 L: **0 failures**, max end
+//!   error 7.8e-12, median **158 µs**, p90 330 µs, p99 470 µs. Targets closer
+//!   to the reachable boundary are harder: in |q₁| ≤ 0.95 L, 33 of 3,000 (1.1 %)
+//!   returned [`Error::NotFound`] (loops with k ≈ 1 − 1e-5).
+//!
+//! `cargo bench --bench se2` (criterion, mean over a cycle of 1,024 random
+//! targets, so the slow tail is included): see `BENCH` below.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 #![allow(clippy::float_cmp)] // exact comparisons against 0 and ±π are intended in the class logic
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0.0)` rejects NaN on purpose
 
+pub mod elastica;
 mod error;
 mod pose;
 pub mod prec;
-pub mod elastica;
 pub mod se2;
 pub mod svg;
 

@@ -15,7 +15,9 @@ pub struct Curve {
     pub label: String,
 }
 
-const COLORS: [&str; 6] = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#17becf"];
+const COLORS: [&str; 6] = [
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#17becf",
+];
 
 /// Render the curves with the start and goal poses as an SVG document
 /// (600 × 600 px plus a title line).
@@ -29,8 +31,14 @@ pub fn render(curves: &[Curve], start: Pose, goal: Pose, title: &str) -> String 
     let fin = |v: &Vec<f64>, f: fn(f64, f64) -> f64, init: f64| {
         v.iter().copied().filter(|x| x.is_finite()).fold(init, f)
     };
-    let (x0, x1) = (fin(&xs, f64::min, f64::INFINITY), fin(&xs, f64::max, f64::NEG_INFINITY));
-    let (y0, y1) = (fin(&ys, f64::min, f64::INFINITY), fin(&ys, f64::max, f64::NEG_INFINITY));
+    let (x0, x1) = (
+        fin(&xs, f64::min, f64::INFINITY),
+        fin(&xs, f64::max, f64::NEG_INFINITY),
+    );
+    let (y0, y1) = (
+        fin(&ys, f64::min, f64::INFINITY),
+        fin(&ys, f64::max, f64::NEG_INFINITY),
+    );
     let span = (x1 - x0).max(y1 - y0).max(0.5);
     let pad = 0.12 * span;
     let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
@@ -48,11 +56,19 @@ pub fn render(curves: &[Curve], start: Pose, goal: Pose, title: &str) -> String 
         h = size + top + 40.0
     );
     let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let _ = writeln!(out, r#"<text x="10" y="20" font-size="14">{}</text>"#, escape(title));
+    let _ = writeln!(
+        out,
+        r#"<text x="10" y="20" font-size="14">{}</text>"#,
+        escape(title)
+    );
     // Grid with a "nice" step.
     let raw = span / 6.0;
     let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|v| *v >= raw).unwrap_or(mag);
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|v| *v >= raw)
+        .unwrap_or(mag);
     let mut g = ((cx - half) / step).ceil() * step;
     while g <= cx + half {
         let _ = writeln!(
@@ -86,9 +102,18 @@ pub fn render(curves: &[Curve], start: Pose, goal: Pose, title: &str) -> String 
         let col = COLORS[i % COLORS.len()];
         let mut d = String::new();
         for (j, p) in c.points.iter().enumerate() {
-            let _ = write!(d, "{}{:.2},{:.2} ", if j == 0 { "M" } else { "L" }, px(p.x), py(p.y));
+            let _ = write!(
+                d,
+                "{}{:.2},{:.2} ",
+                if j == 0 { "M" } else { "L" },
+                px(p.x),
+                py(p.y)
+            );
         }
-        let _ = writeln!(out, r#"<path d="{d}" fill="none" stroke="{col}" stroke-width="2.5"/>"#);
+        let _ = writeln!(
+            out,
+            r#"<path d="{d}" fill="none" stroke="{col}" stroke-width="2.5"/>"#
+        );
         for q in &c.cusps {
             let _ = writeln!(
                 out,
@@ -114,21 +139,31 @@ pub fn render(curves: &[Curve], start: Pose, goal: Pose, title: &str) -> String 
         let _ = writeln!(
             out,
             r#"<polygon points="{:.2},{:.2} {:.2},{:.2} {:.2},{:.2}" fill="{col}" fill-opacity="0.6" stroke="{col}"/><text x="{:.2}" y="{:.2}" font-size="12">{name}</text>"#,
-            tip.0, tip.1, b1.0, b1.1, b2.0, b2.1,
+            tip.0,
+            tip.1,
+            b1.0,
+            b1.1,
+            b2.0,
+            b2.1,
             px(p.x) + 6.0,
             py(p.y) + 16.0
         );
     }
-    let _ = writeln!(
+    let any_cusp = curves.iter().any(|c| !c.cusps.is_empty());
+    let _ = any_cusp
+        && writeln!(
         out,
         r##"<text x="{:.0}" y="{:.0}" font-size="12" fill="#d62728">● cusp (u₁ changes sign)</text>"##,
         size - 200.0,
         top + size + 33.0
-    );
+    )
+        .is_ok();
     out.push_str("</svg>\n");
     out
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }

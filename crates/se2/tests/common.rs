@@ -22,7 +22,12 @@ impl Rng {
 }
 
 /// RK4 with `n` equal steps over [0, t] of ẏ = f(y).
-pub fn rk4<const N: usize>(f: impl Fn(&[f64; N]) -> [f64; N], y0: [f64; N], t: f64, n: usize) -> [f64; N] {
+pub fn rk4<const N: usize>(
+    f: impl Fn(&[f64; N]) -> [f64; N],
+    y0: [f64; N],
+    t: f64,
+    n: usize,
+) -> [f64; N] {
     let h = t / n as f64;
     let mut y = y0;
     let add = |y: &[f64; N], k: &[f64; N], s: f64| {
@@ -57,7 +62,12 @@ pub fn se2_rhs(s: &[f64; 6]) -> [f64; 6] {
 
 /// Integrate the SE(2) Hamiltonian system from (0, 0, 0; h) for time t.
 pub fn se2_ode(h: [f64; 3], t: f64, step: f64) -> [f64; 6] {
-    rk4(se2_rhs, [0.0, 0.0, 0.0, h[0], h[1], h[2]], t, steps(t, step))
+    rk4(
+        se2_rhs,
+        [0.0, 0.0, 0.0, h[0], h[1], h[2]],
+        t,
+        steps(t, step),
+    )
 }
 
 /// Wrap to (−π, π].
@@ -124,11 +134,12 @@ pub fn lm3(f: &dyn Fn([f64; 3]) -> [f64; 3], z0: [f64; 3], iters: usize) -> ([f6
 /// Cramer's rule for 3×3.
 pub fn solve3(j: &[[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
     let det = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
     let d = det(j);
-    if !(d.abs() > 1e-300) {
+    if d.abs().partial_cmp(&1e-300) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
     let mut out = [0.0; 3];

@@ -7,8 +7,21 @@ use std::f64::consts::PI;
 
 /// (x, y, θ, c, J) for θ̈ = −r sin(θ + γ₀) (θ = γ − γ₀), from θ(0) = 0, c(0) = c0.
 fn ode(g0: f64, c0: f64, r: f64, s: f64, h: f64) -> [f64; 5] {
-    let f = |y: &[f64; 5]| [y[2].cos(), y[2].sin(), y[3], -r * (y[2] + g0).sin(), y[3] * y[3]];
-    let out = rk4(|y: &[f64; 5]| f(y), [0.0, 0.0, 0.0, c0, 0.0], s, steps(s, h));
+    let f = |y: &[f64; 5]| {
+        [
+            y[2].cos(),
+            y[2].sin(),
+            y[3],
+            -r * (y[2] + g0).sin(),
+            y[3] * y[3],
+        ]
+    };
+    let out = rk4(
+        |y: &[f64; 5]| f(y),
+        [0.0, 0.0, 0.0, c0, 0.0],
+        s,
+        steps(s, h),
+    );
     // reorder to (x, y, θ, c, J)
     [out[0], out[1], out[2], out[3], out[4]]
 }
@@ -20,7 +33,13 @@ fn deviation(g0: f64, c0: f64, r: f64, lens: &[f64]) -> f64 {
         let p = e.point_at(s);
         let o = ode(g0, c0, r, s, 2.5e-4);
         let scale = 1.0f64.max(p.theta.abs()).max(e.energy());
-        for (a, b) in [(p.x, o[0]), (p.y, o[1]), (p.theta, o[2]), (e.curvature_at(s), o[3]), (e.energy(), o[4])] {
+        for (a, b) in [
+            (p.x, o[0]),
+            (p.y, o[1]),
+            (p.theta, o[2]),
+            (e.curvature_at(s), o[3]),
+            (e.energy(), o[4]),
+        ] {
             worst = worst.max((a - b).abs() / scale);
         }
     }
@@ -30,10 +49,19 @@ fn deviation(g0: f64, c0: f64, r: f64, lens: &[f64]) -> f64 {
 #[test]
 fn closed_forms_match_ode_in_every_class() {
     let mut rng = Rng(3);
-    for class in [Class::Inflectional, Class::NonInflectional, Class::Critical, Class::Circle] {
+    for class in [
+        Class::Inflectional,
+        Class::NonInflectional,
+        Class::Critical,
+        Class::Circle,
+    ] {
         let mut worst = 0.0f64;
         for _ in 0..12 {
-            let r = if class == Class::Circle { 0.0 } else { rng.uniform(0.05, 6.0) };
+            let r = if class == Class::Circle {
+                0.0
+            } else {
+                rng.uniform(0.05, 6.0)
+            };
             // γ₀ beyond (−π, π] too: the charts must wrap it.
             let g0 = rng.uniform(-3.0 * PI, 3.0 * PI);
             let ch = (0.5 * g0).cos().abs();
@@ -50,7 +78,11 @@ fn closed_forms_match_ode_in_every_class() {
             }
             // The separatrix is exponentially unstable: the reference ODE
             // itself loses digits (digest trap 6), so shorter lengths there.
-            let lens: &[f64] = if class == Class::Critical { &[0.4, 1.3, 2.0] } else { &[0.4, 1.3, 3.0] };
+            let lens: &[f64] = if class == Class::Critical {
+                &[0.4, 1.3, 2.0]
+            } else {
+                &[0.4, 1.3, 3.0]
+            };
             worst = worst.max(deviation(g0, c0, r, lens));
         }
         eprintln!("elastica {class:?}: max relative deviation from the ODE {worst:.2e}");
@@ -58,7 +90,11 @@ fn closed_forms_match_ode_in_every_class() {
     }
     // Near-degenerate: k → 0 (C1), near the separatrix, near circles (C2, k → 0).
     for eps in [1e-4, 1e-8] {
-        for (g0, c0, r) in [(eps, 0.0, 2.0), (0.5, 2.0 * 1.5f64.sqrt() * 0.25f64.cos() * (1.0 - eps), 1.5), (0.3, 1.0, eps)] {
+        for (g0, c0, r) in [
+            (eps, 0.0, 2.0),
+            (0.5, 2.0 * 1.5f64.sqrt() * 0.25f64.cos() * (1.0 - eps), 1.5),
+            (0.3, 1.0, eps),
+        ] {
             let d = deviation(g0, c0, r, &[0.7, 2.0]);
             assert!(d < 1e-12, "{g0} {c0} {r}: {d:e}");
         }
@@ -90,15 +126,31 @@ fn bad_input_is_an_error() {
     assert!(solve(Pose::new(0.1, 0.0, 0.0), 0.0).is_err());
     assert!(solve(Pose::new(0.1, 0.0, 0.0), -1.0).is_err());
     assert!(solve(Pose::new(0.1, 0.0, 0.0), f64::INFINITY).is_err());
-    assert!(matches!(solve(Pose::new(1.0, 0.0, 0.1), 1.0), Err(hitch_se2::Error::OutOfReach { .. })));
-    assert!(matches!(solve(Pose::new(3.0, 4.0, 0.0), 5.0), Err(hitch_se2::Error::OutOfReach { .. })));
+    assert!(matches!(
+        solve(Pose::new(1.0, 0.0, 0.1), 1.0),
+        Err(hitch_se2::Error::OutOfReach { .. })
+    ));
+    assert!(matches!(
+        solve(Pose::new(3.0, 4.0, 0.0), 5.0),
+        Err(hitch_se2::Error::OutOfReach { .. })
+    ));
     assert!(Elastica::from_pendulum(0.0, 1.0, -1.0, 1.0).is_err());
 }
 
 /// The elastica Hamiltonian system in (x, y, θ, h₁, h₂, h₃, J):
 /// H = h₁ + h₂²/2, u = h₂, ḣ₁ = −h₂h₃, ḣ₂ = h₃, ḣ₃ = h₁h₂, J̇ = h₂².
 fn ham(h: [f64; 3], s: f64, step: f64) -> [f64; 7] {
-    let f = |y: &[f64; 7]| [y[2].cos(), y[2].sin(), y[4], -y[4] * y[5], y[5], y[3] * y[4], y[4] * y[4]];
+    let f = |y: &[f64; 7]| {
+        [
+            y[2].cos(),
+            y[2].sin(),
+            y[4],
+            -y[4] * y[5],
+            y[5],
+            y[3] * y[4],
+            y[4] * y[4],
+        ]
+    };
     rk4(f, [0.0, 0.0, 0.0, h[0], h[1], h[2], 0.0], s, steps(s, step))
 }
 
@@ -121,7 +173,11 @@ fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<f64> {
         // elliptic coordinates (modulus logit, phase over a whole period,
         // phase run up to three periods — far beyond any Maxwell bound).
         let z0 = if i % 2 == 0 {
-            [rng.uniform(-PI, PI), 35.0 * rng.sign() * rng.uniform(0.0, 1.0f64).powi(2), rng.uniform(-3.0, 6.7)]
+            [
+                rng.uniform(-PI, PI),
+                35.0 * rng.sign() * rng.uniform(0.0, 1.0f64).powi(2),
+                rng.uniform(-3.0, 6.7),
+            ]
         } else {
             let w: f64 = rng.uniform(-8.0, 14.0);
             let m = 1.0 / (1.0 + (-w).exp());
@@ -132,20 +188,29 @@ fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<f64> {
             if rng.sign() > 0.0 {
                 // C1: Δφ = σ ∈ (0, 12K).
                 let sigma = rng.uniform(0.01, 12.0 * kk);
-                [2.0 * (k * sn).atan2(dn), 2.0 * k * sigma * cn, (sigma * sigma).ln()]
+                [
+                    2.0 * (k * sn).atan2(dn),
+                    2.0 * k * sigma * cn,
+                    (sigma * sigma).ln(),
+                ]
             } else {
                 // C2: Δφ = σ/k ∈ (0, 6K).
                 let sigma = k * rng.uniform(0.01, 6.0 * kk);
                 let s2 = rng.sign();
                 let am = hitch_elliptic::jacobi_am_mc(phi0, 1.0 / (1.0 + w.exp()));
-                [wrap(2.0 * s2 * am), 2.0 * s2 * sigma * dn / k, (sigma * sigma).ln()]
+                [
+                    wrap(2.0 * s2 * am),
+                    2.0 * s2 * sigma * dn / k,
+                    (sigma * sigma).ln(),
+                ]
             }
         };
         let (z, res) = lm3(&f, z0, 60);
-        if res < 1e-9 && z.iter().all(|v| v.is_finite()) {
-            if let Some((_, en)) = cf(z).filter(|v| v.1.is_finite()) {
-                found.push((z, en));
-            }
+        if res < 1e-9
+            && z.iter().all(|v| v.is_finite())
+            && let Some((_, en)) = cf(z).filter(|v| v.1.is_finite())
+        {
+            found.push((z, en));
         }
     }
     found.sort_by(|a, b| a.1.total_cmp(&b.1));
@@ -183,20 +248,36 @@ fn random_targets_agree_with_brute_force_and_end_on_target() {
             let p = e.point_at(0.0);
             assert_eq!((p.x, p.y, p.theta), (0.0, 0.0, 0.0));
             let end = integrate_curvature(e);
-            let d = (end[0] - q.x).abs().max((end[1] - q.y).abs()).max(wrap(end[2] - q.theta).abs());
+            let d = (end[0] - q.x)
+                .abs()
+                .max((end[1] - q.y).abs())
+                .max(wrap(end[2] - q.theta).abs());
             worst_end = worst_end.max(d);
             assert!(d < 1e-9, "{q:?}: end off by {d:e}");
         }
-        let b = brute_force(q, &mut rng, 6000).unwrap_or_else(|| panic!("{i}: brute force found nothing for {q:?}"));
+        let b = brute_force(q, &mut rng, 6000)
+            .unwrap_or_else(|| panic!("{i}: brute force found nothing for {q:?}"));
         let dev = sol.energy() - b;
-        eprintln!("{i:2} {q:?}: solver {:.10} brute {b:.10} dev {dev:.2e} optima {} class {:?} cands {}", sol.energy(), sol.optima().len(), sol.best().class(), sol.candidates());
-        assert!(dev < 1e-6 * (1.0 + b), "{q:?}: brute force has lower energy: {} vs {b}", sol.energy());
+        eprintln!(
+            "{i:2} {q:?}: solver {:.10} brute {b:.10} dev {dev:.2e} optima {} class {:?} cands {}",
+            sol.energy(),
+            sol.optima().len(),
+            sol.best().class(),
+            sol.candidates()
+        );
+        assert!(
+            dev < 1e-6 * (1.0 + b),
+            "{q:?}: brute force has lower energy: {} vs {b}",
+            sol.energy()
+        );
         if dev.abs() <= 1e-6 * (1.0 + b) {
             agree += 1;
         }
         worst = worst.max(dev.abs() / (1.0 + b));
     }
-    eprintln!("elastica brute force: {agree}/{n} agree, max rel |ΔJ| {worst:.2e}, max end error {worst_end:.2e}");
+    eprintln!(
+        "elastica brute force: {agree}/{n} agree, max rel |ΔJ| {worst:.2e}, max end error {worst_end:.2e}"
+    );
     assert_eq!(agree, n);
 }
 
@@ -210,9 +291,17 @@ fn integrate_curvature(e: &Elastica) -> [f64; 3] {
     for i in 0..n {
         let s = i as f64 * h;
         let k1 = f(s, &y);
-        let y2 = [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1], y[2] + 0.5 * h * k1[2]];
+        let y2 = [
+            y[0] + 0.5 * h * k1[0],
+            y[1] + 0.5 * h * k1[1],
+            y[2] + 0.5 * h * k1[2],
+        ];
         let k2 = f(s + 0.5 * h, &y2);
-        let y3 = [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1], y[2] + 0.5 * h * k2[2]];
+        let y3 = [
+            y[0] + 0.5 * h * k2[0],
+            y[1] + 0.5 * h * k2[1],
+            y[2] + 0.5 * h * k2[2],
+        ];
         let k3 = f(s + 0.5 * h, &y3);
         let y4 = [y[0] + h * k3[0], y[1] + h * k3[1], y[2] + h * k3[2]];
         let k4 = f(s + h, &y4);
@@ -222,4 +311,3 @@ fn integrate_curvature(e: &Elastica) -> [f64; 3] {
     }
     y
 }
-

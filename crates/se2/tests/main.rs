@@ -1,6 +1,6 @@
 //! Integration tests of hitch-se2 (one binary, modules).
 
 mod common;
+mod elastica;
 mod se2_exp;
 mod se2_solve;
-mod elastica;

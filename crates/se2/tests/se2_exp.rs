@@ -13,7 +13,13 @@ fn deviation(cv: Covector, times: &[f64]) -> f64 {
         let (u1, u2) = g.controls_at(t);
         let o = se2_ode(cv.h(), t, 2.5e-4);
         let scale = 1.0f64.max(p.x.abs()).max(p.y.abs()).max(p.theta.abs());
-        for (a, b) in [(p.x, o[0]), (p.y, o[1]), (p.theta, o[2]), (u1, o[3]), (u2, o[4])] {
+        for (a, b) in [
+            (p.x, o[0]),
+            (p.y, o[1]),
+            (p.theta, o[2]),
+            (u1, o[3]),
+            (u2, o[4]),
+        ] {
             worst = worst.max((a - b).abs() / scale);
         }
     }
@@ -48,7 +54,12 @@ fn closed_forms_match_ode_in_every_class() {
         assert!(worst < 1e-12, "{class:?}: {worst:e}");
     }
     // C4, C5 exactly.
-    for h in [[0.0, 1.0, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]] {
+    for h in [
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+    ] {
         let cv = Covector::new(h[0], h[1], h[2]).unwrap();
         assert!(matches!(cv.class(), Class::RotationInPlace | Class::Line));
         let d = deviation(cv, &[0.5, 3.0]);
@@ -61,7 +72,7 @@ fn stable_near_rotation_in_place_and_separatrix() {
     // k → 0 (near C4) and k → 1 (near C3) in C1 and C2.
     for eps in [1e-3, 1e-6, 1e-9, 1e-12] {
         for &(h1, h2, h3) in &[
-            (eps, -1.0, 0.5 * eps),     // C1, k ≈ 1.1 eps
+            (eps, -1.0, 0.5 * eps),         // C1, k ≈ 1.1 eps
             (0.6, -0.8, 0.8 * (1.0 - eps)), // C1 near the separatrix
             (0.6, -0.8, 0.8 * (1.0 + eps)), // C2 near the separatrix
         ] {
@@ -75,7 +86,13 @@ fn stable_near_rotation_in_place_and_separatrix() {
 #[test]
 fn cut_times_of_the_digest_table() {
     // t_cut(C2) = 2k p1(k), digest §1.3 table (5 digits).
-    for (k, want) in [(0.4, 2.41368), (0.6, 3.46963), (0.8, 4.53843), (0.95, 5.95593), (0.99, 7.41211)] {
+    for (k, want) in [
+        (0.4, 2.41368),
+        (0.6, 3.46963),
+        (0.8, 4.53843),
+        (0.95, 5.95593),
+        (0.99, 7.41211),
+    ] {
         // A C2 covector with modulus k: r = 1/k, h1 = 0, |h3| = r.
         let cv = Covector::new(0.0, -1.0, 1.0 / k).unwrap();
         assert_eq!(cv.class(), Class::Rotation);
@@ -87,7 +104,10 @@ fn cut_times_of_the_digest_table() {
     let k = 0.5f64;
     let kk = hitch_elliptic::ellip_k(k * k);
     assert!((cut_time(cv) - 2.0 * kk).abs() < 1e-14);
-    assert_eq!(cut_time(Covector::new(0.0, 1.0, 0.0).unwrap()), std::f64::consts::PI);
+    assert_eq!(
+        cut_time(Covector::new(0.0, 1.0, 0.0).unwrap()),
+        std::f64::consts::PI
+    );
     assert!(cut_time(Covector::new(1.0, 0.0, 0.0).unwrap()).is_infinite());
     assert!(cut_time(Covector::from_pendulum(1.0, 2.0 * 0.5f64.cos()).unwrap()).is_infinite());
 }
@@ -102,7 +122,10 @@ fn maxwell_pairs_at_the_cut_time() {
         let tw = Covector::new(h1, -h2, h3).unwrap();
         let tc = cut_time(cv);
         assert!((cut_time(tw) - tc).abs() < 1e-13);
-        let (a, b) = (exp_map(cv, tc).unwrap().end(), exp_map(tw, tc).unwrap().end());
+        let (a, b) = (
+            exp_map(cv, tc).unwrap().end(),
+            exp_map(tw, tc).unwrap().end(),
+        );
         assert!(a.distance(b) < 1e-12, "{a:?} {b:?}");
         assert!((a.theta.abs() - std::f64::consts::PI).abs() < 1e-12);
         // The ODE agrees on both.

@@ -43,7 +43,11 @@ fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<f64> {
     let ub = upper_bound(q);
     let mut found: Vec<[f64; 3]> = Vec::new();
     for _ in 0..starts {
-        let z0 = [rng.uniform(0.0, 4.0 * PI), rng.uniform(-4.0, 4.0), rng.uniform(0.05, 1.0) * ub];
+        let z0 = [
+            rng.uniform(0.0, 4.0 * PI),
+            rng.uniform(-4.0, 4.0),
+            rng.uniform(0.05, 1.0) * ub,
+        ];
         let f = |z: [f64; 3]| shoot(q, z, 0.02, 1.5 * ub);
         let (z, res) = lm3(&f, z0, 40);
         if res < 1e-6 && z[2] <= ub * (1.0 + 1e-9) {
@@ -69,24 +73,98 @@ fn random_targets_agree_with_brute_force_and_end_on_target() {
     let mut agree = 0;
     let n = 50;
     for i in 0..n {
-        let q = Pose::new(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5), rng.uniform(-PI, PI));
+        let q = Pose::new(
+            rng.uniform(-2.5, 2.5),
+            rng.uniform(-2.5, 2.5),
+            rng.uniform(-PI, PI),
+        );
         let sol = solve(q, 1.0).unwrap();
         let d = sol.distance();
         for g in sol.minimizers() {
             let o = se2_ode(g.covector().h(), g.length(), 2.5e-4);
-            let e = (o[0] - q.x).abs().max((o[1] - q.y).abs()).max(wrap(o[2] - q.theta).abs());
+            let e = (o[0] - q.x)
+                .abs()
+                .max((o[1] - q.y).abs())
+                .max(wrap(o[2] - q.theta).abs());
             worst_end = worst_end.max(e);
             assert!(e < 1e-9, "{q:?}: ODE end off by {e:e}");
         }
-        let b = brute_force(q, &mut rng, 120).unwrap_or_else(|| panic!("{i}: brute force found no path to {q:?}"));
+        let b = brute_force(q, &mut rng, 120)
+            .unwrap_or_else(|| panic!("{i}: brute force found no path to {q:?}"));
         let dev = d - b;
-        eprintln!("{i:2} {q:?}: solver {d:.10} brute {b:.10} dev {dev:.2e} class {:?} n {}", sol.best().class(), sol.minimizers().len());
+        eprintln!(
+            "{i:2} {q:?}: solver {d:.10} brute {b:.10} dev {dev:.2e} class {:?} n {}",
+            sol.best().class(),
+            sol.minimizers().len()
+        );
         assert!(dev < 1e-7, "{q:?}: the brute force is shorter: {d} vs {b}");
         if dev.abs() < 1e-7 {
             agree += 1;
         }
         worst_len = worst_len.max(dev.abs());
     }
-    eprintln!("brute force: {agree}/{n} agree, max |Δd| {worst_len:.2e}, max ODE end error {worst_end:.2e}");
+    eprintln!(
+        "brute force: {agree}/{n} agree, max |Δd| {worst_len:.2e}, max ODE end error {worst_end:.2e}"
+    );
     assert_eq!(agree, n);
+}
+
+#[test]
+fn weight_alpha_is_a_dilation_of_the_plane() {
+    for &(x, y, th, a) in &[
+        (1.0, 0.5, 0.3, 2.0),
+        (-0.4, 1.2, -2.0, 0.5),
+        (0.0, 1.0, 0.0, 3.0),
+    ] {
+        let q = Pose::new(x, y, th);
+        let s = solve(q, a).unwrap();
+        let u = solve(Pose::new(x / a, y / a, th), 1.0).unwrap();
+        assert!((s.distance() - a * u.distance()).abs() < 1e-12 * s.distance());
+        for g in s.minimizers() {
+            assert!(g.end().distance(q) < 1e-9);
+            // u₁² + α²u₂² = 1 along the path.
+            for f in [0.1, 0.5, 0.9] {
+                let (u1, u2) = g.controls_at(f * g.length());
+                assert!((u1 * u1 + a * a * u2 * u2 - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+}
+
+#[test]
+fn special_targets_and_cut_locus() {
+    // Rotation in place: d = |θ|, two minimisers at θ = π.
+    let s = solve(Pose::new(0.0, 0.0, 1.0), 1.0).unwrap();
+    assert!((s.distance() - 1.0).abs() < 1e-15 && s.minimizers().len() == 1);
+    let s = solve(Pose::new(0.0, 0.0, PI), 1.0).unwrap();
+    assert_eq!(s.minimizers().len(), 2);
+    // Straight line.
+    let s = solve(Pose::new(-2.0, 0.0, 0.0), 1.0).unwrap();
+    assert!((s.distance() - 2.0).abs() < 1e-15);
+    // θ = π targets are on the cut locus (C1 at t = 2K): two minimisers.
+    let mut rng = Rng(99);
+    for _ in 0..5 {
+        let q = Pose::new(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), PI);
+        let s = solve(q, 1.0).unwrap();
+        assert_eq!(s.minimizers().len(), 2, "{q:?}");
+        for g in s.minimizers() {
+            assert!(g.end().distance(q) < 1e-9);
+            assert!((g.length() - s.distance()).abs() < 1e-9);
+        }
+    }
+    // Identity.
+    assert_eq!(
+        solve(Pose::new(0.0, 0.0, 0.0), 1.0).unwrap().distance(),
+        0.0
+    );
+}
+
+#[test]
+fn solve_bad_input_is_an_error() {
+    assert!(solve(Pose::new(f64::NAN, 0.0, 0.0), 1.0).is_err());
+    assert!(solve(Pose::new(0.0, f64::INFINITY, 0.0), 1.0).is_err());
+    assert!(solve(Pose::new(1.0, 0.0, 0.0), 0.0).is_err());
+    assert!(solve(Pose::new(1.0, 0.0, 0.0), -1.0).is_err());
+    assert!(solve(Pose::new(1.0, 0.0, 0.0), f64::NAN).is_err());
+    assert!(solve(Pose::new(1e300, 1e300, 0.0), 1e-300).is_err());
 }

@@ -26,9 +26,20 @@ pub const K0: f64 = 0.908_908_557_5;
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Ext {
     /// sin(γ/2) = k sn φ, cos(γ/2) = dn φ, c = 2kσ cn φ, φ = σs + φ₀.
-    C1 { par: Parameter, phi0: f64, sigma: f64, at0: [f64; 5] },
+    C1 {
+        par: Parameter,
+        phi0: f64,
+        sigma: f64,
+        at0: [f64; 5],
+    },
     /// sin(γ/2) = s2 sn φ, cos(γ/2) = cn φ, c = 2 s2 σ dn φ/k, φ = σs/k + φ₀.
-    C2 { s2: f64, par: Parameter, phi0: f64, sigma: f64, at0: [f64; 5] },
+    C2 {
+        s2: f64,
+        par: Parameter,
+        phi0: f64,
+        sigma: f64,
+        at0: [f64; 5],
+    },
     /// sin(γ/2) = s2 tanh φ, cos(γ/2) = sech φ, c = 2 s2 σ sech φ, φ = σs + φ₀.
     C3 { s2: f64, phi0: f64, sigma: f64 },
     /// Constant curvature c (c = 0: a line).
@@ -54,10 +65,21 @@ pub(crate) struct EState {
 
 impl Ext {
     pub(crate) fn c1(par: Parameter, phi0: f64, sigma: f64) -> Self {
-        Ext::C1 { par, phi0, sigma, at0: at(&par, phi0) }
+        Ext::C1 {
+            par,
+            phi0,
+            sigma,
+            at0: at(&par, phi0),
+        }
     }
     pub(crate) fn c2(s2: f64, par: Parameter, phi0: f64, sigma: f64) -> Self {
-        Ext::C2 { s2, par, phi0, sigma, at0: at(&par, phi0) }
+        Ext::C2 {
+            s2,
+            par,
+            phi0,
+            sigma,
+            at0: at(&par, phi0),
+        }
     }
 
     pub(crate) fn class(&self) -> Class {
@@ -102,7 +124,11 @@ impl Ext {
             Ext::c2(s2, par, par.f(am0), sigma)
         } else {
             let s2 = if c0 < 0.0 { -1.0 } else { 1.0 };
-            Ext::C3 { s2, phi0: (s2 * sh).atanh(), sigma }
+            Ext::C3 {
+                s2,
+                phi0: (s2 * sh).atanh(),
+                sigma,
+            }
         }
     }
 
@@ -110,7 +136,12 @@ impl Ext {
     pub(crate) fn eval(&self, s: f64) -> EState {
         // (∫cos γ, ∫sin γ, γ(s) − γ₀, c(s), J(s)); then rotate by e^{−iγ₀}.
         let (ic, is, dgamma, c, en, g0sin, g0cos) = match *self {
-            Ext::C1 { par, phi0, sigma, at0 } => {
+            Ext::C1 {
+                par,
+                phi0,
+                sigma,
+                at0,
+            } => {
                 let (k, m) = (par.k(), par.m());
                 let dphi = sigma * s;
                 let [s0, c0, d0, _, i0] = at0;
@@ -125,7 +156,13 @@ impl Ext {
                 let (sg, cg) = g0.sin_cos();
                 (ic, is, g1 - g0, 2.0 * k * sigma * ct, en, sg, cg)
             }
-            Ext::C2 { s2, par, phi0, sigma, at0 } => {
+            Ext::C2 {
+                s2,
+                par,
+                phi0,
+                sigma,
+                at0,
+            } => {
                 let (k, m) = (par.k(), par.m());
                 let dphi = sigma * s / k;
                 let [s0, _, d0, a0, i0] = at0;
@@ -158,11 +195,29 @@ impl Ext {
                 let th = c * s;
                 // (e^{ics} − 1)/(ic) = s·e^{ics/2}·sinc(cs/2).
                 let h = 0.5 * th;
-                let sinc = if h.abs() < 1e-8 { 1.0 - h * h / 6.0 } else { h.sin() / h };
+                let sinc = if h.abs() < 1e-8 {
+                    1.0 - h * h / 6.0
+                } else {
+                    h.sin() / h
+                };
                 let (sh, ch) = h.sin_cos();
-                return EState { x: s * sinc * ch, y: s * sinc * sh, theta: th, c, energy: c * c * s };
+                return EState {
+                    x: s * sinc * ch,
+                    y: s * sinc * sh,
+                    theta: th,
+                    c,
+                    energy: c * c * s,
+                };
             }
-            Ext::Line => return EState { x: s, y: 0.0, theta: 0.0, c: 0.0, energy: 0.0 },
+            Ext::Line => {
+                return EState {
+                    x: s,
+                    y: 0.0,
+                    theta: 0.0,
+                    c: 0.0,
+                    energy: 0.0,
+                };
+            }
         };
         // x + iy = e^{−iγ₀}(ic + i·is).
         EState {
@@ -177,7 +232,9 @@ impl Ext {
     /// (r, γ₀) of the pendulum.
     pub(crate) fn pendulum0(&self) -> (f64, f64) {
         match *self {
-            Ext::C1 { par, sigma, at0, .. } => (sigma * sigma, 2.0 * (par.k() * at0[0]).atan2(at0[2])),
+            Ext::C1 {
+                par, sigma, at0, ..
+            } => (sigma * sigma, 2.0 * (par.k() * at0[0]).atan2(at0[2])),
             Ext::C2 { s2, sigma, at0, .. } => (sigma * sigma, 2.0 * s2 * at0[3]),
             Ext::C3 { s2, phi0, sigma } => (sigma * sigma, 2.0 * s2 * phi0.sinh().atan()),
             _ => (0.0, 0.0),
@@ -257,12 +314,23 @@ impl Elastica {
             }
         }
         if !(r >= 0.0) {
-            return Err(Error::InvalidLength { what: "pendulum constant r", value: r });
+            return Err(Error::InvalidLength {
+                what: "pendulum constant r",
+                value: r,
+            });
         }
         if !(length > 0.0) || !length.is_finite() {
-            return Err(Error::InvalidLength { what: "length", value: length });
+            return Err(Error::InvalidLength {
+                what: "length",
+                value: length,
+            });
         }
-        Ok(Self { ext: Ext::from_pendulum(gamma0, c0, r), unit_len: length, scale: 1.0, mirror: false })
+        Ok(Self {
+            ext: Ext::from_pendulum(gamma0, c0, r),
+            unit_len: length,
+            scale: 1.0,
+            mirror: false,
+        })
     }
 
     /// The initial covector (h₁, h₂, h₃)(0) of the elastica (H = h₁ + h₂²/2,
@@ -272,7 +340,11 @@ impl Elastica {
         let (r, g0) = self.ext.pendulum0();
         let sc = self.scale;
         let m = if self.mirror { -1.0 } else { 1.0 };
-        [-r * g0.cos() / (sc * sc), self.curvature_at(0.0), -m * r * g0.sin() / (sc * sc * sc)]
+        [
+            -r * g0.cos() / (sc * sc),
+            self.curvature_at(0.0),
+            -m * r * g0.sin() / (sc * sc * sc),
+        ]
     }
 
     /// The length L.
@@ -344,12 +416,16 @@ impl Elastica {
     /// `n + 1` poses equally spaced in arc length.
     pub fn sample(&self, n: usize) -> Vec<Pose> {
         let n = n.max(1);
-        (0..=n).map(|i| self.point_at(self.length() * i as f64 / n as f64)).collect()
+        (0..=n)
+            .map(|i| self.point_at(self.length() * i as f64 / n as f64))
+            .collect()
     }
 }
 
 /// The Maxwell bound t₁^MAX of the extremal with pendulum state (γ₀, c₀) and
 /// constant r (see the module table); ∞ for C3 and lines.
 pub fn max_length(gamma0: f64, c0: f64, r: f64) -> Result<f64, Error> {
-    Ok(Elastica::from_pendulum(gamma0, c0, r, 1.0)?.ext.max_length())
+    Ok(Elastica::from_pendulum(gamma0, c0, r, 1.0)?
+        .ext
+        .max_length())
 }

@@ -217,7 +217,11 @@ fn build() -> Table {
 
 fn residual(e: &Ext, target: Pose) -> ([f64; 3], f64) {
     let s = e.eval(1.0);
-    let r = [s.x - target.x, s.y - target.y, wrap_pi(s.theta - target.theta)];
+    let r = [
+        s.x - target.x,
+        s.y - target.y,
+        wrap_pi(s.theta - target.theta),
+    ];
     (r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
 }
 
@@ -236,10 +240,18 @@ fn lm(dom: Dom, z0: [f64; 3], target: Pose, tol: f64) -> Option<(Ext, [f64; 3])>
             _ => param_of_logit(z[0]),
         };
         for c in 0..3 {
-            let h = if c == 0 { 1e-6 } else { 1e-7 * z[c].abs().max(1.0) };
+            let h = if c == 0 {
+                1e-6
+            } else {
+                1e-7 * z[c].abs().max(1.0)
+            };
             let mut zp = z;
             zp[c] += h;
-            let ep = if c == 0 { dom.ext(zp[0], zp[1], zp[2]) } else { dom.ext_par(par, zp[1], zp[2]) };
+            let ep = if c == 0 {
+                dom.ext(zp[0], zp[1], zp[2])
+            } else {
+                dom.ext_par(par, zp[1], zp[2])
+            };
             let (rp, _) = residual(&ep, target);
             for row in 0..3 {
                 j[row][c] = (rp[row] - r[row]) / h;
@@ -263,11 +275,17 @@ fn lm(dom: Dom, z0: [f64; 3], target: Pose, tol: f64) -> Option<(Ext, [f64; 3])>
                 mu = mu * 10.0 + 1e-6;
                 continue;
             };
-            let lim = (d[0].abs() / 2.0).max(d[1].abs() / 1.0).max(d[2].abs() / 1.0);
+            let lim = (d[0].abs() / 2.0)
+                .max(d[1].abs() / 1.0)
+                .max(d[2].abs() / 1.0);
             if lim > 1.0 {
                 d.iter_mut().for_each(|v| *v /= lim);
             }
-            let zn = [(z[0] + d[0]).clamp(-40.0, 36.0), z[1] + d[1], (z[2] + d[2]).max(1e-12)];
+            let zn = [
+                (z[0] + d[0]).clamp(-40.0, 36.0),
+                z[1] + d[1],
+                (z[2] + d[2]).max(1e-12),
+            ];
             let en = dom.ext(zn[0], zn[1], zn[2]);
             let (rn, nrn) = residual(&en, target);
             if nrn < nr {
@@ -316,11 +334,20 @@ impl Search {
     /// LM from z; returns the energy of an accepted candidate.
     fn try_seed(&mut self, dom: Dom, z: [f64; 3]) -> Option<f64> {
         let (e, z) = lm(dom, z, self.q, self.tol)?;
-        if !self.raw.iter().any(|(d, r)| *d == dom && (r[0] - z[0]).abs() < 1e-6 && (r[2] - z[2]).abs() < 1e-6) {
+        if !self
+            .raw
+            .iter()
+            .any(|(d, r)| *d == dom && (r[0] - z[0]).abs() < 1e-6 && (r[2] - z[2]).abs() < 1e-6)
+        {
             self.raw.push((dom, z));
         }
         if z[2] <= dphi_max(dom, &e) * (1.0 + 1e-9) + 1e-12 {
-            let el = Elastica { ext: e, unit_len: 1.0, scale: 1.0, mirror: false };
+            let el = Elastica {
+                ext: e,
+                unit_len: 1.0,
+                scale: 1.0,
+                mirror: false,
+            };
             let en = el.energy();
             self.add(el);
             return Some(en);
@@ -342,7 +369,10 @@ impl Search {
         let raw = std::mem::take(&mut self.raw);
         for &(dom, z) in &raw {
             let (d2, z2) = match dom.0 {
-                0 => (dom, [z[0], z[1] + 2.0 * param_of_logit(z[0]).complete_k(), z[2]]),
+                0 => (
+                    dom,
+                    [z[0], z[1] + 2.0 * param_of_logit(z[0]).complete_k(), z[2]],
+                ),
                 1 => (Dom(2), z),
                 _ => (Dom(1), z),
             };
@@ -365,10 +395,10 @@ impl Search {
         c.sort_by(|a, b| a.energy().total_cmp(&b.energy()));
         let mut kept: Vec<Elastica> = Vec::new();
         for e in c {
-            if let Some(first) = kept.first() {
-                if e.energy() > first.energy() * (1.0 + TIE_RTOL) + TIE_ATOL {
-                    break;
-                }
+            if let Some(first) = kept.first()
+                && e.energy() > first.energy() * (1.0 + TIE_RTOL) + TIE_ATOL
+            {
+                break;
             }
             if e.is_stable() {
                 kept.push(e);
@@ -400,7 +430,11 @@ fn continuation(dom: Dom, s: Seed, q: Pose, tol: f64) -> Option<(Ext, [f64; 3])>
     let mut last = None;
     while f < 1.0 {
         let fnew = (f + df).min(1.0);
-        let g = Pose::new(o.x + fnew * (q.x - o.x), o.y + fnew * (q.y - o.y), o.theta + fnew * dth);
+        let g = Pose::new(
+            o.x + fnew * (q.x - o.x),
+            o.y + fnew * (q.y - o.y),
+            o.theta + fnew * dth,
+        );
         match lm(dom, z, g, if fnew < 1.0 { 1e-9 } else { tol }) {
             Some((e, zn)) => {
                 z = zn;
@@ -423,10 +457,21 @@ fn continuation(dom: Dom, s: Seed, q: Pose, tol: f64) -> Option<(Ext, [f64; 3])>
 /// not change (16 samples, forward differences).
 pub(crate) fn stable(e: &Ext, len: f64) -> bool {
     let (dom, w, phi0, sigma) = match *e {
-        Ext::C1 { par, phi0, sigma, .. } => (Dom(0), par.m().ln() - par.mc().ln(), phi0, sigma),
-        Ext::C2 { s2, par, phi0, sigma, .. } => {
-            (Dom(if s2 > 0.0 { 1 } else { 2 }), par.m().ln() - par.mc().ln(), phi0, sigma)
-        }
+        Ext::C1 {
+            par, phi0, sigma, ..
+        } => (Dom(0), par.m().ln() - par.mc().ln(), phi0, sigma),
+        Ext::C2 {
+            s2,
+            par,
+            phi0,
+            sigma,
+            ..
+        } => (
+            Dom(if s2 > 0.0 { 1 } else { 2 }),
+            par.m().ln() - par.mc().ln(),
+            phi0,
+            sigma,
+        ),
         // C3 and lines have no conjugate points; circles up to a full turn.
         _ => return len < e.max_length() * (1.0 + 1e-12),
     };
@@ -442,7 +487,11 @@ pub(crate) fn stable(e: &Ext, len: f64) -> bool {
     };
     let hs = [1e-6, 1e-7 * phi0.abs().max(1.0), 1e-7 * sigma.max(1e-3)];
     let base = build(w, phi0, sigma);
-    let pert = [build(w + hs[0], phi0, sigma), build(w, phi0 + hs[1], sigma), build(w, phi0, sigma + hs[2])];
+    let pert = [
+        build(w + hs[0], phi0, sigma),
+        build(w, phi0 + hs[1], sigma),
+        build(w, phi0, sigma + hs[2]),
+    ];
     let mut sign = 0.0;
     let n = 16;
     for i in 1..=n {
@@ -474,7 +523,10 @@ pub(crate) fn stable(e: &Ext, len: f64) -> bool {
 
 fn same(a: &Elastica, b: &Elastica) -> bool {
     [0.0, 0.37, 0.71, 1.0].iter().all(|&f| {
-        let (ca, cb) = (a.curvature_at(f * a.length()), b.curvature_at(f * b.length()));
+        let (ca, cb) = (
+            a.curvature_at(f * a.length()),
+            b.curvature_at(f * b.length()),
+        );
         (ca - cb).abs() <= 1e-6 * (1.0 + ca.abs())
     })
 }
@@ -487,23 +539,40 @@ fn same(a: &Elastica, b: &Elastica) -> bool {
 pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
     let target = target.check("target coordinate")?.wrapped();
     if !(length > 0.0) || !length.is_finite() {
-        return Err(Error::InvalidLength { what: "length", value: length });
+        return Err(Error::InvalidLength {
+            what: "length",
+            value: length,
+        });
     }
     let q = Pose::new(target.x / length, target.y / length, target.theta);
     let rho = q.x.hypot(q.y);
     if !rho.is_finite() {
-        return Err(Error::NotFinite { what: "target / length", value: rho });
+        return Err(Error::NotFinite {
+            what: "target / length",
+            value: rho,
+        });
     }
     let wrap = |mut e: Elastica| {
         e.scale = length;
         e
     };
     if (q.x - 1.0).abs() <= 1e-14 && q.y.abs() <= 1e-14 && q.theta.abs() <= 1e-14 {
-        let line = Elastica { ext: Ext::Circle { c: 0.0 }, unit_len: 1.0, scale: length, mirror: false };
-        return Ok(ElasticaSolution { optima: vec![line], candidates: 1 });
+        let line = Elastica {
+            ext: Ext::Circle { c: 0.0 },
+            unit_len: 1.0,
+            scale: length,
+            mirror: false,
+        };
+        return Ok(ElasticaSolution {
+            optima: vec![line],
+            candidates: 1,
+        });
     }
     if rho >= 1.0 {
-        return Err(Error::OutOfReach { distance: rho * length, length });
+        return Err(Error::OutOfReach {
+            distance: rho * length,
+            length,
+        });
     }
     let tol = SOLVE_TOL;
     let mut cands: Vec<Elastica> = Vec::new();
@@ -520,7 +589,15 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
             let e = Ext::Circle { c };
             let s = e.eval(1.0);
             if (s.x - q.x).abs().max((s.y - q.y).abs()) <= tol {
-                add(&mut cands, Elastica { ext: e, unit_len: 1.0, scale: 1.0, mirror: false });
+                add(
+                    &mut cands,
+                    Elastica {
+                        ext: e,
+                        unit_len: 1.0,
+                        scale: 1.0,
+                        mirror: false,
+                    },
+                );
             }
         }
     }
@@ -540,8 +617,16 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
                             continue;
                         }
                         let ll = (l as i64 + dl).rem_euclid(NTH as i64) as usize;
-                        for (sl, &idx) in tab.cells[cidx(ii as usize, jj as usize, ll)].iter().enumerate() {
-                            if idx == EMPTY || slots[sl].1 != EMPTY && radius > 0 && slots[sl].0 < f64::INFINITY && radius > 1 {
+                        for (sl, &idx) in tab.cells[cidx(ii as usize, jj as usize, ll)]
+                            .iter()
+                            .enumerate()
+                        {
+                            if idx == EMPTY
+                                || slots[sl].1 != EMPTY
+                                    && radius > 0
+                                    && slots[sl].0 < f64::INFINITY
+                                    && radius > 1
+                            {
                                 continue;
                             }
                             let d = dist2(tab.seeds[idx as usize].q, p);
@@ -554,9 +639,18 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
             }
         }
     }
-    let mut order: Vec<Seed> = slots.iter().filter(|s| s.1 != EMPTY).map(|s| tab.seeds[s.1 as usize]).collect();
+    let mut order: Vec<Seed> = slots
+        .iter()
+        .filter(|s| s.1 != EMPTY)
+        .map(|s| tab.seeds[s.1 as usize])
+        .collect();
     order.sort_by(|a, b| a.energy.total_cmp(&b.energy));
-    let mut st = Search { q, tol, cands, raw: Vec::new() };
+    let mut st = Search {
+        q,
+        tol,
+        cands,
+        raw: Vec::new(),
+    };
     let mut best_e = f64::INFINITY;
     for s in order {
         if (s.energy as f64) > 1.5 * best_e + 10.0 {
@@ -590,11 +684,16 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
         }
     }
     if kept.is_empty() {
-        return Err(Error::NotFound { x: target.x, y: target.y, theta: target.theta });
+        return Err(Error::NotFound {
+            x: target.x,
+            y: target.y,
+            theta: target.theta,
+        });
     }
     let ncand = st.cands.len();
     let cands = kept;
-    Ok(ElasticaSolution { optima: cands.into_iter().map(wrap).collect(), candidates: ncand })
+    Ok(ElasticaSolution {
+        optima: cands.into_iter().map(wrap).collect(),
+        candidates: ncand,
+    })
 }
-
-

@@ -40,13 +40,19 @@ impl Covector {
         if !(n > 0.0) || !n.is_finite() || !h3.is_finite() {
             return Err(Error::InvalidCovector { h1, h2, h3 });
         }
-        Ok(Self { h: [h1 / n, h2 / n, h3] })
+        Ok(Self {
+            h: [h1 / n, h2 / n, h3],
+        })
     }
 
     /// From the pendulum state (γ₀, c₀): h = (sin(γ₀/2), −cos(γ₀/2), c₀/2).
     pub fn from_pendulum(gamma: f64, c: f64) -> Result<Self, Error> {
         if !gamma.is_finite() || !c.is_finite() {
-            return Err(Error::InvalidCovector { h1: gamma, h2: f64::NAN, h3: c });
+            return Err(Error::InvalidCovector {
+                h1: gamma,
+                h2: f64::NAN,
+                h3: c,
+            });
         }
         let (s, co) = (0.5 * gamma).sin_cos();
         Self::new(s, -co, 0.5 * c)
@@ -94,9 +100,19 @@ pub(crate) struct State {
 pub(crate) enum Ext {
     /// sin(γ/2) = s1 k sn φ, cos(γ/2) = s1 dn φ, c/2 = k cn φ, φ = φ0 + t.
     /// `at0` = (sn, cn, dn, am, ∫sn²) at φ0.
-    C1 { s1: f64, par: Parameter, phi0: f64, at0: [f64; 5] },
+    C1 {
+        s1: f64,
+        par: Parameter,
+        phi0: f64,
+        at0: [f64; 5],
+    },
     /// sin(γ/2) = s2 sn φ, cos(γ/2) = cn φ, c/2 = s2 dn φ / k, φ = φ0 + t/k.
-    C2 { s2: f64, par: Parameter, phi0: f64, at0: [f64; 5] },
+    C2 {
+        s2: f64,
+        par: Parameter,
+        phi0: f64,
+        at0: [f64; 5],
+    },
     /// sin(γ/2) = s1 s2 tanh φ, cos(γ/2) = s1 sech φ, c/2 = s2 sech φ.
     C3 { s1: f64, s2: f64, phi0: f64 },
     /// θ = h2 t, h2 = ±1.
@@ -114,7 +130,11 @@ fn sgn(v: f64) -> f64 {
 pub(crate) fn param(k: f64, mc: f64) -> Parameter {
     let k = if k.is_nan() { 0.0 } else { k.clamp(0.0, 1.0) };
     let mc = if mc.is_nan() { 1.0 } else { mc.clamp(0.0, 1.0) };
-    let p = if k < 0.7 { Parameter::from_k(k) } else { Parameter::from_mc(mc) };
+    let p = if k < 0.7 {
+        Parameter::from_k(k)
+    } else {
+        Parameter::from_mc(mc)
+    };
     // Invariant: k and m_c are clamped to [0, 1] and not NaN, which both
     // constructors accept, so this never fails.
     p.expect("k and m_c clamped to [0, 1]")
@@ -140,11 +160,21 @@ fn at(par: &Parameter, u: f64) -> [f64; 5] {
 
 impl Ext {
     pub(crate) fn c1(s1: f64, par: Parameter, phi0: f64) -> Self {
-        Ext::C1 { s1, par, phi0, at0: at(&par, phi0) }
+        Ext::C1 {
+            s1,
+            par,
+            phi0,
+            at0: at(&par, phi0),
+        }
     }
 
     pub(crate) fn c2(s2: f64, par: Parameter, phi0: f64) -> Self {
-        Ext::C2 { s2, par, phi0, at0: at(&par, phi0) }
+        Ext::C2 {
+            s2,
+            par,
+            phi0,
+            at0: at(&par, phi0),
+        }
     }
 
     /// (h₁, h₂) at t = 0.
@@ -190,7 +220,11 @@ impl Ext {
         } else {
             let s1 = sgn(-h2);
             let s2 = sgn(h3);
-            Ext::C3 { s1, s2, phi0: (s1 * s2 * h1).atanh() }
+            Ext::C3 {
+                s1,
+                s2,
+                phi0: (s1 * s2 * h1).atanh(),
+            }
         }
     }
 
@@ -256,14 +290,30 @@ impl Ext {
                     h3: s2 * se1,
                 }
             }
-            Ext::C4 { h2 } => State { x: 0.0, y: 0.0, theta: h2 * t, h1: 0.0, h2, h3: 0.0 },
-            Ext::C5 { h1 } => State { x: h1 * t, y: 0.0, theta: 0.0, h1, h2: 0.0, h3: 0.0 },
+            Ext::C4 { h2 } => State {
+                x: 0.0,
+                y: 0.0,
+                theta: h2 * t,
+                h1: 0.0,
+                h2,
+                h3: 0.0,
+            },
+            Ext::C5 { h1 } => State {
+                x: h1 * t,
+                y: 0.0,
+                theta: 0.0,
+                h1,
+                h2: 0.0,
+                h3: 0.0,
+            },
         }
     }
 
     pub(crate) fn covector(&self) -> Covector {
         let s = self.eval(0.0);
-        Covector { h: [s.h1, s.h2, s.h3] }
+        Covector {
+            h: [s.h1, s.h2, s.h3],
+        }
     }
 
     /// Cut time (unit problem): 2K (C1), 2k·p₁(k) (C2), ∞ (C3, C5), π (C4).
@@ -437,9 +487,16 @@ impl Se2Geodesic {
 /// x + iy = (∫₀ᵗh₁² − i(h₂(0) − h₂(t)))/(h₁(0) + i h₃(0)) (see the crate docs).
 pub fn exp_map(lambda: Covector, t: f64) -> Result<Se2Geodesic, Error> {
     if !(t >= 0.0) || !t.is_finite() {
-        return Err(Error::InvalidLength { what: "time", value: t });
+        return Err(Error::InvalidLength {
+            what: "time",
+            value: t,
+        });
     }
-    Ok(Se2Geodesic { ext: Ext::from_covector(lambda), duration: t, alpha: 1.0 })
+    Ok(Se2Geodesic {
+        ext: Ext::from_covector(lambda),
+        duration: t,
+        alpha: 1.0,
+    })
 }
 
 /// The cut time of the unit-weight geodesic with initial covector λ: the time
@@ -459,5 +516,9 @@ pub fn cut_time(lambda: Covector) -> f64 {
 
 /// θ of a state wrapped, for residuals.
 pub(crate) fn wrapped_residual(s: &State, target: Pose) -> [f64; 3] {
-    [s.x - target.x, s.y - target.y, wrap_pi(s.theta - target.theta)]
+    [
+        s.x - target.x,
+        s.y - target.y,
+        wrap_pi(s.theta - target.theta),
+    ]
 }

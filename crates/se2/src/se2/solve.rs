@@ -17,8 +17,8 @@
 //! 4. If no seed converges, a second stage tries the 8 nearest table points
 //!    of every domain over the whole table.
 
-use super::exp::{Ext, State, logit, p1, param_of_logit, wrapped_residual};
 use super::Se2Geodesic;
+use super::exp::{Ext, State, logit, p1, param_of_logit, wrapped_residual};
 use crate::prec::{CUT_ATOL, CUT_RTOL, SOLVE_TOL, TIE_ATOL, TIE_RTOL};
 use crate::{Error, Pose, pose::wrap_pi};
 use std::f64::consts::PI;
@@ -71,7 +71,7 @@ impl Domain {
         self.0 >= 2
     }
     fn sign(self) -> f64 {
-        if self.0 % 2 == 0 { 1.0 } else { -1.0 }
+        if self.0.is_multiple_of(2) { 1.0 } else { -1.0 }
     }
     fn ext(self, a: f64, phi0: f64) -> Ext {
         let par = param_of_logit(a);
@@ -299,11 +299,17 @@ fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
                 continue;
             };
             // Limit the step: |Δw| ≤ 2, |Δφ₀|, |Δt| ≤ 2.
-            let lim = (d[0].abs() / 2.0).max(d[1].abs() / 2.0).max(d[2].abs() / 2.0);
+            let lim = (d[0].abs() / 2.0)
+                .max(d[1].abs() / 2.0)
+                .max(d[2].abs() / 2.0);
             if lim > 1.0 {
                 d.iter_mut().for_each(|v| *v /= lim);
             }
-            let zn = [(z[0] + d[0]).clamp(A_MIN, A_MAX), z[1] + d[1], (z[2] + d[2]).max(0.0)];
+            let zn = [
+                (z[0] + d[0]).clamp(A_MIN, A_MAX),
+                z[1] + d[1],
+                (z[2] + d[2]).max(0.0),
+            ];
             let en = dom.ext(zn[0], zn[1]);
             let sn = en.eval(zn[2]);
             let rn = wrapped_residual(&sn, target);
@@ -385,10 +391,10 @@ fn partners(c: &Cand, target: Pose, tol: f64, cands: &mut Vec<Cand>) {
         for m in 0..8u8 {
             let sg = |b: u8| if m & b != 0 { -1.0 } else { 1.0 };
             let e = Ext::from_h(sg(1) * h[0], sg(2) * h[1], sg(4) * h[2]);
-            if let Some((dom, z)) = coords_of(&e, c.t) {
-                if let Some(p) = newton(dom, z, target, tol) {
-                    push(cands, p);
-                }
+            if let Some((dom, z)) = coords_of(&e, c.t)
+                && let Some(p) = newton(dom, z, target, tol)
+            {
+                push(cands, p);
             }
         }
     }
@@ -398,16 +404,28 @@ fn special(target: Pose) -> Option<Vec<Cand>> {
     let (x, y, th) = (target.x, target.y, target.theta);
     if x == 0.0 && y == 0.0 {
         if th == 0.0 {
-            return Some(vec![Cand { ext: Ext::C5 { h1: 1.0 }, t: 0.0 }]);
+            return Some(vec![Cand {
+                ext: Ext::C5 { h1: 1.0 },
+                t: 0.0,
+            }]);
         }
-        let mut v = vec![Cand { ext: Ext::C4 { h2: th.signum() }, t: th.abs() }];
+        let mut v = vec![Cand {
+            ext: Ext::C4 { h2: th.signum() },
+            t: th.abs(),
+        }];
         if th == PI {
-            v.push(Cand { ext: Ext::C4 { h2: -1.0 }, t: PI });
+            v.push(Cand {
+                ext: Ext::C4 { h2: -1.0 },
+                t: PI,
+            });
         }
         return Some(v);
     }
     if y == 0.0 && th == 0.0 {
-        return Some(vec![Cand { ext: Ext::C5 { h1: x.signum() }, t: x.abs() }]);
+        return Some(vec![Cand {
+            ext: Ext::C5 { h1: x.signum() },
+            t: x.abs(),
+        }]);
     }
     None
 }
@@ -454,6 +472,38 @@ fn solve_unit(target: Pose) -> Result<Vec<Cand>, Error> {
         }
     }
 
+    // Stage 1b: the 6 nearest other cell seeds of the 5×5×5 block.
+    if cands.is_empty()
+        && let Some((i, j, l)) = cell_coords(p[0], p[1], p[2])
+    {
+        {
+            let mut more: Vec<(f64, u32)> = Vec::with_capacity(500);
+            for di in -2i64..=2 {
+                for dj in -2i64..=2 {
+                    let (ii, jj) = (i as i64 + di, j as i64 + dj);
+                    if ii < 0 || jj < 0 || ii >= NXY as i64 || jj >= NXY as i64 {
+                        continue;
+                    }
+                    for dl in -2i64..=2 {
+                        let ll = (l as i64 + dl).rem_euclid(NTH as i64) as usize;
+                        for &idx in &tab.cells[cell_index(ii as usize, jj as usize, ll)] {
+                            if idx != EMPTY && !best.iter().any(|b| b.1 == idx) {
+                                more.push((seed_dist(tab.seeds[idx as usize].q, p), idx));
+                            }
+                        }
+                    }
+                }
+            }
+            more.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for &(_, idx) in more.iter().take(6) {
+                let s = tab.seeds[idx as usize];
+                if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
+                    push(&mut cands, c);
+                }
+            }
+        }
+    }
+
     // Stage 2: the 8 nearest table points of every domain.
     if cands.is_empty() {
         let mut near: [Vec<(f64, usize)>; 4] = Default::default();
@@ -476,7 +526,11 @@ fn solve_unit(target: Pose) -> Result<Vec<Cand>, Error> {
         }
     }
     if cands.is_empty() {
-        return Err(Error::NotFound { x: target.x, y: target.y, theta: target.theta });
+        return Err(Error::NotFound {
+            x: target.x,
+            y: target.y,
+            theta: target.theta,
+        });
     }
     cands.sort_by(|a, b| a.t.total_cmp(&b.t));
     // Maxwell partners of a candidate at its cut time.
@@ -505,14 +559,23 @@ pub fn solve(target: Pose, alpha: f64) -> Result<Se2Solution, Error> {
     }
     let unit = Pose::new(target.x / alpha, target.y / alpha, target.theta);
     if !unit.x.is_finite() || !unit.y.is_finite() {
-        return Err(Error::NotFinite { what: "target / alpha", value: unit.x });
+        return Err(Error::NotFinite {
+            what: "target / alpha",
+            value: unit.x,
+        });
     }
     let cands = solve_unit(unit)?;
     let minimizers = cands
         .into_iter()
-        .map(|c| Se2Geodesic { ext: c.ext, duration: c.t, alpha })
+        .map(|c| Se2Geodesic {
+            ext: c.ext,
+            duration: c.t,
+            alpha,
+        })
         .collect();
-    Ok(Se2Solution { target, alpha, minimizers })
+    Ok(Se2Solution {
+        target,
+        alpha,
+        minimizers,
+    })
 }
-
-

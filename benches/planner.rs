@@ -24,7 +24,9 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("planner");
     g.sample_size(20);
     g.bench_function("nilpotent_step_parking1", |b| {
-        b.iter(|| nilpotent_step(&r14, black_box(&q0), &q1, Coords::Privileged, 1.0).map(|s| s.error))
+        b.iter(|| {
+            nilpotent_step(&r14, black_box(&q0), &q1, Coords::Privileged, 1.0).map(|s| s.error)
+        })
     });
     g.bench_function("exact_parking1", |b| {
         b.iter(|| plan(&r14, black_box(&q0), &q1, &PlanOptions::default()).map(|p| p.error))

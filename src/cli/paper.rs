@@ -32,7 +32,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
          true system from nilpotent starts.\n",
     );
     std::fs::write(a.out.join("paper.md"), doc)?;
-    std::fs::write(a.out.join("paper.json"), serde_json::to_string_pretty(&rows)?)?;
+    std::fs::write(
+        a.out.join("paper.json"),
+        serde_json::to_string_pretty(&rows)?,
+    )?;
     for r in &rows {
         let name = r.example.figure.replace(' ', "");
         let e = &r.example;
@@ -45,7 +48,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "{}: the paper's algorithm (paper's chart), error {:.3}",
             e.figure, r.eps_paper
         );
-        std::fs::write(a.out.join(format!("{name}-paper.svg")), r.paper_plan.svg(Some(t))?)?;
+        std::fs::write(
+            a.out.join(format!("{name}-paper.svg")),
+            r.paper_plan.svg(Some(t))?,
+        )?;
     }
     eprintln!(
         "wrote {}/paper.md, paper.json and {} SVGs in {:.1} s",

@@ -97,7 +97,7 @@ pub struct RepArgs {
 
 fn options(c: &Common) -> anyhow::Result<PlanOptions> {
     let phi_max = c.phi_max.as_deref().map(parse_number).transpose()?;
-    if c.dt > 1e-3 || !(c.dt > 0.0) {
+    if !(c.dt.is_finite() && c.dt > 0.0 && c.dt <= 1e-3) {
         bail!("--dt must be in (0, 1e-3], got {}", c.dt);
     }
     Ok(PlanOptions {
@@ -132,7 +132,8 @@ fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
             p.error,
             p.cost
         );
-        std::fs::write(f, p.svg(Some(title))?).with_context(|| format!("writing {}", f.display()))?;
+        std::fs::write(f, p.svg(Some(title))?)
+            .with_context(|| format!("writing {}", f.display()))?;
     }
     if c.json {
         let s = p.sample(c.dt)?;
@@ -156,13 +157,26 @@ fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
         });
         println!("{}", serde_json::to_string(&v)?);
     } else {
-        println!("robot      l_r = {}, l_t = {}", p.robot.l_r(), p.robot.l_t());
+        println!(
+            "robot      l_r = {}, l_t = {}",
+            p.robot.l_r(),
+            p.robot.l_t()
+        );
         println!("start      {}", p.start);
         println!("goal       {}", p.goal);
         println!("reached    {}", p.reached);
         println!("error      {:.3e} (max-norm, angles mod 2π)", p.error);
-        println!("cost       {:.6} (∫√(u1²+u2²)); weighted (α = {}) {:.6}", p.cost, p.alpha, p.weighted_cost);
-        println!("method     {} ({:?} chart), {} piece(s), {} cusp(s)", p.method.name(), p.coords, p.pieces.len(), p.cusps()?);
+        println!(
+            "cost       {:.6} (∫√(u1²+u2²)); weighted (α = {}) {:.6}",
+            p.cost, p.alpha, p.weighted_cost
+        );
+        println!(
+            "method     {} ({:?} chart), {} piece(s), {} cusp(s)",
+            p.method.name(),
+            p.coords,
+            p.pieces.len(),
+            p.cusps()?
+        );
         for v in &p.via {
             println!("via        {v}");
         }
@@ -181,7 +195,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let [x1, y1, t1, p1] = parse_tuple::<4>(&a.to)?;
     let o = options(&a.common)?;
     let r = robot(&a.common)?;
-    let p = plan(&r, &TrailerPose::new(x0, y0, t0, p0), &TrailerPose::new(x1, y1, t1, p1), &o)?;
+    let p = plan(
+        &r,
+        &TrailerPose::new(x0, y0, t0, p0),
+        &TrailerPose::new(x1, y1, t1, p1),
+        &o,
+    )?;
     output(&p, &a.common)
 }
 

@@ -2,8 +2,8 @@
 //! steering and plan times. `cargo run --release -p hitch-planner --example
 //! random_queries -- [N] [SEED]`.
 use hitch_planner::prec::TARGET_ERROR;
-use hitch_planner::{PlanOptions, plan};
 use hitch_planner::random::random_query;
+use hitch_planner::{PlanOptions, plan};
 use std::time::Instant;
 
 /// CPU time of the whole process (all threads) in seconds, from
@@ -68,6 +68,10 @@ fn main() {
     }
     for (i, f) in &fails {
         let (robot, q0, q1) = random_query(seed, *i as u64);
-        println!("  failure #{i}: l_r = {:.3}, l_t = {:.3}, goal {q1} from {q0}: {f}", robot.l_r(), robot.l_t());
+        println!(
+            "  failure #{i}: l_r = {:.3}, l_t = {:.3}, goal {q1} from {q0}: {f}",
+            robot.l_r(),
+            robot.l_t()
+        );
     }
 }

@@ -12,10 +12,16 @@ fn main() {
             let t = Instant::now();
             let s = nilpotent_step(&r, &q0, &q1, Coords::Privileged, 1.0).unwrap();
             let f = refine(&r, q0, q1, &s.piece.split(n).unwrap()).unwrap();
-            if f.error < 1e-9 { ok += 1; }
+            if f.error < 1e-9 {
+                ok += 1;
+            }
             its += f.iterations;
             tt += t.elapsed().as_secs_f64();
         }
-        println!("split {n}: ok {ok}/60, mean time {:.1} ms, mean it {:.1}", tt / 60.0 * 1e3, its as f64 / 60.0);
+        println!(
+            "split {n}: ok {ok}/60, mean time {:.1} ms, mean it {:.1}",
+            tt / 60.0 * 1e3,
+            its as f64 / 60.0
+        );
     }
 }

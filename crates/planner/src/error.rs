@@ -22,7 +22,9 @@ pub enum PlannerError {
     /// The query touches the singular set `l_t + l_r cos φ = 0`, where the
     /// frame `X₁, X₂, [X₁,X₂], [X₁,[X₁,X₂]]` degenerates and no nilpotent
     /// approximation exists.
-    #[error("singular query: l_t + l_r cos(phi) = {denominator:e} at phi = {phi} (frame degenerates)")]
+    #[error(
+        "singular query: l_t + l_r cos(phi) = {denominator:e} at phi = {phi} (frame degenerates)"
+    )]
     Singular {
         /// The trailer angle at which the frame degenerates.
         phi: f64,
@@ -41,7 +43,9 @@ pub enum PlannerError {
     },
     /// No candidate plan reached the goal within the tolerance (or every
     /// one violated the joint limit). The best attempt is described.
-    #[error("no plan reached the goal {goal}: best error {best_error:e} after {attempts} attempts ({reason})")]
+    #[error(
+        "no plan reached the goal {goal}: best error {best_error:e} after {attempts} attempts ({reason})"
+    )]
     Unreached {
         /// The goal pose.
         goal: TrailerPose,

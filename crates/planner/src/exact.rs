@@ -22,9 +22,9 @@
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
 
+use crate::PlannerError;
 use crate::piece::{Piece, chain_end, piece_sensitivity, pose_error, residual};
 use crate::prec::{JAC_TOL, MAX_NEWTON_ITERATIONS, NEWTON_TOL, SIM_TOL};
-use crate::PlannerError;
 
 /// Outcome of a refinement.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,7 +127,15 @@ pub fn refine(
             })
         }
     };
-    let (c1, _, i1) = lm(robot, start, goal, cur, FAST_PHASE_TOL, MAX_NEWTON_ITERATIONS, &fast_end)?;
+    let (c1, _, i1) = lm(
+        robot,
+        start,
+        goal,
+        cur,
+        FAST_PHASE_TOL,
+        MAX_NEWTON_ITERATIONS,
+        &fast_end,
+    )?;
     cur = c1;
     it += i1;
     // Phase 2: the adaptive simulator.

@@ -79,7 +79,11 @@ impl Rhs {
 }
 
 /// End pose of a chain of pieces by RK4 (no derivatives).
-pub(crate) fn chain_end_rk4(robot: &TrailerRobot, start: TrailerPose, pieces: &[Piece]) -> TrailerPose {
+pub(crate) fn chain_end_rk4(
+    robot: &TrailerRobot,
+    start: TrailerPose,
+    pieces: &[Piece],
+) -> TrailerPose {
     let mut q = start;
     for p in pieces {
         q = integrate(robot, q, p, false).0;
@@ -126,7 +130,8 @@ fn integrate(
     for i in 0..6 {
         z[6 + 6 * i + i] = 1.0;
     }
-    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
+        ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
     for _ in 0..n {
         rhs.eval(&z, &mut k1, tangent);
         for i in 0..m {

@@ -7,10 +7,10 @@ use serde::Serialize;
 use std::f64::consts::PI;
 use std::time::Instant;
 
+use crate::PlannerError;
 use crate::plan::{Method, Plan, PlanOptions, plan, repark_plan};
 use crate::repark::repark;
 use crate::step::nilpotent_step;
-use crate::PlannerError;
 
 /// One example of the paper.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -51,14 +51,86 @@ pub fn examples() -> [Example; 8] {
         paper_eps,
     };
     [
-        e("reparking 1", (0.0, 2.0), pose(0.0, 0.0, 0.0, PI / 4.0), pose(0.0, 0.0, 0.0, PI / 2.0), 1.0, true, false, "< 0.001"),
-        e("reparking 2", (1.0, 5.0), pose(0.0, 0.0, 0.0, PI / 2.0), pose(0.0, 0.0, 0.0, -PI / 3.0), 1.0, true, false, "> 0.7"),
-        e("reparking 3", (1.0, 5.0), pose(0.0, 0.0, 0.0, PI / 2.0), pose(0.0, 0.0, 0.0, -PI / 3.0), 1.76113, true, false, "improved"),
-        e("parking 1", (1.0, 4.0), pose(0.0, 0.0, 0.0, PI / 3.0), pose(-1.0, 1.0, PI / 2.0, 0.0), 1.0, false, false, "> 0.72"),
-        e("parking 2", (1.0, 4.0), pose(0.0, 0.0, 0.0, PI / 3.0), pose(-1.0, 1.0, PI / 2.0, 0.0), 1.0, false, true, "< 0.022"),
-        e("parking 3", (2.0, 3.0), pose(0.0, 0.0, 0.0, 0.0), pose(1.0, 0.5, PI, 0.0), 1.0, false, true, "≈ 0.935 (first step > 4.1)"),
-        e("parking 4", (3.0, 2.0), pose(0.0, 0.0, 0.0, PI / 2.0), pose(1.0, 3.0, PI, 0.0), 1.0, false, true, "≈ 0.53 (first step > 6.11)"),
-        e("parking 5", (0.0, 4.0), pose(0.0, 0.0, 0.0, PI / 2.0), pose(-3.0, 0.1, PI / 3.0, PI / 2.0), 1.0, false, true, "≈ 1 (first step > 3.8)"),
+        e(
+            "reparking 1",
+            (0.0, 2.0),
+            pose(0.0, 0.0, 0.0, PI / 4.0),
+            pose(0.0, 0.0, 0.0, PI / 2.0),
+            1.0,
+            true,
+            false,
+            "< 0.001",
+        ),
+        e(
+            "reparking 2",
+            (1.0, 5.0),
+            pose(0.0, 0.0, 0.0, PI / 2.0),
+            pose(0.0, 0.0, 0.0, -PI / 3.0),
+            1.0,
+            true,
+            false,
+            "> 0.7",
+        ),
+        e(
+            "reparking 3",
+            (1.0, 5.0),
+            pose(0.0, 0.0, 0.0, PI / 2.0),
+            pose(0.0, 0.0, 0.0, -PI / 3.0),
+            1.76113,
+            true,
+            false,
+            "improved",
+        ),
+        e(
+            "parking 1",
+            (1.0, 4.0),
+            pose(0.0, 0.0, 0.0, PI / 3.0),
+            pose(-1.0, 1.0, PI / 2.0, 0.0),
+            1.0,
+            false,
+            false,
+            "> 0.72",
+        ),
+        e(
+            "parking 2",
+            (1.0, 4.0),
+            pose(0.0, 0.0, 0.0, PI / 3.0),
+            pose(-1.0, 1.0, PI / 2.0, 0.0),
+            1.0,
+            false,
+            true,
+            "< 0.022",
+        ),
+        e(
+            "parking 3",
+            (2.0, 3.0),
+            pose(0.0, 0.0, 0.0, 0.0),
+            pose(1.0, 0.5, PI, 0.0),
+            1.0,
+            false,
+            true,
+            "≈ 0.935 (first step > 4.1)",
+        ),
+        e(
+            "parking 4",
+            (3.0, 2.0),
+            pose(0.0, 0.0, 0.0, PI / 2.0),
+            pose(1.0, 3.0, PI, 0.0),
+            1.0,
+            false,
+            true,
+            "≈ 0.53 (first step > 6.11)",
+        ),
+        e(
+            "parking 5",
+            (0.0, 4.0),
+            pose(0.0, 0.0, 0.0, PI / 2.0),
+            pose(-3.0, 0.1, PI / 3.0, PI / 2.0),
+            1.0,
+            false,
+            true,
+            "≈ 1 (first step > 3.8)",
+        ),
     ]
 }
 
@@ -105,7 +177,11 @@ pub struct Row {
 
 fn algo(ex: &Example, robot: &TrailerRobot, coords: Coords) -> Result<(f64, Plan), PlannerError> {
     let opts = PlanOptions {
-        method: if ex.improved { Method::Improved } else { Method::Nilpotent },
+        method: if ex.improved {
+            Method::Improved
+        } else {
+            Method::Nilpotent
+        },
         coords,
         alpha: ex.alpha,
         ..PlanOptions::default()

@@ -16,10 +16,10 @@
 use hitch_trailer::coords::Coords;
 use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot};
 
+use crate::PlannerError;
 use crate::piece::{Piece, chain_end, pose_error};
 use crate::prec::{NEWTON_TOL, SIM_TOL};
 use crate::step::nilpotent_step;
-use crate::PlannerError;
 
 /// Number of candidate restart points per round of [`improved`].
 pub const RESTART_FRACTIONS: usize = 16;
@@ -64,7 +64,7 @@ pub fn iterate(
         let Ok(n) = nilpotent_step(robot, &c.reached, q1, coords, mu) else {
             break;
         };
-        if !(n.error < c.error) {
+        if n.error.is_nan() || n.error >= c.error {
             break;
         }
         c.via.push(c.reached);
@@ -105,7 +105,8 @@ pub fn improved(
         let start_last = chain_end(robot, *q0, &c.pieces[..n - 1], SIM_TOL)?;
         let traj = robot.simulate_with(start_last, &last.law()?, &opts)?;
         let idx: Vec<usize> = (1..=RESTART_FRACTIONS).collect();
-        let cands: Vec<Option<(f64, TrailerPose, crate::step::Step)>> = crate::par_map(&idx, |&i| {
+        let cands: Vec<Option<(f64, TrailerPose, crate::step::Step)>> =
+            crate::par_map(&idx, |&i| {
                 let f = i as f64 / RESTART_FRACTIONS as f64;
                 let qh = if i == RESTART_FRACTIONS {
                     traj.end()
@@ -123,7 +124,7 @@ pub fn improved(
             }
         }
         let Some((f, _, st)) = best else { break };
-        if !(st.error < c.error) {
+        if st.error.is_nan() || st.error >= c.error {
             break;
         }
         let mut pieces = c.pieces.clone();

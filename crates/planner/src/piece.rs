@@ -21,16 +21,16 @@
 //! the unknowns of exact steering: changing `T` only moves the end time.
 //! The sub-Riemannian cost of a piece with `μ = 1` is `T` (unit speed).
 
-use hitch_elliptic::pendulum::Motion;
 use hitch_elliptic::Pendulum;
+use hitch_elliptic::pendulum::Motion;
 use hitch_engel::{Covector, Geodesic};
 use hitch_trailer::{ControlLaw, SimOptions, TrailerPose, TrailerRobot};
 use nalgebra::{Matrix4, Vector4};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use crate::prec::PENDULUM_FD_STEP;
 use crate::PlannerError;
+use crate::prec::PENDULUM_FD_STEP;
 
 /// One piece: the forward pendulum `κ = (ψ₀, ω₀, α)` driving the robot for
 /// time `T`, rotated by `β`, dilated by `μ` (module doc).
@@ -67,7 +67,10 @@ impl PendulumEval {
             value: k.alpha,
             reason: "pendulum data must be finite",
         };
-        let motion = Pendulum::new(a).map_err(bad)?.motion(k.theta + shift, k.c).map_err(bad)?;
+        let motion = Pendulum::new(a)
+            .map_err(bad)?
+            .motion(k.theta + shift, k.c)
+            .map_err(bad)?;
         Ok(Self { motion, shift })
     }
 
@@ -169,7 +172,10 @@ impl PieceLaw {
     fn u_of_psi(&self, psi: f64) -> (f64, f64) {
         let (s, c) = psi.sin_cos();
         let (a1, a2) = (s, -c);
-        (self.mu * (self.cb * a1 - self.sb * a2), self.sb * a1 + self.cb * a2)
+        (
+            self.mu * (self.cb * a1 - self.sb * a2),
+            self.sb * a1 + self.cb * a2,
+        )
     }
     /// `u(t)`.
     #[inline]

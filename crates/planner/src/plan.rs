@@ -7,13 +7,13 @@ use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::time::Instant;
 
+use crate::PlannerError;
 use crate::exact::refine;
 use crate::park::{Chain, improved, iterate};
 use crate::piece::{Piece, PlanLaw, chain_end, pose_error};
 use crate::prec::{SIM_TOL, TARGET_ERROR};
 use crate::repark::repark;
 use crate::step::{check_mu, nilpotent_step};
-use crate::PlannerError;
 
 /// Which algorithm plans.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -99,7 +99,7 @@ pub struct Plan {
     pub coords: Coords,
     /// The weight `α`.
     pub alpha: f64,
-    /// Wall time of planning.
+    /// Wall time of planning (without the one-off [`crate::warm_up`]).
     pub seconds: f64,
     /// Candidate plans tried (exact steering).
     pub attempts: usize,
@@ -174,7 +174,11 @@ impl Plan {
             let n = (p.length / dt).ceil().max(1.0) as usize;
             let pl = p.law()?;
             for i in 0..=n {
-                let tau = if i == n { p.length } else { p.length * i as f64 / n as f64 };
+                let tau = if i == n {
+                    p.length
+                } else {
+                    p.length * i as f64 / n as f64
+                };
                 let t = knots[k] + tau;
                 let (u1, u2) = pl.u(tau);
                 let q = traj.pose_at(t.min(knots[knots.len() - 1]))?;
@@ -246,7 +250,9 @@ impl Plan {
             lo = [lo[0].min(q.x), lo[1].min(q.y)];
             hi = [hi[0].max(q.x), hi[1].max(q.y)];
         }
-        let diag = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2)).sqrt().max(1.0);
+        let diag = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2))
+            .sqrt()
+            .max(1.0);
         let mut dots = String::new();
         for v in &self.via {
             let _ = writeln!(
@@ -291,6 +297,7 @@ struct Cand {
     iterations: usize,
 }
 
+#[allow(clippy::too_many_arguments)] // private assembly of the result
 fn finish(
     robot: &TrailerRobot,
     q0: &TrailerPose,
@@ -396,9 +403,16 @@ fn start_chain(
 }
 
 /// Does the chain respect the joint limit?
-fn within_limit(robot: &TrailerRobot, q0: &TrailerPose, pieces: &[Piece], phi_max: Option<f64>) -> bool {
+fn within_limit(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    pieces: &[Piece],
+    phi_max: Option<f64>,
+) -> bool {
     let Some(pm) = phi_max else { return true };
-    let Ok(law) = PlanLaw::new(pieces) else { return false };
+    let Ok(law) = PlanLaw::new(pieces) else {
+        return false;
+    };
     let o = SimOptions::default().with_tolerance(1e-9).with_phi_max(pm);
     match robot.simulate_with(*q0, &law, &o) {
         Ok(t) => t.phi_violation().is_none(),
@@ -419,8 +433,9 @@ pub fn plan(
     q1: &TrailerPose,
     opts: &PlanOptions,
 ) -> Result<Plan, PlannerError> {
-    let t0 = Instant::now();
+    // The one-off table build of the Engel solver is not plan time.
     crate::warm_up();
+    let t0 = Instant::now();
     validate_query(robot, q0, q1)?;
     check_mu(opts.alpha)?;
     if let Some(p) = opts.phi_max
@@ -486,7 +501,7 @@ fn exact(
     ];
     // Seeded via points: midpoints perturbed, and random poses in the box
     // spanned by the query.
-    let mut rng = SplitMix(opts.seed ^ 0x5EED_0F_C0FFEE);
+    let mut rng = SplitMix(opts.seed ^ 0x5EED_0FC0_FFEE);
     let span = ((q1.x - q0.x).abs().max((q1.y - q0.y).abs())).max(1.0);
     let mut vias = vec![];
     for _ in 0..8 {
@@ -505,20 +520,20 @@ fn exact(
     let mut index0 = 0;
     for stage in stages {
         let results: Vec<Option<Cand>> = crate::par_map(&stage, |&(s, k)| {
-                let c0 = start_chain(robot, q0, q1, s).ok()?;
-                let mut pieces = Vec::with_capacity(k * c0.pieces.len());
-                for p in &c0.pieces {
-                    pieces.extend(p.split(k).ok()?);
-                }
-                let r = refine(robot, *q0, *q1, &pieces).ok()?;
-                Some(Cand {
-                    pieces: r.pieces,
-                    via: c0.via,
-                    reached: r.reached,
-                    error: r.error,
-                    iterations: r.iterations,
-                })
-            });
+            let c0 = start_chain(robot, q0, q1, s).ok()?;
+            let mut pieces = Vec::with_capacity(k * c0.pieces.len());
+            for p in &c0.pieces {
+                pieces.extend(p.split(k).ok()?);
+            }
+            let r = refine(robot, *q0, *q1, &pieces).ok()?;
+            Some(Cand {
+                pieces: r.pieces,
+                via: c0.via,
+                reached: r.reached,
+                error: r.error,
+                iterations: r.iterations,
+            })
+        });
         attempts += stage.len();
         // Recompute via points of refined chains and check the limit.
         let mut best: Option<(usize, Cand, f64)> = None;
@@ -571,8 +586,8 @@ pub fn repark_plan(
     phi1: f64,
     opts: &PlanOptions,
 ) -> Result<Plan, PlannerError> {
-    let t0 = Instant::now();
     crate::warm_up();
+    let t0 = Instant::now();
     let q0 = TrailerPose::new(0.0, 0.0, 0.0, phi0);
     let q1 = TrailerPose::new(0.0, 0.0, 0.0, phi1);
     validate_query(robot, &q0, &q1)?;

@@ -11,7 +11,8 @@ use crate::plan::SplitMix;
 /// Independent of any other index (the generator is re-seeded per query),
 /// so subsets and parallel runs see the same queries.
 pub fn random_query(seed: u64, index: u64) -> (TrailerRobot, TrailerPose, TrailerPose) {
-    let mut g = SplitMix(seed.wrapping_mul(0x2545_F491_4F6C_DD1D) ^ index.wrapping_mul(0x9E37_79B9));
+    let mut g =
+        SplitMix(seed.wrapping_mul(0x2545_F491_4F6C_DD1D) ^ index.wrapping_mul(0x9E37_79B9));
     for _ in 0..4 {
         g.next_u64();
     }

@@ -35,10 +35,10 @@ use hitch_trailer::{TrailerPose, TrailerRobot};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+use crate::PlannerError;
 use crate::piece::{Piece, piece_end, pose_error};
 use crate::prec::{PHASE_TOL, SIM_TOL};
 use crate::step::{chart_beta, check_mu, map_singular};
-use crate::PlannerError;
 
 /// Phases of the grid of the 1-D search.
 pub const PHASE_GRID: usize = 96;
@@ -121,7 +121,6 @@ impl FigureEight {
     }
 }
 
-
 /// The result of a reparking search.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Reparking {
@@ -196,33 +195,33 @@ pub fn repark(
     }
     // Bisection on sign changes (not on jumps of the wrapped angle).
     let brackets: Vec<(f64, f64, f64)> = (0..PHASE_GRID)
-        .filter(|&i| {
-            vals[i].signum() != vals[i + 1].signum() && (vals[i] - vals[i + 1]).abs() < PI
-        })
+        .filter(|&i| vals[i].signum() != vals[i + 1].signum() && (vals[i] - vals[i + 1]).abs() < PI)
         .map(|i| (grid[i], grid[i + 1], vals[i]))
         .collect();
     let roots = crate::par_map(&brackets, |&(mut a, mut b, ga)| {
-            while b - a > PHASE_TOL * (1.0 + b.abs()) {
-                let m = 0.5 * (a + b);
-                let gm = g(m)?.0;
-                if gm == 0.0 {
-                    return Ok(m);
-                }
-                if gm.signum() == ga.signum() {
-                    a = m;
-                } else {
-                    b = m;
-                }
+        while b - a > PHASE_TOL * (1.0 + b.abs()) {
+            let m = 0.5 * (a + b);
+            let gm = g(m)?.0;
+            if gm == 0.0 {
+                return Ok(m);
             }
-            Ok(0.5 * (a + b))
-        })
-        .into_iter()
-        .collect::<Result<Vec<f64>, PlannerError>>()?;
+            if gm.signum() == ga.signum() {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        Ok(0.5 * (a + b))
+    })
+    .into_iter()
+    .collect::<Result<Vec<f64>, PlannerError>>()?;
     let mut cands = vec![best_phase];
     cands.extend(roots);
-    let evals = crate::par_map(&cands, |&s| g(s).map(|(_, p, e)| (s, p, e, pose_error(&e, &q1))))
-        .into_iter()
-        .collect::<Result<Vec<_>, _>>()?;
+    let evals = crate::par_map(&cands, |&s| {
+        g(s).map(|(_, p, e)| (s, p, e, pose_error(&e, &q1)))
+    })
+    .into_iter()
+    .collect::<Result<Vec<_>, _>>()?;
     // Best by (error, cost = t_cut (equal for all phases), index).
     let mut bi = 0;
     for (i, c) in evals.iter().enumerate() {

@@ -8,9 +8,9 @@ use hitch_trailer::symmetry::Dilation;
 use hitch_trailer::{TrailerError, TrailerPose, TrailerRobot};
 use serde::{Deserialize, Serialize};
 
+use crate::PlannerError;
 use crate::piece::{Piece, piece_end, pose_error};
 use crate::prec::SIM_TOL;
-use crate::PlannerError;
 
 /// The result of one nilpotent step.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -23,7 +23,11 @@ impl Cubic {
             }
         }
         seg.push((a, t.len() - 1));
-        Self { t: t.to_vec(), u: u1.iter().copied().zip(u2.iter().copied()).collect(), seg }
+        Self {
+            t: t.to_vec(),
+            u: u1.iter().copied().zip(u2.iter().copied()).collect(),
+            seg,
+        }
     }
 }
 
@@ -59,9 +63,15 @@ fn sampled_controls_reintegrate_to_the_reached_pose() {
     let r = TrailerRobot::new(1.0, 4.0).unwrap();
     let q0 = TrailerPose::new(0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_3);
     let q1 = TrailerPose::new(-1.0, 1.0, std::f64::consts::FRAC_PI_2, 0.0);
-    let o = PlanOptions { method: Method::Improved, ..PlanOptions::default() };
+    let o = PlanOptions {
+        method: Method::Improved,
+        ..PlanOptions::default()
+    };
     let p = plan(&r, &q0, &q1, &o).unwrap();
-    assert!(p.pieces.len() >= 2, "a multi-piece plan has switching times");
+    assert!(
+        p.pieces.len() >= 2,
+        "a multi-piece plan has switching times"
+    );
     let s = p.sample(1e-3).unwrap();
     assert_eq!(s.t.len(), s.u1.len());
     assert_eq!(s.t.len(), s.u2.len());
@@ -73,7 +83,11 @@ fn sampled_controls_reintegrate_to_the_reached_pose() {
             repeats += 1;
         }
     }
-    assert_eq!(repeats, p.pieces.len() - 1, "each switching time appears twice");
+    assert_eq!(
+        repeats,
+        p.pieces.len() - 1,
+        "each switching time appears twice"
+    );
     let last = s.path[s.path.len() - 1];
     let end = TrailerPose::new(last[1], last[2], last[3], last[4]);
     assert!(end.distance(&p.reached) < 1e-9);
@@ -95,13 +109,24 @@ fn bad_input_is_an_error() {
     // Non-finite input.
     let nan = TrailerPose::new(f64::NAN, 0.0, 0.0, 0.0);
     assert!(plan(&r, &q0, &nan, &PlanOptions::default()).is_err());
-    let o = PlanOptions { alpha: f64::INFINITY, ..PlanOptions::default() };
+    let o = PlanOptions {
+        alpha: f64::INFINITY,
+        ..PlanOptions::default()
+    };
     assert!(plan(&r, &q0, &TrailerPose::new(1.0, 0.0, 0.0, 0.0), &o).is_err());
     // A joint limit that every solution violates (the start is outside it).
     let r = TrailerRobot::new(1.0, 4.0).unwrap();
-    let o = PlanOptions { phi_max: Some(0.01), ..PlanOptions::default() };
-    let e = plan(&r, &TrailerPose::new(0.0, 0.0, 0.0, 0.5), &TrailerPose::new(1.0, 1.0, 0.3, 0.0), &o)
-        .unwrap_err();
+    let o = PlanOptions {
+        phi_max: Some(0.01),
+        ..PlanOptions::default()
+    };
+    let e = plan(
+        &r,
+        &TrailerPose::new(0.0, 0.0, 0.0, 0.5),
+        &TrailerPose::new(1.0, 1.0, 0.3, 0.0),
+        &o,
+    )
+    .unwrap_err();
     assert!(matches!(e, PlannerError::Unreached { .. }), "{e}");
     // φ₀ = φ₁ is not a reparking query.
     assert!(repark_plan(&r, 0.3, 0.3, &PlanOptions::default()).is_err());

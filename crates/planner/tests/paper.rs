@@ -24,8 +24,18 @@ fn every_paper_example_is_reached_exactly() {
             r.pieces_exact,
             r.seconds_exact
         );
-        assert!(r.eps_exact <= TARGET_ERROR, "{}: {}", r.example.figure, r.eps_exact);
-        assert!(r.seconds_exact < 5.0, "{}: {} s", r.example.figure, r.seconds_exact);
+        assert!(
+            r.eps_exact <= TARGET_ERROR,
+            "{}: {}",
+            r.example.figure,
+            r.eps_exact
+        );
+        assert!(
+            r.seconds_exact < 5.0,
+            "{}: {} s",
+            r.example.figure,
+            r.seconds_exact
+        );
         assert!(r.cost_exact > 0.0 && r.cost_exact.is_finite());
     }
     let by = |f: &str| rows.iter().find(|r| r.example.figure == f).unwrap();
@@ -48,7 +58,7 @@ fn every_paper_example_is_reached_exactly() {
 /// (cont1)–(cont2) equal the forward-pendulum representation of the piece.
 #[test]
 fn figure_eight_piece_matches_the_papers_controls() {
-    for v1 in [3.14, -0.7, 12.5] {
+    for v1 in [3.0, -0.7, 12.5] {
         let fam = FigureEight::new(v1).unwrap();
         for frac in [0.0, 0.3, 0.77] {
             let phase = frac * fam.t_cut;
@@ -57,7 +67,10 @@ fn figure_eight_piece_matches_the_papers_controls() {
                 let t = fam.t_cut * i as f64 / 50.0;
                 let (a1, a2) = fam.controls(phase, t);
                 let (b1, b2) = law.u(t);
-                assert!((a1 - b1).abs() < 1e-12 && (a2 - b2).abs() < 1e-12, "v1 {v1} t {t}: {a1},{a2} vs {b1},{b2}");
+                assert!(
+                    (a1 - b1).abs() < 1e-12 && (a2 - b2).abs() < 1e-12,
+                    "v1 {v1} t {t}: {a1},{a2} vs {b1},{b2}"
+                );
             }
         }
     }
@@ -68,7 +81,13 @@ fn figure_eight_piece_matches_the_papers_controls() {
 fn figure_eight_returns_the_robot() {
     let robot = TrailerRobot::new(1.0, 5.0).unwrap();
     let r = hitch_planner::repark::repark(&robot, 0.4, -0.2, Coords::Paper, 1.0).unwrap();
-    assert!(r.reached.x.abs() < 1e-10 && r.reached.y.abs() < 1e-10 && r.reached.theta.abs() < 1e-10);
-    assert!(r.error < 1e-9, "small reparking has a root of the phase equation: {}", r.error);
+    assert!(
+        r.reached.x.abs() < 1e-10 && r.reached.y.abs() < 1e-10 && r.reached.theta.abs() < 1e-10
+    );
+    assert!(
+        r.error < 1e-9,
+        "small reparking has a root of the phase equation: {}",
+        r.error
+    );
     let _ = examples();
 }

@@ -20,14 +20,20 @@ fn seeded_random_queries_reach_the_goal() {
             Err(e) => fails.push(format!("#{i}: {e}")),
         }
     }
-    eprintln!("{} of {n} reached; slowest {worst_time:.3} s; failures: {fails:?}", n as usize - fails.len());
+    eprintln!(
+        "{} of {n} reached; slowest {worst_time:.3} s; failures: {fails:?}",
+        n as usize - fails.len()
+    );
     assert!(fails.len() <= 1, "{fails:?}");
 }
 
 #[test]
 fn plans_are_deterministic_for_a_seed() {
     let (r, q0, q1) = random_query(3, 5);
-    let o = PlanOptions { seed: 11, ..PlanOptions::default() };
+    let o = PlanOptions {
+        seed: 11,
+        ..PlanOptions::default()
+    };
     let a = plan(&r, &q0, &q1, &o).unwrap();
     let b = plan(&r, &q0, &q1, &o).unwrap();
     assert_eq!(a.pieces, b.pieces);

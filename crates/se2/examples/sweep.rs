@@ -82,8 +82,9 @@ fn main() {
         }
     }
     times.sort_by(f64::total_cmp);
+    let mean = times.iter().sum::<f64>() / n as f64;
     println!(
-        "{which}: {n} targets, {fails} failures, {multi} with several optima, max end error {worst_end:.2e}, time µs: median {:.2}, p90 {:.2}, p99 {:.2}, max {:.1}",
+        "{which}: {n} targets, {fails} failures, {multi} with several optima, max end error {worst_end:.2e}, time µs: mean {mean:.2}, median {:.2}, p90 {:.2}, p99 {:.2}, max {:.1}",
         times[n / 2],
         times[n * 9 / 10],
         times[n * 99 / 100],

@@ -275,9 +275,14 @@ fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
     let mut r = wrapped_residual(&st, target);
     let mut nr = norm2(r);
     let mut mu = 1e-8;
-    for _ in 0..MAX_ITER {
+    for it in 0..MAX_ITER {
         if nr.sqrt() < 0.01 * tol {
             break;
+        }
+        // Converging runs are at ~1e-10 after 5–6 steps; a run still far
+        // after 12 is in the wrong domain or basin (the others cover it).
+        if it >= 12 && nr > 1e-8 {
+            return None;
         }
         let j = jacobian(dom, z, &ext, &st);
         let mut a = [[0.0; 3]; 3];

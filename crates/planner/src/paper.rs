@@ -142,6 +142,11 @@ pub struct Row {
     /// ε of the first nilpotent step, paper's chart (for reparking: the
     /// best phase of the figure-eight family).
     pub first_step_paper: f64,
+    /// ε of the first step as printed in the paper, i.e. with the frame
+    /// `Γ(q₀)` at the **start** (§5.2's formula) and measured in the
+    /// Euclidean norm of `(x, y, θ, φ)` with wrapped angles; `None` for
+    /// reparking (the same as `first_step_paper` there).
+    pub first_step_printed: Option<f64>,
     /// ε of the paper's algorithm for the figure (first step, or improved
     /// with restarts), paper's chart.
     pub eps_paper: f64,
@@ -197,6 +202,16 @@ fn algo(ex: &Example, robot: &TrailerRobot, coords: Coords) -> Result<(f64, Plan
     }
 }
 
+/// The first step with the paper's printed formula: frame at the start,
+/// Euclidean norm (see [`Row::first_step_printed`]).
+fn printed_first_step(robot: &TrailerRobot, ex: &Example) -> Result<f64, PlannerError> {
+    let p = robot.frame_solve(&ex.start, &ex.start.difference(&ex.goal))?;
+    let g = hitch_engel::solve([p[0], p[1], p[2], p[3]])?;
+    let piece = crate::piece::Piece::from_geodesic(&g, 0.0, 1.0)?;
+    let end = crate::piece::chain_end(robot, ex.start, &[piece], crate::prec::SIM_TOL)?;
+    Ok(end.difference(&ex.goal).norm())
+}
+
 /// Run one example: the paper's algorithm in both charts, then exact
 /// steering.
 ///
@@ -219,6 +234,11 @@ pub fn run(ex: &Example) -> Result<Row, PlannerError> {
     Ok(Row {
         example: *ex,
         first_step_paper: fp,
+        first_step_printed: if ex.reparking {
+            None
+        } else {
+            Some(printed_first_step(&robot, ex)?)
+        },
         eps_paper: pp.error,
         restarts_paper: pp.via.len(),
         first_step_privileged: fq,
@@ -250,12 +270,12 @@ pub fn run_all() -> Result<Vec<Row>, PlannerError> {
 /// The Markdown table of the rows.
 pub fn markdown(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| figure | (l_r, l_t) | α | paper's ε | ε paper chart (first step) | ε corrected chart (first step) | ε exact | cost exact (paper alg.) | pieces | cusps | max abs(φ) | time exact (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| figure | (l_r, l_t) | α | paper's ε | ε paper chart (first step) [printed, Euclid.] | ε corrected chart (first step) | ε exact | cost exact (paper alg.) | pieces | cusps | max abs(φ) | time exact (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let e = &r.example;
         s.push_str(&format!(
-            "| {} | ({}, {}) | {} | {} | {:.3e} ({:.3e}) | {:.3e} ({:.3e}) | {:.1e} | {:.4} ({:.4}) | {} | {} | {:.4} | {:.3} |\n",
+            "| {} | ({}, {}) | {} | {} | {:.3e} ({:.3e}){} | {:.3e} ({:.3e}){} | {:.1e} | {:.4} ({:.4}) | {} | {} | {:.4} | {:.3} |\n",
             e.figure,
             e.lengths.0,
             e.lengths.1,
@@ -263,8 +283,20 @@ pub fn markdown(rows: &[Row]) -> String {
             e.paper_eps,
             r.eps_paper,
             r.first_step_paper,
+            r.first_step_printed
+                .map_or(String::new(), |v| format!(" [{v:.3}]"))
+                + &if e.improved {
+                    format!(", {} restarts", r.restarts_paper)
+                } else {
+                    String::new()
+                },
             r.eps_privileged,
             r.first_step_privileged,
+            if e.improved {
+                format!(", {} restarts", r.restarts_privileged)
+            } else {
+                String::new()
+            },
             r.eps_exact,
             r.cost_exact,
             r.cost_paper,

@@ -65,8 +65,10 @@
 //! * Inverse: dilation to N(q) = 1, reduction by ε₃ and ψ to x ≥ 0, z ≥ 0,
 //!   Levenberg–Marquardt with the analytic Jacobian in the normalized chart
 //!   (θ, ĉ = cℓ, α̂ = αℓ², ℓ) from a lazily built table of starts, then (if
-//!   needed) a blown-up residual near the abnormal lines, the elliptic chart
-//!   (ln m_c, τ, p, ln σ) near the separatrix, and continuation from wider
+//!   needed) continuation from the point a stuck start reaches, a blown-up
+//!   residual near the abnormal lines, the elliptic chart (ln m_c, τ, p,
+//!   ln σ) near the separatrix (with the same continuation), and
+//!   continuation from wider
 //!   rings of starts in parallel (rayon; deterministic choice by (length,
 //!   index)). Accepted: scaled residual ≤ 1e-10 and ℓ ≤ t_cut(λ)(1 + 1e-9).
 //!   Maxwell partners by ε₁ (z = 0) / ε₂ (x = 0); the figure-eight continuum
@@ -79,10 +81,10 @@
 //! |---|---|---|
 //! | Exp vs RK4 of the full 8-dim Hamiltonian system (scaled error) | C1 ≤ 1.7e-13, C2 ≤ 8.9e-14, C3 ≤ 3.7e-16, C4/C5/C7 ≤ 1.6e-16, C6 ≤ 1.9e-16 (k from 1e-6 to 1 − 1e-6, σt from 1e-4 to 9; near the separatrix 1 − k down to 1e-12) | `cargo test -p hitch-engel --release --test main exp_ode -- --nocapture` |
 //! | Jacobian vs central differences | worst relative difference 5.6e-7 (300 covectors; the difference is the FD error) | same |
-//! | round trips solve(Exp(λ, t)), t < t_cut, 2 200 seeded covectors (5 regions: generic, 1 − k ∈ [1e-9, 1e-2], k ∈ [1e-6, 1e-2], t/t_cut ∈ [0.99, 0.99999], x z = 0) | **2 122 / 2 200 (96.5 %)**; every solved case has length error ≤ 7.7e-10 (relative) and its controls, integrated independently by RK4, reach the target within 1.9e-12. Away from the abnormal lines: 1 051 / 1 053 (99.8 %); within ε < 0.3 of them: 1 071 / 1 147 (93.4 %) | `cargo test -p hitch-engel --release --test main round_trips -- --nocapture` |
+//! | round trips solve(Exp(λ, t)), t < t_cut, 2 200 seeded covectors (5 regions: generic, 1 − k ∈ [1e-9, 1e-2], k ∈ [1e-6, 1e-2], t/t_cut ∈ [0.99, 0.99999], x z = 0; σ ∈ [1e-3, 1e3]) | **2 148 / 2 200 (97.6 %)**; every solved case has length error ≤ 7.7e-10 (relative) and its controls, integrated independently by RK4, reach the target within 7.3e-11. Away from the abnormal lines: 1 052 / 1 053 (99.9 %; the miss is next to the figure-eight point at t/t_cut = 0.99998); within ε < 0.3 of them: 1 096 / 1 147 (95.6 %) | `cargo test -p hitch-engel --release --test main round_trips -- --nocapture` |
 //! | Maxwell points (C1 ε₂ k = 0.5, 0.8, 0.9; C1 ε₁ k = 0.92, 0.95, 0.99; C2 k = 0.3, 0.8; C6) | `solve_all` returns 2 minimizers of equal length (= t_cut to 1e-9), both reach the target, max separation 0.15–0.57 | `… --test main maxwell -- --nocapture` |
 //! | brute force (plain LM, forward differences, 60 random covectors per target, no table, no symmetry, no cut filter) on 20 random targets in [−1, 1]⁴ | 476 geodesics found, 407 equal to the solver's, **none shorter** | `… --test main optimality -- --nocapture` |
-//! | random targets in [−2, 2]⁴ (seed 7), single thread | 2 999 / 3 000 solved (the miss is within ε = 0.14 of an abnormal line); worst certificate residual 1.1e-12; median 19 µs, p90 45 µs, p99 0.76 ms at load ≈ 4 (p99 1.2–5 ms when the 2 cores carried load 8–9: the tail is ≈ 1 % of targets solved by the elliptic chart at ≈ 1 ms, plus preemption), max 0.6–1.4 s (failed or near-failed searches); tables built once in 0.2 s | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
+//! | random targets in [−2, 2]⁴ (seed 7), single thread | **3 000 / 3 000 solved**; worst certificate residual 1.1e-12; median 19 µs, p90 44 µs; p99 0.76 ms measured at load ≈ 4, 2.0 ms at load ≈ 8 on the 2 shared cores (the tail is ≈ 1 % of targets solved by the elliptic chart or by continuation at ≈ 1 ms, plus preemption); max 0.4 s; tables built once in 0.2 s | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
 //! | criterion, 1 024 of the same targets, cycled | mean 417 µs per solve (95 % CI 347–490 µs, load ≈ 8): the mean is dominated by the rare slow searches, not the median | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
 //!
 //! **Known limitation (not 100 %).** Two kinds of targets still fail:

@@ -386,6 +386,42 @@ fn etable() -> &'static ETable {
 
 const WEIGHTS: [f64; 4] = [1.0, 1.0, 2.0, 3.0];
 
+/// Target continuation in the elliptic chart from e₀ (which reaches its own
+/// model point κ₀ exactly) to q along κ₀ → q, halving steps on failure.
+fn e_continuation(fam: Fam, e0: W, q: Point, max_it: usize) -> Option<Lm> {
+    let (r0, _) = eresidual(fam, &e0, q)?;
+    let key0 = [q[0] + r0[0], q[1] + r0[1], q[2] + r0[2], q[3] + r0[3]];
+    let mut e = e0;
+    let (mut s, mut h) = (0.0_f64, 0.25_f64);
+    let mut its = 0;
+    while s < 1.0 {
+        let sn = (s + h).min(1.0);
+        let qs = [
+            key0[0] + sn * (q[0] - key0[0]),
+            key0[1] + sn * (q[1] - key0[1]),
+            key0[2] + sn * (q[2] - key0[2]),
+            key0[3] + sn * (q[3] - key0[3]),
+        ];
+        match lm_core(e, 20, [1.0; 4], |w| eresidual(fam, w, qs), 2, false) {
+            Some(l) if l.res <= 1e-12 => {
+                its += l.iterations;
+                e = l.w;
+                s = sn;
+                h = (2.0 * h).min(0.5);
+            }
+            _ => {
+                h *= 0.5;
+                if h < 1.0 / 64.0 {
+                    return None;
+                }
+            }
+        }
+    }
+    let mut l = lm_core(e, max_it, [1.0; 4], |w| eresidual(fam, w, q), 2, false)?;
+    l.iterations += its;
+    Some(l)
+}
+
 fn eresidual(fam: Fam, e: &W, q: Point) -> Option<(Point, [Point; 4])> {
     let (f, j) = elliptic_end(fam, e[0], e[1], e[2])?;
     let s = (-e[3]).exp();
@@ -495,6 +531,15 @@ fn esearch(q: Point, max_it: usize, tried: &mut usize) -> Option<Lm> {
                 }
                 _ => break,
             }
+        }
+        // Stuck in the flat valley near an abnormal line: follow the target
+        // from the point this candidate does reach (on the image of Exp by
+        // construction) to the true one, correcting at each step.
+        if l.res > prec::SOLVE_RESIDUAL
+            && l.res < 1e-2
+            && let Some(c) = e_continuation(fam, l.w, qq, max_it)
+        {
+            l = c;
         }
         if l.res <= prec::SOLVE_RESIDUAL && e_in_domain(fam, &l.w) {
             let Some(mut w) = e_to_w(fam, l.w) else {
@@ -901,18 +946,41 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     };
     // Stage 1: nearest entries, sequentially.
     let near = starts(tab, q, 1);
+    let mut stuck: Option<Lm> = None;
     for &e in near.iter().take(8) {
         tried += 1;
         if let Some(l) = lm(start_w(tab, e), q, opts.max_iterations) {
             best_res = best_res.min(l.res);
-            if acceptable(&l) {
-                let l = polish(l);
-                return Ok(Found {
-                    w: l.w,
-                    iterations: l.iterations,
-                    starts: tried,
-                });
+            if !acceptable(&l) {
+                if l.res < 1e-2 && stuck.as_ref().is_none_or(|s| l.res < s.res) {
+                    stuck = Some(l);
+                }
+                continue;
             }
+            let l = polish(l);
+            return Ok(Found {
+                w: l.w,
+                iterations: l.iterations,
+                starts: tried,
+            });
+        }
+    }
+    // Stage 1a: continuation from the point the best stuck start reaches
+    // (on the image of Exp by construction) to the target.
+    if let Some(st) = stuck
+        && let Some((r, _)) = residual_of(st.w, q)
+    {
+        tried += 1;
+        let key0 = [q[0] + r[0], q[1] + r[1], q[2] + r[2], q[3] + r[3]];
+        if let Some(l) = continuation(st.w, key0, q, opts.max_iterations)
+            && acceptable(&l)
+        {
+            let l = polish(l);
+            return Ok(Found {
+                w: l.w,
+                iterations: st.iterations + l.iterations,
+                starts: tried,
+            });
         }
     }
     // Stage 1b: near the abnormal lines, the linearized starts.

@@ -590,7 +590,13 @@ fn holonomic_path(
     let r = match stage {
         Stage::OuterDisk => fp.outer_radius(),
         Stage::MidDisk => 0.5 * (fp.outer_radius() + fp.inner_radius()),
-        Stage::Footprint => return grid_se2(world, fp, start, goal, opt),
+        Stage::Footprint => {
+            // Coarse first (cell ½ inner radius, 32 headings), then fine
+            // (¼ inner radius, 64 headings) where the coarse grid is blocked.
+            let ri = fp.inner_radius().min(1.0);
+            return grid_se2(world, fp, start, goal, opt, ri / 2.0, 32)
+                .or_else(|_| grid_se2(world, fp, start, goal, opt, ri / 4.0, 64));
+        }
     };
     let pts = grid_2d(world, r, cs, cg, opt)?;
     // The heading at each segment's midpoint is the segment direction or
@@ -809,11 +815,8 @@ fn grid_2d(
     Ok(out)
 }
 
-/// Number of heading cells of the `(x, y, θ)` grid.
-const HEADINGS: usize = 64;
-
-/// A* on the `(x, y, θ)` grid for the footprint (centre positions, headings
-/// `2πk/64`). A move between neighbours changes the body by at most
+/// A* on the `(x, y, θ)` grid for the footprint (centre positions on cells
+/// of `cell` metres, headings `2πk/headings`). A move between neighbours changes the body by at most
 /// `μ = |Δc| + ρ_c|Δθ|` (`ρ_c` the circumscribed radius about the centre),
 /// so it is free when `(c_a + c_b − μ)/2 ≥ margin` (clearances at its ends).
 fn grid_se2(
@@ -822,19 +825,21 @@ fn grid_se2(
     start: Pose,
     goal: Pose,
     opt: &Options,
+    cell: f64,
+    headings: usize,
 ) -> Result<Vec<[f64; 3]>, Error> {
     let b = world.bounds();
     let (wx, wy) = (b[2] - b[0], b[3] - b[1]);
     let d = fp.center_offset();
     let rho = fp.outer_radius();
-    let mut h = opt.grid.unwrap_or(fp.inner_radius().min(1.0) / 4.0);
+    let mut h = opt.grid.unwrap_or(cell);
     let cap = (opt.max_cells.max(16) * 8) as f64;
-    if (wx / h) * (wy / h) * HEADINGS as f64 > cap {
-        h = (wx * wy * HEADINGS as f64 / cap).sqrt();
+    if (wx / h) * (wy / h) * headings as f64 > cap {
+        h = (wx * wy * headings as f64 / cap).sqrt();
     }
     let nx = ((wx / h).ceil() as usize).max(1);
     let ny = ((wy / h).ceil() as usize).max(1);
-    let nt = HEADINGS;
+    let nt = headings.max(4);
     let dth = std::f64::consts::TAU / nt as f64;
     let n = nx * ny * nt;
     let node = |k: usize| {

@@ -607,11 +607,24 @@ fn line_starts(q: Point, rw: [f64; 4], max_it: usize) -> Vec<Lm> {
     }
     guesses.sort_by(|a, b| a.0.total_cmp(&b.0));
     for (_, w) in guesses.into_iter().take(6) {
-        if let Some(l) = lm_weighted(w, q, max_it, rw)
-            && acceptable(&l)
-        {
+        let Some(l) = lm_weighted(w, q, max_it, rw) else {
+            continue;
+        };
+        if acceptable(&l) {
             out.push(l);
             break;
+        }
+        // Stuck: continue from the point it reaches.
+        if l.res < 1e-2
+            && let Some((r, _)) = residual_of(l.w, q)
+        {
+            let key0 = [q[0] + r[0], q[1] + r[1], q[2] + r[2], q[3] + r[3]];
+            if let Some(c) = continuation_w(l.w, key0, q, max_it, rw)
+                && acceptable(&c)
+            {
+                out.push(c);
+                break;
+            }
         }
     }
     out
@@ -888,6 +901,11 @@ fn start_w(tab: &Table, e: u32) -> W {
 /// the target q along the segment κ₀ → q, halving the step when the
 /// corrector does not converge; polishes on q at the end.
 fn continuation(w0: W, key0: Point, q: Point, max_it: usize) -> Option<Lm> {
+    continuation_w(w0, key0, q, max_it, [1.0; 4])
+}
+
+/// [`continuation`] with row weights (the blow-up near the abnormal lines).
+fn continuation_w(w0: W, key0: Point, q: Point, max_it: usize, rw: [f64; 4]) -> Option<Lm> {
     let mut w = w0;
     let (mut s, mut h) = (0.0_f64, 0.25_f64);
     let mut its = 0;
@@ -899,7 +917,7 @@ fn continuation(w0: W, key0: Point, q: Point, max_it: usize) -> Option<Lm> {
             key0[2] + sn * (q[2] - key0[2]),
             key0[3] + sn * (q[3] - key0[3]),
         ];
-        match lm(w, qs, 10) {
+        match lm_weighted(w, qs, 10, rw) {
             Some(l) if l.res <= 1e-10 && l.w[3] > 0.0 => {
                 its += l.iterations;
                 w = l.w;
@@ -914,7 +932,7 @@ fn continuation(w0: W, key0: Point, q: Point, max_it: usize) -> Option<Lm> {
             }
         }
     }
-    let mut l = lm(w, q, max_it)?;
+    let mut l = lm_weighted(w, q, max_it, rw)?;
     l.iterations += its;
     Some(l)
 }

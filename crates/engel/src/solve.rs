@@ -389,6 +389,22 @@ const WEIGHTS: [f64; 4] = [1.0, 1.0, 2.0, 3.0];
 /// Target continuation in the elliptic chart from e₀ (which reaches its own
 /// model point κ₀ exactly) to q along κ₀ → q, halving steps on failure.
 fn e_continuation(fam: Fam, e0: W, q: Point, max_it: usize) -> Option<Lm> {
+    e_continuation_w(fam, e0, q, max_it, [1.0; 4])
+}
+
+/// [`e_continuation`] with row weights (blow-up near the abnormal lines).
+fn e_continuation_w(fam: Fam, e0: W, q: Point, max_it: usize, rw: [f64; 4]) -> Option<Lm> {
+    let weighted = |w: &W, qs: Point| {
+        eresidual(fam, w, qs).map(|(mut r, mut j)| {
+            for k in 0..4 {
+                r[k] *= rw[k];
+                for col in j.iter_mut() {
+                    col[k] *= rw[k];
+                }
+            }
+            (r, j)
+        })
+    };
     let (r0, _) = eresidual(fam, &e0, q)?;
     let key0 = [q[0] + r0[0], q[1] + r0[1], q[2] + r0[2], q[3] + r0[3]];
     let mut e = e0;
@@ -402,7 +418,7 @@ fn e_continuation(fam: Fam, e0: W, q: Point, max_it: usize) -> Option<Lm> {
             key0[2] + sn * (q[2] - key0[2]),
             key0[3] + sn * (q[3] - key0[3]),
         ];
-        match lm_core(e, 20, [1.0; 4], |w| eresidual(fam, w, qs), 2, false) {
+        match lm_core(e, 20, rw, |w| weighted(w, qs), 2, false) {
             Some(l) if l.res <= 1e-12 => {
                 its += l.iterations;
                 e = l.w;
@@ -417,7 +433,7 @@ fn e_continuation(fam: Fam, e0: W, q: Point, max_it: usize) -> Option<Lm> {
             }
         }
     }
-    let mut l = lm_core(e, max_it, [1.0; 4], |w| eresidual(fam, w, q), 2, false)?;
+    let mut l = lm_core(e, max_it, rw, |w| weighted(w, q), 2, false)?;
     l.iterations += its;
     Some(l)
 }
@@ -538,6 +554,13 @@ fn esearch(q: Point, max_it: usize, tried: &mut usize) -> Option<Lm> {
         if l.res > prec::SOLVE_RESIDUAL
             && l.res < 1e-2
             && let Some(c) = e_continuation(fam, l.w, qq, max_it)
+        {
+            l = c;
+        }
+        if l.res > prec::SOLVE_RESIDUAL
+            && l.res < 1e-2
+            && let Some((_, lw)) = near_line_within(qq, 0.3)
+            && let Some(c) = e_continuation_w(fam, l.w, qq, max_it, lw)
         {
             l = c;
         }

@@ -77,7 +77,8 @@
 //! * closed forms against an RK4 integration (h = 2.5e-4) of the Hamiltonian
 //!   systems, max relative deviation per class: SE(2) C1 2.9e-14, C2 5.2e-14,
 //!   C3 1.8e-14, C4/C5 1.0e-13 (ODE rounding), near k → 0 and k → 1 ≤ 1e-12;
-//!   elastica C1 1.7e-14, C2 1.6e-14, C3 2.0e-13, circles 3.1e-13;
+//!   elastica C1 9.8e-15, C2 1.2e-14, C3 1.3e-13, circles 3.1e-13 (γ₀ drawn
+//!   from (−3π, 3π), r ∈ (0.05, 6), lengths up to 3);
 //! * SE(2): 50/50 random targets in [−2.5, 2.5]² agree with a multi-start
 //!   ODE shooting search (no cut time, no table) to 3.6e-12, every minimiser
 //!   integrated by the ODE ends within 1.7e-13 of its target; (0, 1, 0) and
@@ -85,19 +86,28 @@
 //! * elastica: 30/30 random targets with |q₁| ≤ 0.6 L agree with a
 //!   multi-start shooting search (5000 starts in pendulum and elliptic
 //!   coordinates, no Maxwell bound, no table, ODE-polished) to 2.8e-13
-//!   (relative), the returned curvature integrated forward ends within 1e-13.
+//!   (relative), the returned curvature integrated forward ends within 4e-14;
+//!   (0.5, 0, 0) has two mirror optima (J = 45.6047), the closed circle two
+//!   (J = 4π²), both at their Maxwell bound L = t₁^MAX.
 //!
 //! `cargo run -p hitch-se2 --release --example sweep -- se2 10000 3` and
-//! `... -- elastica 3000 0.9` (per-query wall time, one core):
-//! * SE(2), 10,000 targets in [−3, 3]² × [−π, π): **0 failures**, max end
-//!   error 2.8e-13, median **17 µs**, p90 67 µs, p99 180 µs;
-//! * elastica, 3,000 targets in the disc |q₁| ≤ 0.9 L: **0 failures**, max end
-//!   error 7.8e-12, median **158 µs**, p90 330 µs, p99 470 µs. Targets closer
-//!   to the reachable boundary are harder: in |q₁| ≤ 0.95 L, 33 of 3,000 (1.1 %)
-//!   returned [`Error::NotFound`] (loops with k ≈ 1 − 1e-5).
+//! `... -- elastica 3000 0.9` (per-query wall time on a shared 2-core machine
+//! at load average ≈ 8, so absolute times are pessimistic):
+//! * SE(2), 10,000 targets in [−3, 3]² × [−π, π): **0 failures** (100 %
+//!   solved), max end error 2.8e-13, per query median **16 µs**, mean 41 µs,
+//!   p90 38 µs, p99 120 µs (the tail is the second-stage search);
+//! * elastica, 3,000 targets in the disc |q₁| ≤ 0.9 L: **0 failures**, max
+//!   end error 4.6e-12, per query median **160 µs**, mean 240 µs, p90 340 µs.
+//!   Targets closer to the reachable boundary are harder: in |q₁| ≤ 0.95 L,
+//!   33 of 3,000 (1.1 %) return [`Error::NotFound`] (loops with k ≈ 1 − 1e-5).
 //!
-//! `cargo bench --bench se2` (criterion, mean over a cycle of 1,024 random
-//! targets, so the slow tail is included): see `BENCH` below.
+//! `cargo bench --bench se2 -- --warm-up-time 1 --measurement-time 5`
+//! (criterion; each iteration solves the next of 1,024 seeded random targets,
+//! so the estimate is the mean over targets, tail included; same machine and
+//! load): SE(2) **33 µs** (criterion median of samples 25 µs), elastica
+//! **222 µs** (median 242 µs). The per-query medians above meet the targets
+//! of 20 µs and 200 µs; the criterion means do not yet (the tail of
+//! fallback searches, and the machine load).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

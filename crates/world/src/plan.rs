@@ -251,6 +251,7 @@ pub fn plan_car(
     let mut holonomic = Vec::new();
     let mut method = "";
     let mut failures = Vec::new();
+    FIELD.with(|f| f.set(None));
     for stage in [Stage::OuterDisk, Stage::MidDisk, Stage::Footprint] {
         if cx.out_of_time() {
             break;
@@ -679,6 +680,12 @@ impl Stage {
     }
 }
 
+thread_local! {
+    /// Distance field of the last 2-D grid (cell size, values), reused by
+    /// the next disk stage of the same query; cleared per query.
+    static FIELD: std::cell::Cell<Option<(f64, Vec<f64>)>> = const { std::cell::Cell::new(None) };
+}
+
 /// Grid A* for a disk of radius `r`, then string pulling by exact sweeps.
 fn grid_2d(
     world: &World,
@@ -719,9 +726,22 @@ fn grid_2d(
             reason: format!("a disk of radius {r} does not fit at the start or goal"),
         });
     }
-    let free: Vec<bool> = (0..nx * ny)
-        .map(|k| world.disk_clearance(center(k), r) >= eps)
-        .collect();
+    // The distance field of the cell centres does not depend on `r`: it is
+    // computed once per cell size and shared by the disk stages.
+    let field = {
+        let mut cache = FIELD.with(|f| f.take());
+        if !matches!(&cache, Some((hh, v)) if hh.to_bits() == h.to_bits() && v.len() == nx * ny) {
+            cache = Some((
+                h,
+                (0..nx * ny)
+                    .map(|k| world.disk_clearance(center(k), 0.0))
+                    .collect(),
+            ));
+        }
+        cache.unwrap_or_default()
+    };
+    let free: Vec<bool> = field.1.iter().map(|&c| c - r >= eps).collect();
+    FIELD.with(|f| f.set(Some(field)));
     let (s, g) = (cell_of(from), cell_of(to));
     let mut dist = vec![f64::INFINITY; nx * ny];
     let mut prev = vec![usize::MAX; nx * ny];

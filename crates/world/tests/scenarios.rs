@@ -134,3 +134,19 @@ fn warehouse_map() {
     assert_eq!((map.width, map.height), (80, 60));
     run("warehouse");
 }
+
+/// The trailer scenarios load and pass every check (bounds, polygons,
+/// joint limit, start and goal clear for both bodies); planning them is not
+/// implemented yet and says so with a typed error.
+#[test]
+fn trailer_scenarios_load_and_are_not_planned_yet() {
+    for name in ["trailer_loading_bay", "trailer_corridor"] {
+        let sc = load(name);
+        assert!(matches!(sc.vehicle, Vehicle::Trailer { .. }));
+        assert_eq!(sc.vehicle.bodies(sc.goal).len(), 2);
+        assert!(matches!(
+            plan(&sc, &Options::default()),
+            Err(hitch_world::Error::Unsupported(_))
+        ));
+    }
+}

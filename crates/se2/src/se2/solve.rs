@@ -274,14 +274,15 @@ fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
     let mut st = ext.eval(z[2]);
     let mut r = wrapped_residual(&st, target);
     let mut nr = norm2(r);
+    let nr0 = nr;
     let mut mu = 1e-8;
     for it in 0..MAX_ITER {
         if nr.sqrt() < 0.01 * tol {
             break;
         }
-        // Converging runs are at ~1e-10 after 5–6 steps; a run still far
-        // after 12 is in the wrong domain or basin (the others cover it).
-        if it >= 12 && nr > 1e-8 {
+        // Converging runs gain ~1e-10 in 5–6 steps; a run that has not
+        // gained 1e-6 after 12 is in the wrong domain or basin.
+        if it >= 12 && nr > 1e-6 * nr0 {
             return None;
         }
         let j = jacobian(dom, z, &ext, &st);
@@ -294,7 +295,7 @@ fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
             g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
         }
         let mut accepted = false;
-        for _ in 0..8 {
+        for _ in 0..16 {
             let mut m = a;
             for (i, row) in m.iter_mut().enumerate() {
                 row[i] += mu * a[i][i] + 1e-30;

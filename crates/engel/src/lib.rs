@@ -85,7 +85,7 @@
 //! | Maxwell points (C1 ε₂ k = 0.5, 0.8, 0.9; C1 ε₁ k = 0.92, 0.95, 0.99; C2 k = 0.3, 0.8; C6) | `solve_all` returns 2 minimizers of equal length (= t_cut to 1e-9), both reach the target, max separation 0.15–0.57 | `… --test main maxwell -- --nocapture` |
 //! | brute force (plain LM, forward differences, 60 random covectors per target, no table, no symmetry, no cut filter) on 20 random targets in [−1, 1]⁴ | 476 geodesics found, 407 equal to the solver's, **none shorter** | `… --test main optimality -- --nocapture` |
 //! | random targets in [−2, 2]⁴ (seed 7), single thread | **3 000 / 3 000 solved**; worst certificate residual 1.1e-12; median 18 µs, p90 43 µs, p99 0.62 ms (load ≈ 5 on the 2 shared cores; 0.6–2 ms between runs at load 4–8) (the tail is ≈ 1 % of targets solved by the elliptic chart or by continuation at ≈ 1 ms, plus preemption); max 0.16 s; tables built once in 0.2 s | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
-//! | criterion, 1 024 of the same targets, cycled | mean 417 µs per solve (95 % CI 347–490 µs, load ≈ 8): the mean is dominated by the rare slow searches, not the median | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
+//! | criterion, 1 024 of the same targets, cycled | mean 83.5 µs per solve (95 % CI 75.7–92.4 µs): the mean carries the ≈ 1 % slow tail; the median is the figure above | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
 //!
 //! **Known limitation (not 100 %).** Two kinds of targets still fail:
 //! (1) targets near the abnormal lines (0, ±T, 0, ±T³/6) — the X₂ lines

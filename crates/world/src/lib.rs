@@ -40,6 +40,24 @@
 //! println!("{:.2} m, {} cusps, clearance ≥ {:.3} m", p.length, p.cusps, p.clearance.certified);
 //! # Ok::<(), hitch_world::Error>(())
 //! ```
+//!
+//! ## Measured
+//!
+//! Shipped scenarios (`scenarios/*.toml`), default [`plan::Options`], seed 0;
+//! `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 4` on the
+//! shared 2-core machine under load (load average ≈ 8, so ±30 %):
+//!
+//! | scenario | holonomic stage | length | cusps | clearance (certified / sampled) | median time |
+//! |---|---|---|---|---|---|
+//! | `parallel_parking` | footprint `(x, y, θ)` | 7.233 m | 1 | 0.010 / 0.031 m | 3.1 ms |
+//! | `cluttered` (20 random polygons) | mid disk | 44.836 m | 1 | 0.010 / 0.041 m | 105 ms |
+//! | `warehouse` (80 × 60 PGM) | outer disk | 25.924 m | 1 | 0.010 / 0.021 m | 21 ms |
+//!
+//! Every path is re-checked in `tests/scenarios.rs` independently of the
+//! certificate: exact pieces sampled every 1 mm against the exact polygon
+//! overlap predicate and the bounds, pieces continuous to `1e-8`, goal
+//! reached to `1e-6`, same result on a second run. The geometry agrees with
+//! the `geo` crate on 2,000 random cases per property (`tests/geometry.rs`).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

@@ -100,7 +100,7 @@ fn jacobian(
 /// (Levenberg–Marquardt, module doc). Returns the best iterate even when it
 /// does not converge (its `error` tells).
 ///
-/// Two phases: on the RK4 model of [`crate::fast`] (cheap, ≈ 1e-6
+/// Two phases: on a fixed-step RK4 model with variational equations (cheap, ≈ 1e-4
 /// accurate) down to [`FAST_PHASE_TOL`], then on the adaptive simulator at
 /// [`SIM_TOL`] down to [`NEWTON_TOL`], reusing RK4 Jacobians (chord steps).
 ///

@@ -7,9 +7,9 @@
 //! also with the corrected nilpotent coordinates (digest `engel.md` §11),
 //! and refined to **exact steering** of the true system.
 //!
-//! Non-goals: obstacles other than the joint limit `|φ| ≤ φ_max`; the
-//! optimal refinement by shooting on the true system's Hamiltonian system
-//! (not implemented; see the closing note).
+//! Non-goals: obstacles other than the joint limit `|φ| ≤ φ_max`; a
+//! certificate of global optimality (the extremals of [`optimal`] are
+//! candidates).
 //!
 //! ## The system and the problem
 //!
@@ -56,6 +56,12 @@
 //!    dilations; then seeded random via points), each stage run in
 //!    parallel with rayon; the winner is the cheapest converged candidate
 //!    (ties by index), so the result is the same on any number of threads.
+//! 5. **Optimal refinement** ([`optimal`]): shooting on the normal
+//!    Hamiltonian system of the true trailer problem from covectors read
+//!    off the nilpotent steps, verified by the adaptive simulator. It
+//!    converges for some examples only (parking 3 and 4 of the paper, with
+//!    costs 21.51 and 13.19 against exact steering's 21.76 and 22.30);
+//!    `hitch paper` reports it where it converges.
 //!
 //! ## Example
 //!
@@ -84,8 +90,8 @@
 //! ## Results (measured by `cargo run --release -- paper` and the example
 //! `random_queries`; see the crate's tests for the asserted figures)
 //!
-//! All eight examples of the paper are reached with `ε ≤ 1e-9` (4e-14 …
-//! 3e-12). The paper's chart reproduces the paper's first-step errors in
+//! All eight examples of the paper are reached with `ε ≤ 1e-9` (3e-14 …
+//! 4e-11), in 1–500 ms each. The paper's chart reproduces the paper's first-step errors in
 //! kind (parking 1: 0.84, paper "> 0.72"; reparking 2: 0.555 at the best
 //! phase, paper "> 0.7"); the improved algorithm with 16 candidate restart
 //! points per round reaches far below the paper's figures. Random queries:
@@ -100,6 +106,7 @@
 mod error;
 pub mod exact;
 mod fast;
+pub mod optimal;
 pub mod paper;
 pub mod park;
 pub mod piece;
@@ -119,7 +126,7 @@ pub use plan::{Method, Plan, PlanOptions, Samples, plan, repark_plan};
 /// global pool's workers blocked on that lock while a thread outside the
 /// pool held it, the pool would deadlock (observed in the tests). So this
 /// crate builds the main table first on the caller's thread and runs its
-/// own parallel work in a private pool ([`par_map`]), whose blocked workers
+/// own parallel work in a private rayon pool, whose blocked workers
 /// cannot starve the initializer.
 pub fn warm_up() {
     static ONCE: std::sync::Once = std::sync::Once::new();

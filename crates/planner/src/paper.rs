@@ -164,6 +164,12 @@ pub struct Row {
     pub cost_exact: f64,
     /// Cost of the paper's algorithm's plan (paper's chart).
     pub cost_paper: f64,
+    /// Cost of the normal extremal of the true system found by shooting
+    /// from the nilpotent steps' covectors ([`crate::optimal`]), if the
+    /// shooting converged.
+    pub cost_optimal: Option<f64>,
+    /// Its verified end error.
+    pub eps_optimal: Option<f64>,
     /// Pieces of the exact plan.
     pub pieces_exact: usize,
     /// Cusps (sign changes of `u₁`) of the exact plan.
@@ -231,7 +237,28 @@ pub fn run(ex: &Example) -> Result<Row, PlannerError> {
     } else {
         plan(&robot, &ex.start, &ex.goal, &opts)?
     };
+    let starts: Vec<Plan> = [Coords::Privileged, Coords::Paper]
+        .iter()
+        .filter_map(|&c| {
+            let o = PlanOptions {
+                method: Method::Nilpotent,
+                coords: c,
+                alpha: ex.alpha,
+                ..PlanOptions::default()
+            };
+            if ex.reparking {
+                repark_plan(&robot, ex.start.phi, ex.goal.phi, &o).ok()
+            } else {
+                plan(&robot, &ex.start, &ex.goal, &o).ok()
+            }
+        })
+        .collect();
+    let opt = crate::optimal::refine_optimal_from(&starts)
+        .ok()
+        .filter(|e| e.error <= crate::prec::TARGET_ERROR);
     Ok(Row {
+        cost_optimal: opt.as_ref().map(|e| e.cost),
+        eps_optimal: opt.as_ref().map(|e| e.error),
         example: *ex,
         first_step_paper: fp,
         first_step_printed: if ex.reparking {
@@ -270,12 +297,12 @@ pub fn run_all() -> Result<Vec<Row>, PlannerError> {
 /// The Markdown table of the rows.
 pub fn markdown(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| figure | (l_r, l_t) | α | paper's ε | ε paper chart (first step) [printed, Euclid.] | ε corrected chart (first step) | ε exact | cost exact (paper alg.) | pieces | cusps | max abs(φ) | time exact (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| figure | (l_r, l_t) | α | paper's ε | ε paper chart (first step) [printed, Euclid.] | ε corrected chart (first step) | ε exact | cost exact (paper alg.) | cost extremal | pieces | cusps | max abs(φ) | time exact (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let e = &r.example;
         s.push_str(&format!(
-            "| {} | ({}, {}) | {} | {} | {:.3e} ({:.3e}){} | {:.3e} ({:.3e}){} | {:.1e} | {:.4} ({:.4}) | {} | {} | {:.4} | {:.3} |\n",
+            "| {} | ({}, {}) | {} | {} | {:.3e} ({:.3e}){} | {:.3e} ({:.3e}){} | {:.1e} | {:.4} ({:.4}) | {} | {} | {} | {:.4} | {:.3} |\n",
             e.figure,
             e.lengths.0,
             e.lengths.1,
@@ -300,6 +327,9 @@ pub fn markdown(rows: &[Row]) -> String {
             r.eps_exact,
             r.cost_exact,
             r.cost_paper,
+            r.cost_optimal
+                .zip(r.eps_optimal)
+                .map_or("—".to_string(), |(c, e)| format!("{c:.4} (ε {e:.0e})")),
             r.pieces_exact,
             r.cusps,
             r.max_phi,

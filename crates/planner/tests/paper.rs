@@ -53,6 +53,14 @@ fn every_paper_example_is_reached_exactly() {
     assert!(by("parking 1").eps_privileged < 0.2);
     // Parking 2: the improved algorithm, paper: ε < 0.022.
     assert!(by("parking 2").eps_paper < 0.022);
+    // Optimal refinement: shooting on the true Hamiltonian system finds a
+    // normal extremal for parking 4, cheaper than the exact-steering plan.
+    let p4 = by("parking 4");
+    let c = p4
+        .cost_optimal
+        .expect("the shooting converges for parking 4");
+    assert!(p4.eps_optimal.unwrap() <= TARGET_ERROR);
+    assert!(c < p4.cost_exact, "{c} vs {}", p4.cost_exact);
 }
 
 /// (cont1)–(cont2) equal the forward-pendulum representation of the piece.

@@ -98,9 +98,9 @@
 //!   p90 41 µs, p99 100 µs (the tail is the second-stage search); far targets
 //!   (`sweep -- se2 2000 8`, [−8, 8]²): 0 failures, median 42 µs. **Known
 //!   gap:** targets very near the origin (`sweep -- se2 2000 0.05`, |x|, |y| ≤
-//!   0.05) fail in 11 of 2,000 cases (0.55 %, [`Error::NotFound`]): there the
-//!   Jacobian in (w, φ₀) degenerates like t → 0 and the table has no seeds
-//!   fine enough; a nilpotent (Heisenberg) seed would fix it;
+//!   0.05) fail in 2 of 2,000 cases (0.1 %, [`Error::NotFound`]) even with
+//!   the continuation stage: there the Jacobian in (w, φ₀) degenerates like
+//!   t → 0; a nilpotent (Heisenberg) seed would fix it;
 //! * elastica, 3,000 targets in the disc |q₁| ≤ 0.9 L: **0 failures**, max
 //!   end error 4.6e-12, per query median **160 µs**, mean 240 µs, p90 340 µs.
 //!   Targets closer to the reachable boundary are harder: in |q₁| ≤ 0.95 L,

@@ -14,8 +14,9 @@
 //!    ties (Maxwell points) are all reported. A candidate at its cut time
 //!    triggers a search for its Maxwell partners among the reflections of its
 //!    initial and final covectors.
-//! 4. If no seed converges, a second stage tries the 8 nearest table points
-//!    of every domain over the whole table.
+//! 4. If no seed converges: the 6 nearest other seeds of the 5×5×5 block of
+//!    cells, then the 8 nearest table points of every domain, then a
+//!    continuation from the end points of the nearest seeds to the target.
 
 use super::Se2Geodesic;
 use super::exp::{Ext, State, logit, p1, param_of_logit, wrapped_residual};
@@ -267,8 +268,20 @@ struct Cand {
     t: f64,
 }
 
-/// Levenberg–Marquardt from z0 in domain `dom` (μ → 0 is Newton).
+/// Levenberg–Marquardt from z0 in domain `dom` (μ → 0 is Newton); the
+/// result must end on the target and satisfy t ≤ t_cut.
 fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
+    let z = newton_inner(dom, z0, target, tol)?;
+    let ext = dom.ext(z[0], z[1]);
+    let tcut = ext.cut_time();
+    if !(z[2] <= tcut * (1.0 + CUT_RTOL) + CUT_ATOL) {
+        return None;
+    }
+    Some(Cand { ext, t: z[2] })
+}
+
+/// The LM iteration: z with max |residual| ≤ tol and t > 0, or `None`.
+fn newton_inner(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<[f64; 3]> {
     let mut z = z0;
     let mut ext = dom.ext(z[0], z[1]);
     let mut st = ext.eval(z[2]);
@@ -341,14 +354,11 @@ fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
         }
     }
     let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let _ = &ext;
     if !(res <= tol) || !(z[2] > 0.0) {
         return None;
     }
-    let tcut = ext.cut_time();
-    if !(z[2] <= tcut * (1.0 + CUT_RTOL) + CUT_ATOL) {
-        return None;
-    }
-    Some(Cand { ext, t: z[2] })
+    Some(z)
 }
 
 const MAX_ITER: usize = 30;
@@ -360,6 +370,44 @@ fn cut_bound(e: &Ext) -> f64 {
         Ext::C2 { par, .. } => 4.0 * par.k() * par.complete_k(),
         _ => f64::INFINITY,
     }
+}
+
+/// Homotopy from the seed's own end point to the target (adaptive steps);
+/// intermediate targets are solved without the cut-time test, the last with it.
+fn continuation(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
+    let o = dom.ext(z0[0], z0[1]).eval(z0[2]);
+    let dth = wrap_pi(target.theta - o.theta);
+    let (mut f, mut df) = (0.0f64, 0.25f64);
+    let mut z = z0;
+    while f < 1.0 {
+        let fnew = (f + df).min(1.0);
+        let g = Pose::new(
+            o.x + fnew * (target.x - o.x),
+            o.y + fnew * (target.y - o.y),
+            o.theta + fnew * dth,
+        );
+        if fnew >= 1.0 {
+            if let Some(c) = newton(dom, z, g, tol) {
+                return Some(c);
+            }
+        } else if let Some(zn) = newton_raw(dom, z, g, 1e-9 * (1.0 + g.x.abs().max(g.y.abs()))) {
+            z = zn;
+            f = fnew;
+            df *= 1.5;
+            continue;
+        }
+        df *= 0.5;
+        if df < 1e-3 {
+            return None;
+        }
+    }
+    None
+}
+
+/// [`newton`] returning z without the cut-time test (continuation steps).
+fn newton_raw(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<[f64; 3]> {
+    let c = newton_inner(dom, z0, target, tol)?;
+    Some(c)
 }
 
 fn same(a: &Cand, b: &Cand) -> bool {
@@ -524,10 +572,21 @@ fn solve_unit(target: Pose) -> Result<Vec<Cand>, Error> {
         }
         let mut order: Vec<(f64, usize)> = near.iter().flatten().copied().collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for (_, idx) in order {
+        for &(_, idx) in &order {
             let s = tab.seeds[idx];
             if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
                 push(&mut cands, c);
+            }
+        }
+        // Stage 3: continuation from the end points of the nearest seeds to
+        // the target (robust where the Jacobian is ill-conditioned, e.g.
+        // near the origin).
+        if cands.is_empty() {
+            for &(_, idx) in order.iter().take(8) {
+                let s = tab.seeds[idx];
+                if let Some(c) = continuation(Domain(s.dom), s.z, target, tol) {
+                    push(&mut cands, c);
+                }
             }
         }
     }

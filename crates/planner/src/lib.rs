@@ -94,8 +94,23 @@
 //! 4e-11), in 1–500 ms each. The paper's chart reproduces the paper's first-step errors in
 //! kind (parking 1: 0.84, paper "> 0.72"; reparking 2: 0.555 at the best
 //! phase, paper "> 0.7"); the improved algorithm with 16 candidate restart
-//! points per round reaches far below the paper's figures. Random queries:
-//! see the closing note and `examples/random_queries.rs`.
+//! points per round reaches far below the paper's figures. With the
+//! printed formula (frame at the start) and the Euclidean norm, parking 1's
+//! first step gives 0.725, matching the paper's "> 0.72".
+//!
+//! Random queries (`cargo run --release -p hitch-planner --example
+//! random_queries -- 1000 SEED`; `l_r ∈ [0, 3]`, `l_t ∈ [1, 5]`, start at
+//! the origin, goal `x, y ∈ [−3, 3]`, `θ, φ ∈ [−π/2, π/2]`), shared 2-core
+//! machine, load average 6–8:
+//!
+//! | seed | reached `ε ≤ 1e-9` | wall median / p90 / max | CPU median / p90 / max |
+//! |---|---|---|---|
+//! | 7 | 1000 / 1000 | 2.7 / 22 / 346 ms | 4.0 / 16 / 165 ms |
+//! | 1 | 1000 / 1000 | 6.6 / 58 / 598 ms | 4.0 / 22 / 196 ms |
+//!
+//! (CPU time of all threads, including rayon's idle spinning.) Criterion
+//! (`cargo bench --bench planner`): nilpotent step 0.54 ms, exact parking1
+//! 6.1 ms, mean over 64 random queries 14 ms (tail-dominated).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

@@ -165,6 +165,17 @@ impl OccupancyMap {
         }
     }
 
+    /// `true` if pixel `(row, col)` is occupied (`false` outside the image
+    /// or past the end of `occupied`).
+    pub fn is_occupied(&self, row: usize, col: usize) -> bool {
+        col < self.width
+            && self
+                .occupied
+                .get(row.saturating_mul(self.width).saturating_add(col))
+                .copied()
+                .unwrap_or(false)
+    }
+
     /// `true` if the world point lies in an occupied pixel (closed squares).
     pub fn occupied_at(&self, p: Point) -> bool {
         let h = self.resolution;
@@ -177,7 +188,7 @@ impl OccupancyMap {
             for r in rows_up {
                 if c >= 0.0 && r >= 0.0 && (c as usize) < self.width && (r as usize) < self.height {
                     let row = self.height - 1 - r as usize;
-                    if self.occupied[row * self.width + c as usize] {
+                    if self.is_occupied(row, c as usize) {
                         return true;
                     }
                 }
@@ -198,9 +209,9 @@ impl OccupancyMap {
             let mut runs = Vec::new();
             let mut col = 0;
             while col < self.width {
-                if self.occupied[row * self.width + col] {
+                if self.is_occupied(row, col) {
                     let c0 = col;
-                    while col < self.width && self.occupied[row * self.width + col] {
+                    while col < self.width && self.is_occupied(row, col) {
                         col += 1;
                     }
                     runs.push((c0, col));

@@ -84,7 +84,8 @@ pub fn check_path(
             out.certified = out.certified.min(c);
             return Some(out);
         }
-        let delta = ((c - 0.5 * margin) / k).min(length - s);
+        // The factor 1 − 1e-9 keeps the certified bound ≥ m/2 under rounding.
+        let delta = ((c - 0.5 * margin) / k * (1.0 - 1e-9)).min(length - s);
         out.certified = out.certified.min(c - delta * k);
         s = if length - s - delta <= 1e-12 * (1.0 + length) {
             length
@@ -123,6 +124,7 @@ mod tests {
             reeds_shepp::shortest(Pose::new(0.0, 0.0, 0.0), Pose::new(8.0, 0.0, 0.0), 2.0).unwrap();
         let c = check_path(&w, &car, &q, 1e-3).unwrap();
         assert!(c.certified >= 0.5e-3 && c.certified <= c.sampled);
+        assert!(c.samples > 1);
         assert!((c.sampled - (10.0 - 8.75)).abs() < 1e-9, "{c:?}");
     }
 }

@@ -1051,7 +1051,19 @@ mod tests {
         let plan = plan_car(&w, &car, 2.0, a, b, &Options::default()).unwrap();
         assert!(plan.end_pose().distance(b) < 1e-6);
         assert!(plan.length >= 20.0 && plan.length <= plan.initial_length + 1e-9);
-        assert!(plan.clearance.certified >= 0.5 * 0.02 * (1.0 - 1e-9));
+        assert!(plan.clearance.certified >= 0.5 * 0.02);
+        // Deterministic for a seed; another seed may give another path.
+        let again = plan_car(&w, &car, 2.0, a, b, &Options::default()).unwrap();
+        assert_eq!(again.length.to_bits(), plan.length.to_bits());
+        // A time limit too short for a first path is a clear error.
+        let hurry = Options {
+            time_limit: Some(1e-9),
+            ..Options::default()
+        };
+        match plan_car(&w, &car, 2.0, a, b, &hurry) {
+            Err(Error::NoPath { reason }) => assert!(reason.contains("time limit"), "{reason}"),
+            other => panic!("expected a time-limit error, got {other:?}"),
+        }
         let mut sealed = w.clone();
         sealed
             .add(

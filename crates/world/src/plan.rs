@@ -347,6 +347,7 @@ pub fn plan_car(
             shortcuts += 1;
         }
     }
+    let mut pieces = merge_pieces(&pieces);
     let mut clearance = Clearance::NONE;
     for p in &pieces {
         match check_path(world, footprint, p, options.margin) {
@@ -376,6 +377,33 @@ pub fn plan_car(
         initial_length,
         timed_out,
     })
+}
+
+/// Joins consecutive pieces whose segments (equal neighbours fused,
+/// zero-length ones dropped) fit in one [`Path`] of at most
+/// [`hitch_car::MAX_SEGMENTS`] segments: the same curve, fewer pieces.
+fn merge_pieces(pieces: &[Path]) -> Vec<Path> {
+    let mut out: Vec<Path> = Vec::new();
+    for p in pieces {
+        if let Some(last) = out.last_mut() {
+            let mut segs: Vec<Segment> = Vec::new();
+            for s in last.segments().iter().chain(p.segments()) {
+                if s.length <= 0.0 {
+                    continue;
+                }
+                match segs.last_mut() {
+                    Some(t) if t.steer == s.steer && t.gear == s.gear => t.length += s.length,
+                    _ => segs.push(*s),
+                }
+            }
+            if segs.len() <= hitch_car::MAX_SEGMENTS {
+                *last = Path::from_segments(last.start(), last.radius(), last.model(), &segs);
+                continue;
+            }
+        }
+        out.push(*p);
+    }
+    out
 }
 
 /// Gear changes along consecutive pieces (segments of positive length).

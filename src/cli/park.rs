@@ -5,8 +5,10 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
+use hitch_planner::optimal::{Extremal, refine_optimal_from};
 use hitch_planner::{Method, Plan, PlanOptions, plan, repark_plan};
 use hitch_trailer::coords::Coords;
+use hitch_trailer::svg::{SvgOptions, trajectory_svg};
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use serde_json::json;
 
@@ -21,6 +23,10 @@ pub enum MethodArg {
     Improved,
     /// Exact steering: Newton (Levenberg–Marquardt) on the true system.
     Exact,
+    /// A normal extremal of the true system (shooting on its Hamiltonian
+    /// system from the nilpotent and exact plans); an error if the shooting
+    /// does not converge.
+    Optimal,
 }
 
 /// Nilpotent coordinates.
@@ -104,7 +110,7 @@ fn options(c: &Common) -> anyhow::Result<PlanOptions> {
         method: match c.method {
             MethodArg::Nilpotent => Method::Nilpotent,
             MethodArg::Improved => Method::Improved,
-            MethodArg::Exact => Method::Exact,
+            MethodArg::Exact | MethodArg::Optimal => Method::Exact,
         },
         coords: match c.coords {
             CoordsArg::Paper => Coords::Paper,
@@ -185,6 +191,89 @@ fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
     Ok(())
 }
 
+fn output_extremal(e: &Extremal, c: &Common, seconds: f64, coords: Coords) -> anyhow::Result<()> {
+    if let Some(f) = &c.svg {
+        let opts = SvgOptions {
+            goal: Some(e.goal),
+            title: Some(format!(
+                "l_r = {}, l_t = {}: optimal (normal extremal), error {:.1e}, cost {:.4}",
+                e.robot.l_r(),
+                e.robot.l_t(),
+                e.error,
+                e.cost
+            )),
+            poses: 7,
+            ..SvgOptions::default()
+        };
+        std::fs::write(f, trajectory_svg(&e.trajectory()?, &opts))
+            .with_context(|| format!("writing {}", f.display()))?;
+    }
+    if c.json {
+        let s = e.sample(c.dt)?;
+        let v = json!({
+            "robot": {"l_r": e.robot.l_r(), "l_t": e.robot.l_t()},
+            "start": pose_json(&e.start),
+            "goal": pose_json(&e.goal),
+            "reached": pose_json(&e.reached),
+            "error": e.error,
+            "cost": e.cost,
+            "method": "optimal",
+            "coords": match coords { Coords::Paper => "paper", _ => "privileged" },
+            "seconds": seconds,
+            "covector": e.p0,
+            "controls": {"t": s.t, "u1": s.u1, "u2": s.u2},
+            "path": s.path,
+        });
+        println!("{}", serde_json::to_string(&v)?);
+    } else {
+        println!(
+            "robot      l_r = {}, l_t = {}",
+            e.robot.l_r(),
+            e.robot.l_t()
+        );
+        println!("start      {}", e.start);
+        println!("goal       {}", e.goal);
+        println!("reached    {}", e.reached);
+        println!("error      {:.3e} (max-norm, angles mod 2π)", e.error);
+        println!(
+            "cost       {:.6} (∫√(u1²+u2²), a normal extremal of the true system)",
+            e.cost
+        );
+        println!("covector   p(0) = {:?}", e.p0);
+        println!("time       {:.2} ms", seconds * 1e3);
+    }
+    Ok(())
+}
+
+/// The optimal method: shooting from the nilpotent plans (both charts) and
+/// the exact plan.
+fn optimal(
+    make: impl Fn(Method, Coords) -> anyhow::Result<Plan>,
+    c: &Common,
+    coords: Coords,
+) -> anyhow::Result<()> {
+    let t0 = std::time::Instant::now();
+    let mut starts = vec![];
+    for (m, k) in [
+        (Method::Nilpotent, Coords::Privileged),
+        (Method::Nilpotent, Coords::Paper),
+        (Method::Exact, coords),
+    ] {
+        if let Ok(p) = make(m, k) {
+            starts.push(p);
+        }
+    }
+    let e = refine_optimal_from(&starts)
+        .context("optimal refinement failed (use --method exact for an exact, non-optimal plan)")?;
+    if e.error > hitch_planner::prec::TARGET_ERROR {
+        bail!(
+            "optimal refinement reached only {:.1e} (use --method exact)",
+            e.error
+        );
+    }
+    output_extremal(&e, c, t0.elapsed().as_secs_f64(), coords)
+}
+
 fn robot(c: &Common) -> anyhow::Result<TrailerRobot> {
     Ok(TrailerRobot::new(c.lr, c.lt)?)
 }
@@ -195,12 +284,30 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let [x1, y1, t1, p1] = parse_tuple::<4>(&a.to)?;
     let o = options(&a.common)?;
     let r = robot(&a.common)?;
-    let p = plan(
-        &r,
-        &TrailerPose::new(x0, y0, t0, p0),
-        &TrailerPose::new(x1, y1, t1, p1),
-        &o,
-    )?;
+    let (q0, q1) = (
+        TrailerPose::new(x0, y0, t0, p0),
+        TrailerPose::new(x1, y1, t1, p1),
+    );
+    if matches!(a.common.method, MethodArg::Optimal) {
+        hitch_planner::warm_up();
+        return optimal(
+            |m, k| {
+                Ok(plan(
+                    &r,
+                    &q0,
+                    &q1,
+                    &PlanOptions {
+                        method: m,
+                        coords: k,
+                        ..o
+                    },
+                )?)
+            },
+            &a.common,
+            o.coords,
+        );
+    }
+    let p = plan(&r, &q0, &q1, &o)?;
     output(&p, &a.common)
 }
 
@@ -210,6 +317,25 @@ pub fn run_repark(a: RepArgs) -> anyhow::Result<()> {
     let t = parse_number(&a.to_phi)?;
     let o = options(&a.common)?;
     let r = robot(&a.common)?;
+    if matches!(a.common.method, MethodArg::Optimal) {
+        hitch_planner::warm_up();
+        return optimal(
+            |m, k| {
+                Ok(repark_plan(
+                    &r,
+                    f,
+                    t,
+                    &PlanOptions {
+                        method: m,
+                        coords: k,
+                        ..o
+                    },
+                )?)
+            },
+            &a.common,
+            o.coords,
+        );
+    }
     let p = repark_plan(&r, f, t, &o)?;
     output(&p, &a.common)
 }

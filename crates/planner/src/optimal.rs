@@ -35,6 +35,12 @@ pub const NODES: usize = 2000;
 /// A normal extremal of the true system.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Extremal {
+    /// The robot.
+    pub robot: TrailerRobot,
+    /// The start pose.
+    pub start: TrailerPose,
+    /// The goal pose.
+    pub goal: TrailerPose,
     /// Initial covector `p(0)`.
     pub p0: [f64; 4],
     /// Length `L = |h(0)|` (the cost `∫√(u₁² + u₂²)` over `[0, 1]`).
@@ -45,6 +51,58 @@ pub struct Extremal {
     pub reached: TrailerPose,
     /// Shooting iterations.
     pub iterations: usize,
+}
+
+impl Extremal {
+    /// The controls `u = (h₁, h₂)(t)`, `t ∈ [0, 1]` (speed `L`),
+    /// interpolated from the RK4 nodes.
+    pub fn law(&self) -> impl ControlLaw + use<> {
+        NodeLaw {
+            u: shoot(&self.robot, &self.start, &self.p0, true).1,
+        }
+    }
+
+    /// The simulated path (adaptive simulator, `rtol = atol = 1e-12`).
+    ///
+    /// # Errors
+    /// Simulation failure.
+    pub fn trajectory(&self) -> Result<hitch_trailer::Trajectory, PlannerError> {
+        let o = SimOptions::default().with_tolerance(SIM_TOL);
+        Ok(self.robot.simulate_with(self.start, &self.law(), &o)?)
+    }
+
+    /// Controls and path sampled at a step `≤ dt` (as [`Plan::sample`]).
+    ///
+    /// # Errors
+    /// `dt` not positive; simulation failure.
+    pub fn sample(&self, dt: f64) -> Result<crate::plan::Samples, PlannerError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(PlannerError::InvalidInput {
+                name: "dt",
+                value: dt,
+                reason: "must be finite and > 0",
+            });
+        }
+        let law = self.law();
+        let tr = self.trajectory()?;
+        let n = (1.0 / dt).ceil().max(1.0) as usize;
+        let mut s = crate::plan::Samples {
+            t: vec![],
+            u1: vec![],
+            u2: vec![],
+            path: vec![],
+        };
+        for i in 0..=n {
+            let t = i as f64 / n as f64;
+            let (u1, u2) = law.at(t);
+            let q = tr.pose_at(t)?;
+            s.t.push(t);
+            s.u1.push(u1);
+            s.u2.push(u2);
+            s.path.push([t, q.x, q.y, q.theta, q.phi]);
+        }
+        Ok(s)
+    }
 }
 
 fn rhs(lr: f64, lt: f64, z: &[f64; 8]) -> [f64; 8] {
@@ -326,6 +384,9 @@ fn finish_shooting(
         let e = robot.simulate_with(q0, &NodeLaw { u: us }, &o)?.end();
         let r = e.difference(&q1);
         out = Some(Extremal {
+            robot: *robot,
+            start: q0,
+            goal: q1,
             p0,
             cost,
             error: r.amax(),

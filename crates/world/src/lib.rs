@@ -43,15 +43,22 @@
 //!
 //! ## Measured
 //!
-//! Shipped scenarios (`scenarios/*.toml`), default [`plan::Options`], seed 0;
-//! `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 4` on the
-//! shared 2-core machine under load (load average ≈ 8, so ±30 %):
+//! Shipped scenarios (`scenarios/*.toml`), default [`plan::Options`]
+//! (margin 0.02 m), seed 0; `cargo bench --bench plan -- --warm-up-time 1
+//! --measurement-time 4` on the shared 2-core machine (load average ≈ 5;
+//! at load ≈ 8 the times were up to 2× higher):
 //!
 //! | scenario | holonomic stage | length | cusps | clearance (certified / sampled) | median time |
 //! |---|---|---|---|---|---|
-//! | `parallel_parking` | footprint `(x, y, θ)` | 7.233 m | 1 | 0.010 / 0.031 m | 3.1 ms |
-//! | `cluttered` (20 random polygons) | mid disk | 44.836 m | 1 | 0.010 / 0.041 m | 105 ms |
-//! | `warehouse` (80 × 60 PGM) | outer disk | 25.924 m | 1 | 0.010 / 0.021 m | 21 ms |
+//! | `parallel_parking` | footprint `(x, y, θ)` | 7.233 m | 1 | 0.010 / 0.031 m | 2.4 ms |
+//! | `cluttered` (20 random polygons) | mid disk | 44.836 m | 1 | 0.010 / 0.041 m | 57 ms |
+//! | `warehouse` (80 × 60 PGM) | outer disk | 25.924 m | 1 | 0.010 / 0.021 m | 17 ms |
+//!
+//! A larger margin buys clearance for length and cusps (`hitch plan
+//! --margin`): parking with 0.2 m → 8.844 m, 4 cusps, ≥ 0.100 m certified,
+//! 12 ms; the cluttered field with 0.2 m → 55.751 m, 4 cusps, 48 ms. Other
+//! seeds change the optimization only (cluttered, seeds 1–3: 44.6–46.6 m,
+//! 1–5 cusps).
 //!
 //! Every path is re-checked in `tests/scenarios.rs` independently of the
 //! certificate: exact pieces sampled every 1 mm against the exact polygon

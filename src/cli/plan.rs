@@ -49,7 +49,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         margin: args.margin,
         ..Options::default()
     };
-    let p = plan(&sc, &options).with_context(|| format!("planning {}", args.scenario.display()))?;
+    let p = match plan(&sc, &options) {
+        Ok(p) => p,
+        Err(e) => {
+            // The scenario is still drawn (obstacles, start and goal bodies),
+            // so a file that cannot be planned yet can be checked by eye.
+            if let Some(file) = &args.svg {
+                let mut scene = scenario_scene(&sc);
+                scene.title(&format!(
+                    "{}: start green, goal grey (not planned, see the error)",
+                    sc.name
+                ));
+                std::fs::write(file, scene.to_svg(1000.0))
+                    .with_context(|| format!("writing {}", file.display()))?;
+            }
+            return Err(e).with_context(|| format!("planning {}", args.scenario.display()));
+        }
+    };
     if let Some(file) = &args.svg {
         std::fs::write(file, draw(&sc, &p))
             .with_context(|| format!("writing {}", file.display()))?;
@@ -141,10 +157,8 @@ fn body_polygon(fp: &Footprint, q: Pose) -> Vec<(f64, f64)> {
     }
 }
 
-/// The drawing: bounds, obstacles, the holonomic path (thin grey), the path
-/// (forward blue, reverse orange), the car every ~length/14 and at the
-/// cusps, the start in green, the goal in grey.
-fn draw(sc: &Scenario, p: &CarPlan) -> String {
+/// Bounds, obstacles, and every body at the goal (grey) and start (green).
+fn scenario_scene(sc: &Scenario) -> Scene {
     let mut scene = Scene::new();
     let b = sc.world.bounds();
     scene.polygon(
@@ -153,29 +167,37 @@ fn draw(sc: &Scenario, p: &CarPlan) -> String {
         "#000",
     );
     for o in sc.world.obstacles() {
-        match o {
-            Obstacle::Polygon { points } => {
-                let pts: Vec<_> = points.iter().map(|q| (q[0], q[1])).collect();
-                scene.polygon(&pts, "#9aa3ad", "#4a525a");
-            }
-            Obstacle::Disk { center, radius } => {
-                let pts: Vec<_> = (0..48)
-                    .map(|k| {
-                        let a = k as f64 * std::f64::consts::TAU / 48.0;
-                        (center[0] + radius * a.cos(), center[1] + radius * a.sin())
-                    })
-                    .collect();
-                scene.polygon(&pts, "#9aa3ad", "#4a525a");
-            }
-        }
+        let pts: Vec<_> = match o {
+            Obstacle::Polygon { points } => points.iter().map(|q| (q[0], q[1])).collect(),
+            Obstacle::Disk { center, radius } => (0..48)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / 48.0;
+                    (center[0] + radius * a.cos(), center[1] + radius * a.sin())
+                })
+                .collect(),
+        };
+        scene.polygon(&pts, "#9aa3ad", "#4a525a");
     }
+    for (fp, q) in sc.vehicle.bodies(sc.goal) {
+        scene.polygon(&body_polygon(&fp, q), "#e0e0e0", "#808080");
+    }
+    for (fp, q) in sc.vehicle.bodies(sc.start) {
+        scene.polygon(&body_polygon(&fp, q), "none", "#2a9d3a");
+    }
+    scene
+}
+
+/// The drawing: bounds, obstacles, the holonomic path (thin grey), the path
+/// (forward blue, reverse orange), the car every ~length/14, the start in
+/// green, the goal in grey.
+fn draw(sc: &Scenario, p: &CarPlan) -> String {
+    let mut scene = scenario_scene(sc);
     let fp = match sc.vehicle {
         Vehicle::Car { footprint, .. } => footprint,
         Vehicle::Trailer { robot, .. } => robot,
     };
     let holo: Vec<_> = p.holonomic.iter().map(|q| (q[0], q[1])).collect();
     scene.polyline(&holo, "#c8c8c8", 0.04);
-    scene.polygon(&body_polygon(&fp, sc.goal.pose), "#e0e0e0", "#808080");
     // Path by gear runs, from the exact pieces sampled every 2 cm.
     let step = 0.02;
     for piece in &p.pieces {
@@ -205,7 +227,6 @@ fn draw(sc: &Scenario, p: &CarPlan) -> String {
         let q = p.pose_at(p.length * k as f64 / n as f64);
         scene.polygon(&body_polygon(&fp, q), "none", "#5b7fa8");
     }
-    scene.polygon(&body_polygon(&fp, sc.start.pose), "none", "#2a9d3a");
     scene
         .title(&format!(
             "{}: {:.2} m, {} cusps, clearance ≥ {:.3} m",

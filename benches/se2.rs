@@ -25,7 +25,13 @@ fn bench(c: &mut Criterion) {
     let pi = std::f64::consts::PI;
     let mut s = 7u64;
     let se2_targets: Vec<Pose> = (0..N)
-        .map(|_| Pose::new(6.0 * unit(&mut s) - 3.0, 6.0 * unit(&mut s) - 3.0, 2.0 * pi * unit(&mut s) - pi))
+        .map(|_| {
+            Pose::new(
+                6.0 * unit(&mut s) - 3.0,
+                6.0 * unit(&mut s) - 3.0,
+                2.0 * pi * unit(&mut s) - pi,
+            )
+        })
         .collect();
     let el_targets: Vec<Pose> = (0..N)
         .map(|_| {

@@ -59,15 +59,23 @@ pub fn run_se2(args: Se2Args) -> anyhow::Result<()> {
             .map(|(i, g)| Curve {
                 points: g.sample(400),
                 cusps: g.cusps().iter().map(|&s| g.point_at(s)).collect(),
-                label: format!("minimiser {} ({:?}), length {:.6}", i + 1, g.class(), g.length()),
+                label: format!(
+                    "minimiser {} ({:?}), length {:.6}",
+                    i + 1,
+                    g.class(),
+                    g.length()
+                ),
             })
             .collect();
         let title = format!(
             "SE(2) sub-Riemannian: (0,0,0) → ({x:.3}, {y:.3}, {th:.3}), α = {alpha}, d = {:.9}",
             sol.distance()
         );
-        std::fs::write(file, render(&curves, Pose::new(0.0, 0.0, 0.0), goal, &title))
-            .with_context(|| format!("writing {}", file.display()))?;
+        std::fs::write(
+            file,
+            render(&curves, Pose::new(0.0, 0.0, 0.0), goal, &title),
+        )
+        .with_context(|| format!("writing {}", file.display()))?;
     }
     if args.json {
         let v = serde_json::json!({
@@ -154,15 +162,23 @@ pub fn run_elastica(args: ElasticaArgs) -> anyhow::Result<()> {
             .map(|(i, e)| Curve {
                 points: e.sample(400),
                 cusps: Vec::new(),
-                label: format!("optimum {} ({:?}), energy {:.6}", i + 1, e.class(), e.energy()),
+                label: format!(
+                    "optimum {} ({:?}), energy {:.6}",
+                    i + 1,
+                    e.class(),
+                    e.energy()
+                ),
             })
             .collect();
         let title = format!(
             "Euler elastica: (0,0,0) → ({x:.3}, {y:.3}, {th:.3}), L = {length}, ∫u² = {:.9}",
             sol.energy()
         );
-        std::fs::write(file, render(&curves, Pose::new(0.0, 0.0, 0.0), goal, &title))
-            .with_context(|| format!("writing {}", file.display()))?;
+        std::fs::write(
+            file,
+            render(&curves, Pose::new(0.0, 0.0, 0.0), goal, &title),
+        )
+        .with_context(|| format!("writing {}", file.display()))?;
     }
     if args.json {
         let v = serde_json::json!({
@@ -179,7 +195,11 @@ pub fn run_elastica(args: ElasticaArgs) -> anyhow::Result<()> {
     }
     println!("Optimal Euler elastica from (0,0,0) to ({x}, {y}, {th}), length {length}");
     println!("energy      {:.12}   (∫u², no factor 1/2)", sol.energy());
-    println!("optima      {}   ({} stable candidates compared)", sol.optima().len(), sol.candidates());
+    println!(
+        "optima      {}   ({} stable candidates compared)",
+        sol.optima().len(),
+        sol.candidates()
+    );
     for (i, e) in sol.optima().iter().enumerate() {
         let p = e.end();
         println!(

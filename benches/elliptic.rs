@@ -6,8 +6,9 @@
 //!
 //! Run: `cargo bench --bench elliptic -- --warm-up-time 1 --measurement-time 3`
 
-use criterion::{BenchmarkId, Criterion, Throughput, black_box, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hitch_elliptic as he;
+use std::hint::black_box;
 
 const N: usize = 1024;
 

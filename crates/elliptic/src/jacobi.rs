@@ -15,7 +15,7 @@
 use crate::carlson::{rd, rj};
 use crate::complete::{e_from, k_from};
 use crate::fp::{madd, round_parity};
-use crate::series::{CN, SN};
+use crate::series::SN;
 
 /// π split so that `n * PI_HI` is exact for |n| < 2²⁰.
 const PI_HI: f64 = std::f64::consts::PI;
@@ -56,19 +56,16 @@ const SERIES_TERMS: usize = 7;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct SeriesCoeffs {
     pub(crate) s: [f64; SERIES_TERMS],
-    pub(crate) c: [f64; SERIES_TERMS],
 }
 
 impl SeriesCoeffs {
     #[inline]
     pub(crate) fn new(m: f64) -> Self {
         let mut s = [0.0; SERIES_TERMS];
-        let mut c = [0.0; SERIES_TERMS];
-        for j in 0..SERIES_TERMS {
-            s[j] = horner(SN[j + 1], m);
-            c[j] = horner(CN[j + 1], m);
+        for (j, v) in s.iter_mut().enumerate() {
+            *v = horner(SN[j + 1], m);
         }
-        Self { s, c }
+        Self { s }
     }
 }
 
@@ -92,11 +89,13 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
     let u2 = u0 * u0;
     // Series: the leading terms 1 and u are added last, so they round once.
     let ps = estrin7(&co.s, u2);
-    let pc = estrin7(&co.c, u2);
     let mut s = madd(u0, u2 * ps, u0);
-    // Complements y = 1 − cn (series) and w = 1 − dn = m s²/(1 + dn) with
-    // dn = √(1 − m s²) (m s² ≤ 1/64 here, so neither form cancels).
-    let mut y = -u2 * pc;
+    // Complements from the series of sn alone: y = 1 − cn = s²/(1 + cn) with
+    // cn = √(1 − s²), and w = 1 − dn = m s²/(1 + dn) with dn = √(1 − m s²);
+    // s² ≤ 1/64 here, so neither form cancels. (A separate series for cn
+    // gave the same measured accuracy at 28 more multiply–adds per call.)
+    let s0 = s * s;
+    let mut y = s0 / (1.0 + (1.0 - s0).sqrt());
     let ms2 = m * s * s;
     let mut w = ms2 / (1.0 + (1.0 - ms2).sqrt());
     let mut c = 1.0 - y;

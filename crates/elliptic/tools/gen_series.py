@@ -32,14 +32,11 @@ out = ["//! Maclaurin coefficients of sn, cn, dn as polynomials in m (generated 
        "//! `tools/gen_series.py`; do not edit by hand).",
        "//!",
        "//! `SN[j]` holds the coefficients (in increasing powers of m) of u^(2j+1) in",
-       "//! sn(u|m) and `CN[j]` those of u^(2j) in cn(u|m) (dn is derived from sn:",
+       "//! sn(u|m) (cn and dn are derived from sn: 1 − cn = sn²/(1 + cn),",
        "//! 1 − dn = m sn²/(1 + dn)).",
        "#![allow(clippy::excessive_precision, clippy::unreadable_literal)]",
        ""]
 out.append("pub(crate) const SN: [&[f64]; 8] = [")
 for j in range(8): out.append("    " + fmt(s[2*j+1]) + ",")
-out.append("];")
-out.append("pub(crate) const CN: [&[f64]; 9] = [")
-for j in range(9): out.append("    " + fmt(c[2*j]) + ",")
 out.append("];")
 print("\n".join(out))

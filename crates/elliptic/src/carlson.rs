@@ -53,6 +53,17 @@ fn rf_series(e2: f64, e3: f64) -> f64 {
         + e3 * (1.0 / 14.0 + e2 * (-3.0 / 44.0 + e2 * (1.0 / 16.0)) + e3 * (3.0 / 104.0))
 }
 
+/// The degree-7 Taylor polynomial shared by R_D and R_J (Carlson 1995) in the
+/// elementary symmetric functions E2…E5 of the normalised deviations.
+#[inline]
+fn rdj_series(e2: f64, e3: f64, e4: f64, e5: f64) -> f64 {
+    1.0 + e2 * (-3.0 / 14.0 + e2 * (9.0 / 88.0 - e2 * (1.0 / 16.0)))
+        + e3 * (1.0 / 6.0 + e2 * (-9.0 / 52.0 + e2 * (45.0 / 272.0)) + e3 * (3.0 / 40.0))
+        + e4 * (-3.0 / 22.0 + e2 * (3.0 / 20.0) - e3 * (9.0 / 68.0))
+        + e5 * (3.0 / 26.0 - e2 * (9.0 / 68.0))
+}
+
+/// R_D's series: (x, y, z, z) deviations in the R_J symmetric functions.
 #[inline]
 fn rd_series(dx: f64, dy: f64, dz: f64) -> f64 {
     let xy = dx * dy;
@@ -61,10 +72,7 @@ fn rd_series(dx: f64, dy: f64, dz: f64) -> f64 {
     let e3 = (3.0 * xy - 8.0 * z2) * dz;
     let e4 = 3.0 * (xy - z2) * z2;
     let e5 = xy * z2 * dz;
-    1.0 + e2 * (-3.0 / 14.0 + e2 * (9.0 / 88.0 - e2 * (1.0 / 16.0)))
-        + e3 * (1.0 / 6.0 + e2 * (-9.0 / 52.0 + e2 * (45.0 / 272.0)) + e3 * (3.0 / 40.0))
-        + e4 * (-3.0 / 22.0 + e2 * (3.0 / 20.0) - e3 * (9.0 / 68.0))
-        + e5 * (3.0 / 26.0 - e2 * (9.0 / 68.0))
+    rdj_series(e2, e3, e4, e5)
 }
 
 /// R_D(x, y, z) = (3/2)∫₀^∞ dt / (√((t+x)(t+y)) (t+z)^{3/2}), z > 0.
@@ -208,12 +216,7 @@ pub(crate) fn rj(mut x: f64, mut y: f64, mut z: f64, mut p: f64) -> f64 {
     let e3 = dx * dy * dz + 2.0 * e2 * dp + 4.0 * p2 * dp;
     let e4 = (2.0 * dx * dy * dz + e2 * dp + 3.0 * p2 * dp) * dp;
     let e5 = dx * dy * dz * p2;
-    let ser = 1.0
-        + e2 * (-3.0 / 14.0 + e2 * (9.0 / 88.0 - e2 * (1.0 / 16.0)))
-        + e3 * (1.0 / 6.0 + e2 * (-9.0 / 52.0 + e2 * (45.0 / 272.0)) + e3 * (3.0 / 40.0))
-        + e4 * (-3.0 / 22.0 + e2 * (3.0 / 20.0) - e3 * (9.0 / 68.0))
-        + e5 * (3.0 / 26.0 - e2 * (9.0 / 68.0));
-    fac * ser * inv / a.sqrt() + 6.0 * sum
+    fac * rdj_series(e2, e3, e4, e5) * inv / a.sqrt() + 6.0 * sum
 }
 
 #[cfg(test)]

@@ -21,7 +21,7 @@
 
 use super::exp::{Elastica, Ext, p1z};
 use crate::prec::{SOLVE_TOL, TIE_ATOL, TIE_RTOL};
-use crate::se2::exp::param_of_logit;
+use crate::se2::exp::{logit, param_of_logit};
 use crate::se2::solve::solve3;
 use crate::{Error, Pose, pose::wrap_pi};
 use std::f64::consts::PI;
@@ -225,6 +225,15 @@ fn residual(e: &Ext, target: Pose) -> ([f64; 3], f64) {
     (r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
 }
 
+/// Range of the logit w = ln(m/m_c) in the boundary equations: k ≈ 2e-9
+/// up to m_c = 1/(1 + e^{690}) ≈ 3e-300 (hitch-elliptic keeps full relative
+/// precision down to m_c = 1e-300). Targets near the reachable boundary
+/// |q₁| → L are loops with k → 1 and Δφ ≈ 2K ≈ ln(16/m_c), i.e. m_c ~
+/// e^{−Δφ}: m_c must be carried far below the double spacing at 1.
+const W_MIN: f64 = -40.0;
+/// See [`W_MIN`].
+const W_MAX: f64 = 690.0;
+
 fn lm(dom: Dom, z0: [f64; 3], target: Pose, tol: f64) -> Option<(Ext, [f64; 3])> {
     let mut z = z0;
     let mut e = dom.ext(z[0], z[1], z[2]);
@@ -282,7 +291,7 @@ fn lm(dom: Dom, z0: [f64; 3], target: Pose, tol: f64) -> Option<(Ext, [f64; 3])>
                 d.iter_mut().for_each(|v| *v /= lim);
             }
             let zn = [
-                (z[0] + d[0]).clamp(-40.0, 36.0),
+                (z[0] + d[0]).clamp(W_MIN, W_MAX),
                 z[1] + d[1],
                 (z[2] + d[2]).max(1e-12),
             ];
@@ -531,57 +540,126 @@ fn same(a: &Elastica, b: &Elastica) -> bool {
     })
 }
 
-/// The optimal elastica(e) of length `length` from (0, 0, 0) to `target`.
-///
-/// Errors: non-finite input, `length` ≤ 0, [`Error::OutOfReach`] when
-/// |(x₁, y₁)| ≥ L and the target is not the straight line (L, 0, 0),
-/// [`Error::NotFound`] if the search fails (not observed in the tests).
-pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
-    let target = target.check("target coordinate")?.wrapped();
-    if !(length > 0.0) || !length.is_finite() {
-        return Err(Error::InvalidLength {
-            what: "length",
-            value: length,
-        });
-    }
-    let q = Pose::new(target.x / length, target.y / length, target.theta);
+/// |q₁|/L from which the ray continuation starts (the table alone solves
+/// 100 % of the targets with |q₁| ≤ 0.9 L).
+const RAY_START: f64 = 0.85;
+/// The rings |q|/L of the ray continuation (see [`solve_unit`]).
+const RINGS: [f64; 8] = [0.85, 0.9, 0.94, 0.965, 0.98, 0.99, 0.995, 0.998];
+
+/// Asymptotic seeds near the reachable boundary |q₁| → 1 (unit length):
+/// k → 1, the elastica is a bend, a long straight run through the saddle
+/// of the pendulum (γ = ±π) in the direction ψ = arg q₁, and a bend. With
+/// sn ≈ tanh, dn ≈ sech, am ≈ gd near the loop centres, the start phase is
+/// φ₀ = n₀K + o₀ and the end phase φ₁ = n₁K + o₁ with o₀, o₁ fixed by
+/// γ₀ = π − ψ and γ₁ = θ₁ + γ₀; the length deficit of the two bends,
+/// 1 − |q₁| ≈ D/Δφ with D = 2(1 − tanh o₀) + 2(1 + tanh o₁), fixes
+/// Δφ = φ₁ − φ₀ and so K, and m_c = 16e^{−2K}, w ≈ 2K − ln 16.
+fn boundary_seeds(q: Pose) -> Vec<(Dom, [f64; 3])> {
     let rho = q.x.hypot(q.y);
-    if !rho.is_finite() {
-        return Err(Error::NotFinite {
-            what: "target / length",
-            value: rho,
-        });
+    let psi = q.y.atan2(q.x);
+    let g0 = wrap_pi(PI - psi);
+    let mut out = Vec::new();
+    let at = |v: f64| v.sin().clamp(-0.999_999, 0.999_999).atanh();
+    // (domain, n₀, o₀, n₁, o₁)
+    let g1 = wrap_pi(q.theta + g0);
+    let mut types = vec![
+        (Dom(0), 0.0, at(0.5 * g0), 2.0, -at(0.5 * g1)),
+        (Dom(0), 2.0, -at(0.5 * g0), 4.0, at(0.5 * g1)),
+    ];
+    for (d, s2) in [(Dom(1), 1.0), (Dom(2), -1.0)] {
+        let v = 0.5 * wrap_pi(s2 * (q.theta + g0));
+        types.push((d, 0.0, s2 * at(0.5 * g0), 2.0, at(v)));
     }
-    let wrap = |mut e: Elastica| {
-        e.scale = length;
-        e
-    };
-    if (q.x - 1.0).abs() <= 1e-14 && q.y.abs() <= 1e-14 && q.theta.abs() <= 1e-14 {
-        let line = Elastica {
-            ext: Ext::Circle { c: 0.0 },
-            unit_len: 1.0,
-            scale: length,
-            mirror: false,
-        };
-        return Ok(ElasticaSolution {
-            optima: vec![line],
-            candidates: 1,
-        });
+    for (dom, n0, o0, n1, o1) in types {
+        let d = 2.0 * (1.0 - o0.tanh()) + 2.0 * (1.0 + o1.tanh());
+        let dphi = d / (1.0 - rho).max(1e-300);
+        let kk = (dphi - o1 + o0) / (n1 - n0);
+        if !(kk > 3.0) {
+            continue;
+        }
+        let w = (2.0 * kk - 16f64.ln()).min(W_MAX);
+        let kk = param_of_logit(w).complete_k();
+        let phi0 = n0 * kk + o0;
+        let dphi = n1 * kk + o1 - phi0;
+        if dphi > 0.0 {
+            out.push((dom, [w, phi0, dphi]));
+        }
     }
-    if rho >= 1.0 {
-        return Err(Error::OutOfReach {
-            distance: rho * length,
-            length,
-        });
+    out
+}
+
+fn push_z(v: &mut Vec<(Dom, [f64; 3])>, dom: Dom, z: [f64; 3]) {
+    if !v
+        .iter()
+        .any(|(d, r)| *d == dom && (r[0] - z[0]).abs() < 1e-6 && (r[2] - z[2]).abs() < 1e-6)
+    {
+        v.push((dom, z));
     }
+}
+
+/// (domain, z) of a C1/C2 candidate (its unit-length phase run).
+fn coords_of(e: &Elastica) -> Option<(Dom, [f64; 3])> {
+    if e.mirror {
+        return None;
+    }
+    match e.ext {
+        Ext::C1 {
+            par, phi0, sigma, ..
+        } => Some((Dom(0), [logit(&par), phi0, sigma])),
+        Ext::C2 {
+            s2,
+            par,
+            phi0,
+            sigma,
+            ..
+        } => Some((
+            Dom(if s2 > 0.0 { 1 } else { 2 }),
+            [logit(&par), phi0, sigma / par.k()],
+        )),
+        _ => None,
+    }
+}
+
+/// Continuation of the extremal z (reaching `from`) along the straight
+/// segment from `from` to `to` in the plane (θ fixed), adaptive steps.
+fn ray(dom: Dom, z0: [f64; 3], from: Pose, to: Pose, tol: f64) -> Option<[f64; 3]> {
+    let (mut f, mut df) = (0.0f64, 0.25f64);
+    let mut z = z0;
+    while f < 1.0 {
+        let fnew = (f + df).min(1.0);
+        let g = Pose::new(
+            from.x + fnew * (to.x - from.x),
+            from.y + fnew * (to.y - from.y),
+            to.theta,
+        );
+        match lm(dom, z, g, if fnew < 1.0 { 1e-9 } else { tol }) {
+            Some((_, zn)) => {
+                z = zn;
+                f = fnew;
+                df *= 1.5;
+            }
+            None => {
+                df *= 0.5;
+                if df < 1e-4 {
+                    return None;
+                }
+            }
+        }
+    }
+    Some(z)
+}
+
+/// All candidates of the unit-length problem to q (|q| < 1) and the optima
+/// (empty if none found); `ray` enables the boundary continuation stage.
+fn solve_unit(q: Pose, use_ray: bool) -> (Search, Vec<Elastica>) {
     let tol = SOLVE_TOL;
+    let rho = q.x.hypot(q.y);
     let mut cands: Vec<Elastica> = Vec::new();
     let add = |cands: &mut Vec<Elastica>, e: Elastica| {
         if !cands.iter().any(|o| same(o, &e)) {
             cands.push(e);
         }
     };
-    let _ = add;
     // Circles: curvature c = θ₁ + 2πn, |c| ≤ 2π.
     for n in -1..=1 {
         let c = q.theta + 2.0 * PI * n as f64;
@@ -683,6 +761,102 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
             kept = st.finish();
         }
     }
+    if kept.is_empty() && rho > RAY_START {
+        for (dom, z) in boundary_seeds(q) {
+            st.try_seed(dom, z);
+        }
+        st.mirror_seeds();
+        kept = st.finish();
+    }
+    if kept.is_empty() && use_ray && rho > RAY_START {
+        // Near the reachable boundary |q₁| → L (loops with k → 1, thin
+        // sheets of the seed table): continuation along the ray of the
+        // target, through rings |q| = RINGS[i] < |q₁| where the table is
+        // solved again. A branch can end at a finite |q| (w → ∞: it tends
+        // to a separatrix concatenation), so every ring adds the extremals
+        // found there to those continued from the ring below.
+        let at = |r: f64| Pose::new(q.x * r / rho, q.y * r / rho, q.theta);
+        let mut live: Vec<(Dom, [f64; 3])> = Vec::new();
+        let mut prev: Option<Pose> = None;
+        for &r in RINGS.iter().filter(|&&r| r < rho) {
+            let qr = at(r);
+            let mut next: Vec<(Dom, [f64; 3])> = Vec::new();
+            if let Some(p) = prev {
+                for &(dom, z) in &live {
+                    if let Some(z) = ray(dom, z, p, qr, 1e-9) {
+                        push_z(&mut next, dom, z);
+                    }
+                }
+            }
+            let (st0, _) = solve_unit(qr, false);
+            for &(dom, z) in &st0.raw {
+                push_z(&mut next, dom, z);
+            }
+            for e in &st0.cands {
+                if let Some((dom, z)) = coords_of(e) {
+                    push_z(&mut next, dom, z);
+                }
+            }
+            live = next;
+            prev = Some(qr);
+        }
+        if let Some(p) = prev {
+            for (dom, z) in live {
+                if let Some(z) = ray(dom, z, p, q, tol) {
+                    st.try_seed(dom, z);
+                }
+            }
+        }
+        st.mirror_seeds();
+        kept = st.finish();
+    }
+    (st, kept)
+}
+
+/// The optimal elastica(e) of length `length` from (0, 0, 0) to `target`.
+///
+/// Errors: non-finite input, `length` ≤ 0, [`Error::OutOfReach`] when
+/// |(x₁, y₁)| ≥ L and the target is not the straight line (L, 0, 0),
+/// [`Error::NotFound`] if the search fails (not observed in the tests).
+pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
+    let target = target.check("target coordinate")?.wrapped();
+    if !(length > 0.0) || !length.is_finite() {
+        return Err(Error::InvalidLength {
+            what: "length",
+            value: length,
+        });
+    }
+    let q = Pose::new(target.x / length, target.y / length, target.theta);
+    let rho = q.x.hypot(q.y);
+    if !rho.is_finite() {
+        return Err(Error::NotFinite {
+            what: "target / length",
+            value: rho,
+        });
+    }
+    let wrap = |mut e: Elastica| {
+        e.scale = length;
+        e
+    };
+    if (q.x - 1.0).abs() <= 1e-14 && q.y.abs() <= 1e-14 && q.theta.abs() <= 1e-14 {
+        let line = Elastica {
+            ext: Ext::Circle { c: 0.0 },
+            unit_len: 1.0,
+            scale: length,
+            mirror: false,
+        };
+        return Ok(ElasticaSolution {
+            optima: vec![line],
+            candidates: 1,
+        });
+    }
+    if rho >= 1.0 {
+        return Err(Error::OutOfReach {
+            distance: rho * length,
+            length,
+        });
+    }
+    let (st, kept) = solve_unit(q, true);
     if kept.is_empty() {
         return Err(Error::NotFound {
             x: target.x,

@@ -41,11 +41,14 @@ fn upper_bound(q: Pose) -> f64 {
 /// the converged candidates are polished with a fine ODE, shortest first.
 fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<f64> {
     let ub = upper_bound(q);
+    // Pendulum velocities up to 4 for targets of size ≥ 1; short geodesics
+    // (near the origin) turn their controls faster, c ~ 1/t.
+    let cmax = 4.0f64.max(4.0 / ub);
     let mut found: Vec<[f64; 3]> = Vec::new();
     for _ in 0..starts {
         let z0 = [
             rng.uniform(0.0, 4.0 * PI),
-            rng.uniform(-4.0, 4.0),
+            rng.uniform(-cmax, cmax),
             rng.uniform(0.05, 1.0) * ub,
         ];
         let f = |z: [f64; 3]| shoot(q, z, 0.02, 1.5 * ub);
@@ -107,6 +110,36 @@ fn random_targets_agree_with_brute_force_and_end_on_target() {
         "brute force: {agree}/{n} agree, max |Δd| {worst_len:.2e}, max ODE end error {worst_end:.2e}"
     );
     assert_eq!(agree, n);
+}
+
+/// Near the origin the exponential map degenerates (t → 0) and the solver
+/// uses the Heisenberg seed: 12 targets with |x|, |y| ≤ 0.05 (θ small for
+/// half of them, the nilpotent regime) against the brute force.
+#[test]
+fn targets_near_the_origin_agree_with_brute_force() {
+    let mut rng = Rng(77);
+    for i in 0..12 {
+        let r = if i % 2 == 0 { 0.05 } else { 0.01 };
+        let th = if i < 6 { 0.6 } else { PI };
+        let q = Pose::new(rng.uniform(-r, r), rng.uniform(-r, r), rng.uniform(-th, th));
+        let sol = solve(q, 1.0).unwrap();
+        for g in sol.minimizers() {
+            let o = se2_ode(g.covector().h(), g.length(), 2.5e-4);
+            let e = (o[0] - q.x)
+                .abs()
+                .max((o[1] - q.y).abs())
+                .max(wrap(o[2] - q.theta).abs());
+            assert!(e < 1e-9, "{q:?}: ODE end off by {e:e}");
+        }
+        let b = brute_force(q, &mut rng, 150)
+            .unwrap_or_else(|| panic!("{i}: brute force found no path to {q:?}"));
+        let d = sol.distance();
+        eprintln!("near origin {i:2} {q:?}: solver {d:.12} brute {b:.12}");
+        assert!(
+            (d - b).abs() < 1e-7 * (1.0 + b),
+            "{q:?}: {d} vs brute force {b}"
+        );
+    }
 }
 
 #[test]

@@ -363,6 +363,9 @@ fn newton_inner(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<[f6
 
 const MAX_ITER: usize = 30;
 
+/// Targets with max(|x|, |y|, |θ|) below this also get the Heisenberg seed.
+const HEIS_RADIUS: f64 = 1.0;
+
 /// A cheap upper bound of the cut time: 2K in C1, 4kK ≥ 2k·p₁ in C2.
 fn cut_bound(e: &Ext) -> f64 {
     match e {
@@ -454,6 +457,130 @@ fn partners(c: &Cand, target: Pose, tol: f64, cands: &mut Vec<Cand>) {
     }
 }
 
+/// Heisenberg (nilpotent) approximation of SE(2) at the origin: with
+/// sin θ ≈ θ, cos θ ≈ 1 the system is ẋ = u₁, θ̇ = u₂, ẏ = θu₁ and its
+/// geodesics are circles in the (x, θ) plane: (u₁, u₂) = (cos(φ + ct),
+/// sin(φ + ct)), z = x + iθ = e^{iφ}(e^{ict} − 1)/(ic), while
+/// Y = x₁θ₁/2 − y₁ = ½∫(x dθ − θ dx) = (τ − sin τ)/(2c²) (τ = ct, the
+/// signed area between the arc and its chord). With ℓ = |z₁| = 2 sin(τ/2)/c,
+/// F(τ) = (τ − sin τ)/(8 sin²(τ/2)) = Y/ℓ² is odd and increasing on (−2π, 2π),
+/// so τ is found by bisection; then c = 2 sin(τ/2)/ℓ, t = τ/c,
+/// φ = arg z₁ − τ/2 and the SE(2) covector seed is (h₁, h₂, h₃) = (cos φ,
+/// sin φ, c) (ḣ₁ = −h₂h₃, ḣ₂ = h₁h₃: (h₁, h₂) turns at the rate h₃).
+/// Exact in the limit of small targets (x ~ θ ~ ε, y ~ ε²).
+fn heisenberg_seed(target: Pose) -> Option<([f64; 3], f64)> {
+    let (x, y, th) = (target.x, target.y, target.theta);
+    let l = x.hypot(th);
+    if !(l > 0.0) {
+        return None;
+    }
+    let big_y = 0.5 * x * th - y;
+    let goal = big_y / (l * l);
+    let f = |tau: f64| {
+        if tau.abs() < 1e-4 {
+            // (τ − sin τ)/(8 sin²(τ/2)) = τ/12 + O(τ³).
+            tau / 12.0
+        } else {
+            (tau - tau.sin()) / (8.0 * (0.5 * tau).sin().powi(2))
+        }
+    };
+    let (mut lo, mut hi) = (-2.0 * PI * (1.0 - 1e-9), 2.0 * PI * (1.0 - 1e-9));
+    if !(goal > f(lo) && goal < f(hi)) {
+        return None;
+    }
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < goal {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let tau = 0.5 * (lo + hi);
+    let (c, t) = if tau.abs() < 1e-12 {
+        (0.0, l)
+    } else {
+        let c = 2.0 * (0.5 * tau).sin() / l;
+        (c, tau / c)
+    };
+    let phi = th.atan2(x) - 0.5 * tau;
+    Some(([phi.cos(), phi.sin(), c], t))
+}
+
+/// Levenberg–Marquardt in covector coordinates z = (ψ, h₃, t), (h₁, h₂) =
+/// (cos ψ, sin ψ), forward-difference Jacobian. Smooth across the
+/// separatrix E = 1 (no class switch), so it refines the Heisenberg seed of
+/// short geodesics with E ≈ 1, where the logit w of the elliptic
+/// coordinates has a vanishing column (∂q/∂w ~ m_c).
+fn newton_covector(z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
+    let eval = |z: [f64; 3]| {
+        let e = Ext::from_h(z[0].cos(), z[0].sin(), z[1]);
+        let st = e.eval(z[2]);
+        (e, wrapped_residual(&st, target))
+    };
+    let mut z = z0;
+    let (mut ext, mut r) = eval(z);
+    let mut nr = norm2(r);
+    let mut mu = 1e-8;
+    for _ in 0..MAX_ITER {
+        if nr.sqrt() < 0.01 * tol {
+            break;
+        }
+        let mut j = [[0.0; 3]; 3];
+        for c in 0..3 {
+            let h = 1e-7 * z[c].abs().max(1e-2);
+            let mut zp = z;
+            zp[c] += h;
+            let (_, rp) = eval(zp);
+            for row in 0..3 {
+                j[row][c] = (rp[row] - r[row]) / h;
+            }
+        }
+        let mut a = [[0.0; 3]; 3];
+        let mut g = [0.0; 3];
+        for i in 0..3 {
+            for k in 0..3 {
+                a[i][k] = j[0][i] * j[0][k] + j[1][i] * j[1][k] + j[2][i] * j[2][k];
+            }
+            g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
+        }
+        let mut accepted = false;
+        for _ in 0..16 {
+            let mut m = a;
+            for (i, row) in m.iter_mut().enumerate() {
+                row[i] += mu * a[i][i] + 1e-30;
+            }
+            let Some(mut d) = solve3(&m, g) else {
+                mu = mu * 10.0 + 1e-6;
+                continue;
+            };
+            let lim = d.iter().fold(0.0f64, |m, v| m.max(v.abs())) / 0.5;
+            if lim > 1.0 {
+                d.iter_mut().for_each(|v| *v /= lim);
+            }
+            let zn = [z[0] + d[0], z[1] + d[1], (z[2] + d[2]).max(0.0)];
+            let (en, rn) = eval(zn);
+            let nrn = norm2(rn);
+            if nrn < nr {
+                z = zn;
+                ext = en;
+                r = rn;
+                nr = nrn;
+                mu = (mu * 0.1).max(1e-12);
+                accepted = true;
+                break;
+            }
+            mu = mu * 10.0 + 1e-6;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let ok = res <= tol && z[2] > 0.0 && z[2] <= ext.cut_time() * (1.0 + CUT_RTOL) + CUT_ATOL;
+    ok.then_some(Cand { ext, t: z[2] })
+}
+
 fn special(target: Pose) -> Option<Vec<Cand>> {
     let (x, y, th) = (target.x, target.y, target.theta);
     if x == 0.0 && y == 0.0 {
@@ -523,6 +650,28 @@ fn solve_unit(target: Pose) -> Result<Vec<Cand>, Error> {
         let s = tab.seeds[idx as usize];
         if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
             push(&mut cands, c);
+        }
+    }
+    // Near the origin the table cells are coarse against the target and
+    // the exponential map degenerates like t → 0: the nilpotent seed.
+    let heis = if p[0].abs().max(p[1].abs()).max(p[2].abs()) < HEIS_RADIUS {
+        heisenberg_seed(target)
+    } else {
+        None
+    };
+    if let Some((h, t)) = heis {
+        let psi = h[1].atan2(h[0]);
+        if let Some(c) = newton_covector([psi, h[2], t], target, tol) {
+            push(&mut cands, c);
+        } else {
+            // Elliptic coordinates from the seed, and a continuation.
+            let e = Ext::from_h(h[0], h[1], h[2]);
+            if let Some((dom, z)) = coords_of(&e, t)
+                && let Some(c) =
+                    newton(dom, z, target, tol).or_else(|| continuation(dom, z, target, tol))
+            {
+                push(&mut cands, c);
+            }
         }
     }
 

@@ -38,6 +38,12 @@ pub const MC_FLOOR: f64 = 1e-290;
 /// max_i |Exp(λ, ℓ)_i − q_i| / N(q)^{w_i} is at most this.
 pub const SOLVE_RESIDUAL: f64 = 1e-10;
 
+/// The solver accepts a length only when the relative length correction
+/// |δT|/T of a Newton step at the accepted point (row-weighted, as in the
+/// blow-up near the abnormal lines) is at most this: a residual alone does
+/// not pin the length where Exp is ill-conditioned.
+pub const LENGTH_CONVERGED: f64 = 1e-11;
+
 /// Relative slack on t ≤ t_cut(λ) when accepting a candidate.
 pub const CUT_SLACK: f64 = 1e-9;
 

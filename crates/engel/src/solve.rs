@@ -45,6 +45,8 @@ use rayon::prelude::*;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
+mod line;
+
 /// How many optimal geodesics end at the target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Multiplicity {
@@ -83,6 +85,12 @@ pub struct Certificate {
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Geodesic {
     covector: Covector,
+    /// The pendulum state at the midpoint ℓ/2 (the representation used by
+    /// [`Geodesic::controls_at`] and [`Geodesic::point_at`]: near the
+    /// abnormal lines the arc lingers at the unstable equilibrium and the
+    /// initial covector amplifies its rounding by e^{σℓ}, the midpoint state
+    /// only by e^{σℓ/2} in each direction).
+    midpoint: Covector,
     length: f64,
     target: Point,
     certificate: Certificate,
@@ -106,15 +114,57 @@ impl Geodesic {
     pub fn certificate(&self) -> &Certificate {
         &self.certificate
     }
+    /// The pendulum state (θ, c, α) at the midpoint t = ℓ/2.
+    pub fn midpoint_state(&self) -> Covector {
+        self.midpoint
+    }
     /// The unit-speed controls (u₁, u₂)(t) = (−sin θ_t, cos θ_t), t clamped
-    /// to [0, ℓ].
+    /// to [0, ℓ]. Evaluated from the midpoint state: θ_t is the pendulum
+    /// run forward from ℓ/2 for t ≥ ℓ/2, and for t < ℓ/2 the reversed
+    /// pendulum (θ + π, −c, −α) run for ℓ/2 − t, minus π.
     pub fn controls_at(&self, t: f64) -> (f64, f64) {
-        controls(self.covector, clamp_t(t, self.length))
+        let t = clamp_t(t, self.length);
+        let h = 0.5 * self.length;
+        if t >= h {
+            controls(self.midpoint, t - h)
+        } else {
+            let (u1, u2) = controls(reversed(self.midpoint), h - t);
+            (-u1, -u2)
+        }
     }
-    /// The point q(t) = Exp(λ, t), t clamped to [0, ℓ] (NaN only if t is NaN).
+    /// The point q(t) = Exp(λ, t), t clamped to [0, ℓ] (NaN only if t is
+    /// NaN), evaluated from the midpoint state:
+    /// q(t) = γ(−ℓ/2)⁻¹ · γ(t − ℓ/2) with γ(s) = Exp(λ_mid, s) and
+    /// γ(−s) = Exp((θ_mid + π, −c_mid, −α), s).
     pub fn point_at(&self, t: f64) -> Point {
-        exp_map(self.covector, clamp_t(t, self.length)).unwrap_or([f64::NAN; 4])
+        mid_point_at(self.midpoint, self.length, t).unwrap_or([f64::NAN; 4])
     }
+}
+
+/// The time-reversed pendulum state: γ(−t) of λ is γ(t) of (θ + π, −c, −α).
+fn reversed(l: Covector) -> Covector {
+    Covector::new(l.theta + PI, -l.c, -l.alpha)
+}
+
+fn mid_point_at(mid: Covector, len: f64, t: f64) -> Option<Point> {
+    let t = clamp_t(t, len);
+    if t.is_nan() {
+        return None;
+    }
+    let h = 0.5 * len;
+    let back = exp_map(reversed(mid), h).ok()?;
+    let here = if t >= h {
+        exp_map(mid, t - h).ok()?
+    } else {
+        exp_map(reversed(mid), h - t).ok()?
+    };
+    Some(crate::group::product(crate::group::inverse(back), here))
+}
+
+/// The midpoint state of the geodesic of λ with length ℓ.
+fn midpoint_of(cov: Covector, len: f64) -> Covector {
+    let (th, c) = crate::exp::pendulum_state(cov, 0.5 * len);
+    Covector::new(wrap(th), c, cov.alpha)
 }
 
 fn clamp_t(t: f64, l: f64) -> f64 {
@@ -659,6 +709,61 @@ fn ratio(w: W) -> f64 {
     if tc.is_finite() { 1.0 / tc } else { 0.0 }
 }
 
+/// Full Newton steps on the row-weighted residual from w₀ while the weighted
+/// residual falls. Returns the final point, its unweighted residual and the
+/// relative length correction |δT|/T of the Newton step computed there (a
+/// first-order estimate of the remaining length error: the length is only
+/// accepted as converged when this is ≤ [`prec::LENGTH_CONVERGED`]).
+fn newton_polish(w0: W, q: Point, rw: [f64; 4], steps: usize) -> Option<(W, f64, f64)> {
+    use nalgebra::{Matrix4, Vector4};
+    let mut w = w0;
+    let (mut r, mut j) = residual_w(w, q, rw)?;
+    let unweighted = |r: &Point| -> f64 { (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs())) };
+    let mut cost = norm_inf(&r);
+    let mut est = f64::INFINITY;
+    for _ in 0..steps {
+        // Column equilibration (the columns of the blown-up Jacobian differ
+        // by many orders of magnitude); rows are already weighted.
+        let mut cs = [1.0; 4];
+        for (k, col) in j.iter().enumerate() {
+            let n = norm_inf(col);
+            if n > 0.0 && n.is_finite() {
+                cs[k] = 1.0 / n;
+            }
+        }
+        let jm = Matrix4::from_fn(|i, k| j[k][i] * cs[k]);
+        let Some(d) = jm.lu().solve(&Vector4::from_fn(|i, _| -r[i])) else {
+            break;
+        };
+        let d = [d[0] * cs[0], d[1] * cs[1], d[2] * cs[2], d[3] * cs[3]];
+        est = (d[3] / w[3]).abs();
+        if !est.is_finite() {
+            est = f64::INFINITY;
+            break;
+        }
+        if est <= 1e-15 {
+            break;
+        }
+        let nw = [w[0] + d[0], w[1] + d[1], w[2] + d[2], w[3] + d[3]];
+        if nw[3] <= 0.0 {
+            break;
+        }
+        let Some((nr, nj)) = residual_w(nw, q, rw) else {
+            break;
+        };
+        let nc = norm_inf(&nr);
+        if nc.is_nan() || nc >= cost {
+            break;
+        }
+        w = nw;
+        r = nr;
+        j = nj;
+        cost = nc;
+    }
+    w[0] = wrap(w[0]);
+    Some((w, unweighted(&r), est))
+}
+
 fn acceptable(l: &Lm) -> bool {
     l.res <= prec::SOLVE_RESIDUAL && l.w[3] > 0.0 && ratio(l.w) <= 1.0 + prec::CUT_SLACK
 }
@@ -962,6 +1067,8 @@ fn continuation_w(w0: W, key0: Point, q: Point, max_it: usize, rw: [f64; 4]) -> 
 
 struct Found {
     w: W,
+    /// The midpoint-chart unknowns when the solution came from there.
+    mid: Option<W>,
     iterations: usize,
     starts: usize,
 }
@@ -971,19 +1078,37 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     let mut tried = 0usize;
     let mut best_res = f64::INFINITY;
     let line = near_line(q);
-    let polish = |l: Lm| -> Lm {
-        // Near the abnormal lines, finish in the blown-up residual.
+    // Row weights of the final check: the blow-up near the abnormal lines.
+    let check_rw = near_line_within(q, 0.3).map_or([1.0; 4], |x| x.1);
+    // Every candidate is finished by Newton in the (blown-up) residual and
+    // accepted only if its length is converged (module docs, step 6).
+    let finish = |l: Lm, iterations: usize| -> Option<Lm> {
+        let mut cands = vec![l];
         if let Some((_, rw)) = line
-            && let Some(p) = lm_weighted(l.w, q, opts.max_iterations, rw)
-            && acceptable(&p)
-            && p.res <= l.res
+            && let Some(p) = lm_weighted(cands[0].w, q, opts.max_iterations, rw)
         {
-            return Lm {
-                iterations: l.iterations + p.iterations,
-                ..p
-            };
+            cands.push(p);
         }
-        l
+        for c in cands {
+            let Some((w, res, est)) = newton_polish(c.w, q, check_rw, 8) else {
+                continue;
+            };
+            let p = Lm {
+                w,
+                res,
+                iterations: iterations + c.iterations,
+            };
+            if acceptable(&p) && est <= prec::LENGTH_CONVERGED {
+                return Some(p);
+            }
+        }
+        None
+    };
+    let done = |l: Lm, tried: usize| Found {
+        w: l.w,
+        mid: None,
+        iterations: l.iterations,
+        starts: tried,
     };
     // Stage 1: nearest entries, sequentially.
     let near = starts(tab, q, 1);
@@ -998,12 +1123,9 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
                 }
                 continue;
             }
-            let l = polish(l);
-            return Ok(Found {
-                w: l.w,
-                iterations: l.iterations,
-                starts: tried,
-            });
+            if let Some(l) = finish(l, 0) {
+                return Ok(done(l, tried));
+            }
         }
     }
     // Stage 1a: continuation from the point the best stuck start reaches
@@ -1015,33 +1137,35 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
         let key0 = [q[0] + r[0], q[1] + r[1], q[2] + r[2], q[3] + r[3]];
         if let Some(l) = continuation(st.w, key0, q, opts.max_iterations)
             && acceptable(&l)
+            && let Some(l) = finish(l, st.iterations)
         {
-            let l = polish(l);
+            return Ok(done(l, tried));
+        }
+    }
+    // Stage 1b: near the abnormal lines, the one-dimensional shooting of
+    // the blow-up chart ([`line`]), then the older linearized starts.
+    if let Some((_, rw)) = near_line_within(q, 0.3) {
+        tried += 1;
+        if let Some((l, mid)) = line::line_solve(q, rw) {
             return Ok(Found {
-                w: l.w,
-                iterations: st.iterations + l.iterations,
-                starts: tried,
+                mid: Some(mid),
+                ..done(l, tried)
             });
         }
     }
-    // Stage 1b: near the abnormal lines, the linearized starts.
     if let Some((_, rw)) = line {
         tried += 6;
-        if let Some(l) = line_starts(q, rw, opts.max_iterations).into_iter().next() {
-            return Ok(Found {
-                w: l.w,
-                iterations: l.iterations,
-                starts: tried,
-            });
+        for l in line_starts(q, rw, opts.max_iterations) {
+            if let Some(l) = finish(l, 0) {
+                return Ok(done(l, tried));
+            }
         }
     }
     // Stage 1c: the elliptic chart (near the separatrix).
-    if let Some(l) = esearch(q, opts.max_iterations, &mut tried) {
-        return Ok(Found {
-            w: l.w,
-            iterations: l.iterations,
-            starts: tried,
-        });
+    if let Some(l) = esearch(q, opts.max_iterations, &mut tried)
+        && let Some(l) = finish(l, 0)
+    {
+        return Ok(done(l, tried));
     }
     // Stage 2: continuation from the nearest entries, then wider rings, in
     // parallel, with a deterministic choice.
@@ -1070,12 +1194,10 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
             }
         }
         good.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        if let Some((_, _, l)) = good.into_iter().next() {
-            return Ok(Found {
-                w: l.w,
-                iterations: l.iterations,
-                starts: tried,
-            });
+        for (_, _, l) in good {
+            if let Some(l) = finish(l, 0) {
+                return Ok(done(l, tried));
+            }
         }
     }
     Err((best_res, tried))
@@ -1083,6 +1205,7 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
 
 fn make_geodesic(
     w: W,
+    mid: Option<W>,
     l: f64,
     target: Point,
     iterations: usize,
@@ -1092,11 +1215,13 @@ fn make_geodesic(
     // Unit-time normalized (θ, ĉ, α̂) reaching q̂ in time T; q = δ_L q̂.
     let len = w[3] * l;
     let cov = Covector::new(wrap(w[0]), w[1] / len, w[2] / (len * len));
-    certify(cov, len, target, iterations, starts, mult)
+    let mid = mid.map(|m| Covector::new(wrap(m[0]), m[1] / len, m[2] / (len * len)));
+    certify(cov, mid, len, target, iterations, starts, mult)
 }
 
 fn certify(
     cov: Covector,
+    mid: Option<Covector>,
     len: f64,
     target: Point,
     iterations: usize,
@@ -1104,7 +1229,8 @@ fn certify(
     mult: Multiplicity,
 ) -> Geodesic {
     let scale = homogeneous_norm(target);
-    let residual = match exp_map(cov, len) {
+    let midpoint = mid.unwrap_or_else(|| midpoint_of(cov, len));
+    let residual = match mid_point_at(midpoint, len, len).ok_or(()) {
         Ok(q) if scale > 0.0 => {
             let s = [scale, scale, scale * scale, scale * scale * scale];
             (0..4)
@@ -1118,6 +1244,7 @@ fn certify(
     let tc = cut_time(cov);
     Geodesic {
         covector: cov,
+        midpoint,
         length: len,
         target,
         certificate: Certificate {
@@ -1146,7 +1273,7 @@ fn figure_eight(q: Point) -> Geodesic {
     } else {
         Covector::new(PI, 2.0 * k * sigma, -sigma * sigma)
     };
-    let mut g = certify(cov, len, q, 0, 0, Multiplicity::Continuum);
+    let mut g = certify(cov, None, len, q, 0, 0, Multiplicity::Continuum);
     // k = k₀ exactly: t_cut = 4K(k₀)/σ = ℓ (the numerical p_z meets 2K in a
     // double root there, so it is not recomputed).
     g.certificate.cut_time = len;
@@ -1215,6 +1342,7 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
     if target.iter().all(|&v| v == 0.0) {
         let g = Geodesic {
             covector: Covector::new(0.0, 0.0, 0.0),
+            midpoint: Covector::new(0.0, 0.0, 0.0),
             length: 0.0,
             target,
             certificate: Certificate {
@@ -1241,8 +1369,10 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         starts: n,
     })?;
     let w = unreduce(red, found.w);
+    let mid = found.mid.map(|m| unreduce(red, m));
     let main = make_geodesic(
         w,
+        mid,
         l,
         target,
         found.iterations,
@@ -1276,7 +1406,7 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
             if !acceptable(&p) {
                 continue;
             }
-            let g = make_geodesic(p.w, l, target, p.iterations, 1, Multiplicity::Unique);
+            let g = make_geodesic(p.w, None, l, target, p.iterations, 1, Multiplicity::Unique);
             if all.iter().all(|h| !same(h, &g)) {
                 all.push(g);
             }

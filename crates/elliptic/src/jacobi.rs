@@ -11,6 +11,12 @@
 //!    D = 1 − m s⁴ = c²(1 + s²) + m_c s⁴.
 //! 3. On (K/2, K] shift t = K − r: sn = cd t, cn = k′ sd t, dn = k′ nd t
 //!    (DLMF 22.4.iii), which keeps full relative accuracy at the zero of cn.
+//! 4. For m_c ≤ 0.1 and 0.9 ≤ r ≤ K − 0.35, cn and dn are sums of sech
+//!    pulses instead ([`SechSums`]): there cn and dn are sech-like and every
+//!    doubling step would double the rounding errors carried so far (dn
+//!    reached 4.4 ε excess at m_c ≈ 1e-9, |u| ≈ 4–17, with the doubling
+//!    alone; 1.9 ε with the sums), and the sums need neither the shift nor K
+//!    itself, whose rounding would enter through t = K − r.
 
 use crate::carlson::{rd, rj};
 use crate::complete::{e_from, k_from};
@@ -51,21 +57,135 @@ fn estrin7(c: &[f64; SERIES_TERMS], x: f64) -> f64 {
 /// sn nearest to 0 are at ±iK′, |iK′| ≥ π/2).
 const SERIES_TERMS: usize = 7;
 
-/// Coefficients of the Maclaurin series evaluated at one m (terms 1..=T):
+/// Coefficients of the Maclaurin series evaluated at one m (terms 1..=T),
+/// and for m_c ≤ [`SECH_MAX_MC`] the data of the sech sums ([`SechSums`]):
 /// what a [`crate::Parameter`] caches.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct SeriesCoeffs {
     pub(crate) s: [f64; SERIES_TERMS],
+    pub(crate) sech: Option<SechSums>,
 }
 
 impl SeriesCoeffs {
     #[inline]
-    pub(crate) fn new(m: f64) -> Self {
+    pub(crate) fn new(m: f64, mc: f64) -> Self {
         let mut s = [0.0; SERIES_TERMS];
         for (j, v) in s.iter_mut().enumerate() {
             *v = horner(SN[j + 1], m);
         }
-        Self { s }
+        let sech = if mc <= SECH_MAX_MC && mc > 0.0 {
+            Some(SechSums::new(m, mc))
+        } else {
+            None
+        };
+        Self { s, sech }
+    }
+}
+
+/// The sech sums are used for m_c at or below this value.
+pub(crate) const SECH_MAX_MC: f64 = 1e-1;
+
+/// With the sech sums, the shift t = K − r is used only for t below this
+/// value (where the alternating sum for cn would cancel: its two largest
+/// terms differ by the factor e^(−2ft)).
+const SECH_SHIFT_MIN_T: f64 = 0.35;
+
+/// The sech sums are used for reduced arguments at or above this value
+/// (where cn ≤ sn, so that sn is derived from cn; below it the series and
+/// the doubling of [`core`] are more accurate).
+const SECH_MIN_R: f64 = 0.9;
+
+/// Near m = 1: cn and dn as sums of sech pulses (the Fourier series of the
+/// Jacobi imaginary transform, DLMF 22.6.1 with 22.11; checked numerically
+/// against mpmath to 40 digits):
+///
+/// dn(u|m) = f Σₙ sech(f (u − 2nK)),  cn(u|m) = (f/k) Σₙ (−1)ⁿ sech(f (u − 2nK)),
+///
+/// with f = π/(2K′) = 1/θ₃(q′)², θ₃(q′) = 1 + 2q′ + 2q′⁴ + 2q′⁹ + …, and the
+/// complementary nome q′ = e^(−πK/K′) = e^(−2fK), itself from
+/// q′ = λ + 2λ⁵ + 15λ⁹ + 150λ¹³ + 1707λ¹⁷ + … with
+/// λ = (1 − √k)/(2(1 + √k)) = m_c/(2(1 + √k)²(1 + k)) (no cancellation).
+/// The terms n ≠ 0 are smaller than the n = 0 term by q′^(|n|/2) or less on
+/// [0, K], q′ ≈ m_c/16, so a few of them suffice. Unlike the doubling, whose
+/// rounding errors double with every step while cn and dn are sech-like,
+/// the sum rounds a bounded number of times: one exp, one division per
+/// term, and f = 1 − g, f/k = 1 + e_c applied as small corrections.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SechSums {
+    /// q′, the complementary nome.
+    q: f64,
+    /// g = 1 − f = 1 − π/(2K′).
+    g: f64,
+    /// e_c = f/k − 1.
+    e_c: f64,
+}
+
+impl SechSums {
+    /// For 0 < m_c ≤ [`SECH_MAX_MC`].
+    fn new(m: f64, mc: f64) -> Self {
+        let k = m.sqrt();
+        let sk = k.sqrt();
+        let lam = mc / (2.0 * (1.0 + sk) * (1.0 + sk) * (1.0 + k));
+        let l4 = lam * lam * lam * lam;
+        let q = lam * (1.0 + l4 * (2.0 + l4 * (15.0 + l4 * (150.0 + l4 * 1707.0))));
+        // θ₃ − 1 = 2q + 2q⁴ + 2q⁹; θ₃² − 1 = s(2 + s); g = 1 − 1/θ₃² = t/(1 + t).
+        let q3 = q * q * q;
+        let s = 2.0 * q * (1.0 + q3 * (1.0 + q3 * q * q));
+        let t = s * (2.0 + s);
+        let g = t / (1.0 + t);
+        // 1/k = 1 + h, h = m_c/(k (1 + k)); f/k = (1 − g)(1 + h).
+        let h = mc / (k * (1.0 + k));
+        Self {
+            q,
+            g,
+            e_c: h - g - g * h,
+        }
+    }
+
+    /// (Σ for dn, Σ for cn) at 0 ≤ r ≤ K, each with the factor f resp. f/k
+    /// applied: (dn r, cn r).
+    #[inline]
+    fn cn_dn(&self, r: f64) -> (f64, f64) {
+        // a = f r = r − g r as a head and an exact tail (Fast2Sum, g r ≤ r):
+        // the argument error would otherwise be multiplied by a.
+        let gr = self.g * r;
+        let a = r - gr;
+        let a_lo = (r - a) - gr;
+        let x = (-a).exp();
+        let x2 = x * x;
+        let main = 2.0 * x / (1.0 + x2);
+        // The terms n = ±j in pairs, y = q′ʲ/x (n = j) and z = q′ʲx (n = −j):
+        // sech + sech = 2(y + z)(1 + yz)/((1 + y²)(1 + z²)) with one
+        // division, sign (−1)ʲ in cn. The derivatives in a (for the tail
+        // a_lo) are kept for n = 0 and n = 1 only, the terms that can be
+        // comparable; the others are below q′ times the first, where the
+        // a_lo correction is far below one rounding.
+        let q = self.q;
+        let y1 = q / x;
+        let y12 = y1 * y1;
+        let d0 = -main * (1.0 - x2) / (1.0 + x2);
+        let dy1 = 2.0 * y1 * (1.0 - y12) / ((1.0 + y12) * (1.0 + y12));
+        let dd = d0 + dy1;
+        let dc = d0 - dy1;
+        let mut sd = main;
+        let mut sc = main;
+        let mut qj = q;
+        let mut sign = -1.0;
+        for _ in 0..16 {
+            let y = qj / x;
+            let z = qj * x;
+            let pair = 2.0 * (y + z) * (1.0 + y * z) / ((1.0 + y * y) * (1.0 + z * z));
+            sd += pair;
+            sc += sign * pair;
+            if y <= 1e-18 * main {
+                break;
+            }
+            qj *= q;
+            sign = -sign;
+        }
+        let dn = sd + madd(a_lo, dd, -self.g * sd);
+        let cn = sc + madd(a_lo, dc, self.e_c * sc);
+        (dn, cn)
     }
 }
 
@@ -80,6 +200,13 @@ impl SeriesCoeffs {
 /// dn 2u = (m_c + m c⁴)/D), whose doubling is then well conditioned.
 #[inline]
 pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64) {
+    if let Some(ss) = &co.sech
+        && r >= SECH_MIN_R
+    {
+        let (d, c) = ss.cn_dn(r);
+        // cn ≤ sn here: sn from cn does not amplify its error.
+        return (((1.0 - c) * (1.0 + c)).sqrt(), c, d);
+    }
     let mut u0 = r;
     let mut n = 0u32;
     while u0 > SERIES_MAX {
@@ -216,7 +343,8 @@ fn sncndn_unbalanced(
     kp: f64,
     co: &SeriesCoeffs,
 ) -> (f64, f64, f64) {
-    if r <= 0.5 * k {
+    let sech_direct = co.sech.is_some() && r <= k - SECH_SHIFT_MIN_T;
+    if r <= 0.5 * k || sech_direct {
         core(r, m, mc, co)
     } else {
         let t = k - r;
@@ -226,7 +354,7 @@ fn sncndn_unbalanced(
         // with cd t = 1 − (dn − cn)/dn = 1 − m_c s²/(d (c + d)) (dn² − cn² = m_c sn²),
         // which cannot exceed 1 and keeps the complement exact as m → 1.
         let sn = 1.0 - mc * s1 * s1 * inv / (c1 + d1);
-        (sn, (kp * s1 * inv).copysign(t), kp * inv)
+        (sn, (kp * s1 / d1).copysign(t), kp / d1)
     }
 }
 
@@ -249,7 +377,7 @@ impl Ctx {
             mc,
             k: k_from(m, mc),
             kp: mc.sqrt(),
-            co: SeriesCoeffs::new(m),
+            co: SeriesCoeffs::new(m, mc),
         }
     }
 

@@ -55,7 +55,11 @@
 //!   series at r/2ᴺ ≤ 1/8 and duplication on [0, K/2] carrying the complements
 //!   1 − cn, 1 − dn while they are small, the shift t = K − r on (K/2, K]
 //!   (sn = cd t = 1 − m_c sn²/(dn (cn + dn)), cn = k′ sd t, dn = k′ nd t), and
-//!   the larger of |sn|, |cn| derived from the smaller.
+//!   the larger of |sn|, |cn| derived from the smaller. For m_c ≤ 0.1 and
+//!   0.9 ≤ r ≤ K − 0.35, cn and dn are sums of sech pulses in the
+//!   complementary nome, dn = (π/2K′) Σₙ sech(π(r − 2nK)/(2K′)) (and cn
+//!   with (−1)ⁿ and 1/k), which round a bounded number of times where the
+//!   doubling of sech-like functions doubles its errors at every step.
 //! * am by atan2 on the reduced argument; E(u) without any quadrature
 //!   (E(r) = m_c r + (m m_c/3) sn³ R_D(cn², 1, dn²) + m sn cd, and
 //!   E(K − t) = E − E(t) + m sn t cd t on (K/2, K]); Z(u) by R_J for m < 0.9
@@ -65,9 +69,10 @@
 //! Measured by `cargo test -p hitch-elliptic --release --test main reference -- --nocapture`
 //! against 22,000 mpmath points (25 digits, `tests/data/reference.csv`):
 //! max error of K 1.79 ε and of E 1.55 ε; max excess error (error / max(1, κ))
-//! 2.3–3.7 ε for F, E(φ), Z(φ), E⁻¹, sn, cn, am, E(u), Z(u) and 4.40 ε for dn
-//! (near m = 1); every median ≤ 0.38 ε. The full table per function and
-//! category is in `crates/elliptic/README.md`.
+//! 1.9–3.7 ε for F, E(φ), Z(φ), E⁻¹, sn, cn, dn, am, E(u), Z(u), all within
+//! the 4 ε target; every median ≤ 0.38 ε. The full table per function and
+//! category is in `crates/elliptic/README.md`, with a denser scan of sn, cn,
+//! dn that finds cn up to 5.5 ε at m ≈ 0.67 (see there).
 //!
 //! ## Example
 //! ```

@@ -20,13 +20,8 @@ pub const PYTHAGORAS_EPS: f64 = 2.0;
 /// The asserted (max, median) excess-error bound for a function name used in
 /// the reference test: the targets ([`MAX_EXCESS_EPS`],
 /// [`MEDIAN_EXCESS_EPS`]) unless a measured shortfall is recorded here.
-pub fn excess_target(func: &str) -> (f64, f64) {
-    match func {
-        // Measured shortfall (reference test, this commit): dn reaches 4.40 ε
-        // excess near m = 1 (m_c ∈ [1e-50, 1e-9], |u| ≈ 4–17, where dn is
-        // sech-like and the duplication carries dn itself); every other
-        // category of dn is below 1.5 ε and its median is 0.004 ε.
-        "dn" => (4.5, MEDIAN_EXCESS_EPS),
-        _ => (MAX_EXCESS_EPS, MEDIAN_EXCESS_EPS),
-    }
+pub fn excess_target(_func: &str) -> (f64, f64) {
+    // Every function meets the targets in the reference test (this
+    // commit); a measured shortfall would be recorded here by name.
+    (MAX_EXCESS_EPS, MEDIAN_EXCESS_EPS)
 }

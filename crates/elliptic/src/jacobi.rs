@@ -4,7 +4,7 @@
 //! # Algorithm
 //! 1. Reduce u modulo 2K: u = 2Kn + r with |r| ≤ K; sn and cn change sign with
 //!    the parity of n, dn does not (DLMF 22.4.3).
-//! 2. On [0, K/2] evaluate the Maclaurin series (to u¹⁵) at u₀ = r / 2ᴺ ≤ 1/8
+//! 2. On [0, K/2] evaluate the Maclaurin series (to u²¹) at u₀ = r / 2ᴺ ≤ 1/4
 //!    and double N times with the duplication formulas written so that no
 //!    subtraction cancels (m_c carried throughout):
 //!    sn 2u = 2 s c d / D, cn 2u = (c²d² − m_c s²)/D, dn 2u = (m_c + m c⁴)/D,
@@ -31,7 +31,15 @@ const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
 const ZETA_RJ_MAX_M: f64 = 0.9;
 
 /// Largest argument at which the Maclaurin series is used directly.
-const SERIES_MAX: f64 = 0.125;
+const SERIES_MAX: f64 = 0.25;
+
+/// On (K/2, K] the shift t = K − r is used above `SHIFT_FRAC · K` only:
+/// below, cn is far from its zero and the shift would bring in the rounding
+/// of K itself through t (measured: cn up to 5.5 ε excess at m ≈ 0.67 just
+/// above K/2 with the shift, 3.2 ε without). There sn, cn come from the
+/// doubling at r and dn = √(m_c + m cn²), which damps the error of cn by
+/// m cn²/dn² < 1 (the doubled dn itself reached 4.5 ε there).
+const SHIFT_FRAC: f64 = 0.7;
 
 #[inline(always)]
 fn horner(c: &[f64], x: f64) -> f64 {
@@ -42,20 +50,22 @@ fn horner(c: &[f64], x: f64) -> f64 {
     acc
 }
 
-/// c₀ + c₁x + … + c₆x⁶ by Estrin's scheme (depth 3 multiply–adds).
+/// c₀ + c₁x + … + c₉x⁹ by Estrin's scheme (depth 4 multiply–adds).
 #[inline(always)]
-fn estrin7(c: &[f64; SERIES_TERMS], x: f64) -> f64 {
+fn estrin10(c: &[f64; SERIES_TERMS], x: f64) -> f64 {
     let x2 = x * x;
-    let q0 = madd(madd(c[3], x, c[2]), x2, madd(c[1], x, c[0]));
-    let q1 = madd(c[6], x2, madd(c[5], x, c[4]));
-    madd(q1, x2 * x2, q0)
+    let x4 = x2 * x2;
+    let p = |i: usize| madd(c[i + 1], x, c[i]);
+    let q0 = madd(p(2), x2, p(0));
+    let q1 = madd(p(6), x2, p(4));
+    madd(madd(p(8), x4, q1), x4, q0)
 }
 
-/// Number of series terms beyond the leading one (u^3 … u^(2T+1) for sn,
-/// u^2 … u^(2T) for cn and dn). With u₀ ≤ [`SERIES_MAX`] the first omitted
-/// term is below (SERIES_MAX/(π/2))^(2T+2) ≈ 3e-18 relative (the poles of
-/// sn nearest to 0 are at ±iK′, |iK′| ≥ π/2).
-const SERIES_TERMS: usize = 7;
+/// Number of series terms of sn beyond the leading one (u³ … u^(2T+1)).
+/// With u₀ ≤ [`SERIES_MAX`] the first omitted term is below
+/// (SERIES_MAX/(π/2))^(2T+2) ≈ 3e-18 relative (the poles of sn nearest to 0
+/// are at ±iK′, |iK′| ≥ π/2 for 0 ≤ m ≤ 1).
+const SERIES_TERMS: usize = 10;
 
 /// Coefficients of the Maclaurin series evaluated at one m (terms 1..=T),
 /// and for m_c ≤ [`SECH_MAX_MC`] the data of the sech sums ([`SechSums`]):
@@ -67,7 +77,7 @@ pub(crate) struct SeriesCoeffs {
 }
 
 impl SeriesCoeffs {
-    #[inline]
+    #[inline(always)]
     pub(crate) fn new(m: f64, mc: f64) -> Self {
         let mut s = [0.0; SERIES_TERMS];
         for (j, v) in s.iter_mut().enumerate() {
@@ -121,7 +131,8 @@ pub(crate) struct SechSums {
 }
 
 impl SechSums {
-    /// For 0 < m_c ≤ [`SECH_MAX_MC`].
+    /// For 0 < m_c ≤ [`SECH_MAX_MC`] (out of line: the common path stays small).
+    #[inline(never)]
     fn new(m: f64, mc: f64) -> Self {
         let k = m.sqrt();
         let sk = k.sqrt();
@@ -215,11 +226,11 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
     }
     let u2 = u0 * u0;
     // Series: the leading terms 1 and u are added last, so they round once.
-    let ps = estrin7(&co.s, u2);
+    let ps = estrin10(&co.s, u2);
     let mut s = madd(u0, u2 * ps, u0);
     // Complements from the series of sn alone: y = 1 − cn = s²/(1 + cn) with
     // cn = √(1 − s²), and w = 1 − dn = m s²/(1 + dn) with dn = √(1 − m s²);
-    // s² ≤ 1/64 here, so neither form cancels. (A separate series for cn
+    // s² ≤ 1/16 here, so neither form cancels. (A separate series for cn
     // gave the same measured accuracy at 28 more multiply–adds per call.)
     let s0 = s * s;
     let mut y = s0 / (1.0 + (1.0 - s0).sqrt());
@@ -346,6 +357,9 @@ fn sncndn_unbalanced(
     let sech_direct = co.sech.is_some() && r <= k - SECH_SHIFT_MIN_T;
     if r <= 0.5 * k || sech_direct {
         core(r, m, mc, co)
+    } else if r <= SHIFT_FRAC * k {
+        let (s, c, _) = core(r, m, mc, co);
+        (s, c, madd(m * c, c, mc).sqrt())
     } else {
         let t = k - r;
         let (s1, c1, d1) = core(t.abs(), m, mc, co);

@@ -52,7 +52,7 @@
 //!   all-positive form DLMF 19.25.10, Z(φ) by (m/3K) sin φ cos φ Δ R_J(0, m_c, 1, Δ²);
 //!   φ reduced modulo π with a three-part π (Cody–Waite).
 //! * sn, cn, dn: reduction modulo 2K (2K split in two parts), Maclaurin
-//!   series at r/2ᴺ ≤ 1/8 and duplication on [0, K/2] carrying the complements
+//!   series at r/2ᴺ ≤ 1/4 and duplication on [0, K/2] carrying the complements
 //!   1 − cn, 1 − dn while they are small, the shift t = K − r on (K/2, K]
 //!   (sn = cd t = 1 − m_c sn²/(dn (cn + dn)), cn = k′ sd t, dn = k′ nd t), and
 //!   the larger of |sn|, |cn| derived from the smaller. For m_c ≤ 0.1 and

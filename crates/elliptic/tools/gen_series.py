@@ -5,7 +5,9 @@ arithmetic. Run: python3 crates/elliptic/tools/gen_series.py (prints Rust arrays
 # Maclaurin series of sn, cn, dn in u with coefficients polynomial in m,
 # from s' = c d, c' = -s d, d' = -m s c.  Polynomials as lists of Fractions.
 from fractions import Fraction as Fr
-N=18
+# Terms u^1 … u^(2 NT − 1) of sn.
+NT=11
+N=2*NT
 def padd(a,b):
     n=max(len(a),len(b)); return [ (a[i] if i<len(a) else 0)+(b[i] if i<len(b) else 0) for i in range(n)]
 def pmul(a,b):
@@ -36,7 +38,7 @@ out = ["//! Maclaurin coefficients of sn, cn, dn as polynomials in m (generated 
        "//! 1 − dn = m sn²/(1 + dn)).",
        "#![allow(clippy::excessive_precision, clippy::unreadable_literal)]",
        ""]
-out.append("pub(crate) const SN: [&[f64]; 8] = [")
-for j in range(8): out.append("    " + fmt(s[2*j+1]) + ",")
+out.append("pub(crate) const SN: [&[f64]; %d] = [" % NT)
+for j in range(NT): out.append("    " + fmt(s[2*j+1]) + ",")
 out.append("];")
 print("\n".join(out))

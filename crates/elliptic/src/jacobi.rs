@@ -334,10 +334,14 @@ pub(crate) fn sncndn_reduced(
     kp: f64,
     co: &SeriesCoeffs,
 ) -> (f64, f64, f64) {
-    let (s, c, d) = sncndn_unbalanced(r, m, mc, k, kp, co);
-    // Derive the larger of |sn|, |cn| from the smaller: √((1 − x)(1 + x)) is
-    // insensitive to the error of x when x² ≤ ½, so the larger gains accuracy
-    // and sn² + cn² = 1 holds to about one rounding.
+    balance(sncndn_unbalanced(r, m, mc, k, kp, co))
+}
+
+/// Derive the larger of |sn|, |cn| from the smaller: √((1 − x)(1 + x)) is
+/// insensitive to the error of x when x² ≤ ½, so the larger gains accuracy
+/// and sn² + cn² = 1 holds to about one rounding.
+#[inline(always)]
+fn balance((s, c, d): (f64, f64, f64)) -> (f64, f64, f64) {
     if s.abs() <= c.abs() {
         (s, ((1.0 - s) * (1.0 + s)).sqrt().copysign(c), d)
     } else {
@@ -559,7 +563,24 @@ pub(crate) fn sn_cn_dn(u: f64, m: f64, mc: f64) -> (f64, f64, f64) {
             (t, sech, sech)
         }
         Regime::Normal => {
-            let ctx = Ctx::new(m, mc);
+            // K ≥ π/(1 + k′) (K = π/(2 AGM(1, k′)) and AGM(1, k′) ≤ (1 + k′)/2),
+            // so for |u| (1 + k′) ≤ π/2 the argument needs no reduction and
+            // K itself is not needed: the same values as `Ctx::eval` (there
+            // n = 0 and r = |u| exactly; sn(−0) = −0 here), without computing K.
+            let kp = mc.sqrt();
+            let co = SeriesCoeffs::new(m, mc);
+            let ua = u.abs();
+            if ua * (1.0 + kp) <= std::f64::consts::FRAC_PI_2 {
+                let (s, c, d) = balance(core(ua, m, mc, &co));
+                return (s.copysign(u), c, d);
+            }
+            let ctx = Ctx {
+                m,
+                mc,
+                k: k_from(m, mc),
+                kp,
+                co,
+            };
             let (s, c, d, _) = ctx.eval(u);
             (s, c, d)
         }

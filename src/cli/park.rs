@@ -5,10 +5,8 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
-use hitch_planner::optimal::{Extremal, refine_optimal_from};
 use hitch_planner::{Method, Plan, PlanOptions, plan, repark_plan};
 use hitch_trailer::coords::Coords;
-use hitch_trailer::svg::{SvgOptions, trajectory_svg};
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use serde_json::json;
 
@@ -110,7 +108,8 @@ fn options(c: &Common) -> anyhow::Result<PlanOptions> {
         method: match c.method {
             MethodArg::Nilpotent => Method::Nilpotent,
             MethodArg::Improved => Method::Improved,
-            MethodArg::Exact | MethodArg::Optimal => Method::Exact,
+            MethodArg::Exact => Method::Exact,
+            MethodArg::Optimal => Method::Optimal,
         },
         coords: match c.coords {
             CoordsArg::Paper => Coords::Paper,
@@ -191,87 +190,29 @@ fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn output_extremal(e: &Extremal, c: &Common, seconds: f64, coords: Coords) -> anyhow::Result<()> {
-    if let Some(f) = &c.svg {
-        let opts = SvgOptions {
-            goal: Some(e.goal),
-            title: Some(format!(
-                "l_r = {}, l_t = {}: optimal (normal extremal), error {:.1e}, cost {:.4}",
-                e.robot.l_r(),
-                e.robot.l_t(),
-                e.error,
-                e.cost
-            )),
-            poses: 7,
-            ..SvgOptions::default()
-        };
-        std::fs::write(f, trajectory_svg(&e.trajectory()?, &opts))
-            .with_context(|| format!("writing {}", f.display()))?;
-    }
-    if c.json {
-        let s = e.sample(c.dt)?;
-        let v = json!({
-            "robot": {"l_r": e.robot.l_r(), "l_t": e.robot.l_t()},
-            "start": pose_json(&e.start),
-            "goal": pose_json(&e.goal),
-            "reached": pose_json(&e.reached),
-            "error": e.error,
-            "cost": e.cost,
-            "method": "optimal",
-            "coords": match coords { Coords::Paper => "paper", _ => "privileged" },
-            "seconds": seconds,
-            "covector": e.p0,
-            "controls": {"t": s.t, "u1": s.u1, "u2": s.u2},
-            "path": s.path,
-        });
-        println!("{}", serde_json::to_string(&v)?);
-    } else {
+/// The optimal method: [`Method::Optimal`] of the library (direct method on
+/// the exact plan, multiple and single shooting, multi-start from the
+/// nilpotent covectors).
+fn optimal(make: impl Fn(Method) -> anyhow::Result<Plan>, c: &Common) -> anyhow::Result<()> {
+    let p = make(Method::Optimal)
+        .context("optimal refinement failed (use --method exact for an exact, non-optimal plan)")?;
+    output(&p, c)?;
+    if !c.json
+        && let Some(e) = &p.extremal
+    {
         println!(
-            "robot      l_r = {}, l_t = {}",
-            e.robot.l_r(),
-            e.robot.l_t()
+            "extremal   normal extremal of the true system, p(0) = {:?}",
+            e.p0
         );
-        println!("start      {}", e.start);
-        println!("goal       {}", e.goal);
-        println!("reached    {}", e.reached);
-        println!("error      {:.3e} (max-norm, angles mod 2π)", e.error);
+        if let Some(sc) = e.start_cost {
+            println!("           exact plan it was refined from: cost {sc:.6}");
+        }
         println!(
-            "cost       {:.6} (∫√(u1²+u2²), a normal extremal of the true system)",
-            e.cost
+            "           |u| deviation (Hamiltonian residual) {:.1e}",
+            e.speed_deviation
         );
-        println!("covector   p(0) = {:?}", e.p0);
-        println!("time       {:.2} ms", seconds * 1e3);
     }
     Ok(())
-}
-
-/// The optimal method: shooting from the nilpotent plans (both charts) and
-/// the exact plan.
-fn optimal(
-    make: impl Fn(Method, Coords) -> anyhow::Result<Plan>,
-    c: &Common,
-    coords: Coords,
-) -> anyhow::Result<()> {
-    let t0 = std::time::Instant::now();
-    let mut starts = vec![];
-    for (m, k) in [
-        (Method::Nilpotent, Coords::Privileged),
-        (Method::Nilpotent, Coords::Paper),
-        (Method::Exact, coords),
-    ] {
-        if let Ok(p) = make(m, k) {
-            starts.push(p);
-        }
-    }
-    let e = refine_optimal_from(&starts)
-        .context("optimal refinement failed (use --method exact for an exact, non-optimal plan)")?;
-    if e.error > hitch_planner::prec::TARGET_ERROR {
-        bail!(
-            "optimal refinement reached only {:.1e} (use --method exact)",
-            e.error
-        );
-    }
-    output_extremal(&e, c, t0.elapsed().as_secs_f64(), coords)
 }
 
 fn robot(c: &Common) -> anyhow::Result<TrailerRobot> {
@@ -291,20 +232,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if matches!(a.common.method, MethodArg::Optimal) {
         hitch_planner::warm_up();
         return optimal(
-            |m, k| {
-                Ok(plan(
-                    &r,
-                    &q0,
-                    &q1,
-                    &PlanOptions {
-                        method: m,
-                        coords: k,
-                        ..o
-                    },
-                )?)
-            },
+            |m| Ok(plan(&r, &q0, &q1, &PlanOptions { method: m, ..o })?),
             &a.common,
-            o.coords,
         );
     }
     let p = plan(&r, &q0, &q1, &o)?;
@@ -320,20 +249,8 @@ pub fn run_repark(a: RepArgs) -> anyhow::Result<()> {
     if matches!(a.common.method, MethodArg::Optimal) {
         hitch_planner::warm_up();
         return optimal(
-            |m, k| {
-                Ok(repark_plan(
-                    &r,
-                    f,
-                    t,
-                    &PlanOptions {
-                        method: m,
-                        coords: k,
-                        ..o
-                    },
-                )?)
-            },
+            |m| Ok(repark_plan(&r, f, t, &PlanOptions { method: m, ..o })?),
             &a.common,
-            o.coords,
         );
     }
     let p = repark_plan(&r, f, t, &o)?;

@@ -164,12 +164,18 @@ fn pool() -> Option<&'static rayon::ThreadPool> {
     .as_ref()
 }
 
-/// `items.map(f)` in the crate's pool, results in the order of `items`
-/// (so never dependent on the thread count).
+/// `items.map(f)` in parallel, results in the order of `items` (so never
+/// dependent on the thread count). Called on a thread of a rayon pool (the
+/// crate's own, or a caller's: `pool.install(|| plan(…))` runs the planner
+/// on that pool's threads, e.g. a one-thread pool), the work stays in that
+/// pool; from any other thread it goes to the crate's private pool.
 pub(crate) fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
     use rayon::prelude::*;
     if items.len() <= 1 {
         return items.iter().map(f).collect();
+    }
+    if rayon::current_thread_index().is_some() {
+        return items.par_iter().map(&f).collect();
     }
     match pool() {
         Some(p) => p.install(|| items.par_iter().map(&f).collect()),

@@ -164,12 +164,14 @@ pub struct Row {
     pub cost_exact: f64,
     /// Cost of the paper's algorithm's plan (paper's chart).
     pub cost_paper: f64,
-    /// Cost of the normal extremal of the true system found by shooting
-    /// from the nilpotent steps' covectors ([`crate::optimal`]), if the
-    /// shooting converged.
+    /// Cost of the normal extremal of the true system
+    /// ([`crate::optimal::refine_optimal_from`] started from the exact plan
+    /// and the nilpotent steps), if the shooting converged.
     pub cost_optimal: Option<f64>,
     /// Its verified end error.
     pub eps_optimal: Option<f64>,
+    /// Wall time of the optimal refinement (s).
+    pub seconds_optimal: f64,
     /// Pieces of the exact plan.
     pub pieces_exact: usize,
     /// Cusps (sign changes of `u₁`) of the exact plan.
@@ -237,28 +239,34 @@ pub fn run(ex: &Example) -> Result<Row, PlannerError> {
     } else {
         plan(&robot, &ex.start, &ex.goal, &opts)?
     };
-    let starts: Vec<Plan> = [Coords::Privileged, Coords::Paper]
-        .iter()
-        .filter_map(|&c| {
-            let o = PlanOptions {
-                method: Method::Nilpotent,
-                coords: c,
-                alpha: ex.alpha,
-                ..PlanOptions::default()
-            };
-            if ex.reparking {
-                repark_plan(&robot, ex.start.phi, ex.goal.phi, &o).ok()
-            } else {
-                plan(&robot, &ex.start, &ex.goal, &o).ok()
-            }
-        })
-        .collect();
+    // Optimal refinement from the exact plan (direct method, multiple
+    // shooting) and from the nilpotent steps' covectors.
+    let mut starts = vec![ex_plan.clone()];
+    for c in [Coords::Privileged, Coords::Paper] {
+        let o = PlanOptions {
+            method: Method::Nilpotent,
+            coords: c,
+            alpha: ex.alpha,
+            ..PlanOptions::default()
+        };
+        let p = if ex.reparking {
+            repark_plan(&robot, ex.start.phi, ex.goal.phi, &o)
+        } else {
+            plan(&robot, &ex.start, &ex.goal, &o)
+        };
+        if let Ok(p) = p {
+            starts.push(p);
+        }
+    }
+    let t_opt = Instant::now();
     let opt = crate::optimal::refine_optimal_from(&starts)
         .ok()
         .filter(|e| e.error <= crate::prec::TARGET_ERROR);
+    let seconds_optimal = t_opt.elapsed().as_secs_f64();
     Ok(Row {
         cost_optimal: opt.as_ref().map(|e| e.cost),
         eps_optimal: opt.as_ref().map(|e| e.error),
+        seconds_optimal,
         example: *ex,
         first_step_paper: fp,
         first_step_printed: if ex.reparking {
@@ -297,12 +305,12 @@ pub fn run_all() -> Result<Vec<Row>, PlannerError> {
 /// The Markdown table of the rows.
 pub fn markdown(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| figure | (l_r, l_t) | α | paper's ε | ε paper chart (first step) [printed, Euclid.] | ε corrected chart (first step) | ε exact | cost exact (paper alg.) | cost extremal | pieces | cusps | max abs(φ) | time exact (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| figure | (l_r, l_t) | α | paper's ε | ε paper chart (first step) [printed, Euclid.] | ε corrected chart (first step) | ε exact | cost exact (paper alg.) | optimal cost (extremal, ε) | pieces | cusps | max abs(φ) | time exact / optimal (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let e = &r.example;
         s.push_str(&format!(
-            "| {} | ({}, {}) | {} | {} | {:.3e} ({:.3e}){} | {:.3e} ({:.3e}){} | {:.1e} | {:.4} ({:.4}) | {} | {} | {} | {:.4} | {:.3} |\n",
+            "| {} | ({}, {}) | {} | {} | {:.3e} ({:.3e}){} | {:.3e} ({:.3e}){} | {:.1e} | {:.4} ({:.4}) | {} | {} | {} | {:.4} | {:.3} / {:.2} |\n",
             e.figure,
             e.lengths.0,
             e.lengths.1,
@@ -333,7 +341,8 @@ pub fn markdown(rows: &[Row]) -> String {
             r.pieces_exact,
             r.cusps,
             r.max_phi,
-            r.seconds_exact
+            r.seconds_exact,
+            r.seconds_optimal
         ));
     }
     s

@@ -202,6 +202,9 @@ impl ControlLaw for PieceLaw {
 pub struct PlanLaw {
     laws: Vec<PieceLaw>,
     knots: Vec<f64>,
+    /// A normal extremal instead of pieces: its node law on `[0, 1]` and
+    /// its length `L` (the law runs it at unit speed on `[0, L]`).
+    ext: Option<(crate::optimal::NodeLaw, f64)>,
 }
 
 impl PlanLaw {
@@ -224,7 +227,31 @@ impl PlanLaw {
             laws.push(p.law()?);
             knots.push(knots[knots.len() - 1] + p.length);
         }
-        Ok(Self { laws, knots })
+        Ok(Self {
+            laws,
+            knots,
+            ext: None,
+        })
+    }
+
+    /// The extremal `e` at unit speed on `[0, L]`:
+    /// `u(t) = u_e(t/L)/L`.
+    ///
+    /// # Errors
+    /// A non-finite or non-positive length.
+    pub fn extremal(e: &crate::optimal::Extremal) -> Result<Self, PlannerError> {
+        if !(e.cost.is_finite() && e.cost > 0.0) {
+            return Err(PlannerError::InvalidInput {
+                name: "extremal length",
+                value: e.cost,
+                reason: "must be finite and > 0",
+            });
+        }
+        Ok(Self {
+            laws: vec![],
+            knots: vec![0.0, e.cost],
+            ext: Some((crate::optimal::NodeLaw::of(e), e.cost)),
+        })
     }
     /// Start times of the pieces and the total duration (`n + 1` knots).
     pub fn knots(&self) -> &[f64] {
@@ -234,12 +261,16 @@ impl PlanLaw {
 
 impl ControlLaw for PlanLaw {
     fn segments(&self) -> usize {
-        self.laws.len()
+        self.knots.len() - 1
     }
     fn segment(&self, k: usize) -> (f64, f64) {
         (self.knots[k], self.knots[k + 1])
     }
     fn control(&self, k: usize, t: f64) -> (f64, f64) {
+        if let Some((n, l)) = &self.ext {
+            let (a, b) = n.control(0, t / l);
+            return (a / l, b / l);
+        }
         self.laws[k].u(t - self.knots[k])
     }
 }

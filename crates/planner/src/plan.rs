@@ -2,7 +2,7 @@
 
 use hitch_trailer::coords::Coords;
 use hitch_trailer::svg::{SvgOptions, trajectory_svg};
-use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot, Trajectory, wrap_angle};
+use hitch_trailer::{ControlLaw, SimOptions, TrailerPose, TrailerRobot, Trajectory, wrap_angle};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -27,15 +27,22 @@ pub enum Method {
     /// several nilpotent starts, `ε ≤ 1e-9` or an error.
     #[default]
     Exact,
+    /// Optimal refinement: a normal extremal of the true sub-Riemannian
+    /// problem (length `∫√(u₁² + u₂²)`), shot from the direct method on
+    /// the exact plan and from the nilpotent covectors
+    /// ([`crate::optimal`]), `ε ≤ 1e-9` or an error. The plan's
+    /// [`Plan::extremal`] drives the robot.
+    Optimal,
 }
 
 impl Method {
-    /// "nilpotent", "improved", "exact".
+    /// "nilpotent", "improved", "exact", "optimal".
     pub fn name(self) -> &'static str {
         match self {
             Method::Nilpotent => "nilpotent",
             Method::Improved => "improved",
             Method::Exact => "exact",
+            Method::Optimal => "optimal",
         }
     }
 }
@@ -81,7 +88,9 @@ pub struct Plan {
     pub start: TrailerPose,
     /// The goal pose.
     pub goal: TrailerPose,
-    /// The pieces, applied one after the other.
+    /// The pieces, applied one after the other. For [`Method::Optimal`]
+    /// the pieces of the exact plan the extremal was refined from (the
+    /// motion is [`Plan::extremal`]).
     pub pieces: Vec<Piece>,
     /// The via points (starts of pieces 2…n).
     pub via: Vec<TrailerPose>,
@@ -107,6 +116,11 @@ pub struct Plan {
     pub candidate: usize,
     /// Newton iterations of the winning candidate.
     pub iterations: usize,
+    /// [`Method::Optimal`]: the normal extremal that drives the robot, at
+    /// unit speed on `[0, cost]` (then [`Plan::law`], [`Plan::trajectory`],
+    /// [`Plan::sample`] and the other methods use it instead of `pieces`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extremal: Option<crate::optimal::Extremal>,
 }
 
 /// Sampled controls and path of a plan (the JSON contract of `hitch park`).
@@ -125,6 +139,9 @@ pub struct Samples {
 impl Plan {
     /// Total duration.
     pub fn duration(&self) -> f64 {
+        if let Some(e) = &self.extremal {
+            return e.cost;
+        }
         self.pieces.iter().map(|p| p.length).sum()
     }
 
@@ -133,7 +150,10 @@ impl Plan {
     /// # Errors
     /// Non-finite piece data.
     pub fn law(&self) -> Result<PlanLaw, PlannerError> {
-        PlanLaw::new(&self.pieces)
+        match &self.extremal {
+            Some(e) => PlanLaw::extremal(e),
+            None => PlanLaw::new(&self.pieces),
+        }
     }
 
     /// The simulated path (dense output, `rtol = atol = 1e-12`).
@@ -167,20 +187,20 @@ impl Plan {
             path: vec![],
         };
         let knots = law.knots().to_vec();
-        for (k, p) in self.pieces.iter().enumerate() {
-            if p.length == 0.0 {
+        for k in 0..knots.len() - 1 {
+            let len = knots[k + 1] - knots[k];
+            if len == 0.0 {
                 continue;
             }
-            let n = (p.length / dt).ceil().max(1.0) as usize;
-            let pl = p.law()?;
+            let n = (len / dt).ceil().max(1.0) as usize;
             for i in 0..=n {
                 let tau = if i == n {
-                    p.length
+                    len
                 } else {
-                    p.length * i as f64 / n as f64
+                    len * i as f64 / n as f64
                 };
                 let t = knots[k] + tau;
-                let (u1, u2) = pl.u(tau);
+                let (u1, u2) = law.control(k, t);
                 let q = traj.pose_at(t.min(knots[knots.len() - 1]))?;
                 s.t.push(t);
                 s.u1.push(u1);
@@ -198,11 +218,15 @@ impl Plan {
     pub fn cusps(&self) -> Result<usize, PlannerError> {
         let mut last = 0.0f64;
         let mut n = 0;
-        for p in &self.pieces {
-            let l = p.law()?;
-            let m = (p.length / 1e-3).ceil() as usize;
+        let law = self.law()?;
+        let knots = law.knots();
+        for k in 0..knots.len() - 1 {
+            let len = knots[k + 1] - knots[k];
+            let m = (len / 1e-3).ceil() as usize;
             for i in 0..=m {
-                let u1 = l.u(p.length * i as f64 / m.max(1) as f64).0;
+                let u1 = law
+                    .control(k, knots[k] + len * i as f64 / m.max(1) as f64)
+                    .0;
                 if u1 != 0.0 {
                     if last != 0.0 && u1.signum() != last.signum() {
                         n += 1;
@@ -327,6 +351,7 @@ fn finish(
         attempts,
         candidate,
         iterations: c.iterations,
+        extremal: None,
     }
 }
 
@@ -465,7 +490,80 @@ pub fn plan(
             Ok(finish(robot, q0, q1, opts, c, t0, 1, 0))
         }
         Method::Exact => exact(robot, q0, q1, opts, t0),
+        Method::Optimal => {
+            let ex = exact(robot, q0, q1, opts, t0)?;
+            let mut starts = vec![ex];
+            for c in [Coords::Privileged, Coords::Paper] {
+                if let Ok(st) = nilpotent_step(robot, q0, q1, c, mu) {
+                    let c = Cand {
+                        pieces: vec![st.piece],
+                        via: vec![],
+                        reached: st.reached,
+                        error: st.error,
+                        iterations: 0,
+                    };
+                    starts.push(finish(robot, q0, q1, opts, c, t0, 1, 0));
+                }
+            }
+            optimal_plan(starts, opts, t0)
+        }
     }
+}
+
+/// The optimal plan from its starts (`starts[0]` the exact plan).
+pub(crate) fn optimal_plan(
+    starts: Vec<Plan>,
+    opts: &PlanOptions,
+    t0: Instant,
+) -> Result<Plan, PlannerError> {
+    let e = crate::optimal::refine_optimal_from(&starts)?;
+    let mut p = starts
+        .into_iter()
+        .next()
+        .ok_or(PlannerError::InvalidInput {
+            name: "plans",
+            value: 0.0,
+            reason: "no plan to start from",
+        })?;
+    if e.error > TARGET_ERROR {
+        return Err(PlannerError::Unreached {
+            goal: p.goal,
+            best_error: e.error,
+            attempts: 1,
+            reason: "the verified extremal misses the goal",
+        });
+    }
+    let law = PlanLaw::extremal(&e)?;
+    if let Some(pm) = opts.phi_max {
+        let o = SimOptions::default().with_tolerance(1e-9).with_phi_max(pm);
+        let ok = p
+            .robot
+            .simulate_with(p.start, &law, &o)
+            .map(|t| t.phi_violation().is_none())
+            .unwrap_or(false);
+        if !ok {
+            return Err(PlannerError::Unreached {
+                goal: p.goal,
+                best_error: e.error,
+                attempts: 1,
+                reason: "the optimal extremal violates the joint limit",
+            });
+        }
+    }
+    p.weighted_cost = if opts.alpha == 1.0 {
+        e.cost
+    } else {
+        hitch_trailer::control::weighted_length(&law, opts.alpha).unwrap_or(f64::NAN)
+    };
+    p.reached = e.reached;
+    p.error = e.error;
+    p.cost = e.cost;
+    p.method = Method::Optimal;
+    p.iterations = e.iterations;
+    p.via = vec![];
+    p.extremal = Some(e);
+    p.seconds = t0.elapsed().as_secs_f64();
+    Ok(p)
 }
 
 fn exact(
@@ -599,6 +697,31 @@ pub fn repark_plan(
         error: r.error,
         iterations: 0,
     };
+    if opts.method == Method::Optimal {
+        let ex = repark_plan(
+            robot,
+            phi0,
+            phi1,
+            &PlanOptions {
+                method: Method::Exact,
+                ..*opts
+            },
+        )?;
+        let mut starts = vec![ex];
+        for k in [Coords::Privileged, Coords::Paper] {
+            if let Ok(r) = repark(robot, phi0, phi1, k, opts.alpha) {
+                let c = Cand {
+                    pieces: vec![r.piece],
+                    via: vec![],
+                    reached: r.reached,
+                    error: r.error,
+                    iterations: 0,
+                };
+                starts.push(finish(robot, &q0, &q1, opts, c, t0, 1, 0));
+            }
+        }
+        return optimal_plan(starts, opts, t0);
+    }
     if opts.method != Method::Exact {
         return Ok(finish(robot, &q0, &q1, opts, c, t0, 1, 0));
     }

@@ -1,5 +1,6 @@
 //! The one integration-test binary of hitch-planner.
 
 mod contract;
+mod optimal;
 mod paper;
 mod random;

@@ -45,6 +45,7 @@ use rayon::prelude::*;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
+mod fig8;
 mod line;
 
 /// How many optimal geodesics end at the target.
@@ -523,6 +524,37 @@ fn e_in_domain(fam: Fam, e: &W) -> bool {
         Fam::C2(_) => ellip_k_mc(mc),
     };
     e[0] < 0.0 && e[2] > 0.0 && e[2] <= pmax * (1.0 + prec::CUT_SLACK)
+}
+
+/// The elliptic-table entries nearest to q (the best of every (family, m_c
+/// level), sorted by distance), as start-chart points with their keys.
+fn etable_starts(q: Point, n: usize) -> Vec<(W, Point)> {
+    let tab = etable();
+    let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
+    // Entries for q (α > 0) and for ψ(q) (α < 0 after ψ).
+    let mut best: Vec<(f64, usize, usize)> = vec![(f64::INFINITY, usize::MAX, 0); 2 * 3 * 64];
+    for (si, qq) in [q, psi(q)].iter().enumerate() {
+        for (i, k) in tab.keys.iter().enumerate() {
+            let g = (si * 3 + tab.fam[i] as usize) * 64 + tab.level[i] as usize;
+            let d = key_dist(*k, *qq);
+            if d < best[g].0 {
+                best[g] = (d, i, si);
+            }
+        }
+    }
+    best.retain(|b| b.1 != usize::MAX);
+    best.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    best.into_iter()
+        .take(n)
+        .filter_map(|(_, i, si)| {
+            let w = e_to_w(FAMS[tab.fam[i] as usize], tab.e[i])?;
+            Some(if si == 0 {
+                (w, tab.keys[i])
+            } else {
+                ([wrap(w[0] + PI), w[1], -w[2], w[3]], psi(tab.keys[i]))
+            })
+        })
+        .collect()
 }
 
 /// Elliptic-chart search for q (α > 0 family) and ψ(q) (α < 0).
@@ -1166,6 +1198,35 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
         && let Some(l) = finish(l, 0)
     {
         return Ok(done(l, tried));
+    }
+    // Stage 1e: near the figure-eight points (0, 0, 0, v), the phase
+    // shooting of [`fig8`].
+    if q[0].abs().max(q[1].abs()).max(q[2].abs().sqrt()) < 0.3 {
+        tried += 1;
+        if let Some(l) = fig8::fig8_solve(q, opts.max_iterations)
+            && let Some(l) = finish(l, 0)
+        {
+            return Ok(done(l, tried));
+        }
+    }
+    // Stage 1d: near the abnormal lines, continuation in the midpoint
+    // chart from the nearest table entries.
+    if let Some((_, rw)) = near_line_within(q, 0.3) {
+        let mut cand: Vec<(W, Point)> = starts(tab, q, 1)
+            .iter()
+            .take(24)
+            .map(|&e| (start_w(tab, e), tab.keys[e as usize]))
+            .collect();
+        cand.extend(etable_starts(q, 24));
+        tried += cand.len();
+        for rws in [rw, [1.0; 4]] {
+            if let Some((l, mid)) = line::mid_search(q, &cand, rws) {
+                return Ok(Found {
+                    mid: Some(mid),
+                    ..done(l, tried)
+                });
+            }
+        }
     }
     // Stage 2: continuation from the nearest entries, then wider rings, in
     // parallel, with a deterministic choice.

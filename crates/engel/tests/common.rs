@@ -149,3 +149,18 @@ pub fn c2(rng: &mut Rng, k: f64, sigma: f64) -> Covector {
     let th = 2.0 * half + if a < 0.0 { std::f64::consts::PI } else { 0.0 };
     Covector::new(th, c, a * sigma * sigma)
 }
+
+/// [`integrate_controls`] at n and 2n steps combined by Richardson
+/// extrapolation (16 q₂ₙ − qₙ)/15: order 5, so far fewer steps reach the
+/// 1e-9 control check. Independent of the crate's formulas (only u(t) is
+/// taken from it).
+pub fn integrate_controls_richardson(u: &dyn Fn(f64) -> (f64, f64), t1: f64, n: usize) -> [f64; 4] {
+    let a = integrate_controls(u, t1, n);
+    let b = integrate_controls(u, t1, 2 * n);
+    [
+        (16.0 * b[0] - a[0]) / 15.0,
+        (16.0 * b[1] - a[1]) / 15.0,
+        (16.0 * b[2] - a[2]) / 15.0,
+        (16.0 * b[3] - a[3]) / 15.0,
+    ]
+}

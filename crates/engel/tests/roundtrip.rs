@@ -96,16 +96,25 @@ pub fn near_abnormal_line(q: [f64; 4]) -> bool {
     eps < 0.3 && y.abs() > 0.5 && (v - y.powi(3) / 6.0).abs() < 0.2
 }
 
+/// Success of one round trip (the issue's definition, no other): `solve`
+/// returns Ok, |ℓ − t|/t ≤ 1e-9, and (checked on every 4th case, all
+/// classes and regions) the returned controls, integrated by RK4 +
+/// Richardson here, reach q within 1e-9 in the scaled distance. A returned
+/// length shorter than t would contradict the optimality of Exp on
+/// [0, t_cut] (t < t_cut by construction) and counts as a failure — there
+/// is no tolerance for "a shorter geodesic was found".
 #[test]
 fn round_trips() {
     let mut rng = Rng(2024);
     let per_region = 440;
     let mut worst_len: f64 = 0.0;
     let mut worst_ctrl: f64 = 0.0;
+    let mut worst_ctrl_near: f64 = 0.0;
     let mut n = 0;
+    let mut n_ctrl = 0;
     let mut fails: Vec<String> = Vec::new();
     let mut n_all = 0usize;
-    let (mut near_ok, mut near_fail) = (0usize, 0usize);
+    let (mut near_ok, mut near_total) = (0usize, 0usize);
     for region in 0..5 {
         for _ in 0..per_region {
             let (l, t) = case(&mut rng, region);
@@ -114,84 +123,56 @@ fn round_trips() {
             let q = exp_map(l, t).unwrap();
             let near = near_abnormal_line(q);
             n_all += 1;
-            let res = solve(q);
-            let ok = matches!(&res, Ok(g) if (g.length() - t).abs() / t < hitch_engel::prec::ROUND_TRIP_LENGTH);
-            if near {
-                if ok { near_ok += 1 } else { near_fail += 1 }
-            }
-            let g = match res {
-                Ok(g) if ok => g,
+            near_total += usize::from(near);
+            let g = match solve(q) {
+                Ok(g) if (g.length() - t).abs() / t < hitch_engel::prec::ROUND_TRIP_LENGTH => g,
                 Ok(g) => {
-                    if !near {
-                        fails.push(format!(
-                            "region {region} {} {} {} {t} t/tc={}: length {} {:?}",
-                            l.theta,
-                            l.c,
-                            l.alpha,
-                            t / tc,
-                            g.length(),
-                            g.certificate()
-                        ));
-                    }
+                    fails.push(format!(
+                        "region {region} {l:?} t {t} t/tc={}: length {} {:?}",
+                        t / tc,
+                        g.length(),
+                        g.certificate()
+                    ));
                     continue;
                 }
                 Err(e) => {
-                    if !near {
-                        fails.push(format!(
-                            "region {region} {} {} {} {t} (t/tc={}): {e}",
-                            l.theta,
-                            l.c,
-                            l.alpha,
-                            t / tc
-                        ));
-                    }
+                    fails.push(format!(
+                        "region {region} {l:?} t {t} (t/tc={}): {e}",
+                        t / tc
+                    ));
                     continue;
                 }
             };
+            near_ok += usize::from(near);
             let rel = (g.length() - t).abs() / t;
             worst_len = worst_len.max(rel);
-            // Controls integrated independently (every 40th case: RK4 is slow).
-            if n % 40 == 0 {
-                let m = 4000.max(
-                    (4000.0
-                        * (1.0 + g.covector().c.abs() * t + g.covector().alpha.abs().sqrt() * t))
-                        as usize,
-                );
-                let end = integrate_controls(&|s| g.controls_at(s), g.length(), m.min(400_000));
+            // Controls integrated independently (every 4th case).
+            if n % 4 == 0 {
+                let lam = g.covector();
+                let rate = 1.0 + lam.c.abs() * t + lam.alpha.abs().sqrt() * t;
+                let m = ((150.0 * rate) as usize).clamp(400, 60_000);
+                let end = integrate_controls_richardson(&|s| g.controls_at(s), g.length(), m);
                 let e = scaled_dist(end, q, t);
                 assert!(e < 1e-9, "controls miss by {e:e}: {l:?} {t}");
                 worst_ctrl = worst_ctrl.max(e);
+                if near {
+                    worst_ctrl_near = worst_ctrl_near.max(e);
+                }
+                n_ctrl += 1;
             }
             n += 1;
         }
     }
-    let near_total = near_ok + near_fail;
-    println!(
-        "near the abnormal lines: {near_ok}/{near_total} solved ({:.1} %)",
-        100.0 * near_ok as f64 / near_total.max(1) as f64
-    );
-    let away_total = n_all - near_total;
-    let away_ok = away_total - fails.len();
-    println!(
-        "away from the abnormal lines: {away_ok}/{away_total} solved ({:.2} %)",
-        100.0 * away_ok as f64 / away_total.max(1) as f64
-    );
     for f in &fails {
         println!("FAIL {f}");
     }
-    // Known limitation (crate docs, issue report): the rate is not 100 % —
-    // near the abnormal lines (the X₂ lines, where Exp degenerates) and next
-    // to the figure-eight point (0, 0, 0, v) at t ≈ t_cut. These floors guard
-    // the measured rates against regressions; they are not the goal.
-    assert!(
-        away_ok as f64 >= 0.995 * away_total as f64,
-        "success away from the lines {away_ok}/{away_total}"
-    );
-    assert!(
-        near_ok as f64 >= 0.9 * near_total as f64,
-        "near-line success {near_ok}/{near_total}"
-    );
+    println!("near the abnormal lines (ε < 0.3): {near_ok}/{near_total}; all: {n}/{n_all}");
     println!(
-        "round trips: {n} of {n_all} solved, worst relative length error (solved)  {worst_len:.2e}, worst control end error {worst_ctrl:.2e}"
+        "worst relative length error {worst_len:.2e}; controls checked on {n_ctrl} cases, worst end error {worst_ctrl:.2e} (near the lines {worst_ctrl_near:.2e})"
+    );
+    assert!(
+        fails.is_empty(),
+        "{} of {n_all} round trips failed",
+        fails.len()
     );
 }

@@ -285,3 +285,56 @@ fn polish(w: W, q: Point, rw: [f64; 4]) -> Option<(Lm, W)> {
     };
     Some((start, wm))
 }
+
+/// Start-chart point → midpoint chart (the pendulum state at unit time ½).
+fn to_mid(w: W) -> W {
+    let [th, c, a, t] = w;
+    let (tm, cm) = pendulum_state(Covector::new(th, c, a), 0.5);
+    [tm, cm, a, t]
+}
+
+/// Target continuation in the midpoint chart from a start w₀ (start
+/// chart) reaching its key κ₀ to q along κ₀ → q, halving steps on failure,
+/// then the certificate of [`polish`].
+fn mid_continuation(w0: W, key0: Point, q: Point, rw: [f64; 4]) -> Option<(Lm, W)> {
+    let mut w = to_mid(w0);
+    let (mut s, mut h) = (0.0_f64, 0.25_f64);
+    while s < 1.0 {
+        let sn = (s + h).min(1.0);
+        let qs = [
+            key0[0] + sn * (q[0] - key0[0]),
+            key0[1] + sn * (q[1] - key0[1]),
+            key0[2] + sn * (q[2] - key0[2]),
+            key0[3] + sn * (q[3] - key0[3]),
+        ];
+        let l = super::lm_core(w, 12, rw, |v| mid_residual(v, qs, rw), 3, false);
+        match l {
+            Some(l) if l.res <= 1e-10 && l.w[3] > 0.0 => {
+                w = l.w;
+                s = sn;
+                h = (2.0 * h).min(0.5);
+            }
+            _ => {
+                h *= 0.5;
+                if h < 1.0 / 256.0 {
+                    return None;
+                }
+            }
+        }
+    }
+    polish(w, q, rw)
+}
+
+/// Midpoint-chart continuation from the given table starts (start chart
+/// point, its key); the shortest certified result, ties by start order.
+pub(super) fn mid_search(q: Point, starts: &[(W, Point)], rw: [f64; 4]) -> Option<(Lm, W)> {
+    let mut best: Option<(Lm, W)> = None;
+    for &(w0, key0) in starts {
+        if let Some(l) = mid_continuation(w0, key0, q, rw)
+            && best.as_ref().is_none_or(|b| l.0.w[3] < b.0.w[3])
+        {
+            best = Some(l);
+        }
+    }
+    best
+}

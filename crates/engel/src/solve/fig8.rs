@@ -1,0 +1,137 @@
+//! The neighbourhood of the figure-eight points (0, 0, 0, v): a
+//! one-dimensional shooting in the pendulum phase τ of the elliptic chart.
+//!
+//! At k = k₀, p = 2K(k₀) every phase τ of the C1 family reaches the same
+//! point (0, 0, 0, 8E(k₀)/(3σ³)) (digest §9): the Jacobian in τ vanishes
+//! there, and every Newton method started in a generic chart stalls. Near
+//! that point the end point is, to first order in (δp, δk), by §4.1,
+//! x ∝ sn τ dn τ δp, y ∝ (2E(p) − p)(k, p) (no τ), z ∝ cn τ f_z(p, k) —
+//! so for each fixed τ the three equations (y, z, v) in (ℓ = ln m_c, p,
+//! ln σ) are regular, and x = 0 is one scalar equation F(τ) = 0. The scan
+//! runs over τ ∈ [0, 4K), each inner Newton continued from the previous
+//! τ, sign changes refined by regula falsi and polished by
+//! Levenberg–Marquardt in the full elliptic chart. The shortest certified
+//! root wins.
+
+use super::{FAMS, Lm, W, e_in_domain, e_to_w, eresidual, lm_core};
+use crate::exp::{Fam, wrap};
+use crate::group::Point;
+use crate::prec;
+use hitch_elliptic::{ellip_e_mc, ellip_k_mc};
+use std::f64::consts::PI;
+
+/// Newton on (ℓ, p, ln σ) at fixed τ fitting the y, z, v rows; returns the
+/// point and the x-mismatch.
+fn inner(e0: W, q: Point) -> Option<(W, f64)> {
+    use nalgebra::{Matrix3, Vector3};
+    let fam = FAMS[0];
+    let mut e = e0;
+    let mut last = f64::INFINITY;
+    for _ in 0..12 {
+        let (r, j) = eresidual(fam, &e, q)?;
+        let m = r[1].abs().max(r[2].abs()).max(r[3].abs());
+        if m <= 1e-14 || (m >= 0.25 * last && m < 1e-11) {
+            return Some((e, r[0]));
+        }
+        if m >= last {
+            return None;
+        }
+        last = m;
+        let a = Matrix3::new(
+            j[0][1], j[2][1], j[3][1], j[0][2], j[2][2], j[3][2], j[0][3], j[2][3], j[3][3],
+        );
+        let d = a.lu().solve(&Vector3::new(-r[1], -r[2], -r[3]))?;
+        // Damped: ℓ = ln m_c may not jump far (m_c ≤ 1).
+        let sc = (1.0 / d.amax()).min(1.0);
+        e = [e[0] + sc * d[0], e[1], e[2] + sc * d[1], e[3] + sc * d[2]];
+        if !(e[0] < 0.0 && e[2] > 0.0) {
+            return None;
+        }
+    }
+    let (r, _) = eresidual(fam, &e, q)?;
+    let m = r[1].abs().max(r[2].abs()).max(r[3].abs());
+    (m < 1e-11).then_some((e, r[0]))
+}
+
+/// The shortest certified geodesic to a normalized target q near the
+/// v-axis, as a start-chart point.
+pub(super) fn fig8_solve(q: Point, max_it: usize) -> Option<Lm> {
+    let (_, mc0) = crate::cut::k0();
+    let (kk, ee) = (ellip_k_mc(mc0), ellip_e_mc(mc0));
+    // α > 0 for v > 0; ψ(q) otherwise (ψ maps the α < 0 family onto it).
+    let neg = q[3] < 0.0;
+    let qq = if neg { [-q[0], -q[1], q[2], -q[3]] } else { q };
+    let sigma = (8.0 * ee / (3.0 * qq[3].abs())).cbrt();
+    let base = [mc0.ln(), 0.0, 2.0 * kk, sigma.ln()];
+    let n = 96;
+    let mut prev: Option<(f64, W, f64)> = None;
+    let mut best: Option<Lm> = None;
+    let eval = |tau: f64, from: Option<W>| -> Option<(W, f64)> {
+        let s = from.map_or([base[0], tau, base[2], base[3]], |w| {
+            [w[0], tau, w[2], w[3]]
+        });
+        inner(s, qq).or_else(|| inner([base[0], tau, base[2], base[3]], qq))
+    };
+    for i in 0..=n {
+        let tau = 4.0 * kk * i as f64 / n as f64;
+        let Some((e, f)) = eval(tau, prev.map(|p| p.1)) else {
+            prev = None;
+            continue;
+        };
+        if let Some((t0, e0, f0)) = prev
+            && f0.signum() != f.signum()
+        {
+            let (mut a, mut fa, mut ea) = (t0, f0, e0);
+            let (mut b, mut fb, mut eb) = (tau, f, e);
+            let mut side = 0;
+            for _ in 0..60 {
+                if fa.abs().min(fb.abs()) <= 1e-15 || (b - a).abs() <= 1e-15 * kk {
+                    break;
+                }
+                let c = (a * fb - b * fa) / (fb - fa);
+                let Some((ec, fc)) = eval(c, Some(if fa.abs() < fb.abs() { ea } else { eb }))
+                else {
+                    break;
+                };
+                if fc.signum() == fb.signum() {
+                    (b, fb, eb) = (c, fc, ec);
+                    if side == -1 {
+                        fa *= 0.5;
+                    }
+                    side = -1;
+                } else {
+                    (a, fa, ea) = (c, fc, ec);
+                    if side == 1 {
+                        fb *= 0.5;
+                    }
+                    side = 1;
+                }
+            }
+            let es = if fa.abs() < fb.abs() { ea } else { eb };
+            if let Some(l) = polish(es, qq, max_it, neg)
+                && best.as_ref().is_none_or(|b| l.w[3] < b.w[3])
+            {
+                best = Some(l);
+            }
+        }
+        prev = Some((tau, e, f));
+    }
+    best
+}
+
+fn polish(e: W, q: Point, max_it: usize, neg: bool) -> Option<Lm> {
+    let fam: Fam = FAMS[0];
+    let l = lm_core(e, max_it, [1.0; 4], |w| eresidual(fam, w, q), 2, false)?;
+    if l.res > prec::SOLVE_RESIDUAL || !e_in_domain(fam, &l.w) {
+        return None;
+    }
+    let mut w = e_to_w(fam, l.w)?;
+    if neg {
+        w = [wrap(w[0] + PI), w[1], -w[2], w[3]];
+    }
+    Some(Lm {
+        w,
+        res: l.res,
+        iterations: l.iterations,
+    })
+}

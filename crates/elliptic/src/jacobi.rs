@@ -21,7 +21,7 @@
 use crate::carlson::{rd, rj};
 use crate::complete::{e_from, k_from};
 use crate::fp::{madd, round_parity};
-use crate::series::SN;
+use crate::series::{SN, SN_XY};
 
 /// π split so that `n * PI_HI` is exact for |n| < 2²⁰.
 const PI_HI: f64 = std::f64::consts::PI;
@@ -61,6 +61,55 @@ fn estrin10(c: &[f64; SERIES_TERMS], x: f64) -> f64 {
     madd(madd(p(8), x4, q1), x4, q0)
 }
 
+// The index pattern of `series_xy` (checked when compiling, so it cannot panic).
+const _: () = assert!(
+    SN_XY.len() == 6
+        && SN_XY[0].len() == 11
+        && SN_XY[1].len() == 9
+        && SN_XY[2].len() == 7
+        && SN_XY[3].len() == 5
+        && SN_XY[4].len() == 3
+        && SN_XY[5].len() == 1
+        && SN.len() == SERIES_TERMS + 1
+);
+
+/// sn(u₀|m)/u₀ − 1 at u₂ = u₀², from the series regrouped in the two variables
+/// X = (1 + m) u₀², Y = m u₀⁴ (`SN_XY`, generated with `SN`): the
+/// coefficient of u₀^(2j) is palindromic in m, hence a polynomial in
+/// σ₁ = 1 + m and σ₂ = m, and 36 constant coefficients replace the 65
+/// multiply–adds that would evaluate the ten coefficients at m. Used where
+/// m changes with every call (the free functions); a [`crate::Parameter`]
+/// caches the coefficients instead ([`SeriesCoeffs::new`]).
+#[inline(always)]
+fn series_xy(u2: f64, m: f64) -> f64 {
+    let x = (1.0 + m) * u2;
+    let y = m * u2 * u2;
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let x8 = x4 * x4;
+    let e = |c: &[f64], i: usize| madd(c[i + 1], x, c[i]);
+    let [r0, r1, r2, r3, r4, r5] = SN_XY;
+    let q0 = {
+        let lo = madd(e(r0, 3), x2, e(r0, 1));
+        let hi = madd(e(r0, 7), x2, e(r0, 5));
+        x * madd(e(r0, 9), x8, madd(hi, x4, lo))
+    };
+    let q1 = {
+        let lo = madd(e(r1, 2), x2, e(r1, 0));
+        let hi = madd(e(r1, 6), x2, e(r1, 4));
+        madd(r1[8], x8, madd(hi, x4, lo))
+    };
+    let q2 = madd(madd(r2[6], x2, e(r2, 4)), x4, madd(e(r2, 2), x2, e(r2, 0)));
+    let q3 = madd(r3[4], x4, madd(e(r3, 2), x2, e(r3, 0)));
+    let q4 = madd(r4[2], x2, e(r4, 0));
+    let q5 = r5[0];
+    let y2 = y * y;
+    let a = madd(q1, y, q0);
+    let b = madd(q3, y, q2);
+    let c = madd(q5, y, q4);
+    madd(madd(c, y2, b), y2, a)
+}
+
 /// Number of series terms of sn beyond the leading one (u³ … u^(2T+1)).
 /// With u₀ ≤ [`SERIES_MAX`] the first omitted term is below
 /// (SERIES_MAX/(π/2))^(2T+2) ≈ 3e-18 relative (the poles of sn nearest to 0
@@ -72,23 +121,43 @@ const SERIES_TERMS: usize = 10;
 /// what a [`crate::Parameter`] caches.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct SeriesCoeffs {
-    pub(crate) s: [f64; SERIES_TERMS],
+    /// The coefficients of u³ … u^(2T+1) at m, when cached; otherwise
+    /// [`series_xy`] evaluates the series.
+    pub(crate) s: Option<[f64; SERIES_TERMS]>,
     pub(crate) sech: Option<SechSums>,
 }
 
 impl SeriesCoeffs {
+    /// With the series coefficients evaluated at m (for many evaluations).
     #[inline(always)]
     pub(crate) fn new(m: f64, mc: f64) -> Self {
         let mut s = [0.0; SERIES_TERMS];
         for (j, v) in s.iter_mut().enumerate() {
             *v = horner(SN[j + 1], m);
         }
-        let sech = if mc <= SECH_MAX_MC && mc > 0.0 {
+        Self {
+            s: Some(s),
+            sech: Self::sech(m, mc),
+        }
+    }
+
+    /// Without them (one evaluation: [`series_xy`] is cheaper than the
+    /// coefficients).
+    #[inline(always)]
+    pub(crate) fn uncached(m: f64, mc: f64) -> Self {
+        Self {
+            s: None,
+            sech: Self::sech(m, mc),
+        }
+    }
+
+    #[inline(always)]
+    fn sech(m: f64, mc: f64) -> Option<SechSums> {
+        if mc <= SECH_MAX_MC && mc > 0.0 {
             Some(SechSums::new(m, mc))
         } else {
             None
-        };
-        Self { s, sech }
+        }
     }
 }
 
@@ -226,8 +295,11 @@ pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64
     }
     let u2 = u0 * u0;
     // Series: the leading terms 1 and u are added last, so they round once.
-    let ps = estrin10(&co.s, u2);
-    let mut s = madd(u0, u2 * ps, u0);
+    let ps = match &co.s {
+        Some(c) => u2 * estrin10(c, u2),
+        None => series_xy(u2, m),
+    };
+    let mut s = madd(u0, ps, u0);
     // Complements from the series of sn alone: y = 1 − cn = s²/(1 + cn) with
     // cn = √(1 − s²), and w = 1 − dn = m s²/(1 + dn) with dn = √(1 − m s²);
     // s² ≤ 1/16 here, so neither form cancels. (A separate series for cn
@@ -387,7 +459,7 @@ pub(crate) struct Ctx {
 }
 
 impl Ctx {
-    /// For 0 ≤ m < 1 (m_c > 0).
+    /// For 0 ≤ m < 1 (m_c > 0), for one evaluation (series not cached).
     #[inline]
     pub(crate) fn new(m: f64, mc: f64) -> Self {
         Self {
@@ -395,7 +467,17 @@ impl Ctx {
             mc,
             k: k_from(m, mc),
             kp: mc.sqrt(),
+            co: SeriesCoeffs::uncached(m, mc),
+        }
+    }
+
+    /// For 0 ≤ m < 1 (m_c > 0), with the series coefficients cached (what a
+    /// [`crate::Parameter`] holds).
+    #[inline]
+    pub(crate) fn cached(m: f64, mc: f64) -> Self {
+        Self {
             co: SeriesCoeffs::new(m, mc),
+            ..Self::new(m, mc)
         }
     }
 
@@ -568,7 +650,7 @@ pub(crate) fn sn_cn_dn(u: f64, m: f64, mc: f64) -> (f64, f64, f64) {
             // K itself is not needed: the same values as `Ctx::eval` (there
             // n = 0 and r = |u| exactly; sn(−0) = −0 here), without computing K.
             let kp = mc.sqrt();
-            let co = SeriesCoeffs::new(m, mc);
+            let co = SeriesCoeffs::uncached(m, mc);
             let ua = u.abs();
             if ua * (1.0 + kp) <= std::f64::consts::FRAC_PI_2 {
                 let (s, c, d) = balance(core(ua, m, mc, &co));
@@ -721,6 +803,42 @@ mod tests {
                     (m * s).mul_add(s, d.mul_add(d, -1.0)).abs() <= 2.0 * f64::EPSILON,
                     "{u} {m}"
                 );
+            }
+        }
+    }
+
+    /// The regrouped series (free functions) and the cached coefficients
+    /// (Parameter) are the same polynomial: sn(u₀)/u₀ − 1 agrees to a few
+    /// roundings of the correction itself, and the full sn, cn, dn through the
+    /// two paths agree to 2 ulp.
+    #[test]
+    fn regrouped_series_equals_the_cached_coefficients() {
+        for i in 0..=40 {
+            let m = f64::from(i) / 40.0;
+            let co = SeriesCoeffs::new(m, 1.0 - m);
+            let c = co.s.expect("SeriesCoeffs::new caches");
+            for j in 1..=50 {
+                let u0 = SERIES_MAX * f64::from(j) / 50.0;
+                let u2 = u0 * u0;
+                let a = series_xy(u2, m);
+                let b = u2 * estrin10(&c, u2);
+                assert!(
+                    (a - b).abs() <= 8.0 * f64::EPSILON * a.abs(),
+                    "{m} {u0}: {a} {b}"
+                );
+            }
+            if m < 1.0 {
+                let par = crate::Parameter::from_m(m).expect("m in [0, 1)");
+                for &u in &[0.05, 0.3, 0.9, 1.7, 3.3, -7.9] {
+                    let (s0, c0, d0) = par.sn_cn_dn(u);
+                    let (s1, c1, d1) = sn_cn_dn(u, m, 1.0 - m);
+                    for (x, y) in [(s0, s1), (c0, c1), (d0, d1)] {
+                        assert!(
+                            (x - y).abs() <= 2.0 * f64::EPSILON * x.abs(),
+                            "{m} {u}: {x} {y}"
+                        );
+                    }
+                }
             }
         }
     }

@@ -311,7 +311,7 @@ impl Parameter {
         if !(0.0..=1.0).contains(&m) || !(0.0..=1.0).contains(&mc) {
             return Err(EllipticError::ParameterOutOfRange { m, mc });
         }
-        let ctx = jacobi::Ctx::new(m, mc);
+        let ctx = jacobi::Ctx::cached(m, mc);
         Ok(Self {
             ctx,
             k_mod,

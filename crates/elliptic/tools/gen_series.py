@@ -41,4 +41,33 @@ out = ["//! Maclaurin coefficients of sn, cn, dn as polynomials in m (generated 
 out.append("pub(crate) const SN: [&[f64]; %d] = [" % NT)
 for j in range(NT): out.append("    " + fmt(s[2*j+1]) + ",")
 out.append("];")
+
+# The same series in the two variables X = (1 + m) u², Y = m u⁴:
+# sn/u = 1 + Σ_l Y^l Σ_i B[l][i] X^i over 2l + i ≤ NT − 1. The coefficient of
+# u^(2j) in sn/u is a palindromic polynomial of degree j in m, i.e. a
+# symmetric homogeneous form H(1, m) of degree j, hence a polynomial in the
+# elementary symmetric functions σ₁ = 1 + m, σ₂ = m:
+# H = Σ_l b_l σ₁^(j−2l) σ₂^l (found by peeling off the leading term).
+from math import comb
+def to_sigma(a):
+    a = list(a); j = len(a) - 1; res = []
+    while j >= 0 and any(a):
+        b = a[0]; res.append(b)
+        a = [a[i] - b * comb(j, i) for i in range(j + 1)]
+        assert a[0] == 0 and a[-1] == 0
+        a = a[1:-1]; j -= 2
+    return res
+B = [[Fr(0)] * (NT - 2 * l) for l in range((NT + 1) // 2)]
+for j in range(1, NT):
+    p = s[2 * j + 1]
+    while len(p) > 1 and p[-1] == 0: p = p[:-1]
+    assert len(p) == j + 1 and all(p[i] == p[j - i] for i in range(j + 1))
+    for l, b in enumerate(to_sigma(p)):
+        B[l][j - 2 * l] = b
+out.append("")
+out.append("/// `SN_XY[l][i]`: the coefficient of X^i Y^l in sn/u − 1 with X = (1 + m) u²,")
+out.append("/// Y = m u⁴ (the same truncated series as `SN`, regrouped; `SN_XY[0][0]` = 0).")
+out.append("pub(crate) const SN_XY: [&[f64]; %d] = [" % len(B))
+for row in B: out.append("    &[" + ", ".join(repr(float(x)) for x in row) + "],")
+out.append("];")
 print("\n".join(out))

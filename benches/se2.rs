@@ -3,13 +3,20 @@
 //! Run: `cargo bench --bench se2 -- --warm-up-time 1 --measurement-time 5`.
 //! SE(2): targets uniform in `[−3, 3]² × [−π, π)`, α = 1, seed 7; elastica:
 //! targets uniform in the disc of radius 0.9 with θ ∈ [−π, π), L = 1,
-//! seed 7. Each iteration solves the next target of a cycle of 1024, so the
-//! reported time is the mean over the targets (the seed tables are built
-//! before the measurement).
+//! seed 7. Each iteration solves the next target of a cycle of 1024 (the
+//! seed tables are built before the measurement):
+//! * `se2_solve/random`, `elastica_solve/random`: criterion's usual timing,
+//!   so a sample is the **mean** over the targets it cycled through (the
+//!   slow tail of the fallback stages included);
+//! * `se2_solve/median`, `elastica_solve/median`: `iter_custom` times every
+//!   solve of a sample separately and reports iters × (the **median** of
+//!   those per-target times), so criterion's estimates are medians over
+//!   targets (the figure the target refers to).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use hitch::se2::{Pose, elastica, se2};
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 const N: usize = 1024;
 
@@ -60,6 +67,29 @@ fn bench(c: &mut Criterion) {
             black_box(elastica::solve(black_box(el_targets[i]), 1.0))
         })
     });
+    for (name, which) in [("se2_solve", 0), ("elastica_solve", 1)] {
+        let mut i = 0;
+        let mut times: Vec<Duration> = Vec::new();
+        g.bench_function(BenchmarkId::new(name, "median"), |b| {
+            b.iter_custom(|iters| {
+                times.clear();
+                for _ in 0..iters {
+                    i = (i + 1) % N;
+                    let t0 = Instant::now();
+                    if which == 0 {
+                        black_box(se2::solve(black_box(se2_targets[i]), 1.0)).ok();
+                    } else {
+                        black_box(elastica::solve(black_box(el_targets[i]), 1.0)).ok();
+                    }
+                    times.push(t0.elapsed());
+                }
+                times.sort_unstable();
+                times
+                    .get(times.len() / 2)
+                    .map_or(Duration::ZERO, |m| m.mul_f64(iters as f64))
+            })
+        });
+    }
     g.finish();
 }
 

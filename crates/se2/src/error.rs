@@ -39,6 +39,15 @@ pub enum Error {
         /// The value given.
         value: f64,
     },
+    /// A parameter is outside its domain (e.g. the complementary elliptic
+    /// parameter m_c of [`Elastica::from_elliptic`](crate::elastica::Elastica::from_elliptic)).
+    #[error("the {what} = {value} is outside its domain")]
+    InvalidParameter {
+        /// Which parameter.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// The elastica of length `length` cannot reach the point at distance
     /// `distance` (only the straight line reaches distance = length, with θ₁ = 0).
     #[error("the point at distance {distance} is out of reach for an elastica of length {length}")]

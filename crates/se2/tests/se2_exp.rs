@@ -171,3 +171,134 @@ fn bad_input_is_an_error() {
     assert!(exp_map(cv, -1.0).is_err());
     assert!(exp_map(cv, f64::NAN).is_err());
 }
+
+/// J(t) = det ∂(x, y, θ)/∂(γ₀, c₀, t) of the exponential map (central
+/// differences of the closed form in the pendulum coordinates), scaled by
+/// the column norms so that its sign is well defined.
+fn jacobian_det(g0: f64, c0: f64, t: f64) -> f64 {
+    let end = |g: f64, c: f64, s: f64| {
+        let p = exp_map(Covector::from_pendulum(g, c).unwrap(), s)
+            .unwrap()
+            .point_at(s);
+        [p.x, p.y, p.theta]
+    };
+    let h = 1e-6;
+    let col = |a: [f64; 3], b: [f64; 3]| {
+        [
+            (a[0] - b[0]) / (2.0 * h),
+            (a[1] - b[1]) / (2.0 * h),
+            (a[2] - b[2]) / (2.0 * h),
+        ]
+    };
+    let j = [
+        col(end(g0 + h, c0, t), end(g0 - h, c0, t)),
+        col(end(g0, c0 + h, t), end(g0, c0 - h, t)),
+        col(end(g0, c0, t + h), end(g0, c0, t - h)),
+    ];
+    let det = j[0][0] * (j[1][1] * j[2][2] - j[1][2] * j[2][1])
+        - j[1][0] * (j[0][1] * j[2][2] - j[0][2] * j[2][1])
+        + j[2][0] * (j[0][1] * j[1][2] - j[0][2] * j[1][1]);
+    let n: f64 = j
+        .iter()
+        .map(|c| (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt())
+        .product();
+    det / n
+}
+
+/// Digest §1.5 (variational equations): in C2 the first conjugate time, the
+/// first sign change of J(t), lies in (t_cut, 4kK]; in C1 there is none up
+/// to 9K. Every geodesic is optimal up to its cut time, so t_conj ≥ t_cut.
+#[test]
+fn conjugate_time_is_not_before_the_cut_time() {
+    let mut rng = Rng(19);
+    for class in [Class::Rotation, Class::Oscillation] {
+        for _ in 0..6 {
+            let cv = random_cv(&mut rng, class);
+            let (g0, c0) = (cv.gamma(), cv.c());
+            let tc = cut_time(cv);
+            let g = exp_map(cv, 1.0).unwrap();
+            let k = g.modulus().unwrap();
+            let kk = hitch_elliptic::ellip_k(k * k);
+            let t_end = if class == Class::Rotation {
+                4.0 * k * kk * 1.02
+            } else {
+                9.0 * kk
+            };
+            let n = 400;
+            let t0 = 0.05 * tc.min(t_end);
+            let s0 = jacobian_det(g0, c0, t0).signum();
+            let mut t_conj = None;
+            for i in 1..=n {
+                let t = t0 + (t_end - t0) * i as f64 / n as f64;
+                let d = jacobian_det(g0, c0, t);
+                if d.signum() != s0 && d.abs() > 1e-9 {
+                    t_conj = Some(t);
+                    break;
+                }
+            }
+            eprintln!(
+                "{class:?} k {k:.4}: t_cut {tc:.6} t_conj {t_conj:?} (4kK = {:.6})",
+                4.0 * k * kk
+            );
+            match class {
+                Class::Rotation => {
+                    let t = t_conj.expect("C2 has a conjugate point before 4kK");
+                    assert!(t >= tc * (1.0 - 1e-9), "conjugate {t} before the cut {tc}");
+                }
+                _ => assert_eq!(t_conj, None, "C1 has no conjugate point up to 9K"),
+            }
+        }
+    }
+}
+
+/// At the C2 cut time the end point lies on the Maxwell stratum
+/// R₂ = x cos(θ/2) + y sin(θ/2) = 0 (digest §1.4), and the solver finds two
+/// minimisers of length t_cut ending there (the Maxwell pair), both
+/// confirmed by the ODE.
+#[test]
+fn c2_cut_points_are_maxwell_points_with_r2_zero() {
+    let mut rng = Rng(23);
+    let mut done = 0;
+    while done < 6 {
+        let cv = random_cv(&mut rng, Class::Rotation);
+        let tc = cut_time(cv);
+        if tc.is_nan() || tc >= 10.0 {
+            continue;
+        }
+        let q = exp_map(cv, tc).unwrap().end();
+        let r2 = q.x * (0.5 * q.theta).cos() + q.y * (0.5 * q.theta).sin();
+        assert!(
+            r2.abs() < 1e-10 * (1.0 + q.x.abs() + q.y.abs()),
+            "R2 = {r2:e} at {q:?}"
+        );
+        let sol = hitch_se2::se2::solve(q, 1.0).unwrap();
+        eprintln!(
+            "C2 cut {tc:.9}: R2 {r2:.1e}, solver d {:.9}, {} minimisers",
+            sol.distance(),
+            sol.minimizers().len()
+        );
+        assert!(
+            (sol.distance() - tc).abs() < 1e-8 * (1.0 + tc),
+            "d {} vs t_cut {tc}",
+            sol.distance()
+        );
+        assert!(sol.minimizers().len() >= 2, "{q:?}: one minimiser only");
+        for g in sol.minimizers() {
+            let o = se2_ode(g.covector().h(), g.length(), 2.5e-4);
+            let e = (o[0] - q.x)
+                .abs()
+                .max((o[1] - q.y).abs())
+                .max(hitch_se2::wrap_pi(o[2] - q.theta).abs());
+            assert!(e < 1e-9, "ODE end off by {e:e}");
+        }
+        let (a, b) = (
+            sol.minimizers()[0].covector().h(),
+            sol.minimizers()[1].covector().h(),
+        );
+        assert!(
+            a.iter().zip(b).any(|(u, v)| (u - v).abs() > 1e-6),
+            "the pair is one geodesic"
+        );
+        done += 1;
+    }
+}

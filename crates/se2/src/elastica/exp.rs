@@ -333,6 +333,74 @@ impl Elastica {
         })
     }
 
+    /// The extremal in elliptic coordinates, with the modulus given by its
+    /// complementary parameter m_c = 1 − k² (so that k → 1 keeps full
+    /// precision, down to m_c = 1e-300), φ the pendulum phase:
+    /// * [`Class::Inflectional`]: sin(γ/2) = k sn φ, curvature 2kσ cn φ,
+    ///   φ = σs + φ₀, 0 < m_c ≤ 1; `sign` is ignored;
+    /// * [`Class::NonInflectional`]: sin(γ/2) = s₂ sn φ, curvature
+    ///   2s₂σ dn φ/k, φ = σs/k + φ₀, s₂ = `sign` ∈ {+1, −1}, 0 < m_c < 1;
+    ///
+    /// with σ = √r > 0 and length L > 0; rotated so that θ(0) = 0 (γ = θ − β).
+    /// Errors: non-finite values, m_c or σ out of range, another class.
+    pub fn from_elliptic(
+        class: Class,
+        sign: f64,
+        mc: f64,
+        phi0: f64,
+        sigma: f64,
+        length: f64,
+    ) -> Result<Self, Error> {
+        for (what, v) in [
+            ("sign", sign),
+            ("m_c", mc),
+            ("phi0", phi0),
+            ("sigma", sigma),
+        ] {
+            if !v.is_finite() {
+                return Err(Error::NotFinite { what, value: v });
+            }
+        }
+        if !(length > 0.0) || !length.is_finite() {
+            return Err(Error::InvalidLength {
+                what: "length",
+                value: length,
+            });
+        }
+        if !(sigma > 0.0) {
+            return Err(Error::InvalidParameter {
+                what: "sigma",
+                value: sigma,
+            });
+        }
+        let c2 = class == Class::NonInflectional;
+        if !(mc > 0.0) || mc > 1.0 || (c2 && mc == 1.0) {
+            return Err(Error::InvalidParameter {
+                what: "complementary parameter m_c",
+                value: mc,
+            });
+        }
+        let par = param((1.0 - mc).max(0.0).sqrt(), mc);
+        let ext = match class {
+            Class::Inflectional => Ext::c1(par, phi0, sigma),
+            Class::NonInflectional => {
+                Ext::c2(if sign < 0.0 { -1.0 } else { 1.0 }, par, phi0, sigma)
+            }
+            _ => {
+                return Err(Error::InvalidParameter {
+                    what: "class (Inflectional or NonInflectional)",
+                    value: f64::NAN,
+                });
+            }
+        };
+        Ok(Self {
+            ext,
+            unit_len: length,
+            scale: 1.0,
+            mirror: false,
+        })
+    }
+
     /// The initial covector (h₁, h₂, h₃)(0) of the elastica (H = h₁ + h₂²/2,
     /// u = h₂, ḣ₁ = −h₂h₃, ḣ₂ = h₃, ḣ₃ = h₁h₂), at the scale of the curve.
     pub fn initial_covector(&self) -> [f64; 3] {

@@ -398,8 +398,36 @@ impl Search {
         }
     }
 
+    /// Maxwell partners at the full-period bounds (digest §2.3): an extremal
+    /// run to exactly 4K/σ (C1, k ≤ k₀) or 2kK/σ (C2) ends at
+    /// e^{−iγ₀}·X with θ₁ = 0, which depends on φ₀ only through γ₀; the
+    /// other extremal with the same γ₀ and the opposite initial curvature —
+    /// C1 φ₀ ↦ 2K − φ₀, C2± ↦ C2∓ with φ₀ ↦ −φ₀ — reaches the same point
+    /// with the same energy.
+    fn maxwell_partners(&mut self) {
+        let raw = self.raw.clone();
+        for (dom, z) in raw {
+            let e = dom.ext(z[0], z[1], z[2]);
+            let kk = param_of_logit(z[0]).complete_k();
+            let full = match dom.0 {
+                0 => 4.0 * kk,
+                _ => 2.0 * kk,
+            };
+            if (z[2] - full).abs() > 1e-6 * full || dphi_max(dom, &e) < full * (1.0 - 1e-9) {
+                continue;
+            }
+            let (d2, z2) = match dom.0 {
+                0 => (dom, [z[0], 2.0 * kk - z[1], z[2]]),
+                1 => (Dom(2), [z[0], -z[1], z[2]]),
+                _ => (Dom(1), [z[0], -z[1], z[2]]),
+            };
+            let _ = self.try_seed(d2, z2);
+        }
+    }
+
     /// Stable candidates of least energy (ties kept), tested cheapest first.
     fn finish(&mut self) -> Vec<Elastica> {
+        self.maxwell_partners();
         let mut c = self.cands.clone();
         c.sort_by(|a, b| a.energy().total_cmp(&b.energy()));
         let mut kept: Vec<Elastica> = Vec::new();
@@ -761,7 +789,9 @@ fn solve_unit(q: Pose, use_ray: bool) -> (Search, Vec<Elastica>) {
             kept = st.finish();
         }
     }
-    if kept.is_empty() && rho > RAY_START {
+    // Near the boundary the table's sheets are thin: a candidate found
+    // there need not be the optimum, so the asymptotic seeds are always added.
+    if rho > RAY_START {
         for (dom, z) in boundary_seeds(q) {
             st.try_seed(dom, z);
         }

@@ -59,4 +59,10 @@ pub enum Error {
     /// Reeds–Shepp steering or path sampling failed (bad numbers).
     #[error(transparent)]
     Car(#[from] hitch_car::Error),
+    /// Exact steering of the robot with a trailer failed (bad numbers).
+    #[error(transparent)]
+    Planner(#[from] hitch_planner::PlannerError),
+    /// The trailer model or its simulation failed (bad numbers).
+    #[error(transparent)]
+    Trailer(#[from] hitch_trailer::TrailerError),
 }

@@ -75,6 +75,7 @@ mod error;
 pub mod geom;
 pub mod plan;
 pub mod scenario;
+pub mod trailer;
 mod world;
 
 pub use error::Error;

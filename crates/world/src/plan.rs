@@ -55,6 +55,9 @@ pub struct Options {
     pub shortcut_iterations: usize,
     /// Cost of one cusp, in metres, for the optimization (`0`: length only).
     pub cusp_penalty: f64,
+    /// Shortcut attempts of the trailer planner (each one exact steering
+    /// call, 3–300 ms; [`crate::trailer`]).
+    pub trailer_shortcuts: usize,
 }
 
 impl Default for Options {
@@ -69,6 +72,7 @@ impl Default for Options {
             max_steer_calls: 20_000,
             shortcut_iterations: 300,
             cusp_penalty: 0.0,
+            trailer_shortcuts: 12,
         }
     }
 }
@@ -145,9 +149,7 @@ pub fn plan(scenario: &Scenario, options: &Options) -> Result<CarPlan, Error> {
             options,
         ),
         Vehicle::Trailer { .. } => Err(Error::Unsupported(
-            "planning for the robot with a trailer among obstacles needs the exact steering of \
-             hitch-planner as a local method; not wired in yet (the scenario loads and is checked)"
-                .into(),
+            "plan::plan plans cars; plan a robot with a trailer with trailer::plan_scenario".into(),
         )),
     }
 }

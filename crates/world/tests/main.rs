@@ -3,3 +3,4 @@
 mod geometry;
 mod scenario_errors;
 mod scenarios;
+mod trailer;

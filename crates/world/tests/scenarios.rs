@@ -136,10 +136,10 @@ fn warehouse_map() {
 }
 
 /// The trailer scenarios load and pass every check (bounds, polygons,
-/// joint limit, start and goal clear for both bodies); planning them is not
-/// implemented yet and says so with a typed error.
+/// joint limit, start and goal clear for both bodies); the car planner
+/// refuses them with a typed error (they are planned in `trailer.rs`).
 #[test]
-fn trailer_scenarios_load_and_are_not_planned_yet() {
+fn trailer_scenarios_load_and_the_car_planner_refuses_them() {
     for name in ["trailer_loading_bay", "trailer_corridor"] {
         let sc = load(name);
         assert!(matches!(sc.vehicle, Vehicle::Trailer { .. }));

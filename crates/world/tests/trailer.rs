@@ -1,0 +1,169 @@
+//! Plans both trailer scenarios and checks each path independently of the
+//! planner's certificate: the controls are re-simulated by hitch-trailer's
+//! adaptive integrator and sampled every 2 ms of control time (≤ 6 mm of
+//! body motion); at every sample both bodies, placed by the scenario's own
+//! geometry ([`Vehicle::bodies`]), are tested with the exact polygon
+//! overlap predicate against every obstacle and against each other, the
+//! bounds and the joint limit are checked, and the end is the goal to 1e-6
+//! in all four coordinates. A second run gives the same path.
+
+use hitch_trailer::{TrailerPose, wrap_angle};
+use hitch_world::plan::Options;
+use hitch_world::trailer::{TrailerPlan, plan_scenario};
+use hitch_world::{Scenario, State, Vehicle};
+
+fn load(name: &str) -> Scenario {
+    let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    Scenario::from_file(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+fn polygon_of(o: &hitch_world::Obstacle) -> Vec<[f64; 2]> {
+    match o {
+        hitch_world::Obstacle::Polygon { points } => points.clone(),
+        hitch_world::Obstacle::Disk { center, radius } => {
+            // A circumscribed 256-gon contains the disk: conservative.
+            let n = 256;
+            let r = radius / (std::f64::consts::PI / n as f64).cos();
+            (0..n)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / n as f64;
+                    [center[0] + r * a.cos(), center[1] + r * a.sin()]
+                })
+                .collect()
+        }
+    }
+}
+
+fn verify(sc: &Scenario, p: &TrailerPlan) {
+    let Vehicle::Trailer { phi_max, .. } = sc.vehicle else {
+        panic!("trailer scenario expected");
+    };
+    let g = sc.goal;
+    let goal = TrailerPose::new(g.pose.x, g.pose.y, g.pose.theta, g.phi.unwrap_or(0.0));
+    let samples = p.sample(2e-3).expect("sampling");
+    let first = samples[0].1;
+    let s = sc.start;
+    assert!(
+        (first.x - s.pose.x).abs() < 1e-12
+            && (first.y - s.pose.y).abs() < 1e-12
+            && (first.theta - s.pose.theta).abs() < 1e-12
+    );
+    let last = samples.last().expect("non-empty").1;
+    for (a, b, what) in [
+        (last.x, goal.x, "x"),
+        (last.y, goal.y, "y"),
+        (wrap_angle(last.theta - goal.theta), 0.0, "θ"),
+        (wrap_angle(last.phi - goal.phi), 0.0, "φ"),
+    ] {
+        assert!((a - b).abs() < 1e-6, "goal {what}: {a} vs {b}");
+    }
+    let b = sc.world.bounds();
+    let polys: Vec<_> = sc.world.obstacles().iter().map(polygon_of).collect();
+    let mut least = f64::INFINITY;
+    for (t, q) in &samples {
+        assert!(
+            wrap_angle(q.phi).abs() <= phi_max,
+            "joint limit at t = {t}: φ = {}",
+            q.phi
+        );
+        let st = State {
+            pose: hitch_car::Pose::new(q.x, q.y, q.theta),
+            phi: Some(q.phi),
+        };
+        let bodies = sc.vehicle.bodies(st);
+        let corners: Vec<_> = bodies
+            .iter()
+            .map(|(fp, pose)| fp.corners(*pose).expect("rectangles"))
+            .collect();
+        for c in &corners {
+            for v in c {
+                assert!(
+                    v[0] > b[0] && v[0] < b[2] && v[1] > b[1] && v[1] < b[3],
+                    "outside the bounds at t = {t}"
+                );
+            }
+            for (i, poly) in polys.iter().enumerate() {
+                assert!(
+                    !hitch_world::geom::polygons_overlap(c, poly),
+                    "collides with {} at t = {t}",
+                    sc.world.name(i)
+                );
+            }
+        }
+        assert!(
+            !hitch_world::geom::polygons_overlap(&corners[0], &corners[1]),
+            "robot and trailer overlap at t = {t}"
+        );
+        for (fp, pose) in &bodies {
+            least = least.min(sc.world.clearance(fp, *pose));
+        }
+    }
+    assert!(
+        least >= p.clearance.certified - 1e-9,
+        "the certificate is a lower bound: {least} vs {}",
+        p.clearance.certified
+    );
+    assert!(p.goal_error < 1e-6 && p.cost > 0.0);
+}
+
+fn run(name: &str) -> TrailerPlan {
+    let sc = load(name);
+    let p = plan_scenario(&sc, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+    verify(&sc, &p);
+    let again = plan_scenario(&sc, &Options::default()).expect("replan");
+    assert_eq!(again.motions, p.motions, "deterministic");
+    eprintln!(
+        "{name}: {}, cost {:.3} (initial {:.3}), cusps {}, clearance {:.3} certified / {:.3} sampled, joint ≥ {:.3}, goal error {:.1e}, {} motions, {:.0} ms",
+        p.method,
+        p.cost,
+        p.initial_cost,
+        p.cusps,
+        p.clearance.certified,
+        p.clearance.sampled,
+        p.joint_clearance,
+        p.goal_error,
+        p.motions.len(),
+        p.seconds * 1e3
+    );
+    p
+}
+
+#[test]
+fn trailer_reverses_into_the_loading_bay() {
+    let p = run("trailer_loading_bay");
+    // The robot ends facing out of the bay, so the trailer went in first:
+    // the robot's speed is negative at the end.
+    let law = hitch_world::trailer::MotionLaw::new(&p.motions).expect("law");
+    let t1 = *law.knots().last().expect("knots");
+    let (u1, _) = hitch_trailer::ControlLaw::at(&law, t1 - 1e-6);
+    assert!(u1 < 0.0, "arrives reversing, u1 = {u1}");
+}
+
+#[test]
+fn trailer_through_the_corridor() {
+    let p = run("trailer_corridor");
+    // Start and goal are 16 + 20 m apart along the corridor's centre line,
+    // less the corner: the straight distance bounds the cost below.
+    assert!(p.cost >= (24.0f64 - 8.0).hypot(24.0 - 4.0));
+}
+
+#[test]
+fn a_sealed_corridor_is_no_path() {
+    let mut sc = load("trailer_corridor");
+    sc.world
+        .add(
+            hitch_world::Obstacle::Polygon {
+                points: vec![[22.0, 14.0], [26.0, 14.0], [26.0, 15.0], [22.0, 15.0]],
+            },
+            "plug",
+        )
+        .expect("valid polygon");
+    let o = Options {
+        time_limit: Some(3.0),
+        ..Options::default()
+    };
+    assert!(matches!(
+        plan_scenario(&sc, &o),
+        Err(hitch_world::Error::NoPath { .. })
+    ));
+}

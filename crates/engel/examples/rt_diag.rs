@@ -112,7 +112,11 @@ fn case(rng: &mut Rng, region: usize) -> (Covector, f64, String) {
 }
 fn main() {
     let only: Option<usize> = std::env::args().nth(1).and_then(|s| s.parse().ok());
-    let mut rng = Rng(2024);
+    let seed: u64 = std::env::var("SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2024);
+    let mut rng = Rng(seed);
     let mut idx = 0;
     let _ = solve([1.0, 0.5, 0.3, 0.2]);
     let mut nf = 0;

@@ -559,32 +559,43 @@ fn etable_starts(q: Point, n: usize) -> Vec<(W, Point)> {
 
 /// Elliptic-chart search for q (α > 0 family) and ψ(q) (α < 0).
 fn esearch(q: Point, max_it: usize, tried: &mut usize) -> Option<Lm> {
-    let tab = etable();
-    // Near the abnormal lines, compare and refine in the blown-up metric.
     let rw = near_line_within(q, 0.3).map_or([1.0; 4], |x| x.1);
+    esearch_with(q, max_it, tried, rw, 1, 48)
+}
+
+/// [`esearch`] with the metric weights `rw`, the `per_group` nearest
+/// entries of every (family, m_c level) and the first `take` candidates.
+fn esearch_with(
+    q: Point,
+    max_it: usize,
+    tried: &mut usize,
+    rw: [f64; 4],
+    per_group: usize,
+    take: usize,
+) -> Option<Lm> {
+    let tab = etable();
     let qs = [q, [-q[0], -q[1], q[2], -q[3]]];
-    // The best entry of every (family, m_c level): near the separatrix,
-    // entries of very different m_c crowd the same end points.
+    // The nearest entries of every (family, m_c level): near the
+    // separatrix, entries of very different m_c crowd the same end points.
     let mut cand: Vec<(f64, usize, usize)> = Vec::new();
     for (si, qq) in qs.iter().enumerate() {
-        let mut best: Vec<(f64, usize)> = vec![(f64::INFINITY, usize::MAX); 3 * 64];
+        let mut best: Vec<Vec<(f64, usize)>> = vec![Vec::new(); 3 * 64];
         for (i, k) in tab.keys.iter().enumerate() {
             let g = tab.fam[i] as usize * 64 + tab.level[i] as usize;
             let d = (0..4)
                 .map(|j| ((k[j] - qq[j]) * rw[j]).powi(2))
                 .sum::<f64>();
-            if d < best[g].0 {
-                best[g] = (d, i);
+            let b = &mut best[g];
+            if b.len() < per_group || d < b[b.len() - 1].0 {
+                let at = b.partition_point(|x| x.0 <= d);
+                b.insert(at, (d, i));
+                b.truncate(per_group);
             }
         }
-        cand.extend(
-            best.into_iter()
-                .filter(|b| b.1 != usize::MAX)
-                .map(|(d, i)| (d, si, i)),
-        );
+        cand.extend(best.into_iter().flatten().map(|(d, i)| (d, si, i)));
     }
     cand.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-    for (_, si, i) in cand.into_iter().take(48) {
+    for (_, si, i) in cand.into_iter().take(take) {
         *tried += 1;
         let fam = FAMS[tab.fam[i] as usize];
         let qq = qs[si];
@@ -1228,6 +1239,15 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
             }
         }
     }
+    // Stage 1f: near the abnormal lines, the elliptic chart again with the
+    // plain metric and more entries per level (the arcs with a hook — a
+    // swing of the pendulum — at an end of the lingering part).
+    if near_line_within(q, 0.3).is_some()
+        && let Some(l) = esearch_with(q, opts.max_iterations, &mut tried, [1.0; 4], 4, 96)
+        && let Some(l) = finish(l, 0)
+    {
+        return Ok(done(l, tried));
+    }
     // Stage 2: continuation from the nearest entries, then wider rings, in
     // parallel, with a deterministic choice.
     for r in [1i64, 2, 4, 8] {
@@ -1430,7 +1450,17 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         starts: n,
     })?;
     let w = unreduce(red, found.w);
-    let mid = found.mid.map(|m| unreduce(red, m));
+    // Lingering arcs (σℓ large): the midpoint state computed from the
+    // initial covector carries the e^{σℓ/2} amplification; refine it on the
+    // target instead.
+    let mid = found
+        .mid
+        .or_else(|| {
+            (found.w[2].abs() > 36.0)
+                .then(|| line::refine_mid(found.w, qr))
+                .flatten()
+        })
+        .map(|m| unreduce(red, m));
     let main = make_geodesic(
         w,
         mid,

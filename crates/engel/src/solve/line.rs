@@ -112,7 +112,9 @@ fn inner(w0: W, q: Point, rw: [f64; 4]) -> Option<(W, f64)> {
     for _ in 0..10 {
         let (r, j) = mid_residual(&w, q, rw)?;
         let m = r[0].abs().max(r[1].abs()).max(r[2].abs());
-        if m <= 1e-12 || (m >= 0.25 * last && m < 1e-8) {
+        // Converged, or stagnating at the rounding floor of the weighted
+        // rows (≈ 1e-16 · the largest weight).
+        if m <= 1e-12 || (m >= 0.25 * last && m < 1e-6) {
             return Some((w, r[3]));
         }
         if m >= last {
@@ -130,17 +132,22 @@ fn inner(w0: W, q: Point, rw: [f64; 4]) -> Option<(W, f64)> {
     }
     let (r, _) = mid_residual(&w, q, rw)?;
     let m = r[0].abs().max(r[1].abs()).max(r[2].abs());
-    (m < 1e-8).then_some((w, r[3]))
+    (m < 1e-6).then_some((w, r[3]))
 }
 
-/// The scan of ρ (κ = ρ|ρ|): the oscillating side up to the ε₂ time
-/// (ρ < 2π), the lingering side out to ρ = −60.
+/// The scan of ρ (κ = ρ|ρ|), descending: the oscillating side up to just
+/// past the ε₂ time ρ = 2π (the cut time 4K/σ exceeds 2π/σ by O(k²)),
+/// refined geometrically towards 2π where ∫C vanishes, then the lingering
+/// side out to ρ = −60.
 fn grid() -> Vec<f64> {
-    let mut g = Vec::new();
-    let top = 2.0 * PI * (1.0 - 1e-6);
+    let tp = 2.0 * PI;
+    let mut g = vec![tp * 1.01, tp * 1.003, tp * 1.001, tp * (1.0 + 1e-4)];
+    for d in [1e-6, 1e-5, 1e-4, 1e-3, 3e-3, 0.01, 0.02] {
+        g.push(tp * (1.0 - d));
+    }
     let n = 24;
-    for i in 0..n {
-        g.push(top * (1.0 - i as f64 / n as f64));
+    for i in 1..n {
+        g.push(tp * (1.0 - i as f64 / n as f64));
     }
     let mut r = 0.0_f64;
     while r <= 60.0 {
@@ -264,6 +271,7 @@ pub(super) fn line_solve(q: Point, rw: [f64; 4]) -> Option<(Lm, W)> {
 /// α, so it is the same at the midpoint). Returns the start-chart point
 /// (for the covector) and the midpoint-chart point (for the evaluation).
 fn polish(w: W, q: Point, rw: [f64; 4]) -> Option<(Lm, W)> {
+    let w = super::lm_core(w, 40, rw, |v| mid_residual(v, q, rw), 3, false).map_or(w, |l| l.w);
     let (w, est) = mid_newton(w, q, rw)?;
     if est > prec::LENGTH_CONVERGED {
         return None;
@@ -284,6 +292,16 @@ fn polish(w: W, q: Point, rw: [f64; 4]) -> Option<(Lm, W)> {
         ..l
     };
     Some((start, wm))
+}
+
+/// The midpoint-chart representation of a solved start-chart point w
+/// (normalized target q), refined by Newton on the plain midpoint residual;
+/// None if it does not reach q at least as well as w does.
+pub(super) fn refine_mid(w: W, q: Point) -> Option<W> {
+    let (r0, _) = super::residual_of(w, q)?;
+    let (wm, _) = mid_newton(to_mid(w), q, [1.0; 4])?;
+    let (r, _) = mid_residual(&wm, q, [1.0; 4])?;
+    (super::norm_inf(&r) <= super::norm_inf(&r0)).then_some(wm)
 }
 
 /// Start-chart point → midpoint chart (the pendulum state at unit time ½).

@@ -9,9 +9,11 @@
 //!    subtraction cancels (m_c carried throughout):
 //!    sn 2u = 2 s c d / D, cn 2u = (c²d² − m_c s²)/D, dn 2u = (m_c + m c⁴)/D,
 //!    D = 1 − m s⁴ = c²(1 + s²) + m_c s⁴.
-//! 3. On (K/2, K] shift t = K − r: sn = cd t, cn = k′ sd t, dn = k′ nd t
-//!    (DLMF 22.4.iii), which keeps full relative accuracy at the zero of cn.
-//! 4. For m_c ≤ 0.1 and 0.9 ≤ r ≤ K − 0.35, cn and dn are sums of sech
+//! 3. On (0.7 K, K] shift t = K − r: sn = cd t, cn = k′ sd t, dn = k′ nd t
+//!    (DLMF 22.4.iii), which keeps full relative accuracy at the zero of cn;
+//!    on (K/2, 0.7 K] the doubling at r with dn = √(m_c + m cn²) (see
+//!    [`SHIFT_FRAC`]).
+//! 4. For m_c ≤ 0.15 and 0.9 ≤ r ≤ K − 0.35, cn and dn are sums of sech
 //!    pulses instead ([`SechSums`]): there cn and dn are sech-like and every
 //!    doubling step would double the rounding errors carried so far (dn
 //!    reached 4.4 ε excess at m_c ≈ 1e-9, |u| ≈ 4–17, with the doubling
@@ -162,7 +164,7 @@ impl SeriesCoeffs {
 }
 
 /// The sech sums are used for m_c at or below this value.
-pub(crate) const SECH_MAX_MC: f64 = 1e-1;
+pub(crate) const SECH_MAX_MC: f64 = 0.15;
 
 /// With the sech sums, the shift t = K − r is used only for t below this
 /// value (where the alternating sum for cn would cancel: its two largest

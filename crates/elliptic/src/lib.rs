@@ -52,10 +52,13 @@
 //!   all-positive form DLMF 19.25.10, Z(φ) by (m/3K) sin φ cos φ Δ R_J(0, m_c, 1, Δ²);
 //!   φ reduced modulo π with a three-part π (Cody–Waite).
 //! * sn, cn, dn: reduction modulo 2K (2K split in two parts), Maclaurin
-//!   series at r/2ᴺ ≤ 1/4 and duplication on [0, K/2] carrying the complements
-//!   1 − cn, 1 − dn while they are small, the shift t = K − r on (K/2, K]
+//!   series at r/2ᴺ ≤ 1/4 (regrouped in (1 + m)u², m u⁴ for the free
+//!   functions, coefficients cached in a [`Parameter`]) and duplication on
+//!   [0, 0.7 K] carrying the complements 1 − cn, 1 − dn while they are small
+//!   (dn = √(m_c + m cn²) on (K/2, 0.7 K]), the shift t = K − r on (0.7 K, K]
 //!   (sn = cd t = 1 − m_c sn²/(dn (cn + dn)), cn = k′ sd t, dn = k′ nd t), and
-//!   the larger of |sn|, |cn| derived from the smaller. For m_c ≤ 0.1 and
+//!   the larger of |sn|, |cn| derived from the smaller; no K at all when
+//!   |u|(1 + k′) ≤ π/2 (then |u| ≤ K/2). For m_c ≤ 0.15 and
 //!   0.9 ≤ r ≤ K − 0.35, cn and dn are sums of sech pulses in the
 //!   complementary nome, dn = (π/2K′) Σₙ sech(π(r − 2nK)/(2K′)) (and cn
 //!   with (−1)ⁿ and 1/k), which round a bounded number of times where the

@@ -1,26 +1,45 @@
-//! Speed of `hitch plan` (hitch-world's Laumond planner with Reeds–Shepp
-//! steering) on the shipped car scenarios, default options, seed 0.
+//! Speed of `hitch plan` on the shipped scenarios, default options, seed 0:
+//! the car scenarios (hitch-world's Laumond planner with Reeds–Shepp
+//! steering) and the trailer scenarios (`hitch_world::trailer`: exact
+//! steering and the primitive search; the one-off warm-up of the Engel
+//! solver's tables runs before the measurement).
 //!
 //! Run: `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 5`.
-//! Target (issue 8): every car scenario under 100 ms median.
+//! Targets (issue 8): every car scenario under 100 ms median, every
+//! trailer scenario under 1 s.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hitch::world::Scenario;
 use hitch::world::plan::{Options, plan};
+use hitch::world::trailer::plan_scenario;
 use std::hint::black_box;
+
+fn load(name: &str) -> Scenario {
+    let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    match Scenario::from_file(&path) {
+        Ok(s) => s,
+        Err(e) => panic!("{path}: {e}"),
+    }
+}
 
 fn scenarios(c: &mut Criterion) {
     let mut g = c.benchmark_group("plan");
     g.sample_size(20);
+    let opt = Options::default();
     for name in ["parallel_parking", "cluttered", "warehouse"] {
-        let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        let sc = match Scenario::from_file(&path) {
-            Ok(s) => s,
-            Err(e) => panic!("{path}: {e}"),
-        };
-        let opt = Options::default();
+        let sc = load(name);
         g.bench_function(name, |b| {
             b.iter(|| plan(black_box(&sc), &opt).map(|p| p.length))
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("plan_trailer");
+    g.sample_size(10);
+    hitch::planner::warm_up();
+    for name in ["trailer_loading_bay", "trailer_corridor"] {
+        let sc = load(name);
+        g.bench_function(name, |b| {
+            b.iter(|| plan_scenario(black_box(&sc), &opt).map(|p| p.cost))
         });
     }
     g.finish();

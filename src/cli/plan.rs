@@ -1,6 +1,8 @@
 //! `hitch plan SCENARIO.toml`: plan a collision-free path among obstacles
-//! (Laumond's scheme with Reeds–Shepp steering, `hitch_world::plan`) and
-//! print it as text or JSON, optionally drawn as SVG.
+//! (a car: Laumond's scheme with Reeds–Shepp steering, `hitch_world::plan`;
+//! a robot with a trailer: exact steering and a primitive search,
+//! `hitch_world::trailer`) and print it as text or JSON, optionally drawn as
+//! SVG.
 
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -8,6 +10,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use hitch_car::{Gear, Pose, svg::Scene};
 use hitch_world::plan::{CarPlan, Options, plan};
+use hitch_world::trailer::{Motion, TrailerPlan, plan_scenario};
 use hitch_world::{Footprint, Obstacle, Scenario, Vehicle};
 use serde_json::json;
 
@@ -49,6 +52,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         margin: args.margin,
         ..Options::default()
     };
+    if matches!(sc.vehicle, Vehicle::Trailer { .. }) {
+        return run_trailer(&args, &sc, &options);
+    }
     let p = match plan(&sc, &options) {
         Ok(p) => p,
         Err(e) => {
@@ -238,4 +244,158 @@ fn draw(sc: &Scenario, p: &CarPlan) -> String {
         .legend("#808080", "goal")
         .legend("#c8c8c8", "holonomic path");
     scene.to_svg(1000.0)
+}
+
+/// `hitch plan` for a robot with a trailer.
+fn run_trailer(args: &Args, sc: &Scenario, options: &Options) -> anyhow::Result<()> {
+    let p = match plan_scenario(sc, options) {
+        Ok(p) => p,
+        Err(e) => {
+            if let Some(file) = &args.svg {
+                let mut scene = scenario_scene(sc);
+                scene.title(&format!(
+                    "{}: start green, goal grey (not planned, see the error)",
+                    sc.name
+                ));
+                std::fs::write(file, scene.to_svg(1000.0))
+                    .with_context(|| format!("writing {}", file.display()))?;
+            }
+            return Err(e).with_context(|| format!("planning {}", args.scenario.display()));
+        }
+    };
+    let samples = p.sample(0.05)?;
+    if let Some(file) = &args.svg {
+        std::fs::write(file, draw_trailer(sc, &p, &samples)?)
+            .with_context(|| format!("writing {}", file.display()))?;
+    }
+    let text = if args.json {
+        let motions: Vec<_> = p
+            .motions
+            .iter()
+            .map(|m| match m {
+                Motion::Constant { u1, u2, duration } => json!({
+                    "kind": "constant", "u1": u1, "u2": u2, "duration": duration,
+                }),
+                Motion::Steered(x) => json!({
+                    "kind": "steered",
+                    "psi0": x.kappa.theta, "omega0": x.kappa.c, "alpha": x.kappa.alpha,
+                    "duration": x.length, "beta": x.beta, "mu": x.mu,
+                }),
+            })
+            .collect();
+        let poses: Vec<[f64; 5]> = samples
+            .iter()
+            .map(|(t, q)| [*t, q.x, q.y, q.theta, q.phi])
+            .collect();
+        serde_json::to_string_pretty(&json!({
+            "scenario": sc.name,
+            "seed": args.seed,
+            "method": p.method,
+            "cost": p.cost,
+            "initial_cost": p.initial_cost,
+            "cusps": p.cusps,
+            "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
+            "joint_clearance": p.joint_clearance,
+            "goal_error": p.goal_error,
+            "seconds": p.seconds,
+            "timed_out": p.timed_out,
+            "steer_calls": p.steer_calls,
+            "expansions": p.expansions,
+            "shortcuts": p.shortcuts,
+            "motions": motions,
+            "poses": poses,
+        }))? + "\n"
+    } else {
+        let mut s = format!(
+            "{}: {}, cost {:.3} (before shortcuts {:.3}), {} cusps, clearance {:.3} m sampled / ≥ {:.3} m certified, joint ≥ {:.3} rad from the limit, goal error {:.1e}, {:.1} ms{}\n",
+            sc.name,
+            p.method,
+            p.cost,
+            p.initial_cost,
+            p.cusps,
+            p.clearance.sampled,
+            p.clearance.certified,
+            p.joint_clearance,
+            p.goal_error,
+            p.seconds * 1e3,
+            if p.timed_out { " (time limit)" } else { "" }
+        );
+        for m in &p.motions {
+            s += &match m {
+                Motion::Constant { u1, u2, duration } => {
+                    format!("  constant  u = ({u1:+.3}, {u2:+.3})  for {duration:.3}\n")
+                }
+                Motion::Steered(x) => {
+                    format!("  steered   pendulum piece     for {:.3}\n", x.length)
+                }
+            };
+        }
+        s
+    };
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => Ok(r?),
+    }
+}
+
+/// The trailer drawing: the robot's reference path (forward blue, reverse
+/// orange), robot and trailer every ~cost/16, start green, goal grey.
+fn draw_trailer(
+    sc: &Scenario,
+    p: &TrailerPlan,
+    samples: &[(f64, hitch_trailer::TrailerPose)],
+) -> anyhow::Result<String> {
+    let mut scene = scenario_scene(sc);
+    let law = hitch_world::trailer::MotionLaw::new(&p.motions)?;
+    let t_end = law.knots().last().copied().unwrap_or(0.0);
+    // Runs of equal sign of u1 (sampled at the drawing's poses).
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    let mut fwd = true;
+    for (i, (t, q)) in samples.iter().enumerate() {
+        let tm = if i + 1 < samples.len() {
+            0.5 * (t + samples[i + 1].0)
+        } else {
+            *t
+        };
+        let u1 = hitch_trailer::ControlLaw::at(&law, tm.min(t_end)).0;
+        let f = u1 >= 0.0;
+        run.push((q.x, q.y));
+        if f != fwd && run.len() > 1 {
+            let color = if fwd { "#1f6fd1" } else { "#e07b00" };
+            scene.polyline(&run, color, 0.06);
+            run = vec![(q.x, q.y)];
+        }
+        fwd = f;
+    }
+    let color = if fwd { "#1f6fd1" } else { "#e07b00" };
+    scene.polyline(&run, color, 0.06);
+    let n = 16;
+    for k in 1..n {
+        let t = t_end * k as f64 / n as f64;
+        let i = samples
+            .partition_point(|(s, _)| *s < t)
+            .min(samples.len() - 1);
+        let q = samples[i].1;
+        let st = hitch_world::State {
+            pose: Pose::new(q.x, q.y, q.theta),
+            phi: Some(q.phi),
+        };
+        for (j, (fp, pose)) in sc.vehicle.bodies(st).into_iter().enumerate() {
+            let c = if j == 0 { "#5b7fa8" } else { "#b07a3a" };
+            scene.polygon(&body_polygon(&fp, pose), "none", c);
+        }
+    }
+    scene
+        .title(&format!(
+            "{}: cost {:.2}, {} cusps, clearance ≥ {:.3} m",
+            sc.name, p.cost, p.cusps, p.clearance.certified
+        ))
+        .legend("#1f6fd1", "forward")
+        .legend("#e07b00", "reverse")
+        .legend("#5b7fa8", "robot")
+        .legend("#b07a3a", "trailer")
+        .legend("#2a9d3a", "start")
+        .legend("#808080", "goal");
+    Ok(scene.to_svg(1000.0))
 }

@@ -1,9 +1,10 @@
 //! Success rate and per-query time of the solvers on seeded random targets.
 //!
-//! Run: `cargo run -p hitch-se2 --release --example sweep -- [se2|elastica] [N] [R]`
+//! Run: `cargo run -p hitch-se2 --release --example sweep -- [se2|elastica] [N] [R] [R0]`
 //! (SE(2) targets uniform in [−R, R]² × [−π, π), R = 3 by default; elastica
 //! targets uniform in the disc of radius R (0.95 by default) with L = 1 and
-//! θ ∈ [−π, π)).
+//! θ ∈ [−π, π), or with R0 > 0 uniform in the area of the annulus
+//! R0 ≤ |q| ≤ R).
 
 use hitch_se2::Pose;
 use std::time::Instant;
@@ -27,6 +28,7 @@ fn main() {
         .get(3)
         .and_then(|s| s.parse().ok())
         .unwrap_or(if which == "se2" { 3.0 } else { 0.95 });
+    let r0: f64 = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(0.0);
     let pi = std::f64::consts::PI;
     let mut rng = Rng(1);
     hitch_se2::se2::warm_up();
@@ -42,7 +44,7 @@ fn main() {
             pi * (2.0 * rng.unit() - 1.0),
         );
         if which != "se2" {
-            let rho = r * rng.unit().sqrt();
+            let rho = (r0 * r0 + (r * r - r0 * r0) * rng.unit()).sqrt();
             let a = 2.0 * pi * rng.unit();
             q = Pose::new(rho * a.cos(), rho * a.sin(), q.theta);
         }

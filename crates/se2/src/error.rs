@@ -58,7 +58,8 @@ pub enum Error {
         length: f64,
     },
     /// The numerical search found no extremal satisfying the boundary
-    /// conditions (never observed on the tested ranges; see the crate docs).
+    /// conditions (never observed for SE(2), nor for elasticae with
+    /// |(x₁, y₁)| ≤ 0.99 L; see the crate docs for the rates beyond).
     #[error("no extremal found to ({x}, {y}, {theta})")]
     NotFound {
         /// Target x.

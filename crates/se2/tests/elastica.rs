@@ -233,8 +233,9 @@ fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<f64> {
 
 #[test]
 fn random_targets_agree_with_brute_force_and_end_on_target() {
+    // Lean live run (the committed data file covers 40 targets up to |q| = 0.99).
     let mut rng = Rng(77);
-    let n = 30;
+    let n = 10;
     let mut agree = 0;
     let mut worst = 0.0f64;
     let mut worst_end = 0.0f64;
@@ -255,7 +256,7 @@ fn random_targets_agree_with_brute_force_and_end_on_target() {
             worst_end = worst_end.max(d);
             assert!(d < 1e-9, "{q:?}: end off by {d:e}");
         }
-        let b = brute_force(q, &mut rng, 6000)
+        let b = brute_force(q, &mut rng, 2500)
             .unwrap_or_else(|| panic!("{i}: brute force found nothing for {q:?}"));
         let dev = sol.energy() - b;
         eprintln!(
@@ -281,13 +282,145 @@ fn random_targets_agree_with_brute_force_and_end_on_target() {
     assert_eq!(agree, n);
 }
 
-/// ẋ = cos θ, ẏ = sin θ, θ̇ = u(s) with u from `curvature_at` (RK4, h = 1e-4).
-fn integrate_curvature(e: &Elastica) -> [f64; 3] {
+/// The elliptic-coordinate brute force of `brute_elastica.rs` live on 4
+/// targets with 0.6 ≤ |q| ≤ 0.9 (the committed data covers the rest).
+#[test]
+fn live_elliptic_brute_force_in_the_outer_ring() {
+    let mut rng = Rng(99);
+    for q in crate::brute_elastica::targets(&mut rng, 4, 0.6, 0.9) {
+        let sol = solve(q, 1.0).unwrap();
+        let (b, hits) = crate::brute_elastica::brute_force(q, &mut rng, 2000)
+            .unwrap_or_else(|| panic!("{q:?}: the brute force found nothing"));
+        eprintln!("{q:?}: solver {} brute {b} ({hits} runs)", sol.energy());
+        assert!(
+            (sol.energy() - b).abs() < 1e-7 * b.max(1.0),
+            "{q:?}: {} vs {b}",
+            sol.energy()
+        );
+    }
+}
+
+/// Maxwell pairs of the elastica (digest §2.3): an extremal run exactly to
+/// its Maxwell bound t₁^MAX — C1 with k ≤ 0.6 (4K/σ), C2 (2kK/σ, one full
+/// turn of the tangent) — ends where its reflection partner ends, with the
+/// same energy. The solver, given that end point, returns (at least) two
+/// optima of that energy, distinct curves ending on the target.
+#[test]
+fn maxwell_pairs_at_the_maxwell_bound() {
+    let mut rng = Rng(31);
+    for (class, k_lo, k_hi) in [
+        (Class::Inflectional, 0.25, 0.6),
+        (Class::NonInflectional, 0.4, 0.8),
+    ] {
+        for _ in 0..4 {
+            let k: f64 = rng.uniform(k_lo, k_hi);
+            let mc = (1.0 - k) * (1.0 + k);
+            let kk = hitch_elliptic::ellip_k_mc(mc);
+            let phi0 = rng.uniform(0.0, 4.0 * kk);
+            let sign = rng.sign();
+            let probe = Elastica::from_elliptic(class, sign, mc, phi0, 1.0, 1.0).unwrap();
+            let l = probe.max_length();
+            let e = Elastica::from_elliptic(class, sign, mc, phi0, 1.0, l).unwrap();
+            let q = e.end();
+            let sol = solve(q, l).unwrap();
+            eprintln!(
+                "{class:?} k {k:.3} L {l:.4}: J {:.10}, solver {:.10}, {} optima",
+                e.energy(),
+                sol.energy(),
+                sol.optima().len()
+            );
+            assert!(
+                (sol.energy() - e.energy()).abs() < 1e-8 * e.energy(),
+                "{q:?}: solver {} vs the Maxwell extremal {}",
+                sol.energy(),
+                e.energy()
+            );
+            assert!(sol.optima().len() >= 2, "{q:?}: one optimum only");
+            let (a, b) = (&sol.optima()[0], &sol.optima()[1]);
+            assert!((a.energy() - b.energy()).abs() < 1e-8 * a.energy());
+            assert!(a.end().distance(q) < 1e-9 && b.end().distance(q) < 1e-9);
+            let differ = (1..8).any(|i| {
+                let s = l * i as f64 / 8.0;
+                a.point_at(s).distance(b.point_at(s)) > 1e-6
+            });
+            assert!(differ, "{q:?}: the two optima are one curve");
+        }
+    }
+}
+
+/// The committed brute-force data (`examples/elastica_brute.rs`, 40 targets
+/// over the whole reachable disc up to |q| = 0.99): the solver is never above
+/// the brute force and agrees with it, its optima end on the target when
+/// their curvature is integrated forward, and their energy ∫u² by quadrature
+/// matches.
+#[test]
+fn brute_force_data_over_the_whole_reachable_disc() {
+    let data = include_str!("data/elastica_brute.csv");
+    let (mut n, mut agree, mut worst, mut worst_end) = (0, 0, 0.0f64, 0.0f64);
+    for line in data
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty())
+    {
+        let v: Vec<f64> = line.split(',').map(|t| t.trim().parse().unwrap()).collect();
+        let q = Pose::new(v[0], v[1], v[2]);
+        let b = v[3];
+        let sol = solve(q, 1.0).unwrap_or_else(|e| panic!("{q:?}: {e}"));
+        for e in sol.optima() {
+            let end = integrate_curvature(e);
+            let d = (end[0] - q.x)
+                .abs()
+                .max((end[1] - q.y).abs())
+                .max(wrap(end[2] - q.theta).abs());
+            worst_end = worst_end.max(d);
+            assert!(d < 1e-9, "{q:?}: end off by {d:e}");
+            assert!(
+                (end[3] - e.energy()).abs() < 1e-9 * e.energy().max(1.0),
+                "{q:?}: quadrature energy {} vs {}",
+                end[3],
+                e.energy()
+            );
+        }
+        let dev = (sol.energy() - b) / b.max(1.0);
+        eprintln!(
+            "|q| {:.4} {q:?}: solver {:.10} brute {b:.10} rel dev {dev:.2e} optima {} class {:?} k {:?}",
+            q.x.hypot(q.y),
+            sol.energy(),
+            sol.optima().len(),
+            sol.best().class(),
+            sol.best().modulus()
+        );
+        assert!(
+            dev < 1e-7,
+            "{q:?}: the brute force is lower: {} vs {b}",
+            sol.energy()
+        );
+        n += 1;
+        if dev.abs() < 1e-7 {
+            agree += 1;
+        }
+        worst = worst.max(dev.abs());
+    }
+    eprintln!(
+        "brute-force data: {agree}/{n} agree, max rel |ΔJ| {worst:.2e}, max end error {worst_end:.2e}"
+    );
+    assert!(n >= 30);
+    assert_eq!(agree, n);
+}
+
+/// ẋ = cos θ, ẏ = sin θ, θ̇ = u(s), J̇ = u² with u from `curvature_at` (RK4,
+/// h ≤ 1e-4 and ≤ 0.004/max|u|: the curvature varies on the scale 1/σ).
+fn integrate_curvature(e: &Elastica) -> [f64; 4] {
     let l = e.length();
-    let n = steps(l, 1e-4);
+    let umax = (0..=256)
+        .map(|i| e.curvature_at(l * i as f64 / 256.0).abs())
+        .fold(1.0f64, f64::max);
+    let n = steps(l, (1e-4f64).min(0.004 / umax));
     let h = l / n as f64;
-    let mut y = [0.0f64; 3];
-    let f = |s: f64, y: &[f64; 3]| [y[2].cos(), y[2].sin(), e.curvature_at(s)];
+    let mut y = [0.0f64; 4];
+    let f = |s: f64, y: &[f64; 4]| {
+        let u = e.curvature_at(s);
+        [y[2].cos(), y[2].sin(), u, u * u]
+    };
     for i in 0..n {
         let s = i as f64 * h;
         let k1 = f(s, &y);
@@ -295,17 +428,24 @@ fn integrate_curvature(e: &Elastica) -> [f64; 3] {
             y[0] + 0.5 * h * k1[0],
             y[1] + 0.5 * h * k1[1],
             y[2] + 0.5 * h * k1[2],
+            y[3] + 0.5 * h * k1[3],
         ];
         let k2 = f(s + 0.5 * h, &y2);
         let y3 = [
             y[0] + 0.5 * h * k2[0],
             y[1] + 0.5 * h * k2[1],
             y[2] + 0.5 * h * k2[2],
+            y[3] + 0.5 * h * k2[3],
         ];
         let k3 = f(s + 0.5 * h, &y3);
-        let y4 = [y[0] + h * k3[0], y[1] + h * k3[1], y[2] + h * k3[2]];
+        let y4 = [
+            y[0] + h * k3[0],
+            y[1] + h * k3[1],
+            y[2] + h * k3[2],
+            y[3] + h * k3[3],
+        ];
         let k4 = f(s + h, &y4);
-        for j in 0..3 {
+        for j in 0..4 {
             y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
         }
     }

@@ -15,7 +15,15 @@
 //! 4. Circles (θ₁ + 2πn = curvature) and their candidates are added in closed
 //!    form; mirror images (y ↦ −y) of every candidate are added when they
 //!    also reach q₁.
-//! 5. Candidates beyond t₁^MAX or failing the conjugate-point test are
+//! 5. Near the reachable boundary (|q₁| > 0.85 L) asymptotic seeds are
+//!    added: k → 1, a bend, a straight run through the saddle of the
+//!    pendulum and a bend (`boundary_seeds`), with m_c carried down to
+//!    3e-300 (w ≤ 690). If nothing converges, every extremal found at the
+//!    rings |q| = 0.85, 0.9, …, 0.998 of the target's ray is continued
+//!    outwards (a branch can end at finite |q| when w → ∞).
+//! 6. Maxwell partners at the full-period bounds (C1 φ₀ ↦ 2K − φ₀, C2± ↦
+//!    C2∓ with φ₀ ↦ −φ₀) are searched for every candidate run to 4K or 2K.
+//! 7. Candidates beyond t₁^MAX or failing the conjugate-point test are
 //!    discarded; the least energy is kept; ties are reported as several
 //!    optima (Maxwell points).
 
@@ -847,7 +855,10 @@ fn solve_unit(q: Pose, use_ray: bool) -> (Search, Vec<Elastica>) {
 ///
 /// Errors: non-finite input, `length` ≤ 0, [`Error::OutOfReach`] when
 /// |(x₁, y₁)| ≥ L and the target is not the straight line (L, 0, 0),
-/// [`Error::NotFound`] if the search fails (not observed in the tests).
+/// [`Error::NotFound`] if the search fails: never observed for
+/// |(x₁, y₁)| ≤ 0.99 L; beyond, the optimum can need m_c < 1e-300 (loops of
+/// size ~L/1000, K > 345), which the Jacobi parametrisation cannot carry in
+/// double precision (measured failure rates in the crate docs).
 pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
     let target = target.check("target coordinate")?.wrapped();
     if !(length > 0.0) || !length.is_finite() {

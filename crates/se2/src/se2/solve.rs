@@ -14,7 +14,12 @@
 //!    ties (Maxwell points) are all reported. A candidate at its cut time
 //!    triggers a search for its Maxwell partners among the reflections of its
 //!    initial and final covectors.
-//! 4. If no seed converges: the 6 nearest other seeds of the 5×5×5 block of
+//! 4. Targets with max(|x|, |y|, |θ|) < 1 also get the Heisenberg seed
+//!    (`heisenberg_seed`: the nilpotent approximation's circles in closed
+//!    form), refined by LM in covector coordinates (ψ, h₃, t), which is
+//!    smooth across the separatrix where short geodesics near the origin
+//!    live and where the logit w has a vanishing column.
+//! 5. If no seed converges: the 6 nearest other seeds of the 5×5×5 block of
 //!    cells, then the 8 nearest table points of every domain, then a
 //!    continuation from the end points of the nearest seeds to the target.
 

@@ -1,5 +1,7 @@
-//! Occupancy bitmaps: a hand-written PGM (P2 ASCII and P5 binary) reader
-//! and the conversion of occupied pixels into axis-aligned rectangles.
+//! Occupancy bitmaps: a hand-written PGM (P2 ASCII and P5 binary) reader,
+//! PNG images through the `png` crate ([`Pgm::from_png`]: grey levels, RGB
+//! by luminance, alpha ignored, palettes expanded), and the conversion of
+//! occupied pixels into axis-aligned rectangles.
 //!
 //! Conventions (those of ROS `map_server`): row 0 of the image is the *top*
 //! of the map; pixel `(col, row)` covers the square
@@ -28,6 +30,87 @@ pub struct Pgm {
 pub const MAX_PIXELS: usize = 1 << 24;
 
 impl Pgm {
+    /// Decodes a map image by its signature: PNG (`\x89PNG`) or PGM.
+    pub fn decode(bytes: &[u8], path: &str) -> Result<Pgm, Error> {
+        if bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
+            Pgm::from_png(bytes, path)
+        } else {
+            Pgm::parse(bytes, path)
+        }
+    }
+
+    /// Decodes a PNG image into grey levels: grey as is, RGB(A) by the
+    /// luminance `(299 r + 587 g + 114 b)/1000` rounded, alpha ignored,
+    /// palettes and bit depths below 8 expanded to 8 bits; `maxval` is 255
+    /// for 8-bit and 65535 for 16-bit images. Errors are [`Error::Pgm`]
+    /// (the variant of every map image).
+    pub fn from_png(bytes: &[u8], path: &str) -> Result<Pgm, Error> {
+        let bad = |reason: String| Error::Pgm {
+            path: path.into(),
+            reason,
+        };
+        let mut dec = png::Decoder::new(std::io::Cursor::new(bytes));
+        dec.set_transformations(png::Transformations::EXPAND);
+        let mut reader = dec
+            .read_info()
+            .map_err(|e| bad(format!("PNG header: {e}")))?;
+        let (w, h) = reader.info().size();
+        let (width, height) = (w as usize, h as usize);
+        if width == 0 || height == 0 || width.saturating_mul(height) > MAX_PIXELS {
+            return Err(bad(format!(
+                "size {width}×{height} is empty or above {MAX_PIXELS} pixels"
+            )));
+        }
+        let size = reader
+            .output_buffer_size()
+            .ok_or_else(|| bad("PNG image too large".into()))?;
+        let mut buf = vec![0u8; size];
+        let info = reader
+            .next_frame(&mut buf)
+            .map_err(|e| bad(format!("PNG data: {e}")))?;
+        let channels = match info.color_type {
+            png::ColorType::Grayscale => 1,
+            png::ColorType::GrayscaleAlpha => 2,
+            png::ColorType::Rgb => 3,
+            png::ColorType::Rgba => 4,
+            png::ColorType::Indexed => {
+                return Err(bad("PNG palette was not expanded".into()));
+            }
+        };
+        let wide = info.bit_depth == png::BitDepth::Sixteen;
+        let bpc = if wide { 2 } else { 1 };
+        let line = info.line_size;
+        if line < width * channels * bpc || buf.len() < line * height {
+            return Err(bad("PNG rows shorter than the image width".into()));
+        }
+        let mut pixels = Vec::with_capacity(width * height);
+        for row in 0..height {
+            let r = &buf[row * line..row * line + width * channels * bpc];
+            for px in r.chunks_exact(channels * bpc) {
+                let ch = |k: usize| -> u32 {
+                    if wide {
+                        u32::from(u16::from_be_bytes([px[2 * k], px[2 * k + 1]]))
+                    } else {
+                        u32::from(px[k])
+                    }
+                };
+                let v = if channels >= 3 {
+                    (299 * ch(0) + 587 * ch(1) + 114 * ch(2) + 500) / 1000
+                } else {
+                    ch(0)
+                };
+                // v ≤ 65535: a weighted mean of channels ≤ 65535.
+                pixels.push(v.min(65535) as u16);
+            }
+        }
+        Ok(Pgm {
+            width,
+            height,
+            maxval: if wide { 65535 } else { 255 },
+            pixels,
+        })
+    }
+
     /// Decodes a P2 or P5 PGM image; `path` only labels errors.
     pub fn parse(bytes: &[u8], path: &str) -> Result<Pgm, Error> {
         let bad = |reason: String| Error::Pgm {

@@ -17,7 +17,7 @@
 //! points = [[0.0, 0.0], [8.0, 0.0], [8.0, 2.0], [0.0, 2.0]]
 //!
 //! [map]                                   # optional
-//! path = "maps/yard.pgm"                  # relative to the scenario file
+//! path = "maps/yard.pgm"                  # PGM (P2/P5) or PNG, relative to the scenario file
 //! resolution = 0.1                        # metres per pixel
 //! origin = [0.0, 0.0]                     # lower-left corner of the image
 //! threshold = 0.5                         # occupied if value < threshold·maxval
@@ -268,7 +268,7 @@ impl Scenario {
                     path: file.display().to_string(),
                     message: e.to_string(),
                 })?;
-                let pgm = Pgm::parse(&bytes, &file.display().to_string())?;
+                let pgm = Pgm::decode(&bytes, &file.display().to_string())?;
                 let map = OccupancyMap::from_pgm(&pgm, m.resolution, m.origin, m.threshold);
                 for (k, r) in map.rectangles().into_iter().enumerate() {
                     world.add(

@@ -5,9 +5,15 @@
 //! query is printed by `cargo run --release -p hitch-planner --example
 //! random_queries`).
 //!
+//! The group `planner_per_query` gives one criterion sample per query (64
+//! seeded queries, flat sampling), so its median is the median plan time
+//! per query; the bench also prints median / p90 / max per query. The
+//! Engel table warm-up ([`hitch_planner::warm_up`], ≈ 1 s once per
+//! process) runs before any measurement and is excluded.
+//!
 //! Run: `cargo bench --bench planner -- --warm-up-time 1 --measurement-time 5`
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use hitch_planner::random::random_query;
 use hitch_planner::step::nilpotent_step;
 use hitch_planner::{PlanOptions, plan};
@@ -15,6 +21,7 @@ use hitch_trailer::coords::Coords;
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4};
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 fn bench(c: &mut Criterion) {
     hitch_planner::warm_up();
@@ -48,6 +55,48 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+
+    // One criterion sample per query: sample i runs query i (of 64) `iters`
+    // times (flat sampling), so criterion's median over the samples is the
+    // median plan time per query, its mean the mean per query. The per-query
+    // times are also collected here and printed (median, p90, max).
+    let mut g = c.benchmark_group("planner_per_query");
+    g.sample_size(queries.len());
+    g.sampling_mode(SamplingMode::Flat);
+    g.warm_up_time(Duration::from_millis(500));
+    let per_query = std::cell::RefCell::new(vec![f64::NAN; queries.len()]);
+    let mut call = 0usize;
+    g.bench_function("exact_random_query_seed7", |b| {
+        b.iter_custom(|iters| {
+            let i = call % queries.len();
+            call += 1;
+            let (r, a, q) = &queries[i];
+            let t = Instant::now();
+            for _ in 0..iters {
+                let _ =
+                    black_box(plan(r, black_box(a), q, &PlanOptions::default()).map(|p| p.error));
+            }
+            let d = t.elapsed();
+            per_query.borrow_mut()[i] = d.as_secs_f64() / iters.max(1) as f64;
+            d
+        })
+    });
+    g.finish();
+    let mut v: Vec<f64> = per_query
+        .into_inner()
+        .into_iter()
+        .filter(|x| x.is_finite())
+        .collect();
+    v.sort_by(f64::total_cmp);
+    if !v.is_empty() {
+        println!(
+            "exact plan time per query over {} seeded random queries (seed 7): median {:.2} ms, p90 {:.2} ms, max {:.2} ms",
+            v.len(),
+            v[v.len() / 2] * 1e3,
+            v[v.len() * 9 / 10] * 1e3,
+            v[v.len() - 1] * 1e3
+        );
+    }
 }
 
 criterion_group!(benches, bench);

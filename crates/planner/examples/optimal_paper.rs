@@ -48,8 +48,9 @@ fn main() {
         print!("{:12} exact {:8.4} | direct ", ex.figure, exact.cost);
         match d {
             Ok(d) => print!(
-                "{:8.4} stat {:.1e} it {:3} ({:.3} s) shoot r0 {:.1e}",
+                "{:8.4} gram {:.1e} stat {:.1e} it {:3} ({:.3} s) shoot r0 {:.1e}",
                 d.cost,
+                d.gram_condition,
                 d.stationarity,
                 d.iterations,
                 td,

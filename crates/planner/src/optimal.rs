@@ -289,14 +289,25 @@ fn shoot(
     p0: &[f64; 4],
     keep: bool,
 ) -> (TrailerPose, Vec<(f64, f64)>) {
+    shoot_n(robot, q0, p0, keep, NODES)
+}
+
+/// [`shoot`] with `nodes` RK4 steps.
+fn shoot_n(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    p0: &[f64; 4],
+    keep: bool,
+    nodes: usize,
+) -> (TrailerPose, Vec<(f64, f64)>) {
     let (lr, lt) = (robot.l_r(), robot.l_t());
     let mut z = [q0.x, q0.y, q0.theta, q0.phi, p0[0], p0[1], p0[2], p0[3]];
-    let h = 1.0 / NODES as f64;
-    let mut us = Vec::with_capacity(if keep { NODES + 1 } else { 0 });
+    let h = 1.0 / nodes as f64;
+    let mut us = Vec::with_capacity(if keep { nodes + 1 } else { 0 });
     if keep {
         us.push(controls_of(lr, lt, &z));
     }
-    for _ in 0..NODES {
+    for _ in 0..nodes {
         let k1 = rhs(lr, lt, &z);
         let mut t = z;
         for i in 0..8 {
@@ -370,15 +381,20 @@ impl ControlLaw for NodeLaw {
     }
 }
 
-fn fd_jacobian(robot: &TrailerRobot, q0: &TrailerPose, p0: &[f64; 4]) -> Matrix4<f64> {
+fn fd_jacobian(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    p0: &[f64; 4],
+    nodes: usize,
+) -> Matrix4<f64> {
     let mut j = Matrix4::zeros();
     for k in 0..4 {
         let h = 1e-6 * (1.0 + p0[k].abs());
         let (mut a, mut b) = (*p0, *p0);
         a[k] += h;
         b[k] -= h;
-        let ea = shoot(robot, q0, &a, false).0;
-        let eb = shoot(robot, q0, &b, false).0;
+        let ea = shoot_n(robot, q0, &a, false, nodes).0;
+        let eb = shoot_n(robot, q0, &b, false, nodes).0;
         let d = ea.difference(&eb) / (2.0 * h);
         j.set_column(k, &d);
     }
@@ -391,18 +407,20 @@ fn newton(
     q1: &TrailerPose,
     mut p0: [f64; 4],
     max_it: usize,
+    nodes: usize,
+    tol: f64,
 ) -> ([f64; 4], f64, usize) {
-    let mut e = shoot(robot, q0, &p0, false).0;
+    let mut e = shoot_n(robot, q0, &p0, false, nodes).0;
     let mut r = e.difference(q1);
     let mut lambda = 1e-6;
     let mut it = 0;
-    while r.amax() > 1e-11 && it < max_it {
+    while r.amax() > tol && it < max_it {
         it += 1;
         // Give up on starts that are not approaching the goal.
-        if it > 25 && r.amax() > 0.5 {
+        if (it > 10 && r.amax() > 0.05) || (it > 20 && r.amax() > 1e-4) {
             break;
         }
-        let j = fd_jacobian(robot, q0, &p0);
+        let j = fd_jacobian(robot, q0, &p0, nodes);
         let mut ok = false;
         for _ in 0..10 {
             let m = j.transpose() * j
@@ -418,7 +436,7 @@ fn newton(
                 p0[2] + s * d[2],
                 p0[3] + s * d[3],
             ];
-            let ne = shoot(robot, q0, &np, false).0;
+            let ne = shoot_n(robot, q0, &np, false, nodes).0;
             let nr = ne.difference(q1);
             if nr.iter().all(|v| v.is_finite()) && nr.norm() < r.norm() {
                 p0 = np;
@@ -525,6 +543,10 @@ pub struct Direct {
     /// Relative stationarity residual `‖u − Jᵀν/h‖/‖u‖` (0 at a discrete
     /// normal extremal).
     pub stationarity: f64,
+    /// `λ_min/λ_max` of the Gram matrix `M = Σ J_kJ_kᵀ/h` of the end-point
+    /// map at the result (near 0: the controls are close to an abnormal
+    /// one, where the differential of the end-point map is not onto).
+    pub gram_condition: f64,
     /// The stationarity residual of the (restored) starting controls.
     pub initial_stationarity: f64,
     /// Gradient-projection iterations.
@@ -743,6 +765,9 @@ impl DirectProblem {
         for it in 0..=max_it {
             let qs = self.forward(&u);
             let (js, lams) = self.jacobian(&u, &qs);
+            let gm: Matrix4<f64> = js.iter().map(|j| j * j.transpose()).sum::<Matrix4<f64>>() / h;
+            let ev = gm.symmetric_eigenvalues();
+            let gram_condition = ev.min() / ev.max().max(1e-300);
             let mi = self.gram(&js)?;
             let g: Vector4<f64> = js
                 .iter()
@@ -779,6 +804,7 @@ impl DirectProblem {
                 cost: h * u.iter().map(|v| v.0.hypot(v.1)).sum::<f64>(),
                 stationarity,
                 initial_stationarity: initial,
+                gram_condition,
                 iterations: it,
             });
             if stationarity < DIRECT_STATIONARITY || it == max_it {
@@ -857,7 +883,16 @@ fn finish_shooting(
     starts: &[[f64; 4]],
 ) -> Result<Extremal, PlannerError> {
     let (q0, q1) = (*q0, *q1);
-    let runs = crate::par_map(starts, |p| newton(robot, &q0, &q1, *p, 40));
+    // Coarse search on NODES/4 RK4 steps, then the full model from the
+    // coarse solutions.
+    let runs = crate::par_map(starts, |p| {
+        let c = newton(robot, &q0, &q1, *p, 40, NODES / 4, 1e-7);
+        if c.1 > 1e-6 {
+            return c;
+        }
+        let f = newton(robot, &q0, &q1, c.0, 20, NODES, 1e-11);
+        (f.0, f.1, c.2 + f.2)
+    });
     let mut best: Option<([f64; 4], f64, usize)> = None;
     for r in runs {
         if r.1 < 1e-8 {
@@ -884,7 +919,7 @@ fn finish_shooting(
     // Verify with the adaptive simulator on the interpolated controls;
     // chord corrections with the RK4 Jacobian.
     let o = SimOptions::default().with_tolerance(SIM_TOL);
-    let j = fd_jacobian(robot, &q0, &p0);
+    let j = fd_jacobian(robot, &q0, &p0, NODES);
     let ji = j.try_inverse();
     let mut out = None;
     for _ in 0..6 {

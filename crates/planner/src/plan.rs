@@ -165,8 +165,10 @@ impl Plan {
         Ok(self.robot.simulate_with(self.start, &self.law()?, &o)?)
     }
 
-    /// Sample controls and path at a step `≤ dt` on every piece; piece
-    /// boundaries appear twice.
+    /// Sample controls and path at a step `≤ dt` on every piece (and
+    /// `≤ 0.02/rate` on a piece whose pendulum turns at up to
+    /// `rate = √(ω₀² + 4|α|)`, so that cubic interpolation of the samples
+    /// reproduces the path); piece boundaries appear twice.
     ///
     /// # Errors
     /// `dt` not positive, simulation failure.
@@ -192,7 +194,16 @@ impl Plan {
             if len == 0.0 {
                 continue;
             }
-            let n = (len / dt).ceil().max(1.0) as usize;
+            // Finer where the controls turn fast (short pieces of a fast
+            // pendulum, |ψ'| ≤ √(ω₀² + 4|α|)), so that cubic interpolation
+            // of the samples stays accurate: step ≤ 0.02/rate.
+            let rate = match (&self.extremal, self.pieces.get(k)) {
+                (None, Some(p)) => (p.kappa.c * p.kappa.c + 4.0 * p.kappa.alpha.abs())
+                    .sqrt()
+                    .max(1.0),
+                _ => 1.0,
+            };
+            let n = (len / dt).ceil().max((len * rate / 0.02).ceil()).max(1.0) as usize;
             for i in 0..=n {
                 let tau = if i == n {
                     len

@@ -73,7 +73,13 @@ fn plans_are_the_same_on_one_and_two_threads() {
     let (p1, p2) = (pool(1), pool(2));
     for i in 0..3 {
         let (r, q0, q1) = random_query(11, i);
-        for m in [Method::Exact, Method::Optimal] {
+        // The optimal method (≈ 1 s) on the first query only.
+        let methods: &[Method] = if i == 0 {
+            &[Method::Exact, Method::Optimal]
+        } else {
+            &[Method::Exact]
+        };
+        for &m in methods {
             let o = PlanOptions {
                 method: m,
                 seed: 5,

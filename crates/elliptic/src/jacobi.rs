@@ -259,7 +259,8 @@ impl SechSums {
             let pair = 2.0 * (y + z) * (1.0 + y * z) / ((1.0 + y * y) * (1.0 + z * z));
             sd += pair;
             sc += sign * pair;
-            if y <= 1e-18 * main {
+            // The pairs left add about 2y q′/(1 − q′), far below one rounding.
+            if y <= 2.7e-17 * main {
                 break;
             }
             qj *= q;
@@ -441,12 +442,13 @@ fn sncndn_unbalanced(
     } else {
         let t = k - r;
         let (s1, c1, d1) = core(t.abs(), m, mc, co);
-        let inv = 1.0 / d1;
         // sn(K − t) = cd t, cn(K − t) = k' sd t (odd in t), dn(K − t) = k' nd t,
         // with cd t = 1 − (dn − cn)/dn = 1 − m_c s²/(d (c + d)) (dn² − cn² = m_c sn²),
         // which cannot exceed 1 and keeps the complement exact as m → 1.
-        let sn = 1.0 - mc * s1 * s1 * inv / (c1 + d1);
-        (sn, (kp * s1 / d1).copysign(t), kp / d1)
+        // Two divisions; cn = (k′/d) s rounds as often as k′ s/d.
+        let sn = 1.0 - mc * s1 * s1 / (d1 * (c1 + d1));
+        let dn = kp / d1;
+        (sn, (dn * s1).copysign(t), dn)
     }
 }
 

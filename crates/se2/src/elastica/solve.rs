@@ -15,8 +15,8 @@
 //! 4. Circles (θ₁ + 2πn = curvature) and their candidates are added in closed
 //!    form; mirror images (y ↦ −y) of every candidate are added when they
 //!    also reach q₁.
-//! 5. Near the reachable boundary (|q₁| > 0.85 L) asymptotic seeds are
-//!    added: k → 1, a bend, a straight run through the saddle of the
+//! 5. Near the reachable boundary (|q₁| > 0.9 L, or > 0.85 L when nothing
+//!    was found) asymptotic seeds are added: k → 1, a bend, a straight run through the saddle of the
 //!    pendulum and a bend (`boundary_seeds`), with m_c carried down to
 //!    3e-300 (w ≤ 690). If nothing converges, every extremal found at the
 //!    rings |q| = 0.85, 0.9, …, 0.998 of the target's ray is continued
@@ -798,8 +798,10 @@ fn solve_unit(q: Pose, use_ray: bool) -> (Search, Vec<Elastica>) {
         }
     }
     // Near the boundary the table's sheets are thin: a candidate found
-    // there need not be the optimum, so the asymptotic seeds are always added.
-    if rho > RAY_START {
+    // there need not be the optimum (observed at |q| = 0.914), so the
+    // asymptotic seeds are always added from |q| > 0.9 on, and to every
+    // fallback from 0.85 on.
+    if rho > 0.9 || (kept.is_empty() && rho > RAY_START) {
         for (dom, z) in boundary_seeds(q) {
             st.try_seed(dom, z);
         }

@@ -558,9 +558,14 @@ fn etable_starts(q: Point, n: usize) -> Vec<(W, Point)> {
 }
 
 /// Elliptic-chart search for q (α > 0 family) and ψ(q) (α < 0).
-fn esearch(q: Point, max_it: usize, tried: &mut usize) -> Option<Lm> {
+fn esearch(
+    q: Point,
+    max_it: usize,
+    tried: &mut usize,
+    accept: &dyn Fn(Lm) -> Option<Lm>,
+) -> Option<Lm> {
     let rw = near_line_within(q, 0.3).map_or([1.0; 4], |x| x.1);
-    esearch_with(q, max_it, tried, rw, 1, 48)
+    esearch_with(q, max_it, tried, rw, 1, 48, accept)
 }
 
 /// [`esearch`] with the metric weights `rw`, the `per_group` nearest
@@ -572,6 +577,7 @@ fn esearch_with(
     rw: [f64; 4],
     per_group: usize,
     take: usize,
+    accept: &dyn Fn(Lm) -> Option<Lm>,
 ) -> Option<Lm> {
     let tab = etable();
     let qs = [q, [-q[0], -q[1], q[2], -q[3]]];
@@ -664,11 +670,13 @@ fn esearch_with(
             if si == 1 {
                 w = [wrap(w[0] + PI), w[1], -w[2], w[3]];
             }
-            return Some(Lm {
+            if let Some(l) = accept(Lm {
                 w,
                 res: l.res,
                 iterations: l.iterations,
-            });
+            }) {
+                return Some(l);
+            }
         }
     }
     None
@@ -1132,7 +1140,7 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
         {
             cands.push(p);
         }
-        for c in cands {
+        for c in &cands {
             let Some((w, res, est)) = newton_polish(c.w, q, check_rw, 8) else {
                 continue;
             };
@@ -1145,7 +1153,15 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
                 return Some(p);
             }
         }
-        None
+        // Lingering arcs (σℓ > 6): judge the length in the midpoint chart.
+        cands
+            .iter()
+            .filter(|c| c.w[2].abs() > 36.0)
+            .find_map(|c| line::certify_start(c.w, q, check_rw))
+            .map(|p| Lm {
+                iterations: iterations + p.iterations,
+                ..p
+            })
     };
     let done = |l: Lm, tried: usize| Found {
         w: l.w,
@@ -1205,9 +1221,7 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
         }
     }
     // Stage 1c: the elliptic chart (near the separatrix).
-    if let Some(l) = esearch(q, opts.max_iterations, &mut tried)
-        && let Some(l) = finish(l, 0)
-    {
+    if let Some(l) = esearch(q, opts.max_iterations, &mut tried, &|l| finish(l, 0)) {
         return Ok(done(l, tried));
     }
     // Stage 1e: near the figure-eight points (0, 0, 0, v), the phase
@@ -1243,8 +1257,9 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     // plain metric and more entries per level (the arcs with a hook — a
     // swing of the pendulum — at an end of the lingering part).
     if near_line_within(q, 0.3).is_some()
-        && let Some(l) = esearch_with(q, opts.max_iterations, &mut tried, [1.0; 4], 4, 96)
-        && let Some(l) = finish(l, 0)
+        && let Some(l) = esearch_with(q, opts.max_iterations, &mut tried, [1.0; 4], 4, 96, &|l| {
+            finish(l, 0)
+        })
     {
         return Ok(done(l, tried));
     }

@@ -160,3 +160,79 @@ fn brute_force_never_finds_shorter() {
         "the search is too weak to mean anything: {with_hits}/{targets}"
     );
 }
+
+/// Next to the figure-eight points (0, 0, 0, v), where a whole circle of
+/// minimizers degenerates (conjugate and cut times meet at k₀): random
+/// targets at distance 1e-3…3e-2 from the v-axis, not made by Exp. No
+/// brute-force start may end shorter than the solver's geodesic, and
+/// enough must converge to mean something. (Targets next to the abnormal
+/// lines are not in this test: there the solver still fails on a part of
+/// them — crate docs, "Known limitation".)
+#[test]
+fn brute_force_near_figure_eight() {
+    let mut rng = Rng(777);
+    let pi = std::f64::consts::PI;
+    let mut report = Vec::new();
+    for case in 0..5 {
+        let v = rng.range(0.2, 2.0) * rng.sign();
+        let e = 10f64.powf(rng.range(-3.0, -1.5));
+        let q = [
+            e * rng.range(-1.0, 1.0),
+            e * rng.range(-1.0, 1.0),
+            e * rng.range(-1.0, 1.0),
+            v,
+        ];
+        let n =
+            (q[0].powi(4) + q[1].powi(4) + q[2].powi(2) + q[3].abs().powf(4.0 / 3.0)).powf(0.25);
+        let best = solve(q).unwrap().length();
+        // Starts on and around the figure-eight family of digest §9
+        // (k ≈ k₀ = 0.9089…, T ≈ 4K(k₀)/σ with σ³ = 8E(k₀)/(3|v|), any
+        // phase), plus fully random ones.
+        let k0 = 0.908_908_557_548_541_f64;
+        let sig = (8.0 * 1.160_524_866_265_211 / (3.0 * v.abs())).cbrt();
+        let starts: Vec<[f64; 4]> = (0..60)
+            .map(|i| {
+                if i % 3 == 2 {
+                    return [
+                        rng.range(-pi, pi),
+                        rng.range(-12.0, 12.0),
+                        rng.range(-60.0, 60.0),
+                        rng.range(0.5, 3.0) * n,
+                    ];
+                }
+                let k = k0 * rng.range(0.97, 1.02);
+                let par = hitch_elliptic::Parameter::from_mc((1.0 - k) * (1.0 + k)).unwrap();
+                let kk = par.complete_k();
+                let t = 4.0 * kk / sig * rng.range(0.98, 1.01);
+                let (sn, cn, dn) = par.sn_cn_dn(rng.range(0.0, 4.0 * kk));
+                let (th, c) = (2.0 * (k * sn).atan2(dn), 2.0 * k * sig * cn);
+                // α < 0 is ψ of α > 0 (θ + π).
+                if v > 0.0 {
+                    [th, c * t, sig * sig * t * t, t]
+                } else {
+                    [th + pi, c * t, -sig * sig * t * t, t]
+                }
+            })
+            .collect();
+        let ends: Vec<Option<(f64, f64)>> = starts.par_iter().map(|w| brute_lm(*w, q, n)).collect();
+        let mut found = 0;
+        let mut shortest = f64::INFINITY;
+        for (len, res) in ends.into_iter().flatten() {
+            if res < 1e-9 {
+                found += 1;
+                shortest = shortest.min(len);
+                assert!(
+                    len >= best * (1.0 - 1e-9),
+                    "{q:?}: brute force found length {len} < solver {best}"
+                );
+            }
+        }
+        report.push((case, found, shortest / best));
+    }
+    println!("near the figure-eight points (case, converged starts, shortest/solver): {report:?}");
+    let with_hits = report.iter().filter(|r| r.1 > 0).count();
+    assert!(
+        with_hits * 2 >= report.len(),
+        "the search is too weak to mean anything: {report:?}"
+    );
+}

@@ -304,6 +304,14 @@ pub(super) fn refine_mid(w: W, q: Point) -> Option<W> {
     (super::norm_inf(&r) <= super::norm_inf(&r0)).then_some(wm)
 }
 
+/// The certificate of [`polish`] for a start-chart point: for lingering
+/// arcs, whose initial covector amplifies rounding by e^{σℓ} so that a
+/// Newton step in the start chart is noise, the length convergence is
+/// judged in the midpoint chart.
+pub(super) fn certify_start(w: W, q: Point, rw: [f64; 4]) -> Option<Lm> {
+    polish(to_mid(w), q, rw).map(|x| x.0)
+}
+
 /// Start-chart point → midpoint chart (the pendulum state at unit time ½).
 fn to_mid(w: W) -> W {
     let [th, c, a, t] = w;

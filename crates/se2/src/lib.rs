@@ -73,7 +73,8 @@
 //!   test, least energy — there is no closed-form cut time (digest trap 10).
 //!
 //! ## Measured accuracy, success rate and speed
-//! `cargo test -p hitch-se2 --release` (≈ 1 min on one core):
+//! `cargo test -p hitch-se2 --release` (21 tests, ≈ 22 s wall at load
+//! average 11 on the shared 2-core machine, 10 s CPU):
 //! * closed forms against an RK4 integration (h = 2.5e-4) of the Hamiltonian
 //!   systems, max relative deviation per class: SE(2) C1 2.9e-14, C2 5.2e-14,
 //!   C3 1.8e-14, C4/C5 1.0e-13 (ODE rounding), near k → 0 and k → 1 ≤ 1e-12;
@@ -81,40 +82,55 @@
 //!   from (−3π, 3π), r ∈ (0.05, 6), lengths up to 3);
 //! * SE(2): 50/50 random targets in [−2.5, 2.5]² agree with a multi-start
 //!   ODE shooting search (no cut time, no table) to 3.6e-12, every minimiser
-//!   integrated by the ODE ends within 1.7e-13 of its target; (0, 1, 0) and
-//!   (0.5, 0.5, π) give d = 3.340383019, 3.295078338 with 2 minimisers;
-//! * elastica: 30/30 random targets with |q₁| ≤ 0.6 L agree with a
-//!   multi-start shooting search (5000 starts in pendulum and elliptic
-//!   coordinates, no Maxwell bound, no table, ODE-polished) to 2.8e-13
-//!   (relative), the returned curvature integrated forward ends within 4e-14;
-//!   (0.5, 0, 0) has two mirror optima (J = 45.6047), the closed circle two
-//!   (J = 4π²), both at their Maxwell bound L = t₁^MAX.
+//!   integrated by the ODE ends within 1.7e-13 of its target; 12/12 targets
+//!   with |x|, |y| ≤ 0.05 agree with the same search to ≤ 6e-10 (its RK4
+//!   polish); (0, 1, 0) and (0.5, 0.5, π) give d = 3.340383019, 3.295078338
+//!   with 2 minimisers; at the C2 cut time 6/6 end points have
+//!   |R₂| ≤ 7e-16 and the solver returns two minimisers of length t_cut; the
+//!   first sign change of det ∂(x, y, θ)/∂(γ₀, c₀, t) (conjugate time) is
+//!   after the cut time in 6/6 C2 geodesics and absent up to 9K in 6/6 C1;
+//! * elastica: the committed brute force (`tests/brute_elastica.rs`:
+//!   multi-start LM in elliptic coordinates, no Maxwell bound, no conjugate
+//!   test, no table; 30,000–120,000 starts per target, data written by
+//!   `cargo run -p hitch-se2 --release --example elastica_brute 30000` to
+//!   `tests/data/elastica_brute.csv`) for **40 targets over the whole disc up
+//!   to |q₁| = 0.99 L** (10 in |q| ≤ 0.6, 10 in 0.6–0.9, 12 in 0.9–0.97,
+//!   8 in 0.97–0.99): **40/40 agree**, max relative |ΔJ| 2.4e-9, the solver
+//!   never above; live runs: 10/10 (pendulum-coordinate search with ODE
+//!   polish, |q| ≤ 0.6) and 4/4 (0.6–0.9); every returned optimum, its
+//!   curvature integrated forward, ends within 8e-12 of the target and its
+//!   quadrature energy ∫u² matches to 1e-9; Maxwell pairs at t₁^MAX (C1,
+//!   k ≤ 0.6, 4K/σ; C2, 2kK/σ): 8/8 return two distinct optima of the
+//!   extremal's energy; (0.5, 0, 0) has two mirror optima (J = 45.6047),
+//!   the closed circle two (J = 4π²).
 //!
-//! `cargo run -p hitch-se2 --release --example sweep -- se2 10000 3` and
-//! `... -- elastica 3000 0.9` (per-query wall time on a shared 2-core machine
-//! at load average ≈ 8, so absolute times are pessimistic):
-//! * SE(2), 10,000 targets in [−3, 3]² × [−π, π): **0 failures** (100 %
-//!   solved), max end error 2.8e-13, per query median **16 µs**, mean 41 µs,
-//!   p90 41 µs, p99 100 µs (the tail is the second-stage search); far targets
-//!   (`sweep -- se2 2000 8`, [−8, 8]²): 0 failures, median 42 µs. **Known
-//!   gap:** targets very near the origin (`sweep -- se2 2000 0.05`, |x|, |y| ≤
-//!   0.05) fail in 2 of 2,000 cases (0.1 %, [`Error::NotFound`]) even with
-//!   the continuation stage: there the Jacobian in (w, φ₀) degenerates like
-//!   t → 0; a nilpotent (Heisenberg) seed would fix it;
-//! * elastica, 3,000 targets in the disc |q₁| ≤ 0.9 L: **0 failures**, max
-//!   end error 4.6e-12, per query median **160 µs**, mean 240 µs, p90 340 µs.
-//!   Targets closer to the reachable boundary are harder: in |q₁| ≤ 0.95 L,
-//!   33 of 3,000 (1.1 %) return [`Error::NotFound`] (loops with k ≈ 1 − 1e-5).
+//! `cargo run -p hitch-se2 --release --example sweep -- se2 N R` and
+//! `... -- elastica N R [R0]` (per-query wall time on the shared 2-core
+//! machine at load average 4–11, so absolute times are pessimistic):
+//! * SE(2), 10,000 targets in [−3, 3]² × [−π, π): **0 failures**, max end
+//!   error 2.8e-13, median 17 µs, mean 28–40 µs, p99 86–91 µs; near the
+//!   origin (R = 0.3, 0.05, 0.02, 0.001; 10,000 each): **0 failures** (the
+//!   Heisenberg seed; before it 2/2,000 at R = 0.05 and 18/10,000 at 0.02),
+//!   median 41–46 µs;
+//! * elastica, L = 1: disc |q₁| ≤ 0.9, 3,000 targets: **0 failures**, median
+//!   160–194 µs; disc ≤ 0.995, 3,000: **0 failures** (was 33 at 0.95);
+//!   annulus 0.9 ≤ |q₁| ≤ 0.99 (`-- elastica 1000 0.99 0.9`): **0/1,000
+//!   failures**, median 423–428 µs, mean 3–5 ms (the ray continuation).
+//!   **Known gap, the last 1 % of the reach:** annulus 0.99–0.995: 21/1,000
+//!   [`Error::NotFound`]; 0.995–0.999: 533/1,000. There the optimal
+//!   elastica is a bend, a straight run of length ≈ L and a bend; with the
+//!   bends' length deficit D ∈ (0, 8) (1 − |q₁|/L ≈ D/σ, σ ≈ 2K) it needs
+//!   K ≈ D/(2(1 − |q₁|/L)), which exceeds 345 — m_c = 16e^{−2K} < 1e-300,
+//!   not representable in double precision — once 1 − |q₁|/L < D/690. The fix is a glued-separatrix representation (two
+//!   C3 half-solitons joined by a segment, exact to e^{−2K}), not written.
 //!
 //! `cargo bench --bench se2 -- --warm-up-time 1 --measurement-time 5`
-//! (criterion; each iteration solves the next of 1,024 seeded random targets,
-//! so a sample is a mean over targets, tail included). Three runs on the
-//! shared machine gave SE(2) 33 / 126 / **26 µs** and elastica 222 / 357 /
-//! **194 µs** (mean estimates; the spread is the machine load, load average
-//! 4–9 on 2 cores). In the last run criterion's median of samples was
-//! 22 µs (SE(2)) and 177 µs (elastica). So the elastica meets 200 µs; the
-//! SE(2) per-query median (16–17 µs, sweep) meets 20 µs but the criterion
-//! figure, which averages the slow tail in, is just above it.
+//! (criterion, 1,024 seeded random targets; SE(2) in [−3, 3]², elastica
+//! in the disc |q₁| ≤ 0.9 L), run at load average 7–11:
+//! * `se2_solve/median` (per-target median, `iter_custom`): **17.7 µs**
+//!   (< 20 µs); `elastica_solve/median`: **169 µs** (< 200 µs);
+//! * `se2_solve/random`, `elastica_solve/random` (mean over targets, slow
+//!   fallback tail included): 33 µs and 400 µs.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

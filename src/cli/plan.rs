@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use hitch_car::{Gear, Pose, svg::Scene};
-use hitch_world::plan::{CarPlan, Options, plan};
+use hitch_world::plan::{CarMethod, CarPlan, Options, plan};
 use hitch_world::trailer::{Motion, TrailerPlan, plan_scenario};
 use hitch_world::{Footprint, Obstacle, Scenario, Vehicle};
 use serde_json::json;
@@ -36,6 +36,11 @@ pub struct Args {
     /// Clearance margin in metres (samples keep ≥ m, the path is certified ≥ m/2).
     #[arg(long, default_value_t = 0.02)]
     pub margin: f64,
+    /// Car planner: `laumond` (holonomic path, subdivision, shortcuts) or
+    /// `rrt-connect` (RRT-Connect with Reeds–Shepp steering, shortcuts).
+    /// Trailer scenarios have one planner and accept only the default.
+    #[arg(long, default_value = "laumond", value_name = "METHOD")]
+    pub method: String,
 }
 
 /// Run `hitch plan`.
@@ -46,10 +51,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     {
         anyhow::bail!("--time-limit {t} is not a positive number of seconds");
     }
+    let method = match args.method.as_str() {
+        "laumond" => CarMethod::Laumond,
+        "rrt-connect" => CarMethod::RrtConnect,
+        m => anyhow::bail!("--method {m}: expected laumond or rrt-connect"),
+    };
+    if method != CarMethod::Laumond && matches!(sc.vehicle, Vehicle::Trailer { .. }) {
+        anyhow::bail!("--method {}: only for car scenarios", args.method);
+    }
     let options = Options {
         seed: args.seed,
         time_limit: args.time_limit,
         margin: args.margin,
+        method,
         ..Options::default()
     };
     if matches!(sc.vehicle, Vehicle::Trailer { .. }) {
@@ -103,6 +117,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         serde_json::to_string_pretty(&json!({
             "scenario": sc.name,
             "seed": args.seed,
+            "method": args.method,
             "length": p.length,
             "initial_length": p.initial_length,
             "cusps": p.cusps,

@@ -17,6 +17,17 @@
 //!    Reeds–Shepp path of their poses when that is collision-free and
 //!    cheaper (`length + cusp_penalty · cusps`).
 //!
+//! **Second method** ([`CarMethod::RrtConnect`], `hitch plan --method
+//! rrt-connect`): RRT-Connect (Kuffner & LaValle 2000) with Reeds–Shepp
+//! steering instead of stages 1–2: trees from the start and the goal, each
+//! iteration draws a pose (uniform in the bounds and the heading, every
+//! tenth draw the other tree's root), extends one tree towards it by at
+//! most 2 m of the Reeds–Shepp path from its nearest node (distance
+//! `|Δp| + R|Δθ|`), then connects the other tree to the new node by the
+//! whole Reeds–Shepp path if [`check_path`] certifies it (else extends it
+//! one step); the trees swap roles. Goal-tree edges are driven backwards
+//! (segments reversed, gears flipped). Then stage 3.
+//!
 //! Deterministic for a given [`Options::seed`] as long as the time limit is
 //! not hit (the limit cuts the optimization short and returns the best path
 //! so far; hitting it before a first feasible path is [`Error::NoPath`]).
@@ -55,6 +66,8 @@ pub struct Options {
     pub shortcut_iterations: usize,
     /// Cost of one cusp, in metres, for the optimization (`0`: length only).
     pub cusp_penalty: f64,
+    /// The car planner's method.
+    pub method: CarMethod,
     /// Shortcut attempts of the trailer planner (each one exact steering
     /// call, 3–300 ms; [`crate::trailer`]).
     pub trailer_shortcuts: usize,
@@ -73,6 +86,29 @@ impl Default for Options {
             shortcut_iterations: 300,
             cusp_penalty: 0.0,
             trailer_shortcuts: 12,
+            method: CarMethod::Laumond,
+        }
+    }
+}
+
+/// The car planner's method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CarMethod {
+    /// Laumond, Jacobs, Taïx & Murray: holonomic path, subdivision,
+    /// shortcuts (the module docs).
+    #[default]
+    Laumond,
+    /// RRT-Connect (Kuffner & LaValle 2000) with Reeds–Shepp steering,
+    /// then the same shortcuts (module docs, "Second method").
+    RrtConnect,
+}
+
+impl CarMethod {
+    /// `laumond` or `rrt-connect` (the CLI's `--method` values).
+    pub fn name(self) -> &'static str {
+        match self {
+            CarMethod::Laumond => "laumond",
+            CarMethod::RrtConnect => "rrt-connect",
         }
     }
 }
@@ -246,6 +282,10 @@ pub fn plan_car(
             });
         }
     }
+    if options.method == CarMethod::RrtConnect {
+        let pieces = rrt_connect(&mut cx, start, goal)?;
+        return finish(&mut cx, pieces, start, goal, Vec::new(), "rrt-connect");
+    }
     let d = footprint.center_offset();
     // Holonomic stages, cheapest first; the first whose subdivision succeeds
     // wins (see `holonomic_path`).
@@ -301,6 +341,19 @@ pub fn plan_car(
         }
         return Err(Error::NoPath { reason });
     }
+    finish(&mut cx, pieces, start, goal, holonomic, method)
+}
+
+/// Optimization by random shortcuts, merge, re-check, the [`CarPlan`].
+fn finish(
+    cx: &mut Ctx,
+    mut pieces: Vec<Path>,
+    start: Pose,
+    goal: Pose,
+    holonomic: Vec<Point>,
+    method: &'static str,
+) -> Result<CarPlan, Error> {
+    let (world, footprint, radius, options, t0) = (cx.world, cx.fp, cx.radius, cx.opt, cx.t0);
     let initial_length: f64 = pieces.iter().map(Path::length).sum();
 
     // Optimization by random shortcuts.
@@ -378,6 +431,154 @@ pub fn plan_car(
         shortcuts,
         initial_length,
         timed_out,
+    })
+}
+
+/// Step of an RRT-Connect extension (metres of Reeds–Shepp path).
+const RRT_STEP: f64 = 2.0;
+
+/// Cap on RRT-Connect iterations.
+const RRT_ITERATIONS: usize = 20_000;
+
+/// The same curve traversed backwards: segments in reverse order, gears
+/// flipped, from the end pose of `p`.
+fn reversed(p: &Path) -> Path {
+    let segs: Vec<Segment> = p
+        .segments()
+        .iter()
+        .rev()
+        .map(|s| Segment {
+            gear: match s.gear {
+                Gear::Forward => Gear::Backward,
+                Gear::Backward => Gear::Forward,
+            },
+            ..*s
+        })
+        .collect();
+    Path::from_segments(p.end_pose(), p.radius(), p.model(), &segs)
+}
+
+/// RRT-Connect (Kuffner & LaValle 2000) with Reeds–Shepp steering, the
+/// second car method ([`CarMethod::RrtConnect`]): trees from the start and
+/// from the goal; each iteration draws a pose (uniform in the bounds and
+/// in heading, seeded by [`Options::seed`]; every tenth draw is the other
+/// tree's root), extends the current tree towards it by at most
+/// [`RRT_STEP`] of the Reeds–Shepp path from its nearest node (distance
+/// `|Δp| + R|Δθ|`), then tries to connect the other tree to the new node
+/// by the whole Reeds–Shepp path from its nearest node, else extends it one
+/// step; the trees swap roles. Every edge is certified by [`check_path`].
+/// Goal-tree edges are stored from parent to child and driven backwards
+/// ([`reversed`]).
+fn rrt_connect(cx: &mut Ctx, start: Pose, goal: Pose) -> Result<Vec<Path>, Error> {
+    struct Tree {
+        poses: Vec<Pose>,
+        parent: Vec<usize>,
+        edge: Vec<Option<Path>>,
+    }
+    impl Tree {
+        fn nearest(&self, q: Pose, r: f64) -> usize {
+            let mut best = (f64::INFINITY, 0);
+            for (i, p) in self.poses.iter().enumerate() {
+                let d = (p.x - q.x).hypot(p.y - q.y) + r * wrap(p.theta - q.theta).abs();
+                if d < best.0 {
+                    best = (d, i);
+                }
+            }
+            best.1
+        }
+        fn add(&mut self, parent: usize, edge: Path) -> usize {
+            self.poses.push(edge.end_pose());
+            self.parent.push(parent);
+            self.edge.push(Some(edge));
+            self.poses.len() - 1
+        }
+        /// Edges from the root to node `k`.
+        fn chain(&self, mut k: usize) -> Vec<Path> {
+            let mut out = Vec::new();
+            while let Some(Some(e)) = self.edge.get(k) {
+                out.push(*e);
+                k = self.parent[k];
+            }
+            out.reverse();
+            out
+        }
+    }
+    let root = |q: Pose| Tree {
+        poses: vec![q],
+        parent: vec![usize::MAX],
+        edge: vec![None],
+    };
+    let mut trees = [root(start), root(goal)];
+    let mut rng = Rng(cx.opt.seed ^ 0x7272_745f_636f_6e6e);
+    let b = cx.world.bounds();
+    let r = cx.radius;
+    // Extends tree `t` from its nearest node towards `q` by ≤ RRT_STEP.
+    let extend = |cx: &mut Ctx, tree: &mut Tree, q: Pose, whole: bool| -> Option<usize> {
+        let n = tree.nearest(q, r);
+        let p = cx.steer(tree.poses[n], q)?;
+        let p = if !whole && p.length() > RRT_STEP {
+            split_path(&p, RRT_STEP).0
+        } else {
+            p
+        };
+        if p.length() <= 1e-9 || !cx.free(&p) {
+            return None;
+        }
+        Some(tree.add(n, p))
+    };
+    let mut a = 0;
+    for it in 0..RRT_ITERATIONS {
+        if cx.out_of_time() {
+            return Err(Error::NoPath {
+                reason: format!(
+                    "time limit reached before a first feasible path (RRT-Connect, {it} iterations)"
+                ),
+            });
+        }
+        let q = if it % 10 == 9 {
+            trees[1 - a].poses[0]
+        } else {
+            Pose::new(
+                b[0] + rng.unit() * (b[2] - b[0]),
+                b[1] + rng.unit() * (b[3] - b[1]),
+                rng.unit() * std::f64::consts::TAU,
+            )
+        };
+        if !cx.pose_free(q) {
+            a = 1 - a;
+            continue;
+        }
+        let (ta, tb) = if a == 0 {
+            let (x, y) = trees.split_at_mut(1);
+            (&mut x[0], &mut y[0])
+        } else {
+            let (x, y) = trees.split_at_mut(1);
+            (&mut y[0], &mut x[0])
+        };
+        if let Some(k) = extend(cx, ta, q, false) {
+            let qn = ta.poses[k];
+            // Connect: the whole Reeds–Shepp path from the other tree.
+            let m = match extend(cx, tb, qn, true) {
+                Some(m) => Some(m),
+                None => {
+                    let _ = extend(cx, tb, qn, false);
+                    None
+                }
+            };
+            if let Some(m) = m
+                && tb.poses[m].distance(qn) < 1e-9
+            {
+                let (ks, kg) = if a == 0 { (k, m) } else { (m, k) };
+                let mut out = trees[0].chain(ks);
+                out.extend(trees[1].chain(kg).iter().rev().map(reversed));
+                // The goal tree's root is the goal exactly.
+                return Ok(out);
+            }
+        }
+        a = 1 - a;
+    }
+    Err(Error::NoPath {
+        reason: format!("RRT-Connect: the trees did not connect in {RRT_ITERATIONS} iterations"),
     })
 }
 

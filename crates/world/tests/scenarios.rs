@@ -150,3 +150,31 @@ fn trailer_scenarios_load_and_the_car_planner_refuses_them() {
         ));
     }
 }
+
+/// The second car method, RRT-Connect with Reeds–Shepp steering, on every
+/// car scenario: the same independent check, deterministic for a seed.
+#[test]
+fn rrt_connect_plans_every_car_scenario() {
+    use hitch_world::plan::CarMethod;
+    for name in ["parallel_parking", "cluttered", "warehouse"] {
+        let sc = load(name);
+        let o = Options {
+            method: CarMethod::RrtConnect,
+            ..Options::default()
+        };
+        let p = plan(&sc, &o).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(p.holonomic_method, "rrt-connect");
+        let least = verify(&sc, &p);
+        let again = plan(&sc, &o).expect("replan");
+        assert_eq!(again.length.to_bits(), p.length.to_bits(), "deterministic");
+        eprintln!(
+            "{name} (rrt-connect): length {:.3} (initial {:.3}), cusps {}, clearance {:.3} certified / {least:.3} dense, {} steering calls, {:.1} ms",
+            p.length,
+            p.initial_length,
+            p.cusps,
+            p.clearance.certified,
+            p.steer_calls,
+            p.seconds * 1e3
+        );
+    }
+}

@@ -713,12 +713,48 @@ pub(crate) fn with_ctx(
 /// am(u|m): for m = 1 it is the Gudermannian gd u = 2 atan(tanh(u/2)).
 #[inline]
 pub(crate) fn am(u: f64, m: f64, mc: f64) -> f64 {
+    if let Some(ctx) = small_u_ctx(u, m, mc) {
+        // n = 0, r = |u|: the value of `Ctx::am` without K.
+        let (s, c, _) = balance(core(u.abs(), m, mc, &ctx.co));
+        let a = s.atan2(c);
+        return if u < 0.0 { -a } else { a };
+    }
     with_ctx(u, m, mc, |u| 2.0 * (0.5 * u).tanh().atan(), |c, u| c.am(u))
+}
+
+/// For 0 ≤ m < 1 and |u|(1 + k′) ≤ π/2, which implies |u| ≤ K/2
+/// (K ≥ π/(1 + k′): K = π/(2 AGM(1, k′)) and AGM(1, k′) ≤ (1 + k′)/2), a
+/// context without K (NaN there): such u need no reduction, so the free
+/// functions skip K (and E) for them.
+#[inline]
+fn small_u_ctx(u: f64, m: f64, mc: f64) -> Option<Ctx> {
+    if !matches!(regime(u, m, mc), Regime::Normal) {
+        return None;
+    }
+    let kp = mc.sqrt();
+    if u.abs() * (1.0 + kp) <= std::f64::consts::FRAC_PI_2 {
+        Some(Ctx {
+            m,
+            mc,
+            k: f64::NAN,
+            kp,
+            co: SeriesCoeffs::uncached(m, mc),
+        })
+    } else {
+        None
+    }
 }
 
 /// E(u|m); for m = 1, E(u) = tanh u.
 #[inline]
 pub(crate) fn epsilon(u: f64, m: f64, mc: f64) -> f64 {
+    if let Some(ctx) = small_u_ctx(u, m, mc) {
+        // n = 0, r = |u| ≤ K/2: E(r) as in `Ctx::e_z_reduced`, without K and E.
+        let r = u.abs();
+        let (s, c, d) = core(r, m, mc, &ctx.co);
+        let er = ctx.e_small(r, s, c, d);
+        return if u < 0.0 { -er } else { er };
+    }
     with_ctx(u, m, mc, f64::tanh, |c, u| c.epsilon(u, e_from(m, mc)))
 }
 
@@ -843,6 +879,27 @@ mod tests {
                         );
                     }
                 }
+            }
+        }
+    }
+
+    /// The free functions skip K for |u|(1 + k′) ≤ π/2; there they return
+    /// exactly what the reducing path returns (up to the sign of a zero).
+    #[test]
+    fn small_argument_shortcut_equals_the_reducing_path() {
+        for i in 0..=50 {
+            let m = 0.999 * f64::from(i) / 50.0;
+            let mc = 1.0 - m;
+            let ctx = Ctx::new(m, mc);
+            let e = e_from(m, mc);
+            let lim = std::f64::consts::FRAC_PI_2 / (1.0 + mc.sqrt());
+            for j in -20i32..=20 {
+                let u = lim * f64::from(j) / 20.0;
+                assert!(small_u_ctx(u, m, mc).is_some() || j.abs() == 20, "{m} {u}");
+                let (s, c, d, _) = ctx.eval(u);
+                assert_eq!(sn_cn_dn(u, m, mc), (s, c, d), "{m} {u}");
+                assert_eq!(am(u, m, mc), ctx.am(u), "{m} {u}");
+                assert_eq!(epsilon(u, m, mc), ctx.epsilon(u, e), "{m} {u}");
             }
         }
     }

@@ -23,7 +23,7 @@ use hitch_trailer::{TrailerPose, TrailerRobot};
 use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
 
 use crate::PlannerError;
-use crate::piece::{Piece, chain_end, piece_sensitivity, pose_error, residual};
+use crate::piece::{Piece, chain_end, piece_end, piece_sensitivity, pose_error, residual};
 use crate::prec::{JAC_TOL, MAX_NEWTON_ITERATIONS, NEWTON_TOL, SIM_TOL};
 
 /// Outcome of a refinement.
@@ -37,6 +37,9 @@ pub struct Refined {
     pub error: f64,
     /// Iterations used.
     pub iterations: usize,
+    /// The poses between the pieces (ends of pieces `1…n−1`), from the
+    /// same [`SIM_TOL`] simulation as `reached`.
+    pub via: Vec<TrailerPose>,
 }
 
 /// Use the RK4 Jacobian of [`crate::fast`] (else the adaptive variational
@@ -138,16 +141,45 @@ pub fn refine(
     )?;
     cur = c1;
     it += i1;
-    // Phase 2: the adaptive simulator.
-    let acc_end = |p: &[Piece]| chain_end(robot, start, p, SIM_TOL);
-    let (c2, end, i2) = lm(robot, start, goal, cur, NEWTON_TOL, 12, &acc_end)?;
+    // Phase 2a: the adaptive simulator at the cheaper NEWTON_SIM_TOL down
+    // to 100 × NEWTON_TOL.
+    let mid_end = |p: &[Piece]| chain_end(robot, start, p, NEWTON_SIM_TOL);
+    let (c2, _, i2) = lm(robot, start, goal, cur, 100.0 * NEWTON_TOL, 12, &mid_end)?;
+    // Phase 2b: at SIM_TOL (every reported error), recording the via poses
+    // of every evaluation (the accepted one is looked up at the end).
+    let seen: std::cell::RefCell<Vec<(Vec<Piece>, Vec<TrailerPose>)>> = Default::default();
+    let acc_end = |p: &[Piece]| -> Result<TrailerPose, PlannerError> {
+        let mut q = start;
+        let mut via = Vec::with_capacity(p.len().saturating_sub(1));
+        for (i, pc) in p.iter().enumerate() {
+            q = piece_end(robot, q, pc, SIM_TOL)?;
+            if i + 1 < p.len() {
+                via.push(q);
+            }
+        }
+        seen.borrow_mut().push((p.to_vec(), via));
+        Ok(q)
+    };
+    let (c3, end, i3) = lm(robot, start, goal, c2, NEWTON_TOL, 12, &acc_end)?;
+    let via = seen
+        .into_inner()
+        .into_iter()
+        .rev()
+        .find(|(p, _)| *p == c3)
+        .map(|(_, v)| v)
+        .unwrap_or_default();
     Ok(Refined {
         error: pose_error(&end, &goal),
-        pieces: c2,
+        pieces: c3,
         reached: end,
-        iterations: it + i2,
+        iterations: it + i2 + i3,
+        via,
     })
 }
+
+/// Tolerance of the simulations of phase 2a (the reported error always
+/// comes from a simulation at [`SIM_TOL`]).
+pub const NEWTON_SIM_TOL: f64 = 1e-10;
 
 /// The RK4 phase stops at this end error (max-norm).
 pub const FAST_PHASE_TOL: f64 = 1e-5;

@@ -637,7 +637,7 @@ fn exact(
             let r = refine(robot, *q0, *q1, &pieces).ok()?;
             Some(Cand {
                 pieces: r.pieces,
-                via: c0.via,
+                via: r.via,
                 reached: r.reached,
                 error: r.error,
                 iterations: r.iterations,
@@ -656,13 +656,16 @@ fn exact(
                 reason = "every converged candidate violates the joint limit";
                 continue;
             }
-            let mut v = vec![];
-            let mut q = *q0;
-            for p in &r.pieces[..r.pieces.len() - 1] {
-                q = chain_end(robot, q, std::slice::from_ref(p), SIM_TOL).unwrap_or(q);
-                v.push(q);
+            // The via poses come from refine's verifying simulation.
+            if r.via.len() + 1 != r.pieces.len() {
+                let mut v = vec![];
+                let mut q = *q0;
+                for p in &r.pieces[..r.pieces.len() - 1] {
+                    q = chain_end(robot, q, std::slice::from_ref(p), SIM_TOL).unwrap_or(q);
+                    v.push(q);
+                }
+                r.via = v;
             }
-            r.via = v;
             let cost: f64 = r.pieces.iter().map(|p| p.weighted_cost(opts.alpha)).sum();
             // Best by (cost, index) among the converged.
             if best.as_ref().is_none_or(|b| cost < b.2) {

@@ -348,6 +348,39 @@ fn maxwell_pairs_at_the_maxwell_bound() {
     }
 }
 
+/// The last 1 % of the reach, 0.99 < |q| < 0.9999 (the optimum needs
+/// K > 345, m_c < 1e-300, beyond the Jacobi form: the glued-separatrix
+/// limit): every target is solved, the optima integrated forward end within
+/// 1e-9 and their quadrature energy matches. (Optimality there rests on the
+/// candidate comparison and on the overlap test of the glued limit with the
+/// Jacobi form at 0.975–0.987; the brute force cannot reach these curves.)
+#[test]
+fn outermost_ring_is_solved_and_ends_on_target() {
+    let mut rng = Rng(1234);
+    let mut qs = crate::brute_elastica::targets(&mut rng, 4, 0.99, 0.999);
+    qs.extend(crate::brute_elastica::targets(&mut rng, 2, 0.999, 0.9999));
+    for q in qs {
+        let sol = solve(q, 1.0).unwrap_or_else(|e| panic!("{q:?}: {e}"));
+        for e in sol.optima() {
+            let end = integrate_curvature(e);
+            let d = (end[0] - q.x)
+                .abs()
+                .max((end[1] - q.y).abs())
+                .max(wrap(end[2] - q.theta).abs());
+            eprintln!(
+                "|q| {:.5}: J {:.9} ({:?}), ODE end error {d:.1e}, quadrature J {:.9}",
+                q.x.hypot(q.y),
+                e.energy(),
+                e.class(),
+                end[3]
+            );
+            assert!(d < 1e-9, "{q:?}: end off by {d:e}");
+            assert!((end[3] - e.energy()).abs() < 1e-9 * e.energy());
+            assert!(e.is_stable() && e.length() <= e.max_length());
+        }
+    }
+}
+
 /// The committed brute-force data (`examples/elastica_brute.rs`, 40 targets
 /// over the whole reachable disc up to |q| = 0.99): the solver is never above
 /// the brute force and agrees with it, its optima end on the target when

@@ -46,7 +46,26 @@ pub(crate) enum Ext {
     Circle { c: f64 },
     /// A straight segment run against the momentum (γ ≡ π): also u ≡ 0.
     Line,
+    /// The k → 1 limit of C1 (`c2 = false`) or C2 (`c2 = true`) with
+    /// K > [`GLUE_P`]: a half-soliton from phase `a` (sin(γ/2) = tanh u,
+    /// u = a + σs), a straight run of length `ell` at γ = π, and a
+    /// half-soliton entering at phase −P and ending at b, fixed by the length
+    /// (C1:
+    /// sin(γ/2) = −tanh v, C2: γ = 2π + 2gd v). Exact to e^{−2P} ≈ 2e-35
+    /// relative to the Jacobi form, which cannot carry m_c < 1e-300
+    /// (K > 345). `sg = −1`: the mirror image (γ ↦ −γ).
+    Glued {
+        sg: f64,
+        c2: bool,
+        sigma: f64,
+        a: f64,
+        ell: f64,
+    },
 }
+
+/// Phase at which a half-soliton of [`Ext::Glued`] is cut: sech²P ≈ 7e-35,
+/// π − γ = 4e^{−P} ≈ 2e-17.
+pub(crate) const GLUE_P: f64 = 40.0;
 
 fn at(par: &Parameter, u: f64) -> [f64; 5] {
     let (s, c, d, a, i) = par.sn_cn_dn_am_sn2(u);
@@ -87,6 +106,8 @@ impl Ext {
             Ext::C1 { .. } => Class::Inflectional,
             Ext::C2 { .. } => Class::NonInflectional,
             Ext::C3 { .. } => Class::Critical,
+            Ext::Glued { c2: false, .. } => Class::Inflectional,
+            Ext::Glued { c2: true, .. } => Class::NonInflectional,
             Ext::Circle { c } if *c != 0.0 => Class::Circle,
             _ => Class::Line,
         }
@@ -191,6 +212,65 @@ impl Ext {
                 let (sg, cg) = g0.sin_cos();
                 (ic, is, g1 - g0, 2.0 * s2 * sigma * h1, en, sg, cg)
             }
+            Ext::Glued {
+                sg,
+                c2,
+                sigma,
+                a,
+                ell,
+            } => {
+                // Unrotated integrals ∫e^{iγ} of the three pieces (sg = +1).
+                let p = GLUE_P;
+                let gd = |u: f64| u.sinh().atan();
+                let sa = (p - a) / sigma;
+                let (ta, ha) = (a.tanh(), 1.0 / a.cosh());
+                let piece_a = |u: f64| {
+                    let (t, h) = (u.tanh(), 1.0 / u.cosh());
+                    (
+                        (2.0 * (t - ta) - (u - a)) / sigma,
+                        -2.0 * (h - ha) / sigma,
+                        2.0 * gd(u),
+                        2.0 * sigma * h,
+                        4.0 * sigma * (t - ta),
+                    )
+                };
+                let (ic, is, g, c, en) = if s <= sa {
+                    piece_a(a + sigma * s)
+                } else if s <= sa + ell {
+                    let (xa, ya, _, _, ea) = piece_a(p);
+                    (xa - (s - sa), ya, PI, 0.0, ea)
+                } else {
+                    let (xa, ya, _, _, ea) = piece_a(p);
+                    let v = -p + sigma * (s - sa - ell);
+                    let (t, h) = (v.tanh(), 1.0 / v.cosh());
+                    let (tp, hp) = (p.tanh(), 1.0 / p.cosh());
+                    let dx = (2.0 * (t + tp) - (v + p)) / sigma;
+                    let en = ea + 4.0 * sigma * (t + tp);
+                    if c2 {
+                        let dy = -2.0 * (h - hp) / sigma;
+                        (
+                            xa - ell + dx,
+                            ya + dy,
+                            2.0 * PI + 2.0 * gd(v),
+                            2.0 * sigma * h,
+                            en,
+                        )
+                    } else {
+                        let dy = 2.0 * (h - hp) / sigma;
+                        (xa - ell + dx, ya + dy, -2.0 * gd(v), -2.0 * sigma * h, en)
+                    }
+                };
+                let g0 = 2.0 * gd(a);
+                let (sg0, cg0) = g0.sin_cos();
+                // x + iy = e^{−iγ₀}(ic + i·is), θ = γ − γ₀; then the mirror.
+                return EState {
+                    x: cg0 * ic + sg0 * is,
+                    y: sg * (cg0 * is - sg0 * ic),
+                    theta: sg * (g - g0),
+                    c: sg * c,
+                    energy: en,
+                };
+            }
             Ext::Circle { c } => {
                 let th = c * s;
                 // (e^{ics} − 1)/(ic) = s·e^{ics/2}·sinc(cs/2).
@@ -237,6 +317,7 @@ impl Ext {
             } => (sigma * sigma, 2.0 * (par.k() * at0[0]).atan2(at0[2])),
             Ext::C2 { s2, sigma, at0, .. } => (sigma * sigma, 2.0 * s2 * at0[3]),
             Ext::C3 { s2, phi0, sigma } => (sigma * sigma, 2.0 * s2 * phi0.sinh().atan()),
+            Ext::Glued { sg, sigma, a, .. } => (sigma * sigma, 2.0 * sg * a.sinh().atan()),
             _ => (0.0, 0.0),
         }
     }
@@ -253,6 +334,9 @@ impl Ext {
             }
             Ext::C2 { par, sigma, .. } => 2.0 * par.k() * par.complete_k() / sigma,
             Ext::Circle { c } if c != 0.0 => 2.0 * PI / c.abs(),
+            // The bound of the limit family: phase run 2K + a (C2: 2K; C1:
+            // 2p₁ᶻ = 2K + O(1/K)), i.e. the end phase b ≤ a.
+            Ext::Glued { sigma, ell, .. } => ell + 2.0 * GLUE_P / sigma,
             _ => f64::INFINITY,
         }
     }
@@ -429,6 +513,7 @@ impl Elastica {
     pub fn modulus(&self) -> Option<f64> {
         match self.ext {
             Ext::C1 { par, .. } | Ext::C2 { par, .. } => Some(par.k()),
+            Ext::Glued { .. } => Some(1.0),
             _ => None,
         }
     }

@@ -27,7 +27,7 @@
 //!    discarded; the least energy is kept; ties are reported as several
 //!    optima (Maxwell points).
 
-use super::exp::{Elastica, Ext, p1z};
+use super::exp::{Elastica, Ext, GLUE_P, p1z};
 use crate::prec::{SOLVE_TOL, TIE_ATOL, TIE_RTOL};
 use crate::se2::exp::{logit, param_of_logit};
 use crate::se2::solve::solve3;
@@ -579,6 +579,9 @@ fn same(a: &Elastica, b: &Elastica) -> bool {
 /// |q₁|/L from which the ray continuation starts (the table alone solves
 /// 100 % of the targets with |q₁| ≤ 0.9 L).
 const RAY_START: f64 = 0.85;
+/// |q₁|/L beyond which the glued-separatrix limit is tried when nothing else
+/// was found (it needs σ ≥ 2P, so it only exists near the boundary).
+const GLUE_RHO: f64 = 0.95;
 /// The rings |q|/L of the ray continuation (see [`solve_unit`]).
 const RINGS: [f64; 8] = [0.85, 0.9, 0.94, 0.965, 0.98, 0.99, 0.995, 0.998];
 
@@ -619,6 +622,179 @@ fn boundary_seeds(q: Pose) -> Vec<(Dom, [f64; 3])> {
         let dphi = n1 * kk + o1 - phi0;
         if dphi > 0.0 {
             out.push((dom, [w, phi0, dphi]));
+        }
+    }
+    out
+}
+
+/// The glued-separatrix extremal (sg, c2) of unit length with z = (ln σ, a, b),
+/// if its straight run is non-negative.
+fn glued(sg: f64, c2: bool, z: [f64; 3]) -> Option<Ext> {
+    let sigma = z[0].exp();
+    let ell = 1.0 - (2.0 * GLUE_P + z[2] - z[1]) / sigma;
+    (ell >= 0.0 && sigma.is_finite()).then_some(Ext::Glued {
+        sg,
+        c2,
+        sigma,
+        a: z[1],
+        ell,
+    })
+}
+
+/// Levenberg–Marquardt for [`glued`] (forward differences).
+fn lm_glued(sg: f64, c2: bool, z0: [f64; 3], target: Pose, tol: f64) -> Option<Ext> {
+    let res = |z: [f64; 3]| glued(sg, c2, z).map(|e| (e, residual(&e, target)));
+    let (mut z, (mut e, (mut r, mut nr))) = (z0, res(z0)?);
+    let mut mu = 1e-8;
+    for _ in 0..60 {
+        if nr.sqrt() < 0.01 * tol {
+            break;
+        }
+        let mut j = [[0.0; 3]; 3];
+        for c in 0..3 {
+            let h = 1e-7 * z[c].abs().max(1.0);
+            let mut zp = z;
+            zp[c] += h;
+            let (_, (rp, _)) = res(zp)?;
+            for row in 0..3 {
+                j[row][c] = (rp[row] - r[row]) / h;
+            }
+        }
+        let mut a = [[0.0; 3]; 3];
+        let mut g = [0.0; 3];
+        for i in 0..3 {
+            for k in 0..3 {
+                a[i][k] = j[0][i] * j[0][k] + j[1][i] * j[1][k] + j[2][i] * j[2][k];
+            }
+            g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
+        }
+        let mut accepted = false;
+        for _ in 0..12 {
+            let mut m = a;
+            for (i, row) in m.iter_mut().enumerate() {
+                row[i] += mu * a[i][i] + 1e-30;
+            }
+            let Some(mut d) = solve3(&m, g) else {
+                mu = mu * 10.0 + 1e-6;
+                continue;
+            };
+            let lim = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if lim > 1.0 {
+                d.iter_mut().for_each(|v| *v /= lim);
+            }
+            let zn = [z[0] + d[0], z[1] + d[1], z[2] + d[2]];
+            if let Some((en, (rn, nrn))) = res(zn)
+                && nrn < nr
+            {
+                (z, e, r, nr) = (zn, en, rn, nrn);
+                mu = (mu * 0.1).max(1e-12);
+                accepted = true;
+                break;
+            }
+            mu = mu * 10.0 + 1e-6;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    let worst = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (worst <= tol).then_some(e)
+}
+
+/// (sg, c2, z) of a C1/C2 candidate with K > P + 5 in the coordinates of
+/// [`glued`]: the start phase relative to its loop centre (C1: 0 mod 4K
+/// ascending, 2K descending = mirrored; C2: 0 mod 2K, s₂ = sg), σ_g the
+/// phase rate, b = a + Δφ − 2K.
+fn glued_coords(e: &Elastica) -> Option<(f64, bool, [f64; 3])> {
+    let m = if e.mirror { -1.0 } else { 1.0 };
+    let (sg, c2, a, rate, kk) = match e.ext {
+        Ext::C1 {
+            par, phi0, sigma, ..
+        } => {
+            let kk = par.complete_k();
+            let u = phi0.rem_euclid(4.0 * kk);
+            if u < kk || u > 3.0 * kk {
+                (
+                    m,
+                    false,
+                    if u > 3.0 * kk { u - 4.0 * kk } else { u },
+                    sigma,
+                    kk,
+                )
+            } else {
+                (-m, false, u - 2.0 * kk, sigma, kk)
+            }
+        }
+        Ext::C2 {
+            s2,
+            par,
+            phi0,
+            sigma,
+            ..
+        } => {
+            let kk = par.complete_k();
+            let u = phi0.rem_euclid(2.0 * kk);
+            (
+                m * s2,
+                true,
+                if u > kk { u - 2.0 * kk } else { u },
+                sigma / par.k(),
+                kk,
+            )
+        }
+        _ => return None,
+    };
+    if !(kk > GLUE_P + 5.0) {
+        return None;
+    }
+    let dphi = rate * e.unit_len;
+    Some((sg, c2, [rate.ln(), a, a + dphi - 2.0 * kk]))
+}
+
+/// Candidates of the glued-separatrix limit (targets with |q₁| → L whose
+/// optimum needs K > 345, beyond the Jacobi parametrisation): C1 and C2
+/// limits, both mirror orientations, seeded like [`boundary_seeds`].
+fn glued_candidates(q: Pose, tol: f64, from: &[Elastica]) -> Vec<Ext> {
+    let rho = q.x.hypot(q.y);
+    let at = |v: f64| v.sin().clamp(-0.999_999, 0.999_999).atanh();
+    let mut out: Vec<Ext> = Vec::new();
+    let push = |e: Ext, out: &mut Vec<Ext>| {
+        let en = e.eval(1.0).energy;
+        if !out
+            .iter()
+            .any(|o| (o.eval(1.0).energy - en).abs() <= 1e-9 * en)
+        {
+            out.push(e);
+        }
+    };
+    // The Jacobi candidates with K > P in glued coordinates.
+    for e in from {
+        if let Some((sg, c2, z)) = glued_coords(e)
+            && let Some(g) = lm_glued(sg, c2, z, q, tol)
+        {
+            push(g, &mut out);
+        }
+    }
+    for sg in [1.0, -1.0] {
+        // Solve for the mirrored target when sg = −1.
+        let (y, th) = (sg * q.y, sg * q.theta);
+        let psi = y.atan2(q.x);
+        let g0 = wrap_pi(PI - psi);
+        for c2 in [false, true] {
+            let a = at(0.5 * g0);
+            let b = if c2 {
+                at(0.5 * wrap_pi(th + g0))
+            } else {
+                -at(0.5 * wrap_pi(th + g0))
+            };
+            for (da, db) in [(0.0, 0.0), (0.8, 0.0), (-0.8, 0.0), (0.0, 0.8), (0.0, -0.8)] {
+                let (a, b) = (a + da, b + db);
+                let d = 2.0 * (1.0 - a.tanh()) + 2.0 * (1.0 + b.tanh());
+                let sigma = (d / (1.0 - rho)).max(2.5 * GLUE_P);
+                if let Some(e) = lm_glued(sg, c2, [sigma.ln(), a, b], q, tol) {
+                    push(e, &mut out);
+                }
+            }
         }
     }
     out
@@ -687,7 +863,7 @@ fn ray(dom: Dom, z0: [f64; 3], from: Pose, to: Pose, tol: f64) -> Option<[f64; 3
 
 /// All candidates of the unit-length problem to q (|q| < 1) and the optima
 /// (empty if none found); `ray` enables the boundary continuation stage.
-fn solve_unit(q: Pose, use_ray: bool) -> (Search, Vec<Elastica>) {
+fn solve_unit(q: Pose, use_ray: bool, use_glue: bool) -> (Search, Vec<Elastica>) {
     let tol = SOLVE_TOL;
     let rho = q.x.hypot(q.y);
     let mut cands: Vec<Elastica> = Vec::new();
@@ -808,6 +984,23 @@ fn solve_unit(q: Pose, use_ray: bool) -> (Search, Vec<Elastica>) {
         st.mirror_seeds();
         kept = st.finish();
     }
+    if use_glue && rho > GLUE_RHO {
+        // Also when candidates exist: the Jacobi search can miss a branch
+        // whose K is in the hundreds (observed at |q| = 0.987).
+        let from = st.cands.clone();
+        for ext in glued_candidates(q, tol, &from) {
+            st.add(Elastica {
+                ext,
+                unit_len: 1.0,
+                scale: 1.0,
+                mirror: false,
+            });
+        }
+        kept = st.finish();
+    }
+    // Beyond |q| = 0.99 L the Jacobi branches need K > 345 and the glued
+    // limit is what exists: the (slow) ring continuation only runs if it
+    // found nothing there too.
     if kept.is_empty() && use_ray && rho > RAY_START {
         // Near the reachable boundary |q₁| → L (loops with k → 1, thin
         // sheets of the seed table): continuation along the ray of the
@@ -828,7 +1021,7 @@ fn solve_unit(q: Pose, use_ray: bool) -> (Search, Vec<Elastica>) {
                     }
                 }
             }
-            let (st0, _) = solve_unit(qr, false);
+            let (st0, _) = solve_unit(qr, false, false);
             for &(dom, z) in &st0.raw {
                 push_z(&mut next, dom, z);
             }
@@ -899,7 +1092,7 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
             length,
         });
     }
-    let (st, kept) = solve_unit(q, true);
+    let (st, kept) = solve_unit(q, true, true);
     if kept.is_empty() {
         return Err(Error::NotFound {
             x: target.x,
@@ -913,4 +1106,113 @@ pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
         optima: cands.into_iter().map(wrap).collect(),
         candidates: ncand,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Where both exist (K between 40 and 345, |q| ≈ 0.975–0.987), the glued
+    /// separatrix limit reproduces the Jacobi-function optimum (found with
+    /// the glued stage off) to 1e-9 in energy; every stable glued candidate,
+    /// its curvature integrated by RK4, ends on the target within 1e-9 with
+    /// the quadrature energy.
+    #[test]
+    fn glued_limit_matches_the_jacobi_form_in_the_overlap() {
+        let mut s = 5u64;
+        let mut unit = || {
+            s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = s;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut compared = 0;
+        for _ in 0..24 {
+            let rho = 0.975 + 0.012 * unit();
+            let a = 2.0 * PI * unit();
+            let q = Pose::new(rho * a.cos(), rho * a.sin(), 2.0 * PI * unit() - PI);
+            let (_, kept) = solve_unit(q, false, false);
+            let Some(best) = kept.first() else { continue };
+            let jac = best.energy();
+            let gl: Vec<Ext> = glued_candidates(q, SOLVE_TOL, &kept)
+                .into_iter()
+                .filter(|e| stable(e, 1.0))
+                .collect();
+            let least = gl
+                .iter()
+                .min_by(|a, b| a.eval(1.0).energy.total_cmp(&b.eval(1.0).energy));
+            if let Some(e) = least {
+                // Independent check: integrate θ̇ = u(s), ẋ = cos θ, ẏ = sin θ
+                // and J̇ = u² (RK4, the curvature from the glued form).
+                let n = 100_000;
+                let h = 1.0 / n as f64;
+                let f = |s: f64, y: [f64; 4]| {
+                    let u = e.eval(s).c;
+                    [y[2].cos(), y[2].sin(), u, u * u]
+                };
+                let mut y = [0.0f64; 4];
+                for i in 0..n {
+                    let t = i as f64 * h;
+                    let add = |y: [f64; 4], k: [f64; 4], c: f64| {
+                        [
+                            y[0] + c * k[0],
+                            y[1] + c * k[1],
+                            y[2] + c * k[2],
+                            y[3] + c * k[3],
+                        ]
+                    };
+                    let k1 = f(t, y);
+                    let k2 = f(t + 0.5 * h, add(y, k1, 0.5 * h));
+                    let k3 = f(t + 0.5 * h, add(y, k2, 0.5 * h));
+                    let k4 = f(t + h, add(y, k3, h));
+                    for j in 0..4 {
+                        y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+                    }
+                }
+                let end = e.eval(1.0);
+                let d = (y[0] - q.x)
+                    .abs()
+                    .max((y[1] - q.y).abs())
+                    .max(wrap_pi(y[2] - q.theta).abs());
+                eprintln!(
+                    "   glued {:?}: closed-form end err {:e}, ODE end err {d:e}, J {} vs quadrature {}",
+                    e.class(),
+                    residual(e, q).1.sqrt(),
+                    end.energy,
+                    y[3]
+                );
+                assert!(d < 1e-9, "glued end off by {d:e}");
+                assert!((y[3] - end.energy).abs() < 1e-9 * end.energy);
+            }
+            let glue = gl
+                .iter()
+                .map(|e| e.eval(1.0).energy)
+                .fold(f64::INFINITY, f64::min);
+            let kk = match best.ext {
+                Ext::C1 { par, .. } | Ext::C2 { par, .. } => par.complete_k(),
+                _ => 0.0,
+            };
+            eprintln!("|q| {rho:.4}: Jacobi J {jac:.12} (K {kk:.1}), glued J {glue:.12}");
+            // The same curve once the Jacobi optimum is in the glued model's
+            // range (K > P: its bends are cut at phase P).
+            if kk > GLUE_P + 5.0 {
+                let same = gl
+                    .iter()
+                    .any(|e| (e.eval(1.0).energy - jac).abs() <= 1e-9 * jac);
+                assert!(
+                    same,
+                    "{q:?}: no glued candidate with the Jacobi energy {jac}"
+                );
+                compared += 1;
+            }
+            // The full solver takes the least of both.
+            let full = solve(q, 1.0).unwrap().energy();
+            assert!(
+                full <= jac.min(glue) * (1.0 + 1e-9),
+                "{q:?}: {full} vs {jac}, {glue}"
+            );
+        }
+        assert!(compared >= 6, "only {compared} comparisons");
+    }
 }

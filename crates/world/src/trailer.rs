@@ -86,8 +86,11 @@ use hitch_trailer::{ControlLaw, SimOptions, TrailerPose, TrailerRobot, Trajector
 /// Duration (= arc length of the controls) of one motion primitive.
 pub const PRIMITIVE_TIME: f64 = 0.75;
 
+/// Shortcut candidates steered in parallel per round.
+const SHORTCUT_BATCH: usize = 4;
+
 /// Longest stretch (in motions) a shortcut replaces.
-const MAX_SHORTCUT_SPAN: usize = 12;
+const MAX_SHORTCUT_SPAN: usize = 8;
 
 /// Least turning radius of the primitives, `1/tan 0.5` (heuristic only).
 const RS_RADIUS: f64 = 1.830_487_721_712_452;
@@ -700,30 +703,41 @@ impl Ctx<'_> {
         Some(m)
     }
 
-    /// The first stage of exact steering only (fails fast, ≈ 1–10 ms): the
-    /// nilpotent step in the corrected chart split in 3 pieces, refined by
-    /// [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`, certified (joint
-    /// limit included).
+    /// [`quick_steer`], counted.
     fn steer_quick(&mut self, a: &TrailerPose, b: &TrailerPose) -> Option<Vec<Motion>> {
         self.calls += 1;
-        let robot = &self.rig.robot;
-        let st = hitch_planner::step::nilpotent_step(
-            robot,
-            a,
-            b,
-            hitch_trailer::coords::Coords::Privileged,
-            1.0,
-        )
-        .ok()?;
-        let pieces = st.piece.split(3).ok()?;
-        let r = hitch_planner::exact::refine(robot, *a, *b, &pieces).ok()?;
-        if !hitch_planner::plan::reached(r.error) {
-            return None;
-        }
-        let m: Vec<Motion> = r.pieces.iter().map(|x| Motion::Steered(*x)).collect();
-        check_motion(self.world, &self.rig, *a, &m, self.opt.margin)?;
-        Some(m)
+        quick_steer(self.world, &self.rig, self.opt.margin, a, b)
     }
+}
+
+/// The first stage of exact steering only (fails fast, ≈ 1–10 ms): the
+/// nilpotent step in the corrected chart split in 3 pieces, refined by
+/// [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`, certified by
+/// [`check_motion`] (joint limit included).
+fn quick_steer(
+    world: &World,
+    rig: &Rig,
+    margin: f64,
+    a: &TrailerPose,
+    b: &TrailerPose,
+) -> Option<Vec<Motion>> {
+    let robot = &rig.robot;
+    let st = hitch_planner::step::nilpotent_step(
+        robot,
+        a,
+        b,
+        hitch_trailer::coords::Coords::Privileged,
+        1.0,
+    )
+    .ok()?;
+    let pieces = st.piece.split(3).ok()?;
+    let r = hitch_planner::exact::refine(robot, *a, *b, &pieces).ok()?;
+    if !hitch_planner::plan::reached(r.error) {
+        return None;
+    }
+    let m: Vec<Motion> = r.pieces.iter().map(|x| Motion::Steered(*x)).collect();
+    check_motion(world, rig, *a, &m, margin)?;
+    Some(m)
 }
 
 /// Plans the scenario's robot with its trailer (module docs).
@@ -796,7 +810,8 @@ pub fn plan_trailer(
     let mut expansions = 0;
     // The direct attempt only where the 2-D grid distance is close to the
     // straight one (an exact steering call that fails costs up to 1 s).
-    let field = Field::new(world, [goal.x, goal.y], 0.0);
+    // (Cells with positive clearance: `disk_clearance` is 0 inside obstacles.)
+    let field = Field::new(world, [goal.x, goal.y], 1e-6);
     let straight = (goal.x - start.x).hypot(goal.y - start.y);
     let direct = if field.at([start.x, start.y]) <= 1.1 * straight + 1.0 {
         cx.steer(&start, &goal)
@@ -826,12 +841,18 @@ pub fn plan_trailer(
         m.iter().map(Motion::cost).sum::<f64>() + options.cusp_penalty * cusps(m) as f64
     };
     let initial_cost: f64 = motions.iter().map(Motion::cost).sum();
-    // Shortcut optimization between motion boundaries.
+    // Shortcut optimization between motion boundaries, in rounds of
+    // SHORTCUT_BATCH candidates steered in parallel (rayon); the best
+    // accepted candidate of a round (largest gain, ties by draw order)
+    // wins, so the result does not depend on the number of threads.
     let mut rng = Rng(options.seed ^ 0x0074_7261_696c_6572);
     let mut shortcuts = 0;
     let mut timed_out = false;
     let mut best = cost_of(&motions);
-    for _ in 0..options.trailer_shortcuts {
+    let mut left = options.trailer_shortcuts;
+    let mut tr = simulate(rig, start, &motions)?;
+    let mut law = MotionLaw::new(&motions)?;
+    while left > 0 {
         if cx.out_of_time() {
             timed_out = true;
             break;
@@ -840,50 +861,63 @@ pub fn plan_trailer(
         if n < 2 {
             break;
         }
-        let (mut i, mut j) = (rng.below(n + 1), rng.below(n + 1));
-        if i > j {
-            std::mem::swap(&mut i, &mut j);
-        }
-        j = j.min(i + MAX_SHORTCUT_SPAN);
-        if j < i + 2 {
-            continue;
-        }
-        let old = cost_of(&motions[i..j]);
-        let Ok(tr) = simulate(rig, start, &motions) else {
-            break;
-        };
-        let Ok(law) = MotionLaw::new(&motions) else {
-            break;
-        };
-        let (ta, tb) = (law.knots()[i], law.knots()[j]);
-        let (Ok(qa), Ok(qb)) = (tr.pose_at(ta), tr.pose_at(tb)) else {
-            continue;
-        };
-        let qb = if j == n { goal } else { qb };
-        // |ẋ| ≤ |u|: the straight distance bounds any bridge's cost below.
-        if (qb.x - qa.x).hypot(qb.y - qa.y) >= old - 0.05 {
-            continue;
-        }
-        let Some(bridge) = cx.steer_quick(&qa, &qb) else {
-            continue;
-        };
-        if cost_of(&bridge) >= old - 1e-9 {
-            continue;
-        }
-        let mut cand: Vec<Motion> = motions[..i].to_vec();
-        cand.extend(bridge);
-        cand.extend_from_slice(&motions[j..]);
-        let c = cost_of(&cand);
-        if c >= best - 1e-9 {
-            continue;
-        }
-        match check_motion(world, rig, start, &cand, options.margin) {
-            Some((_, _, e)) if hitch_planner::piece::pose_error(&e, &goal) <= 1e-7 => {
-                best = c;
-                motions = cand;
-                shortcuts += 1;
+        // Draw the round's candidates (i, j, qa, qb, old cost).
+        let mut cands = Vec::new();
+        while cands.len() < SHORTCUT_BATCH && left > 0 {
+            left -= 1;
+            let (mut i, mut j) = (rng.below(n + 1), rng.below(n + 1));
+            if i > j {
+                std::mem::swap(&mut i, &mut j);
             }
-            _ => {}
+            j = j.min(i + MAX_SHORTCUT_SPAN);
+            if j < i + 2 {
+                continue;
+            }
+            let old = cost_of(&motions[i..j]);
+            let (ta, tb) = (law.knots()[i], law.knots()[j]);
+            let (Ok(qa), Ok(qb)) = (tr.pose_at(ta), tr.pose_at(tb)) else {
+                continue;
+            };
+            let qb = if j == n { goal } else { qb };
+            // |ẋ| ≤ |u|: the straight distance bounds any bridge's cost below.
+            if (qb.x - qa.x).hypot(qb.y - qa.y) >= old - 0.05 {
+                continue;
+            }
+            cands.push((i, j, qa, qb, old));
+        }
+        cx.calls += cands.len();
+        let bridges: Vec<Option<Vec<Motion>>> = {
+            use rayon::prelude::*;
+            cands
+                .par_iter()
+                .map(|&(_, _, qa, qb, _)| quick_steer(world, rig, options.margin, &qa, &qb))
+                .collect()
+        };
+        let mut pick: Option<(f64, Vec<Motion>)> = None;
+        for (&(i, j, _, _, old), bridge) in cands.iter().zip(bridges) {
+            let Some(bridge) = bridge else { continue };
+            if cost_of(&bridge) >= old - 1e-9 {
+                continue;
+            }
+            let mut cand: Vec<Motion> = motions[..i].to_vec();
+            cand.extend(bridge);
+            cand.extend_from_slice(&motions[j..]);
+            let c = cost_of(&cand);
+            if c >= best - 1e-9 || pick.as_ref().is_some_and(|p| c >= p.0) {
+                continue;
+            }
+            if let Some((_, _, e)) = check_motion(world, rig, start, &cand, options.margin)
+                && hitch_planner::piece::pose_error(&e, &goal) <= 1e-7
+            {
+                pick = Some((c, cand));
+            }
+        }
+        if let Some((c, cand)) = pick {
+            best = c;
+            motions = cand;
+            shortcuts += 1;
+            tr = simulate(rig, start, &motions)?;
+            law = MotionLaw::new(&motions)?;
         }
     }
     let (clearance, joint, reached) = check_motion(world, rig, start, &motions, options.margin)

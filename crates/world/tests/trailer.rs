@@ -5,7 +5,7 @@
 //! geometry ([`Vehicle::bodies`]), are tested with the exact polygon
 //! overlap predicate against every obstacle and against each other, the
 //! bounds and the joint limit are checked, and the end is the goal to 1e-6
-//! in all four coordinates. A second run gives the same path.
+//! in all four coordinates. A second run on one thread gives the same path.
 
 use hitch_trailer::{TrailerPose, wrap_angle};
 use hitch_world::plan::Options;
@@ -110,7 +110,15 @@ fn run(name: &str) -> TrailerPlan {
     let sc = load(name);
     let p = plan_scenario(&sc, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
     verify(&sc, &p);
-    let again = plan_scenario(&sc, &Options::default()).expect("replan");
+    // Deterministic, also on one thread (the shortcuts are steered in
+    // parallel with rayon).
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool");
+    let again = one
+        .install(|| plan_scenario(&sc, &Options::default()))
+        .expect("replan");
     assert_eq!(again.motions, p.motions, "deterministic");
     eprintln!(
         "{name}: {}, cost {:.3} (initial {:.3}), cusps {}, clearance {:.3} certified / {:.3} sampled, joint ≥ {:.3}, goal error {:.1e}, {} motions, {:.0} ms",

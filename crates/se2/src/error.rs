@@ -58,8 +58,7 @@ pub enum Error {
         length: f64,
     },
     /// The numerical search found no extremal satisfying the boundary
-    /// conditions (never observed for SE(2), nor for elasticae with
-    /// |(x₁, y₁)| ≤ 0.99 L; see the crate docs for the rates beyond).
+    /// conditions (never observed in the measured sweeps; see the crate docs).
     #[error("no extremal found to ({x}, {y}, {theta})")]
     NotFound {
         /// Target x.

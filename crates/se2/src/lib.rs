@@ -69,12 +69,15 @@
 //!   reflections of its covectors (all minimisers reported).
 //! * [`elastica::solve`]: extremals of the three domains C1, C2± and circles
 //!   with `L ≤ t₁^MAX` (Maxwell bound 4K/σ for k ≤ k₀, 2p₁ᶻ/σ above, 2kK/σ,
-//!   2π/|c|), seeds per quarter-period sheet, mirror partners, conjugate-point
-//!   test, least energy — there is no closed-form cut time (digest trap 10).
+//!   2π/|c|), seeds per quarter-period sheet, mirror and full-period Maxwell
+//!   partners, near the reachable boundary asymptotic bend–straight–bend
+//!   seeds, a ray continuation and the glued-separatrix limit (k → 1 with
+//!   K > 345), conjugate-point test, least energy — there is no closed-form
+//!   cut time (digest trap 10).
 //!
 //! ## Measured accuracy, success rate and speed
-//! `cargo test -p hitch-se2 --release` (21 tests, ≈ 22 s wall at load
-//! average 11 on the shared 2-core machine, 10 s CPU):
+//! `cargo test -p hitch-se2 --release` (23 tests, ≈ 27 s wall at load
+//! average 7–11 on the shared 2-core machine, ≈ 20 s CPU):
 //! * closed forms against an RK4 integration (h = 2.5e-4) of the Hamiltonian
 //!   systems, max relative deviation per class: SE(2) C1 2.9e-14, C2 5.2e-14,
 //!   C3 1.8e-14, C4/C5 1.0e-13 (ODE rounding), near k → 0 and k → 1 ≤ 1e-12;
@@ -99,7 +102,8 @@
 //!   never above; live runs: 10/10 (pendulum-coordinate search with ODE
 //!   polish, |q| ≤ 0.6) and 4/4 (0.6–0.9); every returned optimum, its
 //!   curvature integrated forward, ends within 8e-12 of the target and its
-//!   quadrature energy ∫u² matches to 1e-9; Maxwell pairs at t₁^MAX (C1,
+//!   quadrature energy ∫u² matches to 1e-9 (also for 6 targets with
+//!   0.99 < |q₁| < 0.9999: ends within 2.1e-11); Maxwell pairs at t₁^MAX (C1,
 //!   k ≤ 0.6, 4K/σ; C2, 2kK/σ): 8/8 return two distinct optima of the
 //!   extremal's energy; (0.5, 0, 0) has two mirror optima (J = 45.6047),
 //!   the closed circle two (J = 4π²).
@@ -113,16 +117,21 @@
 //!   Heisenberg seed; before it 2/2,000 at R = 0.05 and 18/10,000 at 0.02),
 //!   median 41–46 µs;
 //! * elastica, L = 1: disc |q₁| ≤ 0.9, 3,000 targets: **0 failures**, median
-//!   160–194 µs; disc ≤ 0.995, 3,000: **0 failures** (was 33 at 0.95);
-//!   annulus 0.9 ≤ |q₁| ≤ 0.99 (`-- elastica 1000 0.99 0.9`): **0/1,000
-//!   failures**, median 423–428 µs, mean 3–5 ms (the ray continuation).
-//!   **Known gap, the last 1 % of the reach:** annulus 0.99–0.995: 21/1,000
-//!   [`Error::NotFound`]; 0.995–0.999: 533/1,000. There the optimal
-//!   elastica is a bend, a straight run of length ≈ L and a bend; with the
-//!   bends' length deficit D ∈ (0, 8) (1 − |q₁|/L ≈ D/σ, σ ≈ 2K) it needs
-//!   K ≈ D/(2(1 − |q₁|/L)), which exceeds 345 — m_c = 16e^{−2K} < 1e-300,
-//!   not representable in double precision — once 1 − |q₁|/L < D/690. The fix is a glued-separatrix representation (two
-//!   C3 half-solitons joined by a segment, exact to e^{−2K}), not written.
+//!   155–194 µs; disc ≤ 0.9999, 3,000: **0 failures** (was 33 failures in
+//!   3,000 at 0.95), median 207 µs, mean 2 ms; annuli
+//!   (`-- elastica 1000 R R0`) 0.9–0.99, 0.99–0.995, 0.995–0.9999:
+//!   **0/1,000 failures each**, medians 0.6 ms, 21 ms, 34 ms (continuation
+//!   and glued stages), max end error 9.4e-12. Beyond |q₁| ≈ 0.99 L the
+//!   optimum is a bend, a straight run of length ≈ L and a bend whose
+//!   Jacobi form needs K ≈ D/(2(1 − |q₁|/L)) > 345 (D ∈ (0, 8) the bends'
+//!   length deficit), i.e. m_c = 16e^{−2K} < 1e-300: it is carried by the
+//!   glued-separatrix limit (two half-solitons and a segment, exact to
+//!   e^{−2P}, P = 40), which reproduces the Jacobi optimum to 1e-9 where
+//!   both exist (K = 45–345, unit test `glued_limit_matches_the_jacobi_form_in_the_overlap`;
+//!   there it also found a lower-energy C1 branch the Jacobi search had
+//!   missed, so it is always compared for |q₁| > 0.95 L). Optimality beyond
+//!   0.99 L rests on that candidate comparison (the brute force stops at
+//!   0.99 L).
 //!
 //! `cargo bench --bench se2 -- --warm-up-time 1 --measurement-time 5`
 //! (criterion, 1,024 seeded random targets; SE(2) in [−3, 3]², elastica

@@ -1050,10 +1050,8 @@ fn solve_unit(q: Pose, use_ray: bool, use_glue: bool) -> (Search, Vec<Elastica>)
 ///
 /// Errors: non-finite input, `length` ≤ 0, [`Error::OutOfReach`] when
 /// |(x₁, y₁)| ≥ L and the target is not the straight line (L, 0, 0),
-/// [`Error::NotFound`] if the search fails: never observed for
-/// |(x₁, y₁)| ≤ 0.99 L; beyond, the optimum can need m_c < 1e-300 (loops of
-/// size ~L/1000, K > 345), which the Jacobi parametrisation cannot carry in
-/// double precision (measured failure rates in the crate docs).
+/// [`Error::NotFound`] if the search fails (never observed: 0 of 9,000
+/// random targets up to |(x₁, y₁)| = 0.9999 L; see the crate docs).
 pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
     let target = target.check("target coordinate")?.wrapped();
     if !(length > 0.0) || !length.is_finite() {

@@ -2,14 +2,21 @@
 //! thread) over seeded random targets.
 //!
 //! Run: `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5`.
-//! Targets: x, y, z, v uniform in [−2, 2], seed 7 (the start table is built
-//! before measuring). The per-solve distribution (median, p99) and the
-//! success rate are printed by
-//! `cargo run --release -p hitch-engel --example percentiles`.
+//! Targets: x, y, z, v uniform in [−2, 2], seed 7 (the start tables are
+//! built before measuring). Two benchmarks:
+//! * `engel_solve_random_target`: criterion's estimate of the mean time per
+//!   solve, cycling through the 1 024 targets;
+//! * `engel_solve_per_target`: the same solves timed one by one inside
+//!   criterion's measurement loop (`iter_custom`); after the run it prints
+//!   the per-solve distribution (median, p90, p99, max) and the success
+//!   rate over all timed solves — the figures the targets are about
+//!   (median ≤ 50 µs, p99 ≤ 1 ms).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hitch::engel::{SolveOptions, solve_with};
+use std::cell::RefCell;
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 const N: usize = 1024;
 
@@ -40,8 +47,11 @@ fn bench(c: &mut Criterion) {
         parallel: false,
         ..SolveOptions::default()
     };
-    // Build the lazily initialized tables outside the measurement.
-    let _ = solve_with(t[0], &opts);
+    // Build the lazily initialized tables outside the measurement (the
+    // elliptic-chart table is only touched by hard targets: warm it too).
+    for q in &t {
+        let _ = solve_with(*q, &opts);
+    }
     let mut i = 0usize;
     c.bench_function("engel_solve_random_target", |b| {
         b.iter(|| {
@@ -53,6 +63,42 @@ fn bench(c: &mut Criterion) {
             )
         })
     });
+    let samples: RefCell<Vec<f64>> = RefCell::new(Vec::new());
+    let solved = RefCell::new(0usize);
+    let mut j = 0usize;
+    c.bench_function("engel_solve_per_target", |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                j = (j + 1) % N;
+                let s = Instant::now();
+                let r = solve_with(black_box(t[j]), &opts);
+                let d = s.elapsed();
+                total += d;
+                samples.borrow_mut().push(d.as_secs_f64() * 1e6);
+                if r.is_ok() {
+                    *solved.borrow_mut() += 1;
+                }
+                black_box(r.map(|g| g.length()).unwrap_or(f64::NAN));
+            }
+            total
+        })
+    });
+    let mut v = samples.into_inner();
+    if !v.is_empty() {
+        v.sort_by(f64::total_cmp);
+        let p = |x: f64| v[((x / 100.0) * (v.len() - 1) as f64).round() as usize];
+        println!(
+            "engel per-solve distribution over {} timed solves of {N} targets: median {:.1} µs, p90 {:.1} µs, p99 {:.1} µs, max {:.1} µs; solved {} ({:.2} %)",
+            v.len(),
+            p(50.0),
+            p(90.0),
+            p(99.0),
+            v[v.len() - 1],
+            solved.borrow(),
+            100.0 * *solved.borrow() as f64 / v.len() as f64
+        );
+    }
 }
 
 criterion_group!(benches, bench);

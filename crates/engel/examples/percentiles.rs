@@ -6,6 +6,23 @@
 use hitch_engel::{SolveOptions, solve_with};
 use std::time::Instant;
 
+/// CPU time of the calling thread in µs (CLOCK_THREAD_CPUTIME_ID): what a
+/// solve costs, without the time the thread waits while preempted on a
+/// loaded machine.
+fn thread_cpu_us() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY-free: libc::clock_gettime only writes the timespec we own.
+    #[allow(unsafe_code)]
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    ts.tv_sec as f64 * 1e6 + ts.tv_nsec as f64 * 1e-3
+}
+
 fn main() {
     let n: usize = std::env::args()
         .nth(1)
@@ -39,16 +56,30 @@ fn main() {
         "table build + first solve: {:.1} ms",
         t0.elapsed().as_secs_f64() * 1e3
     );
+    // One untimed pass: the elliptic-chart table is built on the first hard
+    // target; the timed pass below then measures solves only.
+    let t1 = Instant::now();
+    for q in &targets {
+        let _ = solve_with(*q, &opts);
+    }
+    println!(
+        "untimed warm-up pass over the targets: {:.1} ms",
+        t1.elapsed().as_secs_f64() * 1e3
+    );
     let mut times = Vec::with_capacity(n);
+    let mut cpu_times = Vec::with_capacity(n);
     let mut ok = 0usize;
     let mut worst_res: f64 = 0.0;
     let verbose = std::env::var("ENGEL_VERBOSE").is_ok();
     for q in &targets {
         let t = Instant::now();
+        let c0 = thread_cpu_us();
         let r = solve_with(*q, &opts);
+        let cpu = thread_cpu_us() - c0;
         let us = t.elapsed().as_secs_f64() * 1e6;
         times.push(us);
-        if verbose && us > 500.0 {
+        cpu_times.push(cpu);
+        if verbose && cpu > 500.0 {
             match &r {
                 Ok(g) => println!(
                     "slow {us:.0} µs {q:?}: starts {} iterations {} class {:?} t/tc {:.4}",
@@ -66,18 +97,29 @@ fn main() {
         }
     }
     times.sort_by(f64::total_cmp);
+    cpu_times.sort_by(f64::total_cmp);
     let pct = |p: f64| times[((p / 100.0) * (n - 1) as f64).round() as usize];
+    let cpct = |p: f64| cpu_times[((p / 100.0) * (n - 1) as f64).round() as usize];
     println!(
         "targets: {n}, solved: {ok} ({:.2} %), worst certificate residual {worst_res:.2e}",
         100.0 * ok as f64 / n as f64
     );
     println!(
-        "solve time (µs): min {:.1}  p10 {:.1}  median {:.1}  p90 {:.1}  p99 {:.1}  max {:.1}",
+        "wall time (µs): min {:.1}  p10 {:.1}  median {:.1}  p90 {:.1}  p99 {:.1}  max {:.1}",
         times[0],
         pct(10.0),
         pct(50.0),
         pct(90.0),
         pct(99.0),
         times[n - 1]
+    );
+    println!(
+        "thread CPU time (µs): min {:.1}  p10 {:.1}  median {:.1}  p90 {:.1}  p99 {:.1}  max {:.1}",
+        cpu_times[0],
+        cpct(10.0),
+        cpct(50.0),
+        cpct(90.0),
+        cpct(99.0),
+        cpu_times[n - 1]
     );
 }

@@ -65,14 +65,33 @@
 //! * Inverse: dilation to N(q) = 1, reduction by ε₃ and ψ to x ≥ 0, z ≥ 0,
 //!   Levenberg–Marquardt with the analytic Jacobian in the normalized chart
 //!   (θ, ĉ = cℓ, α̂ = αℓ², ℓ) from a lazily built table of starts, then (if
-//!   needed) continuation from the point a stuck start reaches, a blown-up
-//!   residual near the abnormal lines, the elliptic chart (ln m_c, τ, p,
-//!   ln σ) near the separatrix (with the same continuation), and
-//!   continuation from wider
-//!   rings of starts in parallel (rayon; deterministic choice by (length,
-//!   index)). Accepted: scaled residual ≤ 1e-10 and ℓ ≤ t_cut(λ)(1 + 1e-9).
-//!   Maxwell partners by ε₁ (z = 0) / ε₂ (x = 0); the figure-eight continuum
-//!   at (0, 0, 0, v) in closed form.
+//!   needed) continuation from the point a stuck start reaches; near the
+//!   abnormal lines a **one-dimensional shooting in α̂ in the midpoint
+//!   chart** (the pendulum state at ℓ/2, where lingering arcs are not
+//!   exponentially ill-conditioned; closed-form first-order predictor of
+//!   the blow-up, sign changes of the weighted v-mismatch refined by regula
+//!   falsi, Newton on the blown-up residual — module `solve::line`); the
+//!   elliptic chart (ln m_c, τ, p, ln σ) near the separatrix; next to the
+//!   figure-eight points a **phase shooting** in τ of the elliptic chart
+//!   (`solve::fig8`); midpoint-chart continuation from the covector and
+//!   elliptic tables and a wider elliptic-chart search (arcs with a hook:
+//!   a swing of the pendulum at an end of a lingering part); last,
+//!   continuation from wider rings of starts in parallel (rayon;
+//!   deterministic choice by (length, index)).
+//! * **Acceptance** (every stage): scaled residual ≤ 1e-10, ℓ ≤
+//!   t_cut(λ)(1 + 1e-9), and the **length converged**: the T-component of a
+//!   Newton step at the answer (row-weighted by the blow-up near the
+//!   abnormal lines; in the midpoint chart for lingering arcs) is ≤ 1e-11·ℓ
+//!   ([`prec::LENGTH_CONVERGED`]). The residual alone does not pin the
+//!   length near the abnormal lines: before this check, answers with
+//!   residual 9e-11 and length error 4e-9 were accepted.
+//! * [`Geodesic::controls_at`] and [`Geodesic::point_at`] evaluate from the
+//!   stored midpoint state (forward for t ≥ ℓ/2, the time-reversed pendulum
+//!   (θ + π, −c, −α) before): for an arc lingering at the unstable
+//!   equilibrium (σℓ up to ≈ 22 in the tests) the initial covector
+//!   amplifies its own rounding by e^{σℓ}, the midpoint state by e^{σℓ/2}.
+//!   Maxwell partners by ε₁ (z = 0) / ε₂ (x = 0); the figure-eight
+//!   continuum at (0, 0, 0, v) in closed form.
 //!
 //! ## Accuracy and speed (measured; commands below)
 //! All figures from this machine (2 shared cores, release build).
@@ -81,22 +100,31 @@
 //! |---|---|---|
 //! | Exp vs RK4 of the full 8-dim Hamiltonian system (scaled error) | C1 ≤ 1.7e-13, C2 ≤ 8.9e-14, C3 ≤ 3.7e-16, C4/C5/C7 ≤ 1.6e-16, C6 ≤ 1.9e-16 (k from 1e-6 to 1 − 1e-6, σt from 1e-4 to 9; near the separatrix 1 − k down to 1e-12) | `cargo test -p hitch-engel --release --test main exp_ode -- --nocapture` |
 //! | Jacobian vs central differences | worst relative difference 5.6e-7 (300 covectors; the difference is the FD error) | same |
-//! | round trips solve(Exp(λ, t)), t < t_cut, 2 200 seeded covectors (5 regions: generic, 1 − k ∈ [1e-9, 1e-2], k ∈ [1e-6, 1e-2], t/t_cut ∈ [0.99, 0.99999], x z = 0; σ ∈ [1e-3, 1e3]) | **2 150 / 2 200 (97.7 %)**; every solved case has length error ≤ 7.7e-10 (relative) and its controls, integrated independently by RK4, reach the target within 1.0e-11. Away from the abnormal lines: 1 052 / 1 053 (99.9 %; the miss is next to the figure-eight point at t/t_cut = 0.99998); within ε < 0.3 of them: 1 098 / 1 147 (95.7 %) | `cargo test -p hitch-engel --release --test main round_trips -- --nocapture` |
+//! | round trips solve(Exp(λ, t)), t < t_cut, 2 200 seeded covectors (5 regions: generic, 1 − k ∈ [1e-9, 1e-2], k ∈ [1e-6, 1e-2], t/t_cut ∈ [0.99, 0.99999], x z = 0; σ ∈ [1e-3, 1e3]) | **2 200 / 2 200 (100 %)**, asserted; 1 147 of them within ε < 0.3 of the abnormal lines. Worst relative length error 1.0e-11; the controls of every 6th case (367), integrated independently by RK4 + Richardson, reach the target within 9.3e-12 (every 4th case, 550: within 1.4e-10) | `cargo test -p hitch-engel --release --test main round_trips -- --nocapture` |
+//! | the same draws with 24 further seeds (1–24) | with the test seed **55 000 / 55 000** by the test's length criterion (within 1e-9) | `SEED=s cargo run --release -p hitch-engel --example rt_diag` |
 //! | Maxwell points (C1 ε₂ k = 0.5, 0.8, 0.9; C1 ε₁ k = 0.92, 0.95, 0.99; C2 k = 0.3, 0.8; C6) | `solve_all` returns 2 minimizers of equal length (= t_cut to 1e-9), both reach the target, max separation 0.15–0.57 | `… --test main maxwell -- --nocapture` |
-//! | brute force (plain LM, forward differences, 60 random covectors per target, no table, no symmetry, no cut filter) on 20 random targets in [−1, 1]⁴ | 476 geodesics found, 407 equal to the solver's, **none shorter** | `… --test main optimality -- --nocapture` |
-//! | random targets in [−2, 2]⁴ (seed 7), single thread | **3 000 / 3 000 solved**; worst certificate residual 1.1e-12; median 18 µs, p90 43 µs, p99 0.62 ms (load ≈ 5 on the 2 shared cores; 0.6–2 ms between runs at load 4–8) (the tail is ≈ 1 % of targets solved by the elliptic chart or by continuation at ≈ 1 ms, plus preemption); max 0.16 s; tables built once in 0.2 s | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
-//! | criterion, 1 024 of the same targets, cycled | mean 83.5 µs per solve (95 % CI 75.7–92.4 µs): the mean carries the ≈ 1 % slow tail; the median is the figure above | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
+//! | brute force (plain LM, forward differences, 60 random covectors per target, no table, no symmetry, no cut filter) on 20 random targets in [−1, 1]⁴ | 474 geodesics found, 405 equal to the solver's, **none shorter** | `… --test main optimality -- --nocapture` |
+//! | brute force next to the figure-eight points (5 random targets at distance 1e-3–3e-2 from the v-axis, not from Exp; 60 starts each, ⅔ of them on and around the k₀ family) | every target has converged starts (1–32), **none shorter** (shortest/solver ≥ 1 − 1.3e-14) | same |
+//! | random targets in [−2, 2]⁴ (seed 7), single thread, tables warm | **3 000 / 3 000 solved**; worst certificate residual 1.5e-12. **Thread CPU time** per solve: median 26.9 µs, p90 56.6 µs, **p99 578 µs**, max 28 ms; wall time: median 27.2 µs, p90 57.5 µs, p99 4.07 ms, max 60 ms (load ≈ 6 on the 2 shared cores: the wall p99 is the 4 ms scheduler slice, i.e. preemption, not work) | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
+//! | criterion, 1 024 of the same targets, tables warm | `engel_solve_random_target`: mean 135 µs per solve (95 % CI 128–143 µs; the mean carries the slow tail). `engel_solve_per_target` (each solve timed inside criterion's loop): 48 591 solves, **100 % solved**, median 27.4 µs, p90 58.2 µs, p99 4.09 ms (wall, load ≈ 6, as above), max 85 ms | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
 //!
-//! **Known limitation (not 100 %).** Two kinds of targets still fail:
-//! (1) targets near the abnormal lines (0, ±T, 0, ±T³/6) — the X₂ lines
-//! where the exponential map degenerates; the optimal geodesics there are
-//! near-separatrix arcs lingering at the top of the pendulum or small
-//! oscillations about it, the inverse is ill-conditioned in every chart used
-//! here, and the length is sensitive (residual 1e-9 ↔ length error 1e-5);
-//! (2) targets next to the figure-eight point (0, 0, 0, v) at t ≈ t_cut
-//! (conjugate and cut times coincide at k = k₀). A failure is reported as
-//! [`EngelError::NoConvergence`], never as a wrong geodesic: an accepted
-//! answer always satisfies the residual and cut-time certificate.
+//! **Known limitation (not 100 % for arbitrary end points).** Targets next
+//! to the abnormal lines (0, ±T, 0, ±T³/6) that are *not* made by Exp fail
+//! often: in a probe of 100 random targets (0, 1, 0, 1/6) + (εa, ε²b, εc,
+//! ε²d), ε ∈ [1e-3, 1e-1], a, b, c, d ∈ [−1, 1], **32 fail**
+//! ([`EngelError::NoConvergence`]; the previous version failed 31 of the
+//! same). There the small-oscillation / lingering family scanned by the
+//! line stage does not reach the target (its weighted v-mismatch keeps one
+//! sign over the whole scan, ρ = σℓ from 2π·1.01 down to −60, and down to
+//! −400 in a probe), and neither
+//! does a brute-force search of 3 000 random covectors; the minimizers are
+//! presumably arcs with a swing of the pendulum (a loop) inside a long
+//! lingering part, at σℓ beyond what plain Newton in any chart used here
+//! resolves. Round trips (targets made by Exp) do not meet this gap.
+//! Command: `cargo run --release -p hitch-engel --example near_line 100`.
+//! A failure is always reported as [`EngelError::NoConvergence`], never as
+//! a wrong geodesic: an accepted answer satisfies the residual, cut-time
+//! and length-convergence certificate.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

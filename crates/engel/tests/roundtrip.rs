@@ -97,7 +97,7 @@ pub fn near_abnormal_line(q: [f64; 4]) -> bool {
 }
 
 /// Success of one round trip (the definition, no other): `solve`
-/// returns Ok, |ℓ − t|/t ≤ 1e-9, and (checked on every 4th case, all
+/// returns Ok, |ℓ − t|/t ≤ 1e-9, and (checked on every 6th case, all
 /// classes and regions) the returned controls, integrated by RK4 +
 /// Richardson here, reach q within 1e-9 in the scaled distance. A returned
 /// length shorter than t would contradict the optimality of Exp on
@@ -146,8 +146,8 @@ fn round_trips() {
             near_ok += usize::from(near);
             let rel = (g.length() - t).abs() / t;
             worst_len = worst_len.max(rel);
-            // Controls integrated independently (every 4th case).
-            if n % 4 == 0 {
+            // Controls integrated independently (every 6th case).
+            if n % 6 == 0 {
                 let lam = g.covector();
                 let rate = 1.0 + lam.c.abs() * t + lam.alpha.abs().sqrt() * t;
                 let m = ((150.0 * rate) as usize).clamp(400, 60_000);

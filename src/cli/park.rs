@@ -126,6 +126,15 @@ fn pose_json(q: &TrailerPose) -> serde_json::Value {
     json!([q.x, q.y, q.theta, q.phi])
 }
 
+/// Pieces of the motion (an optimal plan is one normal extremal).
+fn pieces(p: &Plan) -> usize {
+    if p.extremal.is_some() {
+        1
+    } else {
+        p.pieces.len()
+    }
+}
+
 fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
     if let Some(f) = &c.svg {
         let title = format!(
@@ -154,7 +163,7 @@ fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
             "method": p.method.name(),
             "coords": match p.coords { Coords::Paper => "paper", _ => "privileged" },
             "seconds": p.seconds,
-            "pieces": p.pieces.len(),
+            "pieces": pieces(p),
             "via": p.via.iter().map(pose_json).collect::<Vec<_>>(),
             "cusps": p.cusps()?,
             "controls": {"t": s.t, "u1": s.u1, "u2": s.u2},
@@ -179,7 +188,7 @@ fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
             "method     {} ({:?} chart), {} piece(s), {} cusp(s)",
             p.method.name(),
             p.coords,
-            p.pieces.len(),
+            pieces(p),
             p.cusps()?
         );
         for v in &p.via {

@@ -56,12 +56,25 @@
 //!    dilations; then seeded random via points), each stage run in
 //!    parallel with rayon; the winner is the cheapest converged candidate
 //!    (ties by index), so the result is the same on any number of threads.
-//! 5. **Optimal refinement** ([`optimal`]): shooting on the normal
-//!    Hamiltonian system of the true trailer problem from covectors read
-//!    off the nilpotent steps, verified by the adaptive simulator. It
-//!    converges for some examples only (parking 3 and 4 of the paper, with
-//!    costs 21.51 and 13.19 against exact steering's 21.76 and 22.30);
-//!    `hitch paper` reports it where it converges.
+//! 5. **Optimal refinement** ([`optimal`], [`plan()`] with
+//!    [`Method::Optimal`]): a normal extremal of the true problem
+//!    `min ∫√(u₁² + u₂²)` — `q̇ = h₁X₁ + h₂X₂`, `ṗ = −(h₁DX₁ᵀ + h₂DX₂ᵀ)p`,
+//!    `u = (h₁, h₂) = (⟨p, X₁⟩, ⟨p, X₂⟩)` on `[0, 1]`. Its initial covector
+//!    comes from the exact plan by the **direct method**
+//!    ([`optimal::direct_covector`]: the energy of 240 piecewise-constant
+//!    controls minimized on the end-point constraint by gradient projection;
+//!    at a fixed point `u_k = J_kᵀν/h`, and `p_k = (∂q_N/∂q_k)ᵀν` is the
+//!    discrete covector), then **multiple shooting** over 8 segments
+//!    ([`optimal::multiple_shooting`]) and single shooting (coarse RK4 model,
+//!    then 2000 steps); the nilpotent steps' covectors (`h₁, h₂` from
+//!    `u(0)`, `h₃, h₄` from the pendulum) are further starts. All starts run
+//!    in the crate's pool; the cheapest converged extremal wins (ties by
+//!    index), verified by the adaptive simulator (`rtol = 1e-12`) on the
+//!    interpolated controls. Since the direct method starts from the exact
+//!    plan's controls at constant speed (energy `½L²`) and only lowers the
+//!    energy, the extremal is no longer than the exact plan (up to the
+//!    discretization); the multi-start may find a shorter one.
+//!    [`Plan::extremal`] then drives the robot at unit speed on `[0, L]`.
 //!
 //! ## Example
 //!
@@ -87,30 +100,73 @@
 //! # Ok::<(), hitch_planner::PlannerError>(())
 //! ```
 //!
-//! ## Results (measured by `cargo run --release -- paper` and the example
-//! `random_queries`; see the crate's tests for the asserted figures)
+//! ## Results (measured by `cargo run --release -- paper`, the examples
+//! `random_queries` and `optimal_paper`, and `cargo bench --bench planner`;
+//! see the crate's tests for the asserted figures)
 //!
-//! All eight examples of the paper are reached with `ε ≤ 1e-9` (3e-14 …
-//! 4e-11), in 1–500 ms each. The paper's chart reproduces the paper's first-step errors in
-//! kind (parking 1: 0.84, paper "> 0.72"; reparking 2: 0.555 at the best
-//! phase, paper "> 0.7"); the improved algorithm with 16 candidate restart
-//! points per round reaches far below the paper's figures. With the
-//! printed formula (frame at the start) and the Euclidean norm, parking 1's
-//! first step gives 0.725, matching the paper's "> 0.72".
+//! All eight examples of the paper are reached with `ε ≤ 1e-9` (5e-15 …
+//! 4e-13), exact steering in 2–400 ms each; `hitch paper` (all eight rows
+//! with the optimal refinement, tables and SVGs) takes 13 s on the shared
+//! 2-core machine (load ≈ 7). The paper's chart reproduces the paper's
+//! first-step errors in kind (parking 1: 0.84, paper "> 0.72"; reparking 2:
+//! 0.555 at the best phase, paper "> 0.7"); the improved algorithm with 16
+//! candidate restart points per round reaches far below the paper's
+//! figures. With the printed formula (frame at the start) and the Euclidean
+//! norm, parking 1's first step gives 0.725, matching the paper's "> 0.72".
+//!
+//! Optimal refinement (`hitch paper`, column "optimal cost"):
+//!
+//! | figure | exact cost | extremal cost | ε | time (s) |
+//! |---|---|---|---|---|
+//! | reparking 1 | 9.3308 | 8.3863 | 6e-13 | 3.3 |
+//! | reparking 2 | 25.4698 | — (not converged) | | 2.2 |
+//! | reparking 3 | 22.3840 | — (not converged) | | 1.1 |
+//! | parking 1, 2 | 8.6955 | 8.5668 | 9e-11 | 0.6 |
+//! | parking 3 | 21.7641 | 15.8947 | 2e-13 | 2.1 |
+//! | parking 4 | 22.3014 | 7.7728 | 5e-11 | 1.6 |
+//! | parking 5 | 10.1641 | 8.5700 | 3e-11 | 1.0 |
+//!
+//! Every converged extremal has `| |u| − L |/L < 2e-10` (the Hamiltonian
+//! `½|u|²` is conserved) and satisfies the direct method's discrete
+//! Pontryagin condition where the exact plan does not
+//! (`tests/optimal.rs`). Parking 4's exact plan (22.30) is far from
+//! optimal: the extremal found from it by the direct method is 65 %
+//! shorter, with the same end heading `θ = −π` (an earlier version's 13.19
+//! extremal, shot from a nilpotent covector, turned to `θ = −3π`, the same
+//! pose mod 2π, i.e. another local minimum); both pass `|φ| = 2.30`, where
+//! `l_t + l_r cos φ = 0` (no joint limit is set; with `phi_max` violating
+//! extremals are rejected). Parking 3's winner (15.89) comes from a
+//! nilpotent covector start; the direct method's own minimum there is
+//! 19.67. Reparking 2 and 3: the direct method reaches a discrete minimum of
+//! cost ≈ 21.15 (from both weights' exact plans; stationarity plateaus at
+//! 3e-4, the Gram matrix of the end-point map is well conditioned, 2e-3, so
+//! not abnormal), but the multiple shooting stalls at a residual of 1e-3
+//! with a vanishing Levenberg–Marquardt damping — a near-singular shooting
+//! Jacobian, as expected near the Engel figure-eight family, whose whole
+//! one-parameter family of phases reaches the same reparking point
+//! (conjugate points); not solved yet.
 //!
 //! Random queries (`cargo run --release -p hitch-planner --example
 //! random_queries -- 1000 SEED`; `l_r ∈ [0, 3]`, `l_t ∈ [1, 5]`, start at
-//! the origin, goal `x, y ∈ [−3, 3]`, `θ, φ ∈ [−π/2, π/2]`), shared 2-core
-//! machine, load average 6–8:
+//! the origin, goal `x, y ∈ [−3, 3]`, `θ, φ ∈ [−π/2, π/2]`), exact
+//! steering, shared 2-core machine, load average 6–7:
 //!
 //! | seed | reached `ε ≤ 1e-9` | wall median / p90 / max | CPU median / p90 / max |
 //! |---|---|---|---|
-//! | 7 | 1000 / 1000 | 2.7 / 22 / 346 ms | 4.0 / 16 / 165 ms |
-//! | 1 | 1000 / 1000 | 6.6 / 58 / 598 ms | 4.0 / 22 / 196 ms |
+//! | 7 | 1000 / 1000 | 2.5 / 13 / 299 ms | 3.0 / 8.0 / 153 ms |
+//! | 1 | 1000 / 1000 | 3.1 / 14 / 301 ms | 3.1 / 8.0 / 151 ms |
 //!
-//! (CPU time of all threads, including rayon's idle spinning.) Criterion
-//! (`cargo bench --bench planner`): nilpotent step 0.54 ms, exact parking1
-//! 6.1 ms, mean over 64 random queries 14 ms (tail-dominated).
+//! (CPU time of all threads, including rayon's idle spinning.) The Engel
+//! solver's one-off table build ([`warm_up`], ≈ 1 s) is excluded from every
+//! plan time (it runs before the clock starts).
+//!
+//! Criterion (`cargo bench --bench planner -- --warm-up-time 1
+//! --measurement-time 5`, load ≈ 7–8): group `planner_per_query` takes one
+//! sample per seeded query (64 queries, seed 7, flat sampling), so its
+//! **median is the median plan time per query: 3.47 ms** (criterion's
+//! `estimates.json`; mean 7.7 ms, tail-dominated; the bench also prints
+//! median 3.47 / p90 13.3 / max 139 ms per query). Nilpotent step 0.76 ms,
+//! exact parking1 5.4 ms, reparking figure-eight search (paper chart) 146 ms.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

@@ -135,11 +135,12 @@
 //!
 //! `cargo bench --bench se2 -- --warm-up-time 1 --measurement-time 5`
 //! (criterion, 1,024 seeded random targets; SE(2) in [−3, 3]², elastica
-//! in the disc |q₁| ≤ 0.9 L), run at load average 7–11:
-//! * `se2_solve/median` (per-target median, `iter_custom`): **17.7 µs**
-//!   (< 20 µs); `elastica_solve/median`: **169 µs** (< 200 µs);
+//! in the disc |q₁| ≤ 0.9 L), two runs at load average 6–11:
+//! * `se2_solve/median` (per-target median, `iter_custom`): **17.7 and
+//!   17.6 µs** (< 20 µs); `elastica_solve/median`: **169 and 150 µs**
+//!   (< 200 µs);
 //! * `se2_solve/random`, `elastica_solve/random` (mean over targets, slow
-//!   fallback tail included): 33 µs and 400 µs.
+//!   fallback tail included): 33 / 41 µs and 400 / 401 µs.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

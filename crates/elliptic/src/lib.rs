@@ -43,8 +43,9 @@
 //! | [`ellip_k_dm`], [`ellip_e_dm`] | dK/dm, dE/dm | 0 ≤ m < 1 |
 //!
 //! ## Algorithms
-//! * K, E: polynomial fits on eight intervals of m ∈ [0, 7/8) (Estrin's
-//!   scheme) and the logarithmic forms K = P(m_c) − ln(m_c) Q(m_c),
+//! * K, E: polynomial fits of 13 coefficients on nineteen intervals of
+//!   m ∈ [0, 7/8), narrower towards m = 1 (Estrin's scheme), and the
+//!   logarithmic forms K = P(m_c) − ln(m_c) Q(m_c),
 //!   E = 1 + m_c (P̂ − ln(m_c) Q̂) for m_c ≤ 1/8, which keep full relative precision down to m_c = 1e-300
 //!   (coefficients generated at 60 digits by `tools/gen_coeffs.py`).
 //! * F, E(φ), Z(φ): Carlson R_F, R_D, R_J by duplication (Carlson 1995) with

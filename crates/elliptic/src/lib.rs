@@ -72,11 +72,11 @@
 //! ## Accuracy
 //! Measured by `cargo test -p hitch-elliptic --release --test main reference -- --nocapture`
 //! against 22,000 mpmath points (25 digits, `tests/data/reference.csv`):
-//! max error of K 1.79 ε and of E 1.55 ε; max excess error (error / max(1, κ))
-//! 1.9–3.7 ε for F, E(φ), Z(φ), E⁻¹, sn, cn, dn, am, E(u), Z(u), all within
-//! the 4 ε target; every median ≤ 0.38 ε. The full table per function and
+//! max error of K 1.87 ε and of E 1.68 ε; max excess error (error / max(1, κ))
+//! 1.7–3.4 ε for F, E(φ), Z(φ), E⁻¹, sn, cn, dn, am, E(u), Z(u), all within
+//! the 4 ε target; every median ≤ 0.36 ε. The full table per function and
 //! category is in `crates/elliptic/README.md`, with a denser scan of sn, cn,
-//! dn that finds cn up to 5.5 ε at m ≈ 0.67 (see there).
+//! dn (max 3.58 ε, cn at m ≈ 0.25).
 //!
 //! ## Example
 //! ```

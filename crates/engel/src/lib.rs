@@ -113,14 +113,22 @@
 //! often: in a probe of 100 random targets (0, 1, 0, 1/6) + (εa, ε²b, εc,
 //! ε²d), ε ∈ [1e-3, 1e-1], a, b, c, d ∈ [−1, 1], **32 fail**
 //! ([`EngelError::NoConvergence`]; the previous version failed 31 of the
-//! same). There the small-oscillation / lingering family scanned by the
-//! line stage does not reach the target (its weighted v-mismatch keeps one
-//! sign over the whole scan, ρ = σℓ from 2π·1.01 down to −60, and down to
-//! −400 in a probe), and neither
-//! does a brute-force search of 3 000 random covectors; the minimizers are
-//! presumably arcs with a swing of the pendulum (a loop) inside a long
-//! lingering part, at σℓ beyond what plain Newton in any chart used here
-//! resolves. Round trips (targets made by Exp) do not meet this gap.
+//! same). Why: along any horizontal curve v' = ((x² + y²)/2) y', so
+//! exactly v − y³/6 = ∫ (x²/2) dy. A curve whose velocity stays within
+//! π/2 of the line direction (+y, say) therefore has v − y³/6 ≥ 0, and
+//! the small-amplitude and lingering families scanned by the line stage
+//! (θ near θ₀) have v − y³/6 = ½∫x² dy ≥ D_min(x, z) > 0. A target below
+//! that (51 of the 100 have v − y³/6 < 0 to leading order) is reached only
+//! by a geodesic that turns past π/2 (moves backwards while off the line),
+//! a finite maneuver — a swing of the pendulum inside a long lingering arc
+//! — which the other stages find for some targets (28 of those 51) and
+//! not for others (23 fail; 9 more failures have v − y³/6 ≥ 0, presumably
+//! below D_min).
+//! The line stage's weighted v-mismatch keeps one sign over its whole scan
+//! there (ρ = σℓ from 2π·1.01 to −60, and to −400 in a probe), and for
+//! one of them a brute-force search from 3 000 random covectors converged
+//! nowhere either.
+//! Round trips (targets made by Exp) do not meet this gap.
 //! Command: `cargo run --release -p hitch-engel --example near_line 100`.
 //! A failure is always reported as [`EngelError::NoConvergence`], never as
 //! a wrong geodesic: an accepted answer satisfies the residual, cut-time

@@ -9,12 +9,13 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use hitch_car::{Gear, Pose, svg::Scene};
-use hitch_world::plan::{CarMethod, CarPlan, Options, plan};
-use hitch_world::trailer::{Motion, TrailerPlan, plan_scenario};
+use hitch_world::plan::{CarMethod, CarPlan, Options, plan_with_progress};
+use hitch_world::trailer::{Motion, TrailerPlan, plan_scenario_with_progress};
 use hitch_world::{Footprint, Obstacle, Scenario, Vehicle};
 use serde_json::json;
 
-/// Arguments of `hitch plan`.
+/// Arguments of `hitch plan` (a progress bar is drawn on stderr for runs
+/// over a second).
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Scenario file (TOML; see `scenarios/` and `hitch_world::scenario`).
@@ -69,7 +70,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if matches!(sc.vehicle, Vehicle::Trailer { .. }) {
         return run_trailer(&args, &sc, &options);
     }
-    let p = match plan(&sc, &options) {
+    let bar = Bar::new();
+    let p = plan_with_progress(&sc, &options, Some(&|stage, f| bar.report(stage, f)));
+    bar.done();
+    let p = match p {
         Ok(p) => p,
         Err(e) => {
             // The scenario is still drawn (obstacles, start and goal bodies),
@@ -263,7 +267,10 @@ fn draw(sc: &Scenario, p: &CarPlan) -> String {
 
 /// `hitch plan` for a robot with a trailer.
 fn run_trailer(args: &Args, sc: &Scenario, options: &Options) -> anyhow::Result<()> {
-    let p = match plan_scenario(sc, options) {
+    let bar = Bar::new();
+    let p = plan_scenario_with_progress(sc, options, Some(&|stage, f| bar.report(stage, f)));
+    bar.done();
+    let p = match p {
         Ok(p) => p,
         Err(e) => {
             if let Some(file) = &args.svg {
@@ -413,4 +420,43 @@ fn draw_trailer(
         .legend("#2a9d3a", "start")
         .legend("#808080", "goal");
     Ok(scene.to_svg(1000.0))
+}
+
+/// An indicatif progress bar on stderr that appears only once a run has
+/// taken a second (fed by the planners' progress callbacks).
+struct Bar {
+    bar: indicatif::ProgressBar,
+    t0: std::time::Instant,
+}
+
+impl Bar {
+    fn new() -> Bar {
+        Bar {
+            bar: indicatif::ProgressBar::hidden(),
+            t0: std::time::Instant::now(),
+        }
+    }
+
+    fn report(&self, stage: &str, fraction: f64) {
+        if self.t0.elapsed().as_secs_f64() < 1.0 {
+            return;
+        }
+        if self.bar.is_hidden() {
+            self.bar
+                .set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            self.bar.set_length(1000);
+            if let Ok(style) =
+                indicatif::ProgressStyle::with_template("{elapsed:>4} [{bar:30}] {msg}")
+            {
+                self.bar.set_style(style.progress_chars("=> "));
+            }
+        }
+        self.bar.set_message(stage.to_string());
+        self.bar
+            .set_position((fraction.clamp(0.0, 1.0) * 1000.0) as u64);
+    }
+
+    fn done(&self) {
+        self.bar.finish_and_clear();
+    }
 }

@@ -1,16 +1,35 @@
 //! # hitch-world: planning among obstacles
 //!
 //! The obstacle side of the seed paper's §3: a [`World`] (bounds, disks,
-//! simple polygons, occupancy bitmaps) with the paper's function
-//! `R² → {true, false}` ([`World::occupied`]), footprints and their
+//! simple polygons, occupancy bitmaps from PGM or PNG) with the paper's
+//! function `R² → {true, false}` ([`World::occupied`]), footprints and their
 //! clearance, collision checking of whole paths without tunnelling
-//! ([`check::check_path`]), TOML scenarios ([`Scenario`]) and the car
-//! planner of Laumond, Jacobs, Taïx & Murray (1994) with Reeds–Shepp
-//! steering ([`plan::plan_car`]).
+//! ([`check::check_path`] for cars, [`trailer::check_motion`] for the robot
+//! with its trailer: both bodies, the joint limit `|φ| ≤ φ_max` as a
+//! configuration-space obstacle, and the robot–trailer distance), TOML
+//! scenarios ([`Scenario`]), and three planners:
 //!
-//! Non-goals (for now): planning for the robot with a trailer (scenarios
-//! load and are checked, [`plan::plan`] returns [`Error::Unsupported`]);
-//! PNG maps (PGM only).
+//! * the car planner of Laumond, Jacobs, Taïx & Murray (1994) with
+//!   Reeds–Shepp steering ([`plan::plan_car`], [`plan::CarMethod::Laumond`]);
+//! * RRT-Connect with Reeds–Shepp steering as the second car method
+//!   ([`plan::CarMethod::RrtConnect`]);
+//! * the trailer planner ([`trailer::plan_scenario`]): direct exact steering
+//!   of the true system (`hitch-planner`, `ε ≤ 1e-9`), else a bidirectional
+//!   search over closed-form motion primitives of the true system whose
+//!   trees are joined by exact steering, then shortcuts by exact steering.
+//!   The path reaches the goal in all four coordinates (measured goal errors
+//!   ≤ 1e-10).
+//!
+//! Progress is reported through a callback ([`plan::Progress`],
+//! [`plan::plan_with_progress`], [`trailer::plan_scenario_with_progress`];
+//! `hitch plan` draws an indicatif bar on stderr for runs over a second). A
+//! time limit ([`plan::Options::time_limit`]) ends the optimization with
+//! the best path so far, and is [`Error::NoPath`] ("time limit reached
+//! before a first feasible path") before one.
+//!
+//! Non-goals (for now): Laumond's *subdivision* with the trailer steering
+//! (the exact steering is not local, see [`trailer`]); parallel collision
+//! checks (rayon is used for the trailer's shortcut candidates only).
 //!
 //! ## Conventions
 //!
@@ -45,8 +64,8 @@
 //!
 //! Shipped scenarios (`scenarios/*.toml`), default [`plan::Options`]
 //! (margin 0.02 m), seed 0; `cargo bench --bench plan -- --warm-up-time 1
-//! --measurement-time 4` on the shared 2-core machine (load average ≈ 5;
-//! at load ≈ 8 the times were up to 2× higher):
+//! --measurement-time 4` on the shared 2-core machine (car rows: load
+//! average ≈ 5; at load ≈ 8 the times were up to 5× higher):
 //!
 //! | scenario | holonomic stage | length | cusps | clearance (certified / sampled) | median time |
 //! |---|---|---|---|---|---|
@@ -54,17 +73,37 @@
 //! | `cluttered` (20 random polygons) | mid disk | 44.836 m | 1 | 0.010 / 0.041 m | 57 ms |
 //! | `warehouse` (80 × 60 PGM) | outer disk | 25.924 m | 1 | 0.010 / 0.021 m | 17 ms |
 //!
+//! RRT-Connect (`--method rrt-connect`, seed 0, one run of the test
+//! `rrt_connect_plans_every_car_scenario` at load ≈ 8): parking 7.222 m,
+//! 1 cusp, 1.5 ms; cluttered 52.018 m, 6 cusps, 116 ms; warehouse
+//! 27.278 m, 3 cusps, 34 ms (all certified ≥ 0.010 m).
+//!
+//! The robot with a trailer (`l_r = 0.6`, `l_t = 2.5`, `φ_max = 1.2`; cost
+//! = sub-Riemannian length `∫|u|`; "joint" = certified `φ_max − |φ|`),
+//! `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 5` at
+//! load average 7–9 (in the same run the car scenarios took 16 / 342 /
+//! 97 ms, 2–6× their figures above, so these times are pessimistic):
+//!
+//! | scenario | method | cost | cusps | clearance (certified / sampled) | joint | goal error | median time |
+//! |---|---|---|---|---|---|---|---|
+//! | `trailer_loading_bay` | direct exact steering (one piece, reversing) | 12.509 | 0 | 0.233 / 0.588 m | 0.213 rad | 3e-11 | 0.997 s |
+//! | `trailer_corridor` | primitives + exact steering | 41.113 | 2 | 0.010 / 0.023 m | 0.393 rad | 5e-11 | 0.677 s |
+//!
 //! A larger margin buys clearance for length and cusps (`hitch plan
 //! --margin`): parking with 0.2 m → 8.844 m, 4 cusps, ≥ 0.100 m certified,
 //! 12 ms; the cluttered field with 0.2 m → 55.751 m, 4 cusps, 48 ms. Other
 //! seeds change the optimization only (cluttered, seeds 1–3: 44.6–46.6 m,
 //! 1–5 cusps).
 //!
-//! Every path is re-checked in `tests/scenarios.rs` independently of the
-//! certificate: exact pieces sampled every 1 mm against the exact polygon
-//! overlap predicate and the bounds, pieces continuous to `1e-8`, goal
-//! reached to `1e-6`, same result on a second run. The geometry agrees with
-//! the `geo` crate on 2,000 random cases per property (`tests/geometry.rs`).
+//! Every path is re-checked independently of the certificates: car pieces
+//! sampled every 1 mm (`tests/scenarios.rs`), trailer controls re-simulated
+//! by `hitch-trailer` and sampled every 2 ms of control time
+//! (`tests/trailer.rs`; both bodies placed by [`Vehicle::bodies`]), against
+//! the exact polygon overlap predicate and the bounds; pieces continuous,
+//! goal reached to `1e-6`, joint limit held, same result on a second run
+//! (for the trailer on one thread). The geometry agrees with the `geo`
+//! crate on 2,000 random cases per property (`tests/geometry.rs`); PNG maps
+//! decode like the PGM they were encoded from (`tests/png_maps.rs`).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

@@ -170,19 +170,33 @@ impl CarPlan {
     }
 }
 
+/// A progress report of a planner: `(stage, fraction done in [0, 1])`,
+/// called on the planning thread now and then (the CLI draws a bar).
+pub type Progress<'a> = &'a dyn Fn(&str, f64);
+
 /// Plans the scenario's vehicle from its start to its goal.
 pub fn plan(scenario: &Scenario, options: &Options) -> Result<CarPlan, Error> {
+    plan_with_progress(scenario, options, None)
+}
+
+/// [`plan`] with progress reports.
+pub fn plan_with_progress(
+    scenario: &Scenario,
+    options: &Options,
+    progress: Option<Progress>,
+) -> Result<CarPlan, Error> {
     match scenario.vehicle {
         Vehicle::Car {
             turning_radius,
             footprint,
-        } => plan_car(
+        } => plan_car_with(
             &scenario.world,
             &footprint,
             turning_radius,
             scenario.start.pose,
             scenario.goal.pose,
             options,
+            progress,
         ),
         Vehicle::Trailer { .. } => Err(Error::Unsupported(
             "plan::plan plans cars; plan a robot with a trailer with trailer::plan_scenario".into(),
@@ -216,6 +230,7 @@ struct Ctx<'a> {
     calls: usize,
     /// Steering-call count at which the current subdivision gives up.
     budget: usize,
+    progress: Option<Progress<'a>>,
 }
 
 impl Ctx<'_> {
@@ -249,6 +264,18 @@ pub fn plan_car(
     goal: Pose,
     options: &Options,
 ) -> Result<CarPlan, Error> {
+    plan_car_with(world, footprint, radius, start, goal, options, None)
+}
+
+fn plan_car_with(
+    world: &World,
+    footprint: &Footprint,
+    radius: f64,
+    start: Pose,
+    goal: Pose,
+    options: &Options,
+    progress: Option<Progress>,
+) -> Result<CarPlan, Error> {
     let t0 = Instant::now();
     footprint.validate("footprint")?;
     if !(radius.is_finite() && radius > 0.0) {
@@ -273,6 +300,7 @@ pub fn plan_car(
         t0,
         calls: 0,
         budget: 0,
+        progress,
     };
     for (field, q) in [("start", start), ("goal", goal)] {
         if !cx.pose_free(q) {
@@ -295,6 +323,9 @@ pub fn plan_car(
     let mut failures = Vec::new();
     FIELD.with(|f| f.set(None));
     for stage in [Stage::OuterDisk, Stage::MidDisk, Stage::Footprint] {
+        if let Some(f) = cx.progress {
+            f(stage.name(), 0.0);
+        }
         if cx.out_of_time() {
             break;
         }
@@ -364,7 +395,12 @@ fn finish(
         ps.iter().map(Path::length).sum::<f64>() + options.cusp_penalty * cusps(ps) as f64
     };
     let mut best = cost(&pieces);
-    for _ in 0..options.shortcut_iterations {
+    for k in 0..options.shortcut_iterations {
+        if let Some(f) = cx.progress
+            && k.is_multiple_of(16)
+        {
+            f("shortcuts", k as f64 / options.shortcut_iterations as f64);
+        }
         if cx.out_of_time() {
             timed_out = true;
             break;

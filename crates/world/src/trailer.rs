@@ -75,7 +75,7 @@ use std::time::Instant;
 use crate::check::Clearance;
 use crate::error::Error;
 use crate::geom;
-use crate::plan::Options;
+use crate::plan::{Options, Progress};
 use crate::scenario::{Scenario, Vehicle};
 use crate::world::{Footprint, World};
 use hitch_car::Pose;
@@ -679,6 +679,15 @@ struct Ctx<'a> {
     opt: &'a Options,
     t0: Instant,
     calls: usize,
+    progress: Option<Progress<'a>>,
+}
+
+impl Ctx<'_> {
+    fn report(&self, stage: &str, f: f64) {
+        if let Some(p) = self.progress {
+            p(stage, f);
+        }
+    }
 }
 
 impl Ctx<'_> {
@@ -742,6 +751,15 @@ fn quick_steer(
 
 /// Plans the scenario's robot with its trailer (module docs).
 pub fn plan_scenario(scenario: &Scenario, options: &Options) -> Result<TrailerPlan, Error> {
+    plan_scenario_with_progress(scenario, options, None)
+}
+
+/// [`plan_scenario`] with progress reports.
+pub fn plan_scenario_with_progress(
+    scenario: &Scenario,
+    options: &Options,
+    progress: Option<Progress>,
+) -> Result<TrailerPlan, Error> {
     let Some(rig) = Rig::of(&scenario.vehicle)? else {
         return Err(Error::Unsupported(
             "hitch_world::trailer plans trailer vehicles; use plan::plan for a car".into(),
@@ -750,12 +768,13 @@ pub fn plan_scenario(scenario: &Scenario, options: &Options) -> Result<TrailerPl
     let pose = |s: &crate::scenario::State| {
         TrailerPose::new(s.pose.x, s.pose.y, s.pose.theta, s.phi.unwrap_or(0.0))
     };
-    plan_trailer(
+    plan_trailer_with(
         &scenario.world,
         &rig,
         pose(&scenario.start),
         pose(&scenario.goal),
         options,
+        progress,
     )
 }
 
@@ -766,6 +785,17 @@ pub fn plan_trailer(
     start: TrailerPose,
     goal: TrailerPose,
     options: &Options,
+) -> Result<TrailerPlan, Error> {
+    plan_trailer_with(world, rig, start, goal, options, None)
+}
+
+fn plan_trailer_with(
+    world: &World,
+    rig: &Rig,
+    start: TrailerPose,
+    goal: TrailerPose,
+    options: &Options,
+    progress: Option<Progress>,
 ) -> Result<TrailerPlan, Error> {
     rig.body.validate("vehicle.robot")?;
     rig.trailer.validate("vehicle.trailer")?;
@@ -806,7 +836,9 @@ pub fn plan_trailer(
         opt: options,
         t0,
         calls: 0,
+        progress,
     };
+    cx.report("exact steering", 0.0);
     let mut expansions = 0;
     // The direct attempt only where the 2-D grid distance is close to the
     // straight one (an exact steering call that fails costs up to 1 s).
@@ -861,6 +893,10 @@ pub fn plan_trailer(
         if n < 2 {
             break;
         }
+        cx.report(
+            "shortcuts",
+            1.0 - left as f64 / options.trailer_shortcuts.max(1) as f64,
+        );
         // Draw the round's candidates (i, j, qa, qb, old cost).
         let mut cands = Vec::new();
         while cands.len() < SHORTCUT_BATCH && left > 0 {
@@ -1037,6 +1073,9 @@ fn search(
             break;
         };
         *expansions += 1;
+        if (*expansions).is_multiple_of(1024) {
+            cx.report("search", *expansions as f64 / max_expansions as f64);
+        }
         let (q, g, parent_prim) = {
             let n = &trees[side].nodes[idx];
             (n.q, n.g, n.prim)

@@ -140,11 +140,15 @@
 //! 19.67. Reparking 2 and 3: the direct method reaches a discrete minimum of
 //! cost ≈ 21.15 (from both weights' exact plans; stationarity plateaus at
 //! 3e-4, the Gram matrix of the end-point map is well conditioned, 2e-3, so
-//! not abnormal), but the multiple shooting stalls at a residual of 1e-3
-//! with a vanishing Levenberg–Marquardt damping — a near-singular shooting
-//! Jacobian, as expected near the Engel figure-eight family, whose whole
-//! one-parameter family of phases reaches the same reparking point
-//! (conjugate points); not solved yet.
+//! not abnormal), but the multiple shooting stalls at a residual of
+//! 1.2e-3: its Jacobian is ill-conditioned (singular values 4e-5 … 4.5e2),
+//! and neither Newton steps (LU, backtracking), Levenberg–Marquardt, a scan
+//! along the near-null singular vector with truncated-pseudo-inverse
+//! corrections, 16 segments, nor a continuation in the goal from the
+//! direct covector's end point lowers it — consistent with a near-conjugate
+//! end point, as expected near the Engel figure-eight family, whose whole
+//! one-parameter family of phases reaches the same reparking point. Not
+//! solved yet.
 //!
 //! Random queries (`cargo run --release -p hitch-planner --example
 //! random_queries -- 1000 SEED`; `l_r ∈ [0, 3]`, `l_t ∈ [1, 5]`, start at

@@ -163,8 +163,9 @@ fn flow(lr: f64, lt: f64, mut z: [f64; 8], steps: usize) -> [f64; 8] {
 /// Multiple shooting on [`SEGMENTS`] segments of the normal Hamiltonian
 /// system (same RK4 steps as [`endpoint`]): unknowns `p(0)` and `(q, p)` at
 /// the inner nodes, equations continuity at the inner nodes and
-/// `q(1) = q₁`; Levenberg–Marquardt with central-difference segment
-/// Jacobians, started from `nodes` (e.g. [`Direct::nodes`]). Returns the
+/// `q(1) = q₁`; Newton on the square system (LU of the central-difference
+/// block Jacobian, backtracking), Levenberg–Marquardt where Newton does not
+/// decrease the residual; started from `nodes` (e.g. [`Direct::nodes`]). Returns the
 /// converged `p(0)` (continuity and end residual `≤ 1e-11`).
 pub fn multiple_shooting(
     robot: &TrailerRobot,
@@ -250,11 +251,30 @@ pub fn multiple_shooting(
                 }
             }
         }
+        // Newton on the square system (LU of J, not of JᵀJ, whose
+        // condition number is squared), backtracking on the step length.
+        let mut accepted = false;
+        if let Some(dn) = jm.clone().lu().solve(&(-&r)) {
+            let mut t = 1.0;
+            for _ in 0..6 {
+                let xn = &x + &dn * t;
+                let rn2 = res(&xn, &ends_of(&xn));
+                if rn2.iter().all(|v| v.is_finite()) && rn2.norm() < r.norm() {
+                    x = xn;
+                    r = rn2;
+                    accepted = true;
+                    break;
+                }
+                t *= 0.5;
+            }
+        }
+        if accepted {
+            continue;
+        }
         let jt = jm.transpose();
         let jtj = &jt * &jm;
         let g = &jt * &r;
         let scale = jtj.diagonal().amax().max(1e-300);
-        let mut accepted = false;
         for _ in 0..10 {
             let mut a = jtj.clone();
             for i in 0..nx {

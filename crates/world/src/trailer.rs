@@ -52,11 +52,13 @@
 //!
 //! With `|u| = √(u₁² + u₂²)`, every point of the robot's body moves at
 //! speed `≤ |u₁| + ρ_r|u₂| ≤ K_r|u|`, `K_r = √(1 + ρ_r²)`
-//! (`ρ_r` = [`Footprint::reach`] of the robot). The hitch moves at
-//! `|u₁| + l_r|u₂|`, the trailer heading `θ + φ` at
-//! `|u₁ sin φ + l_r u₂ cos φ|/l_t ≤ (|u₁| + l_r|u₂|)/l_t`, so every point of
-//! the trailer's body (within `ρ_h` of the hitch) moves at
-//! `≤ K_t|u|`, `K_t = (1 + ρ_h/l_t)√(1 + l_r²)`; and
+//! (`ρ_r` = [`Footprint::reach`] of the robot). The trailer's axle moves
+//! along the trailer's heading at `v = u₁ cos φ − l_r u₂ sin φ` and the
+//! heading `θ + φ` turns at `ω = −(u₁ sin φ + l_r u₂ cos φ)/l_t`, so
+//! `(v, l_t ω)` is a rotation of `(u₁, l_r u₂)` and
+//! `v² + l_t²ω² = u₁² + l_r²u₂² ≤ max(1, l_r)²|u|²`; a point of the
+//! trailer's body within `ρ_t` ([`Footprint::reach`]) of the axle moves at
+//! `≤ |v| + ρ_t|ω| ≤ K_t|u|`, `K_t = √(1 + ρ_t²/l_t²)·max(1, l_r)`; and
 //! `|φ̇| ≤ K_φ|u|`, `K_φ = √(1/l_t² + (1 + l_r/l_t)²)`. Clearances are
 //! 1-Lipschitz in the displacement, the joint clearance `φ_max − |φ|` in
 //! `φ`, and the distance between the two bodies in the displacement of
@@ -148,19 +150,10 @@ impl Rig {
     pub fn speed_bounds(&self) -> (f64, f64, f64) {
         let (l_r, l_t) = (self.robot.l_r(), self.robot.l_t());
         let k_r = (1.0 + self.body.reach().powi(2)).sqrt();
-        let rho_h = match self.trailer {
-            Footprint::Rectangle {
-                length,
-                width,
-                rear_overhang,
-            } => {
-                // Farthest corner from the hitch at (l_t, 0) in the trailer frame.
-                let (xb, xf) = (-rear_overhang, length - rear_overhang);
-                (l_t - xb).abs().max((xf - l_t).abs()).hypot(width / 2.0)
-            }
-            Footprint::Disk { radius } => l_t + radius,
-        };
-        let k_t = (1.0 + rho_h / l_t) * (1.0 + l_r * l_r).sqrt();
+        // The trailer's axle moves along its heading at |u₁cos φ − l_r u₂ sin φ|
+        // and the heading turns at |u₁ sin φ + l_r u₂ cos φ|/l_t: together a
+        // rotation of (u₁, l_r u₂) (module docs).
+        let k_t = (1.0 + (self.trailer.reach() / l_t).powi(2)).sqrt() * l_r.max(1.0);
         let k_phi = (1.0 / (l_t * l_t) + (1.0 + l_r / l_t).powi(2)).sqrt();
         (k_r, k_t, k_phi)
     }

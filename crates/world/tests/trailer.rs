@@ -175,3 +175,76 @@ fn a_sealed_corridor_is_no_path() {
         Err(hitch_world::Error::NoPath { .. })
     ));
 }
+
+/// A time limit too short for a first path is a clear error.
+#[test]
+fn a_time_limit_before_a_first_path_is_a_clear_error() {
+    let sc = load("trailer_corridor");
+    let o = Options {
+        time_limit: Some(1e-9),
+        ..Options::default()
+    };
+    match plan_scenario(&sc, &o) {
+        Err(hitch_world::Error::NoPath { reason }) => {
+            assert!(reason.contains("time limit"), "{reason}")
+        }
+        other => panic!("expected a time-limit error, got {other:?}"),
+    }
+}
+
+/// The displacement bounds behind the no-tunnelling certificate: for
+/// random configurations and unit-speed controls, every corner of both
+/// bodies (placed by the scenario's geometry) moves, by a central finite
+/// difference of the true flow (closed-form primitives, checked against
+/// the simulator in the unit tests), no faster than `K_r` (robot) and
+/// `K_t` (trailer), and `φ` no faster than `K_φ`.
+#[test]
+fn displacement_bounds_hold() {
+    use hitch_world::trailer::{Rig, primitive_pose};
+    let sc = load("trailer_corridor");
+    let rig = Rig::of(&sc.vehicle).expect("valid").expect("a trailer");
+    let (k_r, k_t, k_phi) = rig.speed_bounds();
+    let mut seed = 7u64;
+    let mut unit = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let h = 1e-6;
+    let mut worst = [0.0f64; 3];
+    for _ in 0..5000 {
+        let q = TrailerPose::new(0.0, 0.0, unit() * 6.3, (unit() - 0.5) * 2.4);
+        let a = unit() * std::f64::consts::TAU;
+        let (u1, u2) = (a.cos(), a.sin());
+        let corners = |q: &TrailerPose| {
+            let st = State {
+                pose: hitch_car::Pose::new(q.x, q.y, q.theta),
+                phi: Some(q.phi),
+            };
+            let b = sc.vehicle.bodies(st);
+            [
+                b[0].0.corners(b[0].1).expect("rectangle"),
+                b[1].0.corners(b[1].1).expect("rectangle"),
+            ]
+        };
+        let (qa, qb) = (
+            primitive_pose(&rig.robot, &q, -u1, -u2, h),
+            primitive_pose(&rig.robot, &q, u1, u2, h),
+        );
+        let (ca, cb) = (corners(&qa), corners(&qb));
+        for body in 0..2 {
+            for k in 0..4 {
+                let v = (cb[body][k][0] - ca[body][k][0]).hypot(cb[body][k][1] - ca[body][k][1])
+                    / (2.0 * h);
+                worst[body] = worst[body].max(v / [k_r, k_t][body]);
+            }
+        }
+        worst[2] = worst[2].max(((qb.phi - qa.phi) / (2.0 * h)).abs() / k_phi);
+    }
+    // Ratios ≤ 1 (up to the finite difference), and not vacuous.
+    for (w, what) in worst.iter().zip(["robot", "trailer", "φ"]) {
+        assert!(*w <= 1.0 + 1e-6, "{what}: speed / bound = {w}");
+        assert!(*w > 0.7, "{what}: the bound is far from tight ({w})");
+    }
+}

@@ -4,7 +4,7 @@
 //! # Algorithm
 //! 1. Reduce u modulo 2K: u = 2Kn + r with |r| ≤ K; sn and cn change sign with
 //!    the parity of n, dn does not (DLMF 22.4.3).
-//! 2. On [0, K/2] evaluate the Maclaurin series (to u²¹) at u₀ = r / 2ᴺ ≤ 1/4
+//! 2. On [0, 0.7 K] evaluate the Maclaurin series (to u²¹) at u₀ = r / 2ᴺ ≤ 1/4
 //!    and double N times with the duplication formulas written so that no
 //!    subtraction cancels (m_c carried throughout):
 //!    sn 2u = 2 s c d / D, cn 2u = (c²d² − m_c s²)/D, dn 2u = (m_c + m c⁴)/D,
@@ -17,8 +17,9 @@
 //!    pulses instead ([`SechSums`]): there cn and dn are sech-like and every
 //!    doubling step would double the rounding errors carried so far (dn
 //!    reached 4.4 ε excess at m_c ≈ 1e-9, |u| ≈ 4–17, with the doubling
-//!    alone; 1.9 ε with the sums), and the sums need neither the shift nor K
-//!    itself, whose rounding would enter through t = K − r.
+//!    alone; at most 2.5 ε with the sums in the dense scan of the README),
+//!    and the sums need neither the shift nor K itself, whose rounding would
+//!    enter through t = K − r.
 
 use crate::carlson::{rd, rj};
 use crate::complete::{e_from, k_from};

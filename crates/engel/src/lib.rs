@@ -100,18 +100,18 @@
 //! |---|---|---|
 //! | Exp vs RK4 of the full 8-dim Hamiltonian system (scaled error) | C1 ≤ 1.7e-13, C2 ≤ 8.9e-14, C3 ≤ 3.7e-16, C4/C5/C7 ≤ 1.6e-16, C6 ≤ 1.9e-16 (k from 1e-6 to 1 − 1e-6, σt from 1e-4 to 9; near the separatrix 1 − k down to 1e-12) | `cargo test -p hitch-engel --release --test main exp_ode -- --nocapture` |
 //! | Jacobian vs central differences | worst relative difference 5.6e-7 (300 covectors; the difference is the FD error) | same |
-//! | round trips solve(Exp(λ, t)), t < t_cut, 2 200 seeded covectors (5 regions: generic, 1 − k ∈ [1e-9, 1e-2], k ∈ [1e-6, 1e-2], t/t_cut ∈ [0.99, 0.99999], x z = 0; σ ∈ [1e-3, 1e3]) | **2 200 / 2 200 (100 %)**, asserted; 1 147 of them within ε < 0.3 of the abnormal lines. Worst relative length error 1.0e-11; the controls of every 6th case (367), integrated independently by RK4 + Richardson, reach the target within 9.3e-12 (every 4th case, 550: within 1.4e-10) | `cargo test -p hitch-engel --release --test main round_trips -- --nocapture` |
+//! | round trips solve(Exp(λ, t)), t < t_cut, 2 200 seeded covectors (5 regions: generic, 1 − k ∈ [1e-9, 1e-2], k ∈ [1e-6, 1e-2], t/t_cut ∈ [0.99, 0.99999], x z = 0; σ ∈ [1e-3, 1e3]) | **2 200 / 2 200 (100 %)**, asserted; 1 147 of them within ε < 0.3 of the abnormal lines. Worst relative length error 8.8e-12; the controls of every 6th case (367), integrated independently by RK4 + Richardson, reach the target within 9.3e-12 (every 4th case, 550, measured before the last weight fix: within 1.4e-10) | `cargo test -p hitch-engel --release --test main round_trips -- --nocapture` |
 //! | the same draws with 24 further seeds (1–24) | with the test seed **55 000 / 55 000** by the test's length criterion (within 1e-9) | `SEED=s cargo run --release -p hitch-engel --example rt_diag` |
 //! | Maxwell points (C1 ε₂ k = 0.5, 0.8, 0.9; C1 ε₁ k = 0.92, 0.95, 0.99; C2 k = 0.3, 0.8; C6) | `solve_all` returns 2 minimizers of equal length (= t_cut to 1e-9), both reach the target, max separation 0.15–0.57 | `… --test main maxwell -- --nocapture` |
 //! | brute force (plain LM, forward differences, 60 random covectors per target, no table, no symmetry, no cut filter) on 20 random targets in [−1, 1]⁴ | 474 geodesics found, 405 equal to the solver's, **none shorter** | `… --test main optimality -- --nocapture` |
 //! | brute force next to the figure-eight points (5 random targets at distance 1e-3–3e-2 from the v-axis, not from Exp; 60 starts each, ⅔ of them on and around the k₀ family) | every target has converged starts (1–32), **none shorter** (shortest/solver ≥ 1 − 1.3e-14) | same |
-//! | random targets in [−2, 2]⁴ (seed 7), single thread, tables warm | **3 000 / 3 000 solved**; worst certificate residual 1.5e-12. **Thread CPU time** per solve: median 26.9 µs, p90 56.6 µs, **p99 578 µs**, max 28 ms; wall time: median 27.2 µs, p90 57.5 µs, p99 4.07 ms, max 60 ms (load ≈ 6 on the 2 shared cores: the wall p99 is the 4 ms scheduler slice, i.e. preemption, not work) | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
+//! | random targets in [−2, 2]⁴ (seed 7), single thread, tables warm | **3 000 / 3 000 solved**; worst certificate residual 2.6e-12. **Thread CPU time** per solve: median 26.9 µs, p90 56.6 µs, **p99 578 µs**, max 28 ms; wall time: median 27.2 µs, p90 57.5 µs, p99 4.07 ms, max 60 ms (load ≈ 6 on the 2 shared cores: the wall p99 is the 4 ms scheduler slice, i.e. preemption, not work) | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
 //! | criterion, 1 024 of the same targets, tables warm | `engel_solve_random_target`: mean 135 µs per solve (95 % CI 128–143 µs; the mean carries the slow tail). `engel_solve_per_target` (each solve timed inside criterion's loop): 48 591 solves, **100 % solved**, median 27.4 µs, p90 58.2 µs, p99 4.09 ms (wall, load ≈ 6, as above), max 85 ms | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
 //!
 //! **Known limitation (not 100 % for arbitrary end points).** Targets next
 //! to the abnormal lines (0, ±T, 0, ±T³/6) that are *not* made by Exp fail
 //! often: in a probe of 100 random targets (0, 1, 0, 1/6) + (εa, ε²b, εc,
-//! ε²d), ε ∈ [1e-3, 1e-1], a, b, c, d ∈ [−1, 1], **32 fail**
+//! ε²d), ε ∈ [1e-3, 1e-1], a, b, c, d ∈ [−1, 1], **29 fail**
 //! ([`EngelError::NoConvergence`]; the previous version failed 31 of the
 //! same). Why: along any horizontal curve v' = ((x² + y²)/2) y', so
 //! exactly v − y³/6 = ∫ (x²/2) dy. A curve whose velocity stays within
@@ -121,8 +121,8 @@
 //! that (51 of the 100 have v − y³/6 < 0 to leading order) is reached only
 //! by a geodesic that turns past π/2 (moves backwards while off the line),
 //! a finite maneuver — a swing of the pendulum inside a long lingering arc
-//! — which the other stages find for some targets (28 of those 51) and
-//! not for others (23 fail; 9 more failures have v − y³/6 ≥ 0, presumably
+//! — which the other stages find for some targets (29 of those 51) and
+//! not for others (22 fail; 7 more failures have v − y³/6 ≥ 0, presumably
 //! below D_min).
 //! The line stage's weighted v-mismatch keeps one sign over its whole scan
 //! there (ρ = σℓ from 2π·1.01 to −60, and to −400 in a probe), and for

@@ -120,14 +120,26 @@ fn series_xy(u2: f64, m: f64) -> f64 {
 const SERIES_TERMS: usize = 10;
 
 /// Coefficients of the Maclaurin series evaluated at one m (terms 1..=T),
-/// and for m_c ≤ [`SECH_MAX_MC`] the data of the sech sums ([`SechSums`]):
+/// and whether (and with which constants) the sech sums apply ([`Sech`]):
 /// what a [`crate::Parameter`] caches.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct SeriesCoeffs {
     /// The coefficients of u³ … u^(2T+1) at m, when cached; otherwise
     /// [`series_xy`] evaluates the series.
     pub(crate) s: Option<[f64; SERIES_TERMS]>,
-    pub(crate) sech: Option<SechSums>,
+    pub(crate) sech: Sech,
+}
+
+/// Whether and how the sech sums apply at this parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Sech {
+    /// m_c > [`SECH_MAX_MC`] (or m_c = 0): the doubling throughout.
+    Off,
+    /// m_c ≤ [`SECH_MAX_MC`], constants cached (a [`crate::Parameter`]).
+    Cached(SechSums),
+    /// m_c ≤ [`SECH_MAX_MC`], constants computed when a sum is evaluated
+    /// (the free functions: most arguments never need them).
+    Lazy,
 }
 
 impl SeriesCoeffs {
@@ -140,27 +152,31 @@ impl SeriesCoeffs {
         }
         Self {
             s: Some(s),
-            sech: Self::sech(m, mc),
+            sech: if Self::near_one(mc) {
+                Sech::Cached(SechSums::new(m, mc))
+            } else {
+                Sech::Off
+            },
         }
     }
 
     /// Without them (one evaluation: [`series_xy`] is cheaper than the
     /// coefficients).
     #[inline(always)]
-    pub(crate) fn uncached(m: f64, mc: f64) -> Self {
+    pub(crate) fn uncached(mc: f64) -> Self {
         Self {
             s: None,
-            sech: Self::sech(m, mc),
+            sech: if Self::near_one(mc) {
+                Sech::Lazy
+            } else {
+                Sech::Off
+            },
         }
     }
 
     #[inline(always)]
-    fn sech(m: f64, mc: f64) -> Option<SechSums> {
-        if mc <= SECH_MAX_MC && mc > 0.0 {
-            Some(SechSums::new(m, mc))
-        } else {
-            None
-        }
+    fn near_one(mc: f64) -> bool {
+        mc <= SECH_MAX_MC && mc > 0.0
     }
 }
 
@@ -284,10 +300,11 @@ impl SechSums {
 /// dn 2u = (m_c + m c⁴)/D), whose doubling is then well conditioned.
 #[inline]
 pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64) {
-    if let Some(ss) = &co.sech
-        && r >= SECH_MIN_R
-    {
-        let (d, c) = ss.cn_dn(r);
+    if co.sech != Sech::Off && r >= SECH_MIN_R {
+        let (d, c) = match co.sech {
+            Sech::Cached(ss) => ss.cn_dn(r),
+            _ => SechSums::new(m, mc).cn_dn(r),
+        };
         // cn ≤ sn here: sn from cn does not amplify its error.
         return (((1.0 - c) * (1.0 + c)).sqrt(), c, d);
     }
@@ -434,7 +451,7 @@ fn sncndn_unbalanced(
     kp: f64,
     co: &SeriesCoeffs,
 ) -> (f64, f64, f64) {
-    let sech_direct = co.sech.is_some() && r <= k - SECH_SHIFT_MIN_T;
+    let sech_direct = co.sech != Sech::Off && r <= k - SECH_SHIFT_MIN_T;
     if r <= 0.5 * k || sech_direct {
         core(r, m, mc, co)
     } else if r <= SHIFT_FRAC * k {
@@ -472,7 +489,7 @@ impl Ctx {
             mc,
             k: k_from(m, mc),
             kp: mc.sqrt(),
-            co: SeriesCoeffs::uncached(m, mc),
+            co: SeriesCoeffs::uncached(mc),
         }
     }
 
@@ -655,7 +672,7 @@ pub(crate) fn sn_cn_dn(u: f64, m: f64, mc: f64) -> (f64, f64, f64) {
             // K itself is not needed: the same values as `Ctx::eval` (there
             // n = 0 and r = |u| exactly; sn(−0) = −0 here), without computing K.
             let kp = mc.sqrt();
-            let co = SeriesCoeffs::uncached(m, mc);
+            let co = SeriesCoeffs::uncached(mc);
             let ua = u.abs();
             if ua * (1.0 + kp) <= std::f64::consts::FRAC_PI_2 {
                 let (s, c, d) = balance(core(ua, m, mc, &co));
@@ -739,7 +756,7 @@ fn small_u_ctx(u: f64, m: f64, mc: f64) -> Option<Ctx> {
             mc,
             k: f64::NAN,
             kp,
-            co: SeriesCoeffs::uncached(m, mc),
+            co: SeriesCoeffs::uncached(mc),
         })
     } else {
         None

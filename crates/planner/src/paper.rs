@@ -164,9 +164,9 @@ pub struct Row {
     pub cost_exact: f64,
     /// Cost of the paper's algorithm's plan (paper's chart).
     pub cost_paper: f64,
-    /// Cost of the normal extremal of the true system
-    /// ([`crate::optimal::refine_optimal_from`] started from the exact plan
-    /// and the nilpotent steps), if the shooting converged.
+    /// Cost of the normal extremal of the true system ([`Method::Optimal`]:
+    /// started from the exact plan(s) and the nilpotent steps), if the
+    /// shooting converged.
     pub cost_optimal: Option<f64>,
     /// Its verified end error.
     pub eps_optimal: Option<f64>,
@@ -239,29 +239,22 @@ pub fn run(ex: &Example) -> Result<Row, PlannerError> {
     } else {
         plan(&robot, &ex.start, &ex.goal, &opts)?
     };
-    // Optimal refinement from the exact plan (direct method, multiple
-    // shooting) and from the nilpotent steps' covectors.
-    let mut starts = vec![ex_plan.clone()];
-    for c in [Coords::Privileged, Coords::Paper] {
-        let o = PlanOptions {
-            method: Method::Nilpotent,
-            coords: c,
-            alpha: ex.alpha,
-            ..PlanOptions::default()
-        };
-        let p = if ex.reparking {
-            repark_plan(&robot, ex.start.phi, ex.goal.phi, &o)
-        } else {
-            plan(&robot, &ex.start, &ex.goal, &o)
-        };
-        if let Ok(p) = p {
-            starts.push(p);
-        }
-    }
+    // Optimal refinement ([`Method::Optimal`]: direct method on the exact
+    // plan(s), multiple and single shooting, nilpotent covectors).
     let t_opt = Instant::now();
-    let opt = crate::optimal::refine_optimal_from(&starts)
-        .ok()
-        .filter(|e| e.error <= crate::prec::TARGET_ERROR);
+    let o = PlanOptions {
+        method: Method::Optimal,
+        alpha: ex.alpha,
+        ..PlanOptions::default()
+    };
+    let opt = if ex.reparking {
+        repark_plan(&robot, ex.start.phi, ex.goal.phi, &o)
+    } else {
+        plan(&robot, &ex.start, &ex.goal, &o)
+    }
+    .ok()
+    .and_then(|p| p.extremal)
+    .filter(|e| e.error <= crate::prec::TARGET_ERROR);
     let seconds_optimal = t_opt.elapsed().as_secs_f64();
     Ok(Row {
         cost_optimal: opt.as_ref().map(|e| e.cost),

@@ -722,6 +722,26 @@ pub fn repark_plan(
             },
         )?;
         let mut starts = vec![ex];
+        // Exact plans from the figure-eight at other phases.
+        if let Ok(ps) =
+            crate::repark::figure_eight_pieces(robot, phi0, phi1, opts.coords, opts.alpha, 6)
+        {
+            let refined = crate::par_map(&ps, |p| {
+                let pieces = p.split(3).ok()?;
+                let r = refine(robot, q0, q1, &pieces).ok()?;
+                (r.error <= TARGET_ERROR).then_some(r)
+            });
+            for r in refined.into_iter().flatten() {
+                let c = Cand {
+                    pieces: r.pieces,
+                    via: r.via,
+                    reached: r.reached,
+                    error: r.error,
+                    iterations: r.iterations,
+                };
+                starts.push(finish(robot, &q0, &q1, opts, c, t0, 1, 0));
+            }
+        }
         for k in [Coords::Privileged, Coords::Paper] {
             if let Ok(r) = repark(robot, phi0, phi1, k, opts.alpha) {
                 let c = Cand {

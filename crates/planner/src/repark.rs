@@ -142,6 +142,34 @@ pub struct Reparking {
     pub alpha: f64,
 }
 
+/// The figure-eight pieces at `n` equally spaced phases `ϕ_i = i·t_cut/n`
+/// (the same chart and dilation as [`repark`]); starts for the optimal
+/// refinement of a reparking.
+///
+/// # Errors
+/// As [`repark`].
+pub fn figure_eight_pieces(
+    robot: &TrailerRobot,
+    phi0: f64,
+    phi1: f64,
+    coords: Coords,
+    alpha: f64,
+    n: usize,
+) -> Result<Vec<Piece>, PlannerError> {
+    check_mu(alpha)?;
+    let q0 = TrailerPose::new(0.0, 0.0, 0.0, phi0);
+    let q1 = TrailerPose::new(0.0, 0.0, 0.0, phi1);
+    let d = Dilation::new(1.0 / alpha)?;
+    let r = d.apply_robot(robot)?;
+    let chart = EngelChart::new(&r, &q1, coords).map_err(|e| map_singular(robot, phi1, e))?;
+    let v1 = chart.to_engel(&q0)?[3];
+    let fam = FigureEight::new(v1)?;
+    let beta = chart_beta(&chart);
+    Ok((0..n.max(1))
+        .map(|i| fam.piece(fam.t_cut * i as f64 / n.max(1) as f64, beta, alpha))
+        .collect())
+}
+
 /// The paper's reparking by the figure-eight family and a 1-D phase search
 /// (module doc), in the chart `coords`, for the weight `alpha`
 /// (`1`: the sub-Riemannian length).

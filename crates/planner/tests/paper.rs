@@ -53,38 +53,22 @@ fn every_paper_example_is_reached_exactly() {
     assert!(by("parking 1").eps_privileged < 0.2);
     // Parking 2: the improved algorithm, paper: ε < 0.022.
     assert!(by("parking 2").eps_paper < 0.022);
-    // Optimal refinement (direct method on the exact plan, multiple and
+    // Optimal refinement (direct method on the exact plan(s), multiple and
     // single shooting on the true Hamiltonian system): a verified normal
-    // extremal, no costlier than the exact plan, for every parking example
-    // and reparking 1. (Reparking 2 and 3 do not converge yet: the direct
-    // method's minimizer, cost ≈ 21.15, stalls the multiple shooting.)
-    let mut converged = 0;
+    // extremal, no costlier than the exact plan, for every example.
     for r in &rows {
-        if let (Some(c), Some(e)) = (r.cost_optimal, r.eps_optimal) {
-            converged += 1;
-            assert!(e <= TARGET_ERROR, "{}: {e}", r.example.figure);
-            assert!(
-                c <= r.cost_exact + 1e-9,
-                "{}: {c} vs {}",
-                r.example.figure,
-                r.cost_exact
-            );
-        }
-    }
-    for f in [
-        "reparking 1",
-        "parking 1",
-        "parking 2",
-        "parking 3",
-        "parking 4",
-        "parking 5",
-    ] {
-        assert!(
-            by(f).cost_optimal.is_some(),
-            "{f}: optimal refinement failed"
+        let f = r.example.figure;
+        let (c, e) = (r.cost_optimal, r.eps_optimal);
+        let (Some(c), Some(e)) = (c, e) else {
+            panic!("{f}: optimal refinement failed");
+        };
+        eprintln!(
+            "{f:12} optimal {c:.4} (exact {:.4}), ε {e:.1e}",
+            r.cost_exact
         );
+        assert!(e <= TARGET_ERROR, "{f}: {e}");
+        assert!(c <= r.cost_exact + 1e-9, "{f}: {c} vs {}", r.cost_exact);
     }
-    assert!(converged >= 6);
     // Parking 4: the exact plan is far from optimal (22.30); the extremal
     // found from it is about a third as long.
     let p4 = by("parking 4");

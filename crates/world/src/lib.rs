@@ -81,13 +81,14 @@
 //! The robot with a trailer (`l_r = 0.6`, `l_t = 2.5`, `φ_max = 1.2`; cost
 //! = sub-Riemannian length `∫|u|`; "joint" = certified `φ_max − |φ|`),
 //! `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 5` at
-//! load average 7–9 (in the same run the car scenarios took 16 / 342 /
-//! 97 ms, 2–6× their figures above, so these times are pessimistic):
+//! load average ≈ 6 (in the same run the car scenarios took 3.9 / 79 /
+//! 25 ms, 1.4–1.6× their figures above; at load 8–10 the trailer times were
+//! 1.0 s and 0.68 s before the tighter trailer bound):
 //!
 //! | scenario | method | cost | cusps | clearance (certified / sampled) | joint | goal error | median time |
 //! |---|---|---|---|---|---|---|---|
-//! | `trailer_loading_bay` | direct exact steering (one piece, reversing) | 12.509 | 0 | 0.233 / 0.588 m | 0.213 rad | 3e-11 | 0.997 s |
-//! | `trailer_corridor` | primitives + exact steering | 41.113 | 2 | 0.010 / 0.023 m | 0.393 rad | 5e-11 | 0.677 s |
+//! | `trailer_loading_bay` | direct exact steering (one piece, reversing) | 12.509 | 0 | 0.360 / 0.590 m | 0.198 rad | 3e-11 | 390 ms |
+//! | `trailer_corridor` | primitives + exact steering (52 motions) | 41.113 | 2 | 0.010 / 0.023 m | 0.364 rad | 5e-11 | 259 ms |
 //!
 //! A larger margin buys clearance for length and cusps (`hitch plan
 //! --margin`): parking with 0.2 m → 8.844 m, 4 cusps, ≥ 0.100 m certified,

@@ -9,7 +9,10 @@
 //!
 //! 1. **Direct exact steering**: [`hitch_planner::plan`] with
 //!    [`Method::Exact`] (end error `ε ≤ 1e-9`, joint limit `φ_max`) from the
-//!    start to the goal; accepted if [`check_motion`] certifies it.
+//!    start to the goal; accepted if [`check_motion`] certifies it. Tried
+//!    only when the 2-D grid distance between start and goal (obstacles
+//!    excluded) is at most `1.1 ×` the straight distance `+ 1 m` (a failing
+//!    call costs up to 1 s).
 //! 2. **Bidirectional search with motion primitives of the true system**
 //!    (the sampling-based fallback): a weighted A* from the start and one
 //!    from the goal, expanded alternately, over the primitives
@@ -24,16 +27,25 @@
 //!    The goal tree stands for motions *into* the goal: a primitive `u`
 //!    simulated from a goal-tree node is driven backwards in the plan with
 //!    `−u` (the flow of `−u` inverts the flow of `u`). The heuristic is the
-//!    2-D grid distance of the robot's reference point to the other tree's
-//!    root. When nodes of the two trees fall in one coarse cell
-//!    (`1 m × 15° × 0.3 rad`), the gap between them is closed by exact
-//!    steering, accepted if certified.
-//! 3. **Shortcut optimization**: pairs of segment boundaries drawn from a
-//!    seeded generator; the stretch between them is replaced by the exact
-//!    steering path between their states when that is certified and cheaper
-//!    (`cost + cusp_penalty · cusps`); the whole plan is re-simulated after
-//!    each accepted shortcut and kept only if it still reaches the goal to
-//!    `1e-7`.
+//!    larger of the 2-D grid distance of the robot's reference point to the
+//!    other tree's root and the Reeds–Shepp length to it at the primitives'
+//!    least turning radius `1/tan 0.5` (weight 2; reversing costs 1.5×, a
+//!    cusp `2 m + cusp_penalty`). When a new node falls in a coarse cell
+//!    (`1 m × 1 m × 15°`) holding a node of the other tree with
+//!    `|Δφ| ≤ 0.12`, `|Δθ| ≤ 0.2`, `|Δp| ≤ 1.2 m` (exact steering is short
+//!    and cheap for gaps small in `φ`, the fourth-order direction), the gap
+//!    to the nearest such node is closed by the first stage of exact
+//!    steering (the nilpotent step in 3 pieces refined by
+//!    [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`), accepted if
+//!    certified; at most 60 attempts and 200,000 expansions.
+//! 3. **Shortcut optimization**: pairs of motion boundaries at most 6
+//!    motions apart drawn from a seeded generator
+//!    ([`Options::trailer_shortcuts`] draws, in rounds of 4 steered in
+//!    parallel with rayon); the stretch is replaced by the exact steering
+//!    path (first stage) between its end states when that is certified and
+//!    cheaper (`cost + cusp_penalty · cusps`); the round's best candidate
+//!    (ties by draw order: independent of the thread count) is kept only if
+//!    the re-simulated plan still reaches the goal to `1e-7`.
 //!
 //! The plan is re-simulated with the adaptive integrator of
 //! `hitch-trailer` (`rtol = atol = 1e-12`) and every segment certified

@@ -73,7 +73,8 @@
 //!    interpolated controls. Since the direct method starts from the exact
 //!    plan's controls at constant speed (energy `½L²`) and only lowers the
 //!    energy, the extremal is no longer than the exact plan (up to the
-//!    discretization); the multi-start may find a shorter one.
+//!    discretization); the multi-start may find a shorter one. Reparkings
+//!    add exact plans refined from the figure-eight at six phases.
 //!    [`Plan::extremal`] then drives the robot at unit speed on `[0, L]`.
 //!
 //! ## Example
@@ -114,41 +115,40 @@
 //! figures. With the printed formula (frame at the start) and the Euclidean
 //! norm, parking 1's first step gives 0.725, matching the paper's "> 0.72".
 //!
-//! Optimal refinement (`hitch paper`, column "optimal cost"):
+//! Optimal refinement (`hitch paper`, column "optimal cost"; wall times
+//! with all eight rows in parallel, load ≈ 7.7):
 //!
 //! | figure | exact cost | extremal cost | ε | time (s) |
 //! |---|---|---|---|---|
-//! | reparking 1 | 9.3308 | 8.3863 | 6e-13 | 3.3 |
-//! | reparking 2 | 25.4698 | — (not converged) | | 2.2 |
-//! | reparking 3 | 22.3840 | — (not converged) | | 1.1 |
-//! | parking 1, 2 | 8.6955 | 8.5668 | 9e-11 | 0.6 |
-//! | parking 3 | 21.7641 | 15.8947 | 2e-13 | 2.1 |
+//! | reparking 1 | 9.3308 | 7.7413 | 5e-13 | 10.5 |
+//! | reparking 2 | 25.4698 | 23.6002 | 6e-10 | 19.2 |
+//! | reparking 3 (α = 1.76113) | 22.3840 | 21.1497 | 4e-11 | 21.5 |
+//! | parking 1, 2 | 8.6955 | 8.5668 | 9e-11 | 1.3 |
+//! | parking 3 | 21.7641 | 15.8947 | 1e-13 | 2.5 |
 //! | parking 4 | 22.3014 | 7.7728 | 5e-11 | 1.6 |
-//! | parking 5 | 10.1641 | 8.5700 | 3e-11 | 1.0 |
+//! | parking 5 | 10.1641 | 8.5700 | 2e-11 | 1.6 |
 //!
-//! Every converged extremal has `| |u| − L |/L < 2e-10` (the Hamiltonian
-//! `½|u|²` is conserved) and satisfies the direct method's discrete
-//! Pontryagin condition where the exact plan does not
-//! (`tests/optimal.rs`). Parking 4's exact plan (22.30) is far from
-//! optimal: the extremal found from it by the direct method is 65 %
-//! shorter, with the same end heading `θ = −π` (an earlier version's 13.19
-//! extremal, shot from a nilpotent covector, turned to `θ = −3π`, the same
-//! pose mod 2π, i.e. another local minimum); both pass `|φ| = 2.30`, where
-//! `l_t + l_r cos φ = 0` (no joint limit is set; with `phi_max` violating
-//! extremals are rejected). Parking 3's winner (15.89) comes from a
-//! nilpotent covector start; the direct method's own minimum there is
-//! 19.67. Reparking 2 and 3: the direct method reaches a discrete minimum of
-//! cost ≈ 21.15 (from both weights' exact plans; stationarity plateaus at
-//! 3e-4, the Gram matrix of the end-point map is well conditioned, 2e-3, so
-//! not abnormal), but the multiple shooting stalls at a residual of
-//! 1.2e-3: its Jacobian is ill-conditioned (singular values 4e-5 … 4.5e2),
-//! and neither Newton steps (LU, backtracking), Levenberg–Marquardt, a scan
-//! along the near-null singular vector with truncated-pseudo-inverse
-//! corrections, 16 segments, nor a continuation in the goal from the
-//! direct covector's end point lowers it — consistent with a near-conjugate
-//! end point, as expected near the Engel figure-eight family, whose whole
-//! one-parameter family of phases reaches the same reparking point. Not
-//! solved yet.
+//! `hitch paper` takes 35 s in all at that load (13 s before reparkings
+//! got their extra starts). Every extremal has `| |u| − L |/L ≤ 1e-9` (the
+//! Hamiltonian `½|u|²` is conserved) and satisfies the direct method's
+//! discrete Pontryagin condition where the exact plan does not
+//! (`tests/optimal.rs`). The extremal minimizes the unweighted length even
+//! for `α ≠ 1` (reparking 3 starts from the α-weighted exact plan).
+//! Parking 4's exact plan (22.30) is far from optimal: the extremal found
+//! from it by the direct method is 65 % shorter, with the same end heading
+//! `θ = −π` (an earlier version's 13.19 extremal, shot from a nilpotent
+//! covector, turned to `θ = −3π`, the same pose mod 2π: another local
+//! minimum); both pass `|φ| = 2.30`, where `l_t + l_r cos φ = 0` (no joint
+//! limit is set; with `phi_max` violating extremals are rejected). Parking
+//! 3's winner (15.89) comes from a nilpotent covector start; the direct
+//! method's own minimum there is 19.67. Reparkings need more starts: from
+//! the best-phase exact plan alone, the direct method reaches a discrete
+//! minimum (≈ 21.15 for reparking 2) whose multiple shooting stalls at a
+//! residual of 1.2e-3 (Jacobian singular values 4e-5 … 4.5e2, consistent
+//! with a near-conjugate end point near the Engel figure-eight family,
+//! whose whole one-parameter family of phases reaches the same reparking
+//! point); exact plans refined from the figure-eight at six phases
+//! ([`repark::figure_eight_pieces`]) give starts that converge.
 //!
 //! Random queries (`cargo run --release -p hitch-planner --example
 //! random_queries -- 1000 SEED`; `l_r ∈ [0, 3]`, `l_t ∈ [1, 5]`, start at

@@ -24,8 +24,10 @@ pub struct Args {
     /// goal in grey) to FILE.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
-    /// Print JSON (scenario, length, cusps, clearance, seconds, pieces,
-    /// poses every 0.05 m).
+    /// Print JSON. Car: scenario, method, length, cusps, clearance, seconds,
+    /// pieces, poses `[x, y, θ]` every 0.05 m. Trailer: scenario, method,
+    /// cost, cusps, clearance, joint_clearance, goal_error, seconds, motions,
+    /// poses `[t, x, y, θ, φ]` every 0.05 of control time.
     #[arg(long)]
     pub json: bool,
     /// Seed of the shortcut optimization.

@@ -31,6 +31,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let all =
         solve_all(target).with_context(|| format!("solving the Engel problem to {target:?}"))?;
     let g = &all[0];
+    // Output is collected and written once; a closed pipe (`| head`) ends
+    // the command quietly instead of panicking in `println!`.
+    let mut out = String::new();
+    macro_rules! line {
+        ($($t:tt)*) => {{
+            // Writing into a String cannot fail.
+            let _ = writeln!(out, $($t)*);
+        }};
+    }
     if args.json {
         let v = serde_json::json!({
             "target": target,
@@ -41,43 +50,48 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 "covector": h.covector(), "length": h.length(),
             })).collect::<Vec<_>>(),
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        line!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         let c = g.certificate();
-        println!(
+        line!(
             "target     ({}, {}, {}, {})",
-            target[0], target[1], target[2], target[3]
+            target[0],
+            target[1],
+            target[2],
+            target[3]
         );
-        println!("length     {:.15}", g.length());
-        println!(
+        line!("length     {:.15}", g.length());
+        line!(
             "class      {}{}",
             c.class.name(),
             c.modulus
                 .map(|k| format!("  k = {k:.15}"))
                 .unwrap_or_default()
         );
-        println!(
+        line!(
             "covector   theta = {:.15}, c = {:.15}, alpha = {:.15}",
             g.covector().theta,
             g.covector().c,
             g.covector().alpha
         );
-        println!("t/t_cut    {:.12} (t_cut = {})", c.t_over_tcut, c.cut_time);
-        println!(
+        line!("t/t_cut    {:.12} (t_cut = {})", c.t_over_tcut, c.cut_time);
+        line!(
             "residual   {:.2e} ({} LM iterations, {} starts)",
-            c.residual, c.iterations, c.starts
+            c.residual,
+            c.iterations,
+            c.starts
         );
         match c.multiplicity {
-            Multiplicity::Unique => println!("minimizers 1"),
-            Multiplicity::Finite(n) => println!("minimizers {n} (Maxwell point; all listed below)"),
+            Multiplicity::Unique => line!("minimizers 1"),
+            Multiplicity::Finite(n) => line!("minimizers {n} (Maxwell point; all listed below)"),
             Multiplicity::Continuum => {
-                println!("minimizers a one-parameter family (figure-eights; phase u0 = 0 shown)")
+                line!("minimizers a one-parameter family (figure-eights; phase u0 = 0 shown)")
             }
         }
         if all.len() > 1 {
             for h in &all {
                 let l = h.covector();
-                println!(
+                line!(
                     "  theta = {:.12}, c = {:.12}, alpha = {:.12}, length {:.15}",
                     l.theta,
                     l.c,
@@ -86,12 +100,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 );
             }
         }
-        println!("controls   t, u1, u2:");
+        line!("controls   t, u1, u2:");
         for i in 0..=8 {
             let t = g.length() * i as f64 / 8.0;
             let (u1, u2) = g.controls_at(t);
-            println!("  {t:>12.6} {u1:>10.6} {u2:>10.6}");
+            line!("  {t:>12.6} {u1:>10.6} {u2:>10.6}");
         }
+    }
+    if let Err(e) = std::io::Write::write_all(&mut std::io::stdout().lock(), out.as_bytes())
+        && e.kind() != std::io::ErrorKind::BrokenPipe
+    {
+        return Err(e.into());
     }
     if let Some(path) = &args.svg {
         std::fs::write(path, svg(&all)).with_context(|| format!("writing {}", path.display()))?;

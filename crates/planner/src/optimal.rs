@@ -940,9 +940,13 @@ fn finish_shooting(
     // chord corrections with the RK4 Jacobian.
     let o = SimOptions::default().with_tolerance(SIM_TOL);
     let j = fd_jacobian(robot, &q0, &p0, NODES);
-    let ji = j.try_inverse();
+    let mut ji = j.try_inverse();
     let mut out = None;
-    for _ in 0..6 {
+    for k in 0..10 {
+        if k == 4 {
+            // Slow chord steps: refresh the Jacobian once.
+            ji = fd_jacobian(robot, &q0, &p0, NODES).try_inverse();
+        }
         let (_, us) = shoot(robot, &q0, &p0, true);
         let cost = (us[0].0 * us[0].0 + us[0].1 * us[0].1).sqrt();
         let speed_deviation = us

@@ -500,10 +500,12 @@ pub fn plan(
             let c = from_chain(improved(robot, q0, q1, opts.coords, mu, opts.rounds)?);
             Ok(finish(robot, q0, q1, opts, c, t0, 1, 0))
         }
-        Method::Exact => exact(robot, q0, q1, opts, t0),
+        Method::Exact => exact(robot, q0, q1, opts, t0, None),
         Method::Optimal => {
-            let ex = exact(robot, q0, q1, opts, t0)?;
+            let mut more = vec![];
+            let ex = exact(robot, q0, q1, opts, t0, Some(&mut more))?;
             let mut starts = vec![ex];
+            starts.extend(more);
             for c in [Coords::Privileged, Coords::Paper] {
                 if let Ok(st) = nilpotent_step(robot, q0, q1, c, mu) {
                     let c = Cand {
@@ -577,12 +579,16 @@ pub(crate) fn optimal_plan(
     Ok(p)
 }
 
+/// Exact steering. With `more = Some(v)`, the first two stages always run
+/// and every other converged candidate of the stages run is pushed to `v`
+/// (further starts of the optimal refinement); the result is the same.
 fn exact(
     robot: &TrailerRobot,
     q0: &TrailerPose,
     q1: &TrailerPose,
     opts: &PlanOptions,
     t0: Instant,
+    mut more: Option<&mut Vec<Plan>>,
 ) -> Result<Plan, PlannerError> {
     let c = opts.coords;
     let other = match c {
@@ -627,7 +633,11 @@ fn exact(
     let mut best_err = f64::INFINITY;
     let mut reason = "no candidate converged";
     let mut index0 = 0;
-    for stage in stages {
+    let mut found: Option<Plan> = None;
+    for (si, stage) in stages.into_iter().enumerate() {
+        if found.is_some() && (more.is_none() || si >= 2) {
+            break;
+        }
         let results: Vec<Option<Cand>> = crate::par_map(&stage, |&(s, k)| {
             let c0 = start_chain(robot, q0, q1, s).ok()?;
             let mut pieces = Vec::with_capacity(k * c0.pieces.len());
@@ -646,6 +656,7 @@ fn exact(
         attempts += stage.len();
         // Recompute via points of refined chains and check the limit.
         let mut best: Option<(usize, Cand, f64)> = None;
+        let mut others: Vec<(usize, Cand)> = vec![];
         for (i, r) in results.into_iter().enumerate() {
             let Some(mut r) = r else { continue };
             best_err = best_err.min(r.error);
@@ -669,13 +680,32 @@ fn exact(
             let cost: f64 = r.pieces.iter().map(|p| p.weighted_cost(opts.alpha)).sum();
             // Best by (cost, index) among the converged.
             if best.as_ref().is_none_or(|b| cost < b.2) {
+                if let Some((j, old, _)) = best.take() {
+                    others.push((j, old));
+                }
                 best = Some((index0 + i, r, cost));
+            } else {
+                others.push((index0 + i, r));
             }
         }
         index0 += stage.len();
-        if let Some((i, r, _)) = best {
-            return Ok(finish(robot, q0, q1, opts, r, t0, attempts, i));
+        if let Some(v) = more.as_deref_mut() {
+            others.sort_by_key(|o| o.0);
+            for (j, r) in others {
+                v.push(finish(robot, q0, q1, opts, r, t0, attempts, j));
+            }
         }
+        if let Some((i, r, _)) = best {
+            let p = finish(robot, q0, q1, opts, r, t0, attempts, i);
+            match (&found, more.as_deref_mut()) {
+                (None, _) => found = Some(p),
+                (Some(_), Some(v)) => v.push(p),
+                (Some(_), None) => {}
+            }
+        }
+    }
+    if let Some(p) = found {
+        return Ok(p);
     }
     Err(PlannerError::Unreached {
         goal: *q1,

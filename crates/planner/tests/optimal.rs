@@ -33,7 +33,10 @@ fn optimal_plans_are_normal_extremals_no_costlier_than_exact() {
         assert!(opt.error <= TARGET_ERROR, "{figure}: {}", opt.error);
         // No costlier than the exact plan it starts from.
         assert!(opt.cost <= exact.cost + 1e-9, "{figure}");
-        assert_eq!(e.start_cost, Some(exact.cost));
+        // The cheapest exact start (the default exact plan or another
+        // converged candidate of exact steering's first two stages).
+        let sc = e.start_cost.unwrap();
+        assert!(sc <= exact.cost && opt.cost <= sc + 1e-9, "{figure}: {sc}");
         // H = ½|u|² is a first integral: unit speed on [0, L].
         assert!(e.speed_deviation < 1e-8, "{figure}: {}", e.speed_deviation);
         // Re-simulate the sampled controls (step 1e-3, linear interpolation,

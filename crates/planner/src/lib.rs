@@ -116,22 +116,22 @@
 //! norm, parking 1's first step gives 0.725, matching the paper's "> 0.72".
 //!
 //! Optimal refinement (`hitch paper`, column "optimal cost"; wall times
-//! with all eight rows in parallel, load ≈ 7.7):
+//! with all eight rows in parallel, load ≈ 2–3):
 //!
 //! | figure | exact cost | extremal cost | ε | time (s) |
 //! |---|---|---|---|---|
-//! | reparking 1 | 9.3308 | 7.7413 | 5e-13 | 10.5 |
-//! | reparking 2 | 25.4698 | 23.6002 | 6e-10 | 19.2 |
-//! | reparking 3 (α = 1.76113) | 22.3840 | 21.1497 | 4e-11 | 21.5 |
-//! | parking 1, 2 | 8.6955 | 8.5668 | 9e-11 | 1.3 |
-//! | parking 3 | 21.7641 | 15.8947 | 1e-13 | 2.5 |
+//! | reparking 1 | 9.3308 | 7.7413 | 5e-13 | 2.7 |
+//! | reparking 2 | 25.4698 | 23.6002 | 5e-10 | 5.2 |
+//! | reparking 3 (α = 1.76113) | 22.3840 | 21.1497 | 4e-11 | 4.1 |
+//! | parking 1, 2 | 8.6955 | 8.4203 | 4e-11 | 2.1 |
+//! | parking 3 | 21.7641 | 12.7530 | 1e-12 | 2.1 |
 //! | parking 4 | 22.3014 | 7.7728 | 5e-11 | 1.6 |
-//! | parking 5 | 10.1641 | 8.5700 | 2e-11 | 1.6 |
+//! | parking 5 | 10.1641 | 8.5700 | 3e-11 | 1.6 |
 //!
-//! `hitch paper` takes 35 s in all at that load (13 s before reparkings
-//! got their extra starts). Every extremal has `| |u| − L |/L ≤ 1e-9` (the
-//! Hamiltonian `½|u|²` is conserved) and satisfies the direct method's
-//! discrete Pontryagin condition where the exact plan does not
+//! `hitch paper` takes 13.4 s in all at that load (35 s at load 7.7).
+//! Every extremal has `| |u| − L |/L ≤ 2e-9` (the Hamiltonian `½|u|²` is
+//! conserved) and satisfies the direct method's discrete Pontryagin
+//! condition where the exact plan does not
 //! (`tests/optimal.rs`). The extremal minimizes the unweighted length even
 //! for `α ≠ 1` (reparking 3 starts from the α-weighted exact plan).
 //! Parking 4's exact plan (22.30) is far from optimal: the extremal found
@@ -140,8 +140,10 @@
 //! covector, turned to `θ = −3π`, the same pose mod 2π: another local
 //! minimum); both pass `|φ| = 2.30`, where `l_t + l_r cos φ = 0` (no joint
 //! limit is set; with `phi_max` violating extremals are rejected). Parking
-//! 3's winner (15.89) comes from a nilpotent covector start; the direct
-//! method's own minimum there is 19.67. Reparkings need more starts: from
+//! 1 and 3's winners come from other converged candidates of exact
+//! steering (its first two stages all seed the direct method); from the
+//! default exact plan alone parking 3 reaches 15.89 (a nilpotent covector
+//! start) or 19.67 (the direct method). Reparkings need more starts: from
 //! the best-phase exact plan alone, the direct method reaches a discrete
 //! minimum (≈ 21.15 for reparking 2) whose multiple shooting stalls at a
 //! residual of 1.2e-3 (Jacobian singular values 4e-5 … 4.5e2, consistent
@@ -153,12 +155,18 @@
 //! Random queries (`cargo run --release -p hitch-planner --example
 //! random_queries -- 1000 SEED`; `l_r ∈ [0, 3]`, `l_t ∈ [1, 5]`, start at
 //! the origin, goal `x, y ∈ [−3, 3]`, `θ, φ ∈ [−π/2, π/2]`), exact
-//! steering, shared 2-core machine, load average 6–7:
+//! steering, shared 2-core machine:
 //!
 //! | seed | reached `ε ≤ 1e-9` | wall median / p90 / max | CPU median / p90 / max |
 //! |---|---|---|---|
-//! | 7 | 1000 / 1000 | 2.5 / 13 / 299 ms | 3.0 / 8.0 / 153 ms |
-//! | 1 | 1000 / 1000 | 3.1 / 14 / 301 ms | 3.1 / 8.0 / 151 ms |
+//! | 7 | 1000 / 1000 | 2.0 / 9.8 / 269 ms | 3.7 / 8.0 / 175 ms |
+//! | 1 | 1000 / 1000 | 2.1 / 10.7 / 184 ms | 4.0 / 8.1 / 264 ms |
+//!
+//! (load ≈ 2; at load 6–7: medians 2.5 / 3.1 ms, max 299 / 301 ms.) With
+//! `-- 100 7 optimal` ([`Method::Optimal`]): 95 / 100 reach a verified
+//! extremal (the 5 failures are reported: no shooting start converged),
+//! median 1.4 s, max 3.6 s per query, extremal / exact cost mean 0.861
+//! (min 0.506).
 //!
 //! (CPU time of all threads, including rayon's idle spinning.) The Engel
 //! solver's one-off table build ([`warm_up`], ≈ 1 s) is excluded from every

@@ -214,7 +214,7 @@ fn optimal(make: impl Fn(Method) -> anyhow::Result<Plan>, c: &Common) -> anyhow:
             e.p0
         );
         if let Some(sc) = e.start_cost {
-            println!("           exact plan it was refined from: cost {sc:.6}");
+            println!("           cheapest exact plan among its starts: cost {sc:.6}");
         }
         println!(
             "           |u| deviation (Hamiltonian residual) {:.1e}",

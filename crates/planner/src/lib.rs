@@ -173,12 +173,14 @@
 //! plan time (it runs before the clock starts).
 //!
 //! Criterion (`cargo bench --bench planner -- --warm-up-time 1
-//! --measurement-time 5`, load ≈ 7–8): group `planner_per_query` takes one
-//! sample per seeded query (64 queries, seed 7, flat sampling), so its
-//! **median is the median plan time per query: 3.47 ms** (criterion's
-//! `estimates.json`; mean 7.7 ms, tail-dominated; the bench also prints
-//! median 3.47 / p90 13.3 / max 139 ms per query). Nilpotent step 0.76 ms,
-//! exact parking1 5.4 ms, reparking figure-eight search (paper chart) 146 ms.
+//! --measurement-time 5`): group `planner_per_query` takes one sample per
+//! seeded query (64 queries, seed 7, flat sampling), so its median is the
+//! median plan time per query. At load ≈ 1: **median 1.51 ms per query**
+//! (criterion's `estimates.json`; mean 3.37 ms, tail-dominated; the bench
+//! also prints median 1.53 / p90 5.3 / max 57 ms per query); nilpotent step
+//! 0.26 ms, exact parking1 1.92 ms, reparking figure-eight search (paper
+//! chart) 31 ms. At load ≈ 7–8: median 3.47 ms, mean 7.7 ms, max 139 ms;
+//! nilpotent step 0.76 ms, exact parking1 5.4 ms.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

@@ -62,8 +62,68 @@ pub(crate) fn nilpotent_geodesics(
     let chart = EngelChart::new(&r, &b, coords).map_err(|e| map_singular(robot, q1.phi, e))?;
     let p = chart.to_engel(&a)?;
     let target = [p[0], p[1], p[2], p[3]];
-    let gs = hitch_engel::solve_all(target)?;
+    let gs = solve_near(target)?;
     Ok((gs, chart_beta(&chart), target))
+}
+
+/// Relative distance `max(|x|, |y|)/‖q‖, |z|/‖q‖²` below which
+/// [`solve_near`] steers to the figure-eight point `(0, 0, 0, v)` instead.
+const NEAR_LINE: f64 = 0.01;
+
+/// Relative sizes `η` of the target perturbations of [`solve_near`].
+const PERTURB: [f64; 4] = [0.01, 0.03, 0.1, 0.3];
+
+/// The optimal Engel geodesics to `target`, or — where the Engel solver
+/// fails (targets next to the figure-eight line `(0, 0, 0, v)` with
+/// `|x|, |y| ≲ 10⁻³‖q‖`, and non-Exp targets next to the abnormal lines) —
+/// to the first of the perturbed targets `target + η‖q‖^{w_k} e_k`
+/// (`η` in [`PERTURB`], `k = 1, 2, 3` with the weights `w = (1, 1, 2)`, both
+/// signs; `‖·‖` the homogeneous norm of the Engel group) that it solves;
+/// within [`NEAR_LINE`] of the figure-eight line it steers to
+/// `(0, 0, 0, v)` directly.
+/// The geodesic then misses the target by `O(η‖q‖)` in the homogeneous
+/// norm — a start for Newton, which absorbs the offset — and its length is
+/// still `O(‖q‖)`: this keeps exact steering small-time local (a tiny
+/// query gets a tiny start instead of a global fallback).
+///
+/// # Errors
+/// The solver's error on the unperturbed target when every perturbation
+/// fails too.
+pub(crate) fn solve_near(target: [f64; 4]) -> Result<Vec<Geodesic>, PlannerError> {
+    let n = hitch_engel::group::homogeneous_norm(target);
+    let [x, y, z, v] = target;
+    if n.is_finite()
+        && n > 0.0
+        && x.abs().max(y.abs()) <= NEAR_LINE * n
+        && z.abs() <= NEAR_LINE * n * n
+        && v != 0.0
+    {
+        // Next to the figure-eight line the solver is slow (≈ 0.2 s per
+        // failing call) and often fails; the figure-eight to (0, 0, 0, v)
+        // misses the target by ≤ NEAR_LINE·‖q‖ and is solved in ~10 µs.
+        if let Ok(gs) = hitch_engel::solve_all([0.0, 0.0, 0.0, v]) {
+            return Ok(gs);
+        }
+    }
+    let first = match hitch_engel::solve_all(target) {
+        Ok(gs) => return Ok(gs),
+        Err(e) => e,
+    };
+    if !(n.is_finite() && n > 0.0) {
+        return Err(first.into());
+    }
+    for eta in PERTURB {
+        for (k, w) in [(0usize, 1), (1, 1), (2, 2)] {
+            for sg in [1.0, -1.0] {
+                let mut p = target;
+                p[k] += sg * eta * n.powi(w);
+                if let Ok(gs) = hitch_engel::solve_all(p) {
+                    return Ok(gs);
+                }
+            }
+        }
+    }
+    Err(first.into())
 }
 
 /// One nilpotent step of the paper's algorithm with the chart `coords` and

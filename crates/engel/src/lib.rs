@@ -130,6 +130,19 @@
 //! nowhere either.
 //! Round trips (targets made by Exp) do not meet this gap.
 //! Command: `cargo run --release -p hitch-engel --example near_line 100`.
+//! Later study (`crates/engel/notes/near-line.md`, with the experimental
+//! patch): the ψ symmetry keeps sign(y)(v − y³/6) and time reversal adds
+//! the condition sign(y)(v − y³/6 − xz) ≥ 0, but the sign test does not
+//! decide failure (33 of the 57 targets violating either are solved, 5
+//! failures violate neither). Following a far target of the same shape
+//! back to the line in the elliptic chart (ln m_c, τ, p, ln σ) tracks C1
+//! arcs with a hook at each end of a lingering half period (m_c down to
+//! 1e-19, σℓ ≈ 40, p ≤ p₁) and reached one failing target (length 1.078
+//! against |y| = 0.978, residual 8e-18) but stalls before λ = 1 on the
+//! others; and such arcs cannot be certified from (θ, ĉ, α̂) (m_c cancels)
+//! nor evaluated from the midpoint state (e^{σℓ/2} ≈ 1e9 amplification), so
+//! closing the gap needs an elliptic-chart stage, certificate and
+//! [`Geodesic`] representation.
 //! A failure is always reported as [`EngelError::NoConvergence`], never as
 //! a wrong geodesic: an accepted answer satisfies the residual, cut-time
 //! and length-convergence certificate.

@@ -95,6 +95,77 @@ pub struct Geodesic {
     length: f64,
     target: Point,
     certificate: Certificate,
+    /// The elliptic-chart representation of arcs too close to the
+    /// separatrix for the midpoint state (σℓ ≳ 30; see [`EArc`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    arc: Option<EArc>,
+}
+
+/// An arc in the elliptic chart (ln m_c, τ, p, ln σ) of a normalized,
+/// reduced target: q(t) = L·R·F·δ_{1/σ} E(ln m_c, τ − p + p t/ℓ, p t/ℓ),
+/// E = [`crate::exp::elliptic_end`] (σ = 1, from the origin), F = ψ if
+/// `flip`, R the reduction `red`, L the dilation by `scale`; the phase at
+/// time t is u = τ − p + 2p t/ℓ (C1: sin(θ/2) = k sn u; C2: w = u).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct EArc {
+    /// 0 for C1, ±1 for C2 with that direction.
+    fam: i8,
+    e: [f64; 4],
+    flip: bool,
+    /// 0 = Id, 1 = ε₃, 2 = ψ, 3 = ψε₃.
+    red: u8,
+    scale: f64,
+}
+
+impl EArc {
+    fn family(&self) -> Fam {
+        if self.fam == 0 {
+            Fam::C1
+        } else {
+            Fam::C2(f64::from(self.fam))
+        }
+    }
+    /// Controls' sign map of the flip and the reduction.
+    fn control_map(&self, u: (f64, f64)) -> (f64, f64) {
+        let (mut a, mut b) = u;
+        if self.flip {
+            (a, b) = (-a, -b);
+        }
+        match self.red {
+            1 => (-a, b),
+            2 => (-a, -b),
+            3 => (a, -b),
+            _ => (a, b),
+        }
+    }
+    fn point_map(&self, q: Point) -> Point {
+        let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
+        let mut q = if self.flip { psi(q) } else { q };
+        q = match self.red {
+            1 => [-q[0], q[1], -q[2], q[3]],
+            2 => psi(q),
+            3 => [q[0], -q[1], -q[2], -q[3]],
+            _ => q,
+        };
+        let l = self.scale;
+        [q[0] * l, q[1] * l, q[2] * l * l, q[3] * l * l * l]
+    }
+    fn point_at_fraction(&self, f: f64) -> Option<Point> {
+        let [lm, tau, p, ls] = self.e;
+        let pt = p * f;
+        if pt == 0.0 {
+            return Some([0.0; 4]);
+        }
+        let (g, _) = crate::exp::elliptic_end(self.family(), lm, tau - p + pt, pt)?;
+        let s = (-ls).exp();
+        Some(self.point_map([g[0] * s, g[1] * s, g[2] * s * s, g[3] * s * s * s]))
+    }
+    fn controls_at_fraction(&self, f: f64) -> Option<(f64, f64)> {
+        let [lm, tau, p, _] = self.e;
+        let (th, _, _) = elliptic_covector(self.family(), lm.exp(), tau - p + 2.0 * p * f)?;
+        let (s, c) = th.sin_cos();
+        Some(self.control_map((-s, c)))
+    }
 }
 
 impl Geodesic {
@@ -125,6 +196,11 @@ impl Geodesic {
     /// pendulum (θ + π, −c, −α) run for ℓ/2 − t, minus π.
     pub fn controls_at(&self, t: f64) -> (f64, f64) {
         let t = clamp_t(t, self.length);
+        if let Some(a) = &self.arc {
+            return a
+                .controls_at_fraction(t / self.length)
+                .unwrap_or((f64::NAN, f64::NAN));
+        }
         let h = 0.5 * self.length;
         if t >= h {
             controls(self.midpoint, t - h)
@@ -138,6 +214,12 @@ impl Geodesic {
     /// q(t) = γ(−ℓ/2)⁻¹ · γ(t − ℓ/2) with γ(s) = Exp(λ_mid, s) and
     /// γ(−s) = Exp((θ_mid + π, −c_mid, −α), s).
     pub fn point_at(&self, t: f64) -> Point {
+        if let Some(a) = &self.arc {
+            let t = clamp_t(t, self.length);
+            return a
+                .point_at_fraction(t / self.length)
+                .unwrap_or([f64::NAN; 4]);
+        }
         mid_point_at(self.midpoint, self.length, t).unwrap_or([f64::NAN; 4])
     }
 }
@@ -1122,6 +1204,9 @@ fn continuation_w(w0: W, key0: Point, q: Point, max_it: usize, rw: [f64; 4]) -> 
 
 struct Found {
     w: W,
+    /// The elliptic-chart arc (family, (ln m_c, τ, p, ln σ), ψ-flipped)
+    /// when the solution came from [`scale_continuation`].
+    arc: Option<(Fam, W, bool)>,
     /// The midpoint-chart unknowns when the solution came from there.
     mid: Option<W>,
     iterations: usize,
@@ -1169,6 +1254,7 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     };
     let done = |l: Lm, tried: usize| Found {
         w: l.w,
+        arc: None,
         mid: None,
         iterations: l.iterations,
         starts: tried,
@@ -1300,7 +1386,236 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
             }
         }
     }
+    // Stage 3: near the abnormal lines, continuation in the blow-up scale
+    // in the elliptic chart ([`scale_continuation`]).
+    if near_line_within(q, 0.3).is_some() {
+        tried += 1;
+        if let Some((fam, e, flip, w, its)) = scale_continuation(q, opts) {
+            return Ok(Found {
+                w,
+                arc: Some((fam, e, flip)),
+                mid: None,
+                iterations: its,
+                starts: tried,
+            });
+        }
+    }
     Err((best_res, tried))
+}
+
+/// The elliptic chart (family, (ln m_c, τ, p, ln σ)) of a unit-time
+/// start-chart point w = (θ, ĉ, α̂, T) with α̂ > 0, centred at its
+/// midpoint: τ is the phase at ℓ/2 (C1: sin(θ/2) = k sn τ, c/σ = 2k cn τ;
+/// C2: sin(θ/2) = s sn τ, cos(θ/2) = cn τ), p the half-length in the
+/// elliptic time (C1: σℓ = 2p; C2: σℓ = 2kp), σ = √α̂ / T.
+fn w_to_e(w: W) -> Option<(Fam, W)> {
+    let [th, c, a, t] = w;
+    if !(a > 0.0 && t > 0.0) {
+        return None;
+    }
+    let (tm, cm) = crate::exp::pendulum_state(Covector::new(th, c, a), 0.5);
+    let sg = a.sqrt();
+    let cs = cm / sg;
+    let sp = crate::exp::split(tm, cm, a);
+    let half = 0.5 * wrap(tm);
+    let e = if sp.mc1 > 0.0 {
+        let phi = half.sin().atan2(0.5 * cs);
+        let tau = hitch_elliptic::ellip_f_mc(phi, sp.mc1);
+        (Fam::C1, [sp.mc1.ln(), tau, 0.5 * sg, (sg / t).ln()])
+    } else if sp.mc1 < 0.0 {
+        let mc = -sp.mc1 / sp.m1;
+        let k = (1.0 / sp.m1).sqrt();
+        let sgn = if cs > 0.0 { 1.0 } else { -1.0 };
+        let tau = hitch_elliptic::ellip_f_mc(sgn * half, mc);
+        (Fam::C2(sgn), [mc.ln(), tau, 0.5 * sg / k, (sg / t).ln()])
+    } else {
+        return None;
+    };
+    e.1.iter().all(|v| v.is_finite()).then_some(e)
+}
+
+/// The length ℓ = σ-time / σ of an elliptic-chart point (normalized).
+fn e_length(fam: Fam, e: &W) -> f64 {
+    let k = (-e[0].exp_m1()).sqrt();
+    match fam {
+        Fam::C1 => 2.0 * e[2] * (-e[3]).exp(),
+        Fam::C2(_) => 2.0 * k * e[2] * (-e[3]).exp(),
+    }
+}
+
+/// A residual with its Jacobian columns.
+type ResidualFn<'a> = dyn Fn(&W) -> Option<(Point, [Point; 4])> + 'a;
+
+/// Damped Newton on a square weighted residual with column scaling and an
+/// LU solve of J itself (no normal equations: near the separatrix the
+/// scaled Jacobian has condition ≈ 1e5, which JᵀJ squares). Returns the
+/// point, its unweighted residual and |δℓ|/ℓ of the last step computed.
+fn e_newton(
+    fam: Fam,
+    w0: W,
+    max_it: usize,
+    f: &ResidualFn<'_>,
+    rw: [f64; 4],
+) -> Option<(W, f64, f64)> {
+    use nalgebra::{Matrix4, Vector4};
+    let unweighted = |r: &Point| -> f64 { (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs())) };
+    let mut w = w0;
+    let (mut r, mut j) = f(&w)?;
+    let mut cost = norm_inf(&r);
+    let mut est = f64::INFINITY;
+    for _ in 0..max_it {
+        let mut cs = [1.0; 4];
+        for (k, col) in j.iter().enumerate() {
+            let n = norm_inf(col);
+            if n > 0.0 && n.is_finite() {
+                cs[k] = 1.0 / n;
+            }
+        }
+        let jm = Matrix4::from_fn(|i, k| j[k][i] * cs[k]);
+        let Some(d) = jm.lu().solve(&Vector4::from_fn(|i, _| -r[i])) else {
+            break;
+        };
+        let d = [d[0] * cs[0], d[1] * cs[1], d[2] * cs[2], d[3] * cs[3]];
+        let full = [w[0] + d[0], w[1] + d[1], w[2] + d[2], w[3] + d[3]];
+        est = ((e_length(fam, &full) - e_length(fam, &w)) / e_length(fam, &w)).abs();
+        if !est.is_finite() {
+            return None;
+        }
+        if unweighted(&r) <= 1e-16 {
+            break;
+        }
+        let mut h = 1.0;
+        let mut moved = false;
+        for _ in 0..12 {
+            let nw = [
+                w[0] + h * d[0],
+                w[1] + h * d[1],
+                w[2] + h * d[2],
+                w[3] + h * d[3],
+            ];
+            if nw[0] < 0.0
+                && nw[2] > 0.0
+                && let Some((nr, nj)) = f(&nw)
+                && norm_inf(&nr) < cost
+            {
+                (w, r, j, cost) = (nw, nr, nj, norm_inf(&nr));
+                moved = true;
+                break;
+            }
+            h *= 0.5;
+        }
+        if !moved {
+            break;
+        }
+    }
+    Some((w, unweighted(&r), est))
+}
+
+/// Continuation in the blow-up scale near an abnormal line, in the
+/// elliptic chart. The normalized, reduced target q = (x, y, z, y³/6 + d)
+/// is the member λ = 1 of q(λ) = (λx, y, λz, y³/6 + λ²d), whose
+/// first-order (x, z) and second-order (v − y³/6) offsets from the line
+/// point (0, y, 0, y³/6) grow with λ at fixed shape. The member
+/// λ₀ = 0.4/ε (outside the near-line region) is solved by [`search`]; its
+/// geodesic, moved to the elliptic chart (ψ first if α̂ < 0), is followed
+/// to λ = 1 in geometric steps of λ (secant predictor in ln λ, Newton in
+/// the blown-up weights of each member). Near the line these arcs are C1
+/// half periods with m_c down to 1e-19 and σℓ ≈ 40: a hook at each end of
+/// a lingering arc, beyond the reach of the covector and midpoint charts.
+/// Accepted with residual ≤ [`prec::SOLVE_RESIDUAL`], p ≤ p₁(m_c) (resp.
+/// K) and the length converged; returns (family, chart point, flip, the
+/// start-chart point, iterations).
+fn scale_continuation(q: Point, opts: &SolveOptions) -> Option<(Fam, W, bool, W, usize)> {
+    thread_local! {
+        static INSIDE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+    let (eps, rw1) = near_line_within(q, 0.3)?;
+    if eps <= 0.0 || eps.is_nan() || INSIDE.with(|c| c.get()) {
+        return None;
+    }
+    let y = q[1];
+    let d = q[3] - y.powi(3) / 6.0;
+    let at = |lam: f64| [lam * q[0], y, lam * q[2], y.powi(3) / 6.0 + lam * lam * d];
+    let lam0 = 0.4 / eps;
+    let (l, qh) = normalize(at(lam0))?;
+    let (red, qr) = reduce(qh);
+    INSIDE.with(|c| c.set(true));
+    let f = search(qr, opts);
+    INSIDE.with(|c| c.set(false));
+    let f = f.ok()?;
+    if f.arc.is_some() {
+        return None;
+    }
+    let w0 = unreduce(red, f.w);
+    let w = [w0[0], w0[1], w0[2], w0[3] * l];
+    let flip = w[2] < 0.0;
+    let wp = if flip {
+        [wrap(w[0] + PI), w[1], -w[2], w[3]]
+    } else {
+        w
+    };
+    let (fam, mut e) = w_to_e(wp)?;
+    let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
+    let tq = |lam: f64| if flip { psi(at(lam)) } else { at(lam) };
+    let rw_of = |p: Point| near_line_within(p, 1e9).map_or([1.0; 4], |x| x.1);
+    let weighted = |w: &W, qs: Point, rw: [f64; 4]| {
+        eresidual(fam, w, qs).map(|(mut r, mut j)| {
+            for k in 0..4 {
+                r[k] *= rw[k];
+                for col in j.iter_mut() {
+                    col[k] *= rw[k];
+                }
+            }
+            (r, j)
+        })
+    };
+    let (mut lam, mut r) = (lam0, 0.7_f64);
+    let mut prev: Option<(f64, W)> = None;
+    let mut its = 0;
+    while lam > 1.0 {
+        let ln = (lam * r).max(1.0);
+        let qs = tq(ln);
+        let rws = rw_of(qs);
+        let guess = match prev {
+            Some((lp, ep)) => {
+                let s = (ln.ln() - lam.ln()) / (lam.ln() - lp.ln());
+                std::array::from_fn(|i| e[i] + s * (e[i] - ep[i]))
+            }
+            None => e,
+        };
+        its += 1;
+        match e_newton(fam, guess, 20, &|v| weighted(v, qs, rws), rws) {
+            Some((wn, res, _)) if res <= 1e-7 => {
+                prev = Some((lam, e));
+                e = wn;
+                lam = ln;
+                r = (r * r).max(0.5);
+            }
+            _ => {
+                r = r.sqrt();
+                if r > 0.995 {
+                    return None;
+                }
+            }
+        }
+    }
+    // Polish and certify on the target itself (λ = 1), in its weights.
+    let qt = tq(1.0);
+    let rwt = if flip { rw1 } else { rw_of(qt) };
+    let (e, _, _) = e_newton(fam, e, 30, &|v| weighted(v, qt, rwt), rwt)?;
+    let (r0, _) = eresidual(fam, &e, qt)?;
+    let (_, _, est) = e_newton(fam, e, 1, &|v| weighted(v, qt, rwt), rwt)?;
+    let res = norm_inf(&r0);
+    if !(res <= prec::SOLVE_RESIDUAL && est <= prec::LENGTH_CONVERGED && e_in_domain(fam, &e)) {
+        return None;
+    }
+    let ws = e_to_w(fam, e)?;
+    let ws = if flip {
+        [wrap(ws[0] + PI), ws[1], -ws[2], ws[3]]
+    } else {
+        ws
+    };
+    Some((fam, e, flip, ws, its))
 }
 
 fn make_geodesic(
@@ -1347,6 +1662,7 @@ fn certify(
         midpoint,
         length: len,
         target,
+        arc: None,
         certificate: Certificate {
             residual,
             class,
@@ -1445,6 +1761,7 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
             midpoint: Covector::new(0.0, 0.0, 0.0),
             length: 0.0,
             target,
+            arc: None,
             certificate: Certificate {
                 residual: 0.0,
                 class: Class::C7,
@@ -1468,6 +1785,9 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         best_residual: best,
         starts: n,
     })?;
+    if let Some((fam, e, flip)) = found.arc {
+        return Ok(vec![arc_geodesic(fam, e, flip, red, l, &found, target)]);
+    }
     let w = unreduce(red, found.w);
     // Lingering arcs (σℓ large): the midpoint state computed from the
     // initial covector carries the e^{σℓ/2} amplification; refine it on the
@@ -1535,6 +1855,84 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
             .then(a.covector.c.total_cmp(&b.covector.c))
     });
     Ok(all)
+}
+
+/// The geodesic of an elliptic-chart arc ([`EArc`]) to the normalized,
+/// reduced target, mapped back to `target` (dilation `l`, reduction
+/// `red`, ψ if `flip`); its certificate is computed in the chart.
+fn arc_geodesic(
+    fam: Fam,
+    e: W,
+    flip: bool,
+    red: Red,
+    l: f64,
+    found: &Found,
+    target: Point,
+) -> Geodesic {
+    let arc = EArc {
+        fam: match fam {
+            Fam::C1 => 0,
+            Fam::C2(s) if s > 0.0 => 1,
+            Fam::C2(_) => -1,
+        },
+        e,
+        flip,
+        red: match red {
+            Red::Id => 0,
+            Red::Eps3 => 1,
+            Red::Psi => 2,
+            Red::PsiEps3 => 3,
+        },
+        scale: l,
+    };
+    let w = unreduce(red, found.w);
+    let len = w[3] * l;
+    let covector = Covector::new(wrap(w[0]), w[1] / len, w[2] / (len * len));
+    // The midpoint state: phase τ, σ = e^{ln σ}/L, then the flip and the
+    // reduction (which act on (θ, c, α) pointwise).
+    let mc = e[0].exp();
+    let sigma = e[3].exp() / l;
+    let midpoint = elliptic_covector(fam, mc, e[1]).map_or(covector, |(th, c1, _)| {
+        let m = [th, c1 * sigma, sigma * sigma, len];
+        let m = if flip {
+            [m[0] + PI, m[1], -m[2], m[3]]
+        } else {
+            m
+        };
+        let m = unreduce(red, m);
+        Covector::new(wrap(m[0]), m[1], m[2])
+    });
+    let pmax = match fam {
+        Fam::C1 => crate::cut::p1_of_mc(mc),
+        Fam::C2(_) => ellip_k_mc(mc),
+    };
+    let scale = homogeneous_norm(target);
+    let sc = [scale, scale, scale * scale, scale * scale * scale];
+    let residual = arc.point_at_fraction(1.0).map_or(f64::INFINITY, |q| {
+        (0..4)
+            .map(|i| (q[i] - target[i]).abs() / sc[i])
+            .fold(0.0, f64::max)
+    });
+    Geodesic {
+        covector,
+        midpoint,
+        length: len,
+        target,
+        arc: Some(arc),
+        certificate: Certificate {
+            residual,
+            class: match fam {
+                Fam::C1 => Class::C1,
+                Fam::C2(_) => Class::C2,
+            },
+            modulus: Some((-e[0].exp_m1()).sqrt()),
+            cut_time: len * pmax / e[2],
+            t_over_tcut: e[2] / pmax,
+            iterations: found.iterations,
+            starts: found.starts,
+            multiplicity: Multiplicity::Unique,
+        },
+    }
 }
 
 fn same(a: &Geodesic, b: &Geodesic) -> bool {

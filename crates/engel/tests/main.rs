@@ -3,6 +3,7 @@
 mod common;
 mod exp_ode;
 mod maxwell;
+mod near_line;
 mod optimality;
 mod roundtrip;
 mod special;

@@ -14,7 +14,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     } else {
         TrailerPose::new(1e-4, 0.0, 0.0, 1e-4)
     };
-    let r = TrailerRobot::new(1.0, 4.0)?;
+    let r = if a.len() >= 6 {
+        TrailerRobot::new(a[4], a[5])?
+    } else {
+        TrailerRobot::new(1.0, 4.0)?
+    };
     let q0 = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
     hitch_planner::warm_up();
     for c in [Coords::Privileged, Coords::Paper] {

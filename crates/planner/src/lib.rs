@@ -181,6 +181,35 @@
 //! 0.26 ms, exact parking1 1.92 ms, reparking figure-eight search (paper
 //! chart) 31 ms. At load ≈ 7–8: median 3.47 ms, mean 7.7 ms, max 139 ms;
 //! nilpotent step 0.76 ms, exact parking1 5.4 ms.
+//!
+//! ## Small-time locality
+//!
+//! Exact steering is small-time local: a query whose Engel end point
+//! `q̃₁` has homogeneous norm `‖q̃₁‖ = (x⁴ + y⁴ + z² + |v|^{4/3})^{1/4}`
+//! (the quasi-norm, weights 1, 1, 2, 3) gets a plan of cost `≤ 8‖q̃₁‖`
+//! (`tests/locality.rs`: 16 seeded queries at `‖q̃₁‖ = 1e-1 … 1e-4`, four
+//! next to the figure-eight line; measured worst ratio 6.37, the
+//! figure-eight's length to `(0, 0, 0, ±1)`). Earlier the tiny query
+//! `(0, 0, 0, 0) → (1e-4, 0, 0, 1e-4)` (`l_r = 1, l_t = 4`) got cost 12.2
+//! (5.04 for `l_r = 0.6, l_t = 2.5`) with 3–5 cusps: its chart point
+//! `(−1e-4, −2e-9, 0, 1.28e-3)` lies next to the figure-eight line
+//! (`|x|/‖q̃₁‖ ≈ 1e-3`), where the Engel solver fails (≈ 0.2 s per call;
+//! `[0.001, 0, 0, 1]` fails, `[0.01, 0, 0, 1]` solves), so every
+//! nilpotent start failed and a random via-point start won. Now
+//! ([`step`]'s `solve_near`) a target within 1 % of the line is steered
+//! to `(0, 0, 0, v)` (the figure-eight, ≈ 10 µs), and a target the solver
+//! fails on is perturbed by `η‖q̃₁‖^{w}` (`η = 0.01 … 0.3`) in `x, y` or
+//! `z`; Newton absorbs the offset. Measured (`cargo run --release -p
+//! hitch-planner --example small_query -- 1e-4 0 0 1e-4 [l_r l_t]`): cost
+//! 0.700 = 6.4‖q̃₁‖ for `(1, 4)`, 0.622 = 7.8‖q̃₁‖ for `(0.6, 2.5)`, in
+//! 0.12–0.3 s (the figure-eight start is Newton-degenerate — its phase is
+//! a free parameter — so the first stage fails and the second wins).
+//! Random queries after the change (`random_queries -- 1000 7`, load ≈
+//! 3.5): 1000 / 1000, median 2.01 ms, p90 8.3 ms, max 163 ms.
+//! Locality in the quasi-norm is not locality in the Euclidean size: a
+//! sideways shift `d` of the aligned rig is a weight-3 direction,
+//! `‖q̃₁‖ ∝ d^{1/3}` (`l_r = 0.6, l_t = 2.5`: a 0.10 m diagonal step with a
+//! 0.15 rad turn has `‖q̃₁‖ ≈ 1.04`, cost 7.6; at 0.01 m, cost 3.3).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]

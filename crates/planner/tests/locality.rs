@@ -80,16 +80,23 @@ fn small_queries_have_small_cost() {
 /// (`l_r = 1, l_t = 4`); its chart point is `(−1e-4, −2e-9, 0, 1.28e-3)`,
 /// next to the figure-eight line, `‖q̃‖ = 0.1086`. Before the fix the Engel
 /// solver failed on it and a fallback won: cost 5.04 (46 ‖q̃‖), 5 cusps.
+/// Also for `l_r = 0.6, l_t = 2.5` (the trailer scenarios' rig), where it
+/// cost 5.04 with 5 cusps.
 #[test]
 fn the_reported_tiny_query_is_local() {
-    let robot = TrailerRobot::new(1.0, 4.0).unwrap();
-    let q0 = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
-    let q1 = TrailerPose::new(1e-4, 0.0, 0.0, 1e-4);
-    let chart = EngelChart::new(&robot, &q1, Coords::Privileged).unwrap();
-    let e = chart.to_engel(&q0).unwrap();
-    let norm = hitch_engel::group::homogeneous_norm([e[0], e[1], e[2], e[3]]);
-    let p = plan(&robot, &q0, &q1, &PlanOptions::default()).unwrap();
-    eprintln!("tiny query: cost {} norm {norm} ({} s)", p.cost, p.seconds);
-    assert!(p.error <= TARGET_ERROR);
-    assert!(p.cost <= C * norm, "cost {} > {C}·{norm}", p.cost);
+    for (l_r, l_t) in [(1.0, 4.0), (0.6, 2.5)] {
+        let robot = TrailerRobot::new(l_r, l_t).unwrap();
+        let q0 = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
+        let q1 = TrailerPose::new(1e-4, 0.0, 0.0, 1e-4);
+        let chart = EngelChart::new(&robot, &q1, Coords::Privileged).unwrap();
+        let e = chart.to_engel(&q0).unwrap();
+        let norm = hitch_engel::group::homogeneous_norm([e[0], e[1], e[2], e[3]]);
+        let p = plan(&robot, &q0, &q1, &PlanOptions::default()).unwrap();
+        eprintln!(
+            "tiny query ({l_r}, {l_t}): cost {} norm {norm} ({} s)",
+            p.cost, p.seconds
+        );
+        assert!(p.error <= TARGET_ERROR);
+        assert!(p.cost <= C * norm, "cost {} > {C}·{norm}", p.cost);
+    }
 }

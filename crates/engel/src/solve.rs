@@ -1526,6 +1526,20 @@ fn e_newton(
 /// K) and the length converged; returns (family, chart point, flip, the
 /// start-chart point, iterations).
 fn scale_continuation(q: Point, opts: &SolveOptions) -> Option<(Fam, W, bool, W, usize)> {
+    let (eps, _) = near_line_within(q, 0.3)?;
+    // Far members at ε·λ₀ = 0.4, then 0.2 and 0.8 (a far solution of
+    // another shape, or a stall on the way, is retried from there).
+    [0.4, 0.2, 0.8, 0.1, 0.6, 1.2]
+        .iter()
+        .find_map(|&f| scale_continuation_from(q, opts, f / eps))
+}
+
+/// [`scale_continuation`] from the far member λ₀.
+fn scale_continuation_from(
+    q: Point,
+    opts: &SolveOptions,
+    lam0: f64,
+) -> Option<(Fam, W, bool, W, usize)> {
     thread_local! {
         static INSIDE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
     }
@@ -1536,7 +1550,6 @@ fn scale_continuation(q: Point, opts: &SolveOptions) -> Option<(Fam, W, bool, W,
     let y = q[1];
     let d = q[3] - y.powi(3) / 6.0;
     let at = |lam: f64| [lam * q[0], y, lam * q[2], y.powi(3) / 6.0 + lam * lam * d];
-    let lam0 = 0.4 / eps;
     let (l, qh) = normalize(at(lam0))?;
     let (red, qr) = reduce(qh);
     INSIDE.with(|c| c.set(true));

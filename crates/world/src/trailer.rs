@@ -52,13 +52,27 @@
 //! again on that trajectory; the goal error is the max-norm over
 //! `(x, y, θ, φ)`, angles mod 2π.
 //!
-//! Why not Laumond's subdivision of a holonomic path with exact steering:
-//! the exact steering is not *local* (measured: the query
-//! `(0,0,0,0) → (1e-4, 0, 0, 1e-4)` for `l_r = 0.6, l_t = 2.5` returns a
-//! path of cost 5.04 with 5 cusps), so recursive subdivision does not
-//! shrink the pieces into a tube around the holonomic path; and one exact
-//! steering call costs 3–300 ms. Exact steering is used where it is good:
-//! closing gaps in free space and shortening.
+//! Why not Laumond's subdivision of a holonomic path with exact steering
+//! (measured, hitch-planner's "Small-time locality"): the steering is now
+//! small-time local in the sub-Riemannian quasi-norm (cost `≤ 8‖q̃‖`,
+//! hitch-planner `tests/locality.rs`; the earlier query
+//! `(0,0,0,0) → (1e-4, 0, 0, 1e-4)`, `l_r = 0.6, l_t = 2.5`, cost 5.04 with
+//! 5 cusps, was an Engel-solver failure next to the figure-eight line and
+//! now costs 0.62), but the quasi-norm of a holonomic piece is not small:
+//! sideways motion of the aligned rig is the weight-3 direction,
+//! `‖q̃‖ ∝ d^{1/3}`. A trial (not kept) on the loading bay from the
+//! original start `[6, 5, 0, 0]` — the 2-D grid path of the robot's
+//! reference point, headings by a shortest path over 5° layers (clearances
+//! `≥ margin`, cost `Σ|Δθ| + 10·sideways`), `φ` interpolated — found a free
+//! holonomic path (13.35 m), but it must turn the rig by 135° near the start
+//! to reverse along it, and every first piece down to 0.10 m (depth 7) was
+//! refused: the 0.10 m piece (0.074 m sideways, 0.15 rad turn) has
+//! `‖q̃‖ ≈ 1.04` and exact cost 7.6 (0.01 m: 3.3), so the steered pieces
+//! do not shrink into a tube around the holonomic path at any practical
+//! depth. A holonomic path usable by Laumond's scheme must already be
+//! nearly admissible (headings along the motion, cusps placed); the
+//! primitive search provides that. Exact steering is used where it is
+//! good: closing gaps in free space and shortening.
 //!
 //! ## No tunnelling: the displacement bound
 //!

@@ -77,7 +77,17 @@
 //!   elliptic tables and a wider elliptic-chart search (arcs with a hook:
 //!   a swing of the pendulum at an end of a lingering part); last,
 //!   continuation from wider rings of starts in parallel (rayon;
-//!   deterministic choice by (length, index)).
+//!   deterministic choice by (length, index)); last of all, near the
+//!   abnormal lines, **continuation in the blow-up scale in the elliptic
+//!   chart**: the target (x, y, z, y³/6 + d) is the member λ = 1 of
+//!   (λx, y, λz, y³/6 + λ²d); a far member (ελ₀ ∈ {0.4, 0.2, 0.8, 0.1,
+//!   0.6, 1.2}) is solved by the stages above and followed back to λ = 1 in
+//!   (ln m_c, τ, p, ln σ) (secant predictor in ln λ, column-scaled Newton
+//!   on J itself), certified in that chart (residual, p ≤ p₁(m_c), length
+//!   converged). These answers are C1 half periods with m_c below 1e-30
+//!   and σℓ ≈ 40–80 (a hook at each end of a lingering arc): the
+//!   [`Geodesic`] then evaluates `point_at` / `controls_at` from the chart,
+//!   since the midpoint state would amplify rounding by e^{σℓ/2}.
 //! * **Acceptance** (every stage): scaled residual ≤ 1e-10, ℓ ≤
 //!   t_cut(λ)(1 + 1e-9), and the **length converged**: the T-component of a
 //!   Newton step at the answer (row-weighted by the blow-up near the
@@ -109,40 +119,30 @@
 //! | criterion, 1 024 of the same targets, tables warm | `engel_solve_random_target`: mean 98.4 µs per solve (95 % CI 91.3–106.0 µs; the mean carries the slow tail). `engel_solve_per_target` (each solve timed inside criterion's loop): 66 883 solves, **100 % solved**, **median 29.2 µs**, p90 64.7 µs, p99 1.49 ms (wall, load ≈ 6), max 66 ms | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
 //!
 //! **Known limitation (not 100 % for arbitrary end points).** Targets next
-//! to the abnormal lines (0, ±T, 0, ±T³/6) that are *not* made by Exp fail
-//! often: in a probe of 100 random targets (0, 1, 0, 1/6) + (εa, ε²b, εc,
-//! ε²d), ε ∈ [1e-3, 1e-1], a, b, c, d ∈ [−1, 1], **29 fail**
-//! ([`EngelError::NoConvergence`]; the previous version failed 31 of the
-//! same). Why: along any horizontal curve v' = ((x² + y²)/2) y', so
-//! exactly v − y³/6 = ∫ (x²/2) dy. A curve whose velocity stays within
-//! π/2 of the line direction (+y, say) therefore has v − y³/6 ≥ 0, and
-//! the small-amplitude and lingering families scanned by the line stage
-//! (θ near θ₀) have v − y³/6 = ½∫x² dy ≥ D_min(x, z) > 0. A target below
-//! that (51 of the 100 have v − y³/6 < 0 to leading order) is reached only
-//! by a geodesic that turns past π/2 (moves backwards while off the line),
-//! a finite maneuver — a swing of the pendulum inside a long lingering arc
-//! — which the other stages find for some targets (29 of those 51) and
-//! not for others (22 fail; 7 more failures have v − y³/6 ≥ 0, presumably
-//! below D_min).
-//! The line stage's weighted v-mismatch keeps one sign over its whole scan
-//! there (ρ = σℓ from 2π·1.01 to −60, and to −400 in a probe), and for
-//! one of them a brute-force search from 3 000 random covectors converged
-//! nowhere either.
+//! to the abnormal lines (0, ±T, 0, ±T³/6) that are *not* made by Exp:
+//! in the probe of 100 random targets (0, 1, 0, 1/6) + (εa, ε²b, εc, ε²d),
+//! ε ∈ [1e-3, 1e-1], a, b, c, d ∈ [−1, 1], **8 fail** (29 before the
+//! elliptic-chart scale continuation, 31 before that); of 1 000 such
+//! targets **56 fail** (94.4 % solved; `near_line 1000`). Why they are
+//! hard: along any horizontal curve v' = ((x² + y²)/2) y', so exactly
+//! v − y³/6 = ∫ (x²/2) dy; a curve whose velocity stays within π/2 of the
+//! line direction has sign(y)(v − y³/6) ≥ 0 and (time reversal)
+//! sign(y)(v − y³/6 − xz) ≥ 0. Targets violating either are reached only
+//! by arcs that turn back: hooks at the ends of a lingering arc, with
+//! m_c → 0 and σℓ → ∞ as ε → 0 (σ ∝ λ^{−2/3} along the scale
+//! continuation). The remaining failures are stalls of that continuation
+//! or far members from which it does not reach λ = 1 (notes:
+//! `crates/engel/notes/near-line.md`). The test
+//! `near_line_targets_not_made_by_exp` (40 seeded targets, T ∈ [0.5, 2])
+//! asserts ≥ 38 of 40 solved (measured 38; 35 before the retries from
+//! six far members) and checks every answer: residual, t/t_cut,
+//! `point_at`, and the controls (integrated independently, worst 2.1e-12
+//! scaled) of all near-separatrix answers and every 4th other. Not yet
+//! checked for these answers: optimality against an independent
+//! brute-force search (the certificate p ≤ p₁(m_c) is the only
+//! optimality argument).
 //! Round trips (targets made by Exp) do not meet this gap.
 //! Command: `cargo run --release -p hitch-engel --example near_line 100`.
-//! Later study (`crates/engel/notes/near-line.md`, with the experimental
-//! patch): the ψ symmetry keeps sign(y)(v − y³/6) and time reversal adds
-//! the condition sign(y)(v − y³/6 − xz) ≥ 0, but the sign test does not
-//! decide failure (33 of the 57 targets violating either are solved, 5
-//! failures violate neither). Following a far target of the same shape
-//! back to the line in the elliptic chart (ln m_c, τ, p, ln σ) tracks C1
-//! arcs with a hook at each end of a lingering half period (m_c down to
-//! 1e-19, σℓ ≈ 40, p ≤ p₁) and reached one failing target (length 1.078
-//! against |y| = 0.978, residual 8e-18) but stalls before λ = 1 on the
-//! others; and such arcs cannot be certified from (θ, ĉ, α̂) (m_c cancels)
-//! nor evaluated from the midpoint state (e^{σℓ/2} ≈ 1e9 amplification), so
-//! closing the gap needs an elliptic-chart stage, certificate and
-//! [`Geodesic`] representation.
 //! A failure is always reported as [`EngelError::NoConvergence`], never as
 //! a wrong geodesic: an accepted answer satisfies the residual, cut-time
 //! and length-convergence certificate.

@@ -65,5 +65,5 @@ fn near_line_targets_not_made_by_exp() {
     println!(
         "near-line targets: {solved}/{n} solved ({arcs} with 1 − k < 1e-12), controls of {checked} checked, worst {worst:e}"
     );
-    assert!(solved >= 34, "near-line success fell to {solved}/{n}");
+    assert!(solved >= 38, "near-line success fell to {solved}/{n}");
 }

@@ -137,10 +137,14 @@
 //! asserts ≥ 38 of 40 solved (measured 38; 35 before the retries from
 //! six far members) and checks every answer: residual, t/t_cut,
 //! `point_at`, and the controls (integrated independently, worst 2.1e-12
-//! scaled) of all near-separatrix answers and every 4th other. Not yet
-//! checked for these answers: optimality against an independent
-//! brute-force search (the certificate p ≤ p₁(m_c) is the only
-//! optimality argument).
+//! scaled) of all near-separatrix answers and every 4th other. Optimality
+//! of these answers rests on the certificate p ≤ p₁(m_c); the unit test
+//! `near_line_arcs_brute_force_and_branches` (5 arc answers) checks that
+//! the continuations from eleven far members, whenever certified, give the
+//! same length (14 certified continuations, all equal to 1e-9), and that
+//! an elliptic-chart multi-start (750 random starts with homotopy) finds
+//! nothing shorter — but that multi-start converges only once (to the
+//! answer), so it is **not** yet an effective independent brute force.
 //! Round trips (targets made by Exp) do not meet this gap.
 //! Command: `cargo run --release -p hitch-engel --example near_line 100`.
 //! A failure is always reported as [`EngelError::NoConvergence`], never as

@@ -2031,3 +2031,112 @@ mod etests {
         }
     }
 }
+
+#[cfg(test)]
+mod arc_brute {
+    use super::*;
+
+    /// Near-line targets answered by the scale continuation (elliptic-chart
+    /// arcs): (1) a multi-start in the elliptic chart — random (ln m_c, τ,
+    /// p, ln σ) over both families and ψ images, homotopy from the start's
+    /// own end point, Newton on the target — must find nothing shorter
+    /// inside the optimal domain (it rarely converges there: the report
+    /// counts the converged starts); (2) the continuations from eleven far
+    /// members (ελ₀ ∈ [0.1, 2]) must, whenever certified, all give the
+    /// answer's length (off the cut locus the minimizer is unique).
+    #[test]
+    fn near_line_arcs_brute_force_and_branches() {
+        let mut s = 77u64;
+        let mut unit = move || {
+            s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = s;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut cases = 0;
+        let mut report = Vec::new();
+        let mut tries = 0;
+        while cases < 5 && tries < 80 {
+            tries += 1;
+            let e = 10f64.powf(-3.0 + 1.5 * unit());
+            let (a, b, c, d) = (
+                2.0 * unit() - 1.0,
+                2.0 * unit() - 1.0,
+                2.0 * unit() - 1.0,
+                2.0 * unit() - 1.0,
+            );
+            let q = [e * a, 1.0 + e * e * b, e * c, 1.0 / 6.0 + e * e * d];
+            let Ok(g) = solve(q) else { continue };
+            let Some(arc) = g.arc else { continue };
+            cases += 1;
+            let (_, qh) = normalize(q).unwrap();
+            let (_, qr) = reduce(qh);
+            let len_n = g.length() / arc.scale;
+            let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
+            let (mut conv, mut same) = (0, 0);
+            for _ in 0..150 {
+                let fam = FAMS[(unit() * 3.0) as usize % 3];
+                let flip = unit() < 0.5;
+                let qt = if flip { psi(qr) } else { qr };
+                let rw = near_line_within(qt, 1e9).map_or([1.0; 4], |x| x.1);
+                let lm = -80.0 * unit() - 1.0;
+                let kk = ellip_k_mc(lm.exp());
+                // Lengths between the planar distance and 1.5 times it.
+                let p0 = kk * (0.05 + 1.1 * unit());
+                let l0 = qr[1].abs() * (1.0 + 0.5 * unit());
+                let e0 = [lm, 4.0 * kk * unit(), p0, (2.0 * p0 / l0).ln()];
+                let f = |w: &W| {
+                    eresidual(fam, w, qt).map(|(mut r, mut j)| {
+                        for k in 0..4 {
+                            r[k] *= rw[k];
+                            for col in j.iter_mut() {
+                                col[k] *= rw[k];
+                            }
+                        }
+                        (r, j)
+                    })
+                };
+                // Homotopy from the start's own end point to the target,
+                // then Newton in the blown-up weights.
+                let e1 = e_continuation(fam, e0, qt, 40).map_or(e0, |l| l.w);
+                let Some((w, res, _)) = e_newton(fam, e1, 60, &f, rw) else {
+                    continue;
+                };
+                if res <= 1e-10 && e_in_domain(fam, &w) {
+                    conv += 1;
+                    let l = e_length(fam, &w);
+                    if (l - len_n).abs() <= 1e-8 * len_n {
+                        same += 1;
+                    }
+                    assert!(
+                        l >= len_n * (1.0 - 1e-9),
+                        "shorter: {l} < {len_n} for {q:?}"
+                    );
+                }
+            }
+            // Every certified continuation from the six far members, and
+            // from more (ελ₀ up to 2): off the cut locus the minimizer is
+            // unique, so all certified lengths must agree.
+            let opts = SolveOptions::default();
+            let (eps, _) = near_line_within(qr, 0.3).unwrap();
+            let mut lens = Vec::new();
+            for f in [0.4, 0.2, 0.8, 0.1, 0.6, 1.2, 0.3, 0.5, 1.0, 1.6, 2.0] {
+                if let Some((fam, e, _, _, _)) = scale_continuation_from(qr, &opts, f / eps) {
+                    lens.push(e_length(fam, &e));
+                }
+            }
+            for l in &lens {
+                assert!(
+                    (l - len_n).abs() <= 1e-9 * len_n,
+                    "certified {l} vs answer {len_n} for {q:?}"
+                );
+            }
+            report.push((conv, same, lens.len()));
+        }
+        println!(
+            "near the lines (brute force converged, same as answer, certified continuations): {report:?}"
+        );
+        assert!(cases == 5, "only {cases} arc answers in {tries} tries");
+    }
+}

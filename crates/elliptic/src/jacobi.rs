@@ -142,6 +142,15 @@ pub(crate) enum Sech {
     Lazy,
 }
 
+impl Sech {
+    /// Whether the sums apply (a discriminant test; `!= Sech::Off` would
+    /// compare the cached floats too).
+    #[inline(always)]
+    fn is_on(&self) -> bool {
+        !matches!(self, Sech::Off)
+    }
+}
+
 impl SeriesCoeffs {
     /// With the series coefficients evaluated at m (for many evaluations).
     #[inline(always)]
@@ -298,9 +307,9 @@ impl SechSums {
 /// the argument and let the error grow like 2ᴺ. Once a complement passes 1/2
 /// the function itself is carried (cn 2u = (c²d² − m_c s²)/D,
 /// dn 2u = (m_c + m c⁴)/D), whose doubling is then well conditioned.
-#[inline]
+#[inline(always)]
 pub(crate) fn core(r: f64, m: f64, mc: f64, co: &SeriesCoeffs) -> (f64, f64, f64) {
-    if co.sech != Sech::Off && r >= SECH_MIN_R {
+    if co.sech.is_on() && r >= SECH_MIN_R {
         let (d, c) = match co.sech {
             Sech::Cached(ss) => ss.cn_dn(r),
             _ => SechSums::new(m, mc).cn_dn(r),
@@ -442,6 +451,49 @@ fn balance((s, c, d): (f64, f64, f64)) -> (f64, f64, f64) {
     }
 }
 
+/// Which form of [`core`] serves a reduced argument r ∈ [0, K].
+#[derive(Clone, Copy)]
+enum Plan {
+    /// core(r) as it is.
+    Direct,
+    /// core(r) with dn = √(m_c + m cn²) (K/2 < r ≤ [`SHIFT_FRAC`] K).
+    DnFromCn,
+    /// core(|t|), t = K − r, and the shift formulas (t carries the sign of cn).
+    Shift(f64),
+}
+
+/// The plan for r and the argument that [`core`] is evaluated at.
+#[inline(always)]
+fn plan(r: f64, k: f64, co: &SeriesCoeffs) -> (f64, Plan) {
+    let sech_direct = co.sech.is_on() && r <= k - SECH_SHIFT_MIN_T;
+    if r <= 0.5 * k || sech_direct {
+        (r, Plan::Direct)
+    } else if r <= SHIFT_FRAC * k {
+        (r, Plan::DnFromCn)
+    } else {
+        let t = k - r;
+        (t.abs(), Plan::Shift(t))
+    }
+}
+
+/// sn, cn, dn at r from the values of [`core`] at the argument of [`plan`].
+#[inline(always)]
+fn finish((s1, c1, d1): (f64, f64, f64), p: Plan, m: f64, mc: f64, kp: f64) -> (f64, f64, f64) {
+    match p {
+        Plan::Direct => (s1, c1, d1),
+        Plan::DnFromCn => (s1, c1, madd(m * c1, c1, mc).sqrt()),
+        Plan::Shift(t) => {
+            // sn(K − t) = cd t, cn(K − t) = k' sd t (odd in t), dn(K − t) = k' nd t,
+            // with cd t = 1 − (dn − cn)/dn = 1 − m_c s²/(d (c + d)) (dn² − cn² = m_c sn²),
+            // which cannot exceed 1 and keeps the complement exact as m → 1.
+            // Two divisions; cn = (k′/d) s rounds as often as k′ s/d.
+            let sn = 1.0 - mc * s1 * s1 / (d1 * (c1 + d1));
+            let dn = kp / d1;
+            (sn, (dn * s1).copysign(t), dn)
+        }
+    }
+}
+
 #[inline]
 fn sncndn_unbalanced(
     r: f64,
@@ -451,23 +503,8 @@ fn sncndn_unbalanced(
     kp: f64,
     co: &SeriesCoeffs,
 ) -> (f64, f64, f64) {
-    let sech_direct = co.sech != Sech::Off && r <= k - SECH_SHIFT_MIN_T;
-    if r <= 0.5 * k || sech_direct {
-        core(r, m, mc, co)
-    } else if r <= SHIFT_FRAC * k {
-        let (s, c, _) = core(r, m, mc, co);
-        (s, c, madd(m * c, c, mc).sqrt())
-    } else {
-        let t = k - r;
-        let (s1, c1, d1) = core(t.abs(), m, mc, co);
-        // sn(K − t) = cd t, cn(K − t) = k' sd t (odd in t), dn(K − t) = k' nd t,
-        // with cd t = 1 − (dn − cn)/dn = 1 − m_c s²/(d (c + d)) (dn² − cn² = m_c sn²),
-        // which cannot exceed 1 and keeps the complement exact as m → 1.
-        // Two divisions; cn = (k′/d) s rounds as often as k′ s/d.
-        let sn = 1.0 - mc * s1 * s1 / (d1 * (c1 + d1));
-        let dn = kp / d1;
-        (sn, (dn * s1).copysign(t), dn)
-    }
+    let (x, p) = plan(r, k, co);
+    finish(core(x, m, mc, co), p, m, mc, kp)
 }
 
 /// Everything the u-functions need at one parameter.
@@ -674,19 +711,17 @@ pub(crate) fn sn_cn_dn(u: f64, m: f64, mc: f64) -> (f64, f64, f64) {
             let kp = mc.sqrt();
             let co = SeriesCoeffs::uncached(mc);
             let ua = u.abs();
-            if ua * (1.0 + kp) <= std::f64::consts::FRAC_PI_2 {
-                let (s, c, d) = balance(core(ua, m, mc, &co));
-                return (s.copysign(u), c, d);
-            }
-            let ctx = Ctx {
-                m,
-                mc,
-                k: k_from(m, mc),
-                kp,
-                co,
+            // One call site of `core` for both cases (it is not inlined).
+            let (x, p, sign_s, sign_c) = if ua * (1.0 + kp) <= std::f64::consts::FRAC_PI_2 {
+                (ua, Plan::Direct, 1.0f64.copysign(u), 1.0)
+            } else {
+                let k = k_from(m, mc);
+                let red = reduce(u, k);
+                let (x, p) = plan(red.r, k, &co);
+                (x, p, red.parity * red.sign, red.parity)
             };
-            let (s, c, d, _) = ctx.eval(u);
-            (s, c, d)
+            let (s, c, d) = balance(finish(core(x, m, mc, &co), p, m, mc, kp));
+            (sign_s * s, sign_c * c, d)
         }
         Regime::Above => {
             // DLMF 22.17.2–4: with k = √m, μ = 1/m:

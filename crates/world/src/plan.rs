@@ -1027,30 +1027,10 @@ fn grid_2d(
         if f > dist[idx] + heur(idx) + 1e-12 {
             continue;
         }
-        let (i, j) = ((idx % nx) as i64, (idx / nx) as i64);
-        for (di, dj) in [
-            (1, 0),
-            (-1, 0),
-            (0, 1),
-            (0, -1),
-            (1, 1),
-            (1, -1),
-            (-1, 1),
-            (-1, -1),
-        ] {
-            let (ni, nj) = (i + di, j + dj);
-            if ni < 0 || nj < 0 || ni >= nx as i64 || nj >= ny as i64 {
-                continue;
-            }
-            let nk = nj as usize * nx + ni as usize;
+        for (nk, step) in grid_neighbours(idx, nx, ny, h) {
             if !(free[nk] || nk == g) {
                 continue;
             }
-            let step = if di != 0 && dj != 0 {
-                h * std::f64::consts::SQRT_2
-            } else {
-                h
-            };
             let nd = dist[idx] + step;
             if nd < dist[nk] {
                 dist[nk] = nd;
@@ -1280,6 +1260,39 @@ fn grid_se2(
 /// Angle wrapped to `(−π, π]`.
 fn wrap(a: f64) -> f64 {
     hitch_car::angle::wrap_pi(a)
+}
+
+/// The 8-connected neighbours of cell `idx` of a row-major `nx × ny` grid
+/// with cell size `h`, each with the Euclidean step to it (`h` or `h√2`).
+pub(crate) fn grid_neighbours(
+    idx: usize,
+    nx: usize,
+    ny: usize,
+    h: f64,
+) -> impl Iterator<Item = (usize, f64)> {
+    const STEPS: [(i64, i64); 8] = [
+        (1, 0),
+        (-1, 0),
+        (0, 1),
+        (0, -1),
+        (1, 1),
+        (1, -1),
+        (-1, 1),
+        (-1, -1),
+    ];
+    let (i, j) = ((idx % nx) as i64, (idx / nx) as i64);
+    STEPS.into_iter().filter_map(move |(di, dj)| {
+        let (ni, nj) = (i + di, j + dj);
+        if ni < 0 || nj < 0 || ni >= nx as i64 || nj >= ny as i64 {
+            return None;
+        }
+        let step = if di != 0 && dj != 0 {
+            h * std::f64::consts::SQRT_2
+        } else {
+            h
+        };
+        Some((nj as usize * nx + ni as usize, step))
+    })
 }
 
 #[cfg(test)]

@@ -103,7 +103,7 @@ use std::time::Instant;
 use crate::check::Clearance;
 use crate::error::Error;
 use crate::geom;
-use crate::plan::{Options, Progress};
+use crate::plan::{Options, Progress, grid_neighbours};
 use crate::scenario::{Scenario, Vehicle};
 use crate::world::{Footprint, World};
 use hitch_car::Pose;
@@ -578,30 +578,10 @@ impl Field {
             if dk > f.d[idx] {
                 continue;
             }
-            let (i, j) = ((idx % nx) as i64, (idx / nx) as i64);
-            for (di, dj) in [
-                (1, 0),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (1, -1),
-                (-1, 1),
-                (-1, -1),
-            ] {
-                let (ni, nj) = (i + di, j + dj);
-                if ni < 0 || nj < 0 || ni >= nx as i64 || nj >= ny as i64 {
-                    continue;
-                }
-                let nk = nj as usize * nx + ni as usize;
+            for (nk, step) in grid_neighbours(idx, nx, ny, h) {
                 if !free[nk] {
                     continue;
                 }
-                let step = if di != 0 && dj != 0 {
-                    h * std::f64::consts::SQRT_2
-                } else {
-                    h
-                };
                 let nd = dk + step;
                 if nd < f.d[nk] {
                     f.d[nk] = nd;

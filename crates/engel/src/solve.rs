@@ -347,6 +347,25 @@ fn norm_inf(r: &Point) -> f64 {
     r.iter().fold(0.0, |m, v| m.max(v.abs()))
 }
 
+/// One Newton step `d` solving `J d = −r` for a 4 × 4 Jacobian given by its
+/// columns `j[k] = ∂r/∂w_k`, with column equilibration (each column scaled
+/// by 1/‖column‖∞ before the LU solve, the step scaled back after): the
+/// columns of the blown-up Jacobians differ by many orders of magnitude.
+/// `None` when the scaled matrix is singular.
+fn scaled_newton_step(j: &[Point; 4], r: &Point) -> Option<[f64; 4]> {
+    use nalgebra::{Matrix4, Vector4};
+    let mut cs = [1.0; 4];
+    for (k, col) in j.iter().enumerate() {
+        let n = norm_inf(col);
+        if n > 0.0 && n.is_finite() {
+            cs[k] = 1.0 / n;
+        }
+    }
+    let jm = Matrix4::from_fn(|i, k| j[k][i] * cs[k]);
+    let d = jm.lu().solve(&Vector4::from_fn(|i, _| -r[i]))?;
+    Some([d[0] * cs[0], d[1] * cs[1], d[2] * cs[2], d[3] * cs[3]])
+}
+
 struct Lm {
     w: W,
     res: f64,
@@ -852,27 +871,16 @@ fn ratio(w: W) -> f64 {
 /// first-order estimate of the remaining length error: the length is only
 /// accepted as converged when this is ≤ [`prec::LENGTH_CONVERGED`]).
 fn newton_polish(w0: W, q: Point, rw: [f64; 4], steps: usize) -> Option<(W, f64, f64)> {
-    use nalgebra::{Matrix4, Vector4};
     let mut w = w0;
     let (mut r, mut j) = residual_w(w, q, rw)?;
     let unweighted = |r: &Point| -> f64 { (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs())) };
     let mut cost = norm_inf(&r);
     let mut est = f64::INFINITY;
     for _ in 0..steps {
-        // Column equilibration (the columns of the blown-up Jacobian differ
-        // by many orders of magnitude); rows are already weighted.
-        let mut cs = [1.0; 4];
-        for (k, col) in j.iter().enumerate() {
-            let n = norm_inf(col);
-            if n > 0.0 && n.is_finite() {
-                cs[k] = 1.0 / n;
-            }
-        }
-        let jm = Matrix4::from_fn(|i, k| j[k][i] * cs[k]);
-        let Some(d) = jm.lu().solve(&Vector4::from_fn(|i, _| -r[i])) else {
+        // Rows are already weighted; columns are equilibrated in the step.
+        let Some(d) = scaled_newton_step(&j, &r) else {
             break;
         };
-        let d = [d[0] * cs[0], d[1] * cs[1], d[2] * cs[2], d[3] * cs[3]];
         est = (d[3] / w[3]).abs();
         if !est.is_finite() {
             est = f64::INFINITY;
@@ -1457,25 +1465,15 @@ fn e_newton(
     f: &ResidualFn<'_>,
     rw: [f64; 4],
 ) -> Option<(W, f64, f64)> {
-    use nalgebra::{Matrix4, Vector4};
     let unweighted = |r: &Point| -> f64 { (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs())) };
     let mut w = w0;
     let (mut r, mut j) = f(&w)?;
     let mut cost = norm_inf(&r);
     let mut est = f64::INFINITY;
     for _ in 0..max_it {
-        let mut cs = [1.0; 4];
-        for (k, col) in j.iter().enumerate() {
-            let n = norm_inf(col);
-            if n > 0.0 && n.is_finite() {
-                cs[k] = 1.0 / n;
-            }
-        }
-        let jm = Matrix4::from_fn(|i, k| j[k][i] * cs[k]);
-        let Some(d) = jm.lu().solve(&Vector4::from_fn(|i, _| -r[i])) else {
+        let Some(d) = scaled_newton_step(&j, &r) else {
             break;
         };
-        let d = [d[0] * cs[0], d[1] * cs[1], d[2] * cs[2], d[3] * cs[3]];
         let full = [w[0] + d[0], w[1] + d[1], w[2] + d[2], w[3] + d[3]];
         est = ((e_length(fam, &full) - e_length(fam, &w)) / e_length(fam, &w)).abs();
         if !est.is_finite() {

@@ -26,7 +26,7 @@
 //! ω = 2π (the ε₂ cut time), so the oscillating side is scanned up to
 //! there; ∫τS first vanishes at ω ≈ 8.99, beyond it.
 
-use super::{Lm, W, acceptable};
+use super::{Lm, W, acceptable, scaled_newton_step};
 use crate::dual::D;
 use crate::exp::{exp_d_capped, pendulum_state};
 use crate::group::{Point, product_d};
@@ -160,25 +160,15 @@ fn grid() -> Vec<f64> {
 /// Full Newton on the blown-up midpoint residual while it falls; returns
 /// the point and |δT|/T of the last Newton step computed.
 fn mid_newton(w0: W, q: Point, rw: [f64; 4]) -> Option<(W, f64)> {
-    use nalgebra::{Matrix4, Vector4};
     let mut w = w0;
     let (mut r, mut j) = mid_residual(&w, q, rw)?;
     let norm = |r: &Point| r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let mut cost = norm(&r);
     let mut est = f64::INFINITY;
     for _ in 0..12 {
-        let mut cs = [1.0; 4];
-        for (k, col) in j.iter().enumerate() {
-            let n = norm(col);
-            if n > 0.0 && n.is_finite() {
-                cs[k] = 1.0 / n;
-            }
-        }
-        let jm = Matrix4::from_fn(|i, k| j[k][i] * cs[k]);
-        let Some(d) = jm.lu().solve(&Vector4::from_fn(|i, _| -r[i])) else {
+        let Some(d) = scaled_newton_step(&j, &r) else {
             break;
         };
-        let d = [d[0] * cs[0], d[1] * cs[1], d[2] * cs[2], d[3] * cs[3]];
         est = (d[3] / w[3]).abs();
         if !est.is_finite() {
             return None;

@@ -30,7 +30,7 @@
 use super::exp::{Elastica, Ext, GLUE_P, p1z};
 use crate::prec::{SOLVE_TOL, TIE_ATOL, TIE_RTOL};
 use crate::se2::exp::{logit, param_of_logit};
-use crate::se2::solve::solve3;
+use crate::se2::solve::{damped_step, normal_equations};
 use crate::{Error, Pose, pose::wrap_pi};
 use std::f64::consts::PI;
 use std::sync::OnceLock;
@@ -274,21 +274,10 @@ fn lm(dom: Dom, z0: [f64; 3], target: Pose, tol: f64) -> Option<(Ext, [f64; 3])>
                 j[row][c] = (rp[row] - r[row]) / h;
             }
         }
-        let mut a = [[0.0; 3]; 3];
-        let mut g = [0.0; 3];
-        for i in 0..3 {
-            for k in 0..3 {
-                a[i][k] = j[0][i] * j[0][k] + j[1][i] * j[1][k] + j[2][i] * j[2][k];
-            }
-            g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
-        }
+        let (a, g) = normal_equations(&j, &r);
         let mut accepted = false;
         for _ in 0..8 {
-            let mut m = a;
-            for (i, row) in m.iter_mut().enumerate() {
-                row[i] += mu * a[i][i] + 1e-30;
-            }
-            let Some(mut d) = solve3(&m, g) else {
+            let Some(mut d) = damped_step(&a, g, mu) else {
                 mu = mu * 10.0 + 1e-6;
                 continue;
             };
@@ -660,21 +649,10 @@ fn lm_glued(sg: f64, c2: bool, z0: [f64; 3], target: Pose, tol: f64) -> Option<E
                 j[row][c] = (rp[row] - r[row]) / h;
             }
         }
-        let mut a = [[0.0; 3]; 3];
-        let mut g = [0.0; 3];
-        for i in 0..3 {
-            for k in 0..3 {
-                a[i][k] = j[0][i] * j[0][k] + j[1][i] * j[1][k] + j[2][i] * j[2][k];
-            }
-            g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
-        }
+        let (a, g) = normal_equations(&j, &r);
         let mut accepted = false;
         for _ in 0..12 {
-            let mut m = a;
-            for (i, row) in m.iter_mut().enumerate() {
-                row[i] += mu * a[i][i] + 1e-30;
-            }
-            let Some(mut d) = solve3(&m, g) else {
+            let Some(mut d) = damped_step(&a, g, mu) else {
                 mu = mu * 10.0 + 1e-6;
                 continue;
             };

@@ -242,6 +242,29 @@ fn jacobian(dom: Domain, z: [f64; 3], ext: &Ext, st: &State) -> [[f64; 3]; 3] {
     ]
 }
 
+/// Gauss–Newton normal equations of a 3 × 3 system: `A = JᵀJ`, `g = −Jᵀr`.
+pub(crate) fn normal_equations(j: &[[f64; 3]; 3], r: &[f64; 3]) -> ([[f64; 3]; 3], [f64; 3]) {
+    let mut a = [[0.0; 3]; 3];
+    let mut g = [0.0; 3];
+    for i in 0..3 {
+        for k in 0..3 {
+            a[i][k] = j[0][i] * j[0][k] + j[1][i] * j[1][k] + j[2][i] * j[2][k];
+        }
+        g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
+    }
+    (a, g)
+}
+
+/// One Levenberg–Marquardt step: solves `(A + μ diag A + 1e-30 I) d = g`
+/// (Marquardt's scaling of the damping); `None` when singular.
+pub(crate) fn damped_step(a: &[[f64; 3]; 3], g: [f64; 3], mu: f64) -> Option<[f64; 3]> {
+    let mut m = *a;
+    for (i, row) in m.iter_mut().enumerate() {
+        row[i] += mu * a[i][i] + 1e-30;
+    }
+    solve3(&m, g)
+}
+
 pub(crate) fn solve3(j: &[[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
     let det = |m: &[[f64; 3]; 3]| {
         m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
@@ -304,21 +327,10 @@ fn newton_inner(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<[f6
             return None;
         }
         let j = jacobian(dom, z, &ext, &st);
-        let mut a = [[0.0; 3]; 3];
-        let mut g = [0.0; 3];
-        for i in 0..3 {
-            for k in 0..3 {
-                a[i][k] = j[0][i] * j[0][k] + j[1][i] * j[1][k] + j[2][i] * j[2][k];
-            }
-            g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
-        }
+        let (a, g) = normal_equations(&j, &r);
         let mut accepted = false;
         for _ in 0..16 {
-            let mut m = a;
-            for (i, row) in m.iter_mut().enumerate() {
-                row[i] += mu * a[i][i] + 1e-30;
-            }
-            let Some(mut d) = solve3(&m, g) else {
+            let Some(mut d) = damped_step(&a, g, mu) else {
                 mu = mu * 10.0 + 1e-6;
                 continue;
             };
@@ -541,21 +553,10 @@ fn newton_covector(z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
                 j[row][c] = (rp[row] - r[row]) / h;
             }
         }
-        let mut a = [[0.0; 3]; 3];
-        let mut g = [0.0; 3];
-        for i in 0..3 {
-            for k in 0..3 {
-                a[i][k] = j[0][i] * j[0][k] + j[1][i] * j[1][k] + j[2][i] * j[2][k];
-            }
-            g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
-        }
+        let (a, g) = normal_equations(&j, &r);
         let mut accepted = false;
         for _ in 0..16 {
-            let mut m = a;
-            for (i, row) in m.iter_mut().enumerate() {
-                row[i] += mu * a[i][i] + 1e-30;
-            }
-            let Some(mut d) = solve3(&m, g) else {
+            let Some(mut d) = damped_step(&a, g, mu) else {
                 mu = mu * 10.0 + 1e-6;
                 continue;
             };

@@ -10,6 +10,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use hitch_car::{Gear, Pose, svg::Scene};
 use hitch_world::plan::{CarMethod, CarPlan, Options, plan_with_progress};
+use hitch_world::trailer::TrailerMethod;
 use hitch_world::trailer::{Motion, TrailerPlan, plan_scenario_with_progress};
 use hitch_world::{Footprint, Obstacle, Scenario, Vehicle};
 use serde_json::json;
@@ -39,11 +40,15 @@ pub struct Args {
     /// Clearance margin in metres (samples keep ≥ m, the path is certified ≥ m/2).
     #[arg(long, default_value_t = 0.02)]
     pub margin: f64,
-    /// Car planner: `laumond` (holonomic path, subdivision, shortcuts) or
-    /// `rrt-connect` (RRT-Connect with Reeds–Shepp steering, shortcuts).
-    /// Trailer scenarios have one planner and accept only the default.
-    #[arg(long, default_value = "laumond", value_name = "METHOD")]
-    pub method: String,
+    /// Planner. Car: `laumond` (holonomic path, subdivision with
+    /// Reeds–Shepp steering, shortcuts; the default) or `rrt-connect`
+    /// (RRT-Connect with Reeds–Shepp steering, shortcuts). Trailer: `auto`
+    /// (the default: `laumond`, else direct exact steering, else
+    /// `lattice`), `laumond` (guide path, subdivision with exact steering,
+    /// shortcuts) or `lattice` (bidirectional search over motion
+    /// primitives joined by exact steering, shortcuts).
+    #[arg(long, value_name = "METHOD")]
+    pub method: Option<String>,
 }
 
 /// Run `hitch plan`.
@@ -54,19 +59,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     {
         anyhow::bail!("--time-limit {t} is not a positive number of seconds");
     }
-    let method = match args.method.as_str() {
-        "laumond" => CarMethod::Laumond,
-        "rrt-connect" => CarMethod::RrtConnect,
-        m => anyhow::bail!("--method {m}: expected laumond or rrt-connect"),
+    let trailer = matches!(sc.vehicle, Vehicle::Trailer { .. });
+    let (method, trailer_method) = match (trailer, args.method.as_deref()) {
+        (false, None | Some("laumond")) => (CarMethod::Laumond, TrailerMethod::Auto),
+        (false, Some("rrt-connect")) => (CarMethod::RrtConnect, TrailerMethod::Auto),
+        (false, Some(m)) => {
+            anyhow::bail!("--method {m}: expected laumond or rrt-connect for a car scenario")
+        }
+        (true, None | Some("auto")) => (CarMethod::Laumond, TrailerMethod::Auto),
+        (true, Some("laumond")) => (CarMethod::Laumond, TrailerMethod::Laumond),
+        (true, Some("lattice")) => (CarMethod::Laumond, TrailerMethod::Lattice),
+        (true, Some(m)) => {
+            anyhow::bail!("--method {m}: expected auto, laumond or lattice for a trailer scenario")
+        }
     };
-    if method != CarMethod::Laumond && matches!(sc.vehicle, Vehicle::Trailer { .. }) {
-        anyhow::bail!("--method {}: only for car scenarios", args.method);
-    }
     let options = Options {
         seed: args.seed,
         time_limit: args.time_limit,
         margin: args.margin,
         method,
+        trailer_method,
         ..Options::default()
     };
     if matches!(sc.vehicle, Vehicle::Trailer { .. }) {
@@ -123,7 +135,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         serde_json::to_string_pretty(&json!({
             "scenario": sc.name,
             "seed": args.seed,
-            "method": args.method,
+            "method": method.name(),
             "length": p.length,
             "initial_length": p.initial_length,
             "cusps": p.cusps,

@@ -113,6 +113,7 @@ pub mod bitmap;
 pub mod check;
 mod error;
 pub mod geom;
+pub mod guide;
 pub mod plan;
 pub mod scenario;
 pub mod trailer;

@@ -71,6 +71,8 @@ pub struct Options {
     /// Shortcut attempts of the trailer planner (each one exact steering
     /// call, 3–300 ms; [`crate::trailer`]).
     pub trailer_shortcuts: usize,
+    /// The trailer planner's method ([`crate::trailer::TrailerMethod`]).
+    pub trailer_method: crate::trailer::TrailerMethod,
 }
 
 impl Default for Options {
@@ -86,6 +88,7 @@ impl Default for Options {
             shortcut_iterations: 300,
             cusp_penalty: 0.0,
             trailer_shortcuts: 12,
+            trailer_method: crate::trailer::TrailerMethod::Auto,
             method: CarMethod::Laumond,
         }
     }

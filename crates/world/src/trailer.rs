@@ -103,6 +103,7 @@ use std::time::Instant;
 use crate::check::Clearance;
 use crate::error::Error;
 use crate::geom;
+use crate::guide::{self, SteerCall};
 use crate::plan::{Options, Progress, grid_neighbours};
 use crate::scenario::{Scenario, Vehicle};
 use crate::world::{Footprint, World};
@@ -119,6 +120,12 @@ const SHORTCUT_BATCH: usize = 4;
 
 /// Longest stretch (in motions) a shortcut replaces.
 const MAX_SHORTCUT_SPAN: usize = 8;
+
+/// Expansion cap of the primitive search (both trees).
+const MAX_EXPANSIONS: usize = 200_000;
+
+/// Expansion cap of the local primitive search at a junction of the guide.
+const LOCAL_EXPANSIONS: usize = 20_000;
 
 /// Least turning radius of the primitives, `1/tan 0.5` (heuristic only).
 const RS_RADIUS: f64 = 1.830_487_721_712_452;
@@ -349,8 +356,39 @@ pub struct TrailerPlan {
     pub initial_cost: f64,
     /// `true` if the time limit cut the optimization short.
     pub timed_out: bool,
-    /// `direct exact steering` or `bidirectional primitives + exact steering`.
-    pub method: &'static str,
+    /// `direct exact steering`, `laumond (guide R = …, pad …)` or
+    /// `bidirectional primitives + exact steering`.
+    pub method: String,
+    /// The steering calls (and primitives) the motions consist of, in
+    /// order: each drives its `from` state to its `to` state.
+    pub calls: Vec<SteerCall>,
+}
+
+/// The trailer planner's method (`hitch plan --method`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TrailerMethod {
+    /// Direct exact steering when the grid distance is near the straight
+    /// one, else Laumond's scheme, else the primitive search (the first
+    /// that finds a path; module docs).
+    #[default]
+    Auto,
+    /// Laumond's scheme only: guide ([`crate::guide`]), subdivision with
+    /// exact steering, shortcuts.
+    Laumond,
+    /// The bidirectional primitive search only (the sampling-based
+    /// fallback), then shortcuts.
+    Lattice,
+}
+
+impl TrailerMethod {
+    /// `auto`, `laumond` or `lattice` (the CLI's `--method` values).
+    pub fn name(self) -> &'static str {
+        match self {
+            TrailerMethod::Auto => "auto",
+            TrailerMethod::Laumond => "laumond",
+            TrailerMethod::Lattice => "lattice",
+        }
+    }
 }
 
 impl TrailerPlan {
@@ -722,7 +760,7 @@ impl Ctx<'_> {
 /// nilpotent step in the corrected chart split in 3 pieces, refined by
 /// [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`, certified by
 /// [`check_motion`] (joint limit included).
-fn quick_steer(
+pub(crate) fn quick_steer(
     world: &World,
     rig: &Rig,
     margin: f64,
@@ -744,6 +782,26 @@ fn quick_steer(
         return None;
     }
     let m: Vec<Motion> = r.pieces.iter().map(|x| Motion::Steered(*x)).collect();
+    check_motion(world, rig, *a, &m, margin)?;
+    Some(m)
+}
+
+/// Exact steering `a → b` ([`hitch_planner::plan`], [`Method::Exact`],
+/// joint limit `φ_max`, seed 0), certified by [`check_motion`].
+pub(crate) fn exact_steer(
+    world: &World,
+    rig: &Rig,
+    margin: f64,
+    a: &TrailerPose,
+    b: &TrailerPose,
+) -> Option<Vec<Motion>> {
+    let o = PlanOptions {
+        method: Method::Exact,
+        phi_max: Some(rig.phi_max),
+        ..PlanOptions::default()
+    };
+    let p = hitch_planner::plan(&rig.robot, a, b, &o).ok()?;
+    let m: Vec<Motion> = p.pieces.iter().map(|x| Motion::Steered(*x)).collect();
     check_motion(world, rig, *a, &m, margin)?;
     Some(m)
 }
@@ -837,24 +895,49 @@ fn plan_trailer_with(
         calls: 0,
         progress,
     };
-    cx.report("exact steering", 0.0);
     let mut expansions = 0;
-    // The direct attempt only where the 2-D grid distance is close to the
-    // straight one (an exact steering call that fails costs up to 1 s).
-    // (Cells with positive clearance: `disk_clearance` is 0 inside obstacles.)
-    let field = Field::new(world, [goal.x, goal.y], 1e-6);
-    let straight = (goal.x - start.x).hypot(goal.y - start.y);
-    let direct = if field.at([start.x, start.y]) <= 1.1 * straight + 1.0 {
-        cx.steer(&start, &goal)
-    } else {
-        None
-    };
-    let (mut motions, method) = match direct {
-        Some(m) => (m, "direct exact steering"),
-        None => (
-            search(&mut cx, start, goal, &mut expansions)?,
-            "bidirectional primitives + exact steering",
-        ),
+    let method_opt = options.trailer_method;
+    // Laumond's scheme; then (auto) direct exact steering, only where the
+    // 2-D grid distance is close to the straight one (an exact steering
+    // call that fails costs up to 1 s; cells with positive clearance:
+    // `disk_clearance` is 0 inside obstacles); then the primitive search.
+    let mut found: Option<(Vec<Motion>, Vec<SteerCall>, String)> = None;
+    if method_opt != TrailerMethod::Lattice {
+        cx.report("laumond", 0.0);
+        found = laumond(&mut cx, &start, &goal);
+        if found.is_none() && method_opt == TrailerMethod::Laumond {
+            return Err(Error::NoPath {
+                reason: "laumond: no guide could be subdivided into certified exact steering pieces (try --method lattice)".into(),
+            });
+        }
+    }
+    if found.is_none() && method_opt == TrailerMethod::Auto {
+        cx.report("exact steering", 0.0);
+        let field = Field::new(world, [goal.x, goal.y], 1e-6);
+        let straight = (goal.x - start.x).hypot(goal.y - start.y);
+        if field.at([start.x, start.y]) <= 1.1 * straight + 1.0
+            && let Some(m) = cx.steer(&start, &goal)
+        {
+            let call = SteerCall {
+                first: 0,
+                len: m.len(),
+                from: start,
+                to: goal,
+            };
+            found = Some((m, vec![call], "direct exact steering".into()));
+        }
+    }
+    let (mut motions, mut calls, method) = match found {
+        Some(f) => f,
+        None => {
+            let groups = search(&mut cx, start, goal, &mut expansions, MAX_EXPANSIONS, 2.0)?;
+            let (m, c) = calls_of_groups(rig, start, goal, groups)?;
+            (
+                m,
+                c,
+                "bidirectional primitives + exact steering".to_string(),
+            )
+        }
     };
     let (_, _, end) =
         check_motion(world, rig, start, &motions, options.margin).ok_or_else(|| Error::NoPath {
@@ -872,7 +955,7 @@ fn plan_trailer_with(
         m.iter().map(Motion::cost).sum::<f64>() + options.cusp_penalty * cusps(m) as f64
     };
     let initial_cost: f64 = motions.iter().map(Motion::cost).sum();
-    // Shortcut optimization between motion boundaries, in rounds of
+    // Shortcut optimization between steering-call boundaries, in rounds of
     // SHORTCUT_BATCH candidates steered in parallel (rayon); the best
     // accepted candidate of a round (largest gain, ties by draw order)
     // wins, so the result does not depend on the number of threads.
@@ -881,14 +964,12 @@ fn plan_trailer_with(
     let mut timed_out = false;
     let mut best = cost_of(&motions);
     let mut left = options.trailer_shortcuts;
-    let mut tr = simulate(rig, start, &motions)?;
-    let mut law = MotionLaw::new(&motions)?;
     while left > 0 {
         if cx.out_of_time() {
             timed_out = true;
             break;
         }
-        let n = motions.len();
+        let n = calls.len();
         if n < 2 {
             break;
         }
@@ -896,7 +977,8 @@ fn plan_trailer_with(
             "shortcuts",
             1.0 - left as f64 / options.trailer_shortcuts.max(1) as f64,
         );
-        // Draw the round's candidates (i, j, qa, qb, old cost).
+        let first = |c: usize| calls.get(c).map_or(motions.len(), |k| k.first);
+        // Draw the round's candidates (calls ci..cj, qa, qb, old cost).
         let mut cands = Vec::new();
         while cands.len() < SHORTCUT_BATCH && left > 0 {
             left -= 1;
@@ -908,12 +990,8 @@ fn plan_trailer_with(
             if j < i + 2 {
                 continue;
             }
-            let old = cost_of(&motions[i..j]);
-            let (ta, tb) = (law.knots()[i], law.knots()[j]);
-            let (Ok(qa), Ok(qb)) = (tr.pose_at(ta), tr.pose_at(tb)) else {
-                continue;
-            };
-            let qb = if j == n { goal } else { qb };
+            let old = cost_of(&motions[first(i)..first(j)]);
+            let (qa, qb) = (calls[i].from, calls[j - 1].to);
             // |ẋ| ≤ |u|: the straight distance bounds any bridge's cost below.
             if (qb.x - qa.x).hypot(qb.y - qa.y) >= old - 0.05 {
                 continue;
@@ -928,15 +1006,28 @@ fn plan_trailer_with(
                 .map(|&(_, _, qa, qb, _)| quick_steer(world, rig, options.margin, &qa, &qb))
                 .collect()
         };
-        let mut pick: Option<(f64, Vec<Motion>)> = None;
-        for (&(i, j, _, _, old), bridge) in cands.iter().zip(bridges) {
+        let mut pick: Option<(f64, Vec<Motion>, Vec<SteerCall>)> = None;
+        for (&(i, j, qa, qb, old), bridge) in cands.iter().zip(bridges) {
             let Some(bridge) = bridge else { continue };
             if cost_of(&bridge) >= old - 1e-9 {
                 continue;
             }
-            let mut cand: Vec<Motion> = motions[..i].to_vec();
+            let (mi, mj) = (first(i), first(j));
+            let mut cand: Vec<Motion> = motions[..mi].to_vec();
+            let mut cc: Vec<SteerCall> = calls[..i].to_vec();
+            cc.push(SteerCall {
+                first: mi,
+                len: bridge.len(),
+                from: qa,
+                to: qb,
+            });
+            let shift = mi + bridge.len();
             cand.extend(bridge);
-            cand.extend_from_slice(&motions[j..]);
+            cand.extend_from_slice(&motions[mj..]);
+            cc.extend(calls[j..].iter().map(|k| SteerCall {
+                first: k.first - mj + shift,
+                ..*k
+            }));
             let c = cost_of(&cand);
             if c >= best - 1e-9 || pick.as_ref().is_some_and(|p| c >= p.0) {
                 continue;
@@ -944,15 +1035,14 @@ fn plan_trailer_with(
             if let Some((_, _, e)) = check_motion(world, rig, start, &cand, options.margin)
                 && hitch_planner::piece::pose_error(&e, &goal) <= 1e-7
             {
-                pick = Some((c, cand));
+                pick = Some((c, cand, cc));
             }
         }
-        if let Some((c, cand)) = pick {
+        if let Some((c, cand, cc)) = pick {
             best = c;
             motions = cand;
+            calls = cc;
             shortcuts += 1;
-            tr = simulate(rig, start, &motions)?;
-            law = MotionLaw::new(&motions)?;
         }
     }
     let (clearance, joint, reached) = check_motion(world, rig, start, &motions, options.margin)
@@ -977,7 +1067,103 @@ fn plan_trailer_with(
         initial_cost,
         timed_out,
         method,
+        calls,
     })
+}
+
+/// Laumond's scheme (module docs): the guides of [`guide::GUIDES`] planned
+/// and subdivided in parallel; the cheapest certified result (ties by the
+/// order of `GUIDES`) wins.
+fn laumond(
+    cx: &mut Ctx,
+    start: &TrailerPose,
+    goal: &TrailerPose,
+) -> Option<(Vec<Motion>, Vec<SteerCall>, String)> {
+    use rayon::prelude::*;
+    let (world, rig, margin) = (cx.world, cx.rig, cx.opt.margin);
+    let (cx_opt, cx_t0) = (cx.opt, cx.t0);
+    let car_opt = Options {
+        trailer_method: TrailerMethod::Auto,
+        time_limit: cx.opt.time_limit,
+        ..*cx.opt
+    };
+    type Run = Option<(Vec<Motion>, Vec<SteerCall>, usize, guide::Guide)>;
+    let runs: Vec<Run> = guide::GUIDES
+        .par_iter()
+        .map(|&gp| {
+            let g = guide::guide(world, &rig, start, goal, gp, &car_opt)?;
+            // The local fallback at a junction: the primitive search between
+            // the ends of the spanning piece (its own context: no progress).
+            let mut local = |a: &TrailerPose, b: &TrailerPose| {
+                let mut lcx = Ctx {
+                    world,
+                    rig,
+                    opt: cx_opt,
+                    t0: cx_t0,
+                    calls: 0,
+                    progress: None,
+                };
+                let mut e = 0;
+                search(&mut lcx, *a, *b, &mut e, LOCAL_EXPANSIONS, 2.0)
+                    .ok()
+                    .map(|g| g.into_iter().flatten().collect::<Vec<Motion>>())
+            };
+            let (m, c, n) = guide::subdivide(world, &rig, margin, &g, &mut local)?;
+            Some((m, c, n, g))
+        })
+        .collect();
+    let mut best: Option<(f64, Vec<Motion>, Vec<SteerCall>, String)> = None;
+    for r in runs.into_iter().flatten() {
+        let (m, c, n, g) = r;
+        cx.calls += n;
+        let cost = m.iter().map(Motion::cost).sum::<f64>() + cx.opt.cusp_penalty * cusps(&m) as f64;
+        if best.as_ref().is_none_or(|b| cost < b.0) {
+            let name = format!(
+                "laumond (guide R = {} m, pad {} m: {:.2} m, {} cusps; {} pieces)",
+                g.params.0,
+                g.params.1,
+                g.length,
+                g.cusps,
+                c.len()
+            );
+            best = Some((cost, m, c, name));
+        }
+    }
+    best.map(|(_, m, c, n)| (m, c, n))
+}
+
+/// The motions and calls of the primitive search's groups (a primitive, or
+/// a bridge of exact steering); each call's ends from the simulated path
+/// (the last one: the goal).
+fn calls_of_groups(
+    rig: &Rig,
+    start: TrailerPose,
+    goal: TrailerPose,
+    groups: Vec<Vec<Motion>>,
+) -> Result<(Vec<Motion>, Vec<SteerCall>), Error> {
+    let motions: Vec<Motion> = groups.iter().flatten().copied().collect();
+    let tr = simulate(rig, start, &motions)?;
+    let law = MotionLaw::new(&motions)?;
+    let mut calls = Vec::with_capacity(groups.len());
+    let mut first = 0;
+    let mut from = start;
+    for (k, g) in groups.iter().enumerate() {
+        let end = first + g.len();
+        let to = if k + 1 == groups.len() {
+            goal
+        } else {
+            tr.pose_at(law.knots()[end])?
+        };
+        calls.push(SteerCall {
+            first,
+            len: g.len(),
+            from,
+            to,
+        });
+        first = end;
+        from = to;
+    }
+    Ok((motions, calls))
 }
 
 /// Sign changes of `u₁` along the motions (steered pieces sampled every
@@ -1020,8 +1206,9 @@ fn search(
     start: TrailerPose,
     goal: TrailerPose,
     expansions: &mut usize,
-) -> Result<Vec<Motion>, Error> {
-    const W: f64 = 2.0;
+    max_expansions: usize,
+    w: f64,
+) -> Result<Vec<Vec<Motion>>, Error> {
     const MAX_CONNECT: usize = 60;
     let prims = primitives();
     let rig = cx.rig;
@@ -1049,7 +1236,6 @@ fn search(
     let mut tried: HashSet<(usize, usize)> = HashSet::new();
     let mut connects = 0;
     let mut turn = 0;
-    let max_expansions = 200_000;
     loop {
         if cx.out_of_time() {
             return Err(Error::NoPath {
@@ -1124,7 +1310,7 @@ fn search(
             let ck = coarse_key(&q1);
             trees[side].coarse.entry(ck).or_default().push(ni);
             trees[side].heap.push(Open {
-                f: g1 + W * h,
+                f: g1 + w * h,
                 idx: ni,
             });
             // Meet the other tree: closest node of the coarse cell with a
@@ -1158,9 +1344,16 @@ fn search(
             connects += 1;
             let (qa, qb) = (trees[0].nodes[a].q, trees[1].nodes[b].q);
             if let Some(bridge) = cx.steer_quick(&qa, &qb) {
-                let mut out = chain(&trees[0], a, &prims, false);
-                out.extend(bridge);
-                out.extend(chain(&trees[1], b, &prims, true));
+                let mut out: Vec<Vec<Motion>> = chain(&trees[0], a, &prims, false)
+                    .into_iter()
+                    .map(|m| vec![m])
+                    .collect();
+                out.push(bridge);
+                out.extend(
+                    chain(&trees[1], b, &prims, true)
+                        .into_iter()
+                        .map(|m| vec![m]),
+                );
                 return Ok(out);
             }
         }

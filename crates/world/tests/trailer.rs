@@ -5,7 +5,12 @@
 //! geometry ([`Vehicle::bodies`]), are tested with the exact polygon
 //! overlap predicate against every obstacle and against each other, the
 //! bounds and the joint limit are checked, and the end is the goal to 1e-6
-//! in all four coordinates. A second run on one thread gives the same path.
+//! in all four coordinates. Runs on one and on two threads give the same
+//! path. The Laumond method's pieces are checked to be exact steering
+//! solutions (each call re-simulated from its own start state), and in an
+//! open world its cost is compared with two independent references: the
+//! straight distance (a lower bound, `|ẋ| ≤ |u|`) and the sub-Riemannian
+//! quasi-norm of the query.
 
 use hitch_trailer::{TrailerPose, wrap_angle};
 use hitch_world::plan::Options;
@@ -110,16 +115,21 @@ fn run(name: &str) -> TrailerPlan {
     let sc = load(name);
     let p = plan_scenario(&sc, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
     verify(&sc, &p);
-    // Deterministic, also on one thread (the shortcuts are steered in
-    // parallel with rayon).
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("a one-thread pool");
-    let again = one
-        .install(|| plan_scenario(&sc, &Options::default()))
-        .expect("replan");
-    assert_eq!(again.motions, p.motions, "deterministic");
+    // Deterministic on one and on two threads (guides, pieces and
+    // shortcuts are steered in parallel with rayon).
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        let again = pool
+            .install(|| plan_scenario(&sc, &Options::default()))
+            .expect("replan");
+        assert_eq!(
+            again.motions, p.motions,
+            "deterministic on {threads} threads"
+        );
+    }
     eprintln!(
         "{name}: {}, cost {:.3} (initial {:.3}), cusps {}, clearance {:.3} certified / {:.3} sampled, joint ≥ {:.3}, goal error {:.1e}, {} motions, {:.0} ms",
         p.method,
@@ -139,6 +149,10 @@ fn run(name: &str) -> TrailerPlan {
 #[test]
 fn trailer_reverses_into_the_loading_bay() {
     let p = run("trailer_loading_bay");
+    // From the far start the default method is Laumond's scheme, and the
+    // manoeuvre has a cusp: it pulls past and reverses in.
+    assert!(p.method.starts_with("laumond"), "{}", p.method);
+    assert!(p.cusps >= 1);
     // The robot ends facing out of the bay, so the trailer went in first:
     // the robot's speed is negative at the end.
     let law = hitch_world::trailer::MotionLaw::new(&p.motions).expect("law");
@@ -247,4 +261,104 @@ fn displacement_bounds_hold() {
         assert!(*w <= 1.0 + 1e-6, "{what}: speed / bound = {w}");
         assert!(*w > 0.7, "{what}: the bound is far from tight ({w})");
     }
+}
+
+/// Every steering call of a Laumond plan, re-simulated on its own from the
+/// state it starts from (`rtol = atol = 1e-12`), ends at the state it was
+/// asked to reach within `1e-9` (max-norm, angles mod 2π); the calls chain
+/// (each starts at the previous one's target) from the start to the goal
+/// and cover the motions in order.
+#[test]
+fn laumond_pieces_are_exact_steering_solutions() {
+    use hitch_trailer::{SimOptions, TrailerPose};
+    use hitch_world::trailer::{MotionLaw, Rig, TrailerMethod};
+    let sc = load("trailer_loading_bay");
+    let o = Options {
+        trailer_method: TrailerMethod::Laumond,
+        ..Options::default()
+    };
+    let p = plan_scenario(&sc, &o).expect("laumond plans the loading bay");
+    verify(&sc, &p);
+    let rig = Rig::of(&sc.vehicle).expect("valid").expect("a trailer");
+    let pose = |s: &State| TrailerPose::new(s.pose.x, s.pose.y, s.pose.theta, s.phi.unwrap_or(0.0));
+    let (start, goal) = (pose(&sc.start), pose(&sc.goal));
+    assert!(p.calls.len() >= 5, "{} calls", p.calls.len());
+    assert_eq!(p.calls[0].from, start);
+    assert_eq!(p.calls.last().expect("calls").to, goal);
+    let mut next = 0;
+    let mut worst = 0.0f64;
+    for (k, c) in p.calls.iter().enumerate() {
+        assert_eq!(c.first, next, "call {k} starts where the previous ends");
+        next = c.first + c.len;
+        if k > 0 {
+            assert_eq!(c.from, p.calls[k - 1].to, "call {k} chains");
+        }
+        let m = &p.motions[c.first..c.first + c.len];
+        let law = MotionLaw::new(m).expect("law");
+        let tr = rig
+            .robot
+            .simulate_with(c.from, &law, &SimOptions::default().with_tolerance(1e-12))
+            .expect("simulates");
+        let e = hitch_planner::piece::pose_error(&tr.end(), &c.to);
+        worst = worst.max(e);
+        assert!(e <= 1e-9, "call {k}: end error {e:e}");
+    }
+    assert_eq!(next, p.motions.len());
+    eprintln!("{} calls, worst end error {worst:.1e}", p.calls.len());
+}
+
+/// In an open world (no obstacles, 80 m × 80 m) Laumond's scheme is near
+/// the sub-Riemannian size of the query: for seven start–goal pairs (ahead,
+/// ahead with a turn, sideways, turned round, behind, a jack-knifed start,
+/// a diagonal), the cost is at least the straight distance (`|ẋ| ≤ |u|`)
+/// and at most `2.5 ×` the quasi-norm `‖q̃‖ = (x⁴ + y⁴ + z² + |v|^{4/3})^{1/4}`
+/// of the start in the Engel chart at the goal (hitch-trailer's privileged
+/// coordinates; for these queries `‖q̃‖` is 1–1.7 × the straight distance).
+#[test]
+fn laumond_in_the_open_is_near_the_quasi_norm() {
+    use hitch_trailer::TrailerPose;
+    use hitch_trailer::coords::{Coords, EngelChart};
+    use hitch_world::trailer::{Rig, TrailerMethod, plan_trailer};
+    let sc = load("trailer_loading_bay");
+    let rig = Rig::of(&sc.vehicle).expect("valid").expect("a trailer");
+    let world = hitch_world::World::new([0.0, 0.0, 80.0, 80.0]).expect("bounds");
+    let o = Options {
+        trailer_method: TrailerMethod::Laumond,
+        ..Options::default()
+    };
+    let a = TrailerPose::new(30.0, 40.0, 0.0, 0.0);
+    let goals = [
+        TrailerPose::new(45.0, 40.0, 0.0, 0.0),
+        TrailerPose::new(44.0, 45.0, 0.7, 0.0),
+        TrailerPose::new(36.0, 48.0, 1.5, -0.3),
+        TrailerPose::new(40.0, 40.0, std::f64::consts::PI, 0.0),
+        TrailerPose::new(20.0, 40.0, 0.0, 0.0),
+        TrailerPose::new(42.0, 34.0, -0.5, 0.8),
+        TrailerPose::new(38.0, 30.0, -1.0, 0.2),
+    ];
+    let mut fails = vec![];
+    for (i, b) in goals.iter().enumerate() {
+        let chart = EngelChart::new(&rig.robot, b, Coords::Privileged).expect("chart");
+        let e = chart.to_engel(&a).expect("in the chart");
+        let q =
+            (e[0].powi(4) + e[1].powi(4) + e[2].powi(2) + e[3].abs().powf(4.0 / 3.0)).powf(0.25);
+        let d = (b.x - a.x).hypot(b.y - a.y);
+        match plan_trailer(&world, &rig, a, *b, &o) {
+            Ok(p) => {
+                assert!(p.goal_error < 1e-6, "#{i}: goal error {:e}", p.goal_error);
+                eprintln!(
+                    "#{i}: cost {:.3}, straight {d:.3}, ‖q̃‖ {q:.3}, cost/‖q̃‖ {:.3}, {} cusps, {}",
+                    p.cost,
+                    p.cost / q,
+                    p.cusps,
+                    p.method
+                );
+                if p.cost < d - 1e-9 || p.cost > 2.5 * q {
+                    fails.push(format!("#{i}: cost {} vs straight {d}, ‖q̃‖ {q}", p.cost));
+                }
+            }
+            Err(e) => fails.push(format!("#{i}: {e}")),
+        }
+    }
+    assert!(fails.is_empty(), "{fails:?}");
 }

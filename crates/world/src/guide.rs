@@ -1,0 +1,446 @@
+//! The holonomic stage of the trailer's Laumond scheme ([`crate::trailer`],
+//! [`crate::trailer::TrailerMethod::Laumond`]): a guide path for the robot's
+//! reference point with headings along the motion and cusps placed, and the
+//! trailer angle of the true system along it.
+//!
+//! ## The guide
+//!
+//! The rig driven straight (`φ = 0`) is covered by one rectangle, the
+//! *envelope*: from the robot's front to the trailer's rear, as wide as the
+//! wider body plus `2·pad` (the pad absorbs the trailer's off-tracking on
+//! arcs). The car planner of this crate ([`crate::plan::plan_car`]:
+//! holonomic path of a disk or of the footprint in `(x, y, θ)`, recursive
+//! subdivision with Reeds–Shepp steering, shortcuts) plans the envelope
+//! with a turning radius `R` from the start to the goal pose of the robot:
+//! a holonomic path smoothed into lines and arcs of curvature `κ = k/R`,
+//! `k ∈ {−1, 0, 1}`, tangent headings along the motion and its cusps
+//! placed. Several `(R, pad)` pairs ([`GUIDES`]) are planned in parallel.
+//!
+//! ## The trailer angle along it
+//!
+//! On a segment driven with `u₁ = g = ±1`, `u₂ = gκ` (arc length `s` =
+//! time), the true system's joint angle obeys
+//! `dφ/ds = g·f(φ, κ)`, `f(φ, κ) = −sin φ/l_t − κ(1 + l_r cos φ/l_t)`,
+//! whose rest point is the steady angle of the arc,
+//! `sin φ + κ l_r cos φ = −κ l_t`, i.e.
+//! `φ*(κ) = −asin(κ l_t/√(1 + κ²l_r²)) − atan(κ l_r)` (`0` on straights).
+//! `φ` relaxes to `φ*` when integrated along the motion forward and against
+//! the motion in reverse (the stable direction: `∂f/∂φ = −cos φ/l_t + … < 0`
+//! near `φ*`), with length scale `l_t`. So each section (maximal run of one
+//! gear) is integrated (RK4, step ≤ [`DS`]) in its stable direction from an
+//! anchor — a forward section from its start (the start's `φ`, or the
+//! previous section's end), a reverse section from its end (the goal's `φ`
+//! if it is the last section, else `φ*` of its last segment) — and the
+//! mismatch at the other end (the previous section's value, or the goal's)
+//! is blended in with weight `e^{−Δs/l_t}`. The resulting states
+//! `(x, y, θ, φ)(s)` are continuous, start at the start and end at the
+//! goal, and consecutive states differ (to first order) along the motion:
+//! the steering pieces between them are near-straight, cheap and local.
+use crate::plan::{self, CarPlan, Options};
+use crate::trailer::Rig;
+use crate::world::{Footprint, World};
+use hitch_car::Pose;
+use hitch_trailer::{TrailerPose, wrap_angle};
+
+/// Integration step of the joint angle along the guide (metres), and the
+/// spacing of its stored states.
+pub const DS: f64 = 0.05;
+
+/// `(R, pad)` pairs of the guides planned in parallel (metres).
+pub const GUIDES: [(f64, f64); 2] = [(4.0, 0.3), (2.5, 0.2)];
+
+/// A guide: states of the rig every ≤ [`DS`] of arc length, and the indices
+/// of the cusps.
+#[derive(Debug, Clone)]
+pub struct Guide {
+    /// The states, from the start to the goal (both exact).
+    pub states: Vec<TrailerPose>,
+    /// Arc length of each state along the car path.
+    pub s: Vec<f64>,
+    /// Indices where the natural joint angles of two sections (or of a
+    /// section and the start's or goal's `φ`) do not meet.
+    pub junctions: Vec<usize>,
+    /// Indices into `states` where the gear changes (and the two ends).
+    pub stops: Vec<usize>,
+    /// Length of the car path (metres).
+    pub length: f64,
+    /// Its cusps.
+    pub cusps: usize,
+    /// `(R, pad)` of the guide.
+    pub params: (f64, f64),
+}
+
+/// The envelope rectangle of the straight rig (module docs), or `None` if
+/// a body is not a rectangle.
+pub fn envelope(rig: &Rig, pad: f64) -> Option<Footprint> {
+    let (
+        Footprint::Rectangle {
+            length: lr_len,
+            width: wr,
+            rear_overhang: or,
+        },
+        Footprint::Rectangle {
+            length: lt_len,
+            width: wt,
+            rear_overhang: ot,
+        },
+    ) = (rig.body, rig.trailer)
+    else {
+        return None;
+    };
+    let axle = rig.robot.l_r() + rig.robot.l_t();
+    let front = (lr_len - or).max(lt_len - ot - axle);
+    let rear = or.max(axle + ot);
+    Some(Footprint::Rectangle {
+        length: front + rear,
+        width: wr.max(wt) + 2.0 * pad,
+        rear_overhang: rear,
+    })
+}
+
+/// Steady joint angle of an arc of curvature `kappa` (module docs).
+pub fn steady_phi(rig: &Rig, kappa: f64) -> f64 {
+    let (l_r, l_t) = (rig.robot.l_r(), rig.robot.l_t());
+    let s = (kappa * l_t / (1.0 + kappa * kappa * l_r * l_r).sqrt()).clamp(-1.0, 1.0);
+    -s.asin() - (kappa * l_r).atan()
+}
+
+fn rate(rig: &Rig, phi: f64, kappa: f64) -> f64 {
+    let (l_r, l_t) = (rig.robot.l_r(), rig.robot.l_t());
+    -phi.sin() / l_t - kappa * (1.0 + l_r * phi.cos() / l_t)
+}
+
+/// One RK4 step of `dφ/dσ = f(φ, κ)` over `h`.
+fn rk4(rig: &Rig, phi: f64, kappa: f64, h: f64) -> f64 {
+    let k1 = rate(rig, phi, kappa);
+    let k2 = rate(rig, phi + 0.5 * h * k1, kappa);
+    let k3 = rate(rig, phi + 0.5 * h * k2, kappa);
+    let k4 = rate(rig, phi + h * k3, kappa);
+    phi + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+}
+
+/// Plans the guide for `(radius, pad)` (module docs); `None` if the car
+/// planner finds no path for the envelope.
+pub fn guide(
+    world: &World,
+    rig: &Rig,
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    (radius, pad): (f64, f64),
+    options: &Options,
+) -> Option<Guide> {
+    let fp = envelope(rig, pad)?;
+    let car = plan::plan_car(
+        world,
+        &fp,
+        radius,
+        Pose::new(start.x, start.y, start.theta),
+        Pose::new(goal.x, goal.y, goal.theta),
+        options,
+    )
+    .ok()?;
+    let g = states(rig, &car, start, goal, (radius, pad));
+    // A guide whose own states collide (the trailer off-tracking beyond the
+    // pad, or the joint limit) cannot be subdivided into certified pieces.
+    let free = g.states.iter().enumerate().all(|(k, q)| {
+        g.junctions.contains(&k)
+            || rig
+                .clearances(world, q)
+                .iter()
+                .all(|c| *c >= options.margin)
+    });
+    free.then_some(g)
+}
+
+/// The states along a car path (module docs).
+pub fn states(
+    rig: &Rig,
+    car: &CarPlan,
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    params: (f64, f64),
+) -> Guide {
+    // Sample every segment at ≤ DS: (pose, gear, curvature of the step
+    // that arrives at the pose).
+    struct P {
+        pose: Pose,
+        gear: f64,
+        kappa: f64,
+        h: f64,
+    }
+    let mut pts = vec![P {
+        pose: Pose::new(start.x, start.y, start.theta),
+        gear: 0.0,
+        kappa: 0.0,
+        h: 0.0,
+    }];
+    for path in &car.pieces {
+        let r = path.radius();
+        let mut from = path.start();
+        for seg in path.segments() {
+            if seg.length <= 0.0 {
+                continue;
+            }
+            let n = (seg.length / DS).ceil().max(1.0) as usize;
+            for i in 1..=n {
+                let s = seg.length * i as f64 / n as f64;
+                pts.push(P {
+                    pose: seg.advance(from, r, s),
+                    gear: seg.gear.sign(),
+                    kappa: seg.steer.sign() / r,
+                    h: seg.length / n as f64,
+                });
+            }
+            from = seg.end(from, r);
+        }
+    }
+    if pts.len() > 1 {
+        pts[0].gear = pts[1].gear;
+    }
+    let n = pts.len();
+    // Sections: maximal runs of one gear, as index ranges [a, b] of states
+    // (the arriving step of state k is k-1 → k).
+    let mut stops = vec![0];
+    for k in 1..n.saturating_sub(1) {
+        if (pts[k + 1].gear > 0.0) != (pts[k].gear > 0.0) {
+            stops.push(k);
+        }
+    }
+    stops.push(n - 1);
+    // φ per section, natural (integrated in the stable direction from its
+    // anchor); junctions where the natural values do not meet.
+    let mut phi = vec![0.0; n];
+    phi[0] = start.phi;
+    let mut junctions = Vec::new();
+    let last = stops.len() - 2;
+    for (si, w) in stops.windows(2).enumerate() {
+        let (a, b) = (w[0], w[1]);
+        if b <= a {
+            continue;
+        }
+        let gear = pts[b].gear;
+        if gear > 0.0 {
+            // From the previous section's end value (or the start's φ).
+            for k in a + 1..=b {
+                phi[k] = rk4(rig, phi[k - 1], pts[k].kappa, pts[k].h);
+            }
+            if si == last && (phi[b] - goal.phi).abs() > 1e-9 {
+                junctions.push(b);
+            }
+        } else {
+            let from = phi[a];
+            phi[b] = if si == last {
+                goal.phi
+            } else {
+                steady_phi(rig, pts[b].kappa)
+            };
+            for k in (a..b).rev() {
+                // Against the motion: the step k → k+1 has the curvature of k+1.
+                phi[k] = rk4(rig, phi[k + 1], pts[k + 1].kappa, pts[k + 1].h);
+            }
+            if (phi[a] - from).abs() > 1e-9 {
+                junctions.push(a);
+            }
+            // The state at the gear change keeps the arriving angle: the
+            // piece that leaves it reversing makes up the difference.
+            phi[a] = from;
+        }
+    }
+    let mut s = vec![0.0; n];
+    for k in 1..n {
+        s[k] = s[k - 1] + pts[k].h;
+    }
+    // Headings unwrapped along the path (continuous from the start's θ).
+    let mut states: Vec<TrailerPose> = Vec::with_capacity(n);
+    let mut th = start.theta;
+    for (p, &f) in pts.iter().zip(&phi) {
+        th += wrap_angle(p.pose.theta - th);
+        states.push(TrailerPose::new(p.pose.x, p.pose.y, th, f));
+    }
+    states[0] = *start;
+    let prev = states[n - 1].theta;
+    states[n - 1] = TrailerPose {
+        theta: prev + wrap_angle(goal.theta - prev),
+        ..*goal
+    };
+    Guide {
+        states,
+        s,
+        junctions,
+        stops,
+        length: car.length,
+        cusps: car.cusps,
+        params,
+    }
+}
+
+/// Guide states between two consecutive waypoints of the first pass
+/// (metres of arc length: `WAYPOINT_STEP / DS` states).
+pub const WAYPOINT_STEP: f64 = 1.0;
+
+/// Cap on steering calls of one subdivision.
+pub const MAX_CALLS: usize = 600;
+
+/// One exact steering call of a plan: motions `first .. first + len` drive
+/// `from` to `to` (end error `≤ 1e-9` for a steered call).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteerCall {
+    /// Index of the call's first motion.
+    pub first: usize,
+    /// Number of motions.
+    pub len: usize,
+    /// The state the call starts from.
+    pub from: TrailerPose,
+    /// The state it was asked to reach.
+    pub to: TrailerPose,
+}
+
+/// Half-widths (metres of arc length) tried for the pieces that span a
+/// junction, in order.
+pub const JUNCTION_SPANS: [f64; 3] = [1.0, 2.0, 3.5];
+
+/// Laumond's subdivision along a guide: exact steering between waypoints
+/// (every [`WAYPOINT_STEP`] and at every gear change), each piece certified
+/// by [`crate::trailer::check_motion`] (bodies, joint limit); a refused
+/// piece is split at the guide state halfway between its ends, down to
+/// adjacent states. A junction (where the natural joint angles do not
+/// meet: a forward-to-reverse cusp, a reverse start, a forward arrival at
+/// a goal angle the section does not relax to) is not a waypoint: one
+/// piece spans `±w` of arc length around it and finds the manoeuvre that
+/// makes up the difference; it is never split, and `w` runs through
+/// [`JUNCTION_SPANS`] if it is refused. Each pass steers its pieces in
+/// parallel (rayon; the results are collected in order, so they do not
+/// depend on the number of threads). `None` if no span works, a piece
+/// between adjacent states is refused, or after [`MAX_CALLS`] calls; else
+/// the motions, the calls and the number of calls.
+pub fn subdivide(
+    world: &World,
+    rig: &Rig,
+    margin: f64,
+    g: &Guide,
+    local: &mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<crate::trailer::Motion>>,
+) -> Option<(Vec<crate::trailer::Motion>, Vec<SteerCall>, usize)> {
+    let mut calls = 0;
+    for w in JUNCTION_SPANS {
+        if let Some((m, c)) = subdivide_with(world, rig, margin, g, w, &mut calls, local) {
+            return Some((m, c, calls));
+        }
+        if g.junctions.is_empty() || calls > MAX_CALLS {
+            break;
+        }
+    }
+    None
+}
+
+type Pieces = Vec<(usize, usize, bool, Option<Vec<crate::trailer::Motion>>)>;
+
+fn subdivide_with(
+    world: &World,
+    rig: &Rig,
+    margin: f64,
+    g: &Guide,
+    span: f64,
+    calls: &mut usize,
+    local: &mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<crate::trailer::Motion>>,
+) -> Option<(Vec<crate::trailer::Motion>, Vec<SteerCall>)> {
+    use rayon::prelude::*;
+    let n = g.states.len();
+    let per = ((WAYPOINT_STEP / DS).round() as usize).max(1);
+    // The waypoints dropped next to a junction: those less than `span`
+    // before it (after it, for a junction at the start).
+    let near = |c: usize| {
+        g.junctions.iter().any(|&k| {
+            let d = g.s[c] - g.s[k];
+            if k + 1 == n {
+                d < 0.0 && d > -span
+            } else {
+                d > 0.0 && d < span
+            }
+        })
+    };
+    let mut cuts = vec![0usize];
+    for w in g.stops.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if b <= a {
+            continue;
+        }
+        let k = (b - a).div_ceil(per);
+        for i in 1..=k {
+            let c = a + (b - a) * i / k;
+            if c > *cuts.last()? && (c == n - 1 || !near(c)) {
+                cuts.push(c);
+            }
+        }
+    }
+    let straddles = |i: usize, j: usize| {
+        g.junctions
+            .iter()
+            .any(|&k| if k + 1 == n { j == k } else { i == k })
+    };
+    let mut pieces: Pieces = cuts
+        .windows(2)
+        .map(|w| (w[0], w[1], straddles(w[0], w[1]), None))
+        .collect();
+    loop {
+        let todo: Vec<usize> = (0..pieces.len())
+            .filter(|&k| pieces[k].3.is_none())
+            .collect();
+        if todo.is_empty() {
+            break;
+        }
+        *calls += todo.len();
+        if *calls > MAX_CALLS {
+            return None;
+        }
+        let got: Vec<Option<Vec<crate::trailer::Motion>>> = todo
+            .par_iter()
+            .map(|&k| {
+                let (i, j, _, _) = pieces[k];
+                let (a, b) = (&g.states[i], &g.states[j]);
+                crate::trailer::quick_steer(world, rig, margin, a, b)
+            })
+            .collect();
+        let mut next: Pieces = Vec::with_capacity(pieces.len() + todo.len());
+        let mut got = got.into_iter();
+        for (i, j, junction, m) in pieces {
+            if m.is_some() {
+                next.push((i, j, junction, m));
+                continue;
+            }
+            let got = got.next()?;
+            // A refused junction piece: the local primitive search.
+            let got = if got.is_none() && junction {
+                *calls += 1;
+                crate::trailer::exact_steer(world, rig, margin, &g.states[i], &g.states[j])
+                    .or_else(|| local(&g.states[i], &g.states[j]))
+            } else {
+                got
+            };
+            match got {
+                Some(m) => next.push((i, j, junction, Some(m))),
+                None if j > i + 1 && !junction => {
+                    let mid = (i + j) / 2;
+                    next.push((i, mid, false, None));
+                    next.push((mid, j, false, None));
+                }
+                None => {
+                    return None;
+                }
+            }
+        }
+        pieces = next;
+    }
+    let mut motions = Vec::new();
+    let mut out = Vec::with_capacity(pieces.len());
+    for (i, j, _, m) in pieces {
+        let m = m?;
+        out.push(SteerCall {
+            first: motions.len(),
+            len: m.len(),
+            from: g.states[i],
+            to: g.states[j],
+        });
+        motions.extend(m);
+    }
+    Some((motions, out))
+}

@@ -1,8 +1,9 @@
 //! Speed of `hitch plan` on the shipped scenarios, default options, seed 0:
 //! the car scenarios (hitch-world's Laumond planner with Reeds–Shepp
-//! steering) and the trailer scenarios (`hitch_world::trailer`: exact
-//! steering and the primitive search; the one-off warm-up of the Engel
-//! solver's tables runs before the measurement).
+//! steering) and the trailer scenarios (`hitch_world::trailer`, method
+//! `auto`: Laumond's scheme with exact steering on the loading bay from
+//! `[6, 5, 0, 0]`, the primitive search on the corridor; the one-off
+//! warm-up of the Engel solver's tables runs before the measurement).
 //!
 //! Run: `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 5`.
 //! Targets (issue 8): every car scenario under 100 ms median, every

@@ -14,7 +14,7 @@
 //! with a turning radius `R` from the start to the goal pose of the robot:
 //! a holonomic path smoothed into lines and arcs of curvature `κ = k/R`,
 //! `k ∈ {−1, 0, 1}`, tangent headings along the motion and its cusps
-//! placed. Several `(R, pad)` pairs ([`GUIDES`]) are planned in parallel.
+//! placed. The `(R, pad)` pairs of [`GUIDES`] are tried in order.
 //!
 //! ## The trailer angle along it
 //!
@@ -37,7 +37,7 @@
 //! goal, and consecutive states differ (to first order) along the motion:
 //! the steering pieces between them are near-straight, cheap and local.
 use crate::plan::{self, CarPlan, Options};
-use crate::trailer::Rig;
+use crate::trailer::{Motion, Rig};
 use crate::world::{Footprint, World};
 use hitch_car::Pose;
 use hitch_trailer::{TrailerPose, wrap_angle};
@@ -46,8 +46,10 @@ use hitch_trailer::{TrailerPose, wrap_angle};
 /// spacing of its stored states.
 pub const DS: f64 = 0.05;
 
-/// `(R, pad)` pairs of the guides planned in parallel (metres).
-pub const GUIDES: [(f64, f64); 2] = [(4.0, 0.3), (2.5, 0.2)];
+/// `(R, pad)` pairs of the guides, in the order tried (metres): the first
+/// is the cheapest on the loading bay from afar; the second fits the yard
+/// next to the bay (from `[21, 9, 0, 0]` the first guide's states collide).
+pub const GUIDES: [(f64, f64); 4] = [(4.0, 0.3), (2.5, 0.2), (3.0, 0.2), (3.0, 0.35)];
 
 /// A guide: states of the rig every ≤ [`DS`] of arc length, and the indices
 /// of the cusps.
@@ -281,6 +283,9 @@ pub const WAYPOINT_STEP: f64 = 1.0;
 /// Cap on steering calls of one subdivision.
 pub const MAX_CALLS: usize = 600;
 
+/// The motions of a subdivided guide and the steering calls they consist of.
+pub type Steered = (Vec<Motion>, Vec<SteerCall>);
+
 /// One exact steering call of a plan: motions `first .. first + len` drive
 /// `from` to `to` (end error `≤ 1e-9` for a steered call).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -307,32 +312,34 @@ pub const JUNCTION_SPANS: [f64; 3] = [1.0, 2.0, 3.5];
 /// meet: a forward-to-reverse cusp, a reverse start, a forward arrival at
 /// a goal angle the section does not relax to) is not a waypoint: one
 /// piece spans `±w` of arc length around it and finds the manoeuvre that
-/// makes up the difference; it is never split, and `w` runs through
-/// [`JUNCTION_SPANS`] if it is refused. Each pass steers its pieces in
+/// makes up the difference (exact steering's first stage, then
+/// [`crate::trailer`]'s full exact steering, then `local`: the primitive
+/// search); it is never split, and `w` runs through [`JUNCTION_SPANS`] if
+/// it is refused. Each pass steers its pieces in
 /// parallel (rayon; the results are collected in order, so they do not
 /// depend on the number of threads). `None` if no span works, a piece
 /// between adjacent states is refused, or after [`MAX_CALLS`] calls; else
-/// the motions, the calls and the number of calls.
+/// the motions and the calls; with the number of steering calls made.
 pub fn subdivide(
     world: &World,
     rig: &Rig,
     margin: f64,
     g: &Guide,
-    local: &mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<crate::trailer::Motion>>,
-) -> Option<(Vec<crate::trailer::Motion>, Vec<SteerCall>, usize)> {
+    local: &mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<Motion>>,
+) -> (Option<Steered>, usize) {
     let mut calls = 0;
     for w in JUNCTION_SPANS {
-        if let Some((m, c)) = subdivide_with(world, rig, margin, g, w, &mut calls, local) {
-            return Some((m, c, calls));
+        if let Some(r) = subdivide_with(world, rig, margin, g, w, &mut calls, local) {
+            return (Some(r), calls);
         }
         if g.junctions.is_empty() || calls > MAX_CALLS {
             break;
         }
     }
-    None
+    (None, calls)
 }
 
-type Pieces = Vec<(usize, usize, bool, Option<Vec<crate::trailer::Motion>>)>;
+type Pieces = Vec<(usize, usize, bool, Option<Vec<Motion>>)>;
 
 fn subdivide_with(
     world: &World,
@@ -341,8 +348,8 @@ fn subdivide_with(
     g: &Guide,
     span: f64,
     calls: &mut usize,
-    local: &mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<crate::trailer::Motion>>,
-) -> Option<(Vec<crate::trailer::Motion>, Vec<SteerCall>)> {
+    local: &mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<Motion>>,
+) -> Option<Steered> {
     use rayon::prelude::*;
     let n = g.states.len();
     let per = ((WAYPOINT_STEP / DS).round() as usize).max(1);
@@ -392,7 +399,7 @@ fn subdivide_with(
         if *calls > MAX_CALLS {
             return None;
         }
-        let got: Vec<Option<Vec<crate::trailer::Motion>>> = todo
+        let got: Vec<Option<Vec<Motion>>> = todo
             .par_iter()
             .map(|&k| {
                 let (i, j, _, _) = pieces[k];

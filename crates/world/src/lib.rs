@@ -13,12 +13,16 @@
 //!   Reeds–Shepp steering ([`plan::plan_car`], [`plan::CarMethod::Laumond`]);
 //! * RRT-Connect with Reeds–Shepp steering as the second car method
 //!   ([`plan::CarMethod::RrtConnect`]);
-//! * the trailer planner ([`trailer::plan_scenario`]): direct exact steering
-//!   of the true system (`hitch-planner`, `ε ≤ 1e-9`), else a bidirectional
-//!   search over closed-form motion primitives of the true system whose
-//!   trees are joined by exact steering, then shortcuts by exact steering.
-//!   The path reaches the goal in all four coordinates (measured goal errors
-//!   ≤ 1e-10).
+//! * the trailer planner ([`trailer::plan_scenario`]): Laumond's scheme
+//!   with hitch's exact steering of the true system (`hitch-planner`,
+//!   `ε ≤ 1e-9`) as the local method ([`trailer::TrailerMethod::Laumond`]:
+//!   a guide path with headings and the trailer angle of the true system
+//!   along it ([`guide`]), recursive subdivision, shortcuts); direct exact
+//!   steering; and, as the sampling-based fallback, a bidirectional search
+//!   over closed-form motion primitives whose trees are joined by exact
+//!   steering ([`trailer::TrailerMethod::Lattice`]), then shortcuts. The
+//!   path reaches the goal in all four coordinates (measured goal errors
+//!   ≤ 1e-9).
 //!
 //! Progress is reported through a callback ([`plan::Progress`],
 //! [`plan::plan_with_progress`], [`trailer::plan_scenario_with_progress`];
@@ -27,9 +31,12 @@
 //! the best path so far, and is [`Error::NoPath`] ("time limit reached
 //! before a first feasible path") before one.
 //!
-//! Non-goals (for now): Laumond's *subdivision* with the trailer steering
-//! (the exact steering is not local, see [`trailer`]); parallel collision
-//! checks (rayon is used for the trailer's shortcut candidates only).
+//! rayon: the trailer's subdivision pieces and shortcut candidates are
+//! steered in parallel (results collected in order: the same path on any
+//! number of threads). Non-goals (for now): parallel collision checks of
+//! single paths, and Laumond's scheme on the corridor (the trailer's
+//! off-tracking on the guide's arcs exceeds any pad that fits; the
+//! primitive search plans it).
 //!
 //! ## Conventions
 //!
@@ -80,15 +87,20 @@
 //!
 //! The robot with a trailer (`l_r = 0.6`, `l_t = 2.5`, `φ_max = 1.2`; cost
 //! = sub-Riemannian length `∫|u|`; "joint" = certified `φ_max − |φ|`),
-//! `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 5` at
-//! load average ≈ 6 (in the same run the car scenarios took 3.9 / 79 /
-//! 25 ms, 1.4–1.6× their figures above; at load 8–10 the trailer times were
-//! 1.0 s and 0.68 s before the tighter trailer bound):
+//! default method `auto`, `cargo bench --bench plan -- --warm-up-time 1
+//! --measurement-time 5` at load average ≈ 4–5 (in the same run the car
+//! scenarios took 1.9 / 51 / 15 ms):
 //!
 //! | scenario | method | cost | cusps | clearance (certified / sampled) | joint | goal error | median time |
 //! |---|---|---|---|---|---|---|---|
-//! | `trailer_loading_bay` | direct exact steering (one piece, reversing) | 12.509 | 0 | 0.360 / 0.590 m | 0.198 rad | 3e-11 | 390 ms |
-//! | `trailer_corridor` | primitives + exact steering (52 motions) | 41.113 | 2 | 0.010 / 0.023 m | 0.364 rad | 5e-11 | 259 ms |
+//! | `trailer_loading_bay` (from `[6, 5, 0, 0]`) | Laumond: guide `R = 4 m`, pad 0.3 m (18.63 m, 1 cusp), 18 exact-steering pieces | 27.187 | 1 | 0.464 / 0.733 m | 0.140 rad | 6e-10 | 256 ms |
+//! | `trailer_corridor` | primitives + exact steering (47 motions; Laumond's guides collide) | 41.087 | 2 | 0.010 / 0.023 m | 0.364 rad | 7e-11 | 229 ms |
+//!
+//! The same bay with `--method lattice` (the primitive search alone) took
+//! 14–16 s (cost 28.8); next to the bay (`[21, 9, 0, 0]`, the start used
+//! for a while) Laumond's scheme gives 13.851, 3 cusps (direct exact
+//! steering: 12.509). In an open world Laumond's cost is 1.0–2.3× the
+//! quasi-norm of the query (`tests/trailer.rs`, seven queries).
 //!
 //! A larger margin buys clearance for length and cusps (`hitch plan
 //! --margin`): parking with 0.2 m → 8.844 m, 4 cusps, ≥ 0.100 m certified,
@@ -102,7 +114,9 @@
 //! (`tests/trailer.rs`; both bodies placed by [`Vehicle::bodies`]), against
 //! the exact polygon overlap predicate and the bounds; pieces continuous,
 //! goal reached to `1e-6`, joint limit held, same result on a second run
-//! (for the trailer on one thread). The geometry agrees with the `geo`
+//! (for the trailer on one and on two threads); every exact-steering call
+//! of a Laumond plan re-simulated from its own start reaches its target to
+//! `1e-9` (measured worst 7e-11). The geometry agrees with the `geo`
 //! crate on 2,000 random cases per property (`tests/geometry.rs`); PNG maps
 //! decode like the PGM they were encoded from (`tests/png_maps.rs`).
 #![forbid(unsafe_code)]

@@ -7,13 +7,45 @@
 //!
 //! ## Scheme
 //!
-//! 1. **Direct exact steering**: [`hitch_planner::plan`] with
+//! [`Options::trailer_method`] chooses ([`TrailerMethod`], `hitch plan
+//! --method`): `laumond` (1, then 4), `lattice` (3, then 4), or `auto`, the
+//! default: 1, else 2, else 3, then 4 (the first that finds a path).
+//!
+//! 1. **Laumond's scheme with exact steering** ([`crate::guide`]): a
+//!    holonomic guide path for the robot's reference point — the car
+//!    planner of [`crate::plan`] (holonomic path of a disk or of the
+//!    footprint, subdivision with Reeds–Shepp steering, shortcuts) on the
+//!    rectangle covering the straight rig, widened by a pad against the
+//!    trailer's off-tracking — so its headings lie along the motion and its
+//!    cusps are placed; the trailer angle of the true system along it,
+//!    integrated in the stable direction (forward sections from their
+//!    start, reverse sections back from their end; `φ*(κ)`, the steady
+//!    angle of an arc, is their rest point). Guides of
+//!    [`guide::GUIDES`] `(R, pad)` are tried in order, the first whose
+//!    states are free (all clearances `≥` the margin) and that subdivides
+//!    wins. Exact steering (the first stage: the nilpotent step in 3 pieces
+//!    refined by [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`) joins
+//!    waypoints 1 m apart; a piece refused by [`check_motion`] (bodies,
+//!    joint limit) is split at the guide state halfway, recursively, and
+//!    the pieces of each pass are steered in parallel (rayon). Consecutive
+//!    waypoints differ along the heading, so the pieces are near-straight
+//!    and cheap (measured: a 1 m piece on an arc of curvature 0.25 with its
+//!    steady `φ` costs 1.037 = `√(1 + κ²)`, 0.4 ms). Where the natural
+//!    angles of two sections do not meet (a forward-to-reverse cusp: the
+//!    trailer arrives at the angle of the forward arc but the reverse arc
+//!    needs its own; a reversing start; a forward arrival at a goal angle
+//!    the section does not relax to) one piece spans 1 m (then 2, 3.5 m)
+//!    past the junction and makes up the difference: exact steering, then
+//!    the full exact steering of [`hitch_planner::plan()`], then the
+//!    primitive search of 3 (capped at 20,000 expansions) between its ends
+//!    — the sampling-based fallback where the steering fails.
+//! 2. **Direct exact steering**: [`hitch_planner::plan()`] with
 //!    [`Method::Exact`] (end error `ε ≤ 1e-9`, joint limit `φ_max`) from the
 //!    start to the goal; accepted if [`check_motion`] certifies it. Tried
 //!    only when the 2-D grid distance between start and goal (obstacles
 //!    excluded) is at most `1.1 ×` the straight distance `+ 1 m` (a failing
 //!    call costs up to 1 s).
-//! 2. **Bidirectional search with motion primitives of the true system**
+//! 3. **Bidirectional search with motion primitives of the true system**
 //!    (the sampling-based fallback): a weighted A* from the start and one
 //!    from the goal, expanded alternately, over the primitives
 //!    `u = (±cos a, sin a)`, `a ∈ {0, ±0.25, ±0.5}`, for a time
@@ -38,8 +70,8 @@
 //!    steering (the nilpotent step in 3 pieces refined by
 //!    [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`), accepted if
 //!    certified; at most 60 attempts and 200,000 expansions.
-//! 3. **Shortcut optimization**: pairs of motion boundaries at most 6
-//!    motions apart drawn from a seeded generator
+//! 4. **Shortcut optimization**: pairs of steering-call boundaries
+//!    ([`TrailerPlan::calls`]) at most 8 calls apart drawn from a seeded generator
 //!    ([`Options::trailer_shortcuts`] draws, in rounds of 4 steered in
 //!    parallel with rayon); the stretch is replaced by the exact steering
 //!    path (first stage) between its end states when that is certified and
@@ -52,27 +84,22 @@
 //! again on that trajectory; the goal error is the max-norm over
 //! `(x, y, θ, φ)`, angles mod 2π.
 //!
-//! Why not Laumond's subdivision of a holonomic path with exact steering
-//! (measured, hitch-planner's "Small-time locality"): the steering is now
+//! Why the guide carries headings and the trailer angle: the steering is
 //! small-time local in the sub-Riemannian quasi-norm (cost `≤ 8‖q̃‖`,
-//! hitch-planner `tests/locality.rs`; the earlier query
-//! `(0,0,0,0) → (1e-4, 0, 0, 1e-4)`, `l_r = 0.6, l_t = 2.5`, cost 5.04 with
-//! 5 cusps, was an Engel-solver failure next to the figure-eight line and
-//! now costs 0.62), but the quasi-norm of a holonomic piece is not small:
-//! sideways motion of the aligned rig is the weight-3 direction,
-//! `‖q̃‖ ∝ d^{1/3}`. A trial (not kept) on the loading bay from the
-//! original start `[6, 5, 0, 0]` — the 2-D grid path of the robot's
-//! reference point, headings by a shortest path over 5° layers (clearances
-//! `≥ margin`, cost `Σ|Δθ| + 10·sideways`), `φ` interpolated — found a free
-//! holonomic path (13.35 m), but it must turn the rig by 135° near the start
-//! to reverse along it, and every first piece down to 0.10 m (depth 7) was
-//! refused: the 0.10 m piece (0.074 m sideways, 0.15 rad turn) has
-//! `‖q̃‖ ≈ 1.04` and exact cost 7.6 (0.01 m: 3.3), so the steered pieces
-//! do not shrink into a tube around the holonomic path at any practical
-//! depth. A holonomic path usable by Laumond's scheme must already be
-//! nearly admissible (headings along the motion, cusps placed); the
-//! primitive search provides that. Exact steering is used where it is
-//! good: closing gaps in free space and shortening.
+//! hitch-planner `tests/locality.rs`), but the quasi-norm of a piece
+//! displaced *across* the heading is not small — sideways motion of the
+//! aligned rig is the weight-3 direction, `‖q̃‖ ∝ d^{1/3}`: an earlier trial
+//! with a 2-D grid path, headings from a shortest path over 5° layers and
+//! `φ` interpolated refused every first piece down to 0.10 m (exact cost
+//! 7.6; 0.01 m: 3.3). On the guide the pieces are displaced along the
+//! heading with the true system's `φ`, and cost about their length.
+//! Measured on the loading bay from `[6, 5, 0, 0]`: 18 pieces, cost 27.19
+//! (guide 18.63 m; the cusp's junction piece costs 8.0), 1 cusp, in
+//! 0.26 s; the primitive search alone took 14–16 s (cost 28.8) and the
+//! direct exact steering call fails there after 0.9 s. On the corridor
+//! the trailer's off-tracking on the guides' arcs (≈ 1.2 m at `R = 3`)
+//! exceeds any pad that fits the 4 m corridor: every guide's states
+//! collide, and `auto` falls back to the primitive search.
 //!
 //! ## No tunnelling: the displacement bound
 //!
@@ -786,7 +813,7 @@ pub(crate) fn quick_steer(
     Some(m)
 }
 
-/// Exact steering `a → b` ([`hitch_planner::plan`], [`Method::Exact`],
+/// Exact steering `a → b` ([`hitch_planner::plan()`], [`Method::Exact`],
 /// joint limit `φ_max`, seed 0), certified by [`check_motion`].
 pub(crate) fn exact_steer(
     world: &World,
@@ -1071,53 +1098,46 @@ fn plan_trailer_with(
     })
 }
 
-/// Laumond's scheme (module docs): the guides of [`guide::GUIDES`] planned
-/// and subdivided in parallel; the cheapest certified result (ties by the
-/// order of `GUIDES`) wins.
+/// Laumond's scheme (module docs): the guides of [`guide::GUIDES`] in
+/// order, the first that subdivides wins (each subdivision steers its
+/// pieces in parallel). Planning the guides in parallel and keeping the
+/// cheaper was measured slower on the loading bay from `[6, 5, 0, 0]`
+/// (0.69–0.78 s against 0.17 s, the same path): the second guide's junction
+/// needed the primitive search and competed for the two cores.
 fn laumond(
     cx: &mut Ctx,
     start: &TrailerPose,
     goal: &TrailerPose,
 ) -> Option<(Vec<Motion>, Vec<SteerCall>, String)> {
-    use rayon::prelude::*;
     let (world, rig, margin) = (cx.world, cx.rig, cx.opt.margin);
     let (cx_opt, cx_t0) = (cx.opt, cx.t0);
-    let car_opt = Options {
-        trailer_method: TrailerMethod::Auto,
-        time_limit: cx.opt.time_limit,
-        ..*cx.opt
-    };
-    type Run = Option<(Vec<Motion>, Vec<SteerCall>, usize, guide::Guide)>;
-    let runs: Vec<Run> = guide::GUIDES
-        .par_iter()
-        .map(|&gp| {
-            let g = guide::guide(world, &rig, start, goal, gp, &car_opt)?;
-            // The local fallback at a junction: the primitive search between
-            // the ends of the spanning piece (its own context: no progress).
-            let mut local = |a: &TrailerPose, b: &TrailerPose| {
-                let mut lcx = Ctx {
-                    world,
-                    rig,
-                    opt: cx_opt,
-                    t0: cx_t0,
-                    calls: 0,
-                    progress: None,
-                };
-                let mut e = 0;
-                search(&mut lcx, *a, *b, &mut e, LOCAL_EXPANSIONS, 2.0)
-                    .ok()
-                    .map(|g| g.into_iter().flatten().collect::<Vec<Motion>>())
+    for (k, &gp) in guide::GUIDES.iter().enumerate() {
+        if cx.out_of_time() {
+            return None;
+        }
+        cx.report("laumond", k as f64 / guide::GUIDES.len() as f64);
+        let Some(g) = guide::guide(world, &rig, start, goal, gp, cx_opt) else {
+            continue;
+        };
+        // The local fallback at a junction: the primitive search between
+        // the ends of the spanning piece (its own context: no progress).
+        let mut local = |a: &TrailerPose, b: &TrailerPose| {
+            let mut lcx = Ctx {
+                world,
+                rig,
+                opt: cx_opt,
+                t0: cx_t0,
+                calls: 0,
+                progress: None,
             };
-            let (m, c, n) = guide::subdivide(world, &rig, margin, &g, &mut local)?;
-            Some((m, c, n, g))
-        })
-        .collect();
-    let mut best: Option<(f64, Vec<Motion>, Vec<SteerCall>, String)> = None;
-    for r in runs.into_iter().flatten() {
-        let (m, c, n, g) = r;
+            let mut e = 0;
+            search(&mut lcx, *a, *b, &mut e, LOCAL_EXPANSIONS, 2.0)
+                .ok()
+                .map(|g| g.into_iter().flatten().collect::<Vec<Motion>>())
+        };
+        let (got, n) = guide::subdivide(world, &rig, margin, &g, &mut local);
         cx.calls += n;
-        let cost = m.iter().map(Motion::cost).sum::<f64>() + cx.opt.cusp_penalty * cusps(&m) as f64;
-        if best.as_ref().is_none_or(|b| cost < b.0) {
+        if let Some((m, c)) = got {
             let name = format!(
                 "laumond (guide R = {} m, pad {} m: {:.2} m, {} cusps; {} pieces)",
                 g.params.0,
@@ -1126,10 +1146,10 @@ fn laumond(
                 g.cusps,
                 c.len()
             );
-            best = Some((cost, m, c, name));
+            return Some((m, c, name));
         }
     }
-    best.map(|(_, m, c, n)| (m, c, n))
+    None
 }
 
 /// The motions and calls of the primitive search's groups (a primitive, or

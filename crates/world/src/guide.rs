@@ -70,6 +70,8 @@ pub struct Guide {
     pub cusps: usize,
     /// `(R, pad)` of the guide.
     pub params: (f64, f64),
+    /// `true` for an axle guide ([`axle_guide`]).
+    pub axle: bool,
 }
 
 /// The envelope rectangle of the straight rig (module docs), or `None` if
@@ -154,24 +156,19 @@ pub fn guide(
     free.then_some(g)
 }
 
-/// The states along a car path (module docs).
-pub fn states(
-    rig: &Rig,
-    car: &CarPlan,
-    start: &TrailerPose,
-    goal: &TrailerPose,
-    params: (f64, f64),
-) -> Guide {
-    // Sample every segment at ≤ DS: (pose, gear, curvature of the step
-    // that arrives at the pose).
-    struct P {
-        pose: Pose,
-        gear: f64,
-        kappa: f64,
-        h: f64,
-    }
+/// A sample of a car path: pose, gear `±1`, curvature `k/R` and length
+/// of the step that arrives at it.
+struct P {
+    pose: Pose,
+    gear: f64,
+    kappa: f64,
+    h: f64,
+}
+
+/// The car path sampled at `≤ DS` on every segment, from `start`.
+fn sample(car: &CarPlan, start: Pose) -> Vec<P> {
     let mut pts = vec![P {
-        pose: Pose::new(start.x, start.y, start.theta),
+        pose: start,
         gear: 0.0,
         kappa: 0.0,
         h: 0.0,
@@ -199,9 +196,14 @@ pub fn states(
     if pts.len() > 1 {
         pts[0].gear = pts[1].gear;
     }
+    pts
+}
+
+/// Sections: maximal runs of one gear, as the indices where the gear
+/// changes, with the two ends (the arriving step of state `k` is
+/// `k − 1 → k`).
+fn gear_stops(pts: &[P]) -> Vec<usize> {
     let n = pts.len();
-    // Sections: maximal runs of one gear, as index ranges [a, b] of states
-    // (the arriving step of state k is k-1 → k).
     let mut stops = vec![0];
     for k in 1..n.saturating_sub(1) {
         if (pts[k + 1].gear > 0.0) != (pts[k].gear > 0.0) {
@@ -209,6 +211,20 @@ pub fn states(
         }
     }
     stops.push(n - 1);
+    stops
+}
+
+/// The states along a car path (module docs).
+pub fn states(
+    rig: &Rig,
+    car: &CarPlan,
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    params: (f64, f64),
+) -> Guide {
+    let pts = sample(car, Pose::new(start.x, start.y, start.theta));
+    let n = pts.len();
+    let stops = gear_stops(&pts);
     // φ per section, natural (integrated in the stable direction from its
     // anchor); junctions where the natural values do not meet.
     let mut phi = vec![0.0; n];
@@ -273,6 +289,7 @@ pub fn states(
         length: car.length,
         cusps: car.cusps,
         params,
+        axle: false,
     }
 }
 
@@ -450,4 +467,193 @@ fn subdivide_with(
         motions.extend(m);
     }
     Some((motions, out))
+}
+
+/// `(R, pad)` pairs of the axle guides ([`axle_guide`]), tried after
+/// [`GUIDES`].
+pub const AXLE_GUIDES: [(f64, f64); 3] = [(4.0, 0.2), (3.0, 0.2), (5.0, 0.1)];
+
+/// The envelope of the straight rig in the frame of the trailer's axle
+/// (heading `θ + φ`), or `None` if a body is not a rectangle.
+pub fn axle_envelope(rig: &Rig, pad: f64) -> Option<Footprint> {
+    let (
+        Footprint::Rectangle {
+            length: lr_len,
+            width: wr,
+            rear_overhang: or,
+        },
+        Footprint::Rectangle {
+            length: lt_len,
+            width: wt,
+            rear_overhang: ot,
+        },
+    ) = (rig.body, rig.trailer)
+    else {
+        return None;
+    };
+    let ahead = rig.robot.l_r() + rig.robot.l_t();
+    let front = (lt_len - ot).max(ahead + lr_len - or);
+    let rear = ot.max(or - ahead);
+    Some(Footprint::Rectangle {
+        length: front + rear,
+        width: wr.max(wt) + 2.0 * pad,
+        rear_overhang: rear,
+    })
+}
+
+/// An axle guide: the car planner plans the *trailer's axle* (pose
+/// `(x_a, y_a, ψ)`, `ψ = θ + φ`, body [`axle_envelope`]) with turning
+/// radius `R`; the hitch is then `h = a + l_t u(ψ)` and the robot's heading
+/// follows from its no-slip condition, `l_r θ' = h'·(sin θ, −cos θ)` (`'`
+/// = d/ds along the axle's path, `h' = g(u(ψ) + l_t κ u(ψ)^⊥)`), integrated
+/// (RK4) in its stable direction — against `s` on forward sections (from
+/// `φ = 0` at a following cusp, or the goal), along `s` on reverse ones
+/// (from `φ = 0` at a preceding cusp, or the start); the robot is at
+/// `h + l_r u(θ)`, `φ = ψ − θ`. The states are then a trajectory of the
+/// true system (up to the integration error), the trailer — not the robot
+/// — keeps to the guide's clearance, and the robot swings wide at corners
+/// as a driver does. Mismatches (start, goal, reverse-to-forward cusps)
+/// are junctions as in [`states`]. `None` if `l_r ≈ 0`, the car planner
+/// fails, or the states collide.
+pub fn axle_guide(
+    world: &World,
+    rig: &Rig,
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    (radius, pad): (f64, f64),
+    options: &Options,
+) -> Option<Guide> {
+    let l_r = rig.robot.l_r();
+    if l_r < 1e-6 {
+        return None;
+    }
+    let fp = axle_envelope(rig, pad)?;
+    let (_, a0) = rig.poses(start);
+    let (_, a1) = rig.poses(goal);
+    let car = plan::plan_car(world, &fp, radius, a0, a1, options).ok()?;
+    let g = axle_states(rig, &car, start, goal, (radius, pad));
+    let free = g.states.iter().enumerate().all(|(k, q)| {
+        g.junctions.contains(&k)
+            || rig
+                .clearances(world, q)
+                .iter()
+                .all(|c| *c >= options.margin)
+    });
+    free.then_some(g)
+}
+
+/// The robot's states along an axle path (see [`axle_guide`]).
+pub fn axle_states(
+    rig: &Rig,
+    car: &CarPlan,
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    params: (f64, f64),
+) -> Guide {
+    let (l_r, l_t) = (rig.robot.l_r(), rig.robot.l_t());
+    let (_, a0) = rig.poses(start);
+    let pts = sample(car, a0);
+    let n = pts.len();
+    let stops = gear_stops(&pts);
+    // Unwrapped axle headings.
+    let mut psi = vec![a0.theta; n];
+    for k in 1..n {
+        psi[k] = psi[k - 1] + wrap_angle(pts[k].pose.theta - psi[k - 1]);
+    }
+    // dθ/ds at arc length σ into step k (from state k − 1).
+    let rate = |k: usize, sigma: f64, th: f64| {
+        let (g, kap) = (pts[k].gear, pts[k].kappa);
+        let p = psi[k - 1] + g * kap * sigma;
+        let (sp, cp) = p.sin_cos();
+        let hx = g * (cp - l_t * kap * sp);
+        let hy = g * (sp + l_t * kap * cp);
+        (hx * th.sin() - hy * th.cos()) / l_r
+    };
+    // One RK4 step over step k, forward (from state k − 1) or backward.
+    let step = |k: usize, th: f64, forward: bool| {
+        let h = pts[k].h;
+        let (s0, d) = if forward { (0.0, h) } else { (h, -h) };
+        let k1 = rate(k, s0, th);
+        let k2 = rate(k, s0 + 0.5 * d, th + 0.5 * d * k1);
+        let k3 = rate(k, s0 + 0.5 * d, th + 0.5 * d * k2);
+        let k4 = rate(k, s0 + d, th + d * k3);
+        th + d / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    };
+    let mut th = vec![0.0; n];
+    let mut junctions = Vec::new();
+    // The value arriving at a reverse-to-forward cusp from the reverse side.
+    let mut arriving: Option<(usize, f64)> = None;
+    for w in stops.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if b <= a {
+            continue;
+        }
+        if pts[b].gear > 0.0 {
+            // Against s from the end: the goal, or φ = 0 at a cusp.
+            th[b] = if b + 1 == n { goal.theta } else { psi[b] };
+            for k in (a + 1..=b).rev() {
+                th[k - 1] = step(k, th[k], false);
+            }
+            let want = match arriving {
+                Some((i, v)) if i == a => Some(v),
+                _ if a == 0 => Some(start.theta),
+                _ => None,
+            };
+            if let Some(v) = want
+                && wrap_angle(th[a] - v).abs() > 1e-9
+            {
+                junctions.push(a);
+                th[a] = v;
+            }
+        } else {
+            // Along s from the start: the start, or φ = 0 at a cusp.
+            th[a] = if a == 0 { start.theta } else { psi[a] };
+            for k in a + 1..=b {
+                th[k] = step(k, th[k - 1], true);
+            }
+            if b + 1 == n {
+                if wrap_angle(th[b] - goal.theta).abs() > 1e-9 {
+                    junctions.push(b);
+                }
+            } else {
+                arriving = Some((b, th[b]));
+            }
+        }
+    }
+    let mut s = vec![0.0; n];
+    for k in 1..n {
+        s[k] = s[k - 1] + pts[k].h;
+    }
+    let mut states: Vec<TrailerPose> = Vec::with_capacity(n);
+    let mut prev = start.theta;
+    for k in 0..n {
+        let t = prev + wrap_angle(th[k] - prev);
+        prev = t;
+        let (sp, cp) = psi[k].sin_cos();
+        let (st, ct) = t.sin_cos();
+        let hx = pts[k].pose.x + l_t * cp;
+        let hy = pts[k].pose.y + l_t * sp;
+        states.push(TrailerPose::new(
+            hx + l_r * ct,
+            hy + l_r * st,
+            t,
+            wrap_angle(psi[k] - t),
+        ));
+    }
+    states[0] = *start;
+    let prev = states[n - 1].theta;
+    states[n - 1] = TrailerPose {
+        theta: prev + wrap_angle(goal.theta - prev),
+        ..*goal
+    };
+    Guide {
+        states,
+        s,
+        junctions,
+        stops,
+        length: car.length,
+        cusps: car.cusps,
+        params,
+        axle: true,
+    }
 }

@@ -1098,25 +1098,62 @@ fn plan_trailer_with(
     })
 }
 
-/// Laumond's scheme (module docs): the guides of [`guide::GUIDES`] in
-/// order, the first that subdivides wins (each subdivision steers its
-/// pieces in parallel). Planning the guides in parallel and keeping the
-/// cheaper was measured slower on the loading bay from `[6, 5, 0, 0]`
-/// (0.69–0.78 s against 0.17 s, the same path): the second guide's junction
-/// needed the primitive search and competed for the two cores.
-fn laumond(
-    cx: &mut Ctx,
+/// Laumond's scheme (module docs): the robot guides ([`guide::GUIDES`])
+/// and the axle guides ([`guide::AXLE_GUIDES`]) as two candidates run in
+/// parallel (`rayon::join`); within each the guides are tried in order and
+/// the first that subdivides wins; of the two results the cheaper
+/// (`cost + cusp_penalty · cusps`, ties: the robot guide) is kept — the
+/// same on any number of threads. (Planning the robot guides themselves in
+/// parallel and keeping the cheaper was measured slower on the loading bay
+/// from `[6, 5, 0, 0]`, 0.69–0.78 s against 0.17 s for the same path: the
+/// second guide's junction needed the primitive search and competed for
+/// the two cores.)
+fn laumond(cx: &mut Ctx, start: &TrailerPose, goal: &TrailerPose) -> Found {
+    let (world, rig, opt, t0) = (cx.world, cx.rig, cx.opt, cx.t0);
+    let run = |axle: bool| first_guide(world, &rig, opt, t0, start, goal, axle);
+    let ((a, na), (b, nb)) = rayon::join(|| run(false), || run(true));
+    cx.calls += na + nb;
+    let score =
+        |m: &[Motion]| m.iter().map(Motion::cost).sum::<f64>() + opt.cusp_penalty * cusps(m) as f64;
+    match (a, b) {
+        (Some(a), Some(b)) => Some(if score(&b.0) < score(&a.0) { b } else { a }),
+        (a, b) => a.or(b),
+    }
+}
+
+/// A first path: motions, steering calls, method name.
+type Found = Option<(Vec<Motion>, Vec<SteerCall>, String)>;
+
+/// The first guide of one kind (robot or axle) that subdivides (see
+/// [`laumond`]), with the number of steering calls made.
+fn first_guide(
+    world: &World,
+    rig: &Rig,
+    opt: &Options,
+    t0: Instant,
     start: &TrailerPose,
     goal: &TrailerPose,
-) -> Option<(Vec<Motion>, Vec<SteerCall>, String)> {
-    let (world, rig, margin) = (cx.world, cx.rig, cx.opt.margin);
-    let (cx_opt, cx_t0) = (cx.opt, cx.t0);
-    for (k, &gp) in guide::GUIDES.iter().enumerate() {
-        if cx.out_of_time() {
-            return None;
+    axle: bool,
+) -> (Found, usize) {
+    let list: &[(f64, f64)] = if axle {
+        &guide::AXLE_GUIDES
+    } else {
+        &guide::GUIDES
+    };
+    let mut calls = 0;
+    for &gp in list {
+        if opt
+            .time_limit
+            .is_some_and(|t| t0.elapsed().as_secs_f64() > t)
+        {
+            break;
         }
-        cx.report("laumond", k as f64 / guide::GUIDES.len() as f64);
-        let Some(g) = guide::guide(world, &rig, start, goal, gp, cx_opt) else {
+        let g = if axle {
+            guide::axle_guide(world, rig, start, goal, gp, opt)
+        } else {
+            guide::guide(world, rig, start, goal, gp, opt)
+        };
+        let Some(g) = g else {
             continue;
         };
         // The local fallback at a junction: the primitive search between
@@ -1124,9 +1161,9 @@ fn laumond(
         let mut local = |a: &TrailerPose, b: &TrailerPose| {
             let mut lcx = Ctx {
                 world,
-                rig,
-                opt: cx_opt,
-                t0: cx_t0,
+                rig: *rig,
+                opt,
+                t0,
                 calls: 0,
                 progress: None,
             };
@@ -1135,21 +1172,22 @@ fn laumond(
                 .ok()
                 .map(|g| g.into_iter().flatten().collect::<Vec<Motion>>())
         };
-        let (got, n) = guide::subdivide(world, &rig, margin, &g, &mut local);
-        cx.calls += n;
+        let (got, n) = guide::subdivide(world, rig, opt.margin, &g, &mut local);
+        calls += n;
         if let Some((m, c)) = got {
             let name = format!(
-                "laumond (guide R = {} m, pad {} m: {:.2} m, {} cusps; {} pieces)",
+                "laumond ({}guide R = {} m, pad {} m: {:.2} m, {} cusps; {} pieces)",
+                if g.axle { "axle " } else { "" },
                 g.params.0,
                 g.params.1,
                 g.length,
                 g.cusps,
                 c.len()
             );
-            return Some((m, c, name));
+            return (Some((m, c, name)), calls);
         }
     }
-    None
+    (None, calls)
 }
 
 /// The motions and calls of the primitive search's groups (a primitive, or

@@ -164,6 +164,9 @@ fn trailer_reverses_into_the_loading_bay() {
 #[test]
 fn trailer_through_the_corridor() {
     let p = run("trailer_corridor");
+    // Laumond's scheme on the axle guide (the robot guides' trailer cuts
+    // the inner corner).
+    assert!(p.method.starts_with("laumond (axle guide"), "{}", p.method);
     // Start and goal are 16 + 20 m apart along the corridor's centre line,
     // less the corner: the straight distance bounds the cost below.
     assert!(p.cost >= (24.0f64 - 8.0).hypot(24.0 - 4.0));
@@ -263,7 +266,8 @@ fn displacement_bounds_hold() {
     }
 }
 
-/// Every steering call of a Laumond plan, re-simulated on its own from the
+/// Every steering call of a Laumond plan (both scenarios), re-simulated on
+/// its own from the
 /// state it starts from (`rtol = atol = 1e-12`), ends at the state it was
 /// asked to reach within `1e-9` (max-norm, angles mod 2π); the calls chain
 /// (each starts at the previous one's target) from the start to the goal
@@ -272,39 +276,49 @@ fn displacement_bounds_hold() {
 fn laumond_pieces_are_exact_steering_solutions() {
     use hitch_trailer::{SimOptions, TrailerPose};
     use hitch_world::trailer::{MotionLaw, Rig, TrailerMethod};
-    let sc = load("trailer_loading_bay");
-    let o = Options {
-        trailer_method: TrailerMethod::Laumond,
-        ..Options::default()
-    };
-    let p = plan_scenario(&sc, &o).expect("laumond plans the loading bay");
-    verify(&sc, &p);
-    let rig = Rig::of(&sc.vehicle).expect("valid").expect("a trailer");
-    let pose = |s: &State| TrailerPose::new(s.pose.x, s.pose.y, s.pose.theta, s.phi.unwrap_or(0.0));
-    let (start, goal) = (pose(&sc.start), pose(&sc.goal));
-    assert!(p.calls.len() >= 5, "{} calls", p.calls.len());
-    assert_eq!(p.calls[0].from, start);
-    assert_eq!(p.calls.last().expect("calls").to, goal);
-    let mut next = 0;
-    let mut worst = 0.0f64;
-    for (k, c) in p.calls.iter().enumerate() {
-        assert_eq!(c.first, next, "call {k} starts where the previous ends");
-        next = c.first + c.len;
-        if k > 0 {
-            assert_eq!(c.from, p.calls[k - 1].to, "call {k} chains");
+    for name in ["trailer_loading_bay", "trailer_corridor"] {
+        let sc = load(name);
+        let o = Options {
+            trailer_method: TrailerMethod::Laumond,
+            ..Options::default()
+        };
+        let p = plan_scenario(&sc, &o).unwrap_or_else(|e| panic!("{name}: {e}"));
+        verify(&sc, &p);
+        let rig = Rig::of(&sc.vehicle).expect("valid").expect("a trailer");
+        let pose =
+            |s: &State| TrailerPose::new(s.pose.x, s.pose.y, s.pose.theta, s.phi.unwrap_or(0.0));
+        let (start, goal) = (pose(&sc.start), pose(&sc.goal));
+        assert!(p.calls.len() >= 5, "{name}: {} calls", p.calls.len());
+        assert_eq!(p.calls[0].from, start);
+        assert_eq!(p.calls.last().expect("calls").to, goal);
+        let mut next = 0;
+        let mut worst = 0.0f64;
+        for (k, c) in p.calls.iter().enumerate() {
+            assert_eq!(
+                c.first, next,
+                "{name}: call {k} starts where the previous ends"
+            );
+            next = c.first + c.len;
+            if k > 0 {
+                assert_eq!(c.from, p.calls[k - 1].to, "{name}: call {k} chains");
+            }
+            let m = &p.motions[c.first..c.first + c.len];
+            let law = MotionLaw::new(m).expect("law");
+            let tr = rig
+                .robot
+                .simulate_with(c.from, &law, &SimOptions::default().with_tolerance(1e-12))
+                .expect("simulates");
+            let e = hitch_planner::piece::pose_error(&tr.end(), &c.to);
+            worst = worst.max(e);
+            assert!(e <= 1e-9, "{name}: call {k}: end error {e:e}");
         }
-        let m = &p.motions[c.first..c.first + c.len];
-        let law = MotionLaw::new(m).expect("law");
-        let tr = rig
-            .robot
-            .simulate_with(c.from, &law, &SimOptions::default().with_tolerance(1e-12))
-            .expect("simulates");
-        let e = hitch_planner::piece::pose_error(&tr.end(), &c.to);
-        worst = worst.max(e);
-        assert!(e <= 1e-9, "call {k}: end error {e:e}");
+        assert_eq!(next, p.motions.len());
+        eprintln!(
+            "{name}: {}, {} calls, worst end error {worst:.1e}",
+            p.method,
+            p.calls.len()
+        );
     }
-    assert_eq!(next, p.motions.len());
-    eprintln!("{} calls, worst end error {worst:.1e}", p.calls.len());
 }
 
 /// In an open world (no obstacles, 80 m × 80 m) Laumond's scheme is near

@@ -1,8 +1,8 @@
 //! Speed of `hitch plan` on the shipped scenarios, default options, seed 0:
 //! the car scenarios (hitch-world's Laumond planner with Reeds–Shepp
 //! steering) and the trailer scenarios (`hitch_world::trailer`, method
-//! `auto`: Laumond's scheme with exact steering on the loading bay from
-//! `[6, 5, 0, 0]`, the primitive search on the corridor; the one-off
+//! `auto`: Laumond's scheme with exact steering, a robot guide on the
+//! loading bay from `[6, 5, 0, 0]`, an axle guide on the corridor; the one-off
 //! warm-up of the Engel solver's tables runs before the measurement).
 //!
 //! Run: `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 5`.

@@ -1,7 +1,13 @@
 //! The holonomic stage of the trailer's Laumond scheme ([`crate::trailer`],
-//! [`crate::trailer::TrailerMethod::Laumond`]): a guide path for the robot's
-//! reference point with headings along the motion and cusps placed, and the
-//! trailer angle of the true system along it.
+//! [`crate::trailer::TrailerMethod::Laumond`]): a guide path with headings
+//! along the motion and cusps placed, and the states `(x, y, θ, φ)` of the
+//! true system along it. Two kinds: the *robot guide* below (the car
+//! planner plans the robot's reference point, the trailer angle follows),
+//! and the *axle guide* ([`axle_guide`]: the car planner plans the
+//! trailer's axle, the robot's heading follows, so the robot swings wide at
+//! corners and the trailer keeps the guide's clearance — on the corridor
+//! the robot guide's trailer cuts the inner corner, ≈ 1.2 m of off-tracking
+//! at `R = 3`, more than any pad that fits). Then [`subdivide`].
 //!
 //! ## The guide
 //!

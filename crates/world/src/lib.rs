@@ -16,8 +16,9 @@
 //! * the trailer planner ([`trailer::plan_scenario`]): Laumond's scheme
 //!   with hitch's exact steering of the true system (`hitch-planner`,
 //!   `ε ≤ 1e-9`) as the local method ([`trailer::TrailerMethod::Laumond`]:
-//!   a guide path with headings and the trailer angle of the true system
-//!   along it ([`guide`]), recursive subdivision, shortcuts); direct exact
+//!   a guide path for the robot or for the trailer's axle with the states
+//!   of the true system along it ([`guide`]), recursive subdivision,
+//!   shortcuts); direct exact
 //!   steering; and, as the sampling-based fallback, a bidirectional search
 //!   over closed-form motion primitives whose trees are joined by exact
 //!   steering ([`trailer::TrailerMethod::Lattice`]), then shortcuts. The
@@ -31,12 +32,12 @@
 //! the best path so far, and is [`Error::NoPath`] ("time limit reached
 //! before a first feasible path") before one.
 //!
-//! rayon: the trailer's subdivision pieces and shortcut candidates are
-//! steered in parallel (results collected in order: the same path on any
-//! number of threads). Non-goals (for now): parallel collision checks of
-//! single paths, and Laumond's scheme on the corridor (the trailer's
-//! off-tracking on the guide's arcs exceeds any pad that fits; the
-//! primitive search plans it).
+//! rayon: the trailer's two guide kinds run as parallel candidates, and
+//! its subdivision pieces and shortcut candidates are steered in parallel
+//! (results collected in order: the same path on any number of threads).
+//! Not parallel: the collision check of one path (walking long paths'
+//! motions in parallel measured no gain at load 4–6 on the two cores:
+//! 0.24–0.43 s both ways on the bay).
 //!
 //! ## Conventions
 //!
@@ -88,18 +89,21 @@
 //! The robot with a trailer (`l_r = 0.6`, `l_t = 2.5`, `φ_max = 1.2`; cost
 //! = sub-Riemannian length `∫|u|`; "joint" = certified `φ_max − |φ|`),
 //! default method `auto`, `cargo bench --bench plan -- --warm-up-time 1
-//! --measurement-time 5` at load average ≈ 4–5 (in the same run the car
-//! scenarios took 1.9 / 51 / 15 ms):
+//! --measurement-time 5` at load average ≈ 3–4 (in the same run the car
+//! scenarios took 3.1 / 75 / 22 ms, 1.5× the figures above):
 //!
 //! | scenario | method | cost | cusps | clearance (certified / sampled) | joint | goal error | median time |
 //! |---|---|---|---|---|---|---|---|
-//! | `trailer_loading_bay` (from `[6, 5, 0, 0]`) | Laumond: guide `R = 4 m`, pad 0.3 m (18.63 m, 1 cusp), 18 exact-steering pieces | 27.187 | 1 | 0.464 / 0.733 m | 0.140 rad | 6e-10 | 256 ms |
-//! | `trailer_corridor` | primitives + exact steering (47 motions; Laumond's guides collide) | 41.087 | 2 | 0.010 / 0.023 m | 0.364 rad | 7e-11 | 229 ms |
+//! | `trailer_loading_bay` (from `[6, 5, 0, 0]`) | Laumond: robot guide `R = 4 m`, pad 0.3 m (18.63 m, 1 cusp), 18 exact-steering pieces | 27.187 | 1 | 0.464 / 0.733 m | 0.140 rad | 6e-10 | 355 ms |
+//! | `trailer_corridor` | Laumond: axle guide `R = 4 m`, pad 0.2 m (34.31 m), 34 exact-steering pieces | 36.158 | 1 | 0.093 / 0.237 m | 0.395 rad | 3e-10 | 278 ms |
 //!
-//! The same bay with `--method lattice` (the primitive search alone) took
-//! 14–16 s (cost 28.8); next to the bay (`[21, 9, 0, 0]`, the start used
-//! for a while) Laumond's scheme gives 13.851, 3 cusps (direct exact
-//! steering: 12.509). In an open world Laumond's cost is 1.0–2.3× the
+//! With `--method lattice` (the primitive search alone) the bay took
+//! 14–16 s (cost 28.8) and the corridor ≈ 0.2 s (cost 41.087, 2 cusps);
+//! next to the bay (`[21, 9, 0, 0]`, the start used for a while) Laumond's
+//! scheme gives 13.322, 2 cusps (direct exact steering: 12.509). Alone,
+//! the axle guides plan the bay in 0.06 s (28.153) and the corridor in
+//! 0.15 s; the parallel candidates cost time on the shared cores and buy
+//! the bay's better path. In an open world Laumond's cost is 1.0–2.3× the
 //! quasi-norm of the query (`tests/trailer.rs`, seven queries).
 //!
 //! A larger margin buys clearance for length and cusps (`hitch plan

@@ -12,17 +12,20 @@
 //! default: 1, else 2, else 3, then 4 (the first that finds a path).
 //!
 //! 1. **Laumond's scheme with exact steering** ([`crate::guide`]): a
-//!    holonomic guide path for the robot's reference point — the car
-//!    planner of [`crate::plan`] (holonomic path of a disk or of the
-//!    footprint, subdivision with Reeds–Shepp steering, shortcuts) on the
-//!    rectangle covering the straight rig, widened by a pad against the
-//!    trailer's off-tracking — so its headings lie along the motion and its
-//!    cusps are placed; the trailer angle of the true system along it,
-//!    integrated in the stable direction (forward sections from their
-//!    start, reverse sections back from their end; `φ*(κ)`, the steady
-//!    angle of an arc, is their rest point). Guides of
-//!    [`guide::GUIDES`] `(R, pad)` are tried in order, the first whose
-//!    states are free (all clearances `≥` the margin) and that subdivides
+//!    holonomic guide path — the car planner of [`crate::plan`] (holonomic
+//!    path of a disk or of the footprint, subdivision with Reeds–Shepp
+//!    steering, shortcuts) on the rectangle covering the straight rig,
+//!    widened by a pad — so its headings lie along the motion and its cusps
+//!    are placed, with the states of the true system along it: for a
+//!    *robot guide* (the car is the robot) the trailer angle integrated in
+//!    the stable direction (forward sections from their start, reverse
+//!    sections back from their end; `φ*(κ)`, the steady angle of an arc,
+//!    is their rest point); for an *axle guide* (the car is the trailer's
+//!    axle) the robot's heading from its no-slip condition, integrated in
+//!    its stable direction. Robot and axle guides run as two candidates in
+//!    parallel (`rayon::join`), the cheaper result is kept (ties: robot).
+//!    Within a kind the guides ([`guide::GUIDES`], [`guide::AXLE_GUIDES`],
+//!    `(R, pad)`) are tried in order, the first whose//!    states are free (all clearances `≥` the margin) and that subdivides
 //!    wins. Exact steering (the first stage: the nilpotent step in 3 pieces
 //!    refined by [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`) joins
 //!    waypoints 1 m apart; a piece refused by [`check_motion`] (bodies,
@@ -93,13 +96,15 @@
 //! `φ` interpolated refused every first piece down to 0.10 m (exact cost
 //! 7.6; 0.01 m: 3.3). On the guide the pieces are displaced along the
 //! heading with the true system's `φ`, and cost about their length.
-//! Measured on the loading bay from `[6, 5, 0, 0]`: 18 pieces, cost 27.19
-//! (guide 18.63 m; the cusp's junction piece costs 8.0), 1 cusp, in
-//! 0.26 s; the primitive search alone took 14–16 s (cost 28.8) and the
-//! direct exact steering call fails there after 0.9 s. On the corridor
-//! the trailer's off-tracking on the guides' arcs (≈ 1.2 m at `R = 3`)
-//! exceeds any pad that fits the 4 m corridor: every guide's states
-//! collide, and `auto` falls back to the primitive search.
+//! Measured (`cargo run --release -p hitch-world --example trailer_start`,
+//! load ≈ 4): the loading bay from `[6, 5, 0, 0]`, robot guide: 18
+//! pieces, cost 27.187 (guide 18.63 m; the cusp's junction piece costs
+//! 8.0), 1 cusp, arrives reversing (the axle guide: 28.153, 2 cusps, the
+//! goal junction nudges forward at the end); the primitive search alone
+//! took 14–16 s (cost 28.8) and a direct exact steering call fails there
+//! after 0.9 s. The corridor, axle guide: 34 pieces, cost 36.158, 1 cusp
+//! (the primitive search: 41.087, 2 cusps); every robot guide's states
+//! collide there (the trailer cuts the inner corner).
 //!
 //! ## No tunnelling: the displacement bound
 //!

@@ -1179,7 +1179,9 @@ fn first_guide(
         };
         let (got, n) = guide::subdivide(world, rig, opt.margin, &g, &mut local);
         calls += n;
-        if let Some((m, c)) = got {
+        // (An empty subdivision — start = goal on the guide — is left to
+        // the other methods.)
+        if let Some((m, c)) = got.filter(|(m, _)| !m.is_empty()) {
             let name = format!(
                 "laumond ({}guide R = {} m, pad {} m: {:.2} m, {} cusps; {} pieces)",
                 if g.axle { "axle " } else { "" },

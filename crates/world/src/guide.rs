@@ -323,6 +323,15 @@ pub struct SteerCall {
     pub to: TrailerPose,
 }
 
+/// The caller's parts of a subdivision: the local fallback at a junction
+/// (the primitive search between two states) and the clock.
+pub struct Hooks<'a> {
+    /// Motions from the first state to the second, or `None`.
+    pub local: &'a mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<Motion>>,
+    /// `true` once the time limit has passed.
+    pub out_of_time: &'a dyn Fn() -> bool,
+}
+
 /// Half-widths (metres of arc length) tried for the pieces that span a
 /// junction, in order.
 pub const JUNCTION_SPANS: [f64; 3] = [1.0, 2.0, 3.5];
@@ -336,23 +345,25 @@ pub const JUNCTION_SPANS: [f64; 3] = [1.0, 2.0, 3.5];
 /// a goal angle the section does not relax to) is not a waypoint: one
 /// piece spans `±w` of arc length around it and finds the manoeuvre that
 /// makes up the difference (exact steering's first stage, then
-/// [`crate::trailer`]'s full exact steering, then `local`: the primitive
-/// search); it is never split, and `w` runs through [`JUNCTION_SPANS`] if
+/// [`crate::trailer`]'s full exact steering, then [`Hooks::local`]: the
+/// primitive search); it is never split, and `w` runs through [`JUNCTION_SPANS`] if
 /// it is refused. Each pass steers its pieces in
 /// parallel (rayon; the results are collected in order, so they do not
 /// depend on the number of threads). `None` if no span works, a piece
 /// between adjacent states is refused, or after [`MAX_CALLS`] calls; else
 /// the motions and the calls; with the number of steering calls made.
+/// [`Hooks::out_of_time`] is asked before every pass (`None` once it says so).
 pub fn subdivide(
     world: &World,
     rig: &Rig,
     margin: f64,
     g: &Guide,
-    local: &mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<Motion>>,
+    hooks: &mut Hooks,
 ) -> (Option<Steered>, usize) {
     let mut calls = 0;
     for w in JUNCTION_SPANS {
-        if let Some(r) = subdivide_with(world, rig, margin, g, w, &mut calls, local) {
+        let got = subdivide_with(world, rig, margin, g, w, &mut calls, hooks);
+        if let Some(r) = got {
             return (Some(r), calls);
         }
         if g.junctions.is_empty() || calls > MAX_CALLS {
@@ -371,7 +382,7 @@ fn subdivide_with(
     g: &Guide,
     span: f64,
     calls: &mut usize,
-    local: &mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<Motion>>,
+    hooks: &mut Hooks,
 ) -> Option<Steered> {
     use rayon::prelude::*;
     let n = g.states.len();
@@ -418,6 +429,9 @@ fn subdivide_with(
         if todo.is_empty() {
             break;
         }
+        if (hooks.out_of_time)() {
+            return None;
+        }
         *calls += todo.len();
         if *calls > MAX_CALLS {
             return None;
@@ -438,11 +452,12 @@ fn subdivide_with(
                 continue;
             }
             let got = got.next()?;
-            // A refused junction piece: the local primitive search.
+            // A refused junction piece: the full exact steering, then the
+            // local primitive search.
             let got = if got.is_none() && junction {
                 *calls += 1;
                 crate::trailer::exact_steer(world, rig, margin, &g.states[i], &g.states[j])
-                    .or_else(|| local(&g.states[i], &g.states[j]))
+                    .or_else(|| (hooks.local)(&g.states[i], &g.states[j]))
             } else {
                 got
             };

@@ -41,7 +41,10 @@
 //!    past the junction and makes up the difference: exact steering, then
 //!    the full exact steering of [`hitch_planner::plan()`], then the
 //!    primitive search of 3 (capped at 20,000 expansions) between its ends
-//!    — the sampling-based fallback where the steering fails.
+//!    — the sampling-based fallback where the steering fails. The time
+//!    limit is checked between guides and between subdivision passes (a
+//!    pass can overrun it: `--time-limit 0.05` on the loading bay returned
+//!    the first path after 0.29 s).
 //! 2. **Direct exact steering**: [`hitch_planner::plan()`] with
 //!    [`Method::Exact`] (end error `ε ≤ 1e-9`, joint limit `φ_max`) from the
 //!    start to the goal; accepted if [`check_motion`] certifies it. Tried
@@ -1146,11 +1149,12 @@ fn first_guide(
         &guide::GUIDES
     };
     let mut calls = 0;
-    for &gp in list {
-        if opt
-            .time_limit
+    let late = || {
+        opt.time_limit
             .is_some_and(|t| t0.elapsed().as_secs_f64() > t)
-        {
+    };
+    for &gp in list {
+        if late() {
             break;
         }
         let g = if axle {
@@ -1177,7 +1181,16 @@ fn first_guide(
                 .ok()
                 .map(|g| g.into_iter().flatten().collect::<Vec<Motion>>())
         };
-        let (got, n) = guide::subdivide(world, rig, opt.margin, &g, &mut local);
+        let (got, n) = guide::subdivide(
+            world,
+            rig,
+            opt.margin,
+            &g,
+            &mut guide::Hooks {
+                local: &mut local,
+                out_of_time: &late,
+            },
+        );
         calls += n;
         // (An empty subdivision — start = goal on the guide — is left to
         // the other methods.)

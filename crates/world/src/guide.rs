@@ -108,7 +108,10 @@ pub fn envelope(rig: &Rig, pad: f64) -> Option<Footprint> {
     })
 }
 
-/// Steady joint angle of an arc of curvature `kappa` (module docs).
+/// Steady joint angle of an arc of curvature `kappa` (module docs). A rest
+/// point exists for `|κ| l_t ≤ √(1 + κ²l_r²)`, i.e. `|κ| ≤ 1/√(l_t² − l_r²)`
+/// when `l_t > l_r`; beyond it the `asin` argument is clamped to `±1` (no
+/// steady state: the angle runs to the joint limit).
 pub fn steady_phi(rig: &Rig, kappa: f64) -> f64 {
     let (l_r, l_t) = (rig.robot.l_r(), rig.robot.l_t());
     let s = (kappa * l_t / (1.0 + kappa * kappa * l_r * l_r).sqrt()).clamp(-1.0, 1.0);
@@ -676,5 +679,127 @@ pub fn axle_states(
         cusps: car.cusps,
         params,
         axle: true,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hitch_trailer::{ControlTable, SimOptions, TrailerRobot};
+
+    fn rig() -> Rig {
+        Rig {
+            robot: TrailerRobot::new(0.6, 2.5).unwrap(),
+            body: Footprint::Rectangle {
+                length: 2.0,
+                width: 1.2,
+                rear_overhang: 0.4,
+            },
+            trailer: Footprint::Rectangle {
+                length: 3.0,
+                width: 1.4,
+                rear_overhang: 1.0,
+            },
+            phi_max: 1.2,
+        }
+    }
+
+    /// `φ*(κ)` is the rest point of the joint angle of hitch-trailer's
+    /// vector fields on an arc, `(X₁ + κX₂)_φ = 0`, wherever one exists
+    /// (`|κ| ≤ 1/√(l_t² − l_r²) ≈ 0.41`; sampled up to 0.4).
+    #[test]
+    fn steady_angle_is_the_rest_point() {
+        let rig = rig();
+        for k in -8..=8 {
+            let kappa = 0.05 * k as f64;
+            let phi = steady_phi(&rig, kappa);
+            let q = TrailerPose::new(0.0, 0.0, 0.3, phi);
+            let v = rig.robot.velocity(&q, 1.0, kappa);
+            assert!(v[3].abs() < 1e-12, "κ = {kappa}: φ̇ = {}", v[3]);
+        }
+    }
+
+    /// Between consecutive states of a robot guide (away from junctions)
+    /// the true system driven by the guide's own controls (`u₁ = g`,
+    /// `u₂ = gκ`, simulated by hitch-trailer at 1e-12) lands on the next
+    /// state to `1e-8`: the states are a trajectory. On an axle guide the
+    /// trailer's axle is on the car path (to `1e-9`) and the robot rolls
+    /// without slip (the step's direction within `1e-3` rad of its
+    /// heading).
+    #[test]
+    fn guide_states_are_trajectories_of_the_true_system() {
+        let rig = rig();
+        let world = World::new([0.0, 0.0, 60.0, 60.0]).unwrap();
+        let a = TrailerPose::new(10.0, 30.0, 0.0, 0.0);
+        let b = TrailerPose::new(22.0, 34.0, 0.5, 0.0);
+        let o = Options::default();
+        let g = guide(&world, &rig, &a, &b, (4.0, 0.3), &o).expect("robot guide");
+        let car = plan::plan_car(
+            &world,
+            &envelope(&rig, 0.3).unwrap(),
+            4.0,
+            Pose::new(a.x, a.y, a.theta),
+            Pose::new(b.x, b.y, b.theta),
+            &o,
+        )
+        .unwrap();
+        let pts = sample(&car, Pose::new(a.x, a.y, a.theta));
+        assert_eq!(pts.len(), g.states.len());
+        let near_junction = |k: usize| g.junctions.iter().any(|&j| j.abs_diff(k) <= 1);
+        let mut worst = 0.0f64;
+        let mut steps = 0;
+        for k in 1..g.states.len() {
+            if near_junction(k) || near_junction(k - 1) {
+                continue;
+            }
+            steps += 1;
+            let u = (pts[k].gear, pts[k].gear * pts[k].kappa);
+            let c = ControlTable::piecewise_constant(&[pts[k].h], &[u]).unwrap();
+            let tr = rig
+                .robot
+                .simulate_with(
+                    g.states[k - 1],
+                    &c,
+                    &SimOptions::default().with_tolerance(1e-12),
+                )
+                .unwrap();
+            worst = worst.max(hitch_planner::piece::pose_error(&tr.end(), &g.states[k]));
+        }
+        eprintln!("robot guide: {steps} steps, worst error {worst:.1e}");
+        assert!(
+            steps > 100 && worst < 1e-8,
+            "robot guide: worst step error {worst:e} over {steps}"
+        );
+
+        let g = axle_guide(&world, &rig, &a, &b, (4.0, 0.2), &o).expect("axle guide");
+        let (_, a0) = rig.poses(&a);
+        let (_, a1) = rig.poses(&b);
+        let car =
+            plan::plan_car(&world, &axle_envelope(&rig, 0.2).unwrap(), 4.0, a0, a1, &o).unwrap();
+        let pts = sample(&car, a0);
+        assert_eq!(pts.len(), g.states.len());
+        let (mut on_path, mut slip, mut steps) = (0.0f64, 0.0f64, 0);
+        for k in 1..g.states.len() - 1 {
+            let (_, axle) = rig.poses(&g.states[k]);
+            on_path = on_path
+                .max((axle.x - pts[k].pose.x).hypot(axle.y - pts[k].pose.y))
+                .max(wrap_angle(axle.theta - pts[k].pose.theta).abs());
+            if near_junction(k) || near_junction(k + 1) {
+                continue;
+            }
+            steps += 1;
+            let (p, q) = (&g.states[k], &g.states[k + 1]);
+            let (dx, dy) = (q.x - p.x, q.y - p.y);
+            let mid = 0.5 * (p.theta + q.theta);
+            // The step's direction against the mean heading (either gear).
+            let cross = (dx * mid.sin() - dy * mid.cos()) / dx.hypot(dy);
+            slip = slip.max(cross.abs());
+        }
+        eprintln!(
+            "axle guide: {steps} steps, axle off the path ≤ {on_path:.1e}, slip ≤ {slip:.1e}"
+        );
+        assert!(steps > 100);
+        assert!(on_path < 1e-9, "axle off the car path by {on_path:e}");
+        assert!(slip < 1e-3, "robot slips: {slip:e}");
     }
 }

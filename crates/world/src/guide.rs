@@ -727,6 +727,8 @@ mod tests {
     /// without slip (the step's direction within `1e-3` rad of its
     /// heading).
     #[test]
+    // Steps k − 1 → k index the states, the samples and the junctions alike.
+    #[allow(clippy::needless_range_loop)]
     fn guide_states_are_trajectories_of_the_true_system() {
         let rig = rig();
         let world = World::new([0.0, 0.0, 60.0, 60.0]).unwrap();

@@ -89,13 +89,14 @@
 //! The robot with a trailer (`l_r = 0.6`, `l_t = 2.5`, `φ_max = 1.2`; cost
 //! = sub-Riemannian length `∫|u|`; "joint" = certified `φ_max − |φ|`),
 //! default method `auto`, `cargo bench --bench plan -- --warm-up-time 1
-//! --measurement-time 5` at load average ≈ 3–4 (in the same run the car
-//! scenarios took 3.1 / 75 / 22 ms, 1.5× the figures above):
+//! --measurement-time 5` at load average ≈ 1.7–2.6 (in the same run the
+//! car scenarios took 1.58 / 42.1 / 12.9 ms; an earlier run at load 3–4:
+//! bay 355 ms, corridor 278 ms, cars 3.1 / 75 / 22 ms):
 //!
 //! | scenario | method | cost | cusps | clearance (certified / sampled) | joint | goal error | median time |
 //! |---|---|---|---|---|---|---|---|
-//! | `trailer_loading_bay` (from `[6, 5, 0, 0]`) | Laumond: robot guide `R = 4 m`, pad 0.3 m (18.63 m, 1 cusp), 18 exact-steering pieces | 27.187 | 1 | 0.464 / 0.733 m | 0.140 rad | 6e-10 | 355 ms |
-//! | `trailer_corridor` | Laumond: axle guide `R = 4 m`, pad 0.2 m (34.31 m), 34 exact-steering pieces | 36.158 | 1 | 0.093 / 0.237 m | 0.395 rad | 3e-10 | 278 ms |
+//! | `trailer_loading_bay` (from `[6, 5, 0, 0]`) | Laumond: robot guide `R = 4 m`, pad 0.3 m (18.63 m, 1 cusp), 18 exact-steering pieces | 27.187 | 1 | 0.464 / 0.733 m | 0.140 rad | 6e-10 | 154 ms |
+//! | `trailer_corridor` | Laumond: axle guide `R = 4 m`, pad 0.2 m (34.31 m), 34 exact-steering pieces | 36.158 | 1 | 0.093 / 0.237 m | 0.395 rad | 3e-10 | 195 ms |
 //!
 //! With `--method lattice` (the primitive search alone) the bay took
 //! 14–16 s (cost 28.8) and the corridor ≈ 0.2 s (cost 41.087, 2 cusps);

@@ -108,6 +108,19 @@ pub fn envelope(rig: &Rig, pad: f64) -> Option<Footprint> {
     })
 }
 
+/// The car planner's options for a guide: the planner's, with the margin
+/// at most [`GUIDE_MARGIN`] (the guide only guides: its states are checked
+/// against the planner's margin, and every piece is certified with it).
+fn car_options(options: &Options) -> Options {
+    Options {
+        margin: options.margin.min(GUIDE_MARGIN),
+        ..*options
+    }
+}
+
+/// Largest clearance margin of the car planner for a guide (metres).
+pub const GUIDE_MARGIN: f64 = 0.02;
+
 /// Steady joint angle of an arc of curvature `kappa` (module docs). A rest
 /// point exists for `|κ| l_t ≤ √(1 + κ²l_r²)`, i.e. `|κ| ≤ 1/√(l_t² − l_r²)`
 /// when `l_t > l_r`; beyond it the `asin` argument is clamped to `±1` (no
@@ -149,7 +162,7 @@ pub fn guide(
         radius,
         Pose::new(start.x, start.y, start.theta),
         Pose::new(goal.x, goal.y, goal.theta),
-        options,
+        &car_options(options),
     )
     .ok()?;
     let g = states(rig, &car, start, goal, (radius, pad));
@@ -554,7 +567,7 @@ pub fn axle_guide(
     let fp = axle_envelope(rig, pad)?;
     let (_, a0) = rig.poses(start);
     let (_, a1) = rig.poses(goal);
-    let car = plan::plan_car(world, &fp, radius, a0, a1, options).ok()?;
+    let car = plan::plan_car(world, &fp, radius, a0, a1, &car_options(options)).ok()?;
     let g = axle_states(rig, &car, start, goal, (radius, pad));
     let free = g.states.iter().enumerate().all(|(k, q)| {
         g.junctions.contains(&k)

@@ -35,9 +35,11 @@
 //! rayon: the trailer's two guide kinds run as parallel candidates, and
 //! its subdivision pieces and shortcut candidates are steered in parallel
 //! (results collected in order: the same path on any number of threads).
-//! Not parallel: the collision check of one path (walking long paths'
-//! motions in parallel measured no gain at load 4–6 on the two cores:
-//! 0.24–0.43 s both ways on the bay).
+//! Not parallel: the collision check of one path (walking the motions of
+//! paths of ≥ 8 motions in parallel measured no gain on the two shared
+//! cores: at load 4–6 0.24–0.43 s both ways on the bay; at load 3, medians
+//! of 7 runs, bay 0.103–0.196 s parallel vs 0.106–0.193 s sequential,
+//! corridor 0.118–0.167 vs 0.121–0.180 s).
 //!
 //! ## Conventions
 //!

@@ -1,10 +1,20 @@
 //! Probe: solve targets near the abnormal lines (0, ±T, 0, ±T³/6) that are
-//! not made by Exp; prints the failures. `cargo run --release -p hitch-engel --example near_line [n]`.
+//! not made by Exp; prints the failures.
+//! `cargo run --release -p hitch-engel --example near_line [n [lo hi]]`:
+//! n targets (0, 1, 0, 1/6) + (εa, ε²b, εc, ε²d), a, b, c, d ∈ [−1, 1],
+//! log₁₀ ε uniform in [lo, hi] (default [−3, −1]).
 fn main() {
     let n: usize = std::env::args()
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(200);
+    let arg = |i: usize, d: f64| -> f64 {
+        std::env::args()
+            .nth(i)
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
+    let (lo, hi) = (arg(2, -3.0), arg(3, -1.0));
     let mut s = 99u64;
     let mut unit = move || {
         s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -14,9 +24,10 @@ fn main() {
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     };
     let mut fails = 0;
+    let t0 = std::time::Instant::now();
     for i in 0..n {
         let t = 1.0;
-        let e = 10f64.powf(-3.0 + 2.0 * unit());
+        let e = 10f64.powf(lo + (hi - lo) * unit());
         let (a, b, c, d) = (
             2.0 * unit() - 1.0,
             2.0 * unit() - 1.0,
@@ -29,5 +40,8 @@ fn main() {
             println!("#{i} e={e:.2e} dy/e²={b:.3} dv/e²={d:.3} x/e={a:.3} z/e={c:.3}: {err}");
         }
     }
-    println!("fails {fails} of {n}");
+    println!(
+        "fails {fails} of {n} (log10 eps in [{lo}, {hi}]; {:.1} s)",
+        t0.elapsed().as_secs_f64()
+    );
 }

@@ -46,6 +46,7 @@ use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 mod fig8;
+mod glued;
 mod line;
 
 /// How many optimal geodesics end at the target.
@@ -1396,6 +1397,21 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     }
     // Stage 3: near the abnormal lines, continuation in the blow-up scale
     // in the elliptic chart ([`scale_continuation`]).
+    // First the glued chart ([`glued`]: two half-solitons and a straight
+    // run, for m_c below the elliptic chart's reach), then the
+    // continuation.
+    if let Some((_, rw)) = near_line_within(q, 0.3) {
+        tried += 1;
+        if let Some(((fam, e, flip, w), _)) = glued::glued_solve(q, rw) {
+            return Ok(Found {
+                w,
+                arc: Some((fam, e, flip)),
+                mid: None,
+                iterations: 0,
+                starts: tried,
+            });
+        }
+    }
     if near_line_within(q, 0.3).is_some() {
         tried += 1;
         if let Some((fam, e, flip, w, its)) = scale_continuation(q, opts) {
@@ -1610,12 +1626,33 @@ fn scale_continuation_from(
             }
         }
     }
-    // Polish and certify on the target itself (λ = 1), in its weights.
-    let qt = tq(1.0);
-    let rwt = if flip { rw1 } else { rw_of(qt) };
-    let (e, _, _) = e_newton(fam, e, 30, &|v| weighted(v, qt, rwt), rwt)?;
+    let (fam, e, flip, ws) = finish_arc(fam, e, flip, q, rw1)?;
+    Some((fam, e, flip, ws, its))
+}
+
+/// Polish an elliptic-chart point e (family `fam`, of ψ(q) if `flip`) by
+/// Newton on the normalized, reduced target q itself in the blow-up
+/// weights `rw` of q, and certify it: residual ≤ [`prec::SOLVE_RESIDUAL`],
+/// the length converged ([`prec::LENGTH_CONVERGED`]) and p ≤ p₁(m_c) (C1)
+/// or p ≤ K (C2), i.e. ℓ ≤ t_cut. Returns (family, chart point, flip, the
+/// start-chart point).
+fn finish_arc(fam: Fam, e: W, flip: bool, q: Point, rw: [f64; 4]) -> Option<(Fam, W, bool, W)> {
+    let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
+    let qt = if flip { psi(q) } else { q };
+    let weighted = |w: &W| {
+        eresidual(fam, w, qt).map(|(mut r, mut j)| {
+            for k in 0..4 {
+                r[k] *= rw[k];
+                for col in j.iter_mut() {
+                    col[k] *= rw[k];
+                }
+            }
+            (r, j)
+        })
+    };
+    let (e, _, _) = e_newton(fam, e, 30, &weighted, rw)?;
     let (r0, _) = eresidual(fam, &e, qt)?;
-    let (_, _, est) = e_newton(fam, e, 1, &|v| weighted(v, qt, rwt), rwt)?;
+    let (_, _, est) = e_newton(fam, e, 1, &weighted, rw)?;
     let res = norm_inf(&r0);
     if !(res <= prec::SOLVE_RESIDUAL && est <= prec::LENGTH_CONVERGED && e_in_domain(fam, &e)) {
         return None;
@@ -1626,7 +1663,7 @@ fn scale_continuation_from(
     } else {
         ws
     };
-    Some((fam, e, flip, ws, its))
+    Some((fam, e, flip, ws))
 }
 
 fn make_geodesic(

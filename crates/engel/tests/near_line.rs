@@ -1,8 +1,8 @@
 //! Targets next to the abnormal lines (0, ±T, 0, ±T³/6) that are not made
 //! by Exp: every answer must reach the target (certificate residual, and
 //! its controls integrated independently by RK4 + Richardson), be at least
-//! as long as the planar distance √(x² + y²), and the success rate must not
-//! fall below the measured one (the gap is documented in the crate docs).
+//! as long as the planar distance √(x² + y²), and every target must be
+//! solved.
 
 use crate::common::{Rng, integrate_controls_richardson, scaled_dist};
 
@@ -65,5 +65,5 @@ fn near_line_targets_not_made_by_exp() {
     println!(
         "near-line targets: {solved}/{n} solved ({arcs} with 1 − k < 1e-12), controls of {checked} checked, worst {worst:e}"
     );
-    assert!(solved >= 38, "near-line success fell to {solved}/{n}");
+    assert_eq!(solved, n, "near-line targets unsolved");
 }

@@ -116,6 +116,11 @@ struct EArc {
     /// 0 = Id, 1 = ε₃, 2 = ψ, 3 = ψε₃.
     red: u8,
     scale: f64,
+    /// A glued-chart arc ([`glued`]): `e` is then (s₁, s₂, G, ln σ) and
+    /// this the sign class (first soliton's sign, same swing); `fam` is
+    /// unused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    glue: Option<(f64, bool)>,
 }
 
 impl EArc {
@@ -152,6 +157,10 @@ impl EArc {
         [q[0] * l, q[1] * l, q[2] * l * l, q[3] * l * l * l]
     }
     fn point_at_fraction(&self, f: f64) -> Option<Point> {
+        if let Some((first, same)) = self.glue {
+            let g = glued::Glue { first, same };
+            return Some(self.point_map(glued::glued_point_at(g, &self.e, f)?));
+        }
         let [lm, tau, p, ls] = self.e;
         let pt = p * f;
         if pt == 0.0 {
@@ -162,6 +171,12 @@ impl EArc {
         Some(self.point_map([g[0] * s, g[1] * s, g[2] * s * s, g[3] * s * s * s]))
     }
     fn controls_at_fraction(&self, f: f64) -> Option<(f64, f64)> {
+        if let Some((first, same)) = self.glue {
+            let g = glued::Glue { first, same };
+            let (th, _) = glued::glued_state_at(g, &self.e, f);
+            let (s, c) = th.sin_cos();
+            return Some(self.control_map((-s, c)));
+        }
         let [lm, tau, p, _] = self.e;
         let (th, _, _) = elliptic_covector(self.family(), lm.exp(), tau - p + 2.0 * p * f)?;
         let (s, c) = th.sin_cos();
@@ -1216,6 +1231,9 @@ struct Found {
     /// The elliptic-chart arc (family, (ln m_c, τ, p, ln σ), ψ-flipped)
     /// when the solution came from [`scale_continuation`].
     arc: Option<(Fam, W, bool)>,
+    /// The glued-chart arc (sign class, (s₁, s₂, G, ln σ), ψ-flipped)
+    /// when the solution came from [`glued`] beyond the elliptic chart.
+    glue: Option<(glued::Glue, W, bool)>,
     /// The midpoint-chart unknowns when the solution came from there.
     mid: Option<W>,
     iterations: usize,
@@ -1264,6 +1282,7 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     let done = |l: Lm, tried: usize| Found {
         w: l.w,
         arc: None,
+        glue: None,
         mid: None,
         iterations: l.iterations,
         starts: tried,
@@ -1402,10 +1421,15 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     // continuation.
     if let Some((_, rw)) = near_line_within(q, 0.3) {
         tried += 1;
-        if let Some(((fam, e, flip, w), _)) = glued::glued_solve(q, rw) {
+        if let Some((sol, _)) = glued::glued_solve(q, rw) {
+            let (arc, glue, w) = match sol {
+                glued::Solution::Elliptic(fam, e, flip, w) => (Some((fam, e, flip)), None, w),
+                glued::Solution::Glued(g, x, flip, w) => (None, Some((g, x, flip)), w),
+            };
             return Ok(Found {
                 w,
-                arc: Some((fam, e, flip)),
+                arc,
+                glue,
                 mid: None,
                 iterations: 0,
                 starts: tried,
@@ -1418,6 +1442,7 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
             return Ok(Found {
                 w,
                 arc: Some((fam, e, flip)),
+                glue: None,
                 mid: None,
                 iterations: its,
                 starts: tried,
@@ -1570,7 +1595,7 @@ fn scale_continuation_from(
     let f = search(qr, opts);
     INSIDE.with(|c| c.set(false));
     let f = f.ok()?;
-    if f.arc.is_some() {
+    if f.arc.is_some() || f.glue.is_some() {
         return None;
     }
     let w0 = unreduce(red, f.w);
@@ -1836,6 +1861,17 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
     if let Some((fam, e, flip)) = found.arc {
         return Ok(vec![arc_geodesic(fam, e, flip, red, l, &found, target)]);
     }
+    if let Some((g, x, flip)) = found.glue {
+        return Ok(vec![glued::glued_geodesic(
+            g,
+            x,
+            flip,
+            red,
+            l,
+            (found.w, found.starts),
+            target,
+        )]);
+    }
     let w = unreduce(red, found.w);
     // Lingering arcs (σℓ large): the midpoint state computed from the
     // initial covector carries the e^{σℓ/2} amplification; refine it on the
@@ -1925,13 +1961,9 @@ fn arc_geodesic(
         },
         e,
         flip,
-        red: match red {
-            Red::Id => 0,
-            Red::Eps3 => 1,
-            Red::Psi => 2,
-            Red::PsiEps3 => 3,
-        },
+        red: red_code(red),
         scale: l,
+        glue: None,
     };
     let w = unreduce(red, found.w);
     let len = w[3] * l;
@@ -1980,6 +2012,16 @@ fn arc_geodesic(
             starts: found.starts,
             multiplicity: Multiplicity::Unique,
         },
+    }
+}
+
+/// The [`EArc`] code of a reduction.
+fn red_code(red: Red) -> u8 {
+    match red {
+        Red::Id => 0,
+        Red::Eps3 => 1,
+        Red::Psi => 2,
+        Red::PsiEps3 => 3,
     }
 }
 

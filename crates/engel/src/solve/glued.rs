@@ -59,11 +59,34 @@
 //! certified one is returned. The grid is also an independent brute force
 //! within the family (unit test `glued_brute_force`).
 
-use super::{W, finish_arc, norm_inf, scaled_newton_step};
+use super::{
+    Certificate, EArc, Geodesic, Multiplicity, Red, W, finish_arc, norm_inf, red_code,
+    scaled_newton_step, unreduce,
+};
 use crate::dual::D;
-use crate::exp::Fam;
-use crate::group::{Point, product_d};
+use crate::exp::{Class, Fam, wrap};
+use crate::group::{Point, homogeneous_norm, inverse, product, product_d};
+use crate::{Covector, prec};
 use hitch_elliptic::ellip_k_mc;
+use std::f64::consts::PI;
+
+/// Above this gap G (σ-time between the soliton centres) the glued model
+/// is exact to rounding (its error O(G³ e^{−G}) is below 1e-32) and the
+/// answer is certified in the glued chart itself; below it, in the
+/// elliptic chart (where m_c = O(e^{−G}) is still representable and the
+/// elliptic functions accurate).
+pub(super) const EXACT_GAP: f64 = 90.0;
+
+/// A certified answer of the glued stage.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Solution {
+    /// Polished and certified in the elliptic chart: (family, (ln m_c, τ,
+    /// p, ln σ), ψ-flipped, start-chart point).
+    Elliptic(Fam, W, bool, W),
+    /// Certified in the glued chart (G ≥ [`EXACT_GAP`]): (sign class,
+    /// (s₁, s₂, G, ln σ), ψ-flipped, start-chart point).
+    Glued(Glue, W, bool, W),
+}
 
 /// A sign class of the glued chart.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -364,11 +387,11 @@ fn scan_starts(g: Glue, q: Point) -> Vec<W> {
 /// reduced target q next to an abnormal line, as (family, elliptic-chart
 /// point, ψ-flipped, start-chart point), with the number of certified
 /// candidates and how many of them disagree in length by more than 1e-9.
-pub(super) fn glued_solve(q: Point, rw: [f64; 4]) -> Option<((Fam, W, bool, W), usize)> {
+pub(super) fn glued_solve(q: Point, rw: [f64; 4]) -> Option<(Solution, usize)> {
     // The α > 0 frame runs along −y: flip by ψ when y > 0.
     let flip = q[1] > 0.0;
     let qf = if flip { [-q[0], -q[1], q[2], -q[3]] } else { q };
-    let mut best: Option<(f64, (Fam, W, bool, W))> = None;
+    let mut best: Option<(f64, Solution)> = None;
     let mut n = 0;
     for g in GLUES {
         for x0 in scan_starts(g, qf) {
@@ -378,20 +401,237 @@ pub(super) fn glued_solve(q: Point, rw: [f64; 4]) -> Option<((Fam, W, bool, W), 
             if res.is_nan() || res > 1e-4 {
                 continue;
             }
-            let Some((fam, e)) = glued_to_e(g, &x) else {
-                continue;
+            let cand = if x[2] >= EXACT_GAP {
+                certify_glued(g, &x, qf, rw).then(|| {
+                    (
+                        glued_length(&x),
+                        Solution::Glued(g, x, flip, glued_w(g, &x, flip)),
+                    )
+                })
+            } else {
+                glued_to_e(g, &x)
+                    .and_then(|(fam, e)| finish_arc(fam, e, flip, q, rw))
+                    .map(|c| {
+                        (
+                            super::e_length(c.0, &c.1),
+                            Solution::Elliptic(c.0, c.1, c.2, c.3),
+                        )
+                    })
             };
-            let Some(c) = finish_arc(fam, e, flip, q, rw) else {
+            let Some((len, sol)) = cand else {
                 continue;
             };
             n += 1;
-            let len = super::e_length(c.0, &c.1);
             if best.as_ref().is_none_or(|b| len < b.0) {
-                best = Some((len, c));
+                best = Some((len, sol));
             }
         }
     }
     best.map(|b| (b.1, n))
+}
+
+/// Sep(a → b): the separatrix end point (σ = 1, first soliton c > 0) from
+/// phase a to phase b, from the origin (the k = 1 C1 closed form).
+fn sep(a: f64, b: f64) -> Point {
+    let (ta, ha) = (a.tanh(), 1.0 / a.cosh());
+    let (tb, hb) = (b.tanh(), 1.0 / b.cosh());
+    let y = 2.0 * (tb - ta) - (b - a);
+    let x = 2.0 * (hb - ha);
+    let z = 2.0 * (tb * hb - ta * ha) - (hb + ha) * y;
+    let tmi = |t: f64, h: f64| (2.0 / 3.0) * t + (4.0 / 3.0) * t * h * h;
+    let v = tmi(tb, hb) - tmi(ta, ha) - 4.0 * ha * (tb * hb - ta * ha)
+        + 2.0 * ha * ha * y
+        + y * y * y / 6.0;
+    [x, y, z, v]
+}
+
+fn eps3(p: Point) -> Point {
+    [-p[0], p[1], -p[2], p[3]]
+}
+
+/// The phase of the glued arc at the fraction f of its length: the time
+/// from the first soliton's centre φ = s₁ + f (G − s₁ + s₂) (σ = 1).
+fn phase_at(x: &W, f: f64) -> f64 {
+    let [s1, s2, gap, _] = *x;
+    s1 + f * (gap - s1 + s2)
+}
+
+/// The pendulum state (θ, c/σ) of a glued arc at the fraction f of its
+/// length: the soliton whose centre is nearer (the other one's tail is
+/// below e^{−G/2} there).
+pub(super) fn glued_state_at(g: Glue, x: &W, f: f64) -> (f64, f64) {
+    let phi = phase_at(x, f);
+    let sol = |s: f64| (2.0 * s.tanh().atan2(1.0 / s.cosh()), 2.0 / s.cosh());
+    let (th, c) = if phi <= 0.5 * x[2] {
+        sol(phi)
+    } else {
+        let (t2, c2) = sol(phi - x[2]);
+        if g.same { (t2, c2) } else { (-t2, -c2) }
+    };
+    (g.first * th, g.first * c)
+}
+
+/// The point of a glued arc at the fraction f of its length in the
+/// normalized α > 0 frame: Sep(s₁ → φ) in the first half, P·Sep₂(φ − G →
+/// s₂)⁻¹ in the second (Sep₂ = ε₃ Sep for the swing back), ε₃ for a first
+/// soliton with c < 0, then δ_{1/σ}.
+pub(super) fn glued_point_at(g: Glue, x: &W, f: f64) -> Option<Point> {
+    let [s1, s2, gap, ls] = *x;
+    let phi = phase_at(x, f);
+    let p = if phi <= 0.5 * gap {
+        sep(s1, phi)
+    } else {
+        let (pt, _) = glued_end(
+            Glue {
+                first: 1.0,
+                same: g.same,
+            },
+            s1,
+            s2,
+            gap,
+        )?;
+        let tail = sep(phi - gap, s2);
+        let tail = if g.same { tail } else { eps3(tail) };
+        product(pt, inverse(tail))
+    };
+    let p = if g.first < 0.0 { eps3(p) } else { p };
+    let s = (-ls).exp();
+    let q = [p[0] * s, p[1] * s, p[2] * s * s, p[3] * s * s * s];
+    q.iter().all(|v| v.is_finite()).then_some(q)
+}
+
+/// t/t_cut of a glued arc in the separatrix limit of the cut time: with
+/// K = G/2 (C1; G/(2k) in C2, k = 1 to rounding here) and
+/// p = (G + s₂ − s₁)/2, C1 has p₁ = K + ξ, tanh ξ = 1/(K + ξ − 2) (the
+/// root of f_z = sn dn − (2E(p) − p) cn near K as m_c → 0, from
+/// sn(K + ξ) = cd ξ, cn(K + ξ) = −k′ sd ξ; unit test against
+/// [`crate::cut::p1_of_mc`]), C2 has p₁ = K.
+pub(super) fn glued_ratio(g: Glue, x: &W) -> f64 {
+    let [s1, s2, gap, _] = *x;
+    let kk = 0.5 * gap;
+    let p = 0.5 * (gap + s2 - s1);
+    if g.same {
+        return p / kk;
+    }
+    let mut xi = 0.0_f64;
+    for _ in 0..60 {
+        let r = 1.0 / (kk + xi - 2.0);
+        if r.is_nan() || r.abs() >= 1.0 {
+            return f64::INFINITY;
+        }
+        xi = r.atanh();
+    }
+    p / (kk + xi)
+}
+
+/// The normalized length (G − s₁ + s₂)/σ of a glued point.
+fn glued_length(x: &W) -> f64 {
+    (x[2] - x[0] + x[1]) * (-x[3]).exp()
+}
+
+/// The start-chart point (θ, ĉ, α̂, T) of a glued point (ψ applied if
+/// `flip`).
+fn glued_w(g: Glue, x: &W, flip: bool) -> W {
+    let (th, cs) = glued_state_at(g, x, 0.0);
+    let sigma = x[3].exp();
+    let t = glued_length(x);
+    let w = [th, cs * sigma * t, sigma * sigma * t * t, t];
+    if flip {
+        [wrap(w[0] + PI), w[1], -w[2], w[3]]
+    } else {
+        w
+    }
+}
+
+/// Certify a glued point in its own chart (G ≥ [`EXACT_GAP`]): scaled
+/// residual ≤ [`prec::SOLVE_RESIDUAL`], the length converged (the length
+/// component of a Newton step in the blow-up weights ≤
+/// [`prec::LENGTH_CONVERGED`]) and t/t_cut ≤ 1 + [`prec::CUT_SLACK`].
+fn certify_glued(g: Glue, x: &W, qf: Point, rw: [f64; 4]) -> bool {
+    let Some((r, _)) = gresidual(g, x, qf, [1.0; 4]) else {
+        return false;
+    };
+    let Some((rr, j)) = gresidual(g, x, qf, rw) else {
+        return false;
+    };
+    let Some(d) = scaled_newton_step(&j, &rr) else {
+        return false;
+    };
+    let len = glued_length(x);
+    let dlen = |d: &[f64; 4]| ((d[2] - d[0] + d[1]) * (-x[3]).exp() - len * d[3]).abs();
+    let dl = dlen(&d);
+    // The length's own uncertainty from the rounding of the target
+    // (second-order offsets ε² of 1e-6 leave only ≈ 1e-11 of the length
+    // determined by a double-precision q): |∂ℓ/∂q_i| ulp(q_i), summed.
+    let mut floor = 0.0;
+    for i in 0..4 {
+        let mut e = [0.0; 4];
+        e[i] = rw[i] * qf[i].abs().max(f64::MIN_POSITIVE) * f64::EPSILON;
+        floor += scaled_newton_step(&j, &e).map_or(f64::INFINITY, |d| dlen(&d));
+    }
+    norm_inf(&r) <= prec::SOLVE_RESIDUAL
+        && dl <= (prec::LENGTH_CONVERGED * len).max(4.0 * floor)
+        && glued_ratio(g, x) <= 1.0 + prec::CUT_SLACK
+}
+
+/// The [`Geodesic`] of a glued answer to the normalized, reduced target
+/// (dilation `l`, reduction `red`, ψ if `flip`), evaluated by the chart
+/// ([`glued_point_at`], [`glued_state_at`]) and certified there.
+pub(super) fn glued_geodesic(
+    g: Glue,
+    x: W,
+    flip: bool,
+    red: Red,
+    l: f64,
+    (w_found, starts): (W, usize),
+    target: Point,
+) -> Geodesic {
+    let arc = EArc {
+        fam: 0,
+        e: x,
+        flip,
+        red: red_code(red),
+        scale: l,
+        glue: Some((g.first, g.same)),
+    };
+    let w = unreduce(red, w_found);
+    let len = w[3] * l;
+    let covector = Covector::new(wrap(w[0]), w[1] / len, w[2] / (len * len));
+    let (th, cs) = glued_state_at(g, &x, 0.5);
+    let sigma = x[3].exp() / l;
+    let m = [th, cs * sigma, sigma * sigma, len];
+    let m = if flip {
+        [m[0] + PI, m[1], -m[2], m[3]]
+    } else {
+        m
+    };
+    let m = unreduce(red, m);
+    let midpoint = Covector::new(wrap(m[0]), m[1], m[2]);
+    let scale = homogeneous_norm(target);
+    let sc = [scale, scale, scale * scale, scale * scale * scale];
+    let residual = arc.point_at_fraction(1.0).map_or(f64::INFINITY, |q| {
+        (0..4)
+            .map(|i| (q[i] - target[i]).abs() / sc[i])
+            .fold(0.0, f64::max)
+    });
+    let ratio = glued_ratio(g, &x);
+    Geodesic {
+        covector,
+        midpoint,
+        length: len,
+        target,
+        arc: Some(arc),
+        certificate: Certificate {
+            residual,
+            class: if g.same { Class::C2 } else { Class::C1 },
+            modulus: Some(1.0),
+            cut_time: len / ratio,
+            t_over_tcut: ratio,
+            iterations: 0,
+            starts,
+            multiplicity: Multiplicity::Unique,
+        },
+    }
 }
 
 #[cfg(test)]
@@ -424,5 +664,206 @@ mod tests {
             }
         }
         println!("glued vs elliptic chart: worst scaled difference {worst:e}");
+    }
+
+    /// The separatrix limit of the C1 cut (K + ξ, tanh ξ = 1/(K + ξ − 2))
+    /// against the cut module's root of f_z at tiny m_c.
+    #[test]
+    fn glued_cut_limit_matches_p1() {
+        // (p1_of_mc itself is off at m_c = 1e-280: 385.9 against K = 323.8.)
+        for &mc in &[1e-20, 1e-40, 1e-80, 1e-120, 1e-160] {
+            let kk = ellip_k_mc(mc);
+            let p1 = crate::cut::p1_of_mc(mc);
+            // s₁ = s₂ = 0: p = K, so ratio = K / p₁.
+            let r = glued_ratio(
+                Glue {
+                    first: 1.0,
+                    same: false,
+                },
+                &[0.0, 0.0, 2.0 * kk, 0.0],
+            );
+            let ours = kk / r;
+            assert!((ours - p1).abs() <= 1e-12 * p1, "m_c {mc}: {ours} vs {p1}");
+        }
+    }
+
+    /// The point of a glued arc along the way: its controls integrated by
+    /// RK4 (the horizontal system q' = u₁X₁ + u₂X₂, independent of the
+    /// closed forms) reach `glued_point_at` at several fractions.
+    #[test]
+    fn glued_point_at_matches_integrated_controls() {
+        let x = [0.7, -0.4, 100.0, 0.0];
+        for g in GLUES {
+            let total = x[2] - x[0] + x[1];
+            let n = 40_000;
+            let h = 1.0 / n as f64;
+            let f = |q: Point, t: f64| -> Point {
+                let (th, _) = glued_state_at(g, &x, t);
+                let (u1, u2) = (-th.sin(), th.cos());
+                let v = crate::group::velocity(q, u1, u2);
+                [v[0] * total, v[1] * total, v[2] * total, v[3] * total]
+            };
+            let mut q = [0.0; 4];
+            for i in 0..n {
+                let t = i as f64 * h;
+                let k1 = f(q, t);
+                let a: Point = std::array::from_fn(|k| q[k] + 0.5 * h * k1[k]);
+                let k2 = f(a, t + 0.5 * h);
+                let b: Point = std::array::from_fn(|k| q[k] + 0.5 * h * k2[k]);
+                let k3 = f(b, t + 0.5 * h);
+                let c: Point = std::array::from_fn(|k| q[k] + h * k3[k]);
+                let k4 = f(c, t + h);
+                q = std::array::from_fn(|k| {
+                    q[k] + h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+                });
+                if (i + 1) % 10_000 == 0 {
+                    let fr = (i + 1) as f64 * h;
+                    let p = glued_point_at(g, &x, fr).unwrap();
+                    let w = [total, total, total * total, total * total * total];
+                    for k in 0..4 {
+                        let d = (p[k] - q[k]).abs() / w[k];
+                        assert!(d < 1e-10, "{g:?} f {fr} {k}: {} vs {}", p[k], q[k]);
+                    }
+                }
+            }
+            let (pe, _) = glued_end(g, x[0], x[1], x[2]).unwrap();
+            let p1 = glued_point_at(g, &x, 1.0).unwrap();
+            for k in 0..4 {
+                assert!((pe[k] - p1[k]).abs() <= 1e-12 * pe[k].abs().max(1.0));
+            }
+        }
+    }
+
+    /// Near-line targets q = (0, T, 0, T³/6) + (εa, ε²b, εc, ε²d) (T = ±1,
+    /// normalized and reduced like the solver does).
+    fn probe(n: usize, seed: u64, lo: f64, hi: f64) -> Vec<Point> {
+        let mut s = seed;
+        let mut unit = move || {
+            s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = s;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n)
+            .map(|_| {
+                let t = if unit() < 0.5 { 1.0 } else { -1.0 };
+                let e = 10f64.powf(lo + (hi - lo) * unit());
+                let mut r = || 2.0 * unit() - 1.0;
+                let (a, b, c, d) = (r(), r(), r(), r());
+                [e * a, t + e * e * b, e * c, t / 6.0 + e * e * d]
+            })
+            .collect()
+    }
+
+    /// An independent search in the glued family: a grid over (s₁, s₂)
+    /// (step 0.1 on [−9, 9]²) with σ from the x equation and G from the
+    /// y equation (exact eliminations), the 30 best points per sign class
+    /// polished by a 2-D Newton with central differences on the (z, v)
+    /// rows; returns the lengths of the converged points with
+    /// t/t_cut ≤ 1 (separatrix limit), for G ≥ [`EXACT_GAP`].
+    fn brute_force(qf: Point, rw: [f64; 4]) -> Vec<f64> {
+        let elim = |g: Glue, s1: f64, s2: f64| -> Option<W> {
+            let (p0, _) = glued_end(g, s1, s2, 0.0)?;
+            let sigma = p0[0] / qf[0];
+            let gap = p0[1] - sigma * qf[1];
+            (sigma > 1.0 && gap > 2.0).then(|| [s1, s2, gap, sigma.ln()])
+        };
+        let zv = |g: Glue, s1: f64, s2: f64| -> Option<[f64; 2]> {
+            let x = elim(g, s1, s2)?;
+            let (r, _) = gresidual(g, &x, qf, rw)?;
+            Some([r[2], r[3]])
+        };
+        let mut out = Vec::new();
+        for g in GLUES {
+            let mut pts = Vec::new();
+            for i in 0..=180 {
+                for j in 0..=180 {
+                    let (s1, s2) = (-9.0 + 0.1 * i as f64, -9.0 + 0.1 * j as f64);
+                    if let Some(r) = zv(g, s1, s2) {
+                        pts.push((r[0].abs().max(r[1].abs()), s1, s2));
+                    }
+                }
+            }
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for &(_, a0, b0) in pts.iter().take(30) {
+                let (mut a, mut b) = (a0, b0);
+                let mut ok = false;
+                for _ in 0..40 {
+                    let Some(r) = zv(g, a, b) else { break };
+                    let h = 1e-7;
+                    let (Some(ra), Some(rb), Some(ra2), Some(rb2)) = (
+                        zv(g, a + h, b),
+                        zv(g, a, b + h),
+                        zv(g, a - h, b),
+                        zv(g, a, b - h),
+                    ) else {
+                        break;
+                    };
+                    let j11 = (ra[0] - ra2[0]) / (2.0 * h);
+                    let j21 = (ra[1] - ra2[1]) / (2.0 * h);
+                    let j12 = (rb[0] - rb2[0]) / (2.0 * h);
+                    let j22 = (rb[1] - rb2[1]) / (2.0 * h);
+                    let det = j11 * j22 - j12 * j21;
+                    if det == 0.0 || !det.is_finite() {
+                        break;
+                    }
+                    let da = -(r[0] * j22 - j12 * r[1]) / det;
+                    let db = -(j11 * r[1] - j21 * r[0]) / det;
+                    let m = da.abs().max(db.abs()).max(1.0);
+                    a += da / m;
+                    b += db / m;
+                    if da.abs().max(db.abs()) < 1e-13 {
+                        ok = true;
+                        break;
+                    }
+                }
+                if let (true, Some(x)) = (ok, elim(g, a, b))
+                    && x[2] >= EXACT_GAP
+                    && let Some((r, _)) = gresidual(g, &x, qf, [1.0; 4])
+                    && norm_inf(&r) < 1e-12
+                    && glued_ratio(g, &x) <= 1.0 + 1e-9
+                {
+                    out.push(glued_length(&x));
+                }
+            }
+        }
+        out
+    }
+
+    /// The solver against the independent brute force within the glued
+    /// family: nothing shorter, and the solver's glued answers found.
+    #[test]
+    fn glued_brute_force() {
+        let (mut compared, mut found) = (0, 0);
+        for q in probe(10, 77, -3.5, -2.5) {
+            let g = crate::solve(q).expect("near-line target solved");
+            let (l, qh) = super::super::normalize(q).unwrap();
+            let (_, qr) = super::super::reduce(qh);
+            let rw = super::super::near_line_within(qr, 0.3).unwrap().1;
+            let qf = if qr[1] > 0.0 {
+                [-qr[0], -qr[1], qr[2], -qr[3]]
+            } else {
+                qr
+            };
+            let len = g.length() / l;
+            let bf = brute_force(qf, rw);
+            compared += 1;
+            for b in &bf {
+                assert!(
+                    *b >= len * (1.0 - 1e-9),
+                    "{q:?}: brute force {b} < solver {len}"
+                );
+            }
+            if g.arc.is_some_and(|a| a.glue.is_some()) {
+                assert!(
+                    bf.iter().any(|b| (b - len).abs() <= 1e-9 * len),
+                    "{q:?}: solver's glued answer {len} not in the brute force {bf:?}"
+                );
+                found += 1;
+            }
+        }
+        println!("glued brute force: {compared} targets, {found} glued answers re-found");
+        assert!(found >= 3, "too few glued answers to compare ({found})");
     }
 }

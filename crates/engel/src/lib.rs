@@ -84,10 +84,26 @@
 //!   0.6, 1.2}) is solved by the stages above and followed back to λ = 1 in
 //!   (ln m_c, τ, p, ln σ) (secant predictor in ln λ, column-scaled Newton
 //!   on J itself), certified in that chart (residual, p ≤ p₁(m_c), length
-//!   converged). These answers are C1 half periods with m_c below 1e-30
-//!   and σℓ ≈ 40–80 (a hook at each end of a lingering arc): the
-//!   [`Geodesic`] then evaluates `point_at` / `controls_at` from the chart,
-//!   since the midpoint state would amplify rounding by e^{σℓ/2}.
+//!   converged). Before it, the **glued chart** (module `solve::glued`):
+//!   next to the separatrix the arc is, to O(G³e^{−G}), the group product
+//!   A(s₁)·L(G)·B(s₂) of two renormalized half-solitons (closed forms in
+//!   tanh, sech; each relative to its own soliton centre, so nothing is
+//!   amplified by e^{σℓ}) and the straight run L(G) at the unstable
+//!   equilibrium; unknowns (s₁, s₂, G, ln σ), four sign classes (second
+//!   swing back = C1, same swing = C2). A scan in ln σ solves x, y, z for
+//!   (s₁, s₂, G) and brackets the v mismatch (regula falsi); answers with
+//!   G < 90 are moved to the elliptic chart (G = 2K(m_c) resp. 2kK) and
+//!   polished and certified there, those with G ≥ 90 (m_c below 1e-38,
+//!   down to below the smallest double) are certified in the glued chart
+//!   (cut: p ≤ K + ξ, tanh ξ = 1/(K + ξ − 2) in C1 — the separatrix limit
+//!   of p₁(m_c) — and s₂ ≤ s₁ in C2). These answers are near-separatrix
+//!   C1 or C2 arcs (swings at both ends of a lingering arc) with σℓ from
+//!   ≈ 40 to several thousand: the [`Geodesic`] then evaluates `point_at` /
+//!   `controls_at` from the chart, since the midpoint state would amplify
+//!   rounding by e^{σℓ/2}. Next to the line the length itself is only
+//!   determined by a double-precision target to ≈ ulp(q)/ε²: the glued
+//!   chart's length-convergence test allows 4× that floor (|∂ℓ/∂q_i|
+//!   ulp(q_i), summed) when it exceeds [`prec::LENGTH_CONVERGED`].
 //! * **Acceptance** (every stage): scaled residual ≤ 1e-10, ℓ ≤
 //!   t_cut(λ)(1 + 1e-9), and the **length converged**: the T-component of a
 //!   Newton step at the answer (row-weighted by the blow-up near the
@@ -120,35 +136,28 @@
 //! | the same percentiles on an idle machine (load ≈ 1.4, commit a569c5c) | 3 000 / 3 000 solved; wall: median 26.6 µs, p90 55.3 µs, **p99 552 µs**, max 28 ms; thread CPU: median 26.3 µs, p99 552 µs | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
 //! | criterion on an idle machine (load ≈ 1.4–1.7, commit a569c5c) | `engel_solve_random_target`: mean 63.0 µs (95 % CI 61.2–64.8 µs). `engel_solve_per_target`: 97 183 solves, **100 % solved**, **median 26.8 µs**, p90 57.3 µs, **p99 322 µs** (wall), max 30.5 ms | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
 //!
-//! **Known limitation (not 100 % for arbitrary end points).** Targets next
-//! to the abnormal lines (0, ±T, 0, ±T³/6) that are *not* made by Exp:
-//! in the probe of 100 random targets (0, 1, 0, 1/6) + (εa, ε²b, εc, ε²d),
-//! ε ∈ [1e-3, 1e-1], a, b, c, d ∈ [−1, 1], **8 fail** (29 before the
-//! elliptic-chart scale continuation, 31 before that); of 1 000 such
-//! targets **56 fail** (94.4 % solved; `near_line 1000`). Why they are
-//! hard: along any horizontal curve v' = ((x² + y²)/2) y', so exactly
-//! v − y³/6 = ∫ (x²/2) dy; a curve whose velocity stays within π/2 of the
-//! line direction has sign(y)(v − y³/6) ≥ 0 and (time reversal)
-//! sign(y)(v − y³/6 − xz) ≥ 0. Targets violating either are reached only
-//! by arcs that turn back: hooks at the ends of a lingering arc, with
-//! m_c → 0 and σℓ → ∞ as ε → 0 (σ ∝ λ^{−2/3} along the scale
-//! continuation). The remaining failures are stalls of that continuation
-//! or far members from which it does not reach λ = 1 (notes:
-//! `crates/engel/notes/near-line.md`). The test
-//! `near_line_targets_not_made_by_exp` (40 seeded targets, T ∈ [0.5, 2])
-//! asserts ≥ 38 of 40 solved (measured 38; 35 before the retries from
-//! six far members) and checks every answer: residual, t/t_cut,
-//! `point_at`, and the controls (integrated independently, worst 2.1e-12
-//! scaled) of all near-separatrix answers and every 4th other. Optimality
-//! of these answers rests on the certificate p ≤ p₁(m_c); the unit test
-//! `near_line_arcs_brute_force_and_branches` (5 arc answers) checks that
-//! the continuations from eleven far members, whenever certified, give the
-//! same length (14 certified continuations, all equal to 1e-9), and that
-//! an elliptic-chart multi-start (750 random starts with homotopy) finds
-//! nothing shorter — but that multi-start converges only once (to the
-//! answer), so it is **not** yet an effective independent brute force.
-//! Round trips (targets made by Exp) do not meet this gap.
-//! Command: `cargo run --release -p hitch-engel --example near_line 100`.
+//! **Targets next to the abnormal lines** (0, ±T, 0, ±T³/6) that are
+//! *not* made by Exp (once the known gap). Along any horizontal curve
+//! v' = ((x² + y²)/2) y', so exactly v − y³/6 = ∫ (x²/2) dy; a curve whose
+//! velocity stays within π/2 of the line direction has
+//! sign(y)(v − y³/6) ≥ 0 and (time reversal) sign(y)(v − y³/6 − xz) ≥ 0.
+//! Targets violating either are reached only by arcs that turn back:
+//! swings at the ends of a lingering arc, with m_c → 0 and σℓ → ∞ as
+//! ε → 0 (notes: `crates/engel/notes/near-line.md`). Measured, probe
+//! (0, 1, 0, 1/6) + (εa, ε²b, εc, ε²d), a, b, c, d ∈ [−1, 1]:
+//!
+//! | probe | solved | command |
+//! |---|---|---|
+//! | 1 000 targets, ε ∈ [1e-3, 1e-1] | **1 000 / 1 000** (944 before the glued chart; 186 s for the probe, most of it in the stages before) | `cargo run --release -p hitch-engel --example near_line 1000` |
+//! | 1 000 targets, ε ∈ [1e-4, 1e-3] | see notes/near-line.md §4 | `… near_line 1000 -4 -3` |
+//! | tests: 40 targets T ∈ ±[0.5, 2], ε/|T| ∈ [1e-3, 1e-1]; 24 targets ε/|T| ∈ [1e-4.3, 1e-3] (all four sign classes) | **40 / 40**, **24 / 24**, asserted; residual, t/t_cut, `point_at` and the controls (integrated independently by RK4 + Richardson, ≥ 40 steps per σ-unit) of every near-separatrix answer: worst 2.1e-12 resp. 2.2e-15 scaled (asserted ≤ 1e-9) | `cargo test -p hitch-engel --release --test main near_line -- --nocapture` |
+//! | brute force in the glued family (grid of (s₁, s₂) with σ, G eliminated by x, y, 2-D Newton on z, v; 10 targets, ε ∈ [10^{−3.5}, 10^{−2.5}]) | **nothing shorter** than `solve`; its 4 glued answers re-found to 1e-9 | `cargo test -p hitch-engel --release --lib glued -- --nocapture` |
+//! | glued vs elliptic chart | end points agree to 1.6e-16 scaled (G = 45–60); lengths of 15 answers with G ∈ [25, 90) agree to max(1e-9, 1e3 G³e^{−G}), the 7 with tolerance 1e-9 to 2.2e-13 | same |
+//!
+//! Optimality of these answers rests on the cut-time certificate in the
+//! chart (p ≤ p₁(m_c), its separatrix limit, or p ≤ K), checked against
+//! the brute force within the glued family only; arcs outside the family
+//! (not near the separatrix) are not brute-forced next to the line.
 //! A failure is always reported as [`EngelError::NoConvergence`], never as
 //! a wrong geodesic: an accepted answer satisfies the residual, cut-time
 //! and length-convergence certificate.

@@ -2,19 +2,37 @@
 //! by Exp: every answer must reach the target (certificate residual, and
 //! its controls integrated independently by RK4 + Richardson), be at least
 //! as long as the planar distance √(x² + y²), and every target must be
-//! solved.
+//! solved. Two probes: ε/|T| ∈ [1e-3, 1e-1] and, next to the line, where
+//! the answers are glued-chart arcs (σℓ in the hundreds to thousands),
+//! ε/|T| ∈ [1e-4.3, 1e-3].
 
 use crate::common::{Rng, integrate_controls_richardson, scaled_dist};
 
-#[test]
-fn near_line_targets_not_made_by_exp() {
-    let mut rng = Rng(2026);
-    let n = 40;
-    let (mut solved, mut arcs, mut checked) = (0, 0, 0);
-    let mut worst = 0.0_f64;
+struct Stats {
+    solved: usize,
+    arcs: usize,
+    checked: usize,
+    worst: f64,
+    /// Targets per sign class (s₁ < 0, s₂ < 0) of notes/near-line.md:
+    /// s₁ = sign(T)(v − T³/6)/ε², s₂ = s₁ − sign(T) x z/ε².
+    classes: [usize; 4],
+}
+
+/// `n` seeded targets (0, T, 0, T³/6) + (εa, ε²b/|T|, εc, ε²dT),
+/// T ∈ ±[0.5, 2], log₁₀(ε/|T|) ∈ [lo, hi]; the controls of every
+/// near-separatrix answer and of every `every`-th other are integrated.
+fn probe(seed: u64, n: usize, lo: f64, hi: f64, every: usize, tol: f64) -> Stats {
+    let mut rng = Rng(seed);
+    let mut st = Stats {
+        solved: 0,
+        arcs: 0,
+        checked: 0,
+        worst: 0.0,
+        classes: [0; 4],
+    };
     for i in 0..n {
         let t = rng.range(0.5, 2.0) * rng.sign();
-        let e = 10f64.powf(rng.range(-3.0, -1.0)) * t.abs();
+        let e = 10f64.powf(rng.range(lo, hi)) * t.abs();
         let (a, b, c, d) = (
             rng.range(-1.0, 1.0),
             rng.range(-1.0, 1.0),
@@ -27,12 +45,14 @@ fn near_line_targets_not_made_by_exp() {
             e * c,
             t * t * t / 6.0 + e * e * d * t,
         ];
+        let s1 = t.signum() * (q[3] - q[1].powi(3) / 6.0) / (e * e);
+        let s2 = s1 - t.signum() * q[0] * q[2] / (e * e);
+        st.classes[usize::from(s1 < 0.0) * 2 + usize::from(s2 < 0.0)] += 1;
         let Ok(g) = hitch_engel::solve(q) else {
             continue;
         };
-        solved += 1;
+        st.solved += 1;
         let len = g.length();
-        let s: hitch_engel::Point = q;
         let scale = (q[0] * q[0] + q[1] * q[1]).sqrt();
         assert!(len >= scale * (1.0 - 1e-12), "#{i}: {len} < planar {scale}");
         assert!(
@@ -43,27 +63,52 @@ fn near_line_targets_not_made_by_exp() {
         assert!(g.certificate().t_over_tcut <= 1.0 + 1e-9, "#{i}");
         let p = g.point_at(len);
         assert!(
-            scaled_dist(p, s, len) <= 1e-10,
+            scaled_dist(p, q, len) <= 1e-10,
             "#{i}: point_at {p:?} vs {q:?}"
         );
         let sep = g.certificate().modulus.is_some_and(|k| k > 1.0 - 1e-12);
-        arcs += usize::from(sep);
-        // Every near-separatrix answer and every 4th other: the controls,
-        // integrated independently.
-        if sep || i % 4 == 0 {
-            checked += 1;
+        st.arcs += usize::from(sep);
+        if sep || i % every == 0 {
+            st.checked += 1;
+            // Enough RK4 steps to resolve the swings (width 1/σ).
+            let sl = g.midpoint_state().alpha.abs().sqrt() * len;
+            let steps = (4000.0_f64).max(40.0 * sl).min(4e5) as usize;
             let u = |t: f64| g.controls_at(t);
-            let r = integrate_controls_richardson(&u, len, 4000);
-            let dq = scaled_dist(r, s, len);
-            worst = worst.max(dq);
+            let r = integrate_controls_richardson(&u, len, steps);
+            let dq = scaled_dist(r, q, len);
+            st.worst = st.worst.max(dq);
             assert!(
-                dq <= 1e-8,
-                "#{i}: controls reach {r:?}, target {q:?} ({dq:e})"
+                dq <= tol,
+                "#{i}: controls reach {r:?}, target {q:?} ({dq:e}, σℓ = {sl})"
             );
         }
     }
+    st
+}
+
+#[test]
+fn near_line_targets_not_made_by_exp() {
+    let n = 40;
+    let st = probe(2026, n, -3.0, -1.0, 4, 1e-9);
     println!(
-        "near-line targets: {solved}/{n} solved ({arcs} with 1 − k < 1e-12), controls of {checked} checked, worst {worst:e}"
+        "near-line targets: {}/{n} solved ({} with 1 − k < 1e-12), controls of {} checked, worst {:e}; sign classes {:?}",
+        st.solved, st.arcs, st.checked, st.worst, st.classes
     );
-    assert_eq!(solved, n, "near-line targets unsolved");
+    assert_eq!(st.solved, n, "near-line targets unsolved");
+}
+
+#[test]
+fn near_line_targets_very_close() {
+    let n = 24;
+    let st = probe(4242, n, -4.3, -3.0, 1, 1e-9);
+    println!(
+        "very close near-line targets: {}/{n} solved ({} with 1 − k < 1e-12), controls of {} checked, worst {:e}; sign classes {:?}",
+        st.solved, st.arcs, st.checked, st.worst, st.classes
+    );
+    assert_eq!(st.solved, n, "near-line targets unsolved");
+    assert!(
+        st.classes.iter().all(|&c| c > 0),
+        "a sign class is not probed: {:?}",
+        st.classes
+    );
 }

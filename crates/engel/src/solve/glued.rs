@@ -388,46 +388,62 @@ fn scan_starts(g: Glue, q: Point) -> Vec<W> {
 /// point, ψ-flipped, start-chart point), with the number of certified
 /// candidates and how many of them disagree in length by more than 1e-9.
 pub(super) fn glued_solve(q: Point, rw: [f64; 4]) -> Option<(Solution, usize)> {
-    // The α > 0 frame runs along −y: flip by ψ when y > 0.
-    let flip = q[1] > 0.0;
-    let qf = if flip { [-q[0], -q[1], q[2], -q[3]] } else { q };
+    let (flip, qf, cands) = candidates(q, rw);
     let mut best: Option<(f64, Solution)> = None;
     let mut n = 0;
-    for g in GLUES {
-        for x0 in scan_starts(g, qf) {
-            let Some((x, res)) = gnewton(g, x0, qf, rw, 30) else {
-                continue;
-            };
-            if res.is_nan() || res > 1e-4 {
-                continue;
-            }
-            let cand = if x[2] >= EXACT_GAP {
-                certify_glued(g, &x, qf, rw).then(|| {
+    for (g, x) in cands {
+        let in_glued = |gap_min: f64| {
+            (x[2] >= gap_min && certify_glued(g, &x, qf, rw)).then(|| {
+                (
+                    glued_length(&x),
+                    Solution::Glued(g, x, flip, glued_w(g, &x, flip)),
+                )
+            })
+        };
+        // G ≥ EXACT_GAP: the glued chart; below, the elliptic chart, and
+        // the glued one again if that fails and G ≥ 60 (model error
+        // G³e^{−G} < 1e-20 there).
+        let cand = if x[2] >= EXACT_GAP {
+            in_glued(EXACT_GAP)
+        } else {
+            glued_to_e(g, &x)
+                .and_then(|(fam, e)| finish_arc(fam, e, flip, q, rw))
+                .map(|c| {
                     (
-                        glued_length(&x),
-                        Solution::Glued(g, x, flip, glued_w(g, &x, flip)),
+                        super::e_length(c.0, &c.1),
+                        Solution::Elliptic(c.0, c.1, c.2, c.3),
                     )
                 })
-            } else {
-                glued_to_e(g, &x)
-                    .and_then(|(fam, e)| finish_arc(fam, e, flip, q, rw))
-                    .map(|c| {
-                        (
-                            super::e_length(c.0, &c.1),
-                            Solution::Elliptic(c.0, c.1, c.2, c.3),
-                        )
-                    })
-            };
-            let Some((len, sol)) = cand else {
-                continue;
-            };
-            n += 1;
-            if best.as_ref().is_none_or(|b| len < b.0) {
-                best = Some((len, sol));
-            }
+                .or_else(|| in_glued(60.0))
+        };
+        let Some((len, sol)) = cand else {
+            continue;
+        };
+        n += 1;
+        if best.as_ref().is_none_or(|b| len < b.0) {
+            best = Some((len, sol));
         }
     }
     best.map(|b| (b.1, n))
+}
+
+/// The converged glued points (before certification) for the normalized,
+/// reduced target q: (ψ-flipped, the α > 0 frame target, points).
+fn candidates(q: Point, rw: [f64; 4]) -> (bool, Point, Vec<(Glue, W)>) {
+    // The α > 0 frame runs along −y: flip by ψ when y > 0.
+    let flip = q[1] > 0.0;
+    let qf = if flip { [-q[0], -q[1], q[2], -q[3]] } else { q };
+    let mut out = Vec::new();
+    for g in GLUES {
+        for x0 in scan_starts(g, qf) {
+            if let Some((x, res)) = gnewton(g, x0, qf, rw, 30)
+                && res <= 1e-4
+            {
+                out.push((g, x));
+            }
+        }
+    }
+    (flip, qf, out)
 }
 
 /// Sep(a → b): the separatrix end point (σ = 1, first soliton c > 0) from
@@ -865,5 +881,49 @@ mod tests {
         }
         println!("glued brute force: {compared} targets, {found} glued answers re-found");
         assert!(found >= 3, "too few glued answers to compare ({found})");
+    }
+
+    /// Where both charts apply (G from 25 to 90, m_c ≈ 16 e^{−G} from 2e-10
+    /// to 1e-38), the unpolished glued length and the length polished and
+    /// certified in the elliptic chart agree to max(1e-9, 1e3 G³ e^{−G}).
+    #[test]
+    fn glued_and_elliptic_lengths_agree() {
+        let (mut n, mut tight) = (0, 0);
+        let mut worst = 0.0_f64;
+        for q in probe(40, 99, -2.5, -1.2) {
+            let Some((l, qh)) = super::super::normalize(q) else {
+                continue;
+            };
+            let _ = l;
+            let (_, qr) = super::super::reduce(qh);
+            let Some((_, rw)) = super::super::near_line_within(qr, 0.3) else {
+                continue;
+            };
+            let (flip, _, cands) = candidates(qr, rw);
+            for (g, x) in cands {
+                if !(25.0..EXACT_GAP).contains(&x[2]) {
+                    continue;
+                }
+                let Some((fam, e)) = glued_to_e(g, &x) else {
+                    continue;
+                };
+                let Some(c) = finish_arc(fam, e, flip, qr, rw) else {
+                    continue;
+                };
+                let (lg, le) = (glued_length(&x), super::super::e_length(c.0, &c.1));
+                let d = (lg - le).abs() / le;
+                let tol = 1e-9_f64.max(1e3 * x[2].powi(3) * (-x[2]).exp());
+                assert!(d <= tol, "{q:?} G {}: glued {lg} elliptic {le}", x[2]);
+                n += 1;
+                if tol == 1e-9 {
+                    tight += 1;
+                    worst = worst.max(d);
+                }
+            }
+        }
+        println!(
+            "glued vs elliptic lengths: {n} pairs, {tight} at the 1e-9 tolerance (worst {worst:e})"
+        );
+        assert!(tight >= 3, "too few comparable pairs ({n}, {tight} tight)");
     }
 }

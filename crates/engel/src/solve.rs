@@ -1338,6 +1338,26 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
             }
         }
     }
+    // Stage 1b': near the abnormal lines, the glued chart ([`glued`]: two
+    // half-solitons and a straight run, for m_c below the elliptic
+    // chart's reach; a few ms, cheaper than the stages below).
+    if let Some((_, rw)) = near_line_within(q, 0.3) {
+        tried += 1;
+        if let Some((sol, _)) = glued::glued_solve(q, rw) {
+            let (arc, glue, w) = match sol {
+                glued::Solution::Elliptic(fam, e, flip, w) => (Some((fam, e, flip)), None, w),
+                glued::Solution::Glued(g, x, flip, w) => (None, Some((g, x, flip)), w),
+            };
+            return Ok(Found {
+                w,
+                arc,
+                glue,
+                mid: None,
+                iterations: 0,
+                starts: tried,
+            });
+        }
+    }
     // Stage 1c: the elliptic chart (near the separatrix).
     if let Some(l) = esearch(q, opts.max_iterations, &mut tried, &|l| finish(l, 0)) {
         return Ok(done(l, tried));
@@ -1416,26 +1436,6 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     }
     // Stage 3: near the abnormal lines, continuation in the blow-up scale
     // in the elliptic chart ([`scale_continuation`]).
-    // First the glued chart ([`glued`]: two half-solitons and a straight
-    // run, for m_c below the elliptic chart's reach), then the
-    // continuation.
-    if let Some((_, rw)) = near_line_within(q, 0.3) {
-        tried += 1;
-        if let Some((sol, _)) = glued::glued_solve(q, rw) {
-            let (arc, glue, w) = match sol {
-                glued::Solution::Elliptic(fam, e, flip, w) => (Some((fam, e, flip)), None, w),
-                glued::Solution::Glued(g, x, flip, w) => (None, Some((g, x, flip)), w),
-            };
-            return Ok(Found {
-                w,
-                arc,
-                glue,
-                mid: None,
-                iterations: 0,
-                starts: tried,
-            });
-        }
-    }
     if near_line_within(q, 0.3).is_some() {
         tried += 1;
         if let Some((fam, e, flip, w, its)) = scale_continuation(q, opts) {

@@ -84,7 +84,8 @@
 //!   0.6, 1.2}) is solved by the stages above and followed back to λ = 1 in
 //!   (ln m_c, τ, p, ln σ) (secant predictor in ln λ, column-scaled Newton
 //!   on J itself), certified in that chart (residual, p ≤ p₁(m_c), length
-//!   converged). Before it, the **glued chart** (module `solve::glued`):
+//!   converged). Before it (right after the line stages, since it costs
+//!   a few ms), the **glued chart** (module `solve::glued`):
 //!   next to the separatrix the arc is, to O(G³e^{−G}), the group product
 //!   A(s₁)·L(G)·B(s₂) of two renormalized half-solitons (closed forms in
 //!   tanh, sech; each relative to its own soliton centre, so nothing is
@@ -148,11 +149,14 @@
 //!
 //! | probe | solved | command |
 //! |---|---|---|
-//! | 1 000 targets, ε ∈ [1e-3, 1e-1] | **1 000 / 1 000** (944 before the glued chart; 186 s for the probe, most of it in the stages before) | `cargo run --release -p hitch-engel --example near_line 1000` |
-//! | 1 000 targets, ε ∈ [1e-4, 1e-3] | see notes/near-line.md §4 | `… near_line 1000 -4 -3` |
+//! | 1 000 targets, ε ∈ [1e-3, 1e-1] | **1 000 / 1 000** (944 before the glued chart); 15.8 s for the whole probe (186 s with the glued stage last) | `cargo run --release -p hitch-engel --example near_line 1000` |
+//! | 1 000 targets, ε ∈ [1e-2, 1e-1] | **1 000 / 1 000**, 10.9 s | `… near_line 1000 -2 -1` |
+//! | 1 000 targets, ε ∈ [1e-4, 1e-3] | **1 000 / 1 000**, 25.2 s | `… near_line 1000 -4 -3` |
+//! | 200 + 200 + 100 targets, ε ∈ [1e-5, 1e-4], [1e-6, 1e-5], [1e-8, 1e-6] | **all solved** (3.5 s, 3.3 s, 1.0 s) | `… near_line 200 -5 -4` etc. |
+//! | one hard target (#357 of the 1 000-probe, C2, G = 593) | 14 ms (1.6–2.5 s with the glued stage last) | `cargo run --release -p hitch-engel --example one -- 0.002298467743056357 1.0000035611640807 -0.0012502663910807167 0.1666684443548064` |
 //! | tests: 40 targets T ∈ ±[0.5, 2], ε/|T| ∈ [1e-3, 1e-1]; 24 targets ε/|T| ∈ [1e-4.3, 1e-3] (all four sign classes) | **40 / 40**, **24 / 24**, asserted; residual, t/t_cut, `point_at` and the controls (integrated independently by RK4 + Richardson, ≥ 40 steps per σ-unit) of every near-separatrix answer: worst 2.1e-12 resp. 2.2e-15 scaled (asserted ≤ 1e-9) | `cargo test -p hitch-engel --release --test main near_line -- --nocapture` |
 //! | brute force in the glued family (grid of (s₁, s₂) with σ, G eliminated by x, y, 2-D Newton on z, v; 10 targets, ε ∈ [10^{−3.5}, 10^{−2.5}]) | **nothing shorter** than `solve`; its 4 glued answers re-found to 1e-9 | `cargo test -p hitch-engel --release --lib glued -- --nocapture` |
-//! | glued vs elliptic chart | end points agree to 1.6e-16 scaled (G = 45–60); lengths of 15 answers with G ∈ [25, 90) agree to max(1e-9, 1e3 G³e^{−G}), the 7 with tolerance 1e-9 to 2.2e-13 | same |
+//! | glued vs elliptic chart | end points agree to 1.6e-16 scaled (G = 45–60); lengths of 15 answers with G from 25.8 to 89.7 (m_c ≈ 1e-10 … 1e-38) agree to max(1e-9, 1e3 G³e^{−G}), the 7 with tolerance 1e-9 to 2.2e-13 (below G ≈ 40 the glued model's own error e^{−G}G³ exceeds 1e-9: there it only gives the start, the elliptic chart certifies) | same |
 //!
 //! Optimality of these answers rests on the cut-time certificate in the
 //! chart (p ≤ p₁(m_c), its separatrix limit, or p ≤ K), checked against

@@ -890,6 +890,7 @@ mod tests {
     fn glued_and_elliptic_lengths_agree() {
         let (mut n, mut tight) = (0, 0);
         let mut worst = 0.0_f64;
+        let (mut gmin, mut gmax) = (f64::INFINITY, 0.0_f64);
         for q in probe(40, 99, -2.5, -1.2) {
             let Some((l, qh)) = super::super::normalize(q) else {
                 continue;
@@ -915,6 +916,7 @@ mod tests {
                 let tol = 1e-9_f64.max(1e3 * x[2].powi(3) * (-x[2]).exp());
                 assert!(d <= tol, "{q:?} G {}: glued {lg} elliptic {le}", x[2]);
                 n += 1;
+                (gmin, gmax) = (gmin.min(x[2]), gmax.max(x[2]));
                 if tol == 1e-9 {
                     tight += 1;
                     worst = worst.max(d);
@@ -922,7 +924,7 @@ mod tests {
             }
         }
         println!(
-            "glued vs elliptic lengths: {n} pairs, {tight} at the 1e-9 tolerance (worst {worst:e})"
+            "glued vs elliptic lengths: {n} pairs (G from {gmin:.1} to {gmax:.1}), {tight} at the 1e-9 tolerance (worst {worst:e})"
         );
         assert!(tight >= 3, "too few comparable pairs ({n}, {tight} tight)");
     }

@@ -1858,6 +1858,38 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         best_residual: best,
         starts: n,
     })?;
+    // Maxwell targets (x̂ = 0 or ẑ = 0) answered by a chart arc: the
+    // partners are other certified glued-stage arcs of the same length.
+    let maxwell = qh[0].abs() <= prec::MAXWELL_ZERO || qh[2].abs() <= prec::MAXWELL_ZERO;
+    if maxwell
+        && (found.arc.is_some() || found.glue.is_some())
+        && let Some((_, rw)) = near_line_within(qr, 0.3)
+    {
+        let mut all: Vec<Geodesic> = Vec::new();
+        for (_, sol) in glued::glued_solve_all(qr, rw) {
+            let g = match sol {
+                glued::Solution::Elliptic(fam, e, flip, w) => {
+                    let f = Found { w, ..found };
+                    arc_geodesic(fam, e, flip, red, l, &f, target)
+                }
+                glued::Solution::Glued(g, x, flip, w) => {
+                    glued::glued_geodesic(g, x, flip, red, l, (w, found.starts), target)
+                }
+            };
+            if all.iter().all(|h| !same(h, &g)) {
+                all.push(g);
+            }
+        }
+        let n = all.len();
+        if n > 1 {
+            for g in &mut all {
+                g.certificate.multiplicity = Multiplicity::Finite(n);
+            }
+        }
+        if n > 0 {
+            return Ok(all);
+        }
+    }
     if let Some((fam, e, flip)) = found.arc {
         return Ok(vec![arc_geodesic(fam, e, flip, red, l, &found, target)]);
     }

@@ -112,3 +112,57 @@ fn near_line_targets_very_close() {
         st.classes
     );
 }
+
+/// Maxwell points next to the line (x = 0: ε₂; z = 0: ε₁) answered by
+/// near-separatrix arcs: `solve_all` returns two distinct minimizers of
+/// equal length, both reaching the target (controls integrated).
+#[test]
+fn near_line_maxwell_points() {
+    let mut rng = Rng(31);
+    let mut pairs = 0;
+    for i in 0..8 {
+        let t = rng.range(0.7, 1.5) * rng.sign();
+        let e = 10f64.powf(rng.range(-3.5, -2.5)) * t.abs();
+        let (a, c, d) = (
+            rng.range(0.3, 1.0) * rng.sign(),
+            rng.range(0.3, 1.0) * rng.sign(),
+            rng.range(-1.0, -0.3),
+        );
+        let (x, z) = if i % 2 == 0 {
+            (0.0, e * c)
+        } else {
+            (e * a, 0.0)
+        };
+        let q = [x, t, z, t * t * t / 6.0 + e * e * d * t];
+        let all = hitch_engel::solve_all(q).expect("solved");
+        if all.len() < 2 {
+            // Answered by another stage with a unique minimizer.
+            continue;
+        }
+        pairs += 1;
+        assert_eq!(all.len(), 2, "#{i}: {} minimizers", all.len());
+        let (l0, l1) = (all[0].length(), all[1].length());
+        assert!((l0 - l1).abs() <= 1e-9 * l0, "#{i}: lengths {l0} {l1}");
+        let c0 = all[0].covector();
+        let c1 = all[1].covector();
+        assert!(
+            (c0.theta - c1.theta).abs() + (c0.c - c1.c).abs() * l0 > 1e-6,
+            "#{i}: the two minimizers coincide"
+        );
+        for g in &all {
+            assert!(g.certificate().t_over_tcut <= 1.0 + 1e-9);
+            let len = g.length();
+            let sl = g.midpoint_state().alpha.abs().sqrt() * len;
+            let steps = (4000.0_f64).max(40.0 * sl).min(4e5) as usize;
+            let u = |s: f64| g.controls_at(s);
+            let r = integrate_controls_richardson(&u, len, steps);
+            let dq = scaled_dist(r, q, len);
+            assert!(
+                dq <= 1e-9,
+                "#{i}: controls reach {r:?}, target {q:?} ({dq:e})"
+            );
+        }
+    }
+    println!("near-line Maxwell points: {pairs} of 8 with two minimizers");
+    assert!(pairs >= 4, "only {pairs} Maxwell pairs");
+}

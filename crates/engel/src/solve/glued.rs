@@ -384,13 +384,21 @@ fn scan_starts(g: Glue, q: Point) -> Vec<W> {
 }
 
 /// The glued-chart stage: the shortest certified arc to the normalized,
-/// reduced target q next to an abnormal line, as (family, elliptic-chart
-/// point, ψ-flipped, start-chart point), with the number of certified
-/// candidates and how many of them disagree in length by more than 1e-9.
+/// reduced target q next to an abnormal line, with the number of
+/// certified candidates.
 pub(super) fn glued_solve(q: Point, rw: [f64; 4]) -> Option<(Solution, usize)> {
+    let all = glued_solve_all(q, rw);
+    let n = all.len();
+    all.into_iter().next().map(|(_, s)| (s, n))
+}
+
+/// All certified glued-stage arcs of the shortest length (within 1e-9
+/// relative; distinct chart points), shortest first: at the Maxwell
+/// points of ε₁ / ε₂ (z = 0 or x = 0) next to the line there are two.
+/// Returns (normalized length, solution).
+pub(super) fn glued_solve_all(q: Point, rw: [f64; 4]) -> Vec<(f64, Solution)> {
     let (flip, qf, cands) = candidates(q, rw);
-    let mut best: Option<(f64, Solution)> = None;
-    let mut n = 0;
+    let mut out: Vec<(f64, Solution)> = Vec::new();
     for (g, x) in cands {
         let in_glued = |gap_min: f64| {
             (x[2] >= gap_min && certify_glued(g, &x, qf, rw)).then(|| {
@@ -416,15 +424,39 @@ pub(super) fn glued_solve(q: Point, rw: [f64; 4]) -> Option<(Solution, usize)> {
                 })
                 .or_else(|| in_glued(60.0))
         };
-        let Some((len, sol)) = cand else {
-            continue;
-        };
-        n += 1;
-        if best.as_ref().is_none_or(|b| len < b.0) {
-            best = Some((len, sol));
+        if let Some(c) = cand {
+            out.push(c);
         }
     }
-    best.map(|b| (b.1, n))
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let Some(&(best, _)) = out.first() else {
+        return out;
+    };
+    let mut kept: Vec<(f64, Solution)> = Vec::new();
+    for (len, sol) in out {
+        if len > best * (1.0 + 1e-9) {
+            break;
+        }
+        let w = sol.start_w();
+        let dup = kept.iter().any(|(_, k)| {
+            let v = k.start_w();
+            (wrap(w[0] - v[0])).abs() + (w[1] - v[1]).abs() + (w[2] - v[2]).abs() * 1e-6
+                < prec::SAME_COVECTOR
+        });
+        if !dup {
+            kept.push((len, sol));
+        }
+    }
+    kept
+}
+
+impl Solution {
+    /// The start-chart point (θ, ĉ, α̂, T).
+    pub(super) fn start_w(&self) -> W {
+        match self {
+            Solution::Elliptic(_, _, _, w) | Solution::Glued(_, _, _, w) => *w,
+        }
+    }
 }
 
 /// The converged glued points (before certification) for the normalized,

@@ -44,20 +44,41 @@
 //! G = 2K(m_c), u₀ = s₁, u₁ = 2K + s₂ (first soliton c > 0; with c < 0:
 //! u₀ = s₁ − 2K, u₁ = s₂), τ = (u₀ + u₁)/2, p = (u₁ − u₀)/2. C2 (direction
 //! s = sign of the first soliton's c): w = w₀ + σt/k, G = 2kK(m_c),
-//! w₀ = s₁/k, w₁ = 2K + s₂/k. The glued answer is converted there,
-//! polished by Newton on the exact end point and certified by
-//! p ≤ p₁(m_c) (C1) or p ≤ K (C2) — the cut time — in that chart
-//! (`finish_arc`).
+//! w₀ = s₁/k, w₁ = 2K + s₂/k.
+//!
+//! ## Certification
+//! * G < [`EXACT_GAP`] = 90 (m_c above ≈ 1e-38): the glued answer is
+//!   converted to the elliptic chart, polished by Newton on the exact end
+//!   point and certified by p ≤ p₁(m_c) (C1) or p ≤ K (C2) — the cut
+//!   time — in that chart (`finish_arc`); if that fails and G ≥ 60, as
+//!   below.
+//! * G ≥ 90 (m_c down to below the smallest double): certified in the
+//!   glued chart ([`certify_glued`]): scaled residual, the length
+//!   converged (against max(1e-11 ℓ, 4 × the length's own rounding floor
+//!   Σ|∂ℓ/∂q_i| ulp(q_i))), and the separatrix limit of the cut
+//!   ([`glued_ratio`]). The [`Geodesic`] then evaluates `point_at` and
+//!   `controls_at` from the pieces ([`glued_point_at`],
+//!   [`glued_state_at`]).
 //!
 //! ## The search
 //! For each of the four sign classes (first soliton c ≷ 0; second one
-//! mirrored (C1) or not (C2)) a grid over (s₁, s₂) eliminates σ by the x
-//! equation (P_x does not depend on G) and G by the y equation (linear in
-//! G); the weighted (z, v) mismatch ranks the grid points, the best ones
-//! start a damped, column-scaled Newton in (s₁, s₂, G, ln σ). Every
-//! converged point is converted, polished and certified; the shortest
-//! certified one is returned. The grid is also an independent brute force
-//! within the family (unit test `glued_brute_force`).
+//! mirrored (C1) or not (C2)) and each sign choice of (s₁, s₂), a scan in
+//! ln σ ∈ [1, 9.4] (step 0.07): at fixed σ the x, y, z rows are solved
+//! exactly for (s₁, s₂, G) by a 3 × 3 Newton from the leading order
+//! x_a + x_b = σx, x_b − x_a ≈ 2σz/|y| (each x-contribution ∓2 sech s
+//! fixes |s|), and the sign changes of the v mismatch along σ are refined
+//! by regula falsi (Illinois) in ln σ; a damped, column-scaled Newton in
+//! (s₁, s₂, G, ln σ) finishes. (A grid over (s₁, s₂) with σ from x failed
+//! for small x, and the 4-D Newton alone stalls along a near-null
+//! direction ≈ the dilation.) Every converged point is certified (module
+//! docs above: in the elliptic chart for G < [`EXACT_GAP`], else here);
+//! the shortest certified one is returned, all of that length by
+//! [`glued_solve_all`] (Maxwell points). The unit test `glued_brute_force`
+//! is an independent search within the family (a grid over (s₁, s₂) with
+//! σ, G eliminated by x, y, and a 2-D Newton on z, v).
+//!
+//! Cost: a few ms per call (14 ms for a hard target including the stages
+//! before it); it runs for near-line targets that the line stages miss.
 
 use super::{
     Certificate, EArc, Geodesic, Multiplicity, Red, W, finish_arc, norm_inf, red_code,

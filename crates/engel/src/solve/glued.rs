@@ -905,7 +905,8 @@ mod tests {
     #[test]
     fn glued_brute_force() {
         let (mut compared, mut found) = (0, 0);
-        for q in probe(10, 77, -3.5, -2.5) {
+        let mut worst = 0.0_f64;
+        for q in probe(16, 77, -4.5, -2.5) {
             let g = crate::solve(q).expect("near-line target solved");
             let (l, qh) = super::super::normalize(q).unwrap();
             let (_, qr) = super::super::reduce(qh);
@@ -925,15 +926,22 @@ mod tests {
                 );
             }
             if g.arc.is_some_and(|a| a.glue.is_some()) {
+                let d = bf
+                    .iter()
+                    .map(|b| (b - len).abs() / len)
+                    .fold(f64::INFINITY, f64::min);
+                worst = worst.max(d);
                 assert!(
-                    bf.iter().any(|b| (b - len).abs() <= 1e-9 * len),
+                    d <= 1e-9,
                     "{q:?}: solver's glued answer {len} not in the brute force {bf:?}"
                 );
                 found += 1;
             }
         }
-        println!("glued brute force: {compared} targets, {found} glued answers re-found");
-        assert!(found >= 3, "too few glued answers to compare ({found})");
+        println!(
+            "glued brute force: {compared} targets, {found} glued answers re-found (worst relative length difference {worst:e})"
+        );
+        assert!(found >= 5, "too few glued answers to compare ({found})");
     }
 
     /// Where both charts apply (G from 25 to 90, m_c ≈ 16 e^{−G} from 2e-10

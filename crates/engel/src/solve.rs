@@ -46,6 +46,7 @@ use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 mod fig8;
+mod glued;
 mod line;
 
 /// How many optimal geodesics end at the target.
@@ -115,6 +116,11 @@ struct EArc {
     /// 0 = Id, 1 = ε₃, 2 = ψ, 3 = ψε₃.
     red: u8,
     scale: f64,
+    /// A glued-chart arc ([`glued`]): `e` is then (s₁, s₂, G, ln σ) and
+    /// this the sign class (first soliton's sign, same swing); `fam` is
+    /// unused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    glue: Option<(f64, bool)>,
 }
 
 impl EArc {
@@ -151,6 +157,10 @@ impl EArc {
         [q[0] * l, q[1] * l, q[2] * l * l, q[3] * l * l * l]
     }
     fn point_at_fraction(&self, f: f64) -> Option<Point> {
+        if let Some((first, same)) = self.glue {
+            let g = glued::Glue { first, same };
+            return Some(self.point_map(glued::glued_point_at(g, &self.e, f)?));
+        }
         let [lm, tau, p, ls] = self.e;
         let pt = p * f;
         if pt == 0.0 {
@@ -161,6 +171,12 @@ impl EArc {
         Some(self.point_map([g[0] * s, g[1] * s, g[2] * s * s, g[3] * s * s * s]))
     }
     fn controls_at_fraction(&self, f: f64) -> Option<(f64, f64)> {
+        if let Some((first, same)) = self.glue {
+            let g = glued::Glue { first, same };
+            let (th, _) = glued::glued_state_at(g, &self.e, f);
+            let (s, c) = th.sin_cos();
+            return Some(self.control_map((-s, c)));
+        }
         let [lm, tau, p, _] = self.e;
         let (th, _, _) = elliptic_covector(self.family(), lm.exp(), tau - p + 2.0 * p * f)?;
         let (s, c) = th.sin_cos();
@@ -1215,6 +1231,9 @@ struct Found {
     /// The elliptic-chart arc (family, (ln m_c, τ, p, ln σ), ψ-flipped)
     /// when the solution came from [`scale_continuation`].
     arc: Option<(Fam, W, bool)>,
+    /// The glued-chart arc (sign class, (s₁, s₂, G, ln σ), ψ-flipped)
+    /// when the solution came from [`glued`] beyond the elliptic chart.
+    glue: Option<(glued::Glue, W, bool)>,
     /// The midpoint-chart unknowns when the solution came from there.
     mid: Option<W>,
     iterations: usize,
@@ -1263,6 +1282,7 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     let done = |l: Lm, tried: usize| Found {
         w: l.w,
         arc: None,
+        glue: None,
         mid: None,
         iterations: l.iterations,
         starts: tried,
@@ -1316,6 +1336,26 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
             if let Some(l) = finish(l, 0) {
                 return Ok(done(l, tried));
             }
+        }
+    }
+    // Stage 1b': near the abnormal lines, the glued chart ([`glued`]: two
+    // half-solitons and a straight run, for m_c below the elliptic
+    // chart's reach; a few ms, cheaper than the stages below).
+    if let Some((_, rw)) = near_line_within(q, 0.3) {
+        tried += 1;
+        if let Some((sol, _)) = glued::glued_solve(q, rw) {
+            let (arc, glue, w) = match sol {
+                glued::Solution::Elliptic(fam, e, flip, w) => (Some((fam, e, flip)), None, w),
+                glued::Solution::Glued(g, x, flip, w) => (None, Some((g, x, flip)), w),
+            };
+            return Ok(Found {
+                w,
+                arc,
+                glue,
+                mid: None,
+                iterations: 0,
+                starts: tried,
+            });
         }
     }
     // Stage 1c: the elliptic chart (near the separatrix).
@@ -1402,6 +1442,7 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
             return Ok(Found {
                 w,
                 arc: Some((fam, e, flip)),
+                glue: None,
                 mid: None,
                 iterations: its,
                 starts: tried,
@@ -1554,7 +1595,7 @@ fn scale_continuation_from(
     let f = search(qr, opts);
     INSIDE.with(|c| c.set(false));
     let f = f.ok()?;
-    if f.arc.is_some() {
+    if f.arc.is_some() || f.glue.is_some() {
         return None;
     }
     let w0 = unreduce(red, f.w);
@@ -1610,12 +1651,33 @@ fn scale_continuation_from(
             }
         }
     }
-    // Polish and certify on the target itself (λ = 1), in its weights.
-    let qt = tq(1.0);
-    let rwt = if flip { rw1 } else { rw_of(qt) };
-    let (e, _, _) = e_newton(fam, e, 30, &|v| weighted(v, qt, rwt), rwt)?;
+    let (fam, e, flip, ws) = finish_arc(fam, e, flip, q, rw1)?;
+    Some((fam, e, flip, ws, its))
+}
+
+/// Polish an elliptic-chart point e (family `fam`, of ψ(q) if `flip`) by
+/// Newton on the normalized, reduced target q itself in the blow-up
+/// weights `rw` of q, and certify it: residual ≤ [`prec::SOLVE_RESIDUAL`],
+/// the length converged ([`prec::LENGTH_CONVERGED`]) and p ≤ p₁(m_c) (C1)
+/// or p ≤ K (C2), i.e. ℓ ≤ t_cut. Returns (family, chart point, flip, the
+/// start-chart point).
+fn finish_arc(fam: Fam, e: W, flip: bool, q: Point, rw: [f64; 4]) -> Option<(Fam, W, bool, W)> {
+    let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
+    let qt = if flip { psi(q) } else { q };
+    let weighted = |w: &W| {
+        eresidual(fam, w, qt).map(|(mut r, mut j)| {
+            for k in 0..4 {
+                r[k] *= rw[k];
+                for col in j.iter_mut() {
+                    col[k] *= rw[k];
+                }
+            }
+            (r, j)
+        })
+    };
+    let (e, _, _) = e_newton(fam, e, 30, &weighted, rw)?;
     let (r0, _) = eresidual(fam, &e, qt)?;
-    let (_, _, est) = e_newton(fam, e, 1, &|v| weighted(v, qt, rwt), rwt)?;
+    let (_, _, est) = e_newton(fam, e, 1, &weighted, rw)?;
     let res = norm_inf(&r0);
     if !(res <= prec::SOLVE_RESIDUAL && est <= prec::LENGTH_CONVERGED && e_in_domain(fam, &e)) {
         return None;
@@ -1626,7 +1688,7 @@ fn scale_continuation_from(
     } else {
         ws
     };
-    Some((fam, e, flip, ws, its))
+    Some((fam, e, flip, ws))
 }
 
 fn make_geodesic(
@@ -1796,8 +1858,51 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         best_residual: best,
         starts: n,
     })?;
+    // Maxwell targets (x̂ = 0 or ẑ = 0) answered by a chart arc: the
+    // partners are other certified glued-stage arcs of the same length.
+    let maxwell = qh[0].abs() <= prec::MAXWELL_ZERO || qh[2].abs() <= prec::MAXWELL_ZERO;
+    if maxwell
+        && (found.arc.is_some() || found.glue.is_some())
+        && let Some((_, rw)) = near_line_within(qr, 0.3)
+    {
+        let mut all: Vec<Geodesic> = Vec::new();
+        for (_, sol) in glued::glued_solve_all(qr, rw) {
+            let g = match sol {
+                glued::Solution::Elliptic(fam, e, flip, w) => {
+                    let f = Found { w, ..found };
+                    arc_geodesic(fam, e, flip, red, l, &f, target)
+                }
+                glued::Solution::Glued(g, x, flip, w) => {
+                    glued::glued_geodesic(g, x, flip, red, l, (w, found.starts), target)
+                }
+            };
+            if all.iter().all(|h| !same(h, &g)) {
+                all.push(g);
+            }
+        }
+        let n = all.len();
+        if n > 1 {
+            for g in &mut all {
+                g.certificate.multiplicity = Multiplicity::Finite(n);
+            }
+        }
+        if n > 0 {
+            return Ok(all);
+        }
+    }
     if let Some((fam, e, flip)) = found.arc {
         return Ok(vec![arc_geodesic(fam, e, flip, red, l, &found, target)]);
+    }
+    if let Some((g, x, flip)) = found.glue {
+        return Ok(vec![glued::glued_geodesic(
+            g,
+            x,
+            flip,
+            red,
+            l,
+            (found.w, found.starts),
+            target,
+        )]);
     }
     let w = unreduce(red, found.w);
     // Lingering arcs (σℓ large): the midpoint state computed from the
@@ -1888,13 +1993,9 @@ fn arc_geodesic(
         },
         e,
         flip,
-        red: match red {
-            Red::Id => 0,
-            Red::Eps3 => 1,
-            Red::Psi => 2,
-            Red::PsiEps3 => 3,
-        },
+        red: red_code(red),
         scale: l,
+        glue: None,
     };
     let w = unreduce(red, found.w);
     let len = w[3] * l;
@@ -1943,6 +2044,16 @@ fn arc_geodesic(
             starts: found.starts,
             multiplicity: Multiplicity::Unique,
         },
+    }
+}
+
+/// The [`EArc`] code of a reduction.
+fn red_code(red: Red) -> u8 {
+    match red {
+        Red::Id => 0,
+        Red::Eps3 => 1,
+        Red::Psi => 2,
+        Red::PsiEps3 => 3,
     }
 }
 

@@ -97,6 +97,39 @@ pub fn cut_time(lambda: Covector) -> f64 {
     }
 }
 
+/// Whether the C1 geodesic of complementary parameter m_c and half
+/// elliptic time p = σt/2 is within its cut time, p ≤ p₁(m_c), decided
+/// without computing p_z: p₁ = min(2K, p_z) and f_z > 0 on (0, p_z) (its
+/// first positive root; f_z ≈ p³(1/3 + k²/2) near 0, no root in (0, K]),
+/// f_z strictly decreasing on (K, 2K) for k > k₀, so for p ≤ 2K:
+/// p ≤ p₁ ⟺ p ≤ K or f_z(p) ≥ 0. Accepts p ≤ 2K(1 + [`crate::prec::CUT_SLACK`])
+/// and f_z(p) ≥ −tol, tol = 64 ε_mach (1 + p + |∂f_z/∂m_c| + |∂f_z/∂p| p):
+/// the bound of the rounding of f_z from a few ulps in m_c and p and in
+/// the elliptic functions. This stays well-conditioned at the double root
+/// of f_z (p = 2K, k = k₀: the figure-eight points), where p_z(m_c) moves
+/// like (2E − K)^{1/3} and the ratio p/p_z cannot be computed to better
+/// than ≈ ε_mach^{1/3}.
+pub(crate) fn c1_within_cut(mc: f64, p: f64) -> bool {
+    let Ok(par) = Parameter::from_mc(mc) else {
+        return false;
+    };
+    let kk = par.complete_k();
+    if p.is_nan() || p <= 0.0 || p > 2.0 * kk * (1.0 + crate::prec::CUT_SLACK) {
+        return false;
+    }
+    if p <= kk {
+        return true;
+    }
+    let (f, fp) = fz(&par, p);
+    let h = 1e-6 * mc;
+    let (Ok(pa), Ok(pb)) = (Parameter::from_mc(mc + h), Parameter::from_mc(mc - h)) else {
+        return false;
+    };
+    let fm = (fz(&pa, p).0 - fz(&pb, p).0) / (2.0 * h);
+    let tol = 64.0 * f64::EPSILON * (1.0 + p + fm.abs() + fp.abs() * p);
+    f >= -tol
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

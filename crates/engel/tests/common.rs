@@ -164,3 +164,48 @@ pub fn integrate_controls_richardson(u: &dyn Fn(f64) -> (f64, f64), t1: f64, n: 
         (16.0 * b[3] - a[3]) / 15.0,
     ]
 }
+
+/// A target next to a figure-eight point q₈ = δ_ρ(0, 0, 0, ±1) (digest §9),
+/// returned with q₈: the perturbation (a, b, c, d) has the components of
+/// `mask` (bits x = 1, y = 2, z = 4, v = 8) nonzero, each ±U(0.2, 1) or,
+/// with probability ½, exactly ±1; it is applied at the scale ε either
+/// Euclidean, q = δ_ρ((0, 0, 0, ±1) + ε(a, b, c, d)) (`weighted` false),
+/// or by the group law at the homogeneous scale, q = δ_ρ((0, 0, 0, ±1) ·
+/// δ_ε(a, b, c, d)) (`weighted` true: d(q, q₈) = ρ ε N(a, b, c, d)).
+/// ρ = 10^U(−1, 1).
+pub fn near_eight_target(
+    rng: &mut Rng,
+    eps: f64,
+    mask: u8,
+    weighted: bool,
+) -> ([f64; 4], [f64; 4]) {
+    let s = rng.sign();
+    let rho = 10f64.powf(rng.range(-1.0, 1.0));
+    let mut p = [0.0; 4];
+    for (i, pi) in p.iter_mut().enumerate() {
+        if mask & (1 << i) != 0 {
+            let m = if rng.uniform() < 0.5 {
+                1.0
+            } else {
+                rng.range(0.2, 1.0)
+            };
+            *pi = rng.sign() * m;
+        }
+    }
+    let base = [0.0, 0.0, 0.0, s];
+    let q = if weighted {
+        hitch_engel::group::product(base, hitch_engel::group::dilate(p, eps))
+    } else {
+        [eps * p[0], eps * p[1], eps * p[2], s + eps * p[3]]
+    };
+    (
+        hitch_engel::group::dilate(q, rho),
+        hitch_engel::group::dilate(base, rho),
+    )
+}
+
+/// The length of the figure-eights to (0, 0, 0, v): 4K(k₀)·(3|v|/(8E(k₀)))^{1/3}
+/// (digest §9, K(k₀) = 2.321049732530421, E(k₀) = 1.160524866265211).
+pub fn eight_length(v: f64) -> f64 {
+    4.0 * 2.321_049_732_530_421 * (3.0 * v.abs() / (8.0 * 1.160_524_866_265_211)).cbrt()
+}

@@ -12,6 +12,14 @@
 //! τ, sign changes refined by regula falsi and polished by
 //! Levenberg–Marquardt in the full elliptic chart. The shortest certified
 //! root wins.
+//!
+//! That inner system is singular where cn τ = 0 or 1 − 2k² sn²τ = 0 (with
+//! g = 2E(k) − K(k), δ = p − 2K: x ∝ δ sn τ dn τ, y ∝ 2g + δ(1 − 2k²
+//! sn²τ), z ∝ cn τ (2g − gδ² − δ³/3) to leading order) — and the optimal
+//! geodesics to targets with z = 0 (the ε₁ Maxwell set, f_z(p) = 0) sit
+//! exactly at 1 − 2k² sn²τ ≈ 0. A second scan therefore solves (x, y, v)
+//! at fixed τ (singular only at sn τ = 0) and shoots on the z-mismatch;
+//! between the two every phase is covered by a regular inner system.
 
 use super::{FAMS, Lm, W, e_in_domain, e_to_w, eresidual, lm_core};
 use crate::exp::{Fam, wrap};
@@ -20,27 +28,29 @@ use crate::prec;
 use hitch_elliptic::{ellip_e_mc, ellip_k_mc};
 use std::f64::consts::PI;
 
-/// Newton on (ℓ, p, ln σ) at fixed τ fitting the y, z, v rows; returns the
-/// point and the x-mismatch.
-fn inner(e0: W, q: Point) -> Option<(W, f64)> {
+/// Newton on (ℓ, p, ln σ) at fixed τ fitting the three rows other than
+/// `free` (0: fit y, z, v; 2: fit x, y, v); returns the point and the
+/// mismatch of row `free`.
+fn inner(e0: W, q: Point, free: usize) -> Option<(W, f64)> {
     use nalgebra::{Matrix3, Vector3};
     let fam = FAMS[0];
+    let rows: [usize; 3] = if free == 0 { [1, 2, 3] } else { [0, 1, 3] };
     let mut e = e0;
     let mut last = f64::INFINITY;
     for _ in 0..12 {
         let (r, j) = eresidual(fam, &e, q)?;
-        let m = r[1].abs().max(r[2].abs()).max(r[3].abs());
+        let m = rows.iter().fold(0.0_f64, |m, &i| m.max(r[i].abs()));
         if m <= 1e-14 || (m >= 0.25 * last && m < 1e-11) {
-            return Some((e, r[0]));
+            return Some((e, r[free]));
         }
         if m >= last {
             return None;
         }
         last = m;
-        let a = Matrix3::new(
-            j[0][1], j[2][1], j[3][1], j[0][2], j[2][2], j[3][2], j[0][3], j[2][3], j[3][3],
-        );
-        let d = a.lu().solve(&Vector3::new(-r[1], -r[2], -r[3]))?;
+        let a = Matrix3::from_fn(|i, k| j[[0, 2, 3][k]][rows[i]]);
+        let d = a
+            .lu()
+            .solve(&Vector3::new(-r[rows[0]], -r[rows[1]], -r[rows[2]]))?;
         // Damped: ℓ = ln m_c may not jump far (m_c ≤ 1).
         let sc = (1.0 / d.amax()).min(1.0);
         e = [e[0] + sc * d[0], e[1], e[2] + sc * d[1], e[3] + sc * d[2]];
@@ -49,8 +59,8 @@ fn inner(e0: W, q: Point) -> Option<(W, f64)> {
         }
     }
     let (r, _) = eresidual(fam, &e, q)?;
-    let m = r[1].abs().max(r[2].abs()).max(r[3].abs());
-    (m < 1e-11).then_some((e, r[0]))
+    let m = rows.iter().fold(0.0_f64, |m, &i| m.max(r[i].abs()));
+    (m < 1e-11).then_some((e, r[free]))
 }
 
 /// The shortest certified geodesic to a normalized target q near the
@@ -63,14 +73,24 @@ pub(super) fn fig8_solve(q: Point, max_it: usize) -> Option<Lm> {
     let qq = if neg { [-q[0], -q[1], q[2], -q[3]] } else { q };
     let sigma = (8.0 * ee / (3.0 * qq[3].abs())).cbrt();
     let base = [mc0.ln(), 0.0, 2.0 * kk, sigma.ln()];
+    let mut best: Option<Lm> = None;
+    for free in [0, 2] {
+        scan(qq, free, base, kk, max_it, neg, &mut best);
+    }
+    best
+}
+
+/// One phase scan of [`fig8_solve`] with the inner system of [`inner`]
+/// (row `free` is the shooting function); keeps the shortest certified
+/// root in `best`.
+fn scan(qq: Point, free: usize, base: W, kk: f64, max_it: usize, neg: bool, best: &mut Option<Lm>) {
     let n = 96;
     let mut prev: Option<(f64, W, f64)> = None;
-    let mut best: Option<Lm> = None;
     let eval = |tau: f64, from: Option<W>| -> Option<(W, f64)> {
         let s = from.map_or([base[0], tau, base[2], base[3]], |w| {
             [w[0], tau, w[2], w[3]]
         });
-        inner(s, qq).or_else(|| inner([base[0], tau, base[2], base[3]], qq))
+        inner(s, qq, free).or_else(|| inner([base[0], tau, base[2], base[3]], qq, free))
     };
     for i in 0..=n {
         let tau = 4.0 * kk * i as f64 / n as f64;
@@ -111,12 +131,11 @@ pub(super) fn fig8_solve(q: Point, max_it: usize) -> Option<Lm> {
             if let Some(l) = polish(es, qq, max_it, neg)
                 && best.as_ref().is_none_or(|b| l.w[3] < b.w[3])
             {
-                best = Some(l);
+                *best = Some(l);
             }
         }
         prev = Some((tau, e, f));
     }
-    best
 }
 
 fn polish(e: W, q: Point, max_it: usize, neg: bool) -> Option<Lm> {

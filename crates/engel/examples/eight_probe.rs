@@ -1,0 +1,57 @@
+//! Probe: targets next to the figure-eight points δ_ρ(0, 0, 0, ±1) in every
+//! direction (all 15 masks of perturbed components, Euclidean and
+//! homogeneous perturbations) at the scales ε = 1e-1 … 1e-8; prints the
+//! failures and the worst figures.
+//! `cargo run --release -p hitch-engel --example eight_probe -- [n] [seed]`.
+#[path = "../tests/common.rs"]
+mod common;
+
+use common::*;
+use hitch_engel::group::{homogeneous_norm, inverse, product};
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let n: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(2000);
+    let seed: u64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(8);
+    let mut rng = Rng(seed);
+    let (mut fails, mut worst_res, mut worst_ode, mut worst_c) = (0, 0.0_f64, 0.0_f64, 0.0_f64);
+    let mut by_eps = [0usize; 8];
+    let t0 = std::time::Instant::now();
+    for i in 0..n {
+        let ie = i % 8;
+        let eps = 10f64.powi(-(ie as i32) - 1) * rng.range(0.5, 1.0);
+        let mask = (i / 8 % 15 + 1) as u8;
+        let weighted = (i / 120) % 2 == 1;
+        let (q, q8) = near_eight_target(&mut rng, eps, mask, weighted);
+        let g = match hitch_engel::solve(q) {
+            Ok(g) => g,
+            Err(e) => {
+                fails += 1;
+                by_eps[ie] += 1;
+                println!("#{i} eps={eps:.1e} mask={mask:04b} weighted={weighted}: {e}");
+                continue;
+            }
+        };
+        let l = g.length();
+        worst_res = worst_res.max(g.certificate().residual);
+        let end = integrate_controls_richardson(&|s| g.controls_at(s), l, 1500);
+        let ode = scaled_dist(end, q, l);
+        worst_ode = worst_ode.max(ode);
+        let d = homogeneous_norm(product(inverse(q8), q));
+        let c = (l - eight_length(q8[3])).abs() / d;
+        if c.is_finite() {
+            worst_c = worst_c.max(c);
+        }
+        if ode > 1e-9 || g.certificate().residual > 1e-10 {
+            println!(
+                "#{i} eps={eps:.1e} mask={mask:04b}: residual {:.1e}, controls miss {ode:.1e}",
+                g.certificate().residual
+            );
+        }
+    }
+    println!(
+        "{} / {n} solved ({fails} failures; by eps 1e-1..1e-8: {by_eps:?}); worst residual {worst_res:.1e}, worst RK4 miss of the controls {worst_ode:.1e} (scaled), max |l - l8| / d(q, q8) = {worst_c:.3}; {:.1} s",
+        n - fails,
+        t0.elapsed().as_secs_f64()
+    );
+}

@@ -2,6 +2,7 @@
 
 mod common;
 mod exp_ode;
+mod figure_eight;
 mod maxwell;
 mod near_line;
 mod optimality;

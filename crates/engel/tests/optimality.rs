@@ -9,7 +9,7 @@ use hitch_engel::{Covector, exp_map, solve};
 use rayon::prelude::*;
 
 /// r(w) for w = (θ, ĉ, α̂, T): Exp(θ, ĉ/T, α̂/T², T) − q, scaled by N(q).
-fn resid(w: [f64; 4], q: [f64; 4], n: f64) -> Option<[f64; 4]> {
+pub(crate) fn resid(w: [f64; 4], q: [f64; 4], n: f64) -> Option<[f64; 4]> {
     if w[3].is_nan() || w[3] <= 0.0 {
         return None;
     }
@@ -54,7 +54,7 @@ fn solve4(a: [[f64; 4]; 4], b: [f64; 4]) -> Option<[f64; 4]> {
 }
 
 /// Plain LM with forward differences; returns (T, residual) at the end.
-fn brute_lm(mut w: [f64; 4], q: [f64; 4], n: f64) -> Option<(f64, f64)> {
+pub(crate) fn brute_lm(mut w: [f64; 4], q: [f64; 4], n: f64) -> Option<(f64, f64)> {
     let norm = |r: &[f64; 4]| r.iter().map(|x| x * x).sum::<f64>();
     let mut r = resid(w, q, n)?;
     let mut mu = 1e-3;

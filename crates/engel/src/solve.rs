@@ -1251,6 +1251,12 @@ struct Found {
     starts: usize,
 }
 
+/// Normalized targets with max(|x̂|, |ŷ|, |ẑ|^{1/2}) below this try the
+/// figure-eight phase shooting ([`fig8`]) before the table starts (0.05:
+/// median 101 µs, p99 7.6 ms per solve in `eight_probe`; 0.3: 89 µs,
+/// 1.3 ms; the random targets of `percentiles` are unaffected).
+const FIG8_FIRST: f64 = 0.3;
+
 fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     let tab = table();
     let mut tried = 0usize;
@@ -1297,6 +1303,15 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
         iterations: l.iterations,
         starts: tried,
     };
+    // Stage 0: next to the figure-eight points the table starts and the
+    // generic charts stall (the phase direction of the k₀ family is
+    // degenerate); the phase shooting of [`fig8`] goes first.
+    if q[0].abs().max(q[1].abs()).max(q[2].abs().sqrt()) < FIG8_FIRST {
+        tried += 1;
+        if let Some(l) = fig8::fig8_solve(q, opts.max_iterations, &|l| finish(l, 0)) {
+            return Ok(done(l, tried));
+        }
+    }
     // Stage 1: nearest entries, sequentially.
     let near = starts(tab, q, 1);
     let mut stuck: Option<Lm> = None;
@@ -1351,16 +1366,6 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     // Stage 1c: the elliptic chart (near the separatrix).
     if let Some(l) = esearch(q, opts.max_iterations, &mut tried, &|l| finish(l, 0)) {
         return Ok(done(l, tried));
-    }
-    // Stage 1e: near the figure-eight points (0, 0, 0, v), the phase
-    // shooting of [`fig8`].
-    if q[0].abs().max(q[1].abs()).max(q[2].abs().sqrt()) < 0.3 {
-        tried += 1;
-        if let Some(l) = fig8::fig8_solve(q, opts.max_iterations)
-            && let Some(l) = finish(l, 0)
-        {
-            return Ok(done(l, tried));
-        }
     }
     // Stage 1d: near the abnormal lines, continuation in the midpoint
     // chart from the nearest table entries.

@@ -63,9 +63,12 @@ fn inner(e0: W, q: Point, free: usize) -> Option<(W, f64)> {
     (m < 1e-11).then_some((e, r[free]))
 }
 
-/// The shortest certified geodesic to a normalized target q near the
-/// v-axis, as a start-chart point.
-pub(super) fn fig8_solve(q: Point, max_it: usize) -> Option<Lm> {
+/// A certified geodesic to a normalized target q near the v-axis, as a
+/// start-chart point: the first root of the phase scans that passes the
+/// domain check and `accept` (the caller's certificate). Any geodesic
+/// within its cut time is a minimizer, so the first certified root is the
+/// answer (all certified roots have the same length).
+pub(super) fn fig8_solve(q: Point, max_it: usize, accept: &dyn Fn(Lm) -> Option<Lm>) -> Option<Lm> {
     let (_, mc0) = crate::cut::k0();
     let (kk, ee) = (ellip_k_mc(mc0), ellip_e_mc(mc0));
     // α > 0 for v > 0; ψ(q) otherwise (ψ maps the α < 0 family onto it).
@@ -73,17 +76,29 @@ pub(super) fn fig8_solve(q: Point, max_it: usize) -> Option<Lm> {
     let qq = if neg { [-q[0], -q[1], q[2], -q[3]] } else { q };
     let sigma = (8.0 * ee / (3.0 * qq[3].abs())).cbrt();
     let base = [mc0.ln(), 0.0, 2.0 * kk, sigma.ln()];
-    let mut best: Option<Lm> = None;
-    for free in [0, 2] {
-        scan(qq, free, base, kk, max_it, neg, &mut best);
-    }
-    best
+    // The z-shooting first when z is small against x (its inner system is
+    // the regular one at the ε₁ Maxwell set z = 0), else the x-shooting.
+    let order = if qq[2].abs() < qq[0].abs() {
+        [2, 0]
+    } else {
+        [0, 2]
+    };
+    order
+        .into_iter()
+        .find_map(|free| scan(qq, free, base, kk, max_it, neg, accept))
 }
 
 /// One phase scan of [`fig8_solve`] with the inner system of [`inner`]
-/// (row `free` is the shooting function); keeps the shortest certified
-/// root in `best`.
-fn scan(qq: Point, free: usize, base: W, kk: f64, max_it: usize, neg: bool, best: &mut Option<Lm>) {
+/// (row `free` is the shooting function); returns the first accepted root.
+fn scan(
+    qq: Point,
+    free: usize,
+    base: W,
+    kk: f64,
+    max_it: usize,
+    neg: bool,
+    accept: &dyn Fn(Lm) -> Option<Lm>,
+) -> Option<Lm> {
     let n = 96;
     let mut prev: Option<(f64, W, f64)> = None;
     let eval = |tau: f64, from: Option<W>| -> Option<(W, f64)> {
@@ -128,14 +143,13 @@ fn scan(qq: Point, free: usize, base: W, kk: f64, max_it: usize, neg: bool, best
                 }
             }
             let es = if fa.abs() < fb.abs() { ea } else { eb };
-            if let Some(l) = polish(es, qq, max_it, neg)
-                && best.as_ref().is_none_or(|b| l.w[3] < b.w[3])
-            {
-                *best = Some(l);
+            if let Some(l) = polish(es, qq, max_it, neg).and_then(accept) {
+                return Some(l);
             }
         }
         prev = Some((tau, e, f));
     }
+    None
 }
 
 fn polish(e: W, q: Point, max_it: usize, neg: bool) -> Option<Lm> {

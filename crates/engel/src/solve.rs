@@ -1831,8 +1831,39 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         best_residual: best,
         starts: n,
     })?;
+    // Maxwell partners: ε₁ at z = 0, ε₂ at x = 0, ε₃ at both.
+    let xz = qh[0].abs() <= prec::MAXWELL_ZERO;
+    let zz = qh[2].abs() <= prec::MAXWELL_ZERO;
     if let Some((fam, e, flip)) = found.arc {
-        return Ok(vec![arc_geodesic(fam, e, flip, red, l, &found, target)]);
+        let main = arc_geodesic((fam, e, flip), red, l, &found, Some(found.w), target);
+        let mut all = vec![main];
+        if xz || zz {
+            // The images in the chart: the phase τ ↦ 2K − τ (ε₁), −τ (ε₂),
+            // τ + 2K (ε₃) in C1, −τ in C2 (digest §5, up to the reduction
+            // and the flip, which commute with them); each is kept only if
+            // it reaches the target (same m_c, p: same cut ratio).
+            let kk = ellip_k_mc(e[0].exp());
+            let phases: &[f64] = match fam {
+                Fam::C1 => &[2.0 * kk - e[1], -e[1], e[1] + 2.0 * kk],
+                Fam::C2(_) => &[-e[1]],
+            };
+            for &tau in phases {
+                let g = arc_geodesic(
+                    (fam, [e[0], tau, e[2], e[3]], flip),
+                    red,
+                    l,
+                    &found,
+                    None,
+                    target,
+                );
+                if g.certificate.residual <= prec::SOLVE_RESIDUAL
+                    && all.iter().all(|h| !same(h, &g))
+                {
+                    all.push(g);
+                }
+            }
+        }
+        return Ok(finish_all(all));
     }
     let w = unreduce(red, found.w);
     // Lingering arcs (σℓ large): the midpoint state computed from the
@@ -1856,9 +1887,6 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         Multiplicity::Unique,
     );
     let mut all = vec![main];
-    // Maxwell partners.
-    let xz = qh[0].abs() <= prec::MAXWELL_ZERO;
-    let zz = qh[2].abs() <= prec::MAXWELL_ZERO;
     if xz || zz {
         let mut syms = Vec::new();
         if zz {
@@ -1872,6 +1900,30 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         }
         for s in syms {
             let cov = s.apply_covector(main.covector, main.length);
+            // The image's midpoint state is the answer's, reflected
+            // (ε₁: (θ, −c), ε₂: (−θ, c), ε₃: (−θ, −c) at ℓ/2): exact, and
+            // free of the e^{σℓ/2} amplification of lingering arcs.
+            let m = main.midpoint;
+            let mid = match s {
+                Symmetry::Eps1 => Covector::new(m.theta, -m.c, m.alpha),
+                Symmetry::Eps2 => Covector::new(wrap(-m.theta), m.c, m.alpha),
+                _ => Covector::new(wrap(-m.theta), -m.c, m.alpha),
+            };
+            let g = certify(
+                cov,
+                Some(mid),
+                main.length,
+                target,
+                0,
+                1,
+                Multiplicity::Unique,
+            );
+            if g.certificate.residual <= prec::SOLVE_RESIDUAL {
+                if all.iter().all(|h| !same(h, &g)) {
+                    all.push(g);
+                }
+                continue;
+            }
             // Polish on the exact target.
             let len = main.length;
             let wn = [cov.theta, cov.c * len, cov.alpha * len * len, len / l];
@@ -1888,6 +1940,12 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
             }
         }
     }
+    Ok(finish_all(all))
+}
+
+/// The multiplicity of a list of minimizers, sorted by length, then by
+/// covector.
+fn finish_all(mut all: Vec<Geodesic>) -> Vec<Geodesic> {
     let n = all.len();
     if n > 1 {
         for g in &mut all {
@@ -1900,19 +1958,21 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
             .then(a.covector.theta.total_cmp(&b.covector.theta))
             .then(a.covector.c.total_cmp(&b.covector.c))
     });
-    Ok(all)
+    all
 }
 
 /// The geodesic of an elliptic-chart arc ([`EArc`]) to the normalized,
 /// reduced target, mapped back to `target` (dilation `l`, reduction
-/// `red`, ψ if `flip`); its certificate is computed in the chart.
+/// `red`, ψ if `flip`); its certificate is computed in the chart. The
+/// initial covector is the search's start-chart point `w` (unreduced
+/// inside), or, when `None` (the Maxwell images), the chart state at the
+/// start phase τ − p.
 fn arc_geodesic(
-    fam: Fam,
-    e: W,
-    flip: bool,
+    (fam, e, flip): (Fam, W, bool),
     red: Red,
     l: f64,
     found: &Found,
+    w: Option<W>,
     target: Point,
 ) -> Geodesic {
     let arc = EArc {
@@ -1931,23 +1991,38 @@ fn arc_geodesic(
         },
         scale: l,
     };
-    let w = unreduce(red, found.w);
-    let len = w[3] * l;
-    let covector = Covector::new(wrap(w[0]), w[1] / len, w[2] / (len * len));
-    // The midpoint state: phase τ, σ = e^{ln σ}/L, then the flip and the
-    // reduction (which act on (θ, c, α) pointwise).
+    // The pendulum state at an elliptic phase: σ = e^{ln σ}/L, then the
+    // flip and the reduction (which act on (θ, c, α) pointwise).
     let mc = e[0].exp();
     let sigma = e[3].exp() / l;
-    let midpoint = elliptic_covector(fam, mc, e[1]).map_or(covector, |(th, c1, _)| {
-        let m = [th, c1 * sigma, sigma * sigma, len];
-        let m = if flip {
-            [m[0] + PI, m[1], -m[2], m[3]]
-        } else {
-            m
-        };
-        let m = unreduce(red, m);
-        Covector::new(wrap(m[0]), m[1], m[2])
-    });
+    let state_at = |phase: f64| {
+        elliptic_covector(fam, mc, phase).map(|(th, c1, _)| {
+            let m = [th, c1 * sigma, sigma * sigma, 0.0];
+            let m = if flip {
+                [m[0] + PI, m[1], -m[2], m[3]]
+            } else {
+                m
+            };
+            let m = unreduce(red, m);
+            Covector::new(wrap(m[0]), m[1], m[2])
+        })
+    };
+    let len = match fam {
+        Fam::C1 => 2.0 * e[2] / e[3].exp(),
+        Fam::C2(_) => 2.0 * (-e[0].exp_m1()).sqrt() * e[2] / e[3].exp(),
+    } * l;
+    // The initial covector: the search's start-chart point, or (images)
+    // the state at the start phase τ − p.
+    let covector = match w.map(|w| unreduce(red, w)) {
+        Some(w) => {
+            let len = w[3] * l;
+            Covector::new(wrap(w[0]), w[1] / len, w[2] / (len * len))
+        }
+        None => state_at(e[1] - e[2]).unwrap_or(Covector::new(f64::NAN, f64::NAN, f64::NAN)),
+    };
+    let len = w.map_or(len, |w| w[3] * l);
+    // The midpoint state: phase τ.
+    let midpoint = state_at(e[1]).unwrap_or(covector);
     let pmax = match fam {
         Fam::C1 => crate::cut::p1_of_mc(mc),
         Fam::C2(_) => ellip_k_mc(mc),

@@ -6,5 +6,6 @@ mod figure_eight;
 mod maxwell;
 mod near_line;
 mod optimality;
+mod partners;
 mod roundtrip;
 mod special;

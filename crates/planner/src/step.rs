@@ -73,18 +73,30 @@ const NEAR_LINE: f64 = 0.01;
 /// Relative sizes `η` of the target perturbations of [`solve_near`].
 const PERTURB: [f64; 4] = [0.01, 0.03, 0.1, 0.3];
 
-/// The optimal Engel geodesics to `target`, or — where the Engel solver
-/// fails (targets next to the figure-eight line `(0, 0, 0, v)` with
-/// `|x|, |y| ≲ 10⁻³‖q‖`, and non-Exp targets next to the abnormal lines) —
-/// to the first of the perturbed targets `target + η‖q‖^{w_k} e_k`
-/// (`η` in [`PERTURB`], `k = 1, 2, 3` with the weights `w = (1, 1, 2)`, both
-/// signs; `‖·‖` the homogeneous norm of the Engel group) that it solves;
-/// within [`NEAR_LINE`] of the figure-eight line it steers to
-/// `(0, 0, 0, v)` directly.
+/// The optimal Engel geodesics to `target`, or — within [`NEAR_LINE`] of
+/// the figure-eight line `(0, 0, 0, v)` — the figure-eight to
+/// `(0, 0, 0, v)`, or — where the Engel solver fails (non-Exp targets next
+/// to the abnormal lines `(0, ±T, 0, ±T³/6)`, hitch-engel's known
+/// limitation) — the geodesics to the first of the perturbed targets
+/// `target + η‖q‖^{w_k} e_k` (`η` in [`PERTURB`], `k = 1, 2, 3` with the
+/// weights `w = (1, 1, 2)`, both signs; `‖·‖` the homogeneous norm of the
+/// Engel group) that it solves.
 /// The geodesic then misses the target by `O(η‖q‖)` in the homogeneous
 /// norm — a start for Newton, which absorbs the offset — and its length is
 /// still `O(‖q‖)`: this keeps exact steering small-time local (a tiny
 /// query gets a tiny start instead of a global fallback).
+///
+/// The Engel solver now solves every target next to the figure-eight line
+/// (`eight_probe`: 2000 / 2000 from ε = 1e-1 to 1e-8), so the steering is
+/// no longer a work-around for failures; it stays because it is the
+/// better Newton start there, measured: without it (exact geodesics only,
+/// perturbations kept or not) `tests/locality.rs`
+/// `the_reported_tiny_query_is_local` fails for `l_r = 0.6, l_t = 2.5`
+/// (cost 0.688 > 8‖q̃‖ = 0.637; 0.622 with the steering), and the
+/// figure-eight costs ≈ 10 µs against ≈ 0.1 ms for the exact solve.
+/// `random_queries -- 1000 7` (load ≈ 4): with both 1000 / 1000, median
+/// 1.78 ms, max 199 ms; without either 1000 / 1000, median 1.80 ms, max
+/// 363 ms. The perturbed retries stay for the abnormal-line gap.
 ///
 /// # Errors
 /// The solver's error on the unperturbed target when every perturbation
@@ -98,9 +110,9 @@ pub(crate) fn solve_near(target: [f64; 4]) -> Result<Vec<Geodesic>, PlannerError
         && z.abs() <= NEAR_LINE * n * n
         && v != 0.0
     {
-        // Next to the figure-eight line the solver is slow (≈ 0.2 s per
-        // failing call) and often fails; the figure-eight to (0, 0, 0, v)
-        // misses the target by ≤ NEAR_LINE·‖q‖ and is solved in ~10 µs.
+        // The figure-eight to (0, 0, 0, v) misses the target by
+        // ≤ NEAR_LINE·‖q‖, is solved in ~10 µs and is the better Newton
+        // start here (see above).
         if let Ok(gs) = hitch_engel::solve_all([0.0, 0.0, 0.0, v]) {
             return Ok(gs);
         }

@@ -72,8 +72,12 @@
 //!   the blow-up, sign changes of the weighted v-mismatch refined by regula
 //!   falsi, Newton on the blown-up residual — module `solve::line`); the
 //!   elliptic chart (ln m_c, τ, p, ln σ) near the separatrix; next to the
-//!   figure-eight points a **phase shooting** in τ of the elliptic chart
-//!   (`solve::fig8`); midpoint-chart continuation from the covector and
+//!   figure-eight points (normalized max(|x̂|, |ŷ|, |ẑ|^{1/2}) < 0.3, before
+//!   the table starts) two **phase shootings** in τ of the elliptic chart
+//!   (`solve::fig8`): fit (y, z, v) at fixed τ and shoot on x, or fit
+//!   (x, y, v) and shoot on z — the first is singular where
+//!   1 − 2k² sn²τ = 0, exactly where the minimizers to z = 0 targets
+//!   sit, the second only at sn τ = 0; midpoint-chart continuation from the covector and
 //!   elliptic tables and a wider elliptic-chart search (arcs with a hook:
 //!   a swing of the pendulum at an end of a lingering part); last,
 //!   continuation from wider rings of starts in parallel (rayon;
@@ -89,7 +93,11 @@
 //!   [`Geodesic`] then evaluates `point_at` / `controls_at` from the chart,
 //!   since the midpoint state would amplify rounding by e^{σℓ/2}.
 //! * **Acceptance** (every stage): scaled residual ≤ 1e-10, ℓ ≤
-//!   t_cut(λ)(1 + 1e-9), and the **length converged**: the T-component of a
+//!   t_cut(λ)(1 + 1e-9) — or, in C1, p ≤ 2K(1 + 1e-9) and f_z(p) ≥ −tol
+//!   with tol the rounding bound of f_z at the computed (m_c, p), which
+//!   stays well-conditioned at the double root of f_z next to the
+//!   figure-eight points where t_cut(λ) itself does not (p_z − 2K ∝
+//!   (2E − K)^{1/3}; `solve` module docs, step 6) — and the **length converged**: the T-component of a
 //!   Newton step at the answer (row-weighted by the blow-up near the
 //!   abnormal lines; in the midpoint chart for lingering arcs) is ≤ 1e-11·ℓ
 //!   ([`prec::LENGTH_CONVERGED`]). The residual alone does not pin the

@@ -24,14 +24,33 @@
 //!    with rayon (results sorted by (length, start index), never by
 //!    arrival, so the answer is the same on any number of threads).
 //! 6. **Accept** a candidate when its scaled residual is ≤
-//!    [`prec::SOLVE_RESIDUAL`] and T ≤ t_cut(λ)(1 + [`prec::CUT_SLACK`]).
-//!    Since a geodesic is optimal exactly up to its cut time, an accepted
-//!    candidate is a minimizer; off the cut locus it is the unique one.
+//!    [`prec::SOLVE_RESIDUAL`] and T ≤ t_cut(λ)(1 + [`prec::CUT_SLACK`])
+//!    or, in C1, when its elliptic coordinates (m_c, p = σT/2) pass
+//!    p ≤ 2K(1 + CUT_SLACK) and f_z(p) ≥ −tol, tol = 64 ε_mach (1 + p +
+//!    |∂f_z/∂m_c| + |∂f_z/∂p| p) the rounding bound of f_z
+//!    (`cut::c1_within_cut`; p ≤ p₁ ⟺ p ≤ K or f_z(p) ≥ 0 on (0, 2K]).
+//!    The second form is needed next to the figure-eight points: f_z has
+//!    a double root at k = k₀, p = 2K, so p_z − 2K ≈ (6(2E − K))^{1/3}
+//!    and the ratio T/t_cut amplifies the rounding of k (δm_c ≈ 1e-16) to
+//!    δm_c/(2E − K)^{2/3}; the optimal geodesics to (ε, 0, 0, 1) lie
+//!    exactly at the cut time (ε₁ Maxwell set) with 2E − K ∝ ε³, and the
+//!    old test rejected them from ε ≈ 1e-3 on. f_z(p) itself moves only by
+//!    |∂f_z/∂m_c| δm_c there. Since a geodesic is optimal exactly up to
+//!    its cut time, an accepted candidate is a minimizer; off the cut
+//!    locus it is the unique one.
 //! 7. **Special cases**: the origin (length 0); (0, 0, 0, v) by the
 //!    figure-eight family (k₀, T = 4K(k₀)/σ, σ³ = 8E(k₀)/(3|v|), a
 //!    continuum of minimizers — one is returned, with phase u₀ = 0);
 //!    targets with x̂ = 0 or ẑ = 0 (to [`prec::MAXWELL_ZERO`]) are checked
-//!    for the ε₂ / ε₁ partners, which [`solve_all`] returns.
+//!    for the ε₂ / ε₁ (and ε₃) partners, which [`solve_all`] returns: the
+//!    image's midpoint state is the answer's reflected (ε₁: (θ, −c), ε₂:
+//!    (−θ, c), ε₃: (−θ, −c) at ℓ/2), for elliptic-chart arcs the phase
+//!    images τ ↦ 2K − τ, −τ, τ + 2K; an image is kept when it reaches the
+//!    target and differs from the answer.
+//! 8. **Next to the figure-eight points** (max(|x̂|, |ŷ|, |ẑ|^{1/2}) < 0.3)
+//!    the phase shootings of `solve::fig8` run before the table starts:
+//!    at k ≈ k₀, p ≈ 2K the whole phase family ends near the same point,
+//!    so the covector chart is nearly singular there.
 
 use crate::cut::{cut_time, k0};
 use crate::exp::{
@@ -72,7 +91,14 @@ pub struct Certificate {
     pub modulus: Option<f64>,
     /// The cut time t_cut(λ) (may be +∞).
     pub cut_time: f64,
-    /// ℓ / t_cut(λ) ∈ [0, 1] (up to [`prec::CUT_SLACK`]).
+    /// ℓ / t_cut(λ) ∈ [0, 1] (up to [`prec::CUT_SLACK`]) as computed from
+    /// λ. Next to the figure-eight points (k ≈ k₀, p ≈ 2K) t_cut(λ) is
+    /// ill-conditioned (p_z − 2K ∝ (2E − K)^{1/3}) and this ratio can
+    /// exceed 1 by the amplified rounding of k (measured: 1 + 2.3e-10 at
+    /// (1e-3, 0, 0, 1), 1 + 5.7e-8 at (1e-4, 0, 0, 1), 1 + 2.7e-6 at
+    /// (1e-6, 0, 0, 1), where the minimizers sit exactly at the cut time);
+    /// the answer was then certified by the well-conditioned test
+    /// f_z(p) ≥ −tol (module docs, step 6).
     pub t_over_tcut: f64,
     /// Levenberg–Marquardt iterations of the accepted start.
     pub iterations: usize,
@@ -1900,42 +1926,38 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         }
         for s in syms {
             let cov = s.apply_covector(main.covector, main.length);
-            // The image's midpoint state is the answer's, reflected
-            // (ε₁: (θ, −c), ε₂: (−θ, c), ε₃: (−θ, −c) at ℓ/2): exact, and
-            // free of the e^{σℓ/2} amplification of lingering arcs.
-            let m = main.midpoint;
-            let mid = match s {
-                Symmetry::Eps1 => Covector::new(m.theta, -m.c, m.alpha),
-                Symmetry::Eps2 => Covector::new(wrap(-m.theta), m.c, m.alpha),
-                _ => Covector::new(wrap(-m.theta), -m.c, m.alpha),
-            };
-            let g = certify(
-                cov,
-                Some(mid),
-                main.length,
-                target,
-                0,
-                1,
-                Multiplicity::Unique,
-            );
-            if g.certificate.residual <= prec::SOLVE_RESIDUAL {
-                if all.iter().all(|h| !same(h, &g)) {
-                    all.push(g);
-                }
-                continue;
-            }
-            // Polish on the exact target.
+            // Polish the image on the exact target (x̂, ẑ are zero only to
+            // MAXWELL_ZERO, and the image ends at the reflected point).
             let len = main.length;
             let wn = [cov.theta, cov.c * len, cov.alpha * len * len, len / l];
-            let wr = [wn[0], wn[1], wn[2], wn[3]];
-            let Some(p) = lm(wr, qh, opts.max_iterations) else {
-                continue;
-            };
-            if !acceptable(&p) {
-                continue;
-            }
-            let g = make_geodesic(p.w, None, l, target, p.iterations, 1, Multiplicity::Unique);
-            if all.iter().all(|h| !same(h, &g)) {
+            let polished = lm(wn, qh, opts.max_iterations)
+                .and_then(|p| {
+                    // Full Newton steps while the residual falls (LM stops
+                    // at ≈ 1e-10 where the Jacobian is nearly singular,
+                    // next to the figure-eight points).
+                    let (w, res, _) = newton_polish(p.w, qh, [1.0; 4], 8)?;
+                    Some(Lm { w, res, ..p })
+                })
+                .filter(acceptable)
+                .map(|p| make_geodesic(p.w, None, l, target, p.iterations, 1, Multiplicity::Unique))
+                .filter(|g| g.certificate.residual <= prec::SOLVE_RESIDUAL);
+            // Else (lingering arcs, where the covector chart amplifies its
+            // rounding by e^{σℓ}) the image's midpoint state is the
+            // answer's, reflected (ε₁: (θ, −c), ε₂: (−θ, c), ε₃: (−θ, −c)
+            // at ℓ/2): exact up to the reflection of the end point.
+            let g = polished.or_else(|| {
+                let m = main.midpoint;
+                let mid = match s {
+                    Symmetry::Eps1 => Covector::new(m.theta, -m.c, m.alpha),
+                    Symmetry::Eps2 => Covector::new(wrap(-m.theta), m.c, m.alpha),
+                    _ => Covector::new(wrap(-m.theta), -m.c, m.alpha),
+                };
+                let g = certify(cov, Some(mid), len, target, 0, 1, Multiplicity::Unique);
+                (g.certificate.residual <= prec::SOLVE_RESIDUAL).then_some(g)
+            });
+            if let Some(g) = g
+                && all.iter().all(|h| !same(h, &g))
+            {
                 all.push(g);
             }
         }

@@ -2,7 +2,7 @@
 //! direction (all 15 masks of perturbed components, Euclidean and
 //! homogeneous perturbations) at the scales ε = 1e-1 … 1e-8; prints the
 //! failures, the worst figures and the wall time per solve.
-//! `cargo run --release -p hitch-engel --example eight_probe -- [n] [seed] [slow_us]`.
+//! `cargo run --release -p hitch-engel --example eight_probe -- [n] [seed] [slow_us] [eps_factor]`.
 #[path = "../tests/common.rs"]
 mod common;
 
@@ -18,6 +18,8 @@ fn main() {
         .next()
         .and_then(|s| s.parse().ok())
         .unwrap_or(f64::INFINITY);
+    // All scales ε multiplied by this.
+    let eps_factor: f64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let mut rng = Rng(seed);
     let (mut fails, mut worst_res, mut worst_ode, mut worst_c) = (0, 0.0_f64, 0.0_f64, 0.0_f64);
     let mut by_eps = [0usize; 8];
@@ -32,7 +34,7 @@ fn main() {
     let _ = hitch_engel::solve([0.3, 0.2, 0.1, 0.5]);
     for i in 0..n {
         let ie = i % 8;
-        let eps = 10f64.powi(-(ie as i32) - 1) * rng.range(0.5, 1.0);
+        let eps = 10f64.powi(-(ie as i32) - 1) * rng.range(0.5, 1.0) * eps_factor;
         let mask = (i / 8 % 15 + 1) as u8;
         let weighted = (i / 120) % 2 == 1;
         let (q, q8) = near_eight_target(&mut rng, eps, mask, weighted);
@@ -41,7 +43,9 @@ fn main() {
         let us = ts.elapsed().as_secs_f64() * 1e6;
         times.push(us);
         if us > slow_us {
-            println!("#{i} eps={eps:.1e} mask={mask:04b} weighted={weighted}: slow, {us:.0} us");
+            println!(
+                "#{i} eps={eps:.1e} mask={mask:04b} weighted={weighted}: slow, {us:.0} us, q = {q:?}"
+            );
         }
         let g = match r {
             Ok(g) => g,

@@ -72,8 +72,8 @@
 //!   the blow-up, sign changes of the weighted v-mismatch refined by regula
 //!   falsi, Newton on the blown-up residual — module `solve::line`); the
 //!   elliptic chart (ln m_c, τ, p, ln σ) near the separatrix; next to the
-//!   figure-eight points (normalized max(|x̂|, |ŷ|, |ẑ|^{1/2}) < 0.3, before
-//!   the table starts) two **phase shootings** in τ of the elliptic chart
+//!   figure-eight points (normalized max(|x̂|, |ŷ|, |ẑ|^{1/2}) < 0.3 before
+//!   the table starts, < 0.6 after the nearest ones) two **phase shootings** in τ of the elliptic chart
 //!   (`solve::fig8`): fit (y, z, v) at fixed τ and shoot on x, or fit
 //!   (x, y, v) and shoot on z — the first is singular where
 //!   1 − 2k² sn²τ = 0, exactly where the minimizers to z = 0 targets

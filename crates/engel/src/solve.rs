@@ -47,8 +47,9 @@
 //!    (−θ, c), ε₃: (−θ, −c) at ℓ/2), for elliptic-chart arcs the phase
 //!    images τ ↦ 2K − τ, −τ, τ + 2K; an image is kept when it reaches the
 //!    target and differs from the answer.
-//! 8. **Next to the figure-eight points** (max(|x̂|, |ŷ|, |ẑ|^{1/2}) < 0.3)
-//!    the phase shootings of `solve::fig8` run before the table starts:
+//! 8. **Next to the figure-eight points** (max(|x̂|, |ŷ|, |ẑ|^{1/2}) < 0.3;
+//!    up to 0.6 after the nearest table starts) the phase shootings of
+//!    `solve::fig8` run before the table starts:
 //!    at k ≈ k₀, p ≈ 2K the whole phase family ends near the same point,
 //!    so the covector chart is nearly singular there.
 
@@ -1280,8 +1281,15 @@ struct Found {
 /// Normalized targets with max(|x̂|, |ŷ|, |ẑ|^{1/2}) below this try the
 /// figure-eight phase shooting ([`fig8`]) before the table starts (0.05:
 /// median 101 µs, p99 7.6 ms per solve in `eight_probe`; 0.3: 89 µs,
-/// 1.3 ms; the random targets of `percentiles` are unaffected).
+/// 1.3 ms; the random targets of `percentiles` are unaffected; 0.6: the
+/// `percentiles` CPU p99 rose from 668 µs to 1.09 ms).
 const FIG8_FIRST: f64 = 0.3;
+
+/// Normalized targets with max(|x̂|, |ŷ|, |ẑ|^{1/2}) in [FIG8_FIRST, this)
+/// try the figure-eight phase shooting after the nearest table starts
+/// (`eight_probe -- 2000 8 50000 5`, ε up to 0.5: max per solve 204 ms →
+/// 8.7 ms; `percentiles` CPU p99 623 µs).
+const FIG8_LAST: f64 = 0.6;
 
 fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     let tab = table();
@@ -1354,6 +1362,15 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
             if let Some(l) = finish(l, 0) {
                 return Ok(done(l, tried));
             }
+        }
+    }
+    // Stage 1g: farther from the figure-eight points, the phase shooting
+    // of [`fig8`] once the nearest table starts have failed.
+    let eight = q[0].abs().max(q[1].abs()).max(q[2].abs().sqrt());
+    if (FIG8_FIRST..FIG8_LAST).contains(&eight) {
+        tried += 1;
+        if let Some(l) = fig8::fig8_solve(q, opts.max_iterations, &|l| finish(l, 0)) {
+            return Ok(done(l, tried));
         }
     }
     // Stage 1a: continuation from the point the best stuck start reaches

@@ -91,7 +91,8 @@ fn every_target_next_to_the_figure_eights_is_solved() {
 /// around the k₀ family at every phase, no cut filter) on a few targets of
 /// the sweep, including exact-axis ones (z = 0: the optimal geodesics sit
 /// exactly at the cut time): nothing shorter than the solver's geodesic
-/// (measured: 36, 27, 8, 8, 0, 11 converged starts, none shorter).
+/// (120 starts per target; measured: 100, 49, 24, 21, 2, 19 converged
+/// starts, none shorter).
 #[test]
 fn brute_force_around_the_figure_eight_family() {
     let pi = std::f64::consts::PI;
@@ -109,7 +110,7 @@ fn brute_force_around_the_figure_eight_family() {
         let n = homogeneous_norm(q);
         let best = solve(q).unwrap().length();
         let sig = (8.0 * 1.160_524_866_265_211 / (3.0 * q[3].abs())).cbrt();
-        let starts: Vec<[f64; 4]> = (0..48)
+        let starts: Vec<[f64; 4]> = (0..120)
             .map(|_| {
                 let k = 0.908_908_557_548_541 * rng.range(0.99, 1.01);
                 let par = hitch_elliptic::Parameter::from_mc((1.0 - k) * (1.0 + k)).unwrap();
@@ -141,12 +142,11 @@ fn brute_force_around_the_figure_eight_family() {
     println!(
         "brute force around the figure-eights (converged starts, shortest/solver): {report:?}"
     );
-    // The plain forward-difference LM does not converge for the ψ image of
-    // (0, 0, 3e-3, 1) (its minimizer is the ε₂-fixed geodesic sn τ = 0,
-    // where the phase direction is nearly degenerate): 5 of the 6 must have
-    // converged starts.
+    // The hardest: the ψ image of (0, 0, 3e-3, 1), whose minimizer is the
+    // ε₂-fixed geodesic sn τ = 0 (phase direction nearly degenerate): 2 of
+    // the 120 starts converge; with 48 starts none did.
     assert!(
-        report.iter().filter(|r| r.0 > 0).count() >= 5,
+        report.iter().all(|r| r.0 > 0),
         "the search is too weak to mean anything: {report:?}"
     );
 }

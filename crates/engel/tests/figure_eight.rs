@@ -47,26 +47,31 @@ fn targets() -> Vec<([f64; 4], [f64; 4])> {
 #[test]
 fn every_target_next_to_the_figure_eights_is_solved() {
     let ts = targets();
-    let results: Vec<_> = ts.par_iter().map(|(q, _)| solve(*q)).collect();
+    // Each answer with the end point of its controls, integrated by RK4
+    // (+ Richardson) of q' = u₁X₁ + u₂X₂, independent of the crate.
+    let results: Vec<_> = ts
+        .par_iter()
+        .map(|(q, _)| {
+            solve(*q).map(|g| {
+                let end = integrate_controls_richardson(&|s| g.controls_at(s), g.length(), 1500);
+                (g, end)
+            })
+        })
+        .collect();
     let (mut worst_ode, mut worst_c, mut checked) = (0.0_f64, 0.0_f64, 0);
     for (i, ((q, q8), r)) in ts.iter().zip(results).enumerate() {
-        let g = r.unwrap_or_else(|e| panic!("#{i} {q:?}: {e}"));
+        let (g, end) = r.unwrap_or_else(|e| panic!("#{i} {q:?}: {e}"));
         let l = g.length();
         let c = g.certificate();
         assert!(c.residual <= 1e-10, "#{i} {q:?}: residual {}", c.residual);
-        // Independent: the end point of point_at, and every 3rd answer's
-        // controls through RK4 of q' = u₁X₁ + u₂X₂.
         assert!(
             scaled_dist(g.point_at(l), *q, l) < 1e-9,
             "#{i} {q:?}: point_at"
         );
-        if i % 3 == 0 {
-            let end = integrate_controls_richardson(&|s| g.controls_at(s), l, 1500);
-            let miss = scaled_dist(end, *q, l);
-            worst_ode = worst_ode.max(miss);
-            checked += 1;
-            assert!(miss < 1e-9, "#{i} {q:?}: controls miss {miss:e}");
-        }
+        let miss = scaled_dist(end, *q, l);
+        worst_ode = worst_ode.max(miss);
+        checked += 1;
+        assert!(miss < 1e-9, "#{i} {q:?}: controls miss {miss:e}");
         // Continuity at the figure-eight point in the quasi-norm distance.
         let d = homogeneous_norm(product(inverse(*q8), *q));
         let l8 = eight_length(q8[3]);

@@ -134,6 +134,31 @@ pub(crate) fn c1_within_cut(mc: f64, p: f64) -> bool {
 mod tests {
     use super::*;
 
+    /// The conditioned test agrees with p ≤ p₁(m_c) wherever p₁ is
+    /// well-conditioned (k from 0.3 to 1 − 1e-6, p = p₁(1 ± 1e-7), p = K,
+    /// 0.5 p₁), and accepts the figure-eights (k = k₀, p = 2K) exactly.
+    #[test]
+    fn c1_within_cut_matches_p1() {
+        for &k in &[0.3, 0.6, 0.85, 0.9, 0.92, 0.95, 0.99, 0.999_999] {
+            let mc = (1.0 - k) * (1.0 + k);
+            let p1 = p1_of_mc(mc);
+            let kk = ellip_k_mc(mc);
+            for (p, inside) in [
+                (p1 * (1.0 - 1e-7), true),
+                (p1 * (1.0 + 1e-7), false),
+                (0.5 * p1, true),
+                (kk, true),
+            ] {
+                assert_eq!(c1_within_cut(mc, p), inside, "k = {k}, p/p1 = {}", p / p1);
+            }
+        }
+        let (_, mc0) = k0();
+        let kk0 = ellip_k_mc(mc0);
+        assert!(c1_within_cut(mc0, 2.0 * kk0));
+        assert!(!c1_within_cut(mc0, 2.0 * kk0 * (1.0 + 1e-8)));
+        assert!(!c1_within_cut(f64::NAN, 1.0) && !c1_within_cut(mc0, f64::NAN));
+    }
+
     #[test]
     fn k0_value() {
         let (k, mc) = k0();

@@ -1288,7 +1288,8 @@ const FIG8_FIRST: f64 = 0.3;
 /// Normalized targets with max(|x̂|, |ŷ|, |ẑ|^{1/2}) in [FIG8_FIRST, this)
 /// try the figure-eight phase shooting after the nearest table starts
 /// (`eight_probe -- 2000 8 50000 5`, ε up to 0.5: max per solve 204 ms →
-/// 8.7 ms; `percentiles` CPU p99 623 µs).
+/// 8.7 ms, 3.7 ms with the coarse-then-fine phase grid; `percentiles`
+/// CPU p99 623 µs, then 416 µs).
 const FIG8_LAST: f64 = 0.6;
 
 fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {

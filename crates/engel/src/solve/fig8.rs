@@ -83,23 +83,28 @@ pub(super) fn fig8_solve(q: Point, max_it: usize, accept: &dyn Fn(Lm) -> Option<
     } else {
         [0, 2]
     };
-    order
-        .into_iter()
-        .find_map(|free| scan(qq, free, base, kk, max_it, neg, accept))
+    // A coarse grid of phases first, a fine one if it misses the root
+    // (eight_probe, 10 000 targets: 48 alone missed 1, p99 0.6 ms; 96
+    // alone, p99 3.4 ms).
+    [48, 144].into_iter().find_map(|n| {
+        order
+            .into_iter()
+            .find_map(|free| scan(qq, (free, n), base, kk, max_it, neg, accept))
+    })
 }
 
 /// One phase scan of [`fig8_solve`] with the inner system of [`inner`]
-/// (row `free` is the shooting function); returns the first accepted root.
+/// (row `free` is the shooting function) on `n` + 1 phases in [0, 4K];
+/// returns the first accepted root.
 fn scan(
     qq: Point,
-    free: usize,
+    (free, n): (usize, usize),
     base: W,
     kk: f64,
     max_it: usize,
     neg: bool,
     accept: &dyn Fn(Lm) -> Option<Lm>,
 ) -> Option<Lm> {
-    let n = 96;
     let mut prev: Option<(f64, W, f64)> = None;
     let eval = |tau: f64, from: Option<W>| -> Option<(W, f64)> {
         let s = from.map_or([base[0], tau, base[2], base[3]], |w| {

@@ -72,8 +72,12 @@
 //!   the blow-up, sign changes of the weighted v-mismatch refined by regula
 //!   falsi, Newton on the blown-up residual — module `solve::line`); the
 //!   elliptic chart (ln m_c, τ, p, ln σ) near the separatrix; next to the
-//!   figure-eight points a **phase shooting** in τ of the elliptic chart
-//!   (`solve::fig8`); midpoint-chart continuation from the covector and
+//!   figure-eight points (normalized max(|x̂|, |ŷ|, |ẑ|^{1/2}) < 0.3 before
+//!   the table starts, < 0.6 after the nearest ones) two **phase shootings** in τ of the elliptic chart
+//!   (`solve::fig8`): fit (y, z, v) at fixed τ and shoot on x, or fit
+//!   (x, y, v) and shoot on z — the first is singular where
+//!   1 − 2k² sn²τ = 0, exactly where the minimizers to z = 0 targets
+//!   sit, the second only at sn τ = 0; midpoint-chart continuation from the covector and
 //!   elliptic tables and a wider elliptic-chart search (arcs with a hook:
 //!   a swing of the pendulum at an end of a lingering part); last,
 //!   continuation from wider rings of starts in parallel (rayon;
@@ -106,7 +110,11 @@
 //!   chart's length-convergence test allows 4× that floor (|∂ℓ/∂q_i|
 //!   ulp(q_i), summed) when it exceeds [`prec::LENGTH_CONVERGED`].
 //! * **Acceptance** (every stage): scaled residual ≤ 1e-10, ℓ ≤
-//!   t_cut(λ)(1 + 1e-9), and the **length converged**: the T-component of a
+//!   t_cut(λ)(1 + 1e-9) — or, in C1, p ≤ 2K(1 + 1e-9) and f_z(p) ≥ −tol
+//!   with tol the rounding bound of f_z at the computed (m_c, p), which
+//!   stays well-conditioned at the double root of f_z next to the
+//!   figure-eight points where t_cut(λ) itself does not (p_z − 2K ∝
+//!   (2E − K)^{1/3}; `solve` module docs, step 6) — and the **length converged**: the T-component of a
 //!   Newton step at the answer (row-weighted by the blow-up near the
 //!   abnormal lines; in the midpoint chart for lingering arcs) is ≤ 1e-11·ℓ
 //!   ([`prec::LENGTH_CONVERGED`]). The residual alone does not pin the
@@ -132,7 +140,12 @@
 //! | Maxwell points (C1 ε₂ k = 0.5, 0.8, 0.9; C1 ε₁ k = 0.92, 0.95, 0.99; C2 k = 0.3, 0.8; C6) | `solve_all` returns 2 minimizers of equal length (= t_cut to 1e-9), both reach the target, max separation 0.15–0.57 | `… --test main maxwell -- --nocapture` |
 //! | brute force (plain LM, forward differences, 60 random covectors per target, no table, no symmetry, no cut filter) on 20 random targets in [−1, 1]⁴ | 474 geodesics found, 405 equal to the solver's, **none shorter** | `… --test main optimality -- --nocapture` |
 //! | brute force next to the figure-eight points (5 random targets at distance 1e-3–3e-2 from the v-axis, not from Exp; 60 starts each, ⅔ of them on and around the k₀ family) | every target has converged starts (1–32), **none shorter** (shortest/solver ≥ 1 − 1.3e-14) | same |
+//! | targets next to the figure-eight points δ_ρ(0, 0, 0, ±1), not made by Exp: every mask of perturbed x, y, z, v (exact axis cases included), Euclidean (q₈ + ε(a, b, c, d)) and homogeneous (q₈·δ_ε(a, b, c, d)) perturbations, ε = 1e-1 … 1e-8, ρ ∈ [0.1, 10], 2 000 seeded | **2 000 / 2 000** (seed 8; also seeds 1, 2, 3; before the conditioned cut test and the z-shooting: 1 589, the z = 0 targets failed); worst certificate residual 9.1e-11 (ẑ ≈ 1e-10 next to the singular figure-eight point), controls by RK4 + Richardson within 2.2e-12 (scaled by ℓ), max \|ℓ − ℓ₈\| / d(q, q₈) = 1.23 (d the quasi-norm distance); wall time per solve (single thread, load ≈ 2.5–3): median 75 µs, p90 0.27 ms, **p99 0.58 ms**, max 4.4 ms (seeds 1–3: p99 0.50–0.64 ms, max 1.1–3.0 ms; before the coarse-then-fine phase grid: p99 4.2 ms, max 7.3 ms; before the figure-eight stage went first: median 4.1 ms, p99 18 ms); 10 000 targets with seed 9: **10 000 / 10 000**, worst residual 9.8e-11, controls within 2.4e-12, median 74 µs, p99 0.61 ms, max 3.6 ms; with ε × 5 (up to 0.5): 2 000 / 2 000, p99 0.59 ms, max 3.7 ms | `cargo run --release -p hitch-engel --example eight_probe -- 2000 8` (`-- 10000 9`, `-- 2000 8 1e9 5`) |
+//! | the test: the 7 targets of the bug reports + 15 masks × 2 kinds × 8 scales (247) | **247 / 247** asserted; controls of all 247 by RK4 + Richardson within 2.0e-12; \|ℓ − ℓ₈\| ≤ 8 d(q, q₈) asserted (max ratio 1.19); brute force (120 forward-difference LM starts on the k₀ family at random phases, no cut filter) on 6 targets incl. z = 0 and x = 0 ones: all 6 have converged starts (2–100), **none shorter** (shortest/solver ≥ 1 − 2.7e-13) | `… --test main figure_eight -- --nocapture` |
+//! | Maxwell partners on x = 0 / z = 0 from every stage (14 targets: figure-eight shooting, table, near-line chart arcs) | every answer's ε₁ / ε₂ / ε₃ image — built from its controls, reaching the target by RK4 — is among the returned geodesics; 2 minimizers on 10 of the 14 | `… --test main partners -- --nocapture` |
 //! | random targets in [−2, 2]⁴ (seed 7), single thread, tables warm | **3 000 / 3 000 solved**; worst certificate residual 2.6e-12. **Thread CPU time** per solve: median 27.2 µs, p90 56.8 µs, **p99 581 µs**, max 28 ms; wall time: median 27.4 µs, p90 57.1 µs, p99 1.38 ms, max 41 ms (load ≈ 5 on the 2 shared cores; the wall tail is preemption: at load ≈ 6–10 the wall p99 sat at the 4 ms scheduler slice, the CPU p99 stayed at 0.58–0.64 ms) | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
+//! | the same after the figure-eight changes (commits 04a8110 / 2a74376, load ≈ 5 / 5.7) | 3 000 / 3 000 solved; worst residual 2.6e-12; thread CPU: median 26.7 / 30.0 µs, p90 57.0 / 73.6 µs, **p99 668 / 688 µs**, max 27.6 / 32.3 ms; wall: median 27.0 / 30.3 µs, p99 1.20 ms / 724 µs | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
+//! | the same, final (commit ab46d78: coarse-then-fine phase grid, load ≈ 2.4) | 3 000 / 3 000 solved; worst residual 2.6e-12; thread CPU: **median 22.7 µs**, p90 48.6 µs, **p99 416 µs**, max 23.7 ms; wall: median 22.9 µs, p99 481 µs | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
 //! | criterion, 1 024 of the same targets, tables warm | `engel_solve_random_target`: mean 98.4 µs per solve (95 % CI 91.3–106.0 µs; the mean carries the slow tail). `engel_solve_per_target` (each solve timed inside criterion's loop): 66 883 solves, **100 % solved**, **median 29.2 µs**, p90 64.7 µs, p99 1.49 ms (wall, load ≈ 6), max 66 ms | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
 //! | the same percentiles on an idle machine (load ≈ 1.4, commit a569c5c) | 3 000 / 3 000 solved; wall: median 26.6 µs, p90 55.3 µs, **p99 552 µs**, max 28 ms; thread CPU: median 26.3 µs, p99 552 µs | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
 //! | criterion on an idle machine (load ≈ 1.4–1.7, commit a569c5c) | `engel_solve_random_target`: mean 63.0 µs (95 % CI 61.2–64.8 µs). `engel_solve_per_target`: 97 183 solves, **100 % solved**, **median 26.8 µs**, p90 57.3 µs, **p99 322 µs** (wall), max 30.5 ms | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |

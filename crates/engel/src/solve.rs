@@ -24,14 +24,34 @@
 //!    with rayon (results sorted by (length, start index), never by
 //!    arrival, so the answer is the same on any number of threads).
 //! 6. **Accept** a candidate when its scaled residual is ≤
-//!    [`prec::SOLVE_RESIDUAL`] and T ≤ t_cut(λ)(1 + [`prec::CUT_SLACK`]).
-//!    Since a geodesic is optimal exactly up to its cut time, an accepted
-//!    candidate is a minimizer; off the cut locus it is the unique one.
+//!    [`prec::SOLVE_RESIDUAL`] and T ≤ t_cut(λ)(1 + [`prec::CUT_SLACK`])
+//!    or, in C1, when its elliptic coordinates (m_c, p = σT/2) pass
+//!    p ≤ 2K(1 + CUT_SLACK) and f_z(p) ≥ −tol, tol = 64 ε_mach (1 + p +
+//!    |∂f_z/∂m_c| + |∂f_z/∂p| p) the rounding bound of f_z
+//!    (`cut::c1_within_cut`; p ≤ p₁ ⟺ p ≤ K or f_z(p) ≥ 0 on (0, 2K]).
+//!    The second form is needed next to the figure-eight points: f_z has
+//!    a double root at k = k₀, p = 2K, so p_z − 2K ≈ (6(2E − K))^{1/3}
+//!    and the ratio T/t_cut amplifies the rounding of k (δm_c ≈ 1e-16) to
+//!    δm_c/(2E − K)^{2/3}; the optimal geodesics to (ε, 0, 0, 1) lie
+//!    exactly at the cut time (ε₁ Maxwell set) with 2E − K ∝ ε³, and the
+//!    old test rejected them from ε ≈ 1e-3 on. f_z(p) itself moves only by
+//!    |∂f_z/∂m_c| δm_c there. Since a geodesic is optimal exactly up to
+//!    its cut time, an accepted candidate is a minimizer; off the cut
+//!    locus it is the unique one.
 //! 7. **Special cases**: the origin (length 0); (0, 0, 0, v) by the
 //!    figure-eight family (k₀, T = 4K(k₀)/σ, σ³ = 8E(k₀)/(3|v|), a
 //!    continuum of minimizers — one is returned, with phase u₀ = 0);
 //!    targets with x̂ = 0 or ẑ = 0 (to [`prec::MAXWELL_ZERO`]) are checked
-//!    for the ε₂ / ε₁ partners, which [`solve_all`] returns.
+//!    for the ε₂ / ε₁ (and ε₃) partners, which [`solve_all`] returns: the
+//!    image's midpoint state is the answer's reflected (ε₁: (θ, −c), ε₂:
+//!    (−θ, c), ε₃: (−θ, −c) at ℓ/2), for elliptic-chart arcs the phase
+//!    images τ ↦ 2K − τ, −τ, τ + 2K; an image is kept when it reaches the
+//!    target and differs from the answer.
+//! 8. **Next to the figure-eight points** (max(|x̂|, |ŷ|, |ẑ|^{1/2}) < 0.3;
+//!    up to 0.6 after the nearest table starts) the phase shootings of
+//!    `solve::fig8` run before the table starts:
+//!    at k ≈ k₀, p ≈ 2K the whole phase family ends near the same point,
+//!    so the covector chart is nearly singular there.
 
 use crate::cut::{cut_time, k0};
 use crate::exp::{
@@ -73,7 +93,14 @@ pub struct Certificate {
     pub modulus: Option<f64>,
     /// The cut time t_cut(λ) (may be +∞).
     pub cut_time: f64,
-    /// ℓ / t_cut(λ) ∈ [0, 1] (up to [`prec::CUT_SLACK`]).
+    /// ℓ / t_cut(λ) ∈ [0, 1] (up to [`prec::CUT_SLACK`]) as computed from
+    /// λ. Next to the figure-eight points (k ≈ k₀, p ≈ 2K) t_cut(λ) is
+    /// ill-conditioned (p_z − 2K ∝ (2E − K)^{1/3}) and this ratio can
+    /// exceed 1 by the amplified rounding of k (measured: 1 ± 2e-10 at
+    /// (1e-3, 0, 0, 1), 1 + 5.7e-8 at (1e-4, 0, 0, 1), 1 + 2.7e-6 at
+    /// (1e-6, 0, 0, 1), where the minimizers sit exactly at the cut time);
+    /// the answer was then certified by the well-conditioned test
+    /// f_z(p) ≥ −tol (module docs, step 6).
     pub t_over_tcut: f64,
     /// Levenberg–Marquardt iterations of the accepted start.
     pub iterations: usize,
@@ -640,7 +667,10 @@ fn e_in_domain(fam: Fam, e: &W) -> bool {
         Fam::C1 => crate::cut::p1_of_mc(mc),
         Fam::C2(_) => ellip_k_mc(mc),
     };
-    e[0] < 0.0 && e[2] > 0.0 && e[2] <= pmax * (1.0 + prec::CUT_SLACK)
+    e[0] < 0.0
+        && e[2] > 0.0
+        && (e[2] <= pmax * (1.0 + prec::CUT_SLACK)
+            || (matches!(fam, Fam::C1) && crate::cut::c1_within_cut(mc, e[2])))
 }
 
 /// The elliptic-table entries nearest to q (the best of every (family, m_c
@@ -925,8 +955,35 @@ fn newton_polish(w0: W, q: Point, rw: [f64; 4], steps: usize) -> Option<(W, f64,
     Some((w, unweighted(&r), est))
 }
 
+/// The acceptance certificate of a unit-time start-chart point w = (θ, ĉ,
+/// α̂, T): scaled residual ≤ [`prec::SOLVE_RESIDUAL`], T > 0 and
+/// [`within_cut`].
 fn acceptable(l: &Lm) -> bool {
-    l.res <= prec::SOLVE_RESIDUAL && l.w[3] > 0.0 && ratio(l.w) <= 1.0 + prec::CUT_SLACK
+    l.res <= prec::SOLVE_RESIDUAL && l.w[3] > 0.0 && within_cut(l.w)
+}
+
+/// t ≤ t_cut(λ) for the unit-time covector λ = (θ, ĉ, α̂) of w, decided
+/// with a tolerance justified by the conditioning of t_cut:
+/// * t/t_cut(λ) ≤ 1 + [`prec::CUT_SLACK`] (going past a Maxwell time by
+///   the relative amount s costs at most s in relative length, below the
+///   length tolerance of the tests), or
+/// * in C1, where t_cut is ill-conditioned next to the figure-eight
+///   points, the test of [`crate::cut::c1_within_cut`] on the elliptic
+///   coordinates (m_c, p = σt/2) of λ: p ≤ 2K(m_c)(1 + CUT_SLACK) and
+///   f_z(p) ≥ −tol with tol the rounding bound of f_z at the computed
+///   (m_c, p). There t_cut = 2p_z(k)/σ with p_z − 2K ≈ (6(2E − K))^{1/3}
+///   (f_z has a double root at p = 2K, k = k₀), so the ratio t/t_cut
+///   amplifies the rounding δm_c ≈ 1e-16 of m_c to
+///   ≈ (δm_c)/(2E − K)^{2/3} (up to ≈ 5e-6), while f_z(p) itself moves
+///   only by |∂f_z/∂m_c|·δm_c.
+fn within_cut(w: W) -> bool {
+    if ratio(w) <= 1.0 + prec::CUT_SLACK {
+        return true;
+    }
+    match classify(Covector::new(w[0], w[1], w[2])) {
+        (Class::C1, Some((_, mc))) => crate::cut::c1_within_cut(mc, 0.5 * w[2].abs().sqrt()),
+        _ => false,
+    }
 }
 
 // ---------------------------------------------------------------------------
@@ -1240,6 +1297,20 @@ struct Found {
     starts: usize,
 }
 
+/// Normalized targets with max(|x̂|, |ŷ|, |ẑ|^{1/2}) below this try the
+/// figure-eight phase shooting ([`fig8`]) before the table starts (0.05:
+/// median 101 µs, p99 7.6 ms per solve in `eight_probe`; 0.3: 89 µs,
+/// 1.3 ms; the random targets of `percentiles` are unaffected; 0.6: the
+/// `percentiles` CPU p99 rose from 668 µs to 1.09 ms).
+const FIG8_FIRST: f64 = 0.3;
+
+/// Normalized targets with max(|x̂|, |ŷ|, |ẑ|^{1/2}) in [FIG8_FIRST, this)
+/// try the figure-eight phase shooting after the nearest table starts
+/// (`eight_probe -- 2000 8 50000 5`, ε up to 0.5: max per solve 204 ms →
+/// 8.7 ms, 3.7 ms with the coarse-then-fine phase grid; `percentiles`
+/// CPU p99 623 µs, then 416 µs).
+const FIG8_LAST: f64 = 0.6;
+
 fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     let tab = table();
     let mut tried = 0usize;
@@ -1287,6 +1358,15 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
         iterations: l.iterations,
         starts: tried,
     };
+    // Stage 0: next to the figure-eight points the table starts and the
+    // generic charts stall (the phase direction of the k₀ family is
+    // degenerate); the phase shooting of [`fig8`] goes first.
+    if q[0].abs().max(q[1].abs()).max(q[2].abs().sqrt()) < FIG8_FIRST {
+        tried += 1;
+        if let Some(l) = fig8::fig8_solve(q, opts.max_iterations, &|l| finish(l, 0)) {
+            return Ok(done(l, tried));
+        }
+    }
     // Stage 1: nearest entries, sequentially.
     let near = starts(tab, q, 1);
     let mut stuck: Option<Lm> = None;
@@ -1303,6 +1383,15 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
             if let Some(l) = finish(l, 0) {
                 return Ok(done(l, tried));
             }
+        }
+    }
+    // Stage 1g: farther from the figure-eight points, the phase shooting
+    // of [`fig8`] once the nearest table starts have failed.
+    let eight = q[0].abs().max(q[1].abs()).max(q[2].abs().sqrt());
+    if (FIG8_FIRST..FIG8_LAST).contains(&eight) {
+        tried += 1;
+        if let Some(l) = fig8::fig8_solve(q, opts.max_iterations, &|l| finish(l, 0)) {
+            return Ok(done(l, tried));
         }
     }
     // Stage 1a: continuation from the point the best stuck start reaches
@@ -1361,16 +1450,6 @@ fn search(q: Point, opts: &SolveOptions) -> Result<Found, (f64, usize)> {
     // Stage 1c: the elliptic chart (near the separatrix).
     if let Some(l) = esearch(q, opts.max_iterations, &mut tried, &|l| finish(l, 0)) {
         return Ok(done(l, tried));
-    }
-    // Stage 1e: near the figure-eight points (0, 0, 0, v), the phase
-    // shooting of [`fig8`].
-    if q[0].abs().max(q[1].abs()).max(q[2].abs().sqrt()) < 0.3 {
-        tried += 1;
-        if let Some(l) = fig8::fig8_solve(q, opts.max_iterations)
-            && let Some(l) = finish(l, 0)
-        {
-            return Ok(done(l, tried));
-        }
     }
     // Stage 1d: near the abnormal lines, continuation in the midpoint
     // chart from the nearest table entries.
@@ -1858,10 +1937,12 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         best_residual: best,
         starts: n,
     })?;
-    // Maxwell targets (x̂ = 0 or ẑ = 0) answered by a chart arc: the
-    // partners are other certified glued-stage arcs of the same length.
-    let maxwell = qh[0].abs() <= prec::MAXWELL_ZERO || qh[2].abs() <= prec::MAXWELL_ZERO;
-    if maxwell
+    // Maxwell partners: ε₁ at z = 0, ε₂ at x = 0, ε₃ at both.
+    let xz = qh[0].abs() <= prec::MAXWELL_ZERO;
+    let zz = qh[2].abs() <= prec::MAXWELL_ZERO;
+    // Maxwell targets answered by a chart arc next to the abnormal lines:
+    // the partners are other certified glued-stage arcs of the same length.
+    if (xz || zz)
         && (found.arc.is_some() || found.glue.is_some())
         && let Some((_, rw)) = near_line_within(qr, 0.3)
     {
@@ -1869,8 +1950,7 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         for (_, sol) in glued::glued_solve_all(qr, rw) {
             let g = match sol {
                 glued::Solution::Elliptic(fam, e, flip, w) => {
-                    let f = Found { w, ..found };
-                    arc_geodesic(fam, e, flip, red, l, &f, target)
+                    arc_geodesic((fam, e, flip), red, l, &found, Some(w), target)
                 }
                 glued::Solution::Glued(g, x, flip, w) => {
                     glued::glued_geodesic(g, x, flip, red, l, (w, found.starts), target)
@@ -1880,18 +1960,40 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
                 all.push(g);
             }
         }
-        let n = all.len();
-        if n > 1 {
-            for g in &mut all {
-                g.certificate.multiplicity = Multiplicity::Finite(n);
-            }
-        }
-        if n > 0 {
-            return Ok(all);
+        if !all.is_empty() {
+            return Ok(finish_all(all));
         }
     }
     if let Some((fam, e, flip)) = found.arc {
-        return Ok(vec![arc_geodesic(fam, e, flip, red, l, &found, target)]);
+        let main = arc_geodesic((fam, e, flip), red, l, &found, Some(found.w), target);
+        let mut all = vec![main];
+        if xz || zz {
+            // The images in the chart: the phase τ ↦ 2K − τ (ε₁), −τ (ε₂),
+            // τ + 2K (ε₃) in C1, −τ in C2 (digest §5, up to the reduction
+            // and the flip, which commute with them); each is kept only if
+            // it reaches the target (same m_c, p: same cut ratio).
+            let kk = ellip_k_mc(e[0].exp());
+            let phases: &[f64] = match fam {
+                Fam::C1 => &[2.0 * kk - e[1], -e[1], e[1] + 2.0 * kk],
+                Fam::C2(_) => &[-e[1]],
+            };
+            for &tau in phases {
+                let g = arc_geodesic(
+                    (fam, [e[0], tau, e[2], e[3]], flip),
+                    red,
+                    l,
+                    &found,
+                    None,
+                    target,
+                );
+                if g.certificate.residual <= prec::SOLVE_RESIDUAL
+                    && all.iter().all(|h| !same(h, &g))
+                {
+                    all.push(g);
+                }
+            }
+        }
+        return Ok(finish_all(all));
     }
     if let Some((g, x, flip)) = found.glue {
         return Ok(vec![glued::glued_geodesic(
@@ -1926,9 +2028,6 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         Multiplicity::Unique,
     );
     let mut all = vec![main];
-    // Maxwell partners.
-    let xz = qh[0].abs() <= prec::MAXWELL_ZERO;
-    let zz = qh[2].abs() <= prec::MAXWELL_ZERO;
     if xz || zz {
         let mut syms = Vec::new();
         if zz {
@@ -1942,22 +2041,48 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
         }
         for s in syms {
             let cov = s.apply_covector(main.covector, main.length);
-            // Polish on the exact target.
+            // Polish the image on the exact target (x̂, ẑ are zero only to
+            // MAXWELL_ZERO, and the image ends at the reflected point).
             let len = main.length;
             let wn = [cov.theta, cov.c * len, cov.alpha * len * len, len / l];
-            let wr = [wn[0], wn[1], wn[2], wn[3]];
-            let Some(p) = lm(wr, qh, opts.max_iterations) else {
-                continue;
-            };
-            if !acceptable(&p) {
-                continue;
-            }
-            let g = make_geodesic(p.w, None, l, target, p.iterations, 1, Multiplicity::Unique);
-            if all.iter().all(|h| !same(h, &g)) {
+            let polished = lm(wn, qh, opts.max_iterations)
+                .and_then(|p| {
+                    // Full Newton steps while the residual falls (LM stops
+                    // at ≈ 1e-10 where the Jacobian is nearly singular,
+                    // next to the figure-eight points).
+                    let (w, res, _) = newton_polish(p.w, qh, [1.0; 4], 8)?;
+                    Some(Lm { w, res, ..p })
+                })
+                .filter(acceptable)
+                .map(|p| make_geodesic(p.w, None, l, target, p.iterations, 1, Multiplicity::Unique))
+                .filter(|g| g.certificate.residual <= prec::SOLVE_RESIDUAL);
+            // Else (lingering arcs, where the covector chart amplifies its
+            // rounding by e^{σℓ}) the image's midpoint state is the
+            // answer's, reflected (ε₁: (θ, −c), ε₂: (−θ, c), ε₃: (−θ, −c)
+            // at ℓ/2): exact up to the reflection of the end point.
+            let g = polished.or_else(|| {
+                let m = main.midpoint;
+                let mid = match s {
+                    Symmetry::Eps1 => Covector::new(m.theta, -m.c, m.alpha),
+                    Symmetry::Eps2 => Covector::new(wrap(-m.theta), m.c, m.alpha),
+                    _ => Covector::new(wrap(-m.theta), -m.c, m.alpha),
+                };
+                let g = certify(cov, Some(mid), len, target, 0, 1, Multiplicity::Unique);
+                (g.certificate.residual <= prec::SOLVE_RESIDUAL).then_some(g)
+            });
+            if let Some(g) = g
+                && all.iter().all(|h| !same(h, &g))
+            {
                 all.push(g);
             }
         }
     }
+    Ok(finish_all(all))
+}
+
+/// The multiplicity of a list of minimizers, sorted by length, then by
+/// covector.
+fn finish_all(mut all: Vec<Geodesic>) -> Vec<Geodesic> {
     let n = all.len();
     if n > 1 {
         for g in &mut all {
@@ -1970,19 +2095,21 @@ pub fn solve_all_with(target: Point, opts: &SolveOptions) -> Result<Vec<Geodesic
             .then(a.covector.theta.total_cmp(&b.covector.theta))
             .then(a.covector.c.total_cmp(&b.covector.c))
     });
-    Ok(all)
+    all
 }
 
 /// The geodesic of an elliptic-chart arc ([`EArc`]) to the normalized,
 /// reduced target, mapped back to `target` (dilation `l`, reduction
-/// `red`, ψ if `flip`); its certificate is computed in the chart.
+/// `red`, ψ if `flip`); its certificate is computed in the chart. The
+/// initial covector is the search's start-chart point `w` (unreduced
+/// inside), or, when `None` (the Maxwell images), the chart state at the
+/// start phase τ − p.
 fn arc_geodesic(
-    fam: Fam,
-    e: W,
-    flip: bool,
+    (fam, e, flip): (Fam, W, bool),
     red: Red,
     l: f64,
     found: &Found,
+    w: Option<W>,
     target: Point,
 ) -> Geodesic {
     let arc = EArc {
@@ -1997,23 +2124,38 @@ fn arc_geodesic(
         scale: l,
         glue: None,
     };
-    let w = unreduce(red, found.w);
-    let len = w[3] * l;
-    let covector = Covector::new(wrap(w[0]), w[1] / len, w[2] / (len * len));
-    // The midpoint state: phase τ, σ = e^{ln σ}/L, then the flip and the
-    // reduction (which act on (θ, c, α) pointwise).
+    // The pendulum state at an elliptic phase: σ = e^{ln σ}/L, then the
+    // flip and the reduction (which act on (θ, c, α) pointwise).
     let mc = e[0].exp();
     let sigma = e[3].exp() / l;
-    let midpoint = elliptic_covector(fam, mc, e[1]).map_or(covector, |(th, c1, _)| {
-        let m = [th, c1 * sigma, sigma * sigma, len];
-        let m = if flip {
-            [m[0] + PI, m[1], -m[2], m[3]]
-        } else {
-            m
-        };
-        let m = unreduce(red, m);
-        Covector::new(wrap(m[0]), m[1], m[2])
-    });
+    let state_at = |phase: f64| {
+        elliptic_covector(fam, mc, phase).map(|(th, c1, _)| {
+            let m = [th, c1 * sigma, sigma * sigma, 0.0];
+            let m = if flip {
+                [m[0] + PI, m[1], -m[2], m[3]]
+            } else {
+                m
+            };
+            let m = unreduce(red, m);
+            Covector::new(wrap(m[0]), m[1], m[2])
+        })
+    };
+    let len = match fam {
+        Fam::C1 => 2.0 * e[2] / e[3].exp(),
+        Fam::C2(_) => 2.0 * (-e[0].exp_m1()).sqrt() * e[2] / e[3].exp(),
+    } * l;
+    // The initial covector: the search's start-chart point, or (images)
+    // the state at the start phase τ − p.
+    let covector = match w.map(|w| unreduce(red, w)) {
+        Some(w) => {
+            let len = w[3] * l;
+            Covector::new(wrap(w[0]), w[1] / len, w[2] / (len * len))
+        }
+        None => state_at(e[1] - e[2]).unwrap_or(Covector::new(f64::NAN, f64::NAN, f64::NAN)),
+    };
+    let len = w.map_or(len, |w| w[3] * l);
+    // The midpoint state: phase τ.
+    let midpoint = state_at(e[1]).unwrap_or(covector);
     let pmax = match fam {
         Fam::C1 => crate::cut::p1_of_mc(mc),
         Fam::C2(_) => ellip_k_mc(mc),

@@ -2,8 +2,10 @@
 
 mod common;
 mod exp_ode;
+mod figure_eight;
 mod maxwell;
 mod near_line;
 mod optimality;
+mod partners;
 mod roundtrip;
 mod special;

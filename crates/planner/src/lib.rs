@@ -193,17 +193,21 @@
 //! `(0, 0, 0, 0) → (1e-4, 0, 0, 1e-4)` (`l_r = 1, l_t = 4`) got cost 12.2
 //! (5.04 for `l_r = 0.6, l_t = 2.5`) with 3–5 cusps: its chart point
 //! `(−1e-4, −2e-9, 0, 1.28e-3)` lies next to the figure-eight line
-//! (`|x|/‖q̃₁‖ ≈ 1e-3`), where the Engel solver fails (≈ 0.2 s per call;
-//! `[0.001, 0, 0, 1]` fails, `[0.01, 0, 0, 1]` solves), so every
-//! nilpotent start failed and a random via-point start won. Now
-//! ([`step`]'s `solve_near`) a target within 1 % of the line is steered
-//! to `(0, 0, 0, v)` (the figure-eight, ≈ 10 µs), and a target the solver
-//! fails on is perturbed by `η‖q̃₁‖^{w}` (`η = 0.01 … 0.3`) in `x, y` or
-//! `z`; Newton absorbs the offset. Measured (`cargo run --release -p
-//! hitch-planner --example small_query -- 1e-4 0 0 1e-4 [l_r l_t]`): cost
-//! 0.700 = 6.4‖q̃₁‖ for `(1, 4)`, 0.622 = 7.8‖q̃₁‖ for `(0.6, 2.5)`, in
-//! 0.12–0.3 s (the figure-eight start is Newton-degenerate — its phase is
-//! a free parameter — so the first stage fails and the second wins).
+//! (`|x|/‖q̃₁‖ ≈ 1e-3`), where the Engel solver then failed, so every
+//! nilpotent start failed and a random via-point start won. The Engel
+//! solver now solves every target there (hitch-engel `eight_probe`:
+//! 2000 / 2000 from ε = 1e-1 to 1e-8), and [`step`]'s `solve_near` still
+//! steers a target within 1 % of the line to `(0, 0, 0, v)` (the
+//! figure-eight, ≈ 10 µs) because that is the better Newton start: without
+//! it the reported query costs 0.688 = 8.6‖q̃₁‖ for `(0.6, 2.5)`. A target
+//! the solver fails on (none is known since the glued chart closed the
+//! abnormal-line gap) is perturbed by `η‖q̃₁‖^{w}` (`η = 0.01 … 0.3`) in
+//! `x, y` or `z`; Newton absorbs the offset. Measured (`cargo run
+//! --release -p hitch-planner --example small_query -- 1e-4 0 0 1e-4
+//! [l_r l_t]`): cost 0.700 = 6.4‖q̃₁‖ for `(1, 4)`, 0.622 = 7.8‖q̃₁‖ for
+//! `(0.6, 2.5)`, in 0.12–0.3 s (the figure-eight start is
+//! Newton-degenerate — its phase is a free parameter — so the first stage
+//! fails and the second wins).
 //! Random queries after the change (`random_queries -- 1000 7`, load ≈
 //! 3.5): 1000 / 1000, median 2.01 ms, p90 8.3 ms, max 163 ms.
 //! Locality in the quasi-norm is not locality in the Euclidean size: a

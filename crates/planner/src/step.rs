@@ -76,8 +76,8 @@ const PERTURB: [f64; 4] = [0.01, 0.03, 0.1, 0.3];
 /// The optimal Engel geodesics to `target`, or — within [`NEAR_LINE`] of
 /// the figure-eight line `(0, 0, 0, v)` — the figure-eight to
 /// `(0, 0, 0, v)`, or — where the Engel solver fails (non-Exp targets next
-/// to the abnormal lines `(0, ±T, 0, ±T³/6)`, hitch-engel's known
-/// limitation) — the geodesics to the first of the perturbed targets
+/// to the abnormal lines `(0, ±T, 0, ±T³/6)` were such targets until the
+/// glued chart; none is known now) — the geodesics to the first of the perturbed targets
 /// `target + η‖q‖^{w_k} e_k` (`η` in [`PERTURB`], `k = 1, 2, 3` with the
 /// weights `w = (1, 1, 2)`, both signs; `‖·‖` the homogeneous norm of the
 /// Engel group) that it solves.
@@ -96,7 +96,9 @@ const PERTURB: [f64; 4] = [0.01, 0.03, 0.1, 0.3];
 /// figure-eight costs ≈ 10 µs against ≈ 0.1 ms for the exact solve.
 /// `random_queries -- 1000 7` (load ≈ 4): with both 1000 / 1000, median
 /// 1.78 ms, max 199 ms; without either 1000 / 1000, median 1.80 ms, max
-/// 363 ms. The perturbed retries stay for the abnormal-line gap.
+/// 363 ms. The perturbed retries are a fallback only: no target is known
+/// on which the Engel solver fails since its glued chart closed the
+/// abnormal-line gap (hitch-engel `near_line 1000`: 0 failures).
 ///
 /// # Errors
 /// The solver's error on the unperturbed target when every perturbation

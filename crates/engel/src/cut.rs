@@ -50,7 +50,15 @@ pub fn k0() -> (f64, f64) {
 
 /// p₁(k) = min(2K, p_z(k)) for the modulus given by m_c ∈ (0, 1]: the
 /// half-time (in σt/2) of the C1 cut. For k > k₀ (m_c < m_c(k₀)) this is the
-/// root p_z ∈ (K, 2K) of f_z, by safeguarded Newton.
+/// root p_z ∈ (K, 2K) of f_z(p) = sn dn − (2E(p) − p) cn, by Newton
+/// safeguarded by bisection (f_z > 0 on (K, p_z), < 0 on (p_z, 2K)).
+///
+/// Next to the separatrix (K > 4) Newton starts from the separatrix limit
+/// p = K + ξ, tanh ξ = 1/(K + ξ − 2) (there sn ≈ 1, cn ≈ −k′ sinh ξ,
+/// dn ≈ k′ cosh ξ): from the middle of the bracket its steps shrink to ≈ 1
+/// (f_z/f_z′ → (3 − p)/(2 − p) once cosh ≈ sinh), which does not reach the
+/// root within the iteration budget once K ≳ 170 (m_c ≲ 1e-150). Accuracy:
+/// a few ulp of p wherever the bracket holds.
 pub fn p1_of_mc(mc: f64) -> f64 {
     let Ok(par) = Parameter::from_mc(mc) else {
         return f64::NAN;
@@ -60,8 +68,15 @@ pub fn p1_of_mc(mc: f64) -> f64 {
         return 2.0 * kk;
     }
     let (mut lo, mut hi) = (kk, 2.0 * kk);
-    let mut p = 1.5 * kk;
-    for _ in 0..100 {
+    let mut p = if kk > 4.0 {
+        // Two fixed-point steps of ξ = atanh(1/(K + ξ − 2)) from ξ = 0
+        // (1/(K − 2) < 1/2 here, so atanh is finite).
+        let xi = (1.0 / (kk - 2.0)).atanh();
+        kk + (1.0 / (kk + xi - 2.0)).atanh()
+    } else {
+        1.5 * kk
+    };
+    for it in 0..200 {
         let (f, df) = fz(&par, p);
         if f > 0.0 {
             lo = p;
@@ -69,10 +84,12 @@ pub fn p1_of_mc(mc: f64) -> f64 {
             hi = p;
         }
         let mut np = p - f / df;
-        if !(np > lo && np < hi && np.is_finite()) {
+        // Bisection when Newton leaves the bracket, or is slow (after 20
+        // steps): guarantees convergence on the bracket.
+        if !(np > lo && np < hi && np.is_finite()) || it >= 20 {
             np = 0.5 * (lo + hi);
         }
-        if (np - p).abs() <= 4.0 * f64::EPSILON * p {
+        if (np - p).abs() <= 4.0 * f64::EPSILON * p || hi - lo <= 4.0 * f64::EPSILON * hi {
             p = np;
             break;
         }
@@ -157,6 +174,38 @@ mod tests {
         assert!(c1_within_cut(mc0, 2.0 * kk0));
         assert!(!c1_within_cut(mc0, 2.0 * kk0 * (1.0 + 1e-8)));
         assert!(!c1_within_cut(f64::NAN, 1.0) && !c1_within_cut(mc0, f64::NAN));
+    }
+
+    /// Next to the separatrix p₁ is the root of f_z, between K and 2K, and
+    /// tends to the separatrix limit K + ξ, tanh ξ = 1/(K + ξ − 2), with
+    /// error O(m_c); down to m_c = 1e-300 (it ran to 1.5K − 100 before).
+    #[test]
+    fn p1_next_to_the_separatrix() {
+        for e in [6, 10, 20, 40, 80, 120, 150, 200, 250, 280, 300] {
+            let mc = 10f64.powi(-e);
+            let kk = ellip_k_mc(mc);
+            let p = p1_of_mc(mc);
+            assert!(p > kk && p < 2.0 * kk, "m_c 1e-{e}: p1 {p}, K {kk}");
+            let par = Parameter::from_mc(mc).unwrap();
+            let (s, c, d) = par.sn_cn_dn(p);
+            let g = 2.0 * par.epsilon(p) - p;
+            let (f, df) = fz(&par, p);
+            // f_z vanishes to a few ulp of p (its slope times 16 ulp, plus
+            // rounding of its two terms, both ≈ k′ here).
+            let tol = 16.0 * f64::EPSILON * p * df.abs() + 1e-13 * (s * d).abs().max((g * c).abs());
+            assert!(f.abs() <= tol, "m_c 1e-{e}: f {f}, tol {tol}");
+            let mut xi = 0.0_f64;
+            for _ in 0..60 {
+                xi = (1.0 / (kk + xi - 2.0)).atanh();
+            }
+            if e >= 20 {
+                assert!(
+                    (p - kk - xi).abs() <= 1e-12 * p,
+                    "m_c 1e-{e}: {p} vs {}",
+                    kk + xi
+                );
+            }
+        }
     }
 
     #[test]

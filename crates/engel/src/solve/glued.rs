@@ -739,8 +739,7 @@ mod tests {
     /// against the cut module's root of f_z at tiny m_c.
     #[test]
     fn glued_cut_limit_matches_p1() {
-        // (p1_of_mc itself is off at m_c = 1e-280: 385.9 against K = 323.8.)
-        for &mc in &[1e-20, 1e-40, 1e-80, 1e-120, 1e-160] {
+        for &mc in &[1e-20, 1e-40, 1e-80, 1e-120, 1e-160, 1e-200, 1e-280] {
             let kk = ellip_k_mc(mc);
             let p1 = crate::cut::p1_of_mc(mc);
             // s₁ = s₂ = 0: p = K, so ratio = K / p₁.

@@ -4,6 +4,7 @@ mod common;
 mod exp_ode;
 mod figure_eight;
 mod maxwell;
+mod multiscale;
 mod near_line;
 mod optimality;
 mod partners;

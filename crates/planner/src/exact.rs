@@ -18,9 +18,32 @@
 //! For one piece and `λ → 0` this is Newton's method. Iterations use
 //! Jacobians at [`crate::prec::JAC_TOL`]; the residual that decides
 //! convergence is always recomputed at [`crate::prec::SIM_TOL`].
+//!
+//! ## Steady arcs (abnormal curves)
+//!
+//! A query whose two states lie on one circular arc (or segment) of
+//! curvature `κ` with the joint at its rest angle `φ*(κ)` (where
+//! `(X₁ + κX₂)_φ = 0`) is joined by the constant control `u ∝ (1, κ)`: a
+//! steady motion, an abnormal curve of the trailer distribution. There the
+//! end-point map is singular (its differential has rank 3 for every family
+//! of control variations), so Newton from the nilpotent step, which starts
+//! next to it (ε ≈ 1e-9 … 1e-6 for 0.05–0.5 m pieces), only crawls: the
+//! smallest singular value of the Jacobian of one 0.2 m piece at `κ = 0.25`
+//! (`l_r = 1, l_t = 4`) is 2e-8 against 7e-4 for the next one, and the
+//! damped steps stall at ε ≈ 1e-7 (the short-arc bug). When Newton stops
+//! above [`NEWTON_TOL`], [`refine`] therefore also tries the constant
+//! control along the arc through the two states (`steady_arc`: exact on a
+//! steady arc, to the simulator's 1e-12), followed by Newton, and keeps
+//! the better of the two. Its cost is the arc's sub-Riemannian length
+//! `|s|√(1 + κ²)` (`μ = 1`). Queries *near* a steady arc (the goal's
+//! joint angle off the rest angle by `10⁻⁸ … 10⁻⁴`) remain hard for Newton
+//! (`cargo run --release -p hitch-planner --example short_arcs` with
+//! `OFFSETS=…`).
 
+use hitch_engel::Covector;
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
+use std::f64::consts::PI;
 
 use crate::PlannerError;
 use crate::piece::{Piece, chain_end, piece_end, piece_sensitivity, pose_error, residual};
@@ -160,7 +183,22 @@ pub fn refine(
         seen.borrow_mut().push((p.to_vec(), via));
         Ok(q)
     };
-    let (c3, end, i3) = lm(robot, start, goal, c2, NEWTON_TOL, 12, &acc_end)?;
+    let (mut c3, mut end, mut i3) = lm(robot, start, goal, c2, NEWTON_TOL, 12, &acc_end)?;
+    if pose_error(&end, &goal) > NEWTON_TOL
+        && let Some(arc) = pieces
+            .first()
+            .and_then(|t| steady_arc(start, goal, t, pieces.len()))
+    {
+        // Newton stalls next to an abnormal curve (module doc): try the
+        // constant control along the arc, then Newton from it.
+        // A failing simulation of this extra start keeps the best iterate.
+        if let Ok((ca, ea, ia)) = lm(robot, start, goal, arc, NEWTON_TOL, 12, &acc_end) {
+            if pose_error(&ea, &goal) < pose_error(&end, &goal) {
+                (c3, end) = (ca, ea);
+            }
+            i3 += ia;
+        }
+    }
     let via = seen
         .into_inner()
         .into_iter()
@@ -175,6 +213,51 @@ pub fn refine(
         iterations: it + i2 + i3,
         via,
     })
+}
+
+/// The constant control from `start` along the circular arc (or segment)
+/// through `start` and `goal`, as `n` pieces with the chart rotation `β`
+/// and dilation `μ` of `template` (`α = 0`, `ψ'(0) = 0`: `ψ` constant).
+///
+/// The arc of the unicycle part: with `Δθ = θ₁ − θ₀` wrapped to
+/// `(−π, π]`, the chord `d = (x₁ − x₀, y₁ − y₀)` and the mid heading
+/// `m = θ₀ + Δθ/2`, the signed arc length is
+/// `s = ⟨d, (cos m, sin m)⟩ · (Δθ/2)/sin(Δθ/2)`, and the controls
+/// `(u₁, u₂) = (s, Δθ)/T` over `T = |(s/μ, Δθ)|` (unit speed in the
+/// dilated metric). On a steady arc (`φ` at its rest angle `φ*(κ)`, the
+/// abnormal curves of the trailer system, where the end-point map is
+/// singular and Newton converges slowly) this is the exact solution;
+/// elsewhere it is only a start. `None` for degenerate data (`T = 0`, a
+/// non-finite value, `|Δθ| ≥ π`).
+fn steady_arc(
+    start: TrailerPose,
+    goal: TrailerPose,
+    template: &Piece,
+    n: usize,
+) -> Option<Vec<Piece>> {
+    let dth = hitch_trailer::wrap_angle(goal.theta - start.theta);
+    let (dx, dy) = (goal.x - start.x, goal.y - start.y);
+    let h = 0.5 * dth;
+    let (sm, cm) = (start.theta + h).sin_cos();
+    let sinc = if h.abs() < 1e-8 { 1.0 } else { h.sin() / h };
+    let s = (dx * cm + dy * sm) / sinc;
+    let mu = template.mu;
+    let t = (s / mu).hypot(dth);
+    if !(t.is_finite() && t > 0.0 && mu.is_finite() && mu > 0.0 && dth.abs() < PI) {
+        return None;
+    }
+    // u = (μ a₁', a₂') with a' = R(β)(sin ψ, −cos ψ) (crate::piece):
+    // (sin ψ, −cos ψ) = R(−β)(u₁/μ, u₂), a unit vector.
+    let (a1, a2) = (s / mu / t, dth / t);
+    let (sb, cb) = template.beta.sin_cos();
+    let (b1, b2) = (cb * a1 + sb * a2, -sb * a1 + cb * a2);
+    let psi = b1.atan2(-b2);
+    let one = Piece {
+        kappa: Covector::new(psi, 0.0, 0.0),
+        length: t,
+        ..*template
+    };
+    one.split(n).ok()
 }
 
 /// Tolerance of the simulations of phase 2a (the reported error always

@@ -5,3 +5,4 @@ mod locality;
 mod optimal;
 mod paper;
 mod random;
+mod short_arcs;

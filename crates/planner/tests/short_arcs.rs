@@ -1,0 +1,110 @@
+//! Exact steering of short pieces along steady arcs (the obstacle
+//! planner's subdivision queries; the bug: ε stalled at 2e-9 … 3.5e-7 for
+//! 0.05–0.5 m pieces). Both states on an arc of curvature `κ`, heading
+//! along it, the joint at its rest angle `φ*(κ)`; steered as hitch-world's
+//! `quick_steer` does (the nilpotent step in the corrected chart split in 3
+//! pieces, refined by `exact::refine`). Asserted: `ε ≤ 1e-9` both as
+//! reported and re-simulated independently (hitch-trailer's adaptive
+//! integrator at `rtol = atol = 1e-12` over the concatenated controls), and
+//! the cost within 10 % of the arc's sub-Riemannian length `|s|√(1 + κ²)`
+//! (the constant control's cost; locality).
+
+use hitch_planner::exact::refine;
+use hitch_planner::piece::PlanLaw;
+use hitch_planner::prec::TARGET_ERROR;
+use hitch_planner::step::nilpotent_step;
+use hitch_trailer::coords::Coords;
+use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot};
+
+/// Uniform in [0, 1) (SplitMix64).
+fn uniform(s: &mut u64) -> f64 {
+    *s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *s;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Rest angle of the joint on an arc of curvature `κ` (the root of
+/// `(X₁ + κX₂)_φ = −sin φ/l_t − κ(1 + l_r cos φ/l_t) = 0` near 0, for
+/// `|κ| < 1/√(l_t² − l_r²)`); checked against the vector fields below.
+fn steady_phi(robot: &TrailerRobot, kappa: f64) -> f64 {
+    let (l_r, l_t) = (robot.l_r(), robot.l_t());
+    -(kappa * l_t / (1.0 + kappa * kappa * l_r * l_r).sqrt()).asin() - (kappa * l_r).atan()
+}
+
+/// The state `s` metres along the arc of curvature `κ` from `q`, with the
+/// joint angle `phi`.
+fn along(q: &TrailerPose, kappa: f64, s: f64, phi: f64) -> TrailerPose {
+    let (dx, dy) = if kappa == 0.0 {
+        (s, 0.0)
+    } else {
+        ((kappa * s).sin() / kappa, (1.0 - (kappa * s).cos()) / kappa)
+    };
+    let (st, ct) = q.theta.sin_cos();
+    TrailerPose::new(
+        q.x + ct * dx - st * dy,
+        q.y + st * dx + ct * dy,
+        q.theta + kappa * s,
+        phi,
+    )
+}
+
+#[test]
+fn short_steady_arc_pieces_reach_the_target_error() {
+    let mut seed = 2027u64;
+    let mut fails = vec![];
+    let mut worst = 0.0f64;
+    let mut n = 0;
+    for (lr, lt) in [(0.6, 2.5), (1.0, 4.0), (0.3, 1.5), (1.2, 3.0)] {
+        let robot = TrailerRobot::new(lr, lt).unwrap();
+        // Steady arcs exist for |κ| < 1/√(l_t² − l_r²).
+        let kmax = 0.95 / (lt * lt - lr * lr).sqrt();
+        for i in 0..12 {
+            // Fixed lengths down to 0.01 m, then seeded ones in [0.01, 0.3).
+            let s = match i {
+                0 => 0.01,
+                1 => 0.05,
+                2 => 0.2,
+                _ => 0.01 + 0.29 * uniform(&mut seed),
+            };
+            let kappa = match i % 4 {
+                0 => 0.0,
+                1 => 0.25f64.min(kmax),
+                _ => kmax * (2.0 * uniform(&mut seed) - 1.0),
+            };
+            let gear = if i % 2 == 0 { 1.0 } else { -1.0 };
+            let phi = steady_phi(&robot, kappa);
+            let a = TrailerPose::new(
+                uniform(&mut seed),
+                uniform(&mut seed),
+                6.0 * uniform(&mut seed) - 3.0,
+                phi,
+            );
+            // The states are steady: φ̇ = 0 on the arc.
+            let v = robot.velocity(&a, 1.0, kappa);
+            assert!(v[3].abs() < 1e-12, "κ {kappa}: φ̇ = {}", v[3]);
+            let b = along(&a, kappa, gear * s, phi);
+            n += 1;
+            let tag = format!("l_r {lr} l_t {lt} κ {kappa:.3} s {:.3}", gear * s);
+            let st = nilpotent_step(&robot, &a, &b, Coords::Privileged, 1.0).unwrap();
+            let r = refine(&robot, a, b, &st.piece.split(3).unwrap()).unwrap();
+            let law = PlanLaw::new(&r.pieces).unwrap();
+            let o = SimOptions::default().with_tolerance(1e-12);
+            let end = robot.simulate_with(a, &law, &o).unwrap().end();
+            let resim = end.difference(&b).amax();
+            let cost: f64 = r.pieces.iter().map(|p| p.weighted_cost(1.0)).sum();
+            let ratio = cost / (s * (1.0 + kappa * kappa).sqrt());
+            worst = worst.max(r.error.max(resim));
+            if r.error > TARGET_ERROR || resim > TARGET_ERROR || ratio > 1.1 {
+                fails.push(format!(
+                    "{tag}: ε {:e}, re-simulated {resim:e}, cost ratio {ratio}",
+                    r.error
+                ));
+            }
+        }
+    }
+    eprintln!("{n} short arc pieces, worst ε {worst:e}");
+    assert!(fails.is_empty(), "{fails:#?}");
+}

@@ -11,15 +11,17 @@
 //! `-- one L_R L_T KAPPA GEAR S`: one query, with the refined pieces).
 //! Environment: `SPLIT=n` splits the nilpotent step in `n` pieces (default
 //! 3); `OFFSETS=1e-8,1e-6` also moves the goal's joint angle off the rest
-//! angle by these amounts (near-steady queries).
+//! angle by these amounts (near-steady queries); `PLAN=1` runs the whole
+//! exact steering ([`hitch_planner::plan()`]) instead of one refinement.
 //!
 //! `|κ| = 0.5` is beyond the steady domain `|κ| < 1/√(l_t² − l_r²)` of
 //! three of the four robots (the rest angle is clamped, the states are not
 //! steady and the query needs a manoeuvre): those queries are steered but
 //! their cost is not close to `s` (cost/s up to ≈ 200 for `s = 0.01`).
-use hitch_planner::exact::refine;
+use hitch_planner::exact::{Refined, refine};
 use hitch_planner::prec::TARGET_ERROR;
 use hitch_planner::step::nilpotent_step;
+use hitch_planner::{PlanOptions, plan};
 use hitch_trailer::coords::Coords;
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use std::time::Instant;
@@ -72,6 +74,8 @@ fn main() {
         .ok()
         .map(|v| v.split(',').filter_map(|x| x.parse().ok()).collect())
         .unwrap_or_else(|| vec![0.0]);
+    // `PLAN=1`: the whole exact steering (`plan()`) instead of one refine.
+    let full = std::env::var_os("PLAN").is_some();
     let mut n = 0;
     let mut bad = 0;
     let mut worst = 0.0f64;
@@ -101,16 +105,27 @@ fn main() {
                         let b = along(a.x, a.y, a.theta, kappa, gear * s, phi + dphi);
                         n += 1;
                         let t = Instant::now();
-                        let r = nilpotent_step(&robot, &a, &b, Coords::Privileged, 1.0)
-                            .and_then(|st| {
-                                st.piece.split(
-                                    std::env::var("SPLIT")
-                                        .ok()
-                                        .and_then(|v| v.parse().ok())
-                                        .unwrap_or(3),
-                                )
+                        let r = if full {
+                            // The whole exact steering (all stages).
+                            plan(&robot, &a, &b, &PlanOptions::default()).map(|p| Refined {
+                                pieces: p.pieces,
+                                reached: b,
+                                error: p.error,
+                                iterations: 0,
+                                via: vec![],
                             })
-                            .and_then(|ps| refine(&robot, a, b, &ps));
+                        } else {
+                            nilpotent_step(&robot, &a, &b, Coords::Privileged, 1.0)
+                                .and_then(|st| {
+                                    st.piece.split(
+                                        std::env::var("SPLIT")
+                                            .ok()
+                                            .and_then(|v| v.parse().ok())
+                                            .unwrap_or(3),
+                                    )
+                                })
+                                .and_then(|ps| refine(&robot, a, b, &ps))
+                        };
                         let dt = t.elapsed().as_secs_f64();
                         times.push(dt);
                         if one.is_some()

@@ -357,3 +357,63 @@ fn lm(
     }
     Ok((cur, end, it))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The constant control of [`steady_arc`] drives the true system
+    /// (adaptive simulator at 1e-12) from a steady state to the state `s`
+    /// further along its arc, in both gears, for chart rotations `β ≠ 0`
+    /// and dilations `μ ≠ 1`, up to heading changes near `π`; its cost is
+    /// the arc's length in the dilated metric, `√((s/μ)² + (κs)²)`.
+    #[test]
+    fn steady_arc_is_the_exact_constant_control() {
+        let robot = TrailerRobot::new(0.6, 2.5).unwrap();
+        let kmax = 1.0 / (2.5f64 * 2.5 - 0.6 * 0.6).sqrt();
+        for (kappa, s) in [
+            (0.0f64, 0.3f64),
+            (0.2, 0.05),
+            (-0.35, 1.0),
+            (0.3, 10.0),
+            (-0.1, -30.0),
+        ] {
+            assert!(kappa.abs() < kmax);
+            let (l_r, l_t) = (robot.l_r(), robot.l_t());
+            let phi = -(kappa * l_t / (1.0 + kappa * kappa * l_r * l_r).sqrt()).asin()
+                - (kappa * l_r).atan();
+            let a = TrailerPose::new(0.3, -1.2, 2.0, phi);
+            let b = if kappa == 0.0 {
+                TrailerPose::new(
+                    a.x + s * a.theta.cos(),
+                    a.y + s * a.theta.sin(),
+                    a.theta,
+                    phi,
+                )
+            } else {
+                let th = a.theta + kappa * s;
+                TrailerPose::new(
+                    a.x + (th.sin() - a.theta.sin()) / kappa,
+                    a.y - (th.cos() - a.theta.cos()) / kappa,
+                    th,
+                    phi,
+                )
+            };
+            for (beta, mu) in [(0.0, 1.0), (0.7, 1.0), (-2.0, 0.5)] {
+                let template = Piece {
+                    kappa: Covector::new(0.1, 0.2, 0.3),
+                    length: 1.0,
+                    beta,
+                    mu,
+                };
+                let arc = steady_arc(a, b, &template, 3).unwrap();
+                let end = chain_end(&robot, a, &arc, SIM_TOL).unwrap();
+                let e = pose_error(&end, &b);
+                assert!(e < 1e-10, "κ {kappa} s {s} β {beta} μ {mu}: ε {e:e}");
+                let t: f64 = arc.iter().map(|p| p.length).sum();
+                let want = (s / mu).hypot(kappa * s);
+                assert!((t - want).abs() < 1e-12 * want.max(1.0), "{t} vs {want}");
+            }
+        }
+    }
+}

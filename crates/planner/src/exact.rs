@@ -27,20 +27,32 @@
 //! steady motion, an abnormal curve of the trailer distribution. There the
 //! end-point map is singular (its differential has rank 3 for every family
 //! of control variations), so Newton from the nilpotent step, which starts
-//! next to it (ε ≈ 1e-9 … 1e-6 for 0.05–0.5 m pieces), only crawls: the
+//! next to it (1.1e-7 from the end of a 0.2 m arc), only crawls: the
 //! smallest singular value of the Jacobian of one 0.2 m piece at `κ = 0.25`
 //! (`l_r = 1, l_t = 4`) is 2e-8 against 7e-4 for the next one, and the
-//! damped steps stall at ε ≈ 1e-7 (the short-arc bug). When Newton stops
-//! above [`NEWTON_TOL`], [`refine`] therefore also tries the constant
-//! control along the arc through the two states (`steady_arc`: exact on a
-//! steady arc, to the simulator's 1e-12), followed by Newton, and keeps
-//! the better of the two. Its cost is the arc's sub-Riemannian length
-//! `|s|√(1 + κ²)` (`μ = 1`). Queries *near* a steady arc (the goal's
-//! joint angle off the rest angle by `10⁻⁸ … 10⁻⁴`) remain hard for Newton
-//! (`cargo run --release -p hitch-planner --example short_arcs` with
-//! `OFFSETS=…`).
+//! damped steps stall at ε ≈ 7e-8 (the short-arc bug: 2e-9 … 1.7e-6 on
+//! 0.05–0.5 m pieces). When Newton stops
+//! above [`NEWTON_TOL`] and the constant control along the arc through the
+//! two states ends within [`ARC_GATE`] of the goal (RK4 model; general
+//! queries skip this), [`refine`] therefore also tries
+//! 1. that constant control (`steady_arc`: exact on a steady arc, to the
+//!    simulator's 1e-12), followed by Newton; its cost is the arc's
+//!    sub-Riemannian length `|s|√(1 + κ²)` (`μ = 1`);
+//! 2. if still above, the arc followed by the nilpotent step from its end
+//!    to the goal (a small figure-eight for a goal whose joint angle is off
+//!    its rest angle), refined together in all phases;
+//!
+//! and keeps the best. Measured (`cargo run --release -p hitch-planner
+//! --example short_arcs` with `OFFSETS=0,1e-8,1e-6,1e-4`; 4 robots,
+//! `|κ| ≤ 0.25`, pieces 0.01–1 m, both gears and turns, the 3-piece
+//! nilpotent start of hitch-world's `quick_steer`): exact arcs 280/280 reach
+//! `ε ≤ 1e-9` (before: 208/280), goal joint angle off by 1e-8: 280/280
+//! (208); off by 1e-6 and 1e-4: 149 and 150 of 280 (121 and 133)
+//! (Newton still crawls next to the abnormal curve; the whole exact
+//! steering of [`crate::plan()`] reaches all 840 of them, in 1–250 ms).
 
 use hitch_engel::Covector;
+use hitch_trailer::coords::Coords;
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
 use std::f64::consts::PI;
@@ -138,8 +150,6 @@ pub fn refine(
     goal: TrailerPose,
     pieces: &[Piece],
 ) -> Result<Refined, PlannerError> {
-    let mut cur: Vec<Piece> = pieces.to_vec();
-    let mut it = 0;
     // Phase 1: the RK4 model.
     let fast_end = |p: &[Piece]| -> Result<TrailerPose, PlannerError> {
         let e = crate::fast::chain_end_rk4(robot, start, p);
@@ -153,21 +163,9 @@ pub fn refine(
             })
         }
     };
-    let (c1, _, i1) = lm(
-        robot,
-        start,
-        goal,
-        cur,
-        FAST_PHASE_TOL,
-        MAX_NEWTON_ITERATIONS,
-        &fast_end,
-    )?;
-    cur = c1;
-    it += i1;
     // Phase 2a: the adaptive simulator at the cheaper NEWTON_SIM_TOL down
     // to 100 × NEWTON_TOL.
     let mid_end = |p: &[Piece]| chain_end(robot, start, p, NEWTON_SIM_TOL);
-    let (c2, _, i2) = lm(robot, start, goal, cur, 100.0 * NEWTON_TOL, 12, &mid_end)?;
     // Phase 2b: at SIM_TOL (every reported error), recording the via poses
     // of every evaluation (the accepted one is looked up at the end).
     let seen: std::cell::RefCell<Vec<(Vec<Piece>, Vec<TrailerPose>)>> = Default::default();
@@ -183,22 +181,47 @@ pub fn refine(
         seen.borrow_mut().push((p.to_vec(), via));
         Ok(q)
     };
-    let (mut c3, mut end, mut i3) = lm(robot, start, goal, c2, NEWTON_TOL, 12, &acc_end)?;
-    if pose_error(&end, &goal) > NEWTON_TOL
-        && let Some(arc) = pieces
-            .first()
-            .and_then(|t| steady_arc(start, goal, t, pieces.len()))
+    let phases = |cur: Vec<Piece>| -> Result<Chain, PlannerError> {
+        let (c1, _, i1) = lm(
+            robot,
+            start,
+            goal,
+            cur,
+            FAST_PHASE_TOL,
+            MAX_NEWTON_ITERATIONS,
+            &fast_end,
+        )?;
+        let (c2, _, i2) = lm(robot, start, goal, c1, 100.0 * NEWTON_TOL, 12, &mid_end)?;
+        let (c3, end, i3) = lm(robot, start, goal, c2, NEWTON_TOL, 12, &acc_end)?;
+        Ok((c3, end, i1 + i2 + i3))
+    };
+    let mut best = phases(pieces.to_vec())?;
+    if pose_error(&best.1, &goal) > NEWTON_TOL
+        && let Some(t) = pieces.first()
+        && let Some(arc) = steady_arc(start, goal, t, pieces.len())
+        && pose_error(&crate::fast::chain_end_rk4(robot, start, &arc), &goal) <= ARC_GATE
     {
         // Newton stalls next to an abnormal curve (module doc): try the
-        // constant control along the arc, then Newton from it.
-        // A failing simulation of this extra start keeps the best iterate.
-        if let Ok((ca, ea, ia)) = lm(robot, start, goal, arc, NEWTON_TOL, 12, &acc_end) {
-            if pose_error(&ea, &goal) < pose_error(&end, &goal) {
-                (c3, end) = (ca, ea);
-            }
-            i3 += ia;
+        // constant control along the arc, then Newton from it. Failing
+        // simulations of these extra starts keep the best iterate.
+        keep(
+            &mut best,
+            &goal,
+            lm(robot, start, goal, arc.clone(), NEWTON_TOL, 12, &acc_end),
+        );
+        // Off the arc (a goal joint angle off its rest angle): the arc,
+        // then the nilpotent step from its end to the goal (a small
+        // figure-eight, whose Jacobian is regular), refined together.
+        if pose_error(&best.1, &goal) > NEWTON_TOL
+            && let Ok(e) = chain_end(robot, start, &arc, SIM_TOL)
+            && let Ok(corr) =
+                crate::step::nilpotent_piece(robot, &e, &goal, Coords::Privileged, t.mu)
+            && let Ok(corr) = corr.split(2)
+        {
+            keep(&mut best, &goal, phases([arc, corr].concat()));
         }
     }
+    let (c3, end, iterations) = best;
     let via = seen
         .into_inner()
         .into_iter()
@@ -210,7 +233,7 @@ pub fn refine(
         error: pose_error(&end, &goal),
         pieces: c3,
         reached: end,
-        iterations: it + i2 + i3,
+        iterations,
         via,
     })
 }
@@ -258,6 +281,25 @@ fn steady_arc(
         ..*template
     };
     one.split(n).ok()
+}
+
+/// The steady-arc starts of [`refine`] are tried only when the constant
+/// control along the arc ends this close to the goal (max-norm, by the RK4
+/// model): on or next to a steady arc, not for general queries.
+pub const ARC_GATE: f64 = 1e-3;
+
+type Chain = (Vec<Piece>, TrailerPose, usize);
+
+/// Keep `r` in `best` if it ends closer to `goal` (iterations add up).
+fn keep(best: &mut Chain, goal: &TrailerPose, r: Result<Chain, PlannerError>) {
+    if let Ok((c, e, i)) = r {
+        let n = best.2 + i;
+        if pose_error(&e, goal) < pose_error(&best.1, goal) {
+            *best = (c, e, n);
+        } else {
+            best.2 = n;
+        }
+    }
 }
 
 /// Tolerance of the simulations of phase 2a (the reported error always

@@ -7,13 +7,16 @@
 //! reported and re-simulated independently (hitch-trailer's adaptive
 //! integrator at `rtol = atol = 1e-12` over the concatenated controls), and
 //! the cost within 10 % of the arc's sub-Riemannian length `|s|√(1 + κ²)`
-//! (the constant control's cost; locality).
+//! (the constant control's cost; locality). Goals whose joint angle is
+//! 1e-8 off the rest angle (next to the abnormal curve) reach `ε ≤ 1e-9`
+//! too, at a cost `≤ 8‖q̃‖` (`‖q̃‖` the homogeneous norm of the query in
+//! the corrected Engel chart at the goal, as in `locality.rs`).
 
 use hitch_planner::exact::refine;
 use hitch_planner::piece::PlanLaw;
 use hitch_planner::prec::TARGET_ERROR;
 use hitch_planner::step::nilpotent_step;
-use hitch_trailer::coords::Coords;
+use hitch_trailer::coords::{Coords, EngelChart};
 use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot};
 
 /// Uniform in [0, 1) (SplitMix64).
@@ -49,6 +52,48 @@ fn along(q: &TrailerPose, kappa: f64, s: f64, phi: f64) -> TrailerPose {
         q.theta + kappa * s,
         phi,
     )
+}
+
+/// Steer `a → b` as `quick_steer` does; `(ε, ε re-simulated, cost)`.
+fn steer(robot: &TrailerRobot, a: TrailerPose, b: TrailerPose) -> (f64, f64, f64) {
+    let st = nilpotent_step(robot, &a, &b, Coords::Privileged, 1.0).unwrap();
+    let r = refine(robot, a, b, &st.piece.split(3).unwrap()).unwrap();
+    let law = PlanLaw::new(&r.pieces).unwrap();
+    let o = SimOptions::default().with_tolerance(1e-12);
+    let end = robot.simulate_with(a, &law, &o).unwrap().end();
+    let cost: f64 = r.pieces.iter().map(|p| p.weighted_cost(1.0)).sum();
+    (r.error, end.difference(&b).amax(), cost)
+}
+
+#[test]
+fn near_steady_arc_pieces_reach_the_target_error() {
+    let mut seed = 77u64;
+    let mut fails = vec![];
+    for (lr, lt) in [(0.6, 2.5), (1.0, 4.0)] {
+        let robot = TrailerRobot::new(lr, lt).unwrap();
+        let kmax = 0.95 / (lt * lt - lr * lr).sqrt();
+        for i in 0..6 {
+            let s = 0.02 + 0.28 * uniform(&mut seed);
+            let kappa = kmax * (2.0 * uniform(&mut seed) - 1.0);
+            let gear = if i % 2 == 0 { 1.0 } else { -1.0 };
+            let dphi = if i % 3 == 0 { -1e-8 } else { 1e-8 };
+            let phi = steady_phi(&robot, kappa);
+            let a = TrailerPose::new(0.5, -0.5, 6.0 * uniform(&mut seed) - 3.0, phi);
+            let b = along(&a, kappa, gear * s, phi + dphi);
+            let chart = EngelChart::new(&robot, &b, Coords::Privileged).unwrap();
+            let e = chart.to_engel(&a).unwrap();
+            let norm = hitch_engel::group::homogeneous_norm([e[0], e[1], e[2], e[3]]);
+            let (err, resim, cost) = steer(&robot, a, b);
+            if err > TARGET_ERROR || resim > TARGET_ERROR || cost > 8.0 * norm {
+                fails.push(format!(
+                    "l_r {lr} l_t {lt} κ {kappa:.3} s {:.3} Δφ {dphi:e}: ε {err:e}, \
+                     re-simulated {resim:e}, cost {cost} vs ‖q̃‖ {norm}",
+                    gear * s
+                ));
+            }
+        }
+    }
+    assert!(fails.is_empty(), "{fails:#?}");
 }
 
 #[test]
@@ -88,19 +133,12 @@ fn short_steady_arc_pieces_reach_the_target_error() {
             let b = along(&a, kappa, gear * s, phi);
             n += 1;
             let tag = format!("l_r {lr} l_t {lt} κ {kappa:.3} s {:.3}", gear * s);
-            let st = nilpotent_step(&robot, &a, &b, Coords::Privileged, 1.0).unwrap();
-            let r = refine(&robot, a, b, &st.piece.split(3).unwrap()).unwrap();
-            let law = PlanLaw::new(&r.pieces).unwrap();
-            let o = SimOptions::default().with_tolerance(1e-12);
-            let end = robot.simulate_with(a, &law, &o).unwrap().end();
-            let resim = end.difference(&b).amax();
-            let cost: f64 = r.pieces.iter().map(|p| p.weighted_cost(1.0)).sum();
+            let (err, resim, cost) = steer(&robot, a, b);
             let ratio = cost / (s * (1.0 + kappa * kappa).sqrt());
-            worst = worst.max(r.error.max(resim));
-            if r.error > TARGET_ERROR || resim > TARGET_ERROR || ratio > 1.1 {
+            worst = worst.max(err.max(resim));
+            if err > TARGET_ERROR || resim > TARGET_ERROR || ratio > 1.1 {
                 fails.push(format!(
-                    "{tag}: ε {:e}, re-simulated {resim:e}, cost ratio {ratio}",
-                    r.error
+                    "{tag}: ε {err:e}, re-simulated {resim:e}, cost ratio {ratio}"
                 ));
             }
         }

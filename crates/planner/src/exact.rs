@@ -50,6 +50,11 @@
 //! (208); off by 1e-6 and 1e-4: 149 and 150 of 280 (121 and 133)
 //! (Newton still crawls next to the abnormal curve; the whole exact
 //! steering of [`crate::plan()`] reaches all 840 of them, in 1–250 ms).
+//! Refining only the correction from the arc's end (the arc kept) does not
+//! help either (tried: the same counts): that query is a pure change of
+//! `φ`, whose figure-eight geodesic ends at its cut time (the one-parameter
+//! family of the reparking phase, [`crate::repark`]), so its Jacobian is
+//! nearly singular too (the residual stays at ≈ 3.5e-9 for `Δφ = 1e-6`).
 
 use hitch_engel::Covector;
 use hitch_trailer::coords::Coords;
@@ -211,7 +216,7 @@ pub fn refine(
         );
         // Off the arc (a goal joint angle off its rest angle): the arc,
         // then the nilpotent step from its end to the goal (a small
-        // figure-eight, whose Jacobian is regular), refined together.
+        // figure-eight), refined together.
         if pose_error(&best.1, &goal) > NEWTON_TOL
             && let Ok(e) = chain_end(robot, start, &arc, SIM_TOL)
             && let Ok(corr) =

@@ -31,7 +31,7 @@ pub struct Args {
     /// poses `[t, x, y, θ, φ]` every 0.05 of control time.
     #[arg(long)]
     pub json: bool,
-    /// Seed of the shortcut optimization.
+    /// Seed of the shortcut optimization and of RRT-Connect's sampling.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Time limit in seconds (the best path so far is returned).
@@ -45,8 +45,10 @@ pub struct Args {
     /// (RRT-Connect with Reeds–Shepp steering, shortcuts). Trailer: `auto`
     /// (the default: `laumond`, else direct exact steering, else
     /// `lattice`), `laumond` (guide path, subdivision with exact steering,
-    /// shortcuts) or `lattice` (bidirectional search over motion
-    /// primitives joined by exact steering, shortcuts).
+    /// shortcuts), `lattice` (bidirectional search over motion
+    /// primitives joined by exact steering, shortcuts) or `rrt-connect`
+    /// (RRT-Connect over motion primitives, trees joined by exact
+    /// steering, shortcuts).
     #[arg(long, value_name = "METHOD")]
     pub method: Option<String>,
 }
@@ -69,8 +71,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         (true, None | Some("auto")) => (CarMethod::Laumond, TrailerMethod::Auto),
         (true, Some("laumond")) => (CarMethod::Laumond, TrailerMethod::Laumond),
         (true, Some("lattice")) => (CarMethod::Laumond, TrailerMethod::Lattice),
+        (true, Some("rrt-connect")) => (CarMethod::Laumond, TrailerMethod::RrtConnect),
         (true, Some(m)) => {
-            anyhow::bail!("--method {m}: expected auto, laumond or lattice for a trailer scenario")
+            anyhow::bail!(
+                "--method {m}: expected auto, laumond, lattice or rrt-connect for a trailer scenario"
+            )
         }
     };
     let options = Options {

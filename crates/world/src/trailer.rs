@@ -135,6 +135,8 @@
 use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::time::Instant;
 
+pub mod rrt;
+
 use crate::check::Clearance;
 use crate::error::Error;
 use crate::geom;
@@ -410,18 +412,24 @@ pub enum TrailerMethod {
     /// Laumond's scheme only: guide ([`crate::guide`]), subdivision with
     /// exact steering, shortcuts.
     Laumond,
-    /// The bidirectional primitive search only (the sampling-based
+    /// The bidirectional primitive search only (a search-based
     /// fallback), then shortcuts.
     Lattice,
+    /// RRT-Connect (Kuffner & LaValle 2000) over closed-form primitives,
+    /// the trees joined by exact steering ([`rrt`]; module docs), then
+    /// shortcuts: the sampling-based fallback.
+    RrtConnect,
 }
 
 impl TrailerMethod {
-    /// `auto`, `laumond` or `lattice` (the CLI's `--method` values).
+    /// `auto`, `laumond`, `lattice` or `rrt-connect` (the CLI's
+    /// `--method` values).
     pub fn name(self) -> &'static str {
         match self {
             TrailerMethod::Auto => "auto",
             TrailerMethod::Laumond => "laumond",
             TrailerMethod::Lattice => "lattice",
+            TrailerMethod::RrtConnect => "rrt-connect",
         }
     }
 }
@@ -604,6 +612,10 @@ impl Rng {
     }
     fn below(&mut self, n: usize) -> usize {
         (self.next_u64() % n.max(1) as u64) as usize
+    }
+    /// Uniform in `[0, 1)` (53 bits).
+    fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 
@@ -937,7 +949,14 @@ fn plan_trailer_with(
     // call that fails costs up to 1 s; cells with positive clearance:
     // `disk_clearance` is 0 inside obstacles); then the primitive search.
     let mut found: Option<(Vec<Motion>, Vec<SteerCall>, String)> = None;
-    if method_opt != TrailerMethod::Lattice {
+    if method_opt == TrailerMethod::RrtConnect {
+        cx.report("rrt-connect", 0.0);
+        let (groups, nodes) = rrt::rrt_connect(&mut cx, start, goal, rrt::RRT_ITERATIONS)?;
+        expansions = nodes;
+        let (m, c) = calls_of_groups(rig, start, goal, groups)?;
+        found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
+    }
+    if method_opt == TrailerMethod::Auto || method_opt == TrailerMethod::Laumond {
         cx.report("laumond", 0.0);
         found = laumond(&mut cx, &start, &goal);
         if found.is_none() && method_opt == TrailerMethod::Laumond {

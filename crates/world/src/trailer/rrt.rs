@@ -1,0 +1,367 @@
+//! RRT-Connect (Kuffner & LaValle 2000) for the robot with a trailer, the
+//! sampling-based method of [`super::TrailerMethod::RrtConnect`] (module
+//! docs of [`crate::trailer`], "RRT-Connect").
+//!
+//! The configuration space is `(x, y, θ, φ)` with the joint limit
+//! `|φ| ≤ φ_max`, the bodies and the robot–trailer distance as obstacles
+//! ([`super::Rig::clearances`]). Two trees grow from the start and from the
+//! goal by short closed-form primitives of the true system
+//! ([`super::primitive_pose`]), each certified by the no-tunnelling walk;
+//! the trees are joined by the first stage of hitch's exact steering
+//! ([`super::quick_steer`], end error `ε ≤ 1e-9`, certified) once a node of
+//! one tree is close to a node of the other.
+
+use std::collections::HashSet;
+
+use super::{Ctx, Motion, Rig, Rng, key, primitive_pose, quick_steer, walk};
+use crate::error::Error;
+use hitch_trailer::{TrailerPose, wrap_angle};
+
+/// Control time of one extension (a constant unit-speed control).
+pub const RRT_STEP: f64 = 1.0;
+
+/// Iteration cap of [`rrt_connect`] when run alone.
+pub const RRT_ITERATIONS: usize = 20_000;
+
+/// Extensions of the other tree in one connect step.
+const CONNECT_STEPS: usize = 40;
+
+/// Exact steering attempts evaluated together (rayon) per bridge.
+const BRIDGE_BATCH: usize = 4;
+
+/// Cap on exact steering attempts between the trees.
+const MAX_BRIDGES: usize = 600;
+
+/// Gate for a bridge of exact steering: `|Δp| ≤ GATE_XY` (metres),
+/// `|Δθ| ≤ GATE_THETA`, `|Δφ| ≤ GATE_PHI` (radians).
+const GATE_XY: f64 = 1.5;
+const GATE_THETA: f64 = 0.25;
+const GATE_PHI: f64 = 0.15;
+
+/// Steering angles `a` of the extension controls `u = (±cos a, sin a)`.
+const ANGLES: [f64; 7] = [0.0, 0.25, -0.25, 0.5, -0.5, 0.8, -0.8];
+
+/// The nearest-neighbour metric (module docs of [`crate::trailer`]):
+/// `d² = Δx² + Δy² + (w_θ Δθ)² + (w_φ Δφ)²`, angles mod 2π.
+#[derive(Debug, Clone, Copy)]
+pub struct Metric {
+    /// Metres per radian of heading: the least turning radius of the
+    /// extension controls, `1/tan 0.8` (the arc length that turns by `Δθ`).
+    pub w_theta: f64,
+    /// Metres per radian of joint angle: `l_t` (the trailer's axle moves
+    /// by `l_t Δφ`; `φ` relaxes over a length `l_t` of travel).
+    pub w_phi: f64,
+}
+
+impl Metric {
+    /// The metric of `rig`.
+    pub fn of(rig: &Rig) -> Metric {
+        Metric {
+            w_theta: 1.0 / ANGLES[5].tan(),
+            w_phi: rig.robot.l_t(),
+        }
+    }
+
+    /// `d(a, b)`.
+    pub fn dist(&self, a: &TrailerPose, b: &TrailerPose) -> f64 {
+        let (dx, dy) = (a.x - b.x, a.y - b.y);
+        let dt = self.w_theta * wrap_angle(a.theta - b.theta);
+        let dp = self.w_phi * wrap_angle(a.phi - b.phi);
+        (dx * dx + dy * dy + dt * dt + dp * dp).sqrt()
+    }
+}
+
+/// `true` when exact steering between `a` and `b` is worth a try (short
+/// and cheap for gaps small in `θ` and in `φ`, the fourth-order
+/// direction).
+fn gated(a: &TrailerPose, b: &TrailerPose) -> bool {
+    (a.x - b.x).hypot(a.y - b.y) <= GATE_XY
+        && wrap_angle(a.theta - b.theta).abs() <= GATE_THETA
+        && wrap_angle(a.phi - b.phi).abs() <= GATE_PHI
+}
+
+struct RNode {
+    q: TrailerPose,
+    parent: usize,
+    /// Control applied from the parent for [`RRT_STEP`] (`(0, 0)` at the
+    /// root).
+    u: (f64, f64),
+}
+
+struct RTree {
+    nodes: Vec<RNode>,
+    cells: HashSet<(i64, i64, i64, i64)>,
+}
+
+impl RTree {
+    fn new(root: TrailerPose) -> RTree {
+        let mut cells = HashSet::new();
+        cells.insert(key(&root));
+        RTree {
+            nodes: vec![RNode {
+                q: root,
+                parent: usize::MAX,
+                u: (0.0, 0.0),
+            }],
+            cells,
+        }
+    }
+
+    /// Nearest node (ties: the lower index).
+    fn nearest(&self, metric: &Metric, q: &TrailerPose) -> usize {
+        let mut best = (f64::INFINITY, 0);
+        for (i, n) in self.nodes.iter().enumerate() {
+            let d = metric.dist(&n.q, q);
+            if d < best.0 {
+                best = (d, i);
+            }
+        }
+        best.1
+    }
+
+    /// The controls from the root to node `k`, in order.
+    fn chain(&self, mut k: usize) -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
+        while k != 0 && k < self.nodes.len() {
+            out.push(self.nodes[k].u);
+            k = self.nodes[k].parent;
+        }
+        out.reverse();
+        out
+    }
+}
+
+/// The two trees and what they share.
+struct Rrt<'c, 'a> {
+    cx: &'c mut Ctx<'a>,
+    metric: Metric,
+    controls: Vec<(f64, f64)>,
+    trees: [RTree; 2],
+    tried: HashSet<(usize, usize)>,
+    bridges: usize,
+}
+
+impl Rrt<'_, '_> {
+    /// Extends tree `t` from node `from` towards `target`: the extension
+    /// controls in the order of the metric distance of their end to the
+    /// target (ties by index), the first whose end lies in a new cell of
+    /// the tree and whose motion the walk certifies.
+    fn extend(&mut self, t: usize, from: usize, target: &TrailerPose) -> Option<usize> {
+        let (rig, world, margin) = (self.cx.rig, self.cx.world, self.cx.opt.margin);
+        let q = self.trees[t].nodes[from].q;
+        let mut cands: Vec<(f64, usize, TrailerPose)> = self
+            .controls
+            .iter()
+            .enumerate()
+            .map(|(i, &(u1, u2))| {
+                let e = primitive_pose(&rig.robot, &q, u1, u2, RRT_STEP);
+                (self.metric.dist(&e, target), i, e)
+            })
+            .collect();
+        cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for (_, i, e) in cands {
+            if self.trees[t].cells.contains(&key(&e)) {
+                continue;
+            }
+            let (u1, u2) = self.controls[i];
+            let free = walk(world, &rig, margin, RRT_STEP, 1.0, |s| {
+                Some(primitive_pose(&rig.robot, &q, u1, u2, s))
+            });
+            if free.is_none() {
+                continue;
+            }
+            let tree = &mut self.trees[t];
+            tree.cells.insert(key(&e));
+            tree.nodes.push(RNode {
+                q: e,
+                parent: from,
+                u: (u1, u2),
+            });
+            return Some(tree.nodes.len() - 1);
+        }
+        None
+    }
+
+    /// Tries to join node `k` of tree `t` to the other tree by exact
+    /// steering: the other tree's nodes within the gate, nearest first (by
+    /// the metric, ties by index), not tried before, at most
+    /// [`BRIDGE_BATCH`] steered in parallel; the first certified in that
+    /// order wins (independent of the number of threads). Returns the
+    /// start-tree node, the goal-tree node and the bridge.
+    fn bridge(&mut self, t: usize, k: usize) -> Option<(usize, usize, Vec<Motion>)> {
+        use rayon::prelude::*;
+        if self.bridges >= MAX_BRIDGES {
+            return None;
+        }
+        let q = self.trees[t].nodes[k].q;
+        let o = 1 - t;
+        let mut near: Vec<(f64, usize)> = self.trees[o]
+            .nodes
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| gated(&n.q, &q))
+            .map(|(i, n)| (self.metric.dist(&n.q, &q), i))
+            .collect();
+        near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let pairs: Vec<(usize, usize)> = near
+            .into_iter()
+            .map(|(_, i)| if t == 0 { (k, i) } else { (i, k) })
+            .filter(|p| !self.tried.contains(p))
+            .take(BRIDGE_BATCH.min(MAX_BRIDGES - self.bridges))
+            .collect();
+        if pairs.is_empty() {
+            return None;
+        }
+        self.bridges += pairs.len();
+        self.cx.calls += pairs.len();
+        self.tried.extend(pairs.iter().copied());
+        let (world, rig, margin) = (self.cx.world, self.cx.rig, self.cx.opt.margin);
+        let (t0, t1) = (&self.trees[0], &self.trees[1]);
+        let got: Vec<Option<Vec<Motion>>> = pairs
+            .par_iter()
+            .map(|&(a, b)| quick_steer(world, &rig, margin, &t0.nodes[a].q, &t1.nodes[b].q))
+            .collect();
+        pairs
+            .into_iter()
+            .zip(got)
+            .find_map(|((a, b), m)| m.map(|m| (a, b, m)))
+    }
+
+    /// A configuration drawn uniformly in the bounds, `θ ∈ [0, 2π)`,
+    /// `φ ∈ [−φ_max, φ_max]`, with every clearance `≥` the margin (up to
+    /// 100 draws; else the last draw).
+    fn sample(&self, rng: &mut Rng) -> TrailerPose {
+        let b = self.cx.world.bounds();
+        let rig = self.cx.rig;
+        let mut q = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
+        for _ in 0..100 {
+            q = TrailerPose::new(
+                b[0] + rng.unit() * (b[2] - b[0]),
+                b[1] + rng.unit() * (b[3] - b[1]),
+                rng.unit() * std::f64::consts::TAU,
+                (2.0 * rng.unit() - 1.0) * rig.phi_max,
+            );
+            if rig
+                .clearances(self.cx.world, &q)
+                .iter()
+                .all(|c| *c >= self.cx.opt.margin)
+            {
+                break;
+            }
+        }
+        q
+    }
+}
+
+/// Motion groups of a path found by [`rrt_connect`]: one primitive per
+/// group, the bridge as one group.
+pub(super) type Groups = Vec<Vec<Motion>>;
+
+/// RRT-Connect between `start` and `goal` (module docs of
+/// [`crate::trailer`]): at most `iterations` iterations; the motion groups
+/// from the start to the goal and the number of tree nodes.
+pub(super) fn rrt_connect(
+    cx: &mut Ctx,
+    start: TrailerPose,
+    goal: TrailerPose,
+    iterations: usize,
+) -> Result<(Groups, usize), Error> {
+    let mut controls = Vec::with_capacity(2 * ANGLES.len());
+    for s in [1.0, -1.0] {
+        for a in ANGLES {
+            controls.push((s * a.cos(), a.sin()));
+        }
+    }
+    let mut rng = Rng(cx.opt.seed ^ 0x7272_745f_7472_6c72);
+    let metric = Metric::of(&cx.rig);
+    let mut r = Rrt {
+        cx,
+        metric,
+        controls,
+        trees: [RTree::new(start), RTree::new(goal)],
+        tried: HashSet::new(),
+        bridges: 0,
+    };
+    let nodes = |r: &Rrt| r.trees[0].nodes.len() + r.trees[1].nodes.len();
+    // The roots may already be close.
+    let mut found = r.bridge(0, 0);
+    let mut a = 0;
+    let mut it = 0;
+    while found.is_none() {
+        if r.cx.out_of_time() {
+            return Err(Error::NoPath {
+                reason: format!(
+                    "time limit reached before a first feasible path (RRT-Connect, {it} iterations, {} nodes, {} exact steering calls)",
+                    nodes(&r),
+                    r.cx.calls
+                ),
+            });
+        }
+        if it >= iterations {
+            return Err(Error::NoPath {
+                reason: format!(
+                    "RRT-Connect: the trees did not connect in {it} iterations ({} nodes, {} exact steering attempts)",
+                    nodes(&r),
+                    r.bridges
+                ),
+            });
+        }
+        it += 1;
+        if it.is_multiple_of(256) {
+            r.cx.report("rrt-connect", it as f64 / iterations.max(1) as f64);
+        }
+        // Goal bias: every tenth draw (on average) is the other root.
+        let target = if rng.below(10) == 0 {
+            r.trees[1 - a].nodes[0].q
+        } else {
+            r.sample(&mut rng)
+        };
+        let n = r.trees[a].nearest(&r.metric, &target);
+        if let Some(k) = r.extend(a, n, &target) {
+            found = r.bridge(a, k);
+            if found.is_none() {
+                // Connect: extend the other tree towards the new node while
+                // it gets closer, trying a bridge from every node it adds.
+                let b = 1 - a;
+                let qk = r.trees[a].nodes[k].q;
+                let mut m = r.trees[b].nearest(&r.metric, &qk);
+                let mut d = r.metric.dist(&r.trees[b].nodes[m].q, &qk);
+                for _ in 0..CONNECT_STEPS {
+                    let Some(j) = r.extend(b, m, &qk) else { break };
+                    found = r.bridge(b, j);
+                    let dj = r.metric.dist(&r.trees[b].nodes[j].q, &qk);
+                    if found.is_some() || dj >= d {
+                        break;
+                    }
+                    (m, d) = (j, dj);
+                }
+            }
+        }
+        a = 1 - a;
+    }
+    let Some((ka, kb, bridge)) = found else {
+        // The loop ends only with a bridge.
+        return Err(Error::NoPath {
+            reason: "internal: RRT-Connect ended without a bridge".into(),
+        });
+    };
+    let step = |(u1, u2): (f64, f64)| {
+        vec![Motion::Constant {
+            u1,
+            u2,
+            duration: RRT_STEP,
+        }]
+    };
+    let mut groups: Groups = r.trees[0].chain(ka).into_iter().map(step).collect();
+    groups.push(bridge);
+    // The goal tree's controls lead away from the goal: driven back with −u
+    // (the flow of −u inverts that of u), from node kb to the root.
+    groups.extend(
+        r.trees[1]
+            .chain(kb)
+            .into_iter()
+            .rev()
+            .map(|(u1, u2)| step((-u1, -u2))),
+    );
+    Ok((groups, nodes(&r)))
+}

@@ -344,8 +344,9 @@ pub struct SteerCall {
 pub struct Hooks<'a> {
     /// Motions from the first state to the second, or `None`.
     pub local: &'a mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<Motion>>,
-    /// `true` once the time limit has passed.
-    pub out_of_time: &'a dyn Fn() -> bool,
+    /// `true` once the time limit has passed (asked from the rayon workers
+    /// too, so `Sync`).
+    pub out_of_time: &'a (dyn Fn() -> bool + Sync),
 }
 
 /// Half-widths (metres of arc length) tried for the pieces that span a
@@ -368,7 +369,9 @@ pub const JUNCTION_SPANS: [f64; 3] = [1.0, 2.0, 3.5];
 /// depend on the number of threads). `None` if no span works, a piece
 /// between adjacent states is refused, or after [`MAX_CALLS`] calls; else
 /// the motions and the calls; with the number of steering calls made.
-/// [`Hooks::out_of_time`] is asked before every pass (`None` once it says so).
+/// [`Hooks::out_of_time`] is asked before every pass, before every piece
+/// of a pass and before the fallbacks of a junction piece (`None` once it
+/// says so: a pass then ends after the pieces already being steered).
 pub fn subdivide(
     world: &World,
     rig: &Rig,
@@ -452,14 +455,22 @@ fn subdivide_with(
         if *calls > MAX_CALLS {
             return None;
         }
-        let got: Vec<Option<Vec<Motion>>> = todo
+        let late = hooks.out_of_time;
+        // `None`: skipped, out of time.
+        let got: Vec<Option<Option<Vec<Motion>>>> = todo
             .par_iter()
             .map(|&k| {
+                if late() {
+                    return None;
+                }
                 let (i, j, _, _) = pieces[k];
                 let (a, b) = (&g.states[i], &g.states[j]);
-                crate::trailer::quick_steer(world, rig, margin, a, b)
+                Some(crate::trailer::quick_steer(world, rig, margin, a, b))
             })
             .collect();
+        if got.iter().any(Option::is_none) {
+            return None;
+        }
         let mut next: Pieces = Vec::with_capacity(pieces.len() + todo.len());
         let mut got = got.into_iter();
         for (i, j, junction, m) in pieces {
@@ -467,10 +478,13 @@ fn subdivide_with(
                 next.push((i, j, junction, m));
                 continue;
             }
-            let got = got.next()?;
+            let got = got.next()??;
             // A refused junction piece: the full exact steering, then the
             // local primitive search.
             let got = if got.is_none() && junction {
+                if (hooks.out_of_time)() {
+                    return None;
+                }
                 *calls += 1;
                 crate::trailer::exact_steer(world, rig, margin, &g.states[i], &g.states[j])
                     .or_else(|| (hooks.local)(&g.states[i], &g.states[j]))

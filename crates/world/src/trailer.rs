@@ -965,7 +965,7 @@ fn plan_trailer_with(
             });
         }
     }
-    if found.is_none() && method_opt == TrailerMethod::Auto {
+    if found.is_none() && method_opt == TrailerMethod::Auto && !cx.out_of_time() {
         cx.report("exact steering", 0.0);
         let field = Field::new(world, [goal.x, goal.y], 1e-6);
         let straight = (goal.x - start.x).hypot(goal.y - start.y);
@@ -979,6 +979,19 @@ fn plan_trailer_with(
                 to: goal,
             };
             found = Some((m, vec![call], "direct exact steering".into()));
+        }
+    }
+    if found.is_none() && method_opt == TrailerMethod::Auto {
+        cx.report("rrt-connect", 0.0);
+        match rrt::rrt_connect(&mut cx, start, goal, rrt::AUTO_ITERATIONS) {
+            Ok((groups, nodes)) => {
+                expansions = nodes;
+                let (m, c) = calls_of_groups(rig, start, goal, groups)?;
+                found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
+            }
+            // Out of time: the lattice reports the limit.
+            Err(Error::NoPath { .. }) => {}
+            Err(e) => return Err(e),
         }
     }
     let (mut motions, mut calls, method) = match found {
@@ -1057,7 +1070,17 @@ fn plan_trailer_with(
             use rayon::prelude::*;
             cands
                 .par_iter()
-                .map(|&(_, _, qa, qb, _)| quick_steer(world, rig, options.margin, &qa, &qb))
+                .map(|&(_, _, qa, qb, _)| {
+                    // Past the limit a candidate is skipped (the round then
+                    // keeps the best of those steered).
+                    if options
+                        .time_limit
+                        .is_some_and(|t| t0.elapsed().as_secs_f64() > t)
+                    {
+                        return None;
+                    }
+                    quick_steer(world, rig, options.margin, &qa, &qb)
+                })
                 .collect()
         };
         let mut pick: Option<(f64, Vec<Motion>, Vec<SteerCall>)> = None;
@@ -1176,10 +1199,17 @@ fn first_guide(
         if late() {
             break;
         }
+        // The car planner of the guide gets what is left of the limit.
+        let gopt = Options {
+            time_limit: opt
+                .time_limit
+                .map(|t| (t - t0.elapsed().as_secs_f64()).max(1e-9)),
+            ..*opt
+        };
         let g = if axle {
-            guide::axle_guide(world, rig, start, goal, gp, opt)
+            guide::axle_guide(world, rig, start, goal, gp, &gopt)
         } else {
-            guide::guide(world, rig, start, goal, gp, opt)
+            guide::guide(world, rig, start, goal, gp, &gopt)
         };
         let Some(g) = g else {
             continue;

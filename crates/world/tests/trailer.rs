@@ -376,3 +376,82 @@ fn laumond_in_the_open_is_near_the_quasi_norm() {
     }
     assert!(fails.is_empty(), "{fails:?}");
 }
+
+/// RRT-Connect alone (`--method rrt-connect`, seed 3) plans both trailer
+/// scenarios; each path passes the independent check above (re-simulated
+/// controls sampled every 2 ms, exact polygon overlap, bounds, joint limit,
+/// goal to 1e-6 on all four coordinates), and the same seed gives the same
+/// motions on one and on two threads (the bridges of exact steering are
+/// evaluated in parallel, chosen in a fixed order).
+#[test]
+fn rrt_connect_plans_both_trailer_scenarios() {
+    use hitch_world::trailer::TrailerMethod;
+    let o = Options {
+        trailer_method: TrailerMethod::RrtConnect,
+        seed: 3,
+        ..Options::default()
+    };
+    for name in ["trailer_loading_bay", "trailer_corridor"] {
+        let sc = load(name);
+        let p = plan_scenario(&sc, &o).unwrap_or_else(|e| panic!("{name}: {e}"));
+        verify(&sc, &p);
+        assert!(p.method.starts_with("rrt-connect"), "{}", p.method);
+        assert!(p.expansions >= 2 && !p.timed_out);
+        // The straight distance bounds any path's cost below (|ẋ| ≤ |u|).
+        let (a, b) = (sc.start.pose, sc.goal.pose);
+        assert!(p.cost >= (b.x - a.x).hypot(b.y - a.y));
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a thread pool");
+            let again = pool.install(|| plan_scenario(&sc, &o)).expect("replan");
+            assert_eq!(
+                again.motions, p.motions,
+                "{name}: deterministic on {threads} threads"
+            );
+        }
+        eprintln!(
+            "{name}: {}, cost {:.3} (initial {:.3}), {} cusps, clearance {:.3}, joint ≥ {:.3}, goal error {:.1e}, {:.0} ms",
+            p.method,
+            p.cost,
+            p.initial_cost,
+            p.cusps,
+            p.clearance.certified,
+            p.joint_clearance,
+            p.goal_error,
+            p.seconds * 1e3
+        );
+    }
+}
+
+/// RRT-Connect's time limit: before a first path it is the clear
+/// "no path found" error naming the limit; a limit that falls after the
+/// first path returns that path (checked independently), marked
+/// `timed_out` if the shortcuts were cut short.
+#[test]
+fn rrt_connect_honours_the_time_limit() {
+    use hitch_world::trailer::TrailerMethod;
+    let sc = load("trailer_loading_bay");
+    let o = |t: f64| Options {
+        trailer_method: TrailerMethod::RrtConnect,
+        time_limit: Some(t),
+        ..Options::default()
+    };
+    match plan_scenario(&sc, &o(1e-9)) {
+        Err(hitch_world::Error::NoPath { reason }) => {
+            assert!(
+                reason.contains("time limit") && reason.contains("RRT-Connect"),
+                "{reason}"
+            )
+        }
+        other => panic!("expected a time-limit error, got {other:?}"),
+    }
+    match plan_scenario(&sc, &o(0.05)) {
+        Ok(p) => verify(&sc, &p),
+        Err(hitch_world::Error::NoPath { reason }) => {
+            assert!(reason.contains("time limit"), "{reason}")
+        }
+        Err(e) => panic!("unexpected error {e}"),
+    }
+}

@@ -20,8 +20,13 @@ use hitch_trailer::{TrailerPose, wrap_angle};
 /// Control time of one extension (a constant unit-speed control).
 pub const RRT_STEP: f64 = 1.0;
 
-/// Iteration cap of [`rrt_connect`] when run alone.
+/// Iteration cap of [`rrt_connect`] when run alone
+/// ([`super::TrailerMethod::RrtConnect`]).
 pub const RRT_ITERATIONS: usize = 20_000;
+
+/// Iteration cap of [`rrt_connect`] in [`super::TrailerMethod::Auto`]
+/// (after Laumond's scheme and direct steering, before the lattice).
+pub const AUTO_ITERATIONS: usize = 4_000;
 
 /// Extensions of the other tree in one connect step.
 const CONNECT_STEPS: usize = 40;
@@ -327,6 +332,9 @@ pub(super) fn rrt_connect(
                 let mut m = r.trees[b].nearest(&r.metric, &qk);
                 let mut d = r.metric.dist(&r.trees[b].nodes[m].q, &qk);
                 for _ in 0..CONNECT_STEPS {
+                    if r.cx.out_of_time() {
+                        break;
+                    }
                     let Some(j) = r.extend(b, m, &qk) else { break };
                     found = r.bridge(b, j);
                     let dj = r.metric.dist(&r.trees[b].nodes[j].q, &qk);
@@ -364,4 +372,53 @@ pub(super) fn rrt_connect(
             .map(|(u1, u2)| step((-u1, -u2))),
     );
     Ok((groups, nodes(&r)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hitch_trailer::TrailerRobot;
+
+    /// The goal tree's edges are driven back with `−u`: from the end of
+    /// `u` the closed-form flow of `−u` for the same time returns to the
+    /// start (every extension control, joint angles up to the limit).
+    #[test]
+    fn minus_u_inverts_every_extension() {
+        let robot = TrailerRobot::new(0.6, 2.5).unwrap();
+        let mut worst = 0.0f64;
+        for s in [1.0, -1.0] {
+            for a in ANGLES {
+                let (u1, u2) = (s * a.cos(), a.sin());
+                for phi in [-1.1, -0.3, 0.0, 0.6, 1.15] {
+                    let q = TrailerPose::new(3.0, -1.0, 2.0, phi);
+                    let e = primitive_pose(&robot, &q, u1, u2, RRT_STEP);
+                    let back = primitive_pose(&robot, &e, -u1, -u2, RRT_STEP);
+                    worst = worst.max(hitch_planner::piece::pose_error(&back, &q));
+                    // Not vacuous: the extension moves the rig.
+                    assert!(hitch_planner::piece::pose_error(&e, &q) > 0.1);
+                }
+            }
+        }
+        assert!(worst < 1e-12, "{worst:e}");
+    }
+
+    /// The metric is symmetric, zero only on equal configurations (angles
+    /// mod 2π), and weighs a radian of `φ` as `l_t` metres.
+    #[test]
+    fn metric_is_a_weighted_distance() {
+        let robot = TrailerRobot::new(0.6, 2.5).unwrap();
+        let fp = crate::world::Footprint::Disk { radius: 0.5 };
+        let rig = Rig {
+            robot,
+            body: fp,
+            trailer: fp,
+            phi_max: 1.2,
+        };
+        let m = Metric::of(&rig);
+        let a = TrailerPose::new(1.0, 2.0, 0.3, 0.1);
+        let b = TrailerPose::new(1.0, 2.0, 0.3 + std::f64::consts::TAU, 0.6);
+        assert!((m.dist(&a, &b) - 2.5 * 0.5).abs() < 1e-12);
+        assert!((m.dist(&a, &b) - m.dist(&b, &a)).abs() < 1e-15);
+        assert!(m.dist(&a, &a) < 1e-15);
+    }
 }

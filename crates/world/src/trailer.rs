@@ -954,6 +954,7 @@ fn plan_trailer_with(
         let (groups, nodes) = rrt::rrt_connect(&mut cx, start, goal, rrt::RRT_ITERATIONS)?;
         expansions = nodes;
         let (m, c) = calls_of_groups(rig, start, goal, groups)?;
+        let (m, c) = rrt::repair_tail(&mut cx, start, goal, m, c)?;
         found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
     }
     if method_opt == TrailerMethod::Auto || method_opt == TrailerMethod::Laumond {
@@ -987,7 +988,9 @@ fn plan_trailer_with(
             Ok((groups, nodes)) => {
                 expansions = nodes;
                 let (m, c) = calls_of_groups(rig, start, goal, groups)?;
-                found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
+                if let Ok((m, c)) = rrt::repair_tail(&mut cx, start, goal, m, c) {
+                    found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
+                }
             }
             // Out of time: the lattice reports the limit.
             Err(Error::NoPath { .. }) => {}

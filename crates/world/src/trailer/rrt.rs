@@ -15,6 +15,7 @@ use std::collections::HashSet;
 
 use super::{Ctx, Motion, Rig, Rng, key, primitive_pose, quick_steer, walk};
 use crate::error::Error;
+use crate::guide::SteerCall;
 use hitch_trailer::{TrailerPose, wrap_angle};
 
 /// Control time of one extension (a constant unit-speed control).
@@ -27,6 +28,9 @@ pub const RRT_ITERATIONS: usize = 20_000;
 /// Iteration cap of [`rrt_connect`] in [`super::TrailerMethod::Auto`]
 /// (after Laumond's scheme and direct steering, before the lattice).
 pub const AUTO_ITERATIONS: usize = 4_000;
+
+/// Controls tried per extension (the nearest to the target first).
+const EXTEND_TRIES: usize = 6;
 
 /// Extensions of the other tree in one connect step.
 const CONNECT_STEPS: usize = 40;
@@ -147,10 +151,11 @@ struct Rrt<'c, 'a> {
 }
 
 impl Rrt<'_, '_> {
-    /// Extends tree `t` from node `from` towards `target`: the extension
-    /// controls in the order of the metric distance of their end to the
-    /// target (ties by index), the first whose end lies in a new cell of
-    /// the tree and whose motion the walk certifies.
+    /// Extends tree `t` from node `from` towards `target`: of the
+    /// [`EXTEND_TRIES`] extension controls whose ends are nearest to the
+    /// target (metric; ties by index), the first whose end lies in a new
+    /// cell of the tree (`0.4 m × 5° × 0.1 rad`, as the lattice's) and
+    /// whose motion the walk certifies.
     fn extend(&mut self, t: usize, from: usize, target: &TrailerPose) -> Option<usize> {
         let (rig, world, margin) = (self.cx.rig, self.cx.world, self.cx.opt.margin);
         let q = self.trees[t].nodes[from].q;
@@ -164,8 +169,11 @@ impl Rrt<'_, '_> {
             })
             .collect();
         cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        for (_, i, e) in cands {
-            if self.trees[t].cells.contains(&key(&e)) {
+        for (_, i, e) in cands.into_iter().take(EXTEND_TRIES) {
+            // The end first (cheap): most blocked controls end blocked.
+            if self.trees[t].cells.contains(&key(&e))
+                || rig.clearances(world, &e).iter().any(|c| !(*c >= margin))
+            {
                 continue;
             }
             let (u1, u2) = self.controls[i];
@@ -372,6 +380,59 @@ pub(super) fn rrt_connect(
             .map(|(u1, u2)| step((-u1, -u2))),
     );
     Ok((groups, nodes(&r)))
+}
+
+/// Closes the goal error of an assembled RRT-Connect path. The goal
+/// tree's primitives are driven back from the bridge to the goal, and
+/// where that drives the trailer in its unstable direction (reversing)
+/// the `≈ 1e-9` end error of the bridge grows (measured up to `3e-6`
+/// over 20 primitives). If the simulated end misses the goal by more than
+/// `1e-9`, the last `k = 1, 2, 3, 4, 6, 8` calls are replaced by the first
+/// stage of exact steering ([`quick_steer`], certified) from the
+/// simulated state where they begin straight to the goal: the first that
+/// works is kept. An error if none does.
+pub(super) fn repair_tail(
+    cx: &mut Ctx,
+    start: TrailerPose,
+    goal: TrailerPose,
+    motions: Vec<Motion>,
+    calls: Vec<SteerCall>,
+) -> Result<(Vec<Motion>, Vec<SteerCall>), Error> {
+    let (world, rig, margin) = (cx.world, cx.rig, cx.opt.margin);
+    let tr = super::simulate(&rig, start, &motions)?;
+    let miss = hitch_planner::piece::pose_error(&tr.end(), &goal);
+    if miss <= 1e-9 {
+        return Ok((motions, calls));
+    }
+    for k in [1, 2, 3, 4, 6, 8] {
+        if k > calls.len() {
+            break;
+        }
+        let c = calls[calls.len() - k];
+        // `from` of every call but the first is the simulated state there.
+        cx.calls += 1;
+        let Some(m) = quick_steer(world, &rig, margin, &c.from, &goal) else {
+            continue;
+        };
+        let mut out = motions[..c.first].to_vec();
+        let mut cc = calls[..calls.len() - k].to_vec();
+        cc.push(SteerCall {
+            first: c.first,
+            len: m.len(),
+            from: c.from,
+            to: goal,
+        });
+        out.extend(m);
+        let end = super::simulate(&rig, start, &out)?.end();
+        if hitch_planner::piece::pose_error(&end, &goal) <= 1e-9 {
+            return Ok((out, cc));
+        }
+    }
+    Err(Error::NoPath {
+        reason: format!(
+            "RRT-Connect: the assembled path ends {miss:.1e} from the goal and no exact steering from its last 8 calls closes the gap"
+        ),
+    })
 }
 
 #[cfg(test)]

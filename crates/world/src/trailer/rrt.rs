@@ -172,7 +172,10 @@ impl Rrt<'_, '_> {
         for (_, i, e) in cands.into_iter().take(EXTEND_TRIES) {
             // The end first (cheap): most blocked controls end blocked.
             if self.trees[t].cells.contains(&key(&e))
-                || rig.clearances(world, &e).iter().any(|c| !(*c >= margin))
+                || rig
+                    .clearances(world, &e)
+                    .iter()
+                    .any(|c| c.is_nan() || *c < margin)
             {
                 continue;
             }

@@ -3,7 +3,9 @@
 //! steering) and the trailer scenarios (`hitch_world::trailer`, method
 //! `auto`: Laumond's scheme with exact steering, a robot guide on the
 //! loading bay from `[6, 5, 0, 0]`, an axle guide on the corridor; the one-off
-//! warm-up of the Engel solver's tables runs before the measurement).
+//! warm-up of the Engel solver's tables runs before the measurement), and
+//! the trailer scenarios with `--method rrt-connect` (RRT-Connect over
+//! closed-form primitives joined by exact steering, then shortcuts; seed 0).
 //!
 //! Run: `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 5`.
 //! Targets (issue 8): every car scenario under 100 ms median, every
@@ -12,7 +14,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use hitch::world::Scenario;
 use hitch::world::plan::{Options, plan};
-use hitch::world::trailer::plan_scenario;
+use hitch::world::trailer::{TrailerMethod, plan_scenario};
 use std::hint::black_box;
 
 fn load(name: &str) -> Scenario {
@@ -41,6 +43,17 @@ fn scenarios(c: &mut Criterion) {
         let sc = load(name);
         g.bench_function(name, |b| {
             b.iter(|| plan_scenario(black_box(&sc), &opt).map(|p| p.cost))
+        });
+    }
+    // The sampling-based method alone (`--method rrt-connect`), seed 0.
+    let rrt = Options {
+        trailer_method: TrailerMethod::RrtConnect,
+        ..Options::default()
+    };
+    for name in ["trailer_loading_bay", "trailer_corridor"] {
+        let sc = load(name);
+        g.bench_function(format!("{name}_rrt_connect"), |b| {
+            b.iter(|| plan_scenario(black_box(&sc), &rrt).map(|p| p.cost))
         });
     }
     g.finish();

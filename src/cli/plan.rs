@@ -1,6 +1,6 @@
 //! `hitch plan SCENARIO.toml`: plan a collision-free path among obstacles
 //! (a car: Laumond's scheme with Reeds–Shepp steering, `hitch_world::plan`;
-//! a robot with a trailer: exact steering and a primitive search,
+//! a robot with a trailer: exact steering, RRT-Connect and a primitive search,
 //! `hitch_world::trailer`) and print it as text or JSON, optionally drawn as
 //! SVG.
 

@@ -19,11 +19,13 @@
 //!   a guide path for the robot or for the trailer's axle with the states
 //!   of the true system along it ([`guide`]), recursive subdivision,
 //!   shortcuts); direct exact
-//!   steering; and, as the sampling-based fallback, a bidirectional search
-//!   over closed-form motion primitives whose trees are joined by exact
-//!   steering ([`trailer::TrailerMethod::Lattice`]), then shortcuts. The
+//!   steering; as the sampling-based fallback, RRT-Connect in
+//!   `(x, y, θ, φ)` over closed-form motion primitives, its trees joined by
+//!   exact steering ([`trailer::TrailerMethod::RrtConnect`],
+//!   [`trailer::rrt`]); and a bidirectional search over the same kind of
+//!   primitives ([`trailer::TrailerMethod::Lattice`]); then shortcuts. The
 //!   path reaches the goal in all four coordinates (measured goal errors
-//!   ≤ 1e-9).
+//!   ≤ 1e-8).
 //!
 //! Progress is reported through a callback ([`plan::Progress`],
 //! [`plan::plan_with_progress`], [`trailer::plan_scenario_with_progress`];
@@ -99,6 +101,34 @@
 //! |---|---|---|---|---|---|---|---|
 //! | `trailer_loading_bay` (from `[6, 5, 0, 0]`) | Laumond: robot guide `R = 4 m`, pad 0.3 m (18.63 m, 1 cusp), 18 exact-steering pieces | 27.187 | 1 | 0.464 / 0.733 m | 0.140 rad | 6e-10 | 154 ms |
 //! | `trailer_corridor` | Laumond: axle guide `R = 4 m`, pad 0.2 m (34.31 m), 34 exact-steering pieces | 36.158 | 1 | 0.093 / 0.237 m | 0.395 rad | 3e-10 | 195 ms |
+//!
+//! RRT-Connect alone (`--method rrt-connect`) and the other methods over
+//! seeds 1–20 (`hitch plan scenarios/<name>.toml --method <m> --seed <s>
+//! --json`, the JSON's `seconds`, `cost`, `cusps`; one run each at load
+//! average ≈ 2.4–2.7; the lattice's search is seed-independent, its
+//! shortcuts are not):
+//!
+//! | scenario | method | solved | median time (max) | cost median (min–max) | cusps median (range) | certified clearance, least |
+//! |---|---|---|---|---|---|---|
+//! | `trailer_loading_bay` | `rrt-connect` | 20/20 | 0.186 s (0.255) | 32.68 (26.86–50.18) | 1.5 (1–4) | 0.010 m |
+//! | `trailer_loading_bay` | `laumond` | 20/20 | 0.233 s (0.262) | 27.21 (27.15–27.28) | 1 (1–1) | 0.460 m |
+//! | `trailer_loading_bay` | `lattice` | seed 1 only | 9.9 s | 28.85 | 3 | 0.010 m |
+//! | `trailer_corridor` | `rrt-connect` | 20/20 | 0.276 s (0.780) | 39.62 (35.38–50.40) | 2 (0–6) | 0.010 m |
+//! | `trailer_corridor` | `laumond` | 20/20 | 0.245 s (0.460) | 36.17 (35.63–38.19) | 0 (0–2) | 0.010 m |
+//! | `trailer_corridor` | `lattice` | 20/20 | 0.093 s (0.170) | 41.10 (38.75–41.11) | 2 (1–2) | 0.010 m |
+//!
+//! Without the extra shortcut draws of RRT-Connect's paths
+//! ([`trailer::rrt::SHORTCUT_FACTOR`] = 1 instead of 4) the medians were
+//! 0.055 s, cost 40.57, 5 cusps (bay) and 0.151 s, 46.51, 4 cusps
+//! (corridor); before the goal-error repair 2 bay seeds of 20 missed the
+//! goal by `2e-7`/`3e-6`, and before the extension tried ends first some
+//! corridor seeds took 4.5 s. `auto` tries RRT-Connect (≤ 4,000
+//! iterations) after Laumond's scheme and direct steering and before the
+//! lattice (on the bay 0.19 s against the lattice's 9.9 s); on the shipped
+//! scenarios Laumond's scheme already succeeds. A start the corridor
+//! cannot turn round from (`[8, 4, π, 0]`, facing the dead end) defeats
+//! every method (RRT-Connect: 20,000 iterations, 5,373 nodes, the trees
+//! never within the bridge gate).
 //!
 //! With `--method lattice` (the primitive search alone) the bay took
 //! 14–16 s (cost 28.8) and the corridor ≈ 0.2 s (cost 41.087, 2 cusps);

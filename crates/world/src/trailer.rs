@@ -8,8 +8,10 @@
 //! ## Scheme
 //!
 //! [`Options::trailer_method`] chooses ([`TrailerMethod`], `hitch plan
-//! --method`): `laumond` (1, then 4), `lattice` (3, then 4), or `auto`, the
-//! default: 1, else 2, else 3, then 4 (the first that finds a path).
+//! --method`): `laumond` (1, then 5), `rrt-connect` (3, then 5),
+//! `lattice` (4, then 5), or `auto`, the default: 1, else 2, else 3
+//! (capped at [`rrt::AUTO_ITERATIONS`]), else 4, then 5 (the first that
+//! finds a path).
 //!
 //! 1. **Laumond's scheme with exact steering** ([`crate::guide`]): a
 //!    holonomic guide path — the car planner of [`crate::plan`] (holonomic
@@ -25,7 +27,8 @@
 //!    its stable direction. Robot and axle guides run as two candidates in
 //!    parallel (`rayon::join`), the cheaper result is kept (ties: robot).
 //!    Within a kind the guides ([`guide::GUIDES`], [`guide::AXLE_GUIDES`],
-//!    `(R, pad)`) are tried in order, the first whose//!    states are free (all clearances `≥` the margin) and that subdivides
+//!    `(R, pad)`) are tried in order, the first whose
+//!    states are free (all clearances `≥` the margin) and that subdivides
 //!    wins. Exact steering (the first stage: the nilpotent step in 3 pieces
 //!    refined by [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`) joins
 //!    waypoints 1 m apart; a piece refused by [`check_motion`] (bodies,
@@ -41,18 +44,63 @@
 //!    past the junction and makes up the difference: exact steering, then
 //!    the full exact steering of [`hitch_planner::plan()`], then the
 //!    primitive search of 3 (capped at 20,000 expansions) between its ends
-//!    — the sampling-based fallback where the steering fails. The time
-//!    limit is checked between guides and between subdivision passes (a
-//!    pass can overrun it: `--time-limit 0.05` on the loading bay returned
-//!    the first path after 0.29 s).
+//!    — a search-based fallback where the steering fails. The time
+//!    limit is checked between guides (the guide's car planner gets what
+//!    is left of it), before every piece of a subdivision pass and before
+//!    a junction's fallbacks; a steering call in flight is not interrupted
+//!    (hitch-planner takes no deadline). Measured: `--time-limit 0.05` on
+//!    the loading bay used to return the first path after 0.29 s; it now
+//!    stops with [`Error::NoPath`] ("time limit reached before a first
+//!    feasible path") ≈ 0.10 s after the start (0.24–0.25 s wall for the
+//!    whole command, of which 0.15 s is the process and the warm-up of the
+//!    Engel tables: 0.15 s wall with `--time-limit 1e-9`).
 //! 2. **Direct exact steering**: [`hitch_planner::plan()`] with
 //!    [`Method::Exact`] (end error `ε ≤ 1e-9`, joint limit `φ_max`) from the
 //!    start to the goal; accepted if [`check_motion`] certifies it. Tried
 //!    only when the 2-D grid distance between start and goal (obstacles
 //!    excluded) is at most `1.1 ×` the straight distance `+ 1 m` (a failing
 //!    call costs up to 1 s).
-//! 3. **Bidirectional search with motion primitives of the true system**
-//!    (the sampling-based fallback): a weighted A* from the start and one
+//! 3. **RRT-Connect** (Kuffner & LaValle 2000; [`rrt`]), the
+//!    sampling-based fallback: two trees in `(x, y, θ, φ)`, rooted at the
+//!    start and at the goal, the joint limit `|φ| ≤ φ_max`, the bodies and
+//!    the robot–trailer distance as configuration-space obstacles. Each
+//!    iteration draws a target from a generator seeded by
+//!    [`Options::seed`] — with probability 1/10 the other tree's root (goal
+//!    bias), else uniform in the bounds, `θ ∈ [0, 2π)`, `φ ∈ [−φ_max,
+//!    φ_max]`, redrawn (≤ 100 times) until every clearance is `≥` the
+//!    margin — and extends the current tree from its nearest node by one
+//!    closed-form primitive `u = (±cos a, sin a)`, `a ∈ {0, ±0.25, ±0.5,
+//!    ±0.8}`, for a control time [`rrt::RRT_STEP`] = 1 (the 6 ends nearest
+//!    to the target tried in order; the first whose end is in a new cell of
+//!    the tree and whose motion the walk below certifies). Nearest by the
+//!    weighted distance [`rrt::Metric`],
+//!    `d² = Δx² + Δy² + (w_θΔθ)² + (w_φΔφ)²`, `w_θ = 1/tan 0.8 ≈ 0.97 m`
+//!    (the arc length of the tightest extension that turns by `Δθ`),
+//!    `w_φ = l_t` (a radian of `φ` moves the trailer's axle by `l_t`, and
+//!    `φ` relaxes over `l_t` of travel): each term is about the travel a
+//!    change of that coordinate costs. (Not the Engel quasi-norm: it is
+//!    local to a chart at one end, costs a chart per pair, and grows as
+//!    `|Δ|^{1/3}`, `|Δ|^{1/4}` across the heading, where a short primitive
+//!    cannot follow anyway.) *Connect*: every new node is first offered to
+//!    the other tree by exact steering — its nodes within the gate
+//!    `|Δp| ≤ 1.5 m`, `|Δθ| ≤ 0.25`, `|Δφ| ≤ 0.15` (short, cheap gaps for
+//!    the steering: small in `φ`, the fourth-order direction), nearest
+//!    first, four at a time steered in parallel (rayon) by the first stage
+//!    of exact steering (ε ≤ 1e-9, certified), the first certified in that
+//!    order wins; else the other tree is extended towards the new node
+//!    while it gets closer (≤ 40 steps), each of its new nodes offered
+//!    likewise; then the trees swap roles. Goal-tree edges are driven back
+//!    with `−u` (the flow of `−u` inverts that of `u`); where that
+//!    reverses the trailer (its unstable direction) the bridge's `1e-9`
+//!    grows (measured to `3e-6`), so an end missing the goal by `> 1e-9` is
+//!    closed by exact steering from one of the last 1–8 call boundaries
+//!    ([`rrt`]'s `repair_tail`). The path gets
+//!    [`rrt::SHORTCUT_FACTOR`]` × `[`Options::trailer_shortcuts`] shortcut
+//!    draws (its detours are long: over seeds 1–20 the median cost fell
+//!    from 40.6 to 32.7 on the bay, 46.5 to 39.6 in the corridor, for median times 0.055 → 0.19 s and 0.15 → 0.28 s). The
+//!    limit is checked every iteration and every connect step.
+//! 4. **Bidirectional search with motion primitives of the true system**
+//!    (a search-based fallback): a weighted A* from the start and one
 //!    from the goal, expanded alternately, over the primitives
 //!    `u = (±cos a, sin a)`, `a ∈ {0, ±0.25, ±0.5}`, for a time
 //!    [`PRIMITIVE_TIME`], on cells of `0.4 m × 5° × 0.1 rad` in
@@ -76,7 +124,7 @@
 //!    steering (the nilpotent step in 3 pieces refined by
 //!    [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`), accepted if
 //!    certified; at most 60 attempts and 200,000 expansions.
-//! 4. **Shortcut optimization**: pairs of steering-call boundaries
+//! 5. **Shortcut optimization**: pairs of steering-call boundaries
 //!    ([`TrailerPlan::calls`]) at most 8 calls apart drawn from a seeded generator
 //!    ([`Options::trailer_shortcuts`] draws, in rounds of 4 steered in
 //!    parallel with rayon); the stretch is replaced by the exact steering
@@ -404,9 +452,10 @@ pub struct TrailerPlan {
 /// The trailer planner's method (`hitch plan --method`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TrailerMethod {
-    /// Direct exact steering when the grid distance is near the straight
-    /// one, else Laumond's scheme, else the primitive search (the first
-    /// that finds a path; module docs).
+    /// Laumond's scheme, else direct exact steering when the grid distance
+    /// is near the straight one, else RRT-Connect (at most
+    /// [`rrt::AUTO_ITERATIONS`] iterations), else the primitive search (the
+    /// first that finds a path; module docs).
     #[default]
     Auto,
     /// Laumond's scheme only: guide ([`crate::guide`]), subdivision with
@@ -1033,7 +1082,13 @@ fn plan_trailer_with(
     let mut shortcuts = 0;
     let mut timed_out = false;
     let mut best = cost_of(&motions);
-    let mut left = options.trailer_shortcuts;
+    // RRT-Connect's paths wander: they get rrt::SHORTCUT_FACTOR times the draws.
+    let draws = if method.starts_with("rrt-connect") {
+        options.trailer_shortcuts * rrt::SHORTCUT_FACTOR
+    } else {
+        options.trailer_shortcuts
+    };
+    let mut left = draws;
     while left > 0 {
         if cx.out_of_time() {
             timed_out = true;
@@ -1043,10 +1098,7 @@ fn plan_trailer_with(
         if n < 2 {
             break;
         }
-        cx.report(
-            "shortcuts",
-            1.0 - left as f64 / options.trailer_shortcuts.max(1) as f64,
-        );
+        cx.report("shortcuts", 1.0 - left as f64 / draws.max(1) as f64);
         let first = |c: usize| calls.get(c).map_or(motions.len(), |k| k.first);
         // Draw the round's candidates (calls ci..cj, qa, qb, old cost).
         let mut cands = Vec::new();

@@ -29,6 +29,10 @@ pub const RRT_ITERATIONS: usize = 20_000;
 /// (after Laumond's scheme and direct steering, before the lattice).
 pub const AUTO_ITERATIONS: usize = 4_000;
 
+/// Shortcut draws of an RRT-Connect path, per
+/// [`crate::plan::Options::trailer_shortcuts`].
+pub const SHORTCUT_FACTOR: usize = 4;
+
 /// Controls tried per extension (the nearest to the target first).
 const EXTEND_TRIES: usize = 6;
 

@@ -102,6 +102,13 @@
 //! | `trailer_loading_bay` (from `[6, 5, 0, 0]`) | Laumond: robot guide `R = 4 m`, pad 0.3 m (18.63 m, 1 cusp), 18 exact-steering pieces | 27.187 | 1 | 0.464 / 0.733 m | 0.140 rad | 6e-10 | 154 ms |
 //! | `trailer_corridor` | Laumond: axle guide `R = 4 m`, pad 0.2 m (34.31 m), 34 exact-steering pieces | 36.158 | 1 | 0.093 / 0.237 m | 0.395 rad | 3e-10 | 195 ms |
 //!
+//! `--method rrt-connect`, seed 0, same command (`plan_trailer/*_rrt_connect`;
+//! in the same run, at load average ≈ 1–2: `auto` bay 247 ms, corridor
+//! 260 ms): bay 208 ms median (cost 27.602, 1 cusp, 104 tree nodes,
+//! clearance ≥ 0.556 m, joint ≥ 0.036 rad, goal error 1e-10); corridor
+//! 473 ms (cost 41.527, 2 cusps, 545 nodes, ≥ 0.010 m, joint ≥ 0.069 rad,
+//! goal error 4e-10). Both under the 1 s.
+//!
 //! RRT-Connect alone (`--method rrt-connect`) and the other methods over
 //! seeds 1–20 (`hitch plan scenarios/<name>.toml --method <m> --seed <s>
 //! --json`, the JSON's `seconds`, `cost`, `cusps`; one run each at load

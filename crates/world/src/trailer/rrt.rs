@@ -8,7 +8,7 @@
 //! goal by short closed-form primitives of the true system
 //! ([`super::primitive_pose`]), each certified by the no-tunnelling walk;
 //! the trees are joined by the first stage of hitch's exact steering
-//! ([`super::quick_steer`], end error `ε ≤ 1e-9`, certified) once a node of
+//! (`quick_steer`, end error `ε ≤ 1e-9`, certified) once a node of
 //! one tree is close to a node of the other.
 
 use std::collections::HashSet;
@@ -21,11 +21,11 @@ use hitch_trailer::{TrailerPose, wrap_angle};
 /// Control time of one extension (a constant unit-speed control).
 pub const RRT_STEP: f64 = 1.0;
 
-/// Iteration cap of [`rrt_connect`] when run alone
+/// Iteration cap of RRT-Connect when run alone
 /// ([`super::TrailerMethod::RrtConnect`]).
 pub const RRT_ITERATIONS: usize = 20_000;
 
-/// Iteration cap of [`rrt_connect`] in [`super::TrailerMethod::Auto`]
+/// Iteration cap of RRT-Connect in [`super::TrailerMethod::Auto`]
 /// (after Laumond's scheme and direct steering, before the lattice).
 pub const AUTO_ITERATIONS: usize = 4_000;
 

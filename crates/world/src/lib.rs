@@ -132,7 +132,14 @@
 //! corridor seeds took 4.5 s. `auto` tries RRT-Connect (≤ 4,000
 //! iterations) after Laumond's scheme and direct steering and before the
 //! lattice (on the bay 0.19 s against the lattice's 9.9 s); on the shipped
-//! scenarios Laumond's scheme already succeeds. A start the corridor
+//! scenarios Laumond's scheme already succeeds. In the bay's yard from
+//! `[10, 10, −0.8, 0.5]` (next to the pillar, trailer bent; the test
+//! `auto_falls_back_to_rrt_connect_where_laumond_fails`) no guide works:
+//! `auto` falls through to RRT-Connect, seeds 1–20 all solved, median
+//! 0.283 s (max 0.359; RRT-Connect alone 0.178 s), cost median 22.74
+//! (20.35–42.52), 1 cusp; before, `auto` went on to the lattice there:
+//! 6.2 s (one run, seed 0: cost 26.392, 3 cusps; RRT-Connect seed 0:
+//! 26.171, 1 cusp). A start the corridor
 //! cannot turn round from (`[8, 4, π, 0]`, facing the dead end) defeats
 //! every method (RRT-Connect: 20,000 iterations, 5,373 nodes, the trees
 //! never within the bridge gate).

@@ -455,3 +455,37 @@ fn rrt_connect_honours_the_time_limit() {
         Err(e) => panic!("unexpected error {e}"),
     }
 }
+
+/// Where Laumond's scheme fails `auto` falls back to RRT-Connect: in the
+/// loading bay's yard from `[10, 10, −0.8, 0.5]` (next to the pillar,
+/// trailer bent) no guide's states are free, so `--method laumond` is
+/// "no path found"; `auto` plans it by RRT-Connect (the lattice, its next
+/// fallback, needs ≈ 6 s there), and the path passes the independent
+/// check.
+#[test]
+fn auto_falls_back_to_rrt_connect_where_laumond_fails() {
+    use hitch_world::trailer::TrailerMethod;
+    let mut sc = load("trailer_loading_bay");
+    sc.start = State {
+        pose: hitch_car::Pose::new(10.0, 10.0, -0.8),
+        phi: Some(0.5),
+    };
+    let laumond = Options {
+        trailer_method: TrailerMethod::Laumond,
+        ..Options::default()
+    };
+    assert!(matches!(
+        plan_scenario(&sc, &laumond),
+        Err(hitch_world::Error::NoPath { .. })
+    ));
+    let p = plan_scenario(&sc, &Options::default()).expect("auto plans it");
+    assert!(p.method.starts_with("rrt-connect"), "{}", p.method);
+    verify(&sc, &p);
+    eprintln!(
+        "auto from [10, 10, −0.8, 0.5]: {}, cost {:.3}, {} cusps, {:.0} ms",
+        p.method,
+        p.cost,
+        p.cusps,
+        p.seconds * 1e3
+    );
+}

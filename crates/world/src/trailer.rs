@@ -1011,7 +1011,14 @@ fn plan_trailer_with(
         found = laumond(&mut cx, &start, &goal);
         if found.is_none() && method_opt == TrailerMethod::Laumond {
             return Err(Error::NoPath {
-                reason: "laumond: no guide could be subdivided into certified exact steering pieces (try --method lattice)".into(),
+                reason: if cx.out_of_time() {
+                    format!(
+                        "time limit reached before a first feasible path (laumond, {} exact steering calls)",
+                        cx.calls
+                    )
+                } else {
+                    "laumond: no guide could be subdivided into certified exact steering pieces (try --method rrt-connect or lattice)".into()
+                },
             });
         }
     }

@@ -489,3 +489,24 @@ fn auto_falls_back_to_rrt_connect_where_laumond_fails() {
         p.seconds * 1e3
     );
 }
+
+/// Laumond's scheme checks the limit inside its subdivision passes: with
+/// 0.05 s on the loading bay it returns a path (checked independently) or
+/// the "no path found" error naming the time limit, never another error.
+#[test]
+fn laumond_honours_the_time_limit() {
+    use hitch_world::trailer::TrailerMethod;
+    let sc = load("trailer_loading_bay");
+    let o = Options {
+        trailer_method: TrailerMethod::Laumond,
+        time_limit: Some(0.05),
+        ..Options::default()
+    };
+    match plan_scenario(&sc, &o) {
+        Ok(p) => verify(&sc, &p),
+        Err(hitch_world::Error::NoPath { reason }) => {
+            assert!(reason.contains("time limit"), "{reason}")
+        }
+        Err(e) => panic!("unexpected error {e}"),
+    }
+}

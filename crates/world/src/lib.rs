@@ -35,7 +35,8 @@
 //! before a first feasible path") before one.
 //!
 //! rayon: the trailer's two guide kinds run as parallel candidates, and
-//! its subdivision pieces and shortcut candidates are steered in parallel
+//! its subdivision pieces, RRT-Connect's bridge candidates and shortcut
+//! candidates are steered in parallel
 //! (results collected in order: the same path on any number of threads).
 //! Not parallel: the collision check of one path (walking the motions of
 //! paths of ≥ 8 motions in parallel measured no gain on the two shared

@@ -433,7 +433,8 @@ pub struct TrailerPlan {
     pub seconds: f64,
     /// Exact steering calls.
     pub steer_calls: usize,
-    /// Search nodes expanded (both trees).
+    /// Search nodes expanded (both trees; RRT-Connect: nodes of both
+    /// trees).
     pub expansions: usize,
     /// Accepted shortcuts.
     pub shortcuts: usize,
@@ -441,8 +442,9 @@ pub struct TrailerPlan {
     pub initial_cost: f64,
     /// `true` if the time limit cut the optimization short.
     pub timed_out: bool,
-    /// `direct exact steering`, `laumond (guide R = …, pad …)` or
-    /// `bidirectional primitives + exact steering`.
+    /// `direct exact steering`, `laumond (guide R = …, pad …)`,
+    /// `rrt-connect (N nodes)` or `bidirectional primitives + exact
+    /// steering`.
     pub method: String,
     /// The steering calls (and primitives) the motions consist of, in
     /// order: each drives its `from` state to its `to` state.

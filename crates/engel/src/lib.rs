@@ -150,6 +150,7 @@
 //! | criterion, 1 024 of the same targets, tables warm | `engel_solve_random_target`: mean 98.4 µs per solve (95 % CI 91.3–106.0 µs; the mean carries the slow tail). `engel_solve_per_target` (each solve timed inside criterion's loop): 66 883 solves, **100 % solved**, **median 29.2 µs**, p90 64.7 µs, p99 1.49 ms (wall, load ≈ 6), max 66 ms | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
 //! | the same percentiles on an idle machine (load ≈ 1.4, commit a569c5c) | 3 000 / 3 000 solved; wall: median 26.6 µs, p90 55.3 µs, **p99 552 µs**, max 28 ms; thread CPU: median 26.3 µs, p99 552 µs | `cargo run --release -p hitch-engel --example percentiles -- 3000` |
 //! | criterion on an idle machine (load ≈ 1.4–1.7, commit a569c5c) | `engel_solve_random_target`: mean 63.0 µs (95 % CI 61.2–64.8 µs). `engel_solve_per_target`: 97 183 solves, **100 % solved**, **median 26.8 µs**, p90 57.3 µs, **p99 322 µs** (wall), max 30.5 ms | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
+//! | criterion on an idle machine, final code (load ≈ 1.0, commit 2f93aec: glued chart, figure-eight certificate and phase shooting) | `engel_solve_random_target`: mean 48.8 µs (95 % CI 47.9–49.7 µs). `engel_solve_per_target`: 138 817 solves, **100 % solved**, **median 22.9 µs**, p90 50.5 µs, **p99 297 µs** (wall), max 12.6 ms | `cargo bench --bench engel -- --warm-up-time 1 --measurement-time 5` |
 //!
 //! **Targets next to the abnormal lines** (0, ±T, 0, ±T³/6) that are
 //! *not* made by Exp (once the known gap). Along any horizontal curve

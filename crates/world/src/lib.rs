@@ -77,14 +77,15 @@
 //!
 //! Shipped scenarios (`scenarios/*.toml`), default [`plan::Options`]
 //! (margin 0.02 m), seed 0; `cargo bench --bench plan -- --warm-up-time 1
-//! --measurement-time 4` on the shared 2-core machine (car rows: load
-//! average ≈ 5; at load ≈ 8 the times were up to 5× higher):
+//! --measurement-time 5` on the 2-core machine, idle (load average ≈ 1.0,
+//! commit 2f93aec; an earlier run at load ≈ 5 gave 2.4 / 57 / 17 ms, at
+//! load ≈ 8 up to 5× higher):
 //!
 //! | scenario | holonomic stage | length | cusps | clearance (certified / sampled) | median time |
 //! |---|---|---|---|---|---|
-//! | `parallel_parking` | footprint `(x, y, θ)` | 7.233 m | 1 | 0.010 / 0.031 m | 2.4 ms |
-//! | `cluttered` (20 random polygons) | mid disk | 44.836 m | 1 | 0.010 / 0.041 m | 57 ms |
-//! | `warehouse` (80 × 60 PGM) | outer disk | 25.924 m | 1 | 0.010 / 0.021 m | 17 ms |
+//! | `parallel_parking` | footprint `(x, y, θ)` | 7.233 m | 1 | 0.010 / 0.031 m | 1.48 ms |
+//! | `cluttered` (20 random polygons) | mid disk | 44.836 m | 1 | 0.010 / 0.041 m | 41.4 ms |
+//! | `warehouse` (80 × 60 PGM) | outer disk | 25.924 m | 1 | 0.010 / 0.021 m | 12.6 ms |
 //!
 //! RRT-Connect (`--method rrt-connect`, seed 0, one run of the test
 //! `rrt_connect_plans_every_car_scenario` at load ≈ 8): parking 7.222 m,
@@ -94,18 +95,19 @@
 //! The robot with a trailer (`l_r = 0.6`, `l_t = 2.5`, `φ_max = 1.2`; cost
 //! = sub-Riemannian length `∫|u|`; "joint" = certified `φ_max − |φ|`),
 //! default method `auto`, `cargo bench --bench plan -- --warm-up-time 1
-//! --measurement-time 5` at load average ≈ 1.7–2.6 (in the same run the
-//! car scenarios took 1.58 / 42.1 / 12.9 ms; an earlier run at load 3–4:
-//! bay 355 ms, corridor 278 ms, cars 3.1 / 75 / 22 ms):
+//! --measurement-time 5`, idle (load ≈ 1.0, commit 2f93aec, the same run
+//! as the car table; at load 1.7–2.6: bay 154 ms, corridor 195 ms; at load
+//! 3–4: bay 355 ms, corridor 278 ms):
 //!
 //! | scenario | method | cost | cusps | clearance (certified / sampled) | joint | goal error | median time |
 //! |---|---|---|---|---|---|---|---|
-//! | `trailer_loading_bay` (from `[6, 5, 0, 0]`) | Laumond: robot guide `R = 4 m`, pad 0.3 m (18.63 m, 1 cusp), 18 exact-steering pieces | 27.187 | 1 | 0.464 / 0.733 m | 0.140 rad | 6e-10 | 154 ms |
-//! | `trailer_corridor` | Laumond: axle guide `R = 4 m`, pad 0.2 m (34.31 m), 34 exact-steering pieces | 36.158 | 1 | 0.093 / 0.237 m | 0.395 rad | 3e-10 | 195 ms |
+//! | `trailer_loading_bay` (from `[6, 5, 0, 0]`) | Laumond: robot guide `R = 4 m`, pad 0.3 m (18.63 m, 1 cusp), 18 exact-steering pieces | 27.187 | 1 | 0.464 / 0.733 m | 0.140 rad | 6e-10 | 143 ms |
+//! | `trailer_corridor` | Laumond: axle guide `R = 4 m`, pad 0.2 m (34.31 m), 34 exact-steering pieces | 36.158 | 1 | 0.093 / 0.237 m | 0.395 rad | 3e-10 | 136 ms |
 //!
 //! `--method rrt-connect`, seed 0, same command (`plan_trailer/*_rrt_connect`;
-//! in the same run, at load average ≈ 1–2: `auto` bay 247 ms, corridor
-//! 260 ms): bay 208 ms median (cost 27.602, 1 cusp, 104 tree nodes,
+//! idle run above: bay 116 ms, corridor 439 ms; the figures below are from
+//! a run at load ≈ 1–2, where `auto` took bay 247 ms, corridor 260 ms):
+//! bay 208 ms median (cost 27.602, 1 cusp, 104 tree nodes,
 //! clearance ≥ 0.556 m, joint ≥ 0.036 rad, goal error 1e-10); corridor
 //! 473 ms (cost 41.527, 2 cusps, 545 nodes, ≥ 0.010 m, joint ≥ 0.069 rad,
 //! goal error 4e-10). Both under the 1 s.

@@ -56,6 +56,15 @@ pub enum PlannerError {
         /// Why the best attempt was rejected.
         reason: &'static str,
     },
+    /// The caller's deadline passed before exact steering reached the
+    /// goal ([`crate::exact::RefineOptions::deadline`], checked between
+    /// Levenberg–Marquardt iterations and between starts).
+    #[error("time limit reached during exact steering (best end error so far {best_error:e})")]
+    TimeLimit {
+        /// The smallest end error reached before the deadline (max-norm,
+        /// angles mod 2π; the RK4 model's in the first phase).
+        best_error: f64,
+    },
     /// The trailer layer failed (invalid robot, simulation failure).
     #[error("trailer: {0}")]
     Trailer(#[from] TrailerError),

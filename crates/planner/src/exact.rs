@@ -31,36 +31,58 @@
 //! smallest singular value of the Jacobian of one 0.2 m piece at `κ = 0.25`
 //! (`l_r = 1, l_t = 4`) is 2e-8 against 7e-4 for the next one, and the
 //! damped steps stall at ε ≈ 7e-8 (the short-arc bug: 2e-9 … 1.7e-6 on
-//! 0.05–0.5 m pieces). When Newton stops
-//! above [`NEWTON_TOL`] and the constant control along the arc through the
-//! two states ends within [`ARC_GATE`] of the goal (RK4 model; general
-//! queries skip this), [`refine`] therefore also tries
-//! 1. that constant control (`steady_arc`: exact on a steady arc, to the
-//!    simulator's 1e-12), followed by Newton; its cost is the arc's
-//!    sub-Riemannian length `|s|√(1 + κ²)` (`μ = 1`);
-//! 2. if still above, the arc followed by the nilpotent step from its end
-//!    to the goal (a small figure-eight for a goal whose joint angle is off
-//!    its rest angle), refined together in all phases;
+//! 0.05–0.5 m pieces). When Newton stops above [`NEWTON_TOL`],
+//! [`refine`] tries, in this order and only while still above it,
+//! 1. the same controls split into 2, then 3 times as many pieces (more
+//!    unknowns: the weak direction of the Jacobian spreads over more
+//!    columns, and the failures of one split are mostly not those of
+//!    another);
+//! 2. if the constant control along the arc through the two states ends
+//!    within [`ARC_GATE`] of the goal (RK4 model; general queries skip
+//!    this): that constant control (`steady_arc`: exact on a steady arc,
+//!    to the simulator's 1e-12), followed by Newton; its cost is the
+//!    arc's sub-Riemannian length `|s|√(1 + κ²)` (`μ = 1`);
+//! 3. the arc followed by the nilpotent step from its end to the goal (a
+//!    small figure-eight for a goal whose joint angle is off its rest
+//!    angle), refined together in all phases;
+//! 4. the arc cut short by `d = N(q̃)` (`q̃` the arc's end in the corrected
+//!    chart at the goal, `N` the homogeneous norm; run backwards when
+//!    `d > |s|`), then the nilpotent step from there: a normal geodesic
+//!    of length ≈ 2d, away from both the abnormal line and the pure-`φ`
+//!    figure-eight, whose end is its cut time (the one-parameter family of
+//!    the reparking phase, [`crate::repark`]: start 3 stalls at ≈ 3.5e-9
+//!    for `Δφ = 1e-6`);
 //!
-//! and keeps the best. Measured (`cargo run --release -p hitch-planner
-//! --example short_arcs` with `OFFSETS=0,1e-8,1e-6,1e-4`; 4 robots,
-//! `|κ| ≤ 0.25`, pieces 0.01–1 m, both gears and turns, the 3-piece
-//! nilpotent start of hitch-world's `quick_steer`): exact arcs 280/280 reach
-//! `ε ≤ 1e-9` (before: 208/280), goal joint angle off by 1e-8: 280/280
-//! (208); off by 1e-6 and 1e-4: 149 and 150 of 280 (121 and 133)
-//! (Newton still crawls next to the abnormal curve; the whole exact
-//! steering of [`crate::plan()`] reaches all 840 of them, in 1–250 ms).
-//! Refining only the correction from the arc's end (the arc kept) does not
-//! help either (tried: the same counts): that query is a pure change of
-//! `φ`, whose figure-eight geodesic ends at its cut time (the one-parameter
-//! family of the reparking phase, [`crate::repark`]), so its Jacobian is
-//! nearly singular too (the residual stays at ≈ 3.5e-9 for `Δφ = 1e-6`).
+//! and keeps the best. Newton itself (see `lm`) also accepts a step that
+//! lowers the natural level `‖J⁺r‖` (affine-invariant test): next to the
+//! abnormal curve the scaled Jacobian has singular values ≈ 3 … 2e-5, the
+//! full step gains in the weak row but raises the 2-norm through the
+//! strong ones by its second-order terms, and the 2-norm test alone kept
+//! `λ` large and crawled (3.1e-9 → 3.0e-9 in 12 iterations for a 0.01 m
+//! piece with `Δφ = 1e-6`; exact finite-difference Jacobians crawl the
+//! same, so the RK4 Jacobian is not the cause).
+//!
+//! Measured (`OFFSETS=1e-8,1e-6,1e-4 cargo run --release -p hitch-planner
+//! --example short_arcs`; 4 robots, `|κ| ≤ 0.5` (0.5 is beyond the steady
+//! domain of 3 robots), pieces 0.01–1 m, both gears and turns, the 3-piece
+//! nilpotent start of hitch-world's `quick_steer`): 1176 / 1176 reach
+//! `ε ≤ 1e-9` (worst 1.0e-10; before: 892, with goal joint angles off by
+//! 1e-6 and 1e-4 at 149 and 150 of the 280 in the steady range), median
+//! 0.85 ms, max 9 ms per query; exact arcs (`OFFSETS=0`) 392 / 392. Each
+//! ingredient is needed: without the natural-level test 1149 / 1176,
+//! without start 4 1175, without the Jacobian refresh after slow steps
+//! 1175.
+//!
+//! A deadline ([`RefineOptions::deadline`], [`refine_with`]) is checked
+//! before every iteration and every start; past it the refinement returns
+//! [`PlannerError::TimeLimit`].
 
 use hitch_engel::Covector;
-use hitch_trailer::coords::Coords;
+use hitch_trailer::coords::{Coords, EngelChart};
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
 use std::f64::consts::PI;
+use std::time::Instant;
 
 use crate::PlannerError;
 use crate::piece::{Piece, chain_end, piece_end, piece_sensitivity, pose_error, residual};
@@ -139,13 +161,34 @@ fn jacobian(
     Ok((q, j))
 }
 
+/// Options of [`refine_with`].
+///
+/// `RefineOptions::default()` is what [`refine`] uses: no deadline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RefineOptions {
+    /// Wall-clock deadline. Checked before every Levenberg–Marquardt
+    /// iteration and before every start of the refinement; once it has
+    /// passed, [`refine_with`] returns [`PlannerError::TimeLimit`]. One
+    /// iteration (a Jacobian and at most 8 trial simulations of the chain)
+    /// is not interrupted, so the overrun is at most one iteration (well
+    /// under a millisecond for the short pieces of a subdivision, a few ms
+    /// for long ones). `None` (default): no limit, and the results are
+    /// exactly those without the option.
+    pub deadline: Option<Instant>,
+}
+
+impl RefineOptions {
+    /// These options with the given deadline.
+    pub fn with_deadline(mut self, deadline: Instant) -> Self {
+        self.deadline = Some(deadline);
+        self
+    }
+}
+
 /// Refine `pieces` from `start` so that the chain ends at `goal`
 /// (Levenberg–Marquardt, module doc). Returns the best iterate even when it
-/// does not converge (its `error` tells).
-///
-/// Two phases: on a fixed-step RK4 model with variational equations (cheap, ≈ 1e-4
-/// accurate) down to [`FAST_PHASE_TOL`], then on the adaptive simulator at
-/// [`SIM_TOL`] down to [`NEWTON_TOL`], reusing RK4 Jacobians (chord steps).
+/// does not converge (its `error` tells). Same as [`refine_with`] with
+/// [`RefineOptions::default()`] (no deadline).
 ///
 /// # Errors
 /// Simulation failures of the initial chain.
@@ -155,6 +198,31 @@ pub fn refine(
     goal: TrailerPose,
     pieces: &[Piece],
 ) -> Result<Refined, PlannerError> {
+    refine_with(robot, start, goal, pieces, &RefineOptions::default())
+}
+
+/// [`refine`] with options (a deadline).
+///
+/// Three phases: on a fixed-step RK4 model with variational equations
+/// (cheap, ≈ 1e-4 accurate) down to [`FAST_PHASE_TOL`], then on the
+/// adaptive simulator at [`NEWTON_SIM_TOL`] down to `100 ×`
+/// [`NEWTON_TOL`], then at [`SIM_TOL`] down to [`NEWTON_TOL`], reusing RK4
+/// Jacobians (chord steps) while the residual falls fast. When the given
+/// pieces stop above [`NEWTON_TOL`] the same controls split into 2 and
+/// then 3 times as many pieces are refined again (more unknowns: the
+/// near-steady stalls, module doc), then the steady-arc starts.
+///
+/// # Errors
+/// Simulation failures of the initial chain; [`PlannerError::TimeLimit`]
+/// once `opts.deadline` has passed (checked between iterations and starts).
+pub fn refine_with(
+    robot: &TrailerRobot,
+    start: TrailerPose,
+    goal: TrailerPose,
+    pieces: &[Piece],
+    opts: &RefineOptions,
+) -> Result<Refined, PlannerError> {
+    let deadline = opts.deadline;
     // Phase 1: the RK4 model.
     let fast_end = |p: &[Piece]| -> Result<TrailerPose, PlannerError> {
         let e = crate::fast::chain_end_rk4(robot, start, p);
@@ -186,44 +254,79 @@ pub fn refine(
         seen.borrow_mut().push((p.to_vec(), via));
         Ok(q)
     };
+    let lm_ = |cur: Vec<Piece>, tol: f64, max_it: usize, end_of: &EndFn<'_>| {
+        lm(robot, start, goal, cur, tol, max_it, end_of, deadline)
+    };
     let phases = |cur: Vec<Piece>| -> Result<Chain, PlannerError> {
-        let (c1, _, i1) = lm(
-            robot,
-            start,
-            goal,
-            cur,
-            FAST_PHASE_TOL,
-            MAX_NEWTON_ITERATIONS,
-            &fast_end,
-        )?;
-        let (c2, _, i2) = lm(robot, start, goal, c1, 100.0 * NEWTON_TOL, 12, &mid_end)?;
-        let (c3, end, i3) = lm(robot, start, goal, c2, NEWTON_TOL, 12, &acc_end)?;
+        let (c1, _, i1) = lm_(cur, FAST_PHASE_TOL, MAX_NEWTON_ITERATIONS, &fast_end)?;
+        let (c2, _, i2) = lm_(c1, 100.0 * NEWTON_TOL, 12, &mid_end)?;
+        let (c3, end, i3) = lm_(c2, NEWTON_TOL, 12, &acc_end)?;
         Ok((c3, end, i1 + i2 + i3))
     };
+    // Still above the tolerance (and within the time limit)?
+    let open = |best: &Chain| -> Result<bool, PlannerError> {
+        let e = pose_error(&best.1, &goal);
+        if e > NEWTON_TOL && deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err(PlannerError::TimeLimit { best_error: e });
+        }
+        Ok(e > NEWTON_TOL)
+    };
     let mut best = phases(pieces.to_vec())?;
-    if pose_error(&best.1, &goal) > NEWTON_TOL
+    // Newton stalls next to an abnormal curve (module doc): the same
+    // controls as 2, then 3 times as many pieces (more unknowns).
+    for k in [2usize, 3] {
+        if !open(&best)? {
+            break;
+        }
+        let finer = pieces
+            .iter()
+            .map(|p| p.split(k))
+            .collect::<Result<Vec<_>, _>>()
+            .map(|v| v.concat());
+        if let Ok(f) = finer {
+            keep(&mut best, &goal, phases(f))?;
+        }
+    }
+    if open(&best)?
         && let Some(t) = pieces.first()
         && let Some(arc) = steady_arc(start, goal, t, pieces.len())
         && pose_error(&crate::fast::chain_end_rk4(robot, start, &arc), &goal) <= ARC_GATE
     {
-        // Newton stalls next to an abnormal curve (module doc): try the
-        // constant control along the arc, then Newton from it. Failing
+        // The constant control along the arc, then Newton from it. Failing
         // simulations of these extra starts keep the best iterate.
-        keep(
-            &mut best,
-            &goal,
-            lm(robot, start, goal, arc.clone(), NEWTON_TOL, 12, &acc_end),
-        );
+        keep(&mut best, &goal, lm_(arc.clone(), NEWTON_TOL, 12, &acc_end))?;
         // Off the arc (a goal joint angle off its rest angle): the arc,
         // then the nilpotent step from its end to the goal (a small
         // figure-eight), refined together.
-        if pose_error(&best.1, &goal) > NEWTON_TOL
+        if open(&best)?
             && let Ok(e) = chain_end(robot, start, &arc, SIM_TOL)
             && let Ok(corr) =
                 crate::step::nilpotent_piece(robot, &e, &goal, Coords::Privileged, t.mu)
             && let Ok(corr) = corr.split(2)
         {
-            keep(&mut best, &goal, phases([arc, corr].concat()));
+            keep(&mut best, &goal, phases([arc.clone(), corr].concat()))?;
+        }
+        // The same, with the correction moved off its cut time: the arc
+        // cut short by `d = N(q̃)` (the homogeneous norm of the arc end
+        // in the chart at the goal, ≈ the correction's length; run
+        // backwards when the arc is shorter), then the nilpotent step to
+        // the goal, now a normal geodesic of length ≈ 2d away from both
+        // the abnormal line and the figure-eight's cut time.
+        if open(&best)?
+            && let Ok(e) = chain_end(robot, start, &arc, SIM_TOL)
+            && let Ok(chart) = EngelChart::new(robot, &goal, Coords::Privileged)
+            && let Ok(w) = chart.to_engel(&e)
+            && let s_len = arc_signed_length(start, goal)
+            && s_len != 0.0
+            && let d = hitch_engel::group::homogeneous_norm([w[0], w[1], w[2], w[3]])
+            && let Some(short) =
+                steady_arc_scaled(start, goal, t, 2, (s_len - s_len.signum() * d) / s_len)
+            && let Ok(m) = chain_end(robot, start, &short, SIM_TOL)
+            && let Ok(corr) =
+                crate::step::nilpotent_piece(robot, &m, &goal, Coords::Privileged, t.mu)
+            && let Ok(corr) = corr.split(2)
+        {
+            keep(&mut best, &goal, phases([short, corr].concat()))?;
         }
     }
     let (c3, end, iterations) = best;
@@ -263,12 +366,36 @@ fn steady_arc(
     template: &Piece,
     n: usize,
 ) -> Option<Vec<Piece>> {
+    steady_arc_scaled(start, goal, template, n, 1.0)
+}
+
+/// Signed arc length `s` of the unicycle arc from `start` through `goal`
+/// (see [`steady_arc`]).
+fn arc_signed_length(start: TrailerPose, goal: TrailerPose) -> f64 {
     let dth = hitch_trailer::wrap_angle(goal.theta - start.theta);
     let (dx, dy) = (goal.x - start.x, goal.y - start.y);
     let h = 0.5 * dth;
     let (sm, cm) = (start.theta + h).sin_cos();
     let sinc = if h.abs() < 1e-8 { 1.0 } else { h.sin() / h };
-    let s = (dx * cm + dy * sm) / sinc;
+    (dx * cm + dy * sm) / sinc
+}
+
+/// [`steady_arc`] for the fraction `f` of the arc (signed: `f < 0` runs
+/// the arc backwards from `start`).
+fn steady_arc_scaled(
+    start: TrailerPose,
+    goal: TrailerPose,
+    template: &Piece,
+    n: usize,
+    f: f64,
+) -> Option<Vec<Piece>> {
+    let dth = hitch_trailer::wrap_angle(goal.theta - start.theta);
+    let (dx, dy) = (goal.x - start.x, goal.y - start.y);
+    let h = 0.5 * dth;
+    let (sm, cm) = (start.theta + h).sin_cos();
+    let sinc = if h.abs() < 1e-8 { 1.0 } else { h.sin() / h };
+    let s = f * (dx * cm + dy * sm) / sinc;
+    let dth = f * dth;
     let mu = template.mu;
     let t = (s / mu).hypot(dth);
     if !(t.is_finite() && t > 0.0 && mu.is_finite() && mu > 0.0 && dth.abs() < PI) {
@@ -296,14 +423,27 @@ pub const ARC_GATE: f64 = 1e-3;
 type Chain = (Vec<Piece>, TrailerPose, usize);
 
 /// Keep `r` in `best` if it ends closer to `goal` (iterations add up).
-fn keep(best: &mut Chain, goal: &TrailerPose, r: Result<Chain, PlannerError>) {
-    if let Ok((c, e, i)) = r {
-        let n = best.2 + i;
-        if pose_error(&e, goal) < pose_error(&best.1, goal) {
-            *best = (c, e, n);
-        } else {
-            best.2 = n;
+/// Failures of `r` are dropped, except the time limit, which is passed on
+/// (with the best error so far).
+fn keep(
+    best: &mut Chain,
+    goal: &TrailerPose,
+    r: Result<Chain, PlannerError>,
+) -> Result<(), PlannerError> {
+    match r {
+        Ok((c, e, i)) => {
+            let n = best.2 + i;
+            if pose_error(&e, goal) < pose_error(&best.1, goal) {
+                *best = (c, e, n);
+            } else {
+                best.2 = n;
+            }
+            Ok(())
         }
+        Err(PlannerError::TimeLimit { best_error }) => Err(PlannerError::TimeLimit {
+            best_error: best_error.min(pose_error(&best.1, goal)),
+        }),
+        Err(_) => Ok(()),
     }
 }
 
@@ -317,6 +457,19 @@ pub const FAST_PHASE_TOL: f64 = 1e-5;
 type EndFn<'a> = dyn Fn(&[Piece]) -> Result<TrailerPose, PlannerError> + 'a;
 
 /// Levenberg–Marquardt on the end map `end_of`, Jacobians by RK4.
+///
+/// A trial step is accepted when it lowers the residual's 2-norm, or its
+/// natural level `‖J⁺r‖ = √(rᵀ(J D⁻¹Jᵀ)⁻¹r)` (the size of the simplified
+/// Newton correction with the current Jacobian; Deuflhard's affine
+/// invariant monotonicity test). Near an abnormal curve the end-point map
+/// is badly scaled (singular values of the column-scaled Jacobian ≈ 3 and
+/// 2e-5 for a 0.01 m piece with a 1e-6 joint-angle offset): the full
+/// Newton step raises the 2-norm through the strong rows while it gains
+/// in the weak one, so the 2-norm test alone keeps `λ` large and crawls.
+/// The Jacobian is recomputed after a step that lowered the 2-norm by less
+/// than half (else reused: chord steps). Returns the iterate with the
+/// smallest max-norm residual.
+#[allow(clippy::too_many_arguments)]
 fn lm(
     robot: &TrailerRobot,
     start: TrailerPose,
@@ -325,15 +478,21 @@ fn lm(
     tol: f64,
     max_it: usize,
     end_of: &EndFn<'_>,
+    deadline: Option<Instant>,
 ) -> Result<(Vec<Piece>, TrailerPose, usize), PlannerError> {
     let mut end = end_of(&cur)?;
     let mut r = residual(&end, &goal);
     let mut err = r.amax();
+    let mut best = (cur.clone(), end, err);
     let mut lambda = 1e-6;
     let mut it = 0;
     let mut jac: Option<DMatrix<f64>> = None;
     let mut fresh = true;
+    let mut slow = false;
     while err > tol && it < max_it {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err(PlannerError::TimeLimit { best_error: best.2 });
+        }
         it += 1;
         let j = match (&jac, fresh) {
             (Some(j), false) => j.clone(),
@@ -353,6 +512,10 @@ fn lm(
             jd.column_mut(c).scale_mut(s);
         }
         let mm = &jd * j.transpose();
+        // The natural level √(vᵀ(J D⁻¹Jᵀ)⁻¹v) (None if singular).
+        let m0 = Matrix4::from_fn(|a, b| mm[(a, b)]).lu();
+        let level = |v: &Vector4<f64>| m0.solve(v).map(|y| v.dot(&y).abs().sqrt());
+        let r_level = level(&Vector4::from(r));
         let mut accepted = false;
         for _ in 0..8 {
             // (J D⁻¹ Jᵀ + λ I) y = r,  δ = −D⁻¹ Jᵀ y.
@@ -379,12 +542,20 @@ fn lm(
                 continue;
             };
             let nr = residual(&e, &goal);
-            if nr.norm() < r.norm() {
+            let natural = match (level(&Vector4::from(nr)), r_level) {
+                (Some(a), Some(b)) => a < b,
+                _ => false,
+            };
+            if nr.norm() < r.norm() || natural {
+                slow = nr.norm() > 0.5 * r.norm();
                 cur = trial;
                 end = e;
                 r = nr;
                 err = r.amax();
-                lambda = (lambda / 10.0).max(1e-12);
+                if err < best.2 {
+                    best = (cur.clone(), end, err);
+                }
+                lambda = (lambda / 10.0).max(1e-24);
                 accepted = true;
                 break;
             }
@@ -399,10 +570,11 @@ fn lm(
             break;
         }
         jac = Some(j);
-        // Near the solution keep the Jacobian (chord steps).
-        fresh = err >= 1e-4;
+        // Near the solution keep the Jacobian (chord steps) while the
+        // residual falls fast.
+        fresh = err >= 1e-4 || slow;
     }
-    Ok((cur, end, it))
+    Ok((best.0, best.1, it))
 }
 
 #[cfg(test)]

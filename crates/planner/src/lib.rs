@@ -61,7 +61,13 @@
 //!    singular and Newton from the nilpotent step only crawls) also try
 //!    the constant arc control ([`exact`] module docs): the short-arc sweep
 //!    `cargo run --release -p hitch-planner --example short_arcs` reaches
-//!    ε ≤ 1e-9 on 392 / 392 pieces of 0.01–1 m (312 before, worst 1.7e-6).
+//!    ε ≤ 1e-9 on 392 / 392 pieces of 0.01–1 m (312 before, worst 1.7e-6),
+//!    and on 1176 / 1176 near-steady ones (goal joint angle 1e-8, 1e-6,
+//!    1e-4 off its rest angle; 892 before) through finer splits, a
+//!    correction manoeuvre off its cut time and an affine-invariant step
+//!    test. [`exact::refine_with`] takes a deadline
+//!    ([`exact::RefineOptions::deadline`]; past it:
+//!    [`PlannerError::TimeLimit`]).
 //! 5. **Optimal refinement** ([`optimal`], [`plan()`] with
 //!    [`Method::Optimal`]): a normal extremal of the true problem
 //!    `min ∫√(u₁² + u₂²)` — `q̇ = h₁X₁ + h₂X₂`, `ṗ = −(h₁DX₁ᵀ + h₂DX₂ᵀ)p`,

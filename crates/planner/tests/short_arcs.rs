@@ -96,6 +96,50 @@ fn near_steady_arc_pieces_reach_the_target_error() {
     assert!(fails.is_empty(), "{fails:#?}");
 }
 
+/// Goals whose joint angle is 1e-6 or 1e-4 off its rest angle (the
+/// near-steady queries where Newton from the nilpotent step used to stall
+/// at 3e-9 … 1e-6: about half of them failed): 24 seeded pieces on the
+/// four robots, `κ` across the steady range, both gears, both signs of the
+/// offset. Asserted: `ε ≤ 1e-9` as reported and re-simulated at 1e-12, and
+/// the cost within the locality bound `8‖q̃‖` of `locality.rs`.
+#[test]
+fn near_steady_goals_off_by_1e6_and_1e4_reach_the_target_error() {
+    let mut seed = 4242u64;
+    let mut fails = vec![];
+    let mut worst = 0.0f64;
+    for (lr, lt) in [(0.6, 2.5), (1.0, 4.0), (0.3, 1.5), (1.2, 3.0)] {
+        let robot = TrailerRobot::new(lr, lt).unwrap();
+        let kmax = 0.95 / (lt * lt - lr * lr).sqrt();
+        for i in 0..6 {
+            let s = 0.01 + 0.29 * uniform(&mut seed);
+            let kappa = if i == 0 {
+                0.0
+            } else {
+                kmax * (2.0 * uniform(&mut seed) - 1.0)
+            };
+            let gear = if i % 2 == 0 { 1.0 } else { -1.0 };
+            let dphi = [1e-6, -1e-4, -1e-6, 1e-4][(i + (lr * 10.0) as usize) % 4];
+            let phi = steady_phi(&robot, kappa);
+            let a = TrailerPose::new(0.5, -0.5, 6.0 * uniform(&mut seed) - 3.0, phi);
+            let b = along(&a, kappa, gear * s, phi + dphi);
+            let chart = EngelChart::new(&robot, &b, Coords::Privileged).unwrap();
+            let e = chart.to_engel(&a).unwrap();
+            let norm = hitch_engel::group::homogeneous_norm([e[0], e[1], e[2], e[3]]);
+            let (err, resim, cost) = steer(&robot, a, b);
+            worst = worst.max(err.max(resim));
+            if err > TARGET_ERROR || resim > TARGET_ERROR || cost > 8.0 * norm {
+                fails.push(format!(
+                    "l_r {lr} l_t {lt} κ {kappa:.3} s {:.3} Δφ {dphi:e}: ε {err:e}, \
+                     re-simulated {resim:e}, cost {cost} vs ‖q̃‖ {norm}",
+                    gear * s
+                ));
+            }
+        }
+    }
+    eprintln!("24 near-steady pieces, worst ε {worst:e}");
+    assert!(fails.is_empty(), "{fails:#?}");
+}
+
 #[test]
 fn short_steady_arc_pieces_reach_the_target_error() {
     let mut seed = 2027u64;
@@ -145,4 +189,39 @@ fn short_steady_arc_pieces_reach_the_target_error() {
     }
     eprintln!("{n} short arc pieces, worst ε {worst:e}");
     assert!(fails.is_empty(), "{fails:#?}");
+}
+
+/// The deadline of `exact::refine_with`: unset or in the future, the result
+/// is exactly `refine`'s (same pieces, error, iterations); already passed,
+/// a query that needs iterations returns the typed time-limit error (with
+/// the best error so far, finite) instead of a result.
+#[test]
+fn refine_deadline_is_honoured_and_neutral_when_unset() {
+    use hitch_planner::PlannerError;
+    use hitch_planner::exact::{RefineOptions, refine_with};
+    use std::time::{Duration, Instant};
+    let robot = TrailerRobot::new(0.6, 2.5).unwrap();
+    let kappa = 0.1;
+    let phi = steady_phi(&robot, kappa);
+    let a = TrailerPose::new(0.4, -0.3, 0.7, phi);
+    // Near-steady: the quick start stalls and the fallbacks run.
+    let b = along(&a, kappa, 0.05, phi + 1e-6);
+    let pieces = nilpotent_step(&robot, &a, &b, Coords::Privileged, 1.0)
+        .unwrap()
+        .piece
+        .split(3)
+        .unwrap();
+    let plain = refine(&robot, a, b, &pieces).unwrap();
+    assert!(plain.error <= TARGET_ERROR, "ε {:e}", plain.error);
+    let none = refine_with(&robot, a, b, &pieces, &RefineOptions::default()).unwrap();
+    assert_eq!(none, plain);
+    let later = RefineOptions::default().with_deadline(Instant::now() + Duration::from_secs(3600));
+    assert_eq!(refine_with(&robot, a, b, &pieces, &later).unwrap(), plain);
+    let past = RefineOptions::default().with_deadline(Instant::now());
+    match refine_with(&robot, a, b, &pieces, &past) {
+        Err(PlannerError::TimeLimit { best_error }) => {
+            assert!(best_error.is_finite() && best_error > 0.0, "{best_error}")
+        }
+        other => panic!("expected the time-limit error, got {other:?}"),
+    }
 }

@@ -45,10 +45,10 @@
 //! 3. the arc followed by the nilpotent step from its end to the goal (a
 //!    small figure-eight for a goal whose joint angle is off its rest
 //!    angle), refined together in all phases;
-//! 4. the arc cut short by `d = N(q̃)` (`q̃` the arc's end in the corrected
-//!    chart at the goal, `N` the homogeneous norm; run backwards when
-//!    `d > |s|`), then the nilpotent step from there: a normal geodesic
-//!    of length ≈ 2d, away from both the abnormal line and the pure-`φ`
+//! 4. the arc cut short by `d = N(q̃)`, then by `N(q̃)/2` (`q̃` the arc's
+//!    end in the corrected chart at the goal, `N` the homogeneous norm; run
+//!    backwards when `d > |s|`), then the nilpotent step from there: a
+//!    normal geodesic of length ≈ 2d, away from both the abnormal line and the pure-`φ`
 //!    figure-eight, whose end is its cut time (the one-parameter family of
 //!    the reparking phase, [`crate::repark`]: start 3 stalls at ≈ 3.5e-9
 //!    for `Δφ = 1e-6`);
@@ -307,26 +307,28 @@ pub fn refine_with(
             keep(&mut best, &goal, phases([arc.clone(), corr].concat()))?;
         }
         // The same, with the correction moved off its cut time: the arc
-        // cut short by `d = N(q̃)` (the homogeneous norm of the arc end
-        // in the chart at the goal, ≈ the correction's length; run
-        // backwards when the arc is shorter), then the nilpotent step to
-        // the goal, now a normal geodesic of length ≈ 2d away from both
-        // the abnormal line and the figure-eight's cut time.
-        if open(&best)?
-            && let Ok(e) = chain_end(robot, start, &arc, SIM_TOL)
-            && let Ok(chart) = EngelChart::new(robot, &goal, Coords::Privileged)
-            && let Ok(w) = chart.to_engel(&e)
-            && let s_len = arc_signed_length(start, goal)
-            && s_len != 0.0
-            && let d = hitch_engel::group::homogeneous_norm([w[0], w[1], w[2], w[3]])
-            && let Some(short) =
-                steady_arc_scaled(start, goal, t, 2, (s_len - s_len.signum() * d) / s_len)
-            && let Ok(m) = chain_end(robot, start, &short, SIM_TOL)
-            && let Ok(corr) =
-                crate::step::nilpotent_piece(robot, &m, &goal, Coords::Privileged, t.mu)
-            && let Ok(corr) = corr.split(2)
-        {
-            keep(&mut best, &goal, phases([short, corr].concat()))?;
+        // cut short by `d = c·N(q̃)`, `c = 1, then 1/2` (`N(q̃)` the
+        // homogeneous norm of the arc end in the chart at the goal, ≈ the
+        // correction's length; run backwards when the arc is shorter),
+        // then the nilpotent step to the goal, now a normal geodesic away
+        // from both the abnormal line and the figure-eight's cut time.
+        for c in [1.0, 0.5] {
+            if open(&best)?
+                && let Ok(e) = chain_end(robot, start, &arc, SIM_TOL)
+                && let Ok(chart) = EngelChart::new(robot, &goal, Coords::Privileged)
+                && let Ok(w) = chart.to_engel(&e)
+                && let s_len = arc_signed_length(start, goal)
+                && s_len != 0.0
+                && let d = c * hitch_engel::group::homogeneous_norm([w[0], w[1], w[2], w[3]])
+                && let Some(short) =
+                    steady_arc_scaled(start, goal, t, 2, (s_len - s_len.signum() * d) / s_len)
+                && let Ok(m) = chain_end(robot, start, &short, SIM_TOL)
+                && let Ok(corr) =
+                    crate::step::nilpotent_piece(robot, &m, &goal, Coords::Privileged, t.mu)
+                && let Ok(corr) = corr.split(2)
+            {
+                keep(&mut best, &goal, phases([short, corr].concat()))?;
+            }
         }
     }
     let (c3, end, iterations) = best;

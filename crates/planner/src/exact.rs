@@ -71,7 +71,13 @@
 //! 0.85 ms, max 9 ms per query; exact arcs (`OFFSETS=0`) 392 / 392. Each
 //! ingredient is needed: without the natural-level test 1149 / 1176,
 //! without start 4 1175, without the Jacobian refresh after slow steps
-//! 1175.
+//! 1175. Other offsets (`OFFSETS=-1e-8,-1e-6,-1e-4,3e-7,1e-5,1e-3`):
+//! 2349 / 2352; the 3 misses are `Δφ = 1e-5` on 0.05 m pieces of the
+//! `l_r = 0.3, l_t = 1.5` robot (ε 2.9e-8 … 3.9e-8: Newton converges only
+//! linearly there, next to a singular root, and runs out of iterations).
+//! The whole exact steering ([`crate::plan()`], `PLAN=1`, offsets 1e-6
+//! and 1e-4) now ends in its first stage: 784 / 784, median 0.87 ms, max
+//! 9 ms (was 1–250 ms through the later stages).
 //!
 //! A deadline ([`RefineOptions::deadline`], [`refine_with`]) is checked
 //! before every iteration and every start; past it the refinement returns

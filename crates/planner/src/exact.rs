@@ -174,7 +174,9 @@ fn jacobian(
 pub struct RefineOptions {
     /// Wall-clock deadline. Checked before every Levenberg–Marquardt
     /// iteration and before every start of the refinement; once it has
-    /// passed, [`refine_with`] returns [`PlannerError::TimeLimit`]. One
+    /// passed while the end error is still above [`NEWTON_TOL`],
+    /// [`refine_with`] returns [`PlannerError::TimeLimit`] (a chain
+    /// already at the goal is returned as usual). One
     /// iteration (a Jacobian and at most 8 trial simulations of the chain)
     /// is not interrupted, so the overrun is at most one iteration (well
     /// under a millisecond for the short pieces of a subdivision, a few ms

@@ -72,9 +72,10 @@
 //! ingredient is needed: without the natural-level test 1149 / 1176,
 //! without start 4 1175, without the Jacobian refresh after slow steps
 //! 1175. Other offsets (`OFFSETS=-1e-8,-1e-6,-1e-4,3e-7,1e-5,1e-3`):
-//! 2349 / 2352; the 3 misses are `Δφ = 1e-5` on 0.05 m pieces of the
-//! `l_r = 0.3, l_t = 1.5` robot (ε 2.9e-8 … 3.9e-8: Newton converges only
-//! linearly there, next to a singular root, and runs out of iterations).
+//! 2352 / 2352 (worst 1.0e-10); with 12 instead of [`STEADY_ITERATIONS`]
+//! in the retries' last phase 2349 (3 misses at `Δφ = 1e-5` on 0.05 m
+//! pieces, ε ≈ 3e-8: Newton converges only linearly next to a nearly
+//! singular root).
 //! The whole exact steering ([`crate::plan()`], `PLAN=1`, offsets 1e-6
 //! and 1e-4) now ends in its first stage: 784 / 784, median 0.87 ms, max
 //! 9 ms (was 1–250 ms through the later stages).
@@ -218,7 +219,9 @@ pub fn refine(
 /// Jacobians (chord steps) while the residual falls fast. When the given
 /// pieces stop above [`NEWTON_TOL`] the same controls split into 2 and
 /// then 3 times as many pieces are refined again (more unknowns: the
-/// near-steady stalls, module doc), then the steady-arc starts.
+/// near-steady stalls, module doc), then the steady-arc starts; the
+/// retries' last phase runs up to [`STEADY_ITERATIONS`] iterations when
+/// it starts within [`STALL_GATE`].
 ///
 /// # Errors
 /// Simulation failures of the initial chain; [`PlannerError::TimeLimit`]
@@ -265,12 +268,20 @@ pub fn refine_with(
     let lm_ = |cur: Vec<Piece>, tol: f64, max_it: usize, end_of: &EndFn<'_>| {
         lm(robot, start, goal, cur, tol, max_it, end_of, deadline)
     };
-    let phases = |cur: Vec<Piece>| -> Result<Chain, PlannerError> {
+    // The three phases; `last`: iterations of the last one.
+    let phases_n = |cur: Vec<Piece>, last: usize| -> Result<Chain, PlannerError> {
         let (c1, _, i1) = lm_(cur, FAST_PHASE_TOL, MAX_NEWTON_ITERATIONS, &fast_end)?;
-        let (c2, _, i2) = lm_(c1, 100.0 * NEWTON_TOL, 12, &mid_end)?;
-        let (c3, end, i3) = lm_(c2, NEWTON_TOL, 12, &acc_end)?;
+        let (c2, e2, i2) = lm_(c1, 100.0 * NEWTON_TOL, 12, &mid_end)?;
+        // More iterations only for a stall next to the goal.
+        let last = if pose_error(&e2, &goal) <= STALL_GATE {
+            last
+        } else {
+            12
+        };
+        let (c3, end, i3) = lm_(c2, NEWTON_TOL, last, &acc_end)?;
         Ok((c3, end, i1 + i2 + i3))
     };
+    let phases = |cur: Vec<Piece>| phases_n(cur, 12);
     // Still above the tolerance (and within the time limit)?
     let open = |best: &Chain| -> Result<bool, PlannerError> {
         let e = pose_error(&best.1, &goal);
@@ -292,7 +303,7 @@ pub fn refine_with(
             .collect::<Result<Vec<_>, _>>()
             .map(|v| v.concat());
         if let Ok(f) = finer {
-            keep(&mut best, &goal, phases(f))?;
+            keep(&mut best, &goal, phases_n(f, STEADY_ITERATIONS))?;
         }
     }
     if open(&best)?
@@ -312,7 +323,11 @@ pub fn refine_with(
                 crate::step::nilpotent_piece(robot, &e, &goal, Coords::Privileged, t.mu)
             && let Ok(corr) = corr.split(2)
         {
-            keep(&mut best, &goal, phases([arc.clone(), corr].concat()))?;
+            keep(
+                &mut best,
+                &goal,
+                phases_n([arc.clone(), corr].concat(), STEADY_ITERATIONS),
+            )?;
         }
         // The same, with the correction moved off its cut time: the arc
         // cut short by `d = c·N(q̃)`, `c = 1, then 1/2` (`N(q̃)` the
@@ -335,7 +350,11 @@ pub fn refine_with(
                     crate::step::nilpotent_piece(robot, &m, &goal, Coords::Privileged, t.mu)
                 && let Ok(corr) = corr.split(2)
             {
-                keep(&mut best, &goal, phases([short, corr].concat()))?;
+                keep(
+                    &mut best,
+                    &goal,
+                    phases_n([short, corr].concat(), STEADY_ITERATIONS),
+                )?;
             }
         }
     }
@@ -456,6 +475,18 @@ fn keep(
         Err(_) => Ok(()),
     }
 }
+
+/// Iterations of the last phase of the retries of [`refine`] (the finer
+/// splits and the steady-arc correction starts; 12 for the first try),
+/// when the phase before ended within [`STALL_GATE`]: next to the abnormal
+/// curve Newton converges only linearly (the root is nearly singular), and
+/// 12 left 3 of 2352 near-steady sweep queries (`Δφ = 1e-5`) at ≈ 3e-8.
+pub const STEADY_ITERATIONS: usize = 24;
+
+/// The last phase of the retries gets [`STEADY_ITERATIONS`] only when the
+/// phase before it ended this close to the goal (max-norm; a stall, not a
+/// failing start).
+pub const STALL_GATE: f64 = 1e-6;
 
 /// Tolerance of the simulations of phase 2a (the reported error always
 /// comes from a simulation at [`SIM_TOL`]).

@@ -184,6 +184,16 @@ pub struct RefineOptions {
     /// for long ones). `None` (default): no limit, and the results are
     /// exactly those without the option.
     pub deadline: Option<Instant>,
+    /// Plain Newton only: no stall handling (no natural-level test, no
+    /// retries on 2× / 3× finer pieces, no off-cut-time correction
+    /// starts; the steady-arc starts stay, with plain Newton). [`plan()`]'s
+    /// staged search uses it: there a start that converges only through
+    /// the stall handling would end the search early with a worse plan
+    /// (measured: with it the exact plans of reparkings 2, 3 and parkings
+    /// 1, 2 cost 27.36, 26.95, 8.85 against 25.47, 22.38, 8.70), and the
+    /// later stages reach the near-steady queries anyway. Default `false`
+    /// (what [`refine`] and hitch-world's steering use).
+    pub plain: bool,
 }
 
 impl RefineOptions {
@@ -234,6 +244,7 @@ pub fn refine_with(
     opts: &RefineOptions,
 ) -> Result<Refined, PlannerError> {
     let deadline = opts.deadline;
+    let robust = !opts.plain;
     // Phase 1: the RK4 model.
     let fast_end = |p: &[Piece]| -> Result<TrailerPose, PlannerError> {
         let e = crate::fast::chain_end_rk4(robot, start, p);
@@ -265,23 +276,36 @@ pub fn refine_with(
         seen.borrow_mut().push((p.to_vec(), via));
         Ok(q)
     };
-    let lm_ = |cur: Vec<Piece>, tol: f64, max_it: usize, end_of: &EndFn<'_>| {
-        lm(robot, start, goal, cur, tol, max_it, end_of, deadline)
+    // `robust`: the natural-level test and the rest of the stall
+    // handling of [`lm`]; off for the first try, so that queries Newton
+    // solves plainly get the same chain as without it (measured: with it
+    // on for every query the exact plans of three paper examples moved to
+    // other, longer solutions).
+    let lm_ = |cur: Vec<Piece>, tol: f64, max_it: usize, end_of: &EndFn<'_>, robust: bool| {
+        lm(
+            robot, start, goal, cur, tol, max_it, end_of, deadline, robust,
+        )
     };
     // The three phases; `last`: iterations of the last one.
-    let phases_n = |cur: Vec<Piece>, last: usize| -> Result<Chain, PlannerError> {
-        let (c1, _, i1) = lm_(cur, FAST_PHASE_TOL, MAX_NEWTON_ITERATIONS, &fast_end)?;
-        let (c2, e2, i2) = lm_(c1, 100.0 * NEWTON_TOL, 12, &mid_end)?;
+    let phases_n = |cur: Vec<Piece>, last: usize, robust: bool| -> Result<Chain, PlannerError> {
+        let (c1, _, i1) = lm_(
+            cur,
+            FAST_PHASE_TOL,
+            MAX_NEWTON_ITERATIONS,
+            &fast_end,
+            robust,
+        )?;
+        let (c2, e2, i2) = lm_(c1, 100.0 * NEWTON_TOL, 12, &mid_end, robust)?;
         // More iterations only for a stall next to the goal.
         let last = if pose_error(&e2, &goal) <= STALL_GATE {
             last
         } else {
             12
         };
-        let (c3, end, i3) = lm_(c2, NEWTON_TOL, last, &acc_end)?;
+        let (c3, end, i3) = lm_(c2, NEWTON_TOL, last, &acc_end, robust)?;
         Ok((c3, end, i1 + i2 + i3))
     };
-    let phases = |cur: Vec<Piece>| phases_n(cur, 12);
+    let phases = |cur: Vec<Piece>| phases_n(cur, 12, false);
     // Still above the tolerance (and within the time limit)?
     let open = |best: &Chain| -> Result<bool, PlannerError> {
         let e = pose_error(&best.1, &goal);
@@ -294,7 +318,7 @@ pub fn refine_with(
     // Newton stalls next to an abnormal curve (module doc): the same
     // controls as 2, then 3 times as many pieces (more unknowns).
     for k in [2usize, 3] {
-        if !open(&best)? {
+        if !robust || !open(&best)? {
             break;
         }
         let finer = pieces
@@ -303,7 +327,7 @@ pub fn refine_with(
             .collect::<Result<Vec<_>, _>>()
             .map(|v| v.concat());
         if let Ok(f) = finer {
-            keep(&mut best, &goal, phases_n(f, STEADY_ITERATIONS))?;
+            keep(&mut best, &goal, phases_n(f, STEADY_ITERATIONS, true))?;
         }
     }
     if open(&best)?
@@ -313,7 +337,11 @@ pub fn refine_with(
     {
         // The constant control along the arc, then Newton from it. Failing
         // simulations of these extra starts keep the best iterate.
-        keep(&mut best, &goal, lm_(arc.clone(), NEWTON_TOL, 12, &acc_end))?;
+        keep(
+            &mut best,
+            &goal,
+            lm_(arc.clone(), NEWTON_TOL, 12, &acc_end, robust),
+        )?;
         // Off the arc (a goal joint angle off its rest angle): the arc,
         // then the nilpotent step from its end to the goal (a small
         // figure-eight), refined together.
@@ -326,7 +354,11 @@ pub fn refine_with(
             keep(
                 &mut best,
                 &goal,
-                phases_n([arc.clone(), corr].concat(), STEADY_ITERATIONS),
+                phases_n(
+                    [arc.clone(), corr].concat(),
+                    if robust { STEADY_ITERATIONS } else { 12 },
+                    robust,
+                ),
             )?;
         }
         // The same, with the correction moved off its cut time: the arc
@@ -336,7 +368,8 @@ pub fn refine_with(
         // then the nilpotent step to the goal, now a normal geodesic away
         // from both the abnormal line and the figure-eight's cut time.
         for c in [1.0, 0.5] {
-            if open(&best)?
+            if robust
+                && open(&best)?
                 && let Ok(e) = chain_end(robot, start, &arc, SIM_TOL)
                 && let Ok(chart) = EngelChart::new(robot, &goal, Coords::Privileged)
                 && let Ok(w) = chart.to_engel(&e)
@@ -353,7 +386,7 @@ pub fn refine_with(
                 keep(
                     &mut best,
                     &goal,
-                    phases_n([short, corr].concat(), STEADY_ITERATIONS),
+                    phases_n([short, corr].concat(), STEADY_ITERATIONS, true),
                 )?;
             }
         }
@@ -520,6 +553,7 @@ fn lm(
     max_it: usize,
     end_of: &EndFn<'_>,
     deadline: Option<Instant>,
+    robust: bool,
 ) -> Result<(Vec<Piece>, TrailerPose, usize), PlannerError> {
     let mut end = end_of(&cur)?;
     let mut r = residual(&end, &goal);
@@ -583,20 +617,21 @@ fn lm(
                 continue;
             };
             let nr = residual(&e, &goal);
-            let natural = match (level(&Vector4::from(nr)), r_level) {
-                (Some(a), Some(b)) => a < b,
-                _ => false,
-            };
+            let natural = robust
+                && match (level(&Vector4::from(nr)), r_level) {
+                    (Some(a), Some(b)) => a < b,
+                    _ => false,
+                };
             if nr.norm() < r.norm() || natural {
-                slow = nr.norm() > 0.5 * r.norm();
+                slow = robust && nr.norm() > 0.5 * r.norm();
                 cur = trial;
                 end = e;
                 r = nr;
                 err = r.amax();
-                if err < best.2 {
+                if err < best.2 || !robust {
                     best = (cur.clone(), end, err);
                 }
-                lambda = (lambda / 10.0).max(1e-24);
+                lambda = (lambda / 10.0).max(if robust { 1e-24 } else { 1e-12 });
                 accepted = true;
                 break;
             }

@@ -8,7 +8,15 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use crate::PlannerError;
-use crate::exact::refine;
+use crate::exact::{RefineOptions, refine_with};
+
+/// The exact steering of the staged search: plain Newton
+/// ([`RefineOptions::plain`]; a start converging only through the stall
+/// handling would end the search early with a worse plan).
+const PLAIN: RefineOptions = RefineOptions {
+    deadline: None,
+    plain: true,
+};
 use crate::park::{Chain, improved, iterate};
 use crate::piece::{Piece, PlanLaw, chain_end, pose_error};
 use crate::prec::{SIM_TOL, TARGET_ERROR};
@@ -644,7 +652,7 @@ fn exact(
             for p in &c0.pieces {
                 pieces.extend(p.split(k).ok()?);
             }
-            let r = refine(robot, *q0, *q1, &pieces).ok()?;
+            let r = refine_with(robot, *q0, *q1, &pieces, &PLAIN).ok()?;
             Some(Cand {
                 pieces: r.pieces,
                 via: r.via,
@@ -758,7 +766,7 @@ pub fn repark_plan(
         {
             let refined = crate::par_map(&ps, |p| {
                 let pieces = p.split(3).ok()?;
-                let r = refine(robot, q0, q1, &pieces).ok()?;
+                let r = refine_with(robot, q0, q1, &pieces, &PLAIN).ok()?;
                 (r.error <= TARGET_ERROR).then_some(r)
             });
             for r in refined.into_iter().flatten() {
@@ -792,7 +800,7 @@ pub fn repark_plan(
     if c.error <= TARGET_ERROR && within_limit(robot, &q0, &c.pieces, opts.phi_max) {
         return Ok(finish(robot, &q0, &q1, opts, c, t0, 1, 0));
     }
-    let rf = refine(robot, q0, q1, &c.pieces)?;
+    let rf = refine_with(robot, q0, q1, &c.pieces, &PLAIN)?;
     if rf.error <= TARGET_ERROR && within_limit(robot, &q0, &rf.pieces, opts.phi_max) {
         let c = Cand {
             pieces: rf.pieces,

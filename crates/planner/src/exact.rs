@@ -191,8 +191,14 @@ pub struct RefineOptions {
     /// the stall handling would end the search early with a worse plan
     /// (measured: with it the exact plans of reparkings 2, 3 and parkings
     /// 1, 2 cost 27.36, 26.95, 8.85 against 25.47, 22.38, 8.70), and the
-    /// later stages reach the near-steady queries anyway. Default `false`
-    /// (what [`refine`] and hitch-world's steering use).
+    /// later stages reach the near-steady queries anyway — at a price:
+    /// `PLAN=1 OFFSETS=1e-8,1e-6,1e-4 cargo run --release -p hitch-planner
+    /// --example short_arcs` reaches 1176 / 1176 but with worst cost / arc
+    /// length 1064 and max 117 ms (218 and 9 ms with the stall handling in
+    /// `plan()`; 218 is the κ = 0.5 queries outside the steady range). The
+    /// quick steering ([`refine`]) keeps the stall handling: 1176 / 1176,
+    /// worst 218. Default `false` (what [`refine`] and hitch-world's
+    /// steering use).
     pub plain: bool,
 }
 

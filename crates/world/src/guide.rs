@@ -80,24 +80,25 @@ pub struct Guide {
     pub axle: bool,
 }
 
+/// `([length, width, rear overhang] of the robot, … of the trailer)`, or
+/// `None` if a body is not a rectangle (shared by [`envelope`] and
+/// [`axle_envelope`]).
+fn rectangles(rig: &Rig) -> Option<([f64; 3], [f64; 3])> {
+    let dims = |f: Footprint| match f {
+        Footprint::Rectangle {
+            length,
+            width,
+            rear_overhang,
+        } => Some([length, width, rear_overhang]),
+        _ => None,
+    };
+    Some((dims(rig.body)?, dims(rig.trailer)?))
+}
+
 /// The envelope rectangle of the straight rig (module docs), or `None` if
 /// a body is not a rectangle.
 pub fn envelope(rig: &Rig, pad: f64) -> Option<Footprint> {
-    let (
-        Footprint::Rectangle {
-            length: lr_len,
-            width: wr,
-            rear_overhang: or,
-        },
-        Footprint::Rectangle {
-            length: lt_len,
-            width: wt,
-            rear_overhang: ot,
-        },
-    ) = (rig.body, rig.trailer)
-    else {
-        return None;
-    };
+    let ([lr_len, wr, or], [lt_len, wt, ot]) = rectangles(rig)?;
     let axle = rig.robot.l_r() + rig.robot.l_t();
     let front = (lr_len - or).max(lt_len - ot - axle);
     let rear = or.max(axle + ot);
@@ -527,21 +528,7 @@ pub const AXLE_GUIDES: [(f64, f64); 3] = [(4.0, 0.2), (3.0, 0.2), (5.0, 0.1)];
 /// The envelope of the straight rig in the frame of the trailer's axle
 /// (heading `θ + φ`), or `None` if a body is not a rectangle.
 pub fn axle_envelope(rig: &Rig, pad: f64) -> Option<Footprint> {
-    let (
-        Footprint::Rectangle {
-            length: lr_len,
-            width: wr,
-            rear_overhang: or,
-        },
-        Footprint::Rectangle {
-            length: lt_len,
-            width: wt,
-            rear_overhang: ot,
-        },
-    ) = (rig.body, rig.trailer)
-    else {
-        return None;
-    };
+    let ([lr_len, wr, or], [lt_len, wt, ot]) = rectangles(rig)?;
     let ahead = rig.robot.l_r() + rig.robot.l_t();
     let front = (lt_len - ot).max(ahead + lr_len - or);
     let rear = ot.max(or - ahead);

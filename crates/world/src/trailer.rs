@@ -1067,10 +1067,19 @@ fn plan_trailer_with(
             )
         }
     };
-    let (_, _, end) =
-        check_motion(world, rig, start, &motions, options.margin).ok_or_else(|| Error::NoPath {
+    let recheck = |m: &[Motion]| {
+        check_motion(world, rig, start, m, options.margin).ok_or_else(|| Error::NoPath {
             reason: "internal: the assembled path failed its re-check".into(),
-        })?;
+        })
+    };
+    let (_, _, mut end) = recheck(&motions)?;
+    // A Laumond path's end error grows where its pieces reverse the trailer
+    // (measured 1.1e-7 from one random start in the bay, issue 8's probe):
+    // the tail is re-steered as for RRT-Connect.
+    if hitch_planner::piece::pose_error(&end, &goal) > 1e-7 {
+        (motions, calls) = rrt::repair_tail(&mut cx, start, goal, motions, calls)?;
+        end = recheck(&motions)?.2;
+    }
     if hitch_planner::piece::pose_error(&end, &goal) > 1e-7 {
         return Err(Error::NoPath {
             reason: format!(

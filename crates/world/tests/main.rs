@@ -5,3 +5,4 @@ mod png_maps;
 mod scenario_errors;
 mod scenarios;
 mod trailer;
+mod trailer_check;

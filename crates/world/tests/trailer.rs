@@ -2,7 +2,7 @@
 //! planner's certificate: the controls are re-simulated by hitch-trailer's
 //! adaptive integrator and sampled every 2 ms of control time (≤ 6 mm of
 //! body motion); at every sample both bodies, placed by the scenario's own
-//! geometry ([`Vehicle::bodies`]), are tested with the exact polygon
+//! geometry (`Vehicle::bodies`), are tested with the exact polygon
 //! overlap predicate against every obstacle and against each other, the
 //! bounds and the joint limit are checked, and the end is the goal to 1e-6
 //! in all four coordinates. Runs on one and on two threads give the same
@@ -12,103 +12,20 @@
 //! straight distance (a lower bound, `|ẋ| ≤ |u|`) and the sub-Riemannian
 //! quasi-norm of the query.
 
-use hitch_trailer::{TrailerPose, wrap_angle};
+use hitch_trailer::TrailerPose;
 use hitch_world::plan::Options;
 use hitch_world::trailer::{TrailerPlan, plan_scenario};
-use hitch_world::{Scenario, State, Vehicle};
+use hitch_world::{Scenario, State};
 
 fn load(name: &str) -> Scenario {
     let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     Scenario::from_file(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
-fn polygon_of(o: &hitch_world::Obstacle) -> Vec<[f64; 2]> {
-    match o {
-        hitch_world::Obstacle::Polygon { points } => points.clone(),
-        hitch_world::Obstacle::Disk { center, radius } => {
-            // A circumscribed 256-gon contains the disk: conservative.
-            let n = 256;
-            let r = radius / (std::f64::consts::PI / n as f64).cos();
-            (0..n)
-                .map(|k| {
-                    let a = k as f64 * std::f64::consts::TAU / n as f64;
-                    [center[0] + r * a.cos(), center[1] + r * a.sin()]
-                })
-                .collect()
-        }
-    }
-}
-
 fn verify(sc: &Scenario, p: &TrailerPlan) {
-    let Vehicle::Trailer { phi_max, .. } = sc.vehicle else {
-        panic!("trailer scenario expected");
-    };
-    let g = sc.goal;
-    let goal = TrailerPose::new(g.pose.x, g.pose.y, g.pose.theta, g.phi.unwrap_or(0.0));
-    let samples = p.sample(2e-3).expect("sampling");
-    let first = samples[0].1;
-    let s = sc.start;
-    assert!(
-        (first.x - s.pose.x).abs() < 1e-12
-            && (first.y - s.pose.y).abs() < 1e-12
-            && (first.theta - s.pose.theta).abs() < 1e-12
-    );
-    let last = samples.last().expect("non-empty").1;
-    for (a, b, what) in [
-        (last.x, goal.x, "x"),
-        (last.y, goal.y, "y"),
-        (wrap_angle(last.theta - goal.theta), 0.0, "θ"),
-        (wrap_angle(last.phi - goal.phi), 0.0, "φ"),
-    ] {
-        assert!((a - b).abs() < 1e-6, "goal {what}: {a} vs {b}");
+    if let Err(e) = crate::trailer_check::check_plan(sc, p) {
+        panic!("independent check: {e}");
     }
-    let b = sc.world.bounds();
-    let polys: Vec<_> = sc.world.obstacles().iter().map(polygon_of).collect();
-    let mut least = f64::INFINITY;
-    for (t, q) in &samples {
-        assert!(
-            wrap_angle(q.phi).abs() <= phi_max,
-            "joint limit at t = {t}: φ = {}",
-            q.phi
-        );
-        let st = State {
-            pose: hitch_car::Pose::new(q.x, q.y, q.theta),
-            phi: Some(q.phi),
-        };
-        let bodies = sc.vehicle.bodies(st);
-        let corners: Vec<_> = bodies
-            .iter()
-            .map(|(fp, pose)| fp.corners(*pose).expect("rectangles"))
-            .collect();
-        for c in &corners {
-            for v in c {
-                assert!(
-                    v[0] > b[0] && v[0] < b[2] && v[1] > b[1] && v[1] < b[3],
-                    "outside the bounds at t = {t}"
-                );
-            }
-            for (i, poly) in polys.iter().enumerate() {
-                assert!(
-                    !hitch_world::geom::polygons_overlap(c, poly),
-                    "collides with {} at t = {t}",
-                    sc.world.name(i)
-                );
-            }
-        }
-        assert!(
-            !hitch_world::geom::polygons_overlap(&corners[0], &corners[1]),
-            "robot and trailer overlap at t = {t}"
-        );
-        for (fp, pose) in &bodies {
-            least = least.min(sc.world.clearance(fp, *pose));
-        }
-    }
-    assert!(
-        least >= p.clearance.certified - 1e-9,
-        "the certificate is a lower bound: {least} vs {}",
-        p.clearance.certified
-    );
-    assert!(p.goal_error < 1e-6 && p.cost > 0.0);
 }
 
 fn run(name: &str) -> TrailerPlan {
@@ -508,5 +425,47 @@ fn laumond_honours_the_time_limit() {
             assert!(reason.contains("time limit"), "{reason}")
         }
         Err(e) => panic!("unexpected error {e}"),
+    }
+}
+
+/// Reliability on random queries (issue 8; the probe
+/// `examples/trailer_random.rs` measures 50 per world): ten seeded random
+/// collision-free starts per world, planned by `auto` to the scenario's
+/// goal under a 5 s limit, every path passing the independent check. In
+/// the corridor only starts facing the goal along it are drawn (a start
+/// facing the other way must turn the rig round in the 4 m corridor, which
+/// no method finds: the probe's 28 failures of 50 are all such starts).
+#[test]
+fn random_starts_plan_and_pass_the_check() {
+    use crate::trailer_check::{Rng, check_plan, draw, faces_the_goal};
+    use hitch_world::trailer::Rig;
+    let opt = Options {
+        time_limit: Some(5.0),
+        ..Options::default()
+    };
+    for name in ["trailer_loading_bay", "trailer_corridor"] {
+        let base = load(name);
+        let rig = Rig::of(&base.vehicle).unwrap().expect("a trailer");
+        let mut rng = Rng(0x5eed ^ name.len() as u64);
+        let (mut solved, mut failures) = (0, Vec::new());
+        for _ in 0..10 {
+            let mut sc = base.clone();
+            sc.start = loop {
+                let s = draw(&sc, &rig, &mut rng, opt.margin);
+                if name != "trailer_corridor" || faces_the_goal(&s) {
+                    break s;
+                }
+            };
+            let s = sc.start;
+            match plan_scenario(&sc, &opt) {
+                Ok(p) => match check_plan(&sc, &p) {
+                    Ok(_) => solved += 1,
+                    Err(e) => failures.push(format!("{s:?}: failed the check: {e}")),
+                },
+                Err(e) => failures.push(format!("{s:?}: {e}")),
+            }
+        }
+        eprintln!("{name}: {solved}/10 random starts");
+        assert!(failures.is_empty(), "{name}: {failures:#?}");
     }
 }

@@ -389,7 +389,9 @@ pub(super) fn rrt_connect(
     Ok((groups, nodes(&r)))
 }
 
-/// Closes the goal error of an assembled RRT-Connect path. The goal
+/// Closes the goal error of an assembled RRT-Connect path (and of any
+/// path of `auto` or `laumond` that misses the goal by more than `1e-7`,
+/// the acceptance bound: measured once over 50 random bay starts). The goal
 /// tree's primitives are driven back from the bridge to the goal, and
 /// where that drives the trailer in its unstable direction (reversing)
 /// the `≈ 1e-9` end error of the bridge grows (measured up to `3e-6`
@@ -411,14 +413,22 @@ pub(super) fn repair_tail(
     if miss <= 1e-9 {
         return Ok((motions, calls));
     }
+    let law = super::MotionLaw::new(&motions)?;
+    let knots = law.knots();
     for k in [1, 2, 3, 4, 6, 8] {
         if k > calls.len() {
             break;
         }
         let c = calls[calls.len() - k];
-        // `from` of every call but the first is the simulated state there.
+        // From the simulated state where the call begins (a Laumond call's
+        // `from` is the guide's state, off by the errors accumulated so far).
+        let from = if c.first == 0 {
+            start
+        } else {
+            tr.pose_at(knots[c.first])?
+        };
         cx.calls += 1;
-        let Some(m) = quick_steer(world, &rig, margin, &c.from, &goal) else {
+        let Some(m) = quick_steer(world, &rig, margin, &from, &goal) else {
             continue;
         };
         let mut out = motions[..c.first].to_vec();
@@ -426,7 +436,7 @@ pub(super) fn repair_tail(
         cc.push(SteerCall {
             first: c.first,
             len: m.len(),
-            from: c.from,
+            from,
             to: goal,
         });
         out.extend(m);
@@ -437,7 +447,7 @@ pub(super) fn repair_tail(
     }
     Err(Error::NoPath {
         reason: format!(
-            "RRT-Connect: the assembled path ends {miss:.1e} from the goal and no exact steering from its last 8 calls closes the gap"
+            "the assembled path ends {miss:.1e} from the goal and no exact steering from its last 8 calls closes the gap"
         ),
     })
 }

@@ -1,0 +1,168 @@
+//! The independent check of a trailer plan, shared by the integration
+//! tests (`tests/trailer.rs`) and the probe example
+//! (`examples/trailer_random.rs`, included with `#[path]`): the controls are
+//! re-simulated by hitch-trailer's adaptive integrator and sampled every
+//! 2 ms of control time (≤ 6 mm of body motion); at every sample both
+//! bodies, placed by the scenario's own geometry ([`Vehicle::bodies`]), are
+//! tested with the exact polygon overlap predicate against every obstacle
+//! (disks as circumscribed 256-gons: conservative) and against each other,
+//! the bounds and the joint limit are checked, and the path starts at the
+//! start and ends at the goal to 1e-6 in all four coordinates.
+
+use hitch_car::Pose;
+use hitch_trailer::{TrailerPose, wrap_angle};
+use hitch_world::trailer::{Rig, TrailerPlan};
+use hitch_world::{Scenario, State, Vehicle};
+
+fn polygon_of(o: &hitch_world::Obstacle) -> Vec<[f64; 2]> {
+    match o {
+        hitch_world::Obstacle::Polygon { points } => points.clone(),
+        hitch_world::Obstacle::Disk { center, radius } => {
+            // A circumscribed 256-gon contains the disk: conservative.
+            let n = 256;
+            let r = radius / (std::f64::consts::PI / n as f64).cos();
+            (0..n)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / n as f64;
+                    [center[0] + r * a.cos(), center[1] + r * a.sin()]
+                })
+                .collect()
+        }
+    }
+}
+
+/// The scenario's start and goal as trailer states.
+pub fn ends(sc: &Scenario) -> (TrailerPose, TrailerPose) {
+    let q = |s: &State| TrailerPose::new(s.pose.x, s.pose.y, s.pose.theta, s.phi.unwrap_or(0.0));
+    (q(&sc.start), q(&sc.goal))
+}
+
+/// `Ok(least sampled body clearance)` if `p` passes every check from the
+/// scenario's start to its goal, else the first failure.
+pub fn check_plan(sc: &Scenario, p: &TrailerPlan) -> Result<f64, String> {
+    let Vehicle::Trailer { phi_max, .. } = sc.vehicle else {
+        return Err("trailer scenario expected".into());
+    };
+    let (start, goal) = ends(sc);
+    let samples = p.sample(2e-3).map_err(|e| format!("sampling: {e}"))?;
+    let (Some(&(_, first)), Some(&(_, last))) = (samples.first(), samples.last()) else {
+        return Err("no samples".into());
+    };
+    for (a, b, what, tol) in [
+        (first.x, start.x, "start x", 1e-12),
+        (first.y, start.y, "start y", 1e-12),
+        (wrap_angle(first.theta - start.theta), 0.0, "start θ", 1e-12),
+        (wrap_angle(first.phi - start.phi), 0.0, "start φ", 1e-12),
+        (last.x, goal.x, "goal x", 1e-6),
+        (last.y, goal.y, "goal y", 1e-6),
+        (wrap_angle(last.theta - goal.theta), 0.0, "goal θ", 1e-6),
+        (wrap_angle(last.phi - goal.phi), 0.0, "goal φ", 1e-6),
+    ] {
+        let d = (a - b).abs();
+        if d.is_nan() || d >= tol {
+            return Err(format!("{what}: {a} vs {b}"));
+        }
+    }
+    let b = sc.world.bounds();
+    let polys: Vec<_> = sc.world.obstacles().iter().map(polygon_of).collect();
+    let mut least = f64::INFINITY;
+    for (t, q) in &samples {
+        if wrap_angle(q.phi).abs() > phi_max {
+            return Err(format!("joint limit at t = {t}: φ = {}", q.phi));
+        }
+        let st = State {
+            pose: hitch_car::Pose::new(q.x, q.y, q.theta),
+            phi: Some(q.phi),
+        };
+        let bodies = sc.vehicle.bodies(st);
+        let mut corners = Vec::with_capacity(bodies.len());
+        for (fp, pose) in &bodies {
+            corners.push(fp.corners(*pose).ok_or("rectangular bodies expected")?);
+        }
+        for c in &corners {
+            if c.iter()
+                .any(|v| !(v[0] > b[0] && v[0] < b[2] && v[1] > b[1] && v[1] < b[3]))
+            {
+                return Err(format!("outside the bounds at t = {t}"));
+            }
+            for (i, poly) in polys.iter().enumerate() {
+                if hitch_world::geom::polygons_overlap(c, poly) {
+                    return Err(format!("collides with {} at t = {t}", sc.world.name(i)));
+                }
+            }
+        }
+        if corners.len() == 2 && hitch_world::geom::polygons_overlap(&corners[0], &corners[1]) {
+            return Err(format!("robot and trailer overlap at t = {t}"));
+        }
+        for (fp, pose) in &bodies {
+            least = least.min(sc.world.clearance(fp, *pose));
+        }
+    }
+    if least < p.clearance.certified - 1e-9 {
+        return Err(format!(
+            "the certificate is not a lower bound: {least} vs {}",
+            p.clearance.certified
+        ));
+    }
+    if !(p.goal_error < 1e-6 && p.cost > 0.0) {
+        return Err(format!("goal error {:e}, cost {}", p.goal_error, p.cost));
+    }
+    Ok(least)
+}
+
+/// SplitMix64 (seeded random states for the probe and the tests).
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in `[0, 1)` (53 bits).
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A state drawn uniformly (`x, y` in the bounds, `θ ∈ [0, 2π)`,
+/// `φ ∈ [−φ_max, φ_max]`), redrawn until every clearance of the rig is
+/// `≥ 2 margin`.
+pub fn draw(sc: &Scenario, rig: &Rig, rng: &mut Rng, margin: f64) -> State {
+    let b = sc.world.bounds();
+    loop {
+        let q = TrailerPose::new(
+            b[0] + rng.unit() * (b[2] - b[0]),
+            b[1] + rng.unit() * (b[3] - b[1]),
+            rng.unit() * std::f64::consts::TAU,
+            (2.0 * rng.unit() - 1.0) * rig.phi_max,
+        );
+        if rig
+            .clearances(&sc.world, &q)
+            .iter()
+            .all(|c| *c >= 2.0 * margin)
+        {
+            return State {
+                pose: Pose::new(q.x, q.y, q.theta),
+                phi: Some(q.phi),
+            };
+        }
+    }
+}
+
+/// In the corridor (`trailer_corridor`: an L of 4 m, horizontal arm
+/// `y ∈ (2, 6)` up to `x = 26`, vertical arm `x ∈ (22, 26)` from `y = 2`):
+/// `true` if the robot's heading has a positive component along the
+/// corridor towards the goal (`+x` in the horizontal arm, `+y` in the
+/// vertical one, `(1, 1)/√2` in the corner square). A start facing the other
+/// way has to turn the rig round in the corridor.
+pub fn faces_the_goal(s: &State) -> bool {
+    let (x, y, th) = (s.pose.x, s.pose.y, s.pose.theta);
+    let d = if x < 22.0 {
+        [1.0, 0.0]
+    } else if y > 6.0 {
+        [0.0, 1.0]
+    } else {
+        [1.0, 1.0]
+    };
+    d[0] * th.cos() + d[1] * th.sin() > 0.0
+}

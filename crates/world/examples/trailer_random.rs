@@ -12,8 +12,9 @@
 //! certificate (`tests/trailer_check.rs`: re-simulation, 2 ms samples,
 //! exact polygon overlap, bounds, joint limit, ends to 1e-6). Prints per
 //! world: successes, failure kinds (no path / time limit / other error /
-//! path failing the check), median / p90 / max wall time, and the winning
-//! methods.
+//! path failing the check), median / p90 / max wall time (all runs, and
+//! solved runs), the winning methods, and in the corridor the success
+//! rate of the starts facing the goal along it and of the others.
 
 #[path = "../tests/trailer_check.rs"]
 mod trailer_check;
@@ -80,6 +81,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut rng = Rng(seed ^ name.len() as u64);
         let (mut ok, mut no_path, mut time_limit, mut error, mut invalid) = (0, 0, 0, 0, 0);
         let mut times = Vec::new();
+        let mut solved_times = Vec::new();
         let mut methods: BTreeMap<String, usize> = BTreeMap::new();
         let mut failures = Vec::new();
         // (starts facing the goal along the corridor, solved among them)
@@ -96,19 +98,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let r = plan_scenario(&sc, &opt);
             let dt = t0.elapsed().as_secs_f64();
             times.push(dt);
-            let s = sc.start;
-            let q = format!(
-                "[{:?}, {:?}, {:?}, {:?}]",
-                s.pose.x,
-                s.pose.y,
-                s.pose.theta,
-                s.phi.unwrap_or(0.0)
-            );
+            let fmt = |s: &hitch_world::State| {
+                format!(
+                    "[{:?}, {:?}, {:?}, {:?}]",
+                    s.pose.x,
+                    s.pose.y,
+                    s.pose.theta,
+                    s.phi.unwrap_or(0.0)
+                )
+            };
+            let q = if random_goals {
+                format!("{} → {}", fmt(&sc.start), fmt(&sc.goal))
+            } else {
+                fmt(&sc.start)
+            };
             let outcome = match r {
                 Ok(p) => match trailer_check::check_plan(&sc, &p) {
                     Ok(_) => {
                         ok += 1;
                         facing_ok += usize::from(fwd);
+                        solved_times.push(dt);
                         let m = p.method.split(" (").next().unwrap_or("").to_string();
                         *methods.entry(m).or_default() += 1;
                         format!("ok: {} cost {:.2} cusps {}", p.method, p.cost, p.cusps)
@@ -140,6 +149,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         times.sort_by(f64::total_cmp);
+        solved_times.sort_by(f64::total_cmp);
         println!(
             "{name} ({n} random starts{}, seed {seed}, {} limit {limit} s): solved {ok}/{n}; no path {no_path}, time limit {time_limit}, error {error}, failed check {invalid}; time median {:.3} s, p90 {:.3} s, max {:.3} s; methods {:?}",
             if random_goals { " and goals" } else { "" },
@@ -148,6 +158,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             pct(&times, 0.9),
             pct(&times, 1.0),
             methods
+        );
+        println!(
+            "  solved runs: time median {:.3} s, p90 {:.3} s, max {:.3} s",
+            pct(&solved_times, 0.5),
+            pct(&solved_times, 0.9),
+            pct(&solved_times, 1.0)
         );
         if name == "trailer_corridor" {
             println!(

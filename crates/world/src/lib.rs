@@ -145,7 +145,30 @@
 //! 26.171, 1 cusp). A start the corridor
 //! cannot turn round from (`[8, 4, π, 0]`, facing the dead end) defeats
 //! every method (RRT-Connect: 20,000 iterations, 5,373 nodes, the trees
-//! never within the bridge gate).
+//! never within the bridge gate) (so does every random corridor start
+//! facing away from the goal, below).
+//!
+//! **Random queries** (issue 8's probe: `cargo run --release -p
+//! hitch-world --example trailer_random -- 50`; seeded uniform starts
+//! `(x, y, θ, φ)` in the bounds and the joint limit with every clearance
+//! `≥ 2 ×` the margin, planned by `auto` to the scenario's goal with
+//! `--time-limit 5`, every path re-checked independently by
+//! `tests/trailer_check.rs`; seed 1, load ≈ 2–3):
+//!
+//! | world | solved | failures | time median / p90 / max (solved) | won by |
+//! |---|---|---|---|---|
+//! | `trailer_loading_bay` | 50/50 | — | 0.295 / 0.616 / 2.494 s | Laumond 44, RRT-Connect 6 |
+//! | `trailer_corridor` | 22/50 | 28 time limit (5 s) | 0.123 / 0.446 / 0.948 s | Laumond 10, RRT-Connect 9, direct steering 3 |
+//!
+//! Before the general goal-error repair ([`trailer`] module docs) the bay
+//! was 49/50 (one Laumond path ended `1.1e-7` from the goal: "no path").
+//! In the corridor the 22 starts facing the goal along it (`+x` in the
+//! horizontal arm, `+y` in the vertical one) were all solved and the 28
+//! facing the other way all failed: those need the rig turned round in the
+//! 4 m L (rig 5.7 m long), which no method finds — the lattice alone from
+//! `[20, 4, π, 0]` ran its 200,000 expansions (71 s) without the trees ever
+//! meeting; whether such a turn exists at all with `φ_max = 1.2` is open
+//! (no guide, no turn-around manoeuvre yet). RANDOM_GOALS_LINE
 //!
 //! With `--method lattice` (the primitive search alone) the bay took
 //! 14–16 s (cost 28.8) and the corridor ≈ 0.2 s (cost 41.087, 2 cusps);

@@ -133,6 +133,18 @@
 //!    (ties by draw order: independent of the thread count) is kept only if
 //!    the re-simulated plan still reaches the goal to `1e-7`.
 //!
+//! Before 5, a path of Laumond's scheme or of the lattice whose simulated
+//! end misses the goal by more than `1e-7` gets the tail repair of
+//! RRT-Connect
+//! ([`rrt`]'s `repair_tail`: exact steering to the goal from the
+//! *simulated* state at one of the last 1–8 call boundaries). A Laumond
+//! path's pieces each reach their targets to `1e-9` from their planned
+//! starts, but reversing pieces amplify the small offsets of the states
+//! they actually start from: one of 50 random bay starts of issue 8's probe
+//! (`examples/trailer_random.rs`) ended `1.1e-7` from the goal and was
+//! "no path" before this repair. If the repair fails too, `auto` goes on
+//! to 2–4 (`laumond` alone reports the error).
+//!
 //! The plan is re-simulated with the adaptive integrator of
 //! `hitch-trailer` (`rtol = atol = 1e-12`) and every segment certified
 //! again on that trajectory; the goal error is the max-norm over
@@ -904,6 +916,23 @@ pub(crate) fn exact_steer(
     Some(m)
 }
 
+/// The motions and calls unchanged if their simulated end is within
+/// `1e-7` of the goal, else [`rrt::repair_tail`]'s repair (module docs: a
+/// Laumond path's reversing pieces amplify the offsets of their starts).
+fn close_goal_error(
+    cx: &mut Ctx,
+    start: TrailerPose,
+    goal: TrailerPose,
+    motions: Vec<Motion>,
+    calls: Vec<SteerCall>,
+) -> Result<(Vec<Motion>, Vec<SteerCall>), Error> {
+    let end = simulate(&cx.rig, start, &motions)?.end();
+    if hitch_planner::piece::pose_error(&end, &goal) <= 1e-7 {
+        return Ok((motions, calls));
+    }
+    rrt::repair_tail(cx, start, goal, motions, calls)
+}
+
 /// Plans the scenario's robot with its trailer (module docs).
 pub fn plan_scenario(scenario: &Scenario, options: &Options) -> Result<TrailerPlan, Error> {
     plan_scenario_with_progress(scenario, options, None)
@@ -1011,6 +1040,18 @@ fn plan_trailer_with(
     if method_opt == TrailerMethod::Auto || method_opt == TrailerMethod::Laumond {
         cx.report("laumond", 0.0);
         found = laumond(&mut cx, &start, &goal);
+        // A Laumond path missing the goal by more than 1e-7 gets the tail
+        // repair; if that fails, `auto` goes on to the other methods.
+        let mut repair_error = None;
+        if let Some((m, c, name)) = found.take() {
+            match close_goal_error(&mut cx, start, goal, m, c) {
+                Ok((m, c)) => found = Some((m, c, name)),
+                Err(e) => repair_error = Some(e),
+            }
+        }
+        if let (None, Some(e), TrailerMethod::Laumond) = (&found, repair_error, method_opt) {
+            return Err(e);
+        }
         if found.is_none() && method_opt == TrailerMethod::Laumond {
             return Err(Error::NoPath {
                 reason: if cx.out_of_time() {
@@ -1072,14 +1113,10 @@ fn plan_trailer_with(
             reason: "internal: the assembled path failed its re-check".into(),
         })
     };
-    let (_, _, mut end) = recheck(&motions)?;
-    // A Laumond path's end error grows where its pieces reverse the trailer
-    // (measured 1.1e-7 from one random start in the bay, issue 8's probe):
-    // the tail is re-steered as for RRT-Connect.
-    if hitch_planner::piece::pose_error(&end, &goal) > 1e-7 {
-        (motions, calls) = rrt::repair_tail(&mut cx, start, goal, motions, calls)?;
-        end = recheck(&motions)?.2;
+    if method.starts_with("bidirectional") {
+        (motions, calls) = close_goal_error(&mut cx, start, goal, motions, calls)?;
     }
+    let (_, _, end) = recheck(&motions)?;
     if hitch_planner::piece::pose_error(&end, &goal) > 1e-7 {
         return Err(Error::NoPath {
             reason: format!(

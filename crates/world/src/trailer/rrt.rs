@@ -398,8 +398,9 @@ pub(super) fn rrt_connect(
 /// over 20 primitives). If the simulated end misses the goal by more than
 /// `1e-9`, the last `k = 1, 2, 3, 4, 6, 8` calls are replaced by the first
 /// stage of exact steering ([`quick_steer`], certified) from the
-/// simulated state where they begin straight to the goal: the first that
-/// works is kept. An error if none does.
+/// simulated state where they begin straight to the goal: the first whose
+/// end is within `1e-9` is kept, else the closest within `1e-7` (the
+/// planner's acceptance bound). An error if none is.
 pub(super) fn repair_tail(
     cx: &mut Ctx,
     start: TrailerPose,
@@ -415,6 +416,7 @@ pub(super) fn repair_tail(
     }
     let law = super::MotionLaw::new(&motions)?;
     let knots = law.knots();
+    let mut second: Option<(f64, Vec<Motion>, Vec<SteerCall>)> = None;
     for k in [1, 2, 3, 4, 6, 8] {
         if k > calls.len() {
             break;
@@ -441,9 +443,17 @@ pub(super) fn repair_tail(
         });
         out.extend(m);
         let end = super::simulate(&rig, start, &out)?.end();
-        if hitch_planner::piece::pose_error(&end, &goal) <= 1e-9 {
+        let e = hitch_planner::piece::pose_error(&end, &goal);
+        if e <= 1e-9 {
             return Ok((out, cc));
         }
+        if e < miss && e <= 1e-7 && second.as_ref().is_none_or(|s| e < s.0) {
+            second = Some((e, out, cc));
+        }
+    }
+    // Else the closest repair within the planner's acceptance bound 1e-7.
+    if let Some((_, out, cc)) = second {
+        return Ok((out, cc));
     }
     Err(Error::NoPath {
         reason: format!(

@@ -157,18 +157,30 @@
 //!
 //! | world | solved | failures | time median / p90 / max (solved) | won by |
 //! |---|---|---|---|---|
-//! | `trailer_loading_bay` | 50/50 | — | 0.295 / 0.616 / 2.494 s | Laumond 44, RRT-Connect 6 |
+//! | `trailer_loading_bay` | 50/50 | — | 0.277 / 0.633 / 1.681 s | Laumond 44, RRT-Connect 6 |
 //! | `trailer_corridor` | 22/50 | 28 time limit (5 s) | 0.123 / 0.446 / 0.948 s | Laumond 10, RRT-Connect 9, direct steering 3 |
 //!
-//! Before the general goal-error repair ([`trailer`] module docs) the bay
-//! was 49/50 (one Laumond path ended `1.1e-7` from the goal: "no path").
+//! (The corridor's row is from the run before the budget, whose solved
+//! runs all took < 1.5 s; rerun with it during a compile, load ≈ 3: the
+//! same 22/50, 0.214 / 0.862 / 1.104 s.) The test
+//! `random_starts_plan_and_pass_the_check` asserts 100 % on six seeded
+//! random starts per world (in the corridor, facing the goal).
+//!
+//! Before the goal-error repair of Laumond paths ([`trailer`] module docs)
+//! the bay was 49/50 (one path ended `1.1e-7` from the goal: "no path");
+//! before [`trailer::LAUMOND_BUDGET`] (1.5 s for the scheme in `auto`) the
+//! bay's max was 2.494 s (median 0.295 s), and with random goals too
+//! (`-- 20 --random-goals`) one query took 18.7 s under `--time-limit 30`,
+//! nearly all in the scheme, before RRT-Connect (173 nodes) solved it
+//! (19/20 within 5 s); now 20/20 within 5 s, median 0.274 s,
+//! p90 0.766 s, max 2.288 s (Laumond 15, RRT-Connect 5).
 //! In the corridor the 22 starts facing the goal along it (`+x` in the
 //! horizontal arm, `+y` in the vertical one) were all solved and the 28
 //! facing the other way all failed: those need the rig turned round in the
 //! 4 m L (rig 5.7 m long), which no method finds — the lattice alone from
 //! `[20, 4, π, 0]` ran its 200,000 expansions (71 s) without the trees ever
 //! meeting; whether such a turn exists at all with `φ_max = 1.2` is open
-//! (no guide, no turn-around manoeuvre yet). RANDOM_GOALS_LINE
+//! (no guide, no turn-around manoeuvre yet).
 //!
 //! With `--method lattice` (the primitive search alone) the bay took
 //! 14–16 s (cost 28.8) and the corridor ≈ 0.2 s (cost 41.087, 2 cusps);

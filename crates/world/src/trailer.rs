@@ -9,9 +9,10 @@
 //!
 //! [`Options::trailer_method`] chooses ([`TrailerMethod`], `hitch plan
 //! --method`): `laumond` (1, then 5), `rrt-connect` (3, then 5),
-//! `lattice` (4, then 5), or `auto`, the default: 1, else 2, else 3
-//! (capped at [`rrt::AUTO_ITERATIONS`]), else 4, then 5 (the first that
-//! finds a path).
+//! `lattice` (4, then 5), or `auto`, the default: 1 (given at most
+//! [`LAUMOND_BUDGET`] = 1.5 s), else 2, else 3 (capped at
+//! [`rrt::AUTO_ITERATIONS`]), else 4, then 5 (the first that finds a
+//! path).
 //!
 //! 1. **Laumond's scheme with exact steering** ([`crate::guide`]): a
 //!    holonomic guide path — the car planner of [`crate::plan`] (holonomic
@@ -223,6 +224,14 @@ const MAX_EXPANSIONS: usize = 200_000;
 
 /// Expansion cap of the local primitive search at a junction of the guide.
 const LOCAL_EXPANSIONS: usize = 20_000;
+
+/// Seconds Laumond's scheme may take in [`TrailerMethod::Auto`] before
+/// `auto` moves on to direct steering and RRT-Connect (checked where the
+/// time limit is: between guides, before pieces and junction fallbacks).
+/// Issue 8's probe (`examples/trailer_random.rs`): a bay query with a
+/// random goal took 18.7 s, nearly all in the scheme, before RRT-Connect
+/// solved it; with the budget ≤ 1.87 s. Shipped scenarios: ≈ 0.14 s.
+pub const LAUMOND_BUDGET: f64 = 1.5;
 
 /// Least turning radius of the primitives, `1/tan 0.5` (heuristic only).
 const RS_RADIUS: f64 = 1.830_487_721_712_452;
@@ -466,7 +475,8 @@ pub struct TrailerPlan {
 /// The trailer planner's method (`hitch plan --method`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TrailerMethod {
-    /// Laumond's scheme, else direct exact steering when the grid distance
+    /// Laumond's scheme (at most [`LAUMOND_BUDGET`] seconds), else direct
+    /// exact steering when the grid distance
     /// is near the straight one, else RRT-Connect (at most
     /// [`rrt::AUTO_ITERATIONS`] iterations), else the primitive search (the
     /// first that finds a path; module docs).
@@ -1039,7 +1049,8 @@ fn plan_trailer_with(
     }
     if method_opt == TrailerMethod::Auto || method_opt == TrailerMethod::Laumond {
         cx.report("laumond", 0.0);
-        found = laumond(&mut cx, &start, &goal);
+        let budget = (method_opt == TrailerMethod::Auto).then_some(LAUMOND_BUDGET);
+        found = laumond(&mut cx, &start, &goal, budget);
         // A Laumond path missing the goal by more than 1e-7 gets the tail
         // repair; if that fails, `auto` goes on to the other methods.
         let mut repair_error = None;
@@ -1268,8 +1279,17 @@ fn plan_trailer_with(
 /// from `[6, 5, 0, 0]`, 0.69–0.78 s against 0.17 s for the same path: the
 /// second guide's junction needed the primitive search and competed for
 /// the two cores.)
-fn laumond(cx: &mut Ctx, start: &TrailerPose, goal: &TrailerPose) -> Found {
-    let (world, rig, opt, t0) = (cx.world, cx.rig, cx.opt, cx.t0);
+fn laumond(cx: &mut Ctx, start: &TrailerPose, goal: &TrailerPose, budget: Option<f64>) -> Found {
+    let (world, rig, t0) = (cx.world, cx.rig, cx.t0);
+    // `auto`: the scheme stops at the budget as at the time limit.
+    let capped = Options {
+        time_limit: match (cx.opt.time_limit, budget) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        },
+        ..*cx.opt
+    };
+    let opt = &capped;
     let run = |axle: bool| first_guide(world, &rig, opt, t0, start, goal, axle);
     let ((a, na), (b, nb)) = rayon::join(|| run(false), || run(true));
     cx.calls += na + nb;

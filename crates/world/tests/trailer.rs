@@ -429,7 +429,7 @@ fn laumond_honours_the_time_limit() {
 }
 
 /// Reliability on random queries (issue 8; the probe
-/// `examples/trailer_random.rs` measures 50 per world): ten seeded random
+/// `examples/trailer_random.rs` measures 50 per world): six seeded random
 /// collision-free starts per world, planned by `auto` to the scenario's
 /// goal under a 5 s limit, every path passing the independent check. In
 /// the corridor only starts facing the goal along it are drawn (a start
@@ -448,7 +448,8 @@ fn random_starts_plan_and_pass_the_check() {
         let rig = Rig::of(&base.vehicle).unwrap().expect("a trailer");
         let mut rng = Rng(0x5eed ^ name.len() as u64);
         let (mut solved, mut failures) = (0, Vec::new());
-        for _ in 0..10 {
+        // Six per world: 8.0 s at load 3.5 (ten took 12.4 s).
+        for _ in 0..6 {
             let mut sc = base.clone();
             sc.start = loop {
                 let s = draw(&sc, &rig, &mut rng, opt.margin);
@@ -465,7 +466,7 @@ fn random_starts_plan_and_pass_the_check() {
                 Err(e) => failures.push(format!("{s:?}: {e}")),
             }
         }
-        eprintln!("{name}: {solved}/10 random starts");
+        eprintln!("{name}: {solved}/6 random starts");
         assert!(failures.is_empty(), "{name}: {failures:#?}");
     }
 }

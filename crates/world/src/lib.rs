@@ -164,7 +164,12 @@
 //! runs all took < 1.5 s; rerun with it during a compile, load ≈ 3: the
 //! same 22/50, 0.214 / 0.862 / 1.104 s.) The test
 //! `random_starts_plan_and_pass_the_check` asserts 100 % on six seeded
-//! random starts per world (in the corridor, facing the goal).
+//! random starts per world (in the corridor, facing the goal). The shipped
+//! scenarios plan the same paths as before (bay 27.187, corridor 36.158);
+//! `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 3
+//! plan_trailer` after these changes at load 1.7–3.3 (not idle): bay
+//! 243 ms, corridor 240 ms, `rrt-connect` 168 / 544 ms (the run at load
+//! ≈ 1–2 above: 247 / 260 ms, 208 / 473 ms).
 //!
 //! Before the goal-error repair of Laumond paths ([`trailer`] module docs)
 //! the bay was 49/50 (one path ended `1.1e-7` from the goal: "no path");

@@ -185,7 +185,13 @@
 //! 4 m L (rig 5.7 m long), which no method finds — the lattice alone from
 //! `[20, 4, π, 0]` ran its 200,000 expansions (71 s) without the trees ever
 //! meeting; whether such a turn exists at all with `φ_max = 1.2` is open
-//! (no guide, no turn-around manoeuvre yet).
+//! (no guide, no turn-around manoeuvre yet). A turn must swing the
+//! trailer's heading `ψ = θ + φ` across an anti-diagonal of the corner;
+//! between two free states there with the hitch at `(22.8, 5.1)` and
+//! `ψ = 3π/4`, the robot facing `−x` (`[22.2, 5.1, π, −π/4]`: drives off
+//! facing away) and facing `+y` (`[22.8, 5.7, π/2, π/4]`: drives off
+//! towards the goal), `hitch plan --method auto --time-limit 20` and
+//! `--method rrt-connect` (20,000 iterations, 8,728 nodes) found nothing.
 //!
 //! With `--method lattice` (the primitive search alone) the bay took
 //! 14–16 s (cost 28.8) and the corridor ≈ 0.2 s (cost 41.087, 2 cusps);

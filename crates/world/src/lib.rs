@@ -145,7 +145,53 @@
 //! 26.171, 1 cusp). A start the corridor
 //! cannot turn round from (`[8, 4, π, 0]`, facing the dead end) defeats
 //! every method (RRT-Connect: 20,000 iterations, 5,373 nodes, the trees
-//! never within the bridge gate).
+//! never within the bridge gate) (so does every random corridor start
+//! facing away from the goal, below).
+//!
+//! **Random queries** (issue 8's probe: `cargo run --release -p
+//! hitch-world --example trailer_random -- 50`; seeded uniform starts
+//! `(x, y, θ, φ)` in the bounds and the joint limit with every clearance
+//! `≥ 2 ×` the margin, planned by `auto` to the scenario's goal with
+//! `--time-limit 5`, every path re-checked independently by
+//! `tests/trailer_check.rs`; seed 1, load ≈ 2–3):
+//!
+//! | world | solved | failures | time median / p90 / max (solved) | won by |
+//! |---|---|---|---|---|
+//! | `trailer_loading_bay` | 50/50 | — | 0.277 / 0.633 / 1.681 s | Laumond 44, RRT-Connect 6 |
+//! | `trailer_corridor` | 22/50 | 28 time limit (5 s) | 0.123 / 0.446 / 0.948 s | Laumond 10, RRT-Connect 9, direct steering 3 |
+//!
+//! (The corridor's row is from the run before the budget, whose solved
+//! runs all took < 1.5 s; rerun with it during a compile, load ≈ 3: the
+//! same 22/50, 0.214 / 0.862 / 1.104 s.) The test
+//! `random_starts_plan_and_pass_the_check` asserts 100 % on six seeded
+//! random starts per world (in the corridor, facing the goal). The shipped
+//! scenarios plan the same paths as before (bay 27.187, corridor 36.158);
+//! `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 3
+//! plan_trailer` after these changes at load 1.7–3.3 (not idle): bay
+//! 243 ms, corridor 240 ms, `rrt-connect` 168 / 544 ms (the run at load
+//! ≈ 1–2 above: 247 / 260 ms, 208 / 473 ms).
+//!
+//! Before the goal-error repair of Laumond paths ([`trailer`] module docs)
+//! the bay was 49/50 (one path ended `1.1e-7` from the goal: "no path");
+//! before [`trailer::LAUMOND_BUDGET`] (1.5 s for the scheme in `auto`) the
+//! bay's max was 2.494 s (median 0.295 s), and with random goals too
+//! (`-- 20 --random-goals`) one query took 18.7 s under `--time-limit 30`,
+//! nearly all in the scheme, before RRT-Connect (173 nodes) solved it
+//! (19/20 within 5 s); now 20/20 within 5 s, median 0.274 s,
+//! p90 0.766 s, max 2.288 s (Laumond 15, RRT-Connect 5).
+//! In the corridor the 22 starts facing the goal along it (`+x` in the
+//! horizontal arm, `+y` in the vertical one) were all solved and the 28
+//! facing the other way all failed: those need the rig turned round in the
+//! 4 m L (rig 5.7 m long), which no method finds — the lattice alone from
+//! `[20, 4, π, 0]` ran its 200,000 expansions (71 s) without the trees ever
+//! meeting; whether such a turn exists at all with `φ_max = 1.2` is open
+//! (no guide, no turn-around manoeuvre yet). A turn must swing the
+//! trailer's heading `ψ = θ + φ` across an anti-diagonal of the corner;
+//! between two free states there with the hitch at `(22.8, 5.1)` and
+//! `ψ = 3π/4`, the robot facing `−x` (`[22.2, 5.1, π, −π/4]`: drives off
+//! facing away) and facing `+y` (`[22.8, 5.7, π/2, π/4]`: drives off
+//! towards the goal), `hitch plan --method auto --time-limit 20` and
+//! `--method rrt-connect` (20,000 iterations, 8,728 nodes) found nothing.
 //!
 //! With `--method lattice` (the primitive search alone) the bay took
 //! 14–16 s (cost 28.8) and the corridor ≈ 0.2 s (cost 41.087, 2 cusps);

@@ -9,9 +9,10 @@
 //!
 //! [`Options::trailer_method`] chooses ([`TrailerMethod`], `hitch plan
 //! --method`): `laumond` (1, then 5), `rrt-connect` (3, then 5),
-//! `lattice` (4, then 5), or `auto`, the default: 1, else 2, else 3
-//! (capped at [`rrt::AUTO_ITERATIONS`]), else 4, then 5 (the first that
-//! finds a path).
+//! `lattice` (4, then 5), or `auto`, the default: 1 (given at most
+//! [`LAUMOND_BUDGET`] = 1.5 s), else 2, else 3 (capped at
+//! [`rrt::AUTO_ITERATIONS`]), else 4, then 5 (the first that finds a
+//! path).
 //!
 //! 1. **Laumond's scheme with exact steering** ([`crate::guide`]): a
 //!    holonomic guide path — the car planner of [`crate::plan`] (holonomic
@@ -133,6 +134,18 @@
 //!    (ties by draw order: independent of the thread count) is kept only if
 //!    the re-simulated plan still reaches the goal to `1e-7`.
 //!
+//! Before 5, a path of Laumond's scheme or of the lattice whose simulated
+//! end misses the goal by more than `1e-7` gets the tail repair of
+//! RRT-Connect
+//! ([`rrt`]'s `repair_tail`: exact steering to the goal from the
+//! *simulated* state at one of the last 1–8 call boundaries). A Laumond
+//! path's pieces each reach their targets to `1e-9` from their planned
+//! starts, but reversing pieces amplify the small offsets of the states
+//! they actually start from: one of 50 random bay starts of issue 8's probe
+//! (`examples/trailer_random.rs`) ended `1.1e-7` from the goal and was
+//! "no path" before this repair. If the repair fails too, `auto` goes on
+//! to 2–4 (`laumond` alone reports the error).
+//!
 //! The plan is re-simulated with the adaptive integrator of
 //! `hitch-trailer` (`rtol = atol = 1e-12`) and every segment certified
 //! again on that trajectory; the goal error is the max-norm over
@@ -211,6 +224,14 @@ const MAX_EXPANSIONS: usize = 200_000;
 
 /// Expansion cap of the local primitive search at a junction of the guide.
 const LOCAL_EXPANSIONS: usize = 20_000;
+
+/// Seconds Laumond's scheme may take in [`TrailerMethod::Auto`] before
+/// `auto` moves on to direct steering and RRT-Connect (checked where the
+/// time limit is: between guides, before pieces and junction fallbacks).
+/// Issue 8's probe (`examples/trailer_random.rs`): a bay query with a
+/// random goal took 18.7 s, nearly all in the scheme, before RRT-Connect
+/// solved it; with the budget ≤ 1.87 s. Shipped scenarios: ≈ 0.14 s.
+pub const LAUMOND_BUDGET: f64 = 1.5;
 
 /// Least turning radius of the primitives, `1/tan 0.5` (heuristic only).
 const RS_RADIUS: f64 = 1.830_487_721_712_452;
@@ -454,7 +475,8 @@ pub struct TrailerPlan {
 /// The trailer planner's method (`hitch plan --method`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TrailerMethod {
-    /// Laumond's scheme, else direct exact steering when the grid distance
+    /// Laumond's scheme (at most [`LAUMOND_BUDGET`] seconds), else direct
+    /// exact steering when the grid distance
     /// is near the straight one, else RRT-Connect (at most
     /// [`rrt::AUTO_ITERATIONS`] iterations), else the primitive search (the
     /// first that finds a path; module docs).
@@ -904,6 +926,23 @@ pub(crate) fn exact_steer(
     Some(m)
 }
 
+/// The motions and calls unchanged if their simulated end is within
+/// `1e-7` of the goal, else [`rrt::repair_tail`]'s repair (module docs: a
+/// Laumond path's reversing pieces amplify the offsets of their starts).
+fn close_goal_error(
+    cx: &mut Ctx,
+    start: TrailerPose,
+    goal: TrailerPose,
+    motions: Vec<Motion>,
+    calls: Vec<SteerCall>,
+) -> Result<(Vec<Motion>, Vec<SteerCall>), Error> {
+    let end = simulate(&cx.rig, start, &motions)?.end();
+    if hitch_planner::piece::pose_error(&end, &goal) <= 1e-7 {
+        return Ok((motions, calls));
+    }
+    rrt::repair_tail(cx, start, goal, motions, calls)
+}
+
 /// Plans the scenario's robot with its trailer (module docs).
 pub fn plan_scenario(scenario: &Scenario, options: &Options) -> Result<TrailerPlan, Error> {
     plan_scenario_with_progress(scenario, options, None)
@@ -1010,7 +1049,20 @@ fn plan_trailer_with(
     }
     if method_opt == TrailerMethod::Auto || method_opt == TrailerMethod::Laumond {
         cx.report("laumond", 0.0);
-        found = laumond(&mut cx, &start, &goal);
+        let budget = (method_opt == TrailerMethod::Auto).then_some(LAUMOND_BUDGET);
+        found = laumond(&mut cx, &start, &goal, budget);
+        // A Laumond path missing the goal by more than 1e-7 gets the tail
+        // repair; if that fails, `auto` goes on to the other methods.
+        let mut repair_error = None;
+        if let Some((m, c, name)) = found.take() {
+            match close_goal_error(&mut cx, start, goal, m, c) {
+                Ok((m, c)) => found = Some((m, c, name)),
+                Err(e) => repair_error = Some(e),
+            }
+        }
+        if let (None, Some(e), TrailerMethod::Laumond) = (&found, repair_error, method_opt) {
+            return Err(e);
+        }
         if found.is_none() && method_opt == TrailerMethod::Laumond {
             return Err(Error::NoPath {
                 reason: if cx.out_of_time() {
@@ -1067,10 +1119,15 @@ fn plan_trailer_with(
             )
         }
     };
-    let (_, _, end) =
-        check_motion(world, rig, start, &motions, options.margin).ok_or_else(|| Error::NoPath {
+    let recheck = |m: &[Motion]| {
+        check_motion(world, rig, start, m, options.margin).ok_or_else(|| Error::NoPath {
             reason: "internal: the assembled path failed its re-check".into(),
-        })?;
+        })
+    };
+    if method.starts_with("bidirectional") {
+        (motions, calls) = close_goal_error(&mut cx, start, goal, motions, calls)?;
+    }
+    let (_, _, end) = recheck(&motions)?;
     if hitch_planner::piece::pose_error(&end, &goal) > 1e-7 {
         return Err(Error::NoPath {
             reason: format!(
@@ -1222,8 +1279,17 @@ fn plan_trailer_with(
 /// from `[6, 5, 0, 0]`, 0.69–0.78 s against 0.17 s for the same path: the
 /// second guide's junction needed the primitive search and competed for
 /// the two cores.)
-fn laumond(cx: &mut Ctx, start: &TrailerPose, goal: &TrailerPose) -> Found {
-    let (world, rig, opt, t0) = (cx.world, cx.rig, cx.opt, cx.t0);
+fn laumond(cx: &mut Ctx, start: &TrailerPose, goal: &TrailerPose, budget: Option<f64>) -> Found {
+    let (world, rig, t0) = (cx.world, cx.rig, cx.t0);
+    // `auto`: the scheme stops at the budget as at the time limit.
+    let capped = Options {
+        time_limit: match (cx.opt.time_limit, budget) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        },
+        ..*cx.opt
+    };
+    let opt = &capped;
     let run = |axle: bool| first_guide(world, &rig, opt, t0, start, goal, axle);
     let ((a, na), (b, nb)) = rayon::join(|| run(false), || run(true));
     cx.calls += na + nb;

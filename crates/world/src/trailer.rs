@@ -49,7 +49,8 @@
 //!    limit is checked between guides (the guide's car planner gets what
 //!    is left of it), before every piece of a subdivision pass and before
 //!    a junction's fallbacks; a steering call in flight is not interrupted
-//!    (hitch-planner takes no deadline). Measured: `--time-limit 0.05` on
+//!    (hitch-planner's `exact::refine_with` now takes a deadline,
+//!    `RefineOptions::deadline`; not wired here yet). Measured: `--time-limit 0.05` on
 //!    the loading bay used to return the first path after 0.29 s; it now
 //!    stops with [`Error::NoPath`] ("time limit reached before a first
 //!    feasible path") ≈ 0.10 s after the start (0.24–0.25 s wall for the

@@ -169,7 +169,9 @@
 //! `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 3
 //! plan_trailer` after these changes at load 1.7–3.3 (not idle): bay
 //! 243 ms, corridor 240 ms, `rrt-connect` 168 / 544 ms (the run at load
-//! ≈ 1–2 above: 247 / 260 ms, 208 / 473 ms).
+//! ≈ 1–2 above: 247 / 260 ms, 208 / 473 ms). Idle again (load ≈ 1.5, the
+//! final merged tree, `--measurement-time 5 plan_trailer`): bay **129
+//! ms**, corridor **127 ms**, `rrt-connect` 116 / 445 ms.
 //!
 //! Before the goal-error repair of Laumond paths ([`trailer`] module docs)
 //! the bay was 49/50 (one path ended `1.1e-7` from the goal: "no path");

@@ -348,6 +348,9 @@ pub struct Hooks<'a> {
     /// `true` once the time limit has passed (asked from the rayon workers
     /// too, so `Sync`).
     pub out_of_time: &'a (dyn Fn() -> bool + Sync),
+    /// The time limit as an instant, passed to the exact steering of each
+    /// piece (`None`: no limit).
+    pub deadline: Option<std::time::Instant>,
 }
 
 /// Half-widths (metres of arc length) tried for the pieces that span a
@@ -457,6 +460,7 @@ fn subdivide_with(
             return None;
         }
         let late = hooks.out_of_time;
+        let deadline = hooks.deadline;
         // `None`: skipped, out of time.
         let got: Vec<Option<Option<Vec<Motion>>>> = todo
             .par_iter()
@@ -466,7 +470,9 @@ fn subdivide_with(
                 }
                 let (i, j, _, _) = pieces[k];
                 let (a, b) = (&g.states[i], &g.states[j]);
-                Some(crate::trailer::quick_steer(world, rig, margin, a, b))
+                Some(crate::trailer::quick_steer(
+                    world, rig, margin, a, b, deadline,
+                ))
             })
             .collect();
         if got.iter().any(Option::is_none) {

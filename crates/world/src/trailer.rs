@@ -48,9 +48,11 @@
 //!    — a search-based fallback where the steering fails. The time
 //!    limit is checked between guides (the guide's car planner gets what
 //!    is left of it), before every piece of a subdivision pass and before
-//!    a junction's fallbacks; a steering call in flight is not interrupted
-//!    (hitch-planner's `exact::refine_with` now takes a deadline,
-//!    `RefineOptions::deadline`; not wired here yet). Measured: `--time-limit 0.05` on
+//!    a junction's fallbacks; a steering call in flight is not interrupted,
+//!    except that the quick exact steering gets the limit as a deadline
+//!    (hitch-planner's `exact::refine_with`, `RefineOptions::deadline`:
+//!    it stops within one Newton iteration; the full `plan()` steering of
+//!    the junctions and the goal repair run to their end). Measured: `--time-limit 0.05` on
 //!    the loading bay used to return the first path after 0.29 s; it now
 //!    stops with [`Error::NoPath`] ("time limit reached before a first
 //!    feasible path") ≈ 0.10 s after the start (0.24–0.25 s wall for the
@@ -848,7 +850,18 @@ impl Ctx<'_> {
     }
 }
 
+/// The instant `t0 + limit` (`None` without a limit or if it overflows).
+pub(crate) fn deadline_of(t0: Instant, limit: Option<f64>) -> Option<Instant> {
+    let d = std::time::Duration::try_from_secs_f64(limit?).ok()?;
+    t0.checked_add(d)
+}
+
 impl Ctx<'_> {
+    /// The time limit as an instant (see [`deadline_of`]).
+    fn deadline(&self) -> Option<Instant> {
+        deadline_of(self.t0, self.opt.time_limit)
+    }
+
     fn out_of_time(&self) -> bool {
         self.opt
             .time_limit
@@ -873,20 +886,30 @@ impl Ctx<'_> {
     /// [`quick_steer`], counted.
     fn steer_quick(&mut self, a: &TrailerPose, b: &TrailerPose) -> Option<Vec<Motion>> {
         self.calls += 1;
-        quick_steer(self.world, &self.rig, self.opt.margin, a, b)
+        quick_steer(
+            self.world,
+            &self.rig,
+            self.opt.margin,
+            a,
+            b,
+            self.deadline(),
+        )
     }
 }
 
 /// The first stage of exact steering only (fails fast, ≈ 1–10 ms): the
 /// nilpotent step in the corrected chart split in 3 pieces, refined by
-/// [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`, certified by
-/// [`check_motion`] (joint limit included).
+/// [`hitch_planner::exact::refine_with`] to `ε ≤ 1e-9`, certified by
+/// [`check_motion`] (joint limit included). `deadline` (the planner's time
+/// limit) stops the refinement within one Newton iteration once passed
+/// (`None` when the caller must finish, e.g. the goal repair).
 pub(crate) fn quick_steer(
     world: &World,
     rig: &Rig,
     margin: f64,
     a: &TrailerPose,
     b: &TrailerPose,
+    deadline: Option<Instant>,
 ) -> Option<Vec<Motion>> {
     let robot = &rig.robot;
     let st = hitch_planner::step::nilpotent_step(
@@ -898,7 +921,11 @@ pub(crate) fn quick_steer(
     )
     .ok()?;
     let pieces = st.piece.split(3).ok()?;
-    let r = hitch_planner::exact::refine(robot, *a, *b, &pieces).ok()?;
+    let ro = hitch_planner::exact::RefineOptions {
+        deadline,
+        ..Default::default()
+    };
+    let r = hitch_planner::exact::refine_with(robot, *a, *b, &pieces, &ro).ok()?;
     if !hitch_planner::plan::reached(r.error) {
         return None;
     }
@@ -1201,7 +1228,14 @@ fn plan_trailer_with(
                     {
                         return None;
                     }
-                    quick_steer(world, rig, options.margin, &qa, &qb)
+                    quick_steer(
+                        world,
+                        rig,
+                        options.margin,
+                        &qa,
+                        &qb,
+                        deadline_of(t0, options.time_limit),
+                    )
                 })
                 .collect()
         };
@@ -1369,6 +1403,7 @@ fn first_guide(
             &mut guide::Hooks {
                 local: &mut local,
                 out_of_time: &late,
+                deadline: deadline_of(t0, opt.time_limit),
             },
         );
         calls += n;

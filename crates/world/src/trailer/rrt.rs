@@ -236,10 +236,20 @@ impl Rrt<'_, '_> {
         self.cx.calls += pairs.len();
         self.tried.extend(pairs.iter().copied());
         let (world, rig, margin) = (self.cx.world, self.cx.rig, self.cx.opt.margin);
+        let deadline = self.cx.deadline();
         let (t0, t1) = (&self.trees[0], &self.trees[1]);
         let got: Vec<Option<Vec<Motion>>> = pairs
             .par_iter()
-            .map(|&(a, b)| quick_steer(world, &rig, margin, &t0.nodes[a].q, &t1.nodes[b].q))
+            .map(|&(a, b)| {
+                quick_steer(
+                    world,
+                    &rig,
+                    margin,
+                    &t0.nodes[a].q,
+                    &t1.nodes[b].q,
+                    deadline,
+                )
+            })
             .collect();
         pairs
             .into_iter()
@@ -430,7 +440,8 @@ pub(super) fn repair_tail(
             tr.pose_at(knots[c.first])?
         };
         cx.calls += 1;
-        let Some(m) = quick_steer(world, &rig, margin, &from, &goal) else {
+        // No deadline: the path is found, only its end is mended.
+        let Some(m) = quick_steer(world, &rig, margin, &from, &goal, None) else {
             continue;
         };
         let mut out = motions[..c.first].to_vec();

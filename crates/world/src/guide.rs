@@ -80,6 +80,42 @@ pub struct Guide {
     pub axle: bool,
 }
 
+impl Guide {
+    /// The guide with its end states set to the exact `start` and `goal`
+    /// (the goal's heading unwrapped next to the last state's, so the
+    /// states stay continuous in `θ`).
+    fn closed(
+        mut states: Vec<TrailerPose>,
+        start: &TrailerPose,
+        goal: &TrailerPose,
+        (s, junctions, stops): (Vec<f64>, Vec<usize>, Vec<usize>),
+        car: &CarPlan,
+        params: (f64, f64),
+        axle: bool,
+    ) -> Guide {
+        if let Some(first) = states.first_mut() {
+            *first = *start;
+        }
+        if let Some(last) = states.last_mut() {
+            let prev = last.theta;
+            *last = TrailerPose {
+                theta: prev + wrap_angle(goal.theta - prev),
+                ..*goal
+            };
+        }
+        Guide {
+            states,
+            s,
+            junctions,
+            stops,
+            length: car.length,
+            cusps: car.cusps,
+            params,
+            axle,
+        }
+    }
+}
+
 /// `([length, width, rear overhang] of the robot, … of the trailer)`, or
 /// `None` if a body is not a rectangle (shared by [`envelope`] and
 /// [`axle_envelope`]).
@@ -298,22 +334,15 @@ pub fn states(
         th += wrap_angle(p.pose.theta - th);
         states.push(TrailerPose::new(p.pose.x, p.pose.y, th, f));
     }
-    states[0] = *start;
-    let prev = states[n - 1].theta;
-    states[n - 1] = TrailerPose {
-        theta: prev + wrap_angle(goal.theta - prev),
-        ..*goal
-    };
-    Guide {
+    Guide::closed(
         states,
-        s,
-        junctions,
-        stops,
-        length: car.length,
-        cusps: car.cusps,
+        start,
+        goal,
+        (s, junctions, stops),
+        car,
         params,
-        axle: false,
-    }
+        false,
+    )
 }
 
 /// Guide states between two consecutive waypoints of the first pass
@@ -684,22 +713,15 @@ pub fn axle_states(
             wrap_angle(psi[k] - t),
         ));
     }
-    states[0] = *start;
-    let prev = states[n - 1].theta;
-    states[n - 1] = TrailerPose {
-        theta: prev + wrap_angle(goal.theta - prev),
-        ..*goal
-    };
-    Guide {
+    Guide::closed(
         states,
-        s,
-        junctions,
-        stops,
-        length: car.length,
-        cusps: car.cusps,
+        start,
+        goal,
+        (s, junctions, stops),
+        car,
         params,
-        axle: true,
-    }
+        true,
+    )
 }
 
 #[cfg(test)]

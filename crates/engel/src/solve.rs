@@ -589,17 +589,7 @@ fn e_continuation(fam: Fam, e0: W, q: Point, max_it: usize) -> Option<Lm> {
 
 /// [`e_continuation`] with row weights (blow-up near the abnormal lines).
 fn e_continuation_w(fam: Fam, e0: W, q: Point, max_it: usize, rw: [f64; 4]) -> Option<Lm> {
-    let weighted = |w: &W, qs: Point| {
-        eresidual(fam, w, qs).map(|(mut r, mut j)| {
-            for k in 0..4 {
-                r[k] *= rw[k];
-                for col in j.iter_mut() {
-                    col[k] *= rw[k];
-                }
-            }
-            (r, j)
-        })
-    };
+    let weighted = |w: &W, qs: Point| eresidual_weighted(fam, w, qs, rw);
     let (r0, _) = eresidual(fam, &e0, q)?;
     let key0 = [q[0] + r0[0], q[1] + r0[1], q[2] + r0[2], q[3] + r0[3]];
     let mut e = e0;
@@ -631,6 +621,20 @@ fn e_continuation_w(fam: Fam, e0: W, q: Point, max_it: usize, rw: [f64; 4]) -> O
     let mut l = lm_core(e, max_it, rw, |w| weighted(w, q), 2, false)?;
     l.iterations += its;
     Some(l)
+}
+
+/// [`eresidual`] with row `k` of the residual and of the Jacobian scaled by
+/// `rw[k]` (the blow-up weights near the abnormal lines).
+fn eresidual_weighted(fam: Fam, e: &W, q: Point, rw: [f64; 4]) -> Option<(Point, [Point; 4])> {
+    eresidual(fam, e, q).map(|(mut r, mut j)| {
+        for k in 0..4 {
+            r[k] *= rw[k];
+            for col in j.iter_mut() {
+                col[k] *= rw[k];
+            }
+        }
+        (r, j)
+    })
 }
 
 fn eresidual(fam: Fam, e: &W, q: Point) -> Option<(Point, [Point; 4])> {
@@ -754,17 +758,7 @@ fn esearch_with(
         let qq = qs[si];
         // Phase A with m_c frozen (keeps LM from sliding down the
         // separatrix, where the residual plateaus as ℓ → −∞), then all free.
-        let weighted = |e: &W| {
-            eresidual(fam, e, qq).map(|(mut r, mut j)| {
-                for k in 0..4 {
-                    r[k] *= rw[k];
-                    for col in j.iter_mut() {
-                        col[k] *= rw[k];
-                    }
-                }
-                (r, j)
-            })
-        };
+        let weighted = |e: &W| eresidual_weighted(fam, e, qq, rw);
         let frozen = |e: &W| {
             weighted(e).map(|(r, mut j)| {
                 j[0] = [0.0; 4];
@@ -1689,17 +1683,7 @@ fn scale_continuation_from(
     let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
     let tq = |lam: f64| if flip { psi(at(lam)) } else { at(lam) };
     let rw_of = |p: Point| near_line_within(p, 1e9).map_or([1.0; 4], |x| x.1);
-    let weighted = |w: &W, qs: Point, rw: [f64; 4]| {
-        eresidual(fam, w, qs).map(|(mut r, mut j)| {
-            for k in 0..4 {
-                r[k] *= rw[k];
-                for col in j.iter_mut() {
-                    col[k] *= rw[k];
-                }
-            }
-            (r, j)
-        })
-    };
+    let weighted = |w: &W, qs: Point, rw: [f64; 4]| eresidual_weighted(fam, w, qs, rw);
     let (mut lam, mut r) = (lam0, 0.7_f64);
     let mut prev: Option<(f64, W)> = None;
     let mut its = 0;
@@ -1743,17 +1727,7 @@ fn scale_continuation_from(
 fn finish_arc(fam: Fam, e: W, flip: bool, q: Point, rw: [f64; 4]) -> Option<(Fam, W, bool, W)> {
     let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
     let qt = if flip { psi(q) } else { q };
-    let weighted = |w: &W| {
-        eresidual(fam, w, qt).map(|(mut r, mut j)| {
-            for k in 0..4 {
-                r[k] *= rw[k];
-                for col in j.iter_mut() {
-                    col[k] *= rw[k];
-                }
-            }
-            (r, j)
-        })
-    };
+    let weighted = |w: &W| eresidual_weighted(fam, w, qt, rw);
     let (e, _, _) = e_newton(fam, e, 30, &weighted, rw)?;
     let (r0, _) = eresidual(fam, &e, qt)?;
     let (_, _, est) = e_newton(fam, e, 1, &weighted, rw)?;
@@ -2337,17 +2311,7 @@ mod arc_brute {
                 let p0 = kk * (0.05 + 1.1 * unit());
                 let l0 = qr[1].abs() * (1.0 + 0.5 * unit());
                 let e0 = [lm, 4.0 * kk * unit(), p0, (2.0 * p0 / l0).ln()];
-                let f = |w: &W| {
-                    eresidual(fam, w, qt).map(|(mut r, mut j)| {
-                        for k in 0..4 {
-                            r[k] *= rw[k];
-                            for col in j.iter_mut() {
-                                col[k] *= rw[k];
-                            }
-                        }
-                        (r, j)
-                    })
-                };
+                let f = |w: &W| eresidual_weighted(fam, w, qt, rw);
                 // Homotopy from the start's own end point to the target,
                 // then Newton in the blown-up weights.
                 let e1 = e_continuation(fam, e0, qt, 40).map_or(e0, |l| l.w);

@@ -58,7 +58,10 @@ fn verify(sc: &Scenario, p: &CarPlan) -> f64 {
             }
             for (i, o) in sc.world.obstacles().iter().enumerate() {
                 assert!(
-                    !hitch_world::geom::polygons_overlap(&corners, &polygon_of(o)),
+                    !hitch_world::geom::polygons_overlap(
+                        &corners,
+                        &crate::trailer_check::polygon_of(o)
+                    ),
                     "collides with {} at {q:?}",
                     sc.world.name(i)
                 );
@@ -72,24 +75,6 @@ fn verify(sc: &Scenario, p: &CarPlan) -> f64 {
         "certificate is a lower bound"
     );
     least
-}
-
-/// The obstacle as a polygon (disks as a circumscribed 256-gon, which
-/// contains the disk: a conservative independent check).
-fn polygon_of(o: &hitch_world::Obstacle) -> Vec<[f64; 2]> {
-    match o {
-        hitch_world::Obstacle::Polygon { points } => points.clone(),
-        hitch_world::Obstacle::Disk { center, radius } => {
-            let n = 256;
-            let r = radius / (std::f64::consts::PI / n as f64).cos();
-            (0..n)
-                .map(|k| {
-                    let a = k as f64 * std::f64::consts::TAU / n as f64;
-                    [center[0] + r * a.cos(), center[1] + r * a.sin()]
-                })
-                .collect()
-        }
-    }
 }
 
 fn run(name: &str) -> CarPlan {

@@ -14,7 +14,9 @@ use hitch_trailer::{TrailerPose, wrap_angle};
 use hitch_world::trailer::{Rig, TrailerPlan};
 use hitch_world::{Scenario, State, Vehicle};
 
-fn polygon_of(o: &hitch_world::Obstacle) -> Vec<[f64; 2]> {
+/// The obstacle as a polygon (disks as a circumscribed 256-gon, which
+/// contains the disk: a conservative independent check).
+pub fn polygon_of(o: &hitch_world::Obstacle) -> Vec<[f64; 2]> {
     match o {
         hitch_world::Obstacle::Polygon { points } => points.clone(),
         hitch_world::Obstacle::Disk { center, radius } => {

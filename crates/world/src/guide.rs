@@ -202,9 +202,19 @@ pub fn guide(
         &car_options(options),
     )
     .ok()?;
-    let g = states(rig, &car, start, goal, (radius, pad));
-    // A guide whose own states collide (the trailer off-tracking beyond the
-    // pad, or the joint limit) cannot be subdivided into certified pieces.
+    free_guide(
+        world,
+        rig,
+        states(rig, &car, start, goal, (radius, pad)),
+        options,
+    )
+}
+
+/// `g` if its states are free (every clearance ≥ the margin) except at
+/// junctions: a guide whose own states collide (the trailer off-tracking
+/// beyond the pad, or the joint limit) cannot be subdivided into
+/// certified pieces.
+fn free_guide(world: &World, rig: &Rig, g: Guide, options: &Options) -> Option<Guide> {
     let free = g.states.iter().enumerate().all(|(k, q)| {
         g.junctions.contains(&k)
             || rig
@@ -604,15 +614,12 @@ pub fn axle_guide(
     let (_, a0) = rig.poses(start);
     let (_, a1) = rig.poses(goal);
     let car = plan::plan_car(world, &fp, radius, a0, a1, &car_options(options)).ok()?;
-    let g = axle_states(rig, &car, start, goal, (radius, pad));
-    let free = g.states.iter().enumerate().all(|(k, q)| {
-        g.junctions.contains(&k)
-            || rig
-                .clearances(world, q)
-                .iter()
-                .all(|c| *c >= options.margin)
-    });
-    free.then_some(g)
+    free_guide(
+        world,
+        rig,
+        axle_states(rig, &car, start, goal, (radius, pad)),
+        options,
+    )
 }
 
 /// The robot's states along an axle path (see [`axle_guide`]).

@@ -7,20 +7,15 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use dubins_paths::f64::{DubinsPath, PosRot};
 use hitch::car::{Pose, dubins, reeds_shepp};
+use hitch_core::Rng;
 use std::hint::black_box;
 
 const N: usize = 4096;
 
-/// SplitMix64, for seeded queries without a dependency.
+/// Seeded queries (the workspace's SplitMix64 [`Rng`]).
 fn queries(seed: u64) -> Vec<(Pose, Pose)> {
-    let mut s = seed;
-    let mut unit = move || {
-        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Rng::new(seed);
+    let mut unit = move || rng.unit();
     let pi = std::f64::consts::PI;
     let mut pose = move || {
         Pose::new(

@@ -7,28 +7,16 @@
 //! Run: `cargo bench --bench elliptic -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use hitch_core::Rng;
 use hitch_elliptic as he;
 use std::hint::black_box;
 
 const N: usize = 1024;
 
-/// A small deterministic generator (SplitMix64), so the inputs are the same in every run.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 fn inputs() -> (Vec<f64>, Vec<f64>) {
-    let mut r = Rng(20261212);
-    let m: Vec<f64> = (0..N).map(|_| 0.99 * r.next()).collect();
-    let x: Vec<f64> = (0..N).map(|_| 8.0 * r.next() - 4.0).collect();
+    let mut r = Rng::new(20261212);
+    let m: Vec<f64> = (0..N).map(|_| 0.99 * r.unit()).collect();
+    let x: Vec<f64> = (0..N).map(|_| 8.0 * r.unit() - 4.0).collect();
     (m, x)
 }
 

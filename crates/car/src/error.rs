@@ -92,3 +92,14 @@ pub enum Error {
         theta: f64,
     },
 }
+
+impl From<hitch_core::NonFinitePose> for Error {
+    fn from(e: hitch_core::NonFinitePose) -> Self {
+        Error::NonFinitePose {
+            which: e.which,
+            x: e.x,
+            y: e.y,
+            theta: e.theta,
+        }
+    }
+}

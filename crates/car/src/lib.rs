@@ -115,16 +115,13 @@
 //! `sin_cos` per query: the start frame, the goal heading, the end check); a
 //! branch-and-bound that skips words by lower bounds was measured slower (its
 //! branches cost more than the `atan2`s it saves) and was removed.
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
-#![deny(clippy::float_cmp)]
 
 pub mod angle;
 pub mod dubins;
 mod error;
 pub mod markov;
 mod path;
-mod pose;
+pub mod pose;
 pub mod prec;
 mod raw;
 pub mod reeds_shepp;

@@ -581,7 +581,7 @@ pub(crate) struct Goal {
 
 impl Goal {
     #[inline]
-    pub fn new(pose: Pose) -> Goal {
+    pub(crate) fn new(pose: Pose) -> Goal {
         let (sp, cp) = pose.theta.sin_cos();
         Goal { pose, sp, cp }
     }

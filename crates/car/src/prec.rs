@@ -9,8 +9,9 @@
 pub const SIGN_TOL: f64 = 1e-10;
 
 /// An arc length in `[0, 2π)` within this distance of `2π` is taken as `0`:
-/// an angle of `−1e-17` must not become a full loop.
-pub const WRAP_TOL: f64 = 1e-12;
+/// an angle of `−1e-17` must not become a full loop (the constant of
+/// [`hitch_core::angle`]).
+pub use hitch_core::angle::WRAP_TOL;
 
 /// Slack on feasibility tests of squared distances and cosines (e.g. the
 /// distance of two circle centres `≥ 2`, `|cos| ≤ 1`). Values outside the

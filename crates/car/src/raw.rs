@@ -16,7 +16,7 @@ pub(crate) struct Raw {
 }
 
 impl Raw {
-    pub const NONE: Raw = Raw {
+    pub(crate) const NONE: Raw = Raw {
         steer: [Steer::Straight; MAX_SEGMENTS],
         lens: [0.0; MAX_SEGMENTS],
         n: 0,
@@ -24,7 +24,7 @@ impl Raw {
     };
 
     #[inline]
-    pub fn new(steer: &[Steer], lens: &[f64]) -> Raw {
+    pub(crate) fn new(steer: &[Steer], lens: &[f64]) -> Raw {
         let mut r = Raw::NONE;
         let n = steer.len().min(lens.len()).min(MAX_SEGMENTS);
         r.steer[..n].copy_from_slice(&steer[..n]);
@@ -35,18 +35,18 @@ impl Raw {
     }
 
     #[inline]
-    pub fn steer(&self) -> &[Steer] {
+    pub(crate) fn steer(&self) -> &[Steer] {
         &self.steer[..self.n as usize]
     }
 
     #[inline]
-    pub fn lens(&self) -> &[f64] {
+    pub(crate) fn lens(&self) -> &[f64] {
         &self.lens[..self.n as usize]
     }
 
     /// Mirror in the x axis: left ↔ right, lengths unchanged.
     #[inline]
-    pub fn mirrored(mut self) -> Raw {
+    pub(crate) fn mirrored(mut self) -> Raw {
         for s in &mut self.steer {
             *s = s.mirrored();
         }
@@ -54,13 +54,13 @@ impl Raw {
     }
 
     #[inline]
-    pub fn verify(&self, goal: &Goal) -> bool {
+    pub(crate) fn verify(&self, goal: &Goal) -> bool {
         self.total.is_finite() && verify(self.steer(), self.lens(), goal)
     }
 
     /// Position-only check (Markov's problem).
     #[inline]
-    pub fn verify_point(&self, x: f64, y: f64) -> bool {
+    pub(crate) fn verify_point(&self, x: f64, y: f64) -> bool {
         if !self.total.is_finite() {
             return false;
         }
@@ -71,7 +71,7 @@ impl Raw {
 
     /// Forward length, reverse length and cusps (zero-length segments are
     /// skipped).
-    pub fn gear_stats(&self) -> (f64, f64, usize) {
+    pub(crate) fn gear_stats(&self) -> (f64, f64, usize) {
         let (mut f, mut r, mut cusps) = (0.0, 0.0, 0);
         let mut last: Option<bool> = None;
         for &l in self.lens() {
@@ -94,7 +94,7 @@ impl Raw {
 
     /// The path in physical units; [`Error::LengthOverflow`] if a length times
     /// the radius overflows.
-    pub fn to_path(self, start: Pose, radius: f64, model: Model) -> Result<Path, Error> {
+    pub(crate) fn to_path(self, start: Pose, radius: f64, model: Model) -> Result<Path, Error> {
         let p = Path::from_signed(start, radius, model, self.steer(), self.lens());
         if p.length().is_finite() {
             Ok(p)
@@ -115,7 +115,7 @@ pub(crate) struct RawList<const N: usize> {
 
 impl<const N: usize> RawList<N> {
     #[inline]
-    pub fn new() -> Self {
+    pub(crate) fn new() -> Self {
         RawList {
             items: [Raw::NONE; N],
             len: 0,
@@ -123,7 +123,7 @@ impl<const N: usize> RawList<N> {
     }
 
     #[inline]
-    pub fn push(&mut self, r: Raw) {
+    pub(crate) fn push(&mut self, r: Raw) {
         if self.len < N && r.total.is_finite() {
             self.items[self.len] = r;
             self.len += 1;
@@ -131,14 +131,18 @@ impl<const N: usize> RawList<N> {
     }
 
     #[inline]
-    pub fn as_slice(&self) -> &[Raw] {
+    pub(crate) fn as_slice(&self) -> &[Raw] {
         &self.items[..self.len]
     }
 
     /// The candidate of least `key` that passes `ok`, checking candidates in
     /// increasing order of key (usually only the first is integrated).
     #[inline]
-    pub fn best_by(&mut self, key: impl Fn(&Raw) -> f64, ok: impl Fn(&Raw) -> bool) -> Option<Raw> {
+    pub(crate) fn best_by(
+        &mut self,
+        key: impl Fn(&Raw) -> f64,
+        ok: impl Fn(&Raw) -> bool,
+    ) -> Option<Raw> {
         let mut tried = [false; N];
         loop {
             let mut best: Option<(usize, f64)> = None;

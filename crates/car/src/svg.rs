@@ -11,7 +11,7 @@
 //! edge centre is near the pose (the rear-axle midpoint).
 //!
 //! ```
-//! use hitch_car::{Pose, reeds_shepp, svg::Scene};
+//! use hitch_car::{Pose, reeds_shepp, svg::{DrawPath, Scene}};
 //! let (s, g) = (Pose::new(0.0, 0.0, 0.0), Pose::new(0.0, 2.0, 0.0));
 //! let p = reeds_shepp::shortest(s, g, 1.0)?;
 //! let mut scene = Scene::new();
@@ -26,99 +26,22 @@
 use crate::path::{Gear, Path, Steer};
 use crate::pose::Pose;
 use std::f64::consts::FRAC_PI_2;
-use std::fmt::Write;
 
-#[derive(Debug, Clone)]
-enum Item {
-    /// One segment: start point, end point, arc (radius, sweep ccw) or
-    /// line, dashed.
-    Piece {
-        pts: Vec<(f64, f64)>,
-        arc: Option<(f64, bool)>,
-        dashed: bool,
-        color: String,
-        width: f64,
-    },
-    Dot {
-        x: f64,
-        y: f64,
-        r: f64,
-        color: String,
-    },
-    Circle {
-        x: f64,
-        y: f64,
-        r: f64,
-        color: String,
-        dashed: bool,
-    },
-    Polygon {
-        pts: Vec<(f64, f64)>,
-        fill: String,
-        stroke: String,
-    },
-    Polyline {
-        pts: Vec<(f64, f64)>,
-        color: String,
-        width: f64,
-    },
-    Text {
-        x: f64,
-        y: f64,
-        text: String,
-        color: String,
-    },
-}
+/// The drawing of every figure of hitch, [`hitch_core::draw::Scene`],
+/// re-exported; car paths are drawn on it by [`DrawPath::path`].
+pub use hitch_core::draw::Scene;
 
-/// A drawing in world coordinates; see the module docs.
-#[derive(Debug, Clone, Default)]
-pub struct Scene {
-    items: Vec<Item>,
-    legend: Vec<(String, String)>,
-    title: Option<String>,
-    bbox: Option<[f64; 4]>,
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-impl Scene {
-    /// An empty scene.
-    pub fn new() -> Self {
-        Scene::default()
-    }
-
-    fn grow(&mut self, x: f64, y: f64) {
-        if !(x.is_finite() && y.is_finite()) {
-            return;
-        }
-        let b = self.bbox.get_or_insert([x, y, x, y]);
-        b[0] = b[0].min(x);
-        b[1] = b[1].min(y);
-        b[2] = b[2].max(x);
-        b[3] = b[3].max(y);
-    }
-
-    /// A title line at the top.
-    pub fn title(&mut self, text: &str) -> &mut Self {
-        self.title = Some(text.to_string());
-        self
-    }
-
-    /// A line of the legend, drawn with a swatch of `color`.
-    pub fn legend(&mut self, color: &str, text: &str) -> &mut Self {
-        self.legend.push((color.to_string(), text.to_string()));
-        self
-    }
-
+/// Car paths on a [`Scene`]: `use hitch_car::svg::DrawPath;` and call
+/// `scene.path(&path, color)`.
+pub trait DrawPath {
     /// A car path: lines and exact arcs; reverse segments dashed, cusps as
     /// dots. Also adds the turning circles of the first and last arc, faint
     /// and dashed, so the tangencies can be checked by eye.
-    pub fn path(&mut self, path: &Path, color: &str) -> &mut Self {
+    fn path(&mut self, path: &Path, color: &str) -> &mut Self;
+}
+
+impl DrawPath for Scene {
+    fn path(&mut self, path: &Path, color: &str) -> &mut Self {
         let r = path.radius();
         let mut p = path.start();
         let mut last_gear: Option<Gear> = None;
@@ -128,26 +51,15 @@ impl Scene {
                 continue;
             }
             if last_gear.is_some_and(|g| g != seg.gear) {
-                self.items.push(Item::Dot {
-                    x: p.x,
-                    y: p.y,
-                    r: 0.08 * r,
-                    color: "#000".into(),
-                });
+                // A cusp, at the end of the segment drawn before (already
+                // inside the drawn area).
+                self.dot(p.x, p.y, 0.08 * r, "#000");
             }
             last_gear = Some(seg.gear);
             let dashed = seg.gear == Gear::Backward;
             if seg.steer == Steer::Straight {
                 let q = seg.end(p, r);
-                self.grow(p.x, p.y);
-                self.grow(q.x, q.y);
-                self.items.push(Item::Piece {
-                    pts: vec![(p.x, p.y), (q.x, q.y)],
-                    arc: None,
-                    dashed,
-                    color: color.into(),
-                    width: 0.05 * r,
-                });
+                self.line((p.x, p.y), (q.x, q.y), color, 0.05 * r, dashed);
                 p = q;
             } else {
                 let turn = seg.turn(r).abs();
@@ -160,384 +72,18 @@ impl Scene {
                     q = seg.advance(p, r, step * k as f64);
                     pts.push((q.x, q.y));
                 }
-                // Bounding box: the arc's extreme points are within R of the centre.
-                let k = seg.steer.sign();
-                let (cx, cy) = (p.x - k * r * p.theta.sin(), p.y + k * r * p.theta.cos());
-                for &(x, y) in &pts {
-                    self.grow(x, y);
-                }
                 if i == 0 || i + 1 == segs.len() {
-                    self.items.push(Item::Circle {
-                        x: cx,
-                        y: cy,
-                        r,
-                        color: "#bbbbbb".into(),
-                        dashed: true,
-                    });
-                    self.grow(cx - r, cy - r);
-                    self.grow(cx + r, cy + r);
+                    // The turning circle: the arc's centre is R to its side.
+                    let k = seg.steer.sign();
+                    let (cx, cy) = (p.x - k * r * p.theta.sin(), p.y + k * r * p.theta.cos());
+                    self.circle(cx, cy, r, "#bbbbbb", true);
                 }
-                self.items.push(Item::Piece {
-                    pts,
-                    arc: Some((r, ccw)),
-                    dashed,
-                    color: color.into(),
-                    width: 0.05 * r,
-                });
+                self.arc(&pts, r, ccw, color, 0.05 * r, dashed);
                 p = q;
             }
         }
-        self.grow(p.x, p.y);
+        self.include(p.x, p.y);
         self
-    }
-
-    /// A car at `pose`: a rectangle of length `1.6·size` and width
-    /// `0.8·size` from `0.3·size` behind the rear axle, with an arrow to the
-    /// front, and a label.
-    pub fn car(&mut self, pose: Pose, size: f64, color: &str, label: &str) -> &mut Self {
-        let (s, c) = pose.theta.sin_cos();
-        let at = |a: f64, b: f64| (pose.x + a * c - b * s, pose.y + a * s + b * c);
-        let (l, w, back) = (1.6 * size, 0.8 * size, 0.3 * size);
-        let rect = vec![
-            at(-back, -w / 2.0),
-            at(l - back, -w / 2.0),
-            at(l - back, w / 2.0),
-            at(-back, w / 2.0),
-        ];
-        for &(x, y) in &rect {
-            self.grow(x, y);
-        }
-        self.items.push(Item::Polygon {
-            pts: rect,
-            fill: format!("{color}33"),
-            stroke: color.into(),
-        });
-        let arrow = vec![at(0.0, 0.0), at(l - back - 0.15 * size, 0.0)];
-        self.items.push(Item::Polyline {
-            pts: arrow,
-            color: color.into(),
-            width: 0.06 * size,
-        });
-        let head = vec![
-            at(l - back, 0.0),
-            at(l - back - 0.35 * size, 0.22 * size),
-            at(l - back - 0.35 * size, -0.22 * size),
-        ];
-        self.items.push(Item::Polygon {
-            pts: head,
-            fill: color.into(),
-            stroke: color.into(),
-        });
-        self.items.push(Item::Dot {
-            x: pose.x,
-            y: pose.y,
-            r: 0.07 * size,
-            color: color.into(),
-        });
-        if !label.is_empty() {
-            let (tx, ty) = at(-back, -w / 2.0 - 0.35 * size);
-            self.items.push(Item::Text {
-                x: tx,
-                y: ty,
-                text: label.into(),
-                color: color.into(),
-            });
-            self.grow(tx, ty);
-        }
-        self
-    }
-
-    /// A filled polygon (e.g. an obstacle).
-    pub fn polygon(&mut self, pts: &[(f64, f64)], fill: &str, stroke: &str) -> &mut Self {
-        for &(x, y) in pts {
-            self.grow(x, y);
-        }
-        self.items.push(Item::Polygon {
-            pts: pts.to_vec(),
-            fill: fill.into(),
-            stroke: stroke.into(),
-        });
-        self
-    }
-
-    /// A polyline (e.g. a sampled trajectory of another model).
-    pub fn polyline(&mut self, pts: &[(f64, f64)], color: &str, width: f64) -> &mut Self {
-        for &(x, y) in pts {
-            self.grow(x, y);
-        }
-        self.items.push(Item::Polyline {
-            pts: pts.to_vec(),
-            color: color.into(),
-            width,
-        });
-        self
-    }
-
-    /// A circle outline.
-    pub fn circle(&mut self, x: f64, y: f64, r: f64, color: &str, dashed: bool) -> &mut Self {
-        self.grow(x - r, y - r);
-        self.grow(x + r, y + r);
-        self.items.push(Item::Circle {
-            x,
-            y,
-            r,
-            color: color.into(),
-            dashed,
-        });
-        self
-    }
-
-    /// A text label at a world point.
-    pub fn text(&mut self, x: f64, y: f64, text: &str, color: &str) -> &mut Self {
-        self.grow(x, y);
-        self.items.push(Item::Text {
-            x,
-            y,
-            text: text.into(),
-            color: color.into(),
-        });
-        self
-    }
-
-    /// The SVG document, `width_px` wide (height from the aspect ratio).
-    pub fn to_svg(&self, width_px: f64) -> String {
-        let [x0, y0, x1, y1] = self.bbox.unwrap_or([-1.0, -1.0, 1.0, 1.0]);
-        let span = (x1 - x0).max(y1 - y0).max(1e-9);
-        let pad = 0.08 * span;
-        let (x0, y0, x1, y1) = (x0 - pad, y0 - pad, x1 + pad, y1 + pad);
-        let width_px = if width_px.is_finite() && width_px > 50.0 {
-            width_px
-        } else {
-            800.0
-        };
-        let k = width_px / (x1 - x0);
-        let top = 30.0 + 18.0 * (self.legend.len() as f64 + self.title.is_some() as u8 as f64);
-        let h = (y1 - y0) * k + top + 30.0;
-        let sx = |x: f64| (x - x0) * k;
-        let sy = |y: f64| top + (y1 - y) * k;
-        let mut o = String::new();
-        let _ = writeln!(
-            o,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.1} {h:.1}" font-family="sans-serif" font-size="13">"#,
-            w = width_px,
-        );
-        let _ = writeln!(o, r#"<rect width="100%" height="100%" fill="white"/>"#);
-        // Grid: a 1-2-5 step giving about 10 lines.
-        let raw = span / 10.0;
-        let mag = 10f64.powf(raw.log10().floor());
-        let step = [1.0, 2.0, 5.0, 10.0]
-            .iter()
-            .map(|m| m * mag)
-            .find(|s| *s >= raw)
-            .unwrap_or(10.0 * mag);
-        let mut gx = (x0 / step).ceil() * step;
-        let _ = writeln!(o, r##"<g stroke="#e4e4e4" stroke-width="1">"##);
-        let mut labels = String::new();
-        let digits = if step >= 1.0 {
-            0
-        } else {
-            (-step.log10().floor()) as usize
-        };
-        while gx <= x1 {
-            let _ = writeln!(
-                o,
-                r#"<line x1="{a:.2}" y1="{t:.2}" x2="{a:.2}" y2="{b:.2}"/>"#,
-                a = sx(gx),
-                t = top,
-                b = sy(y0)
-            );
-            let _ = writeln!(
-                labels,
-                r##"<text x="{:.2}" y="{:.2}" fill="#888" text-anchor="middle">{:.*}</text>"##,
-                sx(gx),
-                sy(y0) + 15.0,
-                digits,
-                gx
-            );
-            gx += step;
-        }
-        let mut gy = (y0 / step).ceil() * step;
-        while gy <= y1 {
-            let _ = writeln!(
-                o,
-                r#"<line x1="0" y1="{a:.2}" x2="{w:.2}" y2="{a:.2}"/>"#,
-                a = sy(gy),
-                w = width_px
-            );
-            let _ = writeln!(
-                labels,
-                r##"<text x="3" y="{:.2}" fill="#888">{:.*}</text>"##,
-                sy(gy) - 3.0,
-                digits,
-                gy
-            );
-            gy += step;
-        }
-        let _ = writeln!(o, "</g>");
-        if x0 <= 0.0 && 0.0 <= x1 {
-            let _ = writeln!(
-                o,
-                r##"<line x1="{a:.2}" y1="{t:.2}" x2="{a:.2}" y2="{b:.2}" stroke="#bbb" stroke-width="1.5"/>"##,
-                a = sx(0.0),
-                t = top,
-                b = sy(y0)
-            );
-        }
-        if y0 <= 0.0 && 0.0 <= y1 {
-            let _ = writeln!(
-                o,
-                r##"<line x1="0" y1="{a:.2}" x2="{w:.2}" y2="{a:.2}" stroke="#bbb" stroke-width="1.5"/>"##,
-                a = sy(0.0),
-                w = width_px
-            );
-        }
-        o.push_str(&labels);
-        for it in &self.items {
-            match it {
-                Item::Piece {
-                    pts,
-                    arc,
-                    dashed,
-                    color,
-                    width,
-                } => {
-                    let mut d = format!("M {:.3} {:.3}", sx(pts[0].0), sy(pts[0].1));
-                    for &(x, y) in &pts[1..] {
-                        match arc {
-                            // y is flipped on screen, so a counter-clockwise
-                            // world arc has SVG sweep-flag 0.
-                            Some((r, ccw)) => {
-                                let _ = write!(
-                                    d,
-                                    " A {rr:.3} {rr:.3} 0 0 {sw} {:.3} {:.3}",
-                                    sx(x),
-                                    sy(y),
-                                    rr = r * k,
-                                    sw = if *ccw { 0 } else { 1 }
-                                );
-                            }
-                            None => {
-                                let _ = write!(d, " L {:.3} {:.3}", sx(x), sy(y));
-                            }
-                        }
-                    }
-                    let dash = if *dashed {
-                        r#" stroke-dasharray="8 5""#
-                    } else {
-                        ""
-                    };
-                    let _ = writeln!(
-                        o,
-                        r#"<path d="{d}" fill="none" stroke="{}" stroke-width="{:.2}" stroke-linecap="round"{dash}/>"#,
-                        esc(color),
-                        (width * k).clamp(1.5, 4.0)
-                    );
-                }
-                Item::Dot { x, y, r, color } => {
-                    let _ = writeln!(
-                        o,
-                        r#"<circle cx="{:.3}" cy="{:.3}" r="{:.2}" fill="{}"/>"#,
-                        sx(*x),
-                        sy(*y),
-                        (r * k).clamp(2.0, 6.0),
-                        esc(color)
-                    );
-                }
-                Item::Circle {
-                    x,
-                    y,
-                    r,
-                    color,
-                    dashed,
-                } => {
-                    let dash = if *dashed {
-                        r#" stroke-dasharray="3 4""#
-                    } else {
-                        ""
-                    };
-                    let _ = writeln!(
-                        o,
-                        r#"<circle cx="{:.3}" cy="{:.3}" r="{:.3}" fill="none" stroke="{}" stroke-width="1"{dash}/>"#,
-                        sx(*x),
-                        sy(*y),
-                        r * k,
-                        esc(color)
-                    );
-                }
-                Item::Polygon { pts, fill, stroke } => {
-                    let p: Vec<String> = pts
-                        .iter()
-                        .map(|&(x, y)| format!("{:.3},{:.3}", sx(x), sy(y)))
-                        .collect();
-                    let _ = writeln!(
-                        o,
-                        r#"<polygon points="{}" fill="{}" stroke="{}" stroke-width="1.5"/>"#,
-                        p.join(" "),
-                        esc(fill),
-                        esc(stroke)
-                    );
-                }
-                Item::Polyline { pts, color, width } => {
-                    let p: Vec<String> = pts
-                        .iter()
-                        .map(|&(x, y)| format!("{:.3},{:.3}", sx(x), sy(y)))
-                        .collect();
-                    let _ = writeln!(
-                        o,
-                        r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{:.2}"/>"#,
-                        p.join(" "),
-                        esc(color),
-                        (width * k).clamp(1.0, 4.0)
-                    );
-                }
-                Item::Text { x, y, text, color } => {
-                    let _ = writeln!(
-                        o,
-                        r#"<text x="{:.2}" y="{:.2}" fill="{}">{}</text>"#,
-                        sx(*x),
-                        sy(*y),
-                        esc(color),
-                        esc(text)
-                    );
-                }
-            }
-        }
-        // Header: title, legend, scale bar.
-        let mut ty = 20.0;
-        if let Some(t) = &self.title {
-            let _ = writeln!(
-                o,
-                r#"<text x="10" y="{ty:.1}" font-weight="bold">{}</text>"#,
-                esc(t)
-            );
-            ty += 18.0;
-        }
-        for (c, t) in &self.legend {
-            let _ = writeln!(
-                o,
-                r#"<rect x="10" y="{:.1}" width="14" height="4" fill="{}"/><text x="30" y="{ty:.1}">{}</text>"#,
-                ty - 6.0,
-                esc(c),
-                esc(t)
-            );
-            ty += 18.0;
-        }
-        let bar = step * k;
-        let (bx, by) = (width_px - bar - 20.0, 20.0);
-        let _ = writeln!(
-            o,
-            r#"<line x1="{bx:.1}" y1="{by:.1}" x2="{:.1}" y2="{by:.1}" stroke="black" stroke-width="3"/>"#,
-            bx + bar
-        );
-        let _ = writeln!(
-            o,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{} (grid step)</text>"#,
-            bx + bar / 2.0,
-            by + 16.0,
-            step
-        );
-        o.push_str("</svg>\n");
-        o
     }
 }
 

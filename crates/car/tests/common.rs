@@ -4,49 +4,36 @@ use hitch_car::{Gear, Model, Path, Pose, Segment, Steer};
 use std::f64::consts::PI;
 
 /// Tolerances of the contract (see `hitch_car::prec`).
-pub use hitch_car::prec::{TEST_END_TOL, TEST_LEN_TOL};
+pub(crate) use hitch_car::prec::{TEST_END_TOL, TEST_LEN_TOL};
 
-/// SplitMix64: tiny, seeded, reproducible.
-pub struct Rng(u64);
+/// The workspace's seeded generator (SplitMix64).
+pub(crate) use hitch_core::Rng;
 
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
+/// Random poses for the tests.
+pub(crate) trait RandomPose {
+    /// A pose uniform in `[−half, half)² × [−π, π)`.
+    fn pose(&mut self, half: f64) -> Pose;
+}
 
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[0, 1)`.
-    pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-
-    pub fn pose(&mut self, half: f64) -> Pose {
+impl RandomPose for Rng {
+    fn pose(&mut self, half: f64) -> Pose {
         Pose::new(
-            self.range(-half, half),
-            self.range(-half, half),
-            self.range(-PI, PI),
+            self.uniform(-half, half),
+            self.uniform(-half, half),
+            self.uniform(-PI, PI),
         )
     }
 }
 
 /// A random path of 1–5 segments from `start`. Lengths in `[0, max_len)`
 /// (units of R); some lengths are made exactly 0 or tiny.
-pub fn random_path(rng: &mut Rng, start: Pose, radius: f64, reverse: bool, max_len: f64) -> Path {
+pub(crate) fn random_path(
+    rng: &mut Rng,
+    start: Pose,
+    radius: f64,
+    reverse: bool,
+    max_len: f64,
+) -> Path {
     let n = 1 + rng.below(5);
     let mut segs = Vec::new();
     for _ in 0..n {
@@ -56,7 +43,7 @@ pub fn random_path(rng: &mut Rng, start: Pose, radius: f64, reverse: bool, max_l
         } else {
             Gear::Forward
         };
-        let mut len = rng.range(0.0, max_len);
+        let mut len = rng.uniform(0.0, max_len);
         match rng.below(10) {
             0 => len = 0.0,
             1 => len = 1e-12 * rng.unit(),
@@ -80,7 +67,7 @@ pub fn random_path(rng: &mut Rng, start: Pose, radius: f64, reverse: bool, max_l
 /// The contract: the path ends within `TEST_END_TOL · max(R, L)` of `goal`
 /// in position and `TEST_END_TOL · max(1, L/R)` in heading.
 #[track_caller]
-pub fn assert_reaches(p: &Path, goal: Pose, what: &str) {
+pub(crate) fn assert_reaches(p: &Path, goal: Pose, what: &str) {
     let e = p.end_pose();
     let l = p.length();
     let r = p.radius();

@@ -1,6 +1,6 @@
 //! Dubins: contract checks on random, degenerate and adversarial queries.
 
-use crate::common::{Rng, TEST_LEN_TOL, assert_reaches, random_path};
+use crate::common::{RandomPose, Rng, TEST_LEN_TOL, assert_reaches, random_path};
 use hitch_car::{Pose, dubins};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -18,7 +18,7 @@ fn identity_is_zero_for_any_start_and_radius() {
     let mut rng = Rng::new(1);
     for _ in 0..1000 {
         let s = rng.pose(100.0);
-        let r = rng.range(0.01, 100.0);
+        let r = rng.uniform(0.01, 100.0);
         let p = dubins::shortest(s, s, r).unwrap();
         assert_eq!(p.length(), 0.0, "{p}");
     }
@@ -38,7 +38,11 @@ fn goals_made_by_driving_random_words_are_never_beaten() {
     let mut strictly_shorter = 0;
     for i in 0..20_000 {
         let s = rng.pose(10.0);
-        let r = if i % 2 == 0 { 1.0 } else { rng.range(0.2, 5.0) };
+        let r = if i % 2 == 0 {
+            1.0
+        } else {
+            rng.uniform(0.2, 5.0)
+        };
         let gen_path = random_path(&mut rng, s, r, false, 2.0 * PI);
         let g = gen_path.end_pose();
         let p = dubins::shortest(s, g, r).unwrap();
@@ -137,7 +141,7 @@ fn scaling_the_radius_scales_the_length() {
     for _ in 0..2000 {
         let s = rng.pose(5.0);
         let g = rng.pose(5.0);
-        let k = rng.range(0.1, 10.0);
+        let k = rng.uniform(0.1, 10.0);
         let a = dubins::shortest(s, g, 1.0).unwrap().length();
         let b = dubins::shortest(s.scaled(k), g.scaled(k), k)
             .unwrap()

@@ -1,5 +1,8 @@
 //! The one integration-test binary of hitch-car.
 
+// The identity has length exactly 0: exact comparisons are the point there.
+#![allow(clippy::float_cmp)]
+
 mod common;
 mod dubins;
 mod errors;

@@ -1,6 +1,6 @@
 //! Markov's problem: shortest path to a point, final heading free.
 
-use crate::common::Rng;
+use crate::common::{RandomPose, Rng};
 use hitch_car::{Pose, dubins};
 use std::f64::consts::{PI, TAU};
 
@@ -9,7 +9,7 @@ fn never_longer_than_dubins_and_close_to_the_best_heading() {
     let mut rng = Rng::new(11);
     for _ in 0..500 {
         let s = rng.pose(4.0);
-        let (x, y) = (rng.range(-4.0, 4.0), rng.range(-4.0, 4.0));
+        let (x, y) = (rng.uniform(-4.0, 4.0), rng.uniform(-4.0, 4.0));
         let m = dubins::shortest_to_point(s, x, y, 1.0).unwrap();
         let e = m.end_pose();
         assert!((e.x - x).abs() < 1e-9 && (e.y - y).abs() < 1e-9, "{m}");
@@ -36,7 +36,7 @@ fn candidates_sorted_and_reach() {
     let mut rng = Rng::new(12);
     for _ in 0..2000 {
         let s = rng.pose(3.0);
-        let (x, y) = (rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+        let (x, y) = (rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0));
         let c = hitch_car::markov::candidates(s, x, y, 1.0).unwrap();
         assert!(!c.is_empty());
         for w in c.windows(2) {

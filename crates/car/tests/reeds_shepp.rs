@@ -1,6 +1,6 @@
 //! Reeds–Shepp: contract checks on random, degenerate and adversarial queries.
 
-use crate::common::{Rng, TEST_LEN_TOL, assert_reaches, random_path};
+use crate::common::{RandomPose, Rng, TEST_LEN_TOL, assert_reaches, random_path};
 use hitch_car::reeds_shepp::{self, Cost};
 use hitch_car::{Gear, Pose, dubins};
 use std::collections::BTreeSet;
@@ -12,7 +12,7 @@ fn identity_is_zero() {
     let mut rng = Rng::new(21);
     for _ in 0..1000 {
         let s = rng.pose(100.0);
-        let p = reeds_shepp::shortest(s, s, rng.range(0.01, 100.0)).unwrap();
+        let p = reeds_shepp::shortest(s, s, rng.uniform(0.01, 100.0)).unwrap();
         assert_eq!(p.length(), 0.0, "{p}");
         assert_eq!(p.cusps(), 0);
     }
@@ -24,7 +24,11 @@ fn goals_made_by_driving_random_words_are_never_beaten() {
     let mut words = BTreeSet::new();
     for i in 0..40_000 {
         let s = rng.pose(10.0);
-        let r = if i % 2 == 0 { 1.0 } else { rng.range(0.2, 5.0) };
+        let r = if i % 2 == 0 {
+            1.0
+        } else {
+            rng.uniform(0.2, 5.0)
+        };
         let gen_path = random_path(&mut rng, s, r, true, PI);
         let g = gen_path.end_pose();
         let p = reeds_shepp::shortest(s, g, r).unwrap();
@@ -62,7 +66,7 @@ fn every_word_family_is_reachable_and_optimal_for_itself() {
         let fam = fams[rng.below(fams.len())];
         let flip = if rng.below(2) == 0 { 1.0 } else { -1.0 };
         let mirror = rng.below(2) == 0;
-        let u = rng.range(0.0, 1.2);
+        let u = rng.uniform(0.0, 1.2);
         let segs: Vec<hitch_car::Segment> = fam
             .iter()
             .enumerate()
@@ -78,7 +82,7 @@ fn every_word_family_is_reachable_and_optimal_for_itself() {
                     (4 | 5, 1) if fam[2].0 == S => FRAC_PI_2,
                     (4, 2) if fam[1].0 == S => FRAC_PI_2,
                     (5, 3) => FRAC_PI_2,
-                    _ => rng.range(0.0, 1.5),
+                    _ => rng.uniform(0.0, 1.5),
                 };
                 hitch_car::Segment {
                     steer,

@@ -54,7 +54,7 @@ fn main() {
                 let e = s
                     .minimizers()
                     .iter()
-                    .map(|g| g.end().distance(q))
+                    .map(|g| hitch_se2::max_distance(g.end(), q))
                     .fold(0.0, f64::max);
                 (e, s.minimizers().len())
             }),
@@ -62,7 +62,7 @@ fn main() {
                 let e = s
                     .optima()
                     .iter()
-                    .map(|g| g.end().distance(q))
+                    .map(|g| hitch_se2::max_distance(g.end(), q))
                     .fold(0.0, f64::max);
                 (e, s.optima().len())
             }),

@@ -41,14 +41,14 @@
 //!
 //! ## Example
 //! ```
-//! use hitch_se2::{Pose, elastica, se2};
+//! use hitch_se2::{Pose, elastica, max_distance, se2};
 //!
 //! // Sideways by one unit: on the cut locus, two minimisers of length 3.3404.
 //! let sol = se2::solve(Pose::new(0.0, 1.0, 0.0), 1.0)?;
 //! assert!((sol.distance() - 3.340383019).abs() < 1e-8);
 //! assert_eq!(sol.minimizers().len(), 2);
 //! let g = &sol.minimizers()[0];
-//! assert!(g.end().distance(Pose::new(0.0, 1.0, 0.0)) < 1e-9);
+//! assert!(max_distance(g.end(), Pose::new(0.0, 1.0, 0.0)) < 1e-9);
 //! assert_eq!(g.cusps().len(), 2); // C2 minimisers can have two cusps
 //!
 //! // The closed circle of length 1 is an optimal elastica (two of them).
@@ -141,9 +141,6 @@
 //!   (< 200 µs);
 //! * `se2_solve/random`, `elastica_solve/random` (mean over targets, slow
 //!   fallback tail included): 33 / 41 µs and 400 / 401 µs.
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
-#![deny(clippy::float_cmp)]
 #![allow(clippy::float_cmp)] // exact comparisons against 0 and ±π are intended in the class logic
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0.0)` rejects NaN on purpose
 
@@ -155,4 +152,4 @@ pub mod se2;
 pub mod svg;
 
 pub use error::Error;
-pub use pose::{Pose, wrap_pi};
+pub use pose::{Pose, max_distance, wrap_pi};

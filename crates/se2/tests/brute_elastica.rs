@@ -44,7 +44,7 @@ fn curve(d: usize, z: [f64; 3]) -> Option<Elastica> {
 
 /// The least energy of the extremals of length 1 reaching q found from
 /// `starts` random starts, with the number of converged runs.
-pub fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<(f64, usize)> {
+pub(crate) fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<(f64, usize)> {
     let rho = q.x.hypot(q.y);
     let w_hi = (2.0 * 10.0 / (1.0 - rho) + 10.0).min(600.0);
     let mut best: Option<f64> = None;
@@ -102,7 +102,7 @@ pub fn brute_force(q: Pose, rng: &mut Rng, starts: usize) -> Option<(f64, usize)
 /// Seeded targets over the whole reachable disc: `n` targets with |q|
 /// uniform in the area of the disc of radius `r_hi`, or (`annulus`) uniform
 /// in |q| ∈ (r_lo, r_hi).
-pub fn targets(rng: &mut Rng, n: usize, r_lo: f64, r_hi: f64) -> Vec<Pose> {
+pub(crate) fn targets(rng: &mut Rng, n: usize, r_lo: f64, r_hi: f64) -> Vec<Pose> {
     (0..n)
         .map(|_| {
             let rho = r_lo + (r_hi - r_lo) * rng.uniform(0.0, 1.0f64).sqrt();

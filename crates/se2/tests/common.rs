@@ -1,28 +1,11 @@
 //! Shared test helpers: a classical RK4 integrator with a fine fixed step
 //! (global error ~ h⁴ T ≈ 1e-14 for h = 2.5e-4, T ≤ 10) and a seeded RNG.
 
-/// SplitMix64: a tiny seeded generator (same numbers on every platform).
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [a, b).
-    pub fn uniform(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    pub fn sign(&mut self) -> f64 {
-        if self.next_u64() & 1 == 0 { 1.0 } else { -1.0 }
-    }
-}
+/// The workspace's seeded generator (SplitMix64; same numbers on every platform).
+pub(crate) use hitch_core::Rng;
 
 /// RK4 with `n` equal steps over [0, t] of ẏ = f(y).
-pub fn rk4<const N: usize>(
+pub(crate) fn rk4<const N: usize>(
     f: impl Fn(&[f64; N]) -> [f64; N],
     y0: [f64; N],
     t: f64,
@@ -50,18 +33,18 @@ pub fn rk4<const N: usize>(
 }
 
 /// Steps for RK4 with step ≤ h.
-pub fn steps(t: f64, h: f64) -> usize {
+pub(crate) fn steps(t: f64, h: f64) -> usize {
     ((t / h).ceil() as usize).max(1)
 }
 
 /// The SE(2) Hamiltonian system: (x, y, θ, h1, h2, h3).
-pub fn se2_rhs(s: &[f64; 6]) -> [f64; 6] {
+pub(crate) fn se2_rhs(s: &[f64; 6]) -> [f64; 6] {
     let [_, _, th, h1, h2, h3] = *s;
     [h1 * th.cos(), h1 * th.sin(), h2, -h2 * h3, h1 * h3, h1 * h2]
 }
 
 /// Integrate the SE(2) Hamiltonian system from (0, 0, 0; h) for time t.
-pub fn se2_ode(h: [f64; 3], t: f64, step: f64) -> [f64; 6] {
+pub(crate) fn se2_ode(h: [f64; 3], t: f64, step: f64) -> [f64; 6] {
     rk4(
         se2_rhs,
         [0.0, 0.0, 0.0, h[0], h[1], h[2]],
@@ -71,13 +54,11 @@ pub fn se2_ode(h: [f64; 3], t: f64, step: f64) -> [f64; 6] {
 }
 
 /// Wrap to (−π, π].
-pub fn wrap(a: f64) -> f64 {
-    hitch_se2::wrap_pi(a)
-}
+pub(crate) use hitch_core::angle::wrap_pi as wrap;
 
 /// Levenberg–Marquardt on a 3×3 system with forward-difference Jacobian.
 /// Returns (z, max |r|).
-pub fn lm3(f: &dyn Fn([f64; 3]) -> [f64; 3], z0: [f64; 3], iters: usize) -> ([f64; 3], f64) {
+pub(crate) fn lm3(f: &dyn Fn([f64; 3]) -> [f64; 3], z0: [f64; 3], iters: usize) -> ([f64; 3], f64) {
     let n2 = |r: [f64; 3]| r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
     let mut z = z0;
     let mut r = f(z);
@@ -132,7 +113,7 @@ pub fn lm3(f: &dyn Fn([f64; 3]) -> [f64; 3], z0: [f64; 3], iters: usize) -> ([f6
 }
 
 /// Cramer's rule for 3×3.
-pub fn solve3(j: &[[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
+pub(crate) fn solve3(j: &[[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
     let det = |m: &[[f64; 3]; 3]| {
         m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
             - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])

@@ -1,8 +1,8 @@
 //! Euler elasticae: closed forms vs ODE, Maxwell bound, BVP vs brute force.
 
 use crate::common::{Rng, lm3, rk4, steps, wrap};
-use hitch_se2::Pose;
 use hitch_se2::elastica::{Class, Elastica, solve};
+use hitch_se2::{Pose, max_distance};
 use std::f64::consts::PI;
 
 /// (x, y, θ, c, J) for θ̈ = −r sin(θ + γ₀) (θ = γ − γ₀), from θ(0) = 0, c(0) = c0.
@@ -338,10 +338,10 @@ fn maxwell_pairs_at_the_maxwell_bound() {
             assert!(sol.optima().len() >= 2, "{q:?}: one optimum only");
             let (a, b) = (&sol.optima()[0], &sol.optima()[1]);
             assert!((a.energy() - b.energy()).abs() < 1e-8 * a.energy());
-            assert!(a.end().distance(q) < 1e-9 && b.end().distance(q) < 1e-9);
+            assert!(max_distance(a.end(), q) < 1e-9 && max_distance(b.end(), q) < 1e-9);
             let differ = (1..8).any(|i| {
                 let s = l * i as f64 / 8.0;
-                a.point_at(s).distance(b.point_at(s)) > 1e-6
+                max_distance(a.point_at(s), b.point_at(s)) > 1e-6
             });
             assert!(differ, "{q:?}: the two optima are one curve");
         }

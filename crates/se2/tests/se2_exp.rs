@@ -1,6 +1,7 @@
 //! Closed-form SE(2) geodesics against ODE integration, in every class.
 
 use crate::common::{Rng, se2_ode};
+use hitch_se2::max_distance;
 use hitch_se2::se2::{Class, Covector, cut_time, exp_map};
 
 /// Max relative deviation of the closed form from the ODE over the given
@@ -126,7 +127,7 @@ fn maxwell_pairs_at_the_cut_time() {
             exp_map(cv, tc).unwrap().end(),
             exp_map(tw, tc).unwrap().end(),
         );
-        assert!(a.distance(b) < 1e-12, "{a:?} {b:?}");
+        assert!(max_distance(a, b) < 1e-12, "{a:?} {b:?}");
         assert!((a.theta.abs() - std::f64::consts::PI).abs() < 1e-12);
         // The ODE agrees on both.
         let (oa, ob) = (se2_ode(cv.h(), tc, 2.5e-4), se2_ode(tw.h(), tc, 2.5e-4));

@@ -1,7 +1,7 @@
 //! The SE(2) inverse problem.
 
-use hitch_se2::Pose;
 use hitch_se2::se2::solve;
+use hitch_se2::{Pose, max_distance};
 
 #[test]
 fn known_values_and_maxwell_points() {
@@ -154,7 +154,7 @@ fn weight_alpha_is_a_dilation_of_the_plane() {
         let u = solve(Pose::new(x / a, y / a, th), 1.0).unwrap();
         assert!((s.distance() - a * u.distance()).abs() < 1e-12 * s.distance());
         for g in s.minimizers() {
-            assert!(g.end().distance(q) < 1e-9);
+            assert!(max_distance(g.end(), q) < 1e-9);
             // u₁² + α²u₂² = 1 along the path.
             for f in [0.1, 0.5, 0.9] {
                 let (u1, u2) = g.controls_at(f * g.length());
@@ -181,7 +181,7 @@ fn special_targets_and_cut_locus() {
         let s = solve(q, 1.0).unwrap();
         assert_eq!(s.minimizers().len(), 2, "{q:?}");
         for g in s.minimizers() {
-            assert!(g.end().distance(q) < 1e-9);
+            assert!(max_distance(g.end(), q) < 1e-9);
             assert!((g.length() - s.distance()).abs() < 1e-9);
         }
     }

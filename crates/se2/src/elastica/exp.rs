@@ -21,7 +21,7 @@ pub enum Class {
 }
 
 /// k₀ = 0.9089085575…, the root of 2E(k) = K(k).
-pub const K0: f64 = 0.908_908_557_5;
+pub(crate) const K0: f64 = 0.908_908_557_5;
 
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Ext {
@@ -541,7 +541,7 @@ impl Elastica {
 
     /// The end pose, θ wrapped to (−π, π].
     pub fn end(&self) -> Pose {
-        self.point_at(self.length()).wrapped()
+        self.point_at(self.length()).normalized()
     }
 
     /// The elastic energy J = ∫₀ᴸ u² ds (no factor ½). Under dilation by λ,

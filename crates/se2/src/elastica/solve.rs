@@ -31,7 +31,7 @@ use super::exp::{Elastica, Ext, GLUE_P, p1z};
 use crate::prec::{SOLVE_TOL, TIE_ATOL, TIE_RTOL};
 use crate::se2::exp::{logit, param_of_logit};
 use crate::se2::solve::{damped_step, normal_equations};
-use crate::{Error, Pose, pose::wrap_pi};
+use crate::{Error, Pose, pose::max_distance, pose::wrap_pi};
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
@@ -389,7 +389,7 @@ impl Search {
         for i in 0..n0 {
             let mut m = self.cands[i];
             m.mirror = !m.mirror;
-            if m.end().distance(self.q) <= self.tol {
+            if max_distance(m.end(), self.q) <= self.tol {
                 self.add(m);
             }
         }
@@ -1031,7 +1031,7 @@ fn solve_unit(q: Pose, use_ray: bool, use_glue: bool) -> (Search, Vec<Elastica>)
 /// [`Error::NotFound`] if the search fails (never observed: 0 of 9,000
 /// random targets up to |(x₁, y₁)| = 0.9999 L; see the crate docs).
 pub fn solve(target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
-    let target = target.check("target coordinate")?.wrapped();
+    let target = crate::pose::check(target, "target coordinate")?.normalized();
     if !(length > 0.0) || !length.is_finite() {
         return Err(Error::InvalidLength {
             what: "length",

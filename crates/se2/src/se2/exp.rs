@@ -458,7 +458,7 @@ impl Se2Geodesic {
 
     /// The end pose, θ wrapped to (−π, π].
     pub fn end(&self) -> Pose {
-        self.point_at(self.length()).wrapped()
+        self.point_at(self.length()).normalized()
     }
 
     /// Arc lengths s ∈ (0, ℓ) of the cusps: the sign changes of u₁ = h₁

@@ -773,7 +773,7 @@ fn solve_unit(target: Pose) -> Result<Vec<Cand>, Error> {
 /// Errors: non-finite target, α not finite or ≤ 0, [`Error::NotFound`] if the
 /// numerical search fails (not observed in the tests; see the crate docs).
 pub fn solve(target: Pose, alpha: f64) -> Result<Se2Solution, Error> {
-    let target = target.check("target coordinate")?.wrapped();
+    let target = crate::pose::check(target, "target coordinate")?.normalized();
     if !(alpha > 0.0) || !alpha.is_finite() {
         return Err(Error::InvalidAlpha { alpha });
     }

@@ -146,6 +146,7 @@
 
 pub mod elastica;
 mod error;
+mod lm3;
 mod pose;
 pub mod prec;
 pub mod se2;

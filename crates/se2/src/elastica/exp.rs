@@ -1,6 +1,6 @@
 //! Closed-form extremals of Euler's elastic problem.
 
-use crate::se2::exp::param;
+use crate::se2::exp::{param, param_of_logit};
 use crate::{Error, Pose};
 use hitch_elliptic::Parameter;
 use std::f64::consts::PI;
@@ -563,7 +563,7 @@ impl Elastica {
     /// elastica is a strict local minimiser (stable). Circles and lines:
     /// stable iff L < t₁^MAX (a full circle is conjugate).
     pub fn is_stable(&self) -> bool {
-        super::solve::stable(&self.ext, self.unit_len)
+        stable(&self.ext, self.unit_len)
     }
 
     /// `n + 1` poses equally spaced in arc length.
@@ -581,4 +581,72 @@ pub fn max_length(gamma0: f64, c0: f64, r: f64) -> Result<f64, Error> {
     Ok(Elastica::from_pendulum(gamma0, c0, r, 1.0)?
         .ext
         .max_length())
+}
+
+/// Conjugate-point test on (0, len]: the sign of det ∂q(s)/∂(w, φ₀, σ) must
+/// not change (16 samples, forward differences).
+pub(crate) fn stable(e: &Ext, len: f64) -> bool {
+    // The class of the extremal: C1, or C2 with the sign s₂ = ±1.
+    let (c2, w, phi0, sigma) = match *e {
+        Ext::C1 {
+            par, phi0, sigma, ..
+        } => (None, par.m().ln() - par.mc().ln(), phi0, sigma),
+        Ext::C2 {
+            s2,
+            par,
+            phi0,
+            sigma,
+            ..
+        } => (
+            Some(if s2 > 0.0 { 1.0 } else { -1.0 }),
+            par.m().ln() - par.mc().ln(),
+            phi0,
+            sigma,
+        ),
+        // C3 and lines have no conjugate points; circles up to a full turn.
+        _ => return len < e.max_length() * (1.0 + 1e-12),
+    };
+    // Parameters (w, φ₀, σ) at fixed s: Δφ = σ s (C1) or σ s/k (C2); the
+    // extremal is built with the unit-length convention, so evaluate at s.
+    let build = |w: f64, p: f64, sg: f64| {
+        let par = param_of_logit(w);
+        match c2 {
+            None => Ext::c1(par, p, sg),
+            Some(s2) => Ext::c2(s2, par, p, sg),
+        }
+    };
+    let hs = [1e-6, 1e-7 * phi0.abs().max(1.0), 1e-7 * sigma.max(1e-3)];
+    let base = build(w, phi0, sigma);
+    let pert = [
+        build(w + hs[0], phi0, sigma),
+        build(w, phi0 + hs[1], sigma),
+        build(w, phi0, sigma + hs[2]),
+    ];
+    let mut sign = 0.0;
+    let n = 16;
+    for i in 1..=n {
+        let s = len * i as f64 / n as f64;
+        let b = base.eval(s);
+        let mut j = [[0.0; 3]; 3];
+        for (c, p) in pert.iter().enumerate() {
+            let q = p.eval(s);
+            j[0][c] = (q.x - b.x) / hs[c];
+            j[1][c] = (q.y - b.y) / hs[c];
+            j[2][c] = (q.theta - b.theta) / hs[c];
+        }
+        let det = j[0][0] * (j[1][1] * j[2][2] - j[1][2] * j[2][1])
+            - j[0][1] * (j[1][0] * j[2][2] - j[1][2] * j[2][0])
+            + j[0][2] * (j[1][0] * j[2][1] - j[1][1] * j[2][0]);
+        // Ignore values at the level of the difference noise.
+        let scale: f64 = j.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+        if det.abs() <= 1e-6 * scale.powi(3) {
+            continue;
+        }
+        if sign == 0.0 {
+            sign = det.signum();
+        } else if det.signum() != sign {
+            return false;
+        }
+    }
+    true
 }

@@ -27,4 +27,4 @@ mod exp;
 mod solve;
 
 pub use exp::{Class, Elastica, max_length};
-pub use solve::{ElasticaSolution, solve, warm_up};
+pub use solve::{ElasticaSolution, STAGES, Solver, Stage, solve, warm_up};

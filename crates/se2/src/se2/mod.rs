@@ -16,4 +16,4 @@ pub(crate) mod exp;
 pub(crate) mod solve;
 
 pub use exp::{Class, Covector, Se2Geodesic, cut_time, exp_map};
-pub use solve::{Se2Solution, solve, warm_up};
+pub use solve::{STAGES, Se2Solution, Solver, Stage, solve, warm_up};

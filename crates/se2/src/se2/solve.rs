@@ -25,6 +25,7 @@
 
 use super::Se2Geodesic;
 use super::exp::{Ext, State, logit, p1, param_of_logit, wrapped_residual};
+use crate::lm3::{damped_step, normal_equations};
 use crate::prec::{CUT_ATOL, CUT_RTOL, SOLVE_TOL, TIE_ATOL, TIE_RTOL};
 use crate::{Error, Pose, pose::wrap_pi};
 use std::f64::consts::PI;
@@ -36,6 +37,7 @@ pub struct Se2Solution {
     pub(crate) target: Pose,
     pub(crate) alpha: f64,
     pub(crate) minimizers: Vec<Se2Geodesic>,
+    pub(crate) stages: Vec<Stage>,
 }
 
 impl Se2Solution {
@@ -54,6 +56,17 @@ impl Se2Solution {
     pub fn best(&self) -> &Se2Geodesic {
         // Invariant: `solve` never builds an empty solution.
         &self.minimizers[0]
+    }
+
+    /// The stage that found each minimiser (parallel to
+    /// [`minimizers`](Self::minimizers)).
+    pub fn stages(&self) -> &[Stage] {
+        &self.stages
+    }
+
+    /// The stage that found the first minimiser.
+    pub fn stage(&self) -> Stage {
+        self.stages[0]
     }
 
     /// The target pose (θ wrapped to (−π, π]).
@@ -153,16 +166,69 @@ fn seed_dist(q: [f32; 3], p: [f64; 3]) -> f64 {
     dx * dx + dy * dy + dt * dt
 }
 
-fn table() -> &'static Table {
-    static T: OnceLock<Table> = OnceLock::new();
-    T.get_or_init(build_table)
+/// The SE(2) solver: its seed table (≈ 40,000 geodesics, built once in
+/// [`Solver::new`]) and the search of [`STAGES`].
+///
+/// [`solve`] uses one shared solver, [`Solver::global`], built on first use
+/// (without rayon, so a first call from inside a rayon job cannot deadlock).
+pub struct Solver {
+    table: Table,
 }
 
-/// Force the one-time construction of the seed table (≈ 30 ms); `solve`
-/// builds it on first use otherwise.
-pub fn warm_up() {
-    let _ = table();
+impl std::fmt::Debug for Solver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Solver")
+            .field("seeds", &self.table.seeds.len())
+            .finish()
+    }
 }
+
+impl Default for Solver {
+    fn default() -> Self {
+        Solver::new()
+    }
+}
+
+/// Build the shared solver of [`solve`] now ([`Solver::global`], ≈ 30 ms)
+/// instead of on the first call.
+pub fn warm_up() {
+    let _ = Solver::global();
+}
+
+/// One stage of the SE(2) search; [`STAGES`] lists them in the order they
+/// run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Stage {
+    /// The identity, rotations in place (0, 0, θ) and lines (x, 0, 0), in
+    /// closed form; no other stage runs.
+    Special,
+    /// The nearest table seed of each domain in the 3×3×3 block of cells,
+    /// refined by damped Newton.
+    Table,
+    /// Targets with max(|x|, |y|, |θ|) < 1: the Heisenberg seed.
+    Heisenberg,
+    /// Nothing found yet: the 6 nearest other seeds of the 5×5×5 block.
+    Block,
+    /// Nothing found yet: the 8 nearest table points of every domain.
+    Nearest,
+    /// Nothing found yet: continuation from the end points of the nearest
+    /// seeds.
+    Continuation,
+    /// The Maxwell partners of a candidate at its cut time.
+    Partners,
+}
+
+/// The stages of [`solve`], in the order they run.
+pub const STAGES: [Stage; 7] = [
+    Stage::Special,
+    Stage::Table,
+    Stage::Heisenberg,
+    Stage::Block,
+    Stage::Nearest,
+    Stage::Continuation,
+    Stage::Partners,
+];
 
 fn build_table() -> Table {
     let mut seeds = Vec::with_capacity(4 * NA * NP * NT);
@@ -242,50 +308,6 @@ fn jacobian(dom: Domain, z: [f64; 3], ext: &Ext, st: &State) -> [[f64; 3]; 3] {
     ]
 }
 
-/// Gauss–Newton normal equations of a 3 × 3 system: `A = JᵀJ`, `g = −Jᵀr`.
-pub(crate) fn normal_equations(j: &[[f64; 3]; 3], r: &[f64; 3]) -> ([[f64; 3]; 3], [f64; 3]) {
-    let mut a = [[0.0; 3]; 3];
-    let mut g = [0.0; 3];
-    for i in 0..3 {
-        for k in 0..3 {
-            a[i][k] = j[0][i] * j[0][k] + j[1][i] * j[1][k] + j[2][i] * j[2][k];
-        }
-        g[i] = -(j[0][i] * r[0] + j[1][i] * r[1] + j[2][i] * r[2]);
-    }
-    (a, g)
-}
-
-/// One Levenberg–Marquardt step: solves `(A + μ diag A + 1e-30 I) d = g`
-/// (Marquardt's scaling of the damping); `None` when singular.
-pub(crate) fn damped_step(a: &[[f64; 3]; 3], g: [f64; 3], mu: f64) -> Option<[f64; 3]> {
-    let mut m = *a;
-    for (i, row) in m.iter_mut().enumerate() {
-        row[i] += mu * a[i][i] + 1e-30;
-    }
-    solve3(&m, g)
-}
-
-pub(crate) fn solve3(j: &[[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
-    let det = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(j);
-    if !(d.abs() > 0.0) || !d.is_finite() {
-        return None;
-    }
-    let mut out = [0.0; 3];
-    for (c, o) in out.iter_mut().enumerate() {
-        let mut m = *j;
-        for row in 0..3 {
-            m[row][c] = r[row];
-        }
-        *o = det(&m) / d;
-    }
-    out.iter().all(|v| v.is_finite()).then_some(out)
-}
-
 fn norm2(r: [f64; 3]) -> f64 {
     r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
 }
@@ -294,6 +316,8 @@ fn norm2(r: [f64; 3]) -> f64 {
 struct Cand {
     ext: Ext,
     t: f64,
+    /// The stage that found it (set by [`push`]).
+    stage: Stage,
 }
 
 /// Levenberg–Marquardt from z0 in domain `dom` (μ → 0 is Newton); the
@@ -305,7 +329,11 @@ fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
     if !(z[2] <= tcut * (1.0 + CUT_RTOL) + CUT_ATOL) {
         return None;
     }
-    Some(Cand { ext, t: z[2] })
+    Some(Cand {
+        ext,
+        t: z[2],
+        stage: Stage::Table,
+    })
 }
 
 /// The LM iteration: z with max |residual| ≤ tol and t > 0, or `None`.
@@ -438,8 +466,9 @@ fn same(a: &Cand, b: &Cand) -> bool {
         && (a.t - b.t).abs() < 1e-6 * (1.0 + a.t)
 }
 
-fn push(cands: &mut Vec<Cand>, c: Cand) {
+fn push(cands: &mut Vec<Cand>, mut c: Cand, stage: Stage) {
     if !cands.iter().any(|o| same(o, &c)) {
+        c.stage = stage;
         cands.push(c);
     }
 }
@@ -468,7 +497,7 @@ fn partners(c: &Cand, target: Pose, tol: f64, cands: &mut Vec<Cand>) {
             if let Some((dom, z)) = coords_of(&e, c.t)
                 && let Some(p) = newton(dom, z, target, tol)
             {
-                push(cands, p);
+                push(cands, p, Stage::Partners);
             }
         }
     }
@@ -584,7 +613,11 @@ fn newton_covector(z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
     }
     let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let ok = res <= tol && z[2] > 0.0 && z[2] <= ext.cut_time() * (1.0 + CUT_RTOL) + CUT_ATOL;
-    ok.then_some(Cand { ext, t: z[2] })
+    ok.then_some(Cand {
+        ext,
+        t: z[2],
+        stage: Stage::Heisenberg,
+    })
 }
 
 fn special(target: Pose) -> Option<Vec<Cand>> {
@@ -594,16 +627,19 @@ fn special(target: Pose) -> Option<Vec<Cand>> {
             return Some(vec![Cand {
                 ext: Ext::C5 { h1: 1.0 },
                 t: 0.0,
+                stage: Stage::Special,
             }]);
         }
         let mut v = vec![Cand {
             ext: Ext::C4 { h2: th.signum() },
             t: th.abs(),
+            stage: Stage::Special,
         }];
         if th == PI {
             v.push(Cand {
                 ext: Ext::C4 { h2: -1.0 },
                 t: PI,
+                stage: Stage::Special,
             });
         }
         return Some(v);
@@ -612,190 +648,235 @@ fn special(target: Pose) -> Option<Vec<Cand>> {
         return Some(vec![Cand {
             ext: Ext::C5 { h1: x.signum() },
             t: x.abs(),
+            stage: Stage::Special,
         }]);
     }
     None
 }
 
-fn solve_unit(target: Pose) -> Result<Vec<Cand>, Error> {
-    if let Some(v) = special(target) {
-        return Ok(v);
-    }
-    let scale = target.x.abs().max(target.y.abs()).max(1.0);
-    let tol = SOLVE_TOL * scale;
-    let tab = table();
-    let p = [target.x, target.y, target.theta];
-    let mut cands: Vec<Cand> = Vec::new();
-
-    // Stage 1: nearest seed of each domain in the 3×3×3 block of cells.
-    let mut best: [(f64, u32); 4] = [(f64::INFINITY, EMPTY); 4];
-    if let Some((i, j, l)) = cell_coords(p[0], p[1], p[2]) {
-        for di in -1i64..=1 {
-            for dj in -1i64..=1 {
-                let (ii, jj) = (i as i64 + di, j as i64 + dj);
-                if ii < 0 || jj < 0 || ii >= NXY as i64 || jj >= NXY as i64 {
-                    continue;
-                }
-                for dl in -1i64..=1 {
-                    let ll = (l as i64 + dl).rem_euclid(NTH as i64) as usize;
-                    let cell = &tab.cells[cell_index(ii as usize, jj as usize, ll)];
-                    for (dm, &idx) in cell.iter().enumerate() {
-                        if idx == EMPTY {
-                            continue;
-                        }
-                        let d = seed_dist(tab.seeds[idx as usize].q, p);
-                        if d < best[dm].0 {
-                            best[dm] = (d, idx);
-                        }
-                    }
-                }
-            }
-        }
-    }
-    for &(_, idx) in best.iter().filter(|b| b.1 != EMPTY) {
-        let s = tab.seeds[idx as usize];
-        if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
-            push(&mut cands, c);
-        }
-    }
-    // Near the origin the table cells are coarse against the target and
-    // the exponential map degenerates like t → 0: the nilpotent seed.
-    let heis = if p[0].abs().max(p[1].abs()).max(p[2].abs()) < HEIS_RADIUS {
-        heisenberg_seed(target)
-    } else {
-        None
-    };
-    if let Some((h, t)) = heis {
-        let psi = h[1].atan2(h[0]);
-        if let Some(c) = newton_covector([psi, h[2], t], target, tol) {
-            push(&mut cands, c);
-        } else {
-            // Elliptic coordinates from the seed, and a continuation.
-            let e = Ext::from_h(h[0], h[1], h[2]);
-            if let Some((dom, z)) = coords_of(&e, t)
-                && let Some(c) =
-                    newton(dom, z, target, tol).or_else(|| continuation(dom, z, target, tol))
-            {
-                push(&mut cands, c);
-            }
+impl Solver {
+    /// Build the seed table (single-threaded, ≈ 30 ms).
+    pub fn new() -> Self {
+        Solver {
+            table: build_table(),
         }
     }
 
-    // Stage 1b: the 6 nearest other cell seeds of the 5×5×5 block.
-    if cands.is_empty()
-        && let Some((i, j, l)) = cell_coords(p[0], p[1], p[2])
-    {
-        {
-            let mut more: Vec<(f64, u32)> = Vec::with_capacity(500);
-            for di in -2i64..=2 {
-                for dj in -2i64..=2 {
-                    let (ii, jj) = (i as i64 + di, j as i64 + dj);
-                    if ii < 0 || jj < 0 || ii >= NXY as i64 || jj >= NXY as i64 {
-                        continue;
+    /// The shared solver of the free function [`solve`], built on first use.
+    pub fn global() -> &'static Solver {
+        static GLOBAL: OnceLock<Solver> = OnceLock::new();
+        GLOBAL.get_or_init(Solver::new)
+    }
+
+    /// The optimal geodesic(s) from (0, 0, 0) to `target` for the length
+    /// ∫√(u₁² + α²u₂²) (α > 0; α = 1 is the classical problem).
+    ///
+    /// The weight enters by the dilation of the plane: d_α(x, y, θ) =
+    /// α·d₁(x/α, y/α, θ). Returns every minimiser found (several exactly on the
+    /// Maxwell strata of the cut locus, e.g. (0, 1, 0) and (x, y, π)).
+    /// Errors: non-finite target, α not finite or ≤ 0, [`Error::NotFound`] if the
+    /// numerical search fails (not observed in the tests; see the crate docs).
+    pub fn solve(&self, target: Pose, alpha: f64) -> Result<Se2Solution, Error> {
+        let target = crate::pose::check(target, "target coordinate")?.normalized();
+        if !(alpha > 0.0) || !alpha.is_finite() {
+            return Err(Error::InvalidAlpha { alpha });
+        }
+        let unit = Pose::new(target.x / alpha, target.y / alpha, target.theta);
+        if !unit.x.is_finite() || !unit.y.is_finite() {
+            return Err(Error::NotFinite {
+                what: "target / alpha",
+                value: unit.x,
+            });
+        }
+        let cands = self.solve_unit(unit)?;
+        let stages = cands.iter().map(|c| c.stage).collect();
+        let minimizers = cands
+            .into_iter()
+            .map(|c| Se2Geodesic {
+                ext: c.ext,
+                duration: c.t,
+                alpha,
+            })
+            .collect();
+        Ok(Se2Solution {
+            target,
+            alpha,
+            minimizers,
+            stages,
+        })
+    }
+
+    fn solve_unit(&self, target: Pose) -> Result<Vec<Cand>, Error> {
+        let scale = target.x.abs().max(target.y.abs()).max(1.0);
+        let tol = SOLVE_TOL * scale;
+        let tab = &self.table;
+        let p = [target.x, target.y, target.theta];
+        let mut cands: Vec<Cand> = Vec::new();
+        // The seeds of Stage::Table (excluded from Stage::Block) and the
+        // order of Stage::Nearest (reused by Stage::Continuation).
+        let mut best: [(f64, u32); 4] = [(f64::INFINITY, EMPTY); 4];
+        let mut order: Vec<(f64, usize)> = Vec::new();
+        for stage in STAGES {
+            match stage {
+                Stage::Special => {
+                    if let Some(v) = special(target) {
+                        return Ok(v);
                     }
-                    for dl in -2i64..=2 {
-                        let ll = (l as i64 + dl).rem_euclid(NTH as i64) as usize;
-                        for &idx in &tab.cells[cell_index(ii as usize, jj as usize, ll)] {
-                            if idx != EMPTY && !best.iter().any(|b| b.1 == idx) {
-                                more.push((seed_dist(tab.seeds[idx as usize].q, p), idx));
+                }
+                // The nearest seed of each domain in the 3×3×3 block of cells.
+                Stage::Table => {
+                    if let Some((i, j, l)) = cell_coords(p[0], p[1], p[2]) {
+                        for di in -1i64..=1 {
+                            for dj in -1i64..=1 {
+                                let (ii, jj) = (i as i64 + di, j as i64 + dj);
+                                if ii < 0 || jj < 0 || ii >= NXY as i64 || jj >= NXY as i64 {
+                                    continue;
+                                }
+                                for dl in -1i64..=1 {
+                                    let ll = (l as i64 + dl).rem_euclid(NTH as i64) as usize;
+                                    let cell = &tab.cells[cell_index(ii as usize, jj as usize, ll)];
+                                    for (dm, &idx) in cell.iter().enumerate() {
+                                        if idx == EMPTY {
+                                            continue;
+                                        }
+                                        let d = seed_dist(tab.seeds[idx as usize].q, p);
+                                        if d < best[dm].0 {
+                                            best[dm] = (d, idx);
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    for &(_, idx) in best.iter().filter(|b| b.1 != EMPTY) {
+                        let s = tab.seeds[idx as usize];
+                        if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
+                            push(&mut cands, c, stage);
+                        }
+                    }
+                }
+                // Near the origin the table cells are coarse against the
+                // target and the exponential map degenerates like t → 0: the
+                // nilpotent seed.
+                Stage::Heisenberg => {
+                    let heis = if p[0].abs().max(p[1].abs()).max(p[2].abs()) < HEIS_RADIUS {
+                        heisenberg_seed(target)
+                    } else {
+                        None
+                    };
+                    if let Some((h, t)) = heis {
+                        let psi = h[1].atan2(h[0]);
+                        if let Some(c) = newton_covector([psi, h[2], t], target, tol) {
+                            push(&mut cands, c, stage);
+                        } else {
+                            // Elliptic coordinates from the seed, and a continuation.
+                            let e = Ext::from_h(h[0], h[1], h[2]);
+                            if let Some((dom, z)) = coords_of(&e, t)
+                                && let Some(c) = newton(dom, z, target, tol)
+                                    .or_else(|| continuation(dom, z, target, tol))
+                            {
+                                push(&mut cands, c, stage);
                             }
                         }
                     }
                 }
-            }
-            more.sort_by(|a, b| a.0.total_cmp(&b.0));
-            for &(_, idx) in more.iter().take(6) {
-                let s = tab.seeds[idx as usize];
-                if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
-                    push(&mut cands, c);
+                // The 6 nearest other cell seeds of the 5×5×5 block.
+                Stage::Block => {
+                    if cands.is_empty()
+                        && let Some((i, j, l)) = cell_coords(p[0], p[1], p[2])
+                    {
+                        let mut more: Vec<(f64, u32)> = Vec::with_capacity(500);
+                        for di in -2i64..=2 {
+                            for dj in -2i64..=2 {
+                                let (ii, jj) = (i as i64 + di, j as i64 + dj);
+                                if ii < 0 || jj < 0 || ii >= NXY as i64 || jj >= NXY as i64 {
+                                    continue;
+                                }
+                                for dl in -2i64..=2 {
+                                    let ll = (l as i64 + dl).rem_euclid(NTH as i64) as usize;
+                                    for &idx in &tab.cells[cell_index(ii as usize, jj as usize, ll)]
+                                    {
+                                        if idx != EMPTY && !best.iter().any(|b| b.1 == idx) {
+                                            more.push((
+                                                seed_dist(tab.seeds[idx as usize].q, p),
+                                                idx,
+                                            ));
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                        more.sort_by(|a, b| a.0.total_cmp(&b.0));
+                        for &(_, idx) in more.iter().take(6) {
+                            let s = tab.seeds[idx as usize];
+                            if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
+                                push(&mut cands, c, stage);
+                            }
+                        }
+                    }
+                }
+                // The 8 nearest table points of every domain.
+                Stage::Nearest => {
+                    if cands.is_empty() {
+                        let mut near: [Vec<(f64, usize)>; 4] = Default::default();
+                        for (idx, s) in tab.seeds.iter().enumerate() {
+                            let d = seed_dist(s.q, p);
+                            let v = &mut near[s.dom as usize];
+                            if v.len() < 8 || d < v[v.len() - 1].0 {
+                                let pos = v.partition_point(|e| e.0 < d);
+                                v.insert(pos, (d, idx));
+                                v.truncate(8);
+                            }
+                        }
+                        order = near.iter().flatten().copied().collect();
+                        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+                        for &(_, idx) in &order {
+                            let s = tab.seeds[idx];
+                            if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
+                                push(&mut cands, c, stage);
+                            }
+                        }
+                    }
+                }
+                // Continuation from the end points of the nearest seeds to
+                // the target (robust where the Jacobian is ill-conditioned,
+                // e.g. near the origin).
+                Stage::Continuation => {
+                    if cands.is_empty() {
+                        for &(_, idx) in order.iter().take(8) {
+                            let s = tab.seeds[idx];
+                            if let Some(c) = continuation(Domain(s.dom), s.z, target, tol) {
+                                push(&mut cands, c, stage);
+                            }
+                        }
+                    }
+                }
+                // Maxwell partners of a candidate at its cut time.
+                Stage::Partners => {
+                    if cands.is_empty() {
+                        return Err(Error::NotFound {
+                            x: target.x,
+                            y: target.y,
+                            theta: target.theta,
+                        });
+                    }
+                    cands.sort_by(|a, b| a.t.total_cmp(&b.t));
+                    let c0 = cands[0];
+                    if c0.t >= c0.ext.cut_time() * (1.0 - 1e-7) {
+                        partners(&c0, target, tol, &mut cands);
+                        cands.sort_by(|a, b| a.t.total_cmp(&b.t));
+                    }
                 }
             }
         }
+        let tmin = cands[0].t;
+        cands.retain(|c| c.t <= tmin * (1.0 + TIE_RTOL) + TIE_ATOL);
+        Ok(cands)
     }
-
-    // Stage 2: the 8 nearest table points of every domain.
-    if cands.is_empty() {
-        let mut near: [Vec<(f64, usize)>; 4] = Default::default();
-        for (idx, s) in tab.seeds.iter().enumerate() {
-            let d = seed_dist(s.q, p);
-            let v = &mut near[s.dom as usize];
-            if v.len() < 8 || d < v[v.len() - 1].0 {
-                let pos = v.partition_point(|e| e.0 < d);
-                v.insert(pos, (d, idx));
-                v.truncate(8);
-            }
-        }
-        let mut order: Vec<(f64, usize)> = near.iter().flatten().copied().collect();
-        order.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for &(_, idx) in &order {
-            let s = tab.seeds[idx];
-            if let Some(c) = newton(Domain(s.dom), s.z, target, tol) {
-                push(&mut cands, c);
-            }
-        }
-        // Stage 3: continuation from the end points of the nearest seeds to
-        // the target (robust where the Jacobian is ill-conditioned, e.g.
-        // near the origin).
-        if cands.is_empty() {
-            for &(_, idx) in order.iter().take(8) {
-                let s = tab.seeds[idx];
-                if let Some(c) = continuation(Domain(s.dom), s.z, target, tol) {
-                    push(&mut cands, c);
-                }
-            }
-        }
-    }
-    if cands.is_empty() {
-        return Err(Error::NotFound {
-            x: target.x,
-            y: target.y,
-            theta: target.theta,
-        });
-    }
-    cands.sort_by(|a, b| a.t.total_cmp(&b.t));
-    // Maxwell partners of a candidate at its cut time.
-    let c0 = cands[0];
-    if c0.t >= c0.ext.cut_time() * (1.0 - 1e-7) {
-        partners(&c0, target, tol, &mut cands);
-        cands.sort_by(|a, b| a.t.total_cmp(&b.t));
-    }
-    let tmin = cands[0].t;
-    cands.retain(|c| c.t <= tmin * (1.0 + TIE_RTOL) + TIE_ATOL);
-    Ok(cands)
 }
 
-/// The optimal geodesic(s) from (0, 0, 0) to `target` for the length
-/// ∫√(u₁² + α²u₂²) (α > 0; α = 1 is the classical problem).
-///
-/// The weight enters by the dilation of the plane: d_α(x, y, θ) =
-/// α·d₁(x/α, y/α, θ). Returns every minimiser found (several exactly on the
-/// Maxwell strata of the cut locus, e.g. (0, 1, 0) and (x, y, π)).
-/// Errors: non-finite target, α not finite or ≤ 0, [`Error::NotFound`] if the
-/// numerical search fails (not observed in the tests; see the crate docs).
+/// The optimal geodesic(s) from (0, 0, 0) to `target` by the shared
+/// [`Solver::global`]; see [`Solver::solve`].
 pub fn solve(target: Pose, alpha: f64) -> Result<Se2Solution, Error> {
-    let target = crate::pose::check(target, "target coordinate")?.normalized();
-    if !(alpha > 0.0) || !alpha.is_finite() {
-        return Err(Error::InvalidAlpha { alpha });
-    }
-    let unit = Pose::new(target.x / alpha, target.y / alpha, target.theta);
-    if !unit.x.is_finite() || !unit.y.is_finite() {
-        return Err(Error::NotFinite {
-            what: "target / alpha",
-            value: unit.x,
-        });
-    }
-    let cands = solve_unit(unit)?;
-    let minimizers = cands
-        .into_iter()
-        .map(|c| Se2Geodesic {
-            ext: c.ext,
-            duration: c.t,
-            alpha,
-        })
-        .collect();
-    Ok(Se2Solution {
-        target,
-        alpha,
-        minimizers,
-    })
+    Solver::global().solve(target, alpha)
 }

@@ -21,7 +21,7 @@
 //!
 //! Runs with σ > 700 are discarded (absurd loops of size 1e-3).
 
-use crate::common::{Rng, lm3, wrap};
+use super::common::{Rng, lm3, wrap};
 use hitch_se2::Pose;
 use hitch_se2::elastica::{Class, Elastica};
 use std::f64::consts::PI;

@@ -20,13 +20,14 @@
 //!
 //! ## Conventions (stated once, used everywhere)
 //!
+//! * **Poses** are [`hitch_core::Pose`] (re-exported as [`Pose`]).
 //! * **Angles** in radians, counter-clockwise from the x axis. Headings
 //!   returned by the crate are in `(−π, π]`. Inputs need not be normalized.
 //! * **Radius** `R > 0` is the minimal turning radius, in the units of `x,
 //!   y`. Lengths and segment lengths are in those units (not in units of
 //!   `R`); a length divided by `R` is the "normalized" length of the
 //!   literature.
-//! * **Normalization** (the paper's eq. (4)): a query `(start, goal, R)` is
+//! * **Normalization** (the seed paper's eq. (3)): a query `(start, goal, R)` is
 //!   solved as `goal` expressed in the frame of `start`
 //!   ([`Pose::relative_to`]) and scaled by `1/R` ([`Pose::scaled`]), i.e.
 //!   from `(0, 0, 0)` with `R = 1`.
@@ -51,21 +52,11 @@
 //! taken). Bad input (non-finite poses, `R ≤ 0` or non-finite, overflow) is
 //! an [`Error`]; no finite input panics.
 //!
-//! Tested (`cargo test -p hitch-car --release`): every path returned in the
-//! tests ends within `1e-9 · max(1, L)` of its goal; identity → `0`; goals on
-//! the turning circles and a rounding error away from the start; goals made
-//! by driving random words are never beaten by more than `1e-9`; lengths
-//! agree to `1e-9` with an independent 40-digit mpmath oracle on 2,000
-//! random and 300 close-range queries, and Markov lengths on 1,000 points
-//! (`tests/data/`, `tools/oracle.py`; measured: all agree, max deviation
-//! 5.3e-15); the Reeds–Shepp
-//! distance is symmetric, satisfies the triangle inequality and is invariant
-//! under plane motions (proptest).
-//!
-//! Peer check (`cargo run --release -p hitch-car --example peer_check`): on
-//! 1,000,000 goals made by driving random forward words, hitch is never
-//! longer than the generating path + `1e-9`; the `dubins_paths` crate is
-//! longer on 15.0 % of them, by up to 11.98 (spurious full loops).
+//! Every path returned by the tests ends within `1e-9 · max(1, L)` of its
+//! goal, and lengths agree with an independent 40-digit oracle to `1e-9`;
+//! the `dubins_paths` crate, on the same goals, returns spurious full loops
+//! (measured figures, with the commands that produce them:
+//! `crates/car/RESULTS.md`).
 //!
 //! ## Example
 //!
@@ -87,34 +78,15 @@
 //! # Ok::<(), hitch_car::Error>(())
 //! ```
 //!
-//! ## Speed
+//! ## Where to go next
 //!
-//! Measured on the 2-core shared development machine (other builds running,
-//! load average 2.5–6, so absolute rates vary by ±40 %), seeded queries with
-//! start and goal uniform in `[−10, 10]² × [−π, π)`, `R = 1`:
-//!
-//! | command | hitch Dubins | `dubins_paths` 3.3 (f64) | hitch Reeds–Shepp |
-//! |---|---|---|---|
-//! | `cargo bench --bench car -- --warm-up-time 1 --measurement-time 3` | 2.77 M/s | 2.47 M/s (hitch **1.12×**) | 0.48 M/s |
-//! | `cargo run --release -p hitch-car --example rate` (9 interleaved rounds) | | median time ratio **1.18–1.25×** in hitch's favour | |
-//!
-//! Against OMPL 1.5 (Debian `libompl-dev`; optional harness
-//! `crates/car/tools/ompl_compare.sh`, same queries, identical length
-//! checksums), alternating runs:
-//!
-//! | | hitch | OMPL `DubinsStateSpace` / `ReedsSheppStateSpace::distance` | ratio |
-//! |---|---|---|---|
-//! | Dubins, lightly loaded | 4.1–4.2 M/s | 2.4–2.5 M/s | 1.6–1.7× |
-//! | Reeds–Shepp, lightly loaded | 0.75 M/s | 0.24–0.29 M/s | 2.6–3.1× |
-//! | Dubins, load ≈ 4.5 | 1.6–3.5 M/s | 1.2–1.7 M/s | 1.1–2.4× |
-//! | Reeds–Shepp, load ≈ 4.5 | 0.35–0.52 M/s | 0.15–0.19 M/s | 2.3–3.4× |
-//!
-//! No allocation per query: candidates live in fixed-size arrays and a
-//! [`Path`] stores its at most five segments inline. Where the time goes
-//! (perf, Dubins): about half in libm (`atan2` once per word, three
-//! `sin_cos` per query: the start frame, the goal heading, the end check); a
-//! branch-and-bound that skips words by lower bounds was measured slower (its
-//! branches cost more than the `atan2`s it saves) and was removed.
+//! * [`dubins`], [`markov`], [`reeds_shepp`]: the solvers, their words and
+//!   candidates; [`Path`] and [`Segment`] for integration and sampling.
+//! * [`svg`]: drawing paths ([`svg::DrawPath`] on `hitch_core::draw::Scene`).
+//! * `hitch-trailer` and `hitch-planner` for the car with a trailer, and
+//!   the planners among obstacles above them.
+//! * `examples/shortest.rs` (`cargo run --release -p hitch-car --example
+//!   shortest`); measured accuracy and speed in `crates/car/RESULTS.md`.
 
 pub mod angle;
 pub mod dubins;

@@ -1,12 +1,13 @@
-//! Precision policy: every tolerance used by the solvers and the tests, by name.
+//! Precision policy: the accuracy promises of the crate, by name.
 //!
 //! All values are in units of the turning radius (the solvers work with
-//! `R = 1` after scaling; see the crate docs).
+//! `R = 1` after scaling; see the crate docs). The slack of the feasibility
+//! tests inside the solvers is private to them.
 
 /// A computed segment length in `[-SIGN_TOL, 0)` where the word needs a
 /// non-negative length is taken as `0` (it is a rounding error, not a
 /// different word). Also the slack allowed in sign tests on lengths.
-pub const SIGN_TOL: f64 = 1e-10;
+pub(crate) const SIGN_TOL: f64 = 1e-10;
 
 /// An arc length in `[0, 2π)` within this distance of `2π` is taken as `0`:
 /// an angle of `−1e-17` must not become a full loop (the constant of
@@ -17,7 +18,7 @@ pub use hitch_core::angle::WRAP_TOL;
 /// distance of two circle centres `≥ 2`, `|cos| ≤ 1`). Values outside the
 /// domain by less than this are clamped onto it; the clamped path is then
 /// checked by integration like every other candidate.
-pub const FEAS_TOL: f64 = 1e-12;
+pub(crate) const FEAS_TOL: f64 = 1e-12;
 
 /// A candidate path is accepted only if, integrated from the start, it ends
 /// within `END_TOL · (1 + L)` of the goal in position and within

@@ -26,7 +26,7 @@
 //! here contain them.
 //!
 //! Robustness beyond the paper's formulas: sign tests have the slack
-//! [`crate::prec::SIGN_TOL`] and snap tiny negatives to `0`; square roots and
+//! a named slack (`SIGN_TOL = 1e-10`) and snap tiny negatives to `0`; square roots and
 //! inverse cosines of arguments a rounding error outside their domain are
 //! clamped; both branches of the `τ` angle in 8.7/8.8 are tried; the goal on
 //! the start's turning circle (where `polar` has no direction) gets the

@@ -17,7 +17,14 @@ fn d(a: Pose, b: Pose) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    // A fixed seed and no failure file: every run checks the same 2,000
+    // cases and writes nothing.
+    #![proptest_config(ProptestConfig {
+        cases: 2000,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_224),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn symmetric(a in pose(), b in pose()) {

@@ -875,6 +875,7 @@ pub(crate) fn derivatives(u: f64, m: f64, mc: f64) -> crate::JacobiDerivatives {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values (dn = 1 at m = 0, symmetries) are the point here
 mod tests {
     use super::*;
 

@@ -98,9 +98,6 @@
 //! assert!((s - 1.0).abs() < 1e-15 && c.abs() < 1e-15 && (d - p.kp()).abs() < 1e-15);
 //! # let _ = ellip_k(m);
 //! ```
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
-#![allow(clippy::float_cmp)] // exact comparisons against 0 and 1 are intended in the branch logic
 
 mod carlson;
 mod coeffs;
@@ -221,7 +218,8 @@ pair!(
 );
 pair!(
     /// ∫₀ᵘ sn²(t|m) dt = (u − E(u|m))/m, computed through Carlson's R_D so
-    /// that there is no cancellation as m → 0 (the trap of the SE(2) digest).
+    /// that there is no cancellation as m → 0
+    /// (`docs/math/se2-elastica.md#3-numerical-pitfalls` in the repository).
     /// 0 ≤ m ≤ 1.
     jacobi_sn2_integral, jacobi_sn2_integral_mc, (u), jacobi::sn2_integral
 );

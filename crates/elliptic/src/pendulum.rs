@@ -3,7 +3,8 @@
 //!
 //! This one pendulum is the vertical subsystem of the Euler elastica, of the
 //! sub-Riemannian problem on SE(2) and of the Engel problem (see
-//! `shared/math/engel.md` §2–3 and `se2-elastica.md` §1–2).
+//! `docs/math/se2-elastica.md#12-the-pendulum-on-the-double-cover` and
+//! `#21-extremals-and-their-pendulum` in the repository).
 //!
 //! With σ = √α (α > 0) and the energy E = c²/2 − α cos θ (c = θ̇):
 //!
@@ -17,9 +18,9 @@
 //! | [`Motion::Free`] | α = 0 | θ = θ₀ + ct | 2π/\|c\| |
 //!
 //! The class is decided from the complementary parameter computed without
-//! cancellation, m_c = cos²(θ/2) − c²/(4α) (oscillation when > 0), as the
-//! digests require near the separatrix. α < 0 is reduced to α > 0 by
-//! θ ↦ θ + π, which [`Pendulum::new`] does for the caller.
+//! cancellation, m_c = cos²(θ/2) − c²/(4α) (oscillation when > 0), as
+//! accuracy near the separatrix requires. A pendulum with α < 0 is the one
+//! with −α in the angle θ + π ([`Pendulum::new`] takes α ≥ 0).
 
 use crate::fp::madd;
 use crate::jacobi::Ctx;
@@ -94,6 +95,10 @@ pub enum Motion {
 }
 
 /// Wrap to (−π, π].
+// The crate's own wrap to (−π, π], not hitch-core's: this is the bottom
+// layer (no dependency on hitch-core and its nalgebra), and beyond |a| = 3π
+// the two round differently (a − 2π·round(a/2π) here, an exact remainder
+// there), which would move initial phases by an ulp.
 fn wrap(a: f64) -> f64 {
     let r = a - 2.0 * PI * (a / (2.0 * PI)).round();
     if r <= -PI { r + 2.0 * PI } else { r }

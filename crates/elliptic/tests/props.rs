@@ -12,45 +12,29 @@ fn pyth(s: f64, c: f64) -> f64 {
 }
 
 proptest! {
-    // A fixed seed: CI runs the same 2,000 cases every time (new cases are
-    // explored by changing the seed, and failures are kept in
-    // proptest-regressions/).
+    // A fixed seed and no failure file: every run checks the same 2,000
+    // cases and writes nothing (new cases are explored by changing the
+    // seed; past failures are the explicit cases of `recorded_regressions`).
     #![proptest_config(ProptestConfig {
         cases: 2000,
         rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_212),
+        failure_persistence: None,
         ..ProptestConfig::default()
     })]
 
     #[test]
     fn pythagoras_and_bounds(u in -50.0f64..50.0, m in 0.0f64..1.0) {
-        let (s, c, d) = jacobi_sn_cn_dn(u, m);
-        prop_assert!(pyth(s, c) <= prec::PYTHAGORAS_EPS * EPS, "sn²+cn²−1 = {:e}", pyth(s, c));
-        // dn² + m sn² = 1 is not a target of its own; measured within 3 ε.
-        prop_assert!((m * s).mul_add(s, d.mul_add(d, -1.0)).abs() <= 3.0 * EPS);
-        prop_assert!(s.abs() <= 1.0 && c.abs() <= 1.0);
-        prop_assert!(d >= (1.0 - m).sqrt() * (1.0 - 4.0 * EPS) && d > 0.0);
+        check_pythagoras_and_bounds(u, m)?;
     }
 
     #[test]
     fn near_one_invariants(u in -60.0f64..60.0, e in 2.0f64..16.0) {
-        let mc = 10f64.powf(-e);
-        let (s, c, d) = jacobi_sn_cn_dn_mc(u, mc);
-        prop_assert!(pyth(s, c) <= prec::PYTHAGORAS_EPS * EPS);
-        prop_assert!(s.abs() <= 1.0 && c.abs() <= 1.0 && d >= mc.sqrt() * (1.0 - 4.0 * EPS));
+        check_near_one_invariants(u, e)?;
     }
 
     #[test]
     fn addition_formula(u in -5.0f64..5.0, v in -5.0f64..5.0, m in 0.0f64..0.99) {
-        // sn(u+v) = (sn u cn v dn v + sn v cn u dn u) / (1 − m sn²u sn²v)   (DLMF 22.8.1)
-        let (su, cu, du) = jacobi_sn_cn_dn(u, m);
-        let (sv, cv, dv) = jacobi_sn_cn_dn(v, m);
-        let (s, c, _) = jacobi_sn_cn_dn(u + v, m);
-        let den = 1.0 - m * su * su * sv * sv;
-        // The right-hand sides lose accuracy like 1/den (den → 0 when both
-        // sn² are near 1 and m near 1), so the tolerance carries that factor.
-        let tol = 64.0 * EPS * (1.0 + (u + v).abs()) / den;
-        prop_assert!((s - (su * cv * dv + sv * cu * du) / den).abs() < tol);
-        prop_assert!((c - (cu * cv - su * sv * du * dv) / den).abs() < tol);
+        check_addition_formula(u, v, m)?;
     }
 
     #[test]
@@ -118,23 +102,7 @@ proptest! {
 
     #[test]
     fn derivatives_against_finite_differences(u in -4.0f64..4.0, m in 0.01f64..0.95) {
-        let d = jacobi_derivatives(u, m);
-        let h = 1e-5;
-        let p = jacobi_sn_cn_dn(u, m + h);
-        let q = jacobi_sn_cn_dn(u, m - h);
-        let fd = |a: f64, b: f64| (a - b) / (2.0 * h);
-        let tol = 1e-7 * (1.0 + u * u);
-        prop_assert!((d.dsn_dm - fd(p.0, q.0)).abs() < tol, "dsn/dm {} vs {}", d.dsn_dm, fd(p.0, q.0));
-        prop_assert!((d.dcn_dm - fd(p.1, q.1)).abs() < tol);
-        prop_assert!((d.ddn_dm - fd(p.2, q.2)).abs() < tol);
-        prop_assert!((d.dam_dm - fd(jacobi_am(u, m + h), jacobi_am(u, m - h))).abs() < tol);
-        let pu = jacobi_sn_cn_dn(u + h, m);
-        let qu = jacobi_sn_cn_dn(u - h, m);
-        prop_assert!((d.dsn_du - fd(pu.0, qu.0)).abs() < 1e-9);
-        prop_assert!((d.dcn_du - fd(pu.1, qu.1)).abs() < 1e-9);
-        prop_assert!((d.ddn_du - fd(pu.2, qu.2)).abs() < 1e-9);
-        prop_assert!((ellip_k_dm(m) - fd(ellip_k(m + h), ellip_k(m - h))).abs() < 1e-8 / (1.0 - m));
-        prop_assert!((ellip_e_dm(m) - fd(ellip_e(m + h), ellip_e(m - h))).abs() < 1e-8 / (1.0 - m));
+        check_derivatives_against_finite_differences(u, m)?;
     }
 
     #[test]
@@ -163,7 +131,7 @@ fn nan_in_nan_out() {
     assert!(ellip_k(f64::NAN).is_nan());
     assert!(ellip_k(1.5).is_nan());
     assert!(ellip_k(1.0).is_infinite());
-    assert_eq!(ellip_e(1.0), 1.0);
+    assert_eq!(ellip_e(1.0).to_bits(), 1.0f64.to_bits());
     assert!(ellip_f(f64::NAN, 0.2).is_nan());
     assert!(jacobi_am(1.0, 2.0).is_nan());
     assert!(Parameter::from_m(1.5).is_err());
@@ -181,4 +149,77 @@ fn m_equal_one_closed_forms() {
         let p = Parameter::from_mc(0.0).unwrap();
         assert_eq!(p.sn_cn_dn(u), (s, c, d));
     }
+}
+
+fn check_pythagoras_and_bounds(u: f64, m: f64) -> Result<(), TestCaseError> {
+    let (s, c, d) = jacobi_sn_cn_dn(u, m);
+    prop_assert!(
+        pyth(s, c) <= prec::PYTHAGORAS_EPS * EPS,
+        "sn²+cn²−1 = {:e}",
+        pyth(s, c)
+    );
+    // dn² + m sn² = 1 is not a target of its own; measured within 3 ε.
+    prop_assert!((m * s).mul_add(s, d.mul_add(d, -1.0)).abs() <= 3.0 * EPS);
+    prop_assert!(s.abs() <= 1.0 && c.abs() <= 1.0);
+    prop_assert!(d >= (1.0 - m).sqrt() * (1.0 - 4.0 * EPS) && d > 0.0);
+    Ok(())
+}
+
+fn check_near_one_invariants(u: f64, e: f64) -> Result<(), TestCaseError> {
+    let mc = 10f64.powf(-e);
+    let (s, c, d) = jacobi_sn_cn_dn_mc(u, mc);
+    prop_assert!(pyth(s, c) <= prec::PYTHAGORAS_EPS * EPS);
+    prop_assert!(s.abs() <= 1.0 && c.abs() <= 1.0 && d >= mc.sqrt() * (1.0 - 4.0 * EPS));
+    Ok(())
+}
+
+fn check_addition_formula(u: f64, v: f64, m: f64) -> Result<(), TestCaseError> {
+    // sn(u+v) = (sn u cn v dn v + sn v cn u dn u) / (1 − m sn²u sn²v)   (DLMF 22.8.1)
+    let (su, cu, du) = jacobi_sn_cn_dn(u, m);
+    let (sv, cv, dv) = jacobi_sn_cn_dn(v, m);
+    let (s, c, _) = jacobi_sn_cn_dn(u + v, m);
+    let den = 1.0 - m * su * su * sv * sv;
+    // The right-hand sides lose accuracy like 1/den (den → 0 when both
+    // sn² are near 1 and m near 1), so the tolerance carries that factor.
+    let tol = 64.0 * EPS * (1.0 + (u + v).abs()) / den;
+    prop_assert!((s - (su * cv * dv + sv * cu * du) / den).abs() < tol);
+    prop_assert!((c - (cu * cv - su * sv * du * dv) / den).abs() < tol);
+    Ok(())
+}
+
+fn check_derivatives_against_finite_differences(u: f64, m: f64) -> Result<(), TestCaseError> {
+    let d = jacobi_derivatives(u, m);
+    let h = 1e-5;
+    let p = jacobi_sn_cn_dn(u, m + h);
+    let q = jacobi_sn_cn_dn(u, m - h);
+    let fd = |a: f64, b: f64| (a - b) / (2.0 * h);
+    let tol = 1e-7 * (1.0 + u * u);
+    prop_assert!(
+        (d.dsn_dm - fd(p.0, q.0)).abs() < tol,
+        "dsn/dm {} vs {}",
+        d.dsn_dm,
+        fd(p.0, q.0)
+    );
+    prop_assert!((d.dcn_dm - fd(p.1, q.1)).abs() < tol);
+    prop_assert!((d.ddn_dm - fd(p.2, q.2)).abs() < tol);
+    prop_assert!((d.dam_dm - fd(jacobi_am(u, m + h), jacobi_am(u, m - h))).abs() < tol);
+    let pu = jacobi_sn_cn_dn(u + h, m);
+    let qu = jacobi_sn_cn_dn(u - h, m);
+    prop_assert!((d.dsn_du - fd(pu.0, qu.0)).abs() < 1e-9);
+    prop_assert!((d.dcn_du - fd(pu.1, qu.1)).abs() < 1e-9);
+    prop_assert!((d.ddn_du - fd(pu.2, qu.2)).abs() < 1e-9);
+    prop_assert!((ellip_k_dm(m) - fd(ellip_k(m + h), ellip_k(m - h))).abs() < 1e-8 / (1.0 - m));
+    prop_assert!((ellip_e_dm(m) - fd(ellip_e(m + h), ellip_e(m - h))).abs() < 1e-8 / (1.0 - m));
+    Ok(())
+}
+
+/// The cases proptest once shrank failures to (formerly replayed from
+/// `proptest-regressions/props.txt`; the runs no longer read or write that
+/// file), checked on every run.
+#[test]
+fn recorded_regressions() {
+    check_pythagoras_and_bounds(-29.866709224161088, 0.02817617925996022).unwrap();
+    check_near_one_invariants(2.002567514184845, 11.343592589541718).unwrap();
+    check_addition_formula(-3.277569462473826, 3.2249264643936293, 0.9776206202281943).unwrap();
+    check_derivatives_against_finite_differences(0.0, 0.01).unwrap();
 }

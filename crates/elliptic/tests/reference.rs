@@ -210,8 +210,9 @@ fn accuracy_against_mpmath() {
     );
 }
 
-/// The asserted bound per function: the targets (4 ε max, 0.5 ε
-/// median) from `prec`, except where `prec` records a measured shortfall.
-fn target(f: &str) -> (f64, f64) {
-    prec::excess_target(f)
+/// The asserted bound per function: the targets of `prec` (4 ε max, 0.5 ε
+/// median excess), which every function meets; a measured shortfall would be
+/// recorded here by name.
+fn target(_f: &str) -> (f64, f64) {
+    (prec::MAX_EXCESS_EPS, prec::MEDIAN_EXCESS_EPS)
 }

@@ -141,7 +141,6 @@
 //!   (< 200 µs);
 //! * `se2_solve/random`, `elastica_solve/random` (mean over targets, slow
 //!   fallback tail included): 33 / 41 µs and 400 / 401 µs.
-#![allow(clippy::float_cmp)] // exact comparisons against 0 and ±π are intended in the class logic
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0.0)` rejects NaN on purpose
 
 pub mod elastica;

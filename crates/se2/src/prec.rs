@@ -1,4 +1,4 @@
-//! Precision policy: every tolerance used by the solvers and the tests, by name.
+//! Precision policy: the accuracy promises of the solvers, by name.
 
 /// A solution of the boundary equations is accepted when the end point is
 /// within `SOLVE_TOL · max(1, |q₁|)` of the target (max norm, θ mod 2π).
@@ -10,9 +10,9 @@ pub const TEST_END_TOL: f64 = 1e-9;
 
 /// A candidate with time `t` is kept when `t ≤ t_cut · (1 + CUT_RTOL) + CUT_ATOL`
 /// (cut-locus targets have their minimisers exactly at the cut time).
-pub const CUT_RTOL: f64 = 1e-8;
+pub(crate) const CUT_RTOL: f64 = 1e-8;
 /// See [`CUT_RTOL`].
-pub const CUT_ATOL: f64 = 1e-9;
+pub(crate) const CUT_ATOL: f64 = 1e-9;
 
 /// Two candidates whose lengths (energies) differ by less than
 /// `TIE_RTOL · value + TIE_ATOL` are reported as simultaneous optima
@@ -20,6 +20,3 @@ pub const CUT_ATOL: f64 = 1e-9;
 pub const TIE_RTOL: f64 = 1e-8;
 /// See [`TIE_RTOL`].
 pub const TIE_ATOL: f64 = 1e-9;
-
-/// Relative tolerance of the closed forms against ODE integration (tests).
-pub const ODE_RTOL: f64 = 1e-12;

@@ -77,7 +77,7 @@ fn closed_forms_match_ode_in_every_class() {
                 assert_eq!(e.class(), class, "{g0} {c0} {r}");
             }
             // The separatrix is exponentially unstable: the reference ODE
-            // itself loses digits (digest trap 6), so shorter lengths there.
+            // itself loses digits (docs/math/se2-elastica.md#3-numerical-pitfalls), so shorter lengths there.
             let lens: &[f64] = if class == Class::Critical {
                 &[0.4, 1.3, 2.0]
             } else {
@@ -300,7 +300,7 @@ fn live_elliptic_brute_force_in_the_outer_ring() {
     }
 }
 
-/// Maxwell pairs of the elastica (digest §2.3): an extremal run exactly to
+/// Maxwell pairs of the elastica (`docs/math/se2-elastica.md#23-the-maxwell-bound`): an extremal run exactly to
 /// its Maxwell bound t₁^MAX — C1 with k ≤ 0.6 (4K/σ), C2 (2kK/σ, one full
 /// turn of the tangent) — ends where its reflection partner ends, with the
 /// same energy. The solver, given that end point, returns (at least) two

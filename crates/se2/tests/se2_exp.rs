@@ -85,8 +85,8 @@ fn stable_near_rotation_in_place_and_separatrix() {
 }
 
 #[test]
-fn cut_times_of_the_digest_table() {
-    // t_cut(C2) = 2k p1(k), digest §1.3 table (5 digits).
+fn cut_times_of_the_table() {
+    // t_cut(C2) = 2k p1(k) (docs/math/se2-elastica.md#14-cut-time), 5 digits.
     for (k, want) in [
         (0.4, 2.41368),
         (0.6, 3.46963),
@@ -206,7 +206,7 @@ fn jacobian_det(g0: f64, c0: f64, t: f64) -> f64 {
     det / n
 }
 
-/// Digest §1.5 (variational equations): in C2 the first conjugate time, the
+/// `docs/math/se2-elastica.md#16-conjugate-points` (variational equations): in C2 the first conjugate time, the
 /// first sign change of J(t), lies in (t_cut, 4kK]; in C1 there is none up
 /// to 9K. Every geodesic is optimal up to its cut time, so t_conj ≥ t_cut.
 #[test]
@@ -253,7 +253,8 @@ fn conjugate_time_is_not_before_the_cut_time() {
 }
 
 /// At the C2 cut time the end point lies on the Maxwell stratum
-/// R₂ = x cos(θ/2) + y sin(θ/2) = 0 (digest §1.4), and the solver finds two
+/// R₂ = x cos(θ/2) + y sin(θ/2) = 0
+/// (`docs/math/se2-elastica.md#15-maxwell-points-and-the-cut-locus`), and the solver finds two
 /// minimisers of length t_cut ending there (the Maxwell pair), both
 /// confirmed by the ODE.
 #[test]

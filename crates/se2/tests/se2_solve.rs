@@ -26,7 +26,8 @@ fn shoot(target: Pose, z: [f64; 3], step: f64, tmax: f64) -> [f64; 3] {
     [o[0] - target.x, o[1] - target.y, wrap(o[2] - target.theta)]
 }
 
-/// The valid upper bound of digest trap 8: turn + straight + turn.
+/// The valid upper bound of `docs/math/se2-elastica.md#18-the-inverse-problem`:
+/// turn + straight + turn.
 fn upper_bound(q: Pose) -> f64 {
     let rho = q.x.hypot(q.y);
     let a = q.y.atan2(q.x);

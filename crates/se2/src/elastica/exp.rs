@@ -5,7 +5,7 @@ use crate::{Error, Pose};
 use hitch_elliptic::Parameter;
 use std::f64::consts::PI;
 
-/// The class of an extremal (digest §2.1).
+/// The class of an extremal (`docs/math/se2-elastica.md#21-extremals-and-their-pendulum`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Class {
     /// C1, inflectional: the curvature changes sign.
@@ -458,7 +458,10 @@ impl Elastica {
             });
         }
         let c2 = class == Class::NonInflectional;
-        if !(mc > 0.0) || mc > 1.0 || (c2 && mc == 1.0) {
+        // m_c = 1 exactly is k = 0, which C2 cannot have.
+        #[allow(clippy::float_cmp)]
+        let bad = !(mc > 0.0) || mc > 1.0 || (c2 && mc == 1.0);
+        if bad {
             return Err(Error::InvalidParameter {
                 what: "complementary parameter m_c",
                 value: mc,
@@ -551,7 +554,7 @@ impl Elastica {
     }
 
     /// The Maxwell bound t₁^MAX of this extremal, in arc length: beyond it
-    /// the elastica is not optimal (digest §2.3). It is only an upper bound of
+    /// the elastica is not optimal (`docs/math/se2-elastica.md#23-the-maxwell-bound`). It is only an upper bound of
     /// the cut time.
     pub fn max_length(&self) -> f64 {
         self.scale * self.ext.max_length()
@@ -642,9 +645,12 @@ pub(crate) fn stable(e: &Ext, len: f64) -> bool {
         if det.abs() <= 1e-6 * scale.powi(3) {
             continue;
         }
+        // Signs are exactly ±1 (or 0 before the first sample).
+        #[allow(clippy::float_cmp)]
+        let flipped = sign != 0.0 && det.signum() != sign;
         if sign == 0.0 {
             sign = det.signum();
-        } else if det.signum() != sign {
+        } else if flipped {
             return false;
         }
     }

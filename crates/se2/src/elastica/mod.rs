@@ -2,7 +2,8 @@
 //! (x, y, θ)(0) = 0 and (x, y, θ)(L) = q₁ fixed, minimising the elastic
 //! energy J = ∫₀ᴸ u² ds (**no factor ½**; Sachkov's papers use ½∫u²).
 //!
-//! Extremals (digest §2.1). With the constant fixed-frame momentum
+//! Extremals (`docs/math/se2-elastica.md#21-extremals-and-their-pendulum`
+//! in the repository). With the constant fixed-frame momentum
 //! (p_x, p_y) = −r(cos β, sin β), the tangent angle is θ = γ + β where the
 //! pendulum γ̈ = −r sin γ, c = γ̇ = u is the curvature; σ = √r:
 //!

@@ -394,7 +394,7 @@ pub(crate) fn p1(par: &Parameter) -> f64 {
 ///
 /// It is stored as the unit-weight geodesic (α = 1) with unit-speed time
 /// t = s/α and the dilation x = α x′, y = α y′ of the plane (the paper's
-/// §1.4: the weight is a choice of scale in the plane).
+/// §1.4, eq. (9): the weight is a choice of scale in the plane).
 #[derive(Clone, Copy, Debug)]
 pub struct Se2Geodesic {
     pub(crate) ext: Ext,

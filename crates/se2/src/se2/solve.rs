@@ -635,7 +635,10 @@ fn special(target: Pose) -> Option<Vec<Cand>> {
             t: th.abs(),
             stage: Stage::Special,
         }];
-        if th == PI {
+        // θ = π exactly (after wrapping): the two rotations meet.
+        #[allow(clippy::float_cmp)]
+        let half_turn = th == PI;
+        if half_turn {
             v.push(Cand {
                 ext: Ext::C4 { h2: -1.0 },
                 t: PI,

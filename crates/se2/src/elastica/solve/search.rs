@@ -101,7 +101,8 @@ impl Search {
         }
     }
 
-    /// Maxwell partners at the full-period bounds (digest §2.3): an extremal
+    /// Maxwell partners at the full-period bounds
+    /// (`docs/math/se2-elastica.md#23-the-maxwell-bound`): an extremal
     /// run to exactly 4K/σ (C1, k ≤ k₀) or 2kK/σ (C2) ends at
     /// e^{−iγ₀}·X with θ₁ = 0, which depends on φ₀ only through γ₀; the
     /// other extremal with the same γ₀ and the opposite initial curvature —

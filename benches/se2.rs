@@ -15,41 +15,34 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use hitch::se2::{Pose, elastica, se2};
+use hitch_core::Rng;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 const N: usize = 1024;
 
-fn unit(s: &mut u64) -> f64 {
-    *s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *s;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-}
-
 fn bench(c: &mut Criterion) {
     let pi = std::f64::consts::PI;
-    let mut s = 7u64;
+    let mut s = Rng::new(7);
     let se2_targets: Vec<Pose> = (0..N)
         .map(|_| {
             Pose::new(
-                6.0 * unit(&mut s) - 3.0,
-                6.0 * unit(&mut s) - 3.0,
-                2.0 * pi * unit(&mut s) - pi,
+                6.0 * s.unit() - 3.0,
+                6.0 * s.unit() - 3.0,
+                2.0 * pi * s.unit() - pi,
             )
         })
         .collect();
     let el_targets: Vec<Pose> = (0..N)
         .map(|_| {
-            let r = 0.9 * unit(&mut s).sqrt();
-            let a = 2.0 * pi * unit(&mut s);
-            Pose::new(r * a.cos(), r * a.sin(), 2.0 * pi * unit(&mut s) - pi)
+            let r = 0.9 * s.unit().sqrt();
+            let a = 2.0 * pi * s.unit();
+            Pose::new(r * a.cos(), r * a.sin(), 2.0 * pi * s.unit() - pi)
         })
         .collect();
     se2::warm_up();
     elastica::warm_up();
-    // 100 % solved (also checked by the tests and the sweep example).
+    // 100 % solved (also checked by the tests and `hitch-probe se2 sweep`).
     assert!(se2_targets.iter().all(|&q| se2::solve(q, 1.0).is_ok()));
     assert!(el_targets.iter().all(|&q| elastica::solve(q, 1.0).is_ok()));
     let mut g = c.benchmark_group("se2");

@@ -19,7 +19,7 @@
 //!
 //! Arc lengths are wrapped to `[0, 2π)` by [`crate::angle::wrap_2pi`]
 //! (which maps `−1e-17` to `0`, not to a full loop), feasibility tests have
-//! the slack [`crate::prec::FEAS_TOL`], and the chosen path is integrated and
+//! a named slack (`FEAS_TOL = 1e-12`), and the chosen path is integrated and
 //! must end within [`crate::prec::END_TOL`] of the goal; if it does not,
 //! the next shortest candidate is taken.
 //!

@@ -70,13 +70,12 @@
 //!   and by E(r) − (E/K) r above; ∂am/∂m = −(dn/2) ∫₀ᵘ sd².
 //!
 //! ## Accuracy
-//! Measured by `cargo test -p hitch-elliptic --release --test main reference -- --nocapture`
-//! against 22,000 mpmath points (25 digits, `tests/data/reference.csv`):
-//! max error of K 1.87 ε and of E 1.68 ε; max excess error (error / max(1, κ))
-//! 1.7–3.4 ε for F, E(φ), Z(φ), E⁻¹, sn, cn, dn, am, E(u), Z(u), all within
-//! the 4 ε target; every median ≤ 0.36 ε. The full table per function and
-//! category is in `crates/elliptic/README.md`, with a denser scan of sn, cn,
-//! dn (max 3.58 ε, cn at m ≈ 0.25).
+//! Every function is accurate to a few ε (K and E within 2 ε; the others
+//! within 4 ε of excess error, error / max(1, κ) for the condition number
+//! κ, and 0.5 ε median) — the promises of [`prec`], which the reference
+//! tests assert against 22,000 mpmath points. The measured tables per
+//! function, and the speed against the `ellip` crate, are in
+//! `crates/elliptic/RESULTS.md`.
 //!
 //! ## Example
 //! ```
@@ -98,6 +97,14 @@
 //! assert!((s - 1.0).abs() < 1e-15 && c.abs() < 1e-15 && (d - p.kp()).abs() < 1e-15);
 //! # let _ = ellip_k(m);
 //! ```
+//!
+//! ## Where to go next
+//! * [`Parameter`] for many evaluations at one modulus, [`pendulum`] for the
+//!   pendulum θ̈ = −α sin θ in these functions;
+//! * `examples/pendulum.rs` (`cargo run --release -p hitch-elliptic
+//!   --example pendulum`);
+//! * the crates that use it: `hitch-se2` (SE(2) geodesics and elasticae,
+//!   math in `docs/math/se2-elastica.md`) and `hitch-engel`.
 
 mod carlson;
 mod coeffs;

@@ -58,7 +58,7 @@ pub enum Error {
         length: f64,
     },
     /// The numerical search found no extremal satisfying the boundary
-    /// conditions (never observed in the measured sweeps; see the crate docs).
+    /// conditions (never observed in the measured sweeps: `crates/se2/RESULTS.md`).
     #[error("no extremal found to ({x}, {y}, {theta})")]
     NotFound {
         /// Target x.

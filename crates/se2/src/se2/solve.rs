@@ -678,7 +678,7 @@ impl Solver {
     /// α·d₁(x/α, y/α, θ). Returns every minimiser found (several exactly on the
     /// Maxwell strata of the cut locus, e.g. (0, 1, 0) and (x, y, π)).
     /// Errors: non-finite target, α not finite or ≤ 0, [`Error::NotFound`] if the
-    /// numerical search fails (not observed in the tests; see the crate docs).
+    /// numerical search fails (not observed in the tests: `crates/se2/RESULTS.md`).
     pub fn solve(&self, target: Pose, alpha: f64) -> Result<Se2Solution, Error> {
         let target = crate::pose::check(target, "target coordinate")?.normalized();
         if !(alpha > 0.0) || !alpha.is_finite() {

@@ -168,7 +168,7 @@ impl Solver {
     /// Errors: non-finite input, `length` ≤ 0, [`Error::OutOfReach`] when
     /// |(x₁, y₁)| ≥ L and the target is not the straight line (L, 0, 0),
     /// [`Error::NotFound`] if the search fails (never observed: 0 of 9,000
-    /// random targets up to |(x₁, y₁)| = 0.9999 L; see the crate docs).
+    /// random targets up to |(x₁, y₁)| = 0.9999 L: `crates/se2/RESULTS.md`).
     pub fn solve(&self, target: Pose, length: f64) -> Result<ElasticaSolution, Error> {
         let target = crate::pose::check(target, "target coordinate")?.normalized();
         if !(length > 0.0) || !length.is_finite() {

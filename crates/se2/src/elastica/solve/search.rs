@@ -1,9 +1,9 @@
 //! The candidates of one query: refined seeds, mirror images and Maxwell
 //! partners, and the choice of the stable ones of least energy.
 
-use super::Stage;
 use super::domain::{Dom, dphi_max};
 use super::lm::lm;
+use super::stage::Stage;
 use crate::Pose;
 use crate::elastica::exp::Elastica;
 use crate::pose::max_distance;

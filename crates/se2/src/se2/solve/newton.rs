@@ -1,0 +1,267 @@
+//! Damped Newton (Levenberg–Marquardt) on the boundary equations: in the
+//! elliptic coordinates of one domain, in covector coordinates, and the
+//! homotopies and partner searches built on them.
+
+use super::domain::{A_MAX, A_MIN, Cand, Domain, coords_of, push};
+use super::stage::Stage;
+use crate::Pose;
+use crate::lm3::{damped_step, normal_equations};
+use crate::pose::wrap_pi;
+use crate::prec::{CUT_ATOL, CUT_RTOL};
+use crate::se2::exp::{Ext, State, wrapped_residual};
+
+/// ∂q/∂(a, φ₀, t) at z, given the state there.
+pub(super) fn jacobian(dom: Domain, z: [f64; 3], ext: &Ext, st: &State) -> [[f64; 3]; 3] {
+    let (sn, cs) = st.theta.sin_cos();
+    let dt = [st.h1 * cs, st.h1 * sn, st.h2];
+    let (h10, h20) = ext.h0();
+    let rho = match ext {
+        Ext::C2 { par, .. } => par.k(),
+        _ => 1.0,
+    };
+    let right = [h10 - h20 * st.y, h20 * st.x, h20];
+    let dphi = [
+        rho * (dt[0] - right[0]),
+        rho * (dt[1] - right[1]),
+        rho * (dt[2] - right[2]),
+    ];
+    let mut h = 1e-6;
+    if z[0] + h > A_MAX {
+        h = -h;
+    }
+    let s2 = dom.ext(z[0] + h, z[1]).eval(z[2]);
+    let da = [
+        (s2.x - st.x) / h,
+        (s2.y - st.y) / h,
+        wrap_pi(s2.theta - st.theta) / h,
+    ];
+    // Rows: x, y, θ; columns: a, φ₀, t.
+    [
+        [da[0], dphi[0], dt[0]],
+        [da[1], dphi[1], dt[1]],
+        [da[2], dphi[2], dt[2]],
+    ]
+}
+
+pub(super) fn norm2(r: [f64; 3]) -> f64 {
+    r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
+}
+
+/// Levenberg–Marquardt from z0 in domain `dom` (μ → 0 is Newton); the
+/// result must end on the target and satisfy t ≤ t_cut.
+pub(super) fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
+    let z = newton_inner(dom, z0, target, tol)?;
+    let ext = dom.ext(z[0], z[1]);
+    let tcut = ext.cut_time();
+    if !(z[2] <= tcut * (1.0 + CUT_RTOL) + CUT_ATOL) {
+        return None;
+    }
+    Some(Cand {
+        ext,
+        t: z[2],
+        stage: Stage::Table,
+    })
+}
+
+/// The LM iteration: z with max |residual| ≤ tol and t > 0, or `None`.
+pub(super) fn newton_inner(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<[f64; 3]> {
+    let mut z = z0;
+    let mut ext = dom.ext(z[0], z[1]);
+    let mut st = ext.eval(z[2]);
+    let mut r = wrapped_residual(&st, target);
+    let mut nr = norm2(r);
+    let nr0 = nr;
+    let mut mu = 1e-8;
+    for it in 0..MAX_ITER {
+        if nr.sqrt() < 0.01 * tol {
+            break;
+        }
+        // Converging runs gain ~1e-10 in 5–6 steps; a run that has not
+        // gained 1e-6 after 12 is in the wrong domain or basin.
+        if it >= 12 && nr > 1e-6 * nr0 {
+            return None;
+        }
+        let j = jacobian(dom, z, &ext, &st);
+        let (a, g) = normal_equations(&j, &r);
+        let mut accepted = false;
+        for _ in 0..16 {
+            let Some(mut d) = damped_step(&a, g, mu) else {
+                mu = mu * 10.0 + 1e-6;
+                continue;
+            };
+            // Limit the step: |Δw| ≤ 2, |Δφ₀|, |Δt| ≤ 2.
+            let lim = (d[0].abs() / 2.0)
+                .max(d[1].abs() / 2.0)
+                .max(d[2].abs() / 2.0);
+            if lim > 1.0 {
+                d.iter_mut().for_each(|v| *v /= lim);
+            }
+            let zn = [
+                (z[0] + d[0]).clamp(A_MIN, A_MAX),
+                z[1] + d[1],
+                (z[2] + d[2]).max(0.0),
+            ];
+            let en = dom.ext(zn[0], zn[1]);
+            let sn = en.eval(zn[2]);
+            let rn = wrapped_residual(&sn, target);
+            let nrn = norm2(rn);
+            if nrn < nr {
+                if zn[2] > 1.25 * cut_bound(&en) {
+                    // Far beyond the cut time: this candidate would be rejected.
+                    return None;
+                }
+                z = zn;
+                ext = en;
+                st = sn;
+                r = rn;
+                nr = nrn;
+                mu = (mu * 0.1).max(1e-12);
+                accepted = true;
+                break;
+            }
+            mu = mu * 10.0 + 1e-6;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let _ = &ext;
+    if !(res <= tol) || !(z[2] > 0.0) {
+        return None;
+    }
+    Some(z)
+}
+
+const MAX_ITER: usize = 30;
+
+/// A cheap upper bound of the cut time: 2K in C1, 4kK ≥ 2k·p₁ in C2.
+pub(super) fn cut_bound(e: &Ext) -> f64 {
+    match e {
+        Ext::C1 { par, .. } => 2.0 * par.complete_k(),
+        Ext::C2 { par, .. } => 4.0 * par.k() * par.complete_k(),
+        _ => f64::INFINITY,
+    }
+}
+
+/// Homotopy from the seed's own end point to the target (adaptive steps);
+/// intermediate targets are solved without the cut-time test, the last with it.
+pub(super) fn continuation(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
+    let o = dom.ext(z0[0], z0[1]).eval(z0[2]);
+    let dth = wrap_pi(target.theta - o.theta);
+    let (mut f, mut df) = (0.0f64, 0.25f64);
+    let mut z = z0;
+    while f < 1.0 {
+        let fnew = (f + df).min(1.0);
+        let g = Pose::new(
+            o.x + fnew * (target.x - o.x),
+            o.y + fnew * (target.y - o.y),
+            o.theta + fnew * dth,
+        );
+        if fnew >= 1.0 {
+            if let Some(c) = newton(dom, z, g, tol) {
+                return Some(c);
+            }
+        } else if let Some(zn) = newton_raw(dom, z, g, 1e-9 * (1.0 + g.x.abs().max(g.y.abs()))) {
+            z = zn;
+            f = fnew;
+            df *= 1.5;
+            continue;
+        }
+        df *= 0.5;
+        if df < 1e-3 {
+            return None;
+        }
+    }
+    None
+}
+
+/// [`newton`] returning z without the cut-time test (continuation steps).
+pub(super) fn newton_raw(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<[f64; 3]> {
+    let c = newton_inner(dom, z0, target, tol)?;
+    Some(c)
+}
+
+/// Seeds from the 8 sign-reflections of the initial and the final covector.
+pub(super) fn partners(c: &Cand, target: Pose, tol: f64, cands: &mut Vec<Cand>) {
+    let s0 = c.ext.eval(0.0);
+    let s1 = c.ext.eval(c.t);
+    for h in [[s0.h1, s0.h2, s0.h3], [s1.h1, s1.h2, s1.h3]] {
+        for m in 0..8u8 {
+            let sg = |b: u8| if m & b != 0 { -1.0 } else { 1.0 };
+            let e = Ext::from_h(sg(1) * h[0], sg(2) * h[1], sg(4) * h[2]);
+            if let Some((dom, z)) = coords_of(&e, c.t)
+                && let Some(p) = newton(dom, z, target, tol)
+            {
+                push(cands, p, Stage::Partners);
+            }
+        }
+    }
+}
+
+/// Levenberg–Marquardt in covector coordinates z = (ψ, h₃, t), (h₁, h₂) =
+/// (cos ψ, sin ψ), forward-difference Jacobian. Smooth across the
+/// separatrix E = 1 (no class switch), so it refines the Heisenberg seed of
+/// short geodesics with E ≈ 1, where the logit w of the elliptic
+/// coordinates has a vanishing column (∂q/∂w ~ m_c).
+pub(super) fn newton_covector(z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
+    let eval = |z: [f64; 3]| {
+        let e = Ext::from_h(z[0].cos(), z[0].sin(), z[1]);
+        let st = e.eval(z[2]);
+        (e, wrapped_residual(&st, target))
+    };
+    let mut z = z0;
+    let (mut ext, mut r) = eval(z);
+    let mut nr = norm2(r);
+    let mut mu = 1e-8;
+    for _ in 0..MAX_ITER {
+        if nr.sqrt() < 0.01 * tol {
+            break;
+        }
+        let mut j = [[0.0; 3]; 3];
+        for c in 0..3 {
+            let h = 1e-7 * z[c].abs().max(1e-2);
+            let mut zp = z;
+            zp[c] += h;
+            let (_, rp) = eval(zp);
+            for row in 0..3 {
+                j[row][c] = (rp[row] - r[row]) / h;
+            }
+        }
+        let (a, g) = normal_equations(&j, &r);
+        let mut accepted = false;
+        for _ in 0..16 {
+            let Some(mut d) = damped_step(&a, g, mu) else {
+                mu = mu * 10.0 + 1e-6;
+                continue;
+            };
+            let lim = d.iter().fold(0.0f64, |m, v| m.max(v.abs())) / 0.5;
+            if lim > 1.0 {
+                d.iter_mut().for_each(|v| *v /= lim);
+            }
+            let zn = [z[0] + d[0], z[1] + d[1], (z[2] + d[2]).max(0.0)];
+            let (en, rn) = eval(zn);
+            let nrn = norm2(rn);
+            if nrn < nr {
+                z = zn;
+                ext = en;
+                r = rn;
+                nr = nrn;
+                mu = (mu * 0.1).max(1e-12);
+                accepted = true;
+                break;
+            }
+            mu = mu * 10.0 + 1e-6;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let ok = res <= tol && z[2] > 0.0 && z[2] <= ext.cut_time() * (1.0 + CUT_RTOL) + CUT_ATOL;
+    ok.then_some(Cand {
+        ext,
+        t: z[2],
+        stage: Stage::Heisenberg,
+    })
+}

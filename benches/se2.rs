@@ -11,7 +11,7 @@
 //! * `se2_solve/median`, `elastica_solve/median`: `iter_custom` times every
 //!   solve of a sample separately and reports iters × (the **median** of
 //!   those per-target times), so criterion's estimates are medians over
-//!   targets (the figure the target refers to).
+//!   targets (the figure `crates/se2/RESULTS.md` reports).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use hitch::se2::{Pose, elastica, se2};

@@ -3,7 +3,7 @@
 committed reference data; nothing here is used by CI).
 
     python3 crates/elliptic/tools/scan_jacobi.py MODE SEED N > scan.txt
-    cargo run -p hitch-elliptic --release --example scan_jacobi < scan.txt
+    cargo run --release -p hitch-probe -- elliptic scan_jacobi < scan.txt
 
 MODE: bulk0 (m uniform in [0, 0.9]), bulk (m in [0.9, 0.999]),
 near1 (m_c = 10^-s, s in [2, 16], through m or m_c), tiny (m_c = 10^-s,

@@ -1,5 +1,5 @@
 //! Independent brute force for the elastica boundary value problem
-//! (shared by the tests and `examples/elastica_brute.rs`, which writes
+//! (shared by the tests and `hitch-probe se2 elastica_brute`, which writes
 //! `tests/data/elastica_brute.csv`).
 //!
 //! Multi-start Levenberg–Marquardt over the extremal's elliptic coordinates

@@ -381,7 +381,7 @@ fn outermost_ring_is_solved_and_ends_on_target() {
     }
 }
 
-/// The committed brute-force data (`examples/elastica_brute.rs`, 40 targets
+/// The committed brute-force data (`hitch-probe se2 elastica_brute`, 40 targets
 /// over the whole reachable disc up to |q| = 0.99): the solver is never above
 /// the brute force and agrees with it, its optima end on the target when
 /// their curvature is integrated forward, and their energy ∫u² by quadrature

@@ -823,6 +823,31 @@ pub(crate) fn sn2_integral(u: f64, m: f64, mc: f64) -> f64 {
     with_ctx(u, m, mc, |u| u - u.tanh(), |c, u| c.sn2_integral(u))
 }
 
+/// sn, cn, dn with their derivatives in u and in m, from [`jacobi_derivatives`](crate::jacobi_derivatives).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JacobiDerivatives {
+    /// sn(u|m).
+    pub sn: f64,
+    /// cn(u|m).
+    pub cn: f64,
+    /// dn(u|m).
+    pub dn: f64,
+    /// ∂sn/∂u = cn dn.
+    pub dsn_du: f64,
+    /// ∂cn/∂u = −sn dn.
+    pub dcn_du: f64,
+    /// ∂dn/∂u = −m sn cn.
+    pub ddn_du: f64,
+    /// ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c) = −(dn/2) ∫₀ᵘ sd².
+    pub dam_dm: f64,
+    /// ∂sn/∂m = cn ∂am/∂m.
+    pub dsn_dm: f64,
+    /// ∂cn/∂m = −sn ∂am/∂m.
+    pub dcn_dm: f64,
+    /// ∂dn/∂m = −(sn² + 2m sn cn ∂am/∂m)/(2 dn).
+    pub ddn_dm: f64,
+}
+
 /// sn, cn, dn and their derivatives in u and m.
 ///
 /// ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c); the numerator is −m_c dn ∫₀ᵘ sd²
@@ -832,8 +857,8 @@ pub(crate) fn sn2_integral(u: f64, m: f64, mc: f64) -> f64 {
 /// period 2K adds (2/3) R_D(0, 1, m_c). Then ∂sn/∂m = cn ∂am/∂m,
 /// ∂cn/∂m = −sn ∂am/∂m, ∂dn/∂m = −(sn² + 2 m sn cn ∂am/∂m)/(2 dn).
 #[inline]
-pub(crate) fn derivatives(u: f64, m: f64, mc: f64) -> crate::JacobiDerivatives {
-    let nan = crate::JacobiDerivatives {
+pub(crate) fn derivatives(u: f64, m: f64, mc: f64) -> JacobiDerivatives {
+    let nan = JacobiDerivatives {
         sn: f64::NAN,
         cn: f64::NAN,
         dn: f64::NAN,
@@ -860,7 +885,7 @@ pub(crate) fn derivatives(u: f64, m: f64, mc: f64) -> crate::JacobiDerivatives {
     };
     let isd2 = madd(red.n, full, red.sign * isd2_r);
     let dam = -0.5 * d * isd2;
-    crate::JacobiDerivatives {
+    JacobiDerivatives {
         sn: s,
         cn: c,
         dn: d,

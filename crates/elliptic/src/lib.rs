@@ -109,6 +109,7 @@
 mod carlson;
 mod coeffs;
 mod complete;
+mod error;
 mod fp;
 mod incomplete;
 mod jacobi;
@@ -116,34 +117,9 @@ pub mod pendulum;
 pub mod prec;
 mod series;
 
+pub use error::EllipticError;
+pub use jacobi::JacobiDerivatives;
 pub use pendulum::{Motion, Pendulum};
-
-/// Errors of this crate (only the [`Parameter`] and [`Pendulum`]
-/// constructors return them; the free functions return NaN).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum EllipticError {
-    /// The parameter is outside [0, 1] (or NaN).
-    #[error("elliptic parameter m = {m} is outside [0, 1] (m_c = {mc})")]
-    ParameterOutOfRange {
-        /// m as given or derived.
-        m: f64,
-        /// m_c as given or derived.
-        mc: f64,
-    },
-    /// A value that must be finite is not.
-    #[error("{what} is not finite")]
-    NotFinite {
-        /// What was not finite.
-        what: &'static str,
-    },
-    /// The pendulum constant α must be finite and ≥ 0.
-    #[error("pendulum constant alpha = {alpha} must be finite and >= 0")]
-    InvalidPendulum {
-        /// α as given.
-        alpha: f64,
-    },
-}
 
 /// m_c from m: exact for m ∈ [0.5, 2] (Sterbenz), correctly rounded otherwise.
 #[inline]
@@ -260,31 +236,6 @@ pub fn ellip_k_dm(m: f64) -> f64 {
 #[inline]
 pub fn ellip_e_dm(m: f64) -> f64 {
     complete::de_dm_from(mc_of(m))
-}
-
-/// sn, cn, dn with their derivatives in u and in m, from [`jacobi_derivatives`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct JacobiDerivatives {
-    /// sn(u|m).
-    pub sn: f64,
-    /// cn(u|m).
-    pub cn: f64,
-    /// dn(u|m).
-    pub dn: f64,
-    /// ∂sn/∂u = cn dn.
-    pub dsn_du: f64,
-    /// ∂cn/∂u = −sn dn.
-    pub dcn_du: f64,
-    /// ∂dn/∂u = −m sn cn.
-    pub ddn_du: f64,
-    /// ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c) = −(dn/2) ∫₀ᵘ sd².
-    pub dam_dm: f64,
-    /// ∂sn/∂m = cn ∂am/∂m.
-    pub dsn_dm: f64,
-    /// ∂cn/∂m = −sn ∂am/∂m.
-    pub dcn_dm: f64,
-    /// ∂dn/∂m = −(sn² + 2m sn cn ∂am/∂m)/(2 dn).
-    pub ddn_dm: f64,
 }
 
 /// sn, cn, dn and their partial derivatives in u and m at (u, m), 0 ≤ m < 1

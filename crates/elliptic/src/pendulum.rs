@@ -22,9 +22,9 @@
 //! accuracy near the separatrix requires. A pendulum with α < 0 is the one
 //! with −α in the angle θ + π ([`Pendulum::new`] takes α ≥ 0).
 
+use crate::error::EllipticError;
 use crate::fp::madd;
 use crate::jacobi::Ctx;
-use crate::{EllipticError, jacobi_am_mc};
 use std::f64::consts::PI;
 
 /// θ̈ = −α sin θ. Build with [`Pendulum::new`].
@@ -157,7 +157,7 @@ impl Pendulum {
             let k = m1.sqrt();
             // am u0 = atan2(sin(θ/2)/k, c/(2kσ)); u0 = F(am u0).
             let amp = (sh / k).atan2(c / (2.0 * k * sigma));
-            let u0 = crate::ellip_f_mc(amp, mc1);
+            let u0 = crate::incomplete::f(amp, 1.0 - mc1, mc1);
             Ok(Motion::Oscillation {
                 k,
                 mc: mc1,
@@ -170,7 +170,7 @@ impl Pendulum {
             let k = m.sqrt();
             let mc = -mc1 / m1;
             let sign = if c > 0.0 { 1.0 } else { -1.0 };
-            let w0 = crate::ellip_f_mc(sign * 0.5 * w, mc);
+            let w0 = crate::incomplete::f(sign * 0.5 * w, 1.0 - mc, mc);
             Ok(Motion::Rotation {
                 k,
                 mc,
@@ -220,7 +220,7 @@ impl Motion {
                 let w = madd(sigma / k, t, w0);
                 let ctx = Ctx::new(1.0 - mc, mc);
                 let (_, _, dn, _) = ctx.eval(w);
-                let am = jacobi_am_mc(w, mc);
+                let am = crate::jacobi::am(w, 1.0 - mc, mc);
                 (offset + 2.0 * sign * am, 2.0 * sign * sigma * dn / k)
             }
             Motion::Separatrix {
@@ -247,8 +247,12 @@ impl Motion {
     /// not periodic (separatrix, equilibria, rest).
     pub fn period(&self) -> Option<f64> {
         match *self {
-            Motion::Oscillation { mc, sigma, .. } => Some(4.0 * crate::ellip_k_mc(mc) / sigma),
-            Motion::Rotation { k, mc, sigma, .. } => Some(2.0 * k * crate::ellip_k_mc(mc) / sigma),
+            Motion::Oscillation { mc, sigma, .. } => {
+                Some(4.0 * crate::complete::k_from(1.0 - mc, mc) / sigma)
+            }
+            Motion::Rotation { k, mc, sigma, .. } => {
+                Some(2.0 * k * crate::complete::k_from(1.0 - mc, mc) / sigma)
+            }
             Motion::Free { c, .. } if c != 0.0 => Some(2.0 * PI / c.abs()),
             _ => None,
         }

@@ -1,6 +1,6 @@
 // Optional timing and agreement harness against OMPL 1.5 (Debian's
 // libompl-dev). Not built by cargo, never needed by CI. Run via
-// ompl_compare.sh, which builds it and runs it beside hitch's `rate` example
+// ompl_compare.sh, which builds it and runs it beside hitch's `rate` probe
 // on the same seeded queries.
 //
 //   g++ -O2 -std=c++17 -I/usr/include/ompl-1.5 -I/usr/include/eigen3 \
@@ -20,7 +20,7 @@
 
 namespace ob = ompl::base;
 
-// SplitMix64, identical to benches/car.rs and examples/rate.rs.
+// SplitMix64, identical to benches/car.rs and `hitch-probe car rate`.
 struct Rng {
     uint64_t s;
     double unit() {

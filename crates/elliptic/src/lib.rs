@@ -70,13 +70,12 @@
 //!   and by E(r) − (E/K) r above; ∂am/∂m = −(dn/2) ∫₀ᵘ sd².
 //!
 //! ## Accuracy
-//! Measured by `cargo test -p hitch-elliptic --release --test main reference -- --nocapture`
-//! against 22,000 mpmath points (25 digits, `tests/data/reference.csv`):
-//! max error of K 1.87 ε and of E 1.68 ε; max excess error (error / max(1, κ))
-//! 1.7–3.4 ε for F, E(φ), Z(φ), E⁻¹, sn, cn, dn, am, E(u), Z(u), all within
-//! the 4 ε target; every median ≤ 0.36 ε. The full table per function and
-//! category is in `crates/elliptic/README.md`, with a denser scan of sn, cn,
-//! dn (max 3.58 ε, cn at m ≈ 0.25).
+//! Every function is accurate to a few ε (K and E within 2 ε; the others
+//! within 4 ε of excess error, error / max(1, κ) for the condition number
+//! κ, and 0.5 ε median) — the promises of [`prec`], which the reference
+//! tests assert against 22,000 mpmath points. The measured tables per
+//! function, and the speed against the `ellip` crate, are in
+//! `crates/elliptic/RESULTS.md`.
 //!
 //! ## Example
 //! ```
@@ -98,13 +97,19 @@
 //! assert!((s - 1.0).abs() < 1e-15 && c.abs() < 1e-15 && (d - p.kp()).abs() < 1e-15);
 //! # let _ = ellip_k(m);
 //! ```
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
-#![allow(clippy::float_cmp)] // exact comparisons against 0 and 1 are intended in the branch logic
+//!
+//! ## Where to go next
+//! * [`Parameter`] for many evaluations at one modulus, [`pendulum`] for the
+//!   pendulum θ̈ = −α sin θ in these functions;
+//! * `examples/pendulum.rs` (`cargo run --release -p hitch-elliptic
+//!   --example pendulum`);
+//! * the crates that use it: `hitch-se2` (SE(2) geodesics and elasticae,
+//!   math in `docs/math/se2-elastica.md`) and `hitch-engel`.
 
 mod carlson;
 mod coeffs;
 mod complete;
+mod error;
 mod fp;
 mod incomplete;
 mod jacobi;
@@ -112,34 +117,9 @@ pub mod pendulum;
 pub mod prec;
 mod series;
 
+pub use error::EllipticError;
+pub use jacobi::JacobiDerivatives;
 pub use pendulum::{Motion, Pendulum};
-
-/// Errors of this crate (only the [`Parameter`] and [`Pendulum`]
-/// constructors return them; the free functions return NaN).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum EllipticError {
-    /// The parameter is outside [0, 1] (or NaN).
-    #[error("elliptic parameter m = {m} is outside [0, 1] (m_c = {mc})")]
-    ParameterOutOfRange {
-        /// m as given or derived.
-        m: f64,
-        /// m_c as given or derived.
-        mc: f64,
-    },
-    /// A value that must be finite is not.
-    #[error("{what} is not finite")]
-    NotFinite {
-        /// What was not finite.
-        what: &'static str,
-    },
-    /// The pendulum constant α must be finite and ≥ 0.
-    #[error("pendulum constant alpha = {alpha} must be finite and >= 0")]
-    InvalidPendulum {
-        /// α as given.
-        alpha: f64,
-    },
-}
 
 /// m_c from m: exact for m ∈ [0.5, 2] (Sterbenz), correctly rounded otherwise.
 #[inline]
@@ -221,7 +201,8 @@ pair!(
 );
 pair!(
     /// ∫₀ᵘ sn²(t|m) dt = (u − E(u|m))/m, computed through Carlson's R_D so
-    /// that there is no cancellation as m → 0 (the trap of the SE(2) digest).
+    /// that there is no cancellation as m → 0
+    /// (`docs/math/se2-elastica.md#3-numerical-pitfalls` in the repository).
     /// 0 ≤ m ≤ 1.
     jacobi_sn2_integral, jacobi_sn2_integral_mc, (u), jacobi::sn2_integral
 );
@@ -255,31 +236,6 @@ pub fn ellip_k_dm(m: f64) -> f64 {
 #[inline]
 pub fn ellip_e_dm(m: f64) -> f64 {
     complete::de_dm_from(mc_of(m))
-}
-
-/// sn, cn, dn with their derivatives in u and in m, from [`jacobi_derivatives`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct JacobiDerivatives {
-    /// sn(u|m).
-    pub sn: f64,
-    /// cn(u|m).
-    pub cn: f64,
-    /// dn(u|m).
-    pub dn: f64,
-    /// ∂sn/∂u = cn dn.
-    pub dsn_du: f64,
-    /// ∂cn/∂u = −sn dn.
-    pub dcn_du: f64,
-    /// ∂dn/∂u = −m sn cn.
-    pub ddn_du: f64,
-    /// ∂am/∂m = (sn cn − dn ∫₀ᵘ cn²)/(2 m_c) = −(dn/2) ∫₀ᵘ sd².
-    pub dam_dm: f64,
-    /// ∂sn/∂m = cn ∂am/∂m.
-    pub dsn_dm: f64,
-    /// ∂cn/∂m = −sn ∂am/∂m.
-    pub dcn_dm: f64,
-    /// ∂dn/∂m = −(sn² + 2m sn cn ∂am/∂m)/(2 dn).
-    pub ddn_dm: f64,
 }
 
 /// sn, cn, dn and their partial derivatives in u and m at (u, m), 0 ≤ m < 1

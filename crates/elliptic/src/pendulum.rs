@@ -3,7 +3,8 @@
 //!
 //! This one pendulum is the vertical subsystem of the Euler elastica, of the
 //! sub-Riemannian problem on SE(2) and of the Engel problem (see
-//! `shared/math/engel.md` §2–3 and `se2-elastica.md` §1–2).
+//! `docs/math/se2-elastica.md#12-the-pendulum-on-the-double-cover` and
+//! `#21-extremals-and-their-pendulum` in the repository).
 //!
 //! With σ = √α (α > 0) and the energy E = c²/2 − α cos θ (c = θ̇):
 //!
@@ -17,13 +18,13 @@
 //! | [`Motion::Free`] | α = 0 | θ = θ₀ + ct | 2π/\|c\| |
 //!
 //! The class is decided from the complementary parameter computed without
-//! cancellation, m_c = cos²(θ/2) − c²/(4α) (oscillation when > 0), as the
-//! digests require near the separatrix. α < 0 is reduced to α > 0 by
-//! θ ↦ θ + π, which [`Pendulum::new`] does for the caller.
+//! cancellation, m_c = cos²(θ/2) − c²/(4α) (oscillation when > 0), as
+//! accuracy near the separatrix requires. A pendulum with α < 0 is the one
+//! with −α in the angle θ + π ([`Pendulum::new`] takes α ≥ 0).
 
+use crate::error::EllipticError;
 use crate::fp::madd;
 use crate::jacobi::Ctx;
-use crate::{EllipticError, jacobi_am_mc};
 use std::f64::consts::PI;
 
 /// θ̈ = −α sin θ. Build with [`Pendulum::new`].
@@ -94,6 +95,10 @@ pub enum Motion {
 }
 
 /// Wrap to (−π, π].
+// The crate's own wrap to (−π, π], not hitch-core's: this is the bottom
+// layer (no dependency on hitch-core and its nalgebra), and beyond |a| = 3π
+// the two round differently (a − 2π·round(a/2π) here, an exact remainder
+// there), which would move initial phases by an ulp.
 fn wrap(a: f64) -> f64 {
     let r = a - 2.0 * PI * (a / (2.0 * PI)).round();
     if r <= -PI { r + 2.0 * PI } else { r }
@@ -152,7 +157,7 @@ impl Pendulum {
             let k = m1.sqrt();
             // am u0 = atan2(sin(θ/2)/k, c/(2kσ)); u0 = F(am u0).
             let amp = (sh / k).atan2(c / (2.0 * k * sigma));
-            let u0 = crate::ellip_f_mc(amp, mc1);
+            let u0 = crate::incomplete::f(amp, 1.0 - mc1, mc1);
             Ok(Motion::Oscillation {
                 k,
                 mc: mc1,
@@ -165,7 +170,7 @@ impl Pendulum {
             let k = m.sqrt();
             let mc = -mc1 / m1;
             let sign = if c > 0.0 { 1.0 } else { -1.0 };
-            let w0 = crate::ellip_f_mc(sign * 0.5 * w, mc);
+            let w0 = crate::incomplete::f(sign * 0.5 * w, 1.0 - mc, mc);
             Ok(Motion::Rotation {
                 k,
                 mc,
@@ -215,7 +220,7 @@ impl Motion {
                 let w = madd(sigma / k, t, w0);
                 let ctx = Ctx::new(1.0 - mc, mc);
                 let (_, _, dn, _) = ctx.eval(w);
-                let am = jacobi_am_mc(w, mc);
+                let am = crate::jacobi::am(w, 1.0 - mc, mc);
                 (offset + 2.0 * sign * am, 2.0 * sign * sigma * dn / k)
             }
             Motion::Separatrix {
@@ -242,8 +247,12 @@ impl Motion {
     /// not periodic (separatrix, equilibria, rest).
     pub fn period(&self) -> Option<f64> {
         match *self {
-            Motion::Oscillation { mc, sigma, .. } => Some(4.0 * crate::ellip_k_mc(mc) / sigma),
-            Motion::Rotation { k, mc, sigma, .. } => Some(2.0 * k * crate::ellip_k_mc(mc) / sigma),
+            Motion::Oscillation { mc, sigma, .. } => {
+                Some(4.0 * crate::complete::k_from(1.0 - mc, mc) / sigma)
+            }
+            Motion::Rotation { k, mc, sigma, .. } => {
+                Some(2.0 * k * crate::complete::k_from(1.0 - mc, mc) / sigma)
+            }
             Motion::Free { c, .. } if c != 0.0 => Some(2.0 * PI / c.abs()),
             _ => None,
         }

@@ -1,8 +1,8 @@
 //! Euler elasticae: closed forms vs ODE, Maxwell bound, BVP vs brute force.
 
 use crate::common::{Rng, lm3, rk4, steps, wrap};
-use hitch_se2::Pose;
 use hitch_se2::elastica::{Class, Elastica, solve};
+use hitch_se2::{Pose, max_distance};
 use std::f64::consts::PI;
 
 /// (x, y, θ, c, J) for θ̈ = −r sin(θ + γ₀) (θ = γ − γ₀), from θ(0) = 0, c(0) = c0.
@@ -77,7 +77,7 @@ fn closed_forms_match_ode_in_every_class() {
                 assert_eq!(e.class(), class, "{g0} {c0} {r}");
             }
             // The separatrix is exponentially unstable: the reference ODE
-            // itself loses digits (digest trap 6), so shorter lengths there.
+            // itself loses digits (docs/math/se2-elastica.md#3-numerical-pitfalls), so shorter lengths there.
             let lens: &[f64] = if class == Class::Critical {
                 &[0.4, 1.3, 2.0]
             } else {
@@ -300,7 +300,7 @@ fn live_elliptic_brute_force_in_the_outer_ring() {
     }
 }
 
-/// Maxwell pairs of the elastica (digest §2.3): an extremal run exactly to
+/// Maxwell pairs of the elastica (`docs/math/se2-elastica.md#23-the-maxwell-bound`): an extremal run exactly to
 /// its Maxwell bound t₁^MAX — C1 with k ≤ 0.6 (4K/σ), C2 (2kK/σ, one full
 /// turn of the tangent) — ends where its reflection partner ends, with the
 /// same energy. The solver, given that end point, returns (at least) two
@@ -338,10 +338,10 @@ fn maxwell_pairs_at_the_maxwell_bound() {
             assert!(sol.optima().len() >= 2, "{q:?}: one optimum only");
             let (a, b) = (&sol.optima()[0], &sol.optima()[1]);
             assert!((a.energy() - b.energy()).abs() < 1e-8 * a.energy());
-            assert!(a.end().distance(q) < 1e-9 && b.end().distance(q) < 1e-9);
+            assert!(max_distance(a.end(), q) < 1e-9 && max_distance(b.end(), q) < 1e-9);
             let differ = (1..8).any(|i| {
                 let s = l * i as f64 / 8.0;
-                a.point_at(s).distance(b.point_at(s)) > 1e-6
+                max_distance(a.point_at(s), b.point_at(s)) > 1e-6
             });
             assert!(differ, "{q:?}: the two optima are one curve");
         }
@@ -381,7 +381,7 @@ fn outermost_ring_is_solved_and_ends_on_target() {
     }
 }
 
-/// The committed brute-force data (`examples/elastica_brute.rs`, 40 targets
+/// The committed brute-force data (`hitch-probe se2 elastica_brute`, 40 targets
 /// over the whole reachable disc up to |q| = 0.99): the solver is never above
 /// the brute force and agrees with it, its optima end on the target when
 /// their curvature is integrated forward, and their energy ∫u² by quadrature

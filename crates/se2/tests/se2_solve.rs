@@ -1,7 +1,7 @@
 //! The SE(2) inverse problem.
 
-use hitch_se2::Pose;
 use hitch_se2::se2::solve;
+use hitch_se2::{Pose, max_distance};
 
 #[test]
 fn known_values_and_maxwell_points() {
@@ -26,7 +26,8 @@ fn shoot(target: Pose, z: [f64; 3], step: f64, tmax: f64) -> [f64; 3] {
     [o[0] - target.x, o[1] - target.y, wrap(o[2] - target.theta)]
 }
 
-/// The valid upper bound of digest trap 8: turn + straight + turn.
+/// The valid upper bound of `docs/math/se2-elastica.md#18-the-inverse-problem`:
+/// turn + straight + turn.
 fn upper_bound(q: Pose) -> f64 {
     let rho = q.x.hypot(q.y);
     let a = q.y.atan2(q.x);
@@ -154,7 +155,7 @@ fn weight_alpha_is_a_dilation_of_the_plane() {
         let u = solve(Pose::new(x / a, y / a, th), 1.0).unwrap();
         assert!((s.distance() - a * u.distance()).abs() < 1e-12 * s.distance());
         for g in s.minimizers() {
-            assert!(g.end().distance(q) < 1e-9);
+            assert!(max_distance(g.end(), q) < 1e-9);
             // u₁² + α²u₂² = 1 along the path.
             for f in [0.1, 0.5, 0.9] {
                 let (u1, u2) = g.controls_at(f * g.length());
@@ -181,7 +182,7 @@ fn special_targets_and_cut_locus() {
         let s = solve(q, 1.0).unwrap();
         assert_eq!(s.minimizers().len(), 2, "{q:?}");
         for g in s.minimizers() {
-            assert!(g.end().distance(q) < 1e-9);
+            assert!(max_distance(g.end(), q) < 1e-9);
             assert!((g.length() - s.distance()).abs() < 1e-9);
         }
     }

@@ -1,11 +1,11 @@
 //! Closed-form extremals of Euler's elastic problem.
 
-use crate::se2::exp::param;
+use crate::se2::exp::{param, param_of_logit};
 use crate::{Error, Pose};
 use hitch_elliptic::Parameter;
 use std::f64::consts::PI;
 
-/// The class of an extremal (digest §2.1).
+/// The class of an extremal (`docs/math/se2-elastica.md#21-extremals-and-their-pendulum`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Class {
     /// C1, inflectional: the curvature changes sign.
@@ -21,7 +21,7 @@ pub enum Class {
 }
 
 /// k₀ = 0.9089085575…, the root of 2E(k) = K(k).
-pub const K0: f64 = 0.908_908_557_5;
+pub(crate) const K0: f64 = 0.908_908_557_5;
 
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Ext {
@@ -458,7 +458,10 @@ impl Elastica {
             });
         }
         let c2 = class == Class::NonInflectional;
-        if !(mc > 0.0) || mc > 1.0 || (c2 && mc == 1.0) {
+        // m_c = 1 exactly is k = 0, which C2 cannot have.
+        #[allow(clippy::float_cmp)]
+        let bad = !(mc > 0.0) || mc > 1.0 || (c2 && mc == 1.0);
+        if bad {
             return Err(Error::InvalidParameter {
                 what: "complementary parameter m_c",
                 value: mc,
@@ -541,7 +544,7 @@ impl Elastica {
 
     /// The end pose, θ wrapped to (−π, π].
     pub fn end(&self) -> Pose {
-        self.point_at(self.length()).wrapped()
+        self.point_at(self.length()).normalized()
     }
 
     /// The elastic energy J = ∫₀ᴸ u² ds (no factor ½). Under dilation by λ,
@@ -551,7 +554,7 @@ impl Elastica {
     }
 
     /// The Maxwell bound t₁^MAX of this extremal, in arc length: beyond it
-    /// the elastica is not optimal (digest §2.3). It is only an upper bound of
+    /// the elastica is not optimal (`docs/math/se2-elastica.md#23-the-maxwell-bound`). It is only an upper bound of
     /// the cut time.
     pub fn max_length(&self) -> f64 {
         self.scale * self.ext.max_length()
@@ -563,7 +566,7 @@ impl Elastica {
     /// elastica is a strict local minimiser (stable). Circles and lines:
     /// stable iff L < t₁^MAX (a full circle is conjugate).
     pub fn is_stable(&self) -> bool {
-        super::solve::stable(&self.ext, self.unit_len)
+        stable(&self.ext, self.unit_len)
     }
 
     /// `n + 1` poses equally spaced in arc length.
@@ -581,4 +584,75 @@ pub fn max_length(gamma0: f64, c0: f64, r: f64) -> Result<f64, Error> {
     Ok(Elastica::from_pendulum(gamma0, c0, r, 1.0)?
         .ext
         .max_length())
+}
+
+/// Conjugate-point test on (0, len]: the sign of det ∂q(s)/∂(w, φ₀, σ) must
+/// not change (16 samples, forward differences).
+pub(crate) fn stable(e: &Ext, len: f64) -> bool {
+    // The class of the extremal: C1, or C2 with the sign s₂ = ±1.
+    let (c2, w, phi0, sigma) = match *e {
+        Ext::C1 {
+            par, phi0, sigma, ..
+        } => (None, par.m().ln() - par.mc().ln(), phi0, sigma),
+        Ext::C2 {
+            s2,
+            par,
+            phi0,
+            sigma,
+            ..
+        } => (
+            Some(if s2 > 0.0 { 1.0 } else { -1.0 }),
+            par.m().ln() - par.mc().ln(),
+            phi0,
+            sigma,
+        ),
+        // C3 and lines have no conjugate points; circles up to a full turn.
+        _ => return len < e.max_length() * (1.0 + 1e-12),
+    };
+    // Parameters (w, φ₀, σ) at fixed s: Δφ = σ s (C1) or σ s/k (C2); the
+    // extremal is built with the unit-length convention, so evaluate at s.
+    let build = |w: f64, p: f64, sg: f64| {
+        let par = param_of_logit(w);
+        match c2 {
+            None => Ext::c1(par, p, sg),
+            Some(s2) => Ext::c2(s2, par, p, sg),
+        }
+    };
+    let hs = [1e-6, 1e-7 * phi0.abs().max(1.0), 1e-7 * sigma.max(1e-3)];
+    let base = build(w, phi0, sigma);
+    let pert = [
+        build(w + hs[0], phi0, sigma),
+        build(w, phi0 + hs[1], sigma),
+        build(w, phi0, sigma + hs[2]),
+    ];
+    let mut sign = 0.0;
+    let n = 16;
+    for i in 1..=n {
+        let s = len * i as f64 / n as f64;
+        let b = base.eval(s);
+        let mut j = [[0.0; 3]; 3];
+        for (c, p) in pert.iter().enumerate() {
+            let q = p.eval(s);
+            j[0][c] = (q.x - b.x) / hs[c];
+            j[1][c] = (q.y - b.y) / hs[c];
+            j[2][c] = (q.theta - b.theta) / hs[c];
+        }
+        let det = j[0][0] * (j[1][1] * j[2][2] - j[1][2] * j[2][1])
+            - j[0][1] * (j[1][0] * j[2][2] - j[1][2] * j[2][0])
+            + j[0][2] * (j[1][0] * j[2][1] - j[1][1] * j[2][0]);
+        // Ignore values at the level of the difference noise.
+        let scale: f64 = j.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+        if det.abs() <= 1e-6 * scale.powi(3) {
+            continue;
+        }
+        // Signs are exactly ±1 (or 0 before the first sample).
+        #[allow(clippy::float_cmp)]
+        let flipped = sign != 0.0 && det.signum() != sign;
+        if sign == 0.0 {
+            sign = det.signum();
+        } else if flipped {
+            return false;
+        }
+    }
+    true
 }

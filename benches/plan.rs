@@ -1,6 +1,6 @@
 //! Speed of `hitch plan` on the shipped scenarios, default options, seed 0:
-//! the car scenarios (hitch-world's Laumond planner with Reeds–Shepp
-//! steering) and the trailer scenarios (`hitch_world::trailer`, method
+//! the car scenarios (hitch-motion's Laumond planner with Reeds–Shepp
+//! steering) and the trailer scenarios (`hitch_motion::trailer`, method
 //! `auto`: Laumond's scheme with exact steering, a robot guide on the
 //! loading bay from `[6, 5, 0, 0]`, an axle guide on the corridor; the one-off
 //! warm-up of the Engel solver's tables runs before the measurement), and
@@ -8,13 +8,14 @@
 //! closed-form primitives joined by exact steering, then shortcuts; seed 0).
 //!
 //! Run: `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 5`.
-//! Targets (issue 8): every car scenario under 100 ms median, every
+//! Targets: every car scenario under 100 ms median, every
 //! trailer scenario under 1 s.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use hitch::motion::car::plan_scenario as plan;
+use hitch::motion::trailer::plan_scenario;
+use hitch::motion::{Options, TrailerMethod};
 use hitch::world::Scenario;
-use hitch::world::plan::{Options, plan};
-use hitch::world::trailer::{TrailerMethod, plan_scenario};
 use std::hint::black_box;
 
 fn load(name: &str) -> Scenario {

@@ -14,7 +14,8 @@
 //! | [`se2`] | `hitch-se2` | differential drive: sub-Riemannian geodesics on SE(2), optimal Euler elasticae |
 //! | [`trailer`] | `hitch-trailer` | robot with trailer: brackets, simulator, symmetries, Engel charts, SVG |
 //! | [`planner`] | `hitch-planner` | parking and reparking: the paper's nilpotent planner and exact steering |
-//! | [`world`] | `hitch-world` | obstacles, maps, TOML scenarios, footprint collision checks, the car planner among obstacles |
+//! | [`world`] | `hitch-world` | the environment: obstacles, maps, TOML scenarios, footprints, collision checks along paths, clearance |
+//! | [`motion`] | `hitch-motion` | the planners among obstacles: car and trailer (Laumond's scheme, RRT-Connect, a primitive lattice) |
 //!
 //! Later layers (the car models, the Engel group, the trailer, the planner)
 //! are added here as they land; see `docs/ARCHITECTURE.md`.
@@ -24,7 +25,30 @@
 pub use hitch_car as car;
 pub use hitch_elliptic as elliptic;
 pub use hitch_engel as engel;
+pub use hitch_motion as motion;
 pub use hitch_planner as planner;
 pub use hitch_se2 as se2;
 pub use hitch_trailer as trailer;
-pub use hitch_world as world;
+
+/// The environment (`hitch-world`), and, at their old paths, the planners
+/// that moved to [`motion`] (`hitch-motion`): `world::plan` (the car
+/// planner and the shared options), `world::trailer` and `world::guide`.
+pub mod world {
+    pub use hitch_world::*;
+
+    /// The car planner and the planners' options, now
+    /// [`crate::motion::car`] and [`crate::motion::Options`].
+    pub mod plan {
+        pub use hitch_motion::car::{
+            CarPlan, plan_car, plan_scenario as plan,
+            plan_scenario_with_progress as plan_with_progress,
+        };
+        pub use hitch_motion::{CarMethod, Options, Progress};
+    }
+
+    #[doc(no_inline)]
+    pub use hitch_motion::trailer;
+
+    #[doc(no_inline)]
+    pub use hitch_motion::guide;
+}

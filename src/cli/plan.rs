@@ -1,7 +1,7 @@
 //! `hitch plan SCENARIO.toml`: plan a collision-free path among obstacles
-//! (a car: Laumond's scheme with Reeds–Shepp steering, `hitch_world::plan`;
+//! (a car: Laumond's scheme with Reeds–Shepp steering, `hitch_motion::car`;
 //! a robot with a trailer: exact steering, RRT-Connect and a primitive search,
-//! `hitch_world::trailer`) and print it as text or JSON, optionally drawn as
+//! `hitch_motion::trailer`) and print it as text or JSON, optionally drawn as
 //! SVG.
 
 use std::io::Write as _;
@@ -9,9 +9,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use hitch_car::{Gear, Pose, svg::Scene};
-use hitch_world::plan::{CarMethod, CarPlan, Options, plan_with_progress};
-use hitch_world::trailer::TrailerMethod;
-use hitch_world::trailer::{Motion, TrailerPlan, plan_scenario_with_progress};
+use hitch_motion::trailer::Motion;
+use hitch_motion::{CarMethod, CarPlan, Options, Plan, TrailerMethod, TrailerPlan};
 use hitch_world::{Footprint, Obstacle, Scenario, Vehicle};
 use serde_json::json;
 
@@ -86,13 +85,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         trailer_method,
         ..Options::default()
     };
-    if matches!(sc.vehicle, Vehicle::Trailer { .. }) {
-        return run_trailer(&args, &sc, &options);
-    }
     let bar = Bar::new();
-    let p = plan_with_progress(&sc, &options, Some(&|stage, f| bar.report(stage, f)));
+    let planned =
+        hitch_motion::plan_with_progress(&sc, &options, Some(&|stage, f| bar.report(stage, f)));
     bar.done();
-    let p = match p {
+    let planned = match planned {
         Ok(p) => p,
         Err(e) => {
             // The scenario is still drawn (obstacles, start and goal bodies),
@@ -109,9 +106,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             return Err(e).with_context(|| format!("planning {}", args.scenario.display()));
         }
     };
+    match planned {
+        Plan::Car(p) => print_car(&args, &sc, method, &p),
+        Plan::Trailer(p) => print_trailer(&args, &sc, &p),
+    }
+}
+
+/// Prints (and draws) a car plan.
+fn print_car(args: &Args, sc: &Scenario, method: CarMethod, p: &CarPlan) -> anyhow::Result<()> {
     if let Some(file) = &args.svg {
-        std::fs::write(file, draw(&sc, &p))
-            .with_context(|| format!("writing {}", file.display()))?;
+        std::fs::write(file, draw(sc, p)).with_context(|| format!("writing {}", file.display()))?;
     }
     let text = if args.json {
         let poses: Vec<[f64; 3]> = p
@@ -284,29 +288,11 @@ fn draw(sc: &Scenario, p: &CarPlan) -> String {
     scene.to_svg(1000.0)
 }
 
-/// `hitch plan` for a robot with a trailer.
-fn run_trailer(args: &Args, sc: &Scenario, options: &Options) -> anyhow::Result<()> {
-    let bar = Bar::new();
-    let p = plan_scenario_with_progress(sc, options, Some(&|stage, f| bar.report(stage, f)));
-    bar.done();
-    let p = match p {
-        Ok(p) => p,
-        Err(e) => {
-            if let Some(file) = &args.svg {
-                let mut scene = scenario_scene(sc);
-                scene.title(&format!(
-                    "{}: start green, goal grey (not planned, see the error)",
-                    sc.name
-                ));
-                std::fs::write(file, scene.to_svg(1000.0))
-                    .with_context(|| format!("writing {}", file.display()))?;
-            }
-            return Err(e).with_context(|| format!("planning {}", args.scenario.display()));
-        }
-    };
+/// Prints (and draws) a trailer plan.
+fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<()> {
     let samples = p.sample(0.05)?;
     if let Some(file) = &args.svg {
-        std::fs::write(file, draw_trailer(sc, &p, &samples)?)
+        std::fs::write(file, draw_trailer(sc, p, &samples)?)
             .with_context(|| format!("writing {}", file.display()))?;
     }
     let text = if args.json {
@@ -388,7 +374,7 @@ fn draw_trailer(
     samples: &[(f64, hitch_trailer::TrailerPose)],
 ) -> anyhow::Result<String> {
     let mut scene = scenario_scene(sc);
-    let law = hitch_world::trailer::MotionLaw::new(&p.motions)?;
+    let law = hitch_motion::trailer::MotionLaw::new(&p.motions)?;
     let t_end = law.knots().last().copied().unwrap_or(0.0);
     // Runs of equal sign of u1 (sampled at the drawing's poses).
     let mut run: Vec<(f64, f64)> = Vec::new();

@@ -1,6 +1,6 @@
 //! The crate's error type.
 
-/// Everything that can go wrong when loading a world or planning in it.
+/// Everything that can go wrong when building or loading a world.
 /// Variants name the offending field or file and carry the values.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -47,22 +47,7 @@ pub enum Error {
         /// What is wrong (magic, header, size, pixel data).
         reason: String,
     },
-    /// The planner found no collision-free path.
-    #[error("no path found: {reason}")]
-    NoPath {
-        /// Which stage failed (holonomic search, subdivision, time limit).
-        reason: String,
-    },
-    /// The vehicle kind is not supported by this planner yet.
-    #[error("unsupported: {0}")]
-    Unsupported(String),
-    /// Reeds–Shepp steering or path sampling failed (bad numbers).
+    /// A car pose or path could not be built (bad numbers).
     #[error(transparent)]
     Car(#[from] hitch_car::Error),
-    /// Exact steering of the robot with a trailer failed (bad numbers).
-    #[error(transparent)]
-    Planner(#[from] hitch_planner::PlannerError),
-    /// The trailer model or its simulation failed (bad numbers).
-    #[error(transparent)]
-    Trailer(#[from] hitch_trailer::TrailerError),
 }

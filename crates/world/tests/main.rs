@@ -1,8 +1,4 @@
 //! The integration tests of hitch-world (one binary, modules).
 
 mod geometry;
-mod png_maps;
 mod scenario_errors;
-mod scenarios;
-mod trailer;
-mod trailer_check;

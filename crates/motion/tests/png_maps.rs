@@ -4,8 +4,9 @@
 //! loads the same world and plans the same path, and a damaged PNG is a
 //! typed map error naming the file.
 
+use hitch_motion::Options;
+use hitch_motion::car::plan_scenario as plan;
 use hitch_world::bitmap::Pgm;
-use hitch_world::plan::{Options, plan};
 use hitch_world::{Error, Scenario};
 
 fn root() -> std::path::PathBuf {

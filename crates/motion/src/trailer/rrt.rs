@@ -13,9 +13,14 @@
 
 use std::collections::HashSet;
 
-use super::{Ctx, Motion, Rig, Rng, key, primitive_pose, quick_steer, walk};
+use super::certify::walk;
+use super::ctx::Ctx;
+use super::lattice::key;
+use super::motion::{Motion, MotionLaw, SteerCall, primitive_pose, simulate};
+use super::rig::Rig;
+use super::steer::quick_steer;
 use crate::error::Error;
-use crate::guide::SteerCall;
+use hitch_core::Rng;
 use hitch_trailer::{TrailerPose, wrap_angle};
 
 /// Control time of one extension (a constant unit-speed control).
@@ -34,25 +39,25 @@ pub const AUTO_ITERATIONS: usize = 4_000;
 pub const SHORTCUT_FACTOR: usize = 4;
 
 /// Controls tried per extension (the nearest to the target first).
-const EXTEND_TRIES: usize = 6;
+pub(crate) const EXTEND_TRIES: usize = 6;
 
 /// Extensions of the other tree in one connect step.
-const CONNECT_STEPS: usize = 40;
+pub(crate) const CONNECT_STEPS: usize = 40;
 
 /// Exact steering attempts evaluated together (rayon) per bridge.
-const BRIDGE_BATCH: usize = 4;
+pub(crate) const BRIDGE_BATCH: usize = 4;
 
 /// Cap on exact steering attempts between the trees.
-const MAX_BRIDGES: usize = 600;
+pub(crate) const MAX_BRIDGES: usize = 600;
 
 /// Gate for a bridge of exact steering: `|Δp| ≤ GATE_XY` (metres),
 /// `|Δθ| ≤ GATE_THETA`, `|Δφ| ≤ GATE_PHI` (radians).
-const GATE_XY: f64 = 1.5;
-const GATE_THETA: f64 = 0.25;
-const GATE_PHI: f64 = 0.15;
+pub(crate) const GATE_XY: f64 = 1.5;
+pub(crate) const GATE_THETA: f64 = 0.25;
+pub(crate) const GATE_PHI: f64 = 0.15;
 
 /// Steering angles `a` of the extension controls `u = (±cos a, sin a)`.
-const ANGLES: [f64; 7] = [0.0, 0.25, -0.25, 0.5, -0.5, 0.8, -0.8];
+pub(crate) const ANGLES: [f64; 7] = [0.0, 0.25, -0.25, 0.5, -0.5, 0.8, -0.8];
 
 /// The nearest-neighbour metric (module docs of [`crate::trailer`]):
 /// `d² = Δx² + Δy² + (w_θ Δθ)² + (w_φ Δφ)²`, angles mod 2π.
@@ -87,27 +92,27 @@ impl Metric {
 /// `true` when exact steering between `a` and `b` is worth a try (short
 /// and cheap for gaps small in `θ` and in `φ`, the fourth-order
 /// direction).
-fn gated(a: &TrailerPose, b: &TrailerPose) -> bool {
+pub(crate) fn gated(a: &TrailerPose, b: &TrailerPose) -> bool {
     (a.x - b.x).hypot(a.y - b.y) <= GATE_XY
         && wrap_angle(a.theta - b.theta).abs() <= GATE_THETA
         && wrap_angle(a.phi - b.phi).abs() <= GATE_PHI
 }
 
-struct RNode {
-    q: TrailerPose,
-    parent: usize,
+pub(crate) struct RNode {
+    pub(crate) q: TrailerPose,
+    pub(crate) parent: usize,
     /// Control applied from the parent for [`RRT_STEP`] (`(0, 0)` at the
     /// root).
-    u: (f64, f64),
+    pub(crate) u: (f64, f64),
 }
 
-struct RTree {
-    nodes: Vec<RNode>,
-    cells: HashSet<(i64, i64, i64, i64)>,
+pub(crate) struct RTree {
+    pub(crate) nodes: Vec<RNode>,
+    pub(crate) cells: HashSet<(i64, i64, i64, i64)>,
 }
 
 impl RTree {
-    fn new(root: TrailerPose) -> RTree {
+    pub(crate) fn new(root: TrailerPose) -> RTree {
         let mut cells = HashSet::new();
         cells.insert(key(&root));
         RTree {
@@ -121,7 +126,7 @@ impl RTree {
     }
 
     /// Nearest node (ties: the lower index).
-    fn nearest(&self, metric: &Metric, q: &TrailerPose) -> usize {
+    pub(crate) fn nearest(&self, metric: &Metric, q: &TrailerPose) -> usize {
         let mut best = (f64::INFINITY, 0);
         for (i, n) in self.nodes.iter().enumerate() {
             let d = metric.dist(&n.q, q);
@@ -133,7 +138,7 @@ impl RTree {
     }
 
     /// The controls from the root to node `k`, in order.
-    fn chain(&self, mut k: usize) -> Vec<(f64, f64)> {
+    pub(crate) fn chain(&self, mut k: usize) -> Vec<(f64, f64)> {
         let mut out = Vec::new();
         while k != 0 && k < self.nodes.len() {
             out.push(self.nodes[k].u);
@@ -145,13 +150,13 @@ impl RTree {
 }
 
 /// The two trees and what they share.
-struct Rrt<'c, 'a> {
-    cx: &'c mut Ctx<'a>,
-    metric: Metric,
-    controls: Vec<(f64, f64)>,
-    trees: [RTree; 2],
-    tried: HashSet<(usize, usize)>,
-    bridges: usize,
+pub(crate) struct Rrt<'c, 'a> {
+    pub(crate) cx: &'c mut Ctx<'a>,
+    pub(crate) metric: Metric,
+    pub(crate) controls: Vec<(f64, f64)>,
+    pub(crate) trees: [RTree; 2],
+    pub(crate) tried: HashSet<(usize, usize)>,
+    pub(crate) bridges: usize,
 }
 
 impl Rrt<'_, '_> {
@@ -285,12 +290,12 @@ impl Rrt<'_, '_> {
 
 /// Motion groups of a path found by [`rrt_connect`]: one primitive per
 /// group, the bridge as one group.
-pub(super) type Groups = Vec<Vec<Motion>>;
+pub(crate) type Groups = Vec<Vec<Motion>>;
 
 /// RRT-Connect between `start` and `goal` (module docs of
 /// [`crate::trailer`]): at most `iterations` iterations; the motion groups
 /// from the start to the goal and the number of tree nodes.
-pub(super) fn rrt_connect(
+pub(crate) fn rrt_connect(
     cx: &mut Ctx,
     start: TrailerPose,
     goal: TrailerPose,
@@ -411,7 +416,7 @@ pub(super) fn rrt_connect(
 /// simulated state where they begin straight to the goal: the first whose
 /// end is within `1e-9` is kept, else the closest within `1e-7` (the
 /// planner's acceptance bound). An error if none is.
-pub(super) fn repair_tail(
+pub(crate) fn repair_tail(
     cx: &mut Ctx,
     start: TrailerPose,
     goal: TrailerPose,
@@ -419,12 +424,12 @@ pub(super) fn repair_tail(
     calls: Vec<SteerCall>,
 ) -> Result<(Vec<Motion>, Vec<SteerCall>), Error> {
     let (world, rig, margin) = (cx.world, cx.rig, cx.opt.margin);
-    let tr = super::simulate(&rig, start, &motions)?;
+    let tr = simulate(&rig, start, &motions)?;
     let miss = hitch_planner::piece::pose_error(&tr.end(), &goal);
     if miss <= 1e-9 {
         return Ok((motions, calls));
     }
-    let law = super::MotionLaw::new(&motions)?;
+    let law = MotionLaw::new(&motions)?;
     let knots = law.knots();
     let mut second: Option<(f64, Vec<Motion>, Vec<SteerCall>)> = None;
     for k in [1, 2, 3, 4, 6, 8] {
@@ -453,7 +458,7 @@ pub(super) fn repair_tail(
             to: goal,
         });
         out.extend(m);
-        let end = super::simulate(&rig, start, &out)?.end();
+        let end = simulate(&rig, start, &out)?.end();
         let e = hitch_planner::piece::pose_error(&end, &goal);
         if e <= 1e-9 {
             return Ok((out, cc));
@@ -506,7 +511,7 @@ mod tests {
     #[test]
     fn metric_is_a_weighted_distance() {
         let robot = TrailerRobot::new(0.6, 2.5).unwrap();
-        let fp = crate::world::Footprint::Disk { radius: 0.5 };
+        let fp = hitch_world::Footprint::Disk { radius: 0.5 };
         let rig = Rig {
             robot,
             body: fp,

@@ -1,6 +1,6 @@
 //! The independent check of a trailer plan, shared by the integration
-//! tests (`tests/trailer.rs`) and the probe example
-//! (`examples/trailer_random.rs`, included with `#[path]`): the controls are
+//! tests of hitch-motion and the probe `hitch-probe motion trailer-random`:
+//! the controls are
 //! re-simulated by hitch-trailer's adaptive integrator and sampled every
 //! 2 ms of control time (≤ 6 mm of body motion); at every sample both
 //! bodies, placed by the scenario's own geometry ([`Vehicle::bodies`]), are
@@ -9,9 +9,9 @@
 //! the bounds and the joint limit are checked, and the path starts at the
 //! start and ends at the goal to 1e-6 in all four coordinates.
 
-use hitch_car::Pose;
-use hitch_trailer::{TrailerPose, wrap_angle};
-use hitch_world::trailer::{Rig, TrailerPlan};
+use hitch_core::angle::wrap_pi;
+use hitch_motion::TrailerPlan;
+use hitch_trailer::TrailerPose;
 use hitch_world::{Scenario, State, Vehicle};
 
 /// The obstacle as a polygon (disks as a circumscribed 256-gon, which
@@ -53,12 +53,12 @@ pub fn check_plan(sc: &Scenario, p: &TrailerPlan) -> Result<f64, String> {
     for (a, b, what, tol) in [
         (first.x, start.x, "start x", 1e-12),
         (first.y, start.y, "start y", 1e-12),
-        (wrap_angle(first.theta - start.theta), 0.0, "start θ", 1e-12),
-        (wrap_angle(first.phi - start.phi), 0.0, "start φ", 1e-12),
+        (wrap_pi(first.theta - start.theta), 0.0, "start θ", 1e-12),
+        (wrap_pi(first.phi - start.phi), 0.0, "start φ", 1e-12),
         (last.x, goal.x, "goal x", 1e-6),
         (last.y, goal.y, "goal y", 1e-6),
-        (wrap_angle(last.theta - goal.theta), 0.0, "goal θ", 1e-6),
-        (wrap_angle(last.phi - goal.phi), 0.0, "goal φ", 1e-6),
+        (wrap_pi(last.theta - goal.theta), 0.0, "goal θ", 1e-6),
+        (wrap_pi(last.phi - goal.phi), 0.0, "goal φ", 1e-6),
     ] {
         let d = (a - b).abs();
         if d.is_nan() || d >= tol {
@@ -69,7 +69,7 @@ pub fn check_plan(sc: &Scenario, p: &TrailerPlan) -> Result<f64, String> {
     let polys: Vec<_> = sc.world.obstacles().iter().map(polygon_of).collect();
     let mut least = f64::INFINITY;
     for (t, q) in &samples {
-        if wrap_angle(q.phi).abs() > phi_max {
+        if wrap_pi(q.phi).abs() > phi_max {
             return Err(format!("joint limit at t = {t}: φ = {}", q.phi));
         }
         let st = State {
@@ -110,61 +110,4 @@ pub fn check_plan(sc: &Scenario, p: &TrailerPlan) -> Result<f64, String> {
         return Err(format!("goal error {:e}, cost {}", p.goal_error, p.cost));
     }
     Ok(least)
-}
-
-/// SplitMix64 (seeded random states for the probe and the tests).
-pub struct Rng(pub u64);
-
-impl Rng {
-    /// Uniform in `[0, 1)` (53 bits).
-    pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// A state drawn uniformly (`x, y` in the bounds, `θ ∈ [0, 2π)`,
-/// `φ ∈ [−φ_max, φ_max]`), redrawn until every clearance of the rig is
-/// `≥ 2 margin`.
-pub fn draw(sc: &Scenario, rig: &Rig, rng: &mut Rng, margin: f64) -> State {
-    let b = sc.world.bounds();
-    loop {
-        let q = TrailerPose::new(
-            b[0] + rng.unit() * (b[2] - b[0]),
-            b[1] + rng.unit() * (b[3] - b[1]),
-            rng.unit() * std::f64::consts::TAU,
-            (2.0 * rng.unit() - 1.0) * rig.phi_max,
-        );
-        if rig
-            .clearances(&sc.world, &q)
-            .iter()
-            .all(|c| *c >= 2.0 * margin)
-        {
-            return State {
-                pose: Pose::new(q.x, q.y, q.theta),
-                phi: Some(q.phi),
-            };
-        }
-    }
-}
-
-/// In the corridor (`trailer_corridor`: an L of 4 m, horizontal arm
-/// `y ∈ (2, 6)` up to `x = 26`, vertical arm `x ∈ (22, 26)` from `y = 2`):
-/// `true` if the robot's heading has a positive component along the
-/// corridor towards the goal (`+x` in the horizontal arm, `+y` in the
-/// vertical one, `(1, 1)/√2` in the corner square). A start facing the other
-/// way has to turn the rig round in the corridor.
-pub fn faces_the_goal(s: &State) -> bool {
-    let (x, y, th) = (s.pose.x, s.pose.y, s.pose.theta);
-    let d = if x < 22.0 {
-        [1.0, 0.0]
-    } else if y > 6.0 {
-        [0.0, 1.0]
-    } else {
-        [1.0, 1.0]
-    };
-    d[0] * th.cos() + d[1] * th.sin() > 0.0
 }

@@ -12,9 +12,9 @@
 //! straight distance (a lower bound, `|ẋ| ≤ |u|`) and the sub-Riemannian
 //! quasi-norm of the query.
 
+use hitch_motion::Options;
+use hitch_motion::trailer::{TrailerPlan, plan_scenario};
 use hitch_trailer::TrailerPose;
-use hitch_world::plan::Options;
-use hitch_world::trailer::{TrailerPlan, plan_scenario};
 use hitch_world::{Scenario, State};
 
 fn load(name: &str) -> Scenario {
@@ -23,7 +23,7 @@ fn load(name: &str) -> Scenario {
 }
 
 fn verify(sc: &Scenario, p: &TrailerPlan) {
-    if let Err(e) = crate::trailer_check::check_plan(sc, p) {
+    if let Err(e) = hitch_testkit::check_plan(sc, p) {
         panic!("independent check: {e}");
     }
 }
@@ -72,7 +72,7 @@ fn trailer_reverses_into_the_loading_bay() {
     assert!(p.cusps >= 1);
     // The robot ends facing out of the bay, so the trailer went in first:
     // the robot's speed is negative at the end.
-    let law = hitch_world::trailer::MotionLaw::new(&p.motions).expect("law");
+    let law = hitch_motion::trailer::MotionLaw::new(&p.motions).expect("law");
     let t1 = *law.knots().last().expect("knots");
     let (u1, _) = hitch_trailer::ControlLaw::at(&law, t1 - 1e-6);
     assert!(u1 < 0.0, "arrives reversing, u1 = {u1}");
@@ -106,7 +106,7 @@ fn a_sealed_corridor_is_no_path() {
     };
     assert!(matches!(
         plan_scenario(&sc, &o),
-        Err(hitch_world::Error::NoPath { .. })
+        Err(hitch_motion::Error::NoPath { .. })
     ));
 }
 
@@ -119,7 +119,7 @@ fn a_time_limit_before_a_first_path_is_a_clear_error() {
         ..Options::default()
     };
     match plan_scenario(&sc, &o) {
-        Err(hitch_world::Error::NoPath { reason }) => {
+        Err(hitch_motion::Error::NoPath { reason }) => {
             assert!(reason.contains("time limit"), "{reason}")
         }
         other => panic!("expected a time-limit error, got {other:?}"),
@@ -134,7 +134,7 @@ fn a_time_limit_before_a_first_path_is_a_clear_error() {
 /// `K_t` (trailer), and `φ` no faster than `K_φ`.
 #[test]
 fn displacement_bounds_hold() {
-    use hitch_world::trailer::{Rig, primitive_pose};
+    use hitch_motion::trailer::{Rig, primitive_pose};
     let sc = load("trailer_corridor");
     let rig = Rig::of(&sc.vehicle).expect("valid").expect("a trailer");
     let (k_r, k_t, k_phi) = rig.speed_bounds();
@@ -191,8 +191,8 @@ fn displacement_bounds_hold() {
 /// and cover the motions in order.
 #[test]
 fn laumond_pieces_are_exact_steering_solutions() {
+    use hitch_motion::trailer::{MotionLaw, Rig, TrailerMethod};
     use hitch_trailer::{SimOptions, TrailerPose};
-    use hitch_world::trailer::{MotionLaw, Rig, TrailerMethod};
     for name in ["trailer_loading_bay", "trailer_corridor"] {
         let sc = load(name);
         let o = Options {
@@ -247,9 +247,9 @@ fn laumond_pieces_are_exact_steering_solutions() {
 /// coordinates; for these queries `‖q̃‖` is 1–1.7 × the straight distance).
 #[test]
 fn laumond_in_the_open_is_near_the_quasi_norm() {
+    use hitch_motion::trailer::{Rig, TrailerMethod, plan_trailer};
     use hitch_trailer::TrailerPose;
     use hitch_trailer::coords::{Coords, EngelChart};
-    use hitch_world::trailer::{Rig, TrailerMethod, plan_trailer};
     let sc = load("trailer_loading_bay");
     let rig = Rig::of(&sc.vehicle).expect("valid").expect("a trailer");
     let world = hitch_world::World::new([0.0, 0.0, 80.0, 80.0]).expect("bounds");
@@ -302,7 +302,7 @@ fn laumond_in_the_open_is_near_the_quasi_norm() {
 /// evaluated in parallel, chosen in a fixed order).
 #[test]
 fn rrt_connect_plans_both_trailer_scenarios() {
-    use hitch_world::trailer::TrailerMethod;
+    use hitch_motion::trailer::TrailerMethod;
     let o = Options {
         trailer_method: TrailerMethod::RrtConnect,
         seed: 3,
@@ -348,7 +348,7 @@ fn rrt_connect_plans_both_trailer_scenarios() {
 /// `timed_out` if the shortcuts were cut short.
 #[test]
 fn rrt_connect_honours_the_time_limit() {
-    use hitch_world::trailer::TrailerMethod;
+    use hitch_motion::trailer::TrailerMethod;
     let sc = load("trailer_loading_bay");
     let o = |t: f64| Options {
         trailer_method: TrailerMethod::RrtConnect,
@@ -356,7 +356,7 @@ fn rrt_connect_honours_the_time_limit() {
         ..Options::default()
     };
     match plan_scenario(&sc, &o(1e-9)) {
-        Err(hitch_world::Error::NoPath { reason }) => {
+        Err(hitch_motion::Error::NoPath { reason }) => {
             assert!(
                 reason.contains("time limit") && reason.contains("RRT-Connect"),
                 "{reason}"
@@ -366,7 +366,7 @@ fn rrt_connect_honours_the_time_limit() {
     }
     match plan_scenario(&sc, &o(0.05)) {
         Ok(p) => verify(&sc, &p),
-        Err(hitch_world::Error::NoPath { reason }) => {
+        Err(hitch_motion::Error::NoPath { reason }) => {
             assert!(reason.contains("time limit"), "{reason}")
         }
         Err(e) => panic!("unexpected error {e}"),
@@ -381,7 +381,7 @@ fn rrt_connect_honours_the_time_limit() {
 /// check.
 #[test]
 fn auto_falls_back_to_rrt_connect_where_laumond_fails() {
-    use hitch_world::trailer::TrailerMethod;
+    use hitch_motion::trailer::TrailerMethod;
     let mut sc = load("trailer_loading_bay");
     sc.start = State {
         pose: hitch_car::Pose::new(10.0, 10.0, -0.8),
@@ -393,7 +393,7 @@ fn auto_falls_back_to_rrt_connect_where_laumond_fails() {
     };
     assert!(matches!(
         plan_scenario(&sc, &laumond),
-        Err(hitch_world::Error::NoPath { .. })
+        Err(hitch_motion::Error::NoPath { .. })
     ));
     let p = plan_scenario(&sc, &Options::default()).expect("auto plans it");
     assert!(p.method.starts_with("rrt-connect"), "{}", p.method);
@@ -412,7 +412,7 @@ fn auto_falls_back_to_rrt_connect_where_laumond_fails() {
 /// the "no path found" error naming the time limit, never another error.
 #[test]
 fn laumond_honours_the_time_limit() {
-    use hitch_world::trailer::TrailerMethod;
+    use hitch_motion::trailer::TrailerMethod;
     let sc = load("trailer_loading_bay");
     let o = Options {
         trailer_method: TrailerMethod::Laumond,
@@ -421,7 +421,7 @@ fn laumond_honours_the_time_limit() {
     };
     match plan_scenario(&sc, &o) {
         Ok(p) => verify(&sc, &p),
-        Err(hitch_world::Error::NoPath { reason }) => {
+        Err(hitch_motion::Error::NoPath { reason }) => {
             assert!(reason.contains("time limit"), "{reason}")
         }
         Err(e) => panic!("unexpected error {e}"),
@@ -437,8 +437,9 @@ fn laumond_honours_the_time_limit() {
 /// no method finds: the probe's 28 failures of 50 are all such starts).
 #[test]
 fn random_starts_plan_and_pass_the_check() {
-    use crate::trailer_check::{Rng, check_plan, draw, faces_the_goal};
-    use hitch_world::trailer::Rig;
+    use hitch_core::Rng;
+    use hitch_motion::trailer::Rig;
+    use hitch_testkit::{check_plan, draw, faces_the_goal};
     let opt = Options {
         time_limit: Some(5.0),
         ..Options::default()

@@ -3,7 +3,8 @@
 //! exact pieces against the world's exact collision predicate, bounds,
 //! continuity between pieces, the curvature bound, and the goal to 1e-6.
 
-use hitch_world::plan::{CarPlan, Options, plan};
+use hitch_motion::car::plan_scenario as plan;
+use hitch_motion::{CarPlan, Options};
 use hitch_world::{Scenario, Vehicle};
 
 fn load(name: &str) -> Scenario {
@@ -58,10 +59,7 @@ fn verify(sc: &Scenario, p: &CarPlan) -> f64 {
             }
             for (i, o) in sc.world.obstacles().iter().enumerate() {
                 assert!(
-                    !hitch_world::geom::polygons_overlap(
-                        &corners,
-                        &crate::trailer_check::polygon_of(o)
-                    ),
+                    !hitch_world::geom::polygons_overlap(&corners, &hitch_testkit::polygon_of(o)),
                     "collides with {} at {q:?}",
                     sc.world.name(i)
                 );
@@ -131,7 +129,7 @@ fn trailer_scenarios_load_and_the_car_planner_refuses_them() {
         assert_eq!(sc.vehicle.bodies(sc.goal).len(), 2);
         assert!(matches!(
             plan(&sc, &Options::default()),
-            Err(hitch_world::Error::Unsupported(_))
+            Err(hitch_motion::Error::Unsupported(_))
         ));
     }
 }
@@ -140,7 +138,7 @@ fn trailer_scenarios_load_and_the_car_planner_refuses_them() {
 /// car scenario: the same independent check, deterministic for a seed.
 #[test]
 fn rrt_connect_plans_every_car_scenario() {
-    use hitch_world::plan::CarMethod;
+    use hitch_motion::CarMethod;
     for name in ["parallel_parking", "cluttered", "warehouse"] {
         let sc = load(name);
         let o = Options {

@@ -1,0 +1,272 @@
+//! The car planner: Laumond, Jacobs, Taïx & Murray (1994), the scheme of the
+//! seed paper's §3.
+//!
+//! 1. **Holonomic path** of the footprint centre: A* on an 8-connected grid
+//!    over the bounds whose free cells are the centres of disks of radius
+//!    [`Footprint::inner_radius`] (the largest centred disk inside the body,
+//!    so a blocked cell is blocked for every heading: if no holonomic path
+//!    exists, no feasible path does), then string-pulled by exact
+//!    disk sweeps.
+//! 2. **Subdivision**: configurations along the holonomic path carry the
+//!    tangent heading (or its reverse); the Reeds–Shepp shortest path
+//!    ([`hitch_car::reeds_shepp::shortest`]) between two of them is
+//!    accepted if [`check_path`] certifies it, otherwise the piece is split
+//!    at its midpoint, recursively (depth [`Options::max_depth`]).
+//! 3. **Optimization** (shortcuts): two arc lengths `s_a < s_b` drawn from a
+//!    seeded generator; the stretch between them is replaced by the
+//!    Reeds–Shepp path of their poses when that is collision-free and
+//!    cheaper (`length + cusp_penalty · cusps`).
+//!
+//! **Second method** ([`CarMethod::RrtConnect`], `hitch plan --method
+//! rrt-connect`): RRT-Connect (Kuffner & LaValle 2000) with Reeds–Shepp
+//! steering instead of stages 1–2: trees from the start and the goal, each
+//! iteration draws a pose (uniform in the bounds and the heading, every
+//! tenth draw the other tree's root), extends one tree towards it by at
+//! most 2 m of the Reeds–Shepp path from its nearest node (distance
+//! `|Δp| + R|Δθ|`), then connects the other tree to the new node by the
+//! whole Reeds–Shepp path if [`check_path`] certifies it (else extends it
+//! one step); the trees swap roles. Goal-tree edges are driven backwards
+//! (segments reversed, gears flipped). Then stage 3.
+//!
+//! Deterministic for a given [`Options::seed`] as long as the time limit is
+//! not hit (the limit cuts the optimization short and returns the best path
+//! so far; hitting it before a first feasible path is [`Error::NoPath`]).
+
+mod ctx;
+mod holonomic;
+mod pieces;
+mod plan;
+mod rrt;
+mod shortcut;
+mod subdivide;
+
+use std::time::Instant;
+
+use crate::error::Error;
+use crate::options::{CarMethod, Options, Progress};
+use ctx::Ctx;
+use hitch_car::Pose;
+use hitch_world::{Footprint, Scenario, Vehicle, World};
+use holonomic::{FIELD, Path3, Stage, holonomic_path};
+pub use plan::CarPlan;
+use rrt::rrt_connect;
+use shortcut::finish;
+use subdivide::subdivide;
+
+/// Plans the scenario's vehicle from its start to its goal.
+pub fn plan_scenario(scenario: &Scenario, options: &Options) -> Result<CarPlan, Error> {
+    plan_scenario_with_progress(scenario, options, None)
+}
+
+/// [`plan_scenario`] with progress reports.
+pub fn plan_scenario_with_progress(
+    scenario: &Scenario,
+    options: &Options,
+    progress: Option<Progress>,
+) -> Result<CarPlan, Error> {
+    match scenario.vehicle {
+        Vehicle::Car {
+            turning_radius,
+            footprint,
+        } => plan_car_with(
+            &scenario.world,
+            &footprint,
+            turning_radius,
+            scenario.start.pose,
+            scenario.goal.pose,
+            options,
+            progress,
+        ),
+        Vehicle::Trailer { .. } => Err(Error::Unsupported(
+            "plan::plan plans cars; plan a robot with a trailer with trailer::plan_scenario".into(),
+        )),
+    }
+}
+
+/// Plans a car with minimal turning radius `radius` and body `footprint`
+/// from `start` to `goal` (rear-axle poses) in `world`.
+pub fn plan_car(
+    world: &World,
+    footprint: &Footprint,
+    radius: f64,
+    start: Pose,
+    goal: Pose,
+    options: &Options,
+) -> Result<CarPlan, Error> {
+    plan_car_with(world, footprint, radius, start, goal, options, None)
+}
+
+fn plan_car_with(
+    world: &World,
+    footprint: &Footprint,
+    radius: f64,
+    start: Pose,
+    goal: Pose,
+    options: &Options,
+    progress: Option<Progress>,
+) -> Result<CarPlan, Error> {
+    let t0 = Instant::now();
+    footprint.validate("footprint")?;
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(Error::Invalid {
+            field: "turning_radius".into(),
+            reason: format!("{radius} is not a positive number"),
+        });
+    }
+    if !(options.margin.is_finite() && options.margin > 0.0) {
+        return Err(Error::Invalid {
+            field: "margin".into(),
+            reason: format!("{} is not a positive number", options.margin),
+        });
+    }
+    let start = start.check_finite("start")?;
+    let goal = goal.check_finite("goal")?;
+    let mut cx = Ctx {
+        world,
+        fp: footprint,
+        radius,
+        opt: options,
+        t0,
+        calls: 0,
+        budget: 0,
+        progress,
+    };
+    for (field, q) in [("start", start), ("goal", goal)] {
+        if !cx.pose_free(q) {
+            return Err(Error::Collides {
+                field,
+                what: format!("clearance below the margin {} m", options.margin),
+            });
+        }
+    }
+    if options.method == CarMethod::RrtConnect {
+        let pieces = rrt_connect(&mut cx, start, goal)?;
+        return finish(&mut cx, pieces, start, goal, Vec::new(), "rrt-connect");
+    }
+    let d = footprint.center_offset();
+    // Holonomic stages, cheapest first; the first whose subdivision succeeds
+    // wins (see `holonomic_path`).
+    let mut pieces = Vec::new();
+    let mut holonomic = Vec::new();
+    let mut method = "";
+    let mut failures = Vec::new();
+    FIELD.with(|f| f.set(None));
+    for stage in [Stage::OuterDisk, Stage::MidDisk, Stage::Footprint] {
+        if let Some(f) = cx.progress {
+            f(stage.name(), 0.0);
+        }
+        if cx.out_of_time() {
+            break;
+        }
+        let path3 = match holonomic_path(world, footprint, start, goal, options, stage) {
+            Ok(p) => p,
+            Err(e) => {
+                failures.push(format!("{}: {e}", stage.name()));
+                continue;
+            }
+        };
+        let poly = Path3::new(path3, footprint.outer_radius());
+        let total = poly.length;
+        cx.budget = cx.calls
+            + match stage {
+                Stage::MidDisk => options.max_steer_calls / 10,
+                _ => options.max_steer_calls,
+            };
+        let ok = subdivide(
+            &mut cx,
+            &poly,
+            d,
+            (start, 0.0),
+            (goal, total),
+            options.max_depth,
+            &mut pieces,
+        );
+        if ok {
+            holonomic = poly.pts.iter().map(|q| [q[0], q[1]]).collect();
+            method = stage.name();
+            break;
+        }
+        pieces.clear();
+        failures.push(format!(
+            "{}: Reeds–Shepp subdivision failed (depth {}, {} steering calls so far)",
+            stage.name(),
+            options.max_depth,
+            cx.calls
+        ));
+    }
+    if method.is_empty() {
+        let mut reason = failures.join("; ");
+        if cx.out_of_time() {
+            reason = format!("time limit reached before a first feasible path ({reason})");
+        }
+        return Err(Error::NoPath { reason });
+    }
+    finish(&mut cx, pieces, start, goal, holonomic, method)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::pieces::split_path;
+    use super::*;
+    use hitch_car::reeds_shepp;
+    use hitch_world::Obstacle;
+
+    #[test]
+    fn split_path_keeps_the_geometry() {
+        let p =
+            reeds_shepp::shortest(Pose::new(0.0, 0.0, 0.0), Pose::new(3.0, 4.0, 2.0), 1.5).unwrap();
+        for s in [0.0, 0.3, 1.0, p.length() * 0.7, p.length()] {
+            let (a, b) = split_path(&p, s);
+            assert!((a.length() + b.length() - p.length()).abs() < 1e-12);
+            assert!(a.end_pose().distance(p.pose_at(s)) < 1e-12);
+            assert!(b.end_pose().distance(p.end_pose()) < 1e-9);
+        }
+    }
+
+    #[test]
+    fn plans_around_a_wall_and_reports_no_path_when_sealed() {
+        let car = Footprint::Rectangle {
+            length: 2.0,
+            width: 1.0,
+            rear_overhang: 0.5,
+        };
+        let mut w = World::new([0.0, 0.0, 30.0, 20.0]).unwrap();
+        w.add(
+            Obstacle::Polygon {
+                points: vec![[14.0, 0.0], [16.0, 0.0], [16.0, 14.0], [14.0, 14.0]],
+            },
+            "wall",
+        )
+        .unwrap();
+        let (a, b) = (Pose::new(5.0, 5.0, 0.0), Pose::new(25.0, 5.0, 0.0));
+        let plan = plan_car(&w, &car, 2.0, a, b, &Options::default()).unwrap();
+        assert!(plan.end_pose().distance(b) < 1e-6);
+        assert!(plan.length >= 20.0 && plan.length <= plan.initial_length + 1e-9);
+        assert!(plan.clearance.certified >= 0.5 * 0.02);
+        // Deterministic for a seed; another seed may give another path.
+        let again = plan_car(&w, &car, 2.0, a, b, &Options::default()).unwrap();
+        assert_eq!(again.length.to_bits(), plan.length.to_bits());
+        // A time limit too short for a first path is a clear error.
+        let hurry = Options {
+            time_limit: Some(1e-9),
+            ..Options::default()
+        };
+        match plan_car(&w, &car, 2.0, a, b, &hurry) {
+            Err(Error::NoPath { reason }) => assert!(reason.contains("time limit"), "{reason}"),
+            other => panic!("expected a time-limit error, got {other:?}"),
+        }
+        let mut sealed = w.clone();
+        sealed
+            .add(
+                Obstacle::Polygon {
+                    points: vec![[14.0, 14.0], [16.0, 14.0], [16.0, 20.0], [14.0, 20.0]],
+                },
+                "cap",
+            )
+            .unwrap();
+        assert!(matches!(
+            plan_car(&sealed, &car, 2.0, a, b, &Options::default()),
+            Err(Error::NoPath { .. })
+        ));
+    }
+}

@@ -1,0 +1,113 @@
+//! The options of the planners among obstacles, shared by both vehicles.
+
+/// Planner options (all have defaults).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Seed of the shortcut generator.
+    pub seed: u64,
+    /// Wall-clock limit in seconds (`None`: no limit).
+    pub time_limit: Option<f64>,
+    /// Clearance margin `m` of [`check_path`] (metres): accepted paths keep
+    /// every sample `≥ m` away and are certified `≥ m/2` everywhere.
+    pub margin: f64,
+    /// Grid cell of the holonomic search (metres); `None`: a third of the
+    /// inner radius, coarsened to at most [`Options::max_cells`] cells.
+    pub grid: Option<f64>,
+    /// Cap on the number of grid cells.
+    pub max_cells: usize,
+    /// Subdivision depth limit.
+    pub max_depth: u32,
+    /// Cap on Reeds–Shepp steering calls during subdivision.
+    pub max_steer_calls: usize,
+    /// Number of shortcut attempts.
+    pub shortcut_iterations: usize,
+    /// Cost of one cusp, in metres, for the optimization (`0`: length only).
+    pub cusp_penalty: f64,
+    /// The car planner's method.
+    pub method: CarMethod,
+    /// Shortcut attempts of the trailer planner (each one exact steering
+    /// call, 3–300 ms; [`crate::trailer`]).
+    pub trailer_shortcuts: usize,
+    /// The trailer planner's method ([`crate::trailer::TrailerMethod`]).
+    pub trailer_method: crate::trailer::TrailerMethod,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            seed: 0,
+            time_limit: None,
+            margin: 0.02,
+            grid: None,
+            max_cells: 250_000,
+            max_depth: 16,
+            max_steer_calls: 20_000,
+            shortcut_iterations: 300,
+            cusp_penalty: 0.0,
+            trailer_shortcuts: 12,
+            trailer_method: crate::trailer::TrailerMethod::Auto,
+            method: CarMethod::Laumond,
+        }
+    }
+}
+
+/// The car planner's method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CarMethod {
+    /// Laumond, Jacobs, Taïx & Murray: holonomic path, subdivision,
+    /// shortcuts (the module docs).
+    #[default]
+    Laumond,
+    /// RRT-Connect (Kuffner & LaValle 2000) with Reeds–Shepp steering,
+    /// then the same shortcuts (module docs, "Second method").
+    RrtConnect,
+}
+
+impl CarMethod {
+    /// `laumond` or `rrt-connect` (the CLI's `--method` values).
+    pub fn name(self) -> &'static str {
+        match self {
+            CarMethod::Laumond => "laumond",
+            CarMethod::RrtConnect => "rrt-connect",
+        }
+    }
+}
+
+/// A progress report of a planner: `(stage, fraction done in [0, 1])`,
+/// called on the planning thread now and then (the CLI draws a bar).
+pub type Progress<'a> = &'a dyn Fn(&str, f64);
+
+/// The trailer planner's method (`hitch plan --method`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TrailerMethod {
+    /// Laumond's scheme (at most [`LAUMOND_BUDGET`] seconds), else direct
+    /// exact steering when the grid distance
+    /// is near the straight one, else RRT-Connect (at most
+    /// [`rrt::AUTO_ITERATIONS`] iterations), else the primitive search (the
+    /// first that finds a path; module docs).
+    #[default]
+    Auto,
+    /// Laumond's scheme only: guide ([`crate::guide`]), subdivision with
+    /// exact steering, shortcuts.
+    Laumond,
+    /// The bidirectional primitive search only (a search-based
+    /// fallback), then shortcuts.
+    Lattice,
+    /// RRT-Connect (Kuffner & LaValle 2000) over closed-form primitives,
+    /// the trees joined by exact steering ([`rrt`]; module docs), then
+    /// shortcuts: the sampling-based fallback.
+    RrtConnect,
+}
+
+impl TrailerMethod {
+    /// `auto`, `laumond`, `lattice` or `rrt-connect` (the CLI's
+    /// `--method` values).
+    pub fn name(self) -> &'static str {
+        match self {
+            TrailerMethod::Auto => "auto",
+            TrailerMethod::Laumond => "laumond",
+            TrailerMethod::Lattice => "lattice",
+            TrailerMethod::RrtConnect => "rrt-connect",
+        }
+    }
+}

@@ -1,0 +1,76 @@
+//! The state of one trailer query: world, rig, options, clock, counters.
+
+use std::time::Instant;
+
+use super::certify::check_motion;
+use super::motion::Motion;
+use super::rig::Rig;
+use super::steer::quick_steer;
+use crate::options::{Options, Progress};
+use hitch_planner::{Method, PlanOptions};
+use hitch_trailer::TrailerPose;
+use hitch_world::World;
+
+pub(crate) struct Ctx<'a> {
+    pub(crate) world: &'a World,
+    pub(crate) rig: Rig,
+    pub(crate) opt: &'a Options,
+    pub(crate) t0: Instant,
+    pub(crate) calls: usize,
+    pub(crate) progress: Option<Progress<'a>>,
+}
+
+impl Ctx<'_> {
+    pub(crate) fn report(&self, stage: &str, f: f64) {
+        if let Some(p) = self.progress {
+            p(stage, f);
+        }
+    }
+}
+
+/// The instant `t0 + limit` (`None` without a limit or if it overflows).
+pub(crate) fn deadline_of(t0: Instant, limit: Option<f64>) -> Option<Instant> {
+    let d = std::time::Duration::try_from_secs_f64(limit?).ok()?;
+    t0.checked_add(d)
+}
+
+impl Ctx<'_> {
+    /// The time limit as an instant (see [`deadline_of`]).
+    pub(crate) fn deadline(&self) -> Option<Instant> {
+        deadline_of(self.t0, self.opt.time_limit)
+    }
+
+    pub(crate) fn out_of_time(&self) -> bool {
+        self.opt
+            .time_limit
+            .is_some_and(|t| self.t0.elapsed().as_secs_f64() > t)
+    }
+
+    /// Exact steering `a → b` with the joint limit, certified.
+    pub(crate) fn steer(&mut self, a: &TrailerPose, b: &TrailerPose) -> Option<Vec<Motion>> {
+        self.calls += 1;
+        let o = PlanOptions {
+            method: Method::Exact,
+            phi_max: Some(self.rig.phi_max),
+            seed: self.opt.seed,
+            ..PlanOptions::default()
+        };
+        let p = hitch_planner::plan(&self.rig.robot, a, b, &o).ok()?;
+        let m: Vec<Motion> = p.pieces.iter().map(|x| Motion::Steered(*x)).collect();
+        check_motion(self.world, &self.rig, *a, &m, self.opt.margin)?;
+        Some(m)
+    }
+
+    /// [`quick_steer`], counted.
+    pub(crate) fn steer_quick(&mut self, a: &TrailerPose, b: &TrailerPose) -> Option<Vec<Motion>> {
+        self.calls += 1;
+        quick_steer(
+            self.world,
+            &self.rig,
+            self.opt.margin,
+            a,
+            b,
+            self.deadline(),
+        )
+    }
+}

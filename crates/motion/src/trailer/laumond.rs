@@ -1,0 +1,147 @@
+//! Laumond's scheme for the robot with a trailer: guides of two kinds in
+//! parallel, each subdivided by exact steering.
+
+use std::time::Instant;
+
+use super::ctx::{Ctx, deadline_of};
+use super::lattice::{LOCAL_EXPANSIONS, search};
+use super::motion::{Motion, SteerCall, cusps};
+use super::rig::Rig;
+use super::{guide, subdivide};
+use crate::options::Options;
+use hitch_trailer::TrailerPose;
+use hitch_world::World;
+
+/// Seconds Laumond's scheme may take in [`TrailerMethod::Auto`] before
+/// `auto` moves on to direct steering and RRT-Connect (checked where the
+/// time limit is: between guides, before pieces and junction fallbacks).
+/// Issue 8's probe (`examples/trailer_random.rs`): a bay query with a
+/// random goal took 18.7 s, nearly all in the scheme, before RRT-Connect
+/// solved it; with the budget ≤ 1.87 s. Shipped scenarios: ≈ 0.14 s.
+pub(crate) const LAUMOND_BUDGET: f64 = 1.5;
+
+/// Laumond's scheme (module docs): the robot guides ([`guide::GUIDES`])
+/// and the axle guides ([`guide::AXLE_GUIDES`]) as two candidates run in
+/// parallel (`rayon::join`); within each the guides are tried in order and
+/// the first that subdivides wins; of the two results the cheaper
+/// (`cost + cusp_penalty · cusps`, ties: the robot guide) is kept — the
+/// same on any number of threads. (Planning the robot guides themselves in
+/// parallel and keeping the cheaper was measured slower on the loading bay
+/// from `[6, 5, 0, 0]`, 0.69–0.78 s against 0.17 s for the same path: the
+/// second guide's junction needed the primitive search and competed for
+/// the two cores.)
+pub(crate) fn laumond(
+    cx: &mut Ctx,
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    budget: Option<f64>,
+) -> Found {
+    let (world, rig, t0) = (cx.world, cx.rig, cx.t0);
+    // `auto`: the scheme stops at the budget as at the time limit.
+    let capped = Options {
+        time_limit: match (cx.opt.time_limit, budget) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        },
+        ..*cx.opt
+    };
+    let opt = &capped;
+    let run = |axle: bool| first_guide(world, &rig, opt, t0, start, goal, axle);
+    let ((a, na), (b, nb)) = rayon::join(|| run(false), || run(true));
+    cx.calls += na + nb;
+    let score =
+        |m: &[Motion]| m.iter().map(Motion::cost).sum::<f64>() + opt.cusp_penalty * cusps(m) as f64;
+    match (a, b) {
+        (Some(a), Some(b)) => Some(if score(&b.0) < score(&a.0) { b } else { a }),
+        (a, b) => a.or(b),
+    }
+}
+
+/// A first path: motions, steering calls, method name.
+pub(crate) type Found = Option<(Vec<Motion>, Vec<SteerCall>, String)>;
+
+/// The first guide of one kind (robot or axle) that subdivides (see
+/// [`laumond`]), with the number of steering calls made.
+pub(crate) fn first_guide(
+    world: &World,
+    rig: &Rig,
+    opt: &Options,
+    t0: Instant,
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    axle: bool,
+) -> (Found, usize) {
+    let list: &[(f64, f64)] = if axle {
+        &guide::AXLE_GUIDES
+    } else {
+        &guide::GUIDES
+    };
+    let mut calls = 0;
+    let late = || {
+        opt.time_limit
+            .is_some_and(|t| t0.elapsed().as_secs_f64() > t)
+    };
+    for &gp in list {
+        if late() {
+            break;
+        }
+        // The car planner of the guide gets what is left of the limit.
+        let gopt = Options {
+            time_limit: opt
+                .time_limit
+                .map(|t| (t - t0.elapsed().as_secs_f64()).max(1e-9)),
+            ..*opt
+        };
+        let g = if axle {
+            guide::axle_guide(world, rig, start, goal, gp, &gopt)
+        } else {
+            guide::guide(world, rig, start, goal, gp, &gopt)
+        };
+        let Some(g) = g else {
+            continue;
+        };
+        // The local fallback at a junction: the primitive search between
+        // the ends of the spanning piece (its own context: no progress).
+        let mut local = |a: &TrailerPose, b: &TrailerPose| {
+            let mut lcx = Ctx {
+                world,
+                rig: *rig,
+                opt,
+                t0,
+                calls: 0,
+                progress: None,
+            };
+            let mut e = 0;
+            search(&mut lcx, *a, *b, &mut e, LOCAL_EXPANSIONS, 2.0)
+                .ok()
+                .map(|g| g.into_iter().flatten().collect::<Vec<Motion>>())
+        };
+        let (got, n) = subdivide::subdivide(
+            world,
+            rig,
+            opt.margin,
+            &g,
+            &mut subdivide::Hooks {
+                local: &mut local,
+                out_of_time: &late,
+                deadline: deadline_of(t0, opt.time_limit),
+            },
+        );
+        calls += n;
+        // (An empty subdivision — start = goal on the guide — is left to
+        // the other methods.)
+        if let Some((m, c)) = got.filter(|(m, _)| !m.is_empty()) {
+            let name = format!(
+                "laumond ({}guide R = {} m, pad {} m: {:.2} m, {} cusps; {} pieces)",
+                if g.axle { "axle " } else { "" },
+                g.params.0,
+                g.params.1,
+                g.length,
+                g.cusps,
+                c.len()
+            );
+            return (Some((m, c, name)), calls);
+        }
+    }
+    (None, calls)
+}

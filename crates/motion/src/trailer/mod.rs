@@ -1,0 +1,580 @@
+//! The planner for the robot towing a trailer among obstacles.
+//!
+//! The system is the paper's (1), `q̇ = u₁X₁(q) + u₂X₂(q)`,
+//! `q = (x, y, θ, φ)` ([`hitch_trailer`]); the cost of a path is its
+//! sub-Riemannian length `∫√(u₁² + u₂²) dt`. Every motion of a plan has
+//! unit-speed controls (`u₁² + u₂² = 1`), so the cost is the duration.
+//!
+//! ## Scheme
+//!
+//! [`Options::trailer_method`] chooses ([`TrailerMethod`], `hitch plan
+//! --method`): `laumond` (1, then 5), `rrt-connect` (3, then 5),
+//! `lattice` (4, then 5), or `auto`, the default: 1 (given at most
+//! [`LAUMOND_BUDGET`] = 1.5 s), else 2, else 3 (capped at
+//! [`rrt::AUTO_ITERATIONS`]), else 4, then 5 (the first that finds a
+//! path).
+//!
+//! 1. **Laumond's scheme with exact steering** ([`crate::guide`]): a
+//!    holonomic guide path — the car planner of [`crate::plan`] (holonomic
+//!    path of a disk or of the footprint, subdivision with Reeds–Shepp
+//!    steering, shortcuts) on the rectangle covering the straight rig,
+//!    widened by a pad — so its headings lie along the motion and its cusps
+//!    are placed, with the states of the true system along it: for a
+//!    *robot guide* (the car is the robot) the trailer angle integrated in
+//!    the stable direction (forward sections from their start, reverse
+//!    sections back from their end; `φ*(κ)`, the steady angle of an arc,
+//!    is their rest point); for an *axle guide* (the car is the trailer's
+//!    axle) the robot's heading from its no-slip condition, integrated in
+//!    its stable direction. Robot and axle guides run as two candidates in
+//!    parallel (`rayon::join`), the cheaper result is kept (ties: robot).
+//!    Within a kind the guides ([`guide::GUIDES`], [`guide::AXLE_GUIDES`],
+//!    `(R, pad)`) are tried in order, the first whose
+//!    states are free (all clearances `≥` the margin) and that subdivides
+//!    wins. Exact steering (the first stage: the nilpotent step in 3 pieces
+//!    refined by [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`) joins
+//!    waypoints 1 m apart; a piece refused by [`check_motion`] (bodies,
+//!    joint limit) is split at the guide state halfway, recursively, and
+//!    the pieces of each pass are steered in parallel (rayon). Consecutive
+//!    waypoints differ along the heading, so the pieces are near-straight
+//!    and cheap (measured: a 1 m piece on an arc of curvature 0.25 with its
+//!    steady `φ` costs 1.037 = `√(1 + κ²)`, 0.4 ms). Where the natural
+//!    angles of two sections do not meet (a forward-to-reverse cusp: the
+//!    trailer arrives at the angle of the forward arc but the reverse arc
+//!    needs its own; a reversing start; a forward arrival at a goal angle
+//!    the section does not relax to) one piece spans 1 m (then 2, 3.5 m)
+//!    past the junction and makes up the difference: exact steering, then
+//!    the full exact steering of [`hitch_planner::plan()`], then the
+//!    primitive search of 3 (capped at 20,000 expansions) between its ends
+//!    — a search-based fallback where the steering fails. The time
+//!    limit is checked between guides (the guide's car planner gets what
+//!    is left of it), before every piece of a subdivision pass and before
+//!    a junction's fallbacks; a steering call in flight is not interrupted,
+//!    except that the quick exact steering gets the limit as a deadline
+//!    (hitch-planner's `exact::refine_with`, `RefineOptions::deadline`:
+//!    it stops within one Newton iteration; the full `plan()` steering of
+//!    the junctions and the goal repair run to their end). Measured: `--time-limit 0.05` on
+//!    the loading bay used to return the first path after 0.29 s; it now
+//!    stops with [`Error::NoPath`] ("time limit reached before a first
+//!    feasible path") ≈ 0.10 s after the start (0.24–0.25 s wall for the
+//!    whole command, of which 0.15 s is the process and the warm-up of the
+//!    Engel tables: 0.15 s wall with `--time-limit 1e-9`).
+//! 2. **Direct exact steering**: [`hitch_planner::plan()`] with
+//!    [`Method::Exact`] (end error `ε ≤ 1e-9`, joint limit `φ_max`) from the
+//!    start to the goal; accepted if [`check_motion`] certifies it. Tried
+//!    only when the 2-D grid distance between start and goal (obstacles
+//!    excluded) is at most `1.1 ×` the straight distance `+ 1 m` (a failing
+//!    call costs up to 1 s).
+//! 3. **RRT-Connect** (Kuffner & LaValle 2000; [`rrt`]), the
+//!    sampling-based fallback: two trees in `(x, y, θ, φ)`, rooted at the
+//!    start and at the goal, the joint limit `|φ| ≤ φ_max`, the bodies and
+//!    the robot–trailer distance as configuration-space obstacles. Each
+//!    iteration draws a target from a generator seeded by
+//!    [`Options::seed`] — with probability 1/10 the other tree's root (goal
+//!    bias), else uniform in the bounds, `θ ∈ [0, 2π)`, `φ ∈ [−φ_max,
+//!    φ_max]`, redrawn (≤ 100 times) until every clearance is `≥` the
+//!    margin — and extends the current tree from its nearest node by one
+//!    closed-form primitive `u = (±cos a, sin a)`, `a ∈ {0, ±0.25, ±0.5,
+//!    ±0.8}`, for a control time [`rrt::RRT_STEP`] = 1 (the 6 ends nearest
+//!    to the target tried in order; the first whose end is in a new cell of
+//!    the tree and whose motion the walk below certifies). Nearest by the
+//!    weighted distance [`rrt::Metric`],
+//!    `d² = Δx² + Δy² + (w_θΔθ)² + (w_φΔφ)²`, `w_θ = 1/tan 0.8 ≈ 0.97 m`
+//!    (the arc length of the tightest extension that turns by `Δθ`),
+//!    `w_φ = l_t` (a radian of `φ` moves the trailer's axle by `l_t`, and
+//!    `φ` relaxes over `l_t` of travel): each term is about the travel a
+//!    change of that coordinate costs. (Not the Engel quasi-norm: it is
+//!    local to a chart at one end, costs a chart per pair, and grows as
+//!    `|Δ|^{1/3}`, `|Δ|^{1/4}` across the heading, where a short primitive
+//!    cannot follow anyway.) *Connect*: every new node is first offered to
+//!    the other tree by exact steering — its nodes within the gate
+//!    `|Δp| ≤ 1.5 m`, `|Δθ| ≤ 0.25`, `|Δφ| ≤ 0.15` (short, cheap gaps for
+//!    the steering: small in `φ`, the fourth-order direction), nearest
+//!    first, four at a time steered in parallel (rayon) by the first stage
+//!    of exact steering (ε ≤ 1e-9, certified), the first certified in that
+//!    order wins; else the other tree is extended towards the new node
+//!    while it gets closer (≤ 40 steps), each of its new nodes offered
+//!    likewise; then the trees swap roles. Goal-tree edges are driven back
+//!    with `−u` (the flow of `−u` inverts that of `u`); where that
+//!    reverses the trailer (its unstable direction) the bridge's `1e-9`
+//!    grows (measured to `3e-6`), so an end missing the goal by `> 1e-9` is
+//!    closed by exact steering from one of the last 1–8 call boundaries
+//!    ([`rrt`]'s `repair_tail`). The path gets
+//!    [`rrt::SHORTCUT_FACTOR`]` × `[`Options::trailer_shortcuts`] shortcut
+//!    draws (its detours are long: over seeds 1–20 the median cost fell
+//!    from 40.6 to 32.7 on the bay, 46.5 to 39.6 in the corridor, for median times 0.055 → 0.19 s and 0.15 → 0.28 s). The
+//!    limit is checked every iteration and every connect step.
+//! 4. **Bidirectional search with motion primitives of the true system**
+//!    (a search-based fallback): a weighted A* from the start and one
+//!    from the goal, expanded alternately, over the primitives
+//!    `u = (±cos a, sin a)`, `a ∈ {0, ±0.25, ±0.5}`, for a time
+//!    [`PRIMITIVE_TIME`], on cells of `0.4 m × 5° × 0.1 rad` in
+//!    `(x, y, θ, φ)`. The primitives are integrated in closed form: `x, y, θ`
+//!    are arcs, and `w = tan(φ/2)` obeys the Riccati equation
+//!    `w' = A + Bw + Cw²` with constant `A = −u₂(1 + l_r/l_t)/2`,
+//!    `B = −u₁/l_t`, `C = −u₂(1 − l_r/l_t)/2`, i.e. `w = p/q` with
+//!    `(p, q)' = M(p, q)`, `M = [[B/2, A], [−C, −B/2]]`, whose exponential is
+//!    `cosh(λt)I + sinh(λt)M/λ`, `λ² = B²/4 − AC` (cos/sin when `λ² < 0`).
+//!    The goal tree stands for motions *into* the goal: a primitive `u`
+//!    simulated from a goal-tree node is driven backwards in the plan with
+//!    `−u` (the flow of `−u` inverts the flow of `u`). The heuristic is the
+//!    larger of the 2-D grid distance of the robot's reference point to the
+//!    other tree's root and the Reeds–Shepp length to it at the primitives'
+//!    least turning radius `1/tan 0.5` (weight 2; reversing costs 1.5×, a
+//!    cusp `2 m + cusp_penalty`). When a new node falls in a coarse cell
+//!    (`1 m × 1 m × 15°`) holding a node of the other tree with
+//!    `|Δφ| ≤ 0.12`, `|Δθ| ≤ 0.2`, `|Δp| ≤ 1.2 m` (exact steering is short
+//!    and cheap for gaps small in `φ`, the fourth-order direction), the gap
+//!    to the nearest such node is closed by the first stage of exact
+//!    steering (the nilpotent step in 3 pieces refined by
+//!    [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`), accepted if
+//!    certified; at most 60 attempts and 200,000 expansions.
+//! 5. **Shortcut optimization**: pairs of steering-call boundaries
+//!    ([`TrailerPlan::calls`]) at most 8 calls apart drawn from a seeded generator
+//!    ([`Options::trailer_shortcuts`] draws, in rounds of 4 steered in
+//!    parallel with rayon); the stretch is replaced by the exact steering
+//!    path (first stage) between its end states when that is certified and
+//!    cheaper (`cost + cusp_penalty · cusps`); the round's best candidate
+//!    (ties by draw order: independent of the thread count) is kept only if
+//!    the re-simulated plan still reaches the goal to `1e-7`.
+//!
+//! Before 5, a path of Laumond's scheme or of the lattice whose simulated
+//! end misses the goal by more than `1e-7` gets the tail repair of
+//! RRT-Connect
+//! ([`rrt`]'s `repair_tail`: exact steering to the goal from the
+//! *simulated* state at one of the last 1–8 call boundaries). A Laumond
+//! path's pieces each reach their targets to `1e-9` from their planned
+//! starts, but reversing pieces amplify the small offsets of the states
+//! they actually start from: one of 50 random bay starts of issue 8's probe
+//! (`examples/trailer_random.rs`) ended `1.1e-7` from the goal and was
+//! "no path" before this repair. If the repair fails too, `auto` goes on
+//! to 2–4 (`laumond` alone reports the error).
+//!
+//! The plan is re-simulated with the adaptive integrator of
+//! `hitch-trailer` (`rtol = atol = 1e-12`) and every segment certified
+//! again on that trajectory; the goal error is the max-norm over
+//! `(x, y, θ, φ)`, angles mod 2π.
+//!
+//! Why the guide carries headings and the trailer angle: the steering is
+//! small-time local in the sub-Riemannian quasi-norm (cost `≤ 8‖q̃‖`,
+//! hitch-planner `tests/locality.rs`), but the quasi-norm of a piece
+//! displaced *across* the heading is not small — sideways motion of the
+//! aligned rig is the weight-3 direction, `‖q̃‖ ∝ d^{1/3}`: an earlier trial
+//! with a 2-D grid path, headings from a shortest path over 5° layers and
+//! `φ` interpolated refused every first piece down to 0.10 m (exact cost
+//! 7.6; 0.01 m: 3.3). On the guide the pieces are displaced along the
+//! heading with the true system's `φ`, and cost about their length.
+//! Measured (`cargo run --release -p hitch-world --example trailer_start`,
+//! load ≈ 4): the loading bay from `[6, 5, 0, 0]`, robot guide: 18
+//! pieces, cost 27.187 (guide 18.63 m; the cusp's junction piece costs
+//! 8.0), 1 cusp, arrives reversing (the axle guide: 28.153, 2 cusps, the
+//! goal junction nudges forward at the end); the primitive search alone
+//! took 14–16 s (cost 28.8) and a direct exact steering call fails there
+//! after 0.9 s. The corridor, axle guide: 34 pieces, cost 36.158, 1 cusp
+//! (the primitive search: 41.087, 2 cusps); every robot guide's states
+//! collide there (the trailer cuts the inner corner).
+//!
+//! ## No tunnelling: the displacement bound
+//!
+//! With `|u| = √(u₁² + u₂²)`, every point of the robot's body moves at
+//! speed `≤ |u₁| + ρ_r|u₂| ≤ K_r|u|`, `K_r = √(1 + ρ_r²)`
+//! (`ρ_r` = [`Footprint::reach`] of the robot). The trailer's axle moves
+//! along the trailer's heading at `v = u₁ cos φ − l_r u₂ sin φ` and the
+//! heading `θ + φ` turns at `ω = −(u₁ sin φ + l_r u₂ cos φ)/l_t`, so
+//! `(v, l_t ω)` is a rotation of `(u₁, l_r u₂)` and
+//! `v² + l_t²ω² = u₁² + l_r²u₂² ≤ max(1, l_r)²|u|²`; a point of the
+//! trailer's body within `ρ_t` ([`Footprint::reach`]) of the axle moves at
+//! `≤ |v| + ρ_t|ω| ≤ K_t|u|`, `K_t = √(1 + ρ_t²/l_t²)·max(1, l_r)`; and
+//! `|φ̇| ≤ K_φ|u|`, `K_φ = √(1/l_t² + (1 + l_r/l_t)²)`. Clearances are
+//! 1-Lipschitz in the displacement, the joint clearance `φ_max − |φ|` in
+//! `φ`, and the distance between the two bodies in the displacement of
+//! either, so the walk of [`crate::check`] applies to each of
+//! `(c_r, K_r)`, `(c_t, K_t)`, `(c_φ, K_φ)`, `(c_s, K_r + K_t)`: step
+//! `δ = min (c − m/2)/(K|u|)`, reject a sample with any `c < m`; the
+//! certified lower bound of every clearance over the whole motion is
+//! `≥ m/2` (the margin `m` is in metres for the bodies and radians for the
+//! joint). The poses come from a closed form (primitives) or a dense output
+//! at tolerance `1e-12` (whose interpolation error, `< 1e-9`, is far below
+//! `m/2`).
+
+mod certify;
+mod ctx;
+pub mod guide;
+mod lattice;
+mod laumond;
+pub(crate) mod motion;
+mod rig;
+pub mod rrt;
+mod shortcut;
+mod steer;
+pub mod subdivide;
+
+use std::time::Instant;
+
+pub use crate::options::TrailerMethod;
+pub use certify::check_motion;
+pub use motion::{Motion, MotionLaw, PRIMITIVE_TIME, SteerCall, cusps, primitive_pose};
+pub use rig::Rig;
+
+use crate::error::Error;
+use crate::options::{Options, Progress};
+use ctx::Ctx;
+use hitch_trailer::{TrailerPose, Trajectory};
+use hitch_world::check::Clearance;
+use hitch_world::{Scenario, World};
+use lattice::{Field, MAX_EXPANSIONS, search};
+use laumond::{LAUMOND_BUDGET, laumond};
+use motion::simulate;
+
+/// A planned path of the robot with a trailer.
+#[derive(Debug, Clone)]
+pub struct TrailerPlan {
+    /// The rig.
+    pub rig: Rig,
+    /// Start configuration.
+    pub start: TrailerPose,
+    /// Goal configuration.
+    pub goal: TrailerPose,
+    /// The motions, applied one after the other from `start`.
+    pub motions: Vec<Motion>,
+    /// The end configuration (simulated at `rtol = atol = 1e-12`).
+    pub reached: TrailerPose,
+    /// `|reached − goal|`, max-norm, angles mod 2π (`≤ 1e-6`).
+    pub goal_error: f64,
+    /// Sub-Riemannian length `∫√(u₁² + u₂²) dt`.
+    pub cost: f64,
+    /// Sign changes of `u₁`.
+    pub cusps: usize,
+    /// Certificate of the body clearances (metres) over the whole path.
+    pub clearance: Clearance,
+    /// Certified lower bound of `φ_max − |φ|` over the whole path.
+    pub joint_clearance: f64,
+    /// Planning time, seconds (without the one-off warm-up of the Engel
+    /// solver's tables).
+    pub seconds: f64,
+    /// Exact steering calls.
+    pub steer_calls: usize,
+    /// Search nodes expanded (both trees; RRT-Connect: nodes of both
+    /// trees).
+    pub expansions: usize,
+    /// Accepted shortcuts.
+    pub shortcuts: usize,
+    /// Cost before the optimization.
+    pub initial_cost: f64,
+    /// `true` if the time limit cut the optimization short.
+    pub timed_out: bool,
+    /// `direct exact steering`, `laumond (guide R = …, pad …)`,
+    /// `rrt-connect (N nodes)` or `bidirectional primitives + exact
+    /// steering`.
+    pub method: String,
+    /// The steering calls (and primitives) the motions consist of, in
+    /// order: each drives its `from` state to its `to` state.
+    pub calls: Vec<SteerCall>,
+}
+
+impl TrailerPlan {
+    /// The simulated path (`rtol = atol = 1e-12`).
+    pub fn trajectory(&self) -> Result<Trajectory, Error> {
+        simulate(&self.rig, self.start, &self.motions)
+    }
+
+    /// `(t, q)` at a step `≤ dt` on every motion (both ends included).
+    pub fn sample(&self, dt: f64) -> Result<Vec<(f64, TrailerPose)>, Error> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::Invalid {
+                field: "dt".into(),
+                reason: format!("{dt} is not a positive number"),
+            });
+        }
+        let law = MotionLaw::new(&self.motions)?;
+        let tr = self.trajectory()?;
+        let mut out = Vec::new();
+        let k = law.knots();
+        for w in k.windows(2) {
+            let n = ((w[1] - w[0]) / dt).ceil().max(1.0) as usize;
+            for i in 0..=n {
+                let t = (w[0] + (w[1] - w[0]) * i as f64 / n as f64).min(k[k.len() - 1]);
+                out.push((t, tr.pose_at(t)?));
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The motions and calls unchanged if their simulated end is within
+/// `1e-7` of the goal, else [`rrt::repair_tail`]'s repair (module docs: a
+/// Laumond path's reversing pieces amplify the offsets of their starts).
+fn close_goal_error(
+    cx: &mut Ctx,
+    start: TrailerPose,
+    goal: TrailerPose,
+    motions: Vec<Motion>,
+    calls: Vec<SteerCall>,
+) -> Result<(Vec<Motion>, Vec<SteerCall>), Error> {
+    let end = simulate(&cx.rig, start, &motions)?.end();
+    if hitch_planner::piece::pose_error(&end, &goal) <= 1e-7 {
+        return Ok((motions, calls));
+    }
+    rrt::repair_tail(cx, start, goal, motions, calls)
+}
+
+/// Plans the scenario's robot with its trailer (module docs).
+pub fn plan_scenario(scenario: &Scenario, options: &Options) -> Result<TrailerPlan, Error> {
+    plan_scenario_with_progress(scenario, options, None)
+}
+
+/// [`plan_scenario`] with progress reports.
+pub fn plan_scenario_with_progress(
+    scenario: &Scenario,
+    options: &Options,
+    progress: Option<Progress>,
+) -> Result<TrailerPlan, Error> {
+    let Some(rig) = Rig::of(&scenario.vehicle)? else {
+        return Err(Error::Unsupported(
+            "hitch_world::trailer plans trailer vehicles; use plan::plan for a car".into(),
+        ));
+    };
+    let pose = |s: &hitch_world::State| {
+        TrailerPose::new(s.pose.x, s.pose.y, s.pose.theta, s.phi.unwrap_or(0.0))
+    };
+    plan_trailer_with(
+        &scenario.world,
+        &rig,
+        pose(&scenario.start),
+        pose(&scenario.goal),
+        options,
+        progress,
+    )
+}
+
+/// Plans `rig` from `start` to `goal` in `world` (module docs).
+pub fn plan_trailer(
+    world: &World,
+    rig: &Rig,
+    start: TrailerPose,
+    goal: TrailerPose,
+    options: &Options,
+) -> Result<TrailerPlan, Error> {
+    plan_trailer_with(world, rig, start, goal, options, None)
+}
+
+fn plan_trailer_with(
+    world: &World,
+    rig: &Rig,
+    start: TrailerPose,
+    goal: TrailerPose,
+    options: &Options,
+    progress: Option<Progress>,
+) -> Result<TrailerPlan, Error> {
+    rig.body.validate("vehicle.robot")?;
+    rig.trailer.validate("vehicle.trailer")?;
+    if !(rig.phi_max.is_finite() && rig.phi_max > 0.0 && rig.phi_max < std::f64::consts::PI) {
+        return Err(Error::Invalid {
+            field: "vehicle.phi_max".into(),
+            reason: format!("{} is not in (0, π)", rig.phi_max),
+        });
+    }
+    if !(options.margin.is_finite() && options.margin > 0.0) {
+        return Err(Error::Invalid {
+            field: "margin".into(),
+            reason: format!("{} is not a positive number", options.margin),
+        });
+    }
+    for (field, q) in [("start", &start), ("goal", &goal)] {
+        if !q.to_array().iter().all(|v| v.is_finite()) {
+            return Err(Error::Invalid {
+                field: field.into(),
+                reason: "not finite".into(),
+            });
+        }
+        if rig.clearances(world, q).iter().any(|c| *c < options.margin) {
+            return Err(Error::Collides {
+                field,
+                what: format!(
+                    "a clearance (bodies, joint limit, robot–trailer) is below the margin {} m",
+                    options.margin
+                ),
+            });
+        }
+    }
+    hitch_planner::warm_up();
+    let t0 = Instant::now();
+    let mut cx = Ctx {
+        world,
+        rig: *rig,
+        opt: options,
+        t0,
+        calls: 0,
+        progress,
+    };
+    let mut expansions = 0;
+    let method_opt = options.trailer_method;
+    // Laumond's scheme; then (auto) direct exact steering, only where the
+    // 2-D grid distance is close to the straight one (an exact steering
+    // call that fails costs up to 1 s; cells with positive clearance:
+    // `disk_clearance` is 0 inside obstacles); then the primitive search.
+    let mut found: Option<(Vec<Motion>, Vec<SteerCall>, String)> = None;
+    if method_opt == TrailerMethod::RrtConnect {
+        cx.report("rrt-connect", 0.0);
+        let (groups, nodes) = rrt::rrt_connect(&mut cx, start, goal, rrt::RRT_ITERATIONS)?;
+        expansions = nodes;
+        let (m, c) = calls_of_groups(rig, start, goal, groups)?;
+        let (m, c) = rrt::repair_tail(&mut cx, start, goal, m, c)?;
+        found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
+    }
+    if method_opt == TrailerMethod::Auto || method_opt == TrailerMethod::Laumond {
+        cx.report("laumond", 0.0);
+        let budget = (method_opt == TrailerMethod::Auto).then_some(LAUMOND_BUDGET);
+        found = laumond(&mut cx, &start, &goal, budget);
+        // A Laumond path missing the goal by more than 1e-7 gets the tail
+        // repair; if that fails, `auto` goes on to the other methods.
+        let mut repair_error = None;
+        if let Some((m, c, name)) = found.take() {
+            match close_goal_error(&mut cx, start, goal, m, c) {
+                Ok((m, c)) => found = Some((m, c, name)),
+                Err(e) => repair_error = Some(e),
+            }
+        }
+        if let (None, Some(e), TrailerMethod::Laumond) = (&found, repair_error, method_opt) {
+            return Err(e);
+        }
+        if found.is_none() && method_opt == TrailerMethod::Laumond {
+            return Err(Error::NoPath {
+                reason: if cx.out_of_time() {
+                    format!(
+                        "time limit reached before a first feasible path (laumond, {} exact steering calls)",
+                        cx.calls
+                    )
+                } else {
+                    "laumond: no guide could be subdivided into certified exact steering pieces (try --method rrt-connect or lattice)".into()
+                },
+            });
+        }
+    }
+    if found.is_none() && method_opt == TrailerMethod::Auto && !cx.out_of_time() {
+        cx.report("exact steering", 0.0);
+        let field = Field::new(world, [goal.x, goal.y], 1e-6);
+        let straight = (goal.x - start.x).hypot(goal.y - start.y);
+        if field.at([start.x, start.y]) <= 1.1 * straight + 1.0
+            && let Some(m) = cx.steer(&start, &goal)
+        {
+            let call = SteerCall {
+                first: 0,
+                len: m.len(),
+                from: start,
+                to: goal,
+            };
+            found = Some((m, vec![call], "direct exact steering".into()));
+        }
+    }
+    if found.is_none() && method_opt == TrailerMethod::Auto {
+        cx.report("rrt-connect", 0.0);
+        match rrt::rrt_connect(&mut cx, start, goal, rrt::AUTO_ITERATIONS) {
+            Ok((groups, nodes)) => {
+                expansions = nodes;
+                let (m, c) = calls_of_groups(rig, start, goal, groups)?;
+                if let Ok((m, c)) = rrt::repair_tail(&mut cx, start, goal, m, c) {
+                    found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
+                }
+            }
+            // Out of time: the lattice reports the limit.
+            Err(Error::NoPath { .. }) => {}
+            Err(e) => return Err(e),
+        }
+    }
+    let (mut motions, mut calls, method) = match found {
+        Some(f) => f,
+        None => {
+            let groups = search(&mut cx, start, goal, &mut expansions, MAX_EXPANSIONS, 2.0)?;
+            let (m, c) = calls_of_groups(rig, start, goal, groups)?;
+            (
+                m,
+                c,
+                "bidirectional primitives + exact steering".to_string(),
+            )
+        }
+    };
+    let recheck = |m: &[Motion]| {
+        check_motion(world, rig, start, m, options.margin).ok_or_else(|| Error::NoPath {
+            reason: "internal: the assembled path failed its re-check".into(),
+        })
+    };
+    if method.starts_with("bidirectional") {
+        (motions, calls) = close_goal_error(&mut cx, start, goal, motions, calls)?;
+    }
+    let (_, _, end) = recheck(&motions)?;
+    if hitch_planner::piece::pose_error(&end, &goal) > 1e-7 {
+        return Err(Error::NoPath {
+            reason: format!(
+                "the assembled path ends {:.1e} from the goal",
+                hitch_planner::piece::pose_error(&end, &goal)
+            ),
+        });
+    }
+    let initial_cost: f64 = motions.iter().map(Motion::cost).sum();
+    // RRT-Connect's paths wander: they get rrt::SHORTCUT_FACTOR times the draws.
+    let draws = if method.starts_with("rrt-connect") {
+        options.trailer_shortcuts * rrt::SHORTCUT_FACTOR
+    } else {
+        options.trailer_shortcuts
+    };
+    let (motions, calls, shortcuts, timed_out) =
+        shortcut::shortcut(&mut cx, start, goal, motions, calls, draws);
+    let (clearance, joint, reached) = check_motion(world, rig, start, &motions, options.margin)
+        .ok_or_else(|| Error::NoPath {
+            reason: "internal: the optimized path failed its re-check".into(),
+        })?;
+    Ok(TrailerPlan {
+        rig: *rig,
+        start,
+        goal,
+        reached,
+        goal_error: hitch_planner::piece::pose_error(&reached, &goal),
+        cost: motions.iter().map(Motion::cost).sum(),
+        cusps: cusps(&motions),
+        motions,
+        clearance,
+        joint_clearance: joint,
+        seconds: t0.elapsed().as_secs_f64(),
+        steer_calls: cx.calls,
+        expansions,
+        shortcuts,
+        initial_cost,
+        timed_out,
+        method,
+        calls,
+    })
+}
+
+/// The motions and calls of the primitive search's groups (a primitive, or
+/// a bridge of exact steering); each call's ends from the simulated path
+/// (the last one: the goal).
+fn calls_of_groups(
+    rig: &Rig,
+    start: TrailerPose,
+    goal: TrailerPose,
+    groups: Vec<Vec<Motion>>,
+) -> Result<(Vec<Motion>, Vec<SteerCall>), Error> {
+    let motions: Vec<Motion> = groups.iter().flatten().copied().collect();
+    let tr = simulate(rig, start, &motions)?;
+    let law = MotionLaw::new(&motions)?;
+    let mut calls = Vec::with_capacity(groups.len());
+    let mut first = 0;
+    let mut from = start;
+    for (k, g) in groups.iter().enumerate() {
+        let end = first + g.len();
+        let to = if k + 1 == groups.len() {
+            goal
+        } else {
+            tr.pose_at(law.knots()[end])?
+        };
+        calls.push(SteerCall {
+            first,
+            len: g.len(),
+            from,
+            to,
+        });
+        first = end;
+        from = to;
+    }
+    Ok((motions, calls))
+}

@@ -21,7 +21,8 @@
 //! coordinates).
 //!
 //! The search pieces both vehicles share are modules of their own:
-//! the 8-connected grid ([`grid`]).
+//! the 8-connected grid ([`grid`]), the open list of the best-first
+//! searches (`open.rs`).
 //!
 //! Progress is reported through a callback ([`Progress`]); a time limit
 //! ([`Options::time_limit`]) ends the optimization with the best path so
@@ -70,6 +71,7 @@
 
 mod error;
 pub mod grid;
+mod open;
 mod options;
 
 pub mod car;

@@ -7,7 +7,7 @@ pub struct Options {
     pub seed: u64,
     /// Wall-clock limit in seconds (`None`: no limit).
     pub time_limit: Option<f64>,
-    /// Clearance margin `m` of [`check_path`] (metres): accepted paths keep
+    /// Clearance margin `m` of [`hitch_world::check::check_path`] (metres): accepted paths keep
     /// every sample `≥ m` away and are certified `≥ m/2` everywhere.
     pub margin: f64,
     /// Grid cell of the holonomic search (metres); `None`: a third of the
@@ -80,21 +80,21 @@ pub type Progress<'a> = &'a dyn Fn(&str, f64);
 /// The trailer planner's method (`hitch plan --method`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TrailerMethod {
-    /// Laumond's scheme (at most [`LAUMOND_BUDGET`] seconds), else direct
+    /// Laumond's scheme (at most 1.5 s of wall-clock time in this mode), else direct
     /// exact steering when the grid distance
     /// is near the straight one, else RRT-Connect (at most
-    /// [`rrt::AUTO_ITERATIONS`] iterations), else the primitive search (the
+    /// 4,000 iterations), else the primitive search (the
     /// first that finds a path; module docs).
     #[default]
     Auto,
-    /// Laumond's scheme only: guide ([`crate::guide`]), subdivision with
+    /// Laumond's scheme only: guide ([`crate::trailer::guide`]), subdivision with
     /// exact steering, shortcuts.
     Laumond,
     /// The bidirectional primitive search only (a search-based
     /// fallback), then shortcuts.
     Lattice,
     /// RRT-Connect (Kuffner & LaValle 2000) over closed-form primitives,
-    /// the trees joined by exact steering ([`rrt`]; module docs), then
+    /// the trees joined by exact steering ([`crate::trailer::rrt`]; module docs), then
     /// shortcuts: the sampling-based fallback.
     RrtConnect,
 }

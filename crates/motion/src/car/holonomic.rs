@@ -1,12 +1,11 @@
 //! Stage 1 of the car planner: the holonomic path (grid A* for a disk or
 //! for the footprint in `(x, y, θ)`, string pulling).
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use crate::error::Error;
 use crate::grid::grid_neighbours;
+use crate::open::OpenList;
 use crate::options::Options;
 use hitch_car::Pose;
 use hitch_world::geom::Point;
@@ -61,24 +60,6 @@ impl Path3 {
     pub(crate) fn pose(&self, t: f64, d: f64) -> Pose {
         let [x, y, th] = self.at(t);
         Pose::new(x - d * th.cos(), y - d * th.sin(), th).normalized()
-    }
-}
-
-#[derive(PartialEq)]
-pub(crate) struct Open {
-    pub(crate) f: f64,
-    pub(crate) idx: usize,
-}
-impl Eq for Open {}
-impl Ord for Open {
-    fn cmp(&self, o: &Self) -> Ordering {
-        // Min-heap on f, ties by index (deterministic).
-        o.f.total_cmp(&self.f).then(o.idx.cmp(&self.idx))
-    }
-}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
     }
 }
 
@@ -272,15 +253,15 @@ pub(crate) fn grid_2d(
     let (s, g) = (cell_of(from), cell_of(to));
     let mut dist = vec![f64::INFINITY; nx * ny];
     let mut prev = vec![usize::MAX; nx * ny];
-    let mut heap = BinaryHeap::new();
+    let mut heap = OpenList::new();
     let tc = center(g);
     let heur = |k: usize| {
         let c = center(k);
         (c[0] - tc[0]).hypot(c[1] - tc[1])
     };
     dist[s] = 0.0;
-    heap.push(Open { f: heur(s), idx: s });
-    while let Some(Open { f, idx }) = heap.pop() {
+    heap.push(heur(s), s);
+    while let Some((f, idx)) = heap.pop() {
         if idx == g {
             break;
         }
@@ -295,10 +276,7 @@ pub(crate) fn grid_2d(
             if nd < dist[nk] {
                 dist[nk] = nd;
                 prev[nk] = idx;
-                heap.push(Open {
-                    f: nd + heur(nk),
-                    idx: nk,
-                });
+                heap.push(nd + heur(nk), nk);
             }
         }
     }
@@ -418,17 +396,14 @@ pub(crate) fn grid_se2(
     };
     let mut dist = vec![f64::INFINITY; n];
     let mut prev = vec![usize::MAX; n];
-    let mut heap = BinaryHeap::new();
+    let mut heap = OpenList::new();
     dist[s] = 0.0;
     // Weighted A* (w = 2): paths at most twice the shortest, far fewer
     // expansions; the optimization stage shortens the result anyway.
     const W: f64 = 2.0;
-    heap.push(Open {
-        f: W * heur(s),
-        idx: s,
-    });
+    heap.push(W * heur(s), s);
     let t0 = Instant::now();
-    while let Some(Open { f, idx }) = heap.pop() {
+    while let Some((f, idx)) = heap.pop() {
         if idx == g {
             break;
         }
@@ -475,10 +450,7 @@ pub(crate) fn grid_se2(
             }
             dist[nk] = nd;
             prev[nk] = idx;
-            heap.push(Open {
-                f: nd + W * heur(nk),
-                idx: nk,
-            });
+            heap.push(nd + W * heur(nk), nk);
         }
     }
     if !dist[g].is_finite() {

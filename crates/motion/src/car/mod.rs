@@ -10,7 +10,7 @@
 //! 2. **Subdivision**: configurations along the holonomic path carry the
 //!    tangent heading (or its reverse); the Reeds–Shepp shortest path
 //!    ([`hitch_car::reeds_shepp::shortest`]) between two of them is
-//!    accepted if [`check_path`] certifies it, otherwise the piece is split
+//!    accepted if [`hitch_world::check::check_path`] certifies it, otherwise the piece is split
 //!    at its midpoint, recursively (depth [`Options::max_depth`]).
 //! 3. **Optimization** (shortcuts): two arc lengths `s_a < s_b` drawn from a
 //!    seeded generator; the stretch between them is replaced by the
@@ -24,7 +24,7 @@
 //! tenth draw the other tree's root), extends one tree towards it by at
 //! most 2 m of the Reeds–Shepp path from its nearest node (distance
 //! `|Δp| + R|Δθ|`), then connects the other tree to the new node by the
-//! whole Reeds–Shepp path if [`check_path`] certifies it (else extends it
+//! whole Reeds–Shepp path if [`hitch_world::check::check_path`] certifies it (else extends it
 //! one step); the trees swap roles. Goal-tree edges are driven backwards
 //! (segments reversed, gears flipped). Then stage 3.
 //!

@@ -7,20 +7,21 @@
 //! trailer's axle, the robot's heading follows, so the robot swings wide at
 //! corners and the trailer keeps the guide's clearance — on the corridor
 //! the robot guide's trailer cuts the inner corner, ≈ 1.2 m of off-tracking
-//! at `R = 3`, more than any pad that fits). Then [`subdivide`].
+//! at `R = 3`, more than any pad that fits). Then [`crate::trailer::subdivide`].
 //!
 //! ## The guide
 //!
 //! The rig driven straight (`φ = 0`) is covered by one rectangle, the
 //! *envelope*: from the robot's front to the trailer's rear, as wide as the
 //! wider body plus `2·pad` (the pad absorbs the trailer's off-tracking on
-//! arcs). The car planner of this crate ([`crate::plan::plan_car`]:
+//! arcs). The car planner of this crate ([`crate::car::plan_car`]:
 //! holonomic path of a disk or of the footprint in `(x, y, θ)`, recursive
 //! subdivision with Reeds–Shepp steering, shortcuts) plans the envelope
 //! with a turning radius `R` from the start to the goal pose of the robot:
 //! a holonomic path smoothed into lines and arcs of curvature `κ = k/R`,
 //! `k ∈ {−1, 0, 1}`, tangent headings along the motion and its cusps
-//! placed. The `(R, pad)` pairs of [`GUIDES`] are tried in order.
+//! placed. The `(R, pad)` pairs (4, 0.3), (2.5, 0.2), (3, 0.2), (3, 0.35) are
+//! tried in order.
 //!
 //! ## The trailer angle along it
 //!
@@ -33,7 +34,7 @@
 //! `φ` relaxes to `φ*` when integrated along the motion forward and against
 //! the motion in reverse (the stable direction: `∂f/∂φ = −cos φ/l_t + … < 0`
 //! near `φ*`), with length scale `l_t`. So each section (maximal run of one
-//! gear) is integrated (RK4, step ≤ [`DS`]) in its stable direction from an
+//! gear) is integrated (RK4, step ≤ 0.05 m) in its stable direction from an
 //! anchor — a forward section from its start (the start's `φ`, or the
 //! previous section's end), a reverse section from its end (the goal's `φ`
 //! if it is the last section, else `φ*` of its last segment) — and the
@@ -52,14 +53,14 @@ use hitch_world::{Footprint, World};
 
 /// Integration step of the joint angle along the guide (metres), and the
 /// spacing of its stored states.
-pub const DS: f64 = 0.05;
+pub(crate) const DS: f64 = 0.05;
 
 /// `(R, pad)` pairs of the guides, in the order tried (metres): the first
 /// is the cheapest on the loading bay from afar; the second fits the yard
 /// next to the bay (from `[21, 9, 0, 0]` the first guide's states collide).
-pub const GUIDES: [(f64, f64); 4] = [(4.0, 0.3), (2.5, 0.2), (3.0, 0.2), (3.0, 0.35)];
+pub(crate) const GUIDES: [(f64, f64); 4] = [(4.0, 0.3), (2.5, 0.2), (3.0, 0.2), (3.0, 0.35)];
 
-/// A guide: states of the rig every ≤ [`DS`] of arc length, and the indices
+/// A guide: states of the rig every ≤ 0.05 m of arc length, and the indices
 /// of the cusps.
 #[derive(Debug, Clone)]
 pub struct Guide {
@@ -158,7 +159,7 @@ fn car_options(options: &Options) -> Options {
 }
 
 /// Largest clearance margin of the car planner for a guide (metres).
-pub const GUIDE_MARGIN: f64 = 0.02;
+pub(crate) const GUIDE_MARGIN: f64 = 0.02;
 
 /// Steady joint angle of an arc of curvature `kappa` (module docs). A rest
 /// point exists for `|κ| l_t ≤ √(1 + κ²l_r²)`, i.e. `|κ| ≤ 1/√(l_t² − l_r²)`
@@ -359,7 +360,7 @@ pub fn states(
 
 /// `(R, pad)` pairs of the axle guides ([`axle_guide`]), tried after
 /// [`GUIDES`].
-pub const AXLE_GUIDES: [(f64, f64); 3] = [(4.0, 0.2), (3.0, 0.2), (5.0, 0.1)];
+pub(crate) const AXLE_GUIDES: [(f64, f64); 3] = [(4.0, 0.2), (3.0, 0.2), (5.0, 0.1)];
 
 /// The envelope of the straight rig in the frame of the trailer's axle
 /// (heading `θ + φ`), or `None` if a body is not a rectangle.

@@ -1,13 +1,14 @@
 //! The bidirectional weighted A* over closed-form motion primitives, its
 //! trees joined by exact steering (the search-based fallback).
 
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 
 use super::certify::walk;
 use super::ctx::Ctx;
 use super::motion::{Motion, PRIMITIVE_TIME, primitive_pose};
 use crate::error::Error;
 use crate::grid::grid_neighbours;
+use crate::open::OpenList;
 use hitch_car::Pose;
 use hitch_trailer::{TrailerPose, wrap_angle};
 use hitch_world::World;
@@ -58,10 +59,10 @@ impl Field {
             d: vec![f64::INFINITY; nx * ny],
         };
         let s = f.cell(to);
-        let mut heap = BinaryHeap::new();
+        let mut heap = OpenList::new();
         f.d[s] = 0.0;
-        heap.push(Open { f: 0.0, idx: s });
-        while let Some(Open { f: dk, idx }) = heap.pop() {
+        heap.push(0.0, s);
+        while let Some((dk, idx)) = heap.pop() {
             if dk > f.d[idx] {
                 continue;
             }
@@ -72,7 +73,7 @@ impl Field {
                 let nd = dk + step;
                 if nd < f.d[nk] {
                     f.d[nk] = nd;
-                    heap.push(Open { f: nd, idx: nk });
+                    heap.push(nd, nk);
                 }
             }
         }
@@ -90,30 +91,6 @@ impl Field {
     }
 }
 
-#[derive(Clone, Copy)]
-pub(crate) struct Open {
-    pub(crate) f: f64,
-    pub(crate) idx: usize,
-}
-
-impl PartialEq for Open {
-    fn eq(&self, o: &Self) -> bool {
-        self.f.total_cmp(&o.f).is_eq() && self.idx == o.idx
-    }
-}
-impl Eq for Open {}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Open {
-    // Min-heap on f, ties by index (deterministic).
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        o.f.total_cmp(&self.f).then(o.idx.cmp(&self.idx))
-    }
-}
-
 pub(crate) struct Node {
     pub(crate) q: TrailerPose,
     pub(crate) g: f64,
@@ -124,7 +101,7 @@ pub(crate) struct Node {
 
 pub(crate) struct Tree {
     pub(crate) nodes: Vec<Node>,
-    pub(crate) heap: BinaryHeap<Open>,
+    pub(crate) heap: OpenList,
     pub(crate) cells: HashMap<(i64, i64, i64, i64), usize>,
     pub(crate) coarse: HashMap<(i64, i64, i64), Vec<usize>>,
     pub(crate) field: Field,
@@ -182,14 +159,14 @@ pub(crate) fn search(
                 parent: usize::MAX,
                 prim: usize::MAX,
             }],
-            heap: BinaryHeap::new(),
+            heap: OpenList::new(),
             cells: HashMap::new(),
             coarse: HashMap::new(),
             field,
         };
         t.cells.insert(key(&root), 0);
         t.coarse.entry(coarse_key(&root)).or_default().push(0);
-        t.heap.push(Open { f: 0.0, idx: 0 });
+        t.heap.push(0.0, 0);
         t
     };
     let mut trees = [new_tree(start, &goal), new_tree(goal, &start)];
@@ -214,7 +191,7 @@ pub(crate) fn search(
             turn
         };
         turn = 1 - turn;
-        let Some(Open { idx, .. }) = trees[side].heap.pop() else {
+        let Some((_, idx)) = trees[side].heap.pop() else {
             break;
         };
         *expansions += 1;
@@ -269,10 +246,7 @@ pub(crate) fn search(
             trees[side].cells.insert(k, ni);
             let ck = coarse_key(&q1);
             trees[side].coarse.entry(ck).or_default().push(ni);
-            trees[side].heap.push(Open {
-                f: g1 + w * h,
-                idx: ni,
-            });
+            trees[side].heap.push(g1 + w * h, ni);
             // Meet the other tree: closest node of the coarse cell with a
             // similar joint angle.
             let other = 1 - side;

@@ -10,8 +10,8 @@
 //! [`Options::trailer_method`] chooses ([`TrailerMethod`], `hitch plan
 //! --method`): `laumond` (1, then 5), `rrt-connect` (3, then 5),
 //! `lattice` (4, then 5), or `auto`, the default: 1 (given at most
-//! [`LAUMOND_BUDGET`] = 1.5 s), else 2, else 3 (capped at
-//! [`rrt::AUTO_ITERATIONS`]), else 4, then 5 (the first that finds a
+//! 1.5 s), else 2, else 3 (capped at
+//! 4,000 iterations), else 4, then 5 (the first that finds a
 //! path).
 //!
 //! 1. **Laumond's scheme with exact steering** ([`crate::guide`]): a
@@ -27,8 +27,9 @@
 //!    axle) the robot's heading from its no-slip condition, integrated in
 //!    its stable direction. Robot and axle guides run as two candidates in
 //!    parallel (`rayon::join`), the cheaper result is kept (ties: robot).
-//!    Within a kind the guides ([`guide::GUIDES`], [`guide::AXLE_GUIDES`],
-//!    `(R, pad)`) are tried in order, the first whose
+//!    Within a kind the guides (`(R, pad)`: robot guides (4, 0.3),
+//!    (2.5, 0.2), (3, 0.2), (3, 0.35); axle guides (4, 0.2), (3, 0.2),
+//!    (5, 0.1)) are tried in order, the first whose
 //!    states are free (all clearances `≥` the margin) and that subdivides
 //!    wins. Exact steering (the first stage: the nilpotent step in 3 pieces
 //!    refined by [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`) joins
@@ -59,7 +60,7 @@
 //!    whole command, of which 0.15 s is the process and the warm-up of the
 //!    Engel tables: 0.15 s wall with `--time-limit 1e-9`).
 //! 2. **Direct exact steering**: [`hitch_planner::plan()`] with
-//!    [`Method::Exact`] (end error `ε ≤ 1e-9`, joint limit `φ_max`) from the
+//!    [`hitch_planner::Method::Exact`] (end error `ε ≤ 1e-9`, joint limit `φ_max`) from the
 //!    start to the goal; accepted if [`check_motion`] certifies it. Tried
 //!    only when the 2-D grid distance between start and goal (obstacles
 //!    excluded) is at most `1.1 ×` the straight distance `+ 1 m` (a failing
@@ -74,7 +75,7 @@
 //!    φ_max]`, redrawn (≤ 100 times) until every clearance is `≥` the
 //!    margin — and extends the current tree from its nearest node by one
 //!    closed-form primitive `u = (±cos a, sin a)`, `a ∈ {0, ±0.25, ±0.5,
-//!    ±0.8}`, for a control time [`rrt::RRT_STEP`] = 1 (the 6 ends nearest
+//!    ±0.8}`, for a control time 1 (the 6 ends nearest
 //!    to the target tried in order; the first whose end is in a new cell of
 //!    the tree and whose motion the walk below certifies). Nearest by the
 //!    weighted distance [`rrt::Metric`],
@@ -99,7 +100,7 @@
 //!    grows (measured to `3e-6`), so an end missing the goal by `> 1e-9` is
 //!    closed by exact steering from one of the last 1–8 call boundaries
 //!    ([`rrt`]'s `repair_tail`). The path gets
-//!    [`rrt::SHORTCUT_FACTOR`]` × `[`Options::trailer_shortcuts`] shortcut
+//!    4 × [`Options::trailer_shortcuts`] shortcut
 //!    draws (its detours are long: over seeds 1–20 the median cost fell
 //!    from 40.6 to 32.7 on the bay, 46.5 to 39.6 in the corridor, for median times 0.055 → 0.19 s and 0.15 → 0.28 s). The
 //!    limit is checked every iteration and every connect step.
@@ -107,7 +108,7 @@
 //!    (a search-based fallback): a weighted A* from the start and one
 //!    from the goal, expanded alternately, over the primitives
 //!    `u = (±cos a, sin a)`, `a ∈ {0, ±0.25, ±0.5}`, for a time
-//!    [`PRIMITIVE_TIME`], on cells of `0.4 m × 5° × 0.1 rad` in
+//!    0.75, on cells of `0.4 m × 5° × 0.1 rad` in
 //!    `(x, y, θ, φ)`. The primitives are integrated in closed form: `x, y, θ`
 //!    are arcs, and `w = tan(φ/2)` obeys the Riccati equation
 //!    `w' = A + Bw + Cw²` with constant `A = −u₂(1 + l_r/l_t)/2`,
@@ -177,17 +178,17 @@
 //!
 //! With `|u| = √(u₁² + u₂²)`, every point of the robot's body moves at
 //! speed `≤ |u₁| + ρ_r|u₂| ≤ K_r|u|`, `K_r = √(1 + ρ_r²)`
-//! (`ρ_r` = [`Footprint::reach`] of the robot). The trailer's axle moves
+//! (`ρ_r` = [`hitch_world::Footprint::reach`] of the robot). The trailer's axle moves
 //! along the trailer's heading at `v = u₁ cos φ − l_r u₂ sin φ` and the
 //! heading `θ + φ` turns at `ω = −(u₁ sin φ + l_r u₂ cos φ)/l_t`, so
 //! `(v, l_t ω)` is a rotation of `(u₁, l_r u₂)` and
 //! `v² + l_t²ω² = u₁² + l_r²u₂² ≤ max(1, l_r)²|u|²`; a point of the
-//! trailer's body within `ρ_t` ([`Footprint::reach`]) of the axle moves at
+//! trailer's body within `ρ_t` ([`hitch_world::Footprint::reach`]) of the axle moves at
 //! `≤ |v| + ρ_t|ω| ≤ K_t|u|`, `K_t = √(1 + ρ_t²/l_t²)·max(1, l_r)`; and
 //! `|φ̇| ≤ K_φ|u|`, `K_φ = √(1/l_t² + (1 + l_r/l_t)²)`. Clearances are
 //! 1-Lipschitz in the displacement, the joint clearance `φ_max − |φ|` in
 //! `φ`, and the distance between the two bodies in the displacement of
-//! either, so the walk of [`crate::check`] applies to each of
+//! either, so the walk of [`hitch_world::check`] applies to each of
 //! `(c_r, K_r)`, `(c_t, K_t)`, `(c_φ, K_φ)`, `(c_s, K_r + K_t)`: step
 //! `δ = min (c − m/2)/(K|u|)`, reject a sample with any `c < m`; the
 //! certified lower bound of every clearance over the whole motion is
@@ -212,7 +213,7 @@ use std::time::Instant;
 
 pub use crate::options::TrailerMethod;
 pub use certify::check_motion;
-pub use motion::{Motion, MotionLaw, PRIMITIVE_TIME, SteerCall, cusps, primitive_pose};
+pub use motion::{Motion, MotionLaw, SteerCall, cusps, primitive_pose};
 pub use rig::Rig;
 
 use crate::error::Error;

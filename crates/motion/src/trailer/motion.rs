@@ -8,7 +8,7 @@ use hitch_planner::piece::{Piece, PieceLaw};
 use hitch_trailer::{ControlLaw, SimOptions, TrailerPose, TrailerRobot, Trajectory, wrap_angle};
 
 /// Duration (= arc length of the controls) of one motion primitive.
-pub const PRIMITIVE_TIME: f64 = 0.75;
+pub(crate) const PRIMITIVE_TIME: f64 = 0.75;
 
 /// One motion of a plan.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -24,19 +24,19 @@ use hitch_core::Rng;
 use hitch_trailer::{TrailerPose, wrap_angle};
 
 /// Control time of one extension (a constant unit-speed control).
-pub const RRT_STEP: f64 = 1.0;
+pub(crate) const RRT_STEP: f64 = 1.0;
 
 /// Iteration cap of RRT-Connect when run alone
 /// ([`super::TrailerMethod::RrtConnect`]).
-pub const RRT_ITERATIONS: usize = 20_000;
+pub(crate) const RRT_ITERATIONS: usize = 20_000;
 
 /// Iteration cap of RRT-Connect in [`super::TrailerMethod::Auto`]
 /// (after Laumond's scheme and direct steering, before the lattice).
-pub const AUTO_ITERATIONS: usize = 4_000;
+pub(crate) const AUTO_ITERATIONS: usize = 4_000;
 
 /// Shortcut draws of an RRT-Connect path, per
-/// [`crate::plan::Options::trailer_shortcuts`].
-pub const SHORTCUT_FACTOR: usize = 4;
+/// [`crate::Options::trailer_shortcuts`].
+pub(crate) const SHORTCUT_FACTOR: usize = 4;
 
 /// Controls tried per extension (the nearest to the target first).
 pub(crate) const EXTEND_TRIES: usize = 6;

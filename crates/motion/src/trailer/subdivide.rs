@@ -9,10 +9,10 @@ use hitch_world::World;
 
 /// Guide states between two consecutive waypoints of the first pass
 /// (metres of arc length: `WAYPOINT_STEP / DS` states).
-pub const WAYPOINT_STEP: f64 = 1.0;
+pub(crate) const WAYPOINT_STEP: f64 = 1.0;
 
 /// Cap on steering calls of one subdivision.
-pub const MAX_CALLS: usize = 600;
+pub(crate) const MAX_CALLS: usize = 600;
 
 /// The motions of a subdivided guide and the steering calls they consist of.
 pub type Steered = (Vec<Motion>, Vec<SteerCall>);
@@ -32,10 +32,10 @@ pub struct Hooks<'a> {
 
 /// Half-widths (metres of arc length) tried for the pieces that span a
 /// junction, in order.
-pub const JUNCTION_SPANS: [f64; 3] = [1.0, 2.0, 3.5];
+pub(crate) const JUNCTION_SPANS: [f64; 3] = [1.0, 2.0, 3.5];
 
 /// Laumond's subdivision along a guide: exact steering between waypoints
-/// (every [`WAYPOINT_STEP`] and at every gear change), each piece certified
+/// (every 1 m and at every gear change), each piece certified
 /// by [`crate::trailer::check_motion`] (bodies, joint limit); a refused
 /// piece is split at the guide state halfway between its ends, down to
 /// adjacent states. A junction (where the natural joint angles do not
@@ -44,11 +44,11 @@ pub const JUNCTION_SPANS: [f64; 3] = [1.0, 2.0, 3.5];
 /// piece spans `±w` of arc length around it and finds the manoeuvre that
 /// makes up the difference (exact steering's first stage, then
 /// [`crate::trailer`]'s full exact steering, then [`Hooks::local`]: the
-/// primitive search); it is never split, and `w` runs through [`JUNCTION_SPANS`] if
+/// primitive search); it is never split, and `w` runs through 1, 2, 3.5 m if
 /// it is refused. Each pass steers its pieces in
 /// parallel (rayon; the results are collected in order, so they do not
 /// depend on the number of threads). `None` if no span works, a piece
-/// between adjacent states is refused, or after [`MAX_CALLS`] calls; else
+/// between adjacent states is refused, or after 600 calls; else
 /// the motions and the calls; with the number of steering calls made.
 /// [`Hooks::out_of_time`] is asked before every pass, before every piece
 /// of a pass and before the fallbacks of a junction piece (`None` once it

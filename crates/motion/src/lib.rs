@@ -22,7 +22,8 @@
 //!
 //! The search pieces both vehicles share are modules of their own:
 //! the 8-connected grid ([`grid`]), the open list of the best-first
-//! searches (`open.rs`).
+//! searches (`open.rs`), RRT-Connect over a state-space trait
+//! (`rrt_connect.rs`), one shortcut pass (`shortcut.rs`).
 //!
 //! Progress is reported through a callback ([`Progress`]); a time limit
 //! ([`Options::time_limit`]) ends the optimization with the best path so
@@ -73,6 +74,8 @@ mod error;
 pub mod grid;
 mod open;
 mod options;
+mod rrt_connect;
+mod shortcut;
 
 pub mod car;
 pub mod trailer;

@@ -4,6 +4,7 @@ use super::ctx::Ctx;
 use super::pieces::{cusps, merge_pieces, split_at};
 use super::plan::CarPlan;
 use crate::error::Error;
+use crate::shortcut::{self, Shortcuts};
 use hitch_car::{Path, Pose};
 use hitch_core::Rng;
 use hitch_world::check::{Clearance, check_path};
@@ -12,7 +13,7 @@ use hitch_world::geom::Point;
 /// Optimization by random shortcuts, merge, re-check, the [`CarPlan`].
 pub(crate) fn finish(
     cx: &mut Ctx,
-    mut pieces: Vec<Path>,
+    pieces: Vec<Path>,
     start: Pose,
     goal: Pose,
     holonomic: Vec<Point>,
@@ -21,57 +22,18 @@ pub(crate) fn finish(
     let (world, footprint, radius, options, t0) = (cx.world, cx.fp, cx.radius, cx.opt, cx.t0);
     let initial_length: f64 = pieces.iter().map(Path::length).sum();
 
-    // Optimization by random shortcuts.
+    // Optimization by random shortcuts (rounds of one candidate).
     let mut rng = Rng(options.seed ^ 0x6869_7463_685f_776f);
-    let mut shortcuts = 0;
-    let mut timed_out = false;
-    let cost = |ps: &[Path]| {
-        ps.iter().map(Path::length).sum::<f64>() + options.cusp_penalty * cusps(ps) as f64
+    let iterations = options.shortcut_iterations;
+    let mut car = CarShortcuts {
+        cx,
+        pieces,
+        start,
+        goal,
     };
-    let mut best = cost(&pieces);
-    for k in 0..options.shortcut_iterations {
-        if let Some(f) = cx.progress
-            && k.is_multiple_of(16)
-        {
-            f("shortcuts", k as f64 / options.shortcut_iterations as f64);
-        }
-        if cx.out_of_time() {
-            timed_out = true;
-            break;
-        }
-        let len: f64 = pieces.iter().map(Path::length).sum();
-        let (mut sa, mut sb) = (rng.unit() * len, rng.unit() * len);
-        if sa > sb {
-            std::mem::swap(&mut sa, &mut sb);
-        }
-        // Snap to the ends now and then, so the start and goal stretches improve too.
-        let r = rng.unit();
-        if r < 0.1 {
-            sa = 0.0;
-        } else if r < 0.2 {
-            sb = len;
-        }
-        if sb - sa < 1e-6 {
-            continue;
-        }
-        let (prefix, rest) = split_at(&pieces, sa);
-        let (_, suffix) = split_at(&rest, sb - sa);
-        let a = prefix.last().map_or(start, Path::end_pose);
-        let b = suffix.first().map_or(goal, Path::start);
-        let Some(bridge) = cx.steer(a, b) else {
-            continue;
-        };
-        let mut cand = prefix;
-        cand.push(bridge);
-        cand.extend(suffix);
-        cand.retain(|p| p.length() > 0.0);
-        let c = cost(&cand);
-        if c < best - 1e-9 && cx.free(&bridge) {
-            best = c;
-            pieces = cand;
-            shortcuts += 1;
-        }
-    }
+    let pass = shortcut::shortcut(&mut car, &mut rng, iterations, 1);
+    let (shortcuts, timed_out) = (pass.accepted, pass.timed_out);
+    let (cx, pieces) = (car.cx, car.pieces);
     let mut pieces = merge_pieces(&pieces);
     let mut clearance = Clearance::NONE;
     for p in &pieces {
@@ -102,4 +64,103 @@ pub(crate) fn finish(
         initial_length,
         timed_out,
     })
+}
+
+/// A car path as the shortcut pass sees it: stretches between two arc
+/// lengths `s_a < s_b` (snapped to the ends one draw in ten each), bridged
+/// by the Reeds–Shepp path of their poses.
+struct CarShortcuts<'c, 'a> {
+    cx: &'c mut Ctx<'a>,
+    pieces: Vec<Path>,
+    start: Pose,
+    goal: Pose,
+}
+
+/// A drawn stretch: the path before and after it, and its end poses.
+struct Stretch {
+    prefix: Vec<Path>,
+    suffix: Vec<Path>,
+    a: Pose,
+    b: Pose,
+}
+
+impl CarShortcuts<'_, '_> {
+    /// `length + cusp_penalty · cusps`.
+    fn cost_of(&self, ps: &[Path]) -> f64 {
+        ps.iter().map(Path::length).sum::<f64>() + self.cx.opt.cusp_penalty * cusps(ps) as f64
+    }
+}
+
+impl Shortcuts for CarShortcuts<'_, '_> {
+    type Cand = Stretch;
+    type Bridge = Path;
+    type Path = Vec<Path>;
+
+    fn cost(&self) -> f64 {
+        self.cost_of(&self.pieces)
+    }
+
+    fn out_of_time(&self) -> bool {
+        self.cx.out_of_time()
+    }
+
+    fn progress(&self, spent: usize, total: usize) {
+        if let Some(f) = self.cx.progress
+            && spent.is_multiple_of(16)
+        {
+            f("shortcuts", spent as f64 / total as f64);
+        }
+    }
+
+    fn draw(&mut self, rng: &mut Rng) -> Option<Stretch> {
+        let len: f64 = self.pieces.iter().map(Path::length).sum();
+        let (mut sa, mut sb) = (rng.unit() * len, rng.unit() * len);
+        if sa > sb {
+            std::mem::swap(&mut sa, &mut sb);
+        }
+        // Snap to the ends now and then, so the start and goal stretches improve too.
+        let r = rng.unit();
+        if r < 0.1 {
+            sa = 0.0;
+        } else if r < 0.2 {
+            sb = len;
+        }
+        if sb - sa < 1e-6 {
+            return None;
+        }
+        let (prefix, rest) = split_at(&self.pieces, sa);
+        let (_, suffix) = split_at(&rest, sb - sa);
+        let a = prefix.last().map_or(self.start, Path::end_pose);
+        let b = suffix.first().map_or(self.goal, Path::start);
+        Some(Stretch {
+            prefix,
+            suffix,
+            a,
+            b,
+        })
+    }
+
+    fn steer(&mut self, cands: &[Stretch]) -> Vec<Option<Path>> {
+        cands.iter().map(|c| self.cx.steer(c.a, c.b)).collect()
+    }
+
+    fn evaluate(
+        &mut self,
+        c: &Stretch,
+        bridge: Path,
+        best: f64,
+        pick: Option<f64>,
+    ) -> Option<(f64, Vec<Path>)> {
+        let mut cand = c.prefix.clone();
+        cand.push(bridge);
+        cand.extend_from_slice(&c.suffix);
+        cand.retain(|p| p.length() > 0.0);
+        let cost = self.cost_of(&cand);
+        (cost < best - 1e-9 && pick.is_none_or(|p| cost < p) && self.cx.free(&bridge))
+            .then_some((cost, cand))
+    }
+
+    fn apply(&mut self, path: Vec<Path>) {
+        self.pieces = path;
+    }
 }

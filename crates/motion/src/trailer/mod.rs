@@ -199,10 +199,12 @@
 
 mod certify;
 mod ctx;
+mod field;
 pub mod guide;
 mod lattice;
 mod laumond;
 pub(crate) mod motion;
+mod repair;
 mod rig;
 pub mod rrt;
 mod shortcut;
@@ -219,10 +221,11 @@ pub use rig::Rig;
 use crate::error::Error;
 use crate::options::{Options, Progress};
 use ctx::Ctx;
+use field::Field;
 use hitch_trailer::{TrailerPose, Trajectory};
 use hitch_world::check::Clearance;
 use hitch_world::{Scenario, World};
-use lattice::{Field, MAX_EXPANSIONS, search};
+use lattice::{MAX_EXPANSIONS, search};
 use laumond::{LAUMOND_BUDGET, laumond};
 use motion::simulate;
 
@@ -302,7 +305,7 @@ impl TrailerPlan {
 }
 
 /// The motions and calls unchanged if their simulated end is within
-/// `1e-7` of the goal, else [`rrt::repair_tail`]'s repair (module docs: a
+/// `1e-7` of the goal, else [`repair::repair_tail`]'s repair (module docs: a
 /// Laumond path's reversing pieces amplify the offsets of their starts).
 fn close_goal_error(
     cx: &mut Ctx,
@@ -315,7 +318,7 @@ fn close_goal_error(
     if hitch_planner::piece::pose_error(&end, &goal) <= 1e-7 {
         return Ok((motions, calls));
     }
-    rrt::repair_tail(cx, start, goal, motions, calls)
+    repair::repair_tail(cx, start, goal, motions, calls)
 }
 
 /// Plans the scenario's robot with its trailer (module docs).
@@ -419,7 +422,7 @@ fn plan_trailer_with(
         let (groups, nodes) = rrt::rrt_connect(&mut cx, start, goal, rrt::RRT_ITERATIONS)?;
         expansions = nodes;
         let (m, c) = calls_of_groups(rig, start, goal, groups)?;
-        let (m, c) = rrt::repair_tail(&mut cx, start, goal, m, c)?;
+        let (m, c) = repair::repair_tail(&mut cx, start, goal, m, c)?;
         found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
     }
     if method_opt == TrailerMethod::Auto || method_opt == TrailerMethod::Laumond {
@@ -473,7 +476,7 @@ fn plan_trailer_with(
             Ok((groups, nodes)) => {
                 expansions = nodes;
                 let (m, c) = calls_of_groups(rig, start, goal, groups)?;
-                if let Ok((m, c)) = rrt::repair_tail(&mut cx, start, goal, m, c) {
+                if let Ok((m, c)) = repair::repair_tail(&mut cx, start, goal, m, c) {
                     found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
                 }
             }

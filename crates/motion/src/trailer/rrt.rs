@@ -16,10 +16,11 @@ use std::collections::HashSet;
 use super::certify::walk;
 use super::ctx::Ctx;
 use super::lattice::key;
-use super::motion::{Motion, MotionLaw, SteerCall, primitive_pose, simulate};
+use super::motion::{Motion, primitive_pose};
 use super::rig::Rig;
 use super::steer::quick_steer;
 use crate::error::Error;
+use crate::rrt_connect::{self, Outcome, Space, Tree};
 use hitch_core::Rng;
 use hitch_trailer::{TrailerPose, wrap_angle};
 
@@ -98,134 +99,48 @@ pub(crate) fn gated(a: &TrailerPose, b: &TrailerPose) -> bool {
         && wrap_angle(a.phi - b.phi).abs() <= GATE_PHI
 }
 
-pub(crate) struct RNode {
-    pub(crate) q: TrailerPose,
-    pub(crate) parent: usize,
-    /// Control applied from the parent for [`RRT_STEP`] (`(0, 0)` at the
-    /// root).
-    pub(crate) u: (f64, f64),
+/// A tree of configurations; an edge is the control applied from the
+/// parent for [`RRT_STEP`].
+type RTree = Tree<TrailerPose, (f64, f64)>;
+
+/// The robot with its trailer as RRT-Connect's space
+/// ([`rrt_connect::Space`]): what the trees share.
+struct TrailerSpace<'c, 'a> {
+    cx: &'c mut Ctx<'a>,
+    rng: Rng,
+    metric: Metric,
+    controls: Vec<(f64, f64)>,
+    /// The cells of each tree's nodes (`0.4 m × 5° × 0.1 rad`).
+    cells: [HashSet<(i64, i64, i64, i64)>; 2],
+    tried: HashSet<(usize, usize)>,
+    bridges: usize,
 }
 
-pub(crate) struct RTree {
-    pub(crate) nodes: Vec<RNode>,
-    pub(crate) cells: HashSet<(i64, i64, i64, i64)>,
-}
-
-impl RTree {
-    pub(crate) fn new(root: TrailerPose) -> RTree {
-        let mut cells = HashSet::new();
-        cells.insert(key(&root));
-        RTree {
-            nodes: vec![RNode {
-                q: root,
-                parent: usize::MAX,
-                u: (0.0, 0.0),
-            }],
-            cells,
-        }
-    }
-
-    /// Nearest node (ties: the lower index).
-    pub(crate) fn nearest(&self, metric: &Metric, q: &TrailerPose) -> usize {
-        let mut best = (f64::INFINITY, 0);
-        for (i, n) in self.nodes.iter().enumerate() {
-            let d = metric.dist(&n.q, q);
-            if d < best.0 {
-                best = (d, i);
-            }
-        }
-        best.1
-    }
-
-    /// The controls from the root to node `k`, in order.
-    pub(crate) fn chain(&self, mut k: usize) -> Vec<(f64, f64)> {
-        let mut out = Vec::new();
-        while k != 0 && k < self.nodes.len() {
-            out.push(self.nodes[k].u);
-            k = self.nodes[k].parent;
-        }
-        out.reverse();
-        out
-    }
-}
-
-/// The two trees and what they share.
-pub(crate) struct Rrt<'c, 'a> {
-    pub(crate) cx: &'c mut Ctx<'a>,
-    pub(crate) metric: Metric,
-    pub(crate) controls: Vec<(f64, f64)>,
-    pub(crate) trees: [RTree; 2],
-    pub(crate) tried: HashSet<(usize, usize)>,
-    pub(crate) bridges: usize,
-}
-
-impl Rrt<'_, '_> {
-    /// Extends tree `t` from node `from` towards `target`: of the
-    /// [`EXTEND_TRIES`] extension controls whose ends are nearest to the
-    /// target (metric; ties by index), the first whose end lies in a new
-    /// cell of the tree (`0.4 m × 5° × 0.1 rad`, as the lattice's) and
-    /// whose motion the walk certifies.
-    fn extend(&mut self, t: usize, from: usize, target: &TrailerPose) -> Option<usize> {
-        let (rig, world, margin) = (self.cx.rig, self.cx.world, self.cx.opt.margin);
-        let q = self.trees[t].nodes[from].q;
-        let mut cands: Vec<(f64, usize, TrailerPose)> = self
-            .controls
-            .iter()
-            .enumerate()
-            .map(|(i, &(u1, u2))| {
-                let e = primitive_pose(&rig.robot, &q, u1, u2, RRT_STEP);
-                (self.metric.dist(&e, target), i, e)
-            })
-            .collect();
-        cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        for (_, i, e) in cands.into_iter().take(EXTEND_TRIES) {
-            // The end first (cheap): most blocked controls end blocked.
-            if self.trees[t].cells.contains(&key(&e))
-                || rig
-                    .clearances(world, &e)
-                    .iter()
-                    .any(|c| c.is_nan() || *c < margin)
-            {
-                continue;
-            }
-            let (u1, u2) = self.controls[i];
-            let free = walk(world, &rig, margin, RRT_STEP, 1.0, |s| {
-                Some(primitive_pose(&rig.robot, &q, u1, u2, s))
-            });
-            if free.is_none() {
-                continue;
-            }
-            let tree = &mut self.trees[t];
-            tree.cells.insert(key(&e));
-            tree.nodes.push(RNode {
-                q: e,
-                parent: from,
-                u: (u1, u2),
-            });
-            return Some(tree.nodes.len() - 1);
-        }
-        None
-    }
-
+impl TrailerSpace<'_, '_> {
     /// Tries to join node `k` of tree `t` to the other tree by exact
     /// steering: the other tree's nodes within the gate, nearest first (by
     /// the metric, ties by index), not tried before, at most
     /// [`BRIDGE_BATCH`] steered in parallel; the first certified in that
     /// order wins (independent of the number of threads). Returns the
     /// start-tree node, the goal-tree node and the bridge.
-    fn bridge(&mut self, t: usize, k: usize) -> Option<(usize, usize, Vec<Motion>)> {
+    fn bridge(
+        &mut self,
+        trees: &[RTree; 2],
+        t: usize,
+        k: usize,
+    ) -> Option<(usize, usize, Vec<Motion>)> {
         use rayon::prelude::*;
         if self.bridges >= MAX_BRIDGES {
             return None;
         }
-        let q = self.trees[t].nodes[k].q;
+        let q = trees[t].state(k);
         let o = 1 - t;
-        let mut near: Vec<(f64, usize)> = self.trees[o]
+        let mut near: Vec<(f64, usize)> = trees[o]
             .nodes
             .iter()
             .enumerate()
-            .filter(|(_, n)| gated(&n.q, &q))
-            .map(|(i, n)| (self.metric.dist(&n.q, &q), i))
+            .filter(|(_, n)| gated(&n.state, &q))
+            .map(|(i, n)| (self.metric.dist(&n.state, &q), i))
             .collect();
         near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let pairs: Vec<(usize, usize)> = near
@@ -242,19 +157,10 @@ impl Rrt<'_, '_> {
         self.tried.extend(pairs.iter().copied());
         let (world, rig, margin) = (self.cx.world, self.cx.rig, self.cx.opt.margin);
         let deadline = self.cx.deadline();
-        let (t0, t1) = (&self.trees[0], &self.trees[1]);
+        let (t0, t1) = (&trees[0], &trees[1]);
         let got: Vec<Option<Vec<Motion>>> = pairs
             .par_iter()
-            .map(|&(a, b)| {
-                quick_steer(
-                    world,
-                    &rig,
-                    margin,
-                    &t0.nodes[a].q,
-                    &t1.nodes[b].q,
-                    deadline,
-                )
-            })
+            .map(|&(a, b)| quick_steer(world, &rig, margin, &t0.state(a), &t1.state(b), deadline))
             .collect();
         pairs
             .into_iter()
@@ -265,9 +171,10 @@ impl Rrt<'_, '_> {
     /// A configuration drawn uniformly in the bounds, `θ ∈ [0, 2π)`,
     /// `φ ∈ [−φ_max, φ_max]`, with every clearance `≥` the margin (up to
     /// 100 draws; else the last draw).
-    fn sample(&self, rng: &mut Rng) -> TrailerPose {
+    fn sample(&mut self) -> TrailerPose {
         let b = self.cx.world.bounds();
         let rig = self.cx.rig;
+        let rng = &mut self.rng;
         let mut q = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
         for _ in 0..100 {
             q = TrailerPose::new(
@@ -285,6 +192,113 @@ impl Rrt<'_, '_> {
             }
         }
         q
+    }
+}
+
+impl Space for TrailerSpace<'_, '_> {
+    type State = TrailerPose;
+    type Edge = (f64, f64);
+    type Join = (usize, usize, Vec<Motion>);
+
+    fn out_of_time(&self) -> bool {
+        self.cx.out_of_time()
+    }
+
+    fn progress(&self, it: usize, max: usize) {
+        if it.is_multiple_of(256) {
+            self.cx.report("rrt-connect", it as f64 / max.max(1) as f64);
+        }
+    }
+
+    /// Goal bias: every tenth draw (on average) is the other root.
+    fn target(&mut self, _it: usize, other_root: &TrailerPose) -> Option<TrailerPose> {
+        Some(if self.rng.below(10) == 0 {
+            *other_root
+        } else {
+            self.sample()
+        })
+    }
+
+    fn distance(&self, a: &TrailerPose, b: &TrailerPose) -> f64 {
+        self.metric.dist(a, b)
+    }
+
+    /// Extends tree `t` from node `from` towards `target`: of the
+    /// [`EXTEND_TRIES`] extension controls whose ends are nearest to the
+    /// target (metric; ties by index), the first whose end lies in a new
+    /// cell of the tree (`0.4 m × 5° × 0.1 rad`, as the lattice's) and
+    /// whose motion the walk certifies.
+    fn extend(
+        &mut self,
+        trees: &mut [RTree; 2],
+        t: usize,
+        from: usize,
+        target: &TrailerPose,
+    ) -> Option<usize> {
+        let (rig, world, margin) = (self.cx.rig, self.cx.world, self.cx.opt.margin);
+        let q = trees[t].state(from);
+        let mut cands: Vec<(f64, usize, TrailerPose)> = self
+            .controls
+            .iter()
+            .enumerate()
+            .map(|(i, &(u1, u2))| {
+                let e = primitive_pose(&rig.robot, &q, u1, u2, RRT_STEP);
+                (self.metric.dist(&e, target), i, e)
+            })
+            .collect();
+        cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for (_, i, e) in cands.into_iter().take(EXTEND_TRIES) {
+            // The end first (cheap): most blocked controls end blocked.
+            if self.cells[t].contains(&key(&e))
+                || rig
+                    .clearances(world, &e)
+                    .iter()
+                    .any(|c| c.is_nan() || *c < margin)
+            {
+                continue;
+            }
+            let (u1, u2) = self.controls[i];
+            let free = walk(world, &rig, margin, RRT_STEP, 1.0, |s| {
+                Some(primitive_pose(&rig.robot, &q, u1, u2, s))
+            });
+            if free.is_none() {
+                continue;
+            }
+            self.cells[t].insert(key(&e));
+            return Some(trees[t].add(from, e, (u1, u2)));
+        }
+        None
+    }
+
+    /// A bridge from the new node; else extend the other tree towards it
+    /// while it gets closer, trying a bridge from every node it adds.
+    fn connect(
+        &mut self,
+        trees: &mut [RTree; 2],
+        a: usize,
+        k: usize,
+    ) -> Option<(usize, usize, Vec<Motion>)> {
+        let found = self.bridge(trees, a, k);
+        if found.is_some() {
+            return found;
+        }
+        let b = 1 - a;
+        let qk = trees[a].state(k);
+        let mut m = trees[b].nearest(&qk, |x, y| self.metric.dist(x, y));
+        let mut d = self.metric.dist(&trees[b].state(m), &qk);
+        for _ in 0..CONNECT_STEPS {
+            if self.cx.out_of_time() {
+                break;
+            }
+            let j = self.extend(trees, b, m, &qk)?;
+            let found = self.bridge(trees, b, j);
+            let dj = self.metric.dist(&trees[b].state(j), &qk);
+            if found.is_some() || dj >= d {
+                return found;
+            }
+            (m, d) = (j, dj);
+        }
+        None
     }
 }
 
@@ -307,81 +321,41 @@ pub(crate) fn rrt_connect(
             controls.push((s * a.cos(), a.sin()));
         }
     }
-    let mut rng = Rng(cx.opt.seed ^ 0x7272_745f_7472_6c72);
     let metric = Metric::of(&cx.rig);
-    let mut r = Rrt {
+    let mut space = TrailerSpace {
+        rng: Rng(cx.opt.seed ^ 0x7272_745f_7472_6c72),
         cx,
         metric,
         controls,
-        trees: [RTree::new(start), RTree::new(goal)],
+        cells: [HashSet::from([key(&start)]), HashSet::from([key(&goal)])],
         tried: HashSet::new(),
         bridges: 0,
     };
-    let nodes = |r: &Rrt| r.trees[0].nodes.len() + r.trees[1].nodes.len();
+    let mut trees: [RTree; 2] = [Tree::new(start), Tree::new(goal)];
     // The roots may already be close.
-    let mut found = r.bridge(0, 0);
-    let mut a = 0;
-    let mut it = 0;
-    while found.is_none() {
-        if r.cx.out_of_time() {
+    let found = match space.bridge(&trees, 0, 0) {
+        Some(j) => Outcome::Joined(j),
+        None => rrt_connect::rrt_connect(&mut space, &mut trees, iterations),
+    };
+    let nodes = trees[0].len() + trees[1].len();
+    let (ka, kb, bridge) = match found {
+        Outcome::Joined(j) => j,
+        Outcome::OutOfTime { iterations: it } => {
             return Err(Error::NoPath {
                 reason: format!(
-                    "time limit reached before a first feasible path (RRT-Connect, {it} iterations, {} nodes, {} exact steering calls)",
-                    nodes(&r),
-                    r.cx.calls
+                    "time limit reached before a first feasible path (RRT-Connect, {it} iterations, {nodes} nodes, {} exact steering calls)",
+                    space.cx.calls
                 ),
             });
         }
-        if it >= iterations {
+        Outcome::Exhausted { iterations: it } => {
             return Err(Error::NoPath {
                 reason: format!(
-                    "RRT-Connect: the trees did not connect in {it} iterations ({} nodes, {} exact steering attempts)",
-                    nodes(&r),
-                    r.bridges
+                    "RRT-Connect: the trees did not connect in {it} iterations ({nodes} nodes, {} exact steering attempts)",
+                    space.bridges
                 ),
             });
         }
-        it += 1;
-        if it.is_multiple_of(256) {
-            r.cx.report("rrt-connect", it as f64 / iterations.max(1) as f64);
-        }
-        // Goal bias: every tenth draw (on average) is the other root.
-        let target = if rng.below(10) == 0 {
-            r.trees[1 - a].nodes[0].q
-        } else {
-            r.sample(&mut rng)
-        };
-        let n = r.trees[a].nearest(&r.metric, &target);
-        if let Some(k) = r.extend(a, n, &target) {
-            found = r.bridge(a, k);
-            if found.is_none() {
-                // Connect: extend the other tree towards the new node while
-                // it gets closer, trying a bridge from every node it adds.
-                let b = 1 - a;
-                let qk = r.trees[a].nodes[k].q;
-                let mut m = r.trees[b].nearest(&r.metric, &qk);
-                let mut d = r.metric.dist(&r.trees[b].nodes[m].q, &qk);
-                for _ in 0..CONNECT_STEPS {
-                    if r.cx.out_of_time() {
-                        break;
-                    }
-                    let Some(j) = r.extend(b, m, &qk) else { break };
-                    found = r.bridge(b, j);
-                    let dj = r.metric.dist(&r.trees[b].nodes[j].q, &qk);
-                    if found.is_some() || dj >= d {
-                        break;
-                    }
-                    (m, d) = (j, dj);
-                }
-            }
-        }
-        a = 1 - a;
-    }
-    let Some((ka, kb, bridge)) = found else {
-        // The loop ends only with a bridge.
-        return Err(Error::NoPath {
-            reason: "internal: RRT-Connect ended without a bridge".into(),
-        });
     };
     let step = |(u1, u2): (f64, f64)| {
         vec![Motion::Constant {
@@ -390,92 +364,18 @@ pub(crate) fn rrt_connect(
             duration: RRT_STEP,
         }]
     };
-    let mut groups: Groups = r.trees[0].chain(ka).into_iter().map(step).collect();
+    let mut groups: Groups = trees[0].chain(ka).into_iter().map(step).collect();
     groups.push(bridge);
     // The goal tree's controls lead away from the goal: driven back with −u
     // (the flow of −u inverts that of u), from node kb to the root.
     groups.extend(
-        r.trees[1]
+        trees[1]
             .chain(kb)
             .into_iter()
             .rev()
             .map(|(u1, u2)| step((-u1, -u2))),
     );
-    Ok((groups, nodes(&r)))
-}
-
-/// Closes the goal error of an assembled RRT-Connect path (and of any
-/// path of `auto` or `laumond` that misses the goal by more than `1e-7`,
-/// the acceptance bound: measured once over 50 random bay starts). The goal
-/// tree's primitives are driven back from the bridge to the goal, and
-/// where that drives the trailer in its unstable direction (reversing)
-/// the `≈ 1e-9` end error of the bridge grows (measured up to `3e-6`
-/// over 20 primitives). If the simulated end misses the goal by more than
-/// `1e-9`, the last `k = 1, 2, 3, 4, 6, 8` calls are replaced by the first
-/// stage of exact steering ([`quick_steer`], certified) from the
-/// simulated state where they begin straight to the goal: the first whose
-/// end is within `1e-9` is kept, else the closest within `1e-7` (the
-/// planner's acceptance bound). An error if none is.
-pub(crate) fn repair_tail(
-    cx: &mut Ctx,
-    start: TrailerPose,
-    goal: TrailerPose,
-    motions: Vec<Motion>,
-    calls: Vec<SteerCall>,
-) -> Result<(Vec<Motion>, Vec<SteerCall>), Error> {
-    let (world, rig, margin) = (cx.world, cx.rig, cx.opt.margin);
-    let tr = simulate(&rig, start, &motions)?;
-    let miss = hitch_planner::piece::pose_error(&tr.end(), &goal);
-    if miss <= 1e-9 {
-        return Ok((motions, calls));
-    }
-    let law = MotionLaw::new(&motions)?;
-    let knots = law.knots();
-    let mut second: Option<(f64, Vec<Motion>, Vec<SteerCall>)> = None;
-    for k in [1, 2, 3, 4, 6, 8] {
-        if k > calls.len() {
-            break;
-        }
-        let c = calls[calls.len() - k];
-        // From the simulated state where the call begins (a Laumond call's
-        // `from` is the guide's state, off by the errors accumulated so far).
-        let from = if c.first == 0 {
-            start
-        } else {
-            tr.pose_at(knots[c.first])?
-        };
-        cx.calls += 1;
-        // No deadline: the path is found, only its end is mended.
-        let Some(m) = quick_steer(world, &rig, margin, &from, &goal, None) else {
-            continue;
-        };
-        let mut out = motions[..c.first].to_vec();
-        let mut cc = calls[..calls.len() - k].to_vec();
-        cc.push(SteerCall {
-            first: c.first,
-            len: m.len(),
-            from,
-            to: goal,
-        });
-        out.extend(m);
-        let end = simulate(&rig, start, &out)?.end();
-        let e = hitch_planner::piece::pose_error(&end, &goal);
-        if e <= 1e-9 {
-            return Ok((out, cc));
-        }
-        if e < miss && e <= 1e-7 && second.as_ref().is_none_or(|s| e < s.0) {
-            second = Some((e, out, cc));
-        }
-    }
-    // Else the closest repair within the planner's acceptance bound 1e-7.
-    if let Some((_, out, cc)) = second {
-        return Ok((out, cc));
-    }
-    Err(Error::NoPath {
-        reason: format!(
-            "the assembled path ends {miss:.1e} from the goal and no exact steering from its last 8 calls closes the gap"
-        ),
-    })
+    Ok((groups, nodes))
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@ use super::certify::check_motion;
 use super::ctx::{Ctx, deadline_of};
 use super::motion::{Motion, SteerCall, cusps};
 use super::steer::quick_steer;
+use crate::shortcut::Shortcuts;
 use hitch_core::Rng;
 use hitch_trailer::TrailerPose;
 
@@ -14,128 +15,175 @@ pub(crate) const SHORTCUT_BATCH: usize = 4;
 pub(crate) const MAX_SHORTCUT_SPAN: usize = 8;
 
 /// Random shortcuts of a trailer path (module docs of [`crate::trailer`],
-/// step 5): `draws` draws of two steering-call boundaries `i < j`
-/// (at most [`MAX_SHORTCUT_SPAN`] calls apart), the stretch between them
-/// replaced by [`quick_steer`]'s bridge when that is certified, cheaper
-/// (`cost + cusp_penalty · cusps`) and the whole path still ends at the
-/// goal. Returns the motions, the calls, the number of accepted shortcuts,
-/// and whether the time limit cut it short.
+/// step 5; the pass of [`crate::shortcut`] in rounds of
+/// [`SHORTCUT_BATCH`] candidates steered in parallel): `draws` draws of two
+/// steering-call boundaries `i < j` (at most [`MAX_SHORTCUT_SPAN`] calls
+/// apart), the stretch between them replaced by [`quick_steer`]'s bridge
+/// when that is certified, cheaper (`cost + cusp_penalty · cusps`) and the
+/// whole path still ends at the goal. Returns the motions, the calls, the
+/// number of accepted shortcuts, and whether the time limit cut it short.
 pub(crate) fn shortcut(
     cx: &mut Ctx,
     start: TrailerPose,
     goal: TrailerPose,
-    mut motions: Vec<Motion>,
-    mut calls: Vec<SteerCall>,
+    motions: Vec<Motion>,
+    calls: Vec<SteerCall>,
     draws: usize,
 ) -> (Vec<Motion>, Vec<SteerCall>, usize, bool) {
-    let (world, rig, options, t0) = (cx.world, cx.rig, cx.opt, cx.t0);
-    let rig = &rig;
-    let cost_of = |m: &[Motion]| {
-        m.iter().map(Motion::cost).sum::<f64>() + options.cusp_penalty * cusps(m) as f64
+    let mut rng = Rng(cx.opt.seed ^ 0x0074_7261_696c_6572);
+    let mut path = TrailerShortcuts {
+        cx,
+        start,
+        goal,
+        motions,
+        calls,
     };
-    // Shortcut optimization between steering-call boundaries, in rounds of
-    // SHORTCUT_BATCH candidates steered in parallel (rayon); the best
-    // accepted candidate of a round (largest gain, ties by draw order)
-    // wins, so the result does not depend on the number of threads.
-    let mut rng = Rng(options.seed ^ 0x0074_7261_696c_6572);
-    let mut shortcuts = 0;
-    let mut timed_out = false;
-    let mut best = cost_of(&motions);
-    let mut left = draws;
-    while left > 0 {
-        if cx.out_of_time() {
-            timed_out = true;
-            break;
-        }
-        let n = calls.len();
-        if n < 2 {
-            break;
-        }
-        cx.report("shortcuts", 1.0 - left as f64 / draws.max(1) as f64);
-        let first = |c: usize| calls.get(c).map_or(motions.len(), |k| k.first);
-        // Draw the round's candidates (calls ci..cj, qa, qb, old cost).
-        let mut cands = Vec::new();
-        while cands.len() < SHORTCUT_BATCH && left > 0 {
-            left -= 1;
-            let (mut i, mut j) = (rng.below(n + 1), rng.below(n + 1));
-            if i > j {
-                std::mem::swap(&mut i, &mut j);
-            }
-            j = j.min(i + MAX_SHORTCUT_SPAN);
-            if j < i + 2 {
-                continue;
-            }
-            let old = cost_of(&motions[first(i)..first(j)]);
-            let (qa, qb) = (calls[i].from, calls[j - 1].to);
-            // |ẋ| ≤ |u|: the straight distance bounds any bridge's cost below.
-            if (qb.x - qa.x).hypot(qb.y - qa.y) >= old - 0.05 {
-                continue;
-            }
-            cands.push((i, j, qa, qb, old));
-        }
-        cx.calls += cands.len();
-        let bridges: Vec<Option<Vec<Motion>>> = {
-            use rayon::prelude::*;
-            cands
-                .par_iter()
-                .map(|&(_, _, qa, qb, _)| {
-                    // Past the limit a candidate is skipped (the round then
-                    // keeps the best of those steered).
-                    if options
-                        .time_limit
-                        .is_some_and(|t| t0.elapsed().as_secs_f64() > t)
-                    {
-                        return None;
-                    }
-                    quick_steer(
-                        world,
-                        rig,
-                        options.margin,
-                        &qa,
-                        &qb,
-                        deadline_of(t0, options.time_limit),
-                    )
-                })
-                .collect()
-        };
-        let mut pick: Option<(f64, Vec<Motion>, Vec<SteerCall>)> = None;
-        for (&(i, j, qa, qb, old), bridge) in cands.iter().zip(bridges) {
-            let Some(bridge) = bridge else { continue };
-            if cost_of(&bridge) >= old - 1e-9 {
-                continue;
-            }
-            let (mi, mj) = (first(i), first(j));
-            let mut cand: Vec<Motion> = motions[..mi].to_vec();
-            let mut cc: Vec<SteerCall> = calls[..i].to_vec();
-            cc.push(SteerCall {
-                first: mi,
-                len: bridge.len(),
-                from: qa,
-                to: qb,
-            });
-            let shift = mi + bridge.len();
-            cand.extend(bridge);
-            cand.extend_from_slice(&motions[mj..]);
-            cc.extend(calls[j..].iter().map(|k| SteerCall {
-                first: k.first - mj + shift,
-                ..*k
-            }));
-            let c = cost_of(&cand);
-            if c >= best - 1e-9 || pick.as_ref().is_some_and(|p| c >= p.0) {
-                continue;
-            }
-            if let Some((_, _, e)) = check_motion(world, rig, start, &cand, options.margin)
-                && hitch_planner::piece::pose_error(&e, &goal) <= 1e-7
-            {
-                pick = Some((c, cand, cc));
-            }
-        }
-        if let Some((c, cand, cc)) = pick {
-            best = c;
-            motions = cand;
-            calls = cc;
-            shortcuts += 1;
-        }
+    let pass = crate::shortcut::shortcut(&mut path, &mut rng, draws, SHORTCUT_BATCH);
+    (path.motions, path.calls, pass.accepted, pass.timed_out)
+}
+
+/// A trailer path as the shortcut pass sees it: its motions and the
+/// steering calls they consist of.
+struct TrailerShortcuts<'c, 'a> {
+    cx: &'c mut Ctx<'a>,
+    start: TrailerPose,
+    goal: TrailerPose,
+    motions: Vec<Motion>,
+    calls: Vec<SteerCall>,
+}
+
+/// A drawn stretch: calls `i .. j`, from `qa` to `qb`, of cost `old`.
+struct Stretch {
+    i: usize,
+    j: usize,
+    qa: TrailerPose,
+    qb: TrailerPose,
+    old: f64,
+}
+
+impl TrailerShortcuts<'_, '_> {
+    /// `cost + cusp_penalty · cusps`.
+    fn cost_of(&self, m: &[Motion]) -> f64 {
+        m.iter().map(Motion::cost).sum::<f64>() + self.cx.opt.cusp_penalty * cusps(m) as f64
     }
-    (motions, calls, shortcuts, timed_out)
+
+    /// The index of the first motion of call `c` (the end for `c = n`).
+    fn first(&self, c: usize) -> usize {
+        self.calls.get(c).map_or(self.motions.len(), |k| k.first)
+    }
+}
+
+impl Shortcuts for TrailerShortcuts<'_, '_> {
+    type Cand = Stretch;
+    type Bridge = Vec<Motion>;
+    type Path = (Vec<Motion>, Vec<SteerCall>);
+
+    fn cost(&self) -> f64 {
+        self.cost_of(&self.motions)
+    }
+
+    fn out_of_time(&self) -> bool {
+        self.cx.out_of_time()
+    }
+
+    fn done(&self) -> bool {
+        self.calls.len() < 2
+    }
+
+    fn progress(&self, spent: usize, total: usize) {
+        let left = total - spent;
+        self.cx
+            .report("shortcuts", 1.0 - left as f64 / total.max(1) as f64);
+    }
+
+    fn draw(&mut self, rng: &mut Rng) -> Option<Stretch> {
+        let n = self.calls.len();
+        let (mut i, mut j) = (rng.below(n + 1), rng.below(n + 1));
+        if i > j {
+            std::mem::swap(&mut i, &mut j);
+        }
+        j = j.min(i + MAX_SHORTCUT_SPAN);
+        if j < i + 2 {
+            return None;
+        }
+        let old = self.cost_of(&self.motions[self.first(i)..self.first(j)]);
+        let (qa, qb) = (self.calls[i].from, self.calls[j - 1].to);
+        // |ẋ| ≤ |u|: the straight distance bounds any bridge's cost below.
+        if (qb.x - qa.x).hypot(qb.y - qa.y) >= old - 0.05 {
+            return None;
+        }
+        Some(Stretch { i, j, qa, qb, old })
+    }
+
+    fn steer(&mut self, cands: &[Stretch]) -> Vec<Option<Vec<Motion>>> {
+        use rayon::prelude::*;
+        self.cx.calls += cands.len();
+        let (world, rig, options, t0) = (self.cx.world, self.cx.rig, self.cx.opt, self.cx.t0);
+        cands
+            .par_iter()
+            .map(|c| {
+                // Past the limit a candidate is skipped (the round then
+                // keeps the best of those steered).
+                if options
+                    .time_limit
+                    .is_some_and(|t| t0.elapsed().as_secs_f64() > t)
+                {
+                    return None;
+                }
+                quick_steer(
+                    world,
+                    &rig,
+                    options.margin,
+                    &c.qa,
+                    &c.qb,
+                    deadline_of(t0, options.time_limit),
+                )
+            })
+            .collect()
+    }
+
+    fn evaluate(
+        &mut self,
+        c: &Stretch,
+        bridge: Vec<Motion>,
+        best: f64,
+        pick: Option<f64>,
+    ) -> Option<(f64, (Vec<Motion>, Vec<SteerCall>))> {
+        if self.cost_of(&bridge) >= c.old - 1e-9 {
+            return None;
+        }
+        let (mi, mj) = (self.first(c.i), self.first(c.j));
+        let mut cand: Vec<Motion> = self.motions[..mi].to_vec();
+        let mut cc: Vec<SteerCall> = self.calls[..c.i].to_vec();
+        cc.push(SteerCall {
+            first: mi,
+            len: bridge.len(),
+            from: c.qa,
+            to: c.qb,
+        });
+        let shift = mi + bridge.len();
+        cand.extend(bridge);
+        cand.extend_from_slice(&self.motions[mj..]);
+        cc.extend(self.calls[c.j..].iter().map(|k| SteerCall {
+            first: k.first - mj + shift,
+            ..*k
+        }));
+        let cost = self.cost_of(&cand);
+        if cost >= best - 1e-9 || pick.is_some_and(|p| cost >= p) {
+            return None;
+        }
+        let (_, _, e) = check_motion(
+            self.cx.world,
+            &self.cx.rig,
+            self.start,
+            &cand,
+            self.cx.opt.margin,
+        )?;
+        (hitch_planner::piece::pose_error(&e, &self.goal) <= 1e-7).then_some((cost, (cand, cc)))
+    }
+
+    fn apply(&mut self, (motions, calls): (Vec<Motion>, Vec<SteerCall>)) {
+        self.motions = motions;
+        self.calls = calls;
+    }
 }

@@ -1,5 +1,9 @@
 //! The options of the planners among obstacles, shared by both vehicles.
 
+use std::time::{Duration, Instant};
+
+use hitch_core::Deadline;
+
 /// Planner options (all have defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
@@ -109,5 +113,28 @@ impl TrailerMethod {
             TrailerMethod::Lattice => "lattice",
             TrailerMethod::RrtConnect => "rrt-connect",
         }
+    }
+}
+
+impl Options {
+    /// [`Options::time_limit`] as a [`Deadline`] counted from `t0` (see
+    /// [`deadline_at`]).
+    pub(crate) fn deadline_from(&self, t0: Instant) -> Deadline {
+        deadline_at(t0, self.time_limit)
+    }
+}
+
+/// The deadline `seconds` after `t0`: none for `None`, `+∞`, NaN or an
+/// instant too far to represent; `t0` itself for `seconds ≤ 0` (a limit
+/// already passed). (The planners' clock before `hitch_core::Deadline`
+/// was `t0.elapsed() > seconds`; this is the same limit.)
+pub(crate) fn deadline_at(t0: Instant, seconds: Option<f64>) -> Deadline {
+    match seconds {
+        Some(s) if s.is_finite() && s > 0.0 => Duration::try_from_secs_f64(s)
+            .ok()
+            .and_then(|d| t0.checked_add(d))
+            .map_or(Deadline::none(), Deadline::at),
+        Some(s) if s <= 0.0 => Deadline::at(t0),
+        _ => Deadline::none(),
     }
 }

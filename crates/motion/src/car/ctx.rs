@@ -4,6 +4,7 @@ use std::time::Instant;
 
 use crate::options::{Options, Progress};
 use hitch_car::{Path, Pose, reeds_shepp};
+use hitch_core::Deadline;
 use hitch_world::check::check_path;
 use hitch_world::{Footprint, World};
 
@@ -13,6 +14,8 @@ pub(crate) struct Ctx<'a> {
     pub(crate) radius: f64,
     pub(crate) opt: &'a Options,
     pub(crate) t0: Instant,
+    /// The time limit.
+    pub(crate) deadline: Deadline,
     pub(crate) calls: usize,
     /// Steering-call count at which the current subdivision gives up.
     pub(crate) budget: usize,
@@ -21,9 +24,7 @@ pub(crate) struct Ctx<'a> {
 
 impl Ctx<'_> {
     pub(crate) fn out_of_time(&self) -> bool {
-        self.opt
-            .time_limit
-            .is_some_and(|t| self.t0.elapsed().as_secs_f64() > t)
+        self.deadline.expired()
     }
 
     pub(crate) fn steer(&mut self, a: Pose, b: Pose) -> Option<Path> {

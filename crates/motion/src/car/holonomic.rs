@@ -6,8 +6,9 @@ use std::time::Instant;
 use crate::error::Error;
 use crate::grid::grid_neighbours;
 use crate::open::OpenList;
-use crate::options::Options;
+use crate::options::{Options, deadline_at};
 use hitch_car::Pose;
+use hitch_core::angle::wrap_pi;
 use hitch_world::geom::Point;
 use hitch_world::{Footprint, World};
 
@@ -110,7 +111,7 @@ pub(crate) fn holonomic_path(
     let pts = grid_2d(world, r, cs, cg, opt)?;
     // The heading at each segment's midpoint is the segment direction or
     // its reverse (driving backward), chosen by dynamic programming to
-    // minimize the total turning `Σ |wrap(θᵢ₊₁ − θᵢ)|` from the start
+    // minimize the total turning `Σ |wrap_pi(θᵢ₊₁ − θᵢ)|` from the start
     // heading to the goal heading, plus 0.1 rad per change of direction;
     // linear in between (the corners get the mean), unwrapped.
     let dirs: Vec<f64> = pts
@@ -119,7 +120,7 @@ pub(crate) fn holonomic_path(
         .collect();
     let n = dirs.len();
     let pi = std::f64::consts::PI;
-    let turn = |a: f64, b: f64| wrap(b - a).abs();
+    let turn = |a: f64, b: f64| wrap_pi(b - a).abs();
     // cost[i][k]: best cost up to segment i driven with sign k (0 fwd, 1 rev).
     let mut cost = vec![[f64::INFINITY; 2]; n];
     let mut from = vec![[0usize; 2]; n];
@@ -152,7 +153,7 @@ pub(crate) fn holonomic_path(
     let mut out = vec![[cs[0], cs[1], th]];
     for i in 0..n {
         let (a, b) = (pts[i], pts[i + 1]);
-        let t = th + wrap(dirs[i] + signs[i] as f64 * pi - th);
+        let t = th + wrap_pi(dirs[i] + signs[i] as f64 * pi - th);
         if i > 0 {
             // The corner between two midpoints: the mean heading.
             out.push([a[0], a[1], 0.5 * (th + t)]);
@@ -160,7 +161,7 @@ pub(crate) fn holonomic_path(
         out.push([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), t]);
         th = t;
     }
-    out.push([cg[0], cg[1], th + wrap(goal.theta - th)]);
+    out.push([cg[0], cg[1], th + wrap_pi(goal.theta - th)]);
     Ok(out)
 }
 
@@ -380,7 +381,7 @@ pub(crate) fn grid_se2(
                 clearance: &mut dyn FnMut(usize, &mut Vec<f64>) -> f64| {
         let p = node(k);
         let cq = world.clearance(fp, q);
-        let dt = wrap(p[2] - q.theta).abs();
+        let dt = wrap_pi(p[2] - q.theta).abs();
         let mu = (p[0] - q.x - d * q.theta.cos()).hypot(p[1] - q.y - d * q.theta.sin()) + rho * dt;
         (cq + clearance(k, clear) - mu) / 2.0 >= opt.margin
     };
@@ -392,7 +393,7 @@ pub(crate) fn grid_se2(
     let gq = node(g);
     let heur = |k: usize| {
         let q = node(k);
-        (q[0] - gq[0]).hypot(q[1] - gq[1]) + rho * wrap(q[2] - gq[2]).abs()
+        (q[0] - gq[0]).hypot(q[1] - gq[1]) + rho * wrap_pi(q[2] - gq[2]).abs()
     };
     let mut dist = vec![f64::INFINITY; n];
     let mut prev = vec![usize::MAX; n];
@@ -402,7 +403,8 @@ pub(crate) fn grid_se2(
     // expansions; the optimization stage shortens the result anyway.
     const W: f64 = 2.0;
     heap.push(W * heur(s), s);
-    let t0 = Instant::now();
+    // The grid search gets the whole limit from its own start.
+    let deadline = deadline_at(Instant::now(), opt.time_limit);
     while let Some((f, idx)) = heap.pop() {
         if idx == g {
             break;
@@ -410,10 +412,7 @@ pub(crate) fn grid_se2(
         if f > dist[idx] + W * heur(idx) + 1e-12 {
             continue;
         }
-        if opt
-            .time_limit
-            .is_some_and(|t| t0.elapsed().as_secs_f64() > t)
-        {
+        if deadline.expired() {
             break;
         }
         let ca = clearance(idx, &mut clear);
@@ -478,18 +477,13 @@ pub(crate) fn grid_se2(
     for &k in &ks {
         let q = node(k);
         let prev_th = out.last().map_or(q[2], |p| p[2]);
-        out.push([q[0], q[1], prev_th + wrap(q[2] - prev_th)]);
+        out.push([q[0], q[1], prev_th + wrap_pi(q[2] - prev_th)]);
     }
     let last_th = out.last().map_or(goal.theta, |p| p[2]);
     out.push([
         goal.x + d * goal.theta.cos(),
         goal.y + d * goal.theta.sin(),
-        last_th + wrap(goal.theta - last_th),
+        last_th + wrap_pi(goal.theta - last_th),
     ]);
     Ok(out)
-}
-
-/// Angle wrapped to `(−π, π]`.
-pub(crate) fn wrap(a: f64) -> f64 {
-    hitch_car::angle::wrap_pi(a)
 }

@@ -127,6 +127,7 @@ fn plan_car_with(
         radius,
         opt: options,
         t0,
+        deadline: options.deadline_from(t0),
         calls: 0,
         budget: 0,
         progress,

@@ -2,12 +2,12 @@
 //! ([`crate::CarMethod::RrtConnect`]).
 
 use super::ctx::Ctx;
-use super::holonomic::wrap;
 use super::pieces::{reversed, split_path};
 use crate::error::Error;
 use crate::rrt_connect::{self, Outcome, Space, Tree, Trees};
 use hitch_car::{Path, Pose};
 use hitch_core::Rng;
+use hitch_core::angle::wrap_pi;
 
 /// Step of an RRT-Connect extension (metres of Reeds–Shepp path).
 pub(crate) const RRT_STEP: f64 = 2.0;
@@ -125,7 +125,7 @@ impl Space for CarSpace<'_, '_> {
     }
 
     fn distance(&self, p: &Pose, q: &Pose) -> f64 {
-        (p.x - q.x).hypot(p.y - q.y) + self.radius * wrap(p.theta - q.theta).abs()
+        (p.x - q.x).hypot(p.y - q.y) + self.radius * wrap_pi(p.theta - q.theta).abs()
     }
 
     fn extend(

@@ -7,6 +7,7 @@ use super::motion::Motion;
 use super::rig::Rig;
 use super::steer::quick_steer;
 use crate::options::{Options, Progress};
+use hitch_core::Deadline;
 use hitch_planner::{Method, PlanOptions};
 use hitch_trailer::TrailerPose;
 use hitch_world::World;
@@ -15,7 +16,10 @@ pub(crate) struct Ctx<'a> {
     pub(crate) world: &'a World,
     pub(crate) rig: Rig,
     pub(crate) opt: &'a Options,
+    /// The start of the query (the Laumond budget counts from it).
     pub(crate) t0: Instant,
+    /// The time limit.
+    pub(crate) deadline: Deadline,
     pub(crate) calls: usize,
     pub(crate) progress: Option<Progress<'a>>,
 }
@@ -28,22 +32,9 @@ impl Ctx<'_> {
     }
 }
 
-/// The instant `t0 + limit` (`None` without a limit or if it overflows).
-pub(crate) fn deadline_of(t0: Instant, limit: Option<f64>) -> Option<Instant> {
-    let d = std::time::Duration::try_from_secs_f64(limit?).ok()?;
-    t0.checked_add(d)
-}
-
 impl Ctx<'_> {
-    /// The time limit as an instant (see [`deadline_of`]).
-    pub(crate) fn deadline(&self) -> Option<Instant> {
-        deadline_of(self.t0, self.opt.time_limit)
-    }
-
     pub(crate) fn out_of_time(&self) -> bool {
-        self.opt
-            .time_limit
-            .is_some_and(|t| self.t0.elapsed().as_secs_f64() > t)
+        self.deadline.expired()
     }
 
     /// Exact steering `a → b` with the joint limit, certified.
@@ -64,13 +55,6 @@ impl Ctx<'_> {
     /// [`quick_steer`], counted.
     pub(crate) fn steer_quick(&mut self, a: &TrailerPose, b: &TrailerPose) -> Option<Vec<Motion>> {
         self.calls += 1;
-        quick_steer(
-            self.world,
-            &self.rig,
-            self.opt.margin,
-            a,
-            b,
-            self.deadline(),
-        )
+        quick_steer(self.world, &self.rig, self.opt.margin, a, b, self.deadline)
     }
 }

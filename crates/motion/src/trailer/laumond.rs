@@ -1,24 +1,26 @@
 //! Laumond's scheme for the robot with a trailer: guides of two kinds in
 //! parallel, each subdivided by exact steering.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
-use super::ctx::{Ctx, deadline_of};
+use super::ctx::Ctx;
 use super::lattice::{LOCAL_EXPANSIONS, search};
 use super::motion::{Motion, SteerCall, cusps};
 use super::rig::Rig;
 use super::{guide, subdivide};
 use crate::options::Options;
+use hitch_core::Deadline;
 use hitch_trailer::TrailerPose;
 use hitch_world::World;
 
-/// Seconds Laumond's scheme may take in [`TrailerMethod::Auto`] before
-/// `auto` moves on to direct steering and RRT-Connect (checked where the
-/// time limit is: between guides, before pieces and junction fallbacks).
-/// Issue 8's probe (`examples/trailer_random.rs`): a bay query with a
-/// random goal took 18.7 s, nearly all in the scheme, before RRT-Connect
-/// solved it; with the budget ≤ 1.87 s. Shipped scenarios: ≈ 0.14 s.
-pub(crate) const LAUMOND_BUDGET: f64 = 1.5;
+/// Wall-clock time Laumond's scheme may take in
+/// [`crate::TrailerMethod::Auto`] before `auto` moves on to direct
+/// steering and RRT-Connect: a [`Deadline`] `t0 + LAUMOND_BUDGET`, the
+/// earlier of it and the time limit, checked where the time limit is
+/// (between guides, before pieces and junction fallbacks). Without it a
+/// bay query with a random goal took 18.7 s, nearly all in the scheme,
+/// before RRT-Connect solved it (`RESULTS.md`).
+pub(crate) const LAUMOND_BUDGET: Duration = Duration::from_millis(1500);
 
 /// Laumond's scheme (module docs): the robot guides ([`guide::GUIDES`])
 /// and the axle guides ([`guide::AXLE_GUIDES`]) as two candidates run in
@@ -34,19 +36,15 @@ pub(crate) fn laumond(
     cx: &mut Ctx,
     start: &TrailerPose,
     goal: &TrailerPose,
-    budget: Option<f64>,
+    budget: Option<Duration>,
 ) -> Found {
-    let (world, rig, t0) = (cx.world, cx.rig, cx.t0);
+    let (world, rig, opt) = (cx.world, cx.rig, cx.opt);
     // `auto`: the scheme stops at the budget as at the time limit.
-    let capped = Options {
-        time_limit: match (cx.opt.time_limit, budget) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        },
-        ..*cx.opt
+    let deadline = match budget.and_then(|b| cx.t0.checked_add(b)) {
+        Some(end) => cx.deadline.min(Deadline::at(end)),
+        None => cx.deadline,
     };
-    let opt = &capped;
-    let run = |axle: bool| first_guide(world, &rig, opt, t0, start, goal, axle);
+    let run = |axle: bool| first_guide(world, &rig, opt, deadline, start, goal, axle);
     let ((a, na), (b, nb)) = rayon::join(|| run(false), || run(true));
     cx.calls += na + nb;
     let score =
@@ -66,7 +64,7 @@ pub(crate) fn first_guide(
     world: &World,
     rig: &Rig,
     opt: &Options,
-    t0: Instant,
+    deadline: Deadline,
     start: &TrailerPose,
     goal: &TrailerPose,
     axle: bool,
@@ -77,19 +75,13 @@ pub(crate) fn first_guide(
         &guide::GUIDES
     };
     let mut calls = 0;
-    let late = || {
-        opt.time_limit
-            .is_some_and(|t| t0.elapsed().as_secs_f64() > t)
-    };
     for &gp in list {
-        if late() {
+        if deadline.expired() {
             break;
         }
         // The car planner of the guide gets what is left of the limit.
         let gopt = Options {
-            time_limit: opt
-                .time_limit
-                .map(|t| (t - t0.elapsed().as_secs_f64()).max(1e-9)),
+            time_limit: deadline.remaining().map(|r| r.as_secs_f64().max(1e-9)),
             ..*opt
         };
         let g = if axle {
@@ -107,7 +99,9 @@ pub(crate) fn first_guide(
                 world,
                 rig: *rig,
                 opt,
-                t0,
+                // Its own context: its own start, no progress.
+                t0: Instant::now(),
+                deadline,
                 calls: 0,
                 progress: None,
             };
@@ -123,8 +117,7 @@ pub(crate) fn first_guide(
             &g,
             &mut subdivide::Hooks {
                 local: &mut local,
-                out_of_time: &late,
-                deadline: deadline_of(t0, opt.time_limit),
+                deadline,
             },
         );
         calls += n;

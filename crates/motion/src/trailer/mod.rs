@@ -407,6 +407,7 @@ fn plan_trailer_with(
         rig: *rig,
         opt: options,
         t0,
+        deadline: options.deadline_from(t0),
         calls: 0,
         progress,
     };

@@ -5,6 +5,7 @@ use super::ctx::Ctx;
 use super::motion::{Motion, MotionLaw, SteerCall, simulate};
 use super::steer::quick_steer;
 use crate::error::Error;
+use hitch_core::Deadline;
 use hitch_trailer::TrailerPose;
 
 /// Closes the goal error of an assembled RRT-Connect path (and of any
@@ -49,7 +50,7 @@ pub(crate) fn repair_tail(
         };
         cx.calls += 1;
         // No deadline: the path is found, only its end is mended.
-        let Some(m) = quick_steer(world, &rig, margin, &from, &goal, None) else {
+        let Some(m) = quick_steer(world, &rig, margin, &from, &goal, Deadline::none()) else {
             continue;
         };
         let mut out = motions[..c.first].to_vec();

@@ -156,7 +156,7 @@ impl TrailerSpace<'_, '_> {
         self.cx.calls += pairs.len();
         self.tried.extend(pairs.iter().copied());
         let (world, rig, margin) = (self.cx.world, self.cx.rig, self.cx.opt.margin);
-        let deadline = self.cx.deadline();
+        let deadline = self.cx.deadline;
         let (t0, t1) = (&trees[0], &trees[1]);
         let got: Vec<Option<Vec<Motion>>> = pairs
             .par_iter()

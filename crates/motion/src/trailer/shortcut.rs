@@ -1,7 +1,7 @@
 //! Shortcuts of a trailer path between steering-call boundaries.
 
 use super::certify::check_motion;
-use super::ctx::{Ctx, deadline_of};
+use super::ctx::Ctx;
 use super::motion::{Motion, SteerCall, cusps};
 use super::steer::quick_steer;
 use crate::shortcut::Shortcuts;
@@ -118,26 +118,21 @@ impl Shortcuts for TrailerShortcuts<'_, '_> {
     fn steer(&mut self, cands: &[Stretch]) -> Vec<Option<Vec<Motion>>> {
         use rayon::prelude::*;
         self.cx.calls += cands.len();
-        let (world, rig, options, t0) = (self.cx.world, self.cx.rig, self.cx.opt, self.cx.t0);
+        let (world, rig, margin, deadline) = (
+            self.cx.world,
+            self.cx.rig,
+            self.cx.opt.margin,
+            self.cx.deadline,
+        );
         cands
             .par_iter()
             .map(|c| {
                 // Past the limit a candidate is skipped (the round then
                 // keeps the best of those steered).
-                if options
-                    .time_limit
-                    .is_some_and(|t| t0.elapsed().as_secs_f64() > t)
-                {
+                if deadline.expired() {
                     return None;
                 }
-                quick_steer(
-                    world,
-                    &rig,
-                    options.margin,
-                    &c.qa,
-                    &c.qb,
-                    deadline_of(t0, options.time_limit),
-                )
+                quick_steer(world, &rig, margin, &c.qa, &c.qb, deadline)
             })
             .collect()
     }

@@ -1,11 +1,10 @@
 //! The local planner: hitch's exact steering of the true system,
 //! certified along the way.
 
-use std::time::Instant;
-
 use super::certify::check_motion;
 use super::motion::Motion;
 use super::rig::Rig;
+use hitch_core::Deadline;
 use hitch_planner::{Method, PlanOptions};
 use hitch_trailer::TrailerPose;
 use hitch_world::World;
@@ -15,14 +14,14 @@ use hitch_world::World;
 /// [`hitch_planner::exact::refine_with`] to `ε ≤ 1e-9`, certified by
 /// [`check_motion`] (joint limit included). `deadline` (the planner's time
 /// limit) stops the refinement within one Newton iteration once passed
-/// (`None` when the caller must finish, e.g. the goal repair).
+/// ([`Deadline::none`] when the caller must finish, e.g. the goal repair).
 pub(crate) fn quick_steer(
     world: &World,
     rig: &Rig,
     margin: f64,
     a: &TrailerPose,
     b: &TrailerPose,
-    deadline: Option<Instant>,
+    deadline: Deadline,
 ) -> Option<Vec<Motion>> {
     let robot = &rig.robot;
     let st = hitch_planner::step::nilpotent_step(
@@ -35,7 +34,7 @@ pub(crate) fn quick_steer(
     .ok()?;
     let pieces = st.piece.split(3).ok()?;
     let ro = hitch_planner::exact::RefineOptions {
-        deadline,
+        deadline: deadline.instant(),
         ..Default::default()
     };
     let r = hitch_planner::exact::refine_with(robot, *a, *b, &pieces, &ro).ok()?;

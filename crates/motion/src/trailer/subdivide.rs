@@ -4,6 +4,7 @@ use super::guide::{DS, Guide};
 use super::motion::{Motion, SteerCall};
 use super::rig::Rig;
 use super::steer::{exact_steer, quick_steer};
+use hitch_core::Deadline;
 use hitch_trailer::TrailerPose;
 use hitch_world::World;
 
@@ -22,12 +23,9 @@ pub type Steered = (Vec<Motion>, Vec<SteerCall>);
 pub struct Hooks<'a> {
     /// Motions from the first state to the second, or `None`.
     pub local: &'a mut dyn FnMut(&TrailerPose, &TrailerPose) -> Option<Vec<Motion>>,
-    /// `true` once the time limit has passed (asked from the rayon workers
-    /// too, so `Sync`).
-    pub out_of_time: &'a (dyn Fn() -> bool + Sync),
-    /// The time limit as an instant, passed to the exact steering of each
-    /// piece (`None`: no limit).
-    pub deadline: Option<std::time::Instant>,
+    /// The time limit: asked before every pass, every piece and every
+    /// junction fallback, and passed to the exact steering of each piece.
+    pub deadline: Deadline,
 }
 
 /// Half-widths (metres of arc length) tried for the pieces that span a
@@ -50,7 +48,7 @@ pub(crate) const JUNCTION_SPANS: [f64; 3] = [1.0, 2.0, 3.5];
 /// depend on the number of threads). `None` if no span works, a piece
 /// between adjacent states is refused, or after 600 calls; else
 /// the motions and the calls; with the number of steering calls made.
-/// [`Hooks::out_of_time`] is asked before every pass, before every piece
+/// [`Hooks::deadline`] is asked before every pass, before every piece
 /// of a pass and before the fallbacks of a junction piece (`None` once it
 /// says so: a pass then ends after the pieces already being steered).
 pub fn subdivide(
@@ -129,20 +127,19 @@ pub(crate) fn subdivide_with(
         if todo.is_empty() {
             break;
         }
-        if (hooks.out_of_time)() {
+        if hooks.deadline.expired() {
             return None;
         }
         *calls += todo.len();
         if *calls > MAX_CALLS {
             return None;
         }
-        let late = hooks.out_of_time;
         let deadline = hooks.deadline;
         // `None`: skipped, out of time.
         let got: Vec<Option<Option<Vec<Motion>>>> = todo
             .par_iter()
             .map(|&k| {
-                if late() {
+                if deadline.expired() {
                     return None;
                 }
                 let (i, j, _, _) = pieces[k];
@@ -164,7 +161,7 @@ pub(crate) fn subdivide_with(
             // A refused junction piece: the full exact steering, then the
             // local primitive search.
             let got = if got.is_none() && junction {
-                if (hooks.out_of_time)() {
+                if hooks.deadline.expired() {
                     return None;
                 }
                 *calls += 1;

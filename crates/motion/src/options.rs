@@ -126,8 +126,7 @@ impl Options {
 
 /// The deadline `seconds` after `t0`: none for `None`, `+∞`, NaN or an
 /// instant too far to represent; `t0` itself for `seconds ≤ 0` (a limit
-/// already passed). (The planners' clock before `hitch_core::Deadline`
-/// was `t0.elapsed() > seconds`; this is the same limit.)
+/// already passed). Expired when `t0.elapsed() ≥ seconds`.
 pub(crate) fn deadline_at(t0: Instant, seconds: Option<f64>) -> Deadline {
     match seconds {
         Some(s) if s.is_finite() && s > 0.0 => Duration::try_from_secs_f64(s)

@@ -17,9 +17,9 @@ use hitch_world::World;
 /// [`crate::TrailerMethod::Auto`] before `auto` moves on to direct
 /// steering and RRT-Connect: a [`Deadline`] `t0 + LAUMOND_BUDGET`, the
 /// earlier of it and the time limit, checked where the time limit is
-/// (between guides, before pieces and junction fallbacks). Without it a
-/// bay query with a random goal took 18.7 s, nearly all in the scheme,
-/// before RRT-Connect solved it (`RESULTS.md`).
+/// (between guides, before pieces and junction fallbacks): a query the
+/// scheme cannot solve quickly (some bay queries with random goals spend
+/// many seconds in it) reaches RRT-Connect.
 pub(crate) const LAUMOND_BUDGET: Duration = Duration::from_millis(1500);
 
 /// Laumond's scheme (module docs): the robot guides ([`guide::GUIDES`])
@@ -27,11 +27,10 @@ pub(crate) const LAUMOND_BUDGET: Duration = Duration::from_millis(1500);
 /// parallel (`rayon::join`); within each the guides are tried in order and
 /// the first that subdivides wins; of the two results the cheaper
 /// (`cost + cusp_penalty · cusps`, ties: the robot guide) is kept — the
-/// same on any number of threads. (Planning the robot guides themselves in
-/// parallel and keeping the cheaper was measured slower on the loading bay
-/// from `[6, 5, 0, 0]`, 0.69–0.78 s against 0.17 s for the same path: the
-/// second guide's junction needed the primitive search and competed for
-/// the two cores.)
+/// same on any number of threads. (The robot guides themselves are not
+/// planned in parallel: on the loading bay the second guide's junction
+/// needs the primitive search and competes for the cores, for the same
+/// path.)
 pub(crate) fn laumond(
     cx: &mut Ctx,
     start: &TrailerPose,

@@ -37,8 +37,8 @@
 //!    joint limit) is split at the guide state halfway, recursively, and
 //!    the pieces of each pass are steered in parallel (rayon). Consecutive
 //!    waypoints differ along the heading, so the pieces are near-straight
-//!    and cheap (measured: a 1 m piece on an arc of curvature 0.25 with its
-//!    steady `φ` costs 1.037 = `√(1 + κ²)`, 0.4 ms). Where the natural
+//!    and cheap (a 1 m piece on an arc of curvature `κ` with its steady
+//!    `φ` costs about `√(1 + κ²)`; `RESULTS.md`). Where the natural
 //!    angles of two sections do not meet (a forward-to-reverse cusp: the
 //!    trailer arrives at the angle of the forward arc but the reverse arc
 //!    needs its own; a reversing start; a forward arrival at a goal angle
@@ -53,12 +53,9 @@
 //!    except that the quick exact steering gets the limit as a deadline
 //!    (hitch-planner's `exact::refine_with`, `RefineOptions::deadline`:
 //!    it stops within one Newton iteration; the full `plan()` steering of
-//!    the junctions and the goal repair run to their end). Measured: `--time-limit 0.05` on
-//!    the loading bay used to return the first path after 0.29 s; it now
-//!    stops with [`Error::NoPath`] ("time limit reached before a first
-//!    feasible path") ≈ 0.10 s after the start (0.24–0.25 s wall for the
-//!    whole command, of which 0.15 s is the process and the warm-up of the
-//!    Engel tables: 0.15 s wall with `--time-limit 1e-9`).
+//!    the junctions and the goal repair run to their end). A limit passed
+//!    before a first path is [`Error::NoPath`] ("time limit reached
+//!    before a first feasible path").
 //! 2. **Direct exact steering**: [`hitch_planner::plan()`] with
 //!    [`hitch_planner::Method::Exact`] (end error `ε ≤ 1e-9`, joint limit `φ_max`) from the
 //!    start to the goal; accepted if [`check_motion`] certifies it. Tried
@@ -97,12 +94,11 @@
 //!    likewise; then the trees swap roles. Goal-tree edges are driven back
 //!    with `−u` (the flow of `−u` inverts that of `u`); where that
 //!    reverses the trailer (its unstable direction) the bridge's `1e-9`
-//!    grows (measured to `3e-6`), so an end missing the goal by `> 1e-9` is
+//!    grows (up to `3e-6` over 20 primitives), so an end missing the goal by `> 1e-9` is
 //!    closed by exact steering from one of the last 1–8 call boundaries
 //!    ([`rrt`]'s `repair_tail`). The path gets
 //!    4 × [`Options::trailer_shortcuts`] shortcut
-//!    draws (its detours are long: over seeds 1–20 the median cost fell
-//!    from 40.6 to 32.7 on the bay, 46.5 to 39.6 in the corridor, for median times 0.055 → 0.19 s and 0.15 → 0.28 s). The
+//!    draws (its detours are long; `RESULTS.md`). The
 //!    limit is checked every iteration and every connect step.
 //! 4. **Bidirectional search with motion primitives of the true system**
 //!    (a search-based fallback): a weighted A* from the start and one
@@ -140,15 +136,14 @@
 //!
 //! Before 5, a path of Laumond's scheme or of the lattice whose simulated
 //! end misses the goal by more than `1e-7` gets the tail repair of
-//! RRT-Connect
-//! ([`rrt`]'s `repair_tail`: exact steering to the goal from the
+//! RRT-Connect (`repair.rs`: exact steering to the goal from the
 //! *simulated* state at one of the last 1–8 call boundaries). A Laumond
 //! path's pieces each reach their targets to `1e-9` from their planned
 //! starts, but reversing pieces amplify the small offsets of the states
-//! they actually start from: one of 50 random bay starts of issue 8's probe
-//! (`examples/trailer_random.rs`) ended `1.1e-7` from the goal and was
-//! "no path" before this repair. If the repair fails too, `auto` goes on
-//! to 2–4 (`laumond` alone reports the error).
+//! they actually start from, so a path can end `≈ 1e-7` from the goal
+//! (seen on random bay starts, `hitch-probe motion trailer-random`). If
+//! the repair fails too, `auto` goes on to 2–4 (`laumond` alone reports
+//! the error).
 //!
 //! The plan is re-simulated with the adaptive integrator of
 //! `hitch-trailer` (`rtol = atol = 1e-12`) and every segment certified
@@ -159,20 +154,13 @@
 //! small-time local in the sub-Riemannian quasi-norm (cost `≤ 8‖q̃‖`,
 //! hitch-planner `tests/locality.rs`), but the quasi-norm of a piece
 //! displaced *across* the heading is not small — sideways motion of the
-//! aligned rig is the weight-3 direction, `‖q̃‖ ∝ d^{1/3}`: an earlier trial
-//! with a 2-D grid path, headings from a shortest path over 5° layers and
-//! `φ` interpolated refused every first piece down to 0.10 m (exact cost
-//! 7.6; 0.01 m: 3.3). On the guide the pieces are displaced along the
-//! heading with the true system's `φ`, and cost about their length.
-//! Measured (`cargo run --release -p hitch-world --example trailer_start`,
-//! load ≈ 4): the loading bay from `[6, 5, 0, 0]`, robot guide: 18
-//! pieces, cost 27.187 (guide 18.63 m; the cusp's junction piece costs
-//! 8.0), 1 cusp, arrives reversing (the axle guide: 28.153, 2 cusps, the
-//! goal junction nudges forward at the end); the primitive search alone
-//! took 14–16 s (cost 28.8) and a direct exact steering call fails there
-//! after 0.9 s. The corridor, axle guide: 34 pieces, cost 36.158, 1 cusp
-//! (the primitive search: 41.087, 2 cusps); every robot guide's states
-//! collide there (the trailer cuts the inner corner).
+//! aligned rig is the weight-3 direction, `‖q̃‖ ∝ d^{1/3}`: along a 2-D
+//! grid path with headings from a shortest path over 5° layers and `φ`
+//! interpolated, the steering refuses even 0.10 m pieces (exact cost 7.6).
+//! On the guide the pieces are displaced along the heading with the true
+//! system's `φ`, and cost about their length.
+//! Measured costs, times and success rates: `RESULTS.md` beside this
+//! crate.
 //!
 //! ## No tunnelling: the displacement bound
 //!

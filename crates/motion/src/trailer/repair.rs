@@ -10,10 +10,10 @@ use hitch_trailer::TrailerPose;
 
 /// Closes the goal error of an assembled RRT-Connect path (and of any
 /// path of `auto` or `laumond` that misses the goal by more than `1e-7`,
-/// the acceptance bound: measured once over 50 random bay starts). The goal
+/// the acceptance bound). The goal
 /// tree's primitives are driven back from the bridge to the goal, and
 /// where that drives the trailer in its unstable direction (reversing)
-/// the `≈ 1e-9` end error of the bridge grows (measured up to `3e-6`
+/// the `≈ 1e-9` end error of the bridge grows (up to `3e-6`
 /// over 20 primitives). If the simulated end misses the goal by more than
 /// `1e-9`, the last `k = 1, 2, 3, 4, 6, 8` calls are replaced by the first
 /// stage of exact steering ([`quick_steer`], certified) from the

@@ -32,8 +32,8 @@ pub struct Options {
     /// Shortcut attempts of the trailer planner (each one exact steering
     /// call, 3–300 ms; [`crate::trailer`]).
     pub trailer_shortcuts: usize,
-    /// The trailer planner's method ([`crate::trailer::TrailerMethod`]).
-    pub trailer_method: crate::trailer::TrailerMethod,
+    /// The trailer planner's method ([`TrailerMethod`]).
+    pub trailer_method: TrailerMethod,
 }
 
 impl Default for Options {
@@ -49,7 +49,7 @@ impl Default for Options {
             shortcut_iterations: 300,
             cusp_penalty: 0.0,
             trailer_shortcuts: 12,
-            trailer_method: crate::trailer::TrailerMethod::Auto,
+            trailer_method: TrailerMethod::Auto,
             method: CarMethod::Laumond,
         }
     }

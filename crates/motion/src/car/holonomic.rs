@@ -179,6 +179,10 @@ pub(crate) enum Stage {
     Footprint,
 }
 
+/// The holonomic stages in the order the planner tries them.
+pub(crate) const HOLONOMIC_STAGES: [Stage; 3] =
+    [Stage::OuterDisk, Stage::MidDisk, Stage::Footprint];
+
 impl Stage {
     pub(crate) fn name(self) -> &'static str {
         match self {

@@ -1,12 +1,18 @@
 //! The car planner: Laumond, Jacobs, Taïx & Murray (1994), the scheme of the
 //! seed paper's §3.
 //!
-//! 1. **Holonomic path** of the footprint centre: A* on an 8-connected grid
-//!    over the bounds whose free cells are the centres of disks of radius
-//!    [`Footprint::inner_radius`] (the largest centred disk inside the body,
-//!    so a blocked cell is blocked for every heading: if no holonomic path
-//!    exists, no feasible path does), then string-pulled by exact
-//!    disk sweeps.
+//! 1. **Holonomic path** of the footprint centre, in stages tried in the
+//!    order of one declared list (`holonomic.rs`, `HOLONOMIC_STAGES`; the
+//!    first whose subdivision succeeds wins, and the plan records it in
+//!    [`CarPlan::holonomic_method`]): a disk of the circumscribed radius
+//!    ("outer disk": every heading is free along its path), a disk of the
+//!    mean of the inscribed and circumscribed radii ("mid disk", with a
+//!    tenth of the steering budget), and the footprint itself on an
+//!    `(x, y, θ)` grid ("footprint (x, y, θ)"). The disks' paths are A* on
+//!    an 8-connected grid over the bounds, string-pulled by exact disk
+//!    sweeps; a cell blocked for the inscribed disk
+//!    ([`Footprint::inner_radius`]) is blocked for every heading, so if no
+//!    holonomic path exists, no feasible path does.
 //! 2. **Subdivision**: configurations along the holonomic path carry the
 //!    tangent heading (or its reverse); the Reeds–Shepp shortest path
 //!    ([`hitch_car::reeds_shepp::shortest`]) between two of them is
@@ -47,7 +53,7 @@ use crate::options::{CarMethod, Options, Progress};
 use ctx::Ctx;
 use hitch_car::Pose;
 use hitch_world::{Footprint, Scenario, Vehicle, World};
-use holonomic::{FIELD, Path3, Stage, holonomic_path};
+use holonomic::{FIELD, HOLONOMIC_STAGES, Path3, Stage, holonomic_path};
 pub use plan::CarPlan;
 use rrt::rrt_connect;
 use shortcut::finish;
@@ -152,7 +158,7 @@ fn plan_car_with(
     let mut method = "";
     let mut failures = Vec::new();
     FIELD.with(|f| f.set(None));
-    for stage in [Stage::OuterDisk, Stage::MidDisk, Stage::Footprint] {
+    for stage in HOLONOMIC_STAGES {
         if let Some(f) = cx.progress {
             f(stage.name(), 0.0);
         }

@@ -12,7 +12,8 @@
 //! `lattice` (4, then 5), or `auto`, the default: 1 (given at most
 //! 1.5 s), else 2, else 3 (capped at
 //! 4,000 iterations), else 4, then 5 (the first that finds a
-//! path).
+//! path). The stages 1–4 are the declared list [`AUTO_STAGES`]; each plan
+//! records the stage that found its first path ([`TrailerPlan::stage`]).
 //!
 //! 1. **Laumond's scheme with exact steering** ([`crate::guide`]): a
 //!    holonomic guide path — the car planner of [`crate::plan`] (holonomic
@@ -196,6 +197,7 @@ mod repair;
 mod rig;
 pub mod rrt;
 mod shortcut;
+mod stages;
 mod steer;
 pub mod subdivide;
 
@@ -205,16 +207,14 @@ pub use crate::options::TrailerMethod;
 pub use certify::check_motion;
 pub use motion::{Motion, MotionLaw, SteerCall, cusps, primitive_pose};
 pub use rig::Rig;
+pub use stages::{AUTO_STAGES, Stage};
 
 use crate::error::Error;
 use crate::options::{Options, Progress};
 use ctx::Ctx;
-use field::Field;
 use hitch_trailer::{TrailerPose, Trajectory};
 use hitch_world::check::Clearance;
 use hitch_world::{Scenario, World};
-use lattice::{MAX_EXPANSIONS, search};
-use laumond::{LAUMOND_BUDGET, laumond};
 use motion::simulate;
 
 /// A planned path of the robot with a trailer.
@@ -258,6 +258,8 @@ pub struct TrailerPlan {
     /// `rrt-connect (N nodes)` or `bidirectional primitives + exact
     /// steering`.
     pub method: String,
+    /// The stage that found the first path ([`AUTO_STAGES`]).
+    pub stage: Stage,
     /// The steering calls (and primitives) the motions consist of, in
     /// order: each drives its `from` state to its `to` state.
     pub calls: Vec<SteerCall>,
@@ -290,23 +292,6 @@ impl TrailerPlan {
         }
         Ok(out)
     }
-}
-
-/// The motions and calls unchanged if their simulated end is within
-/// `1e-7` of the goal, else [`repair::repair_tail`]'s repair (module docs: a
-/// Laumond path's reversing pieces amplify the offsets of their starts).
-fn close_goal_error(
-    cx: &mut Ctx,
-    start: TrailerPose,
-    goal: TrailerPose,
-    motions: Vec<Motion>,
-    calls: Vec<SteerCall>,
-) -> Result<(Vec<Motion>, Vec<SteerCall>), Error> {
-    let end = simulate(&cx.rig, start, &motions)?.end();
-    if hitch_planner::piece::pose_error(&end, &goal) <= 1e-7 {
-        return Ok((motions, calls));
-    }
-    repair::repair_tail(cx, start, goal, motions, calls)
 }
 
 /// Plans the scenario's robot with its trailer (module docs).
@@ -401,99 +386,31 @@ fn plan_trailer_with(
     };
     let mut expansions = 0;
     let method_opt = options.trailer_method;
-    // Laumond's scheme; then (auto) direct exact steering, only where the
-    // 2-D grid distance is close to the straight one (an exact steering
-    // call that fails costs up to 1 s; cells with positive clearance:
-    // `disk_clearance` is 0 inside obstacles); then the primitive search.
-    let mut found: Option<(Vec<Motion>, Vec<SteerCall>, String)> = None;
-    if method_opt == TrailerMethod::RrtConnect {
-        cx.report("rrt-connect", 0.0);
-        let (groups, nodes) = rrt::rrt_connect(&mut cx, start, goal, rrt::RRT_ITERATIONS)?;
-        expansions = nodes;
-        let (m, c) = calls_of_groups(rig, start, goal, groups)?;
-        let (m, c) = repair::repair_tail(&mut cx, start, goal, m, c)?;
-        found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
-    }
-    if method_opt == TrailerMethod::Auto || method_opt == TrailerMethod::Laumond {
-        cx.report("laumond", 0.0);
-        let budget = (method_opt == TrailerMethod::Auto).then_some(LAUMOND_BUDGET);
-        found = laumond(&mut cx, &start, &goal, budget);
-        // A Laumond path missing the goal by more than 1e-7 gets the tail
-        // repair; if that fails, `auto` goes on to the other methods.
-        let mut repair_error = None;
-        if let Some((m, c, name)) = found.take() {
-            match close_goal_error(&mut cx, start, goal, m, c) {
-                Ok((m, c)) => found = Some((m, c, name)),
-                Err(e) => repair_error = Some(e),
-            }
-        }
-        if let (None, Some(e), TrailerMethod::Laumond) = (&found, repair_error, method_opt) {
-            return Err(e);
-        }
-        if found.is_none() && method_opt == TrailerMethod::Laumond {
-            return Err(Error::NoPath {
-                reason: if cx.out_of_time() {
-                    format!(
-                        "time limit reached before a first feasible path (laumond, {} exact steering calls)",
-                        cx.calls
-                    )
-                } else {
-                    "laumond: no guide could be subdivided into certified exact steering pieces (try --method rrt-connect or lattice)".into()
-                },
-            });
+    let alone = method_opt != TrailerMethod::Auto;
+    let mut found = None;
+    for &stage in stages::of(method_opt) {
+        let got = match stage {
+            Stage::Laumond => stages::laumond(&mut cx, start, goal, alone)?,
+            Stage::DirectSteering => stages::direct(&mut cx, start, goal),
+            Stage::RrtConnect => stages::rrt_connect(&mut cx, start, goal, alone, &mut expansions)?,
+            Stage::Lattice => Some(stages::lattice(&mut cx, start, goal, &mut expansions)?),
+        };
+        if let Some(f) = got {
+            found = Some((f, stage));
+            break;
         }
     }
-    if found.is_none() && method_opt == TrailerMethod::Auto && !cx.out_of_time() {
-        cx.report("exact steering", 0.0);
-        let field = Field::new(world, [goal.x, goal.y], 1e-6);
-        let straight = (goal.x - start.x).hypot(goal.y - start.y);
-        if field.at([start.x, start.y]) <= 1.1 * straight + 1.0
-            && let Some(m) = cx.steer(&start, &goal)
-        {
-            let call = SteerCall {
-                first: 0,
-                len: m.len(),
-                from: start,
-                to: goal,
-            };
-            found = Some((m, vec![call], "direct exact steering".into()));
-        }
-    }
-    if found.is_none() && method_opt == TrailerMethod::Auto {
-        cx.report("rrt-connect", 0.0);
-        match rrt::rrt_connect(&mut cx, start, goal, rrt::AUTO_ITERATIONS) {
-            Ok((groups, nodes)) => {
-                expansions = nodes;
-                let (m, c) = calls_of_groups(rig, start, goal, groups)?;
-                if let Ok((m, c)) = repair::repair_tail(&mut cx, start, goal, m, c) {
-                    found = Some((m, c, format!("rrt-connect ({nodes} nodes)")));
-                }
-            }
-            // Out of time: the lattice reports the limit.
-            Err(Error::NoPath { .. }) => {}
-            Err(e) => return Err(e),
-        }
-    }
-    let (mut motions, mut calls, method) = match found {
-        Some(f) => f,
-        None => {
-            let groups = search(&mut cx, start, goal, &mut expansions, MAX_EXPANSIONS, 2.0)?;
-            let (m, c) = calls_of_groups(rig, start, goal, groups)?;
-            (
-                m,
-                c,
-                "bidirectional primitives + exact steering".to_string(),
-            )
-        }
+    // Every stage list ends with a stage that finds a path or fails.
+    let Some(((motions, calls, method), stage)) = found else {
+        return Err(Error::NoPath {
+            reason: "internal: no stage of the trailer planner answered".into(),
+        });
     };
     let recheck = |m: &[Motion]| {
         check_motion(world, rig, start, m, options.margin).ok_or_else(|| Error::NoPath {
             reason: "internal: the assembled path failed its re-check".into(),
         })
     };
-    if method.starts_with("bidirectional") {
-        (motions, calls) = close_goal_error(&mut cx, start, goal, motions, calls)?;
-    }
     let (_, _, end) = recheck(&motions)?;
     if hitch_planner::piece::pose_error(&end, &goal) > 1e-7 {
         return Err(Error::NoPath {
@@ -505,7 +422,7 @@ fn plan_trailer_with(
     }
     let initial_cost: f64 = motions.iter().map(Motion::cost).sum();
     // RRT-Connect's paths wander: they get rrt::SHORTCUT_FACTOR times the draws.
-    let draws = if method.starts_with("rrt-connect") {
+    let draws = if stage == Stage::RrtConnect {
         options.trailer_shortcuts * rrt::SHORTCUT_FACTOR
     } else {
         options.trailer_shortcuts
@@ -534,40 +451,7 @@ fn plan_trailer_with(
         initial_cost,
         timed_out,
         method,
+        stage,
         calls,
     })
-}
-
-/// The motions and calls of the primitive search's groups (a primitive, or
-/// a bridge of exact steering); each call's ends from the simulated path
-/// (the last one: the goal).
-fn calls_of_groups(
-    rig: &Rig,
-    start: TrailerPose,
-    goal: TrailerPose,
-    groups: Vec<Vec<Motion>>,
-) -> Result<(Vec<Motion>, Vec<SteerCall>), Error> {
-    let motions: Vec<Motion> = groups.iter().flatten().copied().collect();
-    let tr = simulate(rig, start, &motions)?;
-    let law = MotionLaw::new(&motions)?;
-    let mut calls = Vec::with_capacity(groups.len());
-    let mut first = 0;
-    let mut from = start;
-    for (k, g) in groups.iter().enumerate() {
-        let end = first + g.len();
-        let to = if k + 1 == groups.len() {
-            goal
-        } else {
-            tr.pose_at(law.knots()[end])?
-        };
-        calls.push(SteerCall {
-            first,
-            len: g.len(),
-            from,
-            to,
-        });
-        first = end;
-        from = to;
-    }
-    Ok((motions, calls))
 }

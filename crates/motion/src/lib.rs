@@ -21,7 +21,7 @@
 //! coordinates).
 //!
 //! The search pieces both vehicles share are modules of their own:
-//! the 8-connected grid ([`grid`]), the open list of the best-first
+//! the 8-connected grid (`grid.rs`), the open list of the best-first
 //! searches (`open.rs`), RRT-Connect over a state-space trait
 //! (`rrt_connect.rs`), one shortcut pass (`shortcut.rs`).
 //!
@@ -71,7 +71,7 @@
 //!   rates, with the commands that measure them.
 
 mod error;
-pub mod grid;
+mod grid;
 mod open;
 mod options;
 mod rrt_connect;

@@ -108,3 +108,66 @@ pub(crate) fn shortcut<S: Shortcuts>(s: &mut S, rng: &mut Rng, draws: usize, bat
     }
     pass
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A "path" of numbers whose cost is their sum; a candidate replaces
+    /// element `i` by the bridge value `i`-th draw gives.
+    struct Toy {
+        path: Vec<f64>,
+        next: usize,
+    }
+
+    impl Shortcuts for Toy {
+        type Cand = usize;
+        type Bridge = f64;
+        type Path = Vec<f64>;
+        fn cost(&self) -> f64 {
+            self.path.iter().sum()
+        }
+        fn out_of_time(&self) -> bool {
+            false
+        }
+        fn draw(&mut self, _: &mut Rng) -> Option<usize> {
+            self.next += 1;
+            (self.next % 3 != 0).then_some(self.next % self.path.len())
+        }
+        fn steer(&mut self, cands: &[usize]) -> Vec<Option<f64>> {
+            cands.iter().map(|&i| Some(self.path[i] * 0.5)).collect()
+        }
+        fn evaluate(
+            &mut self,
+            &i: &usize,
+            b: f64,
+            best: f64,
+            pick: Option<f64>,
+        ) -> Option<(f64, Vec<f64>)> {
+            let mut p = self.path.clone();
+            p[i] = b;
+            let c: f64 = p.iter().sum();
+            (c < best - 1e-9 && pick.is_none_or(|q| c < q)).then_some((c, p))
+        }
+        fn apply(&mut self, p: Vec<f64>) {
+            self.path = p;
+        }
+    }
+
+    /// Every draw is spent (those without a candidate too), one shortcut
+    /// per round at most, and the round's cheapest candidate wins.
+    #[test]
+    fn rounds_keep_the_cheapest_candidate() {
+        let mut t = Toy {
+            path: vec![4.0, 1.0, 8.0],
+            next: 0,
+        };
+        // Draws 1, 2 | 4, 5 (3 and 6 give no candidate): rounds of two.
+        let pass = shortcut(&mut t, &mut Rng(0), 6, 2);
+        assert_eq!(pass.accepted, 2);
+        assert!(!pass.timed_out);
+        // Round 1: halving element 1 (−0.5) or 2 (−4): 2 wins. Round 2:
+        // elements 1 (−0.5) and 2 (−2): 2 wins again.
+        assert_eq!(t.path, vec![4.0, 1.0, 2.0]);
+    }
+}

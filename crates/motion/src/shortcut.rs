@@ -132,7 +132,7 @@ mod tests {
         }
         fn draw(&mut self, _: &mut Rng) -> Option<usize> {
             self.next += 1;
-            (self.next % 3 != 0).then_some(self.next % self.path.len())
+            (!self.next.is_multiple_of(3)).then_some(self.next % self.path.len())
         }
         fn steer(&mut self, cands: &[usize]) -> Vec<Option<f64>> {
             cands.iter().map(|&i| Some(self.path[i] * 0.5)).collect()

@@ -84,7 +84,7 @@ pub fn plan_scenario_with_progress(
             progress,
         ),
         Vehicle::Trailer { .. } => Err(Error::Unsupported(
-            "plan::plan plans cars; plan a robot with a trailer with trailer::plan_scenario".into(),
+            "hitch_motion::car plans cars; plan a robot with a trailer with hitch_motion::plan (or trailer::plan_scenario)".into(),
         )),
     }
 }

@@ -307,7 +307,7 @@ pub fn plan_scenario_with_progress(
 ) -> Result<TrailerPlan, Error> {
     let Some(rig) = Rig::of(&scenario.vehicle)? else {
         return Err(Error::Unsupported(
-            "hitch_world::trailer plans trailer vehicles; use plan::plan for a car".into(),
+            "hitch_motion::trailer plans trailer vehicles; use hitch_motion::plan (or car::plan_car) for a car".into(),
         ));
     };
     let pose = |s: &hitch_world::State| {

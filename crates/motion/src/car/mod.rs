@@ -2,7 +2,7 @@
 //! seed paper's §3.
 //!
 //! 1. **Holonomic path** of the footprint centre, in stages tried in the
-//!    order of one declared list (`holonomic.rs`, `HOLONOMIC_STAGES`; the
+//!    order of one declared list (`holonomic/mod.rs`, `HOLONOMIC_STAGES`; the
 //!    first whose subdivision succeeds wins, and the plan records it in
 //!    [`CarPlan::holonomic_method`]): a disk of the circumscribed radius
 //!    ("outer disk": every heading is free along its path), a disk of the

@@ -12,67 +12,10 @@ fn load(name: &str) -> Scenario {
     Scenario::from_file(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
-/// Independent check; returns the least sampled clearance.
+/// Independent check (`hitch_testkit::check_car_plan`); returns the least
+/// dense clearance.
 fn verify(sc: &Scenario, p: &CarPlan) -> f64 {
-    let Vehicle::Car {
-        turning_radius,
-        footprint,
-    } = sc.vehicle
-    else {
-        panic!("car scenario expected");
-    };
-    assert!(!p.pieces.is_empty());
-    let start = p.pieces[0].start();
-    assert!(start.distance(sc.start.pose) < 1e-12, "starts at the start");
-    let end = p.end_pose();
-    assert!(
-        end.distance(sc.goal.pose) < 1e-6,
-        "goal error {}",
-        end.distance(sc.goal.pose)
-    );
-    assert!(
-        hitch_car::angle::wrap_pi(end.theta - sc.goal.pose.theta).abs() < 1e-6,
-        "goal heading"
-    );
-    let mut least = f64::INFINITY;
-    let mut total = 0.0;
-    for w in p.pieces.windows(2) {
-        assert!(
-            w[0].end_pose().distance(w[1].start()) < 1e-8,
-            "pieces are continuous"
-        );
-        assert!(hitch_car::angle::wrap_pi(w[0].end_pose().theta - w[1].start().theta).abs() < 1e-8);
-    }
-    let b = sc.world.bounds();
-    for piece in &p.pieces {
-        // Reeds–Shepp pieces of the scenario's radius: curvature ≤ 1/R.
-        assert!((piece.radius() - turning_radius).abs() < 1e-15);
-        total += piece.length();
-        let poses = piece.sample(1e-3).expect("sampling");
-        for q in poses {
-            let corners = footprint.corners(q).expect("rectangle footprints");
-            for c in corners {
-                assert!(
-                    c[0] > b[0] && c[0] < b[2] && c[1] > b[1] && c[1] < b[3],
-                    "outside the bounds at {q:?}"
-                );
-            }
-            for (i, o) in sc.world.obstacles().iter().enumerate() {
-                assert!(
-                    !hitch_world::geom::polygons_overlap(&corners, &hitch_testkit::polygon_of(o)),
-                    "collides with {} at {q:?}",
-                    sc.world.name(i)
-                );
-            }
-            least = least.min(sc.world.clearance(&footprint, q));
-        }
-    }
-    assert!((total - p.length).abs() < 1e-9 * (1.0 + total));
-    assert!(
-        least >= p.clearance.certified - 1e-12,
-        "certificate is a lower bound"
-    );
-    least
+    hitch_testkit::check_car_plan(sc, p).unwrap_or_else(|e| panic!("independent check: {e}"))
 }
 
 fn run(name: &str) -> CarPlan {

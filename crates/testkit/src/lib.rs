@@ -4,7 +4,8 @@
 //! probes of `hitch-probe` share, written independently of the planners
 //! they check:
 //!
-//! * [`check`]: the independent check of a trailer plan (re-simulation by
+//! * [`check`]: the independent checks of a car plan (exact pieces
+//!   re-sampled every 1 mm) and of a trailer plan (re-simulation by
 //!   `hitch-trailer`'s adaptive integrator, dense samples, the exact
 //!   polygon overlap predicate of `hitch-world::geom`, bounds, joint
 //!   limit, start and goal);
@@ -27,5 +28,5 @@
 pub mod check;
 pub mod sample;
 
-pub use check::{check_plan, ends, polygon_of};
+pub use check::{check_car_plan, check_plan, ends, polygon_of};
 pub use sample::{draw, faces_the_goal};

@@ -1,0 +1,166 @@
+//! Stage 3 of the car planner: random shortcuts, merge, re-check.
+
+use super::ctx::Ctx;
+use super::pieces::{cusps, merge_pieces, split_at};
+use super::plan::CarPlan;
+use crate::error::Error;
+use crate::shortcut::{self, Shortcuts};
+use hitch_car::{Path, Pose};
+use hitch_core::Rng;
+use hitch_world::check::{Clearance, check_path};
+use hitch_world::geom::Point;
+
+/// Optimization by random shortcuts, merge, re-check, the [`CarPlan`].
+pub(crate) fn finish(
+    cx: &mut Ctx,
+    pieces: Vec<Path>,
+    start: Pose,
+    goal: Pose,
+    holonomic: Vec<Point>,
+    method: &'static str,
+) -> Result<CarPlan, Error> {
+    let (world, footprint, radius, options, t0) = (cx.world, cx.fp, cx.radius, cx.opt, cx.t0);
+    let initial_length: f64 = pieces.iter().map(Path::length).sum();
+
+    // Optimization by random shortcuts (rounds of one candidate).
+    let mut rng = Rng(options.seed ^ 0x6869_7463_685f_776f);
+    let iterations = options.shortcut_iterations;
+    let mut car = CarShortcuts {
+        cx,
+        pieces,
+        start,
+        goal,
+    };
+    let pass = shortcut::shortcut(&mut car, &mut rng, iterations, 1);
+    let (shortcuts, timed_out) = (pass.accepted, pass.timed_out);
+    let (cx, pieces) = (car.cx, car.pieces);
+    let mut pieces = merge_pieces(&pieces);
+    let mut clearance = Clearance::NONE;
+    for p in &pieces {
+        match check_path(world, footprint, p, options.margin) {
+            Some(c) => clearance = clearance.merge(c),
+            // Invariant: every kept piece passed check_path; re-checking
+            // the same piece gives the same answer.
+            None => {
+                return Err(Error::NoPath {
+                    reason: "internal: a kept piece failed its re-check".into(),
+                });
+            }
+        }
+    }
+    if pieces.is_empty() {
+        pieces.push(Path::empty(start, radius, hitch_car::Model::ReedsShepp));
+    }
+    Ok(CarPlan {
+        length: pieces.iter().map(Path::length).sum(),
+        cusps: cusps(&pieces),
+        pieces,
+        clearance,
+        seconds: t0.elapsed().as_secs_f64(),
+        holonomic,
+        holonomic_method: method,
+        steer_calls: cx.calls,
+        shortcuts,
+        initial_length,
+        timed_out,
+    })
+}
+
+/// A car path as the shortcut pass sees it: stretches between two arc
+/// lengths `s_a < s_b` (snapped to the ends one draw in ten each), bridged
+/// by the Reeds–Shepp path of their poses.
+struct CarShortcuts<'c, 'a> {
+    cx: &'c mut Ctx<'a>,
+    pieces: Vec<Path>,
+    start: Pose,
+    goal: Pose,
+}
+
+/// A drawn stretch: the path before and after it, and its end poses.
+struct Stretch {
+    prefix: Vec<Path>,
+    suffix: Vec<Path>,
+    a: Pose,
+    b: Pose,
+}
+
+impl CarShortcuts<'_, '_> {
+    /// `length + cusp_penalty · cusps`.
+    fn cost_of(&self, ps: &[Path]) -> f64 {
+        ps.iter().map(Path::length).sum::<f64>() + self.cx.opt.cusp_penalty * cusps(ps) as f64
+    }
+}
+
+impl Shortcuts for CarShortcuts<'_, '_> {
+    type Cand = Stretch;
+    type Bridge = Path;
+    type Path = Vec<Path>;
+
+    fn cost(&self) -> f64 {
+        self.cost_of(&self.pieces)
+    }
+
+    fn out_of_time(&self) -> bool {
+        self.cx.out_of_time()
+    }
+
+    fn progress(&self, spent: usize, total: usize) {
+        if let Some(f) = self.cx.progress
+            && spent.is_multiple_of(16)
+        {
+            f("shortcuts", spent as f64 / total as f64);
+        }
+    }
+
+    fn draw(&mut self, rng: &mut Rng) -> Option<Stretch> {
+        let len: f64 = self.pieces.iter().map(Path::length).sum();
+        let (mut sa, mut sb) = (rng.unit() * len, rng.unit() * len);
+        if sa > sb {
+            std::mem::swap(&mut sa, &mut sb);
+        }
+        // Snap to the ends now and then, so the start and goal stretches improve too.
+        let r = rng.unit();
+        if r < 0.1 {
+            sa = 0.0;
+        } else if r < 0.2 {
+            sb = len;
+        }
+        if sb - sa < 1e-6 {
+            return None;
+        }
+        let (prefix, rest) = split_at(&self.pieces, sa);
+        let (_, suffix) = split_at(&rest, sb - sa);
+        let a = prefix.last().map_or(self.start, Path::end_pose);
+        let b = suffix.first().map_or(self.goal, Path::start);
+        Some(Stretch {
+            prefix,
+            suffix,
+            a,
+            b,
+        })
+    }
+
+    fn steer(&mut self, cands: &[Stretch]) -> Vec<Option<Path>> {
+        cands.iter().map(|c| self.cx.steer(c.a, c.b)).collect()
+    }
+
+    fn evaluate(
+        &mut self,
+        c: &Stretch,
+        bridge: Path,
+        best: f64,
+        pick: Option<f64>,
+    ) -> Option<(f64, Vec<Path>)> {
+        let mut cand = c.prefix.clone();
+        cand.push(bridge);
+        cand.extend_from_slice(&c.suffix);
+        cand.retain(|p| p.length() > 0.0);
+        let cost = self.cost_of(&cand);
+        (cost < best - 1e-9 && pick.is_none_or(|p| cost < p) && self.cx.free(&bridge))
+            .then_some((cost, cand))
+    }
+
+    fn apply(&mut self, path: Vec<Path>) {
+        self.pieces = path;
+    }
+}

@@ -48,3 +48,10 @@ pub enum Error {
     #[error(transparent)]
     Trailer(#[from] hitch_trailer::TrailerError),
 }
+
+impl From<hitch_core::NonFinitePose> for Error {
+    /// A non-finite start or goal is the car's [`hitch_car::Error::NonFinitePose`].
+    fn from(e: hitch_core::NonFinitePose) -> Self {
+        Error::Car(hitch_car::Error::from(e))
+    }
+}

@@ -41,11 +41,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }};
     }
     if args.json {
+        // The JSON fields of `hitch engel` are a contract: the certificate
+        // is printed without the solver stage it records.
+        let mut certificate = serde_json::to_value(g.certificate())?;
+        if let Some(c) = certificate.as_object_mut() {
+            c.remove("stage");
+        }
         let v = serde_json::json!({
             "target": target,
             "length": g.length(),
             "covector": g.covector(),
-            "certificate": g.certificate(),
+            "certificate": certificate,
             "minimizers": all.iter().map(|h| serde_json::json!({
                 "covector": h.covector(), "length": h.length(),
             })).collect::<Vec<_>>(),

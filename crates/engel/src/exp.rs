@@ -33,10 +33,11 @@
 //! ∂u₀ from am(u₀|m) = φ₀ by the implicit function theorem); ∂/∂t is the
 //! velocity u₁X₁ + u₂X₂.
 
+use crate::EngelError;
+use crate::covector::{Covector, controls, wrap};
 use crate::dual::D;
 use crate::group::{Point, product_d, velocity};
 use crate::prec;
-use crate::{Covector, EngelError};
 use hitch_elliptic::{Parameter, ellip_f_mc, jacobi_derivatives_mc};
 use std::f64::consts::PI;
 
@@ -73,12 +74,6 @@ impl Class {
             Class::C7 => "C7",
         }
     }
-}
-
-/// Wrap to (−π, π].
-pub(crate) fn wrap(a: f64) -> f64 {
-    let r = a - 2.0 * PI * (a / (2.0 * PI)).round();
-    if r <= -PI { r + 2.0 * PI } else { r }
 }
 
 /// Elliptic data of a covector with α > 0 (θ already shifted by π if α < 0).
@@ -122,35 +117,6 @@ pub fn classify(lambda: Covector) -> (Class, Option<(f64, f64)>) {
     } else {
         (Class::C3, Some((1.0, 0.0)))
     }
-}
-
-/// (θ(t), c(t)) of the pendulum θ'' = −α sin θ, θ' = c, from λ (exact, via
-/// `hitch_elliptic::Pendulum`; α < 0 by θ ↦ θ + π). NaN for non-finite input.
-pub fn pendulum_state(lambda: Covector, t: f64) -> (f64, f64) {
-    let Covector { theta, c, alpha } = lambda;
-    let (a, shift) = if alpha >= 0.0 {
-        (alpha, 0.0)
-    } else {
-        (-alpha, PI)
-    };
-    let Ok(p) = hitch_elliptic::Pendulum::new(a) else {
-        return (f64::NAN, f64::NAN);
-    };
-    match p.motion(theta + shift, c) {
-        Ok(m) => {
-            let (th, ct) = m.state_at(t);
-            (th - shift, ct)
-        }
-        Err(_) => (f64::NAN, f64::NAN),
-    }
-}
-
-/// The controls (u₁, u₂)(t) = (−sin θ_t, cos θ_t) of the unit-speed
-/// geodesic with initial covector λ.
-pub fn controls(lambda: Covector, t: f64) -> (f64, f64) {
-    let (th, _) = pendulum_state(lambda, t);
-    let (s, c) = th.sin_cos();
-    (-s, c)
 }
 
 // ---------------------------------------------------------------------------

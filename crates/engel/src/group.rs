@@ -121,11 +121,11 @@ impl Symmetry {
             Symmetry::Eps3 => crate::Covector::new(-theta, -c, alpha),
             Symmetry::Psi => crate::Covector::new(theta + std::f64::consts::PI, c, -alpha),
             Symmetry::Eps1 => {
-                let (th, ct) = crate::exp::pendulum_state(lambda, t);
+                let (th, ct) = crate::covector::pendulum_state(lambda, t);
                 crate::Covector::new(th, -ct, alpha)
             }
             Symmetry::Eps2 => {
-                let (th, ct) = crate::exp::pendulum_state(lambda, t);
+                let (th, ct) = crate::covector::pendulum_state(lambda, t);
                 crate::Covector::new(-th, ct, alpha)
             }
         }

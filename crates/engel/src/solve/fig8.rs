@@ -21,8 +21,11 @@
 //! at fixed τ (singular only at sn τ = 0) and shoots on the z-mismatch;
 //! between the two every phase is covered by a regular inner system.
 
-use super::{FAMS, Lm, W, e_in_domain, e_to_w, eresidual, lm_core};
-use crate::exp::{Fam, wrap};
+use super::elliptic::{FAMS, e_in_domain, e_to_w, eresidual};
+use super::newton::{Lm, lm_core};
+use super::normal::W;
+use crate::covector::wrap;
+use crate::exp::Fam;
 use crate::group::Point;
 use crate::prec;
 use hitch_elliptic::{ellip_e_mc, ellip_k_mc};

@@ -80,14 +80,15 @@
 //! Cost: a few ms per call (14 ms for a hard target including the stages
 //! before it); it runs for near-line targets that the line stages miss.
 
-use super::{
-    Certificate, EArc, Geodesic, Multiplicity, Red, W, finish_arc, norm_inf, red_code,
-    scaled_newton_step, unreduce,
-};
+use super::elliptic::{WEIGHTS, e_length};
+use super::newton::scaled_newton_step;
+use super::normal::{W, norm_inf};
+use super::scale::finish_arc;
+use crate::covector::wrap;
 use crate::dual::D;
-use crate::exp::{Class, Fam, wrap};
-use crate::group::{Point, homogeneous_norm, inverse, product, product_d};
-use crate::{Covector, prec};
+use crate::exp::Fam;
+use crate::group::{Point, inverse, product, product_d};
+use crate::prec;
 use hitch_elliptic::ellip_k_mc;
 use std::f64::consts::PI;
 
@@ -206,7 +207,7 @@ fn gresidual(g: Glue, x: &W, q: Point, rw: [f64; 4]) -> Option<(Point, [Point; 4
         for k in 0..3 {
             jac[k][i] = rw[i] * j[k][i] * sc[i];
         }
-        jac[3][i] = -rw[i] * super::WEIGHTS[i] * p[i] * sc[i];
+        jac[3][i] = -rw[i] * WEIGHTS[i] * p[i] * sc[i];
     }
     Some((r, jac))
 }
@@ -437,12 +438,7 @@ pub(super) fn glued_solve_all(q: Point, rw: [f64; 4]) -> Vec<(f64, Solution)> {
         } else {
             glued_to_e(g, &x)
                 .and_then(|(fam, e)| finish_arc(fam, e, flip, q, rw))
-                .map(|c| {
-                    (
-                        super::e_length(c.0, &c.1),
-                        Solution::Elliptic(c.0, c.1, c.2, c.3),
-                    )
-                })
+                .map(|c| (e_length(c.0, &c.1), Solution::Elliptic(c.0, c.1, c.2, c.3)))
                 .or_else(|| in_glued(60.0))
         };
         if let Some(c) = cand {
@@ -641,66 +637,6 @@ fn certify_glued(g: Glue, x: &W, qf: Point, rw: [f64; 4]) -> bool {
     norm_inf(&r) <= prec::SOLVE_RESIDUAL
         && dl <= (prec::LENGTH_CONVERGED * len).max(4.0 * floor)
         && glued_ratio(g, x) <= 1.0 + prec::CUT_SLACK
-}
-
-/// The [`Geodesic`] of a glued answer to the normalized, reduced target
-/// (dilation `l`, reduction `red`, ψ if `flip`), evaluated by the chart
-/// ([`glued_point_at`], [`glued_state_at`]) and certified there.
-pub(super) fn glued_geodesic(
-    g: Glue,
-    x: W,
-    flip: bool,
-    red: Red,
-    l: f64,
-    (w_found, starts): (W, usize),
-    target: Point,
-) -> Geodesic {
-    let arc = EArc {
-        fam: 0,
-        e: x,
-        flip,
-        red: red_code(red),
-        scale: l,
-        glue: Some((g.first, g.same)),
-    };
-    let w = unreduce(red, w_found);
-    let len = w[3] * l;
-    let covector = Covector::new(wrap(w[0]), w[1] / len, w[2] / (len * len));
-    let (th, cs) = glued_state_at(g, &x, 0.5);
-    let sigma = x[3].exp() / l;
-    let m = [th, cs * sigma, sigma * sigma, len];
-    let m = if flip {
-        [m[0] + PI, m[1], -m[2], m[3]]
-    } else {
-        m
-    };
-    let m = unreduce(red, m);
-    let midpoint = Covector::new(wrap(m[0]), m[1], m[2]);
-    let scale = homogeneous_norm(target);
-    let sc = [scale, scale, scale * scale, scale * scale * scale];
-    let residual = arc.point_at_fraction(1.0).map_or(f64::INFINITY, |q| {
-        (0..4)
-            .map(|i| (q[i] - target[i]).abs() / sc[i])
-            .fold(0.0, f64::max)
-    });
-    let ratio = glued_ratio(g, &x);
-    Geodesic {
-        covector,
-        midpoint,
-        length: len,
-        target,
-        arc: Some(arc),
-        certificate: Certificate {
-            residual,
-            class: if g.same { Class::C2 } else { Class::C1 },
-            modulus: Some(1.0),
-            cut_time: len / ratio,
-            t_over_tcut: ratio,
-            iterations: 0,
-            starts,
-            multiplicity: Multiplicity::Unique,
-        },
-    }
 }
 
 #[cfg(test)]
@@ -907,9 +843,11 @@ mod tests {
         let mut worst = 0.0_f64;
         for q in probe(16, 77, -4.5, -2.5) {
             let g = crate::solve(q).expect("near-line target solved");
-            let (l, qh) = super::super::normalize(q).unwrap();
-            let (_, qr) = super::super::reduce(qh);
-            let rw = super::super::near_line_within(qr, 0.3).unwrap().1;
+            let (l, qh) = super::super::normal::normalize(q).unwrap();
+            let (_, qr) = super::super::normal::reduce(qh);
+            let rw = super::super::near_line::near_line_within(qr, 0.3)
+                .unwrap()
+                .1;
             let qf = if qr[1] > 0.0 {
                 [-qr[0], -qr[1], qr[2], -qr[3]]
             } else {
@@ -952,12 +890,12 @@ mod tests {
         let mut worst = 0.0_f64;
         let (mut gmin, mut gmax) = (f64::INFINITY, 0.0_f64);
         for q in probe(40, 99, -2.5, -1.2) {
-            let Some((l, qh)) = super::super::normalize(q) else {
+            let Some((l, qh)) = super::super::normal::normalize(q) else {
                 continue;
             };
             let _ = l;
-            let (_, qr) = super::super::reduce(qh);
-            let Some((_, rw)) = super::super::near_line_within(qr, 0.3) else {
+            let (_, qr) = super::super::normal::reduce(qh);
+            let Some((_, rw)) = super::super::near_line::near_line_within(qr, 0.3) else {
                 continue;
             };
             let (flip, _, cands) = candidates(qr, rw);
@@ -971,7 +909,7 @@ mod tests {
                 let Some(c) = finish_arc(fam, e, flip, qr, rw) else {
                     continue;
                 };
-                let (lg, le) = (glued_length(&x), super::super::e_length(c.0, &c.1));
+                let (lg, le) = (glued_length(&x), super::e_length(c.0, &c.1));
                 let d = (lg - le).abs() / le;
                 let tol = 1e-9_f64.max(1e3 * x[2].powi(3) * (-x[2]).exp());
                 assert!(d <= tol, "{q:?} G {}: glued {lg} elliptic {le}", x[2]);

@@ -26,9 +26,12 @@
 //! ω = 2π (the ε₂ cut time), so the oscillating side is scanned up to
 //! there; ∫τS first vanishes at ω ≈ 8.99, beyond it.
 
-use super::{Lm, W, acceptable, scaled_newton_step};
+use super::accept::acceptable;
+use super::newton::{Lm, lm_core, scaled_newton_step};
+use super::normal::{W, norm_inf, residual_of};
+use crate::covector::pendulum_state;
 use crate::dual::D;
-use crate::exp::{exp_d_capped, pendulum_state};
+use crate::exp::exp_d_capped;
 use crate::group::{Point, product_d};
 use crate::{Covector, prec};
 use std::f64::consts::PI;
@@ -261,16 +264,16 @@ pub(super) fn line_solve(q: Point, rw: [f64; 4]) -> Option<(Lm, W)> {
 /// α, so it is the same at the midpoint). Returns the start-chart point
 /// (for the covector) and the midpoint-chart point (for the evaluation).
 fn polish(w: W, q: Point, rw: [f64; 4]) -> Option<(Lm, W)> {
-    let w = super::lm_core(w, 40, rw, |v| mid_residual(v, q, rw), 3, false).map_or(w, |l| l.w);
+    let w = lm_core(w, 40, rw, |v| mid_residual(v, q, rw), 3, false).map_or(w, |l| l.w);
     let (w, est) = mid_newton(w, q, rw)?;
     if est > prec::LENGTH_CONVERGED {
         return None;
     }
     let (r, _) = mid_residual(&w, q, [1.0; 4])?;
-    let wm = [crate::exp::wrap(w[0]), w[1], w[2], w[3]];
+    let wm = [crate::covector::wrap(w[0]), w[1], w[2], w[3]];
     let l = Lm {
         w: wm,
-        res: super::norm_inf(&r),
+        res: norm_inf(&r),
         iterations: 0,
     };
     if !acceptable(&l) {
@@ -278,7 +281,7 @@ fn polish(w: W, q: Point, rw: [f64; 4]) -> Option<(Lm, W)> {
     }
     let ws = to_start(w);
     let start = Lm {
-        w: [crate::exp::wrap(ws[0]), ws[1], ws[2], ws[3]],
+        w: [crate::covector::wrap(ws[0]), ws[1], ws[2], ws[3]],
         ..l
     };
     Some((start, wm))
@@ -288,10 +291,10 @@ fn polish(w: W, q: Point, rw: [f64; 4]) -> Option<(Lm, W)> {
 /// (normalized target q), refined by Newton on the plain midpoint residual;
 /// None if it does not reach q at least as well as w does.
 pub(super) fn refine_mid(w: W, q: Point) -> Option<W> {
-    let (r0, _) = super::residual_of(w, q)?;
+    let (r0, _) = residual_of(w, q)?;
     let (wm, _) = mid_newton(to_mid(w), q, [1.0; 4])?;
     let (r, _) = mid_residual(&wm, q, [1.0; 4])?;
-    (super::norm_inf(&r) <= super::norm_inf(&r0)).then_some(wm)
+    (norm_inf(&r) <= norm_inf(&r0)).then_some(wm)
 }
 
 /// The certificate of [`polish`] for a start-chart point: for lingering
@@ -323,7 +326,7 @@ fn mid_continuation(w0: W, key0: Point, q: Point, rw: [f64; 4]) -> Option<(Lm, W
             key0[2] + sn * (q[2] - key0[2]),
             key0[3] + sn * (q[3] - key0[3]),
         ];
-        let l = super::lm_core(w, 12, rw, |v| mid_residual(v, qs, rw), 3, false);
+        let l = lm_core(w, 12, rw, |v| mid_residual(v, qs, rw), 3, false);
         match l {
             Some(l) if l.res <= 1e-10 && l.w[3] > 0.0 => {
                 w = l.w;

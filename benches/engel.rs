@@ -9,11 +9,11 @@
 //! * `engel_solve_per_target`: the same solves timed one by one inside
 //!   criterion's measurement loop (`iter_custom`); after the run it prints
 //!   the per-solve distribution (median, p90, p99, max) and the success
-//!   rate over all timed solves — the figures the targets are about
-//!   (median ≤ 50 µs, p99 ≤ 1 ms).
+//!   rate over all timed solves (quoted in `crates/engel/RESULTS.md`).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hitch::engel::{SolveOptions, solve_with};
+use hitch_core::Rng;
 use std::cell::RefCell;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -21,14 +21,8 @@ use std::time::{Duration, Instant};
 const N: usize = 1024;
 
 fn targets(seed: u64) -> Vec<[f64; 4]> {
-    let mut s = seed;
-    let mut unit = move || {
-        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Rng(seed);
+    let mut unit = move || rng.unit();
     (0..N)
         .map(|_| {
             [
@@ -47,8 +41,8 @@ fn bench(c: &mut Criterion) {
         parallel: false,
         ..SolveOptions::default()
     };
-    // Build the lazily initialized tables outside the measurement (the
-    // elliptic-chart table is only touched by hard targets: warm it too).
+    // Build the global solver (its tables) and warm the caches outside the
+    // measurement.
     for q in &t {
         let _ = solve_with(*q, &opts);
     }

@@ -229,6 +229,6 @@ mod tests {
             assert!(fz(&par, p).0.abs() < 1e-13);
         }
         let mc = (1.0 - 0.5_f64) * 1.5;
-        assert_eq!(p1_of_mc(mc), 2.0 * ellip_k_mc(mc));
+        assert!(p1_of_mc(mc).to_bits() == (2.0 * ellip_k_mc(mc)).to_bits());
     }
 }

@@ -6,22 +6,22 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 /// A value with its gradient with respect to three inputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct D {
-    pub v: f64,
-    pub d: [f64; 3],
+    pub(crate) v: f64,
+    pub(crate) d: [f64; 3],
 }
 
 impl D {
-    pub const fn cst(v: f64) -> Self {
+    pub(crate) const fn cst(v: f64) -> Self {
         Self { v, d: [0.0; 3] }
     }
-    pub const fn var(v: f64, i: usize) -> Self {
+    pub(crate) const fn var(v: f64, i: usize) -> Self {
         let mut d = [0.0; 3];
         d[i] = 1.0;
         Self { v, d }
     }
     /// f(self) with f' = `der`.
     #[inline]
-    pub fn chain(self, v: f64, der: f64) -> Self {
+    pub(crate) fn chain(self, v: f64, der: f64) -> Self {
         Self {
             v,
             d: [self.d[0] * der, self.d[1] * der, self.d[2] * der],
@@ -29,7 +29,7 @@ impl D {
     }
     /// A value with partials `du` along `u` and `dm` along `m`.
     #[inline]
-    pub fn lift2(v: f64, u: D, du: f64, m: D, dm: f64) -> Self {
+    pub(crate) fn lift2(v: f64, u: D, du: f64, m: D, dm: f64) -> Self {
         Self {
             v,
             d: [
@@ -40,18 +40,18 @@ impl D {
         }
     }
     #[inline]
-    pub fn sqrt(self) -> Self {
+    pub(crate) fn sqrt(self) -> Self {
         let r = self.v.sqrt();
         self.chain(r, 0.5 / r)
     }
     #[inline]
-    pub fn sin_cos(self) -> (Self, Self) {
+    pub(crate) fn sin_cos(self) -> (Self, Self) {
         let (s, c) = self.v.sin_cos();
         (self.chain(s, c), self.chain(c, -s))
     }
     /// atan2(self, x).
     #[inline]
-    pub fn atan2(self, x: D) -> Self {
+    pub(crate) fn atan2(self, x: D) -> Self {
         let y = self;
         let r2 = y.v * y.v + x.v * x.v;
         let v = y.v.atan2(x.v);

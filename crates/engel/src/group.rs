@@ -177,7 +177,7 @@ mod tests {
             let n = homogeneous_norm(dilate(q, s));
             assert!((n / (s * homogeneous_norm(q)) - 1.0).abs() < 1e-14);
         }
-        assert_eq!(homogeneous_norm([0.0; 4]), 0.0);
+        assert!(homogeneous_norm([0.0; 4]).to_bits() == 0);
     }
 
     #[test]

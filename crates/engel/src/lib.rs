@@ -181,10 +181,6 @@
 //! A failure is always reported as [`EngelError::NoConvergence`], never as
 //! a wrong geodesic: an accepted answer satisfies the residual, cut-time
 //! and length-convergence certificate.
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
-#![deny(clippy::float_cmp)]
-#![allow(clippy::float_cmp)] // exact comparisons against 0 select the class branches on purpose
 
 mod covector;
 mod cut;

@@ -1,38 +1,40 @@
-//! Precision policy: every named tolerance and branch threshold of the crate
-//! (and the ones its tests assert), in one searchable place.
+//! Precision policy: the accuracy promises of the solver, which every
+//! accepted answer satisfies. (The branch thresholds of the exponential
+//! map and the other internal tolerances live here too, crate-private, in
+//! one searchable place.)
 
 /// Closed forms in C1/C2/C3 are used when σt is at least this (below it the
 /// Taylor series is used; the closed forms lose ≈ ε/(σt)³ in v).
-pub const CLOSED_FORM_MIN_SIGMA_T: f64 = 0.3;
+pub(crate) const CLOSED_FORM_MIN_SIGMA_T: f64 = 0.3;
 
 /// Closed forms in C2 are used when the modulus is at least this (below it
 /// the C2 formulas cancel like ε/k⁴, digest §4.2).
-pub const CLOSED_FORM_MIN_K_ROT: f64 = 0.3;
+pub(crate) const CLOSED_FORM_MIN_K_ROT: f64 = 0.3;
 
 /// Closed forms in C2 also need σt at least this.
-pub const CLOSED_FORM_MIN_SIGMA_T_ROT: f64 = 0.6;
+pub(crate) const CLOSED_FORM_MIN_SIGMA_T_ROT: f64 = 0.6;
 
 /// The C6 closed form is used when |ct| is at least this.
-pub const CLOSED_FORM_MIN_CT: f64 = 1.0;
+pub(crate) const CLOSED_FORM_MIN_CT: f64 = 1.0;
 
 /// Order of the Taylor series branch.
-pub const TAYLOR_ORDER: usize = 24;
+pub(crate) const TAYLOR_ORDER: usize = 24;
 
 /// Sub-step bound max|c|·h of the series branch.
-pub const TAYLOR_MAX_CH: f64 = 1.2;
+pub(crate) const TAYLOR_MAX_CH: f64 = 1.2;
 
 /// Sub-step bound σ·h of the series branch (the complex singularities of the
 /// pendulum are at distance ≥ π/(2σ)).
-pub const TAYLOR_MAX_SIGMA_H: f64 = 0.25;
+pub(crate) const TAYLOR_MAX_SIGMA_H: f64 = 0.25;
 
 /// The series branch refuses arcs that need more sub-steps than this.
-pub const TAYLOR_MAX_STEPS: f64 = 1e5;
+pub(crate) const TAYLOR_MAX_STEPS: f64 = 1e5;
 
 /// The solver's cap on the series sub-steps of one evaluation.
-pub const TAYLOR_SOLVER_MAX_STEPS: f64 = 64.0;
+pub(crate) const TAYLOR_SOLVER_MAX_STEPS: f64 = 64.0;
 
 /// Floor of m_c where m-derivatives are taken on the separatrix.
-pub const MC_FLOOR: f64 = 1e-290;
+pub(crate) const MC_FLOOR: f64 = 1e-290;
 
 /// The solver accepts a candidate whose scaled residual
 /// max_i |Exp(λ, ℓ)_i − q_i| / N(q)^{w_i} is at most this.
@@ -53,10 +55,4 @@ pub const MAXWELL_ZERO: f64 = 1e-9;
 
 /// Two geodesics are the same when their normalized covectors differ by
 /// less than this.
-pub const SAME_COVECTOR: f64 = 1e-6;
-
-/// Tolerance of the round-trip tests: relative length error.
-pub const ROUND_TRIP_LENGTH: f64 = 1e-9;
-
-/// Tolerance of the ODE comparison tests (relative to the homogeneous scale).
-pub const ODE_REL: f64 = 1e-12;
+pub(crate) const SAME_COVECTOR: f64 = 1e-6;

@@ -5,27 +5,9 @@
 
 use hitch_engel::Covector;
 
-/// SplitMix64, seeded explicitly.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.uniform()
-    }
-    pub fn sign(&mut self) -> f64 {
-        if self.next_u64() & 1 == 0 { 1.0 } else { -1.0 }
-    }
-}
+/// The workspace's seeded SplitMix64 (`unit()` in [0, 1), `uniform(a, b)`,
+/// `sign()`).
+pub use hitch_core::Rng;
 
 /// The full canonical Hamiltonian system of H = (h₁² + h₂²)/2 in (q, p) ∈ ℝ⁸.
 fn rhs(s: &[f64; 8]) -> [f64; 8] {
@@ -132,7 +114,7 @@ pub fn scaled_dist(a: [f64; 4], b: [f64; 4], s: f64) -> f64 {
 
 /// A C1 covector with modulus k (α = ±σ², phase from θ with |sin(θ/2)| < k).
 pub fn c1(rng: &mut Rng, k: f64, sigma: f64) -> Covector {
-    let half = (k * rng.range(-0.999, 0.999)).asin();
+    let half = (k * rng.uniform(-0.999, 0.999)).asin();
     let sh = half.sin();
     let c = rng.sign() * 2.0 * sigma * ((k - sh) * (k + sh)).max(0.0).sqrt();
     let a = rng.sign();
@@ -142,7 +124,7 @@ pub fn c1(rng: &mut Rng, k: f64, sigma: f64) -> Covector {
 
 /// A C2 covector with modulus k.
 pub fn c2(rng: &mut Rng, k: f64, sigma: f64) -> Covector {
-    let half = rng.range(-1.5, 1.5);
+    let half = rng.uniform(-1.5, 1.5);
     let sh = half.sin();
     let c = rng.sign() * 2.0 * sigma * (1.0 / (k * k) - sh * sh).sqrt();
     let a = rng.sign();
@@ -180,14 +162,14 @@ pub fn near_eight_target(
     weighted: bool,
 ) -> ([f64; 4], [f64; 4]) {
     let s = rng.sign();
-    let rho = 10f64.powf(rng.range(-1.0, 1.0));
+    let rho = 10f64.powf(rng.uniform(-1.0, 1.0));
     let mut p = [0.0; 4];
     for (i, pi) in p.iter_mut().enumerate() {
         if mask & (1 << i) != 0 {
-            let m = if rng.uniform() < 0.5 {
+            let m = if rng.unit() < 0.5 {
                 1.0
             } else {
-                rng.range(0.2, 1.0)
+                rng.uniform(0.2, 1.0)
             };
             *pi = rng.sign() * m;
         }

@@ -3,8 +3,12 @@
 //! central finite differences.
 
 use crate::common::*;
-use hitch_engel::{Class, Covector, classify, exp_map, exp_map_jacobian, prec};
+use hitch_engel::{Class, Covector, classify, exp_map, exp_map_jacobian};
 use std::f64::consts::PI;
+
+/// Tolerance of the comparison with the ODE (relative to the homogeneous
+/// scale).
+const ODE_REL: f64 = 1e-12;
 
 fn check(l: Covector, t: f64, tol: f64) -> f64 {
     let a = exp_map(l, t).unwrap();
@@ -21,7 +25,7 @@ fn every_class_against_ode() {
     let mut run = |name: &str, ls: Vec<(Covector, f64)>| {
         let mut w: f64 = 0.0;
         for (l, t) in ls {
-            w = w.max(check(l, t, prec::ODE_REL));
+            w = w.max(check(l, t, ODE_REL));
         }
         worst.push((name.to_string(), w));
     };
@@ -29,7 +33,7 @@ fn every_class_against_ode() {
     let mut v = Vec::new();
     for &k in &[1e-6, 1e-3, 0.1, 0.5, 0.8, 0.9089, 0.95, 0.99, 0.999_999] {
         for _ in 0..4 {
-            let sg = rng.range(0.5, 2.0);
+            let sg = rng.uniform(0.5, 2.0);
             let l = c1(&mut rng, k, sg);
             for &st in &[1e-4, 0.05, 0.29, 0.31, 1.5, 4.0, 9.0] {
                 v.push((l, st / l.alpha.abs().sqrt()));
@@ -40,7 +44,7 @@ fn every_class_against_ode() {
     let mut v = Vec::new();
     for &k in &[1e-6, 1e-3, 0.05, 0.2, 0.26, 0.5, 0.9, 0.999_999] {
         for _ in 0..4 {
-            let sg = rng.range(0.5, 2.0);
+            let sg = rng.uniform(0.5, 2.0);
             let l = c2(&mut rng, k, sg);
             for &st in &[1e-4, 0.05, 0.31, 1.5, 4.0, 9.0] {
                 let t = st / l.alpha.abs().sqrt();
@@ -82,7 +86,7 @@ fn every_class_against_ode() {
     let mut v = Vec::new();
     for &c in &[1e-5, 0.3, 1.0, -2.5, 7.0] {
         for &t in &[0.1, 1.0, 3.0] {
-            v.push((Covector::new(rng.range(-3.0, 3.0), c, 0.0), t));
+            v.push((Covector::new(rng.uniform(-3.0, 3.0), c, 0.0), t));
         }
     }
     run("C6", v);
@@ -98,13 +102,13 @@ fn near_separatrix() {
     for &e in &[1e-4, 1e-8, 1e-12] {
         for _ in 0..4 {
             let k = 1.0 - e;
-            let l = if rng.uniform() < 0.5 {
+            let l = if rng.unit() < 0.5 {
                 c1(&mut rng, k, 1.0)
             } else {
                 c2(&mut rng, k, 1.0)
             };
             for &t in &[0.5, 3.0, 8.0] {
-                check(l, t, prec::ODE_REL);
+                check(l, t, ODE_REL);
             }
         }
     }
@@ -115,12 +119,12 @@ fn dilation_law() {
     let mut rng = Rng(7);
     for _ in 0..200 {
         let l = Covector::new(
-            rng.range(-3.0, 3.0),
-            rng.range(-3.0, 3.0),
-            rng.range(-3.0, 3.0),
+            rng.uniform(-3.0, 3.0),
+            rng.uniform(-3.0, 3.0),
+            rng.uniform(-3.0, 3.0),
         );
-        let t = rng.range(0.1, 3.0);
-        let r = 10f64.powf(rng.range(-3.0, 3.0));
+        let t = rng.uniform(0.1, 3.0);
+        let r = 10f64.powf(rng.uniform(-3.0, 3.0));
         let a = exp_map(Covector::new(l.theta, l.c / r, l.alpha / (r * r)), r * t).unwrap();
         let b = hitch_engel::group::dilate(exp_map(l, t).unwrap(), r);
         assert!(scaled_dist(a, b, r * t) < 1e-12, "{l:?} {t} {r}");
@@ -134,20 +138,20 @@ fn jacobian_against_central_differences() {
     for i in 0..300 {
         let l = match i % 3 {
             0 => Covector::new(
-                rng.range(-3.0, 3.0),
-                rng.range(-3.0, 3.0),
-                rng.range(-3.0, 3.0),
+                rng.uniform(-3.0, 3.0),
+                rng.uniform(-3.0, 3.0),
+                rng.uniform(-3.0, 3.0),
             ),
             1 => {
-                let k = rng.range(0.01, 0.999);
+                let k = rng.uniform(0.01, 0.999);
                 c1(&mut rng, k, 1.0)
             }
             _ => {
-                let k = rng.range(0.01, 0.999);
+                let k = rng.uniform(0.01, 0.999);
                 c2(&mut rng, k, 1.0)
             }
         };
-        let t = rng.range(0.05, 4.0);
+        let t = rng.uniform(0.05, 4.0);
         let (_, jac) = exp_map_jacobian(l, t).unwrap();
         let h = 1e-6;
         let var = |j: usize, d: f64| -> [f64; 4] {

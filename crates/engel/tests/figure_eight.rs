@@ -36,7 +36,7 @@ fn targets() -> Vec<([f64; 4], [f64; 4])> {
     for mask in 1..16u8 {
         for weighted in [false, true] {
             for e in 1..=8 {
-                let eps = 10f64.powi(-e) * rng.range(0.5, 1.0);
+                let eps = 10f64.powi(-e) * rng.uniform(0.5, 1.0);
                 out.push(near_eight_target(&mut rng, eps, mask, weighted));
             }
         }
@@ -117,11 +117,11 @@ fn brute_force_around_the_figure_eight_family() {
         let sig = (8.0 * 1.160_524_866_265_211 / (3.0 * q[3].abs())).cbrt();
         let starts: Vec<[f64; 4]> = (0..120)
             .map(|_| {
-                let k = 0.908_908_557_548_541 * rng.range(0.99, 1.01);
+                let k = 0.908_908_557_548_541 * rng.uniform(0.99, 1.01);
                 let par = hitch_elliptic::Parameter::from_mc((1.0 - k) * (1.0 + k)).unwrap();
                 let kk = par.complete_k();
-                let t = 4.0 * kk / sig * rng.range(0.995, 1.005);
-                let (sn, cn, dn) = par.sn_cn_dn(rng.range(0.0, 4.0 * kk));
+                let t = 4.0 * kk / sig * rng.uniform(0.995, 1.005);
+                let (sn, cn, dn) = par.sn_cn_dn(rng.uniform(0.0, 4.0 * kk));
                 let (th, c) = (2.0 * (k * sn).atan2(dn), 2.0 * k * sig * cn);
                 if q[3] > 0.0 {
                     [th, c * t, sig * sig * t * t, t]

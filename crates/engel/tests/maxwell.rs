@@ -67,9 +67,9 @@ fn maxwell_points_have_two_minimizers() {
         let (l, t) = from_elliptic(
             true,
             k,
-            rng.range(0.2, 0.8) * kk,
+            rng.uniform(0.2, 0.8) * kk,
             2.0 * kk,
-            rng.range(0.5, 2.0),
+            rng.uniform(0.5, 2.0),
             1.0,
             false,
         );
@@ -82,9 +82,9 @@ fn maxwell_points_have_two_minimizers() {
         let (l, t) = from_elliptic(
             true,
             k,
-            rng.range(0.2, 0.8) * kk,
+            rng.uniform(0.2, 0.8) * kk,
             p1_of_mc(mc),
-            rng.range(0.5, 2.0),
+            rng.uniform(0.5, 2.0),
             1.0,
             neg,
         );
@@ -97,9 +97,9 @@ fn maxwell_points_have_two_minimizers() {
         let (l, t) = from_elliptic(
             false,
             k,
-            rng.range(0.2, 0.8) * kk,
+            rng.uniform(0.2, 0.8) * kk,
             kk,
-            rng.range(0.5, 2.0),
+            rng.uniform(0.5, 2.0),
             1.0,
             false,
         );

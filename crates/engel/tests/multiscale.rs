@@ -33,8 +33,8 @@ fn every_scale_and_subspace() {
     for i in 0..n {
         let mut q = [0.0; 4];
         for c in &mut q {
-            if rng.uniform() >= 0.15 {
-                *c = rng.sign() * 10f64.powf(rng.range(-7.0, 1.5));
+            if rng.unit() >= 0.15 {
+                *c = rng.sign() * 10f64.powf(rng.uniform(-7.0, 1.5));
             }
         }
         let g = match hitch_engel::solve(q) {

@@ -31,13 +31,13 @@ fn probe(seed: u64, n: usize, lo: f64, hi: f64, every: usize, tol: f64) -> Stats
         classes: [0; 4],
     };
     for i in 0..n {
-        let t = rng.range(0.5, 2.0) * rng.sign();
-        let e = 10f64.powf(rng.range(lo, hi)) * t.abs();
+        let t = rng.uniform(0.5, 2.0) * rng.sign();
+        let e = 10f64.powf(rng.uniform(lo, hi)) * t.abs();
         let (a, b, c, d) = (
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
         );
         let q = [
             e * a,
@@ -121,12 +121,12 @@ fn near_line_maxwell_points() {
     let mut rng = Rng(31);
     let mut pairs = 0;
     for i in 0..8 {
-        let t = rng.range(0.7, 1.5) * rng.sign();
-        let e = 10f64.powf(rng.range(-3.5, -2.5)) * t.abs();
+        let t = rng.uniform(0.7, 1.5) * rng.sign();
+        let e = 10f64.powf(rng.uniform(-3.5, -2.5)) * t.abs();
         let (a, c, d) = (
-            rng.range(0.3, 1.0) * rng.sign(),
-            rng.range(0.3, 1.0) * rng.sign(),
-            rng.range(-1.0, -0.3),
+            rng.uniform(0.3, 1.0) * rng.sign(),
+            rng.uniform(0.3, 1.0) * rng.sign(),
+            rng.uniform(-1.0, -0.3),
         );
         let (x, z) = if i % 2 == 0 {
             (0.0, e * c)

@@ -114,10 +114,10 @@ fn brute_force_never_finds_shorter() {
     let (mut targets, mut with_hits, mut hits, mut agree) = (0, 0, 0, 0);
     for _ in 0..20 {
         let q = [
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
         ];
         let n =
             (q[0].powi(4) + q[1].powi(4) + q[2].powi(2) + q[3].abs().powf(4.0 / 3.0)).powf(0.25);
@@ -126,10 +126,10 @@ fn brute_force_never_finds_shorter() {
         let starts: Vec<[f64; 4]> = (0..60)
             .map(|_| {
                 [
-                    rng.range(-std::f64::consts::PI, std::f64::consts::PI),
-                    rng.range(-12.0, 12.0),
-                    rng.range(-60.0, 60.0),
-                    rng.range(0.3, 3.0) * n,
+                    rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+                    rng.uniform(-12.0, 12.0),
+                    rng.uniform(-60.0, 60.0),
+                    rng.uniform(0.3, 3.0) * n,
                 ]
             })
             .collect();
@@ -174,12 +174,12 @@ fn brute_force_near_figure_eight() {
     let pi = std::f64::consts::PI;
     let mut report = Vec::new();
     for case in 0..5 {
-        let v = rng.range(0.2, 2.0) * rng.sign();
-        let e = 10f64.powf(rng.range(-3.0, -1.5));
+        let v = rng.uniform(0.2, 2.0) * rng.sign();
+        let e = 10f64.powf(rng.uniform(-3.0, -1.5));
         let q = [
-            e * rng.range(-1.0, 1.0),
-            e * rng.range(-1.0, 1.0),
-            e * rng.range(-1.0, 1.0),
+            e * rng.uniform(-1.0, 1.0),
+            e * rng.uniform(-1.0, 1.0),
+            e * rng.uniform(-1.0, 1.0),
             v,
         ];
         let n =
@@ -194,17 +194,17 @@ fn brute_force_near_figure_eight() {
             .map(|i| {
                 if i % 3 == 2 {
                     return [
-                        rng.range(-pi, pi),
-                        rng.range(-12.0, 12.0),
-                        rng.range(-60.0, 60.0),
-                        rng.range(0.5, 3.0) * n,
+                        rng.uniform(-pi, pi),
+                        rng.uniform(-12.0, 12.0),
+                        rng.uniform(-60.0, 60.0),
+                        rng.uniform(0.5, 3.0) * n,
                     ];
                 }
-                let k = k0 * rng.range(0.97, 1.02);
+                let k = k0 * rng.uniform(0.97, 1.02);
                 let par = hitch_elliptic::Parameter::from_mc((1.0 - k) * (1.0 + k)).unwrap();
                 let kk = par.complete_k();
-                let t = 4.0 * kk / sig * rng.range(0.98, 1.01);
-                let (sn, cn, dn) = par.sn_cn_dn(rng.range(0.0, 4.0 * kk));
+                let t = 4.0 * kk / sig * rng.uniform(0.98, 1.01);
+                let (sn, cn, dn) = par.sn_cn_dn(rng.uniform(0.0, 4.0 * kk));
                 let (th, c) = (2.0 * (k * sn).atan2(dn), 2.0 * k * sig * cn);
                 // α < 0 is ψ of α > 0 (θ + π).
                 if v > 0.0 {

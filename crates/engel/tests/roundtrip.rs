@@ -5,6 +5,9 @@ use hitch_elliptic::Parameter;
 use hitch_engel::{Covector, cut_time, exp_map, p1_of_mc, solve};
 use std::f64::consts::PI;
 
+/// Tolerance of the round trips: relative length error.
+const ROUND_TRIP_LENGTH: f64 = 1e-9;
+
 /// A covector from the elliptic coordinates of §4.1 (σ, class, k, τ, p) and
 /// the time t; `neg` applies ψ (α < 0).
 pub fn from_elliptic(
@@ -50,20 +53,20 @@ pub fn from_elliptic(
 
 /// Draw a case of the given region.
 pub fn case(rng: &mut Rng, region: usize) -> (Covector, f64) {
-    let sigma = 10f64.powf(rng.range(-3.0, 3.0));
-    let neg = rng.uniform() < 0.5;
+    let sigma = 10f64.powf(rng.uniform(-3.0, 3.0));
+    let neg = rng.unit() < 0.5;
     let s = rng.sign();
-    let class1 = rng.uniform() < 0.6;
-    let mut frac = rng.range(0.02, 0.98);
+    let class1 = rng.unit() < 0.6;
+    let mut frac = rng.uniform(0.02, 0.98);
     let k = match region {
-        0 => rng.range(0.02, 0.98),
-        1 => 1.0 - 10f64.powf(-rng.range(2.0, 9.0)),
-        2 => 10f64.powf(-rng.range(2.0, 6.0)),
+        0 => rng.uniform(0.02, 0.98),
+        1 => 1.0 - 10f64.powf(-rng.uniform(2.0, 9.0)),
+        2 => 10f64.powf(-rng.uniform(2.0, 6.0)),
         3 => {
-            frac = 1.0 - 10f64.powf(-rng.range(2.0, 5.0));
-            rng.range(0.02, 0.995)
+            frac = 1.0 - 10f64.powf(-rng.uniform(2.0, 5.0));
+            rng.uniform(0.02, 0.995)
         }
-        _ => rng.range(0.05, 0.98),
+        _ => rng.uniform(0.05, 0.98),
     };
     let mc = (1.0 - k) * (1.0 + k);
     let kk = hitch_elliptic::ellip_k_mc(mc);
@@ -72,14 +75,14 @@ pub fn case(rng: &mut Rng, region: usize) -> (Covector, f64) {
             // x z = 0: ε-fixed geodesics (τ ∈ {0, K, 2K, 3K}).
             kk * (rng.next_u64() % 4) as f64
         } else {
-            rng.range(0.0, 4.0 * kk)
+            rng.uniform(0.0, 4.0 * kk)
         };
         (tau, frac * p1_of_mc(mc))
     } else {
         let tau = if region == 4 {
             kk * (rng.next_u64() % 2) as f64
         } else {
-            rng.range(0.0, 2.0 * kk)
+            rng.uniform(0.0, 2.0 * kk)
         };
         (tau, frac * kk)
     };
@@ -125,7 +128,7 @@ fn round_trips() {
             n_all += 1;
             near_total += usize::from(near);
             let g = match solve(q) {
-                Ok(g) if (g.length() - t).abs() / t < hitch_engel::prec::ROUND_TRIP_LENGTH => g,
+                Ok(g) if (g.length() - t).abs() / t < ROUND_TRIP_LENGTH => g,
                 Ok(g) => {
                     fails.push(format!(
                         "region {region} {l:?} t {t} t/tc={}: length {} {:?}",

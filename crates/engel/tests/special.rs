@@ -74,7 +74,7 @@ fn plane_z_v_zero_and_axes() {
     );
     let mut rng = Rng(17);
     for _ in 0..10 {
-        let q = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), 0.0, 0.0];
+        let q = [rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), 0.0, 0.0];
         let all = solve_all(q).unwrap();
         for g in &all {
             assert!(
@@ -100,7 +100,7 @@ fn seed_figure_eight_controls_agree_with_the_solver() {
     for &v1 in &[0.7, -3.0, 12.5] {
         let sigma = (8.0 * e / (3.0 * f64::abs(v1))).cbrt() * f64::signum(v1);
         let tcut = 4.0 * kk / sigma.abs();
-        let phi = rng.range(0.0, tcut);
+        let phi = rng.uniform(0.0, tcut);
         let uhat = |t: f64| -> (f64, f64) {
             let (sn, _, dn) =
                 hitch_elliptic::jacobi_sn_cn_dn_mc(sigma.abs() * (phi + tcut - t), mc);

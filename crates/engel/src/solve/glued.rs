@@ -741,14 +741,8 @@ mod tests {
     /// Near-line targets q = (0, T, 0, T³/6) + (εa, ε²b, εc, ε²d) (T = ±1,
     /// normalized and reduced like the solver does).
     fn probe(n: usize, seed: u64, lo: f64, hi: f64) -> Vec<Point> {
-        let mut s = seed;
-        let mut unit = move || {
-            s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = s;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = hitch_core::Rng(seed);
+        let mut unit = move || rng.unit();
         (0..n)
             .map(|_| {
                 let t = if unit() < 0.5 { 1.0 } else { -1.0 };
@@ -915,7 +909,7 @@ mod tests {
                 assert!(d <= tol, "{q:?} G {}: glued {lg} elliptic {le}", x[2]);
                 n += 1;
                 (gmin, gmax) = (gmin.min(x[2]), gmax.max(x[2]));
-                if tol == 1e-9 {
+                if tol.to_bits() == 1e-9_f64.to_bits() {
                     tight += 1;
                     worst = worst.max(d);
                 }

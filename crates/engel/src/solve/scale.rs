@@ -159,14 +159,8 @@ mod arc_brute {
     /// answer's length (off the cut locus the minimizer is unique).
     #[test]
     fn near_line_arcs_brute_force_and_branches() {
-        let mut s = 77u64;
-        let mut unit = move || {
-            s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = s;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = hitch_core::Rng(77u64);
+        let mut unit = move || rng.unit();
         let tables = &crate::Solver::global().tables;
         let mut cases = 0;
         let mut report = Vec::new();

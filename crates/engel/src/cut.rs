@@ -1,5 +1,5 @@
 //! The cut time t_cut(λ) = the first Maxwell time of the discrete symmetries
-//! (digest §6–7; Ardentov & Sachkov, ESAIM COCV 2015):
+//! (`docs/math/engel.md#cut-time`; Ardentov & Sachkov, ESAIM COCV 2015):
 //!
 //! | class | t_cut |
 //! |---|---|
@@ -215,7 +215,7 @@ mod tests {
         assert!((2.0 * ellip_e_mc(mc) - ellip_k_mc(mc)).abs() < 1e-14);
     }
 
-    /// p_z/K against the digest's table (§6).
+    /// p_z/K against tabulated values.
     #[test]
     fn pz_table() {
         for &(k, r) in &[(0.95, 1.412), (0.99, 1.177), (0.92, f64::NAN)] {

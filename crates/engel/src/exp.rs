@@ -1,18 +1,18 @@
-//! The exponential map Exp(λ, t) in closed form (digest §2–4), its Jacobian,
+//! The exponential map Exp(λ, t) in closed form (`docs/math/engel.md#the-exponential-map`), its Jacobian,
 //! the pendulum state and the classification of covectors.
 //!
 //! ## Evaluation strategy
 //! * α < 0 is reduced to α > 0 by the inversion ψ:
 //!   Exp(θ, c, α, t) = ψ(Exp(θ − π, c, −α, t)).
 //! * **C1 / C3** (oscillation, separatrix), when σt ≥ [`prec::CLOSED_FORM_MIN_SIGMA_T`]:
-//!   the σ-free functions X, Y, Z, V of §4 with u = u₀ + σt, written so that
+//!   the σ-free functions X, Y, Z, V (`docs/math/engel.md#the-exponential-map`) with u = u₀ + σt, written so that
 //!   no 1/k² appears: with ∫₀ᵘ sn² = S(u) and m S(u) = u − E(u),
 //!   2m I(u) = (2/3)(m u + (1 − 2m) m S(u)) + (4/3) m sn cn dn. m_c comes
 //!   from the pendulum state as cos²(θ/2) − c²/(4α) (never 1 − k²), and the
 //!   separatrix is the m_c = 0 case of the same formulas (sn → tanh,
 //!   E(u) → tanh u) through hitch-elliptic's `_mc` entry points.
 //! * **C2** (rotation), when σt ≥ the same bound and k ≥ [`prec::CLOSED_FORM_MIN_K_ROT`]:
-//!   the §4 formulas in w = w₀ + σt/k.
+//!   the same formulas in w = w₀ + σt/k.
 //! * **C6** (α = 0) with |ct| ≥ [`prec::CLOSED_FORM_MIN_CT`]: trigonometric closed form.
 //! * **C4, C5, C7**: straight lines (−t sin θ, t cos θ, 0, (t³/6) cos θ).
 //! * **Everything else** — short arcs (σt small: C1 near a segment, C2 with
@@ -21,9 +21,9 @@
 //!   the recurrences for sin θ(t), cos θ(t) and the Cauchy products to order
 //!   [`prec::TAYLOR_ORDER`], on sub-steps with σh ≤ 1/4 and
 //!   max|c| h ≤ 1.2, composed exactly by the group law
-//!   (Exp(λ, s + h) = Exp(λ, s) · Exp(λ_s, h), digest §5). This is where the
-//!   naive closed forms cancel catastrophically (digest §4.2: relative errors
-//!   1e-7 at k = 0.063 in C2); the series has no cancellation and a tail
+//!   (Exp(λ, s + h) = Exp(λ, s) · Exp(λ_s, h), the phase shift of
+//!   `docs/math/engel.md#symmetries-and-dilations`). This is where the
+//!   naive closed forms cancel catastrophically (`docs/math/engel.md#short-arcs`); the series has no cancellation and a tail
 //!   below 1e-19. It is a series, not a step-size-controlled ODE integrator:
 //!   its error is fixed by the order and the step bounds above.
 //!
@@ -41,7 +41,7 @@ use crate::prec;
 use hitch_elliptic::{Parameter, ellip_f_mc, jacobi_derivatives_mc};
 use std::f64::consts::PI;
 
-/// The class of a covector λ = (θ, c, α) on the cylinder H = ½ (digest §2.1),
+/// The class of a covector λ = (θ, c, α) on the cylinder H = ½ (`docs/math/engel.md#classes`),
 /// i.e. the motion of the pendulum θ'' = −α sin θ, E = c²/2 − α cos θ.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Class {
@@ -192,7 +192,7 @@ fn closed_c1(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
     Some([x / sigma, y / sigma, z / al, v / (al * sigma)])
 }
 
-/// The σ-free C1 functions X, Y, Z, V of §4 at u₀, u = u₀ + st.
+/// The σ-free C1 functions X, Y, Z, V at u₀, u = u₀ + st.
 fn core_c1(par: &Parameter, m: D, k: D, u0: D, u: D, st: D) -> [D; 4] {
     let a = ell(par, u0, m);
     let b = ell(par, u, m);
@@ -236,7 +236,7 @@ fn closed_c2(th: D, c: D, al: D, t: f64) -> Option<[D; 4]> {
     Some([x / sigma, y / sigma, z / al, v / (al * sigma)])
 }
 
-/// The σ-free C2 functions of §4 at w₀, w = w₀ + dw, direction s.
+/// The σ-free C2 functions at w₀, w = w₀ + dw, direction s.
 #[allow(clippy::too_many_arguments)]
 fn core_c2(par: &Parameter, m: D, mc: D, k: D, w0: D, w: D, dw: D, s: f64) -> [D; 4] {
     let a = ell(par, w0, m);
@@ -265,7 +265,7 @@ pub(crate) enum Fam {
 }
 
 /// The σ = 1 end point (X, Y, Z, V) in the elliptic chart (ℓ = ln m_c, τ, p)
-/// of §4.1 (C1: u₀ = τ − p, u = τ + p; C2: w₀ = τ − p, w = τ + p), with its
+/// of `docs/math/engel.md#elliptic-coordinates` (C1: u₀ = τ − p, u = τ + p; C2: w₀ = τ − p, w = τ + p), with its
 /// derivatives in (ℓ, τ, p). No pass through (θ, c): near the separatrix this
 /// keeps the phase that the covector chart loses (e^{σt} sensitivity).
 pub(crate) fn elliptic_end(fam: Fam, ell_mc: f64, tau: f64, p: f64) -> Option<(Point, [Point; 3])> {

@@ -8,7 +8,7 @@
 pub(crate) const CLOSED_FORM_MIN_SIGMA_T: f64 = 0.3;
 
 /// Closed forms in C2 are used when the modulus is at least this (below it
-/// the C2 formulas cancel like ε/k⁴, digest §4.2).
+/// the C2 formulas cancel like ε/k⁴, `docs/math/engel.md#short-arcs`).
 pub(crate) const CLOSED_FORM_MIN_K_ROT: f64 = 0.3;
 
 /// Closed forms in C2 also need σt at least this.

@@ -147,7 +147,7 @@ pub fn integrate_controls_richardson(u: &dyn Fn(f64) -> (f64, f64), t1: f64, n: 
     ]
 }
 
-/// A target next to a figure-eight point q₈ = δ_ρ(0, 0, 0, ±1) (digest §9),
+/// A target next to a figure-eight point q₈ = δ_ρ(0, 0, 0, ±1) (`docs/math/engel.md#figure-eight-points`),
 /// returned with q₈: the perturbation (a, b, c, d) has the components of
 /// `mask` (bits x = 1, y = 2, z = 4, v = 8) nonzero, each ±U(0.2, 1) or,
 /// with probability ½, exactly ±1; it is applied at the scale ε either
@@ -187,7 +187,7 @@ pub fn near_eight_target(
 }
 
 /// The length of the figure-eights to (0, 0, 0, v): 4K(k₀)·(3|v|/(8E(k₀)))^{1/3}
-/// (digest §9, K(k₀) = 2.321049732530421, E(k₀) = 1.160524866265211).
+/// (`docs/math/engel.md#figure-eight-points`, K(k₀) = 2.321049732530421, E(k₀) = 1.160524866265211).
 pub fn eight_length(v: f64) -> f64 {
     4.0 * 2.321_049_732_530_421 * (3.0 * v.abs() / (8.0 * 1.160_524_866_265_211)).cbrt()
 }

@@ -1,4 +1,4 @@
-//! Targets next to the figure-eight points δ_ρ(0, 0, 0, ±1) (digest §9:
+//! Targets next to the figure-eight points δ_ρ(0, 0, 0, ±1) (`docs/math/engel.md#figure-eight-points`:
 //! a one-parameter family of minimizers, k = k₀, where f_z has a double
 //! root and t_cut is ill-conditioned), in every direction and at every
 //! scale: the solver must return a certified geodesic for all of them,
@@ -19,7 +19,7 @@ use rayon::prelude::*;
 /// bound is asserted with C = 8 (the planner's locality constant).
 const C_LOCAL: f64 = 8.0;
 
-/// The targets of the issue (reported as failures) and a seeded sweep:
+/// Targets once reported as failures, and a seeded sweep:
 /// all 15 masks of perturbed components × Euclidean / homogeneous
 /// perturbation × ε = 10⁻¹ … 10⁻⁸ (240 targets).
 fn targets() -> Vec<([f64; 4], [f64; 4])> {

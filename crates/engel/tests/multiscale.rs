@@ -3,7 +3,7 @@
 //! independently, so the targets mix scales (the dilation only removes one
 //! of them), sit on the planes x = 0, z = 0, z = v = 0, on the axes, next to
 //! the abnormal lines and the figure-eight points by chance. Every target
-//! must be solved (the "for every end point"), its certificate
+//! must be solved, its certificate
 //! must hold (residual, t ≤ t_cut), `point_at(length)` must be the target
 //! and, for every `every`-th target, the controls integrated independently
 //! (RK4 + Richardson of the horizontal system) must reach it within 1e-9

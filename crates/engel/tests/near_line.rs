@@ -13,7 +13,7 @@ struct Stats {
     arcs: usize,
     checked: usize,
     worst: f64,
-    /// Targets per sign class (s₁ < 0, s₂ < 0) of notes/near-line.md:
+    /// Targets per sign class (s₁ < 0, s₂ < 0) (`docs/math/engel.md#abnormal-lines`):
     /// s₁ = sign(T)(v − T³/6)/ε², s₂ = s₁ − sign(T) x z/ε².
     classes: [usize; 4],
 }

@@ -185,7 +185,8 @@ fn brute_force_near_figure_eight() {
         let n =
             (q[0].powi(4) + q[1].powi(4) + q[2].powi(2) + q[3].abs().powf(4.0 / 3.0)).powf(0.25);
         let best = solve(q).unwrap().length();
-        // Starts on and around the figure-eight family of digest §9
+        // Starts on and around the figure-eight family
+        // (`docs/math/engel.md#figure-eight-points`)
         // (k ≈ k₀ = 0.9089…, T ≈ 4K(k₀)/σ with σ³ = 8E(k₀)/(3|v|), any
         // phase), plus fully random ones.
         let k0 = 0.908_908_557_548_541_f64;

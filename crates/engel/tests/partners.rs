@@ -1,6 +1,6 @@
 //! Maxwell partners on x = 0 and z = 0 for the answers of every stage:
 //! ε₁ (z = 0) and ε₂ (x = 0) map a geodesic to the target onto a geodesic
-//! of the same length to the same target (digest §5), so when the image
+//! of the same length to the same target (`docs/math/engel.md#maxwell-strata`), so when the image
 //! differs from the answer both are minimizers and `solve_all` must
 //! return both. The image is built here from the answer's controls alone
 //! (ε₁: u(ℓ − t); ε₂: (−u₁, u₂)(ℓ − t); ε₃: (−u₁, u₂)(t)), checked to reach

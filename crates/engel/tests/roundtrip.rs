@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 /// Tolerance of the round trips: relative length error.
 const ROUND_TRIP_LENGTH: f64 = 1e-9;
 
-/// A covector from the elliptic coordinates of §4.1 (σ, class, k, τ, p) and
+/// A covector from the elliptic coordinates (`docs/math/engel.md#elliptic-coordinates`) (σ, class, k, τ, p) and
 /// the time t; `neg` applies ψ (α < 0).
 pub fn from_elliptic(
     class1: bool,
@@ -99,7 +99,7 @@ pub fn near_abnormal_line(q: [f64; 4]) -> bool {
     eps < 0.3 && y.abs() > 0.5 && (v - y.powi(3) / 6.0).abs() < 0.2
 }
 
-/// Success of one round trip (the definition, no other): `solve`
+/// Success of one round trip (the only definition used): `solve`
 /// returns Ok, |ℓ − t|/t ≤ 1e-9, and (checked on every 6th case, all
 /// classes and regions) the returned controls, integrated by RK4 +
 /// Richardson here, reach q within 1e-9 in the scaled distance. A returned

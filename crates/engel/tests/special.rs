@@ -91,7 +91,7 @@ fn plane_z_v_zero_and_axes() {
 
 /// The seed paper's reparking controls (cont1)–(cont2) with σ from (sigma),
 /// reversed in time (û(t) = −u(t_cut − t)), steer 0 → (0, 0, 0, v₁) in the
-/// time 4K(k₀)/|σ| that the solver returns: digest and paper agree.
+/// time 4K(k₀)/|σ| that the solver returns (`docs/math/engel.md#figure-eight-points`).
 #[test]
 fn seed_figure_eight_controls_agree_with_the_solver() {
     let (k0, mc) = k0();

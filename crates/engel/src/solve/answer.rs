@@ -187,7 +187,7 @@ pub(super) fn solve_all_with(
         let mut all = vec![main];
         if xz || zz {
             // The images in the chart: the phase τ ↦ 2K − τ (ε₁), −τ (ε₂),
-            // τ + 2K (ε₃) in C1, −τ in C2 (digest §5, up to the reduction
+            // τ + 2K (ε₃) in C1, −τ in C2 (`docs/math/engel.md#maxwell-strata`, up to the reduction
             // and the flip, which commute with them); each is kept only if
             // it reaches the target (same m_c, p: same cut ratio).
             let kk = ellip_k_mc(e[0].exp());

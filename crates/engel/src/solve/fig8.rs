@@ -2,9 +2,9 @@
 //! one-dimensional shooting in the pendulum phase τ of the elliptic chart.
 //!
 //! At k = k₀, p = 2K(k₀) every phase τ of the C1 family reaches the same
-//! point (0, 0, 0, 8E(k₀)/(3σ³)) (digest §9): the Jacobian in τ vanishes
+//! point (0, 0, 0, 8E(k₀)/(3σ³)) (`docs/math/engel.md#figure-eight-points`): the Jacobian in τ vanishes
 //! there, and every Newton method started in a generic chart stalls. Near
-//! that point the end point is, to first order in (δp, δk), by §4.1,
+//! that point the end point is, to first order in (δp, δk), by the midpoint form of the C1 end point,
 //! x ∝ sn τ dn τ δp, y ∝ (2E(p) − p)(k, p) (no τ), z ∝ cn τ f_z(p, k) —
 //! so for each fixed τ the three equations (y, z, v) in (ℓ = ln m_c, p,
 //! ln σ) are regular, and x = 0 is one scalar equation F(τ) = 0. The scan
@@ -87,8 +87,7 @@ pub(super) fn fig8_solve(q: Point, max_it: usize, accept: &dyn Fn(Lm) -> Option<
         [0, 2]
     };
     // A coarse grid of phases first, a fine one if it misses the root
-    // (eight_probe, 10 000 targets: 48 alone missed 1, p99 0.6 ms; 96
-    // alone, p99 3.4 ms).
+    // (48 alone misses rare roots; 144 alone is slower in the tail).
     [48, 144].into_iter().find_map(|n| {
         order
             .into_iter()

@@ -41,11 +41,10 @@ pub struct Certificate {
     /// ℓ / t_cut(λ) ∈ [0, 1] (up to [`prec::CUT_SLACK`]) as computed from
     /// λ. Next to the figure-eight points (k ≈ k₀, p ≈ 2K) t_cut(λ) is
     /// ill-conditioned (p_z − 2K ∝ (2E − K)^{1/3}) and this ratio can
-    /// exceed 1 by the amplified rounding of k (measured: 1 ± 2e-10 at
-    /// (1e-3, 0, 0, 1), 1 + 5.7e-8 at (1e-4, 0, 0, 1), 1 + 2.7e-6 at
-    /// (1e-6, 0, 0, 1), where the minimizers sit exactly at the cut time);
-    /// the answer was then certified by the well-conditioned test
-    /// f_z(p) ≥ −tol (module docs, step 6).
+    /// exceed 1 by the amplified rounding of k (up to about 1e-6 at
+    /// targets (ε, 0, 0, 1), whose minimizers sit exactly at the cut time);
+    /// such an answer is certified by the well-conditioned test
+    /// f_z(p) ≥ −tol instead (`docs/math/engel.md#cut-time`).
     pub t_over_tcut: f64,
     /// Levenberg–Marquardt iterations of the accepted start.
     pub iterations: usize,

@@ -1,6 +1,6 @@
 //! The glued chart: arcs next to the separatrix as two half-solitons and a
 //! straight run (targets next to the abnormal lines that are not made by
-//! Exp; notes `near-line.md` §4).
+//! Exp; `docs/math/engel.md#the-glued-chart`).
 //!
 //! ## The model (α > 0, σ = 1)
 //! The separatrix motion centred at phase 0 is sin(θ/2) = tanh s,
@@ -77,8 +77,8 @@
 //! is an independent search within the family (a grid over (s₁, s₂) with
 //! σ, G eliminated by x, y, and a 2-D Newton on z, v).
 //!
-//! Cost: a few ms per call (14 ms for a hard target including the stages
-//! before it); it runs for near-line targets that the line stages miss.
+//! It costs a few milliseconds per call and runs for near-line targets
+//! that the line stages miss.
 
 use super::elliptic::{WEIGHTS, e_length};
 use super::newton::scaled_newton_step;

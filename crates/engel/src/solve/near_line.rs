@@ -24,9 +24,7 @@ pub(super) fn near_line_within(q: Point, tol: f64) -> Option<(f64, [f64; 4])> {
     if eps < tol && t > 0.5 && dv < 0.2 {
         let e = eps.max(1e-300);
         // Rows (x, y, z, v): 1/ε on the first-order x, z; 1/ε² on the
-        // second-order y − T, v − T³/6 (was (1/ε, 1/ε, 1/ε², 1/ε²), which
-        // over-weighted z and under-weighted y; near-line probe 32 → 29
-        // failures, round trips unchanged at 100 %).
+        // second-order y − T, v − T³/6.
         Some((eps, [1.0 / e, 1.0 / (e * e), 1.0 / e, 1.0 / (e * e)]))
     } else {
         None

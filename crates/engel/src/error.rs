@@ -1,6 +1,7 @@
 //! The one error type of the crate.
 
 use crate::Covector;
+use crate::solve::StageId;
 
 /// Errors of hitch-engel. No public function panics; every failure is one of
 /// these.
@@ -56,5 +57,8 @@ pub enum EngelError {
         best_residual: f64,
         /// Number of starts tried.
         starts: usize,
+        /// The stages of [`STAGES`](crate::STAGES) that applied to the
+        /// target and found no certified answer, in the order tried.
+        stages: Vec<StageId>,
     },
 }

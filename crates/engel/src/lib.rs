@@ -44,7 +44,7 @@
 //! * **Covector** λ = (θ, c, α) ([`Covector`]): h₁ = −sin θ, h₂ = cos θ,
 //!   h₃ = c, h₄ = α on the level H = ½. The pendulum is θ' = c,
 //!   c' = −α sin θ, the controls are **u₁ = −sin θ_t, u₂ = cos θ_t**.
-//!   Angles returned by the crate are wrapped to (−π, π].
+//!   The initial covectors of the solver's answers have θ ∈ (−π, π].
 //! * **Classes** C1 … C7 ([`Class`]): oscillation, rotation, separatrix,
 //!   stable and unstable equilibrium, α = 0 circles, rest. α < 0 is the
 //!   image of α > 0 under ψ(x, y, z, v) = (−x, −y, z, −v).

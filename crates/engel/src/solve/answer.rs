@@ -11,7 +11,8 @@ use super::near_line::near_line_within;
 use super::newton::{Lm, lm, newton_polish};
 use super::normal::{Red, W, norm_inf, normalize, red_code, reduce, unreduce};
 use super::options::SolveOptions;
-use super::stages::{Found, StageId, search};
+use super::search::{Found, search};
+use super::stage::StageId;
 use super::tables::Tables;
 use crate::covector::wrap;
 use crate::cut::{cut_time, k0};
@@ -150,10 +151,11 @@ pub(super) fn solve_all_with(
         return Ok(vec![figure_eight(target)]);
     }
     let (red, qr) = reduce(qh);
-    let found = search(tables, qr, opts).map_err(|(best, n)| EngelError::NoConvergence {
+    let found = search(tables, qr, opts).map_err(|m| EngelError::NoConvergence {
         target,
-        best_residual: best,
-        starts: n,
+        best_residual: m.best_residual,
+        starts: m.starts,
+        stages: m.stages,
     })?;
     // Maxwell partners: ε₁ at z = 0, ε₂ at x = 0, ε₃ at both.
     let xz = qh[0].abs() <= prec::MAXWELL_ZERO;

@@ -373,6 +373,9 @@ pub(super) type ResidualFn<'a> = dyn Fn(&W) -> Option<(Point, [Point; 4])> + 'a;
 /// LU solve of J itself (no normal equations: near the separatrix the
 /// scaled Jacobian has condition ≈ 1e5, which JᵀJ squares). Returns the
 /// point, its unweighted residual and |δℓ|/ℓ of the last step computed.
+/// (Not `hitch_core::lm`: that one neither equilibrates the columns nor
+/// halves the step inside the chart's domain ln m_c < 0, p > 0, and it
+/// damps through the normal equations.)
 pub(super) fn e_newton(
     fam: Fam,
     w0: W,

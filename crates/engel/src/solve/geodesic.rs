@@ -4,8 +4,8 @@
 
 use super::glued::{Glue, glued_point_at, glued_state_at};
 #[cfg(doc)]
-use super::stages::STAGES;
-use super::stages::StageId;
+use super::stage::STAGES;
+use super::stage::StageId;
 use crate::Covector;
 use crate::covector::{controls, pendulum_state, wrap};
 use crate::exp::{Class, Fam, elliptic_covector, elliptic_end, exp_map};

@@ -69,15 +69,16 @@ mod newton;
 mod normal;
 mod options;
 mod scale;
+mod search;
 mod solver;
-mod stages;
+mod stage;
 mod table;
 mod tables;
 
 pub use geodesic::{Certificate, Geodesic, Multiplicity};
 pub use options::SolveOptions;
 pub use solver::Solver;
-pub use stages::{STAGES, Stage, StageId};
+pub use stage::{STAGES, Stage, StageId};
 
 use crate::EngelError;
 use crate::group::Point;

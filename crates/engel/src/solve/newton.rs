@@ -9,7 +9,10 @@
 //! radius that grows with |ĉ| and √|α̂|, halve a coordinate that would turn
 //! non-positive, give up after 12 damping trials, and wrap θ at the end.
 //! The core solver expresses none of these, and every answer of the
-//! solver depends on them bit for bit.
+//! solver depends on them bit for bit. [`newton_polish`] is no core solve
+//! either: it takes full column-equilibrated Newton steps only while the
+//! max-norm residual falls and returns the relative T-component of the
+//! last step computed — the length-convergence test of the certificate.
 
 use super::normal::{W, norm_inf, residual_w};
 use crate::covector::wrap;

@@ -145,8 +145,8 @@ mod arc_brute {
     use super::*;
     use crate::solve::elliptic::{FAMS, e_continuation, e_length};
     use crate::solve::options::SolveOptions;
+    use crate::solve::search::far_solve;
     use crate::solve::solve;
-    use crate::solve::stages::far_solve;
     use hitch_elliptic::ellip_k_mc;
 
     /// Near-line targets answered by the scale continuation (elliptic-chart

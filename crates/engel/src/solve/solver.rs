@@ -77,6 +77,7 @@ impl Solver {
             target,
             best_residual: f64::INFINITY,
             starts: 0,
+            stages: Vec::new(),
         })
     }
 

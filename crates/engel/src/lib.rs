@@ -76,8 +76,29 @@
 //! isometries to x ≥ 0, z ≥ 0, and runs the stages of [`STAGES`] in order
 //! (table starts, phase shootings next to the figure-eight points, charts
 //! next to the separatrix and the abnormal lines, wider parallel
-//! searches); [`Certificate::stage`] records the one that answered. The
-//! precomputed tables of starts live in a [`Solver`]: the free functions
+//! searches); [`Certificate::stage`] records the one that answered.
+//! [`STAGES`], in order (d₈ = max(\|x̂\|, \|ŷ\|, \|ẑ\|^½) is the distance of the
+//! normalized, reduced target from the figure-eight points, ε its
+//! distance from the abnormal lines):
+//!
+//! | name | what it does |
+//! |---|---|
+//! | `origin` | the target 0: the constant curve, length 0 |
+//! | `figure-eight` | targets (0, 0, 0, v): the figure-eight family k = k₀ in closed form, phase 0 |
+//! | `eight-shooting` | next to the figure-eight points (d₈ < 0.3): phase shootings in the elliptic chart |
+//! | `nearest-starts` | Levenberg–Marquardt in the covector chart from the 8 nearest table starts |
+//! | `eight-shooting-wide` | the phase shootings farther from the figure-eight points (d₈ in [0.3, 0.6)) |
+//! | `stuck-continuation` | continuation from the end point of the best stuck start to the target |
+//! | `line-shooting` | near the abnormal lines: one-dimensional shooting in α̂ in the midpoint chart |
+//! | `line-starts` | very near the abnormal lines (ε < 0.05): linearized starts, blown-up Levenberg–Marquardt |
+//! | `glued-chart` | near the abnormal lines: two half-solitons and a straight run (the glued chart) |
+//! | `elliptic-chart` | search in the elliptic chart (ln m_c, τ, p, ln σ) from the elliptic table |
+//! | `midpoint-continuation` | near the abnormal lines: midpoint-chart continuation from both tables |
+//! | `elliptic-wide` | near the abnormal lines: the elliptic chart with the plain metric and more entries |
+//! | `wide-rings` | continuation from rings of table starts of radius 1, 2, 4, 8, in parallel |
+//! | `scale-continuation` | near the abnormal lines: continuation in the blow-up scale from a far member |
+//!
+//! The precomputed tables of starts live in a [`Solver`]: the free functions
 //! use [`Solver::global`], built on first use (safe from inside rayon
 //! jobs); [`Solver::new`] builds a separate one. [`Geodesic::point_at`]
 //! and [`Geodesic::controls_at`] evaluate the answer from its midpoint

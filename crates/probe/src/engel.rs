@@ -16,7 +16,7 @@ use common::{eight_length, integrate_controls_richardson, near_eight_target, sca
 use hitch_core::Rng;
 use hitch_elliptic::Parameter;
 use hitch_engel::group::{homogeneous_norm, inverse, product};
-use hitch_engel::{Covector, SolveOptions, cut_time, exp_map, p1_of_mc, solve, solve_with};
+use hitch_engel::{Covector, STAGES, SolveOptions, cut_time, exp_map, p1_of_mc, solve, solve_with};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -45,6 +45,12 @@ pub(crate) fn probes() -> Vec<Probe> {
             name: "round-trips",
             about: "[case]: the round-trip cases of the engel tests (seed from $SEED, default 2024), failures with their elliptic coordinates",
             run: round_trips,
+        },
+        Probe {
+            area: "engel",
+            name: "stages",
+            about: "[n]: which solver stage answers, over three seeded target families (random, next to the abnormal lines, next to the figure-eight points)",
+            run: stages,
         },
         Probe {
             area: "engel",
@@ -413,5 +419,72 @@ fn one(args: &[String]) -> Result<()> {
             Err(e) => println!("{us:.0} µs: {e}"),
         }
     }
+    Ok(())
+}
+
+/// A named family of targets: the i-th target.
+type Family = (&'static str, Box<dyn FnMut(usize) -> [f64; 4]>);
+
+/// `stages [n]`: for n targets of each family — random in [−2, 2]⁴ (seed
+/// 7, as `percentiles`), next to the abnormal lines (seed 99, ε ∈
+/// [1e-3, 1e-1], as `near-line`), next to the figure-eight points (seed 8,
+/// as `eight`) — how many answers each stage of `STAGES` produced.
+fn stages(args: &[String]) -> Result<()> {
+    let n: usize = args.first().and_then(|s| s.parse().ok()).unwrap_or(1000);
+    let opts = SolveOptions {
+        parallel: false,
+        ..SolveOptions::default()
+    };
+    let mut random = Rng(7);
+    let mut line = Rng(99);
+    let mut eight = Rng(8);
+    let families: [Family; 3] = [
+        (
+            "random",
+            Box::new(move |_| std::array::from_fn(|_| 4.0 * random.unit() - 2.0)),
+        ),
+        (
+            "near-line",
+            Box::new(move |_| {
+                let e = 10f64.powf(-3.0 + 2.0 * line.unit());
+                let mut u = || 2.0 * line.unit() - 1.0;
+                let (a, b, c, d) = (u(), u(), u(), u());
+                [e * a, 1.0 + e * e * b, e * c, 1.0 / 6.0 + e * e * d]
+            }),
+        ),
+        (
+            "near-eight",
+            Box::new(move |i| {
+                let ie = i % 8;
+                let eps = 10f64.powi(-(ie as i32) - 1) * eight.uniform(0.5, 1.0);
+                let mask = (i / 8 % 15 + 1) as u8;
+                near_eight_target(&mut eight, eps, mask, (i / 120) % 2 == 1).0
+            }),
+        ),
+    ];
+    println!("stage counts over {n} targets per family (single thread)");
+    print!("{:24}", "stage");
+    for (name, _) in &families {
+        print!(" {name:>11}");
+    }
+    println!();
+    let mut counts = vec![[0usize; 3]; STAGES.len()];
+    let mut failed = [0usize; 3];
+    for (f, (_, target)) in families.into_iter().enumerate() {
+        let mut target = target;
+        for i in 0..n {
+            match solve_with(target(i), &opts) {
+                Ok(g) => counts[g.certificate().stage as usize][f] += 1,
+                Err(_) => failed[f] += 1,
+            }
+        }
+    }
+    for (s, c) in STAGES.iter().zip(&counts) {
+        println!("{:24} {:>11} {:>11} {:>11}", s.name, c[0], c[1], c[2]);
+    }
+    println!(
+        "{:24} {:>11} {:>11} {:>11}",
+        "(failed)", failed[0], failed[1], failed[2]
+    );
     Ok(())
 }

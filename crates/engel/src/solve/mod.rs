@@ -28,24 +28,7 @@
 //!    from it (`docs/math/engel.md#maxwell-strata`).
 //!
 //! ## The stages
-//! In the order they are tried ([`STAGES`]):
-//!
-//! | name | what it does |
-//! |---|---|
-//! | `origin` | the target 0: the constant curve, length 0 |
-//! | `figure-eight` | targets (0, 0, 0, v): the figure-eight family k = k₀ in closed form, phase 0 |
-//! | `eight-shooting` | next to the figure-eight points (max(|x̂|, |ŷ|, |ẑ|^½) < 0.3): phase shootings in the elliptic chart |
-//! | `nearest-starts` | Levenberg–Marquardt in the covector chart from the 8 nearest table starts |
-//! | `eight-shooting-wide` | the phase shootings for max(|x̂|, |ŷ|, |ẑ|^½) in [0.3, 0.6) |
-//! | `stuck-continuation` | continuation from the end point of the best stuck start to the target |
-//! | `line-shooting` | near the abnormal lines: one-dimensional shooting in α̂ in the midpoint chart |
-//! | `line-starts` | very near the abnormal lines (ε < 0.05): linearized starts, blown-up Levenberg–Marquardt |
-//! | `glued-chart` | near the abnormal lines: two half-solitons and a straight run (the glued chart) |
-//! | `elliptic-chart` | search in the elliptic chart (ln m_c, τ, p, ln σ) from the elliptic table |
-//! | `midpoint-continuation` | near the abnormal lines: midpoint-chart continuation from both tables |
-//! | `elliptic-wide` | near the abnormal lines: the elliptic chart with the plain metric and more entries |
-//! | `wide-rings` | continuation from rings of table starts of radius 1, 2, 4, 8, in parallel |
-//! | `scale-continuation` | near the abnormal lines: continuation in the blow-up scale from a far member |
+//! [`STAGES`], in the order they are tried; the crate docs show the list.
 //!
 //! The charts behind them: the table of starts (≈ 2·10⁵ geodesics of the
 //! optimal domain bucketed by their normalized end points), the elliptic

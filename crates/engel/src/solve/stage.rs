@@ -67,7 +67,7 @@ pub const STAGES: &[Stage] = &[
     Stage {
         id: StageId::EightShooting,
         name: "eight-shooting",
-        about: "next to the figure-eight points (max(|x̂|, |ŷ|, |ẑ|^½) < 0.3): phase shootings in the elliptic chart",
+        about: "next to the figure-eight points (d₈ < 0.3): phase shootings in the elliptic chart",
     },
     Stage {
         id: StageId::NearestStarts,
@@ -77,7 +77,7 @@ pub const STAGES: &[Stage] = &[
     Stage {
         id: StageId::EightShootingWide,
         name: "eight-shooting-wide",
-        about: "the phase shootings for max(|x̂|, |ŷ|, |ẑ|^½) in [0.3, 0.6)",
+        about: "the phase shootings farther from the figure-eight points (d₈ in [0.3, 0.6))",
     },
     Stage {
         id: StageId::StuckContinuation,
@@ -161,10 +161,10 @@ mod tests {
 
     #[test]
     fn the_docs_show_the_list() {
-        let docs = include_str!("mod.rs");
+        let docs = include_str!("../lib.rs");
         for s in STAGES {
             let row = format!("| `{}` | {} |", s.name, s.about);
-            assert!(docs.contains(&row), "solve/mod.rs lacks the row {row}");
+            assert!(docs.contains(&row), "lib.rs lacks the row {row}");
         }
     }
 }

@@ -21,6 +21,28 @@ pub(super) fn continuation_w(
     max_it: usize,
     rw: [f64; 4],
 ) -> Option<Lm> {
+    let (w, its) = follow(w0, key0, q, 1e-3, |w, qs| {
+        lm_weighted(w, qs, 10, rw).filter(|l| l.res <= 1e-10 && l.w[3] > 0.0)
+    })?;
+    let mut l = lm_weighted(w, q, max_it, rw)?;
+    l.iterations += its;
+    Some(l)
+}
+
+/// The homotopy of every continuation of the solver: follow the targets
+/// q_s = κ₀ + s(q − κ₀), s from 0 to 1, from a point `w0` that reaches κ₀.
+/// Each step is corrected by `correct(w, q_s)`, which returns the corrected
+/// point only if it accepts it; steps in s start at ¼, double after a
+/// success (up to ½) and halve after a failure, and the path is given up
+/// when a step falls below `min_step`. Returns the point at s = 1 and the
+/// iterations the corrections spent.
+pub(super) fn follow(
+    w0: W,
+    key0: Point,
+    q: Point,
+    min_step: f64,
+    mut correct: impl FnMut(W, Point) -> Option<Lm>,
+) -> Option<(W, usize)> {
     let mut w = w0;
     let (mut s, mut h) = (0.0_f64, 0.25_f64);
     let mut its = 0;
@@ -32,22 +54,20 @@ pub(super) fn continuation_w(
             key0[2] + sn * (q[2] - key0[2]),
             key0[3] + sn * (q[3] - key0[3]),
         ];
-        match lm_weighted(w, qs, 10, rw) {
-            Some(l) if l.res <= 1e-10 && l.w[3] > 0.0 => {
+        match correct(w, qs) {
+            Some(l) => {
                 its += l.iterations;
                 w = l.w;
                 s = sn;
                 h = (2.0 * h).min(0.5);
             }
-            _ => {
+            None => {
                 h *= 0.5;
-                if h < 1e-3 {
+                if h < min_step {
                     return None;
                 }
             }
         }
     }
-    let mut l = lm_weighted(w, q, max_it, rw)?;
-    l.iterations += its;
-    Some(l)
+    Some((w, its))
 }

@@ -3,6 +3,7 @@
 //! and the damped Newton method on J itself used next to the abnormal
 //! lines (`docs/math/engel.md#elliptic-coordinates`).
 
+use super::continuation::follow;
 use super::near_line::near_line_within;
 use super::newton::{Lm, lm_core, scaled_newton_step};
 use super::normal::{W, norm_inf, normalize};
@@ -91,32 +92,9 @@ pub(super) fn e_continuation_w(
     let weighted = |w: &W, qs: Point| eresidual_weighted(fam, w, qs, rw);
     let (r0, _) = eresidual(fam, &e0, q)?;
     let key0 = [q[0] + r0[0], q[1] + r0[1], q[2] + r0[2], q[3] + r0[3]];
-    let mut e = e0;
-    let (mut s, mut h) = (0.0_f64, 0.25_f64);
-    let mut its = 0;
-    while s < 1.0 {
-        let sn = (s + h).min(1.0);
-        let qs = [
-            key0[0] + sn * (q[0] - key0[0]),
-            key0[1] + sn * (q[1] - key0[1]),
-            key0[2] + sn * (q[2] - key0[2]),
-            key0[3] + sn * (q[3] - key0[3]),
-        ];
-        match lm_core(e, 20, rw, |w| weighted(w, qs), 2, false) {
-            Some(l) if l.res <= 1e-12 => {
-                its += l.iterations;
-                e = l.w;
-                s = sn;
-                h = (2.0 * h).min(0.5);
-            }
-            _ => {
-                h *= 0.5;
-                if h < 1.0 / 64.0 {
-                    return None;
-                }
-            }
-        }
-    }
+    let (e, its) = follow(e0, key0, q, 1.0 / 64.0, |e, qs| {
+        lm_core(e, 20, rw, |w| weighted(w, qs), 2, false).filter(|l| l.res <= 1e-12)
+    })?;
     let mut l = lm_core(e, max_it, rw, |w| weighted(w, q), 2, false)?;
     l.iterations += its;
     Some(l)

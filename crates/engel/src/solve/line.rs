@@ -27,6 +27,7 @@
 //! there; ∫τS first vanishes at ω ≈ 8.99, beyond it.
 
 use super::accept::acceptable;
+use super::continuation::follow;
 use super::newton::{Lm, lm_core, scaled_newton_step};
 use super::normal::{W, norm_inf, residual_of};
 use crate::covector::pendulum_state;
@@ -316,31 +317,10 @@ fn to_mid(w: W) -> W {
 /// chart) reaching its key κ₀ to q along κ₀ → q, halving steps on failure,
 /// then the certificate of [`polish`].
 fn mid_continuation(w0: W, key0: Point, q: Point, rw: [f64; 4]) -> Option<(Lm, W)> {
-    let mut w = to_mid(w0);
-    let (mut s, mut h) = (0.0_f64, 0.25_f64);
-    while s < 1.0 {
-        let sn = (s + h).min(1.0);
-        let qs = [
-            key0[0] + sn * (q[0] - key0[0]),
-            key0[1] + sn * (q[1] - key0[1]),
-            key0[2] + sn * (q[2] - key0[2]),
-            key0[3] + sn * (q[3] - key0[3]),
-        ];
-        let l = lm_core(w, 12, rw, |v| mid_residual(v, qs, rw), 3, false);
-        match l {
-            Some(l) if l.res <= 1e-10 && l.w[3] > 0.0 => {
-                w = l.w;
-                s = sn;
-                h = (2.0 * h).min(0.5);
-            }
-            _ => {
-                h *= 0.5;
-                if h < 1.0 / 256.0 {
-                    return None;
-                }
-            }
-        }
-    }
+    let (w, _) = follow(to_mid(w0), key0, q, 1.0 / 256.0, |w, qs| {
+        lm_core(w, 12, rw, |v| mid_residual(v, qs, rw), 3, false)
+            .filter(|l| l.res <= 1e-10 && l.w[3] > 0.0)
+    })?;
     polish(w, q, rw)
 }
 

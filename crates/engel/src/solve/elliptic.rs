@@ -6,7 +6,7 @@
 use super::continuation::follow;
 use super::near_line::near_line_within;
 use super::newton::{Lm, lm_core, scaled_newton_step};
-use super::normal::{W, norm_inf, normalize};
+use super::normal::{W, norm_inf, normalize, unweighted, weigh};
 use super::table::{build_map, key_dist};
 use crate::covector::wrap;
 use crate::exp::{Fam, elliptic_covector, elliptic_end};
@@ -108,15 +108,7 @@ pub(super) fn eresidual_weighted(
     q: Point,
     rw: [f64; 4],
 ) -> Option<(Point, [Point; 4])> {
-    eresidual(fam, e, q).map(|(mut r, mut j)| {
-        for k in 0..4 {
-            r[k] *= rw[k];
-            for col in j.iter_mut() {
-                col[k] *= rw[k];
-            }
-        }
-        (r, j)
-    })
+    eresidual(fam, e, q).map(|rj| weigh(rj, rw))
 }
 
 pub(super) fn eresidual(fam: Fam, e: &W, q: Point) -> Option<(Point, [Point; 4])> {
@@ -361,7 +353,6 @@ pub(super) fn e_newton(
     f: &ResidualFn<'_>,
     rw: [f64; 4],
 ) -> Option<(W, f64, f64)> {
-    let unweighted = |r: &Point| -> f64 { (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs())) };
     let mut w = w0;
     let (mut r, mut j) = f(&w)?;
     let mut cost = norm_inf(&r);
@@ -375,7 +366,7 @@ pub(super) fn e_newton(
         if !est.is_finite() {
             return None;
         }
-        if unweighted(&r) <= 1e-16 {
+        if unweighted(&r, rw) <= 1e-16 {
             break;
         }
         let mut h = 1.0;
@@ -402,7 +393,7 @@ pub(super) fn e_newton(
             break;
         }
     }
-    Some((w, unweighted(&r), est))
+    Some((w, unweighted(&r, rw), est))
 }
 
 #[cfg(test)]

@@ -82,7 +82,7 @@
 
 use super::elliptic::{WEIGHTS, e_length};
 use super::newton::scaled_newton_step;
-use super::normal::{W, norm_inf};
+use super::normal::{W, norm_inf, unweighted};
 use super::scale::finish_arc;
 use crate::covector::wrap;
 use crate::dual::D;
@@ -240,7 +240,7 @@ fn gnewton(g: Glue, x0: W, q: Point, rw: [f64; 4], max_it: usize) -> Option<(W, 
             break;
         }
     }
-    let un = (0..4).fold(0.0_f64, |m, i| m.max((r[i] / rw[i]).abs()));
+    let un = unweighted(&r, rw);
     Some((x, un))
 }
 

@@ -14,7 +14,7 @@
 //! max-norm residual falls and returns the relative T-component of the
 //! last step computed — the length-convergence test of the certificate.
 
-use super::normal::{W, norm_inf, residual_w};
+use super::normal::{W, norm_inf, residual_w, unweighted};
 use crate::covector::wrap;
 use crate::group::Point;
 
@@ -66,7 +66,6 @@ where
     F: Fn(&W) -> Option<(Point, [Point; 4])>,
 {
     use nalgebra::{Matrix4, Vector4};
-    let unweighted = |r: &Point| -> f64 { (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs())) };
     let mut w = w0;
     let (mut r, mut j) = f(&w)?;
     let mut cost = norm_inf(&r);
@@ -74,7 +73,7 @@ where
     let mut it = 0;
     while it < max_it {
         it += 1;
-        if unweighted(&r) <= 1e-15 {
+        if unweighted(&r, rw) <= 1e-15 {
             break;
         }
         let jm = Matrix4::from_fn(|i, k| j[k][i]);
@@ -109,7 +108,7 @@ where
             }
             if let Some((nr, nj)) = f(&nw) {
                 let nc = norm_inf(&nr);
-                if nc < cost || unweighted(&nr) <= 1e-15 {
+                if nc < cost || unweighted(&nr, rw) <= 1e-15 {
                     let small = (0..4).all(|i| (nw[i] - w[i]).abs() <= 1e-15 * (1.0 + w[i].abs()));
                     w = nw;
                     r = nr;
@@ -123,7 +122,7 @@ where
                         }
                         return Some(Lm {
                             w,
-                            res: unweighted(&r),
+                            res: unweighted(&r, rw),
                             iterations: it,
                         });
                     }
@@ -141,7 +140,7 @@ where
     }
     Some(Lm {
         w,
-        res: unweighted(&r),
+        res: unweighted(&r, rw),
         iterations: it,
     })
 }
@@ -154,7 +153,6 @@ where
 pub(super) fn newton_polish(w0: W, q: Point, rw: [f64; 4], steps: usize) -> Option<(W, f64, f64)> {
     let mut w = w0;
     let (mut r, mut j) = residual_w(w, q, rw)?;
-    let unweighted = |r: &Point| -> f64 { (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs())) };
     let mut cost = norm_inf(&r);
     let mut est = f64::INFINITY;
     for _ in 0..steps {
@@ -187,5 +185,5 @@ pub(super) fn newton_polish(w0: W, q: Point, rw: [f64; 4], steps: usize) -> Opti
         cost = nc;
     }
     w[0] = wrap(w[0]);
-    Some((w, unweighted(&r), est))
+    Some((w, unweighted(&r, rw), est))
 }

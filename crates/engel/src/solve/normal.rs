@@ -79,14 +79,23 @@ pub(super) fn norm_inf(r: &Point) -> f64 {
 
 /// Row-weighted residual (the blow-up near the abnormal lines).
 pub(super) fn residual_w(w: W, q: Point, rw: [f64; 4]) -> Option<(Point, [Point; 4])> {
-    let (mut r, mut j) = residual_of(w, q)?;
+    residual_of(w, q).map(|rj| weigh(rj, rw))
+}
+
+/// Row i of a residual and of its Jacobian columns scaled by `rw[i]`.
+pub(super) fn weigh((mut r, mut j): (Point, [Point; 4]), rw: [f64; 4]) -> (Point, [Point; 4]) {
     for i in 0..4 {
         r[i] *= rw[i];
         for col in j.iter_mut() {
             col[i] *= rw[i];
         }
     }
-    Some((r, j))
+    (r, j)
+}
+
+/// max_i |r_i / rw_i|: the max norm of a row-weighted residual, unweighted.
+pub(super) fn unweighted(r: &Point, rw: [f64; 4]) -> f64 {
+    (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs()))
 }
 
 /// The [`super::geodesic::EArc`] code of a reduction.

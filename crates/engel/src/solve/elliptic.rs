@@ -6,14 +6,13 @@
 use super::continuation::follow;
 use super::near_line::near_line_within;
 use super::newton::{Lm, lm_core, scaled_newton_step};
-use super::normal::{W, norm_inf, normalize, unweighted, weigh};
+use super::normal::{W, norm_inf, normalize, psi, psi_w, unweighted, weigh};
 use super::table::{build_map, key_dist};
 use crate::covector::wrap;
 use crate::exp::{Fam, elliptic_covector, elliptic_end};
 use crate::group::Point;
 use crate::{Covector, prec};
 use hitch_elliptic::ellip_k_mc;
-use std::f64::consts::PI;
 pub(super) const FAMS: [Fam; 3] = [Fam::C1, Fam::C2(1.0), Fam::C2(-1.0)];
 
 pub(super) struct ETable {
@@ -154,7 +153,6 @@ pub(super) fn e_in_domain(fam: Fam, e: &W) -> bool {
 /// The elliptic-table entries nearest to q (the best of every (family, m_c
 /// level), sorted by distance), as start-chart points with their keys.
 pub(super) fn etable_starts(tab: &ETable, q: Point, n: usize) -> Vec<(W, Point)> {
-    let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
     // Entries for q (α > 0) and for ψ(q) (α < 0 after ψ).
     let mut best: Vec<(f64, usize, usize)> = vec![(f64::INFINITY, usize::MAX, 0); 2 * 3 * 64];
     for (si, qq) in [q, psi(q)].iter().enumerate() {
@@ -175,7 +173,7 @@ pub(super) fn etable_starts(tab: &ETable, q: Point, n: usize) -> Vec<(W, Point)>
             Some(if si == 0 {
                 (w, tab.keys[i])
             } else {
-                ([wrap(w[0] + PI), w[1], -w[2], w[3]], psi(tab.keys[i]))
+                (psi_w(w), psi(tab.keys[i]))
             })
         })
         .collect()
@@ -204,7 +202,7 @@ pub(super) fn esearch_with(
     (per_group, take): (usize, usize),
     accept: &dyn Fn(Lm) -> Option<Lm>,
 ) -> Option<Lm> {
-    let qs = [q, [-q[0], -q[1], q[2], -q[3]]];
+    let qs = [q, psi(q)];
     // The nearest entries of every (family, m_c level): near the
     // separatrix, entries of very different m_c crowd the same end points.
     let mut cand: Vec<(f64, usize, usize)> = Vec::new();
@@ -282,7 +280,7 @@ pub(super) fn esearch_with(
                 continue;
             };
             if si == 1 {
-                w = [wrap(w[0] + PI), w[1], -w[2], w[3]];
+                w = psi_w(w);
             }
             if let Some(l) = accept(Lm {
                 w,

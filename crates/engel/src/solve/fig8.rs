@@ -23,13 +23,11 @@
 
 use super::elliptic::{FAMS, e_in_domain, e_to_w, eresidual};
 use super::newton::{Lm, lm_core};
-use super::normal::W;
-use crate::covector::wrap;
+use super::normal::{W, psi, psi_w};
 use crate::exp::Fam;
 use crate::group::Point;
 use crate::prec;
 use hitch_elliptic::{ellip_e_mc, ellip_k_mc};
-use std::f64::consts::PI;
 
 /// Newton on (ℓ, p, ln σ) at fixed τ fitting the three rows other than
 /// `free` (0: fit y, z, v; 2: fit x, y, v); returns the point and the
@@ -76,7 +74,7 @@ pub(super) fn fig8_solve(q: Point, max_it: usize, accept: &dyn Fn(Lm) -> Option<
     let (kk, ee) = (ellip_k_mc(mc0), ellip_e_mc(mc0));
     // α > 0 for v > 0; ψ(q) otherwise (ψ maps the α < 0 family onto it).
     let neg = q[3] < 0.0;
-    let qq = if neg { [-q[0], -q[1], q[2], -q[3]] } else { q };
+    let qq = if neg { psi(q) } else { q };
     let sigma = (8.0 * ee / (3.0 * qq[3].abs())).cbrt();
     let base = [mc0.ln(), 0.0, 2.0 * kk, sigma.ln()];
     // The z-shooting first when z is small against x (its inner system is
@@ -167,7 +165,7 @@ fn polish(e: W, q: Point, max_it: usize, neg: bool) -> Option<Lm> {
     }
     let mut w = e_to_w(fam, l.w)?;
     if neg {
-        w = [wrap(w[0] + PI), w[1], -w[2], w[3]];
+        w = psi_w(w);
     }
     Some(Lm {
         w,

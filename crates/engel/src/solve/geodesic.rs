@@ -3,6 +3,7 @@
 //! separatrix for it, from the elliptic or glued chart ([`EArc`]).
 
 use super::glued::{Glue, glued_point_at, glued_state_at};
+use super::normal::psi;
 #[cfg(doc)]
 use super::stage::STAGES;
 use super::stage::StageId;
@@ -118,7 +119,6 @@ impl EArc {
         }
     }
     fn point_map(&self, q: Point) -> Point {
-        let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
         let mut q = if self.flip { psi(q) } else { q };
         q = match self.red {
             1 => [-q[0], q[1], -q[2], q[3]],

@@ -82,7 +82,7 @@
 
 use super::elliptic::{WEIGHTS, e_length};
 use super::newton::scaled_newton_step;
-use super::normal::{W, norm_inf, unweighted};
+use super::normal::{W, norm_inf, psi, psi_w, unweighted};
 use super::scale::finish_arc;
 use crate::covector::wrap;
 use crate::dual::D;
@@ -90,7 +90,6 @@ use crate::exp::Fam;
 use crate::group::{Point, inverse, product, product_d};
 use crate::prec;
 use hitch_elliptic::ellip_k_mc;
-use std::f64::consts::PI;
 
 /// Above this gap G (σ-time between the soliton centres) the glued model
 /// is exact to rounding (its error O(G³ e^{−G}) is below 1e-32) and the
@@ -481,7 +480,7 @@ impl Solution {
 fn candidates(q: Point, rw: [f64; 4]) -> (bool, Point, Vec<(Glue, W)>) {
     // The α > 0 frame runs along −y: flip by ψ when y > 0.
     let flip = q[1] > 0.0;
-    let qf = if flip { [-q[0], -q[1], q[2], -q[3]] } else { q };
+    let qf = if flip { psi(q) } else { q };
     let mut out = Vec::new();
     for g in GLUES {
         for x0 in scan_starts(g, qf) {
@@ -601,11 +600,7 @@ fn glued_w(g: Glue, x: &W, flip: bool) -> W {
     let sigma = x[3].exp();
     let t = glued_length(x);
     let w = [th, cs * sigma * t, sigma * sigma * t * t, t];
-    if flip {
-        [wrap(w[0] + PI), w[1], -w[2], w[3]]
-    } else {
-        w
-    }
+    if flip { psi_w(w) } else { w }
 }
 
 /// Certify a glued point in its own chart (G ≥ [`EXACT_GAP`]): scaled

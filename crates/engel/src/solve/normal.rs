@@ -2,6 +2,7 @@
 //! and ψ to x ≥ 0, z ≥ 0, and the residual of the unit-time chart
 //! w = (θ, ĉ, α̂, T) with its Jacobian.
 
+use crate::covector::wrap;
 use crate::exp::unit_map;
 use crate::group::{Point, homogeneous_norm};
 use std::f64::consts::PI;
@@ -96,6 +97,16 @@ pub(super) fn weigh((mut r, mut j): (Point, [Point; 4]), rw: [f64; 4]) -> (Point
 /// max_i |r_i / rw_i|: the max norm of a row-weighted residual, unweighted.
 pub(super) fn unweighted(r: &Point, rw: [f64; 4]) -> f64 {
     (0..4).fold(0.0, |m, i| m.max((r[i] / rw[i]).abs()))
+}
+
+/// ψ on an end point: (x, y, z, v) ↦ (−x, −y, z, −v).
+pub(super) fn psi(p: Point) -> Point {
+    [-p[0], -p[1], p[2], -p[3]]
+}
+
+/// ψ on a unit-time chart point: (θ, ĉ, α̂, T) ↦ (θ + π wrapped, ĉ, −α̂, T).
+pub(super) fn psi_w(w: W) -> W {
+    [wrap(w[0] + PI), w[1], -w[2], w[3]]
 }
 
 /// The [`super::geodesic::EArc`] code of a reduction.

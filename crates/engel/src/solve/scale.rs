@@ -5,12 +5,10 @@
 
 use super::elliptic::{e_in_domain, e_newton, e_to_w, eresidual, eresidual_weighted, w_to_e};
 use super::near_line::near_line_within;
-use super::normal::{W, norm_inf, normalize, reduce, unreduce};
-use crate::covector::wrap;
+use super::normal::{W, norm_inf, normalize, psi, psi_w, reduce, unreduce};
 use crate::exp::Fam;
 use crate::group::Point;
 use crate::prec;
-use std::f64::consts::PI;
 
 /// A solve of a far member by the stages before the scale continuation:
 /// the unit-time chart point w = (θ, ĉ, α̂, T) of its answer, or `None`
@@ -64,13 +62,8 @@ pub(super) fn scale_continuation_from(
     let w0 = unreduce(red, f?);
     let w = [w0[0], w0[1], w0[2], w0[3] * l];
     let flip = w[2] < 0.0;
-    let wp = if flip {
-        [wrap(w[0] + PI), w[1], -w[2], w[3]]
-    } else {
-        w
-    };
+    let wp = if flip { psi_w(w) } else { w };
     let (fam, mut e) = w_to_e(wp)?;
-    let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
     let tq = |lam: f64| if flip { psi(at(lam)) } else { at(lam) };
     let rw_of = |p: Point| near_line_within(p, 1e9).map_or([1.0; 4], |x| x.1);
     let weighted = |w: &W, qs: Point, rw: [f64; 4]| eresidual_weighted(fam, w, qs, rw);
@@ -121,7 +114,6 @@ pub(super) fn finish_arc(
     q: Point,
     rw: [f64; 4],
 ) -> Option<(Fam, W, bool, W)> {
-    let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
     let qt = if flip { psi(q) } else { q };
     let weighted = |w: &W| eresidual_weighted(fam, w, qt, rw);
     let (e, _, _) = e_newton(fam, e, 30, &weighted, rw)?;
@@ -132,11 +124,7 @@ pub(super) fn finish_arc(
         return None;
     }
     let ws = e_to_w(fam, e)?;
-    let ws = if flip {
-        [wrap(ws[0] + PI), ws[1], -ws[2], ws[3]]
-    } else {
-        ws
-    };
+    let ws = if flip { psi_w(ws) } else { ws };
     Some((fam, e, flip, ws))
 }
 
@@ -181,7 +169,6 @@ mod arc_brute {
             let (_, qh) = normalize(q).unwrap();
             let (_, qr) = reduce(qh);
             let len_n = g.length() / arc.scale;
-            let psi = |p: Point| [-p[0], -p[1], p[2], -p[3]];
             let (mut conv, mut same) = (0, 0);
             for _ in 0..150 {
                 let fam = FAMS[(unit() * 3.0) as usize % 3];

@@ -14,7 +14,7 @@
 //!
 //! Scope: the group ([`group`]), the exponential map and its Jacobian
 //! ([`exp_map`], [`exp_map_jacobian`]), the cut time ([`cut_time`]) and the
-//! inverse problem ([`solve`], [`solve_all`], [`Solver`]). Not here: the
+//! inverse problem ([`solve`](fn@solve), [`solve_all`], [`Solver`]). Not here: the
 //! trailer model (`hitch-trailer`), planning (`hitch-planner`).
 //!
 //! ## Example
@@ -72,7 +72,7 @@
 //! on the number of threads.
 //!
 //! ## The solver
-//! [`solve`] normalizes the target by the dilation, reduces it by the
+//! [`solve`](fn@solve) normalizes the target by the dilation, reduces it by the
 //! isometries to x ≥ 0, z ≥ 0, and runs the stages of [`STAGES`] in order
 //! (table starts, phase shootings next to the figure-eight points, charts
 //! next to the separatrix and the abnormal lines, wider parallel

@@ -5,7 +5,8 @@
 
 use super::accept::acceptable;
 use super::geodesic::{Certificate, EArc, Geodesic, Multiplicity, mid_point_at, midpoint_of};
-use super::glued::{self, Glue, glued_ratio, glued_state_at};
+use super::glued;
+use super::glued::model::{Glue, glued_ratio, glued_state_at};
 use super::line;
 use super::near_line::near_line_within;
 use super::newton::{Lm, lm, newton_polish};

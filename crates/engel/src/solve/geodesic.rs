@@ -2,7 +2,7 @@
 //! its evaluation — from the midpoint state, or, for arcs too close to the
 //! separatrix for it, from the elliptic or glued chart ([`EArc`]).
 
-use super::glued::{Glue, glued_point_at, glued_state_at};
+use super::glued::model::{Glue, glued_point_at, glued_state_at};
 use super::normal::psi;
 #[cfg(doc)]
 use super::stage::STAGES;

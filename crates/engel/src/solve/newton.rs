@@ -53,7 +53,7 @@ pub(super) fn lm_weighted(w0: W, q: Point, max_it: usize, rw: [f64; 4]) -> Optio
 }
 
 /// Levenberg–Marquardt on a residual function `f` (already weighted by
-/// `rw`); unknown `pos` must stay positive; `wrap0` wraps w[0] at the end.
+/// `rw`); unknown `pos` must stay positive; `wrap0` wraps `w[0]` at the end.
 pub(super) fn lm_core<F>(
     w0: W,
     max_it: usize,
@@ -149,7 +149,7 @@ where
 /// residual falls. Returns the final point, its unweighted residual and the
 /// relative length correction |δT|/T of the Newton step computed there (a
 /// first-order estimate of the remaining length error: the length is only
-/// accepted as converged when this is ≤ [`prec::LENGTH_CONVERGED`]).
+/// accepted as converged when this is ≤ [`crate::prec::LENGTH_CONVERGED`]).
 pub(super) fn newton_polish(w0: W, q: Point, rw: [f64; 4], steps: usize) -> Option<(W, f64, f64)> {
     let mut w = w0;
     let (mut r, mut j) = residual_w(w, q, rw)?;

@@ -7,6 +7,7 @@ use super::continuation::continuation;
 use super::elliptic::{ETable, esearch, esearch_with, etable_starts};
 use super::fig8;
 use super::glued;
+use super::glued::model::Glue;
 use super::line;
 use super::near_line::{line_starts, near_line, near_line_within};
 use super::newton::{Lm, lm, lm_weighted, newton_polish};
@@ -31,7 +32,7 @@ pub(super) struct Found {
     pub(super) arc: Option<(Fam, W, bool)>,
     /// The glued-chart arc (sign class, (s₁, s₂, G, ln σ), ψ-flipped)
     /// when the solution came from [`glued`] beyond the elliptic chart.
-    pub(super) glue: Option<(glued::Glue, W, bool)>,
+    pub(super) glue: Option<(Glue, W, bool)>,
     /// The midpoint-chart unknowns when the solution came from there.
     pub(super) mid: Option<W>,
     pub(super) iterations: usize,

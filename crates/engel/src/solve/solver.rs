@@ -14,7 +14,7 @@ use std::sync::OnceLock;
 ///
 /// [`Solver::new`] builds the tables (a fraction of a second, on plain
 /// threads); [`Solver::global`] is one shared solver, built on first use,
-/// which the free functions [`solve`](crate::solve),
+/// which the free functions [`solve`](fn@crate::solve),
 /// [`solve_all`](crate::solve_all) and their `_with` forms use. The tables
 /// never change after construction, so a solver is `Sync` and its answers
 /// depend only on the target and the options.
@@ -64,7 +64,7 @@ impl Solver {
         GLOBAL.get_or_init(Solver::new)
     }
 
-    /// The optimal geodesic from 0 to `target` (see [`crate::solve`]).
+    /// The optimal geodesic from 0 to `target` (see [`solve`](fn@crate::solve)).
     pub fn solve(&self, target: Point) -> Result<Geodesic, EngelError> {
         self.solve_with(target, &SolveOptions::default())
     }

@@ -5,27 +5,9 @@
 
 use hitch_engel::Covector;
 
-/// SplitMix64, seeded explicitly.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.uniform()
-    }
-    pub fn sign(&mut self) -> f64 {
-        if self.next_u64() & 1 == 0 { 1.0 } else { -1.0 }
-    }
-}
+/// The workspace's seeded SplitMix64 (`unit()` in [0, 1), `uniform(a, b)`,
+/// `sign()`).
+pub use hitch_core::Rng;
 
 /// The full canonical Hamiltonian system of H = (h₁² + h₂²)/2 in (q, p) ∈ ℝ⁸.
 fn rhs(s: &[f64; 8]) -> [f64; 8] {
@@ -132,7 +114,7 @@ pub fn scaled_dist(a: [f64; 4], b: [f64; 4], s: f64) -> f64 {
 
 /// A C1 covector with modulus k (α = ±σ², phase from θ with |sin(θ/2)| < k).
 pub fn c1(rng: &mut Rng, k: f64, sigma: f64) -> Covector {
-    let half = (k * rng.range(-0.999, 0.999)).asin();
+    let half = (k * rng.uniform(-0.999, 0.999)).asin();
     let sh = half.sin();
     let c = rng.sign() * 2.0 * sigma * ((k - sh) * (k + sh)).max(0.0).sqrt();
     let a = rng.sign();
@@ -142,7 +124,7 @@ pub fn c1(rng: &mut Rng, k: f64, sigma: f64) -> Covector {
 
 /// A C2 covector with modulus k.
 pub fn c2(rng: &mut Rng, k: f64, sigma: f64) -> Covector {
-    let half = rng.range(-1.5, 1.5);
+    let half = rng.uniform(-1.5, 1.5);
     let sh = half.sin();
     let c = rng.sign() * 2.0 * sigma * (1.0 / (k * k) - sh * sh).sqrt();
     let a = rng.sign();
@@ -165,7 +147,7 @@ pub fn integrate_controls_richardson(u: &dyn Fn(f64) -> (f64, f64), t1: f64, n: 
     ]
 }
 
-/// A target next to a figure-eight point q₈ = δ_ρ(0, 0, 0, ±1) (digest §9),
+/// A target next to a figure-eight point q₈ = δ_ρ(0, 0, 0, ±1) (`docs/math/engel.md#figure-eight-points`),
 /// returned with q₈: the perturbation (a, b, c, d) has the components of
 /// `mask` (bits x = 1, y = 2, z = 4, v = 8) nonzero, each ±U(0.2, 1) or,
 /// with probability ½, exactly ±1; it is applied at the scale ε either
@@ -180,14 +162,14 @@ pub fn near_eight_target(
     weighted: bool,
 ) -> ([f64; 4], [f64; 4]) {
     let s = rng.sign();
-    let rho = 10f64.powf(rng.range(-1.0, 1.0));
+    let rho = 10f64.powf(rng.uniform(-1.0, 1.0));
     let mut p = [0.0; 4];
     for (i, pi) in p.iter_mut().enumerate() {
         if mask & (1 << i) != 0 {
-            let m = if rng.uniform() < 0.5 {
+            let m = if rng.unit() < 0.5 {
                 1.0
             } else {
-                rng.range(0.2, 1.0)
+                rng.uniform(0.2, 1.0)
             };
             *pi = rng.sign() * m;
         }
@@ -205,7 +187,7 @@ pub fn near_eight_target(
 }
 
 /// The length of the figure-eights to (0, 0, 0, v): 4K(k₀)·(3|v|/(8E(k₀)))^{1/3}
-/// (digest §9, K(k₀) = 2.321049732530421, E(k₀) = 1.160524866265211).
+/// (`docs/math/engel.md#figure-eight-points`, K(k₀) = 2.321049732530421, E(k₀) = 1.160524866265211).
 pub fn eight_length(v: f64) -> f64 {
     4.0 * 2.321_049_732_530_421 * (3.0 * v.abs() / (8.0 * 1.160_524_866_265_211)).cbrt()
 }

@@ -3,7 +3,7 @@
 //! independently, so the targets mix scales (the dilation only removes one
 //! of them), sit on the planes x = 0, z = 0, z = v = 0, on the axes, next to
 //! the abnormal lines and the figure-eight points by chance. Every target
-//! must be solved (the "for every end point"), its certificate
+//! must be solved, its certificate
 //! must hold (residual, t ≤ t_cut), `point_at(length)` must be the target
 //! and, for every `every`-th target, the controls integrated independently
 //! (RK4 + Richardson of the horizontal system) must reach it within 1e-9
@@ -33,8 +33,8 @@ fn every_scale_and_subspace() {
     for i in 0..n {
         let mut q = [0.0; 4];
         for c in &mut q {
-            if rng.uniform() >= 0.15 {
-                *c = rng.sign() * 10f64.powf(rng.range(-7.0, 1.5));
+            if rng.unit() >= 0.15 {
+                *c = rng.sign() * 10f64.powf(rng.uniform(-7.0, 1.5));
             }
         }
         let g = match hitch_engel::solve(q) {

@@ -2,9 +2,9 @@
 //! one-dimensional shooting in the pendulum phase τ of the elliptic chart.
 //!
 //! At k = k₀, p = 2K(k₀) every phase τ of the C1 family reaches the same
-//! point (0, 0, 0, 8E(k₀)/(3σ³)) (digest §9): the Jacobian in τ vanishes
+//! point (0, 0, 0, 8E(k₀)/(3σ³)) (`docs/math/engel.md#figure-eight-points`): the Jacobian in τ vanishes
 //! there, and every Newton method started in a generic chart stalls. Near
-//! that point the end point is, to first order in (δp, δk), by §4.1,
+//! that point the end point is, to first order in (δp, δk), by the midpoint form of the C1 end point,
 //! x ∝ sn τ dn τ δp, y ∝ (2E(p) − p)(k, p) (no τ), z ∝ cn τ f_z(p, k) —
 //! so for each fixed τ the three equations (y, z, v) in (ℓ = ln m_c, p,
 //! ln σ) are regular, and x = 0 is one scalar equation F(τ) = 0. The scan
@@ -21,12 +21,13 @@
 //! at fixed τ (singular only at sn τ = 0) and shoots on the z-mismatch;
 //! between the two every phase is covered by a regular inner system.
 
-use super::{FAMS, Lm, W, e_in_domain, e_to_w, eresidual, lm_core};
-use crate::exp::{Fam, wrap};
+use super::elliptic::{FAMS, e_in_domain, e_to_w, eresidual};
+use super::newton::{Lm, lm_core};
+use super::normal::{W, psi, psi_w};
+use crate::exp::Fam;
 use crate::group::Point;
 use crate::prec;
 use hitch_elliptic::{ellip_e_mc, ellip_k_mc};
-use std::f64::consts::PI;
 
 /// Newton on (ℓ, p, ln σ) at fixed τ fitting the three rows other than
 /// `free` (0: fit y, z, v; 2: fit x, y, v); returns the point and the
@@ -73,7 +74,7 @@ pub(super) fn fig8_solve(q: Point, max_it: usize, accept: &dyn Fn(Lm) -> Option<
     let (kk, ee) = (ellip_k_mc(mc0), ellip_e_mc(mc0));
     // α > 0 for v > 0; ψ(q) otherwise (ψ maps the α < 0 family onto it).
     let neg = q[3] < 0.0;
-    let qq = if neg { [-q[0], -q[1], q[2], -q[3]] } else { q };
+    let qq = if neg { psi(q) } else { q };
     let sigma = (8.0 * ee / (3.0 * qq[3].abs())).cbrt();
     let base = [mc0.ln(), 0.0, 2.0 * kk, sigma.ln()];
     // The z-shooting first when z is small against x (its inner system is
@@ -84,8 +85,7 @@ pub(super) fn fig8_solve(q: Point, max_it: usize, accept: &dyn Fn(Lm) -> Option<
         [0, 2]
     };
     // A coarse grid of phases first, a fine one if it misses the root
-    // (eight_probe, 10 000 targets: 48 alone missed 1, p99 0.6 ms; 96
-    // alone, p99 3.4 ms).
+    // (48 alone misses rare roots; 144 alone is slower in the tail).
     [48, 144].into_iter().find_map(|n| {
         order
             .into_iter()
@@ -165,7 +165,7 @@ fn polish(e: W, q: Point, max_it: usize, neg: bool) -> Option<Lm> {
     }
     let mut w = e_to_w(fam, l.w)?;
     if neg {
-        w = [wrap(w[0] + PI), w[1], -w[2], w[3]];
+        w = psi_w(w);
     }
     Some(Lm {
         w,

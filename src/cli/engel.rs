@@ -41,12 +41,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }};
     }
     if args.json {
-        // The JSON fields of `hitch engel` are a contract: the certificate
-        // is printed without the solver stage it records.
-        let mut certificate = serde_json::to_value(g.certificate())?;
-        if let Some(c) = certificate.as_object_mut() {
-            c.remove("stage");
-        }
+        // The certificate with every field, the solver stage that
+        // answered included.
+        let certificate = serde_json::to_value(g.certificate())?;
         let v = serde_json::json!({
             "target": target,
             "length": g.length(),
@@ -81,6 +78,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             g.covector().alpha
         );
         line!("t/t_cut    {:.12} (t_cut = {})", c.t_over_tcut, c.cut_time);
+        line!("stage      {}", c.stage);
         line!(
             "residual   {:.2e} ({} LM iterations, {} starts)",
             c.residual,

@@ -235,65 +235,28 @@
 
 mod error;
 pub mod exact;
+mod extremal;
 mod fast;
 pub mod optimal;
 pub mod paper;
+mod par;
 pub mod park;
 pub mod piece;
 pub mod plan;
 pub mod prec;
+mod query;
 pub mod random;
 pub mod repark;
+mod samples;
 pub mod step;
 
 pub use error::PlannerError;
 pub use plan::{Method, Plan, PlanOptions, Samples, plan, repark_plan};
 
-/// Build the Engel solver's lazily initialized start table now, on the
-/// calling thread (a one-off ≈ 1 s; every public entry point calls it).
-///
-/// `hitch-engel` builds its tables inside a `OnceLock` with rayon. If the
-/// global pool's workers blocked on that lock while a thread outside the
-/// pool held it, the pool would deadlock (observed in the tests). So this
-/// crate builds the main table first on the caller's thread and runs its
-/// own parallel work in a private rayon pool, whose blocked workers
-/// cannot starve the initializer.
+/// Build the Engel solver's lazily initialized tables now, on the calling
+/// thread (a one-off ≈ 1 s; every entry point does it before its clock
+/// starts, so calling it is optional). Deadlock-free from any thread,
+/// including from inside a rayon job.
 pub fn warm_up() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        let _ = hitch_engel::solve([0.3, 1.0, 0.2, 0.1]);
-        let _ = hitch_engel::solve([0.0, 0.0, 0.0, 1.0]);
-    });
-}
-
-/// The private rayon pool of the crate (`None` if it cannot be built; then
-/// work runs sequentially, with the same results).
-fn pool() -> Option<&'static rayon::ThreadPool> {
-    static POOL: std::sync::OnceLock<Option<rayon::ThreadPool>> = std::sync::OnceLock::new();
-    POOL.get_or_init(|| {
-        rayon::ThreadPoolBuilder::new()
-            .thread_name(|i| format!("hitch-planner-{i}"))
-            .build()
-            .ok()
-    })
-    .as_ref()
-}
-
-/// `items.map(f)` in parallel, results in the order of `items` (so never
-/// dependent on the thread count). Called on a thread of a rayon pool (the
-/// crate's own, or a caller's: `pool.install(|| plan(…))` runs the planner
-/// on that pool's threads, e.g. a one-thread pool), the work stays in that
-/// pool; from any other thread it goes to the crate's private pool.
-pub(crate) fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
-    use rayon::prelude::*;
-    if items.len() <= 1 {
-        return items.iter().map(f).collect();
-    }
-    if rayon::current_thread_index().is_some() {
-        return items.par_iter().map(&f).collect();
-    }
-    match pool() {
-        Some(p) => p.install(|| items.par_iter().map(&f).collect()),
-        None => items.iter().map(f).collect(),
-    }
+    par::warm_up();
 }

@@ -291,8 +291,8 @@ pub fn run(ex: &Example) -> Result<Row, PlannerError> {
 /// # Errors
 /// As [`run`].
 pub fn run_all() -> Result<Vec<Row>, PlannerError> {
-    crate::warm_up();
-    crate::par_map(&examples(), run).into_iter().collect()
+    crate::par::warm_up();
+    crate::par::par_map(&examples(), run).into_iter().collect()
 }
 
 /// The Markdown table of the rows.

@@ -106,7 +106,7 @@ pub fn improved(
         let traj = robot.simulate_with(start_last, &last.law()?, &opts)?;
         let idx: Vec<usize> = (1..=RESTART_FRACTIONS).collect();
         let cands: Vec<Option<(f64, TrailerPose, crate::step::Step)>> =
-            crate::par_map(&idx, |&i| {
+            crate::par::par_map(&idx, |&i| {
                 let f = i as f64 / RESTART_FRACTIONS as f64;
                 let qh = if i == RESTART_FRACTIONS {
                     traj.end()

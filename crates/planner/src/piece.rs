@@ -30,6 +30,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 use crate::PlannerError;
+use crate::extremal::{Extremal, NodeLaw};
 use crate::prec::PENDULUM_FD_STEP;
 
 /// One piece: the forward pendulum `κ = (ψ₀, ω₀, α)` driving the robot for
@@ -204,7 +205,7 @@ pub struct PlanLaw {
     knots: Vec<f64>,
     /// A normal extremal instead of pieces: its node law on `[0, 1]` and
     /// its length `L` (the law runs it at unit speed on `[0, L]`).
-    ext: Option<(crate::optimal::NodeLaw, f64)>,
+    ext: Option<(NodeLaw, f64)>,
 }
 
 impl PlanLaw {
@@ -239,7 +240,7 @@ impl PlanLaw {
     ///
     /// # Errors
     /// A non-finite or non-positive length.
-    pub fn extremal(e: &crate::optimal::Extremal) -> Result<Self, PlannerError> {
+    pub fn extremal(e: &Extremal) -> Result<Self, PlannerError> {
         if !(e.cost.is_finite() && e.cost > 0.0) {
             return Err(PlannerError::InvalidInput {
                 name: "extremal length",
@@ -250,7 +251,7 @@ impl PlanLaw {
         Ok(Self {
             laws: vec![],
             knots: vec![0.0, e.cost],
-            ext: Some((crate::optimal::NodeLaw::of(e), e.cost)),
+            ext: Some((NodeLaw::of(e), e.cost)),
         })
     }
     /// Start times of the pieces and the total duration (`n + 1` knots).

@@ -1,14 +1,20 @@
-//! The planner front end: methods, options, the plan and its samples.
+//! The planner front end: the staged multi-start search behind [`plan()`]
+//! and [`repark_plan`].
 
 use hitch_trailer::coords::Coords;
-use hitch_trailer::svg::{SvgOptions, trajectory_svg};
-use hitch_trailer::{ControlLaw, SimOptions, TrailerPose, TrailerRobot, Trajectory, wrap_angle};
-use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
+use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot, wrap_angle};
 use std::time::Instant;
 
 use crate::PlannerError;
 use crate::exact::{RefineOptions, refine_with};
+use crate::park::{Chain, improved, iterate};
+use crate::piece::{Piece, PlanLaw, chain_end, pose_error};
+use crate::prec::{SIM_TOL, TARGET_ERROR};
+use crate::repark::repark;
+use crate::step::{check_mu, nilpotent_step};
+
+pub use crate::query::{Method, Plan, PlanOptions};
+pub use crate::samples::Samples;
 
 /// The exact steering of the staged search: plain Newton
 /// ([`RefineOptions::plain`]; a start converging only through the stall
@@ -17,301 +23,6 @@ const PLAIN: RefineOptions = RefineOptions {
     deadline: None,
     plain: true,
 };
-use crate::park::{Chain, improved, iterate};
-use crate::piece::{Piece, PlanLaw, chain_end, pose_error};
-use crate::prec::{SIM_TOL, TARGET_ERROR};
-use crate::repark::repark;
-use crate::step::{check_mu, nilpotent_step};
-
-/// Which algorithm plans.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    /// One nilpotent step (paper §4); reaches the goal only approximately.
-    Nilpotent,
-    /// The paper's improved parking: restarts along the curve (§5.2).
-    Improved,
-    /// Exact steering: Levenberg–Marquardt on the true system from
-    /// several nilpotent starts, `ε ≤ 1e-9` or an error.
-    #[default]
-    Exact,
-    /// Optimal refinement: a normal extremal of the true sub-Riemannian
-    /// problem (length `∫√(u₁² + u₂²)`), shot from the direct method on
-    /// the exact plan and from the nilpotent covectors
-    /// ([`crate::optimal`]), `ε ≤ 1e-9` or an error. The plan's
-    /// [`Plan::extremal`] drives the robot.
-    Optimal,
-}
-
-impl Method {
-    /// "nilpotent", "improved", "exact", "optimal".
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Nilpotent => "nilpotent",
-            Method::Improved => "improved",
-            Method::Exact => "exact",
-            Method::Optimal => "optimal",
-        }
-    }
-}
-
-/// Options of [`plan`]. `Default`: exact steering, corrected chart, weight 1,
-/// no joint limit, seed 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct PlanOptions {
-    /// The algorithm.
-    pub method: Method,
-    /// The chart of the nilpotent steps.
-    pub coords: Coords,
-    /// The weight `α` of `∫√(u₁² + α²u₂²)` (dilation trick, §5.1).
-    pub alpha: f64,
-    /// Joint limit `|φ| ≤ φ_max` along the whole path (exact steering
-    /// rejects violating candidates).
-    pub phi_max: Option<f64>,
-    /// Seed of the random via points of the last multi-start stage.
-    pub seed: u64,
-    /// Restarts of [`Method::Improved`].
-    pub rounds: usize,
-}
-
-impl Default for PlanOptions {
-    fn default() -> Self {
-        Self {
-            method: Method::Exact,
-            coords: Coords::Privileged,
-            alpha: 1.0,
-            phi_max: None,
-            seed: 0,
-            rounds: 8,
-        }
-    }
-}
-
-/// A plan: pieces of controls from `start`, and what they achieve.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Plan {
-    /// The robot.
-    pub robot: TrailerRobot,
-    /// The start pose.
-    pub start: TrailerPose,
-    /// The goal pose.
-    pub goal: TrailerPose,
-    /// The pieces, applied one after the other. For [`Method::Optimal`]
-    /// the pieces of the exact plan the extremal was refined from (the
-    /// motion is [`Plan::extremal`]).
-    pub pieces: Vec<Piece>,
-    /// The via points (starts of pieces 2…n).
-    pub via: Vec<TrailerPose>,
-    /// The reached pose (simulated at `rtol = atol = 1e-12`).
-    pub reached: TrailerPose,
-    /// `ε = |reached − goal|`, max-norm, angles mod 2π.
-    pub error: f64,
-    /// `∫√(u₁² + u₂²) dt`.
-    pub cost: f64,
-    /// `∫√(u₁² + α²u₂²) dt` with the weight of the options.
-    pub weighted_cost: f64,
-    /// The method that produced the plan.
-    pub method: Method,
-    /// The chart of the nilpotent steps.
-    pub coords: Coords,
-    /// The weight `α`.
-    pub alpha: f64,
-    /// Wall time of planning (without the one-off [`crate::warm_up`]).
-    pub seconds: f64,
-    /// Candidate plans tried (exact steering).
-    pub attempts: usize,
-    /// Index of the winning candidate (exact steering).
-    pub candidate: usize,
-    /// Newton iterations of the winning candidate.
-    pub iterations: usize,
-    /// [`Method::Optimal`]: the normal extremal that drives the robot, at
-    /// unit speed on `[0, cost]` (then [`Plan::law`], [`Plan::trajectory`],
-    /// [`Plan::sample`] and the other methods use it instead of `pieces`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub extremal: Option<crate::optimal::Extremal>,
-}
-
-/// Sampled controls and path of a plan (the JSON contract of `hitch park`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Samples {
-    /// Times; a switching time appears twice (value before, value after).
-    pub t: Vec<f64>,
-    /// `u₁(t)`.
-    pub u1: Vec<f64>,
-    /// `u₂(t)`.
-    pub u2: Vec<f64>,
-    /// `(t, x, y, θ, φ)` at the same times.
-    pub path: Vec<[f64; 5]>,
-}
-
-impl Plan {
-    /// Total duration.
-    pub fn duration(&self) -> f64 {
-        if let Some(e) = &self.extremal {
-            return e.cost;
-        }
-        self.pieces.iter().map(|p| p.length).sum()
-    }
-
-    /// The concatenated control law.
-    ///
-    /// # Errors
-    /// Non-finite piece data.
-    pub fn law(&self) -> Result<PlanLaw, PlannerError> {
-        match &self.extremal {
-            Some(e) => PlanLaw::extremal(e),
-            None => PlanLaw::new(&self.pieces),
-        }
-    }
-
-    /// The simulated path (dense output, `rtol = atol = 1e-12`).
-    ///
-    /// # Errors
-    /// Simulation failure.
-    pub fn trajectory(&self) -> Result<Trajectory, PlannerError> {
-        let o = SimOptions::default().with_tolerance(SIM_TOL);
-        Ok(self.robot.simulate_with(self.start, &self.law()?, &o)?)
-    }
-
-    /// Sample controls and path at a step `≤ dt` on every piece (and
-    /// `≤ 0.02/rate` on a piece whose pendulum turns at up to
-    /// `rate = √(ω₀² + 4|α|)`, so that cubic interpolation of the samples
-    /// reproduces the path); piece boundaries appear twice.
-    ///
-    /// # Errors
-    /// `dt` not positive, simulation failure.
-    pub fn sample(&self, dt: f64) -> Result<Samples, PlannerError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(PlannerError::InvalidInput {
-                name: "dt",
-                value: dt,
-                reason: "must be finite and > 0",
-            });
-        }
-        let law = self.law()?;
-        let traj = self.trajectory()?;
-        let mut s = Samples {
-            t: vec![],
-            u1: vec![],
-            u2: vec![],
-            path: vec![],
-        };
-        let knots = law.knots().to_vec();
-        for k in 0..knots.len() - 1 {
-            let len = knots[k + 1] - knots[k];
-            if len == 0.0 {
-                continue;
-            }
-            // Finer where the controls turn fast (short pieces of a fast
-            // pendulum, |ψ'| ≤ √(ω₀² + 4|α|)), so that cubic interpolation
-            // of the samples stays accurate: step ≤ 0.02/rate.
-            let rate = match (&self.extremal, self.pieces.get(k)) {
-                (None, Some(p)) => (p.kappa.c * p.kappa.c + 4.0 * p.kappa.alpha.abs())
-                    .sqrt()
-                    .max(1.0),
-                _ => 1.0,
-            };
-            let n = (len / dt).ceil().max((len * rate / 0.02).ceil()).max(1.0) as usize;
-            for i in 0..=n {
-                let tau = if i == n {
-                    len
-                } else {
-                    len * i as f64 / n as f64
-                };
-                let t = knots[k] + tau;
-                let (u1, u2) = law.control(k, t);
-                let q = traj.pose_at(t.min(knots[knots.len() - 1]))?;
-                s.t.push(t);
-                s.u1.push(u1);
-                s.u2.push(u2);
-                s.path.push([t, q.x, q.y, q.theta, q.phi]);
-            }
-        }
-        Ok(s)
-    }
-
-    /// Cusps: sign changes of `u₁` (sampled at step 1e-3).
-    ///
-    /// # Errors
-    /// Non-finite piece data.
-    pub fn cusps(&self) -> Result<usize, PlannerError> {
-        let mut last = 0.0f64;
-        let mut n = 0;
-        let law = self.law()?;
-        let knots = law.knots();
-        for k in 0..knots.len() - 1 {
-            let len = knots[k + 1] - knots[k];
-            let m = (len / 1e-3).ceil() as usize;
-            for i in 0..=m {
-                let u1 = law
-                    .control(k, knots[k] + len * i as f64 / m.max(1) as f64)
-                    .0;
-                if u1 != 0.0 {
-                    if last != 0.0 && u1.signum() != last.signum() {
-                        n += 1;
-                    }
-                    last = u1;
-                }
-            }
-        }
-        Ok(n)
-    }
-
-    /// `max |φ|` along the path (φ wrapped to `(−π, π]`).
-    ///
-    /// # Errors
-    /// Simulation failure.
-    pub fn max_abs_phi(&self) -> Result<f64, PlannerError> {
-        let tr = self.trajectory()?;
-        let n = ((self.duration() / 1e-2).ceil() as usize).max(2);
-        Ok(tr
-            .sample(n)
-            .iter()
-            .map(|(_, q)| wrap_angle(q.phi).abs())
-            .fold(0.0, f64::max))
-    }
-
-    /// An SVG drawing in the style of the paper's figures (robot blue,
-    /// trailer orange, goal grey, via points as black dots).
-    ///
-    /// # Errors
-    /// Simulation failure.
-    pub fn svg(&self, title: Option<String>) -> Result<String, PlannerError> {
-        let tr = self.trajectory()?;
-        let opts = SvgOptions {
-            goal: Some(self.goal),
-            title,
-            poses: 7,
-            path_samples: 800,
-            ..SvgOptions::default()
-        };
-        let mut s = trajectory_svg(&tr, &opts);
-        // Via points, in the world frame of the drawing's flipped group.
-        let pts = tr.sample(200);
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for (_, q) in &pts {
-            lo = [lo[0].min(q.x), lo[1].min(q.y)];
-            hi = [hi[0].max(q.x), hi[1].max(q.y)];
-        }
-        let diag = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2))
-            .sqrt()
-            .max(1.0);
-        let mut dots = String::new();
-        for v in &self.via {
-            let _ = writeln!(
-                dots,
-                r##"<circle cx="{:.5}" cy="{:.5}" r="{:.5}" fill="#000000"/>"##,
-                v.x,
-                v.y,
-                0.012 * diag
-            );
-        }
-        if let Some(i) = s.rfind("</g>") {
-            s.insert_str(i, &dots);
-        }
-        Ok(s)
-    }
-}
 
 fn validate_query(
     robot: &TrailerRobot,
@@ -478,7 +189,7 @@ pub fn plan(
     opts: &PlanOptions,
 ) -> Result<Plan, PlannerError> {
     // The one-off table build of the Engel solver is not plan time.
-    crate::warm_up();
+    crate::par::warm_up();
     let t0 = Instant::now();
     validate_query(robot, q0, q1)?;
     check_mu(opts.alpha)?;
@@ -646,7 +357,7 @@ fn exact(
         if found.is_some() && (more.is_none() || si >= 2) {
             break;
         }
-        let results: Vec<Option<Cand>> = crate::par_map(&stage, |&(s, k)| {
+        let results: Vec<Option<Cand>> = crate::par::par_map(&stage, |&(s, k)| {
             let c0 = start_chain(robot, q0, q1, s).ok()?;
             let mut pieces = Vec::with_capacity(k * c0.pieces.len());
             for p in &c0.pieces {
@@ -736,7 +447,7 @@ pub fn repark_plan(
     phi1: f64,
     opts: &PlanOptions,
 ) -> Result<Plan, PlannerError> {
-    crate::warm_up();
+    crate::par::warm_up();
     let t0 = Instant::now();
     let q0 = TrailerPose::new(0.0, 0.0, 0.0, phi0);
     let q1 = TrailerPose::new(0.0, 0.0, 0.0, phi1);
@@ -764,7 +475,7 @@ pub fn repark_plan(
         if let Ok(ps) =
             crate::repark::figure_eight_pieces(robot, phi0, phi1, opts.coords, opts.alpha, 6)
         {
-            let refined = crate::par_map(&ps, |p| {
+            let refined = crate::par::par_map(&ps, |p| {
                 let pieces = p.split(3).ok()?;
                 let r = refine_with(robot, q0, q1, &pieces, &PLAIN).ok()?;
                 (r.error <= TARGET_ERROR).then_some(r)

@@ -183,7 +183,7 @@ pub fn repark(
     coords: Coords,
     alpha: f64,
 ) -> Result<Reparking, PlannerError> {
-    crate::warm_up();
+    crate::par::warm_up();
     check_mu(alpha)?;
     for (name, v) in [("phi0", phi0), ("phi1", phi1)] {
         if !v.is_finite() {
@@ -210,7 +210,7 @@ pub fn repark(
     let grid: Vec<f64> = (0..=PHASE_GRID)
         .map(|i| fam.t_cut * i as f64 / PHASE_GRID as f64)
         .collect();
-    let vals = crate::par_map(&grid, |&s| g(s).map(|v| v.0))
+    let vals = crate::par::par_map(&grid, |&s| g(s).map(|v| v.0))
         .into_iter()
         .collect::<Result<Vec<f64>, _>>()?;
     let mut best_phase = grid[0];
@@ -226,7 +226,7 @@ pub fn repark(
         .filter(|&i| vals[i].signum() != vals[i + 1].signum() && (vals[i] - vals[i + 1]).abs() < PI)
         .map(|i| (grid[i], grid[i + 1], vals[i]))
         .collect();
-    let roots = crate::par_map(&brackets, |&(mut a, mut b, ga)| {
+    let roots = crate::par::par_map(&brackets, |&(mut a, mut b, ga)| {
         while b - a > PHASE_TOL * (1.0 + b.abs()) {
             let m = 0.5 * (a + b);
             let gm = g(m)?.0;
@@ -245,7 +245,7 @@ pub fn repark(
     .collect::<Result<Vec<f64>, PlannerError>>()?;
     let mut cands = vec![best_phase];
     cands.extend(roots);
-    let evals = crate::par_map(&cands, |&s| {
+    let evals = crate::par::par_map(&cands, |&s| {
         g(s).map(|(_, p, e)| (s, p, e, pose_error(&e, &q1)))
     })
     .into_iter()

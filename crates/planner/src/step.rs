@@ -164,7 +164,7 @@ pub fn nilpotent_step(
     coords: Coords,
     mu: f64,
 ) -> Result<Step, PlannerError> {
-    crate::warm_up();
+    crate::par::warm_up();
     check_mu(mu)?;
     let (gs, beta, target) = nilpotent_geodesics(robot, q0, q1, coords, mu)?;
     // solve_all never returns an empty list (it errors instead).
@@ -194,7 +194,7 @@ pub(crate) fn nilpotent_piece(
     coords: Coords,
     mu: f64,
 ) -> Result<Piece, PlannerError> {
-    crate::warm_up();
+    crate::par::warm_up();
     check_mu(mu)?;
     let (gs, beta, _) = nilpotent_geodesics(robot, q0, q1, coords, mu)?;
     let g = gs.first().ok_or(PlannerError::Unreached {

@@ -84,6 +84,7 @@
 //! before every iteration and every start; past it the refinement returns
 //! [`PlannerError::TimeLimit`].
 
+use hitch_core::Deadline;
 use hitch_engel::Covector;
 use hitch_trailer::coords::{Coords, EngelChart};
 use hitch_trailer::{TrailerPose, TrailerRobot};
@@ -182,8 +183,9 @@ pub struct RefineOptions {
     /// is not interrupted, so the overrun is at most one iteration (well
     /// under a millisecond for the short pieces of a subdivision, a few ms
     /// for long ones). `None` (default): no limit, and the results are
-    /// exactly those without the option.
-    pub deadline: Option<Instant>,
+    /// exactly those without the option. (A `hitch_core::Deadline`;
+    /// from an `Option<Instant>` `d`: `d.map_or(Deadline::none(), Deadline::at)`.)
+    pub deadline: Deadline,
     /// Plain Newton only: no stall handling (no natural-level test, no
     /// retries on 2× / 3× finer pieces, no off-cut-time correction
     /// starts; the steady-arc starts stay, with plain Newton). [`plan()`]'s
@@ -205,7 +207,7 @@ pub struct RefineOptions {
 impl RefineOptions {
     /// These options with the given deadline.
     pub fn with_deadline(mut self, deadline: Instant) -> Self {
-        self.deadline = Some(deadline);
+        self.deadline = Deadline::at(deadline);
         self
     }
 }
@@ -315,7 +317,7 @@ pub fn refine_with(
     // Still above the tolerance (and within the time limit)?
     let open = |best: &Chain| -> Result<bool, PlannerError> {
         let e = pose_error(&best.1, &goal);
-        if e > NEWTON_TOL && deadline.is_some_and(|d| Instant::now() >= d) {
+        if e > NEWTON_TOL && deadline.expired() {
             return Err(PlannerError::TimeLimit { best_error: e });
         }
         Ok(e > NEWTON_TOL)
@@ -558,7 +560,7 @@ fn lm(
     tol: f64,
     max_it: usize,
     end_of: &EndFn<'_>,
-    deadline: Option<Instant>,
+    deadline: Deadline,
     robust: bool,
 ) -> Result<(Vec<Piece>, TrailerPose, usize), PlannerError> {
     let mut end = end_of(&cur)?;
@@ -571,7 +573,7 @@ fn lm(
     let mut fresh = true;
     let mut slow = false;
     while err > tol && it < max_it {
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if deadline.expired() {
             return Err(PlannerError::TimeLimit { best_error: best.2 });
         }
         it += 1;
@@ -657,6 +659,17 @@ fn lm(
         fresh = err >= 1e-4 || slow;
     }
     Ok((best.0, best.1, it))
+}
+
+impl crate::query::Query {
+    /// Exact steering of `pieces` from the start to the goal
+    /// ([`refine_with`]).
+    ///
+    /// # Errors
+    /// As [`refine_with`].
+    pub fn refine(&self, pieces: &[Piece], opts: &RefineOptions) -> Result<Refined, PlannerError> {
+        refine_with(&self.robot, self.start, self.goal, pieces, opts)
+    }
 }
 
 #[cfg(test)]

@@ -140,3 +140,43 @@ pub fn improved(
     }
     Ok(c)
 }
+
+impl crate::query::Query {
+    /// The classical iteration ([`iterate`]), at most `max_steps` steps.
+    ///
+    /// # Errors
+    /// As [`iterate`].
+    pub fn iterate(
+        &self,
+        opts: &crate::query::StepOptions,
+        max_steps: usize,
+    ) -> Result<Chain, PlannerError> {
+        iterate(
+            &self.robot,
+            &self.start,
+            &self.goal,
+            opts.coords,
+            opts.mu,
+            max_steps,
+        )
+    }
+
+    /// The paper's improved parking ([`improved`]), `rounds` restarts.
+    ///
+    /// # Errors
+    /// As [`improved`].
+    pub fn improved(
+        &self,
+        opts: &crate::query::StepOptions,
+        rounds: usize,
+    ) -> Result<Chain, PlannerError> {
+        improved(
+            &self.robot,
+            &self.start,
+            &self.goal,
+            opts.coords,
+            opts.mu,
+            rounds,
+        )
+    }
+}

@@ -352,9 +352,11 @@ pub(crate) fn piece_sensitivity(
     Ok((sens.end, sens.d_end_d_start, s))
 }
 
-/// Max-norm end error with the angles compared mod 2π.
+/// Max-norm end error with the angles compared mod 2π: `a.error_to(b)`
+/// ([`TrailerPose::error_to`]; kept as a free function for existing
+/// callers).
 pub fn pose_error(a: &TrailerPose, b: &TrailerPose) -> f64 {
-    a.difference(b).amax()
+    a.error_to(b)
 }
 
 /// `a − b` with the angle differences wrapped to `(−π, π]`.

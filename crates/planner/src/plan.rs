@@ -20,7 +20,7 @@ pub use crate::samples::Samples;
 /// ([`RefineOptions::plain`]; a start converging only through the stall
 /// handling would end the search early with a worse plan).
 const PLAIN: RefineOptions = RefineOptions {
-    deadline: None,
+    deadline: hitch_core::Deadline::none(),
     plain: true,
 };
 
@@ -537,4 +537,44 @@ pub fn reached(error: f64) -> bool {
 #[allow(dead_code)]
 fn _assert_pose_error_used(a: &TrailerPose, b: &TrailerPose) -> f64 {
     pose_error(a, b)
+}
+
+impl crate::query::Query {
+    /// Plan with `opts` ([`plan()`]).
+    ///
+    /// ```
+    /// use hitch_planner::{PlanOptions, Query};
+    /// use hitch_trailer::{TrailerPose, TrailerRobot};
+    /// let query = Query::new(
+    ///     TrailerRobot::new(1.0, 4.0)?,
+    ///     TrailerPose::new(0.0, 0.0, 0.0, 0.3),
+    ///     TrailerPose::new(-1.0, 0.5, 0.4, 0.0),
+    /// );
+    /// let p = query.plan(&PlanOptions::default())?;
+    /// assert!(query.error_of(&p.reached) <= 1e-9);
+    /// # Ok::<(), hitch_planner::PlannerError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`plan()`].
+    pub fn plan(&self, opts: &PlanOptions) -> Result<Plan, PlannerError> {
+        plan(&self.robot, &self.start, &self.goal, opts)
+    }
+
+    /// A reparking plan ([`repark_plan`]) for a query with `x = y = θ = 0`
+    /// at both ends ([`crate::Query::reparking`]).
+    ///
+    /// # Errors
+    /// [`PlannerError::InvalidInput`] for a query that is not a reparking;
+    /// as [`repark_plan`].
+    pub fn repark_plan(&self, opts: &PlanOptions) -> Result<Plan, PlannerError> {
+        if !self.is_reparking() {
+            return Err(PlannerError::InvalidInput {
+                name: "query",
+                value: self.goal.x,
+                reason: "a reparking has x = y = theta = 0 at both ends",
+            });
+        }
+        repark_plan(&self.robot, self.start.phi, self.goal.phi, opts)
+    }
 }

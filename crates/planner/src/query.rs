@@ -1,5 +1,5 @@
-//! The planning query and its answer: the methods, their options and the
-//! plan.
+//! The planning query and its answer: the [`Query`], the methods and their
+//! options, and the plan.
 
 use hitch_trailer::coords::Coords;
 use hitch_trailer::svg::{SvgOptions, trajectory_svg};
@@ -12,6 +12,78 @@ use crate::extremal::Extremal;
 use crate::piece::{Piece, PlanLaw};
 use crate::prec::SIM_TOL;
 use crate::samples::Samples;
+
+/// A steering query: drive `robot` from `start` to `goal`.
+///
+/// The entry points of the crate are methods of the query (the free
+/// functions with positional arguments, e.g. [`crate::plan()`], remain for
+/// existing callers and do the same):
+///
+/// | method | what it does | module |
+/// |---|---|---|
+/// | [`Query::plan`] | the staged multi-start planner ([`Method`]) | [`crate::plan`] |
+/// | [`Query::nilpotent_step`] | one nilpotent step | [`crate::step`] |
+/// | [`Query::iterate`], [`Query::improved`] | the parking iterations | [`crate::park`] |
+/// | [`Query::refine`] | exact steering of given pieces | [`crate::exact`] |
+/// | [`Query::repark_plan`] | a reparking (`x = y = θ = 0` at both ends) | [`crate::plan`] |
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Query {
+    /// The robot.
+    pub robot: TrailerRobot,
+    /// The start pose.
+    pub start: TrailerPose,
+    /// The goal pose.
+    pub goal: TrailerPose,
+}
+
+impl Query {
+    /// The query `start → goal` for `robot`.
+    pub fn new(robot: TrailerRobot, start: TrailerPose, goal: TrailerPose) -> Self {
+        Self { robot, start, goal }
+    }
+
+    /// The reparking query `(0, 0, 0, φ₀) → (0, 0, 0, φ₁)` (paper §5.1).
+    pub fn reparking(robot: TrailerRobot, phi0: f64, phi1: f64) -> Self {
+        Self::new(
+            robot,
+            TrailerPose::new(0.0, 0.0, 0.0, phi0),
+            TrailerPose::new(0.0, 0.0, 0.0, phi1),
+        )
+    }
+
+    /// `true` when both ends have `x = y = θ = 0` (a reparking).
+    pub fn is_reparking(&self) -> bool {
+        [self.start, self.goal]
+            .iter()
+            .all(|q| q.x == 0.0 && q.y == 0.0 && q.theta == 0.0)
+    }
+
+    /// The end error of a reached pose: `reached.error_to(&goal)`
+    /// ([`TrailerPose::error_to`]).
+    pub fn error_of(&self, reached: &TrailerPose) -> f64 {
+        reached.error_to(&self.goal)
+    }
+}
+
+/// Options of a nilpotent step and of the parking iterations built on it.
+/// `Default`: the corrected chart, `μ = 1`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StepOptions {
+    /// The chart at the goal.
+    pub coords: Coords,
+    /// The dilation `μ` (`μ = 1`: the plain sub-Riemannian length; the
+    /// weight `α` of `∫√(u₁² + α²u₂²)` is `μ = α`).
+    pub mu: f64,
+}
+
+impl Default for StepOptions {
+    fn default() -> Self {
+        Self {
+            coords: Coords::Privileged,
+            mu: 1.0,
+        }
+    }
+}
 
 /// Which algorithm plans.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

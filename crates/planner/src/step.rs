@@ -217,3 +217,14 @@ pub(crate) fn check_mu(mu: f64) -> Result<(), PlannerError> {
         })
     }
 }
+
+impl crate::query::Query {
+    /// One nilpotent step from the start towards the goal
+    /// ([`nilpotent_step`]).
+    ///
+    /// # Errors
+    /// As [`nilpotent_step`].
+    pub fn nilpotent_step(&self, opts: &crate::query::StepOptions) -> Result<Step, PlannerError> {
+        nilpotent_step(&self.robot, &self.start, &self.goal, opts.coords, opts.mu)
+    }
+}

@@ -92,6 +92,14 @@ impl TrailerPose {
     pub fn distance(&self, other: &TrailerPose) -> f64 {
         self.difference(other).norm()
     }
+
+    /// The end error `ε = |self − other|`: the max-norm over
+    /// `(x, y, θ, φ)` with the angle differences wrapped to `(−π, π]`
+    /// (the error a steering method reports between the reached pose and
+    /// its goal).
+    pub fn error_to(&self, other: &TrailerPose) -> f64 {
+        self.difference(other).amax()
+    }
 }
 
 impl fmt::Display for TrailerPose {

@@ -1,9 +1,8 @@
 //! Plan times of hitch-planner: one nilpotent step, the paper's reparking
 //! search, exact steering of Fig. parking1, and exact steering over 64
-//! seeded random queries of the distribution (one query per
-//! iteration, cycling; the estimate is the mean per query — the median per
-//! query is printed by `cargo run --release -p hitch-planner --example
-//! random_queries`).
+//! seeded random queries (one query per iteration, cycling; the estimate is
+//! the mean per query — the median per query is printed by
+//! `cargo run --release -p hitch-probe -- planner random-queries`).
 //!
 //! The group `planner_per_query` gives one criterion sample per query (64
 //! seeded queries, flat sampling), so its median is the median plan time
@@ -14,7 +13,6 @@
 //! Run: `cargo bench --bench planner -- --warm-up-time 1 --measurement-time 5`
 
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
-use hitch_planner::random::random_query;
 use hitch_planner::step::nilpotent_step;
 use hitch_planner::{PlanOptions, plan};
 use hitch_trailer::coords::Coords;
@@ -22,6 +20,11 @@ use hitch_trailer::{TrailerPose, TrailerRobot};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_4};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
+
+// The seeded query distribution, shared with hitch-planner's tests.
+#[path = "../crates/planner/tests/common/random_queries.rs"]
+mod random_queries;
+use random_queries::random_query;
 
 fn bench(c: &mut Criterion) {
     hitch_planner::warm_up();

@@ -6,7 +6,14 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use hitch_planner::paper::{markdown, run_all};
+// The paper's eight examples and the runner of the table: shared with
+// hitch-planner's tests, which check the same rows.
+#[path = "../../crates/planner/tests/common/paper_examples.rs"]
+mod paper_examples;
+#[path = "../../crates/planner/tests/common/paper_table.rs"]
+mod paper_table;
+
+use paper_table::{markdown, run_all};
 
 /// Arguments of `hitch paper`.
 #[derive(clap::Args, Debug)]

@@ -277,7 +277,7 @@ impl ControlLaw for PlanLaw {
 }
 
 /// End pose of one piece from `start` (tolerance `tol`).
-pub(crate) fn piece_end(
+pub fn piece_end(
     robot: &TrailerRobot,
     start: TrailerPose,
     piece: &Piece,
@@ -292,7 +292,7 @@ pub(crate) fn piece_end(
 }
 
 /// End pose of a chain of pieces from `start`.
-pub(crate) fn chain_end(
+pub fn chain_end(
     robot: &TrailerRobot,
     start: TrailerPose,
     pieces: &[Piece],

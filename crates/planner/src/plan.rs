@@ -95,24 +95,6 @@ fn from_chain(c: Chain) -> Cand {
     }
 }
 
-/// SplitMix64: a tiny deterministic generator for the seeded via points.
-#[derive(Debug, Clone)]
-pub(crate) struct SplitMix(pub u64);
-
-impl SplitMix {
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in `[a, b)`.
-    pub(crate) fn uniform(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
 /// The starting chains of exact steering, in a fixed order (the candidate
 /// index), stage by stage.
 #[derive(Debug, Clone, Copy)]
@@ -335,7 +317,7 @@ fn exact(
     ];
     // Seeded via points: midpoints perturbed, and random poses in the box
     // spanned by the query.
-    let mut rng = SplitMix(opts.seed ^ 0x5EED_0FC0_FFEE);
+    let mut rng = hitch_core::Rng(opts.seed ^ 0x5EED_0FC0_FFEE);
     let span = ((q1.x - q0.x).abs().max((q1.y - q0.y).abs())).max(1.0);
     let mut vias = vec![];
     for _ in 0..8 {

@@ -5,6 +5,7 @@
 //! goal (the sub-Riemannian quasi-norm of the query; the weights 1, 1, 2, 3
 //! of the privileged coordinates).
 
+use hitch_core::Rng;
 use hitch_planner::prec::TARGET_ERROR;
 use hitch_planner::{PlanOptions, plan};
 use hitch_trailer::coords::{Coords, EngelChart};
@@ -16,22 +17,12 @@ use nalgebra::Vector4;
 /// length 6.37), and Newton adds a few percent.
 const C: f64 = 8.0;
 
-/// Uniform in [-1, 1) (SplitMix64).
-fn uniform(s: &mut u64) -> f64 {
-    *s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *s;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    2.0 * ((z >> 11) as f64 / (1u64 << 53) as f64) - 1.0
-}
-
 #[test]
 fn small_queries_have_small_cost() {
     let robot = TrailerRobot::new(1.0, 4.0).unwrap();
     let goal = TrailerPose::new(0.3, -0.2, 0.5, 0.2);
     let chart = EngelChart::new(&robot, &goal, Coords::Privileged).unwrap();
-    let mut seed = 2026u64;
+    let mut rng = Rng(2026);
     let mut worst = 0.0f64;
     let mut fails = vec![];
     for r in [1e-1, 1e-2, 1e-3, 1e-4] {
@@ -41,7 +32,7 @@ fn small_queries_have_small_cost() {
             // (0, 0, 0, v), where the Engel solver fails.
             let mut u = [0.0; 4];
             for v in &mut u {
-                *v = uniform(&mut seed);
+                *v = rng.uniform(-1.0, 1.0);
             }
             if i == 3 {
                 u = [1e-3 * u[0], 0.0, 0.0, u[3].signum()];

@@ -1,5 +1,6 @@
 //! The one integration-test binary of hitch-planner.
 
+mod common;
 mod contract;
 mod locality;
 mod optimal;

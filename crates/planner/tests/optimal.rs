@@ -5,10 +5,10 @@
 //! than the exact plans they start from; the planner is deterministic on a
 //! one- and a two-thread pool.
 
+use crate::common::paper_examples::examples;
+use crate::common::random_queries::random_query;
 use hitch_planner::optimal::direct_covector;
-use hitch_planner::paper::examples;
 use hitch_planner::prec::TARGET_ERROR;
-use hitch_planner::random::random_query;
 use hitch_planner::{Method, PlanOptions, plan};
 use hitch_trailer::control::{ControlTable, Interpolation};
 use hitch_trailer::{SimOptions, TrailerRobot};

@@ -1,7 +1,8 @@
 //! The seed paper's eight examples: the paper's algorithm as published and
 //! exact steering to ε ≤ 1e-9.
 
-use hitch_planner::paper::{examples, run_all};
+use crate::common::paper_examples::examples;
+use crate::common::paper_table::run_all;
 use hitch_planner::prec::TARGET_ERROR;
 use hitch_planner::repark::FigureEight;
 use hitch_trailer::TrailerRobot;

@@ -1,8 +1,8 @@
 //! Seeded random queries of the distribution (a subset; the
 //! example `random_queries` runs 1,000).
 
+use crate::common::random_queries::random_query;
 use hitch_planner::prec::TARGET_ERROR;
-use hitch_planner::random::random_query;
 use hitch_planner::{PlanOptions, plan};
 
 #[test]

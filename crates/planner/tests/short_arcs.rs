@@ -12,22 +12,13 @@
 //! too, at a cost `≤ 8‖q̃‖` (`‖q̃‖` the homogeneous norm of the query in
 //! the corrected Engel chart at the goal, as in `locality.rs`).
 
+use hitch_core::Rng;
 use hitch_planner::exact::refine;
 use hitch_planner::piece::PlanLaw;
 use hitch_planner::prec::TARGET_ERROR;
 use hitch_planner::step::nilpotent_step;
 use hitch_trailer::coords::{Coords, EngelChart};
 use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot};
-
-/// Uniform in [0, 1) (SplitMix64).
-fn uniform(s: &mut u64) -> f64 {
-    *s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *s;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64
-}
 
 /// Rest angle of the joint on an arc of curvature `κ` (the root of
 /// `(X₁ + κX₂)_φ = −sin φ/l_t − κ(1 + l_r cos φ/l_t) = 0` near 0, for
@@ -67,18 +58,18 @@ fn steer(robot: &TrailerRobot, a: TrailerPose, b: TrailerPose) -> (f64, f64, f64
 
 #[test]
 fn near_steady_arc_pieces_reach_the_target_error() {
-    let mut seed = 77u64;
+    let mut rng = Rng(77);
     let mut fails = vec![];
     for (lr, lt) in [(0.6, 2.5), (1.0, 4.0)] {
         let robot = TrailerRobot::new(lr, lt).unwrap();
         let kmax = 0.95 / (lt * lt - lr * lr).sqrt();
         for i in 0..6 {
-            let s = 0.02 + 0.28 * uniform(&mut seed);
-            let kappa = kmax * (2.0 * uniform(&mut seed) - 1.0);
+            let s = 0.02 + 0.28 * rng.unit();
+            let kappa = kmax * (2.0 * rng.unit() - 1.0);
             let gear = if i % 2 == 0 { 1.0 } else { -1.0 };
             let dphi = if i % 3 == 0 { -1e-8 } else { 1e-8 };
             let phi = steady_phi(&robot, kappa);
-            let a = TrailerPose::new(0.5, -0.5, 6.0 * uniform(&mut seed) - 3.0, phi);
+            let a = TrailerPose::new(0.5, -0.5, 6.0 * rng.unit() - 3.0, phi);
             let b = along(&a, kappa, gear * s, phi + dphi);
             let chart = EngelChart::new(&robot, &b, Coords::Privileged).unwrap();
             let e = chart.to_engel(&a).unwrap();
@@ -104,23 +95,23 @@ fn near_steady_arc_pieces_reach_the_target_error() {
 /// the cost within the locality bound `8‖q̃‖` of `locality.rs`.
 #[test]
 fn near_steady_goals_off_by_1e6_and_1e4_reach_the_target_error() {
-    let mut seed = 4242u64;
+    let mut rng = Rng(4242);
     let mut fails = vec![];
     let mut worst = 0.0f64;
     for (lr, lt) in [(0.6, 2.5), (1.0, 4.0), (0.3, 1.5), (1.2, 3.0)] {
         let robot = TrailerRobot::new(lr, lt).unwrap();
         let kmax = 0.95 / (lt * lt - lr * lr).sqrt();
         for i in 0..6 {
-            let s = 0.01 + 0.29 * uniform(&mut seed);
+            let s = 0.01 + 0.29 * rng.unit();
             let kappa = if i == 0 {
                 0.0
             } else {
-                kmax * (2.0 * uniform(&mut seed) - 1.0)
+                kmax * (2.0 * rng.unit() - 1.0)
             };
             let gear = if i % 2 == 0 { 1.0 } else { -1.0 };
             let dphi = [1e-6, -1e-4, -1e-6, 1e-4][(i + (lr * 10.0) as usize) % 4];
             let phi = steady_phi(&robot, kappa);
-            let a = TrailerPose::new(0.5, -0.5, 6.0 * uniform(&mut seed) - 3.0, phi);
+            let a = TrailerPose::new(0.5, -0.5, 6.0 * rng.unit() - 3.0, phi);
             let b = along(&a, kappa, gear * s, phi + dphi);
             let chart = EngelChart::new(&robot, &b, Coords::Privileged).unwrap();
             let e = chart.to_engel(&a).unwrap();
@@ -142,7 +133,7 @@ fn near_steady_goals_off_by_1e6_and_1e4_reach_the_target_error() {
 
 #[test]
 fn short_steady_arc_pieces_reach_the_target_error() {
-    let mut seed = 2027u64;
+    let mut rng = Rng(2027);
     let mut fails = vec![];
     let mut worst = 0.0f64;
     let mut n = 0;
@@ -156,21 +147,16 @@ fn short_steady_arc_pieces_reach_the_target_error() {
                 0 => 0.01,
                 1 => 0.05,
                 2 => 0.2,
-                _ => 0.01 + 0.29 * uniform(&mut seed),
+                _ => 0.01 + 0.29 * rng.unit(),
             };
             let kappa = match i % 4 {
                 0 => 0.0,
                 1 => 0.25f64.min(kmax),
-                _ => kmax * (2.0 * uniform(&mut seed) - 1.0),
+                _ => kmax * (2.0 * rng.unit() - 1.0),
             };
             let gear = if i % 2 == 0 { 1.0 } else { -1.0 };
             let phi = steady_phi(&robot, kappa);
-            let a = TrailerPose::new(
-                uniform(&mut seed),
-                uniform(&mut seed),
-                6.0 * uniform(&mut seed) - 3.0,
-                phi,
-            );
+            let a = TrailerPose::new(rng.unit(), rng.unit(), 6.0 * rng.unit() - 3.0, phi);
             // The states are steady: φ̇ = 0 on the arc.
             let v = robot.velocity(&a, 1.0, kappa);
             assert!(v[3].abs() < 1e-12, "κ {kappa}: φ̇ = {}", v[3]);

@@ -39,6 +39,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::ControlLaw;
 use crate::ode::{Dense, OdeOptions, OdeStats, Work, integrate};
+use crate::symmetry::PlaneMotion;
 use crate::{TrailerError, TrailerPose, TrailerRobot};
 
 /// Which chart maps trailer poses to Engel coordinates.
@@ -360,7 +361,13 @@ impl PrivilegedFrame {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SecondKindFrame {
     robot: TrailerRobot,
+    /// The centre moved to the origin: `(0, 0, 0, φ₁)`. The flows and the
+    /// Newton solve run in this frame, so that the chart is invariant under
+    /// plane motions by construction (the fields commute with them) and its
+    /// rounding does not grow with the distance of `q₁` from the origin.
     q1: TrailerPose,
+    /// The plane motion taking `q₁` to `(0, 0, 0, φ₁)`.
+    to_centre: PlaneMotion,
     c: f64,
     beta: f64,
 }
@@ -375,7 +382,8 @@ impl SecondKindFrame {
         let c = robot.bracket_c(q1.phi)?;
         Ok(Self {
             robot: *robot,
-            q1: *q1,
+            q1: TrailerPose::new(0.0, 0.0, 0.0, q1.phi),
+            to_centre: PlaneMotion::to_origin(q1),
             c,
             beta: c.atan(),
         })
@@ -443,6 +451,8 @@ impl SecondKindFrame {
     /// iterations (far from `q₁`), or a flow fails.
     pub fn to_engel(&self, q: &TrailerPose) -> Result<Vector4<f64>, TrailerError> {
         q.validate()?;
+        // In the frame of the centre (see the field `q1`).
+        let q = &self.to_centre.apply(q);
         let gamma = Matrix4::from_columns(&[
             self.field(0, &self.q1),
             self.field(1, &self.q1),
@@ -519,7 +529,8 @@ impl SecondKindFrame {
         let (a1, a2) = (qt[0], qt[1]);
         let a3 = qt[2] - a1 * a2 / 2.0;
         let a4 = qt[3] - a1 * a3 - a1 * a1 * a2 / 2.0 - a2 * a2 * a2 / 6.0;
-        self.psi(&Vector4::new(a1, a2, a3, a4))
+        let q = self.psi(&Vector4::new(a1, a2, a3, a4))?;
+        Ok(self.to_centre.inverse().apply(&q))
     }
 
     /// Trailer controls for Engel controls, `u = R(β) û` (as

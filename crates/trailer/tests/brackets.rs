@@ -30,7 +30,7 @@ fn fd_bracket(x: Field, y: Field, q: &TrailerPose) -> Vector4<f64> {
 
 // Ranges: l_r ∈ [0, 3], l_t ∈ [0.2, 4], |x|, |y| ≤ 5, θ, φ ∈ [−π, π].
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(crate::fixed(200))]
     #[test]
     fn brackets_match_finite_differences(lr in 0.0..3.0f64, lt in 0.2..4.0f64, x in -5.0..5.0f64, y in -5.0..5.0f64,
                                          th in -3.2..3.2f64, ph in -3.2..3.2f64) {

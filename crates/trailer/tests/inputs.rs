@@ -90,7 +90,7 @@ fn any_f64() -> impl Strategy<Value = f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    #![proptest_config(crate::fixed(300))]
     /// Any numbers at all: the API returns `Ok` or `Err`, never panics.
     #[test]
     fn never_panics(lr in any_f64(), lt in any_f64(), x in any_f64(), th in any_f64(), ph in any_f64(),

@@ -332,7 +332,7 @@ fn joint_limit_first_violation() {
 // Ranges: l_r ∈ [0, 2], l_t ∈ [0.5, 3], φ₀ ∈ [−1, 1], parameters in [−1, 1],
 // horizon 2 s.
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+    #![proptest_config(crate::fixed(24))]
     #[test]
     fn sensitivity_property(lr in 0.0..2.0f64, lt in 0.5..3.0f64, ph in -1.0..1.0f64,
                             p0 in -1.0..1.0f64, p1 in -1.0..1.0f64, p2 in -1.0..1.0f64) {

@@ -1,191 +1,103 @@
-//! The eight examples of the seed paper (§5, Figs. reparking1–3 and
-//! parking1–5) and hitch's results for them (`hitch paper`).
+//! hitch's results for the seed paper's eight examples
+//! ([`super::paper_examples`]): the paper's algorithm in the paper's and the
+//! corrected chart, exact steering and the optimal refinement, and the
+//! Markdown table of `hitch paper`.
+//!
+//! Not part of the hitch-planner library: shared by the planner's tests and
+//! the `hitch paper` command (`src/cli/paper.rs`), which include it as a
+//! module beside `paper_examples` (`#[path = …] mod paper_table;`).
 
+#![allow(dead_code)]
+
+use hitch_planner::piece::{Piece, chain_end};
+use hitch_planner::prec::{SIM_TOL, TARGET_ERROR};
+use hitch_planner::repark::repark;
+use hitch_planner::step::nilpotent_step;
+use hitch_planner::{Method, Plan, PlanOptions, PlannerError, plan, repark_plan};
+use hitch_trailer::TrailerRobot;
 use hitch_trailer::coords::Coords;
-use hitch_trailer::{TrailerPose, TrailerRobot};
 use serde::Serialize;
-use std::f64::consts::PI;
+use serde::ser::SerializeStruct;
 use std::time::Instant;
 
-use crate::PlannerError;
-use crate::plan::{Method, Plan, PlanOptions, plan, repark_plan};
-use crate::repark::repark;
-use crate::step::nilpotent_step;
+use super::paper_examples::{Example, examples};
 
-/// One example of the paper.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Example {
-    /// The figure's label, e.g. `"parking 2"`.
-    pub figure: &'static str,
-    /// `(l_r, l_t)`.
-    pub lengths: (f64, f64),
-    /// Start `q₀`.
-    pub start: TrailerPose,
-    /// Goal `q₁`.
-    pub goal: TrailerPose,
-    /// Weight `α` of `∫√(u₁² + α²u₂²)` (1 unless stated).
-    pub alpha: f64,
-    /// Reparking (figure-eight search) or parking.
-    pub reparking: bool,
-    /// The paper's algorithm for the figure: the single nilpotent step
-    /// (`false`) or the improved one with restarts (`true`).
-    pub improved: bool,
-    /// The paper's reported ε, as printed.
-    pub paper_eps: &'static str,
+/// The example as it appears in `paper.json` (its fields in order).
+struct ExampleJson<'a>(&'a Example);
+
+impl Serialize for ExampleJson<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let e = self.0;
+        let mut st = s.serialize_struct("Example", 8)?;
+        st.serialize_field("figure", e.figure)?;
+        st.serialize_field("lengths", &e.lengths)?;
+        st.serialize_field("start", &e.start)?;
+        st.serialize_field("goal", &e.goal)?;
+        st.serialize_field("alpha", &e.alpha)?;
+        st.serialize_field("reparking", &e.reparking)?;
+        st.serialize_field("improved", &e.improved)?;
+        st.serialize_field("paper_eps", e.paper_eps)?;
+        st.end()
+    }
 }
 
-const fn pose(x: f64, y: f64, t: f64, p: f64) -> TrailerPose {
-    TrailerPose::new(x, y, t, p)
-}
-
-/// The eight examples (the table of issue 7).
-pub fn examples() -> [Example; 8] {
-    let e = |figure, lengths, start, goal, alpha, reparking, improved, paper_eps| Example {
-        figure,
-        lengths,
-        start,
-        goal,
-        alpha,
-        reparking,
-        improved,
-        paper_eps,
-    };
-    [
-        e(
-            "reparking 1",
-            (0.0, 2.0),
-            pose(0.0, 0.0, 0.0, PI / 4.0),
-            pose(0.0, 0.0, 0.0, PI / 2.0),
-            1.0,
-            true,
-            false,
-            "< 0.001",
-        ),
-        e(
-            "reparking 2",
-            (1.0, 5.0),
-            pose(0.0, 0.0, 0.0, PI / 2.0),
-            pose(0.0, 0.0, 0.0, -PI / 3.0),
-            1.0,
-            true,
-            false,
-            "> 0.7",
-        ),
-        e(
-            "reparking 3",
-            (1.0, 5.0),
-            pose(0.0, 0.0, 0.0, PI / 2.0),
-            pose(0.0, 0.0, 0.0, -PI / 3.0),
-            1.76113,
-            true,
-            false,
-            "improved",
-        ),
-        e(
-            "parking 1",
-            (1.0, 4.0),
-            pose(0.0, 0.0, 0.0, PI / 3.0),
-            pose(-1.0, 1.0, PI / 2.0, 0.0),
-            1.0,
-            false,
-            false,
-            "> 0.72",
-        ),
-        e(
-            "parking 2",
-            (1.0, 4.0),
-            pose(0.0, 0.0, 0.0, PI / 3.0),
-            pose(-1.0, 1.0, PI / 2.0, 0.0),
-            1.0,
-            false,
-            true,
-            "< 0.022",
-        ),
-        e(
-            "parking 3",
-            (2.0, 3.0),
-            pose(0.0, 0.0, 0.0, 0.0),
-            pose(1.0, 0.5, PI, 0.0),
-            1.0,
-            false,
-            true,
-            "≈ 0.935 (first step > 4.1)",
-        ),
-        e(
-            "parking 4",
-            (3.0, 2.0),
-            pose(0.0, 0.0, 0.0, PI / 2.0),
-            pose(1.0, 3.0, PI, 0.0),
-            1.0,
-            false,
-            true,
-            "≈ 0.53 (first step > 6.11)",
-        ),
-        e(
-            "parking 5",
-            (0.0, 4.0),
-            pose(0.0, 0.0, 0.0, PI / 2.0),
-            pose(-3.0, 0.1, PI / 3.0, PI / 2.0),
-            1.0,
-            false,
-            true,
-            "≈ 1 (first step > 3.8)",
-        ),
-    ]
+fn example_json<S: serde::Serializer>(e: &Example, s: S) -> Result<S::Ok, S::Error> {
+    ExampleJson(e).serialize(s)
 }
 
 /// hitch's results for one example.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Row {
+pub(crate) struct Row {
     /// The example.
-    pub example: Example,
+    #[serde(serialize_with = "example_json")]
+    pub(crate) example: Example,
     /// ε of the first nilpotent step, paper's chart (for reparking: the
     /// best phase of the figure-eight family).
-    pub first_step_paper: f64,
+    pub(crate) first_step_paper: f64,
     /// ε of the first step as printed in the paper, i.e. with the frame
     /// `Γ(q₀)` at the **start** (§5.2's formula) and measured in the
     /// Euclidean norm of `(x, y, θ, φ)` with wrapped angles; `None` for
     /// reparking (the same as `first_step_paper` there).
-    pub first_step_printed: Option<f64>,
+    pub(crate) first_step_printed: Option<f64>,
     /// ε of the paper's algorithm for the figure (first step, or improved
     /// with restarts), paper's chart.
-    pub eps_paper: f64,
+    pub(crate) eps_paper: f64,
     /// Restarts (via points) used by the improved algorithm, paper's chart.
-    pub restarts_paper: usize,
+    pub(crate) restarts_paper: usize,
     /// ε of the first nilpotent step, corrected chart.
-    pub first_step_privileged: f64,
+    pub(crate) first_step_privileged: f64,
     /// ε of the same algorithm with the corrected chart.
-    pub eps_privileged: f64,
+    pub(crate) eps_privileged: f64,
     /// Restarts used, corrected chart.
-    pub restarts_privileged: usize,
+    pub(crate) restarts_privileged: usize,
     /// ε after exact steering.
-    pub eps_exact: f64,
+    pub(crate) eps_exact: f64,
     /// Cost `∫√(u₁² + u₂²)` of the exact plan.
-    pub cost_exact: f64,
+    pub(crate) cost_exact: f64,
     /// Cost of the paper's algorithm's plan (paper's chart).
-    pub cost_paper: f64,
+    pub(crate) cost_paper: f64,
     /// Cost of the normal extremal of the true system ([`Method::Optimal`]:
     /// started from the exact plan(s) and the nilpotent steps), if the
     /// shooting converged.
-    pub cost_optimal: Option<f64>,
+    pub(crate) cost_optimal: Option<f64>,
     /// Its verified end error.
-    pub eps_optimal: Option<f64>,
+    pub(crate) eps_optimal: Option<f64>,
     /// Wall time of the optimal refinement (s).
-    pub seconds_optimal: f64,
+    pub(crate) seconds_optimal: f64,
     /// Pieces of the exact plan.
-    pub pieces_exact: usize,
+    pub(crate) pieces_exact: usize,
     /// Cusps (sign changes of `u₁`) of the exact plan.
-    pub cusps: usize,
+    pub(crate) cusps: usize,
     /// `max |φ|` along the exact plan.
-    pub max_phi: f64,
+    pub(crate) max_phi: f64,
     /// Wall time of the exact plan (s).
-    pub seconds_exact: f64,
+    pub(crate) seconds_exact: f64,
     /// Wall time of the whole row (s).
-    pub seconds: f64,
+    pub(crate) seconds: f64,
     /// The exact plan.
-    pub plan: Plan,
+    pub(crate) plan: Plan,
     /// The paper's algorithm's plan (paper's chart), for the figure.
-    pub paper_plan: Plan,
+    pub(crate) paper_plan: Plan,
 }
 
 fn algo(ex: &Example, robot: &TrailerRobot, coords: Coords) -> Result<(f64, Plan), PlannerError> {
@@ -215,8 +127,8 @@ fn algo(ex: &Example, robot: &TrailerRobot, coords: Coords) -> Result<(f64, Plan
 fn printed_first_step(robot: &TrailerRobot, ex: &Example) -> Result<f64, PlannerError> {
     let p = robot.frame_solve(&ex.start, &ex.start.difference(&ex.goal))?;
     let g = hitch_engel::solve([p[0], p[1], p[2], p[3]])?;
-    let piece = crate::piece::Piece::from_geodesic(&g, 0.0, 1.0)?;
-    let end = crate::piece::chain_end(robot, ex.start, &[piece], crate::prec::SIM_TOL)?;
+    let piece = Piece::from_geodesic(&g, 0.0, 1.0)?;
+    let end = chain_end(robot, ex.start, &[piece], SIM_TOL)?;
     Ok(end.difference(&ex.goal).norm())
 }
 
@@ -225,7 +137,7 @@ fn printed_first_step(robot: &TrailerRobot, ex: &Example) -> Result<f64, Planner
 ///
 /// # Errors
 /// As [`plan`] (exact steering that does not reach is an error).
-pub fn run(ex: &Example) -> Result<Row, PlannerError> {
+pub(crate) fn run(ex: &Example) -> Result<Row, PlannerError> {
     let t0 = Instant::now();
     let robot = TrailerRobot::new(ex.lengths.0, ex.lengths.1)?;
     let (fp, pp) = algo(ex, &robot, Coords::Paper)?;
@@ -254,7 +166,7 @@ pub fn run(ex: &Example) -> Result<Row, PlannerError> {
     }
     .ok()
     .and_then(|p| p.extremal)
-    .filter(|e| e.error <= crate::prec::TARGET_ERROR);
+    .filter(|e| e.error <= TARGET_ERROR);
     let seconds_optimal = t_opt.elapsed().as_secs_f64();
     Ok(Row {
         cost_optimal: opt.as_ref().map(|e| e.cost),
@@ -285,18 +197,45 @@ pub fn run(ex: &Example) -> Result<Row, PlannerError> {
     })
 }
 
-/// Run all eight examples (in parallel with rayon; rows in the paper's
-/// order).
+/// Run all eight examples (in parallel; rows in the paper's order).
 ///
 /// # Errors
 /// As [`run`].
-pub fn run_all() -> Result<Vec<Row>, PlannerError> {
-    crate::par::warm_up();
-    crate::par::par_map(&examples(), run).into_iter().collect()
+pub(crate) fn run_all() -> Result<Vec<Row>, PlannerError> {
+    hitch_planner::warm_up();
+    let exs = examples();
+    // As many rows at a time as there are cores, each row's own work on
+    // rayon's pool; rows in the paper's order.
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, exs.len());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut rows: Vec<Option<Result<Row, PlannerError>>> = (0..exs.len()).map(|_| None).collect();
+    std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..workers)
+            .map(|_| {
+                sc.spawn(|| {
+                    let mut done = vec![];
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(ex) = exs.get(i) else { break done };
+                        done.push((i, run(ex)));
+                    }
+                })
+            })
+            .collect();
+        for h in handles {
+            let done = h.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
+            for (i, r) in done {
+                rows[i] = Some(r);
+            }
+        }
+    });
+    rows.into_iter().flatten().collect()
 }
 
 /// The Markdown table of the rows.
-pub fn markdown(rows: &[Row]) -> String {
+pub(crate) fn markdown(rows: &[Row]) -> String {
     let mut s = String::from(
         "| figure | (l_r, l_t) | α | paper's ε | ε paper chart (first step) [printed, Euclid.] | ε corrected chart (first step) | ε exact | cost exact (paper alg.) | optimal cost (extremal, ε) | pieces | cusps | max abs(φ) | time exact / optimal (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );

@@ -1,18 +1,23 @@
-//! Seeded random queries of the benchmark distribution:
+//! Seeded random queries of the planner's benchmark distribution:
 //! `l_r ∈ [0, 3]`, `l_t ∈ [1, 5]`, start at the origin, goal
-//! `x, y ∈ [−3, 3]`, `θ, φ ∈ [−π/2, π/2]` (uniform, SplitMix64).
+//! `x, y ∈ [−3, 3]`, `θ, φ ∈ [−π/2, π/2]` (uniform, `hitch_core::Rng`).
+//!
+//! Not part of the hitch-planner library: shared by the planner's tests,
+//! its bench and `hitch-probe planner random-queries`, each of which
+//! includes it as a module (`#[path = …] mod random_queries;`).
+
+#![allow(dead_code)]
 
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use std::f64::consts::FRAC_PI_2;
 
-use crate::plan::SplitMix;
+use hitch_core::Rng;
 
 /// Query number `index` of the stream `seed`: `(robot, start, goal)`.
 /// Independent of any other index (the generator is re-seeded per query),
 /// so subsets and parallel runs see the same queries.
-pub fn random_query(seed: u64, index: u64) -> (TrailerRobot, TrailerPose, TrailerPose) {
-    let mut g =
-        SplitMix(seed.wrapping_mul(0x2545_F491_4F6C_DD1D) ^ index.wrapping_mul(0x9E37_79B9));
+pub(crate) fn random_query(seed: u64, index: u64) -> (TrailerRobot, TrailerPose, TrailerPose) {
+    let mut g = Rng(seed.wrapping_mul(0x2545_F491_4F6C_DD1D) ^ index.wrapping_mul(0x9E37_79B9));
     for _ in 0..4 {
         g.next_u64();
     }

@@ -38,6 +38,12 @@ pub(crate) fn probes() -> Vec<Probe> {
             about: "one small query: Engel target, nilpotent steps, exact plan [X Y THETA PHI [L_R L_T]]",
             run: small_query::run,
         },
+        Probe {
+            area: "planner",
+            name: "second-kind-sweep",
+            about: "hitch-trailer's second-kind chart on seeded queries and their plane-moved copies: where it solves one but not the other [N SEED]",
+            run: second_kind_sweep::run,
+        },
     ]
 }
 
@@ -450,6 +456,76 @@ mod small_query {
             p.pieces.len(),
             p.cusps()?,
             p.seconds
+        );
+        Ok(())
+    }
+}
+
+/// The plane-motion invariance of hitch-trailer's second-kind chart, as a
+/// seeded sweep over the ranges of its property test
+/// (`symmetry::engel_end_point_is_plane_motion_invariant`): counts the
+/// queries where the chart solves the original but not the moved or the
+/// reduced query, and the mismatches above `1e-11`.
+/// `cargo run --release -p hitch-probe -- planner second-kind-sweep [N] [SEED]`.
+mod second_kind_sweep {
+    use hitch_core::Rng;
+    use hitch_trailer::coords::{Coords, engel_end_point};
+    use hitch_trailer::symmetry::{PlaneMotion, reduce_query};
+    use hitch_trailer::{TrailerPose, TrailerRobot};
+
+    pub(super) fn run(args: &[String]) -> anyhow::Result<()> {
+        let n: usize = args.first().map_or(Ok(1000), |s| s.parse())?;
+        let seed: u64 = args.get(1).map_or(Ok(1), |s| s.parse())?;
+        let mut rng = Rng(seed);
+        let (mut undefined, mut moved, mut reduced, mut mismatch) = (0, 0, 0, 0);
+        for i in 0..n {
+            let lr = rng.uniform(0.0, 2.0);
+            let lt = rng.uniform(0.5, 3.0);
+            let (x, y, th) = (
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+            );
+            let (ph0, ph1) = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+            let (psi, dx, dy) = (
+                rng.uniform(-3.1, 3.1),
+                rng.uniform(-5.0, 5.0),
+                rng.uniform(-5.0, 5.0),
+            );
+            let r = TrailerRobot::new(lr, lt)?;
+            let q0 = TrailerPose::new(x, y, th, ph0);
+            let q1 = TrailerPose::new(0.2, -0.3, 0.1, ph1);
+            let g = PlaneMotion::new(psi, dx, dy)?;
+            let Ok(a) = engel_end_point(&r, &q0, &q1, Coords::SecondKind) else {
+                undefined += 1;
+                continue;
+            };
+            let (h, q1r) = reduce_query(&q0, &q1);
+            for (what, p0, p1) in [
+                ("moved", g.apply(&q0), g.apply(&q1)),
+                ("reduced", h.apply(&q0), q1r),
+            ] {
+                match engel_end_point(&r, &p0, &p1, Coords::SecondKind) {
+                    Ok(b) if (a - b).amax() < 1e-11 * (1.0 + a.amax()) => {}
+                    Ok(b) => {
+                        mismatch += 1;
+                        println!("query {i}, {what}: {a} vs {b}");
+                    }
+                    Err(e) => {
+                        if what == "moved" {
+                            moved += 1;
+                        } else {
+                            reduced += 1;
+                        }
+                        println!(
+                            "query {i}, {what} fails: l_r = {lr}, l_t = {lt}, q0 = {q0:?}, phi1 = {ph1}, motion ({psi}, {dx}, {dy}): {e}"
+                        );
+                    }
+                }
+            }
+        }
+        println!(
+            "{n} queries (seed {seed}): chart undefined at {undefined}; of the others, moved fails {moved}, reduced fails {reduced}, mismatches {mismatch}"
         );
         Ok(())
     }

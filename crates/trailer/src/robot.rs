@@ -9,7 +9,18 @@ use serde::{Deserialize, Serialize};
 use crate::TrailerError;
 use crate::prec::FRAME_SINGULAR_REL;
 
-/// Wrap an angle to `(−π, π]`.
+/// Wrap an angle to `(−π, π]` as `(a + π) mod 2π − π`.
+///
+/// This is not `hitch_core::angle::wrap_pi`, which returns angles already
+/// in range unchanged: the shift by `π` here rounds a small angle to a
+/// multiple of `ulp(π)` (`wrap_angle(1e-17) == 0`). Every end-point
+/// residual of the trailer goes through it ([`TrailerPose::difference`]),
+/// so exact steering's Newton iterations, and the plans chosen from them,
+/// depend on these last bits: measured with `wrap_pi` instead, the optimal
+/// refinement of the paper's reparking 3 ends at another extremal (cost
+/// 23.3274 instead of 21.1497) and the shipped trailer scenarios' clearances
+/// move in the 13th digit. The published results are made with this
+/// rounding, so it stays.
 pub fn wrap_angle(a: f64) -> f64 {
     let r = (a + PI).rem_euclid(2.0 * PI) - PI;
     // rem_euclid maps to [0, 2π); shift the lower end −π to +π.

@@ -120,8 +120,9 @@ proptest! {
 
 /// Cases found by wider searches: the two shrunk cases proptest once
 /// stored (the second-kind chart undefined at the original query), and the
-/// moved queries on which its Newton solve used to stall while the
-/// original solved (found by a seeded sweep of 18 000 queries).
+/// moved query on which its Newton solve used to fail while the original
+/// solved (found by `hitch-probe planner second-kind-sweep 10000 4`, query
+/// 5928).
 #[test]
 fn plane_motion_invariance_regressions() {
     /// `(l_r, l_t, q₀, φ₁, ψ, a, b)`.
@@ -136,6 +137,20 @@ fn plane_motion_invariance_regressions() {
             0.0,
             0.0,
             0.0,
+        ),
+        (
+            1.8660868411265665,
+            2.7987386330994344,
+            [
+                0.5950743588250176,
+                0.5038333849035366,
+                -0.9760726282802814,
+                -0.16024498484836447,
+            ],
+            0.6872766781238706,
+            -0.8187312707653378,
+            -4.986375904064804,
+            2.9825122670823623,
         ),
     ];
     for &(lr, lt, q0, ph1, psi, dx, dy) in cases {

@@ -32,7 +32,7 @@ pub enum MethodArg {
 pub enum CoordsArg {
     /// The paper's linear chart Γ(q₁)⁻¹(q − q₁).
     Paper,
-    /// The corrected privileged chart (digest §11, recipe F).
+    /// The corrected privileged chart (`docs/math/trailer.md#the-corrected-privileged-chart`).
     Privileged,
 }
 

@@ -6,7 +6,7 @@
 //! (`Φ_i = ∂q_i/∂q_{i−1}`, `S_i = ∂q_i/∂p_i`, from
 //! `TrailerRobot::simulate_with_sensitivity`; the derivatives of the
 //! pendulum controls by central differences, step
-//! [`crate::prec::PENDULUM_FD_STEP`]):
+//! `PENDULUM_FD_STEP`):
 //!
 //! ```text
 //! ∂q_n/∂p_i = Φ_n ⋯ Φ_{i+1} S_i,     J = [∂q_n/∂p_1 … ∂q_n/∂p_n]   (4 × 4n)
@@ -16,7 +16,7 @@
 //! `δ = −D⁻¹Jᵀ(J D⁻¹ Jᵀ + λ I)⁻¹ r` (`D` the column norms, `r` the end
 //! residual with wrapped angles), `λ` adapted by acceptance (Marquardt).
 //! For one piece and `λ → 0` this is Newton's method. Iterations use
-//! Jacobians at [`crate::prec::JAC_TOL`]; the residual that decides
+//! Jacobians at `JAC_TOL`; the residual that decides
 //! convergence is always recomputed at [`crate::prec::SIM_TOL`].
 //!
 //! ## Steady arcs (abnormal curves)
@@ -31,14 +31,14 @@
 //! smallest singular value of the Jacobian of one 0.2 m piece at `κ = 0.25`
 //! (`l_r = 1, l_t = 4`) is 2e-8 against 7e-4 for the next one, and the
 //! damped steps stall at ε ≈ 7e-8 (the short-arc bug: 2e-9 … 1.7e-6 on
-//! 0.05–0.5 m pieces). When Newton stops above [`NEWTON_TOL`],
+//! 0.05–0.5 m pieces). When Newton stops above `NEWTON_TOL`,
 //! [`refine`] tries, in this order and only while still above it,
 //! 1. the same controls split into 2, then 3 times as many pieces (more
 //!    unknowns: the weak direction of the Jacobian spreads over more
 //!    columns, and the failures of one split are mostly not those of
 //!    another);
 //! 2. if the constant control along the arc through the two states ends
-//!    within [`ARC_GATE`] of the goal (RK4 model; general queries skip
+//!    within `ARC_GATE` of the goal (RK4 model; general queries skip
 //!    this): that constant control (`steady_arc`: exact on a steady arc,
 //!    to the simulator's 1e-12), followed by Newton; its cost is the
 //!    arc's sub-Riemannian length `|s|√(1 + κ²)` (`μ = 1`);
@@ -72,7 +72,7 @@
 //! ingredient is needed: without the natural-level test 1149 / 1176,
 //! without start 4 1175, without the Jacobian refresh after slow steps
 //! 1175. Other offsets (`OFFSETS=-1e-8,-1e-6,-1e-4,3e-7,1e-5,1e-3`):
-//! 2352 / 2352 (worst 1.0e-10); with 12 instead of [`STEADY_ITERATIONS`]
+//! 2352 / 2352 (worst 1.0e-10); with 12 instead of `STEADY_ITERATIONS`
 //! in the retries' last phase 2349 (3 misses at `Δφ = 1e-5` on 0.05 m
 //! pieces, ε ≈ 3e-8: Newton converges only linearly next to a nearly
 //! singular root).
@@ -176,7 +176,7 @@ fn jacobian(
 pub struct RefineOptions {
     /// Wall-clock deadline. Checked before every Levenberg–Marquardt
     /// iteration and before every start of the refinement; once it has
-    /// passed while the end error is still above [`NEWTON_TOL`],
+    /// passed while the end error is still above `NEWTON_TOL`,
     /// [`refine_with`] returns [`PlannerError::TimeLimit`] (a chain
     /// already at the goal is returned as usual). One
     /// iteration (a Jacobian and at most 8 trial simulations of the chain)
@@ -188,7 +188,7 @@ pub struct RefineOptions {
     pub deadline: Deadline,
     /// Plain Newton only: no stall handling (no natural-level test, no
     /// retries on 2× / 3× finer pieces, no off-cut-time correction
-    /// starts; the steady-arc starts stay, with plain Newton). [`plan()`]'s
+    /// starts; the steady-arc starts stay, with plain Newton). [`plan()`](crate::plan())'s
     /// staged search uses it: there a start that converges only through
     /// the stall handling would end the search early with a worse plan
     /// (measured: with it the exact plans of reparkings 2, 3 and parkings
@@ -231,15 +231,15 @@ pub fn refine(
 /// [`refine`] with options (a deadline).
 ///
 /// Three phases: on a fixed-step RK4 model with variational equations
-/// (cheap, ≈ 1e-4 accurate) down to [`FAST_PHASE_TOL`], then on the
-/// adaptive simulator at [`NEWTON_SIM_TOL`] down to `100 ×`
-/// [`NEWTON_TOL`], then at [`SIM_TOL`] down to [`NEWTON_TOL`], reusing RK4
+/// (cheap, ≈ 1e-4 accurate) down to `FAST_PHASE_TOL`, then on the
+/// adaptive simulator at `NEWTON_SIM_TOL` down to `100 ×`
+/// `NEWTON_TOL`, then at [`SIM_TOL`] down to `NEWTON_TOL`, reusing RK4
 /// Jacobians (chord steps) while the residual falls fast. When the given
-/// pieces stop above [`NEWTON_TOL`] the same controls split into 2 and
+/// pieces stop above `NEWTON_TOL` the same controls split into 2 and
 /// then 3 times as many pieces are refined again (more unknowns: the
 /// near-steady stalls, module doc), then the steady-arc starts; the
-/// retries' last phase runs up to [`STEADY_ITERATIONS`] iterations when
-/// it starts within [`STALL_GATE`].
+/// retries' last phase runs up to `STEADY_ITERATIONS` iterations when
+/// it starts within `STALL_GATE`.
 ///
 /// # Errors
 /// Simulation failures of the initial chain; [`PlannerError::TimeLimit`]
@@ -488,7 +488,7 @@ fn steady_arc_scaled(
 /// The steady-arc starts of [`refine`] are tried only when the constant
 /// control along the arc ends this close to the goal (max-norm, by the RK4
 /// model): on or next to a steady arc, not for general queries.
-pub const ARC_GATE: f64 = 1e-3;
+pub(crate) const ARC_GATE: f64 = 1e-3;
 
 type Chain = (Vec<Piece>, TrailerPose, usize);
 
@@ -519,22 +519,22 @@ fn keep(
 
 /// Iterations of the last phase of the retries of [`refine`] (the finer
 /// splits and the steady-arc correction starts; 12 for the first try),
-/// when the phase before ended within [`STALL_GATE`]: next to the abnormal
+/// when the phase before ended within `STALL_GATE`: next to the abnormal
 /// curve Newton converges only linearly (the root is nearly singular), and
 /// 12 left 3 of 2352 near-steady sweep queries (`Δφ = 1e-5`) at ≈ 3e-8.
-pub const STEADY_ITERATIONS: usize = 24;
+pub(crate) const STEADY_ITERATIONS: usize = 24;
 
-/// The last phase of the retries gets [`STEADY_ITERATIONS`] only when the
+/// The last phase of the retries gets `STEADY_ITERATIONS` only when the
 /// phase before it ended this close to the goal (max-norm; a stall, not a
 /// failing start).
-pub const STALL_GATE: f64 = 1e-6;
+pub(crate) const STALL_GATE: f64 = 1e-6;
 
 /// Tolerance of the simulations of phase 2a (the reported error always
 /// comes from a simulation at [`SIM_TOL`]).
-pub const NEWTON_SIM_TOL: f64 = 1e-10;
+pub(crate) const NEWTON_SIM_TOL: f64 = 1e-10;
 
 /// The RK4 phase stops at this end error (max-norm).
-pub const FAST_PHASE_TOL: f64 = 1e-5;
+pub(crate) const FAST_PHASE_TOL: f64 = 1e-5;
 
 type EndFn<'a> = dyn Fn(&[Piece]) -> Result<TrailerPose, PlannerError> + 'a;
 

@@ -201,7 +201,7 @@ pub(crate) fn shoot_n(
 }
 
 /// End point `q(1)` of the normal extremal with `p(0) = p0` from `start`
-/// ([`NODES`] RK4 steps of the Hamiltonian system on `[0, 1]`).
+/// (`NODES` RK4 steps of the Hamiltonian system on `[0, 1]`).
 pub fn endpoint(robot: &TrailerRobot, start: &TrailerPose, p0: &[f64; 4]) -> TrailerPose {
     shoot(robot, start, p0, false).0
 }

@@ -1,7 +1,7 @@
 //! A fixed-step RK4 integrator of one piece with the pendulum integrated
 //! alongside the trailer (no elliptic functions) and the variational
 //! equations, for the Jacobians of Newton steps. Accuracy ≈ 1e-5 relative
-//! (step `h` with `h · rate ≤` [`RATE_STEP`]); every end error that is
+//! (step `h` with `h · rate ≤` `RATE_STEP`); every end error that is
 //! reported comes from the adaptive simulator instead.
 //!
 //! Augmented state `z = (x, y, θ, φ, ψ, ω)`:
@@ -18,7 +18,7 @@ use crate::piece::Piece;
 
 /// Product of the fastest rate and the RK4 step (0.2: half the cost of 0.1;
 /// the model only drives phase 1 to 1e-5 and supplies chord Jacobians).
-pub const RATE_STEP: f64 = 0.2;
+pub(crate) const RATE_STEP: f64 = 0.2;
 
 /// State: 6 + 6 × 7 tangent columns (4 start directions, ψ₀, ω₀, α).
 const N: usize = 6 + 6 * 7;

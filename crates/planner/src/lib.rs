@@ -226,12 +226,6 @@
 //! sideways shift `d` of the aligned rig is a weight-3 direction,
 //! `‖q̃₁‖ ∝ d^{1/3}` (`l_r = 0.6, l_t = 2.5`: a 0.10 m diagonal step with a
 //! 0.15 rad turn has `‖q̃₁‖ ≈ 1.04`, cost 7.6; at 0.01 m, cost 3.3).
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
-#![deny(clippy::float_cmp)]
-// Exact comparisons select special cases on purpose (zero-length pieces,
-// μ = 1, repeated sample times).
-#![allow(clippy::float_cmp)]
 
 mod error;
 pub mod exact;

@@ -31,7 +31,7 @@ use crate::query::Plan;
 pub use crate::extremal::{Extremal, endpoint};
 use crate::prec::{NEWTON_TOL, SIM_TOL};
 
-/// Multiple shooting on [`SEGMENTS`] segments of the normal Hamiltonian
+/// Multiple shooting on `SEGMENTS` segments of the normal Hamiltonian
 /// system (same RK4 steps as [`endpoint`]): unknowns `p(0)` and `(q, p)` at
 /// the inner nodes, equations continuity at the inner nodes and
 /// `q(1) = q₁`; Newton on the square system (LU of the central-difference
@@ -259,7 +259,7 @@ pub fn refine_optimal(plan: &Plan) -> Result<Extremal, PlannerError> {
 }
 
 /// [`refine_optimal`] from several plans of the same query: every plan
-/// that ends within [`DIRECT_START_ERROR`] of the goal seeds the direct
+/// that ends within `DIRECT_START_ERROR` of the goal seeds the direct
 /// method ([`direct_covector`]), every plan seeds the covectors of its first
 /// piece; all shooting runs go through the crate's pool and the cheapest
 /// converged extremal wins (ties by start index), so the result does not
@@ -308,22 +308,22 @@ pub fn refine_optimal_from(plans: &[Plan]) -> Result<Extremal, PlannerError> {
 }
 
 /// Plans ending within this end error of the goal seed the direct method.
-pub const DIRECT_START_ERROR: f64 = 1e-3;
+pub(crate) const DIRECT_START_ERROR: f64 = 1e-3;
 
 /// Intervals of the direct method (piecewise-constant controls on `[0, 1]`;
-/// a multiple of [`SEGMENTS`]).
-pub const DIRECT_INTERVALS: usize = 240;
+/// a multiple of `SEGMENTS`).
+pub(crate) const DIRECT_INTERVALS: usize = 240;
 
-/// Segments of the multiple shooting (a divisor of [`NODES`] and of
-/// [`DIRECT_INTERVALS`]).
-pub const SEGMENTS: usize = 8;
+/// Segments of the multiple shooting (a divisor of `NODES` and of
+/// `DIRECT_INTERVALS`).
+pub(crate) const SEGMENTS: usize = 8;
 
 /// The direct method stops when the relative stationarity residual
 /// `‖(I − P)u‖/‖u‖` falls below this.
-pub const DIRECT_STATIONARITY: f64 = 1e-6;
+pub(crate) const DIRECT_STATIONARITY: f64 = 1e-6;
 
 /// Iteration cap of the direct method's gradient projection.
-pub const DIRECT_MAX_ITERATIONS: usize = 150;
+pub(crate) const DIRECT_MAX_ITERATIONS: usize = 150;
 
 /// Outcome of the direct method.
 #[derive(Debug, Clone, PartialEq)]
@@ -343,13 +343,13 @@ pub struct Direct {
     pub initial_stationarity: f64,
     /// Gradient-projection iterations.
     pub iterations: usize,
-    /// `(q, p)` of the discrete extremal at the times `j/`[`SEGMENTS`],
+    /// `(q, p)` of the discrete extremal at the times `j/``SEGMENTS`,
     /// `j = 0…SEGMENTS` (the start of the multiple shooting).
     pub nodes: Vec<[f64; 8]>,
 }
 
 /// The direct method: minimize the energy `½h Σ|u_k|²` of `N =`
-/// [`DIRECT_INTERVALS`] piecewise-constant controls on `[0, 1]` subject to
+/// `DIRECT_INTERVALS` piecewise-constant controls on `[0, 1]` subject to
 /// the end condition `q_N(u) = q₁` (RK4 per interval), by gradient
 /// projection with restoration, started from the controls of `plan`
 /// rescaled to `[0, 1]` (so its energy is `½·cost²` and, by

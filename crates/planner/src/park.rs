@@ -6,7 +6,7 @@
 //!   curve up to `q̂₀` and replace the rest by the nilpotent step
 //!   `q̂₀ → q₁`; repeat while the end error decreases. The paper leaves the
 //!   choice of `q̂₀` open; here it is the best (smallest resulting error) of
-//!   [`RESTART_FRACTIONS`] equally spaced points along the last piece
+//!   `RESTART_FRACTIONS` equally spaced points along the last piece
 //!   (fraction 1 is the reached point itself, i.e. the classical
 //!   Bellaïche / Lafferriere–Sussmann iteration). The restart points are the
 //!   plan's via points.
@@ -22,7 +22,7 @@ use crate::prec::{NEWTON_TOL, SIM_TOL};
 use crate::step::nilpotent_step;
 
 /// Number of candidate restart points per round of [`improved`].
-pub const RESTART_FRACTIONS: usize = 16;
+pub(crate) const RESTART_FRACTIONS: usize = 16;
 
 /// A chain of pieces with its via points.
 #[derive(Debug, Clone, PartialEq)]

@@ -7,7 +7,7 @@
 //! A unit-speed Engel geodesic `w(s) = (−sin θ_s, cos θ_s)`, `s ∈ [0, T]`,
 //! with the pendulum `θ'' = −α sin θ`, `θ(0) = θ₀`, `θ'(0) = c`, is turned
 //! round for the query (time reversal and sign, paper §4) and rotated by the
-//! chart's angle `β` (digest §11): `u(t) = R(β)(−w(T − t))`. Writing
+//! chart's angle `β` (`docs/math/trailer.md#the-corrected-privileged-chart`): `u(t) = R(β)(−w(T − t))`. Writing
 //! `ψ(t) = θ_{T−t}`, this is again a pendulum, `ψ'' = −α sin ψ`, with
 //! `ψ(0) = θ_T`, `ψ'(0) = −c_T`, and
 //!
@@ -42,7 +42,7 @@ pub struct Piece {
     pub kappa: Covector,
     /// Duration `T ≥ 0` (the Engel length of the geodesic).
     pub length: f64,
-    /// Frame rotation `β` of the chart (`tan β = c`, digest §11; 0 for the
+    /// Frame rotation `β` of the chart (`tan β = c`, `docs/math/trailer.md#the-corrected-privileged-chart`; 0 for the
     /// paper's chart).
     pub beta: f64,
     /// Dilation factor `μ` applied to `u₁` (1: no dilation).
@@ -148,6 +148,7 @@ impl Piece {
     /// Cost `∫ √(u₁² + a² u₂²) dt` of the piece (`a = 1`: the
     /// sub-Riemannian length; for `μ = 1, a = 1` exactly `T`).
     pub fn weighted_cost(&self, a: f64) -> f64 {
+        #[allow(clippy::float_cmp)] // the unweighted case, exactly
         if self.mu == 1.0 && a == 1.0 {
             return self.length;
         }

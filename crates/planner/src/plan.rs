@@ -81,6 +81,7 @@ fn finish(
         attempts,
         candidate,
         iterations: c.iterations,
+        stage: None,
         extremal: None,
     }
 }
@@ -94,6 +95,100 @@ fn from_chain(c: Chain) -> Cand {
         iterations: 0,
     }
 }
+
+/// How a start of the exact search is made from the query.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StartKind {
+    /// One nilpotent step ([`crate::step::nilpotent_step`]).
+    Step,
+    /// The classical iteration, up to 6 steps ([`crate::park::iterate`]).
+    Iterate,
+    /// The improved parking, 4 restarts ([`crate::park::improved`]).
+    Improved,
+    /// Two nilpotent steps through a seeded via point (`μ = 1`).
+    Via,
+}
+
+/// One start of the exact search: its kind, its chart (the options' one
+/// or the other of `Paper` / `Privileged`), the factor of the options'
+/// weight `α` used as the dilation `μ`, and the number of equal parts each
+/// of its pieces is split into before Newton.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StartSpec {
+    /// How the start is made.
+    pub kind: StartKind,
+    /// `true`: the other chart.
+    pub other_chart: bool,
+    /// `μ = mu_factor · α`.
+    pub mu_factor: f64,
+    /// Equal parts per piece.
+    pub split: usize,
+}
+
+/// One stage of the exact search: its starts are refined in parallel, and
+/// the cheapest converged one (ties by index) ends the search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stage {
+    /// A short name.
+    pub name: &'static str,
+    /// The starts, in candidate order.
+    pub starts: &'static [StartSpec],
+}
+
+const fn spec(kind: StartKind, other_chart: bool, mu_factor: f64, split: usize) -> StartSpec {
+    StartSpec {
+        kind,
+        other_chart,
+        mu_factor,
+        split,
+    }
+}
+
+/// The stages of exact steering ([`Method::Exact`]), tried in this order
+/// until one yields a converged candidate; [`Plan::stage`] records which
+/// one answered and [`Plan::candidate`] the start (counted over all
+/// stages). The via points of the last stage are seeded by
+/// [`PlanOptions::seed`].
+///
+/// | stage | starts (kind, chart, μ/α, split) |
+/// |---|---|
+/// | 0 nilpotent step | step, same, 1, 3 |
+/// | 1 alternatives | step, same, 1, 5; iterate, same, 1, 2; step, other, 1, 3; improved, same, 1, 1 |
+/// | 2 dilations | step ×½ and ×2 (split 3); iterate ×½ and ×2 (split 2); improved, other, 1, 1; step, same, 1, 1 |
+/// | 3 seeded via points | 8 × via, same, 1, 2 |
+pub const EXACT_STAGES: [Stage; 4] = {
+    use StartKind::{Improved, Iterate, Step, Via};
+    [
+        Stage {
+            name: "nilpotent step",
+            starts: &[spec(Step, false, 1.0, 3)],
+        },
+        Stage {
+            name: "alternatives",
+            starts: &[
+                spec(Step, false, 1.0, 5),
+                spec(Iterate, false, 1.0, 2),
+                spec(Step, true, 1.0, 3),
+                spec(Improved, false, 1.0, 1),
+            ],
+        },
+        Stage {
+            name: "dilations",
+            starts: &[
+                spec(Step, false, 0.5, 3),
+                spec(Step, false, 2.0, 3),
+                spec(Iterate, false, 0.5, 2),
+                spec(Iterate, false, 2.0, 2),
+                spec(Improved, true, 1.0, 1),
+                spec(Step, false, 1.0, 1),
+            ],
+        },
+        Stage {
+            name: "seeded via points",
+            starts: &[spec(Via, false, 1.0, 2); 8],
+        },
+    ]
+};
 
 /// The starting chains of exact steering, in a fixed order (the candidate
 /// index), stage by stage.
@@ -264,7 +359,9 @@ pub(crate) fn optimal_plan(
             });
         }
     }
-    p.weighted_cost = if opts.alpha == 1.0 {
+    #[allow(clippy::float_cmp)] // the unweighted case, exactly
+    let unweighted = opts.alpha == 1.0;
+    p.weighted_cost = if unweighted {
         e.cost
     } else {
         hitch_trailer::control::weighted_length(&law, opts.alpha).unwrap_or(f64::NAN)
@@ -297,39 +394,42 @@ fn exact(
         _ => Coords::Paper,
     };
     let mu = opts.alpha;
-    // (start, number of equal parts each piece is split into).
-    let mut stages: Vec<Vec<(Start, usize)>> = vec![
-        vec![(Start::Step(c, mu), 3)],
-        vec![
-            (Start::Step(c, mu), 5),
-            (Start::Iterate(c, mu), 2),
-            (Start::Step(other, mu), 3),
-            (Start::Improved(c, mu), 1),
-        ],
-        vec![
-            (Start::Step(c, 0.5 * mu), 3),
-            (Start::Step(c, 2.0 * mu), 3),
-            (Start::Iterate(c, 0.5 * mu), 2),
-            (Start::Iterate(c, 2.0 * mu), 2),
-            (Start::Improved(other, mu), 1),
-            (Start::Step(c, mu), 1),
-        ],
-    ];
-    // Seeded via points: midpoints perturbed, and random poses in the box
-    // spanned by the query.
+    // The declared stages ([`EXACT_STAGES`]) with the options' chart and
+    // weight: (start, number of equal parts each piece is split into).
+    let chart = |other_chart: bool| if other_chart { other } else { c };
     let mut rng = hitch_core::Rng(opts.seed ^ 0x5EED_0FC0_FFEE);
     let span = ((q1.x - q0.x).abs().max((q1.y - q0.y).abs())).max(1.0);
-    let mut vias = vec![];
-    for _ in 0..8 {
-        let v = TrailerPose::new(
-            0.5 * (q0.x + q1.x) + rng.uniform(-0.5, 0.5) * span,
-            0.5 * (q0.y + q1.y) + rng.uniform(-0.5, 0.5) * span,
-            q0.theta + 0.5 * wrap_angle(q1.theta - q0.theta) + rng.uniform(-0.8, 0.8),
-            rng.uniform(-0.8, 0.8),
-        );
-        vias.push((Start::Via(v, c), 2));
-    }
-    stages.push(vias);
+    let stages: Vec<Vec<(Start, usize)>> = EXACT_STAGES
+        .iter()
+        .map(|stage| {
+            stage
+                .starts
+                .iter()
+                .map(|st| {
+                    let (c, m) = (chart(st.other_chart), st.mu_factor * mu);
+                    let start = match st.kind {
+                        StartKind::Step => Start::Step(c, m),
+                        StartKind::Iterate => Start::Iterate(c, m),
+                        StartKind::Improved => Start::Improved(c, m),
+                        // Midpoints perturbed, and random poses in the box
+                        // spanned by the query.
+                        StartKind::Via => Start::Via(
+                            TrailerPose::new(
+                                0.5 * (q0.x + q1.x) + rng.uniform(-0.5, 0.5) * span,
+                                0.5 * (q0.y + q1.y) + rng.uniform(-0.5, 0.5) * span,
+                                q0.theta
+                                    + 0.5 * wrap_angle(q1.theta - q0.theta)
+                                    + rng.uniform(-0.8, 0.8),
+                                rng.uniform(-0.8, 0.8),
+                            ),
+                            c,
+                        ),
+                    };
+                    (start, st.split)
+                })
+                .collect()
+        })
+        .collect();
     let mut attempts = 0;
     let mut best_err = f64::INFINITY;
     let mut reason = "no candidate converged";
@@ -393,11 +493,14 @@ fn exact(
         if let Some(v) = more.as_deref_mut() {
             others.sort_by_key(|o| o.0);
             for (j, r) in others {
-                v.push(finish(robot, q0, q1, opts, r, t0, attempts, j));
+                let mut p = finish(robot, q0, q1, opts, r, t0, attempts, j);
+                p.stage = Some(si);
+                v.push(p);
             }
         }
         if let Some((i, r, _)) = best {
-            let p = finish(robot, q0, q1, opts, r, t0, attempts, i);
+            let mut p = finish(robot, q0, q1, opts, r, t0, attempts, i);
+            p.stage = Some(si);
             match (&found, more.as_deref_mut()) {
                 (None, _) => found = Some(p),
                 (Some(_), Some(v)) => v.push(p),

@@ -1,13 +1,14 @@
-//! Precision policy: every named tolerance of the crate, in one searchable
-//! place (the tests assert against these).
+//! Precision policy: the named tolerances of the crate, in one searchable
+//! place. Public: the accuracy promises a user relies on ([`TARGET_ERROR`],
+//! [`SIM_TOL`]); the solvers' internal tolerances are private.
 
 /// Target end error of exact steering, max-norm over `(x, y, θ, φ)` with the
-/// angles compared mod 2π (the ε ≤ 1e-9).
+/// angles compared mod 2π: every exact plan ends within it of its goal.
 pub const TARGET_ERROR: f64 = 1e-9;
 
 /// Newton stops when the verified end error is below this (a margin of 10
 /// under [`TARGET_ERROR`]).
-pub const NEWTON_TOL: f64 = 1e-10;
+pub(crate) const NEWTON_TOL: f64 = 1e-10;
 
 /// Tolerance (rtol = atol) of the simulations that measure an end error:
 /// every reported error comes from a simulation at this tolerance.
@@ -15,15 +16,15 @@ pub const SIM_TOL: f64 = 1e-12;
 
 /// Tolerance of the simulations with variational equations (Jacobians of
 /// Newton steps; an inexact Jacobian only slows convergence).
-pub const JAC_TOL: f64 = 1e-9;
+pub(crate) const JAC_TOL: f64 = 1e-9;
 
 /// Central-difference step for the derivatives of the pendulum state with
 /// respect to its initial data (errors ≈ 1e-12 in the controls' derivatives).
-pub const PENDULUM_FD_STEP: f64 = 1e-6;
+pub(crate) const PENDULUM_FD_STEP: f64 = 1e-6;
 
 /// Maximum Levenberg–Marquardt iterations of one refinement.
-pub const MAX_NEWTON_ITERATIONS: usize = 40;
+pub(crate) const MAX_NEWTON_ITERATIONS: usize = 40;
 
 /// Absolute tolerance of the reparking phase bisection (in units of the
 /// phase, i.e. time).
-pub const PHASE_TOL: f64 = 1e-13;
+pub(crate) const PHASE_TOL: f64 = 1e-13;

@@ -21,11 +21,11 @@ use crate::samples::Samples;
 ///
 /// | method | what it does | module |
 /// |---|---|---|
-/// | [`Query::plan`] | the staged multi-start planner ([`Method`]) | [`crate::plan`] |
+/// | [`Query::plan`] | the staged multi-start planner ([`Method`]) | [`crate::plan`](mod@crate::plan) |
 /// | [`Query::nilpotent_step`] | one nilpotent step | [`crate::step`] |
 /// | [`Query::iterate`], [`Query::improved`] | the parking iterations | [`crate::park`] |
 /// | [`Query::refine`] | exact steering of given pieces | [`crate::exact`] |
-/// | [`Query::repark_plan`] | a reparking (`x = y = θ = 0` at both ends) | [`crate::plan`] |
+/// | [`Query::repark_plan`] | a reparking (`x = y = θ = 0` at both ends) | [`crate::plan`](mod@crate::plan) |
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Query {
     /// The robot.
@@ -117,7 +117,7 @@ impl Method {
     }
 }
 
-/// Options of [`plan`]. `Default`: exact steering, corrected chart, weight 1,
+/// Options of [`plan()`](crate::plan()). `Default`: exact steering, corrected chart, weight 1,
 /// no joint limit, seed 0.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PlanOptions {
@@ -186,6 +186,11 @@ pub struct Plan {
     pub candidate: usize,
     /// Newton iterations of the winning candidate.
     pub iterations: usize,
+    /// The stage of exact steering's search that produced the plan (an
+    /// index into [`crate::plan::EXACT_STAGES`]); `None` for the other
+    /// methods and for reparkings. Not serialized.
+    #[serde(skip)]
+    pub stage: Option<usize>,
     /// [`Method::Optimal`]: the normal extremal that drives the robot, at
     /// unit speed on `[0, cost]` (then [`Plan::law`], [`Plan::trajectory`],
     /// [`Plan::sample`] and the other methods use it instead of `pieces`).

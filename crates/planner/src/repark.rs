@@ -3,8 +3,8 @@
 //!
 //! The Engel end point is `q̃₁ = (0, 0, 0, v₁)` with
 //! `v₁ = l_t³(φ₁ − φ₀)/(l_t + l_r cos φ₁)` (paper eq. (v), frame at the goal;
-//! the corrected chart gives `v₁ cos β`, digest §11.1). Its minimizers are the
-//! figure-eight family (paper (cont1)–(cont2), digest §9)
+//! the corrected chart gives `v₁ cos β`, `docs/math/trailer.md#the-corrected-privileged-chart`). Its minimizers are the
+//! figure-eight family (paper (cont1)–(cont2), `docs/math/trailer.md#reparking-the-figure-eight-family`)
 //!
 //! ```text
 //! û₁(t) = sgn σ · 2k₀ sn(|σ|(ϕ + t_cut − t)) dn(|σ|(ϕ + t_cut − t)),
@@ -15,7 +15,7 @@
 //! with `k₀ = 0.9089…` the root of `2E(k) = K(k)`. On the true system the
 //! robot returns to `(0, 0, 0)` for every phase `ϕ` and the trailer ends at
 //! a phase-dependent `φ̃₁(ϕ)`; a 1-D search over `ϕ` (a grid of
-//! [`PHASE_GRID`] phases, then bisection on every sign change of
+//! `PHASE_GRID` phases, then bisection on every sign change of
 //! `φ̃₁ − φ₁`) finds the best phase. Where `φ̃₁ − φ₁` has a root, the
 //! reparking is exact up to the bisection and integration tolerances.
 //!
@@ -41,7 +41,7 @@ use crate::prec::{PHASE_TOL, SIM_TOL};
 use crate::step::{chart_beta, check_mu, map_singular};
 
 /// Phases of the grid of the 1-D search.
-pub const PHASE_GRID: usize = 96;
+pub(crate) const PHASE_GRID: usize = 96;
 
 /// The figure-eight data of a target `(0, 0, 0, v₁)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

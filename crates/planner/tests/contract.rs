@@ -17,6 +17,7 @@ impl Cubic {
         let mut seg = vec![];
         let mut a = 0;
         for i in 1..t.len() {
+            #[allow(clippy::float_cmp)] // a switching time appears twice, bit for bit
             if t[i] == t[i - 1] {
                 seg.push((a, i - 1));
                 a = i;
@@ -79,6 +80,7 @@ fn sampled_controls_reintegrate_to_the_reached_pose() {
     let mut repeats = 0;
     for w in s.t.windows(2) {
         assert!(w[1] - w[0] <= 1e-3 + 1e-15 && w[1] >= w[0]);
+        #[allow(clippy::float_cmp)] // a switching time appears twice, bit for bit
         if w[1] == w[0] {
             repeats += 1;
         }
@@ -130,4 +132,22 @@ fn bad_input_is_an_error() {
     assert!(matches!(e, PlannerError::Unreached { .. }), "{e}");
     // φ₀ = φ₁ is not a reparking query.
     assert!(repark_plan(&r, 0.3, 0.3, &PlanOptions::default()).is_err());
+}
+
+/// An exact plan records the stage of the search that produced it, and its
+/// candidate index lies within that stage's starts.
+#[test]
+fn exact_plans_record_their_stage() {
+    use hitch_planner::plan::EXACT_STAGES;
+    use hitch_planner::{PlanOptions, Query};
+    use hitch_trailer::{TrailerPose, TrailerRobot};
+    let q = Query::new(
+        TrailerRobot::new(1.0, 4.0).unwrap(),
+        TrailerPose::new(0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_3),
+        TrailerPose::new(-1.0, 1.0, std::f64::consts::FRAC_PI_2, 0.0),
+    );
+    let p = q.plan(&PlanOptions::default()).unwrap();
+    let s = p.stage.expect("exact plans record their stage");
+    let first: usize = EXACT_STAGES[..s].iter().map(|st| st.starts.len()).sum();
+    assert!((first..first + EXACT_STAGES[s].starts.len()).contains(&p.candidate));
 }

@@ -67,7 +67,7 @@ fn small_queries_have_small_cost() {
     assert!(fails.is_empty(), "{fails:?}");
 }
 
-/// The query of the report: `(0, 0, 0, 0) → (1e-4, 0, 0, 1e-4)`
+/// A tiny query next to the figure-eight line: `(0, 0, 0, 0) → (1e-4, 0, 0, 1e-4)`
 /// (`l_r = 1, l_t = 4`); its chart point is `(−1e-4, −2e-9, 0, 1.28e-3)`,
 /// next to the figure-eight line, `‖q̃‖ = 0.1086`. Before the fix the Engel
 /// solver failed on it and a fallback won: cost 5.04 (46 ‖q̃‖), 5 cusps.

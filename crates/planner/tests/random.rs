@@ -1,5 +1,5 @@
-//! Seeded random queries of the distribution (a subset; the
-//! example `random_queries` runs 1,000).
+//! Seeded random queries of the benchmark distribution (a subset;
+//! `hitch-probe planner random-queries` runs 1,000).
 
 use crate::common::random_queries::random_query;
 use hitch_planner::prec::TARGET_ERROR;

@@ -15,11 +15,11 @@
 //! * [`Coords::Paper`]: the paper's eq. (gamma), `q̃ = Γ(q₁)⁻¹(q − q₁)` with
 //!   `Γ = [X₁ X₂ X₃ X₄]`, the trailer driven by the Engel controls
 //!   unchanged. This is **not** a nilpotent approximation in general
-//!   (digest `engel.md` §11): along a trailer motion of length `ε` the
+//!   (`docs/math/trailer.md#the-papers-linear-chart`): along a trailer motion of length `ε` the
 //!   chart misses the Engel end point by `O(ε²)` in `z` and `v`, the same
 //!   order as `z` itself. It is right at leading order for pure reparking
-//!   (`q₀ − q₁ ∥ ∂φ`, §11.1).
-//! * [`Coords::Privileged`]: recipe F of §11. With
+//!   (`q₀ − q₁ ∥ ∂φ`; `docs/math/trailer.md#the-corrected-privileged-chart`).
+//! * [`Coords::Privileged`]: the corrected chart of `docs/math/trailer.md#the-corrected-privileged-chart`. With
 //!   `c = −l_r² sin φ₁/(l_t + l_r cos φ₁)` and `tan β = c` the frame is
 //!   rotated, `Y₁ = cos β X₁ + sin β X₂`, `Y₂ = −sin β X₁ + cos β X₂`,
 //!   `Γ_Y = [Y₁ Y₂ X₃ √(1+c²) X₄](q₁)`, `l = Γ_Y⁻¹(q − q₁)`, and then the
@@ -27,7 +27,7 @@
 //!   B₃(l))` whose coefficients come from the first and second derivatives
 //!   of `Y₁, Y₂` at `q₁`. The Engel controls `û` drive the trailer through
 //!   `u = R(β) û`. The approximation error is `O(ε^{wᵢ+1})` (tested).
-//! * [`Coords::SecondKind`]: recipe D, second-kind coordinates of the same
+//! * [`Coords::SecondKind`]: second-kind coordinates of the same
 //!   rotated frame by Newton's method; also `O(ε^{wᵢ+1})`, defined only near
 //!   `q₁`, slower. An independent check of the closed-form chart.
 //!
@@ -50,11 +50,11 @@ pub enum Coords {
     /// pure reparking).
     Paper,
     /// The corrected privileged chart (rotated frame plus the polynomial
-    /// map `P`, digest recipe F).
+    /// map `P`, `docs/math/trailer.md#the-corrected-privileged-chart`).
     #[default]
     Privileged,
     /// Second-kind coordinates of the rotated frame, solved by Newton
-    /// (digest recipe D); slower, kept as an independent check of
+    /// (`docs/math/trailer.md#the-second-kind-chart`); slower, kept as an independent check of
     /// [`Coords::Privileged`].
     #[serde(rename = "second-kind")]
     SecondKind,
@@ -136,7 +136,7 @@ fn add(a: Quad, b: Quad) -> Quad {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
-/// The corrected privileged chart at a goal pose `q₁` (digest recipe F).
+/// The corrected privileged chart at a goal pose `q₁` (`docs/math/trailer.md#the-corrected-privileged-chart`).
 ///
 /// Construction (`D_i = Γ_Y⁻¹ DY_i(q₁) Γ_Y`, `m_ij = (D_i)_{3j}`,
 /// `n_ij = (D_i)_{4j}`):
@@ -340,7 +340,7 @@ impl PrivilegedFrame {
     }
 }
 
-/// Second-kind coordinates of the rotated frame at `q₁` (digest recipe D).
+/// Second-kind coordinates of the rotated frame at `q₁` (`docs/math/trailer.md#the-second-kind-chart`).
 ///
 /// With `Y₁, Y₂` the rotated fields of [`PrivilegedFrame`], `Y₃ = [Y₁, Y₂] =
 /// X₃` and `Y₄ = [Y₁, Y₃] = √(1+c²) X₄ + sin β X₁`, a pose `q` is written as
@@ -754,7 +754,7 @@ pub fn integrate_engel<C: ControlLaw + ?Sized>(
 mod tests {
     use super::*;
 
-    /// Digest §11 closed forms when c = 0.
+    /// The closed forms of `docs/math/trailer.md#the-corrected-privileged-chart` when c = 0.
     #[test]
     fn polynomial_map_matches_closed_forms_when_c_is_zero() {
         let l = Vector4::new(0.3, -0.2, 0.15, 0.07);

@@ -170,9 +170,6 @@
 //! --measurement-time 3` (workspace root, `[profile.bench] lto = true`) on
 //! a shared 2-core machine with other builds running (load average ≈ 3.3
 //! during the faster run); expect less on an idle one.
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
-#![deny(clippy::float_cmp)]
 
 pub mod control;
 pub mod coords;

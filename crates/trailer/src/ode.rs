@@ -70,7 +70,7 @@ pub(crate) struct Dense {
 }
 
 impl Dense {
-    pub fn new(n: usize) -> Self {
+    pub(crate) fn new(n: usize) -> Self {
         Self {
             n,
             ..Self::default()
@@ -78,7 +78,7 @@ impl Dense {
     }
 
     /// Evaluate component range `0..out.len()` of step `k` at time `t`.
-    pub fn eval_step(&self, k: usize, t: f64, out: &mut [f64]) {
+    pub(crate) fn eval_step(&self, k: usize, t: f64, out: &mut [f64]) {
         let n = self.n;
         let th = (t - self.t[k]) / self.h[k];
         let th1 = 1.0 - th;
@@ -90,7 +90,7 @@ impl Dense {
     }
 
     /// Index of the step containing `t` (clamped to the stored steps).
-    pub fn locate(&self, t: f64) -> usize {
+    pub(crate) fn locate(&self, t: f64) -> usize {
         // Largest k with t[k] <= t.
         let k = self.t.partition_point(|&tk| tk <= t);
         k.saturating_sub(1).min(self.t.len().saturating_sub(1))
@@ -115,7 +115,7 @@ pub(crate) struct Work {
 }
 
 impl Work {
-    pub fn new(n: usize) -> Self {
+    pub(crate) fn new(n: usize) -> Self {
         Self {
             n,
             k: std::array::from_fn(|_| vec![0.0; n]),

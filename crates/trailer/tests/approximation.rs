@@ -1,4 +1,4 @@
-//! The approximation-order test of digest §11: apply a dilated Engel control
+//! The approximation-order test of `docs/math/trailer.md#approximation-order`: apply a dilated Engel control
 //! `û(t/ε)`, `t ∈ [0, ε]`, to the trailer from `q₁`, map the end point to
 //! Engel coordinates and compare with `δ_ε` of the Engel end point. A
 //! nilpotent approximation makes an error `O(ε^{wᵢ+1})`, `w = (1, 1, 2, 3)`.
@@ -55,7 +55,7 @@ fn errors(
     (errs, slopes)
 }
 
-/// Test geometries of the digest's table: (l_r, l_t, φ₁).
+/// Test geometries: (l_r, l_t, φ₁).
 const CASES: [(f64, f64, f64); 4] = [
     (0.0, 2.0, 0.8),
     (1.0, 2.0, 0.0),

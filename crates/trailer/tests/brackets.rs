@@ -1,7 +1,11 @@
 //! Closed-form Lie brackets against central finite differences, and the
 //! span of X₁..X₄.
 
-use hitch_trailer::prec::{FD_BRACKET_TOL, FD_STEP};
+/// Step of the central finite differences.
+const FD_STEP: f64 = 1e-5;
+/// Closed-form brackets against central differences with step
+/// [`FD_STEP`] (the truncation error is `O(FD_STEP²)`).
+const FD_BRACKET_TOL: f64 = 1e-7;
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use nalgebra::{Matrix4, Vector4};
 use proptest::prelude::*;
@@ -72,8 +76,8 @@ proptest! {
     }
 }
 
-/// Worst finite-difference bracket error over a fixed grid (reported by the
-/// closing note of issue 6).
+/// Worst finite-difference bracket error over a fixed grid (the figure of
+/// `RESULTS.md`).
 #[test]
 fn worst_bracket_error_on_a_grid() {
     let mut worst: f64 = 0.0;

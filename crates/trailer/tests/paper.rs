@@ -1,6 +1,7 @@
 //! The paper's closed forms for the Engel end point (§5.1 reparking, §5.2
-//! parking) against `Γ⁻¹(q₀ − q₁)`, and the digest's reading of them
-//! (engel.md §10): the printed parking formula uses the frame at q₀.
+//! parking) against `Γ⁻¹(q₀ − q₁)`, and their reading in
+//! `docs/math/trailer.md#the-papers-linear-chart`: the printed parking
+//! formula uses the frame at q₀.
 
 use hitch_trailer::coords::{Coords, engel_end_point, paper_coordinates};
 use hitch_trailer::{TrailerPose, TrailerRobot};
@@ -8,7 +9,7 @@ use nalgebra::Vector4;
 
 /// The parking formula of §5.2, with the frame angles (θf, φf) as a
 /// parameter: the printed text has (θf, φf) = (θ0, φ0) (and the typo
-/// `cos \phi_0` read as `cos φ0`); the digest's corrected statement, for a
+/// `cos \phi_0` read as `cos φ0`); the corrected statement, for a
 /// chart centred at the goal, has (θ1, φ1).
 fn parking_formula(
     r: &TrailerRobot,
@@ -57,7 +58,7 @@ fn reparking_closed_form() {
             let at_q0 = r.frame_solve(&q0, &q0.difference(&q1)).unwrap();
             let want0 = lt.powi(3) * (phi1 - phi0) / (lt + lr * phi0.cos());
             assert!((at_q0[3] - want0).abs() < 1e-12 * (1.0 + want0.abs()));
-            // The privileged chart (recipe F) gives v_seed / √(1+c²) (digest §11.1).
+            // The privileged chart gives v_seed / √(1+c²) (`docs/math/trailer.md#the-corrected-privileged-chart`).
             let c = r.bracket_c(phi1).unwrap();
             let priv_ = engel_end_point(&r, &q0, &q1, Coords::Privileged).unwrap();
             assert!(

@@ -9,7 +9,7 @@ use hitch_trailer::{ControlFn, SimOptions, TrailerPose, TrailerRobot};
 use nalgebra::Vector4;
 use std::f64::consts::PI;
 
-/// The root of 2E(k) = K(k) (modulus), digest §9.
+/// The root of 2E(k) = K(k) (modulus), `docs/math/trailer.md#reparking-the-figure-eight-family`.
 const K0: f64 = 0.908_908_557_548_541;
 
 /// Jacobi sn, cn, dn and K by the arithmetic-geometric mean (Abramowitz &
@@ -199,14 +199,14 @@ fn paper_reparking_accuracies() {
     assert!(grown > 0.5, "lengths multiplied by α do not");
 }
 
-/// Digest §11.1 table: the trailer reparking error |q(T) − q₁| at the fixed
+/// Reference table (`docs/math/trailer.md#reparking-the-figure-eight-family`): the trailer reparking error |q(T) − q₁| at the fixed
 /// phase 0.3 t_cut, start φ₀ = φ₁ − Δφ, falls faster than Δφ
-/// (first-order approximation). The digest's values (its independent
+/// (first-order approximation). The reference values (an independent
 /// Python check) are reproduced to 2 digits.
 #[test]
 fn reparking_error_is_first_order() {
     let kk = complete_k(K0);
-    let digest = [
+    let reference = [
         [1.2e-2, 4.2e-4, 1.6e-5],
         [1.1e-2, 4.1e-4, 1.7e-5],
         [3.1e-3, 1.3e-4, 1.0e-5],
@@ -245,8 +245,11 @@ fn reparking_error_is_first_order() {
             errs[1] < 0.1 * errs[0] && errs[2] < 0.1 * errs[1],
             "{errs:?}"
         );
-        for (e, d) in errs.iter().zip(digest[case]) {
-            assert!((e / d - 1.0).abs() < 0.06, "digest {d:.1e}, here {e:.2e}");
+        for (e, d) in errs.iter().zip(reference[case]) {
+            assert!(
+                (e / d - 1.0).abs() < 0.06,
+                "reference {d:.1e}, here {e:.2e}"
+            );
         }
     }
 }

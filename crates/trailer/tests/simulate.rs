@@ -2,7 +2,8 @@
 //! finite differences (sensitivities) and the joint limit.
 
 use hitch_trailer::control::Reversed;
-use hitch_trailer::prec::REVERSIBILITY_TOL;
+/// Forward-then-backward simulation must return within this distance.
+const REVERSIBILITY_TOL: f64 = 1e-10;
 use hitch_trailer::{
     ControlFn, ControlTable, Interpolation, SimOptions, TrailerPose, TrailerRobot,
 };

@@ -30,8 +30,7 @@
 //! next to it (1.1e-7 from the end of a 0.2 m arc), only crawls: the
 //! smallest singular value of the Jacobian of one 0.2 m piece at `κ = 0.25`
 //! (`l_r = 1, l_t = 4`) is 2e-8 against 7e-4 for the next one, and the
-//! damped steps stall at ε ≈ 7e-8 (the short-arc bug: 2e-9 … 1.7e-6 on
-//! 0.05–0.5 m pieces). When Newton stops above `NEWTON_TOL`,
+//! damped steps stall at ε ≈ 7e-8. When Newton stops above `NEWTON_TOL`,
 //! [`refine`] tries, in this order and only while still above it,
 //! 1. the same controls split into 2, then 3 times as many pieces (more
 //!    unknowns: the weak direction of the Jacobian spreads over more
@@ -62,29 +61,26 @@
 //! piece with `Δφ = 1e-6`; exact finite-difference Jacobians crawl the
 //! same, so the RK4 Jacobian is not the cause).
 //!
-//! Measured (`OFFSETS=1e-8,1e-6,1e-4 cargo run --release -p hitch-planner
-//! --example short_arcs`; 4 robots, `|κ| ≤ 0.5` (0.5 is beyond the steady
-//! domain of 3 robots), pieces 0.01–1 m, both gears and turns, the 3-piece
-//! nilpotent start of hitch-world's `quick_steer`): 1176 / 1176 reach
-//! `ε ≤ 1e-9` (worst 1.0e-10; before: 892, with goal joint angles off by
-//! 1e-6 and 1e-4 at 149 and 150 of the 280 in the steady range), median
-//! 0.85 ms, max 9 ms per query; exact arcs (`OFFSETS=0`) 392 / 392. Each
-//! ingredient is needed: without the natural-level test 1149 / 1176,
-//! without start 4 1175, without the Jacobian refresh after slow steps
-//! 1175. Other offsets (`OFFSETS=-1e-8,-1e-6,-1e-4,3e-7,1e-5,1e-3`):
-//! 2352 / 2352 (worst 1.0e-10); with 12 instead of `STEADY_ITERATIONS`
-//! in the retries' last phase 2349 (3 misses at `Δφ = 1e-5` on 0.05 m
-//! pieces, ε ≈ 3e-8: Newton converges only linearly next to a nearly
-//! singular root).
-//! The whole exact steering ([`crate::plan()`], `PLAN=1`, offsets 1e-6
-//! and 1e-4) now ends in its first stage: 784 / 784, median 0.87 ms, max
-//! 9 ms (was 1–250 ms through the later stages).
+//! Each ingredient is needed; the success counts on steady and near-steady
+//! arcs, with and without each, are in the crate's `RESULTS.md`
+//! (`hitch-probe planner short-arcs`).
+//!
+//! ## Why not `hitch_core::lm`
+//!
+//! The workspace's solver core takes the step of the normal equations
+//! `(JᵀJ + λD)δ = −Jᵀr`. This loop is under-determined (4 equations, `4n`
+//! unknowns) and takes the minimum-norm step above, accepts a step also on
+//! the natural-level test, and reuses the Jacobian for chord steps near the
+//! solution: other iterates, so other plans. It keeps its own loop and
+//! reports why it stopped in [`Refined::stop`] (a
+//! [`hitch_core::lm::Stop`]).
 //!
 //! A deadline ([`RefineOptions::deadline`], [`refine_with`]) is checked
 //! before every iteration and every start; past it the refinement returns
 //! [`PlannerError::TimeLimit`].
 
 use hitch_core::Deadline;
+use hitch_core::lm::Stop;
 use hitch_engel::Covector;
 use hitch_trailer::coords::{Coords, EngelChart};
 use hitch_trailer::{TrailerPose, TrailerRobot};
@@ -110,6 +106,19 @@ pub struct Refined {
     /// The poses between the pieces (ends of pieces `1…n−1`), from the
     /// same [`SIM_TOL`] simulation as `reached`.
     pub via: Vec<TrailerPose>,
+    /// Why the refinement stopped: [`Stop::Converged`] when the verified
+    /// end error is at most `1e-10`, else [`Stop::Stalled`] (the best
+    /// iterate after every retry; the iteration caps and the step tests
+    /// of the loop both end there). A passed deadline is the error
+    /// [`PlannerError::TimeLimit`] instead.
+    pub stop: Stop,
+}
+
+impl Refined {
+    /// `true` when [`Refined::stop`] is [`Stop::Converged`].
+    pub fn converged(&self) -> bool {
+        self.stop.converged()
+    }
 }
 
 /// Use the RK4 Jacobian of [`crate::fast`] (else the adaptive variational
@@ -190,17 +199,11 @@ pub struct RefineOptions {
     /// retries on 2× / 3× finer pieces, no off-cut-time correction
     /// starts; the steady-arc starts stay, with plain Newton). [`plan()`](crate::plan())'s
     /// staged search uses it: there a start that converges only through
-    /// the stall handling would end the search early with a worse plan
-    /// (measured: with it the exact plans of reparkings 2, 3 and parkings
-    /// 1, 2 cost 27.36, 26.95, 8.85 against 25.47, 22.38, 8.70), and the
-    /// later stages reach the near-steady queries anyway — at a price:
-    /// `PLAN=1 OFFSETS=1e-8,1e-6,1e-4 cargo run --release -p hitch-planner
-    /// --example short_arcs` reaches 1176 / 1176 but with worst cost / arc
-    /// length 1064 and max 117 ms (218 and 9 ms with the stall handling in
-    /// `plan()`; 218 is the κ = 0.5 queries outside the steady range). The
-    /// quick steering ([`refine`]) keeps the stall handling: 1176 / 1176,
-    /// worst 218. Default `false` (what [`refine`] and hitch-world's
-    /// steering use).
+    /// the stall handling would end the search early with a worse plan,
+    /// and the later stages reach the near-steady queries anyway (the
+    /// costs of both choices are in the crate's `RESULTS.md`). The quick
+    /// steering ([`refine`]) keeps the stall handling. Default `false`
+    /// (what [`refine`] and hitch-world's steering use).
     pub plain: bool,
 }
 
@@ -407,8 +410,14 @@ pub fn refine_with(
         .find(|(p, _)| *p == c3)
         .map(|(_, v)| v)
         .unwrap_or_default();
+    let error = pose_error(&end, &goal);
     Ok(Refined {
-        error: pose_error(&end, &goal),
+        error,
+        stop: if error <= NEWTON_TOL {
+            Stop::Converged
+        } else {
+            Stop::Stalled
+        },
         pieces: c3,
         reached: end,
         iterations,

@@ -20,6 +20,14 @@
 //!
 //! The result is a normal extremal (a geodesic candidate: locally optimal
 //! when short enough; its global optimality is not certified).
+//!
+//! The shooting loops keep their own Newton / Levenberg–Marquardt
+//! iterations rather than `hitch_core::lm`: single shooting caps each step
+//! at max-norm 1 and abandons starts that do not approach the goal after
+//! 10 and 20 iterations, and multiple shooting tries the square Newton step
+//! (LU of `J`) with backtracking before damping; the core solver expresses
+//! neither, and other iterates would change which extremal wins. See
+//! `docs/math/trailer.md#optimal-refinement`.
 
 use hitch_trailer::{ControlLaw, SimOptions, TrailerPose, TrailerRobot};
 use nalgebra::{Matrix4, Vector4};

@@ -75,9 +75,8 @@ const PERTURB: [f64; 4] = [0.01, 0.03, 0.1, 0.3];
 
 /// The optimal Engel geodesics to `target`, or — within [`NEAR_LINE`] of
 /// the figure-eight line `(0, 0, 0, v)` — the figure-eight to
-/// `(0, 0, 0, v)`, or — where the Engel solver fails (non-Exp targets next
-/// to the abnormal lines `(0, ±T, 0, ±T³/6)` were such targets until the
-/// glued chart; none is known now) — the geodesics to the first of the perturbed targets
+/// `(0, 0, 0, v)`, or — where the Engel solver fails (no such target is
+/// known) — the geodesics to the first of the perturbed targets
 /// `target + η‖q‖^{w_k} e_k` (`η` in [`PERTURB`], `k = 1, 2, 3` with the
 /// weights `w = (1, 1, 2)`, both signs; `‖·‖` the homogeneous norm of the
 /// Engel group) that it solves.
@@ -86,19 +85,12 @@ const PERTURB: [f64; 4] = [0.01, 0.03, 0.1, 0.3];
 /// still `O(‖q‖)`: this keeps exact steering small-time local (a tiny
 /// query gets a tiny start instead of a global fallback).
 ///
-/// The Engel solver now solves every target next to the figure-eight line
-/// (`eight_probe`: 2000 / 2000 from ε = 1e-1 to 1e-8), so the steering is
-/// no longer a work-around for failures; it stays because it is the
-/// better Newton start there, measured: without it (exact geodesics only,
-/// perturbations kept or not) `tests/locality.rs`
-/// `the_reported_tiny_query_is_local` fails for `l_r = 0.6, l_t = 2.5`
-/// (cost 0.688 > 8‖q̃‖ = 0.637; 0.622 with the steering), and the
-/// figure-eight costs ≈ 10 µs against ≈ 0.1 ms for the exact solve.
-/// `random_queries -- 1000 7` (load ≈ 4): with both 1000 / 1000, median
-/// 1.78 ms, max 199 ms; without either 1000 / 1000, median 1.80 ms, max
-/// 363 ms. The perturbed retries are a fallback only: no target is known
-/// on which the Engel solver fails since its glued chart closed the
-/// abnormal-line gap (hitch-engel `near_line 1000`: 0 failures).
+/// The Engel solver solves the targets next to the figure-eight line too;
+/// steering them to the line stays because the figure-eight is the better
+/// Newton start there (without it, `tests/locality.rs`'s tiny query costs
+/// more than `8‖q̃‖` for `l_r = 0.6, l_t = 2.5`) and costs ≈ 10 µs against
+/// ≈ 0.1 ms for the exact solve. The perturbed retries are a fallback for
+/// a target the Engel solver fails on (none is known).
 ///
 /// # Errors
 /// The solver's error on the unperturbed target when every perturbation

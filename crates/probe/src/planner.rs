@@ -273,6 +273,7 @@ mod short_arcs {
                                     error: p.error,
                                     iterations: 0,
                                     via: vec![],
+                                    stop: hitch_core::lm::Stop::Converged,
                                 })
                             } else {
                                 nilpotent_step(&robot, &a, &b, Coords::Privileged, 1.0)

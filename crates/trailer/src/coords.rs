@@ -444,7 +444,11 @@ impl SecondKindFrame {
         Ok(TrailerPose::new(q[0], q[1], q[2], q[3]))
     }
 
-    /// Map a pose to Engel coordinates (Newton on `Ψ(a) = q`).
+    /// Map a pose to Engel coordinates (Newton on `Ψ(a) = q`, in the frame of
+    /// the centre). The iteration halves the Newton step until the
+    /// residual decreases (a line search, not the damping of
+    /// `hitch_core::lm`, whose other iterates would move the chart's domain
+    /// and last digits).
     ///
     /// # Errors
     /// [`TrailerError::IntegrationFailed`] if Newton does not converge in 30

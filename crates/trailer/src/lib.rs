@@ -43,7 +43,9 @@
 //!   `X₄ = [X₁,X₃] = (0, 0, 0, −(l_t + l_r cos φ)/l_t³)`. Not in the paper:
 //!   `[X₂,X₃] = X₁ + c X₄` with `c = −l_r² sin φ/(l_t + l_r cos φ)`
 //!   ([`TrailerRobot::x2_x3`]); when `c ≠ 0` the orthonormal frame must be
-//!   rotated before the canonical Engel form appears (digest §11). `det[X₁ X₂ X₃ X₄] = −(l_t + l_r cos φ)/l_t³`:
+//!   rotated before the canonical Engel form appears
+//!   (`docs/math/trailer.md#the-corrected-privileged-chart`).
+//!   `det[X₁ X₂ X₃ X₄] = −(l_t + l_r cos φ)/l_t³`:
 //!   the frame is singular only if `l_r ≥ l_t` and `cos φ = −l_t/l_r`
 //!   ([`TrailerError::SingularFrame`]).
 //! * **Symmetries** ([`symmetry`]): plane motions, and the dilation
@@ -55,7 +57,7 @@
 //! * **Engel coordinates** ([`coords`]): charts centred at the *goal* `q₁`;
 //!   the Engel end point of a query `(q₀, q₁)` is the chart applied to `q₀`.
 //!
-//! ## Where the paper differs (digest `engel.md` §10–11, all tested here)
+//! ## Where the paper differs (all tested here; `docs/math/trailer.md`)
 //!
 //! * The printed general parking formula (§5.2) is `Γ(q₀)⁻¹(q₀ − q₁)`, the
 //!   frame at the **start**, although the text centres the approximation at
@@ -72,16 +74,17 @@
 //!   with α = 1.76113 (Fig. reparking3) reaches it exactly when the plan is
 //!   made for the lengths **divided** by α (as the cost algebra of
 //!   [`symmetry`] says), and does not when they are multiplied. At a fixed
-//!   phase the reparking error is `o(Δφ)` and reproduces the digest's §11.1
-//!   table to 2 digits (e.g. 1.2e-2, 4.2e-4, 1.6e-5 for Δφ = 1e-1, 1e-2, 1e-3,
-//!   `(l_r, l_t, φ₁) = (0, 2, 0.8)`).
+//!   phase the reparking error is `o(Δφ)`
+//!   (`docs/math/trailer.md#reparking-the-figure-eight-family`).
 //! * The linear chart `Γ(q₁)⁻¹(q − q₁)` is not a nilpotent approximation
 //!   when the motion has a planar part: the order test below measures slopes
 //!   2 instead of 3 in `z` and 2 (3 when `φ₁ = 0`) instead of 4 in `v`. The
-//!   corrected chart [`coords::PrivilegedFrame`] (digest recipe F: frame
-//!   rotated by `tan β = c`, last column `√(1+c²) X₄`, polynomial map `P`,
-//!   controls `u = R(β)û`) passes it, and so does the independent
-//!   second-kind chart [`coords::SecondKindFrame`] (recipe D).
+//!   corrected chart [`coords::PrivilegedFrame`] (frame rotated by
+//!   `tan β = c`, last column `√(1+c²) X₄`, polynomial map `P`, controls
+//!   `u = R(β)û`; `docs/math/trailer.md#the-corrected-privileged-chart`)
+//!   passes it, and so does the independent second-kind chart
+//!   [`coords::SecondKindFrame`]
+//!   (`docs/math/trailer.md#the-second-kind-chart`).
 //!
 //! ## Example
 //!
@@ -118,10 +121,10 @@
 //!   controls switch exactly. Variational equations:
 //!   [`TrailerRobot::simulate_with_sensitivity`].
 //! * Charts ([`coords::Coords`]): [`coords::paper_coordinates`] (paper eq.
-//!   (gamma)), [`coords::PrivilegedFrame`] (digest §11 recipe F, closed form,
-//!   the default) and [`coords::SecondKindFrame`] (recipe D, Newton over
-//!   numerical flows, a cross-check with a limited domain), all with
-//!   inverses.
+//!   (gamma)), [`coords::PrivilegedFrame`] (closed form, the default) and
+//!   [`coords::SecondKindFrame`] (Newton over numerical flows, solved in
+//!   the frame of its centre; a cross-check with a limited domain), all
+//!   with inverses.
 //!
 //! ## Drawing
 //!
@@ -135,41 +138,15 @@
 //!
 //! produces `crates/trailer/examples/reverse.svg`.
 //!
-//! ## Accuracy (measured by `cargo test -p hitch-trailer --release -- --nocapture`)
+//! ## Where next
 //!
-//! | check | worst error |
-//! |---|---|
-//! | brackets vs central differences (step 1e-5, 196 points) | 2.1e-11 |
-//! | straight motion vs closed form, 10 s, dense output | 6.2e-11 |
-//! | arcs: (x, y, θ) vs closed form; φ vs RK4 (4e5 steps) | 9.6e-13; 7.0e-13 |
-//! | piecewise-constant table with 3 switches vs closed form | 8.1e-14 |
-//! | dense output between nodes | 1.6e-11 |
-//! | forward then backward, 10 s | 5.4e-11 |
-//! | sensitivities vs central differences | 1.1e-9 |
-//! | joint-limit crossing time vs closed form | 1.0e-11 |
-//!
-//! Approximation order (errors `∝ ε^s`, `ε = 0.04 … 0.005`; need `s ≥ (2, 2, 3, 4)`):
-//! privileged chart `(3, 3, 4, 4)` (θ exact to round-off when `c = 0`),
-//! errors ≤ 1.1e-10 at `ε = 0.005`; second-kind chart `(3, 3, 4, 4)`;
-//! paper chart `(3, –, 2, 2)`, and `(3, –, 2, 3)` for `φ₁ = 0`, errors up to
-//! 3.9e-5 in `v` at `ε = 0.005` (the digest's table §11, reproduced).
-//!
-//! ## Speed
-//!
-//! One 10-second trajectory at `rtol = atol = 1e-12` (robot `(1, 2)`, smooth
-//! controls `u = (1.2 cos 0.7t, 0.8 sin 1.3t + 0.2)`; 347 steps, 2084
-//! evaluations):
-//!
-//! | case | median time (two runs) |
-//! |---|---|
-//! | smooth closure | 154 µs, 219 µs |
-//! | piecewise-constant table, 10 pieces (219 steps) | 72 µs, 124 µs |
-//! | smooth, with the variational equations for 4 parameters | 344 µs, 658 µs |
-//!
-//! Measured with `cargo bench --bench trailer -- --warm-up-time 1
-//! --measurement-time 3` (workspace root, `[profile.bench] lto = true`) on
-//! a shared 2-core machine with other builds running (load average ≈ 3.3
-//! during the faster run); expect less on an idle one.
+//! * `docs/math/trailer.md` in the repository: the fields and brackets, the
+//!   growth vector, the three charts, the symmetries, the joint limit, the
+//!   reparking figure-eight and the parking iterations, with the paper's
+//!   equation numbers.
+//! * `RESULTS.md` beside this crate: the accuracy of the simulator and the
+//!   charts and its speed, with the commands that measure them.
+//! * `hitch-planner`, the local planner built on this model.
 
 pub mod control;
 pub mod coords;

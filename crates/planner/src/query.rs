@@ -2,10 +2,9 @@
 //! options, and the plan.
 
 use hitch_trailer::coords::Coords;
-use hitch_trailer::svg::{SvgOptions, trajectory_svg};
+use hitch_trailer::svg::{SvgOptions, trajectory_scene};
 use hitch_trailer::{ControlLaw, SimOptions, TrailerPose, TrailerRobot, Trajectory, wrap_angle};
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
 
 use crate::PlannerError;
 use crate::extremal::Extremal;
@@ -339,8 +338,8 @@ impl Plan {
             path_samples: 800,
             ..SvgOptions::default()
         };
-        let mut s = trajectory_svg(&tr, &opts);
-        // Via points, in the world frame of the drawing's flipped group.
+        let mut scene = trajectory_scene(&tr, &opts);
+        // Via points as black dots, sized from the drawing.
         let pts = tr.sample(200);
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         for (_, q) in &pts {
@@ -350,19 +349,12 @@ impl Plan {
         let diag = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2))
             .sqrt()
             .max(1.0);
-        let mut dots = String::new();
+        if !self.via.is_empty() {
+            scene.legend("#000000", "via points");
+        }
         for v in &self.via {
-            let _ = writeln!(
-                dots,
-                r##"<circle cx="{:.5}" cy="{:.5}" r="{:.5}" fill="#000000"/>"##,
-                v.x,
-                v.y,
-                0.012 * diag
-            );
+            scene.dot(v.x, v.y, 0.012 * diag, "#000000");
         }
-        if let Some(i) = s.rfind("</g>") {
-            s.insert_str(i, &dots);
-        }
-        Ok(s)
+        Ok(scene.to_svg(opts.width_px))
     }
 }

@@ -1,6 +1,9 @@
 //! SVG drawings of trajectories in the style of the paper's figures: the
-//! path of the robot (solid) and of the trailer axle (dashed), the robot
-//! and trailer drawn at several poses along it, the goal pose in grey.
+//! path of the robot (blue) and of the trailer axle (orange), the robot and
+//! trailer drawn at several poses along it, the goal pose in grey. Drawn
+//! with the workspace's one drawing module, `hitch_core::draw::Scene`
+//! (grid with labelled coordinates, title and legend come with it);
+//! [`trajectory_scene`] returns the scene for further items.
 //!
 //! ```
 //! use hitch_trailer::{ControlFn, TrailerPose, TrailerRobot};
@@ -13,7 +16,7 @@
 //! # Ok::<(), hitch_trailer::TrailerError>(())
 //! ```
 
-use std::fmt::Write as _;
+use hitch_core::draw::Scene;
 
 use crate::footprint::{Footprint, FootprintCorners};
 use crate::{TrailerPose, Trajectory};
@@ -31,9 +34,9 @@ pub struct SvgOptions {
     pub footprint: Option<Footprint>,
     /// Goal pose, drawn in grey.
     pub goal: Option<TrailerPose>,
-    /// Caption under the picture.
+    /// Title above the picture.
     pub title: Option<String>,
-    /// Draw a unit grid.
+    /// Kept for existing callers: the scene always draws its grid.
     pub grid: bool,
 }
 
@@ -51,51 +54,30 @@ impl Default for SvgOptions {
     }
 }
 
-fn polygon(out: &mut String, pts: &[[f64; 2]], style: &str) {
-    let mut p = String::new();
-    for q in pts {
-        let _ = write!(p, "{:.5},{:.5} ", q[0], q[1]);
-    }
-    let _ = writeln!(out, r#"<polygon points="{}" {style}/>"#, p.trim_end());
+const ROBOT_PATH: &str = "#1f5fa8";
+const AXLE_PATH: &str = "#d9822b";
+const GOAL: &str = "#8c8c8c";
+
+fn pts(p: &[[f64; 2]]) -> Vec<(f64, f64)> {
+    p.iter().map(|q| (q[0], q[1])).collect()
 }
 
-fn polyline(out: &mut String, pts: &[[f64; 2]], style: &str) {
-    let mut p = String::new();
-    for q in pts {
-        let _ = write!(p, "{:.5},{:.5} ", q[0], q[1]);
-    }
-    let _ = writeln!(
-        out,
-        r#"<polyline points="{}" fill="none" {style}/>"#,
-        p.trim_end()
-    );
-}
-
-/// Draw robot + trailer at one pose.
+/// Draw robot + trailer at one pose; `alpha` is the two-digit hex opacity
+/// of the fills.
 fn draw_pose(
-    out: &mut String,
+    sc: &mut Scene,
     c: &FootprintCorners,
     q: &TrailerPose,
     sw: f64,
     colors: (&str, &str, &str),
-    opacity: f64,
+    alpha: &str,
 ) {
     let (robot_fill, trailer_fill, stroke) = colors;
-    let style_t = format!(
-        r#"fill="{trailer_fill}" stroke="{stroke}" stroke-width="{sw:.5}" fill-opacity="{opacity}""#
-    );
-    let style_r = format!(
-        r#"fill="{robot_fill}" stroke="{stroke}" stroke-width="{sw:.5}" fill-opacity="{opacity}""#
-    );
     // Drawbar from the trailer axle to the hitch, and from the hitch to the
     // robot's reference point.
-    polyline(
-        out,
-        &[c.axle, c.hitch, [q.x, q.y]],
-        &format!(r#"stroke="{stroke}" stroke-width="{sw:.5}""#),
-    );
-    polygon(out, &c.trailer, &style_t);
-    polygon(out, &c.robot, &style_r);
+    sc.polyline(&pts(&[c.axle, c.hitch, [q.x, q.y]]), stroke, sw);
+    sc.polygon(&pts(&c.trailer), &format!("{trailer_fill}{alpha}"), stroke);
+    sc.polygon(&pts(&c.robot), &format!("{robot_fill}{alpha}"), stroke);
     // Heading mark: a small triangle pointing forward, near the front.
     let lerp =
         |a: [f64; 2], b: [f64; 2], t: f64| [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
@@ -109,22 +91,13 @@ fn draw_pose(
     ];
     let l = [base[0] - half[0], base[1] - half[1]];
     let r = [base[0] + half[0], base[1] + half[1]];
-    polygon(
-        out,
-        &[tip, l, r],
-        &format!(r#"fill="{stroke}" fill-opacity="{opacity}""#),
-    );
-    let _ = writeln!(
-        out,
-        r#"<circle cx="{:.5}" cy="{:.5}" r="{:.5}" fill="{stroke}"/>"#,
-        c.hitch[0],
-        c.hitch[1],
-        1.5 * sw
-    );
+    sc.polygon(&pts(&[tip, l, r]), &format!("{stroke}{alpha}"), stroke);
+    sc.dot(c.hitch[0], c.hitch[1], 1.5 * sw, stroke);
 }
 
-/// Render a trajectory as a standalone SVG document.
-pub fn trajectory_svg(traj: &Trajectory, opts: &SvgOptions) -> String {
+/// The drawing of a trajectory as a [`Scene`] (see [`trajectory_svg`]), to
+/// which a caller may add items before writing it.
+pub fn trajectory_scene(traj: &Trajectory, opts: &SvgOptions) -> Scene {
     let robot = traj.robot();
     let fp = opts
         .footprint
@@ -141,125 +114,52 @@ pub fn trajectory_svg(traj: &Trajectory, opts: &SvgOptions) -> String {
         .map(|(_, q)| (*q, fp.corners(robot, q)))
         .collect();
     let goal = opts.goal.map(|g| (g, fp.corners(robot, &g)));
-
-    // Bounding box of everything drawn.
-    let mut lo = [f64::INFINITY; 2];
-    let mut hi = [f64::NEG_INFINITY; 2];
-    let mut grow = |p: &[f64; 2]| {
+    // Line widths in world units, from the size of the drawing.
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in path.iter().chain(&axle) {
         for i in 0..2 {
             if p[i].is_finite() {
                 lo[i] = lo[i].min(p[i]);
                 hi[i] = hi[i].max(p[i]);
             }
         }
-    };
-    path.iter().chain(&axle).for_each(&mut grow);
-    for (_, c) in drawn.iter().chain(goal.iter()) {
-        c.robot.iter().chain(&c.trailer).for_each(&mut grow);
     }
-    if !(lo[0].is_finite() && lo[1].is_finite()) {
-        lo = [-1.0, -1.0];
-        hi = [1.0, 1.0];
-    }
-    let diag = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2))
-        .sqrt()
-        .max(1e-9);
-    let margin = 0.06 * diag;
-    let (x0, y0) = (lo[0] - margin, lo[1] - margin);
-    let (w, h) = (hi[0] - lo[0] + 2.0 * margin, hi[1] - lo[1] + 2.0 * margin);
-    let caption_h = if opts.title.is_some() {
-        0.06 * diag
+    let diag = if lo[0].is_finite() && lo[1].is_finite() {
+        ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2)).sqrt()
     } else {
-        0.0
-    };
+        1.0
+    }
+    .max(1e-9);
     let sw = 0.0025 * diag;
-    let px_h = opts.width_px * (h + caption_h) / w;
 
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{:.0}" height="{:.0}" viewBox="{x0:.5} {:.5} {w:.5} {:.5}">"#,
-        opts.width_px,
-        px_h,
-        -(y0 + h),
-        h + caption_h
-    );
-    let _ = writeln!(
-        s,
-        r#"<rect x="{x0:.5}" y="{:.5}" width="{w:.5}" height="{:.5}" fill="white"/>"#,
-        -(y0 + h),
-        h + caption_h
-    );
-    // World coordinates: y up. The group maps (x, y) to (x, −y).
-    let _ = writeln!(s, r#"<g transform="scale(1,-1)">"#);
-    if opts.grid {
-        let step = 10f64.powf((diag / 2.0).log10().floor()).max(1e-9);
-        if (w / step) < 80.0 && (h / step) < 80.0 {
-            let style = format!(r##"stroke="#e4e4e4" stroke-width="{:.5}""##, 0.5 * sw);
-            let mut gx = (x0 / step).ceil() * step;
-            while gx < x0 + w {
-                let _ = writeln!(
-                    s,
-                    r#"<line x1="{gx:.5}" y1="{y0:.5}" x2="{gx:.5}" y2="{:.5}" {style}/>"#,
-                    y0 + h
-                );
-                gx += step;
-            }
-            let mut gy = (y0 / step).ceil() * step;
-            while gy < y0 + h {
-                let _ = writeln!(
-                    s,
-                    r#"<line x1="{x0:.5}" y1="{gy:.5}" x2="{:.5}" y2="{gy:.5}" {style}/>"#,
-                    x0 + w
-                );
-                gy += step;
-            }
-        }
+    let mut sc = Scene::new();
+    if let Some(t) = &opts.title {
+        sc.title(t);
     }
+    sc.legend(ROBOT_PATH, "robot (rear-axle midpoint)");
+    sc.legend(AXLE_PATH, "trailer axle");
     if let Some((g, c)) = &goal {
-        draw_pose(&mut s, c, g, sw, ("#c8c8c8", "#dcdcdc", "#8c8c8c"), 1.0);
+        sc.legend(GOAL, "goal");
+        draw_pose(&mut sc, c, g, sw, ("#c8c8c8", "#dcdcdc", GOAL), "ff");
     }
-    polyline(
-        &mut s,
-        &axle,
-        &format!(
-            r##"stroke="#d9822b" stroke-width="{sw:.5}" stroke-dasharray="{:.5},{:.5}""##,
-            4.0 * sw,
-            2.5 * sw
-        ),
-    );
-    polyline(
-        &mut s,
-        &path,
-        &format!(r##"stroke="#1f5fa8" stroke-width="{:.5}""##, 1.4 * sw),
-    );
+    sc.polyline(&pts(&axle), AXLE_PATH, sw);
+    sc.polyline(&pts(&path), ROBOT_PATH, 1.4 * sw);
     let n = drawn.len();
     for (i, (q, c)) in drawn.iter().enumerate() {
         let ends = i == 0 || i + 1 == n;
-        let opacity = if ends { 0.9 } else { 0.35 };
         draw_pose(
-            &mut s,
+            &mut sc,
             c,
             q,
             if ends { sw } else { 0.7 * sw },
             ("#9cc3ea", "#f3c99a", "#222222"),
-            opacity,
+            if ends { "e6" } else { "59" },
         );
     }
-    let _ = writeln!(s, "</g>");
-    if let Some(t) = &opts.title {
-        let esc = t
-            .replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;");
-        let _ = writeln!(
-            s,
-            r##"<text x="{:.5}" y="{:.5}" font-family="sans-serif" font-size="{:.5}" fill="#333333">{esc}</text>"##,
-            x0 + margin * 0.5,
-            -y0 + 0.7 * caption_h,
-            (0.45 * caption_h).min(1.8 * w / (t.chars().count() as f64 + 4.0))
-        );
-    }
-    let _ = writeln!(s, "</svg>");
-    s
+    sc
+}
+
+/// Render a trajectory as a standalone SVG document.
+pub fn trajectory_svg(traj: &Trajectory, opts: &SvgOptions) -> String {
+    trajectory_scene(traj, opts).to_svg(opts.width_px)
 }

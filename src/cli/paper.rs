@@ -6,11 +6,9 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-// The paper's eight examples and the runner of the table: shared with
-// hitch-planner's tests, which check the same rows.
-#[path = "../../crates/planner/tests/common/paper_examples.rs"]
+// The paper's eight examples and the runner of the table (shared with
+// hitch-planner's tests, which check the same rows, and hitch-probe).
 mod paper_examples;
-#[path = "../../crates/planner/tests/common/paper_table.rs"]
 mod paper_table;
 
 use paper_table::{markdown, run_all};

@@ -7,7 +7,7 @@ use crate::Probe;
 
 // The seeded query distribution and the paper's examples, shared with
 // hitch-planner's tests (one source file each).
-#[path = "../../planner/tests/common/paper_examples.rs"]
+#[path = "../../../src/cli/paper/paper_examples.rs"]
 mod paper_examples;
 #[path = "../../planner/tests/common/random_queries.rs"]
 mod random_queries_data;

@@ -2,10 +2,10 @@
 //! mobile robot with a trailer and its nilpotent approximation*, RCD 2016,
 //! §5: Figs. reparking1–3 and parking1–5) as data.
 //!
-//! Not part of the hitch-planner library: one source file shared by the
-//! planner's tests, the `hitch paper` command (`src/cli/paper.rs`) and
-//! `hitch-probe planner optimal-paper`, each of which includes it as a
-//! module (`#[path = …] mod paper_examples;`).
+//! Not part of the hitch-planner library: data of the `hitch paper`
+//! command, shared with the planner's tests and `hitch-probe planner
+//! optimal-paper`, which include this file as a module
+//! (`#[path = …] mod paper_examples;`).
 
 #![allow(dead_code)]
 

@@ -3,8 +3,8 @@
 //! corrected chart, exact steering and the optimal refinement, and the
 //! Markdown table of `hitch paper`.
 //!
-//! Not part of the hitch-planner library: shared by the planner's tests and
-//! the `hitch paper` command (`src/cli/paper.rs`), which include it as a
+//! Not part of the hitch-planner library: the runner of the `hitch paper`
+//! command, shared with the planner's tests, which include this file as a
 //! module beside `paper_examples` (`#[path = …] mod paper_table;`).
 
 #![allow(dead_code)]

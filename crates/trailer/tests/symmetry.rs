@@ -64,42 +64,52 @@ proptest! {
     }
 }
 
-/// Both Engel charts are invariant under plane motions of the query, so
+/// The Engel charts are invariant under plane motions of the query, so
 /// reducing a query to a start at the origin does not change q̃₁. The
-/// second-kind chart covers only a neighbourhood of q1 (its Newton solve
-/// fails, with a typed error, beyond); it is compared where it is defined,
-/// and must then be defined for the moved and the reduced query too (it
-/// solves in the frame of its centre, so the motion cannot change that).
+/// second-kind chart covers only a neighbourhood of q1: its Newton solve
+/// fails, with a typed error, beyond. It solves in the frame of its centre,
+/// so a query and its moved copy differ only by the rounding of the motion;
+/// at the edge of the chart's domain that rounding can still decide whether
+/// Newton converges (one query in tens of thousands; `hitch-probe planner
+/// second-kind-sweep`). So the second-kind chart is compared where it is
+/// defined for both queries, and `near` (the start within 0.1 of the goal
+/// in every coordinate, far inside the domain) requires it to be defined
+/// for all three.
 #[allow(clippy::too_many_arguments)]
 fn check_plane_motion_invariance(
     lr: f64,
     lt: f64,
     q0: TrailerPose,
-    ph1: f64,
+    q1: TrailerPose,
     psi: f64,
     dx: f64,
     dy: f64,
+    near: bool,
 ) -> Result<(), String> {
     use hitch_trailer::coords::{Coords, engel_end_point};
     let r = TrailerRobot::new(lr, lt).unwrap();
-    let q1 = TrailerPose::new(0.2, -0.3, 0.1, ph1);
     let g = PlaneMotion::new(psi, dx, dy).unwrap();
     for coords in [Coords::Paper, Coords::Privileged, Coords::SecondKind] {
+        // May the chart be undefined here?
+        let local = coords == Coords::SecondKind && !near;
         let a = match engel_end_point(&r, &q0, &q1, coords) {
             Ok(a) => a,
-            Err(_) if coords == Coords::SecondKind => continue,
+            Err(_) if local => continue,
             Err(e) => return Err(format!("{coords:?}: {e}")),
         };
-        let b = engel_end_point(&r, &g.apply(&q0), &g.apply(&q1), coords)
-            .map_err(|e| format!("{coords:?}, moved query: {e}"))?;
-        if (a - b).amax() >= 1e-11 * (1.0 + a.amax()) {
-            return Err(format!("{coords:?}: {a} vs {b}"));
-        }
         let (h, q1r) = reduce_query(&q0, &q1);
-        let c = engel_end_point(&r, &h.apply(&q0), &q1r, coords)
-            .map_err(|e| format!("{coords:?}, reduced query: {e}"))?;
-        if (a - c).amax() >= 1e-11 * (1.0 + a.amax()) {
-            return Err(format!("{coords:?}: {a} vs {c}"));
+        for (what, p0, p1) in [
+            ("moved", g.apply(&q0), g.apply(&q1)),
+            ("reduced", h.apply(&q0), q1r),
+        ] {
+            let b = match engel_end_point(&r, &p0, &p1, coords) {
+                Ok(b) => b,
+                Err(_) if local => continue,
+                Err(e) => return Err(format!("{coords:?}, {what} query: {e}")),
+            };
+            if (a - b).amax() >= 1e-11 * (1.0 + a.amax()) {
+                return Err(format!("{coords:?}, {what} query: {a} vs {b}"));
+            }
         }
     }
     Ok(())
@@ -113,16 +123,28 @@ proptest! {
     fn engel_end_point_is_plane_motion_invariant(lr in 0.0..2.0f64, lt in 0.5..3.0f64, x in -1.0..1.0f64, y in -1.0..1.0f64,
                                                  th in -1.0..1.0f64, ph0 in -1.0..1.0f64, ph1 in -1.0..1.0f64,
                                                  psi in -3.1..3.1f64, dx in -5.0..5.0f64, dy in -5.0..5.0f64) {
-        let r = check_plane_motion_invariance(lr, lt, TrailerPose::new(x, y, th, ph0), ph1, psi, dx, dy);
+        let q1 = TrailerPose::new(0.2, -0.3, 0.1, ph1);
+        let r = check_plane_motion_invariance(lr, lt, TrailerPose::new(x, y, th, ph0), q1, psi, dx, dy, false);
+        prop_assert!(r.is_ok(), "{}", r.unwrap_err());
+    }
+
+    #[test]
+    fn engel_end_point_near_the_goal_is_plane_motion_invariant(lr in 0.0..2.0f64, lt in 0.5..3.0f64, ex in -0.1..0.1f64, ey in -0.1..0.1f64,
+                                                               eth in -0.1..0.1f64, eph in -0.1..0.1f64, ph1 in -1.0..1.0f64,
+                                                               psi in -3.1..3.1f64, dx in -5.0..5.0f64, dy in -5.0..5.0f64) {
+        let q1 = TrailerPose::new(0.2, -0.3, 0.1, ph1);
+        let q0 = TrailerPose::new(0.2 + ex, -0.3 + ey, 0.1 + eth, ph1 + eph);
+        let r = check_plane_motion_invariance(lr, lt, q0, q1, psi, dx, dy, true);
         prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 }
 
 /// Cases found by wider searches: the two shrunk cases proptest once
 /// stored (the second-kind chart undefined at the original query), and the
-/// moved query on which its Newton solve used to fail while the original
-/// solved (found by `hitch-probe planner second-kind-sweep 10000 4`, query
-/// 5928).
+/// moved query on which its Newton solve failed in world coordinates while
+/// the original solved (`hitch-probe planner second-kind-sweep 10000 4`,
+/// query 5928; in the frame of the centre the chart is undefined for all
+/// three).
 #[test]
 fn plane_motion_invariance_regressions() {
     /// `(l_r, l_t, q₀, φ₁, ψ, a, b)`.
@@ -155,6 +177,7 @@ fn plane_motion_invariance_regressions() {
     ];
     for &(lr, lt, q0, ph1, psi, dx, dy) in cases {
         let q0 = TrailerPose::new(q0[0], q0[1], q0[2], q0[3]);
-        check_plane_motion_invariance(lr, lt, q0, ph1, psi, dx, dy).unwrap();
+        let q1 = TrailerPose::new(0.2, -0.3, 0.1, ph1);
+        check_plane_motion_invariance(lr, lt, q0, q1, psi, dx, dy, false).unwrap();
     }
 }

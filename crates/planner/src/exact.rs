@@ -6,7 +6,7 @@
 //! (`Φ_i = ∂q_i/∂q_{i−1}`, `S_i = ∂q_i/∂p_i`, from
 //! `TrailerRobot::simulate_with_sensitivity`; the derivatives of the
 //! pendulum controls by central differences, step
-//! [`crate::prec::PENDULUM_FD_STEP`]):
+//! `PENDULUM_FD_STEP`):
 //!
 //! ```text
 //! ∂q_n/∂p_i = Φ_n ⋯ Φ_{i+1} S_i,     J = [∂q_n/∂p_1 … ∂q_n/∂p_n]   (4 × 4n)
@@ -16,7 +16,7 @@
 //! `δ = −D⁻¹Jᵀ(J D⁻¹ Jᵀ + λ I)⁻¹ r` (`D` the column norms, `r` the end
 //! residual with wrapped angles), `λ` adapted by acceptance (Marquardt).
 //! For one piece and `λ → 0` this is Newton's method. Iterations use
-//! Jacobians at [`crate::prec::JAC_TOL`]; the residual that decides
+//! Jacobians at `JAC_TOL`; the residual that decides
 //! convergence is always recomputed at [`crate::prec::SIM_TOL`].
 //!
 //! ## Steady arcs (abnormal curves)
@@ -30,15 +30,14 @@
 //! next to it (1.1e-7 from the end of a 0.2 m arc), only crawls: the
 //! smallest singular value of the Jacobian of one 0.2 m piece at `κ = 0.25`
 //! (`l_r = 1, l_t = 4`) is 2e-8 against 7e-4 for the next one, and the
-//! damped steps stall at ε ≈ 7e-8 (the short-arc bug: 2e-9 … 1.7e-6 on
-//! 0.05–0.5 m pieces). When Newton stops above [`NEWTON_TOL`],
+//! damped steps stall at ε ≈ 7e-8. When Newton stops above `NEWTON_TOL`,
 //! [`refine`] tries, in this order and only while still above it,
 //! 1. the same controls split into 2, then 3 times as many pieces (more
 //!    unknowns: the weak direction of the Jacobian spreads over more
 //!    columns, and the failures of one split are mostly not those of
 //!    another);
 //! 2. if the constant control along the arc through the two states ends
-//!    within [`ARC_GATE`] of the goal (RK4 model; general queries skip
+//!    within `ARC_GATE` of the goal (RK4 model; general queries skip
 //!    this): that constant control (`steady_arc`: exact on a steady arc,
 //!    to the simulator's 1e-12), followed by Newton; its cost is the
 //!    arc's sub-Riemannian length `|s|√(1 + κ²)` (`μ = 1`);
@@ -62,28 +61,26 @@
 //! piece with `Δφ = 1e-6`; exact finite-difference Jacobians crawl the
 //! same, so the RK4 Jacobian is not the cause).
 //!
-//! Measured (`OFFSETS=1e-8,1e-6,1e-4 cargo run --release -p hitch-planner
-//! --example short_arcs`; 4 robots, `|κ| ≤ 0.5` (0.5 is beyond the steady
-//! domain of 3 robots), pieces 0.01–1 m, both gears and turns, the 3-piece
-//! nilpotent start of hitch-world's `quick_steer`): 1176 / 1176 reach
-//! `ε ≤ 1e-9` (worst 1.0e-10; before: 892, with goal joint angles off by
-//! 1e-6 and 1e-4 at 149 and 150 of the 280 in the steady range), median
-//! 0.85 ms, max 9 ms per query; exact arcs (`OFFSETS=0`) 392 / 392. Each
-//! ingredient is needed: without the natural-level test 1149 / 1176,
-//! without start 4 1175, without the Jacobian refresh after slow steps
-//! 1175. Other offsets (`OFFSETS=-1e-8,-1e-6,-1e-4,3e-7,1e-5,1e-3`):
-//! 2352 / 2352 (worst 1.0e-10); with 12 instead of [`STEADY_ITERATIONS`]
-//! in the retries' last phase 2349 (3 misses at `Δφ = 1e-5` on 0.05 m
-//! pieces, ε ≈ 3e-8: Newton converges only linearly next to a nearly
-//! singular root).
-//! The whole exact steering ([`crate::plan()`], `PLAN=1`, offsets 1e-6
-//! and 1e-4) now ends in its first stage: 784 / 784, median 0.87 ms, max
-//! 9 ms (was 1–250 ms through the later stages).
+//! Each ingredient is needed; the success counts on steady and near-steady
+//! arcs, with and without each, are in the crate's `RESULTS.md`
+//! (`hitch-probe planner short-arcs`).
+//!
+//! ## Why not `hitch_core::lm`
+//!
+//! The workspace's solver core takes the step of the normal equations
+//! `(JᵀJ + λD)δ = −Jᵀr`. This loop is under-determined (4 equations, `4n`
+//! unknowns) and takes the minimum-norm step above, accepts a step also on
+//! the natural-level test, and reuses the Jacobian for chord steps near the
+//! solution: other iterates, so other plans. It keeps its own loop and
+//! reports why it stopped in [`Refined::stop`] (a
+//! [`hitch_core::lm::Stop`]).
 //!
 //! A deadline ([`RefineOptions::deadline`], [`refine_with`]) is checked
 //! before every iteration and every start; past it the refinement returns
 //! [`PlannerError::TimeLimit`].
 
+use hitch_core::Deadline;
+use hitch_core::lm::Stop;
 use hitch_engel::Covector;
 use hitch_trailer::coords::{Coords, EngelChart};
 use hitch_trailer::{TrailerPose, TrailerRobot};
@@ -109,6 +106,19 @@ pub struct Refined {
     /// The poses between the pieces (ends of pieces `1…n−1`), from the
     /// same [`SIM_TOL`] simulation as `reached`.
     pub via: Vec<TrailerPose>,
+    /// Why the refinement stopped: [`Stop::Converged`] when the verified
+    /// end error is at most `1e-10`, else [`Stop::Stalled`] (the best
+    /// iterate after every retry; the iteration caps and the step tests
+    /// of the loop both end there). A passed deadline is the error
+    /// [`PlannerError::TimeLimit`] instead.
+    pub stop: Stop,
+}
+
+impl Refined {
+    /// `true` when [`Refined::stop`] is [`Stop::Converged`].
+    pub fn converged(&self) -> bool {
+        self.stop.converged()
+    }
 }
 
 /// Use the RK4 Jacobian of [`crate::fast`] (else the adaptive variational
@@ -175,37 +185,32 @@ fn jacobian(
 pub struct RefineOptions {
     /// Wall-clock deadline. Checked before every Levenberg–Marquardt
     /// iteration and before every start of the refinement; once it has
-    /// passed while the end error is still above [`NEWTON_TOL`],
+    /// passed while the end error is still above `NEWTON_TOL`,
     /// [`refine_with`] returns [`PlannerError::TimeLimit`] (a chain
     /// already at the goal is returned as usual). One
     /// iteration (a Jacobian and at most 8 trial simulations of the chain)
     /// is not interrupted, so the overrun is at most one iteration (well
     /// under a millisecond for the short pieces of a subdivision, a few ms
     /// for long ones). `None` (default): no limit, and the results are
-    /// exactly those without the option.
-    pub deadline: Option<Instant>,
+    /// exactly those without the option. (A `hitch_core::Deadline`;
+    /// from an `Option<Instant>` `d`: `d.map_or(Deadline::none(), Deadline::at)`.)
+    pub deadline: Deadline,
     /// Plain Newton only: no stall handling (no natural-level test, no
     /// retries on 2× / 3× finer pieces, no off-cut-time correction
-    /// starts; the steady-arc starts stay, with plain Newton). [`plan()`]'s
+    /// starts; the steady-arc starts stay, with plain Newton). [`plan()`](crate::plan())'s
     /// staged search uses it: there a start that converges only through
-    /// the stall handling would end the search early with a worse plan
-    /// (measured: with it the exact plans of reparkings 2, 3 and parkings
-    /// 1, 2 cost 27.36, 26.95, 8.85 against 25.47, 22.38, 8.70), and the
-    /// later stages reach the near-steady queries anyway — at a price:
-    /// `PLAN=1 OFFSETS=1e-8,1e-6,1e-4 cargo run --release -p hitch-planner
-    /// --example short_arcs` reaches 1176 / 1176 but with worst cost / arc
-    /// length 1064 and max 117 ms (218 and 9 ms with the stall handling in
-    /// `plan()`; 218 is the κ = 0.5 queries outside the steady range). The
-    /// quick steering ([`refine`]) keeps the stall handling: 1176 / 1176,
-    /// worst 218. Default `false` (what [`refine`] and hitch-world's
-    /// steering use).
+    /// the stall handling would end the search early with a worse plan,
+    /// and the later stages reach the near-steady queries anyway (the
+    /// costs of both choices are in the crate's `RESULTS.md`). The quick
+    /// steering ([`refine`]) keeps the stall handling. Default `false`
+    /// (what [`refine`] and hitch-world's steering use).
     pub plain: bool,
 }
 
 impl RefineOptions {
     /// These options with the given deadline.
     pub fn with_deadline(mut self, deadline: Instant) -> Self {
-        self.deadline = Some(deadline);
+        self.deadline = Deadline::at(deadline);
         self
     }
 }
@@ -229,15 +234,15 @@ pub fn refine(
 /// [`refine`] with options (a deadline).
 ///
 /// Three phases: on a fixed-step RK4 model with variational equations
-/// (cheap, ≈ 1e-4 accurate) down to [`FAST_PHASE_TOL`], then on the
-/// adaptive simulator at [`NEWTON_SIM_TOL`] down to `100 ×`
-/// [`NEWTON_TOL`], then at [`SIM_TOL`] down to [`NEWTON_TOL`], reusing RK4
+/// (cheap, ≈ 1e-4 accurate) down to `FAST_PHASE_TOL`, then on the
+/// adaptive simulator at `NEWTON_SIM_TOL` down to `100 ×`
+/// `NEWTON_TOL`, then at [`SIM_TOL`] down to `NEWTON_TOL`, reusing RK4
 /// Jacobians (chord steps) while the residual falls fast. When the given
-/// pieces stop above [`NEWTON_TOL`] the same controls split into 2 and
+/// pieces stop above `NEWTON_TOL` the same controls split into 2 and
 /// then 3 times as many pieces are refined again (more unknowns: the
 /// near-steady stalls, module doc), then the steady-arc starts; the
-/// retries' last phase runs up to [`STEADY_ITERATIONS`] iterations when
-/// it starts within [`STALL_GATE`].
+/// retries' last phase runs up to `STEADY_ITERATIONS` iterations when
+/// it starts within `STALL_GATE`.
 ///
 /// # Errors
 /// Simulation failures of the initial chain; [`PlannerError::TimeLimit`]
@@ -315,7 +320,7 @@ pub fn refine_with(
     // Still above the tolerance (and within the time limit)?
     let open = |best: &Chain| -> Result<bool, PlannerError> {
         let e = pose_error(&best.1, &goal);
-        if e > NEWTON_TOL && deadline.is_some_and(|d| Instant::now() >= d) {
+        if e > NEWTON_TOL && deadline.expired() {
             return Err(PlannerError::TimeLimit { best_error: e });
         }
         Ok(e > NEWTON_TOL)
@@ -405,8 +410,14 @@ pub fn refine_with(
         .find(|(p, _)| *p == c3)
         .map(|(_, v)| v)
         .unwrap_or_default();
+    let error = pose_error(&end, &goal);
     Ok(Refined {
-        error: pose_error(&end, &goal),
+        error,
+        stop: if error <= NEWTON_TOL {
+            Stop::Converged
+        } else {
+            Stop::Stalled
+        },
         pieces: c3,
         reached: end,
         iterations,
@@ -486,7 +497,7 @@ fn steady_arc_scaled(
 /// The steady-arc starts of [`refine`] are tried only when the constant
 /// control along the arc ends this close to the goal (max-norm, by the RK4
 /// model): on or next to a steady arc, not for general queries.
-pub const ARC_GATE: f64 = 1e-3;
+pub(crate) const ARC_GATE: f64 = 1e-3;
 
 type Chain = (Vec<Piece>, TrailerPose, usize);
 
@@ -517,22 +528,22 @@ fn keep(
 
 /// Iterations of the last phase of the retries of [`refine`] (the finer
 /// splits and the steady-arc correction starts; 12 for the first try),
-/// when the phase before ended within [`STALL_GATE`]: next to the abnormal
+/// when the phase before ended within `STALL_GATE`: next to the abnormal
 /// curve Newton converges only linearly (the root is nearly singular), and
 /// 12 left 3 of 2352 near-steady sweep queries (`Δφ = 1e-5`) at ≈ 3e-8.
-pub const STEADY_ITERATIONS: usize = 24;
+pub(crate) const STEADY_ITERATIONS: usize = 24;
 
-/// The last phase of the retries gets [`STEADY_ITERATIONS`] only when the
+/// The last phase of the retries gets `STEADY_ITERATIONS` only when the
 /// phase before it ended this close to the goal (max-norm; a stall, not a
 /// failing start).
-pub const STALL_GATE: f64 = 1e-6;
+pub(crate) const STALL_GATE: f64 = 1e-6;
 
 /// Tolerance of the simulations of phase 2a (the reported error always
 /// comes from a simulation at [`SIM_TOL`]).
-pub const NEWTON_SIM_TOL: f64 = 1e-10;
+pub(crate) const NEWTON_SIM_TOL: f64 = 1e-10;
 
 /// The RK4 phase stops at this end error (max-norm).
-pub const FAST_PHASE_TOL: f64 = 1e-5;
+pub(crate) const FAST_PHASE_TOL: f64 = 1e-5;
 
 type EndFn<'a> = dyn Fn(&[Piece]) -> Result<TrailerPose, PlannerError> + 'a;
 
@@ -558,7 +569,7 @@ fn lm(
     tol: f64,
     max_it: usize,
     end_of: &EndFn<'_>,
-    deadline: Option<Instant>,
+    deadline: Deadline,
     robust: bool,
 ) -> Result<(Vec<Piece>, TrailerPose, usize), PlannerError> {
     let mut end = end_of(&cur)?;
@@ -571,7 +582,7 @@ fn lm(
     let mut fresh = true;
     let mut slow = false;
     while err > tol && it < max_it {
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if deadline.expired() {
             return Err(PlannerError::TimeLimit { best_error: best.2 });
         }
         it += 1;
@@ -657,6 +668,17 @@ fn lm(
         fresh = err >= 1e-4 || slow;
     }
     Ok((best.0, best.1, it))
+}
+
+impl crate::query::Query {
+    /// Exact steering of `pieces` from the start to the goal
+    /// ([`refine_with`]).
+    ///
+    /// # Errors
+    /// As [`refine_with`].
+    pub fn refine(&self, pieces: &[Piece], opts: &RefineOptions) -> Result<Refined, PlannerError> {
+        refine_with(&self.robot, self.start, self.goal, pieces, opts)
+    }
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@
 //!   curve up to `q̂₀` and replace the rest by the nilpotent step
 //!   `q̂₀ → q₁`; repeat while the end error decreases. The paper leaves the
 //!   choice of `q̂₀` open; here it is the best (smallest resulting error) of
-//!   [`RESTART_FRACTIONS`] equally spaced points along the last piece
+//!   `RESTART_FRACTIONS` equally spaced points along the last piece
 //!   (fraction 1 is the reached point itself, i.e. the classical
 //!   Bellaïche / Lafferriere–Sussmann iteration). The restart points are the
 //!   plan's via points.
@@ -22,7 +22,7 @@ use crate::prec::{NEWTON_TOL, SIM_TOL};
 use crate::step::nilpotent_step;
 
 /// Number of candidate restart points per round of [`improved`].
-pub const RESTART_FRACTIONS: usize = 16;
+pub(crate) const RESTART_FRACTIONS: usize = 16;
 
 /// A chain of pieces with its via points.
 #[derive(Debug, Clone, PartialEq)]
@@ -106,7 +106,7 @@ pub fn improved(
         let traj = robot.simulate_with(start_last, &last.law()?, &opts)?;
         let idx: Vec<usize> = (1..=RESTART_FRACTIONS).collect();
         let cands: Vec<Option<(f64, TrailerPose, crate::step::Step)>> =
-            crate::par_map(&idx, |&i| {
+            crate::par::par_map(&idx, |&i| {
                 let f = i as f64 / RESTART_FRACTIONS as f64;
                 let qh = if i == RESTART_FRACTIONS {
                     traj.end()
@@ -139,4 +139,44 @@ pub fn improved(
         c.error = pose_error(&st2.reached, q1);
     }
     Ok(c)
+}
+
+impl crate::query::Query {
+    /// The classical iteration ([`iterate`]), at most `max_steps` steps.
+    ///
+    /// # Errors
+    /// As [`iterate`].
+    pub fn iterate(
+        &self,
+        opts: &crate::query::StepOptions,
+        max_steps: usize,
+    ) -> Result<Chain, PlannerError> {
+        iterate(
+            &self.robot,
+            &self.start,
+            &self.goal,
+            opts.coords,
+            opts.mu,
+            max_steps,
+        )
+    }
+
+    /// The paper's improved parking ([`improved`]), `rounds` restarts.
+    ///
+    /// # Errors
+    /// As [`improved`].
+    pub fn improved(
+        &self,
+        opts: &crate::query::StepOptions,
+        rounds: usize,
+    ) -> Result<Chain, PlannerError> {
+        improved(
+            &self.robot,
+            &self.start,
+            &self.goal,
+            opts.coords,
+            opts.mu,
+            rounds,
+        )
+    }
 }

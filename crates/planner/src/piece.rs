@@ -7,7 +7,7 @@
 //! A unit-speed Engel geodesic `w(s) = (−sin θ_s, cos θ_s)`, `s ∈ [0, T]`,
 //! with the pendulum `θ'' = −α sin θ`, `θ(0) = θ₀`, `θ'(0) = c`, is turned
 //! round for the query (time reversal and sign, paper §4) and rotated by the
-//! chart's angle `β` (digest §11): `u(t) = R(β)(−w(T − t))`. Writing
+//! chart's angle `β` (`docs/math/trailer.md#the-corrected-privileged-chart`): `u(t) = R(β)(−w(T − t))`. Writing
 //! `ψ(t) = θ_{T−t}`, this is again a pendulum, `ψ'' = −α sin ψ`, with
 //! `ψ(0) = θ_T`, `ψ'(0) = −c_T`, and
 //!
@@ -30,6 +30,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 use crate::PlannerError;
+use crate::extremal::{Extremal, NodeLaw};
 use crate::prec::PENDULUM_FD_STEP;
 
 /// One piece: the forward pendulum `κ = (ψ₀, ω₀, α)` driving the robot for
@@ -41,7 +42,7 @@ pub struct Piece {
     pub kappa: Covector,
     /// Duration `T ≥ 0` (the Engel length of the geodesic).
     pub length: f64,
-    /// Frame rotation `β` of the chart (`tan β = c`, digest §11; 0 for the
+    /// Frame rotation `β` of the chart (`tan β = c`, `docs/math/trailer.md#the-corrected-privileged-chart`; 0 for the
     /// paper's chart).
     pub beta: f64,
     /// Dilation factor `μ` applied to `u₁` (1: no dilation).
@@ -147,6 +148,7 @@ impl Piece {
     /// Cost `∫ √(u₁² + a² u₂²) dt` of the piece (`a = 1`: the
     /// sub-Riemannian length; for `μ = 1, a = 1` exactly `T`).
     pub fn weighted_cost(&self, a: f64) -> f64 {
+        #[allow(clippy::float_cmp)] // the unweighted case, exactly
         if self.mu == 1.0 && a == 1.0 {
             return self.length;
         }
@@ -204,7 +206,7 @@ pub struct PlanLaw {
     knots: Vec<f64>,
     /// A normal extremal instead of pieces: its node law on `[0, 1]` and
     /// its length `L` (the law runs it at unit speed on `[0, L]`).
-    ext: Option<(crate::optimal::NodeLaw, f64)>,
+    ext: Option<(NodeLaw, f64)>,
 }
 
 impl PlanLaw {
@@ -239,7 +241,7 @@ impl PlanLaw {
     ///
     /// # Errors
     /// A non-finite or non-positive length.
-    pub fn extremal(e: &crate::optimal::Extremal) -> Result<Self, PlannerError> {
+    pub fn extremal(e: &Extremal) -> Result<Self, PlannerError> {
         if !(e.cost.is_finite() && e.cost > 0.0) {
             return Err(PlannerError::InvalidInput {
                 name: "extremal length",
@@ -250,7 +252,7 @@ impl PlanLaw {
         Ok(Self {
             laws: vec![],
             knots: vec![0.0, e.cost],
-            ext: Some((crate::optimal::NodeLaw::of(e), e.cost)),
+            ext: Some((NodeLaw::of(e), e.cost)),
         })
     }
     /// Start times of the pieces and the total duration (`n + 1` knots).
@@ -276,7 +278,7 @@ impl ControlLaw for PlanLaw {
 }
 
 /// End pose of one piece from `start` (tolerance `tol`).
-pub(crate) fn piece_end(
+pub fn piece_end(
     robot: &TrailerRobot,
     start: TrailerPose,
     piece: &Piece,
@@ -291,7 +293,7 @@ pub(crate) fn piece_end(
 }
 
 /// End pose of a chain of pieces from `start`.
-pub(crate) fn chain_end(
+pub fn chain_end(
     robot: &TrailerRobot,
     start: TrailerPose,
     pieces: &[Piece],
@@ -351,9 +353,11 @@ pub(crate) fn piece_sensitivity(
     Ok((sens.end, sens.d_end_d_start, s))
 }
 
-/// Max-norm end error with the angles compared mod 2π.
+/// Max-norm end error with the angles compared mod 2π: `a.error_to(b)`
+/// ([`TrailerPose::error_to`]; kept as a free function for existing
+/// callers).
 pub fn pose_error(a: &TrailerPose, b: &TrailerPose) -> f64 {
-    a.difference(b).amax()
+    a.error_to(b)
 }
 
 /// `a − b` with the angle differences wrapped to `(−π, π]`.

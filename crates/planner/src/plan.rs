@@ -1,317 +1,28 @@
-//! The planner front end: methods, options, the plan and its samples.
+//! The planner front end: the staged multi-start search behind [`plan()`]
+//! and [`repark_plan`].
 
 use hitch_trailer::coords::Coords;
-use hitch_trailer::svg::{SvgOptions, trajectory_svg};
-use hitch_trailer::{ControlLaw, SimOptions, TrailerPose, TrailerRobot, Trajectory, wrap_angle};
-use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
+use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot, wrap_angle};
 use std::time::Instant;
 
 use crate::PlannerError;
 use crate::exact::{RefineOptions, refine_with};
-
-/// The exact steering of the staged search: plain Newton
-/// ([`RefineOptions::plain`]; a start converging only through the stall
-/// handling would end the search early with a worse plan).
-const PLAIN: RefineOptions = RefineOptions {
-    deadline: None,
-    plain: true,
-};
 use crate::park::{Chain, improved, iterate};
 use crate::piece::{Piece, PlanLaw, chain_end, pose_error};
 use crate::prec::{SIM_TOL, TARGET_ERROR};
 use crate::repark::repark;
 use crate::step::{check_mu, nilpotent_step};
 
-/// Which algorithm plans.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    /// One nilpotent step (paper §4); reaches the goal only approximately.
-    Nilpotent,
-    /// The paper's improved parking: restarts along the curve (§5.2).
-    Improved,
-    /// Exact steering: Levenberg–Marquardt on the true system from
-    /// several nilpotent starts, `ε ≤ 1e-9` or an error.
-    #[default]
-    Exact,
-    /// Optimal refinement: a normal extremal of the true sub-Riemannian
-    /// problem (length `∫√(u₁² + u₂²)`), shot from the direct method on
-    /// the exact plan and from the nilpotent covectors
-    /// ([`crate::optimal`]), `ε ≤ 1e-9` or an error. The plan's
-    /// [`Plan::extremal`] drives the robot.
-    Optimal,
-}
+pub use crate::query::{Method, Plan, PlanOptions};
+pub use crate::samples::Samples;
 
-impl Method {
-    /// "nilpotent", "improved", "exact", "optimal".
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Nilpotent => "nilpotent",
-            Method::Improved => "improved",
-            Method::Exact => "exact",
-            Method::Optimal => "optimal",
-        }
-    }
-}
-
-/// Options of [`plan`]. `Default`: exact steering, corrected chart, weight 1,
-/// no joint limit, seed 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct PlanOptions {
-    /// The algorithm.
-    pub method: Method,
-    /// The chart of the nilpotent steps.
-    pub coords: Coords,
-    /// The weight `α` of `∫√(u₁² + α²u₂²)` (dilation trick, §5.1).
-    pub alpha: f64,
-    /// Joint limit `|φ| ≤ φ_max` along the whole path (exact steering
-    /// rejects violating candidates).
-    pub phi_max: Option<f64>,
-    /// Seed of the random via points of the last multi-start stage.
-    pub seed: u64,
-    /// Restarts of [`Method::Improved`].
-    pub rounds: usize,
-}
-
-impl Default for PlanOptions {
-    fn default() -> Self {
-        Self {
-            method: Method::Exact,
-            coords: Coords::Privileged,
-            alpha: 1.0,
-            phi_max: None,
-            seed: 0,
-            rounds: 8,
-        }
-    }
-}
-
-/// A plan: pieces of controls from `start`, and what they achieve.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Plan {
-    /// The robot.
-    pub robot: TrailerRobot,
-    /// The start pose.
-    pub start: TrailerPose,
-    /// The goal pose.
-    pub goal: TrailerPose,
-    /// The pieces, applied one after the other. For [`Method::Optimal`]
-    /// the pieces of the exact plan the extremal was refined from (the
-    /// motion is [`Plan::extremal`]).
-    pub pieces: Vec<Piece>,
-    /// The via points (starts of pieces 2…n).
-    pub via: Vec<TrailerPose>,
-    /// The reached pose (simulated at `rtol = atol = 1e-12`).
-    pub reached: TrailerPose,
-    /// `ε = |reached − goal|`, max-norm, angles mod 2π.
-    pub error: f64,
-    /// `∫√(u₁² + u₂²) dt`.
-    pub cost: f64,
-    /// `∫√(u₁² + α²u₂²) dt` with the weight of the options.
-    pub weighted_cost: f64,
-    /// The method that produced the plan.
-    pub method: Method,
-    /// The chart of the nilpotent steps.
-    pub coords: Coords,
-    /// The weight `α`.
-    pub alpha: f64,
-    /// Wall time of planning (without the one-off [`crate::warm_up`]).
-    pub seconds: f64,
-    /// Candidate plans tried (exact steering).
-    pub attempts: usize,
-    /// Index of the winning candidate (exact steering).
-    pub candidate: usize,
-    /// Newton iterations of the winning candidate.
-    pub iterations: usize,
-    /// [`Method::Optimal`]: the normal extremal that drives the robot, at
-    /// unit speed on `[0, cost]` (then [`Plan::law`], [`Plan::trajectory`],
-    /// [`Plan::sample`] and the other methods use it instead of `pieces`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub extremal: Option<crate::optimal::Extremal>,
-}
-
-/// Sampled controls and path of a plan (the JSON contract of `hitch park`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Samples {
-    /// Times; a switching time appears twice (value before, value after).
-    pub t: Vec<f64>,
-    /// `u₁(t)`.
-    pub u1: Vec<f64>,
-    /// `u₂(t)`.
-    pub u2: Vec<f64>,
-    /// `(t, x, y, θ, φ)` at the same times.
-    pub path: Vec<[f64; 5]>,
-}
-
-impl Plan {
-    /// Total duration.
-    pub fn duration(&self) -> f64 {
-        if let Some(e) = &self.extremal {
-            return e.cost;
-        }
-        self.pieces.iter().map(|p| p.length).sum()
-    }
-
-    /// The concatenated control law.
-    ///
-    /// # Errors
-    /// Non-finite piece data.
-    pub fn law(&self) -> Result<PlanLaw, PlannerError> {
-        match &self.extremal {
-            Some(e) => PlanLaw::extremal(e),
-            None => PlanLaw::new(&self.pieces),
-        }
-    }
-
-    /// The simulated path (dense output, `rtol = atol = 1e-12`).
-    ///
-    /// # Errors
-    /// Simulation failure.
-    pub fn trajectory(&self) -> Result<Trajectory, PlannerError> {
-        let o = SimOptions::default().with_tolerance(SIM_TOL);
-        Ok(self.robot.simulate_with(self.start, &self.law()?, &o)?)
-    }
-
-    /// Sample controls and path at a step `≤ dt` on every piece (and
-    /// `≤ 0.02/rate` on a piece whose pendulum turns at up to
-    /// `rate = √(ω₀² + 4|α|)`, so that cubic interpolation of the samples
-    /// reproduces the path); piece boundaries appear twice.
-    ///
-    /// # Errors
-    /// `dt` not positive, simulation failure.
-    pub fn sample(&self, dt: f64) -> Result<Samples, PlannerError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(PlannerError::InvalidInput {
-                name: "dt",
-                value: dt,
-                reason: "must be finite and > 0",
-            });
-        }
-        let law = self.law()?;
-        let traj = self.trajectory()?;
-        let mut s = Samples {
-            t: vec![],
-            u1: vec![],
-            u2: vec![],
-            path: vec![],
-        };
-        let knots = law.knots().to_vec();
-        for k in 0..knots.len() - 1 {
-            let len = knots[k + 1] - knots[k];
-            if len == 0.0 {
-                continue;
-            }
-            // Finer where the controls turn fast (short pieces of a fast
-            // pendulum, |ψ'| ≤ √(ω₀² + 4|α|)), so that cubic interpolation
-            // of the samples stays accurate: step ≤ 0.02/rate.
-            let rate = match (&self.extremal, self.pieces.get(k)) {
-                (None, Some(p)) => (p.kappa.c * p.kappa.c + 4.0 * p.kappa.alpha.abs())
-                    .sqrt()
-                    .max(1.0),
-                _ => 1.0,
-            };
-            let n = (len / dt).ceil().max((len * rate / 0.02).ceil()).max(1.0) as usize;
-            for i in 0..=n {
-                let tau = if i == n {
-                    len
-                } else {
-                    len * i as f64 / n as f64
-                };
-                let t = knots[k] + tau;
-                let (u1, u2) = law.control(k, t);
-                let q = traj.pose_at(t.min(knots[knots.len() - 1]))?;
-                s.t.push(t);
-                s.u1.push(u1);
-                s.u2.push(u2);
-                s.path.push([t, q.x, q.y, q.theta, q.phi]);
-            }
-        }
-        Ok(s)
-    }
-
-    /// Cusps: sign changes of `u₁` (sampled at step 1e-3).
-    ///
-    /// # Errors
-    /// Non-finite piece data.
-    pub fn cusps(&self) -> Result<usize, PlannerError> {
-        let mut last = 0.0f64;
-        let mut n = 0;
-        let law = self.law()?;
-        let knots = law.knots();
-        for k in 0..knots.len() - 1 {
-            let len = knots[k + 1] - knots[k];
-            let m = (len / 1e-3).ceil() as usize;
-            for i in 0..=m {
-                let u1 = law
-                    .control(k, knots[k] + len * i as f64 / m.max(1) as f64)
-                    .0;
-                if u1 != 0.0 {
-                    if last != 0.0 && u1.signum() != last.signum() {
-                        n += 1;
-                    }
-                    last = u1;
-                }
-            }
-        }
-        Ok(n)
-    }
-
-    /// `max |φ|` along the path (φ wrapped to `(−π, π]`).
-    ///
-    /// # Errors
-    /// Simulation failure.
-    pub fn max_abs_phi(&self) -> Result<f64, PlannerError> {
-        let tr = self.trajectory()?;
-        let n = ((self.duration() / 1e-2).ceil() as usize).max(2);
-        Ok(tr
-            .sample(n)
-            .iter()
-            .map(|(_, q)| wrap_angle(q.phi).abs())
-            .fold(0.0, f64::max))
-    }
-
-    /// An SVG drawing in the style of the paper's figures (robot blue,
-    /// trailer orange, goal grey, via points as black dots).
-    ///
-    /// # Errors
-    /// Simulation failure.
-    pub fn svg(&self, title: Option<String>) -> Result<String, PlannerError> {
-        let tr = self.trajectory()?;
-        let opts = SvgOptions {
-            goal: Some(self.goal),
-            title,
-            poses: 7,
-            path_samples: 800,
-            ..SvgOptions::default()
-        };
-        let mut s = trajectory_svg(&tr, &opts);
-        // Via points, in the world frame of the drawing's flipped group.
-        let pts = tr.sample(200);
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for (_, q) in &pts {
-            lo = [lo[0].min(q.x), lo[1].min(q.y)];
-            hi = [hi[0].max(q.x), hi[1].max(q.y)];
-        }
-        let diag = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2))
-            .sqrt()
-            .max(1.0);
-        let mut dots = String::new();
-        for v in &self.via {
-            let _ = writeln!(
-                dots,
-                r##"<circle cx="{:.5}" cy="{:.5}" r="{:.5}" fill="#000000"/>"##,
-                v.x,
-                v.y,
-                0.012 * diag
-            );
-        }
-        if let Some(i) = s.rfind("</g>") {
-            s.insert_str(i, &dots);
-        }
-        Ok(s)
-    }
-}
+/// The exact steering of the staged search: plain Newton
+/// ([`RefineOptions::plain`]; a start converging only through the stall
+/// handling would end the search early with a worse plan).
+const PLAIN: RefineOptions = RefineOptions {
+    deadline: hitch_core::Deadline::none(),
+    plain: true,
+};
 
 fn validate_query(
     robot: &TrailerRobot,
@@ -370,6 +81,7 @@ fn finish(
         attempts,
         candidate,
         iterations: c.iterations,
+        stage: None,
         extremal: None,
     }
 }
@@ -384,23 +96,99 @@ fn from_chain(c: Chain) -> Cand {
     }
 }
 
-/// SplitMix64: a tiny deterministic generator for the seeded via points.
-#[derive(Debug, Clone)]
-pub(crate) struct SplitMix(pub u64);
+/// How a start of the exact search is made from the query.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StartKind {
+    /// One nilpotent step ([`crate::step::nilpotent_step`]).
+    Step,
+    /// The classical iteration, up to 6 steps ([`crate::park::iterate`]).
+    Iterate,
+    /// The improved parking, 4 restarts ([`crate::park::improved`]).
+    Improved,
+    /// Two nilpotent steps through a seeded via point (`μ = 1`).
+    Via,
+}
 
-impl SplitMix {
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in `[a, b)`.
-    pub(crate) fn uniform(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+/// One start of the exact search: its kind, its chart (the options' one
+/// or the other of `Paper` / `Privileged`), the factor of the options'
+/// weight `α` used as the dilation `μ`, and the number of equal parts each
+/// of its pieces is split into before Newton.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StartSpec {
+    /// How the start is made.
+    pub kind: StartKind,
+    /// `true`: the other chart.
+    pub other_chart: bool,
+    /// `μ = mu_factor · α`.
+    pub mu_factor: f64,
+    /// Equal parts per piece.
+    pub split: usize,
+}
+
+/// One stage of the exact search: its starts are refined in parallel, and
+/// the cheapest converged one (ties by index) ends the search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stage {
+    /// A short name.
+    pub name: &'static str,
+    /// The starts, in candidate order.
+    pub starts: &'static [StartSpec],
+}
+
+const fn spec(kind: StartKind, other_chart: bool, mu_factor: f64, split: usize) -> StartSpec {
+    StartSpec {
+        kind,
+        other_chart,
+        mu_factor,
+        split,
     }
 }
+
+/// The stages of exact steering ([`Method::Exact`]), tried in this order
+/// until one yields a converged candidate; [`Plan::stage`] records which
+/// one answered and [`Plan::candidate`] the start (counted over all
+/// stages). The via points of the last stage are seeded by
+/// [`PlanOptions::seed`].
+///
+/// | stage | starts (kind, chart, μ/α, split) |
+/// |---|---|
+/// | 0 nilpotent step | step, same, 1, 3 |
+/// | 1 alternatives | step, same, 1, 5; iterate, same, 1, 2; step, other, 1, 3; improved, same, 1, 1 |
+/// | 2 dilations | step ×½ and ×2 (split 3); iterate ×½ and ×2 (split 2); improved, other, 1, 1; step, same, 1, 1 |
+/// | 3 seeded via points | 8 × via, same, 1, 2 |
+pub const EXACT_STAGES: [Stage; 4] = {
+    use StartKind::{Improved, Iterate, Step, Via};
+    [
+        Stage {
+            name: "nilpotent step",
+            starts: &[spec(Step, false, 1.0, 3)],
+        },
+        Stage {
+            name: "alternatives",
+            starts: &[
+                spec(Step, false, 1.0, 5),
+                spec(Iterate, false, 1.0, 2),
+                spec(Step, true, 1.0, 3),
+                spec(Improved, false, 1.0, 1),
+            ],
+        },
+        Stage {
+            name: "dilations",
+            starts: &[
+                spec(Step, false, 0.5, 3),
+                spec(Step, false, 2.0, 3),
+                spec(Iterate, false, 0.5, 2),
+                spec(Iterate, false, 2.0, 2),
+                spec(Improved, true, 1.0, 1),
+                spec(Step, false, 1.0, 1),
+            ],
+        },
+        Stage {
+            name: "seeded via points",
+            starts: &[spec(Via, false, 1.0, 2); 8],
+        },
+    ]
+};
 
 /// The starting chains of exact steering, in a fixed order (the candidate
 /// index), stage by stage.
@@ -478,7 +266,7 @@ pub fn plan(
     opts: &PlanOptions,
 ) -> Result<Plan, PlannerError> {
     // The one-off table build of the Engel solver is not plan time.
-    crate::warm_up();
+    crate::par::warm_up();
     let t0 = Instant::now();
     validate_query(robot, q0, q1)?;
     check_mu(opts.alpha)?;
@@ -571,7 +359,9 @@ pub(crate) fn optimal_plan(
             });
         }
     }
-    p.weighted_cost = if opts.alpha == 1.0 {
+    #[allow(clippy::float_cmp)] // the unweighted case, exactly
+    let unweighted = opts.alpha == 1.0;
+    p.weighted_cost = if unweighted {
         e.cost
     } else {
         hitch_trailer::control::weighted_length(&law, opts.alpha).unwrap_or(f64::NAN)
@@ -604,39 +394,42 @@ fn exact(
         _ => Coords::Paper,
     };
     let mu = opts.alpha;
-    // (start, number of equal parts each piece is split into).
-    let mut stages: Vec<Vec<(Start, usize)>> = vec![
-        vec![(Start::Step(c, mu), 3)],
-        vec![
-            (Start::Step(c, mu), 5),
-            (Start::Iterate(c, mu), 2),
-            (Start::Step(other, mu), 3),
-            (Start::Improved(c, mu), 1),
-        ],
-        vec![
-            (Start::Step(c, 0.5 * mu), 3),
-            (Start::Step(c, 2.0 * mu), 3),
-            (Start::Iterate(c, 0.5 * mu), 2),
-            (Start::Iterate(c, 2.0 * mu), 2),
-            (Start::Improved(other, mu), 1),
-            (Start::Step(c, mu), 1),
-        ],
-    ];
-    // Seeded via points: midpoints perturbed, and random poses in the box
-    // spanned by the query.
-    let mut rng = SplitMix(opts.seed ^ 0x5EED_0FC0_FFEE);
+    // The declared stages ([`EXACT_STAGES`]) with the options' chart and
+    // weight: (start, number of equal parts each piece is split into).
+    let chart = |other_chart: bool| if other_chart { other } else { c };
+    let mut rng = hitch_core::Rng(opts.seed ^ 0x5EED_0FC0_FFEE);
     let span = ((q1.x - q0.x).abs().max((q1.y - q0.y).abs())).max(1.0);
-    let mut vias = vec![];
-    for _ in 0..8 {
-        let v = TrailerPose::new(
-            0.5 * (q0.x + q1.x) + rng.uniform(-0.5, 0.5) * span,
-            0.5 * (q0.y + q1.y) + rng.uniform(-0.5, 0.5) * span,
-            q0.theta + 0.5 * wrap_angle(q1.theta - q0.theta) + rng.uniform(-0.8, 0.8),
-            rng.uniform(-0.8, 0.8),
-        );
-        vias.push((Start::Via(v, c), 2));
-    }
-    stages.push(vias);
+    let stages: Vec<Vec<(Start, usize)>> = EXACT_STAGES
+        .iter()
+        .map(|stage| {
+            stage
+                .starts
+                .iter()
+                .map(|st| {
+                    let (c, m) = (chart(st.other_chart), st.mu_factor * mu);
+                    let start = match st.kind {
+                        StartKind::Step => Start::Step(c, m),
+                        StartKind::Iterate => Start::Iterate(c, m),
+                        StartKind::Improved => Start::Improved(c, m),
+                        // Midpoints perturbed, and random poses in the box
+                        // spanned by the query.
+                        StartKind::Via => Start::Via(
+                            TrailerPose::new(
+                                0.5 * (q0.x + q1.x) + rng.uniform(-0.5, 0.5) * span,
+                                0.5 * (q0.y + q1.y) + rng.uniform(-0.5, 0.5) * span,
+                                q0.theta
+                                    + 0.5 * wrap_angle(q1.theta - q0.theta)
+                                    + rng.uniform(-0.8, 0.8),
+                                rng.uniform(-0.8, 0.8),
+                            ),
+                            c,
+                        ),
+                    };
+                    (start, st.split)
+                })
+                .collect()
+        })
+        .collect();
     let mut attempts = 0;
     let mut best_err = f64::INFINITY;
     let mut reason = "no candidate converged";
@@ -646,7 +439,7 @@ fn exact(
         if found.is_some() && (more.is_none() || si >= 2) {
             break;
         }
-        let results: Vec<Option<Cand>> = crate::par_map(&stage, |&(s, k)| {
+        let results: Vec<Option<Cand>> = crate::par::par_map(&stage, |&(s, k)| {
             let c0 = start_chain(robot, q0, q1, s).ok()?;
             let mut pieces = Vec::with_capacity(k * c0.pieces.len());
             for p in &c0.pieces {
@@ -700,11 +493,14 @@ fn exact(
         if let Some(v) = more.as_deref_mut() {
             others.sort_by_key(|o| o.0);
             for (j, r) in others {
-                v.push(finish(robot, q0, q1, opts, r, t0, attempts, j));
+                let mut p = finish(robot, q0, q1, opts, r, t0, attempts, j);
+                p.stage = Some(si);
+                v.push(p);
             }
         }
         if let Some((i, r, _)) = best {
-            let p = finish(robot, q0, q1, opts, r, t0, attempts, i);
+            let mut p = finish(robot, q0, q1, opts, r, t0, attempts, i);
+            p.stage = Some(si);
             match (&found, more.as_deref_mut()) {
                 (None, _) => found = Some(p),
                 (Some(_), Some(v)) => v.push(p),
@@ -736,7 +532,7 @@ pub fn repark_plan(
     phi1: f64,
     opts: &PlanOptions,
 ) -> Result<Plan, PlannerError> {
-    crate::warm_up();
+    crate::par::warm_up();
     let t0 = Instant::now();
     let q0 = TrailerPose::new(0.0, 0.0, 0.0, phi0);
     let q1 = TrailerPose::new(0.0, 0.0, 0.0, phi1);
@@ -764,7 +560,7 @@ pub fn repark_plan(
         if let Ok(ps) =
             crate::repark::figure_eight_pieces(robot, phi0, phi1, opts.coords, opts.alpha, 6)
         {
-            let refined = crate::par_map(&ps, |p| {
+            let refined = crate::par::par_map(&ps, |p| {
                 let pieces = p.split(3).ok()?;
                 let r = refine_with(robot, q0, q1, &pieces, &PLAIN).ok()?;
                 (r.error <= TARGET_ERROR).then_some(r)
@@ -826,4 +622,44 @@ pub fn reached(error: f64) -> bool {
 #[allow(dead_code)]
 fn _assert_pose_error_used(a: &TrailerPose, b: &TrailerPose) -> f64 {
     pose_error(a, b)
+}
+
+impl crate::query::Query {
+    /// Plan with `opts` ([`plan()`]).
+    ///
+    /// ```
+    /// use hitch_planner::{PlanOptions, Query};
+    /// use hitch_trailer::{TrailerPose, TrailerRobot};
+    /// let query = Query::new(
+    ///     TrailerRobot::new(1.0, 4.0)?,
+    ///     TrailerPose::new(0.0, 0.0, 0.0, 0.3),
+    ///     TrailerPose::new(-1.0, 0.5, 0.4, 0.0),
+    /// );
+    /// let p = query.plan(&PlanOptions::default())?;
+    /// assert!(query.error_of(&p.reached) <= 1e-9);
+    /// # Ok::<(), hitch_planner::PlannerError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`plan()`].
+    pub fn plan(&self, opts: &PlanOptions) -> Result<Plan, PlannerError> {
+        plan(&self.robot, &self.start, &self.goal, opts)
+    }
+
+    /// A reparking plan ([`repark_plan`]) for a query with `x = y = θ = 0`
+    /// at both ends ([`crate::Query::reparking`]).
+    ///
+    /// # Errors
+    /// [`PlannerError::InvalidInput`] for a query that is not a reparking;
+    /// as [`repark_plan`].
+    pub fn repark_plan(&self, opts: &PlanOptions) -> Result<Plan, PlannerError> {
+        if !self.is_reparking() {
+            return Err(PlannerError::InvalidInput {
+                name: "query",
+                value: self.goal.x,
+                reason: "a reparking has x = y = theta = 0 at both ends",
+            });
+        }
+        repark_plan(&self.robot, self.start.phi, self.goal.phi, opts)
+    }
 }

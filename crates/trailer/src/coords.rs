@@ -15,11 +15,11 @@
 //! * [`Coords::Paper`]: the paper's eq. (gamma), `q̃ = Γ(q₁)⁻¹(q − q₁)` with
 //!   `Γ = [X₁ X₂ X₃ X₄]`, the trailer driven by the Engel controls
 //!   unchanged. This is **not** a nilpotent approximation in general
-//!   (digest `engel.md` §11): along a trailer motion of length `ε` the
+//!   (`docs/math/trailer.md#the-papers-linear-chart`): along a trailer motion of length `ε` the
 //!   chart misses the Engel end point by `O(ε²)` in `z` and `v`, the same
 //!   order as `z` itself. It is right at leading order for pure reparking
-//!   (`q₀ − q₁ ∥ ∂φ`, §11.1).
-//! * [`Coords::Privileged`]: recipe F of §11. With
+//!   (`q₀ − q₁ ∥ ∂φ`; `docs/math/trailer.md#the-corrected-privileged-chart`).
+//! * [`Coords::Privileged`]: the corrected chart of `docs/math/trailer.md#the-corrected-privileged-chart`. With
 //!   `c = −l_r² sin φ₁/(l_t + l_r cos φ₁)` and `tan β = c` the frame is
 //!   rotated, `Y₁ = cos β X₁ + sin β X₂`, `Y₂ = −sin β X₁ + cos β X₂`,
 //!   `Γ_Y = [Y₁ Y₂ X₃ √(1+c²) X₄](q₁)`, `l = Γ_Y⁻¹(q − q₁)`, and then the
@@ -27,7 +27,7 @@
 //!   B₃(l))` whose coefficients come from the first and second derivatives
 //!   of `Y₁, Y₂` at `q₁`. The Engel controls `û` drive the trailer through
 //!   `u = R(β) û`. The approximation error is `O(ε^{wᵢ+1})` (tested).
-//! * [`Coords::SecondKind`]: recipe D, second-kind coordinates of the same
+//! * [`Coords::SecondKind`]: second-kind coordinates of the same
 //!   rotated frame by Newton's method; also `O(ε^{wᵢ+1})`, defined only near
 //!   `q₁`, slower. An independent check of the closed-form chart.
 //!
@@ -39,6 +39,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::ControlLaw;
 use crate::ode::{Dense, OdeOptions, OdeStats, Work, integrate};
+use crate::symmetry::PlaneMotion;
 use crate::{TrailerError, TrailerPose, TrailerRobot};
 
 /// Which chart maps trailer poses to Engel coordinates.
@@ -49,11 +50,11 @@ pub enum Coords {
     /// pure reparking).
     Paper,
     /// The corrected privileged chart (rotated frame plus the polynomial
-    /// map `P`, digest recipe F).
+    /// map `P`, `docs/math/trailer.md#the-corrected-privileged-chart`).
     #[default]
     Privileged,
     /// Second-kind coordinates of the rotated frame, solved by Newton
-    /// (digest recipe D); slower, kept as an independent check of
+    /// (`docs/math/trailer.md#the-second-kind-chart`); slower, kept as an independent check of
     /// [`Coords::Privileged`].
     #[serde(rename = "second-kind")]
     SecondKind,
@@ -135,7 +136,7 @@ fn add(a: Quad, b: Quad) -> Quad {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
-/// The corrected privileged chart at a goal pose `q₁` (digest recipe F).
+/// The corrected privileged chart at a goal pose `q₁` (`docs/math/trailer.md#the-corrected-privileged-chart`).
 ///
 /// Construction (`D_i = Γ_Y⁻¹ DY_i(q₁) Γ_Y`, `m_ij = (D_i)_{3j}`,
 /// `n_ij = (D_i)_{4j}`):
@@ -339,7 +340,7 @@ impl PrivilegedFrame {
     }
 }
 
-/// Second-kind coordinates of the rotated frame at `q₁` (digest recipe D).
+/// Second-kind coordinates of the rotated frame at `q₁` (`docs/math/trailer.md#the-second-kind-chart`).
 ///
 /// With `Y₁, Y₂` the rotated fields of [`PrivilegedFrame`], `Y₃ = [Y₁, Y₂] =
 /// X₃` and `Y₄ = [Y₁, Y₃] = √(1+c²) X₄ + sin β X₁`, a pose `q` is written as
@@ -360,7 +361,13 @@ impl PrivilegedFrame {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SecondKindFrame {
     robot: TrailerRobot,
+    /// The centre moved to the origin: `(0, 0, 0, φ₁)`. The flows and the
+    /// Newton solve run in this frame, so that the chart is invariant under
+    /// plane motions by construction (the fields commute with them) and its
+    /// rounding does not grow with the distance of `q₁` from the origin.
     q1: TrailerPose,
+    /// The plane motion taking `q₁` to `(0, 0, 0, φ₁)`.
+    to_centre: PlaneMotion,
     c: f64,
     beta: f64,
 }
@@ -375,7 +382,8 @@ impl SecondKindFrame {
         let c = robot.bracket_c(q1.phi)?;
         Ok(Self {
             robot: *robot,
-            q1: *q1,
+            q1: TrailerPose::new(0.0, 0.0, 0.0, q1.phi),
+            to_centre: PlaneMotion::to_origin(q1),
             c,
             beta: c.atan(),
         })
@@ -436,13 +444,19 @@ impl SecondKindFrame {
         Ok(TrailerPose::new(q[0], q[1], q[2], q[3]))
     }
 
-    /// Map a pose to Engel coordinates (Newton on `Ψ(a) = q`).
+    /// Map a pose to Engel coordinates (Newton on `Ψ(a) = q`, in the frame of
+    /// the centre). The iteration halves the Newton step until the
+    /// residual decreases (a line search, not the damping of
+    /// `hitch_core::lm`, whose other iterates would move the chart's domain
+    /// and last digits).
     ///
     /// # Errors
     /// [`TrailerError::IntegrationFailed`] if Newton does not converge in 30
     /// iterations (far from `q₁`), or a flow fails.
     pub fn to_engel(&self, q: &TrailerPose) -> Result<Vector4<f64>, TrailerError> {
         q.validate()?;
+        // In the frame of the centre (see the field `q1`).
+        let q = &self.to_centre.apply(q);
         let gamma = Matrix4::from_columns(&[
             self.field(0, &self.q1),
             self.field(1, &self.q1),
@@ -519,7 +533,8 @@ impl SecondKindFrame {
         let (a1, a2) = (qt[0], qt[1]);
         let a3 = qt[2] - a1 * a2 / 2.0;
         let a4 = qt[3] - a1 * a3 - a1 * a1 * a2 / 2.0 - a2 * a2 * a2 / 6.0;
-        self.psi(&Vector4::new(a1, a2, a3, a4))
+        let q = self.psi(&Vector4::new(a1, a2, a3, a4))?;
+        Ok(self.to_centre.inverse().apply(&q))
     }
 
     /// Trailer controls for Engel controls, `u = R(β) û` (as
@@ -743,7 +758,7 @@ pub fn integrate_engel<C: ControlLaw + ?Sized>(
 mod tests {
     use super::*;
 
-    /// Digest §11 closed forms when c = 0.
+    /// The closed forms of `docs/math/trailer.md#the-corrected-privileged-chart` when c = 0.
     #[test]
     fn polynomial_map_matches_closed_forms_when_c_is_zero() {
         let l = Vector4::new(0.3, -0.2, 0.15, 0.07);

@@ -34,7 +34,7 @@ pub(crate) fn quick_steer(
     .ok()?;
     let pieces = st.piece.split(3).ok()?;
     let ro = hitch_planner::exact::RefineOptions {
-        deadline: deadline.instant(),
+        deadline,
         ..Default::default()
     };
     let r = hitch_planner::exact::refine_with(robot, *a, *b, &pieces, &ro).ok()?;

@@ -3,6 +3,8 @@
 //!
 //! Run: `cargo bench --bench car -- --warm-up-time 1 --measurement-time 3`.
 //! Queries: start and goal uniform in `[−10, 10]² × [−π, π)`, `R = 1`, seed 7.
+// criterion's macros define undocumented functions.
+#![allow(missing_docs)]
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use dubins_paths::f64::{DubinsPath, PosRot};

@@ -5,6 +5,8 @@
 //! element.
 //!
 //! Run: `cargo bench --bench elliptic -- --warm-up-time 1 --measurement-time 3`
+// criterion's macros define undocumented functions.
+#![allow(missing_docs)]
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hitch_core::Rng;

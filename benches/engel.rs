@@ -10,6 +10,8 @@
 //!   criterion's measurement loop (`iter_custom`); after the run it prints
 //!   the per-solve distribution (median, p90, p99, max) and the success
 //!   rate over all timed solves (quoted in `crates/engel/RESULTS.md`).
+// criterion's macros define undocumented functions.
+#![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hitch::engel::{SolveOptions, solve_with};

@@ -10,6 +10,8 @@
 //! Run: `cargo bench --bench plan -- --warm-up-time 1 --measurement-time 5`.
 //! Targets: every car scenario under 100 ms median, every
 //! trailer scenario under 1 s.
+// criterion's macros define undocumented functions.
+#![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hitch::motion::car::plan_scenario as plan;

@@ -11,6 +11,8 @@
 //! process) runs before any measurement and is excluded.
 //!
 //! Run: `cargo bench --bench planner -- --warm-up-time 1 --measurement-time 5`
+// criterion's macros define undocumented functions.
+#![allow(missing_docs)]
 
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use hitch_planner::step::nilpotent_step;

@@ -12,6 +12,8 @@
 //!   solve of a sample separately and reports iters × (the **median** of
 //!   those per-target times), so criterion's estimates are medians over
 //!   targets (the figure `crates/se2/RESULTS.md` reports).
+// criterion's macros define undocumented functions.
+#![allow(missing_docs)]
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use hitch::se2::{Pose, elastica, se2};

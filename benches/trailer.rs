@@ -2,6 +2,8 @@
 //! 1e-12 (Dormand–Prince 5(4) with dense output).
 //!
 //! Run: `cargo bench --bench trailer -- --warm-up-time 1 --measurement-time 3`
+// criterion's macros define undocumented functions.
+#![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hitch_trailer::{ControlFn, ControlTable, SimOptions, TrailerPose, TrailerRobot};

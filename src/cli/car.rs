@@ -14,38 +14,38 @@ use crate::cli::common::{parse_number, parse_tuple};
 
 /// Arguments shared by the three car commands.
 #[derive(clap::Args, Debug)]
-pub struct Args {
+pub(crate) struct Args {
     /// Start pose `x,y,θ` (radians; `pi/2` accepted).
     #[arg(long, default_value = "0,0,0", allow_hyphen_values = true)]
-    pub from: String,
+    pub(crate) from: String,
     /// Goal pose `x,y,θ` (for `markov`: a point `x,y`; a θ given is ignored).
     #[arg(long, allow_hyphen_values = true)]
-    pub to: String,
+    pub(crate) to: String,
     /// Minimal turning radius R > 0.
     #[arg(long, default_value = "1", allow_hyphen_values = true)]
-    pub radius: String,
+    pub(crate) radius: String,
     /// Print JSON instead of text.
     #[arg(long)]
-    pub json: bool,
+    pub(crate) json: bool,
     /// Also write an SVG drawing of the path (start and goal cars, arcs, grid).
     #[arg(long)]
-    pub svg: Option<PathBuf>,
+    pub(crate) svg: Option<PathBuf>,
     /// Print every candidate word (sorted by length), not only the shortest.
     #[arg(long)]
-    pub all: bool,
+    pub(crate) all: bool,
 }
 
 /// Extra arguments of `hitch reeds-shepp`.
 #[derive(clap::Args, Debug)]
-pub struct RsArgs {
+pub(crate) struct RsArgs {
     #[command(flatten)]
-    pub common: Args,
+    pub(crate) common: Args,
     /// Cost factor on reverse length (1 = plain length).
     #[arg(long, default_value = "1", allow_hyphen_values = true)]
-    pub reverse_factor: String,
+    pub(crate) reverse_factor: String,
     /// Cost penalty per gear change (cusp), in length units.
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
-    pub gear_change: String,
+    pub(crate) gear_change: String,
 }
 
 fn pose(s: &str) -> anyhow::Result<Pose> {
@@ -135,7 +135,7 @@ fn print_path(o: &mut String, p: &Path, goal: Option<Pose>) {
 }
 
 /// `hitch dubins`.
-pub fn run_dubins(args: Args) -> anyhow::Result<()> {
+pub(crate) fn run_dubins(args: Args) -> anyhow::Result<()> {
     let (s, g, r) = (
         pose(&args.from)?,
         pose(&args.to)?,
@@ -152,7 +152,7 @@ pub fn run_dubins(args: Args) -> anyhow::Result<()> {
 }
 
 /// `hitch markov`.
-pub fn run_markov(args: Args) -> anyhow::Result<()> {
+pub(crate) fn run_markov(args: Args) -> anyhow::Result<()> {
     let s = pose(&args.from)?;
     let r = parse_number(&args.radius)?;
     let (x, y) = match parse_tuple::<2>(&args.to) {
@@ -176,7 +176,7 @@ pub fn run_markov(args: Args) -> anyhow::Result<()> {
 }
 
 /// `hitch reeds-shepp`.
-pub fn run_reeds_shepp(args: RsArgs) -> anyhow::Result<()> {
+pub(crate) fn run_reeds_shepp(args: RsArgs) -> anyhow::Result<()> {
     let a = &args.common;
     let (s, g, r) = (pose(&a.from)?, pose(&a.to)?, parse_number(&a.radius)?);
     let cost = Cost {

@@ -4,7 +4,7 @@ use anyhow::{Context, bail};
 
 /// Parse `"a,b,c"` into exactly `N` finite numbers. Accepts `pi`, `-pi`,
 /// `pi/2`-style fractions of pi for angles.
-pub fn parse_tuple<const N: usize>(s: &str) -> anyhow::Result<[f64; N]> {
+pub(crate) fn parse_tuple<const N: usize>(s: &str) -> anyhow::Result<[f64; N]> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != N {
         bail!(
@@ -20,7 +20,7 @@ pub fn parse_tuple<const N: usize>(s: &str) -> anyhow::Result<[f64; N]> {
 }
 
 /// Parse one number; `pi`, `-pi`, `pi/3`, `2pi/3`, `-pi/2` are accepted.
-pub fn parse_number(p: &str) -> anyhow::Result<f64> {
+pub(crate) fn parse_number(p: &str) -> anyhow::Result<f64> {
     let lower = p.to_ascii_lowercase();
     let v = if let Some(idx) = lower.find("pi") {
         let (coef, rest) = lower.split_at(idx);
@@ -58,7 +58,7 @@ mod tests {
     #[test]
     fn parses_pi_fractions() {
         let [a, b, c] = parse_tuple::<3>("1, -pi/2, 2pi/3").unwrap();
-        assert_eq!(a, 1.0);
+        assert!((a - 1.0).abs() < f64::EPSILON);
         assert!((b + std::f64::consts::FRAC_PI_2).abs() < 1e-15);
         assert!((c - 2.0 * std::f64::consts::PI / 3.0).abs() < 1e-15);
         assert!(parse_tuple::<2>("1,2,3").is_err());

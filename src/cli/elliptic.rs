@@ -6,7 +6,7 @@ use hitch_elliptic as he;
 
 /// Arguments of `hitch elliptic`.
 #[derive(clap::Args, Debug)]
-pub struct Args {
+pub(crate) struct Args {
     /// The parameter m = k² (exactly one of --m, --mc, --k; default m = 0.5).
     #[arg(long, allow_hyphen_values = true)]
     m: Option<f64>,
@@ -37,7 +37,7 @@ struct Row {
 }
 
 /// Print the table.
-pub fn run(a: Args) -> Result<()> {
+pub(crate) fn run(a: Args) -> Result<()> {
     let given = [a.m.is_some(), a.mc.is_some(), a.k.is_some()]
         .iter()
         .filter(|&&b| b)

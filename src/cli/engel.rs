@@ -13,20 +13,20 @@ use crate::cli::common::parse_tuple;
 
 /// Arguments of `hitch engel`.
 #[derive(clap::Args, Debug)]
-pub struct Args {
+pub(crate) struct Args {
     /// End point `x,y,z,v` (the start is the identity 0).
     #[arg(long, allow_hyphen_values = true)]
-    pub to: String,
+    pub(crate) to: String,
     /// Print JSON instead of text.
     #[arg(long)]
-    pub json: bool,
+    pub(crate) json: bool,
     /// Also write an SVG drawing (elastica in the plane, controls u1, u2).
     #[arg(long)]
-    pub svg: Option<PathBuf>,
+    pub(crate) svg: Option<PathBuf>,
 }
 
 /// Run `hitch engel`.
-pub fn run(args: Args) -> anyhow::Result<()> {
+pub(crate) fn run(args: Args) -> anyhow::Result<()> {
     let target = parse_tuple::<4>(&args.to)?;
     let all =
         solve_all(target).with_context(|| format!("solving the Engel problem to {target:?}"))?;

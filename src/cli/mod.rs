@@ -4,21 +4,21 @@
 
 use clap::{Parser, Subcommand};
 
-pub mod car;
-pub mod common;
-pub mod elliptic;
-pub mod engel;
-pub mod paper;
-pub mod park;
-pub mod plan;
-pub mod se2;
-pub mod simulate;
+pub(crate) mod car;
+pub(crate) mod common;
+pub(crate) mod elliptic;
+pub(crate) mod engel;
+pub(crate) mod paper;
+pub(crate) mod park;
+pub(crate) mod plan;
+pub(crate) mod se2;
+pub(crate) mod simulate;
 
 /// Optimal motion planning for a car and a car with a trailer, by
 /// sub-Riemannian geometry.
 #[derive(Parser, Debug)]
 #[command(name = "hitch", version, about, long_about = None)]
-pub struct Cli {
+pub(crate) struct Cli {
     #[command(subcommand)]
     command: Command,
 }
@@ -52,7 +52,7 @@ enum Command {
 }
 
 /// Run the parsed command line.
-pub fn run(cli: Cli) -> anyhow::Result<()> {
+pub(crate) fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Elliptic(a) => elliptic::run(a),
         Command::Simulate(a) => simulate::run(a),

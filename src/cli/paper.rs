@@ -15,14 +15,14 @@ use paper_table::{markdown, run_all};
 
 /// Arguments of `hitch paper`.
 #[derive(clap::Args, Debug)]
-pub struct Args {
+pub(crate) struct Args {
     /// Output directory for `paper.md`, `paper.json` and the SVGs.
     #[arg(long, default_value = "paper-out")]
-    pub out: PathBuf,
+    pub(crate) out: PathBuf,
 }
 
 /// Run `hitch paper`.
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     let t0 = std::time::Instant::now();
     let rows = run_all()?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;

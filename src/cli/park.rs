@@ -14,7 +14,7 @@ use crate::cli::common::{parse_number, parse_tuple};
 
 /// Planning algorithm.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
-pub enum MethodArg {
+pub(crate) enum MethodArg {
     /// One nilpotent step (the paper's §4).
     Nilpotent,
     /// The paper's improved algorithm: restarts along the curve (§5.2).
@@ -29,7 +29,7 @@ pub enum MethodArg {
 
 /// Nilpotent coordinates.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
-pub enum CoordsArg {
+pub(crate) enum CoordsArg {
     /// The paper's linear chart Γ(q₁)⁻¹(q − q₁).
     Paper,
     /// The corrected privileged chart (`docs/math/trailer.md#the-corrected-privileged-chart`).
@@ -38,65 +38,65 @@ pub enum CoordsArg {
 
 /// Options shared by `park` and `repark`.
 #[derive(clap::Args, Debug)]
-pub struct Common {
+pub(crate) struct Common {
     /// Distance from the robot's reference point back to the hitch (l_r ≥ 0).
     #[arg(long, allow_hyphen_values = true)]
-    pub lr: f64,
+    pub(crate) lr: f64,
     /// Distance from the hitch back to the trailer axle (l_t > 0).
     #[arg(long, allow_hyphen_values = true)]
-    pub lt: f64,
+    pub(crate) lt: f64,
     /// Algorithm.
     #[arg(long, value_enum, default_value = "exact")]
-    pub method: MethodArg,
+    pub(crate) method: MethodArg,
     /// Chart of the nilpotent steps.
     #[arg(long, value_enum, default_value = "privileged")]
-    pub coords: CoordsArg,
+    pub(crate) coords: CoordsArg,
     /// Weight α of the cost ∫√(u₁² + α²u₂²) (the paper's dilation trick).
     #[arg(long, default_value = "1", allow_hyphen_values = true)]
-    pub alpha: String,
+    pub(crate) alpha: String,
     /// Joint limit |φ| ≤ P along the whole path (exact steering rejects
     /// violating plans).
     #[arg(long, allow_hyphen_values = true)]
-    pub phi_max: Option<String>,
+    pub(crate) phi_max: Option<String>,
     /// Seed of the multi-start stage of exact steering.
     #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    pub(crate) seed: u64,
     /// Print JSON (robot, start, goal, reached, error, cost, method, coords,
     /// seconds, controls {t,u1,u2}, path [[t,x,y,θ,φ]…]).
     #[arg(long)]
-    pub json: bool,
+    pub(crate) json: bool,
     /// Sampling step of the JSON controls and path (≤ 1e-3).
     #[arg(long, default_value_t = 1e-3)]
-    pub dt: f64,
+    pub(crate) dt: f64,
     /// Write an SVG drawing to FILE.
     #[arg(long, value_name = "FILE")]
-    pub svg: Option<PathBuf>,
+    pub(crate) svg: Option<PathBuf>,
 }
 
 /// Arguments of `hitch park`.
 #[derive(clap::Args, Debug)]
-pub struct Args {
+pub(crate) struct Args {
     /// Start pose `x,y,θ,φ` (angles in radians; `pi/2` accepted).
     #[arg(long, allow_hyphen_values = true)]
-    pub from: String,
+    pub(crate) from: String,
     /// Goal pose `x,y,θ,φ`.
     #[arg(long, allow_hyphen_values = true)]
-    pub to: String,
+    pub(crate) to: String,
     #[command(flatten)]
-    pub common: Common,
+    pub(crate) common: Common,
 }
 
 /// Arguments of `hitch repark` (x = y = θ = 0 at both ends).
 #[derive(clap::Args, Debug)]
-pub struct RepArgs {
+pub(crate) struct RepArgs {
     /// Start trailer angle φ₀.
     #[arg(long, allow_hyphen_values = true)]
-    pub from_phi: String,
+    pub(crate) from_phi: String,
     /// Goal trailer angle φ₁.
     #[arg(long, allow_hyphen_values = true)]
-    pub to_phi: String,
+    pub(crate) to_phi: String,
     #[command(flatten)]
-    pub common: Common,
+    pub(crate) common: Common,
 }
 
 fn options(c: &Common) -> anyhow::Result<PlanOptions> {
@@ -229,7 +229,7 @@ fn robot(c: &Common) -> anyhow::Result<TrailerRobot> {
 }
 
 /// Run `hitch park`.
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     let [x0, y0, t0, p0] = parse_tuple::<4>(&a.from)?;
     let [x1, y1, t1, p1] = parse_tuple::<4>(&a.to)?;
     let o = options(&a.common)?;
@@ -250,7 +250,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
 }
 
 /// Run `hitch repark`.
-pub fn run_repark(a: RepArgs) -> anyhow::Result<()> {
+pub(crate) fn run_repark(a: RepArgs) -> anyhow::Result<()> {
     let f = parse_number(&a.from_phi)?;
     let t = parse_number(&a.to_phi)?;
     let o = options(&a.common)?;

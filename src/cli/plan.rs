@@ -17,28 +17,28 @@ use serde_json::json;
 /// Arguments of `hitch plan` (a progress bar is drawn on stderr for runs
 /// over a second).
 #[derive(clap::Args, Debug)]
-pub struct Args {
+pub(crate) struct Args {
     /// Scenario file (TOML; see `scenarios/` and `hitch_world::scenario`).
-    pub scenario: PathBuf,
+    pub(crate) scenario: PathBuf,
     /// Write an SVG drawing (obstacles, path, the vehicle at intervals, the
     /// goal in grey) to FILE.
     #[arg(long, value_name = "FILE")]
-    pub svg: Option<PathBuf>,
+    pub(crate) svg: Option<PathBuf>,
     /// Print JSON. Car: scenario, method, length, cusps, clearance, seconds,
     /// pieces, poses `[x, y, θ]` every 0.05 m. Trailer: scenario, method,
     /// cost, cusps, clearance, joint_clearance, goal_error, seconds, motions,
     /// poses `[t, x, y, θ, φ]` every 0.05 of control time.
     #[arg(long)]
-    pub json: bool,
+    pub(crate) json: bool,
     /// Seed of the shortcut optimization and of RRT-Connect's sampling.
     #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    pub(crate) seed: u64,
     /// Time limit in seconds (the best path so far is returned).
     #[arg(long, value_name = "S")]
-    pub time_limit: Option<f64>,
+    pub(crate) time_limit: Option<f64>,
     /// Clearance margin in metres (samples keep ≥ m, the path is certified ≥ m/2).
     #[arg(long, default_value_t = 0.02)]
-    pub margin: f64,
+    pub(crate) margin: f64,
     /// Planner. Car: `laumond` (holonomic path, subdivision with
     /// Reeds–Shepp steering, shortcuts; the default) or `rrt-connect`
     /// (RRT-Connect with Reeds–Shepp steering, shortcuts). Trailer: `auto`
@@ -49,11 +49,11 @@ pub struct Args {
     /// (RRT-Connect over motion primitives, trees joined by exact
     /// steering, shortcuts).
     #[arg(long, value_name = "METHOD")]
-    pub method: Option<String>,
+    pub(crate) method: Option<String>,
 }
 
 /// Run `hitch plan`.
-pub fn run(args: Args) -> anyhow::Result<()> {
+pub(crate) fn run(args: Args) -> anyhow::Result<()> {
     let sc = Scenario::from_file(&args.scenario)?;
     if let Some(t) = args.time_limit
         && !(t.is_finite() && t > 0.0)

@@ -12,23 +12,23 @@ use crate::cli::common::{parse_number, parse_tuple};
 
 /// Arguments of `hitch se2`.
 #[derive(clap::Args, Debug)]
-pub struct Se2Args {
+pub(crate) struct Se2Args {
     /// Goal pose `x,y,θ` (radians; `pi/2` accepted), from (0, 0, 0).
     #[arg(long, allow_hyphen_values = true)]
-    pub to: String,
+    pub(crate) to: String,
     /// Weight α of the length ∫√(u₁² + α²u₂²) (α > 0).
     #[arg(long, default_value = "1", allow_hyphen_values = true)]
-    pub alpha: String,
+    pub(crate) alpha: String,
     /// Print JSON instead of text.
     #[arg(long)]
-    pub json: bool,
+    pub(crate) json: bool,
     /// Also write an SVG drawing (every minimiser, cusps, start and goal).
     #[arg(long)]
-    pub svg: Option<PathBuf>,
+    pub(crate) svg: Option<PathBuf>,
 }
 
 /// `hitch se2`.
-pub fn run_se2(args: Se2Args) -> anyhow::Result<()> {
+pub(crate) fn run_se2(args: Se2Args) -> anyhow::Result<()> {
     let [x, y, th] = parse_tuple::<3>(&args.to)?;
     let alpha = parse_number(&args.alpha)?;
     let goal = Pose::new(x, y, th);
@@ -114,23 +114,23 @@ pub fn run_se2(args: Se2Args) -> anyhow::Result<()> {
 
 /// Arguments of `hitch elastica`.
 #[derive(clap::Args, Debug)]
-pub struct ElasticaArgs {
+pub(crate) struct ElasticaArgs {
     /// Goal pose `x,y,θ` (radians; `pi/2` accepted), from (0, 0, 0).
     #[arg(long, allow_hyphen_values = true)]
-    pub to: String,
+    pub(crate) to: String,
     /// Length L of the elastica (> |(x, y)|).
     #[arg(long, allow_hyphen_values = true)]
-    pub length: String,
+    pub(crate) length: String,
     /// Print JSON instead of text.
     #[arg(long)]
-    pub json: bool,
+    pub(crate) json: bool,
     /// Also write an SVG drawing (every optimum, start and goal).
     #[arg(long)]
-    pub svg: Option<PathBuf>,
+    pub(crate) svg: Option<PathBuf>,
 }
 
 /// `hitch elastica`.
-pub fn run_elastica(args: ElasticaArgs) -> anyhow::Result<()> {
+pub(crate) fn run_elastica(args: ElasticaArgs) -> anyhow::Result<()> {
     let [x, y, th] = parse_tuple::<3>(&args.to)?;
     let length = parse_number(&args.length)?;
     let goal = Pose::new(x, y, th);

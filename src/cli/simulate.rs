@@ -13,7 +13,7 @@ use crate::cli::common::{parse_number, parse_tuple};
 
 /// How the table is read between its rows.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
-pub enum Interp {
+pub(crate) enum Interp {
     /// Linear interpolation between rows.
     Linear,
     /// Piecewise constant: row i holds on [t_i, t_{i+1}).
@@ -22,45 +22,45 @@ pub enum Interp {
 
 /// Arguments of `hitch simulate`.
 #[derive(clap::Args, Debug)]
-pub struct Args {
+pub(crate) struct Args {
     /// Control table: JSON `{"t":[...],"u1":[...],"u2":[...]}` (optional
     /// `"interpolation": "linear"|"constant"`) or CSV rows `t,u1,u2` (a
     /// header line and `#` comments are skipped); `-` reads stdin.
-    pub controls: String,
+    pub(crate) controls: String,
     /// Distance from the robot's reference point back to the hitch (l_r ≥ 0).
     #[arg(long, allow_hyphen_values = true)]
-    pub lr: f64,
+    pub(crate) lr: f64,
     /// Distance from the hitch back to the trailer axle (l_t > 0).
     #[arg(long, allow_hyphen_values = true)]
-    pub lt: f64,
+    pub(crate) lt: f64,
     /// Start pose `x,y,θ,φ` (angles in radians; `pi/2` accepted).
     #[arg(long, default_value = "0,0,0,0", allow_hyphen_values = true)]
-    pub from: String,
+    pub(crate) from: String,
     /// Joint limit |φ| ≤ P: report the first violation time.
     #[arg(long, allow_hyphen_values = true)]
-    pub phi_max: Option<String>,
+    pub(crate) phi_max: Option<String>,
     /// Interpolation of the table (overrides the JSON field).
     #[arg(long, value_enum)]
-    pub interp: Option<Interp>,
+    pub(crate) interp: Option<Interp>,
     /// Relative and absolute tolerance of the integrator.
     #[arg(long, default_value_t = 1e-12)]
-    pub tol: f64,
+    pub(crate) tol: f64,
     /// Print JSON instead of text.
     #[arg(long)]
-    pub json: bool,
+    pub(crate) json: bool,
     /// Write an SVG drawing of the trajectory to FILE.
     #[arg(long, value_name = "FILE")]
-    pub svg: Option<PathBuf>,
+    pub(crate) svg: Option<PathBuf>,
     /// Goal pose `x,y,θ,φ`, drawn in grey in the SVG.
     #[arg(long, allow_hyphen_values = true)]
-    pub goal: Option<String>,
+    pub(crate) goal: Option<String>,
     /// Also print N equally spaced samples `t,x,y,θ,φ` of the path (dense
     /// output).
     #[arg(long, value_name = "N")]
-    pub samples: Option<usize>,
+    pub(crate) samples: Option<usize>,
     /// Number of poses drawn along the path in the SVG.
     #[arg(long, default_value_t = 6)]
-    pub poses: usize,
+    pub(crate) poses: usize,
 }
 
 #[derive(serde::Deserialize)]
@@ -141,7 +141,7 @@ fn pose(s: &str) -> anyhow::Result<TrailerPose> {
 }
 
 /// Run the simulation and report.
-pub fn run(args: Args) -> anyhow::Result<()> {
+pub(crate) fn run(args: Args) -> anyhow::Result<()> {
     let robot = TrailerRobot::new(args.lr, args.lt)?;
     let start = pose(&args.from).context("--from")?;
     let table = read_table(&args.controls, args.interp)?;

@@ -38,7 +38,10 @@
 //! assert!((report.x.x - 2f64.sqrt()).abs() < 1e-12);
 //! ```
 
+pub mod damped;
+
 use crate::Deadline;
+use damped::{Damped, Schedule, Trial};
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector};
 
@@ -61,6 +64,9 @@ pub enum Stop {
     Deadline,
     /// The residual or Jacobian could not be evaluated at the start point.
     NotEvaluable,
+    /// The problem itself ended the solve (a start in the wrong basin, an
+    /// iterate beyond the region where an answer could be accepted).
+    Abandoned,
 }
 
 impl Stop {
@@ -246,7 +252,117 @@ where
     ))
 }
 
+/// A point of the standard problem: `x`, its residual and its norm, and
+/// whether the step that reached it was below the step tolerance.
+struct At<M: Dim, N: Dim>
+where
+    DefaultAllocator: Allocator<M> + Allocator<N>,
+{
+    x: OVector<f64, N>,
+    r: OVector<f64, M>,
+    f: f64,
+    small_step: bool,
+}
+
+/// The linearization of the standard problem.
+struct Lin<M: Dim, N: Dim>
+where
+    DefaultAllocator: Allocator<M> + Allocator<N> + Allocator<M, N> + Allocator<N, N>,
+{
+    jac: OMatrix<f64, M, N>,
+    a: OMatrix<f64, N, N>,
+    g: OVector<f64, N>,
+}
+
+/// A [`Problem`] with [`Options`] as a [`Damped`] problem for the one
+/// iteration of [`damped::iterate`].
+struct Standard<'a, M, N, P: ?Sized> {
+    problem: &'a mut P,
+    opts: &'a Options,
+    evaluations: usize,
+    dims: std::marker::PhantomData<(M, N)>,
+}
+
+impl<M, N, P> Damped for Standard<'_, M, N, P>
+where
+    M: Dim,
+    N: Dim,
+    P: Problem<M, N> + ?Sized,
+    DefaultAllocator:
+        Allocator<M> + Allocator<N> + Allocator<M, N> + Allocator<N, N> + Allocator<N, M>,
+{
+    type Point = At<M, N>;
+    type Linear = Lin<M, N>;
+
+    fn merit(&self, p: &At<M, N>) -> f64 {
+        p.f
+    }
+
+    fn converged(&self, p: &At<M, N>) -> bool {
+        p.f <= self.opts.tolerance
+    }
+
+    fn check(&self, _iteration: usize, p: &At<M, N>, _start: f64) -> Option<Stop> {
+        p.small_step.then_some(Stop::Stalled)
+    }
+
+    fn linearize(&mut self, p: &At<M, N>) -> Result<Lin<M, N>, Stop> {
+        let jac = self.problem.jacobian(&p.x, &p.r).ok_or(Stop::Stalled)?;
+        let jt = jac.transpose();
+        let a = &jt * &jac;
+        let g = &jt * &p.r;
+        if g.iter().all(|v| *v == 0.0) {
+            // A stationary point of ‖r‖² that is no root: no direction
+            // descends. A zero Jacobian is singular; otherwise stalled.
+            return Err(if jac.iter().all(|v| *v == 0.0) {
+                Stop::Singular
+            } else {
+                Stop::Stalled
+            });
+        }
+        Ok(Lin { jac, a, g })
+    }
+
+    fn trial(&mut self, p: &At<M, N>, lin: &Lin<M, N>, lambda: f64) -> Trial<At<M, N>> {
+        let delta = if lambda == 0.0 && p.x.nrows() == p.r.nrows() {
+            newton_step(&lin.jac, &p.r)
+        } else {
+            let mut m = lin.a.clone();
+            for i in 0..m.nrows() {
+                let d = match self.opts.scaling {
+                    Scaling::Identity => 1.0,
+                    Scaling::Marquardt => m[(i, i)].max(1e-300),
+                };
+                m[(i, i)] += lambda * d;
+            }
+            m.cholesky().map(|c| c.solve(&(-&lin.g)))
+        };
+        let Some(delta) = delta.filter(|d| d.iter().all(|c| c.is_finite())) else {
+            return Trial::Unsolvable;
+        };
+        let x = &p.x + &delta;
+        self.evaluations += 1;
+        let Some(r) = self.problem.residual(&x) else {
+            return Trial::NotEvaluable;
+        };
+        let f = norm_of(&r, self.opts.norm);
+        let small_step = delta.norm() <= self.opts.step_tolerance * (1.0 + p.x.norm());
+        Trial::Point(At {
+            x,
+            r,
+            f,
+            small_step,
+        })
+    }
+
+    fn accept(&self, current: &At<M, N>, trial: &At<M, N>) -> bool {
+        trial.f < current.f
+    }
+}
+
 /// Solve `r(x) = 0` (or minimize ‖r‖²) from `x0`; see the module docs.
+/// This is [`damped::iterate`] on the problem's residual and Jacobian with
+/// the damping schedule of `opts`.
 pub fn solve<M, N, P>(problem: &mut P, x0: OVector<f64, N>, opts: &Options) -> Report<N>
 where
     M: Dim,
@@ -255,137 +371,68 @@ where
     DefaultAllocator:
         Allocator<M> + Allocator<N> + Allocator<M, N> + Allocator<N, N> + Allocator<N, M>,
 {
-    let mut x = x0;
-    let report =
-        |x: OVector<f64, N>, f: f64, it: usize, ev: usize, lambda: f64, stop: Stop| Report {
-            x,
-            residual_norm: f,
-            iterations: it,
-            evaluations: ev,
+    let lambda = opts.lambda.max(0.0);
+    let Some(r) = problem.residual(&x0) else {
+        return Report {
+            x: x0,
+            residual_norm: f64::INFINITY,
+            iterations: 0,
+            evaluations: 1,
             lambda,
-            stop,
+            stop: Stop::NotEvaluable,
         };
-    let mut evaluations = 1;
-    let Some(mut r) = problem.residual(&x) else {
-        return report(
-            x,
-            f64::INFINITY,
-            0,
-            evaluations,
-            opts.lambda,
-            Stop::NotEvaluable,
-        );
     };
-    let mut f = norm_of(&r, opts.norm);
+    let f = norm_of(&r, opts.norm);
     if !f.is_finite() {
-        return report(
-            x,
-            f64::INFINITY,
-            0,
-            evaluations,
-            opts.lambda,
-            Stop::NotEvaluable,
-        );
-    }
-    let mut lambda = opts.lambda.max(0.0);
-    let square = x.nrows() == r.nrows();
-    for it in 0..opts.max_iterations {
-        if f <= opts.tolerance {
-            return report(x, f, it, evaluations, lambda, Stop::Converged);
-        }
-        if opts.deadline.expired() {
-            return report(x, f, it, evaluations, lambda, Stop::Deadline);
-        }
-        let Some(jac) = problem.jacobian(&x, &r) else {
-            let stop = if it == 0 {
-                Stop::NotEvaluable
-            } else {
-                Stop::Stalled
-            };
-            return report(x, f, it, evaluations, lambda, stop);
+        return Report {
+            x: x0,
+            residual_norm: f64::INFINITY,
+            iterations: 0,
+            evaluations: 1,
+            lambda,
+            stop: Stop::NotEvaluable,
         };
-        let jt = jac.transpose();
-        let a = &jt * &jac;
-        let g = &jt * &r;
-        if g.iter().all(|v| *v == 0.0) {
-            // A stationary point of ‖r‖² that is no root: no direction
-            // descends. A zero Jacobian is singular; otherwise stalled.
-            let stop = if jac.iter().all(|v| *v == 0.0) {
-                Stop::Singular
-            } else {
-                Stop::Stalled
-            };
-            return report(x, f, it + 1, evaluations, lambda, stop);
-        }
-        let mut solved_once = false;
-        loop {
-            let delta = if lambda == 0.0 && square {
-                newton_step(&jac, &r)
-            } else {
-                let mut m = a.clone();
-                for i in 0..m.nrows() {
-                    let d = match opts.scaling {
-                        Scaling::Identity => 1.0,
-                        Scaling::Marquardt => m[(i, i)].max(1e-300),
-                    };
-                    m[(i, i)] += lambda * d;
-                }
-                m.cholesky().map(|c| c.solve(&(-&g)))
-            };
-            let Some(delta) = delta.filter(|d| d.iter().all(|c| c.is_finite())) else {
-                lambda = if lambda == 0.0 {
-                    opts.lambda_restart
-                } else {
-                    lambda * opts.lambda_up
-                };
-                if lambda > opts.lambda_max {
-                    let stop = if solved_once {
-                        Stop::Stalled
-                    } else {
-                        Stop::Singular
-                    };
-                    return report(x, f, it + 1, evaluations, lambda, stop);
-                }
-                continue;
-            };
-            solved_once = true;
-            let trial = &x + &delta;
-            evaluations += 1;
-            let fr = problem.residual(&trial).map(|rt| {
-                let ft = norm_of(&rt, opts.norm);
-                (rt, ft)
-            });
-            match fr {
-                Some((rt, ft)) if ft < f => {
-                    let small = delta.norm() <= opts.step_tolerance * (1.0 + x.norm());
-                    x = trial;
-                    r = rt;
-                    f = ft;
-                    lambda *= opts.lambda_down;
-                    if small && f > opts.tolerance {
-                        return report(x, f, it + 1, evaluations, lambda, Stop::Stalled);
-                    }
-                    break;
-                }
-                _ => {
-                    lambda = if lambda == 0.0 {
-                        opts.lambda_restart
-                    } else {
-                        lambda * opts.lambda_up
-                    };
-                    if lambda > opts.lambda_max {
-                        return report(x, f, it + 1, evaluations, lambda, Stop::Stalled);
-                    }
-                }
-            }
-        }
     }
-    let stop = if f <= opts.tolerance {
-        Stop::Converged
-    } else {
-        Stop::MaxIterations
+    let schedule = Schedule {
+        max_iterations: opts.max_iterations,
+        max_trials: usize::MAX,
+        lambda,
+        restart: None,
+        up: opts.lambda_up,
+        up_add: 0.0,
+        from_zero: opts.lambda_restart,
+        down: opts.lambda_down,
+        lambda_min: 0.0,
+        lambda_max: opts.lambda_max,
+        deadline: opts.deadline,
     };
-    report(x, f, opts.max_iterations, evaluations, lambda, stop)
+    let mut standard = Standard {
+        problem,
+        opts,
+        evaluations: 1,
+        dims: std::marker::PhantomData,
+    };
+    let start = At {
+        x: x0,
+        r,
+        f,
+        small_step: false,
+    };
+    let out = damped::iterate(&mut standard, start, &schedule);
+    // A first linearization that fails means the start is not evaluable.
+    let stop = if out.iterations == 0 && out.stop == Stop::Stalled && out.trials == 0 {
+        Stop::NotEvaluable
+    } else {
+        out.stop
+    };
+    Report {
+        residual_norm: out.point.f,
+        x: out.point.x,
+        iterations: out.iterations,
+        evaluations: standard.evaluations,
+        lambda: out.lambda,
+        stop,
+    }
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! The `hitch se2` and `hitch elastica` commands, run as a user would: the
 //! binary built by cargo, JSON fields of the issue (`length`, `end`,
 //! `minimizers`, `cusps`; `energy`, `end`, `optima`), SVG output and typed
-//! errors. Reference values: the oracle points of the SE(2) digest
+//! errors. Reference values: the oracle points of `docs/math/se2-elastica.md`
 //! ((0, 1, 0): d = 3.340383019, two minimisers) and the library itself.
 
 use hitch::se2::{Pose, elastica, se2};
@@ -49,7 +49,7 @@ fn tmp(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn se2_json_oracle_point_and_weight() {
-    // Sideways by one: on the C2 cut locus, two minimisers (digest oracle).
+    // Sideways by one: on the C2 cut locus, two minimisers (`docs/math/se2-elastica.md`, §1.5).
     let v = json(&["se2", "--to", "0,1,0", "--json"]);
     assert!((num(&v, "length") - 3.340383019).abs() < 1e-8, "{v}");
     assert_eq!(v["minimizers"].as_u64(), Some(2));

@@ -428,8 +428,8 @@ fn laumond_honours_the_time_limit() {
     }
 }
 
-/// Reliability on random queries (issue 8; the probe
-/// `examples/trailer_random.rs` measures 50 per world): six seeded random
+/// Reliability on random queries (the probe `hitch-probe motion
+/// trailer-random` measures 50 per world): six seeded random
 /// collision-free starts per world, planned by `auto` to the scenario's
 /// goal under a 5 s limit, every path passing the independent check. In
 /// the corridor only starts facing the goal along it are drawn (a start

@@ -55,7 +55,7 @@ fn jacobi_by_agm_is_right() {
     }
     let kk = complete_k(k);
     assert!((jacobi(kk, k).0 - 1.0).abs() < 1e-14);
-    // Digest §9: K(k0) = 2.321049732530421.
+    // docs/math/engel.md#cut-time: K(k₀) = 2.321049732530421, 2E(k₀) = K(k₀).
     assert!((kk - 2.321_049_732_530_421).abs() < 1e-13);
 }
 

@@ -19,8 +19,6 @@
 //!
 //! Later layers (the car models, the Engel group, the trailer, the planner)
 //! are added here as they land; see `docs/ARCHITECTURE.md`.
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
 
 pub use hitch_car as car;
 pub use hitch_elliptic as elliptic;

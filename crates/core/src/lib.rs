@@ -37,8 +37,6 @@
 //! (`hitch-car`, `hitch-se2`, `hitch-engel`, `hitch-trailer`); the layers are
 //! described in the workspace's `docs/ARCHITECTURE.md`.
 
-#![forbid(unsafe_code)]
-#![warn(missing_docs)]
 
 pub mod angle;
 pub mod deadline;

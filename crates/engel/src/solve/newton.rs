@@ -1,22 +1,29 @@
 //! The local solvers of the covector chart: Levenberg–Marquardt with a
 //! step-size limit and a positivity constraint ([`lm_core`]), and full
 //! Newton steps with column equilibration ([`scaled_newton_step`],
-//! [`newton_polish`]).
+//! [`newton_polish`], and the step-halving Newton of the other charts,
+//! [`newton_halving`]).
 //!
-//! These loops are not `hitch_core::lm`: they measure the residual in the
-//! max norm of the *unweighted* rows while stepping on the weighted ones,
-//! damp by μ(diag JᵀJ + 1e-12) with an LU solve, limit each step by a
-//! radius that grows with |ĉ| and √|α̂|, halve a coordinate that would turn
-//! non-positive, give up after 12 damping trials, and wrap θ at the end.
-//! The core solver expresses none of these, and every answer of the
-//! solver depends on them bit for bit. [`newton_polish`] is no core solve
-//! either: it takes full column-equilibrated Newton steps only while the
-//! max-norm residual falls and returns the relative T-component of the
-//! last step computed — the length-convergence test of the certificate.
+//! Both run on the one damped iteration of the workspace,
+//! [`hitch_core::lm::damped::iterate`]: [`lm_core`] as the [`Marquardt`]
+//! problem, the Newton methods as the [`Halving`] problem (a line search
+//! `h = 1, ½, ¼, …` on the column-equilibrated Newton step). They keep
+//! their own arithmetic inside `linearize`/`trial`: the max norm of the
+//! *unweighted* rows as the convergence test while stepping on the
+//! weighted ones, the damping μ(diag JᵀJ + 1e-12) with an LU solve, a step
+//! radius that grows with |ĉ| and √|α̂|, halving a coordinate that would
+//! turn non-positive, and (Newton) the relative length change of the last
+//! step computed — the length-convergence test of the certificate. The
+//! Marquardt damping μ is owned by the problem, not by the driver's λ: it
+//! moves by μ/5 on an accepted step (a division, which no multiplicative
+//! schedule reproduces bit for bit) and by ×10 after a singular solve but
+//! ×8 after a refused trial.
 
 use super::normal::{W, norm_inf, residual_w, unweighted};
 use crate::covector::wrap;
 use crate::group::Point;
+use hitch_core::lm::Stop;
+use hitch_core::lm::damped::{self, Damped, Outcome, Schedule, Trial};
 
 /// One Newton step `d` solving `J d = −r` for a 4 × 4 Jacobian given by its
 /// columns `j[k] = ∂r/∂w_k`, with column equilibration (each column scaled
@@ -52,8 +59,120 @@ pub(super) fn lm_weighted(w0: W, q: Point, max_it: usize, rw: [f64; 4]) -> Optio
     lm_core(w0, max_it, rw, |w| residual_w(*w, q, rw), 3, true)
 }
 
+/// A point of the chart solvers: the unknowns, the (weighted) residual and
+/// its Jacobian columns there, and the residual's max norm.
+pub(super) struct At {
+    pub(super) w: W,
+    pub(super) r: Point,
+    j: [Point; 4],
+    pub(super) cost: f64,
+}
+
+impl At {
+    fn of<F: Fn(&W) -> Option<(Point, [Point; 4])>>(f: &F, w: W) -> Option<At> {
+        let (r, j) = f(&w)?;
+        Some(At {
+            w,
+            r,
+            j,
+            cost: norm_inf(&r),
+        })
+    }
+}
+
+/// A point of [`Marquardt`]: whether the trial that reached it is accepted
+/// (decided where the damping moves), and whether its step was below
+/// rounding (which ends the solve).
+struct LmPoint {
+    at: At,
+    ok: bool,
+    small: bool,
+}
+
+/// [`lm_core`] as a [`Damped`] problem; `mu` is its damping (module docs).
+struct Marquardt<F> {
+    f: F,
+    rw: [f64; 4],
+    pos: usize,
+    mu: f64,
+}
+
+impl<F: Fn(&W) -> Option<(Point, [Point; 4])>> Damped for Marquardt<F> {
+    type Point = LmPoint;
+    /// JᵀJ and Jᵀr.
+    type Linear = (nalgebra::Matrix4<f64>, nalgebra::Vector4<f64>);
+
+    fn merit(&self, p: &LmPoint) -> f64 {
+        p.at.cost
+    }
+
+    fn converged(&self, p: &LmPoint) -> bool {
+        !p.small && unweighted(&p.at.r, self.rw) <= 1e-15
+    }
+
+    fn check(&self, _iteration: usize, p: &LmPoint, _start: f64) -> Option<Stop> {
+        p.small.then_some(Stop::Stalled)
+    }
+
+    fn linearize(&mut self, p: &LmPoint) -> Result<Self::Linear, Stop> {
+        use nalgebra::{Matrix4, Vector4};
+        let (r, j) = (&p.at.r, &p.at.j);
+        let jm = Matrix4::from_fn(|i, k| j[k][i]);
+        let rv = Vector4::from_fn(|i, _| r[i]);
+        Ok((jm.transpose() * jm, jm.transpose() * rv))
+    }
+
+    fn trial(&mut self, p: &LmPoint, (jtj, g): &Self::Linear, _lambda: f64) -> Trial<LmPoint> {
+        let w = p.at.w;
+        let mut a = *jtj;
+        for d in 0..4 {
+            a[(d, d)] += self.mu * (jtj[(d, d)] + 1e-12);
+        }
+        let Some(step) = a.lu().solve(&(-g)) else {
+            self.mu *= 10.0;
+            return Trial::Unsolvable;
+        };
+        // Trust region on the step, and T > 0.
+        let mut sc = 1.0_f64;
+        let size = step.amax();
+        let lim = 2.0 + 0.5 * w[1].abs().max(w[2].abs().sqrt());
+        if size > lim {
+            sc = lim / size;
+        }
+        let mut nw = [
+            w[0] + sc * step[0],
+            w[1] + sc * step[1],
+            w[2] + sc * step[2],
+            w[3] + sc * step[3],
+        ];
+        if nw[self.pos] <= 0.0 {
+            nw[self.pos] = 0.5 * w[self.pos];
+        }
+        let Some(at) = At::of(&self.f, nw) else {
+            self.mu *= 8.0;
+            return Trial::NotEvaluable;
+        };
+        let ok = at.cost < p.at.cost || unweighted(&at.r, self.rw) <= 1e-15;
+        let small = ok && (0..4).all(|i| (nw[i] - w[i]).abs() <= 1e-15 * (1.0 + w[i].abs()));
+        if ok {
+            self.mu = (self.mu / 5.0).max(1e-12);
+        } else {
+            self.mu *= 8.0;
+        }
+        Trial::Point(LmPoint { at, ok, small })
+    }
+
+    fn accept(&self, _current: &LmPoint, trial: &LmPoint) -> bool {
+        trial.ok
+    }
+}
+
 /// Levenberg–Marquardt on a residual function `f` (already weighted by
 /// `rw`); unknown `pos` must stay positive; `wrap0` wraps `w[0]` at the end.
+/// Converged when the unweighted residual is ≤ 1e-15, at most `max_it`
+/// iterations (the convergence test counts as one) of at most 12 trials;
+/// an accepted step below rounding ends it. `None` if `f(w0)` is not
+/// evaluable.
 pub(super) fn lm_core<F>(
     w0: W,
     max_it: usize,
@@ -65,84 +184,128 @@ pub(super) fn lm_core<F>(
 where
     F: Fn(&W) -> Option<(Point, [Point; 4])>,
 {
-    use nalgebra::{Matrix4, Vector4};
-    let mut w = w0;
-    let (mut r, mut j) = f(&w)?;
-    let mut cost = norm_inf(&r);
-    let mut mu = 1e-6;
-    let mut it = 0;
-    while it < max_it {
-        it += 1;
-        if unweighted(&r, rw) <= 1e-15 {
-            break;
-        }
-        let jm = Matrix4::from_fn(|i, k| j[k][i]);
-        let rv = Vector4::from_fn(|i, _| r[i]);
-        let jtj = jm.transpose() * jm;
-        let g = jm.transpose() * rv;
-        let mut accepted = false;
-        for _ in 0..12 {
-            let mut a = jtj;
-            for d in 0..4 {
-                a[(d, d)] += mu * (jtj[(d, d)] + 1e-12);
-            }
-            let Some(step) = a.lu().solve(&(-g)) else {
-                mu *= 10.0;
-                continue;
-            };
-            // Trust region on the step, and T > 0.
-            let mut sc = 1.0_f64;
-            let size = step.amax();
-            let lim = 2.0 + 0.5 * w[1].abs().max(w[2].abs().sqrt());
-            if size > lim {
-                sc = lim / size;
-            }
-            let mut nw = [
-                w[0] + sc * step[0],
-                w[1] + sc * step[1],
-                w[2] + sc * step[2],
-                w[3] + sc * step[3],
-            ];
-            if nw[pos] <= 0.0 {
-                nw[pos] = 0.5 * w[pos];
-            }
-            if let Some((nr, nj)) = f(&nw) {
-                let nc = norm_inf(&nr);
-                if nc < cost || unweighted(&nr, rw) <= 1e-15 {
-                    let small = (0..4).all(|i| (nw[i] - w[i]).abs() <= 1e-15 * (1.0 + w[i].abs()));
-                    w = nw;
-                    r = nr;
-                    j = nj;
-                    cost = nc;
-                    mu = (mu / 5.0).max(1e-12);
-                    accepted = true;
-                    if small {
-                        if wrap0 {
-                            w[0] = wrap(w[0]);
-                        }
-                        return Some(Lm {
-                            w,
-                            res: unweighted(&r, rw),
-                            iterations: it,
-                        });
-                    }
-                    break;
-                }
-            }
-            mu *= 8.0;
-        }
-        if !accepted {
-            break;
-        }
-    }
+    let at = At::of(&f, w0)?;
+    let mut problem = Marquardt {
+        f,
+        rw,
+        pos,
+        mu: 1e-6,
+    };
+    // The driver's λ is unused (μ is the problem's), so it stays at 0.
+    let schedule = Schedule {
+        max_iterations: max_it,
+        max_trials: 12,
+        lambda: 0.0,
+        restart: None,
+        up: 1.0,
+        up_add: 0.0,
+        from_zero: 0.0,
+        down: 1.0,
+        lambda_min: 0.0,
+        lambda_max: f64::INFINITY,
+        deadline: hitch_core::Deadline::none(),
+    };
+    let start = LmPoint {
+        at,
+        ok: true,
+        small: false,
+    };
+    let out = damped::iterate(&mut problem, start, &schedule);
+    // The convergence test at the start of an iteration counts as one.
+    let iterations = if out.stop == Stop::Converged && out.iterations < max_it {
+        out.iterations + 1
+    } else {
+        out.iterations
+    };
+    let mut w = out.point.at.w;
     if wrap0 {
         w[0] = wrap(w[0]);
     }
     Some(Lm {
         w,
-        res: unweighted(&r, rw),
-        iterations: it,
+        res: unweighted(&out.point.at.r, rw),
+        iterations,
     })
+}
+
+/// Newton with step halving as a [`Damped`] problem ([`newton_halving`]):
+/// `λ` is the step fraction h.
+struct Halving<F, S> {
+    f: F,
+    inside: fn(&W) -> bool,
+    at_step: S,
+    est: f64,
+}
+
+impl<F, S> Damped for Halving<F, S>
+where
+    F: Fn(&W) -> Option<(Point, [Point; 4])>,
+    S: FnMut(&At, &[f64; 4]) -> (f64, Option<Stop>),
+{
+    type Point = At;
+    type Linear = [f64; 4];
+
+    fn merit(&self, p: &At) -> f64 {
+        p.cost
+    }
+
+    fn converged(&self, _p: &At) -> bool {
+        false
+    }
+
+    fn linearize(&mut self, p: &At) -> Result<[f64; 4], Stop> {
+        let d = scaled_newton_step(&p.j, &p.r).ok_or(Stop::Singular)?;
+        let (est, stop) = (self.at_step)(p, &d);
+        self.est = est;
+        stop.map_or(Ok(d), Err)
+    }
+
+    fn trial(&mut self, p: &At, d: &[f64; 4], h: f64) -> Trial<At> {
+        let w = p.w;
+        let nw = [
+            w[0] + h * d[0],
+            w[1] + h * d[1],
+            w[2] + h * d[2],
+            w[3] + h * d[3],
+        ];
+        if !(self.inside)(&nw) {
+            return Trial::NotEvaluable;
+        }
+        At::of(&self.f, nw).map_or(Trial::NotEvaluable, Trial::Point)
+    }
+}
+
+/// Column-equilibrated Newton ([`scaled_newton_step`]) on `f` from `w0`:
+/// at most `max_it` steps, each accepted when its max-norm residual is
+/// below the current one, trying h = 1, ½, ¼, … (`trials` of them) inside
+/// the domain `inside`. `at_step(point, step)` runs on every step computed,
+/// before it is tried: it returns the step's estimate (kept: the estimate
+/// of the last step computed is returned) and, if the solve must stop
+/// there, why. `None` if `f(w0)` is not evaluable.
+pub(super) fn newton_halving<F, S>(
+    w0: W,
+    (max_it, trials): (usize, usize),
+    f: F,
+    inside: fn(&W) -> bool,
+    at_step: S,
+) -> Option<(Outcome<At>, f64)>
+where
+    F: Fn(&W) -> Option<(Point, [Point; 4])>,
+    S: FnMut(&At, &[f64; 4]) -> (f64, Option<Stop>),
+{
+    let start = At::of(&f, w0)?;
+    let mut problem = Halving {
+        f,
+        inside,
+        at_step,
+        est: f64::INFINITY,
+    };
+    let schedule = Schedule {
+        max_trials: trials,
+        ..Schedule::line_search(max_it)
+    };
+    let out = damped::iterate(&mut problem, start, &schedule);
+    Some((out, problem.est))
 }
 
 /// Full Newton steps on the row-weighted residual from w₀ while the weighted
@@ -151,39 +314,23 @@ where
 /// first-order estimate of the remaining length error: the length is only
 /// accepted as converged when this is ≤ [`crate::prec::LENGTH_CONVERGED`]).
 pub(super) fn newton_polish(w0: W, q: Point, rw: [f64; 4], steps: usize) -> Option<(W, f64, f64)> {
-    let mut w = w0;
-    let (mut r, mut j) = residual_w(w, q, rw)?;
-    let mut cost = norm_inf(&r);
-    let mut est = f64::INFINITY;
-    for _ in 0..steps {
-        // Rows are already weighted; columns are equilibrated in the step.
-        let Some(d) = scaled_newton_step(&j, &r) else {
-            break;
-        };
-        est = (d[3] / w[3]).abs();
-        if !est.is_finite() {
-            est = f64::INFINITY;
-            break;
-        }
-        if est <= 1e-15 {
-            break;
-        }
-        let nw = [w[0] + d[0], w[1] + d[1], w[2] + d[2], w[3] + d[3]];
-        if nw[3] <= 0.0 {
-            break;
-        }
-        let Some((nr, nj)) = residual_w(nw, q, rw) else {
-            break;
-        };
-        let nc = norm_inf(&nr);
-        if nc.is_nan() || nc >= cost {
-            break;
-        }
-        w = nw;
-        r = nr;
-        j = nj;
-        cost = nc;
-    }
+    let (out, est) = newton_halving(
+        w0,
+        (steps, 1),
+        |w: &W| residual_w(*w, q, rw),
+        |w| w[3] > 0.0,
+        |p, d| {
+            let est = (d[3] / p.w[3]).abs();
+            if !est.is_finite() {
+                (f64::INFINITY, Some(Stop::Stalled))
+            } else if est <= 1e-15 {
+                (est, Some(Stop::Converged))
+            } else {
+                (est, None)
+            }
+        },
+    )?;
+    let mut w = out.point.w;
     w[0] = wrap(w[0]);
-    Some((w, unweighted(&r, rw), est))
+    Some((w, unweighted(&out.point.r, rw), est))
 }

@@ -5,13 +5,14 @@
 
 use super::continuation::follow;
 use super::near_line::near_line_within;
-use super::newton::{Lm, lm_core, scaled_newton_step};
-use super::normal::{W, norm_inf, normalize, psi, psi_w, unweighted, weigh};
+use super::newton::{Lm, lm_core, newton_halving};
+use super::normal::{W, normalize, psi, psi_w, unweighted, weigh};
 use super::table::{build_map, key_dist};
 use crate::covector::wrap;
 use crate::exp::{Fam, elliptic_covector, elliptic_end};
 use crate::group::Point;
 use crate::{Covector, prec};
+use hitch_core::lm::Stop;
 use hitch_elliptic::ellip_k_mc;
 pub(super) const FAMS: [Fam; 3] = [Fam::C1, Fam::C2(1.0), Fam::C2(-1.0)];
 
@@ -341,9 +342,11 @@ pub(super) type ResidualFn<'a> = dyn Fn(&W) -> Option<(Point, [Point; 4])> + 'a;
 /// LU solve of J itself (no normal equations: near the separatrix the
 /// scaled Jacobian has condition ≈ 1e5, which JᵀJ squares). Returns the
 /// point, its unweighted residual and |δℓ|/ℓ of the last step computed.
-/// (Not `hitch_core::lm`: that one neither equilibrates the columns nor
-/// halves the step inside the chart's domain ln m_c < 0, p > 0, and it
-/// damps through the normal equations.)
+/// It runs on `hitch_core::lm::damped` as the step-halving problem of
+/// [`newton_halving`]: up to 12 halvings inside the chart's domain
+/// ln m_c < 0, p > 0; converged at an unweighted residual ≤ 1e-16 (after
+/// the step there is computed, for its estimate); `None` if that estimate
+/// is not finite.
 pub(super) fn e_newton(
     fam: Fam,
     w0: W,
@@ -351,47 +354,25 @@ pub(super) fn e_newton(
     f: &ResidualFn<'_>,
     rw: [f64; 4],
 ) -> Option<(W, f64, f64)> {
-    let mut w = w0;
-    let (mut r, mut j) = f(&w)?;
-    let mut cost = norm_inf(&r);
-    let mut est = f64::INFINITY;
-    for _ in 0..max_it {
-        let Some(d) = scaled_newton_step(&j, &r) else {
-            break;
-        };
-        let full = [w[0] + d[0], w[1] + d[1], w[2] + d[2], w[3] + d[3]];
-        est = ((e_length(fam, &full) - e_length(fam, &w)) / e_length(fam, &w)).abs();
-        if !est.is_finite() {
-            return None;
-        }
-        if unweighted(&r, rw) <= 1e-16 {
-            break;
-        }
-        let mut h = 1.0;
-        let mut moved = false;
-        for _ in 0..12 {
-            let nw = [
-                w[0] + h * d[0],
-                w[1] + h * d[1],
-                w[2] + h * d[2],
-                w[3] + h * d[3],
-            ];
-            if nw[0] < 0.0
-                && nw[2] > 0.0
-                && let Some((nr, nj)) = f(&nw)
-                && norm_inf(&nr) < cost
-            {
-                (w, r, j, cost) = (nw, nr, nj, norm_inf(&nr));
-                moved = true;
-                break;
+    let (out, est) = newton_halving(
+        w0,
+        (max_it, 12),
+        f,
+        |nw| nw[0] < 0.0 && nw[2] > 0.0,
+        |p, d| {
+            let w = p.w;
+            let full = [w[0] + d[0], w[1] + d[1], w[2] + d[2], w[3] + d[3]];
+            let est = ((e_length(fam, &full) - e_length(fam, &w)) / e_length(fam, &w)).abs();
+            if !est.is_finite() {
+                (est, Some(Stop::Abandoned))
+            } else if unweighted(&p.r, rw) <= 1e-16 {
+                (est, Some(Stop::Converged))
+            } else {
+                (est, None)
             }
-            h *= 0.5;
-        }
-        if !moved {
-            break;
-        }
-    }
-    Some((w, unweighted(&r, rw), est))
+        },
+    )?;
+    (out.stop != Stop::Abandoned).then(|| (out.point.w, unweighted(&out.point.r, rw), est))
 }
 
 #[cfg(test)]

@@ -28,13 +28,14 @@
 
 use super::accept::acceptable;
 use super::continuation::follow;
-use super::newton::{Lm, lm_core, scaled_newton_step};
+use super::newton::{Lm, lm_core, newton_halving};
 use super::normal::{W, norm_inf, residual_of};
 use crate::covector::pendulum_state;
 use crate::dual::D;
 use crate::exp::exp_d_capped;
 use crate::group::{Point, product_d};
 use crate::{Covector, prec};
+use hitch_core::lm::Stop;
 use std::f64::consts::PI;
 
 /// ∫_{−½}^{½} C and ∫_{−½}^{½} τ S (module docs); series for small |κ|.
@@ -161,39 +162,29 @@ fn grid() -> Vec<f64> {
     g
 }
 
-/// Full Newton on the blown-up midpoint residual while it falls; returns
-/// the point and |δT|/T of the last Newton step computed.
+/// Full Newton on the blown-up midpoint residual while it falls (at most
+/// 12 steps, T > 0: [`newton_halving`] without halvings, on
+/// `hitch_core::lm::damped`); returns the point and |δT|/T of the last
+/// Newton step computed, `None` if that is not finite. Converged when it
+/// is ≤ 1e-15 at a residual ≤ 1e-10.
 fn mid_newton(w0: W, q: Point, rw: [f64; 4]) -> Option<(W, f64)> {
-    let mut w = w0;
-    let (mut r, mut j) = mid_residual(&w, q, rw)?;
-    let norm = |r: &Point| r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let mut cost = norm(&r);
-    let mut est = f64::INFINITY;
-    for _ in 0..12 {
-        let Some(d) = scaled_newton_step(&j, &r) else {
-            break;
-        };
-        est = (d[3] / w[3]).abs();
-        if !est.is_finite() {
-            return None;
-        }
-        if est <= 1e-15 && cost <= 1e-10 {
-            break;
-        }
-        let nw = [w[0] + d[0], w[1] + d[1], w[2] + d[2], w[3] + d[3]];
-        if nw[3] <= 0.0 {
-            break;
-        }
-        let Some((nr, nj)) = mid_residual(&nw, q, rw) else {
-            break;
-        };
-        let nc = norm(&nr);
-        if nc.is_nan() || nc >= cost {
-            break;
-        }
-        (w, r, j, cost) = (nw, nr, nj, nc);
-    }
-    Some((w, est))
+    let (out, est) = newton_halving(
+        w0,
+        (12, 1),
+        |w: &W| mid_residual(w, q, rw),
+        |nw| nw[3] > 0.0,
+        |p, d| {
+            let est = (d[3] / p.w[3]).abs();
+            if !est.is_finite() {
+                (est, Some(Stop::Abandoned))
+            } else if est <= 1e-15 && p.cost <= 1e-10 {
+                (est, Some(Stop::Converged))
+            } else {
+                (est, None)
+            }
+        },
+    )?;
+    (out.stop != Stop::Abandoned).then_some((out.point.w, est))
 }
 
 /// Midpoint-chart point → the start chart (θ, ĉ, α̂, T) of the solver: the

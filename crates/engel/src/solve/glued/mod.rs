@@ -81,7 +81,7 @@
 //! that the line stages miss.
 
 use super::elliptic::{WEIGHTS, e_length};
-use super::newton::scaled_newton_step;
+use super::newton::{newton_halving, scaled_newton_step};
 use super::normal::{W, norm_inf, psi, psi_w, unweighted};
 use super::scale::finish_arc;
 use crate::covector::wrap;
@@ -129,36 +129,18 @@ fn gresidual(g: Glue, x: &W, q: Point, rw: [f64; 4]) -> Option<(Point, [Point; 4
     Some((r, jac))
 }
 
-/// Damped Newton in the glued chart (column-scaled LU on J itself);
+/// Damped Newton in the glued chart (column-scaled LU on J itself, up to
+/// 10 halvings with G > 0: [`newton_halving`] on `hitch_core::lm::damped`);
 /// returns the point and its unweighted residual.
 fn gnewton(g: Glue, x0: W, q: Point, rw: [f64; 4], max_it: usize) -> Option<(W, f64)> {
-    let mut x = x0;
-    let (mut r, mut j) = gresidual(g, &x, q, rw)?;
-    let mut cost = norm_inf(&r);
-    for _ in 0..max_it {
-        let Some(d) = scaled_newton_step(&j, &r) else {
-            break;
-        };
-        let mut moved = false;
-        let mut h = 1.0;
-        for _ in 0..10 {
-            let nx: W = std::array::from_fn(|i| x[i] + h * d[i]);
-            if nx[2] > 0.0
-                && let Some((nr, nj)) = gresidual(g, &nx, q, rw)
-                && norm_inf(&nr) < cost
-            {
-                (x, r, j, cost) = (nx, nr, nj, norm_inf(&nr));
-                moved = true;
-                break;
-            }
-            h *= 0.5;
-        }
-        if !moved {
-            break;
-        }
-    }
-    let un = unweighted(&r, rw);
-    Some((x, un))
+    let (out, _) = newton_halving(
+        x0,
+        (max_it, 10),
+        |x: &W| gresidual(g, x, q, rw),
+        |nx| nx[2] > 0.0,
+        |_, _| (f64::INFINITY, None),
+    )?;
+    Some((out.point.w, unweighted(&out.point.r, rw)))
 }
 
 /// At fixed ln σ, Newton in (s₁, s₂, G) on the x, y, z rows (exact

@@ -22,46 +22,54 @@
 //! between the two every phase is covered by a regular inner system.
 
 use super::elliptic::{FAMS, e_in_domain, e_to_w, eresidual};
-use super::newton::{Lm, lm_core};
+use super::newton::{Fit, Fitting, Lm, fit, lm_core};
 use super::normal::{W, psi, psi_w};
 use crate::exp::Fam;
 use crate::group::Point;
 use crate::prec;
+use hitch_core::lm::Stop;
 use hitch_elliptic::{ellip_e_mc, ellip_k_mc};
 
 /// Newton on (ℓ, p, ln σ) at fixed τ fitting the three rows other than
-/// `free` (0: fit y, z, v; 2: fit x, y, v); returns the point and the
-/// mismatch of row `free`.
+/// `free` (0: fit y, z, v; 2: fit x, y, v; at most 12 steps, [`fit`] on
+/// `hitch_core::lm::damped`); returns the point and the mismatch of row
+/// `free`.
 fn inner(e0: W, q: Point, free: usize) -> Option<(W, f64)> {
     use nalgebra::{Matrix3, Vector3};
     let fam = FAMS[0];
     let rows: [usize; 3] = if free == 0 { [1, 2, 3] } else { [0, 1, 3] };
-    let mut e = e0;
-    let mut last = f64::INFINITY;
-    for _ in 0..12 {
-        let (r, j) = eresidual(fam, &e, q)?;
-        let m = rows.iter().fold(0.0_f64, |m, &i| m.max(r[i].abs()));
-        if m <= 1e-14 || (m >= 0.25 * last && m < 1e-11) {
-            return Some((e, r[free]));
-        }
-        if m >= last {
-            return None;
-        }
-        last = m;
+    let step = |p: &Fit| -> Result<W, Stop> {
+        let (e, r, j) = (p.w, &p.r, &p.j);
         let a = Matrix3::from_fn(|i, k| j[[0, 2, 3][k]][rows[i]]);
         let d = a
             .lu()
-            .solve(&Vector3::new(-r[rows[0]], -r[rows[1]], -r[rows[2]]))?;
+            .solve(&Vector3::new(-r[rows[0]], -r[rows[1]], -r[rows[2]]))
+            .ok_or(Stop::Singular)?;
         // Damped: ℓ = ln m_c may not jump far (m_c ≤ 1).
         let sc = (1.0 / d.amax()).min(1.0);
-        e = [e[0] + sc * d[0], e[1], e[2] + sc * d[1], e[3] + sc * d[2]];
+        let e = [e[0] + sc * d[0], e[1], e[2] + sc * d[1], e[3] + sc * d[2]];
         if !(e[0] < 0.0 && e[2] > 0.0) {
-            return None;
+            return Err(Stop::Abandoned);
         }
-    }
-    let (r, _) = eresidual(fam, &e, q)?;
-    let m = rows.iter().fold(0.0_f64, |m, &i| m.max(r[i].abs()));
-    (m < 1e-11).then_some((e, r[free]))
+        Ok(e)
+    };
+    let out = fit(
+        e0,
+        12,
+        &mut Fitting {
+            f: &|e| eresidual(fam, e, q),
+            norm: &|r| rows.iter().fold(0.0_f64, |m, &i| m.max(r[i].abs())),
+            converged: &|m, last| m <= 1e-14 || (m >= 0.25 * last && m < 1e-11),
+            give_up: &|_, m, last| m >= last,
+            step: &step,
+        },
+    )?;
+    let ok = match out.stop {
+        Stop::Converged => true,
+        Stop::MaxIterations => out.point.m < 1e-11,
+        _ => false,
+    };
+    ok.then_some((out.point.w, out.point.r[free]))
 }
 
 /// A certified geodesic to a normalized target q near the v-axis, as a

@@ -28,7 +28,7 @@
 
 use super::accept::acceptable;
 use super::continuation::follow;
-use super::newton::{Lm, lm_core, newton_halving};
+use super::newton::{Fit, Fitting, Lm, fit, lm_core, newton_halving};
 use super::normal::{W, norm_inf, residual_of};
 use crate::covector::pendulum_state;
 use crate::dual::D;
@@ -109,35 +109,44 @@ fn predictor(q: Point, th0: f64, sy: f64, ah: f64) -> Option<W> {
 }
 
 /// Newton on (θ_m, ĉ_m, T) with α̂ fixed, fitting the weighted x, y, z
-/// rows; returns the point and the weighted v-mismatch F.
+/// rows (at most 10 steps, [`fit`] on `hitch_core::lm::damped`); returns
+/// the point and the weighted v-mismatch F.
 fn inner(w0: W, q: Point, rw: [f64; 4]) -> Option<(W, f64)> {
     use nalgebra::{Matrix3, Vector3};
-    let mut w = w0;
-    let mut last = f64::INFINITY;
-    for _ in 0..10 {
-        let (r, j) = mid_residual(&w, q, rw)?;
-        let m = r[0].abs().max(r[1].abs()).max(r[2].abs());
-        // Converged, or stagnating at the rounding floor of the weighted
-        // rows (≈ 1e-16 · the largest weight).
-        if m <= 1e-12 || (m >= 0.25 * last && m < 1e-6) {
-            return Some((w, r[3]));
-        }
-        if m >= last {
-            return None;
-        }
-        last = m;
+    let step = |p: &Fit| -> Result<W, Stop> {
+        let (w, r, j) = (p.w, &p.r, &p.j);
         let a = Matrix3::new(
             j[0][0], j[1][0], j[3][0], j[0][1], j[1][1], j[3][1], j[0][2], j[1][2], j[3][2],
         );
-        let d = a.lu().solve(&Vector3::new(-r[0], -r[1], -r[2]))?;
-        w = [w[0] + d[0], w[1] + d[1], w[2], w[3] + d[2]];
+        let d = a
+            .lu()
+            .solve(&Vector3::new(-r[0], -r[1], -r[2]))
+            .ok_or(Stop::Singular)?;
+        let w = [w[0] + d[0], w[1] + d[1], w[2], w[3] + d[2]];
         if w[3] <= 0.0 || !d.iter().all(|v| v.is_finite()) {
-            return None;
+            return Err(Stop::Abandoned);
         }
-    }
-    let (r, _) = mid_residual(&w, q, rw)?;
-    let m = r[0].abs().max(r[1].abs()).max(r[2].abs());
-    (m < 1e-6).then_some((w, r[3]))
+        Ok(w)
+    };
+    let out = fit(
+        w0,
+        10,
+        &mut Fitting {
+            f: &|w| mid_residual(w, q, rw),
+            norm: &|r| r[0].abs().max(r[1].abs()).max(r[2].abs()),
+            // Converged, or stagnating at the rounding floor of the
+            // weighted rows (≈ 1e-16 · the largest weight).
+            converged: &|m, last| m <= 1e-12 || (m >= 0.25 * last && m < 1e-6),
+            give_up: &|_, m, last| m >= last,
+            step: &step,
+        },
+    )?;
+    let ok = match out.stop {
+        Stop::Converged => true,
+        Stop::MaxIterations => out.point.m < 1e-6,
+        _ => false,
+    };
+    ok.then_some((out.point.w, out.point.r[3]))
 }
 
 /// The scan of ρ (κ = ρ|ρ|), descending: the oscillating side up to just

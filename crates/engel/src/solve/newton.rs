@@ -334,3 +334,88 @@ pub(super) fn newton_polish(w0: W, q: Point, rw: [f64; 4], steps: usize) -> Opti
     w[0] = wrap(w[0]);
     Some((w, unweighted(&out.point.r, rw), est))
 }
+
+/// A point of [`fit`]: the unknowns, the residual and its Jacobian columns
+/// there, the norm of the fitted rows, and that of the previous iterate
+/// (`+∞` at the start).
+pub(super) struct Fit {
+    pub(super) w: W,
+    pub(super) r: Point,
+    pub(super) j: [Point; 4],
+    pub(super) m: f64,
+    last: f64,
+}
+
+/// Plain Newton on some rows of a residual ([`fit`]): every step is taken,
+/// and the solve ends on the problem's tests.
+pub(super) struct Fitting<'a> {
+    /// The residual and its Jacobian columns.
+    pub(super) f: &'a dyn Fn(&W) -> Option<(Point, [Point; 4])>,
+    /// The norm of the fitted rows of a residual.
+    pub(super) norm: &'a dyn Fn(&Point) -> f64,
+    /// Converged, from the norm `m` and the previous one `last`.
+    pub(super) converged: &'a dyn Fn(f64, f64) -> bool,
+    /// Give up at iteration `it` with norms `m`, `last` (after the
+    /// convergence test).
+    pub(super) give_up: &'a dyn Fn(usize, f64, f64) -> bool,
+    /// The next iterate, or why there is none ([`Stop::Singular`]: the
+    /// linear solve failed; [`Stop::Abandoned`]: it left the domain).
+    pub(super) step: &'a dyn Fn(&Fit) -> Result<W, Stop>,
+}
+
+impl Damped for Fitting<'_> {
+    type Point = Fit;
+    type Linear = W;
+
+    fn merit(&self, p: &Fit) -> f64 {
+        p.m
+    }
+
+    fn converged(&self, p: &Fit) -> bool {
+        (self.converged)(p.m, p.last)
+    }
+
+    fn check(&self, iteration: usize, p: &Fit, _start: f64) -> Option<Stop> {
+        (self.give_up)(iteration, p.m, p.last).then_some(Stop::Abandoned)
+    }
+
+    fn linearize(&mut self, p: &Fit) -> Result<W, Stop> {
+        (self.step)(p)
+    }
+
+    fn trial(&mut self, p: &Fit, next: &W, _lambda: f64) -> Trial<Fit> {
+        match (self.f)(next) {
+            Some((r, j)) => Trial::Point(Fit {
+                w: *next,
+                r,
+                j,
+                m: (self.norm)(&r),
+                last: p.m,
+            }),
+            None => Trial::Abandon,
+        }
+    }
+
+    fn accept(&self, _current: &Fit, _trial: &Fit) -> bool {
+        true
+    }
+}
+
+/// Run the plain Newton of `problem` from `w0` for at most `max_it`
+/// iterations on `hitch_core::lm::damped`; `None` if `f(w0)` is not
+/// evaluable.
+pub(super) fn fit(w0: W, max_it: usize, problem: &mut Fitting<'_>) -> Option<Outcome<Fit>> {
+    let (r, j) = (problem.f)(&w0)?;
+    let start = Fit {
+        w: w0,
+        r,
+        j,
+        m: (problem.norm)(&r),
+        last: f64::INFINITY,
+    };
+    let schedule = Schedule {
+        max_trials: 1,
+        ..Schedule::line_search(max_it)
+    };
+    Some(damped::iterate(problem, start, &schedule))
+}

@@ -81,13 +81,14 @@
 //! that the line stages miss.
 
 use super::elliptic::{WEIGHTS, e_length};
-use super::newton::{newton_halving, scaled_newton_step};
+use super::newton::{Fit, Fitting, fit, newton_halving, scaled_newton_step};
 use super::normal::{W, norm_inf, psi, psi_w, unweighted};
 use super::scale::finish_arc;
 use crate::covector::wrap;
 use crate::exp::Fam;
 use crate::group::Point;
 use crate::prec;
+use hitch_core::lm::Stop;
 
 pub(super) mod model;
 
@@ -144,20 +145,13 @@ fn gnewton(g: Glue, x0: W, q: Point, rw: [f64; 4], max_it: usize) -> Option<(W, 
 }
 
 /// At fixed ln σ, Newton in (s₁, s₂, G) on the x, y, z rows (exact
-/// equations of the chart); returns the point and the v mismatch
-/// P_v σ^{−3} − q_v, or `None` if the 3 × 3 Newton does not converge.
+/// equations of the chart; [`fit`] on `hitch_core::lm::damped`); returns
+/// the point and the v mismatch P_v σ^{−3} − q_v, or `None` if the 3 × 3
+/// Newton does not converge within 25 iterations.
 fn fixed_sigma(g: Glue, x0: W, q: Point) -> Option<(W, f64)> {
     use nalgebra::{Matrix3, Vector3};
-    let mut x = x0;
-    for it in 0..25 {
-        let (r, j) = gresidual(g, &x, q, [1.0; 4])?;
-        let n = r[0].abs().max(r[1].abs()).max(r[2].abs());
-        if n <= 1e-14 {
-            return Some((x, r[3]));
-        }
-        if it == 24 || !n.is_finite() {
-            return None;
-        }
+    let step = |p: &Fit| -> Result<W, Stop> {
+        let (x, r, j) = (p.w, &p.r, &p.j);
         let mut cs = [1.0; 3];
         for (k, c) in cs.iter_mut().enumerate() {
             let m = j[k][0].abs().max(j[k][1].abs()).max(j[k][2].abs());
@@ -166,19 +160,34 @@ fn fixed_sigma(g: Glue, x0: W, q: Point) -> Option<(W, f64)> {
             }
         }
         let jm = Matrix3::from_fn(|i, k| j[k][i] * cs[k]);
-        let d = jm.lu().solve(&Vector3::new(-r[0], -r[1], -r[2]))?;
+        let d = jm
+            .lu()
+            .solve(&Vector3::new(-r[0], -r[1], -r[2]))
+            .ok_or(Stop::Singular)?;
         // Damp large phase steps (sech is flat far out).
         let mut st = [d[0] * cs[0], d[1] * cs[1], d[2] * cs[2]];
         let big = st[0].abs().max(st[1].abs());
         if big > 1.0 {
             st = [st[0] / big, st[1] / big, st[2] / big];
         }
-        x = [x[0] + st[0], x[1] + st[1], x[2] + st[2], x[3]];
+        let x = [x[0] + st[0], x[1] + st[1], x[2] + st[2], x[3]];
         if x[2].is_nan() || x[2] <= 0.0 {
-            return None;
+            return Err(Stop::Abandoned);
         }
-    }
-    None
+        Ok(x)
+    };
+    let out = fit(
+        x0,
+        25,
+        &mut Fitting {
+            f: &|x| gresidual(g, x, q, [1.0; 4]),
+            norm: &|r| r[0].abs().max(r[1].abs()).max(r[2].abs()),
+            converged: &|n, _| n <= 1e-14,
+            give_up: &|it, n, _| it == 24 || !n.is_finite(),
+            step: &step,
+        },
+    )?;
+    (out.stop == Stop::Converged).then_some((out.point.w, out.point.r[3]))
 }
 
 /// Regula falsi (Illinois) in ln σ on the v mismatch of [`fixed_sigma`]

@@ -19,6 +19,7 @@
 //! schedule reproduces bit for bit) and by ×10 after a singular solve but
 //! ×8 after a refused trial.
 
+use super::elliptic::ResidualFn;
 use super::normal::{W, norm_inf, residual_w, unweighted};
 use crate::covector::wrap;
 use crate::group::Point;
@@ -350,7 +351,7 @@ pub(super) struct Fit {
 /// and the solve ends on the problem's tests.
 pub(super) struct Fitting<'a> {
     /// The residual and its Jacobian columns.
-    pub(super) f: &'a dyn Fn(&W) -> Option<(Point, [Point; 4])>,
+    pub(super) f: &'a ResidualFn<'a>,
     /// The norm of the fitted rows of a residual.
     pub(super) norm: &'a dyn Fn(&Point) -> f64,
     /// Converged, from the norm `m` and the previous one `last`.

@@ -1,11 +1,16 @@
 //! Damped Newton (Levenberg–Marquardt) on the boundary equations: in the
 //! elliptic coordinates of one domain, in covector coordinates, and the
 //! homotopies and partner searches built on them.
+//!
+//! The iterations are [`Elliptic`] and [`Covector`] problems
+//! ([`crate::lm3::Equations`]) run on `hitch_core::lm::damped`; this module
+//! keeps their arithmetic (Jacobians, step limits, clamps, the cut-time
+//! abandon and the early give-up).
 
 use super::domain::{A_MAX, A_MIN, Cand, Domain, coords_of, push};
 use super::stage::Stage;
 use crate::Pose;
-use crate::lm3::{damped_step, normal_equations};
+use crate::lm3::{self, At, Equations, limit_step};
 use crate::pose::wrap_pi;
 use crate::prec::{CUT_ATOL, CUT_RTOL};
 use crate::se2::exp::{Ext, State, wrapped_residual};
@@ -43,10 +48,6 @@ pub(super) fn jacobian(dom: Domain, z: [f64; 3], ext: &Ext, st: &State) -> [[f64
     ]
 }
 
-pub(super) fn norm2(r: [f64; 3]) -> f64 {
-    r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
-}
-
 /// Levenberg–Marquardt from z0 in domain `dom` (μ → 0 is Newton); the
 /// result must end on the target and satisfy t ≤ t_cut.
 pub(super) fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
@@ -63,74 +64,54 @@ pub(super) fn newton(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Optio
     })
 }
 
-/// The LM iteration: z with max |residual| ≤ tol and t > 0, or `None`.
-pub(super) fn newton_inner(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<[f64; 3]> {
-    let mut z = z0;
-    let mut ext = dom.ext(z[0], z[1]);
-    let mut st = ext.eval(z[2]);
-    let mut r = wrapped_residual(&st, target);
-    let mut nr = norm2(r);
-    let nr0 = nr;
-    let mut mu = 1e-8;
-    for it in 0..MAX_ITER {
-        if nr.sqrt() < 0.01 * tol {
-            break;
-        }
+/// The boundary equations of one domain in its elliptic coordinates
+/// z = (a, φ₀, t), solved by [`newton_inner`].
+struct Elliptic {
+    dom: Domain,
+    target: Pose,
+}
+
+impl Equations for Elliptic {
+    type Ext = (Ext, State);
+
+    fn eval(&self, z: [f64; 3]) -> Option<((Ext, State), [f64; 3])> {
+        let ext = self.dom.ext(z[0], z[1]);
+        let st = ext.eval(z[2]);
+        let r = wrapped_residual(&st, self.target);
+        Some(((ext, st), r))
+    }
+
+    fn jacobian(&self, p: &At<(Ext, State)>) -> Option<[[f64; 3]; 3]> {
+        Some(jacobian(self.dom, p.z, &p.e.0, &p.e.1))
+    }
+
+    fn next(&self, z: [f64; 3], d: [f64; 3]) -> [f64; 3] {
+        // Limit the step: |Δw| ≤ 2, |Δφ₀|, |Δt| ≤ 2.
+        let d = limit_step(d, [2.0, 2.0, 2.0]);
+        [
+            (z[0] + d[0]).clamp(A_MIN, A_MAX),
+            z[1] + d[1],
+            (z[2] + d[2]).max(0.0),
+        ]
+    }
+
+    fn abandon(&self, q: &At<(Ext, State)>) -> bool {
+        // Far beyond the cut time: this candidate would be rejected.
+        q.z[2] > 1.25 * cut_bound(&q.e.0)
+    }
+
+    fn give_up(&self, it: usize, p: &At<(Ext, State)>, nr0: f64) -> bool {
         // Converging runs gain ~1e-10 in 5–6 steps; a run that has not
         // gained 1e-6 after 12 is in the wrong domain or basin.
-        if it >= 12 && nr > 1e-6 * nr0 {
-            return None;
-        }
-        let j = jacobian(dom, z, &ext, &st);
-        let (a, g) = normal_equations(&j, &r);
-        let mut accepted = false;
-        for _ in 0..16 {
-            let Some(mut d) = damped_step(&a, g, mu) else {
-                mu = mu * 10.0 + 1e-6;
-                continue;
-            };
-            // Limit the step: |Δw| ≤ 2, |Δφ₀|, |Δt| ≤ 2.
-            let lim = (d[0].abs() / 2.0)
-                .max(d[1].abs() / 2.0)
-                .max(d[2].abs() / 2.0);
-            if lim > 1.0 {
-                d.iter_mut().for_each(|v| *v /= lim);
-            }
-            let zn = [
-                (z[0] + d[0]).clamp(A_MIN, A_MAX),
-                z[1] + d[1],
-                (z[2] + d[2]).max(0.0),
-            ];
-            let en = dom.ext(zn[0], zn[1]);
-            let sn = en.eval(zn[2]);
-            let rn = wrapped_residual(&sn, target);
-            let nrn = norm2(rn);
-            if nrn < nr {
-                if zn[2] > 1.25 * cut_bound(&en) {
-                    // Far beyond the cut time: this candidate would be rejected.
-                    return None;
-                }
-                z = zn;
-                ext = en;
-                st = sn;
-                r = rn;
-                nr = nrn;
-                mu = (mu * 0.1).max(1e-12);
-                accepted = true;
-                break;
-            }
-            mu = mu * 10.0 + 1e-6;
-        }
-        if !accepted {
-            break;
-        }
+        it >= 12 && p.nr > 1e-6 * nr0
     }
-    let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let _ = &ext;
-    if !(res <= tol) || !(z[2] > 0.0) {
-        return None;
-    }
-    Some(z)
+}
+
+/// The LM iteration ([`Elliptic`] on `hitch_core::lm::damped`): z with max
+/// |residual| ≤ tol and t > 0, or `None`.
+pub(super) fn newton_inner(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<[f64; 3]> {
+    let p = lm3::solve(&Elliptic { dom, target }, z0, tol, MAX_ITER, 16).ok()?;
+    (p.z[2] > 0.0).then_some(p.z)
 }
 
 const MAX_ITER: usize = 30;
@@ -205,63 +186,38 @@ pub(super) fn partners(c: &Cand, target: Pose, tol: f64, cands: &mut Vec<Cand>) 
 /// short geodesics with E ≈ 1, where the logit w of the elliptic
 /// coordinates has a vanishing column (∂q/∂w ~ m_c).
 pub(super) fn newton_covector(z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
-    let eval = |z: [f64; 3]| {
-        let e = Ext::from_h(z[0].cos(), z[0].sin(), z[1]);
-        let st = e.eval(z[2]);
-        (e, wrapped_residual(&st, target))
-    };
-    let mut z = z0;
-    let (mut ext, mut r) = eval(z);
-    let mut nr = norm2(r);
-    let mut mu = 1e-8;
-    for _ in 0..MAX_ITER {
-        if nr.sqrt() < 0.01 * tol {
-            break;
-        }
-        let mut j = [[0.0; 3]; 3];
-        for c in 0..3 {
-            let h = 1e-7 * z[c].abs().max(1e-2);
-            let mut zp = z;
-            zp[c] += h;
-            let (_, rp) = eval(zp);
-            for row in 0..3 {
-                j[row][c] = (rp[row] - r[row]) / h;
-            }
-        }
-        let (a, g) = normal_equations(&j, &r);
-        let mut accepted = false;
-        for _ in 0..16 {
-            let Some(mut d) = damped_step(&a, g, mu) else {
-                mu = mu * 10.0 + 1e-6;
-                continue;
-            };
-            let lim = d.iter().fold(0.0f64, |m, v| m.max(v.abs())) / 0.5;
-            if lim > 1.0 {
-                d.iter_mut().for_each(|v| *v /= lim);
-            }
-            let zn = [z[0] + d[0], z[1] + d[1], (z[2] + d[2]).max(0.0)];
-            let (en, rn) = eval(zn);
-            let nrn = norm2(rn);
-            if nrn < nr {
-                z = zn;
-                ext = en;
-                r = rn;
-                nr = nrn;
-                mu = (mu * 0.1).max(1e-12);
-                accepted = true;
-                break;
-            }
-            mu = mu * 10.0 + 1e-6;
-        }
-        if !accepted {
-            break;
-        }
-    }
-    let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let ok = res <= tol && z[2] > 0.0 && z[2] <= ext.cut_time() * (1.0 + CUT_RTOL) + CUT_ATOL;
+    let p = lm3::solve(&Covector { target }, z0, tol, MAX_ITER, 16).ok()?;
+    let (ext, z) = (p.e, p.z);
+    let ok = z[2] > 0.0 && z[2] <= ext.cut_time() * (1.0 + CUT_RTOL) + CUT_ATOL;
     ok.then_some(Cand {
         ext,
         t: z[2],
         stage: Stage::Heisenberg,
     })
+}
+
+/// The boundary equations in covector coordinates, solved by
+/// [`newton_covector`].
+struct Covector {
+    target: Pose,
+}
+
+impl Equations for Covector {
+    type Ext = Ext;
+
+    fn eval(&self, z: [f64; 3]) -> Option<(Ext, [f64; 3])> {
+        let e = Ext::from_h(z[0].cos(), z[0].sin(), z[1]);
+        let st = e.eval(z[2]);
+        Some((e, wrapped_residual(&st, self.target)))
+    }
+
+    fn jacobian(&self, p: &At<Ext>) -> Option<[[f64; 3]; 3]> {
+        let step = |_, v: f64| 1e-7 * v.abs().max(1e-2);
+        lm3::forward_jacobian(p.z, &p.r, step, |_, z| Some(self.eval(z)?.1))
+    }
+
+    fn next(&self, z: [f64; 3], d: [f64; 3]) -> [f64; 3] {
+        let d = limit_step(d, [0.5; 3]);
+        [z[0] + d[0], z[1] + d[1], (z[2] + d[2]).max(0.0)]
+    }
 }

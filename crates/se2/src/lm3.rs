@@ -135,7 +135,7 @@ pub(crate) fn solve<Q: Equations>(
 }
 
 /// Gauss–Newton normal equations of a 3 × 3 system: `A = JᵀJ`, `g = −Jᵀr`.
-pub(crate) fn normal_equations(j: &[[f64; 3]; 3], r: &[f64; 3]) -> ([[f64; 3]; 3], [f64; 3]) {
+fn normal_equations(j: &[[f64; 3]; 3], r: &[f64; 3]) -> ([[f64; 3]; 3], [f64; 3]) {
     let mut a = [[0.0; 3]; 3];
     let mut g = [0.0; 3];
     for i in 0..3 {
@@ -149,7 +149,7 @@ pub(crate) fn normal_equations(j: &[[f64; 3]; 3], r: &[f64; 3]) -> ([[f64; 3]; 3
 
 /// One Levenberg–Marquardt step: solves `(A + μ diag A + 1e-30 I) d = g`
 /// (Marquardt's scaling of the damping); `None` when singular.
-pub(crate) fn damped_step(a: &[[f64; 3]; 3], g: [f64; 3], mu: f64) -> Option<[f64; 3]> {
+fn damped_step(a: &[[f64; 3]; 3], g: [f64; 3], mu: f64) -> Option<[f64; 3]> {
     let mut m = *a;
     for (i, row) in m.iter_mut().enumerate() {
         row[i] += mu * a[i][i] + 1e-30;

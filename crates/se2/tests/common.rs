@@ -58,6 +58,9 @@ pub(crate) use hitch_core::angle::wrap_pi as wrap;
 
 /// Levenberg–Marquardt on a 3×3 system with forward-difference Jacobian.
 /// Returns (z, max |r|).
+// Stays off `hitch_core::lm::damped`: it is the tests' independent oracle,
+// and its μ shrinks as `μ / 3` (not a multiplication `Schedule::down` can
+// reproduce bit for bit) and grows ×5 after the trial, solvable or not.
 pub(crate) fn lm3(f: &dyn Fn([f64; 3]) -> [f64; 3], z0: [f64; 3], iters: usize) -> ([f64; 3], f64) {
     let n2 = |r: [f64; 3]| r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
     let mut z = z0;

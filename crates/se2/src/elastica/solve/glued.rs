@@ -1,10 +1,12 @@
 //! The glued-separatrix limit: two half-solitons joined by a straight
-//! segment, for targets whose Jacobi form needs K > 345.
+//! segment, for targets whose Jacobi form needs K > 345; its
+//! Levenberg–Marquardt is a [`Glued`] problem ([`crate::lm3::Equations`])
+//! run on `hitch_core::lm::damped`.
 
 use super::lm::residual;
 use crate::Pose;
 use crate::elastica::exp::{Elastica, Ext, GLUE_P};
-use crate::lm3::{damped_step, normal_equations};
+use crate::lm3::{self, At, Equations};
 use crate::pose::wrap_pi;
 use std::f64::consts::PI;
 /// The glued-separatrix extremal (sg, c2) of unit length with z = (ln σ, a, b),
@@ -21,53 +23,36 @@ pub(super) fn glued(sg: f64, c2: bool, z: [f64; 3]) -> Option<Ext> {
     })
 }
 
-/// Levenberg–Marquardt for [`glued`] (forward differences).
-pub(super) fn lm_glued(sg: f64, c2: bool, z0: [f64; 3], target: Pose, tol: f64) -> Option<Ext> {
-    let res = |z: [f64; 3]| glued(sg, c2, z).map(|e| (e, residual(&e, target)));
-    let (mut z, (mut e, (mut r, mut nr))) = (z0, res(z0)?);
-    let mut mu = 1e-8;
-    for _ in 0..60 {
-        if nr.sqrt() < 0.01 * tol {
-            break;
-        }
-        let mut j = [[0.0; 3]; 3];
-        for c in 0..3 {
-            let h = 1e-7 * z[c].abs().max(1.0);
-            let mut zp = z;
-            zp[c] += h;
-            let (_, (rp, _)) = res(zp)?;
-            for row in 0..3 {
-                j[row][c] = (rp[row] - r[row]) / h;
-            }
-        }
-        let (a, g) = normal_equations(&j, &r);
-        let mut accepted = false;
-        for _ in 0..12 {
-            let Some(mut d) = damped_step(&a, g, mu) else {
-                mu = mu * 10.0 + 1e-6;
-                continue;
-            };
-            let lim = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if lim > 1.0 {
-                d.iter_mut().for_each(|v| *v /= lim);
-            }
-            let zn = [z[0] + d[0], z[1] + d[1], z[2] + d[2]];
-            if let Some((en, (rn, nrn))) = res(zn)
-                && nrn < nr
-            {
-                (z, e, r, nr) = (zn, en, rn, nrn);
-                mu = (mu * 0.1).max(1e-12);
-                accepted = true;
-                break;
-            }
-            mu = mu * 10.0 + 1e-6;
-        }
-        if !accepted {
-            break;
-        }
+/// The equations of [`glued`] (sg, c2) in z = (ln σ, a, b).
+struct Glued {
+    sg: f64,
+    c2: bool,
+    target: Pose,
+}
+
+impl Equations for Glued {
+    type Ext = Ext;
+
+    fn eval(&self, z: [f64; 3]) -> Option<(Ext, [f64; 3])> {
+        glued(self.sg, self.c2, z).map(|e| (e, residual(&e, self.target).0))
     }
-    let worst = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    (worst <= tol).then_some(e)
+
+    fn jacobian(&self, p: &At<Ext>) -> Option<[[f64; 3]; 3]> {
+        let step = |_, v: f64| 1e-7 * v.abs().max(1.0);
+        lm3::forward_jacobian(p.z, &p.r, step, |_, zp| Some(self.eval(zp)?.1))
+    }
+
+    fn next(&self, z: [f64; 3], d: [f64; 3]) -> [f64; 3] {
+        let d = lm3::limit_step(d, [1.0; 3]);
+        [z[0] + d[0], z[1] + d[1], z[2] + d[2]]
+    }
+}
+
+/// Levenberg–Marquardt for [`glued`] ([`Glued`] on
+/// `hitch_core::lm::damped`, forward differences).
+pub(super) fn lm_glued(sg: f64, c2: bool, z0: [f64; 3], target: Pose, tol: f64) -> Option<Ext> {
+    let p = lm3::solve(&Glued { sg, c2, target }, z0, tol, 60, 12).ok()?;
+    Some(p.e)
 }
 
 /// (sg, c2, z) of a C1/C2 candidate with K > P + 5 in the coordinates of

@@ -109,6 +109,7 @@
 
 pub mod elastica;
 mod error;
+mod homotopy;
 mod lm3;
 mod pose;
 pub mod prec;

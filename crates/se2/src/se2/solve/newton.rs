@@ -5,11 +5,13 @@
 //! The iterations are [`Elliptic`] and [`Covector`] problems
 //! ([`crate::lm3::Equations`]) run on `hitch_core::lm::damped`; this module
 //! keeps their arithmetic (Jacobians, step limits, clamps, the cut-time
-//! abandon and the early give-up).
+//! abandon and the early give-up). The homotopy ([`continuation`]) runs on
+//! [`crate::homotopy::follow`], the same iteration with the step as `λ`.
 
 use super::domain::{A_MAX, A_MIN, Cand, Domain, coords_of, push};
 use super::stage::Stage;
 use crate::Pose;
+use crate::homotopy;
 use crate::lm3::{self, At, Equations, limit_step};
 use crate::pose::wrap_pi;
 use crate::prec::{CUT_ATOL, CUT_RTOL};
@@ -130,31 +132,19 @@ pub(super) fn cut_bound(e: &Ext) -> f64 {
 pub(super) fn continuation(dom: Domain, z0: [f64; 3], target: Pose, tol: f64) -> Option<Cand> {
     let o = dom.ext(z0[0], z0[1]).eval(z0[2]);
     let dth = wrap_pi(target.theta - o.theta);
-    let (mut f, mut df) = (0.0f64, 0.25f64);
-    let mut z = z0;
-    while f < 1.0 {
-        let fnew = (f + df).min(1.0);
+    let step = |&(z, _): &([f64; 3], Option<Cand>), f: f64| {
         let g = Pose::new(
-            o.x + fnew * (target.x - o.x),
-            o.y + fnew * (target.y - o.y),
-            o.theta + fnew * dth,
+            o.x + f * (target.x - o.x),
+            o.y + f * (target.y - o.y),
+            o.theta + f * dth,
         );
-        if fnew >= 1.0 {
-            if let Some(c) = newton(dom, z, g, tol) {
-                return Some(c);
-            }
-        } else if let Some(zn) = newton_raw(dom, z, g, 1e-9 * (1.0 + g.x.abs().max(g.y.abs()))) {
-            z = zn;
-            f = fnew;
-            df *= 1.5;
-            continue;
+        if f >= 1.0 {
+            newton(dom, z, g, tol).map(|c| (z, Some(c)))
+        } else {
+            newton_raw(dom, z, g, 1e-9 * (1.0 + g.x.abs().max(g.y.abs()))).map(|zn| (zn, None))
         }
-        df *= 0.5;
-        if df < 1e-3 {
-            return None;
-        }
-    }
-    None
+    };
+    homotopy::follow((z0, None), 1e-3, step)?.1
 }
 
 /// [`newton`] returning z without the cut-time test (continuation steps).

@@ -113,6 +113,7 @@ mod homotopy;
 mod lm3;
 mod pose;
 pub mod prec;
+mod root;
 pub mod se2;
 pub mod svg;
 

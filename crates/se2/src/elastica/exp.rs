@@ -351,28 +351,10 @@ pub(crate) fn p1z(par: &Parameter) -> f64 {
         let e = 2.0 * par.epsilon(p) - p;
         (s * d - e * c, e * s * d)
     };
-    let (mut lo, mut hi) = (kk, 2.0 * kk);
-    if f(hi).0 >= 0.0 {
-        return hi;
+    if f(2.0 * kk).0 >= 0.0 {
+        return 2.0 * kk;
     }
-    let mut p = 1.5 * kk;
-    for _ in 0..100 {
-        let (fv, dv) = f(p);
-        if fv > 0.0 {
-            lo = p;
-        } else {
-            hi = p;
-        }
-        let mut pn = p - fv / dv;
-        if !(pn > lo && pn < hi) {
-            pn = 0.5 * (lo + hi);
-        }
-        if (pn - p).abs() <= 1e-15 * p || hi - lo <= 4e-16 * hi {
-            return pn;
-        }
-        p = pn;
-    }
-    p
+    crate::root::bracketed_newton(f, (kk, 2.0 * kk), 1.5 * kk, false)
 }
 
 /// An Euler elastica of length L from (0, 0, 0), parametrised by arc length.

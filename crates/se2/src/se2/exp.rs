@@ -368,25 +368,7 @@ pub(crate) fn p1(par: &Parameter) -> f64 {
         let e = par.epsilon(p) - p;
         (c * e - d * s, -s * d * e - c * d * d)
     };
-    let (mut lo, mut hi) = (kk, 2.0 * kk);
-    let mut p = 1.5 * kk;
-    for _ in 0..100 {
-        let (fv, dv) = f(p);
-        if fv < 0.0 {
-            lo = p;
-        } else {
-            hi = p;
-        }
-        let mut pn = p - fv / dv;
-        if !(pn > lo && pn < hi) {
-            pn = 0.5 * (lo + hi);
-        }
-        if (pn - p).abs() <= 1e-15 * p || hi - lo <= 4e-16 * hi {
-            return pn;
-        }
-        p = pn;
-    }
-    p
+    crate::root::bracketed_newton(f, (kk, 2.0 * kk), 1.5 * kk, true)
 }
 
 /// A sub-Riemannian geodesic on SE(2) for the length ∫√(u₁² + α²u₂²),

@@ -109,9 +109,11 @@
 
 pub mod elastica;
 mod error;
+mod homotopy;
 mod lm3;
 mod pose;
 pub mod prec;
+mod root;
 pub mod se2;
 pub mod svg;
 

@@ -34,6 +34,8 @@
 //! Angle differences `θ − θ₁`, `φ − φ₁` are wrapped to `(−π, π]` before a
 //! chart is applied.
 
+use hitch_core::lm::Stop;
+use hitch_core::lm::damped::{self, Damped, Schedule, Trial};
 use nalgebra::{Matrix4, Vector4};
 use serde::{Deserialize, Serialize};
 
@@ -445,10 +447,9 @@ impl SecondKindFrame {
     }
 
     /// Map a pose to Engel coordinates (Newton on `Ψ(a) = q`, in the frame of
-    /// the centre). The iteration halves the Newton step until the
-    /// residual decreases (a line search, not the damping of
-    /// `hitch_core::lm`, whose other iterates would move the chart's domain
-    /// and last digits).
+    /// the centre). The iteration is a [`SecondKindNewton`] run by
+    /// `hitch_core::lm::damped` as a line search: the Newton step is halved
+    /// until the residual decreases (at most 10 trials, `λ = 1 … 2⁻⁹`).
     ///
     /// # Errors
     /// [`TrailerError::IntegrationFailed`] if Newton does not converge in 30
@@ -463,65 +464,51 @@ impl SecondKindFrame {
             self.field(2, &self.q1),
             self.field(3, &self.q1),
         ]);
-        let singular = || TrailerError::SingularFrame {
+        let a = gamma.try_inverse().ok_or_else(|| self.singular())? * q.difference(&self.q1);
+        let tol = 1e-15 * (1.0 + q.to_vector().amax());
+        let r = self.psi(&a)?.difference(q);
+        let mut newton = SecondKindNewton {
+            frame: self,
+            q,
+            tol,
+            failure: None,
+        };
+        let schedule = Schedule {
+            max_trials: 10,
+            ..Schedule::line_search(30)
+        };
+        let out = damped::iterate(&mut newton, (a, r), &schedule);
+        let (a, r) = out.point;
+        match out.stop {
+            Stop::Converged => Ok(engel_from_second_kind(&a)),
+            Stop::NotEvaluable => Err(newton.failure.unwrap_or_else(|| self.singular())),
+            Stop::Singular => Err(self.singular()),
+            // No decrease, or out of iterations: at round-off level we are
+            // done, else fail.
+            _ if r.amax() <= 1e3 * tol => Ok(engel_from_second_kind(&a)),
+            Stop::Stalled => Err(TrailerError::IntegrationFailed {
+                t: 0.0,
+                h: out.lambda,
+                steps: 0,
+                reason: "Newton for second-kind coordinates stalled (pose too far from the chart centre)",
+            }),
+            _ => Err(TrailerError::IntegrationFailed {
+                t: 0.0,
+                h: 0.0,
+                steps: 30,
+                reason: "Newton for second-kind coordinates did not converge",
+            }),
+        }
+    }
+
+    /// The error of a singular frame at the centre.
+    fn singular(&self) -> TrailerError {
+        TrailerError::SingularFrame {
             phi: self.q1.phi,
             value: self.robot.l_t() + self.robot.l_r() * self.q1.phi.cos(),
             l_r: self.robot.l_r(),
             l_t: self.robot.l_t(),
-        };
-        let mut a = gamma.try_inverse().ok_or_else(singular)? * q.difference(&self.q1);
-        let h = 1e-7;
-        let tol = 1e-15 * (1.0 + q.to_vector().amax());
-        let mut r = self.psi(&a)?.difference(q);
-        for _ in 0..30 {
-            if r.amax() <= tol {
-                return Ok(engel_from_second_kind(&a));
-            }
-            let mut j = Matrix4::zeros();
-            for k in 0..4 {
-                let (mut ap, mut am) = (a, a);
-                ap[k] += h;
-                am[k] -= h;
-                let d = self.psi(&ap)?.difference(&self.psi(&am)?) / (2.0 * h);
-                j.set_column(k, &d);
-            }
-            let step = j.lu().solve(&r).ok_or_else(singular)?;
-            // Damped Newton: halve the step until the residual decreases.
-            let mut lambda = 1.0;
-            loop {
-                let trial = a - lambda * step;
-                if let Ok(p) = self.psi(&trial) {
-                    let rt = p.difference(q);
-                    if rt.norm() < r.norm() || rt.amax() <= tol {
-                        a = trial;
-                        r = rt;
-                        break;
-                    }
-                }
-                lambda *= 0.5;
-                if lambda < 1e-3 {
-                    // No decrease: at round-off level we are done, else fail.
-                    if r.amax() <= 1e3 * tol {
-                        return Ok(engel_from_second_kind(&a));
-                    }
-                    return Err(TrailerError::IntegrationFailed {
-                        t: 0.0,
-                        h: lambda,
-                        steps: 0,
-                        reason: "Newton for second-kind coordinates stalled (pose too far from the chart centre)",
-                    });
-                }
-            }
         }
-        if r.amax() <= 1e3 * tol {
-            return Ok(engel_from_second_kind(&a));
-        }
-        Err(TrailerError::IntegrationFailed {
-            t: 0.0,
-            h: 0.0,
-            steps: 30,
-            reason: "Newton for second-kind coordinates did not converge",
-        })
     }
 
     /// Map Engel coordinates back to a pose (explicit: `Ψ(E⁻¹(q̃))`).
@@ -542,6 +529,64 @@ impl SecondKindFrame {
     pub fn trailer_controls(&self, u_hat: (f64, f64)) -> (f64, f64) {
         let (s, c) = self.beta.sin_cos();
         (c * u_hat.0 - s * u_hat.1, s * u_hat.0 + c * u_hat.1)
+    }
+}
+
+/// Newton on `Ψ(a) = q` for [`SecondKindFrame::to_engel`], as a
+/// `hitch_core::lm::damped` line search: the point is `(a, Ψ(a) − q)`, the
+/// linearization the Newton step (central-difference Jacobian, `h = 1e-7`,
+/// LU), the trial for `λ` the point `a − λ·step`, accepted when its residual
+/// norm drops or it reaches the tolerance.
+struct SecondKindNewton<'a> {
+    frame: &'a SecondKindFrame,
+    q: &'a TrailerPose,
+    tol: f64,
+    /// The flow failure that ended a linearization.
+    failure: Option<TrailerError>,
+}
+
+impl Damped for SecondKindNewton<'_> {
+    type Point = (Vector4<f64>, Vector4<f64>);
+    type Linear = Vector4<f64>;
+
+    fn merit(&self, p: &Self::Point) -> f64 {
+        p.1.norm()
+    }
+
+    fn converged(&self, p: &Self::Point) -> bool {
+        p.1.amax() <= self.tol
+    }
+
+    fn linearize(&mut self, p: &Self::Point) -> Result<Vector4<f64>, Stop> {
+        let h = 1e-7;
+        let (a, r) = p;
+        let mut j = Matrix4::zeros();
+        for k in 0..4 {
+            let (mut ap, mut am) = (*a, *a);
+            ap[k] += h;
+            am[k] -= h;
+            let d = match (self.frame.psi(&ap), self.frame.psi(&am)) {
+                (Ok(p), Ok(m)) => p.difference(&m) / (2.0 * h),
+                (Err(e), _) | (_, Err(e)) => {
+                    self.failure = Some(e);
+                    return Err(Stop::NotEvaluable);
+                }
+            };
+            j.set_column(k, &d);
+        }
+        j.lu().solve(r).ok_or(Stop::Singular)
+    }
+
+    fn trial(&mut self, p: &Self::Point, step: &Vector4<f64>, lambda: f64) -> Trial<Self::Point> {
+        let trial = p.0 - lambda * step;
+        match self.frame.psi(&trial) {
+            Ok(t) => Trial::Point((trial, t.difference(self.q))),
+            Err(_) => Trial::NotEvaluable,
+        }
+    }
+
+    fn accept(&self, current: &Self::Point, trial: &Self::Point) -> bool {
+        trial.1.norm() < current.1.norm() || trial.1.amax() <= self.tol
     }
 }
 

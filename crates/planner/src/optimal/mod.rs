@@ -21,12 +21,13 @@
 //! The result is a normal extremal (a geodesic candidate: locally optimal
 //! when short enough; its global optimality is not certified).
 //!
-//! The shooting loops keep their own Newton / Levenberg–Marquardt
-//! iterations rather than `hitch_core::lm`: single shooting caps each step
-//! at max-norm 1 and abandons starts that do not approach the goal after
-//! 10 and 20 iterations, and multiple shooting tries the square Newton step
-//! (LU of `J`) with backtracking before damping; the core solver expresses
-//! neither, and other iterates would change which extremal wins. See
+//! The shooting loops run on `hitch_core::lm::damped`: single shooting is
+//! a `SingleShooting` problem (Levenberg–Marquardt steps capped at
+//! max-norm 1, starts that do not approach the goal after 10 and 20
+//! iterations abandoned), multiple shooting a `MultipleShooting` problem
+//! (the square Newton step, LU of `J`, with backtracking, then damped
+//! steps). Both keep their own `λ` (divided by 10 on acceptance) and
+//! number their trials through the schedule. See
 //! `docs/math/trailer.md#optimal-refinement`.
 
 mod covectors;

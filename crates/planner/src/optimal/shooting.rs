@@ -1,8 +1,10 @@
 //! Multiple and single shooting on the normal Hamiltonian system, and the
 //! verification of a shot extremal by the adaptive simulator.
 
+use hitch_core::lm::Stop;
+use hitch_core::lm::damped::{self, Damped, Schedule, Trial};
 use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot};
-use nalgebra::Matrix4;
+use nalgebra::{DMatrix, DVector, Matrix4};
 
 use crate::PlannerError;
 use crate::extremal::{Extremal, NODES, NodeLaw, flow, shoot, shoot_n};
@@ -69,89 +71,170 @@ pub fn multiple_shooting(
     let ends_of = |x: &nalgebra::DVector<f64>| -> Vec<[f64; 8]> {
         (0..m).map(|j| flow(lr, lt, start(x, j), steps)).collect()
     };
-    let mut r = res(&x, &ends_of(&x));
-    let mut lambda = 1e-8;
-    for _ in 0..40 {
-        let rn = r.amax();
-        if !rn.is_finite() {
-            return None;
-        }
-        if rn <= 1e-11 {
-            return Some([x[0], x[1], x[2], x[3]]);
-        }
-        // Jacobian: block structure, by central differences per segment.
-        let mut jm = nalgebra::DMatrix::zeros(nx, nx);
-        for j in 0..m {
-            let z = start(&x, j);
-            let (cols, off) = if j == 0 { (4, 0) } else { (8, 4 + 8 * (j - 1)) };
-            for c in 0..cols {
-                let k = if j == 0 { 4 + c } else { c };
-                let e = 1e-7 * (1.0 + z[k].abs());
-                let (mut za, mut zb) = (z, z);
-                za[k] += e;
-                zb[k] -= e;
-                let (fa, fb) = (flow(lr, lt, za, steps), flow(lr, lt, zb, steps));
-                let rows = if j < m - 1 { 8 } else { 4 };
-                for i in 0..rows {
-                    jm[(8 * j + i, off + c)] = (fa[i] - fb[i]) / (2.0 * e);
+    let r = res(&x, &ends_of(&x));
+    let mut problem = MultipleShooting {
+        nx,
+        res: |x: &DVector<f64>| res(x, &ends_of(x)),
+        jacobian: |x: &DVector<f64>| {
+            // Block structure, by central differences per segment.
+            let mut jm = DMatrix::zeros(nx, nx);
+            for j in 0..m {
+                let z = start(x, j);
+                let (cols, off) = if j == 0 { (4, 0) } else { (8, 4 + 8 * (j - 1)) };
+                for c in 0..cols {
+                    let k = if j == 0 { 4 + c } else { c };
+                    let e = 1e-7 * (1.0 + z[k].abs());
+                    let (mut za, mut zb) = (z, z);
+                    za[k] += e;
+                    zb[k] -= e;
+                    let (fa, fb) = (flow(lr, lt, za, steps), flow(lr, lt, zb, steps));
+                    let rows = if j < m - 1 { 8 } else { 4 };
+                    for i in 0..rows {
+                        jm[(8 * j + i, off + c)] = (fa[i] - fb[i]) / (2.0 * e);
+                    }
+                }
+                if j >= 1 {
+                    // −I for the node itself in the previous segment's equations.
+                    for i in 0..8 {
+                        jm[(8 * (j - 1) + i, off + i)] -= 1.0;
+                    }
                 }
             }
-            if j >= 1 {
-                // −I for the node itself in the previous segment's equations.
-                for i in 0..8 {
-                    jm[(8 * (j - 1) + i, off + i)] -= 1.0;
-                }
-            }
+            jm
+        },
+        lambda: 1e-8,
+        damped_last: false,
+        normal: None,
+    };
+    let out = damped::iterate(&mut problem, (x, r), &indexed_trials(40, 6 + 10));
+    let (x, r) = out.point;
+    match out.stop {
+        Stop::NotEvaluable => None,
+        _ => (r.amax() <= 1e-9).then(|| [x[0], x[1], x[2], x[3]]),
+    }
+}
+
+/// A schedule whose `λ` is the number of the trial in its iteration
+/// (`1, 2, …, max_trials`): for problems that keep their own step length or
+/// damping (a Newton phase, then Levenberg–Marquardt with `λ/10` on
+/// acceptance, which `λ·down` cannot reproduce bit for bit).
+fn indexed_trials(max_iterations: usize, max_trials: usize) -> Schedule {
+    Schedule {
+        max_iterations,
+        max_trials,
+        lambda: 1.0,
+        restart: Some(1.0),
+        up: 1.0,
+        up_add: 1.0,
+        down: 1.0,
+        lambda_max: f64::INFINITY,
+        ..Schedule::line_search(max_iterations)
+    }
+}
+
+/// `true` for a finite residual of smaller norm.
+fn decreases<D: nalgebra::Dim, S: nalgebra::storage::Storage<f64, D>>(
+    trial: &nalgebra::Vector<f64, D, S>,
+    current: &nalgebra::Vector<f64, D, S>,
+) -> bool {
+    trial.iter().all(|v| v.is_finite()) && trial.norm() < current.norm()
+}
+
+/// Multiple shooting as a [`Damped`] problem (see [`multiple_shooting`]):
+/// the point is `(x, r(x))`; trials `1…6` of an iteration are the Newton
+/// step of the square system (LU of `J`) at lengths `1, ½, …, 1/32`, trials
+/// `7…16` Levenberg–Marquardt steps `(JᵀJ + λ·max diag(JᵀJ)) δ = −Jᵀr`
+/// with the problem's own `λ` (×10 per refusal, `max(λ/10, 1e-15)` after
+/// an accepted damped step, kept across iterations).
+struct MultipleShooting<R, J> {
+    nx: usize,
+    res: R,
+    jacobian: J,
+    lambda: f64,
+    /// The last trial formed was damped (so, at the next linearization,
+    /// the accepted one was).
+    damped_last: bool,
+    /// `(JᵀJ, Jᵀr, max diag(JᵀJ))` at the current point, formed at the first
+    /// damped trial.
+    normal: Option<(DMatrix<f64>, DVector<f64>, f64)>,
+}
+
+/// The linearization of [`MultipleShooting`]: `J` and the Newton step.
+struct ShootingLinear {
+    jm: DMatrix<f64>,
+    newton: Option<DVector<f64>>,
+}
+
+impl<R, J> Damped for MultipleShooting<R, J>
+where
+    R: Fn(&DVector<f64>) -> DVector<f64>,
+    J: Fn(&DVector<f64>) -> DMatrix<f64>,
+{
+    type Point = (DVector<f64>, DVector<f64>);
+    type Linear = ShootingLinear;
+
+    fn merit(&self, p: &Self::Point) -> f64 {
+        p.1.norm()
+    }
+
+    fn converged(&self, p: &Self::Point) -> bool {
+        p.1.amax() <= 1e-11
+    }
+
+    fn check(&self, _: usize, p: &Self::Point, _: f64) -> Option<Stop> {
+        (!p.1.amax().is_finite()).then_some(Stop::NotEvaluable)
+    }
+
+    fn linearize(&mut self, p: &Self::Point) -> Result<ShootingLinear, Stop> {
+        if std::mem::take(&mut self.damped_last) {
+            self.lambda = (self.lambda / 10.0).max(1e-15);
         }
+        self.normal = None;
+        let jm = (self.jacobian)(&p.0);
         // Newton on the square system (LU of J, not of JᵀJ, whose
         // condition number is squared), backtracking on the step length.
-        let mut accepted = false;
-        if let Some(dn) = jm.clone().lu().solve(&(-&r)) {
-            let mut t = 1.0;
-            for _ in 0..6 {
-                let xn = &x + &dn * t;
-                let rn2 = res(&xn, &ends_of(&xn));
-                if rn2.iter().all(|v| v.is_finite()) && rn2.norm() < r.norm() {
-                    x = xn;
-                    r = rn2;
-                    accepted = true;
-                    break;
-                }
-                t *= 0.5;
-            }
-        }
-        if accepted {
-            continue;
-        }
-        let jt = jm.transpose();
-        let jtj = &jt * &jm;
-        let g = &jt * &r;
-        let scale = jtj.diagonal().amax().max(1e-300);
-        for _ in 0..10 {
-            let mut a = jtj.clone();
-            for i in 0..nx {
-                a[(i, i)] += lambda * scale;
-            }
-            let Some(d) = a.lu().solve(&(-&g)) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let xn = &x + d;
-            let rn2 = res(&xn, &ends_of(&xn));
-            if rn2.iter().all(|v| v.is_finite()) && rn2.norm() < r.norm() {
-                x = xn;
-                r = rn2;
-                lambda = (lambda / 10.0).max(1e-15);
-                accepted = true;
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !accepted {
-            break;
-        }
+        let newton = jm.clone().lu().solve(&(-&p.1));
+        Ok(ShootingLinear { jm, newton })
     }
-    (r.amax() <= 1e-9).then(|| [x[0], x[1], x[2], x[3]])
+
+    fn trial(&mut self, p: &Self::Point, lin: &ShootingLinear, k: f64) -> Trial<Self::Point> {
+        let (x, r) = p;
+        let k = k as usize;
+        if k <= 6 {
+            let Some(dn) = &lin.newton else {
+                return Trial::Unsolvable;
+            };
+            let t = 0.5f64.powi(k as i32 - 1);
+            let xn = x + dn * t;
+            let rn = (self.res)(&xn);
+            return Trial::Point((xn, rn));
+        }
+        if k > 7 {
+            self.lambda *= 10.0;
+        }
+        self.damped_last = true;
+        let (jtj, g, scale) = self.normal.get_or_insert_with(|| {
+            let jt = lin.jm.transpose();
+            let jtj = &jt * &lin.jm;
+            let g = &jt * r;
+            let scale = jtj.diagonal().amax().max(1e-300);
+            (jtj, g, scale)
+        });
+        let mut a = jtj.clone();
+        for i in 0..self.nx {
+            a[(i, i)] += self.lambda * *scale;
+        }
+        let Some(d) = a.lu().solve(&(-&*g)) else {
+            return Trial::Unsolvable;
+        };
+        let xn = x + d;
+        let rn = (self.res)(&xn);
+        Trial::Point((xn, rn))
+    }
+
+    fn accept(&self, current: &Self::Point, trial: &Self::Point) -> bool {
+        decreases(&trial.1, &current.1)
+    }
 }
 
 fn fd_jacobian(
@@ -174,59 +257,108 @@ fn fd_jacobian(
     j
 }
 
+/// Single shooting from `p0`: Levenberg–Marquardt on the end point of
+/// `nodes` RK4 steps, run as a [`SingleShooting`] problem; returns the last
+/// covector, its end error and the iterations.
 fn newton(
     robot: &TrailerRobot,
     q0: &TrailerPose,
     q1: &TrailerPose,
-    mut p0: [f64; 4],
+    p0: [f64; 4],
     max_it: usize,
     nodes: usize,
     tol: f64,
 ) -> ([f64; 4], f64, usize) {
-    let mut e = shoot_n(robot, q0, &p0, false, nodes).0;
-    let mut r = e.difference(q1);
-    let mut lambda = 1e-6;
-    let mut it = 0;
-    while r.amax() > tol && it < max_it {
-        it += 1;
-        // Give up on starts that are not approaching the goal.
-        if (it > 10 && r.amax() > 0.05) || (it > 20 && r.amax() > 1e-4) {
-            break;
-        }
-        let j = fd_jacobian(robot, q0, &p0, nodes);
-        let mut ok = false;
-        for _ in 0..10 {
-            let m = j.transpose() * j
-                + Matrix4::identity() * lambda * (j.transpose() * j).diagonal().amax();
-            let Some(d) = m.lu().solve(&(-(j.transpose() * r))) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let s = if d.amax() > 1.0 { 1.0 / d.amax() } else { 1.0 };
-            let np = [
-                p0[0] + s * d[0],
-                p0[1] + s * d[1],
-                p0[2] + s * d[2],
-                p0[3] + s * d[3],
-            ];
-            let ne = shoot_n(robot, q0, &np, false, nodes).0;
-            let nr = ne.difference(q1);
-            if nr.iter().all(|v| v.is_finite()) && nr.norm() < r.norm() {
-                p0 = np;
-                e = ne;
-                r = nr;
-                lambda = (lambda / 10.0).max(1e-14);
-                ok = true;
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !ok {
-            break;
-        }
-    }
-    let _ = e;
+    let r = shoot_n(robot, q0, &p0, false, nodes).0.difference(q1);
+    let mut problem = SingleShooting {
+        robot,
+        q0,
+        q1,
+        nodes,
+        tol,
+        lambda: 1e-6,
+        damped: false,
+    };
+    let out = damped::iterate(&mut problem, (p0, r), &indexed_trials(max_it, 10));
+    let (p0, r) = out.point;
+    // A start given up on counts the iteration that gave up.
+    let it = out.iterations + usize::from(out.stop == Stop::Abandoned);
     (p0, r.amax(), it)
+}
+
+/// Single shooting as a [`Damped`] problem: the point is `(p(0), q(1) −
+/// q₁)`; the trials of an iteration are Levenberg–Marquardt steps
+/// `(JᵀJ + λ·max diag(JᵀJ)) δ = −Jᵀr` capped at max-norm 1, with the
+/// problem's own `λ` (×10 per refusal, `max(λ/10, 1e-14)` after an
+/// accepted step, kept across iterations); starts that are not approaching
+/// the goal are abandoned (end error above `0.05` after 10 iterations,
+/// above `1e-4` after 20).
+struct SingleShooting<'a> {
+    robot: &'a TrailerRobot,
+    q0: &'a TrailerPose,
+    q1: &'a TrailerPose,
+    nodes: usize,
+    tol: f64,
+    lambda: f64,
+    /// A trial has been formed since the last linearization (so, at the
+    /// next one, a step was accepted).
+    damped: bool,
+}
+
+impl Damped for SingleShooting<'_> {
+    type Point = ([f64; 4], nalgebra::Vector4<f64>);
+    type Linear = Matrix4<f64>;
+
+    fn merit(&self, p: &Self::Point) -> f64 {
+        p.1.norm()
+    }
+
+    fn converged(&self, p: &Self::Point) -> bool {
+        // Also a NaN end error ends the solve, as the old `while amax > tol`.
+        let e = p.1.amax();
+        e <= self.tol || e.is_nan()
+    }
+
+    fn check(&self, iteration: usize, p: &Self::Point, _: f64) -> Option<Stop> {
+        let (it, e) = (iteration + 1, p.1.amax());
+        ((it > 10 && e > 0.05) || (it > 20 && e > 1e-4)).then_some(Stop::Abandoned)
+    }
+
+    fn linearize(&mut self, p: &Self::Point) -> Result<Matrix4<f64>, Stop> {
+        if std::mem::take(&mut self.damped) {
+            self.lambda = (self.lambda / 10.0).max(1e-14);
+        }
+        Ok(fd_jacobian(self.robot, self.q0, &p.0, self.nodes))
+    }
+
+    fn trial(&mut self, p: &Self::Point, j: &Matrix4<f64>, k: f64) -> Trial<Self::Point> {
+        let (p0, r) = p;
+        if k > 1.0 {
+            self.lambda *= 10.0;
+        }
+        self.damped = true;
+        let lambda = self.lambda;
+        let m = j.transpose() * j
+            + Matrix4::identity() * lambda * (j.transpose() * j).diagonal().amax();
+        let Some(d) = m.lu().solve(&(-(j.transpose() * r))) else {
+            return Trial::Unsolvable;
+        };
+        let s = if d.amax() > 1.0 { 1.0 / d.amax() } else { 1.0 };
+        let np = [
+            p0[0] + s * d[0],
+            p0[1] + s * d[1],
+            p0[2] + s * d[2],
+            p0[3] + s * d[3],
+        ];
+        let nr = shoot_n(self.robot, self.q0, &np, false, self.nodes)
+            .0
+            .difference(self.q1);
+        Trial::Point((np, nr))
+    }
+
+    fn accept(&self, current: &Self::Point, trial: &Self::Point) -> bool {
+        decreases(&trial.1, &current.1)
+    }
 }
 
 pub(super) fn finish_shooting(

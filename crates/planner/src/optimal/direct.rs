@@ -2,8 +2,11 @@
 //! the end-point constraint by gradient projection; its fixed point gives a
 //! discrete covector, the start of multiple shooting.
 
+use hitch_core::lm::Stop;
+use hitch_core::lm::damped::{self, Damped, Schedule, Trial};
 use hitch_trailer::{ControlLaw, TrailerPose};
 use nalgebra::{Matrix4, Vector4};
+use std::cell::RefCell;
 
 use super::shooting::SEGMENTS;
 use crate::PlannerError;
@@ -244,81 +247,159 @@ impl DirectProblem {
     }
 
     fn solve(&self, u: Vec<(f64, f64)>, max_it: usize) -> Option<Direct> {
-        let h = 1.0 / self.n as f64;
-        let mut u = self.restore(u, 30)?;
-        let mut beta = 1.0f64;
-        let mut out: Option<Direct> = None;
-        let mut initial = f64::NAN;
-        for it in 0..=max_it {
-            let qs = self.forward(&u);
-            let (js, lams) = self.jacobian(&u, &qs);
-            let gm: Matrix4<f64> = js.iter().map(|j| j * j.transpose()).sum::<Matrix4<f64>>() / h;
-            let ev = gm.symmetric_eigenvalues();
-            let gram_condition = ev.min() / ev.max().max(1e-300);
-            let mi = self.gram(&js)?;
-            let g: Vector4<f64> = js
-                .iter()
-                .zip(&u)
-                .map(|(j, uk)| j * nalgebra::Vector2::new(uk.0, uk.1))
-                .sum();
-            let nu = mi * g;
-            let d: Vec<(f64, f64)> = js
-                .iter()
-                .zip(&u)
-                .map(|(j, uk)| {
-                    let v = j.transpose() * nu / h;
-                    (v[0] - uk.0, v[1] - uk.1)
-                })
-                .collect();
-            let dn = d.iter().map(|v| v.0 * v.0 + v.1 * v.1).sum::<f64>().sqrt();
-            let un = u.iter().map(|v| v.0 * v.0 + v.1 * v.1).sum::<f64>().sqrt();
-            let stationarity = dn / un.max(1e-300);
-            if it == 0 {
-                initial = stationarity;
-            }
-            let p = lams[0].transpose() * nu;
-            let nodes = (0..=SEGMENTS)
-                .map(|j| {
-                    let k = j * self.n / SEGMENTS;
-                    let pk = lams[k].transpose() * nu;
-                    let q = qs[k];
-                    [q[0], q[1], q[2], q[3], pk[0], pk[1], pk[2], pk[3]]
-                })
-                .collect();
-            out = Some(Direct {
-                p0: [p[0], p[1], p[2], p[3]],
-                nodes,
-                cost: h * u.iter().map(|v| v.0.hypot(v.1)).sum::<f64>(),
-                stationarity,
-                initial_stationarity: initial,
-                gram_condition,
-                iterations: it,
-            });
-            if stationarity < DIRECT_STATIONARITY || it == max_it {
-                break;
-            }
-            let e0 = self.energy(&u);
-            let mut accepted = false;
-            for _ in 0..12 {
-                let trial: Vec<(f64, f64)> = u
-                    .iter()
-                    .zip(&d)
-                    .map(|(a, b)| (a.0 + beta * b.0, a.1 + beta * b.1))
-                    .collect();
-                if let Some(t) = self.restore(trial, 8)
-                    && self.energy(&t) < e0
-                {
-                    u = t;
-                    accepted = true;
-                    beta = (2.0 * beta).min(1.0);
-                    break;
-                }
-                beta *= 0.5;
-            }
-            if !accepted {
-                break;
-            }
+        let u = self.restore(u, 30)?;
+        let mut search = GradientProjection {
+            problem: self,
+            beta: 1.0,
+            stepped: false,
+            state: RefCell::new(SearchState {
+                iteration: 0,
+                initial: f64::NAN,
+                singular: false,
+                out: None,
+                tangent: None,
+            }),
+        };
+        let schedule = Schedule {
+            max_iterations: max_it,
+            max_trials: 12,
+            lambda: 1.0,
+            restart: Some(1.0),
+            up: 1.0,
+            up_add: 1.0,
+            down: 1.0,
+            lambda_max: f64::INFINITY,
+            ..Schedule::line_search(max_it)
+        };
+        damped::iterate(&mut search, u, &schedule);
+        let state = search.state.into_inner();
+        if state.singular { None } else { state.out }
+    }
+}
+
+/// What [`GradientProjection::converged`] finds at a point: the result
+/// there, and the tangent step for the trials.
+struct SearchState {
+    /// Points examined so far (the iteration of the next one).
+    iteration: usize,
+    /// The stationarity of the first point.
+    initial: f64,
+    /// The Gram matrix of a point was singular: the method fails.
+    singular: bool,
+    /// The result at the last point examined.
+    out: Option<Direct>,
+    /// The tangent step `d` at it.
+    tangent: Option<Vec<(f64, f64)>>,
+}
+
+/// The gradient projection of [`DirectProblem::solve`] as a [`Damped`]
+/// problem on `hitch_core::lm::damped`: the point is the controls `u`, the
+/// merit their energy. The stationarity test needs the Jacobian, so
+/// `converged` computes the linearization (the result [`Direct`] at the
+/// point and its tangent step) and `linearize` takes it; the trial number
+/// `k` of the schedule is the `k`-th step length of the problem's own `β`
+/// (halved per refusal, `min(2β, 1)` after an accepted step, kept across
+/// iterations); a trial is `u + βd` restored onto the end condition,
+/// accepted when its energy drops.
+struct GradientProjection<'a> {
+    problem: &'a DirectProblem,
+    beta: f64,
+    /// A trial has been formed since the last linearization (so, at the
+    /// next one, a step was accepted).
+    stepped: bool,
+    state: RefCell<SearchState>,
+}
+
+impl Damped for GradientProjection<'_> {
+    type Point = Vec<(f64, f64)>;
+    type Linear = Vec<(f64, f64)>;
+
+    fn merit(&self, u: &Self::Point) -> f64 {
+        self.problem.energy(u)
+    }
+
+    fn converged(&self, u: &Self::Point) -> bool {
+        let this = self.problem;
+        let h = 1.0 / this.n as f64;
+        let mut state = self.state.borrow_mut();
+        let it = state.iteration;
+        state.iteration += 1;
+        let qs = this.forward(u);
+        let (js, lams) = this.jacobian(u, &qs);
+        let gm: Matrix4<f64> = js.iter().map(|j| j * j.transpose()).sum::<Matrix4<f64>>() / h;
+        let ev = gm.symmetric_eigenvalues();
+        let gram_condition = ev.min() / ev.max().max(1e-300);
+        let Some(mi) = this.gram(&js) else {
+            state.singular = true;
+            return false;
+        };
+        let g: Vector4<f64> = js
+            .iter()
+            .zip(u)
+            .map(|(j, uk)| j * nalgebra::Vector2::new(uk.0, uk.1))
+            .sum();
+        let nu = mi * g;
+        let d: Vec<(f64, f64)> = js
+            .iter()
+            .zip(u)
+            .map(|(j, uk)| {
+                let v = j.transpose() * nu / h;
+                (v[0] - uk.0, v[1] - uk.1)
+            })
+            .collect();
+        let dn = d.iter().map(|v| v.0 * v.0 + v.1 * v.1).sum::<f64>().sqrt();
+        let un = u.iter().map(|v| v.0 * v.0 + v.1 * v.1).sum::<f64>().sqrt();
+        let stationarity = dn / un.max(1e-300);
+        if it == 0 {
+            state.initial = stationarity;
         }
-        out
+        let p = lams[0].transpose() * nu;
+        let nodes = (0..=SEGMENTS)
+            .map(|j| {
+                let k = j * this.n / SEGMENTS;
+                let pk = lams[k].transpose() * nu;
+                let q = qs[k];
+                [q[0], q[1], q[2], q[3], pk[0], pk[1], pk[2], pk[3]]
+            })
+            .collect();
+        state.out = Some(Direct {
+            p0: [p[0], p[1], p[2], p[3]],
+            nodes,
+            cost: h * u.iter().map(|v| v.0.hypot(v.1)).sum::<f64>(),
+            stationarity,
+            initial_stationarity: state.initial,
+            gram_condition,
+            iterations: it,
+        });
+        state.tangent = Some(d);
+        stationarity < DIRECT_STATIONARITY
+    }
+
+    fn check(&self, _: usize, _: &Self::Point, _: f64) -> Option<Stop> {
+        self.state.borrow().singular.then_some(Stop::Singular)
+    }
+
+    fn linearize(&mut self, _: &Self::Point) -> Result<Vec<(f64, f64)>, Stop> {
+        if std::mem::take(&mut self.stepped) {
+            self.beta = (2.0 * self.beta).min(1.0);
+        }
+        self.state.get_mut().tangent.take().ok_or(Stop::Singular)
+    }
+
+    fn trial(&mut self, u: &Self::Point, d: &Vec<(f64, f64)>, k: f64) -> Trial<Self::Point> {
+        if k > 1.0 {
+            self.beta *= 0.5;
+        }
+        self.stepped = true;
+        let beta = self.beta;
+        let trial: Vec<(f64, f64)> = u
+            .iter()
+            .zip(d)
+            .map(|(a, b)| (a.0 + beta * b.0, a.1 + beta * b.1))
+            .collect();
+        match self.problem.restore(trial, 8) {
+            Some(t) => Trial::Point(t),
+            None => Trial::NotEvaluable,
+        }
     }
 }

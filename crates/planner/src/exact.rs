@@ -65,15 +65,16 @@
 //! arcs, with and without each, are in the crate's `RESULTS.md`
 //! (`hitch-probe planner short-arcs`).
 //!
-//! ## Why not `hitch_core::lm`
+//! ## On `hitch_core::lm::damped`
 //!
-//! The workspace's solver core takes the step of the normal equations
-//! `(JᵀJ + λD)δ = −Jᵀr`. This loop is under-determined (4 equations, `4n`
-//! unknowns) and takes the minimum-norm step above, accepts a step also on
-//! the natural-level test, and reuses the Jacobian for chord steps near the
-//! solution: other iterates, so other plans. It keeps its own loop and
-//! reports why it stopped in [`Refined::stop`] (a
-//! [`hitch_core::lm::Stop`]).
+//! The loop runs on the workspace's damped iteration as a `Steering`
+//! problem, not on the plain `lm::solve`, whose step is that of the normal
+//! equations `(JᵀJ + λD)δ = −Jᵀr`: this one is under-determined (4
+//! equations, `4n` unknowns) and takes the minimum-norm step above,
+//! accepts a step also on the natural-level test, reuses the Jacobian for
+//! chord steps near the solution (and retries with a fresh one when a
+//! reused one gives no step), and keeps its own `λ`. Why it stopped is in
+//! [`Refined::stop`] (a [`hitch_core::lm::Stop`]).
 //!
 //! A deadline ([`RefineOptions::deadline`], [`refine_with`]) is checked
 //! before every iteration and every start; past it the refinement returns
@@ -81,6 +82,7 @@
 
 use hitch_core::Deadline;
 use hitch_core::lm::Stop;
+use hitch_core::lm::damped::{self, Damped, Schedule, Trial};
 use hitch_engel::Covector;
 use hitch_trailer::coords::{Coords, EngelChart};
 use hitch_trailer::{TrailerPose, TrailerRobot};
@@ -565,32 +567,141 @@ fn lm(
     robot: &TrailerRobot,
     start: TrailerPose,
     goal: TrailerPose,
-    mut cur: Vec<Piece>,
+    cur: Vec<Piece>,
     tol: f64,
     max_it: usize,
     end_of: &EndFn<'_>,
     deadline: Deadline,
     robust: bool,
 ) -> Result<(Vec<Piece>, TrailerPose, usize), PlannerError> {
-    let mut end = end_of(&cur)?;
-    let mut r = residual(&end, &goal);
-    let mut err = r.amax();
-    let mut best = (cur.clone(), end, err);
-    let mut lambda = 1e-6;
-    let mut it = 0;
-    let mut jac: Option<DMatrix<f64>> = None;
-    let mut fresh = true;
-    let mut slow = false;
-    while err > tol && it < max_it {
-        if deadline.expired() {
-            return Err(PlannerError::TimeLimit { best_error: best.2 });
+    let end = end_of(&cur)?;
+    let r = residual(&end, &goal);
+    let err = r.amax();
+    let mut problem = Steering {
+        robot,
+        start,
+        goal,
+        tol,
+        end_of,
+        robust,
+        best: (cur.clone(), end, err),
+        lambda: 1e-6,
+        jac: None,
+        fresh: true,
+    };
+    let point = SteeringPoint {
+        pieces: cur,
+        r,
+        err,
+        accepted: false,
+    };
+    // Trials 1…8: damped steps; trial 9 only retries a reused Jacobian.
+    let schedule = Schedule {
+        max_iterations: max_it,
+        max_trials: 9,
+        lambda: 1.0,
+        restart: Some(1.0),
+        up: 1.0,
+        up_add: 1.0,
+        down: 1.0,
+        lambda_max: f64::INFINITY,
+        deadline,
+        ..Schedule::line_search(max_it)
+    };
+    let out = damped::iterate(&mut problem, point, &schedule);
+    let it = match out.stop {
+        Stop::Deadline => {
+            return Err(PlannerError::TimeLimit {
+                best_error: problem.best.2,
+            });
         }
-        it += 1;
-        let j = match (&jac, fresh) {
+        // A Jacobian that could not be computed counts its iteration.
+        Stop::NotEvaluable => out.iterations + 1,
+        _ => out.iterations,
+    };
+    let (pieces, end, _) = problem.best;
+    Ok((pieces, end, it))
+}
+
+/// The Levenberg–Marquardt iteration of [`lm`] as a [`Damped`] problem on
+/// `hitch_core::lm::damped`. Trial `k ≤ 8` of an iteration is the damped
+/// minimum-norm step with the problem's own `λ` (×10 per refusal,
+/// `max(λ/10, floor)` after an accepted step, kept across iterations);
+/// `trial` itself decides acceptance (the natural-level test needs the
+/// linearization) and records it in the point, updates the best iterate,
+/// and whether the next Jacobian is reused (chord steps). When all eight
+/// fail on a reused Jacobian, trial 9 returns the current point again
+/// (accepted) with the next Jacobian fresh: the retry of the old loop,
+/// which spends an iteration.
+struct Steering<'a, 'e> {
+    robot: &'a TrailerRobot,
+    start: TrailerPose,
+    goal: TrailerPose,
+    tol: f64,
+    end_of: &'a EndFn<'e>,
+    robust: bool,
+    /// The iterate with the smallest max-norm residual (the last accepted
+    /// one if not `robust`).
+    best: (Vec<Piece>, TrailerPose, f64),
+    lambda: f64,
+    /// The Jacobian of the last accepted step.
+    jac: Option<DMatrix<f64>>,
+    /// The next linearization computes a fresh Jacobian.
+    fresh: bool,
+}
+
+/// An iterate of [`Steering`].
+#[derive(Clone)]
+struct SteeringPoint {
+    pieces: Vec<Piece>,
+    r: Vector4<f64>,
+    err: f64,
+    /// Set by [`Steering::trial`]: the trial is accepted.
+    accepted: bool,
+}
+
+/// The linearization of [`Steering`].
+struct SteeringLinear {
+    j: DMatrix<f64>,
+    /// `J D⁻¹`.
+    jd: DMatrix<f64>,
+    /// `J D⁻¹ Jᵀ`.
+    mm: DMatrix<f64>,
+    /// Its LU, for the natural level.
+    m0: nalgebra::LU<f64, nalgebra::U4, nalgebra::U4>,
+    /// The natural level of the current residual.
+    r_level: Option<f64>,
+    /// Whether the Jacobian was fresh (else a retry is possible).
+    fresh: bool,
+}
+
+impl SteeringLinear {
+    /// The natural level √(vᵀ(J D⁻¹Jᵀ)⁻¹v) (None if singular).
+    fn level(&self, v: &Vector4<f64>) -> Option<f64> {
+        self.m0.solve(v).map(|y| v.dot(&y).abs().sqrt())
+    }
+}
+
+impl Damped for Steering<'_, '_> {
+    type Point = SteeringPoint;
+    type Linear = SteeringLinear;
+
+    fn merit(&self, p: &SteeringPoint) -> f64 {
+        p.r.norm()
+    }
+
+    fn converged(&self, p: &SteeringPoint) -> bool {
+        // As `while err > tol`: a NaN error also ends the loop.
+        p.err <= self.tol || p.err.is_nan()
+    }
+
+    fn linearize(&mut self, p: &SteeringPoint) -> Result<SteeringLinear, Stop> {
+        let fresh = self.fresh;
+        let j = match (&self.jac, fresh) {
             (Some(j), false) => j.clone(),
-            _ => match jacobian(robot, start, &cur) {
+            _ => match jacobian(self.robot, self.start, &p.pieces) {
                 Ok((_, j)) => j,
-                Err(_) => break,
+                Err(_) => return Err(Stop::NotEvaluable),
             },
         };
         let np = j.ncols();
@@ -604,70 +715,88 @@ fn lm(
             jd.column_mut(c).scale_mut(s);
         }
         let mm = &jd * j.transpose();
-        // The natural level √(vᵀ(J D⁻¹Jᵀ)⁻¹v) (None if singular).
         let m0 = Matrix4::from_fn(|a, b| mm[(a, b)]).lu();
-        let level = |v: &Vector4<f64>| m0.solve(v).map(|y| v.dot(&y).abs().sqrt());
-        let r_level = level(&Vector4::from(r));
-        let mut accepted = false;
-        for _ in 0..8 {
-            // (J D⁻¹ Jᵀ + λ I) y = r,  δ = −D⁻¹ Jᵀ y.
-            let m = Matrix4::from_fn(|a, b| mm[(a, b)] + if a == b { lambda } else { 0.0 });
-            let Some(y) = m.lu().solve(&Vector4::from(r)) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let delta = -(jd.transpose() * DVector::from_column_slice(y.as_slice()));
-            // Limit the step (trust region in parameter space).
-            let dmax = delta.amax();
-            let scale = if dmax > 1.0 { 1.0 / dmax } else { 1.0 };
-            let trial: Vec<Piece> = cur
-                .iter()
-                .enumerate()
-                .map(|(i, p)| {
-                    let x = params(p);
-                    let nx: Vec<f64> = (0..4).map(|k| x[k] + scale * delta[4 * i + k]).collect();
-                    with_params(p, &nx)
-                })
-                .collect();
-            let Ok(e) = end_of(&trial) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let nr = residual(&e, &goal);
-            let natural = robust
-                && match (level(&Vector4::from(nr)), r_level) {
-                    (Some(a), Some(b)) => a < b,
-                    _ => false,
-                };
-            if nr.norm() < r.norm() || natural {
-                slow = robust && nr.norm() > 0.5 * r.norm();
-                cur = trial;
-                end = e;
-                r = nr;
-                err = r.amax();
-                if err < best.2 || !robust {
-                    best = (cur.clone(), end, err);
-                }
-                lambda = (lambda / 10.0).max(if robust { 1e-24 } else { 1e-12 });
-                accepted = true;
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !accepted {
-            if !fresh {
-                // The reused Jacobian was stale: retry with a fresh one.
-                fresh = true;
-                continue;
-            }
-            break;
-        }
-        jac = Some(j);
-        // Near the solution keep the Jacobian (chord steps) while the
-        // residual falls fast.
-        fresh = err >= 1e-4 || slow;
+        let mut lin = SteeringLinear {
+            j,
+            jd,
+            mm,
+            m0,
+            r_level: None,
+            fresh,
+        };
+        lin.r_level = lin.level(&p.r);
+        Ok(lin)
     }
-    Ok((best.0, best.1, it))
+
+    fn trial(&mut self, p: &SteeringPoint, lin: &SteeringLinear, k: f64) -> Trial<SteeringPoint> {
+        if k > 8.0 {
+            if lin.fresh {
+                return Trial::Unsolvable;
+            }
+            // The reused Jacobian was stale: retry with a fresh one.
+            self.lambda *= 10.0;
+            self.fresh = true;
+            return Trial::Point(SteeringPoint {
+                accepted: true,
+                ..p.clone()
+            });
+        }
+        if k > 1.0 {
+            self.lambda *= 10.0;
+        }
+        let (mm, lambda) = (&lin.mm, self.lambda);
+        // (J D⁻¹ Jᵀ + λ I) y = r,  δ = −D⁻¹ Jᵀ y.
+        let m = Matrix4::from_fn(|a, b| mm[(a, b)] + if a == b { lambda } else { 0.0 });
+        let Some(y) = m.lu().solve(&p.r) else {
+            return Trial::Unsolvable;
+        };
+        let delta = -(lin.jd.transpose() * DVector::from_column_slice(y.as_slice()));
+        // Limit the step (trust region in parameter space).
+        let dmax = delta.amax();
+        let scale = if dmax > 1.0 { 1.0 / dmax } else { 1.0 };
+        let trial: Vec<Piece> = p
+            .pieces
+            .iter()
+            .enumerate()
+            .map(|(i, q)| {
+                let x = params(q);
+                let nx: Vec<f64> = (0..4).map(|k| x[k] + scale * delta[4 * i + k]).collect();
+                with_params(q, &nx)
+            })
+            .collect();
+        let Ok(e) = (self.end_of)(&trial) else {
+            return Trial::NotEvaluable;
+        };
+        let nr = residual(&e, &self.goal);
+        let natural = self.robust
+            && match (lin.level(&nr), lin.r_level) {
+                (Some(a), Some(b)) => a < b,
+                _ => false,
+            };
+        let accepted = nr.norm() < p.r.norm() || natural;
+        let err = nr.amax();
+        if accepted {
+            let slow = self.robust && nr.norm() > 0.5 * p.r.norm();
+            if err < self.best.2 || !self.robust {
+                self.best = (trial.clone(), e, err);
+            }
+            self.lambda = (self.lambda / 10.0).max(if self.robust { 1e-24 } else { 1e-12 });
+            self.jac = Some(lin.j.clone());
+            // Near the solution keep the Jacobian (chord steps) while the
+            // residual falls fast.
+            self.fresh = err >= 1e-4 || slow;
+        }
+        Trial::Point(SteeringPoint {
+            pieces: trial,
+            r: nr,
+            err,
+            accepted,
+        })
+    }
+
+    fn accept(&self, _: &SteeringPoint, trial: &SteeringPoint) -> bool {
+        trial.accepted
+    }
 }
 
 impl crate::query::Query {

@@ -447,7 +447,7 @@ impl SecondKindFrame {
     }
 
     /// Map a pose to Engel coordinates (Newton on `Ψ(a) = q`, in the frame of
-    /// the centre). The iteration is a [`SecondKindNewton`] run by
+    /// the centre). The iteration is a `SecondKindNewton` problem run by
     /// `hitch_core::lm::damped` as a line search: the Newton step is halved
     /// until the residual decreases (at most 10 trials, `λ = 1 … 2⁻⁹`).
     ///

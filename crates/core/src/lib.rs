@@ -37,7 +37,6 @@
 //! (`hitch-car`, `hitch-se2`, `hitch-engel`, `hitch-trailer`); the layers are
 //! described in the workspace's `docs/ARCHITECTURE.md`.
 
-
 pub mod angle;
 pub mod deadline;
 pub mod draw;

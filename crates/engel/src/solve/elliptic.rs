@@ -5,6 +5,7 @@
 
 use super::continuation::follow;
 use super::near_line::near_line_within;
+use super::newton::ResidualFn;
 use super::newton::{Lm, lm_core, newton_halving};
 use super::normal::{W, normalize, psi, psi_w, unweighted, weigh};
 use super::table::{build_map, key_dist};
@@ -334,9 +335,6 @@ pub(super) fn e_length(fam: Fam, e: &W) -> f64 {
         Fam::C2(_) => 2.0 * k * e[2] * (-e[3]).exp(),
     }
 }
-
-/// A residual with its Jacobian columns.
-pub(super) type ResidualFn<'a> = dyn Fn(&W) -> Option<(Point, [Point; 4])> + 'a;
 
 /// Damped Newton on a square weighted residual with column scaling and an
 /// LU solve of J itself (no normal equations: near the separatrix the

@@ -19,12 +19,14 @@
 //! schedule reproduces bit for bit) and by ×10 after a singular solve but
 //! ×8 after a refused trial.
 
-use super::elliptic::ResidualFn;
 use super::normal::{W, norm_inf, residual_w, unweighted};
 use crate::covector::wrap;
 use crate::group::Point;
 use hitch_core::lm::Stop;
 use hitch_core::lm::damped::{self, Damped, Outcome, Schedule, Trial};
+
+/// A residual with its Jacobian columns.
+pub(super) type ResidualFn<'a> = dyn Fn(&W) -> Option<(Point, [Point; 4])> + 'a;
 
 /// One Newton step `d` solving `J d = −r` for a 4 × 4 Jacobian given by its
 /// columns `j[k] = ∂r/∂w_k`, with column equilibration (each column scaled

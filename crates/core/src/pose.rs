@@ -27,6 +27,7 @@ pub struct Pose {
 
 impl Pose {
     /// The pose `(x, y, θ)`.
+    #[inline]
     pub const fn new(x: f64, y: f64, theta: f64) -> Self {
         Pose { x, y, theta }
     }
@@ -35,11 +36,13 @@ impl Pose {
     pub const ORIGIN: Pose = Pose::new(0.0, 0.0, 0.0);
 
     /// `true` if all three coordinates are finite.
+    #[inline]
     pub fn is_finite(&self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.theta.is_finite()
     }
 
     /// `Ok(self)` if finite, else a [`NonFinitePose`] naming `which`.
+    #[inline]
     pub fn check_finite(self, which: &'static str) -> Result<Self, NonFinitePose> {
         if self.is_finite() {
             Ok(self)
@@ -54,11 +57,13 @@ impl Pose {
     }
 
     /// `[x, y, θ]`.
+    #[inline]
     pub const fn to_array(self) -> [f64; 3] {
         [self.x, self.y, self.theta]
     }
 
     /// The same pose with its heading wrapped to `(−π, π]`.
+    #[inline]
     pub fn normalized(self) -> Self {
         Pose {
             theta: wrap_pi(self.theta),
@@ -69,6 +74,7 @@ impl Pose {
     /// Compose rigid motions, `self ∘ local`: the pose that has coordinates
     /// `local` in the frame of `self`,
     /// `(x + x_l cos θ − y_l sin θ, y + x_l sin θ + y_l cos θ, θ + θ_l)`.
+    #[inline]
     pub fn compose(self, local: Pose) -> Pose {
         let (s, c) = self.theta.sin_cos();
         Pose {
@@ -81,6 +87,7 @@ impl Pose {
     /// The coordinates of `self` in the frame of `origin` (the inverse of
     /// [`Pose::compose`]): `origin.compose(self.relative_to(origin)) == self`.
     /// This is the paper's reduction of a query to a start at `(0, 0, 0)`.
+    #[inline]
     pub fn relative_to(self, origin: Pose) -> Pose {
         let (s, c) = origin.theta.sin_cos();
         let dx = self.x - origin.x;
@@ -93,12 +100,14 @@ impl Pose {
     }
 
     /// The inverse rigid motion: `self.compose(self.inverse()) == ORIGIN`.
+    #[inline]
     pub fn inverse(self) -> Pose {
         Pose::ORIGIN.relative_to(self)
     }
 
     /// Scale the position by `k` (heading unchanged): the change of units
     /// that maps turning radius `R` to `1` is `scaled(1/R)`.
+    #[inline]
     pub fn scaled(self, k: f64) -> Pose {
         Pose {
             x: self.x * k,
@@ -108,6 +117,7 @@ impl Pose {
     }
 
     /// Mirror in the x axis: `(x, −y, −θ)`. Exchanges left and right turns.
+    #[inline]
     pub fn reflected(self) -> Pose {
         Pose {
             x: self.x,
@@ -117,11 +127,13 @@ impl Pose {
     }
 
     /// Euclidean distance of the positions.
+    #[inline]
     pub fn distance(self, other: Pose) -> f64 {
         (self.x - other.x).hypot(self.y - other.y)
     }
 
     /// Distance of the headings on the circle, in `[0, π]`.
+    #[inline]
     pub fn heading_distance(self, other: Pose) -> f64 {
         wrap_pi(self.theta - other.theta).abs()
     }

@@ -122,132 +122,63 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The SVG: left, the (x, y) projection of every minimizer with the start
-/// and end marked; right, u₁(t) and u₂(t) of the first one.
+/// The SVG, drawn with `hitch_core::draw`: left, the (x, y) projection of
+/// every minimizer with its start and end marked; right, u₁(t) and u₂(t)
+/// of the first one.
 fn svg(all: &[Geodesic]) -> String {
+    use hitch_core::draw::{Scene, side_by_side};
     const N: usize = 600;
+    const COLORS: [&str; 4] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
     let g = &all[0];
     let len = g.length();
-    let curves: Vec<Vec<[f64; 4]>> = all
-        .iter()
-        .map(|h| {
-            (0..=N)
-                .map(|i| h.point_at(len * i as f64 / N as f64))
-                .collect()
-        })
-        .collect();
-    let (mut x0, mut x1, mut y0, mut y1) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    for c in &curves {
-        for p in c {
-            x0 = x0.min(p[0]);
-            x1 = x1.max(p[0]);
-            y0 = y0.min(p[1]);
-            y1 = y1.max(p[1]);
-        }
-    }
-    let span = (x1 - x0).max(y1 - y0).max(1e-12) * 1.1;
-    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-    let map = |p: &[f64; 4]| -> (f64, f64) {
-        (
-            20.0 + 360.0 * ((p[0] - cx) / span + 0.5),
-            40.0 + 360.0 * (0.5 - (p[1] - cy) / span),
-        )
-    };
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="840" height="440" viewBox="0 0 840 440" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="840" height="440" fill="white"/>"#);
     let c = g.certificate();
-    let _ = writeln!(
-        s,
-        r#"<text x="20" y="22">Engel geodesic to ({:.4}, {:.4}, {:.4}, {:.4}): length {:.6}, class {}, t/t_cut {:.4}</text>"#,
-        g.target()[0],
-        g.target()[1],
-        g.target()[2],
-        g.target()[3],
-        len,
+    let t = g.target();
+    let mut path = Scene::new();
+    path.title(&format!(
+        "Engel geodesic to ({:.4}, {:.4}, {:.4}, {:.4}): length {len:.6}, class {}, t/t_cut {:.4}",
+        t[0],
+        t[1],
+        t[2],
+        t[3],
         c.class.name(),
         c.t_over_tcut
-    );
-    let _ = writeln!(
-        s,
-        r##"<rect x="20" y="40" width="360" height="360" fill="none" stroke="#ccc"/>"##
-    );
-    // Axes through the origin if visible.
-    let o = map(&[0.0; 4]);
-    let _ = writeln!(
-        s,
-        r##"<line x1="20" y1="{:.1}" x2="380" y2="{:.1}" stroke="#eee"/><line x1="{:.1}" y1="40" x2="{:.1}" y2="400" stroke="#eee"/>"##,
-        o.1, o.1, o.0, o.0
-    );
-    let colors = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
-    for (k, cv) in curves.iter().enumerate() {
-        let mut d = String::new();
-        for (i, p) in cv.iter().enumerate() {
-            let (a, b) = map(p);
-            let _ = write!(d, "{}{a:.2},{b:.2} ", if i == 0 { "M" } else { "L" });
+    ));
+    let mut span = 0.0f64;
+    for (k, h) in all.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = (0..=N)
+            .map(|i| {
+                let p = h.point_at(len * i as f64 / N as f64);
+                (p[0], p[1])
+            })
+            .collect();
+        for &(x, y) in &pts {
+            span = span.max(x.abs()).max(y.abs());
         }
-        let _ = writeln!(
-            s,
-            r#"<path d="{d}" fill="none" stroke="{}" stroke-width="2"/>"#,
-            colors[k % 4]
+        let color = COLORS[k % COLORS.len()];
+        path.legend(
+            color,
+            &format!("minimizer {}: (x, y) projection (an Euler elastica)", k + 1),
         );
+        path.polyline(&pts, color, 0.006 * span.max(1e-9));
     }
-    let e = map(&g.target());
-    let _ = writeln!(
-        s,
-        r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="black"/><circle cx="{:.1}" cy="{:.1}" r="4" fill="none" stroke="black"/>"#,
-        o.0, o.1, e.0, e.1
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="24" y="416">(x, y) projection (Euler elastica); filled dot: start 0, ring: end</text>"#
-    );
-    // Controls.
-    let (px, py, pw, ph) = (440.0, 40.0, 380.0, 360.0);
-    let _ = writeln!(
-        s,
-        r##"<rect x="{px}" y="{py}" width="{pw}" height="{ph}" fill="none" stroke="#ccc"/>"##
-    );
-    let ymap = |u: f64| py + ph * (0.5 - 0.45 * u);
-    let _ = writeln!(
-        s,
-        r##"<line x1="{px}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#eee"/>"##,
-        ymap(0.0),
-        px + pw,
-        ymap(0.0)
-    );
-    for (which, col, name) in [(0usize, "#ff7f0e", "u1"), (1, "#17becf", "u2")] {
-        let mut d = String::new();
-        for i in 0..=N {
-            let t = len * i as f64 / N as f64;
-            let (u1, u2) = g.controls_at(t);
-            let u = if which == 0 { u1 } else { u2 };
-            let _ = write!(
-                d,
-                "{}{:.2},{:.2} ",
-                if i == 0 { "M" } else { "L" },
-                px + pw * i as f64 / N as f64,
-                ymap(u)
-            );
-        }
-        let _ = writeln!(
-            s,
-            r#"<path d="{d}" fill="none" stroke="{col}" stroke-width="2"/>"#
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.0}" y="{:.0}" fill="{col}">{name}</text>"#,
-            px + 8.0 + 30.0 * which as f64,
-            py + 16.0
-        );
+    let r = 0.02 * span.max(1e-9);
+    path.dot(0.0, 0.0, r, "#2ca02c")
+        .text(0.0, 0.0, " start 0", "#2ca02c");
+    path.circle(t[0], t[1], r, "#d62728", false)
+        .text(t[0], t[1], " end", "#d62728");
+    let mut controls = Scene::new();
+    controls.title(&format!("controls of minimizer 1 on t ∈ [0, {len:.4}]"));
+    for (which, color, name) in [(0usize, "#ff7f0e", "u₁(t)"), (1, "#17becf", "u₂(t)")] {
+        let pts: Vec<(f64, f64)> = (0..=N)
+            .map(|i| {
+                let tt = len * i as f64 / N as f64;
+                let (u1, u2) = g.controls_at(tt);
+                (tt, if which == 0 { u1 } else { u2 })
+            })
+            .collect();
+        controls.legend(color, name);
+        controls.polyline(&pts, color, 0.01 * len.max(1e-9));
     }
-    let _ = writeln!(
-        s,
-        r#"<text x="{px}" y="416">controls on [0, {len:.4}] (range −1 … 1)</text>"#
-    );
-    s.push_str("</svg>\n");
-    s
+    controls.include(0.0, -1.0).include(0.0, 1.0);
+    side_by_side(&[path.to_svg(520.0), controls.to_svg(520.0)])
 }

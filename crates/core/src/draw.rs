@@ -524,3 +524,56 @@ impl Scene {
         o
     }
 }
+
+/// Several drawings of [`Scene::to_svg`] side by side in one SVG document
+/// (e.g. a path and its controls), top-aligned, in the given order.
+pub fn side_by_side(panels: &[String]) -> String {
+    let size = |svg: &str, key: &str| -> f64 {
+        let head = svg.lines().next().unwrap_or("");
+        head.split(&format!(" {key}=\""))
+            .nth(1)
+            .and_then(|r| r.split('"').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0.0)
+    };
+    let width: f64 = panels.iter().map(|p| size(p, "width")).sum();
+    let height = panels.iter().map(|p| size(p, "height")).fold(0.0, f64::max);
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.1} {height:.1}">"#
+    );
+    let _ = writeln!(o, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut x = 0.0;
+    for p in panels {
+        let w = size(p, "width");
+        // The panel's own root element becomes a nested, positioned one.
+        let nested = p.replacen("<svg ", &format!(r#"<svg x="{x:.1}" y="0" "#), 1);
+        o.push_str(&nested);
+        x += w;
+    }
+    o.push_str("</svg>\n");
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn panels_sit_side_by_side() {
+        let mut a = Scene::new();
+        a.title("left")
+            .line((0.0, 0.0), (1.0, 1.0), "#000", 0.01, false);
+        let mut b = Scene::new();
+        b.title("right")
+            .polyline(&[(0.0, 0.0), (2.0, 1.0)], "#f00", 0.01);
+        let svg = side_by_side(&[a.to_svg(300.0), b.to_svg(200.0)]);
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        assert!(svg.contains(r#"width="500""#), "{}", &svg[..200]);
+        assert!(svg.contains(r#"<svg x="0.0" y="0" "#));
+        assert!(svg.contains(r#"<svg x="300.0" y="0" "#));
+        assert_eq!(svg.matches("<svg").count(), 3);
+        assert_eq!(svg.matches("</svg>").count(), 3);
+    }
+}

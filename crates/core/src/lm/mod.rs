@@ -372,7 +372,11 @@ where
         Allocator<M> + Allocator<N> + Allocator<M, N> + Allocator<N, N> + Allocator<N, M>,
 {
     let lambda = opts.lambda.max(0.0);
-    let Some(r) = problem.residual(&x0) else {
+    let start = problem
+        .residual(&x0)
+        .map(|r| (norm_of(&r, opts.norm), r))
+        .filter(|(f, _)| f.is_finite());
+    let Some((f, r)) = start else {
         return Report {
             x: x0,
             residual_norm: f64::INFINITY,
@@ -382,17 +386,6 @@ where
             stop: Stop::NotEvaluable,
         };
     };
-    let f = norm_of(&r, opts.norm);
-    if !f.is_finite() {
-        return Report {
-            x: x0,
-            residual_norm: f64::INFINITY,
-            iterations: 0,
-            evaluations: 1,
-            lambda,
-            stop: Stop::NotEvaluable,
-        };
-    }
     let schedule = Schedule {
         max_iterations: opts.max_iterations,
         max_trials: usize::MAX,

@@ -3,7 +3,9 @@
 
 #![allow(dead_code)]
 
+use hitch_elliptic::Parameter;
 use hitch_engel::Covector;
+use std::f64::consts::PI;
 
 /// The workspace's seeded SplitMix64 (`unit()` in [0, 1), `uniform(a, b)`,
 /// `sign()`).
@@ -190,4 +192,47 @@ pub fn near_eight_target(
 /// (`docs/math/engel.md#figure-eight-points`, K(k₀) = 2.321049732530421, E(k₀) = 1.160524866265211).
 pub fn eight_length(v: f64) -> f64 {
     4.0 * 2.321_049_732_530_421 * (3.0 * v.abs() / (8.0 * 1.160_524_866_265_211)).cbrt()
+}
+
+/// A covector from the elliptic coordinates (`docs/math/engel.md#elliptic-coordinates`) (σ, class, k, τ, p) and
+/// the time t; `neg` applies ψ (α < 0).
+pub fn from_elliptic(
+    class1: bool,
+    k: f64,
+    tau: f64,
+    p: f64,
+    sigma: f64,
+    s: f64,
+    neg: bool,
+) -> (Covector, f64) {
+    let mc = (1.0 - k) * (1.0 + k);
+    let par = Parameter::from_mc(mc).unwrap();
+    let (l, t) = if class1 {
+        let u0 = tau - p;
+        let (sn, cn, dn) = par.sn_cn_dn(u0);
+        (
+            Covector::new(
+                2.0 * (k * sn).atan2(dn),
+                2.0 * k * sigma * cn,
+                sigma * sigma,
+            ),
+            2.0 * p / sigma,
+        )
+    } else {
+        let w0 = tau - p;
+        let (sn, cn, dn) = par.sn_cn_dn(w0);
+        (
+            Covector::new(
+                2.0 * (s * sn).atan2(cn),
+                2.0 * s * sigma * dn / k,
+                sigma * sigma,
+            ),
+            2.0 * k * p / sigma,
+        )
+    };
+    if neg {
+        (Covector::new(l.theta + PI, l.c, -l.alpha), t)
+    } else {
+        (l, t)
+    }
 }

@@ -2,8 +2,8 @@
 //! time (ε₂ in C1 for k ≤ k₀ and in C2, ε₁ in C1 for k > k₀, C6); the solver
 //! returns both.
 
+use crate::common::from_elliptic;
 use crate::common::*;
-use crate::roundtrip::from_elliptic;
 use hitch_elliptic::ellip_k_mc;
 use hitch_engel::{Covector, Multiplicity, cut_time, exp_map, p1_of_mc, solve_all};
 

@@ -1,55 +1,10 @@
 //! Round trips solve(Exp(λ, t)) for t < t_cut, over the hard regions.
 
 use crate::common::*;
-use hitch_elliptic::Parameter;
 use hitch_engel::{Covector, cut_time, exp_map, p1_of_mc, solve};
-use std::f64::consts::PI;
 
 /// Tolerance of the round trips: relative length error.
 const ROUND_TRIP_LENGTH: f64 = 1e-9;
-
-/// A covector from the elliptic coordinates (`docs/math/engel.md#elliptic-coordinates`) (σ, class, k, τ, p) and
-/// the time t; `neg` applies ψ (α < 0).
-pub fn from_elliptic(
-    class1: bool,
-    k: f64,
-    tau: f64,
-    p: f64,
-    sigma: f64,
-    s: f64,
-    neg: bool,
-) -> (Covector, f64) {
-    let mc = (1.0 - k) * (1.0 + k);
-    let par = Parameter::from_mc(mc).unwrap();
-    let (l, t) = if class1 {
-        let u0 = tau - p;
-        let (sn, cn, dn) = par.sn_cn_dn(u0);
-        (
-            Covector::new(
-                2.0 * (k * sn).atan2(dn),
-                2.0 * k * sigma * cn,
-                sigma * sigma,
-            ),
-            2.0 * p / sigma,
-        )
-    } else {
-        let w0 = tau - p;
-        let (sn, cn, dn) = par.sn_cn_dn(w0);
-        (
-            Covector::new(
-                2.0 * (s * sn).atan2(cn),
-                2.0 * s * sigma * dn / k,
-                sigma * sigma,
-            ),
-            2.0 * k * p / sigma,
-        )
-    };
-    if neg {
-        (Covector::new(l.theta + PI, l.c, -l.alpha), t)
-    } else {
-        (l, t)
-    }
-}
 
 /// Draw a case of the given region.
 pub fn case(rng: &mut Rng, region: usize) -> (Covector, f64) {

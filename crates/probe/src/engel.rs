@@ -12,12 +12,12 @@ mod common;
 
 use crate::Probe;
 use anyhow::{Result, bail};
-use common::{eight_length, integrate_controls_richardson, near_eight_target, scaled_dist};
+use common::{
+    eight_length, from_elliptic, integrate_controls_richardson, near_eight_target, scaled_dist,
+};
 use hitch_core::Rng;
-use hitch_elliptic::Parameter;
 use hitch_engel::group::{homogeneous_norm, inverse, product};
 use hitch_engel::{Covector, STAGES, SolveOptions, cut_time, exp_map, p1_of_mc, solve, solve_with};
-use std::f64::consts::PI;
 use std::time::Instant;
 
 pub(crate) fn probes() -> Vec<Probe> {
@@ -262,46 +262,6 @@ fn percentiles(args: &[String]) -> Result<()> {
     Ok(())
 }
 
-fn from_elliptic(
-    class1: bool,
-    k: f64,
-    tau: f64,
-    p: f64,
-    sigma: f64,
-    s: f64,
-    neg: bool,
-) -> (Covector, f64) {
-    let mc = (1.0 - k) * (1.0 + k);
-    let par = Parameter::from_mc(mc).unwrap();
-    let (l, t) = if class1 {
-        let u0 = tau - p;
-        let (sn, cn, dn) = par.sn_cn_dn(u0);
-        (
-            Covector::new(
-                2.0 * (k * sn).atan2(dn),
-                2.0 * k * sigma * cn,
-                sigma * sigma,
-            ),
-            2.0 * p / sigma,
-        )
-    } else {
-        let w0 = tau - p;
-        let (sn, cn, dn) = par.sn_cn_dn(w0);
-        (
-            Covector::new(
-                2.0 * (s * sn).atan2(cn),
-                2.0 * s * sigma * dn / k,
-                sigma * sigma,
-            ),
-            2.0 * k * p / sigma,
-        )
-    };
-    if neg {
-        (Covector::new(l.theta + PI, l.c, -l.alpha), t)
-    } else {
-        (l, t)
-    }
-}
 fn case(rng: &mut Rng, region: usize) -> (Covector, f64, String) {
     let sigma = 10f64.powf(rng.uniform(-3.0, 3.0));
     let neg = rng.unit() < 0.5;

@@ -75,3 +75,35 @@ fn a_full_disk_is_a_one_line_error() {
         assert!(err.starts_with("error:"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn negative_values_reach_the_command_with_or_without_equals() {
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/parallel_parking.toml"
+    );
+    for args in [
+        &["plan", scenario, "--time-limit", "-1"][..],
+        &["plan", scenario, "--time-limit=-1"][..],
+    ] {
+        let out = hitch(args)
+            .stdout(Stdio::null())
+            .output()
+            .expect("run the hitch binary");
+        let err = String::from_utf8_lossy(&out.stderr);
+        // hitch's own check names the flag and the value; clap's "unexpected
+        // argument" with its tip would mean the value never arrived.
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("--time-limit -1"), "{args:?}: {err}");
+        assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
+    }
+    let out = hitch(&[
+        "dubins", "--from", "0,0,0", "--to", "1,1,0", "--radius", "-2",
+    ])
+    .stdout(Stdio::null())
+    .output()
+    .expect("run the hitch binary");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(!err.contains("unexpected argument"), "{err}");
+}

@@ -26,28 +26,39 @@ pub(crate) struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Print a table of Jacobi elliptic functions and integrals.
+    #[command(allow_negative_numbers = true)]
     Elliptic(elliptic::Args),
     /// Simulate the robot with a trailer under a control table (JSON or CSV).
+    #[command(allow_negative_numbers = true)]
     Simulate(simulate::Args),
     /// Shortest forward path of the car between two poses (Dubins).
+    #[command(allow_negative_numbers = true)]
     Dubins(car::Args),
     /// Shortest forward path of the car to a point, final heading free (Markov).
+    #[command(allow_negative_numbers = true)]
     Markov(car::Args),
     /// Shortest path of the car driving forward and backward (Reeds–Shepp).
+    #[command(allow_negative_numbers = true)]
     ReedsShepp(car::RsArgs),
     /// Optimal geodesic of the Engel group from 0 to a point x,y,z,v.
+    #[command(allow_negative_numbers = true)]
     Engel(engel::Args),
     /// The seed paper's eight examples: table (Markdown, JSON) and SVGs.
+    #[command(allow_negative_numbers = true)]
     Paper(paper::Args),
     /// Plan a motion of the robot with a trailer between two poses.
+    #[command(allow_negative_numbers = true)]
     Park(park::Args),
     /// Change the trailer angle only (x = y = θ = 0 at both ends).
+    #[command(allow_negative_numbers = true)]
     Repark(park::RepArgs),
     /// Optimal differential-drive path (sub-Riemannian geodesic on SE(2)).
     Se2(se2::Se2Args),
     /// Optimal Euler elastica of a given length (minimum ∫u²).
+    #[command(allow_negative_numbers = true)]
     Elastica(se2::ElasticaArgs),
     /// Plan a collision-free path among obstacles from a scenario file (TOML).
+    #[command(allow_negative_numbers = true)]
     Plan(plan::Args),
 }
 

@@ -107,3 +107,28 @@ fn negative_values_reach_the_command_with_or_without_equals() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(!err.contains("unexpected argument"), "{err}");
 }
+
+#[test]
+fn an_unusable_output_folder_fails_before_the_work() {
+    // A regular file where the folder should be: `paper` must refuse at
+    // once — nothing of the table is printed, which it prints only after
+    // solving the eight examples.
+    let dir = std::env::temp_dir().join(format!("hitch-cli-output-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let file = dir.join("not-a-folder");
+    std::fs::write(&file, b"x").expect("a temporary file");
+    let out_dir = file.join("paper-out");
+    let out = hitch(&["paper", "--out", out_dir.to_str().expect("a UTF-8 path")])
+        .stdout(Stdio::piped())
+        .output()
+        .expect("run the hitch binary");
+    let _ = std::fs::remove_dir_all(&dir);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("creating"), "{err}");
+    assert!(
+        out.stdout.is_empty(),
+        "the run started: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}

@@ -24,8 +24,13 @@ pub(crate) struct Args {
 /// Run `hitch paper`.
 pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     let t0 = std::time::Instant::now();
-    let rows = run_all()?;
+    // The output folder is made and tried before the run, so an
+    // unwritable place fails at once, not after the whole table.
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let probe = a.out.join(".hitch-write-test");
+    std::fs::write(&probe, b"").with_context(|| format!("writing into {}", a.out.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    let rows = run_all()?;
     let md = markdown(&rows);
     print!("{md}");
     let mut doc = String::from("# hitch paper: the seed paper's eight examples\n\n");

@@ -236,3 +236,52 @@ pub fn from_elliptic(
         (l, t)
     }
 }
+
+/// A round-trip case of `region` (0 generic, 1 k → 1, 2 k → 0, 3 next to
+/// the cut time, 4 the ε-fixed geodesics x z = 0): covector, time, and a
+/// label of its elliptic coordinates.
+pub fn round_trip_case(rng: &mut Rng, region: usize) -> (Covector, f64, String) {
+    let sigma = 10f64.powf(rng.uniform(-3.0, 3.0));
+    let neg = rng.unit() < 0.5;
+    let s = rng.sign();
+    let class1 = rng.unit() < 0.6;
+    let mut frac = rng.uniform(0.02, 0.98);
+    let k = match region {
+        0 => rng.uniform(0.02, 0.98),
+        1 => 1.0 - 10f64.powf(-rng.uniform(2.0, 9.0)),
+        2 => 10f64.powf(-rng.uniform(2.0, 6.0)),
+        3 => {
+            frac = 1.0 - 10f64.powf(-rng.uniform(2.0, 5.0));
+            rng.uniform(0.02, 0.995)
+        }
+        _ => rng.uniform(0.05, 0.98),
+    };
+    let mc = (1.0 - k) * (1.0 + k);
+    let kk = hitch_elliptic::ellip_k_mc(mc);
+    let (tau, p) = if class1 {
+        let tau = if region == 4 {
+            kk * (rng.next_u64() % 4) as f64
+        } else {
+            rng.uniform(0.0, 4.0 * kk)
+        };
+        (tau, frac * hitch_engel::p1_of_mc(mc))
+    } else {
+        let tau = if region == 4 {
+            kk * (rng.next_u64() % 2) as f64
+        } else {
+            rng.uniform(0.0, 2.0 * kk)
+        };
+        (tau, frac * kk)
+    };
+    let (l, t) = from_elliptic(class1, k, tau, p, sigma, s, neg);
+    (
+        l,
+        t,
+        format!(
+            "C{} k={k:.3e} 1-k={:.2e} tau/K={:.4} frac={frac:.6} neg={neg}",
+            if class1 { 1 } else { 2 },
+            1.0 - k,
+            tau / kk
+        ),
+    )
+}

@@ -1,47 +1,16 @@
 //! Round trips solve(Exp(λ, t)) for t < t_cut, over the hard regions.
 
 use crate::common::*;
-use hitch_engel::{Covector, cut_time, exp_map, p1_of_mc, solve};
+use hitch_engel::{Covector, cut_time, exp_map, solve};
 
 /// Tolerance of the round trips: relative length error.
 const ROUND_TRIP_LENGTH: f64 = 1e-9;
 
-/// Draw a case of the given region.
+/// Draw a case of the given region (`common::round_trip_case` without its
+/// label).
 pub fn case(rng: &mut Rng, region: usize) -> (Covector, f64) {
-    let sigma = 10f64.powf(rng.uniform(-3.0, 3.0));
-    let neg = rng.unit() < 0.5;
-    let s = rng.sign();
-    let class1 = rng.unit() < 0.6;
-    let mut frac = rng.uniform(0.02, 0.98);
-    let k = match region {
-        0 => rng.uniform(0.02, 0.98),
-        1 => 1.0 - 10f64.powf(-rng.uniform(2.0, 9.0)),
-        2 => 10f64.powf(-rng.uniform(2.0, 6.0)),
-        3 => {
-            frac = 1.0 - 10f64.powf(-rng.uniform(2.0, 5.0));
-            rng.uniform(0.02, 0.995)
-        }
-        _ => rng.uniform(0.05, 0.98),
-    };
-    let mc = (1.0 - k) * (1.0 + k);
-    let kk = hitch_elliptic::ellip_k_mc(mc);
-    let (tau, p) = if class1 {
-        let tau = if region == 4 {
-            // x z = 0: ε-fixed geodesics (τ ∈ {0, K, 2K, 3K}).
-            kk * (rng.next_u64() % 4) as f64
-        } else {
-            rng.uniform(0.0, 4.0 * kk)
-        };
-        (tau, frac * p1_of_mc(mc))
-    } else {
-        let tau = if region == 4 {
-            kk * (rng.next_u64() % 2) as f64
-        } else {
-            rng.uniform(0.0, 2.0 * kk)
-        };
-        (tau, frac * kk)
-    };
-    from_elliptic(class1, k, tau, p, sigma, s, neg)
+    let (l, t, _) = round_trip_case(rng, region);
+    (l, t)
 }
 
 /// Within ε < 0.3 of the abnormal lines (0, ±T, 0, ±T³/6) at the scale of

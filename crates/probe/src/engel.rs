@@ -13,11 +13,11 @@ mod common;
 use crate::Probe;
 use anyhow::{Result, bail};
 use common::{
-    eight_length, from_elliptic, integrate_controls_richardson, near_eight_target, scaled_dist,
+    eight_length, integrate_controls_richardson, near_eight_target, round_trip_case, scaled_dist,
 };
 use hitch_core::Rng;
 use hitch_engel::group::{homogeneous_norm, inverse, product};
-use hitch_engel::{Covector, STAGES, SolveOptions, cut_time, exp_map, p1_of_mc, solve, solve_with};
+use hitch_engel::{STAGES, SolveOptions, cut_time, exp_map, solve, solve_with};
 use std::time::Instant;
 
 pub(crate) fn probes() -> Vec<Probe> {
@@ -262,52 +262,6 @@ fn percentiles(args: &[String]) -> Result<()> {
     Ok(())
 }
 
-fn case(rng: &mut Rng, region: usize) -> (Covector, f64, String) {
-    let sigma = 10f64.powf(rng.uniform(-3.0, 3.0));
-    let neg = rng.unit() < 0.5;
-    let s = rng.sign();
-    let class1 = rng.unit() < 0.6;
-    let mut frac = rng.uniform(0.02, 0.98);
-    let k = match region {
-        0 => rng.uniform(0.02, 0.98),
-        1 => 1.0 - 10f64.powf(-rng.uniform(2.0, 9.0)),
-        2 => 10f64.powf(-rng.uniform(2.0, 6.0)),
-        3 => {
-            frac = 1.0 - 10f64.powf(-rng.uniform(2.0, 5.0));
-            rng.uniform(0.02, 0.995)
-        }
-        _ => rng.uniform(0.05, 0.98),
-    };
-    let mc = (1.0 - k) * (1.0 + k);
-    let kk = hitch_elliptic::ellip_k_mc(mc);
-    let (tau, p) = if class1 {
-        let tau = if region == 4 {
-            kk * (rng.next_u64() % 4) as f64
-        } else {
-            rng.uniform(0.0, 4.0 * kk)
-        };
-        (tau, frac * p1_of_mc(mc))
-    } else {
-        let tau = if region == 4 {
-            kk * (rng.next_u64() % 2) as f64
-        } else {
-            rng.uniform(0.0, 2.0 * kk)
-        };
-        (tau, frac * kk)
-    };
-    let (l, t) = from_elliptic(class1, k, tau, p, sigma, s, neg);
-    (
-        l,
-        t,
-        format!(
-            "C{} k={k:.3e} 1-k={:.2e} tau/K={:.4} frac={frac:.6} neg={neg}",
-            if class1 { 1 } else { 2 },
-            1.0 - k,
-            tau / kk
-        ),
-    )
-}
-
 /// `round-trips [case]`: the draws of the round-trip test (seed `$SEED`,
 /// default 2024); lists the cases whose length misses by more than 1e-9.
 fn round_trips(args: &[String]) -> Result<()> {
@@ -323,7 +277,7 @@ fn round_trips(args: &[String]) -> Result<()> {
     let mut tmax = 0.0f64;
     for region in 0..5 {
         for _ in 0..440 {
-            let (l, t, desc) = case(&mut rng, region);
+            let (l, t, desc) = round_trip_case(&mut rng, region);
             idx += 1;
             if only.is_some_and(|o| o != idx) {
                 continue;

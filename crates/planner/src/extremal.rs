@@ -125,27 +125,33 @@ fn controls_of(lr: f64, lt: f64, z: &[f64; 8]) -> (f64, f64) {
     (h1, h2)
 }
 
+/// One classical RK4 step of length `h` of the Hamiltonian system.
+fn rk4_step(lr: f64, lt: f64, mut z: [f64; 8], h: f64) -> [f64; 8] {
+    let k1 = rhs(lr, lt, &z);
+    let mut t = z;
+    for i in 0..8 {
+        t[i] = z[i] + 0.5 * h * k1[i];
+    }
+    let k2 = rhs(lr, lt, &t);
+    for i in 0..8 {
+        t[i] = z[i] + 0.5 * h * k2[i];
+    }
+    let k3 = rhs(lr, lt, &t);
+    for i in 0..8 {
+        t[i] = z[i] + h * k3[i];
+    }
+    let k4 = rhs(lr, lt, &t);
+    for i in 0..8 {
+        z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    z
+}
+
 /// RK4 flow of the Hamiltonian system over `steps` steps of `1/NODES`.
 pub(crate) fn flow(lr: f64, lt: f64, mut z: [f64; 8], steps: usize) -> [f64; 8] {
     let h = 1.0 / NODES as f64;
     for _ in 0..steps {
-        let k1 = rhs(lr, lt, &z);
-        let mut t = z;
-        for i in 0..8 {
-            t[i] = z[i] + 0.5 * h * k1[i];
-        }
-        let k2 = rhs(lr, lt, &t);
-        for i in 0..8 {
-            t[i] = z[i] + 0.5 * h * k2[i];
-        }
-        let k3 = rhs(lr, lt, &t);
-        for i in 0..8 {
-            t[i] = z[i] + h * k3[i];
-        }
-        let k4 = rhs(lr, lt, &t);
-        for i in 0..8 {
-            z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
+        z = rk4_step(lr, lt, z, h);
     }
     z
 }
@@ -176,23 +182,7 @@ pub(crate) fn shoot_n(
         us.push(controls_of(lr, lt, &z));
     }
     for _ in 0..nodes {
-        let k1 = rhs(lr, lt, &z);
-        let mut t = z;
-        for i in 0..8 {
-            t[i] = z[i] + 0.5 * h * k1[i];
-        }
-        let k2 = rhs(lr, lt, &t);
-        for i in 0..8 {
-            t[i] = z[i] + 0.5 * h * k2[i];
-        }
-        let k3 = rhs(lr, lt, &t);
-        for i in 0..8 {
-            t[i] = z[i] + h * k3[i];
-        }
-        let k4 = rhs(lr, lt, &t);
-        for i in 0..8 {
-            z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
+        z = rk4_step(lr, lt, z, h);
         if keep {
             us.push(controls_of(lr, lt, &z));
         }

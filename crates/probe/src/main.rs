@@ -8,6 +8,7 @@
 mod car;
 mod elliptic;
 mod engel;
+mod families;
 mod planner;
 mod se2;
 mod world;
@@ -30,6 +31,7 @@ fn all() -> Vec<Probe> {
     v.extend(engel::probes());
     v.extend(planner::probes());
     v.extend(world::probes());
+    v.extend(families::probes());
     v
 }
 

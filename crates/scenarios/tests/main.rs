@@ -146,3 +146,25 @@ fn unknown_family_is_a_typed_error() {
     let e = hitch_scenarios::generate_family("parking-lot", SEED, 1).unwrap_err();
     assert!(e.to_string().contains("parking-lot") && e.to_string().contains("corridor"));
 }
+
+#[test]
+fn a_problem_does_not_depend_on_how_many_are_drawn() {
+    for f in FAMILIES {
+        let few = hitch_scenarios::generate_family(f.name, SEED, 3).unwrap();
+        let all = hitch_scenarios::generate_family(f.name, SEED, 5).unwrap();
+        for (a, b) in few.iter().zip(&all) {
+            assert_eq!(a.toml, b.toml, "{} {}", f.name, a.index);
+            assert!(a.maps == b.maps);
+        }
+        // Another seed draws other problems (the header, which names the
+        // seed, left out).
+        let body = |t: &str| -> String {
+            t.lines()
+                .filter(|l| !l.starts_with('#'))
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        let other = hitch_scenarios::generate_family(f.name, SEED + 1, 1).unwrap();
+        assert_ne!(body(&other[0].toml), body(&few[0].toml), "{}", f.name);
+    }
+}

@@ -132,6 +132,7 @@ pub mod prec;
 mod query;
 pub mod repark;
 mod samples;
+pub mod steer;
 pub mod step;
 
 pub use error::PlannerError;

@@ -13,6 +13,7 @@ pub(crate) mod park;
 pub(crate) mod plan;
 pub(crate) mod se2;
 pub(crate) mod simulate;
+pub(crate) mod steer;
 
 /// Optimal motion planning for a car and a car with a trailer, by
 /// sub-Riemannian geometry.

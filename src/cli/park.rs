@@ -36,6 +36,17 @@ pub(crate) enum CoordsArg {
     Privileged,
 }
 
+/// Steering method of `hitch park`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum SteerArg {
+    /// hitch's sub-Riemannian steering (`--method`).
+    Sr,
+    /// Laumond: piecewise-constant controls (Lafferriere–Sussmann), iterated.
+    Piecewise,
+    /// Laumond: sinusoidal controls (Murray–Sastry; chained form for l_r = 0), iterated.
+    Sinusoidal,
+}
+
 /// Options shared by `park` and `repark`.
 #[derive(clap::Args, Debug)]
 pub(crate) struct Common {
@@ -82,6 +93,9 @@ pub(crate) struct Args {
     /// Goal pose `x,y,θ,φ`.
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) to: String,
+    /// Steering method: sr (hitch's, with --method), piecewise or sinusoidal.
+    #[arg(long, value_enum, default_value = "sr")]
+    pub(crate) steer: SteerArg,
     #[command(flatten)]
     pub(crate) common: Common,
 }
@@ -238,6 +252,9 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         TrailerPose::new(x0, y0, t0, p0),
         TrailerPose::new(x1, y1, t1, p1),
     );
+    if a.steer != SteerArg::Sr {
+        return crate::cli::steer::run(a.steer, &r, q0, q1, &o, &a.common);
+    }
     if matches!(a.common.method, MethodArg::Optimal) {
         hitch_planner::warm_up();
         return optimal(

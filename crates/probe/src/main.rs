@@ -10,6 +10,7 @@ mod elliptic;
 mod engel;
 mod planner;
 mod se2;
+mod steering;
 mod world;
 
 use anyhow::{Result, bail};
@@ -30,6 +31,7 @@ fn all() -> Vec<Probe> {
     v.extend(engel::probes());
     v.extend(planner::probes());
     v.extend(world::probes());
+    v.extend(steering::probes());
     v
 }
 

@@ -1,0 +1,201 @@
+//! Probes of the steering methods side by side: hitch's exact
+//! sub-Riemannian steering and Laumond's piecewise-constant and sinusoidal
+//! steering (`hitch_planner::steer`), on the seed paper's eight examples and
+//! on seeded random queries. Run as `cargo run --release -p hitch-probe --
+//! steering compare [--limit N] [--seed S]`.
+
+use std::time::Instant;
+
+use hitch_planner::prec::TARGET_ERROR;
+use hitch_planner::steer::{SteerMethod, SteerOptions, law_figures, max_abs_phi, steer};
+use hitch_planner::{PlanOptions, Query};
+use hitch_trailer::TrailerRobot;
+
+use crate::Probe;
+
+#[path = "../../../src/cli/paper/paper_examples.rs"]
+mod paper_examples;
+#[path = "../../planner/tests/common/random_queries.rs"]
+mod random_queries_data;
+
+pub(crate) fn probes() -> Vec<Probe> {
+    vec![Probe {
+        area: "steering",
+        name: "compare",
+        about: "exact SR vs piecewise-constant vs sinusoidal steering: paper examples and seeded random queries [--limit N] [--seed S]",
+        run: compare,
+    }]
+}
+
+/// What one method did on one query.
+#[derive(Debug, Clone, Copy)]
+struct Outcome {
+    ok: bool,
+    iterations: usize,
+    cost: f64,
+    box_time: f64,
+    cusps: usize,
+    max_phi: f64,
+    seconds: f64,
+}
+
+const METHODS: [&str; 3] = ["exact SR", "piecewise", "sinusoidal"];
+
+fn run_one(q: &Query, m: usize) -> Outcome {
+    let t = Instant::now();
+    let fail = |s: f64| Outcome {
+        ok: false,
+        iterations: 0,
+        cost: f64::NAN,
+        box_time: f64::NAN,
+        cusps: 0,
+        max_phi: f64::NAN,
+        seconds: s,
+    };
+    if m == 0 {
+        let Ok(p) = q.plan(&PlanOptions::default()) else {
+            return fail(t.elapsed().as_secs_f64());
+        };
+        let seconds = t.elapsed().as_secs_f64();
+        let (Ok(law), Ok(traj)) = (p.law(), p.trajectory()) else {
+            return fail(seconds);
+        };
+        let f = law_figures(&law);
+        return Outcome {
+            ok: p.error <= TARGET_ERROR,
+            iterations: p.iterations,
+            cost: p.cost,
+            box_time: f.box_time,
+            cusps: f.cusps,
+            max_phi: max_abs_phi(&traj),
+            seconds,
+        };
+    }
+    let method = if m == 1 {
+        SteerMethod::Piecewise
+    } else {
+        SteerMethod::Sinusoidal
+    };
+    let Ok(p) = steer(q, method, &SteerOptions::default()) else {
+        return fail(t.elapsed().as_secs_f64());
+    };
+    let seconds = t.elapsed().as_secs_f64();
+    let f = law_figures(&p.law);
+    let max_phi = match p.trajectory() {
+        Ok(Some(tr)) => max_abs_phi(&tr),
+        _ => hitch_trailer::wrap_angle(q.start.phi).abs(),
+    };
+    Outcome {
+        ok: p.error <= TARGET_ERROR,
+        iterations: p.iterations,
+        cost: f.cost,
+        box_time: f.box_time,
+        cusps: f.cusps,
+        max_phi,
+        seconds,
+    }
+}
+
+fn quantile(v: &mut [f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+fn summary(name: &str, rows: &[Outcome]) {
+    let n = rows.len();
+    let ok: Vec<&Outcome> = rows.iter().filter(|o| o.ok).collect();
+    let med = |f: &dyn Fn(&Outcome) -> f64| {
+        let mut v: Vec<f64> = ok.iter().map(|o| f(o)).collect();
+        quantile(&mut v, 0.5)
+    };
+    let mut t: Vec<f64> = rows.iter().map(|o| o.seconds * 1e3).collect();
+    println!(
+        "| {name} | {}/{n} ({:.1} %) | {:.0} | {:.3} | {:.3} | {:.0} | {:.3} | {:.2} / {:.2} / {:.1} |",
+        ok.len(),
+        100.0 * ok.len() as f64 / n.max(1) as f64,
+        med(&|o| o.iterations as f64),
+        med(&|o| o.cost),
+        med(&|o| o.box_time),
+        med(&|o| o.cusps as f64),
+        med(&|o| o.max_phi),
+        quantile(&mut t, 0.5),
+        quantile(&mut t, 0.9),
+        quantile(&mut t, 1.0),
+    );
+}
+
+fn compare(args: &[String]) -> anyhow::Result<()> {
+    let mut limit = 1000usize;
+    let mut seed = 7u64;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--limit" => limit = it.next().and_then(|s| s.parse().ok()).unwrap_or(limit),
+            "--seed" => seed = it.next().and_then(|s| s.parse().ok()).unwrap_or(seed),
+            other => anyhow::bail!("unknown argument {other} (--limit N, --seed S)"),
+        }
+    }
+    hitch_planner::warm_up();
+    println!(
+        "command: cargo run --release -p hitch-probe -- steering compare --limit {limit} --seed {seed}\n"
+    );
+    println!(
+        "Paper's eight examples (cost ∫√(u₁²+u₂²) with α = 1; ✗ = ε > 1e-9 after iteration):\n"
+    );
+    println!("| figure | l_r, l_t | exact SR | piecewise | sinusoidal |");
+    println!("|---|---|---|---|---|");
+    for ex in paper_examples::examples() {
+        let robot = TrailerRobot::new(ex.lengths.0, ex.lengths.1)?;
+        let q = Query::new(robot, ex.start, ex.goal);
+        let cells: Vec<String> = (0..3)
+            .map(|m| {
+                let o = run_one(&q, m);
+                if o.ok {
+                    format!("{:.3} ({} it, {} cusps)", o.cost, o.iterations, o.cusps)
+                } else {
+                    "✗".to_string()
+                }
+            })
+            .collect();
+        println!(
+            "| {} | {}, {} | {} | {} | {} |",
+            ex.figure, ex.lengths.0, ex.lengths.1, cells[0], cells[1], cells[2]
+        );
+    }
+    // The random set as drawn, and the same queries with l_r = 0 (where
+    // the chained form applies; a drawn l_r is never exactly 0).
+    for zero in [false, true] {
+        let mut rows: Vec<Vec<Outcome>> = vec![vec![]; 3];
+        for i in 0..limit {
+            let (robot, q0, q1) = random_queries_data::random_query(seed, i as u64);
+            let robot = if zero {
+                TrailerRobot::new(0.0, robot.l_t())?
+            } else {
+                robot
+            };
+            let q = Query::new(robot, q0, q1);
+            for (m, r) in rows.iter_mut().enumerate() {
+                r.push(run_one(&q, m));
+            }
+        }
+        println!(
+            "\n{limit} random queries (seed {seed}; {}, l_t ∈ [1, 5], goals as in the planner's random set). Medians over the successes; time per query median / p90 / worst over all:\n",
+            if zero {
+                "the same with l_r = 0"
+            } else {
+                "l_r ∈ [0, 3]"
+            }
+        );
+        println!(
+            "| method | success | iterations | cost | time at abs(u)∞ ≤ 1 | cusps | max abs φ | ms per query |"
+        );
+        println!("|---|---|---|---|---|---|---|---|");
+        for (m, r) in rows.iter().enumerate() {
+            summary(METHODS[m], r);
+        }
+    }
+    Ok(())
+}

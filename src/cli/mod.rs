@@ -14,6 +14,7 @@ pub(crate) mod plan;
 pub(crate) mod se2;
 pub(crate) mod simulate;
 pub(crate) mod steer;
+pub(crate) mod time_optimal;
 
 /// Optimal motion planning for a car and a car with a trailer, by
 /// sub-Riemannian geometry.
@@ -61,6 +62,9 @@ enum Command {
     /// Plan a collision-free path among obstacles from a scenario file (TOML).
     #[command(allow_negative_numbers = true)]
     Plan(plan::Args),
+    /// Time-optimal motion of the trailer (l_r = 0, l_t = 1, |u₁|, |u₂| ≤ 1).
+    #[command(allow_negative_numbers = true)]
+    TimeOptimal(time_optimal::Args),
 }
 
 /// Run the parsed command line.
@@ -78,5 +82,6 @@ pub(crate) fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Se2(a) => se2::run_se2(a),
         Command::Elastica(a) => se2::run_elastica(a),
         Command::Plan(a) => plan::run(a),
+        Command::TimeOptimal(a) => time_optimal::run(a),
     }
 }

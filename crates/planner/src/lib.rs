@@ -134,6 +134,7 @@ pub mod repark;
 mod samples;
 pub mod steer;
 pub mod step;
+pub mod time_optimal;
 
 pub use error::PlannerError;
 pub use plan::{Method, Plan, PlanOptions, Samples, plan, repark_plan};

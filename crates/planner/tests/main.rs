@@ -8,3 +8,4 @@ mod paper;
 mod random;
 mod short_arcs;
 mod steer;
+mod time_optimal;

@@ -1,0 +1,538 @@
+//! A numerical time-optimal solver for the trailer with `l_r = 0`,
+//! `l_t = 1` and box controls `(u₁, u₂) ∈ [−1, 1]²` (Chitsaz's problem,
+//! the seed paper's survey §1, §3).
+//!
+//! **Direct method**: `N` equal intervals of piecewise-constant controls
+//! `u_k = sin s_k` (the box built in) on a final time `T`; for a fixed `T`
+//! the end condition is solved by Levenberg–Marquardt
+//! ([`hitch_core::lm`], the workspace's one damped solver: the problem is
+//! 4 equations in `2N` unknowns, which LM's damping handles without an NLP
+//! crate), and `T` is bisected between a lower bound and the feasible time
+//! of hitch's exact sub-Riemannian plan reparametrized to `|u|∞ = 1`. The
+//! model integrates `x, y, θ` in closed form and `φ` by RK4; the last
+//! feasible controls are then polished on the true simulator
+//! (`rtol = atol = 1e-12`) so that the goal is reached with `ε ≤ 1e-9`.
+//!
+//! **Checks** on the result ([`Pontryagin`]): the end multiplier `ν` of the
+//! KKT conditions (least squares on the stationarity in the free
+//! controls and in `T`), the switching function `σ_{k,i} = ν·∂q(T)/∂u_{k,i}`
+//! against the saturated controls (`u = +1` needs `σ ≤ 0`), and the
+//! Hamiltonian `H_k = ν·∂q(T)/∂h_k` of every interval (constant, `= −1`
+//! with this normalization, at an extremal).
+//!
+//! **Lower bound** ([`lower_bound`]): `|u₁| ≤ 1` bounds the speed of the
+//! robot's reference point, `|u₂| ≤ 1` its turning rate and, with
+//! `l_t = 1`, `|ψ̇| = |u₁ sin φ| ≤ 1` the trailer's: `T ≥ max(|Δp|,
+//! |Δθ|, |Δψ|)` (`docs/math/time-optimal.md`).
+//!
+//! Not done: the refinement by shooting on the bang/singular structure
+//! (switching times as unknowns); [`TimeOptimal::structure`] reports the
+//! structure of the direct solution.
+
+use hitch_core::lm::{self, FnProblem, Options, Scaling};
+use hitch_trailer::{ControlLaw, ControlTable, SimOptions, TrailerPose, TrailerRobot};
+use nalgebra::{DMatrix, DVector, Vector4};
+use serde::{Deserialize, Serialize};
+
+use crate::prec::{SIM_TOL, TARGET_ERROR};
+use crate::{PlanOptions, PlannerError, Query};
+
+/// Options of [`time_optimal`]. `Default`: 24 intervals, 24 bisections.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TimeOptimalOptions {
+    /// Intervals `N` of the direct method.
+    pub intervals: usize,
+    /// Bisection steps on `T`.
+    pub bisections: usize,
+}
+
+impl Default for TimeOptimalOptions {
+    fn default() -> Self {
+        Self {
+            intervals: 24,
+            bisections: 24,
+        }
+    }
+}
+
+/// The kind of one control on one interval.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Arc {
+    /// `u = +1`.
+    Plus,
+    /// `u = −1`.
+    Minus,
+    /// `|u| < 1` (singular or a transition).
+    Interior,
+}
+
+impl Arc {
+    fn of(u: f64) -> Self {
+        if u >= 1.0 - SATURATED {
+            Arc::Plus
+        } else if u <= -1.0 + SATURATED {
+            Arc::Minus
+        } else {
+            Arc::Interior
+        }
+    }
+    fn letter(self) -> char {
+        match self {
+            Arc::Plus => '+',
+            Arc::Minus => '-',
+            Arc::Interior => 's',
+        }
+    }
+}
+
+/// A control counts as saturated within this of `±1`.
+pub const SATURATED: f64 = 1e-3;
+
+/// The Pontryagin checks of a direct solution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Pontryagin {
+    /// The end multiplier `ν`.
+    pub nu: [f64; 4],
+    /// Residual of the KKT stationarity (free controls and `T`), relative.
+    pub stationarity: f64,
+    /// Saturated controls whose switching function has the sign the
+    /// maximum principle demands, over those with `|σ| > 1e-6·max|σ|`.
+    pub sign_agreement: (usize, usize),
+    /// `H_k` per interval (`−1` at an extremal).
+    pub hamiltonian: Vec<f64>,
+    /// `max_k |H_k − mean H|`.
+    pub hamiltonian_spread: f64,
+}
+
+/// The answer of [`time_optimal`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeOptimal {
+    /// The start.
+    pub start: TrailerPose,
+    /// The goal.
+    pub goal: TrailerPose,
+    /// The final time `T`.
+    pub time: f64,
+    /// The controls on the `N` equal intervals of length `T/N`.
+    pub controls: Vec<(f64, f64)>,
+    /// The reached pose (true simulator, `rtol = atol = 1e-12`).
+    pub reached: TrailerPose,
+    /// `ε`.
+    pub error: f64,
+    /// [`lower_bound`].
+    pub lower_bound: f64,
+    /// The time of hitch's exact sub-Riemannian plan at `|u|∞ = 1` (the
+    /// bisection's upper end).
+    pub sr_time: f64,
+    /// `(u₁, u₂)` arcs per interval.
+    pub structure: Vec<(Arc, Arc)>,
+    /// The checks.
+    pub pontryagin: Pontryagin,
+}
+
+impl TimeOptimal {
+    /// The controls as a table.
+    ///
+    /// # Errors
+    /// Never for a solver result (kept fallible for the table's checks).
+    pub fn table(&self) -> Result<ControlTable, PlannerError> {
+        let h = self.time / self.controls.len() as f64;
+        Ok(ControlTable::piecewise_constant(
+            &vec![h; self.controls.len()],
+            &self.controls,
+        )?)
+    }
+
+    /// The structure as a word, runs merged: e.g. `u1: +(12) -(28)`.
+    pub fn structure_text(&self) -> String {
+        let word = |f: &dyn Fn(&(Arc, Arc)) -> Arc| {
+            let mut out: Vec<(char, usize)> = vec![];
+            for a in &self.structure {
+                let c = f(a).letter();
+                match out.last_mut() {
+                    Some((d, n)) if *d == c => *n += 1,
+                    _ => out.push((c, 1)),
+                }
+            }
+            out.iter()
+                .map(|(c, n)| format!("{c}({n})"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        format!("u1: {}; u2: {}", word(&|a| a.0), word(&|a| a.1))
+    }
+}
+
+/// The robot of the problem: `l_r = 0`, `l_t = 1`.
+///
+/// # Errors
+/// Never (kept fallible for the robot's checks).
+pub fn robot() -> Result<TrailerRobot, PlannerError> {
+    Ok(TrailerRobot::new(0.0, 1.0)?)
+}
+
+/// `max(|Δp|, |Δθ|, |Δψ|)`, angles mod 2π, `ψ = θ + φ`: no motion under
+/// `|u₁|, |u₂| ≤ 1` with `l_t = 1` is faster.
+pub fn lower_bound(start: &TrailerPose, goal: &TrailerPose) -> f64 {
+    let w = hitch_trailer::wrap_angle;
+    let dp = (goal.x - start.x).hypot(goal.y - start.y);
+    let dth = w(goal.theta - start.theta).abs();
+    let dpsi = w(goal.theta + goal.phi - start.theta - start.phi).abs();
+    dp.max(dth).max(dpsi)
+}
+
+/// RK4 substeps per interval of the model.
+const SUBSTEPS: usize = 12;
+
+/// The model's end point from `q` under the constant `(u₁, u₂)` for `h`
+/// (`x, y, θ` exact, `φ` by RK4).
+fn interval(q: &Vector4<f64>, u1: f64, u2: f64, h: f64) -> Vector4<f64> {
+    let th1 = q[2] + u2 * h;
+    let (dx, dy) = if (u2 * h).abs() > 1e-8 {
+        (
+            u1 * (th1.sin() - q[2].sin()) / u2,
+            -u1 * (th1.cos() - q[2].cos()) / u2,
+        )
+    } else {
+        let m = q[2] + 0.5 * u2 * h;
+        (u1 * h * m.cos(), u1 * h * m.sin())
+    };
+    let f = |p: f64| -u1 * p.sin() - u2;
+    let dt = h / SUBSTEPS as f64;
+    let mut p = q[3];
+    for _ in 0..SUBSTEPS {
+        let k1 = f(p);
+        let k2 = f(p + 0.5 * dt * k1);
+        let k3 = f(p + 0.5 * dt * k2);
+        let k4 = f(p + dt * k3);
+        p += dt * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+    }
+    Vector4::new(q[0] + dx, q[1] + dy, th1, p)
+}
+
+fn model_end(start: &TrailerPose, u: &[(f64, f64)], h: &[f64]) -> Vector4<f64> {
+    let mut q = start.to_vector();
+    for (k, &(u1, u2)) in u.iter().enumerate() {
+        q = interval(&q, u1, u2, h[k]);
+    }
+    q
+}
+
+fn residual_of(q: &Vector4<f64>, goal: &TrailerPose) -> Vector4<f64> {
+    TrailerPose::from_vector(q).difference(goal)
+}
+
+fn controls_of(s: &DVector<f64>) -> Vec<(f64, f64)> {
+    (0..s.len() / 2)
+        .map(|k| (s[2 * k].sin(), s[2 * k + 1].sin()))
+        .collect()
+}
+
+/// Solve the end condition at fixed `T` from `s0`; `Some(s)` on success.
+fn feasible(
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    t: f64,
+    s0: &DVector<f64>,
+    tol: f64,
+) -> Option<DVector<f64>> {
+    let n = s0.len() / 2;
+    let h = vec![t / n as f64; n];
+    let res = |s: &DVector<f64>| {
+        let r = residual_of(&model_end(start, &controls_of(s), &h), goal);
+        Some(DVector::from_column_slice(r.as_slice()))
+    };
+    let jac = |s: &DVector<f64>, _r: &DVector<f64>| {
+        let mut j = DMatrix::zeros(4, s.len());
+        let e = 1e-7;
+        for i in 0..s.len() {
+            let mut a = s.clone();
+            let mut b = s.clone();
+            a[i] += e;
+            b[i] -= e;
+            let ra = residual_of(&model_end(start, &controls_of(&a), &h), goal);
+            let rb = residual_of(&model_end(start, &controls_of(&b), &h), goal);
+            j.set_column(
+                i,
+                &DVector::from_column_slice(((ra - rb) / (2.0 * e)).as_slice()),
+            );
+        }
+        Some(j)
+    };
+    let mut p = FnProblem::new(res, jac);
+    let o = Options {
+        tolerance: tol,
+        max_iterations: 30,
+        lambda: 1e-3,
+        scaling: Scaling::Identity,
+        ..Options::default()
+    };
+    let rep = lm::solve(&mut p, s0.clone(), &o);
+    rep.converged().then_some(rep.x)
+}
+
+/// The start controls: hitch's exact plan reparametrized to `|u|∞ = 1`,
+/// averaged over `N` equal intervals of the new time; and that time.
+fn sr_start(
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    n: usize,
+) -> Result<(DVector<f64>, f64), PlannerError> {
+    let p = Query::new(robot()?, *start, *goal).plan(&PlanOptions::default())?;
+    let law = p.law()?;
+    // Fine samples of (dt, u) in the original time.
+    let mut samples = vec![];
+    for k in 0..law.segments() {
+        let (a, b) = law.segment(k);
+        let m = 200;
+        for i in 0..m {
+            let t = a + (b - a) * (i as f64 + 0.5) / m as f64;
+            samples.push(((b - a) / m as f64, law.control(k, t)));
+        }
+    }
+    let total: f64 = samples
+        .iter()
+        .map(|(dt, u)| dt * u.0.abs().max(u.1.abs()))
+        .sum();
+    let h = total / n as f64;
+    let mut s = DVector::zeros(2 * n);
+    let mut acc = vec![(0.0, 0.0, 0.0); n];
+    let mut tau = 0.0;
+    for (dt, u) in samples {
+        let m = u.0.abs().max(u.1.abs());
+        if m <= 0.0 {
+            continue;
+        }
+        let k = ((tau / h) as usize).min(n - 1);
+        let d = dt * m;
+        acc[k].0 += d * u.0 / m;
+        acc[k].1 += d * u.1 / m;
+        acc[k].2 += d;
+        tau += d;
+    }
+    for (k, a) in acc.iter().enumerate() {
+        let (u1, u2) = if a.2 > 0.0 {
+            (a.0 / a.2, a.1 / a.2)
+        } else {
+            (0.0, 0.0)
+        };
+        s[2 * k] = (u1.clamp(-0.999, 0.999)).asin();
+        s[2 * k + 1] = (u2.clamp(-0.999, 0.999)).asin();
+    }
+    Ok((s, total))
+}
+
+/// Polish the controls on the true simulator (Levenberg–Marquardt in the
+/// `s` parameters, finite differences).
+fn polish(
+    robot: &TrailerRobot,
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    t: f64,
+    s0: &DVector<f64>,
+) -> Result<DVector<f64>, PlannerError> {
+    let n = s0.len() / 2;
+    let h = vec![t / n as f64; n];
+    let sim = SimOptions::default().with_tolerance(SIM_TOL);
+    let end = |s: &DVector<f64>| -> Option<Vector4<f64>> {
+        let u = controls_of(s);
+        let table = ControlTable::piecewise_constant(&h, &u).ok()?;
+        let e = robot.simulate_with(*start, &table, &sim).ok()?.end();
+        Some(e.difference(goal))
+    };
+    let res = |s: &DVector<f64>| end(s).map(|r| DVector::from_column_slice(r.as_slice()));
+    let jac = |s: &DVector<f64>, _r: &DVector<f64>| {
+        let mut j = DMatrix::zeros(4, s.len());
+        let e = 1e-6;
+        for i in 0..s.len() {
+            let mut a = s.clone();
+            let mut b = s.clone();
+            a[i] += e;
+            b[i] -= e;
+            let d = (end(&a)? - end(&b)?) / (2.0 * e);
+            j.set_column(i, &DVector::from_column_slice(d.as_slice()));
+        }
+        Some(j)
+    };
+    let mut p = FnProblem::new(res, jac);
+    let o = Options {
+        tolerance: 0.1 * TARGET_ERROR,
+        max_iterations: 12,
+        lambda: 1e-6,
+        scaling: Scaling::Identity,
+        ..Options::default()
+    };
+    Ok(lm::solve(&mut p, s0.clone(), &o).x)
+}
+
+fn pontryagin(start: &TrailerPose, goal: &TrailerPose, t: f64, u: &[(f64, f64)]) -> Pontryagin {
+    let n = u.len();
+    let h = vec![t / n as f64; n];
+    let e = 1e-6;
+    let end = |u: &[(f64, f64)], h: &[f64]| residual_of(&model_end(start, u, h), goal);
+    // ∂q(T)/∂u_{k,i} and ∂q(T)/∂h_k.
+    let mut ju = vec![];
+    for k in 0..n {
+        for i in 0..2 {
+            let (mut a, mut b) = (u.to_vec(), u.to_vec());
+            if i == 0 {
+                a[k].0 += e;
+                b[k].0 -= e;
+            } else {
+                a[k].1 += e;
+                b[k].1 -= e;
+            }
+            ju.push((end(&a, &h) - end(&b, &h)) / (2.0 * e));
+        }
+    }
+    let mut jh = vec![];
+    for k in 0..n {
+        let (mut a, mut b) = (h.clone(), h.clone());
+        a[k] += e;
+        b[k] -= e;
+        jh.push((end(u, &a) - end(u, &b)) / (2.0 * e));
+    }
+    let jt: Vector4<f64> = jh.iter().sum::<Vector4<f64>>() / n as f64;
+    // Stationarity: ν·∂q/∂u = 0 for the interior controls, 1 + ν·∂q/∂T = 0.
+    let free: Vec<usize> = (0..2 * n)
+        .filter(|&j| {
+            let v = if j % 2 == 0 { u[j / 2].0 } else { u[j / 2].1 };
+            Arc::of(v) == Arc::Interior
+        })
+        .collect();
+    let mut a = DMatrix::zeros(free.len() + 1, 4);
+    let mut b = DVector::zeros(free.len() + 1);
+    for (r, &j) in free.iter().enumerate() {
+        a.row_mut(r).copy_from(&ju[j].transpose());
+    }
+    a.row_mut(free.len()).copy_from(&jt.transpose());
+    b[free.len()] = -1.0;
+    let nu = a
+        .clone()
+        .svd(true, true)
+        .solve(&b, 1e-12)
+        .unwrap_or_else(|_| DVector::zeros(4));
+    let nu4 = Vector4::new(nu[0], nu[1], nu[2], nu[3]);
+    let stationarity = (&a * &nu - &b).amax();
+    let sigma: Vec<f64> = ju.iter().map(|d| nu4.dot(d)).collect();
+    let smax = sigma.iter().fold(0.0f64, |m, s| m.max(s.abs()));
+    let (mut agree, mut total) = (0, 0);
+    for (j, s) in sigma.iter().enumerate() {
+        let v = if j % 2 == 0 { u[j / 2].0 } else { u[j / 2].1 };
+        let arc = Arc::of(v);
+        if arc == Arc::Interior || s.abs() <= 1e-6 * smax {
+            continue;
+        }
+        total += 1;
+        if (arc == Arc::Plus && *s < 0.0) || (arc == Arc::Minus && *s > 0.0) {
+            agree += 1;
+        }
+    }
+    let hamiltonian: Vec<f64> = jh.iter().map(|d| nu4.dot(d)).collect();
+    let mean = hamiltonian.iter().sum::<f64>() / n as f64;
+    let spread = hamiltonian
+        .iter()
+        .fold(0.0f64, |m, x| m.max((x - mean).abs()));
+    Pontryagin {
+        nu: [nu[0], nu[1], nu[2], nu[3]],
+        stationarity,
+        sign_agreement: (agree, total),
+        hamiltonian,
+        hamiltonian_spread: spread,
+    }
+}
+
+/// Solve the time-optimal problem `start → goal` for `l_r = 0`, `l_t = 1`,
+/// `|u₁|, |u₂| ≤ 1` by the direct method (module docs).
+///
+/// # Errors
+/// [`PlannerError::InvalidInput`] for non-finite poses or fewer than 4
+/// intervals; [`PlannerError::Unreached`] if the polished controls miss the
+/// goal by more than `1e-9`; the exact planner's errors (its plan gives the
+/// upper bound).
+pub fn time_optimal(
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    opts: &TimeOptimalOptions,
+) -> Result<TimeOptimal, PlannerError> {
+    start.validate()?;
+    goal.validate()?;
+    if opts.intervals < 4 {
+        return Err(PlannerError::InvalidInput {
+            name: "intervals",
+            value: opts.intervals as f64,
+            reason: "the direct method needs at least 4 intervals",
+        });
+    }
+    let robot = robot()?;
+    let n = opts.intervals;
+    let lb = lower_bound(start, goal);
+    let (s_sr, sr_time) = sr_start(start, goal, n)?;
+    // The first feasible point: the SR plan's own time, then 5 % more if needed.
+    let mut hi = sr_time;
+    let mut best = None;
+    for _ in 0..6 {
+        if let Some(s) = feasible(start, goal, hi, &s_sr, 1e-11) {
+            best = Some(s);
+            break;
+        }
+        hi *= 1.05;
+    }
+    let Some(mut s_best) = best else {
+        return Err(PlannerError::Unreached {
+            goal: *goal,
+            best_error: f64::INFINITY,
+            attempts: 6,
+            reason: "the direct method found no feasible start near the SR plan's time",
+        });
+    };
+    let mut lo = lb;
+    for _ in 0..opts.bisections {
+        let mid = 0.5 * (lo + hi);
+        match feasible(start, goal, mid, &s_best, 1e-11) {
+            Some(s) => {
+                hi = mid;
+                s_best = s;
+            }
+            None => lo = mid,
+        }
+    }
+    let t = hi;
+    let s = polish(&robot, start, goal, t, &s_best)?;
+    let controls = controls_of(&s);
+    let h = vec![t / n as f64; n];
+    let table = ControlTable::piecewise_constant(&h, &controls)?;
+    let reached = robot
+        .simulate_with(
+            *start,
+            &table,
+            &SimOptions::default().with_tolerance(SIM_TOL),
+        )?
+        .end();
+    let error = reached.error_to(goal);
+    if !(error <= TARGET_ERROR) {
+        return Err(PlannerError::Unreached {
+            goal: *goal,
+            best_error: error,
+            attempts: opts.bisections,
+            reason: "the polish on the true simulator did not reach 1e-9",
+        });
+    }
+    let structure = controls
+        .iter()
+        .map(|&(a, b)| (Arc::of(a), Arc::of(b)))
+        .collect();
+    let pontryagin = pontryagin(start, goal, t, &controls);
+    Ok(TimeOptimal {
+        start: *start,
+        goal: *goal,
+        time: t,
+        controls,
+        reached,
+        error,
+        lower_bound: lb,
+        sr_time,
+        structure,
+        pontryagin,
+    })
+}

@@ -1,0 +1,121 @@
+//! `hitch time-optimal`: the numerical time-optimal motion of the robot
+//! with a trailer for `l_r = 0`, `l_t = 1`, `(u₁, u₂) ∈ [−1, 1]²`
+//! (`hitch_planner::time_optimal`).
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use hitch_planner::time_optimal::{TimeOptimalOptions, robot, time_optimal};
+use hitch_trailer::TrailerPose;
+use hitch_trailer::svg::{SvgOptions, trajectory_svg};
+use serde_json::json;
+
+use crate::cli::common::parse_tuple;
+
+/// Arguments of `hitch time-optimal`.
+#[derive(clap::Args, Debug)]
+pub(crate) struct Args {
+    /// Start pose `x,y,θ,φ` (angles in radians; `pi/2` accepted).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) from: String,
+    /// Goal pose `x,y,θ,φ`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) to: String,
+    /// Intervals of the direct method.
+    #[arg(long, default_value_t = 24)]
+    pub(crate) intervals: usize,
+    /// Print JSON (start, goal, reached, error, time, lower_bound, sr_time,
+    /// structure, controls, pontryagin).
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Write an SVG drawing to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) svg: Option<PathBuf>,
+}
+
+fn pose_json(q: &TrailerPose) -> serde_json::Value {
+    json!([q.x, q.y, q.theta, q.phi])
+}
+
+/// Run `hitch time-optimal`.
+pub(crate) fn run(a: Args) -> anyhow::Result<()> {
+    let [x0, y0, t0, p0] = parse_tuple::<4>(&a.from)?;
+    let [x1, y1, t1, p1] = parse_tuple::<4>(&a.to)?;
+    let (q0, q1) = (
+        TrailerPose::new(x0, y0, t0, p0),
+        TrailerPose::new(x1, y1, t1, p1),
+    );
+    hitch_planner::warm_up();
+    let r = time_optimal(
+        &q0,
+        &q1,
+        &TimeOptimalOptions {
+            intervals: a.intervals,
+            ..TimeOptimalOptions::default()
+        },
+    )?;
+    if let Some(f) = &a.svg {
+        let tr = robot()?.simulate(q0, &r.table()?)?;
+        let title = format!(
+            "time-optimal (l_r = 0, l_t = 1, |u| ≤ 1): T = {:.4}, bound {:.4}, error {:.1e}",
+            r.time, r.lower_bound, r.error
+        );
+        let svg = trajectory_svg(
+            &tr,
+            &SvgOptions {
+                goal: Some(q1),
+                title: Some(title),
+                poses: 7,
+                path_samples: 800,
+                ..SvgOptions::default()
+            },
+        );
+        std::fs::write(f, svg).with_context(|| format!("writing {}", f.display()))?;
+    }
+    let p = &r.pontryagin;
+    if a.json {
+        let v = json!({
+            "robot": {"l_r": 0.0, "l_t": 1.0},
+            "start": pose_json(&q0),
+            "goal": pose_json(&q1),
+            "reached": pose_json(&r.reached),
+            "error": r.error,
+            "time": r.time,
+            "lower_bound": r.lower_bound,
+            "sr_time": r.sr_time,
+            "structure": r.structure_text(),
+            "controls": {"dt": r.time / r.controls.len() as f64,
+                "u1": r.controls.iter().map(|u| u.0).collect::<Vec<_>>(),
+                "u2": r.controls.iter().map(|u| u.1).collect::<Vec<_>>()},
+            "pontryagin": p,
+        });
+        println!("{}", serde_json::to_string(&v)?);
+    } else {
+        println!("robot      l_r = 0, l_t = 1, (u1, u2) in [-1, 1]^2");
+        println!("start      {q0}");
+        println!("goal       {q1}");
+        println!("reached    {}", r.reached);
+        println!("error      {:.3e} (max-norm, angles mod 2π)", r.error);
+        println!(
+            "time       {:.6} ({} intervals); lower bound {:.6}; SR plan at |u|∞ = 1: {:.6}",
+            r.time,
+            r.controls.len(),
+            r.lower_bound,
+            r.sr_time
+        );
+        println!("structure  {}", r.structure_text());
+        println!(
+            "pontryagin switching signs {}/{} agree; H per interval in [{:.4}, {:.4}] (spread {:.2e}); KKT residual {:.1e}",
+            p.sign_agreement.0,
+            p.sign_agreement.1,
+            p.hamiltonian.iter().copied().fold(f64::INFINITY, f64::min),
+            p.hamiltonian
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max),
+            p.hamiltonian_spread,
+            p.stationarity
+        );
+    }
+    Ok(())
+}

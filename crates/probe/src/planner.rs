@@ -8,9 +8,9 @@ use crate::Probe;
 // The seeded query distribution and the paper's examples, shared with
 // hitch-planner's tests (one source file each).
 #[path = "../../../src/cli/paper/paper_examples.rs"]
-mod paper_examples;
+pub(crate) mod paper_examples;
 #[path = "../../planner/tests/common/random_queries.rs"]
-mod random_queries_data;
+pub(crate) mod random_queries_data;
 
 pub(crate) fn probes() -> Vec<Probe> {
     vec![

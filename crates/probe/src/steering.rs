@@ -13,10 +13,9 @@ use hitch_trailer::TrailerRobot;
 
 use crate::Probe;
 
-#[path = "../../../src/cli/paper/paper_examples.rs"]
-mod paper_examples;
-#[path = "../../planner/tests/common/random_queries.rs"]
-mod random_queries_data;
+// The paper's examples and the seeded query distribution, as the planner
+// probes include them.
+use crate::planner::{paper_examples, random_queries_data};
 
 pub(crate) fn probes() -> Vec<Probe> {
     vec![Probe {
@@ -129,18 +128,24 @@ fn summary(name: &str, rows: &[Outcome]) {
 
 fn compare(args: &[String]) -> anyhow::Result<()> {
     let mut limit = 1000usize;
+    let mut to_limit = 50usize;
     let mut seed = 7u64;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
             "--limit" => limit = it.next().and_then(|s| s.parse().ok()).unwrap_or(limit),
             "--seed" => seed = it.next().and_then(|s| s.parse().ok()).unwrap_or(seed),
-            other => anyhow::bail!("unknown argument {other} (--limit N, --seed S)"),
+            "--time-optimal-limit" => {
+                to_limit = it.next().and_then(|s| s.parse().ok()).unwrap_or(to_limit)
+            }
+            other => anyhow::bail!(
+                "unknown argument {other} (--limit N, --seed S, --time-optimal-limit M)"
+            ),
         }
     }
     hitch_planner::warm_up();
     println!(
-        "command: cargo run --release -p hitch-probe -- steering compare --limit {limit} --seed {seed}\n"
+        "command: cargo run --release -p hitch-probe -- steering compare --limit {limit} --seed {seed} --time-optimal-limit {to_limit}\n"
     );
     println!(
         "Paper's eight examples (cost ∫√(u₁²+u₂²) with α = 1; ✗ = ε > 1e-9 after iteration):\n"
@@ -197,5 +202,76 @@ fn compare(args: &[String]) -> anyhow::Result<()> {
             summary(METHODS[m], r);
         }
     }
+    time_optimal_table(seed, to_limit)
+}
+
+/// The time-optimal solver against the SR plan's time at `|u|∞ = 1` and the
+/// lower bound: the paper's `l_r = 0` examples scaled to `l_t = 1`, and the
+/// first `m` random queries with `l_r = 0, l_t = 1`.
+fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
+    use hitch_planner::time_optimal::{TimeOptimalOptions, time_optimal};
+    use hitch_trailer::TrailerPose;
+    let scale = |q: &TrailerPose, l: f64| TrailerPose::new(q.x / l, q.y / l, q.theta, q.phi);
+    let mut cases: Vec<(String, TrailerPose, TrailerPose)> = vec![];
+    for ex in paper_examples::examples() {
+        if ex.lengths.0 == 0.0 {
+            let l = ex.lengths.1;
+            cases.push((
+                format!("{} (scaled by 1/{l})", ex.figure),
+                scale(&ex.start, l),
+                scale(&ex.goal, l),
+            ));
+        }
+    }
+    for i in 0..m {
+        let (_, q0, q1) = random_queries_data::random_query(seed, i as u64);
+        cases.push((format!("random {i}"), q0, q1));
+    }
+    println!(
+        "\nTime-optimal, l_r = 0, l_t = 1, |u₁|, |u₂| ≤ 1 (direct method, 24 intervals): the paper's l_r = 0 examples scaled to l_t = 1, and {m} random queries (seed {seed}, goals as drawn):\n"
+    );
+    println!("| case | T | lower bound | SR at abs(u)∞ ≤ 1 | structure | signs | H spread |");
+    println!("|---|---|---|---|---|---|---|");
+    let (mut ok, mut ratios, mut spreads, mut ms, mut signs) = (0, vec![], vec![], vec![], (0, 0));
+    for (k, (name, q0, q1)) in cases.iter().enumerate() {
+        let t = Instant::now();
+        let r = time_optimal(q0, q1, &TimeOptimalOptions::default());
+        ms.push(t.elapsed().as_secs_f64() * 1e3);
+        match r {
+            Ok(r) if r.error <= TARGET_ERROR => {
+                ok += 1;
+                ratios.push(r.time / r.sr_time);
+                spreads.push(r.pontryagin.hamiltonian_spread);
+                signs.0 += r.pontryagin.sign_agreement.0;
+                signs.1 += r.pontryagin.sign_agreement.1;
+                if k < cases.len() - m || k < cases.len() - m + 5 {
+                    println!(
+                        "| {name} | {:.4} | {:.4} | {:.4} | {} | {}/{} | {:.2} |",
+                        r.time,
+                        r.lower_bound,
+                        r.sr_time,
+                        r.structure_text(),
+                        r.pontryagin.sign_agreement.0,
+                        r.pontryagin.sign_agreement.1,
+                        r.pontryagin.hamiltonian_spread
+                    );
+                }
+            }
+            Ok(r) => println!("| {name} | ✗ error {:.1e} | | | | | |", r.error),
+            Err(e) => println!("| {name} | ✗ {e} | | | | | |"),
+        }
+    }
+    println!(
+        "\n{ok}/{} reached ε ≤ 1e-9; T / SR time: median {:.3}, max {:.3}; switching signs {}/{} agree; H spread median {:.2}; ms per query median / p90 / worst {:.0} / {:.0} / {:.0}",
+        cases.len(),
+        quantile(&mut ratios.clone(), 0.5),
+        quantile(&mut ratios, 1.0),
+        signs.0,
+        signs.1,
+        quantile(&mut spreads, 0.5),
+        quantile(&mut ms.clone(), 0.5),
+        quantile(&mut ms.clone(), 0.9),
+        quantile(&mut ms, 1.0),
+    );
     Ok(())
 }

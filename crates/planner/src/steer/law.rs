@@ -117,7 +117,7 @@ impl SteerLaw {
     /// dropped (at unit speed they move the robot by less than it, and the
     /// simulator cannot resolve them late in a long law).
     pub(crate) fn push(&mut self, s: Segment) {
-        if !(s.wave.duration > MIN_DURATION) {
+        if s.wave.duration.is_nan() || s.wave.duration <= MIN_DURATION {
             return;
         }
         if self.knots.is_empty() {

@@ -510,7 +510,7 @@ pub fn time_optimal(
         )?
         .end();
     let error = reached.error_to(goal);
-    if !(error <= TARGET_ERROR) {
+    if error.is_nan() || error > TARGET_ERROR {
         return Err(PlannerError::Unreached {
             goal: *goal,
             best_error: error,

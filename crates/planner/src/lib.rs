@@ -118,6 +118,9 @@
 //!   rates and plan times, with the commands that measure them.
 //! * [`hitch_trailer`] for the model and its simulator; `hitch-world` for
 //!   the planners among obstacles that use this crate.
+//! * [`steer`]: Laumond's piecewise-constant and sinusoidal steering
+//!   methods, iterated as the paper does; [`time_optimal`]: the
+//!   time-optimal trailer with box controls (`l_r = 0`, `l_t = 1`).
 
 mod error;
 pub mod exact;

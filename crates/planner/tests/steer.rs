@@ -33,7 +33,7 @@ fn local_query(g: &mut Rng, lr: f64, r: f64) -> Query {
 /// the plan claims success.
 fn check_resimulation(q: &Query, p: &hitch_planner::steer::SteerPlan) {
     if p.law.is_empty() {
-        assert!(p.reached.error_to(&q.start) == 0.0);
+        assert!(p.reached.error_to(&q.start) <= 0.0);
         if p.stop == SteerStop::Converged {
             assert!(q.start.error_to(&q.goal) <= 1e-9);
         }

@@ -75,3 +75,26 @@ fn random_queries_reach_the_goal_above_the_bound() {
         );
     }
 }
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let q = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
+    let bad = TrailerPose::new(f64::INFINITY, 0.0, 0.0, 0.0);
+    let o = TimeOptimalOptions::default();
+    assert!(time_optimal(&bad, &q, &o).is_err());
+    assert!(time_optimal(&q, &bad, &o).is_err());
+    for intervals in [0, 3, 401] {
+        let o = TimeOptimalOptions { intervals, ..o };
+        assert!(matches!(
+            time_optimal(&q, &TrailerPose::new(1.0, 0.0, 0.0, 0.0), &o),
+            Err(hitch_planner::PlannerError::InvalidInput {
+                name: "intervals",
+                ..
+            })
+        ));
+    }
+    // Start = goal: nothing to do.
+    assert!(lower_bound(&q, &q) <= 0.0);
+    let r = time_optimal(&q, &q, &o).unwrap();
+    assert!(r.time <= 0.0 && r.controls.is_empty() && r.error <= 0.0);
+}

@@ -134,7 +134,8 @@ impl TimeOptimal {
     /// The controls as a table.
     ///
     /// # Errors
-    /// Never for a solver result (kept fallible for the table's checks).
+    /// [`PlannerError::Trailer`] for the motionless answer (start = goal:
+    /// no interval).
     pub fn table(&self) -> Result<ControlTable, PlannerError> {
         let h = self.time / self.controls.len() as f64;
         Ok(ControlTable::piecewise_constant(
@@ -180,6 +181,11 @@ pub fn lower_bound(start: &TrailerPose, goal: &TrailerPose) -> f64 {
     let dpsi = w(goal.theta + goal.phi - start.theta - start.phi).abs();
     dp.max(dth).max(dpsi)
 }
+
+/// Most intervals [`time_optimal`] accepts.
+pub const MAX_INTERVALS: usize = 400;
+/// Most bisection steps [`time_optimal`] accepts.
+pub const MAX_BISECTIONS: usize = 60;
 
 /// RK4 substeps per interval of the model.
 const SUBSTEPS: usize = 12;
@@ -446,8 +452,8 @@ fn pontryagin(start: &TrailerPose, goal: &TrailerPose, t: f64, u: &[(f64, f64)])
 /// `|u₁|, |u₂| ≤ 1` by the direct method (module docs).
 ///
 /// # Errors
-/// [`PlannerError::InvalidInput`] for non-finite poses or fewer than 4
-/// intervals; [`PlannerError::Unreached`] if the polished controls miss the
+/// [`PlannerError::InvalidInput`] for non-finite poses, intervals outside
+/// `4..=400` or more than 60 bisections; [`PlannerError::Unreached`] if the polished controls miss the
 /// goal by more than `1e-9`; the exact planner's errors (its plan gives the
 /// upper bound).
 pub fn time_optimal(
@@ -457,16 +463,44 @@ pub fn time_optimal(
 ) -> Result<TimeOptimal, PlannerError> {
     start.validate()?;
     goal.validate()?;
-    if opts.intervals < 4 {
+    if !(4..=MAX_INTERVALS).contains(&opts.intervals) {
         return Err(PlannerError::InvalidInput {
             name: "intervals",
             value: opts.intervals as f64,
-            reason: "the direct method needs at least 4 intervals",
+            reason: "the direct method needs 4 to 400 intervals",
+        });
+    }
+    if opts.bisections > MAX_BISECTIONS {
+        return Err(PlannerError::InvalidInput {
+            name: "bisections",
+            value: opts.bisections as f64,
+            reason: "at most 60 bisections (2^-60 of the bracket is below rounding)",
         });
     }
     let robot = robot()?;
     let n = opts.intervals;
     let lb = lower_bound(start, goal);
+    if start.error_to(goal) <= TARGET_ERROR {
+        // Already there: no motion.
+        return Ok(TimeOptimal {
+            start: *start,
+            goal: *goal,
+            time: 0.0,
+            controls: vec![],
+            reached: *start,
+            error: start.error_to(goal),
+            lower_bound: lb,
+            sr_time: 0.0,
+            structure: vec![],
+            pontryagin: Pontryagin {
+                nu: [0.0; 4],
+                stationarity: 0.0,
+                sign_agreement: (0, 0),
+                hamiltonian: vec![],
+                hamiltonian_spread: 0.0,
+            },
+        });
+    }
     let (s_sr, sr_time) = sr_start(start, goal, n)?;
     // The first feasible point: the SR plan's own time, then 5 % more if needed.
     let mut hi = sr_time;

@@ -1,0 +1,80 @@
+//! `hitch park --steer piecewise|sinusoidal` and `hitch time-optimal`: the
+//! JSON answers reach the goal, and the time-optimal controls, re-simulated
+//! here on the true system, end within 1e-9 of it.
+
+use std::process::Command;
+
+use hitch_trailer::{ControlTable, SimOptions, TrailerPose, TrailerRobot};
+
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_hitch"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn pose(v: &serde_json::Value) -> TrailerPose {
+    let a: Vec<f64> = serde_json::from_value(v.clone()).unwrap();
+    TrailerPose::new(a[0], a[1], a[2], a[3])
+}
+
+#[test]
+fn park_steer_reaches_the_goal() {
+    for (lr, steer) in [("0", "sinusoidal"), ("0", "piecewise"), ("1", "piecewise")] {
+        let v = run_json(&[
+            "park",
+            "--lr",
+            lr,
+            "--lt",
+            "2",
+            "--from",
+            "0,0,0,0",
+            "--to",
+            "-0.2,0.1,0.1,0",
+            "--steer",
+            steer,
+            "--json",
+        ]);
+        assert_eq!(v["stop"], "converged", "{steer}: {}", v["stop"]);
+        assert!(v["error"].as_f64().unwrap() <= 1e-9);
+        let path = v["path"].as_array().unwrap();
+        let last: Vec<f64> = serde_json::from_value(path[path.len() - 1].clone()).unwrap();
+        let end = TrailerPose::new(last[1], last[2], last[3], last[4]);
+        assert!(end.error_to(&pose(&v["goal"])) <= 1e-9);
+    }
+}
+
+#[test]
+fn time_optimal_controls_resimulate_to_the_goal() {
+    let v = run_json(&[
+        "time-optimal",
+        "--from",
+        "0,0,0,0",
+        "--to",
+        "0.6,0.3,0.2,0.1",
+        "--json",
+    ]);
+    let dt = v["controls"]["dt"].as_f64().unwrap();
+    let u1: Vec<f64> = serde_json::from_value(v["controls"]["u1"].clone()).unwrap();
+    let u2: Vec<f64> = serde_json::from_value(v["controls"]["u2"].clone()).unwrap();
+    let u: Vec<(f64, f64)> = u1.into_iter().zip(u2).collect();
+    let table = ControlTable::piecewise_constant(&vec![dt; u.len()], &u).unwrap();
+    let end = TrailerRobot::new(0.0, 1.0)
+        .unwrap()
+        .simulate_with(
+            TrailerPose::new(0.0, 0.0, 0.0, 0.0),
+            &table,
+            &SimOptions::default().with_tolerance(1e-13),
+        )
+        .unwrap()
+        .end();
+    assert!(end.error_to(&pose(&v["goal"])) <= 1e-9);
+    assert!(v["time"].as_f64().unwrap() >= v["lower_bound"].as_f64().unwrap());
+    assert!(u.iter().all(|u| u.0.abs() <= 1.0 && u.1.abs() <= 1.0));
+}

@@ -7,3 +7,5 @@ mod optimal;
 mod paper;
 mod random;
 mod short_arcs;
+mod steer;
+mod time_optimal;

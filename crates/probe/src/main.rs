@@ -11,6 +11,7 @@ mod engel;
 mod families;
 mod planner;
 mod se2;
+mod steering;
 mod world;
 
 use anyhow::{Result, bail};
@@ -32,6 +33,7 @@ fn all() -> Vec<Probe> {
     v.extend(planner::probes());
     v.extend(world::probes());
     v.extend(families::probes());
+    v.extend(steering::probes());
     v
 }
 

@@ -68,6 +68,7 @@ pub mod bitmap;
 pub mod check;
 mod error;
 pub mod geom;
+mod index;
 pub mod scenario;
 mod world;
 

@@ -3,8 +3,11 @@
 
 use crate::error::Error;
 use crate::geom::{self, Point};
+use crate::index::{self, Index};
 use hitch_car::Pose;
 use serde::{Deserialize, Serialize};
+use std::cmp::Ordering;
+use std::sync::OnceLock;
 
 /// An obstacle: a closed disk or a closed simple polygon (convex or not).
 #[derive(Debug, Clone, PartialEq)]
@@ -192,12 +195,35 @@ impl Footprint {
 /// A planning world: an axis-aligned workspace `[x_min, x_max] × [y_min,
 /// y_max]` and obstacles. The free set is the open bounds minus the union of
 /// the (closed) obstacles.
+///
+/// Queries go through an obstacle index (a uniform bucket grid over the
+/// obstacles' bounding boxes, built on the first query after the last
+/// [`World::add`]), so that their cost depends on the obstacles near the
+/// query, not on how many there are; the results are those of the linear
+/// scans ([`World::clearance_detail_linear`], …), bit for bit.
 #[derive(Debug, Clone)]
 pub struct World {
     bounds: [f64; 4],
     obstacles: Vec<Obstacle>,
     boxes: Vec<[f64; 4]>,
     names: Vec<String>,
+    index: OnceLock<Index>,
+}
+
+/// `true` if `(d, rank)` is lexicographically below `(best, best_rank)`:
+/// nearer, or as near with a lower rank (the bounds rank below every
+/// obstacle, obstacle `i` has rank `i + 1`), the linear scan's tie rule.
+#[inline]
+fn better(d: f64, rank: usize, best: f64, best_rank: usize) -> bool {
+    match d.partial_cmp(&best) {
+        Some(Ordering::Less) => true,
+        Some(Ordering::Equal) => rank < best_rank,
+        _ => false,
+    }
+}
+
+fn rank_of(near: Option<usize>) -> usize {
+    near.map_or(0, |i| i + 1)
 }
 
 impl World {
@@ -215,6 +241,7 @@ impl World {
             obstacles: Vec::new(),
             boxes: Vec::new(),
             names: Vec::new(),
+            index: OnceLock::new(),
         })
     }
 
@@ -251,7 +278,18 @@ impl World {
         self.boxes.push(obstacle.bbox());
         self.obstacles.push(obstacle);
         self.names.push(name.to_string());
+        self.index = OnceLock::new();
         Ok(())
+    }
+
+    fn index(&self) -> &Index {
+        self.index
+            .get_or_init(|| Index::build(self.bounds, &self.obstacles, &self.boxes))
+    }
+
+    fn inside(&self, p: Point) -> bool {
+        let b = self.bounds;
+        p[0] > b[0] && p[0] < b[2] && p[1] > b[1] && p[1] < b[3]
     }
 
     /// The bounds `[x_min, y_min, x_max, y_max]`.
@@ -272,8 +310,19 @@ impl World {
     /// The paper's function `R² → {true, false}`: `true` if `(x, y)` lies in
     /// an obstacle or outside the open bounds.
     pub fn occupied(&self, x: f64, y: f64) -> bool {
-        let b = self.bounds;
-        if !(x > b[0] && x < b[2] && y > b[1] && y < b[3]) {
+        if !self.inside([x, y]) {
+            return true;
+        }
+        self.index().at_point([x, y]).any(|i| {
+            let b = self.boxes[i];
+            x >= b[0] && x <= b[2] && y >= b[1] && y <= b[3] && self.obstacles[i].contains([x, y])
+        })
+    }
+
+    /// [`World::occupied`] by the linear scan over all obstacles (the
+    /// reference the index is tested against, and the benchmarks' baseline).
+    pub fn occupied_linear(&self, x: f64, y: f64) -> bool {
+        if !self.inside([x, y]) {
             return true;
         }
         self.obstacles.iter().any(|o| o.contains([x, y]))
@@ -282,22 +331,12 @@ impl World {
     /// Clearance of a disk of radius `r` centred at `p`: distance from the
     /// disk to the obstacles and the bounds' complement, `0` when it touches.
     pub fn disk_clearance(&self, p: Point, r: f64) -> f64 {
-        let b = self.bounds;
-        let mut d = (p[0] - b[0])
-            .min(b[2] - p[0])
-            .min(p[1] - b[1])
-            .min(b[3] - p[1])
-            - r;
-        for (o, bb) in self.obstacles.iter().zip(&self.boxes) {
-            if d <= 0.0 {
-                break;
-            }
-            if geom::bbox_distance(*bb, [p[0], p[1], p[0], p[1]]) - r >= d {
-                continue;
-            }
-            d = d.min(o.distance_to_point(p) - r);
-        }
-        d.max(0.0)
+        self.disk_clearance_detail(p, r).0
+    }
+
+    /// [`World::disk_clearance`] by the linear scan over all obstacles.
+    pub fn disk_clearance_linear(&self, p: Point, r: f64) -> f64 {
+        self.disk_clearance_detail_linear(p, r).0
     }
 
     /// Clearance of `footprint` at `pose`: the Euclidean distance between
@@ -308,58 +347,127 @@ impl World {
     }
 
     /// [`World::clearance`] and what is nearest: `Some(i)` for obstacle `i`,
-    /// `None` for the bounds.
+    /// `None` for the bounds (the bounds win a tie, then the lowest index;
+    /// when the footprint overlaps obstacles, the lowest index it overlaps).
     pub fn clearance_detail(&self, footprint: &Footprint, pose: Pose) -> (f64, Option<usize>) {
-        let corners = match footprint.corners(pose) {
-            Some(c) => c,
-            None => {
-                let r = footprint.inner_radius();
-                return self.disk_clearance_detail([pose.x, pose.y], r);
-            }
+        let Some(corners) = footprint.corners(pose) else {
+            return self.disk_clearance_detail([pose.x, pose.y], footprint.inner_radius());
         };
+        let mut d = self.corner_bounds_distance(&corners);
+        if d.is_nan() || d <= 0.0 {
+            return (0.0, None);
+        }
+        let fb = geom::bbox(&corners);
+        let idx = self.index();
+        let best = std::cell::Cell::new((d, 0usize));
+        let mut done: Vec<usize> = Vec::new();
+        idx.search(
+            fb,
+            0.0,
+            || best.get().0,
+            |i| {
+                let (bd, br) = best.get();
+                if index::box_distance(self.boxes[i], fb) > bd + idx.slack || done.contains(&i) {
+                    return;
+                }
+                done.push(i);
+                let di = self.obstacles[i].distance_to_polygon(&corners);
+                if better(di, i + 1, bd, br) {
+                    best.set((di, i + 1));
+                }
+            },
+        );
+        let (bd, br) = best.get();
+        d = bd;
+        (d, br.checked_sub(1))
+    }
+
+    /// [`World::clearance_detail`] by the linear scan over all obstacles
+    /// (the reference the index is tested against, and the benchmarks'
+    /// baseline).
+    pub fn clearance_detail_linear(
+        &self,
+        footprint: &Footprint,
+        pose: Pose,
+    ) -> (f64, Option<usize>) {
+        let Some(corners) = footprint.corners(pose) else {
+            return self.disk_clearance_detail_linear([pose.x, pose.y], footprint.inner_radius());
+        };
+        let d = self.corner_bounds_distance(&corners);
+        if d.is_nan() || d <= 0.0 {
+            return (0.0, None);
+        }
+        let (mut d, mut near) = (d, None);
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let di = o.distance_to_polygon(&corners);
+            if better(di, i + 1, d, rank_of(near)) {
+                d = di;
+                near = Some(i);
+            }
+        }
+        (d, near)
+    }
+
+    /// Least distance from the corners of a convex footprint to the
+    /// bounds' complement (attained at a vertex: the walls are half-planes).
+    fn corner_bounds_distance(&self, corners: &[Point; 4]) -> f64 {
         let b = self.bounds;
-        // The footprint is convex and the bounds are half-planes: the
-        // distance to each wall is attained at a vertex.
         let mut d = f64::INFINITY;
-        for c in &corners {
+        for c in corners {
             d = d
                 .min(c[0] - b[0])
                 .min(b[2] - c[0])
                 .min(c[1] - b[1])
                 .min(b[3] - c[1]);
         }
-        if d.is_nan() || d <= 0.0 {
-            return (0.0, None);
-        }
-        let mut near = None;
-        let fb = geom::bbox(&corners);
-        for (i, (o, bb)) in self.obstacles.iter().zip(&self.boxes).enumerate() {
-            if geom::bbox_distance(*bb, fb) >= d {
-                continue;
-            }
-            let di = o.distance_to_polygon(&corners);
-            if di < d {
-                d = di;
-                near = Some(i);
-                if d <= 0.0 {
-                    return (0.0, near);
-                }
-            }
-        }
-        (d, near)
+        d
     }
 
-    fn disk_clearance_detail(&self, p: Point, r: f64) -> (f64, Option<usize>) {
+    fn disk_bounds_distance(&self, p: Point, r: f64) -> f64 {
         let b = self.bounds;
-        let mut d = (p[0] - b[0])
+        (p[0] - b[0])
             .min(b[2] - p[0])
             .min(p[1] - b[1])
             .min(b[3] - p[1])
-            - r;
+            - r
+    }
+
+    /// Disk clearance and what is nearest (as [`World::clearance_detail`]).
+    pub fn disk_clearance_detail(&self, p: Point, r: f64) -> (f64, Option<usize>) {
+        if !(self.inside(p) && r.is_finite() && r >= 0.0) {
+            return self.disk_clearance_detail_linear(p, r);
+        }
+        let idx = self.index();
+        let q = [p[0], p[1], p[0], p[1]];
+        let best = std::cell::Cell::new((self.disk_bounds_distance(p, r), 0usize));
+        let mut done: Vec<usize> = Vec::new();
+        idx.search(
+            q,
+            r,
+            || best.get().0,
+            |i| {
+                let (bd, br) = best.get();
+                if index::box_distance(self.boxes[i], q) - r > bd + idx.slack || done.contains(&i) {
+                    return;
+                }
+                done.push(i);
+                let di = self.obstacles[i].distance_to_point(p) - r;
+                if better(di, i + 1, bd, br) {
+                    best.set((di, i + 1));
+                }
+            },
+        );
+        let (d, br) = best.get();
+        (d.max(0.0), br.checked_sub(1))
+    }
+
+    /// [`World::disk_clearance_detail`] by the linear scan over all obstacles.
+    pub fn disk_clearance_detail_linear(&self, p: Point, r: f64) -> (f64, Option<usize>) {
+        let mut d = self.disk_bounds_distance(p, r);
         let mut near = None;
         for (i, o) in self.obstacles.iter().enumerate() {
             let di = o.distance_to_point(p) - r;
-            if di < d {
+            if better(di, i + 1, d, rank_of(near)) {
                 d = di;
                 near = Some(i);
             }

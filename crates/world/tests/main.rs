@@ -1,4 +1,5 @@
 //! The integration tests of hitch-world (one binary, modules).
 
 mod geometry;
+mod index;
 mod scenario_errors;

@@ -1,0 +1,255 @@
+//! The obstacle index: a uniform bucket grid over the obstacles' bounding
+//! boxes, so that clearance and occupancy queries touch only the obstacles
+//! near the query instead of all of them.
+//!
+//! **Layout.** The grid covers the world's bounds with `nx × ny` square
+//! cells of side `h`, where `h` is the larger of the median obstacle extent
+//! and `sqrt(area / (4n + 64))` (so at most about `4n + 64` cells for `n`
+//! obstacles). Each obstacle is registered in every cell its bounding box
+//! (clipped to the bounds) overlaps; an obstacle that would cover more than
+//! [`LARGE`] cells is kept in a short list checked on every query instead.
+//! Obstacles entirely outside the open bounds are never nearer than the
+//! bounds' complement and are not registered (queries outside the bounds
+//! use the linear scan, see `World`).
+//!
+//! **Search.** A query with bounding box `q` visits the cells of `q`'s cell
+//! range (ring 0), then the rings of cells at Chebyshev distance
+//! `k = 1, 2, …` from it. An obstacle not met in rings `0..=k` lies in cells
+//! at least `k` cells away, at distance `≥ k·h` from `q`; the search stops
+//! after ring `k` once `(k − 1)·h` (one ring of safety against rounding in
+//! the cell arithmetic) exceeds the best distance plus a slack, and an
+//! obstacle is evaluated only when its box distance does not exceed the
+//! best distance plus the slack. The slack (`1e-9` of the coordinates'
+//! magnitude) is far above the rounding of the box and the exact
+//! distances, so no obstacle the linear scan would take is skipped: the
+//! result is the minimum over *all* obstacles, bit for bit, with ties
+//! broken to the lowest index, as in the linear scan.
+//!
+//! **Cost.** Per query, the cells of the rings up to the clearance divided
+//! by `h`, and the obstacles registered there — independent of the number
+//! of obstacles elsewhere. Memory: one `u32` per (obstacle, cell) pair plus
+//! one `u32` offset per cell.
+
+use crate::geom;
+use crate::world::Obstacle;
+
+/// Obstacles whose box covers more cells than this are checked on every
+/// query (a short list) rather than registered cell by cell.
+pub(crate) const LARGE: usize = 64;
+
+/// The bucket grid (compressed: `start[c]..start[c + 1]` indexes `items`).
+#[derive(Debug, Clone)]
+pub(crate) struct Index {
+    origin: [f64; 2],
+    h: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    items: Vec<u32>,
+    large: Vec<u32>,
+    /// Rounding allowance for the pruning tests (see the module docs).
+    pub(crate) slack: f64,
+}
+
+impl Index {
+    /// Builds the grid for `boxes` (the obstacles' bounding boxes) inside
+    /// `bounds`.
+    pub(crate) fn build(bounds: [f64; 4], obstacles: &[Obstacle], boxes: &[[f64; 4]]) -> Index {
+        let (wx, wy) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
+        let inside: Vec<usize> = (0..boxes.len())
+            .filter(|&i| {
+                let b = boxes[i];
+                b[2] > bounds[0] && b[0] < bounds[2] && b[3] > bounds[1] && b[1] < bounds[3]
+            })
+            .collect();
+        let n = inside.len();
+        let mut extents: Vec<f64> = inside
+            .iter()
+            .map(|&i| {
+                let b = clip(boxes[i], bounds);
+                (b[2] - b[0]).max(b[3] - b[1])
+            })
+            .collect();
+        let median = if extents.is_empty() {
+            0.0
+        } else {
+            let m = extents.len() / 2;
+            *extents.select_nth_unstable_by(m, |a, b| a.total_cmp(b)).1
+        };
+        let floor = (wx * wy / (4 * n + 64) as f64).sqrt();
+        let mut h = median.max(floor);
+        if !(h.is_finite() && h > 0.0) {
+            h = wx.max(wy);
+        }
+        let nx = ((wx / h).ceil() as usize).clamp(1, 1 << 15);
+        let ny = ((wy / h).ceil() as usize).clamp(1, 1 << 15);
+        let h = h.max(wx / nx as f64).max(wy / ny as f64);
+        let mut idx = Index {
+            origin: [bounds[0], bounds[1]],
+            h,
+            nx,
+            ny,
+            start: Vec::new(),
+            items: Vec::new(),
+            large: Vec::new(),
+            slack: 0.0,
+        };
+        let mut magnitude = bounds.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        for &i in &inside {
+            magnitude = magnitude.max(boxes[i].iter().fold(0.0f64, |m, v| m.max(v.abs())));
+            if let Obstacle::Disk { radius, .. } = obstacles[i] {
+                magnitude = magnitude.max(radius);
+            }
+        }
+        idx.slack = 1e-9 * magnitude;
+        // Counting sort into cells.
+        let mut count = vec![0u32; nx * ny + 1];
+        let mut registered = Vec::with_capacity(n);
+        for &i in &inside {
+            let r = idx.range(boxes[i]);
+            let cells = (r[2] - r[0] + 1) * (r[3] - r[1] + 1);
+            if cells > LARGE {
+                idx.large.push(i as u32);
+                continue;
+            }
+            registered.push((i, r));
+            for y in r[1]..=r[3] {
+                for x in r[0]..=r[2] {
+                    count[y * nx + x + 1] += 1;
+                }
+            }
+        }
+        for c in 1..count.len() {
+            count[c] += count[c - 1];
+        }
+        let mut fill = count.clone();
+        idx.items = vec![0; count[nx * ny] as usize];
+        for (i, r) in registered {
+            for y in r[1]..=r[3] {
+                for x in r[0]..=r[2] {
+                    let c = y * nx + x;
+                    idx.items[fill[c] as usize] = i as u32;
+                    fill[c] += 1;
+                }
+            }
+        }
+        idx.start = count;
+        idx
+    }
+
+    fn cell_x(&self, v: f64) -> usize {
+        let f = ((v - self.origin[0]) / self.h).floor();
+        if f >= 0.0 {
+            (f as usize).min(self.nx - 1)
+        } else {
+            0
+        }
+    }
+
+    fn cell_y(&self, v: f64) -> usize {
+        let f = ((v - self.origin[1]) / self.h).floor();
+        if f >= 0.0 {
+            (f as usize).min(self.ny - 1)
+        } else {
+            0
+        }
+    }
+
+    /// Cell range `[x0, y0, x1, y1]` (inclusive, clamped) of a box.
+    fn range(&self, b: [f64; 4]) -> [usize; 4] {
+        [
+            self.cell_x(b[0]),
+            self.cell_y(b[1]),
+            self.cell_x(b[2]),
+            self.cell_y(b[3]),
+        ]
+    }
+
+    fn cell(&self, x: usize, y: usize) -> &[u32] {
+        let c = y * self.nx + x;
+        &self.items[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+
+    /// The obstacles whose box may contain the point `p` (with repeats
+    /// only across the large list; every obstacle registered in `p`'s cell).
+    pub(crate) fn at_point(&self, p: [f64; 2]) -> impl Iterator<Item = usize> + '_ {
+        self.cell(self.cell_x(p[0]), self.cell_y(p[1]))
+            .iter()
+            .chain(&self.large)
+            .map(|&i| i as usize)
+    }
+
+    /// Visits candidate obstacles for a query box `q` in rings of growing
+    /// distance: `visit(i)` is called for every obstacle (possibly more
+    /// than once) until `best() + slack < (k − 1)·h` after ring `k`, where
+    /// `best` is re-read after every ring (it decreases as `visit` finds
+    /// nearer obstacles). `offset` is subtracted from ring distances
+    /// (a disk query's radius).
+    pub(crate) fn search(
+        &self,
+        q: [f64; 4],
+        offset: f64,
+        best: impl Fn() -> f64,
+        mut visit: impl FnMut(usize),
+    ) {
+        for &i in &self.large {
+            visit(i as usize);
+        }
+        let r = self.range(q);
+        let mut k = 0usize;
+        loop {
+            let x0 = r[0].saturating_sub(k);
+            let y0 = r[1].saturating_sub(k);
+            let x1 = (r[2] + k).min(self.nx - 1);
+            let y1 = (r[3] + k).min(self.ny - 1);
+            // The ring: rows y0 and y1 whole if they are at distance k,
+            // columns x0 and x1 between them.
+            let on_ring = |x: usize, y: usize| {
+                k == 0 || x + k == r[0] || x == r[2] + k || y + k == r[1] || y == r[3] + k
+            };
+            for y in y0..=y1 {
+                let full_row = k == 0 || y + k == r[1] || y == r[3] + k;
+                if full_row {
+                    for x in x0..=x1 {
+                        self.cell(x, y).iter().for_each(|&i| visit(i as usize));
+                    }
+                } else {
+                    for x in [x0, x1] {
+                        if on_ring(x, y) {
+                            self.cell(x, y).iter().for_each(|&i| visit(i as usize));
+                        }
+                        if x0 == x1 {
+                            break;
+                        }
+                    }
+                }
+            }
+            let covered = x0 == 0 && y0 == 0 && x1 == self.nx - 1 && y1 == self.ny - 1;
+            if covered {
+                return;
+            }
+            let reach = (k as f64 - 1.0) * self.h - offset;
+            // NaN best (never expected) ends the search only when covered.
+            if reach > best() + self.slack {
+                return;
+            }
+            k += 1;
+        }
+    }
+}
+
+/// `b` intersected with `bounds` (assumes they overlap).
+fn clip(b: [f64; 4], bounds: [f64; 4]) -> [f64; 4] {
+    [
+        b[0].max(bounds[0]),
+        b[1].max(bounds[1]),
+        b[2].min(bounds[2]),
+        b[3].min(bounds[3]),
+    ]
+}
+
+/// The lower bound used to skip an obstacle: its box distance to `q`.
+#[inline]
+pub(crate) fn box_distance(bb: [f64; 4], q: [f64; 4]) -> f64 {
+    geom::bbox_distance(bb, q)
+}

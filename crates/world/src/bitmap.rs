@@ -127,12 +127,16 @@ impl Pgm {
         pos += 2;
         let mut header = [0usize; 3];
         for (k, slot) in header.iter_mut().enumerate() {
-            *slot = next_number(bytes, &mut pos).ok_or_else(|| {
-                bad(format!(
-                    "missing {} in the header",
-                    ["width", "height", "maxval"][k]
-                ))
-            })?;
+            let name = ["width", "height", "maxval"][k];
+            *slot = match next_token(bytes, &mut pos) {
+                None => return Err(bad(format!("missing {name} in the header"))),
+                Some(Err(digits)) => {
+                    return Err(bad(format!(
+                        "{name} {digits} is too large (at most {MAX_PIXELS} pixels in all)"
+                    )));
+                }
+                Some(Ok(v)) => v,
+            };
         }
         let [width, height, maxval] = header;
         if width == 0 || height == 0 || width.saturating_mul(height) > MAX_PIXELS {
@@ -196,6 +200,42 @@ impl Pgm {
         let t = threshold * self.maxval as f64;
         self.pixels.iter().map(|&v| (v as f64) < t).collect()
     }
+}
+
+/// [`next_number`], telling a number too large for `usize` (`Err` with
+/// its digits, shortened) from a missing one (`None`).
+fn next_token(bytes: &[u8], pos: &mut usize) -> Option<Result<usize, String>> {
+    let before = *pos;
+    if let Some(v) = next_number(bytes, pos) {
+        return Some(Ok(v));
+    }
+    // Re-scan: digits present but not a usize.
+    *pos = before;
+    loop {
+        match bytes.get(*pos)? {
+            b'#' => {
+                while *bytes.get(*pos)? != b'\n' {
+                    *pos += 1;
+                }
+            }
+            c if c.is_ascii_whitespace() => *pos += 1,
+            _ => break,
+        }
+    }
+    let start = *pos;
+    while bytes.get(*pos).is_some_and(u8::is_ascii_digit) {
+        *pos += 1;
+    }
+    let digits = &bytes[start..*pos];
+    if digits.is_empty() {
+        return None;
+    }
+    let text = String::from_utf8_lossy(&digits[..digits.len().min(40)]).into_owned();
+    Some(Err(if digits.len() > 40 {
+        text + "…"
+    } else {
+        text
+    }))
 }
 
 /// Skips whitespace and `#` comments, then reads a decimal number.
@@ -285,16 +325,60 @@ impl OccupancyMap {
     /// occupied pixels per row, merged with the run directly above when it
     /// has the same columns.
     pub fn rectangles(&self) -> Vec<[Point; 4]> {
+        self.window(0, self.width, 0, self.height)
+    }
+
+    /// The rectangles of [`OccupancyMap::rectangles`] that meet the open
+    /// box `bounds = [x_min, y_min, x_max, y_max]`, computed on the pixels
+    /// that meet it only (a map far outside the bounds costs nothing):
+    /// rectangles crossing the bounds are cut at the first pixel column or
+    /// row wholly outside, so their union with the complement of the
+    /// bounds is that of all the map's rectangles.
+    pub fn rectangles_in(&self, bounds: [f64; 4]) -> Vec<[Point; 4]> {
+        let h = self.resolution;
+        // Pixel columns c with [x₀ + c·h, x₀ + (c+1)·h] meeting (b₀, b₂),
+        // widened by one pixel against rounding, then culled exactly.
+        let span = |lo: f64, hi: f64, o: f64, n: usize| -> (usize, usize) {
+            let a = ((lo - o) / h).floor() - 1.0;
+            let b = ((hi - o) / h).ceil() + 1.0;
+            let clamp = |v: f64| {
+                if v <= 0.0 {
+                    0
+                } else if v >= n as f64 {
+                    n
+                } else {
+                    v as usize
+                }
+            };
+            (clamp(a), clamp(b))
+        };
+        let (c0, c1) = span(bounds[0], bounds[2], self.origin[0], self.width);
+        // Rows count from the top: row r covers y-pixels H−1−r.
+        let (y0, y1) = span(bounds[1], bounds[3], self.origin[1], self.height);
+        let (r0, r1) = (self.height - y1, self.height - y0);
+        self.window(c0, c1, r0, r1)
+            .into_iter()
+            .filter(|r| {
+                r[1][0] > bounds[0]
+                    && r[0][0] < bounds[2]
+                    && r[2][1] > bounds[1]
+                    && r[0][1] < bounds[3]
+            })
+            .collect()
+    }
+
+    /// The rectangles of the pixels in columns `c0..c1`, rows `r0..r1`.
+    fn window(&self, c0: usize, c1: usize, r0: usize, r1: usize) -> Vec<[Point; 4]> {
         // (col0, col1, row_top, row_bottom) of open rectangles, by column span.
         let mut done: Vec<(usize, usize, usize, usize)> = Vec::new();
         let mut open: Vec<(usize, usize, usize, usize)> = Vec::new();
-        for row in 0..self.height {
+        for row in r0..r1 {
             let mut runs = Vec::new();
-            let mut col = 0;
-            while col < self.width {
+            let mut col = c0;
+            while col < c1 {
                 if self.is_occupied(row, col) {
                     let c0 = col;
-                    while col < self.width && self.is_occupied(row, col) {
+                    while col < c1 && self.is_occupied(row, col) {
                         col += 1;
                     }
                     runs.push((c0, col));

@@ -200,7 +200,132 @@ pub fn polygon_distance(a: &[Point], b: &[Point]) -> f64 {
 /// `true` if the polygon has at least three vertices, all finite, a
 /// non-zero area, and no two non-adjacent edges intersect (adjacent edges
 /// may only share their common vertex).
+///
+/// The same predicate as [`is_simple_quadratic`], evaluated on the pairs of
+/// edges whose bounding boxes share a cell of a uniform grid of about `4n`
+/// cells over the polygon (a pair of closed segments that intersect has
+/// overlapping boxes, so it shares a cell): `O(n)` pairs for polygons whose
+/// edges are of similar length, `O(n²)` only when many long edges crowd the
+/// same cells. Each pair is tested once, in the first cell of the
+/// intersection of the two edges' cell ranges.
 pub fn is_simple(poly: &[Point]) -> bool {
+    let n = poly.len();
+    if !simple_prelude(poly) {
+        return false;
+    }
+    if n <= 64 {
+        return is_simple_quadratic(poly);
+    }
+    let bb = bbox(poly);
+    let (wx, wy) = (bb[2] - bb[0], bb[3] - bb[1]);
+    let mean = edges(poly)
+        .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+        .sum::<f64>()
+        / n as f64;
+    let mut h = mean.max((wx * wy / (4 * n) as f64).sqrt());
+    if !(h.is_finite() && h > 0.0) {
+        h = wx.max(wy);
+    }
+    let nx = ((wx / h).floor() as usize + 1).clamp(1, 1 << 12);
+    let ny = ((wy / h).floor() as usize + 1).clamp(1, 1 << 12);
+    let cx = |v: f64| (((v - bb[0]) / h).floor().max(0.0) as usize).min(nx - 1);
+    let cy = |v: f64| (((v - bb[1]) / h).floor().max(0.0) as usize).min(ny - 1);
+    let range = |i: usize| {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        [
+            cx(a[0].min(b[0])),
+            cy(a[1].min(b[1])),
+            cx(a[0].max(b[0])),
+            cy(a[1].max(b[1])),
+        ]
+    };
+    let ranges: Vec<[usize; 4]> = (0..n).map(range).collect();
+    let mut count = vec![0usize; nx * ny + 1];
+    for r in &ranges {
+        for y in r[1]..=r[3] {
+            for x in r[0]..=r[2] {
+                count[y * nx + x + 1] += 1;
+            }
+        }
+    }
+    for c in 1..count.len() {
+        count[c] += count[c - 1];
+    }
+    let mut fill = count.clone();
+    let mut items = vec![0u32; count[nx * ny]];
+    for (i, r) in ranges.iter().enumerate() {
+        for y in r[1]..=r[3] {
+            for x in r[0]..=r[2] {
+                let c = y * nx + x;
+                items[fill[c]] = i as u32;
+                fill[c] += 1;
+            }
+        }
+    }
+    for y in 0..ny {
+        for x in 0..nx {
+            let c = y * nx + x;
+            let cell = &items[count[c]..count[c + 1]];
+            for (k, &e) in cell.iter().enumerate() {
+                let (e, re) = (e as usize, ranges[e as usize]);
+                for &f in &cell[k + 1..] {
+                    let (f, rf) = (f as usize, ranges[f as usize]);
+                    // Test the pair only in its first common cell.
+                    if re[0].max(rf[0]) != x || re[1].max(rf[1]) != y {
+                        continue;
+                    }
+                    let (i, j) = (e.min(f), e.max(f));
+                    if j == i + 1 || (i == 0 && j == n - 1) {
+                        continue;
+                    }
+                    let (a, b) = (poly[i], poly[(i + 1) % n]);
+                    let (c, d) = (poly[j], poly[(j + 1) % n]);
+                    if segments_intersect(a, b, c, d) {
+                        return false;
+                    }
+                }
+            }
+        }
+    }
+    true
+}
+
+/// The checks of [`is_simple`] that are not about pairs of non-adjacent
+/// edges: vertex count, finiteness, area, repeated consecutive vertices,
+/// adjacent edges folding back onto each other.
+fn simple_prelude(poly: &[Point]) -> bool {
+    let n = poly.len();
+    if n < 3 || poly.iter().any(|p| !(p[0].is_finite() && p[1].is_finite())) {
+        return false;
+    }
+    if signed_area(poly).abs() <= 1e-12 * bbox_span(poly).powi(2) {
+        return false;
+    }
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        // Exact duplicate vertices make a zero-length edge.
+        #[allow(clippy::float_cmp)]
+        if a == b {
+            return false;
+        }
+    }
+    // Adjacent pairs (i, i + 1) and (0, n − 1): only the shared vertex may
+    // be common (the argument order of the quadratic loop, kept exactly).
+    let folds = |other_a: Point, shared: Point, other_b: Point| {
+        orient(other_a, shared, other_b) == 0.0
+            && dot(sub(other_a, shared), sub(other_b, shared)) > 0.0
+    };
+    for i in 0..n - 1 {
+        if folds(poly[i], poly[i + 1], poly[(i + 2) % n]) {
+            return false;
+        }
+    }
+    !folds(poly[1], poly[0], poly[n - 1])
+}
+
+/// [`is_simple`] by the loop over all pairs of edges, `O(n²)`: the
+/// reference the grid version is tested against.
+pub fn is_simple_quadratic(poly: &[Point]) -> bool {
     let n = poly.len();
     if n < 3 || poly.iter().any(|p| !(p[0].is_finite() && p[1].is_finite())) {
         return false;

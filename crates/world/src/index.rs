@@ -180,9 +180,10 @@ impl Index {
     }
 
     /// Visits candidate obstacles for a query box `q` in rings of growing
-    /// distance: `visit(i)` is called for every obstacle (possibly more
-    /// than once) until `best() + slack < (k − 1)·h` after ring `k`, where
-    /// `best` is re-read after every ring (it decreases as `visit` finds
+    /// distance: `batch(ids)` is called with the obstacles registered in
+    /// each ring (the large list first; an obstacle may repeat across
+    /// rings), until `best() + slack < (k − 1)·h` after ring `k`, where
+    /// `best` is re-read after every ring (it decreases as `batch` finds
     /// nearer obstacles). `offset` is subtracted from ring distances
     /// (a disk query's radius).
     pub(crate) fn search(
@@ -190,46 +191,45 @@ impl Index {
         q: [f64; 4],
         offset: f64,
         best: impl Fn() -> f64,
-        mut visit: impl FnMut(usize),
+        mut batch: impl FnMut(&mut Vec<usize>),
     ) {
-        for &i in &self.large {
-            visit(i as usize);
+        let mut ids: Vec<usize> = self.large.iter().map(|&i| i as usize).collect();
+        if !ids.is_empty() {
+            batch(&mut ids);
         }
         let r = self.range(q);
         let mut k = 0usize;
         loop {
+            ids.clear();
             let x0 = r[0].saturating_sub(k);
             let y0 = r[1].saturating_sub(k);
             let x1 = (r[2] + k).min(self.nx - 1);
             let y1 = (r[3] + k).min(self.ny - 1);
-            // The ring: rows y0 and y1 whole if they are at distance k,
-            // columns x0 and x1 between them.
-            let on_ring = |x: usize, y: usize| {
-                k == 0 || x + k == r[0] || x == r[2] + k || y + k == r[1] || y == r[3] + k
-            };
+            // The ring: rows at distance k whole, the columns at distance
+            // k between them (clamped rows and columns were visited before).
             for y in y0..=y1 {
                 let full_row = k == 0 || y + k == r[1] || y == r[3] + k;
                 if full_row {
                     for x in x0..=x1 {
-                        self.cell(x, y).iter().for_each(|&i| visit(i as usize));
+                        ids.extend(self.cell(x, y).iter().map(|&i| i as usize));
                     }
                 } else {
-                    for x in [x0, x1] {
-                        if on_ring(x, y) {
-                            self.cell(x, y).iter().for_each(|&i| visit(i as usize));
-                        }
-                        if x0 == x1 {
-                            break;
-                        }
+                    if x0 + k == r[0] {
+                        ids.extend(self.cell(x0, y).iter().map(|&i| i as usize));
+                    }
+                    if x1 == r[2] + k && x1 != x0 {
+                        ids.extend(self.cell(x1, y).iter().map(|&i| i as usize));
                     }
                 }
+            }
+            if !ids.is_empty() {
+                batch(&mut ids);
             }
             let covered = x0 == 0 && y0 == 0 && x1 == self.nx - 1 && y1 == self.ny - 1;
             if covered {
                 return;
             }
             let reach = (k as f64 - 1.0) * self.h - offset;
-            // NaN best (never expected) ends the search only when covered.
             if reach > best() + self.slack {
                 return;
             }

@@ -69,9 +69,12 @@ pub mod check;
 mod error;
 pub mod geom;
 mod index;
+pub mod limits;
+pub mod ros;
 pub mod scenario;
 mod world;
 
 pub use error::Error;
+pub use ros::MapYaml;
 pub use scenario::{Scenario, State, Vehicle};
 pub use world::{Footprint, Obstacle, World};

@@ -34,6 +34,8 @@ use std::path::Path as FsPath;
 
 use crate::bitmap::{OccupancyMap, Pgm};
 use crate::error::Error;
+use crate::limits;
+use crate::ros::{self, MapYaml};
 use crate::world::{Footprint, Obstacle, World};
 use hitch_car::Pose;
 use serde::Deserialize;
@@ -43,7 +45,7 @@ use serde::Deserialize;
 struct Raw {
     name: Option<String>,
     description: Option<String>,
-    bounds: [f64; 4],
+    bounds: Exact<4>,
     start: Vec<f64>,
     goal: Vec<f64>,
     vehicle: Vehicle,
@@ -55,23 +57,42 @@ struct Raw {
 #[derive(Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum RawObstacle {
-    Disk { center: [f64; 2], radius: f64 },
-    Polygon { points: Vec<[f64; 2]> },
+    Disk { center: Exact<2>, radius: f64 },
+    Polygon { points: Vec<Exact<2>> },
+}
+
+/// A list of exactly `N` numbers (serde's arrays drop extra items).
+struct Exact<const N: usize>([f64; N]);
+
+impl<'de, const N: usize> Deserialize<'de> for Exact<N> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = Vec::<f64>::deserialize(d)?;
+        let n = v.len();
+        v.try_into().map(Exact).map_err(|_| {
+            serde::de::Error::custom(format!("expected a list of {N} numbers, got {n}"))
+        })
+    }
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawMap {
-    path: String,
-    resolution: f64,
+    path: Option<String>,
+    yaml: Option<String>,
+    resolution: Option<f64>,
+    origin: Option<Exact<2>>,
+    threshold: Option<f64>,
+    unknown: Option<Unknown>,
     #[serde(default)]
-    origin: [f64; 2],
-    #[serde(default = "half")]
-    threshold: f64,
+    inflation: f64,
 }
 
-fn half() -> f64 {
-    0.5
+/// What the unknown cells of a ROS map are.
+#[derive(Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "snake_case")]
+enum Unknown {
+    Occupied,
+    Free,
 }
 
 /// The vehicle of a scenario.
@@ -136,6 +157,20 @@ impl Vehicle {
                 );
                 vec![(robot, p), (trailer, axle)]
             }
+        }
+    }
+
+    /// The smallest body dimension (a rectangle's shorter side, a disk's
+    /// diameter; for a trailer, the smaller of the two bodies'): the scale
+    /// of [`limits::MAX_WORLD_SQUARES`].
+    pub fn size(&self) -> f64 {
+        let of = |f: &Footprint| match *f {
+            Footprint::Rectangle { length, width, .. } => length.min(width),
+            Footprint::Disk { radius } => 2.0 * radius,
+        };
+        match self {
+            Vehicle::Car { footprint, .. } => of(footprint),
+            Vehicle::Trailer { robot, trailer, .. } => of(robot).min(of(trailer)),
         }
     }
 
@@ -212,9 +247,10 @@ impl Scenario {
     /// the file's directory.
     pub fn from_file(path: impl AsRef<FsPath>) -> Result<Scenario, Error> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        let bytes = limits::read_file(path, limits::MAX_SCENARIO_BYTES)?;
+        let text = String::from_utf8(bytes).map_err(|e| Error::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
+            message: format!("not UTF-8 text: {e}"),
         })?;
         let dir = path.parent().unwrap_or(FsPath::new("."));
         Scenario::from_toml(&text, dir, &path.display().to_string())
@@ -228,15 +264,37 @@ impl Scenario {
             message: e.to_string().trim_end().to_string(),
         })?;
         raw.vehicle.validate()?;
-        let mut world = World::new(raw.bounds)?;
+        let mut world = World::new(raw.bounds.0)?;
+        let b = raw.bounds.0;
+        let s = raw.vehicle.size();
+        let squares = ((b[2] - b[0]) / s) * ((b[3] - b[1]) / s);
+        if !(squares <= limits::MAX_WORLD_SQUARES) {
+            return Err(Error::Invalid {
+                field: "bounds".into(),
+                reason: format!(
+                    "{b:?} is {squares:.3e} squares of the vehicle's size {s} m, above the cap of {:.0e} (hitch_world::limits::MAX_WORLD_SQUARES)",
+                    limits::MAX_WORLD_SQUARES
+                ),
+            });
+        }
+        if raw.obstacles.len() > limits::MAX_OBSTACLES {
+            return Err(Error::Invalid {
+                field: "obstacles".into(),
+                reason: format!(
+                    "{} obstacles, above the cap of {}",
+                    raw.obstacles.len(),
+                    limits::MAX_OBSTACLES
+                ),
+            });
+        }
         for (i, o) in raw.obstacles.iter().enumerate() {
             let o = match o {
                 RawObstacle::Disk { center, radius } => Obstacle::Disk {
-                    center: *center,
+                    center: center.0,
                     radius: *radius,
                 },
                 RawObstacle::Polygon { points } => Obstacle::Polygon {
-                    points: points.clone(),
+                    points: points.iter().map(|p| p.0).collect(),
                 },
             };
             world.add(o, &format!("obstacles[{i}]"))?;
@@ -245,32 +303,8 @@ impl Scenario {
         let map = match &raw.map {
             None => None,
             Some(m) => {
-                if !(m.resolution.is_finite() && m.resolution > 0.0) {
-                    return Err(Error::Invalid {
-                        field: "map.resolution".into(),
-                        reason: format!("{} is not a positive number", m.resolution),
-                    });
-                }
-                if !(m.origin.iter().all(|v| v.is_finite())) {
-                    return Err(Error::Invalid {
-                        field: "map.origin".into(),
-                        reason: format!("{:?} is not finite", m.origin),
-                    });
-                }
-                if !(m.threshold.is_finite() && m.threshold > 0.0 && m.threshold <= 1.0) {
-                    return Err(Error::Invalid {
-                        field: "map.threshold".into(),
-                        reason: format!("{} is not in (0, 1]", m.threshold),
-                    });
-                }
-                let file = base.join(&m.path);
-                let bytes = std::fs::read(&file).map_err(|e| Error::Io {
-                    path: file.display().to_string(),
-                    message: e.to_string(),
-                })?;
-                let pgm = Pgm::decode(&bytes, &file.display().to_string())?;
-                let map = OccupancyMap::from_pgm(&pgm, m.resolution, m.origin, m.threshold);
-                for (k, r) in map.rectangles().into_iter().enumerate() {
+                let map = load_map(m, base)?;
+                for (k, r) in map.rectangles_in(b).into_iter().enumerate() {
                     world.add(
                         Obstacle::Polygon { points: r.to_vec() },
                         &format!("map rectangle {k}"),
@@ -312,6 +346,126 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// Reads the map of a scenario's `[map]` table: an image with
+/// `resolution`, `origin`, `threshold`, or a ROS `map.yaml`; then the
+/// unknown cells and the inflation.
+fn load_map(m: &RawMap, base: &FsPath) -> Result<OccupancyMap, Error> {
+    let invalid = |field: &str, reason: String| Error::Invalid {
+        field: format!("map.{field}"),
+        reason,
+    };
+    if !(m.inflation.is_finite() && m.inflation >= 0.0) {
+        return Err(invalid(
+            "inflation",
+            format!("{} is not a number ≥ 0", m.inflation),
+        ));
+    }
+    let (pgm, resolution, origin, occupied) = match (&m.path, &m.yaml) {
+        (Some(_), Some(_)) => {
+            return Err(invalid(
+                "yaml",
+                "give either `path` (an image) or `yaml` (a ROS map.yaml), not both".into(),
+            ));
+        }
+        (None, None) => {
+            return Err(invalid(
+                "path",
+                "missing: give `path` (an image) or `yaml` (a ROS map.yaml)".into(),
+            ));
+        }
+        (Some(path), None) => {
+            if m.unknown.is_some() {
+                return Err(invalid(
+                    "unknown",
+                    "applies to a ROS map (`yaml`) only".into(),
+                ));
+            }
+            let resolution = m
+                .resolution
+                .ok_or_else(|| invalid("resolution", "missing (metres per pixel)".into()))?;
+            let origin = m.origin.as_ref().map_or([0.0, 0.0], |o| o.0);
+            check_placement(resolution, origin)?;
+            let threshold = m.threshold.unwrap_or(0.5);
+            if !(threshold.is_finite() && threshold > 0.0 && threshold <= 1.0) {
+                return Err(invalid(
+                    "threshold",
+                    format!("{threshold} is not in (0, 1]"),
+                ));
+            }
+            let file = base.join(path);
+            let bytes = limits::read_file(&file, limits::MAX_MAP_BYTES)?;
+            let pgm = Pgm::decode(&bytes, &file.display().to_string())?;
+            let occupied = pgm.occupancy(threshold);
+            (pgm, resolution, origin, occupied)
+        }
+        (None, Some(yaml)) => {
+            for (set, key) in [
+                (m.resolution.is_some(), "resolution"),
+                (m.origin.is_some(), "origin"),
+                (m.threshold.is_some(), "threshold"),
+            ] {
+                if set {
+                    return Err(invalid(
+                        key,
+                        "is given by the map.yaml; remove it here".into(),
+                    ));
+                }
+            }
+            let file = base.join(yaml);
+            let label = file.display().to_string();
+            let bytes = limits::read_file(&file, limits::MAX_MAP_BYTES)?;
+            let text = String::from_utf8(bytes).map_err(|e| Error::Io {
+                path: label.clone(),
+                message: format!("not UTF-8 text: {e}"),
+            })?;
+            let y = MapYaml::parse(&text, &label)?;
+            let dir = file.parent().unwrap_or(FsPath::new("."));
+            let image = dir.join(&y.image);
+            let bytes = limits::read_file(&image, limits::MAX_MAP_BYTES)?;
+            let pgm = Pgm::decode(&bytes, &image.display().to_string())?;
+            let occupied = y.occupancy(&pgm, m.unknown != Some(Unknown::Free));
+            (pgm, y.resolution, [y.origin[0], y.origin[1]], occupied)
+        }
+    };
+    check_placement(resolution, origin)?;
+    // Pixel edges must be distinct, well-separated numbers: a resolution
+    // of at least 1 µm and at least 2⁻⁴⁰ of the map's coordinates.
+    let extent = pgm.width.max(pgm.height) as f64 * resolution;
+    let magnitude = origin[0].abs().max(origin[1].abs()) + extent;
+    if resolution < 1e-6 || resolution < magnitude * 2f64.powi(-40) {
+        return Err(invalid(
+            "resolution",
+            format!(
+                "{resolution} m per pixel is too small (at least 1e-6 m and 2^-40 of the map's coordinates, {magnitude:.3e} m)"
+            ),
+        ));
+    }
+    let occupied = ros::inflate(pgm.width, pgm.height, &occupied, m.inflation / resolution);
+    Ok(OccupancyMap {
+        width: pgm.width,
+        height: pgm.height,
+        resolution,
+        origin,
+        occupied,
+    })
+}
+
+fn check_placement(resolution: f64, origin: [f64; 2]) -> Result<(), Error> {
+    if !(resolution.is_finite() && resolution > 0.0) {
+        return Err(Error::Invalid {
+            field: "map.resolution".into(),
+            reason: format!("{resolution} is not a positive number"),
+        });
+    }
+    if !origin.iter().all(|v| v.is_finite()) {
+        return Err(Error::Invalid {
+            field: "map.origin".into(),
+            reason: format!("{origin:?} is not finite"),
+        });
+    }
+    Ok(())
 }
 
 fn state(field: &'static str, v: &[f64], trailer: bool, vehicle: &Vehicle) -> Result<State, Error> {

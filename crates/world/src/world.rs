@@ -9,6 +9,8 @@ use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 use std::sync::OnceLock;
 
+type Point4 = [f64; 4];
+
 /// An obstacle: a closed disk or a closed simple polygon (convex or not).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Obstacle {
@@ -229,7 +231,11 @@ fn rank_of(near: Option<usize>) -> usize {
 impl World {
     /// An empty world with bounds `[x_min, y_min, x_max, y_max]`.
     pub fn new(bounds: [f64; 4]) -> Result<World, Error> {
-        if !(bounds.iter().all(|v| v.is_finite()) && bounds[0] < bounds[2] && bounds[1] < bounds[3])
+        if !(bounds.iter().all(|v| v.is_finite())
+            && bounds[0] < bounds[2]
+            && bounds[1] < bounds[3]
+            && (bounds[2] - bounds[0]).is_finite()
+            && (bounds[3] - bounds[1]).is_finite())
         {
             return Err(Error::Invalid {
                 field: "bounds".into(),
@@ -248,6 +254,15 @@ impl World {
     /// Adds an obstacle after checking it (finite, radius `> 0`, simple
     /// polygon); `name` is used in error messages (e.g. `obstacles[2]`).
     pub fn add(&mut self, obstacle: Obstacle, name: &str) -> Result<(), Error> {
+        if self.obstacles.len() >= crate::limits::MAX_OBSTACLES {
+            return Err(Error::Invalid {
+                field: name.into(),
+                reason: format!(
+                    "more than {} obstacles (hitch_world::limits::MAX_OBSTACLES)",
+                    crate::limits::MAX_OBSTACLES
+                ),
+            });
+        }
         match &obstacle {
             Obstacle::Disk { center, radius } => {
                 if !(center[0].is_finite() && center[1].is_finite()) {
@@ -264,6 +279,16 @@ impl World {
                 }
             }
             Obstacle::Polygon { points } => {
+                if points.len() > crate::limits::MAX_POLYGON_VERTICES {
+                    return Err(Error::Invalid {
+                        field: format!("{name}.points"),
+                        reason: format!(
+                            "{} vertices, above the cap of {} (hitch_world::limits::MAX_POLYGON_VERTICES)",
+                            points.len(),
+                            crate::limits::MAX_POLYGON_VERTICES
+                        ),
+                    });
+                }
                 if !geom::is_simple(points) {
                     return Err(Error::Invalid {
                         field: format!("{name}.points"),
@@ -285,6 +310,51 @@ impl World {
     fn index(&self) -> &Index {
         self.index
             .get_or_init(|| Index::build(self.bounds, &self.obstacles, &self.boxes))
+    }
+
+    /// The ring search of the index for the query box `q` (offset `r`):
+    /// per ring, the candidates sorted by box distance are evaluated by
+    /// `dist` while their box distance (minus `r`) does not exceed the best
+    /// distance plus the slack; `best` holds `(distance, rank)` (rank 0:
+    /// the bounds, `i + 1`: obstacle `i`) and ends as the minimum over all
+    /// obstacles with the linear scan's tie rule.
+    fn nearest(
+        &self,
+        q: Point4,
+        r: f64,
+        best: &std::cell::Cell<(f64, usize)>,
+        dist: impl Fn(usize) -> f64,
+    ) {
+        let idx = self.index();
+        let mut done: Vec<usize> = Vec::new();
+        let mut order: Vec<(f64, usize)> = Vec::new();
+        idx.search(
+            q,
+            r,
+            || best.get().0,
+            |ids| {
+                ids.sort_unstable();
+                ids.dedup();
+                order.clear();
+                order.extend(
+                    ids.iter()
+                        .filter(|i| !done.contains(i))
+                        .map(|&i| (index::box_distance(self.boxes[i], q) - r, i)),
+                );
+                order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                for &(bd, i) in &order {
+                    let (d, rank) = best.get();
+                    if bd > d + idx.slack {
+                        break;
+                    }
+                    done.push(i);
+                    let di = dist(i);
+                    if better(di, i + 1, d, rank) {
+                        best.set((di, i + 1));
+                    }
+                }
+            },
+        );
     }
 
     fn inside(&self, p: Point) -> bool {
@@ -358,25 +428,10 @@ impl World {
             return (0.0, None);
         }
         let fb = geom::bbox(&corners);
-        let idx = self.index();
         let best = std::cell::Cell::new((d, 0usize));
-        let mut done: Vec<usize> = Vec::new();
-        idx.search(
-            fb,
-            0.0,
-            || best.get().0,
-            |i| {
-                let (bd, br) = best.get();
-                if index::box_distance(self.boxes[i], fb) > bd + idx.slack || done.contains(&i) {
-                    return;
-                }
-                done.push(i);
-                let di = self.obstacles[i].distance_to_polygon(&corners);
-                if better(di, i + 1, bd, br) {
-                    best.set((di, i + 1));
-                }
-            },
-        );
+        self.nearest(fb, 0.0, &best, |i| {
+            self.obstacles[i].distance_to_polygon(&corners)
+        });
         let (bd, br) = best.get();
         d = bd;
         (d, br.checked_sub(1))
@@ -437,26 +492,9 @@ impl World {
         if !(self.inside(p) && r.is_finite() && r >= 0.0) {
             return self.disk_clearance_detail_linear(p, r);
         }
-        let idx = self.index();
         let q = [p[0], p[1], p[0], p[1]];
         let best = std::cell::Cell::new((self.disk_bounds_distance(p, r), 0usize));
-        let mut done: Vec<usize> = Vec::new();
-        idx.search(
-            q,
-            r,
-            || best.get().0,
-            |i| {
-                let (bd, br) = best.get();
-                if index::box_distance(self.boxes[i], q) - r > bd + idx.slack || done.contains(&i) {
-                    return;
-                }
-                done.push(i);
-                let di = self.obstacles[i].distance_to_point(p) - r;
-                if better(di, i + 1, bd, br) {
-                    best.set((di, i + 1));
-                }
-            },
-        );
+        self.nearest(q, r, &best, |i| self.obstacles[i].distance_to_point(p) - r);
         let (d, br) = best.get();
         (d.max(0.0), br.checked_sub(1))
     }

@@ -197,3 +197,49 @@ fn queries_on_cell_and_obstacle_boundaries_agree() {
         }
     }
 }
+
+/// Random polygons of 65–400 vertices (above the size where the grid is
+/// used): stars (simple), stars with two vertices swapped or one moved
+/// (usually not simple), and polygons on a small integer lattice
+/// (collinear, touching and repeated vertices are frequent).
+#[test]
+fn grid_polygon_validation_matches_the_quadratic_loop() {
+    let mut rng = Rng(77);
+    let (mut simple, mut total) = (0, 0);
+    for case in 0..600 {
+        let n = 65 + (rng.next() % 336) as usize;
+        let mut p: Vec<[f64; 2]> = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (k as f64 + rng.range(0.0, 0.9)) / n as f64;
+                let r = rng.range(1.0, 10.0);
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect();
+        match case % 4 {
+            1 => {
+                let (i, j) = (rng.next() as usize % n, rng.next() as usize % n);
+                p.swap(i, j);
+            }
+            2 => {
+                let i = rng.next() as usize % n;
+                p[i] = [rng.range(-10.0, 10.0), rng.range(-10.0, 10.0)];
+            }
+            3 => {
+                for q in &mut p {
+                    *q = [(q[0] * 0.4).round(), (q[1] * 0.4).round()];
+                }
+            }
+            _ => {}
+        }
+        let fast = hitch_world::geom::is_simple(&p);
+        assert_eq!(
+            fast,
+            hitch_world::geom::is_simple_quadratic(&p),
+            "case {case}"
+        );
+        simple += usize::from(fast);
+        total += 1;
+    }
+    // Both outcomes are exercised.
+    assert!(simple > 100 && simple < total - 100, "{simple} of {total}");
+}

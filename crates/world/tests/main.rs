@@ -2,4 +2,5 @@
 
 mod geometry;
 mod index;
+mod limits;
 mod scenario_errors;

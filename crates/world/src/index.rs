@@ -17,9 +17,11 @@
 //! `k = 1, 2, …` from it. An obstacle not met in rings `0..=k` lies in cells
 //! at least `k` cells away, at distance `≥ k·h` from `q`; the search stops
 //! after ring `k` once `(k − 1)·h` (one ring of safety against rounding in
-//! the cell arithmetic) exceeds the best distance plus a slack, and an
-//! obstacle is evaluated only when its box distance does not exceed the
-//! best distance plus the slack. The slack (`1e-9` of the coordinates'
+//! the cell arithmetic) exceeds the best distance plus a slack. Within a
+//! ring, candidates are taken in the order of a lower bound of their
+//! distance (the box distance, and for a footprint also the distance to
+//! its circumscribed disk) and evaluated exactly while that bound does not
+//! exceed the best distance plus the slack. The slack (`1e-9` of the coordinates'
 //! magnitude) is far above the rounding of the box and the exact
 //! distances, so no obstacle the linear scan would take is skipped: the
 //! result is the minimum over *all* obstacles, bit for bit, with ties

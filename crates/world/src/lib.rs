@@ -14,7 +14,15 @@
 //!   whose steps are bounded by the clearance, returning a [`check::Clearance`]
 //!   certificate;
 //! * **maps**: binary PGM (P2/P5) and 8/16-bit grey PNG images as occupancy
-//!   grids ([`bitmap`]);
+//!   grids ([`bitmap`]), ROS `map.yaml` files with unknown cells and
+//!   inflation ([`ros`]);
+//! * **speed**: an obstacle index (a bucket grid over the obstacles'
+//!   bounding boxes) makes every query cost what the obstacles *near* it
+//!   cost, with the numbers of the linear scans (kept as
+//!   [`World::clearance_detail_linear`] and siblings, the test oracles);
+//!   figures in `crates/world/RESULTS.md`;
+//! * **bounded input**: caps on file sizes, pixels, vertices, obstacles and
+//!   the world's size, checked before the work ([`limits`]);
 //! * **problems**: a TOML [`Scenario`] names a world, a [`Vehicle`] (a car
 //!   with a turning radius and a footprint, or a robot towing a trailer),
 //!   a start and a goal [`State`]; parsing checks every field and reports

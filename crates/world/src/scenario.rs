@@ -21,7 +21,35 @@
 //! resolution = 0.1                        # metres per pixel
 //! origin = [0.0, 0.0]                     # lower-left corner of the image
 //! threshold = 0.5                         # occupied if value < threshold·maxval
+//! inflation = 0.0                         # optional, metres (see below)
 //! ```
+//!
+//! **ROS maps.** Instead of `path`, a `[map]` may name the `map.yaml` of
+//! ROS `map_server` (as `map_saver` writes it); the yaml gives the image,
+//! `resolution`, `origin: [x, y, yaw]` (yaw must be 0), `occupied_thresh`,
+//! `free_thresh`, `negate` and `mode` (`trinary`, the default, or `scale`),
+//! so the scenario must not repeat `resolution`, `origin` or `threshold`
+//! ([`crate::ros`] has the occupancy rule):
+//!
+//! ```toml
+//! [map]
+//! yaml = "maps/lab.yaml"                  # relative to the scenario file; its image relative to the yaml
+//! unknown = "occupied"                    # default; or "free": cells between the two thresholds
+//! inflation = 0.3                         # metres: a free pixel is occupied when its centre is
+//!                                         # within 0.3 m of an occupied pixel's centre
+//! ```
+//!
+//! `inflation` (`≥ 0`, default 0) applies to both kinds of map; it is
+//! computed by an exact Euclidean distance transform of the pixel centres.
+//! Only the map's pixels that meet the bounds become obstacles.
+//!
+//! **Caps** ([`crate::limits`]): files are read only if they are regular
+//! files below their size cap (a device or a FIFO is an error at once);
+//! images are at most [`crate::bitmap::MAX_PIXELS`] pixels (checked from
+//! the header); polygons at most `MAX_POLYGON_VERTICES` vertices; worlds at
+//! most `MAX_OBSTACLES` obstacles and `MAX_WORLD_SQUARES` squares of the
+//! vehicle's size (its smallest body dimension); lists (`bounds`, points,
+//! `center`, `origin`) must have exactly their number of items.
 //!
 //! A trailer vehicle is
 //! `{ kind = "trailer", l_r, l_t, phi_max, robot = <footprint>, trailer = <footprint> }`

@@ -313,8 +313,8 @@ impl World {
     }
 
     /// The ring search of the index for the query box `q` (offset `r`):
-    /// per ring, the candidates sorted by box distance are evaluated by
-    /// `dist` while their box distance (minus `r`) does not exceed the best
+    /// per ring, the candidates sorted by the lower bound `lower` of their
+    /// distance are evaluated by `dist` while `lower` does not exceed the best
     /// distance plus the slack; `best` holds `(distance, rank)` (rank 0:
     /// the bounds, `i + 1`: obstacle `i`) and ends as the minimum over all
     /// obstacles with the linear scan's tie rule.
@@ -323,6 +323,7 @@ impl World {
         q: Point4,
         r: f64,
         best: &std::cell::Cell<(f64, usize)>,
+        lower: impl Fn(usize) -> f64,
         dist: impl Fn(usize) -> f64,
     ) {
         let idx = self.index();
@@ -339,7 +340,7 @@ impl World {
                 order.extend(
                     ids.iter()
                         .filter(|i| !done.contains(i))
-                        .map(|&i| (index::box_distance(self.boxes[i], q) - r, i)),
+                        .map(|&i| (lower(i), i)),
                 );
                 order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                 for &(bd, i) in &order {
@@ -429,7 +430,19 @@ impl World {
         }
         let fb = geom::bbox(&corners);
         let best = std::cell::Cell::new((d, 0usize));
-        self.nearest(fb, 0.0, &best, |i| {
+        // The footprint lies in the disk about its centre through its
+        // corners: a second lower bound, tighter than the box when the
+        // footprint is turned.
+        let c = [
+            0.5 * (corners[0][0] + corners[2][0]),
+            0.5 * (corners[0][1] + corners[2][1]),
+        ];
+        let rho = 0.5 * (corners[0][0] - corners[2][0]).hypot(corners[0][1] - corners[2][1]);
+        let lower = |i: usize| {
+            let bb = self.boxes[i];
+            index::box_distance(bb, fb).max(index::box_distance(bb, [c[0], c[1], c[0], c[1]]) - rho)
+        };
+        self.nearest(fb, 0.0, &best, lower, |i| {
             self.obstacles[i].distance_to_polygon(&corners)
         });
         let (bd, br) = best.get();
@@ -494,7 +507,10 @@ impl World {
         }
         let q = [p[0], p[1], p[0], p[1]];
         let best = std::cell::Cell::new((self.disk_bounds_distance(p, r), 0usize));
-        self.nearest(q, r, &best, |i| self.obstacles[i].distance_to_point(p) - r);
+        let lower = |i: usize| index::box_distance(self.boxes[i], q) - r;
+        self.nearest(q, r, &best, lower, |i| {
+            self.obstacles[i].distance_to_point(p) - r
+        });
         let (d, br) = best.get();
         (d.max(0.0), br.checked_sub(1))
     }

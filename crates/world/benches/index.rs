@@ -12,6 +12,9 @@
 //!   per pixel, one blob (a disk of radius 0.3–1.2 m) per 25 m², as the
 //!   map's rectangles; the same car, 256 poses.
 //!
+//! * `is_simple/{grid,quadratic}/N`: validation of an `N`-vertex star
+//!   polygon.
+//!
 //! Run: `cargo bench -p hitch-world --bench index -- --warm-up-time 1 --measurement-time 3`.
 // criterion's macros define undocumented functions.
 #![allow(missing_docs)]
@@ -196,5 +199,36 @@ fn maps(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, obstacles, maps);
+/// Validation of a star polygon of `n` vertices (seven lobes, radius
+/// 3 ± 0.5 m, and a zigzag of the size of the edge spacing, so not convex):
+/// the grid (`geom::is_simple`); the quadratic loop at 10 000.
+fn polygons(c: &mut Criterion) {
+    let star = |n: usize| -> Vec<[f64; 2]> {
+        (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                // A 7-lobed outline with a zigzag of the edge spacing.
+                let r = 3.0
+                    + 0.5 * (7.0 * a).sin()
+                    + 0.3 * (20.0 / n as f64) * ((k * 7919) % 13) as f64 / 13.0;
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect()
+    };
+    let mut g = c.benchmark_group("is_simple");
+    g.sample_size(10);
+    for n in [1000, 10_000, 100_000] {
+        let p = star(n);
+        g.bench_with_input(BenchmarkId::new("grid", n), &p, |b, p| {
+            b.iter(|| geom::is_simple(black_box(p)))
+        });
+    }
+    let p = star(10_000);
+    g.bench_with_input(BenchmarkId::new("quadratic", 10_000), &p, |b, p| {
+        b.iter(|| geom::is_simple_quadratic(black_box(p)))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, obstacles, maps, polygons);
 criterion_main!(benches);

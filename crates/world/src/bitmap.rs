@@ -325,7 +325,7 @@ impl OccupancyMap {
     /// occupied pixels per row, merged with the run directly above when it
     /// has the same columns.
     pub fn rectangles(&self) -> Vec<[Point; 4]> {
-        self.window(0, self.width, 0, self.height)
+        self.window(0, self.width, 0, self.height, usize::MAX)
     }
 
     /// The rectangles of [`OccupancyMap::rectangles`] that meet the open
@@ -356,7 +356,10 @@ impl OccupancyMap {
         // Rows count from the top: row r covers y-pixels H−1−r.
         let (y0, y1) = span(bounds[1], bounds[3], self.origin[1], self.height);
         let (r0, r1) = (self.height - y1, self.height - y0);
-        self.window(c0, c1, r0, r1)
+        // Past the obstacle cap the world refuses them anyway: stop there
+        // (allowing for the rectangles of the one-pixel border culled below).
+        let limit = crate::limits::MAX_OBSTACLES + 1 + 2 * (c1 - c0 + r1 - r0);
+        self.window(c0, c1, r0, r1, limit)
             .into_iter()
             .filter(|r| {
                 r[1][0] > bounds[0]
@@ -367,8 +370,9 @@ impl OccupancyMap {
             .collect()
     }
 
-    /// The rectangles of the pixels in columns `c0..c1`, rows `r0..r1`.
-    fn window(&self, c0: usize, c1: usize, r0: usize, r1: usize) -> Vec<[Point; 4]> {
+    /// The rectangles of the pixels in columns `c0..c1`, rows `r0..r1`
+    /// (the extraction stops once more than `limit` are found).
+    fn window(&self, c0: usize, c1: usize, r0: usize, r1: usize, limit: usize) -> Vec<[Point; 4]> {
         // (col0, col1, row_top, row_bottom) of open rectangles, by column span.
         let mut done: Vec<(usize, usize, usize, usize)> = Vec::new();
         let mut open: Vec<(usize, usize, usize, usize)> = Vec::new();
@@ -386,18 +390,29 @@ impl OccupancyMap {
                     col += 1;
                 }
             }
-            let mut next = Vec::new();
+            // `open` and `runs` are sorted by column and disjoint: a merge
+            // pairs each run with the open rectangle of the same span.
+            let mut next = Vec::with_capacity(runs.len());
+            let mut j = 0;
             for (c0, c1) in runs {
-                if let Some(k) = open.iter().position(|r| r.0 == c0 && r.1 == c1) {
-                    let mut r = open.swap_remove(k);
+                while j < open.len() && open[j].0 < c0 {
+                    done.push(open[j]);
+                    j += 1;
+                }
+                if j < open.len() && open[j].0 == c0 && open[j].1 == c1 {
+                    let mut r = open[j];
                     r.3 = row + 1;
                     next.push(r);
+                    j += 1;
                 } else {
                     next.push((c0, c1, row, row + 1));
                 }
             }
-            done.append(&mut open);
+            done.extend_from_slice(&open[j..]);
             open = next;
+            if done.len() + open.len() > limit {
+                break;
+            }
         }
         done.append(&mut open);
         done.sort_unstable();

@@ -16,7 +16,7 @@ pub const MAX_MAP_BYTES: u64 = 256 << 20;
 /// Most vertices of one polygon.
 pub const MAX_POLYGON_VERTICES: usize = 1 << 20;
 /// Most obstacles of a world (explicit ones and a map's rectangles).
-pub const MAX_OBSTACLES: usize = 1 << 22;
+pub const MAX_OBSTACLES: usize = 1 << 20;
 /// Largest world, in squares of the vehicle's size: `(w/s)·(h/s)` for the
 /// bounds' width `w` and height `h` and the vehicle's smallest body
 /// dimension `s` (a 1.8 m wide car: up to 18 km × 18 km). The planners'

@@ -157,6 +157,37 @@ fn index_matches_the_linear_scan_on_random_maps() {
                 .add(Obstacle::Polygon { points: r.to_vec() }, &format!("r{k}"))
                 .unwrap();
         }
+        // The rectangles' union is the occupied pixels (pixel centres).
+        for row in 0..height {
+            for col in 0..width {
+                let p = [
+                    map.origin[0] + (col as f64 + 0.5) * h,
+                    map.origin[1] + ((height - 1 - row) as f64 + 0.5) * h,
+                ];
+                let b = world.bounds();
+                if p[0] > b[0] && p[0] < b[2] && p[1] > b[1] && p[1] < b[3] {
+                    assert_eq!(world.occupied(p[0], p[1]), map.occupied[row * width + col]);
+                }
+            }
+        }
+        // Only the rectangles meeting the bounds, same occupancy inside.
+        let mut culled = World::new(world.bounds()).unwrap();
+        for r in map.rectangles_in(world.bounds()) {
+            culled
+                .add(Obstacle::Polygon { points: r.to_vec() }, "r")
+                .unwrap();
+        }
+        assert!(culled.obstacles().len() <= world.obstacles().len());
+        let mut rng = Rng(seed);
+        let b = world.bounds();
+        for _ in 0..2000 {
+            let p = [rng.range(b[0], b[2]), rng.range(b[1], b[3])];
+            assert_eq!(
+                culled.occupied(p[0], p[1]),
+                world.occupied(p[0], p[1]),
+                "{p:?}"
+            );
+        }
         assert_same(&world, seed, 400);
     }
 }

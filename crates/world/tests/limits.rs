@@ -191,7 +191,9 @@ fn polygon_caps_and_large_polygons() {
     let star: Vec<[f64; 2]> = (0..n)
         .map(|k| {
             let a = std::f64::consts::TAU * k as f64 / n as f64;
-            let r = 3.0 + 0.5 * ((k * 7919) % 13) as f64 / 13.0;
+            let r = 3.0
+                + 0.5 * (7.0 * a).sin()
+                + 0.3 * (20.0 / n as f64) * ((k * 7919) % 13) as f64 / 13.0;
             [10.0 + r * a.cos(), 5.0 + r * a.sin()]
         })
         .collect();

@@ -296,7 +296,7 @@ impl Scenario {
         let b = raw.bounds.0;
         let s = raw.vehicle.size();
         let squares = ((b[2] - b[0]) / s) * ((b[3] - b[1]) / s);
-        if !(squares <= limits::MAX_WORLD_SQUARES) {
+        if squares.is_nan() || squares > limits::MAX_WORLD_SQUARES {
             return Err(Error::Invalid {
                 field: "bounds".into(),
                 reason: format!(

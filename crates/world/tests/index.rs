@@ -46,12 +46,12 @@ fn random_world(seed: u64, n: usize, w: f64) -> World {
     for i in 0..n {
         let c = [rng.range(-0.1 * w, 1.1 * w), rng.range(-0.1 * w, 1.1 * w)];
         // Mostly small, some large (covering many grid cells).
-        let r = if rng.next() % 20 == 0 {
+        let r = if rng.next().is_multiple_of(20) {
             rng.range(0.1, 0.4) * w
         } else {
             rng.range(0.05, 0.6) * w / (n as f64).sqrt()
         };
-        let o = if rng.next() % 2 == 0 {
+        let o = if rng.next().is_multiple_of(2) {
             Obstacle::Disk {
                 center: c,
                 radius: r,
@@ -68,7 +68,7 @@ fn random_world(seed: u64, n: usize, w: f64) -> World {
 
 fn footprints(rng: &mut Rng, w: f64) -> Footprint {
     let s = w / 40.0;
-    if rng.next() % 3 == 0 {
+    if rng.next().is_multiple_of(3) {
         Footprint::Disk {
             radius: rng.range(0.1, 1.0) * s,
         }

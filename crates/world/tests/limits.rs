@@ -226,9 +226,7 @@ fn write_ros_map(dir: &Path, negate: bool) {
     let (w, h) = (10usize, 8usize);
     let mut px = vec![254u8; w * h];
     // Row 0 is the top (y from 0.7 to 0.8 with resolution 0.1).
-    for col in 0..w {
-        px[col] = 0; // the top row: a wall
-    }
+    px[..w].fill(0); // the top row: a wall
     px[4 * w + 2] = 0; // row 4, column 2: a pillar
     px[6 * w + 7] = 205; // row 6, column 7: unknown
     if negate {
@@ -351,14 +349,14 @@ fn distance_transform_is_exact() {
     // Against the brute-force minimum over all set pixels.
     let (w, h) = (23usize, 17usize);
     let set: Vec<bool> = (0..w * h)
-        .map(|k| (k * 2654435761usize) % 29 == 0)
+        .map(|k| (k * 2654435761usize).is_multiple_of(29))
         .collect();
     let d = hitch_world::ros::distance_transform(w, h, &set);
     for y in 0..h {
         for x in 0..w {
             let mut best = f64::INFINITY;
-            for k in 0..w * h {
-                if set[k] {
+            for (k, _) in set.iter().enumerate().filter(|e| *e.1) {
+                {
                     let (dx, dy) = (x as f64 - (k % w) as f64, y as f64 - (k / w) as f64);
                     best = best.min(dx * dx + dy * dy);
                 }

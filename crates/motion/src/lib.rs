@@ -70,6 +70,7 @@
 //! * `RESULTS.md` beside this crate for measured costs, times and success
 //!   rates, with the commands that measure them.
 
+mod cusps;
 mod error;
 mod grid;
 mod open;

@@ -1,5 +1,7 @@
 //! The integration tests of hitch-motion (one binary, modules).
 
 mod car;
+mod optimize;
+mod optimize_fixtures;
 mod png_maps;
 mod trailer;

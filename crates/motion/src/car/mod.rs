@@ -40,6 +40,7 @@
 
 mod ctx;
 mod holonomic;
+mod optimize;
 mod pieces;
 mod plan;
 mod rrt;

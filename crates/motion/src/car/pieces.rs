@@ -48,47 +48,15 @@ pub(crate) fn merge_pieces(pieces: &[Path]) -> Vec<Path> {
     out
 }
 
-/// Gear changes along consecutive pieces (segments of positive length).
+/// Gear changes along consecutive pieces as a driver feels them
+/// ([`crate::cusps`]: runs shorter than 1 mm are not felt).
 pub(crate) fn cusps(pieces: &[Path]) -> usize {
-    let mut last: Option<Gear> = None;
-    let mut n = 0;
-    for s in pieces
-        .iter()
-        .flat_map(|p| p.segments())
-        .filter(|s| s.length > 0.0)
-    {
-        if last.is_some_and(|g| g != s.gear) {
-            n += 1;
-        }
-        last = Some(s.gear);
-    }
-    n
-}
-
-/// Splits a sequence of pieces at arc length `s`: pieces before (the last
-/// one truncated) and after (the first one starting at the pose at `s`).
-pub(crate) fn split_at(pieces: &[Path], s: f64) -> (Vec<Path>, Vec<Path>) {
-    let mut before = Vec::new();
-    let mut after = Vec::new();
-    let mut rest = s;
-    let mut done = false;
-    for p in pieces {
-        if done {
-            after.push(*p);
-            continue;
-        }
-        let l = p.length();
-        if rest >= l {
-            before.push(*p);
-            rest -= l;
-            continue;
-        }
-        let (a, b) = split_path(p, rest);
-        before.push(a);
-        after.push(b);
-        done = true;
-    }
-    (before, after)
+    crate::cusps::count(
+        pieces
+            .iter()
+            .flat_map(|p| p.segments())
+            .map(|s| (s.gear.sign(), s.length)),
+    )
 }
 
 /// Splits one path at arc length `s` (`0 ≤ s ≤ length`).

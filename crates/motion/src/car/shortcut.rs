@@ -1,7 +1,8 @@
 //! Stage 3 of the car planner: random shortcuts, merge, re-check.
 
 use super::ctx::Ctx;
-use super::pieces::{cusps, merge_pieces, split_at};
+use super::optimize::{Optimizer, atomize, atomize_checked, free_atoms};
+use super::pieces::{cusps, merge_pieces};
 use super::plan::CarPlan;
 use crate::error::Error;
 use crate::shortcut::{self, Shortcuts};
@@ -22,23 +23,64 @@ pub(crate) fn finish(
     let (world, footprint, radius, options, t0) = (cx.world, cx.fp, cx.radius, cx.opt, cx.t0);
     let initial_length: f64 = pieces.iter().map(Path::length).sum();
 
-    // Optimization by random shortcuts (rounds of one candidate).
+    // The optimization pass (`optimize.rs`): micro-manoeuvres out, greedy
+    // farthest shortcuts, random shortcuts (rounds of one candidate), cusp
+    // removal, greedy and micro-manoeuvres again.
+    let ps = atomize_checked(cx, &pieces);
+    let mut opt = Optimizer {
+        cx,
+        ps,
+        goal,
+        accepted: 0,
+    };
+    opt.remove_micro();
+    opt.greedy();
     let mut rng = Rng(options.seed ^ 0x6869_7463_685f_776f);
     let iterations = options.shortcut_iterations;
     let mut car = CarShortcuts {
-        cx,
-        pieces,
-        start,
+        cx: opt.cx,
+        pieces: std::mem::take(&mut opt.ps),
         goal,
     };
     let pass = shortcut::shortcut(&mut car, &mut rng, iterations, 1);
-    let (shortcuts, timed_out) = (pass.accepted, pass.timed_out);
-    let (cx, pieces) = (car.cx, car.pieces);
-    let mut pieces = merge_pieces(&pieces);
+    let mut opt = Optimizer {
+        cx: car.cx,
+        ps: car.pieces,
+        goal,
+        accepted: opt.accepted,
+    };
+    opt.remove_cusps();
+    opt.greedy();
+    opt.remove_micro();
+    let shortcuts = pass.accepted + opt.accepted;
+    let timed_out = pass.timed_out || opt.cx.out_of_time();
+    let (cx, atoms) = (opt.cx, opt.ps);
+    // Consecutive pieces merged where the merged piece passes its check
+    // (a different sampling of the same certified curve may not), else
+    // kept as they were certified.
+    let mut pieces = Vec::new();
     let mut clearance = Clearance::NONE;
-    for p in &pieces {
-        match check_path(world, footprint, p, options.margin) {
-            Some(c) => clearance = clearance.merge(c),
+    let mut k = 0;
+    while k < atoms.len() {
+        let mut best: Option<(usize, Path, Clearance)> = None;
+        // The longest run of pieces that merges into one path and passes.
+        let mut m = k + 1;
+        while m <= atoms.len() {
+            let merged = merge_pieces(&atoms[k..m]);
+            if merged.len() != 1 {
+                break;
+            }
+            if let Some(c) = check_path(world, footprint, &merged[0], options.margin) {
+                best = Some((m, merged[0], c));
+            }
+            m += 1;
+        }
+        match best {
+            Some((m, p, c)) => {
+                pieces.push(p);
+                clearance = clearance.merge(c);
+                k = m;
+            }
             // Invariant: every kept piece passed check_path; re-checking
             // the same piece gives the same answer.
             None => {
@@ -67,12 +109,12 @@ pub(crate) fn finish(
 }
 
 /// A car path as the shortcut pass sees it: stretches between two arc
-/// lengths `s_a < s_b` (snapped to the ends one draw in ten each), bridged
-/// by the Reeds–Shepp path of their poses.
+/// lengths `s_a < s_b` (snapped to the ends one draw in ten each, then to
+/// the nearest junctions of pieces), bridged by the Reeds–Shepp path of
+/// their poses.
 struct CarShortcuts<'c, 'a> {
     cx: &'c mut Ctx<'a>,
     pieces: Vec<Path>,
-    start: Pose,
     goal: Pose,
 }
 
@@ -85,6 +127,20 @@ struct Stretch {
 }
 
 impl CarShortcuts<'_, '_> {
+    /// The index of the piece junction nearest to arc length `s` (`0`: the
+    /// start, `n`: the goal).
+    fn junction(&self, s: f64) -> usize {
+        let mut acc = 0.0;
+        for (k, p) in self.pieces.iter().enumerate() {
+            let l = p.length();
+            if s < acc + 0.5 * l {
+                return k;
+            }
+            acc += l;
+        }
+        self.pieces.len()
+    }
+
     /// `length + cusp_penalty · cusps`.
     fn cost_of(&self, ps: &[Path]) -> f64 {
         ps.iter().map(Path::length).sum::<f64>() + self.cx.opt.cusp_penalty * cusps(ps) as f64
@@ -125,16 +181,17 @@ impl Shortcuts for CarShortcuts<'_, '_> {
         } else if r < 0.2 {
             sb = len;
         }
-        if sb - sa < 1e-6 {
+        // Then to the nearest junctions of pieces, so that every kept piece
+        // is one that was certified as it is.
+        let (ia, ib) = (self.junction(sa), self.junction(sb));
+        if ib <= ia {
             return None;
         }
-        let (prefix, rest) = split_at(&self.pieces, sa);
-        let (_, suffix) = split_at(&rest, sb - sa);
-        let a = prefix.last().map_or(self.start, Path::end_pose);
-        let b = suffix.first().map_or(self.goal, Path::start);
+        let a = self.pieces.get(ia).map_or(self.goal, Path::start);
+        let b = self.pieces.get(ib).map_or(self.goal, Path::start);
         Some(Stretch {
-            prefix,
-            suffix,
+            prefix: self.pieces[..ia].to_vec(),
+            suffix: self.pieces[ib..].to_vec(),
             a,
             b,
         })
@@ -152,11 +209,11 @@ impl Shortcuts for CarShortcuts<'_, '_> {
         pick: Option<f64>,
     ) -> Option<(f64, Vec<Path>)> {
         let mut cand = c.prefix.clone();
-        cand.push(bridge);
+        cand.extend(atomize(std::slice::from_ref(&bridge)));
         cand.extend_from_slice(&c.suffix);
         cand.retain(|p| p.length() > 0.0);
         let cost = self.cost_of(&cand);
-        (cost < best - 1e-9 && pick.is_none_or(|p| cost < p) && self.cx.free(&bridge))
+        (cost < best - 1e-9 && pick.is_none_or(|p| cost < p) && free_atoms(self.cx, &bridge))
             .then_some((cost, cand))
     }
 

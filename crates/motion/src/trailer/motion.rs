@@ -169,37 +169,27 @@ pub fn primitive_pose(
     TrailerPose::new(x, y, th, phi)
 }
 
-/// Sign changes of `u₁` along the motions (steered pieces sampled every
-/// `1e-2`).
+/// Gear changes along the motions as a driver feels them
+/// (`crate::cusps`: a run of one sign of `u₁` shorter than 1 mm of the
+/// robot's path is not felt; steered pieces sampled every `1e-2`).
 pub fn cusps(motions: &[Motion]) -> usize {
-    let mut last = 0.0f64;
-    let mut n = 0;
-    let mut see = |u1: f64| {
-        if u1.abs() > 1e-12 {
-            if last != 0.0 && u1.signum() != last.signum() {
-                n += 1;
-            }
-            last = u1;
-        }
-    };
+    let mut moves: Vec<(f64, f64)> = Vec::new();
     for m in motions {
         match m {
-            Motion::Constant { u1, duration, .. } => {
-                if *duration > 0.0 {
-                    see(*u1)
-                }
-            }
+            Motion::Constant { u1, duration, .. } => moves.push((*u1, u1.abs() * duration)),
             Motion::Steered(p) => {
                 if let Ok(l) = p.law() {
                     let k = ((p.length / 1e-2).ceil() as usize).max(1);
-                    for i in 0..=k {
-                        see(l.u(p.length * i as f64 / k as f64).0);
+                    let dt = p.length / k as f64;
+                    for i in 0..k {
+                        let u1 = l.u(p.length * (i as f64 + 0.5) / k as f64).0;
+                        moves.push((u1, u1.abs() * dt));
                     }
                 }
             }
         }
     }
-    n
+    crate::cusps::count(moves)
 }
 
 /// One exact steering call of a plan: motions `first .. first + len` drive

@@ -26,6 +26,8 @@
 //!    window, kept when certified and `length + w · cusps` drops, with `w`
 //!    the turning radius (one cusp is worth at most `R` of extra length)
 //!    or the cusp penalty if larger.
+//!    Then clusters of cusps bridged through a drawn pose (seeded;
+//!    [`Optimizer::via_cusps`]).
 //! 5. Steps 2 and 1 again.
 //!
 //! Cost of a path: `length + cusp_penalty · cusps` (cusps as a driver
@@ -38,6 +40,8 @@ use super::ctx::Ctx;
 use super::pieces::cusps;
 use crate::cusps::DRIVER_MIN;
 use hitch_car::{Path, Pose, reeds_shepp};
+use hitch_core::Rng;
+use std::f64::consts::PI;
 
 /// Reeds–Shepp words (shortest first) checked per greedy pair.
 const GREEDY_WORDS: usize = 3;
@@ -293,6 +297,83 @@ impl Optimizer<'_, '_> {
         }
     }
 }
+
+impl Optimizer<'_, '_> {
+    /// Step 4b (module docs): clusters of cusps bridged through a drawn
+    /// pose. Around every remaining cusp, for windows of 4, 16 and 64
+    /// pieces each side, [`VIA_DRAWS`] poses are drawn (seeded: uniform in
+    /// the disk of radius `2R` around the window's middle, any heading);
+    /// the first whose two Reeds–Shepp paths (window start → pose → window
+    /// end) are certified and lower `length + w · cusps` replaces the
+    /// window.
+    pub(crate) fn via_cusps(&mut self, rng: &mut Rng) {
+        let w = self.cx.opt.cusp_penalty.max(self.cx.radius);
+        let r = self.cx.radius;
+        let mut budget = self.collision_budget();
+        let mut k = 1;
+        while k < self.ps.len() {
+            if self.cx.out_of_time() || budget == 0 {
+                return;
+            }
+            let gear = |p: &Path| p.segments().first().map(|s| s.gear);
+            if gear(&self.ps[k - 1]) == gear(&self.ps[k]) {
+                k += 1;
+                continue;
+            }
+            let mut done = false;
+            'windows: for h in [4usize, 16, 64] {
+                let (a, b) = (k.saturating_sub(h), (k + h).min(self.ps.len()));
+                let cost = self.cost_with(&self.ps, w);
+                let window_cost = self.cost_with(&self.ps[a..b], w);
+                let (qa, qb) = (self.waypoint(a), self.waypoint(b));
+                let mid = self.waypoint((a + b) / 2);
+                for _ in 0..VIA_DRAWS {
+                    let (rho, phi) = (2.0 * r * rng.unit().sqrt(), rng.uniform(-PI, PI));
+                    let q = Pose::new(
+                        mid.x + rho * phi.cos(),
+                        mid.y + rho * phi.sin(),
+                        rng.uniform(-PI, PI),
+                    );
+                    self.cx.calls += 2;
+                    let (Some(p1), Some(p2)) = (self.cx.steer(qa, q), self.cx.steer(q, qb)) else {
+                        continue;
+                    };
+                    // A lower bound first (two more cusps at most at the
+                    // ends and at the drawn pose).
+                    let lb = p1.length() + p2.length() + w * (p1.cusps() + p2.cusps()) as f64;
+                    if lb >= window_cost + 2.0 * w {
+                        continue;
+                    }
+                    let mut v = self.ps[..a].to_vec();
+                    v.extend(atomize(&[p1, p2]));
+                    v.extend_from_slice(&self.ps[b..]);
+                    if self.cost_with(&v, w) >= cost - 1e-9
+                        || micro_count(&v) > micro_count(&self.ps)
+                    {
+                        continue;
+                    }
+                    if budget < 2 {
+                        break 'windows;
+                    }
+                    budget -= 2;
+                    if free_atoms(self.cx, &p1) && free_atoms(self.cx, &p2) {
+                        self.ps = v;
+                        self.accepted += 1;
+                        done = true;
+                        k = a.max(1);
+                        break 'windows;
+                    }
+                }
+            }
+            if !done {
+                k += 1;
+            }
+        }
+    }
+}
+
+/// Poses drawn per window by [`Optimizer::via_cusps`].
+const VIA_DRAWS: usize = 16;
 
 #[cfg(test)]
 mod tests {

@@ -59,6 +59,32 @@ pub(crate) fn cusps(pieces: &[Path]) -> usize {
     )
 }
 
+/// Splits a sequence of pieces at arc length `s`: pieces before (the last
+/// one truncated) and after (the first one starting at the pose at `s`).
+pub(crate) fn split_at(pieces: &[Path], s: f64) -> (Vec<Path>, Vec<Path>) {
+    let mut before = Vec::new();
+    let mut after = Vec::new();
+    let mut rest = s;
+    let mut done = false;
+    for p in pieces {
+        if done {
+            after.push(*p);
+            continue;
+        }
+        let l = p.length();
+        if rest >= l {
+            before.push(*p);
+            rest -= l;
+            continue;
+        }
+        let (a, b) = split_path(p, rest);
+        before.push(a);
+        after.push(b);
+        done = true;
+    }
+    (before, after)
+}
+
 /// Splits one path at arc length `s` (`0 ≤ s ≤ length`).
 pub(crate) fn split_path(p: &Path, s: f64) -> (Path, Path) {
     let mut head: Vec<Segment> = Vec::new();

@@ -2,7 +2,7 @@
 
 use super::ctx::Ctx;
 use super::optimize::{Optimizer, atomize, atomize_checked, free_atoms};
-use super::pieces::{cusps, merge_pieces};
+use super::pieces::{cusps, merge_pieces, split_at};
 use super::plan::CarPlan;
 use crate::error::Error;
 use crate::shortcut::{self, Shortcuts};
@@ -40,6 +40,7 @@ pub(crate) fn finish(
     let mut car = CarShortcuts {
         cx: opt.cx,
         pieces: std::mem::take(&mut opt.ps),
+        start,
         goal,
     };
     let pass = shortcut::shortcut(&mut car, &mut rng, iterations, 1);
@@ -50,6 +51,8 @@ pub(crate) fn finish(
         accepted: opt.accepted,
     };
     opt.remove_cusps();
+    let mut via = Rng(options.seed ^ 0x7669_615f_6375_7370);
+    opt.via_cusps(&mut via);
     opt.greedy();
     opt.remove_micro();
     let shortcuts = pass.accepted + opt.accepted;
@@ -109,12 +112,13 @@ pub(crate) fn finish(
 }
 
 /// A car path as the shortcut pass sees it: stretches between two arc
-/// lengths `s_a < s_b` (snapped to the ends one draw in ten each, then to
-/// the nearest junctions of pieces), bridged by the Reeds–Shepp path of
-/// their poses.
+/// lengths `s_a < s_b` (snapped to the ends one draw in ten each), bridged
+/// by the Reeds–Shepp path of their poses; the pieces split at `s_a` and
+/// `s_b` are checked as they will be kept.
 struct CarShortcuts<'c, 'a> {
     cx: &'c mut Ctx<'a>,
     pieces: Vec<Path>,
+    start: Pose,
     goal: Pose,
 }
 
@@ -127,20 +131,6 @@ struct Stretch {
 }
 
 impl CarShortcuts<'_, '_> {
-    /// The index of the piece junction nearest to arc length `s` (`0`: the
-    /// start, `n`: the goal).
-    fn junction(&self, s: f64) -> usize {
-        let mut acc = 0.0;
-        for (k, p) in self.pieces.iter().enumerate() {
-            let l = p.length();
-            if s < acc + 0.5 * l {
-                return k;
-            }
-            acc += l;
-        }
-        self.pieces.len()
-    }
-
     /// `length + cusp_penalty · cusps`.
     fn cost_of(&self, ps: &[Path]) -> f64 {
         ps.iter().map(Path::length).sum::<f64>() + self.cx.opt.cusp_penalty * cusps(ps) as f64
@@ -181,17 +171,16 @@ impl Shortcuts for CarShortcuts<'_, '_> {
         } else if r < 0.2 {
             sb = len;
         }
-        // Then to the nearest junctions of pieces, so that every kept piece
-        // is one that was certified as it is.
-        let (ia, ib) = (self.junction(sa), self.junction(sb));
-        if ib <= ia {
+        if sb - sa < 1e-6 {
             return None;
         }
-        let a = self.pieces.get(ia).map_or(self.goal, Path::start);
-        let b = self.pieces.get(ib).map_or(self.goal, Path::start);
+        let (prefix, rest) = split_at(&self.pieces, sa);
+        let (_, suffix) = split_at(&rest, sb - sa);
+        let a = prefix.last().map_or(self.start, Path::end_pose);
+        let b = suffix.first().map_or(self.goal, Path::start);
         Some(Stretch {
-            prefix: self.pieces[..ia].to_vec(),
-            suffix: self.pieces[ib..].to_vec(),
+            prefix,
+            suffix,
             a,
             b,
         })
@@ -211,10 +200,17 @@ impl Shortcuts for CarShortcuts<'_, '_> {
         let mut cand = c.prefix.clone();
         cand.extend(atomize(std::slice::from_ref(&bridge)));
         cand.extend_from_slice(&c.suffix);
-        cand.retain(|p| p.length() > 0.0);
+        // Splits leave no piece of 1e-9 m or less (a gap of at most that).
+        cand.retain(|p| p.length() > 1e-9);
         let cost = self.cost_of(&cand);
-        (cost < best - 1e-9 && pick.is_none_or(|p| cost < p) && free_atoms(self.cx, &bridge))
-            .then_some((cost, cand))
+        (cost < best - 1e-9
+            && pick.is_none_or(|p| cost < p)
+            && free_atoms(self.cx, &bridge)
+            // The pieces split at the stretch's ends, checked as they will
+            // be kept.
+            && c.prefix.last().is_none_or(|p| self.cx.free(p))
+            && c.suffix.first().is_none_or(|p| self.cx.free(p)))
+        .then_some((cost, cand))
     }
 
     fn apply(&mut self, path: Vec<Path>) {

@@ -26,7 +26,23 @@ fn old_paths_resolve_to_the_moved_items() {
 fn plan_is_typed_by_vehicle() {
     let car = load("parallel_parking");
     match plan(&car, &Options::default()) {
-        Ok(Plan::Car(p)) => assert!((p.length - 7.233).abs() < 1e-3 && p.cusps == 1),
+        Ok(Plan::Car(p)) => {
+            // Never shorter than the Reeds–Shepp distance without
+            // obstacles; never longer than the figure scenarios/README.md
+            // states (the optimization may only improve it).
+            let hitch::world::Vehicle::Car { turning_radius, .. } = car.vehicle else {
+                panic!("a car scenario expected");
+            };
+            let free =
+                hitch::car::reeds_shepp::distance(car.start.pose, car.goal.pose, turning_radius)
+                    .expect("a Reeds–Shepp distance");
+            assert!(
+                p.length >= free - 1e-9 && p.length <= 7.226 + 1e-3,
+                "{}",
+                p.length
+            );
+            assert_eq!(p.cusps, 1);
+        }
         Ok(Plan::Trailer(_)) => panic!("a car scenario gave a trailer plan"),
         Err(e) => panic!("{e}"),
     }

@@ -2,7 +2,9 @@
 //! of `tests/optimize_fixtures.rs` (perpendicular stalls between parked
 //! cars; L-islands and a U-bay): per family, the median and worst ratio
 //! of the default method's length to RRT-Connect's, cusps above the
-//! fewer of the two, and times.
+//! fewer of the two, problems off target (the default path longer than
+//! twice RRT-Connect's or more than 2 cusps above the fewer, or not found
+//! where RRT-Connect found one), and times.
 //!
 //! `cargo run --release -p hitch-motion --example optimize_families -- [N]`
 //! (`N` problems per family, default 30; `-v` prints every problem).
@@ -25,13 +27,16 @@ fn main() {
     let verbose = args.iter().any(|a| a == "-v");
     let n: u64 = args.iter().find_map(|a| a.parse().ok()).unwrap_or(30);
     println!(
-        "| family | problems | both solved | median L/L_rrt | worst L/L_rrt | median cusps (default / rrt) | worst cusps − best | median ms (default / rrt) |"
+        "| family | problems | both solved | median L/L_rrt | worst L/L_rrt | median cusps (default / rrt) | worst cusps − best | off target | median ms (default / rrt) |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for family in fixtures::FAMILIES {
         let (mut ratio, mut ca, mut cb, mut ta, mut tb) = (vec![], vec![], vec![], vec![], vec![]);
         let mut worst_cusp = 0i64;
         let mut solved = 0;
+        // Default path > 2 × RRT-Connect's length or > 2 cusps above the
+        // fewer, or not found where RRT-Connect found one.
+        let mut off = 0;
         for seed in 0..n {
             let sc = fixtures::problem(family, seed);
             let run = |method| -> Option<CarPlan> {
@@ -55,7 +60,15 @@ fn main() {
                 };
                 println!("{}: laumond {} | rrt-connect {}", sc.name, f(&a), f(&b));
             }
-            let (Some(a), Some(b)) = (a, b) else { continue };
+            let (a, b) = match (a, b) {
+                (Some(a), Some(b)) => (a, b),
+                (None, Some(_)) => {
+                    off += 1;
+                    continue;
+                }
+                _ => continue,
+            };
+            off += usize::from(a.length > 2.0 * b.length || a.cusps > a.cusps.min(b.cusps) + 2);
             solved += 1;
             ratio.push(a.length / b.length);
             ca.push(a.cusps as f64);
@@ -66,7 +79,7 @@ fn main() {
         }
         let worst = ratio.iter().copied().fold(f64::NAN, f64::max);
         println!(
-            "| {family} | {n} | {solved} | {:.3} | {:.3} | {} / {} | {worst_cusp} | {:.0} / {:.0} |",
+            "| {family} | {n} | {solved} | {:.3} | {:.3} | {} / {} | {worst_cusp} | {off} | {:.0} / {:.0} |",
             median(&mut ratio),
             worst,
             median(&mut ca),

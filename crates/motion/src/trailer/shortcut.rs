@@ -39,7 +39,59 @@ pub(crate) fn shortcut(
         calls,
     };
     let pass = crate::shortcut::shortcut(&mut path, &mut rng, draws, SHORTCUT_BATCH);
-    (path.motions, path.calls, pass.accepted, pass.timed_out)
+    let (motions, calls) = drop_negligible(path.cx, start, goal, path.motions, path.calls);
+    (motions, calls, pass.accepted, pass.timed_out)
+}
+
+/// Motions of duration `≤ 1e-9` are not pieces a robot drives: they are
+/// dropped (their calls shortened, calls left empty removed) when the path
+/// without them passes the same certification ([`check_motion`]) and still
+/// ends within `1e-7` of the goal; else the path is kept as it is.
+fn drop_negligible(
+    cx: &Ctx,
+    start: TrailerPose,
+    goal: TrailerPose,
+    motions: Vec<Motion>,
+    calls: Vec<SteerCall>,
+) -> (Vec<Motion>, Vec<SteerCall>) {
+    let keep = |m: &Motion| m.duration() > 1e-9;
+    if motions.iter().all(keep) {
+        return (motions, calls);
+    }
+    let mut out = Vec::with_capacity(motions.len());
+    let mut cc = Vec::with_capacity(calls.len());
+    for c in &calls {
+        let first = out.len();
+        let end = (c.first + c.len).min(motions.len());
+        out.extend(
+            motions[c.first.min(end)..end]
+                .iter()
+                .filter(|m| keep(m))
+                .cloned(),
+        );
+        if out.len() > first {
+            cc.push(SteerCall {
+                first,
+                len: out.len() - first,
+                ..*c
+            });
+        }
+    }
+    // Calls that do not partition the motions in order (none are
+    // expected) keep the path as is.
+    let mut next = 0;
+    let ordered = calls.iter().all(|c| {
+        let ok = c.first == next;
+        next = c.first + c.len;
+        ok
+    });
+    if !ordered || next != motions.len() || out.is_empty() {
+        return (motions, calls);
+    }
+    match check_motion(cx.world, &cx.rig, start, &out, cx.opt.margin) {
+        Some((_, _, e)) if hitch_planner::piece::pose_error(&e, &goal) <= 1e-7 => (out, cc),
+        _ => (motions, calls),
+    }
 }
 
 /// A trailer path as the shortcut pass sees it: its motions and the

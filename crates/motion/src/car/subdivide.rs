@@ -61,15 +61,19 @@ pub(crate) fn subdivide(
 /// Reeds–Shepp words tried per subdivision step.
 const WORDS: usize = 4;
 
-/// The certified Reeds–Shepp path from `a` to `b` of least
-/// `length + R · cusps` among the [`WORDS`] best words by that cost that
-/// are at most twice the shortest (the shortest first on ties), if any.
+/// The shortest Reeds–Shepp path from `a` to `b` if it is certified, else
+/// the first certified of the next best words by `length + R · cusps`
+/// (among those at most twice the shortest; [`WORDS`] tried in all).
 fn steer_free(cx: &mut Ctx, a: Pose, b: Pose) -> Option<Path> {
     cx.calls += 1;
     let cands = hitch_car::reeds_shepp::candidates(a, b, cx.radius).ok()?;
-    let shortest = cands.first()?.length();
+    let (first, rest) = cands.split_first()?;
+    if cx.free(first) {
+        return Some(*first);
+    }
+    let shortest = first.length();
     let r = cx.radius;
-    let mut order: Vec<&Path> = cands
+    let mut order: Vec<&Path> = rest
         .iter()
         .filter(|p| p.length() <= 2.0 * shortest + 1e-9)
         .collect();
@@ -77,7 +81,11 @@ fn steer_free(cx: &mut Ctx, a: Pose, b: Pose) -> Option<Path> {
         let c = |p: &Path| p.length() + r * p.cusps() as f64;
         c(p).total_cmp(&c(q))
     });
-    order.into_iter().take(WORDS).find(|p| cx.free(p)).copied()
+    order
+        .into_iter()
+        .take(WORDS - 1)
+        .find(|p| cx.free(p))
+        .copied()
 }
 
 /// Depth of the subdivision through a heading along the motion (a failure

@@ -19,16 +19,17 @@
 //!    (spans tried from the whole rest down, each ¾ of the last; per pair
 //!    the three shortest Reeds–Shepp words that are cheaper and add no
 //!    cusp), then on from `w_j`.
-//! 3. **Random shortcuts** (seeded, [`crate::shortcut`]), as before.
+//! 3. **Random shortcuts** (seeded, `shortcut.rs`): two arc lengths drawn,
+//!    the stretch between them bridged; the two pieces cut at its ends are
+//!    checked as they will be kept.
 //! 4. **Cusp removal**: around every cusp, windows of 1, 2, 4, …, 32 pieces
-//!    each side
-//!    re-steered by every Reeds–Shepp word with fewer cusps than the
-//!    window, kept when certified and `length + w · cusps` drops, with `w`
-//!    the turning radius (one cusp is worth at most `R` of extra length)
-//!    or the cusp penalty if larger.
-//!    Then clusters of cusps bridged through a drawn pose (seeded;
-//!    [`Optimizer::via_cusps`]).
-//! 5. Steps 2 and 1 again.
+//!    each side re-steered by every Reeds–Shepp word with fewer cusps than
+//!    the window, kept when certified and `length + w · cusps` drops, with
+//!    `w` the turning radius (one cusp is worth at most `R` of extra
+//!    length) or the cusp penalty if larger. Then clusters of cusps bridged
+//!    through drawn poses (seeded; [`Optimizer::via_cusps`]).
+//! 5. Steps 2 and 1 again; consecutive pieces merged where the merged
+//!    piece passes its own check.
 //!
 //! Cost of a path: `length + cusp_penalty · cusps` (cusps as a driver
 //! feels them, [`crate::cusps`]). Every count of attempts is scaled to the

@@ -1,6 +1,7 @@
 //! Stage 3 of the car planner: random shortcuts, merge, re-check.
 
 use super::ctx::Ctx;
+use super::optimize::{Optimizer, atomize, atomize_checked, free_atoms};
 use super::pieces::{cusps, merge_pieces, split_at};
 use super::plan::CarPlan;
 use crate::error::Error;
@@ -22,23 +23,67 @@ pub(crate) fn finish(
     let (world, footprint, radius, options, t0) = (cx.world, cx.fp, cx.radius, cx.opt, cx.t0);
     let initial_length: f64 = pieces.iter().map(Path::length).sum();
 
-    // Optimization by random shortcuts (rounds of one candidate).
+    // The optimization pass (`optimize.rs`): micro-manoeuvres out, greedy
+    // farthest shortcuts, random shortcuts (rounds of one candidate), cusp
+    // removal, greedy and micro-manoeuvres again.
+    let ps = atomize_checked(cx, &pieces);
+    let mut opt = Optimizer {
+        cx,
+        ps,
+        goal,
+        accepted: 0,
+    };
+    opt.remove_micro();
+    opt.greedy();
     let mut rng = Rng(options.seed ^ 0x6869_7463_685f_776f);
     let iterations = options.shortcut_iterations;
     let mut car = CarShortcuts {
-        cx,
-        pieces,
+        cx: opt.cx,
+        pieces: std::mem::take(&mut opt.ps),
         start,
         goal,
     };
     let pass = shortcut::shortcut(&mut car, &mut rng, iterations, 1);
-    let (shortcuts, timed_out) = (pass.accepted, pass.timed_out);
-    let (cx, pieces) = (car.cx, car.pieces);
-    let mut pieces = merge_pieces(&pieces);
+    let mut opt = Optimizer {
+        cx: car.cx,
+        ps: car.pieces,
+        goal,
+        accepted: opt.accepted,
+    };
+    opt.remove_cusps();
+    let mut via = Rng(options.seed ^ 0x7669_615f_6375_7370);
+    opt.via_cusps(&mut via);
+    opt.greedy();
+    opt.remove_micro();
+    let shortcuts = pass.accepted + opt.accepted;
+    let timed_out = pass.timed_out || opt.cx.out_of_time();
+    let (cx, atoms) = (opt.cx, opt.ps);
+    // Consecutive pieces merged where the merged piece passes its check
+    // (a different sampling of the same certified curve may not), else
+    // kept as they were certified.
+    let mut pieces = Vec::new();
     let mut clearance = Clearance::NONE;
-    for p in &pieces {
-        match check_path(world, footprint, p, options.margin) {
-            Some(c) => clearance = clearance.merge(c),
+    let mut k = 0;
+    while k < atoms.len() {
+        let mut best: Option<(usize, Path, Clearance)> = None;
+        // The longest run of pieces that merges into one path and passes.
+        let mut m = k + 1;
+        while m <= atoms.len() {
+            let merged = merge_pieces(&atoms[k..m]);
+            if merged.len() != 1 {
+                break;
+            }
+            if let Some(c) = check_path(world, footprint, &merged[0], options.margin) {
+                best = Some((m, merged[0], c));
+            }
+            m += 1;
+        }
+        match best {
+            Some((m, p, c)) => {
+                pieces.push(p);
+                clearance = clearance.merge(c);
+                k = m;
+            }
             // Invariant: every kept piece passed check_path; re-checking
             // the same piece gives the same answer.
             None => {
@@ -68,7 +113,8 @@ pub(crate) fn finish(
 
 /// A car path as the shortcut pass sees it: stretches between two arc
 /// lengths `s_a < s_b` (snapped to the ends one draw in ten each), bridged
-/// by the Reeds–Shepp path of their poses.
+/// by the Reeds–Shepp path of their poses; the pieces split at `s_a` and
+/// `s_b` are checked as they will be kept.
 struct CarShortcuts<'c, 'a> {
     cx: &'c mut Ctx<'a>,
     pieces: Vec<Path>,
@@ -152,12 +198,19 @@ impl Shortcuts for CarShortcuts<'_, '_> {
         pick: Option<f64>,
     ) -> Option<(f64, Vec<Path>)> {
         let mut cand = c.prefix.clone();
-        cand.push(bridge);
+        cand.extend(atomize(std::slice::from_ref(&bridge)));
         cand.extend_from_slice(&c.suffix);
-        cand.retain(|p| p.length() > 0.0);
+        // Splits leave no piece of 1e-9 m or less (a gap of at most that).
+        cand.retain(|p| p.length() > 1e-9);
         let cost = self.cost_of(&cand);
-        (cost < best - 1e-9 && pick.is_none_or(|p| cost < p) && self.cx.free(&bridge))
-            .then_some((cost, cand))
+        (cost < best - 1e-9
+            && pick.is_none_or(|p| cost < p)
+            && free_atoms(self.cx, &bridge)
+            // The pieces split at the stretch's ends, checked as they will
+            // be kept.
+            && c.prefix.last().is_none_or(|p| self.cx.free(p))
+            && c.suffix.first().is_none_or(|p| self.cx.free(p)))
+        .then_some((cost, cand))
     }
 
     fn apply(&mut self, path: Vec<Path>) {

@@ -1,0 +1,93 @@
+//! Steer seeded random queries for three vehicles (a car with a caravan, a
+//! semi-trailer truck, a tractor with a farm trailer) and print the
+//! success rate, goal errors and costs: `cargo run --release -p
+//! hitch-tractor --example steer_family -- [N]`.
+
+use hitch_core::Rng;
+use hitch_tractor::{State, SteerOptions, Tractor, steer};
+use hitch_world::Footprint;
+
+fn rect(length: f64, width: f64, rear_overhang: f64) -> Footprint {
+    Footprint::Rectangle {
+        length,
+        width,
+        rear_overhang,
+    }
+}
+
+/// The three vehicles of the family.
+fn vehicles() -> Vec<(&'static str, Tractor)> {
+    let caravan = Tractor::with_min_radius(
+        2.7,
+        5.0,
+        1.0,
+        4.0,
+        0.9,
+        rect(4.6, 1.8, 0.9),
+        rect(5.0, 2.2, 1.5),
+    );
+    let semi = Tractor::with_min_radius(
+        3.8,
+        7.0,
+        0.0,
+        10.0,
+        1.2,
+        rect(6.0, 2.5, 1.0),
+        rect(13.0, 2.5, 2.0),
+    );
+    let farm = Tractor::with_min_radius(
+        2.5,
+        4.5,
+        0.8,
+        3.5,
+        1.0,
+        rect(4.0, 2.2, 0.8),
+        rect(4.0, 2.2, 1.0),
+    );
+    vec![
+        ("caravan", caravan.expect("valid vehicle")),
+        ("semi", semi.expect("valid vehicle")),
+        ("farm", farm.expect("valid vehicle")),
+    ]
+}
+
+fn main() {
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(200);
+    for (name, v) in vehicles() {
+        let scale = v.min_radius() + v.trailer_length;
+        let mut rng = Rng::new(7);
+        let (mut ok, mut errs, mut lens, mut worst) = (0, Vec::new(), Vec::new(), 0.0f64);
+        let t0 = std::time::Instant::now();
+        for _ in 0..n {
+            let goal = State::new(
+                rng.uniform(-2.0, 2.0) * scale,
+                rng.uniform(-2.0, 2.0) * scale,
+                rng.uniform(-3.1, 3.1),
+                rng.uniform(-0.8, 0.8) * v.phi_max,
+            );
+            let start = State::new(0.0, 0.0, 0.0, rng.uniform(-0.5, 0.5) * v.phi_max);
+            match steer(&v, start, goal, &SteerOptions::default()) {
+                Ok(s) => {
+                    ok += 1;
+                    errs.push(s.error);
+                    lens.push(s.path.length() / (goal.x.hypot(goal.y)).max(1e-9));
+                    worst = worst.max(s.error);
+                }
+                Err(e) => {
+                    if std::env::var("VERBOSE").is_ok() {
+                        eprintln!("{name} {goal:?} from {:.2}: {e}", start.phi);
+                    }
+                }
+            }
+        }
+        lens.sort_by(f64::total_cmp);
+        let med = lens.get(lens.len() / 2).copied().unwrap_or(f64::NAN);
+        println!(
+            "{name}: {ok}/{n} reached, worst error {worst:.1e}, median length/distance {med:.2}, {:.1} ms/query",
+            t0.elapsed().as_secs_f64() * 1e3 / n as f64
+        );
+    }
+}

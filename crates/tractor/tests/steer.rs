@@ -112,8 +112,9 @@ fn seeded_queries_reach_the_goal_on_the_true_system() {
             assert!(within, "the joint limit is broken on the true system");
         }
     }
-    // Deterministic (seeded): the share measured when this was written was
-    // 23/24; a regression below 5/6 fails.
+    eprintln!("reached {reached}/{total}");
+    // Deterministic (seeded): 24/24 when this was written; a regression
+    // below 5/6 fails.
     assert!(6 * reached >= 5 * total, "reached {reached}/{total}");
 }
 

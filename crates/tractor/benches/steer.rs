@@ -1,0 +1,75 @@
+//! Time of one curvature-bounded steering query, per vehicle, over a fixed
+//! seeded set of goals (the test's generator):
+//! `cargo bench -p hitch-tractor --bench steer`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use hitch_core::Rng;
+use hitch_tractor::{State, SteerOptions, Tractor, steer};
+use hitch_world::Footprint;
+
+fn rect(length: f64, width: f64, rear_overhang: f64) -> Footprint {
+    Footprint::Rectangle {
+        length,
+        width,
+        rear_overhang,
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let vehicles = [
+        (
+            "caravan",
+            Tractor::with_min_radius(
+                2.7,
+                5.0,
+                1.0,
+                4.0,
+                0.9,
+                rect(4.6, 1.8, 0.9),
+                rect(5.0, 2.2, 1.5),
+            ),
+        ),
+        (
+            "semi",
+            Tractor::with_min_radius(
+                3.8,
+                7.0,
+                0.0,
+                10.0,
+                1.2,
+                rect(6.0, 2.5, 1.0),
+                rect(13.0, 2.5, 2.0),
+            ),
+        ),
+    ];
+    let mut g = c.benchmark_group("tractor_steer");
+    g.sample_size(10);
+    for (name, v) in vehicles {
+        let Ok(v) = v else { continue };
+        let scale = v.min_radius() + v.trailer_length;
+        let mut rng = Rng::new(3);
+        let queries: Vec<(State, State)> = (0..8)
+            .map(|_| {
+                let goal = State::new(
+                    rng.uniform(-2.0, 2.0) * scale,
+                    rng.uniform(-2.0, 2.0) * scale,
+                    rng.uniform(-3.1, 3.1),
+                    rng.uniform(-0.8, 0.8) * v.phi_max,
+                );
+                (State::new(0.0, 0.0, 0.0, 0.0), goal)
+            })
+            .collect();
+        g.bench_function(format!("{name}_8_queries"), |b| {
+            b.iter(|| {
+                queries
+                    .iter()
+                    .filter(|(a, q)| steer(&v, *a, *q, &SteerOptions::default()).is_ok())
+                    .count()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -2,6 +2,9 @@
 //! seeded set of goals (the test's generator):
 //! `cargo bench -p hitch-tractor --bench steer`.
 
+// criterion_group! generates an undocumented function.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use hitch_core::Rng;
 use hitch_tractor::{State, SteerOptions, Tractor, steer};

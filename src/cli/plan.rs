@@ -47,7 +47,9 @@ pub(crate) struct Args {
     /// shortcuts), `lattice` (bidirectional search over motion
     /// primitives joined by exact steering, shortcuts) or `rrt-connect`
     /// (RRT-Connect over motion primitives, trees joined by exact
-    /// steering, shortcuts).
+    /// steering, shortcuts). Both vehicles: `hybrid-a*` (or `hybrid`),
+    /// the resolution-complete Hybrid A* with analytic expansion by exact
+    /// steering (Reeds–Shepp for a car), then shortcuts.
     #[arg(long, value_name = "METHOD")]
     pub(crate) method: Option<String>,
 }
@@ -61,21 +63,29 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
         anyhow::bail!("--time-limit {t} is not a positive number of seconds");
     }
     let trailer = matches!(sc.vehicle, Vehicle::Trailer { .. });
+    let names = |all: &[&str]| all.join(", ");
     let (method, trailer_method) = match (trailer, args.method.as_deref()) {
-        (false, None | Some("laumond")) => (CarMethod::Laumond, TrailerMethod::Auto),
-        (false, Some("rrt-connect")) => (CarMethod::RrtConnect, TrailerMethod::Auto),
-        (false, Some(m)) => {
-            anyhow::bail!("--method {m}: expected laumond or rrt-connect for a car scenario")
-        }
-        (true, None | Some("auto")) => (CarMethod::Laumond, TrailerMethod::Auto),
-        (true, Some("laumond")) => (CarMethod::Laumond, TrailerMethod::Laumond),
-        (true, Some("lattice")) => (CarMethod::Laumond, TrailerMethod::Lattice),
-        (true, Some("rrt-connect")) => (CarMethod::Laumond, TrailerMethod::RrtConnect),
-        (true, Some(m)) => {
-            anyhow::bail!(
-                "--method {m}: expected auto, laumond, lattice or rrt-connect for a trailer scenario"
-            )
-        }
+        (false, None) => (Options::default().method, TrailerMethod::Auto),
+        (false, Some(m)) => match CarMethod::from_name(m) {
+            Some(c) => (c, TrailerMethod::Auto),
+            None => anyhow::bail!(
+                "--method {m}: expected {} for a car scenario",
+                names(&CarMethod::ALL.iter().map(|c| c.name()).collect::<Vec<_>>())
+            ),
+        },
+        (true, None) => (CarMethod::Laumond, Options::default().trailer_method),
+        (true, Some(m)) => match TrailerMethod::from_name(m) {
+            Some(t) => (CarMethod::Laumond, t),
+            None => anyhow::bail!(
+                "--method {m}: expected {} for a trailer scenario",
+                names(
+                    &TrailerMethod::ALL
+                        .iter()
+                        .map(|t| t.name())
+                        .collect::<Vec<_>>()
+                )
+            ),
+        },
     };
     let options = Options {
         seed: args.seed,

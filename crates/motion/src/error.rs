@@ -33,6 +33,17 @@ pub enum Error {
         /// Which stage failed (holonomic search, subdivision, time limit).
         reason: String,
     },
+    /// The resolution-complete search ([`crate::hybrid`], Hybrid A*)
+    /// closed every state reachable from the start at its finest
+    /// resolution without reaching the goal: no path exists at that
+    /// resolution (a path may still pass between the cells).
+    #[error("no path at resolution {resolution} m (hybrid A* closed {closed} states)")]
+    NoPathAtResolution {
+        /// The planar cell size of the finest level (metres).
+        resolution: f64,
+        /// States closed (expanded) at that level.
+        closed: usize,
+    },
     /// A planner was given a vehicle it does not plan (only the
     /// per-vehicle compatibility functions return it; [`crate::plan`]
     /// dispatches on the vehicle).

@@ -78,6 +78,7 @@ mod rrt_connect;
 mod shortcut;
 
 pub mod car;
+pub mod hybrid;
 pub mod trailer;
 
 pub use car::CarPlan;

@@ -65,14 +65,36 @@ pub enum CarMethod {
     /// RRT-Connect (Kuffner & LaValle 2000) with Reeds–Shepp steering,
     /// then the same shortcuts (module docs, "Second method").
     RrtConnect,
+    /// Hybrid A* in `(x, y, θ)` with analytic Reeds–Shepp expansion, a
+    /// resolution-complete search ([`crate::hybrid`]), then the same
+    /// shortcuts.
+    HybridAStar,
 }
 
 impl CarMethod {
-    /// `laumond` or `rrt-connect` (the CLI's `--method` values).
+    /// Every car method, in the order of the CLI's help.
+    pub const ALL: &[CarMethod] = &[
+        CarMethod::Laumond,
+        CarMethod::RrtConnect,
+        CarMethod::HybridAStar,
+    ];
+
+    /// `laumond`, `rrt-connect` or `hybrid-a*` (the CLI's `--method`
+    /// values).
     pub fn name(self) -> &'static str {
         match self {
             CarMethod::Laumond => "laumond",
             CarMethod::RrtConnect => "rrt-connect",
+            CarMethod::HybridAStar => "hybrid-a*",
+        }
+    }
+
+    /// The method of a [`CarMethod::name`] (`hybrid` is accepted for
+    /// `hybrid-a*`); `None` for any other name.
+    pub fn from_name(name: &str) -> Option<CarMethod> {
+        match name {
+            "hybrid" => Some(CarMethod::HybridAStar),
+            _ => CarMethod::ALL.iter().copied().find(|m| m.name() == name),
         }
     }
 }
@@ -101,17 +123,43 @@ pub enum TrailerMethod {
     /// the trees joined by exact steering ([`crate::trailer::rrt`]; module docs), then
     /// shortcuts: the sampling-based fallback.
     RrtConnect,
+    /// Hybrid A* in `(x, y, θ, φ)` over closed-form primitives with
+    /// analytic expansion by exact steering, a resolution-complete search
+    /// ([`crate::hybrid`]), then shortcuts.
+    HybridAStar,
 }
 
 impl TrailerMethod {
-    /// `auto`, `laumond`, `lattice` or `rrt-connect` (the CLI's
-    /// `--method` values).
+    /// Every trailer method, in the order of the CLI's help.
+    pub const ALL: &[TrailerMethod] = &[
+        TrailerMethod::Auto,
+        TrailerMethod::Laumond,
+        TrailerMethod::Lattice,
+        TrailerMethod::RrtConnect,
+        TrailerMethod::HybridAStar,
+    ];
+
+    /// `auto`, `laumond`, `lattice`, `rrt-connect` or `hybrid-a*` (the
+    /// CLI's `--method` values).
     pub fn name(self) -> &'static str {
         match self {
             TrailerMethod::Auto => "auto",
             TrailerMethod::Laumond => "laumond",
             TrailerMethod::Lattice => "lattice",
             TrailerMethod::RrtConnect => "rrt-connect",
+            TrailerMethod::HybridAStar => "hybrid-a*",
+        }
+    }
+
+    /// The method of a [`TrailerMethod::name`] (`hybrid` is accepted for
+    /// `hybrid-a*`); `None` for any other name.
+    pub fn from_name(name: &str) -> Option<TrailerMethod> {
+        match name {
+            "hybrid" => Some(TrailerMethod::HybridAStar),
+            _ => TrailerMethod::ALL
+                .iter()
+                .copied()
+                .find(|m| m.name() == name),
         }
     }
 }

@@ -150,6 +150,22 @@ fn plan_car_with(
         let pieces = rrt_connect(&mut cx, start, goal)?;
         return finish(&mut cx, pieces, start, goal, Vec::new(), "rrt-connect");
     }
+    if options.method == CarMethod::HybridAStar {
+        let (pieces, calls) = crate::hybrid::car::plan(
+            &crate::hybrid::car::CarQuery {
+                world,
+                fp: footprint,
+                radius,
+                opt: options,
+                deadline: cx.deadline,
+            },
+            start,
+            goal,
+            None,
+        )?;
+        cx.calls += calls;
+        return finish(&mut cx, pieces, start, goal, Vec::new(), "hybrid-a*");
+    }
     let d = footprint.center_offset();
     // Holonomic stages, cheapest first; the first whose subdivision succeeds
     // wins (see `holonomic_path`).

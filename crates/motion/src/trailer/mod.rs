@@ -186,7 +186,7 @@
 //! at tolerance `1e-12` (whose interpolation error, `< 1e-9`, is far below
 //! `m/2`).
 
-mod certify;
+pub(crate) mod certify;
 mod ctx;
 mod field;
 pub mod guide;
@@ -198,7 +198,7 @@ mod rig;
 pub mod rrt;
 mod shortcut;
 mod stages;
-mod steer;
+pub(crate) mod steer;
 pub mod subdivide;
 
 use std::time::Instant;
@@ -394,6 +394,7 @@ fn plan_trailer_with(
             Stage::DirectSteering => stages::direct(&mut cx, start, goal),
             Stage::RrtConnect => stages::rrt_connect(&mut cx, start, goal, alone, &mut expansions)?,
             Stage::Lattice => Some(stages::lattice(&mut cx, start, goal, &mut expansions)?),
+            Stage::HybridAStar => stages::hybrid(&mut cx, start, goal, None, &mut expansions)?,
         };
         if let Some(f) = got {
             found = Some((f, stage));

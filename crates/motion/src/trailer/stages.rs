@@ -27,6 +27,9 @@ pub enum Stage {
     RrtConnect,
     /// The bidirectional primitive lattice (step 4).
     Lattice,
+    /// Hybrid A* with analytic expansion by exact steering
+    /// ([`crate::hybrid`]).
+    HybridAStar,
 }
 
 /// The stages [`TrailerMethod::Auto`] tries, in order; the first that
@@ -48,6 +51,7 @@ pub(crate) fn of(method: TrailerMethod) -> &'static [Stage] {
         TrailerMethod::Laumond => &[Stage::Laumond],
         TrailerMethod::Lattice => &[Stage::Lattice],
         TrailerMethod::RrtConnect => &[Stage::RrtConnect],
+        TrailerMethod::HybridAStar => &[Stage::HybridAStar],
     }
 }
 
@@ -214,4 +218,44 @@ pub(crate) fn calls_of_groups(
         from = to;
     }
     Ok((motions, calls))
+}
+
+/// Hybrid A* ([`crate::hybrid`]), then the goal repair (`cap`: an
+/// expansion budget per level, `None` alone: the level's state count).
+/// Alone, its failure ends the query; in `auto` (`cap` set) a spent budget
+/// hands over to the next stage, while [`Error::NoPathAtResolution`] ends
+/// the query (no path at the finest resolution). `expansions` counts on
+/// from what it holds.
+pub(crate) fn hybrid(
+    cx: &mut Ctx,
+    start: TrailerPose,
+    goal: TrailerPose,
+    cap: Option<usize>,
+    expansions: &mut usize,
+) -> Result<Option<First>, Error> {
+    cx.report("hybrid a*", 0.0);
+    let tq = crate::hybrid::trailer::TrailerQuery {
+        world: cx.world,
+        rig: cx.rig,
+        opt: cx.opt,
+        deadline: cx.deadline,
+    };
+    let (groups, out) = match crate::hybrid::trailer::plan(&tq, start, goal, cap) {
+        Ok(r) => r,
+        Err(Error::NoPath { .. }) if cap.is_some() && !cx.out_of_time() => return Ok(None),
+        Err(e) => return Err(e),
+    };
+    cx.calls += out.steer_calls;
+    *expansions += out.closed;
+    let (m, c) = calls_of_groups(&cx.rig, start, goal, groups)?;
+    let (m, c) = match close_goal_error(cx, start, goal, m, c) {
+        Ok(r) => r,
+        Err(_) if cap.is_some() => return Ok(None),
+        Err(e) => return Err(e),
+    };
+    Ok(Some((
+        m,
+        c,
+        format!("hybrid A* ({} states closed)", out.closed),
+    )))
 }

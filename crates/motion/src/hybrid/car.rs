@@ -12,6 +12,9 @@ use hitch_core::Deadline;
 use hitch_world::check::check_path;
 use hitch_world::{Footprint, World};
 
+/// Weight of the heuristic (weighted A*; module docs).
+const WEIGHT: f64 = 1.5;
+
 /// Heading bins of the car search (5°).
 pub(crate) const HEADINGS: usize = 72;
 
@@ -84,6 +87,7 @@ pub(crate) fn search(
         opt.margin,
     );
     let centre_factor = (1.0 + (d / radius).powi(2)).sqrt();
+    let sweep = fp.outer_radius() + step * centre_factor;
     let mut rs_calls = 0usize;
     let heuristic = |q: Pose, rs_calls: &mut usize| -> f64 {
         let c = [q.x + d * q.theta.cos(), q.y + d * q.theta.sin()];
@@ -129,7 +133,7 @@ pub(crate) fn search(
     let mut cells: HashMap<i64, u32> = HashMap::new();
     cells.insert(key(start), 0);
     let mut open = OpenList::new();
-    open.push(h0, 0);
+    open.push(WEIGHT * h0, 0);
     let mut closed = 0usize;
     let mut analytic = 0usize;
     while let Some((_, ni)) = open.pop() {
@@ -211,9 +215,16 @@ pub(crate) fn search(
             {
                 continue;
             }
-            let piece = Path::from_segments(q, radius, Model::ReedsShepp, &[*seg]);
-            if check_path(world, fp, &piece, opt.margin).is_none() {
-                continue;
+            // Every body point stays within `outer + step·√(1 + d²/R²)` of
+            // the centre at `q` along the primitive: where the obstacles are
+            // farther than that plus the margin, every sample of
+            // `check_path` would pass; elsewhere it is run.
+            let c = [q.x + d * q.theta.cos(), q.y + d * q.theta.sin()];
+            if map.clearance_bound(c) < sweep + opt.margin {
+                let piece = Path::from_segments(q, radius, Model::ReedsShepp, &[*seg]);
+                if check_path(world, fp, &piece, opt.margin).is_none() {
+                    continue;
+                }
             }
             let h1 = heuristic(q1, &mut rs_calls);
             if !h1.is_finite() {
@@ -228,7 +239,7 @@ pub(crate) fn search(
                 closed: false,
             });
             cells.insert(k1, idx);
-            open.push(g1 + h1, idx as usize);
+            open.push(g1 + WEIGHT * h1, idx as usize);
         }
     }
     Err(Error::NoPathAtResolution {

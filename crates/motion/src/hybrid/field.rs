@@ -20,6 +20,8 @@ pub(crate) struct DistanceMap {
     nx: usize,
     ny: usize,
     d: Vec<f64>,
+    /// Clearance of each cell's centre (`0` inside obstacles).
+    clear: Vec<f64>,
 }
 
 impl DistanceMap {
@@ -40,8 +42,12 @@ impl DistanceMap {
             ]
         };
         let threshold = r + 0.5 * margin - h * std::f64::consts::FRAC_1_SQRT_2;
-        let free: Vec<bool> = (0..nx * ny)
-            .map(|k| threshold <= 0.0 || world.disk_clearance(center(k), 0.0) > threshold)
+        let clear: Vec<f64> = (0..nx * ny)
+            .map(|k| world.disk_clearance(center(k), 0.0))
+            .collect();
+        let free: Vec<bool> = clear
+            .iter()
+            .map(|&c| threshold <= 0.0 || c > threshold)
             .collect();
         let mut m = DistanceMap {
             b,
@@ -49,6 +55,7 @@ impl DistanceMap {
             nx,
             ny,
             d: vec![f64::INFINITY; nx * ny],
+            clear,
         };
         let s = m.cell(goal);
         let mut heap = OpenList::new();
@@ -76,6 +83,17 @@ impl DistanceMap {
         let i = (((p[0] - self.b[0]) / self.h).floor().max(0.0) as usize).min(self.nx - 1);
         let j = (((p[1] - self.b[1]) / self.h).floor().max(0.0) as usize).min(self.ny - 1);
         j * self.nx + i
+    }
+
+    /// A lower bound of the distance from `p` to the obstacles and the
+    /// bounds' complement: its cell centre's clearance less `h/√2`
+    /// (clearance is 1-Lipschitz); `0` outside the bounds.
+    pub(crate) fn clearance_bound(&self, p: Point) -> f64 {
+        let inside = p[0] > self.b[0] && p[0] < self.b[2] && p[1] > self.b[1] && p[1] < self.b[3];
+        if !inside {
+            return 0.0;
+        }
+        self.clear[self.cell(p)] - self.h * std::f64::consts::FRAC_1_SQRT_2
     }
 
     /// A lower bound of the length of a continuous path of the disk's

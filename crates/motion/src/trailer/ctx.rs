@@ -1,7 +1,5 @@
 //! The state of one trailer query: world, rig, options, clock, counters.
 
-use std::time::Instant;
-
 use super::certify::check_motion;
 use super::motion::Motion;
 use super::rig::Rig;
@@ -16,8 +14,6 @@ pub(crate) struct Ctx<'a> {
     pub(crate) world: &'a World,
     pub(crate) rig: Rig,
     pub(crate) opt: &'a Options,
-    /// The start of the query (the Laumond budget counts from it).
-    pub(crate) t0: Instant,
     /// The time limit.
     pub(crate) deadline: Deadline,
     pub(crate) calls: usize,

@@ -1,8 +1,6 @@
 //! Laumond's scheme for the robot with a trailer: guides of two kinds in
 //! parallel, each subdivided by exact steering.
 
-use std::time::{Duration, Instant};
-
 use super::ctx::Ctx;
 use super::lattice::{LOCAL_EXPANSIONS, search};
 use super::motion::{Motion, SteerCall, cusps};
@@ -13,14 +11,15 @@ use hitch_core::Deadline;
 use hitch_trailer::TrailerPose;
 use hitch_world::World;
 
-/// Wall-clock time Laumond's scheme may take in
-/// [`crate::TrailerMethod::Auto`] before `auto` moves on to direct
-/// steering and RRT-Connect: a [`Deadline`] `t0 + LAUMOND_BUDGET`, the
-/// earlier of it and the time limit, checked where the time limit is
-/// (between guides, before pieces and junction fallbacks): a query the
-/// scheme cannot solve quickly (some bay queries with random goals spend
-/// many seconds in it) reaches RRT-Connect.
-pub(crate) const LAUMOND_BUDGET: Duration = Duration::from_millis(1500);
+/// Steering calls per metre of guide that one kind of guide (robot or
+/// axle) may spend in [`crate::TrailerMethod::Auto`] before `auto` moves
+/// on to direct steering and RRT-Connect: after a guide fails to
+/// subdivide, the next guide of its kind is tried only while the kind's
+/// calls are below `LAUMOND_CALLS_PER_METRE × max(L, 10 m)`, `L` the first
+/// guide's length. A count of work, not a clock: the same query spends the
+/// same calls and returns the same path on any machine and under any load
+/// (each subdivision is itself capped at 600 calls).
+pub(crate) const LAUMOND_CALLS_PER_METRE: f64 = 30.0;
 
 /// Laumond's scheme (module docs): the robot guides ([`guide::GUIDES`])
 /// and the axle guides ([`guide::AXLE_GUIDES`]) as two candidates run in
@@ -35,15 +34,11 @@ pub(crate) fn laumond(
     cx: &mut Ctx,
     start: &TrailerPose,
     goal: &TrailerPose,
-    budget: Option<Duration>,
+    budget: Option<f64>,
 ) -> Found {
     let (world, rig, opt) = (cx.world, cx.rig, cx.opt);
-    // `auto`: the scheme stops at the budget as at the time limit.
-    let deadline = match budget.and_then(|b| cx.t0.checked_add(b)) {
-        Some(end) => cx.deadline.min(Deadline::at(end)),
-        None => cx.deadline,
-    };
-    let run = |axle: bool| first_guide(world, &rig, opt, deadline, start, goal, axle);
+    let deadline = cx.deadline;
+    let run = |axle: bool| first_guide(world, &rig, opt, deadline, budget, start, goal, axle);
     let ((a, na), (b, nb)) = rayon::join(|| run(false), || run(true));
     cx.calls += na + nb;
     let score =
@@ -58,12 +53,16 @@ pub(crate) fn laumond(
 pub(crate) type Found = Option<(Vec<Motion>, Vec<SteerCall>, String)>;
 
 /// The first guide of one kind (robot or axle) that subdivides (see
-/// [`laumond`]), with the number of steering calls made.
+/// [`laumond`]), with the number of steering calls made; `per_metre`:
+/// the kind's call budget ([`LAUMOND_CALLS_PER_METRE`]; `None`: all
+/// guides are tried).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn first_guide(
     world: &World,
     rig: &Rig,
     opt: &Options,
     deadline: Deadline,
+    per_metre: Option<f64>,
     start: &TrailerPose,
     goal: &TrailerPose,
     axle: bool,
@@ -74,8 +73,9 @@ pub(crate) fn first_guide(
         &guide::GUIDES
     };
     let mut calls = 0;
+    let mut budget = None;
     for &gp in list {
-        if deadline.expired() {
+        if deadline.expired() || budget.is_some_and(|b| calls as f64 >= b) {
             break;
         }
         // The car planner of the guide gets what is left of the limit.
@@ -91,6 +91,9 @@ pub(crate) fn first_guide(
         let Some(g) = g else {
             continue;
         };
+        if budget.is_none() {
+            budget = per_metre.map(|k| k * g.length.max(10.0));
+        }
         // The local fallback at a junction: the primitive search between
         // the ends of the spanning piece (its own context: no progress).
         let mut local = |a: &TrailerPose, b: &TrailerPose| {
@@ -98,8 +101,6 @@ pub(crate) fn first_guide(
                 world,
                 rig: *rig,
                 opt,
-                // Its own context: its own start, no progress.
-                t0: Instant::now(),
                 deadline,
                 calls: 0,
                 progress: None,

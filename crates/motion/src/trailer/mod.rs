@@ -9,11 +9,17 @@
 //!
 //! [`Options::trailer_method`] chooses ([`TrailerMethod`], `hitch plan
 //! --method`): `laumond` (1, then 5), `rrt-connect` (3, then 5),
-//! `lattice` (4, then 5), or `auto`, the default: 1 (given at most
-//! 1.5 s), else 2, else 3 (capped at
-//! 4,000 iterations), else 4, then 5 (the first that finds a
-//! path). The stages 1–4 are the declared list [`AUTO_STAGES`]; each plan
-//! records the stage that found its first path ([`TrailerPlan::stage`]).
+//! `lattice` (4, then 5), `hybrid-a*` ([`crate::hybrid`], then 5), or
+//! `auto`, the default: 1 (each kind of guide given
+//! `LAUMOND_CALLS_PER_METRE` = 30 steering calls per metre of its first
+//! guide, at least 10 m), else 2, else 3 (capped at 4,000 iterations), else
+//! Hybrid A* (capped at [`HYBRID_AUTO_FACTOR`] expansions per planar cell
+//! and level), else 4, then 5 (the first that finds a path). Every budget
+//! of the cascade is a count of work, so the same query takes the same
+//! branch and returns the same path on any machine, thread count and load;
+//! only [`Options::time_limit`] is a clock. The stages are the declared
+//! list [`AUTO_STAGES`]; each plan records the stage that found its first
+//! path ([`TrailerPlan::stage`]).
 //!
 //! 1. **Laumond's scheme with exact steering** ([`crate::guide`]): a
 //!    holonomic guide path — the car planner of [`crate::plan`] (holonomic
@@ -207,7 +213,7 @@ pub use crate::options::TrailerMethod;
 pub use certify::check_motion;
 pub use motion::{Motion, MotionLaw, SteerCall, cusps, primitive_pose};
 pub use rig::Rig;
-pub use stages::{AUTO_STAGES, Stage};
+pub use stages::{AUTO_STAGES, HYBRID_AUTO_FACTOR, Stage};
 
 use crate::error::Error;
 use crate::options::{Options, Progress};
@@ -379,7 +385,6 @@ fn plan_trailer_with(
         world,
         rig: *rig,
         opt: options,
-        t0,
         deadline: options.deadline_from(t0),
         calls: 0,
         progress,
@@ -394,7 +399,7 @@ fn plan_trailer_with(
             Stage::DirectSteering => stages::direct(&mut cx, start, goal),
             Stage::RrtConnect => stages::rrt_connect(&mut cx, start, goal, alone, &mut expansions)?,
             Stage::Lattice => Some(stages::lattice(&mut cx, start, goal, &mut expansions)?),
-            Stage::HybridAStar => stages::hybrid(&mut cx, start, goal, None, &mut expansions)?,
+            Stage::HybridAStar => stages::hybrid(&mut cx, start, goal, alone, &mut expansions)?,
         };
         if let Some(f) = got {
             found = Some((f, stage));

@@ -5,7 +5,7 @@
 use super::ctx::Ctx;
 use super::field::Field;
 use super::lattice::{MAX_EXPANSIONS, search};
-use super::laumond::LAUMOND_BUDGET;
+use super::laumond::LAUMOND_CALLS_PER_METRE;
 use super::motion::{Motion, MotionLaw, SteerCall, simulate};
 use super::rig::Rig;
 use super::{laumond, repair, rrt};
@@ -33,15 +33,23 @@ pub enum Stage {
 }
 
 /// The stages [`TrailerMethod::Auto`] tries, in order; the first that
-/// finds a path wins (Laumond's scheme within a 1.5 s budget, direct
-/// steering only where the grid distance is near the straight one,
-/// RRT-Connect capped at 4,000 iterations).
-pub const AUTO_STAGES: [Stage; 4] = [
+/// finds a path wins (Laumond's scheme within a budget of steering calls
+/// per metre of guide, direct steering only where the grid distance is
+/// near the straight one, RRT-Connect capped at 4,000 iterations, Hybrid
+/// A* capped at [`HYBRID_AUTO_FACTOR`] expansions per planar cell). Every
+/// budget is a count of work: the cascade takes the same branch on any
+/// machine and under any load.
+pub const AUTO_STAGES: [Stage; 5] = [
     Stage::Laumond,
     Stage::DirectSteering,
     Stage::RrtConnect,
+    Stage::HybridAStar,
     Stage::Lattice,
 ];
+
+/// Expansions per planar cell of its first level that Hybrid A* may
+/// close in `auto` (per level) before the lattice is tried.
+pub const HYBRID_AUTO_FACTOR: usize = 4;
 
 /// The stages of a method: all of [`AUTO_STAGES`] for `auto`, else the
 /// method's one stage.
@@ -68,7 +76,7 @@ pub(crate) fn laumond(
     alone: bool,
 ) -> Result<Option<First>, Error> {
     cx.report("laumond", 0.0);
-    let budget = (!alone).then_some(LAUMOND_BUDGET);
+    let budget = (!alone).then_some(LAUMOND_CALLS_PER_METRE);
     let mut found = laumond::laumond(cx, &start, &goal, budget);
     let mut repair_error = None;
     if let Some((m, c, name)) = found.take() {
@@ -220,20 +228,25 @@ pub(crate) fn calls_of_groups(
     Ok((motions, calls))
 }
 
-/// Hybrid A* ([`crate::hybrid`]), then the goal repair (`cap`: an
-/// expansion budget per level, `None` alone: the level's state count).
-/// Alone, its failure ends the query; in `auto` (`cap` set) a spent budget
-/// hands over to the next stage, while [`Error::NoPathAtResolution`] ends
-/// the query (no path at the finest resolution). `expansions` counts on
-/// from what it holds.
+/// Hybrid A* ([`crate::hybrid`]), then the goal repair. Alone, every
+/// level may close all its states and a failure ends the query; in `auto`
+/// each level may close [`HYBRID_AUTO_FACTOR`] states per planar cell, and
+/// a failure other than the time limit hands over to the lattice.
+/// `expansions` counts on from what it holds.
 pub(crate) fn hybrid(
     cx: &mut Ctx,
     start: TrailerPose,
     goal: TrailerPose,
-    cap: Option<usize>,
+    alone: bool,
     expansions: &mut usize,
 ) -> Result<Option<First>, Error> {
     cx.report("hybrid a*", 0.0);
+    let cap = (!alone).then(|| {
+        let b = cx.world.bounds();
+        let h = crate::hybrid::trailer::cell_size(cx.world, cx.opt);
+        let cells = ((b[2] - b[0]) * (b[3] - b[1]) / (h * h)).ceil() as usize;
+        HYBRID_AUTO_FACTOR.saturating_mul(cells.max(1))
+    });
     let tq = crate::hybrid::trailer::TrailerQuery {
         world: cx.world,
         rig: cx.rig,
@@ -242,7 +255,11 @@ pub(crate) fn hybrid(
     };
     let (groups, out) = match crate::hybrid::trailer::plan(&tq, start, goal, cap) {
         Ok(r) => r,
-        Err(Error::NoPath { .. }) if cap.is_some() && !cx.out_of_time() => return Ok(None),
+        Err(Error::NoPath { .. } | Error::NoPathAtResolution { .. })
+            if !alone && !cx.out_of_time() =>
+        {
+            return Ok(None);
+        }
         Err(e) => return Err(e),
     };
     cx.calls += out.steer_calls;
@@ -250,7 +267,7 @@ pub(crate) fn hybrid(
     let (m, c) = calls_of_groups(&cx.rig, start, goal, groups)?;
     let (m, c) = match close_goal_error(cx, start, goal, m, c) {
         Ok(r) => r,
-        Err(_) if cap.is_some() => return Ok(None),
+        Err(_) if !alone => return Ok(None),
         Err(e) => return Err(e),
     };
     Ok(Some((

@@ -23,7 +23,7 @@
 //! | primitives | arcs of the turning radius `R` left, right and straight, forward and reverse, length `max(1.5 h, R·5°)` | constant controls `u = (±cos a, sin a)`, `a ∈ {0, ±0.3, ±0.6}`, for a time `max(1.5 h, 0.5)`, in closed form ([`crate::trailer::primitive_pose`]) |
 //! | cells | `h × h × 5°` | `h × h × 5° × 0.1 rad` |
 //! | cost | length `+ (cusp_penalty + step)` per gear change | `∫√(u₁² + u₂²) dt + (cusp_penalty + step)` per gear change |
-//! | heuristic | `max(RS(q, goal), D_c(q)/√(1 + d²/R²))` | `√(D_r(q)² + Δθ²)` |
+//! | heuristic | `max(RS(q, goal), D_c(q)/√(1 + d²/R²))` | `max(√(D_r² + Δθ²), √(D_t² + l_t²Δψ²)/max(1, l_r))` |
 //! | analytic expansion | [`hitch_car::reeds_shepp::shortest`] to the goal, checked | the first stage of exact steering (`hitch_planner::exact`) to the goal, certified |
 //!
 //! The gear-change cost adds one primitive step to the cost's cusp
@@ -52,14 +52,22 @@
 //!   `∫|u| ≥ √((∫|u₁|)² + (∫|u₂|)²) ≥ √(D_r² + Δθ²)`, where `D_r` is the
 //!   map's bound for the reference point (a disk of radius 0 about it: the
 //!   point itself must stay out of the obstacles) and `Δθ` the wrapped
-//!   heading difference to the goal.
+//!   heading difference to the goal. The trailer's axle moves along the
+//!   trailer's heading `ψ = θ + φ` at `v` while `ψ` turns at `ω`, and
+//!   `v² + l_t²ω² ≤ max(1, l_r)²|u|²` ([`crate::trailer`], "No
+//!   tunnelling"); so likewise `∫|u| ≥ √(D_t² + l_t²Δψ²)/max(1, l_r)`,
+//!   `D_t` the bound of the axle's map (to the goal's axle) and `Δψ` the
+//!   wrapped trailer heading difference.
 //!
 //! *Kinematic part* (car): the Reeds–Shepp length without obstacles is the
 //! shortest length of any path of curvature `≤ 1/R` to the goal. The
 //! maximum of two lower bounds is a lower bound.
 //!
-//! The car searches with weight 1 (A*), the trailer with weight 1.5
-//! (weighted A*: its expansions cost a certified walk of two bodies each).
+//! Both search with a weighted heuristic (weighted A*, priority
+//! `g + w·h`): the car `w = 1.5`, the trailer `w = 2.5` (its expansions
+//! cost a certified walk of two bodies each; on the shipped corridor
+//! `w = 1.5` closed 11,104 states for cost 35.41, `w = 2.5` 248 states for
+//! 36.24). A weight changes which path is found first, not completeness.
 //! The analytic expansion ends a search early with a path that is not
 //! necessarily the cheapest at the resolution; the shortcut pass of the
 //! car's and the trailer's planners runs on it afterwards.

@@ -8,12 +8,11 @@ use super::{Outcome, Resolution};
 use crate::error::Error;
 use crate::open::OpenList;
 use crate::options::Options;
-use crate::trailer::certify::walk;
 use crate::trailer::steer::quick_steer;
 use crate::trailer::{Motion, Rig, primitive_pose};
 use hitch_core::Deadline;
 use hitch_trailer::{TrailerPose, wrap_angle};
-use hitch_world::World;
+use hitch_world::{World, geom};
 
 /// Heading bins of the trailer search (5°).
 pub(crate) const HEADINGS: usize = 72;
@@ -22,7 +21,7 @@ pub(crate) const PHI_BIN: f64 = 0.1;
 /// Planar cell of the first level (metres), before the cap on cells.
 pub(crate) const CELL: f64 = 0.4;
 /// Weight of the heuristic (weighted A*).
-const WEIGHT: f64 = 1.5;
+const WEIGHT: f64 = 2.5;
 /// The analytic expansion is tried every this many expansions (when the
 /// heuristic is small; module docs).
 const ANALYTIC_EVERY: usize = 8;
@@ -104,10 +103,16 @@ pub(crate) fn search(
     let gear_cost = opt.cusp_penalty + step;
     let prims = primitives();
     let map = DistanceMap::new(world, [goal.x, goal.y], 0.0, h, opt.margin);
+    let (_, goal_axle) = rig.poses(&goal);
+    let axle_map = DistanceMap::new(world, [goal_axle.x, goal_axle.y], 0.0, h, opt.margin);
+    let (l_r, l_t) = (rig.robot.l_r(), rig.robot.l_t());
     let heuristic = |q: &TrailerPose| -> f64 {
         let d = map.lower_bound([q.x, q.y]);
-        let dth = wrap_angle(q.theta - goal.theta);
-        d.hypot(dth)
+        let robot = d.hypot(wrap_angle(q.theta - goal.theta));
+        let (_, axle) = rig.poses(q);
+        let da = axle_map.lower_bound([axle.x, axle.y]);
+        let trailer = da.hypot(l_t * wrap_angle(axle.theta - goal_axle.theta)) / l_r.max(1.0);
+        robot.max(trailer)
     };
     let near = 2.0 * (rig.robot.l_r() + rig.robot.l_t()) + 4.0;
     let key = |q: &TrailerPose| -> i64 {
@@ -204,10 +209,9 @@ pub(crate) fn search(
             if !h1.is_finite() {
                 continue;
             }
-            let ok = walk(world, &rig, opt.margin, step, 1.0, |t| {
-                Some(primitive_pose(&rig.robot, &q, u1, u2, t))
-            });
-            if ok.is_none() {
+            if !fast_walk(world, &rig, &map, opt.margin, step, |t| {
+                primitive_pose(&rig.robot, &q, u1, u2, t)
+            }) {
                 continue;
             }
             let idx = nodes.len() as u32;
@@ -255,4 +259,70 @@ pub(crate) fn plan(
         o.steer_calls = o.steer_calls.max(spent);
         (g, o)
     })
+}
+
+/// The certified walk of [`crate::trailer::check_motion`] over one
+/// primitive of unit speed (the same steps `δ = min (c − m/2)/K`, the same
+/// rejection of a sample with a clearance `< m`), with each body's world
+/// clearance replaced by a lower bound where one is at hand: the
+/// clearance bound of the map's cell at the robot's reference point
+/// (trailer: at its axle) less the body's reach, which every point of the
+/// body is within. The joint limit and the robot–trailer distance are
+/// evaluated exactly. A lower bound only shortens the steps, so `true`
+/// means the certificate's walk accepts the primitive too.
+fn fast_walk(
+    world: &World,
+    rig: &Rig,
+    map: &DistanceMap,
+    margin: f64,
+    duration: f64,
+    pose_at: impl Fn(f64) -> TrailerPose,
+) -> bool {
+    let (k_r, k_t, k_phi) = rig.speed_bounds();
+    let ks = [k_r, k_t, k_phi, k_r + k_t];
+    // Every point of a body is within `outer + |d|` of its frame (a disk's
+    // `reach` is 0: it ignores rotation-invariant points).
+    let within =
+        |f: &hitch_world::Footprint| f.reach().max(f.outer_radius() + f.center_offset().abs());
+    let (reach_r, reach_t) = (within(&rig.body), within(&rig.trailer));
+    let mut t = 0.0;
+    loop {
+        let q = pose_at(t);
+        let (pr, pt) = rig.poses(&q);
+        let mut cr = map.clearance_bound([pr.x, pr.y]) - reach_r;
+        if cr < margin {
+            cr = world.clearance(&rig.body, pr);
+        }
+        let mut ct = map.clearance_bound([pt.x, pt.y]) - reach_t;
+        if ct < margin {
+            ct = world.clearance(&rig.trailer, pt);
+        }
+        let cj = rig.phi_max - wrap_angle(q.phi).abs();
+        let cs = match (rig.body.corners(pr), rig.trailer.corners(pt)) {
+            (Some(a), Some(b)) => {
+                if geom::polygons_overlap(&a, &b) {
+                    0.0
+                } else {
+                    geom::polygon_distance(&a, &b)
+                }
+            }
+            _ => f64::INFINITY,
+        };
+        let c = [cr, ct, cj, cs];
+        if c.iter().any(|v| v.is_nan() || *v < margin) {
+            return false;
+        }
+        if t >= duration {
+            return true;
+        }
+        let mut delta = duration - t;
+        for (ci, ki) in c.iter().zip(ks) {
+            delta = delta.min((ci - 0.5 * margin) / ki * (1.0 - 1e-9));
+        }
+        t = if duration - t - delta <= 1e-12 * (1.0 + duration) {
+            duration
+        } else {
+            t + delta
+        };
+    }
 }

@@ -50,13 +50,14 @@
 //! * Trailer: the robot's reference point `(x, y)` moves at `|u₁| ≤ |u|`,
 //!   and `θ` turns at `|u₂| ≤ |u|`; by Minkowski's inequality
 //!   `∫|u| ≥ √((∫|u₁|)² + (∫|u₂|)²) ≥ √(D_r² + Δθ²)`, where `D_r` is the
-//!   map's bound for the reference point (a disk of radius 0 about it: the
-//!   point itself must stay out of the obstacles) and `Δθ` the wrapped
+//!   map's bound for the reference point (with the largest disk about it
+//!   inside the robot's body, `min(w/2, r, ℓ − r)` for a rectangle) and `Δθ` the wrapped
 //!   heading difference to the goal. The trailer's axle moves along the
 //!   trailer's heading `ψ = θ + φ` at `v` while `ψ` turns at `ω`, and
 //!   `v² + l_t²ω² ≤ max(1, l_r)²|u|²` ([`crate::trailer`], "No
 //!   tunnelling"); so likewise `∫|u| ≥ √(D_t² + l_t²Δψ²)/max(1, l_r)`,
-//!   `D_t` the bound of the axle's map (to the goal's axle) and `Δψ` the
+//!   `D_t` the bound of the axle's map (to the goal's axle, with the
+//!   largest disk about the axle inside the trailer's body) and `Δψ` the
 //!   wrapped trailer heading difference.
 //!
 //! *Kinematic part* (car): the Reeds–Shepp length without obstacles is the

@@ -55,6 +55,23 @@ fn primitives() -> Vec<(f64, f64)> {
     v
 }
 
+/// The radius of the largest disk about a body's frame (the robot's
+/// reference point, the trailer's axle) inside the body: `min(w/2, r,
+/// ℓ − r)` for a rectangle, the radius for a disk.
+fn frame_disk(f: &hitch_world::Footprint) -> f64 {
+    match *f {
+        hitch_world::Footprint::Rectangle {
+            length,
+            width,
+            rear_overhang,
+        } => (0.5 * width)
+            .min(rear_overhang)
+            .min(length - rear_overhang)
+            .max(0.0),
+        hitch_world::Footprint::Disk { radius } => radius,
+    }
+}
+
 /// The planar cell of the first level: [`CELL`], coarsened so the planar
 /// grid has at most [`Options::max_cells`] cells.
 pub(crate) fn cell_size(world: &World, opt: &Options) -> f64 {
@@ -102,9 +119,21 @@ pub(crate) fn search(
     let step = (1.5 * h).max(0.5);
     let gear_cost = opt.cusp_penalty + step;
     let prims = primitives();
-    let map = DistanceMap::new(world, [goal.x, goal.y], 0.0, h, opt.margin);
+    let map = DistanceMap::new(
+        world,
+        [goal.x, goal.y],
+        frame_disk(&rig.body),
+        h,
+        opt.margin,
+    );
     let (_, goal_axle) = rig.poses(&goal);
-    let axle_map = DistanceMap::new(world, [goal_axle.x, goal_axle.y], 0.0, h, opt.margin);
+    let axle_map = DistanceMap::new(
+        world,
+        [goal_axle.x, goal_axle.y],
+        frame_disk(&rig.trailer),
+        h,
+        opt.margin,
+    );
     let (l_r, l_t) = (rig.robot.l_r(), rig.robot.l_t());
     let heuristic = |q: &TrailerPose| -> f64 {
         let d = map.lower_bound([q.x, q.y]);

@@ -238,6 +238,13 @@ pub(crate) fn search(
             if !h1.is_finite() {
                 continue;
             }
+            // The end first: a jackknifed or colliding end is refused
+            // without the walk (the joint limit costs no world query).
+            if rig.phi_max - wrap_angle(q1.phi).abs() < opt.margin
+                || rig.clearances(world, &q1).iter().any(|c| *c < opt.margin)
+            {
+                continue;
+            }
             if !fast_walk(world, &rig, &map, opt.margin, step, |t| {
                 primitive_pose(&rig.robot, &q, u1, u2, t)
             }) {

@@ -33,7 +33,7 @@ fn free_pose(
         let p = Pose::new(
             rng.uniform(x[0], x[1]),
             rng.uniform(y[0], y[1]),
-            rng.uniform(-3.14, 3.14),
+            rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
         );
         (world.clearance(fp, p) >= 0.1).then_some(p)
     })
@@ -188,17 +188,11 @@ fn main() {
             let mut dcusps = Vec::new();
             let mut ms = Vec::new();
             let mut solved = 0;
-            for k in 0..cases {
-                let best = (0..methods.len())
-                    .filter_map(|j| results[j][k])
-                    .map(|r| r.0)
-                    .fold(f64::INFINITY, f64::min);
-                let best_c = (0..methods.len())
-                    .filter_map(|j| results[j][k])
-                    .map(|r| r.1)
-                    .min()
-                    .unwrap_or(0);
-                if let Some((l, c, s)) = results[mi][k] {
+            for (k, mine) in results[mi].iter().enumerate() {
+                let all = || results.iter().filter_map(|r| r[k]);
+                let best = all().map(|r| r.0).fold(f64::INFINITY, f64::min);
+                let best_c = all().map(|r| r.1).min().unwrap_or(0);
+                if let Some((l, c, s)) = *mine {
                     solved += 1;
                     ratio.push(l / best);
                     cusps.push(c as f64);

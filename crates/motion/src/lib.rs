@@ -9,8 +9,15 @@
 //!
 //! | vehicle | methods ([`Options`]) | module |
 //! |---|---|---|
-//! | car | Laumond, Jacobs, Taïx & Murray (1994): holonomic path, subdivision, shortcuts ([`CarMethod::Laumond`]); RRT-Connect ([`CarMethod::RrtConnect`]) | [`car`] |
-//! | robot + trailer | Laumond's scheme along robot or axle guides ([`TrailerMethod::Laumond`]), direct exact steering, RRT-Connect over motion primitives ([`TrailerMethod::RrtConnect`]), a bidirectional primitive lattice ([`TrailerMethod::Lattice`]), or all in turn ([`TrailerMethod::Auto`]) | [`trailer`] |
+//! | car | Laumond, Jacobs, Taïx & Murray (1994): holonomic path, subdivision, shortcuts ([`CarMethod::Laumond`]); RRT-Connect ([`CarMethod::RrtConnect`]); Hybrid A* in `(x, y, θ)` with analytic Reeds–Shepp expansion, resolution-complete ([`CarMethod::HybridAStar`]) | [`car`], [`hybrid`] |
+//! | robot + trailer | Laumond's scheme along robot or axle guides ([`TrailerMethod::Laumond`]), direct exact steering, RRT-Connect over motion primitives ([`TrailerMethod::RrtConnect`]), Hybrid A* in `(x, y, θ, φ)` with analytic expansion by exact steering, resolution-complete ([`TrailerMethod::HybridAStar`]), a bidirectional primitive lattice ([`TrailerMethod::Lattice`]), or all in turn on budgets of work ([`TrailerMethod::Auto`]) | [`trailer`], [`hybrid`] |
+//!
+//! The CLI names (`hitch plan --method`) are [`CarMethod::name`] and
+//! [`TrailerMethod::name`] (`laumond`, `rrt-connect`, `hybrid-a*`, …; all
+//! in [`CarMethod::ALL`] and [`TrailerMethod::ALL`], parsed by
+//! `from_name`, which also takes `hybrid`). Where Hybrid A* closes every
+//! state it can reach at its finest resolution, the answer is
+//! [`Error::NoPathAtResolution`].
 //!
 //! [`plan`] takes a [`hitch_world::Scenario`] and returns a typed [`Plan`]
 //! (a [`CarPlan`] or a [`TrailerPlan`]); [`car::plan_car`] and
@@ -29,7 +36,10 @@
 //! ([`Options::time_limit`]) ends the optimization with the best path so
 //! far, and is [`Error::NoPath`] ("time limit reached before a first
 //! feasible path") before one. Results do not depend on the number of
-//! threads (parallel candidates are collected in order).
+//! threads (parallel candidates are collected in order) nor on the
+//! machine's load: every budget inside the planners is a count of work
+//! (steering calls, iterations, expansions); only the time limit is a
+//! clock.
 //!
 //! ## Conventions
 //!

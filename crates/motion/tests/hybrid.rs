@@ -98,7 +98,7 @@ fn car_world(seed: u64) -> Scenario {
             let p = Pose::new(
                 rng.uniform(x0, x1),
                 rng.uniform(2.0, 14.0),
-                rng.uniform(-3.14, 3.14),
+                rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
             );
             if world.clearance(&footprint, p) >= 0.1 {
                 return p;

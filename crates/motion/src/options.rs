@@ -65,14 +65,36 @@ pub enum CarMethod {
     /// RRT-Connect (Kuffner & LaValle 2000) with Reeds–Shepp steering,
     /// then the same shortcuts (module docs, "Second method").
     RrtConnect,
+    /// Hybrid A* in `(x, y, θ)` with analytic Reeds–Shepp expansion, a
+    /// resolution-complete search ([`crate::hybrid`]), then the same
+    /// shortcuts.
+    HybridAStar,
 }
 
 impl CarMethod {
-    /// `laumond` or `rrt-connect` (the CLI's `--method` values).
+    /// Every car method, in the order of the CLI's help.
+    pub const ALL: &[CarMethod] = &[
+        CarMethod::Laumond,
+        CarMethod::RrtConnect,
+        CarMethod::HybridAStar,
+    ];
+
+    /// `laumond`, `rrt-connect` or `hybrid-a*` (the CLI's `--method`
+    /// values).
     pub fn name(self) -> &'static str {
         match self {
             CarMethod::Laumond => "laumond",
             CarMethod::RrtConnect => "rrt-connect",
+            CarMethod::HybridAStar => "hybrid-a*",
+        }
+    }
+
+    /// The method of a [`CarMethod::name`] (`hybrid` is accepted for
+    /// `hybrid-a*`); `None` for any other name.
+    pub fn from_name(name: &str) -> Option<CarMethod> {
+        match name {
+            "hybrid" => Some(CarMethod::HybridAStar),
+            _ => CarMethod::ALL.iter().copied().find(|m| m.name() == name),
         }
     }
 }
@@ -84,11 +106,12 @@ pub type Progress<'a> = &'a dyn Fn(&str, f64);
 /// The trailer planner's method (`hitch plan --method`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TrailerMethod {
-    /// Laumond's scheme (at most 1.5 s of wall-clock time in this mode), else direct
-    /// exact steering when the grid distance
-    /// is near the straight one, else RRT-Connect (at most
-    /// 4,000 iterations), else the primitive search (the
-    /// first that finds a path; module docs).
+    /// Laumond's scheme (within a budget of steering calls per metre of
+    /// guide in this mode), else direct exact steering when the grid
+    /// distance is near the straight one, else RRT-Connect (at most 4,000
+    /// iterations), else Hybrid A* (an expansion budget per planar cell),
+    /// else the primitive search (the first that finds a path; module
+    /// docs). Budgets are counts, never clocks: deterministic under load.
     #[default]
     Auto,
     /// Laumond's scheme only: guide ([`crate::trailer::guide`]), subdivision with
@@ -101,17 +124,43 @@ pub enum TrailerMethod {
     /// the trees joined by exact steering ([`crate::trailer::rrt`]; module docs), then
     /// shortcuts: the sampling-based fallback.
     RrtConnect,
+    /// Hybrid A* in `(x, y, θ, φ)` over closed-form primitives with
+    /// analytic expansion by exact steering, a resolution-complete search
+    /// ([`crate::hybrid`]), then shortcuts.
+    HybridAStar,
 }
 
 impl TrailerMethod {
-    /// `auto`, `laumond`, `lattice` or `rrt-connect` (the CLI's
-    /// `--method` values).
+    /// Every trailer method, in the order of the CLI's help.
+    pub const ALL: &[TrailerMethod] = &[
+        TrailerMethod::Auto,
+        TrailerMethod::Laumond,
+        TrailerMethod::Lattice,
+        TrailerMethod::RrtConnect,
+        TrailerMethod::HybridAStar,
+    ];
+
+    /// `auto`, `laumond`, `lattice`, `rrt-connect` or `hybrid-a*` (the
+    /// CLI's `--method` values).
     pub fn name(self) -> &'static str {
         match self {
             TrailerMethod::Auto => "auto",
             TrailerMethod::Laumond => "laumond",
             TrailerMethod::Lattice => "lattice",
             TrailerMethod::RrtConnect => "rrt-connect",
+            TrailerMethod::HybridAStar => "hybrid-a*",
+        }
+    }
+
+    /// The method of a [`TrailerMethod::name`] (`hybrid` is accepted for
+    /// `hybrid-a*`); `None` for any other name.
+    pub fn from_name(name: &str) -> Option<TrailerMethod> {
+        match name {
+            "hybrid" => Some(TrailerMethod::HybridAStar),
+            _ => TrailerMethod::ALL
+                .iter()
+                .copied()
+                .find(|m| m.name() == name),
         }
     }
 }

@@ -3,5 +3,6 @@
 mod car;
 mod optimize;
 mod optimize_fixtures;
+mod hybrid;
 mod png_maps;
 mod trailer;

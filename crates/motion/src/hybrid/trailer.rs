@@ -1,0 +1,364 @@
+//! Hybrid A* for the robot with a trailer in `(x, y, θ, φ)` (module docs
+//! of [`crate::hybrid`]).
+
+use std::collections::HashMap;
+
+use super::field::DistanceMap;
+use super::{Outcome, Resolution};
+use crate::error::Error;
+use crate::open::OpenList;
+use crate::options::Options;
+use crate::trailer::steer::quick_steer;
+use crate::trailer::{Motion, Rig, primitive_pose};
+use hitch_core::Deadline;
+use hitch_trailer::{TrailerPose, wrap_angle};
+use hitch_world::{World, geom};
+
+/// Heading bins of the trailer search (5°).
+pub(crate) const HEADINGS: usize = 72;
+/// Joint-angle bin (radians).
+pub(crate) const PHI_BIN: f64 = 0.1;
+/// Planar cell of the first level (metres), before the cap on cells.
+pub(crate) const CELL: f64 = 0.4;
+/// Weight of the heuristic (weighted A*).
+const WEIGHT: f64 = 2.5;
+/// The analytic expansion is tried every this many expansions (when the
+/// heuristic is small; module docs).
+const ANALYTIC_EVERY: usize = 8;
+/// At most this many analytic expansions per level.
+const ANALYTIC_CAP: usize = 400;
+
+/// The trailer's query, as the search sees it.
+pub(crate) struct TrailerQuery<'a> {
+    pub(crate) world: &'a World,
+    pub(crate) rig: Rig,
+    pub(crate) opt: &'a Options,
+    pub(crate) deadline: Deadline,
+}
+
+struct Node {
+    q: TrailerPose,
+    g: f64,
+    parent: u32,
+    prim: u8,
+    closed: bool,
+}
+
+/// The primitives `u = (±cos a, sin a)`, `a ∈ {0, ±0.3, ±0.6}`.
+fn primitives() -> Vec<(f64, f64)> {
+    let mut v = Vec::new();
+    for s in [1.0, -1.0] {
+        for a in [0.0f64, 0.3, -0.3, 0.6, -0.6] {
+            v.push((s * a.cos(), a.sin()));
+        }
+    }
+    v
+}
+
+/// The radius of the largest disk about a body's frame (the robot's
+/// reference point, the trailer's axle) inside the body: `min(w/2, r,
+/// ℓ − r)` for a rectangle, the radius for a disk.
+fn frame_disk(f: &hitch_world::Footprint) -> f64 {
+    match *f {
+        hitch_world::Footprint::Rectangle {
+            length,
+            width,
+            rear_overhang,
+        } => (0.5 * width)
+            .min(rear_overhang)
+            .min(length - rear_overhang)
+            .max(0.0),
+        hitch_world::Footprint::Disk { radius } => radius,
+    }
+}
+
+/// The planar cell of the first level: [`CELL`], coarsened so the planar
+/// grid has at most [`Options::max_cells`] cells.
+pub(crate) fn cell_size(world: &World, opt: &Options) -> f64 {
+    let b = world.bounds();
+    let area = (b[2] - b[0]) * (b[3] - b[1]);
+    let cap = opt.max_cells.max(16) as f64;
+    let h = opt
+        .grid
+        .filter(|g| g.is_finite() && *g > 0.0)
+        .unwrap_or(CELL);
+    if area / (h * h) > cap {
+        (area / cap).sqrt()
+    } else {
+        h
+    }
+}
+
+/// The number of states of a level of cell size `h`.
+pub(crate) fn states(world: &World, rig: &Rig, h: f64) -> usize {
+    let b = world.bounds();
+    let area = (b[2] - b[0]) * (b[3] - b[1]);
+    let phis = (2.0 * rig.phi_max / PHI_BIN).ceil() as usize + 1;
+    ((area / (h * h)).ceil() as usize + 1)
+        .saturating_mul(HEADINGS)
+        .saturating_mul(phis)
+}
+
+/// Hybrid A* at resolution `res`, at most `budget` expansions: groups of
+/// motions (one primitive each, then the bridge of exact steering that
+/// ends at the goal to `1e-9`).
+pub(crate) fn search(
+    tq: &TrailerQuery,
+    start: TrailerPose,
+    goal: TrailerPose,
+    res: Resolution,
+    budget: usize,
+) -> Result<(Vec<Vec<Motion>>, Outcome), Error> {
+    let (world, rig, opt) = (tq.world, tq.rig, tq.opt);
+    let h = res.cell;
+    let b = world.bounds();
+    let nx = ((b[2] - b[0]) / h).ceil().max(1.0) as i64;
+    let ny = ((b[3] - b[1]) / h).ceil().max(1.0) as i64;
+    let dtheta = std::f64::consts::TAU / HEADINGS as f64;
+    let nphi = (2.0 * rig.phi_max / PHI_BIN).ceil() as i64 + 2;
+    let step = (1.5 * h).max(0.5);
+    let gear_cost = opt.cusp_penalty + step;
+    let prims = primitives();
+    let map = DistanceMap::new(
+        world,
+        [goal.x, goal.y],
+        frame_disk(&rig.body),
+        h,
+        opt.margin,
+    );
+    let (_, goal_axle) = rig.poses(&goal);
+    let axle_map = DistanceMap::new(
+        world,
+        [goal_axle.x, goal_axle.y],
+        frame_disk(&rig.trailer),
+        h,
+        opt.margin,
+    );
+    let (l_r, l_t) = (rig.robot.l_r(), rig.robot.l_t());
+    let heuristic = |q: &TrailerPose| -> f64 {
+        let d = map.lower_bound([q.x, q.y]);
+        let robot = d.hypot(wrap_angle(q.theta - goal.theta));
+        let (_, axle) = rig.poses(q);
+        let da = axle_map.lower_bound([axle.x, axle.y]);
+        let trailer = da.hypot(l_t * wrap_angle(axle.theta - goal_axle.theta)) / l_r.max(1.0);
+        robot.max(trailer)
+    };
+    let near = 2.0 * (rig.robot.l_r() + rig.robot.l_t()) + 4.0;
+    let key = |q: &TrailerPose| -> i64 {
+        let i = ((q.x - b[0]) / h).floor() as i64;
+        let j = ((q.y - b[1]) / h).floor() as i64;
+        let t =
+            ((q.theta.rem_euclid(std::f64::consts::TAU) / dtheta).round() as i64) % HEADINGS as i64;
+        let p = (wrap_angle(q.phi) / PHI_BIN).round() as i64 + nphi / 2;
+        ((p * HEADINGS as i64 + t) * (ny + 2) + j + 1) * (nx + 2) + i + 1
+    };
+    let mut nodes = vec![Node {
+        q: start,
+        g: 0.0,
+        parent: u32::MAX,
+        prim: u8::MAX,
+        closed: false,
+    }];
+    let mut cells: HashMap<i64, u32> = HashMap::new();
+    cells.insert(key(&start), 0);
+    let mut open = OpenList::new();
+    open.push(WEIGHT * heuristic(&start), 0);
+    let mut out = Outcome::default();
+    while let Some((_, ni)) = open.pop() {
+        if nodes[ni].closed {
+            continue;
+        }
+        let (q, g) = (nodes[ni].q, nodes[ni].g);
+        if cells.get(&key(&q)) != Some(&(ni as u32)) {
+            continue;
+        }
+        nodes[ni].closed = true;
+        out.closed += 1;
+        if out.closed > budget {
+            return Err(Error::NoPath {
+                reason: format!(
+                    "hybrid A*: expansion budget of {budget} spent at resolution {h:.3} m ({} states closed, {} exact steering calls)",
+                    out.closed, out.steer_calls
+                ),
+            });
+        }
+        if tq.deadline.expired() {
+            return Err(Error::NoPath {
+                reason: format!(
+                    "time limit reached before a first feasible path (hybrid A*, {} states closed)",
+                    out.closed
+                ),
+            });
+        }
+        let hq = heuristic(&q);
+        if out.analytic < ANALYTIC_CAP
+            && (out.closed == 1 || (hq <= near && out.closed.is_multiple_of(ANALYTIC_EVERY)))
+        {
+            out.analytic += 1;
+            out.steer_calls += 1;
+            if let Some(bridge) = quick_steer(world, &rig, opt.margin, &q, &goal, tq.deadline) {
+                let mut groups = vec![bridge];
+                let mut k = ni;
+                while nodes[k].parent != u32::MAX {
+                    let (u1, u2) = prims[nodes[k].prim as usize];
+                    groups.push(vec![Motion::Constant {
+                        u1,
+                        u2,
+                        duration: step,
+                    }]);
+                    k = nodes[k].parent as usize;
+                }
+                groups.reverse();
+                return Ok((groups, out));
+            }
+        }
+        let last = (nodes[ni].prim != u8::MAX).then(|| prims[nodes[ni].prim as usize].0 > 0.0);
+        for (pi, &(u1, u2)) in prims.iter().enumerate() {
+            let q1 = primitive_pose(&rig.robot, &q, u1, u2, step);
+            let k1 = key(&q1);
+            let existing = cells.get(&k1).copied();
+            if let Some(e) = existing
+                && nodes[e as usize].closed
+            {
+                continue;
+            }
+            let g1 = g
+                + step
+                + if last.is_some_and(|f| f != (u1 > 0.0)) {
+                    gear_cost
+                } else {
+                    0.0
+                };
+            if let Some(e) = existing
+                && nodes[e as usize].g <= g1
+            {
+                continue;
+            }
+            let h1 = heuristic(&q1);
+            if !h1.is_finite() {
+                continue;
+            }
+            // The end first: a jackknifed or colliding end is refused
+            // without the walk (the joint limit costs no world query).
+            if rig.phi_max - wrap_angle(q1.phi).abs() < opt.margin
+                || rig.clearances(world, &q1).iter().any(|c| *c < opt.margin)
+            {
+                continue;
+            }
+            if !fast_walk(world, &rig, &map, opt.margin, step, |t| {
+                primitive_pose(&rig.robot, &q, u1, u2, t)
+            }) {
+                continue;
+            }
+            let idx = nodes.len() as u32;
+            nodes.push(Node {
+                q: q1,
+                g: g1,
+                parent: ni as u32,
+                prim: pi as u8,
+                closed: false,
+            });
+            cells.insert(k1, idx);
+            open.push(g1 + WEIGHT * h1, idx as usize);
+        }
+    }
+    Err(Error::NoPathAtResolution {
+        resolution: h,
+        closed: out.closed,
+    })
+}
+
+/// Hybrid A* by levels ([`super::by_levels`]; `cap`: an expansion budget
+/// per level below the level's state count): the groups of motions, and
+/// the outcome of the level that found them.
+pub(crate) fn plan(
+    tq: &TrailerQuery,
+    start: TrailerPose,
+    goal: TrailerPose,
+    cap: Option<usize>,
+) -> Result<(Vec<Vec<Motion>>, Outcome), Error> {
+    let h = cell_size(tq.world, tq.opt);
+    let mut spent = 0;
+    super::by_levels(
+        h,
+        cap,
+        |h| states(tq.world, &tq.rig, h),
+        |res, budget| {
+            let r = search(tq, start, goal, res, budget);
+            if let Ok((_, o)) = &r {
+                spent += o.steer_calls;
+            }
+            r
+        },
+    )
+    .map(|(g, mut o)| {
+        o.steer_calls = o.steer_calls.max(spent);
+        (g, o)
+    })
+}
+
+/// The certified walk of [`crate::trailer::check_motion`] over one
+/// primitive of unit speed (the same steps `δ = min (c − m/2)/K`, the same
+/// rejection of a sample with a clearance `< m`), with each body's world
+/// clearance replaced by a lower bound where one is at hand: the
+/// clearance bound of the map's cell at the robot's reference point
+/// (trailer: at its axle) less the body's reach, which every point of the
+/// body is within. The joint limit and the robot–trailer distance are
+/// evaluated exactly. A lower bound only shortens the steps, so `true`
+/// means the certificate's walk accepts the primitive too.
+fn fast_walk(
+    world: &World,
+    rig: &Rig,
+    map: &DistanceMap,
+    margin: f64,
+    duration: f64,
+    pose_at: impl Fn(f64) -> TrailerPose,
+) -> bool {
+    let (k_r, k_t, k_phi) = rig.speed_bounds();
+    let ks = [k_r, k_t, k_phi, k_r + k_t];
+    // Every point of a body is within `outer + |d|` of its frame (a disk's
+    // `reach` is 0: it ignores rotation-invariant points).
+    let within =
+        |f: &hitch_world::Footprint| f.reach().max(f.outer_radius() + f.center_offset().abs());
+    let (reach_r, reach_t) = (within(&rig.body), within(&rig.trailer));
+    let mut t = 0.0;
+    loop {
+        let q = pose_at(t);
+        let (pr, pt) = rig.poses(&q);
+        let mut cr = map.clearance_bound([pr.x, pr.y]) - reach_r;
+        if cr < margin {
+            cr = world.clearance(&rig.body, pr);
+        }
+        let mut ct = map.clearance_bound([pt.x, pt.y]) - reach_t;
+        if ct < margin {
+            ct = world.clearance(&rig.trailer, pt);
+        }
+        let cj = rig.phi_max - wrap_angle(q.phi).abs();
+        let cs = match (rig.body.corners(pr), rig.trailer.corners(pt)) {
+            (Some(a), Some(b)) => {
+                if geom::polygons_overlap(&a, &b) {
+                    0.0
+                } else {
+                    geom::polygon_distance(&a, &b)
+                }
+            }
+            _ => f64::INFINITY,
+        };
+        let c = [cr, ct, cj, cs];
+        if c.iter().any(|v| v.is_nan() || *v < margin) {
+            return false;
+        }
+        if t >= duration {
+            return true;
+        }
+        let mut delta = duration - t;
+        for (ci, ki) in c.iter().zip(ks) {
+            delta = delta.min((ci - 0.5 * margin) / ki * (1.0 - 1e-9));
+        }
+        t = if duration - t - delta <= 1e-12 * (1.0 + duration) {
+            duration
+        } else {
+            t + delta
+        };
+    }
+}

@@ -1,0 +1,258 @@
+//! Planning among obstacles: a scenario (TOML file or dict) in, the plan out.
+
+use std::path::{Path, PathBuf};
+
+use hitch_motion::{CarMethod, Options, Plan, TrailerMethod};
+use hitch_world::{Scenario, Vehicle};
+use numpy::PyArray2;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+
+use crate::engel::array;
+use crate::errors::{self, Kind};
+use crate::trailer::MAX_SAMPLES;
+
+/// A Python value (dict, list, str, int, float, bool) as TOML.
+fn to_toml(v: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
+    if v.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(v.extract()?));
+    }
+    if v.is_instance_of::<PyInt>() {
+        return match v.extract::<i64>() {
+            Ok(i) => Ok(toml::Value::Integer(i)),
+            Err(_) => Err(errors::invalid(path, "integer out of range")),
+        };
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(v.extract()?));
+    }
+    if v.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(v.extract()?));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, x) in d.iter() {
+            let k: String = k
+                .extract()
+                .map_err(|_| errors::invalid(path, "dict keys must be strings"))?;
+            let sub = if path.is_empty() {
+                k.clone()
+            } else {
+                format!("{path}.{k}")
+            };
+            t.insert(k, to_toml(&x, &sub)?);
+        }
+        return Ok(toml::Value::Table(t));
+    }
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let mut a = Vec::new();
+        for (i, x) in v.try_iter()?.enumerate() {
+            a.push(to_toml(&x?, &format!("{path}[{i}]"))?);
+        }
+        return Ok(toml::Value::Array(a));
+    }
+    // NumPy scalars and arrays: through their Python equivalents.
+    if v.hasattr("tolist")? {
+        let inner = v.call_method0("tolist")?;
+        if !inner.is(v) {
+            return to_toml(&inner, path);
+        }
+    }
+    let ty = v.get_type().name()?.to_string();
+    Err(errors::invalid(
+        if path.is_empty() { "scenario" } else { path },
+        format!("cannot write a {ty} in TOML"),
+    ))
+}
+
+fn load(scenario: &Bound<'_, PyAny>) -> PyResult<Scenario> {
+    if let Ok(d) = scenario.cast::<PyDict>() {
+        let v = to_toml(d.as_any(), "")?;
+        let text = toml::to_string(&v)
+            .map_err(|e| errors::error(Kind::Scenario, "scenario", &e.to_string()))?;
+        return Scenario::from_toml(&text, Path::new("."), "<dict>").map_err(errors::world);
+    }
+    let path: PathBuf = scenario.extract().map_err(|_| {
+        errors::invalid("scenario", "expected a path (str or os.PathLike) or a dict")
+    })?;
+    Scenario::from_file(&path).map_err(errors::world)
+}
+
+/// A plan among obstacles: a car (Reeds–Shepp pieces) or a robot with a
+/// trailer (motions of exact steering).
+#[pyclass(frozen, module = "hitch", name = "ScenarioPlan")]
+pub(crate) struct ScenarioPlan {
+    plan: Plan,
+    name: String,
+}
+
+#[pymethods]
+impl ScenarioPlan {
+    /// ``"car"`` or ``"trailer"``.
+    #[getter]
+    fn vehicle(&self) -> &'static str {
+        match self.plan {
+            Plan::Car(_) => "car",
+            Plan::Trailer(_) => "trailer",
+        }
+    }
+    /// The scenario's name.
+    #[getter]
+    fn scenario(&self) -> &str {
+        &self.name
+    }
+    /// The cost: a car's length (m); a trailer's ∫√(u₁² + u₂²).
+    #[getter]
+    fn cost(&self) -> f64 {
+        match &self.plan {
+            Plan::Car(p) => p.length,
+            Plan::Trailer(p) => p.cost,
+        }
+    }
+    /// Number of cusps (gear changes).
+    #[getter]
+    fn cusps(&self) -> usize {
+        match &self.plan {
+            Plan::Car(p) => p.cusps,
+            Plan::Trailer(p) => p.cusps,
+        }
+    }
+    /// Clearance to the obstacles, ``(sampled, certified)`` in metres: the
+    /// least over the samples, and a proven lower bound over the whole path.
+    #[getter]
+    fn clearance(&self) -> (f64, f64) {
+        let c = match &self.plan {
+            Plan::Car(p) => p.clearance,
+            Plan::Trailer(p) => p.clearance,
+        };
+        (c.sampled, c.certified)
+    }
+    /// Whether the user's time limit cut the search short.
+    #[getter]
+    fn timed_out(&self) -> bool {
+        match &self.plan {
+            Plan::Car(p) => p.timed_out,
+            Plan::Trailer(p) => p.timed_out,
+        }
+    }
+    /// Wall-clock seconds of planning (informative only).
+    #[getter]
+    fn seconds(&self) -> f64 {
+        match &self.plan {
+            Plan::Car(p) => p.seconds,
+            Plan::Trailer(p) => p.seconds,
+        }
+    }
+    /// Car: the Reeds–Shepp words of the pieces; trailer: empty.
+    #[getter]
+    fn words(&self) -> Vec<String> {
+        match &self.plan {
+            Plan::Car(p) => p
+                .pieces
+                .iter()
+                .map(|x| x.word().as_str().to_owned())
+                .collect(),
+            Plan::Trailer(_) => vec![],
+        }
+    }
+    /// The trajectory at a fixed spacing: a car's poses every ``step``
+    /// metres of arc length, shape (N, 3) with x, y, theta; a trailer's
+    /// every ``step`` of control time, shape (N, 5) with t, x, y, theta, phi.
+    #[pyo3(signature = (step = 0.05))]
+    fn sample<'py>(&self, py: Python<'py>, step: f64) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let total = self.cost().max(1.0);
+        if !(step.is_finite() && step > 0.0) || total / step > MAX_SAMPLES {
+            return Err(errors::invalid(
+                "step",
+                format!("step = {step} must be finite, > 0 and give at most 1e7 samples"),
+            ));
+        }
+        match &self.plan {
+            Plan::Car(p) => {
+                let v = p.sample(step).map_err(errors::motion)?;
+                array(py, v.iter().flat_map(|q| [q.x, q.y, q.theta]).collect(), 3)
+            }
+            Plan::Trailer(p) => {
+                let v = py.detach(|| p.sample(step)).map_err(errors::motion)?;
+                array(
+                    py,
+                    v.iter()
+                        .flat_map(|(t, q)| [*t, q.x, q.y, q.theta, q.phi])
+                        .collect(),
+                    5,
+                )
+            }
+        }
+    }
+    fn __repr__(&self) -> String {
+        let (s, c) = self.clearance();
+        format!(
+            "ScenarioPlan(scenario='{}', vehicle='{}', cost={}, cusps={}, clearance=({s}, {c}))",
+            self.name,
+            self.vehicle(),
+            self.cost(),
+            self.cusps()
+        )
+    }
+}
+
+/// Plans the scenario (a TOML file path or a dict of the same content) with
+/// the options of ``hitch plan``.
+#[pyfunction]
+#[pyo3(signature = (scenario, *, method = None, seed = 0, time_limit = None, margin = 0.02))]
+fn plan(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    method: Option<&str>,
+    seed: u64,
+    time_limit: Option<f64>,
+    margin: f64,
+) -> PyResult<ScenarioPlan> {
+    let sc = load(scenario)?;
+    if let Some(t) = time_limit
+        && !(t.is_finite() && t > 0.0)
+    {
+        return Err(errors::invalid(
+            "time_limit",
+            format!("{t} is not a positive number of seconds"),
+        ));
+    }
+    let trailer = matches!(sc.vehicle, Vehicle::Trailer { .. });
+    let (method, trailer_method) = match (trailer, method) {
+        (false, None | Some("laumond")) => (CarMethod::Laumond, TrailerMethod::Auto),
+        (false, Some("rrt-connect")) => (CarMethod::RrtConnect, TrailerMethod::Auto),
+        (true, None | Some("auto")) => (CarMethod::Laumond, TrailerMethod::Auto),
+        (true, Some("laumond")) => (CarMethod::Laumond, TrailerMethod::Laumond),
+        (true, Some("lattice")) => (CarMethod::Laumond, TrailerMethod::Lattice),
+        (true, Some("rrt-connect")) => (CarMethod::Laumond, TrailerMethod::RrtConnect),
+        (t, Some(m)) => {
+            let expected = if t {
+                "'auto', 'laumond', 'lattice' or 'rrt-connect' for a trailer scenario"
+            } else {
+                "'laumond' or 'rrt-connect' for a car scenario"
+            };
+            return Err(errors::invalid(
+                "method",
+                format!("{m:?}: expected {expected}"),
+            ));
+        }
+    };
+    let options = Options {
+        seed,
+        time_limit,
+        margin,
+        method,
+        trailer_method,
+        ..Options::default()
+    };
+    let name = sc.name.clone();
+    py.detach(|| hitch_motion::plan(&sc, &options))
+        .map(|plan| ScenarioPlan { plan, name })
+        .map_err(errors::motion)
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<ScenarioPlan>()?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
+    Ok(())
+}

@@ -14,6 +14,11 @@ fn pose(p: [f64; 3]) -> Pose {
     Pose::new(p[0], p[1], p[2])
 }
 
+/// A pose argument `(x, y, theta)`.
+fn pose3(v: &Bound<'_, PyAny>, field: &str) -> PyResult<Pose> {
+    errors::arg(v, field, "a pose (x, y, theta)").map(pose)
+}
+
 /// A shortest path of the car: a start pose, a turning radius and up to five
 /// segments (`L`, `S`, `R`, each driven forward or in reverse).
 ///
@@ -138,8 +143,8 @@ fn rs(start: Pose, goal: Pose, radius: f64, c: Option<Cost>) -> Result<Path, hit
 /// The shortest forward path (Dubins 1957) from ``start`` to ``goal``.
 #[pyfunction]
 #[pyo3(signature = (start, goal, *, radius = 1.0))]
-fn dubins(start: [f64; 3], goal: [f64; 3], radius: f64) -> PyResult<CarPath> {
-    dub::shortest(pose(start), pose(goal), radius)
+fn dubins(start: &Bound<'_, PyAny>, goal: &Bound<'_, PyAny>, radius: f64) -> PyResult<CarPath> {
+    dub::shortest(pose3(start, "start")?, pose3(goal, "goal")?, radius)
         .map(|path| CarPath { path })
         .map_err(errors::car)
 }
@@ -168,8 +173,9 @@ fn reeds_shepp(
 /// The shortest forward path to a point, final heading free (Markov 1887).
 #[pyfunction]
 #[pyo3(signature = (start, goal, *, radius = 1.0))]
-fn markov(start: [f64; 3], goal: [f64; 2], radius: f64) -> PyResult<CarPath> {
-    mk::shortest(pose(start), goal[0], goal[1], radius)
+fn markov(start: &Bound<'_, PyAny>, goal: &Bound<'_, PyAny>, radius: f64) -> PyResult<CarPath> {
+    let g: [f64; 2] = errors::arg(goal, "goal", "a point (x, y)")?;
+    mk::shortest(pose3(start, "start")?, g[0], g[1], radius)
         .map(|path| CarPath { path })
         .map_err(errors::car)
 }

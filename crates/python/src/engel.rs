@@ -121,7 +121,11 @@ impl EngelGeodesic {
         let l = self.g.length();
         let mut flat = Vec::with_capacity(7 * n);
         for i in 0..n {
-            let t = l * i as f64 / (n - 1) as f64;
+            let t = if i == n - 1 {
+                l
+            } else {
+                l * i as f64 / (n - 1) as f64
+            };
             let q = self.g.point_at(t);
             let (u1, u2) = self.g.controls_at(t);
             flat.extend([t, q[0], q[1], q[2], q[3], u1, u2]);
@@ -168,7 +172,8 @@ pub(crate) fn array(
 
 /// The optimal Engel geodesic from the origin to ``point = (x, y, z, v)``.
 #[pyfunction]
-fn engel_solve(py: Python<'_>, point: Point) -> PyResult<EngelGeodesic> {
+fn engel_solve(py: Python<'_>, point: &Bound<'_, PyAny>) -> PyResult<EngelGeodesic> {
+    let point: Point = errors::arg(point, "point", "a point (x, y, z, v)")?;
     py.detach(|| hitch_engel::solve(point))
         .map(|g| EngelGeodesic { g })
         .map_err(errors::engel)
@@ -176,7 +181,8 @@ fn engel_solve(py: Python<'_>, point: Point) -> PyResult<EngelGeodesic> {
 
 /// All optimal Engel geodesics to ``point`` (several at a Maxwell point).
 #[pyfunction]
-fn engel_solve_all(py: Python<'_>, point: Point) -> PyResult<Vec<EngelGeodesic>> {
+fn engel_solve_all(py: Python<'_>, point: &Bound<'_, PyAny>) -> PyResult<Vec<EngelGeodesic>> {
+    let point: Point = errors::arg(point, "point", "a point (x, y, z, v)")?;
     py.detach(|| hitch_engel::solve_all(point))
         .map(|v| v.into_iter().map(|g| EngelGeodesic { g }).collect())
         .map_err(errors::engel)

@@ -67,6 +67,19 @@ pub(crate) fn invalid(field: &str, reason: impl AsRef<str>) -> PyErr {
     error(Kind::Invalid, field, reason.as_ref())
 }
 
+/// Extracts an argument, a bad one named as `field` (e.g. a pose of the
+/// wrong length, a string).
+pub(crate) fn arg<'a, 'py, T>(v: &'a Bound<'py, PyAny>, field: &str, expected: &str) -> PyResult<T>
+where
+    T: pyo3::FromPyObject<'a, 'py>,
+    T::Error: Into<PyErr>,
+{
+    v.extract::<T>().map_err(|e| {
+        let e: PyErr = e.into();
+        invalid(field, format!("expected {expected}: {}", e.value(v.py())))
+    })
+}
+
 /// A car error; `label` prefixes the field (e.g. `starts[3]` in a batch).
 pub(crate) fn car(e: hitch_car::Error) -> PyErr {
     use hitch_car::Error as E;

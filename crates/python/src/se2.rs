@@ -68,7 +68,7 @@ impl Geodesic {
     #[pyo3(signature = (n = 200))]
     fn sample<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
         check_n(n)?;
-        poses(py, self.g.sample(n))
+        poses(py, self.g.sample(n - 1))
     }
     fn __repr__(&self) -> String {
         format!(
@@ -167,7 +167,7 @@ impl PyElastica {
     #[pyo3(signature = (n = 200))]
     fn sample<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
         check_n(n)?;
-        poses(py, self.e.sample(n))
+        poses(py, self.e.sample(n - 1))
     }
     fn __repr__(&self) -> String {
         format!(
@@ -225,7 +225,8 @@ impl PyElasticaSolution {
 /// All minimizers of the SE(2) problem from the origin to ``goal``.
 #[pyfunction]
 #[pyo3(signature = (goal, *, alpha = 1.0))]
-fn se2_solve(py: Python<'_>, goal: [f64; 3], alpha: f64) -> PyResult<Solution> {
+fn se2_solve(py: Python<'_>, goal: &Bound<'_, PyAny>, alpha: f64) -> PyResult<Solution> {
+    let goal: [f64; 3] = errors::arg(goal, "goal", "a pose (x, y, theta)")?;
     let g = Pose::new(goal[0], goal[1], goal[2]);
     py.detach(|| se2::solve(g, alpha))
         .map(|s| Solution { s })
@@ -235,7 +236,12 @@ fn se2_solve(py: Python<'_>, goal: [f64; 3], alpha: f64) -> PyResult<Solution> {
 /// The optimal elasticae of ``length`` from the origin to ``goal``.
 #[pyfunction]
 #[pyo3(signature = (goal, *, length))]
-fn elastica_solve(py: Python<'_>, goal: [f64; 3], length: f64) -> PyResult<PyElasticaSolution> {
+fn elastica_solve(
+    py: Python<'_>,
+    goal: &Bound<'_, PyAny>,
+    length: f64,
+) -> PyResult<PyElasticaSolution> {
+    let goal: [f64; 3] = errors::arg(goal, "goal", "a pose (x, y, theta)")?;
     let g = Pose::new(goal[0], goal[1], goal[2]);
     py.detach(|| elastica::solve(g, length))
         .map(|s| PyElasticaSolution { s })

@@ -85,22 +85,29 @@ impl PyTrajectory {
 
 /// Integrates the control table ``t, u1, u2`` (1-D arrays of equal length,
 /// ``t`` strictly increasing) for the robot with hitch offset ``lr`` and
-/// trailer length ``lt`` from ``start = (x, y, theta, phi)``.
+/// trailer length ``lt`` from ``start = (x, y, theta, phi)`` (default the origin).
 #[pyfunction]
-#[pyo3(signature = (t, u1, u2, *, lr, lt, start = [0.0; 4], interpolation = "linear", tol = 1e-12, phi_max = None))]
+#[pyo3(signature = (t, u1, u2, *, lr, lt, start = None, interpolation = "linear", tol = 1e-12, phi_max = None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate(
     py: Python<'_>,
-    t: Vec<f64>,
-    u1: Vec<f64>,
-    u2: Vec<f64>,
+    t: &Bound<'_, PyAny>,
+    u1: &Bound<'_, PyAny>,
+    u2: &Bound<'_, PyAny>,
     lr: f64,
     lt: f64,
-    start: [f64; 4],
+    start: Option<&Bound<'_, PyAny>>,
     interpolation: &str,
     tol: f64,
     phi_max: Option<f64>,
 ) -> PyResult<PyTrajectory> {
+    let t: Vec<f64> = errors::arg(t, "controls", "a sequence of times t")?;
+    let u1: Vec<f64> = errors::arg(u1, "controls", "a sequence of controls u1")?;
+    let u2: Vec<f64> = errors::arg(u2, "controls", "a sequence of controls u2")?;
+    let start: [f64; 4] = match start {
+        Some(s) => errors::arg(s, "start", "a pose (x, y, theta, phi)")?,
+        None => [0.0; 4],
+    };
     let r = robot(lr, lt)?;
     let interp = match interpolation {
         "linear" => Interpolation::Linear,
@@ -309,8 +316,8 @@ fn options(
 #[allow(clippy::too_many_arguments)]
 fn park(
     py: Python<'_>,
-    start: [f64; 4],
-    goal: [f64; 4],
+    start: &Bound<'_, PyAny>,
+    goal: &Bound<'_, PyAny>,
     lr: f64,
     lt: f64,
     method: &str,
@@ -319,6 +326,8 @@ fn park(
     phi_max: Option<f64>,
     seed: u64,
 ) -> PyResult<PyPlan> {
+    let start: [f64; 4] = errors::arg(start, "start", "a pose (x, y, theta, phi)")?;
+    let goal: [f64; 4] = errors::arg(goal, "goal", "a pose (x, y, theta, phi)")?;
     let o = options(method, coords, alpha, phi_max, seed)?;
     let r = robot(lr, lt)?;
     py.detach(|| {

@@ -172,7 +172,7 @@ def simulate(
     *,
     lr: float,
     lt: float,
-    start: Sequence[float] = ...,
+    start: Optional[Sequence[float]] = None,
     interpolation: str = "linear",
     tol: float = 1e-12,
     phi_max: Optional[float] = None,

@@ -40,25 +40,30 @@ def queries(n: int, seed: int = 7) -> tuple[np.ndarray, np.ndarray]:
     return q[:, 0].copy(), q[:, 1].copy()
 
 
-def best(f, repeats: int = REPEATS) -> float:
-    """The least wall time of `repeats` runs of f (seconds)."""
+def best(f, repeats: int = REPEATS, clock=time.perf_counter) -> float:
+    """The least time of `repeats` runs of f (seconds) on `clock`."""
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
         f()
-        times.append(time.perf_counter() - t0)
+        times.append(clock() - t0)
     return min(times)
 
 
-def batch_seconds_per_query(n: int) -> float:
+# CPU time of the process (all its threads): on a shared machine it does not
+# count the time the process waits for a core, unlike the wall clock.
+cpu = time.process_time
+
+
+def batch_seconds_per_query(n: int, clock=time.perf_counter) -> float:
     s, g = queries(n)
     hitch.reeds_shepp_batch(s[:1000], g[:1000])  # warm up the pool
-    return best(lambda: hitch.reeds_shepp_batch(s, g)) / n
+    return best(lambda: hitch.reeds_shepp_batch(s, g), clock=clock) / n
 
 
 def main() -> None:
     if "--rust-one-thread" in sys.argv:
-        print(json.dumps(batch_seconds_per_query(N_SCALAR)))
+        print(json.dumps([batch_seconds_per_query(N_SCALAR), batch_seconds_per_query(N_SCALAR, cpu)]))
         return
     s, g = queries(N_SCALAR)
     rows = [(tuple(a), tuple(b)) for a, b in zip(s.tolist(), g.tolist())]
@@ -69,17 +74,24 @@ def main() -> None:
             rs(a, b).length
 
     per_call = best(scalar) / N_SCALAR
+    per_call_cpu = best(scalar, clock=cpu) / N_SCALAR
     env = dict(os.environ, RAYON_NUM_THREADS="1")
     out = subprocess.run(
         [sys.executable, __file__, "--rust-one-thread"], env=env, check=True, capture_output=True, text=True
     )
-    rust = json.loads(out.stdout)
+    rust, rust_cpu = json.loads(out.stdout)
     batch = batch_seconds_per_query(N_BATCH)
-    print(f"cores                                   {os.cpu_count()}")
-    print(f"reeds_shepp(s, g).length from Python   {per_call * 1e9:8.0f} ns/call")
-    print(f"the Rust call (batch, 1 thread)        {rust * 1e9:8.0f} ns/query")
-    print(f"binding overhead per call              {(per_call - rust) * 1e9:8.0f} ns")
-    print(f"reeds_shepp_batch, {N_BATCH} queries     {1 / batch / 1e6:8.2f} M queries/s")
+    batch_cpu = batch_seconds_per_query(N_BATCH, cpu)
+    cores = os.cpu_count() or 1
+    print(f"cores {cores}, load average {os.getloadavg()[0]:.1f}")
+    print("                                           wall        CPU time")
+    print(f"reeds_shepp(s, g).length from Python   {per_call * 1e9:8.0f} ns  {per_call_cpu * 1e9:8.0f} ns")
+    print(f"the Rust call (batch, 1 thread)        {rust * 1e9:8.0f} ns  {rust_cpu * 1e9:8.0f} ns")
+    print(f"binding overhead per call              {(per_call - rust) * 1e9:8.0f} ns  {(per_call_cpu - rust_cpu) * 1e9:8.0f} ns")
+    print(
+        f"reeds_shepp_batch, {N_BATCH} queries    {1 / batch / 1e6:6.2f} M/s  "
+        f"{1 / batch_cpu / 1e6:6.2f} M per CPU-s (x{cores} cores = {cores / batch_cpu / 1e6:.2f} M/s)"
+    )
     if "--ompl" in sys.argv:
         try:
             from ompl import base as ob

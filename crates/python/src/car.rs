@@ -5,7 +5,7 @@ use hitch_car::{Gear, Path, Pose, dubins as dub, markov as mk, reeds_shepp as rs
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::PyList;
+use pyo3::types::{PyList, PyTuple};
 use rayon::prelude::*;
 
 use crate::errors;
@@ -16,6 +16,17 @@ fn pose(p: [f64; 3]) -> Pose {
 
 /// A pose argument `(x, y, theta)`.
 fn pose3(v: &Bound<'_, PyAny>, field: &str) -> PyResult<Pose> {
+    // Fast path: a tuple of three floats (the common call).
+    if let Ok(t) = v.cast::<PyTuple>()
+        && t.len() == 3
+        && let (Ok(x), Ok(y), Ok(th)) = (
+            t.get_item(0).and_then(|a| a.extract::<f64>()),
+            t.get_item(1).and_then(|a| a.extract::<f64>()),
+            t.get_item(2).and_then(|a| a.extract::<f64>()),
+        )
+    {
+        return Ok(Pose::new(x, y, th));
+    }
     errors::arg(v, field, "a pose (x, y, theta)").map(pose)
 }
 
@@ -201,6 +212,9 @@ fn rows(a: &PyReadonlyArray2<'_, f64>, field: &str, n: Option<usize>) -> PyResul
     Ok(v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
 }
 
+/// Rows per rayon task of the batched queries.
+const CHUNK: usize = 512;
+
 /// Lengths, and the words when asked.
 type Batch<'py> = (Bound<'py, PyArray1<f64>>, Option<Bound<'py, PyList>>);
 
@@ -236,29 +250,60 @@ fn _car_batch<'py>(
             dub::shortest(pose(*a), pose(*b), radius)
         }
     };
-    type Out = Result<(Vec<f64>, Vec<hitch_car::Word>), (usize, hitch_car::Error)>;
+    type Out = Result<(Vec<f64>, Vec<Option<hitch_car::Word>>), (usize, hitch_car::Error)>;
     let out: Out = py.detach(|| {
-        let res: Vec<Result<Path, hitch_car::Error>> = s
-            .par_iter()
-            .zip(g.par_iter())
-            .with_min_len(256)
-            .map(|(a, b)| solve(a, b))
-            .collect();
-        let mut lengths = Vec::with_capacity(res.len());
-        let mut ws = Vec::with_capacity(if words { res.len() } else { 0 });
-        for (i, r) in res.into_iter().enumerate() {
-            let p = r.map_err(|e| (i, e))?;
-            lengths.push(p.length());
-            if words {
-                ws.push(p.word());
-            }
+        // Each chunk writes its rows in place and reports its first error;
+        // the least failing index wins, whatever the scheduling.
+        let n = s.len();
+        let mut lengths = vec![0.0; n];
+        let mut ws = vec![None; if words { n } else { 0 }];
+        let first_error = if words {
+            lengths
+                .par_chunks_mut(CHUNK)
+                .zip(ws.par_chunks_mut(CHUNK))
+                .enumerate()
+                .filter_map(|(c, (l, w))| {
+                    for (j, (l, w)) in l.iter_mut().zip(w).enumerate() {
+                        let i = c * CHUNK + j;
+                        match solve(&s[i], &g[i]) {
+                            Ok(p) => {
+                                *l = p.length();
+                                *w = Some(p.word());
+                            }
+                            Err(e) => return Some((i, e)),
+                        }
+                    }
+                    None
+                })
+                .min_by_key(|(i, _)| *i)
+        } else {
+            lengths
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .filter_map(|(c, l)| {
+                    for (j, l) in l.iter_mut().enumerate() {
+                        let i = c * CHUNK + j;
+                        match solve(&s[i], &g[i]) {
+                            Ok(p) => *l = p.length(),
+                            Err(e) => return Some((i, e)),
+                        }
+                    }
+                    None
+                })
+                .min_by_key(|(i, _)| *i)
+        };
+        match first_error {
+            Some(e) => Err(e),
+            None => Ok((lengths, ws)),
         }
-        Ok((lengths, ws))
     });
     match out {
         Ok((lengths, ws)) => {
             let w = if words {
-                Some(PyList::new(py, ws.iter().map(|w| w.as_str()))?)
+                Some(PyList::new(
+                    py,
+                    ws.iter().map(|w| w.as_ref().map_or("", |w| w.as_str())),
+                )?)
             } else {
                 None
             };

@@ -12,6 +12,7 @@ from typing import Dict, List, Tuple
 import numpy as np
 import pytest
 
+import hitch
 from hitch import elliptic as el
 
 EPS = np.finfo(np.float64).eps
@@ -120,7 +121,11 @@ def test_scalars_and_broadcasting() -> None:
     assert el.ellipk(1.0) == math.inf
     assert math.isnan(el.ellipk(2.0))  # outside the domain: NaN, as in scipy
     assert math.isnan(el.sn_cn_dn(math.nan, 0.5)[0])
-    with pytest.raises(ValueError):
+    with pytest.raises(hitch.InvalidInputError):
+        el.sn_cn_dn(np.zeros(3), np.zeros(4))  # shapes do not broadcast
+    with pytest.raises(hitch.InvalidInputError):
+        el.ellipk("abc")
+    with pytest.raises(hitch.InvalidInputError):
         el.sn_cn_dn(0.5)  # neither m nor mc
     with pytest.raises(ValueError):
         el.sn_cn_dn(0.5, 0.2, mc=0.8)  # both

@@ -37,15 +37,31 @@ def _out(a: npt.NDArray[np.float64], shape: Tuple[int, ...]) -> Value:
     return float(a[0]) if shape == () else a.reshape(shape)
 
 
+def _float(a: npt.ArrayLike, field: str) -> npt.NDArray[np.float64]:
+    try:
+        return np.asarray(a, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        from . import _invalid
+
+        raise _invalid(field, f"cannot convert to float64: {e}") from None
+
+
 def _two(f: Callable[..., Any], x: npt.ArrayLike, p: npt.ArrayLike, *args: Any) -> Tuple[Any, Tuple[int, ...]]:
-    xa, pa = np.broadcast_arrays(np.asarray(x, dtype=np.float64), np.asarray(p, dtype=np.float64))
+    try:
+        xa, pa = np.broadcast_arrays(_float(x, "u"), _float(p, "m"))
+    except ValueError as e:
+        if isinstance(e, _hitch.HitchError):
+            raise
+        from . import _invalid
+
+        raise _invalid("m", f"shapes do not broadcast: {e}") from None
     shape = xa.shape
     r = f(np.ascontiguousarray(xa).ravel(), np.ascontiguousarray(pa).ravel(), *args)
     return r, shape
 
 
 def _one(name: str, p: npt.ArrayLike) -> Value:
-    pa = np.asarray(p, dtype=np.float64)
+    pa = _float(p, "m")
     return _out(_hitch._ell1(name, np.ascontiguousarray(pa).ravel()), pa.shape)
 
 

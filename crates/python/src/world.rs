@@ -197,7 +197,11 @@ impl ScenarioPlan {
 }
 
 /// Plans the scenario (a TOML file path or a dict of the same content) with
-/// the options of ``hitch plan``.
+/// the options of ``hitch plan``: ``method`` (car: ``"laumond"``,
+/// ``"rrt-connect"``; trailer: ``"auto"``, ``"laumond"``, ``"lattice"``,
+/// ``"rrt-connect"``), ``seed``, ``time_limit`` (seconds, the best path so
+/// far is returned) and ``margin`` (clearance margin in metres). A map path
+/// in a file is relative to the file, in a dict to the current directory.
 #[pyfunction]
 #[pyo3(signature = (scenario, *, method = None, seed = 0, time_limit = None, margin = 0.02))]
 fn plan(

@@ -53,6 +53,11 @@ const METHODS: &[Method] = &[
         car: None,
         trailer: Some(TrailerMethod::Lattice),
     },
+    Method {
+        name: "hybrid-a*",
+        car: Some(CarMethod::HybridAStar),
+        trailer: Some(TrailerMethod::HybridAStar),
+    },
 ];
 
 /// `hitch plan`'s default method per vehicle (marked `*` in the table).

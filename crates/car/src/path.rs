@@ -460,6 +460,71 @@ impl Path {
         Ok(out)
     }
 
+    /// The path sampled at the arc-length spacing `ds` with curvature,
+    /// gear and (after
+    /// [`time_parametrize`](hitch_core::trajectory::Trajectory::time_parametrize))
+    /// a speed profile ([`hitch_core::trajectory`]). Poses are exact (the
+    /// chord form of [`Segment::advance`]); every segment end is a
+    /// breakpoint; `κ = k/R` per segment (`k` the steering sign, whatever
+    /// the gear). A reverse remnant shorter than
+    /// [`MIN_RUN`](hitch_core::trajectory::MIN_RUN) makes no cusp.
+    ///
+    /// ```
+    /// use hitch_car::{Pose, reeds_shepp};
+    /// let p = reeds_shepp::shortest(Pose::ORIGIN, Pose::new(0.0, 1.0, 0.0), 1.0)?;
+    /// let tr = p.resample(0.1)?;
+    /// assert_eq!(tr.cusps().len(), p.cusps());
+    /// assert!(tr.samples().last().unwrap().x.abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`TrajectoryError`](hitch_core::trajectory::TrajectoryError) for a
+    /// `ds` not finite and `> 0`, or too many samples.
+    pub fn resample(
+        &self,
+        ds: f64,
+    ) -> Result<hitch_core::trajectory::Trajectory, hitch_core::trajectory::TrajectoryError> {
+        Path::resample_chain(std::slice::from_ref(self), ds)
+    }
+
+    /// Paths driven one after the other (each from its own start, as the
+    /// pieces of a planned path), sampled as one trajectory
+    /// ([`Path::resample`]).
+    ///
+    /// # Errors
+    /// As [`Path::resample`]; an empty slice.
+    pub fn resample_chain(
+        paths: &[Path],
+        ds: f64,
+    ) -> Result<hitch_core::trajectory::Trajectory, hitch_core::trajectory::TrajectoryError> {
+        use hitch_core::trajectory::{Point, Stretch, Trajectory};
+        // (segment, its start pose, radius) in driving order.
+        let mut segs: Vec<(Segment, Pose, f64)> = vec![];
+        for p in paths {
+            let mut q = p.start;
+            for s in p.segments() {
+                segs.push((*s, q, p.radius));
+                q = s.end(q, p.radius);
+            }
+            if p.segments().is_empty() {
+                segs.push((NO_SEGMENT, p.start, p.radius));
+            }
+        }
+        let stretches: Vec<Stretch> = segs
+            .iter()
+            .map(|(s, _, _)| Stretch {
+                length: s.length,
+                gear: if s.gear == Gear::Forward { 1 } else { -1 },
+            })
+            .collect();
+        Trajectory::build(&stretches, ds, |k, l| {
+            let (seg, from, r) = segs[k];
+            let q = seg.advance(from, r, l).normalized();
+            Ok::<_, std::convert::Infallible>(Point::new(q.x, q.y, q.theta, seg.steer.sign() / r))
+        })
+    }
+
     /// The cost `forward_length + reverse_factor · reverse_length +
     /// gear_change · cusps()` (see [`crate::reeds_shepp::Cost`]).
     pub fn cost(&self, reverse_factor: f64, gear_change: f64) -> f64 {
@@ -702,5 +767,103 @@ mod tests {
         );
         assert!(circle.end_pose().distance(Pose::ORIGIN) < 1e-15);
         assert_eq!(circle.word(), "L");
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)] // grid positions are exact multiples of ds
+mod trajectory_tests {
+    use super::*;
+    use hitch_core::Rng;
+    use hitch_core::trajectory::Limits;
+
+    fn random_path(rng: &mut Rng) -> Path {
+        let a = Pose::new(
+            rng.uniform(-5.0, 5.0),
+            rng.uniform(-5.0, 5.0),
+            rng.uniform(-3.0, 3.0),
+        );
+        let b = Pose::new(
+            rng.uniform(-5.0, 5.0),
+            rng.uniform(-5.0, 5.0),
+            rng.uniform(-3.0, 3.0),
+        );
+        crate::reeds_shepp::shortest(a, b, rng.uniform(0.5, 3.0)).unwrap()
+    }
+
+    /// 300 seeded Reeds–Shepp paths: the grid is exact, re-integrating the
+    /// sampled controls (constant κ and gear per interval) reproduces every
+    /// sample to 1e-12·(1 + L), cusps are the path's, and the time
+    /// parametrization keeps every limit.
+    #[test]
+    fn resampled_paths_are_exact_and_keep_the_limits() {
+        let mut rng = Rng::new(16);
+        let mut worst = 0.0f64;
+        for case in 0..300 {
+            let p = random_path(&mut rng);
+            let ds = rng.uniform(0.01, 0.5);
+            let mut tr = p.resample(ds).unwrap();
+            let s = tr.samples();
+            let b = tr.breakpoints();
+            assert_eq!(tr.cusps().len(), p.cusps(), "case {case}");
+            assert_eq!(s[0].x, p.start().x);
+            let e = p.end_pose();
+            let last = s.last().unwrap();
+            assert!((last.x - e.x).hypot(last.y - e.y) <= 1e-12 * (1.0 + p.length()));
+            for i in 0..s.len() - 1 {
+                if !(b.contains(&i) || b.contains(&(i + 1))) {
+                    let k = (s[i].s / ds).round();
+                    assert_eq!(s[i].s, k * ds, "case {case} sample {i}");
+                    assert_eq!(s[i + 1].s, (k + 1.0) * ds, "case {case} sample {i}");
+                }
+                // Re-integrate the interval with the sample's controls.
+                let steer = s[i].kappa * p.radius();
+                let l = f64::from(s[i].gear) * (s[i + 1].s - s[i].s);
+                let q = advance_signed(Pose::new(s[i].x, s[i].y, s[i].theta), steer, l, p.radius());
+                let d = (q.x - s[i + 1].x).hypot(q.y - s[i + 1].y);
+                worst = worst.max(d / (1.0 + p.length()));
+            }
+            let limits = Limits {
+                v_forward: rng.uniform(0.5, 3.0),
+                v_reverse: rng.uniform(0.2, 1.0),
+                a_max: rng.uniform(0.2, 2.0),
+                a_lateral: rng.uniform(0.2, 2.0),
+                steer_rate: if case % 2 == 0 {
+                    rng.uniform(0.1, 1.0)
+                } else {
+                    f64::INFINITY
+                },
+                yaw_rate: rng.uniform(0.3, 2.0),
+            };
+            tr.time_parametrize(&limits).unwrap();
+            assert!(tr.limit_violation(&limits) <= 0.0, "case {case}");
+            assert!(tr.duration().is_finite() && tr.duration() > 0.0 || p.length() == 0.0);
+        }
+        assert!(worst <= 1e-12, "{worst:e}");
+    }
+
+    /// A forward path with a 4.4e-15 m reverse remnant at the goal has no
+    /// cusp as a driver feels it, and its last sample is the exact end.
+    #[test]
+    fn a_reverse_remnant_makes_no_cusp() {
+        let segs = [
+            Segment {
+                steer: Steer::Left,
+                gear: Gear::Forward,
+                length: 2.0,
+            },
+            Segment {
+                steer: Steer::Straight,
+                gear: Gear::Backward,
+                length: 4.4e-15,
+            },
+        ];
+        let p = Path::from_segments(Pose::ORIGIN, 1.0, Model::ReedsShepp, &segs);
+        let tr = p.resample(0.3).unwrap();
+        assert!(tr.cusps().is_empty());
+        assert!(tr.samples().iter().all(|q| q.gear == 1));
+        let last = tr.samples().last().unwrap();
+        assert_eq!((last.x, last.y), (p.end_pose().x, p.end_pose().y));
+        assert!(p.resample(0.0).is_err() && p.resample(f64::NAN).is_err());
     }
 }

@@ -12,6 +12,7 @@
 //! | [`deadline`] | [`Deadline`] (the user's wall-clock limit) and [`Budget`] (counted work) |
 //! | [`lm`] | the one Levenberg–Marquardt / damped-Newton solver, with a typed [`Stop`](lm::Stop) reason |
 //! | [`draw`] | the one SVG drawing module, [`Scene`](draw::Scene) |
+//! | [`trajectory`] | a path sampled at a fixed arc-length spacing with curvature, gear and a speed profile ([`Trajectory`](trajectory::Trajectory)), shared by every vehicle |
 //!
 //! ## Conventions
 //!
@@ -43,6 +44,7 @@ pub mod draw;
 pub mod lm;
 pub mod pose;
 pub mod rng;
+pub mod trajectory;
 
 pub use deadline::{Budget, Deadline};
 pub use pose::{NonFinitePose, Pose};

@@ -76,6 +76,7 @@ mod open;
 mod options;
 mod rrt_connect;
 mod shortcut;
+mod trajectory;
 
 pub mod car;
 pub mod trailer;

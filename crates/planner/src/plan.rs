@@ -663,3 +663,296 @@ impl crate::query::Query {
         repark_plan(&self.robot, self.start.phi, self.goal.phi, opts)
     }
 }
+
+/// Step of the scan for sign changes of `u₁` (control time).
+const CUSP_SCAN: f64 = 1e-3;
+/// Largest quadrature cell of the arc length `s(t) = ∫|u₁| dt`.
+const ARC_CELL: f64 = 1e-2;
+
+/// Gauss–Legendre nodes and weights on `[−1, 1]` (5 points: exact for
+/// polynomials of degree 9).
+const GL5: [(f64, f64); 5] = [
+    (0.0, 0.568_888_888_888_888_9),
+    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
+    (0.906_179_845_938_664, 0.236_926_885_056_189_1),
+];
+
+/// One stretch of constant sign of `u₁`: law segment, time interval,
+/// quadrature cells (start times and cumulative arc lengths).
+struct ArcStretch {
+    seg: usize,
+    t0: f64,
+    t1: f64,
+    cell_t: Vec<f64>,
+    cell_s: Vec<f64>,
+}
+
+fn abs_u1_integral<C: hitch_trailer::ControlLaw + ?Sized>(
+    law: &C,
+    seg: usize,
+    a: f64,
+    b: f64,
+) -> f64 {
+    let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+    GL5.iter()
+        .map(|&(x, w)| w * law.control(seg, m + h * x).0.abs())
+        .sum::<f64>()
+        * h
+}
+
+/// Cell boundaries on `[a, b]` where 5-point Gauss–Legendre of `|u₁|`
+/// agrees with its two halves to `1e-13` per unit time (cells of at most
+/// [`ARC_CELL`]; at most 2⁴⁰ times finer).
+fn arc_cells<C: hitch_trailer::ControlLaw + ?Sized>(
+    law: &C,
+    seg: usize,
+    a: f64,
+    b: f64,
+) -> Vec<f64> {
+    let mut out = vec![a];
+    let mut stack = vec![(b, 0u32)];
+    let mut lo = a;
+    while let Some((hi, depth)) = stack.pop() {
+        let m = 0.5 * (lo + hi);
+        let whole = abs_u1_integral(law, seg, lo, hi);
+        let halves = abs_u1_integral(law, seg, lo, m) + abs_u1_integral(law, seg, m, hi);
+        let fine = (whole - halves).abs() <= 1e-13 * (hi - lo) && hi - lo <= ARC_CELL;
+        if fine || depth >= 40 || m <= lo || m >= hi {
+            out.push(hi);
+            lo = hi;
+        } else {
+            stack.push((hi, depth + 1));
+            stack.push((m, depth + 1));
+        }
+    }
+    out
+}
+
+impl ArcStretch {
+    fn new<C: hitch_trailer::ControlLaw + ?Sized>(law: &C, seg: usize, t0: f64, t1: f64) -> Self {
+        let cell_t = if t1 > t0 {
+            arc_cells(law, seg, t0, t1)
+        } else {
+            vec![t0, t1]
+        };
+        let mut cell_s = Vec::with_capacity(cell_t.len());
+        let mut s = 0.0;
+        cell_s.push(0.0);
+        for w in cell_t.windows(2) {
+            s += abs_u1_integral(law, seg, w[0], w[1]);
+            cell_s.push(s);
+        }
+        ArcStretch {
+            seg,
+            t0,
+            t1,
+            cell_t,
+            cell_s,
+        }
+    }
+
+    fn length(&self) -> f64 {
+        self.cell_s.last().copied().unwrap_or(0.0)
+    }
+
+    /// The time at which the arc length from `t0` is `l` (safeguarded
+    /// Newton inside the quadrature cell holding `l`).
+    fn time_at<C: hitch_trailer::ControlLaw + ?Sized>(&self, law: &C, l: f64) -> f64 {
+        if l <= 0.0 {
+            return self.t0;
+        }
+        if l >= self.length() {
+            return self.t1;
+        }
+        let i = self.cell_s.partition_point(|&s| s <= l).saturating_sub(1);
+        let (mut a, mut b) = (
+            self.cell_t[i],
+            self.cell_t[(i + 1).min(self.cell_t.len() - 1)],
+        );
+        let base = self.cell_s[i];
+        let f = |t: f64| base + abs_u1_integral(law, self.seg, self.cell_t[i], t) - l;
+        let mut t = 0.5 * (a + b);
+        for _ in 0..60 {
+            let ft = f(t);
+            if ft.abs() <= 1e-15 * (1.0 + l) {
+                return t;
+            }
+            if ft > 0.0 {
+                b = t;
+            } else {
+                a = t;
+            }
+            if b - a <= 1e-15 * (1.0 + b.abs()) {
+                break;
+            }
+            let d = law.control(self.seg, t).0.abs();
+            let newton = t - ft / d;
+            t = if d > 0.0 && newton > a && newton < b {
+                newton
+            } else {
+                0.5 * (a + b)
+            };
+        }
+        t
+    }
+}
+
+/// A trailer robot's motion under `law`, simulated as `traj`, sampled at
+/// the arc-length spacing `ds` of the robot's reference point
+/// ([`hitch_core::trajectory`]): the stretches are the law's segments cut
+/// at the sign changes of `u₁` (found on a scan at step 1e-3 of control
+/// time, refined by bisection), `s(t) = ∫|u₁| dt` by 5-point
+/// Gauss–Legendre on cells of at most 1e-2, inverted by safeguarded
+/// Newton; poses from the simulation's dense output, `κ = u₂/u₁`
+/// (infinite where the robot stops and turns, `0` where it rests), the
+/// trailer's axle from [`TrailerRobot::hitch_and_axle`].
+///
+/// # Errors
+/// [`TrajectoryError`](hitch_core::trajectory::TrajectoryError): `ds`
+/// invalid, too many samples, or a time outside the simulation.
+pub fn resample_law<C: hitch_trailer::ControlLaw + ?Sized>(
+    robot: &TrailerRobot,
+    traj: &hitch_trailer::Trajectory,
+    law: &C,
+    ds: f64,
+) -> Result<hitch_core::trajectory::Trajectory, hitch_core::trajectory::TrajectoryError> {
+    use hitch_core::trajectory::{Point, Stretch, TrailerSample, Trajectory};
+    let mut parts: Vec<ArcStretch> = vec![];
+    let mut gears: Vec<i8> = vec![];
+    for seg in 0..law.segments() {
+        let (a, b) = law.segment(seg);
+        if b.is_nan() || b <= a {
+            continue;
+        }
+        let u1 = |t: f64| law.control(seg, t).0;
+        // Probe times: the adaptive cells' ends and midpoints, and a scan
+        // at CUSP_SCAN.
+        let mut probes: Vec<f64> = vec![];
+        let cells = arc_cells(law, seg, a, b);
+        for w in cells.windows(2) {
+            probes.push(w[0]);
+            probes.push(0.5 * (w[0] + w[1]));
+        }
+        let n = ((b - a) / CUSP_SCAN).ceil().max(1.0) as usize;
+        probes.extend((0..n).map(|i| a + (b - a) * i as f64 / n as f64));
+        probes.push(b);
+        probes.sort_by(f64::total_cmp);
+        let mut cuts = vec![a];
+        let mut last_sign = 0.0f64;
+        let mut last_t = a;
+        for &t in &probes {
+            let v = u1(t);
+            if v != 0.0 {
+                let sg = v.signum();
+                if last_sign != 0.0 && sg * last_sign < 0.0 {
+                    // Bisect the sign change in (last_t, t).
+                    let (mut lo, mut hi) = (last_t, t);
+                    for _ in 0..80 {
+                        let m = 0.5 * (lo + hi);
+                        if m <= lo || m >= hi {
+                            break;
+                        }
+                        if u1(m) * last_sign > 0.0 {
+                            lo = m;
+                        } else {
+                            hi = m;
+                        }
+                    }
+                    cuts.push(0.5 * (lo + hi));
+                }
+                last_sign = sg;
+                last_t = t;
+            }
+        }
+        cuts.push(b);
+        for w in cuts.windows(2) {
+            let st = ArcStretch::new(law, seg, w[0], w[1]);
+            let mid = law.control(seg, 0.5 * (w[0] + w[1])).0;
+            // The sign over the stretch: of its arc-length-weighted u₁.
+            let g = if mid < 0.0 { -1 } else { 1 };
+            gears.push(g);
+            parts.push(st);
+        }
+    }
+    if parts.is_empty() {
+        let (a, _) = law.span();
+        parts.push(ArcStretch::new(law, 0, a, a));
+        gears.push(1);
+    }
+    let stretches: Vec<Stretch> = parts
+        .iter()
+        .zip(&gears)
+        .map(|(p, &gear)| Stretch {
+            length: p.length(),
+            gear,
+        })
+        .collect();
+    let (t_lo, t_hi) = traj.span();
+    Trajectory::build(&stretches, ds, |k, l| {
+        let p = &parts[k];
+        let t = p.time_at(law, l).clamp(t_lo, t_hi);
+        let q = traj.pose_at(t)?;
+        let (u1, u2) = law.control(p.seg, t);
+        let kappa = if u1 != 0.0 {
+            u2 / u1
+        } else if u2 != 0.0 {
+            // Stopped while turning: the sign the heading turns with
+            // respect to the gear of the stretch.
+            f64::INFINITY * u2.signum() * f64::from(gears[k])
+        } else {
+            0.0
+        };
+        let (_, axle) = robot.hitch_and_axle(&q);
+        Ok::<_, hitch_trailer::TrailerError>(Point {
+            x: q.x,
+            y: q.y,
+            theta: q.theta,
+            kappa,
+            trailer: Some(TrailerSample {
+                phi: q.phi,
+                x: axle[0],
+                y: axle[1],
+                theta: q.theta + q.phi,
+            }),
+        })
+    })
+}
+
+impl Plan {
+    /// The plan sampled at the arc-length spacing `ds` of the robot's
+    /// reference point, with curvature, gear, `φ` and the trailer's axle
+    /// pose per sample ([`resample_law`], [`hitch_core::trajectory`]).
+    ///
+    /// ```
+    /// use hitch_planner::{PlanOptions, Query};
+    /// use hitch_trailer::{TrailerPose, TrailerRobot};
+    /// let query = Query::new(
+    ///     TrailerRobot::new(1.0, 4.0)?,
+    ///     TrailerPose::new(0.0, 0.0, 0.0, 0.3),
+    ///     TrailerPose::new(-1.0, 0.5, 0.4, 0.0),
+    /// );
+    /// let plan = query.plan(&PlanOptions::default())?;
+    /// let mut tr = plan.resample(0.05)?;
+    /// tr.time_parametrize(&Default::default())?;
+    /// let end = tr.samples().last().unwrap();
+    /// assert!((end.x - plan.reached.x).abs() < 1e-9);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`resample_law`]; a plan whose controls cannot be simulated.
+    pub fn resample(
+        &self,
+        ds: f64,
+    ) -> Result<hitch_core::trajectory::Trajectory, hitch_core::trajectory::TrajectoryError> {
+        let fail = |e: PlannerError| hitch_core::trajectory::TrajectoryError::Evaluation {
+            s: 0.0,
+            reason: e.to_string(),
+        };
+        let law = self.law().map_err(fail)?;
+        let traj = self.trajectory().map_err(fail)?;
+        resample_law(&self.robot, &traj, &law, ds)
+    }
+}

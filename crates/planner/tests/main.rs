@@ -7,3 +7,4 @@ mod optimal;
 mod paper;
 mod random;
 mod short_arcs;
+mod trajectory;

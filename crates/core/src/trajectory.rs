@@ -1,0 +1,634 @@
+//! Trajectories a controller can follow: a path sampled at a fixed
+//! arc-length spacing, with curvature and gear per sample, and a speed
+//! profile under user limits.
+//!
+//! Every vehicle crate of hitch produces a [`Trajectory`] from its own path
+//! type (`hitch_car::Path::resample`, the trailer plans of `hitch-planner`
+//! and `hitch-motion`); this module holds what they share: the sampling
+//! grid, the gears as a driver feels them, and the time parametrization.
+//!
+//! ## Conventions
+//!
+//! * `s` is the arc length of the vehicle's reference point (the rear-axle
+//!   midpoint of a car, the robot's reference point of a robot with a
+//!   trailer), in the units of the poses (metres), counted without sign:
+//!   reversing adds to `s`.
+//! * Samples lie at `s = 0, ds, 2 ds, …`; every *breakpoint* (the end of a
+//!   smooth stretch of the path: a segment end, a cusp) is sampled twice
+//!   at the same `s`, once with the values before it and once with the
+//!   values after it, so the spacing is exactly `ds` except next to the
+//!   breakpoints listed in [`Trajectory::breakpoints`]. The first and the
+//!   last sample are the exact ends of the path.
+//! * `gear` is `+1` (forward) or `−1` (reverse). A stretch of one gear
+//!   shorter than [`MIN_RUN`] between two of the other (a rounding
+//!   remnant, e.g. a `4e-15 m` reverse piece at a goal) is not a motion a
+//!   driver would feel: it takes its neighbours' gear and makes no cusp.
+//! * `kappa` (`κ`, 1/m) is the *steering* curvature `dθ/dσ` along the
+//!   signed arc length `σ` (`dσ = gear · ds`), so that `θ̇ = v κ` with the
+//!   signed speed `v`: a car turning left has `κ = +1/R` driving forward or
+//!   backward. Where the reference point stops while the heading turns (a
+//!   trailer robot at a cusp of its path) `κ` is infinite.
+//! * After [`Trajectory::time_parametrize`], `t` (s) is the time,
+//!   `v` (m/s) the signed speed (`gear · |v|`) and `a` (m/s²) the signed
+//!   acceleration `dv/dt` on the interval from this sample to the next
+//!   (constant acceleration in `s` between samples: `v²` is linear in
+//!   `s`). The vehicle stops at every cusp and at both ends.
+//!
+//! ```
+//! use hitch_core::trajectory::{Limits, Point, Stretch, Trajectory};
+//! // A straight 1 m forward, then 0.5 m reverse: one cusp at s = 1.
+//! let stretches = [Stretch { length: 1.0, gear: 1 }, Stretch { length: 0.5, gear: -1 }];
+//! let mut tr = Trajectory::build(&stretches, 0.25, |k, l| {
+//!     let x = if k == 0 { l } else { 1.0 - l };
+//!     Ok::<_, std::convert::Infallible>(Point::new(x, 0.0, 0.0, 0.0))
+//! })
+//! .unwrap();
+//! assert_eq!(tr.cusps().len(), 1);
+//! let s: Vec<f64> = tr.samples().iter().map(|p| p.s).collect();
+//! assert_eq!(s, [0.0, 0.25, 0.5, 0.75, 1.0, 1.0, 1.25, 1.5]);
+//! tr.time_parametrize(&Limits::default()).unwrap();
+//! assert!(tr.samples().iter().all(|p| p.v.abs() <= 1.0));
+//! assert_eq!(tr.samples()[4].v, 0.0); // stopped at the cusp
+//! ```
+
+use serde::{Serialize, Serializer};
+use thiserror::Error;
+
+/// A gear run shorter than this (metres) is not a motion: it takes the gear
+/// of its neighbours and makes no cusp.
+pub const MIN_RUN: f64 = 1e-9;
+
+/// The most samples one trajectory may have.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// Relative slack of the limit checks (floating-point rounding only).
+const SLACK: f64 = 1e-9;
+
+/// Errors of the trajectory functions.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum TrajectoryError {
+    /// A parameter is out of range.
+    #[error("{name} = {value}: {reason}")]
+    InvalidInput {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why it is refused.
+        reason: &'static str,
+    },
+    /// `length / ds` exceeds [`MAX_SAMPLES`].
+    #[error("length {length} at spacing ds = {ds} needs more than {max} samples")]
+    TooManySamples {
+        /// Total arc length.
+        length: f64,
+        /// The spacing asked for.
+        ds: f64,
+        /// [`MAX_SAMPLES`].
+        max: usize,
+    },
+    /// The vehicle's own evaluation failed (e.g. a trailer simulation).
+    #[error("evaluating the path at s = {s}: {reason}")]
+    Evaluation {
+        /// Where.
+        s: f64,
+        /// The producer's error, as text.
+        reason: String,
+    },
+}
+
+fn num<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if v.is_finite() {
+        s.serialize_f64(*v)
+    } else if v.is_nan() {
+        s.serialize_str("nan")
+    } else if *v > 0.0 {
+        s.serialize_str("inf")
+    } else {
+        s.serialize_str("-inf")
+    }
+}
+
+/// The trailer's part of a sample: the joint angle and the pose of the
+/// trailer's axle midpoint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TrailerSample {
+    /// Joint angle `φ` (rad), trailer heading `θ + φ`.
+    #[serde(serialize_with = "num")]
+    pub phi: f64,
+    /// x of the trailer's axle midpoint (m).
+    #[serde(serialize_with = "num")]
+    pub x: f64,
+    /// y of the trailer's axle midpoint (m).
+    #[serde(serialize_with = "num")]
+    pub y: f64,
+    /// Trailer heading `θ + φ` (rad).
+    #[serde(serialize_with = "num")]
+    pub theta: f64,
+}
+
+/// What a vehicle crate computes at one arc length: the pose, the
+/// curvature and, for a trailer, the trailer's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    /// x (m).
+    pub x: f64,
+    /// y (m).
+    pub y: f64,
+    /// Heading θ (rad).
+    pub theta: f64,
+    /// Steering curvature κ (1/m), module docs.
+    pub kappa: f64,
+    /// The trailer, if any.
+    pub trailer: Option<TrailerSample>,
+}
+
+impl Point {
+    /// A point without trailer.
+    pub fn new(x: f64, y: f64, theta: f64, kappa: f64) -> Point {
+        Point {
+            x,
+            y,
+            theta,
+            kappa,
+            trailer: None,
+        }
+    }
+}
+
+/// One sample of a [`Trajectory`] (units and conventions: module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Arc length of the reference point from the start (m).
+    #[serde(serialize_with = "num")]
+    pub s: f64,
+    /// x (m).
+    #[serde(serialize_with = "num")]
+    pub x: f64,
+    /// y (m).
+    #[serde(serialize_with = "num")]
+    pub y: f64,
+    /// Heading θ (rad).
+    #[serde(serialize_with = "num")]
+    pub theta: f64,
+    /// Steering curvature κ (1/m).
+    #[serde(serialize_with = "num")]
+    pub kappa: f64,
+    /// `+1` forward, `−1` reverse.
+    pub gear: i8,
+    /// Time (s); `0` before [`Trajectory::time_parametrize`].
+    #[serde(serialize_with = "num")]
+    pub t: f64,
+    /// Signed speed `gear · |v|` (m/s).
+    #[serde(serialize_with = "num")]
+    pub v: f64,
+    /// Signed acceleration `dv/dt` towards the next sample (m/s²).
+    #[serde(serialize_with = "num")]
+    pub a: f64,
+    /// The trailer, for a robot with a trailer.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trailer: Option<TrailerSample>,
+}
+
+/// One smooth stretch of a path, for [`Trajectory::build`]: its arc length
+/// and gear (`±1`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stretch {
+    /// Arc length of the reference point (m), `≥ 0`.
+    pub length: f64,
+    /// `+1` forward, `−1` reverse.
+    pub gear: i8,
+}
+
+/// The user's limits of the time parametrization. `Default`: 1 m/s
+/// forward and reverse, 1 m/s², no lateral, steering-rate or yaw-rate
+/// limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Limits {
+    /// Largest forward speed (m/s), finite and `> 0`.
+    pub v_forward: f64,
+    /// Largest reverse speed (m/s), finite and `> 0`.
+    pub v_reverse: f64,
+    /// Largest `|a|` (m/s²), finite and `> 0`.
+    pub a_max: f64,
+    /// Largest lateral acceleration `v² |κ|` (m/s²), `> 0`, may be infinite.
+    #[serde(serialize_with = "num")]
+    pub a_lateral: f64,
+    /// Largest steering rate `|dκ/dt|` (1/(m·s)) of a steered vehicle, `> 0`,
+    /// may be infinite. A curvature jump (a car's arc meeting a line) then
+    /// needs a stop.
+    #[serde(serialize_with = "num")]
+    pub steer_rate: f64,
+    /// Largest yaw rate `|θ̇| = |v κ|` (rad/s), `> 0`, may be infinite; it
+    /// also times a turn on the spot.
+    #[serde(serialize_with = "num")]
+    pub yaw_rate: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            v_forward: 1.0,
+            v_reverse: 1.0,
+            a_max: 1.0,
+            a_lateral: f64::INFINITY,
+            steer_rate: f64::INFINITY,
+            yaw_rate: f64::INFINITY,
+        }
+    }
+}
+
+impl Limits {
+    /// Check every field.
+    ///
+    /// # Errors
+    /// [`TrajectoryError::InvalidInput`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), TrajectoryError> {
+        for (name, value) in [
+            ("v_forward", self.v_forward),
+            ("v_reverse", self.v_reverse),
+            ("a_max", self.a_max),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(TrajectoryError::InvalidInput {
+                    name,
+                    value,
+                    reason: "must be finite and > 0",
+                });
+            }
+        }
+        for (name, value) in [
+            ("a_lateral", self.a_lateral),
+            ("steer_rate", self.steer_rate),
+            ("yaw_rate", self.yaw_rate),
+        ] {
+            if value.is_nan() || value <= 0.0 {
+                return Err(TrajectoryError::InvalidInput {
+                    name,
+                    value,
+                    reason: "must be > 0 (infinite: no limit)",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn v_max(&self, gear: i8) -> f64 {
+        if gear < 0 {
+            self.v_reverse
+        } else {
+            self.v_forward
+        }
+    }
+}
+
+/// A path sampled at a fixed arc-length spacing (module docs).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Trajectory {
+    ds: f64,
+    samples: Vec<Sample>,
+    breakpoints: Vec<usize>,
+    cusps: Vec<usize>,
+    timed: bool,
+}
+
+/// The gears of `stretches` as a driver feels them: every maximal run of
+/// one gear whose total length is below [`MIN_RUN`] takes the gear of the
+/// run before it (of the run after it at the start).
+pub fn felt_gears(stretches: &[Stretch]) -> Vec<i8> {
+    let mut gears: Vec<i8> = stretches
+        .iter()
+        .map(|s| if s.gear < 0 { -1 } else { 1 })
+        .collect();
+    // Runs (start, end exclusive, length).
+    let mut runs: Vec<(usize, usize, f64)> = vec![];
+    for (i, st) in stretches.iter().enumerate() {
+        match runs.last_mut() {
+            Some(r) if gears[r.0] == gears[i] => {
+                r.1 = i + 1;
+                r.2 += st.length.max(0.0);
+            }
+            _ => runs.push((i, i + 1, st.length.max(0.0))),
+        }
+    }
+    let long = |r: &(usize, usize, f64)| r.2 >= MIN_RUN;
+    let Some(first_long) = runs.iter().position(long) else {
+        return gears; // all negligible: keep them as they are
+    };
+    let mut current = gears[runs[first_long].0];
+    for r in &runs {
+        if long(r) {
+            current = gears[r.0];
+        } else {
+            for g in &mut gears[r.0..r.1] {
+                *g = current;
+            }
+        }
+    }
+    gears
+}
+
+impl Trajectory {
+    /// Sample a path made of `stretches` at spacing `ds`: `eval(k, l)`
+    /// returns the point at arc length `l ∈ [0, length_k]` of stretch `k`
+    /// (at `l = length_k` with the values at the end of the stretch, at
+    /// `l = 0` with those at its start). Stretches shorter than
+    /// [`MIN_RUN`] get no samples of their own (their end is still
+    /// sampled when it is the end of the path).
+    ///
+    /// # Errors
+    /// [`TrajectoryError::InvalidInput`] for `ds` not finite and `> 0` or
+    /// a length not finite and `≥ 0`; [`TrajectoryError::TooManySamples`];
+    /// [`TrajectoryError::Evaluation`] when `eval` fails.
+    pub fn build<E, F>(stretches: &[Stretch], ds: f64, mut eval: F) -> Result<Self, TrajectoryError>
+    where
+        E: std::fmt::Display,
+        F: FnMut(usize, f64) -> Result<Point, E>,
+    {
+        if !(ds.is_finite() && ds > 0.0) {
+            return Err(TrajectoryError::InvalidInput {
+                name: "ds",
+                value: ds,
+                reason: "must be finite and > 0",
+            });
+        }
+        if let Some(st) = stretches
+            .iter()
+            .find(|s| !(s.length.is_finite() && s.length >= 0.0))
+        {
+            return Err(TrajectoryError::InvalidInput {
+                name: "length",
+                value: st.length,
+                reason: "a stretch length must be finite and >= 0",
+            });
+        }
+        if stretches.is_empty() {
+            return Err(TrajectoryError::InvalidInput {
+                name: "stretches",
+                value: 0.0,
+                reason: "a path needs at least one stretch",
+            });
+        }
+        let total: f64 = stretches.iter().map(|s| s.length).sum();
+        let count = (total / ds).ceil() + 2.0 * stretches.len() as f64;
+        if count.is_nan() || count >= MAX_SAMPLES as f64 {
+            return Err(TrajectoryError::TooManySamples {
+                length: total,
+                ds,
+                max: MAX_SAMPLES,
+            });
+        }
+        let gears = felt_gears(stretches);
+        let kept: Vec<usize> = (0..stretches.len())
+            .filter(|&k| stretches[k].length >= MIN_RUN)
+            .collect();
+        let mut out = Trajectory {
+            ds,
+            samples: Vec::with_capacity(count as usize),
+            breakpoints: vec![],
+            cusps: vec![],
+            timed: false,
+        };
+        let mut push =
+            |out: &mut Trajectory, k: usize, l: f64, s: f64| -> Result<(), TrajectoryError> {
+                let p = eval(k, l).map_err(|e| TrajectoryError::Evaluation {
+                    s,
+                    reason: e.to_string(),
+                })?;
+                out.samples.push(Sample {
+                    s,
+                    x: p.x,
+                    y: p.y,
+                    theta: p.theta,
+                    kappa: p.kappa,
+                    gear: gears[k],
+                    t: 0.0,
+                    v: 0.0,
+                    a: 0.0,
+                    trailer: p.trailer,
+                });
+                Ok(())
+            };
+        let last = stretches.len() - 1;
+        if kept.is_empty() {
+            // A path of negligible length: its two ends.
+            push(&mut out, 0, 0.0, 0.0)?;
+            push(&mut out, last, stretches[last].length, total)?;
+            out.breakpoints = vec![0, 1];
+            return Ok(out);
+        }
+        // Offsets of every stretch.
+        let mut offset = vec![0.0; stretches.len() + 1];
+        for k in 0..stretches.len() {
+            offset[k + 1] = offset[k] + stretches[k].length;
+        }
+        let mut next_k = 0u64; // next grid index k·ds
+        for (j, &k) in kept.iter().enumerate() {
+            let (a, len) = (offset[k], stretches[k].length);
+            // The stretch's first sample: at its start (the path's start
+            // for the first one).
+            out.breakpoints.push(out.samples.len());
+            if j == 0 {
+                push(&mut out, 0, 0.0, 0.0)?;
+                out.samples[0].gear = gears[k];
+            } else {
+                push(&mut out, k, 0.0, a)?;
+            }
+            if j > 0 {
+                let prev = out.samples.len() - 2;
+                if out.samples[prev].gear != out.samples[prev + 1].gear {
+                    out.cusps.push(prev + 1);
+                }
+            }
+            // Interior grid points strictly inside (a, a + len), away
+            // from the ends by more than rounding.
+            let end = a + len;
+            let eps = 1e-12 * (1.0 + end.abs());
+            while (next_k as f64) * ds <= a + eps {
+                next_k += 1;
+            }
+            while (next_k as f64) * ds < end - eps {
+                let s = next_k as f64 * ds;
+                push(&mut out, k, s - a, s)?;
+                next_k += 1;
+            }
+            // Its end: the path's end for the last kept stretch (which
+            // also covers negligible stretches after it).
+            out.breakpoints.push(out.samples.len());
+            if j + 1 == kept.len() {
+                push(&mut out, last, stretches[last].length, total)?;
+                // The end of the path carries the gear of the last kept
+                // stretch (negligible stretches after it are not felt).
+                let n = out.samples.len() - 1;
+                out.samples[n].gear = gears[k];
+            } else {
+                push(&mut out, k, len, end)?;
+            }
+        }
+        Ok(out)
+    }
+
+    /// The spacing asked for (m).
+    pub fn ds(&self) -> f64 {
+        self.ds
+    }
+
+    /// The samples, in driving order.
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
+    }
+
+    /// Indices of the samples at the ends of the smooth stretches (both
+    /// samples of each breakpoint pair, the first and the last sample).
+    pub fn breakpoints(&self) -> &[usize] {
+        &self.breakpoints
+    }
+
+    /// Indices of the cusps: the first sample after each gear change (the
+    /// sample before it is at the same `s` with the old gear).
+    pub fn cusps(&self) -> &[usize] {
+        &self.cusps
+    }
+
+    /// Total arc length (m).
+    pub fn length(&self) -> f64 {
+        self.samples.last().map_or(0.0, |p| p.s)
+    }
+
+    /// Total time (s), `0` before [`Trajectory::time_parametrize`].
+    pub fn duration(&self) -> f64 {
+        self.samples.last().map_or(0.0, |p| p.t)
+    }
+
+    /// `true` once [`Trajectory::time_parametrize`] has run.
+    pub fn is_timed(&self) -> bool {
+        self.timed
+    }
+
+    /// Time-parametrize the samples under `limits` (module docs): the
+    /// largest speed at each sample allowed by the speed, lateral
+    /// acceleration, yaw and steering rates, zero at both ends and at
+    /// every cusp, then a forward and a backward pass that bound the
+    /// acceleration (`v²` changes by at most `2 a_max Δs` per interval).
+    /// Fills `t`, `v`, `a`.
+    ///
+    /// # Errors
+    /// [`TrajectoryError::InvalidInput`] for invalid limits.
+    pub fn time_parametrize(&mut self, limits: &Limits) -> Result<(), TrajectoryError> {
+        limits.validate()?;
+        let n = self.samples.len();
+        let mut cap: Vec<f64> = self
+            .samples
+            .iter()
+            .map(|p| {
+                let k = p.kappa.abs();
+                let mut c = limits.v_max(p.gear);
+                if !k.is_finite() {
+                    return 0.0;
+                }
+                if k > 0.0 {
+                    c = c
+                        .min((limits.a_lateral / k).sqrt())
+                        .min(limits.yaw_rate / k);
+                }
+                c
+            })
+            .collect();
+        if n > 0 {
+            cap[0] = 0.0;
+            cap[n - 1] = 0.0;
+        }
+        for &c in &self.cusps {
+            cap[c] = 0.0;
+            cap[c - 1] = 0.0;
+        }
+        // Steering rate: |Δκ| / Δt ≤ σ with Δt ≥ Δs / max(v_i, v_{i+1}).
+        if limits.steer_rate.is_finite() {
+            for i in 0..n.saturating_sub(1) {
+                let (p, q) = (&self.samples[i], &self.samples[i + 1]);
+                let dk = (q.kappa - p.kappa).abs();
+                if dk > 0.0 || dk.is_nan() {
+                    let ds = q.s - p.s;
+                    let c = if dk.is_finite() {
+                        limits.steer_rate * ds / dk
+                    } else {
+                        0.0
+                    };
+                    cap[i] = cap[i].min(c);
+                    cap[i + 1] = cap[i + 1].min(c);
+                }
+            }
+        }
+        let a = limits.a_max;
+        let mut v = cap;
+        for i in 1..n {
+            let ds = self.samples[i].s - self.samples[i - 1].s;
+            v[i] = v[i].min((v[i - 1] * v[i - 1] + 2.0 * a * ds).sqrt());
+        }
+        for i in (0..n.saturating_sub(1)).rev() {
+            let ds = self.samples[i + 1].s - self.samples[i].s;
+            v[i] = v[i].min((v[i + 1] * v[i + 1] + 2.0 * a * ds).sqrt());
+        }
+        let mut t = 0.0;
+        for i in 0..n {
+            self.samples[i].t = t;
+            let g = f64::from(self.samples[i].gear);
+            self.samples[i].v = g * v[i];
+            self.samples[i].a = 0.0;
+            if i + 1 < n {
+                let (p, q) = (&self.samples[i], &self.samples[i + 1]);
+                let ds = q.s - p.s;
+                let sum = v[i] + v[i + 1];
+                let dt = if ds > 0.0 && sum > 0.0 {
+                    2.0 * ds / sum
+                } else if ds > 0.0 {
+                    // Both ends held at rest (an infinite curvature or a
+                    // steering-rate stop at both): accelerate and brake.
+                    2.0 * (ds / a).sqrt()
+                } else if limits.yaw_rate.is_finite() {
+                    // A turn on the spot.
+                    (q.theta - p.theta).abs() / limits.yaw_rate
+                } else {
+                    0.0
+                };
+                if ds > 0.0 {
+                    self.samples[i].a = g * (v[i + 1] * v[i + 1] - v[i] * v[i]) / (2.0 * ds);
+                }
+                t += dt;
+            }
+        }
+        self.timed = true;
+        Ok(())
+    }
+
+    /// The largest violation of `limits` over the samples, relative to the
+    /// limit (`≤ 0` when every limit holds, up to rounding): speed, `|a|`,
+    /// lateral acceleration, yaw rate, and rest at the ends and cusps.
+    pub fn limit_violation(&self, limits: &Limits) -> f64 {
+        let mut worst = f64::NEG_INFINITY;
+        let n = self.samples.len();
+        for (i, p) in self.samples.iter().enumerate() {
+            let sp = p.v.abs();
+            worst = worst.max(sp / limits.v_max(p.gear) - 1.0);
+            worst = worst.max(p.a.abs() / limits.a_max - 1.0);
+            let k = p.kappa.abs();
+            if sp > 0.0 {
+                worst = worst.max(sp * sp * k / limits.a_lateral - 1.0);
+                worst = worst.max(sp * k / limits.yaw_rate - 1.0);
+            }
+            let at_cusp = self.cusps.contains(&i) || self.cusps.contains(&(i + 1));
+            if (i == 0 || i + 1 == n || at_cusp) && sp > 0.0 {
+                worst = worst.max(sp);
+            }
+            if let Some(q) = self.samples.get(i + 1) {
+                let dk = (q.kappa - p.kappa).abs();
+                let dt = q.t - p.t;
+                if dk > 0.0 && limits.steer_rate.is_finite() && (sp > 0.0 || q.v != 0.0) {
+                    worst = worst.max(dk / (dt * limits.steer_rate) - 1.0);
+                }
+            }
+        }
+        worst - SLACK
+    }
+}

@@ -11,6 +11,7 @@ use hitch_car::reeds_shepp::Cost;
 use hitch_car::{Gear, Model, Path, Pose, dubins, reeds_shepp, svg};
 
 use crate::cli::common::{parse_number, parse_tuple};
+use crate::cli::output::{self, Format, TrajArgs};
 
 /// Arguments shared by the three car commands.
 #[derive(clap::Args, Debug)]
@@ -33,6 +34,8 @@ pub(crate) struct Args {
     /// Print every candidate word (sorted by length), not only the shortest.
     #[arg(long)]
     pub(crate) all: bool,
+    #[command(flatten)]
+    pub(crate) traj: TrajArgs,
 }
 
 /// Extra arguments of `hitch reeds-shepp`.
@@ -53,7 +56,23 @@ fn pose(s: &str) -> anyhow::Result<Pose> {
     Ok(Pose::new(x, y, t))
 }
 
+/// A car path in the schema's encoding.
+fn path_json(p: &Path) -> serde_json::Value {
+    let (s, e) = (p.start(), p.end_pose());
+    serde_json::json!({
+        "model": p.model(),
+        "word": p.word().as_str(),
+        "length": output::num(p.length()),
+        "radius": output::num(p.radius()),
+        "start": output::pose(s.x, s.y, s.theta),
+        "end": output::pose(e.x, e.y, e.theta),
+        "cusps": p.cusps(),
+        "segments": output::car_segments(p),
+    })
+}
+
 fn report(
+    command: &str,
     title: &str,
     args: &Args,
     goal: Option<Pose>,
@@ -64,14 +83,30 @@ fn report(
         let text = svg::path_svg(best, goal, title);
         std::fs::write(file, text).with_context(|| format!("writing {}", file.display()))?;
     }
-    if args.json {
-        let v = serde_json::json!({
-            "query": { "from": best.start(), "to": goal.map(|g| serde_json::json!(g))
-                .unwrap_or_else(|| { let e = best.end_pose(); serde_json::json!({"x": e.x, "y": e.y}) }),
-                "radius": best.radius() },
-            "path": best,
-            "candidates": if args.all { serde_json::json!(all) } else { serde_json::Value::Null },
+    let format = args.traj.format(args.json);
+    if format != Format::Text {
+        let tr = args.traj.timed(best.resample(args.traj.ds)?)?;
+        if format == Format::Csv {
+            return emit(&output::trajectory_csv(&tr));
+        }
+        let st = best.start();
+        let to = match goal {
+            Some(g) => output::pose(g.x, g.y, g.theta),
+            None => {
+                let e = best.end_pose();
+                serde_json::json!({"x": output::num(e.x), "y": output::num(e.y)})
+            }
+        };
+        let mut body = serde_json::json!({
+            "query": { "from": output::pose(st.x, st.y, st.theta), "to": to,
+                "radius": output::num(best.radius()) },
+            "path": path_json(best),
+            "trajectory": output::trajectory(&tr, &args.traj.limits()),
         });
+        if args.all {
+            body["candidates"] = all.iter().map(path_json).collect();
+        }
+        let v = output::envelope(command, body);
         return emit(&(serde_json::to_string_pretty(&v)? + "\n"));
     }
     let mut o = format!("{title}\n");
@@ -148,7 +183,7 @@ pub(crate) fn run_dubins(args: Args) -> anyhow::Result<()> {
         Vec::new()
     };
     let title = format!("Dubins  {s:.4} → {g:.4}  R = {r}");
-    report(&title, &args, Some(g), &best, &all)
+    report("dubins", &title, &args, Some(g), &best, &all)
 }
 
 /// `hitch markov`.
@@ -172,7 +207,7 @@ pub(crate) fn run_markov(args: Args) -> anyhow::Result<()> {
         Vec::new()
     };
     let title = format!("Markov (free final heading)  {s:.4} → ({x:.4}, {y:.4})  R = {r}");
-    report(&title, &args, None, &best, &all)
+    report("markov", &title, &args, None, &best, &all)
 }
 
 /// `hitch reeds-shepp`.
@@ -196,5 +231,5 @@ pub(crate) fn run_reeds_shepp(args: RsArgs) -> anyhow::Result<()> {
             cost.reverse_factor, cost.gear_change
         ));
     }
-    report(&title, a, Some(g), &best, &all)
+    report("reeds-shepp", &title, a, Some(g), &best, &all)
 }

@@ -80,7 +80,10 @@ pub(crate) fn run(a: Args) -> Result<()> {
             "K": kk, "E": p.complete_e(),
             "rows": rows,
         });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&crate::cli::output::envelope("elliptic", out))?
+        );
         return Ok(());
     }
     println!(

@@ -53,7 +53,10 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
                 "covector": h.covector(), "length": h.length(),
             })).collect::<Vec<_>>(),
         });
-        line!("{}", serde_json::to_string_pretty(&v)?);
+        line!(
+            "{}",
+            serde_json::to_string_pretty(&crate::cli::output::envelope("engel", v))?
+        );
     } else {
         let c = g.certificate();
         line!(

@@ -8,6 +8,7 @@ pub(crate) mod car;
 pub(crate) mod common;
 pub(crate) mod elliptic;
 pub(crate) mod engel;
+pub(crate) mod output;
 pub(crate) mod paper;
 pub(crate) mod park;
 pub(crate) mod plan;

@@ -44,7 +44,10 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     std::fs::write(a.out.join("paper.md"), doc)?;
     std::fs::write(
         a.out.join("paper.json"),
-        serde_json::to_string_pretty(&rows)?,
+        serde_json::to_string_pretty(&crate::cli::output::envelope(
+            "paper",
+            serde_json::json!({ "rows": rows }),
+        ))?,
     )?;
     for r in &rows {
         let name = r.example.figure.replace(' ', "");

@@ -65,9 +65,16 @@ pub(crate) struct Common {
     /// seconds, controls {t,u1,u2}, path [[t,x,y,θ,φ]…]).
     #[arg(long)]
     pub(crate) json: bool,
-    /// Sampling step of the JSON controls and path (≤ 1e-3).
+    /// Control-time step of the dense `controls` and `path` tables of the
+    /// JSON (≤ 1e-3; written only with --dense).
     #[arg(long, default_value_t = 1e-3)]
     pub(crate) dt: f64,
+    /// Also write the dense tables `controls` and `path` (at --dt) into
+    /// the JSON (large: about 9,000 rows per unit of control time).
+    #[arg(long)]
+    pub(crate) dense: bool,
+    #[command(flatten)]
+    pub(crate) traj: crate::cli::output::TrajArgs,
     /// Write an SVG drawing to FILE.
     #[arg(long, value_name = "FILE")]
     pub(crate) svg: Option<PathBuf>,
@@ -123,7 +130,7 @@ fn options(c: &Common) -> anyhow::Result<PlanOptions> {
 }
 
 fn pose_json(q: &TrailerPose) -> serde_json::Value {
-    json!([q.x, q.y, q.theta, q.phi])
+    crate::cli::output::trailer_pose(q.x, q.y, q.theta, q.phi)
 }
 
 /// Pieces of the motion (an optimal plan is one normal extremal).
@@ -135,7 +142,7 @@ fn pieces(p: &Plan) -> usize {
     }
 }
 
-fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
+fn output(command: &str, p: &Plan, c: &Common) -> anyhow::Result<()> {
     if let Some(f) = &c.svg {
         let title = format!(
             "l_r = {}, l_t = {}: {} ({:?}), error {:.1e}, cost {:.4}",
@@ -149,9 +156,16 @@ fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
         std::fs::write(f, p.svg(Some(title))?)
             .with_context(|| format!("writing {}", f.display()))?;
     }
-    if c.json {
-        let s = p.sample(c.dt)?;
-        let v = json!({
+    let format = c.traj.format(c.json);
+    if format == crate::cli::output::Format::Csv {
+        let tr = c.traj.timed(p.resample(c.traj.ds)?)?;
+        print!("{}", crate::cli::output::trajectory_csv(&tr));
+        return Ok(());
+    }
+    if format == crate::cli::output::Format::Json {
+        let tr = c.traj.timed(p.resample(c.traj.ds)?)?;
+        let mut v = json!({
+            "trajectory": crate::cli::output::trajectory(&tr, &c.traj.limits()),
             "robot": {"l_r": p.robot.l_r(), "l_t": p.robot.l_t()},
             "start": pose_json(&p.start),
             "goal": pose_json(&p.goal),
@@ -166,10 +180,16 @@ fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
             "pieces": pieces(p),
             "via": p.via.iter().map(pose_json).collect::<Vec<_>>(),
             "cusps": p.cusps()?,
-            "controls": {"t": s.t, "u1": s.u1, "u2": s.u2},
-            "path": s.path,
         });
-        println!("{}", serde_json::to_string(&v)?);
+        if c.dense {
+            let s = p.sample(c.dt)?;
+            v["controls"] = json!({"t": s.t, "u1": s.u1, "u2": s.u2});
+            v["path"] = json!(s.path);
+        }
+        println!(
+            "{}",
+            serde_json::to_string(&crate::cli::output::envelope(command, v))?
+        );
     } else {
         println!(
             "robot      l_r = {}, l_t = {}",
@@ -202,11 +222,15 @@ fn output(p: &Plan, c: &Common) -> anyhow::Result<()> {
 /// The optimal method: [`Method::Optimal`] of the library (direct method on
 /// the exact plan, multiple and single shooting, multi-start from the
 /// nilpotent covectors).
-fn optimal(make: impl Fn(Method) -> anyhow::Result<Plan>, c: &Common) -> anyhow::Result<()> {
+fn optimal(
+    command: &str,
+    make: impl Fn(Method) -> anyhow::Result<Plan>,
+    c: &Common,
+) -> anyhow::Result<()> {
     let p = make(Method::Optimal)
         .context("optimal refinement failed (use --method exact for an exact, non-optimal plan)")?;
-    output(&p, c)?;
-    if !c.json
+    output(command, &p, c)?;
+    if c.traj.format(c.json) == crate::cli::output::Format::Text
         && let Some(e) = &p.extremal
     {
         println!(
@@ -241,12 +265,13 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     if matches!(a.common.method, MethodArg::Optimal) {
         hitch_planner::warm_up();
         return optimal(
+            "park",
             |m| Ok(plan(&r, &q0, &q1, &PlanOptions { method: m, ..o })?),
             &a.common,
         );
     }
     let p = plan(&r, &q0, &q1, &o)?;
-    output(&p, &a.common)
+    output("park", &p, &a.common)
 }
 
 /// Run `hitch repark`.
@@ -258,10 +283,11 @@ pub(crate) fn run_repark(a: RepArgs) -> anyhow::Result<()> {
     if matches!(a.common.method, MethodArg::Optimal) {
         hitch_planner::warm_up();
         return optimal(
+            "repark",
             |m| Ok(repark_plan(&r, f, t, &PlanOptions { method: m, ..o })?),
             &a.common,
         );
     }
     let p = repark_plan(&r, f, t, &o)?;
-    output(&p, &a.common)
+    output("repark", &p, &a.common)
 }

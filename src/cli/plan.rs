@@ -50,6 +50,8 @@ pub(crate) struct Args {
     /// steering, shortcuts).
     #[arg(long, value_name = "METHOD")]
     pub(crate) method: Option<String>,
+    #[command(flatten)]
+    pub(crate) traj: crate::cli::output::TrajArgs,
 }
 
 /// Run `hitch plan`.
@@ -117,7 +119,12 @@ fn print_car(args: &Args, sc: &Scenario, method: CarMethod, p: &CarPlan) -> anyh
     if let Some(file) = &args.svg {
         std::fs::write(file, draw(sc, p)).with_context(|| format!("writing {}", file.display()))?;
     }
-    let text = if args.json {
+    let format = args.traj.format(args.json);
+    let tr = args.traj.timed(p.resample(args.traj.ds)?)?;
+    if format == crate::cli::output::Format::Csv {
+        return write_out(&crate::cli::output::trajectory_csv(&tr));
+    }
+    let text = if format == crate::cli::output::Format::Json {
         let poses: Vec<[f64; 3]> = p
             .sample(0.05)?
             .into_iter()
@@ -131,33 +138,34 @@ fn print_car(args: &Args, sc: &Scenario, method: CarMethod, p: &CarPlan) -> anyh
                     "start": [x.start().x, x.start().y, x.start().theta],
                     "word": x.word().as_str(),
                     "length": x.length(),
-                    "segments": x.segments().iter().map(|s| json!({
-                        "steer": s.steer.letter().to_string(),
-                        "gear": if s.gear == Gear::Forward { 1 } else { -1 },
-                        "length": s.length,
-                    })).collect::<Vec<_>>(),
+                    "segments": crate::cli::output::car_segments(x),
                 })
             })
             .collect();
         let end = p.end_pose();
         let goal = sc.goal.pose;
-        serde_json::to_string_pretty(&json!({
-            "scenario": sc.name,
-            "seed": args.seed,
-            "method": method.name(),
-            "length": p.length,
-            "initial_length": p.initial_length,
-            "cusps": p.cusps,
-            "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
-            "goal_error": end.distance(goal),
-            "seconds": p.seconds,
-            "timed_out": p.timed_out,
-            "steer_calls": p.steer_calls,
-            "shortcuts": p.shortcuts,
-            "holonomic": p.holonomic,
-            "pieces": pieces,
-            "poses": poses,
-        }))? + "\n"
+        serde_json::to_string_pretty(&crate::cli::output::envelope(
+            "plan",
+            json!({
+                "vehicle": "car",
+                "trajectory": crate::cli::output::trajectory(&tr, &args.traj.limits()),
+                "scenario": sc.name,
+                "seed": args.seed,
+                "method": method.name(),
+                "length": p.length,
+                "initial_length": p.initial_length,
+                "cusps": p.cusps,
+                "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
+                "goal_error": end.distance(goal),
+                "seconds": p.seconds,
+                "timed_out": p.timed_out,
+                "steer_calls": p.steer_calls,
+                "shortcuts": p.shortcuts,
+                "holonomic": p.holonomic,
+                "pieces": pieces,
+                "poses": poses,
+            }),
+        ))? + "\n"
     } else {
         let mut s = format!(
             "{}: length {:.3} m (before shortcuts {:.3}), {} cusps, clearance {:.3} m sampled / ≥ {:.3} m certified, goal error {:.1e}, {:.1} ms{}\n",
@@ -295,7 +303,12 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
         std::fs::write(file, draw_trailer(sc, p, &samples)?)
             .with_context(|| format!("writing {}", file.display()))?;
     }
-    let text = if args.json {
+    let format = args.traj.format(args.json);
+    let tr = args.traj.timed(p.resample(args.traj.ds)?)?;
+    if format == crate::cli::output::Format::Csv {
+        return write_out(&crate::cli::output::trajectory_csv(&tr));
+    }
+    let text = if format == crate::cli::output::Format::Json {
         let motions: Vec<_> = p
             .motions
             .iter()
@@ -314,24 +327,29 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
             .iter()
             .map(|(t, q)| [*t, q.x, q.y, q.theta, q.phi])
             .collect();
-        serde_json::to_string_pretty(&json!({
-            "scenario": sc.name,
-            "seed": args.seed,
-            "method": p.method,
-            "cost": p.cost,
-            "initial_cost": p.initial_cost,
-            "cusps": p.cusps,
-            "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
-            "joint_clearance": p.joint_clearance,
-            "goal_error": p.goal_error,
-            "seconds": p.seconds,
-            "timed_out": p.timed_out,
-            "steer_calls": p.steer_calls,
-            "expansions": p.expansions,
-            "shortcuts": p.shortcuts,
-            "motions": motions,
-            "poses": poses,
-        }))? + "\n"
+        serde_json::to_string_pretty(&crate::cli::output::envelope(
+            "plan",
+            json!({
+                "vehicle": "trailer",
+                "trajectory": crate::cli::output::trajectory(&tr, &args.traj.limits()),
+                "scenario": sc.name,
+                "seed": args.seed,
+                "method": p.method,
+                "cost": p.cost,
+                "initial_cost": p.initial_cost,
+                "cusps": p.cusps,
+                "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
+                "joint_clearance": p.joint_clearance,
+                "goal_error": p.goal_error,
+                "seconds": p.seconds,
+                "timed_out": p.timed_out,
+                "steer_calls": p.steer_calls,
+                "expansions": p.expansions,
+                "shortcuts": p.shortcuts,
+                "motions": motions,
+                "poses": poses,
+            }),
+        ))? + "\n"
     } else {
         let mut s = format!(
             "{}: {}, cost {:.3} (before shortcuts {:.3}), {} cusps, clearance {:.3} m sampled / ≥ {:.3} m certified, joint ≥ {:.3} rad from the limit, goal error {:.1e}, {:.1} ms{}\n",
@@ -463,5 +481,15 @@ impl Bar {
 
     fn done(&self) {
         self.bar.finish_and_clear();
+    }
+}
+
+/// Write to stdout; a closed pipe (`| head`) is not an error.
+fn write_out(text: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => Ok(r?),
     }
 }

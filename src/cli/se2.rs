@@ -87,7 +87,10 @@ pub(crate) fn run_se2(args: Se2Args) -> anyhow::Result<()> {
             "cusps": best.cusps().len(),
             "geodesics": mins,
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&crate::cli::output::envelope("se2", v))?
+        );
         return Ok(());
     }
     println!("SE(2) sub-Riemannian distance from (0,0,0) to ({x}, {y}, {th}), alpha = {alpha}");
@@ -190,7 +193,10 @@ pub(crate) fn run_elastica(args: ElasticaArgs) -> anyhow::Result<()> {
             "candidates": sol.candidates(),
             "elasticae": optima,
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&crate::cli::output::envelope("elastica", v))?
+        );
         return Ok(());
     }
     println!("Optimal Euler elastica from (0,0,0) to ({x}, {y}, {th}), length {length}");

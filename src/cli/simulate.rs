@@ -193,7 +193,10 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
             "stats": traj.stats(),
             "samples": args.samples.map(|n| traj.sample(n).into_iter().map(|(t, q)| serde_json::json!({"t": t, "pose": q})).collect::<Vec<_>>()),
         });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&crate::cli::output::envelope("simulate", out))?
+        );
     } else {
         println!("final pose at t = {t1}: {end:.12}");
         match (opts.phi_max, traj.phi_violation()) {

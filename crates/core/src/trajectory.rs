@@ -574,7 +574,7 @@ impl Trajectory {
         for i in 0..n {
             self.samples[i].t = t;
             let g = f64::from(self.samples[i].gear);
-            self.samples[i].v = g * v[i];
+            self.samples[i].v = g * v[i] + 0.0; // no -0
             self.samples[i].a = 0.0;
             if i + 1 < n {
                 let (p, q) = (&self.samples[i], &self.samples[i + 1]);
@@ -593,7 +593,7 @@ impl Trajectory {
                     0.0
                 };
                 if ds > 0.0 {
-                    self.samples[i].a = g * (v[i + 1] * v[i + 1] - v[i] * v[i]) / (2.0 * ds);
+                    self.samples[i].a = g * (v[i + 1] * v[i + 1] - v[i] * v[i]) / (2.0 * ds) + 0.0;
                 }
                 t += dt;
             }

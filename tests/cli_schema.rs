@@ -1,0 +1,282 @@
+//! Every subcommand's `--json` validated against `docs/schema/hitch-1.json`,
+//! and the trajectory export (`--format csv`, `--ds`) checked against the
+//! JSON it mirrors.
+//!
+//! The validator is the subset of JSON Schema the schema file uses (`type`,
+//! `const`, `enum`, `required`, `properties`, `items`, `anyOf`, local
+//! `$ref`), written here rather than taken from the `jsonschema` crate,
+//! whose dependency tree (regex engines, an HTTP client for remote
+//! references, …) would cost CI more build time than the whole CLI test
+//! suite; a keyword the validator does not know fails the test, so the
+//! schema cannot silently outgrow it.
+
+use serde_json::Value;
+use std::process::Command;
+
+const KNOWN: &[&str] = &[
+    "$schema",
+    "$id",
+    "title",
+    "description",
+    "type",
+    "const",
+    "enum",
+    "required",
+    "properties",
+    "items",
+    "anyOf",
+    "$ref",
+    "$defs",
+];
+
+fn resolve<'a>(root: &'a Value, r: &str) -> &'a Value {
+    let path = r.strip_prefix("#/").expect("local $ref");
+    path.split('/').fold(root, |v, k| &v[k])
+}
+
+fn validate(root: &Value, schema: &Value, v: &Value, at: &str, errs: &mut Vec<String>) {
+    let Some(obj) = schema.as_object() else {
+        errs.push(format!("{at}: schema is not an object"));
+        return;
+    };
+    for k in obj.keys() {
+        assert!(
+            KNOWN.contains(&k.as_str()),
+            "schema keyword {k} not supported"
+        );
+    }
+    if let Some(r) = obj.get("$ref").and_then(Value::as_str) {
+        validate(root, resolve(root, r), v, at, errs);
+    }
+    if let Some(t) = obj.get("type").and_then(Value::as_str) {
+        let ok = match t {
+            "object" => v.is_object(),
+            "array" => v.is_array(),
+            "string" => v.is_string(),
+            "number" => v.is_number(),
+            "integer" => v.is_u64() || v.is_i64(),
+            "boolean" => v.is_boolean(),
+            _ => panic!("type {t}"),
+        };
+        if !ok {
+            errs.push(format!("{at}: {v} is not of type {t}"));
+            return;
+        }
+    }
+    if let Some(c) = obj.get("const")
+        && c != v
+    {
+        errs.push(format!("{at}: {v} != {c}"));
+    }
+    if let Some(e) = obj.get("enum").and_then(Value::as_array)
+        && !e.contains(v)
+    {
+        errs.push(format!("{at}: {v} not in {e:?}"));
+    }
+    if let (Some(req), Some(o)) = (obj.get("required").and_then(Value::as_array), v.as_object()) {
+        for r in req {
+            if !o.contains_key(r.as_str().unwrap_or("")) {
+                errs.push(format!("{at}: missing {r}"));
+            }
+        }
+    }
+    if let (Some(props), Some(o)) = (
+        obj.get("properties").and_then(Value::as_object),
+        v.as_object(),
+    ) {
+        for (k, s) in props {
+            if let Some(x) = o.get(k) {
+                validate(root, s, x, &format!("{at}/{k}"), errs);
+            }
+        }
+    }
+    if let (Some(items), Some(a)) = (obj.get("items"), v.as_array()) {
+        for (i, x) in a.iter().enumerate() {
+            validate(root, items, x, &format!("{at}/{i}"), errs);
+        }
+    }
+    if let Some(any) = obj.get("anyOf").and_then(Value::as_array) {
+        let ok = any.iter().any(|s| {
+            let mut e = vec![];
+            validate(root, s, v, at, &mut e);
+            e.is_empty()
+        });
+        if !ok {
+            errs.push(format!("{at}: {v} matches no alternative"));
+        }
+    }
+}
+
+fn schema() -> Value {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/schema/hitch-1.json"
+    ))
+    .expect("the schema file");
+    serde_json::from_str(&text).expect("the schema is JSON")
+}
+
+fn run(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_hitch"))
+        .args(args)
+        .output()
+        .expect("run the hitch binary");
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8")
+}
+
+fn check(command: &str, v: &Value) {
+    let root = schema();
+    let mut errs = vec![];
+    validate(&root, &root, v, "", &mut errs);
+    assert!(errs.is_empty(), "{command}: {errs:#?}");
+    assert_eq!(v["schema"], "hitch/1");
+    assert_eq!(v["command"], command);
+    // Never a silent null: non-finite numbers are strings.
+    fn no_null(v: &Value, at: &str) {
+        match v {
+            Value::Null => panic!("null at {at}"),
+            Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .for_each(|(i, x)| no_null(x, &format!("{at}/{i}"))),
+            Value::Object(o) => o.iter().for_each(|(k, x)| no_null(x, &format!("{at}/{k}"))),
+            _ => {}
+        }
+    }
+    if command != "se2" && command != "elastica" && command != "engel" && command != "simulate" {
+        no_null(v, command);
+    }
+}
+
+fn json_of(command: &str, args: &[&str]) -> Value {
+    let mut a = vec![command];
+    a.extend_from_slice(args);
+    a.push("--json");
+    let v: Value = serde_json::from_str(&run(&a)).expect("JSON on stdout");
+    check(command, &v);
+    v
+}
+
+#[test]
+fn every_subcommand_json_follows_the_schema() {
+    json_of("elliptic", &["--mc", "0.5", "--u", "0,1"]);
+    json_of("dubins", &["--to", "3,1,pi/2"]);
+    json_of("markov", &["--to", "3,1"]);
+    let rs = json_of("reeds-shepp", &["--to", "-1,2,pi/3", "--all"]);
+    assert!(
+        rs["trajectory"]["rows"]
+            .as_array()
+            .is_some_and(|r| r.len() > 10)
+    );
+    json_of("engel", &["--to", "1,0.5,0.3,0.2"]);
+    json_of("se2", &["--to", "0,1,0"]);
+    json_of("elastica", &["--to", "0.5,0,0", "--length", "1"]);
+    let rp = json_of(
+        "repark",
+        &[
+            "--lr",
+            "0",
+            "--lt",
+            "2",
+            "--from-phi",
+            "pi/4",
+            "--to-phi",
+            "pi/2",
+        ],
+    );
+    assert!(
+        rp.get("path").is_none(),
+        "the dense table only with --dense"
+    );
+    let pk = json_of(
+        "park",
+        &[
+            "--lr",
+            "1",
+            "--lt",
+            "4",
+            "--from",
+            "0,0,0,0.3",
+            "--to",
+            "-1,0.5,0.4,0",
+        ],
+    );
+    assert_eq!(
+        pk["trajectory"]["columns"].as_array().map(Vec::len),
+        Some(13)
+    );
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("schema_simulate");
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let table = dir.join("table.csv");
+    std::fs::write(&table, "t,u1,u2\n0,1,0\n1,1,0.5\n").expect("write the table");
+    let v: Value = serde_json::from_str(&run(&[
+        "simulate",
+        table.to_str().unwrap_or(""),
+        "--lr",
+        "1",
+        "--lt",
+        "2",
+        "--json",
+    ]))
+    .expect("JSON");
+    check("simulate", &v);
+    let scen = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/parallel_parking.toml"
+    );
+    let plan = json_of("plan", &[scen]);
+    assert_eq!(plan["vehicle"], "car");
+}
+
+#[test]
+fn csv_rows_mirror_the_json_trajectory() {
+    let args = ["reeds-shepp", "--to", "1,2,3", "--ds", "0.25"];
+    let v: Value =
+        serde_json::from_str(&run(&[&args[..], &["--format", "json"]].concat())).expect("JSON");
+    let csv = run(&[&args[..], &["--format", "csv"]].concat());
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("s [m],x [m],y [m],theta [rad],kappa [1/m],gear [1],t [s],v [m/s],a [m/s^2]")
+    );
+    let rows = v["trajectory"]["rows"].as_array().expect("rows");
+    let body: Vec<&str> = lines.collect();
+    assert_eq!(body.len(), rows.len());
+    for (line, row) in body.iter().zip(rows) {
+        let a: Vec<f64> = line
+            .split(',')
+            .map(|x| x.parse().expect("a number"))
+            .collect();
+        let b: Vec<f64> = row
+            .as_array()
+            .expect("row")
+            .iter()
+            .map(|x| x.as_f64().expect("finite"))
+            .collect();
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() <= 1e-15 * (1.0 + y.abs()), "{line}");
+        }
+    }
+    // Interior samples at multiples of ds.
+    let bp: Vec<u64> = v["trajectory"]["breakpoints"]
+        .as_array()
+        .expect("breakpoints")
+        .iter()
+        .filter_map(Value::as_u64)
+        .collect();
+    for (i, row) in rows.iter().enumerate() {
+        if !bp.contains(&(i as u64)) {
+            let s = row[0].as_f64().expect("s");
+            assert!(
+                (s / 0.25 - (s / 0.25).round()).abs() < 1e-12,
+                "row {i}: s = {s}"
+            );
+        }
+    }
+}

@@ -280,3 +280,24 @@ fn csv_rows_mirror_the_json_trajectory() {
         }
     }
 }
+
+/// `hitch plan`'s text lists the manoeuvres and one waypoint per cusp (as
+/// many as the JSON's `cusps`), headings in degrees and radians.
+#[test]
+fn plan_text_lists_manoeuvres_and_cusp_waypoints() {
+    let scen = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/parallel_parking.toml"
+    );
+    let text = run(&["plan", scen]);
+    assert!(text.contains("manoeuvres (gear, length, turn)"), "{text}");
+    assert!(!text.contains("pendulum piece"), "{text}");
+    assert!(text.contains("° (") && text.contains(" rad)"), "{text}");
+    let v: Value = serde_json::from_str(&run(&["plan", scen, "--json"])).expect("JSON");
+    let cusps = v["cusps"].as_u64().expect("cusps");
+    assert_eq!(text.matches("cusp  at").count() as u64, cusps, "{text}");
+    assert_eq!(
+        v["trajectory"]["cusps"].as_array().map(|c| c.len() as u64),
+        Some(cusps)
+    );
+}

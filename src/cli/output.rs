@@ -242,3 +242,60 @@ pub(crate) fn envelope(command: &str, body: Value) -> Value {
     }
     Value::Object(m)
 }
+
+/// A heading in degrees and radians, e.g. `+45.0° (+0.7854 rad)`.
+pub(crate) fn heading(theta: f64) -> String {
+    let d = theta.to_degrees();
+    // No "-0.0°" for a heading that rounds to zero.
+    let d = if d.abs() < 0.05 { 0.0 } else { d };
+    let r = if theta.abs() < 5e-5 { 0.0 } else { theta };
+    format!("{d:+.1}° ({r:+.4} rad)")
+}
+
+/// The manoeuvres of a trajectory (one per gear run: gear, length, turn)
+/// and the waypoints at the cusps, as text lines.
+pub(crate) fn manoeuvres(tr: &Trajectory) -> String {
+    let s = tr.samples();
+    let mut o = String::new();
+    let (Some(first), Some(last)) = (s.first(), s.last()) else {
+        return o;
+    };
+    let _ = writeln!(
+        o,
+        "  start     ({:.3}, {:.3}) m, heading {}",
+        first.x,
+        first.y,
+        heading(first.theta)
+    );
+    let mut bounds: Vec<usize> = vec![0];
+    bounds.extend(tr.cusps().iter().copied());
+    bounds.push(s.len());
+    for (k, w) in bounds.windows(2).enumerate() {
+        let (a, b) = (&s[w[0]], &s[w[1] - 1]);
+        let gear = if a.gear > 0 { "forward" } else { "reverse" };
+        let _ = writeln!(
+            o,
+            "  {:>2}  {gear:<8} {:>9.3} m  turn {}",
+            k + 1,
+            b.s - a.s,
+            heading(b.theta - a.theta)
+        );
+        if w[1] < s.len() {
+            let _ = writeln!(
+                o,
+                "      cusp  at ({:.3}, {:.3}) m, heading {}",
+                b.x,
+                b.y,
+                heading(b.theta)
+            );
+        }
+    }
+    let _ = writeln!(
+        o,
+        "  end       ({:.3}, {:.3}) m, heading {}",
+        last.x,
+        last.y,
+        heading(last.theta)
+    );
+    o
+}

@@ -154,7 +154,7 @@ fn print_car(args: &Args, sc: &Scenario, method: CarMethod, p: &CarPlan) -> anyh
                 "method": method.name(),
                 "length": p.length,
                 "initial_length": p.initial_length,
-                "cusps": p.cusps,
+                "cusps": tr.cusps().len(),
                 "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
                 "goal_error": end.distance(goal),
                 "seconds": p.seconds,
@@ -172,13 +172,16 @@ fn print_car(args: &Args, sc: &Scenario, method: CarMethod, p: &CarPlan) -> anyh
             sc.name,
             p.length,
             p.initial_length,
-            p.cusps,
+            tr.cusps().len(),
             p.clearance.sampled,
             p.clearance.certified,
             p.end_pose().distance(sc.goal.pose),
             p.seconds * 1e3,
             if p.timed_out { " (time limit)" } else { "" }
         );
+        s += "manoeuvres (gear, length, turn) and waypoints at the cusps:\n";
+        s += &crate::cli::output::manoeuvres(&tr);
+        s += "pieces (start x, y in m, heading in rad; word; length in m):\n";
         for x in &p.pieces {
             s += &format!(
                 "  from ({:.3}, {:.3}, {:.4})  {:<12} {:.3}\n",
@@ -337,7 +340,7 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
                 "method": p.method,
                 "cost": p.cost,
                 "initial_cost": p.initial_cost,
-                "cusps": p.cusps,
+                "cusps": tr.cusps().len(),
                 "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
                 "joint_clearance": p.joint_clearance,
                 "goal_error": p.goal_error,
@@ -357,7 +360,7 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
             p.method,
             p.cost,
             p.initial_cost,
-            p.cusps,
+            tr.cusps().len(),
             p.clearance.sampled,
             p.clearance.certified,
             p.joint_clearance,
@@ -365,16 +368,11 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
             p.seconds * 1e3,
             if p.timed_out { " (time limit)" } else { "" }
         );
-        for m in &p.motions {
-            s += &match m {
-                Motion::Constant { u1, u2, duration } => {
-                    format!("  constant  u = ({u1:+.3}, {u2:+.3})  for {duration:.3}\n")
-                }
-                Motion::Steered(x) => {
-                    format!("  steered   pendulum piece     for {:.3}\n", x.length)
-                }
-            };
-        }
+        s += &format!(
+            "manoeuvres (gear, length, turn) and waypoints at the cusps ({} motions):\n",
+            p.motions.len()
+        );
+        s += &crate::cli::output::manoeuvres(&tr);
         s
     };
     let mut out = std::io::stdout().lock();

@@ -632,3 +632,98 @@ impl Trajectory {
         worst - SLACK
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Rng;
+
+    fn st(length: f64, gear: i8) -> Stretch {
+        Stretch { length, gear }
+    }
+
+    #[test]
+    fn negligible_gear_runs_take_their_neighbours_gear() {
+        assert_eq!(felt_gears(&[st(1.0, 1), st(4.4e-15, -1)]), [1, 1]);
+        assert_eq!(felt_gears(&[st(1e-12, -1), st(1.0, 1)]), [1, 1]);
+        assert_eq!(
+            felt_gears(&[st(1.0, 1), st(1e-10, -1), st(1.0, 1)]),
+            [1, 1, 1]
+        );
+        assert_eq!(
+            felt_gears(&[st(1.0, 1), st(1e-3, -1), st(1.0, 1)]),
+            [1, -1, 1]
+        );
+        // Two short pieces of one run that together are long count.
+        assert_eq!(
+            felt_gears(&[st(1.0, 1), st(6e-10, -1), st(6e-10, -1)]),
+            [1, -1, -1]
+        );
+    }
+
+    /// Straight stretches with random gears and lengths: spacing, cusps and
+    /// the limits under random limits (200 seeded cases).
+    #[test]
+    fn grid_cusps_and_limits_on_random_stretches() {
+        let mut rng = Rng::new(5);
+        for case in 0..200 {
+            let n = 1 + (rng.uniform(0.0, 5.0) as usize);
+            let stretches: Vec<Stretch> = (0..n)
+                .map(|_| {
+                    st(
+                        rng.uniform(0.0, 3.0),
+                        if rng.uniform(0.0, 1.0) < 0.5 { 1 } else { -1 },
+                    )
+                })
+                .collect();
+            let ds = rng.uniform(0.05, 0.7);
+            let mut tr = Trajectory::build(&stretches, ds, |_, _| {
+                Ok::<_, std::convert::Infallible>(Point::new(0.0, 0.0, 0.0, 0.5))
+            })
+            .unwrap();
+            let s = tr.samples();
+            let total: f64 = stretches.iter().map(|x| x.length).sum();
+            assert!((s[s.len() - 1].s - total).abs() <= 1e-12 * (1.0 + total));
+            for w in s.windows(2) {
+                assert!(
+                    w[1].s >= w[0].s && w[1].s - w[0].s <= ds * (1.0 + 1e-12),
+                    "case {case}"
+                );
+            }
+            let felt = felt_gears(&stretches);
+            let changes = felt.windows(2).filter(|w| w[0] != w[1]).count();
+            assert_eq!(tr.cusps().len(), changes, "case {case}");
+            let limits = Limits {
+                v_forward: rng.uniform(0.1, 3.0),
+                v_reverse: rng.uniform(0.1, 3.0),
+                a_max: rng.uniform(0.1, 3.0),
+                a_lateral: rng.uniform(0.1, 3.0),
+                steer_rate: rng.uniform(0.1, 3.0),
+                yaw_rate: rng.uniform(0.1, 3.0),
+            };
+            tr.time_parametrize(&limits).unwrap();
+            assert!(tr.limit_violation(&limits) <= 0.0, "case {case}");
+            for w in tr.samples().windows(2) {
+                assert!(w[1].t >= w[0].t);
+            }
+        }
+        let bad = Limits {
+            a_max: f64::NAN,
+            ..Limits::default()
+        };
+        let mut tr = Trajectory::build(&[st(1.0, 1)], 0.1, |_, _| {
+            Ok::<_, std::convert::Infallible>(Point::new(0.0, 0.0, 0.0, 0.0))
+        })
+        .unwrap();
+        assert!(matches!(
+            tr.time_parametrize(&bad),
+            Err(TrajectoryError::InvalidInput { name: "a_max", .. })
+        ));
+        assert!(
+            Trajectory::build(&[st(1.0, 1)], 0.0, |_, _| {
+                Ok::<_, std::convert::Infallible>(Point::new(0.0, 0.0, 0.0, 0.0))
+            })
+            .is_err()
+        );
+    }
+}

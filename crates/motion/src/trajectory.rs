@@ -52,3 +52,40 @@ impl Plan {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::{Options, Plan, car};
+    use hitch_car::Pose;
+    use hitch_world::{Footprint, Obstacle, World};
+
+    /// A car plan around a rock: the trajectory starts and ends at the
+    /// plan's ends, its length is the plan's, and its cusps are gear
+    /// changes of at least `MIN_RUN`.
+    #[test]
+    fn a_car_plan_as_a_trajectory() {
+        let mut world = World::new([0.0, 0.0, 30.0, 20.0]).unwrap();
+        world
+            .add(
+                Obstacle::Disk {
+                    center: [15.0, 6.0],
+                    radius: 3.0,
+                },
+                "rock",
+            )
+            .unwrap();
+        let body = Footprint::Rectangle {
+            length: 2.0,
+            width: 1.0,
+            rear_overhang: 0.5,
+        };
+        let (a, b) = (Pose::new(4.0, 6.0, 0.0), Pose::new(26.0, 6.0, 0.0));
+        let p = car::plan_car(&world, &body, 2.0, a, b, &Options::default()).unwrap();
+        let tr = Plan::Car(p.clone()).trajectory(0.25).unwrap();
+        let (first, last) = (tr.samples()[0], *tr.samples().last().unwrap());
+        assert!((first.x - a.x).hypot(first.y - a.y) < 1e-12);
+        assert!((last.x - b.x).hypot(last.y - b.y) < 1e-6);
+        assert!((tr.length() - p.length).abs() <= 1e-9 * (1.0 + p.length));
+        assert!(tr.cusps().len() <= p.cusps);
+    }
+}

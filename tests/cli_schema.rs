@@ -301,3 +301,30 @@ fn plan_text_lists_manoeuvres_and_cusp_waypoints() {
         Some(cusps)
     );
 }
+
+/// Every subcommand's `--help` ends with an example, and the trajectory
+/// flags name their units.
+#[test]
+fn every_help_has_an_example() {
+    for c in [
+        "elliptic",
+        "simulate",
+        "dubins",
+        "markov",
+        "reeds-shepp",
+        "engel",
+        "paper",
+        "park",
+        "repark",
+        "se2",
+        "elastica",
+        "plan",
+    ] {
+        let h = run(&[c, "--help"]);
+        assert!(h.contains("Example:\n  hitch "), "{c}: {h}");
+    }
+    let h = run(&["reeds-shepp", "--help"]);
+    for unit in ["--ds <METRES>", "--v-max <M_PER_S>", "--a-max <M_PER_S2>"] {
+        assert!(h.contains(unit), "{unit}: {h}");
+    }
+}

@@ -28,38 +28,60 @@ pub(crate) struct Cli {
 enum Command {
     /// Print a table of Jacobi elliptic functions and integrals.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = "Example:\n  hitch elliptic --mc 1e-12 --u 0,1,10")]
     Elliptic(elliptic::Args),
     /// Simulate the robot with a trailer under a control table (JSON or CSV).
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = "Example:\n  hitch simulate controls.csv --lr 1 --lt 2 --json")]
     Simulate(simulate::Args),
     /// Shortest forward path of the car between two poses (Dubins).
     #[command(allow_negative_numbers = true)]
+    #[command(
+        after_help = "Example:\n  hitch dubins --from 0,0,0 --to 3,1,pi/2 --radius 1 --svg dubins.svg"
+    )]
     Dubins(car::Args),
     /// Shortest forward path of the car to a point, final heading free (Markov).
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = "Example:\n  hitch markov --from 0,0,0 --to 3,-2 --radius 1")]
     Markov(car::Args),
     /// Shortest path of the car driving forward and backward (Reeds–Shepp).
     #[command(allow_negative_numbers = true)]
+    #[command(
+        after_help = "Example:\n  hitch reeds-shepp --to -1,2,pi/3 --ds 0.05 --format csv > path.csv"
+    )]
     ReedsShepp(car::RsArgs),
     /// Optimal geodesic of the Engel group from 0 to a point x,y,z,v.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = "Example:\n  hitch engel --to 1,0.5,0.3,0.2 --svg engel.svg")]
     Engel(engel::Args),
     /// The seed paper's eight examples: table (Markdown, JSON) and SVGs.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = "Example:\n  hitch paper --out paper/")]
     Paper(paper::Args),
     /// Plan a motion of the robot with a trailer between two poses.
     #[command(allow_negative_numbers = true)]
+    #[command(
+        after_help = "Example:\n  hitch park --lr 1 --lt 4 --from 0,0,0,pi/3 --to -1,1,pi/2,0 --format json --v-max 0.5"
+    )]
     Park(park::Args),
     /// Change the trailer angle only (x = y = θ = 0 at both ends).
     #[command(allow_negative_numbers = true)]
+    #[command(
+        after_help = "Example:\n  hitch repark --lr 0 --lt 2 --from-phi pi/4 --to-phi pi/2 --svg repark.svg"
+    )]
     Repark(park::RepArgs),
     /// Optimal differential-drive path (sub-Riemannian geodesic on SE(2)).
+    #[command(after_help = "Example:\n  hitch se2 --to 0,1,0 --json")]
     Se2(se2::Se2Args),
     /// Optimal Euler elastica of a given length (minimum ∫u²).
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = "Example:\n  hitch elastica --to 0.5,0,0 --length 1 --svg elastica.svg")]
     Elastica(se2::ElasticaArgs),
     /// Plan a collision-free path among obstacles from a scenario file (TOML).
     #[command(allow_negative_numbers = true)]
+    #[command(
+        after_help = "Example:\n  hitch plan scenarios/parallel_parking.toml --svg plan.svg --ds 0.1 --format csv"
+    )]
     Plan(plan::Args),
 }
 

@@ -75,6 +75,20 @@ pub struct Scene {
     bbox: Option<[f64; 4]>,
 }
 
+/// A tick label with `digits` decimals; a value that rounds to zero is
+/// written without sign (never "-0").
+fn tick(v: f64, digits: usize) -> String {
+    let t = format!("{v:.digits$}");
+    if t.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        t.trim_start_matches('-').to_string()
+    } else {
+        t
+    }
+}
+
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -332,11 +346,10 @@ impl Scene {
             );
             let _ = writeln!(
                 labels,
-                r##"<text x="{:.2}" y="{:.2}" fill="#888" text-anchor="middle">{:.*}</text>"##,
+                r##"<text x="{:.2}" y="{:.2}" fill="#888" text-anchor="middle">{}</text>"##,
                 sx(gx),
                 sy(y0) + 15.0,
-                digits,
-                gx
+                tick(gx, digits)
             );
             gx += step;
         }
@@ -350,10 +363,9 @@ impl Scene {
             );
             let _ = writeln!(
                 labels,
-                r##"<text x="3" y="{:.2}" fill="#888">{:.*}</text>"##,
+                r##"<text x="3" y="{:.2}" fill="#888">{}</text>"##,
                 sy(gy) - 3.0,
-                digits,
-                gy
+                tick(gy, digits)
             );
             gy += step;
         }
@@ -575,5 +587,24 @@ mod tests {
         assert!(svg.contains(r#"<svg x="300.0" y="0" "#));
         assert_eq!(svg.matches("<svg").count(), 3);
         assert_eq!(svg.matches("</svg>").count(), 3);
+    }
+}
+
+#[cfg(test)]
+mod tick_tests {
+    use super::*;
+
+    #[test]
+    fn no_negative_zero_tick_labels() {
+        assert_eq!(tick(-1e-17, 1), "0.0");
+        assert_eq!(tick(-0.0, 0), "0");
+        assert_eq!(tick(-0.5, 1), "-0.5");
+        let mut scene = Scene::new();
+        scene.line((-1.3, -0.7), (2.1, 1.9), "#000000", 0.05, false);
+        let svg = scene.to_svg(600.0);
+        assert!(
+            !svg.contains(">-0<") && !svg.contains(">-0.0<") && !svg.contains(">-0.00<"),
+            "{svg}"
+        );
     }
 }

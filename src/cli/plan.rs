@@ -52,6 +52,8 @@ pub(crate) struct Args {
     /// steering (Reeds–Shepp for a car), then shortcuts.
     #[arg(long, value_name = "METHOD")]
     pub(crate) method: Option<String>,
+    #[command(flatten)]
+    pub(crate) traj: crate::cli::output::TrajArgs,
 }
 
 /// Run `hitch plan`.
@@ -127,7 +129,12 @@ fn print_car(args: &Args, sc: &Scenario, method: CarMethod, p: &CarPlan) -> anyh
     if let Some(file) = &args.svg {
         std::fs::write(file, draw(sc, p)).with_context(|| format!("writing {}", file.display()))?;
     }
-    let text = if args.json {
+    let format = args.traj.format(args.json);
+    let tr = args.traj.timed(p.resample(args.traj.ds)?)?;
+    if format == crate::cli::output::Format::Csv {
+        return write_out(&crate::cli::output::trajectory_csv(&tr));
+    }
+    let text = if format == crate::cli::output::Format::Json {
         let poses: Vec<[f64; 3]> = p
             .sample(0.05)?
             .into_iter()
@@ -141,46 +148,50 @@ fn print_car(args: &Args, sc: &Scenario, method: CarMethod, p: &CarPlan) -> anyh
                     "start": [x.start().x, x.start().y, x.start().theta],
                     "word": x.word().as_str(),
                     "length": x.length(),
-                    "segments": x.segments().iter().map(|s| json!({
-                        "steer": s.steer.letter().to_string(),
-                        "gear": if s.gear == Gear::Forward { 1 } else { -1 },
-                        "length": s.length,
-                    })).collect::<Vec<_>>(),
+                    "segments": crate::cli::output::car_segments(x),
                 })
             })
             .collect();
         let end = p.end_pose();
         let goal = sc.goal.pose;
-        serde_json::to_string_pretty(&json!({
-            "scenario": sc.name,
-            "seed": args.seed,
-            "method": method.name(),
-            "length": p.length,
-            "initial_length": p.initial_length,
-            "cusps": p.cusps,
-            "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
-            "goal_error": end.distance(goal),
-            "seconds": p.seconds,
-            "timed_out": p.timed_out,
-            "steer_calls": p.steer_calls,
-            "shortcuts": p.shortcuts,
-            "holonomic": p.holonomic,
-            "pieces": pieces,
-            "poses": poses,
-        }))? + "\n"
+        serde_json::to_string_pretty(&crate::cli::output::envelope(
+            "plan",
+            json!({
+                "vehicle": "car",
+                "trajectory": crate::cli::output::trajectory(&tr, &args.traj.limits()),
+                "scenario": sc.name,
+                "seed": args.seed,
+                "method": method.name(),
+                "length": p.length,
+                "initial_length": p.initial_length,
+                "cusps": tr.cusps().len(),
+                "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
+                "goal_error": end.distance(goal),
+                "seconds": p.seconds,
+                "timed_out": p.timed_out,
+                "steer_calls": p.steer_calls,
+                "shortcuts": p.shortcuts,
+                "holonomic": p.holonomic,
+                "pieces": pieces,
+                "poses": poses,
+            }),
+        ))? + "\n"
     } else {
         let mut s = format!(
             "{}: length {:.3} m (before shortcuts {:.3}), {} cusps, clearance {:.3} m sampled / ≥ {:.3} m certified, goal error {:.1e}, {:.1} ms{}\n",
             sc.name,
             p.length,
             p.initial_length,
-            p.cusps,
+            tr.cusps().len(),
             p.clearance.sampled,
             p.clearance.certified,
             p.end_pose().distance(sc.goal.pose),
             p.seconds * 1e3,
             if p.timed_out { " (time limit)" } else { "" }
         );
+        s += "manoeuvres (gear, length, turn) and waypoints at the cusps:\n";
+        s += &crate::cli::output::manoeuvres(&tr);
+        s += "pieces (start x, y in m, heading in rad; word; length in m):\n";
         for x in &p.pieces {
             s += &format!(
                 "  from ({:.3}, {:.3}, {:.4})  {:<12} {:.3}\n",
@@ -305,7 +316,12 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
         std::fs::write(file, draw_trailer(sc, p, &samples)?)
             .with_context(|| format!("writing {}", file.display()))?;
     }
-    let text = if args.json {
+    let format = args.traj.format(args.json);
+    let tr = args.traj.timed(p.resample(args.traj.ds)?)?;
+    if format == crate::cli::output::Format::Csv {
+        return write_out(&crate::cli::output::trajectory_csv(&tr));
+    }
+    let text = if format == crate::cli::output::Format::Json {
         let motions: Vec<_> = p
             .motions
             .iter()
@@ -324,24 +340,29 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
             .iter()
             .map(|(t, q)| [*t, q.x, q.y, q.theta, q.phi])
             .collect();
-        serde_json::to_string_pretty(&json!({
-            "scenario": sc.name,
-            "seed": args.seed,
-            "method": p.method,
-            "cost": p.cost,
-            "initial_cost": p.initial_cost,
-            "cusps": p.cusps,
-            "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
-            "joint_clearance": p.joint_clearance,
-            "goal_error": p.goal_error,
-            "seconds": p.seconds,
-            "timed_out": p.timed_out,
-            "steer_calls": p.steer_calls,
-            "expansions": p.expansions,
-            "shortcuts": p.shortcuts,
-            "motions": motions,
-            "poses": poses,
-        }))? + "\n"
+        serde_json::to_string_pretty(&crate::cli::output::envelope(
+            "plan",
+            json!({
+                "vehicle": "trailer",
+                "trajectory": crate::cli::output::trajectory(&tr, &args.traj.limits()),
+                "scenario": sc.name,
+                "seed": args.seed,
+                "method": p.method,
+                "cost": p.cost,
+                "initial_cost": p.initial_cost,
+                "cusps": tr.cusps().len(),
+                "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
+                "joint_clearance": p.joint_clearance,
+                "goal_error": p.goal_error,
+                "seconds": p.seconds,
+                "timed_out": p.timed_out,
+                "steer_calls": p.steer_calls,
+                "expansions": p.expansions,
+                "shortcuts": p.shortcuts,
+                "motions": motions,
+                "poses": poses,
+            }),
+        ))? + "\n"
     } else {
         let mut s = format!(
             "{}: {}, cost {:.3} (before shortcuts {:.3}), {} cusps, clearance {:.3} m sampled / ≥ {:.3} m certified, joint ≥ {:.3} rad from the limit, goal error {:.1e}, {:.1} ms{}\n",
@@ -349,7 +370,7 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
             p.method,
             p.cost,
             p.initial_cost,
-            p.cusps,
+            tr.cusps().len(),
             p.clearance.sampled,
             p.clearance.certified,
             p.joint_clearance,
@@ -357,16 +378,11 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
             p.seconds * 1e3,
             if p.timed_out { " (time limit)" } else { "" }
         );
-        for m in &p.motions {
-            s += &match m {
-                Motion::Constant { u1, u2, duration } => {
-                    format!("  constant  u = ({u1:+.3}, {u2:+.3})  for {duration:.3}\n")
-                }
-                Motion::Steered(x) => {
-                    format!("  steered   pendulum piece     for {:.3}\n", x.length)
-                }
-            };
-        }
+        s += &format!(
+            "manoeuvres (gear, length, turn) and waypoints at the cusps ({} motions):\n",
+            p.motions.len()
+        );
+        s += &crate::cli::output::manoeuvres(&tr);
         s
     };
     let mut out = std::io::stdout().lock();
@@ -473,5 +489,15 @@ impl Bar {
 
     fn done(&self) {
         self.bar.finish_and_clear();
+    }
+}
+
+/// Write to stdout; a closed pipe (`| head`) is not an error.
+fn write_out(text: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => Ok(r?),
     }
 }

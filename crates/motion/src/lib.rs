@@ -87,6 +87,7 @@ mod open;
 mod options;
 mod rrt_connect;
 mod shortcut;
+mod trajectory;
 
 pub mod car;
 pub mod hybrid;

@@ -9,3 +9,4 @@ mod random;
 mod short_arcs;
 mod steer;
 mod time_optimal;
+mod trajectory;

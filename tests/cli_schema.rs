@@ -176,6 +176,23 @@ fn every_subcommand_json_follows_the_schema() {
     json_of("engel", &["--to", "1,0.5,0.3,0.2"]);
     json_of("se2", &["--to", "0,1,0"]);
     json_of("elastica", &["--to", "0.5,0,0", "--length", "1"]);
+    json_of(
+        "time-optimal",
+        &["--from", "0,0,0,0", "--to", "0.6,0.3,0.2,0.1"],
+    );
+    json_of(
+        "park",
+        &[
+            "--lr",
+            "0",
+            "--lt",
+            "2",
+            "--to",
+            "-0.2,0.1,0.1,0",
+            "--steer",
+            "sinusoidal",
+        ],
+    );
     let rp = json_of(
         "repark",
         &[
@@ -319,6 +336,7 @@ fn every_help_has_an_example() {
         "se2",
         "elastica",
         "plan",
+        "time-optimal",
     ] {
         let h = run(&[c, "--help"]);
         assert!(h.contains("Example:\n  hitch "), "{c}: {h}");

@@ -20,8 +20,8 @@ fn run_json(args: &[&str]) -> serde_json::Value {
 }
 
 fn pose(v: &serde_json::Value) -> TrailerPose {
-    let a: Vec<f64> = serde_json::from_value(v.clone()).unwrap();
-    TrailerPose::new(a[0], a[1], a[2], a[3])
+    let c = |k: &str| v[k].as_f64().unwrap();
+    TrailerPose::new(c("x"), c("y"), c("theta"), c("phi"))
 }
 
 #[test]
@@ -43,7 +43,8 @@ fn park_steer_reaches_the_goal() {
         ]);
         assert_eq!(v["stop"], "converged", "{steer}: {}", v["stop"]);
         assert!(v["error"].as_f64().unwrap() <= 1e-9);
-        let path = v["path"].as_array().unwrap();
+        assert_eq!(v["schema"], "hitch/1");
+        let path = v["samples"]["rows"].as_array().unwrap();
         let last: Vec<f64> = serde_json::from_value(path[path.len() - 1].clone()).unwrap();
         let end = TrailerPose::new(last[1], last[2], last[3], last[4]);
         assert!(end.error_to(&pose(&v["goal"])) <= 1e-9);

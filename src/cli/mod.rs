@@ -86,7 +86,10 @@ enum Command {
     )]
     Plan(plan::Args),
     /// Time-optimal motion of the trailer (l_r = 0, l_t = 1, |u₁|, |u₂| ≤ 1).
-    #[command(allow_negative_numbers = true)]
+    #[command(
+        allow_negative_numbers = true,
+        after_help = "Example:\n  hitch time-optimal --from 0,0,0,0 --to 0.6,0.3,0.2,0.1 --json --svg to.svg"
+    )]
     TimeOptimal(time_optimal::Args),
 }
 

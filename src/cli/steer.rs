@@ -13,7 +13,7 @@ use serde_json::json;
 use crate::cli::park::{Common, SteerArg};
 
 fn pose_json(q: &TrailerPose) -> serde_json::Value {
-    json!([q.x, q.y, q.theta, q.phi])
+    super::output::trailer_pose(q.x, q.y, q.theta, q.phi)
 }
 
 /// Steer with Laumond's method `arg` and print the plan (the same JSON keys
@@ -77,24 +77,27 @@ pub(crate) fn run(
                 }
             }
         }
-        let v = json!({
-            "robot": {"l_r": robot.l_r(), "l_t": robot.l_t()},
-            "start": pose_json(&q0),
-            "goal": pose_json(&q1),
-            "reached": pose_json(&p.reached),
-            "error": p.error,
-            "cost": f.cost,
-            "box_time": f.box_time,
-            "method": method.name(),
-            "iterations": p.iterations,
-            "stop": p.stop,
-            "history": p.history,
-            "pieces": p.law.len(),
-            "cusps": f.cusps,
-            "max_abs_phi": max_phi,
-            "controls": {"t": t, "u1": u1, "u2": u2},
-            "path": path,
-        });
+        let v = super::output::envelope(
+            "park",
+            json!({
+                "robot": {"l_r": robot.l_r(), "l_t": robot.l_t()},
+                "start": pose_json(&q0),
+                "goal": pose_json(&q1),
+                "reached": pose_json(&p.reached),
+                "error": p.error,
+                "cost": f.cost,
+                "box_time": f.box_time,
+                "method": method.name(),
+                "iterations": p.iterations,
+                "stop": p.stop,
+                "history": p.history,
+                "pieces": p.law.len(),
+                "cusps": f.cusps,
+                "max_abs_phi": max_phi,
+                "controls": {"t": t, "u1": u1, "u2": u2},
+                "samples": {"columns": ["t", "x", "y", "theta", "phi"], "rows": path},
+            }),
+        );
         println!("{}", serde_json::to_string(&v)?);
     } else {
         println!("robot      l_r = {}, l_t = {}", robot.l_r(), robot.l_t());

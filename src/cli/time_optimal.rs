@@ -34,7 +34,7 @@ pub(crate) struct Args {
 }
 
 fn pose_json(q: &TrailerPose) -> serde_json::Value {
-    json!([q.x, q.y, q.theta, q.phi])
+    super::output::trailer_pose(q.x, q.y, q.theta, q.phi)
 }
 
 /// Run `hitch time-optimal`.
@@ -74,21 +74,24 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     }
     let p = &r.pontryagin;
     if a.json {
-        let v = json!({
-            "robot": {"l_r": 0.0, "l_t": 1.0},
-            "start": pose_json(&q0),
-            "goal": pose_json(&q1),
-            "reached": pose_json(&r.reached),
-            "error": r.error,
-            "time": r.time,
-            "lower_bound": r.lower_bound,
-            "sr_time": r.sr_time,
-            "structure": r.structure_text(),
-            "controls": {"dt": r.time / r.controls.len() as f64,
-                "u1": r.controls.iter().map(|u| u.0).collect::<Vec<_>>(),
-                "u2": r.controls.iter().map(|u| u.1).collect::<Vec<_>>()},
-            "pontryagin": p,
-        });
+        let v = super::output::envelope(
+            "time-optimal",
+            json!({
+                "robot": {"l_r": 0.0, "l_t": 1.0},
+                "start": pose_json(&q0),
+                "goal": pose_json(&q1),
+                "reached": pose_json(&r.reached),
+                "error": r.error,
+                "time": r.time,
+                "lower_bound": r.lower_bound,
+                "sr_time": r.sr_time,
+                "structure": r.structure_text(),
+                "controls": {"dt": r.time / r.controls.len() as f64,
+                    "u1": r.controls.iter().map(|u| u.0).collect::<Vec<_>>(),
+                    "u2": r.controls.iter().map(|u| u.1).collect::<Vec<_>>()},
+                "pontryagin": p,
+            }),
+        );
         println!("{}", serde_json::to_string(&v)?);
     } else {
         println!("robot      l_r = 0, l_t = 1, (u1, u2) in [-1, 1]^2");

@@ -104,10 +104,18 @@ fn a_sealed_corridor_is_no_path() {
         time_limit: Some(3.0),
         ..Options::default()
     };
-    assert!(matches!(
-        plan_scenario(&sc, &o),
-        Err(hitch_motion::Error::NoPath { .. })
-    ));
+    // Either the cascade's "no path" (the time limit before any path) or
+    // Hybrid A*'s proof that none exists at its resolution.
+    let r = plan_scenario(&sc, &o);
+    assert!(
+        matches!(
+            r,
+            Err(hitch_motion::Error::NoPath { .. })
+                | Err(hitch_motion::Error::NoPathAtResolution { .. })
+        ),
+        "{:?}",
+        r.as_ref().err()
+    );
 }
 
 /// A time limit too short for a first path is a clear error.

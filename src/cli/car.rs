@@ -10,18 +10,21 @@ use anyhow::{Context, bail};
 use hitch_car::reeds_shepp::Cost;
 use hitch_car::{Gear, Model, Path, Pose, dubins, reeds_shepp, svg};
 
-use crate::cli::common::{parse_number, parse_tuple};
+use crate::cli::common::{
+    COORD_MAX, LENGTH_MIN, check_abs, check_pose, check_range, parse_number, parse_tuple,
+};
 
 /// Arguments shared by the three car commands.
 #[derive(clap::Args, Debug)]
 pub(crate) struct Args {
-    /// Start pose `x,y,θ` (radians; `pi/2` accepted).
+    /// Start pose `x,y,θ` (radians; `pi/2` accepted); |x|, |y| ≤ 1e6, |θ| ≤ 1e6.
     #[arg(long, default_value = "0,0,0", allow_hyphen_values = true)]
     pub(crate) from: String,
     /// Goal pose `x,y,θ` (for `markov`: a point `x,y`; a θ given is ignored).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) to: String,
-    /// Minimal turning radius R > 0.
+    /// Minimal turning radius R in [1e-6, 1e6] (the goal's offset from the
+    /// start 0 or at least 1e-6 R).
     #[arg(long, default_value = "1", allow_hyphen_values = true)]
     pub(crate) radius: String,
     /// Print JSON instead of text.
@@ -40,17 +43,37 @@ pub(crate) struct Args {
 pub(crate) struct RsArgs {
     #[command(flatten)]
     pub(crate) common: Args,
-    /// Cost factor on reverse length (1 = plain length).
+    /// Cost factor on reverse length (1 = plain length), in [1e-6, 1e6].
     #[arg(long, default_value = "1", allow_hyphen_values = true)]
     pub(crate) reverse_factor: String,
-    /// Cost penalty per gear change (cusp), in length units.
+    /// Cost penalty per gear change (cusp), in length units, in [0, 1e6].
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
     pub(crate) gear_change: String,
 }
 
-fn pose(s: &str) -> anyhow::Result<Pose> {
-    let [x, y, t] = parse_tuple::<3>(s)?;
+/// Parse a pose given with `flag` and check it is in the domain.
+fn pose_of(flag: &str, s: &str) -> anyhow::Result<Pose> {
+    let [x, y, t] = check_pose(flag, parse_tuple::<3>(s)?)?;
     Ok(Pose::new(x, y, t))
+}
+
+/// The radius, in `[1e-6, 1e6]`.
+fn radius(s: &str) -> anyhow::Result<f64> {
+    check_range("--radius", parse_number(s)?, LENGTH_MIN, COORD_MAX)
+}
+
+/// The goal's offset from the start is 0 or at least `1e-6 R`: below that
+/// the query is at the crate's tolerance (`1e-10 R`), and a shortest path
+/// there would be decided by rounding.
+fn check_offset(dx: f64, dy: f64, r: f64) -> anyhow::Result<()> {
+    let d = dx.hypot(dy);
+    if d > 0.0 && d < LENGTH_MIN * r {
+        bail!(
+            "--to: the goal is {d:e} from the start, below the domain's 1e-6 R = {:e} (0 or at least 1e-6 R)",
+            LENGTH_MIN * r
+        );
+    }
+    Ok(())
 }
 
 fn report(
@@ -137,10 +160,11 @@ fn print_path(o: &mut String, p: &Path, goal: Option<Pose>) {
 /// `hitch dubins`.
 pub(crate) fn run_dubins(args: Args) -> anyhow::Result<()> {
     let (s, g, r) = (
-        pose(&args.from)?,
-        pose(&args.to)?,
-        parse_number(&args.radius)?,
+        pose_of("--from", &args.from)?,
+        pose_of("--to", &args.to)?,
+        radius(&args.radius)?,
     );
+    check_offset(g.x - s.x, g.y - s.y, r)?;
     let best = dubins::shortest(s, g, r)?;
     let all = if args.all {
         dubins::candidates(s, g, r)?.to_vec()
@@ -153,8 +177,8 @@ pub(crate) fn run_dubins(args: Args) -> anyhow::Result<()> {
 
 /// `hitch markov`.
 pub(crate) fn run_markov(args: Args) -> anyhow::Result<()> {
-    let s = pose(&args.from)?;
-    let r = parse_number(&args.radius)?;
+    let s = pose_of("--from", &args.from)?;
+    let r = radius(&args.radius)?;
     let (x, y) = match parse_tuple::<2>(&args.to) {
         Ok([x, y]) => (x, y),
         Err(_) => match parse_tuple::<3>(&args.to) {
@@ -165,6 +189,9 @@ pub(crate) fn run_markov(args: Args) -> anyhow::Result<()> {
             ),
         },
     };
+    check_abs("--to x", x, COORD_MAX)?;
+    check_abs("--to y", y, COORD_MAX)?;
+    check_offset(x - s.x, y - s.y, r)?;
     let best = dubins::shortest_to_point(s, x, y, r)?;
     let all = if args.all {
         hitch_car::markov::candidates(s, x, y, r)?.to_vec()
@@ -178,10 +205,25 @@ pub(crate) fn run_markov(args: Args) -> anyhow::Result<()> {
 /// `hitch reeds-shepp`.
 pub(crate) fn run_reeds_shepp(args: RsArgs) -> anyhow::Result<()> {
     let a = &args.common;
-    let (s, g, r) = (pose(&a.from)?, pose(&a.to)?, parse_number(&a.radius)?);
+    let (s, g, r) = (
+        pose_of("--from", &a.from)?,
+        pose_of("--to", &a.to)?,
+        radius(&a.radius)?,
+    );
+    check_offset(g.x - s.x, g.y - s.y, r)?;
     let cost = Cost {
-        reverse_factor: parse_number(&args.reverse_factor)?,
-        gear_change: parse_number(&args.gear_change)?,
+        reverse_factor: check_range(
+            "--reverse-factor",
+            parse_number(&args.reverse_factor)?,
+            LENGTH_MIN,
+            COORD_MAX,
+        )?,
+        gear_change: check_range(
+            "--gear-change",
+            parse_number(&args.gear_change)?,
+            0.0,
+            COORD_MAX,
+        )?,
     };
     let best = reeds_shepp::shortest_with_cost(s, g, r, cost)?;
     let all = if a.all {

@@ -51,6 +51,44 @@ pub(crate) fn parse_number(p: &str) -> anyhow::Result<f64> {
     Ok(v)
 }
 
+/// Largest magnitude of a coordinate or length on the command line (the
+/// problem's scale is 1; see each command's help).
+pub(crate) const COORD_MAX: f64 = 1e6;
+/// Smallest positive length (a turning radius, a link) on the command line.
+pub(crate) const LENGTH_MIN: f64 = 1e-6;
+/// Largest magnitude of a heading or joint angle, in radians (reduced once,
+/// at full precision, inside it).
+pub(crate) const ANGLE_MAX: f64 = 1e6;
+
+/// `Ok(value)` if `lo ≤ value ≤ hi`, else an error naming the flag, the
+/// value and the domain.
+pub(crate) fn check_range(flag: &str, value: f64, lo: f64, hi: f64) -> anyhow::Result<f64> {
+    if (lo..=hi).contains(&value) {
+        Ok(value)
+    } else {
+        bail!("{flag} {value}: outside the domain [{lo:e}, {hi:e}]")
+    }
+}
+
+/// `Ok(value)` if `|value| ≤ max`, else an error naming the flag, the value
+/// and the domain.
+pub(crate) fn check_abs(flag: &str, value: f64, max: f64) -> anyhow::Result<f64> {
+    if value.abs() <= max {
+        Ok(value)
+    } else {
+        bail!("{flag} {value}: outside the domain |{flag}| <= {max:e}")
+    }
+}
+
+/// Check a pose `x,y,θ` given with `flag`: coordinates within
+/// [`COORD_MAX`], heading within [`ANGLE_MAX`].
+pub(crate) fn check_pose(flag: &str, p: [f64; 3]) -> anyhow::Result<[f64; 3]> {
+    check_abs(&format!("{flag} x"), p[0], COORD_MAX)?;
+    check_abs(&format!("{flag} y"), p[1], COORD_MAX)?;
+    check_abs(&format!("{flag} θ"), p[2], ANGLE_MAX)?;
+    Ok(p)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,12 +11,13 @@ pub(crate) struct Args {
     #[arg(long, allow_hyphen_values = true)]
     m: Option<f64>,
     /// The complementary parameter m_c = 1 − m (full precision near m = 1).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     mc: Option<f64>,
     /// The modulus k (m = k², m_c = (1 − k)(1 + k)).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     k: Option<f64>,
-    /// Comma-separated arguments u (default: multiples of K/4 from 0 to 2K).
+    /// Comma-separated arguments u (default: multiples of K/4 from 0 to 2K);
+    /// domain |u| ≤ 2⁴⁷ K(m).
     #[arg(long, allow_hyphen_values = true)]
     u: Option<String>,
     /// Print JSON instead of a table.
@@ -59,6 +60,14 @@ pub(crate) fn run(a: Args) -> Result<()> {
         None if kk.is_finite() => (0..=8).map(|i| f64::from(i) * kk / 4.0).collect(),
         None => vec![0.0, 0.5, 1.0, 2.0, 4.0],
     };
+    for &u in &us {
+        if u.abs() > he::ARGUMENT_MAX_K * kk {
+            bail!(
+                "--u {u}: outside the domain |u| <= 2^47 K(m) = {:e} (the rounding of K alone would move the reduced argument by more than K/32)",
+                he::ARGUMENT_MAX_K * kk
+            );
+        }
+    }
     let rows: Vec<Row> = us
         .iter()
         .map(|&u| {

@@ -9,12 +9,13 @@ use std::path::PathBuf;
 use anyhow::Context;
 use hitch_engel::{Geodesic, Multiplicity, solve_all};
 
-use crate::cli::common::parse_tuple;
+use crate::cli::common::{COORD_MAX, LENGTH_MIN, parse_tuple};
 
 /// Arguments of `hitch engel`.
 #[derive(clap::Args, Debug)]
 pub(crate) struct Args {
-    /// End point `x,y,z,v` (the start is the identity 0).
+    /// End point `x,y,z,v` (the start is the identity 0); its homogeneous
+    /// size max(|x|, |y|, |z|^½, |v|^⅓) is 0 or in [1e-6, 1e6].
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) to: String,
     /// Print JSON instead of text.
@@ -28,9 +29,32 @@ pub(crate) struct Args {
 /// Run `hitch engel`.
 pub(crate) fn run(args: Args) -> anyhow::Result<()> {
     let target = parse_tuple::<4>(&args.to)?;
+    // The dilation δ_ε(x, y, z, v) = (εx, εy, ε²z, ε³v) scales lengths by ε:
+    // the domain is stated on the homogeneous size.
+    let size = target[0]
+        .abs()
+        .max(target[1].abs())
+        .max(target[2].abs().sqrt())
+        .max(target[3].abs().cbrt());
+    if size != 0.0 && !(LENGTH_MIN..=COORD_MAX).contains(&size) {
+        anyhow::bail!(
+            "--to {}: its homogeneous size max(|x|, |y|, |z|^1/2, |v|^1/3) = {size:e} is outside the domain [1e-6, 1e6] (or 0)",
+            args.to
+        );
+    }
     let all =
         solve_all(target).with_context(|| format!("solving the Engel problem to {target:?}"))?;
     let g = &all[0];
+    // The answer is certified by its residual (the solver's acceptance
+    // test); never print an unaccepted one.
+    let residual = g.certificate().residual;
+    if !(g.length().is_finite() && residual <= hitch_engel::prec::SOLVE_RESIDUAL) {
+        anyhow::bail!(
+            "the Engel solve to {target:?} was not certified: length {}, residual {residual:e} (accepted at most {:e})",
+            g.length(),
+            hitch_engel::prec::SOLVE_RESIDUAL
+        );
+    }
     // Output is collected and written once; a closed pipe (`| head`) ends
     // the command quietly instead of panicking in `println!`.
     let mut out = String::new();

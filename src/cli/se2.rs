@@ -8,15 +8,34 @@ use anyhow::Context;
 use hitch_se2::svg::{Curve, render};
 use hitch_se2::{Pose, se2};
 
-use crate::cli::common::{parse_number, parse_tuple};
+use crate::cli::common::{
+    COORD_MAX, LENGTH_MIN, check_pose, check_range, parse_number, parse_tuple,
+};
+
+/// The answer must end on the goal: `|Δpos| ≤ 1e-6 (1 + |goal|)` and
+/// `|Δθ| ≤ 1e-6`; an answer that misses is an error, never printed.
+fn certify(what: &str, end: Pose, goal: Pose) -> anyhow::Result<()> {
+    let (dp, dth) = (end.distance(goal), end.heading_distance(goal));
+    let scale = 1.0 + goal.x.hypot(goal.y);
+    if !(dp <= 1e-6 * scale && dth <= 1e-6) {
+        anyhow::bail!(
+            "the {what} found ends {dp:e} (position) and {dth:e} rad (heading) from the goal ({}, {}, {}): not an answer (outside the solver's reliable domain)",
+            goal.x,
+            goal.y,
+            goal.theta
+        );
+    }
+    Ok(())
+}
 
 /// Arguments of `hitch se2`.
 #[derive(clap::Args, Debug)]
 pub(crate) struct Se2Args {
-    /// Goal pose `x,y,θ` (radians; `pi/2` accepted), from (0, 0, 0).
+    /// Goal pose `x,y,θ` (radians; `pi/2` accepted), from (0, 0, 0);
+    /// |x|, |y| ≤ 1e6, |θ| ≤ 1e6.
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) to: String,
-    /// Weight α of the length ∫√(u₁² + α²u₂²) (α > 0).
+    /// Weight α of the length ∫√(u₁² + α²u₂²), in [1e-3, 1e3].
     #[arg(long, default_value = "1", allow_hyphen_values = true)]
     pub(crate) alpha: String,
     /// Print JSON instead of text.
@@ -29,12 +48,13 @@ pub(crate) struct Se2Args {
 
 /// `hitch se2`.
 pub(crate) fn run_se2(args: Se2Args) -> anyhow::Result<()> {
-    let [x, y, th] = parse_tuple::<3>(&args.to)?;
-    let alpha = parse_number(&args.alpha)?;
+    let [x, y, th] = check_pose("--to", parse_tuple::<3>(&args.to)?)?;
+    let alpha = check_range("--alpha", parse_number(&args.alpha)?, 1e-3, 1e3)?;
     let goal = Pose::new(x, y, th);
     let sol = se2::solve(goal, alpha)?;
     let best = sol.best();
     let end = best.end();
+    certify("geodesic", end, goal)?;
     let mins: Vec<serde_json::Value> = sol
         .minimizers()
         .iter()
@@ -115,10 +135,11 @@ pub(crate) fn run_se2(args: Se2Args) -> anyhow::Result<()> {
 /// Arguments of `hitch elastica`.
 #[derive(clap::Args, Debug)]
 pub(crate) struct ElasticaArgs {
-    /// Goal pose `x,y,θ` (radians; `pi/2` accepted), from (0, 0, 0).
+    /// Goal pose `x,y,θ` (radians; `pi/2` accepted), from (0, 0, 0);
+    /// |x|, |y| ≤ 1e6, |θ| ≤ 1e6.
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) to: String,
-    /// Length L of the elastica (> |(x, y)|).
+    /// Length L of the elastica (> |(x, y)|), in [1e-6, 1e6].
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) length: String,
     /// Print JSON instead of text.
@@ -131,12 +152,18 @@ pub(crate) struct ElasticaArgs {
 
 /// `hitch elastica`.
 pub(crate) fn run_elastica(args: ElasticaArgs) -> anyhow::Result<()> {
-    let [x, y, th] = parse_tuple::<3>(&args.to)?;
-    let length = parse_number(&args.length)?;
+    let [x, y, th] = check_pose("--to", parse_tuple::<3>(&args.to)?)?;
+    let length = check_range(
+        "--length",
+        parse_number(&args.length)?,
+        LENGTH_MIN,
+        COORD_MAX,
+    )?;
     let goal = Pose::new(x, y, th);
     let sol = hitch_se2::elastica::solve(goal, length)?;
     let best = sol.best();
     let end = best.end();
+    certify("elastica", end, goal)?;
     let optima: Vec<serde_json::Value> = sol
         .optima()
         .iter()

@@ -5,8 +5,9 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum EllipticError {
-    /// The parameter is outside [0, 1] (or NaN).
-    #[error("elliptic parameter m = {m} is outside [0, 1] (m_c = {mc})")]
+    /// The parameter is outside [0, 1] (or NaN): m or m_c, whichever was
+    /// given or derived.
+    #[error("elliptic parameter out of its domain: m = {m}, m_c = {mc} (both must be in [0, 1])")]
     ParameterOutOfRange {
         /// m as given or derived.
         m: f64,

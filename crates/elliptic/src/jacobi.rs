@@ -408,10 +408,23 @@ pub(crate) struct Reduced {
     pub(crate) parity: f64,
 }
 
+/// The largest number of periods 2K of an argument (`|u| ≤ 2⁴⁷ K`).
+pub(crate) const U_PERIODS_MAX: f64 = 70_368_744_177_664.0; // 2^46
+
 #[inline]
 pub(crate) fn reduce(u: f64, k: f64) -> Reduced {
     let two_k = 2.0 * k;
     let (n, parity) = round_parity(u / two_k);
+    // Outside the domain |u| ≤ 2⁴⁷ K the rounding of K alone moves the
+    // reduced argument by more than 2⁻⁵ K: no value is meaningful (NaN).
+    if !(n.abs() <= U_PERIODS_MAX) {
+        return Reduced {
+            r: f64::NAN,
+            sign: 1.0,
+            n,
+            parity,
+        };
+    }
     // u − 2Kn with 2K split into a 26-bit head and a tail, so that n·head is
     // exact for |n| < 2²⁷ and the subtraction is exact near the multiples
     // (Cody–Waite; no fused multiply-add needed).

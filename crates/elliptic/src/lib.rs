@@ -25,6 +25,17 @@
 //!   is stated on it. The [`Parameter`] constructors return a typed
 //!   [`EllipticError`].
 //!
+//! ## Domain
+//! * Parameters: `m ∈ [0, 1]` and `m_c ∈ [0, 1]` for [`Parameter`] (an
+//!   [`EllipticError::ParameterOutOfRange`] naming both otherwise); the free
+//!   functions of sn, cn, dn also take any real m (table below).
+//! * Arguments of the u-functions (sn, cn, dn, am, E(u), Z(u), ∫sn²):
+//!   `|u| ≤ 2⁴⁷ K(m)` (about 1.4e14 K). Beyond it the rounding of K alone
+//!   moves the reduced argument by more than K/32, so no value would mean
+//!   anything: they return NaN there (never a |sn| or |cn| above 1). Inside
+//!   it the error grows like `|u|/K · ε`, the condition number of the
+//!   reduction; the accuracy figures below are for `|u| ≤ 8K`.
+//!
 //! ## Functions
 //! | function | math | domain |
 //! |---|---|---|
@@ -118,6 +129,10 @@ pub mod prec;
 mod series;
 
 pub use error::EllipticError;
+
+/// The domain of the u-functions in units of K: `|u| ≤ ARGUMENT_MAX_K · K(m)`
+/// (2⁴⁷); see the crate's "Domain" section. Beyond it they return NaN.
+pub const ARGUMENT_MAX_K: f64 = 2.0 * jacobi::U_PERIODS_MAX;
 pub use jacobi::JacobiDerivatives;
 pub use pendulum::{Motion, Pendulum};
 

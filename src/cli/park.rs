@@ -10,7 +10,13 @@ use hitch_trailer::coords::Coords;
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use serde_json::json;
 
-use crate::cli::common::{parse_number, parse_tuple};
+use crate::cli::common::{ANGLE_MAX, COORD_MAX, check_abs, check_range, parse_number, parse_tuple};
+use crate::cli::simulate::check_lengths;
+
+/// The goal's offset from the start is at most this many robot lengths
+/// `l_r + l_t` (the planner is a local steering method; far goals are for
+/// `hitch plan`).
+pub(crate) const OFFSET_MAX_LENGTHS: f64 = 1e3;
 
 /// Planning algorithm.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -39,10 +45,12 @@ pub(crate) enum CoordsArg {
 /// Options shared by `park` and `repark`.
 #[derive(clap::Args, Debug)]
 pub(crate) struct Common {
-    /// Distance from the robot's reference point back to the hitch (l_r ≥ 0).
+    /// Distance from the robot's reference point back to the hitch, l_r in
+    /// [0, 1e6].
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) lr: f64,
-    /// Distance from the hitch back to the trailer axle (l_t > 0).
+    /// Distance from the hitch back to the trailer axle, l_t in [1e-6, 1e6]
+    /// and at least 1e-3 (l_r + l_t).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) lt: f64,
     /// Algorithm.
@@ -51,11 +59,12 @@ pub(crate) struct Common {
     /// Chart of the nilpotent steps.
     #[arg(long, value_enum, default_value = "privileged")]
     pub(crate) coords: CoordsArg,
-    /// Weight α of the cost ∫√(u₁² + α²u₂²) (the paper's dilation trick).
+    /// Weight α of the cost ∫√(u₁² + α²u₂²) (the paper's dilation trick),
+    /// in [1e-3, 1e3].
     #[arg(long, default_value = "1", allow_hyphen_values = true)]
     pub(crate) alpha: String,
-    /// Joint limit |φ| ≤ P along the whole path (exact steering rejects
-    /// violating plans).
+    /// Joint limit |φ| ≤ P, P in (0, π], along the whole path (exact
+    /// steering rejects violating plans).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) phi_max: Option<String>,
     /// Seed of the multi-start stage of exact steering.
@@ -65,9 +74,16 @@ pub(crate) struct Common {
     /// seconds, controls {t,u1,u2}, path [[t,x,y,θ,φ]…]).
     #[arg(long)]
     pub(crate) json: bool,
-    /// Sampling step of the JSON controls and path (≤ 1e-3).
+    /// Sampling step of the JSON controls and path (≤ 1e-3; at most 1e6
+    /// samples in all).
     #[arg(long, default_value_t = 1e-3)]
     pub(crate) dt: f64,
+    /// Wall-clock limit of the search in seconds, in (0, 1e6]; a search
+    /// that has not reached the goal by then ends with an error. The
+    /// one-off table build of the Engel solver before the search is not
+    /// counted.
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    pub(crate) time_limit: Option<String>,
     /// Write an SVG drawing to FILE.
     #[arg(long, value_name = "FILE")]
     pub(crate) svg: Option<PathBuf>,
@@ -101,9 +117,32 @@ pub(crate) struct RepArgs {
 
 fn options(c: &Common) -> anyhow::Result<PlanOptions> {
     let phi_max = c.phi_max.as_deref().map(parse_number).transpose()?;
+    if let Some(p) = phi_max
+        && !(p > 0.0 && p <= std::f64::consts::PI)
+    {
+        bail!("--phi-max {p}: outside the domain (0, π]");
+    }
     if !(c.dt.is_finite() && c.dt > 0.0 && c.dt <= 1e-3) {
         bail!("--dt must be in (0, 1e-3], got {}", c.dt);
     }
+    check_lengths(c.lr, c.lt)?;
+    if c.lt < 1e-3 * (c.lr + c.lt) {
+        bail!(
+            "--lt {}: outside the domain l_t >= 1e-3 (l_r + l_t) = {:e}",
+            c.lt,
+            1e-3 * (c.lr + c.lt)
+        );
+    }
+    let deadline = match c.time_limit.as_deref() {
+        None => hitch_core::Deadline::none(),
+        Some(s) => {
+            let secs = parse_number(s)?;
+            if !(secs > 0.0 && secs <= 1e6) {
+                bail!("--time-limit {s}: outside the domain (0, 1e6] seconds");
+            }
+            hitch_core::Deadline::after(std::time::Duration::from_secs_f64(secs))
+        }
+    };
     Ok(PlanOptions {
         method: match c.method {
             MethodArg::Nilpotent => Method::Nilpotent,
@@ -115,9 +154,10 @@ fn options(c: &Common) -> anyhow::Result<PlanOptions> {
             CoordsArg::Paper => Coords::Paper,
             CoordsArg::Privileged => Coords::Privileged,
         },
-        alpha: parse_number(&c.alpha)?,
+        alpha: check_range("--alpha", parse_number(&c.alpha)?, 1e-3, 1e3)?,
         phi_max,
         seed: c.seed,
+        deadline,
         ..PlanOptions::default()
     })
 }
@@ -232,6 +272,23 @@ fn robot(c: &Common) -> anyhow::Result<TrailerRobot> {
 pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     let [x0, y0, t0, p0] = parse_tuple::<4>(&a.from)?;
     let [x1, y1, t1, p1] = parse_tuple::<4>(&a.to)?;
+    // The one-off table build of the Engel solver comes before the clock
+    // of --time-limit starts (it is not search time).
+    hitch_planner::warm_up();
+    let scale = a.common.lr + a.common.lt;
+    for (flag, v) in [("--from", [x0, y0, t0, p0]), ("--to", [x1, y1, t1, p1])] {
+        check_abs(&format!("{flag} x"), v[0], COORD_MAX)?;
+        check_abs(&format!("{flag} y"), v[1], COORD_MAX)?;
+        check_abs(&format!("{flag} θ"), v[2], ANGLE_MAX)?;
+        check_abs(&format!("{flag} φ"), v[3], ANGLE_MAX)?;
+    }
+    let offset = (x1 - x0).abs().max((y1 - y0).abs());
+    if !(offset <= OFFSET_MAX_LENGTHS * scale) && scale.is_finite() {
+        bail!(
+            "--to: the goal is {offset:e} from the start, outside the domain of at most 1e3 (l_r + l_t) = {:e}",
+            OFFSET_MAX_LENGTHS * scale
+        );
+    }
     let o = options(&a.common)?;
     let r = robot(&a.common)?;
     let (q0, q1) = (
@@ -251,8 +308,9 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
 
 /// Run `hitch repark`.
 pub(crate) fn run_repark(a: RepArgs) -> anyhow::Result<()> {
-    let f = parse_number(&a.from_phi)?;
-    let t = parse_number(&a.to_phi)?;
+    hitch_planner::warm_up();
+    let f = check_abs("--from-phi", parse_number(&a.from_phi)?, ANGLE_MAX)?;
+    let t = check_abs("--to-phi", parse_number(&a.to_phi)?, ANGLE_MAX)?;
     let o = options(&a.common)?;
     let r = robot(&a.common)?;
     if matches!(a.common.method, MethodArg::Optimal) {

@@ -9,7 +9,30 @@ use hitch_trailer::coords::{Coords, engel_end_point};
 use hitch_trailer::svg::{SvgOptions, trajectory_svg};
 use hitch_trailer::{ControlTable, Interpolation, SimOptions, TrailerPose, TrailerRobot};
 
-use crate::cli::common::{parse_number, parse_tuple};
+use crate::cli::common::{
+    ANGLE_MAX, COORD_MAX, LENGTH_MIN, check_abs, check_range, parse_number, parse_tuple,
+};
+
+/// Most samples `--samples` prints (memory proportional to the request).
+pub(crate) const SAMPLES_MAX: usize = 1_000_000;
+/// Most poses `--poses` draws in the SVG.
+pub(crate) const POSES_MAX: usize = 1_000;
+
+/// Check the trailer's lengths: `l_r ∈ [0, 1e6]`, `l_t ∈ [1e-6, 1e6]`.
+pub(crate) fn check_lengths(lr: f64, lt: f64) -> anyhow::Result<()> {
+    check_range("--lr", lr, 0.0, COORD_MAX)?;
+    check_range("--lt", lt, LENGTH_MIN, COORD_MAX)?;
+    Ok(())
+}
+
+/// Check a pose `x,y,θ,φ` given with `flag` (|x|, |y| ≤ 1e6, |θ|, |φ| ≤ 1e6).
+pub(crate) fn check_pose4(flag: &str, q: [f64; 4]) -> anyhow::Result<[f64; 4]> {
+    check_abs(&format!("{flag} x"), q[0], COORD_MAX)?;
+    check_abs(&format!("{flag} y"), q[1], COORD_MAX)?;
+    check_abs(&format!("{flag} θ"), q[2], ANGLE_MAX)?;
+    check_abs(&format!("{flag} φ"), q[3], ANGLE_MAX)?;
+    Ok(q)
+}
 
 /// How the table is read between its rows.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -27,22 +50,22 @@ pub(crate) struct Args {
     /// `"interpolation": "linear"|"constant"`) or CSV rows `t,u1,u2` (a
     /// header line and `#` comments are skipped); `-` reads stdin.
     pub(crate) controls: String,
-    /// Distance from the robot's reference point back to the hitch (l_r ≥ 0).
+    /// Distance from the robot's reference point back to the hitch, l_r in [0, 1e6].
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) lr: f64,
-    /// Distance from the hitch back to the trailer axle (l_t > 0).
+    /// Distance from the hitch back to the trailer axle, l_t in [1e-6, 1e6].
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) lt: f64,
     /// Start pose `x,y,θ,φ` (angles in radians; `pi/2` accepted).
     #[arg(long, default_value = "0,0,0,0", allow_hyphen_values = true)]
     pub(crate) from: String,
-    /// Joint limit |φ| ≤ P: report the first violation time.
+    /// Joint limit |φ| ≤ P, P in (0, π]: report the first violation time.
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) phi_max: Option<String>,
     /// Interpolation of the table (overrides the JSON field).
     #[arg(long, value_enum)]
     pub(crate) interp: Option<Interp>,
-    /// Relative and absolute tolerance of the integrator.
+    /// Relative and absolute tolerance of the integrator, in [1e-15, 1e-3].
     #[arg(long, default_value_t = 1e-12)]
     pub(crate) tol: f64,
     /// Print JSON instead of text.
@@ -55,10 +78,10 @@ pub(crate) struct Args {
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) goal: Option<String>,
     /// Also print N equally spaced samples `t,x,y,θ,φ` of the path (dense
-    /// output).
+    /// output), N in [1, 1e6].
     #[arg(long, value_name = "N")]
     pub(crate) samples: Option<usize>,
-    /// Number of poses drawn along the path in the SVG.
+    /// Number of poses drawn along the path in the SVG, at most 1000.
     #[arg(long, default_value_t = 6)]
     pub(crate) poses: usize,
 }
@@ -136,18 +159,28 @@ fn fmt4(v: &[f64; 4]) -> String {
 }
 
 fn pose(s: &str) -> anyhow::Result<TrailerPose> {
-    let [x, y, th, ph] = parse_tuple::<4>(s)?;
+    let [x, y, th, ph] = check_pose4("pose", parse_tuple::<4>(s)?)?;
     Ok(TrailerPose::new(x, y, th, ph))
 }
 
 /// Run the simulation and report.
 pub(crate) fn run(args: Args) -> anyhow::Result<()> {
+    check_lengths(args.lr, args.lt)?;
     let robot = TrailerRobot::new(args.lr, args.lt)?;
     let start = pose(&args.from).context("--from")?;
+    check_range("--tol", args.tol, 1e-15, 1e-3)?;
+    if let Some(n) = args.samples {
+        check_range("--samples", n as f64, 1.0, SAMPLES_MAX as f64)?;
+    }
+    check_range("--poses", args.poses as f64, 0.0, POSES_MAX as f64)?;
     let table = read_table(&args.controls, args.interp)?;
     let mut opts = SimOptions::default().with_tolerance(args.tol);
     if let Some(p) = &args.phi_max {
-        opts = opts.with_phi_max(parse_number(p).context("--phi-max")?);
+        let p = parse_number(p).context("--phi-max")?;
+        if !(p > 0.0 && p <= std::f64::consts::PI) {
+            bail!("--phi-max {p}: outside the domain (0, π]");
+        }
+        opts = opts.with_phi_max(p);
     }
     let goal = args
         .goal

@@ -136,7 +136,7 @@ pub mod step;
 
 pub use error::PlannerError;
 pub use plan::{Method, Plan, PlanOptions, Samples, plan, repark_plan};
-pub use query::{Query, StepOptions};
+pub use query::{MAX_SAMPLES, Query, StepOptions};
 
 /// Build the Engel solver's lazily initialized tables now, on the calling
 /// thread (a one-off ≈ 1 s; every entry point does it before its clock

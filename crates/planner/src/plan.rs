@@ -18,11 +18,38 @@ pub use crate::samples::Samples;
 
 /// The exact steering of the staged search: plain Newton
 /// ([`RefineOptions::plain`]; a start converging only through the stall
-/// handling would end the search early with a worse plan).
-const PLAIN: RefineOptions = RefineOptions {
-    deadline: hitch_core::Deadline::none(),
-    plain: true,
-};
+/// handling would end the search early with a worse plan), under the
+/// caller's deadline.
+fn plain(opts: &PlanOptions) -> RefineOptions {
+    RefineOptions {
+        deadline: opts.deadline,
+        plain: true,
+    }
+}
+
+/// [`PlannerError::TimeLimit`] once the caller's deadline has passed.
+fn check_deadline(opts: &PlanOptions, best_error: f64) -> Result<(), PlannerError> {
+    if opts.deadline.expired() {
+        Err(PlannerError::TimeLimit { best_error })
+    } else {
+        Ok(())
+    }
+}
+
+/// The options' weight and joint limit are in their domains.
+fn validate_options(opts: &PlanOptions) -> Result<(), PlannerError> {
+    check_mu(opts.alpha)?;
+    if let Some(p) = opts.phi_max
+        && !(p.is_finite() && p > 0.0)
+    {
+        return Err(PlannerError::InvalidInput {
+            name: "phi_max",
+            value: p,
+            reason: "must be finite and > 0",
+        });
+    }
+    Ok(())
+}
 
 fn validate_query(
     robot: &TrailerRobot,
@@ -269,16 +296,7 @@ pub fn plan(
     crate::par::warm_up();
     let t0 = Instant::now();
     validate_query(robot, q0, q1)?;
-    check_mu(opts.alpha)?;
-    if let Some(p) = opts.phi_max
-        && !(p.is_finite() && p > 0.0)
-    {
-        return Err(PlannerError::InvalidInput {
-            name: "phi_max",
-            value: p,
-            reason: "must be finite and > 0",
-        });
-    }
+    validate_options(opts)?;
     let mu = opts.alpha;
     match opts.method {
         Method::Nilpotent => {
@@ -300,6 +318,7 @@ pub fn plan(
         Method::Optimal => {
             let mut more = vec![];
             let ex = exact(robot, q0, q1, opts, t0, Some(&mut more))?;
+            check_deadline(opts, ex.error)?;
             let mut starts = vec![ex];
             starts.extend(more);
             for c in [Coords::Privileged, Coords::Paper] {
@@ -439,13 +458,20 @@ fn exact(
         if found.is_some() && (more.is_none() || si >= 2) {
             break;
         }
+        if found.is_none() {
+            check_deadline(opts, best_err)?;
+        }
+        let refine = plain(opts);
         let results: Vec<Option<Cand>> = crate::par::par_map(&stage, |&(s, k)| {
+            if opts.deadline.expired() {
+                return None;
+            }
             let c0 = start_chain(robot, q0, q1, s).ok()?;
             let mut pieces = Vec::with_capacity(k * c0.pieces.len());
             for p in &c0.pieces {
                 pieces.extend(p.split(k).ok()?);
             }
-            let r = refine_with(robot, *q0, *q1, &pieces, &PLAIN).ok()?;
+            let r = refine_with(robot, *q0, *q1, &pieces, &refine).ok()?;
             Some(Cand {
                 pieces: r.pieces,
                 via: r.via,
@@ -511,6 +537,7 @@ fn exact(
     if let Some(p) = found {
         return Ok(p);
     }
+    check_deadline(opts, best_err)?;
     Err(PlannerError::Unreached {
         goal: *q1,
         best_error: best_err,
@@ -537,7 +564,10 @@ pub fn repark_plan(
     let q0 = TrailerPose::new(0.0, 0.0, 0.0, phi0);
     let q1 = TrailerPose::new(0.0, 0.0, 0.0, phi1);
     validate_query(robot, &q0, &q1)?;
+    validate_options(opts)?;
     let r = repark(robot, phi0, phi1, opts.coords, opts.alpha)?;
+    check_deadline(opts, r.error)?;
+    let refine = plain(opts);
     let c = Cand {
         pieces: vec![r.piece],
         via: vec![],
@@ -562,7 +592,10 @@ pub fn repark_plan(
         {
             let refined = crate::par::par_map(&ps, |p| {
                 let pieces = p.split(3).ok()?;
-                let r = refine_with(robot, q0, q1, &pieces, &PLAIN).ok()?;
+                if opts.deadline.expired() {
+                    return None;
+                }
+                let r = refine_with(robot, q0, q1, &pieces, &refine).ok()?;
                 (r.error <= TARGET_ERROR).then_some(r)
             });
             for r in refined.into_iter().flatten() {
@@ -588,6 +621,7 @@ pub fn repark_plan(
                 starts.push(finish(robot, &q0, &q1, opts, c, t0, 1, 0));
             }
         }
+        check_deadline(opts, starts[0].error)?;
         return optimal_plan(starts, opts, t0);
     }
     if opts.method != Method::Exact {
@@ -596,7 +630,7 @@ pub fn repark_plan(
     if c.error <= TARGET_ERROR && within_limit(robot, &q0, &c.pieces, opts.phi_max) {
         return Ok(finish(robot, &q0, &q1, opts, c, t0, 1, 0));
     }
-    let rf = refine_with(robot, q0, q1, &c.pieces, &PLAIN)?;
+    let rf = refine_with(robot, q0, q1, &c.pieces, &refine)?;
     if rf.error <= TARGET_ERROR && within_limit(robot, &q0, &rf.pieces, opts.phi_max) {
         let c = Cand {
             pieces: rf.pieces,

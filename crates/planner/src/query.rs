@@ -116,6 +116,9 @@ impl Method {
     }
 }
 
+/// The most samples [`Plan::sample`] returns (its step is refused beyond).
+pub const MAX_SAMPLES: usize = 1_000_000;
+
 /// Options of [`plan()`](crate::plan()). `Default`: exact steering, corrected chart, weight 1,
 /// no joint limit, seed 0.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -133,6 +136,13 @@ pub struct PlanOptions {
     pub seed: u64,
     /// Restarts of [`Method::Improved`].
     pub rounds: usize,
+    /// The caller's wall-clock limit on the whole search (none by default):
+    /// checked before every start and stage of the search and between the
+    /// Newton iterations of exact steering; a passed deadline is
+    /// [`PlannerError::TimeLimit`](crate::PlannerError::TimeLimit). Never
+    /// serialized.
+    #[serde(skip)]
+    pub deadline: hitch_core::Deadline,
 }
 
 impl Default for PlanOptions {
@@ -144,6 +154,7 @@ impl Default for PlanOptions {
             phi_max: None,
             seed: 0,
             rounds: 8,
+            deadline: hitch_core::Deadline::none(),
         }
     }
 }
@@ -232,7 +243,8 @@ impl Plan {
     /// reproduces the path); piece boundaries appear twice.
     ///
     /// # Errors
-    /// `dt` not positive, simulation failure.
+    /// `dt` not positive, more than [`MAX_SAMPLES`] samples in all,
+    /// simulation failure.
     pub fn sample(&self, dt: f64) -> Result<Samples, PlannerError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(PlannerError::InvalidInput {
@@ -250,10 +262,11 @@ impl Plan {
             path: vec![],
         };
         let knots = law.knots().to_vec();
-        for k in 0..knots.len() - 1 {
+        // The number of samples of piece k (0 for an empty piece).
+        let count = |k: usize| -> f64 {
             let len = knots[k + 1] - knots[k];
             if len == 0.0 {
-                continue;
+                return 0.0;
             }
             // Finer where the controls turn fast (short pieces of a fast
             // pendulum, |ψ'| ≤ √(ω₀² + 4|α|)), so that cubic interpolation
@@ -264,7 +277,25 @@ impl Plan {
                     .max(1.0),
                 _ => 1.0,
             };
-            let n = (len / dt).ceil().max((len * rate / 0.02).ceil()).max(1.0) as usize;
+            (len / dt).ceil().max((len * rate / 0.02).ceil()).max(1.0)
+        };
+        // Memory proportional to the request, and the request bounded.
+        let total: f64 = (0..knots.len().saturating_sub(1))
+            .map(|k| count(k) + 1.0)
+            .sum();
+        if !(total <= MAX_SAMPLES as f64) {
+            return Err(PlannerError::InvalidInput {
+                name: "dt",
+                value: dt,
+                reason: "gives more than 1e6 samples of the plan (choose a larger step)",
+            });
+        }
+        for k in 0..knots.len() - 1 {
+            let len = knots[k + 1] - knots[k];
+            if len == 0.0 {
+                continue;
+            }
+            let n = count(k) as usize;
             for i in 0..=n {
                 let tau = if i == n {
                     len

@@ -133,16 +133,8 @@ fn options(c: &Common) -> anyhow::Result<PlanOptions> {
             1e-3 * (c.lr + c.lt)
         );
     }
-    let deadline = match c.time_limit.as_deref() {
-        None => hitch_core::Deadline::none(),
-        Some(s) => {
-            let secs = parse_number(s)?;
-            if !(secs > 0.0 && secs <= 1e6) {
-                bail!("--time-limit {s}: outside the domain (0, 1e6] seconds");
-            }
-            hitch_core::Deadline::after(std::time::Duration::from_secs_f64(secs))
-        }
-    };
+    // Checked here; the clock starts in `start_clock`.
+    let _ = time_limit(c)?;
     Ok(PlanOptions {
         method: match c.method {
             MethodArg::Nilpotent => Method::Nilpotent,
@@ -157,9 +149,30 @@ fn options(c: &Common) -> anyhow::Result<PlanOptions> {
         alpha: check_range("--alpha", parse_number(&c.alpha)?, 1e-3, 1e3)?,
         phi_max,
         seed: c.seed,
-        deadline,
         ..PlanOptions::default()
     })
+}
+
+/// `--time-limit` in seconds, checked.
+fn time_limit(c: &Common) -> anyhow::Result<Option<f64>> {
+    c.time_limit
+        .as_deref()
+        .map(|s| {
+            let secs = parse_number(s)?;
+            if !(secs > 0.0 && secs <= 1e6) {
+                bail!("--time-limit {s}: outside the domain (0, 1e6] seconds");
+            }
+            Ok(secs)
+        })
+        .transpose()
+}
+
+/// The one-off table build of the Engel solver, then the clock of
+/// `--time-limit` (the build is not search time).
+fn start_clock(c: &Common, o: &mut PlanOptions) -> anyhow::Result<()> {
+    hitch_planner::warm_up();
+    o.deadline = hitch_core::Deadline::after_secs(time_limit(c)?);
+    Ok(())
 }
 
 fn pose_json(q: &TrailerPose) -> serde_json::Value {
@@ -272,9 +285,6 @@ fn robot(c: &Common) -> anyhow::Result<TrailerRobot> {
 pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     let [x0, y0, t0, p0] = parse_tuple::<4>(&a.from)?;
     let [x1, y1, t1, p1] = parse_tuple::<4>(&a.to)?;
-    // The one-off table build of the Engel solver comes before the clock
-    // of --time-limit starts (it is not search time).
-    hitch_planner::warm_up();
     let scale = a.common.lr + a.common.lt;
     for (flag, v) in [("--from", [x0, y0, t0, p0]), ("--to", [x1, y1, t1, p1])] {
         check_abs(&format!("{flag} x"), v[0], COORD_MAX)?;
@@ -289,8 +299,9 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
             OFFSET_MAX_LENGTHS * scale
         );
     }
-    let o = options(&a.common)?;
+    let mut o = options(&a.common)?;
     let r = robot(&a.common)?;
+    start_clock(&a.common, &mut o)?;
     let (q0, q1) = (
         TrailerPose::new(x0, y0, t0, p0),
         TrailerPose::new(x1, y1, t1, p1),
@@ -308,11 +319,11 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
 
 /// Run `hitch repark`.
 pub(crate) fn run_repark(a: RepArgs) -> anyhow::Result<()> {
-    hitch_planner::warm_up();
     let f = check_abs("--from-phi", parse_number(&a.from_phi)?, ANGLE_MAX)?;
     let t = check_abs("--to-phi", parse_number(&a.to_phi)?, ANGLE_MAX)?;
-    let o = options(&a.common)?;
+    let mut o = options(&a.common)?;
     let r = robot(&a.common)?;
+    start_clock(&a.common, &mut o)?;
     if matches!(a.common.method, MethodArg::Optimal) {
         hitch_planner::warm_up();
         return optimal(

@@ -15,14 +15,23 @@ fn beyond_the_argument_domain_every_u_function_is_nan() {
             assert!(s.is_nan() && c.is_nan() && d.is_nan(), "m = {m}, u = {u}");
             assert!(p.am(u).is_nan() && p.epsilon(u).is_nan() && p.zeta(u).is_nan());
             let (s, c, d) = jacobi_sn_cn_dn(u, m);
-            assert!(s.is_nan() && c.is_nan() && d.is_nan(), "free, m = {m}, u = {u}");
+            assert!(
+                s.is_nan() && c.is_nan() && d.is_nan(),
+                "free, m = {m}, u = {u}"
+            );
             assert!(jacobi_am(u, m).is_nan());
         }
         // Inside: bounded values (|sn|, |cn| ≤ 1, k′ ≤ dn ≤ 1).
         for u in [0.99 * limit, 1e6, 1e12, -1e13] {
             let (s, c, d) = p.sn_cn_dn(u);
-            assert!(s.abs() <= 1.0 && c.abs() <= 1.0, "m = {m}, u = {u}: {s} {c}");
-            assert!(d <= 1.0 && d >= p.kp() * (1.0 - 1e-15), "m = {m}, u = {u}: {d}");
+            assert!(
+                s.abs() <= 1.0 && c.abs() <= 1.0,
+                "m = {m}, u = {u}: {s} {c}"
+            );
+            assert!(
+                d <= 1.0 && d >= p.kp() * (1.0 - 1e-15),
+                "m = {m}, u = {u}: {d}"
+            );
             assert!((s * s + c * c - 1.0).abs() < 1e-14);
         }
     }

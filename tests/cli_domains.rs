@@ -1,0 +1,227 @@
+//! Issue 19's edge cases of the command line: every input outside a
+//! command's stated domain is a one-line error naming the flag and the
+//! value (exit status 1), never a wrong answer with exit status 0; inputs
+//! inside it are answered.
+
+use std::process::{Command, Stdio};
+
+fn hitch(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hitch"))
+        .args(args)
+        .stdin(Stdio::null())
+        .output()
+        .expect("run the hitch binary")
+}
+
+/// `args` fail with exit status 1 and an error containing every `needle`.
+fn refused(args: &[&str], needles: &[&str]) {
+    let out = hitch(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+    assert!(out.stdout.is_empty(), "{args:?} printed an answer");
+    assert!(
+        err.starts_with("error:") && !err.contains("panicked"),
+        "{args:?}: {err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: {err:?} lacks {n:?}");
+    }
+}
+
+fn answered(args: &[&str]) -> String {
+    let out = hitch(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{args:?}: {err}");
+    String::from_utf8(out.stdout).expect("UTF-8 output")
+}
+
+#[test]
+fn car_queries_outside_the_domain_are_errors() {
+    // Were: length 2.9976 (shorter than the straight line), length 0, NaN.
+    refused(
+        &["markov", "--to", "3,4", "--radius", "1e14"],
+        &["--radius", "domain"],
+    );
+    refused(
+        &["markov", "--to", "3,4", "--radius", "1e18"],
+        &["--radius"],
+    );
+    refused(
+        &["reeds-shepp", "--to", "1,1,0", "--radius", "1e308"],
+        &["--radius"],
+    );
+    // Was: a path ending 8.8 m from its goal.
+    refused(
+        &["dubins", "--from", "0,0,1e20", "--to", "3,0,0"],
+        &["--from θ"],
+    );
+    // Below the crate's tolerance: decided by rounding.
+    refused(
+        &["markov", "--to", "6e-7,8e-7", "--radius", "1e6"],
+        &["1e-6 R"],
+    );
+    // Inside: the path ends on the goal.
+    let out = answered(&["dubins", "--from", "0,0,1e6", "--to", "3,0,0", "--json"]);
+    assert!(out.contains("\"path\""));
+}
+
+#[test]
+fn se2_elastica_engel_elliptic_outside_the_domain_are_errors() {
+    // Was: length 0.932 for a target √2 away.
+    refused(&["se2", "--to", "1,1,0", "--alpha", "1e12"], &["--alpha"]);
+    // Was: treated as 0 while dubins reduced it otherwise.
+    refused(&["se2", "--to", "1,1,1e20"], &["--to θ"]);
+    // Was: an optimum that misses its target.
+    refused(
+        &["elastica", "--to", "1,0,0", "--length", "1e10"],
+        &["--length"],
+    );
+    // Were: length 0 with NaN controls, and length inf.
+    refused(&["engel", "--to", "0,0,0,5e-324"], &["homogeneous size"]);
+    refused(&["engel", "--to", "0,0,0,1e308"], &["homogeneous size"]);
+    // Was: sn NaN and cn = -9.4e53.
+    refused(
+        &["elliptic", "--m", "0.9218626422552088", "--u", "1e20"],
+        &["--u", "2^47 K"],
+    );
+    // Was: "m = 1 is outside [0, 1]", and clap's tip for the space form.
+    refused(&["elliptic", "--mc", "-1e-300"], &["m_c = -"]);
+    refused(&["elliptic", "--mc=-1e-300"], &["m_c = -"]);
+    // Inside: answered and certified.
+    answered(&["se2", "--to", "1,1,0", "--alpha", "2"]);
+    answered(&["elastica", "--to", "0.5,0,0", "--length", "1"]);
+    answered(&["engel", "--to", "0,0,0,1"]);
+    answered(&["elliptic", "--m", "0.9218626422552088", "--u", "1e12"]);
+}
+
+#[test]
+fn simulate_bounds_its_work_and_checks_its_options() {
+    let dir = std::env::temp_dir().join(format!("hitch-cli-domains-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let table = dir.join("controls.csv");
+    std::fs::write(&table, "t,u1,u2\n0,1,0\n1,1,0.5\n").expect("a control table");
+    let t = table.to_str().expect("UTF-8 path");
+    let base = ["simulate", t, "--lr", "1", "--lt", "2"];
+    let with = |extra: &[&'static str]| -> Vec<String> {
+        base.iter().chain(extra).map(|s| s.to_string()).collect()
+    };
+    let cases: &[(&[&str], &str)] = &[
+        // Were: a capacity-overflow panic and allocation aborts.
+        (&["--samples", "18446744073709551615"], "--samples"),
+        (&["--samples", "0"], "--samples"),
+        (&["--poses", "1000000", "--svg", "/dev/null"], "--poses"),
+        // Were accepted.
+        (&["--phi-max", "0"], "--phi-max"),
+        (&["--tol", "10"], "--tol"),
+    ];
+    for (extra, flag) in cases {
+        let args = with(extra);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        refused(&args, &[flag]);
+    }
+    let args = with(&["--samples", "5", "--json"]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    answered(&args);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn park_and_repark_check_their_domains_before_searching() {
+    // Were: hangs past 30–60 s, or a limit ignored.
+    refused(
+        &[
+            "park",
+            "--lr",
+            "0",
+            "--lt",
+            "2",
+            "--from",
+            "0,0,0,0",
+            "--to",
+            "1e6,0,0,0",
+        ],
+        &["--to", "domain"],
+    );
+    refused(
+        &[
+            "repark",
+            "--lr",
+            "1e20",
+            "--lt",
+            "2",
+            "--from-phi",
+            "0",
+            "--to-phi",
+            "1",
+        ],
+        &["--lr"],
+    );
+    refused(
+        &[
+            "repark",
+            "--lr",
+            "0",
+            "--lt",
+            "1e-8",
+            "--from-phi",
+            "0",
+            "--to-phi",
+            "1",
+        ],
+        &["--lt"],
+    );
+    for alpha in ["1e-8", "1e20"] {
+        refused(
+            &[
+                "repark",
+                "--lr",
+                "1",
+                "--lt",
+                "2",
+                "--from-phi",
+                "0",
+                "--to-phi",
+                "1",
+                "--alpha",
+                alpha,
+            ],
+            &["--alpha"],
+        );
+    }
+    for method in ["nilpotent", "improved"] {
+        refused(
+            &[
+                "repark",
+                "--lr",
+                "1",
+                "--lt",
+                "2",
+                "--from-phi",
+                "0",
+                "--to-phi",
+                "1",
+                "--phi-max",
+                "-1",
+                "--method",
+                method,
+            ],
+            &["--phi-max -1"],
+        );
+    }
+    refused(
+        &[
+            "repark",
+            "--lr",
+            "1",
+            "--lt",
+            "2",
+            "--from-phi",
+            "0",
+            "--to-phi",
+            "1",
+            "--time-limit",
+            "-1",
+        ],
+        &["--time-limit -1"],
+    );
+}

@@ -293,7 +293,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         check_abs(&format!("{flag} φ"), v[3], ANGLE_MAX)?;
     }
     let offset = (x1 - x0).abs().max((y1 - y0).abs());
-    if !(offset <= OFFSET_MAX_LENGTHS * scale) && scale.is_finite() {
+    if offset > OFFSET_MAX_LENGTHS * scale && scale.is_finite() {
         bail!(
             "--to: the goal is {offset:e} from the start, outside the domain of at most 1e3 (l_r + l_t) = {:e}",
             OFFSET_MAX_LENGTHS * scale

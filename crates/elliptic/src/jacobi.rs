@@ -417,7 +417,7 @@ pub(crate) fn reduce(u: f64, k: f64) -> Reduced {
     let (n, parity) = round_parity(u / two_k);
     // Outside the domain |u| ≤ 2⁴⁷ K the rounding of K alone moves the
     // reduced argument by more than 2⁻⁵ K: no value is meaningful (NaN).
-    if !(n.abs() <= U_PERIODS_MAX) {
+    if n.is_nan() || n.abs() > U_PERIODS_MAX {
         return Reduced {
             r: f64::NAN,
             sign: 1.0,

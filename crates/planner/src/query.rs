@@ -283,7 +283,7 @@ impl Plan {
         let total: f64 = (0..knots.len().saturating_sub(1))
             .map(|k| count(k) + 1.0)
             .sum();
-        if !(total <= MAX_SAMPLES as f64) {
+        if total.is_nan() || total > MAX_SAMPLES as f64 {
             return Err(PlannerError::InvalidInput {
                 name: "dt",
                 value: dt,

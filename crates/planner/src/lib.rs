@@ -35,6 +35,21 @@
 //!   stages run on the caller's rayon pool and the winner is the cheapest
 //!   converged candidate, ties broken by index.
 //!
+//! ## Domain
+//! * Robot: `l_r ≥ 0`, `l_t > 0` finite ([`hitch_trailer::TrailerRobot::new`]);
+//!   the command line narrows this to `l_r ∈ [0, 1e6]`, `l_t ∈ [1e-6, 1e6]`,
+//!   `l_t ≥ 1e-3 (l_r + l_t)`, goals within `1e3 (l_r + l_t)` of the start.
+//! * Poses finite, and not where the frame is singular
+//!   (`l_t + l_r cos φ = 0`: [`PlannerError::Singular`]).
+//! * [`PlanOptions::alpha`] accepted by the dilation check (finite, > 0;
+//!   the command line takes `[1e-3, 1e3]`), [`PlanOptions::phi_max`]
+//!   finite and > 0 — for [`plan()`] and [`repark_plan`] alike
+//!   ([`PlannerError::InvalidInput`] naming the field).
+//! * Work: [`PlanOptions::deadline`] bounds the whole search (checked
+//!   before every start and stage, and between Newton iterations; not yet
+//!   inside the optimal shooting of [`Method::Optimal`]);
+//!   [`Plan::sample`] returns at most [`MAX_SAMPLES`] samples.
+//!
 //! ## Example
 //!
 //! ```

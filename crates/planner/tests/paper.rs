@@ -31,12 +31,9 @@ fn every_paper_example_is_reached_exactly() {
             r.example.figure,
             r.eps_exact
         );
-        assert!(
-            r.seconds_exact < 5.0,
-            "{}: {} s",
-            r.example.figure,
-            r.seconds_exact
-        );
+        // No wall-clock assertion: on a loaded machine it fails by chance
+        // (reparking 1 took 5.9 s under load, issue 19); speed is measured
+        // by the benches.
         assert!(r.cost_exact > 0.0 && r.cost_exact.is_finite());
     }
     let by = |f: &str| rows.iter().find(|r| r.example.figure == f).unwrap();

@@ -10,7 +10,13 @@ use hitch_trailer::coords::Coords;
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use serde_json::json;
 
-use crate::cli::common::{parse_number, parse_tuple};
+use crate::cli::common::{ANGLE_MAX, COORD_MAX, check_abs, check_range, parse_number, parse_tuple};
+use crate::cli::simulate::check_lengths;
+
+/// The goal's offset from the start is at most this many robot lengths
+/// `l_r + l_t` (the planner is a local steering method; far goals are for
+/// `hitch plan`).
+pub(crate) const OFFSET_MAX_LENGTHS: f64 = 1e3;
 
 /// Planning algorithm.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -50,10 +56,12 @@ pub(crate) enum SteerArg {
 /// Options shared by `park` and `repark`.
 #[derive(clap::Args, Debug)]
 pub(crate) struct Common {
-    /// Distance from the robot's reference point back to the hitch (l_r ≥ 0).
+    /// Distance from the robot's reference point back to the hitch, l_r in
+    /// [0, 1e6].
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) lr: f64,
-    /// Distance from the hitch back to the trailer axle (l_t > 0).
+    /// Distance from the hitch back to the trailer axle, l_t in [1e-6, 1e6]
+    /// and at least 1e-3 (l_r + l_t).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) lt: f64,
     /// Algorithm.
@@ -62,11 +70,12 @@ pub(crate) struct Common {
     /// Chart of the nilpotent steps.
     #[arg(long, value_enum, default_value = "privileged")]
     pub(crate) coords: CoordsArg,
-    /// Weight α of the cost ∫√(u₁² + α²u₂²) (the paper's dilation trick).
+    /// Weight α of the cost ∫√(u₁² + α²u₂²) (the paper's dilation trick),
+    /// in [1e-3, 1e3].
     #[arg(long, default_value = "1", allow_hyphen_values = true)]
     pub(crate) alpha: String,
-    /// Joint limit |φ| ≤ P along the whole path (exact steering rejects
-    /// violating plans).
+    /// Joint limit |φ| ≤ P, P in (0, π], along the whole path (exact
+    /// steering rejects violating plans).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) phi_max: Option<String>,
     /// Seed of the multi-start stage of exact steering.
@@ -77,7 +86,7 @@ pub(crate) struct Common {
     #[arg(long)]
     pub(crate) json: bool,
     /// Control-time step of the dense `controls` and `path` tables of the
-    /// JSON (≤ 1e-3; written only with --dense).
+    /// JSON (≤ 1e-3, at most 1e6 samples in all; written only with --dense).
     #[arg(long, default_value_t = 1e-3)]
     pub(crate) dt: f64,
     /// Also write the dense tables `controls` and `path` (at --dt) into
@@ -86,6 +95,12 @@ pub(crate) struct Common {
     pub(crate) dense: bool,
     #[command(flatten)]
     pub(crate) traj: crate::cli::output::TrajArgs,
+    /// Wall-clock limit of the search in seconds, in (0, 1e6]; a search
+    /// that has not reached the goal by then ends with an error. The
+    /// one-off table build of the Engel solver before the search is not
+    /// counted.
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    pub(crate) time_limit: Option<String>,
     /// Write an SVG drawing to FILE.
     #[arg(long, value_name = "FILE")]
     pub(crate) svg: Option<PathBuf>,
@@ -122,9 +137,24 @@ pub(crate) struct RepArgs {
 
 fn options(c: &Common) -> anyhow::Result<PlanOptions> {
     let phi_max = c.phi_max.as_deref().map(parse_number).transpose()?;
+    if let Some(p) = phi_max
+        && !(p > 0.0 && p <= std::f64::consts::PI)
+    {
+        bail!("--phi-max {p}: outside the domain (0, π]");
+    }
     if !(c.dt.is_finite() && c.dt > 0.0 && c.dt <= 1e-3) {
         bail!("--dt must be in (0, 1e-3], got {}", c.dt);
     }
+    check_lengths(c.lr, c.lt)?;
+    if c.lt < 1e-3 * (c.lr + c.lt) {
+        bail!(
+            "--lt {}: outside the domain l_t >= 1e-3 (l_r + l_t) = {:e}",
+            c.lt,
+            1e-3 * (c.lr + c.lt)
+        );
+    }
+    // Checked here; the clock starts in `start_clock`.
+    let _ = time_limit(c)?;
     Ok(PlanOptions {
         method: match c.method {
             MethodArg::Nilpotent => Method::Nilpotent,
@@ -136,11 +166,33 @@ fn options(c: &Common) -> anyhow::Result<PlanOptions> {
             CoordsArg::Paper => Coords::Paper,
             CoordsArg::Privileged => Coords::Privileged,
         },
-        alpha: parse_number(&c.alpha)?,
+        alpha: check_range("--alpha", parse_number(&c.alpha)?, 1e-3, 1e3)?,
         phi_max,
         seed: c.seed,
         ..PlanOptions::default()
     })
+}
+
+/// `--time-limit` in seconds, checked.
+fn time_limit(c: &Common) -> anyhow::Result<Option<f64>> {
+    c.time_limit
+        .as_deref()
+        .map(|s| {
+            let secs = parse_number(s)?;
+            if !(secs > 0.0 && secs <= 1e6) {
+                bail!("--time-limit {s}: outside the domain (0, 1e6] seconds");
+            }
+            Ok(secs)
+        })
+        .transpose()
+}
+
+/// The one-off table build of the Engel solver, then the clock of
+/// `--time-limit` (the build is not search time).
+fn start_clock(c: &Common, o: &mut PlanOptions) -> anyhow::Result<()> {
+    hitch_planner::warm_up();
+    o.deadline = hitch_core::Deadline::after_secs(time_limit(c)?);
+    Ok(())
 }
 
 fn pose_json(q: &TrailerPose) -> serde_json::Value {
@@ -270,8 +322,23 @@ fn robot(c: &Common) -> anyhow::Result<TrailerRobot> {
 pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     let [x0, y0, t0, p0] = parse_tuple::<4>(&a.from)?;
     let [x1, y1, t1, p1] = parse_tuple::<4>(&a.to)?;
-    let o = options(&a.common)?;
+    let scale = a.common.lr + a.common.lt;
+    for (flag, v) in [("--from", [x0, y0, t0, p0]), ("--to", [x1, y1, t1, p1])] {
+        check_abs(&format!("{flag} x"), v[0], COORD_MAX)?;
+        check_abs(&format!("{flag} y"), v[1], COORD_MAX)?;
+        check_abs(&format!("{flag} θ"), v[2], ANGLE_MAX)?;
+        check_abs(&format!("{flag} φ"), v[3], ANGLE_MAX)?;
+    }
+    let offset = (x1 - x0).abs().max((y1 - y0).abs());
+    if offset > OFFSET_MAX_LENGTHS * scale && scale.is_finite() {
+        bail!(
+            "--to: the goal is {offset:e} from the start, outside the domain of at most 1e3 (l_r + l_t) = {:e}",
+            OFFSET_MAX_LENGTHS * scale
+        );
+    }
+    let mut o = options(&a.common)?;
     let r = robot(&a.common)?;
+    start_clock(&a.common, &mut o)?;
     let (q0, q1) = (
         TrailerPose::new(x0, y0, t0, p0),
         TrailerPose::new(x1, y1, t1, p1),
@@ -293,10 +360,11 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
 
 /// Run `hitch repark`.
 pub(crate) fn run_repark(a: RepArgs) -> anyhow::Result<()> {
-    let f = parse_number(&a.from_phi)?;
-    let t = parse_number(&a.to_phi)?;
-    let o = options(&a.common)?;
+    let f = check_abs("--from-phi", parse_number(&a.from_phi)?, ANGLE_MAX)?;
+    let t = check_abs("--to-phi", parse_number(&a.to_phi)?, ANGLE_MAX)?;
+    let mut o = options(&a.common)?;
     let r = robot(&a.common)?;
+    start_clock(&a.common, &mut o)?;
     if matches!(a.common.method, MethodArg::Optimal) {
         hitch_planner::warm_up();
         return optimal(

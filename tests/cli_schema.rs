@@ -187,6 +187,8 @@ fn every_subcommand_json_follows_the_schema() {
             "0",
             "--lt",
             "2",
+            "--from",
+            "0,0,0,0",
             "--to",
             "-0.2,0.1,0.1,0",
             "--steer",

@@ -324,7 +324,8 @@ mod tests {
             samples: None,
             poses: 4,
         };
-        assert!(run(bad).unwrap_err().to_string().contains("l_t = 0"));
+        let e = run(bad).unwrap_err().to_string();
+        assert!(e.contains("--lt") && e.contains('0'), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use hitch_motion::{CarMethod, Options, Plan, TrailerMethod};
 use hitch_world::{Scenario, Vehicle};
-use numpy::PyArray2;
+use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
@@ -183,6 +183,64 @@ impl ScenarioPlan {
                 )
             }
         }
+    }
+    /// The path at a fixed arc-length spacing ``ds`` (metres of the
+    /// reference point: the car's or the robot's rear-axle midpoint),
+    /// segment ends and cusps always included, with a speed profile under
+    /// ``v_max`` (forward, m/s), ``v_reverse`` (m/s) and ``a_max`` (m/s²)
+    /// that stops at every cusp. Returns a dict of 1-D arrays: ``s`` (m),
+    /// ``x``, ``y`` (m), ``theta`` (rad), ``kappa`` (1/m), ``gear`` (±1),
+    /// ``t`` (s), ``v`` (m/s, signed), ``a`` (m/s²), and for a trailer
+    /// ``phi`` (rad).
+    #[pyo3(signature = (ds = 0.1, *, v_max = 1.0, v_reverse = 0.5, a_max = 0.5))]
+    fn trajectory<'py>(
+        &self,
+        py: Python<'py>,
+        ds: f64,
+        v_max: f64,
+        v_reverse: f64,
+        a_max: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let total = match &self.plan {
+            Plan::Car(p) => p.length,
+            Plan::Trailer(p) => p.cost,
+        }
+        .max(1.0);
+        if !(ds.is_finite() && ds > 0.0) || total / ds > MAX_SAMPLES {
+            return Err(errors::invalid(
+                "ds",
+                format!("ds = {ds} must be finite, > 0 and give at most 1e7 samples"),
+            ));
+        }
+        let limits = hitch_core::trajectory::Limits {
+            v_forward: v_max,
+            v_reverse,
+            a_max,
+            ..hitch_core::trajectory::Limits::default()
+        };
+        let mut tr = py
+            .detach(|| self.plan.trajectory(ds))
+            .map_err(|e| errors::invalid("ds", e.to_string()))?;
+        tr.time_parametrize(&limits)
+            .map_err(|e| errors::invalid("limits", e.to_string()))?;
+        let rows = tr.samples();
+        let col = |f: &dyn Fn(&hitch_core::trajectory::Sample) -> f64| {
+            rows.iter().map(f).collect::<Vec<f64>>().into_pyarray(py)
+        };
+        let d = PyDict::new(py);
+        d.set_item("s", col(&|p| p.s))?;
+        d.set_item("x", col(&|p| p.x))?;
+        d.set_item("y", col(&|p| p.y))?;
+        d.set_item("theta", col(&|p| p.theta))?;
+        d.set_item("kappa", col(&|p| p.kappa))?;
+        d.set_item("gear", col(&|p| f64::from(p.gear)))?;
+        d.set_item("t", col(&|p| p.t))?;
+        d.set_item("v", col(&|p| p.v))?;
+        d.set_item("a", col(&|p| p.a))?;
+        if matches!(self.plan, Plan::Trailer(_)) {
+            d.set_item("phi", col(&|p| p.trailer.map_or(f64::NAN, |t| t.phi)))?;
+        }
+        Ok(d)
     }
     fn __repr__(&self) -> String {
         let (s, c) = self.clearance();

@@ -123,6 +123,25 @@ def test_plan_shipped_scenario_equal_to_rust(cli, root) -> None:
     assert p.clearance[1] > 0
 
 
+@pytest.mark.parametrize("name", ["parallel_parking", "trailer_corridor"])
+def test_plan_trajectory_equal_to_rust(cli, root, name) -> None:
+    """The fixed-spacing trajectory with its speed profile, column by
+    column equal to `hitch plan --json`'s (the same defaults: ds 0.1 m,
+    1 m/s forward, 0.5 m/s reverse, 0.5 m/s²)."""
+    path = root / "scenarios" / f"{name}.toml"
+    tr = hitch.plan(path).trajectory()
+    ref = cli.json("plan", str(path))["trajectory"]
+    rows = np.array(ref["rows"], dtype=float)
+    for k, col in enumerate(ref["columns"]):
+        if col in tr:
+            assert np.array_equal(tr[col], rows[:, k]), col
+    assert set(tr) >= {"s", "x", "y", "theta", "kappa", "gear", "t", "v", "a"}
+    s = tr["s"]
+    assert np.all(np.diff(s) >= 0) and abs(s[-1] - ref["length"]) <= 1e-9 * max(1.0, s[-1])
+    with pytest.raises(hitch.InvalidInputError):
+        hitch.plan(path).trajectory(ds=0.0)
+
+
 @pytest.mark.skipif(sys.version_info < (3, 11), reason="tomllib")
 def test_plan_from_dict_equals_file(root) -> None:
     import tomllib

@@ -257,6 +257,14 @@ class ScenarioPlan:
     @property
     def words(self) -> List[str]: ...
     def sample(self, step: float = 0.05) -> F64: ...
+    def trajectory(
+        self,
+        ds: float = 0.1,
+        *,
+        v_max: float = 1.0,
+        v_reverse: float = 0.5,
+        a_max: float = 0.5,
+    ) -> Dict[str, F64]: ...
 
 def plan(
     scenario: Union[str, "os.PathLike[str]", Dict[str, Any]],

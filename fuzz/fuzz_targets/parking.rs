@@ -9,7 +9,10 @@ mod common;
 #[allow(dead_code)]
 mod oracles;
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+// The Engel solver's tables (a one-off build of about 3 s on a loaded
+// machine) are built once before fuzzing starts, not inside the first
+// input's 1 s timeout.
+libfuzzer_sys::fuzz_target!(init: hitch::planner::warm_up(), |data: &[u8]| {
     oracles::parking(
         data,
         &oracles::CliParsers {

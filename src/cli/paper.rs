@@ -58,7 +58,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         );
         std::fs::write(a.out.join(format!("{name}.svg")), r.plan.svg(Some(t))?)?;
         let t = format!(
-            "{}: the paper's algorithm (paper's chart), error {:.3}",
+            "{}: the paper's algorithm (paper's chart), error {:.1e}",
             e.figure, r.eps_paper
         );
         std::fs::write(

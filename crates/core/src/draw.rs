@@ -73,6 +73,7 @@ pub struct Scene {
     legend: Vec<(String, String)>,
     title: Option<String>,
     bbox: Option<[f64; 4]>,
+    unit: Option<String>,
 }
 
 /// A tick label with `digits` decimals; a value that rounds to zero is
@@ -116,6 +117,14 @@ impl Scene {
     /// A title line at the top.
     pub fn title(&mut self, text: &str) -> &mut Self {
         self.title = Some(text.to_string());
+        self
+    }
+
+    /// The unit of the world coordinates (e.g. `"m"`): the axes are titled
+    /// `x (m)` and `y (m)` and the scale bar reads `1 m`. Without a unit the
+    /// axes are untitled and the scale bar reads `1 (grid step)`.
+    pub fn unit(&mut self, unit: &str) -> &mut Self {
+        self.unit = Some(unit.to_string());
         self
     }
 
@@ -310,7 +319,8 @@ impl Scene {
         };
         let k = width_px / (x1 - x0);
         let top = 30.0 + 18.0 * (self.legend.len() as f64 + self.title.is_some() as u8 as f64);
-        let h = (y1 - y0) * k + top + 30.0;
+        let bottom = if self.unit.is_some() { 38.0 } else { 30.0 };
+        let h = (y1 - y0) * k + top + bottom;
         let sx = |x: f64| (x - x0) * k;
         let sy = |y: f64| top + (y1 - y) * k;
         let mut o = String::new();
@@ -388,6 +398,21 @@ impl Scene {
             );
         }
         o.push_str(&labels);
+        if let Some(u) = &self.unit {
+            let _ = writeln!(
+                o,
+                r##"<text x="{:.2}" y="{:.2}" fill="#555" text-anchor="end">x ({})</text>"##,
+                width_px - 6.0,
+                sy(y0) + 31.0,
+                esc(u)
+            );
+            let _ = writeln!(
+                o,
+                r##"<text x="3" y="{:.2}" fill="#555">y ({})</text>"##,
+                top - 6.0,
+                esc(u)
+            );
+        }
         for it in &self.items {
             match it {
                 Item::Piece {
@@ -527,10 +552,13 @@ impl Scene {
         );
         let _ = writeln!(
             o,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{} (grid step)</text>"#,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
             bx + bar / 2.0,
             by + 16.0,
-            step
+            match &self.unit {
+                Some(u) => format!("{step} {} (grid step)", esc(u)),
+                None => format!("{step} (grid step)"),
+            }
         );
         o.push_str("</svg>\n");
         o
@@ -593,6 +621,19 @@ mod tests {
 #[cfg(test)]
 mod tick_tests {
     use super::*;
+
+    #[test]
+    fn a_unit_titles_the_axes_and_the_scale_bar() {
+        let mut scene = Scene::new();
+        scene.line((0.0, 0.0), (3.0, 2.0), "#000000", 0.05, false);
+        let plain = scene.to_svg(600.0);
+        assert!(!plain.contains("x (m)") && plain.contains(" (grid step)<"));
+        scene.unit("m");
+        let svg = scene.to_svg(600.0);
+        assert!(svg.contains(">x (m)<") && svg.contains(">y (m)<"), "{svg}");
+        // Grid step of a 3 × 2 drawing (padded): 0.5 m.
+        assert!(svg.contains(">0.5 m (grid step)<"), "{svg}");
+    }
 
     #[test]
     fn no_negative_zero_tick_labels() {

@@ -356,7 +356,8 @@ impl Plan {
     }
 
     /// An SVG drawing in the style of the paper's figures (robot blue,
-    /// trailer orange, goal grey, via points as black dots).
+    /// trailer orange, start green and goal red, labelled, via points as
+    /// black dots, axes in metres).
     ///
     /// # Errors
     /// Simulation failure.

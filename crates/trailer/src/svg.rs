@@ -1,6 +1,7 @@
 //! SVG drawings of trajectories in the style of the paper's figures: the
 //! path of the robot (blue) and of the trailer axle (orange), the robot and
-//! trailer drawn at several poses along it, the goal pose in grey. Drawn
+//! trailer drawn at several poses along it, start (green) and goal (red) labelled,
+//! axes in metres. Drawn
 //! with the workspace's one drawing module, `hitch_core::draw::Scene`
 //! (grid with labelled coordinates, title and legend come with it);
 //! [`trajectory_scene`] returns the scene for further items.
@@ -56,7 +57,31 @@ impl Default for SvgOptions {
 
 const ROBOT_PATH: &str = "#1f5fa8";
 const AXLE_PATH: &str = "#d9822b";
-const GOAL: &str = "#8c8c8c";
+const GOAL: &str = "#c0392b";
+const GOAL_TEXT: &str = "#a93226";
+const START: &str = "#2a9d3a";
+const START_FILL: &str = "#7fcf8a";
+
+/// Where a pose's label goes: just outside the robot's body, on the side
+/// away from the trailer.
+fn label_at(c: &FootprintCorners, q: &TrailerPose) -> (f64, f64) {
+    let (cx, cy) = c
+        .robot
+        .iter()
+        .fold((0.0, 0.0), |(x, y), p| (x + p[0] / 4.0, y + p[1] / 4.0));
+    // Away from the hitch, at one body length.
+    let (dx, dy) = (cx - c.hitch[0], cy - c.hitch[1]);
+    let d = (dx * dx + dy * dy).sqrt();
+    let (ux, uy) = if d > 1e-9 && d.is_finite() {
+        (dx / d, dy / d)
+    } else {
+        (q.theta.cos(), q.theta.sin())
+    };
+    let len = ((c.robot[1][0] - c.robot[0][0]).powi(2) + (c.robot[1][1] - c.robot[0][1]).powi(2))
+        .sqrt()
+        .max(1e-9);
+    (cx + 0.75 * len * ux, cy + 0.75 * len * uy)
+}
 
 fn pts(p: &[[f64; 2]]) -> Vec<(f64, f64)> {
     p.iter().map(|q| (q[0], q[1])).collect()
@@ -133,28 +158,58 @@ pub fn trajectory_scene(traj: &Trajectory, opts: &SvgOptions) -> Scene {
     let sw = 0.0025 * diag;
 
     let mut sc = Scene::new();
+    sc.unit("m");
     if let Some(t) = &opts.title {
         sc.title(t);
     }
     sc.legend(ROBOT_PATH, "robot (rear-axle midpoint)");
     sc.legend(AXLE_PATH, "trailer axle");
-    if let Some((g, c)) = &goal {
+    sc.legend(START, "start");
+    if goal.is_some() {
         sc.legend(GOAL, "goal");
-        draw_pose(&mut sc, c, g, sw, ("#c8c8c8", "#dcdcdc", GOAL), "ff");
     }
     sc.polyline(&pts(&axle), AXLE_PATH, sw);
     sc.polyline(&pts(&path), ROBOT_PATH, 1.4 * sw);
-    let n = drawn.len();
-    for (i, (q, c)) in drawn.iter().enumerate() {
-        let ends = i == 0 || i + 1 == n;
-        draw_pose(
-            &mut sc,
-            c,
-            q,
-            if ends { sw } else { 0.7 * sw },
-            ("#9cc3ea", "#f3c99a", "#222222"),
-            if ends { "e6" } else { "59" },
-        );
+    // A final pose on the goal (to 1 % of the drawing) is drawn as the goal
+    // only, so that the two fills do not mix.
+    let near = |a: &FootprintCorners, b: &FootprintCorners| {
+        a.robot
+            .iter()
+            .chain(&a.trailer)
+            .zip(b.robot.iter().chain(&b.trailer))
+            .all(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]) <= 0.01 * diag)
+    };
+    let reached = match (&goal, drawn.last()) {
+        (Some((_, g)), Some((_, c))) => near(g, c),
+        _ => false,
+    };
+    let n = drawn.len() - usize::from(reached && drawn.len() > 1);
+    for (i, (q, c)) in drawn.iter().take(n).enumerate() {
+        let (width, colors, alpha) = if i == 0 {
+            (sw, (START_FILL, START_FILL, START), "59")
+        } else if i + 1 == drawn.len() {
+            (sw, ("#9cc3ea", "#f3c99a", "#222222"), "b3")
+        } else {
+            (0.7 * sw, ("#9cc3ea", "#f3c99a", "#222222"), "40")
+        };
+        draw_pose(&mut sc, c, q, width, colors, alpha);
+    }
+    // The goal on top, outlined, so that a reached goal stays visible.
+    if let Some((g, c)) = &goal {
+        draw_pose(&mut sc, c, g, 1.2 * sw, (GOAL, GOAL, GOAL), "40");
+    }
+    // Labels beside the robot's body, in the colour of the pose.
+    // Where start and goal share the robot's pose (reparking), the goal's
+    // label goes one line lower.
+    let at_start = drawn.first().map(|(q, c)| label_at(c, q));
+    if let Some((x, y)) = at_start {
+        sc.text(x, y, "start", START);
+    }
+    if let Some((g, c)) = &goal {
+        let (x, y) = label_at(c, g);
+        let clash = at_start.is_some_and(|(a, b)| (a - x).hypot(b - y) < 0.05 * diag);
+        let dy = if clash { 0.035 * diag } else { 0.0 };
+        sc.text(x, y - dy, "goal", GOAL_TEXT);
     }
     sc
 }

@@ -73,7 +73,27 @@ fn svg_is_well_formed() {
     assert_eq!(s.matches("<polygon").count(), 6 * 3);
     assert!(!s.contains("NaN") && !s.contains("inf"));
     assert!(s.contains("test &lt;a&amp;b&gt;"));
-    assert!(s.contains("#c8c8c8"), "goal in grey");
+    // Start and goal labelled, in different colours, axes in metres.
+    let label = |t: &str| {
+        s.lines()
+            .find(|l| l.starts_with("<text") && l.ends_with(&format!(">{t}</text>")))
+            .and_then(|l| l.split("fill=\"").nth(1))
+            .and_then(|r| r.split('"').next())
+            .map(str::to_string)
+    };
+    let (start, goal) = (label("start"), label("goal"));
+    assert!(start.is_some() && goal.is_some(), "{s}");
+    assert_ne!(start, goal, "start and goal in one colour");
+    assert!(s.contains(">x (m)<") && s.contains(">y (m)<"));
+
+    // A trajectory that ends on its goal draws the goal, not both bodies.
+    let end = traj.sample(2)[1].1;
+    let reached = SvgOptions {
+        goal: Some(end),
+        ..opts
+    };
+    let s = trajectory_svg(&traj, &reached);
+    assert_eq!(s.matches("<polygon").count(), 5 * 3);
 }
 
 #[test]

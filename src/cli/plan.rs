@@ -229,6 +229,7 @@ fn body_polygon(fp: &Footprint, q: Pose) -> Vec<(f64, f64)> {
 /// Bounds, obstacles, and every body at the goal (grey) and start (green).
 fn scenario_scene(sc: &Scenario) -> Scene {
     let mut scene = Scene::new();
+    scene.unit("m");
     let b = sc.world.bounds();
     scene.polygon(
         &[(b[0], b[1]), (b[2], b[1]), (b[2], b[3]), (b[0], b[3])],

@@ -1,7 +1,8 @@
 //! Steer seeded random queries for three vehicles (a car with a caravan, a
 //! semi-trailer truck, a tractor with a farm trailer) and print the
 //! success rate, goal errors and costs: `cargo run --release -p
-//! hitch-tractor --example steer_family -- [N]`.
+//! hitch-tractor --example steer_family -- [N]` (N queries per vehicle,
+//! default 20; the README quotes N = 200).
 
 use hitch_core::Rng;
 use hitch_tractor::{State, SteerOptions, Tractor, steer};
@@ -55,7 +56,7 @@ fn main() {
     let n: usize = std::env::args()
         .nth(1)
         .and_then(|a| a.parse().ok())
-        .unwrap_or(200);
+        .unwrap_or(20);
     for (name, v) in vehicles() {
         let scale = v.min_radius() + v.trailer_length;
         let mut rng = Rng::new(7);

@@ -67,7 +67,9 @@ def test_park_equal_to_rust(cli) -> None:
         goal = [*rng.uniform(-1.5, 1.5, 2), *rng.uniform(-1.0, 1.0, 2)]
         start = [0.0, 0.0, 0.0, 0.0]
         p = hitch.trailer.park(start, goal, lr=1.0, lt=2.0)
-        ref = cli.json("park", "--lr=1", "--lt=2", f"--from={arg(start)}", f"--to={arg(goal)}")
+        ref = cli.json(
+            "park", "--lr=1", "--lt=2", f"--from={arg(start)}", f"--to={arg(goal)}", "--dense"
+        )
         assert p.cost == ref["cost"] and p.error == ref["error"]
         assert p.cusps == ref["cusps"] and p.method == "exact"
         assert p.error < 1e-9

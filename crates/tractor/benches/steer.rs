@@ -8,47 +8,15 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use hitch_core::Rng;
 use hitch_tractor::{State, SteerOptions, Tractor, steer};
-use hitch_world::Footprint;
-
-fn rect(length: f64, width: f64, rear_overhang: f64) -> Footprint {
-    Footprint::Rectangle {
-        length,
-        width,
-        rear_overhang,
-    }
-}
 
 fn bench(c: &mut Criterion) {
     let vehicles = [
-        (
-            "caravan",
-            Tractor::with_min_radius(
-                2.7,
-                5.0,
-                1.0,
-                4.0,
-                0.9,
-                rect(4.6, 1.8, 0.9),
-                rect(5.0, 2.2, 1.5),
-            ),
-        ),
-        (
-            "semi",
-            Tractor::with_min_radius(
-                3.8,
-                7.0,
-                0.0,
-                10.0,
-                1.2,
-                rect(6.0, 2.5, 1.0),
-                rect(13.0, 2.5, 2.0),
-            ),
-        ),
+        ("caravan", Tractor::car_with_caravan()),
+        ("semi", Tractor::semi_trailer()),
     ];
     let mut g = c.benchmark_group("tractor_steer");
     g.sample_size(10);
     for (name, v) in vehicles {
-        let Ok(v) = v else { continue };
         let scale = v.min_radius() + v.trailer_length;
         let mut rng = Rng::new(3);
         let queries: Vec<(State, State)> = (0..8)

@@ -6,49 +6,13 @@
 
 use hitch_core::Rng;
 use hitch_tractor::{State, SteerOptions, Tractor, steer};
-use hitch_world::Footprint;
-
-fn rect(length: f64, width: f64, rear_overhang: f64) -> Footprint {
-    Footprint::Rectangle {
-        length,
-        width,
-        rear_overhang,
-    }
-}
 
 /// The three vehicles of the family.
 fn vehicles() -> Vec<(&'static str, Tractor)> {
-    let caravan = Tractor::with_min_radius(
-        2.7,
-        5.0,
-        1.0,
-        4.0,
-        0.9,
-        rect(4.6, 1.8, 0.9),
-        rect(5.0, 2.2, 1.5),
-    );
-    let semi = Tractor::with_min_radius(
-        3.8,
-        7.0,
-        0.0,
-        10.0,
-        1.2,
-        rect(6.0, 2.5, 1.0),
-        rect(13.0, 2.5, 2.0),
-    );
-    let farm = Tractor::with_min_radius(
-        2.5,
-        4.5,
-        0.8,
-        3.5,
-        1.0,
-        rect(4.0, 2.2, 0.8),
-        rect(4.0, 2.2, 1.0),
-    );
     vec![
-        ("caravan", caravan.expect("valid vehicle")),
-        ("semi", semi.expect("valid vehicle")),
-        ("farm", farm.expect("valid vehicle")),
+        ("caravan", Tractor::car_with_caravan()),
+        ("semi", Tractor::semi_trailer()),
+        ("farm", Tractor::farm_tractor()),
     ]
 }
 

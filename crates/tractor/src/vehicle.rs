@@ -194,3 +194,61 @@ fn extent(body: &Footprint) -> (f64, f64) {
         Footprint::Disk { radius } => (-radius, radius),
     }
 }
+
+fn rect(length: f64, width: f64, rear_overhang: f64) -> Footprint {
+    Footprint::Rectangle {
+        length,
+        width,
+        rear_overhang,
+    }
+}
+
+impl Tractor {
+    /// A car (wheelbase 2.7 m, `R_min` 5 m, 4.6 × 1.8 m) towing a caravan
+    /// (5.0 × 2.2 m) on a tow ball 1 m behind its rear axle, 4 m to the
+    /// caravan's axle, `φ_max = 0.9`.
+    pub fn car_with_caravan() -> Tractor {
+        Tractor {
+            wheelbase: 2.7,
+            max_steer: (2.7f64 / 5.0).atan(),
+            max_steer_rate: None,
+            hitch_offset: 1.0,
+            trailer_length: 4.0,
+            phi_max: 0.9,
+            tractor_body: rect(4.6, 1.8, 0.9),
+            trailer_body: rect(5.0, 2.2, 1.5),
+        }
+    }
+
+    /// A tractor unit (wheelbase 3.8 m, `R_min` 7 m, 6.0 × 2.5 m) with a
+    /// semi-trailer (13 × 2.5 m) on a fifth wheel over its rear axle
+    /// (`l_r = 0`), 10 m to the trailer's axle, `φ_max = 1.2`.
+    pub fn semi_trailer() -> Tractor {
+        Tractor {
+            wheelbase: 3.8,
+            max_steer: (3.8f64 / 7.0).atan(),
+            max_steer_rate: None,
+            hitch_offset: 0.0,
+            trailer_length: 10.0,
+            phi_max: 1.2,
+            tractor_body: rect(6.0, 2.5, 1.0),
+            trailer_body: rect(13.0, 2.5, 2.0),
+        }
+    }
+
+    /// A farm tractor (wheelbase 2.5 m, `R_min` 4.5 m, 4.0 × 2.2 m) with a
+    /// trailer (4.0 × 2.2 m) on a drawbar hitched 0.8 m behind its rear
+    /// axle, 3.5 m to the trailer's axle, `φ_max = 1.0`.
+    pub fn farm_tractor() -> Tractor {
+        Tractor {
+            wheelbase: 2.5,
+            max_steer: (2.5f64 / 4.5).atan(),
+            max_steer_rate: None,
+            hitch_offset: 0.8,
+            trailer_length: 3.5,
+            phi_max: 1.0,
+            tractor_body: rect(4.0, 2.2, 0.8),
+            trailer_body: rect(4.0, 2.2, 1.0),
+        }
+    }
+}

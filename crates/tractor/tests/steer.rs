@@ -18,38 +18,15 @@ fn rect(length: f64, width: f64, rear_overhang: f64) -> Footprint {
 
 /// A car with a caravan on a tow ball, a semi-trailer truck, a farm tractor.
 fn vehicles() -> Vec<Tractor> {
-    vec![
-        Tractor::with_min_radius(
-            2.7,
-            5.0,
-            1.0,
-            4.0,
-            0.9,
-            rect(4.6, 1.8, 0.9),
-            rect(5.0, 2.2, 1.5),
-        ),
-        Tractor::with_min_radius(
-            3.8,
-            7.0,
-            0.0,
-            10.0,
-            1.2,
-            rect(6.0, 2.5, 1.0),
-            rect(13.0, 2.5, 2.0),
-        ),
-        Tractor::with_min_radius(
-            2.5,
-            4.5,
-            0.8,
-            3.5,
-            1.0,
-            rect(4.0, 2.2, 0.8),
-            rect(4.0, 2.2, 1.0),
-        ),
-    ]
-    .into_iter()
-    .map(|v| v.expect("a consistent vehicle"))
-    .collect()
+    let v = vec![
+        Tractor::car_with_caravan(),
+        Tractor::semi_trailer(),
+        Tractor::farm_tractor(),
+    ];
+    for t in &v {
+        t.validate().expect("a consistent vehicle");
+    }
+    v
 }
 
 /// Re-simulate `path` on the true system; return the end state and whether

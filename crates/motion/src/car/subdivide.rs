@@ -19,6 +19,22 @@ pub(crate) fn subdivide(
     depth: u32,
     out: &mut Vec<Path>,
 ) -> bool {
+    split(cx, poly, d, a, b, depth, true, out)
+}
+
+/// One subdivision step; `along` tries the heading along the motion first
+/// (off inside that attempt, so the extra search stays bounded).
+#[allow(clippy::too_many_arguments)]
+fn split(
+    cx: &mut Ctx,
+    poly: &Path3,
+    d: f64,
+    a: (Pose, f64),
+    b: (Pose, f64),
+    depth: u32,
+    along: bool,
+    out: &mut Vec<Path>,
+) -> bool {
     if cx.calls >= cx.budget || cx.out_of_time() {
         return false;
     }
@@ -35,22 +51,23 @@ pub(crate) fn subdivide(
     // A heading along the motion first where the holonomic one is across
     // it (the footprint stage's grid headings): crabbing sideways is what
     // a car does by shuffling back and forth.
-    if let Some(alt) = along_heading(poly, a.1, b.1, tm)
+    if along
         && depth > 1
+        && let Some(alt) = along_heading(poly, a.1, b.1, tm)
     {
         let [x, y, _] = poly.at(tm);
         let qa = Pose::new(x - d * alt.cos(), y - d * alt.sin(), alt).normalized();
         let shallow = (depth - 1).min(ALONG_DEPTH);
         if cx.pose_free(qa)
-            && subdivide_along(cx, poly, d, a, (qa, tm), shallow, out)
-            && subdivide_along(cx, poly, d, (qa, tm), b, shallow, out)
+            && split(cx, poly, d, a, (qa, tm), shallow, false, out)
+            && split(cx, poly, d, (qa, tm), b, shallow, false, out)
         {
             return true;
         }
         out.truncate(mark);
     }
-    if subdivide(cx, poly, d, a, (q, tm), depth - 1, out)
-        && subdivide(cx, poly, d, (q, tm), b, depth - 1, out)
+    if split(cx, poly, d, a, (q, tm), depth - 1, along, out)
+        && split(cx, poly, d, (q, tm), b, depth - 1, along, out)
     {
         return true;
     }
@@ -114,37 +131,4 @@ fn along_heading(poly: &Path3, ta: f64, tb: f64, tm: f64) -> Option<f64> {
         return None;
     }
     Some(if fwd <= back { chord } else { chord + PI })
-}
-
-/// [`subdivide`] limited to `depth`, without the alternative heading (so
-/// the extra search stays bounded).
-fn subdivide_along(
-    cx: &mut Ctx,
-    poly: &Path3,
-    d: f64,
-    a: (Pose, f64),
-    b: (Pose, f64),
-    depth: u32,
-    out: &mut Vec<Path>,
-) -> bool {
-    if cx.calls >= cx.budget || cx.out_of_time() {
-        return false;
-    }
-    if let Some(p) = steer_free(cx, a.0, b.0) {
-        out.push(p);
-        return true;
-    }
-    if depth == 0 {
-        return false;
-    }
-    let tm = 0.5 * (a.1 + b.1);
-    let q = poly.pose(tm, d);
-    let mark = out.len();
-    if subdivide_along(cx, poly, d, a, (q, tm), depth - 1, out)
-        && subdivide_along(cx, poly, d, (q, tm), b, depth - 1, out)
-    {
-        return true;
-    }
-    out.truncate(mark);
-    false
 }

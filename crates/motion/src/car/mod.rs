@@ -55,6 +55,7 @@ use ctx::Ctx;
 use hitch_car::Pose;
 use hitch_world::{Footprint, Scenario, Vehicle, World};
 use holonomic::{FIELD, HOLONOMIC_STAGES, Path3, Stage, holonomic_path};
+pub use pieces::cusps;
 pub use plan::CarPlan;
 use rrt::rrt_connect;
 use shortcut::finish;

@@ -48,9 +48,10 @@ pub(crate) fn merge_pieces(pieces: &[Path]) -> Vec<Path> {
     out
 }
 
-/// Gear changes along consecutive pieces as a driver feels them
-/// ([`crate::cusps`]: runs shorter than 1 mm are not felt).
-pub(crate) fn cusps(pieces: &[Path]) -> usize {
+/// Gear changes along consecutive pieces as a driver feels them (runs of
+/// one gear shorter than 1 mm are not felt): the count of
+/// [`CarPlan::cusps`](super::CarPlan::cusps).
+pub fn cusps(pieces: &[Path]) -> usize {
     crate::cusps::count(
         pieces
             .iter()

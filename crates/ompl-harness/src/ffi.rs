@@ -16,6 +16,7 @@ use std::ffi::{CStr, c_char, c_int};
 
 use super::Problem;
 use hitch_car::Pose;
+use hitch_motion::CarMethod;
 
 /// Writes `msg` NUL-terminated into `buf` (truncated to `len − 1` bytes).
 ///
@@ -251,4 +252,51 @@ pub unsafe extern "C" fn hitch_ompl_check_path(
         }
     }
     r.valid as c_int
+}
+
+/// Plans the problem with hitch ([`Problem::plan`]): `method` is a `hitch
+/// plan --method` name (`laumond`, `rrt-connect`, `hybrid-a*`), `seed` the
+/// seed, `time_limit` seconds (`≤ 0` or not finite: none). Returns `1` with
+/// the path's length and cusps written (either pointer may be null), `0`
+/// if hitch found no path (nothing written), `-1` for a null handle or an
+/// unknown or null `method`.
+///
+/// # Safety
+/// `p` is null or a live handle; `method` is null or NUL-terminated;
+/// `length` and `cusps` are null or valid for one write each.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn hitch_ompl_plan(
+    p: *const Problem,
+    method: *const c_char,
+    seed: u64,
+    time_limit: f64,
+    length: *mut f64,
+    cusps: *mut usize,
+) -> c_int {
+    // SAFETY: as promised by the caller.
+    let Some(p) = (unsafe { get(p) }) else {
+        return -1;
+    };
+    if method.is_null() {
+        return -1;
+    }
+    // SAFETY: a non-null `method` is NUL-terminated by the contract.
+    let name = unsafe { CStr::from_ptr(method) };
+    let Some(m) = name.to_str().ok().and_then(CarMethod::from_name) else {
+        return -1;
+    };
+    let limit = (time_limit.is_finite() && time_limit > 0.0).then_some(time_limit);
+    let Ok(plan) = p.plan(m, seed, limit) else {
+        return 0;
+    };
+    // SAFETY: each out-pointer is null or valid for one write.
+    unsafe {
+        if let Some(l) = length.as_mut() {
+            *l = plan.length;
+        }
+        if let Some(c) = cusps.as_mut() {
+            *c = plan.cusps;
+        }
+    }
+    1
 }

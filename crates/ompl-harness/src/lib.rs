@@ -13,6 +13,9 @@
 //!   curve as OMPL's `ReedsSheppStateSpace` up to ties between words of
 //!   equal length) is certified by [`hitch_world::check::check_path`] with
 //!   margin `m`: every sample keeps `≥ m`, the whole curve `≥ m/2`;
+//! * hitch's own plan of the problem ([`Problem::plan`]: a method of
+//!   `hitch plan --method`, a seed, a time limit), so that a C++ program
+//!   times hitch and OMPL with one clock in one process;
 //! * the start, the goal, the turning radius and the bounds;
 //! * the re-check of a whole path given by its waypoints (consecutive
 //!   waypoints joined by Reeds–Shepp shortest paths): valid or not, its
@@ -50,6 +53,7 @@ use std::fmt;
 use std::path::Path as FsPath;
 
 use hitch_car::{Path, Pose, reeds_shepp};
+use hitch_motion::{CarMethod, CarPlan};
 use hitch_world::check::check_path;
 use hitch_world::{Footprint, Scenario, Vehicle, World};
 
@@ -196,6 +200,33 @@ impl Problem {
     pub fn motion_valid(&self, a: Pose, b: Pose) -> bool {
         self.steer(a, b)
             .is_some_and(|p| check_path(&self.world, &self.footprint, &p, self.margin).is_some())
+    }
+
+    /// Plans the problem with hitch's car planner
+    /// ([`hitch_motion::car::plan_car`]) by `method`, with `seed` and an
+    /// optional time limit (seconds), every other option `hitch plan`'s
+    /// default: the run `hitch plan --method M --seed S` makes, on the
+    /// problem OMPL sees.
+    pub fn plan(
+        &self,
+        method: CarMethod,
+        seed: u64,
+        time_limit: Option<f64>,
+    ) -> Result<CarPlan, hitch_motion::Error> {
+        let options = hitch_motion::Options {
+            seed,
+            time_limit,
+            method,
+            ..hitch_motion::Options::default()
+        };
+        hitch_motion::car::plan_car(
+            &self.world,
+            &self.footprint,
+            self.radius,
+            self.start,
+            self.goal,
+            &options,
+        )
     }
 
     /// Re-checks the path through `waypoints` (consecutive ones joined by

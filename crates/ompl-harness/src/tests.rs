@@ -145,6 +145,37 @@ fn a_path_leaving_the_bounds_fails_and_bad_input_is_refused() {
     let r = unsafe { hitch_ompl_check_path(p, w.as_ptr(), 2, &mut len, std::ptr::null_mut()) };
     assert_eq!(r, 0);
     assert!((len - 1e3).abs() < 1e-9, "{len}");
+    // hitch's plan through the ABI is the plan of the scenario (same seed,
+    // same options: the same path, bit for bit).
+    let sc = Scenario::from_file(&file).unwrap();
+    let options = hitch_motion::Options {
+        seed: 1,
+        ..hitch_motion::Options::default()
+    };
+    let Ok(hitch_motion::Plan::Car(direct)) = hitch_motion::plan(&sc, &options) else {
+        panic!("parallel-000 is solved by the default method")
+    };
+    let name = CString::new(options.method.name()).unwrap();
+    let (mut len, mut cusps) = (0.0, usize::MAX);
+    // SAFETY: a live handle, a NUL-terminated name, one write each.
+    let r = unsafe { hitch_ompl_plan(p, name.as_ptr(), 1, 0.0, &mut len, &mut cusps) };
+    assert_eq!(r, 1);
+    assert_eq!(
+        (len.to_bits(), cusps),
+        (direct.length.to_bits(), direct.cusps)
+    );
+    let bad = CString::new("rrt*").unwrap();
+    // SAFETY: as above; unknown and null method names are refused.
+    unsafe {
+        assert_eq!(
+            hitch_ompl_plan(p, bad.as_ptr(), 1, 0.0, &mut len, &mut cusps),
+            -1
+        );
+        assert_eq!(
+            hitch_ompl_plan(p, std::ptr::null(), 1, 0.0, &mut len, &mut cusps),
+            -1
+        );
+    }
     // SAFETY: null or short inputs.
     unsafe {
         assert_eq!(

@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Optional: hitch against OMPL 1.5 on the car problems of scenarios/families,
+# with the same worlds and the same collision certificate (the C ABI of
+# hitch-ompl-harness). Never run by CI.
+#
+#   crates/ompl-harness/compare.sh [OUT_DIR]
+#
+# Per car problem, one after the other in one program (ompl_families, so
+# that hitch and OMPL are timed by the same clocks under the same load):
+# hitch's methods through the harness library, OMPL RRTConnect +
+# simplifySolution() and OMPL RRT*. Then `hitch-probe families report` on
+# the same problems (hitch's own report, wall clock), unless PROBE=0.
+#
+# Environment: METHODS (hitch methods, default `laumond,hybrid-a*`: the car
+# default of `hitch plan` and Hybrid A*), SEED (default 0), CAR_LIMIT (the
+# success limit in CPU seconds for every planner and RRTConnect's search
+# budget, default 2, the family report's), RRTSTAR_SECONDS (RRT*'s CPU
+# seconds, default 1), HITCH_WALL (hitch's own wall-clock time limit in
+# ompl_families, default 20 s, so that a loaded machine does not cut hitch's
+# work either), FAMILY (one family only), LIMIT (the first N car problems
+# of each family), PROBE (1: also run the probe).
+#
+# Writes OUT_DIR (default target/ompl-compare)/runs.csv (one row per run),
+# hitch.json (the probe's --json), table.md (the per-family comparison,
+# also printed).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+repo="$(cd "$here/../.." && pwd)"
+cd "$repo"
+out="${1:-$repo/target/ompl-compare}"
+methods="${METHODS:-laumond,hybrid-a*}"
+seed="${SEED:-0}"
+car_limit="${CAR_LIMIT:-2}"
+rrtstar_seconds="${RRTSTAR_SECONDS:-1}"
+hitch_wall="${HITCH_WALL:-20}"
+probe="${PROBE:-1}"
+limit="${LIMIT:-1000000}"
+mkdir -p "$out"
+
+if [ ! -d /usr/include/ompl-1.5 ] || ! command -v g++ >/dev/null; then
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libompl-dev g++
+fi
+
+cargo build --release -q -p hitch-ompl-harness -p hitch-probe
+target="${CARGO_TARGET_DIR:-$repo/target}/release"
+g++ -O2 -std=c++17 -I/usr/include/ompl-1.5 -I/usr/include/eigen3 \
+  "$here/cpp/ompl_families.cpp" -o "$out/ompl_families" \
+  -L"$target" -lhitch_ompl_harness -lompl -Wl,-rpath,"$target"
+
+# The car problems only, as a family root for the probe: links to the
+# committed files (and to the maps they name, relative to their directory).
+root="$out/families-car"
+rm -rf "$root"
+families=$(ls scenarios/families)
+[ -n "${FAMILY:-}" ] && families="$FAMILY"
+for fam in $families; do
+  mkdir -p "$root/$fam"
+  for f in "scenarios/families/$fam"/*; do
+    case "$f" in
+      *-trailer-*.toml) ;;
+      *) ln -s "$repo/$f" "$root/$fam/" ;;
+    esac
+  done
+done
+
+echo "uptime at start: $(uptime)"
+echo "problem,planner,seed,solved,length,cpu_seconds,wall_seconds,cusps,ompl_length,certified,states" > "$out/runs.csv"
+for fam in $families; do
+  for f in $(ls "$root/$fam"/*.toml | head -n "$limit"); do
+    for m in ${methods//,/ }; do
+      "$out/ompl_families" "hitch:$m" "$car_limit" "$seed" "$f" "$hitch_wall" >> "$out/runs.csv"
+    done
+    "$out/ompl_families" rrtconnect "$car_limit" "$seed" "$f" >> "$out/runs.csv"
+    "$out/ompl_families" rrtstar "$rrtstar_seconds" "$seed" "$f" >> "$out/runs.csv"
+  done
+  echo "$fam done: $(uptime)"
+done
+json_arg=()
+if [ "$probe" = 1 ]; then
+  "$target/hitch-probe" families report --root "$root" ${FAMILY:+--family "$FAMILY"} \
+    --methods "$methods" --seed "$seed" --car-limit "$car_limit" --limit "$limit" \
+    --json "$out/hitch.json" > "$out/hitch.txt"
+  json_arg=(--probe "$out/hitch.json")
+fi
+echo "uptime at end: $(uptime)"
+
+python3 "$here/compare.py" "$out/runs.csv" --limit "$car_limit" "${json_arg[@]}" | tee "$out/table.md"

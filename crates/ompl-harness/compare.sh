@@ -9,15 +9,18 @@
 # that hitch and OMPL are timed by the same clocks under the same load):
 # hitch's methods through the harness library, OMPL RRTConnect +
 # simplifySolution() and OMPL RRT*. Then `hitch-probe families report` on
-# the same problems (hitch's own report, wall clock), unless PROBE=0.
+# the same problems (hitch's own report, wall clock, its car limit HITCH_WALL
+# so that it cuts no run the table above lets finish), unless PROBE=0.
 #
 # Environment: METHODS (hitch methods, default `laumond,hybrid-a*`: the car
 # default of `hitch plan` and Hybrid A*), SEED (default 0), CAR_LIMIT (the
 # success limit in CPU seconds for every planner and RRTConnect's search
 # budget, default 2, the family report's), RRTSTAR_SECONDS (RRT*'s CPU
 # seconds, default 1), HITCH_WALL (hitch's own wall-clock time limit in
-# ompl_families, default 20 s, so that a loaded machine does not cut hitch's
-# work either), FAMILY (one family only), LIMIT (the first N car problems
+# ompl_families, default 8 s, so that a loaded machine does not cut hitch's
+# work short of 2 CPU seconds either), JOBS (streams of problems run at
+# once, default 2: times are CPU seconds, so streams do not change them
+# beyond cache effects), FAMILY (one family only), LIMIT (the first N car problems
 # of each family), PROBE (1: also run the probe).
 #
 # Writes OUT_DIR (default target/ompl-compare)/runs.csv (one row per run),
@@ -32,7 +35,8 @@ methods="${METHODS:-laumond,hybrid-a*}"
 seed="${SEED:-0}"
 car_limit="${CAR_LIMIT:-2}"
 rrtstar_seconds="${RRTSTAR_SECONDS:-1}"
-hitch_wall="${HITCH_WALL:-20}"
+hitch_wall="${HITCH_WALL:-8}"
+jobs="${JOBS:-2}"
 probe="${PROBE:-1}"
 limit="${LIMIT:-1000000}"
 mkdir -p "$out"
@@ -65,21 +69,34 @@ for fam in $families; do
 done
 
 echo "uptime at start: $(uptime)"
-echo "problem,planner,seed,solved,length,cpu_seconds,wall_seconds,cusps,ompl_length,certified,states" > "$out/runs.csv"
-for fam in $families; do
-  for f in $(ls "$root/$fam"/*.toml | head -n "$limit"); do
-    for m in ${methods//,/ }; do
-      "$out/ompl_families" "hitch:$m" "$car_limit" "$seed" "$f" "$hitch_wall" >> "$out/runs.csv"
-    done
-    "$out/ompl_families" rrtconnect "$car_limit" "$seed" "$f" >> "$out/runs.csv"
-    "$out/ompl_families" rrtstar "$rrtstar_seconds" "$seed" "$f" >> "$out/runs.csv"
-  done
-  echo "$fam done: $(uptime)"
+header="problem,planner,seed,solved,length,cpu_seconds,wall_seconds,cusps,ompl_length,certified,states"
+for fam in $families; do ls "$root/$fam"/*.toml | head -n "$limit"; done > "$out/problems.txt"
+run_stream() { # every JOBS-th problem from the k-th
+  local k=$1 i=0
+  while read -r f; do
+    if [ $((i % jobs)) -eq "$k" ]; then
+      for m in ${methods//,/ }; do
+        "$out/ompl_families" "hitch:$m" "$car_limit" "$seed" "$f" "$hitch_wall"
+      done
+      "$out/ompl_families" rrtconnect "$car_limit" "$seed" "$f"
+      "$out/ompl_families" rrtstar "$rrtstar_seconds" "$seed" "$f"
+    fi
+    i=$((i + 1))
+  done < "$out/problems.txt" > "$out/runs.$k.csv"
+}
+pids=()
+for k in $(seq 0 $((jobs - 1))); do
+  run_stream "$k" &
+  pids+=($!)
 done
+for p in "${pids[@]}"; do wait "$p"; done
+{ echo "$header"; cat "$out"/runs.*.csv; } > "$out/runs.csv"
+rm -f "$out"/runs.*.csv
+echo "OMPL and hitch runs done: $(uptime)"
 json_arg=()
 if [ "$probe" = 1 ]; then
   "$target/hitch-probe" families report --root "$root" ${FAMILY:+--family "$FAMILY"} \
-    --methods "$methods" --seed "$seed" --car-limit "$car_limit" --limit "$limit" \
+    --methods "$methods" --seed "$seed" --car-limit "$hitch_wall" --limit "$limit" \
     --json "$out/hitch.json" > "$out/hitch.txt"
   json_arg=(--probe "$out/hitch.json")
 fi

@@ -45,6 +45,7 @@
 #include "../include/hitch_ompl.h"
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -194,11 +195,13 @@ int main(int argc, char **argv) {
     auto mv = std::make_shared<HitchMotionValidator>(si, p);
     si->setMotionValidator(mv);
 
+    // OMPL's SE(2) bounds hold yaw in [-pi, pi]: a scenario heading of
+    // 3.1416 is the same pose at 3.1416 - 2 pi (hitch's checks agree).
     ob::ScopedState<ob::SE2StateSpace> s0(space), s1(space);
     s0->setXY(start[0], start[1]);
-    s0->setYaw(start[2]);
+    s0->setYaw(std::remainder(start[2], 2 * M_PI));
     s1->setXY(goal[0], goal[1]);
-    s1->setYaw(goal[2]);
+    s1->setYaw(std::remainder(goal[2], 2 * M_PI));
     ss.setStartAndGoalStates(s0, s1);
     if (planner == "rrtconnect")
         ss.setPlanner(std::make_shared<og::RRTConnect>(si));
@@ -211,7 +214,10 @@ int main(int argc, char **argv) {
     }
 
     double c0 = cpu_now(), w0 = wall_now();
-    ob::PlannerStatus st = ss.solve(ob::PlannerTerminationCondition([&] { return cpu_now() - c0 >= seconds; }));
+    // CPU seconds, and a wall-clock cap of 20x for waits that use no CPU
+    // (OMPL sleeps while it has no valid goal state).
+    ob::PlannerStatus st = ss.solve(ob::PlannerTerminationCondition(
+        [&] { return cpu_now() - c0 >= seconds || wall_now() - w0 >= 20 * seconds; }));
     bool solved = st == ob::PlannerStatus::EXACT_SOLUTION;
     if (solved && planner == "rrtconnect")
         ss.simplifySolution();

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Per-family table of hitch against OMPL on the same car problems.
 
-    compare.py RUNS_CSV [--limit S] [--probe HITCH_JSON]
+    compare.py RUNS_CSV [--limit S] [--hitch-wall W] [--probe HITCH_JSON]
 
 RUNS_CSV holds the rows of `ompl_families` (see compare.sh): hitch's
 methods (`hitch:M`), `rrtconnect` (RRTConnect + simplifySolution()) and
@@ -19,6 +19,9 @@ method:
   counts with the time it took, as in the family report) of the hitch method
   and of RRTConnect + simplify; `time ok`: hitch's median ≤ OMPL's;
 * median cusps (hitch's count for every path).
+
+hitch's failures under S CPU seconds that took at least 0.95 W wall seconds
+(W: hitch's wall-clock limit) are listed: a loaded machine may have cut them.
 
 With --probe (`hitch-probe families report --json` on the same problems),
 also hitch's own report per family and method (wall clock, its time
@@ -53,6 +56,7 @@ def main():
     ap.add_argument("runs")
     ap.add_argument("--limit", type=float, default=2.0)
     ap.add_argument("--probe")
+    ap.add_argument("--hitch-wall", type=float, default=8.0)
     a = ap.parse_args()
     with open(a.runs) as f:
         rows = list(csv.DictReader(f))
@@ -129,6 +133,17 @@ def main():
         + f"; largest |OMPL length − hitch's Reeds–Shepp length of the same waypoints| {gap:.2e} m."
     )
     print(f"All runs: {cpu:.0f} CPU s in {wall:.0f} wall s (wall / CPU {wall / max(cpu, 1e-9):.2f}: the machine's load).")
+    cut = sorted(
+        f"{p} {q[6:]} ({v['cpu']:.2f} CPU s, {v['wall']:.1f} wall s)"
+        for (p, q), v in runs.items()
+        if q.startswith("hitch:") and not v["returned"] and v["cpu"] < a.limit and v["wall"] >= 0.95 * a.hitch_wall
+    )
+    print(
+        f"hitch failures under {a.limit:g} CPU s that took ≥ {0.95 * a.hitch_wall:g} wall s "
+        f"(possibly cut by hitch's wall-clock limit on the loaded machine, counted as failures): "
+        + (", ".join(cut) if cut else "none")
+        + "."
+    )
     unsolved = [p for p in problems if not any(runs.get((p, q), {}).get("ok") for q in planners)]
     print(f"Solved by no planner of either side: {', '.join(unsolved) if unsolved else 'none'}.")
 

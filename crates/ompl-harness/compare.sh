@@ -21,7 +21,10 @@
 # work short of 2 CPU seconds either), JOBS (streams of problems run at
 # once, default 2: times are CPU seconds, so streams do not change them
 # beyond cache effects), FAMILY (one family only), LIMIT (the first N car problems
-# of each family), PROBE (1: also run the probe).
+# of each family), RERUN_WALL (default 60 s: a hitch run that its wall limit
+# cut before CAR_LIMIT CPU seconds, which happens on a loaded machine, is
+# run again with this wall limit and its row replaced), PROBE (1: also run
+# the probe).
 #
 # Writes OUT_DIR (default target/ompl-compare)/runs.csv (one row per run),
 # hitch.json (the probe's --json), table.md (the per-family comparison,
@@ -37,6 +40,7 @@ car_limit="${CAR_LIMIT:-2}"
 rrtstar_seconds="${RRTSTAR_SECONDS:-1}"
 hitch_wall="${HITCH_WALL:-8}"
 jobs="${JOBS:-2}"
+rerun_wall="${RERUN_WALL:-60}"
 probe="${PROBE:-1}"
 limit="${LIMIT:-1000000}"
 mkdir -p "$out"
@@ -93,6 +97,28 @@ for p in "${pids[@]}"; do wait "$p"; done
 { echo "$header"; cat "$out"/runs.*.csv; } > "$out/runs.csv"
 rm -f "$out"/runs.*.csv
 echo "OMPL and hitch runs done: $(uptime)"
+
+# hitch runs cut by their wall limit before CAR_LIMIT CPU seconds: again.
+python3 - "$out/runs.csv" "$hitch_wall" "$car_limit" > "$out/cut.txt" <<'PY'
+import csv, sys
+for r in csv.DictReader(open(sys.argv[1])):
+    if (r["planner"].startswith("hitch:") and r["solved"] != "1"
+            and float(r["wall_seconds"]) >= 0.95 * float(sys.argv[2])
+            and float(r["cpu_seconds"]) < float(sys.argv[3])):
+        print(r["problem"], r["planner"])
+PY
+echo "hitch runs cut by the wall limit: $(wc -l < "$out/cut.txt"), again with $rerun_wall s"
+: > "$out/reruns.csv"
+while read -r problem planner; do
+  f=$(grep "/$problem.toml\$" "$out/problems.txt")
+  "$out/ompl_families" "$planner" "$car_limit" "$seed" "$f" "$rerun_wall" >> "$out/reruns.csv"
+done < "$out/cut.txt"
+python3 - "$out/runs.csv" "$out/reruns.csv" <<'PY'
+import sys
+again = {tuple(l.split(",")[:2]): l for l in open(sys.argv[2])}
+lines = [again.get(tuple(l.split(",")[:2]), l) for l in open(sys.argv[1])]
+open(sys.argv[1], "w").writelines(lines)
+PY
 json_arg=()
 if [ "$probe" = 1 ]; then
   "$target/hitch-probe" families report --root "$root" ${FAMILY:+--family "$FAMILY"} \
@@ -102,4 +128,4 @@ if [ "$probe" = 1 ]; then
 fi
 echo "uptime at end: $(uptime)"
 
-python3 "$here/compare.py" "$out/runs.csv" --limit "$car_limit" "${json_arg[@]}" | tee "$out/table.md"
+python3 "$here/compare.py" "$out/runs.csv" --limit "$car_limit" --hitch-wall "$hitch_wall" "${json_arg[@]}" | tee "$out/table.md"

@@ -128,4 +128,6 @@ if [ "$probe" = 1 ]; then
 fi
 echo "uptime at end: $(uptime)"
 
-python3 "$here/compare.py" "$out/runs.csv" --limit "$car_limit" --hitch-wall "$hitch_wall" "${json_arg[@]}" | tee "$out/table.md"
+wall_used="$hitch_wall"
+[ -s "$out/cut.txt" ] && wall_used="$rerun_wall"
+python3 "$here/compare.py" "$out/runs.csv" --limit "$car_limit" --hitch-wall "$wall_used" "${json_arg[@]}" | tee "$out/table.md"

@@ -17,7 +17,7 @@ pub(crate) fn probes() -> Vec<Probe> {
     vec![Probe {
         area: "families",
         name: "report",
-        about: "every method on every family problem, per family/vehicle/method: success, times, length or cost vs the best, cusps: [--family F] [--limit N] [--methods a,b] [--json FILE] [--seed S] [--car-limit S] [--trailer-limit S] [--root DIR]",
+        about: "every method on every family problem, per family/vehicle/method: success, times, length or cost vs the best, cusps: [--family F] [--limit N] [--methods a,b] [--json FILE] [--vehicle car|trailer] [--seed S] [--car-limit S] [--trailer-limit S] [--root DIR]",
         run: report,
     }]
 }
@@ -126,7 +126,8 @@ fn run_one(
 /// offered for its vehicle (`--methods` to choose), under a time limit per
 /// problem (`--car-limit`, default 2 s; `--trailer-limit`, default 5 s;
 /// the user's clock), one problem at a time, seed `--seed` (default 0),
-/// the first `--limit N` problems of each family (`--family` for one).
+/// the first `--limit N` problems of each family (`--family` for one;
+/// `--vehicle car|trailer` for the problems of one vehicle).
 /// Prints, per family, vehicle and method: problems, success rate,
 /// median / p90 / worst wall time (all runs), median and worst length
 /// (car) or cost (trailer) relative to the best path any method found on
@@ -142,6 +143,7 @@ fn report(args: &[String]) -> Result<()> {
     let mut seed = 0u64;
     let mut car_limit = 2.0f64;
     let mut trailer_limit = 5.0f64;
+    let mut vehicle_only: Option<&'static str> = None;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let mut val = || it.next().ok_or_else(|| anyhow!("{a} needs a value"));
@@ -153,6 +155,13 @@ fn report(args: &[String]) -> Result<()> {
             "--seed" => seed = val()?.parse()?,
             "--car-limit" => car_limit = val()?.parse()?,
             "--trailer-limit" => trailer_limit = val()?.parse()?,
+            "--vehicle" => {
+                vehicle_only = Some(match val()?.as_str() {
+                    "car" => "car",
+                    "trailer" => "trailer",
+                    v => bail!("--vehicle {v}: not car or trailer"),
+                })
+            }
             "--methods" => {
                 let v = val()?;
                 methods = v
@@ -203,6 +212,9 @@ fn report(args: &[String]) -> Result<()> {
             let sc = Scenario::from_file(&file)?;
             let trailer = matches!(sc.vehicle, Vehicle::Trailer { .. });
             let vehicle = if trailer { "trailer" } else { "car" };
+            if vehicle_only.is_some_and(|v| v != vehicle) {
+                continue;
+            }
             let tl = if trailer { trailer_limit } else { car_limit };
             let name = file
                 .file_stem()

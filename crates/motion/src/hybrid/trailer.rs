@@ -22,9 +22,25 @@ pub(crate) const PHI_BIN: f64 = 0.1;
 pub(crate) const CELL: f64 = 0.4;
 /// Weight of the heuristic (weighted A*).
 const WEIGHT: f64 = 2.5;
-/// The analytic expansion is tried every this many expansions (when the
-/// heuristic is small; module docs).
+/// Far from the goal the analytic expansion is tried at most once per
+/// this many expansions at first; after the `n`-th failed far attempt the
+/// next waits `max(ANALYTIC_EVERY, 4n)` expansions, so `n` far attempts
+/// take about `2n²` expansions (module docs). A failed exact steering call
+/// costs about as much as hundreds of expansions.
 const ANALYTIC_EVERY: usize = 8;
+/// A node is *near* the goal when its gap is within this many times
+/// RRT-Connect's bridge gate ([`crate::trailer::rrt`]: `|Δp| ≤ 1.5 m`,
+/// `|Δθ| ≤ 0.25`, `|Δφ| ≤ 0.15`, where exact steering is short and
+/// cheap); every near node expanded gets an analytic expansion.
+const NEAR_GATE: f64 = 2.0;
+/// The analytic expansion is tried only where the holonomic distance map
+/// says the way to the goal is nearly straight: its bound at most
+/// `DETOUR × straight + DETOUR_SLACK` metres, for the robot's reference
+/// point and for the trailer's axle (exact steering knows no obstacles;
+/// the same gate as the trailer planner's direct stage).
+const DETOUR: f64 = 1.1;
+/// See [`DETOUR`] (metres).
+const DETOUR_SLACK: f64 = 1.0;
 /// At most this many analytic expansions per level.
 const ANALYTIC_CAP: usize = 400;
 
@@ -164,6 +180,16 @@ pub(crate) fn search(
     let mut open = OpenList::new();
     open.push(WEIGHT * heuristic(&start), 0);
     let mut out = Outcome::default();
+    // The count schedule of the analytic expansion: the expansion count
+    // before which none is tried, and the failed attempts so far.
+    let (mut next_try, mut failed) = (0usize, 0usize);
+    let straight_way = |q: &TrailerPose| -> bool {
+        let (_, axle) = rig.poses(q);
+        let d_r = (goal.x - q.x).hypot(goal.y - q.y);
+        let d_t = (goal_axle.x - axle.x).hypot(goal_axle.y - axle.y);
+        map.lower_bound([q.x, q.y]) <= DETOUR * d_r + DETOUR_SLACK
+            && axle_map.lower_bound([axle.x, axle.y]) <= DETOUR * d_t + DETOUR_SLACK
+    };
     while let Some((_, ni)) = open.pop() {
         if nodes[ni].closed {
             continue;
@@ -191,9 +217,13 @@ pub(crate) fn search(
             });
         }
         let hq = heuristic(&q);
-        if out.analytic < ANALYTIC_CAP
-            && (out.closed == 1 || (hq <= near && out.closed.is_multiple_of(ANALYTIC_EVERY)))
-        {
+        let small_gap = (q.x - goal.x).hypot(q.y - goal.y)
+            <= NEAR_GATE * crate::trailer::rrt::GATE_XY
+            && wrap_angle(q.theta - goal.theta).abs()
+                <= NEAR_GATE * crate::trailer::rrt::GATE_THETA
+            && wrap_angle(q.phi - goal.phi).abs() <= NEAR_GATE * crate::trailer::rrt::GATE_PHI;
+        let far_turn = out.closed == 1 || (hq <= near && out.closed >= next_try);
+        if out.analytic < ANALYTIC_CAP && (small_gap || far_turn) && straight_way(&q) {
             out.analytic += 1;
             out.steer_calls += 1;
             if let Some(bridge) = quick_steer(world, &rig, opt.margin, &q, &goal, tq.deadline) {
@@ -210,6 +240,10 @@ pub(crate) fn search(
                 }
                 groups.reverse();
                 return Ok((groups, out));
+            }
+            if !small_gap {
+                failed += 1;
+                next_try = out.closed + ANALYTIC_EVERY.max(4 * failed);
             }
         }
         let last = (nodes[ni].prim != u8::MAX).then(|| prims[nodes[ni].prim as usize].0 > 0.0);

@@ -33,13 +33,16 @@ impl Ctx<'_> {
         self.deadline.expired()
     }
 
-    /// Exact steering `a → b` with the joint limit, certified.
+    /// Exact steering `a → b` with the joint limit, certified; the time
+    /// limit is passed to the steering (it stops within one Newton
+    /// iteration once passed).
     pub(crate) fn steer(&mut self, a: &TrailerPose, b: &TrailerPose) -> Option<Vec<Motion>> {
         self.calls += 1;
         let o = PlanOptions {
             method: Method::Exact,
             phi_max: Some(self.rig.phi_max),
             seed: self.opt.seed,
+            deadline: self.deadline,
             ..PlanOptions::default()
         };
         let p = hitch_planner::plan(&self.rig.robot, a, b, &o).ok()?;

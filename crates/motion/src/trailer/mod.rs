@@ -199,6 +199,7 @@ pub mod guide;
 mod lattice;
 mod laumond;
 pub(crate) mod motion;
+mod optimize;
 mod repair;
 mod rig;
 pub mod rrt;
@@ -433,8 +434,9 @@ fn plan_trailer_with(
     } else {
         options.trailer_shortcuts
     };
+    let opt = optimize::optimize(&mut cx, start, goal, motions, calls, draws);
     let (motions, calls, shortcuts, timed_out) =
-        shortcut::shortcut(&mut cx, start, goal, motions, calls, draws);
+        (opt.motions, opt.calls, opt.accepted, opt.timed_out);
     let (clearance, joint, reached) = check_motion(world, rig, start, &motions, options.margin)
         .ok_or_else(|| Error::NoPath {
             reason: "internal: the optimized path failed its re-check".into(),

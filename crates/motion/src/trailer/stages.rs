@@ -40,10 +40,10 @@ pub enum Stage {
 /// budget is a count of work: the cascade takes the same branch on any
 /// machine and under any load.
 pub const AUTO_STAGES: [Stage; 5] = [
-    Stage::Laumond,
     Stage::DirectSteering,
-    Stage::RrtConnect,
     Stage::HybridAStar,
+    Stage::Laumond,
+    Stage::RrtConnect,
     Stage::Lattice,
 ];
 

@@ -66,9 +66,8 @@ fn run(name: &str) -> TrailerPlan {
 #[test]
 fn trailer_reverses_into_the_loading_bay() {
     let p = run("trailer_loading_bay");
-    // From the far start the default method is Laumond's scheme, and the
-    // manoeuvre has a cusp: it pulls past and reverses in.
-    assert!(p.method.starts_with("laumond"), "{}", p.method);
+    // From the far start the manoeuvre has a cusp (whichever stage of
+    // `auto` found it): it pulls past and reverses in.
     assert!(p.cusps >= 1);
     // The robot ends facing out of the bay, so the trailer went in first:
     // the robot's speed is negative at the end.
@@ -81,9 +80,6 @@ fn trailer_reverses_into_the_loading_bay() {
 #[test]
 fn trailer_through_the_corridor() {
     let p = run("trailer_corridor");
-    // Laumond's scheme on the axle guide (the robot guides' trailer cuts
-    // the inner corner).
-    assert!(p.method.starts_with("laumond (axle guide"), "{}", p.method);
     // Start and goal are 16 + 20 m apart along the corridor's centre line,
     // less the corner: the straight distance bounds the cost below.
     assert!(p.cost >= (24.0f64 - 8.0).hypot(24.0 - 4.0));
@@ -213,7 +209,9 @@ fn laumond_pieces_are_exact_steering_solutions() {
         let pose =
             |s: &State| TrailerPose::new(s.pose.x, s.pose.y, s.pose.theta, s.phi.unwrap_or(0.0));
         let (start, goal) = (pose(&sc.start), pose(&sc.goal));
-        assert!(p.calls.len() >= 5, "{name}: {} calls", p.calls.len());
+        // The greedy shortcuts of the optimization pass join calls: a few
+        // remain (each still one exact steering call).
+        assert!(p.calls.len() >= 2, "{name}: {} calls", p.calls.len());
         assert_eq!(p.calls[0].from, start);
         assert_eq!(p.calls.last().expect("calls").to, goal);
         let mut next = 0;
@@ -320,7 +318,7 @@ fn rrt_connect_plans_both_trailer_scenarios() {
         let sc = load(name);
         let p = plan_scenario(&sc, &o).unwrap_or_else(|e| panic!("{name}: {e}"));
         verify(&sc, &p);
-        assert!(p.method.starts_with("rrt-connect"), "{}", p.method);
+        assert!(!p.method.starts_with("laumond"), "{}", p.method);
         assert!(p.expansions >= 2 && !p.timed_out);
         // The straight distance bounds any path's cost below (|ẋ| ≤ |u|).
         let (a, b) = (sc.start.pose, sc.goal.pose);
@@ -381,14 +379,13 @@ fn rrt_connect_honours_the_time_limit() {
     }
 }
 
-/// Where Laumond's scheme fails `auto` falls back to RRT-Connect: in the
-/// loading bay's yard from `[10, 10, −0.8, 0.5]` (next to the pillar,
+/// Where Laumond's scheme fails `auto` falls back to the other stages: in
+/// the loading bay's yard from `[10, 10, −0.8, 0.5]` (next to the pillar,
 /// trailer bent) no guide's states are free, so `--method laumond` is
-/// "no path found"; `auto` plans it by RRT-Connect (the lattice, its next
-/// fallback, needs ≈ 6 s there), and the path passes the independent
-/// check.
+/// "no path found"; `auto` plans it by another stage (Hybrid A* or
+/// RRT-Connect), and the path passes the independent check.
 #[test]
-fn auto_falls_back_to_rrt_connect_where_laumond_fails() {
+fn auto_falls_back_where_laumond_fails() {
     use hitch_motion::trailer::TrailerMethod;
     let mut sc = load("trailer_loading_bay");
     sc.start = State {
@@ -404,7 +401,7 @@ fn auto_falls_back_to_rrt_connect_where_laumond_fails() {
         Err(hitch_motion::Error::NoPath { .. })
     ));
     let p = plan_scenario(&sc, &Options::default()).expect("auto plans it");
-    assert!(p.method.starts_with("rrt-connect"), "{}", p.method);
+    assert!(!p.method.starts_with("laumond"), "{}", p.method);
     verify(&sc, &p);
     eprintln!(
         "auto from [10, 10, −0.8, 0.5]: {}, cost {:.3}, {} cusps, {:.0} ms",

@@ -223,6 +223,13 @@ fn report(args: &[String]) -> Result<()> {
                 let Some((secs, r)) = run_one(&sc, m, seed, tl) else {
                     continue;
                 };
+                let stats = match &r {
+                    Ok(Plan::Trailer(p)) => format!(
+                        " [{}; {} expansions, {} steering calls, {} shortcuts]",
+                        p.method, p.expansions, p.steer_calls, p.shortcuts
+                    ),
+                    _ => String::new(),
+                };
                 let (path, timed_out, error) = match &r {
                     Ok(Plan::Car(p)) => (Some((p.length, p.cusps)), p.timed_out, None),
                     Ok(Plan::Trailer(p)) => (Some((p.cost, p.cusps)), p.timed_out, None),
@@ -233,7 +240,9 @@ fn report(args: &[String]) -> Result<()> {
                     t_all.elapsed().as_secs_f64(),
                     m.name,
                     match (&path, &error) {
-                        (Some((v, c)), _) => format!("{v:.3}, {c} cusps, {:.0} ms", secs * 1e3),
+                        (Some((v, c)), _) => {
+                            format!("{v:.3}, {c} cusps, {:.0} ms{stats}", secs * 1e3)
+                        }
                         (None, Some(e)) => format!("failed after {:.0} ms: {e}", secs * 1e3),
                         (None, None) => String::new(),
                     }

@@ -89,9 +89,21 @@
 //! states as its grid has cells (`(area/h²)` planar cells times the heading
 //! and joint bins, so the budget never cuts a level short of
 //! completeness on its own), and `auto` runs it with smaller counts
-//! ([`crate::trailer`]). The trailer's analytic expansion is tried every
-//! 8th expansion when the heuristic is below `2(l_r + l_t) + 4` m, and on
-//! the start, at most 400 times per level. [`Options::time_limit`], the
+//! ([`crate::trailer`]). The trailer's analytic expansion follows a count
+//! schedule, at most 400 attempts per level, each only where both distance
+//! maps' bounds are within `1.1 ×` the straight distance `+ 1 m` (the way
+//! is open: exact steering knows no obstacles): on the start; *far* from
+//! the goal (heuristic below `2(l_r + l_t) + 4` m) once the closed count
+//! reaches 256, 512, 1024, … (a failed far attempt costs as much as
+//! hundreds of expansions and, on the families, almost never succeeds);
+//! *near* the goal (within twice RRT-Connect's bridge gate, `|Δp| ≤ 3 m`,
+//! `|Δθ| ≤ 0.5`, `|Δφ| ≤ 0.3`) on every near node, the `n`-th failure
+//! delaying the next near attempt by `n` expansions. The trailer's tree
+//! grows from the tighter end (the smaller body clearance of the start and
+//! the goal; ties: the start): grown from the goal, its primitives are
+//! driven backwards (`−u` inverts the flow of `u`) after a bridge of exact
+//! steering from the start, so that the steering, which knows no
+//! obstacles, ends in the open. [`Options::time_limit`], the
 //! user's clock, stops a search with [`Error::NoPath`] ("time limit
 //! reached before a first feasible path").
 //!

@@ -22,16 +22,19 @@ pub(crate) const PHI_BIN: f64 = 0.1;
 pub(crate) const CELL: f64 = 0.4;
 /// Weight of the heuristic (weighted A*).
 const WEIGHT: f64 = 2.5;
-/// Far from the goal the analytic expansion is tried at most once per
-/// this many expansions at first; after the `n`-th failed far attempt the
-/// next waits `max(ANALYTIC_EVERY, 4n)` expansions, so `n` far attempts
-/// take about `2n²` expansions (module docs). A failed exact steering call
-/// costs about as much as hundreds of expansions.
-const ANALYTIC_EVERY: usize = 8;
+/// Far from the goal (module docs) the analytic expansion is tried on the
+/// start and then once the closed count reaches `FAR_FIRST · 2^k`, `k =
+/// 0, 1, …`: a logarithmic number of attempts. On the families a far
+/// attempt (6–11 m, large `Δθ`, `Δφ`) almost never succeeds where the
+/// way is not open, and a failed exact steering call costs as much as
+/// hundreds of expansions (`crates/motion/RESULTS.md`).
+const FAR_FIRST: usize = 256;
 /// A node is *near* the goal when its gap is within this many times
 /// RRT-Connect's bridge gate ([`crate::trailer::rrt`]: `|Δp| ≤ 1.5 m`,
 /// `|Δθ| ≤ 0.25`, `|Δφ| ≤ 0.15`, where exact steering is short and
-/// cheap); every near node expanded gets an analytic expansion.
+/// cheap). Near nodes get the analytic expansion on a schedule of their
+/// own: after the `n`-th failed near attempt the next waits `n`
+/// expansions.
 const NEAR_GATE: f64 = 2.0;
 /// The analytic expansion is tried only where the holonomic distance map
 /// says the way to the goal is nearly straight: its bound at most
@@ -124,8 +127,16 @@ pub(crate) fn search(
     goal: TrailerPose,
     res: Resolution,
     budget: usize,
+    backward: bool,
 ) -> Result<(Vec<Vec<Motion>>, Outcome), Error> {
     let (world, rig, opt) = (tq.world, tq.rig, tq.opt);
+    // Backward: the tree grows from the goal (the root) and its analytic
+    // expansions steer from the start (the target) to its nodes.
+    let (start, goal) = if backward {
+        (goal, start)
+    } else {
+        (start, goal)
+    };
     let h = res.cell;
     let b = world.bounds();
     let nx = ((b[2] - b[0]) / h).ceil().max(1.0) as i64;
@@ -180,9 +191,10 @@ pub(crate) fn search(
     let mut open = OpenList::new();
     open.push(WEIGHT * heuristic(&start), 0);
     let mut out = Outcome::default();
-    // The count schedule of the analytic expansion: the expansion count
-    // before which none is tried, and the failed attempts so far.
-    let (mut next_try, mut failed) = (0usize, 0usize);
+    // The count schedules of the analytic expansion: the closed counts
+    // before which no far (no near) attempt is made, and the failed near
+    // attempts so far.
+    let (mut next_far, mut next_near, mut near_failed) = (FAR_FIRST, 0usize, 0usize);
     let straight_way = |q: &TrailerPose| -> bool {
         let (_, axle) = rig.poses(q);
         let d_r = (goal.x - q.x).hypot(goal.y - q.y);
@@ -222,28 +234,39 @@ pub(crate) fn search(
             && wrap_angle(q.theta - goal.theta).abs()
                 <= NEAR_GATE * crate::trailer::rrt::GATE_THETA
             && wrap_angle(q.phi - goal.phi).abs() <= NEAR_GATE * crate::trailer::rrt::GATE_PHI;
-        let far_turn = out.closed == 1 || (hq <= near && out.closed >= next_try);
-        if out.analytic < ANALYTIC_CAP && (small_gap || far_turn) && straight_way(&q) {
+        let far_turn = out.closed == 1 || (hq <= near && out.closed >= next_far);
+        let near_turn = small_gap && out.closed >= next_near;
+        if out.analytic < ANALYTIC_CAP && (near_turn || far_turn) && straight_way(&q) {
             out.analytic += 1;
             out.steer_calls += 1;
-            if let Some(bridge) = quick_steer(world, &rig, opt.margin, &q, &goal, tq.deadline) {
+            let (from, to) = if backward { (goal, q) } else { (q, goal) };
+            let bridge = quick_steer(world, &rig, opt.margin, &from, &to, tq.deadline);
+            if let Some(bridge) = bridge {
+                // The primitives from the node back to the root; driven
+                // backwards (`−u` inverts the flow of `u`) after the
+                // bridge when the tree grew from the goal.
+                let sign = if backward { -1.0 } else { 1.0 };
                 let mut groups = vec![bridge];
                 let mut k = ni;
                 while nodes[k].parent != u32::MAX {
                     let (u1, u2) = prims[nodes[k].prim as usize];
                     groups.push(vec![Motion::Constant {
-                        u1,
-                        u2,
+                        u1: sign * u1,
+                        u2: sign * u2,
                         duration: step,
                     }]);
                     k = nodes[k].parent as usize;
                 }
-                groups.reverse();
+                if !backward {
+                    groups.reverse();
+                }
                 return Ok((groups, out));
             }
-            if !small_gap {
-                failed += 1;
-                next_try = out.closed + ANALYTIC_EVERY.max(4 * failed);
+            if near_turn {
+                near_failed += 1;
+                next_near = out.closed + near_failed;
+            } else if out.closed > 1 {
+                next_far *= 2;
             }
         }
         let last = (nodes[ni].prim != u8::MAX).then(|| prims[nodes[ni].prim as usize].0 > 0.0);
@@ -312,13 +335,21 @@ pub(crate) fn plan(
     cap: Option<usize>,
 ) -> Result<(Vec<Vec<Motion>>, Outcome), Error> {
     let h = cell_size(tq.world, tq.opt);
+    // The tree grows from the tighter end (the smaller body clearance;
+    // ties: the start), so that the analytic expansion, which knows no
+    // obstacles, steers towards the open one.
+    let tight = |q: &TrailerPose| {
+        let c = tq.rig.clearances(tq.world, q);
+        c[0].min(c[1])
+    };
+    let backward = tight(&goal) < tight(&start);
     let mut spent = 0;
     super::by_levels(
         h,
         cap,
         |h| states(tq.world, &tq.rig, h),
         |res, budget| {
-            let r = search(tq, start, goal, res, budget);
+            let r = search(tq, start, goal, res, budget, backward);
             if let Ok((_, o)) = &r {
                 spent += o.steer_calls;
             }

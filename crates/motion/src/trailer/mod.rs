@@ -10,11 +10,11 @@
 //! [`Options::trailer_method`] chooses ([`TrailerMethod`], `hitch plan
 //! --method`): `laumond` (1, then 5), `rrt-connect` (3, then 5),
 //! `lattice` (4, then 5), `hybrid-a*` ([`crate::hybrid`], then 5), or
-//! `auto`, the default: 1 (each kind of guide given
-//! `LAUMOND_CALLS_PER_METRE` = 30 steering calls per metre of its first
-//! guide, at least 10 m), else 2, else 3 (capped at 4,000 iterations), else
-//! Hybrid A* (capped at [`HYBRID_AUTO_FACTOR`] expansions per planar cell
-//! and level), else 4, then 5 (the first that finds a path). Every budget
+//! `auto`, the default: Hybrid A* (capped at [`HYBRID_AUTO_FACTOR`]
+//! expansions per planar cell of its first level), else 2, else 1 (each kind of guide given `LAUMOND_CALLS_PER_METRE` = 30
+//! steering calls per metre of its first guide, at least 10 m), else 3
+//! (capped at 4,000 iterations), else 4, then 5 (the first that finds a
+//! path). Every budget
 //! of the cascade is a count of work, so the same query takes the same
 //! branch and returns the same path on any machine, thread count and load;
 //! only [`Options::time_limit`] is a clock. The stages are the declared
@@ -60,7 +60,8 @@
 //!    except that the quick exact steering gets the limit as a deadline
 //!    (hitch-planner's `exact::refine_with`, `RefineOptions::deadline`:
 //!    it stops within one Newton iteration; the full `plan()` steering of
-//!    the junctions and the goal repair run to their end). A limit passed
+//!    the junctions gets it as `PlanOptions::deadline`; the goal repair
+//!    runs to its end). A limit passed
 //!    before a first path is [`Error::NoPath`] ("time limit reached
 //!    before a first feasible path").
 //! 2. **Direct exact steering**: [`hitch_planner::plan()`] with
@@ -68,7 +69,8 @@
 //!    start to the goal; accepted if [`check_motion`] certifies it. Tried
 //!    only when the 2-D grid distance between start and goal (obstacles
 //!    excluded) is at most `1.1 ×` the straight distance `+ 1 m` (a failing
-//!    call costs up to 1 s).
+//!    call costs up to 1 s); the time limit is passed to the steering
+//!    (`PlanOptions::deadline`).
 //! 3. **RRT-Connect** (Kuffner & LaValle 2000; [`rrt`]), the
 //!    sampling-based fallback: two trees in `(x, y, θ, φ)`, rooted at the
 //!    start and at the goal, the joint limit `|φ| ≤ φ_max`, the bodies and
@@ -132,7 +134,13 @@
 //!    steering (the nilpotent step in 3 pieces refined by
 //!    [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`), accepted if
 //!    certified; at most 60 attempts and 200,000 expansions.
-//! 5. **Shortcut optimization**: pairs of steering-call boundaries
+//! 5. **Path optimization** (`optimize.rs`), on every method's path:
+//!    runs of equal primitives merged into one motion; greedy farthest
+//!    shortcuts by exact steering from each steering-call boundary (the
+//!    boundaries 8, 5, 3, 2 calls on steered in parallel, the farthest
+//!    certified cheaper bridge kept; a bridge across a cusp removes it), at
+//!    most 4 steering calls per call of the path; then random shortcuts:
+//!    pairs of steering-call boundaries
 //!    ([`TrailerPlan::calls`]) at most 8 calls apart drawn from a seeded generator
 //!    ([`Options::trailer_shortcuts`] draws, in rounds of 4 steered in
 //!    parallel with rayon); the stretch is replaced by the exact steering

@@ -33,23 +33,30 @@ pub enum Stage {
 }
 
 /// The stages [`TrailerMethod::Auto`] tries, in order; the first that
-/// finds a path wins (Laumond's scheme within a budget of steering calls
-/// per metre of guide, direct steering only where the grid distance is
-/// near the straight one, RRT-Connect capped at 4,000 iterations, Hybrid
-/// A* capped at [`HYBRID_AUTO_FACTOR`] expansions per planar cell). Every
-/// budget is a count of work: the cascade takes the same branch on any
-/// machine and under any load.
+/// finds a path wins: Hybrid A* capped at [`HYBRID_AUTO_FACTOR`]
+/// expansions per planar cell of its first level (its first analytic
+/// expansion is the quick exact steering from the start), direct steering
+/// only where the grid distance is near the straight one (a failed call
+/// costs up to a second: on the families it doubled the time of problems
+/// Hybrid A* solves at once), Laumond's scheme within a budget of
+/// steering calls per metre of guide, RRT-Connect capped at 4,000
+/// iterations, the lattice. Hybrid A* comes before Laumond's scheme: on
+/// the families its paths were as cheap or cheaper with fewer cusps
+/// (Laumond's worst was 2.28 × the best in the perpendicular family;
+/// `crates/scenarios/RESULTS.md`). Every budget is a count of work: the
+/// cascade takes the same branch on any machine and under any load.
 pub const AUTO_STAGES: [Stage; 5] = [
-    Stage::DirectSteering,
     Stage::HybridAStar,
+    Stage::DirectSteering,
     Stage::Laumond,
     Stage::RrtConnect,
     Stage::Lattice,
 ];
 
 /// Expansions per planar cell of its first level that Hybrid A* may
-/// close in `auto` (per level) before the lattice is tried.
-pub const HYBRID_AUTO_FACTOR: usize = 4;
+/// close in `auto` before Laumond's scheme is tried (a count scaled to the
+/// map's area).
+pub const HYBRID_AUTO_FACTOR: usize = 1;
 
 /// The stages of a method: all of [`AUTO_STAGES`] for `auto`, else the
 /// method's one stage.
@@ -231,7 +238,7 @@ pub(crate) fn calls_of_groups(
 /// Hybrid A* ([`crate::hybrid`]), then the goal repair. Alone, every
 /// level may close all its states and a failure ends the query; in `auto`
 /// each level may close [`HYBRID_AUTO_FACTOR`] states per planar cell, and
-/// a failure other than the time limit hands over to the lattice.
+/// a failure other than the time limit hands over to Laumond's scheme.
 /// `expansions` counts on from what it holds.
 pub(crate) fn hybrid(
     cx: &mut Ctx,

@@ -47,17 +47,21 @@ pub(crate) fn quick_steer(
 }
 
 /// Exact steering `a → b` ([`hitch_planner::plan()`], [`Method::Exact`],
-/// joint limit `φ_max`, seed 0), certified by [`check_motion`].
+/// joint limit `φ_max`, seed 0), certified by [`check_motion`];
+/// `deadline` (the planner's time limit) is the steering's
+/// `PlanOptions::deadline`.
 pub(crate) fn exact_steer(
     world: &World,
     rig: &Rig,
     margin: f64,
     a: &TrailerPose,
     b: &TrailerPose,
+    deadline: Deadline,
 ) -> Option<Vec<Motion>> {
     let o = PlanOptions {
         method: Method::Exact,
         phi_max: Some(rig.phi_max),
+        deadline,
         ..PlanOptions::default()
     };
     let p = hitch_planner::plan(&rig.robot, a, b, &o).ok()?;

@@ -165,7 +165,7 @@ pub(crate) fn subdivide_with(
                     return None;
                 }
                 *calls += 1;
-                exact_steer(world, rig, margin, &g.states[i], &g.states[j])
+                exact_steer(world, rig, margin, &g.states[i], &g.states[j], deadline)
                     .or_else(|| (hooks.local)(&g.states[i], &g.states[j]))
             } else {
                 got

@@ -11,10 +11,11 @@
 //! --method`): `laumond` (1, then 5), `rrt-connect` (3, then 5),
 //! `lattice` (4, then 5), `hybrid-a*` ([`crate::hybrid`], then 5), or
 //! `auto`, the default: Hybrid A* (capped at [`HYBRID_AUTO_FACTOR`]
-//! expansions per planar cell of its first level), else 2, else 1 (each kind of guide given `LAUMOND_CALLS_PER_METRE` = 30
-//! steering calls per metre of its first guide, at least 10 m), else 3
-//! (capped at 4,000 iterations), else 4, then 5 (the first that finds a
-//! path). Every budget
+//! expansions per [`HYBRID_AUTO_DIVISOR`] planar cells of its first
+//! level), else 3 (capped at 4,000 iterations), else 1 (each kind of
+//! guide given `LAUMOND_CALLS_PER_METRE` = 30 steering calls per metre of
+//! its first guide, at least 10 m), else 2, else 4, then 5 (the first that
+//! finds a path). Every budget
 //! of the cascade is a count of work, so the same query takes the same
 //! branch and returns the same path on any machine, thread count and load;
 //! only [`Options::time_limit`] is a clock. The stages are the declared
@@ -222,7 +223,7 @@ pub use crate::options::TrailerMethod;
 pub use certify::check_motion;
 pub use motion::{Motion, MotionLaw, SteerCall, cusps, primitive_pose};
 pub use rig::Rig;
-pub use stages::{AUTO_STAGES, HYBRID_AUTO_FACTOR, Stage};
+pub use stages::{AUTO_STAGES, HYBRID_AUTO_DIVISOR, HYBRID_AUTO_FACTOR, Stage};
 
 use crate::error::Error;
 use crate::options::{Options, Progress};

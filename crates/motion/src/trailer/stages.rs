@@ -33,30 +33,36 @@ pub enum Stage {
 }
 
 /// The stages [`TrailerMethod::Auto`] tries, in order; the first that
-/// finds a path wins: Hybrid A* capped at [`HYBRID_AUTO_FACTOR`]
-/// expansions per planar cell of its first level (its first analytic
-/// expansion is the quick exact steering from the start), direct steering
-/// only where the grid distance is near the straight one (a failed call
-/// costs up to a second: on the families it doubled the time of problems
-/// Hybrid A* solves at once), Laumond's scheme within a budget of
-/// steering calls per metre of guide, RRT-Connect capped at 4,000
-/// iterations, the lattice. Hybrid A* comes before Laumond's scheme: on
-/// the families its paths were as cheap or cheaper with fewer cusps
-/// (Laumond's worst was 2.28 × the best in the perpendicular family;
-/// `crates/scenarios/RESULTS.md`). Every budget is a count of work: the
-/// cascade takes the same branch on any machine and under any load.
+/// finds a path wins: Hybrid A* capped at [`HYBRID_AUTO_FACTOR`] /
+/// [`HYBRID_AUTO_DIVISOR`] expansions per planar cell of its first level
+/// (its first analytic expansion is the quick exact steering from the
+/// start), RRT-Connect capped at 4,000 iterations, Laumond's scheme within
+/// a budget of steering calls per metre of guide, direct steering only
+/// where the grid distance is near the straight one, the lattice. On the
+/// families (`crates/scenarios/RESULTS.md`) Hybrid A*'s paths were the
+/// cheapest (worst 1.53 × the best against RRT-Connect's 4.01 and
+/// Laumond's 2.28) but half its successes needed more than ≈ 600 closed
+/// states, while RRT-Connect found a first path most often (92–100 % in
+/// five families); a failed direct steering call costs up to a second, so
+/// it comes late. Every budget is a count of work: the cascade takes the
+/// same branch on any machine and under any load.
 pub const AUTO_STAGES: [Stage; 5] = [
     Stage::HybridAStar,
-    Stage::DirectSteering,
-    Stage::Laumond,
     Stage::RrtConnect,
+    Stage::Laumond,
+    Stage::DirectSteering,
     Stage::Lattice,
 ];
 
-/// Expansions per planar cell of its first level that Hybrid A* may
-/// close in `auto` before Laumond's scheme is tried (a count scaled to the
-/// map's area).
+/// Expansions per [`HYBRID_AUTO_DIVISOR`] planar cells of its first level
+/// that Hybrid A* may close in `auto` before RRT-Connect is tried (a count
+/// scaled to the map's area).
 pub const HYBRID_AUTO_FACTOR: usize = 1;
+
+/// See [`HYBRID_AUTO_FACTOR`]: Hybrid A* in `auto` closes at most
+/// `HYBRID_AUTO_FACTOR · cells / HYBRID_AUTO_DIVISOR` states (a 30 × 20 m
+/// yard at 0.4 m: 937).
+pub const HYBRID_AUTO_DIVISOR: usize = 4;
 
 /// The stages of a method: all of [`AUTO_STAGES`] for `auto`, else the
 /// method's one stage.
@@ -237,8 +243,9 @@ pub(crate) fn calls_of_groups(
 
 /// Hybrid A* ([`crate::hybrid`]), then the goal repair. Alone, every
 /// level may close all its states and a failure ends the query; in `auto`
-/// each level may close [`HYBRID_AUTO_FACTOR`] states per planar cell, and
-/// a failure other than the time limit hands over to Laumond's scheme.
+/// the first level may close [`HYBRID_AUTO_FACTOR`] states per
+/// [`HYBRID_AUTO_DIVISOR`] planar cells, and a failure other than the time
+/// limit hands over to RRT-Connect.
 /// `expansions` counts on from what it holds.
 pub(crate) fn hybrid(
     cx: &mut Ctx,
@@ -252,7 +259,7 @@ pub(crate) fn hybrid(
         let b = cx.world.bounds();
         let h = crate::hybrid::trailer::cell_size(cx.world, cx.opt);
         let cells = ((b[2] - b[0]) * (b[3] - b[1]) / (h * h)).ceil() as usize;
-        HYBRID_AUTO_FACTOR.saturating_mul(cells.max(1))
+        (HYBRID_AUTO_FACTOR.saturating_mul(cells) / HYBRID_AUTO_DIVISOR).max(1)
     });
     let tq = crate::hybrid::trailer::TrailerQuery {
         world: cx.world,

@@ -271,6 +271,10 @@ pub(crate) fn search(
         }
         let last = (nodes[ni].prim != u8::MAX).then(|| prims[nodes[ni].prim as usize].0 > 0.0);
         for (pi, &(u1, u2)) in prims.iter().enumerate() {
+            // Past the limit the expansion stops; the next pop reports it.
+            if tq.deadline.expired() {
+                break;
+            }
             let q1 = primitive_pose(&rig.robot, &q, u1, u2, step);
             let k1 = key(&q1);
             let existing = cells.get(&k1).copied();
@@ -302,7 +306,7 @@ pub(crate) fn search(
             {
                 continue;
             }
-            if !fast_walk(world, &rig, &map, opt.margin, step, |t| {
+            if !fast_walk(world, &rig, &map, opt.margin, step, tq.deadline, |t| {
                 primitive_pose(&rig.robot, &q, u1, u2, t)
             }) {
                 continue;
@@ -370,13 +374,17 @@ pub(crate) fn plan(
 /// (trailer: at its axle) less the body's reach, which every point of the
 /// body is within. The joint limit and the robot–trailer distance are
 /// evaluated exactly. A lower bound only shortens the steps, so `true`
-/// means the certificate's walk accepts the primitive too.
+/// means the certificate's walk accepts the primitive too. Past
+/// `deadline` the walk refuses (close to obstacles on a large map a walk
+/// takes many world queries; the search then reports the time limit).
+#[allow(clippy::too_many_arguments)]
 fn fast_walk(
     world: &World,
     rig: &Rig,
     map: &DistanceMap,
     margin: f64,
     duration: f64,
+    deadline: Deadline,
     pose_at: impl Fn(f64) -> TrailerPose,
 ) -> bool {
     let (k_r, k_t, k_phi) = rig.speed_bounds();
@@ -388,6 +396,9 @@ fn fast_walk(
     let (reach_r, reach_t) = (within(&rig.body), within(&rig.trailer));
     let mut t = 0.0;
     loop {
+        if deadline.expired() {
+            return false;
+        }
         let q = pose_at(t);
         let (pr, pt) = rig.poses(&q);
         let mut cr = map.clearance_bound([pr.x, pr.y]) - reach_r;

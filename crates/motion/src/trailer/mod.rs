@@ -389,13 +389,17 @@ fn plan_trailer_with(
             });
         }
     }
+    // The time limit counts from the call (the one-off warm-up of the
+    // Engel solver's tables included: the user waits for it too); the
+    // reported `seconds` from after the warm-up.
+    let deadline = options.deadline_from(Instant::now());
     hitch_planner::warm_up();
     let t0 = Instant::now();
     let mut cx = Ctx {
         world,
         rig: *rig,
         opt: options,
-        deadline: options.deadline_from(t0),
+        deadline,
         calls: 0,
         progress,
     };

@@ -436,7 +436,7 @@ fn laumond_honours_the_time_limit() {
 /// Reliability on random queries (the probe `hitch-probe motion
 /// trailer-random` measures 50 per world): six seeded random
 /// collision-free starts per world, planned by `auto` to the scenario's
-/// goal under a 5 s limit, every path passing the independent check. In
+/// goal (no time limit: the budgets are counts), every path passing the independent check. In
 /// the corridor only starts facing the goal along it are drawn (a start
 /// facing the other way must turn the rig round in the 4 m corridor, which
 /// no method finds: the probe's 28 failures of 50 are all such starts).
@@ -445,8 +445,11 @@ fn random_starts_plan_and_pass_the_check() {
     use hitch_core::Rng;
     use hitch_motion::trailer::Rig;
     use hitch_testkit::{check_plan, draw, faces_the_goal};
+    // No time limit: `auto`'s budgets are counts, so the outcome does not
+    // depend on the machine's load (a wall-clock limit made this test fail
+    // by chance on a loaded machine).
     let opt = Options {
-        time_limit: Some(5.0),
+        time_limit: None,
         ..Options::default()
     };
     for name in ["trailer_loading_bay", "trailer_corridor"] {

@@ -17,7 +17,7 @@ pub(crate) fn probes() -> Vec<Probe> {
     vec![Probe {
         area: "families",
         name: "report",
-        about: "every method on every family problem, per family/vehicle/method: success, times, length or cost vs the best, cusps: [--family F] [--limit N] [--methods a,b] [--json FILE] [--seed S] [--car-limit S] [--trailer-limit S] [--root DIR]",
+        about: "every method on every family problem, per family/vehicle/method: success, times, length or cost vs the best, cusps: [--family F] [--limit N] [--methods a,b] [--json FILE] [--seed S] [--car-limit S] [--trailer-limit S] [--vehicle car|trailer] [--root DIR]",
         run: report,
     }]
 }
@@ -142,6 +142,7 @@ fn report(args: &[String]) -> Result<()> {
     let mut seed = 0u64;
     let mut car_limit = 2.0f64;
     let mut trailer_limit = 5.0f64;
+    let mut vehicle_only: Option<String> = None;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let mut val = || it.next().ok_or_else(|| anyhow!("{a} needs a value"));
@@ -153,6 +154,7 @@ fn report(args: &[String]) -> Result<()> {
             "--seed" => seed = val()?.parse()?,
             "--car-limit" => car_limit = val()?.parse()?,
             "--trailer-limit" => trailer_limit = val()?.parse()?,
+            "--vehicle" => vehicle_only = Some(val()?.clone()),
             "--methods" => {
                 let v = val()?;
                 methods = v
@@ -203,6 +205,9 @@ fn report(args: &[String]) -> Result<()> {
             let sc = Scenario::from_file(&file)?;
             let trailer = matches!(sc.vehicle, Vehicle::Trailer { .. });
             let vehicle = if trailer { "trailer" } else { "car" };
+            if vehicle_only.as_ref().is_some_and(|v| v != vehicle) {
+                continue;
+            }
             let tl = if trailer { trailer_limit } else { car_limit };
             let name = file
                 .file_stem()

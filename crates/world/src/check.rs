@@ -18,6 +18,16 @@
 //! *whole* path, not only at samples, is at least `m/2`; the exact lower
 //! bound `min (c − δ(1 + ρ/R))` is reported as
 //! [`Clearance::certified`]. No tolerance, no tunnelling.
+//!
+//! **Cheap samples.** Any lower bound of the clearance serves as `c` in
+//! the step above. In a world of many obstacles
+//! ([`World::prefers_field`]), each sample first takes the distance field's bound
+//! ([`World::clearance_lower_bound`], a few dozen look-ups); when it is at
+//! least the margin it is used as it is (a smaller step, at a fraction of
+//! the cost of an exact evaluation), otherwise the
+//! exact clearance ([`World::clearance`]) is evaluated. Exact evaluations
+//! are thus made only near obstacles, where they decide; a sample is
+//! rejected only on an exact clearance below `m`.
 
 use crate::world::{Footprint, World};
 use hitch_car::Path;
@@ -25,8 +35,10 @@ use hitch_car::Path;
 /// The clearance certificate of a collision-free path.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Clearance {
-    /// Least clearance over the samples (an upper bound of the true least
-    /// clearance, close to it where samples are dense, i.e. near obstacles).
+    /// Least exact clearance over the samples evaluated exactly and the
+    /// sample of least bound (module docs): an upper bound of the true
+    /// least clearance, close to it where samples are dense, i.e. near
+    /// obstacles.
     pub sampled: f64,
     /// Proven lower bound of the clearance over the whole path (`≥ m/2`).
     pub certified: f64,
@@ -73,14 +85,39 @@ pub fn check_path(
     }
     let mut out = Clearance::NONE;
     let mut s = 0.0;
+    // The sample of least bound, when bounds were used (re-evaluated
+    // exactly at the end, so that `sampled` is an exact clearance).
+    let mut least_bound: Option<(f64, f64)> = None;
+    // A bound at or above the margin is used as it is.
+    let enough = margin;
+    let use_field = world.prefers_field();
     loop {
-        let c = world.clearance(footprint, path.pose_at(s));
+        let q = path.pose_at(s);
+        let lb = if use_field {
+            world.clearance_lower_bound(footprint, q)
+        } else {
+            0.0
+        };
+        let c = if use_field && lb >= enough {
+            if least_bound.is_none_or(|(b, _)| lb < b) {
+                least_bound = Some((lb, s));
+            }
+            lb
+        } else {
+            let c = world.clearance(footprint, q);
+            out.sampled = out.sampled.min(c);
+            c
+        };
         out.samples += 1;
         if c.is_nan() || c < margin {
             return None;
         }
-        out.sampled = out.sampled.min(c);
         if s >= length {
+            if let Some((_, at)) = least_bound {
+                out.sampled = out
+                    .sampled
+                    .min(world.clearance(footprint, path.pose_at(at)));
+            }
             out.certified = out.certified.min(c);
             return Some(out);
         }

@@ -72,6 +72,12 @@ pub fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
 /// Euclidean distance from `p` to the closed segment `[a, b]`:
 /// `|p − (a + t(b − a))|` with `t = clamp((p − a)·(b − a)/|b − a|², 0, 1)`.
 pub fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
+    point_segment_distance2(p, a, b).sqrt()
+}
+
+/// The square of [`point_segment_distance`] (`sqrt` of it is that distance,
+/// correctly rounded; squares compare without a root per pair).
+fn point_segment_distance2(p: Point, a: Point, b: Point) -> f64 {
     let ab = sub(b, a);
     let ap = sub(p, a);
     let l2 = dot(ab, ab);
@@ -80,8 +86,17 @@ pub fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     } else {
         0.0
     };
-    let q = [a[0] + t * ab[0], a[1] + t * ab[1]];
-    (p[0] - q[0]).hypot(p[1] - q[1])
+    let (dx, dy) = (p[0] - (a[0] + t * ab[0]), p[1] - (a[1] + t * ab[1]));
+    dx * dx + dy * dy
+}
+
+/// The square of the distance between two closed segments that do not
+/// intersect (the least of the four endpoint-to-segment distances).
+fn disjoint_segment_distance2(a: Point, b: Point, c: Point, d: Point) -> f64 {
+    point_segment_distance2(a, c, d)
+        .min(point_segment_distance2(b, c, d))
+        .min(point_segment_distance2(c, a, b))
+        .min(point_segment_distance2(d, a, b))
 }
 
 /// Distance between closed segments: `0` if they intersect, else the least
@@ -91,10 +106,7 @@ pub fn segment_distance(a: Point, b: Point, c: Point, d: Point) -> f64 {
     if segments_intersect(a, b, c, d) {
         return 0.0;
     }
-    point_segment_distance(a, c, d)
-        .min(point_segment_distance(b, c, d))
-        .min(point_segment_distance(c, a, b))
-        .min(point_segment_distance(d, a, b))
+    disjoint_segment_distance2(a, b, c, d).sqrt()
 }
 
 /// `true` if `p` is in the closed polygon: on an edge, or inside by the
@@ -130,8 +142,9 @@ pub fn point_polygon_distance(p: Point, poly: &[Point]) -> f64 {
         return 0.0;
     }
     edges(poly)
-        .map(|(a, b)| point_segment_distance(p, a, b))
+        .map(|(a, b)| point_segment_distance2(p, a, b))
         .fold(f64::INFINITY, f64::min)
+        .sqrt()
 }
 
 /// The edges `(pᵢ, pᵢ₊₁)` of a polygon, the last closing to the first.
@@ -162,7 +175,7 @@ pub fn bbox(poly: &[Point]) -> [f64; 4] {
 pub fn bbox_distance(a: [f64; 4], b: [f64; 4]) -> f64 {
     let dx = (b[0] - a[2]).max(a[0] - b[2]).max(0.0);
     let dy = (b[1] - a[3]).max(a[1] - b[3]).max(0.0);
-    dx.hypot(dy)
+    (dx * dx + dy * dy).sqrt()
 }
 
 /// `true` if the closed polygons share a point: some pair of edges
@@ -188,13 +201,14 @@ pub fn polygon_distance(a: &[Point], b: &[Point]) -> f64 {
     if polygons_overlap(a, b) {
         return 0.0;
     }
-    let mut d = f64::INFINITY;
+    // No two edges intersect (else the polygons would overlap).
+    let mut d2 = f64::INFINITY;
     for (p, q) in edges(a) {
         for (r, s) in edges(b) {
-            d = d.min(segment_distance(p, q, r, s));
+            d2 = d2.min(disjoint_segment_distance2(p, q, r, s));
         }
     }
-    d
+    d2.sqrt()
 }
 
 /// `true` if the polygon has at least three vertices, all finite, a

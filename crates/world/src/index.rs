@@ -255,3 +255,129 @@ fn clip(b: [f64; 4], bounds: [f64; 4]) -> [f64; 4] {
 pub(crate) fn box_distance(bb: [f64; 4], q: [f64; 4]) -> f64 {
     geom::bbox_distance(bb, q)
 }
+
+/// Cells of the distance field (at most; the cell is the side of a square
+/// of `area / FIELD_CELLS`).
+const FIELD_CELLS: f64 = 262_144.0;
+
+/// A distance field over the world's bounds, for cheap *lower bounds* of
+/// the distance to the obstacles (not the bounds' complement).
+///
+/// **Raster.** Square cells of side `g` cover the bounds; a cell is marked
+/// when its centre is within `g/√2` of an obstacle (so every cell holding
+/// an obstacle point inside the bounds is marked). The exact Euclidean
+/// distance transform ([`crate::ros::distance_transform`]) gives, per cell
+/// `a`, the distance `D(a)` from its centre to the nearest marked centre.
+///
+/// **Bound.** For `p` in cell `a` and its nearest obstacle point `o` (in a
+/// marked cell `b`), `|p − o| ≥ |c_a − c_b| − |p − c_a| − |o − c_b| ≥ D(a)
+/// − √2 g`: [`Field::lower`] returns that (less a rounding allowance),
+/// and [`Field::upper`] `D(a) + √2 g`, at least the distance (a marked
+/// cell's centre is within `g/√2` of an obstacle point).
+#[derive(Debug, Clone)]
+pub(crate) struct Field {
+    origin: [f64; 2],
+    pub(crate) g: f64,
+    nx: usize,
+    ny: usize,
+    /// `D(a)` per cell (metres; `+∞` without obstacles).
+    d: Vec<f64>,
+    /// Absolute rounding allowance (`1e-9` of the coordinates' magnitude).
+    slack: f64,
+    inv_g: f64,
+}
+
+impl Field {
+    /// The field of `obstacles` (boxes `boxes`) over `bounds`.
+    pub(crate) fn build(bounds: [f64; 4], obstacles: &[Obstacle], boxes: &[[f64; 4]]) -> Field {
+        let (wx, wy) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
+        let mut g = (wx * wy / FIELD_CELLS).sqrt();
+        if !(g.is_finite() && g > 0.0) {
+            g = wx.max(wy);
+        }
+        let nx = ((wx / g).ceil() as usize).clamp(1, 1 << 14);
+        let ny = ((wy / g).ceil() as usize).clamp(1, 1 << 14);
+        let g = g.max(wx / nx as f64).max(wy / ny as f64);
+        let reach = g * std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-9);
+        let mut marked = vec![false; nx * ny];
+        let cell_of = |v: f64, o: f64, n: usize| -> usize {
+            let f = ((v - o) / g).floor();
+            if f >= 0.0 { (f as usize).min(n - 1) } else { 0 }
+        };
+        for (o, b) in obstacles.iter().zip(boxes) {
+            if !(b[2] >= bounds[0] && b[0] <= bounds[2] && b[3] >= bounds[1] && b[1] <= bounds[3]) {
+                continue;
+            }
+            let (x0, x1) = (
+                cell_of(b[0] - g, bounds[0], nx),
+                cell_of(b[2] + g, bounds[0], nx),
+            );
+            let (y0, y1) = (
+                cell_of(b[1] - g, bounds[1], ny),
+                cell_of(b[3] + g, bounds[1], ny),
+            );
+            for y in y0..=y1 {
+                let cy = bounds[1] + (y as f64 + 0.5) * g;
+                for x in x0..=x1 {
+                    let k = y * nx + x;
+                    if marked[k] {
+                        continue;
+                    }
+                    let c = [bounds[0] + (x as f64 + 0.5) * g, cy];
+                    // Outside the box grown by the reach: not within it.
+                    if c[0] < b[0] - reach
+                        || c[0] > b[2] + reach
+                        || c[1] < b[1] - reach
+                        || c[1] > b[3] + reach
+                    {
+                        continue;
+                    }
+                    if o.distance_to_point(c) <= reach {
+                        marked[k] = true;
+                    }
+                }
+            }
+        }
+        let d = crate::ros::distance_transform(nx, ny, &marked)
+            .into_iter()
+            .map(|d2| d2.sqrt() * g)
+            .collect();
+        Field {
+            origin: [bounds[0], bounds[1]],
+            g,
+            nx,
+            ny,
+            d,
+            slack: 1e-9 * bounds.iter().fold(1.0f64, |m, v| m.max(v.abs())) + 1e-9 * g,
+            inv_g: 1.0 / g,
+        }
+    }
+
+    #[inline]
+    fn at(&self, p: [f64; 2]) -> f64 {
+        let fx = (p[0] - self.origin[0]) * self.inv_g;
+        let fy = (p[1] - self.origin[1]) * self.inv_g;
+        // `as usize` truncates towards zero: the floor for `f ≥ 0`.
+        if !(fx >= 0.0 && fy >= 0.0 && fx < self.nx as f64 && fy < self.ny as f64) {
+            return 0.0;
+        }
+        self.d[fy as usize * self.nx + fx as usize]
+    }
+
+    /// A lower bound of the distance from `p` to the obstacles (module
+    /// docs of [`Field`]); `0` outside the field.
+    #[inline]
+    pub(crate) fn lower(&self, p: [f64; 2]) -> f64 {
+        let d = self.at(p);
+        // √2 g, and a relative allowance for the rounding of D and the cell.
+        (d - std::f64::consts::SQRT_2 * self.g * (1.0 + 1e-9) - 1e-9 * d - self.slack).max(0.0)
+    }
+
+    /// An upper bound of the distance from `p` (inside the field) to the
+    /// obstacles: `D + √2 g` (`+∞` without obstacles).
+    #[inline]
+    pub(crate) fn upper(&self, p: [f64; 2]) -> f64 {
+        let d = self.at(p);
+        d + std::f64::consts::SQRT_2 * self.g * (1.0 + 1e-9) + 1e-9 * d + self.slack
+    }
+}

@@ -85,4 +85,4 @@ mod world;
 pub use error::Error;
 pub use ros::MapYaml;
 pub use scenario::{Scenario, State, Vehicle};
-pub use world::{Footprint, Obstacle, World};
+pub use world::{FIELD_OBSTACLES, Footprint, Obstacle, World};

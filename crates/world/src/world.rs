@@ -3,13 +3,16 @@
 
 use crate::error::Error;
 use crate::geom::{self, Point};
-use crate::index::{self, Index};
+use crate::index::{self, Field, Index};
 use hitch_car::Pose;
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 use std::sync::OnceLock;
 
 type Point4 = [f64; 4];
+
+/// Obstacles from which [`World::prefers_field`] holds.
+pub const FIELD_OBSTACLES: usize = 64;
 
 /// An obstacle: a closed disk or a closed simple polygon (convex or not).
 #[derive(Debug, Clone, PartialEq)]
@@ -210,6 +213,7 @@ pub struct World {
     boxes: Vec<[f64; 4]>,
     names: Vec<String>,
     index: OnceLock<Index>,
+    field: OnceLock<Field>,
 }
 
 /// `true` if `(d, rank)` is lexicographically below `(best, best_rank)`:
@@ -248,6 +252,7 @@ impl World {
             boxes: Vec::new(),
             names: Vec::new(),
             index: OnceLock::new(),
+            field: OnceLock::new(),
         })
     }
 
@@ -304,6 +309,7 @@ impl World {
         self.obstacles.push(obstacle);
         self.names.push(name.to_string());
         self.index = OnceLock::new();
+        self.field = OnceLock::new();
         Ok(())
     }
 
@@ -325,6 +331,7 @@ impl World {
         best: &std::cell::Cell<(f64, usize)>,
         lower: impl Fn(usize) -> f64,
         dist: impl Fn(usize) -> f64,
+        value_only: bool,
     ) {
         let idx = self.index();
         let mut done: Vec<usize> = Vec::new();
@@ -339,16 +346,20 @@ impl World {
                 order.clear();
                 order.extend(
                     ids.iter()
-                        .filter(|i| !done.contains(i))
+                        .filter(|i| done.binary_search(i).is_err())
                         .map(|&i| (lower(i), i)),
                 );
                 order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                 for &(bd, i) in &order {
                     let (d, rank) = best.get();
-                    if bd > d + idx.slack {
+                    // Past a bound above the best, or (for the value only)
+                    // once it is 0: no other obstacle changes the value.
+                    if bd > d + idx.slack || (value_only && d <= 0.0) {
                         break;
                     }
-                    done.push(i);
+                    if let Err(at) = done.binary_search(&i) {
+                        done.insert(at, i);
+                    }
                     let di = dist(i);
                     if better(di, i + 1, d, rank) {
                         best.set((di, i + 1));
@@ -414,13 +425,24 @@ impl World {
     /// the footprint and the obstacles ∪ complement of the bounds, `0` when
     /// they overlap. It is 1-Lipschitz in the displacement of the footprint.
     pub fn clearance(&self, footprint: &Footprint, pose: Pose) -> f64 {
-        self.clearance_detail(footprint, pose).0
+        self.clearance_search(footprint, pose, true).0
     }
 
     /// [`World::clearance`] and what is nearest: `Some(i)` for obstacle `i`,
     /// `None` for the bounds (the bounds win a tie, then the lowest index;
     /// when the footprint overlaps obstacles, the lowest index it overlaps).
     pub fn clearance_detail(&self, footprint: &Footprint, pose: Pose) -> (f64, Option<usize>) {
+        self.clearance_search(footprint, pose, false)
+    }
+
+    /// [`World::clearance_detail`]; with `value_only`, the search stops at
+    /// the first overlap (the value is `0` whichever obstacle it is).
+    fn clearance_search(
+        &self,
+        footprint: &Footprint,
+        pose: Pose,
+        value_only: bool,
+    ) -> (f64, Option<usize>) {
         let Some(corners) = footprint.corners(pose) else {
             return self.disk_clearance_detail([pose.x, pose.y], footprint.inner_radius());
         };
@@ -438,13 +460,28 @@ impl World {
             0.5 * (corners[0][1] + corners[2][1]),
         ];
         let rho = 0.5 * (corners[0][0] - corners[2][0]).hypot(corners[0][1] - corners[2][1]);
+        // A third, in the footprint's own frame (where it is the box
+        // `[−r, ℓ − r] × [−w/2, w/2]`): the distance from that box to the
+        // obstacle's box in the same frame (tight for small obstacles on
+        // a turned footprint).
+        let frame = footprint_frame(footprint, pose);
         let lower = |i: usize| {
             let bb = self.boxes[i];
-            index::box_distance(bb, fb).max(index::box_distance(bb, [c[0], c[1], c[0], c[1]]) - rho)
+            let b = index::box_distance(bb, fb)
+                .max(index::box_distance(bb, [c[0], c[1], c[0], c[1]]) - rho);
+            match frame {
+                Some(fr) if b <= best.get().0 => b.max(fr.distance_to(&self.obstacles[i])),
+                _ => b,
+            }
         };
-        self.nearest(fb, 0.0, &best, lower, |i| {
-            self.obstacles[i].distance_to_polygon(&corners)
-        });
+        self.nearest(
+            fb,
+            0.0,
+            &best,
+            lower,
+            |i| self.obstacles[i].distance_to_polygon(&corners),
+            value_only,
+        );
         let (bd, br) = best.get();
         d = bd;
         (d, br.checked_sub(1))
@@ -508,9 +545,14 @@ impl World {
         let q = [p[0], p[1], p[0], p[1]];
         let best = std::cell::Cell::new((self.disk_bounds_distance(p, r), 0usize));
         let lower = |i: usize| index::box_distance(self.boxes[i], q) - r;
-        self.nearest(q, r, &best, lower, |i| {
-            self.obstacles[i].distance_to_point(p) - r
-        });
+        self.nearest(
+            q,
+            r,
+            &best,
+            lower,
+            |i| self.obstacles[i].distance_to_point(p) - r,
+            false,
+        );
         let (d, br) = best.get();
         (d.max(0.0), br.checked_sub(1))
     }
@@ -529,10 +571,217 @@ impl World {
         (d.max(0.0), near)
     }
 
+    /// `true` when the world has at least [`FIELD_OBSTACLES`] obstacles:
+    /// then an exact clearance query meets many of them and the distance
+    /// field's bounds ([`World::clearance_lower_bound`]) cost less than it,
+    /// so [`crate::check::check_path`] takes them first; with fewer, the
+    /// field's construction (tens of milliseconds) would cost more than it
+    /// saves.
+    pub fn prefers_field(&self) -> bool {
+        self.obstacles.len() >= FIELD_OBSTACLES
+    }
+
+    fn field(&self) -> &Field {
+        self.field
+            .get_or_init(|| Field::build(self.bounds, &self.obstacles, &self.boxes))
+    }
+
+    /// Builds the distance field behind [`World::clearance_lower_bound`]
+    /// and [`World::point_clearance_bounds`] now (it is otherwise built on
+    /// their first call after the last [`World::add`]); its cell side, in
+    /// metres (a square of `area / 262 144`).
+    pub fn field_cell(&self) -> f64 {
+        self.field().g
+    }
+
+    /// Bounds `(lower, upper)` of [`World::disk_clearance`]`(p, 0)` (the
+    /// distance from `p` to the obstacles and the bounds' complement) from a
+    /// distance field: `lower ≤ distance ≤ upper`, `upper − lower ≤ 2√2 g`
+    /// (plus the walls' exact distance), `g` = [`World::field_cell`]; a few
+    /// nanoseconds, whatever the number of obstacles. `(0, 0)` outside the
+    /// open bounds.
+    ///
+    /// The field marks every cell of side `g` whose centre is within
+    /// `g/√2` of an obstacle and takes the exact Euclidean distance
+    /// transform of the marks (Felzenszwalb & Huttenlocher); a point's
+    /// distance is within `√2 g` of its cell's value.
+    pub fn point_clearance_bounds(&self, p: Point) -> (f64, f64) {
+        if !self.inside(p) {
+            return (0.0, 0.0);
+        }
+        let walls = self.disk_bounds_distance(p, 0.0).max(0.0);
+        let f = self.field();
+        (f.lower(p).min(walls), f.upper(p).min(walls))
+    }
+
+    /// A lower bound of [`World::clearance`]`(footprint, pose)`, from the
+    /// distance field of [`World::point_clearance_bounds`], cheap (a few
+    /// dozen look-ups): `0` when it cannot tell.
+    ///
+    /// For a rectangle, first two quick bounds, returned when they reach
+    /// `2g`: the circumscribed disk's (its centre's bound less its radius),
+    /// then that of `n = ⌈2ℓ/w⌉` disks on the axis covering the rectangle.
+    /// Else the field's bounds `b_j` at points `2g` apart on its
+    /// boundary give `e = min (b_j − g)`, a lower bound of the distance
+    /// from the boundary to the obstacles (every boundary point is within
+    /// `g` of a sample). When `e > 0` the band of the rectangle within `e`
+    /// of its boundary is free; the rest, the rectangle shrunk by `e`, is
+    /// covered by `n` disks centred on the axis, each of which is free when
+    /// its centre's bound reaches its radius. Then no obstacle meets the
+    /// rectangle, its distance to them is attained on its boundary, and
+    /// `e` (capped by the corners' exact distance to the bounds'
+    /// complement) is returned. A disk footprint: its centre's bound less
+    /// the radius.
+    pub fn clearance_lower_bound(&self, footprint: &Footprint, pose: Pose) -> f64 {
+        let f = self.field();
+        let Some(corners) = footprint.corners(pose) else {
+            let r = footprint.inner_radius();
+            let p = [pose.x, pose.y];
+            if !self.inside(p) {
+                return 0.0;
+            }
+            let walls = self.disk_bounds_distance(p, r);
+            return (f.lower(p) - r).min(walls).max(0.0);
+        };
+        let walls = self.corner_bounds_distance(&corners);
+        if walls.is_nan() || walls <= 0.0 {
+            return 0.0;
+        }
+        let Footprint::Rectangle { length, width, .. } = *footprint else {
+            return 0.0;
+        };
+        let rear = [
+            0.5 * (corners[0][0] + corners[3][0]),
+            0.5 * (corners[0][1] + corners[3][1]),
+        ];
+        let (ux, uy) = (pose.theta.cos(), pose.theta.sin());
+        // Quick tiers, enough far from the obstacles: the circumscribed
+        // disk about the centre, then n = ⌈2ℓ/w⌉ disks on the axis (radius
+        // ≤ 1.12 · w/2) covering the rectangle.
+        let centre = [rear[0] + 0.5 * length * ux, rear[1] + 0.5 * length * uy];
+        let outer = f.lower(centre) - 0.5 * length.hypot(width) * (1.0 + 1e-9);
+        if outer >= 2.0 * f.g {
+            return outer.min(walls);
+        }
+        let n = ((2.0 * length / width).ceil() as usize).clamp(1, 64);
+        let half = length / (2 * n) as f64;
+        let rho = half.hypot(0.5 * width) * (1.0 + 1e-9);
+        let mut disks = f64::INFINITY;
+        for i in 0..n {
+            let t = (2 * i + 1) as f64 * half;
+            disks = disks.min(f.lower([rear[0] + t * ux, rear[1] + t * uy]) - rho);
+        }
+        if disks >= 2.0 * f.g {
+            return disks.min(walls);
+        }
+        let mut e = f64::INFINITY;
+        for k in 0..4 {
+            let (a, b) = (corners[k], corners[(k + 1) % 4]);
+            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+            let m = ((len / (2.0 * f.g)).ceil() as usize).clamp(1, 4096);
+            let half_spacing = 0.5 * len / m as f64 * (1.0 + 1e-9);
+            // Samples j/m along the edge; the next edge's first is its end.
+            for j in 0..m {
+                let t = j as f64 / m as f64;
+                let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+                e = e.min(f.lower(p) - half_spacing);
+                if e <= 0.0 {
+                    return 0.0;
+                }
+            }
+        }
+        // The rectangle shrunk by e, covered by n disks on the axis.
+        let (il, iw) = (length - 2.0 * e, 0.5 * width - e);
+        if il > 0.0 && iw > 0.0 {
+            let n = ((2.0 * il / iw).ceil() as usize).clamp(1, 256);
+            let half = il / (2 * n) as f64;
+            let rho = half.hypot(iw) * (1.0 + 1e-9);
+            for i in 0..n {
+                let t = e + (2 * i + 1) as f64 * half;
+                if f.lower([rear[0] + t * ux, rear[1] + t * uy]) < rho {
+                    return 0.0;
+                }
+            }
+        }
+        e.max(disks).min(walls).max(0.0)
+    }
+
     /// `true` if the footprint at `pose` touches an obstacle or leaves the
     /// open bounds (exact closed-set predicates, no tolerance).
     pub fn collides(&self, footprint: &Footprint, pose: Pose) -> bool {
         self.clearance(footprint, pose) <= 0.0
+    }
+}
+
+/// A rectangular footprint's frame at a pose: origin, heading and the
+/// box `[x0, x1] × [−hw, hw]` it occupies there.
+#[derive(Clone, Copy)]
+struct Frame {
+    o: Point,
+    c: f64,
+    s: f64,
+    x0: f64,
+    x1: f64,
+    hw: f64,
+}
+
+fn footprint_frame(footprint: &Footprint, pose: Pose) -> Option<Frame> {
+    let Footprint::Rectangle {
+        length,
+        width,
+        rear_overhang,
+    } = *footprint
+    else {
+        return None;
+    };
+    let (s, c) = pose.theta.sin_cos();
+    Some(Frame {
+        o: [pose.x, pose.y],
+        c,
+        s,
+        x0: -rear_overhang,
+        x1: length - rear_overhang,
+        hw: 0.5 * width,
+    })
+}
+
+impl Frame {
+    fn local(&self, p: Point) -> Point {
+        let (dx, dy) = (p[0] - self.o[0], p[1] - self.o[1]);
+        [self.c * dx + self.s * dy, -self.s * dx + self.c * dy]
+    }
+
+    /// A lower bound of the distance from the footprint to `o`: box to box
+    /// in this frame (a disk: its centre's distance to the box, less the
+    /// radius), up to rounding far below the index's slack.
+    fn distance_to(&self, o: &Obstacle) -> f64 {
+        let gap = |lo: f64, hi: f64, a: f64, b: f64| (lo - b).max(a - hi).max(0.0);
+        match o {
+            Obstacle::Disk { center, radius } => {
+                let p = self.local(*center);
+                let dx = gap(p[0], p[0], self.x0, self.x1);
+                let dy = gap(p[1], p[1], -self.hw, self.hw);
+                (dx * dx + dy * dy).sqrt() - radius
+            }
+            Obstacle::Polygon { points } => {
+                let mut b = [
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                ];
+                for p in points {
+                    let q = self.local(*p);
+                    b[0] = b[0].min(q[0]);
+                    b[1] = b[1].min(q[1]);
+                    b[2] = b[2].max(q[0]);
+                    b[3] = b[3].max(q[1]);
+                }
+                let dx = gap(b[0], b[2], self.x0, self.x1);
+                let dy = gap(b[1], b[3], -self.hw, self.hw);
+                (dx * dx + dy * dy).sqrt()
+            }
+        }
     }
 }
 

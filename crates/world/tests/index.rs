@@ -3,7 +3,10 @@
 //! occupancy-map rectangles, including obstacles larger than the grid
 //! cells, obstacles partly and wholly outside the bounds, and queries near
 //! and outside the bounds, every clearance, its nearest obstacle and every
-//! occupancy answer are identical (bit for bit).
+//! occupancy answer are identical (bit for bit); the distance field's
+//! bounds ([`World::clearance_lower_bound`],
+//! [`World::point_clearance_bounds`]) hold against the linear scan, and
+//! are not vacuous where the field is finer than the clearance.
 
 use hitch_car::Pose;
 use hitch_world::bitmap::{OccupancyMap, Pgm};
@@ -99,8 +102,23 @@ fn assert_same(world: &World, seed: u64, queries: usize) {
             a.to_bits() == l.to_bits() && na == nl,
             "seed {seed} query {q}: index ({a}, {na:?}) vs linear ({l}, {nl:?}) for {fp:?} at {pose:?}"
         );
+        // The value-only search (stops at the first overlap) agrees too.
+        assert_eq!(world.clearance(&fp, pose).to_bits(), l.to_bits());
+        // The distance field's bounds hold: lower ≤ exact (footprint),
+        // lower ≤ exact ≤ upper (point).
+        let lb = world.clearance_lower_bound(&fp, pose);
+        assert!(
+            lb <= l && lb >= 0.0,
+            "seed {seed} query {q}: bound {lb} above the clearance {l} for {fp:?} at {pose:?}"
+        );
         let r = rng.range(0.0, 0.05) * w;
         let p = [pose.x, pose.y];
+        let (lo, hi) = world.point_clearance_bounds(p);
+        let exact = world.disk_clearance_linear(p, 0.0);
+        assert!(
+            lo <= exact && exact <= hi,
+            "seed {seed} query {q}: point bounds [{lo}, {hi}] miss {exact} at {p:?}"
+        );
         let (a, na) = world.disk_clearance_detail(p, r);
         let (l, nl) = world.disk_clearance_detail_linear(p, r);
         assert!(
@@ -273,4 +291,41 @@ fn grid_polygon_validation_matches_the_quadratic_loop() {
     }
     // Both outcomes are exercised.
     assert!(simple > 100 && simple < total - 100, "{simple} of {total}");
+}
+
+/// The footprint bound is positive for most poses that keep a clearance of
+/// a few field cells (it is not a vacuous `0`), and never above the exact
+/// clearance.
+#[test]
+fn the_field_bound_is_useful_where_there_is_room() {
+    for seed in 0..6u64 {
+        let world = random_world(seed + 77, 120, 40.0);
+        let g = world.field_cell();
+        let mut rng = Rng(seed);
+        let (mut roomy, mut useful) = (0, 0);
+        for _ in 0..2000 {
+            let fp = Footprint::Rectangle {
+                length: rng.range(1.0, 4.0),
+                width: rng.range(0.6, 1.8),
+                rear_overhang: rng.range(0.0, 0.8),
+            };
+            let pose = Pose::new(
+                rng.range(0.0, 40.0),
+                rng.range(0.0, 40.0),
+                rng.range(-4.0, 4.0),
+            );
+            let c = world.clearance_detail_linear(&fp, pose).0;
+            let lb = world.clearance_lower_bound(&fp, pose);
+            assert!(lb <= c, "seed {seed}: {lb} > {c}");
+            if c > 8.0 * g {
+                roomy += 1;
+                useful += usize::from(lb > 0.0);
+            }
+        }
+        assert!(roomy > 20, "seed {seed}: only {roomy} roomy poses");
+        assert!(
+            10 * useful >= 9 * roomy,
+            "seed {seed}: {useful} of {roomy} useful"
+        );
+    }
 }

@@ -20,7 +20,8 @@ pub(crate) struct DistanceMap {
     nx: usize,
     ny: usize,
     d: Vec<f64>,
-    /// Clearance of each cell's centre (`0` inside obstacles).
+    /// A lower bound of the clearance of each cell's centre (`0` inside
+    /// obstacles).
     clear: Vec<f64>,
 }
 
@@ -42,13 +43,31 @@ impl DistanceMap {
             ]
         };
         let threshold = r + 0.5 * margin - h * std::f64::consts::FRAC_1_SQRT_2;
-        let clear: Vec<f64> = (0..nx * ny)
-            .map(|k| world.disk_clearance(center(k), 0.0))
-            .collect();
-        let free: Vec<bool> = clear
-            .iter()
-            .map(|&c| threshold <= 0.0 || c > threshold)
-            .collect();
+        // Each centre's clearance; in a world of many obstacles
+        // (`prefers_field`) from its distance field (bounds `lo ≤ c ≤ hi`),
+        // the exact clearance only where the bounds do not decide the test
+        // `c > threshold` (the same answer as the exact test everywhere).
+        let mut clear = Vec::with_capacity(nx * ny);
+        let mut free = Vec::with_capacity(nx * ny);
+        for k in 0..nx * ny {
+            let p = center(k);
+            let (c, f) = if world.prefers_field() {
+                let (lo, hi) = world.point_clearance_bounds(p);
+                if threshold <= 0.0 || lo > threshold {
+                    (lo, true)
+                } else if hi <= threshold {
+                    (lo, false)
+                } else {
+                    let c = world.disk_clearance(p, 0.0);
+                    (c, c > threshold)
+                }
+            } else {
+                let c = world.disk_clearance(p, 0.0);
+                (c, threshold <= 0.0 || c > threshold)
+            };
+            clear.push(c);
+            free.push(f);
+        }
         let mut m = DistanceMap {
             b,
             h,
@@ -86,7 +105,7 @@ impl DistanceMap {
     }
 
     /// A lower bound of the distance from `p` to the obstacles and the
-    /// bounds' complement: its cell centre's clearance less `h/√2`
+    /// bounds' complement: its cell centre's clearance bound less `h/√2`
     /// (clearance is 1-Lipschitz); `0` outside the bounds.
     pub(crate) fn clearance_bound(&self, p: Point) -> f64 {
         let inside = p[0] > self.b[0] && p[0] < self.b[2] && p[1] > self.b[1] && p[1] < self.b[3];

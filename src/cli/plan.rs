@@ -39,8 +39,10 @@ pub(crate) struct Args {
     /// Clearance margin in metres (samples keep ≥ m, the path is certified ≥ m/2).
     #[arg(long, default_value_t = 0.02)]
     pub(crate) margin: f64,
-    /// Planner. Car: `laumond` (holonomic path, subdivision with
-    /// Reeds–Shepp steering, shortcuts; the default) or `rrt-connect`
+    /// Planner. Car: `auto` (the default: Hybrid A* on a budget of
+    /// expansions, else `laumond`, else `rrt-connect`, else Hybrid A*
+    /// without a budget; counts, never clocks), `laumond` (holonomic path,
+    /// subdivision with Reeds–Shepp steering, shortcuts) or `rrt-connect`
     /// (RRT-Connect with Reeds–Shepp steering, shortcuts). Trailer: `auto`
     /// (the default: `laumond`, else direct exact steering, else
     /// `lattice`), `laumond` (guide path, subdivision with exact steering,

@@ -9,7 +9,7 @@
 //!
 //! | vehicle | methods ([`Options`]) | module |
 //! |---|---|---|
-//! | car | Laumond, Jacobs, Taïx & Murray (1994): holonomic path, subdivision, shortcuts ([`CarMethod::Laumond`]); RRT-Connect ([`CarMethod::RrtConnect`]); Hybrid A* in `(x, y, θ)` with analytic Reeds–Shepp expansion, resolution-complete ([`CarMethod::HybridAStar`]) | [`car`], [`hybrid`] |
+//! | car | Laumond, Jacobs, Taïx & Murray (1994): holonomic path, subdivision, shortcuts ([`CarMethod::Laumond`]); RRT-Connect ([`CarMethod::RrtConnect`]); Hybrid A* in `(x, y, θ)` with analytic Reeds–Shepp expansion, resolution-complete ([`CarMethod::HybridAStar`]); or, the default, Hybrid A* on a budget, then the others in turn on budgets of work ([`CarMethod::Auto`]) | [`car`], [`hybrid`] |
 //! | robot + trailer | Laumond's scheme along robot or axle guides ([`TrailerMethod::Laumond`]), direct exact steering, RRT-Connect over motion primitives ([`TrailerMethod::RrtConnect`]), Hybrid A* in `(x, y, θ, φ)` with analytic expansion by exact steering, resolution-complete ([`TrailerMethod::HybridAStar`]), a bidirectional primitive lattice ([`TrailerMethod::Lattice`]), or all in turn on budgets of work ([`TrailerMethod::Auto`]) | [`trailer`], [`hybrid`] |
 //!
 //! The CLI names (`hitch plan --method`) are [`CarMethod::name`] and

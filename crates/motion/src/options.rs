@@ -50,7 +50,7 @@ impl Default for Options {
             cusp_penalty: 0.0,
             trailer_shortcuts: 12,
             trailer_method: TrailerMethod::Auto,
-            method: CarMethod::Laumond,
+            method: CarMethod::Auto,
         }
     }
 }
@@ -58,9 +58,17 @@ impl Default for Options {
 /// The car planner's method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CarMethod {
+    /// The default: Hybrid A* within a budget of expansions per planar
+    /// cell, else Laumond's scheme (its budget of steering calls), else
+    /// RRT-Connect (its iteration cap), else Hybrid A* without a budget
+    /// (the resolution-complete answer, a path or "no path at
+    /// resolution r"); the first that finds a path, then the same
+    /// optimization pass ([`crate::car`], "Auto"). Budgets are counts,
+    /// never clocks: the same path whatever the machine's load.
+    #[default]
+    Auto,
     /// Laumond, Jacobs, Taïx & Murray: holonomic path, subdivision,
     /// shortcuts (the module docs).
-    #[default]
     Laumond,
     /// RRT-Connect (Kuffner & LaValle 2000) with Reeds–Shepp steering,
     /// then the same shortcuts (module docs, "Second method").
@@ -74,15 +82,17 @@ pub enum CarMethod {
 impl CarMethod {
     /// Every car method, in the order of the CLI's help.
     pub const ALL: &[CarMethod] = &[
+        CarMethod::Auto,
         CarMethod::Laumond,
         CarMethod::RrtConnect,
         CarMethod::HybridAStar,
     ];
 
-    /// `laumond`, `rrt-connect` or `hybrid-a*` (the CLI's `--method`
-    /// values).
+    /// `auto`, `laumond`, `rrt-connect` or `hybrid-a*` (the CLI's
+    /// `--method` values).
     pub fn name(self) -> &'static str {
         match self {
+            CarMethod::Auto => "auto",
             CarMethod::Laumond => "laumond",
             CarMethod::RrtConnect => "rrt-connect",
             CarMethod::HybridAStar => "hybrid-a*",

@@ -49,7 +49,9 @@ fn parallel_parking() {
 #[test]
 fn cluttered_field() {
     let p = run("cluttered");
-    let straight = (37.0f64 - 3.0).hypot(26.0 - 3.0);
+    let sc = load("cluttered");
+    let (a, b) = (sc.start.pose, sc.goal.pose);
+    let straight = (b.x - a.x).hypot(b.y - a.y);
     assert!(p.length >= straight && p.length < 2.0 * straight);
 }
 

@@ -1,6 +1,7 @@
 //! The integration tests of hitch-motion (one binary, modules).
 
 mod car;
+mod car_auto;
 mod hybrid;
 mod optimize;
 mod optimize_fixtures;

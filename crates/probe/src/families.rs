@@ -45,7 +45,7 @@ const METHODS: &[Method] = &[
     },
     Method {
         name: "auto",
-        car: None,
+        car: Some(CarMethod::Auto),
         trailer: Some(TrailerMethod::Auto),
     },
     Method {
@@ -61,7 +61,7 @@ const METHODS: &[Method] = &[
 ];
 
 /// `hitch plan`'s default method per vehicle (marked `*` in the table).
-const DEFAULT_CAR: &str = "laumond";
+const DEFAULT_CAR: &str = "auto";
 const DEFAULT_TRAILER: &str = "auto";
 
 /// One run of one method on one problem.

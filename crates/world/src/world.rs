@@ -12,7 +12,7 @@ use std::sync::OnceLock;
 type Point4 = [f64; 4];
 
 /// Obstacles from which [`World::prefers_field`] holds.
-pub const FIELD_OBSTACLES: usize = 64;
+pub const FIELD_OBSTACLES: usize = 1024;
 
 /// An obstacle: a closed disk or a closed simple polygon (convex or not).
 #[derive(Debug, Clone, PartialEq)]

@@ -34,6 +34,25 @@
 //! one step); the trees swap roles. Goal-tree edges are driven backwards
 //! (segments reversed, gears flipped). Then stage 3.
 //!
+//! **Third method** ([`CarMethod::HybridAStar`], `--method hybrid-a*`):
+//! the resolution-complete search of [`crate::hybrid`], then stage 3.
+//!
+//! **Auto** ([`CarMethod::Auto`], `--method auto`, the default): Hybrid A*
+//! within [`AUTO_HYBRID_PER_CELL`] expansions per planar cell of its first
+//! level (per level), else Laumond's scheme (stages 1–2 on their budget
+//! of steering calls), else RRT-Connect (its iteration cap), else Hybrid
+//! A* without a budget, whose answer is a path or
+//! [`Error::NoPathAtResolution`]; the first path found goes through
+//! stage 3 ([`CarPlan::holonomic_method`] names the stage that found it:
+//! `hybrid-a*`, a holonomic stage of Laumond's scheme, or `rrt-connect`).
+//! Every switch is a count, so the same query gives the same path on any
+//! machine and load; only [`Options::time_limit`] is a clock. Measured
+//! on the committed families (`crates/scenarios/RESULTS.md`): Hybrid A*'s
+//! paths are the shortest any method found on nearly every problem it
+//! solves, and Laumond's scheme solves the tight manoeuvres (parallel
+//! parking with many cusps) Hybrid A*'s fixed-length primitives need many
+//! expansions for; hence the order.
+//!
 //! Deterministic for a given [`Options::seed`] as long as the time limit is
 //! not hit (the limit cuts the optimization short and returns the best path
 //! so far; hitting it before a first feasible path is [`Error::NoPath`]).
@@ -147,32 +166,123 @@ fn plan_car_with(
             });
         }
     }
-    if options.method == CarMethod::RrtConnect {
-        let pieces = rrt_connect(&mut cx, start, goal)?;
-        return finish(&mut cx, pieces, start, goal, Vec::new(), "rrt-connect");
+    match options.method {
+        CarMethod::RrtConnect => {
+            let pieces = rrt_connect(&mut cx, start, goal)?;
+            finish(&mut cx, pieces, start, goal, Vec::new(), "rrt-connect")
+        }
+        CarMethod::HybridAStar => {
+            let pieces = hybrid(&mut cx, start, goal, None)?;
+            finish(&mut cx, pieces, start, goal, Vec::new(), "hybrid-a*")
+        }
+        CarMethod::Laumond => {
+            let (pieces, holonomic, method) = laumond(&mut cx, start, goal)?;
+            finish(&mut cx, pieces, start, goal, holonomic, method)
+        }
+        CarMethod::Auto => auto(&mut cx, start, goal),
     }
-    if options.method == CarMethod::HybridAStar {
-        let (pieces, calls) = crate::hybrid::car::plan(
-            &crate::hybrid::car::CarQuery {
-                world,
-                fp: footprint,
-                radius,
-                opt: options,
-                deadline: cx.deadline,
-            },
-            start,
-            goal,
-            None,
-        )?;
-        cx.calls += calls;
-        return finish(&mut cx, pieces, start, goal, Vec::new(), "hybrid-a*");
+}
+
+/// Hybrid A* expansions per planar cell of the first level, `auto`'s
+/// budget for its first stage (per level).
+pub const AUTO_HYBRID_PER_CELL: usize = 4;
+
+/// `auto` (module docs, "Auto"): the stages in turn on budgets of work,
+/// the first path found optimized by [`finish`].
+fn auto(cx: &mut Ctx, start: Pose, goal: Pose) -> Result<CarPlan, Error> {
+    let b = cx.world.bounds();
+    let h = crate::hybrid::car::cell_size(cx.world, cx.fp, cx.opt);
+    let cells = ((b[2] - b[0]) * (b[3] - b[1]) / (h * h)).ceil() as usize + 1;
+    let mut failures = Vec::new();
+    // The complete answer when the budgeted search already exhausted its
+    // finest level (the last stage would repeat it).
+    let mut exhausted = None;
+    match hybrid(
+        cx,
+        start,
+        goal,
+        Some(AUTO_HYBRID_PER_CELL.saturating_mul(cells)),
+    ) {
+        Ok(pieces) => return finish(cx, pieces, start, goal, Vec::new(), "hybrid-a*"),
+        Err(e) => {
+            failures.push(format!("hybrid A* (budget): {e}"));
+            if matches!(e, Error::NoPathAtResolution { .. }) {
+                exhausted = Some(e);
+            }
+        }
     }
+    if !cx.out_of_time() {
+        match laumond(cx, start, goal) {
+            Ok((pieces, holonomic, method)) => {
+                return finish(cx, pieces, start, goal, holonomic, method);
+            }
+            Err(e) => failures.push(format!("laumond: {e}")),
+        }
+    }
+    if !cx.out_of_time() {
+        match rrt_connect(cx, start, goal) {
+            Ok(pieces) => return finish(cx, pieces, start, goal, Vec::new(), "rrt-connect"),
+            Err(e) => failures.push(format!("rrt-connect: {e}")),
+        }
+    }
+    if cx.out_of_time() {
+        return Err(Error::NoPath {
+            reason: format!(
+                "time limit reached before a first feasible path ({})",
+                failures.join("; ")
+            ),
+        });
+    }
+    if let Some(e) = exhausted {
+        return Err(e);
+    }
+    // The complete search: a path, or "no path at resolution r".
+    let pieces = hybrid(cx, start, goal, None)?;
+    finish(cx, pieces, start, goal, Vec::new(), "hybrid-a*")
+}
+
+/// Hybrid A* ([`crate::hybrid::car::plan`]) with an expansion cap per level.
+fn hybrid(
+    cx: &mut Ctx,
+    start: Pose,
+    goal: Pose,
+    cap: Option<usize>,
+) -> Result<Vec<hitch_car::Path>, Error> {
+    let (pieces, calls) = crate::hybrid::car::plan(
+        &crate::hybrid::car::CarQuery {
+            world: cx.world,
+            fp: cx.fp,
+            radius: cx.radius,
+            opt: cx.opt,
+            deadline: cx.deadline,
+        },
+        start,
+        goal,
+        cap,
+    )?;
+    cx.calls += calls;
+    Ok(pieces)
+}
+
+/// Laumond's scheme, stages 1–2 (module docs): the pieces, the holonomic
+/// path and the name of its stage.
+fn laumond(
+    cx: &mut Ctx,
+    start: Pose,
+    goal: Pose,
+) -> Result<
+    (
+        Vec<hitch_car::Path>,
+        Vec<hitch_world::geom::Point>,
+        &'static str,
+    ),
+    Error,
+> {
+    let (world, footprint, options) = (cx.world, cx.fp, cx.opt);
     let d = footprint.center_offset();
     // Holonomic stages, cheapest first; the first whose subdivision succeeds
     // wins (see `holonomic_path`).
     let mut pieces = Vec::new();
-    let mut holonomic = Vec::new();
-    let mut method = "";
     let mut failures = Vec::new();
     FIELD.with(|f| f.set(None));
     for stage in HOLONOMIC_STAGES {
@@ -182,7 +292,8 @@ fn plan_car_with(
         if cx.out_of_time() {
             break;
         }
-        let path3 = match holonomic_path(world, footprint, start, goal, options, stage) {
+        let path3 = match holonomic_path(world, footprint, start, goal, options, stage, cx.deadline)
+        {
             Ok(p) => p,
             Err(e) => {
                 failures.push(format!("{}: {e}", stage.name()));
@@ -197,7 +308,7 @@ fn plan_car_with(
                 _ => options.max_steer_calls,
             };
         let ok = subdivide(
-            &mut cx,
+            cx,
             &poly,
             d,
             (start, 0.0),
@@ -206,9 +317,8 @@ fn plan_car_with(
             &mut pieces,
         );
         if ok {
-            holonomic = poly.pts.iter().map(|q| [q[0], q[1]]).collect();
-            method = stage.name();
-            break;
+            let holonomic = poly.pts.iter().map(|q| [q[0], q[1]]).collect();
+            return Ok((pieces, holonomic, stage.name()));
         }
         pieces.clear();
         failures.push(format!(
@@ -218,14 +328,11 @@ fn plan_car_with(
             cx.calls
         ));
     }
-    if method.is_empty() {
-        let mut reason = failures.join("; ");
-        if cx.out_of_time() {
-            reason = format!("time limit reached before a first feasible path ({reason})");
-        }
-        return Err(Error::NoPath { reason });
+    let mut reason = failures.join("; ");
+    if cx.out_of_time() {
+        reason = format!("time limit reached before a first feasible path ({reason})");
     }
-    finish(&mut cx, pieces, start, goal, holonomic, method)
+    Err(Error::NoPath { reason })
 }
 
 #[cfg(test)]
@@ -288,8 +395,18 @@ mod tests {
                 "cap",
             )
             .unwrap();
+        // The default (`auto`) ends with the complete search's answer;
+        // Laumond's scheme alone says it found no path.
         assert!(matches!(
             plan_car(&sealed, &car, 2.0, a, b, &Options::default()),
+            Err(Error::NoPathAtResolution { closed, .. }) if closed > 0
+        ));
+        let laumond = Options {
+            method: CarMethod::Laumond,
+            ..Options::default()
+        };
+        assert!(matches!(
+            plan_car(&sealed, &car, 2.0, a, b, &laumond),
             Err(Error::NoPath { .. })
         ));
     }

@@ -2,12 +2,11 @@
 //! grid for the footprint itself (an omnidirectional robot of the same
 //! shape).
 
-use std::time::Instant;
-
 use crate::error::Error;
 use crate::open::OpenList;
-use crate::options::{Options, deadline_at};
+use crate::options::Options;
 use hitch_car::Pose;
+use hitch_core::Deadline;
 use hitch_core::angle::wrap_pi;
 use hitch_world::{Footprint, World};
 
@@ -15,6 +14,7 @@ use hitch_world::{Footprint, World};
 /// of `cell` metres, headings `2πk/headings`). A move between neighbours changes the body by at most
 /// `μ = |Δc| + ρ_c|Δθ|` (`ρ_c` the circumscribed radius about the centre),
 /// so it is free when `(c_a + c_b − μ)/2 ≥ margin` (clearances at its ends).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn grid_se2(
     world: &World,
     fp: &Footprint,
@@ -23,6 +23,7 @@ pub(crate) fn grid_se2(
     opt: &Options,
     cell: f64,
     headings: usize,
+    deadline: Deadline,
 ) -> Result<Vec<[f64; 3]>, Error> {
     let b = world.bounds();
     let (wx, wy) = (b[2] - b[0], b[3] - b[1]);
@@ -93,8 +94,7 @@ pub(crate) fn grid_se2(
     // expansions; the optimization stage shortens the result anyway.
     const W: f64 = 2.0;
     heap.push(W * heur(s), s);
-    // The grid search gets the whole limit from its own start.
-    let deadline = deadline_at(Instant::now(), opt.time_limit);
+    // The query's time limit (the planner's deadline, from its start).
     while let Some((f, idx)) = heap.pop() {
         if idx == g {
             break;

@@ -18,6 +18,7 @@ use crate::options::Options;
 use disk::grid_2d;
 use footprint::grid_se2;
 use hitch_car::Pose;
+use hitch_core::Deadline;
 use hitch_core::angle::wrap_pi;
 use hitch_world::{Footprint, World};
 
@@ -31,6 +32,7 @@ pub(crate) fn holonomic_path(
     goal: Pose,
     opt: &Options,
     stage: Stage,
+    deadline: Deadline,
 ) -> Result<Vec<[f64; 3]>, Error> {
     let d = fp.center_offset();
     let center = |q: Pose| [q.x + d * q.theta.cos(), q.y + d * q.theta.sin()];
@@ -42,8 +44,14 @@ pub(crate) fn holonomic_path(
             // Coarse first (cell ½ inner radius, 32 headings), then fine
             // (¼ inner radius, 64 headings) where the coarse grid is blocked.
             let ri = fp.inner_radius().min(1.0);
-            return grid_se2(world, fp, start, goal, opt, ri / 2.0, 32)
-                .or_else(|_| grid_se2(world, fp, start, goal, opt, ri / 4.0, 64));
+            return grid_se2(world, fp, start, goal, opt, ri / 2.0, 32, deadline).or_else(|_| {
+                if deadline.expired() {
+                    return Err(Error::NoPath {
+                        reason: "time limit reached in the (x, y, θ) grid".into(),
+                    });
+                }
+                grid_se2(world, fp, start, goal, opt, ri / 4.0, 64, deadline)
+            });
         }
     };
     let pts = grid_2d(world, r, cs, cg, opt)?;

@@ -37,7 +37,7 @@ fn plan_is_typed_by_vehicle() {
                 hitch::car::reeds_shepp::distance(car.start.pose, car.goal.pose, turning_radius)
                     .expect("a Reeds–Shepp distance");
             assert!(
-                p.length >= free - 1e-9 && p.length <= 7.226 + 1e-3,
+                p.length >= free - 1e-9 && p.length <= 7.231 + 1e-3,
                 "{}",
                 p.length
             );

@@ -44,8 +44,9 @@ pub(crate) struct Args {
     /// without a budget; counts, never clocks), `laumond` (holonomic path,
     /// subdivision with Reeds–Shepp steering, shortcuts) or `rrt-connect`
     /// (RRT-Connect with Reeds–Shepp steering, shortcuts). Trailer: `auto`
-    /// (the default: `laumond`, else direct exact steering, else
-    /// `lattice`), `laumond` (guide path, subdivision with exact steering,
+    /// (the default: Hybrid A* on a budget of expansions, else
+    /// `rrt-connect`, else `laumond`, else direct exact steering, else
+    /// `lattice`; counts, never clocks), `laumond` (guide path, subdivision with exact steering,
     /// shortcuts), `lattice` (bidirectional search over motion
     /// primitives joined by exact steering, shortcuts) or `rrt-connect`
     /// (RRT-Connect over motion primitives, trees joined by exact

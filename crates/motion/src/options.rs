@@ -116,12 +116,12 @@ pub type Progress<'a> = &'a dyn Fn(&str, f64);
 /// The trailer planner's method (`hitch plan --method`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TrailerMethod {
-    /// Laumond's scheme (within a budget of steering calls per metre of
-    /// guide in this mode), else direct exact steering when the grid
-    /// distance is near the straight one, else RRT-Connect (at most 4,000
-    /// iterations), else Hybrid A* (an expansion budget per planar cell),
-    /// else the primitive search (the first that finds a path; module
-    /// docs). Budgets are counts, never clocks: deterministic under load.
+    /// Hybrid A* (an expansion budget per planar cell), else RRT-Connect
+    /// (at most 4,000 iterations), else Laumond's scheme (within a budget
+    /// of steering calls per metre of guide), else direct exact steering,
+    /// else the primitive search (the first that finds a path; the order
+    /// is [`crate::trailer::AUTO_STAGES`], module docs). Budgets are
+    /// counts, never clocks: deterministic under load.
     #[default]
     Auto,
     /// Laumond's scheme only: guide ([`crate::trailer::guide`]), subdivision with

@@ -255,9 +255,10 @@ impl ScenarioPlan {
 }
 
 /// Plans the scenario (a TOML file path or a dict of the same content) with
-/// the options of ``hitch plan``: ``method`` (car: ``"laumond"``,
-/// ``"rrt-connect"``; trailer: ``"auto"``, ``"laumond"``, ``"lattice"``,
-/// ``"rrt-connect"``), ``seed``, ``time_limit`` (seconds, the best path so
+/// the options of ``hitch plan``: ``method`` (car: ``"auto"`` (the
+/// default), ``"laumond"``, ``"rrt-connect"``, ``"hybrid-a*"``; trailer:
+/// ``"auto"`` (the default), ``"laumond"``, ``"lattice"``,
+/// ``"rrt-connect"``, ``"hybrid-a*"``), ``seed``, ``time_limit`` (seconds, the best path so
 /// far is returned) and ``margin`` (clearance margin in metres). A map path
 /// in a file is relative to the file, in a dict to the current directory.
 #[pyfunction]
@@ -280,24 +281,27 @@ fn plan(
         ));
     }
     let trailer = matches!(sc.vehicle, Vehicle::Trailer { .. });
+    let defaults = Options::default();
     let (method, trailer_method) = match (trailer, method) {
-        (false, None | Some("laumond")) => (CarMethod::Laumond, TrailerMethod::Auto),
-        (false, Some("rrt-connect")) => (CarMethod::RrtConnect, TrailerMethod::Auto),
-        (true, None | Some("auto")) => (CarMethod::Laumond, TrailerMethod::Auto),
-        (true, Some("laumond")) => (CarMethod::Laumond, TrailerMethod::Laumond),
-        (true, Some("lattice")) => (CarMethod::Laumond, TrailerMethod::Lattice),
-        (true, Some("rrt-connect")) => (CarMethod::Laumond, TrailerMethod::RrtConnect),
-        (t, Some(m)) => {
-            let expected = if t {
-                "'auto', 'laumond', 'lattice' or 'rrt-connect' for a trailer scenario"
-            } else {
-                "'laumond' or 'rrt-connect' for a car scenario"
-            };
-            return Err(errors::invalid(
-                "method",
-                format!("{m:?}: expected {expected}"),
-            ));
-        }
+        (_, None) => (defaults.method, defaults.trailer_method),
+        (false, Some(m)) => match CarMethod::from_name(m) {
+            Some(c) => (c, defaults.trailer_method),
+            None => {
+                return Err(errors::invalid(
+                    "method",
+                    expected(m, CarMethod::ALL.iter().map(|c| c.name()), "car"),
+                ));
+            }
+        },
+        (true, Some(m)) => match TrailerMethod::from_name(m) {
+            Some(t) => (defaults.method, t),
+            None => {
+                return Err(errors::invalid(
+                    "method",
+                    expected(m, TrailerMethod::ALL.iter().map(|t| t.name()), "trailer"),
+                ));
+            }
+        },
     };
     let options = Options {
         seed,
@@ -317,4 +321,13 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ScenarioPlan>()?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     Ok(())
+}
+
+/// The error text for an unknown method name: the names the vehicle offers.
+fn expected<'a>(m: &str, names: impl Iterator<Item = &'a str>, vehicle: &str) -> String {
+    let names: Vec<String> = names.map(|n| format!("'{n}'")).collect();
+    format!(
+        "{m:?}: expected one of {} for a {vehicle} scenario",
+        names.join(", ")
+    )
 }

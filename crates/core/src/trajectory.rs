@@ -28,6 +28,10 @@
 //!   signed speed `v`: a car turning left has `κ = +1/R` driving forward or
 //!   backward. Where the reference point stops while the heading turns (a
 //!   trailer robot at a cusp of its path) `κ` is infinite.
+//! * `delta` (`δ`, rad) is the steering angle of a steered vehicle of
+//!   wheelbase `L`, `δ = atan(L κ)`, once the producer has called
+//!   [`Trajectory::set_wheelbase`] (`None` otherwise);
+//!   [`Trajectory::time_parametrize_steered`] bounds its rate `|dδ/dt|`.
 //! * After [`Trajectory::time_parametrize`], `t` (s) is the time,
 //!   `v` (m/s) the signed speed (`gear · |v|`) and `a` (m/s²) the signed
 //!   acceleration `dv/dt` on the interval from this sample to the next
@@ -189,6 +193,10 @@ pub struct Sample {
     /// The trailer, for a robot with a trailer.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trailer: Option<TrailerSample>,
+    /// Steering angle `δ = atan(L κ)` (rad) of a steered vehicle of
+    /// wheelbase `L` (set by [`Trajectory::set_wheelbase`]), else `None`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub delta: Option<f64>,
 }
 
 /// One smooth stretch of a path, for [`Trajectory::build`]: its arc length
@@ -280,6 +288,14 @@ impl Limits {
         } else {
             self.v_forward
         }
+    }
+}
+
+/// `|δ_{i+1} − δ_i|` where both samples carry a steering angle, else `0`.
+fn delta_step(samples: &[Sample], i: usize) -> f64 {
+    match (samples[i].delta, samples[i + 1].delta) {
+        (Some(p), Some(q)) => (q - p).abs(),
+        _ => 0.0,
     }
 }
 
@@ -407,6 +423,7 @@ impl Trajectory {
                     v: 0.0,
                     a: 0.0,
                     trailer: p.trailer,
+                    delta: None,
                 });
                 Ok(())
             };
@@ -516,6 +533,77 @@ impl Trajectory {
     /// # Errors
     /// [`TrajectoryError::InvalidInput`] for invalid limits.
     pub fn time_parametrize(&mut self, limits: &Limits) -> Result<(), TrajectoryError> {
+        self.parametrize(limits, f64::INFINITY)
+    }
+
+    /// Record the wheelbase `L` (m) of a steered vehicle: every sample's
+    /// steering angle becomes `δ = atan(L κ)` (rad; `±π/2` where `κ` is
+    /// infinite).
+    ///
+    /// # Errors
+    /// [`TrajectoryError::InvalidInput`] for `wheelbase` not finite and `> 0`.
+    pub fn set_wheelbase(&mut self, wheelbase: f64) -> Result<(), TrajectoryError> {
+        if !(wheelbase.is_finite() && wheelbase > 0.0) {
+            return Err(TrajectoryError::InvalidInput {
+                name: "wheelbase",
+                value: wheelbase,
+                reason: "must be finite and > 0",
+            });
+        }
+        for p in &mut self.samples {
+            p.delta = Some((wheelbase * p.kappa).atan());
+        }
+        Ok(())
+    }
+
+    /// [`Trajectory::time_parametrize`] for a steered vehicle whose steering
+    /// angle turns at most `max_steer_rate` rad/s (`|dδ/dt|`, the samples'
+    /// `delta`, [`Trajectory::set_wheelbase`]): on every interval the speed
+    /// is capped so that `|Δδ| / Δt ≤ max_steer_rate`, and where `δ` jumps
+    /// at one arc length (the curvature of two pieces meeting) the vehicle
+    /// stops and re-steers at rest, which takes `|Δδ| / max_steer_rate`
+    /// seconds (so `t` grows at the same `s`). Samples without `delta` do
+    /// not constrain the speed. An infinite rate is
+    /// [`Trajectory::time_parametrize`].
+    ///
+    /// # Errors
+    /// [`TrajectoryError::InvalidInput`] for invalid limits or a rate that
+    /// is not `> 0`.
+    pub fn time_parametrize_steered(
+        &mut self,
+        limits: &Limits,
+        max_steer_rate: f64,
+    ) -> Result<(), TrajectoryError> {
+        if max_steer_rate.is_nan() || max_steer_rate <= 0.0 {
+            return Err(TrajectoryError::InvalidInput {
+                name: "max_steer_rate",
+                value: max_steer_rate,
+                reason: "must be > 0 (infinite: no limit)",
+            });
+        }
+        self.parametrize(limits, max_steer_rate)
+    }
+
+    /// The largest steering-rate violation `|Δδ| / (Δt · max_steer_rate) − 1`
+    /// over the intervals between samples that both carry `delta` (`≤ 0`
+    /// when the rate holds, up to rounding; `−∞` when no interval turns
+    /// the wheel).
+    pub fn steer_rate_violation(&self, max_steer_rate: f64) -> f64 {
+        let mut worst = f64::NEG_INFINITY;
+        for w in self.samples.windows(2) {
+            if let (Some(a), Some(b)) = (w[0].delta, w[1].delta) {
+                let dd = (b - a).abs();
+                if dd > 0.0 {
+                    worst = worst.max(dd / ((w[1].t - w[0].t) * max_steer_rate) - 1.0);
+                }
+            }
+        }
+        worst - SLACK
+    }
+
+    /// The time parametrization with an optional steering-angle rate
+    /// (`INFINITY`: none).
+    fn parametrize(&mut self, limits: &Limits, delta_rate: f64) -> Result<(), TrajectoryError> {
         limits.validate()?;
         let n = self.samples.len();
         let mut cap: Vec<f64> = self
@@ -560,6 +648,22 @@ impl Trajectory {
                 }
             }
         }
+        // Steering angle: |Δδ| / Δt ≤ delta_rate, as for the curvature.
+        if delta_rate.is_finite() {
+            for i in 0..n.saturating_sub(1) {
+                let dd = delta_step(&self.samples, i);
+                if dd > 0.0 || dd.is_nan() {
+                    let ds = self.samples[i + 1].s - self.samples[i].s;
+                    let c = if dd.is_finite() {
+                        delta_rate * ds / dd
+                    } else {
+                        0.0
+                    };
+                    cap[i] = cap[i].min(c);
+                    cap[i + 1] = cap[i + 1].min(c);
+                }
+            }
+        }
         let a = limits.a_max;
         let mut v = cap;
         for i in 1..n {
@@ -591,6 +695,18 @@ impl Trajectory {
                     (q.theta - p.theta).abs() / limits.yaw_rate
                 } else {
                     0.0
+                };
+                // Re-steering at rest where δ jumps (the speed caps above
+                // already give every moving interval time enough).
+                let dt = if delta_rate.is_finite() && sum == 0.0 {
+                    let dd = delta_step(&self.samples, i);
+                    if dd.is_finite() {
+                        dt.max(dd / delta_rate)
+                    } else {
+                        dt
+                    }
+                } else {
+                    dt
                 };
                 if ds > 0.0 {
                     self.samples[i].a = g * (v[i + 1] * v[i + 1] - v[i] * v[i]) / (2.0 * ds) + 0.0;
@@ -725,5 +841,55 @@ mod tests {
             })
             .is_err()
         );
+    }
+
+    /// A line then an arc then a reverse arc: the steering-rate limit
+    /// stops the vehicle where δ jumps and re-steers it at rest for
+    /// `|Δδ| / rate`; without `delta` or with an infinite rate the profile
+    /// is the plain one.
+    #[test]
+    fn steering_rate_limit_re_steers_at_rest() {
+        let stretches = [st(2.0, 1), st(1.5, 1), st(1.0, -1)];
+        let kappas = [0.0, 0.2, -0.2];
+        let build = || {
+            Trajectory::build(&stretches, 0.3, |k, _| {
+                Ok::<_, std::convert::Infallible>(Point::new(0.0, 0.0, 0.0, kappas[k]))
+            })
+            .unwrap()
+        };
+        let limits = Limits::default();
+        let mut plain = build();
+        plain.time_parametrize(&limits).unwrap();
+        let mut unsteered = build();
+        unsteered.time_parametrize_steered(&limits, 0.5).unwrap();
+        assert_eq!(plain, unsteered);
+        let mut free = build();
+        free.set_wheelbase(3.0).unwrap();
+        free.time_parametrize_steered(&limits, f64::INFINITY)
+            .unwrap();
+        let mut with_delta = build();
+        with_delta.set_wheelbase(3.0).unwrap();
+        with_delta.time_parametrize(&limits).unwrap();
+        assert_eq!(free, with_delta);
+        let mut tr = build();
+        tr.set_wheelbase(3.0).unwrap();
+        tr.time_parametrize_steered(&limits, 0.5).unwrap();
+        assert!(tr.steer_rate_violation(0.5) <= 0.0);
+        assert!(tr.limit_violation(&limits) <= 0.0);
+        let s = tr.samples();
+        let d = |k: f64| (3.0 * k).atan();
+        let mut rest = 0.0;
+        for w in s.windows(2) {
+            if w[0].delta != w[1].delta {
+                assert_eq!((w[0].s, w[0].v, w[1].v), (w[1].s, 0.0, 0.0));
+                rest += w[1].t - w[0].t;
+            }
+        }
+        // δ: 0 → atan 0.6 → −atan 0.6.
+        let expect = (d(0.2) + 2.0 * d(0.2)) / 0.5;
+        assert!((rest - expect).abs() <= 1e-12, "{rest} vs {expect}");
+        assert!(tr.duration() > plain.duration() + expect - 1e-9);
+        assert!(tr.time_parametrize_steered(&limits, 0.0).is_err());
+        assert!(tr.set_wheelbase(f64::NAN).is_err());
     }
 }

@@ -60,9 +60,12 @@
 mod error;
 mod path;
 mod steer;
+mod trajectory;
 mod vehicle;
 
 pub use error::Error;
+/// The trajectory types of [`TractorPath::resample`] and [`TractorPath::trajectory`].
+pub use hitch_core::trajectory::{Limits, Sample, Trajectory, TrajectoryError};
 pub use path::{MIN_PIECE, Piece, State, TractorPath};
 pub use steer::{MAX_REACH, SteerOptions, Steered, steer};
 pub use vehicle::Tractor;

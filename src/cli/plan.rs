@@ -265,6 +265,7 @@ fn draw(sc: &Scenario, p: &CarPlan) -> String {
     let fp = match sc.vehicle {
         Vehicle::Car { footprint, .. } => footprint,
         Vehicle::Trailer { robot, .. } => robot,
+        Vehicle::Truck { tractor, .. } => tractor,
     };
     let holo: Vec<_> = p.holonomic.iter().map(|q| (q[0], q[1])).collect();
     scene.polyline(&holo, "#c8c8c8", 0.04);

@@ -140,5 +140,8 @@ pub fn plan_with_progress(
             trailer::plan_scenario_with_progress(scenario, options, progress)
                 .map(|p| Plan::Trailer(Box::new(p)))
         }
+        Vehicle::Truck { .. } => Err(Error::Unsupported(
+            "planning among obstacles for a truck is not built yet (issue 15)".into(),
+        )),
     }
 }

@@ -335,6 +335,29 @@ pub(crate) fn toml(
             let _ = writeln!(s, "robot = {}", footprint(&robot));
             let _ = writeln!(s, "trailer = {}", footprint(&trailer));
         }
+        Vehicle::Truck {
+            wheelbase,
+            max_steer,
+            max_steer_rate,
+            hitch_offset,
+            trailer_length,
+            phi_max,
+            tractor,
+            trailer,
+        } => {
+            let _ = writeln!(s, "kind = \"truck\"");
+            let _ = writeln!(s, "wheelbase = {}", f3(wheelbase));
+            // Full precision: the steering limit is usually atan(L / R_min).
+            let _ = writeln!(s, "max_steer = {max_steer:?}");
+            if let Some(r) = max_steer_rate {
+                let _ = writeln!(s, "max_steer_rate = {}", f4(r));
+            }
+            let _ = writeln!(s, "hitch_offset = {}", f3(hitch_offset));
+            let _ = writeln!(s, "trailer_length = {}", f3(trailer_length));
+            let _ = writeln!(s, "phi_max = {}", f4(phi_max));
+            let _ = writeln!(s, "tractor = {}", footprint(&tractor));
+            let _ = writeln!(s, "trailer = {}", footprint(&trailer));
+        }
     }
     if let Some(m) = &d.map {
         let _ = writeln!(s, "\n[map]");

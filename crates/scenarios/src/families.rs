@@ -76,6 +76,18 @@ fn vehicle_text(spec: &Spec) -> String {
             "robot + trailer, l_r = {l_r:.2}, l_t = {l_t:.2}, phi_max = {phi_max:.2}, {:.2} m long",
             spec.length()
         ),
+        hitch_world::Vehicle::Truck {
+            wheelbase,
+            max_steer,
+            hitch_offset,
+            trailer_length,
+            phi_max,
+            ..
+        } => format!(
+            "truck R_min = {:.2} m, l_r = {hitch_offset:.2}, l_t = {trailer_length:.2}, phi_max = {phi_max:.2}, {:.2} m long",
+            wheelbase / max_steer.tan(),
+            spec.length()
+        ),
     }
 }
 

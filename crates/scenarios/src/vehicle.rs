@@ -124,7 +124,7 @@ impl Spec {
     /// The joint limit (trailer), else `None`.
     pub(crate) fn phi_max(&self) -> Option<f64> {
         match self.vehicle {
-            Vehicle::Trailer { phi_max, .. } => Some(phi_max),
+            Vehicle::Trailer { phi_max, .. } | Vehicle::Truck { phi_max, .. } => Some(phi_max),
             Vehicle::Car { .. } => None,
         }
     }

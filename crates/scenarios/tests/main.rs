@@ -80,6 +80,7 @@ fn every_committed_problem_loads_free_with_both_vehicles_per_family() {
                     assert!((0.8..=1.3).contains(&phi_max) && l_r >= 0.0);
                     trailers += 1;
                 }
+                Vehicle::Truck { .. } => {}
             }
         }
         assert!(

@@ -24,7 +24,8 @@
 //! * **bounded input**: caps on file sizes, pixels, vertices, obstacles and
 //!   the world's size, checked before the work ([`limits`]);
 //! * **problems**: a TOML [`Scenario`] names a world, a [`Vehicle`] (a car
-//!   with a turning radius and a footprint, or a robot towing a trailer),
+//!   with a turning radius and a footprint, a robot towing a trailer, or a
+//!   truck: a car-like tractor with a steering limit towing a trailer),
 //!   a start and a goal [`State`]; parsing checks every field and reports
 //!   typed [`Error`]s naming it.
 //!

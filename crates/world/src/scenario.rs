@@ -4,11 +4,11 @@
 //! ```toml
 //! name = "parallel parking"
 //! bounds = [0.0, 0.0, 24.0, 8.0]          # x_min, y_min, x_max, y_max (m)
-//! start = [3.0, 4.5, 0.0]                 # x, y, θ (rad); trailer: x, y, θ, φ
+//! start = [3.0, 4.5, 0.0]                 # x, y, θ (rad); trailer, truck: x, y, θ, φ
 //! goal = [11.0, 1.4, 0.0]
 //!
 //! [vehicle]
-//! kind = "car"                            # or "trailer"
+//! kind = "car"                            # or "trailer", "truck"
 //! turning_radius = 4.0
 //! footprint = { shape = "rectangle", length = 4.4, width = 1.8, rear_overhang = 0.9 }
 //!
@@ -57,6 +57,32 @@
 //! robot's reference point, the trailer axle `l_t` behind the hitch along
 //! the heading `θ + φ`, and the trailer footprint is placed at the trailer
 //! axle with heading `θ + φ`.
+//!
+//! A truck — a car-like tractor towing a trailer: a tractor unit with a
+//! semi-trailer, a car with a caravan, a farm tractor — is
+//!
+//! ```toml
+//! [vehicle]
+//! kind = "truck"
+//! wheelbase = 3.8                         # rear axle to front axle (m)
+//! min_radius = 7.0                        # R_min (m) of the rear axle; or max_steer = δ_max (rad)
+//! max_steer_rate = 0.5                    # optional, rad/s
+//! hitch_offset = 0.0                      # l_r ≥ 0: hitch behind the rear axle (0: fifth wheel)
+//! trailer_length = 10.0                   # l_t > 0: hitch to trailer axle
+//! phi_max = 1.2                           # joint limit |φ| ≤ φ_max, in (0, π)
+//! tractor = { shape = "rectangle", length = 6.0, width = 2.5, rear_overhang = 1.0 }
+//! trailer = { shape = "rectangle", length = 13.0, width = 2.5, rear_overhang = 2.0 }
+//! ```
+//!
+//! with start and goal `[x, y, θ, φ]` as for the trailer kind (the tractor's
+//! rear-axle midpoint and heading, the joint angle). Exactly one of
+//! `max_steer` (in `(0, π/2)`) and `min_radius` (`> 0`; `max_steer =
+//! atan(wheelbase / min_radius)`) is given. The curvature of the tractor's
+//! path is `κ = tan δ / wheelbase`, `|κ| ≤ 1 / R_min`. Each field is
+//! checked here; the geometry as a whole (a trailer body overlapping the
+//! tractor's straight behind, `l_t + l_r cos φ` vanishing inside the joint
+//! limit) is checked by `hitch_tractor::Tractor::validate` when a planner
+//! converts the vehicle.
 
 use std::path::Path as FsPath;
 
@@ -76,7 +102,7 @@ struct Raw {
     bounds: Exact<4>,
     start: Vec<f64>,
     goal: Vec<f64>,
-    vehicle: Vehicle,
+    vehicle: RawVehicle,
     #[serde(default)]
     obstacles: Vec<RawObstacle>,
     map: Option<RawMap>,
@@ -115,6 +141,117 @@ struct RawMap {
     inflation: f64,
 }
 
+/// The `[vehicle]` table as written: the truck may give `max_steer` or
+/// `min_radius`; the other kinds are [`Vehicle`]'s own fields.
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum RawVehicle {
+    Car {
+        turning_radius: f64,
+        footprint: Footprint,
+    },
+    Trailer {
+        l_r: f64,
+        l_t: f64,
+        phi_max: f64,
+        robot: Footprint,
+        trailer: Footprint,
+    },
+    Truck {
+        wheelbase: f64,
+        max_steer: Option<f64>,
+        min_radius: Option<f64>,
+        max_steer_rate: Option<f64>,
+        hitch_offset: f64,
+        trailer_length: f64,
+        phi_max: f64,
+        tractor: Footprint,
+        trailer: Footprint,
+    },
+}
+
+impl RawVehicle {
+    /// The vehicle, with `min_radius` turned into `max_steer =
+    /// atan(wheelbase / min_radius)`; field errors for the truck's steering.
+    fn into_vehicle(self) -> Result<Vehicle, Error> {
+        Ok(match self {
+            RawVehicle::Car {
+                turning_radius,
+                footprint,
+            } => Vehicle::Car {
+                turning_radius,
+                footprint,
+            },
+            RawVehicle::Trailer {
+                l_r,
+                l_t,
+                phi_max,
+                robot,
+                trailer,
+            } => Vehicle::Trailer {
+                l_r,
+                l_t,
+                phi_max,
+                robot,
+                trailer,
+            },
+            RawVehicle::Truck {
+                wheelbase,
+                max_steer,
+                min_radius,
+                max_steer_rate,
+                hitch_offset,
+                trailer_length,
+                phi_max,
+                tractor,
+                trailer,
+            } => {
+                let bad = |field: &str, reason: String| Error::Invalid {
+                    field: format!("vehicle.{field}"),
+                    reason,
+                };
+                if !(wheelbase.is_finite() && wheelbase > 0.0) {
+                    return Err(bad(
+                        "wheelbase",
+                        format!("{wheelbase} is not a positive number"),
+                    ));
+                }
+                let max_steer = match (max_steer, min_radius) {
+                    (Some(_), Some(_)) => {
+                        return Err(bad(
+                            "min_radius",
+                            "give either `max_steer` (rad) or `min_radius` (m), not both".into(),
+                        ));
+                    }
+                    (None, None) => {
+                        return Err(bad(
+                            "max_steer",
+                            "missing: give `max_steer` (rad) or `min_radius` (m)".into(),
+                        ));
+                    }
+                    (Some(d), None) => d,
+                    (None, Some(r)) => {
+                        if !(r.is_finite() && r > 0.0) {
+                            return Err(bad("min_radius", format!("{r} is not a positive number")));
+                        }
+                        (wheelbase / r).atan()
+                    }
+                };
+                Vehicle::Truck {
+                    wheelbase,
+                    max_steer,
+                    max_steer_rate,
+                    hitch_offset,
+                    trailer_length,
+                    phi_max,
+                    tractor,
+                    trailer,
+                }
+            }
+        })
+    }
+}
+
 /// What the unknown cells of a ROS map are.
 #[derive(Deserialize, Clone, Copy, PartialEq)]
 #[serde(rename_all = "snake_case")]
@@ -148,22 +285,62 @@ pub enum Vehicle {
         /// The trailer's body (reference point: the trailer axle midpoint).
         trailer: Footprint,
     },
+    /// A car-like tractor towing a trailer (a truck with a semi-trailer, a
+    /// car with a caravan): the robot with a trailer whose towing body
+    /// steers, `|δ| ≤ max_steer`, so its curvature is bounded by
+    /// `tan(max_steer) / wheelbase = 1 / R_min`. The conventions of
+    /// `hitch-tractor`'s `Tractor` (which checks the geometry as a whole
+    /// when a planner converts it).
+    Truck {
+        /// Rear axle to front axle (m), `> 0`.
+        wheelbase: f64,
+        /// Steering limit `δ_max` (rad), in `(0, π/2)`. A scenario file may
+        /// give `min_radius = R` (m) instead: `δ_max = atan(wheelbase / R)`.
+        max_steer: f64,
+        /// Steering-rate limit (rad/s), `> 0`, if any.
+        #[serde(default)]
+        max_steer_rate: Option<f64>,
+        /// `l_r ≥ 0`: hitch distance behind the rear axle (m).
+        hitch_offset: f64,
+        /// `l_t > 0`: hitch to trailer axle (m).
+        trailer_length: f64,
+        /// Joint limit `|φ| ≤ φ_max`, in `(0, π)`.
+        phi_max: f64,
+        /// The tractor's body (reference point: its rear-axle midpoint).
+        tractor: Footprint,
+        /// The trailer's body (reference point: the trailer axle midpoint).
+        trailer: Footprint,
+    },
 }
 
-/// A configuration: the robot pose and, for a trailer vehicle, the joint
-/// angle `φ`.
+/// A configuration: the robot pose and, for a trailer or truck vehicle,
+/// the joint angle `φ`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State {
     /// Robot pose `(x, y, θ)`.
     pub pose: Pose,
-    /// Joint angle `φ` (trailer vehicles only).
+    /// Joint angle `φ` (trailer and truck vehicles only).
     pub phi: Option<f64>,
 }
 
 impl Vehicle {
-    /// The bodies at `state` as `(footprint, pose)` pairs: the robot, then
-    /// the trailer at `axle = (x, y) − l_r u(θ) − l_t u(θ + φ)` with heading
-    /// `θ + φ`, where `u(α) = (cos α, sin α)`.
+    /// `true` for a vehicle with a trailer (a state `(x, y, θ, φ)`): the
+    /// trailer and truck kinds.
+    pub fn has_trailer(&self) -> bool {
+        self.phi_max().is_some()
+    }
+
+    /// The joint limit `φ_max` of a vehicle with a trailer, else `None`.
+    pub fn phi_max(&self) -> Option<f64> {
+        match *self {
+            Vehicle::Car { .. } => None,
+            Vehicle::Trailer { phi_max, .. } | Vehicle::Truck { phi_max, .. } => Some(phi_max),
+        }
+    }
+
+    /// The bodies at `state` as `(footprint, pose)` pairs: the robot (or
+    /// tractor), then the trailer at `axle = (x, y) − l_r u(θ) − l_t u(θ + φ)`
+    /// with heading `θ + φ`, where `u(α) = (cos α, sin α)`.
     pub fn bodies(&self, state: State) -> Vec<(Footprint, Pose)> {
         match *self {
             Vehicle::Car { footprint, .. } => vec![(footprint, state.pose)],
@@ -171,6 +348,13 @@ impl Vehicle {
                 l_r,
                 l_t,
                 robot,
+                trailer,
+                ..
+            }
+            | Vehicle::Truck {
+                hitch_offset: l_r,
+                trailer_length: l_t,
+                tractor: robot,
                 trailer,
                 ..
             } => {
@@ -199,6 +383,9 @@ impl Vehicle {
         match self {
             Vehicle::Car { footprint, .. } => of(footprint),
             Vehicle::Trailer { robot, trailer, .. } => of(robot).min(of(trailer)),
+            Vehicle::Truck {
+                tractor, trailer, ..
+            } => of(tractor).min(of(trailer)),
         }
     }
 
@@ -243,6 +430,60 @@ impl Vehicle {
                     ));
                 }
                 robot.validate("vehicle.robot")?;
+                trailer.validate("vehicle.trailer")
+            }
+            Vehicle::Truck {
+                wheelbase,
+                max_steer,
+                max_steer_rate,
+                hitch_offset,
+                trailer_length,
+                phi_max,
+                tractor,
+                trailer,
+            } => {
+                if !(wheelbase.is_finite() && wheelbase > 0.0) {
+                    return Err(bad(
+                        "vehicle.wheelbase",
+                        format!("{wheelbase} is not a positive number"),
+                    ));
+                }
+                if !(max_steer.is_finite()
+                    && max_steer > 0.0
+                    && max_steer < std::f64::consts::FRAC_PI_2)
+                {
+                    return Err(bad(
+                        "vehicle.max_steer",
+                        format!("{max_steer} is not in (0, π/2) rad"),
+                    ));
+                }
+                if let Some(r) = max_steer_rate
+                    && !(r.is_finite() && r > 0.0)
+                {
+                    return Err(bad(
+                        "vehicle.max_steer_rate",
+                        format!("{r} is not a positive number"),
+                    ));
+                }
+                if !(hitch_offset.is_finite() && hitch_offset >= 0.0) {
+                    return Err(bad(
+                        "vehicle.hitch_offset",
+                        format!("{hitch_offset} is not a number ≥ 0"),
+                    ));
+                }
+                if !(trailer_length.is_finite() && trailer_length > 0.0) {
+                    return Err(bad(
+                        "vehicle.trailer_length",
+                        format!("{trailer_length} is not a positive number"),
+                    ));
+                }
+                if !(phi_max.is_finite() && phi_max > 0.0 && phi_max < std::f64::consts::PI) {
+                    return Err(bad(
+                        "vehicle.phi_max",
+                        format!("{phi_max} is not in (0, π)"),
+                    ));
+                }
+                tractor.validate("vehicle.tractor")?;
                 trailer.validate("vehicle.trailer")
             }
         }
@@ -291,10 +532,11 @@ impl Scenario {
             path: label.into(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        raw.vehicle.validate()?;
+        let vehicle = raw.vehicle.into_vehicle()?;
+        vehicle.validate()?;
         let mut world = World::new(raw.bounds.0)?;
         let b = raw.bounds.0;
-        let s = raw.vehicle.size();
+        let s = vehicle.size();
         let squares = ((b[2] - b[0]) / s) * ((b[3] - b[1]) / s);
         if squares.is_nan() || squares > limits::MAX_WORLD_SQUARES {
             return Err(Error::Invalid {
@@ -341,14 +583,13 @@ impl Scenario {
                 Some(map)
             }
         };
-        let trailer = matches!(raw.vehicle, Vehicle::Trailer { .. });
-        let start = state("start", &raw.start, trailer, &raw.vehicle)?;
-        let goal = state("goal", &raw.goal, trailer, &raw.vehicle)?;
+        let start = state("start", &raw.start, &vehicle)?;
+        let goal = state("goal", &raw.goal, &vehicle)?;
         let scenario = Scenario {
             name: raw.name.unwrap_or_else(|| label.to_string()),
             description: raw.description.unwrap_or_default(),
             world,
-            vehicle: raw.vehicle,
+            vehicle,
             start,
             goal,
             map,
@@ -496,7 +737,8 @@ fn check_placement(resolution: f64, origin: [f64; 2]) -> Result<(), Error> {
     Ok(())
 }
 
-fn state(field: &'static str, v: &[f64], trailer: bool, vehicle: &Vehicle) -> Result<State, Error> {
+fn state(field: &'static str, v: &[f64], vehicle: &Vehicle) -> Result<State, Error> {
+    let trailer = vehicle.has_trailer();
     let want = if trailer { 4 } else { 3 };
     if v.len() != want {
         return Err(Error::Invalid {
@@ -515,8 +757,8 @@ fn state(field: &'static str, v: &[f64], trailer: bool, vehicle: &Vehicle) -> Re
         });
     }
     let phi = if trailer { Some(v[3]) } else { None };
-    if let (Some(phi), Vehicle::Trailer { phi_max, .. }) = (phi, vehicle)
-        && phi.abs() > *phi_max
+    if let (Some(phi), Some(phi_max)) = (phi, vehicle.phi_max())
+        && phi.abs() > phi_max
     {
         return Err(Error::Invalid {
             field: field.into(),

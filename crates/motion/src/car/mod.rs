@@ -84,8 +84,8 @@ pub fn plan_scenario_with_progress(
             options,
             progress,
         ),
-        Vehicle::Trailer { .. } => Err(Error::Unsupported(
-            "hitch_motion::car plans cars; plan a robot with a trailer with hitch_motion::plan (or trailer::plan_scenario)".into(),
+        Vehicle::Trailer { .. } | Vehicle::Truck { .. } => Err(Error::Unsupported(
+            "hitch_motion::car plans cars; plan a robot with a trailer or a truck with hitch_motion::plan".into(),
         )),
     }
 }

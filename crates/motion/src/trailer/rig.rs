@@ -19,10 +19,14 @@ pub struct Rig {
 }
 
 impl Rig {
-    /// The rig of a trailer vehicle (`None` for a car).
+    /// The rig of a trailer vehicle (`None` for a car; a truck is
+    /// [`Error::Unsupported`]: `hitch_motion::truck` plans it).
     pub fn of(vehicle: &Vehicle) -> Result<Option<Rig>, Error> {
         match *vehicle {
             Vehicle::Car { .. } => Ok(None),
+            Vehicle::Truck { .. } => Err(Error::Unsupported(
+                "a truck (a car-like tractor) is planned by hitch_motion::truck, not by the trailer planners".into(),
+            )),
             Vehicle::Trailer {
                 l_r,
                 l_t,

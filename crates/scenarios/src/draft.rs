@@ -193,11 +193,16 @@ impl Checked {
     /// obstacles, the bounds and (robot and trailer) from each other, and
     /// the joint is within its limit.
     pub(crate) fn free(&self, state: State) -> bool {
-        if let (Some(phi), Vehicle::Trailer { phi_max, .. }) = (state.phi, self.vehicle)
+        if let (Some(phi), Vehicle::Trailer { phi_max, .. } | Vehicle::Truck { phi_max, .. }) =
+            (state.phi, self.vehicle)
             && phi.abs() > phi_max
         {
             return false;
         }
+        // A semi-trailer's front rides over its tractor (a fifth wheel,
+        // `l_r = 0`): the bodies overlap in plan view by design.
+        let fifth_wheel =
+            matches!(self.vehicle, Vehicle::Truck { hitch_offset, .. } if hitch_offset == 0.0);
         let bodies = self.vehicle.bodies(state);
         let clear = bodies.iter().all(|(fp, pose): &(Footprint, Pose)| {
             self.world.clearance(fp, *pose) >= START_CLEARANCE
@@ -205,6 +210,7 @@ impl Checked {
         // The robot and its trailer keep the same distance from each other
         // (the trailer planner treats their contact as an obstacle).
         let apart = match bodies.as_slice() {
+            [_, _] if fifth_wheel => true,
             [(a, pa), (b, pb)] => match (a.corners(*pa), b.corners(*pb)) {
                 (Some(a), Some(b)) => {
                     !geom::polygons_overlap(&a, &b)

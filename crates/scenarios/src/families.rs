@@ -25,12 +25,12 @@ pub(crate) struct Built {
     pub(crate) description: String,
 }
 
-fn pick<T: Copy>(rng: &mut Rng, items: &[T]) -> T {
+pub(crate) fn pick<T: Copy>(rng: &mut Rng, items: &[T]) -> T {
     items[rng.below(items.len())]
 }
 
 /// `Some(state)` drawn by `draw` that is free in `world`, within `tries`.
-fn sample(
+pub(crate) fn sample(
     world: &Checked,
     tries: usize,
     mut draw: impl FnMut() -> State,
@@ -41,7 +41,7 @@ fn sample(
         .find(|s| accept(s) && world.free(*s))
 }
 
-fn finish(
+pub(crate) fn finish(
     draft: Draft,
     start: State,
     goal: State,
@@ -58,7 +58,7 @@ fn finish(
     })
 }
 
-fn vehicle_text(spec: &Spec) -> String {
+pub(crate) fn vehicle_text(spec: &Spec) -> String {
     match spec.vehicle {
         hitch_world::Vehicle::Car {
             turning_radius,
@@ -84,7 +84,7 @@ fn vehicle_text(spec: &Spec) -> String {
             phi_max,
             ..
         } => format!(
-            "truck R_min = {:.2} m, l_r = {hitch_offset:.2}, l_t = {trailer_length:.2}, phi_max = {phi_max:.2}, {:.2} m long",
+            "truck L = {wheelbase:.2} m, R_min = {:.2} m, l_r = {hitch_offset:.2}, l_t = {trailer_length:.2}, phi_max = {phi_max:.2}, {:.2} m long",
             wheelbase / max_steer.tan(),
             spec.length()
         ),

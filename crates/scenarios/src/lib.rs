@@ -18,12 +18,17 @@
 //! | `clutter` | random non-convex polygons (star, L, U shapes) | car, trailer |
 //! | `maps` | occupancy maps (PNG and PGM): rooms with doorways, warehouse racks | car, trailer |
 //! | `large-map` | one 1000 × 1000 px PNG map, 50 × 50 m, 320 obstacles | car, trailer |
+//! | `truck` | reverse the trailer into a loading dock (from the side, from the front), a door off an alley, a slot of a yard walled by posts | truck |
 //!
 //! Vehicles: cars of turning radius 3.5–6 m and bodies 3.6–5 × 1.6–2 m;
 //! robots towing trailers with `l_r = 0` (half of the draws) or
 //! `0.3–0.8` m, `l_t ∈ [1.5, 4]` m, `φ_max ∈ [0.8, 1.3]` (see the
 //! generator functions' docs for every range). Even problem numbers are
-//! cars, odd ones trailers. Layouts are sized by the vehicle drawn (a gap
+//! cars, odd ones trailers. Trucks (the `truck` family only): the three
+//! vehicles of `hitch_tractor` (a car with a caravan, a semi-trailer, a
+//! farm tractor) in a quarter of the draws, else wheelbase `[2.5, 4.5]` m,
+//! `R_min ∈ [5, 12]` m, `l_r = 0` or `[0.3, 1.2]` m, `l_t ∈ [3, 9]` m,
+//! `φ_max ∈ [0.8, 1.3]`. Layouts are sized by the vehicle drawn (a gap
 //! of 1.25–1.8 car lengths, a corridor a few metres wider than the body).
 //!
 //! Every start and goal is clear of the obstacles and the bounds by
@@ -62,6 +67,7 @@
 
 mod draft;
 mod families;
+mod truck;
 mod vehicle;
 
 use std::collections::BTreeSet;
@@ -130,6 +136,11 @@ pub const FAMILIES: &[Family] = &[
         name: "large-map",
         about: "one 1000 x 1000 px PNG map (50 x 50 m, 320 obstacles), start and goal >= 28 m apart",
         count: 10,
+    },
+    Family {
+        name: "truck",
+        about: "a truck (car-like tractor + trailer) reverses its trailer into a loading dock from the side or the front, a door off an alley, a yard slot between parked trailers",
+        count: 32,
     },
 ];
 
@@ -217,7 +228,13 @@ pub fn generate_family(name: &str, seed: u64, count: usize) -> Result<Vec<Proble
     (0..count)
         .map(|i| {
             let mut rng = Rng::stream(fseed, i as u64);
-            let kind = if i % 2 == 0 { Kind::Car } else { Kind::Trailer };
+            let kind = if family.name == "truck" {
+                Kind::Truck
+            } else if i % 2 == 0 {
+                Kind::Car
+            } else {
+                Kind::Trailer
+            };
             let stem = format!("{}-{i:03}", family.name);
             let built = (0..TRIES)
                 .find_map(|_| match family.name {
@@ -228,6 +245,7 @@ pub fn generate_family(name: &str, seed: u64, count: usize) -> Result<Vec<Proble
                     "yard" => families::yard(&mut rng, kind),
                     "clutter" => families::clutter(&mut rng, kind),
                     "maps" => families::map(&mut rng, kind, (i / 2) % 3, &stem),
+                    "truck" => truck::truck(&mut rng, i),
                     _ => families::large_map(&mut rng, kind, large.as_ref()?),
                 })
                 .ok_or(Error::NoDraw {

@@ -3,6 +3,7 @@
 //! with the extents the layouts are sized by.
 
 use hitch_core::Rng;
+use hitch_tractor::Tractor;
 use hitch_world::{Footprint, Vehicle};
 
 use crate::draft::{r3, r4};
@@ -14,6 +15,8 @@ pub enum Kind {
     Car,
     /// A robot towing a trailer.
     Trailer,
+    /// A car-like tractor towing a trailer (`kind = "truck"`).
+    Truck,
 }
 
 impl Kind {
@@ -22,6 +25,7 @@ impl Kind {
         match self {
             Kind::Car => "car",
             Kind::Trailer => "trailer",
+            Kind::Truck => "truck",
         }
     }
 }
@@ -113,11 +117,113 @@ impl Spec {
         }
     }
 
+    /// A truck: one of the three vehicles of `hitch_tractor` (a car with a
+    /// caravan, a semi-trailer, a farm tractor; `preset = Some(0..3)`) or a
+    /// random draw: wheelbase `[2.5, 4.5]` m, `R_min ∈ [5, 12]` m, `l_r = 0`
+    /// (a fifth wheel, half of the draws) or `[0.3, 1.2]` m (a tow ball),
+    /// `l_t ∈ [3, 9]` m, `φ_max ∈ [0.8, 1.3]`; the cab `wheelbase +
+    /// [0.8, 1.5]` m front overhang `+ [0.6, 1.2]` m rear overhang, `[1.8,
+    /// 2.55]` m wide; the trailer `[2, 2.55]` m wide, `[0.5, 2]` m behind its
+    /// axle, its front `l_t + [0.3, 1.2]` m ahead of the axle over a fifth
+    /// wheel, else `[0.6, 1]·(l_r + l_t − cab rear overhang − 0.3)` (a
+    /// drawbar stays free). Every draw passes `hitch_tractor`'s
+    /// `Tractor::validate`.
+    fn tractor_draw(rng: &mut Rng, preset: Option<usize>) -> Option<Tractor> {
+        Some(match preset {
+            Some(0) => Tractor::car_with_caravan(),
+            Some(1) => Tractor::semi_trailer(),
+            Some(_) => Tractor::farm_tractor(),
+            None => {
+                let wheelbase = r3(rng.uniform(2.5, 4.5));
+                let r_min = r3(rng.uniform(5.0, 12.0));
+                let l_r = if rng.unit() < 0.5 {
+                    0.0
+                } else {
+                    r3(rng.uniform(0.3, 1.2))
+                };
+                let l_t = r3(rng.uniform(3.0, 9.0));
+                let phi_max = r4(rng.uniform(0.8, 1.3));
+                let front = rng.uniform(0.8, 1.5);
+                let cab_rear = r3(rng.uniform(0.6, 1.2));
+                let cab_width = r3(rng.uniform(1.8, 2.55));
+                let tw = r3(rng.uniform(2.0, 2.55));
+                let tro = r3(rng.uniform(0.5, 2.0));
+                let t_front = if l_r == 0.0 {
+                    l_t + rng.uniform(0.3, 1.2)
+                } else {
+                    rng.uniform(0.6, 1.0) * (l_r + l_t - cab_rear - 0.3)
+                };
+                let tl = r3(tro + t_front);
+                Tractor::with_min_radius(
+                    wheelbase,
+                    r_min,
+                    l_r,
+                    l_t,
+                    phi_max,
+                    Footprint::Rectangle {
+                        length: r3(wheelbase + front + cab_rear),
+                        width: cab_width,
+                        rear_overhang: cab_rear,
+                    },
+                    Footprint::Rectangle {
+                        length: tl,
+                        width: tw,
+                        rear_overhang: tro,
+                    },
+                )
+                .ok()?
+            }
+        })
+    }
+
+    /// The spec of a tractor and its trailer.
+    fn from_tractor(t: &Tractor) -> Spec {
+        let extent = |fp: &Footprint| match *fp {
+            Footprint::Rectangle {
+                length,
+                width,
+                rear_overhang,
+            } => (length - rear_overhang, rear_overhang, width),
+            Footprint::Disk { radius } => (radius, radius, 2.0 * radius),
+        };
+        let (cf, cr, cw) = extent(&t.tractor_body);
+        let (_, tr, tw) = extent(&t.trailer_body);
+        Spec {
+            vehicle: Vehicle::Truck {
+                wheelbase: t.wheelbase,
+                max_steer: t.max_steer,
+                max_steer_rate: t.max_steer_rate,
+                hitch_offset: t.hitch_offset,
+                trailer_length: t.trailer_length,
+                phi_max: t.phi_max,
+                tractor: t.tractor_body,
+                trailer: t.trailer_body,
+            },
+            front: cf,
+            rear: (t.hitch_offset + t.trailer_length + tr).max(cr),
+            width: cw.max(tw),
+        }
+    }
+
+    /// A truck ([`Spec::tractor_draw`]): a preset in a quarter of the draws
+    /// (each of the three equally often), else a random draw.
+    pub(crate) fn truck(rng: &mut Rng) -> Spec {
+        let u = rng.below(12);
+        let preset = (u < 3).then_some(u);
+        (0..100)
+            .find_map(|_| Spec::tractor_draw(rng, preset))
+            .map_or_else(
+                || Spec::from_tractor(&Tractor::semi_trailer()),
+                |t| Spec::from_tractor(&t),
+            )
+    }
+
     /// [`Spec::car`] or [`Spec::trailer`].
     pub(crate) fn sample(kind: Kind, rng: &mut Rng, scale: f64) -> Spec {
         match kind {
             Kind::Car => Spec::car(rng, scale),
             Kind::Trailer => Spec::trailer(rng, scale),
+            Kind::Truck => Spec::truck(rng),
         }
     }
 

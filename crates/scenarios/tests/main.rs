@@ -59,7 +59,7 @@ fn every_committed_problem_loads_free_with_both_vehicles_per_family() {
     for f in FAMILIES {
         let files = hitch_scenarios::files(&root, f.name).unwrap();
         assert_eq!(files.len(), f.count, "{}", f.name);
-        let (mut cars, mut trailers) = (0, 0);
+        let (mut cars, mut trailers, mut trucks) = (0, 0, 0);
         for file in &files {
             // The loader rejects a start or goal that collides (check_free).
             let sc =
@@ -80,14 +80,61 @@ fn every_committed_problem_loads_free_with_both_vehicles_per_family() {
                     assert!((0.8..=1.3).contains(&phi_max) && l_r >= 0.0);
                     trailers += 1;
                 }
-                Vehicle::Truck { .. } => {}
+                Vehicle::Truck {
+                    wheelbase,
+                    max_steer,
+                    max_steer_rate,
+                    hitch_offset,
+                    trailer_length,
+                    phi_max,
+                    tractor,
+                    trailer,
+                } => {
+                    // A consistent vehicle by the tractor crate's own check,
+                    // within the family's ranges (or one of its presets).
+                    let t = hitch_tractor::Tractor {
+                        wheelbase,
+                        max_steer,
+                        max_steer_rate,
+                        hitch_offset,
+                        trailer_length,
+                        phi_max,
+                        tractor_body: tractor,
+                        trailer_body: trailer,
+                    };
+                    t.validate()
+                        .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+                    let preset = [
+                        hitch_tractor::Tractor::car_with_caravan(),
+                        hitch_tractor::Tractor::semi_trailer(),
+                        hitch_tractor::Tractor::farm_tractor(),
+                    ]
+                    .contains(&t);
+                    let r = t.min_radius();
+                    assert!(
+                        preset
+                            || ((2.5..=4.5).contains(&wheelbase)
+                                && (5.0 - 1e-9..=12.0 + 1e-9).contains(&r)
+                                && (hitch_offset == 0.0 || (0.3..=1.2).contains(&hitch_offset))
+                                && (3.0..=9.0).contains(&trailer_length)
+                                && (0.8..=1.3).contains(&phi_max)),
+                        "{}: {t:?}",
+                        file.display()
+                    );
+                    assert_eq!(f.name, "truck", "{}", file.display());
+                    trucks += 1;
+                }
             }
         }
-        assert!(
-            cars > 0 && trailers > 0,
-            "{}: {cars} cars, {trailers} trailers",
-            f.name
-        );
+        if f.name == "truck" {
+            assert!(cars + trailers == 0 && trucks == f.count, "{}", f.name);
+        } else {
+            assert!(
+                cars > 0 && trailers > 0 && trucks == 0,
+                "{}: {cars} cars, {trailers} trailers, {trucks} trucks",
+                f.name
+            );
+        }
         total += files.len();
     }
     assert!(total >= 200, "{total} problems");

@@ -121,6 +121,22 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
     match planned {
         Plan::Car(p) => print_car(&args, &sc, method, &p),
         Plan::Trailer(p) => print_trailer(&args, &sc, &p),
+        Plan::Truck(p) => {
+            // The truck's JSON, drawing and trajectory export are the CLI's
+            // part of issue 15; a one-line summary until then.
+            println!(
+                "{}: truck, {:.3} m, {} cusps, clearance ≥ {:.3} m, joint ≥ {:.3} rad, goal error {:.1e}, {} expansions, {:.3} s",
+                sc.name,
+                p.length,
+                p.cusps,
+                p.clearance.certified,
+                p.joint_clearance,
+                p.goal_error,
+                p.expansions,
+                p.seconds
+            );
+            Ok(())
+        }
     }
 }
 

@@ -39,6 +39,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 p.joint_clearance,
                 p.goal_error,
             ),
+            Plan::Truck(p) => println!(
+                "{}: truck, {:.3} m, {} cusps, clearance ≥ {:.3} m, joint ≥ {:.3} rad, goal error {:.1e}, {} expansions",
+                scenario.name,
+                p.length,
+                p.cusps,
+                p.clearance.certified,
+                p.joint_clearance,
+                p.goal_error,
+                p.expansions,
+            ),
         }
     }
     Ok(())

@@ -11,6 +11,7 @@
 //! |---|---|---|
 //! | car | Laumond, Jacobs, Taïx & Murray (1994): holonomic path, subdivision, shortcuts ([`CarMethod::Laumond`]); RRT-Connect ([`CarMethod::RrtConnect`]); Hybrid A* in `(x, y, θ)` with analytic Reeds–Shepp expansion, resolution-complete ([`CarMethod::HybridAStar`]) | [`car`], [`hybrid`] |
 //! | robot + trailer | Laumond's scheme along robot or axle guides ([`TrailerMethod::Laumond`]), direct exact steering, RRT-Connect over motion primitives ([`TrailerMethod::RrtConnect`]), Hybrid A* in `(x, y, θ, φ)` with analytic expansion by exact steering, resolution-complete ([`TrailerMethod::HybridAStar`]), a bidirectional primitive lattice ([`TrailerMethod::Lattice`]), or all in turn on budgets of work ([`TrailerMethod::Auto`]) | [`trailer`], [`hybrid`] |
+//! | truck (car-like tractor + trailer, `kind = "truck"`) | Hybrid A* in `(x, y, θ, φ)` with steering-limited primitives and analytic expansion by `hitch_tractor::steer`, resolution-complete | [`truck`] |
 //!
 //! The CLI names (`hitch plan --method`) are [`CarMethod::name`] and
 //! [`TrailerMethod::name`] (`laumond`, `rrt-connect`, `hybrid-a*`, …; all
@@ -92,11 +93,13 @@ mod trajectory;
 pub mod car;
 pub mod hybrid;
 pub mod trailer;
+pub mod truck;
 
 pub use car::CarPlan;
 pub use error::Error;
 pub use options::{CarMethod, Options, Progress, TrailerMethod};
 pub use trailer::TrailerPlan;
+pub use truck::TruckPlan;
 
 /// The trailer's guide paths and their subdivision (the old path
 /// `hitch_world::guide`).
@@ -117,11 +120,14 @@ pub enum Plan {
     /// A robot with a trailer: motions (constant controls and pieces of
     /// exact steering). Boxed: the plan is large.
     Trailer(Box<TrailerPlan>),
+    /// A truck (a car-like tractor towing a trailer): pieces of constant
+    /// curvature ([`truck`]).
+    Truck(Box<TruckPlan>),
 }
 
 /// Plans the scenario's vehicle from its start to its goal: a car by
 /// [`Options::method`], a robot with a trailer by
-/// [`Options::trailer_method`].
+/// [`Options::trailer_method`], a truck by [`truck`]'s Hybrid A*.
 pub fn plan(scenario: &Scenario, options: &Options) -> Result<Plan, Error> {
     plan_with_progress(scenario, options, None)
 }
@@ -140,8 +146,8 @@ pub fn plan_with_progress(
             trailer::plan_scenario_with_progress(scenario, options, progress)
                 .map(|p| Plan::Trailer(Box::new(p)))
         }
-        Vehicle::Truck { .. } => Err(Error::Unsupported(
-            "planning among obstacles for a truck is not built yet (issue 15)".into(),
-        )),
+        Vehicle::Truck { .. } => {
+            truck::plan_scenario(scenario, options).map(|p| Plan::Truck(Box::new(p)))
+        }
     }
 }

@@ -49,6 +49,7 @@ impl Plan {
         match self {
             Plan::Car(c) => c.resample(ds),
             Plan::Trailer(t) => t.resample(ds),
+            Plan::Truck(t) => t.resample(ds),
         }
     }
 }

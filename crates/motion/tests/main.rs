@@ -6,3 +6,4 @@ mod optimize;
 mod optimize_fixtures;
 mod png_maps;
 mod trailer;
+mod truck;

@@ -214,6 +214,7 @@ fn report(args: &[String]) -> Result<()> {
                 let (path, timed_out, error) = match &r {
                     Ok(Plan::Car(p)) => (Some((p.length, p.cusps)), p.timed_out, None),
                     Ok(Plan::Trailer(p)) => (Some((p.cost, p.cusps)), p.timed_out, None),
+                    Ok(Plan::Truck(p)) => (Some((p.cost, p.cusps)), false, None),
                     Err(e) => (None, false, Some(e.clone())),
                 };
                 eprintln!(

@@ -94,6 +94,7 @@ impl ScenarioPlan {
         match self.plan {
             Plan::Car(_) => "car",
             Plan::Trailer(_) => "trailer",
+            Plan::Truck(_) => "truck",
         }
     }
     /// The scenario's name.
@@ -107,6 +108,7 @@ impl ScenarioPlan {
         match &self.plan {
             Plan::Car(p) => p.length,
             Plan::Trailer(p) => p.cost,
+            Plan::Truck(p) => p.cost,
         }
     }
     /// Number of cusps (gear changes).
@@ -115,6 +117,7 @@ impl ScenarioPlan {
         match &self.plan {
             Plan::Car(p) => p.cusps,
             Plan::Trailer(p) => p.cusps,
+            Plan::Truck(p) => p.cusps,
         }
     }
     /// Clearance to the obstacles, ``(sampled, certified)`` in metres: the
@@ -124,6 +127,7 @@ impl ScenarioPlan {
         let c = match &self.plan {
             Plan::Car(p) => p.clearance,
             Plan::Trailer(p) => p.clearance,
+            Plan::Truck(p) => p.clearance,
         };
         (c.sampled, c.certified)
     }
@@ -133,6 +137,7 @@ impl ScenarioPlan {
         match &self.plan {
             Plan::Car(p) => p.timed_out,
             Plan::Trailer(p) => p.timed_out,
+            Plan::Truck(_) => false,
         }
     }
     /// Wall-clock seconds of planning (informative only).
@@ -141,6 +146,7 @@ impl ScenarioPlan {
         match &self.plan {
             Plan::Car(p) => p.seconds,
             Plan::Trailer(p) => p.seconds,
+            Plan::Truck(p) => p.seconds,
         }
     }
     /// Car: the Reeds–Shepp words of the pieces; trailer: empty.
@@ -152,7 +158,7 @@ impl ScenarioPlan {
                 .iter()
                 .map(|x| x.word().as_str().to_owned())
                 .collect(),
-            Plan::Trailer(_) => vec![],
+            Plan::Trailer(_) | Plan::Truck(_) => vec![],
         }
     }
     /// The trajectory at a fixed spacing: a car's poses every ``step``
@@ -182,6 +188,14 @@ impl ScenarioPlan {
                     5,
                 )
             }
+            Plan::Truck(p) => array(
+                py,
+                p.sample(step)
+                    .iter()
+                    .flat_map(|(s, q, _, _)| [*s, q.x, q.y, q.theta, q.phi])
+                    .collect(),
+                5,
+            ),
         }
     }
     /// The path at a fixed arc-length spacing ``ds`` (metres of the
@@ -204,6 +218,7 @@ impl ScenarioPlan {
         let total = match &self.plan {
             Plan::Car(p) => p.length,
             Plan::Trailer(p) => p.cost,
+            Plan::Truck(p) => p.length,
         }
         .max(1.0);
         if !(ds.is_finite() && ds > 0.0) || total / ds > MAX_SAMPLES {
@@ -237,7 +252,7 @@ impl ScenarioPlan {
         d.set_item("t", col(&|p| p.t))?;
         d.set_item("v", col(&|p| p.v))?;
         d.set_item("a", col(&|p| p.a))?;
-        if matches!(self.plan, Plan::Trailer(_)) {
+        if matches!(self.plan, Plan::Trailer(_) | Plan::Truck(_)) {
             d.set_item("phi", col(&|p| p.trailer.map_or(f64::NAN, |t| t.phi)))?;
         }
         Ok(d)

@@ -15,7 +15,8 @@
 //! sub-Riemannian steering (which turns in place) is not admissible. This
 //! crate holds the vehicle ([`Tractor`], with typed errors for inconsistent
 //! geometry) and a **curvature-bounded local planner** ([`steer`]) that
-//! reaches a goal `(x, y, θ, φ)` exactly (`≤ 1e-9` by its integrator; the
+//! reaches a goal `(x, y, θ, φ)` exactly (`≤ 1e-9` by its closed-form
+//! solution of the trailer angle along pieces of constant curvature; the
 //! tests re-simulate every path with `hitch-trailer`'s adaptive integrator
 //! and check `≤ 1e-6`, `|κ| ≤ 1/R_min` and `|φ| ≤ φ_max`).
 //!

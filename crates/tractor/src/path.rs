@@ -1,6 +1,5 @@
 //! Paths of the tractor: pieces of constant curvature, integrated exactly
-//! for the tractor and by a fine fixed-step RK4 (with its variational
-//! equations) for the trailer angle.
+//! in closed form, the tractor's arc and the trailer angle alike.
 
 use serde::{Deserialize, Serialize};
 
@@ -126,7 +125,7 @@ impl TractorPath {
             .fold(0.0, f64::max)
     }
 
-    /// The end state (this crate's integrator).
+    /// The end state (closed form, [`Piece::state_at`]).
     pub fn end(&self, v: &Tractor) -> State {
         let mut q = self.start;
         for p in &self.pieces {
@@ -135,8 +134,8 @@ impl TractorPath {
         q
     }
 
-    /// The largest `|φ|` along the path, at the integrator's nodes (about
-    /// every 0.5 % of a radian of trailer motion).
+    /// The largest `|φ|` along the path: `φ` is monotone along a piece of
+    /// constant curvature, so the pieces' ends bound it.
     pub fn max_abs_phi(&self, v: &Tractor) -> f64 {
         let mut q = self.start;
         let mut m = q.phi.abs();
@@ -202,9 +201,6 @@ pub(crate) struct Advance {
     pub(crate) max_abs_phi: f64,
 }
 
-/// Trailer-angle change per RK4 step, in radians of the fastest rate.
-const STEP_RATE: f64 = 0.004;
-
 /// `sin z / z` and its derivative, with series near 0.
 fn sinc(z: f64) -> (f64, f64) {
     if z.abs() < 1e-3 {
@@ -216,8 +212,17 @@ fn sinc(z: f64) -> (f64, f64) {
     }
 }
 
+/// `dφ/ds` at `φ` on a piece of curvature `k`.
+fn phi_rate(lr: f64, lt: f64, k: f64, phi: f64) -> f64 {
+    let (sp, cp) = phi.sin_cos();
+    -sp / lt - k * (lr * cp / lt + 1.0)
+}
+
 /// Integrate `piece` for the signed length `len` (same sign as the piece's)
-/// from `q`.
+/// from `q`: the tractor's arc and the trailer angle in closed form
+/// ([`phi_after`]); the trailer angle's derivatives by central differences
+/// of the closed form (relative accuracy ≈ 1e-10, ample for the
+/// Gauss–Newton steps, whose residual is exact).
 pub(crate) fn advance(v: &Tractor, q: State, piece: Piece, len: f64) -> Advance {
     let k = piece.curvature;
     let (lr, lt) = (v.hitch_offset, v.trailer_length);
@@ -232,39 +237,193 @@ pub(crate) fn advance(v: &Tractor, q: State, piece: Piece, len: f64) -> Advance 
     let a = len * dsc * 0.5 * len;
     let b = len * sc * 0.5 * len;
     let dxy_dkappa = [a * cm - b * sm, a * sm + b * cm];
-    // Trailer: φ' = f, v' = f_φ v, w' = f_φ w + f_κ over signed s.
-    let f = |phi: f64| {
-        let (sp, cp) = phi.sin_cos();
-        let fv = -sp / lt - k * (lr * cp / lt + 1.0);
-        let fphi = -cp / lt + k * lr * sp / lt;
-        let fk = -(lr * cp / lt + 1.0);
-        (fv, fphi, fk)
-    };
-    let rate = (1.0 + k.abs() * lr) / lt + k.abs();
-    let n = ((len.abs() * rate / STEP_RATE).ceil() as usize).clamp(1, 50_000_000);
-    let h = len / n as f64;
-    let (mut phi, mut dv, mut dw) = (q.phi, 1.0, 0.0);
-    let mut max_abs_phi = phi.abs();
-    for _ in 0..n {
-        let (f1, a1, c1) = f(phi);
-        let (k1, v1, w1) = (f1, a1 * dv, a1 * dw + c1);
-        let (f2, a2, c2) = f(phi + 0.5 * h * k1);
-        let (k2, v2, w2) = (f2, a2 * (dv + 0.5 * h * v1), a2 * (dw + 0.5 * h * w1) + c2);
-        let (f3, a3, c3) = f(phi + 0.5 * h * k2);
-        let (k3, v3, w3) = (f3, a3 * (dv + 0.5 * h * v2), a3 * (dw + 0.5 * h * w2) + c3);
-        let (f4, a4, c4) = f(phi + h * k3);
-        let (k4, v4, w4) = (f4, a4 * (dv + h * v3), a4 * (dw + h * w3) + c4);
-        phi += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        dv += h / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
-        dw += h / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4);
-        max_abs_phi = max_abs_phi.max(phi.abs());
-    }
+    let phi = phi_after(lr, lt, k, q.phi, len);
+    let ep = 1e-6;
+    let dphi_dphi0 = (phi_after(lr, lt, k, q.phi + ep, len)
+        - phi_after(lr, lt, k, q.phi - ep, len))
+        / (2.0 * ep);
+    let ek = 1e-6 * (v.max_curvature() + k.abs());
+    let dphi_dkappa = (phi_after(lr, lt, k + ek, q.phi, len)
+        - phi_after(lr, lt, k - ek, q.phi, len))
+        / (2.0 * ek);
     Advance {
         state: State::new(state_xy[0], state_xy[1], q.theta + k * len, phi),
-        dphi_dphi0: dv,
-        dphi_dkappa: dw,
+        dphi_dphi0,
+        dphi_dkappa,
         dxy_dkappa,
-        phi_rate: f(phi).0,
-        max_abs_phi,
+        phi_rate: phi_rate(lr, lt, k, phi),
+        // φ is monotone along a piece: its ends bound it.
+        max_abs_phi: q.phi.abs().max(phi.abs()),
+    }
+}
+
+/// The reference integration of the trailer angle: fixed-step RK4 with
+/// `n` steps (the test oracle of the closed form).
+#[cfg(test)]
+fn phi_rk4(v: &Tractor, k: f64, phi0: f64, len: f64, n: usize) -> f64 {
+    let (lr, lt) = (v.hitch_offset, v.trailer_length);
+    let h = len / n as f64;
+    let mut phi = phi0;
+    for _ in 0..n {
+        let k1 = phi_rate(lr, lt, k, phi);
+        let k2 = phi_rate(lr, lt, k, phi + 0.5 * h * k1);
+        let k3 = phi_rate(lr, lt, k, phi + 0.5 * h * k2);
+        let k4 = phi_rate(lr, lt, k, phi + h * k3);
+        phi += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    phi
+}
+
+/// The trailer angle after the signed arc length `s` of the rear axle at
+/// constant curvature `k`, in closed form.
+///
+/// Along such a piece `dφ/ds = a sin φ + b cos φ + c` with `a = −1/l_t`,
+/// `b = −k l_r/l_t`, `c = −k`. With `a sin φ + b cos φ = ρ sin(φ + α)` and
+/// `ψ = φ + α`, the half-angle vector `w = (sin ψ/2, cos ψ/2)` moves
+/// *linearly*, `w' = M w` with `M = [[ρ/2, c/2], [−c/2, −ρ/2]]`, up to a
+/// positive factor (the Riccati equation of `tan ψ/2`). `M² = ω² I` with
+/// `ω² = (ρ² − c²)/4`, so `exp(sM) = C I + S M` (hyperbolic for `ω² > 0`,
+/// where `ψ` tends to an equilibrium, trigonometric for `ω² < 0`, where `ψ`
+/// winds: the trailer cannot follow and jackknifes). `φ` is monotone along
+/// the piece (a scalar autonomous equation); the turn of `w` fixes `ψ`
+/// modulo 2π and the direction of motion and the count of whole periods
+/// fix the rest.
+pub(crate) fn phi_after(lr: f64, lt: f64, k: f64, phi0: f64, s: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if s == 0.0 {
+        return phi0;
+    }
+    let (a, b, c) = (-1.0 / lt, -k * lr / lt, -k);
+    let rho = a.hypot(b);
+    let alpha = b.atan2(a);
+    let psi0 = phi0 + alpha;
+    let f0 = rho * psi0.sin() + c;
+    // Direction of ψ's motion along the signed length (0: at rest).
+    let dir = (f0 * s).signum();
+    if f0 == 0.0 {
+        return phi0;
+    }
+    let w2 = 0.25 * (rho * rho - c * c);
+    let (h0, q0) = (0.5 * psi0).sin_cos();
+    // M w0.
+    let mw = [
+        0.5 * rho * h0 + 0.5 * c * q0,
+        -0.5 * c * h0 - 0.5 * rho * q0,
+    ];
+    // Turn over a signed length t within less than a period: the
+    // direction of exp(tM) w0, by a positive multiple.
+    let raw_turn = |t: f64| -> f64 {
+        let (cc, ss) = if w2 >= 0.0 {
+            let om = w2.sqrt();
+            let x = om * t;
+            // cosh x · (w0 + tanh(x)/ω · M w0): the direction only.
+            let th = if x.abs() < 1e-6 {
+                t * (1.0 - x * x / 3.0)
+            } else {
+                x.tanh() / om
+            };
+            (1.0, th)
+        } else {
+            let om = (-w2).sqrt();
+            let x = om * t;
+            let si = if x.abs() < 1e-6 {
+                t * (1.0 - x * x / 6.0)
+            } else {
+                x.sin() / om
+            };
+            (x.cos(), si)
+        };
+        let h = cc * h0 + ss * mw[0];
+        let q = cc * q0 + ss * mw[1];
+        let psi = 2.0 * h.atan2(q);
+        // ψ(t) − ψ0 in (−π, π], then on the side of the motion.
+        let mut d = (psi - psi0 + PI).rem_euclid(TAU) - PI;
+        if d * dir < 0.0 && d.abs() > 1e-9 {
+            d += TAU * dir;
+        }
+        d
+    };
+    let dpsi = if w2 >= 0.0 {
+        raw_turn(s)
+    } else {
+        // Whole periods π/|ω| of w's direction each turn ψ by 2π.
+        let period = PI / (-w2).sqrt();
+        let n = (s.abs() / period).floor();
+        let rest = s - s.signum() * n * period;
+        dir * TAU * n + raw_turn(rest)
+    };
+    phi0 + dpsi
+}
+
+impl Piece {
+    /// The state after the signed length `s` (same sign as the piece's
+    /// length; `s = length` gives its end) from `q`, in closed form: the
+    /// tractor on its arc, the trailer angle by the closed-form solution
+    /// of `dφ/ds = −sin φ / l_t − κ (l_r cos φ / l_t + 1)` (exact up to
+    /// rounding; `φ` is monotone along the piece).
+    pub fn state_at(&self, v: &Tractor, q: State, s: f64) -> State {
+        let k = self.curvature;
+        let half = 0.5 * k * s;
+        let (sc, _) = sinc(half);
+        let (sm, cm) = (q.theta + half).sin_cos();
+        let chord = s * sc;
+        State::new(
+            q.x + chord * cm,
+            q.y + chord * sm,
+            q.theta + k * s,
+            phi_after(v.hitch_offset, v.trailer_length, k, q.phi, s),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed form agrees with the fine RK4 integration in every regime:
+    /// towards an equilibrium (forward), away from it (reverse), and the
+    /// winding jackknife of a tight turn with a long trailer.
+    #[test]
+    fn closed_form_phi_matches_the_integration() {
+        let vs = [
+            Tractor::car_with_caravan(),
+            Tractor::semi_trailer(),
+            Tractor::farm_tractor(),
+        ];
+        let mut worst: f64 = 0.0;
+        for v in &vs {
+            let kmax = v.max_curvature();
+            for &k in &[-kmax, -0.5 * kmax, -1e-9, 0.0, 0.3 * kmax, kmax, 3.0 * kmax] {
+                for &phi0 in &[-1.0, -0.3, 0.0, 0.2, 0.9] {
+                    for &len in &[-12.0, -3.0, -0.4, 0.5, 4.0, 30.0] {
+                        let p = Piece {
+                            length: len,
+                            curvature: k,
+                        };
+                        let q = State::new(1.0, -2.0, 0.4, phi0);
+                        // RK4 every 2.5 mm: errors far below the tolerance.
+                        let n = (len.abs() * 400.0) as usize;
+                        let a = phi_rk4(v, k, phi0, len, n);
+                        let b = p.state_at(v, q, len);
+                        let e = (a - b.phi).abs();
+                        worst = worst.max(e);
+                        assert!(e < 1e-9, "{v:?} k {k} φ0 {phi0} s {len}: {a} vs {b:?}");
+                        // The solver's derivatives against differences of the oracle.
+                        let ad = advance(v, q, p, len);
+                        assert!((ad.state.phi - b.phi).abs() < 1e-15 * (1.0 + b.phi.abs()));
+                        let e = 1e-5;
+                        let fd = (phi_rk4(v, k, phi0 + e, len, n)
+                            - phi_rk4(v, k, phi0 - e, len, n))
+                            / (2.0 * e);
+                        assert!(
+                            (ad.dphi_dphi0 - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                            "{} vs {fd}",
+                            ad.dphi_dphi0
+                        );
+                    }
+                }
+            }
+        }
+        assert!(worst < 1e-7, "{worst}");
     }
 }

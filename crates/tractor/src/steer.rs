@@ -15,8 +15,8 @@
 //!    and each step is the minimum-norm damped Gauss–Newton step
 //!    `δ = −Jᵀ(JJᵀ + λI)⁻¹ r` run by the core's damped iteration
 //!    ([`hitch_core::lm::damped`]). `J` is exact: the tractor's part in
-//!    closed form, the trailer's from its variational equation integrated
-//!    with the state.
+//!    closed form, the trailer angle's by central differences of its
+//!    closed-form solution along a piece of constant curvature.
 //! 3. **Selection.** A converged start (error ≤ [`SteerOptions::tolerance`])
 //!    whose trailer angle stays within `φ_max` is a candidate; the cheapest
 //!    ([`TractorPath::cost`]) over the first [`SteerOptions::starts`]
@@ -75,7 +75,7 @@ impl Default for SteerOptions {
 pub struct Steered {
     /// The path.
     pub path: TractorPath,
-    /// Its end state's error to the goal (this crate's integrator).
+    /// Its end state's error to the goal (this crate's closed form).
     pub error: f64,
     /// [`TractorPath::cost`] with the options' factors.
     pub cost: f64,

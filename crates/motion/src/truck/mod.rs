@@ -1,0 +1,595 @@
+//! Planning among obstacles for the truck: a car-like tractor with a
+//! steering limit towing a trailer (`hitch-tractor`), the scenario kind
+//! `truck`.
+//!
+//! ## The search
+//!
+//! Hybrid A* (as [`crate::hybrid`] for the car and the robot with a
+//! trailer) in `(x, y, θ, φ)`, whose motion primitives respect the
+//! steering limit and whose last piece is `hitch-tractor`'s exact
+//! curvature-bounded local planner, so that the goal is reached exactly.
+//!
+//! * **Primitives**: arcs of curvature `κ_max · {0, ±1/2, ±1}` (`κ_max =
+//!   1/R_min`), forward and reverse, of length `max(1.5 h, R_min · 10°)`;
+//!   the tractor on its arc and the trailer angle `φ` in closed form
+//!   ([`hitch_tractor::Piece::state_at`]: the true dynamics, no
+//!   integration error).
+//! * **Checks on every primitive**: the certified walk of
+//!   [`crate::trailer::check_motion`] — both bodies against the world,
+//!   the joint limit `|φ| ≤ φ_max` (jackknife) and, for a hitch behind the
+//!   axle (`l_r > 0`), the tractor–trailer distance (a fifth wheel's
+//!   trailer rides over the tractor's rear: the joint limit is its check),
+//!   each sampled with steps `δ = (c − m/2)/K` so that the whole primitive
+//!   keeps `≥ m/2` ([`Options::margin`] `= m`), `K` the rate of each
+//!   clearance per metre of the tractor's travel. During the search a
+//!   body's clearance is first bounded from below by the distance map's
+//!   cell clearance (a lower bound only shortens the steps); the final
+//!   path is certified again with exact clearances.
+//! * **Cells**: `h × h × 5° × 0.1 rad` of `(x, y, θ, φ)`, `h = 0.5` m
+//!   coarsened until the planar grid has at most [`Options::max_cells`]
+//!   cells ([`Options::grid`] overrides it); one open node per cell.
+//! * **Cost**: the tractor's length `+ cusp_penalty ·` gear changes (the
+//!   search adds one primitive length per gear change, a tie-break).
+//! * **Heuristic** (weighted A*, `w = 2`): the maximum of three lower
+//!   bounds of the remaining length, each admissible on its own:
+//!   the Reeds–Shepp length at `R_min` without obstacles (the shortest
+//!   tractor path of curvature `≤ 1/R_min`, forward and reverse); the
+//!   holonomic distance map of the rear axle (a Dijkstra search among the
+//!   obstacles over the cells the largest disk about the axle inside the
+//!   tractor's body may occupy); and the trailer axle's map divided by
+//!   `√(1 + l_r² κ_max²)`, the most the trailer axle moves per metre of
+//!   the tractor's (its velocity is the hitch's projected on the trailer's
+//!   heading, and the hitch moves at `|v|√(1 + l_r²κ²)`).
+//! * **Analytic expansion**: [`hitch_tractor::steer`] from a node to the
+//!   goal with a counted budget ([`steer_options`]: 6 Reeds–Shepp starts,
+//!   40 iterations each, the first converged one), every piece certified
+//!   as the primitives are. It is tried on the start and then, for every
+//!   4th expansion whose heuristic is below `3 (R_min + l_r + l_t)`, in
+//!   batches of 4 run in parallel (rayon); the first success in the
+//!   batch's order wins, so the answer does not depend on the thread
+//!   count. After 400 in a level, every 16th expansion instead of every
+//!   4th.
+//! * **Levels**: when the open list empties at `h` the search runs at
+//!   `h/2`; when it empties there, the answer is
+//!   [`Error::NoPathAtResolution`]. A level closes at most as many states
+//!   as it has cells.
+//!
+//! Every budget is a count; the user's [`Options::time_limit`] ends the
+//! search with [`Error::NoPath`] ("time limit reached").
+//!
+//! ## Example
+//!
+//! ```
+//! use hitch_motion::{Options, truck};
+//! use hitch_tractor::{State, Tractor};
+//! use hitch_world::{Obstacle, World};
+//!
+//! let v = Tractor::car_with_caravan();
+//! let mut world = World::new([0.0, 0.0, 50.0, 24.0])?;
+//! world.add(Obstacle::Disk { center: [25.0, 12.0], radius: 2.0 }, "tree")?;
+//! let a = State::new(10.0, 12.0, 0.0, 0.0);
+//! let b = State::new(40.0, 12.0, 0.0, 0.0);
+//! let p = truck::plan_truck(&world, &v, a, b, &Options::default())?;
+//! assert!(p.goal_error <= 1e-9 && p.clearance.certified > 0.0);
+//! assert!(p.path().max_curvature() <= v.max_curvature());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! [`Options::margin`]: crate::Options::margin
+//! [`Options::max_cells`]: crate::Options::max_cells
+//! [`Options::grid`]: crate::Options::grid
+//! [`Options::time_limit`]: crate::Options::time_limit
+
+mod field;
+mod search;
+
+use std::time::Instant;
+
+use crate::error::Error;
+use crate::options::Options;
+use field::Field;
+use hitch_car::Pose;
+use hitch_core::Deadline;
+use hitch_core::trajectory::{Point, Stretch, TrailerSample, Trajectory, TrajectoryError};
+use hitch_tractor::{Piece, State, SteerOptions, Tractor, TractorPath};
+use hitch_world::check::Clearance;
+use hitch_world::{Footprint, Scenario, Vehicle, World, geom};
+
+/// A truck's planned path: pieces of constant curvature of the tractor
+/// (signed lengths: `< 0` reverse), from `start` exactly to `goal`.
+///
+/// Per piece the curvature gives the steering angle `δ = atan(κ L)`
+/// ([`Tractor::steer_for`]), the sign of the length the gear; the trailer
+/// pose along the path is [`State::trailer_pose`] of the states
+/// [`TruckPlan::sample`] returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TruckPlan {
+    /// The vehicle.
+    pub vehicle: Tractor,
+    /// Start state.
+    pub start: State,
+    /// Goal state.
+    pub goal: State,
+    /// The pieces, in order (consecutive primitives of the same curvature
+    /// and gear merged).
+    pub pieces: Vec<Piece>,
+    /// The end state of the pieces (closed form).
+    pub reached: State,
+    /// `reached`'s error to the goal (largest coordinate, heading mod 2π).
+    pub goal_error: f64,
+    /// Total length of the tractor's rear axle (m).
+    pub length: f64,
+    /// `length + cusp_penalty · cusps`.
+    pub cost: f64,
+    /// Gear changes (pieces shorter than [`hitch_tractor::MIN_PIECE`] do not
+    /// count).
+    pub cusps: usize,
+    /// Body clearance: least sampled and certified (both bodies, the
+    /// tractor–trailer distance).
+    pub clearance: Clearance,
+    /// Certified least `φ_max − |φ|` along the path.
+    pub joint_clearance: f64,
+    /// States closed by the search level that found the path.
+    pub expansions: usize,
+    /// Analytic expansions tried (all levels).
+    pub analytic: usize,
+    /// Solver iterations of the analytic expansions that converged.
+    pub steer_iterations: usize,
+    /// Planar cell size of the level that found the path (m).
+    pub resolution: f64,
+    /// Wall-clock time (s): informative, never used by the algorithm.
+    pub seconds: f64,
+}
+
+impl TruckPlan {
+    /// The path as a [`TractorPath`].
+    pub fn path(&self) -> TractorPath {
+        TractorPath {
+            start: self.start,
+            pieces: self.pieces.clone(),
+        }
+    }
+
+    /// Samples every `ds` metres of the tractor's travel, the ends of every
+    /// piece included: `(s, state, curvature, gear)` ([`TractorPath::sample`]).
+    pub fn sample(&self, ds: f64) -> Vec<(f64, State, f64, i8)> {
+        self.path().sample(&self.vehicle, ds)
+    }
+
+    /// The path sampled at the arc-length spacing `ds` (m) of the tractor's
+    /// rear axle: pose, curvature `κ` (the steering angle is
+    /// `atan(κ · wheelbase)`), gear, `φ` and the trailer axle's pose
+    /// ([`hitch_core::trajectory`]); one stretch per piece.
+    ///
+    /// # Errors
+    /// [`TrajectoryError`] for an invalid `ds` or too many samples.
+    pub fn resample(&self, ds: f64) -> Result<Trajectory, TrajectoryError> {
+        let stretches: Vec<Stretch> = self
+            .pieces
+            .iter()
+            .map(|p| Stretch {
+                length: p.length.abs(),
+                gear: p.gear(),
+            })
+            .collect();
+        let mut starts = Vec::with_capacity(self.pieces.len());
+        let mut q = self.start;
+        for p in &self.pieces {
+            starts.push(q);
+            q = p.state_at(&self.vehicle, q, p.length);
+        }
+        let v = self.vehicle;
+        Trajectory::build(&stretches, ds, |k, l| {
+            let p = self.pieces[k];
+            let sign = if p.length < 0.0 { -1.0 } else { 1.0 };
+            let q = p.state_at(&v, starts[k], sign * l);
+            let a = q.trailer_pose(&v);
+            Ok::<_, TrajectoryError>(Point {
+                x: q.x,
+                y: q.y,
+                theta: q.theta,
+                kappa: p.curvature,
+                trailer: Some(TrailerSample {
+                    phi: q.phi,
+                    x: a[0],
+                    y: a[1],
+                    theta: a[2],
+                }),
+            })
+        })
+    }
+}
+
+/// The truck of a scenario's vehicle, checked by [`Tractor::validate`];
+/// `Ok(None)` for the other kinds.
+///
+/// # Errors
+/// [`Error::Invalid`] naming the field (`vehicle.<field>`) when the
+/// geometry is inconsistent.
+pub fn tractor_of(vehicle: &Vehicle) -> Result<Option<Tractor>, Error> {
+    let Vehicle::Truck {
+        wheelbase,
+        max_steer,
+        max_steer_rate,
+        hitch_offset,
+        trailer_length,
+        phi_max,
+        tractor,
+        trailer,
+    } = *vehicle
+    else {
+        return Ok(None);
+    };
+    let t = Tractor {
+        wheelbase,
+        max_steer,
+        max_steer_rate,
+        hitch_offset,
+        trailer_length,
+        phi_max,
+        tractor_body: tractor,
+        trailer_body: trailer,
+    };
+    t.validate().map_err(tractor_error)?;
+    Ok(Some(t))
+}
+
+fn tractor_error(e: hitch_tractor::Error) -> Error {
+    let field = match &e {
+        hitch_tractor::Error::Vehicle { field, .. } | hitch_tractor::Error::Body { field, .. } => {
+            match *field {
+                "tractor_body" => "vehicle.tractor".to_string(),
+                "trailer_body" => "vehicle.trailer".to_string(),
+                f => format!("vehicle.{f}"),
+            }
+        }
+        hitch_tractor::Error::State { field, .. } => field.clone(),
+        _ => "vehicle".to_string(),
+    };
+    Error::Invalid {
+        field,
+        reason: e.to_string(),
+    }
+}
+
+/// The counted options of the analytic expansion: 6 Reeds–Shepp starts of
+/// 40 iterations, the first converged start returned; the gear-change cost
+/// is the options' cusp penalty.
+pub fn steer_options(opt: &Options) -> SteerOptions {
+    SteerOptions {
+        starts: 6,
+        enough: 1,
+        max_iterations: 40,
+        gear_change: opt.cusp_penalty.max(0.0),
+        ..SteerOptions::default()
+    }
+}
+
+/// The query as the search sees it.
+pub(crate) struct Truck<'a> {
+    pub(crate) world: &'a World,
+    pub(crate) vehicle: Tractor,
+    pub(crate) opt: &'a Options,
+    pub(crate) start: State,
+    pub(crate) goal: State,
+    pub(crate) deadline: Deadline,
+}
+
+/// The certificate of a walk: body clearances and the joint clearance.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Cert {
+    pub(crate) body: Clearance,
+    pub(crate) joint: f64,
+}
+
+/// The two bodies' poses at `q`: the tractor at its rear axle, the trailer
+/// at its axle with heading `θ + φ`.
+fn poses(v: &Tractor, q: State) -> (Pose, Pose) {
+    let a = q.trailer_pose(v);
+    (Pose::new(q.x, q.y, q.theta), Pose::new(a[0], a[1], a[2]))
+}
+
+/// Clearances at `q`: tractor body, trailer body, joint `φ_max − |φ|`, and
+/// — for a hitch behind the axle (`l_r > 0`, where [`Tractor::validate`]
+/// makes the bodies disjoint straight behind) — the distance between the
+/// bodies (`+∞` on a fifth wheel, `l_r = 0`, whose trailer rides over the
+/// tractor's rear: there the joint limit is the jackknife check). With a
+/// map, a body's clearance is first bounded from below by the map's bound
+/// at its reference point less the body's extent, and computed exactly only
+/// when that bound is below the margin.
+fn clearances(t: &Truck, q: State, map: Option<&Field>) -> [f64; 4] {
+    let v = &t.vehicle;
+    let (pr, pt) = poses(v, q);
+    let body = |f: &Footprint, p: Pose| {
+        if let Some(m) = map {
+            let b = m.clearance_bound([p.x, p.y]) - extent(f);
+            if b >= t.opt.margin {
+                return b;
+            }
+        }
+        t.world.clearance(f, p)
+    };
+    let cr = body(&v.tractor_body, pr);
+    let ct = if cr > 0.0 {
+        body(&v.trailer_body, pt)
+    } else {
+        0.0
+    };
+    let cj = v.phi_max - q.phi.abs();
+    let cs = if v.hitch_offset > 0.0 {
+        match (v.tractor_body.corners(pr), v.trailer_body.corners(pt)) {
+            (Some(a), Some(b)) if geom::polygons_overlap(&a, &b) => 0.0,
+            (Some(a), Some(b)) => geom::polygon_distance(&a, &b),
+            _ => f64::INFINITY,
+        }
+    } else {
+        f64::INFINITY
+    };
+    [cr, ct, cj, cs]
+}
+
+/// The largest distance of a body's point from its reference point.
+fn extent(f: &Footprint) -> f64 {
+    f.reach().max(f.outer_radius() + f.center_offset().abs())
+}
+
+/// Per metre of the tractor's travel on a piece of curvature `κ`, bounds of
+/// how fast each clearance of [`clearances`] changes: a tractor body point
+/// moves at `≤ √(1 + ρ_r² κ²)`; the trailer axle at `≤ s = √(1 + l_r² κ²)`
+/// (the hitch's speed projected on the trailer's heading), its heading
+/// turns at `≤ s / l_t`, so a trailer body point moves at `≤ s (1 + ρ_t /
+/// l_t)`; `|dφ/ds| ≤ s / l_t + |κ|`; the bodies' distance changes at most
+/// at the sum of the two bodies' speeds.
+fn speed_bounds(v: &Tractor, k: f64) -> [f64; 4] {
+    let (lr, lt) = (v.hitch_offset, v.trailer_length);
+    let k_r = (1.0 + (v.tractor_body.reach() * k).powi(2)).sqrt();
+    let s = (1.0 + (lr * k).powi(2)).sqrt();
+    let k_t = s * (1.0 + v.trailer_body.reach() / lt);
+    let k_phi = s / lt + k.abs();
+    [k_r, k_t, k_phi, k_r + k_t]
+}
+
+/// The certified walk over one piece from `q` (the method of
+/// [`crate::trailer::check_motion`]): at each sample every clearance must
+/// be `≥ m`, and the next sample is `δ = min (cᵢ − m/2)/Kᵢ` further, so
+/// every clearance stays `≥ m/2` in between. `None` if a sample fails.
+pub(crate) fn certify_piece(
+    t: &Truck,
+    q: State,
+    piece: Piece,
+    map: Option<&Field>,
+) -> Option<Cert> {
+    let m = t.opt.margin;
+    let len = piece.length.abs();
+    let sign = if piece.length < 0.0 { -1.0 } else { 1.0 };
+    let ks = speed_bounds(&t.vehicle, piece.curvature);
+    let mut body = Clearance::NONE;
+    let mut joint = f64::INFINITY;
+    let mut s = 0.0;
+    loop {
+        let at = piece.state_at(&t.vehicle, q, sign * s);
+        let c = clearances(t, at, map);
+        body.samples += 1;
+        if c.iter().any(|x| x.is_nan() || *x < m) {
+            return None;
+        }
+        let cb = c[0].min(c[1]);
+        body.sampled = body.sampled.min(cb);
+        if s >= len {
+            body.certified = body.certified.min(cb);
+            joint = joint.min(c[2]);
+            return Some(Cert { body, joint });
+        }
+        let mut delta = len - s;
+        for (ci, ki) in c.iter().zip(ks) {
+            // 1 − 1e-9 keeps the certified bound ≥ m/2 under rounding.
+            delta = delta.min((ci - 0.5 * m) / ki * (1.0 - 1e-9));
+        }
+        body.certified = body
+            .certified
+            .min(c[0] - delta * ks[0])
+            .min(c[1] - delta * ks[1]);
+        joint = joint.min(c[2] - delta * ks[2]);
+        s = if len - s - delta <= 1e-12 * (1.0 + len) {
+            len
+        } else {
+            s + delta
+        };
+    }
+}
+
+/// Plans the scenario's truck (module docs).
+///
+/// # Errors
+/// [`Error::Unsupported`] for another vehicle kind; as [`plan_truck`].
+pub fn plan_scenario(scenario: &Scenario, options: &Options) -> Result<TruckPlan, Error> {
+    let Some(v) = tractor_of(&scenario.vehicle)? else {
+        return Err(Error::Unsupported(
+            "hitch_motion::truck plans trucks; use hitch_motion::plan for the other vehicles"
+                .into(),
+        ));
+    };
+    let s = |st: &hitch_world::State| {
+        State::new(st.pose.x, st.pose.y, st.pose.theta, st.phi.unwrap_or(0.0))
+    };
+    plan_truck(
+        &scenario.world,
+        &v,
+        s(&scenario.start),
+        s(&scenario.goal),
+        options,
+    )
+}
+
+fn check_state(field: &'static str, q: State, v: &Tractor) -> Result<(), Error> {
+    let a = q.to_array();
+    if let Some(x) = a.iter().find(|x| !x.is_finite()) {
+        return Err(Error::Invalid {
+            field: field.into(),
+            reason: format!("{x} is not finite"),
+        });
+    }
+    if q.phi.abs() > v.phi_max {
+        return Err(Error::Invalid {
+            field: field.into(),
+            reason: format!(
+                "joint angle |φ| = {} exceeds phi_max = {}",
+                q.phi.abs(),
+                v.phi_max
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Plans the truck `v` in `world` from `start` to `goal` (module docs).
+///
+/// # Errors
+/// [`Error::Invalid`] for a bad vehicle, state or margin (naming the
+/// field); [`Error::Collides`] when the start or the goal keeps less than
+/// the margin; [`Error::NoPathAtResolution`] when the finest level is
+/// exhausted; [`Error::NoPath`] when the time limit or a level's budget
+/// ends the search first.
+pub fn plan_truck(
+    world: &World,
+    v: &Tractor,
+    start: State,
+    goal: State,
+    options: &Options,
+) -> Result<TruckPlan, Error> {
+    plan_truck_counted(world, v, start, goal, options, None)
+}
+
+/// [`plan_truck`] with a cap on the states each level may close (below its
+/// count of cells): a budget of work, for callers that must finish without
+/// a clock. A level that spends it ends the search with [`Error::NoPath`].
+///
+/// # Errors
+/// As [`plan_truck`].
+pub fn plan_truck_counted(
+    world: &World,
+    v: &Tractor,
+    start: State,
+    goal: State,
+    options: &Options,
+    max_expansions: Option<usize>,
+) -> Result<TruckPlan, Error> {
+    let t0 = Instant::now();
+    v.validate().map_err(tractor_error)?;
+    check_state("start", start, v)?;
+    check_state("goal", goal, v)?;
+    if !(options.margin.is_finite() && options.margin > 0.0) {
+        return Err(Error::Invalid {
+            field: "margin".into(),
+            reason: format!("{} is not a positive number", options.margin),
+        });
+    }
+    let t = Truck {
+        world,
+        vehicle: *v,
+        opt: options,
+        start,
+        goal,
+        deadline: options.deadline_from(t0),
+    };
+    for (field, q) in [("start", start), ("goal", goal)] {
+        let c = clearances(&t, q, None);
+        if let Some(i) = c.iter().position(|c| !(*c >= options.margin)) {
+            let what = [
+                "the tractor's body",
+                "the trailer's body",
+                "the joint limit",
+                "the tractor–trailer distance",
+            ][i];
+            return Err(Error::Collides {
+                field,
+                what: format!(
+                    "{what} keeps {:.4} m, less than the margin {}",
+                    c[i], options.margin
+                ),
+            });
+        }
+    }
+    let h = cell_size(world, options);
+    let mut spent = search::Spent::default();
+    let mut found_at = h;
+    let pieces = crate::hybrid::by_levels(
+        h,
+        max_expansions,
+        |h| search::states(&t, h),
+        |res, budget| {
+            found_at = res.cell;
+            search::search(&t, res, budget, &mut spent)
+        },
+    )?;
+    let pieces = merge(pieces);
+    // The certificate of the whole path, piece by piece.
+    let mut body = Clearance::NONE;
+    let mut joint = f64::INFINITY;
+    let mut q = start;
+    for p in &pieces {
+        let c = certify_piece(&t, q, *p, None).ok_or_else(|| Error::NoPath {
+            reason: "internal: a piece of the found path fails its certificate".into(),
+        })?;
+        body = body.merge(c.body);
+        joint = joint.min(c.joint);
+        q = p.state_at(v, q, p.length);
+    }
+    let path = TractorPath {
+        start,
+        pieces: pieces.clone(),
+    };
+    let cusps = path.cusps();
+    Ok(TruckPlan {
+        vehicle: *v,
+        start,
+        goal,
+        reached: q,
+        goal_error: q.error_to(goal),
+        length: path.length(),
+        cost: path.cost(1.0, options.cusp_penalty),
+        cusps,
+        pieces,
+        clearance: body,
+        joint_clearance: joint,
+        expansions: spent.closed,
+        analytic: spent.analytic,
+        steer_iterations: spent.iterations,
+        resolution: found_at,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// The planar cell of the first level: [`search::CELL`] (or
+/// [`Options::grid`]), coarsened so the planar grid has at most
+/// [`Options::max_cells`] cells.
+fn cell_size(world: &World, opt: &Options) -> f64 {
+    let b = world.bounds();
+    let area = (b[2] - b[0]) * (b[3] - b[1]);
+    let h = opt
+        .grid
+        .filter(|g| g.is_finite() && *g > 0.0)
+        .unwrap_or(search::CELL);
+    let cap = opt.max_cells.max(16) as f64;
+    if area / (h * h) > cap {
+        (area / cap).sqrt()
+    } else {
+        h
+    }
+}
+
+/// Consecutive pieces of the same curvature and gear as one.
+fn merge(pieces: Vec<Piece>) -> Vec<Piece> {
+    let mut out: Vec<Piece> = Vec::with_capacity(pieces.len());
+    for p in pieces {
+        if let Some(last) = out.last_mut()
+            && last.curvature.to_bits() == p.curvature.to_bits()
+            && (last.length < 0.0) == (p.length < 0.0)
+        {
+            last.length += p.length;
+            continue;
+        }
+        out.push(p);
+    }
+    out
+}

@@ -1,0 +1,297 @@
+//! Hybrid A* for the truck in `(x, y, θ, φ)` (module docs of
+//! [`crate::truck`]).
+
+use std::collections::HashMap;
+
+use rayon::prelude::*;
+
+use super::field::Field;
+use super::{Truck, certify_piece, steer_options};
+use crate::error::Error;
+use crate::hybrid::Resolution;
+use crate::open::OpenList;
+use hitch_car::{Pose, reeds_shepp};
+use hitch_core::angle::wrap_pi;
+use hitch_tractor::{Piece, State};
+
+/// Heading bins (5°).
+pub(crate) const HEADINGS: usize = 72;
+/// Joint-angle bin (rad).
+pub(crate) const PHI_BIN: f64 = 0.1;
+/// Planar cell of the first level (m), before the cap on cells.
+pub(crate) const CELL: f64 = 0.5;
+/// Weight of the heuristic (weighted A*: `g + w·h`).
+const WEIGHT: f64 = 2.0;
+/// Every this many expansions a node near the goal joins the batch of
+/// analytic expansions.
+const ANALYTIC_EVERY: usize = 4;
+/// Analytic expansions run in batches of this many (in parallel).
+const BATCH: usize = 4;
+/// After this many analytic expansions in a level, they are tried four
+/// times less often (never stopped: the analytic expansion is the only way
+/// the search reaches the goal exactly).
+const ANALYTIC_SLOWER: usize = 400;
+
+/// What one level of the search spent.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Spent {
+    /// States closed (expanded).
+    pub(crate) closed: usize,
+    /// Analytic expansions tried.
+    pub(crate) analytic: usize,
+    /// Solver iterations of the analytic expansions.
+    pub(crate) iterations: usize,
+}
+
+struct Node {
+    q: State,
+    g: f64,
+    parent: u32,
+    prim: u8,
+    closed: bool,
+}
+
+/// The primitives: `(gear, curvature)` for both gears and curvatures
+/// `κ_max · {0, ±1/2, ±1}`.
+fn primitives(kmax: f64) -> Vec<(f64, f64)> {
+    let mut v = Vec::new();
+    for gear in [1.0, -1.0] {
+        for f in [0.0, 1.0, -1.0, 0.5, -0.5] {
+            v.push((gear, f * kmax));
+        }
+    }
+    v
+}
+
+/// The primitives' length: one and a half cells, and at least the arc of
+/// `R_min` over two heading bins (so a turn leaves its heading bin).
+pub(crate) fn step_length(h: f64, r_min: f64) -> f64 {
+    (1.5 * h).max(r_min * 2.0 * std::f64::consts::TAU / HEADINGS as f64)
+}
+
+/// The number of states of a level of cell size `h` (its expansion budget).
+pub(crate) fn states(t: &Truck, h: f64) -> usize {
+    let b = t.world.bounds();
+    let area = (b[2] - b[0]) * (b[3] - b[1]);
+    let phis = (2.0 * t.vehicle.phi_max / PHI_BIN).ceil() as usize + 1;
+    ((area / (h * h)).ceil() as usize + 1)
+        .saturating_mul(HEADINGS)
+        .saturating_mul(phis)
+}
+
+/// The radius of the largest disk about a body's reference point inside
+/// the body.
+fn frame_disk(f: &hitch_world::Footprint) -> f64 {
+    match *f {
+        hitch_world::Footprint::Rectangle {
+            length,
+            width,
+            rear_overhang,
+        } => (0.5 * width)
+            .min(rear_overhang)
+            .min(length - rear_overhang)
+            .max(0.0),
+        hitch_world::Footprint::Disk { radius } => radius,
+    }
+}
+
+/// One level: the pieces from the start to the goal (primitives, then the
+/// analytic expansion's pieces), or [`Error::NoPathAtResolution`] when the
+/// open list empties.
+pub(crate) fn search(
+    t: &Truck,
+    res: Resolution,
+    budget: usize,
+    spent: &mut Spent,
+) -> Result<Vec<Piece>, Error> {
+    let (world, v, opt) = (t.world, &t.vehicle, t.opt);
+    let (start, goal) = (t.start, t.goal);
+    let h = res.cell;
+    let b = world.bounds();
+    let nx = ((b[2] - b[0]) / h).ceil().max(1.0) as i64;
+    let ny = ((b[3] - b[1]) / h).ceil().max(1.0) as i64;
+    let nphi = (2.0 * v.phi_max / PHI_BIN).ceil() as i64 + 2;
+    let dtheta = std::f64::consts::TAU / HEADINGS as f64;
+    let r_min = v.min_radius();
+    let kmax = v.max_curvature();
+    let len = step_length(h, r_min);
+    let gear_cost = opt.cusp_penalty + len;
+    let prims = primitives(kmax);
+    let axle_map = Field::towards(
+        world,
+        [goal.x, goal.y],
+        frame_disk(&v.tractor_body),
+        h,
+        opt.margin,
+    );
+    let ga = goal.trailer_pose(v);
+    let trailer_map = Field::towards(
+        world,
+        [ga[0], ga[1]],
+        frame_disk(&v.trailer_body),
+        h,
+        opt.margin,
+    );
+    // The trailer axle moves at most √(1 + l_r²κ²) per metre of the
+    // tractor's rear axle (module docs).
+    let trailer_speed = (1.0 + (v.hitch_offset * kmax).powi(2)).sqrt();
+    let goal_pose = Pose::new(goal.x, goal.y, goal.theta);
+    let heuristic = |q: &State| -> f64 {
+        let d = axle_map.bound([q.x, q.y]);
+        if d.is_infinite() {
+            return d;
+        }
+        let a = q.trailer_pose(v);
+        let dt = trailer_map.bound([a[0], a[1]]) / trailer_speed;
+        let rs =
+            reeds_shepp::distance(Pose::new(q.x, q.y, q.theta), goal_pose, r_min).unwrap_or(0.0);
+        d.max(dt).max(rs)
+    };
+    let near = 3.0 * (r_min + v.hitch_offset + v.trailer_length);
+    let key = |q: &State| -> i64 {
+        let i = ((q.x - b[0]) / h).floor() as i64;
+        let j = ((q.y - b[1]) / h).floor() as i64;
+        let th =
+            ((q.theta.rem_euclid(std::f64::consts::TAU) / dtheta).round() as i64) % HEADINGS as i64;
+        let p = (wrap_pi(q.phi) / PHI_BIN).round() as i64 + nphi / 2;
+        ((p * HEADINGS as i64 + th) * (ny + 2) + j + 1) * (nx + 2) + i + 1
+    };
+    let mut nodes = vec![Node {
+        q: start,
+        g: 0.0,
+        parent: u32::MAX,
+        prim: u8::MAX,
+        closed: false,
+    }];
+    let mut cells: HashMap<i64, u32> = HashMap::new();
+    cells.insert(key(&start), 0);
+    let mut open = OpenList::new();
+    open.push(WEIGHT * heuristic(&start), 0);
+    let mut pending: Vec<usize> = Vec::new();
+    let mut level = Spent::default();
+    let result = loop {
+        let Some((_, ni)) = open.pop() else {
+            break Err(Error::NoPathAtResolution {
+                resolution: h,
+                closed: level.closed,
+            });
+        };
+        if nodes[ni].closed || cells.get(&key(&nodes[ni].q)) != Some(&(ni as u32)) {
+            continue;
+        }
+        nodes[ni].closed = true;
+        level.closed += 1;
+        if level.closed > budget {
+            break Err(Error::NoPath {
+                reason: format!(
+                    "truck hybrid A*: expansion budget of {budget} spent at resolution {h:.3} m"
+                ),
+            });
+        }
+        if t.deadline.expired() {
+            break Err(Error::NoPath {
+                reason: format!(
+                    "time limit reached before a first feasible path (truck hybrid A*, {} states closed)",
+                    level.closed
+                ),
+            });
+        }
+        let (q, g) = (nodes[ni].q, nodes[ni].g);
+        let hq = heuristic(&q);
+        let every = if level.analytic + pending.len() < ANALYTIC_SLOWER {
+            ANALYTIC_EVERY
+        } else {
+            4 * ANALYTIC_EVERY
+        };
+        if level.closed == 1 || (hq <= near && level.closed.is_multiple_of(every)) {
+            pending.push(ni);
+        }
+        if !pending.is_empty() && (pending.len() >= BATCH || level.closed == 1) {
+            // In parallel; the first success in the batch's order wins, so
+            // the answer does not depend on the thread count.
+            let tries: Vec<Option<(Vec<Piece>, usize)>> = pending
+                .par_iter()
+                .map(|&k| analytic(t, nodes[k].q, &axle_map))
+                .collect();
+            level.analytic += pending.len();
+            level.iterations += tries.iter().flatten().map(|x| x.1).sum::<usize>();
+            if let Some((k, tail)) = pending
+                .iter()
+                .zip(tries)
+                .find_map(|(&k, r)| r.map(|(p, _)| (k, p)))
+            {
+                let mut pieces = Vec::new();
+                let mut n = k;
+                while nodes[n].parent != u32::MAX {
+                    let (gear, c) = prims[nodes[n].prim as usize];
+                    pieces.push(Piece {
+                        length: gear * len,
+                        curvature: c,
+                    });
+                    n = nodes[n].parent as usize;
+                }
+                pieces.reverse();
+                pieces.extend(tail);
+                break Ok(pieces);
+            }
+            pending.clear();
+        }
+        let last_gear = (nodes[ni].prim != u8::MAX).then(|| prims[nodes[ni].prim as usize].0);
+        for (pi, &(gear, c)) in prims.iter().enumerate() {
+            let piece = Piece {
+                length: gear * len,
+                curvature: c,
+            };
+            let q1 = piece.state_at(v, q, piece.length);
+            let k1 = key(&q1);
+            let existing = cells.get(&k1).copied();
+            if existing.is_some_and(|e| nodes[e as usize].closed) {
+                continue;
+            }
+            let g1 = g
+                + len
+                + if last_gear.is_some_and(|lg| lg != gear) {
+                    gear_cost
+                } else {
+                    0.0
+                };
+            if existing.is_some_and(|e| nodes[e as usize].g <= g1) {
+                continue;
+            }
+            if v.phi_max - q1.phi.abs() < opt.margin {
+                continue;
+            }
+            let h1 = heuristic(&q1);
+            if !h1.is_finite() || certify_piece(t, q, piece, Some(&axle_map)).is_none() {
+                continue;
+            }
+            let idx = nodes.len() as u32;
+            nodes.push(Node {
+                q: q1,
+                g: g1,
+                parent: ni as u32,
+                prim: pi as u8,
+                closed: false,
+            });
+            cells.insert(k1, idx);
+            open.push(g1 + WEIGHT * h1, idx as usize);
+        }
+    };
+    spent.closed = level.closed;
+    spent.analytic += level.analytic;
+    spent.iterations += level.iterations;
+    result
+}
+
+/// The analytic expansion from `q`: `hitch_tractor::steer` with the
+/// planner's counted options, every piece certified; the pieces and the
+/// solver iterations spent.
+fn analytic(t: &Truck, q: State, map: &Field) -> Option<(Vec<Piece>, usize)> {
+    let s = hitch_tractor::steer(&t.vehicle, q, t.goal, &steer_options(t.opt)).ok()?;
+    let mut at = q;
+    for p in &s.path.pieces {
+        certify_piece(t, at, *p, Some(map))?;
+        at = p.state_at(&t.vehicle, at, p.length);
+    }
+    Some((s.path.pieces, s.iterations))
+}

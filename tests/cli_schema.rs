@@ -250,6 +250,18 @@ fn every_subcommand_json_follows_the_schema() {
     );
     let plan = json_of("plan", &[scen]);
     assert_eq!(plan["vehicle"], "car");
+    let truck = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/caravan_pull_out.toml"
+    );
+    let plan = json_of("plan", &[truck]);
+    assert_eq!(plan["vehicle"], "truck");
+    assert_eq!(
+        plan["trajectory"]["columns"]
+            .as_array()
+            .and_then(|c| c.last()),
+        Some(&Value::from("delta"))
+    );
 }
 
 #[test]

@@ -43,7 +43,9 @@ fn plan_is_typed_by_vehicle() {
             );
             assert_eq!(p.cusps, 1);
         }
-        Ok(Plan::Trailer(_)) => panic!("a car scenario gave a trailer plan"),
+        Ok(Plan::Trailer(_) | Plan::Truck(_)) => {
+            panic!("a car scenario gave another vehicle's plan")
+        }
         Err(e) => panic!("{e}"),
     }
     // The per-vehicle function still refuses the other vehicle.

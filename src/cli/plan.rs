@@ -1,8 +1,9 @@
 //! `hitch plan SCENARIO.toml`: plan a collision-free path among obstacles
 //! (a car: Laumond's scheme with Reeds–Shepp steering, `hitch_motion::car`;
 //! a robot with a trailer: exact steering, RRT-Connect and a primitive search,
-//! `hitch_motion::trailer`) and print it as text or JSON, optionally drawn as
-//! SVG.
+//! `hitch_motion::trailer`; a truck: `hitch_motion::truck`, its trajectory
+//! with the steering angle) and print it as text or JSON, optionally drawn
+//! as SVG.
 
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -49,7 +50,9 @@ pub(crate) struct Args {
     /// (RRT-Connect over motion primitives, trees joined by exact
     /// steering, shortcuts). Both vehicles: `hybrid-a*` (or `hybrid`),
     /// the resolution-complete Hybrid A* with analytic expansion by exact
-    /// steering (Reeds–Shepp for a car), then shortcuts.
+    /// steering (Reeds–Shepp for a car), then shortcuts. Truck
+    /// (`kind = "truck"`): `hybrid-a*`, the only one (steering-limited
+    /// primitives, analytic expansion by hitch-tractor's local planner).
     #[arg(long, value_name = "METHOD")]
     pub(crate) method: Option<String>,
     #[command(flatten)]
@@ -65,6 +68,11 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
         anyhow::bail!("--time-limit {t} is not a positive number of seconds");
     }
     let trailer = matches!(sc.vehicle, Vehicle::Trailer { .. });
+    if let (Vehicle::Truck { .. }, Some(m)) = (&sc.vehicle, args.method.as_deref())
+        && !matches!(m, "hybrid-a*" | "hybrid")
+    {
+        anyhow::bail!("--method {m}: expected hybrid-a* (or hybrid) for a truck scenario");
+    }
     let names = |all: &[&str]| all.join(", ");
     let (method, trailer_method) = match (trailer, args.method.as_deref()) {
         (false, None) => (Options::default().method, TrailerMethod::Auto),
@@ -121,22 +129,7 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
     match planned {
         Plan::Car(p) => print_car(&args, &sc, method, &p),
         Plan::Trailer(p) => print_trailer(&args, &sc, &p),
-        Plan::Truck(p) => {
-            // The truck's JSON, drawing and trajectory export are the CLI's
-            // part of issue 15; a one-line summary until then.
-            println!(
-                "{}: truck, {:.3} m, {} cusps, clearance ≥ {:.3} m, joint ≥ {:.3} rad, goal error {:.1e}, {} expansions, {:.3} s",
-                sc.name,
-                p.length,
-                p.cusps,
-                p.clearance.certified,
-                p.joint_clearance,
-                p.goal_error,
-                p.expansions,
-                p.seconds
-            );
-            Ok(())
-        }
+        Plan::Truck(p) => print_truck(&args, &sc, &p),
     }
 }
 
@@ -518,4 +511,236 @@ fn write_out(text: &str) -> anyhow::Result<()> {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         r => Ok(r?),
     }
+}
+
+/// The truck's trajectory object: the shared one (`output::trajectory`)
+/// with the steering angle `delta` (rad) as the last column and the
+/// vehicle's `max_steer_rate` (rad/s, `"inf"` for none) in `limits`.
+fn truck_trajectory(
+    tr: &hitch_core::trajectory::Trajectory,
+    limits: &hitch_core::trajectory::Limits,
+    max_steer_rate: f64,
+) -> serde_json::Value {
+    let mut v = crate::cli::output::trajectory(tr, limits);
+    if let Some(l) = v.get_mut("limits").and_then(|l| l.as_object_mut()) {
+        l.insert(
+            "max_steer_rate".into(),
+            crate::cli::output::num(max_steer_rate),
+        );
+    }
+    for (key, value) in [("columns", "delta"), ("units", "rad")] {
+        if let Some(a) = v.get_mut(key).and_then(|c| c.as_array_mut()) {
+            a.push(json!(value));
+        }
+    }
+    if let Some(rows) = v.get_mut("rows").and_then(|r| r.as_array_mut()) {
+        for (row, p) in rows.iter_mut().zip(tr.samples()) {
+            if let Some(r) = row.as_array_mut() {
+                r.push(crate::cli::output::num(p.delta.unwrap_or(f64::NAN)));
+            }
+        }
+    }
+    v
+}
+
+/// The truck's trajectory as CSV: the shared columns and `delta [rad]`.
+fn truck_csv(tr: &hitch_core::trajectory::Trajectory) -> String {
+    let csv = crate::cli::output::trajectory_csv(tr);
+    let mut out = String::with_capacity(csv.len() + 24 * tr.samples().len());
+    for (k, line) in csv.lines().enumerate() {
+        out += line;
+        if k == 0 {
+            out += ",delta [rad]";
+        } else if let Some(d) = tr.samples().get(k - 1).and_then(|p| p.delta) {
+            out += &format!(",{d}");
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The truck drawing: the tractor's rear-axle path (forward blue, reverse
+/// orange), the trailer axle's path (thin brown), both bodies every ~1/14
+/// of the path and at every cusp, start (green) and goal (red) labelled.
+fn draw_truck(
+    sc: &Scenario,
+    v: &hitch_tractor::Tractor,
+    path: &hitch_tractor::TractorPath,
+    title: &str,
+) -> anyhow::Result<String> {
+    const START: &str = "#2a9d3a";
+    const GOAL: &str = "#c0392b";
+    let mut scene = scenario_scene(sc);
+    let fine = path.resample(v, 0.05)?;
+    let s = fine.samples();
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    let mut axle: Vec<(f64, f64)> = Vec::new();
+    for (i, p) in s.iter().enumerate() {
+        run.push((p.x, p.y));
+        if let Some(t) = p.trailer {
+            axle.push((t.x, t.y));
+        }
+        let end = i + 1 == s.len() || s[i + 1].gear != p.gear;
+        if end {
+            let color = if p.gear > 0 { "#1f6fd1" } else { "#e07b00" };
+            scene.polyline(&run, color, 0.08);
+            run = vec![(p.x, p.y)];
+        }
+    }
+    scene.polyline(&axle, "#b07a3a", 0.04);
+    let state = |p: &hitch_core::trajectory::Sample| hitch_world::State {
+        pose: Pose::new(p.x, p.y, p.theta),
+        phi: p.trailer.map(|t| t.phi),
+    };
+    let mut drawn: Vec<usize> = (1..14).map(|k| k * (s.len() - 1) / 14).collect();
+    drawn.extend(fine.cusps().iter().copied());
+    drawn.sort_unstable();
+    drawn.dedup();
+    for i in drawn {
+        for (j, (fp, pose)) in sc.vehicle.bodies(state(&s[i])).into_iter().enumerate() {
+            let c = if j == 0 { "#5b7fa8" } else { "#b07a3a" };
+            scene.polygon(&body_polygon(&fp, pose), "none", c);
+        }
+    }
+    for (fp, q) in sc.vehicle.bodies(sc.goal) {
+        scene.polygon(&body_polygon(&fp, q), "none", GOAL);
+    }
+    for (fp, q) in sc.vehicle.bodies(sc.start) {
+        scene.polygon(&body_polygon(&fp, q), "none", START);
+    }
+    // Labels beside the tractor's front at start and goal.
+    let front = |st: hitch_world::State| {
+        let (sn, cs) = st.pose.theta.sin_cos();
+        let reach = match v.tractor_body {
+            Footprint::Rectangle {
+                length,
+                rear_overhang,
+                ..
+            } => length - rear_overhang,
+            Footprint::Disk { radius } => radius,
+        } + 0.6;
+        (st.pose.x + reach * cs, st.pose.y + reach * sn)
+    };
+    let (x, y) = front(sc.start);
+    scene.text(x, y, "start", START);
+    let (x, y) = front(sc.goal);
+    scene.text(x, y, "goal", GOAL);
+    scene
+        .title(title)
+        .legend("#1f6fd1", "forward")
+        .legend("#e07b00", "reverse")
+        .legend("#5b7fa8", "tractor")
+        .legend("#b07a3a", "trailer and its axle's path")
+        .legend(START, "start")
+        .legend(GOAL, "goal");
+    Ok(scene.to_svg(1000.0))
+}
+
+/// Prints (and draws) a truck plan: text (manoeuvres with the steering
+/// angle), `--json` (the hitch/1 envelope, the trajectory with `delta`), or
+/// `--format csv`; `--svg` draws both bodies along the path.
+fn print_truck(args: &Args, sc: &Scenario, p: &hitch_motion::TruckPlan) -> anyhow::Result<()> {
+    let v = &p.vehicle;
+    let path = p.path();
+    if let Some(file) = &args.svg {
+        let title = format!(
+            "{}: {:.2} m, {} cusps, clearance ≥ {:.3} m, goal error {:.1e}",
+            sc.name, p.length, p.cusps, p.clearance.certified, p.goal_error
+        );
+        std::fs::write(file, draw_truck(sc, v, &path, &title)?)
+            .with_context(|| format!("writing {}", file.display()))?;
+    }
+    let format = args.traj.format(args.json);
+    let limits = args.traj.limits();
+    let rate = v.max_steer_rate.unwrap_or(f64::INFINITY);
+    let tr = path.trajectory(v, args.traj.ds, &limits)?;
+    if format == crate::cli::output::Format::Csv {
+        return write_out(&truck_csv(&tr));
+    }
+    let text = if format == crate::cli::output::Format::Json {
+        let pieces: Vec<_> = p
+            .pieces
+            .iter()
+            .map(|x| {
+                json!({
+                    "gear": x.gear(),
+                    "length": x.length.abs(),
+                    "curvature": x.curvature,
+                    "delta": v.steer_for(x.curvature),
+                })
+            })
+            .collect();
+        let st =
+            |q: hitch_tractor::State| crate::cli::output::trailer_pose(q.x, q.y, q.theta, q.phi);
+        serde_json::to_string_pretty(&crate::cli::output::envelope(
+            "plan",
+            json!({
+                "vehicle": "truck",
+                "trajectory": truck_trajectory(&tr, &limits, rate),
+                "scenario": sc.name,
+                "seed": args.seed,
+                "method": "hybrid-a*",
+                "truck": {
+                    "wheelbase": v.wheelbase, "max_steer": v.max_steer,
+                    "min_radius": v.min_radius(),
+                    "max_steer_rate": crate::cli::output::num(rate),
+                    "hitch_offset": v.hitch_offset, "trailer_length": v.trailer_length,
+                    "phi_max": v.phi_max,
+                },
+                "start": st(p.start),
+                "goal": st(p.goal),
+                "reached": st(p.reached),
+                "goal_error": p.goal_error,
+                "length": p.length,
+                "cost": p.cost,
+                "cusps": tr.cusps().len(),
+                "clearance": { "sampled": p.clearance.sampled, "certified": p.clearance.certified },
+                "joint_clearance": p.joint_clearance,
+                "seconds": p.seconds,
+                "expansions": p.expansions,
+                "resolution": p.resolution,
+                "pieces": pieces,
+            }),
+        ))? + "\n"
+    } else {
+        let mut s = format!(
+            "{}: truck (L {:.2} m, R_min {:.2} m, l_r {:.2} m, l_t {:.2} m), length {:.3} m, {} cusps, clearance {:.3} m sampled / ≥ {:.3} m certified, joint ≥ {:.3} rad from the limit, goal error {:.1e}, {:.1} ms\n",
+            sc.name,
+            v.wheelbase,
+            v.min_radius(),
+            v.hitch_offset,
+            v.trailer_length,
+            p.length,
+            tr.cusps().len(),
+            p.clearance.sampled,
+            p.clearance.certified,
+            p.joint_clearance,
+            p.goal_error,
+            p.seconds * 1e3,
+        );
+        s += "manoeuvres (gear, length, turn) and waypoints at the cusps:\n";
+        s += &crate::cli::output::manoeuvres(&tr);
+        s += "pieces (gear, length in m, steering angle δ):\n";
+        for x in &p.pieces {
+            s += &format!(
+                "  {:<8} {:>9.3}  δ {}\n",
+                if x.gear() > 0 { "forward" } else { "reverse" },
+                x.length.abs(),
+                crate::cli::output::heading(v.steer_for(x.curvature))
+            );
+        }
+        s += &format!(
+            "duration {:.1} s at ≤ {} m/s forward, ≤ {} m/s reverse{}\n",
+            tr.duration(),
+            limits.v_forward,
+            limits.v_reverse,
+            if rate.is_finite() {
+                format!(", steering ≤ {rate} rad/s (re-steers at rest between pieces)")
+            } else {
+                String::new()
+            }
+        );
+        s
+    };
+    write_out(&text)
 }

@@ -63,6 +63,8 @@ const METHODS: &[Method] = &[
 /// `hitch plan`'s default method per vehicle (marked `*` in the table).
 const DEFAULT_CAR: &str = "laumond";
 const DEFAULT_TRAILER: &str = "auto";
+/// The methods offered for a truck (`hitch_motion::truck`), its default first.
+const TRUCK_METHODS: &[&str] = &["hybrid-a*"];
 
 /// One run of one method on one problem.
 struct Run {
@@ -98,6 +100,9 @@ fn run_one(
     limit: f64,
 ) -> Option<(f64, Result<Plan, String>)> {
     let trailer = matches!(sc.vehicle, Vehicle::Trailer { .. });
+    if matches!(sc.vehicle, Vehicle::Truck { .. }) && !TRUCK_METHODS.contains(&m.name) {
+        return None;
+    }
     let mut options = Options {
         seed,
         time_limit: Some(limit),
@@ -124,8 +129,8 @@ fn run_one(
 /// `hitch-probe families report`: plans every problem of
 /// `scenarios/families` (`--root`) with every method of [`METHODS`]
 /// offered for its vehicle (`--methods` to choose), under a time limit per
-/// problem (`--car-limit`, default 2 s; `--trailer-limit`, default 5 s;
-/// the user's clock), one problem at a time, seed `--seed` (default 0),
+/// problem (`--car-limit`, default 2 s; `--trailer-limit`, default 5 s,
+/// also for trucks, which are offered `hybrid-a*` only; the user's clock), one problem at a time, seed `--seed` (default 0),
 /// the first `--limit N` problems of each family (`--family` for one).
 /// Prints, per family, vehicle and method: problems, success rate,
 /// median / p90 / worst wall time (all runs), median and worst length
@@ -202,8 +207,17 @@ fn report(args: &[String]) -> Result<()> {
         for file in files.into_iter().take(limit) {
             let sc = Scenario::from_file(&file)?;
             let trailer = matches!(sc.vehicle, Vehicle::Trailer { .. });
-            let vehicle = if trailer { "trailer" } else { "car" };
-            let tl = if trailer { trailer_limit } else { car_limit };
+            let truck = matches!(sc.vehicle, Vehicle::Truck { .. });
+            let vehicle = match (trailer, truck) {
+                (_, true) => "truck",
+                (true, _) => "trailer",
+                _ => "car",
+            };
+            let tl = if trailer || truck {
+                trailer_limit
+            } else {
+                car_limit
+            };
             let name = file
                 .file_stem()
                 .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
@@ -265,7 +279,7 @@ fn report(args: &[String]) -> Result<()> {
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut summary = Vec::new();
     for fam in &families {
-        for vehicle in ["car", "trailer"] {
+        for vehicle in ["car", "trailer", "truck"] {
             for m in METHODS.iter().filter(|m| methods.contains(&m.name)) {
                 let rs: Vec<&Run> = runs
                     .iter()
@@ -291,10 +305,10 @@ fn report(args: &[String]) -> Result<()> {
                         .map(|r| (r.path.map_or(0, |p| p.1) - best[r.file.as_str()].1) as f64)
                         .collect(),
                 );
-                let default = if vehicle == "car" {
-                    DEFAULT_CAR
-                } else {
-                    DEFAULT_TRAILER
+                let default = match vehicle {
+                    "car" => DEFAULT_CAR,
+                    "truck" => TRUCK_METHODS[0],
+                    _ => DEFAULT_TRAILER,
                 };
                 let label = if m.name == default {
                     format!("{}*", m.name)

@@ -18,15 +18,13 @@
 
 use hitch_core::trajectory::{Limits, Point, Stretch, TrailerSample, Trajectory, TrajectoryError};
 
-use crate::path::advance;
-use crate::{State, Tractor, TractorPath};
+use crate::{Tractor, TractorPath};
 
 impl TractorPath {
     /// The path sampled every `ds` metres of rear-axle travel (the
-    /// conventions of `hitch_core::trajectory`): exact tractor poses (arcs
-    /// and segments in closed form), the trailer angle by this crate's
-    /// integrator, `κ` and `δ = atan(L κ)` of each piece, both ends of every
-    /// piece included. Not yet timed (`t = v = a = 0`).
+    /// conventions of `hitch_core::trajectory`): tractor poses and trailer
+    /// angle in closed form ([`crate::Piece::state_at`]), `κ` and
+    /// `δ = atan(L κ)` of each piece, both ends of every piece included. Not yet timed (`t = v = a = 0`).
     ///
     /// # Errors
     /// [`TrajectoryError::InvalidInput`] for `ds` not finite and `> 0`, a
@@ -62,49 +60,31 @@ impl TractorPath {
         let mut q = self.start;
         starts.push(q);
         for p in &self.pieces {
-            q = advance(v, q, *p, p.length).state;
+            q = p.state_at(v, q, p.length);
             starts.push(q);
         }
-        // The trailer angle is integrated onwards from the previous sample
-        // of the same piece (samples come in driving order).
-        let mut last: Option<(usize, f64, State)> = None;
-        let point = |st: State, kappa: f64| {
+        let mut tr = Trajectory::build(&stretches, ds, |k, l| {
+            let p = self.pieces[k];
+            // Piece ends are the chained states; inside, the closed form
+            // from the piece's start.
+            let st = if l >= p.length.abs() {
+                starts[k + 1]
+            } else {
+                p.state_at(v, starts[k], p.length.signum() * l)
+            };
             let tp = st.trailer_pose(v);
-            Point {
+            Ok::<_, std::convert::Infallible>(Point {
                 x: st.x,
                 y: st.y,
                 theta: st.theta,
-                kappa,
+                kappa: p.curvature,
                 trailer: Some(TrailerSample {
                     phi: st.phi,
                     x: tp[0],
                     y: tp[1],
                     theta: tp[2],
                 }),
-            }
-        };
-        let mut tr = Trajectory::build(&stretches, ds, |k, l| {
-            let p = self.pieces[k];
-            let len = p.length.abs();
-            let st = if l >= len {
-                starts[k + 1]
-            } else if l <= 0.0 {
-                starts[k]
-            } else {
-                let (from_l, from) = match last {
-                    Some((lk, ll, lq)) if lk == k && ll <= l => (ll, lq),
-                    _ => (0.0, starts[k]),
-                };
-                let sign = if p.length < 0.0 { -1.0 } else { 1.0 };
-                let st = if l > from_l {
-                    advance(v, from, p, sign * (l - from_l)).state
-                } else {
-                    from
-                };
-                last = Some((k, l, st));
-                st
-            };
-            Ok::<_, std::convert::Infallible>(point(st, p.curvature))
+            })
         })?;
         tr.set_wheelbase(v.wheelbase)?;
         Ok(tr)

@@ -10,9 +10,8 @@ use hitch_tractor::{Piece, State, Tractor, TractorPath, Trajectory};
 use hitch_trailer::{ControlTable, SimOptions, TrailerPose, TrailerRobot};
 
 /// Largest coordinate error of a re-integrated sample (m, rad) allowed by
-/// the test: the tractor pose is closed-form, φ comes from this crate's
-/// RK4 (step 0.004 rad of trailer motion) and the reference from an
-/// adaptive integrator at 1e-12.
+/// the test: the samples are in closed form (`Piece::state_at`), the
+/// reference from an adaptive integrator at 1e-12.
 const BOUND: f64 = 1e-7;
 
 fn vehicles() -> Vec<Tractor> {

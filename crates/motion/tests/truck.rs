@@ -71,7 +71,7 @@ fn check(world: &World, v: &Tractor, p: &TruckPlan) -> Result<f64, String> {
         }
     }
     let e = State::new(end.x, end.y, end.theta, end.phi).error_to(p.goal);
-    if !(e <= 1e-6) {
+    if e.is_nan() || e > 1e-6 {
         return Err(format!("re-simulated goal error {e:e}"));
     }
     let mut least = f64::INFINITY;

@@ -159,13 +159,15 @@ fn truck_scenarios_load_and_name_their_fields() {
     // The trailer body follows the tow ball and the trailer length.
     let bodies = sc.vehicle.bodies(sc.goal);
     assert_eq!(bodies.len(), 2);
-    assert!((bodies[1].1.x - 25.0).abs() < 1e-12 && bodies[1].1.y.abs() - 10.0 < 1e-12);
+    assert!((bodies[1].1.x - 25.0).abs() < 1e-12 && (bodies[1].1.y - 10.0).abs() < 1e-12);
     // max_steer instead of min_radius: the same vehicle.
     let d = (2.7f64 / 5.0).atan();
     let by_angle = load(&TRUCK.replace("min_radius = 5.0", &format!("max_steer = {d:?}"))).unwrap();
     assert_eq!(by_angle.vehicle, sc.vehicle);
     let rated = load(&TRUCK.replace("phi_max", "max_steer_rate = 0.4\nphi_max")).unwrap();
-    assert!(matches!(rated.vehicle, Vehicle::Truck { max_steer_rate: Some(r), .. } if r == 0.4));
+    assert!(
+        matches!(rated.vehicle, Vehicle::Truck { max_steer_rate: Some(r), .. } if (r - 0.4).abs() < 1e-15)
+    );
 
     let cases = [
         (

@@ -64,7 +64,7 @@ pub(crate) fn problem(seed: u64, index: u64) -> Problem {
         let a: f64 = if rng.unit() < 0.6 {
             0.0
         } else {
-            rng.uniform(0.0, 3.14)
+            rng.uniform(0.0, std::f64::consts::PI)
         };
         let (s, c) = a.sin_cos();
         let pts = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
@@ -79,7 +79,7 @@ pub(crate) fn problem(seed: u64, index: u64) -> Problem {
         let q = State::new(
             rng.uniform(0.0, w),
             rng.uniform(0.0, h),
-            rng.uniform(-3.14159, 3.14159),
+            rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
             rng.uniform(-0.3, 0.3) * vehicle.phi_max,
         );
         let a = q.trailer_pose(&vehicle);

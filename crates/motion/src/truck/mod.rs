@@ -494,7 +494,7 @@ pub fn plan_truck_counted(
     };
     for (field, q) in [("start", start), ("goal", goal)] {
         let c = clearances(&t, q, None);
-        if let Some(i) = c.iter().position(|c| !(*c >= options.margin)) {
+        if let Some(i) = c.iter().position(|c| c.is_nan() || *c < options.margin) {
             let what = [
                 "the tractor's body",
                 "the trailer's body",

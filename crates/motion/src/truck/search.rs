@@ -250,7 +250,7 @@ pub(crate) fn search(
             }
             let g1 = g
                 + len
-                + if last_gear.is_some_and(|lg| lg != gear) {
+                + if last_gear.is_some_and(|lg| (lg < 0.0) != (gear < 0.0)) {
                     gear_cost
                 } else {
                     0.0

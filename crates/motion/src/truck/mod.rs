@@ -41,14 +41,14 @@
 //!   the tractor's (its velocity is the hitch's projected on the trailer's
 //!   heading, and the hitch moves at `|v|√(1 + l_r²κ²)`).
 //! * **Analytic expansion**: [`hitch_tractor::steer`] from a node to the
-//!   goal with a counted budget ([`steer_options`]: 6 Reeds–Shepp starts,
-//!   40 iterations each, the first converged one), every piece certified
+//!   goal with a counted budget ([`steer_options`]: 4 Reeds–Shepp starts,
+//!   30 iterations each, the first converged one), every piece certified
 //!   as the primitives are. It is tried on the start and then, for every
-//!   4th expansion whose heuristic is below `3 (R_min + l_r + l_t)`, in
+//!   8th expansion whose heuristic is below `2 (R_min + l_r + l_t)`, in
 //!   batches of 4 run in parallel (rayon); the first success in the
 //!   batch's order wins, so the answer does not depend on the thread
-//!   count. After 400 in a level, every 16th expansion instead of every
-//!   4th.
+//!   count. After 400 in a level, every 32nd expansion instead of every
+//!   8th.
 //! * **Levels**: when the open list empties at `h` the search runs at
 //!   `h/2`; when it empties there, the answer is
 //!   [`Error::NoPathAtResolution`]. A level closes at most as many states
@@ -252,14 +252,14 @@ fn tractor_error(e: hitch_tractor::Error) -> Error {
     }
 }
 
-/// The counted options of the analytic expansion: 6 Reeds–Shepp starts of
-/// 40 iterations, the first converged start returned; the gear-change cost
+/// The counted options of the analytic expansion: 4 Reeds–Shepp starts of
+/// 30 iterations, the first converged start returned; the gear-change cost
 /// is the options' cusp penalty.
 pub fn steer_options(opt: &Options) -> SteerOptions {
     SteerOptions {
-        starts: 6,
+        starts: 4,
         enough: 1,
-        max_iterations: 40,
+        max_iterations: 30,
         gear_change: opt.cusp_penalty.max(0.0),
         ..SteerOptions::default()
     }

@@ -24,7 +24,7 @@ pub(crate) const CELL: f64 = 0.5;
 const WEIGHT: f64 = 2.0;
 /// Every this many expansions a node near the goal joins the batch of
 /// analytic expansions.
-const ANALYTIC_EVERY: usize = 4;
+const ANALYTIC_EVERY: usize = 8;
 /// Analytic expansions run in batches of this many (in parallel).
 const BATCH: usize = 4;
 /// After this many analytic expansions in a level, they are tried four
@@ -147,7 +147,7 @@ pub(crate) fn search(
             reeds_shepp::distance(Pose::new(q.x, q.y, q.theta), goal_pose, r_min).unwrap_or(0.0);
         d.max(dt).max(rs)
     };
-    let near = 3.0 * (r_min + v.hitch_offset + v.trailer_length);
+    let near = 2.0 * (r_min + v.hitch_offset + v.trailer_length);
     let key = |q: &State| -> i64 {
         let i = ((q.x - b[0]) / h).floor() as i64;
         let j = ((q.y - b[1]) / h).floor() as i64;

@@ -8,3 +8,4 @@ mod optimize_fixtures;
 mod png_maps;
 mod trailer;
 mod trailer_optimize;
+mod truck;

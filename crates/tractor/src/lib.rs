@@ -54,9 +54,10 @@
 //!
 //! ## What is not here yet
 //!
-//! Planning among obstacles for the tractor (the resolution-complete
-//! search of `hitch-motion` with steering-limited primitives), a scenario
-//! `kind`, and the second trailer: see the crate's README.
+//! The second trailer, a steering-rate limit along the path, a
+//! cost-optimal refinement: see the crate's README. Planning among
+//! obstacles with this local planner is `hitch_motion::truck` (the
+//! scenario kind `truck` of `hitch-world`).
 
 mod error;
 mod path;

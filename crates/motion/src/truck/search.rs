@@ -287,6 +287,11 @@ pub(crate) fn search(
 /// planner's counted options, every piece certified; the pieces and the
 /// solver iterations spent.
 fn analytic(t: &Truck, q: State, map: &Field) -> Option<(Vec<Piece>, usize)> {
+    // Past the user's time limit the batch's remaining queries are skipped
+    // (the search stops at its next expansion).
+    if t.deadline.expired() {
+        return None;
+    }
     let s = hitch_tractor::steer(&t.vehicle, q, t.goal, &steer_options(t.opt)).ok()?;
     let mut at = q;
     for p in &s.path.pieces {

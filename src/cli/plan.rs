@@ -52,6 +52,11 @@ pub(crate) struct Args {
     /// steering (Reeds–Shepp for a car), then shortcuts.
     #[arg(long, value_name = "METHOD")]
     pub(crate) method: Option<String>,
+    /// Trailer: the local steering, `sr` (hitch's exact sub-Riemannian
+    /// steering, the default), `piecewise` or `sinusoidal` (Laumond's
+    /// methods iterated to ε ≤ 1e-9; `hitch_motion::trailer::Steering`).
+    #[arg(long, value_name = "METHOD", default_value = "sr", value_parser = ["sr", "piecewise", "sinusoidal"])]
+    pub(crate) steer: String,
     #[command(flatten)]
     pub(crate) traj: crate::cli::output::TrajArgs,
 }
@@ -95,6 +100,7 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
         margin: args.margin,
         method,
         trailer_method,
+        steering: hitch_motion::trailer::Steering::from_name(&args.steer).unwrap_or_default(),
         ..Options::default()
     };
     let bar = Bar::new();
@@ -349,6 +355,7 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
                 "scenario": sc.name,
                 "seed": args.seed,
                 "method": p.method,
+                "steering": p.rig.steering.name(),
                 "cost": p.cost,
                 "initial_cost": p.initial_cost,
                 "cusps": tr.cusps().len(),

@@ -24,8 +24,9 @@ pub(crate) struct Args {
     /// Intervals of the direct method.
     #[arg(long, default_value_t = 24)]
     pub(crate) intervals: usize,
-    /// Print JSON (start, goal, reached, error, time, lower_bound, sr_time,
-    /// structure, controls, pontryagin).
+    /// Print JSON (start, goal, reached, error, time, direct_time,
+    /// lower_bound, sr_time, refined, word, phases, check, structure,
+    /// controls, pontryagin).
     #[arg(long)]
     pub(crate) json: bool,
     /// Write an SVG drawing to FILE.
@@ -57,8 +58,8 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     if let Some(f) = &a.svg {
         let tr = robot()?.simulate(q0, &r.table()?)?;
         let title = format!(
-            "time-optimal (l_r = 0, l_t = 1, |u| ≤ 1): T = {:.4}, bound {:.4}, error {:.1e}",
-            r.time, r.lower_bound, r.error
+            "time-optimal (l_r = 0, l_t = 1, |u| ≤ 1): T = {:.4}, bound {:.4}, error {:.1e}; {}",
+            r.time, r.lower_bound, r.error, r.word
         );
         let svg = trajectory_svg(
             &tr,
@@ -83,10 +84,16 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
                 "reached": pose_json(&r.reached),
                 "error": r.error,
                 "time": r.time,
+                "direct_time": r.direct_time,
+                "refined": r.refined,
+                "word": r.word,
+                "phases": r.phases,
+                "newton_iterations": r.newton_iterations,
+                "check": r.check,
                 "lower_bound": r.lower_bound,
                 "sr_time": r.sr_time,
                 "structure": r.structure_text(),
-                "controls": {"dt": r.time / r.controls.len() as f64,
+                "controls": {"dt": r.direct_time / r.controls.len() as f64,
                     "u1": r.controls.iter().map(|u| u.0).collect::<Vec<_>>(),
                     "u2": r.controls.iter().map(|u| u.1).collect::<Vec<_>>()},
                 "pontryagin": p,
@@ -100,15 +107,45 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         println!("reached    {}", r.reached);
         println!("error      {:.3e} (max-norm, angles mod 2π)", r.error);
         println!(
-            "time       {:.6} ({} intervals); lower bound {:.6}; SR plan at |u|∞ = 1: {:.6}",
+            "time       {:.9} ({}); direct method {:.6} ({} intervals); lower bound {:.6}; SR plan at |u|∞ = 1: {:.6}",
             r.time,
+            if r.refined {
+                format!(
+                    "refined, {} phases, {} Newton iterations",
+                    r.phases.len(),
+                    r.newton_iterations
+                )
+            } else {
+                "not refined: the direct answer".to_string()
+            },
+            r.direct_time,
             r.controls.len(),
             r.lower_bound,
             r.sr_time
         );
-        println!("structure  {}", r.structure_text());
+        println!("structure  {}", r.word);
+        for (k, ph) in r.phases.iter().enumerate().filter(|_| r.refined) {
+            println!(
+                "phase {k:2}   duration {:.9}  u1 {:+.6}  u2 {:+.6}",
+                ph.duration, ph.u1, ph.u2
+            );
+        }
+        if let Some(c) = &r.check {
+            println!(
+                "pontryagin (refined) H in [{:.9}, {:.9}] (spread {:.1e}); minimum-condition gap {:.1e}; switching signs {}/{} agree; max |h| on interior arcs {:.1e}; KKT residual {:.1e}",
+                c.hamiltonian.0,
+                c.hamiltonian.1,
+                c.hamiltonian_spread,
+                c.minimum_gap,
+                c.sign_agreement.0,
+                c.sign_agreement.1,
+                c.singular_h,
+                c.kkt
+            );
+        }
+        println!("direct     {}", r.structure_text());
         println!(
-            "pontryagin switching signs {}/{} agree; H per interval in [{:.4}, {:.4}] (spread {:.2e}); KKT residual {:.1e}",
+            "pontryagin (direct) switching signs {}/{} agree; H per interval in [{:.4}, {:.4}] (spread {:.2e}); KKT residual {:.1e}",
             p.sign_agreement.0,
             p.sign_agreement.1,
             p.hamiltonian.iter().copied().fold(f64::INFINITY, f64::min),

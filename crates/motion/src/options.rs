@@ -34,6 +34,8 @@ pub struct Options {
     pub trailer_shortcuts: usize,
     /// The trailer planner's method ([`TrailerMethod`]).
     pub trailer_method: TrailerMethod,
+    /// The trailer planner's local steering ([`crate::trailer::Steering`]).
+    pub steering: crate::trailer::Steering,
 }
 
 impl Default for Options {
@@ -50,6 +52,7 @@ impl Default for Options {
             cusp_penalty: 0.0,
             trailer_shortcuts: 12,
             trailer_method: TrailerMethod::Auto,
+            steering: crate::trailer::Steering::Sr,
             method: CarMethod::Laumond,
         }
     }

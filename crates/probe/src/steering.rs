@@ -18,12 +18,20 @@ use crate::Probe;
 use crate::planner::{paper_examples, random_queries_data};
 
 pub(crate) fn probes() -> Vec<Probe> {
-    vec![Probe {
-        area: "steering",
-        name: "compare",
-        about: "exact SR vs piecewise-constant vs sinusoidal steering: paper examples and seeded random queries [--limit N] [--seed S]",
-        run: compare,
-    }]
+    vec![
+        Probe {
+            area: "steering",
+            name: "compare",
+            about: "exact SR vs piecewise-constant vs sinusoidal steering: paper examples and seeded random queries [--limit N] [--seed S]",
+            run: compare,
+        },
+        Probe {
+            area: "steering",
+            name: "families",
+            about: "the trailer planner among obstacles with each local steering (sr, piecewise, sinusoidal) on the trailer problems of scenarios/families: success, median cost, cost vs SR [--limit N per family] [--method M] [--trailer-limit S] [--family F]",
+            run: families,
+        },
+    ]
 }
 
 /// What one method did on one query.
@@ -273,5 +281,159 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
         quantile(&mut ms.clone(), 0.9),
         quantile(&mut ms, 1.0),
     );
+    Ok(())
+}
+
+/// `hitch-probe steering families`: the trailer problems of
+/// `scenarios/families` (the first `--limit N` trailer problems of each
+/// family, default 6; `--family F` for one), each planned by the trailer
+/// planner `--method` (default `laumond`: the paper's scheme, whose step
+/// "(b) replace each piece" is the steering) once with every local
+/// steering, under the user's time limit `--trailer-limit` (default 5 s),
+/// seed 0, one problem at a time. Per family and steering: success, median
+/// cost `∫|u|`, median cost relative to SR on the problems both solved,
+/// median cusps, median wall time.
+fn families(args: &[String]) -> anyhow::Result<()> {
+    use hitch_motion::trailer::Steering;
+    use hitch_motion::{Options, Plan, TrailerMethod};
+    use hitch_world::{Scenario, Vehicle};
+    let mut limit = 6usize;
+    let mut only: Option<String> = None;
+    let mut method = TrailerMethod::Laumond;
+    let mut time_limit = 5.0f64;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut val = || {
+            it.next()
+                .ok_or_else(|| anyhow::anyhow!("{a} needs a value"))
+        };
+        match a.as_str() {
+            "--limit" => limit = val()?.parse()?,
+            "--family" => only = Some(val()?.clone()),
+            "--trailer-limit" => time_limit = val()?.parse()?,
+            "--method" => {
+                let v = val()?;
+                method = TrailerMethod::from_name(v)
+                    .ok_or_else(|| anyhow::anyhow!("--method {v}: not a trailer method"))?
+            }
+            other => anyhow::bail!(
+                "unknown argument {other} (--limit N, --family F, --method M, --trailer-limit S)"
+            ),
+        }
+    }
+    if !(time_limit.is_finite() && time_limit > 0.0) {
+        anyhow::bail!("--trailer-limit {time_limit} is not a positive number of seconds");
+    }
+    let root = std::path::PathBuf::from("scenarios/families");
+    let fams: Vec<&str> = hitch_scenarios::FAMILIES
+        .iter()
+        .map(|f| f.name)
+        .filter(|f| only.as_deref().is_none_or(|o| o == *f))
+        .collect();
+    if fams.is_empty() {
+        anyhow::bail!("--family: not a family of hitch-scenarios");
+    }
+    println!(
+        "command: cargo run --release -p hitch-probe -- steering families --limit {limit} --method {} --trailer-limit {time_limit}{}\n",
+        method.name(),
+        only.as_ref()
+            .map_or(String::new(), |f| format!(" --family {f}"))
+    );
+    println!(
+        "| family | steering | problems | success | median cost | median cost / SR (both solved) | median cusps | median ms |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    // (family, steering) → per problem: Some((cost, cusps)) and ms.
+    let mut all: Vec<(usize, Vec<Option<(f64, usize)>>, Vec<f64>)> = vec![];
+    for fam in &fams {
+        let files: Vec<_> = hitch_scenarios::files(&root, fam)?
+            .into_iter()
+            .filter(|f| f.to_string_lossy().contains("trailer"))
+            .take(limit)
+            .collect();
+        let mut per: Vec<(Vec<Option<(f64, usize)>>, Vec<f64>)> =
+            vec![(vec![], vec![]); Steering::ALL.len()];
+        for file in &files {
+            let sc = Scenario::from_file(file)?;
+            if !matches!(sc.vehicle, Vehicle::Trailer { .. }) {
+                continue;
+            }
+            for (k, s) in Steering::ALL.iter().enumerate() {
+                let o = Options {
+                    time_limit: Some(time_limit),
+                    trailer_method: method,
+                    steering: *s,
+                    ..Options::default()
+                };
+                let t = Instant::now();
+                let r = hitch_motion::plan(&sc, &o);
+                let ms = t.elapsed().as_secs_f64() * 1e3;
+                let (got, why) = match r {
+                    Ok(Plan::Trailer(p)) if p.goal_error <= 1e-6 => {
+                        (Some((p.cost, p.cusps)), p.method.to_string())
+                    }
+                    Ok(_) => (None, "no trailer plan within 1e-6".to_string()),
+                    Err(e) => (None, e.to_string()),
+                };
+                eprintln!(
+                    "{} {}: {:?} {ms:.0} ms {why}",
+                    file.file_stem()
+                        .map_or_else(String::new, |x| x.to_string_lossy().into_owned()),
+                    s.name(),
+                    got
+                );
+                per[k].0.push(got);
+                per[k].1.push(ms);
+            }
+        }
+        for (k, s) in Steering::ALL.iter().enumerate() {
+            let n = per[k].0.len();
+            let ok: Vec<(f64, usize)> = per[k].0.iter().flatten().copied().collect();
+            let mut cost: Vec<f64> = ok.iter().map(|c| c.0).collect();
+            let mut cusps: Vec<f64> = ok.iter().map(|c| c.1 as f64).collect();
+            let mut rel: Vec<f64> = per[k]
+                .0
+                .iter()
+                .zip(&per[0].0)
+                .filter_map(|(a, b)| Some(a.as_ref()?.0 / b.as_ref()?.0))
+                .collect();
+            let mut ms = per[k].1.clone();
+            println!(
+                "| {fam} | {} | {n} | {}/{n} | {:.2} | {:.2} | {:.0} | {:.0} |",
+                s.name(),
+                ok.len(),
+                quantile(&mut cost, 0.5),
+                quantile(&mut rel, 0.5),
+                quantile(&mut cusps, 0.5),
+                quantile(&mut ms, 0.5)
+            );
+            all.push((k, per[k].0.clone(), per[k].1.clone()));
+        }
+    }
+    println!();
+    for (k, s) in Steering::ALL.iter().enumerate() {
+        let rows: Vec<&(usize, Vec<Option<(f64, usize)>>, Vec<f64>)> =
+            all.iter().filter(|r| r.0 == k).collect();
+        let sr: Vec<&Option<(f64, usize)>> = all
+            .iter()
+            .filter(|r| r.0 == 0)
+            .flat_map(|r| r.1.iter())
+            .collect();
+        let mine: Vec<&Option<(f64, usize)>> = rows.iter().flat_map(|r| r.1.iter()).collect();
+        let n = mine.len();
+        let ok = mine.iter().filter(|c| c.is_some()).count();
+        let mut rel: Vec<f64> = mine
+            .iter()
+            .zip(&sr)
+            .filter_map(|(a, b)| Some(a.as_ref()?.0 / b.as_ref()?.0))
+            .collect();
+        let both = rel.len();
+        println!(
+            "all families, {}: {ok}/{n} solved; cost / SR median {:.2} (max {:.2}) over the {both} problems both solved",
+            s.name(),
+            quantile(&mut rel.clone(), 0.5),
+            quantile(&mut rel, 1.0)
+        );
+    }
     Ok(())
 }

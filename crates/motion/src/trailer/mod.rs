@@ -214,6 +214,7 @@ pub use certify::check_motion;
 pub use motion::{Motion, MotionLaw, SteerCall, cusps, primitive_pose};
 pub use rig::Rig;
 pub use stages::{AUTO_STAGES, HYBRID_AUTO_FACTOR, Stage};
+pub use steer::{HOLD_ROUNDS, HOLD_STEP, Steering};
 
 use crate::error::Error;
 use crate::options::{Options, Progress};
@@ -348,6 +349,10 @@ fn plan_trailer_with(
     options: &Options,
     progress: Option<Progress>,
 ) -> Result<TrailerPlan, Error> {
+    let rig = &Rig {
+        steering: options.steering,
+        ..*rig
+    };
     rig.body.validate("vehicle.robot")?;
     rig.trailer.validate("vehicle.trailer")?;
     if !(rig.phi_max.is_finite() && rig.phi_max > 0.0 && rig.phi_max < std::f64::consts::PI) {

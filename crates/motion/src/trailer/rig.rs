@@ -16,6 +16,8 @@ pub struct Rig {
     pub trailer: Footprint,
     /// Joint limit `|φ| ≤ φ_max`.
     pub phi_max: f64,
+    /// The local steering method ([`crate::Options::steering`] sets it).
+    pub steering: super::steer::Steering,
 }
 
 impl Rig {
@@ -34,6 +36,7 @@ impl Rig {
                 body: robot,
                 trailer,
                 phi_max,
+                steering: super::steer::Steering::default(),
             })),
         }
     }

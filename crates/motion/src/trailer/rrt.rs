@@ -417,6 +417,7 @@ mod tests {
             body: fp,
             trailer: fp,
             phi_max: 1.2,
+            steering: Default::default(),
         };
         let m = Metric::of(&rig);
         let a = TrailerPose::new(1.0, 2.0, 0.3, 0.1);

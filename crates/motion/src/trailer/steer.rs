@@ -1,15 +1,166 @@
-//! The local planner: hitch's exact steering of the true system,
-//! certified along the way.
+//! The local planner: hitch's exact steering of the true system, or one
+//! of Laumond's steering methods (piecewise-constant, sinusoidal; the seed
+//! paper's survey), certified along the way. [`Steering`] chooses
+//! ([`crate::Options::steering`], `hitch plan --steer`).
 
 use super::certify::check_motion;
-use super::motion::Motion;
+use super::motion::{Motion, simulate};
 use super::rig::Rig;
 use hitch_core::Deadline;
-use hitch_planner::{Method, PlanOptions};
-use hitch_trailer::TrailerPose;
+use hitch_planner::steer::{SteerMethod, SteerOptions, steer};
+use hitch_planner::{Method, PlanOptions, Query};
+use hitch_trailer::{ControlLaw, TrailerPose};
 use hitch_world::World;
 
-/// The first stage of exact steering only (fails fast, ≈ 1–10 ms): the
+/// The trailer planner's local steering method (`hitch plan --steer`).
+///
+/// * [`Steering::Sr`]: hitch's exact sub-Riemannian steering (the
+///   default): the nilpotent step refined by Newton to `ε ≤ 1e-9`.
+/// * [`Steering::Piecewise`], [`Steering::Sinusoidal`]: Laumond's methods
+///   ([`hitch_planner::steer`]) with the paper's iteration to `ε ≤ 1e-9`.
+///   The piecewise-constant controls become [`Motion::Constant`]s exactly;
+///   a sinusoidal segment is held constant on sub-intervals of at most
+///   [`HOLD_STEP`] (a zero-order hold, as a controller applies it), and the
+///   hold's end error is removed by further rounds of the same method from
+///   the reached pose (at most [`HOLD_ROUNDS`]), so every accepted bridge
+///   ends within `1e-9` of its goal on the true system, like the others.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Steering {
+    /// hitch's exact sub-Riemannian steering.
+    #[default]
+    Sr,
+    /// Piecewise-constant controls (Lafferriere–Sussmann).
+    Piecewise,
+    /// Sinusoidal controls (Murray–Sastry).
+    Sinusoidal,
+}
+
+impl Steering {
+    /// Every steering method, in the order of the CLI's help.
+    pub const ALL: &[Steering] = &[Steering::Sr, Steering::Piecewise, Steering::Sinusoidal];
+
+    /// `sr`, `piecewise` or `sinusoidal` (the CLI's `--steer` values).
+    pub fn name(self) -> &'static str {
+        match self {
+            Steering::Sr => "sr",
+            Steering::Piecewise => "piecewise",
+            Steering::Sinusoidal => "sinusoidal",
+        }
+    }
+
+    /// The method of a [`Steering::name`]; `None` for any other name.
+    pub fn from_name(name: &str) -> Option<Steering> {
+        Steering::ALL.iter().copied().find(|m| m.name() == name)
+    }
+
+    fn laumond(self) -> Option<SteerMethod> {
+        match self {
+            Steering::Sr => None,
+            Steering::Piecewise => Some(SteerMethod::Piecewise),
+            Steering::Sinusoidal => Some(SteerMethod::Sinusoidal),
+        }
+    }
+}
+
+/// Longest constant hold of a non-constant steering segment.
+pub const HOLD_STEP: f64 = 5e-3;
+/// Most rounds of Laumond steering that remove the hold's end error.
+pub const HOLD_ROUNDS: usize = 4;
+
+/// The motions of a Laumond steering law: constant segments exactly,
+/// others held constant on sub-intervals of at most [`HOLD_STEP`] (the
+/// control at each sub-interval's midpoint).
+fn held<C: ControlLaw>(law: &C) -> Vec<Motion> {
+    let mut out = vec![];
+    for k in 0..law.segments() {
+        let (a, b) = law.segment(k);
+        let d = b - a;
+        let u0 = law.control(k, a);
+        let um = law.control(k, 0.5 * (a + b));
+        let u1 = law.control(k, b);
+        if u0 == um && um == u1 {
+            out.push(Motion::Constant {
+                u1: u0.0,
+                u2: u0.1,
+                duration: d,
+            });
+            continue;
+        }
+        let n = ((d / HOLD_STEP).ceil() as usize).max(1);
+        let h = d / n as f64;
+        for i in 0..n {
+            let (u1, u2) = law.control(k, a + (i as f64 + 0.5) * h);
+            out.push(Motion::Constant {
+                u1,
+                u2,
+                duration: h,
+            });
+        }
+    }
+    out
+}
+
+/// Laumond steering `a → b` by `method` to `ε ≤ 1e-9` (joint limit
+/// checked on each round), as motions (see [`Steering`]); `None` if the
+/// method does not converge.
+fn laumond_motions(
+    rig: &Rig,
+    method: SteerMethod,
+    a: &TrailerPose,
+    b: &TrailerPose,
+) -> Option<Vec<Motion>> {
+    let opts = SteerOptions {
+        phi_max: Some(rig.phi_max),
+        ..SteerOptions::default()
+    };
+    let mut q = *a;
+    let mut motions: Vec<Motion> = vec![];
+    for _ in 0..=HOLD_ROUNDS {
+        let query = Query::new(rig.robot, q, *b);
+        let err = query.error_of(&q);
+        if hitch_planner::plan::reached(err) && !motions.is_empty() {
+            return Some(motions);
+        }
+        let p = steer(&query, method, &opts).ok()?;
+        if !p.reached_goal(opts.tolerance) || p.phi_violation.is_some() {
+            return None;
+        }
+        let m = held(&p.law);
+        if m.is_empty() {
+            return (!motions.is_empty()).then_some(motions);
+        }
+        let end = simulate(rig, q, &m).ok()?.end();
+        let e = query.error_of(&end);
+        if !(e.is_finite() && e < err) {
+            return None;
+        }
+        motions.extend(m);
+        q = end;
+    }
+    let e = Query::new(rig.robot, q, *b).error_of(&q);
+    hitch_planner::plan::reached(e).then_some(motions)
+}
+
+/// Laumond steering certified by [`check_motion`], the end re-simulated
+/// from `a` over all motions.
+fn laumond_steer(
+    world: &World,
+    rig: &Rig,
+    margin: f64,
+    method: SteerMethod,
+    a: &TrailerPose,
+    b: &TrailerPose,
+) -> Option<Vec<Motion>> {
+    let m = laumond_motions(rig, method, a, b)?;
+    let end = simulate(rig, *a, &m).ok()?.end();
+    if !hitch_planner::plan::reached(Query::new(rig.robot, *a, *b).error_of(&end)) {
+        return None;
+    }
+    check_motion(world, rig, *a, &m, margin)?;
+    Some(m)
+}
+
+/// With [`Steering::Sr`], the first stage of exact steering only (fails fast, ≈ 1–10 ms): the
 /// nilpotent step in the corrected chart split in 3 pieces, refined by
 /// [`hitch_planner::exact::refine_with`] to `ε ≤ 1e-9`, certified by
 /// [`check_motion`] (joint limit included). `deadline` (the planner's time
@@ -23,6 +174,9 @@ pub(crate) fn quick_steer(
     b: &TrailerPose,
     deadline: Deadline,
 ) -> Option<Vec<Motion>> {
+    if let Some(m) = rig.steering.laumond() {
+        return laumond_steer(world, rig, margin, m, a, b);
+    }
     let robot = &rig.robot;
     let st = hitch_planner::step::nilpotent_step(
         robot,
@@ -46,7 +200,7 @@ pub(crate) fn quick_steer(
     Some(m)
 }
 
-/// Exact steering `a → b` ([`hitch_planner::plan()`], [`Method::Exact`],
+/// With [`Steering::Sr`], exact steering `a → b` ([`hitch_planner::plan()`], [`Method::Exact`],
 /// joint limit `φ_max`, seed 0), certified by [`check_motion`].
 pub(crate) fn exact_steer(
     world: &World,
@@ -55,6 +209,9 @@ pub(crate) fn exact_steer(
     a: &TrailerPose,
     b: &TrailerPose,
 ) -> Option<Vec<Motion>> {
+    if let Some(m) = rig.steering.laumond() {
+        return laumond_steer(world, rig, margin, m, a, b);
+    }
     let o = PlanOptions {
         method: Method::Exact,
         phi_max: Some(rig.phi_max),

@@ -111,10 +111,28 @@ pub struct TimeOptimal {
     pub start: TrailerPose,
     /// The goal.
     pub goal: TrailerPose,
-    /// The final time `T`.
+    /// The final time `T`: of the refined phases when the refinement
+    /// succeeded ([`TimeOptimal::refined`]), else of the direct method.
     pub time: f64,
-    /// The controls on the `N` equal intervals of length `T/N`.
+    /// The direct method's final time.
+    pub direct_time: f64,
+    /// The direct method's controls on `N` equal intervals of length
+    /// `direct_time / N`.
     pub controls: Vec<(f64, f64)>,
+    /// The answer's controls: the refined phases, or the direct intervals
+    /// when the refinement did not converge.
+    pub phases: Vec<Phase>,
+    /// `true` when the switching-time refinement converged and its phases
+    /// reach the goal within `1e-9` on the true simulator.
+    pub refined: bool,
+    /// The structure of [`TimeOptimal::phases`] as words, e.g.
+    /// `u1: B+ B- B+; u2: B- S B+`.
+    pub word: String,
+    /// Newton iterations of the refinement.
+    pub newton_iterations: usize,
+    /// The maximum principle checked along the refined phases (`None`
+    /// when not refined).
+    pub check: Option<RefinedCheck>,
     /// The reached pose (true simulator, `rtol = atol = 1e-12`).
     pub reached: TrailerPose,
     /// `ε`.
@@ -131,17 +149,13 @@ pub struct TimeOptimal {
 }
 
 impl TimeOptimal {
-    /// The controls as a table.
+    /// The answer's controls ([`TimeOptimal::phases`]) as a table.
     ///
     /// # Errors
     /// [`PlannerError::Trailer`] for the motionless answer (start = goal:
-    /// no interval).
+    /// no phase).
     pub fn table(&self) -> Result<ControlTable, PlannerError> {
-        let h = self.time / self.controls.len() as f64;
-        Ok(ControlTable::piecewise_constant(
-            &vec![h; self.controls.len()],
-            &self.controls,
-        )?)
+        table_of(&self.phases)
     }
 
     /// The structure as a word, runs merged: e.g. `u1: +(12) -(28)`.
@@ -164,6 +178,12 @@ impl TimeOptimal {
     }
 }
 
+fn table_of(phases: &[Phase]) -> Result<ControlTable, PlannerError> {
+    let d: Vec<f64> = phases.iter().map(|p| p.duration).collect();
+    let u: Vec<(f64, f64)> = phases.iter().map(|p| (p.u1, p.u2)).collect();
+    Ok(ControlTable::piecewise_constant(&d, &u)?)
+}
+
 /// The robot of the problem: `l_r = 0`, `l_t = 1`.
 ///
 /// # Errors
@@ -172,14 +192,58 @@ pub fn robot() -> Result<TrailerRobot, PlannerError> {
     Ok(TrailerRobot::new(0.0, 1.0)?)
 }
 
-/// `max(|Δp|, |Δθ|, |Δψ|)`, angles mod 2π, `ψ = θ + φ`: no motion under
-/// `|u₁|, |u₂| ≤ 1` with `l_t = 1` is faster.
-pub fn lower_bound(start: &TrailerPose, goal: &TrailerPose) -> f64 {
+/// `max(|Δp|, |Δθ|, |Δψ|, |Δp_t|)`, angles mod 2π, `ψ = θ + φ` the
+/// trailer's heading and `p_t = p − (cos ψ, sin ψ)` its axle: the robot's
+/// point moves at `|u₁| ≤ 1`, turns at `|u₂| ≤ 1`, and the trailer's axle
+/// moves at `|u₁ cos φ| ≤ 1` and turns at `|u₁ sin φ| ≤ 1`
+/// (`docs/math/time-optimal.md`, "Lower bounds").
+pub fn elementary_lower_bound(start: &TrailerPose, goal: &TrailerPose) -> f64 {
     let w = hitch_trailer::wrap_angle;
     let dp = (goal.x - start.x).hypot(goal.y - start.y);
     let dth = w(goal.theta - start.theta).abs();
     let dpsi = w(goal.theta + goal.phi - start.theta - start.phi).abs();
-    dp.max(dth).max(dpsi)
+    let (a, b) = (axle(start), axle(goal));
+    let dpt = (b.0 - a.0).hypot(b.1 - a.1);
+    dp.max(dth).max(dpsi).max(dpt)
+}
+
+/// The trailer's axle `(x_t, y_t, ψ)` for `l_r = 0`, `l_t = 1`.
+fn axle(q: &TrailerPose) -> (f64, f64, f64) {
+    let psi = q.theta + q.phi;
+    (q.x - psi.cos(), q.y - psi.sin(), psi)
+}
+
+/// The sub-Riemannian distance on SE(2) with `α = 1` between the trailer's
+/// axle poses `(x_t, y_t, ψ)` of `start` and `goal` ([`hitch_se2::se2::solve`];
+/// `None` if that solver fails). The trailer is a unicycle with speed
+/// `v = u₁ cos φ` and turning rate `ω = −u₁ sin φ`, so `v² + ω² = u₁² ≤ 1`
+/// under the box: its path is a horizontal curve of SE(2) of length at
+/// most `T`, and no path is shorter than the distance.
+pub fn trailer_distance(start: &TrailerPose, goal: &TrailerPose) -> Option<f64> {
+    let (a, b) = (axle(start), axle(goal));
+    let (s, c) = a.2.sin_cos();
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let target = hitch_se2::Pose::new(
+        c * dx + s * dy,
+        -s * dx + c * dy,
+        hitch_trailer::wrap_angle(b.2 - a.2),
+    );
+    if target.x.hypot(target.y) + target.theta.abs() == 0.0 {
+        return Some(0.0);
+    }
+    let d = hitch_se2::se2::solve(target, 1.0).ok()?.distance();
+    d.is_finite().then_some(d)
+}
+
+/// The lower bound on `T`: the larger of [`elementary_lower_bound`] and
+/// [`trailer_distance`] (less `1e-9` relative, the SE(2) solver's
+/// accuracy).
+pub fn lower_bound(start: &TrailerPose, goal: &TrailerPose) -> f64 {
+    let e = elementary_lower_bound(start, goal);
+    match trailer_distance(start, goal) {
+        Some(d) => e.max(d * (1.0 - 1e-9) - 1e-12),
+        None => e,
+    }
 }
 
 /// Most intervals [`time_optimal`] accepts.
@@ -187,33 +251,15 @@ pub const MAX_INTERVALS: usize = 400;
 /// Most bisection steps [`time_optimal`] accepts.
 pub const MAX_BISECTIONS: usize = 60;
 
-/// RK4 substeps per interval of the model.
-const SUBSTEPS: usize = 12;
+mod flow;
+mod refine;
+
+pub use refine::{Phase, RefinedCheck};
 
 /// The model's end point from `q` under the constant `(u₁, u₂)` for `h`
-/// (`x, y, θ` exact, `φ` by RK4).
+/// (the closed-form flow: exact up to rounding).
 fn interval(q: &Vector4<f64>, u1: f64, u2: f64, h: f64) -> Vector4<f64> {
-    let th1 = q[2] + u2 * h;
-    let (dx, dy) = if (u2 * h).abs() > 1e-8 {
-        (
-            u1 * (th1.sin() - q[2].sin()) / u2,
-            -u1 * (th1.cos() - q[2].cos()) / u2,
-        )
-    } else {
-        let m = q[2] + 0.5 * u2 * h;
-        (u1 * h * m.cos(), u1 * h * m.sin())
-    };
-    let f = |p: f64| -u1 * p.sin() - u2;
-    let dt = h / SUBSTEPS as f64;
-    let mut p = q[3];
-    for _ in 0..SUBSTEPS {
-        let k1 = f(p);
-        let k2 = f(p + 0.5 * dt * k1);
-        let k3 = f(p + 0.5 * dt * k2);
-        let k4 = f(p + dt * k3);
-        p += dt * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
-    }
-    Vector4::new(q[0] + dx, q[1] + dy, th1, p)
+    flow::flow(q, u1, u2, h)
 }
 
 fn model_end(start: &TrailerPose, u: &[(f64, f64)], h: &[f64]) -> Vector4<f64> {
@@ -486,7 +532,13 @@ pub fn time_optimal(
             start: *start,
             goal: *goal,
             time: 0.0,
+            direct_time: 0.0,
             controls: vec![],
+            phases: vec![],
+            refined: false,
+            word: String::new(),
+            newton_iterations: 0,
+            check: None,
             reached: *start,
             error: start.error_to(goal),
             lower_bound: lb,
@@ -535,14 +587,31 @@ pub fn time_optimal(
     let s = polish(&robot, start, goal, t, &s_best)?;
     let controls = controls_of(&s);
     let h = vec![t / n as f64; n];
-    let table = ControlTable::piecewise_constant(&h, &controls)?;
-    let reached = robot
-        .simulate_with(
-            *start,
-            &table,
-            &SimOptions::default().with_tolerance(SIM_TOL),
-        )?
-        .end();
+    let sim = SimOptions::default().with_tolerance(SIM_TOL);
+    let direct: Vec<Phase> = controls
+        .iter()
+        .map(|&(u1, u2)| Phase {
+            duration: h[0],
+            u1,
+            u2,
+        })
+        .collect();
+    let simulate = |ph: &[Phase]| -> Result<TrailerPose, PlannerError> {
+        Ok(robot.simulate_with(*start, &table_of(ph)?, &sim)?.end())
+    };
+    // The refinement on the structure, kept when it reaches the goal on
+    // the true simulator and is not slower than the direct answer.
+    let mut answer = (direct.clone(), simulate(&direct)?, false, 0, None);
+    if let Some(r) = refine::refine(start, goal, &controls, h[0]) {
+        let reached = simulate(&r.phases)?;
+        let tr: f64 = r.phases.iter().map(|p| p.duration).sum();
+        if reached.error_to(goal) <= TARGET_ERROR && tr <= t * (1.0 + 1e-9) {
+            let check = refine::check(start, &r.phases, &r.nu, r.kkt);
+            answer = (r.phases, reached, true, r.iterations, Some(check));
+        }
+    }
+    let (phases, reached, refined, newton_iterations, check) = answer;
+    let time: f64 = phases.iter().map(|p| p.duration).sum();
     let error = reached.error_to(goal);
     if error.is_nan() || error > TARGET_ERROR {
         return Err(PlannerError::Unreached {
@@ -560,8 +629,14 @@ pub fn time_optimal(
     Ok(TimeOptimal {
         start: *start,
         goal: *goal,
-        time: t,
+        time,
+        direct_time: t,
         controls,
+        word: refine::words(&phases),
+        phases,
+        refined,
+        newton_iterations,
+        check,
         reached,
         error,
         lower_bound: lb,

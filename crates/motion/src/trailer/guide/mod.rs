@@ -85,6 +85,7 @@ mod tests {
                 rear_overhang: 1.0,
             },
             phi_max: 1.2,
+            steering: Default::default(),
         }
     }
 

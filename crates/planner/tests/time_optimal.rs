@@ -1,10 +1,15 @@
 //! The numerical time-optimal solver (`hitch_planner::time_optimal`): the
-//! goal within 1e-9 on the true system, the lower bound, the known time of
-//! straight moves, the Pontryagin checks.
+//! goal within 1e-9 on the true system, the lower bound (checked as a bound
+//! on random feasible motions), the known time and structure of moves whose
+//! bound is attained, the Pontryagin checks on the refined switching
+//! structure, and why the Reeds–Shepp length of the projection is not a
+//! bound under the box.
 
 use hitch_core::Rng;
-use hitch_planner::time_optimal::{TimeOptimalOptions, lower_bound, robot, time_optimal};
-use hitch_trailer::{SimOptions, TrailerPose};
+use hitch_planner::time_optimal::{
+    TimeOptimalOptions, elementary_lower_bound, lower_bound, robot, time_optimal, trailer_distance,
+};
+use hitch_trailer::{ControlTable, SimOptions, TrailerPose};
 
 fn check(start: TrailerPose, goal: TrailerPose) -> hitch_planner::time_optimal::TimeOptimal {
     let r = time_optimal(&start, &goal, &TimeOptimalOptions::default()).unwrap();
@@ -28,9 +33,104 @@ fn check(start: TrailerPose, goal: TrailerPose) -> hitch_planner::time_optimal::
             .iter()
             .all(|u| u.0.abs() <= 1.0 && u.1.abs() <= 1.0)
     );
+    assert!(
+        r.phases
+            .iter()
+            .all(|p| p.u1.abs() <= 1.0 && p.u2.abs() <= 1.0 && p.duration >= 0.0)
+    );
+    let sum: f64 = r.phases.iter().map(|p| p.duration).sum();
+    assert!((sum - r.time).abs() <= 1e-12 * (1.0 + r.time));
     assert!(r.time >= lower_bound(&start, &goal) - 1e-12);
+    assert!(r.time <= r.direct_time * (1.0 + 1e-9));
     assert!(r.time <= r.sr_time * 1.35, "{} vs SR {}", r.time, r.sr_time);
     r
+}
+
+/// The goal reached by constant controls `u` for `t` (true simulator).
+fn end_of(u: (f64, f64), t: f64) -> TrailerPose {
+    let table = ControlTable::piecewise_constant(&[t], &[u]).unwrap();
+    robot()
+        .unwrap()
+        .simulate_with(
+            TrailerPose::new(0.0, 0.0, 0.0, 0.0),
+            &table,
+            &SimOptions::default().with_tolerance(1e-13),
+        )
+        .unwrap()
+        .end()
+}
+
+#[test]
+fn turning_at_full_speed_takes_the_heading_change() {
+    // u = (1, ±1) for t turns the heading by t, so T ≥ |Δθ| = t is attained:
+    // the optimum is the single bang arc, and the solver must find it.
+    for (u2, t) in [(1.0, 0.7), (-1.0, 1.2)] {
+        let goal = end_of((1.0, u2), t);
+        let r = check(TrailerPose::new(0.0, 0.0, 0.0, 0.0), goal);
+        assert!(r.refined, "{}", r.word);
+        assert!((r.time - t).abs() < 1e-6, "{t}: {} ({})", r.time, r.word);
+        let s = if u2 > 0.0 { "B+" } else { "B-" };
+        assert_eq!(r.word, format!("u1: B+; u2: {s}"));
+    }
+}
+
+#[test]
+fn rotation_in_place_beats_reeds_shepp() {
+    // u = (0, 1) for π/2 turns the robot in place with the trailer's
+    // heading fixed (φ̇ = −u₂): T = π/2 = |Δθ|, the bound. The projection
+    // (0,0,0) → (0,0,π/2) needs a Reeds–Shepp path of length > π/2 (the car
+    // cannot turn in place), so the Reeds–Shepp length of the projection is
+    // not a lower bound under the box (docs/math/time-optimal.md).
+    let goal = end_of((0.0, 1.0), std::f64::consts::FRAC_PI_2);
+    assert!(goal.x.abs() < 1e-12 && goal.y.abs() < 1e-12);
+    let r = check(TrailerPose::new(0.0, 0.0, 0.0, 0.0), goal);
+    assert!(
+        (r.time - std::f64::consts::FRAC_PI_2).abs() < 1e-6,
+        "{}",
+        r.time
+    );
+    assert!(r.lower_bound >= std::f64::consts::FRAC_PI_2 - 1e-9);
+}
+
+#[test]
+fn the_lower_bound_is_below_every_feasible_motion() {
+    // Random box controls: the time they take is an upper bound of the
+    // optimum, so no lower bound may exceed it.
+    let mut g = Rng(18);
+    let mut better = 0;
+    for _ in 0..60 {
+        let k = 1 + (g.uniform(0.0, 5.0) as usize);
+        let d: Vec<f64> = (0..k).map(|_| g.uniform(0.05, 1.2)).collect();
+        let u: Vec<(f64, f64)> = (0..k)
+            .map(|_| (g.uniform(-1.0, 1.0), g.uniform(-1.0, 1.0)))
+            .collect();
+        let start = TrailerPose::new(
+            g.uniform(-1.0, 1.0),
+            g.uniform(-1.0, 1.0),
+            g.uniform(-3.0, 3.0),
+            g.uniform(-1.5, 1.5),
+        );
+        let end = robot()
+            .unwrap()
+            .simulate_with(
+                start,
+                &ControlTable::piecewise_constant(&d, &u).unwrap(),
+                &SimOptions::default().with_tolerance(1e-13),
+            )
+            .unwrap()
+            .end();
+        let t: f64 = d.iter().sum();
+        let lb = lower_bound(&start, &end);
+        let el = elementary_lower_bound(&start, &end);
+        assert!(lb <= t + 1e-9, "bound {lb} above a feasible time {t}");
+        assert!(lb >= el);
+        let sr = trailer_distance(&start, &end).unwrap();
+        if sr > el * 1.01 {
+            better += 1;
+        }
+    }
+    // The SE(2) distance of the trailer's axle is the better bound often.
+    assert!(better >= 10, "{better}");
 }
 
 #[test]
@@ -39,7 +139,7 @@ fn straight_moves_take_their_length() {
         let goal = TrailerPose::new(d, 0.0, 0.0, 0.0);
         let r = check(TrailerPose::new(0.0, 0.0, 0.0, 0.0), goal);
         // Optimal: u = (±1, 0) for |d|; the bound is |d|.
-        assert!((r.time - d.abs()).abs() < 1e-3 * d.abs(), "{d}: {}", r.time);
+        assert!((r.time - d.abs()).abs() < 1e-9 * d.abs(), "{d}: {}", r.time);
         eprintln!("{d}: {} {}", r.time, r.structure_text());
     }
 }
@@ -56,18 +156,27 @@ fn random_queries_reach_the_goal_above_the_bound() {
         );
         let r = check(TrailerPose::new(0.0, 0.0, 0.0, 0.0), goal);
         let p = &r.pontryagin;
-        // Every saturated control has the sign of the maximum principle's
-        // switching function; the Hamiltonian is constant up to the direct
-        // method's discretization (equal intervals cannot place switches).
+        // The direct method: every saturated control has the sign of the
+        // maximum principle's switching function (its Hamiltonian per
+        // interval is not constant: equal intervals cannot place switches).
         assert_eq!(p.sign_agreement.0, p.sign_agreement.1);
         assert!(p.sign_agreement.1 > 0);
-        assert!(p.hamiltonian_spread < 0.5, "{}", p.hamiltonian_spread);
+        // The refinement on the switching structure: H ≡ −1 along the
+        // phases, the minimum condition, the switching signs.
+        assert!(r.refined, "{goal}: {}", r.word);
+        let c = r.check.as_ref().unwrap();
+        assert!(c.hamiltonian_spread < 1e-6, "{}", c.hamiltonian_spread);
+        assert!((c.hamiltonian.0 + 1.0).abs() < 1e-6);
+        assert!(c.minimum_gap < 1e-6, "{}", c.minimum_gap);
+        assert_eq!(c.sign_agreement.0, c.sign_agreement.1);
+        assert!(c.sign_agreement.1 > 0);
+        assert!(c.singular_h < 1e-4, "{}", c.singular_h);
         eprintln!(
             "T {} lb {} sr {} {} kkt {:.2e} signs {:?} H spread {:.2e} H0 {:.3}",
             r.time,
             r.lower_bound,
             r.sr_time,
-            r.structure_text(),
+            r.word,
             p.stationarity,
             p.sign_agreement,
             p.hamiltonian_spread,
@@ -97,4 +206,5 @@ fn bad_input_is_a_typed_error() {
     assert!(lower_bound(&q, &q) <= 0.0);
     let r = time_optimal(&q, &q, &o).unwrap();
     assert!(r.time <= 0.0 && r.controls.is_empty() && r.error <= 0.0);
+    assert!(r.phases.is_empty() && r.check.is_none());
 }

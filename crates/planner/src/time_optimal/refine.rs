@@ -61,7 +61,7 @@ fn pieces(prev: Option<Ctl>, cur: Ctl, next: Option<Ctl>) -> Vec<(f64, Ctl)> {
         return vec![(1.0, cur)];
     };
     match (prev, next) {
-        (Some(Ctl::Bang(a)), Some(Ctl::Bang(b))) if a != b => {
+        (Some(Ctl::Bang(a)), Some(Ctl::Bang(b))) if a * b < 0.0 => {
             // s·a + (1 − s)·b = u.
             let s = ((u - b) / (a - b)).clamp(0.0, 1.0);
             vec![(s, Ctl::Bang(a)), (1.0, Ctl::Bang(b))]
@@ -135,10 +135,17 @@ impl Layout {
             if x <= 1e-12 {
                 continue;
             }
-            let both_bang = |c: &[Ctl; 2]| c.iter().all(|v| matches!(v, Ctl::Bang(_)));
+            // Equal controls (saturated, or interior with equal values)
+            // are one phase.
+            let same = |a: &[Ctl; 2], b: &[Ctl; 2]| {
+                a.iter().zip(b).all(|(x, y)| match (x, y) {
+                    (Ctl::Bang(p), Ctl::Bang(q)) => p * q > 0.0,
+                    (Ctl::Free(p), Ctl::Free(q)) => (p - q).abs() <= 1e-12,
+                    _ => false,
+                })
+            };
             if let (Some(l), Some(ld)) = (ctl.last(), d.last_mut())
-                && both_bang(l)
-                && l == c
+                && same(l, c)
             {
                 *ld += x;
                 continue;
@@ -239,7 +246,17 @@ pub(crate) struct Refined {
 }
 
 /// Most Newton iterations of the refinement (a count, not a clock).
-pub(crate) const MAX_NEWTON: usize = 40;
+pub(crate) const MAX_NEWTON: usize = 60;
+/// The end condition of the refinement (max-norm, on the closed-form flow).
+const END_TOL: f64 = 1e-12;
+/// Stationarity at which Newton stops (the central differences of the
+/// Jacobian are good to ≈ 1e-9).
+const KKT_TOL: f64 = 1e-8;
+/// Stationarity accepted at the iteration cap (the end condition then
+/// closed by [`close`] from within [`CLOSE_TOL`]).
+const KKT_ACCEPT: f64 = 1e-6;
+/// End condition from which [`close`] finishes a best iterate.
+const CLOSE_TOL: f64 = 1e-6;
 
 /// Newton on the KKT system of `min Σd` s.t. `r(z) = 0` from the direct
 /// solution's layout; `None` if it does not converge within
@@ -254,6 +271,7 @@ pub(crate) fn refine(
     let mut lay = Layout::of(controls, h);
     let mut nu: Option<DVector<f64>> = None;
     let mut z = lay.unknowns();
+    let mut best: Option<Refined> = None;
     for it in 0..MAX_NEWTON {
         let p = lay.d.len();
         let m = z.len();
@@ -273,14 +291,21 @@ pub(crate) fn refine(
         };
         let stat = &g + j.transpose() * &nu0;
         let kkt = r.amax().max(stat.amax());
-        if r.amax() <= 1e-13 && stat.amax() <= 1e-9 {
-            lay.set(&z);
-            return Some(Refined {
-                phases: lay.phases(),
+        let here = || {
+            let mut l = lay.clone();
+            l.set(&z);
+            Refined {
+                phases: l.phases(),
                 nu: Vector4::new(nu0[0], nu0[1], nu0[2], nu0[3]),
                 kkt,
                 iterations: it,
-            });
+            }
+        };
+        if r.amax() <= END_TOL && stat.amax() <= KKT_TOL {
+            return Some(here());
+        }
+        if r.amax() <= CLOSE_TOL && best.as_ref().is_none_or(|b: &Refined| kkt < b.kkt) {
+            best = Some(here());
         }
         // B = ∂(Jᵀν)/∂z by central differences of the Jacobian.
         let e = 1e-4;
@@ -308,24 +333,16 @@ pub(crate) fn refine(
         if !dz.iter().chain(dnu.iter()).all(|v| v.is_finite()) {
             return None;
         }
-        // Keep durations ≥ 0 and free values in [−1, 1]; cap the step.
-        let mut alpha = 1.0f64;
-        let cap = 0.25 / dz.amax().max(1e-300);
-        alpha = alpha.min(cap);
+        // A projected step, capped: durations that would turn negative
+        // leave (0), free values beyond ±1 saturate.
+        let alpha = (0.25 / dz.amax().max(1e-300)).min(1.0);
+        z += alpha * &dz;
         for k in 0..p {
-            if dz[k] < 0.0 {
-                alpha = alpha.min(-z[k] / dz[k]);
-            }
+            z[k] = z[k].max(0.0);
         }
         for k in p..m {
-            if dz[k] > 0.0 {
-                alpha = alpha.min((1.0 - z[k]) / dz[k]);
-            } else if dz[k] < 0.0 {
-                alpha = alpha.min((-1.0 - z[k]) / dz[k]);
-            }
+            z[k] = z[k].clamp(-1.0, 1.0);
         }
-        let alpha = alpha.max(0.0);
-        z += alpha * &dz;
         nu = Some(&nu0 + alpha * &dnu);
         // Phases driven to zero length leave; free values at ±1 saturate.
         lay.set(&z);
@@ -355,7 +372,42 @@ pub(crate) fn refine(
             return None;
         }
     }
-    None
+    let mut b = best.filter(|b| b.kkt <= KKT_ACCEPT)?;
+    close(&q0, goal, &mut b.phases).then_some(b)
+}
+
+/// Min-norm Gauss–Newton on the durations of `phases` until the end
+/// condition holds to [`END_TOL`] (at most 8 steps); `false` if it does not.
+fn close(q0: &Vector4<f64>, goal: &TrailerPose, phases: &mut [Phase]) -> bool {
+    let lay = Layout {
+        ctl: phases
+            .iter()
+            .map(|p| [Ctl::Bang(p.u1), Ctl::Bang(p.u2)])
+            .collect(),
+        d: phases.iter().map(|p| p.duration).collect(),
+    };
+    let mut z = lay.unknowns();
+    for _ in 0..8 {
+        let r = residual(q0, goal, &lay, &z);
+        if r.amax() <= END_TOL {
+            for (p, d) in phases.iter_mut().zip(z.iter()) {
+                p.duration = *d;
+            }
+            return true;
+        }
+        let j = jacobian(q0, goal, &lay, &z, 1e-6);
+        let Ok(dz) = j
+            .svd(true, true)
+            .solve(&DVector::from_column_slice((-r).as_slice()), 1e-13)
+        else {
+            return false;
+        };
+        z += dz;
+        if z.iter().any(|d| *d < 0.0) {
+            return false;
+        }
+    }
+    false
 }
 
 /// The checks of the maximum principle along the refined answer.

@@ -236,11 +236,15 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
         cases.push((format!("random {i}"), q0, q1));
     }
     println!(
-        "\nTime-optimal, l_r = 0, l_t = 1, |u₁|, |u₂| ≤ 1 (direct method, 24 intervals): the paper's l_r = 0 examples scaled to l_t = 1, and {m} random queries (seed {seed}, goals as drawn):\n"
+        "\nTime-optimal, l_r = 0, l_t = 1, |u₁|, |u₂| ≤ 1 (direct method on 24 intervals, then Newton on the switching structure): the paper's l_r = 0 examples scaled to l_t = 1, and {m} random queries (seed {seed}, goals as drawn):\n"
     );
-    println!("| case | T | lower bound | SR at abs(u)∞ ≤ 1 | structure | signs | H spread |");
-    println!("|---|---|---|---|---|---|---|");
-    let (mut ok, mut ratios, mut spreads, mut ms, mut signs) = (0, vec![], vec![], vec![], (0, 0));
+    println!(
+        "| case | T | direct T | bound (elementary) | SR at abs(u)∞ ≤ 1 | structure | H spread | signs | Newton |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let (mut ok, mut refined, mut ratios, mut gains, mut spreads, mut ms, mut signs, mut its) =
+        (0, 0, vec![], vec![], vec![], vec![], (0, 0), vec![]);
+    let mut over_bound = vec![];
     for (k, (name, q0, q1)) in cases.iter().enumerate() {
         let t = Instant::now();
         let r = time_optimal(q0, q1, &TimeOptimalOptions::default());
@@ -249,34 +253,54 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
             Ok(r) if r.error <= TARGET_ERROR => {
                 ok += 1;
                 ratios.push(r.time / r.sr_time);
-                spreads.push(r.pontryagin.hamiltonian_spread);
-                signs.0 += r.pontryagin.sign_agreement.0;
-                signs.1 += r.pontryagin.sign_agreement.1;
-                if k < cases.len() - m || k < cases.len() - m + 5 {
+                gains.push(r.time / r.direct_time);
+                over_bound.push(r.time / r.lower_bound);
+                let el = hitch_planner::time_optimal::elementary_lower_bound(q0, q1);
+                let (spread, sg) = match &r.check {
+                    Some(c) => {
+                        refined += 1;
+                        spreads.push(c.hamiltonian_spread);
+                        its.push(r.newton_iterations as f64);
+                        signs.0 += c.sign_agreement.0;
+                        signs.1 += c.sign_agreement.1;
+                        (
+                            format!("{:.1e}", c.hamiltonian_spread),
+                            format!("{}/{}", c.sign_agreement.0, c.sign_agreement.1),
+                        )
+                    }
+                    None => ("not refined".to_string(), String::new()),
+                };
+                if k < cases.len() - m || k < cases.len() - m + 8 {
                     println!(
-                        "| {name} | {:.4} | {:.4} | {:.4} | {} | {}/{} | {:.2} |",
+                        "| {name} | {:.6} | {:.6} | {:.4} ({:.4}) | {:.4} | {} | {spread} | {sg} | {} |",
                         r.time,
+                        r.direct_time,
                         r.lower_bound,
+                        el,
                         r.sr_time,
-                        r.structure_text(),
-                        r.pontryagin.sign_agreement.0,
-                        r.pontryagin.sign_agreement.1,
-                        r.pontryagin.hamiltonian_spread
+                        r.word,
+                        r.newton_iterations
                     );
                 }
             }
-            Ok(r) => println!("| {name} | ✗ error {:.1e} | | | | | |", r.error),
-            Err(e) => println!("| {name} | ✗ {e} | | | | | |"),
+            Ok(r) => println!("| {name} | ✗ error {:.1e} | | | | | | | |", r.error),
+            Err(e) => println!("| {name} | ✗ {e} | | | | | | | |"),
         }
     }
     println!(
-        "\n{ok}/{} reached ε ≤ 1e-9; T / SR time: median {:.3}, max {:.3}; switching signs {}/{} agree; H spread median {:.2}; ms per query median / p90 / worst {:.0} / {:.0} / {:.0}",
+        "\n{ok}/{} reached ε ≤ 1e-9, {refined} refined; T / direct T median {:.4} (max {:.4}); T / SR time median {:.3} (max {:.3}); T / bound median {:.3} (min {:.3}); refined H spread median {:.1e}, max {:.1e}; switching signs {}/{} agree; Newton iterations median {:.0}; ms per query median / p90 / worst {:.0} / {:.0} / {:.0}",
         cases.len(),
+        quantile(&mut gains.clone(), 0.5),
+        quantile(&mut gains, 1.0),
         quantile(&mut ratios.clone(), 0.5),
         quantile(&mut ratios, 1.0),
+        quantile(&mut over_bound.clone(), 0.5),
+        quantile(&mut over_bound, 0.0),
+        quantile(&mut spreads.clone(), 0.5),
+        quantile(&mut spreads, 1.0),
         signs.0,
         signs.1,
-        quantile(&mut spreads, 0.5),
+        quantile(&mut its, 0.5),
         quantile(&mut ms.clone(), 0.5),
         quantile(&mut ms.clone(), 0.9),
         quantile(&mut ms, 1.0),

@@ -285,6 +285,15 @@ fn round(
     Ok(Ok(law))
 }
 
+/// `max(|p₁|, |p₂|, |p₃|^½, |p₄|^⅓)` of Engel coordinates (weights 1, 1,
+/// 2, 3).
+pub fn homogeneous_norm(p: &nalgebra::Vector4<f64>) -> f64 {
+    p[0].abs()
+        .max(p[1].abs())
+        .max(p[2].abs().sqrt())
+        .max(p[3].abs().cbrt())
+}
+
 fn finite_law(law: &SteerLaw) -> bool {
     law.waves().iter().all(|w| {
         [w.c1, w.c2, w.a, w.b, w.duration]
@@ -327,6 +336,16 @@ pub fn steer(
     let mut law = SteerLaw::default();
     let mut q = query.start;
     let mut err = query.error_of(&q);
+    // The chart methods contract the homogeneous norm of the privileged
+    // chart at the goal, not the max-norm error (docs/math/steering.md,
+    // "l_r > 0 with φ_goal ≠ 0"): a round is kept when either decreases.
+    let frame = PrivilegedFrame::new(&query.robot, &query.goal).ok();
+    let hom = |q: &TrailerPose| {
+        frame
+            .as_ref()
+            .map_or(f64::NAN, |f| homogeneous_norm(&f.to_engel(q)))
+    };
+    let mut h = hom(&q);
     let mut history = vec![];
     let stop = loop {
         if err <= opts.tolerance {
@@ -347,12 +366,14 @@ pub fn steer(
             Err(_) => break SteerStop::Failed,
         };
         let e = query.error_of(&reached);
-        if !(e.is_finite() && e < err) {
+        let hr = hom(&reached);
+        if !(e.is_finite() && (e < err || hr < h)) {
             break SteerStop::Diverged;
         }
         law.extend(&step);
         q = reached;
         err = e;
+        h = hr;
         history.push(e);
     };
     let (reached, phi_violation) = if law.is_empty() {

@@ -78,4 +78,51 @@ fn time_optimal_controls_resimulate_to_the_goal() {
     assert!(end.error_to(&pose(&v["goal"])) <= 1e-9);
     assert!(v["time"].as_f64().unwrap() >= v["lower_bound"].as_f64().unwrap());
     assert!(u.iter().all(|u| u.0.abs() <= 1.0 && u.1.abs() <= 1.0));
+    // The answer's phases (refined or not), re-simulated, end at the goal
+    // and take the reported time.
+    let phases = v["phases"].as_array().unwrap();
+    let d: Vec<f64> = phases
+        .iter()
+        .map(|p| p["duration"].as_f64().unwrap())
+        .collect();
+    let u: Vec<(f64, f64)> = phases
+        .iter()
+        .map(|p| (p["u1"].as_f64().unwrap(), p["u2"].as_f64().unwrap()))
+        .collect();
+    let end = TrailerRobot::new(0.0, 1.0)
+        .unwrap()
+        .simulate_with(
+            TrailerPose::new(0.0, 0.0, 0.0, 0.0),
+            &ControlTable::piecewise_constant(&d, &u).unwrap(),
+            &SimOptions::default().with_tolerance(1e-13),
+        )
+        .unwrap()
+        .end();
+    assert!(end.error_to(&pose(&v["goal"])) <= 1e-9);
+    let t: f64 = d.iter().sum();
+    assert!((t - v["time"].as_f64().unwrap()).abs() <= 1e-12 * (1.0 + t));
+    assert!(t <= v["direct_time"].as_f64().unwrap() * (1.0 + 1e-9));
+    assert!(v["refined"].is_boolean() && v["word"].as_str().unwrap().starts_with("u1: "));
+}
+
+#[test]
+fn plan_steer_flag_is_checked() {
+    let out = Command::new(env!("CARGO_BIN_EXE_hitch"))
+        .args([
+            "plan",
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/scenarios/trailer_corridor.toml"
+            ),
+            "--steer",
+            "exact",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--steer") && err.contains("piecewise"),
+        "{err}"
+    );
 }

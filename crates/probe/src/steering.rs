@@ -245,6 +245,7 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
     let (mut ok, mut refined, mut ratios, mut gains, mut spreads, mut ms, mut signs, mut its) =
         (0, 0, vec![], vec![], vec![], vec![], (0, 0), vec![]);
     let mut over_bound = vec![];
+    let mut extremal = 0;
     for (k, (name, q0, q1)) in cases.iter().enumerate() {
         let t = Instant::now();
         let r = time_optimal(q0, q1, &TimeOptimalOptions::default());
@@ -259,6 +260,9 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
                 let (spread, sg) = match &r.check {
                     Some(c) => {
                         refined += 1;
+                        if c.minimum_gap <= 1e-6 {
+                            extremal += 1;
+                        }
                         spreads.push(c.hamiltonian_spread);
                         its.push(r.newton_iterations as f64);
                         signs.0 += c.sign_agreement.0;
@@ -288,7 +292,7 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
         }
     }
     println!(
-        "\n{ok}/{} reached ε ≤ 1e-9, {refined} refined; T / direct T median {:.4} (max {:.4}); T / SR time median {:.3} (max {:.3}); T / bound median {:.3} (min {:.3}); refined H spread median {:.1e}, max {:.1e}; switching signs {}/{} agree; Newton iterations median {:.0}; ms per query median / p90 / worst {:.0} / {:.0} / {:.0}",
+        "\n{ok}/{} reached ε ≤ 1e-9, {refined} refined, {extremal} of them Pontryagin extremals (minimum-condition gap ≤ 1e-6); T / direct T median {:.4} (max {:.4}); T / SR time median {:.3} (max {:.3}); T / bound median {:.3} (min {:.3}); refined H spread median {:.1e}, max {:.1e}; switching signs {}/{} agree; Newton iterations median {:.0}; ms per query median / p90 / worst {:.0} / {:.0} / {:.0}",
         cases.len(),
         quantile(&mut gains.clone(), 0.5),
         quantile(&mut gains, 1.0),

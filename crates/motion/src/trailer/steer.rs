@@ -222,3 +222,57 @@ pub(crate) fn exact_steer(
     check_motion(world, rig, *a, &m, margin)?;
     Some(m)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hitch_trailer::TrailerRobot;
+    use hitch_world::Footprint;
+
+    fn rig(l_r: f64, steering: Steering) -> Rig {
+        let fp = Footprint::Disk { radius: 0.3 };
+        Rig {
+            robot: TrailerRobot::new(l_r, 2.0).unwrap(),
+            body: fp,
+            trailer: fp,
+            // Wide: the piecewise loops swing the joint (a tighter limit
+            // makes laumond_motions refuse the query, as it should).
+            phi_max: 3.1,
+            steering,
+        }
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for s in Steering::ALL {
+            assert_eq!(Steering::from_name(s.name()), Some(*s));
+        }
+        assert_eq!(Steering::from_name("exact"), None);
+        assert_eq!(Steering::default(), Steering::Sr);
+    }
+
+    /// Both Laumond methods, as motions (the sinusoids through the hold and
+    /// its correcting rounds), end within 1e-9 of the goal on an
+    /// independent re-simulation of the motions.
+    #[test]
+    fn laumond_motions_reach_the_goal() {
+        for (l_r, s) in [
+            (0.0, Steering::Piecewise),
+            (0.0, Steering::Sinusoidal),
+            (1.0, Steering::Piecewise),
+        ] {
+            let r = rig(l_r, s);
+            let a = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
+            let b = if l_r > 0.0 {
+                TrailerPose::new(0.1, 0.05, 0.05, 0.1)
+            } else {
+                TrailerPose::new(0.3, 0.1, 0.1, -0.1)
+            };
+            let m = laumond_motions(&r, s.laumond().unwrap(), &a, &b)
+                .unwrap_or_else(|| panic!("{s:?} l_r = {l_r}"));
+            assert!(m.iter().all(|x| matches!(x, Motion::Constant { .. })));
+            let end = simulate(&r, a, &m).unwrap().end();
+            assert!(end.error_to(&b) <= 1e-9, "{s:?}: {}", end.error_to(&b));
+        }
+    }
+}

@@ -5,29 +5,52 @@
 //! **Direct method**: `N` equal intervals of piecewise-constant controls
 //! `u_k = sin s_k` (the box built in) on a final time `T`; for a fixed `T`
 //! the end condition is solved by Levenberg–Marquardt
-//! ([`hitch_core::lm`], the workspace's one damped solver: the problem is
-//! 4 equations in `2N` unknowns, which LM's damping handles without an NLP
-//! crate), and `T` is bisected between a lower bound and the feasible time
-//! of hitch's exact sub-Riemannian plan reparametrized to `|u|∞ = 1`. The
-//! model integrates `x, y, θ` in closed form and `φ` by RK4; the last
-//! feasible controls are then polished on the true simulator
-//! (`rtol = atol = 1e-12`) so that the goal is reached with `ε ≤ 1e-9`.
+//! ([`hitch_core::lm`], the workspace's one damped solver: 4 equations in
+//! `2N` unknowns), and `T` is bisected between the lower bound and the
+//! feasible time of hitch's exact sub-Riemannian plan reparametrized to
+//! `|u|∞ = 1`. The model is the closed-form flow of a constant control
+//! (`x, y, θ` an arc, `φ` by the linear form of its Riccati equation;
+//! exact up to rounding), and the controls are polished on the true
+//! simulator (`rtol = atol = 1e-12`).
 //!
-//! **Checks** on the result ([`Pontryagin`]): the end multiplier `ν` of the
-//! KKT conditions (least squares on the stationarity in the free
-//! controls and in `T`), the switching function `σ_{k,i} = ν·∂q(T)/∂u_{k,i}`
-//! against the saturated controls (`u = +1` needs `σ ≤ 0`), and the
-//! Hamiltonian `H_k = ν·∂q(T)/∂h_k` of every interval (constant, `= −1`
-//! with this normalization, at an extremal).
+//! **Refinement on the switching structure**: the direct solution becomes
+//! phases (bangs `±1`, switches placed inside the intervals that straddle
+//! them, interior runs as free values); the phase durations (switching
+//! times, `T = Σ dⱼ` free) and the free values are solved by Newton on the
+//! KKT system of `min T` s.t. `q(T) = goal` (at most 60 iterations, a
+//! count). Where the result violates the minimum condition, the offending
+//! stretch is flipped and refined again (at most [`STRUCTURE_ROUNDS`]).
+//! The refined phases are the answer ([`TimeOptimal::phases`],
+//! [`TimeOptimal::word`] e.g. `u1: B+ B- B+; u2: B- B+ B- B+`) when they
+//! reach the goal within `1e-9` on the true simulator.
 //!
-//! **Lower bound** ([`lower_bound`]): `|u₁| ≤ 1` bounds the speed of the
-//! robot's reference point, `|u₂| ≤ 1` its turning rate and, with
-//! `l_t = 1`, `|ψ̇| = |u₁ sin φ| ≤ 1` the trailer's: `T ≥ max(|Δp|,
-//! |Δθ|, |Δψ|)` (`docs/math/time-optimal.md`).
+//! **Checks**: on the direct solution ([`Pontryagin`], per interval) and
+//! along the refined phases ([`RefinedCheck`]): the costate from the end
+//! multiplier, the Hamiltonian (constant `−1`), the minimum condition, the
+//! switching signs, `|hᵢ|` on interior arcs.
 //!
-//! Not done: the refinement by shooting on the bang/singular structure
-//! (switching times as unknowns); [`TimeOptimal::structure`] reports the
-//! structure of the direct solution.
+//! **Lower bound** ([`lower_bound`]): `max(|Δp|, |Δθ|, d_SE(2))`, with
+//! `d_SE(2)` the sub-Riemannian distance (`α = 1`) between the trailer's
+//! axle poses ([`trailer_distance`]): the trailer is a unicycle with
+//! `v² + ω² = u₁² ≤ 1` (`docs/math/time-optimal.md`).
+//!
+//! ## Example
+//!
+//! ```
+//! use hitch_planner::time_optimal::{TimeOptimalOptions, lower_bound, time_optimal};
+//! use hitch_trailer::TrailerPose;
+//!
+//! let (a, b) = (
+//!     TrailerPose::new(0.0, 0.0, 0.0, 0.0),
+//!     TrailerPose::new(0.5, 0.3, 0.4, -0.2),
+//! );
+//! let r = time_optimal(&a, &b, &TimeOptimalOptions::default())?;
+//! assert!(r.error <= 1e-9 && r.time >= lower_bound(&a, &b));
+//! if let Some(c) = &r.check {
+//!     assert!(c.hamiltonian_spread < 1e-6);
+//! }
+//! # Ok::<(), hitch_planner::PlannerError>(())
+//! ```
 
 use hitch_core::lm::{self, FnProblem, Options, Scaling};
 use hitch_trailer::{ControlLaw, ControlTable, SimOptions, TrailerPose, TrailerRobot};
@@ -245,6 +268,10 @@ pub fn lower_bound(start: &TrailerPose, goal: &TrailerPose) -> f64 {
         None => e,
     }
 }
+
+/// Rounds of structure correction after the first refinement (module
+/// docs).
+pub const STRUCTURE_ROUNDS: usize = 3;
 
 /// Most intervals [`time_optimal`] accepts.
 pub const MAX_INTERVALS: usize = 400;
@@ -602,13 +629,28 @@ pub fn time_optimal(
     // The refinement on the structure, kept when it reaches the goal on
     // the true simulator and is not slower than the direct answer.
     let mut answer = (direct.clone(), simulate(&direct)?, false, 0, None);
-    if let Some(r) = refine::refine(start, goal, &controls, h[0]) {
+    let mut next = refine::refine(start, goal, &controls, h[0]);
+    let mut its = 0;
+    // Where the refined phases violate the minimum condition the structure
+    // is wrong there: flip those stretches and refine again (at most
+    // STRUCTURE_ROUNDS times), keeping the fastest answer that reaches the goal.
+    for _ in 0..=STRUCTURE_ROUNDS {
+        let Some(r) = next.take() else { break };
+        its += r.iterations;
         let reached = simulate(&r.phases)?;
         let tr: f64 = r.phases.iter().map(|p| p.duration).sum();
-        if reached.error_to(goal) <= TARGET_ERROR && tr <= t * (1.0 + 1e-9) {
-            let check = refine::check(start, &r.phases, &r.nu, r.kkt);
-            answer = (r.phases, reached, true, r.iterations, Some(check));
+        let best_t: f64 = answer.0.iter().map(|p| p.duration).sum();
+        if !(reached.error_to(goal) <= TARGET_ERROR && tr <= best_t * (1.0 + 1e-9)) {
+            break;
         }
+        let check = refine::check(start, &r.phases, &r.nu, r.kkt);
+        let gap = check.minimum_gap;
+        let flipped = refine::flip_violations(&r.phases, &check);
+        answer = (r.phases, reached, true, its, Some(check));
+        if gap <= 1e-6 {
+            break;
+        }
+        next = refine::refine_phases(start, goal, &flipped);
     }
     let (phases, reached, refined, newton_iterations, check) = answer;
     let time: f64 = phases.iter().map(|p| p.duration).sum();

@@ -267,8 +267,73 @@ pub(crate) fn refine(
     controls: &[(f64, f64)],
     h: f64,
 ) -> Option<Refined> {
+    newton(start, goal, Layout::of(controls, h))
+}
+
+/// The phases with every stretch where the minimum condition fails
+/// (a saturated `uᵢ` with `uᵢhᵢ > 0` at the check's samples) turned into a
+/// phase of the opposite bang: the start of a new refinement.
+pub(crate) fn flip_violations(phases: &[Phase], check: &RefinedCheck) -> Vec<Phase> {
+    const SAMPLES: usize = 8;
+    let mut out = vec![];
+    for (j, p) in phases.iter().enumerate() {
+        let smp = &check.switching[j * SAMPLES..(j + 1) * SAMPLES];
+        let bad = |s: &(f64, f64, f64)| {
+            let v1 = p.u1.abs() >= 1.0 - SAT && p.u1 * s.1 > 1e-6;
+            let v2 = p.u2.abs() >= 1.0 - SAT && p.u2 * s.2 > 1e-6;
+            (v1, v2)
+        };
+        let idx: Vec<usize> = (0..SAMPLES)
+            .filter(|&k| {
+                let b = bad(&smp[k]);
+                b.0 || b.1
+            })
+            .collect();
+        let (Some(&a), Some(&b)) = (idx.first(), idx.last()) else {
+            out.push(*p);
+            continue;
+        };
+        let (f1, f2) = idx.iter().fold((false, false), |acc, &k| {
+            let b = bad(&smp[k]);
+            (acc.0 || b.0, acc.1 || b.1)
+        });
+        let (ta, tb) = (
+            p.duration * a as f64 / SAMPLES as f64,
+            p.duration * (b + 1) as f64 / SAMPLES as f64,
+        );
+        out.push(Phase { duration: ta, ..*p });
+        out.push(Phase {
+            duration: tb - ta,
+            u1: if f1 { -p.u1 } else { p.u1 },
+            u2: if f2 { -p.u2 } else { p.u2 },
+        });
+        out.push(Phase {
+            duration: p.duration - tb,
+            ..*p
+        });
+    }
+    out
+}
+
+/// [`refine`] from phases (e.g. [`flip_violations`]).
+pub(crate) fn refine_phases(
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    phases: &[Phase],
+) -> Option<Refined> {
+    let mut lay = Layout {
+        ctl: phases
+            .iter()
+            .map(|p| [classify(p.u1), classify(p.u2)])
+            .collect(),
+        d: phases.iter().map(|p| p.duration).collect(),
+    };
+    lay.merge();
+    newton(start, goal, lay)
+}
+
+fn newton(start: &TrailerPose, goal: &TrailerPose, mut lay: Layout) -> Option<Refined> {
     let q0 = start.to_vector();
-    let mut lay = Layout::of(controls, h);
     let mut nu: Option<DVector<f64>> = None;
     let mut z = lay.unknowns();
     let mut best: Option<Refined> = None;

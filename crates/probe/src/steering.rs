@@ -312,6 +312,11 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Per problem: `Some((cost, cusps))` when solved.
+type Runs = Vec<Option<(f64, usize)>>;
+/// (steering index, runs, ms per run).
+type FamilyRuns = (usize, Runs, Vec<f64>);
+
 /// `hitch-probe steering families`: the trailer problems of
 /// `scenarios/families` (the first `--limit N` trailer problems of each
 /// family, default 6; `--family F` for one), each planned by the trailer
@@ -372,14 +377,14 @@ fn families(args: &[String]) -> anyhow::Result<()> {
     );
     println!("|---|---|---|---|---|---|---|---|");
     // (family, steering) → per problem: Some((cost, cusps)) and ms.
-    let mut all: Vec<(usize, Vec<Option<(f64, usize)>>, Vec<f64>)> = vec![];
+    let mut all: Vec<FamilyRuns> = vec![];
     for fam in &fams {
         let files: Vec<_> = hitch_scenarios::files(&root, fam)?
             .into_iter()
             .filter(|f| f.to_string_lossy().contains("trailer"))
             .take(limit)
             .collect();
-        let mut per: Vec<(Vec<Option<(f64, usize)>>, Vec<f64>)> =
+        let mut per: Vec<(Runs, Vec<f64>)> =
             vec![(vec![], vec![]); Steering::ALL.len()];
         for file in &files {
             let sc = Scenario::from_file(file)?;
@@ -440,7 +445,7 @@ fn families(args: &[String]) -> anyhow::Result<()> {
     }
     println!();
     for (k, s) in Steering::ALL.iter().enumerate() {
-        let rows: Vec<&(usize, Vec<Option<(f64, usize)>>, Vec<f64>)> =
+        let rows: Vec<&FamilyRuns> =
             all.iter().filter(|r| r.0 == k).collect();
         let sr: Vec<&Option<(f64, usize)>> = all
             .iter()

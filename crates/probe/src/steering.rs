@@ -384,8 +384,7 @@ fn families(args: &[String]) -> anyhow::Result<()> {
             .filter(|f| f.to_string_lossy().contains("trailer"))
             .take(limit)
             .collect();
-        let mut per: Vec<(Runs, Vec<f64>)> =
-            vec![(vec![], vec![]); Steering::ALL.len()];
+        let mut per: Vec<(Runs, Vec<f64>)> = vec![(vec![], vec![]); Steering::ALL.len()];
         for file in &files {
             let sc = Scenario::from_file(file)?;
             if !matches!(sc.vehicle, Vehicle::Trailer { .. }) {
@@ -445,8 +444,7 @@ fn families(args: &[String]) -> anyhow::Result<()> {
     }
     println!();
     for (k, s) in Steering::ALL.iter().enumerate() {
-        let rows: Vec<&FamilyRuns> =
-            all.iter().filter(|r| r.0 == k).collect();
+        let rows: Vec<&FamilyRuns> = all.iter().filter(|r| r.0 == k).collect();
         let sr: Vec<&Option<(f64, usize)>> = all
             .iter()
             .filter(|r| r.0 == 0)

@@ -19,6 +19,30 @@
 //!
 //! Later layers (the car models, the Engel group, the trailer, the planner)
 //! are added here as they land; see `docs/ARCHITECTURE.md`.
+//!
+//! ## Figures
+//!
+//! Every figure is drawn by one module, [`hitch_core::draw::Scene`] (a
+//! title, a legend, axes in metres, a scale bar, start green and goal red,
+//! both labelled); `hitch … --svg FILE --png FILE` writes it. A car parking
+//! between two parked cars (forward blue, reverse orange), planned by
+//! [`motion::plan`]:
+//!
+//! ```sh
+//! hitch plan scenarios/parallel_parking.toml --svg docs/figures/plan.svg
+//! ```
+//!
+#![doc = include_str!("../docs/figures/plan.svg")]
+//!
+//! Exact parking of the robot with a trailer ([`planner::plan`]): the
+//! robot's path (blue), the trailer axle's (orange), robot and trailer at
+//! seven poses:
+//!
+//! ```sh
+//! hitch park --lr 1 --lt 4 --from 0,0,0,pi/3 --to -1,1,pi/2,0 --svg docs/figures/park.svg
+//! ```
+//!
+#![doc = include_str!("../docs/figures/park.svg")]
 
 pub use hitch_car as car;
 pub use hitch_elliptic as elliptic;

@@ -348,3 +348,208 @@ fn every_help_has_an_example() {
         assert!(h.contains(unit), "{unit}: {h}");
     }
 }
+
+/// The rows of a JSON trajectory as numbers (non-finite strings as such).
+fn rows_of(v: &Value) -> Vec<Vec<f64>> {
+    v["trajectory"]["rows"]
+        .as_array()
+        .expect("rows")
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .expect("row")
+                .iter()
+                .map(|x| match x {
+                    Value::String(s) => s.parse().expect("inf or nan"),
+                    x => x.as_f64().expect("a number"),
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn indices(v: &Value, key: &str) -> Vec<usize> {
+    v["trajectory"][key]
+        .as_array()
+        .expect(key)
+        .iter()
+        .filter_map(Value::as_u64)
+        .map(|i| i as usize)
+        .collect()
+}
+
+/// `--dt`: rows at multiples of dt in time except at breakpoints, the
+/// cusps kept at rest, the schema's `dt`, and the car's sampled controls
+/// (speed with the row's acceleration, curvature) re-integrated by RK4
+/// from each row reproduce the next row (within the profile's bound
+/// a_max Δt²/4, default a_max = 0.5) and the path's end.
+#[test]
+fn dt_rows_are_a_fixed_time_step_and_reintegrate() {
+    let dt = 0.15;
+    let to = ["-1,2,pi/3", "0.5,-0.3,2.5", "2,1,0"];
+    let mut worst: f64 = 0.0;
+    for goal in to {
+        let v = json_of(
+            "reeds-shepp",
+            &[
+                "--to", goal, "--ds", "0.3", "--dt", "0.15", "--v-max", "0.8",
+            ],
+        );
+        let tr = &v["trajectory"];
+        assert_eq!(tr["dt"].as_f64(), Some(dt));
+        let rows = rows_of(&v);
+        let bp = indices(&v, "breakpoints");
+        let (t_col, v_col, a_col) = (6, 7, 8);
+        for (i, r) in rows.iter().enumerate() {
+            if !bp.contains(&i) {
+                let k = (r[t_col] / dt).round();
+                assert!(
+                    (r[t_col] - k * dt).abs() < 1e-9,
+                    "{goal}: row {i} t = {}",
+                    r[t_col]
+                );
+            }
+        }
+        for &c in &indices(&v, "cusps") {
+            assert!(rows[c][v_col] == 0.0 && rows[c - 1][v_col] == 0.0, "{goal}");
+        }
+        for w in rows.windows(2) {
+            let (p, q) = (&w[0], &w[1]);
+            let h_all = q[t_col] - p[t_col];
+            assert!(h_all >= 0.0 && h_all <= dt * (1.0 + 1e-9), "{goal}");
+            let n = 32;
+            let h = h_all / f64::from(n);
+            let f = |tau: f64, z: [f64; 3]| {
+                let sp = p[v_col] + p[a_col] * tau;
+                [sp * z[2].cos(), sp * z[2].sin(), sp * p[4]]
+            };
+            let mut z = [p[1], p[2], p[3]];
+            for j in 0..n {
+                let tau = f64::from(j) * h;
+                let k1 = f(tau, z);
+                let k2 = f(
+                    tau + h / 2.0,
+                    std::array::from_fn(|c| z[c] + h / 2.0 * k1[c]),
+                );
+                let k3 = f(
+                    tau + h / 2.0,
+                    std::array::from_fn(|c| z[c] + h / 2.0 * k2[c]),
+                );
+                let k4 = f(tau + h, std::array::from_fn(|c| z[c] + h * k3[c]));
+                z = std::array::from_fn(|c| {
+                    z[c] + h / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c])
+                });
+            }
+            // Within the bound of the rows' speed profile, a_max Δt²/4 of
+            // arc length (`docs/output.md`), times 1 + |κ| for the heading.
+            assert!(
+                (p[v_col] + p[a_col] * h_all - q[v_col]).abs() < 1e-9,
+                "{goal}"
+            );
+            let err = (z[0] - q[1]).hypot(z[1] - q[2]) + (z[2] - q[3]).abs();
+            let bound = 0.5 * h_all * h_all / 4.0 * (1.0 + p[4].abs()) + 1e-9;
+            assert!(
+                err <= bound,
+                "{goal}: re-integration error {err} > {bound} at t = {}",
+                p[t_col]
+            );
+            worst = worst.max(err);
+        }
+        let end = &v["path"]["end"];
+        let last = rows.last().expect("rows");
+        for (k, c) in [("x", 1), ("y", 2), ("theta", 3)] {
+            assert!(
+                (end[k].as_f64().expect(k) - last[c]).abs() < 1e-12,
+                "{goal}"
+            );
+        }
+        // The CSV has the same rows.
+        let csv = run(&[
+            "reeds-shepp",
+            "--to",
+            goal,
+            "--ds",
+            "0.3",
+            "--dt",
+            "0.15",
+            "--v-max",
+            "0.8",
+            "--format",
+            "csv",
+        ]);
+        assert_eq!(csv.lines().count(), rows.len() + 1, "{goal}");
+    }
+    println!("worst re-integration error between --dt rows: {worst:.2e}");
+    // A trailer plan (park): the same time grid, the robot's cusps at rest.
+    let pk = json_of(
+        "park",
+        &[
+            "--lr",
+            "1",
+            "--lt",
+            "4",
+            "--from",
+            "0,0,0,0.3",
+            "--to",
+            "-1,0.5,0.4,0",
+            "--ds",
+            "0.02",
+            "--dt",
+            "0.1",
+        ],
+    );
+    let rows = rows_of(&pk);
+    let bp = indices(&pk, "breakpoints");
+    assert!(rows.len() > 10);
+    for (i, r) in rows.iter().enumerate() {
+        if !bp.contains(&i) {
+            assert!(
+                (r[6] / 0.1 - (r[6] / 0.1).round()).abs() < 1e-9,
+                "park row {i}"
+            );
+        }
+        assert_eq!(r.len(), 13);
+    }
+    let dur = pk["trajectory"]["duration"].as_f64().expect("duration");
+    assert!((rows.last().expect("rows")[6] - dur).abs() < 1e-12);
+    // A bad step is a typed error naming the flag.
+    let out = Command::new(env!("CARGO_BIN_EXE_hitch"))
+        .args(["reeds-shepp", "--to", "1,1,0", "--dt", "-1", "--json"])
+        .output()
+        .expect("run hitch");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--dt -1") && err.contains("dt = -1"), "{err}");
+}
+
+/// `park --dense`: the dense tables at `--dense-dt`, or (until hitch/2) at
+/// a `--dt` of at most 1e-3 given without it.
+#[test]
+fn park_dense_step_flags() {
+    let base = [
+        "repark",
+        "--lr",
+        "0",
+        "--lt",
+        "2",
+        "--from-phi",
+        "pi/4",
+        "--to-phi",
+        "pi/2",
+        "--dense",
+    ];
+    let len = |extra: &[&str]| {
+        let v = json_of(&base[0..1].concat(), &[&base[1..], extra].concat());
+        v["path"].as_array().map_or(0, Vec::len)
+    };
+    let fine = len(&["--dense-dt", "5e-4"]);
+    let default = len(&[]);
+    let legacy = len(&["--dt", "5e-4"]);
+    assert!(fine > default * 3 / 2, "{fine} vs {default}");
+    assert_eq!(legacy, fine);
+    let out = Command::new(env!("CARGO_BIN_EXE_hitch"))
+        .args([&base[..], &["--dense-dt", "0.1", "--json"]].concat())
+        .output()
+        .expect("run hitch");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--dense-dt 0.1"));
+}

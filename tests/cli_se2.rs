@@ -32,13 +32,20 @@ fn num(v: &serde_json::Value, key: &str) -> f64 {
 }
 
 fn end_error(v: &serde_json::Value, q: [f64; 3]) -> f64 {
-    let e: Vec<f64> = v["end"]
+    // `end` is a pose object like every pose of the schema; the legacy
+    // array `legacy_end` (kept for hitch/1) says the same.
+    let e = [
+        num(&v["end"], "x"),
+        num(&v["end"], "y"),
+        num(&v["end"], "theta"),
+    ];
+    let legacy: Vec<f64> = v["legacy_end"]
         .as_array()
-        .expect("end is an array")
+        .expect("legacy_end is an array")
         .iter()
         .map(|x| x.as_f64().expect("number"))
         .collect();
-    assert_eq!(e.len(), 3);
+    assert_eq!(legacy, e);
     let dth = hitch::se2::wrap_pi(e[2] - q[2]);
     (e[0] - q[0]).abs().max((e[1] - q[1]).abs()).max(dth.abs())
 }

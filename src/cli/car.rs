@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::PathBuf;
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use hitch_car::reeds_shepp::Cost;
 use hitch_car::{Gear, Model, Path, Pose, dubins, reeds_shepp, svg};
 
@@ -34,6 +34,10 @@ pub(crate) struct Args {
     /// Also write an SVG drawing of the path (start and goal cars, arcs, grid).
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
+    /// Also write the drawing as a PNG to FILE (the SVG rendered by resvg,
+    /// one pixel per SVG unit, on white).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) png: Option<PathBuf>,
     /// Print every candidate word (sorted by length), not only the shortest.
     #[arg(long)]
     pub(crate) all: bool,
@@ -102,9 +106,9 @@ fn report(
     best: &Path,
     all: &[Path],
 ) -> anyhow::Result<()> {
-    if let Some(file) = &args.svg {
+    if args.svg.is_some() || args.png.is_some() {
         let text = svg::path_svg(best, goal, title);
-        std::fs::write(file, text).with_context(|| format!("writing {}", file.display()))?;
+        crate::cli::figure::write(&text, args.svg.as_deref(), args.png.as_deref())?;
     }
     let format = args.traj.format(args.json);
     if format != Format::Text {

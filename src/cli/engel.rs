@@ -24,6 +24,10 @@ pub(crate) struct Args {
     /// Also write an SVG drawing (elastica in the plane, controls u1, u2).
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
+    /// Also write the drawing as a PNG to FILE (the SVG rendered by resvg,
+    /// one pixel per SVG unit, on white).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) png: Option<PathBuf>,
 }
 
 /// Run `hitch engel`.
@@ -143,8 +147,8 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
     {
         return Err(e.into());
     }
-    if let Some(path) = &args.svg {
-        std::fs::write(path, svg(&all)).with_context(|| format!("writing {}", path.display()))?;
+    if args.svg.is_some() || args.png.is_some() {
+        crate::cli::figure::write(&svg(&all), args.svg.as_deref(), args.png.as_deref())?;
     }
     Ok(())
 }

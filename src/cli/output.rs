@@ -33,6 +33,11 @@ pub(crate) struct TrajArgs {
     /// and cusps are always sampled).
     #[arg(long, default_value_t = 0.1, value_name = "METRES")]
     pub(crate) ds: f64,
+    /// Sample the trajectory at this fixed time step instead, seconds, of
+    /// the speed profile computed on the --ds grid (segment ends, cusps
+    /// and both ends are always sampled).
+    #[arg(long, value_name = "SECONDS")]
+    pub(crate) dt: Option<f64>,
     /// Largest forward speed of the speed profile, m/s.
     #[arg(long, default_value_t = 1.0, value_name = "M_PER_S")]
     pub(crate) v_max: f64,
@@ -73,10 +78,16 @@ impl TrajArgs {
         }
     }
 
-    /// Time-parametrize `tr` with the limits.
+    /// Time-parametrize `tr` with the limits, and resample it at `--dt`
+    /// if given.
     pub(crate) fn timed(&self, mut tr: Trajectory) -> anyhow::Result<Trajectory> {
         tr.time_parametrize(&self.limits())?;
-        Ok(tr)
+        match self.dt {
+            Some(dt) => Ok(tr
+                .resample_time(dt)
+                .map_err(|e| anyhow::anyhow!("--dt {dt}: {e}"))?),
+            None => Ok(tr),
+        }
     }
 }
 
@@ -178,12 +189,13 @@ fn columns(trailer: bool) -> Vec<(&'static str, &'static str)> {
     c
 }
 
-/// The trajectory object: spacing, limits, columns with units, rows,
-/// breakpoints, cusps, length and duration.
+/// The trajectory object: spacing (`ds`, and `dt` for a time-sampled
+/// one), limits, columns with units, rows, breakpoints, cusps, length and
+/// duration.
 pub(crate) fn trajectory(tr: &Trajectory, limits: &Limits) -> Value {
     let trailer = has_trailer(tr);
     let cols = columns(trailer);
-    json!({
+    let mut v = json!({
         "ds": num(tr.ds()),
         "limits": {
             "v_forward": num(limits.v_forward), "v_reverse": num(limits.v_reverse),
@@ -197,7 +209,11 @@ pub(crate) fn trajectory(tr: &Trajectory, limits: &Limits) -> Value {
         "rows": tr.samples().iter().map(|p| row(p, trailer).into_iter().map(num).collect::<Vec<_>>()).collect::<Vec<_>>(),
         "breakpoints": tr.breakpoints(),
         "cusps": tr.cusps(),
-    })
+    });
+    if let Some(dt) = tr.dt() {
+        v["dt"] = num(dt);
+    }
+    v
 }
 
 /// The trajectory as CSV: a header `name [unit]`, one row per sample.

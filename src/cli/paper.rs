@@ -19,6 +19,9 @@ pub(crate) struct Args {
     /// Output directory for `paper.md`, `paper.json` and the SVGs.
     #[arg(long, default_value = "paper-out")]
     pub(crate) out: PathBuf,
+    /// Also write each figure as a PNG beside its SVG (rendered by resvg).
+    #[arg(long)]
+    pub(crate) png: bool,
 }
 
 /// Run `hitch paper`.
@@ -56,20 +59,26 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
             "{}: (l_r, l_t) = ({}, {}), exact steering, error {:.1e}, cost {:.3}",
             e.figure, e.lengths.0, e.lengths.1, r.eps_exact, r.cost_exact
         );
-        std::fs::write(a.out.join(format!("{name}.svg")), r.plan.svg(Some(t))?)?;
+        let figure = |file: String, svg: String| {
+            let png = a.png.then(|| a.out.join(format!("{file}.png")));
+            crate::cli::figure::write(
+                &svg,
+                Some(&a.out.join(format!("{file}.svg"))),
+                png.as_deref(),
+            )
+        };
+        figure(name.clone(), r.plan.svg(Some(t))?)?;
         let t = format!(
             "{}: the paper's algorithm (paper's chart), error {:.1e}",
             e.figure, r.eps_paper
         );
-        std::fs::write(
-            a.out.join(format!("{name}-paper.svg")),
-            r.paper_plan.svg(Some(t))?,
-        )?;
+        figure(format!("{name}-paper"), r.paper_plan.svg(Some(t))?)?;
     }
     eprintln!(
-        "wrote {}/paper.md, paper.json and {} SVGs in {:.1} s",
+        "wrote {}/paper.md, paper.json and {} SVGs{} in {:.1} s",
         a.out.display(),
         2 * rows.len(),
+        if a.png { " and PNGs" } else { "" },
         t0.elapsed().as_secs_f64()
     );
     Ok(())

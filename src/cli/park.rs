@@ -81,16 +81,19 @@ pub(crate) struct Common {
     /// Seed of the multi-start stage of exact steering.
     #[arg(long, default_value_t = 0)]
     pub(crate) seed: u64,
-    /// Print JSON (robot, start, goal, reached, error, cost, method, coords,
-    /// seconds, controls {t,u1,u2}, path [[t,x,y,θ,φ]…]).
+    /// Print JSON (schema hitch/1: trajectory, robot, start, goal, reached,
+    /// error, cost, method, coords, seconds; with --dense also controls
+    /// {t,u1,u2} and path [[t,x,y,θ,φ]…]).
     #[arg(long)]
     pub(crate) json: bool,
     /// Control-time step of the dense `controls` and `path` tables of the
-    /// JSON (≤ 1e-3, at most 1e6 samples in all; written only with --dense).
-    #[arg(long, default_value_t = 1e-3)]
-    pub(crate) dt: f64,
-    /// Also write the dense tables `controls` and `path` (at --dt) into
-    /// the JSON (large: about 9,000 rows per unit of control time).
+    /// JSON, in (0, 1e-3] (default 1e-3; at most 1e6 samples in all;
+    /// written only with --dense). Before hitch/2, a --dt of at most 1e-3
+    /// given with --dense and without --dense-dt also sets this step.
+    #[arg(long, value_name = "CONTROL_TIME")]
+    pub(crate) dense_dt: Option<f64>,
+    /// Also write the dense tables `controls` and `path` (at --dense-dt)
+    /// into the JSON (large: about 9,000 rows per unit of control time).
     #[arg(long)]
     pub(crate) dense: bool,
     #[command(flatten)]
@@ -104,6 +107,10 @@ pub(crate) struct Common {
     /// Write an SVG drawing to FILE.
     #[arg(long, value_name = "FILE")]
     pub(crate) svg: Option<PathBuf>,
+    /// Also write the drawing as a PNG to FILE (the SVG rendered by resvg,
+    /// one pixel per SVG unit, on white).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) png: Option<PathBuf>,
 }
 
 /// Arguments of `hitch park`.
@@ -142,8 +149,10 @@ fn options(c: &Common) -> anyhow::Result<PlanOptions> {
     {
         bail!("--phi-max {p}: outside the domain (0, π]");
     }
-    if !(c.dt.is_finite() && c.dt > 0.0 && c.dt <= 1e-3) {
-        bail!("--dt must be in (0, 1e-3], got {}", c.dt);
+    if let Some(d) = c.dense_dt
+        && !(d.is_finite() && d > 0.0 && d <= 1e-3)
+    {
+        bail!("--dense-dt {d}: outside the domain (0, 1e-3]");
     }
     check_lengths(c.lr, c.lt)?;
     if c.lt < 1e-3 * (c.lr + c.lt) {
@@ -171,6 +180,14 @@ fn options(c: &Common) -> anyhow::Result<PlanOptions> {
         seed: c.seed,
         ..PlanOptions::default()
     })
+}
+
+/// The control-time step of the dense tables: `--dense-dt`, else (the
+/// meaning of `--dt` before hitch/2) a `--dt` of at most 1e-3, else 1e-3.
+pub(crate) fn dense_step(c: &Common) -> f64 {
+    c.dense_dt
+        .or(c.traj.dt.filter(|d| *d > 0.0 && *d <= 1e-3))
+        .unwrap_or(1e-3)
 }
 
 /// `--time-limit` in seconds, checked.
@@ -209,7 +226,7 @@ fn pieces(p: &Plan) -> usize {
 }
 
 fn output(command: &str, p: &Plan, c: &Common) -> anyhow::Result<()> {
-    if let Some(f) = &c.svg {
+    if c.svg.is_some() || c.png.is_some() {
         let title = format!(
             "l_r = {}, l_t = {}: {} ({:?}), error {:.1e}, cost {:.4}",
             p.robot.l_r(),
@@ -219,8 +236,7 @@ fn output(command: &str, p: &Plan, c: &Common) -> anyhow::Result<()> {
             p.error,
             p.cost
         );
-        std::fs::write(f, p.svg(Some(title))?)
-            .with_context(|| format!("writing {}", f.display()))?;
+        crate::cli::figure::write(&p.svg(Some(title))?, c.svg.as_deref(), c.png.as_deref())?;
     }
     let format = c.traj.format(c.json);
     if format == crate::cli::output::Format::Csv {
@@ -248,7 +264,7 @@ fn output(command: &str, p: &Plan, c: &Common) -> anyhow::Result<()> {
             "cusps": p.cusps()?,
         });
         if c.dense {
-            let s = p.sample(c.dt)?;
+            let s = p.sample(dense_step(c))?;
             v["controls"] = json!({"t": s.t, "u1": s.u1, "u2": s.u2});
             v["path"] = json!(s.path);
         }

@@ -9,6 +9,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use hitch_car::{Gear, Pose, svg::Scene};
+use hitch_core::draw::palette;
 use hitch_motion::trailer::Motion;
 use hitch_motion::{CarMethod, CarPlan, Options, Plan, TrailerMethod, TrailerPlan};
 use hitch_world::{Footprint, Obstacle, Scenario, Vehicle};
@@ -21,13 +22,19 @@ pub(crate) struct Args {
     /// Scenario file (TOML; see `scenarios/` and `hitch_world::scenario`).
     pub(crate) scenario: PathBuf,
     /// Write an SVG drawing (obstacles, path, the vehicle at intervals, the
-    /// goal in grey) to FILE.
+    /// start in green and the goal in red, both labelled) to FILE.
     #[arg(long, value_name = "FILE")]
     pub(crate) svg: Option<PathBuf>,
-    /// Print JSON. Car: scenario, method, length, cusps, clearance, seconds,
-    /// pieces, poses `[x, y, θ]` every 0.05 m. Trailer: scenario, method,
-    /// cost, cusps, clearance, joint_clearance, goal_error, seconds, motions,
-    /// poses `[t, x, y, θ, φ]` every 0.05 of control time.
+    /// Also write the drawing as a PNG to FILE (the SVG rendered by resvg,
+    /// one pixel per SVG unit, on white).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) png: Option<PathBuf>,
+    /// Print JSON (schema hitch/1, docs/output.md): the trajectory, and car:
+    /// scenario, method, length, cusps, clearance, seconds, pieces, poses
+    /// `{x, y, theta}` every 0.05 m; trailer: scenario, method, cost, cusps,
+    /// clearance, joint_clearance, goal_error, seconds, motions, poses
+    /// `{t, x, y, theta, phi}` every 0.05 of control time (the arrays of
+    /// before as `legacy_poses`, until hitch/2).
     #[arg(long)]
     pub(crate) json: bool,
     /// Seed of the shortcut optimization and of RRT-Connect's sampling.
@@ -97,7 +104,7 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
         trailer_method,
         ..Options::default()
     };
-    let bar = Bar::new();
+    let bar = crate::cli::progress::Bar::new();
     let planned =
         hitch_motion::plan_with_progress(&sc, &options, Some(&|stage, f| bar.report(stage, f)));
     bar.done();
@@ -106,14 +113,18 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
         Err(e) => {
             // The scenario is still drawn (obstacles, start and goal bodies),
             // so a file that cannot be planned yet can be checked by eye.
-            if let Some(file) = &args.svg {
+            if args.svg.is_some() || args.png.is_some() {
                 let mut scene = scenario_scene(&sc);
+                label_start_goal(&mut scene, &sc);
                 scene.title(&format!(
-                    "{}: start green, goal grey (not planned, see the error)",
+                    "{}: start green, goal red (not planned, see the error)",
                     sc.name
                 ));
-                std::fs::write(file, scene.to_svg(1000.0))
-                    .with_context(|| format!("writing {}", file.display()))?;
+                crate::cli::figure::write(
+                    &scene.to_svg(1000.0),
+                    args.svg.as_deref(),
+                    args.png.as_deref(),
+                )?;
             }
             return Err(e).with_context(|| format!("planning {}", args.scenario.display()));
         }
@@ -126,8 +137,8 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
 
 /// Prints (and draws) a car plan.
 fn print_car(args: &Args, sc: &Scenario, method: CarMethod, p: &CarPlan) -> anyhow::Result<()> {
-    if let Some(file) = &args.svg {
-        std::fs::write(file, draw(sc, p)).with_context(|| format!("writing {}", file.display()))?;
+    if args.svg.is_some() || args.png.is_some() {
+        crate::cli::figure::write(&draw(sc, p), args.svg.as_deref(), args.png.as_deref())?;
     }
     let format = args.traj.format(args.json);
     let tr = args.traj.timed(p.resample(args.traj.ds)?)?;
@@ -135,11 +146,12 @@ fn print_car(args: &Args, sc: &Scenario, method: CarMethod, p: &CarPlan) -> anyh
         return write_out(&crate::cli::output::trajectory_csv(&tr));
     }
     let text = if format == crate::cli::output::Format::Json {
-        let poses: Vec<[f64; 3]> = p
-            .sample(0.05)?
-            .into_iter()
-            .map(|q| [q.x, q.y, q.theta])
+        let sampled = p.sample(0.05)?;
+        let poses: Vec<_> = sampled
+            .iter()
+            .map(|q| crate::cli::output::pose(q.x, q.y, q.theta))
             .collect();
+        let legacy_poses: Vec<[f64; 3]> = sampled.iter().map(|q| [q.x, q.y, q.theta]).collect();
         let pieces: Vec<_> = p
             .pieces
             .iter()
@@ -174,6 +186,7 @@ fn print_car(args: &Args, sc: &Scenario, method: CarMethod, p: &CarPlan) -> anyh
                 "holonomic": p.holonomic,
                 "pieces": pieces,
                 "poses": poses,
+                "legacy_poses": legacy_poses,
             }),
         ))? + "\n"
     } else {
@@ -226,8 +239,10 @@ fn body_polygon(fp: &Footprint, q: Pose) -> Vec<(f64, f64)> {
     }
 }
 
-/// Bounds, obstacles, and every body at the goal (grey) and start (green).
+/// Bounds, obstacles, every body at the goal (red) and at the start
+/// (green), each labelled on the figure.
 fn scenario_scene(sc: &Scenario) -> Scene {
+    use hitch_core::draw::palette::{GOAL, GOAL_FILL, START, START_FILL};
     let mut scene = Scene::new();
     scene.unit("m");
     let b = sc.world.bounds();
@@ -249,17 +264,42 @@ fn scenario_scene(sc: &Scenario) -> Scene {
         scene.polygon(&pts, "#9aa3ad", "#4a525a");
     }
     for (fp, q) in sc.vehicle.bodies(sc.goal) {
-        scene.polygon(&body_polygon(&fp, q), "#e0e0e0", "#808080");
+        scene.polygon(&body_polygon(&fp, q), &format!("{GOAL_FILL}99"), GOAL);
     }
     for (fp, q) in sc.vehicle.bodies(sc.start) {
-        scene.polygon(&body_polygon(&fp, q), "none", "#2a9d3a");
+        scene.polygon(&body_polygon(&fp, q), &format!("{START_FILL}66"), START);
     }
     scene
 }
 
+/// The labels `start` (above the start's bodies) and `goal` (below the
+/// goal's), drawn last so that nothing covers them.
+fn label_start_goal(scene: &mut Scene, sc: &Scenario) {
+    use hitch_core::draw::palette::{GOAL_TEXT, START};
+    let b = sc.world.bounds();
+    let gap = 0.025 * (b[2] - b[0]).hypot(b[3] - b[1]);
+    let extent = |st| {
+        let pts: Vec<(f64, f64)> = sc
+            .vehicle
+            .bodies(st)
+            .into_iter()
+            .flat_map(|(fp, q)| body_polygon(&fp, q))
+            .collect();
+        let n = pts.len().max(1) as f64;
+        let cx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+        let hi = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+        let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        (cx, hi, lo)
+    };
+    let (sx, shi, _) = extent(sc.start);
+    let (gx, _, glo) = extent(sc.goal);
+    scene.text(sx, shi + 0.5 * gap, "start", START);
+    scene.text(gx, glo - gap, "goal", GOAL_TEXT);
+}
+
 /// The drawing: bounds, obstacles, the holonomic path (thin grey), the path
 /// (forward blue, reverse orange), the car every ~length/14, the start in
-/// green, the goal in grey.
+/// green, the goal in red.
 fn draw(sc: &Scenario, p: &CarPlan) -> String {
     let mut scene = scenario_scene(sc);
     let fp = match sc.vehicle {
@@ -284,9 +324,9 @@ fn draw(sc: &Scenario, p: &CarPlan) -> String {
                 })
                 .collect();
             let color = if seg.gear == Gear::Forward {
-                "#1f6fd1"
+                palette::FORWARD
             } else {
-                "#e07b00"
+                palette::REVERSE
             };
             scene.polyline(&pts, color, 0.06);
             s0 += seg.length;
@@ -297,15 +337,16 @@ fn draw(sc: &Scenario, p: &CarPlan) -> String {
         let q = p.pose_at(p.length * k as f64 / n as f64);
         scene.polygon(&body_polygon(&fp, q), "none", "#5b7fa8");
     }
+    label_start_goal(&mut scene, sc);
     scene
         .title(&format!(
             "{}: {:.2} m, {} cusps, clearance ≥ {:.3} m",
             sc.name, p.length, p.cusps, p.clearance.certified
         ))
-        .legend("#1f6fd1", "forward")
-        .legend("#e07b00", "reverse")
-        .legend("#2a9d3a", "start")
-        .legend("#808080", "goal")
+        .legend(palette::FORWARD, "forward")
+        .legend(palette::REVERSE, "reverse")
+        .legend(palette::START, "start")
+        .legend(palette::GOAL, "goal")
         .legend("#c8c8c8", "holonomic path");
     scene.to_svg(1000.0)
 }
@@ -313,9 +354,12 @@ fn draw(sc: &Scenario, p: &CarPlan) -> String {
 /// Prints (and draws) a trailer plan.
 fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<()> {
     let samples = p.sample(0.05)?;
-    if let Some(file) = &args.svg {
-        std::fs::write(file, draw_trailer(sc, p, &samples)?)
-            .with_context(|| format!("writing {}", file.display()))?;
+    if args.svg.is_some() || args.png.is_some() {
+        crate::cli::figure::write(
+            &draw_trailer(sc, p, &samples)?,
+            args.svg.as_deref(),
+            args.png.as_deref(),
+        )?;
     }
     let format = args.traj.format(args.json);
     let tr = args.traj.timed(p.resample(args.traj.ds)?)?;
@@ -337,7 +381,15 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
                 }),
             })
             .collect();
-        let poses: Vec<[f64; 5]> = samples
+        let poses: Vec<_> = samples
+            .iter()
+            .map(|(t, q)| {
+                let mut o = crate::cli::output::trailer_pose(q.x, q.y, q.theta, q.phi);
+                o["t"] = crate::cli::output::num(*t);
+                o
+            })
+            .collect();
+        let legacy_poses: Vec<[f64; 5]> = samples
             .iter()
             .map(|(t, q)| [*t, q.x, q.y, q.theta, q.phi])
             .collect();
@@ -362,6 +414,7 @@ fn print_trailer(args: &Args, sc: &Scenario, p: &TrailerPlan) -> anyhow::Result<
                 "shortcuts": p.shortcuts,
                 "motions": motions,
                 "poses": poses,
+                "legacy_poses": legacy_poses,
             }),
         ))? + "\n"
     } else {
@@ -416,13 +469,21 @@ fn draw_trailer(
         let f = u1 >= 0.0;
         run.push((q.x, q.y));
         if f != fwd && run.len() > 1 {
-            let color = if fwd { "#1f6fd1" } else { "#e07b00" };
+            let color = if fwd {
+                palette::FORWARD
+            } else {
+                palette::REVERSE
+            };
             scene.polyline(&run, color, 0.06);
             run = vec![(q.x, q.y)];
         }
         fwd = f;
     }
-    let color = if fwd { "#1f6fd1" } else { "#e07b00" };
+    let color = if fwd {
+        palette::FORWARD
+    } else {
+        palette::REVERSE
+    };
     scene.polyline(&run, color, 0.06);
     let n = 16;
     for k in 1..n {
@@ -440,57 +501,19 @@ fn draw_trailer(
             scene.polygon(&body_polygon(&fp, pose), "none", c);
         }
     }
+    label_start_goal(&mut scene, sc);
     scene
         .title(&format!(
             "{}: cost {:.2}, {} cusps, clearance ≥ {:.3} m",
             sc.name, p.cost, p.cusps, p.clearance.certified
         ))
-        .legend("#1f6fd1", "forward")
-        .legend("#e07b00", "reverse")
+        .legend(palette::FORWARD, "forward")
+        .legend(palette::REVERSE, "reverse")
         .legend("#5b7fa8", "robot")
         .legend("#b07a3a", "trailer")
-        .legend("#2a9d3a", "start")
-        .legend("#808080", "goal");
+        .legend(palette::START, "start")
+        .legend(palette::GOAL, "goal");
     Ok(scene.to_svg(1000.0))
-}
-
-/// An indicatif progress bar on stderr that appears only once a run has
-/// taken a second (fed by the planners' progress callbacks).
-struct Bar {
-    bar: indicatif::ProgressBar,
-    t0: std::time::Instant,
-}
-
-impl Bar {
-    fn new() -> Bar {
-        Bar {
-            bar: indicatif::ProgressBar::hidden(),
-            t0: std::time::Instant::now(),
-        }
-    }
-
-    fn report(&self, stage: &str, fraction: f64) {
-        if self.t0.elapsed().as_secs_f64() < 1.0 {
-            return;
-        }
-        if self.bar.is_hidden() {
-            self.bar
-                .set_draw_target(indicatif::ProgressDrawTarget::stderr());
-            self.bar.set_length(1000);
-            if let Ok(style) =
-                indicatif::ProgressStyle::with_template("{elapsed:>4} [{bar:30}] {msg}")
-            {
-                self.bar.set_style(style.progress_chars("=> "));
-            }
-        }
-        self.bar.set_message(stage.to_string());
-        self.bar
-            .set_position((fraction.clamp(0.0, 1.0) * 1000.0) as u64);
-    }
-
-    fn done(&self) {
-        self.bar.finish_and_clear();
-    }
 }
 
 /// Write to stdout; a closed pipe (`| head`) is not an error.

@@ -4,7 +4,6 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context;
 use hitch_se2::svg::{Curve, render};
 use hitch_se2::{Pose, se2};
 
@@ -44,6 +43,10 @@ pub(crate) struct Se2Args {
     /// Also write an SVG drawing (every minimiser, cusps, start and goal).
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
+    /// Also write the drawing as a PNG to FILE (the SVG rendered by resvg,
+    /// one pixel per SVG unit, on white).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) png: Option<PathBuf>,
 }
 
 /// `hitch se2`.
@@ -67,11 +70,12 @@ pub(crate) fn run_se2(args: Se2Args) -> anyhow::Result<()> {
                 "covector": g.covector().h(),
                 "cut_length": g.cut_length(),
                 "cusps": g.cusps(),
-                "end": [e.x, e.y, e.theta],
+                "end": crate::cli::output::pose(e.x, e.y, e.theta),
+                "legacy_end": [e.x, e.y, e.theta],
             })
         })
         .collect();
-    if let Some(file) = &args.svg {
+    if args.svg.is_some() || args.png.is_some() {
         let curves: Vec<Curve> = sol
             .minimizers()
             .iter()
@@ -91,18 +95,20 @@ pub(crate) fn run_se2(args: Se2Args) -> anyhow::Result<()> {
             "SE(2) sub-Riemannian: (0,0,0) → ({x:.3}, {y:.3}, {th:.3}), α = {alpha}, d = {:.9}",
             sol.distance()
         );
-        std::fs::write(
-            file,
-            render(&curves, Pose::new(0.0, 0.0, 0.0), goal, &title),
-        )
-        .with_context(|| format!("writing {}", file.display()))?;
+        crate::cli::figure::write(
+            &render(&curves, Pose::new(0.0, 0.0, 0.0), goal, &title),
+            args.svg.as_deref(),
+            args.png.as_deref(),
+        )?;
     }
     if args.json {
         let v = serde_json::json!({
-            "to": [x, y, th],
+            "to": crate::cli::output::pose(x, y, th),
+            "legacy_to": [x, y, th],
             "alpha": alpha,
             "length": sol.distance(),
-            "end": [end.x, end.y, end.theta],
+            "end": crate::cli::output::pose(end.x, end.y, end.theta),
+            "legacy_end": [end.x, end.y, end.theta],
             "minimizers": sol.minimizers().len(),
             "cusps": best.cusps().len(),
             "geodesics": mins,
@@ -151,6 +157,10 @@ pub(crate) struct ElasticaArgs {
     /// Also write an SVG drawing (every optimum, start and goal).
     #[arg(long)]
     pub(crate) svg: Option<PathBuf>,
+    /// Also write the drawing as a PNG to FILE (the SVG rendered by resvg,
+    /// one pixel per SVG unit, on white).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) png: Option<PathBuf>,
 }
 
 /// `hitch elastica`.
@@ -180,11 +190,12 @@ pub(crate) fn run_elastica(args: ElasticaArgs) -> anyhow::Result<()> {
                 "final_curvature": e.curvature_at(e.length()),
                 "max_length": e.max_length(),
                 "stable": e.is_stable(),
-                "end": [p.x, p.y, p.theta],
+                "end": crate::cli::output::pose(p.x, p.y, p.theta),
+                "legacy_end": [p.x, p.y, p.theta],
             })
         })
         .collect();
-    if let Some(file) = &args.svg {
+    if args.svg.is_some() || args.png.is_some() {
         let curves: Vec<Curve> = sol
             .optima()
             .iter()
@@ -204,18 +215,20 @@ pub(crate) fn run_elastica(args: ElasticaArgs) -> anyhow::Result<()> {
             "Euler elastica: (0,0,0) → ({x:.3}, {y:.3}, {th:.3}), L = {length}, ∫u² = {:.9}",
             sol.energy()
         );
-        std::fs::write(
-            file,
-            render(&curves, Pose::new(0.0, 0.0, 0.0), goal, &title),
-        )
-        .with_context(|| format!("writing {}", file.display()))?;
+        crate::cli::figure::write(
+            &render(&curves, Pose::new(0.0, 0.0, 0.0), goal, &title),
+            args.svg.as_deref(),
+            args.png.as_deref(),
+        )?;
     }
     if args.json {
         let v = serde_json::json!({
-            "to": [x, y, th],
+            "to": crate::cli::output::pose(x, y, th),
+            "legacy_to": [x, y, th],
             "length": length,
             "energy": sol.energy(),
-            "end": [end.x, end.y, end.theta],
+            "end": crate::cli::output::pose(end.x, end.y, end.theta),
+            "legacy_end": [end.x, end.y, end.theta],
             "optima": sol.optima().len(),
             "candidates": sol.candidates(),
             "elasticae": optima,

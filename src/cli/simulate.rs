@@ -74,6 +74,10 @@ pub(crate) struct Args {
     /// Write an SVG drawing of the trajectory to FILE.
     #[arg(long, value_name = "FILE")]
     pub(crate) svg: Option<PathBuf>,
+    /// Also write the drawing as a PNG to FILE (the SVG rendered by resvg,
+    /// one pixel per SVG unit, on white).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) png: Option<PathBuf>,
     /// Goal pose `x,y,θ,φ`, drawn in grey in the SVG.
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) goal: Option<String>,
@@ -197,7 +201,7 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
     let (engel_priv, engel_paper) = (engel(Coords::Privileged), engel(Coords::Paper));
     let end = traj.end();
     let (t0, t1) = traj.span();
-    if let Some(path) = &args.svg {
+    if args.svg.is_some() || args.png.is_some() {
         let title = format!(
             "l_r = {}, l_t = {}, t in [{t0}, {t1}]{}",
             args.lr,
@@ -213,7 +217,7 @@ pub(crate) fn run(args: Args) -> anyhow::Result<()> {
                 ..SvgOptions::default()
             },
         );
-        std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))?;
+        crate::cli::figure::write(&svg, args.svg.as_deref(), args.png.as_deref())?;
     }
     if args.json {
         let out = serde_json::json!({
@@ -304,6 +308,7 @@ mod tests {
             tol: 1e-12,
             json: true,
             svg: Some(svg.clone()),
+            png: None,
             goal: Some("2,0,0,0".into()),
             samples: Some(5),
             poses: 4,
@@ -320,6 +325,7 @@ mod tests {
             tol: 1e-12,
             json: false,
             svg: None,
+            png: None,
             goal: None,
             samples: None,
             poses: 4,

@@ -2,7 +2,6 @@
 //! (`hitch_planner::steer`) with the paper's iteration, printed as text or
 //! JSON and drawn as SVG.
 
-use anyhow::Context;
 use hitch_planner::PlanOptions;
 use hitch_planner::Query;
 use hitch_planner::steer::{SteerMethod, SteerOptions, law_figures, max_abs_phi, steer};
@@ -39,7 +38,7 @@ pub(crate) fn run(
     let f = law_figures(&p.law);
     let traj = p.trajectory()?;
     let max_phi = traj.as_ref().map(max_abs_phi);
-    if let (Some(file), Some(tr)) = (&c.svg, &traj) {
+    if let (true, Some(tr)) = (c.svg.is_some() || c.png.is_some(), &traj) {
         let title = format!(
             "l_r = {}, l_t = {}: {} steering, error {:.1e}, cost {:.4}",
             robot.l_r(),
@@ -58,14 +57,14 @@ pub(crate) fn run(
                 ..SvgOptions::default()
             },
         );
-        std::fs::write(file, svg).with_context(|| format!("writing {}", file.display()))?;
+        crate::cli::figure::write(&svg, c.svg.as_deref(), c.png.as_deref())?;
     }
     if c.json {
         let (mut t, mut u1, mut u2, mut path) = (vec![], vec![], vec![], vec![]);
         if let Some(tr) = &traj {
             for k in 0..p.law.segments() {
                 let (a, b) = p.law.segment(k);
-                let m = ((b - a) / c.dt).ceil().max(1.0) as usize;
+                let m = ((b - a) / super::park::dense_step(c)).ceil().max(1.0) as usize;
                 for i in 0..=m {
                     let s = a + (b - a) * i as f64 / m as f64;
                     let (v1, v2) = p.law.control(k, s);

@@ -4,7 +4,6 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context;
 use hitch_planner::time_optimal::{TimeOptimalOptions, robot, time_optimal};
 use hitch_trailer::TrailerPose;
 use hitch_trailer::svg::{SvgOptions, trajectory_svg};
@@ -31,6 +30,10 @@ pub(crate) struct Args {
     /// Write an SVG drawing to FILE.
     #[arg(long, value_name = "FILE")]
     pub(crate) svg: Option<PathBuf>,
+    /// Also write the drawing as a PNG to FILE (the SVG rendered by resvg,
+    /// one pixel per SVG unit, on white).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) png: Option<PathBuf>,
 }
 
 fn pose_json(q: &TrailerPose) -> serde_json::Value {
@@ -54,7 +57,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
             ..TimeOptimalOptions::default()
         },
     )?;
-    if let Some(f) = &a.svg {
+    if a.svg.is_some() || a.png.is_some() {
         let tr = robot()?.simulate(q0, &r.table()?)?;
         let title = format!(
             "time-optimal (l_r = 0, l_t = 1, |u| ≤ 1): T = {:.4}, bound {:.4}, error {:.1e}",
@@ -70,7 +73,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
                 ..SvgOptions::default()
             },
         );
-        std::fs::write(f, svg).with_context(|| format!("writing {}", f.display()))?;
+        crate::cli::figure::write(&svg, a.svg.as_deref(), a.png.as_deref())?;
     }
     let p = &r.pontryagin;
     if a.json {

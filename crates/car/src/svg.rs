@@ -30,6 +30,7 @@ use std::f64::consts::FRAC_PI_2;
 /// The drawing of every figure of hitch, [`hitch_core::draw::Scene`],
 /// re-exported; car paths are drawn on it by [`DrawPath::path`].
 pub use hitch_core::draw::Scene;
+use hitch_core::draw::palette;
 
 /// Car paths on a [`Scene`]: `use hitch_car::svg::DrawPath;` and call
 /// `scene.path(&path, color)`.
@@ -107,13 +108,13 @@ pub fn path_svg(path: &Path, goal: Option<Pose>, title: &str) -> String {
         "solid: forward, dashed: reverse, dot: cusp; grey dashed: turning circles",
     );
     s.path(path, "#1f77b4");
-    s.car(path.start(), car, "#2ca02c", "start");
+    s.car(path.start(), car, palette::START, "start");
     match goal {
-        Some(g) => s.car(g, car, "#d62728", "goal"),
+        Some(g) => s.car(g, car, palette::GOAL, "goal"),
         None => {
             let e = path.end_pose();
-            s.circle(e.x, e.y, 0.15 * path.radius(), "#d62728", false)
-                .text(e.x, e.y, " goal", "#d62728")
+            s.circle(e.x, e.y, 0.15 * path.radius(), palette::GOAL, false)
+                .text(e.x, e.y, " goal", palette::GOAL_TEXT)
         }
     };
     s.to_svg(900.0)

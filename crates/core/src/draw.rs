@@ -15,14 +15,33 @@
 //! let mut scene = Scene::new();
 //! scene.title("two cars");
 //! scene.line((0.0, 0.0), (2.0, 1.0), "#1f77b4", 0.05, false);
-//! scene.car(Pose::new(0.0, 0.0, 0.0), 1.0, "#2ca02c", "start");
-//! scene.car(Pose::new(2.0, 1.0, 0.5), 1.0, "#d62728", "goal");
+//! scene.car(Pose::new(0.0, 0.0, 0.0), 1.0, hitch_core::draw::palette::START, "start");
+//! scene.car(Pose::new(2.0, 1.0, 0.5), 1.0, hitch_core::draw::palette::GOAL, "goal");
 //! let svg = scene.to_svg(800.0);
 //! assert!(svg.starts_with("<svg") && svg.contains("</svg>"));
 //! ```
 
 use crate::Pose;
 use std::fmt::Write;
+
+/// The colours every figure of hitch shares: start green, goal red,
+/// forward blue, reverse orange.
+pub mod palette {
+    /// Start pose (outline and label).
+    pub const START: &str = "#2a9d3a";
+    /// Start body fill.
+    pub const START_FILL: &str = "#7fcf8a";
+    /// Goal pose (outline).
+    pub const GOAL: &str = "#c0392b";
+    /// Goal label (a darker red, readable on white).
+    pub const GOAL_TEXT: &str = "#a93226";
+    /// Goal body fill.
+    pub const GOAL_FILL: &str = "#f1b0a8";
+    /// A path driven forward.
+    pub const FORWARD: &str = "#1f6fd1";
+    /// A path driven in reverse.
+    pub const REVERSE: &str = "#e07b00";
+}
 
 #[derive(Debug, Clone)]
 enum Item {

@@ -291,6 +291,9 @@ pub struct Trajectory {
     breakpoints: Vec<usize>,
     cusps: Vec<usize>,
     timed: bool,
+    /// The time step of [`Trajectory::resample_time`], if it made this.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dt: Option<f64>,
 }
 
 /// The gears of `stretches` as a driver feels them: every maximal run of
@@ -389,6 +392,7 @@ impl Trajectory {
             breakpoints: vec![],
             cusps: vec![],
             timed: false,
+            dt: None,
         };
         let mut push =
             |out: &mut Trajectory, k: usize, l: f64, s: f64| -> Result<(), TrajectoryError> {
@@ -602,6 +606,123 @@ impl Trajectory {
         Ok(())
     }
 
+    /// The time step of a trajectory made by [`Trajectory::resample_time`]
+    /// (s); `None` for one sampled in arc length.
+    pub fn dt(&self) -> Option<f64> {
+        self.dt
+    }
+
+    /// The same motion sampled at a fixed *time* step: samples at `t = 0,
+    /// dt, 2 dt, …` of the time parametrization, and every breakpoint
+    /// sample (segment ends, cusps, both ends) kept as it is, so the time
+    /// spacing is exactly `dt` except next to the breakpoints listed in
+    /// [`Trajectory::breakpoints`] of the result. [`Trajectory::ds`] stays
+    /// the arc-length spacing the time parametrization was computed on.
+    ///
+    /// Between two samples of `self` the speed follows the time
+    /// parametrization exactly (constant acceleration; accelerate then
+    /// brake where both ends are at rest; a turn on the spot at a linear
+    /// yaw rate) and the pose is interpolated from the two samples' poses
+    /// and curvatures: **exact** on a stretch of constant curvature (every
+    /// car path: arcs and lines), otherwise a cubic in the heading with
+    /// matching curvatures at both samples, integrated by Gauss–Legendre
+    /// quadrature and closed onto the next sample (error `O(Δs³ κ'')`
+    /// between samples `Δs` apart, so sample `self` finely for a trailer).
+    /// The trailer's `φ` and axle pose are interpolated linearly (error
+    /// `O(Δs²)`). Each row's `a` is the mean acceleration to the next row
+    /// (`v` of the next row is `v + a Δt`); where the profile's
+    /// acceleration changes between two rows, driving the rows' `v` and
+    /// `a` covers an arc length that differs from the rows' `s` by at most
+    /// `a_max Δt² / 4`.
+    ///
+    /// # Errors
+    /// [`TrajectoryError::InvalidInput`] for `dt` not finite and `> 0` or
+    /// an untimed trajectory (`name: "timed"`);
+    /// [`TrajectoryError::TooManySamples`] if `duration / dt` exceeds
+    /// [`MAX_SAMPLES`].
+    pub fn resample_time(&self, dt: f64) -> Result<Trajectory, TrajectoryError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(TrajectoryError::InvalidInput {
+                name: "dt",
+                value: dt,
+                reason: "must be finite and > 0",
+            });
+        }
+        if !self.timed {
+            return Err(TrajectoryError::InvalidInput {
+                name: "timed",
+                value: 0.0,
+                reason: "time-parametrize the trajectory before resampling it in time",
+            });
+        }
+        let total = self.duration();
+        let count = (total / dt).ceil() + self.breakpoints.len() as f64 + 2.0;
+        if count.is_nan() || count >= MAX_SAMPLES as f64 {
+            return Err(TrajectoryError::TooManySamples {
+                length: total,
+                ds: dt,
+                max: MAX_SAMPLES,
+            });
+        }
+        let n = self.samples.len();
+        let mut is_break = vec![false; n];
+        for &b in &self.breakpoints {
+            is_break[b] = true;
+        }
+        let mut is_cusp = vec![false; n];
+        for &c in &self.cusps {
+            is_cusp[c] = true;
+        }
+        let mut out = Trajectory {
+            ds: self.ds,
+            samples: Vec::with_capacity(count as usize),
+            breakpoints: vec![],
+            cusps: vec![],
+            timed: true,
+            dt: Some(dt),
+        };
+        let mut next_k = 1u64; // next grid index k·dt (t = 0 is the start)
+        for i in 0..n {
+            let p = &self.samples[i];
+            if i == 0 || is_break[i] || i + 1 == n {
+                out.breakpoints.push(out.samples.len());
+                if is_cusp[i] {
+                    out.cusps.push(out.samples.len());
+                }
+                out.samples.push(*p);
+            }
+            let Some(q) = self.samples.get(i + 1) else {
+                break;
+            };
+            let (t0, t1) = (p.t, q.t);
+            let eps = 1e-12 * (1.0 + t1.abs());
+            while (next_k as f64) * dt <= t0 + eps {
+                next_k += 1;
+            }
+            // A grid time at a dropped sample of `self` (within rounding)
+            // is taken here; one at a kept sample is that sample.
+            let kept_next = is_break[i + 1] || i + 2 == n;
+            let end = if kept_next { t1 - eps } else { t1 + eps };
+            while (next_k as f64) * dt < end {
+                let t = next_k as f64 * dt;
+                out.samples.push(interpolate(p, q, t.min(t1)));
+                next_k += 1;
+            }
+        }
+        out.breakpoints.dedup();
+        // `a` of each row: the mean acceleration to the next row, so that
+        // `v` of the next row is `v + a Δt` (the profile's acceleration
+        // may change at a sample of `self` between two rows).
+        for i in 0..out.samples.len().saturating_sub(1) {
+            let (p, q) = (&out.samples[i], &out.samples[i + 1]);
+            let dt = q.t - p.t;
+            if dt > 0.0 && p.gear == q.gear {
+                out.samples[i].a = (q.v - p.v) / dt + 0.0;
+            }
+        }
+        Ok(out)
+    }
+
     /// The largest violation of `limits` over the samples, relative to the
     /// limit (`≤ 0` when every limit holds, up to rounding): speed, `|a|`,
     /// lateral acceleration, yaw rate, and rest at the ends and cusps.
@@ -630,6 +751,160 @@ impl Trajectory {
             }
         }
         worst - SLACK
+    }
+}
+
+/// `z ↦ sin z / z`, `1` at `0`.
+fn sinc(z: f64) -> f64 {
+    if z.abs() < 1e-4 {
+        1.0 - z * z / 6.0
+    } else {
+        z.sin() / z
+    }
+}
+
+/// `a − b` reduced to `(−π, π]`.
+fn wrap(d: f64) -> f64 {
+    let r = d.rem_euclid(std::f64::consts::TAU);
+    if r > std::f64::consts::PI {
+        r - std::f64::consts::TAU
+    } else {
+        r
+    }
+}
+
+/// The sample at time `t ∈ (p.t, q.t)` between two consecutive samples
+/// (see [`Trajectory::resample_time`]).
+fn interpolate(p: &Sample, q: &Sample, t: f64) -> Sample {
+    let big_t = q.t - p.t;
+    let tau = t - p.t;
+    let (vp, vq) = (p.v.abs(), q.v.abs());
+    let len = q.s - p.s;
+    let g = f64::from(p.gear);
+    // Distance u travelled since p, speed and signed acceleration.
+    let (u, speed, acc) = if vp + vq > 0.0 {
+        let alpha = (vq - vp) / big_t;
+        (
+            (vp * tau + 0.5 * alpha * tau * tau).clamp(0.0, len.max(0.0)),
+            vp + alpha * tau,
+            alpha,
+        )
+    } else if len > 0.0 {
+        // At rest at both ends: accelerate, then brake.
+        let alpha = 4.0 * len / (big_t * big_t);
+        if tau <= 0.5 * big_t {
+            (0.5 * alpha * tau * tau, alpha * tau, alpha)
+        } else {
+            let r = big_t - tau;
+            (len - 0.5 * alpha * r * r, alpha * r, -alpha)
+        }
+    } else {
+        (0.0, 0.0, 0.0)
+    };
+    let w = if len > 0.0 {
+        (u / len).clamp(0.0, 1.0)
+    } else {
+        tau / big_t
+    };
+    let lerp = |a: f64, b: f64| a + (b - a) * w;
+    let sigma_end = g * len;
+    let sigma = g * u;
+    let (kp, kq) = (p.kappa, q.kappa);
+    let (x, y, theta, kappa) = if len <= 0.0 || !(kp.is_finite() && kq.is_finite()) {
+        // A turn on the spot, or a stop of the reference point.
+        let dth = wrap(q.theta - p.theta);
+        (
+            lerp(p.x, q.x),
+            lerp(p.y, q.y),
+            p.theta + dth * w,
+            if len <= 0.0 { p.kappa } else { f64::INFINITY },
+        )
+    } else {
+        let predicted = 0.5 * (kp + kq) * sigma_end;
+        let dth = predicted + wrap(q.theta - p.theta - predicted);
+        let arc = (kp - kq).abs() <= 1e-12 * (1.0 + kp.abs())
+            && (dth - kp * sigma_end).abs() <= 1e-9 * (1.0 + dth.abs());
+        if arc {
+            // Exact: a circular arc (or a line) of curvature kp.
+            let half = 0.5 * kp * sigma;
+            let c = sigma * sinc(half);
+            (
+                p.x + c * (p.theta + half).cos(),
+                p.y + c * (p.theta + half).sin(),
+                p.theta + kp * sigma,
+                kp,
+            )
+        } else {
+            // θ(w): the cubic Hermite with θ' = κ Σ at both ends.
+            let th = |w: f64| {
+                let (w2, w3) = (w * w, w * w * w);
+                p.theta * (2.0 * w3 - 3.0 * w2 + 1.0)
+                    + kp * sigma_end * (w3 - 2.0 * w2 + w)
+                    + (p.theta + dth) * (-2.0 * w3 + 3.0 * w2)
+                    + kq * sigma_end * (w3 - w2)
+            };
+            let dth_dw = |w: f64| {
+                let w2 = w * w;
+                p.theta * (6.0 * w2 - 6.0 * w)
+                    + kp * sigma_end * (3.0 * w2 - 4.0 * w + 1.0)
+                    + (p.theta + dth) * (-6.0 * w2 + 6.0 * w)
+                    + kq * sigma_end * (3.0 * w2 - 2.0 * w)
+            };
+            let integral = |w_end: f64| {
+                // 8-point Gauss–Legendre on [0, w_end] of (cos θ, sin θ) Σ dw.
+                const X: [f64; 4] = [
+                    0.183_434_642_495_649_8,
+                    0.525_532_409_916_329,
+                    0.796_666_477_413_626_7,
+                    0.960_289_856_497_536_3,
+                ];
+                const W: [f64; 4] = [
+                    0.362_683_783_378_362,
+                    0.313_706_645_877_887_3,
+                    0.222_381_034_453_374_5,
+                    0.101_228_536_290_376_3,
+                ];
+                let (mut cx, mut cy) = (0.0, 0.0);
+                for (xi, wi) in X.iter().zip(W) {
+                    for sgn in [-1.0, 1.0] {
+                        let ww = 0.5 * w_end * (1.0 + sgn * xi);
+                        let a = th(ww);
+                        cx += wi * a.cos();
+                        cy += wi * a.sin();
+                    }
+                }
+                (0.5 * w_end * sigma_end * cx, 0.5 * w_end * sigma_end * cy)
+            };
+            let (ex, ey) = integral(1.0);
+            let (ix, iy) = integral(w);
+            (
+                p.x + ix + w * (q.x - p.x - ex),
+                p.y + iy + w * (q.y - p.y - ey),
+                th(w),
+                dth_dw(w) / sigma_end,
+            )
+        }
+    };
+    let trailer = match (p.trailer, q.trailer) {
+        (Some(a), Some(b)) => Some(TrailerSample {
+            phi: lerp(a.phi, b.phi),
+            x: lerp(a.x, b.x),
+            y: lerp(a.y, b.y),
+            theta: a.theta + wrap(b.theta - a.theta) * w,
+        }),
+        (a, _) => a,
+    };
+    Sample {
+        s: p.s + u,
+        x,
+        y,
+        theta,
+        kappa,
+        gear: p.gear,
+        t,
+        v: g * speed + 0.0,
+        a: g * acc + 0.0,
+        trailer,
     }
 }
 
@@ -725,5 +1000,204 @@ mod tests {
             })
             .is_err()
         );
+    }
+
+    /// A car-like path (arcs and lines, forward and reverse) with its
+    /// exact pose at arc length `l` of stretch `k` (closed form).
+    fn car_path(rng: &mut Rng) -> (Vec<Stretch>, Vec<f64>, Vec<[f64; 3]>) {
+        let n = 1 + (rng.uniform(0.0, 5.0) as usize);
+        let mut stretches = vec![];
+        let mut kappas = vec![];
+        let mut starts = vec![[0.3, -0.2, 0.4]];
+        for _ in 0..n {
+            let gear = if rng.uniform(0.0, 1.0) < 0.6 { 1 } else { -1 };
+            let k = [0.0, 1.0, -1.0, 0.5][rng.uniform(0.0, 4.0) as usize];
+            let length = rng.uniform(0.05, 2.0);
+            let q = *starts.last().unwrap_or(&[0.0; 3]);
+            let sig = f64::from(gear) * length;
+            let half = 0.5 * k * sig;
+            let c = sig * sinc(half);
+            starts.push([
+                q[0] + c * (q[2] + half).cos(),
+                q[1] + c * (q[2] + half).sin(),
+                q[2] + k * sig,
+            ]);
+            stretches.push(Stretch { length, gear });
+            kappas.push(k);
+        }
+        (stretches, kappas, starts)
+    }
+
+    /// `--dt` resampling of car-like paths (300 seeded cases): the time
+    /// spacing is dt except at breakpoints, every breakpoint and cusp of
+    /// the arc-length trajectory is kept, each sample lies on the exact
+    /// path at its `s`, and integrating the sampled controls (speed with
+    /// the sampled acceleration, curvature) by RK4 from each sample gives
+    /// the next.
+    #[test]
+    fn time_resampling_is_exact_on_car_paths_and_reintegrates() {
+        let mut rng = Rng::new(11);
+        for case in 0..300 {
+            let (stretches, kappas, starts) = car_path(&mut rng);
+            let exact = |k: usize, l: f64| {
+                let q = starts[k];
+                let sig = f64::from(stretches[k].gear) * l;
+                let half = 0.5 * kappas[k] * sig;
+                let c = sig * sinc(half);
+                Point::new(
+                    q[0] + c * (q[2] + half).cos(),
+                    q[1] + c * (q[2] + half).sin(),
+                    q[2] + kappas[k] * sig,
+                    kappas[k],
+                )
+            };
+            let ds = rng.uniform(0.02, 0.4);
+            let mut tr = Trajectory::build(&stretches, ds, |k, l| {
+                Ok::<_, std::convert::Infallible>(exact(k, l))
+            })
+            .unwrap();
+            let limits = Limits {
+                v_forward: rng.uniform(0.3, 2.0),
+                v_reverse: rng.uniform(0.3, 2.0),
+                a_max: rng.uniform(0.3, 2.0),
+                a_lateral: rng.uniform(0.3, 2.0),
+                ..Limits::default()
+            };
+            tr.time_parametrize(&limits).unwrap();
+            let dt = rng.uniform(0.01, 0.3);
+            let tt = tr.resample_time(dt).unwrap();
+            assert_eq!(tt.dt(), Some(dt));
+            let s = tt.samples();
+            // Ends, breakpoints and cusps kept.
+            let key = |p: Option<&Sample>| p.map(|p| [p.s, p.x, p.y, p.theta, p.t, p.v]);
+            assert_eq!(key(s.first()), key(tr.samples().first()), "case {case}");
+            assert_eq!(key(s.last()), key(tr.samples().last()), "case {case}");
+            let kept: Vec<(f64, f64)> =
+                tt.breakpoints().iter().map(|&i| (s[i].s, s[i].t)).collect();
+            let orig: Vec<(f64, f64)> = tr
+                .breakpoints()
+                .iter()
+                .map(|&i| (tr.samples()[i].s, tr.samples()[i].t))
+                .collect();
+            assert_eq!(kept, orig, "case {case}");
+            assert_eq!(tt.cusps().len(), tr.cusps().len(), "case {case}");
+            for &c in tt.cusps() {
+                assert!(s[c].gear != s[c - 1].gear && s[c].v == 0.0, "case {case}");
+            }
+            // Spacing: exactly k·dt away from breakpoints.
+            for (i, p) in s.iter().enumerate() {
+                if !tt.breakpoints().contains(&i) {
+                    let k = (p.t / dt).round();
+                    assert!((p.t - k * dt).abs() <= 1e-9 * (1.0 + p.t), "case {case}");
+                }
+            }
+            for w in s.windows(2) {
+                assert!(
+                    w[1].t >= w[0].t && w[1].t - w[0].t <= dt * (1.0 + 1e-9),
+                    "case {case}"
+                );
+                assert!(w[1].s >= w[0].s, "case {case}");
+            }
+            // On the exact path at its s.
+            let mut offset = vec![0.0];
+            for st in &stretches {
+                offset.push(offset.last().unwrap_or(&0.0) + st.length);
+            }
+            for p in s {
+                let k = (0..stretches.len())
+                    .find(|&k| p.s <= offset[k + 1] + 1e-12)
+                    .unwrap_or(stretches.len() - 1);
+                let q = exact(k, p.s - offset[k]);
+                let err = (q.x - p.x).hypot(q.y - p.y) + wrap(q.theta - p.theta).abs();
+                assert!(err <= 1e-9, "case {case}: {err} at s = {}", p.s);
+            }
+            // Re-integration of the controls between consecutive rows: the
+            // speed linear (v + a τ), the curvature of the row (constant
+            // between rows of a car path: segment ends are rows), by RK4;
+            // the next row within the speed profile's bound a_max Δt²/4.
+            for w in s.windows(2) {
+                let (p, q) = (&w[0], &w[1]);
+                let big_t = q.t - p.t;
+                if big_t <= 0.0 {
+                    continue;
+                }
+                assert!((p.v + p.a * big_t - q.v).abs() <= 1e-9, "case {case}");
+                let steps = 64;
+                let h = big_t / f64::from(steps);
+                let v = |tau: f64| p.v + p.a * tau;
+                let f = |tau: f64, z: [f64; 3]| {
+                    [v(tau) * z[2].cos(), v(tau) * z[2].sin(), v(tau) * p.kappa]
+                };
+                let mut z = [p.x, p.y, p.theta];
+                for j in 0..steps {
+                    let tau = f64::from(j) * h;
+                    let k1 = f(tau, z);
+                    let z2: [f64; 3] = std::array::from_fn(|c| z[c] + 0.5 * h * k1[c]);
+                    let k2 = f(tau + 0.5 * h, z2);
+                    let z3: [f64; 3] = std::array::from_fn(|c| z[c] + 0.5 * h * k2[c]);
+                    let k3 = f(tau + 0.5 * h, z3);
+                    let z4: [f64; 3] = std::array::from_fn(|c| z[c] + h * k3[c]);
+                    let k4 = f(tau + h, z4);
+                    z = std::array::from_fn(|c| {
+                        z[c] + h / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c])
+                    });
+                }
+                let err = (z[0] - q.x).hypot(z[1] - q.y) + wrap(z[2] - q.theta).abs();
+                let bound = limits.a_max * big_t * big_t / 4.0 * (1.0 + p.kappa.abs()) + 1e-9;
+                assert!(
+                    err <= bound,
+                    "case {case}: re-integration error {err} > {bound}"
+                );
+            }
+        }
+        let mut tr = Trajectory::build(&[st(1.0, 1)], 0.1, |_, l| {
+            Ok::<_, std::convert::Infallible>(Point::new(l, 0.0, 0.0, 0.0))
+        })
+        .unwrap();
+        assert!(matches!(
+            tr.resample_time(0.1),
+            Err(TrajectoryError::InvalidInput { name: "timed", .. })
+        ));
+        tr.time_parametrize(&Limits::default()).unwrap();
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                tr.resample_time(bad),
+                Err(TrajectoryError::InvalidInput { name: "dt", .. })
+            ));
+        }
+    }
+
+    /// A path of varying curvature (a clothoid-like heading θ = c l² on a
+    /// forward stretch): resampled in time from a fine arc-length
+    /// trajectory, each sample lies within a small distance of the exact
+    /// path at its `s`.
+    #[test]
+    fn time_resampling_of_a_varying_curvature_path_is_close() {
+        let c = 0.8;
+        // Exact pose by fine midpoint quadrature of (cos, sin)(c l²).
+        let exact = |l: f64| {
+            let n = 4000;
+            let h = l / f64::from(n);
+            let (mut x, mut y) = (0.0, 0.0);
+            for j in 0..n {
+                let m = (f64::from(j) + 0.5) * h;
+                x += h * (c * m * m).cos();
+                y += h * (c * m * m).sin();
+            }
+            Point::new(x, y, c * l * l, 2.0 * c * l)
+        };
+        let mut tr = Trajectory::build(&[st(2.0, 1)], 0.05, |_, l| {
+            Ok::<_, std::convert::Infallible>(exact(l))
+        })
+        .unwrap();
+        tr.time_parametrize(&Limits::default()).unwrap();
+        let tt = tr.resample_time(0.07).unwrap();
+        let mut worst: f64 = 0.0;
+        for p in tt.samples() {
+            let q = exact(p.s);
+            worst = worst.max((q.x - p.x).hypot(q.y - p.y) + (q.theta - p.theta).abs());
+            assert!((p.kappa - q.kappa).abs() <= 1e-3);
+        }
+        assert!(worst <= 1e-5, "{worst}");
     }
 }

@@ -17,7 +17,7 @@ pub struct Curve {
 }
 
 const COLORS: [&str; 6] = [
-    "#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#17becf",
+    "#1f77b4", "#ff7f0e", "#9467bd", "#8c564b", "#17becf", "#e377c2",
 ];
 
 /// The curves with the start and goal poses as an SVG document, 600 px
@@ -48,8 +48,8 @@ pub fn render(curves: &[Curve], start: Pose, goal: Pose, title: &str) -> String 
     if curves.iter().any(|c| !c.cusps.is_empty()) {
         scene.legend("#d62728", "dot: cusp (u₁ changes sign)");
     }
-    scene.car(start, size, "#000000", "start");
-    scene.car(goal, size, "#2ca02c", "goal");
+    scene.car(start, size, hitch_core::draw::palette::START, "start");
+    scene.car(goal, size, hitch_core::draw::palette::GOAL, "goal");
     scene.to_svg(600.0)
 }
 

@@ -57,10 +57,7 @@ impl Default for SvgOptions {
 
 const ROBOT_PATH: &str = "#1f5fa8";
 const AXLE_PATH: &str = "#d9822b";
-const GOAL: &str = "#c0392b";
-const GOAL_TEXT: &str = "#a93226";
-const START: &str = "#2a9d3a";
-const START_FILL: &str = "#7fcf8a";
+use hitch_core::draw::palette::{GOAL, GOAL_TEXT, START, START_FILL};
 
 /// Where a pose's label goes: just outside the robot's body, on the side
 /// away from the trailer.

@@ -272,6 +272,10 @@ pub struct OccupancyMap {
     pub resolution: f64,
     /// World position of the lower-left corner of the lower-left pixel.
     pub origin: Point,
+    /// The map's rotation about `origin` (radians, counter-clockwise; a ROS
+    /// `map.yaml`'s origin yaw); pixel squares are axis-aligned in the
+    /// map's own frame.
+    pub yaw: f64,
     /// Occupied pixels, row-major, row 0 at the top.
     pub occupied: Vec<bool>,
 }
@@ -284,6 +288,7 @@ impl OccupancyMap {
             height: pgm.height,
             resolution,
             origin,
+            yaw: 0.0,
             occupied: pgm.occupancy(threshold),
         }
     }
@@ -301,6 +306,17 @@ impl OccupancyMap {
 
     /// `true` if the world point lies in an occupied pixel (closed squares).
     pub fn occupied_at(&self, p: Point) -> bool {
+        let p = if self.yaw == 0.0 {
+            p
+        } else {
+            // Into the map's frame: turned by −yaw about the origin.
+            let (s, c) = self.yaw.sin_cos();
+            let (dx, dy) = (p[0] - self.origin[0], p[1] - self.origin[1]);
+            [
+                self.origin[0] + c * dx + s * dy,
+                self.origin[1] - s * dx + c * dy,
+            ]
+        };
         let h = self.resolution;
         let fx = (p[0] - self.origin[0]) / h;
         let fy = (p[1] - self.origin[1]) / h;

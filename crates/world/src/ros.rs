@@ -1,6 +1,7 @@
-//! ROS maps: the `map.yaml` of `map_server` / `map_saver` and the
-//! occupancy of its image in the `trinary` convention, unknown cells, and
-//! inflation by an exact Euclidean distance transform.
+//! ROS maps: the `map.yaml` of `map_server` / `map_saver`, the occupancy
+//! of its image in the three modes `map_server` defines (`trinary`,
+//! `scale`, `raw`), unknown cells, a rotated map (`yaw ≠ 0`), and inflation
+//! by an exact Euclidean distance transform.
 //!
 //! A `map.yaml` as `map_saver` writes it:
 //!
@@ -13,16 +14,31 @@
 //! free_thresh: 0.196
 //! ```
 //!
-//! `image` is relative to the yaml file; `origin` is the world pose of the
-//! lower-left pixel's lower-left corner `(x, y, yaw)` (only `yaw = 0` is
-//! supported: the map is axis-aligned); `mode` may be `trinary` (the
-//! default) or `scale` (the same occupied/free split here; `raw` is
-//! rejected). A pixel of value `v` (of `maxval`) has occupancy
-//! `p = (maxval − v)/maxval` (`v/maxval` when `negate: 1`); it is
-//! **occupied** when `p > occupied_thresh`, **free** when
-//! `p < free_thresh`, and **unknown** otherwise (grey 205 of 255 in a
-//! `map_saver` image) — occupied unless the scenario says
-//! `unknown = "free"`.
+//! `image` is relative to the yaml file; `origin` is the world pose
+//! `(x, y, yaw)` of the lower-left corner of the lower-left pixel: the map
+//! is turned by `yaw` (radians, counter-clockwise) about that corner, and
+//! its occupied pixels enter the world as exactly those turned squares
+//! ([`world_rectangles`]).
+//!
+//! **Cell values** ([`MapYaml::value`]), as `map_server` computes them: the
+//! pixel's grey level `c` in `0..=255` (a 16-bit image scaled to 255),
+//! `255 − c` when `negate: 1`, and its occupancy `p = (255 − c)/255`.
+//!
+//! * `mode: trinary` (the default): `100` (occupied) when
+//!   `p > occupied_thresh`, `0` (free) when `p < free_thresh`, else `−1`
+//!   (unknown: grey 205 of a `map_saver` image).
+//! * `mode: scale`: `100` and `0` as in trinary; between the thresholds the
+//!   value `round(99 (p − free_thresh)/(occupied_thresh − free_thresh))`,
+//!   a cost in `0..=99`, not unknown (an image has no alpha here, so no
+//!   cell is unknown).
+//! * `mode: raw`: the value is `c` itself (`0..=255`); the thresholds are
+//!   not used.
+//!
+//! **Occupied**, in hitch's two-valued world, means what `costmap_2d`'s
+//! static layer makes lethal: a value `≥ 100`; a value `−1` (trinary) or
+//! `255` (raw) is unknown — occupied unless the scenario says
+//! `unknown = "free"`; every other value (`0..=99`, a scale or raw cost)
+//! is free.
 //!
 //! **Why a small parser and not a YAML crate.** The file is seven flat
 //! `key: value` lines (one flow list); `serde_yaml` is deprecated and its
@@ -47,7 +63,29 @@ pub struct MapYaml {
     pub occupied_thresh: f64,
     /// Free when the occupancy probability is below this.
     pub free_thresh: f64,
+    /// How pixels become cell values (module docs).
+    pub mode: Mode,
 }
+
+/// The `mode` of a `map.yaml` (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum Mode {
+    /// Occupied, free or unknown by the two thresholds (the default).
+    #[default]
+    Trinary,
+    /// Occupied and free by the thresholds, a cost `0..=99` between them.
+    Scale,
+    /// The grey level is the value.
+    Raw,
+}
+
+/// The cell value `map_server` gives an unknown cell in trinary mode.
+pub const UNKNOWN: i16 = -1;
+/// The raw value of an unknown cell (`costmap_2d`'s `NO_INFORMATION`).
+pub const RAW_UNKNOWN: i16 = 255;
+/// Cell values from this up are occupied (`costmap_2d`'s lethal threshold).
+pub const LETHAL: i16 = 100;
 
 impl MapYaml {
     /// Parses a `map.yaml` (see the module docs); `path` labels errors.
@@ -66,6 +104,7 @@ impl MapYaml {
         let mut negate = false;
         let mut occupied_thresh = 0.65;
         let mut free_thresh = 0.196;
+        let mut mode = Mode::Trinary;
         let mut seen: Vec<String> = Vec::new();
         for (k, raw) in text.lines().enumerate() {
             let line = k + 1;
@@ -127,11 +166,18 @@ impl MapYaml {
                 "occupied_thresh" => occupied_thresh = number(value)?,
                 "free_thresh" => free_thresh = number(value)?,
                 "mode" => {
-                    if !matches!(value, "trinary" | "scale") {
-                        return Err(invalid(
-                            "mode",
-                            format!("`{value}` is not supported (trinary or scale)"),
-                        ));
+                    mode = match value {
+                        "trinary" => Mode::Trinary,
+                        "scale" => Mode::Scale,
+                        "raw" => Mode::Raw,
+                        _ => {
+                            return Err(invalid(
+                                "mode",
+                                format!(
+                                    "`{value}` is not a map_server mode (trinary, scale or raw)"
+                                ),
+                            ));
+                        }
                     }
                 }
                 _ => return Err(parse_err(line, format!("unknown key `{key}`"))),
@@ -149,13 +195,10 @@ impl MapYaml {
         if !origin.iter().all(|v| v.is_finite()) {
             return Err(invalid("origin", format!("{origin:?} is not finite")));
         }
-        if origin[2].abs() > 0.0 {
+        if origin[2].abs() > 1e6 {
             return Err(invalid(
                 "origin",
-                format!(
-                    "yaw {} is not supported (maps are axis-aligned: yaw must be 0)",
-                    origin[2]
-                ),
+                format!("yaw {} is outside the domain |yaw| <= 1e6 rad", origin[2]),
             ));
         }
         if !(0.0..=1.0).contains(&occupied_thresh)
@@ -176,28 +219,102 @@ impl MapYaml {
             negate,
             occupied_thresh,
             free_thresh,
+            mode,
         })
     }
 
+    /// The `map_server` cell value of a pixel of grey level `v` out of
+    /// `maxval` (module docs): `−1` unknown or `0..=100` (trinary, scale),
+    /// `0..=255` (raw).
+    pub fn value(&self, v: u16, maxval: u16) -> i16 {
+        let m = f64::from(maxval.max(1));
+        let mut c = f64::from(v.min(maxval)) * 255.0 / m;
+        if self.negate {
+            c = 255.0 - c;
+        }
+        if self.mode == Mode::Raw {
+            return c.round() as i16;
+        }
+        let p = (255.0 - c) / 255.0;
+        if p > self.occupied_thresh {
+            LETHAL
+        } else if p < self.free_thresh {
+            0
+        } else if self.mode == Mode::Scale {
+            let span = self.occupied_thresh - self.free_thresh;
+            if span > 0.0 {
+                (99.0 * (p - self.free_thresh) / span).round() as i16
+            } else {
+                0
+            }
+        } else {
+            UNKNOWN
+        }
+    }
+
     /// The occupancy of each pixel of `pgm` (row-major, row 0 at the top):
-    /// occupied, or unknown and `unknown_occupied` (see the module docs).
+    /// a value of at least [`LETHAL`], or unknown and `unknown_occupied`
+    /// (see the module docs).
     pub fn occupancy(&self, pgm: &crate::bitmap::Pgm, unknown_occupied: bool) -> Vec<bool> {
-        let m = f64::from(pgm.maxval);
+        let unknown = if self.mode == Mode::Raw {
+            RAW_UNKNOWN
+        } else {
+            UNKNOWN
+        };
         pgm.pixels
             .iter()
             .map(|&v| {
-                let v = f64::from(v);
-                let p = if self.negate { v / m } else { (m - v) / m };
-                if p > self.occupied_thresh {
-                    true
-                } else if p < self.free_thresh {
-                    false
-                } else {
+                let c = self.value(v, pgm.maxval);
+                if c == unknown {
                     unknown_occupied
+                } else {
+                    c >= LETHAL
                 }
             })
             .collect()
     }
+}
+
+/// The map's occupied pixels that meet the world box `bounds = [x_min,
+/// y_min, x_max, y_max]`, as polygons in the world frame: the rectangles
+/// of [`crate::bitmap::OccupancyMap::rectangles_in`] (exact union of the
+/// occupied pixels) turned by `map.yaw` about `map.origin`. With `yaw = 0`
+/// these are the axis-aligned rectangles themselves.
+pub fn world_rectangles(
+    map: &crate::bitmap::OccupancyMap,
+    bounds: [f64; 4],
+) -> Vec<[crate::geom::Point; 4]> {
+    let yaw = map.yaw;
+    if yaw == 0.0 {
+        return map.rectangles_in(bounds);
+    }
+    let (s, c) = yaw.sin_cos();
+    let o = map.origin;
+    // The bounds' corners in the map's frame (turned by −yaw): their box.
+    let corners = [
+        [bounds[0], bounds[1]],
+        [bounds[2], bounds[1]],
+        [bounds[2], bounds[3]],
+        [bounds[0], bounds[3]],
+    ];
+    let local: Vec<[f64; 2]> = corners
+        .iter()
+        .map(|p| {
+            let (dx, dy) = (p[0] - o[0], p[1] - o[1]);
+            [o[0] + c * dx + s * dy, o[1] - s * dx + c * dy]
+        })
+        .collect();
+    let lo = |k: usize| local.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
+    let hi = |k: usize| local.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max);
+    map.rectangles_in([lo(0), lo(1), hi(0), hi(1)])
+        .into_iter()
+        .map(|r| {
+            r.map(|p| {
+                let (dx, dy) = (p[0] - o[0], p[1] - o[1]);
+                [o[0] + c * dx - s * dy, o[1] + s * dx + c * dy]
+            })
+        })
+        .collect()
 }
 
 fn strip_comment(line: &str) -> &str {

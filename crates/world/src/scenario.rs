@@ -26,8 +26,9 @@
 //!
 //! **ROS maps.** Instead of `path`, a `[map]` may name the `map.yaml` of
 //! ROS `map_server` (as `map_saver` writes it); the yaml gives the image,
-//! `resolution`, `origin: [x, y, yaw]` (yaw must be 0), `occupied_thresh`,
-//! `free_thresh`, `negate` and `mode` (`trinary`, the default, or `scale`),
+//! `resolution`, `origin: [x, y, yaw]` (the map turned by yaw about that
+//! corner), `occupied_thresh`, `free_thresh`, `negate` and `mode`
+//! (`trinary`, the default, `scale` or `raw`),
 //! so the scenario must not repeat `resolution`, `origin` or `threshold`
 //! ([`crate::ros`] has the occupancy rule):
 //!
@@ -332,7 +333,7 @@ impl Scenario {
             None => None,
             Some(m) => {
                 let map = load_map(m, base)?;
-                for (k, r) in map.rectangles_in(b).into_iter().enumerate() {
+                for (k, r) in ros::world_rectangles(&map, b).into_iter().enumerate() {
                     world.add(
                         Obstacle::Polygon { points: r.to_vec() },
                         &format!("map rectangle {k}"),
@@ -390,7 +391,7 @@ fn load_map(m: &RawMap, base: &FsPath) -> Result<OccupancyMap, Error> {
             format!("{} is not a number ≥ 0", m.inflation),
         ));
     }
-    let (pgm, resolution, origin, occupied) = match (&m.path, &m.yaml) {
+    let (pgm, resolution, origin, yaw, occupied) = match (&m.path, &m.yaml) {
         (Some(_), Some(_)) => {
             return Err(invalid(
                 "yaml",
@@ -426,7 +427,7 @@ fn load_map(m: &RawMap, base: &FsPath) -> Result<OccupancyMap, Error> {
             let bytes = limits::read_file(&file, limits::MAX_MAP_BYTES)?;
             let pgm = Pgm::decode(&bytes, &file.display().to_string())?;
             let occupied = pgm.occupancy(threshold);
-            (pgm, resolution, origin, occupied)
+            (pgm, resolution, origin, 0.0, occupied)
         }
         (None, Some(yaml)) => {
             for (set, key) in [
@@ -454,7 +455,8 @@ fn load_map(m: &RawMap, base: &FsPath) -> Result<OccupancyMap, Error> {
             let bytes = limits::read_file(&image, limits::MAX_MAP_BYTES)?;
             let pgm = Pgm::decode(&bytes, &image.display().to_string())?;
             let occupied = y.occupancy(&pgm, m.unknown != Some(Unknown::Free));
-            (pgm, y.resolution, [y.origin[0], y.origin[1]], occupied)
+            let yaw = y.origin[2];
+            (pgm, y.resolution, [y.origin[0], y.origin[1]], yaw, occupied)
         }
     };
     check_placement(resolution, origin)?;
@@ -476,6 +478,7 @@ fn load_map(m: &RawMap, base: &FsPath) -> Result<OccupancyMap, Error> {
         height: pgm.height,
         resolution,
         origin,
+        yaw,
         occupied,
     })
 }

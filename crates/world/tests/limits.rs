@@ -295,7 +295,7 @@ fn ros_map_yaml_loads_with_thresholds_unknown_cells_and_inflation() {
     for (from, to, want) in [
         (
             "origin: [-0.500000, 1.000000, 0.000000]",
-            "origin: [-0.5, 1.0, 0.3]",
+            "origin: [-0.5, 1.0, 2e6]",
             "origin",
         ),
         (
@@ -306,7 +306,7 @@ fn ros_map_yaml_loads_with_thresholds_unknown_cells_and_inflation() {
         ("resolution: 0.100000", "resolution: -1", "resolution"),
         ("negate: 0", "negate: 2", "negate"),
         ("free_thresh: 0.196", "free_thresh: 0.9", "occupied_thresh"),
-        ("negate: 0", "mode: raw", "mode"),
+        ("negate: 0", "mode: grey", "mode"),
     ] {
         std::fs::write(dir.join("bad.yaml"), yaml.replace(from, to)).unwrap();
         let f = invalid_field(load(

@@ -3,4 +3,5 @@
 mod geometry;
 mod index;
 mod limits;
+mod ros_maps;
 mod scenario_errors;

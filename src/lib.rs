@@ -34,7 +34,7 @@
 //!
 #![doc = include_str!("../docs/figures/plan.svg")]
 //!
-//! Exact parking of the robot with a trailer ([`planner::plan`]): the
+//! Exact parking of the robot with a trailer ([`planner::plan()`]): the
 //! robot's path (blue), the trailer axle's (orange), robot and trailer at
 //! seven poses:
 //!

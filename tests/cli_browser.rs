@@ -12,15 +12,19 @@
 //! pixels (fonts and anti-aliasing differ between renderers, the drawing
 //! does not); the mean absolute difference of the blocks must stay below
 //! [`MEAN_TOL`], and the ink (non-white) fractions within a factor
-//! [`INK_RATIO`] of each other.
+//! [`INK_RATIO`] of each other. A negative control checks that the
+//! tolerances see text: resvg's rendering of each figure with its text
+//! removed must fail against Chromium's (for at least 90 % of them).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// Largest mean block difference (grey in [0, 1]).
-const MEAN_TOL: f64 = 0.03;
-/// Largest ratio between the two renderings' ink fractions.
-const INK_RATIO: f64 = 1.5;
+/// Largest mean block difference (grey in [0, 1]); measured on the 31
+/// figures: 0.0013 to 0.0045 (Chromium 156, resvg 0.51, DejaVu Sans).
+const MEAN_TOL: f64 = 0.012;
+/// Largest ratio between the two renderings' ink fractions (measured:
+/// at most 1.08).
+const INK_RATIO: f64 = 1.15;
 /// Block size of the comparison (pixels).
 const BLOCK: usize = 8;
 
@@ -146,9 +150,34 @@ fn blocks(w: usize, h: usize, g: &[f64]) -> Vec<f64> {
     out
 }
 
-/// Compare the two renderings of `svg`; returns (mean block difference,
-/// ink fractions).
-fn compare(chromium: &str, svg: &Path, work: &Path) -> (f64, f64, f64) {
+/// (mean block difference, ink fractions) of two grey images of one size.
+fn metrics(w: usize, h: usize, a: &[f64], b: &[f64]) -> (f64, f64, f64) {
+    let ink = |g: &[f64]| g.iter().filter(|&&v| v < 0.8).count() as f64 / g.len() as f64;
+    let (ba, bb) = (blocks(w, h, a), blocks(w, h, b));
+    let mean = ba.iter().zip(&bb).map(|(x, y)| (x - y).abs()).sum::<f64>() / ba.len() as f64;
+    (mean, ink(a), ink(b))
+}
+
+fn passes((mean, ia, ib): (f64, f64, f64)) -> bool {
+    let ratio = ia.max(ib) / ia.min(ib).max(1e-12);
+    ia >= 0.002 && ib >= 0.002 && mean <= MEAN_TOL && ratio <= INK_RATIO
+}
+
+/// The SVG without its text elements.
+fn without_text(svg: &str) -> String {
+    let mut out = String::new();
+    let mut rest = svg;
+    while let Some(i) = rest.find("<text") {
+        out.push_str(&rest[..i]);
+        rest = rest[i..].find("</text>").map_or("", |j| &rest[i + j + 7..]);
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Compare the two renderings of `svg`; returns the metrics and, for the
+/// negative control, those of resvg's rendering without the text.
+fn compare(chromium: &str, svg: &Path, work: &Path) -> ((f64, f64, f64), (f64, f64, f64)) {
     let text = std::fs::read_to_string(svg).expect("the SVG");
     let (w, h, a) = grey(&resvg_png(&text));
     let shot = work.join(format!(
@@ -157,11 +186,8 @@ fn compare(chromium: &str, svg: &Path, work: &Path) -> (f64, f64, f64) {
     ));
     let (cw, ch, b) = grey(&chromium_png(chromium, svg, w, h, &shot));
     assert_eq!((cw, ch), (w, h), "{}: sizes", svg.display());
-    let ink = |g: &[f64]| g.iter().filter(|&&v| v < 0.8).count() as f64 / g.len() as f64;
-    let (ia, ib) = (ink(&a), ink(&b));
-    let (ba, bb) = (blocks(w, h, &a), blocks(w, h, &b));
-    let mean = ba.iter().zip(&bb).map(|(x, y)| (x - y).abs()).sum::<f64>() / ba.len() as f64;
-    (mean, ia, ib)
+    let (_, _, bare) = grey(&resvg_png(&without_text(&text)));
+    (metrics(w, h, &a, &b), metrics(w, h, &bare, &b))
 }
 
 #[test]
@@ -277,19 +303,30 @@ fn every_figure_renders_alike_in_chromium_and_resvg() {
     ps.sort();
     figures.extend(ps);
     let mut bad = vec![];
+    let mut controls_caught = 0;
     for f in &figures {
-        let (mean, ia, ib) = compare(&chromium, f, &work);
-        let ratio = ia.max(ib) / ia.min(ib).max(1e-12);
+        let (m, control) = compare(&chromium, f, &work);
+        let (mean, ia, ib) = m;
         println!(
-            "{:<28} mean block difference {mean:.4}, ink resvg {ia:.4} chromium {ib:.4}",
-            f.file_name().and_then(|s| s.to_str()).unwrap_or("?")
+            "{:<28} mean block difference {mean:.4}, ink resvg {ia:.4} chromium {ib:.4}; without text {:.4} / {:.4}",
+            f.file_name().and_then(|s| s.to_str()).unwrap_or("?"),
+            control.0,
+            control.1
         );
-        if ia < 0.002 || ib < 0.002 || mean > MEAN_TOL || ratio > INK_RATIO {
+        if !passes(m) {
             bad.push(format!(
                 "{}: mean {mean:.4}, ink {ia:.4} / {ib:.4}",
                 f.display()
             ));
         }
+        controls_caught += usize::from(!passes(control));
     }
     assert!(bad.is_empty(), "figures that differ or are blank: {bad:#?}");
+    // The negative control: a rendering that lost its text fails the
+    // comparison for (nearly) every figure, so the tolerances see text.
+    assert!(
+        controls_caught * 10 >= figures.len() * 9,
+        "only {controls_caught} of {} text-less renderings were caught",
+        figures.len()
+    );
 }

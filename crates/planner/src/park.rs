@@ -13,6 +13,7 @@
 //! * [`iterate`] — only fraction 1: the classical iteration, continued
 //!   while it contracts.
 
+use hitch_core::Deadline;
 use hitch_trailer::coords::Coords;
 use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot};
 
@@ -52,7 +53,33 @@ pub fn iterate(
     mu: f64,
     max_steps: usize,
 ) -> Result<Chain, PlannerError> {
+    iterate_until(robot, q0, q1, coords, mu, max_steps, Deadline::none()).map(|(c, _)| c)
+}
+
+/// [`iterate`] under a deadline, with the number of nilpotent steps
+/// computed (the work). The deadline is checked before every step: passed
+/// before the first, the result is [`PlannerError::TimeLimit`] and no step
+/// is computed; passed later, the chain so far (its error is what it
+/// reaches).
+///
+/// # Errors
+/// As [`iterate`]; [`PlannerError::TimeLimit`] as above.
+pub fn iterate_until(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    q1: &TrailerPose,
+    coords: Coords,
+    mu: f64,
+    max_steps: usize,
+    deadline: Deadline,
+) -> Result<(Chain, usize), PlannerError> {
+    if deadline.expired() {
+        return Err(PlannerError::TimeLimit {
+            best_error: f64::INFINITY,
+        });
+    }
     let s = nilpotent_step(robot, q0, q1, coords, mu)?;
+    let mut steps = 1;
     let mut c = Chain {
         pieces: vec![s.piece],
         via: vec![],
@@ -60,7 +87,8 @@ pub fn iterate(
         error: s.error,
         first_error: s.error,
     };
-    while c.pieces.len() < max_steps && c.error > NEWTON_TOL {
+    while c.pieces.len() < max_steps && c.error > NEWTON_TOL && !deadline.expired() {
+        steps += 1;
         let Ok(n) = nilpotent_step(robot, &c.reached, q1, coords, mu) else {
             break;
         };
@@ -72,7 +100,7 @@ pub fn iterate(
         c.reached = n.reached;
         c.error = n.error;
     }
-    Ok(c)
+    Ok((c, steps))
 }
 
 /// The paper's improved parking (module doc), at most `rounds` restarts.
@@ -87,7 +115,34 @@ pub fn improved(
     mu: f64,
     rounds: usize,
 ) -> Result<Chain, PlannerError> {
+    improved_until(robot, q0, q1, coords, mu, rounds, Deadline::none()).map(|(c, _)| c)
+}
+
+/// [`improved`] under a deadline, with the number of nilpotent steps
+/// computed (the work). The deadline is checked before the first step,
+/// before every round and before every restart candidate: passed before
+/// the first step, the result is [`PlannerError::TimeLimit`] and no step is
+/// computed; passed later, the chain of the rounds completed so far.
+///
+/// # Errors
+/// As [`improved`]; [`PlannerError::TimeLimit`] as above.
+pub fn improved_until(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    q1: &TrailerPose,
+    coords: Coords,
+    mu: f64,
+    rounds: usize,
+    deadline: Deadline,
+) -> Result<(Chain, usize), PlannerError> {
+    if deadline.expired() {
+        return Err(PlannerError::TimeLimit {
+            best_error: f64::INFINITY,
+        });
+    }
     let s = nilpotent_step(robot, q0, q1, coords, mu)?;
+    let steps = std::sync::atomic::AtomicUsize::new(1);
+    let count = || steps.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let mut c = Chain {
         pieces: vec![s.piece],
         via: vec![],
@@ -97,7 +152,7 @@ pub fn improved(
     };
     let opts = SimOptions::default().with_tolerance(SIM_TOL);
     for _ in 0..rounds {
-        if c.error <= NEWTON_TOL {
+        if c.error <= NEWTON_TOL || deadline.expired() {
             break;
         }
         let n = c.pieces.len();
@@ -113,6 +168,10 @@ pub fn improved(
                 } else {
                     traj.pose_at(f * last.length).ok()?
                 };
+                if deadline.expired() {
+                    return None;
+                }
+                count();
                 let st = nilpotent_step(robot, &qh, q1, coords, mu).ok()?;
                 Some((f, qh, st))
             });
@@ -123,7 +182,11 @@ pub fn improved(
                 best = Some((f, qh, st));
             }
         }
-        let Some((f, _, st)) = best else { break };
+        // A round cut short by the deadline is not taken (its best
+        // candidate would depend on the clock).
+        let Some((f, _, st)) = best.filter(|_| !deadline.expired()) else {
+            break;
+        };
         if st.error.is_nan() || st.error >= c.error {
             break;
         }
@@ -131,6 +194,7 @@ pub fn improved(
         pieces[n - 1].length = f * last.length;
         // The exact restart point (end of the truncated chain).
         let qh = chain_end(robot, start_last, &pieces[n - 1..], SIM_TOL)?;
+        count();
         let st2 = nilpotent_step(robot, &qh, q1, coords, mu)?;
         pieces.push(st2.piece);
         c.via.push(qh);
@@ -138,7 +202,7 @@ pub fn improved(
         c.reached = st2.reached;
         c.error = pose_error(&st2.reached, q1);
     }
-    Ok(c)
+    Ok((c, steps.into_inner()))
 }
 
 impl crate::query::Query {
@@ -178,5 +242,105 @@ impl crate::query::Query {
             opts.mu,
             rounds,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Method, PlanOptions, plan};
+
+    /// The query of `park --to 1,1,0,0` (Fig. parking1's robot).
+    fn query() -> (TrailerRobot, TrailerPose, TrailerPose) {
+        (
+            TrailerRobot::new(1.0, 4.0).unwrap(),
+            TrailerPose::new(0.0, 0.0, 0.0, 0.3),
+            TrailerPose::new(1.0, 1.0, 0.0, 0.0),
+        )
+    }
+
+    /// A deadline that has already passed.
+    fn passed() -> Deadline {
+        Deadline::after_secs(Some(0.0))
+    }
+
+    #[test]
+    fn a_passed_deadline_computes_no_step() {
+        let (r, q0, q1) = query();
+        let c = Coords::Privileged;
+        for res in [
+            improved_until(&r, &q0, &q1, c, 1.0, 4, passed()),
+            iterate_until(&r, &q0, &q1, c, 1.0, 6, passed()),
+        ] {
+            assert!(
+                matches!(res, Err(PlannerError::TimeLimit { .. })),
+                "{res:?}"
+            );
+        }
+        // Without a deadline the same calls do the work, counted, and give
+        // what the plain functions give.
+        let (ci, ni) = improved_until(&r, &q0, &q1, c, 1.0, 4, Deadline::none()).unwrap();
+        assert!(
+            ni >= ci.pieces.len() && ni > 1,
+            "{ni} steps, {} pieces",
+            ci.pieces.len()
+        );
+        assert_eq!(ci, improved(&r, &q0, &q1, c, 1.0, 4).unwrap());
+        let (ct, nt) = iterate_until(&r, &q0, &q1, c, 1.0, 6, Deadline::none()).unwrap();
+        assert!(
+            nt >= ct.pieces.len(),
+            "{nt} steps, {} pieces",
+            ct.pieces.len()
+        );
+        assert_eq!(ct, iterate(&r, &q0, &q1, c, 1.0, 6).unwrap());
+    }
+
+    /// Every searching method of `plan` returns `TimeLimit` for a deadline
+    /// that has passed (exact: before the first stage; improved: before the
+    /// first step; optimal: before the exact search and the shooting).
+    #[test]
+    fn searching_methods_honour_a_passed_deadline() {
+        let (r, q0, q1) = query();
+        for method in [Method::Improved, Method::Exact, Method::Optimal] {
+            let o = PlanOptions {
+                method,
+                alpha: 1e-3,
+                deadline: passed(),
+                ..PlanOptions::default()
+            };
+            let res = plan(&r, &q0, &q1, &o);
+            assert!(
+                matches!(res, Err(PlannerError::TimeLimit { .. })),
+                "{method:?}: {res:?}"
+            );
+            let res = crate::repark_plan(&r, 0.3, -0.2, &o);
+            assert!(
+                matches!(res, Err(PlannerError::TimeLimit { .. })),
+                "repark {method:?}: {res:?}"
+            );
+        }
+    }
+
+    /// The optimal refinement from a finished plan: a passed deadline is
+    /// `TimeLimit` carrying the plan's error, without shooting.
+    #[test]
+    fn optimal_refinement_honours_a_passed_deadline() {
+        let (r, q0, q1) = query();
+        let p = plan(
+            &r,
+            &q0,
+            &q1,
+            &PlanOptions {
+                method: Method::Nilpotent,
+                ..PlanOptions::default()
+            },
+        )
+        .unwrap();
+        match crate::optimal::refine_optimal_until(std::slice::from_ref(&p), passed()) {
+            Err(PlannerError::TimeLimit { best_error }) => {
+                assert!((best_error - p.error).abs() <= 1e-15 * p.error.max(1.0));
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }

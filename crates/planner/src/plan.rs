@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use crate::PlannerError;
 use crate::exact::{RefineOptions, refine_with};
-use crate::park::{Chain, improved, iterate};
+use crate::park::{Chain, improved_until, iterate_until};
 use crate::piece::{Piece, PlanLaw, chain_end, pose_error};
 use crate::prec::{SIM_TOL, TARGET_ERROR};
 use crate::repark::repark;
@@ -232,6 +232,7 @@ fn start_chain(
     q0: &TrailerPose,
     q1: &TrailerPose,
     s: Start,
+    deadline: hitch_core::Deadline,
 ) -> Result<Cand, PlannerError> {
     Ok(match s {
         Start::Step(c, mu) => {
@@ -245,8 +246,8 @@ fn start_chain(
                 iterations: 0,
             }
         }
-        Start::Iterate(c, mu) => from_chain(iterate(robot, q0, q1, c, mu, 6)?),
-        Start::Improved(c, mu) => from_chain(improved(robot, q0, q1, c, mu, 4)?),
+        Start::Iterate(c, mu) => from_chain(iterate_until(robot, q0, q1, c, mu, 6, deadline)?.0),
+        Start::Improved(c, mu) => from_chain(improved_until(robot, q0, q1, c, mu, 4, deadline)?.0),
         Start::Via(v, c) => {
             let a = nilpotent_step(robot, q0, &v, c, 1.0)?;
             let b = nilpotent_step(robot, &a.reached, q1, c, 1.0)?;
@@ -311,7 +312,10 @@ pub fn plan(
             Ok(finish(robot, q0, q1, opts, c, t0, 1, 0))
         }
         Method::Improved => {
-            let c = from_chain(improved(robot, q0, q1, opts.coords, mu, opts.rounds)?);
+            let (chain, _) =
+                improved_until(robot, q0, q1, opts.coords, mu, opts.rounds, opts.deadline)?;
+            check_deadline(opts, chain.error)?;
+            let c = from_chain(chain);
             Ok(finish(robot, q0, q1, opts, c, t0, 1, 0))
         }
         Method::Exact => exact(robot, q0, q1, opts, t0, None),
@@ -344,7 +348,15 @@ pub(crate) fn optimal_plan(
     opts: &PlanOptions,
     t0: Instant,
 ) -> Result<Plan, PlannerError> {
-    let e = crate::optimal::refine_optimal_from(&starts)?;
+    let best_start = starts.first().map_or(f64::INFINITY, |p| p.error);
+    let e = match crate::optimal::refine_optimal_until(&starts, opts.deadline) {
+        Err(PlannerError::TimeLimit { .. }) => {
+            return Err(PlannerError::TimeLimit {
+                best_error: best_start,
+            });
+        }
+        r => r?,
+    };
     let mut p = starts
         .into_iter()
         .next()
@@ -466,7 +478,7 @@ fn exact(
             if opts.deadline.expired() {
                 return None;
             }
-            let c0 = start_chain(robot, q0, q1, s).ok()?;
+            let c0 = start_chain(robot, q0, q1, s, opts.deadline).ok()?;
             let mut pieces = Vec::with_capacity(k * c0.pieces.len());
             for p in &c0.pieces {
                 pieces.extend(p.split(k).ok()?);
@@ -565,6 +577,7 @@ pub fn repark_plan(
     let q1 = TrailerPose::new(0.0, 0.0, 0.0, phi1);
     validate_query(robot, &q0, &q1)?;
     validate_options(opts)?;
+    check_deadline(opts, f64::INFINITY)?;
     let r = repark(robot, phi0, phi1, opts.coords, opts.alpha)?;
     check_deadline(opts, r.error)?;
     let refine = plain(opts);

@@ -2,6 +2,7 @@
 //! the end-point constraint by gradient projection; its fixed point gives a
 //! discrete covector, the start of multiple shooting.
 
+use hitch_core::Deadline;
 use hitch_core::lm::Stop;
 use hitch_core::lm::damped::{self, Damped, Schedule, Trial};
 use hitch_trailer::{ControlLaw, TrailerPose};
@@ -66,6 +67,21 @@ pub struct Direct {
 /// An empty or non-finite plan; [`PlannerError::Unreached`] when the
 /// restoration fails.
 pub fn direct_covector(plan: &Plan) -> Result<Direct, PlannerError> {
+    direct_covector_until(plan, Deadline::none())
+}
+
+/// [`direct_covector`] under a deadline (checked before every restoration
+/// and search iteration; [`PlannerError::TimeLimit`] once it has passed).
+pub(crate) fn direct_covector_until(
+    plan: &Plan,
+    deadline: Deadline,
+) -> Result<Direct, PlannerError> {
+    let time_limit = || PlannerError::TimeLimit {
+        best_error: plan.error,
+    };
+    if deadline.expired() {
+        return Err(time_limit());
+    }
     let law = plan.law()?;
     let t_end = law.knots().last().copied().unwrap_or(0.0);
     if !(t_end.is_finite() && t_end > 0.0) {
@@ -90,13 +106,16 @@ pub fn direct_covector(plan: &Plan) -> Result<Direct, PlannerError> {
         q1: plan.goal,
         n,
     };
-    d.solve(u, DIRECT_MAX_ITERATIONS)
-        .ok_or(PlannerError::Unreached {
-            goal: plan.goal,
-            best_error: f64::INFINITY,
-            attempts: 1,
-            reason: "the direct method's restoration failed",
-        })
+    let out = d.solve(u, DIRECT_MAX_ITERATIONS, deadline);
+    if deadline.expired() {
+        return Err(time_limit());
+    }
+    out.ok_or(PlannerError::Unreached {
+        goal: plan.goal,
+        best_error: f64::INFINITY,
+        attempts: 1,
+        reason: "the direct method's restoration failed",
+    })
 }
 
 /// `u(t)` of a concatenated law (segment by time).
@@ -220,10 +239,18 @@ impl DirectProblem {
     }
 
     /// Minimum-norm Newton corrections onto `q_N(u) = q₁` (discrete model).
-    fn restore(&self, mut u: Vec<(f64, f64)>, max_it: usize) -> Option<Vec<(f64, f64)>> {
+    fn restore(
+        &self,
+        mut u: Vec<(f64, f64)>,
+        max_it: usize,
+        deadline: Deadline,
+    ) -> Option<Vec<(f64, f64)>> {
         let h = 1.0 / self.n as f64;
         let mut last = f64::INFINITY;
         for _ in 0..=max_it {
+            if deadline.expired() {
+                return None;
+            }
             let qs = self.forward(&u);
             let r = self.residual(&qs[self.n]);
             let e = r.amax();
@@ -246,8 +273,8 @@ impl DirectProblem {
         (self.residual(&qs[self.n]).amax() < 1e-10).then_some(u)
     }
 
-    fn solve(&self, u: Vec<(f64, f64)>, max_it: usize) -> Option<Direct> {
-        let u = self.restore(u, 30)?;
+    fn solve(&self, u: Vec<(f64, f64)>, max_it: usize, deadline: Deadline) -> Option<Direct> {
+        let u = self.restore(u, 30, deadline)?;
         let mut search = GradientProjection {
             problem: self,
             beta: 1.0,
@@ -269,6 +296,7 @@ impl DirectProblem {
             up_add: 1.0,
             down: 1.0,
             lambda_max: f64::INFINITY,
+            deadline,
             ..Schedule::line_search(max_it)
         };
         damped::iterate(&mut search, u, &schedule);
@@ -397,7 +425,9 @@ impl Damped for GradientProjection<'_> {
             .zip(d)
             .map(|(a, b)| (a.0 + beta * b.0, a.1 + beta * b.1))
             .collect();
-        match self.problem.restore(trial, 8) {
+        // At most 8 corrections; the search's schedule checks the deadline
+        // before every iteration.
+        match self.problem.restore(trial, 8, Deadline::none()) {
             Some(t) => Trial::Point(t),
             None => Trial::NotEvaluable,
         }

@@ -36,6 +36,7 @@ mod shooting;
 
 use crate::PlannerError;
 use crate::query::Plan;
+use hitch_core::Deadline;
 
 pub use crate::extremal::{Extremal, endpoint};
 pub use direct::{Direct, direct_covector};
@@ -67,11 +68,28 @@ pub fn refine_optimal(plan: &Plan) -> Result<Extremal, PlannerError> {
 /// # Errors
 /// As [`refine_optimal`]; an empty list.
 pub fn refine_optimal_from(plans: &[Plan]) -> Result<Extremal, PlannerError> {
+    refine_optimal_until(plans, Deadline::none())
+}
+
+/// [`refine_optimal_from`] under a deadline: checked before every direct
+/// solve, shooting iteration and verification step. Once it has passed the
+/// result is [`PlannerError::TimeLimit`] (never an extremal chosen among
+/// the runs the clock let finish), and a deadline passed on entry does no
+/// work at all.
+///
+/// # Errors
+/// As [`refine_optimal_from`]; [`PlannerError::TimeLimit`] as above.
+pub fn refine_optimal_until(plans: &[Plan], deadline: Deadline) -> Result<Extremal, PlannerError> {
     let first = plans.first().ok_or(PlannerError::InvalidInput {
         name: "plans",
         value: 0.0,
         reason: "no plan to start from",
     })?;
+    let best_error = plans.iter().map(|p| p.error).fold(f64::INFINITY, f64::min);
+    let time_limit = || PlannerError::TimeLimit { best_error };
+    if deadline.expired() {
+        return Err(time_limit());
+    }
     let robot = first.robot;
     let (q0, q1) = (first.start, first.goal);
     // Direct-method starts first (in plan order), then the covectors.
@@ -80,8 +98,8 @@ pub fn refine_optimal_from(plans: &[Plan]) -> Result<Extremal, PlannerError> {
         .filter(|p| p.error <= DIRECT_START_ERROR && p.extremal.is_none())
         .collect();
     let direct = crate::par::par_map(&direct_plans, |p| {
-        let d = direct_covector(p).ok()?;
-        let ms = multiple_shooting(&robot, &q0, &q1, &d.nodes);
+        let d = direct::direct_covector_until(p, deadline).ok()?;
+        let ms = shooting::multiple_shooting_until(&robot, &q0, &q1, &d.nodes, deadline);
         Some((d, ms))
     });
     let mut starts: Vec<[f64; 4]> = vec![];
@@ -101,7 +119,13 @@ pub fn refine_optimal_from(plans: &[Plan]) -> Result<Extremal, PlannerError> {
             starts.extend(covector_starts(p)?);
         }
     }
-    let mut e = finish_shooting(&robot, &q0, &q1, &starts)?;
+    if deadline.expired() {
+        return Err(time_limit());
+    }
+    let mut e = match finish_shooting(&robot, &q0, &q1, &starts, deadline) {
+        Err(PlannerError::TimeLimit { .. }) => return Err(time_limit()),
+        r => r?,
+    };
     e.start_cost = start_cost.is_finite().then_some(start_cost);
     Ok(e)
 }

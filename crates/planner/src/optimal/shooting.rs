@@ -1,6 +1,7 @@
 //! Multiple and single shooting on the normal Hamiltonian system, and the
 //! verification of a shot extremal by the adaptive simulator.
 
+use hitch_core::Deadline;
 use hitch_core::lm::Stop;
 use hitch_core::lm::damped::{self, Damped, Schedule, Trial};
 use hitch_trailer::{SimOptions, TrailerPose, TrailerRobot};
@@ -27,6 +28,21 @@ pub fn multiple_shooting(
     q1: &TrailerPose,
     nodes: &[[f64; 8]],
 ) -> Option<[f64; 4]> {
+    multiple_shooting_until(robot, q0, q1, nodes, Deadline::none())
+}
+
+/// [`multiple_shooting`] under a deadline (checked before every
+/// iteration; `None` once it has passed).
+pub(crate) fn multiple_shooting_until(
+    robot: &TrailerRobot,
+    q0: &TrailerPose,
+    q1: &TrailerPose,
+    nodes: &[[f64; 8]],
+    deadline: Deadline,
+) -> Option<[f64; 4]> {
+    if deadline.expired() {
+        return None;
+    }
     let m = SEGMENTS;
     if nodes.len() != m + 1 {
         return None;
@@ -106,10 +122,14 @@ pub fn multiple_shooting(
         damped_last: false,
         normal: None,
     };
-    let out = damped::iterate(&mut problem, (x, r), &indexed_trials(40, 6 + 10));
+    let schedule = Schedule {
+        deadline,
+        ..indexed_trials(40, 6 + 10)
+    };
+    let out = damped::iterate(&mut problem, (x, r), &schedule);
     let (x, r) = out.point;
     match out.stop {
-        Stop::NotEvaluable => None,
+        Stop::NotEvaluable | Stop::Deadline => None,
         _ => (r.amax() <= 1e-9).then(|| [x[0], x[1], x[2], x[3]]),
     }
 }
@@ -260,6 +280,7 @@ fn fd_jacobian(
 /// Single shooting from `p0`: Levenberg–Marquardt on the end point of
 /// `nodes` RK4 steps, run as a [`SingleShooting`] problem; returns the last
 /// covector, its end error and the iterations.
+#[allow(clippy::too_many_arguments)] // the query, the start and the schedule's four numbers
 fn newton(
     robot: &TrailerRobot,
     q0: &TrailerPose,
@@ -268,6 +289,7 @@ fn newton(
     max_it: usize,
     nodes: usize,
     tol: f64,
+    deadline: Deadline,
 ) -> ([f64; 4], f64, usize) {
     let r = shoot_n(robot, q0, &p0, false, nodes).0.difference(q1);
     let mut problem = SingleShooting {
@@ -279,7 +301,11 @@ fn newton(
         lambda: 1e-6,
         damped: false,
     };
-    let out = damped::iterate(&mut problem, (p0, r), &indexed_trials(max_it, 10));
+    let schedule = Schedule {
+        deadline,
+        ..indexed_trials(max_it, 10)
+    };
+    let out = damped::iterate(&mut problem, (p0, r), &schedule);
     let (p0, r) = out.point;
     // A start given up on counts the iteration that gave up.
     let it = out.iterations + usize::from(out.stop == Stop::Abandoned);
@@ -366,16 +392,23 @@ pub(super) fn finish_shooting(
     q0: &TrailerPose,
     q1: &TrailerPose,
     starts: &[[f64; 4]],
+    deadline: Deadline,
 ) -> Result<Extremal, PlannerError> {
+    let time_limit = || PlannerError::TimeLimit {
+        best_error: f64::INFINITY,
+    };
+    if deadline.expired() {
+        return Err(time_limit());
+    }
     let (q0, q1) = (*q0, *q1);
     // Coarse search on NODES/4 RK4 steps, then the full model from the
     // coarse solutions.
     let runs = crate::par::par_map(starts, |p| {
-        let c = newton(robot, &q0, &q1, *p, 40, NODES / 4, 1e-7);
+        let c = newton(robot, &q0, &q1, *p, 40, NODES / 4, 1e-7, deadline);
         if c.1 > 1e-6 {
             return c;
         }
-        let f = newton(robot, &q0, &q1, c.0, 20, NODES, 1e-11);
+        let f = newton(robot, &q0, &q1, c.0, 20, NODES, 1e-11, deadline);
         (f.0, f.1, c.2 + f.2)
     });
     let mut best: Option<([f64; 4], f64, usize)> = None;
@@ -395,6 +428,10 @@ pub(super) fn finish_shooting(
             }
         }
     }
+    // Runs cut short by the deadline decide nothing.
+    if deadline.expired() {
+        return Err(time_limit());
+    }
     let (mut p0, _, mut it) = best.ok_or(PlannerError::Unreached {
         goal: q1,
         best_error: f64::INFINITY,
@@ -408,6 +445,9 @@ pub(super) fn finish_shooting(
     let mut ji = j.try_inverse();
     let mut out = None;
     for k in 0..10 {
+        if deadline.expired() {
+            return Err(time_limit());
+        }
         if k == 4 {
             // Slow chord steps: refresh the Jacobian once.
             ji = fd_jacobian(robot, &q0, &p0, NODES).try_inverse();

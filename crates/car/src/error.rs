@@ -51,6 +51,17 @@ pub enum Error {
         /// The radius given.
         radius: f64,
     },
+    /// A finite input outside the solvers' domain (`crate::prec`:
+    /// `|x|, |y| ≤ 1e6`, `|θ| ≤ 1e6`, `R ∈ [1e-6, 1e6]`).
+    #[error("{field} = {value} is outside the domain {domain}")]
+    OutOfDomain {
+        /// The input, e.g. `"goal.x"`, `"start.theta"`, `"radius"`.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// The domain, e.g. `"|x| <= 1e6"`.
+        domain: &'static str,
+    },
     /// The sampling step is not a finite positive number.
     #[error("the sampling step must be finite and > 0, got {step}")]
     InvalidStep {

@@ -52,6 +52,13 @@
 //! taken). Bad input (non-finite poses, `R ≤ 0` or non-finite, overflow) is
 //! an [`Error`]; no finite input panics.
 //!
+//! **Domain.** The solvers ([`dubins`], [`reeds_shepp`], [`markov`]) answer
+//! for `|x|, |y| ≤ 1e6` and `|θ| ≤ 1e6` at both ends and `R ∈ [1e-6, 1e6]`
+//! ([`prec::MAX_COORDINATE`], [`prec::MAX_HEADING`], [`prec::MIN_RADIUS`],
+//! [`prec::MAX_RADIUS`]); a finite input outside is
+//! [`Error::OutOfDomain`], naming the field (`"goal.x"`, `"radius"`, …), the
+//! value and the domain — never a path that misses its goal.
+//!
 //! Every path returned by the tests ends within `1e-9 · max(1, L)` of its
 //! goal, and lengths agree with an independent 40-digit oracle to `1e-9`;
 //! the `dubins_paths` crate, on the same goals, returns spurious full loops

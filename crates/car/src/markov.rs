@@ -21,7 +21,7 @@
 use crate::angle::wrap_2pi;
 use crate::error::Error;
 use crate::path::{Candidates, Model, Path, Steer};
-use crate::pose::{Pose, check_radius};
+use crate::pose::{Pose, check_point, check_pose, check_radius};
 use crate::prec::FEAS_TOL;
 use crate::raw::{Raw, RawList, polar, sqrt_diff_sq};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -62,10 +62,11 @@ fn push(out: &mut RawList<12>, r: Raw, mirror: bool) {
 }
 
 fn normalize(start: Pose, x: f64, y: f64, radius: f64) -> Result<(f64, f64), Error> {
-    start.check_finite("start")?;
+    check_pose("start", start)?;
     if !(x.is_finite() && y.is_finite()) {
         return Err(Error::NonFinitePoint { x, y });
     }
+    check_point("goal.x", "goal.y", x, y)?;
     check_radius(radius)?;
     let g = Pose::new(x, y, start.theta)
         .relative_to(start)

@@ -36,3 +36,20 @@ pub const TEST_LEN_TOL: f64 = 1e-9;
 
 /// The most poses [`crate::Path::sample`] returns; more is an error.
 pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// The input domain of the solvers ([`crate::dubins`], [`crate::reeds_shepp`],
+/// [`crate::markov`]): `|x|, |y| ≤ MAX_COORDINATE` for the start and the goal.
+/// Outside it a query is refused with [`crate::Error::OutOfDomain`] (the
+/// answers are certified inside it; beyond, the scaled problem loses the
+/// digits the end check needs).
+pub const MAX_COORDINATE: f64 = 1e6;
+
+/// Headings of the start and the goal: `|θ| ≤ MAX_HEADING` (rad), reduced
+/// mod 2π inside.
+pub const MAX_HEADING: f64 = 1e6;
+
+/// Turning radii: `R ∈ [MIN_RADIUS, MAX_RADIUS]` (the units of the poses).
+pub const MIN_RADIUS: f64 = 1e-6;
+
+/// See [`MIN_RADIUS`].
+pub const MAX_RADIUS: f64 = 1e6;

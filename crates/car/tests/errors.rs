@@ -101,7 +101,7 @@ fn no_finite_input_panics() {
         1e300,
         f64::MAX,
     ];
-    let radii = [5e-324, 1e-300, 1e-9, 1.0, 1e9, 1e300, f64::MAX];
+    let radii = [5e-324, 1e-300, 1e-9, 1e-6, 1.0, 1e6, 1e9, 1e300, f64::MAX];
     let mut ok = 0;
     for &x in &vals {
         for &y in &vals[..6] {
@@ -121,7 +121,11 @@ fn no_finite_input_panics() {
                                 );
                                 ok += 1;
                             }
-                            Err(Error::Overflow { .. } | Error::LengthOverflow { .. }) => {}
+                            Err(
+                                Error::Overflow { .. }
+                                | Error::LengthOverflow { .. }
+                                | Error::OutOfDomain { .. },
+                            ) => {}
                             Err(e) => panic!("{g} {r}: unexpected {e}"),
                         }
                     }

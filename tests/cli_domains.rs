@@ -225,3 +225,51 @@ fn park_and_repark_check_their_domains_before_searching() {
         &["--time-limit -1"],
     );
 }
+
+/// A time limit that has passed before the search starts (1 ns: the clock
+/// starts after the one-off table build) stops every searching method of
+/// `park` and `repark` with the time-limit error, whatever the weight (the
+/// query of issue 19's overrun, `park --to 1,1,0,0 --alpha 1e-3`).
+#[test]
+fn park_and_repark_stop_at_a_passed_time_limit() {
+    for method in ["improved", "exact", "optimal"] {
+        refused(
+            &[
+                "park",
+                "--lr",
+                "1",
+                "--lt",
+                "4",
+                "--from",
+                "0,0,0,0",
+                "--to",
+                "1,1,0,0",
+                "--alpha",
+                "1e-3",
+                "--time-limit",
+                "1e-9",
+                "--method",
+                method,
+            ],
+            &["time limit"],
+        );
+        refused(
+            &[
+                "repark",
+                "--lr",
+                "1",
+                "--lt",
+                "2",
+                "--from-phi",
+                "0",
+                "--to-phi",
+                "1",
+                "--time-limit",
+                "1e-9",
+                "--method",
+                method,
+            ],
+            &["time limit"],
+        );
+    }
+}

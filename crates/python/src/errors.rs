@@ -98,6 +98,8 @@ pub(crate) fn car(e: hitch_car::Error) -> PyErr {
             },
         ),
         E::NoPath { .. } => (Kind::NoSolution, "goal"),
+        // "goal.x" → "goal", "radius" → "radius".
+        E::OutOfDomain { field, .. } => (Kind::Invalid, field.split('.').next().unwrap_or(field)),
         _ => (Kind::Invalid, "input"),
     };
     error(kind, field, &reason)

@@ -14,11 +14,17 @@ if [ "${#targets[@]}" -eq 0 ]; then
     mapfile -t targets < <(cargo +nightly fuzz list)
 fi
 cargo +nightly fuzz build -O "${targets[@]/#/}" 2>/dev/null || cargo +nightly fuzz build -O
+# -timeout: an input running longer is a finding (a hang); 1 s by default.
+# On a machine loaded by other work the timer is wall-clock, so pass a larger
+# FUZZ_TIMEOUT there (e.g. FUZZ_TIMEOUT=10) or every slow-to-schedule input
+# is reported as a hang.
+timeout="${FUZZ_TIMEOUT:-1}"
 for t in "${targets[@]}"; do
     mkdir -p "corpus/$t"
     echo "== $t: $minutes min"
-    # -timeout: an input running over 1 s is a finding (a hang).
+    # One process (no -jobs: with -jobs libFuzzer writes its output, and the
+    # final stats, to fuzz-N.log instead of this log).
     cargo +nightly fuzz run -O "$t" "corpus/$t" -- \
-        -max_total_time=$((minutes * 60)) -timeout=1 -jobs=1 -workers=1 \
+        -max_total_time=$((minutes * 60)) -timeout="$timeout" \
         -rss_limit_mb=2048 -print_final_stats=1 2>&1 | tee "logs-$t.txt" | grep -E '^(stat::|==|INFO: Running|SUMMARY|Done)' || true
 done

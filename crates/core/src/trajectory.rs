@@ -1020,6 +1020,9 @@ fn interpolate(p: &Sample, q: &Sample, t: f64) -> Sample {
         t,
         v: g * speed + 0.0,
         a: g * acc + 0.0,
+        // Constant between two rows: rows bound every piece of constant
+        // curvature.
+        delta: p.delta,
         trailer,
     }
 }

@@ -56,10 +56,12 @@ pub enum PlannerError {
         /// Why the best attempt was rejected.
         reason: &'static str,
     },
-    /// The caller's deadline passed before exact steering reached the
-    /// goal ([`crate::exact::RefineOptions::deadline`], checked between
-    /// Levenberg–Marquardt iterations and between starts).
-    #[error("time limit reached during exact steering (best end error so far {best_error:e})")]
+    /// The caller's deadline passed before the planner reached the goal:
+    /// exact steering ([`crate::exact::RefineOptions::deadline`], checked
+    /// between Levenberg–Marquardt iterations and between starts), the
+    /// improved iteration (between rounds) or the optimal refinement
+    /// (between its stages).
+    #[error("time limit reached before the goal (best end error so far {best_error:e})")]
     TimeLimit {
         /// The smallest end error reached before the deadline (max-norm,
         /// angles mod 2π; the RK4 model's in the first phase).

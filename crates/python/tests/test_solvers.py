@@ -110,6 +110,12 @@ def test_simulate_against_closed_form() -> None:
     assert lim.phi_violation is not None
 
 
+def pose_table(poses, keys) -> np.ndarray:
+    """The CLI's pose objects (`{x, y, theta}`, trailer `{t, x, y, theta,
+    phi}`) as rows in the order of `ScenarioPlan.sample`."""
+    return np.array([[q[k] for k in keys] for q in poses], dtype=float)
+
+
 def test_plan_shipped_scenario_equal_to_rust(cli, root) -> None:
     path = root / "scenarios" / "parallel_parking.toml"
     p = hitch.plan(str(path))
@@ -119,9 +125,8 @@ def test_plan_shipped_scenario_equal_to_rust(cli, root) -> None:
     assert p.clearance == (ref["clearance"]["sampled"], ref["clearance"]["certified"])
     a = p.sample(0.05)
     assert a.shape[1] == 3
-    # The CLI's poses every 0.05 m (while its JSON carries them).
-    if "poses" in ref:
-        assert np.array_equal(a, np.array(ref["poses"]))
+    # The CLI's poses every 0.05 m (objects in hitch/1).
+    assert np.array_equal(a, pose_table(ref["poses"], ("x", "y", "theta")))
     assert p.clearance[1] > 0
 
 
@@ -165,6 +170,5 @@ def test_plan_trailer_scenario_equal_to_rust(cli, root) -> None:
     assert p.clearance == (ref["clearance"]["sampled"], ref["clearance"]["certified"])
     a = p.sample(0.05)
     assert a.shape[1] == 5 and np.all(np.diff(a[:, 0]) >= 0)
-    if "poses" in ref:
-        assert np.array_equal(a, np.array(ref["poses"]))
+    assert np.array_equal(a, pose_table(ref["poses"], ("t", "x", "y", "theta", "phi")))
     assert p.clearance[1] > 0

@@ -268,7 +268,8 @@ pub enum Vehicle {
     /// A car (Reeds–Shepp: forward and reverse) of minimal turning radius
     /// `turning_radius`; the reference point is the rear-axle midpoint.
     Car {
-        /// Minimal turning radius `R > 0`.
+        /// Minimal turning radius `R` in metres, within hitch-car's domain
+        /// `[1e-6, 1e6]` ([`hitch_car::prec::MIN_RADIUS`], `MAX_RADIUS`).
         turning_radius: f64,
         /// The body.
         footprint: Footprint,
@@ -404,6 +405,15 @@ impl Vehicle {
                     return Err(bad(
                         "vehicle.turning_radius",
                         format!("{turning_radius} is not a positive number"),
+                    ));
+                }
+                // hitch-car's domain of radii: a radius of 1e-12 m is a unit
+                // error, not a car (it made the subdivision loop).
+                let (lo, hi) = (hitch_car::prec::MIN_RADIUS, hitch_car::prec::MAX_RADIUS);
+                if !(lo..=hi).contains(&turning_radius) {
+                    return Err(bad(
+                        "vehicle.turning_radius",
+                        format!("{turning_radius} m is outside the domain [{lo:e}, {hi:e}] m"),
                     ));
                 }
                 footprint.validate("vehicle.footprint")

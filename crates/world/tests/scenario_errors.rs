@@ -45,6 +45,13 @@ fn errors_name_the_field() {
         field_of(&GOOD.replace("turning_radius = 2.0", "turning_radius = -1.0")),
         "vehicle.turning_radius"
     );
+    for r in ["1e-12", "1e308", "2e6"] {
+        assert_eq!(
+            field_of(&GOOD.replace("turning_radius = 2.0", &format!("turning_radius = {r}"))),
+            "vehicle.turning_radius",
+            "R = {r}"
+        );
+    }
     assert_eq!(
         field_of(&GOOD.replace("width = 1.0", "width = 0.0")),
         "vehicle.footprint.width"

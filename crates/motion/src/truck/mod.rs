@@ -90,7 +90,7 @@ use crate::options::Options;
 use field::Field;
 use hitch_car::Pose;
 use hitch_core::Deadline;
-use hitch_core::trajectory::{Point, Stretch, TrailerSample, Trajectory, TrajectoryError};
+use hitch_core::trajectory::{Trajectory, TrajectoryError};
 use hitch_tractor::{Piece, State, SteerOptions, Tractor, TractorPath};
 use hitch_world::check::Clearance;
 use hitch_world::{Footprint, Scenario, Vehicle, World, geom};
@@ -157,46 +157,14 @@ impl TruckPlan {
     }
 
     /// The path sampled at the arc-length spacing `ds` (m) of the tractor's
-    /// rear axle: pose, curvature `κ` (the steering angle is
-    /// `atan(κ · wheelbase)`), gear, `φ` and the trailer axle's pose
-    /// ([`hitch_core::trajectory`]); one stretch per piece.
+    /// rear axle: pose, curvature `κ`, the steering angle `δ = atan(L κ)`,
+    /// gear, `φ` and the trailer axle's pose ([`TractorPath::resample`],
+    /// [`hitch_core::trajectory`]); both ends of every piece included.
     ///
     /// # Errors
     /// [`TrajectoryError`] for an invalid `ds` or too many samples.
     pub fn resample(&self, ds: f64) -> Result<Trajectory, TrajectoryError> {
-        let stretches: Vec<Stretch> = self
-            .pieces
-            .iter()
-            .map(|p| Stretch {
-                length: p.length.abs(),
-                gear: p.gear(),
-            })
-            .collect();
-        let mut starts = Vec::with_capacity(self.pieces.len());
-        let mut q = self.start;
-        for p in &self.pieces {
-            starts.push(q);
-            q = p.state_at(&self.vehicle, q, p.length);
-        }
-        let v = self.vehicle;
-        Trajectory::build(&stretches, ds, |k, l| {
-            let p = self.pieces[k];
-            let sign = if p.length < 0.0 { -1.0 } else { 1.0 };
-            let q = p.state_at(&v, starts[k], sign * l);
-            let a = q.trailer_pose(&v);
-            Ok::<_, TrajectoryError>(Point {
-                x: q.x,
-                y: q.y,
-                theta: q.theta,
-                kappa: p.curvature,
-                trailer: Some(TrailerSample {
-                    phi: q.phi,
-                    x: a[0],
-                    y: a[1],
-                    theta: a[2],
-                }),
-            })
-        })
+        self.path().resample(&self.vehicle, ds)
     }
 }
 

@@ -396,6 +396,30 @@ impl Vehicle {
             field: field.into(),
             reason,
         };
+        let positive = |field: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(bad(field, format!("{v} is not a positive number")))
+            }
+        };
+        let non_negative = |field: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(bad(field, format!("{v} is not a number ≥ 0")))
+            }
+        };
+        let joint_limit = |phi_max: f64| {
+            if phi_max.is_finite() && phi_max > 0.0 && phi_max < std::f64::consts::PI {
+                Ok(())
+            } else {
+                Err(bad(
+                    "vehicle.phi_max",
+                    format!("{phi_max} is not in (0, π)"),
+                ))
+            }
+        };
         match *self {
             Vehicle::Car {
                 turning_radius,
@@ -425,21 +449,9 @@ impl Vehicle {
                 robot,
                 trailer,
             } => {
-                if !(l_r.is_finite() && l_r >= 0.0) {
-                    return Err(bad("vehicle.l_r", format!("{l_r} is not a number ≥ 0")));
-                }
-                if !(l_t.is_finite() && l_t > 0.0) {
-                    return Err(bad(
-                        "vehicle.l_t",
-                        format!("{l_t} is not a positive number"),
-                    ));
-                }
-                if !(phi_max.is_finite() && phi_max > 0.0 && phi_max < std::f64::consts::PI) {
-                    return Err(bad(
-                        "vehicle.phi_max",
-                        format!("{phi_max} is not in (0, π)"),
-                    ));
-                }
+                non_negative("vehicle.l_r", l_r)?;
+                positive("vehicle.l_t", l_t)?;
+                joint_limit(phi_max)?;
                 robot.validate("vehicle.robot")?;
                 trailer.validate("vehicle.trailer")
             }
@@ -453,12 +465,7 @@ impl Vehicle {
                 tractor,
                 trailer,
             } => {
-                if !(wheelbase.is_finite() && wheelbase > 0.0) {
-                    return Err(bad(
-                        "vehicle.wheelbase",
-                        format!("{wheelbase} is not a positive number"),
-                    ));
-                }
+                positive("vehicle.wheelbase", wheelbase)?;
                 if !(max_steer.is_finite()
                     && max_steer > 0.0
                     && max_steer < std::f64::consts::FRAC_PI_2)
@@ -476,24 +483,9 @@ impl Vehicle {
                         format!("{r} is not a positive number"),
                     ));
                 }
-                if !(hitch_offset.is_finite() && hitch_offset >= 0.0) {
-                    return Err(bad(
-                        "vehicle.hitch_offset",
-                        format!("{hitch_offset} is not a number ≥ 0"),
-                    ));
-                }
-                if !(trailer_length.is_finite() && trailer_length > 0.0) {
-                    return Err(bad(
-                        "vehicle.trailer_length",
-                        format!("{trailer_length} is not a positive number"),
-                    ));
-                }
-                if !(phi_max.is_finite() && phi_max > 0.0 && phi_max < std::f64::consts::PI) {
-                    return Err(bad(
-                        "vehicle.phi_max",
-                        format!("{phi_max} is not in (0, π)"),
-                    ));
-                }
+                non_negative("vehicle.hitch_offset", hitch_offset)?;
+                positive("vehicle.trailer_length", trailer_length)?;
+                joint_limit(phi_max)?;
                 tractor.validate("vehicle.tractor")?;
                 trailer.validate("vehicle.trailer")
             }

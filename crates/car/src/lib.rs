@@ -59,6 +59,19 @@
 //! [`Error::OutOfDomain`], naming the field (`"goal.x"`, `"radius"`, …), the
 //! value and the domain — never a path that misses its goal.
 //!
+//! Inside the domain the end tolerance is absolute (`1e-10 · (R + L)`,
+//! [`prec::END_TOL`]), so a goal very close to the start is answered to
+//! that tolerance and not relative to its offset: a goal `1e-8 R` away gets
+//! a path that ends within about `1e-2` of the offset itself. The answers
+//! there are still the shortest verified word (20,000 seeded goals at
+//! offsets `1e-10 R … 1e-6 R` with tiny heading changes: `shortest` was
+//! the least of the verified `candidates` every time, and agreed with the
+//! same query scaled by `1e4` to 4.4e-16 relative). The `hitch` CLI,
+//! whose users read the numbers, refuses an offset in `(0, 1e-6 R)` for
+//! that reason (the end error would exceed `1e-4` of the offset); callers
+//! of the library that need relative accuracy there should scale the
+//! query.
+//!
 //! Every path returned by the tests ends within `1e-9 · max(1, L)` of its
 //! goal, and lengths agree with an independent 40-digit oracle to `1e-9`;
 //! the `dubins_paths` crate, on the same goals, returns spurious full loops

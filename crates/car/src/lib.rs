@@ -63,10 +63,9 @@
 //! [`prec::END_TOL`]), so a goal very close to the start is answered to
 //! that tolerance and not relative to its offset: a goal `1e-8 R` away gets
 //! a path that ends within about `1e-2` of the offset itself. The answers
-//! there are still the shortest verified word (20,000 seeded goals at
-//! offsets `1e-10 R … 1e-6 R` with tiny heading changes: `shortest` was
-//! the least of the verified `candidates` every time, and agreed with the
-//! same query scaled by `1e4` to 4.4e-16 relative). The `hitch` CLI,
+//! there are still the shortest verified word (a seeded property test
+//! over offsets `1e-10 R … 1e-6 R` with heading changes `1e-8 … 1e-2`:
+//! `shortest` is the least of the verified `candidates`). The `hitch` CLI,
 //! whose users read the numbers, refuses an offset in `(0, 1e-6 R)` for
 //! that reason (the end error would exceed `1e-4` of the offset); callers
 //! of the library that need relative accuracy there should scale the

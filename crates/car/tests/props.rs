@@ -59,4 +59,28 @@ proptest! {
         prop_assert!(ab >= a.distance(b) - 1e-12, "no shorter than the straight line");
         prop_assert!(ab >= a.heading_distance(b) - 1e-12, "no faster than turning at full curvature");
     }
+
+    /// Goals within `1e-6 R` of the start (the CLI refuses them; the
+    /// library answers to its absolute tolerance, crate docs "Domain"):
+    /// the answer is the least of the verified candidates and ends on the
+    /// goal to the absolute tolerance.
+    #[test]
+    fn tiny_offsets_are_answered_by_the_shortest_verified_word(
+        log_e in -10.0..-6.0f64,
+        dir in -PI..PI,
+        log_t in -8.0..-2.0f64,
+        sign in prop::bool::ANY,
+    ) {
+        let e = 10f64.powf(log_e);
+        let dth = if sign { 1.0 } else { -1.0 } * 10f64.powf(log_t);
+        let (s, g) = (Pose::new(0.0, 0.0, 0.0), Pose::new(e * dir.cos(), e * dir.sin(), dth));
+        let p = reeds_shepp::shortest(s, g, 1.0).unwrap();
+        let least = reeds_shepp::candidates(s, g, 1.0)
+            .unwrap()
+            .iter()
+            .map(|c| c.length())
+            .fold(f64::INFINITY, f64::min);
+        prop_assert!(p.length() <= least * (1.0 + 1e-12), "{} vs {}", p.length(), least);
+        prop_assert!(p.end_pose().distance(g) <= 1e-10 * (1.0 + p.length()));
+    }
 }

@@ -74,6 +74,23 @@ pub fn check_path(
     path: &Path,
     margin: f64,
 ) -> Option<Clearance> {
+    check_path_from(world, footprint, path, margin, None)
+}
+
+/// [`check_path`] with the clearance at the path's start already known:
+/// `start`, a lower bound of [`World::clearance`] at `path.pose_at(0)`
+/// (for instance its exact value, computed once for every path that
+/// leaves one pose), is used as the first sample instead of evaluating
+/// it (`None`: evaluated as in [`check_path`]). The certificate is as
+/// sound as that bound; a search checking many short paths from one pose
+/// saves one clearance evaluation per path.
+pub fn check_path_from(
+    world: &World,
+    footprint: &Footprint,
+    path: &Path,
+    margin: f64,
+    start: Option<f64>,
+) -> Option<Clearance> {
     let radius = path.radius();
     if !(margin.is_finite() && margin > 0.0 && radius.is_finite() && radius > 0.0) {
         return None;
@@ -91,7 +108,28 @@ pub fn check_path(
     // A bound at or above the margin is used as it is.
     let enough = margin;
     let use_field = world.prefers_field();
+    let mut first = start;
     loop {
+        if let Some(c) = first.take() {
+            // The caller's bound of the first sample.
+            out.samples += 1;
+            if c.is_nan() || c < margin {
+                return None;
+            }
+            out.sampled = out.sampled.min(c);
+            if s >= length {
+                out.certified = out.certified.min(c);
+                return Some(out);
+            }
+            let delta = ((c - 0.5 * margin) / k * (1.0 - 1e-9)).min(length - s);
+            out.certified = out.certified.min(c - delta * k);
+            s = if length - s - delta <= 1e-12 * (1.0 + length) {
+                length
+            } else {
+                s + delta
+            };
+            continue;
+        }
         let q = path.pose_at(s);
         let lb = if use_field {
             world.clearance_lower_bound(footprint, q)

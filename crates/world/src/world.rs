@@ -11,6 +11,38 @@ use std::sync::OnceLock;
 
 type Point4 = [f64; 4];
 
+/// Per-thread scratch of [`World::nearest`]: the query's stamp, the stamp
+/// each obstacle was last looked at, the candidates of a ring.
+type Scratch = (u32, Vec<u32>, Vec<Candidate>);
+
+/// A candidate of [`World::nearest`]: a lower bound of its distance and
+/// its index, ordered so that a max-heap pops the least bound first (ties:
+/// the least index).
+struct Candidate(f64, usize);
+
+impl PartialEq for Candidate {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o).is_eq()
+    }
+}
+impl Eq for Candidate {}
+impl PartialOrd for Candidate {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Candidate {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
+}
+
+thread_local! {
+    static SEEN: std::cell::RefCell<Scratch> = const {
+        std::cell::RefCell::new((0, Vec::new(), Vec::new()))
+    };
+}
+
 /// Obstacles from which [`World::prefers_field`] holds.
 pub const FIELD_OBSTACLES: usize = 1024;
 
@@ -319,54 +351,85 @@ impl World {
     }
 
     /// The ring search of the index for the query box `q` (offset `r`):
-    /// per ring, the candidates sorted by the lower bound `lower` of their
-    /// distance are evaluated by `dist` while `lower` does not exceed the best
-    /// distance plus the slack; `best` holds `(distance, rank)` (rank 0:
-    /// the bounds, `i + 1`: obstacle `i`) and ends as the minimum over all
-    /// obstacles with the linear scan's tie rule.
+    /// per ring, the candidates not met before whose lower bound `lower`
+    /// does not exceed the best distance plus the slack are sorted by it
+    /// and evaluated by `dist` while it still does not; `refine(i)` (a
+    /// second, costlier lower bound, or `-∞`) is taken only for those, and
+    /// skips an obstacle without a break. `best` holds `(distance, rank)`
+    /// (rank 0: the bounds, `i + 1`: obstacle `i`) and ends as the minimum
+    /// over all obstacles with the linear scan's tie rule.
+    ///
+    /// An obstacle is looked at once per query (a per-thread stamp array,
+    /// no sort of the repeats): once its bound exceeds the best plus the
+    /// slack it always will, as the best only decreases; the bounds are
+    /// the same as the exact distances' lower bounds, so the answer is the
+    /// lexicographic minimum over all obstacles, whatever is pruned.
+    #[allow(clippy::too_many_arguments)]
     fn nearest(
         &self,
         q: Point4,
         r: f64,
         best: &std::cell::Cell<(f64, usize)>,
         lower: impl Fn(usize) -> f64,
+        refine: impl Fn(usize) -> f64,
         dist: impl Fn(usize) -> f64,
         value_only: bool,
     ) {
         let idx = self.index();
-        let mut done: Vec<usize> = Vec::new();
-        let mut order: Vec<(f64, usize)> = Vec::new();
-        idx.search(
-            q,
-            r,
-            || best.get().0,
-            |ids| {
-                ids.sort_unstable();
-                ids.dedup();
-                order.clear();
-                order.extend(
-                    ids.iter()
-                        .filter(|i| done.binary_search(i).is_err())
-                        .map(|&i| (lower(i), i)),
-                );
-                order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                for &(bd, i) in &order {
-                    let (d, rank) = best.get();
-                    // Past a bound above the best, or (for the value only)
-                    // once it is 0: no other obstacle changes the value.
-                    if bd > d + idx.slack || (value_only && d <= 0.0) {
-                        break;
+        let n = self.obstacles.len();
+        SEEN.with(|seen| {
+            let mut seen = seen.borrow_mut();
+            let (stamp, marks, order) = &mut *seen;
+            *stamp = stamp.wrapping_add(1);
+            if *stamp == 0 || marks.len() < n {
+                // A new generation of marks (first use, a larger world, or
+                // the counter wrapped).
+                marks.clear();
+                marks.resize(n.max(marks.capacity()), 0);
+                *stamp = 1;
+            }
+            let stamp = *stamp;
+            idx.search(
+                q,
+                r,
+                || best.get().0,
+                |ids| {
+                    order.clear();
+                    let cut = best.get().0 + idx.slack;
+                    for &i in ids.iter() {
+                        if marks[i] == stamp {
+                            continue;
+                        }
+                        marks[i] = stamp;
+                        let b = lower(i);
+                        // `!(b > cut)`: a NaN bound is kept (evaluated).
+                        if !(b > cut) {
+                            order.push(Candidate(b, i));
+                        }
                     }
-                    if let Err(at) = done.binary_search(&i) {
-                        done.insert(at, i);
+                    // A heap, popped in the order of the bound (ties: the
+                    // index) until the break: the few nearest candidates
+                    // are taken without sorting the rest.
+                    let mut heap = std::collections::BinaryHeap::from(std::mem::take(order));
+                    while let Some(Candidate(bd, i)) = heap.pop() {
+                        let (d, rank) = best.get();
+                        // Past a bound above the best, or (for the value only)
+                        // once it is 0: no other obstacle changes the value.
+                        if bd > d + idx.slack || (value_only && d <= 0.0) {
+                            break;
+                        }
+                        if refine(i) > d + idx.slack {
+                            continue;
+                        }
+                        let di = dist(i);
+                        if better(di, i + 1, d, rank) {
+                            best.set((di, i + 1));
+                        }
                     }
-                    let di = dist(i);
-                    if better(di, i + 1, d, rank) {
-                        best.set((di, i + 1));
-                    }
-                }
-            },
-        );
+                    *order = heap.into_vec();
+                },
+            );
+        });
     }
 
     fn inside(&self, p: Point) -> bool {
@@ -467,18 +530,19 @@ impl World {
         let frame = footprint_frame(footprint, pose);
         let lower = |i: usize| {
             let bb = self.boxes[i];
-            let b = index::box_distance(bb, fb)
-                .max(index::box_distance(bb, [c[0], c[1], c[0], c[1]]) - rho);
-            match frame {
-                Some(fr) if b <= best.get().0 => b.max(fr.distance_to(&self.obstacles[i])),
-                _ => b,
-            }
+            index::box_distance(bb, fb)
+                .max(index::box_distance(bb, [c[0], c[1], c[0], c[1]]) - rho)
+        };
+        let refine = |i: usize| match frame {
+            Some(fr) => fr.distance_to(&self.obstacles[i]),
+            None => f64::NEG_INFINITY,
         };
         self.nearest(
             fb,
             0.0,
             &best,
             lower,
+            refine,
             |i| self.obstacles[i].distance_to_polygon(&corners),
             value_only,
         );
@@ -550,6 +614,7 @@ impl World {
             r,
             &best,
             lower,
+            |_| f64::NEG_INFINITY,
             |i| self.obstacles[i].distance_to_point(p) - r,
             false,
         );

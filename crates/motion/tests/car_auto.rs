@@ -97,6 +97,7 @@ fn auto_is_the_default_and_its_paths_are_certified() {
                 found += 1;
             }
             Err(Error::NoPathAtResolution { closed, .. }) => assert!(closed > 0),
+            Err(Error::NoPath { reason }) if reason.starts_with("no path exists") => {}
             Err(e) => panic!("seed {seed}: {e}"),
         }
     }
@@ -126,6 +127,41 @@ impl Drop for Busy {
         if let Some(h) = self.1.take() {
             let _ = h.join();
         }
+    }
+}
+
+/// A car 6 m long (1 m wide) in an L-shaped corridor 1.8 m wide: its
+/// inscribed disk passes the corner, its body does not (a segment of
+/// length ℓ turns a right-angled corner of two corridors of width W only
+/// if ℓ ≤ 2√2·W = 5.09 m, the ladder problem), so `auto` ends with the
+/// omnidirectional proof (that the proof claims nothing where a gap is
+/// wide enough is tested with the proof itself, `car/holonomic/omni.rs`).
+#[test]
+fn auto_proves_a_corner_too_tight_for_the_body() {
+    let corridor = |w: f64| {
+        let mut world = World::new([0.0, 0.0, 20.0, 20.0]).unwrap();
+        // Free: the arm y ∈ [1, 1 + w] for x ≤ 10 + w, and the arm
+        // x ∈ [10, 10 + w] for y ≥ 1.
+        let rect = |x0: f64, y0: f64, x1: f64, y1: f64| Obstacle::Polygon {
+            points: vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
+        };
+        world.add(rect(0.0, 0.0, 20.0, 1.0), "floor").unwrap();
+        world.add(rect(0.0, 1.0 + w, 10.0, 20.0), "inner").unwrap();
+        world.add(rect(10.0 + w, 1.0, 20.0, 20.0), "outer").unwrap();
+        world
+    };
+    let car = Footprint::Rectangle {
+        length: 6.0,
+        width: 1.0,
+        rear_overhang: 1.0,
+    };
+    let tight = corridor(1.8);
+    let (a, b) = (Pose::new(2.0, 1.9, 0.0), Pose::new(10.9, 12.0, 1.5708));
+    match car::plan_car(&tight, &car, 3.0, a, b, &Options::default()) {
+        Err(Error::NoPath { reason }) => {
+            assert!(reason.starts_with("no path exists"), "{reason}")
+        }
+        other => panic!("expected the proof of no path, got {other:?}"),
     }
 }
 

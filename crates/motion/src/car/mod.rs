@@ -42,7 +42,15 @@
 //! level (per level), else Laumond's scheme (stages 1–2 on their budget
 //! of steering calls), else RRT-Connect (its iteration cap), else Hybrid
 //! A* without a budget, whose answer is a path or
-//! [`Error::NoPathAtResolution`]; the first path found goes through
+//! [`Error::NoPathAtResolution`]. Two proofs that no path exists end it
+//! early: when the footprint's inscribed disk cannot reach the goal
+//! (Hybrid A*'s holonomic map, after its first stage: its
+//! [`Error::NoPathAtResolution`] at once), and, after Laumond's scheme,
+//! when the footprint cannot reach it even omnidirectionally
+//! (`holonomic/omni.rs`: cells of poses every one of which keeps less than
+//! half the margin separate the start from the goal; within
+//! [`AUTO_OMNI_PER_CELL`] cells per planar cell; [`Error::NoPath`] whose
+//! reason starts with "no path exists"). The first path found goes through
 //! stage 3 ([`CarPlan::holonomic_method`] names the stage that found it:
 //! `hybrid-a*`, a holonomic stage of Laumond's scheme, or `rrt-connect`).
 //! Every switch is a count, so the same query gives the same path on any
@@ -188,6 +196,12 @@ fn plan_car_with(
 /// budget for its first stage (per level).
 pub const AUTO_HYBRID_PER_CELL: usize = 4;
 
+/// Cells of the omnidirectional proof of no path (`auto`, after Laumond's
+/// scheme) per planar cell of Hybrid A*'s first level, in all: one
+/// clearance evaluation each, as many as about 4 expansions of 6
+/// primitives take.
+pub const AUTO_OMNI_PER_CELL: usize = 24;
+
 /// `auto` (module docs, "Auto"): the stages in turn on budgets of work,
 /// the first path found optimized by [`finish`].
 fn auto(cx: &mut Ctx, start: Pose, goal: Pose) -> Result<CarPlan, Error> {
@@ -208,6 +222,12 @@ fn auto(cx: &mut Ctx, start: Pose, goal: Pose) -> Result<CarPlan, Error> {
         Err(e) => {
             failures.push(format!("hybrid A* (budget): {e}"));
             if matches!(e, Error::NoPathAtResolution { .. }) {
+                // Where the footprint's inscribed disk cannot reach the
+                // goal, the search's answer is a proof: no method would
+                // find a path, so none is tried.
+                if crate::hybrid::car::disk_sealed(&hybrid_query(cx), start, goal) {
+                    return Err(e);
+                }
                 exhausted = Some(e);
             }
         }
@@ -218,6 +238,32 @@ fn auto(cx: &mut Ctx, start: Pose, goal: Pose) -> Result<CarPlan, Error> {
                 return finish(cx, pieces, start, goal, holonomic, method);
             }
             Err(e) => failures.push(format!("laumond: {e}")),
+        }
+    }
+    // The proof that the footprint cannot reach the goal even
+    // omnidirectionally (`holonomic/omni.rs`), on cells of the first
+    // level's size with 72 headings, then half of it with 144, within
+    // AUTO_OMNI_PER_CELL cell evaluations per planar cell of the first
+    // level in all: a proof ends `auto` before the costlier stages.
+    if !cx.out_of_time() {
+        let mut left = AUTO_OMNI_PER_CELL.saturating_mul(cells);
+        for (cell, headings) in [(h, 72), (0.5 * h, 144)] {
+            match holonomic::omni_sealed(
+                cx.world, cx.fp, start, goal, cx.opt.margin, cell, headings, left,
+            ) {
+                holonomic::Omni::Sealed(n) => {
+                    return Err(Error::NoPath {
+                        reason: format!(
+                            "no path exists: the footprint cannot reach the goal even omnidirectionally (every pose of the cells around the start's keeps less than half the margin; cells {cell:.4} m × {headings} headings, {n} looked at; {})",
+                            failures.join("; ")
+                        ),
+                    });
+                }
+                holonomic::Omni::Unknown(n) => left = left.saturating_sub(n),
+            }
+            if left == 0 || cx.out_of_time() {
+                break;
+            }
         }
     }
     if !cx.out_of_time() {
@@ -242,6 +288,17 @@ fn auto(cx: &mut Ctx, start: Pose, goal: Pose) -> Result<CarPlan, Error> {
     finish(cx, pieces, start, goal, Vec::new(), "hybrid-a*")
 }
 
+/// The query of Hybrid A* for the car of `cx`.
+fn hybrid_query<'a>(cx: &Ctx<'a>) -> crate::hybrid::car::CarQuery<'a> {
+    crate::hybrid::car::CarQuery {
+        world: cx.world,
+        fp: cx.fp,
+        radius: cx.radius,
+        opt: cx.opt,
+        deadline: cx.deadline,
+    }
+}
+
 /// Hybrid A* ([`crate::hybrid::car::plan`]) with an expansion cap per level.
 fn hybrid(
     cx: &mut Ctx,
@@ -249,18 +306,7 @@ fn hybrid(
     goal: Pose,
     cap: Option<usize>,
 ) -> Result<Vec<hitch_car::Path>, Error> {
-    let (pieces, calls) = crate::hybrid::car::plan(
-        &crate::hybrid::car::CarQuery {
-            world: cx.world,
-            fp: cx.fp,
-            radius: cx.radius,
-            opt: cx.opt,
-            deadline: cx.deadline,
-        },
-        start,
-        goal,
-        cap,
-    )?;
+    let (pieces, calls) = crate::hybrid::car::plan(&hybrid_query(cx), start, goal, cap)?;
     cx.calls += calls;
     Ok(pieces)
 }

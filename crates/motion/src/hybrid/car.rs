@@ -9,7 +9,7 @@ use crate::open::OpenList;
 use crate::options::Options;
 use hitch_car::{Gear, Model, Path, Pose, Segment, Steer, reeds_shepp};
 use hitch_core::Deadline;
-use hitch_world::check::check_path;
+use hitch_world::check::{check_path, check_path_from};
 use hitch_world::{Footprint, World};
 
 /// Weight of the heuristic (weighted A*; module docs).
@@ -194,6 +194,11 @@ pub(crate) fn search(
             }
         }
         let last_gear = (nodes[ni].parent != u32::MAX).then_some(nodes[ni].seg.gear);
+        // The clearance at `q`, the first sample of every primitive's walk,
+        // evaluated once for all of them (when one needs a walk).
+        let c = [q.x + d * q.theta.cos(), q.y + d * q.theta.sin()];
+        let walk = map.clearance_bound(c) < sweep + opt.margin;
+        let mut c0: Option<f64> = None;
         for seg in &prims {
             let q1 = seg.end(q, radius);
             let k1 = key(q1);
@@ -215,21 +220,26 @@ pub(crate) fn search(
             {
                 continue;
             }
+            // The holonomic bound first (a look-up): a cell the footprint's
+            // disk cannot leave for the goal is dropped unchecked.
+            let c1 = [q1.x + d * q1.theta.cos(), q1.y + d * q1.theta.sin()];
+            let hol = map.lower_bound(c1) / centre_factor;
+            if !hol.is_finite() {
+                continue;
+            }
             // Every body point stays within `outer + step·√(1 + d²/R²)` of
             // the centre at `q` along the primitive: where the obstacles are
             // farther than that plus the margin, every sample of
             // `check_path` would pass; elsewhere it is run.
-            let c = [q.x + d * q.theta.cos(), q.y + d * q.theta.sin()];
-            if map.clearance_bound(c) < sweep + opt.margin {
+            if walk {
+                let c = *c0.get_or_insert_with(|| start_clearance(world, fp, q, opt.margin));
                 let piece = Path::from_segments(q, radius, Model::ReedsShepp, &[*seg]);
-                if check_path(world, fp, &piece, opt.margin).is_none() {
+                if check_path_from(world, fp, &piece, opt.margin, Some(c)).is_none() {
                     continue;
                 }
             }
-            let h1 = heuristic(q1, &mut rs_calls);
-            if !h1.is_finite() {
-                continue;
-            }
+            rs_calls += 1;
+            let h1 = hol.max(reeds_shepp::distance(q1, goal, radius).unwrap_or(0.0));
             let idx = nodes.len() as u32;
             nodes.push(Node {
                 q: q1,
@@ -246,6 +256,37 @@ pub(crate) fn search(
         resolution: h,
         closed,
     })
+}
+
+/// The clearance of the footprint at `q` as [`check_path`] takes its
+/// first sample: the distance field's bound where it reaches the margin
+/// (worlds of many obstacles), else the exact clearance.
+fn start_clearance(world: &World, fp: &Footprint, q: Pose, margin: f64) -> f64 {
+    if world.prefers_field() {
+        let lb = world.clearance_lower_bound(fp, q);
+        if lb >= margin {
+            return lb;
+        }
+    }
+    world.clearance(fp, q)
+}
+
+/// `true` when the footprint's inscribed disk cannot reach the goal
+/// (`+∞` holonomic bound at the start on the first level's map): the
+/// map blocks only cells no point of which can hold the disk's centre
+/// ([`crate::hybrid`], "The heuristic"), so no path exists at all.
+pub(crate) fn disk_sealed(cq: &CarQuery, start: Pose, goal: Pose) -> bool {
+    let (fp, d) = (cq.fp, cq.fp.center_offset());
+    let h = cell_size(cq.world, fp, cq.opt);
+    let map = DistanceMap::new(
+        cq.world,
+        [goal.x + d * goal.theta.cos(), goal.y + d * goal.theta.sin()],
+        fp.inner_radius(),
+        h,
+        cq.opt.margin,
+    );
+    map.lower_bound([start.x + d * start.theta.cos(), start.y + d * start.theta.sin()])
+        .is_infinite()
 }
 
 /// Hybrid A* by levels ([`super::by_levels`]; `cap`: an expansion budget

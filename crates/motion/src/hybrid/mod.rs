@@ -15,7 +15,11 @@
 //! car: [`hitch_world::check::check_path`]; the trailer: the walk of
 //! [`crate::trailer::check_motion`] with both bodies, the robot–trailer
 //! distance and the joint limit `|φ| ≤ φ_max`), so every path the search
-//! returns is certified piece by piece.
+//! returns is certified piece by piece. The car evaluates the clearance
+//! at the node, the first sample of every primitive's walk, once per
+//! expansion ([`hitch_world::check::check_path_from`]), and looks the
+//! holonomic bound of a primitive's end up before walking it (an end
+//! that cannot reach the goal is dropped unchecked).
 //!
 //! | | car | robot + trailer |
 //! |---|---|---|

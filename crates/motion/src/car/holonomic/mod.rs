@@ -8,9 +8,11 @@
 
 mod disk;
 mod footprint;
+mod omni;
 mod path3;
 
 pub(crate) use disk::FIELD;
+pub(crate) use omni::{Omni, omni_sealed};
 pub(crate) use path3::Path3;
 
 use crate::error::Error;

@@ -530,8 +530,7 @@ impl World {
         let frame = footprint_frame(footprint, pose);
         let lower = |i: usize| {
             let bb = self.boxes[i];
-            index::box_distance(bb, fb)
-                .max(index::box_distance(bb, [c[0], c[1], c[0], c[1]]) - rho)
+            index::box_distance(bb, fb).max(index::box_distance(bb, [c[0], c[1], c[0], c[1]]) - rho)
         };
         let refine = |i: usize| match frame {
             Some(fr) => fr.distance_to(&self.obstacles[i]),

@@ -249,7 +249,14 @@ fn auto(cx: &mut Ctx, start: Pose, goal: Pose) -> Result<CarPlan, Error> {
         let mut left = AUTO_OMNI_PER_CELL.saturating_mul(cells);
         for (cell, headings) in [(h, 72), (0.5 * h, 144)] {
             match holonomic::omni_sealed(
-                cx.world, cx.fp, start, goal, cx.opt.margin, cell, headings, left,
+                cx.world,
+                cx.fp,
+                start,
+                goal,
+                cx.opt.margin,
+                cell,
+                headings,
+                left,
             ) {
                 holonomic::Omni::Sealed(n) => {
                     return Err(Error::NoPath {

@@ -272,12 +272,12 @@ fn start_clearance(world: &World, fp: &Footprint, q: Pose, margin: f64) -> f64 {
 }
 
 /// `true` when the footprint's inscribed disk cannot reach the goal
-/// (`+∞` holonomic bound at the start on the first level's map): the
+/// (`+∞` holonomic bound at the start on the finest level's map): the
 /// map blocks only cells no point of which can hold the disk's centre
 /// ([`crate::hybrid`], "The heuristic"), so no path exists at all.
 pub(crate) fn disk_sealed(cq: &CarQuery, start: Pose, goal: Pose) -> bool {
     let (fp, d) = (cq.fp, cq.fp.center_offset());
-    let h = cell_size(cq.world, fp, cq.opt);
+    let h = 0.5 * cell_size(cq.world, fp, cq.opt);
     let map = DistanceMap::new(
         cq.world,
         [goal.x + d * goal.theta.cos(), goal.y + d * goal.theta.sin()],
@@ -285,8 +285,11 @@ pub(crate) fn disk_sealed(cq: &CarQuery, start: Pose, goal: Pose) -> bool {
         h,
         cq.opt.margin,
     );
-    map.lower_bound([start.x + d * start.theta.cos(), start.y + d * start.theta.sin()])
-        .is_infinite()
+    map.lower_bound([
+        start.x + d * start.theta.cos(),
+        start.y + d * start.theta.sin(),
+    ])
+    .is_infinite()
 }
 
 /// Hybrid A* by levels ([`super::by_levels`]; `cap`: an expansion budget

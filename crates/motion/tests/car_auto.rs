@@ -156,7 +156,10 @@ fn auto_proves_a_corner_too_tight_for_the_body() {
         rear_overhang: 1.0,
     };
     let tight = corridor(1.8);
-    let (a, b) = (Pose::new(2.0, 1.9, 0.0), Pose::new(10.9, 12.0, 1.5708));
+    let (a, b) = (
+        Pose::new(2.0, 1.9, 0.0),
+        Pose::new(10.9, 12.0, std::f64::consts::FRAC_PI_2),
+    );
     match car::plan_car(&tight, &car, 3.0, a, b, &Options::default()) {
         Err(Error::NoPath { reason }) => {
             assert!(reason.starts_with("no path exists"), "{reason}")

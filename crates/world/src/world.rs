@@ -402,8 +402,8 @@ impl World {
                         }
                         marks[i] = stamp;
                         let b = lower(i);
-                        // `!(b > cut)`: a NaN bound is kept (evaluated).
-                        if !(b > cut) {
+                        // A NaN bound is kept (evaluated).
+                        if b <= cut || b.is_nan() {
                             order.push(Candidate(b, i));
                         }
                     }

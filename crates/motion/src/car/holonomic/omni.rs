@@ -70,7 +70,8 @@ pub(crate) fn omni_sealed(
     let dth = std::f64::consts::TAU / n as f64;
     // The displacement bound, with an allowance for rounding.
     let delta = (h * std::f64::consts::FRAC_1_SQRT_2 + rho * 0.5 * dth) * (1.0 + 1e-9);
-    if !(2.0 * delta < width.min(length)) {
+    // (Also false for a NaN.)
+    if 2.0 * delta >= width.min(length) || delta.is_nan() {
         return Omni::Unknown(0);
     }
     let shrunk = Footprint::Rectangle {

@@ -8,7 +8,7 @@ use super::{Outcome, Resolution};
 use crate::error::Error;
 use crate::open::OpenList;
 use crate::options::Options;
-use crate::trailer::steer::quick_steer;
+use crate::trailer::steer::quick_steer_screened;
 use crate::trailer::{Motion, Rig, primitive_pose};
 use hitch_core::Deadline;
 use hitch_trailer::{TrailerPose, wrap_angle};
@@ -146,6 +146,7 @@ pub(crate) fn search(
     let step = (1.5 * h).max(0.5);
     let gear_cost = opt.cusp_penalty + step;
     let prims = primitives();
+    let reach = (within(&rig.body), within(&rig.trailer));
     let map = DistanceMap::new(
         world,
         [goal.x, goal.y],
@@ -240,7 +241,8 @@ pub(crate) fn search(
             out.analytic += 1;
             out.steer_calls += 1;
             let (from, to) = if backward { (goal, q) } else { (q, goal) };
-            let bridge = quick_steer(world, &rig, opt.margin, &from, &to, tq.deadline);
+            let bridge =
+                quick_steer_screened(world, &rig, opt.margin, &from, &to, tq.deadline, None);
             if let Some(bridge) = bridge {
                 // The primitives from the node back to the root; driven
                 // backwards (`−u` inverts the flow of `u`) after the
@@ -301,14 +303,15 @@ pub(crate) fn search(
             }
             // The end first: a jackknifed or colliding end is refused
             // without the walk (the joint limit costs no world query).
-            if rig.phi_max - wrap_angle(q1.phi).abs() < opt.margin
-                || rig.clearances(world, &q1).iter().any(|c| *c < opt.margin)
-            {
+            if rig.phi_max - wrap_angle(q1.phi).abs() < opt.margin {
                 continue;
             }
-            if !fast_walk(world, &rig, &map, opt.margin, step, tq.deadline, |t| {
-                primitive_pose(&rig.robot, &q, u1, u2, t)
-            }) {
+            let end = fast_clearances(world, &rig, &map, reach, &q1, opt.margin);
+            if end.iter().any(|c| c.is_nan() || *c < opt.margin) {
+                continue;
+            }
+            let walk = |t| primitive_pose(&rig.robot, &q, u1, u2, t);
+            if !fast_walk(world, &rig, &map, opt.margin, step, tq.deadline, walk, end) {
                 continue;
             }
             let idx = nodes.len() as u32;
@@ -366,17 +369,79 @@ pub(crate) fn plan(
     })
 }
 
+/// A lower bound of a body's clearance at `pose`, exact where it matters:
+/// the map's bound at the body's frame less `reach` (every point of the
+/// body is within `reach` of its frame) when that keeps the margin; else,
+/// in a world of many obstacles ([`World::prefers_field`]), the distance
+/// field's bound ([`World::clearance_lower_bound`], a few dozen look-ups
+/// whatever the number of obstacles) when that keeps it; else the exact
+/// clearance. So the answer is `≥ margin` exactly when the exact
+/// clearance is, and the cost per pose does not grow with the map.
+fn body_clearance(
+    world: &World,
+    map: &DistanceMap,
+    body: &hitch_world::Footprint,
+    reach: f64,
+    pose: hitch_car::Pose,
+    margin: f64,
+) -> f64 {
+    let c = map.clearance_bound([pose.x, pose.y]) - reach;
+    if c >= margin {
+        return c;
+    }
+    if world.prefers_field() {
+        let c = world.clearance_lower_bound(body, pose);
+        if c >= margin {
+            return c;
+        }
+    }
+    world.clearance(body, pose)
+}
+
+/// The clearances of [`Rig::clearances`] at `q` with each body's world
+/// clearance from [`body_clearance`]: every value is `≥ margin` exactly
+/// when the exact one is.
+fn fast_clearances(
+    world: &World,
+    rig: &Rig,
+    map: &DistanceMap,
+    reach: (f64, f64),
+    q: &TrailerPose,
+    margin: f64,
+) -> [f64; 4] {
+    let (pr, pt) = rig.poses(q);
+    let cr = body_clearance(world, map, &rig.body, reach.0, pr, margin);
+    let ct = body_clearance(world, map, &rig.trailer, reach.1, pt, margin);
+    let cj = rig.phi_max - wrap_angle(q.phi).abs();
+    let cs = match (rig.body.corners(pr), rig.trailer.corners(pt)) {
+        (Some(a), Some(b)) => {
+            if geom::polygons_overlap(&a, &b) {
+                0.0
+            } else {
+                geom::polygon_distance(&a, &b)
+            }
+        }
+        _ => f64::INFINITY,
+    };
+    [cr, ct, cj, cs]
+}
+
+/// Every point of a body is within `outer + |d|` of its frame (a disk's
+/// `reach` is 0: it ignores rotation-invariant points).
+fn within(f: &hitch_world::Footprint) -> f64 {
+    f.reach().max(f.outer_radius() + f.center_offset().abs())
+}
+
 /// The certified walk of [`crate::trailer::check_motion`] over one
 /// primitive of unit speed (the same steps `δ = min (c − m/2)/K`, the same
 /// rejection of a sample with a clearance `< m`), with each body's world
-/// clearance replaced by a lower bound where one is at hand: the
-/// clearance bound of the map's cell at the robot's reference point
-/// (trailer: at its axle) less the body's reach, which every point of the
-/// body is within. The joint limit and the robot–trailer distance are
-/// evaluated exactly. A lower bound only shortens the steps, so `true`
-/// means the certificate's walk accepts the primitive too. Past
-/// `deadline` the walk refuses (close to obstacles on a large map a walk
-/// takes many world queries; the search then reports the time limit).
+/// clearance from [`body_clearance`] (a lower bound, exact where it is
+/// below the margin); `end` holds the clearances at `t = duration`,
+/// already evaluated by the caller. The joint limit and the robot–trailer
+/// distance are evaluated exactly. A lower bound only shortens the steps
+/// (the final path is certified again by [`crate::trailer::check_motion`]).
+/// Past `deadline` the walk refuses (the search then reports the time
+/// limit).
 #[allow(clippy::too_many_arguments)]
 fn fast_walk(
     world: &World,
@@ -386,41 +451,21 @@ fn fast_walk(
     duration: f64,
     deadline: Deadline,
     pose_at: impl Fn(f64) -> TrailerPose,
+    end: [f64; 4],
 ) -> bool {
     let (k_r, k_t, k_phi) = rig.speed_bounds();
     let ks = [k_r, k_t, k_phi, k_r + k_t];
-    // Every point of a body is within `outer + |d|` of its frame (a disk's
-    // `reach` is 0: it ignores rotation-invariant points).
-    let within =
-        |f: &hitch_world::Footprint| f.reach().max(f.outer_radius() + f.center_offset().abs());
-    let (reach_r, reach_t) = (within(&rig.body), within(&rig.trailer));
+    let reach = (within(&rig.body), within(&rig.trailer));
     let mut t = 0.0;
     loop {
         if deadline.expired() {
             return false;
         }
-        let q = pose_at(t);
-        let (pr, pt) = rig.poses(&q);
-        let mut cr = map.clearance_bound([pr.x, pr.y]) - reach_r;
-        if cr < margin {
-            cr = world.clearance(&rig.body, pr);
-        }
-        let mut ct = map.clearance_bound([pt.x, pt.y]) - reach_t;
-        if ct < margin {
-            ct = world.clearance(&rig.trailer, pt);
-        }
-        let cj = rig.phi_max - wrap_angle(q.phi).abs();
-        let cs = match (rig.body.corners(pr), rig.trailer.corners(pt)) {
-            (Some(a), Some(b)) => {
-                if geom::polygons_overlap(&a, &b) {
-                    0.0
-                } else {
-                    geom::polygon_distance(&a, &b)
-                }
-            }
-            _ => f64::INFINITY,
+        let c = if t >= duration {
+            end
+        } else {
+            fast_clearances(world, rig, map, reach, &pose_at(t), margin)
         };
-        let c = [cr, ct, cj, cs];
         if c.iter().any(|v| v.is_nan() || *v < margin) {
             return false;
         }

@@ -90,3 +90,31 @@ pub fn check_motion(
     }
     Some((body, joint, tr.end()))
 }
+
+/// Where the certificate of [`check_motion`] first fails along `motions`
+/// from `start`: `Some(s)`, the fraction `s ∈ [0, 1]` of the total
+/// duration at the first refused sample; `None` if every sample passes
+/// (or the motions cannot be simulated: no answer).
+pub(crate) fn first_block(
+    world: &World,
+    rig: &Rig,
+    start: TrailerPose,
+    motions: &[Motion],
+    margin: f64,
+) -> Option<f64> {
+    let tr = simulate(rig, start, motions).ok()?;
+    let law = MotionLaw::new(motions).ok()?;
+    let total = law.knots().last().copied().unwrap_or(0.0).max(1e-300);
+    for (m, w) in motions.iter().zip(law.knots().windows(2)) {
+        let t0 = w[0];
+        let last = std::cell::Cell::new(t0);
+        let cert = walk(world, rig, margin, m.duration(), m.speed_bound(), |t| {
+            last.set(t0 + t);
+            tr.pose_at((t0 + t).min(w[1])).ok()
+        });
+        if cert.is_none() {
+            return Some((last.get() / total).clamp(0.0, 1.0));
+        }
+    }
+    None
+}

@@ -3,7 +3,7 @@
 use super::certify::check_motion;
 use super::motion::Motion;
 use super::rig::Rig;
-use super::steer::quick_steer;
+use super::steer::quick_steer_screened;
 use crate::options::{Options, Progress};
 use hitch_core::Deadline;
 use hitch_planner::{Method, PlanOptions};
@@ -51,9 +51,17 @@ impl Ctx<'_> {
         Some(m)
     }
 
-    /// [`quick_steer`], counted.
+    /// [`quick_steer_screened`], counted.
     pub(crate) fn steer_quick(&mut self, a: &TrailerPose, b: &TrailerPose) -> Option<Vec<Motion>> {
         self.calls += 1;
-        quick_steer(self.world, &self.rig, self.opt.margin, a, b, self.deadline)
+        quick_steer_screened(
+            self.world,
+            &self.rig,
+            self.opt.margin,
+            a,
+            b,
+            self.deadline,
+            None,
+        )
     }
 }

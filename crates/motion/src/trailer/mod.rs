@@ -14,8 +14,12 @@
 //! expansions per [`HYBRID_AUTO_DIVISOR`] planar cells of its first
 //! level), else 3 (capped at 4,000 iterations), else 1 (each kind of
 //! guide given `LAUMOND_CALLS_PER_METRE` = 30 steering calls per metre of
-//! its first guide, at least 10 m), else 2, else 4, then 5 (the first that
-//! finds a path). Every budget
+//! its first guide, at least 10 m), else 2, else 4, else Hybrid A*
+//! without the cap, then 5 (the first that finds a path). When none
+//! does, a proof from either run of Hybrid A* that no path exists at its
+//! finest resolution is the answer ([`Error::NoPathAtResolution`], with
+//! the states closed), else the last stage's failure (the time limit,
+//! typically). Every budget
 //! of the cascade is a count of work, so the same query takes the same
 //! branch and returns the same path on any machine, thread count and load;
 //! only [`Options::time_limit`] is a clock. The stages are the declared
@@ -138,7 +142,7 @@
 //! 5. **Path optimization** (`optimize.rs`), on every method's path:
 //!    runs of equal primitives merged into one motion; greedy farthest
 //!    shortcuts by exact steering from each steering-call boundary (the
-//!    boundaries 8, 5, 3, 2 calls on steered in parallel, the farthest
+//!    boundaries 8 and 4 calls on steered in parallel, the farthest
 //!    certified cheaper bridge kept; a bridge across a cusp removes it), at
 //!    most 4 steering calls per call of the path; then random shortcuts:
 //!    pairs of steering-call boundaries
@@ -412,24 +416,63 @@ fn plan_trailer_with(
     let method_opt = options.trailer_method;
     let alone = method_opt != TrailerMethod::Auto;
     let mut found = None;
+    // `auto`: a proof of no path at the finest resolution (either run of
+    // Hybrid A*), and the last failure of a stage.
+    let mut proof: Option<Error> = None;
+    let mut failure: Option<Error> = None;
+    let mut hybrid_runs = 0;
     for &stage in stages::of(method_opt) {
         let got = match stage {
             Stage::Laumond => stages::laumond(&mut cx, start, goal, alone)?,
             Stage::DirectSteering => stages::direct(&mut cx, start, goal),
             Stage::RrtConnect => stages::rrt_connect(&mut cx, start, goal, alone, &mut expansions)?,
-            Stage::Lattice => Some(stages::lattice(&mut cx, start, goal, &mut expansions)?),
-            Stage::HybridAStar => stages::hybrid(&mut cx, start, goal, alone, &mut expansions)?,
+            Stage::Lattice => match stages::lattice(&mut cx, start, goal, &mut expansions) {
+                Ok(f) => Some(f),
+                Err(e) if !alone => {
+                    failure = Some(e);
+                    None
+                }
+                Err(e) => return Err(e),
+            },
+            Stage::HybridAStar => {
+                hybrid_runs += 1;
+                // `auto`'s second run, without the cap, only while no
+                // proof is at hand and there is time left.
+                if hybrid_runs > 1 && (proof.is_some() || cx.out_of_time()) {
+                    None
+                } else {
+                    let capped = !alone && hybrid_runs == 1;
+                    let r = stages::hybrid(
+                        &mut cx,
+                        start,
+                        goal,
+                        alone,
+                        capped,
+                        &mut expansions,
+                        &mut proof,
+                    );
+                    match r {
+                        Ok(f) => f,
+                        Err(e) if !alone => {
+                            failure = Some(e);
+                            None
+                        }
+                        Err(e) => return Err(e),
+                    }
+                }
+            }
         };
         if let Some(f) = got {
             found = Some((f, stage));
             break;
         }
     }
-    // Every stage list ends with a stage that finds a path or fails.
+    // A proof of no path at the search's finest resolution is the answer
+    // when no stage found a path; else the last stage's failure.
     let Some(((motions, calls, method), stage)) = found else {
-        return Err(Error::NoPath {
+        return Err(proof.or(failure).unwrap_or_else(|| Error::NoPath {
             reason: "internal: no stage of the trailer planner answered".into(),
-        });
+        }));
     };
     let recheck = |m: &[Motion]| {
         check_motion(world, rig, start, m, options.margin).ok_or_else(|| Error::NoPath {

@@ -7,9 +7,10 @@
 //!    the same trajectory, in fewer, longer pieces, so that the shortcuts
 //!    below span more of the path.
 //! 2. **Greedy farthest shortcuts**: from each call boundary `i` in order,
-//!    the boundaries `j ∈ {i + 8, i + 5, i + 3, i + 2}` (clipped to the
-//!    path) are steered to together by the first stage of exact steering
-//!    ([`quick_steer`], in parallel); the farthest `j` whose bridge is
+//!    the boundaries `j ∈ {i + 8, i + 4}` (clipped to the path) whose
+//!    [`cost_lower_bound`] is below the stretch's cost are steered to
+//!    together by the first stage of exact steering
+//!    ([`quick_steer_screened`], in parallel); the farthest `j` whose bridge is
 //!    certified, cheaper (`cost + cusp_penalty · cusps`) and keeps the
 //!    path's end at the goal replaces calls `i .. j` (so a bridge across a
 //!    cusp that is cheaper removes the cusp), and the same `i` is tried
@@ -33,8 +34,8 @@ use rayon::prelude::*;
 use super::certify::check_motion;
 use super::ctx::Ctx;
 use super::motion::{Motion, SteerCall, cusps};
-use super::shortcut::{SHORTCUT_BATCH, shortcut};
-use super::steer::quick_steer;
+use super::shortcut::shortcut;
+use super::steer::{cost_lower_bound, quick_steer_screened};
 use hitch_trailer::TrailerPose;
 
 /// The steering calls the greedy pass may spend per call of the merged
@@ -42,8 +43,12 @@ use hitch_trailer::TrailerPose;
 pub(crate) const GREEDY_CALLS_PER_CALL: usize = 4;
 
 /// The offsets `j − i` the greedy pass tries from a boundary `i`,
-/// farthest first (one round of [`SHORTCUT_BATCH`] candidates).
-const GREEDY_SPANS: [usize; SHORTCUT_BATCH] = [8, 5, 3, 2];
+/// farthest first (one round of candidates steered in parallel). Two
+/// rather than the four `8, 5, 3, 2` of the second shift: on the trailer
+/// families the shorter spans' bridges were rarely cheaper, the random
+/// shortcuts reach them too, and the pass took half the time for costs
+/// 0.7–2.4 % higher at the median (`crates/motion/RESULTS.md`).
+const GREEDY_SPANS: [usize; 2] = [8, 4];
 
 /// What the pass did: the motions, the calls, the number of accepted
 /// shortcuts (greedy and random), and whether the time limit cut it short.
@@ -64,6 +69,7 @@ pub(crate) fn optimize(
     calls: Vec<SteerCall>,
     draws: usize,
 ) -> Optimized {
+    cx.report("optimize", 0.0);
     let (motions, calls) = merge(cx, start, goal, motions, calls);
     let (motions, calls, greedy, timed_out) = greedy(cx, start, goal, motions, calls);
     if timed_out {
@@ -173,16 +179,16 @@ fn greedy(
         let qa = calls[i].from;
         // Candidates: farthest first, each once, each possibly cheaper
         // (the straight distance bounds any bridge's cost below).
-        let mut js: Vec<usize> = Vec::with_capacity(GREEDY_SPANS.len());
+        let mut js: Vec<(usize, f64)> = Vec::with_capacity(GREEDY_SPANS.len());
         for s in GREEDY_SPANS {
             let j = (i + s).min(n);
-            if j < i + 2 || js.contains(&j) {
+            if j < i + 2 || js.iter().any(|c| c.0 == j) {
                 continue;
             }
             let old = penalized(cx, &motions[mi..first(&calls, &motions, j)]);
             let qb = calls[j - 1].to;
-            if (qb.x - qa.x).hypot(qb.y - qa.y) < old - 0.05 {
-                js.push(j);
+            if cost_lower_bound(&cx.rig, &qa, &qb) < old - 0.05 {
+                js.push((j, old));
             }
         }
         js.truncate(budget);
@@ -195,15 +201,23 @@ fn greedy(
         let (world, rig, margin, deadline) = (cx.world, cx.rig, cx.opt.margin, cx.deadline);
         let bridges: Vec<Option<Vec<Motion>>> = js
             .par_iter()
-            .map(|&j| {
+            .map(|&(j, old)| {
                 if deadline.expired() {
                     return None;
                 }
-                quick_steer(world, &rig, margin, &qa, &calls[j - 1].to, deadline)
+                quick_steer_screened(
+                    world,
+                    &rig,
+                    margin,
+                    &qa,
+                    &calls[j - 1].to,
+                    deadline,
+                    Some(old),
+                )
             })
             .collect();
         let mut took = false;
-        for (&j, b) in js.iter().zip(bridges) {
+        for (&(j, _), b) in js.iter().zip(bridges) {
             let Some(b) = b else { continue };
             let mj = first(&calls, &motions, j);
             if penalized(cx, &b) >= penalized(cx, &motions[mi..mj]) - 1e-9 {

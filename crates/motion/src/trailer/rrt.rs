@@ -18,7 +18,7 @@ use super::ctx::Ctx;
 use super::lattice::key;
 use super::motion::{Motion, primitive_pose};
 use super::rig::Rig;
-use super::steer::quick_steer;
+use super::steer::quick_steer_screened;
 use crate::error::Error;
 use crate::rrt_connect::{self, Outcome, Space, Tree};
 use hitch_core::Rng;
@@ -160,7 +160,17 @@ impl TrailerSpace<'_, '_> {
         let (t0, t1) = (&trees[0], &trees[1]);
         let got: Vec<Option<Vec<Motion>>> = pairs
             .par_iter()
-            .map(|&(a, b)| quick_steer(world, &rig, margin, &t0.state(a), &t1.state(b), deadline))
+            .map(|&(a, b)| {
+                quick_steer_screened(
+                    world,
+                    &rig,
+                    margin,
+                    &t0.state(a),
+                    &t1.state(b),
+                    deadline,
+                    None,
+                )
+            })
             .collect();
         pairs
             .into_iter()

@@ -3,7 +3,7 @@
 use super::certify::check_motion;
 use super::ctx::Ctx;
 use super::motion::{Motion, SteerCall, cusps};
-use super::steer::quick_steer;
+use super::steer::{cost_lower_bound, quick_steer_screened};
 use crate::shortcut::Shortcuts;
 use hitch_core::Rng;
 use hitch_trailer::TrailerPose;
@@ -18,7 +18,7 @@ pub(crate) const MAX_SHORTCUT_SPAN: usize = 8;
 /// step 5; the pass of [`crate::shortcut`] in rounds of
 /// [`SHORTCUT_BATCH`] candidates steered in parallel): `draws` draws of two
 /// steering-call boundaries `i < j` (at most [`MAX_SHORTCUT_SPAN`] calls
-/// apart), the stretch between them replaced by [`quick_steer`]'s bridge
+/// apart), the stretch between them replaced by [`quick_steer_screened`]'s bridge
 /// when that is certified, cheaper (`cost + cusp_penalty · cusps`) and the
 /// whole path still ends at the goal. Returns the motions, the calls, the
 /// number of accepted shortcuts, and whether the time limit cut it short.
@@ -160,8 +160,8 @@ impl Shortcuts for TrailerShortcuts<'_, '_> {
         }
         let old = self.cost_of(&self.motions[self.first(i)..self.first(j)]);
         let (qa, qb) = (self.calls[i].from, self.calls[j - 1].to);
-        // |ẋ| ≤ |u|: the straight distance bounds any bridge's cost below.
-        if (qb.x - qa.x).hypot(qb.y - qa.y) >= old - 0.05 {
+        // Any bridge costs at least the lower bound.
+        if cost_lower_bound(&self.cx.rig, &qa, &qb) >= old - 0.05 {
             return None;
         }
         Some(Stretch { i, j, qa, qb, old })
@@ -184,7 +184,7 @@ impl Shortcuts for TrailerShortcuts<'_, '_> {
                 if deadline.expired() {
                     return None;
                 }
-                quick_steer(world, &rig, margin, &c.qa, &c.qb, deadline)
+                quick_steer_screened(world, &rig, margin, &c.qa, &c.qb, deadline, Some(c.old))
             })
             .collect()
     }

@@ -38,7 +38,12 @@ pub enum Stage {
 /// (its first analytic expansion is the quick exact steering from the
 /// start), RRT-Connect capped at 4,000 iterations, Laumond's scheme within
 /// a budget of steering calls per metre of guide, direct steering only
-/// where the grid distance is near the straight one, the lattice. On the
+/// where the grid distance is near the straight one, the lattice, and
+/// last Hybrid A* without the cap (every level may close all its states),
+/// so that `auto` either finds a path or proves that none exists at the
+/// search's finest resolution ([`Error::NoPathAtResolution`], reported
+/// as `auto`'s answer whenever either run of Hybrid A* proved it; the
+/// second run is skipped when the first already did). On the
 /// families (`crates/scenarios/RESULTS.md`) Hybrid A*'s paths were the
 /// cheapest (worst 1.53 × the best against RRT-Connect's 4.01 and
 /// Laumond's 2.28) but half its successes needed more than ≈ 600 closed
@@ -46,12 +51,13 @@ pub enum Stage {
 /// five families); a failed direct steering call costs up to a second, so
 /// it comes late. Every budget is a count of work: the cascade takes the
 /// same branch on any machine and under any load.
-pub const AUTO_STAGES: [Stage; 5] = [
+pub const AUTO_STAGES: [Stage; 6] = [
     Stage::HybridAStar,
     Stage::RrtConnect,
     Stage::Laumond,
     Stage::DirectSteering,
     Stage::Lattice,
+    Stage::HybridAStar,
 ];
 
 /// Expansions per [`HYBRID_AUTO_DIVISOR`] planar cells of its first level
@@ -243,19 +249,23 @@ pub(crate) fn calls_of_groups(
 
 /// Hybrid A* ([`crate::hybrid`]), then the goal repair. Alone, every
 /// level may close all its states and a failure ends the query; in `auto`
-/// the first level may close [`HYBRID_AUTO_FACTOR`] states per
-/// [`HYBRID_AUTO_DIVISOR`] planar cells, and a failure other than the time
-/// limit hands over to RRT-Connect.
+/// (`alone` false) a failure other than the time limit hands over to the
+/// next stage, and a proof that no path exists at the finest resolution
+/// ([`Error::NoPathAtResolution`]) is kept in `proof`; `capped`: each
+/// level may close [`HYBRID_AUTO_FACTOR`] states per
+/// [`HYBRID_AUTO_DIVISOR`] planar cells of the first (`auto`'s first run).
 /// `expansions` counts on from what it holds.
 pub(crate) fn hybrid(
     cx: &mut Ctx,
     start: TrailerPose,
     goal: TrailerPose,
     alone: bool,
+    capped: bool,
     expansions: &mut usize,
+    proof: &mut Option<Error>,
 ) -> Result<Option<First>, Error> {
     cx.report("hybrid a*", 0.0);
-    let cap = (!alone).then(|| {
+    let cap = capped.then(|| {
         let b = cx.world.bounds();
         let h = crate::hybrid::trailer::cell_size(cx.world, cx.opt);
         let cells = ((b[2] - b[0]) * (b[3] - b[1]) / (h * h)).ceil() as usize;
@@ -269,11 +279,11 @@ pub(crate) fn hybrid(
     };
     let (groups, out) = match crate::hybrid::trailer::plan(&tq, start, goal, cap) {
         Ok(r) => r,
-        Err(Error::NoPath { .. } | Error::NoPathAtResolution { .. })
-            if !alone && !cx.out_of_time() =>
-        {
+        Err(e @ Error::NoPathAtResolution { .. }) if !alone => {
+            *proof = Some(e);
             return Ok(None);
         }
+        Err(Error::NoPath { .. }) if !alone && !cx.out_of_time() => return Ok(None),
         Err(e) => return Err(e),
     };
     cx.calls += out.steer_calls;

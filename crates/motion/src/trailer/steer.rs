@@ -3,7 +3,7 @@
 //! paper's survey), certified along the way. [`Steering`] chooses
 //! ([`crate::Options::steering`], `hitch plan --steer`).
 
-use super::certify::check_motion;
+use super::certify::{check_motion, first_block};
 use super::motion::{Motion, simulate};
 use super::rig::Rig;
 use hitch_core::Deadline;
@@ -177,6 +177,97 @@ pub(crate) fn quick_steer(
     if let Some(m) = rig.steering.laumond() {
         return laumond_steer(world, rig, margin, m, a, b);
     }
+    screened(world, rig, margin, a, b, deadline, None)
+}
+
+/// A lower bound of the cost of any path `a → b` (no obstacles): the
+/// robot's reference point moves at `|u₁| ≤ |u|` while `θ` turns at
+/// `|u₂| ≤ |u|`, so `∫|u| ≥ √(|Δp|² + Δθ²)` (Minkowski); the trailer's
+/// axle moves at `v` while its heading `ψ = θ + φ` turns at `ω`, with
+/// `v² + l_t²ω² ≤ max(1, l_r)²|u|²` (module docs of [`crate::trailer`],
+/// "No tunnelling"), so `∫|u| ≥ √(|Δp_t|² + l_t²Δψ²)/max(1, l_r)`.
+/// Angles are the wrapped differences (the least a continuous path turns).
+pub(crate) fn cost_lower_bound(rig: &Rig, a: &TrailerPose, b: &TrailerPose) -> f64 {
+    let (_, ta) = rig.poses(a);
+    let (_, tb) = rig.poses(b);
+    let robot = (b.x - a.x)
+        .hypot(b.y - a.y)
+        .hypot(hitch_trailer::wrap_angle(b.theta - a.theta));
+    let l_t = rig.robot.l_t();
+    let trailer = (tb.x - ta.x)
+        .hypot(tb.y - ta.y)
+        .hypot(l_t * hitch_trailer::wrap_angle(tb.theta - ta.theta))
+        / rig.robot.l_r().max(1.0);
+    robot.max(trailer)
+}
+
+/// The nilpotent step (the refinement's starting chain) is refused by
+/// [`quick_steer_screened`] when it fails the certificate within this
+/// fraction of its duration from the start.
+pub(crate) const GUESS_BLOCKED_BEFORE: f64 = 0.5;
+
+/// A shortcut's nilpotent step whose cost is at least this factor times
+/// the stretch it would replace is not refined.
+pub(crate) const STEP_COST_FACTOR: f64 = 1.25;
+
+/// [`quick_steer`] screened before its refinement, for the callers that
+/// offer many speculative queries (the analytic expansion of Hybrid A*,
+/// RRT-Connect's and the lattice's bridges, the shortcuts):
+///
+/// * with `below` (a shortcut, which must cost less than the stretch it
+///   replaces), a query whose [`cost_lower_bound`] is not below it is
+///   refused without a steering call, and so is one whose nilpotent step
+///   costs at least [`STEP_COST_FACTOR`] × `below`;
+/// * the nilpotent step (the refinement's starting chain) is walked by the
+///   certificate ([`check_motion`]'s walk) first, and refused when a
+///   sample within [`GUESS_BLOCKED_BEFORE`] of its duration from the start
+///   fails: the refinement keeps the start fixed and moves the chain the
+///   less the nearer to it, so a chain blocked early rarely ends clear,
+///   while a failed refinement costs many times the walk.
+///
+/// Measured on the trailer problems of the dock, yard, clutter and maps
+/// families (`crates/motion/RESULTS.md`): of the shortcut queries whose
+/// step is blocked before half its duration, 3–8 % end certified and
+/// cheaper, and their refinements took most of the pass's time. A refusal
+/// depends on the query alone (no clock, no count): the same query gets
+/// the same answer on any machine.
+pub(crate) fn quick_steer_screened(
+    world: &World,
+    rig: &Rig,
+    margin: f64,
+    a: &TrailerPose,
+    b: &TrailerPose,
+    deadline: Deadline,
+    below: Option<f64>,
+) -> Option<Vec<Motion>> {
+    screened(
+        world,
+        rig,
+        margin,
+        a,
+        b,
+        deadline,
+        Some(below.unwrap_or(f64::INFINITY)),
+    )
+}
+
+/// The quick steering; with `screen` (the cost to beat, `+∞` for none),
+/// screened as [`quick_steer_screened`] says.
+fn screened(
+    world: &World,
+    rig: &Rig,
+    margin: f64,
+    a: &TrailerPose,
+    b: &TrailerPose,
+    deadline: Deadline,
+    screen: Option<f64>,
+) -> Option<Vec<Motion>> {
+    if let Some(m) = rig.steering.laumond() {
+        return laumond_steer(world, rig, margin, m, a, b);
+    }
+    if screen.is_some_and(|c| cost_lower_bound(rig, a, b) >= c) {
+        return None;
+    }
     let robot = &rig.robot;
     let st = hitch_planner::step::nilpotent_step(
         robot,
@@ -187,6 +278,15 @@ pub(crate) fn quick_steer(
     )
     .ok()?;
     let pieces = st.piece.split(3).ok()?;
+    if let Some(c) = screen {
+        if st.cost >= STEP_COST_FACTOR * c {
+            return None;
+        }
+        let guess: Vec<Motion> = pieces.iter().map(|x| Motion::Steered(*x)).collect();
+        if first_block(world, rig, *a, &guess, margin).is_some_and(|f| f < GUESS_BLOCKED_BEFORE) {
+            return None;
+        }
+    }
     let ro = hitch_planner::exact::RefineOptions {
         deadline,
         ..Default::default()

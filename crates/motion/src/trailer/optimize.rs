@@ -44,10 +44,12 @@ pub(crate) const GREEDY_CALLS_PER_CALL: usize = 4;
 
 /// The offsets `j − i` the greedy pass tries from a boundary `i`,
 /// farthest first (one round of candidates steered in parallel). Two
-/// rather than the four `8, 5, 3, 2` of the second shift: on the trailer
-/// families the shorter spans' bridges were rarely cheaper, the random
-/// shortcuts reach them too, and the pass took half the time for costs
-/// 0.7–2.4 % higher at the median (`crates/motion/RESULTS.md`).
+/// rather than the four `8, 5, 3, 2` of the second shift: the shorter
+/// spans' bridges were rarely cheaper and the random shortcuts reach them
+/// too. With [`quick_steer_screened`], the trailer problems of the dock,
+/// yard, clutter and maps families took 0.29–0.46 × main's time per
+/// family for median costs 0.7–2.4 % above main's
+/// (`crates/scenarios/RESULTS.md`, "Trailer planner, third shift").
 const GREEDY_SPANS: [usize; 2] = [8, 4];
 
 /// What the pass did: the motions, the calls, the number of accepted

@@ -225,11 +225,12 @@ pub(crate) const STEP_COST_FACTOR: f64 = 1.25;
 ///   less the nearer to it, so a chain blocked early rarely ends clear,
 ///   while a failed refinement costs many times the walk.
 ///
-/// Measured on the trailer problems of the dock, yard, clutter and maps
-/// families (`crates/motion/RESULTS.md`): of the shortcut queries whose
-/// step is blocked before half its duration, 3–8 % end certified and
-/// cheaper, and their refinements took most of the pass's time. A refusal
-/// depends on the query alone (no clock, no count): the same query gets
+/// Measured on the shortcut queries of the dock and clutter trailer
+/// problems (`crates/scenarios/RESULTS.md`, "Trailer planner, third
+/// shift"): of the 1,480 whose step was blocked before half its duration,
+/// 73 (5 %) ended certified and cheaper than their stretch, and their
+/// refinements took 36 s of the 38 s spent refining blocked steps. A
+/// refusal depends on the query alone (no clock, no count): the same query gets
 /// the same answer on any machine.
 pub(crate) fn quick_steer_screened(
     world: &World,

@@ -8,7 +8,7 @@ use super::{Outcome, Resolution};
 use crate::error::Error;
 use crate::open::OpenList;
 use crate::options::Options;
-use crate::trailer::steer::quick_steer_screened;
+use crate::trailer::steer::quick_steer;
 use crate::trailer::{Motion, Rig, primitive_pose};
 use hitch_core::Deadline;
 use hitch_trailer::{TrailerPose, wrap_angle};
@@ -241,8 +241,11 @@ pub(crate) fn search(
             out.analytic += 1;
             out.steer_calls += 1;
             let (from, to) = if backward { (goal, q) } else { (q, goal) };
-            let bridge =
-                quick_steer_screened(world, &rig, opt.margin, &from, &to, tq.deadline, None);
+            // Not screened (`quick_steer_screened`): an analytic expansion
+            // ends the search, and on the parking families the screen
+            // refused bridges from the start that refine clear (paths up
+            // to 1.6 × the cost).
+            let bridge = quick_steer(world, &rig, opt.margin, &from, &to, tq.deadline);
             if let Some(bridge) = bridge {
                 // The primitives from the node back to the root; driven
                 // backwards (`−u` inverts the flow of `u`) after the

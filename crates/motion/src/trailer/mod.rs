@@ -140,8 +140,7 @@
 //!    [`hitch_planner::exact::refine`] to `ε ≤ 1e-9`), accepted if
 //!    certified; at most 60 attempts and 200,000 expansions.
 //! 5. **Path optimization** (`optimize.rs`), on every method's path:
-//!    runs of equal primitives merged into one motion; except on Hybrid
-//!    A*'s paths, greedy farthest
+//!    runs of equal primitives merged into one motion; greedy farthest
 //!    shortcuts by exact steering from each steering-call boundary (the
 //!    boundaries 8 and 4 calls on steered in parallel, the farthest
 //!    certified cheaper bridge kept; a bridge across a cusp removes it), at
@@ -496,10 +495,7 @@ fn plan_trailer_with(
     } else {
         options.trailer_shortcuts
     };
-    // Hybrid A*'s paths skip the greedy shortcuts (optimize.rs: they gained
-    // little there for as much time as on the others).
-    let greedy_on = stage != Stage::HybridAStar;
-    let opt = optimize::optimize(&mut cx, start, goal, motions, calls, draws, greedy_on);
+    let opt = optimize::optimize(&mut cx, start, goal, motions, calls, draws);
     let (motions, calls, shortcuts, timed_out) =
         (opt.motions, opt.calls, opt.accepted, opt.timed_out);
     let (clearance, joint, reached) = check_motion(world, rig, start, &motions, options.margin)

@@ -18,8 +18,7 @@
 //!    their index only, and the farthest accepted wins whatever the order
 //!    in which the threads finish: the result does not depend on the
 //!    thread count. At most [`GREEDY_CALLS_PER_CALL`] steering calls per
-//!    call of the merged path (a count, never a clock). Skipped on Hybrid
-//!    A*'s first paths ([`optimize`]).
+//!    call of the merged path (a count, never a clock).
 //! 3. **Random shortcuts** ([`super::shortcut`]): `draws` seeded draws of
 //!    stretches of up to 8 calls, then the motions of duration `≤ 1e-9`
 //!    dropped.
@@ -48,8 +47,8 @@ pub(crate) const GREEDY_CALLS_PER_CALL: usize = 4;
 /// rather than the four `8, 5, 3, 2` of the second shift: the shorter
 /// spans' bridges were rarely cheaper and the random shortcuts reach them
 /// too. With [`quick_steer_screened`], the trailer problems of the dock,
-/// yard, clutter and maps families took 0.29–0.46 × main's time per
-/// family for median costs 0.7–2.4 % above main's
+/// yard, clutter and maps families took 0.4–0.6 × main's wall time per
+/// family at a similar load, for median costs 0.6–2.7 % above main's
 /// (`crates/scenarios/RESULTS.md`, "Trailer planner, third shift").
 const GREEDY_SPANS: [usize; 2] = [8, 4];
 
@@ -62,14 +61,8 @@ pub(crate) struct Optimized {
     pub(crate) timed_out: bool,
 }
 
-/// The pass (module docs): merge, greedy shortcuts (only with
-/// `greedy_on`), `draws` random shortcuts. The planner turns the greedy
-/// part off for Hybrid A*'s first paths: on the dock, yard, clutter and
-/// maps trailer problems it took as much time there as on RRT-Connect's
-/// paths (14.5 s against 13.6 s in all, load 12) for a median gain of 4 %
-/// against 21 %, and without it those problems took 26 % less CPU for
-/// median costs 0.8–3.2 % higher per family (`crates/scenarios/RESULTS.md`,
-/// "Trailer planner, third shift").
+/// The pass (module docs): merge, greedy shortcuts, `draws` random
+/// shortcuts.
 pub(crate) fn optimize(
     cx: &mut Ctx,
     start: TrailerPose,
@@ -77,15 +70,10 @@ pub(crate) fn optimize(
     motions: Vec<Motion>,
     calls: Vec<SteerCall>,
     draws: usize,
-    greedy_on: bool,
 ) -> Optimized {
     cx.report("optimize", 0.0);
     let (motions, calls) = merge(cx, start, goal, motions, calls);
-    let (motions, calls, greedy, timed_out) = if greedy_on {
-        greedy(cx, start, goal, motions, calls)
-    } else {
-        (motions, calls, 0, false)
-    };
+    let (motions, calls, greedy, timed_out) = greedy(cx, start, goal, motions, calls);
     if timed_out {
         return Optimized {
             motions,

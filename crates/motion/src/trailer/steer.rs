@@ -204,15 +204,17 @@ pub(crate) fn cost_lower_bound(rig: &Rig, a: &TrailerPose, b: &TrailerPose) -> f
 /// The nilpotent step (the refinement's starting chain) is refused by
 /// [`quick_steer_screened`] when it fails the certificate within this
 /// fraction of its duration from the start.
-pub(crate) const GUESS_BLOCKED_BEFORE: f64 = 0.5;
+pub(crate) const GUESS_BLOCKED_BEFORE: f64 = 0.25;
 
 /// A shortcut's nilpotent step whose cost is at least this factor times
 /// the stretch it would replace is not refined.
 pub(crate) const STEP_COST_FACTOR: f64 = 1.25;
 
 /// [`quick_steer`] screened before its refinement, for the callers that
-/// offer many speculative queries (the analytic expansion of Hybrid A*,
-/// RRT-Connect's and the lattice's bridges, the shortcuts):
+/// offer many speculative queries (RRT-Connect's and the lattice's
+/// bridges, the shortcuts; not Hybrid A*'s analytic expansion, which ends
+/// its search: there the screen refused bridges from the start on the
+/// parking families that refine clear):
 ///
 /// * with `below` (a shortcut, which must cost less than the stretch it
 ///   replaces), a query whose [`cost_lower_bound`] is not below it is
@@ -227,9 +229,11 @@ pub(crate) const STEP_COST_FACTOR: f64 = 1.25;
 ///
 /// Measured on the shortcut queries of the dock and clutter trailer
 /// problems (`crates/scenarios/RESULTS.md`, "Trailer planner, third
-/// shift"): of the 1,480 whose step was blocked before half its duration,
-/// 73 (5 %) ended certified and cheaper than their stretch, and their
-/// refinements took 36 s of the 38 s spent refining blocked steps. A
+/// shift"): of the 1,192 whose step was blocked before 30 % of its
+/// duration, 44 (4 %) ended certified and cheaper than their stretch, and
+/// their refinements took 32 s of the 38 s spent refining blocked steps
+/// (a half instead of a quarter lost too many shortcuts on the parking
+/// families). A
 /// refusal depends on the query alone (no clock, no count): the same query gets
 /// the same answer on any machine.
 pub(crate) fn quick_steer_screened(

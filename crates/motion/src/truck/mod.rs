@@ -296,6 +296,18 @@ fn clearances(t: &Truck, q: State, map: Option<&Field>) -> [f64; 4] {
     [cr, ct, cj, cs]
 }
 
+/// Whether both bodies at `q` are clear of the obstacles (clearance `> 0`;
+/// the map's bound first, the exact clearance when it cannot tell): the
+/// analytic expansion's filter, no certificate.
+pub(crate) fn bodies_clear(t: &Truck, q: State, map: &Field) -> bool {
+    let v = &t.vehicle;
+    let (pr, pt) = poses(v, q);
+    let clear = |f: &Footprint, p: Pose| {
+        map.clearance_bound([p.x, p.y]) - extent(f) > 0.0 || t.world.clearance(f, p) > 0.0
+    };
+    clear(&v.tractor_body, pr) && clear(&v.trailer_body, pt)
+}
+
 /// The largest distance of a body's point from its reference point.
 fn extent(f: &Footprint) -> f64 {
     f.reach().max(f.outer_radius() + f.center_offset().abs())
@@ -479,6 +491,14 @@ pub fn plan_truck_counted(
         }
     }
     let h = cell_size(world, options);
+    // The tree grows from the tighter end (the smaller body clearance;
+    // ties: the start), so that the analytic expansion, which knows no
+    // obstacles, steers towards the open one (as the trailer's Hybrid A*).
+    let tight = |q: State| {
+        let c = clearances(&t, q, None);
+        c[0].min(c[1])
+    };
+    let backward = tight(goal) < tight(start);
     let mut spent = search::Spent::default();
     let mut found_at = h;
     let pieces = crate::hybrid::by_levels(
@@ -487,7 +507,7 @@ pub fn plan_truck_counted(
         |h| search::states(&t, h),
         |res, budget| {
             found_at = res.cell;
-            search::search(&t, res, budget, &mut spent)
+            search::search(&t, res, budget, backward, &mut spent)
         },
     )?;
     let pieces = merge(pieces);

@@ -22,15 +22,12 @@ pub(crate) const PHI_BIN: f64 = 0.1;
 pub(crate) const CELL: f64 = 0.5;
 /// Weight of the heuristic (weighted A*: `g + w·h`).
 const WEIGHT: f64 = 2.0;
-/// Every this many expansions a node near the goal joins the batch of
-/// analytic expansions.
-const ANALYTIC_EVERY: usize = 8;
 /// Analytic expansions run in batches of this many (in parallel).
 const BATCH: usize = 4;
-/// After this many analytic expansions in a level, they are tried four
-/// times less often (never stopped: the analytic expansion is the only way
-/// the search reaches the goal exactly).
-const ANALYTIC_SLOWER: usize = 400;
+/// The analytic expansion is tried only where both distance maps say the
+/// way to the target is nearly straight: each bound at most `DETOUR ×`
+/// the straight distance `+ 2 h` (exact steering knows no obstacles).
+const DETOUR: f64 = 1.1;
 
 /// What one level of the search spent.
 #[derive(Debug, Clone, Copy, Default)]
@@ -98,14 +95,25 @@ fn frame_disk(f: &hitch_world::Footprint) -> f64 {
 /// One level: the pieces from the start to the goal (primitives, then the
 /// analytic expansion's pieces), or [`Error::NoPathAtResolution`] when the
 /// open list empties.
+///
+/// With `backward` the tree grows from the goal (its root) and its analytic
+/// expansions steer from the start to its nodes: the system is reversible
+/// (a piece driven with the opposite sign retraces its states), so the
+/// pieces are returned from the start to the goal either way.
 pub(crate) fn search(
     t: &Truck,
     res: Resolution,
     budget: usize,
+    backward: bool,
     spent: &mut Spent,
 ) -> Result<Vec<Piece>, Error> {
     let (world, v, opt) = (t.world, &t.vehicle, t.opt);
-    let (start, goal) = (t.start, t.goal);
+    // `start` is the tree's root, `goal` its target.
+    let (start, goal) = if backward {
+        (t.goal, t.start)
+    } else {
+        (t.start, t.goal)
+    };
     let h = res.cell;
     let b = world.bounds();
     let nx = ((b[2] - b[0]) / h).ceil().max(1.0) as i64;
@@ -148,6 +156,18 @@ pub(crate) fn search(
         d.max(dt).max(rs)
     };
     let near = 2.0 * (r_min + v.hitch_offset + v.trailer_length);
+    let ga_xy = [ga[0], ga[1]];
+    let straight_way = |q: &State| -> bool {
+        let a = q.trailer_pose(v);
+        let d_r = (goal.x - q.x).hypot(goal.y - q.y);
+        let d_t = (ga_xy[0] - a[0]).hypot(ga_xy[1] - a[1]);
+        axle_map.bound([q.x, q.y]) <= DETOUR * d_r + 2.0 * h
+            && trailer_map.bound([a[0], a[1]]) <= DETOUR * d_t + 2.0 * h
+    };
+    // The radius of the steering's first start (`hitch_tractor::steer`).
+    let first_radius = r_min * (1.0 + steer_options(opt).slack);
+    let first_start_clear =
+        |q: &State| -> bool { rs_clear(t, *q, goal, first_radius, h, &axle_map) };
     let key = |q: &State| -> i64 {
         let i = ((q.x - b[0]) / h).floor() as i64;
         let j = ((q.y - b[1]) / h).floor() as i64;
@@ -168,6 +188,7 @@ pub(crate) fn search(
     let mut open = OpenList::new();
     open.push(WEIGHT * heuristic(&start), 0);
     let mut pending: Vec<usize> = Vec::new();
+    let mut next_try = 0usize;
     let mut level = Spent::default();
     let result = loop {
         let Some((_, ni)) = open.pop() else {
@@ -198,20 +219,27 @@ pub(crate) fn search(
         }
         let (q, g) = (nodes[ni].q, nodes[ni].g);
         let hq = heuristic(&q);
-        let every = if level.analytic + pending.len() < ANALYTIC_SLOWER {
-            ANALYTIC_EVERY
-        } else {
-            4 * ANALYTIC_EVERY
-        };
-        if level.closed == 1 || (hq <= near && level.closed.is_multiple_of(every)) {
+        // The analytic expansion's count schedule: the root always; then
+        // a node near the target whose way there the maps call nearly
+        // straight and whose first steering start (the tractor's
+        // Reeds–Shepp path) keeps both bodies clear, once the closed count
+        // reaches `next_try`: after the n-th attempt the next waits n
+        // expansions (about √(2N) attempts in N expansions).
+        let turn = level.closed == 1
+            || (hq <= near
+                && level.closed >= next_try
+                && straight_way(&q)
+                && first_start_clear(&q));
+        if turn {
             pending.push(ni);
+            next_try = level.closed + level.analytic + pending.len();
         }
         if !pending.is_empty() && (pending.len() >= BATCH || level.closed == 1) {
             // In parallel; the first success in the batch's order wins, so
             // the answer does not depend on the thread count.
             let tries: Vec<Option<(Vec<Piece>, usize)>> = pending
                 .par_iter()
-                .map(|&k| analytic(t, nodes[k].q, &axle_map))
+                .map(|&k| analytic(t, nodes[k].q, backward, &axle_map))
                 .collect();
             level.analytic += pending.len();
             level.iterations += tries.iter().flatten().map(|x| x.1).sum::<usize>();
@@ -220,18 +248,31 @@ pub(crate) fn search(
                 .zip(tries)
                 .find_map(|(&k, r)| r.map(|(p, _)| (k, p)))
             {
-                let mut pieces = Vec::new();
+                // The primitives from the node back to the root.
+                let mut chain = Vec::new();
                 let mut n = k;
                 while nodes[n].parent != u32::MAX {
                     let (gear, c) = prims[nodes[n].prim as usize];
-                    pieces.push(Piece {
+                    chain.push(Piece {
                         length: gear * len,
                         curvature: c,
                     });
                     n = nodes[n].parent as usize;
                 }
-                pieces.reverse();
-                pieces.extend(tail);
+                let pieces = if backward {
+                    // Start → node by steering, then node → goal: the
+                    // primitives driven back, in the opposite gear.
+                    let mut p = tail;
+                    p.extend(chain.into_iter().map(|c| Piece {
+                        length: -c.length,
+                        curvature: c.curvature,
+                    }));
+                    p
+                } else {
+                    chain.reverse();
+                    chain.extend(tail);
+                    chain
+                };
                 break Ok(pieces);
             }
             pending.clear();
@@ -286,17 +327,56 @@ pub(crate) fn search(
 /// The analytic expansion from `q`: `hitch_tractor::steer` with the
 /// planner's counted options, every piece certified; the pieces and the
 /// solver iterations spent.
-fn analytic(t: &Truck, q: State, map: &Field) -> Option<(Vec<Piece>, usize)> {
+///
+/// With `backward`, from the start to `q` instead (the tree grew from the
+/// goal).
+fn analytic(t: &Truck, q: State, backward: bool, map: &Field) -> Option<(Vec<Piece>, usize)> {
     // Past the user's time limit the batch's remaining queries are skipped
     // (the search stops at its next expansion).
     if t.deadline.expired() {
         return None;
     }
-    let s = hitch_tractor::steer(&t.vehicle, q, t.goal, &steer_options(t.opt)).ok()?;
-    let mut at = q;
+    let (from, to) = if backward { (t.start, q) } else { (q, t.goal) };
+    let s = hitch_tractor::steer(&t.vehicle, from, to, &steer_options(t.opt)).ok()?;
+    let mut at = from;
     for p in &s.path.pieces {
         certify_piece(t, at, *p, Some(map))?;
         at = p.state_at(&t.vehicle, at, p.length);
     }
     Some((s.path.pieces, s.iterations))
+}
+
+/// Whether the tractor's shortest Reeds–Shepp path of radius `radius` from
+/// `q` to `target` (the analytic expansion's first start), sampled every
+/// `h` with the trailer angle in closed form, keeps both bodies clear at
+/// every sample: a cheap filter of the analytic expansion (which starts
+/// from that path), not a certificate.
+fn rs_clear(t: &Truck, q: State, target: State, radius: f64, h: f64, map: &Field) -> bool {
+    let Ok(rs) = reeds_shepp::shortest(
+        Pose::new(q.x, q.y, q.theta),
+        Pose::new(target.x, target.y, target.theta),
+        radius,
+    ) else {
+        return false;
+    };
+    let v = &t.vehicle;
+    let mut at = q;
+    for seg in rs.segments() {
+        if seg.length <= 0.0 {
+            continue;
+        }
+        let piece = Piece {
+            length: seg.signed_length(),
+            curvature: seg.steer.sign() / radius,
+        };
+        let n = (seg.length / h).ceil().max(1.0) as usize;
+        for k in 1..=n {
+            let s = piece.length * k as f64 / n as f64;
+            if !super::bodies_clear(t, piece.state_at(v, at, s), map) {
+                return false;
+            }
+        }
+        at = piece.state_at(v, at, piece.length);
+    }
+    true
 }

@@ -35,6 +35,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let opt = Options {
         time_limit: Some(limit),
+        grid: std::env::var("TRUCK_GRID")
+            .ok()
+            .and_then(|s| s.parse().ok()),
         ..Options::default()
     };
     let mut times = Vec::new();

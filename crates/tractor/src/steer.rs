@@ -130,6 +130,25 @@ pub fn steer(
     goal: State,
     opts: &SteerOptions,
 ) -> Result<Steered, Error> {
+    steer_accepting(v, start, goal, opts, |_| true)
+}
+
+/// [`steer`] where a converged path counts only when `accept` takes it
+/// (e.g. a planner's collision check): the starts run in the same order,
+/// each converged path within the limits is offered to `accept`, and the
+/// search ends after [`SteerOptions::enough`] accepted ones (the cheapest
+/// of them is returned). `steer` is this with every path accepted.
+///
+/// # Errors
+/// As [`steer`]; [`Error::NotReached`] also when no converged path was
+/// accepted.
+pub fn steer_accepting(
+    v: &Tractor,
+    start: State,
+    goal: State,
+    opts: &SteerOptions,
+    mut accept: impl FnMut(&TractorPath) -> bool,
+) -> Result<Steered, Error> {
     v.validate()?;
     check_state("start", start, v)?;
     check_state("goal", goal, v)?;
@@ -259,6 +278,9 @@ pub fn steer(
         }
         let error = path.end(v).error_to(goal);
         if error > opts.tolerance {
+            continue;
+        }
+        if !accept(&path) {
             continue;
         }
         let cost = path.cost(opts.reverse_factor, opts.gear_change);

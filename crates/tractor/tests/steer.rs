@@ -3,7 +3,7 @@
 //! crate's fixed-step RK4), and its typed errors.
 
 use hitch_core::Rng;
-use hitch_tractor::{Error, State, SteerOptions, Tractor, steer};
+use hitch_tractor::{Error, State, SteerOptions, Tractor, steer, steer_accepting};
 use hitch_trailer::{ControlTable, SimOptions, TrailerPose, TrailerRobot};
 use hitch_world::Footprint;
 use proptest::prelude::*;
@@ -93,6 +93,43 @@ fn seeded_queries_reach_the_goal_on_the_true_system() {
     // Deterministic (seeded): 24/24 when this was written; a regression
     // below 5/6 fails.
     assert!(6 * reached >= 5 * total, "reached {reached}/{total}");
+}
+
+/// `steer_accepting` returns only a path its predicate accepts: with every
+/// path refused it is `NotReached`; with the paths through the upper half
+/// plane refused, the path returned stays below it (re-simulated) and
+/// differs from `steer`'s when `steer`'s goes above.
+#[test]
+fn steer_accepting_returns_only_accepted_paths() {
+    let v = vehicles()[0];
+    let start = State::new(0.0, 0.0, 0.0, 0.0);
+    let goal = State::new(-2.0, -9.0, 0.3, 0.1);
+    let opts = SteerOptions::default();
+    assert!(matches!(
+        steer_accepting(&v, start, goal, &opts, |_| false),
+        Err(Error::NotReached { .. })
+    ));
+    let max_y = |p: &hitch_tractor::TractorPath| {
+        p.sample(&v, 0.05)
+            .iter()
+            .map(|s| s.1.y)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let below = |p: &hitch_tractor::TractorPath| max_y(p) <= 0.5;
+    let mut offered = 0;
+    let s = steer_accepting(&v, start, goal, &opts, |p| {
+        offered += 1;
+        below(p)
+    })
+    .expect("a path below y = 0.5");
+    assert!(offered >= 1 && below(&s.path) && s.error <= 1e-9);
+    let (end, within) = resimulate(&v, start, &s);
+    let err = State::new(end.x, end.y, end.theta, end.phi).error_to(goal);
+    assert!(err <= 1e-6 && within, "{err:.2e}");
+    let free = steer(&v, start, goal, &opts).expect("unconstrained");
+    if max_y(&free.path) > 0.5 {
+        assert_ne!(free.path, s.path);
+    }
 }
 
 #[test]

@@ -22,35 +22,53 @@
 //!   each sampled with steps `δ = (c − m/2)/K` so that the whole primitive
 //!   keeps `≥ m/2` ([`Options::margin`] `= m`), `K` the rate of each
 //!   clearance per metre of the tractor's travel. During the search a
-//!   body's clearance is first bounded from below by the distance map's
-//!   cell clearance (a lower bound only shortens the steps); the final
-//!   path is certified again with exact clearances.
-//! * **Cells**: `h × h × 5° × 0.1 rad` of `(x, y, θ, φ)`, `h = 0.5` m
+//!   body's clearance is first bounded from below, cheaply: by the
+//!   distance map's cell clearance less the body's extent, then by the
+//!   world's distance field ([`World::clearance_lower_bound`]), and
+//!   computed exactly only when both bounds are below the margin (a lower
+//!   bound only shortens the steps, and a sample is refused only on its
+//!   exact clearance); the final path is certified again with exact
+//!   clearances.
+//! * **Direction**: the tree grows from the tighter end (the smaller body
+//!   clearance; ties: the start), so that the analytic expansion, which
+//!   knows no obstacles, steers towards the open one: from a dock the
+//!   trailer is pulled out forward. The system is reversible (a piece
+//!   driven with the opposite sign retraces its states), so a tree grown
+//!   from the goal gives the path from the start all the same.
+//! * **Cells**: `h × h × 5° × 0.1 rad` of `(x, y, θ, φ)`, `h = 1` m
 //!   coarsened until the planar grid has at most [`Options::max_cells`]
 //!   cells ([`Options::grid`] overrides it); one open node per cell.
 //! * **Cost**: the tractor's length `+ cusp_penalty ·` gear changes (the
 //!   search adds one primitive length per gear change, a tie-break).
-//! * **Heuristic** (weighted A*, `w = 2`): the maximum of three lower
+//! * **Heuristic** (weighted A*, `w = 3`): the maximum of four lower
 //!   bounds of the remaining length, each admissible on its own:
 //!   the Reeds–Shepp length at `R_min` without obstacles (the shortest
 //!   tractor path of curvature `≤ 1/R_min`, forward and reverse); the
-//!   holonomic distance map of the rear axle (a Dijkstra search among the
-//!   obstacles over the cells the largest disk about the axle inside the
-//!   tractor's body may occupy); and the trailer axle's map divided by
-//!   `√(1 + l_r² κ_max²)`, the most the trailer axle moves per metre of
-//!   the tractor's (its velocity is the hitch's projected on the trailer's
-//!   heading, and the hitch moves at `|v|√(1 + l_r²κ²)`).
-//! * **Analytic expansion**: [`hitch_tractor::steer`] from a node to the
-//!   goal with a counted budget ([`steer_options`]: 4 Reeds–Shepp starts,
-//!   30 iterations each, the first converged one), every piece certified
-//!   as the primitives are. It is tried on the start and then, for every
-//!   8th expansion whose heuristic is below `2 (R_min + l_r + l_t)`, in
-//!   batches of 4 run in parallel (rayon); the first success in the
-//!   batch's order wins, so the answer does not depend on the thread
-//!   count. After 400 in a level, every 32nd expansion instead of every
-//!   8th.
+//!   Reeds–Shepp length between the trailer axle's poses at the trailer
+//!   axle's least turning radius `l_t / tan(φ_max + atan(l_r κ_max))`
+//!   (when that angle is below a right angle), divided by the speed bound
+//!   below; the holonomic distance map of the rear axle (a Dijkstra search
+//!   among the obstacles over the cells the largest disk about the axle
+//!   inside the tractor's body may occupy); and the trailer axle's map
+//!   divided by `√(1 + l_r² κ_max²)`, the most the trailer axle moves per
+//!   metre of the tractor's (its velocity is the hitch's projected on the
+//!   trailer's heading, and the hitch moves at `|v|√(1 + l_r²κ²)`).
+//! * **Analytic expansion**: [`hitch_tractor::steer_accepting`] between
+//!   a node and the tree's target with a counted budget
+//!   ([`steer_options`]: 4 Reeds–Shepp starts, 30 iterations each), the
+//!   first converged start whose every piece passes the certified walk
+//!   winning. It is tried on the root and then on a count schedule: a
+//!   node whose heuristic is below `2 (R_min + l_r + l_t)`, whose way to
+//!   the target both distance maps call nearly straight (each map's bound
+//!   at most `1.1 ×` the straight distance `+ 2h`) and whose steering's
+//!   first start (the tractor's Reeds–Shepp path at `1.1 R_min`, sampled
+//!   every `h`) keeps both bodies clear, once the closed count reaches the
+//!   next turn: after the `n`-th attempt the next waits `n` expansions
+//!   (about `√(2N)` attempts in `N` expansions). Attempts run in batches
+//!   of 4 in parallel (rayon); the first success in the batch's order
+//!   wins, so the answer does not depend on the thread count.
 //! * **Levels**: when the open list empties at `h` the search runs at
-//!   `h/2`; when it empties there, the answer is
+//!   `h/2`, then `h/4`; when it empties there, the answer is
 //!   [`Error::NoPathAtResolution`]. A level closes at most as many states
 //!   as it has cells.
 //!
@@ -271,6 +289,12 @@ fn clearances(t: &Truck, q: State, map: Option<&Field>) -> [f64; 4] {
     let body = |f: &Footprint, p: Pose| {
         if let Some(m) = map {
             let b = m.clearance_bound([p.x, p.y]) - extent(f);
+            if b >= t.opt.margin {
+                return b;
+            }
+            // The world's distance field: a lower bound of the body's
+            // clearance from a few dozen look-ups, tight away from contact.
+            let b = t.world.clearance_lower_bound(f, p);
             if b >= t.opt.margin {
                 return b;
             }
@@ -501,15 +525,10 @@ pub fn plan_truck_counted(
     let backward = tight(goal) < tight(start);
     let mut spent = search::Spent::default();
     let mut found_at = h;
-    let pieces = crate::hybrid::by_levels(
-        h,
-        max_expansions,
-        |h| search::states(&t, h),
-        |res, budget| {
-            found_at = res.cell;
-            search::search(&t, res, budget, backward, &mut spent)
-        },
-    )?;
+    let pieces = by_levels(h, max_expansions, &t, |res, budget| {
+        found_at = res.cell;
+        search::search(&t, res, budget, backward, &mut spent)
+    })?;
     let pieces = merge(pieces);
     // The certificate of the whole path, piece by piece.
     let mut body = Clearance::NONE;
@@ -564,6 +583,33 @@ fn cell_size(world: &World, opt: &Options) -> f64 {
     } else {
         h
     }
+}
+
+/// The search by levels `h, h/2, h/4` (as [`crate::hybrid`]'s two, one
+/// more because the first truck level is coarse): a level that empties its
+/// open list hands over to the next; the last one's
+/// [`Error::NoPathAtResolution`] is the answer. `cap` bounds each level's
+/// closed states below its count of states.
+fn by_levels<T>(
+    h: f64,
+    cap: Option<usize>,
+    t: &Truck,
+    mut run: impl FnMut(crate::hybrid::Resolution, usize) -> Result<T, Error>,
+) -> Result<T, Error> {
+    let levels = [h, 0.5 * h, 0.25 * h];
+    let mut last = None;
+    for (i, &cell) in levels.iter().enumerate() {
+        let states = search::states(t, cell);
+        let budget = cap.map_or(states, |c| c.min(states));
+        match run(crate::hybrid::Resolution { cell }, budget) {
+            Ok(x) => return Ok(x),
+            Err(e @ Error::NoPathAtResolution { .. }) if i + 1 < levels.len() => last = Some(e),
+            Err(e) => return Err(e),
+        }
+    }
+    Err(last.unwrap_or(Error::NoPath {
+        reason: "internal: no level of the truck search ran".into(),
+    }))
 }
 
 /// Consecutive pieces of the same curvature and gear as one.

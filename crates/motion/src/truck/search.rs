@@ -12,22 +12,25 @@ use crate::hybrid::Resolution;
 use crate::open::OpenList;
 use hitch_car::{Pose, reeds_shepp};
 use hitch_core::angle::wrap_pi;
-use hitch_tractor::{Piece, State};
+use hitch_tractor::{Piece, State, TractorPath};
 
 /// Heading bins (5°).
 pub(crate) const HEADINGS: usize = 72;
 /// Joint-angle bin (rad).
 pub(crate) const PHI_BIN: f64 = 0.1;
 /// Planar cell of the first level (m), before the cap on cells.
-pub(crate) const CELL: f64 = 0.5;
+pub(crate) const CELL: f64 = 1.0;
 /// Weight of the heuristic (weighted A*: `g + w·h`).
-const WEIGHT: f64 = 2.0;
+const WEIGHT: f64 = 3.0;
 /// Analytic expansions run in batches of this many (in parallel).
 const BATCH: usize = 4;
 /// The analytic expansion is tried only where both distance maps say the
 /// way to the target is nearly straight: each bound at most `DETOUR ×`
 /// the straight distance `+ 2 h` (exact steering knows no obstacles).
 const DETOUR: f64 = 1.1;
+
+/// The start of the reason of a level whose budget is spent.
+const BUDGET_SPENT: &str = "truck hybrid A*: expansion budget";
 
 /// What one level of the search spent.
 #[derive(Debug, Clone, Copy, Default)]
@@ -74,6 +77,19 @@ pub(crate) fn states(t: &Truck, h: f64) -> usize {
     ((area / (h * h)).ceil() as usize + 1)
         .saturating_mul(HEADINGS)
         .saturating_mul(phis)
+}
+
+/// A lower bound of the trailer axle's turning radius, when there is one:
+/// the axle moves along the trailer's heading, which turns at `tan α / l_t`
+/// per metre of the axle's travel, `α` the angle between the hitch's
+/// velocity and that heading; the hitch moves at `atan(l_r κ)` from the
+/// tractor's heading, so `|α| ≤ φ_max + atan(l_r κ_max)`. Below a right
+/// angle the axle's path is one of curvature `≤ tan α_max / l_t` (with
+/// cusps): Reeds–Shepp at that radius bounds its length from below.
+/// `None` when `α_max` reaches a right angle (no such bound).
+pub(crate) fn trailer_radius(v: &hitch_tractor::Tractor) -> Option<f64> {
+    let a = v.phi_max + (v.hitch_offset * v.max_curvature()).atan();
+    (a < std::f64::consts::FRAC_PI_2 - 1e-3).then(|| v.trailer_length / a.tan())
 }
 
 /// The radius of the largest disk about a body's reference point inside
@@ -144,6 +160,8 @@ pub(crate) fn search(
     // tractor's rear axle (module docs).
     let trailer_speed = (1.0 + (v.hitch_offset * kmax).powi(2)).sqrt();
     let goal_pose = Pose::new(goal.x, goal.y, goal.theta);
+    let goal_trailer = Pose::new(ga[0], ga[1], ga[2]);
+    let r_trailer = trailer_radius(v);
     let heuristic = |q: &State| -> f64 {
         let d = axle_map.bound([q.x, q.y]);
         if d.is_infinite() {
@@ -153,7 +171,11 @@ pub(crate) fn search(
         let dt = trailer_map.bound([a[0], a[1]]) / trailer_speed;
         let rs =
             reeds_shepp::distance(Pose::new(q.x, q.y, q.theta), goal_pose, r_min).unwrap_or(0.0);
-        d.max(dt).max(rs)
+        let rs_t = r_trailer.map_or(0.0, |r| {
+            reeds_shepp::distance(Pose::new(a[0], a[1], a[2]), goal_trailer, r).unwrap_or(0.0)
+                / trailer_speed
+        });
+        d.max(dt).max(rs).max(rs_t)
     };
     let near = 2.0 * (r_min + v.hitch_offset + v.trailer_length);
     let ga_xy = [ga[0], ga[1]];
@@ -204,9 +226,7 @@ pub(crate) fn search(
         level.closed += 1;
         if level.closed > budget {
             break Err(Error::NoPath {
-                reason: format!(
-                    "truck hybrid A*: expansion budget of {budget} spent at resolution {h:.3} m"
-                ),
+                reason: format!("{BUDGET_SPENT} of {budget} spent at resolution {h:.3} m"),
             });
         }
         if t.deadline.expired() {
@@ -337,12 +357,16 @@ fn analytic(t: &Truck, q: State, backward: bool, map: &Field) -> Option<(Vec<Pie
         return None;
     }
     let (from, to) = if backward { (t.start, q) } else { (q, t.goal) };
-    let s = hitch_tractor::steer(&t.vehicle, from, to, &steer_options(t.opt)).ok()?;
-    let mut at = from;
-    for p in &s.path.pieces {
-        certify_piece(t, at, *p, Some(map))?;
-        at = p.state_at(&t.vehicle, at, p.length);
-    }
+    let certified = |path: &TractorPath| {
+        let mut at = from;
+        path.pieces.iter().all(|p| {
+            let ok = certify_piece(t, at, *p, Some(map)).is_some();
+            at = p.state_at(&t.vehicle, at, p.length);
+            ok
+        })
+    };
+    let s = hitch_tractor::steer_accepting(&t.vehicle, from, to, &steer_options(t.opt), certified)
+        .ok()?;
     Some((s.path.pieces, s.iterations))
 }
 

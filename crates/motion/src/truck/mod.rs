@@ -67,6 +67,12 @@
 //!   (about `√(2N)` attempts in `N` expansions). Attempts run in batches
 //!   of 4 in parallel (rayon); the first success in the batch's order
 //!   wins, so the answer does not depend on the thread count.
+//! * **Optimization**: the path found goes through greedy shortcuts by
+//!   [`hitch_tractor::steer_accepting`] between its piece boundaries (from
+//!   each boundary to the goal's, then halfway there, …), each shortcut
+//!   certified and kept when it lowers the cost and the path still ends
+//!   at the goal within the steering's tolerance; at most 32 steering
+//!   calls (a count).
 //! * **Levels**: when the open list empties at `h` the search runs at
 //!   `h/2`, then `h/4`; when it empties there, the answer is
 //!   [`Error::NoPathAtResolution`]. A level closes at most as many states
@@ -99,6 +105,7 @@
 //! [`Options::time_limit`]: crate::Options::time_limit
 
 mod field;
+mod optimize;
 mod search;
 
 use std::time::Instant;
@@ -529,6 +536,8 @@ pub fn plan_truck_counted(
         found_at = res.cell;
         search::search(&t, res, budget, backward, &mut spent)
     })?;
+    let pieces = merge(pieces);
+    let (pieces, _) = optimize::shortcut(&t, pieces);
     let pieces = merge(pieces);
     // The certificate of the whole path, piece by piece.
     let mut body = Clearance::NONE;

@@ -153,10 +153,18 @@ fn check(file: &str) {
             num(&v["trajectory"]["limits"]["max_steer_rate"]).to_bits(),
             rate.to_bits()
         );
+        // The time between two rows is a difference of two times of
+        // seconds, each rounded: a re-steer of a few microradians (between
+        // pieces of nearly equal curvature) is within the limit up to that
+        // rounding, `1e-12 · (1 + t)` seconds.
         for w in rows.windows(2) {
             let dd = (w[1][delta] - w[0][delta]).abs();
             if dd > 0.0 {
-                assert!(dd <= rate * (w[1][t] - w[0][t]) * (1.0 + 1e-9), "{file}");
+                let dt = (w[1][t] - w[0][t]) * (1.0 + 1e-9) + 1e-12 * (1.0 + w[1][t].abs());
+                assert!(
+                    dd <= rate * dt,
+                    "{file}: δ changes by {dd:.3e} in {dt:.3e} s"
+                );
             }
         }
     }

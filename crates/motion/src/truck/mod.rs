@@ -71,7 +71,7 @@
 //!   [`hitch_tractor::steer_accepting`] between its piece boundaries (from
 //!   each boundary to the goal's, then halfway there, …), each shortcut
 //!   certified and kept when it lowers the cost and the path still ends
-//!   at the goal within the steering's tolerance; at most 32 steering
+//!   at the goal within half the steering's tolerance; at most 32 steering
 //!   calls (a count).
 //! * **Levels**: when the open list empties at `h` the search runs at
 //!   `h/2`, then `h/4`; when it empties there, the answer is

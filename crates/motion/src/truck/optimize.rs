@@ -6,7 +6,7 @@
 //! boundary `j`: first the goal's, then halfway there, and so on down to
 //! `i + 2`. A steered path replaces the pieces between `i` and `j` when
 //! every one of its pieces passes the certified walk, the whole path's
-//! cost falls, and the new path still ends at the goal within the
+//! cost falls, and the new path still ends at the goal within half the
 //! steering's tolerance (the pieces after `j` are driven from the steered
 //! end, which is the old boundary state only up to rounding). The work is
 //! a count of steering calls, never a clock.
@@ -39,7 +39,9 @@ pub(crate) fn shortcut(t: &Truck, pieces: Vec<Piece>) -> (Vec<Piece>, usize) {
     };
     let end_ok = |p: &[Piece]| {
         let q: State = boundaries(p).last().copied().unwrap_or(t.start);
-        q.error_to(t.goal) <= opts.tolerance
+        // Half the tolerance: room for the rounding of the final merge of
+        // equal pieces.
+        q.error_to(t.goal) <= 0.5 * opts.tolerance
     };
     let mut path = pieces;
     let mut calls = 0;

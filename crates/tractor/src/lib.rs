@@ -69,5 +69,5 @@ pub use error::Error;
 /// The trajectory types of [`TractorPath::resample`] and [`TractorPath::trajectory`].
 pub use hitch_core::trajectory::{Limits, Sample, Trajectory, TrajectoryError};
 pub use path::{MIN_PIECE, Piece, State, TractorPath};
-pub use steer::{MAX_REACH, SteerOptions, Steered, steer, steer_accepting};
+pub use steer::{MAX_REACH, SteerOptions, Steered, refine, steer, steer_accepting};
 pub use vehicle::Tractor;

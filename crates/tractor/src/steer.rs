@@ -310,6 +310,50 @@ pub fn steer_accepting(
     }
 }
 
+/// Refines a path that nearly reaches `goal`: the same damped shooting as
+/// [`steer`] (each piece's signed length and bounded curvature the
+/// unknowns), started from `pieces` instead of a Reeds–Shepp path, at most
+/// `max_iterations` iterations. `Some` with the refined pieces when their
+/// end is within `tolerance` of `goal` (this crate's closed form) and the
+/// curvature and joint limits hold; `None` otherwise (the caller keeps its
+/// path). For a path whose end drifted by rounding (a long reverse, where
+/// the trailer angle's errors grow), one or two iterations move its pieces
+/// by about that drift.
+pub fn refine(
+    v: &Tractor,
+    start: State,
+    pieces: &[Piece],
+    goal: State,
+    tolerance: f64,
+    max_iterations: usize,
+) -> Option<Vec<Piece>> {
+    if v.validate().is_err() || pieces.is_empty() || !(tolerance > 0.0 && tolerance.is_finite()) {
+        return None;
+    }
+    let kmax = v.max_curvature();
+    let mut prob = Shoot {
+        v,
+        start,
+        goal,
+        kmax,
+        tol: tolerance,
+    };
+    let p0 = prob.point(to_params(pieces, kmax))?;
+    let out = damped::iterate(
+        &mut prob,
+        p0,
+        &Schedule::levenberg_marquardt(max_iterations, 1e-3),
+    );
+    let path = TractorPath {
+        start,
+        pieces: from_params(&out.point.x, kmax),
+    };
+    (path.end(v).error_to(goal) <= tolerance
+        && path.max_abs_phi(v) <= v.phi_max
+        && path.max_curvature() <= kmax)
+        .then_some(path.pieces)
+}
+
 /// Drops pieces shorter than `1e-12` m (nothing a vehicle drives; pieces
 /// below [`crate::MIN_PIECE`] stay but do not count as gear changes).
 fn tidy(pieces: Vec<Piece>) -> Vec<Piece> {

@@ -3,7 +3,9 @@
 //! crate's fixed-step RK4), and its typed errors.
 
 use hitch_core::Rng;
-use hitch_tractor::{Error, State, SteerOptions, Tractor, steer, steer_accepting};
+use hitch_tractor::{
+    Error, State, SteerOptions, Tractor, TractorPath, refine, steer, steer_accepting,
+};
 use hitch_trailer::{ControlTable, SimOptions, TrailerPose, TrailerRobot};
 use hitch_world::Footprint;
 use proptest::prelude::*;
@@ -130,6 +132,49 @@ fn steer_accepting_returns_only_accepted_paths() {
     if max_y(&free.path) > 0.5 {
         assert_ne!(free.path, s.path);
     }
+}
+
+/// `refine` brings a path whose pieces drifted by 1e-6 m back to the goal
+/// within its tolerance (re-simulated on the true system), moving its
+/// pieces by about the drift; with no iteration allowed it refuses.
+#[test]
+fn refine_repairs_a_drifted_path() {
+    let v = vehicles()[1];
+    let start = State::new(0.0, 0.0, 0.0, 0.1);
+    let goal = State::new(-18.0, 6.0, 0.4, -0.2);
+    let s = steer(&v, start, goal, &SteerOptions::default()).expect("steered");
+    let drifted: Vec<_> = s
+        .path
+        .pieces
+        .iter()
+        .enumerate()
+        .map(|(i, p)| hitch_tractor::Piece {
+            length: p.length + if i % 2 == 0 { 1e-6 } else { -1e-6 },
+            curvature: p.curvature,
+        })
+        .collect();
+    let off = TractorPath {
+        start,
+        pieces: drifted.clone(),
+    }
+    .end(&v)
+    .error_to(goal);
+    assert!(off > 1e-8, "the drift moves the end: {off:.2e}");
+    assert!(refine(&v, start, &drifted, goal, 1e-10, 0).is_none());
+    let r = refine(&v, start, &drifted, goal, 1e-10, 8).expect("refined");
+    let path = TractorPath { start, pieces: r };
+    assert!(path.end(&v).error_to(goal) <= 1e-10);
+    assert!(path.max_curvature() <= v.max_curvature());
+    for (a, b) in path.pieces.iter().zip(&s.path.pieces) {
+        assert!((a.length - b.length).abs() < 1e-4 && (a.curvature - b.curvature).abs() < 1e-4);
+    }
+    let steered = hitch_tractor::Steered {
+        path: path.clone(),
+        ..s.clone()
+    };
+    let (end, within) = resimulate(&v, start, &steered);
+    let err = State::new(end.x, end.y, end.theta, end.phi).error_to(goal);
+    assert!(err <= 1e-6 && within, "{err:.2e}");
 }
 
 #[test]

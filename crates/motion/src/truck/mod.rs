@@ -72,7 +72,10 @@
 //!   each boundary to the goal's, then halfway there, …), each shortcut
 //!   certified and kept when it lowers the cost and the path still ends
 //!   at the goal within half the steering's tolerance; at most 32 steering
-//!   calls (a count).
+//!   calls (a count). A path that ends more than half that tolerance off
+//!   the goal (rounding grows along a long reverse, where the trailer
+//!   angle is unstable) is refined by up to 8 shooting iterations from
+//!   itself ([`hitch_tractor::refine`]), kept when it certifies.
 //! * **Levels**: when the open list empties at `h` the search runs at
 //!   `h/2`, then `h/4`; when it empties there, the answer is
 //!   [`Error::NoPathAtResolution`]. A level closes at most as many states
@@ -540,16 +543,32 @@ pub fn plan_truck_counted(
     let (pieces, _) = optimize::shortcut(&t, pieces);
     let pieces = merge(pieces);
     // The certificate of the whole path, piece by piece.
-    let mut body = Clearance::NONE;
-    let mut joint = f64::INFINITY;
-    let mut q = start;
-    for p in &pieces {
-        let c = certify_piece(&t, q, *p, None).ok_or_else(|| Error::NoPath {
-            reason: "internal: a piece of the found path fails its certificate".into(),
-        })?;
-        body = body.merge(c.body);
-        joint = joint.min(c.joint);
-        q = p.state_at(v, q, p.length);
+    let certify = |pieces: &[Piece]| {
+        let mut body = Clearance::NONE;
+        let mut joint = f64::INFINITY;
+        let mut q = start;
+        for p in pieces {
+            let c = certify_piece(&t, q, *p, None)?;
+            body = body.merge(c.body);
+            joint = joint.min(c.joint);
+            q = p.state_at(v, q, p.length);
+        }
+        Some((body, joint, q))
+    };
+    let (mut body, mut joint, mut q) = certify(&pieces).ok_or_else(|| Error::NoPath {
+        reason: "internal: a piece of the found path fails its certificate".into(),
+    })?;
+    // Rounding grows along a long reverse (the trailer angle is unstable
+    // there), so a path whose tail is a tree's primitives driven backwards
+    // can end a few 1e-9 off the goal: a few shooting iterations from the
+    // path itself bring it back, kept when the result certifies.
+    let tol = steer_options(options).tolerance;
+    let mut pieces = pieces;
+    if q.error_to(goal) > 0.5 * tol
+        && let Some(r) = hitch_tractor::refine(v, start, &pieces, goal, 0.5 * tol, 8)
+        && let Some((b, j, e)) = certify(&r)
+    {
+        (body, joint, q, pieces) = (b, j, e, r);
     }
     let path = TractorPath {
         start,

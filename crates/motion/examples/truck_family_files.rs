@@ -9,7 +9,8 @@
 //! ```
 //!
 //! The search is the library's, with its count budgets; the time limit is
-//! the user's clock only.
+//! the user's clock only. `TRUCK_GRID=H` sets `Options::grid` (the first
+//! level's planar cell, metres).
 
 use std::time::Instant;
 

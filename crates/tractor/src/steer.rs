@@ -130,6 +130,25 @@ pub fn steer(
     goal: State,
     opts: &SteerOptions,
 ) -> Result<Steered, Error> {
+    steer_accepting(v, start, goal, opts, |_| true)
+}
+
+/// [`steer`] where a converged path counts only when `accept` takes it
+/// (e.g. a planner's collision check): the starts run in the same order,
+/// each converged path within the limits is offered to `accept`, and the
+/// search ends after [`SteerOptions::enough`] accepted ones (the cheapest
+/// of them is returned). `steer` is this with every path accepted.
+///
+/// # Errors
+/// As [`steer`]; [`Error::NotReached`] also when no converged path was
+/// accepted.
+pub fn steer_accepting(
+    v: &Tractor,
+    start: State,
+    goal: State,
+    opts: &SteerOptions,
+    mut accept: impl FnMut(&TractorPath) -> bool,
+) -> Result<Steered, Error> {
     v.validate()?;
     check_state("start", start, v)?;
     check_state("goal", goal, v)?;
@@ -261,6 +280,9 @@ pub fn steer(
         if error > opts.tolerance {
             continue;
         }
+        if !accept(&path) {
+            continue;
+        }
         let cost = path.cost(opts.reverse_factor, opts.gear_change);
         found += 1;
         if best.as_ref().is_none_or(|b| cost < b.cost) {
@@ -286,6 +308,50 @@ pub fn steer(
             best_error,
         }),
     }
+}
+
+/// Refines a path that nearly reaches `goal`: the same damped shooting as
+/// [`steer`] (each piece's signed length and bounded curvature the
+/// unknowns), started from `pieces` instead of a Reeds–Shepp path, at most
+/// `max_iterations` iterations. `Some` with the refined pieces when their
+/// end is within `tolerance` of `goal` (this crate's closed form) and the
+/// curvature and joint limits hold; `None` otherwise (the caller keeps its
+/// path). For a path whose end drifted by rounding (a long reverse, where
+/// the trailer angle's errors grow), one or two iterations move its pieces
+/// by about that drift.
+pub fn refine(
+    v: &Tractor,
+    start: State,
+    pieces: &[Piece],
+    goal: State,
+    tolerance: f64,
+    max_iterations: usize,
+) -> Option<Vec<Piece>> {
+    if v.validate().is_err() || pieces.is_empty() || !(tolerance > 0.0 && tolerance.is_finite()) {
+        return None;
+    }
+    let kmax = v.max_curvature();
+    let mut prob = Shoot {
+        v,
+        start,
+        goal,
+        kmax,
+        tol: tolerance,
+    };
+    let p0 = prob.point(to_params(pieces, kmax))?;
+    let out = damped::iterate(
+        &mut prob,
+        p0,
+        &Schedule::levenberg_marquardt(max_iterations, 1e-3),
+    );
+    let path = TractorPath {
+        start,
+        pieces: from_params(&out.point.x, kmax),
+    };
+    (path.end(v).error_to(goal) <= tolerance
+        && path.max_abs_phi(v) <= v.phi_max
+        && path.max_curvature() <= kmax)
+        .then_some(path.pieces)
 }
 
 /// Drops pieces shorter than `1e-12` m (nothing a vehicle drives; pieces

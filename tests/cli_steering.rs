@@ -51,6 +51,36 @@ fn park_steer_reaches_the_goal() {
     }
 }
 
+/// `park --steer piecewise|sinusoidal --time-limit` with a limit that has
+/// passed before the first round (1 ns; the clock starts after the one-off
+/// table build) stops with the time-limit error, not an answer.
+#[test]
+fn park_steer_stops_at_a_passed_time_limit() {
+    for steer in ["sinusoidal", "piecewise"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_hitch"))
+            .args([
+                "park",
+                "--lr",
+                "0",
+                "--lt",
+                "2",
+                "--from",
+                "0,0,0,0",
+                "--to",
+                "-0.2,0.1,0.1,0",
+                "--steer",
+                steer,
+                "--time-limit",
+                "1e-9",
+            ])
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{steer}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("time limit"), "{steer}: {err}");
+    }
+}
+
 #[test]
 fn time_optimal_controls_resimulate_to_the_goal() {
     let v = run_json(&[

@@ -32,6 +32,7 @@ pub(crate) fn run(
     };
     let opts = SteerOptions {
         phi_max: o.phi_max,
+        deadline: o.deadline,
         ..SteerOptions::default()
     };
     let p = steer(&Query::new(*robot, q0, q1), method, &opts)?;

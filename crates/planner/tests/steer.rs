@@ -253,3 +253,38 @@ fn figures_of_a_known_law() {
     assert!((f.box_time - (1.0 + 1.6 + 0.2)).abs() < 1e-12);
     assert_eq!(f.cusps, 2);
 }
+
+/// A deadline that has already passed stops both methods with the
+/// time-limit error before any round, for seeded queries of both robot
+/// kinds (on-axle and off-axle); without a deadline the same queries run.
+/// The start = goal query needs no round, so it converges whatever the
+/// deadline (the limit stops work, it does not fail a finished answer).
+#[test]
+fn a_passed_deadline_is_the_time_limit_error() {
+    let passed = hitch_core::Deadline::at(std::time::Instant::now());
+    let mut g = Rng(1818);
+    for lr in [0.0, 1.0] {
+        for _ in 0..3 {
+            let q = local_query(&mut g, lr, 0.4);
+            for m in [SteerMethod::Piecewise, SteerMethod::Sinusoidal] {
+                let o = SteerOptions::default().with_deadline(passed);
+                match steer(&q, m, &o) {
+                    Err(hitch_planner::PlannerError::TimeLimit { best_error }) => {
+                        assert_eq!(best_error, q.error_of(&q.start), "{m:?}");
+                    }
+                    other => panic!("{m:?} l_r = {lr}: {other:?}"),
+                }
+                let free = steer(&q, m, &SteerOptions::default()).unwrap();
+                assert!(free.iterations >= 1, "{m:?}: {:?}", free.stop);
+            }
+            let same = Query::new(q.robot, q.goal, q.goal);
+            let p = steer(
+                &same,
+                SteerMethod::Sinusoidal,
+                &SteerOptions::default().with_deadline(passed),
+            )
+            .unwrap();
+            assert_eq!(p.stop, SteerStop::Converged);
+        }
+    }
+}

@@ -53,6 +53,7 @@ mod law;
 pub use chained::ChainedChart;
 pub use law::{SteerLaw, Wave};
 
+use hitch_core::Deadline;
 use hitch_trailer::coords::PrivilegedFrame;
 use hitch_trailer::{ControlLaw, SimOptions, TrailerPose, TrailerRobot, Trajectory};
 use serde::{Deserialize, Serialize};
@@ -84,7 +85,7 @@ impl SteerMethod {
 }
 
 /// Options of [`steer`]. `Default`: `ε ≤ 1e-9`, at most 12 rounds, no
-/// joint limit.
+/// joint limit, no deadline.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SteerOptions {
     /// Stop when the end error is at most this.
@@ -95,6 +96,15 @@ pub struct SteerOptions {
     /// (reported in [`SteerPlan::phi_violation`]; it does not change the
     /// controls).
     pub phi_max: Option<f64>,
+    /// The caller's time limit (the one the exact steering takes,
+    /// [`crate::exact::RefineOptions::deadline`]): checked before every
+    /// round, between a round's controls and its simulation, and before the
+    /// final re-simulation; once passed, [`steer`] returns
+    /// [`PlannerError::TimeLimit`] with the smallest error so far. It
+    /// never changes the controls of a call that finishes in time. Not
+    /// serialized (an instant of this process).
+    #[serde(skip)]
+    pub deadline: Deadline,
 }
 
 impl Default for SteerOptions {
@@ -103,7 +113,16 @@ impl Default for SteerOptions {
             tolerance: TARGET_ERROR,
             max_iterations: 12,
             phi_max: None,
+            deadline: Deadline::none(),
         }
+    }
+}
+
+impl SteerOptions {
+    /// These options with the given deadline.
+    pub fn with_deadline(mut self, deadline: Deadline) -> Self {
+        self.deadline = deadline;
+        self
     }
 }
 
@@ -294,6 +313,15 @@ pub fn homogeneous_norm(p: &nalgebra::Vector4<f64>) -> f64 {
         .max(p[3].abs().cbrt())
 }
 
+/// [`PlannerError::TimeLimit`] (with the smallest error so far) once the
+/// caller's deadline has passed.
+fn time_left(opts: &SteerOptions, best_error: f64) -> Result<(), PlannerError> {
+    if opts.deadline.expired() {
+        return Err(PlannerError::TimeLimit { best_error });
+    }
+    Ok(())
+}
+
 fn finite_law(law: &SteerLaw) -> bool {
     law.waves().iter().all(|w| {
         [w.c1, w.c2, w.a, w.b, w.duration]
@@ -309,8 +337,10 @@ fn finite_law(law: &SteerLaw) -> bool {
 ///
 /// # Errors
 /// [`PlannerError::InvalidInput`] for non-finite poses, a tolerance that is
-/// not finite and `> 0`, or `max_iterations = 0`; a simulation failure of
-/// the final re-simulation.
+/// not finite and `> 0`, or `max_iterations = 0`;
+/// [`PlannerError::TimeLimit`] once [`SteerOptions::deadline`] has passed
+/// before the goal is reached; a simulation failure of the final
+/// re-simulation.
 pub fn steer(
     query: &Query,
     method: SteerMethod,
@@ -354,6 +384,7 @@ pub fn steer(
         if history.len() >= opts.max_iterations {
             break SteerStop::MaxIterations;
         }
+        time_left(opts, err)?;
         let step = match round(query, method, &q)? {
             Ok(l) => l,
             Err(s) => break s,
@@ -361,6 +392,7 @@ pub fn steer(
         if step.is_empty() || !finite_law(&step) {
             break SteerStop::Failed;
         }
+        time_left(opts, err)?;
         let reached = match query.robot.simulate_with(q, &step, &sim) {
             Ok(t) => t.end(),
             Err(_) => break SteerStop::Failed,
@@ -379,6 +411,7 @@ pub fn steer(
     let (reached, phi_violation) = if law.is_empty() {
         (query.start, None)
     } else {
+        time_left(opts, err)?;
         let o = match opts.phi_max {
             Some(p) => sim.with_phi_max(p),
             None => sim,

@@ -109,25 +109,22 @@ fn time_optimal_controls_resimulate_to_the_goal() {
     assert!(v["time"].as_f64().unwrap() >= v["lower_bound"].as_f64().unwrap());
     assert!(u.iter().all(|u| u.0.abs() <= 1.0 && u.1.abs() <= 1.0));
     // The answer's phases (refined or not), re-simulated, end at the goal
-    // and take the reported time.
-    let phases = v["phases"].as_array().unwrap();
-    let d: Vec<f64> = phases
-        .iter()
-        .map(|p| p["duration"].as_f64().unwrap())
-        .collect();
-    let u: Vec<(f64, f64)> = phases
-        .iter()
-        .map(|p| (p["u1"].as_f64().unwrap(), p["u2"].as_f64().unwrap()))
-        .collect();
-    let end = TrailerRobot::new(0.0, 1.0)
-        .unwrap()
-        .simulate_with(
-            TrailerPose::new(0.0, 0.0, 0.0, 0.0),
-            &ControlTable::piecewise_constant(&d, &u).unwrap(),
-            &SimOptions::default().with_tolerance(1e-13),
-        )
-        .unwrap()
-        .end();
+    // and take the reported time: constant phases as a table, singular
+    // arcs of u2 through the library's law of the JSON phases.
+    let phases: Vec<hitch_planner::time_optimal::Phase> =
+        serde_json::from_value(v["phases"].clone()).unwrap();
+    let d: Vec<f64> = phases.iter().map(|p| p.duration).collect();
+    let start = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
+    let sim = SimOptions::default().with_tolerance(1e-13);
+    let robot = TrailerRobot::new(0.0, 1.0).unwrap();
+    let end = if phases.iter().any(|p| p.singular) {
+        let law = hitch_planner::time_optimal::PhaseLaw::new(&start, &phases);
+        robot.simulate_with(start, &law, &sim).unwrap().end()
+    } else {
+        let u: Vec<(f64, f64)> = phases.iter().map(|p| (p.u1, p.u2)).collect();
+        let table = ControlTable::piecewise_constant(&d, &u).unwrap();
+        robot.simulate_with(start, &table, &sim).unwrap().end()
+    };
     assert!(end.error_to(&pose(&v["goal"])) <= 1e-9);
     let t: f64 = d.iter().sum();
     assert!((t - v["time"].as_f64().unwrap()).abs() <= 1e-12 * (1.0 + t));

@@ -59,7 +59,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         },
     )?;
     if a.svg.is_some() || a.png.is_some() {
-        let tr = robot()?.simulate(q0, &r.table()?)?;
+        let tr = robot()?.simulate(q0, &r.law()?)?;
         let title = format!(
             "time-optimal (l_r = 0, l_t = 1, |u| ≤ 1): T = {:.4}, bound {:.4}, error {:.1e}; {}",
             r.time, r.lower_bound, r.error, r.word
@@ -129,8 +129,15 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         println!("structure  {}", r.word);
         for (k, ph) in r.phases.iter().enumerate().filter(|_| r.refined) {
             println!(
-                "phase {k:2}   duration {:.9}  u1 {:+.6}  u2 {:+.6}",
-                ph.duration, ph.u1, ph.u2
+                "phase {k:2}   duration {:.9}  u1 {:+.6}  u2 {:+.6}{}",
+                ph.duration,
+                ph.u1,
+                ph.u2,
+                if ph.singular {
+                    " at its start (singular arc: u2' = u1 u2 cos φ)"
+                } else {
+                    ""
+                }
             );
         }
         if let Some(c) = &r.check {

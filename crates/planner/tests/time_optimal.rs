@@ -13,15 +13,17 @@ use hitch_trailer::{ControlTable, SimOptions, TrailerPose};
 
 fn check(start: TrailerPose, goal: TrailerPose) -> hitch_planner::time_optimal::TimeOptimal {
     let r = time_optimal(&start, &goal, &TimeOptimalOptions::default()).unwrap();
-    // Independent re-simulation of the table at a tighter tolerance.
+    // Independent re-simulation of the answer's law (singular arcs
+    // included) at a tighter tolerance; a table where no phase is singular.
     let t = robot()
         .unwrap()
         .simulate_with(
             start,
-            &r.table().unwrap(),
+            &r.law().unwrap(),
             &SimOptions::default().with_tolerance(1e-13),
         )
         .unwrap();
+    assert_eq!(r.table().is_ok(), r.phases.iter().all(|p| !p.singular));
     assert!(
         t.end().error_to(&goal) <= 1e-9,
         "{}",
@@ -207,4 +209,55 @@ fn bad_input_is_a_typed_error() {
     let r = time_optimal(&q, &q, &o).unwrap();
     assert!(r.time <= 0.0 && r.controls.is_empty() && r.error <= 0.0);
     assert!(r.phases.is_empty() && r.check.is_none());
+}
+
+/// A singular arc of `u₂` (`h₂ ≡ 0`, `u₂ = −λ₄`): on seeded queries whose
+/// answer has one and is reported an extremal, the costate of the check
+/// keeps `h₂` at zero along the arc and `H ≡ −1`, and the arc's law obeys
+/// the singular control `u̇₂ = u₁u₂ cos φ` on the true simulator's
+/// trajectory: `u₂(t) = u₂(t₀) exp ∫ u₁ cos φ` by an independent quadrature
+/// of the simulated `φ`.
+#[test]
+fn singular_arcs_are_extremal_and_follow_the_singular_control() {
+    use crate::common::random_queries::random_query;
+    use hitch_trailer::ControlLaw;
+    let mut seen = 0;
+    // Seed 7 of the comparison table; queries 40 and 3 end as extremals
+    // with a singular arc of u2 (RESULTS.md).
+    for i in [40, 3, 22] {
+        let (_, start, goal) = random_query(7, i);
+        let r = check(start, goal);
+        let Some(c) = r.check.as_ref() else { continue };
+        if c.minimum_gap > 1e-6 || !r.phases.iter().any(|p| p.singular) {
+            continue;
+        }
+        seen += 1;
+        assert!(c.singular_h < 1e-6, "{}", c.singular_h);
+        assert!((c.hamiltonian.0 + 1.0).abs() < 1e-6 && (c.hamiltonian.1 + 1.0).abs() < 1e-6);
+        let law = r.law().unwrap();
+        let traj = robot()
+            .unwrap()
+            .simulate_with(start, &law, &SimOptions::default().with_tolerance(1e-13))
+            .unwrap();
+        let mut t0 = 0.0;
+        for p in &r.phases {
+            if p.singular && p.duration > 0.05 {
+                // Simpson on 400 panels of the simulated φ.
+                let n = 400;
+                let f = |t: f64| p.u1 * traj.pose_at(t0 + t).unwrap().phi.cos();
+                let h = p.duration / n as f64;
+                let mut acc = f(0.0) + f(p.duration);
+                for k in 1..n {
+                    acc += if k % 2 == 1 { 4.0 } else { 2.0 } * f(k as f64 * h);
+                }
+                let integral = acc * h / 3.0;
+                let end = law.at(t0 + p.duration * (1.0 - 1e-12)).1;
+                let want = p.u2 * integral.exp();
+                assert!((end - want).abs() < 1e-7, "{end} vs {want}");
+                assert!(end.abs() <= 1.0 + 1e-12);
+            }
+            t0 += p.duration;
+        }
+    }
+    assert!(seen >= 1, "no singular extremal among the seeded queries");
 }

@@ -12,16 +12,26 @@ const MAX_PIECE: f64 = 1.0;
 
 /// The state after the constant control `(u₁, u₂)` for `h ≥ 0` from `q`.
 pub(crate) fn flow(q: &Vector4<f64>, u1: f64, u2: f64, h: f64) -> Vector4<f64> {
+    flow_log(q, u1, u2, h).0
+}
+
+/// [`flow`] and `∫₀ʰ u₁ cos φ dt` (the log-growth of the costate's `λ₄`):
+/// the linear system below grows `|(p, r)|` at the rate `(u₁/2) cos φ`, so
+/// the integral is `2 ln |(p, r)(h)|` from a unit start, exactly.
+pub(crate) fn flow_log(q: &Vector4<f64>, u1: f64, u2: f64, h: f64) -> (Vector4<f64>, f64) {
     let n = ((h / MAX_PIECE).ceil() as usize).max(1);
     let dt = h / n as f64;
     let mut q = *q;
+    let mut i = 0.0;
     for _ in 0..n {
-        q = piece(&q, u1, u2, dt);
+        let (a, l) = piece(&q, u1, u2, dt);
+        q = a;
+        i += l;
     }
-    q
+    (q, i)
 }
 
-fn piece(q: &Vector4<f64>, u1: f64, u2: f64, h: f64) -> Vector4<f64> {
+fn piece(q: &Vector4<f64>, u1: f64, u2: f64, h: f64) -> (Vector4<f64>, f64) {
     let th1 = q[2] + u2 * h;
     let (dx, dy) = if (u2 * h).abs() > 1e-4 {
         (
@@ -57,7 +67,10 @@ fn piece(q: &Vector4<f64>, u1: f64, u2: f64, h: f64) -> Vector4<f64> {
     let p = (ch + sh * m11) * p0 + sh * m12 * r0;
     let r = sh * m21 * p0 + (ch - sh * m11) * r0;
     let phi = 2.0 * p.atan2(r);
-    Vector4::new(q[0] + dx, q[1] + dy, th1, q[3] + wrap_angle(phi - ph))
+    (
+        Vector4::new(q[0] + dx, q[1] + dy, th1, q[3] + wrap_angle(phi - ph)),
+        2.0 * p.hypot(r).ln(),
+    )
 }
 
 #[cfg(test)]
@@ -95,5 +108,25 @@ mod tests {
             }
         }
         assert!(worst < 1e-10, "{worst:e}");
+    }
+
+    /// `∫ u₁ cos φ` of the closed form against composite Simpson on the
+    /// closed-form states.
+    #[test]
+    fn log_growth_matches_quadrature() {
+        for (u1, u2) in [(1.0, 1.0), (-1.0, 0.3), (0.6, -1.0), (1.0, 0.0)] {
+            let q = Vector4::new(0.0, 0.0, 0.3, 1.1);
+            let h = 2.3;
+            let n = 2000;
+            let f = |t: f64| u1 * flow(&q, u1, u2, t)[3].cos();
+            let mut s = f(0.0) + f(h);
+            for k in 1..n {
+                let w = if k % 2 == 1 { 4.0 } else { 2.0 };
+                s += w * f(h * k as f64 / n as f64);
+            }
+            let simpson = s * h / (3.0 * n as f64);
+            let (_, i) = flow_log(&q, u1, u2, h);
+            assert!((i - simpson).abs() < 1e-10, "{u1} {u2}: {i} vs {simpson}");
+        }
     }
 }

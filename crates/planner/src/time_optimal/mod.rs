@@ -15,19 +15,26 @@
 //!
 //! **Refinement on the switching structure**: the direct solution becomes
 //! phases (bangs `±1`, switches placed inside the intervals that straddle
-//! them, interior runs as free values); the phase durations (switching
-//! times, `T = Σ dⱼ` free) and the free values are solved by Newton on the
-//! KKT system of `min T` s.t. `q(T) = goal` (at most 60 iterations, a
-//! count). Where the result violates the minimum condition, the offending
-//! stretch is flipped and refined again (at most [`STRUCTURE_ROUNDS`]).
-//! The refined phases are the answer ([`TimeOptimal::phases`],
-//! [`TimeOptimal::word`] e.g. `u1: B+ B- B+; u2: B- B+ B- B+`) when they
-//! reach the goal within `1e-9` on the true simulator.
+//! them, interior runs of `u₂` beside a bang `u₁` as **singular arcs**
+//! with the singular control `u₂ = −λ₄`, i.e. `u̇₂ = u₁u₂ cos φ` from
+//! `h₂ = ḣ₂ = ḧ₂ = 0`, or as free constant values); the phase durations
+//! (switching times, `T = Σ dⱼ` free), the free values and the singular
+//! arcs' entry values are solved by Newton on the KKT system of `min T`
+//! s.t. `q(T) = goal` (at most 60 iterations, a count). Where the result
+//! is not an extremal, indirect shooting on its structure solves the
+//! maximum principle's conditions directly, and the stretches whose
+//! switching functions contradict the controls take the controls they
+//! demand and are refined again (at most [`STRUCTURE_ROUNDS`] rounds, each
+//! kept only if it lowers `T` or the gap). The refined phases are the
+//! answer ([`TimeOptimal::phases`], [`TimeOptimal::law`],
+//! [`TimeOptimal::word`] e.g. `u1: B+ B- B+; u2: B- S B+`) when they reach
+//! the goal within `1e-9` on the true simulator.
 //!
 //! **Checks**: on the direct solution ([`Pontryagin`], per interval) and
-//! along the refined phases ([`RefinedCheck`]): the costate from the end
-//! multiplier, the Hamiltonian (constant `−1`), the minimum condition, the
-//! switching signs, `|hᵢ|` on interior arcs.
+//! along the refined phases ([`RefinedCheck`]): the costate integrated
+//! backward in closed form from the end multiplier, the Hamiltonian
+//! (constant `−1`), the minimum condition, the switching signs, `|hᵢ|` on
+//! interior and singular arcs.
 //!
 //! **Lower bound** ([`lower_bound`]): `max(|Δp|, |Δθ|, d_SE(2))`, with
 //! `d_SE(2)` the sub-Riemannian distance (`α = 1`) between the trailer's
@@ -172,13 +179,41 @@ pub struct TimeOptimal {
 }
 
 impl TimeOptimal {
-    /// The answer's controls ([`TimeOptimal::phases`]) as a table.
+    /// The answer's controls ([`TimeOptimal::phases`]) as a
+    /// piecewise-constant table.
     ///
     /// # Errors
     /// [`PlannerError::Trailer`] for the motionless answer (start = goal:
-    /// no phase).
+    /// no phase); [`PlannerError::InvalidInput`] (field `phases`) when a
+    /// phase is a singular arc, whose `u₂` varies: use
+    /// [`TimeOptimal::law`].
     pub fn table(&self) -> Result<ControlTable, PlannerError> {
+        if self.phases.iter().any(|p| p.singular) {
+            return Err(PlannerError::InvalidInput {
+                name: "phases",
+                value: self.phases.iter().filter(|p| p.singular).count() as f64,
+                reason: "singular arcs have a varying u2: use TimeOptimal::law",
+            });
+        }
         table_of(&self.phases)
+    }
+
+    /// The answer's controls ([`TimeOptimal::phases`], singular arcs
+    /// included) as a control law from [`TimeOptimal::start`]: the law the
+    /// solver verified on the true simulator.
+    ///
+    /// # Errors
+    /// [`PlannerError::InvalidInput`] (field `phases`) for the motionless
+    /// answer (start = goal: no phase).
+    pub fn law(&self) -> Result<PhaseLaw, PlannerError> {
+        if self.phases.iter().all(|p| p.duration <= 0.0) {
+            return Err(PlannerError::InvalidInput {
+                name: "phases",
+                value: 0.0,
+                reason: "the motionless answer has no phase",
+            });
+        }
+        Ok(PhaseLaw::new(&self.start, &self.phases))
     }
 
     /// The structure as a word, runs merged: e.g. `u1: +(12) -(28)`.
@@ -202,8 +237,9 @@ impl TimeOptimal {
 }
 
 fn table_of(phases: &[Phase]) -> Result<ControlTable, PlannerError> {
-    let d: Vec<f64> = phases.iter().map(|p| p.duration).collect();
-    let u: Vec<(f64, f64)> = phases.iter().map(|p| (p.u1, p.u2)).collect();
+    let ph: Vec<&Phase> = phases.iter().filter(|p| p.duration > 0.0).collect();
+    let d: Vec<f64> = ph.iter().map(|p| p.duration).collect();
+    let u: Vec<(f64, f64)> = ph.iter().map(|p| (p.u1, p.u2)).collect();
     Ok(ControlTable::piecewise_constant(&d, &u)?)
 }
 
@@ -271,7 +307,7 @@ pub fn lower_bound(start: &TrailerPose, goal: &TrailerPose) -> f64 {
 
 /// Rounds of structure correction after the first refinement (module
 /// docs).
-pub const STRUCTURE_ROUNDS: usize = 3;
+pub const STRUCTURE_ROUNDS: usize = 8;
 
 /// Most intervals [`time_optimal`] accepts.
 pub const MAX_INTERVALS: usize = 400;
@@ -281,7 +317,7 @@ pub const MAX_BISECTIONS: usize = 60;
 mod flow;
 mod refine;
 
-pub use refine::{Phase, RefinedCheck};
+pub use refine::{Phase, PhaseLaw, RefinedCheck};
 
 /// The model's end point from `q` under the constant `(u₁, u₂)` for `h`
 /// (the closed-form flow: exact up to rounding).
@@ -521,6 +557,94 @@ fn pontryagin(start: &TrailerPose, goal: &TrailerPose, t: f64, u: &[(f64, f64)])
     }
 }
 
+/// One answer: phases, the reached pose, refined, Newton iterations, the
+/// check.
+type Answer = (Vec<Phase>, TrailerPose, bool, usize, Option<RefinedCheck>);
+
+/// `a` before `b`: the shorter time (by more than `1e-9` relative), at
+/// equal times an extremal (minimum-condition gap ≤ 1e-6) before a
+/// non-extremal, then the shorter.
+fn better_answer(a: &Answer, b: &Answer) -> bool {
+    let ext = |x: &Answer| x.4.as_ref().is_some_and(|c| c.minimum_gap <= 1e-6);
+    let t = |x: &Answer| x.0.iter().map(|p| p.duration).sum::<f64>();
+    let (ta, tb) = (t(a), t(b));
+    if ta < tb * (1.0 - 1e-9) {
+        return true;
+    }
+    if tb < ta * (1.0 - 1e-9) {
+        return false;
+    }
+    match (ext(a), ext(b)) {
+        (true, false) => true,
+        (false, true) => false,
+        _ => ta < tb,
+    }
+}
+
+/// The structure rounds from a first refinement (see [`time_optimal`]):
+/// the best answer and the Newton iterations spent.
+fn rounds(
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    first: refine::Refined,
+    mut answer: Answer,
+    simulate: &dyn Fn(&[Phase]) -> Result<Option<TrailerPose>, PlannerError>,
+) -> Result<(Answer, usize), PlannerError> {
+    let mut next = Some(first);
+    let mut its = 0;
+    let mut best_gap = f64::INFINITY;
+    // Where the refined phases violate the minimum condition the structure
+    // is wrong there: the stretches whose switching functions contradict
+    // the controls take the controls they demand and are refined again (at
+    // most STRUCTURE_ROUNDS times). A round is kept only if it reaches the
+    // goal and lowers T (or, at the same T within 1e-9, the gap), so T never
+    // rises from round to round.
+    for _ in 0..=STRUCTURE_ROUNDS {
+        let Some(mut r) = next.take() else { break };
+        its += r.iterations;
+        let Some(mut reached) = simulate(&r.phases)? else {
+            break;
+        };
+        let mut check = refine::check(start, &r.phases, &r.nu, r.kkt);
+        // Not an extremal of its structure: shoot on the structure with the
+        // costate's conditions (singular arcs with u2 = −λ4), from the
+        // KKT point's phases and multiplier; taken if it is an extremal
+        // closer to the minimum condition and not slower.
+        if check.minimum_gap > 1e-6
+            && let Some(s) = refine::shoot(start, goal, &r.phases, &r.nu)
+            && let Some(rs) = simulate(&s.phases)?
+        {
+            let cs = refine::check(start, &s.phases, &s.nu, s.kkt);
+            let (ts, tr): (f64, f64) = (
+                s.phases.iter().map(|p| p.duration).sum(),
+                r.phases.iter().map(|p| p.duration).sum(),
+            );
+            if rs.error_to(goal) <= TARGET_ERROR
+                && cs.minimum_gap < check.minimum_gap
+                && ts <= tr * (1.0 + 1e-9)
+            {
+                its += s.iterations;
+                (r, reached, check) = (s, rs, cs);
+            }
+        }
+        let tr: f64 = r.phases.iter().map(|p| p.duration).sum();
+        let best_t: f64 = answer.0.iter().map(|p| p.duration).sum();
+        let gap = check.minimum_gap;
+        let better = tr < best_t * (1.0 - 1e-12) || (tr <= best_t * (1.0 + 1e-9) && gap < best_gap);
+        if !(reached.error_to(goal) <= TARGET_ERROR && better) {
+            break;
+        }
+        best_gap = gap;
+        let flipped = refine::flip_violations(start, &r.phases, &check);
+        answer = (r.phases, reached, true, its, Some(check));
+        if gap <= 1e-6 {
+            break;
+        }
+        next = refine::refine_phases(start, goal, &flipped);
+    }
+    Ok((answer, its))
+}
+
 /// Solve the time-optimal problem `start → goal` for `l_r = 0`, `l_t = 1`,
 /// `|u₁|, |u₂| ≤ 1` by the direct method (module docs).
 ///
@@ -617,41 +741,40 @@ pub fn time_optimal(
     let sim = SimOptions::default().with_tolerance(SIM_TOL);
     let direct: Vec<Phase> = controls
         .iter()
-        .map(|&(u1, u2)| Phase {
-            duration: h[0],
-            u1,
-            u2,
-        })
+        .map(|&(u1, u2)| Phase::constant(h[0], u1, u2))
         .collect();
-    let simulate = |ph: &[Phase]| -> Result<TrailerPose, PlannerError> {
-        Ok(robot.simulate_with(*start, &table_of(ph)?, &sim)?.end())
+    // The true simulator on the phases' law; `None` where a singular arc
+    // leaves the box (not admissible).
+    let simulate = |ph: &[Phase]| -> Result<Option<TrailerPose>, PlannerError> {
+        let law = PhaseLaw::new(start, ph);
+        if law.max_control() > 1.0 + 1e-12 {
+            return Ok(None);
+        }
+        Ok(Some(robot.simulate_with(*start, &law, &sim)?.end()))
     };
     // The refinement on the structure, kept when it reaches the goal on
     // the true simulator and is not slower than the direct answer.
-    let mut answer = (direct.clone(), simulate(&direct)?, false, 0, None);
-    let mut next = refine::refine(start, goal, &controls, h[0]);
-    let mut its = 0;
-    // Where the refined phases violate the minimum condition the structure
-    // is wrong there: flip those stretches and refine again (at most
-    // STRUCTURE_ROUNDS times), keeping the fastest answer that reaches the goal.
-    for _ in 0..=STRUCTURE_ROUNDS {
-        let Some(r) = next.take() else { break };
-        its += r.iterations;
-        let reached = simulate(&r.phases)?;
-        let tr: f64 = r.phases.iter().map(|p| p.duration).sum();
-        let best_t: f64 = answer.0.iter().map(|p| p.duration).sum();
-        if !(reached.error_to(goal) <= TARGET_ERROR && tr <= best_t * (1.0 + 1e-9)) {
-            break;
+    let Some(reached_direct) = simulate(&direct)? else {
+        return Err(PlannerError::Unreached {
+            goal: *goal,
+            best_error: f64::INFINITY,
+            attempts: opts.bisections,
+            reason: "the direct controls left the box",
+        });
+    };
+    let direct_answer: Answer = (direct.clone(), reached_direct, false, 0, None);
+    // Every start layout's refinement, improved by rounds; the answer is
+    // the best: the shortest, at equal times an extremal first.
+    let mut answer = direct_answer.clone();
+    let mut total_its = 0;
+    for first in refine::refine(start, goal, &controls, h[0]) {
+        let (a, its) = rounds(start, goal, first, direct_answer.clone(), &simulate)?;
+        total_its += its;
+        if a.2 && better_answer(&a, &answer) {
+            answer = a;
         }
-        let check = refine::check(start, &r.phases, &r.nu, r.kkt);
-        let gap = check.minimum_gap;
-        let flipped = refine::flip_violations(&r.phases, &check);
-        answer = (r.phases, reached, true, its, Some(check));
-        if gap <= 1e-6 {
-            break;
-        }
-        next = refine::refine_phases(start, goal, &flipped);
     }
+    answer.3 = total_its;
     let (phases, reached, refined, newton_iterations, check) = answer;
     let time: f64 = phases.iter().map(|p| p.duration).sum();
     let error = reached.error_to(goal);

@@ -589,6 +589,7 @@ fn rounds(
     first: refine::Refined,
     mut answer: Answer,
     simulate: &dyn Fn(&[Phase]) -> Result<Option<TrailerPose>, PlannerError>,
+    interior: bool,
 ) -> Result<(Answer, usize), PlannerError> {
     let mut next = Some(first);
     let mut its = 0;
@@ -635,7 +636,7 @@ fn rounds(
             break;
         }
         best_gap = gap;
-        let flipped = refine::flip_violations(start, &r.phases, &check);
+        let flipped = refine::flip_violations(start, &r.phases, &check, interior);
         answer = (r.phases, reached, true, its, Some(check));
         if gap <= 1e-6 {
             break;
@@ -768,10 +769,21 @@ pub fn time_optimal(
     let mut answer = direct_answer.clone();
     let mut total_its = 0;
     for first in refine::refine(start, goal, &controls, h[0]) {
-        let (a, its) = rounds(start, goal, first, direct_answer.clone(), &simulate)?;
-        total_its += its;
-        if a.2 && better_answer(&a, &answer) {
-            answer = a;
+        // Rounds that restructure interior arcs too, and rounds that flip
+        // only bangs (they reach different structures).
+        for interior in [true, false] {
+            let (a, its) = rounds(
+                start,
+                goal,
+                first.clone(),
+                direct_answer.clone(),
+                &simulate,
+                interior,
+            )?;
+            total_its += its;
+            if a.2 && better_answer(&a, &answer) {
+                answer = a;
+            }
         }
     }
     answer.3 = total_its;

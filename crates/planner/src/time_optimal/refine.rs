@@ -532,11 +532,12 @@ const INTERIOR_FLIP: f64 = 1e-4;
 /// (free or singular) `uᵢ` with `|hᵢ| > 1e-4` becomes the bang
 /// `−sign hᵢ` (at the check's samples; a singular arc cut in two keeps its
 /// feedback, the later part entering with the value `u₂` has there). The
-/// start of a new refinement.
+/// start of a new refinement. With `interior = false` only the bangs flip.
 pub(crate) fn flip_violations(
     start: &TrailerPose,
     phases: &[Phase],
     check: &RefinedCheck,
+    interior: bool,
 ) -> Vec<Phase> {
     const SAMPLES: usize = 8;
     let mut out = vec![];
@@ -550,7 +551,9 @@ pub(crate) fn flip_violations(
             for (i, h) in [s.1, s.2].into_iter().enumerate() {
                 w[i] = match c[i] {
                     Ctl::Bang(u) if u * h > 1e-6 => Some(-u),
-                    Ctl::Free(_) | Ctl::Sing(_) if h.abs() > INTERIOR_FLIP => Some(-h.signum()),
+                    Ctl::Free(_) | Ctl::Sing(_) if interior && h.abs() > INTERIOR_FLIP => {
+                        Some(-h.signum())
+                    }
                     _ => None,
                 };
             }

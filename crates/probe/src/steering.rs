@@ -236,7 +236,7 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
         cases.push((format!("random {i}"), q0, q1));
     }
     println!(
-        "\nTime-optimal, l_r = 0, l_t = 1, |u₁|, |u₂| ≤ 1 (direct method on 24 intervals, then Newton on the switching structure): the paper's l_r = 0 examples scaled to l_t = 1, and {m} random queries (seed {seed}, goals as drawn):\n"
+        "\nTime-optimal, l_r = 0, l_t = 1, |u₁|, |u₂| ≤ 1 (direct method on 24 intervals, then Newton on the bang/singular structure, shooting and structure rounds): the paper's l_r = 0 examples scaled to l_t = 1, and {m} random queries (seed {seed}, goals as drawn):\n"
     );
     println!(
         "| case | T | direct T | bound (elementary) | SR at abs(u)∞ ≤ 1 | structure | H spread | signs | Newton |"
@@ -245,7 +245,7 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
     let (mut ok, mut refined, mut ratios, mut gains, mut spreads, mut ms, mut signs, mut its) =
         (0, 0, vec![], vec![], vec![], vec![], (0, 0), vec![]);
     let mut over_bound = vec![];
-    let mut extremal = 0;
+    let (mut extremal, mut singular, mut singular_extremal) = (0, 0, 0);
     for (k, (name, q0, q1)) in cases.iter().enumerate() {
         let t = Instant::now();
         let r = time_optimal(q0, q1, &TimeOptimalOptions::default());
@@ -260,8 +260,11 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
                 let (spread, sg) = match &r.check {
                     Some(c) => {
                         refined += 1;
+                        let sing = r.phases.iter().any(|p| p.singular);
+                        singular += usize::from(sing);
                         if c.minimum_gap <= 1e-6 {
                             extremal += 1;
+                            singular_extremal += usize::from(sing);
                         }
                         spreads.push(c.hamiltonian_spread);
                         its.push(r.newton_iterations as f64);
@@ -292,7 +295,7 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
         }
     }
     println!(
-        "\n{ok}/{} reached ε ≤ 1e-9, {refined} refined, {extremal} of them Pontryagin extremals (minimum-condition gap ≤ 1e-6); T / direct T median {:.4} (max {:.4}); T / SR time median {:.3} (max {:.3}); T / bound median {:.3} (min {:.3}); refined H spread median {:.1e}, max {:.1e}; switching signs {}/{} agree; Newton iterations median {:.0}; ms per query median / p90 / worst {:.0} / {:.0} / {:.0}",
+        "\n{ok}/{} reached ε ≤ 1e-9, {refined} refined, {extremal} of them Pontryagin extremals (minimum-condition gap ≤ 1e-6); {singular} refined with a singular arc of u2, {singular_extremal} of them extremals; T / direct T median {:.4} (max {:.4}); T / SR time median {:.3} (max {:.3}); T / bound median {:.3} (min {:.3}); refined H spread median {:.1e}, max {:.1e}; switching signs {}/{} agree; Newton iterations median {:.0}; ms per query median / p90 / worst {:.0} / {:.0} / {:.0}",
         cases.len(),
         quantile(&mut gains.clone(), 0.5),
         quantile(&mut gains, 1.0),

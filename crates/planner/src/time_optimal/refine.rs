@@ -782,6 +782,39 @@ pub(crate) fn shoot(
     phases: &[Phase],
     nu: &Vector4<f64>,
 ) -> Option<Refined> {
+    // A singular arc from t = 0 is one condition too many (its entry time
+    // is not free): also try it entered after a short bang of either sign,
+    // and keep the variant whose conditions hold best.
+    let mut variants = vec![phases.to_vec()];
+    if let Some(p0) = phases.first()
+        && p0.singular
+        && p0.duration > 2.0 * LEAD
+    {
+        for s in [1.0, -1.0] {
+            let mut v = vec![Phase::constant(LEAD, p0.u1, s)];
+            v.push(Phase {
+                duration: p0.duration - LEAD,
+                ..*p0
+            });
+            v.extend_from_slice(&phases[1..]);
+            variants.push(v);
+        }
+    }
+    variants
+        .iter()
+        .filter_map(|v| shoot_one(start, goal, v, nu))
+        .min_by(|a, b| a.kkt.total_cmp(&b.kkt))
+}
+
+/// The short bang [`shoot`] puts before a singular arc that starts at 0.
+const LEAD: f64 = 0.02;
+
+fn shoot_one(
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    phases: &[Phase],
+    nu: &Vector4<f64>,
+) -> Option<Refined> {
     use hitch_core::lm::{self, FnProblem, Options, Scaling};
     let lay0 = Layout::of_phases(phases);
     if lay0

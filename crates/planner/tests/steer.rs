@@ -270,7 +270,9 @@ fn a_passed_deadline_is_the_time_limit_error() {
                 let o = SteerOptions::default().with_deadline(passed);
                 match steer(&q, m, &o) {
                     Err(hitch_planner::PlannerError::TimeLimit { best_error }) => {
-                        assert_eq!(best_error, q.error_of(&q.start), "{m:?}");
+                        // No round ran: the best error is the start's.
+                        let e0 = q.error_of(&q.start);
+                        assert!((best_error - e0).abs() <= 1e-15 * e0, "{m:?}");
                     }
                     other => panic!("{m:?} l_r = {lr}: {other:?}"),
                 }

@@ -561,6 +561,10 @@ fn pontryagin(start: &TrailerPose, goal: &TrailerPose, t: f64, u: &[(f64, f64)])
 /// check.
 type Answer = (Vec<Phase>, TrailerPose, bool, usize, Option<RefinedCheck>);
 
+/// The true simulator on phases: the reached pose, `None` if the law
+/// leaves the box.
+type Simulate<'a> = &'a dyn Fn(&[Phase]) -> Result<Option<TrailerPose>, PlannerError>;
+
 /// `a` before `b`: the shorter time (by more than `1e-9` relative), at
 /// equal times an extremal (minimum-condition gap ≤ 1e-6) before a
 /// non-extremal, then the shorter.
@@ -588,7 +592,7 @@ fn rounds(
     goal: &TrailerPose,
     first: refine::Refined,
     mut answer: Answer,
-    simulate: &dyn Fn(&[Phase]) -> Result<Option<TrailerPose>, PlannerError>,
+    simulate: Simulate<'_>,
     interior: bool,
 ) -> Result<(Answer, usize), PlannerError> {
     let mut next = Some(first);

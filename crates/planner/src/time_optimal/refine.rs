@@ -871,8 +871,7 @@ fn shoot_one(
         let lam0 = costate_at(&nu, &at[0].0, at[0].1, &qt, it);
         let (h1, h2, _) = switching(&lam0, &at[0].0);
         eq.push(l.ctl[0][0].value() * h1 + l.ctl[0][1].value() * h2 + 1.0);
-        for j in 0..p {
-            let (qj, ij) = at[j];
+        for (j, &(qj, ij)) in at.iter().enumerate() {
             let lam = costate_at(&nu, &qj, ij, &qt, it);
             let (h1, h2, h3) = switching(&lam, &qj);
             let prev = (j > 0).then(|| l.ctl[j - 1]);

@@ -626,6 +626,9 @@ pub(crate) fn refine_phases(
 }
 
 fn newton(start: &TrailerPose, goal: &TrailerPose, mut lay: Layout) -> Option<Refined> {
+    if lay.d.is_empty() {
+        return None;
+    }
     let q0 = start.to_vector();
     let mut nu: Option<DVector<f64>> = None;
     let mut z = lay.unknowns();
@@ -825,6 +828,9 @@ fn shoot_one(
         return None;
     }
     let p = lay0.d.len();
+    if p == 0 {
+        return None;
+    }
     let sing: Vec<usize> = (0..p)
         .filter(|&j| matches!(lay0.ctl[j][1], Ctl::Sing(_)))
         .collect();

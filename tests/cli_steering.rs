@@ -51,6 +51,36 @@ fn park_steer_reaches_the_goal() {
     }
 }
 
+/// `park --steer piecewise|sinusoidal --time-limit` with a limit that has
+/// passed before the first round (1 ns; the clock starts after the one-off
+/// table build) stops with the time-limit error, not an answer.
+#[test]
+fn park_steer_stops_at_a_passed_time_limit() {
+    for steer in ["sinusoidal", "piecewise"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_hitch"))
+            .args([
+                "park",
+                "--lr",
+                "0",
+                "--lt",
+                "2",
+                "--from",
+                "0,0,0,0",
+                "--to",
+                "-0.2,0.1,0.1,0",
+                "--steer",
+                steer,
+                "--time-limit",
+                "1e-9",
+            ])
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{steer}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("time limit"), "{steer}: {err}");
+    }
+}
+
 #[test]
 fn time_optimal_controls_resimulate_to_the_goal() {
     let v = run_json(&[
@@ -79,25 +109,22 @@ fn time_optimal_controls_resimulate_to_the_goal() {
     assert!(v["time"].as_f64().unwrap() >= v["lower_bound"].as_f64().unwrap());
     assert!(u.iter().all(|u| u.0.abs() <= 1.0 && u.1.abs() <= 1.0));
     // The answer's phases (refined or not), re-simulated, end at the goal
-    // and take the reported time.
-    let phases = v["phases"].as_array().unwrap();
-    let d: Vec<f64> = phases
-        .iter()
-        .map(|p| p["duration"].as_f64().unwrap())
-        .collect();
-    let u: Vec<(f64, f64)> = phases
-        .iter()
-        .map(|p| (p["u1"].as_f64().unwrap(), p["u2"].as_f64().unwrap()))
-        .collect();
-    let end = TrailerRobot::new(0.0, 1.0)
-        .unwrap()
-        .simulate_with(
-            TrailerPose::new(0.0, 0.0, 0.0, 0.0),
-            &ControlTable::piecewise_constant(&d, &u).unwrap(),
-            &SimOptions::default().with_tolerance(1e-13),
-        )
-        .unwrap()
-        .end();
+    // and take the reported time: constant phases as a table, singular
+    // arcs of u2 through the library's law of the JSON phases.
+    let phases: Vec<hitch_planner::time_optimal::Phase> =
+        serde_json::from_value(v["phases"].clone()).unwrap();
+    let d: Vec<f64> = phases.iter().map(|p| p.duration).collect();
+    let start = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
+    let sim = SimOptions::default().with_tolerance(1e-13);
+    let robot = TrailerRobot::new(0.0, 1.0).unwrap();
+    let end = if phases.iter().any(|p| p.singular) {
+        let law = hitch_planner::time_optimal::PhaseLaw::new(&start, &phases);
+        robot.simulate_with(start, &law, &sim).unwrap().end()
+    } else {
+        let u: Vec<(f64, f64)> = phases.iter().map(|p| (p.u1, p.u2)).collect();
+        let table = ControlTable::piecewise_constant(&d, &u).unwrap();
+        robot.simulate_with(start, &table, &sim).unwrap().end()
+    };
     assert!(end.error_to(&pose(&v["goal"])) <= 1e-9);
     let t: f64 = d.iter().sum();
     assert!((t - v["time"].as_f64().unwrap()).abs() <= 1e-12 * (1.0 + t));

@@ -108,9 +108,11 @@ fn laumond_motions(
     method: SteerMethod,
     a: &TrailerPose,
     b: &TrailerPose,
+    deadline: Deadline,
 ) -> Option<Vec<Motion>> {
     let opts = SteerOptions {
         phi_max: Some(rig.phi_max),
+        deadline,
         ..SteerOptions::default()
     };
     let mut q = *a;
@@ -142,7 +144,8 @@ fn laumond_motions(
 }
 
 /// Laumond steering certified by [`check_motion`], the end re-simulated
-/// from `a` over all motions.
+/// from `a` over all motions; `deadline` (the planner's time limit) stops
+/// the steering's iteration once passed (`SteerOptions::deadline`).
 fn laumond_steer(
     world: &World,
     rig: &Rig,
@@ -150,8 +153,9 @@ fn laumond_steer(
     method: SteerMethod,
     a: &TrailerPose,
     b: &TrailerPose,
+    deadline: Deadline,
 ) -> Option<Vec<Motion>> {
-    let m = laumond_motions(rig, method, a, b)?;
+    let m = laumond_motions(rig, method, a, b, deadline)?;
     let end = simulate(rig, *a, &m).ok()?.end();
     if !hitch_planner::plan::reached(Query::new(rig.robot, *a, *b).error_of(&end)) {
         return None;
@@ -175,7 +179,7 @@ pub(crate) fn quick_steer(
     deadline: Deadline,
 ) -> Option<Vec<Motion>> {
     if let Some(m) = rig.steering.laumond() {
-        return laumond_steer(world, rig, margin, m, a, b);
+        return laumond_steer(world, rig, margin, m, a, b, deadline);
     }
     screened(world, rig, margin, a, b, deadline, None)
 }
@@ -268,7 +272,7 @@ fn screened(
     screen: Option<f64>,
 ) -> Option<Vec<Motion>> {
     if let Some(m) = rig.steering.laumond() {
-        return laumond_steer(world, rig, margin, m, a, b);
+        return laumond_steer(world, rig, margin, m, a, b, deadline);
     }
     if screen.is_some_and(|c| cost_lower_bound(rig, a, b) >= c) {
         return None;
@@ -318,7 +322,7 @@ pub(crate) fn exact_steer(
     deadline: Deadline,
 ) -> Option<Vec<Motion>> {
     if let Some(m) = rig.steering.laumond() {
-        return laumond_steer(world, rig, margin, m, a, b);
+        return laumond_steer(world, rig, margin, m, a, b, deadline);
     }
     let o = PlanOptions {
         method: Method::Exact,
@@ -377,7 +381,7 @@ mod tests {
             } else {
                 TrailerPose::new(0.3, 0.1, 0.1, -0.1)
             };
-            let m = laumond_motions(&r, s.laumond().unwrap(), &a, &b)
+            let m = laumond_motions(&r, s.laumond().unwrap(), &a, &b, Deadline::none())
                 .unwrap_or_else(|| panic!("{s:?} l_r = {l_r}"));
             assert!(m.iter().all(|x| matches!(x, Motion::Constant { .. })));
             let end = simulate(&r, a, &m).unwrap().end();

@@ -87,6 +87,7 @@
 //! | `figure-eight` | targets (0, 0, 0, v): the figure-eight family k = k₀ in closed form, phase 0 |
 //! | `eight-shooting` | next to the figure-eight points (d₈ < 0.3): phase shootings in the elliptic chart |
 //! | `nearest-starts` | Levenberg–Marquardt in the covector chart from the 8 nearest table starts |
+//! | `segment-continuation` | continuation from the straight segment with the target's (x, y) to the target |
 //! | `eight-shooting-wide` | the phase shootings farther from the figure-eight points (d₈ in [0.3, 0.6)) |
 //! | `stuck-continuation` | continuation from the end point of the best stuck start to the target |
 //! | `line-shooting` | near the abnormal lines: one-dimensional shooting in α̂ in the midpoint chart |

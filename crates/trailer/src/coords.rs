@@ -34,8 +34,6 @@
 //! Angle differences `θ − θ₁`, `φ − φ₁` are wrapped to `(−π, π]` before a
 //! chart is applied.
 
-use hitch_core::lm::Stop;
-use hitch_core::lm::damped::{self, Damped, Schedule, Trial};
 use nalgebra::{Matrix4, Vector4};
 use serde::{Deserialize, Serialize};
 
@@ -347,32 +345,47 @@ impl PrivilegedFrame {
 /// With `Y₁, Y₂` the rotated fields of [`PrivilegedFrame`], `Y₃ = [Y₁, Y₂] =
 /// X₃` and `Y₄ = [Y₁, Y₃] = √(1+c²) X₄ + sin β X₁`, a pose `q` is written as
 /// `q = Ψ(a) = exp(a₄Y₄) ∘ exp(a₃Y₃) ∘ exp(a₂Y₂) ∘ exp(a₁Y₁)(q₁)` (the
-/// `Y₁`-flow first; `a` found by Newton's method with a finite-difference
-/// Jacobian, flows integrated at tolerance `1e-14`), and mapped to the
-/// Engel group by the same product of flows there:
-/// `q̃ = E(a) = (a₁, a₂, a₃ + a₁a₂/2, a₄ + a₁a₃ + a₁²a₂/2 + a₂³/6)`.
-/// The inverse is explicit: `q = Ψ(E⁻¹(q̃))`.
+/// `Y₁`-flow first), and mapped to the Engel group by the same product of
+/// flows there: `q̃ = E(a) = (a₁, a₂, a₃ + a₁a₂/2, a₄ + a₁a₃ + a₁²a₂/2 +
+/// a₂³/6)`. The inverse is explicit: `q = Ψ(E⁻¹(q̃))`.
 ///
-/// The chart covers only a neighbourhood of `q₁` (its size scales with
-/// `l_t`); beyond it the damped Newton iteration stalls and
-/// [`SecondKindFrame::to_engel`] returns an error. Example seen in the tests:
-/// `l_r = 1.41`, `l_t = 0.5`, `q₁ = (0.2, −0.3, 0.1, 0)`,
-/// `q = (0, 0, −0.79, 0)`. Slower than [`PrivilegedFrame`] (Newton with a
-/// finite-difference Jacobian over numerically integrated flows); use it as
-/// a cross-check.
+/// `Ψ` is evaluated in closed form: the `(x, y, θ)` part of every field
+/// depends on `θ` only (unicycle arcs and translations) and the `φ` part on
+/// `φ` only (a scalar Riccati flow, linear in `(cos φ/2, sin φ/2)`). So
+/// `Ψ(a) = q` reduces to one scalar equation `G(a₁) = 0` along the fibre of
+/// the `(x, y, θ)` part (`docs/math/trailer.md#the-second-kind-chart`).
+///
+/// **Domain.** `Ψ` is not a global diffeomorphism: it folds
+/// (`det DΨ = 0`) and it is not onto (a `Y₄`-flow cannot cross an
+/// equilibrium of its `φ` part). The chart is defined as the inverse of
+/// `Ψ` near `a = 0` continued along the segment from `q₁` to `q` (in the
+/// wrapped differences `q − q₁`): `q` is in the domain exactly when the
+/// continuation reaches `q`. Outside, [`SecondKindFrame::to_engel`] returns
+/// [`TrailerError::OutsideChart`] with the point where the continuation
+/// stops and `det DΨ` there. The domain is open and star-shaped about
+/// `q₁`; it shrinks with `l_t` (example: `l_r = 1.41`, `l_t = 0.5`,
+/// `q₁ = (0.2, −0.3, 0.1, 0)`, `q = (0, 0, −0.79, 0)` is outside).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SecondKindFrame {
     robot: TrailerRobot,
-    /// The centre moved to the origin: `(0, 0, 0, φ₁)`. The flows and the
-    /// Newton solve run in this frame, so that the chart is invariant under
-    /// plane motions by construction (the fields commute with them) and its
-    /// rounding does not grow with the distance of `q₁` from the origin.
+    /// The centre moved to the origin: `(0, 0, 0, φ₁)`. The solve runs in
+    /// this frame, so that the chart is invariant under plane motions by
+    /// construction (the fields commute with them) and its rounding does
+    /// not grow with the distance of `q₁` from the origin.
     q1: TrailerPose,
     /// The plane motion taking `q₁` to `(0, 0, 0, φ₁)`.
     to_centre: PlaneMotion,
     c: f64,
     beta: f64,
+    /// The `φ` parts of `Y₁ … Y₄`.
+    g: [PhiField; 4],
 }
+
+/// Continuation budget of [`SecondKindFrame::to_engel`]: corrector runs.
+const SK_MAX_CORRECTIONS: usize = 400;
+/// The continuation gives up (outside the domain) when its step in the
+/// segment parameter falls below this.
+const SK_MIN_STEP: f64 = 1.0 / (1u64 << 32) as f64;
 
 impl SecondKindFrame {
     /// Build the chart at `q₁`.
@@ -382,146 +395,237 @@ impl SecondKindFrame {
     pub fn new(robot: &TrailerRobot, q1: &TrailerPose) -> Result<Self, TrailerError> {
         q1.validate()?;
         let c = robot.bracket_c(q1.phi)?;
+        let beta = c.atan();
+        let (lr, lt) = (robot.l_r(), robot.l_t());
+        let (sb, cb) = beta.sin_cos();
+        let k = (1.0 + c * c).sqrt();
+        let g = [
+            PhiField::new(-cb / lt, -sb * lr / lt, -sb),
+            PhiField::new(sb / lt, -cb * lr / lt, -cb),
+            PhiField::new(0.0, -1.0 / lt, -lr / (lt * lt)),
+            PhiField::new(-sb / lt, -k * lr / (lt * lt * lt), -k / (lt * lt)),
+        ];
         Ok(Self {
             robot: *robot,
             q1: TrailerPose::new(0.0, 0.0, 0.0, q1.phi),
             to_centre: PlaneMotion::to_origin(q1),
             c,
-            beta: c.atan(),
+            beta,
+            g,
         })
     }
 
-    /// Field `i ∈ 0..4` of the frame `Y₁..Y₄` at `q`.
-    fn field(&self, i: usize, q: &TrailerPose) -> Vector4<f64> {
-        let r = &self.robot;
+    /// `Ψ(a)` in the frame of the centre, angles lifted (not wrapped).
+    fn psi_centre(&self, a: &Vector4<f64>) -> [f64; 4] {
         let (sb, cb) = self.beta.sin_cos();
-        match i {
-            0 => cb * r.x1(q) + sb * r.x2(q),
-            1 => -sb * r.x1(q) + cb * r.x2(q),
-            2 => r.x3(q),
-            _ => (1.0 + self.c * self.c).sqrt() * r.x4(q) + sb * r.x1(q),
+        let (px, py, th) = arcs(sb, cb, a[0], a[1]);
+        let (st, ct) = th.sin_cos();
+        let fwd = sb * a[3];
+        let x = px + a[2] * st + fwd * ct;
+        let y = py - a[2] * ct + fwd * st;
+        let mut phi = self.q1.phi;
+        for (g, t) in self.g.iter().zip(a.iter()) {
+            phi = g.flow(*t, phi);
         }
+        [x, y, th, phi]
     }
 
-    /// `exp(a Y_i)(q)`.
-    fn flow(&self, i: usize, a: f64, q: [f64; 4]) -> Result<[f64; 4], TrailerError> {
-        if a == 0.0 {
-            return Ok(q);
-        }
-        let o = OdeOptions {
-            rtol: 1e-14,
-            atol: 1e-15,
-            max_steps: 100_000,
-        };
-        let mut y = q;
-        let mut w = Work::new(4);
-        let mut st = OdeStats::default();
-        let mut h = 0.0;
-        let mut f = |_t: f64, q: &[f64], dq: &mut [f64]| {
-            let v = a * self.field(i, &TrailerPose::new(q[0], q[1], q[2], q[3]));
-            dq.copy_from_slice(v.as_slice());
-            Ok(())
-        };
-        integrate(
-            &mut f,
-            0.0,
-            1.0,
-            &mut y,
-            &mut h,
-            &o,
-            &mut w,
-            None::<&mut Dense>,
-            &mut st,
-            |_, _| Ok(false),
-        )?;
-        Ok(y)
-    }
-
-    /// `Ψ(a)`.
-    fn psi(&self, a: &Vector4<f64>) -> Result<TrailerPose, TrailerError> {
-        let mut q = self.q1.to_array();
-        for i in 0..4 {
-            q = self.flow(i, a[i], q)?;
-        }
-        Ok(TrailerPose::new(q[0], q[1], q[2], q[3]))
-    }
-
-    /// Map a pose to Engel coordinates (Newton on `Ψ(a) = q`, in the frame of
-    /// the centre). The iteration is a `SecondKindNewton` problem run by
-    /// `hitch_core::lm::damped` as a line search: the Newton step is halved
-    /// until the residual decreases (at most 10 trials, `λ = 1 … 2⁻⁹`).
+    /// `Ψ(a)`: the pose with second-kind coordinates `a`.
     ///
     /// # Errors
-    /// [`TrailerError::IntegrationFailed`] if Newton does not converge in 30
-    /// iterations (far from `q₁`), or a flow fails.
-    pub fn to_engel(&self, q: &TrailerPose) -> Result<Vector4<f64>, TrailerError> {
-        q.validate()?;
-        // In the frame of the centre (see the field `q1`).
-        let q = &self.to_centre.apply(q);
-        let gamma = Matrix4::from_columns(&[
-            self.field(0, &self.q1),
-            self.field(1, &self.q1),
-            self.field(2, &self.q1),
-            self.field(3, &self.q1),
-        ]);
-        let a = gamma.try_inverse().ok_or_else(|| self.singular())? * q.difference(&self.q1);
-        let tol = 1e-15 * (1.0 + q.to_vector().amax());
-        let r = self.psi(&a)?.difference(q);
-        let mut newton = SecondKindNewton {
-            frame: self,
-            q,
-            tol,
-            failure: None,
-        };
-        let schedule = Schedule {
-            max_trials: 10,
-            ..Schedule::line_search(30)
-        };
-        let out = damped::iterate(&mut newton, (a, r), &schedule);
-        let (a, r) = out.point;
-        match out.stop {
-            Stop::Converged => Ok(engel_from_second_kind(&a)),
-            Stop::NotEvaluable => Err(newton.failure.unwrap_or_else(|| self.singular())),
-            Stop::Singular => Err(self.singular()),
-            // No decrease, or out of iterations: at round-off level we are
-            // done, else fail.
-            _ if r.amax() <= 1e3 * tol => Ok(engel_from_second_kind(&a)),
-            Stop::Stalled => Err(TrailerError::IntegrationFailed {
-                t: 0.0,
-                h: out.lambda,
-                steps: 0,
-                reason: "Newton for second-kind coordinates stalled (pose too far from the chart centre)",
-            }),
-            _ => Err(TrailerError::IntegrationFailed {
-                t: 0.0,
-                h: 0.0,
-                steps: 30,
-                reason: "Newton for second-kind coordinates did not converge",
-            }),
-        }
+    /// Non-finite `a`.
+    pub fn from_second_kind(&self, a: &Vector4<f64>) -> Result<TrailerPose, TrailerError> {
+        check_vec(a)?;
+        let q = self.psi_centre(a);
+        Ok(self
+            .to_centre
+            .inverse()
+            .apply(&TrailerPose::new(q[0], q[1], q[2], q[3])))
     }
 
-    /// The error of a singular frame at the centre.
-    fn singular(&self) -> TrailerError {
-        TrailerError::SingularFrame {
-            phi: self.q1.phi,
-            value: self.robot.l_t() + self.robot.l_r() * self.q1.phi.cos(),
-            l_r: self.robot.l_r(),
-            l_t: self.robot.l_t(),
+    /// `det DΨ(a)` (central differences of the closed-form `Ψ`, step
+    /// `1e-6`): zero on the fold of the chart. At `a = 0` it is
+    /// `det [Y₁ Y₂ Y₃ Y₄](q₁) ≠ 0`.
+    pub fn jacobian_determinant(&self, a: &Vector4<f64>) -> f64 {
+        let h = 1e-6;
+        let mut j = Matrix4::zeros();
+        for k in 0..4 {
+            let (mut ap, mut am) = (*a, *a);
+            ap[k] += h;
+            am[k] -= h;
+            let (p, m) = (self.psi_centre(&ap), self.psi_centre(&am));
+            for i in 0..4 {
+                j[(i, k)] = (p[i] - m[i]) / (2.0 * h);
+            }
         }
+        j.determinant()
+    }
+
+    /// The second-kind coordinates `a` of `q` (`Ψ(a) = q`), by the
+    /// continuation described at [`SecondKindFrame`].
+    ///
+    /// # Errors
+    /// [`TrailerError::OutsideChart`] outside the chart's domain;
+    /// [`TrailerError::NonFinitePose`].
+    pub fn second_kind(&self, q: &TrailerPose) -> Result<Vector4<f64>, TrailerError> {
+        q.validate()?;
+        let d = self.to_centre.apply(q).difference(&self.q1);
+        let scale = 1.0 + d.amax();
+        let tol = 1e-15 * scale;
+        // Residuals below this are the rounding of the flows.
+        let floor = 1e-12 * scale;
+        let (sb, cb) = self.beta.sin_cos();
+        let fibre = |tau: f64| Fibre {
+            sb,
+            cb,
+            g: &self.g,
+            phi1: self.q1.phi,
+            p: [tau * d[0], tau * d[1]],
+            theta: tau * d[2],
+            phi: self.q1.phi + tau * d[3],
+        };
+        // det of the fibre's Jacobian: a constant multiple of det DΨ.
+        let det0 = fibre(0.0).jacobian([0.0, 0.0]).1;
+        let sigma = det0.signum();
+        // The branch (τ, u(τ)), u = (a₁, a₄), its last slope du/dτ, and the
+        // step in τ.
+        let (mut tau, mut u, mut du, mut step) = (0.0f64, [0.0f64; 2], [0.0f64; 2], 1.0f64);
+        let mut last = [0.0; 4];
+        for _ in 0..SK_MAX_CORRECTIONS {
+            if tau >= 1.0 {
+                break;
+            }
+            let tn = (tau + step).min(1.0);
+            let f = fibre(tn);
+            // Newton corrector from the predictor, keeping the sign of the
+            // Jacobian (the same sheet of Ψ) and contracting.
+            let mut x = [u[0] + du[0] * (tn - tau), u[1] + du[1] * (tn - tau)];
+            let mut prev = f64::INFINITY;
+            let mut found = None;
+            // The best point so far: at the rounding floor of the residual
+            // (amplified by DΨ) the steps stop contracting.
+            let mut best: Option<(f64, [f64; 2], [f64; 4])> = None;
+            let mut last_floor = 0.0;
+            for _ in 0..12 {
+                let (r, a) = f.residual(x);
+                let size = r[0].abs().max(r[1].abs());
+                if size <= tol {
+                    found = Some((x, a));
+                    break;
+                }
+                let (j, det) = f.jacobian(x);
+                // The rounding floor of the residual: that of the flows,
+                // amplified by their derivatives.
+                let floor = floor * (1.0 + j.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())));
+                last_floor = floor;
+                if let Some((bs, bx, ba)) = best
+                    && size >= bs
+                {
+                    found = (bs <= floor).then_some((bx, ba));
+                    break;
+                }
+                best = Some((size, x, a));
+                if sigma * det <= 0.0 || det.is_nan() {
+                    break;
+                }
+                let dx = [
+                    (j[1][1] * r[0] - j[0][1] * r[1]) / det,
+                    (-j[1][0] * r[0] + j[0][0] * r[1]) / det,
+                ];
+                let len = dx[0].abs().max(dx[1].abs());
+                let here = x;
+                x = [x[0] - dx[0], x[1] - dx[1]];
+                if len <= 1e-13 * (1.0 + x[0].abs().max(x[1].abs())) {
+                    found = Some((x, f.residual(x).1));
+                    break;
+                }
+                if len > 0.5 * prev || len.is_nan() {
+                    found = (size <= floor).then_some((here, a));
+                    break;
+                }
+                prev = len;
+            }
+            // Out of iterations (linear convergence where DΨ is large):
+            // accept at the rounding floor.
+            if found.is_none()
+                && let Some((bs, bx, ba)) = best
+                && bs <= last_floor
+                && prev.is_finite()
+            {
+                found = Some((bx, ba));
+            }
+            match found {
+                Some((x, a)) => {
+                    du = [(x[0] - u[0]) / (tn - tau), (x[1] - u[1]) / (tn - tau)];
+                    (tau, u, last) = (tn, x, a);
+                    step = (2.0 * step).min(1.0);
+                }
+                None => {
+                    step /= 2.0;
+                    if step < SK_MIN_STEP {
+                        break;
+                    }
+                }
+            }
+        }
+        if tau < 1.0 {
+            let det_ratio = fibre(tau).jacobian(u).1 / det0;
+            let reason = if det_ratio.abs() <= 1e-2 {
+                "det DPsi -> 0: a fold of Psi"
+            } else if last.iter().any(|x| x.abs() > 10.0) {
+                "the preimage runs off (|a| > 10)"
+            } else {
+                "the corrector fails beyond (ill-conditioned)"
+            };
+            return Err(TrailerError::OutsideChart {
+                tau,
+                det_ratio,
+                reason,
+            });
+        }
+        let a = Vector4::from(last);
+        // Certificate of the answer: a Newton step there is at the rounding
+        // level of a, and Ψ(a) reproduces q (to the rounding of a amplified
+        // by DΨ).
+        let f = fibre(1.0);
+        let (r, _) = f.residual(u);
+        let (j, det) = f.jacobian(u);
+        let newton = ((j[1][1] * r[0] - j[0][1] * r[1]) / det)
+            .abs()
+            .max(((-j[1][0] * r[0] + j[0][0] * r[1]) / det).abs());
+        let back = self.psi_centre(&a);
+        let target = [d[0], d[1], d[2], self.q1.phi + d[3]];
+        let err = (0..4).fold(0.0f64, |e, i| e.max((back[i] - target[i]).abs()));
+        if newton.is_nan() || err.is_nan() || newton > 1e-11 * (1.0 + a.amax()) || err > 1e-8 * scale {
+            return Err(TrailerError::OutsideChart {
+                tau,
+                det_ratio: f.jacobian(u).1 / det0,
+                reason: "no converged preimage (ill-conditioned)",
+            });
+        }
+        Ok(a)
+    }
+
+    /// Map a pose to Engel coordinates: `E(a)` with `a` from
+    /// [`SecondKindFrame::second_kind`].
+    ///
+    /// # Errors
+    /// [`TrailerError::OutsideChart`] outside the chart's domain (with the
+    /// certificate); [`TrailerError::NonFinitePose`].
+    pub fn to_engel(&self, q: &TrailerPose) -> Result<Vector4<f64>, TrailerError> {
+        Ok(engel_from_second_kind(&self.second_kind(q)?))
     }
 
     /// Map Engel coordinates back to a pose (explicit: `Ψ(E⁻¹(q̃))`).
     ///
     /// # Errors
-    /// A flow fails (non-finite input).
+    /// Non-finite input.
     pub fn from_engel(&self, qt: &Vector4<f64>) -> Result<TrailerPose, TrailerError> {
         check_vec(qt)?;
         let (a1, a2) = (qt[0], qt[1]);
         let a3 = qt[2] - a1 * a2 / 2.0;
         let a4 = qt[3] - a1 * a3 - a1 * a1 * a2 / 2.0 - a2 * a2 * a2 / 6.0;
-        let q = self.psi(&Vector4::new(a1, a2, a3, a4))?;
-        Ok(self.to_centre.inverse().apply(&q))
+        self.from_second_kind(&Vector4::new(a1, a2, a3, a4))
     }
 
     /// Trailer controls for Engel controls, `u = R(β) û` (as
@@ -532,61 +636,175 @@ impl SecondKindFrame {
     }
 }
 
-/// Newton on `Ψ(a) = q` for [`SecondKindFrame::to_engel`], as a
-/// `hitch_core::lm::damped` line search: the point is `(a, Ψ(a) − q)`, the
-/// linearization the Newton step (central-difference Jacobian, `h = 1e-7`,
-/// LU), the trial for `λ` the point `a − λ·step`, accepted when its residual
-/// norm drops or it reaches the tolerance.
-struct SecondKindNewton<'a> {
-    frame: &'a SecondKindFrame,
-    q: &'a TrailerPose,
-    tol: f64,
-    /// The flow failure that ended a linearization.
-    failure: Option<TrailerError>,
+/// `g(φ) = A sin φ + B cos φ + C`: the `φ` part of a field `Y_i`. With
+/// `χ = φ/2` and `z = (cos χ, sin χ)` the flow `φ' = t g(φ)` is the linear
+/// flow `z' = t N z`, `N = ½[[−A, B − C], [B + C, A]]` (traceless,
+/// `N² = μ I`, `μ = (A² + B² − C²)/4`), read off as an angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PhiField {
+    a: f64,
+    b: f64,
+    c: f64,
+    /// `μ = (A² + B² − C²)/4`: equilibria exist iff `μ ≥ 0`.
+    mu: f64,
 }
 
-impl Damped for SecondKindNewton<'_> {
-    type Point = (Vector4<f64>, Vector4<f64>);
-    type Linear = Vector4<f64>;
+fn cross(p: [f64; 2], q: [f64; 2]) -> f64 {
+    p[0] * q[1] - p[1] * q[0]
+}
 
-    fn merit(&self, p: &Self::Point) -> f64 {
-        p.1.norm()
-    }
+fn dot(p: [f64; 2], q: [f64; 2]) -> f64 {
+    p[0] * q[0] + p[1] * q[1]
+}
 
-    fn converged(&self, p: &Self::Point) -> bool {
-        p.1.amax() <= self.tol
-    }
+fn half_angle(phi: f64) -> [f64; 2] {
+    let (s, c) = (phi / 2.0).sin_cos();
+    [c, s]
+}
 
-    fn linearize(&mut self, p: &Self::Point) -> Result<Vector4<f64>, Stop> {
-        let h = 1e-7;
-        let (a, r) = p;
-        let mut j = Matrix4::zeros();
-        for k in 0..4 {
-            let (mut ap, mut am) = (*a, *a);
-            ap[k] += h;
-            am[k] -= h;
-            let d = match (self.frame.psi(&ap), self.frame.psi(&am)) {
-                (Ok(p), Ok(m)) => p.difference(&m) / (2.0 * h),
-                (Err(e), _) | (_, Err(e)) => {
-                    self.failure = Some(e);
-                    return Err(Stop::NotEvaluable);
-                }
-            };
-            j.set_column(k, &d);
-        }
-        j.lu().solve(r).ok_or(Stop::Singular)
-    }
-
-    fn trial(&mut self, p: &Self::Point, step: &Vector4<f64>, lambda: f64) -> Trial<Self::Point> {
-        let trial = p.0 - lambda * step;
-        match self.frame.psi(&trial) {
-            Ok(t) => Trial::Point((trial, t.difference(self.q))),
-            Err(_) => Trial::NotEvaluable,
+impl PhiField {
+    fn new(a: f64, b: f64, c: f64) -> Self {
+        let rho = a.hypot(b);
+        Self {
+            a,
+            b,
+            c,
+            mu: 0.25 * (rho - c.abs()) * (rho + c.abs()),
         }
     }
 
-    fn accept(&self, current: &Self::Point, trial: &Self::Point) -> bool {
-        trial.1.norm() < current.1.norm() || trial.1.amax() <= self.tol
+    fn n(&self, z: [f64; 2]) -> [f64; 2] {
+        [
+            0.5 * (-self.a * z[0] + (self.b - self.c) * z[1]),
+            0.5 * ((self.b + self.c) * z[0] + self.a * z[1]),
+        ]
+    }
+
+    /// `π/ω`, the time of one turn of `φ` when `g` has no zero (`μ < 0`,
+    /// `ω = √−μ`).
+    fn period(&self) -> f64 {
+        std::f64::consts::PI / (-self.mu).sqrt()
+    }
+
+    /// The time-`t` flow of `φ' = g(φ)` from `phi` (lifted: `φ` is not
+    /// wrapped).
+    fn flow(&self, t: f64, phi: f64) -> f64 {
+        if t == 0.0 || !t.is_finite() {
+            return if t == 0.0 { phi } else { f64::NAN };
+        }
+        let z0 = half_angle(phi);
+        if self.mu >= 0.0 {
+            // exp(tN) = cosh(rt) (I + tanh(rt)/r N): one sweep of less than
+            // a half-turn of z (φ stays between two equilibria).
+            let r = self.mu.sqrt();
+            let x = r * t;
+            let th = if x.abs() < 1e-8 { t } else { x.tanh() / r };
+            let nz = self.n(z0);
+            let z = [z0[0] + th * nz[0], z0[1] + th * nz[1]];
+            return phi + 2.0 * cross(z0, z).atan2(dot(z0, z));
+        }
+        // Whole turns of φ first (each of period π/ω), then at most two
+        // sub-steps with ω|Δt| ≤ π/2, each a sweep of less than a half-turn.
+        let w = (-self.mu).sqrt();
+        let period = self.period();
+        let turns = (t / period).trunc();
+        let rest = t - turns * period;
+        let mut phi = phi + turns * self.c.signum() * 2.0 * std::f64::consts::PI;
+        let dt = rest / 2.0;
+        let (c, sh) = ((w * dt).cos(), (w * dt).sin() / w);
+        let mut z = half_angle(phi);
+        for _ in 0..2 {
+            let nz = self.n(z);
+            let zn = [c * z[0] + sh * nz[0], c * z[1] + sh * nz[1]];
+            phi += 2.0 * cross(z, zn).atan2(dot(z, zn));
+            let norm = zn[0].hypot(zn[1]);
+            z = [zn[0] / norm, zn[1] / norm];
+        }
+        phi
+    }
+}
+
+/// `sin u / u`.
+fn sinc(u: f64) -> f64 {
+    if u.abs() < 1e-4 {
+        1.0 - u * u / 6.0
+    } else {
+        u.sin() / u
+    }
+}
+
+/// The end of a unicycle arc from the origin with speed `v` and turning rate
+/// `w` for time `t`: `(x, y, θ)`.
+fn arc(v: f64, w: f64, t: f64) -> [f64; 3] {
+    let u = w * t;
+    // (1 − cos u)/u = sin(u/2) · sinc(u/2).
+    [v * t * sinc(u), v * t * (u / 2.0).sin() * sinc(u / 2.0), u]
+}
+
+/// The `(x, y, θ)` part of `exp(a₂Y₂) ∘ exp(a₁Y₁)` from the origin: the
+/// arc of `Y₁` (speed `cos β`, rate `sin β`), then that of `Y₂` (speed
+/// `−sin β`, rate `cos β`).
+fn arcs(sb: f64, cb: f64, a1: f64, a2: f64) -> (f64, f64, f64) {
+    let p1 = arc(cb, sb, a1);
+    let p2 = arc(-sb, cb, a2);
+    let (s1, c1) = p1[2].sin_cos();
+    (
+        p1[0] + c1 * p2[0] - s1 * p2[1],
+        p1[1] + s1 * p2[0] + c1 * p2[1],
+        p1[2] + p2[2],
+    )
+}
+
+/// The fibre of the `(x, y, θ)` part of `Ψ` over a target `(x, y, θ, φ)`
+/// (centre frame, angles lifted), parametrized by `s = a₁`:
+/// `a₂ = (θ − s sin β)/cos β`; the remaining displacement `d = (x, y) −
+/// p₁₂(s)` gives `a₃ = d·(sin θ, −cos θ)` and `f(s) = d·(cos θ, sin θ)`;
+/// the preimages of the target are the zeros `(s, a₄)` of the residual
+/// `(f(s) − sin β · a₄, φ(s, a₄) − φ)`, two equations in two unknowns.
+struct Fibre<'a> {
+    sb: f64,
+    cb: f64,
+    g: &'a [PhiField; 4],
+    phi1: f64,
+    p: [f64; 2],
+    theta: f64,
+    phi: f64,
+}
+
+impl Fibre<'_> {
+    /// The residual `(f(s) − sin β · a₄, φ(s, a₄) − φ)` at `u = (s, a₄)`,
+    /// and `a`.
+    fn residual(&self, u: [f64; 2]) -> ([f64; 2], [f64; 4]) {
+        let (sb, cb) = (self.sb, self.cb);
+        let (s, a4) = (u[0], u[1]);
+        let a2 = (self.theta - s * sb) / cb;
+        let (px, py, _) = arcs(sb, cb, s, a2);
+        let (st, ct) = self.theta.sin_cos();
+        let (dx, dy) = (self.p[0] - px, self.p[1] - py);
+        let a3 = dx * st - dy * ct;
+        let f = dx * ct + dy * st;
+        let mut phi = self.phi1;
+        for (g, t) in self.g.iter().zip([s, a2, a3, a4]) {
+            phi = g.flow(t, phi);
+        }
+        ([f - sb * a4, phi - self.phi], [s, a2, a3, a4])
+    }
+
+    /// The Jacobian of [`Fibre::residual`] in `u` (central differences)
+    /// and its determinant (a nonzero multiple of `det DΨ`).
+    fn jacobian(&self, u: [f64; 2]) -> ([[f64; 2]; 2], f64) {
+        let mut j = [[0.0; 2]; 2];
+        for k in 0..2 {
+            let h = 1e-7 * (1.0 + u[k].abs());
+            let (mut up, mut um) = (u, u);
+            up[k] += h;
+            um[k] -= h;
+            let (rp, rm) = (self.residual(up).0, self.residual(um).0);
+            for i in 0..2 {
+                j[i][k] = (rp[i] - rm[i]) / (2.0 * h);
+            }
+        }
+        (j, j[0][0] * j[1][1] - j[0][1] * j[1][0])
     }
 }
 
@@ -841,6 +1059,147 @@ mod tests {
             let ch = EngelChart::new(&r, &q1, coords).unwrap();
             let back = ch.from_engel(&ch.to_engel(&q).unwrap()).unwrap();
             assert!(back.distance(&q) < 1e-13, "{coords:?}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod second_kind_tests {
+    use super::*;
+    use hitch_core::Rng;
+
+    /// `exp(t Y_i)(q)` by the simulator's integrator (tolerance 1e-14): the
+    /// independent reference for the closed-form flows.
+    fn integrated_flow(fr: &SecondKindFrame, i: usize, t: f64, q: [f64; 4]) -> [f64; 4] {
+        let r = &fr.robot;
+        let (sb, cb) = fr.beta.sin_cos();
+        let field = |q: &TrailerPose| match i {
+            0 => cb * r.x1(q) + sb * r.x2(q),
+            1 => -sb * r.x1(q) + cb * r.x2(q),
+            2 => r.x3(q),
+            _ => (1.0 + fr.c * fr.c).sqrt() * r.x4(q) + sb * r.x1(q),
+        };
+        let o = OdeOptions {
+            rtol: 1e-14,
+            atol: 1e-15,
+            max_steps: 100_000,
+        };
+        let mut y = q;
+        let (mut w, mut st, mut h) = (Work::new(4), OdeStats::default(), 0.0);
+        let mut f = |_t: f64, q: &[f64], dq: &mut [f64]| {
+            let v = t * field(&TrailerPose::new(q[0], q[1], q[2], q[3]));
+            dq.copy_from_slice(v.as_slice());
+            Ok(())
+        };
+        integrate(
+            &mut f,
+            0.0,
+            1.0,
+            &mut y,
+            &mut h,
+            &o,
+            &mut w,
+            None::<&mut Dense>,
+            &mut st,
+            |_, _| Ok(false),
+        )
+        .unwrap();
+        y
+    }
+
+    /// `φ₁ ∈ [−φ, φ]`.
+    fn random_frame(rng: &mut Rng, phi: f64) -> SecondKindFrame {
+        let r = TrailerRobot::new(rng.uniform(0.0, 2.0), rng.uniform(0.5, 3.0)).unwrap();
+        loop {
+            let q1 = TrailerPose::new(0.2, -0.3, 0.1, rng.uniform(-phi, phi));
+            if let Ok(f) = SecondKindFrame::new(&r, &q1) {
+                return f;
+            }
+        }
+    }
+
+    /// The closed-form `Ψ` (arcs and Riccati flows) against the integrated
+    /// flows of `Y₁ … Y₄`, with flow times up to 4 (several turns of `φ`
+    /// for the rotating fields, and sweeps towards equilibria).
+    #[test]
+    fn closed_form_psi_matches_integrated_flows() {
+        let mut rng = Rng(7);
+        for _ in 0..200 {
+            let fr = random_frame(&mut rng, 2.0);
+            let a = Vector4::from_fn(|_, _| rng.uniform(-4.0, 4.0));
+            let mut q = fr.q1.to_array();
+            for i in 0..4 {
+                q = integrated_flow(&fr, i, a[i], q);
+            }
+            let got = fr.psi_centre(&a);
+            let err = (0..4).fold(0.0f64, |e, i| e.max((got[i] - q[i]).abs()));
+            assert!(err < 1e-11, "a = {a:?}: {got:?} vs {q:?}");
+        }
+    }
+
+    /// The closed-form scalar flows are flows: `φ(t₁ + t₂) = φ(t₁)` moved
+    /// on by `t₂`, also across whole turns and towards equilibria.
+    #[test]
+    fn scalar_flows_have_the_group_property() {
+        let mut rng = Rng(8);
+        for _ in 0..200 {
+            let fr = random_frame(&mut rng, 2.0);
+            for g in &fr.g {
+                let phi = rng.uniform(-3.0, 3.0);
+                // Moderate times: backwards from near an equilibrium the
+                // flow expands like e^{2√μ t}.
+                let span = 3.0 / (1.0 + g.mu.max(0.0).sqrt());
+                let (t1, t2) = (rng.uniform(-span, span), rng.uniform(-span, span));
+                let a = g.flow(t2, g.flow(t1, phi));
+                let b = g.flow(t1 + t2, phi);
+                assert!((a - b).abs() < 1e-9, "{g:?}: {a} vs {b}");
+            }
+        }
+    }
+
+    /// The determinant of the fibre's 2 × 2 Jacobian (what the chart's
+    /// certificate reports) is a constant multiple of `det DΨ`.
+    #[test]
+    fn fibre_determinant_is_proportional_to_det_dpsi() {
+        let mut rng = Rng(10);
+        for _ in 0..50 {
+            let fr = random_frame(&mut rng, 1.0);
+            let (sb, cb) = fr.beta.sin_cos();
+            let fibre = |a: &Vector4<f64>| {
+                let q = fr.psi_centre(a);
+                Fibre {
+                    sb,
+                    cb,
+                    g: &fr.g,
+                    phi1: fr.q1.phi,
+                    p: [q[0], q[1]],
+                    theta: q[2],
+                    phi: q[3],
+                }
+            };
+            let z = Vector4::zeros();
+            let d0 = fibre(&z).jacobian([0.0, 0.0]).1 / fr.jacobian_determinant(&z);
+            let a = Vector4::from_fn(|_, _| rng.uniform(-0.5, 0.5));
+            let d = fibre(&a).jacobian([a[0], a[3]]).1 / fr.jacobian_determinant(&a);
+            assert!((d / d0 - 1.0).abs() < 1e-5, "{d} vs {d0}");
+        }
+    }
+
+    /// The continuation's answer solves `Ψ(a) = q` and varies continuously:
+    /// near the centre it is the Newton solution of the linear system.
+    #[test]
+    fn second_kind_solves_near_the_centre() {
+        let mut rng = Rng(9);
+        for _ in 0..100 {
+            let fr = random_frame(&mut rng, 1.0);
+            let a = Vector4::from_fn(|_, _| rng.uniform(-0.1, 0.1));
+            let q = fr.from_second_kind(&a).unwrap();
+            let q1w = fr.to_centre.inverse().apply(&fr.q1);
+            let got = SecondKindFrame::new(&fr.robot, &q1w)
+                .unwrap()
+                .second_kind(&q)
+                .unwrap();
+            assert!((got - a).amax() < 1e-12, "{a:?} vs {got:?}");
         }
     }
 }

@@ -81,6 +81,23 @@ pub enum TrailerError {
         /// Why it stopped.
         reason: &'static str,
     },
+    /// A pose outside the domain of the second-kind chart
+    /// ([`crate::coords::SecondKindFrame`]): the inverse of its map `Ψ`,
+    /// continued from the chart's centre along the segment to the pose,
+    /// stops at the fraction `tau` of the segment. `det_ratio` is
+    /// `det DΨ` there over `det DΨ` at the centre (near 0 at a fold).
+    #[error(
+        "pose outside the second-kind chart's domain: the inverse continued from the centre stops at tau = {tau} of the segment ({reason}; det DPsi ratio {det_ratio:e})"
+    )]
+    OutsideChart {
+        /// How far along the segment from the centre the inverse reaches.
+        tau: f64,
+        /// `det DΨ` where the continuation stops, over its value at the
+        /// centre.
+        det_ratio: f64,
+        /// Why it stops.
+        reason: &'static str,
+    },
     /// A time outside the trajectory's interval was asked for.
     #[error("time {t} is outside the trajectory interval [{t0}, {t1}]")]
     TimeOutOfRange {

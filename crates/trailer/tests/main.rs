@@ -6,6 +6,7 @@ mod geometry;
 mod inputs;
 mod paper;
 mod reparking;
+mod second_kind;
 mod simulate;
 mod symmetry;
 

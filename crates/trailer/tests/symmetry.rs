@@ -66,15 +66,12 @@ proptest! {
 
 /// The Engel charts are invariant under plane motions of the query, so
 /// reducing a query to a start at the origin does not change q̃₁. The
-/// second-kind chart covers only a neighbourhood of q1: its Newton solve
-/// fails, with a typed error, beyond. It solves in the frame of its centre,
-/// so a query and its moved copy differ only by the rounding of the motion;
-/// at the edge of the chart's domain that rounding can still decide whether
-/// Newton converges (one query in tens of thousands; `hitch-probe planner
-/// second-kind-sweep`). So the second-kind chart is compared where it is
-/// defined for both queries, and `near` (the start within 0.1 of the goal
-/// in every coordinate, far inside the domain) requires it to be defined
-/// for all three.
+/// second-kind chart is defined on a domain about q₁ (the inverse of its
+/// map Ψ continued from q₁ along the segment to q₀); outside it answers
+/// `OutsideChart`. The domain is invariant too: for the original, the
+/// moved and the reduced query the chart either agrees or is outside for
+/// all three. `near` (the start within 0.1 of the goal in every
+/// coordinate) requires it to be defined.
 #[allow(clippy::too_many_arguments)]
 fn check_plane_motion_invariance(
     lr: f64,
@@ -86,29 +83,27 @@ fn check_plane_motion_invariance(
     dy: f64,
     near: bool,
 ) -> Result<(), String> {
+    use hitch_trailer::TrailerError;
     use hitch_trailer::coords::{Coords, engel_end_point};
     let r = TrailerRobot::new(lr, lt).unwrap();
     let g = PlaneMotion::new(psi, dx, dy).unwrap();
+    let outside = |e: &TrailerError| matches!(e, TrailerError::OutsideChart { .. }) && !near;
     for coords in [Coords::Paper, Coords::Privileged, Coords::SecondKind] {
-        // May the chart be undefined here?
-        let local = coords == Coords::SecondKind && !near;
-        let a = match engel_end_point(&r, &q0, &q1, coords) {
-            Ok(a) => a,
-            Err(_) if local => continue,
-            Err(e) => return Err(format!("{coords:?}: {e}")),
-        };
+        let a = engel_end_point(&r, &q0, &q1, coords);
+        if let Err(e) = &a
+            && !(coords == Coords::SecondKind && outside(e))
+        {
+            return Err(format!("{coords:?}: {e}"));
+        }
         let (h, q1r) = reduce_query(&q0, &q1);
         for (what, p0, p1) in [
             ("moved", g.apply(&q0), g.apply(&q1)),
             ("reduced", h.apply(&q0), q1r),
         ] {
-            let b = match engel_end_point(&r, &p0, &p1, coords) {
-                Ok(b) => b,
-                Err(_) if local => continue,
-                Err(e) => return Err(format!("{coords:?}, {what} query: {e}")),
-            };
-            if (a - b).amax() >= 1e-11 * (1.0 + a.amax()) {
-                return Err(format!("{coords:?}, {what} query: {a} vs {b}"));
+            match (&a, engel_end_point(&r, &p0, &p1, coords)) {
+                (Ok(a), Ok(b)) if (a - b).amax() < 1e-11 * (1.0 + a.amax()) => {}
+                (Err(_), Err(e)) if outside(&e) => {}
+                (a, b) => return Err(format!("{coords:?}, {what} query: {a:?} vs {b:?}")),
             }
         }
     }
@@ -140,11 +135,15 @@ proptest! {
 }
 
 /// Cases found by wider searches: the two shrunk cases proptest once
-/// stored (the second-kind chart undefined at the original query), and the
-/// moved query on which its Newton solve failed in world coordinates while
-/// the original solved (`hitch-probe planner second-kind-sweep 10000 4`,
-/// query 5928; in the frame of the centre the chart is undefined for all
-/// three).
+/// stored (the second-kind chart undefined at the original query); the
+/// moved query on which the former Newton solve failed in world
+/// coordinates while the original solved (`hitch-probe planner
+/// second-kind-sweep 10000 4`, query 5928); and the two queries of the
+/// sweeps over 20 000 queries (seeds 4 and 5, queries 6645 and 13203) on
+/// which the first continuation's certificate (`Ψ(a)` within 1e-10 of the
+/// pose) rejected the moved or reduced copy: there `DΨ` is large
+/// (`det DΨ` 1e4 times its value at the centre) and the rounding of `a`
+/// moves `Ψ(a)` by 1e-10.
 #[test]
 fn plane_motion_invariance_regressions() {
     /// `(l_r, l_t, q₀, φ₁, ψ, a, b)`.
@@ -173,6 +172,34 @@ fn plane_motion_invariance_regressions() {
             -0.8187312707653378,
             -4.986375904064804,
             2.9825122670823623,
+        ),
+        (
+            1.5413951405202155,
+            0.5394769488680189,
+            [
+                -0.9770578032998116,
+                -0.22453331385738884,
+                -0.5350072146265401,
+                -0.44285025467271644,
+            ],
+            0.19449373916753498,
+            -2.4594925577471214,
+            -2.0362315781303666,
+            2.6532238392967944,
+        ),
+        (
+            0.9003584454506268,
+            0.5140149214236196,
+            [
+                -0.24333291477619756,
+                0.042124135907563476,
+                -0.49096912406362314,
+                0.6289820690945691,
+            ],
+            0.25375584919415983,
+            -1.1851706866895693,
+            -1.845483201448558,
+            4.2762856287713475,
         ),
     ];
     for &(lr, lt, q0, ph1, psi, dx, dy) in cases {

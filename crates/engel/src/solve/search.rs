@@ -125,6 +125,19 @@ pub(super) fn far_solve(tables: &Tables, q: Point, opts: &SolveOptions) -> Optio
     Some(f.w)
 }
 
+/// The straight segment with the target's (x̂, ŷ) = r(cos a, sin a): its
+/// chart point (a − π/2, 0, 0, r) (controls (−sin θ, cos θ) = (cos a,
+/// sin a)) and its end point (x̂, ŷ, 0, r³ sin a / 6); `None` for r = 0.
+fn segment_start(q: Point) -> Option<(W, Point)> {
+    let r = q[0].hypot(q[1]);
+    if r.is_nan() || r <= 0.0 {
+        return None;
+    }
+    let a = q[1].atan2(q[0]);
+    let w = [a - std::f64::consts::FRAC_PI_2, 0.0, 0.0, r];
+    Some((w, [q[0], q[1], 0.0, r * r * q[1] / 6.0]))
+}
+
 /// max(|x̂|, |ŷ|, |ẑ|^{1/2}): the distance from the figure-eight points.
 fn eight_distance(q: Point) -> f64 {
     q[0].abs().max(q[1].abs()).max(q[2].abs().sqrt())
@@ -213,6 +226,21 @@ impl Search<'_> {
                     }
                 }
                 None
+            }
+            StageId::SegmentContinuation => {
+                // Next to the end points of straight segments the table has
+                // few starts (its geodesics are bucketed by end point, and
+                // the segments are a curve in the normalized targets): start
+                // on the segment itself, (θ, ĉ, α̂, T) = (a − π/2, 0, 0, r)
+                // for (x̂, ŷ) = r(cos a, sin a), whose end point is
+                // (x̂, ŷ, 0, r³ sin a / 6), and follow it to the target.
+                let (w, key) = segment_start(q)?;
+                self.tried += 1;
+                let l = lm(w, q, max_it)
+                    .filter(acceptable)
+                    .or_else(|| continuation(w, key, q, max_it).filter(acceptable))?;
+                let l = self.finish(l, 0)?;
+                Some(self.done(l))
             }
             StageId::EightShootingWide => {
                 if !(FIG8_FIRST..FIG8_LAST).contains(&eight_distance(q)) {
@@ -364,5 +392,25 @@ impl Search<'_> {
             }
         }
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The segment start reaches its end point exactly.
+    #[test]
+    fn segment_start_reaches_its_end_point() {
+        for q in [
+            [0.9, 0.3, 0.1, 0.2],
+            [1.0, -0.5, 0.0, 0.0],
+            [0.0, 1.0, 0.2, 0.3],
+        ] {
+            let (w, key) = segment_start(q).unwrap();
+            let (r, _) = residual_of(w, key).unwrap();
+            assert!(r.iter().all(|x| x.abs() < 1e-14), "{q:?}: {r:?}");
+        }
+        assert!(segment_start([0.0, 0.0, 0.0, 1.0]).is_none());
     }
 }

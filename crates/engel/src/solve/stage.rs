@@ -17,6 +17,8 @@ pub enum StageId {
     EightShooting,
     /// Levenberg–Marquardt from the nearest table starts.
     NearestStarts,
+    /// Continuation from the straight segment nearest the target.
+    SegmentContinuation,
     /// Phase shooting farther from the figure-eight points.
     EightShootingWide,
     /// Continuation from the point a stuck start reaches.
@@ -73,6 +75,11 @@ pub const STAGES: &[Stage] = &[
         id: StageId::NearestStarts,
         name: "nearest-starts",
         about: "Levenberg–Marquardt in the covector chart from the 8 nearest table starts",
+    },
+    Stage {
+        id: StageId::SegmentContinuation,
+        name: "segment-continuation",
+        about: "continuation from the straight segment with the target's (x, y) to the target",
     },
     Stage {
         id: StageId::EightShootingWide,

@@ -28,8 +28,10 @@
 //!   of `Y₁, Y₂` at `q₁`. The Engel controls `û` drive the trailer through
 //!   `u = R(β) û`. The approximation error is `O(ε^{wᵢ+1})` (tested).
 //! * [`Coords::SecondKind`]: second-kind coordinates of the same
-//!   rotated frame by Newton's method; also `O(ε^{wᵢ+1})`, defined only near
-//!   `q₁`, slower. An independent check of the closed-form chart.
+//!   rotated frame (closed-form flows, inverted by a continuation from
+//!   `q₁`); also `O(ε^{wᵢ+1})`, defined only on a domain about `q₁`
+//!   ([`TrailerError::OutsideChart`] beyond), slower. An independent check
+//!   of the closed-form chart.
 //!
 //! Angle differences `θ − θ₁`, `φ − φ₁` are wrapped to `(−π, π]` before a
 //! chart is applied.
@@ -53,9 +55,10 @@ pub enum Coords {
     /// map `P`, `docs/math/trailer.md#the-corrected-privileged-chart`).
     #[default]
     Privileged,
-    /// Second-kind coordinates of the rotated frame, solved by Newton
-    /// (`docs/math/trailer.md#the-second-kind-chart`); slower, kept as an independent check of
-    /// [`Coords::Privileged`].
+    /// Second-kind coordinates of the rotated frame, inverted by a
+    /// continuation from the goal (`docs/math/trailer.md#the-second-kind-chart`);
+    /// defined on a domain about the goal, slower, kept as an independent
+    /// check of [`Coords::Privileged`].
     #[serde(rename = "second-kind")]
     SecondKind,
 }
@@ -584,9 +587,9 @@ impl SecondKindFrame {
             });
         }
         let a = Vector4::from(last);
-        // Certificate of the answer: a Newton step there is at the rounding
-        // level of a, and Ψ(a) reproduces q (to the rounding of a amplified
-        // by DΨ).
+        // Certificate of the answer: Ψ(a) reproduces q to the corrector's
+        // rounding floor (that of the flows amplified by DΨ), or a Newton
+        // step there is at the rounding level of a.
         let f = fibre(1.0);
         let (r, _) = f.residual(u);
         let (j, det) = f.jacobian(u);
@@ -596,7 +599,9 @@ impl SecondKindFrame {
         let back = self.psi_centre(&a);
         let target = [d[0], d[1], d[2], self.q1.phi + d[3]];
         let err = (0..4).fold(0.0f64, |e, i| e.max((back[i] - target[i]).abs()));
-        if newton.is_nan() || err.is_nan() || newton > 1e-11 * (1.0 + a.amax()) || err > 1e-8 * scale {
+        let amplified = floor * (1.0 + j.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())));
+        let converged = err <= amplified || newton <= 1e-11 * (1.0 + a.amax());
+        if !converged || err.is_nan() || err > 1e3 * amplified {
             return Err(TrailerError::OutsideChart {
                 tau,
                 det_ratio: f.jacobian(u).1 / det0,
@@ -830,7 +835,7 @@ pub enum EngelChart {
     },
     /// The corrected privileged chart.
     Privileged(Box<PrivilegedFrame>),
-    /// Second-kind coordinates (Newton).
+    /// Second-kind coordinates (closed-form flows, continuation).
     SecondKind(SecondKindFrame),
 }
 
@@ -861,7 +866,8 @@ impl EngelChart {
     /// Map a pose to Engel coordinates.
     ///
     /// # Errors
-    /// Non-finite pose.
+    /// Non-finite pose; [`TrailerError::OutsideChart`] outside the domain
+    /// of the second-kind chart.
     pub fn to_engel(&self, q: &TrailerPose) -> Result<Vector4<f64>, TrailerError> {
         q.validate()?;
         match self {

@@ -122,9 +122,10 @@
 //!   [`TrailerRobot::simulate_with_sensitivity`].
 //! * Charts ([`coords::Coords`]): [`coords::paper_coordinates`] (paper eq.
 //!   (gamma)), [`coords::PrivilegedFrame`] (closed form, the default) and
-//!   [`coords::SecondKindFrame`] (Newton over numerical flows, solved in
-//!   the frame of its centre; a cross-check with a limited domain), all
-//!   with inverses.
+//!   [`coords::SecondKindFrame`] (closed-form flows, inverted by a
+//!   continuation from the goal; a cross-check with a limited domain,
+//!   outside which it answers [`TrailerError::OutsideChart`]), all with
+//!   inverses.
 //!
 //! ## Drawing
 //!

@@ -143,7 +143,9 @@ proptest! {
 /// which the first continuation's certificate (`Ψ(a)` within 1e-10 of the
 /// pose) rejected the moved or reduced copy: there `DΨ` is large
 /// (`det DΨ` 1e4 times its value at the centre) and the rounding of `a`
-/// moves `Ψ(a)` by 1e-10.
+/// moves `Ψ(a)` by 1e-10; and query 10325 of the sweep of seed 4 (20 000
+/// queries) where the final certificate still rejected the original but
+/// not its copies (`DΨ` of order 1e7).
 #[test]
 fn plane_motion_invariance_regressions() {
     /// `(l_r, l_t, q₀, φ₁, ψ, a, b)`.
@@ -200,6 +202,20 @@ fn plane_motion_invariance_regressions() {
             -1.1851706866895693,
             -1.845483201448558,
             4.2762856287713475,
+        ),
+        (
+            1.7492791040448514,
+            0.7989408553222093,
+            [
+                -0.5785637629075695,
+                0.7159381588739544,
+                0.836793241631884,
+                0.5083518107314253,
+            ],
+            -0.06603045688998921,
+            -1.7578748430857634,
+            -0.920413699669349,
+            -1.1492118658749098,
         ),
     ];
     for &(lr, lt, q0, ph1, psi, dx, dy) in cases {

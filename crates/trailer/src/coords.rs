@@ -366,8 +366,26 @@ impl PrivilegedFrame {
 /// continuation reaches `q`. Outside, [`SecondKindFrame::to_engel`] returns
 /// [`TrailerError::OutsideChart`] with the point where the continuation
 /// stops and `det DΨ` there. The domain is open and star-shaped about
-/// `q₁`; it shrinks with `l_t` (example: `l_r = 1.41`, `l_t = 0.5`,
-/// `q₁ = (0.2, −0.3, 0.1, 0)`, `q = (0, 0, −0.79, 0)` is outside).
+/// `q₁`; it shrinks with `l_t`:
+///
+/// ```
+/// use hitch_trailer::coords::SecondKindFrame;
+/// use hitch_trailer::{TrailerError, TrailerPose, TrailerRobot};
+///
+/// let q1 = TrailerPose::new(0.2, -0.3, 0.1, 0.0);
+/// let chart = SecondKindFrame::new(&TrailerRobot::new(1.41, 0.5)?, &q1)?;
+/// // Near the goal: coordinates a with Ψ(a) = q.
+/// let q = TrailerPose::new(0.25, -0.28, 0.05, 0.1);
+/// let a = chart.second_kind(&q)?;
+/// assert!(chart.from_second_kind(&a)?.distance(&q) < 1e-12);
+/// // Farther: outside the domain, with the point where the inverse stops.
+/// let far = TrailerPose::new(0.0, 0.0, -0.79, 0.0);
+/// match chart.second_kind(&far) {
+///     Err(TrailerError::OutsideChart { tau, .. }) => assert!(tau < 1.0),
+///     other => panic!("{other:?}"),
+/// }
+/// # Ok::<(), TrailerError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SecondKindFrame {
     robot: TrailerRobot,

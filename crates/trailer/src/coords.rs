@@ -527,6 +527,9 @@ impl SecondKindFrame {
             // (amplified by DΨ) the steps stop contracting.
             let mut best: Option<(f64, [f64; 2], [f64; 4])> = None;
             let mut last_floor = 0.0;
+            // Set when the corrector reaches the other sheet (det DΨ of the
+            // other sign): then nothing of this run is accepted.
+            let mut crossed = false;
             for _ in 0..12 {
                 let (r, a) = f.residual(x);
                 let size = r[0].abs().max(r[1].abs());
@@ -545,10 +548,11 @@ impl SecondKindFrame {
                     found = (bs <= floor).then_some((bx, ba));
                     break;
                 }
-                best = Some((size, x, a));
                 if sigma * det <= 0.0 || det.is_nan() {
+                    crossed = true;
                     break;
                 }
+                best = Some((size, x, a));
                 let dx = [
                     (j[1][1] * r[0] - j[0][1] * r[1]) / det,
                     (-j[1][0] * r[0] + j[0][0] * r[1]) / det,
@@ -569,6 +573,7 @@ impl SecondKindFrame {
             // Out of iterations (linear convergence where DΨ is large):
             // accept at the rounding floor.
             if found.is_none()
+                && !crossed
                 && let Some((bs, bx, ba)) = best
                 && bs <= last_floor
                 && prev.is_finite()

@@ -96,22 +96,17 @@ fn a_sealed_corridor_is_no_path() {
             "plug",
         )
         .expect("valid polygon");
-    let o = Options {
-        time_limit: Some(3.0),
-        ..Options::default()
-    };
-    // Either the cascade's "no path" (the time limit before any path) or
-    // Hybrid A*'s proof that none exists at its resolution.
-    let r = plan_scenario(&sc, &o);
-    assert!(
-        matches!(
-            r,
-            Err(hitch_motion::Error::NoPath { .. })
-                | Err(hitch_motion::Error::NoPathAtResolution { .. })
+    // No time limit: `auto`'s budgets are counts, and when no stage finds
+    // a path it returns Hybrid A*'s proof that none exists at its
+    // resolution (not the last stage's error), whatever the machine's load.
+    let r = plan_scenario(&sc, &Options::default());
+    match r {
+        Err(hitch_motion::Error::NoPathAtResolution { .. }) => {}
+        other => panic!(
+            "expected a proof of no path at resolution, got {:?}",
+            other.err()
         ),
-        "{:?}",
-        r.as_ref().err()
-    );
+    }
 }
 
 /// A time limit too short for a first path is a clear error.

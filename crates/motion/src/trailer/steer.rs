@@ -178,9 +178,7 @@ pub(crate) fn quick_steer(
     b: &TrailerPose,
     deadline: Deadline,
 ) -> Option<Vec<Motion>> {
-    if let Some(m) = rig.steering.laumond() {
-        return laumond_steer(world, rig, margin, m, a, b, deadline);
-    }
+    // `screened` takes the Laumond branch itself.
     screened(world, rig, margin, a, b, deadline, None)
 }
 

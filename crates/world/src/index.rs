@@ -256,24 +256,38 @@ pub(crate) fn box_distance(bb: [f64; 4], q: [f64; 4]) -> f64 {
     geom::bbox_distance(bb, q)
 }
 
-/// Cells of the distance field (at most; the cell is the side of a square
-/// of `area / FIELD_CELLS`).
+/// Cells of the distance field by default (at most; the cell is the side
+/// of a square of `area / FIELD_CELLS`), when no lattice was set
+/// ([`crate::World::set_field_grid`]).
 const FIELD_CELLS: f64 = 262_144.0;
 
 /// A distance field over the world's bounds, for cheap *lower bounds* of
 /// the distance to the obstacles (not the bounds' complement).
 ///
-/// **Raster.** Square cells of side `g` cover the bounds; a cell is marked
-/// when its centre is within `g/√2` of an obstacle (so every cell holding
-/// an obstacle point inside the bounds is marked). The exact Euclidean
-/// distance transform ([`crate::ros::distance_transform`]) gives, per cell
-/// `a`, the distance `D(a)` from its centre to the nearest marked centre.
+/// **Raster.** Square cells of side `g` on a lattice (by default with a
+/// corner at the bounds' lower-left corner; an occupancy map's own pixel
+/// lattice when one was set) cover the bounds. A cell is *marked* when it
+/// may hold an obstacle point: for an axis-aligned rectangle (a map's
+/// pixels) when the rectangle meets the cell's square shrunk by `τ`
+/// (`τ = 1e-6 g`; on the map's own lattice exactly its occupied pixels),
+/// for any other obstacle when the cell's centre is within `g/√2` of it.
+/// Either way every obstacle point `o` inside the field lies within
+/// `g/√2 + 3τ` of a marked centre (a rectangle at least `4τ` thick has a
+/// point within `2√2 τ` of `o` at least `τ` inside a cell's square; a
+/// thinner one is marked by the disk rule). The exact Euclidean distance
+/// transform ([`crate::ros::distance_transform`], Felzenszwalb &
+/// Huttenlocher) gives, per cell `a`, the distance `D(a)` from its centre
+/// `c_a` to the nearest marked centre.
 ///
-/// **Bound.** For `p` in cell `a` and its nearest obstacle point `o` (in a
-/// marked cell `b`), `|p − o| ≥ |c_a − c_b| − |p − c_a| − |o − c_b| ≥ D(a)
-/// − √2 g`: [`Field::lower`] returns that (less a rounding allowance),
-/// and [`Field::upper`] `D(a) + √2 g`, at least the distance (a marked
-/// cell's centre is within `g/√2` of an obstacle point).
+/// **Bound.** For `p` in cell `a` and its nearest obstacle point `o`
+/// (within `g/√2 + 3τ` of a marked centre `c_b`), `|p − o| ≥ |c_a − c_b| −
+/// |p − c_a| − |o − c_b| ≥ D(a) − |p − c_a| − g/√2 − 3τ`: [`Field::lower`]
+/// returns that (less a rounding allowance), and [`Field::upper`] `D(a) +
+/// |p − c_a| + g/√2`, at least the distance (a marked cell's centre is
+/// within `g/√2` of an obstacle point).
+///
+/// **Memory.** One `f32` per cell (`D` rounded, covered by a relative
+/// allowance of `1e-6`): 4 MB for a 1000 × 1000 map at its pixel size.
 #[derive(Debug, Clone)]
 pub(crate) struct Field {
     origin: [f64; 2],
@@ -281,49 +295,103 @@ pub(crate) struct Field {
     nx: usize,
     ny: usize,
     /// `D(a)` per cell (metres; `+∞` without obstacles).
-    d: Vec<f64>,
-    /// Absolute rounding allowance (`1e-9` of the coordinates' magnitude).
+    d: Vec<f32>,
+    /// Absolute allowance: `3τ` and the rounding of the cell arithmetic
+    /// (`1e-9` of the coordinates' magnitude).
     slack: f64,
     inv_g: f64,
 }
 
+/// `true` for a polygon of four vertices whose edges are axis-parallel
+/// (an axis-aligned rectangle, e.g. a map's pixels).
+fn axis_rectangle(o: &Obstacle) -> bool {
+    let Obstacle::Polygon { points } = o else {
+        return false;
+    };
+    points.len() == 4
+        && (0..4).all(|k| {
+            let (a, b) = (points[k], points[(k + 1) % 4]);
+            #[allow(clippy::float_cmp)]
+            let parallel = a[0] == b[0] || a[1] == b[1];
+            parallel
+        })
+}
+
 impl Field {
-    /// The field of `obstacles` (boxes `boxes`) over `bounds`.
-    pub(crate) fn build(bounds: [f64; 4], obstacles: &[Obstacle], boxes: &[[f64; 4]]) -> Field {
+    /// The field of `obstacles` (boxes `boxes`) over `bounds`, on the
+    /// lattice `grid = (corner, cell side)` or, with `None`, on cells of
+    /// the side of a square of `area / FIELD_CELLS` from the bounds'
+    /// lower-left corner (at most `2^14` cells a side).
+    pub(crate) fn build(
+        bounds: [f64; 4],
+        obstacles: &[Obstacle],
+        boxes: &[[f64; 4]],
+        grid: Option<([f64; 2], f64)>,
+    ) -> Field {
         let (wx, wy) = (bounds[2] - bounds[0], bounds[3] - bounds[1]);
-        let mut g = (wx * wy / FIELD_CELLS).sqrt();
-        if !(g.is_finite() && g > 0.0) {
-            g = wx.max(wy);
-        }
-        let nx = ((wx / g).ceil() as usize).clamp(1, 1 << 14);
-        let ny = ((wy / g).ceil() as usize).clamp(1, 1 << 14);
-        let g = g.max(wx / nx as f64).max(wy / ny as f64);
+        let (origin, g, nx, ny) = match grid {
+            Some((o, g)) => {
+                let i0 = ((bounds[0] - o[0]) / g).floor();
+                let j0 = ((bounds[1] - o[1]) / g).floor();
+                let origin = [o[0] + i0 * g, o[1] + j0 * g];
+                let nx = (((bounds[2] - origin[0]) / g).ceil() as usize).max(1);
+                let ny = (((bounds[3] - origin[1]) / g).ceil() as usize).max(1);
+                (origin, g, nx, ny)
+            }
+            None => {
+                let mut g = (wx * wy / FIELD_CELLS).sqrt();
+                if !(g.is_finite() && g > 0.0) {
+                    g = wx.max(wy);
+                }
+                let nx = ((wx / g).ceil() as usize).clamp(1, 1 << 14);
+                let ny = ((wy / g).ceil() as usize).clamp(1, 1 << 14);
+                let g = g.max(wx / nx as f64).max(wy / ny as f64);
+                ([bounds[0], bounds[1]], g, nx, ny)
+            }
+        };
+        let magnitude = bounds
+            .iter()
+            .chain(&origin)
+            .fold(1.0f64, |m, v| m.max(v.abs()));
+        let tau = 1e-6 * g;
         let reach = g * std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-9);
         let mut marked = vec![false; nx * ny];
         let cell_of = |v: f64, o: f64, n: usize| -> usize {
             let f = ((v - o) / g).floor();
             if f >= 0.0 { (f as usize).min(n - 1) } else { 0 }
         };
+        let top = [origin[0] + nx as f64 * g, origin[1] + ny as f64 * g];
         for (o, b) in obstacles.iter().zip(boxes) {
-            if !(b[2] >= bounds[0] && b[0] <= bounds[2] && b[3] >= bounds[1] && b[1] <= bounds[3]) {
+            if !(b[2] >= origin[0] && b[0] <= top[0] && b[3] >= origin[1] && b[1] <= top[1]) {
                 continue;
             }
+            let boxed = axis_rectangle(o) && b[2] - b[0] >= 4.0 * tau && b[3] - b[1] >= 4.0 * tau;
             let (x0, x1) = (
-                cell_of(b[0] - g, bounds[0], nx),
-                cell_of(b[2] + g, bounds[0], nx),
+                cell_of(b[0] - g, origin[0], nx),
+                cell_of(b[2] + g, origin[0], nx),
             );
             let (y0, y1) = (
-                cell_of(b[1] - g, bounds[1], ny),
-                cell_of(b[3] + g, bounds[1], ny),
+                cell_of(b[1] - g, origin[1], ny),
+                cell_of(b[3] + g, origin[1], ny),
             );
             for y in y0..=y1 {
-                let cy = bounds[1] + (y as f64 + 0.5) * g;
+                let ylo = origin[1] + y as f64 * g;
+                let cy = ylo + 0.5 * g;
                 for x in x0..=x1 {
                     let k = y * nx + x;
                     if marked[k] {
                         continue;
                     }
-                    let c = [bounds[0] + (x as f64 + 0.5) * g, cy];
+                    let xlo = origin[0] + x as f64 * g;
+                    if boxed {
+                        // The rectangle meets the square shrunk by τ.
+                        marked[k] = b[0] <= xlo + g - tau
+                            && b[2] >= xlo + tau
+                            && b[1] <= ylo + g - tau
+                            && b[3] >= ylo + tau;
+                        continue;
+                    }
+                    let c = [xlo + 0.5 * g, cy];
                     // Outside the box grown by the reach: not within it.
                     if c[0] < b[0] - reach
                         || c[0] > b[2] + reach
@@ -340,44 +408,60 @@ impl Field {
         }
         let d = crate::ros::distance_transform(nx, ny, &marked)
             .into_iter()
-            .map(|d2| d2.sqrt() * g)
+            .map(|d2| (d2.sqrt() * g) as f32)
             .collect();
         Field {
-            origin: [bounds[0], bounds[1]],
+            origin,
             g,
             nx,
             ny,
             d,
-            slack: 1e-9 * bounds.iter().fold(1.0f64, |m, v| m.max(v.abs())) + 1e-9 * g,
+            slack: 1e-9 * magnitude + 1e-9 * g + 3.0 * tau,
             inv_g: 1.0 / g,
         }
     }
 
+    /// `D` of `p`'s cell and `|p − c_a|`; `None` outside the field.
     #[inline]
-    fn at(&self, p: [f64; 2]) -> f64 {
+    fn at(&self, p: [f64; 2]) -> Option<(f64, f64)> {
         let fx = (p[0] - self.origin[0]) * self.inv_g;
         let fy = (p[1] - self.origin[1]) * self.inv_g;
-        // `as usize` truncates towards zero: the floor for `f ≥ 0`.
         if !(fx >= 0.0 && fy >= 0.0 && fx < self.nx as f64 && fy < self.ny as f64) {
-            return 0.0;
+            return None;
         }
-        self.d[fy as usize * self.nx + fx as usize]
+        // `as usize` truncates towards zero: the floor for `f ≥ 0`.
+        let (ix, iy) = (fx as usize, fy as usize);
+        let (dx, dy) = (fx - ix as f64 - 0.5, fy - iy as f64 - 0.5);
+        let off = (dx * dx + dy * dy).sqrt() * self.g;
+        Some((f64::from(self.d[iy * self.nx + ix]), off))
     }
 
     /// A lower bound of the distance from `p` to the obstacles (module
     /// docs of [`Field`]); `0` outside the field.
     #[inline]
     pub(crate) fn lower(&self, p: [f64; 2]) -> f64 {
-        let d = self.at(p);
-        // √2 g, and a relative allowance for the rounding of D and the cell.
-        (d - std::f64::consts::SQRT_2 * self.g * (1.0 + 1e-9) - 1e-9 * d - self.slack).max(0.0)
+        let Some((d, off)) = self.at(p) else {
+            return 0.0;
+        };
+        // g/√2, and a relative allowance for the rounding of D (f32),
+        // the offset and the cell.
+        (d - off * (1.0 + 1e-9)
+            - std::f64::consts::FRAC_1_SQRT_2 * self.g * (1.0 + 1e-9)
+            - 1e-6 * d
+            - self.slack)
+            .max(0.0)
     }
 
     /// An upper bound of the distance from `p` (inside the field) to the
-    /// obstacles: `D + √2 g` (`+∞` without obstacles).
+    /// obstacles: `D + |p − c_a| + g/√2` (`+∞` without obstacles).
     #[inline]
     pub(crate) fn upper(&self, p: [f64; 2]) -> f64 {
-        let d = self.at(p);
-        d + std::f64::consts::SQRT_2 * self.g * (1.0 + 1e-9) + 1e-9 * d + self.slack
+        let Some((d, off)) = self.at(p) else {
+            return f64::INFINITY;
+        };
+        d + off * (1.0 + 1e-9)
+            + std::f64::consts::FRAC_1_SQRT_2 * self.g * (1.0 + 1e-9)
+            + 1e-6 * d
+            + self.slack
     }
 }

@@ -23,6 +23,10 @@ pub const MAX_OBSTACLES: usize = 1 << 20;
 /// grids are coarsened to a fixed number of cells; past this ratio a cell
 /// would be thousands of vehicles wide.
 pub const MAX_WORLD_SQUARES: f64 = 1e8;
+/// Most cells of a world's distance field on a lattice set by
+/// [`crate::World::set_field_grid`] (a 4096 × 4096 map at its pixel size;
+/// 64 MiB of `f32`).
+pub const MAX_FIELD_CELLS: usize = 1 << 24;
 
 /// Reads a regular file of at most `cap` bytes: the size is checked from
 /// the metadata first, so a device (`/dev/zero`), a FIFO or a directory

@@ -583,6 +583,12 @@ impl Scenario {
                         &format!("map rectangle {k}"),
                     )?;
                 }
+                // The distance field on the map's own pixels (exactly its
+                // occupied pixels marked) when it is not rotated and not
+                // too large for the field's cap (else the default field).
+                if map.yaw == 0.0 {
+                    let _ = world.set_field_grid(map.origin, map.resolution);
+                }
                 Some(map)
             }
         };

@@ -246,6 +246,8 @@ pub struct World {
     names: Vec<String>,
     index: OnceLock<Index>,
     field: OnceLock<Field>,
+    /// The distance field's lattice, when set ([`World::set_field_grid`]).
+    field_grid: Option<(Point, f64)>,
 }
 
 /// `true` if `(d, rank)` is lexicographically below `(best, best_rank)`:
@@ -285,6 +287,7 @@ impl World {
             names: Vec::new(),
             index: OnceLock::new(),
             field: OnceLock::new(),
+            field_grid: None,
         })
     }
 
@@ -646,16 +649,58 @@ impl World {
     }
 
     fn field(&self) -> &Field {
-        self.field
-            .get_or_init(|| Field::build(self.bounds, &self.obstacles, &self.boxes))
+        self.field.get_or_init(|| {
+            Field::build(self.bounds, &self.obstacles, &self.boxes, self.field_grid)
+        })
     }
 
     /// Builds the distance field behind [`World::clearance_lower_bound`]
     /// and [`World::point_clearance_bounds`] now (it is otherwise built on
     /// their first call after the last [`World::add`]); its cell side, in
-    /// metres (a square of `area / 262 144`).
+    /// metres (by default a square of `area / 262 144`; the lattice's side
+    /// after [`World::set_field_grid`]).
     pub fn field_cell(&self) -> f64 {
         self.field().g
+    }
+
+    /// Puts the distance field ([`World::point_clearance_bounds`],
+    /// [`World::clearance_lower_bound`]) on the lattice of square cells of
+    /// side `cell` with a corner at `corner`, covering the bounds (by
+    /// default: `512 × 512` cells over the bounds). On an occupancy map's
+    /// own pixel lattice (its origin and resolution, no rotation) the field
+    /// marks exactly the occupied pixels, and its bounds are within about
+    /// `1.4 cell` of the distance: [`Scenario`](crate::Scenario) sets it so
+    /// for a scenario with an unrotated map. The field takes one `f32` per
+    /// cell (built on the first query, as before).
+    ///
+    /// Errors: a non-finite corner, a cell that is not a positive number,
+    /// or more than [`crate::limits::MAX_FIELD_CELLS`] cells over the
+    /// bounds ([`Error::Invalid`] naming `field_grid`); the world is then
+    /// unchanged.
+    pub fn set_field_grid(&mut self, corner: Point, cell: f64) -> Result<(), Error> {
+        let bad = |reason: String| Error::Invalid {
+            field: "field_grid".into(),
+            reason,
+        };
+        if !(corner[0].is_finite() && corner[1].is_finite()) {
+            return Err(bad(format!("corner {corner:?} is not finite")));
+        }
+        if !(cell.is_finite() && cell > 0.0) {
+            return Err(bad(format!("cell {cell} is not a positive number")));
+        }
+        let b = self.bounds;
+        let nx = ((b[2] - b[0]) / cell).ceil() + 1.0;
+        let ny = ((b[3] - b[1]) / cell).ceil() + 1.0;
+        let cells = nx * ny;
+        if !(cells.is_finite() && cells <= crate::limits::MAX_FIELD_CELLS as f64) {
+            return Err(bad(format!(
+                "cell {cell} m gives {cells:.3e} cells over the bounds {b:?}, above the cap of {} (hitch_world::limits::MAX_FIELD_CELLS)",
+                crate::limits::MAX_FIELD_CELLS
+            )));
+        }
+        self.field_grid = Some((corner, cell));
+        self.field = OnceLock::new();
+        Ok(())
     }
 
     /// Bounds `(lower, upper)` of [`World::disk_clearance`]`(p, 0)` (the
@@ -665,10 +710,12 @@ impl World {
     /// nanoseconds, whatever the number of obstacles. `(0, 0)` outside the
     /// open bounds.
     ///
-    /// The field marks every cell of side `g` whose centre is within
-    /// `g/√2` of an obstacle and takes the exact Euclidean distance
+    /// The field marks every cell of side `g` that may hold an obstacle
+    /// point (a map's occupied pixels, on its own lattice:
+    /// [`World::set_field_grid`]) and takes the exact Euclidean distance
     /// transform of the marks (Felzenszwalb & Huttenlocher); a point's
-    /// distance is within `√2 g` of its cell's value.
+    /// distance is within `|p − c| + g/√2 ≤ √2 g` of its cell's value (`c`
+    /// the cell's centre).
     pub fn point_clearance_bounds(&self, p: Point) -> (f64, f64) {
         if !self.inside(p) {
             return (0.0, 0.0);
@@ -685,10 +732,10 @@ impl World {
     /// For a rectangle, first two quick bounds, returned when they reach
     /// `2g`: the circumscribed disk's (its centre's bound less its radius),
     /// then that of `n = ⌈2ℓ/w⌉` disks on the axis covering the rectangle.
-    /// Else the field's bounds `b_j` at points `2g` apart on its
-    /// boundary give `e = min (b_j − g)`, a lower bound of the distance
+    /// Else the field's bounds `b_j` at points `g` apart on its
+    /// boundary give `e = min (b_j − g/2)`, a lower bound of the distance
     /// from the boundary to the obstacles (every boundary point is within
-    /// `g` of a sample). When `e > 0` the band of the rectangle within `e`
+    /// `g/2` of a sample). When `e > 0` the band of the rectangle within `e`
     /// of its boundary is free; the rest, the rectangle shrunk by `e`, is
     /// covered by `n` disks centred on the axis, each of which is free when
     /// its centre's bound reaches its radius. Then no obstacle meets the
@@ -742,7 +789,7 @@ impl World {
         for k in 0..4 {
             let (a, b) = (corners[k], corners[(k + 1) % 4]);
             let len = (b[0] - a[0]).hypot(b[1] - a[1]);
-            let m = ((len / (2.0 * f.g)).ceil() as usize).clamp(1, 4096);
+            let m = ((len / f.g).ceil() as usize).clamp(1, 8192);
             let half_spacing = 0.5 * len / m as f64 * (1.0 + 1e-9);
             // Samples j/m along the edge; the next edge's first is its end.
             for j in 0..m {

@@ -329,3 +329,82 @@ fn the_field_bound_is_useful_where_there_is_room() {
         );
     }
 }
+
+/// The distance field on a map's own pixel lattice
+/// ([`World::set_field_grid`]): its bounds hold (lower ≤ exact ≤ upper for
+/// points, lower ≤ exact for footprints, the index's answers unchanged),
+/// it marks exactly the occupied pixels (every free pixel's centre has a
+/// positive lower bound: a pixel next to an occupied one is not taken for
+/// occupied), and its bounds are within `√2 g` of the distance.
+#[test]
+fn the_field_on_the_map_pixels_marks_the_pixels_and_bounds_the_distance() {
+    for seed in 0..8u64 {
+        let mut rng = Rng(seed + 4242);
+        let (width, height) = (
+            30 + (rng.next() % 50) as usize,
+            30 + (rng.next() % 50) as usize,
+        );
+        let density = rng.range(0.02, 0.3);
+        let pixels = (0..width * height)
+            .map(|_| if rng.unit() < density { 0 } else { 255 })
+            .collect();
+        let pgm = Pgm {
+            width,
+            height,
+            maxval: 255,
+            pixels,
+        };
+        let h = rng.range(0.03, 0.3);
+        let origin = [rng.range(-2.0, 0.0), rng.range(-2.0, 0.0)];
+        let map = OccupancyMap::from_pgm(&pgm, h, origin, 0.5);
+        let top = [
+            origin[0] + width as f64 * h,
+            origin[1] + height as f64 * h,
+        ];
+        let mut world = World::new([origin[0], origin[1], top[0], top[1]]).unwrap();
+        for (k, r) in map.rectangles().into_iter().enumerate() {
+            world
+                .add(Obstacle::Polygon { points: r.to_vec() }, &format!("r{k}"))
+                .unwrap();
+        }
+        world.set_field_grid(origin, h).unwrap();
+        assert!((world.field_cell() - h).abs() <= 1e-12 * h);
+        let b = world.bounds();
+        for row in 0..height {
+            for col in 0..width {
+                if map.occupied[row * width + col] {
+                    continue;
+                }
+                let p = [
+                    origin[0] + (col as f64 + 0.5) * h,
+                    origin[1] + ((height - 1 - row) as f64 + 0.5) * h,
+                ];
+                let (lo, hi) = world.point_clearance_bounds(p);
+                let exact = world.disk_clearance_linear(p, 0.0);
+                assert!(lo <= exact && exact <= hi, "seed {seed} {p:?}: [{lo}, {hi}] vs {exact}");
+                assert!(lo > 0.0, "seed {seed}: free pixel centre {p:?} has bound 0");
+                assert!(exact - lo <= 1.5 * h, "seed {seed} {p:?}: {lo} far below {exact}");
+            }
+        }
+        let _ = b;
+        assert_same(&world, seed, 300);
+        // A lattice offset from the pixels is still sound (not exact).
+        world
+            .set_field_grid([origin[0] + 0.37 * h, origin[1] - 0.61 * h], 0.9 * h)
+            .unwrap();
+        assert_same(&world, seed + 100, 300);
+    }
+    let mut w = World::new([0.0, 0.0, 10.0, 10.0]).unwrap();
+    for (corner, cell) in [
+        ([0.0, f64::NAN], 0.1),
+        ([0.0, 0.0], 0.0),
+        ([0.0, 0.0], -1.0),
+        ([0.0, 0.0], f64::INFINITY),
+        ([0.0, 0.0], 1e-5),
+    ] {
+        match w.set_field_grid(corner, cell) {
+            Err(hitch_world::Error::Invalid { field, .. }) => assert_eq!(field, "field_grid"),
+            other => panic!("{corner:?}, {cell}: {other:?}"),
+        }
+    }
+}

@@ -732,10 +732,10 @@ impl World {
     /// For a rectangle, first two quick bounds, returned when they reach
     /// `2g`: the circumscribed disk's (its centre's bound less its radius),
     /// then that of `n = ⌈2ℓ/w⌉` disks on the axis covering the rectangle.
-    /// Else the field's bounds `b_j` at points `g` apart on its
-    /// boundary give `e = min (b_j − g/2)`, a lower bound of the distance
-    /// from the boundary to the obstacles (every boundary point is within
-    /// `g/2` of a sample). When `e > 0` the band of the rectangle within `e`
+    /// Else the field's bounds `b_j` at points `s_j = max(g, b_j/2)`
+    /// apart on its boundary give `e = min (min(b_j, b_{j+1}) − s_j/2)`, a
+    /// lower bound of the distance from the boundary to the obstacles
+    /// (every boundary point is within `s_j/2` of a sample). When `e > 0` the band of the rectangle within `e`
     /// of its boundary is free; the rest, the rectangle shrunk by `e`, is
     /// covered by `n` disks centred on the axis, each of which is free when
     /// its centre's bound reaches its radius. Then no obstacle meets the
@@ -789,16 +789,30 @@ impl World {
         for k in 0..4 {
             let (a, b) = (corners[k], corners[(k + 1) % 4]);
             let len = (b[0] - a[0]).hypot(b[1] - a[1]);
-            let m = ((len / f.g).ceil() as usize).clamp(1, 8192);
-            let half_spacing = 0.5 * len / m as f64 * (1.0 + 1e-9);
-            // Samples j/m along the edge; the next edge's first is its end.
-            for j in 0..m {
-                let t = j as f64 / m as f64;
-                let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
-                e = e.min(f.lower(p) - half_spacing);
+            // An adaptive walk: from a sample of bound `β` the next is
+            // `s = max(g, β/2)` further (the last at the edge's end);
+            // every point between two samples is within `s/2` of one,
+            // so the pair gives `min(β, β') − s/2` (1-Lipschitz).
+            let (mut t, mut prev) = (0.0f64, f.lower(a));
+            let mut steps = 0usize;
+            while t < len {
+                steps += 1;
+                let mut s = (0.5 * prev).max(f.g);
+                let p = if t + s >= len || steps > 8192 {
+                    s = len - t;
+                    t = len;
+                    b
+                } else {
+                    t += s;
+                    let u = t / len;
+                    [a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1])]
+                };
+                let next = f.lower(p);
+                e = e.min(prev.min(next) - 0.5 * s * (1.0 + 1e-9) - 1e-12 * len);
                 if e <= 0.0 {
                     return 0.0;
                 }
+                prev = next;
             }
         }
         // The rectangle shrunk by e, covered by n disks on the axis.

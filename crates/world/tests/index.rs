@@ -357,10 +357,7 @@ fn the_field_on_the_map_pixels_marks_the_pixels_and_bounds_the_distance() {
         let h = rng.range(0.03, 0.3);
         let origin = [rng.range(-2.0, 0.0), rng.range(-2.0, 0.0)];
         let map = OccupancyMap::from_pgm(&pgm, h, origin, 0.5);
-        let top = [
-            origin[0] + width as f64 * h,
-            origin[1] + height as f64 * h,
-        ];
+        let top = [origin[0] + width as f64 * h, origin[1] + height as f64 * h];
         let mut world = World::new([origin[0], origin[1], top[0], top[1]]).unwrap();
         for (k, r) in map.rectangles().into_iter().enumerate() {
             world
@@ -381,9 +378,15 @@ fn the_field_on_the_map_pixels_marks_the_pixels_and_bounds_the_distance() {
                 ];
                 let (lo, hi) = world.point_clearance_bounds(p);
                 let exact = world.disk_clearance_linear(p, 0.0);
-                assert!(lo <= exact && exact <= hi, "seed {seed} {p:?}: [{lo}, {hi}] vs {exact}");
+                assert!(
+                    lo <= exact && exact <= hi,
+                    "seed {seed} {p:?}: [{lo}, {hi}] vs {exact}"
+                );
                 assert!(lo > 0.0, "seed {seed}: free pixel centre {p:?} has bound 0");
-                assert!(exact - lo <= 1.5 * h, "seed {seed} {p:?}: {lo} far below {exact}");
+                assert!(
+                    exact - lo <= 1.5 * h,
+                    "seed {seed} {p:?}: {lo} far below {exact}"
+                );
             }
         }
         let _ = b;

@@ -133,7 +133,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             Ok(_) => {}
             Err(e) => {
-                println!("| {name} | – | – | – | {total:.0} | {cpu:.0} | – | – | – | failed: {e} |")
+                // Where a failure's time went: each stage's start (ms).
+                let stages: Vec<String> = m.iter().map(|(s, t)| format!("{s} @{t:.0}")).collect();
+                println!(
+                    "| {name} | – | – | – | {total:.0} | {cpu:.0} | – | – | – | failed: {e} [{}] |",
+                    stages.join(", ")
+                )
             }
         }
     }

@@ -8,11 +8,12 @@ use super::{Outcome, Resolution};
 use crate::error::Error;
 use crate::open::OpenList;
 use crate::options::Options;
+use crate::trailer::rig::BodyGap;
 use crate::trailer::steer::quick_steer;
 use crate::trailer::{Motion, Rig, primitive_pose};
 use hitch_core::Deadline;
 use hitch_trailer::{TrailerPose, wrap_angle};
-use hitch_world::{World, geom};
+use hitch_world::World;
 
 /// Heading bins of the trailer search (5°).
 pub(crate) const HEADINGS: usize = 72;
@@ -61,6 +62,9 @@ struct Node {
     parent: u32,
     prim: u8,
     closed: bool,
+    /// The clearances at `q` ([`fast_clearances`]), where the walks of
+    /// its primitives start.
+    clear: [f64; 4],
 }
 
 /// The primitives `u = (±cos a, sin a)`, `a ∈ {0, ±0.3, ±0.6}`.
@@ -147,6 +151,7 @@ pub(crate) fn search(
     let gear_cost = opt.cusp_penalty + step;
     let prims = primitives();
     let reach = (within(&rig.body), within(&rig.trailer));
+    let gap = BodyGap::new(&rig);
     let map = DistanceMap::new(
         world,
         [goal.x, goal.y],
@@ -186,6 +191,7 @@ pub(crate) fn search(
         parent: u32::MAX,
         prim: u8::MAX,
         closed: false,
+        clear: fast_clearances(world, &rig, &map, gap.as_ref(), reach, &start, opt.margin),
     }];
     let mut cells: HashMap<i64, u32> = HashMap::new();
     cells.insert(key(&start), 0);
@@ -309,12 +315,19 @@ pub(crate) fn search(
             if rig.phi_max - wrap_angle(q1.phi).abs() < opt.margin {
                 continue;
             }
-            let end = fast_clearances(world, &rig, &map, reach, &q1, opt.margin);
+            let end = fast_clearances(world, &rig, &map, gap.as_ref(), reach, &q1, opt.margin);
             if end.iter().any(|c| c.is_nan() || *c < opt.margin) {
                 continue;
             }
             let walk = |t| primitive_pose(&rig.robot, &q, u1, u2, t);
-            if !fast_walk(world, &rig, &map, opt.margin, step, tq.deadline, walk, end) {
+            let fast = Fast {
+                world,
+                rig: &rig,
+                map: &map,
+                gap: gap.as_ref(),
+                margin: opt.margin,
+            };
+            if !fast_walk(&fast, step, tq.deadline, walk, nodes[ni].clear, end) {
                 continue;
             }
             let idx = nodes.len() as u32;
@@ -324,6 +337,7 @@ pub(crate) fn search(
                 parent: ni as u32,
                 prim: pi as u8,
                 closed: false,
+                clear: end,
             });
             cells.insert(k1, idx);
             open.push(g1 + WEIGHT * h1, idx as usize);
@@ -403,30 +417,50 @@ fn body_clearance(
 
 /// The clearances of [`Rig::clearances`] at `q` with each body's world
 /// clearance from [`body_clearance`]: every value is `≥ margin` exactly
-/// when the exact one is.
+/// when the exact one is. The robot–trailer distance likewise comes from
+/// `gap`'s table ([`BodyGap`], a function of `φ` alone) when that keeps
+/// the margin, else it is exact. The joint limit and that distance are
+/// evaluated first, then the robot's body, then the trailer's; once one
+/// is below the margin the rest are 0 (not evaluated: every caller
+/// refuses a pose with any value below the margin).
 fn fast_clearances(
     world: &World,
     rig: &Rig,
     map: &DistanceMap,
+    gap: Option<&BodyGap>,
     reach: (f64, f64),
     q: &TrailerPose,
     margin: f64,
 ) -> [f64; 4] {
+    // The cheap ones first; once one is below the margin the pose is
+    // refused whatever the others, which are not evaluated (0).
+    let cj = rig.phi_max - wrap_angle(q.phi).abs();
+    if !(cj >= margin) {
+        return [0.0, 0.0, cj, 0.0];
+    }
+    let cs = match gap.map(|g| g.lower_bound(q.phi)) {
+        Some(c) if c >= margin => c,
+        _ => rig.clearances_gap(q),
+    };
+    if !(cs >= margin) {
+        return [0.0, 0.0, cj, cs];
+    }
     let (pr, pt) = rig.poses(q);
     let cr = body_clearance(world, map, &rig.body, reach.0, pr, margin);
+    if !(cr >= margin) {
+        return [cr, 0.0, cj, cs];
+    }
     let ct = body_clearance(world, map, &rig.trailer, reach.1, pt, margin);
-    let cj = rig.phi_max - wrap_angle(q.phi).abs();
-    let cs = match (rig.body.corners(pr), rig.trailer.corners(pt)) {
-        (Some(a), Some(b)) => {
-            if geom::polygons_overlap(&a, &b) {
-                0.0
-            } else {
-                geom::polygon_distance(&a, &b)
-            }
-        }
-        _ => f64::INFINITY,
-    };
     [cr, ct, cj, cs]
+}
+
+/// What [`fast_walk`] evaluates clearances with.
+struct Fast<'a> {
+    world: &'a World,
+    rig: &'a Rig,
+    map: &'a DistanceMap,
+    gap: Option<&'a BodyGap>,
+    margin: f64,
 }
 
 /// Every point of a body is within `outer + |d|` of its frame (a disk's
@@ -439,50 +473,62 @@ fn within(f: &hitch_world::Footprint) -> f64 {
 /// primitive of unit speed (the same steps `δ = min (c − m/2)/K`, the same
 /// rejection of a sample with a clearance `< m`), with each body's world
 /// clearance from [`body_clearance`] (a lower bound, exact where it is
-/// below the margin); `end` holds the clearances at `t = duration`,
-/// already evaluated by the caller. The joint limit and the robot–trailer
-/// distance are evaluated exactly. A lower bound only shortens the steps
+/// below the margin); `start` and `end` hold the clearances at `t = 0`
+/// (the expanded node's, evaluated once when it was reached) and at
+/// `t = duration`, already evaluated by the caller. A sample's clearances
+/// keep every pose within `δ` of it, before or after, at half the margin,
+/// so the walk goes forward from the start until its steps reach the
+/// end's `δ`. The joint limit is exact; the robot–trailer distance comes
+/// from [`BodyGap`] where that keeps the margin. A lower bound only shortens the steps
 /// (the final path is certified again by [`crate::trailer::check_motion`]).
 /// Past `deadline` the walk refuses (the search then reports the time
 /// limit).
-#[allow(clippy::too_many_arguments)]
 fn fast_walk(
-    world: &World,
-    rig: &Rig,
-    map: &DistanceMap,
-    margin: f64,
+    fast: &Fast,
     duration: f64,
     deadline: Deadline,
     pose_at: impl Fn(f64) -> TrailerPose,
+    start: [f64; 4],
     end: [f64; 4],
 ) -> bool {
+    let (rig, margin) = (fast.rig, fast.margin);
     let (k_r, k_t, k_phi) = rig.speed_bounds();
     let ks = [k_r, k_t, k_phi, k_r + k_t];
     let reach = (within(&rig.body), within(&rig.trailer));
-    let mut t = 0.0;
+    let bad = |c: &[f64; 4]| c.iter().any(|v| v.is_nan() || *v < margin);
+    // The time over which a sample's clearances keep half the margin.
+    let ball = |c: &[f64; 4]| {
+        c.iter().zip(ks).fold(f64::INFINITY, |d, (ci, ki)| {
+            d.min((ci - 0.5 * margin) / ki * (1.0 - 1e-9))
+        })
+    };
+    if bad(&start) || bad(&end) {
+        return false;
+    }
+    // The end's ball covers `[duration − ball(end), duration]`: the walk
+    // from the start stops where its balls reach that.
+    let covered = duration - ball(&end);
+    let (mut t, mut c) = (0.0, start);
     loop {
+        let delta = ball(&c);
+        if t + delta >= covered {
+            return true;
+        }
+        t += delta;
         if deadline.expired() {
             return false;
         }
-        let c = if t >= duration {
-            end
-        } else {
-            fast_clearances(world, rig, map, reach, &pose_at(t), margin)
-        };
-        if c.iter().any(|v| v.is_nan() || *v < margin) {
+        c = fast_clearances(
+            fast.world,
+            rig,
+            fast.map,
+            fast.gap,
+            reach,
+            &pose_at(t),
+            margin,
+        );
+        if bad(&c) {
             return false;
         }
-        if t >= duration {
-            return true;
-        }
-        let mut delta = duration - t;
-        for (ci, ki) in c.iter().zip(ks) {
-            delta = delta.min((ci - 0.5 * margin) / ki * (1.0 - 1e-9));
-        }
-        t = if duration - t - delta <= 1e-12 * (1.0 + duration) {
-            duration
-        } else {
-            t + delta
-        };
     }
 }

@@ -12,14 +12,15 @@
 //! `lattice` (4, then 5), `hybrid-a*` ([`crate::hybrid`], then 5), or
 //! `auto`, the default: Hybrid A* (capped at [`HYBRID_AUTO_FACTOR`]
 //! expansions per [`HYBRID_AUTO_DIVISOR`] planar cells of its first
-//! level), else 3 (capped at 4,000 iterations), else 1 (each kind of
-//! guide given `LAUMOND_CALLS_PER_METRE` = 30 steering calls per metre of
-//! its first guide, at least 10 m), else 2, else 4, else Hybrid A*
-//! without the cap, then 5 (the first that finds a path). When none
-//! does, a proof from either run of Hybrid A* that no path exists at its
-//! finest resolution is the answer ([`Error::NoPathAtResolution`], with
-//! the states closed), else the last stage's failure (the time limit,
-//! typically). Every budget
+//! level), else 3 (capped at 4,000 iterations), else Hybrid A* without
+//! the cap (a path, a proof that none exists at its finest resolution, or
+//! the time limit), else 4, else 1 (each kind of guide given
+//! `LAUMOND_CALLS_PER_METRE` = 30 steering calls per metre of its first
+//! guide, at least 10 m), else 2, then 5 (the first that finds a
+//! path). When none does, a proof from either run of Hybrid A* that no
+//! path exists at its finest resolution is the answer
+//! ([`Error::NoPathAtResolution`], with the states closed), else the last
+//! stage's failure (the time limit, typically). Every budget
 //! of the cascade is a count of work, so the same query takes the same
 //! branch and returns the same path on any machine, thread count and load;
 //! only [`Options::time_limit`] is a clock. The stages are the declared
@@ -214,7 +215,7 @@ mod laumond;
 pub(crate) mod motion;
 mod optimize;
 mod repair;
-mod rig;
+pub(crate) mod rig;
 pub mod rrt;
 mod shortcut;
 mod stages;

@@ -85,7 +85,79 @@ impl Rig {
             0.0
         };
         let cj = self.phi_max - wrap_angle(q.phi).abs();
-        let cs = match (self.body.corners(pr), self.trailer.corners(pt)) {
+        [cr, ct, cj, self.clearances_gap(q)]
+    }
+}
+
+/// The robot–trailer distance (the fourth of [`Rig::clearances`]) as a
+/// function of the joint angle alone — it is the distance between the
+/// robot's body and the trailer's turned by `φ` about the hitch, the same
+/// at every `(x, y, θ)` — tabulated on `BODY_GAP_BINS` angles over
+/// `[−φ_max, φ_max]` with a Lipschitz bound between them: turning the
+/// trailer by `Δφ` about the hitch moves each of its points by at most
+/// `r·|Δφ|`, `r = l_t +` the trailer's reach about its axle, so the
+/// distance at `φ` is at least the value at the nearest tabulated angle
+/// less `r·|Δφ|`. Built only when both bodies are rectangles.
+#[derive(Debug, Clone)]
+pub(crate) struct BodyGap {
+    phi0: f64,
+    step: f64,
+    lip: f64,
+    values: Vec<f64>,
+}
+
+/// Tabulated angles of [`BodyGap`].
+const BODY_GAP_BINS: usize = 512;
+
+impl BodyGap {
+    /// The table of `rig` (`None` unless both bodies are rectangles).
+    pub(crate) fn new(rig: &Rig) -> Option<BodyGap> {
+        if rig.body.corners(Pose::new(0.0, 0.0, 0.0)).is_none()
+            || rig.trailer.corners(Pose::new(0.0, 0.0, 0.0)).is_none()
+            || !(rig.phi_max.is_finite() && rig.phi_max > 0.0)
+        {
+            return None;
+        }
+        let t = &rig.trailer;
+        let lip = rig.robot.l_t() + t.reach().max(t.outer_radius() + t.center_offset().abs());
+        let phi0 = -rig.phi_max;
+        let step = 2.0 * rig.phi_max / (BODY_GAP_BINS - 1) as f64;
+        let values = (0..BODY_GAP_BINS)
+            .map(|i| {
+                let q = TrailerPose::new(0.0, 0.0, 0.0, phi0 + i as f64 * step);
+                rig.clearances_gap(&q)
+            })
+            .collect();
+        Some(BodyGap {
+            phi0,
+            step,
+            lip,
+            values,
+        })
+    }
+
+    /// A lower bound of the robot–trailer distance at joint angle `phi`
+    /// (`−∞` outside the tabulated range), within `r·step/2` (a few
+    /// millimetres) of the exact value.
+    pub(crate) fn lower_bound(&self, phi: f64) -> f64 {
+        let phi = wrap_angle(phi);
+        let x = (phi - self.phi0) / self.step;
+        if !(x >= -0.5 && x <= self.values.len() as f64 - 0.5) {
+            return f64::NEG_INFINITY;
+        }
+        let i = (x.round() as usize).min(self.values.len() - 1);
+        let d = (phi - (self.phi0 + i as f64 * self.step)).abs();
+        // An allowance for the rounding of the two evaluations.
+        self.values[i] - self.lip * d - 1e-9 * (1.0 + self.lip)
+    }
+}
+
+impl Rig {
+    /// The robot–trailer distance at `q` (the fourth of
+    /// [`Rig::clearances`]).
+    pub(crate) fn clearances_gap(&self, q: &TrailerPose) -> f64 {
+        let (pr, pt) = self.poses(q);
+        match (self.body.corners(pr), self.trailer.corners(pt)) {
             (Some(a), Some(b)) => {
                 if geom::polygons_overlap(&a, &b) {
                     0.0
@@ -94,7 +166,6 @@ impl Rig {
                 }
             }
             _ => f64::INFINITY,
-        };
-        [cr, ct, cj, cs]
+        }
     }
 }

@@ -36,28 +36,34 @@ pub enum Stage {
 /// finds a path wins: Hybrid A* capped at [`HYBRID_AUTO_FACTOR`] /
 /// [`HYBRID_AUTO_DIVISOR`] expansions per planar cell of its first level
 /// (its first analytic expansion is the quick exact steering from the
-/// start), RRT-Connect capped at 4,000 iterations, Laumond's scheme within
-/// a budget of steering calls per metre of guide, direct steering only
-/// where the grid distance is near the straight one, the lattice, and
-/// last Hybrid A* without the cap (every level may close all its states),
-/// so that `auto` either finds a path or proves that none exists at the
-/// search's finest resolution ([`Error::NoPathAtResolution`], reported
-/// as `auto`'s answer whenever either run of Hybrid A* proved it; the
-/// second run is skipped when the first already did). On the
-/// families (`crates/scenarios/RESULTS.md`) Hybrid A*'s paths were the
-/// cheapest (worst 1.53 × the best against RRT-Connect's 4.01 and
-/// Laumond's 2.28) but half its successes needed more than ≈ 600 closed
-/// states, while RRT-Connect found a first path most often (92–100 % in
-/// five families); a failed direct steering call costs up to a second, so
-/// it comes late. Every budget is a count of work: the cascade takes the
-/// same branch on any machine and under any load.
+/// start), RRT-Connect capped at 4,000 iterations, Hybrid A* without the
+/// cap (every level may close all its states: it finds a path, proves
+/// that none exists at its finest resolution, or meets the time limit),
+/// and, after such a proof only (a path may exist at another
+/// resolution), the lattice, Laumond's scheme within a budget of steering
+/// calls per metre of guide, and direct steering only where the grid
+/// distance is near the straight one. When no stage finds a path the proof is `auto`'s answer
+/// ([`Error::NoPathAtResolution`]; the second run of Hybrid A* is skipped
+/// when the first already proved it). On the families
+/// (`crates/scenarios/RESULTS.md`) Hybrid A*'s paths were the cheapest
+/// (worst 1.53 × the best against RRT-Connect's 4.01 and Laumond's 2.28)
+/// but half its successes needed more than ≈ 600 closed states, while
+/// RRT-Connect found a first path most often (92–100 % in five
+/// families); Laumond's scheme and the lattice found 2 of 105 first
+/// paths when they came before the uncapped search, and on the corridor
+/// problems without a path they took most of the time limit before it
+/// (the lattice found one of the two, where Hybrid A* proves no path at
+/// its 0.2 m; so it comes first after the proof). A failed direct
+/// steering call costs up to a second. Every budget is a
+/// count of work: the cascade takes the same branch on any machine and
+/// under any load.
 pub const AUTO_STAGES: [Stage; 6] = [
     Stage::HybridAStar,
     Stage::RrtConnect,
+    Stage::HybridAStar,
+    Stage::Lattice,
     Stage::Laumond,
     Stage::DirectSteering,
-    Stage::Lattice,
-    Stage::HybridAStar,
 ];
 
 /// Expansions per [`HYBRID_AUTO_DIVISOR`] planar cells of its first level

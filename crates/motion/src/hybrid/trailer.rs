@@ -150,7 +150,8 @@ pub(crate) fn search(
     let step = (1.5 * h).max(0.5);
     let gear_cost = opt.cusp_penalty + step;
     let prims = primitives();
-    let reach = (within(&rig.body), within(&rig.trailer));
+    let reach = (Cover::of(&rig.body), Cover::of(&rig.trailer));
+    let reach = &reach;
     let gap = BodyGap::new(&rig);
     let map = DistanceMap::new(
         world,
@@ -386,24 +387,89 @@ pub(crate) fn plan(
     })
 }
 
+/// Disks covering a body: centres on its axis at `offsets` (metres ahead
+/// of its frame), each of radius `r`. A rectangle `ℓ × w` is cut across
+/// its axis into `k = ⌈2ℓ/w⌉` (at most [`COVER_MAX`]) slabs of length
+/// `s = ℓ/k`; each slab lies in the disk of radius `√((s/2)² + (w/2)²)`
+/// about its centre (`r` exceeds `w/2` by at most 12 %). A disk body is
+/// its own cover.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Cover {
+    offsets: [f64; COVER_MAX],
+    n: usize,
+    r: f64,
+}
+
+/// Most disks of a [`Cover`].
+const COVER_MAX: usize = 16;
+
+impl Cover {
+    fn of(f: &hitch_world::Footprint) -> Cover {
+        let mut offsets = [0.0; COVER_MAX];
+        match *f {
+            hitch_world::Footprint::Rectangle {
+                length,
+                width,
+                rear_overhang,
+            } => {
+                let k = if width > 0.0 {
+                    ((2.0 * length / width).ceil() as usize).clamp(1, COVER_MAX)
+                } else {
+                    COVER_MAX
+                };
+                let s = length / k as f64;
+                for (i, o) in offsets.iter_mut().take(k).enumerate() {
+                    *o = -rear_overhang + (i as f64 + 0.5) * s;
+                }
+                Cover {
+                    offsets,
+                    n: k,
+                    // An allowance for the rounding of the centres.
+                    r: (0.5 * s).hypot(0.5 * width) * (1.0 + 1e-12) + 1e-12,
+                }
+            }
+            hitch_world::Footprint::Disk { .. } => Cover {
+                offsets,
+                n: 1,
+                r: within(f),
+            },
+        }
+    }
+
+    /// A lower bound of the body's clearance at `pose` from the map's
+    /// bound at each disk's centre; `None` as soon as one falls below
+    /// `floor`.
+    fn bound(&self, map: &DistanceMap, pose: hitch_car::Pose, floor: f64) -> Option<f64> {
+        let (sn, cs) = pose.theta.sin_cos();
+        let mut c = f64::INFINITY;
+        for &o in &self.offsets[..self.n] {
+            let v = map.clearance_bound([pose.x + o * cs, pose.y + o * sn]) - self.r;
+            if !(v >= floor) {
+                return None;
+            }
+            c = c.min(v);
+        }
+        Some(c)
+    }
+}
+
 /// A lower bound of a body's clearance at `pose`, exact where it matters:
-/// the map's bound at the body's frame less `reach` (every point of the
-/// body is within `reach` of its frame) when that keeps the margin; else,
-/// in a world of many obstacles ([`World::prefers_field`]), the distance
-/// field's bound ([`World::clearance_lower_bound`], a few dozen look-ups
-/// whatever the number of obstacles) when that keeps it; else the exact
-/// clearance. So the answer is `≥ margin` exactly when the exact
-/// clearance is, and the cost per pose does not grow with the map.
+/// the map's bound over the body's disk cover ([`Cover`]: every point of
+/// the body is within `r` of a disk's centre) when that keeps the margin;
+/// else, in a world of many obstacles ([`World::prefers_field`]), the
+/// distance field's bound ([`World::clearance_lower_bound`], a few dozen
+/// look-ups whatever the number of obstacles) when that keeps it; else
+/// the exact clearance. So the answer is `≥ margin` exactly when the
+/// exact clearance is, and the cost per pose does not grow with the map.
 fn body_clearance(
     world: &World,
     map: &DistanceMap,
     body: &hitch_world::Footprint,
-    reach: f64,
+    cover: &Cover,
     pose: hitch_car::Pose,
     margin: f64,
 ) -> f64 {
-    let c = map.clearance_bound([pose.x, pose.y]) - reach;
-    if c >= margin {
+    if let Some(c) = cover.bound(map, pose, margin) {
         return c;
     }
     if world.prefers_field() {
@@ -428,7 +494,7 @@ fn fast_clearances(
     rig: &Rig,
     map: &DistanceMap,
     gap: Option<&BodyGap>,
-    reach: (f64, f64),
+    reach: &(Cover, Cover),
     q: &TrailerPose,
     margin: f64,
 ) -> [f64; 4] {
@@ -446,11 +512,11 @@ fn fast_clearances(
         return [0.0, 0.0, cj, cs];
     }
     let (pr, pt) = rig.poses(q);
-    let cr = body_clearance(world, map, &rig.body, reach.0, pr, margin);
+    let cr = body_clearance(world, map, &rig.body, &reach.0, pr, margin);
     if !(cr >= margin) {
         return [cr, 0.0, cj, cs];
     }
-    let ct = body_clearance(world, map, &rig.trailer, reach.1, pt, margin);
+    let ct = body_clearance(world, map, &rig.trailer, &reach.1, pt, margin);
     [cr, ct, cj, cs]
 }
 
@@ -494,7 +560,7 @@ fn fast_walk(
     let (rig, margin) = (fast.rig, fast.margin);
     let (k_r, k_t, k_phi) = rig.speed_bounds();
     let ks = [k_r, k_t, k_phi, k_r + k_t];
-    let reach = (within(&rig.body), within(&rig.trailer));
+    let reach = &(Cover::of(&rig.body), Cover::of(&rig.trailer));
     let bad = |c: &[f64; 4]| c.iter().any(|v| v.is_nan() || *v < margin);
     // The time over which a sample's clearances keep half the margin.
     let ball = |c: &[f64; 4]| {
@@ -529,6 +595,98 @@ fn fast_walk(
         );
         if bad(&c) {
             return false;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hitch_core::Rng;
+
+    fn rig_of(file: &str) -> (hitch_world::Scenario, Rig) {
+        let sc = hitch_world::Scenario::from_file(format!("../../scenarios/families/{file}"))
+            .expect("a committed scenario");
+        let rig = Rig::of(&sc.vehicle).expect("a vehicle").expect("a trailer");
+        (sc, rig)
+    }
+
+    /// The disk cover's bound never exceeds the exact clearance of the
+    /// body (hitch-world's), at random poses of both bodies in a corridor
+    /// and a clutter world, and is tight to within the cover's and the
+    /// map's slack where the body is clear.
+    #[test]
+    fn cover_bound_is_below_the_exact_clearance() {
+        for file in [
+            "corridor/corridor-005-trailer-turnaround.toml",
+            "clutter/clutter-023-trailer-clutter.toml",
+        ] {
+            let (sc, rig) = rig_of(file);
+            let world = &sc.world;
+            let b = world.bounds();
+            let h = 0.2;
+            let map = DistanceMap::new(world, [b[0] + 1.0, b[1] + 1.0], 0.1, h, 0.02);
+            let mut rng = Rng::new(5);
+            let (mut bounded, mut clear) = (0, 0);
+            for body in [rig.body, rig.trailer] {
+                let cover = Cover::of(&body);
+                for _ in 0..3000 {
+                    let pose = hitch_car::Pose::new(
+                        rng.uniform(b[0], b[2]),
+                        rng.uniform(b[1], b[3]),
+                        rng.uniform(-3.2, 3.2),
+                    );
+                    let exact = world.clearance(&body, pose);
+                    let c = cover.bound(&map, pose, f64::NEG_INFINITY);
+                    let c = c.expect("no floor: always a bound");
+                    assert!(c <= exact + 1e-12, "{file}: bound {c} > exact {exact}");
+                    if exact >= 0.4 {
+                        clear += 1;
+                        if c >= 0.02 {
+                            bounded += 1;
+                        }
+                    }
+                }
+            }
+            // Where a body keeps 0.4 m, the bound keeps the margin mostly.
+            assert!(
+                2 * bounded >= clear && clear > 50,
+                "{file}: the bound keeps the margin at {bounded} of {clear} clear poses"
+            );
+        }
+    }
+
+    /// The robot–trailer distance table's bound never exceeds the exact
+    /// distance of the two bodies' polygons (at random full poses, the
+    /// table being built at the origin) and is within its Lipschitz slack
+    /// (`r·step/2`, under 3 cm for these rigs) of it.
+    #[test]
+    fn body_gap_is_a_tight_lower_bound() {
+        for file in [
+            "corridor/corridor-005-trailer-turnaround.toml",
+            "clutter/clutter-023-trailer-clutter.toml",
+            "dock/dock-001-trailer-side.toml",
+        ] {
+            let (_, rig) = rig_of(file);
+            let gap = BodyGap::new(&rig).expect("rectangles");
+            let mut rng = Rng::new(9);
+            for _ in 0..2000 {
+                let q = TrailerPose::new(
+                    rng.uniform(-50.0, 50.0),
+                    rng.uniform(-50.0, 50.0),
+                    rng.uniform(-7.0, 7.0),
+                    rng.uniform(-rig.phi_max, rig.phi_max),
+                );
+                let exact = rig.clearances_gap(&q);
+                let c = gap.lower_bound(q.phi);
+                assert!(c <= exact + 1e-12, "{file}: {c} > {exact} at {q:?}");
+                assert!(c >= exact - 0.03, "{file}: {c} far below {exact} at {q:?}");
+            }
+            assert_eq!(
+                gap.lower_bound(rig.phi_max + 0.1),
+                f64::NEG_INFINITY,
+                "outside the table: no bound"
+            );
         }
     }
 }

@@ -137,8 +137,8 @@ impl BodyGap {
     }
 
     /// A lower bound of the robot–trailer distance at joint angle `phi`
-    /// (`−∞` outside the tabulated range), within `r·step/2` (a few
-    /// millimetres) of the exact value.
+    /// (`−∞` outside the tabulated range), within `r·step/2` of the exact
+    /// value (`step = 2φ_max/511`: 1–2 cm for a 3–5 m trailer).
     pub(crate) fn lower_bound(&self, phi: f64) -> f64 {
         let phi = wrap_angle(phi);
         let x = (phi - self.phi0) / self.step;

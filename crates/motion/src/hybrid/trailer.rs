@@ -444,7 +444,7 @@ impl Cover {
         let mut c = f64::INFINITY;
         for &o in &self.offsets[..self.n] {
             let v = map.clearance_bound([pose.x + o * cs, pose.y + o * sn]) - self.r;
-            if !(v >= floor) {
+            if v.is_nan() || v < floor {
                 return None;
             }
             c = c.min(v);
@@ -501,19 +501,19 @@ fn fast_clearances(
     // The cheap ones first; once one is below the margin the pose is
     // refused whatever the others, which are not evaluated (0).
     let cj = rig.phi_max - wrap_angle(q.phi).abs();
-    if !(cj >= margin) {
+    if cj.is_nan() || cj < margin {
         return [0.0, 0.0, cj, 0.0];
     }
     let cs = match gap.map(|g| g.lower_bound(q.phi)) {
         Some(c) if c >= margin => c,
         _ => rig.clearances_gap(q),
     };
-    if !(cs >= margin) {
+    if cs.is_nan() || cs < margin {
         return [0.0, 0.0, cj, cs];
     }
     let (pr, pt) = rig.poses(q);
     let cr = body_clearance(world, map, &rig.body, &reach.0, pr, margin);
-    if !(cr >= margin) {
+    if cr.is_nan() || cr < margin {
         return [cr, 0.0, cj, cs];
     }
     let ct = body_clearance(world, map, &rig.trailer, &reach.1, pt, margin);
@@ -682,9 +682,9 @@ mod tests {
                 assert!(c <= exact + 1e-12, "{file}: {c} > {exact} at {q:?}");
                 assert!(c >= exact - 0.03, "{file}: {c} far below {exact} at {q:?}");
             }
-            assert_eq!(
-                gap.lower_bound(rig.phi_max + 0.1),
-                f64::NEG_INFINITY,
+            let outside = gap.lower_bound(rig.phi_max + 0.1);
+            assert!(
+                outside.is_infinite() && outside < 0.0,
                 "outside the table: no bound"
             );
         }

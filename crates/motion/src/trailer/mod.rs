@@ -14,7 +14,8 @@
 //! expansions per [`HYBRID_AUTO_DIVISOR`] planar cells of its first
 //! level), else 3 (capped at 4,000 iterations), else Hybrid A* without
 //! the cap (a path, a proof that none exists at its finest resolution, or
-//! the time limit), else 4, else 1 (each kind of guide given
+//! the time limit), else 4 (after a proof, at most as many expansions as
+//! it closed states), else 1 (each kind of guide given
 //! `LAUMOND_CALLS_PER_METRE` = 30 steering calls per metre of its first
 //! guide, at least 10 m), else 2, then 5 (the first that finds a
 //! path). When none does, a proof from either run of Hybrid A* that no
@@ -427,7 +428,13 @@ fn plan_trailer_with(
             Stage::Laumond => stages::laumond(&mut cx, start, goal, alone)?,
             Stage::DirectSteering => stages::direct(&mut cx, start, goal),
             Stage::RrtConnect => stages::rrt_connect(&mut cx, start, goal, alone, &mut expansions)?,
-            Stage::Lattice => match stages::lattice(&mut cx, start, goal, &mut expansions) {
+            Stage::Lattice => match stages::lattice(&mut cx, start, goal, &mut expansions, {
+                // `auto`, after a proof: as many expansions as it closed.
+                match &proof {
+                    Some(Error::NoPathAtResolution { closed, .. }) if !alone => *closed,
+                    _ => usize::MAX,
+                }
+            }) {
                 Ok(f) => Some(f),
                 Err(e) if !alone => {
                     failure = Some(e);

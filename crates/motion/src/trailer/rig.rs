@@ -142,7 +142,7 @@ impl BodyGap {
     pub(crate) fn lower_bound(&self, phi: f64) -> f64 {
         let phi = wrap_angle(phi);
         let x = (phi - self.phi0) / self.step;
-        if !(x >= -0.5 && x <= self.values.len() as f64 - 0.5) {
+        if x.is_nan() || x < -0.5 || x > self.values.len() as f64 - 0.5 {
             return f64::NEG_INFINITY;
         }
         let i = (x.round() as usize).min(self.values.len() - 1);

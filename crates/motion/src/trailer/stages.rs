@@ -40,9 +40,11 @@ pub enum Stage {
 /// cap (every level may close all its states: it finds a path, proves
 /// that none exists at its finest resolution, or meets the time limit),
 /// and, after such a proof only (a path may exist at another
-/// resolution), the lattice, Laumond's scheme within a budget of steering
-/// calls per metre of guide, and direct steering only where the grid
-/// distance is near the straight one. When no stage finds a path the proof is `auto`'s answer
+/// resolution), the lattice (at most as many expansions as the proof
+/// closed states: the answer costs at most about twice the proof),
+/// Laumond's scheme within a budget of steering calls per metre of
+/// guide, and direct steering only where the grid distance is near the
+/// straight one. When no stage finds a path the proof is `auto`'s answer
 /// ([`Error::NoPathAtResolution`]; the second run of Hybrid A* is skipped
 /// when the first already proved it). On the families
 /// (`crates/scenarios/RESULTS.md`) Hybrid A*'s paths were the cheapest
@@ -185,14 +187,18 @@ pub(crate) fn rrt_connect(
 }
 
 /// The bidirectional primitive lattice, then the goal repair; its
-/// failure ends the query. `expansions` counts on from what it holds.
+/// failure ends the query. `expansions` counts on from what it holds;
+/// the lattice expands at most `budget` nodes (capped at
+/// [`MAX_EXPANSIONS`]).
 pub(crate) fn lattice(
     cx: &mut Ctx,
     start: TrailerPose,
     goal: TrailerPose,
     expansions: &mut usize,
+    budget: usize,
 ) -> Result<First, Error> {
-    let groups = search(cx, start, goal, expansions, MAX_EXPANSIONS, 2.0)?;
+    let max = expansions.saturating_add(budget.min(MAX_EXPANSIONS));
+    let groups = search(cx, start, goal, expansions, max, 2.0)?;
     let (m, c) = calls_of_groups(&cx.rig, start, goal, groups)?;
     let (m, c) = close_goal_error(cx, start, goal, m, c)?;
     Ok((

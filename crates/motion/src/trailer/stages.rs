@@ -41,7 +41,7 @@ pub enum Stage {
 /// that none exists at its finest resolution, or meets the time limit),
 /// and, after such a proof only (a path may exist at another
 /// resolution), the lattice (at most as many expansions as the proof
-/// closed states: the answer costs at most about twice the proof),
+/// closed states: a count scaled to the problem),
 /// Laumond's scheme within a budget of steering calls per metre of
 /// guide, and direct steering only where the grid distance is near the
 /// straight one. When no stage finds a path the proof is `auto`'s answer

@@ -8,11 +8,12 @@ use super::{Outcome, Resolution};
 use crate::error::Error;
 use crate::open::OpenList;
 use crate::options::Options;
+use crate::trailer::rig::BodyGap;
 use crate::trailer::steer::quick_steer;
 use crate::trailer::{Motion, Rig, primitive_pose};
 use hitch_core::Deadline;
 use hitch_trailer::{TrailerPose, wrap_angle};
-use hitch_world::{World, geom};
+use hitch_world::World;
 
 /// Heading bins of the trailer search (5°).
 pub(crate) const HEADINGS: usize = 72;
@@ -61,6 +62,9 @@ struct Node {
     parent: u32,
     prim: u8,
     closed: bool,
+    /// The clearances at `q` ([`fast_clearances`]), where the walks of
+    /// its primitives start.
+    clear: [f64; 4],
 }
 
 /// The primitives `u = (±cos a, sin a)`, `a ∈ {0, ±0.3, ±0.6}`.
@@ -146,7 +150,9 @@ pub(crate) fn search(
     let step = (1.5 * h).max(0.5);
     let gear_cost = opt.cusp_penalty + step;
     let prims = primitives();
-    let reach = (within(&rig.body), within(&rig.trailer));
+    let reach = (Cover::of(&rig.body), Cover::of(&rig.trailer));
+    let reach = &reach;
+    let gap = BodyGap::new(&rig);
     let map = DistanceMap::new(
         world,
         [goal.x, goal.y],
@@ -186,6 +192,7 @@ pub(crate) fn search(
         parent: u32::MAX,
         prim: u8::MAX,
         closed: false,
+        clear: fast_clearances(world, &rig, &map, gap.as_ref(), reach, &start, opt.margin),
     }];
     let mut cells: HashMap<i64, u32> = HashMap::new();
     cells.insert(key(&start), 0);
@@ -309,12 +316,19 @@ pub(crate) fn search(
             if rig.phi_max - wrap_angle(q1.phi).abs() < opt.margin {
                 continue;
             }
-            let end = fast_clearances(world, &rig, &map, reach, &q1, opt.margin);
+            let end = fast_clearances(world, &rig, &map, gap.as_ref(), reach, &q1, opt.margin);
             if end.iter().any(|c| c.is_nan() || *c < opt.margin) {
                 continue;
             }
             let walk = |t| primitive_pose(&rig.robot, &q, u1, u2, t);
-            if !fast_walk(world, &rig, &map, opt.margin, step, tq.deadline, walk, end) {
+            let fast = Fast {
+                world,
+                rig: &rig,
+                map: &map,
+                gap: gap.as_ref(),
+                margin: opt.margin,
+            };
+            if !fast_walk(&fast, step, tq.deadline, walk, nodes[ni].clear, end) {
                 continue;
             }
             let idx = nodes.len() as u32;
@@ -324,6 +338,7 @@ pub(crate) fn search(
                 parent: ni as u32,
                 prim: pi as u8,
                 closed: false,
+                clear: end,
             });
             cells.insert(k1, idx);
             open.push(g1 + WEIGHT * h1, idx as usize);
@@ -372,24 +387,89 @@ pub(crate) fn plan(
     })
 }
 
+/// Disks covering a body: centres on its axis at `offsets` (metres ahead
+/// of its frame), each of radius `r`. A rectangle `ℓ × w` is cut across
+/// its axis into `k = ⌈2ℓ/w⌉` (at most [`COVER_MAX`]) slabs of length
+/// `s = ℓ/k`; each slab lies in the disk of radius `√((s/2)² + (w/2)²)`
+/// about its centre (`r` exceeds `w/2` by at most 12 %). A disk body is
+/// its own cover.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Cover {
+    offsets: [f64; COVER_MAX],
+    n: usize,
+    r: f64,
+}
+
+/// Most disks of a [`Cover`].
+const COVER_MAX: usize = 16;
+
+impl Cover {
+    fn of(f: &hitch_world::Footprint) -> Cover {
+        let mut offsets = [0.0; COVER_MAX];
+        match *f {
+            hitch_world::Footprint::Rectangle {
+                length,
+                width,
+                rear_overhang,
+            } => {
+                let k = if width > 0.0 {
+                    ((2.0 * length / width).ceil() as usize).clamp(1, COVER_MAX)
+                } else {
+                    COVER_MAX
+                };
+                let s = length / k as f64;
+                for (i, o) in offsets.iter_mut().take(k).enumerate() {
+                    *o = -rear_overhang + (i as f64 + 0.5) * s;
+                }
+                Cover {
+                    offsets,
+                    n: k,
+                    // An allowance for the rounding of the centres.
+                    r: (0.5 * s).hypot(0.5 * width) * (1.0 + 1e-12) + 1e-12,
+                }
+            }
+            hitch_world::Footprint::Disk { .. } => Cover {
+                offsets,
+                n: 1,
+                r: within(f),
+            },
+        }
+    }
+
+    /// A lower bound of the body's clearance at `pose` from the map's
+    /// bound at each disk's centre; `None` as soon as one falls below
+    /// `floor`.
+    fn bound(&self, map: &DistanceMap, pose: hitch_car::Pose, floor: f64) -> Option<f64> {
+        let (sn, cs) = pose.theta.sin_cos();
+        let mut c = f64::INFINITY;
+        for &o in &self.offsets[..self.n] {
+            let v = map.clearance_bound([pose.x + o * cs, pose.y + o * sn]) - self.r;
+            if v.is_nan() || v < floor {
+                return None;
+            }
+            c = c.min(v);
+        }
+        Some(c)
+    }
+}
+
 /// A lower bound of a body's clearance at `pose`, exact where it matters:
-/// the map's bound at the body's frame less `reach` (every point of the
-/// body is within `reach` of its frame) when that keeps the margin; else,
-/// in a world of many obstacles ([`World::prefers_field`]), the distance
-/// field's bound ([`World::clearance_lower_bound`], a few dozen look-ups
-/// whatever the number of obstacles) when that keeps it; else the exact
-/// clearance. So the answer is `≥ margin` exactly when the exact
-/// clearance is, and the cost per pose does not grow with the map.
+/// the map's bound over the body's disk cover ([`Cover`]: every point of
+/// the body is within `r` of a disk's centre) when that keeps the margin;
+/// else, in a world of many obstacles ([`World::prefers_field`]), the
+/// distance field's bound ([`World::clearance_lower_bound`], a few dozen
+/// look-ups whatever the number of obstacles) when that keeps it; else
+/// the exact clearance. So the answer is `≥ margin` exactly when the
+/// exact clearance is, and the cost per pose does not grow with the map.
 fn body_clearance(
     world: &World,
     map: &DistanceMap,
     body: &hitch_world::Footprint,
-    reach: f64,
+    cover: &Cover,
     pose: hitch_car::Pose,
     margin: f64,
 ) -> f64 {
-    let c = map.clearance_bound([pose.x, pose.y]) - reach;
-    if c >= margin {
+    if let Some(c) = cover.bound(map, pose, margin) {
         return c;
     }
     if world.prefers_field() {
@@ -403,30 +483,50 @@ fn body_clearance(
 
 /// The clearances of [`Rig::clearances`] at `q` with each body's world
 /// clearance from [`body_clearance`]: every value is `≥ margin` exactly
-/// when the exact one is.
+/// when the exact one is. The robot–trailer distance likewise comes from
+/// `gap`'s table ([`BodyGap`], a function of `φ` alone) when that keeps
+/// the margin, else it is exact. The joint limit and that distance are
+/// evaluated first, then the robot's body, then the trailer's; once one
+/// is below the margin the rest are 0 (not evaluated: every caller
+/// refuses a pose with any value below the margin).
 fn fast_clearances(
     world: &World,
     rig: &Rig,
     map: &DistanceMap,
-    reach: (f64, f64),
+    gap: Option<&BodyGap>,
+    reach: &(Cover, Cover),
     q: &TrailerPose,
     margin: f64,
 ) -> [f64; 4] {
-    let (pr, pt) = rig.poses(q);
-    let cr = body_clearance(world, map, &rig.body, reach.0, pr, margin);
-    let ct = body_clearance(world, map, &rig.trailer, reach.1, pt, margin);
+    // The cheap ones first; once one is below the margin the pose is
+    // refused whatever the others, which are not evaluated (0).
     let cj = rig.phi_max - wrap_angle(q.phi).abs();
-    let cs = match (rig.body.corners(pr), rig.trailer.corners(pt)) {
-        (Some(a), Some(b)) => {
-            if geom::polygons_overlap(&a, &b) {
-                0.0
-            } else {
-                geom::polygon_distance(&a, &b)
-            }
-        }
-        _ => f64::INFINITY,
+    if cj.is_nan() || cj < margin {
+        return [0.0, 0.0, cj, 0.0];
+    }
+    let cs = match gap.map(|g| g.lower_bound(q.phi)) {
+        Some(c) if c >= margin => c,
+        _ => rig.clearances_gap(q),
     };
+    if cs.is_nan() || cs < margin {
+        return [0.0, 0.0, cj, cs];
+    }
+    let (pr, pt) = rig.poses(q);
+    let cr = body_clearance(world, map, &rig.body, &reach.0, pr, margin);
+    if cr.is_nan() || cr < margin {
+        return [cr, 0.0, cj, cs];
+    }
+    let ct = body_clearance(world, map, &rig.trailer, &reach.1, pt, margin);
     [cr, ct, cj, cs]
+}
+
+/// What [`fast_walk`] evaluates clearances with.
+struct Fast<'a> {
+    world: &'a World,
+    rig: &'a Rig,
+    map: &'a DistanceMap,
+    gap: Option<&'a BodyGap>,
+    margin: f64,
 }
 
 /// Every point of a body is within `outer + |d|` of its frame (a disk's
@@ -439,50 +539,154 @@ fn within(f: &hitch_world::Footprint) -> f64 {
 /// primitive of unit speed (the same steps `δ = min (c − m/2)/K`, the same
 /// rejection of a sample with a clearance `< m`), with each body's world
 /// clearance from [`body_clearance`] (a lower bound, exact where it is
-/// below the margin); `end` holds the clearances at `t = duration`,
-/// already evaluated by the caller. The joint limit and the robot–trailer
-/// distance are evaluated exactly. A lower bound only shortens the steps
+/// below the margin); `start` and `end` hold the clearances at `t = 0`
+/// (the expanded node's, evaluated once when it was reached) and at
+/// `t = duration`, already evaluated by the caller. A sample's clearances
+/// keep every pose within `δ` of it, before or after, at half the margin,
+/// so the walk goes forward from the start until its steps reach the
+/// end's `δ`. The joint limit is exact; the robot–trailer distance comes
+/// from [`BodyGap`] where that keeps the margin. A lower bound only shortens the steps
 /// (the final path is certified again by [`crate::trailer::check_motion`]).
 /// Past `deadline` the walk refuses (the search then reports the time
 /// limit).
-#[allow(clippy::too_many_arguments)]
 fn fast_walk(
-    world: &World,
-    rig: &Rig,
-    map: &DistanceMap,
-    margin: f64,
+    fast: &Fast,
     duration: f64,
     deadline: Deadline,
     pose_at: impl Fn(f64) -> TrailerPose,
+    start: [f64; 4],
     end: [f64; 4],
 ) -> bool {
+    let (rig, margin) = (fast.rig, fast.margin);
     let (k_r, k_t, k_phi) = rig.speed_bounds();
     let ks = [k_r, k_t, k_phi, k_r + k_t];
-    let reach = (within(&rig.body), within(&rig.trailer));
-    let mut t = 0.0;
+    let reach = &(Cover::of(&rig.body), Cover::of(&rig.trailer));
+    let bad = |c: &[f64; 4]| c.iter().any(|v| v.is_nan() || *v < margin);
+    // The time over which a sample's clearances keep half the margin.
+    let ball = |c: &[f64; 4]| {
+        c.iter().zip(ks).fold(f64::INFINITY, |d, (ci, ki)| {
+            d.min((ci - 0.5 * margin) / ki * (1.0 - 1e-9))
+        })
+    };
+    if bad(&start) || bad(&end) {
+        return false;
+    }
+    // The end's ball covers `[duration − ball(end), duration]`: the walk
+    // from the start stops where its balls reach that.
+    let covered = duration - ball(&end);
+    let (mut t, mut c) = (0.0, start);
     loop {
+        let delta = ball(&c);
+        if t + delta >= covered {
+            return true;
+        }
+        t += delta;
         if deadline.expired() {
             return false;
         }
-        let c = if t >= duration {
-            end
-        } else {
-            fast_clearances(world, rig, map, reach, &pose_at(t), margin)
-        };
-        if c.iter().any(|v| v.is_nan() || *v < margin) {
+        c = fast_clearances(
+            fast.world,
+            rig,
+            fast.map,
+            fast.gap,
+            reach,
+            &pose_at(t),
+            margin,
+        );
+        if bad(&c) {
             return false;
         }
-        if t >= duration {
-            return true;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hitch_core::Rng;
+
+    fn rig_of(file: &str) -> (hitch_world::Scenario, Rig) {
+        let sc = hitch_world::Scenario::from_file(format!("../../scenarios/families/{file}"))
+            .expect("a committed scenario");
+        let rig = Rig::of(&sc.vehicle).expect("a vehicle").expect("a trailer");
+        (sc, rig)
+    }
+
+    /// The disk cover's bound never exceeds the exact clearance of the
+    /// body (hitch-world's), at random poses of both bodies in a corridor
+    /// and a clutter world, and is tight to within the cover's and the
+    /// map's slack where the body is clear.
+    #[test]
+    fn cover_bound_is_below_the_exact_clearance() {
+        for file in [
+            "corridor/corridor-005-trailer-turnaround.toml",
+            "clutter/clutter-023-trailer-clutter.toml",
+        ] {
+            let (sc, rig) = rig_of(file);
+            let world = &sc.world;
+            let b = world.bounds();
+            let h = 0.2;
+            let map = DistanceMap::new(world, [b[0] + 1.0, b[1] + 1.0], 0.1, h, 0.02);
+            let mut rng = Rng::new(5);
+            let (mut bounded, mut clear) = (0, 0);
+            for body in [rig.body, rig.trailer] {
+                let cover = Cover::of(&body);
+                for _ in 0..3000 {
+                    let pose = hitch_car::Pose::new(
+                        rng.uniform(b[0], b[2]),
+                        rng.uniform(b[1], b[3]),
+                        rng.uniform(-3.2, 3.2),
+                    );
+                    let exact = world.clearance(&body, pose);
+                    let c = cover.bound(&map, pose, f64::NEG_INFINITY);
+                    let c = c.expect("no floor: always a bound");
+                    assert!(c <= exact + 1e-12, "{file}: bound {c} > exact {exact}");
+                    if exact >= 0.4 {
+                        clear += 1;
+                        if c >= 0.02 {
+                            bounded += 1;
+                        }
+                    }
+                }
+            }
+            // Where a body keeps 0.4 m, the bound keeps the margin mostly.
+            assert!(
+                2 * bounded >= clear && clear > 50,
+                "{file}: the bound keeps the margin at {bounded} of {clear} clear poses"
+            );
         }
-        let mut delta = duration - t;
-        for (ci, ki) in c.iter().zip(ks) {
-            delta = delta.min((ci - 0.5 * margin) / ki * (1.0 - 1e-9));
+    }
+
+    /// The robot–trailer distance table's bound never exceeds the exact
+    /// distance of the two bodies' polygons (at random full poses, the
+    /// table being built at the origin) and is within its Lipschitz slack
+    /// (`r·step/2`, under 3 cm for these rigs) of it.
+    #[test]
+    fn body_gap_is_a_tight_lower_bound() {
+        for file in [
+            "corridor/corridor-005-trailer-turnaround.toml",
+            "clutter/clutter-023-trailer-clutter.toml",
+            "dock/dock-001-trailer-side.toml",
+        ] {
+            let (_, rig) = rig_of(file);
+            let gap = BodyGap::new(&rig).expect("rectangles");
+            let mut rng = Rng::new(9);
+            for _ in 0..2000 {
+                let q = TrailerPose::new(
+                    rng.uniform(-50.0, 50.0),
+                    rng.uniform(-50.0, 50.0),
+                    rng.uniform(-7.0, 7.0),
+                    rng.uniform(-rig.phi_max, rig.phi_max),
+                );
+                let exact = rig.clearances_gap(&q);
+                let c = gap.lower_bound(q.phi);
+                assert!(c <= exact + 1e-12, "{file}: {c} > {exact} at {q:?}");
+                assert!(c >= exact - 0.03, "{file}: {c} far below {exact} at {q:?}");
+            }
+            let outside = gap.lower_bound(rig.phi_max + 0.1);
+            assert!(
+                outside.is_infinite() && outside < 0.0,
+                "outside the table: no bound"
+            );
         }
-        t = if duration - t - delta <= 1e-12 * (1.0 + duration) {
-            duration
-        } else {
-            t + delta
-        };
     }
 }

@@ -58,7 +58,11 @@ pub enum PlannerError {
     },
     /// The caller's deadline passed before the planner reached the goal:
     /// exact steering ([`crate::exact::RefineOptions::deadline`], checked
-    /// between Levenberg–Marquardt iterations and between starts), the
+    /// between Levenberg–Marquardt iterations and between starts, and
+    /// inside every integration of a chain: every
+    /// [`crate::prec::RK4_DEADLINE_CHECK_STEPS`] RK4 steps and every
+    /// [`hitch_trailer::prec::DEADLINE_CHECK_STEPS`] steps of the adaptive
+    /// simulator), the
     /// improved iteration (between rounds) or the optimal refinement
     /// (between its stages).
     #[error("time limit reached before the goal (best end error so far {best_error:e})")]
@@ -67,10 +71,26 @@ pub enum PlannerError {
         /// angles mod 2π; the RK4 model's in the first phase).
         best_error: f64,
     },
-    /// The trailer layer failed (invalid robot, simulation failure).
+    /// The trailer layer failed (invalid robot, simulation failure). Its
+    /// [`TrailerError::TimeLimit`] (a simulation stopped by the deadline)
+    /// becomes [`PlannerError::TimeLimit`] instead.
     #[error("trailer: {0}")]
-    Trailer(#[from] TrailerError),
+    Trailer(TrailerError),
     /// The Engel solver failed.
     #[error("engel: {0}")]
     Engel(#[from] EngelError),
+}
+
+impl From<TrailerError> for PlannerError {
+    /// [`PlannerError::Trailer`], except that a simulation stopped by the
+    /// caller's deadline is [`PlannerError::TimeLimit`] (with an unknown
+    /// best error, `+∞`, that the callers that know one fill in).
+    fn from(e: TrailerError) -> Self {
+        match e {
+            TrailerError::TimeLimit { .. } => PlannerError::TimeLimit {
+                best_error: f64::INFINITY,
+            },
+            e => PlannerError::Trailer(e),
+        }
+    }
 }

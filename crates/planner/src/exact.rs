@@ -91,7 +91,9 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 use crate::PlannerError;
-use crate::piece::{Piece, chain_end, piece_end, piece_sensitivity, pose_error, residual};
+use crate::piece::{
+    Piece, chain_end_until, piece_end_until, piece_sensitivity, pose_error, residual,
+};
 use crate::prec::{JAC_TOL, MAX_NEWTON_ITERATIONS, NEWTON_TOL, SIM_TOL};
 
 /// Outcome of a refinement.
@@ -140,11 +142,13 @@ fn with_params(p: &Piece, x: &[f64]) -> Piece {
     q
 }
 
-/// End pose and Jacobian (4 × 4n) of a chain.
+/// End pose and Jacobian (4 × 4n) of a chain; [`PlannerError::TimeLimit`]
+/// once `deadline` has passed (checked inside the integration).
 fn jacobian(
     robot: &TrailerRobot,
     start: TrailerPose,
     pieces: &[Piece],
+    deadline: Deadline,
 ) -> Result<(TrailerPose, DMatrix<f64>), PlannerError> {
     let n = pieces.len();
     let mut q = start;
@@ -162,7 +166,7 @@ fn jacobian(
             continue;
         }
         let (e, phi, s) = if FAST_JACOBIAN {
-            crate::fast::piece_sensitivity_rk4(robot, q, p)
+            crate::fast::piece_sensitivity_rk4(robot, q, p, deadline)?
         } else {
             piece_sensitivity(robot, q, p, JAC_TOL)?
         };
@@ -260,7 +264,7 @@ pub fn refine_with(
     let robust = !opts.plain;
     // Phase 1: the RK4 model.
     let fast_end = |p: &[Piece]| -> Result<TrailerPose, PlannerError> {
-        let e = crate::fast::chain_end_rk4(robot, start, p);
+        let e = crate::fast::chain_end_rk4(robot, start, p, deadline)?;
         if e.to_array().iter().all(|v| v.is_finite()) {
             Ok(e)
         } else {
@@ -273,7 +277,7 @@ pub fn refine_with(
     };
     // Phase 2a: the adaptive simulator at the cheaper NEWTON_SIM_TOL down
     // to 100 × NEWTON_TOL.
-    let mid_end = |p: &[Piece]| chain_end(robot, start, p, NEWTON_SIM_TOL);
+    let mid_end = |p: &[Piece]| chain_end_until(robot, start, p, NEWTON_SIM_TOL, deadline);
     // Phase 2b: at SIM_TOL (every reported error), recording the via poses
     // of every evaluation (the accepted one is looked up at the end).
     let seen: std::cell::RefCell<Vec<(Vec<Piece>, Vec<TrailerPose>)>> = Default::default();
@@ -281,7 +285,7 @@ pub fn refine_with(
         let mut q = start;
         let mut via = Vec::with_capacity(p.len().saturating_sub(1));
         for (i, pc) in p.iter().enumerate() {
-            q = piece_end(robot, q, pc, SIM_TOL)?;
+            q = piece_end_until(robot, q, pc, SIM_TOL, deadline)?;
             if i + 1 < p.len() {
                 via.push(q);
             }
@@ -346,7 +350,11 @@ pub fn refine_with(
     if open(&best)?
         && let Some(t) = pieces.first()
         && let Some(arc) = steady_arc(start, goal, t, pieces.len())
-        && pose_error(&crate::fast::chain_end_rk4(robot, start, &arc), &goal) <= ARC_GATE
+        && pose_error(
+            &crate::fast::chain_end_rk4(robot, start, &arc, deadline)
+                .map_err(|e| with_best(e, pose_error(&best.1, &goal)))?,
+            &goal,
+        ) <= ARC_GATE
     {
         // The constant control along the arc, then Newton from it. Failing
         // simulations of these extra starts keep the best iterate.
@@ -359,7 +367,7 @@ pub fn refine_with(
         // then the nilpotent step from its end to the goal (a small
         // figure-eight), refined together.
         if open(&best)?
-            && let Ok(e) = chain_end(robot, start, &arc, SIM_TOL)
+            && let Ok(e) = chain_end_until(robot, start, &arc, SIM_TOL, deadline)
             && let Ok(corr) =
                 crate::step::nilpotent_piece(robot, &e, &goal, Coords::Privileged, t.mu)
             && let Ok(corr) = corr.split(2)
@@ -383,7 +391,7 @@ pub fn refine_with(
         for c in [1.0, 0.5] {
             if robust
                 && open(&best)?
-                && let Ok(e) = chain_end(robot, start, &arc, SIM_TOL)
+                && let Ok(e) = chain_end_until(robot, start, &arc, SIM_TOL, deadline)
                 && let Ok(chart) = EngelChart::new(robot, &goal, Coords::Privileged)
                 && let Ok(w) = chart.to_engel(&e)
                 && let s_len = arc_signed_length(start, goal)
@@ -391,7 +399,7 @@ pub fn refine_with(
                 && let d = c * hitch_engel::group::homogeneous_norm([w[0], w[1], w[2], w[3]])
                 && let Some(short) =
                     steady_arc_scaled(start, goal, t, 2, (s_len - s_len.signum() * d) / s_len)
-                && let Ok(m) = chain_end(robot, start, &short, SIM_TOL)
+                && let Ok(m) = chain_end_until(robot, start, &short, SIM_TOL, deadline)
                 && let Ok(corr) =
                     crate::step::nilpotent_piece(robot, &m, &goal, Coords::Privileged, t.mu)
                 && let Ok(corr) = corr.split(2)
@@ -503,6 +511,17 @@ pub(crate) const ARC_GATE: f64 = 1e-3;
 
 type Chain = (Vec<Piece>, TrailerPose, usize);
 
+/// A [`PlannerError::TimeLimit`] with the smaller of its best error and
+/// `best` (other errors unchanged).
+fn with_best(e: PlannerError, best: f64) -> PlannerError {
+    match e {
+        PlannerError::TimeLimit { best_error } => PlannerError::TimeLimit {
+            best_error: best_error.min(best),
+        },
+        e => e,
+    }
+}
+
 /// Keep `r` in `best` if it ends closer to `goal` (iterations add up).
 /// Failures of `r` are dropped, except the time limit, which is passed on
 /// (with the best error so far).
@@ -588,6 +607,8 @@ fn lm(
         lambda: 1e-6,
         jac: None,
         fresh: true,
+        deadline,
+        timed_out: false,
     };
     let point = SteeringPoint {
         pieces: cur,
@@ -609,6 +630,12 @@ fn lm(
         ..Schedule::line_search(max_it)
     };
     let out = damped::iterate(&mut problem, point, &schedule);
+    if problem.timed_out {
+        // An integration inside the iteration was stopped by the deadline.
+        return Err(PlannerError::TimeLimit {
+            best_error: problem.best.2,
+        });
+    }
     let it = match out.stop {
         Stop::Deadline => {
             return Err(PlannerError::TimeLimit {
@@ -648,6 +675,11 @@ struct Steering<'a, 'e> {
     jac: Option<DMatrix<f64>>,
     /// The next linearization computes a fresh Jacobian.
     fresh: bool,
+    /// The caller's time limit, passed into every integration.
+    deadline: Deadline,
+    /// Set when an integration was stopped by `deadline` (the iteration
+    /// then ends with [`PlannerError::TimeLimit`]).
+    timed_out: bool,
 }
 
 /// An iterate of [`Steering`].
@@ -699,8 +731,12 @@ impl Damped for Steering<'_, '_> {
         let fresh = self.fresh;
         let j = match (&self.jac, fresh) {
             (Some(j), false) => j.clone(),
-            _ => match jacobian(self.robot, self.start, &p.pieces) {
+            _ => match jacobian(self.robot, self.start, &p.pieces, self.deadline) {
                 Ok((_, j)) => j,
+                Err(PlannerError::TimeLimit { .. }) => {
+                    self.timed_out = true;
+                    return Err(Stop::Deadline);
+                }
                 Err(_) => return Err(Stop::NotEvaluable),
             },
         };
@@ -764,8 +800,13 @@ impl Damped for Steering<'_, '_> {
                 with_params(q, &nx)
             })
             .collect();
-        let Ok(e) = (self.end_of)(&trial) else {
-            return Trial::NotEvaluable;
+        let e = match (self.end_of)(&trial) {
+            Ok(e) => e,
+            Err(PlannerError::TimeLimit { .. }) => {
+                self.timed_out = true;
+                return Trial::Abandon;
+            }
+            Err(_) => return Trial::NotEvaluable,
         };
         let nr = residual(&e, &self.goal);
         let natural = self.robust
@@ -813,6 +854,57 @@ impl crate::query::Query {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::piece::chain_end;
+
+    /// A deadline already passed ends exact steering of a very long chain
+    /// (1e6 m, ≈ 10⁷ RK4 steps per evaluation, which before the check
+    /// inside the integration ran to its end first) with the time-limit
+    /// error before any evaluation of the chain completes (best error
+    /// `+∞`), in both the robust and the plain refinement; a short query
+    /// with the same deadline evaluates its start (a finite best error).
+    #[test]
+    fn a_passed_deadline_interrupts_the_integration_of_a_long_chain() {
+        let robot = TrailerRobot::new(0.6, 2.5).unwrap();
+        let a = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
+        let b = TrailerPose::new(1e6, 1e6, 0.0, 0.0);
+        let long = Piece {
+            kappa: Covector::new(0.3, 0.1, 0.2),
+            length: 1e6,
+            beta: 0.0,
+            mu: 1.0,
+        };
+        let gone = Deadline::at(Instant::now());
+        for plain in [false, true] {
+            let o = RefineOptions {
+                deadline: gone,
+                plain,
+            };
+            match refine_with(&robot, a, b, &long.split(3).unwrap(), &o) {
+                Err(PlannerError::TimeLimit { best_error }) => {
+                    assert_eq!(best_error, f64::INFINITY)
+                }
+                other => panic!("plain {plain}: {other:?}"),
+            }
+        }
+        let near = TrailerPose::new(0.3, 0.1, 0.05, 0.0);
+        let short = Piece {
+            length: 0.4,
+            ..long
+        };
+        match refine_with(
+            &robot,
+            a,
+            near,
+            &[short],
+            &RefineOptions {
+                deadline: gone,
+                plain: false,
+            },
+        ) {
+            Err(PlannerError::TimeLimit { best_error }) => assert!(best_error.is_finite()),
+            other => panic!("{other:?}"),
+        }
+    }
 
     /// The constant control of [`steady_arc`] drives the true system
     /// (adaptive simulator at 1e-12) from a steady state to the state `s`

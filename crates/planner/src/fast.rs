@@ -11,10 +11,13 @@
 //! (A/μ, B) = R(β)(sin ψ, −cos ψ)
 //! ```
 
+use hitch_core::Deadline;
 use hitch_trailer::{TrailerPose, TrailerRobot};
 use nalgebra::Matrix4;
 
+use crate::PlannerError;
 use crate::piece::Piece;
+use crate::prec::RK4_DEADLINE_CHECK_STEPS;
 
 /// Product of the fastest rate and the RK4 step (0.2: half the cost of 0.1;
 /// the model only drives phase 1 to 1e-5 and supplies chord Jacobians).
@@ -80,33 +83,46 @@ impl Rhs {
 }
 
 /// End pose of a chain of pieces by RK4 (no derivatives).
+///
+/// # Errors
+/// [`PlannerError::TimeLimit`] once `deadline` has passed (checked every
+/// [`RK4_DEADLINE_CHECK_STEPS`] steps of a piece).
 pub(crate) fn chain_end_rk4(
     robot: &TrailerRobot,
     start: TrailerPose,
     pieces: &[Piece],
-) -> TrailerPose {
+    deadline: Deadline,
+) -> Result<TrailerPose, PlannerError> {
     let mut q = start;
     for p in pieces {
-        q = integrate(robot, q, p, false).0;
+        q = integrate(robot, q, p, false, deadline)?.0;
     }
-    q
+    Ok(q)
 }
 
 /// End pose, `Φ = ∂q(T)/∂q(0)` and `S = ∂q(T)/∂(ψ₀, ω₀, α, T)` by RK4.
+///
+/// # Errors
+/// As [`chain_end_rk4`].
 pub(crate) fn piece_sensitivity_rk4(
     robot: &TrailerRobot,
     start: TrailerPose,
     piece: &Piece,
-) -> (TrailerPose, Matrix4<f64>, Matrix4<f64>) {
-    integrate(robot, start, piece, true)
+    deadline: Deadline,
+) -> Result<(TrailerPose, Matrix4<f64>, Matrix4<f64>), PlannerError> {
+    integrate(robot, start, piece, true, deadline)
 }
 
+/// The fixed-step integration; `deadline` is checked every
+/// [`RK4_DEADLINE_CHECK_STEPS`] steps (counted, so the steps taken never
+/// depend on the clock while the deadline has not passed).
 fn integrate(
     robot: &TrailerRobot,
     start: TrailerPose,
     piece: &Piece,
     tangent: bool,
-) -> (TrailerPose, Matrix4<f64>, Matrix4<f64>) {
+    deadline: Deadline,
+) -> Result<(TrailerPose, Matrix4<f64>, Matrix4<f64>), PlannerError> {
     let m = if tangent { N } else { 6 };
     let k = piece.kappa;
     let rhs = Rhs {
@@ -133,7 +149,12 @@ fn integrate(
     }
     let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
         ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
-    for _ in 0..n {
+    for step in 0..n {
+        if step > 0 && step % RK4_DEADLINE_CHECK_STEPS == 0 && deadline.expired() {
+            return Err(PlannerError::TimeLimit {
+                best_error: f64::INFINITY,
+            });
+        }
         rhs.eval(&z, &mut k1, tangent);
         for i in 0..m {
             tmp[i] = z[i] + 0.5 * h * k1[i];
@@ -153,7 +174,7 @@ fn integrate(
     }
     let end = TrailerPose::new(z[0], z[1], z[2], z[3]);
     if !tangent {
-        return (end, Matrix4::zeros(), Matrix4::zeros());
+        return Ok((end, Matrix4::zeros(), Matrix4::zeros()));
     }
     let mut phi = Matrix4::zeros();
     let mut s = Matrix4::zeros();
@@ -172,7 +193,7 @@ fn integrate(
     for i in 0..4 {
         s[(i, 3)] = dz[i];
     }
-    (end, phi, s)
+    Ok((end, phi, s))
 }
 
 #[cfg(test)]
@@ -192,10 +213,38 @@ mod tests {
             beta: 0.2,
             mu: 1.3,
         };
-        let (e1, f1, s1) = piece_sensitivity_rk4(&r, q, &p);
+        let (e1, f1, s1) = piece_sensitivity_rk4(&r, q, &p, Deadline::none()).unwrap();
         let (e2, f2, s2) = piece_sensitivity(&r, q, &p, 1e-11).unwrap();
         assert!(e1.distance(&e2) < 1e-5, "{e1} vs {e2}");
         assert!((f1 - f2).amax() < 1e-4, "{f1} {f2}");
         assert!((s1 - s2).amax() < 1e-4, "{s1} {s2}");
+    }
+
+    /// A deadline already passed stops a long piece after
+    /// [`RK4_DEADLINE_CHECK_STEPS`] steps, with or without the variational
+    /// equations; a piece of fewer steps finishes.
+    #[test]
+    fn a_passed_deadline_stops_the_model_at_once() {
+        let r = TrailerRobot::new(0.6, 2.5).unwrap();
+        let q = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
+        let p = Piece {
+            kappa: Covector::new(0.7, -0.4, 1.3),
+            length: 1e4,
+            beta: 0.0,
+            mu: 1.0,
+        };
+        let gone = Deadline::at(std::time::Instant::now());
+        for tangent in [false, true] {
+            assert!(matches!(
+                integrate(&r, q, &p, tangent, gone),
+                Err(PlannerError::TimeLimit { .. })
+            ));
+        }
+        // A short piece finishes, within the model's accuracy of the
+        // adaptive simulator.
+        let short = Piece { length: 0.5, ..p };
+        let a = chain_end_rk4(&r, q, &[short], gone).unwrap();
+        let b = crate::piece::piece_end(&r, q, &short, 1e-12).unwrap();
+        assert!(a.distance(&b) < 1e-5, "{a} vs {b}");
     }
 }

@@ -21,6 +21,7 @@
 //! the unknowns of exact steering: changing `T` only moves the end time.
 //! The sub-Riemannian cost of a piece with `μ = 1` is `T` (unit speed).
 
+use hitch_core::Deadline;
 use hitch_elliptic::Pendulum;
 use hitch_elliptic::pendulum::Motion;
 use hitch_engel::{Covector, Geodesic};
@@ -284,11 +285,25 @@ pub fn piece_end(
     piece: &Piece,
     tol: f64,
 ) -> Result<TrailerPose, PlannerError> {
+    piece_end_until(robot, start, piece, tol, Deadline::none())
+}
+
+/// [`piece_end`] stopped by `deadline` ([`SimOptions::deadline`]:
+/// [`PlannerError::TimeLimit`] once it has passed).
+pub(crate) fn piece_end_until(
+    robot: &TrailerRobot,
+    start: TrailerPose,
+    piece: &Piece,
+    tol: f64,
+    deadline: Deadline,
+) -> Result<TrailerPose, PlannerError> {
     if piece.length == 0.0 {
         return Ok(start);
     }
     let law = piece.law()?;
-    let o = SimOptions::default().with_tolerance(tol);
+    let o = SimOptions::default()
+        .with_tolerance(tol)
+        .with_deadline(deadline);
     Ok(robot.simulate_with(start, &law, &o)?.end())
 }
 
@@ -299,9 +314,20 @@ pub fn chain_end(
     pieces: &[Piece],
     tol: f64,
 ) -> Result<TrailerPose, PlannerError> {
+    chain_end_until(robot, start, pieces, tol, Deadline::none())
+}
+
+/// [`chain_end`] stopped by `deadline` (as [`piece_end_until`]).
+pub(crate) fn chain_end_until(
+    robot: &TrailerRobot,
+    start: TrailerPose,
+    pieces: &[Piece],
+    tol: f64,
+    deadline: Deadline,
+) -> Result<TrailerPose, PlannerError> {
     let mut q = start;
     for p in pieces {
-        q = piece_end(robot, q, p, tol)?;
+        q = piece_end_until(robot, q, p, tol, deadline)?;
     }
     Ok(q)
 }

@@ -22,6 +22,14 @@ pub(crate) const JAC_TOL: f64 = 1e-9;
 /// respect to its initial data (errors ≈ 1e-12 in the controls' derivatives).
 pub(crate) const PENDULUM_FD_STEP: f64 = 1e-6;
 
+/// The RK4 model of exact steering checks the caller's deadline every
+/// this many steps of a piece (not before the first: a short piece always
+/// finishes; a count, so where it may stop depends on no clock but the
+/// user's limit). One step of the model
+/// with its variational equations costs ≈ 1 µs, so the overrun past a
+/// deadline is ≈ 1 ms.
+pub const RK4_DEADLINE_CHECK_STEPS: usize = 1024;
+
 /// Maximum Levenberg–Marquardt iterations of one refinement.
 pub(crate) const MAX_NEWTON_ITERATIONS: usize = 40;
 

@@ -1012,6 +1012,7 @@ pub fn integrate_engel<C: ControlLaw + ?Sized>(
         rtol: tol,
         atol: tol,
         max_steps: crate::prec::SIM_MAX_STEPS,
+        deadline: hitch_core::Deadline::none(),
     };
     let mut y = [start[0], start[1], start[2], start[3]];
     let mut w = Work::new(4);
@@ -1112,6 +1113,7 @@ mod second_kind_tests {
             rtol: 1e-14,
             atol: 1e-15,
             max_steps: 100_000,
+            deadline: hitch_core::Deadline::none(),
         };
         let mut y = q;
         let (mut w, mut st, mut h) = (Work::new(4), OdeStats::default(), 0.0);

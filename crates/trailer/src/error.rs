@@ -81,6 +81,18 @@ pub enum TrailerError {
         /// Why it stopped.
         reason: &'static str,
     },
+    /// The caller's deadline ([`crate::SimOptions::deadline`]) passed during
+    /// the integration. It is checked every
+    /// [`crate::prec::DEADLINE_CHECK_STEPS`] attempted steps (a count: a
+    /// deadline already passed stops a simulation after that many steps,
+    /// and one of fewer steps finishes).
+    #[error("time limit reached during the simulation at t = {t} ({steps} steps)")]
+    TimeLimit {
+        /// Time reached.
+        t: f64,
+        /// Steps taken so far.
+        steps: usize,
+    },
     /// A pose outside the domain of the second-kind chart
     /// ([`crate::coords::SecondKindFrame`]): the inverse of its map `Ψ`,
     /// continued from the chart's centre along the segment to the pose,

@@ -13,6 +13,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::TrailerError;
+use crate::prec::DEADLINE_CHECK_STEPS;
+use hitch_core::Deadline;
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -57,6 +59,8 @@ pub(crate) struct OdeOptions {
     pub rtol: f64,
     pub atol: f64,
     pub max_steps: usize,
+    /// The caller's time limit ([`crate::SimOptions::deadline`]).
+    pub deadline: Deadline,
 }
 
 /// Dense output of accepted steps: step `k` covers `[t[k], t[k] + h[k]]`
@@ -215,7 +219,14 @@ where
     let mut hh = h.min(span);
     let mut last_rejected = false;
     loop {
-        if stats.accepted + stats.rejected >= o.max_steps {
+        let tried = stats.accepted + stats.rejected;
+        if tried > 0 && tried % DEADLINE_CHECK_STEPS == 0 && o.deadline.expired() {
+            return Err(TrailerError::TimeLimit {
+                t,
+                steps: stats.accepted,
+            });
+        }
+        if tried >= o.max_steps {
             return Err(TrailerError::IntegrationFailed {
                 t,
                 h: hh,
@@ -355,6 +366,7 @@ mod tests {
             rtol: tol,
             atol: tol,
             max_steps: 1_000_000,
+            deadline: Deadline::none(),
         };
         let mut w = Work::new(y0.len());
         let mut y = y0.to_vec();
@@ -387,6 +399,7 @@ mod tests {
             rtol: 1e-12,
             atol: 1e-12,
             max_steps: 100,
+            deadline: Deadline::none(),
         };
         let mut w = Work::new(1);
         let mut st = OdeStats::default();

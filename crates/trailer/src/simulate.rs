@@ -1,6 +1,7 @@
 //! Simulation of the true system `q̇ = u₁X₁(q) + u₂X₂(q)` under a control
 //! law, with dense output, the joint limit, and the variational equations.
 
+use hitch_core::Deadline;
 use nalgebra::{DMatrix, Matrix4, Vector4};
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +27,12 @@ pub struct SimOptions {
     /// excursion shorter than 1/8 of a step (milliseconds at the default
     /// tolerance) can be missed.
     pub phi_max: Option<f64>,
+    /// The caller's time limit (default none): once it has passed the
+    /// simulation stops with [`TrailerError::TimeLimit`] (checked every
+    /// [`crate::prec::DEADLINE_CHECK_STEPS`] attempted steps).
+    /// Not serialized (an instant of this process).
+    #[serde(skip)]
+    pub deadline: Deadline,
 }
 
 impl Default for SimOptions {
@@ -35,6 +42,7 @@ impl Default for SimOptions {
             atol: SIM_ATOL,
             max_steps: SIM_MAX_STEPS,
             phi_max: None,
+            deadline: Deadline::none(),
         }
     }
 }
@@ -44,6 +52,12 @@ impl SimOptions {
     pub fn with_tolerance(mut self, tol: f64) -> Self {
         self.rtol = tol;
         self.atol = tol;
+        self
+    }
+
+    /// Set the time limit.
+    pub fn with_deadline(mut self, deadline: Deadline) -> Self {
+        self.deadline = deadline;
         self
     }
 
@@ -76,6 +90,7 @@ impl SimOptions {
             rtol: self.rtol,
             atol: self.atol,
             max_steps: self.max_steps,
+            deadline: self.deadline,
         })
     }
 }

@@ -109,3 +109,33 @@ proptest! {
         }
     }
 }
+
+/// A deadline that has already passed stops a long simulation with the
+/// typed time-limit error after at most `DEADLINE_CHECK_STEPS` steps (a
+/// count), while a simulation of fewer steps finishes, and the same long
+/// simulation without a deadline runs to its end (no timed test: the
+/// deadline is in the past, whatever the machine's speed).
+#[test]
+fn a_passed_deadline_stops_a_long_simulation() {
+    use hitch_core::Deadline;
+    use hitch_trailer::prec::DEADLINE_CHECK_STEPS;
+    let r = TrailerRobot::new(0.6, 2.5).unwrap();
+    let q = TrailerPose::new(0.0, 0.0, 0.0, 0.1);
+    let wiggle = |t: f64| (1.0, (3.0 * t).sin());
+    let gone = SimOptions::default().with_deadline(Deadline::at(std::time::Instant::now()));
+    let long = ControlFn::new(0.0, 1e4, wiggle).unwrap();
+    match r.simulate_with(q, &long, &gone) {
+        Err(TrailerError::TimeLimit { t, steps }) => {
+            assert!(steps <= DEADLINE_CHECK_STEPS && t < 1e4, "{t} {steps}")
+        }
+        other => panic!("expected the time-limit error, got {other:?}"),
+    }
+    let short = ControlFn::new(0.0, 0.1, wiggle).unwrap();
+    let a = r.simulate_with(q, &short, &gone).unwrap();
+    let s = a.stats();
+    assert!(s.steps + s.rejected < DEADLINE_CHECK_STEPS, "{s:?}");
+    let b = r.simulate_with(q, &short, &SimOptions::default()).unwrap();
+    assert_eq!(a.end(), b.end());
+    let full = r.simulate_with(q, &long, &SimOptions::default()).unwrap();
+    assert!(full.stats().steps > DEADLINE_CHECK_STEPS);
+}

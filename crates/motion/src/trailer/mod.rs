@@ -421,7 +421,19 @@ fn plan_trailer_with(
     let mut proof: Option<Error> = None;
     let mut failure: Option<Error> = None;
     let mut hybrid_runs = 0;
-    for &stage in stages::of(method_opt) {
+    for (i, &stage) in stages::of(method_opt).iter().enumerate() {
+        // Past the limit no further stage starts (each begins with work
+        // that does not look at the clock: fields, distance maps); the
+        // answer is the failure so far, which names the limit.
+        if i > 0 && cx.out_of_time() {
+            failure.get_or_insert_with(|| Error::NoPath {
+                reason: format!(
+                    "time limit reached before a first feasible path ({expansions} expansions, {} exact steering calls)",
+                    cx.calls
+                ),
+            });
+            break;
+        }
         let got = match stage {
             Stage::Laumond => stages::laumond(&mut cx, start, goal, alone)?,
             Stage::DirectSteering => stages::direct(&mut cx, start, goal),

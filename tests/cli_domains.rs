@@ -273,3 +273,42 @@ fn park_and_repark_stop_at_a_passed_time_limit() {
         );
     }
 }
+
+/// A trailer plan on a very large world (10 km square: Hybrid A*'s first
+/// analytic expansion would run exact steering over 14 km) with a limit
+/// that has passed before the first stage (1 ns: the Engel warm-up counts)
+/// is the time-limit error, with no stage started and no exact steering
+/// call made; the limit counts from the call, so this needs no clock in
+/// the test.
+#[test]
+fn a_trailer_plan_past_its_limit_starts_no_stage() {
+    let dir = std::env::temp_dir().join(format!("hitch-cli-limit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let path = dir.join("huge_trailer.toml");
+    std::fs::write(
+        &path,
+        r#"name = "huge"
+bounds = [0.0, 0.0, 10000.0, 10000.0]
+start = [10.0, 10.0, 0.0, 0.0]
+goal = [9990.0, 9990.0, 0.0, 0.0]
+[vehicle]
+kind = "trailer"
+l_r = 0.6
+l_t = 2.5
+phi_max = 1.2
+robot = { shape = "rectangle", length = 2.0, width = 1.2, rear_overhang = 0.4 }
+trailer = { shape = "rectangle", length = 3.0, width = 1.4, rear_overhang = 1.0 }
+[[obstacles]]
+kind = "disk"
+center = [5000.0, 5000.0]
+radius = 100.0
+"#,
+    )
+    .expect("a scenario file");
+    let p = path.to_str().expect("UTF-8 path");
+    refused(
+        &["plan", p, "--time-limit", "1e-9"],
+        &["time limit", "not started", "0 exact steering calls"],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

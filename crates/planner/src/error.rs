@@ -65,10 +65,11 @@ pub enum PlannerError {
     /// simulator), the
     /// improved iteration (between rounds) or the optimal refinement
     /// (between its stages).
-    #[error("time limit reached before the goal (best end error so far {best_error:e})")]
+    #[error("time limit reached before the goal (best end error so far {})", best_so_far(*best_error))]
     TimeLimit {
         /// The smallest end error reached before the deadline (max-norm,
-        /// angles mod 2π; the RK4 model's in the first phase).
+        /// angles mod 2π; the RK4 model's in the first phase); `+∞` when
+        /// no simulation of a chain finished before it.
         best_error: f64,
     },
     /// The trailer layer failed (invalid robot, simulation failure). Its
@@ -92,5 +93,14 @@ impl From<TrailerError> for PlannerError {
             },
             e => PlannerError::Trailer(e),
         }
+    }
+}
+
+/// The best error of [`PlannerError::TimeLimit`] for its message.
+fn best_so_far(e: f64) -> String {
+    if e.is_finite() {
+        format!("{e:e}")
+    } else {
+        "none: no simulation of the chain finished".into()
     }
 }

@@ -329,6 +329,16 @@ pub(crate) fn search(
             open.push(g1 + WEIGHT * h1, idx as usize);
         }
     }
+    // An expansion cut short by the limit proves nothing (else the next
+    // level started, distance maps and all, after the limit).
+    if tq.deadline.expired() {
+        return Err(Error::NoPath {
+            reason: format!(
+                "time limit reached before a first feasible path (hybrid A*, {} states closed)",
+                out.closed
+            ),
+        });
+    }
     Err(Error::NoPathAtResolution {
         resolution: h,
         closed: out.closed,

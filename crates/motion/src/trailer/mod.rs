@@ -421,17 +421,27 @@ fn plan_trailer_with(
     let mut proof: Option<Error> = None;
     let mut failure: Option<Error> = None;
     let mut hybrid_runs = 0;
-    for (i, &stage) in stages::of(method_opt).iter().enumerate() {
-        // Past the limit no further stage starts (each begins with work
-        // that does not look at the clock: fields, distance maps); the
-        // answer is the failure so far, which names the limit.
-        if i > 0 && cx.out_of_time() {
-            failure.get_or_insert_with(|| Error::NoPath {
-                reason: format!(
-                    "time limit reached before a first feasible path ({expansions} expansions, {} exact steering calls)",
-                    cx.calls
-                ),
-            });
+    for &stage in stages::of(method_opt) {
+        // Past the limit (the warm-up included) no stage starts: each
+        // begins with work that does not look at the clock (fields,
+        // distance maps). The answer is the failure so far, which names
+        // the limit, or this one.
+        if cx.out_of_time() {
+            let name = match stage {
+                Stage::Laumond => "laumond",
+                Stage::DirectSteering => "direct exact steering",
+                Stage::RrtConnect => "RRT-Connect",
+                Stage::Lattice => "lattice",
+                Stage::HybridAStar => "hybrid A*",
+            };
+            if failure.is_none() {
+                failure = Some(Error::NoPath {
+                    reason: format!(
+                        "time limit reached before a first feasible path ({name} not started; {expansions} expansions, {} exact steering calls)",
+                        cx.calls
+                    ),
+                });
+            }
             break;
         }
         let got = match stage {

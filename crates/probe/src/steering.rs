@@ -137,6 +137,7 @@ fn summary(name: &str, rows: &[Outcome]) {
 fn compare(args: &[String]) -> anyhow::Result<()> {
     let mut limit = 1000usize;
     let mut to_limit = 50usize;
+    let mut to_work = hitch_planner::time_optimal::DEFAULT_WORK;
     let mut seed = 7u64;
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -146,14 +147,25 @@ fn compare(args: &[String]) -> anyhow::Result<()> {
             "--time-optimal-limit" => {
                 to_limit = it.next().and_then(|s| s.parse().ok()).unwrap_or(to_limit)
             }
+            "--time-optimal-work" => {
+                let v = it.next().map(String::as_str).unwrap_or("");
+                to_work = v.parse::<f64>().ok().filter(|w| *w >= 1.0).ok_or_else(|| {
+                    anyhow::anyhow!("--time-optimal-work {v}: not a positive count")
+                })? as u64;
+            }
             other => anyhow::bail!(
-                "unknown argument {other} (--limit N, --seed S, --time-optimal-limit M)"
+                "unknown argument {other} (--limit N, --seed S, --time-optimal-limit M, --time-optimal-work W)"
             ),
         }
     }
     hitch_planner::warm_up();
     println!(
-        "command: cargo run --release -p hitch-probe -- steering compare --limit {limit} --seed {seed} --time-optimal-limit {to_limit}\n"
+        "command: cargo run --release -p hitch-probe -- steering compare --limit {limit} --seed {seed} --time-optimal-limit {to_limit}{}\n",
+        if to_work == hitch_planner::time_optimal::DEFAULT_WORK {
+            String::new()
+        } else {
+            format!(" --time-optimal-work {to_work}")
+        }
     );
     println!(
         "Paper's eight examples (cost ∫√(u₁²+u₂²) with α = 1; ✗ = ε > 1e-9 after iteration):\n"
@@ -210,13 +222,13 @@ fn compare(args: &[String]) -> anyhow::Result<()> {
             summary(METHODS[m], r);
         }
     }
-    time_optimal_table(seed, to_limit)
+    time_optimal_table(seed, to_limit, to_work)
 }
 
 /// The time-optimal solver against the SR plan's time at `|u|∞ = 1` and the
 /// lower bound: the paper's `l_r = 0` examples scaled to `l_t = 1`, and the
 /// first `m` random queries with `l_r = 0, l_t = 1`.
-fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
+fn time_optimal_table(seed: u64, m: usize, work: u64) -> anyhow::Result<()> {
     use hitch_planner::time_optimal::{TimeOptimalOptions, time_optimal};
     use hitch_trailer::TrailerPose;
     let scale = |q: &TrailerPose, l: f64| TrailerPose::new(q.x / l, q.y / l, q.theta, q.phi);
@@ -239,30 +251,41 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
         "\nTime-optimal, l_r = 0, l_t = 1, |u₁|, |u₂| ≤ 1 (direct method on 24 intervals, then Newton on the bang/singular structure, shooting and structure rounds): the paper's l_r = 0 examples scaled to l_t = 1, and {m} random queries (seed {seed}, goals as drawn):\n"
     );
     println!(
-        "| case | T | direct T | bound (elementary) | SR at abs(u)∞ ≤ 1 | structure | H spread | signs | Newton |"
+        "| case | T | direct T | bound (elementary) | SR at abs(u)∞ ≤ 1 | structure | H spread | min. gap | signs | Pontryagin | termination | Newton | work (10⁶) |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let (mut ok, mut refined, mut ratios, mut gains, mut spreads, mut ms, mut signs, mut its) =
         (0, 0, vec![], vec![], vec![], vec![], (0, 0), vec![]);
     let mut over_bound = vec![];
     let (mut extremal, mut singular, mut singular_extremal) = (0, 0, 0);
+    let mut works = vec![];
+    let mut ends: std::collections::BTreeMap<&'static str, usize> = Default::default();
     for (k, (name, q0, q1)) in cases.iter().enumerate() {
         let t = Instant::now();
-        let r = time_optimal(q0, q1, &TimeOptimalOptions::default());
+        let r = time_optimal(
+            q0,
+            q1,
+            &TimeOptimalOptions {
+                work,
+                ..TimeOptimalOptions::default()
+            },
+        );
         ms.push(t.elapsed().as_secs_f64() * 1e3);
         match r {
             Ok(r) if r.error <= TARGET_ERROR => {
                 ok += 1;
+                works.push(r.work as f64);
+                *ends.entry(r.termination.name()).or_default() += 1;
                 ratios.push(r.time / r.sr_time);
                 gains.push(r.time / r.direct_time);
                 over_bound.push(r.time / r.lower_bound);
                 let el = hitch_planner::time_optimal::elementary_lower_bound(q0, q1);
-                let (spread, sg) = match &r.check {
+                let (spread, gap, sg) = match &r.check {
                     Some(c) => {
                         refined += 1;
                         let sing = r.phases.iter().any(|p| p.singular);
                         singular += usize::from(sing);
-                        if c.minimum_gap <= 1e-6 {
+                        if r.extremal {
                             extremal += 1;
                             singular_extremal += usize::from(sing);
                         }
@@ -272,30 +295,34 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
                         signs.1 += c.sign_agreement.1;
                         (
                             format!("{:.1e}", c.hamiltonian_spread),
+                            format!("{:.1e}", c.minimum_gap),
                             format!("{}/{}", c.sign_agreement.0, c.sign_agreement.1),
                         )
                     }
-                    None => ("not refined".to_string(), String::new()),
+                    None => ("not refined".to_string(), String::new(), String::new()),
                 };
                 if k < cases.len() - m || k < cases.len() - m + 8 {
                     println!(
-                        "| {name} | {:.6} | {:.6} | {:.4} ({:.4}) | {:.4} | {} | {spread} | {sg} | {} |",
+                        "| {name} | {:.6} | {:.6} | {:.4} ({:.4}) | {:.4} | {} | {spread} | {gap} | {sg} | {} | {} | {} | {:.1} |",
                         r.time,
                         r.direct_time,
                         r.lower_bound,
                         el,
                         r.sr_time,
                         r.word,
-                        r.newton_iterations
+                        if r.extremal { "passed" } else { "failed" },
+                        r.termination.name(),
+                        r.newton_iterations,
+                        r.work as f64 * 1e-6
                     );
                 }
             }
-            Ok(r) => println!("| {name} | ✗ error {:.1e} | | | | | | | |", r.error),
-            Err(e) => println!("| {name} | ✗ {e} | | | | | | | |"),
+            Ok(r) => println!("| {name} | ✗ error {:.1e} | | | | | | | | | | | |", r.error),
+            Err(e) => println!("| {name} | ✗ {e} | | | | | | | | | | | |"),
         }
     }
     println!(
-        "\n{ok}/{} reached ε ≤ 1e-9, {refined} refined, {extremal} of them Pontryagin extremals (minimum-condition gap ≤ 1e-6); {singular} refined with a singular arc of u2, {singular_extremal} of them extremals; T / direct T median {:.4} (max {:.4}); T / SR time median {:.3} (max {:.3}); T / bound median {:.3} (min {:.3}); refined H spread median {:.1e}, max {:.1e}; switching signs {}/{} agree; Newton iterations median {:.0}; ms per query median / p90 / worst {:.0} / {:.0} / {:.0}",
+        "\n{ok}/{} reached ε ≤ 1e-9, {refined} refined, {extremal} of them passed the maximum principle's check (minimum-condition gap, H + 1 and H spread ≤ 1e-6, all switching signs); {singular} refined with a singular arc of u2, {singular_extremal} of them extremals; T / direct T median {:.4} (max {:.4}); T / SR time median {:.3} (max {:.3}); T / bound median {:.3} (min {:.3}); refined H spread median {:.1e}, max {:.1e}; switching signs {}/{} agree; Newton iterations median {:.0}; ms per query median / p90 / worst {:.0} / {:.0} / {:.0}",
         cases.len(),
         quantile(&mut gains.clone(), 0.5),
         quantile(&mut gains, 1.0),
@@ -311,6 +338,17 @@ fn time_optimal_table(seed: u64, m: usize) -> anyhow::Result<()> {
         quantile(&mut ms.clone(), 0.5),
         quantile(&mut ms.clone(), 0.9),
         quantile(&mut ms, 1.0),
+    );
+    println!(
+        "termination: {}; work (10⁶ units, budget {:.0}) median / p90 / worst {:.2} / {:.2} / {:.2}",
+        ends.iter()
+            .map(|(k, v)| format!("{k} {v}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        TimeOptimalOptions::default().work as f64 * 1e-6,
+        quantile(&mut works.clone(), 0.5) * 1e-6,
+        quantile(&mut works.clone(), 0.9) * 1e-6,
+        quantile(&mut works, 1.0) * 1e-6,
     );
     Ok(())
 }

@@ -197,16 +197,26 @@ impl ChainedPath {
 /// `w = (a sin 2πτ, b cos 2πτ)` for `z₃` (`Δz₃ = κ₂ab`), then
 /// `w = (a′ sin 2πτ, b′ cos 4πτ)` for `z₄` (`Δz₄ = κ₃a′²b′`), each with the
 /// response measured by integration. Returns the segments of the trailer
-/// law and the model end point.
+/// law and the model end point; `None` when a segment would be longer
+/// than [`MAX_SPAN`] or a wave's amplitude above [`MAX_AMPLITUDE`] (a
+/// start far outside the chart's useful range, e.g. next to its singular
+/// set, where the model path is meaningless and its nodes would not fit in
+/// memory).
 pub(crate) fn steer(
     chart: &ChainedChart,
     z0: &Vector4<f64>,
     goal: &Vector4<f64>,
-) -> (Vec<Segment>, Vector4<f64>) {
+) -> Option<(Vec<Segment>, Vector4<f64>)> {
     let l = chart.l_t;
     let mut out = vec![];
     let mut z = *z0;
+    let mut fits = true;
     let mut push = |w: Wave, z: &mut Vector4<f64>| {
+        let amplitude = w.c1.abs().max(w.c2.abs()).max(w.a.abs()).max(w.b.abs());
+        if !(w.duration <= MAX_SPAN && amplitude <= MAX_AMPLITUDE) {
+            fits = false;
+            return;
+        }
         let p = ChainedPath::new(l, w, z);
         *z = p.end();
         out.push(Segment {
@@ -232,8 +242,13 @@ pub(crate) fn steer(
         let a = (need / k3).abs().cbrt();
         push(Wave::sine(a, need / (k3 * a * a), 2), &mut z);
     }
-    (out, z)
+    fits.then_some((out, z))
 }
+
+/// The longest chained-form segment [`steer`] builds (model time).
+pub(crate) const MAX_SPAN: f64 = 100.0;
+/// The largest wave amplitude [`steer`] builds.
+pub(crate) const MAX_AMPLITUDE: f64 = 1e3;
 
 #[cfg(test)]
 mod tests {
@@ -251,6 +266,18 @@ mod tests {
         assert!(zg[0].abs() < 1e-15 && zg[2].abs() < 1e-15 && zg[3].abs() < 1e-15);
     }
 
+    /// A start whose chained coordinates are far away (here `z₂ = 1e7`)
+    /// is refused, not built: its first segment would need `10¹⁰` nodes.
+    #[test]
+    fn far_chained_starts_are_refused() {
+        let r = TrailerRobot::new(0.0, 2.0).unwrap();
+        let c = ChainedChart::new(&r, &TrailerPose::new(0.0, 0.0, 0.0, 0.0)).unwrap();
+        let far = Vector4::new(0.0, 1e7, 0.0, 0.0);
+        assert!(steer(&c, &far, &Vector4::zeros()).is_none());
+        let amp = Vector4::new(0.0, 0.0, 1e12, 0.0);
+        assert!(steer(&c, &amp, &Vector4::zeros()).is_none());
+    }
+
     #[test]
     fn model_steering_reaches_the_goal() {
         let r = TrailerRobot::new(0.0, 2.0).unwrap();
@@ -260,7 +287,7 @@ mod tests {
             .to_chained(&TrailerPose::new(-0.5, 0.3, 0.2, -0.1))
             .unwrap();
         let zg = c.to_chained(&g).unwrap();
-        let (_, end) = steer(&c, &z0, &zg);
+        let (_, end) = steer(&c, &z0, &zg).unwrap();
         assert!((end - zg).amax() < 1e-9, "{end} {zg}");
     }
 }

@@ -275,7 +275,10 @@ fn round(
         let (Some(z0), Some(zg)) = (chart.to_chained(q), chart.to_chained(&query.goal)) else {
             return Ok(Err(SteerStop::OutOfDomain));
         };
-        for s in chained::steer(&chart, &z0, &zg).0 {
+        let Some((segments, _)) = chained::steer(&chart, &z0, &zg) else {
+            return Ok(Err(SteerStop::OutOfDomain));
+        };
+        for s in segments {
             law.push(s);
         }
         return Ok(Ok(law));

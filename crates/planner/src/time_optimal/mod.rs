@@ -59,6 +59,7 @@
 //! # Ok::<(), hitch_planner::PlannerError>(())
 //! ```
 
+use hitch_core::Deadline;
 use hitch_core::lm::{self, FnProblem, Options, Scaling};
 use hitch_trailer::{ControlLaw, ControlTable, SimOptions, TrailerPose, TrailerRobot};
 use nalgebra::{DMatrix, DVector, Vector4};
@@ -67,20 +68,88 @@ use serde::{Deserialize, Serialize};
 use crate::prec::{SIM_TOL, TARGET_ERROR};
 use crate::{PlanOptions, PlannerError, Query};
 
-/// Options of [`time_optimal`]. `Default`: 24 intervals, 24 bisections.
+/// Options of [`time_optimal`]. `Default`: 24 intervals, 24 bisections,
+/// a work budget of [`DEFAULT_WORK`] units, no deadline.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TimeOptimalOptions {
     /// Intervals `N` of the direct method.
     pub intervals: usize,
     /// Bisection steps on `T`.
     pub bisections: usize,
+    /// The work budget, in units of model integration (one phase of the
+    /// closed-form flow, one RK4 step of a singular arc, a true-simulator
+    /// run at its vector-field evaluations / 4): a count, so the answer is
+    /// the same on any machine and load. The direct method's bisection,
+    /// Newton on the structure, the shooting and the structure rounds spend
+    /// it; when it is spent the best answer so far is returned
+    /// ([`Termination::BudgetExhausted`]). At least [`MIN_WORK`].
+    #[serde(default = "default_work")]
+    pub work: u64,
+    /// The caller's wall-clock limit (the only clock the solver reads):
+    /// checked with every unit of work, by the exact planner of the upper
+    /// bound and by the polish; once passed the best answer so far is
+    /// returned ([`Termination::TimeLimit`]), or
+    /// [`PlannerError::TimeLimit`] if there is none yet.
+    #[serde(skip)]
+    pub deadline: Deadline,
 }
+
+fn default_work() -> u64 {
+    DEFAULT_WORK
+}
+
+/// The default work budget of [`time_optimal`] (units of
+/// [`TimeOptimalOptions::work`]): on the measured query sets it leaves the
+/// median query untouched and ends the slowest after a few seconds
+/// (`crates/planner/RESULTS.md`).
+pub const DEFAULT_WORK: u64 = 20_000_000;
+
+/// The smallest work budget [`time_optimal`] accepts: enough for the
+/// direct method to find its first feasible time.
+pub const MIN_WORK: u64 = 1_000_000;
 
 impl Default for TimeOptimalOptions {
     fn default() -> Self {
         Self {
             intervals: 24,
             bisections: 24,
+            work: DEFAULT_WORK,
+            deadline: Deadline::none(),
+        }
+    }
+}
+
+/// Why [`time_optimal`] ended (in the manner of argmin's
+/// `TerminationReason`). Every answer reaches the goal within `1e-9` on
+/// the true simulator, whatever the reason; whether it passed the maximum
+/// principle's check is [`TimeOptimal::extremal`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Termination {
+    /// The search ran its course and the answer is a Pontryagin extremal
+    /// ([`RefinedCheck::passed`]), or the start is the goal.
+    Extremal,
+    /// The search ran its course; the answer reaches the goal but is not
+    /// certified an extremal (not refined, or its check failed): its time
+    /// is an upper bound of the optimum.
+    NotCertified,
+    /// The work budget ([`TimeOptimalOptions::work`]) ran out: the best
+    /// answer found by then.
+    BudgetExhausted,
+    /// The caller's deadline ([`TimeOptimalOptions::deadline`]) passed: the
+    /// best answer found by then.
+    TimeLimit,
+}
+
+impl Termination {
+    /// The name in the CLI's JSON: `extremal`, `not-certified`,
+    /// `budget-exhausted`, `time-limit`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Termination::Extremal => "extremal",
+            Termination::NotCertified => "not-certified",
+            Termination::BudgetExhausted => "budget-exhausted",
+            Termination::TimeLimit => "time-limit",
         }
     }
 }
@@ -176,6 +245,14 @@ pub struct TimeOptimal {
     pub structure: Vec<(Arc, Arc)>,
     /// The checks.
     pub pontryagin: Pontryagin,
+    /// Why the solve ended.
+    pub termination: Termination,
+    /// `true` when the answer passed the maximum principle's check
+    /// ([`RefinedCheck::passed`]; its residuals are in
+    /// [`TimeOptimal::check`]), or is the motionless answer.
+    pub extremal: bool,
+    /// Work units spent ([`TimeOptimalOptions::work`]).
+    pub work: u64,
 }
 
 impl TimeOptimal {
@@ -316,8 +393,10 @@ pub const MAX_BISECTIONS: usize = 60;
 
 mod flow;
 mod refine;
+mod work;
 
-pub use refine::{Phase, PhaseLaw, RefinedCheck};
+pub use refine::{EXTREMAL_TOL, Phase, PhaseLaw, RefinedCheck};
+use work::{Halt, Work};
 
 /// The model's end point from `q` under the constant `(u₁, u₂)` for `h`
 /// (the closed-form flow: exact up to rounding).
@@ -350,14 +429,21 @@ fn feasible(
     t: f64,
     s0: &DVector<f64>,
     tol: f64,
+    work: &Work,
 ) -> Option<DVector<f64>> {
     let n = s0.len() / 2;
     let h = vec![t / n as f64; n];
     let res = |s: &DVector<f64>| {
+        if !work.spend(n as u64) {
+            return None;
+        }
         let r = residual_of(&model_end(start, &controls_of(s), &h), goal);
         Some(DVector::from_column_slice(r.as_slice()))
     };
     let jac = |s: &DVector<f64>, _r: &DVector<f64>| {
+        if !work.spend(2 * (s.len() * n) as u64) {
+            return None;
+        }
         let mut j = DMatrix::zeros(4, s.len());
         let e = 1e-7;
         for i in 0..s.len() {
@@ -380,6 +466,7 @@ fn feasible(
         max_iterations: 30,
         lambda: 1e-3,
         scaling: Scaling::Identity,
+        deadline: work.deadline(),
         ..Options::default()
     };
     let rep = lm::solve(&mut p, s0.clone(), &o);
@@ -392,8 +479,12 @@ fn sr_start(
     start: &TrailerPose,
     goal: &TrailerPose,
     n: usize,
+    deadline: Deadline,
 ) -> Result<(DVector<f64>, f64), PlannerError> {
-    let p = Query::new(robot()?, *start, *goal).plan(&PlanOptions::default())?;
+    let p = Query::new(robot()?, *start, *goal).plan(&PlanOptions {
+        deadline,
+        ..PlanOptions::default()
+    })?;
     let law = p.law()?;
     // Fine samples of (dt, u) in the original time.
     let mut samples = vec![];
@@ -445,6 +536,7 @@ fn polish(
     goal: &TrailerPose,
     t: f64,
     s0: &DVector<f64>,
+    work: &Work,
 ) -> Result<DVector<f64>, PlannerError> {
     let n = s0.len() / 2;
     let h = vec![t / n as f64; n];
@@ -452,8 +544,9 @@ fn polish(
     let end = |s: &DVector<f64>| -> Option<Vector4<f64>> {
         let u = controls_of(s);
         let table = ControlTable::piecewise_constant(&h, &u).ok()?;
-        let e = robot.simulate_with(*start, &table, &sim).ok()?.end();
-        Some(e.difference(goal))
+        let tr = robot.simulate_with(*start, &table, &sim).ok()?;
+        work.charge(tr.stats().evals as u64 / 4);
+        Some(tr.end().difference(goal))
     };
     let res = |s: &DVector<f64>| end(s).map(|r| DVector::from_column_slice(r.as_slice()));
     let jac = |s: &DVector<f64>, _r: &DVector<f64>| {
@@ -475,6 +568,7 @@ fn polish(
         max_iterations: 12,
         lambda: 1e-6,
         scaling: Scaling::Identity,
+        deadline: work.deadline(),
         ..Options::default()
     };
     Ok(lm::solve(&mut p, s0.clone(), &o).x)
@@ -566,10 +660,10 @@ type Answer = (Vec<Phase>, TrailerPose, bool, usize, Option<RefinedCheck>);
 type Simulate<'a> = &'a dyn Fn(&[Phase]) -> Result<Option<TrailerPose>, PlannerError>;
 
 /// `a` before `b`: the shorter time (by more than `1e-9` relative), at
-/// equal times an extremal (minimum-condition gap ≤ 1e-6) before a
+/// equal times an extremal ([`RefinedCheck::passed`]) before a
 /// non-extremal, then the shorter.
 fn better_answer(a: &Answer, b: &Answer) -> bool {
-    let ext = |x: &Answer| x.4.as_ref().is_some_and(|c| c.minimum_gap <= 1e-6);
+    let ext = |x: &Answer| x.4.as_ref().is_some_and(RefinedCheck::passed);
     let t = |x: &Answer| x.0.iter().map(|p| p.duration).sum::<f64>();
     let (ta, tb) = (t(a), t(b));
     if ta < tb * (1.0 - 1e-9) {
@@ -594,6 +688,7 @@ fn rounds(
     mut answer: Answer,
     simulate: Simulate<'_>,
     interior: bool,
+    work: &Work,
 ) -> Result<(Answer, usize), PlannerError> {
     let mut next = Some(first);
     let mut its = 0;
@@ -615,8 +710,8 @@ fn rounds(
         // costate's conditions (singular arcs with u2 = −λ4), from the
         // KKT point's phases and multiplier; taken if it is an extremal
         // closer to the minimum condition and not slower.
-        if check.minimum_gap > 1e-6
-            && let Some(s) = refine::shoot(start, goal, &r.phases, &r.nu)
+        if !check.passed()
+            && let Some(s) = refine::shoot(start, goal, &r.phases, &r.nu, work)
             && let Some(rs) = simulate(&s.phases)?
         {
             let cs = refine::check(start, &s.phases, &s.nu, s.kkt);
@@ -642,10 +737,10 @@ fn rounds(
         best_gap = gap;
         let flipped = refine::flip_violations(start, &r.phases, &check, interior);
         answer = (r.phases, reached, true, its, Some(check));
-        if gap <= 1e-6 {
+        if answer.4.as_ref().is_some_and(RefinedCheck::passed) || work.halted().is_some() {
             break;
         }
-        next = refine::refine_phases(start, goal, &flipped);
+        next = refine::refine_phases(start, goal, &flipped, work);
     }
     Ok((answer, its))
 }
@@ -653,11 +748,19 @@ fn rounds(
 /// Solve the time-optimal problem `start → goal` for `l_r = 0`, `l_t = 1`,
 /// `|u₁|, |u₂| ≤ 1` by the direct method (module docs).
 ///
+/// The work is bounded by [`TimeOptimalOptions::work`] (a count) and the
+/// caller's [`TimeOptimalOptions::deadline`]; [`TimeOptimal::termination`]
+/// says which ended the solve, and every returned answer reaches the goal
+/// within `1e-9` on the true simulator.
+///
 /// # Errors
 /// [`PlannerError::InvalidInput`] for non-finite poses, intervals outside
-/// `4..=400` or more than 60 bisections; [`PlannerError::Unreached`] if the polished controls miss the
-/// goal by more than `1e-9`; the exact planner's errors (its plan gives the
-/// upper bound).
+/// `4..=400`, more than 60 bisections or a work budget below
+/// [`MIN_WORK`]; [`PlannerError::TimeLimit`] if the deadline passes before
+/// the direct method has a feasible answer; [`PlannerError::Unreached`] if
+/// the polished controls miss the goal by more than `1e-9` (or the budget
+/// ran out before a feasible start); the exact planner's errors (its plan
+/// gives the upper bound).
 pub fn time_optimal(
     start: &TrailerPose,
     goal: &TrailerPose,
@@ -679,6 +782,14 @@ pub fn time_optimal(
             reason: "at most 60 bisections (2^-60 of the bracket is below rounding)",
         });
     }
+    if opts.work < MIN_WORK {
+        return Err(PlannerError::InvalidInput {
+            name: "work",
+            value: opts.work as f64,
+            reason: "the work budget must be at least MIN_WORK = 1e6 units",
+        });
+    }
+    let work = Work::new(opts.work, opts.deadline);
     let robot = robot()?;
     let n = opts.intervals;
     let lb = lower_bound(start, goal);
@@ -707,20 +818,31 @@ pub fn time_optimal(
                 hamiltonian: vec![],
                 hamiltonian_spread: 0.0,
             },
+            termination: Termination::Extremal,
+            extremal: true,
+            work: 0,
         });
     }
-    let (s_sr, sr_time) = sr_start(start, goal, n)?;
+    let (s_sr, sr_time) = sr_start(start, goal, n, opts.deadline)?;
     // The first feasible point: the SR plan's own time, then 5 % more if needed.
     let mut hi = sr_time;
     let mut best = None;
     for _ in 0..6 {
-        if let Some(s) = feasible(start, goal, hi, &s_sr, 1e-11) {
+        if let Some(s) = feasible(start, goal, hi, &s_sr, 1e-11, &work) {
             best = Some(s);
+            break;
+        }
+        if work.halted().is_some() {
             break;
         }
         hi *= 1.05;
     }
     let Some(mut s_best) = best else {
+        if work.halted() == Some(Halt::Deadline) || work.expired() {
+            return Err(PlannerError::TimeLimit {
+                best_error: f64::INFINITY,
+            });
+        }
         return Err(PlannerError::Unreached {
             goal: *goal,
             best_error: f64::INFINITY,
@@ -731,16 +853,18 @@ pub fn time_optimal(
     let mut lo = lb;
     for _ in 0..opts.bisections {
         let mid = 0.5 * (lo + hi);
-        match feasible(start, goal, mid, &s_best, 1e-11) {
+        match feasible(start, goal, mid, &s_best, 1e-11, &work) {
             Some(s) => {
                 hi = mid;
                 s_best = s;
             }
+            // A refused solve says nothing about `mid`: the bracket stays.
+            None if work.halted().is_some() => break,
             None => lo = mid,
         }
     }
     let t = hi;
-    let s = polish(&robot, start, goal, t, &s_best)?;
+    let s = polish(&robot, start, goal, t, &s_best, &work)?;
     let controls = controls_of(&s);
     let h = vec![t / n as f64; n];
     let sim = SimOptions::default().with_tolerance(SIM_TOL);
@@ -755,7 +879,9 @@ pub fn time_optimal(
         if law.max_control() > 1.0 + 1e-12 {
             return Ok(None);
         }
-        Ok(Some(robot.simulate_with(*start, &law, &sim)?.end()))
+        let tr = robot.simulate_with(*start, &law, &sim)?;
+        work.charge(tr.stats().evals as u64 / 4);
+        Ok(Some(tr.end()))
     };
     // The refinement on the structure, kept when it reaches the goal on
     // the true simulator and is not slower than the direct answer.
@@ -772,7 +898,7 @@ pub fn time_optimal(
     // the best: the shortest, at equal times an extremal first.
     let mut answer = direct_answer.clone();
     let mut total_its = 0;
-    for first in refine::refine(start, goal, &controls, h[0]) {
+    for first in refine::refine(start, goal, &controls, h[0], &work) {
         // Rounds that restructure interior arcs too, and rounds that flip
         // only bangs (they reach different structures).
         for interior in [true, false] {
@@ -783,6 +909,7 @@ pub fn time_optimal(
                 direct_answer.clone(),
                 &simulate,
                 interior,
+                &work,
             )?;
             total_its += its;
             if a.2 && better_answer(&a, &answer) {
@@ -795,6 +922,9 @@ pub fn time_optimal(
     let time: f64 = phases.iter().map(|p| p.duration).sum();
     let error = reached.error_to(goal);
     if error.is_nan() || error > TARGET_ERROR {
+        if work.halted() == Some(Halt::Deadline) {
+            return Err(PlannerError::TimeLimit { best_error: error });
+        }
         return Err(PlannerError::Unreached {
             goal: *goal,
             best_error: error,
@@ -807,6 +937,13 @@ pub fn time_optimal(
         .map(|&(a, b)| (Arc::of(a), Arc::of(b)))
         .collect();
     let pontryagin = pontryagin(start, goal, t, &controls);
+    let extremal = check.as_ref().is_some_and(RefinedCheck::passed);
+    let termination = match work.halted() {
+        Some(Halt::Deadline) => Termination::TimeLimit,
+        Some(Halt::Budget) => Termination::BudgetExhausted,
+        None if extremal => Termination::Extremal,
+        None => Termination::NotCertified,
+    };
     Ok(TimeOptimal {
         start: *start,
         goal: *goal,
@@ -824,5 +961,8 @@ pub fn time_optimal(
         sr_time,
         structure,
         pontryagin,
+        termination,
+        extremal,
+        work: work.used(),
     })
 }

@@ -11,6 +11,7 @@ use nalgebra::{DMatrix, DVector, Vector4};
 use serde::{Deserialize, Serialize};
 
 use super::flow::flow_log;
+use super::work::Work;
 
 /// One phase of the refined answer: constant controls for a duration, or
 /// a singular arc of `u₂`.
@@ -390,6 +391,22 @@ impl Layout {
         true
     }
 
+    /// Work units of one integration of the layout ([`Work`]): one per
+    /// constant phase, one per RK4 step of a singular arc.
+    fn cost(&self) -> u64 {
+        self.ctl
+            .iter()
+            .zip(&self.n)
+            .map(|(c, &n)| {
+                if matches!(c[1], Ctl::Sing(_)) {
+                    n as u64
+                } else {
+                    1
+                }
+            })
+            .sum()
+    }
+
     fn end(&self, q0: &Vector4<f64>) -> Vector4<f64> {
         let mut q = *q0;
         for j in 0..self.d.len() {
@@ -505,6 +522,7 @@ pub(crate) fn refine(
     goal: &TrailerPose,
     controls: &[(f64, f64)],
     h: f64,
+    work: &Work,
 ) -> Vec<Refined> {
     let collapsed = collapse_u1_runs(controls);
     let mut lays: Vec<Layout> = vec![];
@@ -517,7 +535,7 @@ pub(crate) fn refine(
         }
     }
     lays.into_iter()
-        .filter_map(|l| newton(start, goal, l))
+        .filter_map(|l| newton(start, goal, l, work))
         .collect()
 }
 
@@ -621,11 +639,22 @@ pub(crate) fn refine_phases(
     start: &TrailerPose,
     goal: &TrailerPose,
     phases: &[Phase],
+    work: &Work,
 ) -> Option<Refined> {
-    newton(start, goal, Layout::of_phases(phases).singular())
+    newton(start, goal, Layout::of_phases(phases).singular(), work)
 }
 
-fn newton(start: &TrailerPose, goal: &TrailerPose, mut lay: Layout) -> Option<Refined> {
+/// Newton on the KKT system of `lay` (module docs). Each iteration is paid
+/// for before it runs: `1 + 2m + 2m²` integrations of the layout (the
+/// residual, the Jacobian by central differences, the Hessian of `ν·r` by
+/// forward differences of the Jacobian) for `m` unknowns; a refused
+/// iteration ends the solve with the best iterate so far.
+fn newton(
+    start: &TrailerPose,
+    goal: &TrailerPose,
+    mut lay: Layout,
+    work: &Work,
+) -> Option<Refined> {
     if lay.d.is_empty() {
         return None;
     }
@@ -637,6 +666,10 @@ fn newton(start: &TrailerPose, goal: &TrailerPose, mut lay: Layout) -> Option<Re
         lay.resteps();
         let p = lay.d.len();
         let m = z.len();
+        let evals = 1 + 2 * m as u64 + 2 * (m as u64) * (m as u64);
+        if !work.spend(evals.saturating_mul(lay.cost())) {
+            break;
+        }
         let r = residual(&q0, goal, &lay, &z);
         let j = jacobian(&q0, goal, &lay, &z, 1e-6);
         let mut g = DVector::zeros(m);
@@ -672,16 +705,17 @@ fn newton(start: &TrailerPose, goal: &TrailerPose, mut lay: Layout) -> Option<Re
         if r.amax() <= CLOSE_TOL && best.as_ref().is_none_or(|b: &Refined| kkt < b.kkt) {
             best = Some(here());
         }
-        // B = ∂(Jᵀν)/∂z by central differences of the Jacobian.
+        // B = ∂(Jᵀν)/∂z by forward differences of the Jacobian (half the
+        // integrations of central ones; B only sets Newton's rate, not the
+        // KKT point it converges to).
         let e = 1e-4;
         let mut b = DMatrix::zeros(m, m);
+        let g0 = j.transpose() * &nu0;
         for i in 0..m {
-            let (mut za, mut zb) = (z.clone(), z.clone());
+            let mut za = z.clone();
             za[i] += e;
-            zb[i] -= e;
             let ga = jacobian(&q0, goal, &lay, &za, 1e-6).transpose() * &nu0;
-            let gb = jacobian(&q0, goal, &lay, &zb, 1e-6).transpose() * &nu0;
-            b.set_column(i, &((ga - gb) / (2.0 * e)));
+            b.set_column(i, &((ga - &g0) / e));
         }
         let b = 0.5 * (&b + b.transpose());
         let mut k = DMatrix::zeros(m + 4, m + 4);
@@ -745,7 +779,7 @@ fn newton(start: &TrailerPose, goal: &TrailerPose, mut lay: Layout) -> Option<Re
         }
     }
     let mut b = best.filter(|b| b.kkt <= KKT_ACCEPT)?;
-    close(&q0, goal, &mut b.phases).then_some(b)
+    close(&q0, goal, &mut b.phases, work).then_some(b)
 }
 
 /// The costate `λ(t)` (`λ(T) = ν`) at a state `q` with `I(t)` from the
@@ -784,6 +818,7 @@ pub(crate) fn shoot(
     goal: &TrailerPose,
     phases: &[Phase],
     nu: &Vector4<f64>,
+    work: &Work,
 ) -> Option<Refined> {
     // A singular arc from t = 0 is one condition too many (its entry time
     // is not free): also try it entered after a short bang of either sign,
@@ -805,7 +840,7 @@ pub(crate) fn shoot(
     }
     variants
         .iter()
-        .filter_map(|v| shoot_one(start, goal, v, nu))
+        .filter_map(|v| shoot_one(start, goal, v, nu, work))
         .min_by(|a, b| a.kkt.total_cmp(&b.kkt))
 }
 
@@ -817,6 +852,7 @@ fn shoot_one(
     goal: &TrailerPose,
     phases: &[Phase],
     nu: &Vector4<f64>,
+    work: &Work,
 ) -> Option<Refined> {
     use hitch_core::lm::{self, FnProblem, Options, Scaling};
     let lay0 = Layout::of_phases(phases);
@@ -857,6 +893,9 @@ fn shoot_one(
     };
     let res = |z: &DVector<f64>| -> Option<DVector<f64>> {
         let l = layout(z);
+        if !work.spend(l.cost()) {
+            return None;
+        }
         let nu = [z[0], z[1], z[2], z[3]];
         // Forward: the state, I and u₂ at every phase start.
         let mut q = q0;
@@ -949,6 +988,7 @@ fn shoot_one(
         max_iterations: 40,
         lambda: 1e-6,
         scaling: Scaling::Identity,
+        deadline: work.deadline(),
         ..Options::default()
     };
     let rep = lm::solve(&mut prob, z0.clone(), &o);
@@ -959,7 +999,7 @@ fn shoot_one(
     let mut lay = layout(&z);
     lay.merge();
     let mut ph = lay.phases();
-    if !close(&q0, goal, &mut ph) {
+    if !close(&q0, goal, &mut ph, work) {
         return None;
     }
     Some(Refined {
@@ -972,7 +1012,9 @@ fn shoot_one(
 
 /// Min-norm Gauss–Newton on the durations of `phases` until the end
 /// condition holds to [`END_TOL`] (at most 8 steps); `false` if it does not.
-fn close(q0: &Vector4<f64>, goal: &TrailerPose, phases: &mut [Phase]) -> bool {
+/// It finishes an iterate already paid for, so its work (at most
+/// `8 (1 + 2p)` integrations for `p` phases) is charged, never refused.
+fn close(q0: &Vector4<f64>, goal: &TrailerPose, phases: &mut [Phase], work: &Work) -> bool {
     let mut lay = Layout::new(
         phases.iter().map(classify_phase).collect(),
         phases.iter().map(|p| p.duration).collect(),
@@ -980,6 +1022,7 @@ fn close(q0: &Vector4<f64>, goal: &TrailerPose, phases: &mut [Phase]) -> bool {
     lay.frozen = true;
     let mut z = lay.unknowns();
     for _ in 0..8 {
+        work.charge((1 + 2 * z.len() as u64).saturating_mul(lay.cost()));
         let r = residual(q0, goal, &lay, &z);
         if r.amax() <= END_TOL {
             for (p, d) in phases.iter_mut().zip(z.iter()) {
@@ -1027,6 +1070,25 @@ pub struct RefinedCheck {
     pub singular_h: f64,
     /// Samples of `(t, h₁, h₂)` (8 per phase).
     pub switching: Vec<(f64, f64, f64)>,
+}
+
+/// The tolerance of the maximum principle's check ([`RefinedCheck::passed`]).
+pub const EXTREMAL_TOL: f64 = 1e-6;
+
+impl RefinedCheck {
+    /// `true` when the refined answer passes the maximum principle's check
+    /// to [`EXTREMAL_TOL`]: the minimum condition holds (`minimum_gap`),
+    /// `H ≡ −1` (smallest, largest and spread), and every saturated sample
+    /// with `|hᵢ| > 1e-6` has the sign the principle demands. Such an answer
+    /// is a (numerical) Pontryagin extremal; one that fails is exact for its
+    /// structure and its time an upper bound of the optimum.
+    pub fn passed(&self) -> bool {
+        self.minimum_gap <= EXTREMAL_TOL
+            && self.hamiltonian_spread <= EXTREMAL_TOL
+            && (self.hamiltonian.0 + 1.0).abs() <= EXTREMAL_TOL
+            && (self.hamiltonian.1 + 1.0).abs() <= EXTREMAL_TOL
+            && self.sign_agreement.0 == self.sign_agreement.1
+    }
 }
 
 /// The checks along `phases` from `start` with multiplier `nu`. The

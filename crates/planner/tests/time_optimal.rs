@@ -7,12 +7,21 @@
 
 use hitch_core::Rng;
 use hitch_planner::time_optimal::{
-    TimeOptimalOptions, elementary_lower_bound, lower_bound, robot, time_optimal, trailer_distance,
+    MIN_WORK, Termination, TimeOptimalOptions, elementary_lower_bound, lower_bound, robot,
+    time_optimal, trailer_distance,
 };
 use hitch_trailer::{ControlTable, SimOptions, TrailerPose};
 
 fn check(start: TrailerPose, goal: TrailerPose) -> hitch_planner::time_optimal::TimeOptimal {
-    let r = time_optimal(&start, &goal, &TimeOptimalOptions::default()).unwrap();
+    check_with(start, goal, &TimeOptimalOptions::default())
+}
+
+fn check_with(
+    start: TrailerPose,
+    goal: TrailerPose,
+    o: &TimeOptimalOptions,
+) -> hitch_planner::time_optimal::TimeOptimal {
+    let r = time_optimal(&start, &goal, o).unwrap();
     // Independent re-simulation of the answer's law (singular arcs
     // included) at a tighter tolerance; a table where no phase is singular.
     let t = robot()
@@ -45,6 +54,25 @@ fn check(start: TrailerPose, goal: TrailerPose) -> hitch_planner::time_optimal::
     assert!(r.time >= lower_bound(&start, &goal) - 1e-12);
     assert!(r.time <= r.direct_time * (1.0 + 1e-9));
     assert!(r.time <= r.sr_time * 1.35, "{} vs SR {}", r.time, r.sr_time);
+    // The termination and the per-answer verdict agree with the check's
+    // residuals, and the work stays within the budget.
+    assert_eq!(r.extremal, r.check.as_ref().is_some_and(|c| c.passed()));
+    match r.termination {
+        Termination::Extremal => assert!(r.extremal),
+        Termination::NotCertified => assert!(!r.extremal),
+        Termination::BudgetExhausted | Termination::TimeLimit => {}
+    }
+    assert!(r.work <= o.work, "{} > {}", r.work, o.work);
+    if let Some(c) = &r.check {
+        assert_eq!(
+            c.passed(),
+            c.minimum_gap <= 1e-6
+                && c.hamiltonian_spread <= 1e-6
+                && (c.hamiltonian.0 + 1.0).abs() <= 1e-6
+                && (c.hamiltonian.1 + 1.0).abs() <= 1e-6
+                && c.sign_agreement.0 == c.sign_agreement.1
+        );
+    }
     r
 }
 
@@ -185,6 +213,52 @@ fn random_queries_reach_the_goal_above_the_bound() {
             p.hamiltonian[0]
         );
     }
+}
+
+/// A small work budget ends the solve early, deterministically (the same
+/// answer twice), within the budget, and the answer still reaches the goal
+/// (re-simulated in `check_with`) no slower than the direct method's.
+#[test]
+fn a_small_budget_ends_early_and_still_reaches_the_goal() {
+    use crate::common::random_queries::random_query;
+    // Random query 4 of seed 7 needs about 1.2e7 units (RESULTS.md).
+    let (_, start, goal) = random_query(7, 4);
+    let o = TimeOptimalOptions {
+        work: 3 * MIN_WORK,
+        ..TimeOptimalOptions::default()
+    };
+    let a = check_with(start, goal, &o);
+    assert_eq!(a.termination, Termination::BudgetExhausted);
+    assert!(a.work <= o.work, "{}", a.work);
+    let b = time_optimal(&start, &goal, &o).unwrap();
+    assert_eq!(a, b);
+}
+
+/// The caller's deadline is honoured: one that has passed before the
+/// solve ends it with the time-limit error (there is no answer yet), and
+/// a budget below the minimum is refused by name.
+#[test]
+fn a_passed_deadline_and_a_tiny_budget_are_typed_errors() {
+    let (q, g) = (
+        TrailerPose::new(0.0, 0.0, 0.0, 0.0),
+        TrailerPose::new(0.5, 0.3, 0.4, -0.2),
+    );
+    let o = TimeOptimalOptions {
+        deadline: hitch_core::Deadline::after_secs(Some(0.0)),
+        ..TimeOptimalOptions::default()
+    };
+    assert!(matches!(
+        time_optimal(&q, &g, &o),
+        Err(hitch_planner::PlannerError::TimeLimit { .. })
+    ));
+    let o = TimeOptimalOptions {
+        work: MIN_WORK - 1,
+        ..TimeOptimalOptions::default()
+    };
+    assert!(matches!(
+        time_optimal(&q, &g, &o),
+        Err(hitch_planner::PlannerError::InvalidInput { name: "work", .. })
+    ));
 }
 
 #[test]

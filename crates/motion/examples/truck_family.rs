@@ -7,7 +7,11 @@
 //! ```
 //!
 //! Prints one line per problem and a table per vehicle: reached, median,
-//! p90 and worst time, median cost / straight distance.
+//! p90 and worst time, median cost / straight distance. `TRUCK_GRID=H`
+//! sets `Options::grid` (the first level's planar cell, metres);
+//! `TRUCK_CAP=N` caps the states each level may close
+//! ([`truck::plan_truck_counted`]: success within a count of work, the
+//! same on any machine load, for sweeps on a loaded machine).
 
 #[path = "common/truck_family.rs"]
 mod family;
@@ -23,13 +27,17 @@ fn main() {
     let limit: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(5.0);
     let opt = Options {
         time_limit: Some(limit),
+        grid: std::env::var("TRUCK_GRID")
+            .ok()
+            .and_then(|s| s.parse().ok()),
         ..Options::default()
     };
     let mut rows: Vec<(&str, bool, f64, f64)> = Vec::new();
     for i in 0..n {
         let p = family::problem(seed, i);
         let t0 = Instant::now();
-        let r = truck::plan_truck(&p.world, &p.vehicle, p.start, p.goal, &opt);
+        let cap = std::env::var("TRUCK_CAP").ok().and_then(|s| s.parse().ok());
+        let r = truck::plan_truck_counted(&p.world, &p.vehicle, p.start, p.goal, &opt, cap);
         let secs = t0.elapsed().as_secs_f64();
         let dist = (p.goal.x - p.start.x).hypot(p.goal.y - p.start.y);
         match &r {

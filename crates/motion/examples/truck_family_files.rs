@@ -10,7 +10,8 @@
 //!
 //! The search is the library's, with its count budgets; the time limit is
 //! the user's clock only. `TRUCK_GRID=H` sets `Options::grid` (the first
-//! level's planar cell, metres).
+//! level's planar cell, metres); `TRUCK_CAP=N` caps the states each level
+//! may close ([`truck::plan_truck_counted`]).
 
 use std::time::Instant;
 
@@ -46,7 +47,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for f in &files {
         let sc = Scenario::from_file(f)?;
         let t0 = Instant::now();
-        let r = truck::plan_scenario(&sc, &opt);
+        let cap = std::env::var("TRUCK_CAP").ok().and_then(|s| s.parse().ok());
+        let r = match hitch_motion::truck::tractor_of(&sc.vehicle)? {
+            Some(v) => {
+                let st = |st: &hitch_world::State| {
+                    hitch_tractor::State::new(
+                        st.pose.x,
+                        st.pose.y,
+                        st.pose.theta,
+                        st.phi.unwrap_or(0.0),
+                    )
+                };
+                truck::plan_truck_counted(&sc.world, &v, st(&sc.start), st(&sc.goal), &opt, cap)
+            }
+            None => truck::plan_scenario(&sc, &opt),
+        };
         let secs = t0.elapsed().as_secs_f64();
         times.push(secs);
         let name = std::path::Path::new(f)

@@ -261,3 +261,56 @@ trailer = { shape = "rectangle", length = 5.0, width = 2.2, rear_overhang = 1.5 
     let tr = Plan::Truck(p).trajectory(0.25).unwrap();
     assert!(tr.samples().iter().all(|s| s.trailer.is_some()));
 }
+
+/// The optimization pass never trades gear changes for length for free:
+/// with the default zero cusp penalty the plan has at most the search's
+/// cusps and at most its cost; with a positive penalty it has at most the
+/// search's cost with that penalty (and may have more cusps only then).
+/// On the shipped pull-out (a shortcut once took it from 1 cusp to 4) and
+/// seeded family problems, every plan re-simulated.
+#[test]
+fn the_optimization_pass_adds_no_cusp_for_free() {
+    let sc = Scenario::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/caravan_pull_out.toml"
+    ))
+    .unwrap();
+    let v = truck::tractor_of(&sc.vehicle).unwrap().unwrap();
+    let st =
+        |s: &hitch_world::State| State::new(s.pose.x, s.pose.y, s.pose.theta, s.phi.unwrap_or(0.0));
+    let mut cases = vec![(sc.world.clone(), v, st(&sc.start), st(&sc.goal))];
+    for i in 0..2 {
+        let p = family::problem(5, i);
+        cases.push((p.world, p.vehicle, p.start, p.goal));
+    }
+    let mut planned = 0;
+    for (k, (world, v, a, b)) in cases.iter().enumerate() {
+        for penalty in [0.0, 5.0] {
+            let opt = Options {
+                cusp_penalty: penalty,
+                ..Options::default()
+            };
+            let Ok(p) = truck::plan_truck_counted(world, v, *a, *b, &opt, Some(CAP)) else {
+                continue;
+            };
+            planned += 1;
+            check(world, v, &p).unwrap_or_else(|e| panic!("{k}, penalty {penalty}: {e}"));
+            let tol = 1e-9 * (1.0 + p.searched_cost);
+            assert!(
+                p.cost <= p.searched_cost + tol,
+                "{k}: {} > {}",
+                p.cost,
+                p.searched_cost
+            );
+            if penalty == 0.0 {
+                assert!(
+                    p.cusps <= p.searched_cusps,
+                    "{k}: {} > {} cusps",
+                    p.cusps,
+                    p.searched_cusps
+                );
+            }
+        }
+    }
+    assert!(planned >= 4, "{planned} plans");
+}

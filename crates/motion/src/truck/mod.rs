@@ -27,20 +27,30 @@
 //!   world's distance field ([`World::clearance_lower_bound`]), and
 //!   computed exactly only when both bounds are below the margin (a lower
 //!   bound only shortens the steps, and a sample is refused only on its
-//!   exact clearance); the final path is certified again with exact
-//!   clearances.
-//! * **Direction**: the tree grows from the tighter end (the smaller body
-//!   clearance; ties: the start), so that the analytic expansion, which
-//!   knows no obstacles, steers towards the open one: from a dock the
-//!   trailer is pulled out forward. The system is reversible (a piece
-//!   driven with the opposite sign retraces its states), so a tree grown
-//!   from the goal gives the path from the start all the same.
-//! * **Cells**: `h × h × 5° × 0.1 rad` of `(x, y, θ, φ)`, `h = 1` m
+//!   exact clearance). The tractor–trailer distance depends on `φ` alone:
+//!   the search bounds it from a table over `φ` (a trailer point at `r`
+//!   from the hitch moves `r |Δφ|`), exactly only below the margin. The
+//!   final path is certified again with exact clearances.
+//! * **Directions**: two trees race, one grown from each end (the system
+//!   is reversible: a piece driven with the opposite sign retraces its
+//!   states, so a tree grown from the goal gives the path from the start
+//!   all the same). Which end is easier is not known beforehand: from a
+//!   dock the trailer is pulled out forward and the analytic expansion,
+//!   which knows no obstacles, steers towards the open end, but on a
+//!   yard's open goal the tree from the start may end first. They run in
+//!   parallel (rayon) and share a stop: the least count of states closed
+//!   (over all levels) at which one of them ended — a path, an exhausted
+//!   last level or a spent budget. A tree whose count passes it stops,
+//!   since it could only end later. The earliest end wins (ties: the tree
+//!   from the tighter end, the smaller body clearance), so the answer does
+//!   not depend on the thread count or the machine's load; only the
+//!   user's time limit, a clock, can end both first.
+//! * **Cells**: `h × h × 5° × 0.1 rad` of `(x, y, θ, φ)`, `h = 2` m
 //!   coarsened until the planar grid has at most [`Options::max_cells`]
 //!   cells ([`Options::grid`] overrides it); one open node per cell.
 //! * **Cost**: the tractor's length `+ cusp_penalty ·` gear changes (the
 //!   search adds one primitive length per gear change, a tie-break).
-//! * **Heuristic** (weighted A*, `w = 3`): the maximum of four lower
+//! * **Heuristic** (weighted A*, `w = 5`): the maximum of four lower
 //!   bounds of the remaining length, each admissible on its own:
 //!   the Reeds–Shepp length at `R_min` without obstacles (the shortest
 //!   tractor path of curvature `≤ 1/R_min`, forward and reverse); the
@@ -72,14 +82,30 @@
 //!   each boundary to the goal's, then halfway there, …), each shortcut
 //!   certified and kept when it lowers the cost and the path still ends
 //!   at the goal within half the steering's tolerance; at most 32 steering
-//!   calls (a count). A path that ends more than half that tolerance off
-//!   the goal (rounding grows along a long reverse, where the trailer
-//!   angle is unstable) is refined by up to 8 shooting iterations from
-//!   itself ([`hitch_tractor::refine`]), kept when it certifies.
+//!   calls (a count). **Gear changes**: with a positive
+//!   [`Options::cusp_penalty`] the cost says what a gear change is worth,
+//!   so a shortcut may add one only when it saves more than the penalty;
+//!   with the default zero penalty a gear change costs nothing in the cost,
+//!   yet no driver accepts one more for free, so a shortcut is then kept
+//!   only when it adds no gear change (lexicographic: not more gear
+//!   changes, then a lower cost). Either way the plan's cost is at most
+//!   [`TruckPlan::searched_cost`], the search's path's. A path that ends
+//!   more than half that tolerance off the goal (rounding grows along a
+//!   long reverse, where the trailer angle is unstable) is refined by up
+//!   to 8 shooting iterations from itself ([`hitch_tractor::refine`]),
+//!   kept when it certifies.
 //! * **Levels**: when the open list empties at `h` the search runs at
-//!   `h/2`, then `h/4`; when it empties there, the answer is
-//!   [`Error::NoPathAtResolution`]. A level closes at most as many states
-//!   as it has cells.
+//!   `h/2`, then `h/4` and `h/8` (2, 1, 0.5, 0.25 m by default); when it
+//!   empties there, the answer is [`Error::NoPathAtResolution`]. A level
+//!   closes at most as many states as it has cells.
+//! * **Why these constants**: the weight and the first cell were chosen
+//!   by a sweep on the motion crate's own seeded family (the example
+//!   `truck_family`, 30 problems of seed 1, every level capped at 10,000
+//!   closed states, so the outcome is a count, not a clock): `w = 2, 3, 5`
+//!   with `h = 1` m reached 23, 26 and 28 of 30 (one is proved without a
+//!   path); `h = 2` m reached 29 with `w = 3` and with `w = 5`, the latter
+//!   in two thirds of the CPU time (7.4 s against 10.8 s for the 30) at a
+//!   median cost 8 % higher (3.43 against 3.16 × the straight distance).
 //!
 //! Every budget is a count; the user's [`Options::time_limit`] ends the
 //! search with [`Error::NoPath`] ("time limit reached").
@@ -106,6 +132,7 @@
 //! [`Options::max_cells`]: crate::Options::max_cells
 //! [`Options::grid`]: crate::Options::grid
 //! [`Options::time_limit`]: crate::Options::time_limit
+//! [`Options::cusp_penalty`]: crate::Options::cusp_penalty
 
 mod field;
 mod optimize;
@@ -152,6 +179,13 @@ pub struct TruckPlan {
     /// Gear changes (pieces shorter than [`hitch_tractor::MIN_PIECE`] do not
     /// count).
     pub cusps: usize,
+    /// The cost of the path the search found, before the optimization
+    /// pass (which keeps a shortcut only when it lowers the cost and, with
+    /// a zero cusp penalty, adds no gear change): `cost ≤ searched_cost`.
+    pub searched_cost: f64,
+    /// The gear changes of the search's path, before the optimization pass:
+    /// with a zero cusp penalty `cusps ≤ searched_cusps`.
+    pub searched_cusps: usize,
     /// Body clearance: least sampled and certified (both bodies, the
     /// tractor–trailer distance).
     pub clearance: Clearance,
@@ -269,6 +303,68 @@ pub(crate) struct Truck<'a> {
     pub(crate) start: State,
     pub(crate) goal: State,
     pub(crate) deadline: Deadline,
+    /// The tractor–trailer distance as a function of `φ` alone, for the
+    /// search's cheap bound (`None` without a hitch behind the axle).
+    pub(crate) hitch: Option<HitchTable>,
+}
+
+/// The distance between the tractor's and the trailer's bodies, which
+/// depends on the joint angle `φ` only (the trailer turns about the hitch
+/// in the tractor's frame), tabulated on a fine grid of `φ` over
+/// `[−φ_max, φ_max]`: a trailer point at distance `r` from the hitch moves
+/// by `r |Δφ|` when `φ` changes by `Δφ`, so `d(φ) ≥ d(φᵢ) − r_max |φ − φᵢ|`
+/// at the nearest grid point `φᵢ` (a lower bound, as the walk needs; the
+/// final certificate computes the distance exactly).
+pub(crate) struct HitchTable {
+    lo: f64,
+    step: f64,
+    d: Vec<f64>,
+    reach: f64,
+}
+
+impl HitchTable {
+    /// Grid points of the table.
+    const POINTS: usize = 2049;
+
+    fn new(v: &Tractor) -> Option<HitchTable> {
+        if v.hitch_offset <= 0.0 {
+            return None;
+        }
+        let at = |phi: f64| {
+            let (pr, pt) = poses(v, State::new(0.0, 0.0, 0.0, phi));
+            match (v.tractor_body.corners(pr), v.trailer_body.corners(pt)) {
+                (Some(a), Some(b)) if geom::polygons_overlap(&a, &b) => Some(0.0),
+                (Some(a), Some(b)) => Some(geom::polygon_distance(&a, &b)),
+                _ => None,
+            }
+        };
+        let (_, pt) = poses(v, State::new(0.0, 0.0, 0.0, 0.0));
+        let hitch = [-v.hitch_offset, 0.0];
+        let reach = v
+            .trailer_body
+            .corners(pt)?
+            .iter()
+            .map(|c| (c[0] - hitch[0]).hypot(c[1] - hitch[1]))
+            .fold(0.0, f64::max);
+        let lo = -v.phi_max;
+        let step = 2.0 * v.phi_max / (Self::POINTS - 1) as f64;
+        let d = (0..Self::POINTS)
+            .map(|i| at(lo + i as f64 * step))
+            .collect::<Option<Vec<f64>>>()?;
+        Some(HitchTable { lo, step, d, reach })
+    }
+
+    /// A lower bound of the bodies' distance at joint angle `phi`.
+    fn bound(&self, phi: f64) -> f64 {
+        let i = ((phi - self.lo) / self.step).round();
+        let i = if i.is_nan() {
+            0
+        } else {
+            (i.max(0.0) as usize).min(self.d.len() - 1)
+        };
+        let at = self.lo + i as f64 * self.step;
+        self.d[i] - self.reach * (phi - at).abs() * (1.0 + 1e-9)
+    }
 }
 
 /// The certificate of a walk: body clearances and the joint clearance.
@@ -318,7 +414,13 @@ fn clearances(t: &Truck, q: State, map: Option<&Field>) -> [f64; 4] {
         0.0
     };
     let cj = v.phi_max - q.phi.abs();
-    let cs = if v.hitch_offset > 0.0 {
+    let cheap = match (&t.hitch, map) {
+        (Some(table), Some(_)) => table.bound(q.phi),
+        _ => f64::NEG_INFINITY,
+    };
+    let cs = if cheap >= t.opt.margin {
+        cheap
+    } else if v.hitch_offset > 0.0 {
         match (v.tractor_body.corners(pr), v.trailer_body.corners(pt)) {
             (Some(a), Some(b)) if geom::polygons_overlap(&a, &b) => 0.0,
             (Some(a), Some(b)) => geom::polygon_distance(&a, &b),
@@ -505,6 +607,7 @@ pub fn plan_truck_counted(
         start,
         goal,
         deadline: options.deadline_from(t0),
+        hitch: HitchTable::new(v),
     };
     for (field, q) in [("start", start), ("goal", goal)] {
         let c = clearances(&t, q, None);
@@ -532,14 +635,51 @@ pub fn plan_truck_counted(
         let c = clearances(&t, q, None);
         c[0].min(c[1])
     };
-    let backward = tight(goal) < tight(start);
-    let mut spent = search::Spent::default();
-    let mut found_at = h;
-    let pieces = by_levels(h, max_expansions, &t, |res, budget| {
-        found_at = res.cell;
-        search::search(&t, res, budget, backward, &mut spent)
-    })?;
+    let preferred = tight(goal) < tight(start);
+    let rivals = [preferred, !preferred];
+    let stop = search::Stop::new(usize::MAX);
+    let run = |backward: bool| {
+        let mut spent = search::Spent::default();
+        let mut found_at = h;
+        let r = by_levels(h, max_expansions, &t, |res, budget| {
+            found_at = res.cell;
+            search::search(&t, res, budget, backward, search::WEIGHT, &stop, &mut spent)
+        });
+        // A deterministic end (not the user's clock, not a stop): the
+        // count at which it came is the rivals' stop.
+        let clock = matches!(&r, Err(Error::NoPath { reason }) if reason.starts_with("time limit"));
+        if !spent.aborted && !clock {
+            stop.fetch_min(spent.total, std::sync::atomic::Ordering::Relaxed);
+        }
+        (r, spent, found_at)
+    };
+    let (a, b) = rayon::join(|| run(rivals[0]), || run(rivals[1]));
+    let outcomes = [a, b];
+    // The earliest deterministic end wins (ties: the preferred direction,
+    // the tighter end); with none (the time limit), the preferred one's
+    // answer.
+    let clocked = |r: &Result<Vec<Piece>, Error>| matches!(r, Err(Error::NoPath { reason }) if reason.starts_with("time limit"));
+    let best = outcomes
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| !o.1.aborted && !clocked(&o.0))
+        .min_by_key(|(i, o)| (o.1.total, *i))
+        .map_or(0, |(i, _)| i);
+    let (result, spent, found_at) =
+        outcomes
+            .into_iter()
+            .nth(best)
+            .ok_or_else(|| Error::NoPath {
+                reason: "internal: no direction of the truck search ran".into(),
+            })?;
+    let pieces = result?;
     let pieces = merge(pieces);
+    let searched = TractorPath {
+        start,
+        pieces: pieces.clone(),
+    };
+    let (searched_cost, searched_cusps) =
+        (searched.cost(1.0, options.cusp_penalty), searched.cusps());
     let (pieces, _) = optimize::shortcut(&t, pieces);
     let pieces = merge(pieces);
     // The certificate of the whole path, piece by piece.
@@ -584,6 +724,8 @@ pub fn plan_truck_counted(
         length: path.length(),
         cost: path.cost(1.0, options.cusp_penalty),
         cusps,
+        searched_cost,
+        searched_cusps,
         pieces,
         clearance: body,
         joint_clearance: joint,
@@ -613,8 +755,8 @@ fn cell_size(world: &World, opt: &Options) -> f64 {
     }
 }
 
-/// The search by levels `h, h/2, h/4` (as [`crate::hybrid`]'s two, one
-/// more because the first truck level is coarse): a level that empties its
+/// The search by levels `h, h/2, h/4, h/8` (as [`crate::hybrid`]'s two,
+/// two more because the first truck level is coarse): a level that empties its
 /// open list hands over to the next; the last one's
 /// [`Error::NoPathAtResolution`] is the answer. `cap` bounds each level's
 /// closed states below its count of states.
@@ -624,7 +766,7 @@ fn by_levels<T>(
     t: &Truck,
     mut run: impl FnMut(crate::hybrid::Resolution, usize) -> Result<T, Error>,
 ) -> Result<T, Error> {
-    let levels = [h, 0.5 * h, 0.25 * h];
+    let levels = [h, 0.5 * h, 0.25 * h, 0.125 * h];
     let mut last = None;
     for (i, &cell) in levels.iter().enumerate() {
         let states = search::states(t, cell);

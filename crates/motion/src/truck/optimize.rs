@@ -28,6 +28,17 @@ pub(crate) fn shortcut(t: &Truck, pieces: Vec<Piece>) -> (Vec<Piece>, usize) {
         }
         .cost(1.0, t.opt.cusp_penalty)
     };
+    let cusps = |p: &[Piece]| {
+        TractorPath {
+            start: t.start,
+            pieces: p.to_vec(),
+        }
+        .cusps()
+    };
+    // With a zero cusp penalty a gear change costs nothing in the user's
+    // cost, yet no driver takes one more for free: the pass then never adds
+    // one (lexicographic: not more gear changes, then a lower cost).
+    let free_cusps = !(t.opt.cusp_penalty > 0.0);
     let boundaries = |p: &[Piece]| {
         let mut q = t.start;
         let mut out = vec![q];
@@ -53,6 +64,7 @@ pub(crate) fn shortcut(t: &Truck, pieces: Vec<Piece>) -> (Vec<Piece>, usize) {
         }
         let states = boundaries(&path);
         let old = cost(&path);
+        let old_cusps = cusps(&path);
         let mut j = path.len();
         let mut replaced = None;
         while j >= i + 2 && calls < SHORTCUT_CALLS {
@@ -61,7 +73,10 @@ pub(crate) fn shortcut(t: &Truck, pieces: Vec<Piece>) -> (Vec<Piece>, usize) {
                 let mut new: Vec<Piece> = path[..i].to_vec();
                 new.extend_from_slice(&cand.pieces);
                 new.extend_from_slice(&path[j..]);
-                if cost(&new) >= old - 1e-9 || !end_ok(&new) {
+                if cost(&new) >= old - 1e-9
+                    || (free_cusps && cusps(&new) > old_cusps)
+                    || !end_ok(&new)
+                {
                     return false;
                 }
                 let mut at = states[i];

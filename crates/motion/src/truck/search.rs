@@ -19,9 +19,10 @@ pub(crate) const HEADINGS: usize = 72;
 /// Joint-angle bin (rad).
 pub(crate) const PHI_BIN: f64 = 0.1;
 /// Planar cell of the first level (m), before the cap on cells.
-pub(crate) const CELL: f64 = 1.0;
+pub(crate) const CELL: f64 = 2.0;
 /// Weight of the heuristic (weighted A*: `g + w·h`).
-const WEIGHT: f64 = 3.0;
+pub(crate) const WEIGHT: f64 = 5.0;
+
 /// Analytic expansions run in batches of this many (in parallel).
 const BATCH: usize = 4;
 /// The analytic expansion is tried only where both distance maps say the
@@ -41,7 +42,19 @@ pub(crate) struct Spent {
     pub(crate) analytic: usize,
     /// Solver iterations of the analytic expansions.
     pub(crate) iterations: usize,
+    /// States closed by all levels of this direction so far.
+    pub(crate) total: usize,
+    /// Whether the search stopped because the other direction had already
+    /// ended with fewer states closed (its answer wins).
+    pub(crate) aborted: bool,
 }
+
+/// The rival searches' shared stop: the least count of states closed
+/// (over all levels) at which one of them ended (a path, an exhausted last
+/// level or a spent budget). A search whose own count passes it stops: it
+/// could only end later, and the earliest end wins, so the answer does not
+/// depend on how the searches are scheduled.
+pub(crate) type Stop = std::sync::atomic::AtomicUsize;
 
 struct Node {
     q: State,
@@ -121,6 +134,8 @@ pub(crate) fn search(
     res: Resolution,
     budget: usize,
     backward: bool,
+    weight: f64,
+    stop: &Stop,
     spent: &mut Spent,
 ) -> Result<Vec<Piece>, Error> {
     let (world, v, opt) = (t.world, &t.vehicle, t.opt);
@@ -208,7 +223,7 @@ pub(crate) fn search(
     let mut cells: HashMap<i64, u32> = HashMap::new();
     cells.insert(key(&start), 0);
     let mut open = OpenList::new();
-    open.push(WEIGHT * heuristic(&start), 0);
+    open.push(weight * heuristic(&start), 0);
     let mut pending: Vec<usize> = Vec::new();
     let mut next_try = 0usize;
     let mut level = Spent::default();
@@ -227,6 +242,12 @@ pub(crate) fn search(
         if level.closed > budget {
             break Err(Error::NoPath {
                 reason: format!("{BUDGET_SPENT} of {budget} spent at resolution {h:.3} m"),
+            });
+        }
+        if spent.total + level.closed > stop.load(std::sync::atomic::Ordering::Relaxed) {
+            spent.aborted = true;
+            break Err(Error::NoPath {
+                reason: "truck hybrid A*: the other direction ended first".into(),
             });
         }
         if t.deadline.expired() {
@@ -335,10 +356,11 @@ pub(crate) fn search(
                 closed: false,
             });
             cells.insert(k1, idx);
-            open.push(g1 + WEIGHT * h1, idx as usize);
+            open.push(g1 + weight * h1, idx as usize);
         }
     };
     spent.closed = level.closed;
+    spent.total += level.closed;
     spent.analytic += level.analytic;
     spent.iterations += level.iterations;
     result

@@ -1,6 +1,6 @@
 //! `hitch_motion::truck` on the committed truck family files
 //! (`scenarios/families/truck`, or the files given) or on shipped truck
-//! scenarios: per problem the outcome, time, cost, cusps and the search's
+//! scenarios: per problem the outcome, wall and CPU time, cost, cusps and the search's
 //! counts (states closed, analytic expansions), then the success rate and
 //! the median / p90 / worst time.
 //!
@@ -47,6 +47,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for f in &files {
         let sc = Scenario::from_file(f)?;
         let t0 = Instant::now();
+        let cpu0 = cpu_seconds();
         let cap = std::env::var("TRUCK_CAP").ok().and_then(|s| s.parse().ok());
         let r = match hitch_motion::truck::tractor_of(&sc.vehicle)? {
             Some(v) => {
@@ -63,6 +64,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             None => truck::plan_scenario(&sc, &opt),
         };
         let secs = t0.elapsed().as_secs_f64();
+        let cpu = cpu_seconds() - cpu0;
         times.push(secs);
         let name = std::path::Path::new(f)
             .file_stem()
@@ -71,11 +73,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Ok(p) => {
                 ok += 1;
                 println!(
-                    "{name:36} ok   {secs:7.3} s  cost {:8.3}  cusps {:2}  closed {:6}  analytic {:4}  h {:.3}  err {:.1e}",
+                    "{name:36} ok   {secs:7.3} s  cpu {cpu:6.2} s  cost {:8.3}  cusps {:2}  closed {:6}  analytic {:4}  h {:.3}  err {:.1e}",
                     p.cost, p.cusps, p.expansions, p.analytic, p.resolution, p.goal_error
                 );
             }
-            Err(e) => println!("{name:36} FAIL {secs:7.3} s  {e}"),
+            Err(e) => println!("{name:36} FAIL {secs:7.3} s  cpu {cpu:6.2} s  {e}"),
         }
     }
     times.sort_by(f64::total_cmp);
@@ -90,4 +92,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     Ok(())
+}
+
+/// The process's CPU time so far (user + system, all threads), from
+/// `/proc/self/stat` at the kernel's 100 Hz tick (0 where there is none):
+/// on a loaded machine a better measure of the work than the wall clock.
+fn cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            let rest = &s[s.rfind(')')? + 2..];
+            let f: Vec<&str> = rest.split_whitespace().collect();
+            let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+            Some(ticks / 100.0)
+        })
+        .unwrap_or(0.0)
 }

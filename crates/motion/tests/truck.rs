@@ -314,3 +314,26 @@ fn the_optimization_pass_adds_no_cusp_for_free() {
     }
     assert!(planned >= 4, "{planned} plans");
 }
+
+/// Every shipped truck scenario plans (no time limit: the counts decide)
+/// and its path passes the independent check.
+#[test]
+fn shipped_truck_scenarios_plan_and_pass_the_independent_check() {
+    for file in [
+        "caravan_pull_out.toml",
+        "truck_dock_reverse.toml",
+        "truck_dock_side.toml",
+        "truck_caravan_pitch.toml",
+        "truck_yard_slot.toml",
+        "caravan_campsite.toml",
+        "farm_gate.toml",
+        "truck_alley_dock.toml",
+    ] {
+        let path = format!("{}/../../scenarios/{file}", env!("CARGO_MANIFEST_DIR"));
+        let sc = Scenario::from_file(&path).unwrap();
+        let v = truck::tractor_of(&sc.vehicle).unwrap().unwrap();
+        let p = truck::plan_scenario(&sc, &Options::default())
+            .unwrap_or_else(|e| panic!("{file}: {e}"));
+        check(&sc.world, &v, &p).unwrap_or_else(|e| panic!("{file}: {e}"));
+    }
+}

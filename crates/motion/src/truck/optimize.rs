@@ -38,7 +38,7 @@ pub(crate) fn shortcut(t: &Truck, pieces: Vec<Piece>) -> (Vec<Piece>, usize) {
     // With a zero cusp penalty a gear change costs nothing in the user's
     // cost, yet no driver takes one more for free: the pass then never adds
     // one (lexicographic: not more gear changes, then a lower cost).
-    let free_cusps = !(t.opt.cusp_penalty > 0.0);
+    let free_cusps = t.opt.cusp_penalty.is_nan() || t.opt.cusp_penalty <= 0.0;
     let boundaries = |p: &[Piece]| {
         let mut q = t.start;
         let mut out = vec![q];

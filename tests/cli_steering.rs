@@ -153,3 +153,79 @@ fn plan_steer_flag_is_checked() {
         "{err}"
     );
 }
+
+/// `hitch time-optimal --work`: the smallest budget ends the solve early
+/// (termination `budget-exhausted` when the default run needed more, the
+/// work within the budget), and the
+/// answer's phases, re-simulated here, still end within 1e-9 of the goal;
+/// the JSON carries the per-answer verdict of the maximum principle's
+/// check. `--time-limit` with a limit already passed is the time-limit
+/// error, and a bad limit is refused by name.
+#[test]
+fn time_optimal_budget_and_time_limit() {
+    let v = run_json(&[
+        "time-optimal",
+        "--from",
+        "0,0,0,0",
+        "--to",
+        "0.6,0.3,0.2,0.1",
+        "--work",
+        "1e6",
+        "--json",
+    ]);
+    assert!(v["work"].as_u64().unwrap() <= 1_000_000);
+    // The same query on the default budget: if it needed more than the
+    // small budget, the small run must say it ran out.
+    let full = run_json(&[
+        "time-optimal",
+        "--from",
+        "0,0,0,0",
+        "--to",
+        "0.6,0.3,0.2,0.1",
+        "--json",
+    ]);
+    if full["work"].as_u64().unwrap() > 1_000_000 {
+        assert_eq!(v["termination"], "budget-exhausted", "{}", v["termination"]);
+    }
+    let names = [
+        "extremal",
+        "not-certified",
+        "budget-exhausted",
+        "time-limit",
+    ];
+    assert!(names.contains(&full["termination"].as_str().unwrap()));
+    match full["termination"].as_str().unwrap() {
+        "extremal" => assert!(full["extremal"].as_bool().unwrap()),
+        "not-certified" => assert!(!full["extremal"].as_bool().unwrap()),
+        _ => {}
+    }
+    assert!(v["extremal"].is_boolean());
+    assert!(v["error"].as_f64().unwrap() <= 1e-9);
+    let phases: Vec<hitch_planner::time_optimal::Phase> =
+        serde_json::from_value(v["phases"].clone()).unwrap();
+    let start = TrailerPose::new(0.0, 0.0, 0.0, 0.0);
+    let law = hitch_planner::time_optimal::PhaseLaw::new(&start, &phases);
+    let end = TrailerRobot::new(0.0, 1.0)
+        .unwrap()
+        .simulate_with(start, &law, &SimOptions::default().with_tolerance(1e-13))
+        .unwrap()
+        .end();
+    assert!(end.error_to(&pose(&v["goal"])) <= 1e-9);
+    for (limit, want) in [("1e-9", "time limit"), ("-1", "--time-limit")] {
+        let out = Command::new(env!("CARGO_BIN_EXE_hitch"))
+            .args([
+                "time-optimal",
+                "--from",
+                "0,0,0,0",
+                "--to",
+                "0.6,0.3,0.2,0.1",
+                "--time-limit",
+                limit,
+            ])
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{limit}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(want), "{limit}: {err}");
+    }
+}

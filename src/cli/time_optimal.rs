@@ -23,9 +23,19 @@ pub(crate) struct Args {
     /// Intervals of the direct method.
     #[arg(long, default_value_t = 24)]
     pub(crate) intervals: usize,
+    /// Work budget in units of model integration (a count: the same answer
+    /// on any machine), at least 1e6; when spent, the best answer so far
+    /// (termination `budget-exhausted`).
+    #[arg(long, value_name = "UNITS", default_value_t = hitch_planner::time_optimal::DEFAULT_WORK as f64)]
+    pub(crate) work: f64,
+    /// Wall-clock limit in seconds, in (0, 1e6]: once passed, the best
+    /// answer so far (termination `time-limit`), or an error if there is
+    /// none yet. The one-off table build of the Engel solver is not counted.
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    pub(crate) time_limit: Option<f64>,
     /// Print JSON (start, goal, reached, error, time, direct_time,
-    /// lower_bound, sr_time, refined, word, phases, check, structure,
-    /// controls, pontryagin).
+    /// lower_bound, sr_time, refined, word, phases, check, extremal,
+    /// termination, work, structure, controls, pontryagin).
     #[arg(long)]
     pub(crate) json: bool,
     /// Write an SVG drawing to FILE.
@@ -49,12 +59,22 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         TrailerPose::new(x0, y0, t0, p0),
         TrailerPose::new(x1, y1, t1, p1),
     );
+    if let Some(t) = a.time_limit
+        && !(t > 0.0 && t <= 1e6)
+    {
+        anyhow::bail!("--time-limit {t}: outside the domain (0, 1e6] seconds");
+    }
+    if !(a.work.is_finite() && a.work >= 1.0 && a.work <= u64::MAX as f64) {
+        anyhow::bail!("--work {}: not a positive count of work units", a.work);
+    }
     hitch_planner::warm_up();
     let r = time_optimal(
         &q0,
         &q1,
         &TimeOptimalOptions {
             intervals: a.intervals,
+            work: a.work as u64,
+            deadline: hitch_core::Deadline::after_secs(a.time_limit),
             ..TimeOptimalOptions::default()
         },
     )?;
@@ -93,6 +113,9 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
                 "phases": r.phases,
                 "newton_iterations": r.newton_iterations,
                 "check": r.check,
+                "extremal": r.extremal,
+                "termination": r.termination.name(),
+                "work": r.work,
                 "lower_bound": r.lower_bound,
                 "sr_time": r.sr_time,
                 "structure": r.structure_text(),
@@ -127,6 +150,16 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
             r.sr_time
         );
         println!("structure  {}", r.word);
+        println!(
+            "ended      {} ({}; {:.2e} work units)",
+            r.termination.name(),
+            if r.extremal {
+                "passed the maximum principle's check"
+            } else {
+                "not certified an extremal: T is an upper bound"
+            },
+            r.work as f64
+        );
         for (k, ph) in r.phases.iter().enumerate().filter(|_| r.refined) {
             println!(
                 "phase {k:2}   duration {:.9}  u1 {:+.6}  u2 {:+.6}{}",

@@ -881,7 +881,7 @@ mod tests {
             };
             match refine_with(&robot, a, b, &long.split(3).unwrap(), &o) {
                 Err(PlannerError::TimeLimit { best_error }) => {
-                    assert_eq!(best_error, f64::INFINITY)
+                    assert!(best_error.is_infinite() && best_error > 0.0, "{best_error}")
                 }
                 other => panic!("plain {plain}: {other:?}"),
             }

@@ -220,7 +220,7 @@ where
     let mut last_rejected = false;
     loop {
         let tried = stats.accepted + stats.rejected;
-        if tried > 0 && tried % DEADLINE_CHECK_STEPS == 0 && o.deadline.expired() {
+        if tried > 0 && tried.is_multiple_of(DEADLINE_CHECK_STEPS) && o.deadline.expired() {
             return Err(TrailerError::TimeLimit {
                 t,
                 steps: stats.accepted,
